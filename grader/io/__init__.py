@@ -1,0 +1,1 @@
+"""Files -> model: scenes, meshes, labs, images."""

@@ -1,0 +1,1 @@
+"""Pure data model: frozen dataclasses with no GL and no file formats."""

@@ -1,0 +1,27 @@
+"""The grader's own error types (a student's mistakes are results, not exceptions)."""
+from __future__ import annotations
+
+
+class GraderError(Exception):
+    """Something the grader itself cannot do; the CLI turns it into exit code 2."""
+
+
+class SceneError(GraderError):
+    """A scene, lab or material file is invalid: names the file, the key and why."""
+
+    def __init__(self, source: str | None, key: str, why: str):
+        self.source, self.key, self.why = source, key, why
+        where = f"{source}: " if source else ""
+        super().__init__(f"{where}{key}: {why}")
+
+
+class LabError(SceneError):
+    """A lab definition (lab.toml, catalogue) is invalid."""
+
+
+class GLUnavailableError(GraderError):
+    """No headless OpenGL context could be made; the message says what to install."""
+
+
+class SubmissionError(GraderError):
+    """The submission cannot be graded at all (missing folder or files)."""

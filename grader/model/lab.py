@@ -1,0 +1,77 @@
+"""Labs and their checks, as loaded from labs/<id>/lab.toml."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+TERMS = ("full", "ambient", "diffuse", "specular", "emission")
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """Pass thresholds of one comparison (see docs/thresholds.md for their calibration).
+
+    A pixel is *bad* when its largest channel error exceeds ``pixel``; a check
+    passes when the fraction of bad pixels is at most ``bad_fraction``, the
+    mean error at most ``mean`` and the largest error at most ``max``.
+    """
+
+    pixel: float = 4.0 / 255.0
+    bad_fraction: float = 0.002
+    mean: float = 0.5 / 255.0
+    max: float = 0.25
+    coverage_fraction: float = 0.002  # allowed fraction of pixels whose coverage differs
+
+
+@dataclass(frozen=True)
+class ProgramSpec:
+    """One shader pair the student writes, and the reference it is graded against."""
+
+    name: str  # e.g. "phong"
+    vertex: str  # file name in the submission, e.g. "phong.vert"
+    fragment: str
+    reference: str  # reference program in reference_shaders/, e.g. "phong"
+
+
+@dataclass(frozen=True)
+class CheckSpec:
+    id: str
+    title: str
+    points: float
+    program: Optional[str] = None  # lighting labs: which ProgramSpec
+    scene: Optional[str] = None  # lighting labs: scene name in scenes/
+    term: str = "full"  # lighting labs: which term is isolated
+    function: Optional[str] = None  # colour lab: which GLSL function
+    hidden: bool = False
+    vary: tuple[str, ...] = ()  # hidden checks: what to vary from the seed ("lights", "material")
+    mutants: tuple[str, ...] = ()  # catalogue ids to try when it fails ("*" = all of the lab)
+    tolerance: Tolerance = field(default_factory=Tolerance)
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class LabSpec:
+    id: str
+    title: str
+    kind: str  # "lighting" or "colour"
+    root: Path
+    files: tuple[str, ...]
+    programs: tuple[ProgramSpec, ...] = ()
+    provides_nmatrix: bool = True
+    checks: tuple[CheckSpec, ...] = ()
+    mutants: tuple[str, ...] = ()  # catalogue ids relevant to this lab
+    description: str = ""
+
+    @property
+    def max_score(self) -> float:
+        return sum(c.points for c in self.checks)
+
+    def program(self, name: str) -> ProgramSpec:
+        for p in self.programs:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    def visible_checks(self) -> tuple[CheckSpec, ...]:
+        return tuple(c for c in self.checks if not c.hidden)
