@@ -1,0 +1,1 @@
+"""Pure NumPy: the float64 oracle, masks, metrics and tolerances."""

@@ -1,0 +1,78 @@
+"""Which pixels a comparison looks at, and how leniently.
+
+- *coverage* comes from depth: what each render drew at all.
+- the *edge band* is the 1-pixel ring around every triangle edge and
+  silhouette of the reference, where a rounding difference in the vertex
+  transform may move an edge by a pixel; there a student pixel may match any
+  reference pixel of its 3x3 neighbourhood.
+- the *don't-care* set is where the reference's own decision variables sit
+  on a boundary (terminator, spot-cone edge) or its value is undefined
+  (pow(0,0), normalize(0)); see oracle.py.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Distances to a decision boundary below which a pixel is don't-care.  They
+# are far above the float32 rounding of the inputs (~1e-6, measured as the
+# largest |n.l| difference between equivalent vertex transforms) so that an
+# equivalent formulation can never land on the other side of a boundary
+# outside the set.  See docs/thresholds.md.
+TERMINATOR_EPS = 2e-3
+CONE_EPS = 2e-3
+
+
+def neighbourhood(arr: np.ndarray, op=np.max, radius: int = 1, fill=None) -> np.ndarray:
+    """3x3 (radius 1) max/min/any of a 2-D array or of the leading 2 axes of an (H, W, C) array."""
+    h, w = arr.shape[:2]
+    pad = [(radius, radius), (radius, radius)] + [(0, 0)] * (arr.ndim - 2)
+    if fill is None:
+        padded = np.pad(arr, pad, mode="edge")
+    else:
+        padded = np.pad(arr, pad, mode="constant", constant_values=fill)
+    stack = [
+        padded[dy : dy + h, dx : dx + w]
+        for dy in range(2 * radius + 1)
+        for dx in range(2 * radius + 1)
+    ]
+    return op(np.stack(stack), axis=0)
+
+
+def dilate(mask: np.ndarray, radius: int = 1) -> np.ndarray:
+    return neighbourhood(mask, np.any, radius, fill=False)
+
+
+def edge_band(object_id: np.ndarray, primitive_id: np.ndarray) -> np.ndarray:
+    """Pixels whose 3x3 neighbourhood holds another triangle, object or the background."""
+    key = object_id.astype(np.int64) * (1 << 32) + primitive_id.astype(np.int64)
+    return neighbourhood(key, np.max) != neighbourhood(key, np.min)
+
+
+@dataclass
+class CompareMasks:
+    """Everything about the reference that a comparison needs, computed once per scene."""
+
+    coverage: np.ndarray  # (H, W) bool, the reference drew here
+    band: np.ndarray  # (H, W) bool, triangle-edge / silhouette band
+    dont_care: np.ndarray  # (H, W) bool
+    dont_care_reasons: dict[str, int]  # reason -> pixel count, for the report
+
+    @property
+    def interior(self) -> np.ndarray:
+        return self.coverage & ~self.dont_care
+
+
+def dont_care_from_decisions(terminator, cone_edge, undefined, dilate_px: int = 1):
+    """Pixel masks from the oracle's decision variables, each dilated by ``dilate_px``."""
+    reasons = {
+        "terminator": terminator < TERMINATOR_EPS,
+        "cone-edge": cone_edge < CONE_EPS,
+        "undefined": np.asarray(undefined, dtype=bool),
+    }
+    reasons = {k: dilate(v, dilate_px) if dilate_px else v for k, v in reasons.items()}
+    total = np.zeros_like(reasons["undefined"])
+    for v in reasons.values():
+        total |= v
+    return total, {k: int(v.sum()) for k, v in reasons.items()}

@@ -1,0 +1,119 @@
+"""Comparing a student's render with the reference's: pure NumPy on arrays."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.lab import Tolerance
+from .masks import CompareMasks, dilate, neighbourhood
+
+
+@dataclass
+class Comparison:
+    passed: bool
+    verdict: str  # "pass", "lighting", "geometry", "nan-output"
+    metrics: dict[str, float] = field(default_factory=dict)
+    error: np.ndarray | None = None  # (H, W) per-pixel error used for the decision (0 outside the mask)
+    bad: np.ndarray | None = None  # (H, W) bool, pixels over the per-pixel threshold
+    coverage_diff: np.ndarray | None = None  # (H, W) bool, coverage mismatches outside the band
+
+    @property
+    def severity(self) -> float:
+        """How far past its thresholds the comparison is (1.0 = just failing)."""
+        return float(self.metrics.get("severity", 0.0))
+
+
+def pixel_error(student: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """Largest absolute channel difference per pixel, (H, W); NaN where either is non-finite."""
+    return np.max(np.abs(student.astype(np.float64) - reference.astype(np.float64)), axis=-1)
+
+
+def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray) -> np.ndarray:
+    """Per pixel, the smallest error against any valid reference pixel of the 3x3 neighbourhood.
+
+    This is the 1-pixel position-deviation test used inside the edge band.
+    """
+    h, w = ref_valid.shape
+    pad_ref = np.pad(reference.astype(np.float64), ((1, 1), (1, 1), (0, 0)), mode="edge")
+    pad_valid = np.pad(ref_valid, 1, mode="constant", constant_values=False)
+    best = np.full((h, w), np.inf)
+    s = student.astype(np.float64)
+    for dy in range(3):
+        for dx in range(3):
+            e = np.max(np.abs(s - pad_ref[dy : dy + h, dx : dx + w]), axis=-1)
+            e = np.where(pad_valid[dy : dy + h, dx : dx + w], e, np.inf)
+            best = np.minimum(best, e)
+    return best
+
+
+def compare_images(
+    student_colour: np.ndarray,
+    student_coverage: np.ndarray,
+    reference_colour: np.ndarray,
+    masks: CompareMasks,
+    tol: Tolerance,
+) -> Comparison:
+    """Decide whether a student's render matches the reference within ``tol``.
+
+    Geometry (coverage) is judged first and separately, so a wrong vertex
+    transform is reported as geometry and not as bad lighting.
+    """
+    ref_cov = masks.coverage
+    silhouette = dilate(ref_cov) & dilate(~ref_cov)
+    coverage_diff = (ref_cov != student_coverage) & ~silhouette
+    n_ref = max(int(ref_cov.sum()), 1)
+    coverage_mismatch = float(coverage_diff.sum()) / n_ref
+
+    both = ref_cov & student_coverage
+    finite = np.all(np.isfinite(student_colour), axis=-1)
+    nonfinite = both & ~finite
+    metrics: dict[str, float] = {
+        "covered_pixels": int(ref_cov.sum()),
+        "coverage_mismatch": coverage_mismatch,
+        "nonfinite_pixels": int(nonfinite.sum()),
+    }
+    if coverage_mismatch > tol.coverage_fraction:
+        metrics["severity"] = coverage_mismatch / tol.coverage_fraction
+        return Comparison(False, "geometry", metrics, coverage_diff=coverage_diff)
+
+    compare = both & ~masks.dont_care
+    err = np.zeros(ref_cov.shape)
+    direct = compare & ~masks.band
+    err[direct] = pixel_error(student_colour[direct], reference_colour[direct])
+    in_band = compare & masks.band
+    if in_band.any():
+        valid_ref = ref_cov & ~masks.dont_care
+        err[in_band] = band_error(student_colour, reference_colour, valid_ref)[in_band]
+    err[nonfinite] = np.inf
+    n = max(int(compare.sum()), 1)
+    if nonfinite.any():
+        metrics.update(nonfinite_fraction=float(nonfinite.sum()) / n, severity=np.inf)
+        return Comparison(False, "nan-output", metrics, error=err, bad=nonfinite, coverage_diff=coverage_diff)
+
+    vals = err[compare]
+    bad = compare & (err > tol.pixel)
+    metrics.update(
+        compared_pixels=int(compare.sum()),
+        dont_care_pixels=int((both & masks.dont_care).sum()),
+        max_error=float(vals.max()) if vals.size else 0.0,
+        mean_error=float(vals.mean()) if vals.size else 0.0,
+        bad_fraction=float(bad.sum()) / n,
+    )
+    severity = max(
+        metrics["bad_fraction"] / tol.bad_fraction,
+        metrics["mean_error"] / tol.mean,
+        metrics["max_error"] / tol.max,
+    )
+    metrics["severity"] = severity
+    passed = severity <= 1.0
+    return Comparison(passed, "pass" if passed else "lighting", metrics, error=err, bad=bad, coverage_diff=coverage_diff)
+
+
+def image_distance(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float:
+    """Mean per-pixel error of two renders over ``mask`` (used to rank diagnoses)."""
+    if not mask.any():
+        return 0.0
+    e = pixel_error(a[mask], b[mask])
+    e = np.where(np.isfinite(e), e, 1.0)
+    return float(e.mean())

@@ -1,0 +1,245 @@
+"""Drawing a scene with any shader pair into float32 targets.
+
+``SceneRenderer`` owns the GL objects of one scene (vertex buffers, float
+render targets) and draws it with a program: the student's, a reference, a
+mutant, or the grader's own probe.  Only uniforms that the program actually
+has are bound (a compiler removes unused ones, which must not be an error).
+Images are returned top row first, as NumPy arrays.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from ..io.locations import reference_dir
+from ..io.meshes import build_mesh
+from ..model import matrices
+from ..model.scene import Lighting, Material, Scene
+from .program import ShaderSource, build_program
+
+LIGHT_FIELDS = (
+    ("ambient", "ambient"),
+    ("diffuse", "diffuse"),
+    ("specular", "specular"),
+    ("position", "position"),
+    ("spotDirection", "spot_direction"),
+    ("spotExponent", "spot_exponent"),
+    ("spotCutoff", "spot_cutoff"),
+    ("constantAttenuation", "constant_attenuation"),
+    ("linearAttenuation", "linear_attenuation"),
+    ("quadraticAttenuation", "quadratic_attenuation"),
+)
+MATERIAL_FIELDS = ("ambient", "diffuse", "specular", "emission", "shininess")
+
+
+@dataclass
+class RenderedImage:
+    colour: np.ndarray  # (H, W, 4) float32
+    depth: np.ndarray  # (H, W) float32 window depth, 1.0 where nothing was drawn
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def coverage(self) -> np.ndarray:
+        return self.depth < 1.0
+
+
+@dataclass
+class GeometryProbe:
+    """What the rasteriser interpolated for the reference vertex transform."""
+
+    position: np.ndarray  # (H, W, 3) float32 eye-space position
+    normal: np.ndarray  # (H, W, 3) float32 eye-space normal, not renormalised
+    object_id: np.ndarray  # (H, W) int32, -1 where nothing was drawn
+    primitive_id: np.ndarray  # (H, W) int32 triangle index within its object, -1 outside
+    depth: np.ndarray
+
+    @property
+    def coverage(self) -> np.ndarray:
+        return self.object_id >= 0
+
+
+def set_uniform(program, name: str, value) -> bool:
+    """Write a uniform if the program has it; return whether it did."""
+    if name not in program:
+        return False
+    u = program[name]
+    if isinstance(value, np.ndarray) and value.ndim == 2:
+        # GLSL matrices are column-major: upload the transpose of a row-major array.
+        u.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())
+    elif isinstance(value, bool):
+        u.value = int(value)
+    else:
+        u.value = tuple(value) if isinstance(value, (list, tuple, np.ndarray)) else value
+    return True
+
+
+def bind_lighting(program, lighting: Lighting) -> None:
+    set_uniform(program, "numLights", len(lighting.lights))
+    set_uniform(program, "globalAmbient", lighting.global_ambient)
+    set_uniform(program, "localViewer", bool(lighting.local_viewer))
+    for i, light in enumerate(lighting.lights):
+        for glsl, attr in LIGHT_FIELDS:
+            set_uniform(program, f"lights[{i}].{glsl}", getattr(light, attr))
+
+
+def bind_material(program, material: Material) -> None:
+    for name in MATERIAL_FIELDS:
+        set_uniform(program, f"material.{name}", getattr(material, name))
+
+
+def internal_program(ctx, name: str, defines: tuple[str, ...] = ()):
+    """The grader's own helper programs in reference_shaders/internal/."""
+    base = reference_dir() / "internal"
+    vs, fs = (
+        ShaderSource(stage, add_defines((base / f"{name}.{ext}").read_text(), defines), f"{name}.{ext}")
+        for stage, ext in (("vertex", "vert"), ("fragment", "frag"))
+    )
+    return build_program(ctx, vs, fs, program=name)
+
+
+def add_defines(text: str, defines: tuple[str, ...]) -> str:
+    """Insert ``#define`` lines right after the ``#version`` line."""
+    if not defines:
+        return text
+    first, _, rest = text.partition("\n")
+    return first + "\n" + "".join(f"#define {d}\n" for d in defines) + rest
+
+
+class SceneRenderer:
+    """The GL objects of one scene at one resolution, ready to draw with any program."""
+
+    def __init__(self, ctx, scene: Scene, base_dir: Optional[Path] = None):
+        self.ctx, self.scene = ctx, scene
+        base = base_dir or (Path(scene.source).parent if scene.source else None)
+        self.meshes = [build_mesh(obj, base) for obj in scene.objects]
+        view = matrices.view_matrix(scene.camera)
+        self.projection = matrices.projection_matrix(scene.camera, scene.aspect)
+        self.view_model = [view @ matrices.model_matrix(obj.transform) for obj in scene.objects]
+        self.normal_matrices = [matrices.normal_matrix(vm) for vm in self.view_model]
+        self._buffers = [
+            {
+                "position": ctx.buffer(np.ascontiguousarray(m.positions, dtype="f4").tobytes()),
+                "normal": ctx.buffer(np.ascontiguousarray(m.normals, dtype="f4").tobytes()),
+            }
+            for m in self.meshes
+        ]
+        size = (scene.width, scene.height)
+        self._depth = ctx.depth_texture(size)
+        self._targets = [ctx.texture(size, 4, dtype="f4") for _ in range(2)]
+        self._fbo = ctx.framebuffer(color_attachments=[self._targets[0]], depth_attachment=self._depth)
+        self._probe_fbo = ctx.framebuffer(color_attachments=self._targets, depth_attachment=self._depth)
+        self._vaos: dict[tuple, object] = {}
+        self._probe_program = None
+
+    # -- drawing -----------------------------------------------------------
+    def _vao(self, program, index: int, extra: Optional[object] = None):
+        key = (program.glo, index, id(extra))
+        vao = self._vaos.get(key)
+        if vao is None:
+            content = [
+                (buf, "3f", name) for name, buf in self._buffers[index].items() if name in program
+            ]
+            if extra is not None and "colour" in program:
+                content.append((extra, "4f", "colour"))
+            vao = self.ctx.vertex_array(program, content) if content else self.ctx.vertex_array(program, [])
+            self._vaos[key] = vao
+        return vao
+
+    def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
+              per_object=None, extras=None, clear=None):
+        import moderngl
+
+        fbo.use()
+        self.ctx.viewport = (0, 0, self.scene.width, self.scene.height)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        fbo.clear(*(clear or self.scene.background), depth=1.0)
+        bind_lighting(program, lighting)
+        set_uniform(program, "Pmatrix", self.projection)
+        for i, mesh in enumerate(self.meshes):
+            set_uniform(program, "VMmatrix", self.view_model[i])
+            if provide_nmatrix:
+                set_uniform(program, "Nmatrix", self.normal_matrices[i])
+            bind_material(program, materials[i])
+            if per_object is not None:
+                per_object(program, i)
+            extra = extras[i] if extras is not None else None
+            self._vao(program, i, extra).render(moderngl.TRIANGLES, vertices=len(mesh.positions))
+
+    def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
+        w, h = self.scene.width, self.scene.height
+        data = fbo.read(components=components, dtype="f4", attachment=attachment)
+        arr = np.frombuffer(data, dtype=np.float32).reshape(h, w, components)
+        return np.ascontiguousarray(arr[::-1])
+
+    def render(
+        self,
+        program,
+        lighting: Optional[Lighting] = None,
+        materials: Optional[list[Material]] = None,
+        provide_nmatrix: bool = True,
+    ) -> RenderedImage:
+        """Draw every object with ``program``; lighting and materials default to the scene's."""
+        lighting = lighting or self.scene.lighting
+        materials = materials or [o.material for o in self.scene.objects]
+        t0 = time.perf_counter()
+        self._draw(self._fbo, program, lighting, materials, provide_nmatrix)
+        self.ctx.finish()
+        t1 = time.perf_counter()
+        colour = self._read(self._fbo, 0, 4)
+        depth = self._read(self._fbo, -1, 1)[..., 0]
+        t2 = time.perf_counter()
+        return RenderedImage(colour, depth, {"draw": t1 - t0, "readback": t2 - t1})
+
+    def render_vertex_colours(self, colours: list[np.ndarray], flat: bool) -> RenderedImage:
+        """Rasterise per-corner colours ((3n, 4) per object) with smooth or flat interpolation."""
+        program = internal_program(self.ctx, "vertex_colour", ("FLAT",) if flat else ())
+        extras = [self.ctx.buffer(np.ascontiguousarray(c, dtype="f4").tobytes()) for c in colours]
+        try:
+            self._draw(self._fbo, program, self.scene.lighting, [o.material for o in self.scene.objects], False, extras=extras)
+            colour = self._read(self._fbo, 0, 4)
+            depth = self._read(self._fbo, -1, 1)[..., 0]
+        finally:
+            for key in [k for k in self._vaos if k[0] == program.glo]:
+                self._vaos.pop(key).release()
+            for b in extras:
+                b.release()
+            program.release()
+        return RenderedImage(colour, depth)
+
+    def probe(self) -> GeometryProbe:
+        """Eye-space positions, normals and triangle ids as the reference pipeline rasterises them."""
+        if self._probe_program is None:
+            self._probe_program = internal_program(self.ctx, "probe")
+        materials = [o.material for o in self.scene.objects]
+
+        def object_id(program, i):
+            set_uniform(program, "objectId", float(i))
+
+        # Ids are cleared to -1 so that background pixels are told apart from object 0.
+        self._draw(self._probe_fbo, self._probe_program, self.scene.lighting, materials, True,
+                   per_object=object_id, clear=(0.0, 0.0, 0.0, -1.0))
+        pos = self._read(self._probe_fbo, 0, 4)
+        nrm = self._read(self._probe_fbo, 1, 4)
+        depth = self._read(self._probe_fbo, -1, 1)[..., 0]
+        covered = depth < 1.0
+        object_id_img = np.where(covered, pos[..., 3], -1).astype(np.int32)
+        prim = np.where(covered, nrm[..., 3], -1).astype(np.int32)
+        return GeometryProbe(pos[..., :3].copy(), nrm[..., :3].copy(), object_id_img, prim, depth)
+
+    def release(self) -> None:
+        for vao in self._vaos.values():
+            vao.release()
+        self._vaos.clear()
+        for bufs in self._buffers:
+            for b in bufs.values():
+                b.release()
+        for obj in (self._fbo, self._probe_fbo, self._depth, *self._targets):
+            obj.release()
+        if self._probe_program is not None:
+            self._probe_program.release()
+

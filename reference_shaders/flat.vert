@@ -1,0 +1,17 @@
+#version 330 core
+// Flat shading: lighting per vertex, passed with the flat qualifier, so the
+// triangle takes the colour of its provoking (last) vertex, as GL_FLAT does.
+#include "lighting.glsl"
+in vec3 position;
+in vec3 normal;
+uniform mat4 VMmatrix;
+uniform mat4 Pmatrix;
+uniform mat3 Nmatrix;
+flat out vec4 vertexColour;
+
+void main()
+{
+    vec4 p = VMmatrix * vec4(position, 1.0);
+    vertexColour = lightColour(p.xyz, normalize(Nmatrix * normal));
+    gl_Position = Pmatrix * p;
+}
