@@ -13,6 +13,6 @@ void main()
 {
     vec4 p = VMmatrix * vec4(position, 1.0);
     eyePosition = p.xyz;
-    eyeNormal = Nmatrix * normal;
+    eyeNormal = normalize(Nmatrix * normal);  // as phong.vert
     gl_Position = Pmatrix * p;
 }
