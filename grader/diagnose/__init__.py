@@ -1,0 +1,1 @@
+"""The mistake catalogue (data) and matching a student's picture against it."""

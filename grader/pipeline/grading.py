@@ -1,0 +1,221 @@
+"""Grading one submission of a lab: compile, render per check, compare, diagnose.
+
+``GradingSession`` holds one GL context and everything that stays the same
+between submissions (reference and mutant programs, scene renders, masks),
+so a worker grading a class pays for them once.  It runs untrusted shaders:
+call it inside a time-limited child process (see sandbox.py), never in a
+process that must survive a driver crash.
+"""
+from __future__ import annotations
+
+import hashlib
+import time
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+
+from .. import __version__
+from ..compare.metrics import Comparison, compare_images
+from ..diagnose.catalogue import load_catalogue
+from ..diagnose.match import rank_mutants
+from ..gl.context import create_context, renderer_info
+from ..gl.program import ProgramBuildError, build_program
+from ..gl.render import RenderedImage
+from ..io.scenes import load_scene_by_name
+from ..io.shaders import reference_sources, reference_texts, student_sources
+from ..model.errors import SubmissionError
+from ..model.lab import CheckSpec, LabSpec
+from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.variation import vary_scene
+from .artifacts import write_check_images
+from .scene_state import SceneState
+from .wording import check_message
+
+OnCheck = Callable[[CheckResult], None]
+
+
+def file_hashes(folder: Path, names) -> dict[str, str]:
+    out = {}
+    for name in names:
+        path = Path(folder) / name
+        if path.is_file():
+            out[name] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return out
+
+
+class GradingSession:
+    def __init__(self, ctx=None):
+        self.ctx = ctx or create_context()
+        self.renderer = str(renderer_info(self.ctx))
+        self._texts = reference_texts()
+        self.catalogue = load_catalogue()
+        self._programs: dict[tuple, object] = {}
+        self._scenes: dict[tuple, SceneState] = {}
+
+    # -- warm state ----------------------------------------------------------
+    def reference_program(self, name: str):
+        key = ("reference", name)
+        if key not in self._programs:
+            vs, fs = reference_sources(name, texts=self._texts)
+            self._programs[key] = build_program(self.ctx, vs, fs, program=name)
+        return self._programs[key]
+
+    def mutant_program(self, mutant_id: str, program: str):
+        key = ("mutant", mutant_id, program)
+        if key not in self._programs:
+            vs, fs = self.catalogue[mutant_id].sources(program, texts=self._texts)
+            self._programs[key] = build_program(self.ctx, vs, fs, program=f"{mutant_id}/{program}")
+        return self._programs[key]
+
+    def scene_state(self, name: str, vary=(), seed: Optional[int] = None) -> SceneState:
+        key = (name, tuple(vary), seed if vary else None)
+        if key not in self._scenes:
+            scene = load_scene_by_name(name)
+            if vary:
+                scene = vary_scene(scene, vary, seed or 0)
+            self._scenes[key] = SceneState.create(self.ctx, scene)
+        return self._scenes[key]
+
+    def reference_render(self, state: SceneState, program: str, term: str) -> RenderedImage:
+        key = (program, term)
+        if key not in state.references:
+            state.references[key] = state.renderer.render(self.reference_program(program), materials=state.materials(term))
+        return state.references[key]
+
+    def mutant_render(self, state: SceneState, mutant_id: str, program: str, term: str) -> RenderedImage:
+        key = (mutant_id, program, term)
+        if key not in state.mutants:
+            prog = self.mutant_program(mutant_id, program)
+            state.mutants[key] = state.renderer.render(prog, materials=state.materials(term))
+        return state.mutants[key]
+
+    def close(self) -> None:
+        for state in self._scenes.values():
+            state.release()
+        for prog in self._programs.values():
+            prog.release()
+        self._scenes.clear()
+        self._programs.clear()
+
+    # -- grading -------------------------------------------------------------
+    def grade(
+        self,
+        lab: LabSpec,
+        folder: Path,
+        *,
+        include_hidden: bool = False,
+        seed: Optional[int] = None,
+        artifacts: Optional[Path] = None,
+        diagnose: bool = True,
+        on_check: Optional[OnCheck] = None,
+    ) -> SubmissionResult:
+        """Grade ``folder`` against ``lab``; ``on_check`` sees each check as it finishes."""
+        t_start = time.perf_counter()
+        folder = Path(folder)
+        checks = lab.checks if include_hidden else lab.visible_checks()
+        result = SubmissionResult(
+            lab=lab.id, passed=False, score=0.0, max_score=sum(c.points for c in checks),
+            renderer=self.renderer, grader_version=__version__, seed=seed,
+            files=file_hashes(folder, lab.files),
+        )
+        if not include_hidden and len(checks) < len(lab.checks):
+            result.skipped.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+        if lab.kind == "colour":
+            from ..colour.grade import grade_colour_checks
+
+            check_results, verdicts = grade_colour_checks(self.ctx, lab, folder, checks, artifacts=artifacts, diagnose=diagnose)
+            result.errors.extend(verdicts)
+            for c in check_results:
+                result.checks.append(c)
+                if on_check:
+                    on_check(c)
+            return _finish(result, t_start)
+
+        programs, verdicts, t_compile = self._compile_student(lab, folder)
+        result.errors.extend(verdicts)
+        result.timings["compile"] = t_compile
+        student_renders: dict[tuple, RenderedImage] = {}
+        for check in checks:
+            if check.program not in programs:
+                c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
+            else:
+                c = self._grade_check(lab, check, programs[check.program], student_renders,
+                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
+            result.checks.append(c)
+            if on_check:
+                on_check(c)
+        return _finish(result, t_start)
+
+    def _compile_student(self, lab: LabSpec, folder: Path):
+        programs, verdicts = {}, []
+        t0 = time.perf_counter()
+        for spec in lab.programs:
+            try:
+                vs, fs = student_sources(folder, spec.vertex, spec.fragment)
+            except SubmissionError as exc:
+                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
+                continue
+            try:
+                programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
+            except ProgramBuildError as exc:
+                verdicts.extend(exc.verdicts)
+        return programs, verdicts, time.perf_counter() - t0
+
+    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
+        t0 = time.perf_counter()
+        spec = lab.program(check.program)
+        state = self.scene_state(check.scene, check.vary, seed)
+        reference = self.reference_render(state, spec.reference, check.term)
+        masks = state.mask(spec.reference, check.term)
+        key = (check.program, check.scene, check.term, check.vary, seed if check.vary else None)
+        reused = key in student_renders
+        if not reused:
+            student_renders[key] = state.renderer.render(
+                student_prog, materials=state.materials(check.term), provide_nmatrix=lab.provides_nmatrix
+            )
+        student = student_renders[key]
+        t_render = time.perf_counter() - t0
+        cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
+        diagnoses, closest = [], None
+        if not cmp.passed and cmp.verdict == "lighting" and diagnose:
+            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+        elif not cmp.passed:
+            result.errors.append(Verdict("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
+                                         check_message(cmp, check, []), program=check.program))
+        metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
+        metrics["render_s"] = t_render
+        c = CheckResult(
+            id=check.id, title=check.title, passed=cmp.passed,
+            score=check.points if cmp.passed else 0.0, max_score=check.points,
+            message=check_message(cmp, check, diagnoses), metrics=metrics,
+            diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
+        )
+        if artifacts is not None:
+            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+        c.time_s = time.perf_counter() - t0
+        return c
+
+    def _diagnose(self, lab, check, program, state, student, reference, masks):
+        ids = check.mutants or lab.mutants
+        ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
+        images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
+        compare_mask = masks.interior & student.coverage
+        messages = {m: self.catalogue[m].message for m in ids}
+        found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
+        closest = (found[0].id, images[found[0].id]) if found else None
+        return found, closest
+
+
+def _not_run(check: CheckSpec, message: str) -> CheckResult:
+    return CheckResult(id=check.id, title=check.title, passed=False, score=0.0, max_score=check.points,
+                       message=message, hidden=check.hidden, scene=check.scene, term=check.term)
+
+
+def _finish(result: SubmissionResult, t_start: float) -> SubmissionResult:
+    result.score = float(sum(c.score for c in result.checks))
+    result.passed = bool(result.checks) and all(c.passed for c in result.checks) and not result.errors
+    result.time_s = time.perf_counter() - t_start
+    if result.checks and all(c.passed for c in result.checks):
+        result.skipped.append("diagnosis: not needed, every check passed")
+    return result

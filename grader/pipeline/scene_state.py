@@ -1,0 +1,82 @@
+"""What a scene needs for grading, computed once and kept warm.
+
+For one scene: its GL objects, the geometry probe, and per (reference
+program, term) the reference render and the comparison masks.  Mutant
+renders are cached here too, so a worker that grades a class renders each
+mutant at most once per configuration.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..compare.masks import CompareMasks, dont_care_from_decisions, edge_band
+from ..compare.oracle import shade
+from ..gl.render import GeometryProbe, RenderedImage, SceneRenderer
+from ..model import matrices
+from ..model.scene import Scene
+from ..model.terms import isolate_term
+
+PER_VERTEX = {"gouraud", "flat"}
+
+
+@dataclass
+class SceneState:
+    scene: Scene
+    renderer: SceneRenderer
+    probe: GeometryProbe
+    references: dict[tuple[str, str], RenderedImage] = field(default_factory=dict)
+    masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
+    mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
+
+    @classmethod
+    def create(cls, ctx, scene: Scene) -> "SceneState":
+        renderer = SceneRenderer(ctx, scene)
+        return cls(scene, renderer, renderer.probe())
+
+    def materials(self, term: str):
+        return [o.material for o in isolate_term(self.scene, term).objects]
+
+    def mask(self, program: str, term: str) -> CompareMasks:
+        key = (program, term)
+        if key not in self.masks:
+            self.masks[key] = self._build_masks(program, term)
+        return self.masks[key]
+
+    def _build_masks(self, program: str, term: str) -> CompareMasks:
+        probe, scene = self.probe, isolate_term(self.scene, term)
+        h, w = probe.object_id.shape
+        terminator = np.full((h, w), np.inf)
+        cone = np.full((h, w), np.inf)
+        undefined = np.zeros((h, w), dtype=bool)
+        for i, obj in enumerate(scene.objects):
+            sel = probe.object_id == i
+            if not sel.any():
+                continue
+            if program in PER_VERTEX:
+                # The decisions are taken at the vertices: a triangle with any corner
+                # near a boundary is don't-care as a whole.
+                t, c, u = self._per_vertex_decisions(i, obj.material, scene)
+                prim = probe.primitive_id[sel]
+                terminator[sel], cone[sel], undefined[sel] = t[prim], c[prim], u[prim]
+            else:
+                s = shade(probe.position[sel], probe.normal[sel], scene.lighting, obj.material)
+                terminator[sel], cone[sel], undefined[sel] = s.terminator, s.cone_edge, s.undefined
+        dont_care, reasons = dont_care_from_decisions(terminator, cone, undefined)
+        coverage = probe.coverage
+        dont_care &= coverage
+        return CompareMasks(coverage, edge_band(probe.object_id, probe.primitive_id), dont_care, reasons)
+
+    def _per_vertex_decisions(self, index: int, material, scene: Scene):
+        mesh = self.renderer.meshes[index]
+        vm = self.renderer.view_model[index]
+        P = (vm[:3, :3] @ mesh.positions.T.astype(np.float64)).T + vm[:3, 3]
+        N = (matrices.normal_matrix(vm) @ mesh.normals.T.astype(np.float64)).T
+        s = shade(P, N, scene.lighting, material)
+        tri = lambda a, op: op(a.reshape(-1, 3), axis=1)  # noqa: E731 - per-triangle reduction
+        return tri(s.terminator, np.min), tri(s.cone_edge, np.min), tri(s.undefined, np.any)
+
+    def release(self) -> None:
+        self.renderer.release()
+

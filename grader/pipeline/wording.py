@@ -1,0 +1,39 @@
+"""One plain sentence per check result: what is right or wrong, in a student's words."""
+from __future__ import annotations
+
+from ..compare.metrics import Comparison
+from ..model.lab import CheckSpec
+from ..model.result import Diagnosis
+
+TERM_NAMES = {
+    "full": "the full lighting",
+    "ambient": "the ambient term",
+    "diffuse": "the diffuse term",
+    "specular": "the specular term",
+    "emission": "the emission term",
+}
+
+GEOMETRY_HINT = (
+    "check the vertex transform: gl_Position = Pmatrix * VMmatrix * vec4(position, 1.0)"
+)
+NAN_HINT = (
+    "look for normalize() of a zero-length vector, a division by a zero length "
+    "or distance, or pow() of a negative base"
+)
+
+
+def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis]) -> str:
+    m = cmp.metrics
+    what = TERM_NAMES.get(check.term, check.term)
+    if cmp.verdict == "geometry":
+        return (f"The shape drawn differs from the reference on {m['coverage_mismatch']:.1%} of its pixels, "
+                f"so {what} was not compared; {GEOMETRY_HINT}.")
+    if cmp.verdict == "nan-output":
+        return f"Your shader writes NaN or Inf on {m['nonfinite_pixels']} pixels; {NAN_HINT}."
+    if cmp.passed:
+        return f"{what.capitalize()} matches the reference (largest error {m['max_error'] * 255:.1f}/255)."
+    sentence = (f"{what.capitalize()} differs from the reference on {m['bad_fraction']:.1%} of the compared pixels "
+                f"(largest error {m['max_error'] * 255:.0f}/255).")
+    if diagnoses:
+        sentence += f" It looks like this mistake: {diagnoses[0].message}"
+    return sentence
