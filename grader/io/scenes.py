@@ -1,0 +1,416 @@
+"""Scene files (TOML, format in docs/scenes.md) -> the frozen model of grader.model.scene.
+
+Every value is checked as it is read; a mistake raises SceneError(file, dotted key, why),
+e.g. ``lights[1].spot_cutoff``.  Lights are moved into eye space here.
+"""
+from __future__ import annotations
+
+import difflib
+import inspect
+import math
+import tomllib
+import warnings
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Iterable, Optional
+
+import numpy as np
+
+from ..model.errors import SceneError
+from ..model.matrices import view_matrix
+from ..model.scene import (MAX_LIGHTS, Camera, Light, Lighting, Material, MeshSpec, Scene,
+                           SceneObject, Transform)
+from .locations import scenes_dir
+from .meshes import PRIMITIVES, primitive_parameters
+
+
+class SceneWarning(UserWarning):
+    """A legal value whose OpenGL result is undefined or outside fixed-function limits."""
+
+
+_MISSING: Any = object()
+TOP_KEYS = ("name", "description", "tags", "camera", "image", "light_model", "lights", "objects")
+CAMERA_KEYS = ("eye", "target", "up", "fovy", "near", "far")
+COLOURS = ("ambient", "diffuse", "specular", "emission")
+MATERIAL_KEYS = (*COLOURS, "shininess")
+ATTENUATION = ("constant_attenuation", "linear_attenuation", "quadratic_attenuation")
+_LIGHT_BASE = ("type", "space", "ambient", "diffuse", "specular")
+LIGHT_KEYS = {
+    "directional": (*_LIGHT_BASE, "direction", *ATTENUATION),  # stored, but OpenGL ignores it
+    "point": (*_LIGHT_BASE, "position", *ATTENUATION),
+    "spot": (*_LIGHT_BASE, "position", *ATTENUATION, "spot_direction", "spot_exponent", "spot_cutoff"),
+}
+FIXED_FUNCTION_MAX = 128.0  # OpenGL rejects shininess and spot_exponent above this
+BLACK = (0.0, 0.0, 0.0, 1.0)
+WHITE = (1.0, 1.0, 1.0, 1.0)
+
+
+def _closest(word: str, options: Iterable[str]) -> str:
+    close = difflib.get_close_matches(word, sorted(options), n=1)
+    return f"did you mean {close[0]!r}?" if close else "expected one of: " + ", ".join(sorted(options))
+
+
+def _kind(v: Any) -> str:
+    names = {bool: "a boolean", str: "a string", dict: "a table", list: "an array"}
+    return names.get(type(v), "a number" if isinstance(v, (int, float)) else type(v).__name__)
+
+
+class _Table:
+    """One TOML table being read: knows its file and dotted prefix; typed readers fail with both."""
+
+    def __init__(self, source: str, prefix: str, data: Any):
+        self.source, self.prefix, self.data = source, prefix, data
+
+    def key(self, k: str) -> str:
+        return f"{self.prefix}.{k}" if self.prefix else k
+
+    def fail(self, k: str, why: str):
+        raise SceneError(self.source, self.key(k), why)
+
+    def warn(self, k: str, why: str) -> None:
+        warnings.warn(f"{self.source}: {self.key(k)}: {why}", SceneWarning, stacklevel=4)
+
+    def only(self, allowed: Iterable[str], other: Optional[dict[str, str]] = None) -> None:
+        """Reject keys outside ``allowed``; ``other`` maps keys valid elsewhere to a reason."""
+        allowed = tuple(allowed)
+        for k in self.data:
+            if k not in allowed:
+                self.fail(k, (other or {}).get(k) or "unknown key; " + _closest(k, allowed))
+
+    def has(self, k: str) -> bool:
+        return k in self.data
+    def raw(self, k: str, default: Any = _MISSING) -> Any:
+        if k in self.data:
+            return self.data[k]
+        if default is _MISSING:
+            self.fail(k, "required key is missing")
+        return default
+
+    # -- typed readers ---------------------------------------------------
+    def _num(self, k: str, v: Any, what: str = "") -> float:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            self.fail(k, f"expected a number{what}, got {_kind(v)}")
+        if not math.isfinite(v):
+            self.fail(k, f"{v}{what} is not a finite number")
+        return float(v)
+
+    def number(self, k: str, default: Any = _MISSING, lo: Optional[float] = None) -> float:
+        v = self.raw(k, default)
+        if k not in self.data:
+            return v
+        x = self._num(k, v)
+        if lo is not None and x < lo:
+            self.fail(k, f"must be >= {lo:g}, got {x:g}")
+        return x
+
+    def integer(self, k: str, default: Any = _MISSING, lo: int = 1) -> int:
+        v = self.raw(k, default)
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.fail(k, f"expected an integer, got {v!r}" if isinstance(v, float) else
+                      f"expected an integer, got {_kind(v)}")
+        if v < lo:
+            self.fail(k, f"must be >= {lo}, got {v}")
+        return v
+
+    def vec(self, k: str, n: int | tuple[int, ...], default: Any = _MISSING,
+            nonzero: bool = False) -> tuple[float, ...]:
+        v = self.raw(k, default)
+        if k not in self.data:
+            return v
+        sizes = (n,) if isinstance(n, int) else n
+        if not isinstance(v, list) or len(v) not in sizes:
+            got = f"{len(v)} numbers" if isinstance(v, list) else _kind(v)
+            self.fail(k, f"expected an array of {' or '.join(map(str, sizes))} numbers, got {got}")
+        v = tuple(self._num(k, x, f" (element {i})") for i, x in enumerate(v))
+        if nonzero and not any(v[:3]):
+            self.fail(k, "must not be the zero vector (it has no direction)")
+        return v
+
+    def colour(self, k: str, default: Any = _MISSING, hi: Optional[float] = None) -> tuple:
+        c = self.vec(k, (3, 4), default)
+        if k in self.data:
+            if min(c) < 0.0:
+                self.fail(k, f"colour components must be >= 0, got {list(c)}")
+            if hi is not None and max(c) > hi:
+                self.fail(k, f"colour components must be <= {hi:g}, got {list(c)}")
+        return c if len(c) == 4 else (*c, 1.0)
+
+    def string(self, k: str, default: Any = _MISSING, choices: Optional[Iterable[str]] = None) -> str:
+        v = self.raw(k, default)
+        if k in self.data and not isinstance(v, str):
+            self.fail(k, f"expected a string, got {_kind(v)}")
+        if k in self.data and choices is not None and v not in choices:
+            self.fail(k, f"unknown value {v!r}; " + _closest(v, choices))
+        return v
+
+    def boolean(self, k: str, default: bool) -> bool:
+        v = self.raw(k, default)
+        return v if isinstance(v, bool) else self.fail(k, f"expected true or false, got {_kind(v)}")
+
+    def table(self, k: str, allowed: Optional[Iterable[str]] = None) -> "_Table":
+        v = self.raw(k, {})
+        if not isinstance(v, dict):
+            self.fail(k, f"expected a table [{self.key(k)}], got {_kind(v)}")
+        t = _Table(self.source, self.key(k), v)
+        if allowed is not None:
+            t.only(allowed)
+        return t
+
+    def tables(self, k: str) -> list["_Table"]:
+        v = self.raw(k, [])
+        if not isinstance(v, list) or not all(isinstance(x, dict) for x in v):
+            self.fail(k, f"expected an array of tables [[{self.key(k)}]], got {_kind(v)}")
+        return [_Table(self.source, f"{self.key(k)}[{i}]", x) for i, x in enumerate(v)]
+
+
+def _read_toml(path: Path) -> dict:
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise SceneError(str(path), "<file>", "file not found") from None
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(str(path), "<toml>", f"not valid TOML: {e}") from None
+
+
+def _tuple(a) -> tuple[float, ...]:
+    return tuple(float(x) for x in a)
+
+
+# -- sections --------------------------------------------------------------
+def _camera(t: _Table) -> Camera:
+    d = Camera()
+    eye, target = t.vec("eye", 3, d.eye), t.vec("target", 3, d.target)
+    up = t.vec("up", 3, d.up, nonzero=True)
+    fovy, near, far = t.number("fovy", d.fovy), t.number("near", d.near), t.number("far", d.far)
+    if not 0.0 < fovy < 180.0:
+        t.fail("fovy", f"must be in (0, 180) degrees, got {fovy:g}")
+    if near <= 0.0:
+        t.fail("near", f"must be > 0 (the depth range is singular otherwise), got {near:g}")
+    if far <= near:
+        t.fail("far", f"must be greater than near ({near:g}), got {far:g}")
+    forward = np.subtract(target, eye)
+    if not forward.any():
+        t.fail("target", "equals camera.eye: the view direction is undefined")
+    side = np.cross(forward / np.linalg.norm(forward), np.divide(up, np.linalg.norm(up)))
+    if np.linalg.norm(side) < 1e-6:
+        t.fail("up", "is parallel to the view direction (target - eye): the camera is singular")
+    return Camera(eye=eye, target=target, up=up, fovy=fovy, near=near, far=far)
+
+
+def _light(t: _Table, index: int, view: np.ndarray) -> Light:
+    every = {k for keys in LIGHT_KEYS.values() for k in keys}
+    t.only(every)
+    kind = t.string("type", choices=LIGHT_KEYS)
+    t.only(LIGHT_KEYS[kind], {k: f"not used by a {kind} light (only by "
+                              + " and ".join(n for n, ks in LIGHT_KEYS.items() if k in ks)
+                              + " lights)" for k in every})
+    m = np.eye(4) if t.string("space", "world", choices=("world", "eye")) == "eye" else view
+    on = WHITE if index == 0 else BLACK  # Table 2.10: only light 0 is white by default
+    kw: dict[str, Any] = dict(ambient=t.colour("ambient", BLACK), diffuse=t.colour("diffuse", on),
+                              specular=t.colour("specular", on))
+    for k, default in zip(ATTENUATION, (1.0, 0.0, 0.0)):
+        kw[k] = t.number(k, default, lo=0.0)
+    if kind == "directional":
+        if t.has("direction"):
+            kw["position"] = _tuple(m @ (*t.vec("direction", 3, nonzero=True), 0.0))
+        return Light(**kw)
+    p = t.vec("position", (3, 4))
+    if len(p) == 4:
+        if p[3] == 0.0:
+            t.fail("position", 'w = 0 makes a directional light; use type = "directional" and direction')
+        p = tuple(x / p[3] for x in p[:3])
+    kw["position"] = _tuple(m @ (*p, 1.0))
+    if not any(kw[k] for k in ATTENUATION):
+        t.warn("constant_attenuation", "all attenuation coefficients are 0: OpenGL divides by zero")
+    if kind == "spot":
+        if t.has("spot_direction"):
+            kw["spot_direction"] = _tuple(m[:3, :3] @ t.vec("spot_direction", 3, nonzero=True))
+        kw["spot_exponent"] = t.number("spot_exponent", 0.0, lo=0.0)
+        if kw["spot_exponent"] > FIXED_FUNCTION_MAX:
+            t.warn("spot_exponent", "> 128: OpenGL's fixed function rejects it (GL_INVALID_VALUE)")
+        cutoff = t.number("spot_cutoff")
+        if 90.0 < cutoff < 180.0:
+            t.fail("spot_cutoff", f"{cutoff:g}: cutoff in (90,180) is not allowed by OpenGL")
+        if not (0.0 <= cutoff <= 90.0 or cutoff == 180.0):
+            t.fail("spot_cutoff", f"must be in [0, 90] (or 180 for no cone), got {cutoff:g}")
+        kw["spot_cutoff"] = cutoff
+    return Light(**kw)
+
+
+def _material(t: _Table, base: Material) -> Material:
+    kw: dict[str, Any] = {k: t.colour(k, getattr(base, k)) for k in COLOURS}
+    kw["shininess"] = t.number("shininess", base.shininess, lo=0.0)
+    if t.has("shininess") and kw["shininess"] > FIXED_FUNCTION_MAX:
+        t.warn("shininess", "> 128: OpenGL's fixed function rejects it (GL_INVALID_VALUE)")
+    return Material(**kw)
+
+
+def _preset(t: _Table, k: str) -> Material:
+    presets, name = load_materials(), t.raw(k)
+    if not isinstance(name, str):
+        t.fail(k, f"expected a preset name or a table, got {_kind(name)}")
+    if name not in presets:
+        t.fail(k, f"unknown material preset {name!r}; " + _closest(name, presets))
+    return presets[name]
+
+
+def _object_material(obj: _Table) -> Material:
+    """``material = "brass"``, or a table of overrides on an optional preset (else OpenGL's)."""
+    if not isinstance(obj.raw("material", None), dict):
+        return _preset(obj, "material") if obj.has("material") else Material()
+    t = obj.table("material", ("preset", *MATERIAL_KEYS))
+    return _material(t, _preset(t, "preset") if t.has("preset") else Material())
+
+
+def _param(t: _Table, prim: str, k: str, p: inspect.Parameter) -> Any:
+    """One primitive keyword, typed by the annotation of the trimesh (or plane) function."""
+    v, note = t.raw(k), str(p.annotation)
+    if "int" in note and "float" not in note:  # subdivisions, sections: icospheres start at 0
+        return t.integer(k, lo=0 if (prim, k) == ("icosphere", "subdivisions") else 1)
+    if "float" in note:  # a scalar size (radius, height)
+        x = t.number(k)
+        if x <= 0.0:
+            t.fail(k, f"must be > 0, got {x:g}")
+        return x
+    def frozen(x: Any) -> Any:  # array-likes (count, extents, segment) become nested tuples
+        if isinstance(x, list):
+            return tuple(frozen(y) for y in x)
+        t._num(k, x, " (in the array)")
+        return x
+    return frozen(v) if isinstance(v, list) else t.number(k)
+
+
+def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
+    if t.has("file") == t.has("primitive"):
+        t.fail("primitive", "give exactly one of primitive = \"...\" or file = \"...\"")
+    if t.has("file"):
+        t.only(("file", "normals", "normal_scale"))
+        path = (base_dir / t.string("file")).resolve()
+        if not path.is_file():
+            t.fail("file", f"mesh file not found: {path}")
+        prim, params, file = None, (), str(path)
+    else:
+        prim, file = t.string("primitive", choices=PRIMITIVES), None
+        sig = primitive_parameters(prim)
+        t.only(("primitive", "normals", "normal_scale", *sig))
+        params = []
+        for k, p in sig.items():
+            if t.has(k):
+                params.append((k, _param(t, prim, k, p)))
+            elif p.default is inspect.Parameter.empty:
+                t.fail(k, f"required by primitive {prim!r}")
+        params = tuple(params)
+    normals = t.string("normals", "smooth", choices=("smooth", "faceted"))
+    scale = t.number("normal_scale", 1.0)
+    if scale <= 0.0:
+        t.fail("normal_scale", f"must be > 0 (normals would vanish or point inwards), got {scale:g}")
+    return MeshSpec(primitive=prim, params=params, file=file, normals=normals, normal_scale=scale)
+
+
+def _transform(t: _Table) -> Transform:
+    rot = t.raw("rotate", [])
+    if isinstance(rot, list) and rot and not isinstance(rot[0], list):
+        rot = [rot]  # a single [ax, ay, az, deg]
+    if not isinstance(rot, list):
+        t.fail("rotate", f"expected [[ax, ay, az, degrees], ...], got {_kind(rot)}")
+    rotations = []
+    for i, r in enumerate(rot):
+        item = _Table(t.source, t.prefix, {f"rotate[{i}]": r})
+        ax, ay, az, deg = item.vec(f"rotate[{i}]", 4)
+        if not (ax or ay or az):
+            item.fail(f"rotate[{i}]", "the rotation axis must not be the zero vector")
+        rotations.append(((ax, ay, az), deg))
+    s = t.raw("scale", 1.0)
+    scale = t.vec("scale", 3) if isinstance(s, list) else (t.number("scale", 1.0),) * 3
+    if 0.0 in scale:
+        t.fail("scale", f"a scale component is 0 (the object collapses, its normal matrix is "
+                        f"singular): {list(scale)}")
+    return Transform(translate=t.vec("translate", 3, (0.0, 0.0, 0.0)), rotations=tuple(rotations),
+                     scale=scale)
+
+
+# -- public API ------------------------------------------------------------
+def load_scene(path: str | Path) -> Scene:
+    """Parse, validate and resolve one scene file (lights end up in eye space)."""
+    path = Path(path)
+    top = _Table(str(path), "", _read_toml(path))
+    top.only(TOP_KEYS)
+    camera = _camera(top.table("camera", CAMERA_KEYS))
+    image = top.table("image", ("width", "height", "background"))
+    model = top.table("light_model", ("global_ambient", "local_viewer"))
+    lights = top.tables("lights")
+    if len(lights) > MAX_LIGHTS:
+        top.fail("lights", f"{len(lights)} lights; at most MAX_LIGHTS = {MAX_LIGHTS}")
+    view = view_matrix(camera)
+    lighting = Lighting(
+        lights=tuple(_light(t, i, view) for i, t in enumerate(lights)),
+        global_ambient=model.colour("global_ambient", (0.2, 0.2, 0.2, 1.0)),
+        local_viewer=model.boolean("local_viewer", False),
+    )
+    objects: list[SceneObject] = []
+    for t in top.tables("objects"):
+        t.only(("name", "material", "mesh", "transform"))
+        name = t.string("name", f"object{len(objects)}")
+        if name in {o.name for o in objects}:
+            t.fail("name", f"duplicate object name {name!r}")
+        objects.append(SceneObject(name=name, mesh=_mesh(t.table("mesh"), path.parent),
+                                   material=_object_material(t),
+                                   transform=_transform(t.table("transform", ("translate", "rotate", "scale")))))
+    if not objects:
+        top.fail("objects", "a scene needs at least one [[objects]] table")
+    tags = top.raw("tags", [])
+    if not isinstance(tags, list) or not all(isinstance(x, str) for x in tags):
+        top.fail("tags", "expected an array of strings")
+    description = top.string("description")
+    if not description.strip():
+        top.fail("description", "must say what the scene exercises")
+    return Scene(name=top.string("name", path.stem), description=description, camera=camera,
+                 width=image.integer("width", 256), height=image.integer("height", 256),
+                 objects=tuple(objects), lighting=lighting,
+                 background=image.colour("background", (0.0, 0.0, 0.0, 0.0), hi=1.0),
+                 source=str(path), tags=tuple(tags))
+
+
+def list_scenes(subdir: Optional[str] = None) -> list[Path]:
+    """Scene files, sorted: the top level of scenes/, or one subfolder (never scenes/lib)."""
+    if subdir is not None and Path(subdir).parts[:1] == ("lib",):
+        return []
+    folder = scenes_dir() / subdir if subdir else scenes_dir()
+    return sorted(folder.glob("*.toml"))
+
+
+def _all_scenes() -> list[Path]:
+    root = scenes_dir()
+    return sorted(p for p in root.rglob("*.toml") if p.relative_to(root).parts[0] != "lib")
+
+
+def scene_path(name: str) -> Path:
+    """``<name>.toml`` under scenes/ (top level first, then subfolders); or a path to a .toml."""
+    root, given = scenes_dir(), Path(name)
+    if given.suffix == ".toml" and given.is_file():
+        return given
+    rel = given if given.suffix == ".toml" else given.with_name(given.name + ".toml")
+    if (root / rel).is_file() and rel.parts[0] != "lib":
+        return root / rel
+    found = [p for p in _all_scenes() if p.name == rel.name]
+    if len(found) == 1:
+        return found[0]
+    if found:
+        raise SceneError(str(root), name, "ambiguous scene name: " + ", ".join(map(str, found)))
+    raise SceneError(str(root), name, "no such scene; " + _closest(given.stem, {p.stem for p in _all_scenes()}))
+
+
+def load_scene_by_name(name: str) -> Scene:
+    return load_scene(scene_path(name))
+
+
+@lru_cache(maxsize=8)
+def _materials_in(path: Path) -> dict[str, Material]:
+    top = _Table(str(path), "", _read_toml(path))
+    return {name: _material(top.table(name, MATERIAL_KEYS), Material()) for name in top.data}
+
+
+def load_materials() -> dict[str, Material]:
+    """The preset library scenes/lib/materials.toml (cached; the dict is a copy)."""
+    return dict(_materials_in(scenes_dir() / "lib" / "materials.toml"))
