@@ -100,7 +100,17 @@ def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
     else:
         raise ValueError(f"unknown normals mode {spec.normals!r}")
     positions = positions.astype(np.float32)
-    normals = (normals * spec.normal_scale).astype(np.float32)
+    normals = normals * spec.normal_scale
+    if spec.normal_jitter:
+        # One length factor per mesh vertex (smooth) or per face (faceted), so a
+        # vertex shared by triangles keeps one normal.
+        rng = np.random.default_rng(0)
+        if spec.normals == "smooth":
+            factors = rng.uniform(1 - spec.normal_jitter, 1 + spec.normal_jitter, len(mesh.vertices))[faces].reshape(-1)
+        else:
+            factors = np.repeat(rng.uniform(1 - spec.normal_jitter, 1 + spec.normal_jitter, len(faces)), 3)
+        normals = normals * factors[:, None]
+    normals = normals.astype(np.float32)
     positions.setflags(write=False)
     normals.setflags(write=False)
     return TriangleSoup(positions=positions, normals=normals, mesh=mesh)

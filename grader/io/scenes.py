@@ -285,7 +285,7 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
     if t.has("file") == t.has("primitive"):
         t.fail("primitive", "give exactly one of primitive = \"...\" or file = \"...\"")
     if t.has("file"):
-        t.only(("file", "normals", "normal_scale"))
+        t.only(("file", "normals", "normal_scale", "normal_jitter"))
         path = (base_dir / t.string("file")).resolve()
         if not path.is_file():
             t.fail("file", f"mesh file not found: {path}")
@@ -293,7 +293,7 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
     else:
         prim, file = t.string("primitive", choices=PRIMITIVES), None
         sig = primitive_parameters(prim)
-        t.only(("primitive", "normals", "normal_scale", *sig))
+        t.only(("primitive", "normals", "normal_scale", "normal_jitter", *sig))
         params = []
         for k, p in sig.items():
             if t.has(k):
@@ -305,7 +305,11 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
     scale = t.number("normal_scale", 1.0)
     if scale <= 0.0:
         t.fail("normal_scale", f"must be > 0 (normals would vanish or point inwards), got {scale:g}")
-    return MeshSpec(primitive=prim, params=params, file=file, normals=normals, normal_scale=scale)
+    jitter = t.number("normal_jitter", 0.0)
+    if not 0.0 <= jitter < 1.0:
+        t.fail("normal_jitter", f"must be in [0, 1) (a length factor 1 - j must stay > 0), got {jitter:g}")
+    return MeshSpec(primitive=prim, params=params, file=file, normals=normals, normal_scale=scale,
+                    normal_jitter=jitter)
 
 
 def _transform(t: _Table) -> Transform:

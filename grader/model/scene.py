@@ -86,7 +86,11 @@ class MeshSpec:
     the loader).  ``normals`` is "smooth" (per-vertex normals of the mesh) or
     "faceted" (each triangle's corners carry the face normal, as flat shading
     needs).  ``normal_scale`` multiplies every normal (scenes that test
-    renormalisation store deliberately non-unit normals).
+    renormalisation store deliberately non-unit normals).  ``normal_jitter``
+    j in [0, 1) gives each vertex its own length factor in [1 - j, 1 + j]
+    (a fixed seed, so the scene is the same every time): normals of unequal
+    length pull the interpolated direction unless they are normalised per
+    vertex.
     """
 
     primitive: Optional[str] = "icosphere"
@@ -94,6 +98,7 @@ class MeshSpec:
     file: Optional[str] = None
     normals: str = "smooth"
     normal_scale: float = 1.0
+    normal_jitter: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,179 @@
+"""The glgrade command line: wiring only; every command calls a library function.
+
+Exit codes: 0 all checks passed, 1 some failed, 2 could not grade (bad
+usage, missing files, no EGL).
+"""
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import click
+
+from . import __version__
+from .model.errors import GraderError
+
+EXIT_PASS, EXIT_FAIL, EXIT_ERROR = 0, 1, 2
+
+
+def _fail(message: str) -> None:
+    click.echo(f"glgrade: {message}", err=True)
+    sys.exit(EXIT_ERROR)
+
+
+class _Group(click.Group):
+    """Turns the grader's own errors into exit code 2 with a one-line message."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except GraderError as exc:
+            _fail(str(exc))
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="glgrade")
+def main() -> None:
+    """glgrade: headless autograder for GLSL lighting and colour labs."""
+
+
+@main.command("labs")
+def labs_command() -> None:
+    """List the labs."""
+    from .io.labs import list_labs
+    from .report.console import print_labs
+
+    print_labs(list_labs())
+
+
+@main.command("scenes")
+@click.option("--set", "subdir", default=None, help="a scene set (subfolder of scenes/), e.g. extreme")
+def scenes_command(subdir) -> None:
+    """List the scenes and what each exercises."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from .io.scenes import list_scenes, load_scene
+
+    table = Table("scene", "objects", "lights", "description", show_lines=False)
+    for path in list_scenes(subdir):
+        s = load_scene(path)
+        table.add_row(s.name, str(len(s.objects)), ", ".join(light.kind for light in s.lighting.lights),
+                      " ".join(s.description.split())[:110])
+    Console().print(table)
+
+
+@main.command("info")
+def info_command() -> None:
+    """Show the OpenGL renderer glgrade would use."""
+    from .gl.context import create_context, renderer_info
+
+    info = renderer_info(create_context())
+    click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
+
+
+@main.command("render")
+@click.argument("scene")
+@click.option("--shading", type=click.Choice(["phong", "gouraud", "flat"]), default="phong", show_default=True)
+@click.option("--term", type=click.Choice(["full", "ambient", "diffuse", "specular", "emission"]), default="full", show_default=True)
+@click.option("--size", type=int, default=None, help="square image size (default: the scene's)")
+@click.option("--shaders", type=click.Path(exists=True, file_okay=False, path_type=Path), default=None,
+              help="a folder with <shading>.vert/.frag to render instead of the reference")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
+def render_command(scene, shading, term, size, shaders, output) -> None:
+    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders."""
+    from .gl.context import create_context
+    from .gl.program import build_program
+    from .gl.render import SceneRenderer
+    from .io.images import write_image
+    from .io.scenes import load_scene_by_name
+    from .io.shaders import reference_sources, student_sources
+    from .model.terms import isolate_term
+
+    s = load_scene_by_name(scene)
+    if size:
+        s = s.with_size(size, size)
+    ctx = create_context()
+    vs, fs = student_sources(shaders, f"{shading}.vert", f"{shading}.frag") if shaders else reference_sources(shading)
+    program = build_program(ctx, vs, fs, program=shading)
+    renderer = SceneRenderer(ctx, s)
+    image = renderer.render(program, materials=[o.material for o in isolate_term(s, term).objects])
+    colour = image.colour.copy()
+    colour[..., 3] = image.coverage.astype("f4") if output.suffix.lower() == ".png" else colour[..., 3]
+    write_image(output, colour)
+    click.echo(f"{output}: {s.name}, {shading}, {term}, {s.width}x{s.height}, "
+               f"{image.timings['draw'] * 1000:.1f} ms draw")
+
+
+def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
+    from .io.labs import find_lab
+    from .pipeline.sandbox import grade_in_child
+
+    lab = find_lab(lab_id)
+    if not Path(submission).is_dir():
+        raise GraderError(f"{submission}: not a folder (a submission is a folder holding {', '.join(lab.files)})")
+    missing = [f for f in lab.files if not (Path(submission) / f).is_file()]
+    if missing:
+        raise GraderError(f"{submission}: missing {', '.join(missing)} (lab {lab.id} needs {', '.join(lab.files)})")
+    return lab, grade_in_child(lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
+                               artifacts=artifacts, diagnose=diagnose)
+
+
+@main.command("check")
+@click.argument("lab")
+@click.argument("submission", type=click.Path(path_type=Path))
+@click.option("--json", "json_path", type=click.Path(dir_okay=False, path_type=Path), help="write the result as JSON")
+@click.option("--html", "html_path", type=click.Path(dir_okay=False, path_type=Path), help="write a self-contained HTML report")
+@click.option("--junit", "junit_path", type=click.Path(dir_okay=False, path_type=Path), help="write JUnit XML for CI")
+@click.option("--timeout", type=float, default=60.0, show_default=True, help="wall-clock limit in seconds")
+@click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
+@click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
+@click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
+def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose) -> None:
+    """Grade the shaders in SUBMISSION against LAB, term by term."""
+    from .report.console import print_result
+    from .report.github import emit_github
+
+    with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
+        artifacts = Path(tmp) if html_path else None
+        spec, result = _grade(lab, submission, timeout, hidden, seed if seed is not None else (0 if hidden else None),
+                              artifacts, not no_diagnose)
+        print_result(result, show_hidden=hidden)
+        if json_path:
+            from .report.json_report import write_json
+
+            write_json(result, json_path)
+        if html_path:
+            from .report.html import write_html
+
+            write_html(result, html_path)
+        if junit_path:
+            from .report.junit import write_junit
+
+            write_junit(result, junit_path)
+        emit_github(result)
+    sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
+
+
+@main.command("submit")
+@click.argument("lab")
+@click.argument("submission", type=click.Path(path_type=Path))
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True)
+@click.option("--timeout", type=float, default=60.0, show_default=True)
+def submit_command(lab, submission, output, timeout) -> None:
+    """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
+    from .pipeline.bundle import write_bundle
+    from .report.console import print_result
+
+    spec, result = _grade(lab, submission, timeout, False, None, None, True)
+    print_result(result)
+    write_bundle(spec, submission, result, output)
+    click.echo(f"wrote {output} ({result.score:g}/{result.max_score:g})")
+    sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,77 @@
+"""The child process that runs untrusted shaders: ``python -m grader.pipeline.worker``.
+
+It keeps one GradingSession (GL context, reference and mutant programs,
+scene renders) warm and grades the jobs it reads from stdin, one JSON
+object per line, answering with JSON lines on its own protocol stream:
+
+    -> {"job": "id", "lab": "labs/normals", "folder": "...", "include_hidden": false,
+        "seed": null, "artifacts": null, "diagnose": true}
+    <- {"type": "ready", "renderer": "..."}                (once, at start)
+    <- {"type": "check", "job": "id", "check": {...}}      (each check as it finishes)
+    <- {"type": "result", "job": "id", "result": {...}}
+    <- {"type": "error", "job": "id", "kind": "submission" | "grader", "message": "..."}
+
+The protocol stream is a private copy of the original stdout; fd 1 itself is
+pointed at stderr so that nothing a driver prints can corrupt it.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import traceback
+from dataclasses import asdict
+
+
+def _protocol_stream():
+    fd = os.dup(1)
+    os.dup2(2, 1)
+    return os.fdopen(fd, "w", buffering=1, encoding="utf-8")
+
+
+def main() -> int:
+    out = _protocol_stream()
+
+    def send(obj) -> None:
+        out.write(json.dumps(obj, allow_nan=True) + "\n")
+        out.flush()
+
+    from ..io.labs import load_lab
+    from ..model.errors import GraderError, SubmissionError
+    from .grading import GradingSession
+
+    try:
+        session = GradingSession()
+    except GraderError as exc:
+        send({"type": "fatal", "message": str(exc)})
+        return 3
+    send({"type": "ready", "renderer": session.renderer})
+    labs = {}
+    for line in sys.stdin:
+        if not line.strip():
+            continue
+        job = json.loads(line)
+        jid = job.get("job")
+        try:
+            lab = labs.get(job["lab"]) or labs.setdefault(job["lab"], load_lab(job["lab"]))
+            result = session.grade(
+                lab,
+                job["folder"],
+                include_hidden=bool(job.get("include_hidden")),
+                seed=job.get("seed"),
+                artifacts=job.get("artifacts"),
+                diagnose=bool(job.get("diagnose", True)),
+                on_check=lambda c: send({"type": "check", "job": jid, "check": asdict(c)}),
+            )
+            send({"type": "result", "job": jid, "result": result.to_dict()})
+        except SubmissionError as exc:
+            send({"type": "error", "job": jid, "kind": "submission", "message": str(exc)})
+        except Exception as exc:  # a grader bug must not cost the batch its worker silently
+            send({"type": "error", "job": jid, "kind": "grader",
+                  "message": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()})
+    session.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
