@@ -34,6 +34,11 @@ from .wording import check_message
 
 OnCheck = Callable[[CheckResult], None]
 
+# Grading renders every scene at this width (height follows the scene's
+# aspect ratio); None keeps each scene's own size.  Chosen with `glgrade
+# bench`: see docs/benchmarks.md.
+DEFAULT_RESOLUTION: Optional[int] = None
+
 
 def file_hashes(folder: Path, names) -> dict[str, str]:
     out = {}
@@ -44,9 +49,17 @@ def file_hashes(folder: Path, names) -> dict[str, str]:
     return out
 
 
+def at_resolution(scene, width: Optional[int]):
+    """The scene rendered ``width`` pixels wide, its aspect ratio kept."""
+    if not width or width == scene.width:
+        return scene
+    return scene.with_size(int(width), max(1, round(width * scene.height / scene.width)))
+
+
 class GradingSession:
-    def __init__(self, ctx=None):
+    def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION):
         self.ctx = ctx or create_context()
+        self.resolution = resolution
         self.renderer = str(renderer_info(self.ctx))
         self._texts = reference_texts()
         self.catalogue = load_catalogue()
@@ -71,7 +84,7 @@ class GradingSession:
     def scene_state(self, name: str, vary=(), seed: Optional[int] = None) -> SceneState:
         key = (name, tuple(vary), seed if vary else None)
         if key not in self._scenes:
-            scene = load_scene_by_name(name)
+            scene = at_resolution(load_scene_by_name(name), self.resolution)
             if vary:
                 scene = vary_scene(scene, vary, seed or 0)
             self._scenes[key] = SceneState.create(self.ctx, scene)
