@@ -1,0 +1,35 @@
+"""Fixtures shared by the whole suite.
+
+moderngl calls GL on whatever context is current, so the suite makes ONE
+standalone EGL context and every test that draws uses it (a second context
+would silently become current and break the first).
+"""
+from __future__ import annotations
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def ctx():
+    from grader.gl.context import create_context
+
+    context = create_context()
+    yield context
+
+
+@pytest.fixture(autouse=True)
+def _no_gl_error_left(request):
+    """A test that draws must leave no pending GL error behind."""
+    yield
+    if "ctx" in request.fixturenames:
+        error = request.getfixturevalue("ctx").error
+        assert error == "GL_NO_ERROR", f"pending OpenGL error after the test: {error}"
+
+
+@pytest.fixture(scope="session")
+def grading(ctx):
+    """One warm GradingSession (references, mutants and scene renders cached)."""
+    from grader.pipeline.grading import GradingSession
+
+    session = GradingSession(ctx)
+    yield session

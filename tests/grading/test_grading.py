@@ -1,0 +1,104 @@
+"""Real submissions through the real grader: references score full marks, every
+catalogue mistake fails and is named, correct rewrites pass well inside the
+thresholds."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from grader.diagnose.submission import write_reference_submission
+from grader.io.labs import find_lab, list_labs
+
+ROOT = Path(__file__).resolve().parents[2]
+CORRECT = ROOT / "tests" / "submissions" / "correct"
+LIGHTING = [lab for lab in list_labs() if lab.kind == "lighting"]
+# Separation demanded between a mistake and the reference, in multiples of the
+# pass threshold (severity 1 = just failing), and the margin demanded of
+# correct rewrites (see docs/thresholds.md).
+MUTANT_SEPARATION = 5.0
+CORRECT_MARGIN = 0.05
+
+
+def _severities(result):
+    return {c.id: c.metrics.get("severity", 0.0) for c in result.checks}
+
+
+@pytest.mark.parametrize("lab", LIGHTING, ids=lambda lab: lab.id)
+def test_reference_scores_full_marks(grading, lab, tmp_path):
+    result = grading.grade(lab, write_reference_submission(lab, tmp_path), include_hidden=True, seed=11)
+    assert result.errors == []
+    assert result.score == result.max_score == lab.max_score
+    assert all(c.passed for c in result.checks)
+    assert max(_severities(result).values()) <= CORRECT_MARGIN
+
+
+MUTANT_CASES = [(lab, mid) for lab in LIGHTING for mid in lab.mutants]
+
+
+@pytest.mark.parametrize("lab,mutant", MUTANT_CASES, ids=[f"{lab.id}:{m}" for lab, m in MUTANT_CASES])
+def test_catalogue_mistake_fails_and_is_diagnosed(grading, lab, mutant, tmp_path):
+    folder = write_reference_submission(lab, tmp_path, mutant)
+    result = grading.grade(lab, folder, include_hidden=True, seed=11)
+    failed = [c for c in result.checks if not c.passed]
+    assert failed, f"{mutant} passes every check of {lab.id}"
+    assert max(c.metrics["severity"] for c in failed) >= MUTANT_SEPARATION
+    named = [c.id for c in failed if any(d.id == mutant for d in c.diagnoses)]
+    assert named, f"{mutant} not diagnosed; got {[(c.id, [d.id for d in c.diagnoses]) for c in failed]}"
+    for c in failed:
+        assert c.score == 0
+        assert c.message
+
+
+CORRECT_CASES = [
+    ("phong-correct", "lighting-terms", ROOT / "examples" / "submissions" / "phong-correct"),
+    ("phong-correct", "light-sources", ROOT / "examples" / "submissions" / "phong-correct"),
+    ("phong-correct", "normals", ROOT / "examples" / "submissions" / "phong-correct"),
+    ("phong-split-nmatrix", "lighting-terms", CORRECT / "phong-split-nmatrix"),
+    ("phong-split-nmatrix", "light-sources", CORRECT / "phong-split-nmatrix"),
+    ("phong-cofactor-loop", "lighting-terms", CORRECT / "phong-cofactor-loop"),
+    ("phong-cofactor-loop", "light-sources", CORRECT / "phong-cofactor-loop"),
+    ("phong-cofactor-loop", "normals", CORRECT / "phong-cofactor-loop"),
+    ("shading-modes-rewrite", "shading-modes", CORRECT / "shading-modes-rewrite"),
+]
+
+
+@pytest.mark.parametrize("name,lab_id,folder", CORRECT_CASES, ids=[f"{n}:{lab}" for n, lab, _ in CORRECT_CASES])
+def test_correct_rewrite_passes_well_inside(grading, name, lab_id, folder):
+    result = grading.grade(find_lab(lab_id), folder, include_hidden=True, seed=11)
+    assert result.errors == []
+    worst = max(_severities(result).items(), key=lambda kv: kv[1])
+    assert all(c.passed for c in result.checks), [(c.id, c.message) for c in result.checks if not c.passed]
+    assert worst[1] <= CORRECT_MARGIN, f"{name} on {lab_id}: {worst[0]} severity {worst[1]:.3g}"
+
+
+def test_nmatrix_is_not_provided_in_the_normals_lab(grading):
+    folder = CORRECT / "phong-split-nmatrix"  # correct where Nmatrix is given, uses the uniform
+    result = grading.grade(find_lab("normals"), folder)
+    assert not result.passed
+    assert any(d.id == "normal-matrix-uniform-missing" for c in result.checks for d in c.diagnoses)
+
+
+@pytest.mark.parametrize("lab", list_labs(), ids=lambda lab: lab.id)
+def test_starter_compiles_and_fails(grading, lab):
+    result = grading.grade(lab, lab.root / "starter")
+    assert not [e for e in result.errors if e.id in ("compile-error", "link-error")], result.errors
+    assert result.score < result.max_score
+
+
+def test_hidden_checks_are_left_out_for_students_and_said_so(grading):
+    lab = find_lab("lighting-terms")
+    result = grading.grade(lab, ROOT / "examples" / "submissions" / "phong-correct")
+    assert all(not c.hidden for c in result.checks)
+    assert len(result.checks) == len(lab.visible_checks()) < len(lab.checks)
+    assert any("hidden" in s for s in result.skipped)
+
+
+def test_hidden_variation_is_reproducible_from_the_seed(grading, tmp_path):
+    lab = find_lab("lighting-terms")
+    folder = write_reference_submission(lab, tmp_path, "specular-phong-reflect")
+    a = grading.grade(lab, folder, include_hidden=True, seed=5)
+    b = grading.grade(lab, folder, include_hidden=True, seed=5)
+    c = grading.grade(lab, folder, include_hidden=True, seed=6)
+    sev = lambda r: next(x.metrics["mean_error"] for x in r.checks if x.id == "hidden-sum")  # noqa: E731
+    assert a.seed == 5 and sev(a) == sev(b) and sev(a) != sev(c)
