@@ -1,0 +1,41 @@
+"""A gradebook CSV for many submissions: student, score, max_score, then points per check.
+
+A submission without a result (not handed in, not graded) gives empty cells, as
+does a check a result does not contain, so that an LMS import leaves those grades alone.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Iterable, Optional, Sequence
+
+from ..model.result import SubmissionResult
+from .wording import number
+
+# a cell starting like this is a formula to a spreadsheet
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def _safe(text: str) -> str:
+    return "'" + text if text.startswith(_FORMULA_START) else text
+
+
+def grade_row(student: str, result: Optional[SubmissionResult], check_ids: Sequence[str]) -> list[str]:
+    if result is None:
+        return [_safe(student), "", ""] + [""] * len(check_ids)
+    by_id = {c.id: c for c in result.checks}
+    cells = [number(by_id[cid].score, 4) if cid in by_id else "" for cid in check_ids]
+    return [_safe(student), number(result.score, 4), number(result.max_score, 4)] + cells
+
+
+def write_grades_csv(
+    rows: Iterable[tuple[str, Optional[SubmissionResult]]], path: str | Path, check_ids: Sequence[str]
+) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="", encoding="utf-8") as f:
+        writer = csv.writer(f)
+        writer.writerow(["student", "score", "max_score", *check_ids])
+        for student, result in rows:
+            writer.writerow(grade_row(student, result, check_ids))
+    return path

@@ -1,0 +1,121 @@
+"""Gradescope's results.json (https://gradescope-autograders.readthedocs.io/en/latest/specs/).
+
+Every check is a test with its points; hidden checks are graded but only shown
+after the due date (or never, with ``show_hidden_after_due=False``); compile
+errors and other verdicts are failed, always visible tests, so a broken
+submission never looks like an empty result.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from ..model.result import CheckResult, SubmissionResult, Verdict
+from . import wording
+
+
+def _num(x: Any) -> float:
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return 0.0
+    return x if math.isfinite(x) else 0.0
+
+
+def _check_output(c: CheckResult) -> str:
+    lines = [c.message] if c.message else []
+    fig = wording.figures(c)
+    if fig:
+        lines.append(f"Figures: {fig}")
+    lines.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+    return "\n".join(lines)
+
+
+def _check_test(c: CheckResult, number: int, hidden_visibility: str) -> dict[str, Any]:
+    return {
+        "name": f"{c.title} ({c.id})" if c.title and c.title != c.id else c.id,
+        "number": str(number),
+        "score": _num(c.score),
+        "max_score": _num(c.max_score),
+        "status": "passed" if c.passed else "failed",
+        "output": _check_output(c),
+        "visibility": hidden_visibility if c.hidden else "visible",
+    }
+
+
+def _error_test(name: str, verdicts: list[Verdict], max_score: float) -> dict[str, Any]:
+    return {
+        "name": name,
+        "score": 0.0,
+        "max_score": max_score,
+        "status": "failed",
+        "output": "\n".join(wording.error_line(v) for v in verdicts),
+        "visibility": "visible",
+    }
+
+
+def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool = True) -> dict[str, Any]:
+    """The results.json dict.
+
+    The points no check accounts for (all of them when the shaders did not
+    compile) go to the first error test, so the total out of is always the lab's.
+    """
+    hidden_visibility = "after_due_date" if show_hidden_after_due else "hidden"
+    unaccounted = max(_num(result.max_score) - sum(_num(c.max_score) for c in result.checks), 0.0)
+    tests: list[dict[str, Any]] = []
+    compile_errors = wording.compile_errors(result)
+    if compile_errors:
+        tests.append(_error_test("Shaders compile", compile_errors, unaccounted))
+        unaccounted = 0.0
+    for v in wording.other_errors(result):
+        tests.append(_error_test(f"Problem: {v.id}", [v], unaccounted))
+        unaccounted = 0.0
+    tests.extend(_check_test(c, i, hidden_visibility) for i, c in enumerate(result.checks, start=1))
+
+    output = [wording.summary(result, show_hidden=False)]
+    output.extend(wording.error_line(v) for v in result.errors)
+    if result.skipped:
+        output.append("Not checked:")
+        output.extend(f"- {s}" for s in result.skipped)
+    return {
+        "score": _num(result.score),
+        "max_score": _num(result.max_score),
+        "execution_time": round(_num(result.time_s), 3),
+        "output": "\n".join(output),
+        "extra_data": {
+            "lab": result.lab,
+            "renderer": result.renderer,
+            "grader_version": result.grader_version,
+            "seed": result.seed,
+        },
+        "tests": tests,
+    }
+
+
+def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
+    """What to upload when the grader itself crashed: score 0 and a visible test that says so."""
+    text = f"The grader failed, not your submission: {message}\nPlease tell your instructor."
+    return {
+        "score": 0.0,
+        "max_score": _num(max_score),
+        "output": text,
+        "tests": [
+            {
+                "name": "grader failed",
+                "score": 0.0,
+                "max_score": _num(max_score),
+                "status": "failed",
+                "output": text,
+                "visibility": "visible",
+            }
+        ],
+    }
+
+
+def write_gradescope(result_dict: dict[str, Any], path: str | Path = "/autograder/results/results.json") -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(result_dict, indent=2, ensure_ascii=False, allow_nan=False) + "\n", encoding="utf-8")
+    return path

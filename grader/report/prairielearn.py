@@ -1,0 +1,140 @@
+"""PrairieLearn's external-grader results.json (docs.prairielearn.com/externalGrading, "Grading results").
+
+``score`` is a fraction in 0..1; a submission that did not compile is
+``gradable: false`` with ``format_errors`` (PrairieLearn then neither awards nor
+takes points, nor counts the attempt).  The pictures of failed checks go in
+``images`` as PNG data URIs, as many as fit: PrairieLearn limits the whole file to 1 MB.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Iterator
+
+from ..io.images import png_data_uri, read_image
+from ..model.result import CheckResult, SubmissionResult
+from . import wording
+
+FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
+_MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
+IMAGE_KINDS = ("student", "reference", "error")
+NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed")
+
+
+def _num(x: Any) -> float:
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return 0.0
+    return x if math.isfinite(x) else 0.0
+
+
+def _size(d: dict[str, Any]) -> int:
+    return len(_dumps(d).encode("utf-8"))
+
+
+def _dumps(d: dict[str, Any]) -> str:
+    return json.dumps(d, ensure_ascii=False, allow_nan=False)
+
+
+def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
+    if c.hidden and not show_hidden:
+        return {
+            "name": "hidden check",
+            "points": _num(c.score),
+            "max_points": _num(c.max_score),
+            "message": "passed" if c.passed else "failed",
+            "output": "The details of hidden checks are not shown.",
+        }
+    output = [c.message] if c.message else []
+    fig = wording.figures(c)
+    if fig:
+        output.append(f"Figures: {fig}")
+    output.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+    return {
+        "name": c.id,
+        "description": c.title,
+        "points": _num(c.score),
+        "max_points": _num(c.max_score),
+        "message": "Passed." if c.passed else wording.diagnosis(c),
+        "output": "\n".join(output),
+    }
+
+
+def _data_uris(path: str) -> Iterator[str]:
+    """The image as a data URI, then at half and a quarter of the size (for when it does not fit)."""
+    yield png_data_uri(path=path)
+    image = read_image(path)
+    for step in (2, 4):
+        if min(image.shape[:2]) >= 8 * step:
+            yield png_data_uri(image=image[::step, ::step])
+
+
+def _add_images(d: dict[str, Any], checks: list[CheckResult], max_image_bytes: int) -> tuple[int, int]:
+    """Add the failed checks' images while they fit; how many were left out and how many shrunk.
+
+    Each image gets an even share of the space left: one too large for its share
+    goes in at half or a quarter of its size, or, if even that is too large, at
+    its smallest as long as the space lasts.
+    """
+    wanted = [(c, kind) for c in checks for kind in IMAGE_KINDS if kind in c.images]
+    budget = min(max_image_bytes, FILE_LIMIT - _size(d) - _MARGIN)
+    left_out = shrunk = 0
+    for i, (c, kind) in enumerate(wanted):
+        label = f"{c.id}: {wording.image_caption(kind)}"
+        overhead = len(_dumps({"label": label, "url": ""}).encode("utf-8")) + 2
+        share = budget / (len(wanted) - i) - overhead
+        try:
+            versions = list(_data_uris(c.images[kind]))
+        except OSError:
+            versions = []
+        fitting = [u for u in versions if len(u) <= share] or [u for u in versions[-1:] if len(u) <= budget - overhead]
+        if not fitting:
+            left_out += 1
+            continue
+        shrunk += fitting[0] is not versions[0]
+        d["images"].append({"label": label, "url": fitting[0]})
+        budget -= len(fitting[0]) + overhead
+    return left_out, shrunk
+
+
+def prairielearn_results(
+    result: SubmissionResult, *, max_image_bytes: int = 900_000, show_hidden: bool = False
+) -> dict[str, Any]:
+    """The results.json dict, under 1 MB whatever the images.
+
+    ``max_image_bytes`` bounds the images' data URIs together; hidden checks
+    count but show only passed/failed unless ``show_hidden``.
+    """
+    blocking = [v for v in result.errors if v.id in NOT_GRADABLE]
+    tests = [_test(c, show_hidden) for c in result.checks]
+    max_score = _num(result.max_score)
+    score = _num(result.score) / max_score if max_score > 0 and not blocking else 0.0
+    d: dict[str, Any] = {
+        "gradable": not blocking,
+        "score": min(max(score, 0.0), 1.0),
+        "message": wording.summary(result, show_hidden=show_hidden),
+        "output": "\n".join(
+            [wording.error_line(v) for v in result.errors] + [f"Not checked: {s}" for s in result.skipped]
+        ),
+        "tests": tests,
+        "images": [],
+    }
+    if blocking:
+        d["format_errors"] = [wording.error_line(v) for v in blocking]
+    failed = [c for c in result.checks if not c.passed and (show_hidden or not c.hidden)]
+    left_out, shrunk = _add_images(d, failed, max_image_bytes)
+    if left_out or shrunk:
+        d["message"] += (
+            f" To keep the result under PrairieLearn's 1 MB limit, {shrunk} image(s) are shown at a reduced size"
+            f" and {left_out} left out."
+        )
+    return d
+
+
+def write_prairielearn(d: dict[str, Any], path: str | Path = "/grade/results/results.json") -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(_dumps(d), encoding="utf-8")
+    return path

@@ -1,0 +1,232 @@
+"""The few phrases every report uses, so that all sinks say the same thing.
+
+A check's *figures* are its error measurements, written in 8-bit levels
+("max 12.0/255") because the tolerances are set in those units; its
+*diagnosis* is one plain sentence naming the known mistake it looks like.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Iterable
+
+from ..model.result import CheckResult, SubmissionResult, Verdict
+
+COMPILE_ERRORS = ("compile-error", "link-error")
+# verdicts the pipeline adds for a failed check: reported with that check, not on their own
+CHECK_VERDICTS = ("geometry-mismatch", "nan-output")
+
+
+def number(x: Any, digits: int = 2) -> str:
+    """A score or count without trailing zeros: 3, 2.5, 0.25; "n/a" for NaN, "inf" for infinity."""
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if math.isnan(x):
+        return "n/a"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    text = f"{x:.{digits}f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+def points(score: float, max_score: float) -> str:
+    return f"{number(score)}/{number(max_score)}"
+
+
+def status(passed: bool) -> str:
+    return "PASS" if passed else "FAIL"
+
+
+def seconds(t: Any) -> str:
+    try:
+        t = float(t)
+    except (TypeError, ValueError):
+        return "n/a"
+    if not math.isfinite(t):
+        return "n/a"
+    return f"{t * 1000:.0f} ms" if t < 1.0 else f"{t:.2f} s"
+
+
+def level(x: Any) -> str:
+    """An error in display units (0..1) as 8-bit levels."""
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return "n/a"
+    if not math.isfinite(x):
+        return number(x)
+    return f"{x * 255:.1f}/255"
+
+
+def _percent(x: Any) -> str:
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return "n/a"
+    if not math.isfinite(x):
+        return number(x)
+    return f"{x * 100:.2f}%".replace(".00%", "%")
+
+
+def _count(x: Any) -> str:
+    return number(x, 0)
+
+
+# metric key -> (short label, long label, formatter), in the order reports show them
+METRICS = {
+    "max_error": ("max", "Largest error", level),
+    "mean_error": ("mean", "Mean error", level),
+    "bad_fraction": ("bad", "Pixels over threshold", _percent),
+    "coverage_mismatch": ("coverage off", "Coverage mismatch", _percent),
+    "compared_pixels": ("compared", "Compared pixels", _count),
+    "dont_care_pixels": ("don't-care", "Don't-care pixels", _count),
+    "severity": ("severity", "Severity (1 = at the limit)", number),
+}
+FIGURES = ("max_error", "mean_error", "bad_fraction", "coverage_mismatch")
+
+
+def metric(metrics: dict[str, Any], key: str) -> str:
+    """One metric formatted for reading, or "" when the check did not measure it."""
+    if key not in metrics:
+        return ""
+    fmt = METRICS[key][2] if key in METRICS else number
+    return fmt(metrics[key])
+
+
+def figures(check: CheckResult) -> str:
+    """The error figures in one line: "max 12.0/255, mean 0.8/255, bad 3.2%".
+
+    Coverage is only mentioned when it differs.
+    """
+    parts = []
+    for key in FIGURES:
+        if key not in check.metrics:
+            continue
+        if key == "coverage_mismatch" and _is_zero(check.metrics[key]):
+            continue
+        parts.append(f"{METRICS[key][0]} {metric(check.metrics, key)}")
+    return ", ".join(parts)
+
+
+def _is_zero(x: Any) -> bool:
+    try:
+        return float(x) == 0.0
+    except (TypeError, ValueError):
+        return False
+
+
+def diagnosis_line(d) -> str:
+    """One diagnosis as a sentence: "<message> (matches: <id>)"."""
+    msg = d.message.strip()
+    if msg and msg[-1] not in ".!?":
+        msg += "."
+    return f"{msg} (matches: {d.id})" if msg else f"Matches: {d.id}"
+
+
+def diagnosis(check: CheckResult) -> str:
+    """The one plain sentence a report shows for a check.
+
+    The first (closest) diagnosis when there is one, else the check's own message.
+    """
+    if check.diagnoses:
+        return diagnosis_line(check.diagnoses[0])
+    return check.message.strip()
+
+
+def diagnosis_and_figures(check: CheckResult) -> str:
+    """The diagnosis sentence and the figures in one line, for places with room for one line only."""
+    return " — ".join(p for p in (diagnosis(check), figures(check)) if p)
+
+
+def error_line(v: Verdict) -> str:
+    """A verdict in one line; compile errors as "file:line (stage): message"."""
+    if v.file:
+        where = v.file + (f":{v.line}" if v.line is not None else "")
+        stage = f" ({v.stage})" if v.stage else ""
+        return f"{where}{stage}: {v.message}"
+    if v.stage:
+        return f"{v.id} ({v.stage}): {v.message}"
+    return f"{v.id}: {v.message}"
+
+
+def compile_errors(result: SubmissionResult) -> list[Verdict]:
+    return [v for v in result.errors if v.id in COMPILE_ERRORS]
+
+
+def other_errors(result: SubmissionResult) -> list[Verdict]:
+    """The verdicts that are not compile errors and that no failed check already reports."""
+    any_failed = any(not c.passed for c in result.checks)
+    return [
+        v for v in result.errors
+        if v.id not in COMPILE_ERRORS and not (v.id in CHECK_VERDICTS and any_failed)
+    ]
+
+
+def not_graded(check: CheckResult, result: SubmissionResult) -> bool:
+    """A check that failed only because something stopped grading (it measured nothing)."""
+    return not check.passed and not check.metrics and bool(result.errors)
+
+
+def shown_checks(result: SubmissionResult, show_hidden: bool) -> list[CheckResult]:
+    return [c for c in result.checks if show_hidden or not c.hidden]
+
+
+def hidden_summary(checks: Iterable[CheckResult]) -> str:
+    """ "2 hidden checks: 1 passed, 3/4 points." or "" when there are none."""
+    hidden = [c for c in checks if c.hidden]
+    if not hidden:
+        return ""
+    n_pass = sum(c.passed for c in hidden)
+    got = sum(c.score for c in hidden)
+    out_of = sum(c.max_score for c in hidden)
+    noun = "check" if len(hidden) == 1 else "checks"
+    return f"{len(hidden)} hidden {noun}: {n_pass} passed, {points(got, out_of)} points."
+
+
+def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
+    """ "phong: 7.5/10 points, 3 of 4 checks passed." plus what stopped grading.
+
+    Without ``show_hidden`` and with hidden checks, neither the points nor the
+    hidden checks' outcomes are given away: only the visible checks are counted.
+    """
+    checks = shown_checks(result, show_hidden)
+    n_hidden = len(result.checks) - len(checks)
+    n_pass = sum(c.passed for c in checks)
+    if n_hidden:
+        text = f"{result.lab}: {n_pass} of {len(checks)} visible checks passed"
+        text += f"; {n_hidden} hidden {'check is' if n_hidden == 1 else 'checks are'} graded too."
+    else:
+        text = f"{result.lab}: {points(result.score, result.max_score)} points"
+        text += f", {n_pass} of {len(checks)} checks passed." if checks else "."
+    problems = sorted({v.id for v in compile_errors(result) + other_errors(result)})
+    if problems:
+        text += " Problems: " + ", ".join(problems) + "."
+    return text
+
+
+def image_caption(name: str) -> str:
+    """The caption of an image of CheckResult.images."""
+    fixed = {
+        "reference": "Reference",
+        "student": "Your shader",
+        "error": "Error",
+        "dont_care": "Don't-care pixels",
+    }
+    if name in fixed:
+        return fixed[name]
+    if name.startswith("mutant:"):
+        return f"Closest known mistake: {name.split(':', 1)[1]}"
+    words = {"student": "your shader", "reference": "reference"}
+    parts = [words.get(p, p.replace("_", " ").replace("-", " ")) for p in name.split(":")]
+    text = " — ".join(parts)
+    return text[:1].upper() + text[1:]
+
+
+def image_order(names: Iterable[str]) -> list[str]:
+    """Reference, student, error, don't-care, mutants, then the rest in their own order."""
+    rank = {"reference": 0, "student": 1, "error": 2, "dont_care": 3}
+    names = list(names)
+    return sorted(names, key=lambda n: (rank.get(n, 4 if n.startswith("mutant:") else 5), names.index(n)))
