@@ -153,8 +153,8 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
         if junit_path:
             from .report.junit import write_junit
 
-            write_junit(result, junit_path)
-        emit_github(result)
+            write_junit(result, junit_path, show_hidden=hidden)
+        emit_github(result, show_hidden=hidden)
     sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
 
 

@@ -81,8 +81,10 @@ def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: st
     except moderngl.Error as exc:
         log = str(exc)
         if "Linker failed" in log or "link" in log.lower().split("\n", 1)[0]:
-            body = log.split("\n", 1)[-1].strip()
-            msg = body or "the vertex and fragment shaders do not link"
+            lines = [ln.strip() for ln in log.splitlines()[1:]]
+            # Drop the driver's headings ("Program", "=======") and empty lines.
+            lines = [ln for ln in lines if ln and ln.strip("=") and ln.lower() != "program"]
+            msg = " ".join(ln.removeprefix("error: ") for ln in lines) or "the vertex and fragment shaders do not link"
             raise ProgramBuildError(
                 "link-error",
                 [Verdict(id="link-error", message=msg, file=f"{vertex.file} + {fragment.file}", program=program)],

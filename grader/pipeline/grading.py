@@ -28,9 +28,9 @@ from ..model.errors import SubmissionError
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.variation import vary_scene
-from .artifacts import write_check_images
+from .artifacts import HEATMAP_MAX, write_check_images
 from .scene_state import SceneState
-from .wording import check_message
+from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
 OnCheck = Callable[[CheckResult], None]
 
@@ -194,10 +194,11 @@ class GradingSession:
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
         elif not cmp.passed:
-            result.errors.append(Verdict("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
-                                         check_message(cmp, check, []), program=check.program))
+            _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
+                         check, cmp)
         metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
         metrics["render_s"] = t_render
+        metrics["heatmap_max"] = HEATMAP_MAX
         c = CheckResult(
             id=check.id, title=check.title, passed=cmp.passed,
             score=check.points if cmp.passed else 0.0, max_score=check.points,
@@ -218,6 +219,26 @@ class GradingSession:
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
         closest = (found[0].id, images[found[0].id]) if found else None
         return found, closest
+
+
+_VERDICT_TEXT = {
+    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
+    "nan-output": "The shader writes NaN or Inf",
+}
+
+
+def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comparison) -> None:
+    """One verdict per kind for the whole submission, naming every check and scene it hit."""
+    where = f"{check.id} (scene {check.scene}"
+    if vid == "nan-output":
+        where += f", {cmp.metrics['nonfinite_pixels']} pixels"
+    where += ")"
+    for v in result.errors:
+        if v.id == vid:
+            v.message += f", {where}"
+            return
+    hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
+    result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
 
 
 def _not_run(check: CheckSpec, message: str) -> CheckResult:

@@ -153,7 +153,12 @@ class WorkerProcess:
             msg = self._read_message(deadline)
             if msg is None:
                 timed_out = time.monotonic() >= deadline
-                exit_code = None if timed_out else self.proc.poll()
+                exit_code = None
+                if not timed_out:  # end of stream: the process is dying, wait for its status
+                    try:
+                        exit_code = self.proc.wait(timeout=10)
+                    except subprocess.TimeoutExpired:
+                        pass
                 self.kill()
                 if timed_out:
                     outcome.verdict = Verdict("timeout", f"grading took longer than {timeout:g} s "

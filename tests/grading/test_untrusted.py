@@ -1,0 +1,68 @@
+"""Hostile and broken submissions each get a clear verdict, in a child process."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from grader.io.labs import find_lab
+from grader.pipeline.sandbox import grade_in_child
+
+FAULTY = Path(__file__).resolve().parents[1] / "submissions" / "faulty"
+LAB = find_lab("lighting-terms")
+
+
+def _grade(name, timeout=30.0):
+    return grade_in_child(LAB, FAULTY / name, timeout=timeout)
+
+
+def test_compile_error_has_stage_file_line_and_message():
+    result = _grade("compile-error")
+    (err,) = result.errors
+    assert (err.id, err.stage, err.file, err.line) == ("compile-error", "fragment", "phong.frag", 8)
+    assert "syntax error" in err.message
+    assert result.score == 0 and all(not c.passed and "did not compile" in c.message for c in result.checks)
+    assert not any(c.metrics for c in result.checks), "nothing may be rendered after a compile error"
+
+
+def test_link_error_names_both_files_and_the_mismatch():
+    (err,) = _grade("link-error").errors
+    assert err.id == "link-error" and err.file == "phong.vert + phong.frag"
+    assert "eyeNormal" in err.message and "=====" not in err.message
+
+
+def test_nan_output_is_its_own_failure_with_a_hint():
+    result = _grade("nan-output")
+    assert [e.id for e in result.errors] == ["nan-output"]
+    assert "normalize()" in result.errors[0].message and "sphere-directional" in result.errors[0].message
+    assert all(not c.passed for c in result.checks)
+    assert all("NaN" in c.message for c in result.checks)
+
+
+def test_wrong_vertex_transform_is_geometry_not_lighting():
+    result = _grade("wrong-transform")
+    assert [e.id for e in result.errors] == ["geometry-mismatch"]
+    assert all(c.metrics["coverage_mismatch"] > 0.5 for c in result.checks)
+    assert all("vertex transform" in c.message for c in result.checks)
+
+
+@pytest.mark.slow
+def test_endless_loop_times_out_and_the_verdict_says_so():
+    result = _grade("infinite-loop", timeout=6.0)
+    assert [e.id for e in result.errors] == ["timeout"]
+    assert len(result.checks) == len(LAB.visible_checks())
+    assert all(not c.passed and c.message.startswith("not graded") for c in result.checks)
+
+
+@pytest.mark.slow
+def test_preprocessor_bomb_cannot_hang_or_kill_the_grader():
+    result = _grade("macro-bomb", timeout=8.0)
+    assert [e.id for e in result.errors] in (["timeout"], ["crash"])
+    assert result.score == 0 and len(result.checks) == len(LAB.visible_checks())
+
+
+def test_missing_file_is_a_verdict(tmp_path):
+    (tmp_path / "phong.vert").write_text((FAULTY / "compile-error" / "phong.vert").read_text())
+    result = grade_in_child(LAB, tmp_path, timeout=30)
+    assert [e.id for e in result.errors] == ["missing-file"]
+    assert "phong.frag" in result.errors[0].message

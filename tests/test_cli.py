@@ -1,0 +1,110 @@
+"""The glgrade command as a student and a teacher run it (real processes)."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
+FAULTY = ROOT / "tests" / "submissions" / "faulty"
+
+
+def glgrade(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "grader.cli", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd or ROOT, timeout=300)
+
+
+def test_labs_lists_every_lab():
+    out = glgrade("labs")
+    assert out.returncode == 0
+    for lab in ("lighting-terms", "shading-modes", "light-sources", "normals"):
+        assert lab in out.stdout
+
+
+@pytest.fixture(scope="module")
+def correct_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("cli")
+    out = glgrade("check", "lighting-terms", CORRECT, "--json", tmp / "r.json", "--html", tmp / "r.html",
+                  "--junit", tmp / "r.xml")
+    return out, tmp
+
+
+def test_check_passes_a_correct_submission(correct_run):
+    out, _ = correct_run
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "PASS" in out.stdout and "ambient" in out.stdout
+
+
+def test_check_json_has_the_documented_keys(correct_run):
+    _, tmp = correct_run
+    data = json.loads((tmp / "r.json").read_text(), parse_constant=lambda c: pytest.fail(f"non-JSON {c}"))
+    for key in ("lab", "passed", "score", "max_score", "checks", "errors", "time_s", "renderer"):
+        assert key in data
+    assert data["lab"] == "lighting-terms" and data["passed"] is True and data["score"] == data["max_score"]
+    for c in data["checks"]:
+        for key in ("id", "passed", "score", "max_score", "message", "metrics", "time_s", "diagnoses"):
+            assert key in c
+        assert c["time_s"] > 0 and "max_error" in c["metrics"]
+    assert "llvmpipe" in data["renderer"] or data["renderer"]
+
+
+def test_check_html_is_self_contained(correct_run):
+    _, tmp = correct_run
+    html = (tmp / "r.html").read_text()
+    assert html.count("data:image/png;base64,") >= 3
+    assert 'src="http' not in html and "href=\"http" not in html
+
+
+def test_check_fails_a_faulty_submission_with_exit_1_and_names_the_mistake(tmp_path):
+    from grader.diagnose.submission import write_reference_submission
+    from grader.io.labs import find_lab
+
+    folder = write_reference_submission(find_lab("lighting-terms"), tmp_path / "s", "half-vector-not-normalized")
+    out = glgrade("check", "lighting-terms", folder, "--json", tmp_path / "r.json")
+    assert out.returncode == 1
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert any(d["id"] == "half-vector-not-normalized" for c in data["checks"] for d in c["diagnoses"])
+    assert "FAIL" in out.stdout
+
+
+@pytest.mark.parametrize("args", [("check", "no-such-lab", CORRECT), ("check", "lighting-terms", ROOT / "nowhere"),
+                                  ("check", "lighting-terms", FAULTY / "compile-error" / "phong.vert")])
+def test_check_exits_2_when_it_cannot_grade(args):
+    out = glgrade(*args)
+    assert out.returncode == 2
+    assert out.stderr.startswith("glgrade: ") and "Traceback" not in out.stderr
+
+
+def test_compile_error_exit_1_and_printed_with_file_and_line():
+    out = glgrade("check", "lighting-terms", FAULTY / "compile-error")
+    assert out.returncode == 1
+    assert "phong.frag:8" in out.stdout
+
+
+def test_submit_bundle_has_files_and_a_verifiable_manifest(tmp_path):
+    from grader.pipeline.bundle import verify_bundle
+
+    bundle = tmp_path / "b.zip"
+    out = glgrade("submit", "lighting-terms", CORRECT, "-o", bundle)
+    assert out.returncode == 0, out.stderr
+    with zipfile.ZipFile(bundle) as zf:
+        assert sorted(zf.namelist()) == ["manifest.json", "phong.frag", "phong.vert"]
+        manifest = json.loads(zf.read("manifest.json"))
+    assert manifest["lab"] == "lighting-terms" and manifest["result"]["passed"] is True
+    assert verify_bundle(bundle) == []
+
+
+def test_render_writes_png_and_exr(tmp_path):
+    from grader.io.images import read_image
+
+    for suffix in ("png", "exr"):
+        path = tmp_path / f"out.{suffix}"
+        out = glgrade("render", "sphere-directional", "--shading", "gouraud", "--size", "64", "-o", path)
+        assert out.returncode == 0, out.stderr
+        image = read_image(path)
+        assert image.shape[:2] == (64, 64) and image[..., :3].max() > 0.5
