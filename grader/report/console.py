@@ -36,7 +36,12 @@ def _header(result: SubmissionResult) -> Text:
     return head
 
 
-def check_table(result: SubmissionResult, show_hidden: bool = False) -> Table:
+# Below this terminal width the diagnosis column would be squeezed to nothing,
+# so the sentences are printed under the table instead.
+WIDE_TERMINAL = 110
+
+
+def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagnosis: bool = True) -> Table:
     table = Table(show_lines=False, header_style="bold", expand=False)
     table.add_column("Check", no_wrap=True)
     table.add_column("Status", no_wrap=True)
@@ -45,13 +50,13 @@ def check_table(result: SubmissionResult, show_hidden: bool = False) -> Table:
     table.add_column("Mean", justify="right", no_wrap=True)
     table.add_column("Bad", justify="right", no_wrap=True)
     table.add_column("Time", justify="right", no_wrap=True)
-    table.add_column("Diagnosis", ratio=1, overflow="fold")
+    if with_diagnosis:
+        table.add_column("Diagnosis", ratio=1, overflow="fold")
     for c in wording.shown_checks(result, show_hidden):
         name = Text(c.id)
         if c.hidden:
             name.append(" (hidden)", style="dim")
-        sentence = "" if c.passed else wording.diagnosis(c)
-        table.add_row(
+        cells = [
             name,
             _status(c.passed),
             wording.points(c.score, c.max_score),
@@ -59,8 +64,10 @@ def check_table(result: SubmissionResult, show_hidden: bool = False) -> Table:
             wording.metric(c.metrics, "mean_error"),
             wording.metric(c.metrics, "bad_fraction"),
             wording.seconds(c.time_s),
-            Text(sentence),
-        )
+        ]
+        if with_diagnosis:
+            cells.append(Text("" if c.passed else wording.diagnosis(c)))
+        table.add_row(*cells)
     return table
 
 
@@ -78,7 +85,12 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
     if result.checks:
         shown = wording.shown_checks(result, show_hidden)
         if shown:
-            console.print(check_table(result, show_hidden))
+            wide = console.width >= WIDE_TERMINAL
+            console.print(check_table(result, show_hidden, with_diagnosis=wide))
+            if not wide:
+                for c in shown:
+                    if not c.passed and wording.diagnosis(c):
+                        console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c)), soft_wrap=False)
         if not show_hidden and len(shown) < len(result.checks):
             console.print(Text(wording.hidden_summary(result.checks) + " Their details are not shown.", style="dim"))
     if result.skipped:
