@@ -7,7 +7,8 @@
   reference pixel of its 3x3 neighbourhood.
 - the *don't-care* set is where the reference's own decision variables sit
   on a boundary (terminator, spot-cone edge) or its value is undefined
-  (pow(0,0), normalize(0)); see oracle.py.
+  (pow(0,0), normalize(0), 1/0) or nearly so (a normalize() of a vector that
+  cancelled down to almost nothing); see oracle.py and docs/extreme.md.
 """
 from __future__ import annotations
 
@@ -22,6 +23,12 @@ import numpy as np
 # outside the set.  See docs/thresholds.md.
 TERMINATOR_EPS = 2e-3
 CONE_EPS = 2e-3
+# The same margin for the distance to an undefined pow/normalize (oracle.py's
+# ``near_undefined``, a ratio |x| / (size of what x was computed from)): a
+# relative input difference of 1e-6 turns a direction by at most 1e-6 / 2e-3 =
+# 5e-4 rad outside the set, well inside the grading thresholds.  pow(x, 0) for
+# shininess 0 jumps at n.h = 0, a boundary like the terminator, with the same eps.
+NEAR_UNDEFINED_EPS = 2e-3
 
 
 def neighbourhood(arr: np.ndarray, op=np.max, radius: int = 1, fill=None) -> np.ndarray:
@@ -44,10 +51,22 @@ def dilate(mask: np.ndarray, radius: int = 1) -> np.ndarray:
     return neighbourhood(mask, np.any, radius, fill=False)
 
 
-def edge_band(object_id: np.ndarray, primitive_id: np.ndarray) -> np.ndarray:
-    """Pixels whose 3x3 neighbourhood holds another triangle, object or the background."""
-    key = object_id.astype(np.int64) * (1 << 32) + primitive_id.astype(np.int64)
-    return neighbourhood(key, np.max) != neighbourhood(key, np.min)
+def edge_band(object_id: np.ndarray, primitive_id: np.ndarray, faceted_objects=()) -> np.ndarray:
+    """Pixels where a rounding difference in the vertex transform can change the colour:
+    the ring around silhouettes and object boundaries, and around every triangle of
+    the objects in ``faceted_objects`` (flat shading or per-face normals, whose
+    colour steps at each triangle edge).  Smooth shading is continuous across a
+    shared edge, so there an edge moved by rounding changes nothing and the
+    pixels are compared one to one.
+    """
+    oid = object_id.astype(np.int64)
+    band = neighbourhood(oid, np.max) != neighbourhood(oid, np.min)
+    faceted = np.isin(object_id, list(faceted_objects))
+    if faceted.any():
+        key = oid * (1 << 32) + primitive_id.astype(np.int64)
+        tri_edges = neighbourhood(key, np.max) != neighbourhood(key, np.min)
+        band |= tri_edges & dilate(faceted)
+    return band
 
 
 @dataclass
@@ -64,13 +83,25 @@ class CompareMasks:
         return self.coverage & ~self.dont_care
 
 
-def dont_care_from_decisions(terminator, cone_edge, undefined, dilate_px: int = 1):
-    """Pixel masks from the oracle's decision variables, each dilated by ``dilate_px``."""
+def dont_care_from_decisions(terminator, cone_edge, undefined, dilate_px: int = 1, near_undefined=None):
+    """Pixel masks from the oracle's decision variables, each dilated by ``dilate_px``.
+
+    ``undefined`` is oracle.Shading.undefined (exact or near-undefined); given
+    ``near_undefined`` too, the near-only points are counted apart, as
+    "near-undefined", so a report can tell "GLSL leaves it undefined" from
+    "float32 cannot resolve it".
+    """
+    undefined = np.asarray(undefined, dtype=bool)
     reasons = {
         "terminator": terminator < TERMINATOR_EPS,
         "cone-edge": cone_edge < CONE_EPS,
-        "undefined": np.asarray(undefined, dtype=bool),
+        "undefined": undefined,
     }
+    if near_undefined is not None:
+        near = np.asarray(near_undefined)
+        only_near = (near > 0.0) & (near < NEAR_UNDEFINED_EPS)
+        reasons["undefined"] = undefined & ~only_near
+        reasons["near-undefined"] = only_near
     reasons = {k: dilate(v, dilate_px) if dilate_px else v for k, v in reasons.items()}
     total = np.zeros_like(reasons["undefined"])
     for v in reasons.values():

@@ -29,21 +29,25 @@ def pixel_error(student: np.ndarray, reference: np.ndarray) -> np.ndarray:
     return np.max(np.abs(student.astype(np.float64) - reference.astype(np.float64)), axis=-1)
 
 
-def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray) -> np.ndarray:
-    """Per pixel, the smallest error against any valid reference pixel of the 3x3 neighbourhood.
+def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """For the pixels in ``where``, the smallest error against any valid reference
+    pixel of their 3x3 neighbourhood: the 1-pixel position-deviation test of the
+    edge band.  Returns a (len(where.nonzero()),) array.
 
-    This is the 1-pixel position-deviation test used inside the edge band.
+    Only the band's pixels are visited (a few percent of the image), which is
+    what keeps the comparison cheap next to the render.
     """
     h, w = ref_valid.shape
-    pad_ref = np.pad(reference.astype(np.float64), ((1, 1), (1, 1), (0, 0)), mode="edge")
-    pad_valid = np.pad(ref_valid, 1, mode="constant", constant_values=False)
-    best = np.full((h, w), np.inf)
-    s = student.astype(np.float64)
-    for dy in range(3):
-        for dx in range(3):
-            e = np.max(np.abs(s - pad_ref[dy : dy + h, dx : dx + w]), axis=-1)
-            e = np.where(pad_valid[dy : dy + h, dx : dx + w], e, np.inf)
-            best = np.minimum(best, e)
+    ys, xs = np.nonzero(where)
+    s = student[ys, xs].astype(np.float64)
+    best = np.full(len(ys), np.inf)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            yy, xx = ys + dy, xs + dx
+            inside = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
+            yy, xx = np.clip(yy, 0, h - 1), np.clip(xx, 0, w - 1)
+            e = np.max(np.abs(s - reference[yy, xx].astype(np.float64)), axis=-1)
+            best = np.minimum(best, np.where(inside & ref_valid[yy, xx], e, np.inf))
     return best
 
 
@@ -84,7 +88,7 @@ def compare_images(
     in_band = compare & masks.band
     if in_band.any():
         valid_ref = ref_cov & ~masks.dont_care
-        err[in_band] = band_error(student_colour, reference_colour, valid_ref)[in_band]
+        err[in_band] = band_error(student_colour, reference_colour, valid_ref, in_band)
     err[nonfinite] = np.inf
     n = max(int(compare.sum()), 1)
     if nonfinite.any():

@@ -66,7 +66,9 @@ class SceneState:
         dont_care, reasons = dont_care_from_decisions(terminator, cone, undefined)
         coverage = probe.coverage
         dont_care &= coverage
-        return CompareMasks(coverage, edge_band(probe.object_id, probe.primitive_id), dont_care, reasons)
+        faceted = [i for i, o in enumerate(scene.objects) if program == "flat" or o.mesh.normals == "faceted"]
+        band = edge_band(probe.object_id, probe.primitive_id, faceted)
+        return CompareMasks(coverage, band, dont_care, reasons)
 
     def _per_vertex_decisions(self, index: int, material, scene: Scene):
         mesh = self.renderer.meshes[index]
