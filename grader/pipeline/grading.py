@@ -148,7 +148,7 @@ class GradingSession:
         programs, verdicts, t_compile = self._compile_student(lab, folder)
         result.errors.extend(verdicts)
         result.timings["compile"] = t_compile
-        student_renders: dict[tuple, RenderedImage] = {}
+        student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         for check in checks:
             if check.program not in programs:
                 c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
@@ -181,13 +181,17 @@ class GradingSession:
         state = self.scene_state(check.scene, check.vary, seed)
         reference = self.reference_render(state, spec.reference, check.term)
         masks = state.mask(spec.reference, check.term)
-        key = (check.program, check.scene, check.term, check.vary, seed if check.vary else None)
-        reused = key in student_renders
-        if not reused:
-            student_renders[key] = state.renderer.render(
-                student_prog, materials=state.materials(check.term), provide_nmatrix=lab.provides_nmatrix
-            )
-        student = student_renders[key]
+        materials = state.materials(check.term)
+        # Two checks with the same program, scene and uniforms need one render: the
+        # key is what the GPU would see, not the check's name.
+        key = (check.program, id(state), tuple(materials))
+        if key in student_renders:
+            result.skipped.append(f"{check.id}: reused the render of {student_renders[key][0]} "
+                                  f"(same program, scene and uniforms)")
+        else:
+            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
+            student_renders[key] = (check.id, image)
+        student = student_renders[key][1]
         t_render = time.perf_counter() - t0
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
         diagnoses, closest = [], None
