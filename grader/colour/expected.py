@@ -1,0 +1,159 @@
+"""Expected values of the lab's functions, from Python's ``colorsys`` and ``colour-science``.
+
+Nothing here writes a colour formula a second time: every value comes from
+a library call on the float32 inputs (cast to float64).  The only additions
+are the lab's conventions where they differ from the library's, each named:
+
+* hue in degrees (``colorsys`` gives a fraction of a turn);
+* luma with the lecture's Rec. 601 weights, taken from colour-science's
+  ``WEIGHTS_YCBCR["ITU-R BT.601"]`` through its full-range ``RGB_to_YCbCr``;
+* xyY of black: the contract (docs/colour-lab.md) wants the D65 white point
+  chromaticity with Y = 0.  colour-science 0.4.4 and later return (0, 0, 0)
+  there, older versions the white point; the contract's value is used, with
+  the white point taken from ``colour.CCS_ILLUMINANTS``.
+
+``graded(function, inputs)`` says which channels of which points are graded
+(hue is not graded on and near the grey axis, see grid.HUE_MIN_CHROMA).
+"""
+from __future__ import annotations
+
+import colorsys
+import warnings
+
+import numpy as np
+
+from .grid import HUE_MIN_CHROMA
+
+# Output channels of each function and which of them is a hue in degrees.
+CHANNELS = {
+    "luminance": ("Y",),
+    "rgb_to_cmy": ("C", "M", "Y"),
+    "rgb_to_cmyk": ("C", "M", "Y", "K"),
+    "rgb_to_hls": ("H", "L", "S"),
+    "hls_to_rgb": ("R", "G", "B"),
+    "srgb_to_linear": ("R", "G", "B"),
+    "linear_to_srgb": ("R", "G", "B"),
+    "linear_rgb_to_xyz": ("X", "Y", "Z"),
+    "xyz_to_xyY": ("x", "y", "Y"),
+}
+HUE_CHANNEL = {"rgb_to_hls": 0}
+
+
+def _colour():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import colour
+    return colour
+
+
+def srgb_colourspace():
+    return _colour().RGB_COLOURSPACES["sRGB"]
+
+
+def d65_xy() -> np.ndarray:
+    return np.asarray(
+        _colour().CCS_ILLUMINANTS["CIE 1931 2 Degree Standard Observer"]["D65"], dtype=np.float64
+    )
+
+
+def _f64(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.float64).reshape(-1, 3)
+
+
+def luminance(rgb) -> np.ndarray:
+    colour = _colour()
+    from colour.models import WEIGHTS_YCBCR
+
+    ycc = colour.RGB_to_YCbCr(
+        _f64(rgb), K=WEIGHTS_YCBCR["ITU-R BT.601"], in_legal=False, in_int=False, out_legal=False, out_int=False
+    )
+    return ycc[:, :1]
+
+
+def rgb_to_cmy(rgb) -> np.ndarray:
+    return _colour().RGB_to_CMY(_f64(rgb))
+
+
+def rgb_to_cmyk(rgb) -> np.ndarray:
+    colour = _colour()
+    with np.errstate(invalid="ignore", divide="ignore"):  # colour sets black to (0, 0, 0, 1) itself
+        return colour.CMY_to_CMYK(colour.RGB_to_CMY(_f64(rgb)))
+
+
+_rgb_to_hls = np.vectorize(colorsys.rgb_to_hls, otypes=[float, float, float])
+_hls_to_rgb = np.vectorize(colorsys.hls_to_rgb, otypes=[float, float, float])
+
+
+def rgb_to_hls(rgb) -> np.ndarray:
+    x = _f64(rgb)
+    h, l, s = _rgb_to_hls(x[:, 0], x[:, 1], x[:, 2])
+    return np.stack([h * 360.0, l, s], axis=-1)
+
+
+def hls_to_rgb(hls) -> np.ndarray:
+    x = _f64(hls)
+    # colorsys takes any real hue as a fraction of a turn and wraps it itself.
+    r, g, b = _hls_to_rgb(x[:, 0] / 360.0, x[:, 1], x[:, 2])
+    return np.stack([r, g, b], axis=-1)
+
+
+def srgb_to_linear(c) -> np.ndarray:
+    return np.asarray(_colour().models.eotf_sRGB(_f64(c)), dtype=np.float64)
+
+
+def linear_to_srgb(c) -> np.ndarray:
+    return np.asarray(_colour().models.eotf_inverse_sRGB(_f64(c)), dtype=np.float64)
+
+
+def linear_rgb_to_xyz(rgb) -> np.ndarray:
+    return _colour().RGB_to_XYZ(_f64(rgb), srgb_colourspace(), apply_cctf_decoding=False)
+
+
+def xyz_to_xyY(xyz) -> np.ndarray:
+    x = _f64(xyz)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.array(_colour().XYZ_to_xyY(x), dtype=np.float64).reshape(-1, 3)
+    black = x.sum(axis=1) == 0.0
+    out[black, :2] = d65_xy()  # the lab's convention (see the module docstring)
+    out[black, 2] = 0.0
+    return out
+
+
+EXPECTED = {
+    "luminance": luminance,
+    "rgb_to_cmy": rgb_to_cmy,
+    "rgb_to_cmyk": rgb_to_cmyk,
+    "rgb_to_hls": rgb_to_hls,
+    "hls_to_rgb": hls_to_rgb,
+    "srgb_to_linear": srgb_to_linear,
+    "linear_to_srgb": linear_to_srgb,
+    "linear_rgb_to_xyz": linear_rgb_to_xyz,
+    "xyz_to_xyY": xyz_to_xyY,
+}
+
+
+def expected(function: str, inputs) -> np.ndarray:
+    """(N, C) float64 expected outputs of ``function`` on ``inputs`` ((N, 3) or (..., 3))."""
+    out = np.asarray(EXPECTED[function](inputs), dtype=np.float64)
+    return out.reshape(-1, len(CHANNELS[function]))
+
+
+def graded(function: str, inputs) -> np.ndarray:
+    """(N, C) bool: which channels of which points are graded.
+
+    * rgb_to_hls: H only where max - min >= HUE_MIN_CHROMA; S where the colour
+      is grey (S must be 0 there) or max - min >= HUE_MIN_CHROMA; L everywhere.
+    * rgb_to_cmyk: C, M, Y not where 0 < max(R, G, B) < HUE_MIN_CHROMA (1 - K
+      cancels in float32 there); black itself is graded; K everywhere.
+    """
+    x = _f64(inputs)
+    mask = np.ones((len(x), len(CHANNELS[function])), dtype=bool)
+    chroma = x.max(axis=1) - x.min(axis=1)
+    if function == "rgb_to_hls":
+        well = chroma >= HUE_MIN_CHROMA
+        mask[:, 0] = well
+        mask[:, 2] = well | (chroma == 0.0)
+    elif function == "rgb_to_cmyk":
+        mx = x.max(axis=1)
+        mask[:, :3] = ~((mx > 0.0) & (mx < HUE_MIN_CHROMA))[:, None]
+    return mask

@@ -1,0 +1,175 @@
+"""Grading the colour lab: the reference, correct alternatives, the mistake catalogue, pictures."""
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from grader.colour.evaluate import SIGNATURES
+from grader.colour.grade import (
+    DEFAULT_TOLERANCES,
+    candidate_mutants,
+    grade_colour_checks,
+    load_catalogue,
+    mutant_text,
+    reference_text,
+    tolerance_for,
+)
+from grader.io.images import read_image
+from grader.model.result import SubmissionResult
+
+CATALOGUE = load_catalogue()
+VARIANTS = sorted((Path(__file__).parent / "correct_variants").glob("*.glsl"))
+REQUIRED_MUTANTS = {
+    "hue-wrong-unit", "hue-not-wrapped", "hls-saturation-high-lightness", "cmyk-black-division",
+    "srgb-gamma-2.2", "luminance-rec709", "xyz-matrix-transposed",
+}
+SEPARATION = 5.0  # a mutant fails its checks by at least this severity
+INSIDE = 0.2  # a correct alternative stays within this severity
+
+
+def _by_function(lab, results):
+    return {c.function: r for c, r in zip(lab.checks, results)}
+
+
+# -- the lab and the catalogue agree ------------------------------------------------
+
+
+def test_lab_has_one_check_per_function_with_its_calibrated_thresholds(colour_lab):
+    assert colour_lab.kind == "colour" and colour_lab.files == ("colour.glsl",)
+    assert sorted(c.function for c in colour_lab.checks) == sorted(SIGNATURES)
+    for c in colour_lab.checks:
+        assert tolerance_for(c) == DEFAULT_TOLERANCES[c.function], c.id  # lab.toml states the same values
+
+
+def test_catalogue_covers_the_required_mistakes_and_the_lab_lists_them(colour_lab):
+    assert REQUIRED_MUTANTS <= set(CATALOGUE)
+    assert set(colour_lab.mutants) == set(CATALOGUE)
+    for m in CATALOGUE.values():
+        one = m.message.replace("Rec. ", "Rec ")
+        assert one.endswith(".") and not re.search(r"[.!?;] +[A-Z]", one), m.id  # one sentence
+        assert mutant_text(m) != reference_text()
+    for c in colour_lab.checks:
+        ids = {m.id for m in candidate_mutants(colour_lab, c, CATALOGUE)}
+        assert ids == {m.id for m in CATALOGUE.values() if c.function in m.functions}
+
+
+# -- the reference and correct alternatives ------------------------------------------
+
+
+def test_reference_scores_full_marks(ctx, colour_lab, submit):
+    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(reference_text()), colour_lab.checks)
+    assert verdicts == []
+    assert sum(r.score for r in results) == colour_lab.max_score
+    for r in results:
+        assert r.passed and r.metrics["severity"] <= 0.02, (r.id, r.metrics)
+        assert r.metrics["max_error"] < 2e-6 and r.diagnoses == []
+        assert set(r.metrics) >= {"max_error", "mean_error", "bad_fraction", "worst_input", "severity"}
+        assert len(r.metrics["worst_input"]) == 3 and r.time_s > 0 and r.max_score == r.score
+    # results travel as JSON
+    sub = SubmissionResult(lab=colour_lab.id, passed=True, score=colour_lab.max_score,
+                           max_score=colour_lab.max_score, checks=results)
+    again = SubmissionResult.from_dict(json.loads(json.dumps(sub.to_dict())))
+    assert again.checks[0].metrics == results[0].metrics
+
+
+@pytest.mark.parametrize("variant", VARIANTS, ids=lambda p: p.stem)
+def test_correct_alternatives_pass_well_inside(ctx, colour_lab, submit, variant):
+    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(variant.read_text()), colour_lab.checks)
+    assert verdicts == []
+    for r in results:
+        assert r.passed and r.metrics["severity"] <= INSIDE, (r.id, r.message, r.metrics)
+
+
+# -- every mutant fails its checks and is recognised ------------------------------------
+
+
+@pytest.mark.parametrize("mutant_id", sorted(CATALOGUE))
+def test_mutant_fails_its_checks_and_is_diagnosed(ctx, colour_lab, submit, mutant_id):
+    mutant = CATALOGUE[mutant_id]
+    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(mutant_text(mutant)), colour_lab.checks)
+    assert verdicts == []
+    for fn, r in _by_function(colour_lab, results).items():
+        if fn not in mutant.functions:
+            assert r.passed, (mutant_id, r.id, r.message)  # the patches stay inside their functions
+            continue
+        assert not r.passed and r.score == 0
+        assert r.metrics["severity"] >= SEPARATION, (mutant_id, r.id, r.metrics)
+        assert r.diagnoses and r.diagnoses[0].id == mutant_id, (mutant_id, r.id, [d.id for d in r.diagnoses])
+        d = r.diagnoses[0]
+        assert d.message == mutant.message and d.distance < 0.2 * d.reference_distance
+
+
+def test_nan_output_names_the_input(ctx, colour_lab, submit, checks_for):
+    text = mutant_text(CATALOGUE["cmyk-black-division"])
+    [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_cmyk"]))
+    assert r.message.startswith("rgb_to_cmyk produces NaN/Inf at (0, 0, 0)")
+    assert math.isinf(r.metrics["severity"]) and r.metrics["worst_input"] == [0.0, 0.0, 0.0]
+
+
+# Mistakes written independently of the reference (on top of a correct variant):
+# the diagnosis must not depend on matching the reference's code exactly.
+STUDENT_MISTAKES = [
+    ("colorsys_style", "return vec3(h * 360.0, l, s);", "return vec3(h, l, s);", "rgb_to_hls", "hue-wrong-unit"),
+    ("colorsys_style", "float h = hls.x / 360.0;", "float h = hls.x;", "hls_to_rgb", "hue-wrong-unit"),
+    ("colorsys_style", "h = fract(h / 6.0);", "h = h / 6.0;", "rgb_to_hls", "hue-not-wrapped"),
+    ("chroma_style", "C / (2.0 - 2.0 * L)", "C / (2.0 * L)", "rgb_to_hls", "hls-saturation-high-lightness"),
+    ("chroma_style", "if (k == 1.0) {", "if (false) {", "rgb_to_cmyk", "cmyk-black-division"),
+    ("chroma_style", "if (c[i] > 0.04045) o[i] = pow((c[i] + 0.055) / 1.055, 2.4);\n        else o[i] = c[i] / 12.92;",
+     "o[i] = pow(c[i], 2.2);", "srgb_to_linear", "srgb-gamma-2.2"),
+    ("colorsys_style", "return 1.055 * exp2(log2(v) / 2.4) - 0.055;", "return pow(v, 1.0 / 2.2);", "linear_to_srgb", "srgb-gamma-2.2"),
+    ("chroma_style", "dot(vec3(0.114, 0.587, 0.299), rgb.bgr)", "0.2126 * rgb.r + 0.7152 * rgb.g + 0.0722 * rgb.b",
+     "luminance", "luminance-rec709"),
+    ("colorsys_style", "return rgb * m;", "return m * rgb;", "linear_rgb_to_xyz", "xyz-matrix-transposed"),
+    ("chroma_style", "if (s <= 0.0) {", "if (false) {", "xyz_to_xyY", "xyY-black-division"),
+]
+
+
+@pytest.mark.parametrize("variant, find, replace, function, mutant_id", STUDENT_MISTAKES,
+                         ids=[f"{m[3]}:{m[4]}" for m in STUDENT_MISTAKES])
+def test_independently_written_mistakes_are_diagnosed(ctx, colour_lab, submit, checks_for,
+                                                       variant, find, replace, function, mutant_id):
+    text = (Path(__file__).parent / "correct_variants" / f"{variant}.glsl").read_text()
+    assert text.count(find) == 1
+    [r], verdicts = grade_colour_checks(ctx, colour_lab, submit(text.replace(find, replace)), checks_for([function]))
+    assert verdicts == [] and not r.passed
+    assert [d.id for d in r.diagnoses][:1] == [mutant_id], (r.message, r.diagnoses)
+
+
+def test_no_diagnosis_when_asked_not_to(ctx, colour_lab, submit, checks_for):
+    text = mutant_text(CATALOGUE["luminance-rec709"])
+    [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["luminance"]), diagnose=False)
+    assert not r.passed and r.diagnoses == []
+
+
+def test_an_unrelated_error_is_not_blamed_on_a_catalogue_mistake(ctx, colour_lab, submit, checks_for):
+    text = reference_text().replace("return vec3(h, l, s);", "return vec3(h, l * 0.9, s);")
+    [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_hls"]))
+    assert not r.passed and r.diagnoses == []
+
+
+# -- pictures for the report ------------------------------------------------------------------
+
+
+def test_artifacts_show_student_and_reference(ctx, colour_lab, submit, checks_for, tmp_path):
+    text = mutant_text(CATALOGUE["xyz-matrix-transposed"])
+    checks = checks_for(["linear_rgb_to_xyz", "xyz_to_xyY", "rgb_to_hls", "rgb_to_cmyk", "luminance"])
+    results, _ = grade_colour_checks(ctx, colour_lab, submit(text), checks, artifacts=tmp_path / "art")
+    by_fn = {c.function: r for c, r in zip(checks, results)}
+    for fn, r in by_fn.items():
+        want = {"ramp:student", "ramp:reference", "error"} | ({"chromaticity"} if "xyz" in fn.lower() else set())
+        assert set(r.images) == want, fn
+        for path in r.images.values():
+            assert Path(path).is_file() and Path(path).suffix == ".png"
+    xyz = by_fn["linear_rgb_to_xyz"]
+    student, reference = read_image(xyz.images["ramp:student"]), read_image(xyz.images["ramp:reference"])
+    assert student.shape == reference.shape and not np.allclose(student, reference)
+    assert read_image(xyz.images["error"]).max() > 0.5  # the heat map lights up
+    chroma = read_image(xyz.images["chromaticity"])
+    assert 400 <= chroma.shape[0] <= 600 and 400 <= chroma.shape[1] <= 600
+    ok = by_fn["xyz_to_xyY"]
+    assert ok.passed and np.allclose(read_image(ok.images["ramp:student"]), read_image(ok.images["ramp:reference"]), atol=1 / 255)
