@@ -226,7 +226,7 @@ def image_caption(name: str) -> str:
 
 
 def image_order(names: Iterable[str]) -> list[str]:
-    """Reference, student, error, don't-care, mutants, then the rest in their own order."""
-    rank = {"reference": 0, "student": 1, "error": 2, "dont_care": 3}
+    """Reference, student (or their ramps), error, don't-care, mutants, then the rest."""
+    rank = {"reference": 0, "ramp:reference": 0, "student": 1, "ramp:student": 1, "error": 2, "dont_care": 3}
     names = list(names)
     return sorted(names, key=lambda n: (rank.get(n, 4 if n.startswith("mutant:") else 5), names.index(n)))
