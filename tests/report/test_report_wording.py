@@ -53,4 +53,6 @@ def test_image_caption(name, caption):
 
 def test_image_order():
     names = ["ramp:student", "mutant:x", "error", "student", "dont_care", "reference"]
-    assert wording.image_order(names) == ["reference", "student", "error", "dont_care", "mutant:x", "ramp:student"]
+    assert wording.image_order(names) == ["reference", "ramp:student", "student", "error", "dont_care", "mutant:x"]
+    colour = ["error", "ramp:student", "chromaticity", "ramp:reference"]
+    assert wording.image_order(colour) == ["ramp:reference", "ramp:student", "error", "chromaticity"]
