@@ -108,3 +108,16 @@ def test_render_writes_png_and_exr(tmp_path):
         assert out.returncode == 0, out.stderr
         image = read_image(path)
         assert image.shape[:2] == (64, 64) and image[..., :3].max() > 0.5
+
+
+@pytest.mark.parametrize("args", [("info",), ("check", "lighting-terms", CORRECT)])
+def test_without_egl_the_message_says_what_to_install(args):
+    """No EGL vendor library: exit 2 with installation advice, not a traceback."""
+    import os
+
+    env = {**os.environ, "__EGL_VENDOR_LIBRARY_FILENAMES": "/nonexistent/egl_vendor.json"}
+    out = subprocess.run([sys.executable, "-m", "grader.cli", *map(str, args)], capture_output=True,
+                         text=True, cwd=ROOT, timeout=120, env=env)
+    assert out.returncode == 2
+    assert "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri" in out.stderr
+    assert "Traceback" not in out.stderr
