@@ -102,3 +102,23 @@ def test_hidden_variation_is_reproducible_from_the_seed(grading, tmp_path):
     c = grading.grade(lab, folder, include_hidden=True, seed=6)
     sev = lambda r: next(x.metrics["mean_error"] for x in r.checks if x.id == "hidden-sum")  # noqa: E731
     assert a.seed == 5 and sev(a) == sev(b) and sev(a) != sev(c)
+
+
+INDEPENDENT = ROOT / "tests" / "submissions" / "independent"
+
+
+def _independent_cases():
+    import tomllib
+
+    data = tomllib.loads((INDEPENDENT / "expected.toml").read_text())
+    return [(name, spec["lab"], spec["diagnosis"]) for name, spec in sorted(data.items())]
+
+
+@pytest.mark.parametrize("name,lab_id,diagnosis", _independent_cases(), ids=lambda x: str(x))
+def test_independently_written_mistake_is_diagnosed(grading, name, lab_id, diagnosis):
+    result = grading.grade(find_lab(lab_id), INDEPENDENT / name, include_hidden=True, seed=3)
+    failed = [c for c in result.checks if not c.passed]
+    assert failed and not result.errors
+    assert any(d.id == diagnosis for c in failed for d in c.diagnoses)
+    # The named mistake is the best match wherever it is named.
+    assert all(c.diagnoses[0].id == diagnosis for c in failed if any(d.id == diagnosis for d in c.diagnoses))
