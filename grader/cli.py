@@ -175,5 +175,14 @@ def submit_command(lab, submission, output, timeout) -> None:
     sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
 
 
+from .commands.batch import batch_command, export_command  # noqa: E402
+from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
+
+main.add_command(batch_command)
+main.add_command(export_command)
+main.add_command(gradescope_command)
+main.add_command(prairielearn_command)
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

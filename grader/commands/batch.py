@@ -1,0 +1,61 @@
+"""``glgrade batch`` (grade a class into a folder) and ``glgrade export`` (re-export that folder)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from ..pipeline.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+
+
+@click.command("batch")
+@click.argument("lab")
+@click.argument("submissions", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="folder for the database, the exports and the unpacked submissions")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True,
+              help="submissions graded at the same time (one warm worker process each)")
+@click.option("--timeout", type=click.FloatRange(min=0.1), default=DEFAULT_TIMEOUT_S, show_default=True,
+              help="wall-clock limit per submission, seconds")
+@click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
+              help="address-space limit per worker process, MB (0: none)")
+@click.option("--regrade", is_flag=True, help="grade everyone again (new attempts; old ones are kept)")
+@click.option("--only", "only", metavar="STUDENT", default=None, help="grade this student again, nobody else")
+@click.option("--hidden/--no-hidden", default=True, show_default=True, help="grade the hidden checks too")
+@click.option("--seed", type=int, default=None,
+              help="seed of the hidden checks' variations (default: the one this folder used, else a random one)")
+@click.option("--images/--no-images", default=True, show_default=True,
+              help="write the checks' pictures for the HTML feedback")
+@click.option("--progress/--no-progress", default=None, help="progress bar (default: when the output is a terminal)")
+def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
+                  progress) -> None:
+    """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
+
+    Results go into OUT/results.sqlite as each submission finishes; running the
+    same command again resumes (finished, unchanged submissions are kept).
+    Exit code 0 when every submission has a result, 1 when the grader itself
+    failed on some (they are graded again on the next run), 2 on bad usage.
+    """
+    from rich.console import Console
+
+    from ..pipeline.batch import run_batch
+
+    console = Console(highlight=False)
+    summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
+                        only=only, include_hidden=hidden, seed=seed, images=images,
+                        progress=console.is_terminal if progress is None else progress, console=console)
+    sys.exit(1 if summary.failed else 0)
+
+
+@click.command("export")
+@click.argument("out_dir", metavar="DIR", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--lab", "lab_id", default=None, help="the lab to export (needed when DIR holds several)")
+@click.option("--no-feedback", is_flag=True, help="only grades.csv and the class report")
+def export_command(out_dir, lab_id, no_feedback) -> None:
+    """Write DIR's grades.csv, feedback/ and class-report.html again from its database (no grading)."""
+    from ..pipeline.batch import export_batch
+
+    paths = export_batch(out_dir, lab_id, feedback=not no_feedback)
+    for name, path in paths.items():
+        click.echo(f"{name}: {path}")

@@ -1,0 +1,332 @@
+"""Grading a class: unpack, decide what to grade, grade in warm child processes, store, export.
+
+``run_batch`` is what ``glgrade batch`` runs (docs/batch.md is the teacher's guide)::
+
+    SUBMISSIONS/<student>/ or <student>.zip
+        -> DIR/work/<student>/            safe copy (unpack.py)
+        -> executor (executor.py)         N warm workers, a time and a memory limit each
+        -> DIR/results.sqlite             one transaction per finished submission (store.py)
+        -> DIR/grades.csv, DIR/feedback/<student>.json|.html, DIR/class-report.html
+
+A submission whose latest attempt is done and whose lab files, seed and
+hidden setting are unchanged is not graded again, so running the same command
+after a crash or a kill resumes where it stopped.  Every verdict about a
+submission (compile-error, timeout, crash, bad-archive, ...) is a result with
+the points it earned, usually 0, and the batch goes on.
+"""
+from __future__ import annotations
+
+import os
+import secrets
+import shutil
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Optional
+
+from rich.console import Console
+from rich.progress import (BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn, TimeElapsedColumn,
+                           TimeRemainingColumn)
+from rich.table import Table
+from rich.text import Text
+
+from ..model.errors import GraderError
+from ..model.lab import LabSpec
+from ..model.result import SubmissionResult
+from .executor import Executor, Job, LocalProcessExecutor
+from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from .store import DB_NAME, Store, StoredSubmission
+from .unpack import Intake, Limits, student_id, unpack_all
+
+
+@dataclass
+class BatchSummary:
+    """What one ``run_batch`` did."""
+
+    lab: str
+    out_dir: Path
+    database: Path
+    seed: Optional[int]
+    students: int = 0  # submissions found
+    graded: int = 0  # graded in this run
+    unchanged: int = 0  # skipped: already graded, files unchanged
+    failed: int = 0  # graded in this run with a grader-failed verdict (graded again next run)
+    verdicts: Counter = field(default_factory=Counter)  # verdict id -> students, over this run's grades
+    grading_s: float = 0.0  # wall time of the grading itself
+    elapsed_s: float = 0.0  # the whole run (unpacking and exports included)
+    exports: dict[str, Path] = field(default_factory=dict)
+    latest: list[StoredSubmission] = field(default_factory=list)  # every student's latest attempt after the run
+
+    @property
+    def rate(self) -> float:
+        """Submissions graded per second of grading."""
+        return self.graded / self.grading_s if self.grading_s > 0 else 0.0
+
+
+class _RateColumn(ProgressColumn):
+    def render(self, task) -> Text:
+        speed = task.finished_speed or task.speed
+        return Text("" if speed is None else f"{speed:.2f}/s", style="progress.data.speed")
+
+
+def _lab(lab) -> LabSpec:
+    if isinstance(lab, LabSpec):
+        return lab
+    from ..io.labs import find_lab
+
+    return find_lab(str(lab))
+
+
+def _seed_key(lab: LabSpec) -> str:
+    return f"seed:{lab.id}"
+
+
+def batch_seed(store: Store, lab: LabSpec, seed: Optional[int]) -> int:
+    """The seed of the batch's hidden variations: the given one, else the one recorded, else a new random one."""
+    if seed is None:
+        stored = store.get_meta(_seed_key(lab))
+        seed = int(stored) if stored is not None else secrets.randbelow(2**31)
+    store.set_meta(_seed_key(lab), str(int(seed)))
+    return int(seed)
+
+
+def _varies(lab: LabSpec, include_hidden: bool) -> bool:
+    return include_hidden and any(c.vary for c in lab.checks)
+
+
+def up_to_date(latest: Optional[StoredSubmission], intake: Intake, *, include_hidden: bool, seed: Optional[int],
+               varies: bool) -> bool:
+    """Whether the latest attempt still stands: done, same lab files, same hidden setting and seed."""
+    return (latest is not None and latest.status == "done" and latest.files_sha256 == intake.files_sha256
+            and latest.include_hidden == include_hidden and (not varies or latest.seed == seed))
+
+
+def _line(student: str, result: SubmissionResult) -> Text:
+    line = Text()
+    line.append("PASS " if result.passed else "FAIL ", style="green" if result.passed else "red")
+    line.append(student, style="bold")
+    line.append(f"  {result.score:g}/{result.max_score:g}")
+    ids = sorted({v.id for v in result.errors})
+    if ids:
+        line.append("  " + ", ".join(ids), style="yellow")
+    return line
+
+
+def run_batch(
+    lab,
+    submissions_dir: str | Path,
+    out_dir: str | Path,
+    *,
+    jobs: int = 1,
+    timeout: float = DEFAULT_TIMEOUT_S,
+    memory_mb: int = DEFAULT_MEMORY_MB,
+    regrade: bool = False,
+    only: Optional[str] = None,
+    include_hidden: bool = True,
+    seed: Optional[int] = None,
+    progress: bool = True,
+    images: bool = True,
+    console: Optional[Console] = None,
+    executor: Optional[Executor] = None,
+    limits: Limits = Limits(),
+    on_result: Optional[Callable[[StoredSubmission], None]] = None,
+) -> BatchSummary:
+    """Grade every submission in ``submissions_dir`` into ``out_dir`` (see the module docstring).
+
+    ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
+    grade everyone again (new attempts, old rows kept); ``images``: write the
+    checks' pictures for the HTML feedback (DIR/artifacts/<student>).
+    """
+    t_start = time.monotonic()
+    lab = _lab(lab)
+    out_dir = Path(out_dir).resolve()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    console = console or Console(highlight=False)
+    with Store(out_dir / DB_NAME) as store:
+        seed = batch_seed(store, lab, seed)
+        store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
+        store.set_meta("last_lab", lab.id)
+        only_id = None if only is None else student_id(only)
+        intakes = unpack_all(Path(submissions_dir), out_dir / "work", lab.files, limits, only=only_id, skip=[out_dir])
+        if only is not None and not intakes:
+            raise GraderError(f"no submission of a student {only!r} in {submissions_dir}")
+        summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes))
+        varies = _varies(lab, include_hidden)
+        todo = [it for it in intakes
+                if regrade or only is not None
+                or not up_to_date(store.latest(lab.id, it.student), it, include_hidden=include_hidden, seed=seed,
+                                  varies=varies)]
+        summary.unchanged = len(intakes) - len(todo)
+        by_student = {it.student: it for it in todo}
+
+        def store_result(student: str, result: SubmissionResult) -> None:
+            intake = by_student[student]
+            result.skipped.extend(f"unpack: {n}" for n in intake.notes)
+            wall = float(result.timings.get("wall", result.time_s))
+            row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
+                               include_hidden=include_hidden,
+                               started_at=_iso_before(wall), time_s=wall)
+            summary.graded += 1
+            summary.failed += row.status == "failed"
+            summary.verdicts.update({v.id for v in result.errors})
+            bar.console.print(_line(student, result))
+            bar.advance(task)
+            if on_result is not None:
+                on_result(row)
+
+        jobs_to_run = []
+        for it in todo:
+            artifacts = out_dir / "artifacts" / it.student
+            if artifacts.exists():
+                shutil.rmtree(artifacts)
+            if it.ok:
+                jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
+                                       artifacts=artifacts if images else None))
+
+        columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
+                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn()]
+        t_grade = time.monotonic()
+        with Progress(*columns, console=console, disable=not progress) as bar:
+            task = bar.add_task(f"grading {lab.id}", total=len(todo))
+            for it in todo:
+                if not it.ok:  # rejected at intake: a verdict, no worker needed
+                    job = Job(it.student, lab, Path("."), include_hidden=include_hidden, seed=seed)
+                    store_result(it.student, job.failed(it.verdicts[0]))
+            if jobs_to_run:
+                executor = executor or LocalProcessExecutor(jobs=jobs, timeout=timeout, memory_mb=memory_mb)
+                executor.map(jobs_to_run, lambda job, result: store_result(job.student, result))
+        summary.grading_s = time.monotonic() - t_grade
+        summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=include_hidden)
+        summary.latest = store.latest_all(lab.id)
+    summary.elapsed_s = time.monotonic() - t_start
+    print_summary(summary, console)
+    return summary
+
+
+def _iso_before(seconds: float) -> str:
+    from datetime import datetime, timedelta, timezone
+
+    return (datetime.now(timezone.utc) - timedelta(seconds=max(0.0, seconds))).isoformat(timespec="milliseconds")
+
+
+# -- exports ----------------------------------------------------------------------
+
+
+def _atomic(path: Path, write: Callable[[Path], object]) -> Path:
+    """Write ``path`` through a temporary file beside it, so that a kill never leaves half a file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def _with_existing_images(result: SubmissionResult) -> SubmissionResult:
+    for c in result.checks:
+        c.images = {k: v for k, v in c.images.items() if Path(v).is_file()}
+    return result
+
+
+def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
+                  include_hidden: Optional[bool] = None) -> list[str]:
+    """The per-check columns of grades.csv: the lab's checks in order (those the results have)."""
+    found = store.check_ids(lab_id)
+    if lab is None:
+        return found
+    ids = [c.id for c in lab.checks if include_hidden is not False or not c.hidden]
+    hidden = {c.id for c in lab.checks if c.hidden}
+    return ids + [c for c in found if c not in ids and not (include_hidden is False and c in hidden)]
+
+
+def _stored_lab(store: Store, lab_id: str) -> Optional[LabSpec]:
+    """The lab a batch was run with (its folder is recorded), or None when it cannot be loaded."""
+    from ..io.labs import load_lab
+
+    root = store.get_meta(f"lab:{lab_id}")
+    try:
+        return load_lab(root) if root else None
+    except GraderError:
+        return None
+
+
+def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Optional[Store] = None,
+                 lab: Optional[LabSpec] = None, include_hidden: Optional[bool] = None,
+                 feedback: bool = True) -> dict[str, Path]:
+    """Write DIR's exports from its database (no grading): grades.csv, feedback/, class-report.html."""
+    from ..report.class_report import write_class_report
+    from ..report.csv_report import write_grades_csv
+    from ..report.html import write_html
+    from ..report.json_report import write_json
+
+    out_dir = Path(out_dir).resolve()
+    own = store is None
+    if own:
+        if not (out_dir / DB_NAME).is_file():
+            raise GraderError(f"{out_dir}: no {DB_NAME} here (run glgrade batch first)")
+        store = Store(out_dir / DB_NAME)
+    try:
+        if lab_id is None:
+            labs = store.labs()
+            if not labs:
+                raise GraderError(f"{store.path}: no results yet")
+            if len(labs) > 1:
+                raise GraderError(f"{store.path} holds several labs ({', '.join(labs)}): name one with --lab")
+            lab_id = labs[0]
+        if lab is None:
+            lab = _stored_lab(store, lab_id)
+        rows = store.latest_all(lab_id)
+        results = [(r.student, r.result) for r in rows]
+        columns = check_columns(store, lab_id, lab, include_hidden)
+        paths = {"grades": _atomic(out_dir / "grades.csv", lambda p: write_grades_csv(results, p, columns))}
+        if feedback:
+            folder = out_dir / "feedback"
+            for student, result in results:
+                _atomic(folder / f"{student}.json", lambda p: write_json(result, p))
+                _atomic(folder / f"{student}.html",
+                        lambda p: write_html(_with_existing_images(result), p, title=f"{lab_id}: {student}"))
+            paths["feedback"] = folder
+        paths["class_report"] = _atomic(
+            out_dir / "class-report.html",
+            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns,
+                                         feedback="feedback" if feedback else None))
+        paths["database"] = store.path
+        return paths
+    finally:
+        if own:
+            store.close()
+
+
+# -- the summary ------------------------------------------------------------------
+
+
+def print_summary(summary: BatchSummary, console: Optional[Console] = None) -> None:
+    console = console or Console(highlight=False)
+    rows = summary.latest
+    table = Table(title=f"glgrade batch: {summary.lab}", show_header=False, title_justify="left")
+    table.add_column("what", style="bold")
+    table.add_column("value", justify="right")
+    table.add_row("submissions", str(summary.students))
+    table.add_row("graded now", str(summary.graded))
+    table.add_row("unchanged (kept)", str(summary.unchanged))
+    if rows:
+        scores = [r.score for r in rows]
+        max_score = max(r.max_score for r in rows)
+        table.add_row("students in the database", str(len(rows)))
+        table.add_row("passed every check", str(sum(r.passed for r in rows)))
+        table.add_row("mean score", f"{sum(scores) / len(scores):.2f} / {max_score:g}")
+        verdicts = Counter(v for r in rows for v in set(r.verdict_ids))
+        for vid, n in verdicts.most_common():
+            table.add_row(f"  {vid}", str(n))
+    if summary.failed:
+        table.add_row(Text("grader failed (graded again next run)", style="red"), str(summary.failed))
+    if summary.graded:
+        table.add_row("grading time", f"{summary.grading_s:.1f} s ({summary.rate:.2f} submissions/s)")
+    table.add_row("seed", str(summary.seed))
+    console.print(table)
+    for name, path in summary.exports.items():
+        console.print(Text(f"{name}: {path}", style="dim"))

@@ -1,0 +1,246 @@
+"""Where grading jobs run: the ``Executor`` interface and the local, process-pool backend.
+
+The batch (batch.py) only sees this interface::
+
+    class Executor(Protocol):
+        def map(self, jobs: Iterable[Job], on_done: Callable[[Job, SubmissionResult], None]) -> None
+
+``map`` grades every job and calls ``on_done(job, result)`` once per job, in
+the caller's thread, as each finishes (in any order).  ``result`` is always a
+complete ``SubmissionResult``, also when the shader hung (verdict
+``timeout``), killed its process (``crash``) or the grader failed
+(``grader-failed``); an executor raises only when it cannot grade at all (no
+OpenGL on this machine), before any job ran.  A ``Job`` is plain data; its
+``message()`` is the JSON object the worker protocol (worker.py) reads, and
+results travel back as JSON, never pickled.
+
+``LocalProcessExecutor(jobs=N, timeout=S, memory_mb=M)`` keeps N warm
+``WorkerProcess`` children (sandbox.py: one EGL context and the compiled
+reference and mutant programs each, a memory limit, a wall-clock limit per
+job), with one feeding thread per child taking jobs from a shared queue; the
+heavy work happens in the children.  A child that timed out or crashed is
+killed with its process group and started again for the next job.  The
+children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
+batch killed with SIGKILL leaves no shader spinning behind it.  Each child's
+llvmpipe starts as many raster threads as there are CPUs (``LP_NUM_THREADS``
+overrides it); on 2 CPUs that beat one thread per child (benchmarks/batch_throughput.py).
+
+A cluster backend
+-----------------
+A Dask distributed backend implements the same ``map`` without touching the
+grading code (nothing of grading.py, worker.py, the store or the reports
+changes): a ``WorkerPlugin`` starts one ``WorkerProcess`` per Dask worker
+(``setup``) and closes it (``teardown``), so every Dask worker keeps its own
+warm EGL context; ``map`` submits, for every job, a small function that runs
+``plugin.worker.run(job.message(), timeout)`` on the worker and returns
+``outcome_to_result(...).to_dict()`` (JSON-ready, never a pickled object from
+the untrusted side); ``distributed.as_completed`` then yields the futures and
+``map`` calls ``on_done(job, SubmissionResult.from_dict(d))`` in the client's
+thread, so the SQLite store is still written by one process.  Submission
+folders must be on a file system the Dask workers share (or each job carries
+its files' bytes in its message), and the labs, scenes and reference shaders
+must be the same glgrade checkout everywhere (``GLGRADE_ROOT``).  Use
+``resources={"GL": 1}`` on the workers so that only machines with Mesa take
+grading tasks, and ``retries=0``: a timeout is a verdict, not a failure.
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+import queue
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable, Optional, Protocol
+
+from ..model.errors import GLUnavailableError, GraderError, SubmissionError
+from ..model.lab import LabSpec
+from ..model.result import SubmissionResult, Verdict
+from .sandbox import (DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, STARTUP_TIMEOUT_S, JobOutcome, WorkerProcess,
+                      _limit_memory, make_job, outcome_to_result)
+
+OnDone = Callable[["Job", SubmissionResult], None]
+
+
+@dataclass(frozen=True)
+class Job:
+    """One submission to grade: plain data, sent to the worker as JSON."""
+
+    student: str
+    lab: LabSpec
+    folder: Path
+    include_hidden: bool = True
+    seed: Optional[int] = None
+    artifacts: Optional[Path] = None  # where the worker writes the checks' PNGs (None: no pictures)
+    diagnose: bool = True
+
+    def message(self) -> dict:
+        """The worker protocol's job object (worker.py)."""
+        return make_job(self.lab, self.folder, job=self.student, include_hidden=self.include_hidden,
+                        seed=self.seed, artifacts=None if self.artifacts is None else Path(self.artifacts).resolve(),
+                        diagnose=self.diagnose)
+
+    def failed(self, verdict: Verdict, renderer: str = "", elapsed: float = 0.0) -> SubmissionResult:
+        """The complete result of a job that ended with ``verdict`` and no check."""
+        return outcome_to_result(self.lab, JobOutcome(verdict=verdict), include_hidden=self.include_hidden,
+                                 renderer=renderer, seed=self.seed, elapsed=elapsed)
+
+
+class Executor(Protocol):
+    def map(self, jobs: Iterable[Job], on_done: OnDone) -> None:
+        """Grade every job; ``on_done(job, result)`` in the caller's thread as each finishes."""
+
+
+# -- the local backend -----------------------------------------------------------
+
+
+def _die_with_parent(parent_pid: int):
+    """preexec: the sandbox's limits, then SIGKILL when the thread that started us ends (Linux)."""
+    limits = _limit_memory
+
+    def apply(mb: int) -> None:
+        limits(mb)()
+        if sys.platform.startswith("linux"):
+            try:
+                libc = ctypes.CDLL(None, use_errno=True)
+                libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+            except (OSError, AttributeError):
+                pass
+            if os.getppid() != parent_pid:  # the parent died before prctl
+                os._exit(1)
+
+    return apply
+
+
+class _WarmWorker(WorkerProcess):
+    """A WorkerProcess that does not outlive its parent, with its own environment."""
+
+    def start(self) -> str:
+        if self._stderr is not None:
+            self._stderr.close()
+        self._stderr = tempfile.TemporaryFile()
+        env = dict(os.environ if self.env is None else self.env)
+        env.setdefault("PYTHONUNBUFFERED", "1")
+        preexec = _die_with_parent(os.getpid())
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "grader.pipeline.worker"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
+            preexec_fn=lambda: preexec(self.memory_mb), env=env,
+        )
+        self._buf = b""
+        msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
+        if msg is None or msg.get("type") != "ready":
+            detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
+            self.kill()
+            if msg and msg.get("type") == "fatal":
+                raise GLUnavailableError(detail)
+            raise GraderError(f"the grading worker did not start: {detail}")
+        self.renderer = msg["renderer"]
+        return self.renderer
+
+    def close(self) -> None:
+        super().close()
+        if self._stderr is not None:
+            self._stderr.close()
+            self._stderr = None
+
+
+class LocalProcessExecutor:
+    """N warm worker processes on this machine (see the module docstring)."""
+
+    def __init__(self, jobs: int = 1, timeout: float = DEFAULT_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
+                 env: Optional[dict] = None):
+        if jobs < 1:
+            raise GraderError(f"--jobs must be at least 1, got {jobs}")
+        self.jobs = int(jobs)
+        self.timeout = float(timeout)
+        self.memory_mb = int(memory_mb)
+        self.env = None if env is None else dict(env)
+        self.renderer = ""
+        self.restarts = 0
+
+    def _run_one(self, worker: _WarmWorker, job: Job) -> SubmissionResult:
+        t0 = time.monotonic()
+        try:
+            if not worker.alive():
+                self.restarts += 1
+            outcome = worker.run(job.message(), self.timeout)
+            result = outcome_to_result(job.lab, outcome, include_hidden=job.include_hidden,
+                                       renderer=worker.renderer or self.renderer, seed=job.seed,
+                                       elapsed=time.monotonic() - t0)
+        except SubmissionError as exc:
+            result = job.failed(Verdict("bad-submission", str(exc)), worker.renderer or self.renderer,
+                                time.monotonic() - t0)
+        except Exception as exc:  # a grader bug or a worker that would not restart: this job only
+            worker.kill()
+            result = job.failed(Verdict("grader-failed", f"{type(exc).__name__}: {exc}"),
+                                worker.renderer or self.renderer, time.monotonic() - t0)
+        result.timings["wall"] = time.monotonic() - t0
+        return result
+
+    def _feed(self, worker: _WarmWorker, todo: queue.Queue, done: queue.Queue, stop: threading.Event) -> None:
+        try:
+            try:
+                self.renderer = worker.start() or self.renderer
+            except Exception as exc:
+                done.put(("fatal", None, exc))
+                return
+            done.put(("ready", None, None))
+            while not stop.is_set():
+                try:
+                    job = todo.get_nowait()
+                except queue.Empty:
+                    break
+                result = self._run_one(worker, job)
+                if stop.is_set():
+                    break
+                done.put(("done", job, result))
+        except Exception as exc:  # only when the batch is being torn down
+            if not stop.is_set():
+                done.put(("fatal", None, exc))
+        finally:
+            try:
+                worker.close()
+            except Exception:
+                pass
+
+    def map(self, jobs: Iterable[Job], on_done: OnDone) -> None:
+        jobs = list(jobs)
+        if not jobs:
+            return
+        todo: queue.Queue = queue.Queue()
+        for job in jobs:
+            todo.put(job)
+        done: queue.Queue = queue.Queue()
+        stop = threading.Event()
+        workers = [_WarmWorker(memory_mb=self.memory_mb, env=self.env) for _ in range(min(self.jobs, len(jobs)))]
+        threads = [threading.Thread(target=self._feed, args=(w, todo, done, stop), name=f"glgrade-worker-{i}",
+                                    daemon=True) for i, w in enumerate(workers)]
+        for t in threads:
+            t.start()
+        remaining, ready = len(jobs), 0
+        try:
+            while remaining:
+                kind, job, payload = done.get()
+                if kind == "fatal":
+                    raise payload
+                if kind == "ready":
+                    ready += 1
+                    continue
+                remaining -= 1
+                on_done(job, payload)
+        finally:
+            stop.set()
+            if remaining:
+                for w in workers:  # wakes the feeding threads: their jobs end as crashes, dropped
+                    try:
+                        w.kill()
+                    except Exception:
+                        pass
+            for t in threads:
+                t.join(timeout=10)

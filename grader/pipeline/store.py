@@ -1,0 +1,285 @@
+"""The batch's SQLite database: one row per submission and attempt, one per check and verdict.
+
+Schema (``PRAGMA user_version`` = 1; docs/batch.md explains every column)::
+
+    meta(key TEXT PRIMARY KEY, value TEXT)             -- e.g. "seed:<lab>" -> the batch's seed
+    submissions(id INTEGER PRIMARY KEY, student, lab, files_sha256, attempt,
+                status ('done' | 'failed'), score, max_score, passed, renderer,
+                grader_version, seed, include_hidden, started_at, finished_at,
+                time_s, result_json,  UNIQUE(lab, student, attempt))
+    checks(submission_id -> submissions.id, position, check_id, passed, score,
+           max_score, time_s, message, metrics_json, diagnoses, hidden,
+           UNIQUE(submission_id, check_id))
+    verdicts(submission_id -> submissions.id, position, id, message, file, line,
+             stage, program)
+
+Each finished submission is written in ONE transaction (``BEGIN IMMEDIATE``:
+its attempt number, its row, its checks and verdicts), in WAL mode with
+``synchronous=FULL``, so a process killed at any moment leaves all of a
+submission or nothing of it.  ``status`` is ``'failed'`` when the grader itself
+failed (a ``grader-failed`` verdict: the batch grades it again next time) and
+``'done'`` for every verdict about the submission, a timeout or crash included.
+"""
+from __future__ import annotations
+
+import json
+import sqlite3
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, Iterator, Optional
+
+from ..model.result import SubmissionResult
+from ..report.json_report import result_to_json
+
+SCHEMA_VERSION = 1
+DB_NAME = "results.sqlite"
+GRADER_FAILED = "grader-failed"
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (
+    key   TEXT PRIMARY KEY,
+    value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS submissions (
+    id             INTEGER PRIMARY KEY,
+    student        TEXT    NOT NULL,
+    lab            TEXT    NOT NULL,
+    files_sha256   TEXT    NOT NULL,
+    attempt        INTEGER NOT NULL CHECK (attempt >= 1),
+    status         TEXT    NOT NULL CHECK (status IN ('done', 'failed')),
+    score          REAL    NOT NULL,
+    max_score      REAL    NOT NULL,
+    passed         INTEGER NOT NULL CHECK (passed IN (0, 1)),
+    renderer       TEXT    NOT NULL DEFAULT '',
+    grader_version TEXT    NOT NULL DEFAULT '',
+    seed           INTEGER,
+    include_hidden INTEGER NOT NULL CHECK (include_hidden IN (0, 1)),
+    started_at     TEXT    NOT NULL,
+    finished_at    TEXT    NOT NULL,
+    time_s         REAL    NOT NULL,
+    result_json    TEXT    NOT NULL,
+    UNIQUE (lab, student, attempt)
+);
+CREATE TABLE IF NOT EXISTS checks (
+    submission_id INTEGER NOT NULL REFERENCES submissions(id) ON DELETE CASCADE,
+    position      INTEGER NOT NULL,
+    check_id      TEXT    NOT NULL,
+    passed        INTEGER NOT NULL CHECK (passed IN (0, 1)),
+    score         REAL    NOT NULL,
+    max_score     REAL    NOT NULL,
+    time_s        REAL,
+    message       TEXT    NOT NULL DEFAULT '',
+    metrics_json  TEXT    NOT NULL DEFAULT '{}',
+    diagnoses     TEXT    NOT NULL DEFAULT '',
+    hidden        INTEGER NOT NULL DEFAULT 0,
+    PRIMARY KEY (submission_id, check_id)
+);
+CREATE TABLE IF NOT EXISTS verdicts (
+    submission_id INTEGER NOT NULL REFERENCES submissions(id) ON DELETE CASCADE,
+    position      INTEGER NOT NULL,
+    id            TEXT    NOT NULL,
+    message       TEXT    NOT NULL,
+    file          TEXT,
+    line          INTEGER,
+    stage         TEXT,
+    program       TEXT,
+    PRIMARY KEY (submission_id, position)
+);
+CREATE INDEX IF NOT EXISTS verdicts_by_id ON verdicts(id);
+"""
+
+
+def now_iso() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="milliseconds")
+
+
+@dataclass
+class StoredSubmission:
+    """One row of ``submissions`` (an attempt), with its result read back from ``result_json``."""
+
+    id: int
+    student: str
+    lab: str
+    files_sha256: str
+    attempt: int
+    status: str
+    score: float
+    max_score: float
+    passed: bool
+    renderer: str
+    grader_version: str
+    seed: Optional[int]
+    include_hidden: bool
+    started_at: str
+    finished_at: str
+    time_s: float
+    result_json: str
+    base: Optional[Path] = None  # image paths in the JSON are relative to this folder
+
+    @property
+    def result(self) -> SubmissionResult:
+        d = json.loads(self.result_json)
+        for c in d.get("checks", []):
+            c["images"] = {k: str(self.base / v) if self.base is not None else v
+                           for k, v in (c.get("images") or {}).items()}
+        return SubmissionResult.from_dict(d)
+
+    @property
+    def verdict_ids(self) -> list[str]:
+        return [e["id"] for e in json.loads(self.result_json).get("errors", [])]
+
+
+_COLUMNS = ("id", "student", "lab", "files_sha256", "attempt", "status", "score", "max_score", "passed", "renderer",
+            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json")
+_SELECT = f"SELECT {', '.join('s.' + c for c in _COLUMNS)} FROM submissions s"
+
+
+class Store:
+    """The database of one batch folder; use from one thread (the batch's main thread)."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.base = self.path.parent.resolve()
+        self.conn = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
+        self.conn.execute("PRAGMA journal_mode=WAL")
+        self.conn.execute("PRAGMA synchronous=FULL")
+        self.conn.execute("PRAGMA foreign_keys=ON")
+        version = self.conn.execute("PRAGMA user_version").fetchone()[0]
+        if version not in (0, SCHEMA_VERSION):
+            raise sqlite3.DatabaseError(f"{self.path}: schema version {version}, this glgrade knows {SCHEMA_VERSION}")
+        with self.transaction():
+            for statement in _SCHEMA.split(";"):
+                if statement.strip():
+                    self.conn.execute(statement)
+            self.conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+
+    def close(self) -> None:
+        self.conn.close()
+
+    def __enter__(self) -> "Store":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- transactions -------------------------------------------------------------
+    class _Tx:
+        def __init__(self, conn):
+            self.conn = conn
+
+        def __enter__(self):
+            self.conn.execute("BEGIN IMMEDIATE")
+            return self.conn
+
+        def __exit__(self, exc_type, exc, tb):
+            self.conn.execute("COMMIT" if exc_type is None else "ROLLBACK")
+            return False
+
+    def transaction(self) -> "_Tx":
+        """``with store.transaction():`` everything inside is written together or not at all."""
+        return Store._Tx(self.conn)
+
+    # -- meta -----------------------------------------------------------------------
+    def get_meta(self, key: str) -> Optional[str]:
+        row = self.conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        return row[0] if row else None
+
+    def set_meta(self, key: str, value: str) -> None:
+        with self.transaction():
+            self.conn.execute("INSERT INTO meta(key, value) VALUES (?, ?) "
+                              "ON CONFLICT(key) DO UPDATE SET value = excluded.value", (key, str(value)))
+
+    # -- writing --------------------------------------------------------------------
+    def record(self, *, student: str, lab: str, files_sha256: str, result: SubmissionResult,
+               include_hidden: bool, started_at: str, finished_at: Optional[str] = None,
+               time_s: Optional[float] = None) -> StoredSubmission:
+        """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically."""
+        finished_at = finished_at or now_iso()
+        time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
+        status = "failed" if any(v.id == GRADER_FAILED for v in result.errors) else "done"
+        d = result_to_json(result)
+        for c_json, c in zip(d["checks"], result.checks):
+            c_json["images"] = {k: self._relative(v) for k, v in c.images.items()}
+        result_json = json.dumps(d, ensure_ascii=False, allow_nan=False)
+        with self.transaction() as conn:
+            attempt = conn.execute("SELECT COALESCE(MAX(attempt), 0) + 1 FROM submissions WHERE lab = ? AND student = ?",
+                                   (lab, student)).fetchone()[0]
+            cur = conn.execute(
+                "INSERT INTO submissions(student, lab, files_sha256, attempt, status, score, max_score, passed, renderer, "
+                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (student, lab, files_sha256, attempt, status, float(result.score), float(result.max_score),
+                 int(bool(result.passed)), result.renderer or "", result.grader_version or "", result.seed,
+                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json))
+            sid = cur.lastrowid
+            conn.executemany(
+                "INSERT INTO checks(submission_id, position, check_id, passed, score, max_score, time_s, message, "
+                "metrics_json, diagnoses, hidden) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                [(sid, i, c["id"], int(c["passed"]), c["score"], c["max_score"], c["time_s"], c["message"] or "",
+                  json.dumps(c["metrics"], allow_nan=False), ",".join(x["id"] for x in c["diagnoses"]), int(c["hidden"]))
+                 for i, c in enumerate(d["checks"])])
+            conn.executemany(
+                "INSERT INTO verdicts(submission_id, position, id, message, file, line, stage, program) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                [(sid, i, v.id, v.message, v.file, v.line, v.stage, v.program) for i, v in enumerate(result.errors)])
+        return self._one(f"{_SELECT} WHERE s.id = ?", (sid,))
+
+    def _relative(self, path: str) -> str:
+        p = Path(path)
+        try:
+            return p.resolve().relative_to(self.base).as_posix()
+        except ValueError:
+            return str(p)
+
+    # -- reading --------------------------------------------------------------------
+    def _rows(self, sql: str, args=()) -> Iterator[StoredSubmission]:
+        for row in self.conn.execute(sql, args):
+            d = dict(zip(_COLUMNS, row))
+            d["passed"], d["include_hidden"] = bool(d["passed"]), bool(d["include_hidden"])
+            yield StoredSubmission(**d, base=self.base)
+
+    def _one(self, sql: str, args=()) -> Optional[StoredSubmission]:
+        return next(self._rows(sql, args), None)
+
+    def latest(self, lab: str, student: str) -> Optional[StoredSubmission]:
+        """The student's latest attempt at ``lab``, or None."""
+        return self._one(f"{_SELECT} WHERE s.lab = ? AND s.student = ? ORDER BY s.attempt DESC LIMIT 1", (lab, student))
+
+    def latest_all(self, lab: str) -> list[StoredSubmission]:
+        """The latest attempt of every student at ``lab``, by student id."""
+        return list(self._rows(
+            f"{_SELECT} JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? ORDER BY s.student", (lab, lab)))
+
+    def attempts(self, lab: str, student: Optional[str] = None) -> list[StoredSubmission]:
+        """Every attempt (of one student, or of all), oldest first."""
+        if student is None:
+            return list(self._rows(f"{_SELECT} WHERE s.lab = ? ORDER BY s.student, s.attempt", (lab,)))
+        return list(self._rows(f"{_SELECT} WHERE s.lab = ? AND s.student = ? ORDER BY s.attempt", (lab, student)))
+
+    def labs(self) -> list[str]:
+        return [r[0] for r in self.conn.execute("SELECT DISTINCT lab FROM submissions ORDER BY lab")]
+
+    def check_ids(self, lab: str) -> list[str]:
+        """The check ids of the latest attempts, in the lab's order (first seen position)."""
+        rows = self.conn.execute(
+            "SELECT c.check_id, MIN(c.position) FROM checks c JOIN submissions s ON s.id = c.submission_id "
+            "JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? GROUP BY c.check_id "
+            "ORDER BY MIN(c.position), c.check_id", (lab, lab))
+        return [r[0] for r in rows]
+
+    def verdict_counts(self, lab: str) -> dict[str, int]:
+        """Verdict id -> number of students whose latest attempt has it."""
+        rows = self.conn.execute(
+            "SELECT v.id, COUNT(DISTINCT s.student) FROM verdicts v JOIN submissions s ON s.id = v.submission_id "
+            "JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? GROUP BY v.id ORDER BY 2 DESC, 1",
+            (lab, lab))
+        return {r[0]: r[1] for r in rows}
+
+    def query(self, sql: str, args: Any = ()) -> list[tuple]:
+        """A read-only query, for tests and teachers' own exports."""
+        return self.conn.execute(sql, args).fetchall()

@@ -1,0 +1,325 @@
+"""The class report: one self-contained HTML page about every student of a batch.
+
+Four plots (matplotlib, Agg backend, embedded as PNG data URIs): the score
+distribution, the pass rate of each check, the most frequent diagnoses, and
+each student's image error against the time their shader took to render;
+then a table of the students with their score, verdicts and diagnoses.
+
+It reads results only (rows of the batch's database, as ``(student, result)``
+pairs, like ``csv_report``); it renders no scene.
+
+Image error of a student = the mean over their checks of the ``mean_error``
+metric (display units, shown in 8-bit levels); render time = the sum over
+their checks of the ``render_s`` metric.  Students without either (a shader
+that did not compile, a rejected archive) are counted under the scatter, not drawn.
+"""
+from __future__ import annotations
+
+import base64
+import html
+import io
+import math
+from collections import Counter
+from pathlib import Path
+from typing import Iterable, Optional, Sequence
+
+from ..model.result import SubmissionResult
+from . import wording
+
+e = html.escape
+
+CSS = """
+:root { --ink: #1d2330; --muted: #5d6677; --line: #dde1e8; --paper: #fff; --page: #f3f5f8;
+  --pass: #17803d; --pass-bg: #e4f5ea; --fail: #b42318; --fail-bg: #fdecea; }
+* { box-sizing: border-box; }
+body { margin: 0; background: var(--page); color: var(--ink);
+  font: 15px/1.5 system-ui, -apple-system, "Segoe UI", Roboto, "Helvetica Neue", Arial, sans-serif; }
+main { max-width: 1180px; margin: 0 auto; padding: 28px 24px 48px; }
+h1 { font-size: 26px; margin: 0 0 4px; } h2 { font-size: 18px; margin: 0 0 12px; }
+section, header { background: var(--paper); border: 1px solid var(--line); border-radius: 10px;
+  padding: 20px 22px; margin: 0 0 18px; }
+.stats { display: flex; flex-wrap: wrap; gap: 6px 28px; color: var(--muted); margin: 8px 0 0; }
+.stats b { color: var(--ink); font-size: 20px; display: block; }
+.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(460px, 1fr)); gap: 18px; }
+.plots section { margin: 0; }
+.plots img { width: 100%; height: auto; display: block; }
+.note { color: var(--muted); font-size: 13px; margin: 6px 0 0; }
+table { border-collapse: collapse; width: 100%; }
+th, td { text-align: left; padding: 6px 10px; border-bottom: 1px solid var(--line); vertical-align: top; font-size: 14px; }
+th { font-size: 12px; text-transform: uppercase; letter-spacing: .05em; color: var(--muted); }
+td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+.badge { display: inline-block; font-weight: 700; font-size: 11px; padding: 2px 8px; border-radius: 999px; }
+.badge.pass { color: var(--pass); background: var(--pass-bg); } .badge.fail { color: var(--fail); background: var(--fail-bg); }
+.verdict { display: inline-block; font-size: 12px; border-radius: 4px; padding: 0 6px; margin: 0 4px 2px 0;
+  background: #fff1e0; border: 1px solid #f3d9a4; }
+.scroll { overflow-x: auto; }
+footer { color: var(--muted); font-size: 12px; text-align: center; margin-top: 24px; }
+"""
+
+PASS_COLOUR, FAIL_COLOUR, BAR_COLOUR = "#17803d", "#b42318", "#2f5fd0"
+
+
+def _figure(width: float = 6.4, height: float = 3.6):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), dpi=110, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _data_uri(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _finite(x) -> Optional[float]:
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return None
+    return x if math.isfinite(x) else None
+
+
+# -- what the plots show ----------------------------------------------------------
+
+
+def image_error(result: SubmissionResult) -> Optional[float]:
+    """Mean over the checks of ``mean_error`` (display units), None when no check measured it."""
+    values = [v for v in (_finite(c.metrics.get("mean_error")) for c in result.checks) if v is not None]
+    return sum(values) / len(values) if values else None
+
+
+def render_time(result: SubmissionResult) -> Optional[float]:
+    """Sum over the checks of ``render_s`` (seconds), None when no check rendered."""
+    values = [v for v in (_finite(c.metrics.get("render_s")) for c in result.checks) if v is not None]
+    return sum(values) if values else None
+
+
+def diagnosis_counts(results: Iterable[SubmissionResult]) -> Counter:
+    """Diagnosis id -> number of students with it on at least one failed check (the closest one)."""
+    counts: Counter = Counter()
+    for r in results:
+        counts.update({c.diagnoses[0].id for c in r.checks if not c.passed and c.diagnoses})
+    return counts
+
+
+def verdict_counts(results: Iterable[SubmissionResult]) -> Counter:
+    counts: Counter = Counter()
+    for r in results:
+        counts.update({v.id for v in r.errors})
+    return counts
+
+
+def check_pass_rates(results: Sequence[SubmissionResult], check_ids: Sequence[str]) -> dict[str, tuple[int, int]]:
+    """Check id -> (students who passed it, students who have it)."""
+    out = {cid: [0, 0] for cid in check_ids}
+    for r in results:
+        for c in r.checks:
+            if c.id in out:
+                out[c.id][1] += 1
+                out[c.id][0] += bool(c.passed)
+    return {k: (v[0], v[1]) for k, v in out.items()}
+
+
+# -- plots ------------------------------------------------------------------------
+
+
+def _score_plot(results: Sequence[SubmissionResult]) -> str:
+    fig = _figure()
+    ax = fig.add_subplot()
+    max_score = max((r.max_score for r in results), default=0.0) or 1.0
+    scores = [_finite(r.score) or 0.0 for r in results]
+    step = 1.0 if max_score <= 40 else max_score / 20
+    n_bins = int(math.floor(max_score / step)) + 1
+    edges = [i * step - step / 2 for i in range(n_bins + 1)]
+    ax.hist(scores, bins=edges, color=BAR_COLOUR, edgecolor="white")
+    ax.set_xlim(-step / 2 - 0.1, max_score + step / 2 + 0.1)
+    ax.set_xlabel(f"score (out of {wording.number(max_score)})")
+    ax.set_ylabel("students")
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    if scores:
+        mean = sum(scores) / len(scores)
+        ax.axvline(mean, color="#333", linestyle="--", linewidth=1)
+        ax.annotate(f"mean {wording.number(mean)}", (mean, 1), xycoords=("data", "axes fraction"),
+                    xytext=(4, -14), textcoords="offset points", fontsize=9)
+    return _data_uri(fig)
+
+
+def _pass_rate_plot(rates: dict[str, tuple[int, int]], hidden: set[str]) -> str:
+    ids = list(rates)
+    fig = _figure(height=max(2.4, 0.32 * len(ids) + 1.0))
+    ax = fig.add_subplot()
+    fractions = [rates[i][0] / rates[i][1] if rates[i][1] else 0.0 for i in ids]
+    labels = [f"{i} (hidden)" if i in hidden else i for i in ids]
+    y = list(range(len(ids)))[::-1]
+    ax.barh(y, fractions, color=[PASS_COLOUR if f >= 0.5 else FAIL_COLOUR for f in fractions])
+    ax.set_yticks(y, labels, fontsize=9)
+    ax.set_xlim(0, 1.12)
+    ax.set_xlabel("students who passed")
+    ax.xaxis.set_major_formatter(lambda x, _pos: f"{x:.0%}")
+    for yi, i, f in zip(y, ids, fractions):
+        ax.text(f + 0.01, yi, f"{rates[i][0]}/{rates[i][1]}", va="center", fontsize=8)
+    return _data_uri(fig)
+
+
+def _diagnosis_plot(counts: Counter, n_students: int, top: int = 12) -> str:
+    items = counts.most_common(top)
+    fig = _figure(height=max(2.4, 0.32 * len(items) + 1.0))
+    ax = fig.add_subplot()
+    y = list(range(len(items)))[::-1]
+    ax.barh(y, [n for _, n in items], color="#d08a0b")
+    ax.set_yticks(y, [k for k, _ in items], fontsize=9)
+    ax.set_xlabel(f"students (of {n_students})")
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    for yi, (_, n) in zip(y, items):
+        ax.text(n, yi, f" {n}", va="center", fontsize=8)
+    ax.set_xlim(0, max([n for _, n in items], default=1) * 1.15 + 0.5)
+    return _data_uri(fig)
+
+
+ERROR_FLOOR = 0.01  # 8-bit levels: a perfect match is drawn here on the log axis
+
+
+def _scatter_plot(points: list[tuple[str, float, float, bool]], label_top: int = 6) -> str:
+    """Render time (x) against mean image error in 8-bit levels (y, log: 0 and 10^9 on one plot)."""
+    fig = _figure()
+    ax = fig.add_subplot()
+
+    def y(p) -> float:
+        return max(p[2] * 255.0, ERROR_FLOOR)
+
+    for passed, colour, name in ((True, PASS_COLOUR, "passed"), (False, FAIL_COLOUR, "failed")):
+        sel = [p for p in points if p[3] == passed]
+        if sel:
+            ax.scatter([p[1] for p in sel], [y(p) for p in sel], s=26, alpha=0.8, color=colour, label=name,
+                       edgecolors="white", linewidths=0.5)
+    worst = [p for p in sorted(points, key=lambda p: (-p[2], -p[1])) if p[2] > 0][:label_top]
+    slowest = sorted(points, key=lambda p: -p[1])[:2]
+    for p in {p[0]: p for p in worst + slowest}.values():
+        ax.annotate(p[0], (p[1], y(p)), xytext=(4, 3), textcoords="offset points", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("shader render time, all checks (s)")
+    ax.set_ylabel("mean image error (8-bit levels)")
+    ax.set_xlim(left=0)
+    top = max([y(p) for p in points], default=1.0)
+    ax.set_ylim(ERROR_FLOOR / 2, max(top * 3, 10.0))
+    ax.axhline(0.5, color="#999", linewidth=0.8, linestyle=":")
+    ax.annotate("default tolerance 0.5/255", (1, 0.5), xycoords=("axes fraction", "data"), xytext=(-4, 3),
+                textcoords="offset points", fontsize=7, ha="right", color="#777")
+    if points:
+        ax.legend(fontsize=8, loc="upper left")
+    return _data_uri(fig)
+
+
+# -- the page ---------------------------------------------------------------------
+
+
+def _verdicts_html(result: SubmissionResult) -> str:
+    return "".join(f'<span class="verdict" title="{e(v.message)}">{e(v.id)}</span>'
+                   for v in result.errors)
+
+
+def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optional[str]) -> str:
+    body = []
+    for student, r in rows:
+        name = e(student)
+        if feedback is not None:
+            name = f'<a href="{e(feedback)}/{e(student)}.html">{name}</a>'
+        diagnoses = sorted({c.diagnoses[0].id for c in r.checks if not c.passed and c.diagnoses})
+        n_pass = sum(c.passed for c in r.checks)
+        badge = '<span class="badge pass">PASS</span>' if r.passed else '<span class="badge fail">FAIL</span>'
+        err, t = image_error(r), render_time(r)
+        body.append(
+            f"<tr><td>{name}</td><td>{badge}</td>"
+            f'<td class="num">{e(wording.points(r.score, r.max_score))}</td>'
+            f'<td class="num">{n_pass}/{len(r.checks)}</td>'
+            f"<td>{_verdicts_html(r)}</td><td>{e(', '.join(diagnoses))}</td>"
+            f'<td class="num">{"" if err is None else e(wording.level(err))}</td>'
+            f'<td class="num">{"" if t is None else e(wording.seconds(t))}</td></tr>'
+        )
+    return ('<section><h2>Students</h2><div class="scroll"><table><thead><tr><th>Student</th><th>Status</th>'
+            '<th class="num">Score</th><th class="num">Checks</th><th>Verdicts</th><th>Diagnoses</th>'
+            '<th class="num">Mean error</th><th class="num">Render time</th></tr></thead>'
+            f'<tbody>{"".join(body)}</tbody></table></div></section>')
+
+
+def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: str = "",
+                        check_ids: Optional[Sequence[str]] = None, title: Optional[str] = None,
+                        feedback: Optional[str] = "feedback") -> str:
+    """The page as one string.
+
+    ``rows``: (student, result) of every student (the latest attempt each);
+    ``check_ids``: the columns of the pass-rate plot, in order (default: as
+    the results list them); ``feedback``: the folder, relative to the page,
+    holding ``<student>.html`` to link to (None: no links).
+    """
+    rows = sorted(rows, key=lambda r: r[0])
+    results = [r for _, r in rows]
+    lab = lab or (results[0].lab if results else "")
+    title = title or f"Class report: {lab}"
+    if check_ids is None:
+        check_ids = list(dict.fromkeys(c.id for r in results for c in r.checks))
+    hidden = {c.id for r in results for c in r.checks if c.hidden}
+    n = len(results)
+    scores = [_finite(r.score) or 0.0 for r in results]
+    max_score = max((r.max_score for r in results), default=0.0)
+    verdicts = verdict_counts(results)
+    diagnoses = diagnosis_counts(results)
+
+    stats = [("students", str(n)), ("passed every check", str(sum(r.passed for r in results)))]
+    if scores:
+        ordered = sorted(scores)
+        median = ordered[n // 2] if n % 2 else (ordered[n // 2 - 1] + ordered[n // 2]) / 2
+        stats += [("mean score", f"{wording.number(sum(scores) / n)}/{wording.number(max_score)}"),
+                  ("median score", wording.number(median))]
+    stats += [(k, str(v)) for k, v in verdicts.most_common()]
+    parts = [
+        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{e(title)}</title><style>{CSS}</style></head><body><main>",
+        f'<header><h1>{e(title)}</h1><div class="stats">'
+        + "".join(f"<span><b>{e(v)}</b>{e(k)}</span>" for k, v in stats) + "</div></header>",
+    ]
+    if results:
+        points = []
+        for student, r in rows:
+            err, t = image_error(r), render_time(r)
+            if err is not None and t is not None:
+                points.append((student, t, err, r.passed))
+        plots = [
+            ("Score distribution", _score_plot(results), ""),
+            ("Pass rate per check", _pass_rate_plot(check_pass_rates(results, check_ids), hidden), ""),
+        ]
+        if diagnoses:
+            plots.append(("Most frequent diagnoses", _diagnosis_plot(diagnoses, n),
+                          "Students whose failed checks look like each known mistake (the closest match per check)."))
+        left_out = n - len(points)
+        plots.append(("Image error against render time", _scatter_plot(points),
+                      "Per student: mean over the checks of the mean error (log scale; a perfect match is drawn "
+                      f"at {ERROR_FLOOR}), against the time the shader took to render every check."
+                      + (f" {left_out} student(s) without pictures (not compiled, rejected, timed out) are not shown."
+                         if left_out else "")))
+        parts.append('<div class="plots">')
+        for name, uri, note in plots:
+            parts.append(f'<section><h2>{e(name)}</h2><img src="{uri}" alt="{e(name)}">'
+                         + (f'<p class="note">{e(note)}</p>' if note else "") + "</section>")
+        parts.append("</div>")
+        parts.append(_student_table(rows, feedback))
+    else:
+        parts.append('<section><p class="note">No results yet.</p></section>')
+    versions = sorted({r.grader_version for r in results if r.grader_version})
+    renderers = sorted({r.renderer for r in results if r.renderer})
+    foot = "Made by glgrade" + (f" {', '.join(versions)}" if versions else "")
+    if renderers:
+        foot += f"; renderer: {'; '.join(renderers)}"
+    parts.append(f"<footer>{e(foot)}.</footer></main></body></html>")
+    return "\n".join(parts)
+
+
+def write_class_report(rows: Iterable[tuple[str, SubmissionResult]], path: str | Path, **options) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(render_class_report(rows, **options), encoding="utf-8")
+    return path

@@ -1,0 +1,146 @@
+"""``glgrade gradescope`` / ``prairielearn`` / ``check --junit`` in real processes, against the platforms' fields."""
+from __future__ import annotations
+
+import base64
+import json
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from .classgen import LAB, faulty_files, huge_zip, reference_files, syntax_error_files, write_folder, write_zip
+from .conftest import run_glgrade
+
+pytestmark = pytest.mark.slow
+FULL = 15.0
+GRADESCOPE_STATUS = {"passed", "failed"}
+GRADESCOPE_VISIBILITY = {"hidden", "after_due_date", "after_published", "visible"}
+
+
+def _validate_gradescope(d: dict) -> None:
+    """The fields of Gradescope's results.json specification, with their types."""
+    assert isinstance(d["score"], (int, float)) and isinstance(d["execution_time"], (int, float))
+    assert isinstance(d.get("output", ""), str) and isinstance(d.get("extra_data", {}), dict)
+    assert isinstance(d["tests"], list) and d["tests"]
+    for t in d["tests"]:
+        assert isinstance(t["name"], str) and t["name"]
+        assert isinstance(t["score"], (int, float)) and isinstance(t["max_score"], (int, float))
+        assert 0 <= t["score"] <= t["max_score"] or t["max_score"] == 0
+        assert t["status"] in GRADESCOPE_STATUS and isinstance(t["output"], str)
+        assert t["visibility"] in GRADESCOPE_VISIBILITY
+    assert d["score"] == pytest.approx(sum(t["score"] for t in d["tests"]))
+
+
+def _gradescope(tmp_path, files=None, *, lab=LAB, submission=None, extra=()):
+    if submission is None:
+        submission = write_folder(tmp_path / "submission", files)
+    results = tmp_path / "results" / "results.json"
+    proc = run_glgrade("gradescope", lab, "--submission", submission, "--results", results, "--timeout", "60",
+                       *extra, check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return json.loads(results.read_text())
+
+
+def test_gradescope_correct_submission(tmp_path):
+    d = _gradescope(tmp_path, reference_files(), extra=("--seed", "5"))
+    _validate_gradescope(d)
+    assert d["score"] == FULL and all(t["status"] == "passed" for t in d["tests"])
+    hidden = [t for t in d["tests"] if "hidden-sum" in t["name"]]
+    assert len(hidden) == 1 and hidden[0]["visibility"] == "after_due_date"
+    assert d["extra_data"]["seed"] == 5 and d["extra_data"]["renderer"].startswith("llvmpipe")
+    assert d["extra_data"]["lab"] == LAB
+
+
+def test_gradescope_faulty_submission_says_why(tmp_path):
+    d = _gradescope(tmp_path, faulty_files())
+    _validate_gradescope(d)
+    assert 0 < d["score"] < FULL
+    failed = [t for t in d["tests"] if t["status"] == "failed"]
+    assert failed and any("diffuse-not-clamped" in t["output"] for t in failed)
+    assert isinstance(d["extra_data"]["seed"], int)  # a random seed, recorded
+
+
+def test_gradescope_grader_crash_is_a_visible_failed_test(tmp_path):
+    d = _gradescope(tmp_path, reference_files(), lab="no-such-lab")
+    assert d["score"] == 0 and d["tests"]
+    (test,) = d["tests"]
+    assert test["name"] == "grader failed" and test["status"] == "failed" and test["visibility"] == "visible"
+    assert "no-such-lab" in test["output"]
+
+
+def test_gradescope_missing_submission_folder_is_a_grader_failure(tmp_path):
+    d = _gradescope(tmp_path, lab=LAB, submission=tmp_path / "nowhere")
+    assert d["tests"][0]["name"] == "grader failed" and d["max_score"] == FULL
+
+
+def test_gradescope_bad_archive_is_the_students_zero(tmp_path):
+    sub = tmp_path / "submission"
+    sub.mkdir()
+    huge_zip(sub / "upload.zip", mb=8)
+    d = _gradescope(tmp_path, submission=sub)
+    _validate_gradescope(d)
+    assert d["score"] == 0 and any("bad-archive" in t["name"] for t in d["tests"])
+
+
+def _prairielearn(tmp_path, files):
+    student = write_folder(tmp_path / "student", files)
+    results = tmp_path / "results" / "results.json"
+    proc = run_glgrade("prairielearn", LAB, "--student", student, "--results", results, "--timeout", "60", check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert results.stat().st_size < 1_000_000
+    return json.loads(results.read_text())
+
+
+def test_prairielearn_faulty_submission(tmp_path):
+    d = _prairielearn(tmp_path, faulty_files())
+    assert d["gradable"] is True and 0 < d["score"] < 1
+    assert isinstance(d["message"], str) and d["message"]
+    assert sum(t["points"] for t in d["tests"]) / sum(t["max_points"] for t in d["tests"]) == pytest.approx(d["score"])
+    for t in d["tests"]:
+        assert isinstance(t["name"], str) and 0 <= t["points"] <= t["max_points"]
+    hidden = [t for t in d["tests"] if t["name"] == "hidden check"]
+    assert len(hidden) == 1 and "diffuse" not in hidden[0]["output"]
+    assert d["images"], "failed checks come with their pictures"
+    for image in d["images"]:
+        assert image["label"] and image["url"].startswith("data:image/png;base64,")
+        assert base64.b64decode(image["url"].split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_prairielearn_compile_error_is_not_gradable(tmp_path):
+    d = _prairielearn(tmp_path, syntax_error_files())
+    assert d["gradable"] is False and d["score"] == 0
+    assert d["format_errors"] and any("phong.frag" in e for e in d["format_errors"])
+
+
+def test_prairielearn_correct_submission_in_a_nested_zip(tmp_path):
+    student = tmp_path / "student"
+    student.mkdir()
+    write_zip(student / "lab.zip", [(f"lab/{n}", t) for n, t in reference_files().items()])
+    results = tmp_path / "results.json"
+    run_glgrade("prairielearn", LAB, "--student", student, "--results", results)
+    d = json.loads(results.read_text())
+    assert d["gradable"] is True and d["score"] == 1.0 and d["images"] == []
+
+
+def test_check_junit_parses(tmp_path):
+    junit = tmp_path / "report.xml"
+    proc = run_glgrade("check", LAB, write_folder(tmp_path / "carol", faulty_files()), "--junit", junit)
+    assert proc.returncode == 1
+    root = ET.parse(junit).getroot()
+    assert root.tag == "testsuites"
+    (suite,) = root.findall("testsuite")
+    cases = suite.findall("testcase")
+    assert len(cases) == int(suite.get("tests")) >= 8
+    failures = [c for c in cases if c.find("failure") is not None]
+    assert len(failures) == int(suite.get("failures")) > 0
+    assert any(c.find("failure").get("type") == "diffuse-not-clamped" for c in failures)
+    assert all(c.get("classname") == LAB for c in cases)
+
+
+def test_check_junit_for_a_compile_error(tmp_path):
+    junit = tmp_path / "report.xml"
+    run_glgrade("check", LAB, write_folder(tmp_path / "dave", syntax_error_files()), "--junit", junit)
+    suite = ET.parse(junit).getroot().find("testsuite")
+    errors = [c for c in suite.findall("testcase") if c.find("error") is not None]
+    assert [c.get("name") for c in errors] == ["compile"]
+    assert errors[0].find("error").get("type") == "compile-error"
+

@@ -1,0 +1,122 @@
+"""The batch database: schema, attempts, latest rows, and all-or-nothing writes (SIGKILL included)."""
+from __future__ import annotations
+
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+from grader.model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
+from grader.pipeline.store import Store
+
+
+def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | None = None) -> SubmissionResult:
+    checks = []
+    for i in range(n_checks):
+        passed = i < score
+        checks.append(CheckResult(
+            id=f"c{i}", title=f"check {i}", passed=passed, score=1.0 if passed else 0.0, max_score=1.0,
+            message="ok" if passed else "too dark", metrics={"mean_error": 0.01 * i, "render_s": 0.1, "severity": float("inf")},
+            diagnoses=[] if passed else [Diagnosis("diffuse-not-clamped", "dot without max", 0.001, 0.05)],
+            hidden=i == n_checks - 1, images={"student": image} if image else {}))
+    return SubmissionResult(lab="lab", passed=not errors and score >= n_checks, score=float(sum(c.score for c in checks)),
+                            max_score=float(n_checks), checks=checks, errors=list(errors), time_s=1.5,
+                            renderer="llvmpipe", grader_version="0.1.0", seed=7, files={"a.frag": "00"})
+
+
+def _record(store, student="alice", result=None, sha="h1"):
+    return store.record(student=student, lab="lab", files_sha256=sha, result=result or _result(), include_hidden=True,
+                        started_at="2026-01-01T00:00:00+00:00")
+
+
+def test_schema_pragmas_and_round_trip(tmp_path):
+    with Store(tmp_path / "results.sqlite") as store:
+        assert store.query("PRAGMA journal_mode")[0][0] == "wal"
+        assert store.query("PRAGMA foreign_keys")[0][0] == 1
+        tables = {r[0] for r in store.query("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        assert {"meta", "submissions", "checks", "verdicts"} <= tables
+        row = _record(store, result=_result(1, errors=[Verdict("compile-error", "syntax", "fragment", "a.frag", 3)]))
+        assert (row.attempt, row.status, row.score, row.max_score, row.passed, row.seed) == (1, "done", 1.0, 3.0, False, 7)
+        back = row.result
+        assert [c.id for c in back.checks] == ["c0", "c1", "c2"]
+        assert back.checks[1].diagnoses[0].id == "diffuse-not-clamped" and back.checks[2].hidden
+        assert back.checks[0].metrics["severity"] == "inf"  # strict JSON, as json_report writes it
+        assert back.errors == [Verdict("compile-error", "syntax", "fragment", "a.frag", 3)]
+        checks = store.query("SELECT check_id, passed, score, diagnoses, hidden FROM checks WHERE submission_id = ? "
+                             "ORDER BY position", (row.id,))
+        assert checks == [("c0", 1, 1.0, "", 0), ("c1", 0, 0.0, "diffuse-not-clamped", 0),
+                          ("c2", 0, 0.0, "diffuse-not-clamped", 1)]
+        assert store.query("SELECT id, file, line, stage FROM verdicts") == [("compile-error", "a.frag", 3, "fragment")]
+
+
+def test_attempts_latest_and_status(tmp_path):
+    with Store(tmp_path / "results.sqlite") as store:
+        _record(store, "alice")
+        _record(store, "bob")
+        again = _record(store, "alice", _result(0, errors=[Verdict("grader-failed", "KeyError: 'x'")]), sha="h2")
+        assert again.attempt == 2 and again.status == "failed"
+        assert [r.attempt for r in store.attempts("lab", "alice")] == [1, 2]
+        assert store.latest("lab", "alice").files_sha256 == "h2"
+        assert [(r.student, r.attempt) for r in store.latest_all("lab")] == [("alice", 2), ("bob", 1)]
+        assert store.check_ids("lab") == ["c0", "c1", "c2"]
+        assert store.verdict_counts("lab") == {"grader-failed": 1}
+        assert store.labs() == ["lab"]
+        assert store.latest("lab", "carol") is None
+
+
+def test_image_paths_are_stored_relative_to_the_folder(tmp_path):
+    image = tmp_path / "artifacts" / "alice" / "c1.student.png"
+    with Store(tmp_path / "results.sqlite") as store:
+        row = _record(store, result=_result(image=str(image)))
+        assert "artifacts/alice/c1.student.png" in row.result_json and str(tmp_path) not in row.result_json
+        assert row.result.checks[0].images["student"] == str(image)
+
+
+def test_a_failed_write_leaves_nothing(tmp_path):
+    with Store(tmp_path / "results.sqlite") as store:
+        bad = _result()
+        bad.checks.append(bad.checks[0])  # duplicate check id: the checks insert fails mid-transaction
+        with pytest.raises(sqlite3.IntegrityError):
+            _record(store, result=bad)
+        assert store.query("SELECT COUNT(*) FROM submissions")[0][0] == 0
+        assert store.query("SELECT COUNT(*) FROM checks")[0][0] == 0
+        with pytest.raises(sqlite3.IntegrityError):
+            store.conn.execute("INSERT INTO checks(submission_id, position, check_id, passed, score, max_score) "
+                               "VALUES (999, 0, 'x', 0, 0, 1)")
+
+
+WRITER = textwrap.dedent("""
+    import sys
+    sys.path.insert(0, sys.argv[2])
+    from test_store import _result
+    from grader.pipeline.store import Store
+    store = Store(sys.argv[1])
+    print("ready", flush=True)
+    i = 0
+    while True:
+        store.record(student=f"s{i:05}", lab="lab", files_sha256="h", result=_result(n_checks=40),
+                     include_hidden=True, started_at="2026-01-01T00:00:00+00:00")
+        i += 1
+""")
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.7])
+def test_sigkill_mid_write_leaves_whole_submissions_only(tmp_path, delay):
+    db = tmp_path / "results.sqlite"
+    here = str(__import__("pathlib").Path(__file__).parent)
+    proc = subprocess.Popen([sys.executable, "-c", WRITER, str(db), here], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "ready"
+    time.sleep(delay)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    with Store(db) as store:
+        assert store.query("PRAGMA integrity_check")[0][0] == "ok"
+        counts = store.query("SELECT s.id, COUNT(c.check_id) FROM submissions s LEFT JOIN checks c "
+                             "ON c.submission_id = s.id GROUP BY s.id")
+        assert counts, "the writer should have finished a few submissions"
+        assert {n for _, n in counts} == {40}
+        assert store.query("SELECT COUNT(*) FROM checks WHERE submission_id NOT IN (SELECT id FROM submissions)")[0][0] == 0

@@ -1,0 +1,245 @@
+"""Intake of submissions: nothing escapes the student's folder, caps hold, names are made safe."""
+from __future__ import annotations
+
+import os
+import time
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from grader.pipeline.unpack import (BAD_ARCHIVE, Limits, discover, intake, lab_files_hash, safe_component,
+                                    student_id, unpack_all)
+
+from .classgen import huge_zip, reference_files, symlink_entry, write_folder, write_zip
+
+FILES = ("phong.vert", "phong.frag")
+
+
+def _no_symlinks(folder: Path) -> None:
+    for dirpath, dirnames, filenames in os.walk(folder):
+        for name in dirnames + filenames:
+            assert not os.path.islink(os.path.join(dirpath, name)), os.path.join(dirpath, name)
+
+
+def _files(folder: Path) -> list[str]:
+    return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
+
+
+@pytest.mark.parametrize("name", [
+    "../evil.txt", "a/../../evil.txt", "..\\evil.txt", "/tmp/evil.txt", "\\\\server\\share\\evil.txt",
+    "C:/Windows/evil.txt", "C:\\Windows\\evil.txt", "c:evil.txt",
+])
+def test_traversal_and_absolute_entries_reject_the_archive(tmp_path, name):
+    archive = write_zip(tmp_path / "in" / "mallory.zip", [*reference_files().items(), (name, "escaped")])
+    dest = tmp_path / "work" / "mallory"
+    it = intake("mallory", archive, dest, FILES)
+    assert not it.ok and it.folder is None
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and "mallory.zip" in verdict.message
+    assert list(dest.iterdir()) == [], "a rejected archive leaves nothing behind"
+    assert not any(p.name == "evil.txt" for p in tmp_path.rglob("*"))
+    assert not Path("/tmp/evil.txt").exists()
+
+
+def test_symlink_entries_in_a_zip_are_skipped_not_created(tmp_path):
+    archive = write_zip(tmp_path / "linky.zip", [*reference_files().items(), symlink_entry("passwd"),
+                                                  symlink_entry("sub/phong.frag", "../../../etc/passwd")])
+    it = intake("linky", archive, tmp_path / "work", FILES)
+    assert it.ok and it.folder == tmp_path / "work"
+    assert _files(it.folder) == ["phong.frag", "phong.vert"]
+    _no_symlinks(tmp_path / "work")
+    assert sum("symlink" in n for n in it.notes) == 2
+
+
+def test_symlinks_in_a_student_folder_are_not_followed(tmp_path):
+    secret = tmp_path / "secret"
+    secret.mkdir()
+    (secret / "phong.frag").write_text("the teacher's solution")
+    student = write_folder(tmp_path / "sub" / "eve", {"phong.vert": reference_files()["phong.vert"]})
+    (student / "phong.frag").symlink_to(secret / "phong.frag")
+    (student / "everything").symlink_to(secret, target_is_directory=True)
+    it = intake("eve", student, tmp_path / "work" / "eve", FILES)
+    assert _files(tmp_path / "work" / "eve") == ["phong.vert"]
+    _no_symlinks(tmp_path / "work")
+    assert len([n for n in it.notes if "symlink" in n]) == 2
+    assert it.files_sha256 == lab_files_hash(it.folder, FILES)  # the missing file is part of the hash
+
+
+def test_a_symlinked_submission_is_rejected(tmp_path):
+    real = write_folder(tmp_path / "elsewhere", reference_files())
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    (subs / "sneaky").symlink_to(real, target_is_directory=True)
+    (it,) = unpack_all(subs, tmp_path / "work", FILES)
+    assert it.student == "sneaky" and [v.id for v in it.verdicts] == [BAD_ARCHIVE]
+
+
+def test_fifo_in_a_student_folder_is_skipped(tmp_path):
+    student = write_folder(tmp_path / "f", reference_files())
+    os.mkfifo(student / "pipe")
+    it = intake("f", student, tmp_path / "work", FILES)
+    assert it.ok and _files(it.folder) == ["phong.frag", "phong.vert"]
+    assert any("not a regular file" in n for n in it.notes)
+
+
+def test_zip_whose_only_entry_is_a_folder(tmp_path):
+    archive = write_zip(tmp_path / "nested.zip", [(f"My Lab 3/{n}", t) for n, t in reference_files().items()])
+    it = intake("nested", archive, tmp_path / "work", FILES)
+    assert it.ok and it.folder == tmp_path / "work" / "My_Lab_3"
+    assert (it.folder / "phong.frag").read_text() == reference_files()["phong.frag"]
+
+
+@pytest.mark.parametrize("outer", ["folder", "zip"])
+def test_one_zip_inside_a_folder_or_a_zip_is_unpacked(tmp_path, outer):
+    inner = write_zip(tmp_path / "inner" / "submission.zip", list(reference_files().items()))
+    if outer == "folder":
+        source = tmp_path / "subs" / "parcel"
+        source.mkdir(parents=True)
+        (source / "submission.zip").write_bytes(inner.read_bytes())
+    else:
+        source = write_zip(tmp_path / "subs" / "parcel.zip", [("parcel/submission.zip", inner.read_bytes())])
+    it = intake("parcel", source, tmp_path / "work", FILES)
+    assert it.ok, it.verdicts
+    assert (it.folder / "phong.vert").is_file() and (it.folder / "phong.frag").is_file()
+    assert any("unpacked the zip" in n for n in it.notes)
+
+
+def test_only_one_level_of_nesting(tmp_path):
+    inner = write_zip(tmp_path / "a.zip", list(reference_files().items()))
+    middle = write_zip(tmp_path / "b.zip", [("a.zip", inner.read_bytes())])
+    outer = write_zip(tmp_path / "c.zip", [("b.zip", middle.read_bytes())])
+    it = intake("c", outer, tmp_path / "work", FILES)
+    assert it.ok and not (it.folder / "phong.frag").exists()  # graded as missing files, not unpacked forever
+
+
+def test_huge_file_is_rejected_without_writing_it(tmp_path):
+    archive = huge_zip(tmp_path / "hugo.zip", mb=50)
+    assert archive.stat().st_size < 1024 * 1024
+    t0 = time.monotonic()
+    it = intake("hugo", archive, tmp_path / "work", FILES)
+    assert time.monotonic() - t0 < 5
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE]
+    assert "zeros.bin" in it.verdicts[0].message and "MB" in it.verdicts[0].message
+    assert sum(p.stat().st_size for p in (tmp_path / "work").rglob("*") if p.is_file()) == 0
+
+
+def test_header_that_lies_about_the_size_is_caught(tmp_path):
+    import struct
+
+    archive = tmp_path / "liar.zip"
+    with zipfile.ZipFile(archive, "w", zipfile.ZIP_DEFLATED) as zf:
+        for name, text in reference_files().items():
+            zf.writestr(name, text)
+        zf.writestr("zeros.bin", bytes(3 * 1024**2))
+    data = bytearray(archive.read_bytes())
+    with zipfile.ZipFile(archive) as zf:
+        info = zf.getinfo("zeros.bin")
+    local = info.header_offset
+    central = data.index(b"PK\x01\x02")
+    while data[central + 46:central + 46 + 9] != b"zeros.bin":
+        central = data.index(b"PK\x01\x02", central + 4)
+    struct.pack_into("<I", data, local + 22, 1000)  # "1000 bytes uncompressed"
+    struct.pack_into("<I", data, central + 24, 1000)
+    archive.write_bytes(bytes(data))
+    with zipfile.ZipFile(archive) as zf:
+        assert zf.getinfo("zeros.bin").file_size == 1000
+    it = intake("liar", archive, tmp_path / "work", FILES, Limits(max_file_bytes=2 * 1024**2))
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE], it.notes
+    assert sum(p.stat().st_size for p in (tmp_path / "work").rglob("*") if p.is_file()) == 0
+
+
+def test_caps_on_total_size_and_file_count(tmp_path):
+    many = write_zip(tmp_path / "many.zip", [(f"f{i:03}.txt", "x") for i in range(201)])
+    assert "more than 200 files" in intake("many", many, tmp_path / "w1", FILES).verdicts[0].message
+    big = write_zip(tmp_path / "big.zip", [(f"f{i}.bin", bytes(1024**2 + 7)) for i in range(6)])
+    assert "5 MB" in intake("big", big, tmp_path / "w2", FILES).verdicts[0].message
+    folder = write_folder(tmp_path / "bigdir", {f"f{i}.bin": bytes(1024**2) for i in range(6)})
+    assert "5 MB" in intake("bigdir", folder, tmp_path / "w3", FILES).verdicts[0].message
+
+
+def test_not_a_zip_is_a_verdict(tmp_path):
+    bad = tmp_path / "broken.zip"
+    bad.write_bytes(b"PK\x03\x04 this is not really a zip")
+    it = intake("broken", bad, tmp_path / "work", FILES)
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE] and "not a readable zip" in it.verdicts[0].message
+
+
+def _rename_entry(archive: Path, placeholder: bytes, raw: bytes) -> None:
+    """Put raw (non-UTF-8) name bytes in the zip, flag 0x800 unset, as old Windows tools write them."""
+    assert len(placeholder) == len(raw)
+    data = archive.read_bytes()
+    assert data.count(placeholder) == 2  # local header and central directory
+    archive.write_bytes(data.replace(placeholder, raw))
+
+
+def test_cp437_and_unflagged_utf8_names_are_decoded_and_sanitised(tmp_path):
+    archive = write_zip(tmp_path / "names.zip", [*reference_files().items(), ("cafX.txt", "cp437"),
+                                                  ("naXXve.txt", "utf-8 without the flag")])
+    _rename_entry(archive, b"cafX.txt", b"caf\x82.txt")  # cp437 0x82 = é
+    _rename_entry(archive, b"naXXve.txt", "naïve.txt".encode("utf-8"))
+    with zipfile.ZipFile(archive) as zf:
+        assert not any(i.flag_bits & 0x800 for i in zf.infolist())
+    it = intake("names", archive, tmp_path / "work", FILES)
+    assert it.ok
+    assert _files(it.folder) == ["cafe.txt", "naive.txt", "phong.frag", "phong.vert"]
+
+
+def test_non_utf8_names_on_disk(tmp_path):
+    subs = tmp_path / "subs"
+    student = write_folder(subs / os.fsdecode(b"J\xf6rg M\xfcller"), reference_files())
+    (student / os.fsdecode(b"caf\xe9 notes.txt")).write_text("latin-1 name")
+    (it,) = unpack_all(subs, tmp_path / "work", FILES)
+    assert it.student == "Jorg_Muller" and it.ok
+    assert _files(it.folder) == ["cafe_notes.txt", "phong.frag", "phong.vert"]
+
+
+@pytest.mark.parametrize("raw, expected", [
+    ("alice", "alice"), ("José García.zip", "Jose_Garcia"), ("-rf", "_rf"), ("a/b", "a_b"),
+    ("smith, john (12345)", "smith_john_12345"),
+])
+def test_student_ids(raw, expected):
+    assert student_id(raw) == expected
+
+
+def test_student_ids_without_latin_letters_stay_distinct():
+    ids = {student_id(name) for name in ("日本語", "中文", "..", "___")}
+    assert len(ids) == 4 and all(i.startswith("student-") for i in ids)
+
+
+@pytest.mark.parametrize("raw", ["..", ".", "", "\u0301.\u0301.", "/"])
+def test_safe_component_is_never_a_path_step(raw):
+    assert safe_component(raw) not in ("", ".", "..") and "/" not in safe_component(raw)
+
+
+def test_discover_sorts_skips_junk_and_keeps_ids_unique(tmp_path):
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    write_zip(subs / "alice.zip", list(reference_files().items()))
+    write_folder(subs / "__MACOSX", {"x": "y"})
+    (subs / ".DS_Store").write_text("junk")
+    (subs / "grades.xlsx").write_text("not a submission")
+    assert [(sid, p.name) for sid, p in discover(subs)] == [("alice", "alice"), ("alice-2", "alice.zip")]
+
+
+def test_hash_follows_the_lab_files_only(tmp_path):
+    folder = write_folder(tmp_path / "s", {**reference_files(), "README.md": "v1"})
+    before = intake("s", folder, tmp_path / "w", FILES).files_sha256
+    (folder / "README.md").write_text("v2")
+    assert intake("s", folder, tmp_path / "w", FILES).files_sha256 == before
+    (folder / "phong.frag").write_text("// changed")
+    assert intake("s", folder, tmp_path / "w", FILES).files_sha256 != before
+
+
+def test_intake_empties_the_destination_first(tmp_path):
+    dest = tmp_path / "work"
+    write_folder(dest, {"stale.frag": "from last time"})
+    it = intake("s", write_folder(tmp_path / "s", reference_files()), dest, FILES)
+    assert _files(it.folder) == ["phong.frag", "phong.vert"]
+
+
+def test_the_output_folder_inside_submissions_is_not_a_student(tmp_path):
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    (subs / "graded").mkdir()
+    assert [sid for sid, _ in discover(subs, skip=[subs / "graded"])] == ["alice"]
