@@ -19,7 +19,7 @@ jobs:
     runs-on: ubuntu-24.04
     timeout-minutes: 15
     env:
-      LAB: phong         # the lab id (glgrade labs lists them)
+      LAB: lighting-terms   # the lab id (glgrade labs lists them)
     steps:
       - uses: actions/checkout@v4
 

@@ -6,7 +6,7 @@
 glgrade:
   image: python:3.12-slim-bookworm
   variables:
-    LAB: phong                 # the lab id (glgrade labs lists them)
+    LAB: lighting-terms        # the lab id (glgrade labs lists them)
     PIP_DISABLE_PIP_VERSION_CHECK: "1"
   before_script:
     # Mesa: software OpenGL (llvmpipe) through EGL, no display needed; git for pip's git+ URL

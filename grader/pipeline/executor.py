@@ -45,24 +45,17 @@ grading tasks, and ``retries=0``: a timeout is a verdict, not a failure.
 """
 from __future__ import annotations
 
-import ctypes
-import os
 import queue
-import signal
-import subprocess
-import sys
-import tempfile
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Optional, Protocol
 
-from ..model.errors import GLUnavailableError, GraderError, SubmissionError
+from ..model.errors import GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult, Verdict
-from .sandbox import (DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, STARTUP_TIMEOUT_S, JobOutcome, WorkerProcess,
-                      _limit_memory, make_job, outcome_to_result)
+from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job, outcome_to_result
 
 OnDone = Callable[["Job", SubmissionResult], None]
 
@@ -99,57 +92,6 @@ class Executor(Protocol):
 # -- the local backend -----------------------------------------------------------
 
 
-def _die_with_parent(parent_pid: int):
-    """preexec: the sandbox's limits, then SIGKILL when the thread that started us ends (Linux)."""
-    limits = _limit_memory
-
-    def apply(mb: int) -> None:
-        limits(mb)()
-        if sys.platform.startswith("linux"):
-            try:
-                libc = ctypes.CDLL(None, use_errno=True)
-                libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
-            except (OSError, AttributeError):
-                pass
-            if os.getppid() != parent_pid:  # the parent died before prctl
-                os._exit(1)
-
-    return apply
-
-
-class _WarmWorker(WorkerProcess):
-    """A WorkerProcess that does not outlive its parent, with its own environment."""
-
-    def start(self) -> str:
-        if self._stderr is not None:
-            self._stderr.close()
-        self._stderr = tempfile.TemporaryFile()
-        env = dict(os.environ if self.env is None else self.env)
-        env.setdefault("PYTHONUNBUFFERED", "1")
-        preexec = _die_with_parent(os.getpid())
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "grader.pipeline.worker"],
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
-            preexec_fn=lambda: preexec(self.memory_mb), env=env,
-        )
-        self._buf = b""
-        msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
-        if msg is None or msg.get("type") != "ready":
-            detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
-            self.kill()
-            if msg and msg.get("type") == "fatal":
-                raise GLUnavailableError(detail)
-            raise GraderError(f"the grading worker did not start: {detail}")
-        self.renderer = msg["renderer"]
-        return self.renderer
-
-    def close(self) -> None:
-        super().close()
-        if self._stderr is not None:
-            self._stderr.close()
-            self._stderr = None
-
-
 class LocalProcessExecutor:
     """N warm worker processes on this machine (see the module docstring)."""
 
@@ -164,7 +106,7 @@ class LocalProcessExecutor:
         self.renderer = ""
         self.restarts = 0
 
-    def _run_one(self, worker: _WarmWorker, job: Job) -> SubmissionResult:
+    def _run_one(self, worker: WorkerProcess, job: Job) -> SubmissionResult:
         t0 = time.monotonic()
         try:
             if not worker.alive():
@@ -183,7 +125,7 @@ class LocalProcessExecutor:
         result.timings["wall"] = time.monotonic() - t0
         return result
 
-    def _feed(self, worker: _WarmWorker, todo: queue.Queue, done: queue.Queue, stop: threading.Event) -> None:
+    def _feed(self, worker: WorkerProcess, todo: queue.Queue, done: queue.Queue, stop: threading.Event) -> None:
         try:
             try:
                 self.renderer = worker.start() or self.renderer
@@ -218,7 +160,7 @@ class LocalProcessExecutor:
             todo.put(job)
         done: queue.Queue = queue.Queue()
         stop = threading.Event()
-        workers = [_WarmWorker(memory_mb=self.memory_mb, env=self.env) for _ in range(min(self.jobs, len(jobs)))]
+        workers = [WorkerProcess(memory_mb=self.memory_mb, env=self.env) for _ in range(min(self.jobs, len(jobs)))]
         threads = [threading.Thread(target=self._feed, args=(w, todo, done, stop), name=f"glgrade-worker-{i}",
                                     daemon=True) for i, w in enumerate(workers)]
         for t in threads:

@@ -189,10 +189,12 @@ class GradingSession:
             result.skipped.append(f"{check.id}: reused the render of {student_renders[key][0]} "
                                   f"(same program, scene and uniforms)")
         else:
+            t_draw = time.perf_counter()
             image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
             student_renders[key] = (check.id, image)
+            # The student's own draw and readback, without the warm-up (scene, reference, masks).
+            image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
-        t_render = time.perf_counter() - t0
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
         diagnoses, closest = [], None
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
@@ -201,7 +203,7 @@ class GradingSession:
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
                          check, cmp)
         metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
-        metrics["render_s"] = t_render
+        metrics["render_s"] = student.timings.get("student_s", 0.0)
         metrics["heatmap_max"] = HEATMAP_MAX
         c = CheckResult(
             id=check.id, title=check.title, passed=cmp.passed,

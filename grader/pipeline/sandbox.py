@@ -28,8 +28,13 @@ DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
 
 
-def _limit_memory(mb: int):
+def _child_limits(mb: int, parent_pid: int):
+    """preexec for the worker: its own process group, a memory limit, no core
+    dumps, and (Linux) SIGKILL when the parent dies, so that a killed batch
+    leaves no worker spinning in a student's shader."""
+
     def apply() -> None:
+        import ctypes
         import resource
 
         os.setsid()  # its own process group, so a kill takes any grandchildren too
@@ -37,6 +42,13 @@ def _limit_memory(mb: int):
             limit = mb * 1024 * 1024
             resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        if sys.platform.startswith("linux"):
+            try:
+                ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+            except (OSError, AttributeError):
+                pass
+            if os.getppid() != parent_pid:  # the parent died before prctl took effect
+                os._exit(1)
 
     return apply
 
@@ -62,13 +74,15 @@ class WorkerProcess:
 
     # -- process management --------------------------------------------------
     def start(self) -> str:
+        if self._stderr is not None:  # a restart: the last worker's log is no longer needed
+            self._stderr.close()
         self._stderr = tempfile.TemporaryFile()
         env = dict(os.environ if self.env is None else self.env)
         env.setdefault("PYTHONUNBUFFERED", "1")
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "grader.pipeline.worker"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
-            preexec_fn=_limit_memory(self.memory_mb), env=env,
+            preexec_fn=_child_limits(self.memory_mb, os.getpid()), env=env,
         )
         self._buf = b""
         msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
@@ -107,6 +121,9 @@ class WorkerProcess:
             except (OSError, subprocess.TimeoutExpired):
                 pass
         self.kill()
+        if self._stderr is not None:
+            self._stderr.close()
+            self._stderr = None
 
     def _stderr_tail(self, n: int = 2000) -> str:
         if self._stderr is None:
