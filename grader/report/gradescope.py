@@ -8,20 +8,12 @@ submission never looks like an empty result.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from . import wording
 
-
-def _num(x: Any) -> float:
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return 0.0
-    return x if math.isfinite(x) else 0.0
 
 
 def _check_output(c: CheckResult) -> str:
@@ -37,8 +29,8 @@ def _check_test(c: CheckResult, number: int, hidden_visibility: str) -> dict[str
     return {
         "name": f"{c.title} ({c.id})" if c.title and c.title != c.id else c.id,
         "number": str(number),
-        "score": _num(c.score),
-        "max_score": _num(c.max_score),
+        "score": wording.finite(c.score),
+        "max_score": wording.finite(c.max_score),
         "status": "passed" if c.passed else "failed",
         "output": _check_output(c),
         "visibility": hidden_visibility if c.hidden else "visible",
@@ -63,7 +55,7 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
     compile) go to the first error test, so the total out of is always the lab's.
     """
     hidden_visibility = "after_due_date" if show_hidden_after_due else "hidden"
-    unaccounted = max(_num(result.max_score) - sum(_num(c.max_score) for c in result.checks), 0.0)
+    unaccounted = max(wording.finite(result.max_score) - sum(wording.finite(c.max_score) for c in result.checks), 0.0)
     tests: list[dict[str, Any]] = []
     compile_errors = wording.compile_errors(result)
     if compile_errors:
@@ -80,9 +72,9 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
         output.append("Not checked:")
         output.extend(f"- {s}" for s in result.skipped)
     return {
-        "score": _num(result.score),
-        "max_score": _num(result.max_score),
-        "execution_time": round(_num(result.time_s), 3),
+        "score": wording.finite(result.score),
+        "max_score": wording.finite(result.max_score),
+        "execution_time": round(wording.finite(result.time_s), 3),
         "output": "\n".join(output),
         "extra_data": {
             "lab": result.lab,
@@ -99,13 +91,13 @@ def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
     text = f"The grader failed, not your submission: {message}\nPlease tell your instructor."
     return {
         "score": 0.0,
-        "max_score": _num(max_score),
+        "max_score": wording.finite(max_score),
         "output": text,
         "tests": [
             {
                 "name": "grader failed",
                 "score": 0.0,
-                "max_score": _num(max_score),
+                "max_score": wording.finite(max_score),
                 "status": "failed",
                 "output": text,
                 "visibility": "visible",

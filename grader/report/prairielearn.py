@@ -8,7 +8,6 @@ takes points, nor counts the attempt).  The pictures of failed checks go in
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -23,13 +22,6 @@ IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference"
 NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed")
 
 
-def _num(x: Any) -> float:
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return 0.0
-    return x if math.isfinite(x) else 0.0
-
 
 def _size(d: dict[str, Any]) -> int:
     return len(_dumps(d).encode("utf-8"))
@@ -43,8 +35,8 @@ def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
     if c.hidden and not show_hidden:
         return {
             "name": "hidden check",
-            "points": _num(c.score),
-            "max_points": _num(c.max_score),
+            "points": wording.finite(c.score),
+            "max_points": wording.finite(c.max_score),
             "message": "passed" if c.passed else "failed",
             "output": "The details of hidden checks are not shown.",
         }
@@ -56,8 +48,8 @@ def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
     return {
         "name": c.id,
         "description": c.title,
-        "points": _num(c.score),
-        "max_points": _num(c.max_score),
+        "points": wording.finite(c.score),
+        "max_points": wording.finite(c.max_score),
         "message": "Passed." if c.passed else wording.diagnosis(c),
         "output": "\n".join(output),
     }
@@ -110,8 +102,8 @@ def prairielearn_results(
     """
     blocking = [v for v in result.errors if v.id in NOT_GRADABLE]
     tests = [_test(c, show_hidden) for c in result.checks]
-    max_score = _num(result.max_score)
-    score = _num(result.score) / max_score if max_score > 0 and not blocking else 0.0
+    max_score = wording.finite(result.max_score)
+    score = wording.finite(result.score) / max_score if max_score > 0 and not blocking else 0.0
     d: dict[str, Any] = {
         "gradable": not blocking,
         "score": min(max(score, 0.0), 1.0),

@@ -16,6 +16,15 @@ COMPILE_ERRORS = ("compile-error", "link-error")
 CHECK_VERDICTS = ("geometry-mismatch", "nan-output")
 
 
+def finite(x: Any) -> float:
+    """A number for formats that cannot carry NaN or Inf (points, seconds): 0 instead."""
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return 0.0
+    return x if math.isfinite(x) else 0.0
+
+
 def number(x: Any, digits: int = 2) -> str:
     """A score or count without trailing zeros: 3, 2.5, 0.25; "n/a" for NaN, "inf" for infinity."""
     try:
