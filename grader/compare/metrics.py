@@ -70,24 +70,32 @@ def compare_images(
     coverage_mismatch = float(coverage_diff.sum()) / n_ref
 
     both = ref_cov & student_coverage
+    # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
+    # don't-care, like the set computed from the decision variables.
+    dont_care = masks.dont_care | (ref_cov & ~np.all(np.isfinite(reference_colour), axis=-1))
     finite = np.all(np.isfinite(student_colour), axis=-1)
-    nonfinite = both & ~finite
+    # NaN where GLSL leaves the answer undefined is never held against a student.
+    nonfinite = both & ~finite & ~dont_care
     metrics: dict[str, float] = {
         "covered_pixels": int(ref_cov.sum()),
         "coverage_mismatch": coverage_mismatch,
         "nonfinite_pixels": int(nonfinite.sum()),
+        "nonfinite_dont_care_pixels": int((both & ~finite & dont_care).sum()),
     }
+    if nonfinite.any():
+        y, x = np.argwhere(nonfinite)[0]
+        metrics["nonfinite_at"] = [int(x), int(y)]  # first such pixel, x right, y down from the top
     if coverage_mismatch > tol.coverage_fraction:
         metrics["severity"] = coverage_mismatch / tol.coverage_fraction
         return Comparison(False, "geometry", metrics, coverage_diff=coverage_diff)
 
-    compare = both & ~masks.dont_care
+    compare = both & ~dont_care
     err = np.zeros(ref_cov.shape)
     direct = compare & ~masks.band
     err[direct] = pixel_error(student_colour[direct], reference_colour[direct])
     in_band = compare & masks.band
     if in_band.any():
-        valid_ref = ref_cov & ~masks.dont_care
+        valid_ref = ref_cov & ~dont_care
         err[in_band] = band_error(student_colour, reference_colour, valid_ref, in_band)
     err[nonfinite] = np.inf
     n = max(int(compare.sum()), 1)
@@ -99,7 +107,7 @@ def compare_images(
     bad = compare & (err > tol.pixel)
     metrics.update(
         compared_pixels=int(compare.sum()),
-        dont_care_pixels=int((both & masks.dont_care).sum()),
+        dont_care_pixels=int((both & dont_care).sum()),
         max_error=float(vals.max()) if vals.size else 0.0,
         mean_error=float(vals.mean()) if vals.size else 0.0,
         bad_fraction=float(bad.sum()) / n,

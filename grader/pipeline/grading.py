@@ -29,7 +29,7 @@ from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
-from .scene_state import SceneState
+from .scene_state import SceneState, likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
 OnCheck = Callable[[CheckResult], None]
@@ -200,6 +200,8 @@ class GradingSession:
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
         elif not cmp.passed:
+            if cmp.verdict == "nan-output":
+                cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
                          check, cmp)
         metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
@@ -237,7 +239,9 @@ def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comp
     """One verdict per kind for the whole submission, naming every check and scene it hit."""
     where = f"{check.id} (scene {check.scene}"
     if vid == "nan-output":
-        where += f", {cmp.metrics['nonfinite_pixels']} pixels"
+        m = cmp.metrics
+        where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
+        where += f"; likely cause: {m['nonfinite_cause']}"
     where += ")"
     for v in result.errors:
         if v.id == vid:

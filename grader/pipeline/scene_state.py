@@ -82,3 +82,26 @@ class SceneState:
     def release(self) -> None:
         self.renderer.release()
 
+
+
+def likely_nan_cause(state: SceneState, pixels: np.ndarray) -> str:
+    """A guess, from the scene's geometry at the NaN ``pixels``, of what divided by zero."""
+    probe, lights = state.probe, state.scene.lighting.lights
+    P = probe.position[pixels].astype(np.float64)
+    scale = max(float(np.abs(P).max()), 1e-30)
+    if (np.linalg.norm(probe.normal[pixels], axis=-1) < 1e-3).mean() > 0.5:
+        return "the normal is (nearly) zero there, so normalize() of it is undefined: guard it or normalise per vertex"
+    for i, light in enumerate(lights):
+        pos = np.asarray(light.position, dtype=np.float64)
+        if pos[3] == 0.0:
+            continue
+        d = np.linalg.norm(pos[:3] / pos[3] - P, axis=-1)
+        if d.min() < 1e-3 * scale:
+            return (f"light {i} sits on the surface (distance 0), so normalize(L - P) and the "
+                    "attenuation 1/d divide by zero")
+        if light.constant_attenuation == light.linear_attenuation == light.quadratic_attenuation == 0.0:
+            return f"light {i} has kc = kl = kq = 0, so its attenuation divides by zero"
+    if state.scene.lighting.local_viewer and float(np.linalg.norm(P, axis=-1).min()) < 1e-3 * scale:
+        return "the point is at the eye, so normalize(-P) is undefined"
+    return ("a division by a zero length, normalize() of a zero vector (is l + v zero?) "
+            "or pow() of a negative base")

@@ -29,7 +29,11 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis])
         return (f"The shape drawn differs from the reference on {m['coverage_mismatch']:.1%} of its pixels, "
                 f"so {what} was not compared; {GEOMETRY_HINT}.")
     if cmp.verdict == "nan-output":
-        return f"Your shader writes NaN or Inf on {m['nonfinite_pixels']} pixels; {NAN_HINT}."
+        cause = m.get("nonfinite_cause") or NAN_HINT
+        at = m.get("nonfinite_at")
+        where = f" (the first at x={at[0]}, y={at[1]})" if at else ""
+        return (f"Your shader writes NaN or Inf on {m['nonfinite_pixels']} pixels{where} of scene "
+                f"{check.scene}; likely cause: {cause}.")
     if cmp.passed:
         return f"{what.capitalize()} matches the reference (largest error {m['max_error'] * 255:.1f}/255)."
     sentence = (f"{what.capitalize()} differs from the reference on {m['bad_fraction']:.1%} of the compared pixels "
