@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import time
+import warnings
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -22,7 +23,7 @@ from ..diagnose.match import rank_mutants
 from ..gl.context import create_context, renderer_info
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.render import RenderedImage
-from ..io.scenes import load_scene_by_name
+from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
 from ..model.lab import CheckSpec, LabSpec
@@ -37,7 +38,7 @@ OnCheck = Callable[[CheckResult], None]
 # Grading renders every scene at this width (height follows the scene's
 # aspect ratio); None keeps each scene's own size.  Chosen with `glgrade
 # bench`: see docs/benchmarks.md.
-DEFAULT_RESOLUTION: Optional[int] = None
+DEFAULT_RESOLUTION: Optional[int] = 128
 
 
 def file_hashes(folder: Path, names) -> dict[str, str]:
@@ -84,7 +85,11 @@ class GradingSession:
     def scene_state(self, name: str, vary=(), seed: Optional[int] = None) -> SceneState:
         key = (name, tuple(vary), seed if vary else None)
         if key not in self._scenes:
-            scene = at_resolution(load_scene_by_name(name), self.resolution)
+            with warnings.catch_warnings():
+                # A scene's "OpenGL leaves this undefined" warnings are for the teacher
+                # who writes it (glgrade scenes shows them), not for every student run.
+                warnings.simplefilter("ignore", SceneWarning)
+                scene = at_resolution(load_scene_by_name(name), self.resolution)
             if vary:
                 scene = vary_scene(scene, vary, seed or 0)
             self._scenes[key] = SceneState.create(self.ctx, scene)

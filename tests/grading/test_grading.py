@@ -122,3 +122,32 @@ def test_independently_written_mistake_is_diagnosed(grading, name, lab_id, diagn
     assert any(d.id == diagnosis for c in failed for d in c.diagnoses)
     # The named mistake is the best match wherever it is named.
     assert all(c.diagnoses[0].id == diagnosis for c in failed if any(d.id == diagnosis for d in c.diagnoses))
+
+
+def test_robustness_check_names_the_extreme_scene_and_the_mistake(grading):
+    """Right on ordinary scenes, wrong outside a 90-degree spot cone (pow of a negative cosine)."""
+    result = grading.grade(find_lab("light-sources"), ROOT / "tests" / "submissions" / "faulty" / "spot-pow-negative")
+    failed = [c for c in result.checks if not c.passed]
+    assert [c.id for c in failed] == ["robust-spot-cutoffs"]
+    assert failed[0].scene == "extreme/spot-cutoffs"
+    assert failed[0].diagnoses[0].id == "spot-pow-unguarded"
+
+
+def test_nan_on_undefined_pixels_is_not_held_against_the_student(grading, tmp_path):
+    """normalize(0) where the mesh's normals are zero: NaN there is don't-care, not a failure."""
+    src = (ROOT / "examples" / "submissions" / "phong-correct")
+    # n / length(n): NaN (0/0) where the stored normal is zero, and over the triangles that
+    # interpolate it; the test writes NaN out there explicitly (min/max in the clamp would
+    # swallow it on llvmpipe, and the compiler folds N - N to 0).
+    frag = (src / "phong.frag").read_text().replace(
+        "colour = vec4(min(max(sum, vec3(0.0)), vec3(1.0)), material.diffuse.a);",
+        "colour = vec4(min(max(sum, vec3(0.0)), vec3(1.0)), material.diffuse.a);\n"
+        "    if (any(isnan(vNormal))) colour = vec4(uintBitsToFloat(0x7fc00000u));")
+    vert = (src / "phong.vert").read_text().replace("vNormal = n * inversesqrt(dot(n, n));", "vNormal = n / length(n);")
+    (tmp_path / "phong.frag").write_text(frag)
+    (tmp_path / "phong.vert").write_text(vert)
+    result = grading.grade(find_lab("normals"), tmp_path)
+    check = next(c for c in result.checks if c.id == "robust-broken-mesh")
+    assert check.metrics["nonfinite_dont_care_pixels"] > 0, "the test shader must produce NaN somewhere"
+    assert check.passed, check.message
+    assert not any(e.id == "nan-output" for e in result.errors)
