@@ -183,6 +183,10 @@ main.add_command(export_command)
 main.add_command(gradescope_command)
 main.add_command(prairielearn_command)
 
+from .commands.bench import bench_command  # noqa: E402
+
+main.add_command(bench_command)
+
 
 if __name__ == "__main__":  # pragma: no cover
     main()

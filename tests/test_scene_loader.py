@@ -618,3 +618,142 @@ def test_directional_attenuation_is_kept_without_warning(tmp_path):
         warnings.simplefilter("error")
         light = load_scene(path).lighting.lights[0]
     assert (light.constant_attenuation, light.linear_attenuation, light.kind) == (0.0, 0.5, "directional")
+
+
+# -- extreme values: what no renderer can draw, and what OpenGL leaves undefined ----------
+PLY_HEADER = """ply
+format ascii 1.0
+element vertex {nv}
+property float x
+property float y
+property float z
+{normals}element face {nf}
+property list uchar int vertex_indices
+end_header
+"""
+NORMAL_PROPS = "property float nx\nproperty float ny\nproperty float nz\n"
+
+
+def write_ply(folder: Path, name: str, vertices, faces, normals=None) -> Path:
+    text = PLY_HEADER.format(nv=len(vertices), nf=len(faces), normals=NORMAL_PROPS if normals is not None else "")
+    for i, v in enumerate(vertices):
+        text += " ".join(map(str, (*v, *(normals[i] if normals is not None else ())))) + "\n"
+    text += "".join("3 " + " ".join(map(str, f)) + "\n" for f in faces)
+    path = folder / name
+    path.write_text(text)
+    return path
+
+
+QUAD = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)]
+QUAD_FACES = [(0, 1, 2), (0, 2, 3)]
+
+
+def test_stored_normals_are_used_exactly_as_written(tmp_path):
+    normals = [(0.0, 0.0, 1.0), (0.0, 0.0, 2.0), (0.0, 0.0, 0.0), (0.6, 0.0, -0.8)]
+    write_ply(tmp_path, "quad.ply", QUAD, QUAD_FACES, normals)
+    with pytest.warns(SceneWarning, match=r"1 vertex normal\(s\) have length 0 \(vertex 2\)"):
+        scene = load_scene(scene_with(tmp_path, **{"objects.0.mesh": {"file": "quad.ply", "normals": "stored"}}))
+    soup = build_mesh(scene.objects[0])
+    np.testing.assert_array_equal(soup.normals, np.asarray(normals, dtype=np.float32)[np.ravel(QUAD_FACES)])
+    np.testing.assert_array_equal(soup.positions, np.asarray(QUAD, dtype=np.float32)[np.ravel(QUAD_FACES)])
+    # normal_scale still multiplies them
+    spec = MeshSpec(primitive=None, file=str(tmp_path / "quad.ply"), normals="stored", normal_scale=3.0)
+    soup3 = build_mesh(SceneObject("q", spec))
+    np.testing.assert_allclose(soup3.normals, 3.0 * soup.normals)
+
+
+def test_degenerate_triangles_load_and_keep_finite_normals(tmp_path):
+    faces = QUAD_FACES + [(0, 0, 1), (0, 1, 1), (3, 3, 3)]
+    write_ply(tmp_path, "degenerate.ply", QUAD, faces)
+    for mode in ("smooth", "faceted"):
+        scene = load_scene(scene_with(tmp_path, **{"objects.0.mesh": {"file": "degenerate.ply", "normals": mode}}))
+        soup = build_mesh(scene.objects[0])
+        assert soup.triangle_count == 5 and np.isfinite(soup.normals).all()
+
+
+MESH_CASES = [
+    ("nan vertex", [(0.0, 0.0, 0.0), (1.0, float("nan"), 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)], QUAD_FACES,
+     None, "smooth", "objects[0].mesh.file", r"vertex 1 has a non-finite coordinate"),
+    ("face out of range", QUAD, [(0, 1, 2), (0, 2, 7)], None, "smooth", "objects[0].mesh.file",
+     "refers to a vertex that does not exist"),
+    ("huge vertex", [(0.0, 0.0, 0.0), (1e39, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)], QUAD_FACES, None,
+     "smooth", "objects[0].mesh.file", "non-finite coordinate"),  # PLY floats are float32: 1e39 reads as inf
+    ("stored without normals", QUAD, QUAD_FACES, None, "stored", "objects[0].mesh.normals", "has no vertex normals"),
+    ("nan stored normal", QUAD, QUAD_FACES, [(0.0, 0.0, 1.0)] * 3 + [(float("nan"), 0.0, 1.0)], "stored",
+     "objects[0].mesh.file", "normal of vertex 3 is not finite"),
+]
+
+
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
+@pytest.mark.parametrize("vertices,faces,normals,mode,key,why", [c[1:] for c in MESH_CASES],
+                         ids=[c[0] for c in MESH_CASES])
+def test_mesh_data_no_renderer_can_draw_is_rejected(tmp_path, vertices, faces, normals, mode, key, why):
+    write_ply(tmp_path, "bad.ply", vertices, faces, normals)
+    path = scene_with(tmp_path, **{"objects.0.mesh": {"file": "bad.ply", "normals": mode}})
+    with pytest.raises(SceneError) as excinfo:
+        load_scene(path)
+    assert excinfo.value.key == key and re.search(why, excinfo.value.why), excinfo.value
+
+
+def test_an_obj_vertex_beyond_float32_is_rejected(tmp_path):
+    (tmp_path / "big.obj").write_text("v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(SceneError, match="exceeds float32's range") as excinfo:
+        load_scene(scene_with(tmp_path, **{"objects.0.mesh": {"file": "big.obj"}}))
+    assert excinfo.value.key == "objects[0].mesh.file"
+
+
+EXTREME_CASES = [
+    ("number beyond float32", {"lights.1.diffuse": [1e39, 1.0, 1.0]}, "lights[1].diffuse", "outside float32's range"),
+    ("huge attenuation beyond float32", {"lights.1.quadratic_attenuation": 1e40},
+     "lights[1].quadratic_attenuation", "outside float32's range"),
+    ("scale too small for float32", {"objects.0.transform": {"scale": [1e-20, 1e-20, 1.0]}},
+     "objects[0].transform.scale", "normal range"),
+    ("scale too large for float32", {"objects.0.transform": {"scale": 1e13}}, "objects[0].transform.scale",
+     "normal range"),
+    ("stored normals of a primitive", {"objects.0.mesh": {"primitive": "box", "normals": "stored"}},
+     "objects[0].mesh.normals", "come from a mesh file"),
+    ("stored normals of an OBJ", {"objects.0.mesh": {"file": "blob.obj", "normals": "stored"}},
+     "objects[0].mesh.normals", "not one"),
+]
+
+
+@pytest.mark.parametrize("changes,key,why", [c[1:] for c in EXTREME_CASES], ids=[c[0] for c in EXTREME_CASES])
+def test_extreme_values_no_renderer_can_draw_are_rejected(tmp_path, changes, key, why):
+    (tmp_path / "blob.obj").write_text((scenes_dir() / "meshes" / "blob.obj").read_text())
+    with pytest.raises(SceneError) as excinfo:
+        load_scene(scene_with(tmp_path, **changes))
+    assert excinfo.value.key == key and re.search(why, excinfo.value.why), excinfo.value.why
+
+
+def test_extreme_but_drawable_values_load(tmp_path):
+    """Non-uniform 1e-4 : 1 : 1e4, mirroring and tiny/huge coefficients are legal."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SceneWarning)
+        scene = load_scene(scene_with(tmp_path, **{
+            "objects.0.transform": {"scale": [-1e-4, 1.0, 1e4]},
+            "lights.1.quadratic_attenuation": 1e6, "lights.2.constant_attenuation": 1e-6,
+            "lights.1.diffuse": [1000.0, 1000.0, 1000.0]}))
+    assert scene.objects[0].transform.scale == (-1e-4, 1.0, 1e4)
+
+
+def test_half_vector_warning_for_a_light_opposite_the_infinite_viewer(tmp_path):
+    opposite = {"lights.0.space": "eye", "lights.0.direction": [0.0, 0.0, -2.0]}
+    with pytest.warns(SceneWarning, match=r"lights\[0\]\.direction: .*l \+ v = 0"):
+        load_scene(scene_with(tmp_path, **opposite))
+    # a local viewer's v = normalize(-P) is not opposite everywhere: no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SceneWarning)
+        load_scene(scene_with(tmp_path, **opposite, **{"light_model.local_viewer": True}))
+        load_scene(scene_with(tmp_path, **{"lights.0.space": "eye", "lights.0.direction": [0.0, 0.01, -1.0]}))
+
+
+def test_cone_edge_through_vertices_warns(tmp_path):
+    """A spot 1 above a plane vertex, cutoff 45: the vertices at distance 1 sit exactly on the edge."""
+    edge = {"lights.2.position": [0.0, 1.0, 0.0], "lights.2.spot_direction": [0.0, -1.0, 0.0],
+            "lights.2.spot_cutoff": 45.0,
+            "objects.0.mesh": {"primitive": "plane", "size": 4.0, "subdivisions": 8}}
+    with pytest.warns(SceneWarning, match=r"lights\[2\]\.spot_cutoff: the cone edge passes through 4 vertices"):
+        load_scene(scene_with(tmp_path, **edge))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SceneWarning)
+        load_scene(scene_with(tmp_path, **{**edge, "lights.2.spot_cutoff": 44.0}))

@@ -8,7 +8,8 @@
 - the *don't-care* set is where the reference's own decision variables sit
   on a boundary (terminator, spot-cone edge) or its value is undefined
   (pow(0,0), normalize(0), 1/0) or nearly so (a normalize() of a vector that
-  cancelled down to almost nothing); see oracle.py and docs/extreme.md.
+  cancelled down to almost nothing), and the pixels of triangles too thin for
+  float32 to tell from zero-area ones; see oracle.py and docs/extreme.md.
 """
 from __future__ import annotations
 
@@ -29,6 +30,12 @@ CONE_EPS = 2e-3
 # 5e-4 rad outside the set, well inside the grading thresholds.  pow(x, 0) for
 # shininess 0 jumps at n.h = 0, a boundary like the terminator, with the same eps.
 NEAR_UNDEFINED_EPS = 2e-3
+# A triangle is degenerate when its height (twice its area over its longest edge)
+# is at most this times the largest |corner|: float32 corners carry a rounding of
+# about u |P| (u = 6e-8) per transform, so such a triangle cannot be told from a
+# zero-area one (16 u: four roundings, a margin of four), and the rasteriser's
+# barycentrics on the pixel or two it may still cover are arbitrary.
+DEGENERATE_EPS = 1e-6
 
 
 def neighbourhood(arr: np.ndarray, op=np.max, radius: int = 1, fill=None) -> np.ndarray:
@@ -67,6 +74,36 @@ def edge_band(object_id: np.ndarray, primitive_id: np.ndarray, faceted_objects=(
         tri_edges = neighbourhood(key, np.max) != neighbourhood(key, np.min)
         band |= tri_edges & dilate(faceted)
     return band
+
+
+def degenerate_triangles(corners: np.ndarray) -> np.ndarray:
+    """(3n, 3) triangle corners (eye space) -> (n,) bool: zero-area or indistinguishable from it.
+
+    Zero-area triangles draw nothing, exactly; but after float32 rounding of the
+    transforms one may cover a pixel or two (seen at 1024 pixels wide), where the
+    interpolated values are extrapolations without meaning, so those pixels are
+    don't-care (reason "degenerate").  Ordinary thin triangles are far above the
+    threshold (the scenes' others have heights of 1e-2 of their distance or more);
+    the 1e-4 : 1 : 1e4 board's far slivers, 1e-4 high at 1e4 units, are flagged,
+    rightly, and cover no pixel.
+    """
+    p = np.asarray(corners, dtype=np.float64).reshape(-1, 3, 3)
+    area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=-1)
+    longest = np.sqrt(np.max([np.sum((p[:, (i + 1) % 3] - p[:, i]) ** 2, axis=-1) for i in range(3)], axis=0))
+    size = np.linalg.norm(p, axis=-1).max(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        height = np.where(longest > 0.0, area2 / longest, 0.0)
+    return height <= DEGENERATE_EPS * size
+
+
+def triangle_pixels(object_id: np.ndarray, primitive_id: np.ndarray, per_object: list[np.ndarray]) -> np.ndarray:
+    """The pixels of the triangles flagged in ``per_object`` ((n_i,) bool per object), by the probe's ids."""
+    out = np.zeros(object_id.shape, dtype=bool)
+    for i, flags in enumerate(per_object):
+        px = object_id == i
+        if px.any() and flags.any():
+            out[px] = flags[primitive_id[px]]
+    return out
 
 
 @dataclass

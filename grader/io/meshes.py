@@ -3,6 +3,12 @@
 The renderer draws ``GL_TRIANGLES`` straight from these arrays (no index
 buffer), so flat shading can give every corner its face's normal.  Winding is
 trimesh's: counter-clockwise seen from outside.
+
+Normals come from the faces ("smooth", "faceted"), except for ``normals =
+"stored"``: the per-vertex normals written in a PLY file (``nx ny nz``), used
+exactly as written, zero-length ones included.  Extreme scenes use that for
+zero-length normals and normals that cancel when interpolated, which no mesh
+built from its faces has.
 """
 from __future__ import annotations
 
@@ -15,6 +21,7 @@ from typing import Callable, Optional
 import numpy as np
 import trimesh
 import trimesh.creation
+import trimesh.exchange.ply
 
 from ..model.scene import MeshSpec, SceneObject
 
@@ -74,12 +81,51 @@ class TriangleSoup:
         return len(self.positions) // 3
 
 
+NORMAL_MODES = ("smooth", "faceted", "stored")
+
+
+@dataclass(frozen=True, eq=False)
+class PlyData:
+    vertices: np.ndarray  # (v, 3) float64, as written
+    faces: np.ndarray  # (f, 3) int64
+    normals: Optional[np.ndarray]  # (v, 3) float64 as written, or None if the file has none
+
+
+def read_ply(path: str | Path) -> PlyData:
+    """A PLY file's vertices, triangles and stored per-vertex normals, unaltered.
+
+    ``trimesh.load`` recomputes normals from the faces; its PLY reader
+    (``trimesh.exchange.ply.load_ply``) hands back the file's own ``nx ny nz``,
+    which is what ``normals = "stored"`` needs.  Raises ValueError for a file
+    without triangles or with polygons that are not triangles.
+    """
+    with open(path, "rb") as f:
+        kw = trimesh.exchange.ply.load_ply(f)
+    faces = kw.get("faces")
+    if faces is None or len(faces) == 0:
+        raise ValueError("the PLY file has no faces")
+    faces = np.asarray(faces)
+    if faces.ndim != 2 or faces.shape[1] != 3:
+        raise ValueError("the PLY file's faces must all be triangles")
+    normals = kw.get("vertex_normals")
+    return PlyData(vertices=np.asarray(kw["vertices"], dtype=np.float64), faces=faces.astype(np.int64),
+                   normals=None if normals is None else np.asarray(normals, dtype=np.float64))
+
+
+def _resolve(spec: MeshSpec, base_dir: Optional[Path]) -> Path:
+    path = Path(spec.file)
+    if not path.is_absolute() and base_dir is not None:
+        path = Path(base_dir) / path
+    return path
+
+
 def make_trimesh(spec: MeshSpec, base_dir: Optional[Path] = None) -> trimesh.Trimesh:
     """The source mesh of ``spec``: a primitive, or a mesh file's vertices and faces as written."""
     if spec.file is not None:
-        path = Path(spec.file)
-        if not path.is_absolute() and base_dir is not None:
-            path = Path(base_dir) / path
+        path = _resolve(spec, base_dir)
+        if spec.normals == "stored":
+            ply = read_ply(path)
+            return trimesh.Trimesh(vertices=ply.vertices, faces=ply.faces, process=False)
         loaded = trimesh.load(str(path), force="mesh", process=False)
         # Only positions and faces count: normals always come from the faces, as for primitives.
         return trimesh.Trimesh(vertices=loaded.vertices, faces=loaded.faces, process=False)
@@ -97,6 +143,13 @@ def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
         normals = np.repeat(np.asarray(mesh.face_normals, dtype=np.float64), 3, axis=0)
     elif spec.normals == "smooth":
         normals = np.asarray(mesh.vertex_normals, dtype=np.float64)[faces].reshape(-1, 3)
+    elif spec.normals == "stored":
+        if spec.file is None:
+            raise ValueError('normals = "stored" needs a mesh file (PLY with nx, ny, nz)')
+        stored = read_ply(_resolve(spec, base_dir)).normals
+        if stored is None:
+            raise ValueError(f"{spec.file}: the PLY file stores no vertex normals (nx, ny, nz)")
+        normals = stored[faces].reshape(-1, 3)
     else:
         raise ValueError(f"unknown normals mode {spec.normals!r}")
     positions = positions.astype(np.float32)
@@ -105,7 +158,7 @@ def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
         # One length factor per mesh vertex (smooth) or per face (faceted), so a
         # vertex shared by triangles keeps one normal.
         rng = np.random.default_rng(0)
-        if spec.normals == "smooth":
+        if spec.normals in ("smooth", "stored"):
             factors = rng.uniform(1 - spec.normal_jitter, 1 + spec.normal_jitter, len(mesh.vertices))[faces].reshape(-1)
         else:
             factors = np.repeat(rng.uniform(1 - spec.normal_jitter, 1 + spec.normal_jitter, len(faces)), 3)

@@ -21,7 +21,7 @@ from ..model.matrices import view_matrix
 from ..model.scene import (MAX_LIGHTS, Camera, Light, Lighting, Material, MeshSpec, Scene,
                            SceneObject, Transform)
 from .locations import scenes_dir
-from .meshes import PRIMITIVES, primitive_parameters
+from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_ply
 
 
 class SceneWarning(UserWarning):
@@ -41,6 +41,8 @@ LIGHT_KEYS = {
     "spot": (*_LIGHT_BASE, "position", *ATTENUATION, "spot_direction", "spot_exponent", "spot_cutoff"),
 }
 FIXED_FUNCTION_MAX = 128.0  # OpenGL rejects shininess and spot_exponent above this
+FLOAT32_MAX = float(np.finfo(np.float32).max)  # uniforms are float32: larger numbers become inf
+FLOAT32_TINY = float(np.finfo(np.float32).tiny)  # smallest normal float32
 BLACK = (0.0, 0.0, 0.0, 1.0)
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
@@ -92,6 +94,9 @@ class _Table:
             self.fail(k, f"expected a number{what}, got {_kind(v)}")
         if not math.isfinite(v):
             self.fail(k, f"{v}{what} is not a finite number")
+        if abs(v) > FLOAT32_MAX:
+            self.fail(k, f"{v:g}{what} is outside float32's range (|x| <= {FLOAT32_MAX:.4g}): "
+                         "the shaders would see infinity")
         return float(v)
 
     def number(self, k: str, default: Any = _MISSING, lo: Optional[float] = None) -> float:
@@ -238,6 +243,47 @@ def _light(t: _Table, index: int, view: np.ndarray) -> Light:
     return Light(**kw)
 
 
+def _warn_half_vector(t: _Table, light: Light, local_viewer: bool) -> None:
+    """A directional light straight behind the scene, seen by an infinite viewer: l + v = 0."""
+    if light.position[3] != 0.0 or local_viewer:
+        return
+    l = np.asarray(light.position[:3]) / np.linalg.norm(light.position[:3])
+    if np.linalg.norm(l + (0.0, 0.0, 1.0)) < 1e-9:
+        t.warn("direction", "points exactly away from the infinite viewer (eye-space (0, 0, -1)): "
+                            "l + v = 0, so the half vector normalize(l + v) is undefined wherever "
+                            "a surface faces this light")
+
+
+CONE_VERTEX_EPS = 1e-6  # |s - cos(cutoff)| within float32 rounding (a few ulps of 1)
+
+
+def _warn_cone_through_vertices(tables: list[_Table], lighting: Lighting, objects: list[SceneObject],
+                                view: np.ndarray) -> None:
+    """A spot cone whose edge passes exactly through mesh vertices: rounding decides if they are lit."""
+    from ..model.matrices import model_matrix
+    from .meshes import build_mesh
+
+    for t, light in zip(tables, lighting.lights):
+        if light.kind != "spot":
+            continue
+        axis = np.asarray(light.spot_direction) / np.linalg.norm(light.spot_direction)
+        cos_cut = math.cos(math.radians(light.spot_cutoff))
+        for k, obj in enumerate(objects):
+            vm = view @ model_matrix(obj.transform)
+            corners = np.asarray(build_mesh(obj).positions, dtype=np.float64)
+            P = corners @ vm[:3, :3].T + vm[:3, 3]
+            to_light = np.asarray(light.position[:3]) - P
+            d = np.linalg.norm(to_light, axis=1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                s = -(to_light @ axis) / d
+            on_edge = np.abs(s - cos_cut) < CONE_VERTEX_EPS
+            if on_edge.any():
+                n = len(np.unique(corners[on_edge], axis=0))
+                t.warn("spot_cutoff", f"the cone edge passes through {n} vert{'ex' if n == 1 else 'ices'} of objects[{k}] "
+                                      f"({obj.name!r}): float rounding decides whether they are lit, so "
+                                      "per-vertex shading lights or darkens whole triangles there")
+
+
 def _material(t: _Table, base: Material) -> Material:
     kw: dict[str, Any] = {k: t.colour(k, getattr(base, k)) for k in COLOURS}
     kw["shininess"] = t.number("shininess", base.shininess, lo=0.0)
@@ -301,7 +347,14 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
             elif p.default is inspect.Parameter.empty:
                 t.fail(k, f"required by primitive {prim!r}")
         params = tuple(params)
-    normals = t.string("normals", "smooth", choices=("smooth", "faceted"))
+    normals = t.string("normals", "smooth", choices=NORMAL_MODES)
+    if normals == "stored":
+        if file is None:
+            t.fail("normals", 'stored normals come from a mesh file: use file = "....ply" instead of a primitive')
+        if Path(file).suffix.lower() != ".ply":
+            t.fail("normals", f'"stored" reads the nx, ny, nz of a PLY file; {Path(file).name} is not one')
+    if file is not None:
+        _check_mesh_data(t, Path(file), normals)
     scale = t.number("normal_scale", 1.0)
     if scale <= 0.0:
         t.fail("normal_scale", f"must be > 0 (normals would vanish or point inwards), got {scale:g}")
@@ -310,6 +363,48 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
         t.fail("normal_jitter", f"must be in [0, 1) (a length factor 1 - j must stay > 0), got {jitter:g}")
     return MeshSpec(primitive=prim, params=params, file=file, normals=normals, normal_scale=scale,
                     normal_jitter=jitter)
+
+
+def _check_mesh_data(t: _Table, path: Path, normals: str) -> None:
+    """What no renderer can draw in a mesh file (non-finite or out-of-range data) is an error;
+    what GLSL leaves undefined (zero-length stored normals: normalize(0)) a warning."""
+    import trimesh
+
+    try:
+        if normals == "stored":
+            ply = read_ply(path)
+            vertices, faces, stored = ply.vertices, ply.faces, ply.normals
+        else:
+            mesh = trimesh.load(str(path), force="mesh", process=False)
+            vertices, faces, stored = np.asarray(mesh.vertices), np.asarray(mesh.faces), None
+    except Exception as exc:  # trimesh raises many kinds for a broken file
+        t.fail("file", f"cannot read mesh file {path.name}: {exc}")
+    if len(faces) == 0:
+        t.fail("file", f"{path.name} has no triangles")
+    bad = ~np.isfinite(vertices).all(axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        t.fail("file", f"{path.name}: vertex {i} has a non-finite coordinate {vertices[i].tolist()} "
+                       f"({int(bad.sum())} such vertices)")
+    if np.abs(vertices).max() > FLOAT32_MAX:
+        t.fail("file", f"{path.name}: a vertex coordinate exceeds float32's range ({FLOAT32_MAX:.3g})")
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        t.fail("file", f"{path.name}: a face refers to a vertex that does not exist "
+                       f"(indices {int(faces.min())}..{int(faces.max())}, {len(vertices)} vertices)")
+    if normals != "stored":
+        return
+    if stored is None:
+        t.fail("normals", f'"stored": {path.name} has no vertex normals (nx, ny, nz properties)')
+    bad = ~np.isfinite(stored).all(axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        t.fail("file", f"{path.name}: the normal of vertex {i} is not finite {stored[i].tolist()}")
+    used = np.unique(faces)
+    zero = used[~np.any(stored[used] != 0.0, axis=1)]
+    if len(zero):
+        t.warn("normals", f"{path.name}: {len(zero)} vertex normal(s) have length 0 (vertex "
+                          f"{', '.join(map(str, zero[:5].tolist()))}{', ...' if len(zero) > 5 else ''}): "
+                          "GLSL's normalize(0) is undefined there")
 
 
 def _transform(t: _Table) -> Transform:
@@ -330,6 +425,11 @@ def _transform(t: _Table) -> Transform:
     if 0.0 in scale:
         t.fail("scale", f"a scale component is 0 (the object collapses, its normal matrix is "
                         f"singular): {list(scale)}")
+    det = abs(scale[0] * scale[1] * scale[2])
+    if not FLOAT32_TINY <= det <= FLOAT32_MAX:
+        t.fail("scale", f"|sx * sy * sz| = {det:.3g} is outside float32's normal range "
+                        f"[{FLOAT32_TINY:.3g}, {FLOAT32_MAX:.3g}]: the normal matrix "
+                        "transpose(inverse(mat3(VMmatrix))) cannot be computed in a shader")
     return Transform(translate=t.vec("translate", 3, (0.0, 0.0, 0.0)), rotations=tuple(rotations),
                      scale=scale)
 
@@ -352,6 +452,8 @@ def load_scene(path: str | Path) -> Scene:
         global_ambient=model.colour("global_ambient", (0.2, 0.2, 0.2, 1.0)),
         local_viewer=model.boolean("local_viewer", False),
     )
+    for t, light in zip(lights, lighting.lights):
+        _warn_half_vector(t, light, lighting.local_viewer)
     objects: list[SceneObject] = []
     for t in top.tables("objects"):
         t.only(("name", "material", "mesh", "transform"))
@@ -363,6 +465,7 @@ def load_scene(path: str | Path) -> Scene:
                                    transform=_transform(t.table("transform", ("translate", "rotate", "scale")))))
     if not objects:
         top.fail("objects", "a scene needs at least one [[objects]] table")
+    _warn_cone_through_vertices(lights, lighting, objects, view)
     tags = top.raw("tags", [])
     if not isinstance(tags, list) or not all(isinstance(x, str) for x in tags):
         top.fail("tags", "expected an array of strings")

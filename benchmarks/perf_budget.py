@@ -1,0 +1,289 @@
+"""The performance budget of issue 5, measured (not asserted): docs/benchmarks.md has the figures.
+
+    .venv/bin/python benchmarks/perf_budget.py [--lab lighting-terms] [--repeat 5] [--out perf.json]
+
+Measures, for one lab:
+
+- warm: one GradingSession reused (as a batch worker does), the lab's full
+  check (all visible and hidden checks, diagnosis on failure) of a correct
+  submission (examples/submissions/phong-correct, or the inlined references
+  where the lab needs other files) and of a faulty one (a catalogue mutant as
+  student files), repeated; the first grade of a fresh
+  session is reported separately ("first").
+- cold: ``glgrade check LAB <correct submission>`` in a fresh process, wall
+  clock, repeated (visible checks, as a student runs it); plus an in-process cold run broken into
+  imports, context, session set-up and the first grade.
+- where the time goes: every step is timed by wrapping the grader's own
+  functions (compile = build_program, and llvmpipe's JIT at a program's first
+  draw; draw = SceneRenderer draws and ctx.finish; readback = framebuffer
+  reads); overhead = everything else (masks, oracle, comparison, diagnosis
+  ranking, result building) as a fraction of the total.  ``--profile`` adds
+  the top cProfile entries of a warm and a cold grade.
+
+Targets (issue 5): warm < 1 s, cold < 3 s, overhead < 50 %.  Nothing in the
+grader is changed here; hot spots are reported for the owners to cut.
+"""
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import os
+import pstats
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
+GLGRADE = ROOT / ".venv" / "bin" / "glgrade"
+
+
+class StepTimer:
+    """Wraps the grader's compile, draw and readback functions and adds up their time."""
+
+    def __init__(self):
+        self.t = {"compile": 0.0, "draw": 0.0, "readback": 0.0}
+        self._undo = []
+
+    def _wrap(self, owner, name, step):
+        original = getattr(owner, name)
+        timer = self
+
+        def wrapped(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                timer.t[step] += time.perf_counter() - t0
+
+        setattr(owner, name, wrapped)
+        self._undo.append((owner, name, original))
+
+    def install(self):
+        import moderngl
+
+        import grader.gl.render as render
+        import grader.pipeline.grading as grading
+
+        self._wrap(grading, "build_program", "compile")
+        self._wrap(render, "build_program", "compile")  # the grader's internal programs (probe)
+        self._wrap(render.SceneRenderer, "_draw", "draw")
+        self._wrap(moderngl.Context, "finish", "draw")  # render() waits for the rasteriser here
+        self._wrap(render.SceneRenderer, "_read", "readback")
+        return self
+
+    def uninstall(self):
+        for owner, name, original in reversed(self._undo):
+            setattr(owner, name, original)
+        self._undo.clear()
+
+    @contextmanager
+    def measuring(self):
+        before = dict(self.t)
+        box = {}
+        t0 = time.perf_counter()
+        yield box
+        box["total"] = time.perf_counter() - t0
+        for k in self.t:
+            box[k] = self.t[k] - before[k]
+        box["overhead"] = box["total"] - sum(box[k] for k in self.t)
+        box["overhead_fraction"] = box["overhead"] / box["total"] if box["total"] else 0.0
+
+
+def correct_submission(lab_id: str, folder: Path) -> Path:
+    """examples/submissions/phong-correct where it has the lab's files, else the inlined references."""
+    from grader.diagnose.submission import write_reference_submission
+    from grader.io.labs import find_lab
+
+    lab = find_lab(lab_id)
+    if all((PHONG_CORRECT / f).is_file() for f in lab.files):
+        return PHONG_CORRECT
+    return write_reference_submission(lab, folder)
+
+
+def _faulty(lab, folder: Path, mutant: str) -> Path:
+    from grader.diagnose.submission import write_reference_submission
+
+    return write_reference_submission(lab, folder, mutant)
+
+
+def _profile(fn, top: int = 25) -> str:
+    prof = cProfile.Profile()
+    prof.enable()
+    fn()
+    prof.disable()
+    out = io.StringIO()
+    pstats.Stats(prof, stream=out).sort_stats("cumulative").print_stats(top)
+    text = out.getvalue()
+    out = io.StringIO()
+    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(top)
+    return text + "\n" + out.getvalue()
+
+
+def _session(ctx=None, resolution="default"):
+    from grader.pipeline.grading import GradingSession
+
+    return GradingSession(ctx) if resolution == "default" else GradingSession(ctx, resolution=resolution)
+
+
+def warm(lab_id: str, repeat: int, mutant: str, profile: bool, resolution="default") -> dict:
+    import warnings
+
+    from grader.io.labs import find_lab
+
+    warnings.simplefilter("ignore")
+    lab = find_lab(lab_id)
+    timer = StepTimer().install()
+    out: dict = {"lab": lab_id, "checks": len(lab.checks), "resolution": str(resolution)}
+    with tempfile.TemporaryDirectory() as tmp:
+        faulty = _faulty(lab, Path(tmp) / "faulty", mutant)
+        correct = correct_submission(lab_id, Path(tmp) / "correct")
+        with timer.measuring() as first:
+            session = _session(None, resolution)
+            r = session.grade(lab, correct, include_hidden=True, seed=11)
+        first["passed"] = r.passed
+        out["first"] = first  # a fresh session: context, references, masks, the grade
+        runs = {"correct": [], "faulty": []}
+        for _ in range(repeat):
+            for kind, folder in (("correct", correct), ("faulty", faulty)):
+                with timer.measuring() as m:
+                    r = session.grade(lab, folder, include_hidden=True, seed=11)
+                m["passed"] = r.passed
+                m["failed_checks"] = sum(not c.passed for c in r.checks)
+                runs[kind].append(m)
+        for kind, ms in runs.items():
+            best = min(ms, key=lambda m: m["total"])
+            out[kind] = {"median_s": statistics.median(m["total"] for m in ms), "best": best, "runs": len(ms)}
+        if profile:
+            out["profile_warm_correct"] = _profile(lambda: session.grade(lab, correct, include_hidden=True, seed=11))
+            out["profile_warm_faulty"] = _profile(lambda: session.grade(lab, faulty, include_hidden=True, seed=11))
+    timer.uninstall()
+    return out
+
+
+def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
+    """Run in a fresh interpreter (see main): imports, context, session, first grade, each timed."""
+    t0 = time.perf_counter()
+    import warnings
+
+    import moderngl  # noqa: F401
+    import numpy  # noqa: F401
+
+    t_base = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    import trimesh  # noqa: F401
+
+    t_trimesh = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    import grader.pipeline.grading  # noqa: F401
+    from grader.io.labs import find_lab
+
+    t_imports = t_base + t_trimesh + time.perf_counter() - t0
+    warnings.simplefilter("ignore")
+    timer = StepTimer().install()
+    from grader.gl.context import create_context
+
+    t1 = time.perf_counter()
+    ctx = create_context()
+    t_context = time.perf_counter() - t1
+    lab = find_lab(lab_id)
+    correct = correct_submission(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-perf-")))
+    with timer.measuring() as m:
+        t2 = time.perf_counter()
+        session = _session(ctx, resolution)
+        t_session = time.perf_counter() - t2
+        if profile:
+            text = _profile(lambda: session.grade(lab, correct))
+        else:
+            session.grade(lab, correct)
+    out = {"imports_s": t_imports, "import_numpy_moderngl_s": t_base, "import_trimesh_s": t_trimesh,
+           "context_s": t_context, "session_init_s": t_session, "first_grade": m}
+    if profile:
+        out["profile_cold"] = text
+    return out
+
+
+def cold_cli(lab_id: str, repeat: int) -> dict:
+    walls = []
+    correct = correct_submission(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-perf-")))
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        proc = subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
+        walls.append(time.perf_counter() - t0)
+        if proc.returncode not in (0, 1):
+            raise RuntimeError(proc.stderr)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import grader.cli"], check=True)
+    t_import_cli = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], check=True)
+    t_python = time.perf_counter() - t0
+    return {"runs_s": walls, "best_s": min(walls), "median_s": statistics.median(walls),
+            "python_start_s": t_python, "import_cli_s": t_import_cli}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--lab", default="lighting-terms")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--mutant", default="half-vector-not-normalized")
+    ap.add_argument("--profile", action="store_true", help="add cProfile listings")
+    ap.add_argument("--out", type=Path, default=None, help="write the figures as JSON")
+    ap.add_argument("--resolution", default="default",
+                    help="grading width for the in-process runs: an integer, 'none' (each scene's own size) "
+                         "or 'default' (grading.DEFAULT_RESOLUTION; `glgrade check` always uses that)")
+    ap.add_argument("--cold-child", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    res = {"default": "default", "none": None}.get(args.resolution.lower()) if not args.resolution.isdigit() \
+        else int(args.resolution)
+    if args.cold_child:
+        print(json.dumps(cold_in_process(args.lab, args.profile, res)))
+        return 0
+    report = {"lab": args.lab, "cpus": os.cpu_count()}
+    report["cold_cli"] = cold_cli(args.lab, args.repeat)
+    child = subprocess.run([sys.executable, __file__, "--cold-child", "--lab", args.lab, "--resolution",
+                            args.resolution]
+                           + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True)
+    report["cold_in_process"] = json.loads(child.stdout)
+    report["warm"] = warm(args.lab, args.repeat, args.mutant, args.profile, res)
+    from grader.pipeline.grading import DEFAULT_RESOLUTION
+
+    report["default_resolution"] = DEFAULT_RESOLUTION
+    w, c = report["warm"], report["cold_cli"]
+    lines = [
+        f"lab {args.lab}: {w['checks']} checks (hidden included in warm runs), {os.cpu_count()} CPUs, "
+        f"in-process resolution {args.resolution} (DEFAULT_RESOLUTION = {report['default_resolution']})",
+        f"cold `glgrade check`: best {c['best_s']:.2f} s, median {c['median_s']:.2f} s "
+        f"(python start {c['python_start_s']:.2f} s, import grader.cli {c['import_cli_s']:.2f} s)",
+    ]
+    ci = report["cold_in_process"]
+    lines.append(f"cold in-process: imports {ci['imports_s']:.2f} s (numpy+moderngl "
+                 f"{ci['import_numpy_moderngl_s']:.2f}, trimesh {ci['import_trimesh_s']:.2f}), context {ci['context_s']:.2f} s, "
+                 f"session {ci['session_init_s']:.2f} s, first grade {ci['first_grade']['total']:.2f} s "
+                 f"(compile {ci['first_grade']['compile']:.2f}, draw {ci['first_grade']['draw']:.2f}, "
+                 f"readback {ci['first_grade']['readback']:.2f}, overhead {ci['first_grade']['overhead']:.2f} "
+                 f"= {ci['first_grade']['overhead_fraction']:.0%})")
+    for kind in ("correct", "faulty"):
+        b = w[kind]["best"]
+        lines.append(f"warm {kind}: median {w[kind]['median_s']:.3f} s, best {b['total']:.3f} s "
+                     f"(compile {b['compile']:.3f}, draw {b['draw']:.3f}, readback {b['readback']:.3f}, "
+                     f"overhead {b['overhead']:.3f} = {b['overhead_fraction']:.0%}; failed checks "
+                     f"{b['failed_checks']})")
+    print("\n".join(lines))
+    if args.profile:
+        for key in ("profile_warm_correct", "profile_warm_faulty"):
+            print(f"\n===== {key}\n{w[key]}")
+        print(f"\n===== profile_cold\n{ci['profile_cold']}")
+    if args.out:
+        args.out.write_text(json.dumps(report, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,175 @@
+"""Fixtures for the extreme-scene tests (docs/extreme.md).
+
+``extreme`` caches, per scene file of scenes/extreme/, the loaded scene (its
+SceneWarnings recorded, not raised), its renderer, the reference renders, the
+geometry probe and the float64 per-pixel and per-vertex oracle, each made
+once per session on the suite's one GL context (tests/conftest.py).
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from grader.compare.masks import (CONE_EPS, TERMINATOR_EPS, degenerate_triangles, dont_care_from_decisions,
+                                  triangle_pixels)
+from grader.compare.oracle import as_uploaded, shade
+from grader.io.scenes import list_scenes, load_scene
+from grader.model import matrices
+
+EXTREME = list_scenes("extreme")
+
+
+@dataclass
+class PixelOracle:
+    colour: np.ndarray  # (H, W, 4) float64
+    dont_care: np.ndarray  # (H, W) bool, dilated by 1 pixel, covered pixels only
+    reasons: dict[str, int]
+    near_undefined: np.ndarray  # (H, W)
+
+
+@dataclass
+class VertexOracle:
+    colours: list[np.ndarray]  # per object, (3n, 4) float64 (NaN where undefined)
+    corner_dont_care: list[np.ndarray]  # per object, (3n,) bool
+    corner_reasons: list[dict[str, np.ndarray]]
+
+
+class ExtremeCache:
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self._scenes: dict[Path, Any] = {}
+        self._warnings: dict[Path, list[str]] = {}
+        self._renderers: dict[Path, Any] = {}
+        self._programs: dict[str, Any] = {}
+        self._references: dict[tuple, Any] = {}
+        self._probes: dict[Path, Any] = {}
+        self._pixel: dict[Path, PixelOracle] = {}
+        self._vertex: dict[Path, VertexOracle] = {}
+
+    as_uploaded = staticmethod(as_uploaded)
+
+    def scene(self, path: Path):
+        if path not in self._scenes:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                self._scenes[path] = load_scene(path)
+            self._warnings[path] = [str(w.message) for w in caught]
+        return self._scenes[path]
+
+    def warnings(self, path: Path) -> list[str]:
+        self.scene(path)
+        return self._warnings[path]
+
+    def renderer(self, path: Path):
+        from grader.gl.render import SceneRenderer
+
+        if path not in self._renderers:
+            self._renderers[path] = SceneRenderer(self.ctx, self.scene(path))
+        return self._renderers[path]
+
+    def program(self, name: str):
+        from grader.gl.program import build_program
+        from grader.io.shaders import reference_sources
+
+        if name not in self._programs:
+            self._programs[name] = build_program(self.ctx, *reference_sources(name), program=name)
+        return self._programs[name]
+
+    def reference(self, path: Path, name: str):
+        key = (path, name)
+        if key not in self._references:
+            self._references[key] = self.renderer(path).render(self.program(name))
+        return self._references[key]
+
+    def probe(self, path: Path):
+        if path not in self._probes:
+            self._probes[path] = self.renderer(path).probe()
+        return self._probes[path]
+
+    def pixel_oracle(self, path: Path) -> PixelOracle:
+        """The equation at every covered pixel, from what phong.frag receives (the probe)."""
+        if path not in self._pixel:
+            scene, probe = as_uploaded(self.scene(path)), self.probe(path)
+            shape = probe.object_id.shape
+            colour = np.zeros(shape + (4,))
+            terminator, cone = np.full(shape, np.inf), np.full(shape, np.inf)
+            undefined, near = np.zeros(shape, dtype=bool), np.full(shape, np.inf)
+            for i, obj in enumerate(scene.objects):
+                px = probe.object_id == i
+                s = shade(probe.position[px], probe.normal[px], scene.lighting, obj.material,
+                          interpolated_normals=True)
+                colour[px], terminator[px], cone[px] = s.colour, s.terminator, s.cone_edge
+                undefined[px], near[px] = s.undefined, s.near_undefined
+            dont_care, reasons = dont_care_from_decisions(terminator, cone, undefined, near_undefined=near)
+            degenerate = triangle_pixels(probe.object_id, probe.primitive_id, self.degenerate(path))
+            reasons["degenerate"] = int(degenerate.sum())
+            self._pixel[path] = PixelOracle(colour, (dont_care | degenerate) & probe.coverage, reasons, near)
+        return self._pixel[path]
+
+    def degenerate(self, path: Path) -> list[np.ndarray]:
+        """Per object, which triangles are (indistinguishable from) zero-area in eye space."""
+        r = self.renderer(path)
+        return [degenerate_triangles(m.positions.astype(np.float64) @ vm[:3, :3].T + vm[:3, 3])
+                for m, vm in zip(r.meshes, r.view_model)]
+
+    def vertex_oracle(self, path: Path) -> VertexOracle:
+        """The equation at every triangle corner: P = VM @ position, N = Nmatrix @ normal (float64)."""
+        if path not in self._vertex:
+            scene = as_uploaded(self.scene(path))
+            view = matrices.view_matrix(scene.camera)
+            colours, dont_care, reasons = [], [], []
+            for obj, soup in zip(scene.objects, self.renderer(path).meshes):
+                vm = view @ matrices.model_matrix(obj.transform)
+                P = soup.positions.astype(np.float64) @ vm[:3, :3].T + vm[:3, 3]
+                N = soup.normals.astype(np.float64) @ matrices.normal_matrix(vm).T
+                s = shade(P, N, scene.lighting, obj.material)
+                why = {"terminator": s.terminator < TERMINATOR_EPS, "cone-edge": s.cone_edge < CONE_EPS,
+                       "undefined": s.undefined,
+                       "degenerate": np.repeat(degenerate_triangles(P), 3)}
+                colours.append(s.colour)
+                dont_care.append(np.any(list(why.values()), axis=0))
+                reasons.append(why)
+            self._vertex[path] = VertexOracle(colours, dont_care, reasons)
+        return self._vertex[path]
+
+    def triangle_dont_care(self, path: Path, flat: bool) -> tuple[np.ndarray, dict[str, int]]:
+        """Pixels of triangles whose corners that matter (all three; flat: the last) are don't-care."""
+        probe = self.probe(path)
+        vo = self.vertex_oracle(path)
+        shape = probe.object_id.shape
+        total = np.zeros(shape, dtype=bool)
+        counts: dict[str, int] = {}
+        for i, why in enumerate(vo.corner_reasons):
+            px = probe.object_id == i
+            prim = probe.primitive_id[px]
+            for reason, corners in why.items():
+                per = corners.reshape(-1, 3)
+                tri = per[:, 2] if flat else per.any(axis=1)
+                m = np.zeros(shape, dtype=bool)
+                m[px] = tri[prim]
+                counts[reason] = counts.get(reason, 0) + int(m.sum())
+                total |= m
+        return total, counts
+
+    def release(self) -> None:
+        for r in self._renderers.values():
+            r.release()
+        for p in self._programs.values():
+            p.release()
+
+
+@pytest.fixture(scope="session")
+def extreme(ctx):
+    cache = ExtremeCache(ctx)
+    yield cache
+    cache.release()
+
+
+def pytest_generate_tests(metafunc):
+    if "extreme_path" in metafunc.fixturenames:
+        metafunc.parametrize("extreme_path", EXTREME, ids=[p.stem for p in EXTREME])
