@@ -114,6 +114,11 @@ class CompareMasks:
     band: np.ndarray  # (H, W) bool, triangle-edge / silhouette band
     dont_care: np.ndarray  # (H, W) bool
     dont_care_reasons: dict[str, int]  # reason -> pixel count, for the report
+    silhouette: np.ndarray = None  # (H, W) bool, 1-pixel ring around the coverage (derived)
+
+    def __post_init__(self):
+        if self.silhouette is None:
+            self.silhouette = dilate(self.coverage) & dilate(~self.coverage)
 
     @property
     def interior(self) -> np.ndarray:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model.lab import Tolerance
-from .masks import CompareMasks, dilate, neighbourhood
+from .masks import CompareMasks
 
 
 @dataclass
@@ -64,16 +64,17 @@ def compare_images(
     transform is reported as geometry and not as bad lighting.
     """
     ref_cov = masks.coverage
-    silhouette = dilate(ref_cov) & dilate(~ref_cov)
-    coverage_diff = (ref_cov != student_coverage) & ~silhouette
+    coverage_diff = (ref_cov != student_coverage) & ~masks.silhouette
     n_ref = max(int(ref_cov.sum()), 1)
     coverage_mismatch = float(coverage_diff.sum()) / n_ref
 
     both = ref_cov & student_coverage
     # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
     # don't-care, like the set computed from the decision variables.
-    dont_care = masks.dont_care | (ref_cov & ~np.all(np.isfinite(reference_colour), axis=-1))
-    finite = np.all(np.isfinite(student_colour), axis=-1)
+    dont_care = masks.dont_care.copy()
+    dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
+    finite = np.ones(ref_cov.shape, dtype=bool)
+    finite[both] = np.all(np.isfinite(student_colour[both]), axis=-1)
     # NaN where GLSL leaves the answer undefined is never held against a student.
     nonfinite = both & ~finite & ~dont_care
     metrics: dict[str, float] = {
@@ -120,12 +121,3 @@ def compare_images(
     metrics["severity"] = severity
     passed = severity <= 1.0
     return Comparison(passed, "pass" if passed else "lighting", metrics, error=err, bad=bad, coverage_diff=coverage_diff)
-
-
-def image_distance(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float:
-    """Mean per-pixel error of two renders over ``mask`` (used to rank diagnoses)."""
-    if not mask.any():
-        return 0.0
-    e = pixel_error(a[mask], b[mask])
-    e = np.where(np.isfinite(e), e, 1.0)
-    return float(e.mean())

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..compare.metrics import image_distance
 from ..model.result import Diagnosis
 
 CLOSER_RATIO = 0.25
@@ -24,10 +23,20 @@ def rank_mutants(
     mask: np.ndarray,
 ) -> list[Diagnosis]:
     """Diagnoses for the mutants much closer to ``student`` than ``reference`` is, best first."""
-    d_ref = image_distance(student, reference, mask)
+    if not mask.any():
+        return []
+    # The student's compared pixels are gathered once; each mutant costs one gather and
+    # one float32 reduction (float32 is ample for distances compared by a ratio of 4).
+    s = student[mask]
+
+    def distance(image: np.ndarray) -> float:
+        e = np.max(np.abs(s - image[mask]), axis=-1)
+        return float(np.where(np.isfinite(e), e, 1.0).mean())
+
+    d_ref = distance(reference)
     found = []
     for mid, image in mutants.items():
-        d = image_distance(student, image, mask)
+        d = distance(image)
         if d_ref > 0.0 and d < CLOSER_RATIO * d_ref:
             found.append(Diagnosis(mid, messages[mid], distance=d, reference_distance=d_ref))
     found.sort(key=lambda x: x.distance)
