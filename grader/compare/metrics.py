@@ -24,9 +24,18 @@ class Comparison:
         return float(self.metrics.get("severity", 0.0))
 
 
+def channel_max(a: np.ndarray) -> np.ndarray:
+    """max over the last (channel) axis, column by column: numpy's reduction over a
+    length-4 axis is several times slower.  NaN propagates, as with np.max."""
+    out = a[..., 0]
+    for c in range(1, a.shape[-1]):
+        out = np.maximum(out, a[..., c])
+    return out
+
+
 def pixel_error(student: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """Largest absolute channel difference per pixel, (H, W); NaN where either is non-finite."""
-    return np.max(np.abs(student.astype(np.float64) - reference.astype(np.float64)), axis=-1)
+    return channel_max(np.abs(student.astype(np.float64) - reference.astype(np.float64)))
 
 
 def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray, where: np.ndarray) -> np.ndarray:
@@ -46,7 +55,7 @@ def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray
             yy, xx = ys + dy, xs + dx
             inside = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
             yy, xx = np.clip(yy, 0, h - 1), np.clip(xx, 0, w - 1)
-            e = np.max(np.abs(s - reference[yy, xx].astype(np.float64)), axis=-1)
+            e = channel_max(np.abs(s - reference[yy, xx].astype(np.float64)))
             best = np.minimum(best, np.where(inside & ref_valid[yy, xx], e, np.inf))
     return best
 

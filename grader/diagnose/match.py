@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..model.result import Diagnosis
 
 CLOSER_RATIO = 0.25
@@ -27,11 +28,14 @@ def rank_mutants(
         return []
     # The student's compared pixels are gathered once; each mutant costs one gather and
     # one float32 reduction (float32 is ample for distances compared by a ratio of 4).
-    s = student[mask]
+    index = np.flatnonzero(mask)
+    channels = student.shape[-1]
+    s = np.take(student.reshape(-1, channels), index, axis=0)
 
     def distance(image: np.ndarray) -> float:
-        e = np.max(np.abs(s - image[mask]), axis=-1)
-        return float(np.where(np.isfinite(e), e, 1.0).mean())
+        e = channel_max(np.abs(s - np.take(image.reshape(-1, channels), index, axis=0)))
+        e[~np.isfinite(e)] = 1.0
+        return float(e.mean())
 
     d_ref = distance(reference)
     found = []
