@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from render_cache import ReferenceRenders
 
 from grader.compare.masks import (CONE_EPS, TERMINATOR_EPS, degenerate_triangles, dont_care_from_decisions,
                                   triangle_pixels)
@@ -39,15 +40,11 @@ class VertexOracle:
     corner_reasons: list[dict[str, np.ndarray]]
 
 
-class ExtremeCache:
+class ExtremeCache(ReferenceRenders):
     def __init__(self, ctx):
-        self.ctx = ctx
+        super().__init__(ctx)
         self._scenes: dict[Path, Any] = {}
         self._warnings: dict[Path, list[str]] = {}
-        self._renderers: dict[Path, Any] = {}
-        self._programs: dict[str, Any] = {}
-        self._references: dict[tuple, Any] = {}
-        self._probes: dict[Path, Any] = {}
         self._pixel: dict[Path, PixelOracle] = {}
         self._vertex: dict[Path, VertexOracle] = {}
 
@@ -64,32 +61,6 @@ class ExtremeCache:
     def warnings(self, path: Path) -> list[str]:
         self.scene(path)
         return self._warnings[path]
-
-    def renderer(self, path: Path):
-        from grader.gl.render import SceneRenderer
-
-        if path not in self._renderers:
-            self._renderers[path] = SceneRenderer(self.ctx, self.scene(path))
-        return self._renderers[path]
-
-    def program(self, name: str):
-        from grader.gl.program import build_program
-        from grader.io.shaders import reference_sources
-
-        if name not in self._programs:
-            self._programs[name] = build_program(self.ctx, *reference_sources(name), program=name)
-        return self._programs[name]
-
-    def reference(self, path: Path, name: str):
-        key = (path, name)
-        if key not in self._references:
-            self._references[key] = self.renderer(path).render(self.program(name))
-        return self._references[key]
-
-    def probe(self, path: Path):
-        if path not in self._probes:
-            self._probes[path] = self.renderer(path).probe()
-        return self._probes[path]
 
     def pixel_oracle(self, path: Path) -> PixelOracle:
         """The equation at every covered pixel, from what phong.frag receives (the probe)."""

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from render_cache import ReferenceRenders
 
 from grader.compare.masks import CONE_EPS, TERMINATOR_EPS
 from grader.compare.oracle import shade
@@ -52,16 +53,12 @@ class VertexShading:
     N: np.ndarray  # (3n, 3) unit eye-space corner normals
 
 
-class SceneCache:
+class SceneCache(ReferenceRenders):
     """Everything a per-scene oracle test needs, computed at most once per session."""
 
     def __init__(self, ctx):
-        self.ctx = ctx
+        super().__init__(ctx)
         self._scenes: dict[Any, Any] = {}  # Path of a scene file, or a registered key
-        self._renderers: dict[Path, Any] = {}
-        self._programs: dict[str, Any] = {}
-        self._references: dict[tuple[Path, str], Any] = {}
-        self._probes: dict[Path, Any] = {}
         self._vertex: dict[Path, list[VertexShading]] = {}
 
     def register(self, key: str, scene) -> str:
@@ -80,33 +77,6 @@ class SceneCache:
         if isinstance(value, Exception):
             raise value
         return value
-
-    def renderer(self, path: Path):
-        from grader.gl.render import SceneRenderer
-
-        if path not in self._renderers:
-            self._renderers[path] = SceneRenderer(self.ctx, self.scene(path))
-        return self._renderers[path]
-
-    def program(self, name: str):
-        from grader.gl.program import build_program
-        from grader.io.shaders import reference_sources
-
-        if name not in self._programs:
-            self._programs[name] = build_program(self.ctx, *reference_sources(name), program=name)
-        return self._programs[name]
-
-    def reference(self, path: Path, name: str):
-        """The reference program ``name`` (phong, gouraud, flat) rendered for the scene."""
-        key = (path, name)
-        if key not in self._references:
-            self._references[key] = self.renderer(path).render(self.program(name))
-        return self._references[key]
-
-    def probe(self, path: Path):
-        if path not in self._probes:
-            self._probes[path] = self.renderer(path).probe()
-        return self._probes[path]
 
     def vertex_shading(self, path: Path) -> list[VertexShading]:
         """Per-object corner lighting in float64: P = VM @ position, N = normalize(Nmatrix @ normal)."""
