@@ -5,7 +5,6 @@ usage, missing files, no EGL).
 """
 from __future__ import annotations
 
-import os
 import sys
 import tempfile
 from pathlib import Path
