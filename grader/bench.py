@@ -356,12 +356,14 @@ class SweepResult:
                 "verdicts": {str(k): v for k, v in self.verdicts.items()}}
 
 
-def catalogue_submissions(folder: Path) -> list[tuple[LabSpec, str, Path]]:
-    """(lab, label, folder) for every lighting lab: its correct submissions and every catalogue mutant."""
+def catalogue_submissions(folder: Path, labs: Optional[Iterable[str]] = None) -> list[tuple[LabSpec, str, Path]]:
+    """(lab, label, folder) for every lighting lab (or those named): its correct submissions and every
+    catalogue mutant it lists."""
     from .io.labs import list_labs
 
     out = []
-    for lab in (lab for lab in list_labs() if lab.kind == "lighting"):
+    wanted = set(labs) if labs else None
+    for lab in (lab for lab in list_labs() if lab.kind == "lighting" and (wanted is None or lab.id in wanted)):
         base = folder / lab.id
         out.append((lab, "reference", write_reference_submission(lab, base / "reference")))
         example = project_root() / PHONG_CORRECT
@@ -372,7 +374,8 @@ def catalogue_submissions(folder: Path) -> list[tuple[LabSpec, str, Path]]:
     return out
 
 
-def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, progress: Progress = None) -> SweepResult:
+def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, progress: Progress = None,
+                    labs: Optional[Iterable[str]] = None) -> SweepResult:
     from .gl.context import create_context
     from .pipeline.grading import GradingSession
 
@@ -381,7 +384,7 @@ def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, prog
     verdicts: dict[int, dict[str, list]] = {}
     seconds: dict[int, float] = {}
     with tempfile.TemporaryDirectory(prefix="glgrade-sweep-") as tmp:
-        subs = catalogue_submissions(Path(tmp))
+        subs = catalogue_submissions(Path(tmp), labs)
         for size in sizes:
             t0 = time.perf_counter()
             got: dict[str, list] = {}
