@@ -85,7 +85,8 @@ class MeshSpec:
     ``params``; or ``file`` names a mesh file (relative paths are resolved by
     the loader).  ``normals`` is "smooth" (per-vertex normals of the mesh) or
     "faceted" (each triangle's corners carry the face normal, as flat shading
-    needs).  ``normal_scale`` multiplies every normal (scenes that test
+    needs) or "stored" (a PLY file's own per-vertex normals, for data no
+    primitive gives: zero-length or cancelling normals).  ``normal_scale`` multiplies every normal (scenes that test
     renormalisation store deliberately non-unit normals).  ``normal_jitter``
     j in [0, 1) gives each vertex its own length factor in [1 - j, 1 + j]
     (a fixed seed, so the scene is the same every time): normals of unequal
