@@ -96,20 +96,33 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
     return d
 
 
+def _grading_options(*, seed_note: str, hidden_note: str):
+    """The limits, seed and hidden-check options both platform commands take."""
+
+    def apply(command):
+        for option in reversed((
+            click.option("--timeout", type=click.FloatRange(min=0.1), default=PLATFORM_TIMEOUT_S,
+                         show_default=True, help="wall-clock limit for grading, seconds"),
+            click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB,
+                         show_default=True, help="address-space limit of the grading process, MB (0: none)"),
+            click.option("--seed", type=int, default=None, envvar="GLGRADE_SEED", show_envvar=True,
+                         help=f"seed of the hidden checks' variations (default: random{seed_note})"),
+            click.option("--hidden/--no-hidden", default=True, show_default=True,
+                         help=f"grade the hidden checks ({hidden_note})"),
+        )):
+            command = option(command)
+        return command
+
+    return apply
+
+
 @click.command("gradescope")
 @click.argument("lab")
 @click.option("--submission", type=click.Path(path_type=Path), default=GRADESCOPE_SUBMISSION, show_default=True,
               help="the student's files")
 @click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=GRADESCOPE_RESULTS,
               show_default=True, help="where Gradescope reads the result")
-@click.option("--timeout", type=click.FloatRange(min=0.1), default=PLATFORM_TIMEOUT_S, show_default=True,
-              help="wall-clock limit for grading, seconds")
-@click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
-              help="address-space limit of the grading process, MB (0: none)")
-@click.option("--seed", type=int, default=None, envvar="GLGRADE_SEED", show_envvar=True,
-              help="seed of the hidden checks' variations (default: random, recorded in extra_data)")
-@click.option("--hidden/--no-hidden", default=True, show_default=True,
-              help="grade the hidden checks (shown after the due date)")
+@_grading_options(seed_note=", recorded in extra_data", hidden_note="shown after the due date")
 def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden) -> None:
     """Grade a Gradescope submission and write its results.json (exit 0 whenever it is written)."""
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
@@ -160,14 +173,7 @@ def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results
               help="the student's files")
 @click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=PRAIRIELEARN_RESULTS,
               show_default=True, help="where PrairieLearn reads the result")
-@click.option("--timeout", type=click.FloatRange(min=0.1), default=PLATFORM_TIMEOUT_S, show_default=True,
-              help="wall-clock limit for grading, seconds")
-@click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
-              help="address-space limit of the grading process, MB (0: none)")
-@click.option("--seed", type=int, default=None, envvar="GLGRADE_SEED", show_envvar=True,
-              help="seed of the hidden checks' variations (default: random)")
-@click.option("--hidden/--no-hidden", default=True, show_default=True,
-              help="grade the hidden checks (they count; students see only passed/failed)")
+@_grading_options(seed_note="", hidden_note="they count; students see only passed/failed")
 def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden) -> None:
     """Grade a PrairieLearn external-grader job and write its results.json (exit 0 whenever it is written)."""
     d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
