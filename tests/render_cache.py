@@ -47,3 +47,9 @@ class ReferenceRenders:
         if path not in self._probes:
             self._probes[path] = self.renderer(path).probe()
         return self._probes[path]
+
+    def release(self) -> None:
+        for r in self._renderers.values():
+            r.release()
+        for p in self._programs.values():
+            p.release()

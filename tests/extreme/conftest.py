@@ -127,12 +127,6 @@ class ExtremeCache(ReferenceRenders):
                 total |= m
         return total, counts
 
-    def release(self) -> None:
-        for r in self._renderers.values():
-            r.release()
-        for p in self._programs.values():
-            p.release()
-
 
 @pytest.fixture(scope="session")
 def extreme(ctx):

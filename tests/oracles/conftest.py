@@ -125,12 +125,6 @@ class SceneCache(ReferenceRenders):
             total |= m
         return total, {k: int(v.sum()) for k, v in masks.items()}
 
-    def release(self) -> None:
-        for r in self._renderers.values():
-            r.release()
-        for p in self._programs.values():
-            p.release()
-
 
 @pytest.fixture(scope="session")
 def scene_cache(ctx):
