@@ -49,21 +49,25 @@ def status(passed: bool) -> str:
     return "PASS" if passed else "FAIL"
 
 
-def seconds(t: Any) -> str:
+def _as_float(x: Any):
+    """float(x), or None for what is not a number (a missing or odd metric)."""
     try:
-        t = float(t)
+        return float(x)
     except (TypeError, ValueError):
-        return "n/a"
-    if not math.isfinite(t):
+        return None
+
+
+def seconds(t: Any) -> str:
+    t = _as_float(t)
+    if t is None or not math.isfinite(t):
         return "n/a"
     return f"{t * 1000:.0f} ms" if t < 1.0 else f"{t:.2f} s"
 
 
 def level(x: Any) -> str:
     """An error in display units (0..1) as 8-bit levels."""
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
+    x = _as_float(x)
+    if x is None:
         return "n/a"
     if not math.isfinite(x):
         return number(x)
@@ -71,9 +75,8 @@ def level(x: Any) -> str:
 
 
 def _percent(x: Any) -> str:
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
+    x = _as_float(x)
+    if x is None:
         return "n/a"
     if not math.isfinite(x):
         return number(x)
