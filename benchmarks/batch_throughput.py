@@ -28,7 +28,7 @@ from rich.table import Table
 
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
-from grader.pipeline.batch import run_batch
+from grader.classroom.batch import run_batch
 
 
 def make_class(lab, folder: Path, n: int) -> Path:

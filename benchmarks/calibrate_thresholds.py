@@ -10,7 +10,7 @@ from pathlib import Path
 
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import list_labs
-from grader.pipeline.grading import GradingSession
+from grader.grading.session import GradingSession
 
 ROOT = Path(__file__).resolve().parents[1]
 CORRECT = {

@@ -69,7 +69,7 @@ class StepTimer:
         import moderngl
 
         import grader.gl.render as render
-        import grader.pipeline.grading as grading
+        import grader.grading.session as grading
 
         self._wrap(grading, "build_program", "compile")
         self._wrap(render, "build_program", "compile")  # the grader's internal programs (probe)
@@ -127,7 +127,7 @@ def _profile(fn, top: int = 25) -> str:
 
 
 def _session(ctx=None, resolution="default"):
-    from grader.pipeline.grading import GradingSession
+    from grader.grading.session import GradingSession
 
     return GradingSession(ctx) if resolution == "default" else GradingSession(ctx, resolution=resolution)
 
@@ -181,7 +181,7 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
 
     t_trimesh = time.perf_counter() - t0
     t0 = time.perf_counter()
-    import grader.pipeline.grading  # noqa: F401
+    import grader.grading.session  # noqa: F401
     from grader.io.labs import find_lab
 
     t_imports = t_base + t_trimesh + time.perf_counter() - t0
@@ -252,7 +252,7 @@ def main(argv=None) -> int:
                            + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True)
     report["cold_in_process"] = json.loads(child.stdout)
     report["warm"] = warm(args.lab, args.repeat, args.mutant, args.profile, res)
-    from grader.pipeline.grading import DEFAULT_RESOLUTION
+    from grader.grading.session import DEFAULT_RESOLUTION
 
     report["default_resolution"] = DEFAULT_RESOLUTION
     w, c = report["warm"], report["cold_cli"]

@@ -13,7 +13,7 @@ import time
 
 def import_cost() -> float:
     """Seconds for a fresh interpreter to import what grading needs."""
-    code = "import time; t=time.perf_counter(); import grader.pipeline.grading; print(time.perf_counter()-t)"
+    code = "import time; t=time.perf_counter(); import grader.grading.session; print(time.perf_counter()-t)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return float(out.stdout.strip())
 

@@ -271,8 +271,8 @@ def run_bench(scenes: Iterable[str], shadings: Iterable[str] = SHADINGS, sizes: 
 
     from .gl.context import create_context, renderer_info
     from .io.scenes import SceneWarning, load_scene_by_name
-    from .pipeline.grading import GradingSession, at_resolution
-    from .pipeline.scene_state import SceneState
+    from .grading.session import GradingSession, at_resolution
+    from .grading.scene_state import SceneState
 
     t_start = time.perf_counter()
     context_s = 0.0
@@ -377,7 +377,7 @@ def catalogue_submissions(folder: Path, labs: Optional[Iterable[str]] = None) ->
 def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, progress: Progress = None,
                     labs: Optional[Iterable[str]] = None) -> SweepResult:
     from .gl.context import create_context
-    from .pipeline.grading import GradingSession
+    from .grading.session import GradingSession
 
     ctx = ctx or create_context()
     sizes = tuple(sizes)

@@ -109,7 +109,7 @@ def render_command(scene, shading, term, size, shaders, output) -> None:
 
 def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
     from .io.labs import find_lab
-    from .pipeline.sandbox import grade_in_child
+    from .isolation.sandbox import grade_in_child
 
     lab = find_lab(lab_id)
     if not Path(submission).is_dir():
@@ -164,7 +164,7 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
 @click.option("--timeout", type=float, default=60.0, show_default=True)
 def submit_command(lab, submission, output, timeout) -> None:
     """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
-    from .pipeline.bundle import write_bundle
+    from .classroom.bundle import write_bundle
     from .report.console import print_result
 
     spec, result = _grade(lab, submission, timeout, False, None, None, True)

@@ -29,7 +29,7 @@ def _no_gl_error_left(request):
 @pytest.fixture(scope="session")
 def grading(ctx):
     """One warm GradingSession (references, mutants and scene renders cached)."""
-    from grader.pipeline.grading import GradingSession
+    from grader.grading.session import GradingSession
 
     session = GradingSession(ctx)
     yield session

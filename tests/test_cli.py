@@ -87,7 +87,7 @@ def test_compile_error_exit_1_and_printed_with_file_and_line():
 
 
 def test_submit_bundle_has_files_and_a_verifiable_manifest(tmp_path):
-    from grader.pipeline.bundle import verify_bundle
+    from grader.classroom.bundle import verify_bundle
 
     bundle = tmp_path / "b.zip"
     out = glgrade("submit", "lighting-terms", CORRECT, "-o", bundle)

@@ -33,7 +33,8 @@ from typing import Optional
 
 import numpy as np
 
-from ..gl.program import ProgramBuildError, ShaderSource, build_program
+from ..gl.program import ProgramBuildError, build_program
+from ..model.shader import ShaderSource
 from ..model.result import Verdict
 
 STUDENT_FILE = "colour.glsl"

@@ -26,7 +26,8 @@ import numpy as np
 
 from ..gl.program import ProgramBuildError
 from ..io.locations import reference_dir
-from ..io.shaders import MAX_SHADER_BYTES, Patch, apply_patches
+from ..io.shaders import MAX_SHADER_BYTES, apply_patches
+from ..model.shader import Patch
 from ..model.errors import LabError
 from ..model.lab import CheckSpec, LabSpec, Tolerance
 from ..model.result import CheckResult, Diagnosis, Verdict

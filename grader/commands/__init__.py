@@ -3,6 +3,6 @@
 - ``batch``      ``batch``, ``export``: a class graded into a folder with a database
 - ``platforms``  ``gradescope``, ``prairielearn``: one submission inside a platform's container
 
-Each command calls a keyword-only library function (``grader.pipeline.batch.run_batch``,
+Each command calls a keyword-only library function (``grader.classroom.batch.run_batch``,
 ``gradescope_main``, ``prairielearn_main``); grader/cli.py registers the commands.
 """

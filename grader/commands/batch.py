@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from ..pipeline.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 
 
 @click.command("batch")
@@ -39,7 +39,7 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     """
     from rich.console import Console
 
-    from ..pipeline.batch import run_batch
+    from ..classroom.batch import run_batch
 
     console = Console(highlight=False)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
@@ -54,7 +54,7 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
 @click.option("--no-feedback", is_flag=True, help="only grades.csv and the class report")
 def export_command(out_dir, lab_id, no_feedback) -> None:
     """Write DIR's grades.csv, feedback/ and class-report.html again from its database (no grading)."""
-    from ..pipeline.batch import export_batch
+    from ..classroom.batch import export_batch
 
     paths = export_batch(out_dir, lab_id, feedback=not no_feedback)
     for name, path in paths.items():

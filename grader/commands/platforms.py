@@ -26,7 +26,7 @@ import click
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
-from ..pipeline.sandbox import DEFAULT_MEMORY_MB, JobOutcome, grade_in_child, outcome_to_result
+from ..isolation.sandbox import DEFAULT_MEMORY_MB, JobOutcome, grade_in_child, outcome_to_result
 
 GRADESCOPE_SUBMISSION = Path("/autograder/submission")
 GRADESCOPE_RESULTS = Path("/autograder/results/results.json")
@@ -39,7 +39,7 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                      include_hidden: bool = True, seed: Optional[int] = None,
                      artifacts: Optional[Path] = None) -> SubmissionResult:
     """Safe intake of ``submission`` into ``work``, then grading in a child process."""
-    from ..pipeline.unpack import intake
+    from ..classroom.unpack import intake
 
     submission = Path(submission)
     if not submission.exists():

@@ -7,9 +7,9 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Optional
 
-from ..gl.program import ShaderSource
+from ..model.shader import Patch, ShaderSource
 from ..io.locations import reference_dir
-from ..io.shaders import Patch, reference_sources, reference_texts
+from ..io.shaders import reference_sources, reference_texts
 from ..model.errors import LabError
 
 _MUTANT_KEYS = {"id", "message", "programs", "patch", "use"}

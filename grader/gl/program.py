@@ -11,6 +11,7 @@ import re
 from dataclasses import dataclass, field
 
 from ..model.result import Verdict
+from ..model.shader import ShaderSource
 
 _STAGE_HEADINGS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geometry_shader": "geometry"}
 _LINE_PATTERNS = (
@@ -18,15 +19,6 @@ _LINE_PATTERNS = (
     re.compile(r"^\s*(?P<sev>ERROR|WARNING):\s*\d+:(?P<line>\d+):\s*(?P<msg>.*)$", re.I),
     re.compile(r"^\s*\d+\((?P<line>\d+)\)\s*:\s*(?P<sev>error|warning)\s*\w*:\s*(?P<msg>.*)$", re.I),
 )
-
-
-@dataclass
-class ShaderSource:
-    """One stage's GLSL text and the file name a student knows it by."""
-
-    stage: str  # "vertex" or "fragment"
-    text: str
-    file: str
 
 
 @dataclass

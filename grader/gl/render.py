@@ -19,7 +19,8 @@ from ..io.locations import reference_dir
 from ..io.meshes import build_mesh
 from ..model import matrices
 from ..model.scene import Lighting, Material, Scene
-from .program import ShaderSource, build_program
+from ..model.shader import ShaderSource
+from .program import build_program
 
 LIGHT_FIELDS = (
     ("ambient", "ambient"),

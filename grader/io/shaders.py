@@ -3,27 +3,16 @@ mutations applied) and a student's submission."""
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Optional
 
-from ..gl.program import ShaderSource
 from ..model.errors import SubmissionError
+from ..model.shader import Patch, ShaderSource
 from .locations import reference_dir
 
 _INCLUDE = re.compile(r'^[ \t]*#include[ \t]+"(?P<name>[^"]+)"[ \t]*$', re.M)
 # Student files larger than this are refused before they reach the compiler.
 MAX_SHADER_BYTES = 256 * 1024
-
-
-@dataclass(frozen=True)
-class Patch:
-    """Replace ``find`` by ``replace`` in one reference file (a catalogue mutation)."""
-
-    file: str
-    find: str
-    replace: str
-    count: int = 1  # how many occurrences must exist (and are all replaced)
 
 
 class PatchError(ValueError):

@@ -228,7 +228,7 @@ def test_faulty_class_member_diagnosed_in_process_api(tmp_path):
     """run_batch called as a library: the summary it returns, the progress bar off."""
     from rich.console import Console
 
-    from grader.pipeline.batch import run_batch
+    from grader.classroom.batch import run_batch
 
     subs = tmp_path / "subs"
     write_folder(subs / "carol", faulty_files())

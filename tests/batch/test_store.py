@@ -11,7 +11,7 @@ import time
 import pytest
 
 from grader.model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
-from grader.pipeline.store import Store
+from grader.classroom.store import Store
 
 
 def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | None = None) -> SubmissionResult:
@@ -93,7 +93,7 @@ WRITER = textwrap.dedent("""
     import sys
     sys.path.insert(0, sys.argv[2])
     from test_store import _result
-    from grader.pipeline.store import Store
+    from grader.classroom.store import Store
     store = Store(sys.argv[1])
     print("ready", flush=True)
     i = 0

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from grader.pipeline.unpack import (BAD_ARCHIVE, Limits, discover, intake, lab_files_hash, safe_component,
+from grader.classroom.unpack import (BAD_ARCHIVE, Limits, discover, intake, lab_files_hash, safe_component,
                                     student_id, unpack_all)
 
 from .classgen import huge_zip, reference_files, symlink_entry, write_folder, write_zip

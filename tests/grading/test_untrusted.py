@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from grader.io.labs import find_lab
-from grader.pipeline.sandbox import grade_in_child
+from grader.isolation.sandbox import grade_in_child
 
 FAULTY = Path(__file__).resolve().parents[1] / "submissions" / "faulty"
 LAB = find_lab("lighting-terms")

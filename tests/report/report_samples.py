@@ -11,7 +11,7 @@ import numpy as np
 from grader.io.images import heatmap, write_image
 from grader.model.result import CheckResult, SubmissionResult
 
-HEATMAP_MAX = 0.1  # as grader.pipeline.artifacts
+HEATMAP_MAX = 0.1  # as grader.grading.artifacts
 MISSING_SPECULAR = "The highlight is missing: the specular term is never added."
 
 

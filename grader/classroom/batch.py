@@ -34,8 +34,8 @@ from rich.text import Text
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
-from .executor import Executor, Job, LocalProcessExecutor
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from ..isolation.executor import Executor, Job, LocalProcessExecutor
+from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .store import DB_NAME, Store, StoredSubmission
 from .unpack import Intake, Limits, student_id, unpack_all
 

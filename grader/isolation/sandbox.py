@@ -80,7 +80,7 @@ class WorkerProcess:
         env = dict(os.environ if self.env is None else self.env)
         env.setdefault("PYTHONUNBUFFERED", "1")
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "grader.pipeline.worker"],
+            [sys.executable, "-m", "grader.isolation.worker"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
             preexec_fn=_child_limits(self.memory_mb, os.getpid()), env=env,
         )

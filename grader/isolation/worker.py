@@ -1,4 +1,4 @@
-"""The child process that runs untrusted shaders: ``python -m grader.pipeline.worker``.
+"""The child process that runs untrusted shaders: ``python -m grader.isolation.worker``.
 
 It keeps one GradingSession (GL context, reference and mutant programs,
 scene renders) warm and grades the jobs it reads from stdin, one JSON
@@ -38,7 +38,7 @@ def main() -> int:
 
     from ..io.labs import load_lab
     from ..model.errors import GraderError, SubmissionError
-    from .grading import GradingSession
+    from ..grading.session import GradingSession
 
     try:
         session = GradingSession()

@@ -1,0 +1,1 @@
+"""A class of submissions: safe unpacking, the SQLite store, batch runs, submission bundles."""
