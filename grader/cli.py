@@ -107,9 +107,17 @@ def render_command(scene, shading, term, size, shaders, output) -> None:
                f"{image.timings['draw'] * 1000:.1f} ms draw")
 
 
-def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
+def _spawn_worker():
+    """A grading worker started now, so that its imports and GL context overlap the CLI's own work."""
+    from .isolation.sandbox import WorkerProcess
+
+    worker = WorkerProcess()
+    worker.spawn()
+    return worker
+
+
+def _lab_and_folder(lab_id, submission):
     from .io.labs import find_lab
-    from .isolation.sandbox import grade_in_child
 
     lab = find_lab(lab_id)
     if not Path(submission).is_dir():
@@ -117,8 +125,40 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
     missing = [f for f in lab.files if not (Path(submission) / f).is_file()]
     if missing:
         raise GraderError(f"{submission}: missing {', '.join(missing)} (lab {lab.id} needs {', '.join(lab.files)})")
-    return lab, grade_in_child(lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
-                               artifacts=artifacts, diagnose=diagnose)
+    return lab
+
+
+def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None):
+    from .isolation.sandbox import grade_with_worker
+
+    worker = worker or _spawn_worker()
+    try:
+        lab = _lab_and_folder(lab_id, submission)
+    except BaseException:
+        worker.close()
+        raise
+    return lab, grade_with_worker(worker, lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
+                                  artifacts=artifacts, diagnose=diagnose)
+
+
+def _report(result, json_path, html_path, junit_path, hidden) -> None:
+    from .report.console import print_result
+    from .report.github import emit_github
+
+    print_result(result, show_hidden=hidden)
+    if json_path:
+        from .report.json_report import write_json
+
+        write_json(result, json_path)
+    if html_path:
+        from .report.html import write_html
+
+        write_html(result, html_path)
+    if junit_path:
+        from .report.junit import write_junit
+
+        write_junit(result, junit_path, show_hidden=hidden)
+    emit_github(result, show_hidden=hidden)
 
 
 @main.command("check")
@@ -131,30 +171,51 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
 @click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
 @click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
 @click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
-def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose) -> None:
+@click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
+@click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
+              help="with --watch: stop after this many gradings (scripts and tests)")
+def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
+                  watch_runs) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
-    from .report.console import print_result
-    from .report.github import emit_github
-
+    worker = _spawn_worker()
+    from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
+    seed = seed if seed is not None else (0 if hidden else None)
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
         artifacts = Path(tmp) if html_path else None
-        spec, result = _grade(lab, submission, timeout, hidden, seed if seed is not None else (0 if hidden else None),
-                              artifacts, not no_diagnose)
-        print_result(result, show_hidden=hidden)
-        if json_path:
-            from .report.json_report import write_json
+        if watch:
+            result = _watch(worker, lab, submission, json_path, html_path, junit_path, timeout, hidden, seed,
+                            artifacts, not no_diagnose, watch_runs)
+        else:
+            spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker)
+            _report(result, json_path, html_path, junit_path, hidden)
+    sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
-            write_json(result, json_path)
-        if html_path:
-            from .report.html import write_html
 
-            write_html(result, html_path)
-        if junit_path:
-            from .report.junit import write_junit
+def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout, hidden, seed, artifacts,
+           diagnose, max_runs):
+    import time
 
-            write_junit(result, junit_path, show_hidden=hidden)
-        emit_github(result, show_hidden=hidden)
-    sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
+    from .isolation.watch import watch
+
+    try:
+        lab = _lab_and_folder(lab_id, submission)
+    except BaseException:
+        worker.close()
+        raise
+
+    runs = [0]
+
+    def show(result, files) -> None:
+        runs[0] += 1
+        if files:
+            click.echo(f"\n-- {time.strftime('%H:%M:%S')} {', '.join(files[:5])}{' ...' if len(files) > 5 else ''} "
+                       "changed: graded again")
+        _report(result, json_path, html_path, junit_path, hidden)
+        if max_runs is None or runs[0] < max_runs:
+            click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
+
+    return watch(lab, Path(submission), show, timeout=timeout, include_hidden=hidden, seed=seed,
+                 artifacts=artifacts, diagnose=diagnose, max_runs=max_runs, worker=worker)
 
 
 @main.command("submit")

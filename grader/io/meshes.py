@@ -1,5 +1,11 @@
 """Scene objects -> triangle soups: per-corner positions and normals, built with trimesh.
 
+trimesh is imported only when a soup is not in the geometry cache
+(io/geometry_cache.py) or when its source mesh is asked for (``soup.mesh``);
+the primitives' parameters a scene may give are data here (``PRIMITIVE_PARAMETERS``,
+checked against trimesh's signatures by the tests), so loading a scene needs
+no trimesh either.
+
 The renderer draws ``GL_TRIANGLES`` straight from these arrays (no index
 buffer), so flat shading can give every corner its face's normal.  Winding is
 trimesh's: counter-clockwise seen from outside.
@@ -12,21 +18,24 @@ built from its faces has.
 """
 from __future__ import annotations
 
+import hashlib
+import importlib.util
 import inspect
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
-from typing import Callable, Optional
+from typing import TYPE_CHECKING, Callable, Optional
 
 import numpy as np
-import trimesh
-import trimesh.creation
-import trimesh.exchange.ply
 
 from ..model.scene import MeshSpec, SceneObject
+from . import geometry_cache
+
+if TYPE_CHECKING:  # pragma: no cover
+    import trimesh
 
 
-def plane(size: float = 2.0, subdivisions: int = 1) -> trimesh.Trimesh:
+def plane(size: float = 2.0, subdivisions: int = 1) -> "trimesh.Trimesh":
     """A ``size`` x ``size`` square in the XZ plane (y = 0), centred, normal +y.
 
     It is split into ``subdivisions`` x ``subdivisions`` quads of two
@@ -42,43 +51,64 @@ def plane(size: float = 2.0, subdivisions: int = 1) -> trimesh.Trimesh:
     a, b = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel()  # (x0, z0), (x1, z0)
     c, d = idx[1:, 1:].ravel(), idx[1:, :-1].ravel()  # (x1, z1), (x0, z1)
     faces = np.concatenate([np.column_stack([a, d, c]), np.column_stack([a, c, b])])
+    import trimesh
+
     return trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
 
 
-PRIMITIVES: dict[str, Callable[..., trimesh.Trimesh]] = {
-    "icosphere": trimesh.creation.icosphere,
-    "uv_sphere": trimesh.creation.uv_sphere,
-    "torus": trimesh.creation.torus,
-    "box": trimesh.creation.box,
-    "cylinder": trimesh.creation.cylinder,
-    "capsule": trimesh.creation.capsule,
-    "cone": trimesh.creation.cone,
-    "plane": plane,
+_REQUIRED = inspect.Parameter.empty
+# The keyword parameters a scene file may give each primitive: (kind, default),
+# kind "int", "float" or "array" (how the scene loader types the value), default
+# _REQUIRED where the function has none.  This is trimesh.creation's signature
+# written down (the object's own transform replaces trimesh's ``transform``);
+# tests/test_geometry_cache.py compares it with the installed trimesh.
+PRIMITIVE_PARAMETERS: dict[str, dict[str, tuple[str, object]]] = {
+    "icosphere": {"subdivisions": ("int", 3), "radius": ("float", 1.0)},
+    "uv_sphere": {"radius": ("float", 1.0), "count": ("array", None)},
+    "torus": {"major_radius": ("float", _REQUIRED), "minor_radius": ("float", _REQUIRED),
+              "major_sections": ("int", 32), "minor_sections": ("int", 32)},
+    "box": {"extents": ("array", None), "bounds": ("array", None)},
+    "cylinder": {"radius": ("float", _REQUIRED), "height": ("float", None), "sections": ("int", None),
+                 "segment": ("array", None)},
+    "capsule": {"height": ("float", 1.0), "radius": ("float", 1.0), "count": ("array", None)},
+    "cone": {"radius": ("float", _REQUIRED), "height": ("float", _REQUIRED), "sections": ("int", None)},
+    "plane": {"size": ("float", 2.0), "subdivisions": ("int", 1)},
 }
+PRIMITIVES = tuple(PRIMITIVE_PARAMETERS)
 
-# Keyword arguments a scene may not pass: the object's own transform does that job.
-_RESERVED = {"transform"}
+
+def primitive_function(name: str) -> Callable[..., "trimesh.Trimesh"]:
+    """The function that builds primitive ``name`` (imports trimesh)."""
+    if name == "plane":
+        return plane
+    if name not in PRIMITIVE_PARAMETERS:
+        raise ValueError(f"unknown primitive {name!r}")
+    import trimesh.creation
+
+    return getattr(trimesh.creation, name)
 
 
 def primitive_parameters(name: str) -> dict[str, inspect.Parameter]:
-    """The keyword parameters a scene file may give for primitive ``name``."""
-    sig = inspect.signature(PRIMITIVES[name])
-    return {
-        p.name: p
-        for p in sig.parameters.values()
-        if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and p.name not in _RESERVED
-    }
+    """The keyword parameters a scene file may give for primitive ``name``, annotated by kind."""
+    return {k: inspect.Parameter(k, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=kind)
+            for k, (kind, default) in PRIMITIVE_PARAMETERS[name].items()}
 
 
 @dataclass(frozen=True, eq=False)
 class TriangleSoup:
     positions: np.ndarray  # (3n, 3) float32, object space, triangle corners in order
     normals: np.ndarray  # (3n, 3) float32, object space (times normal_scale)
-    mesh: trimesh.Trimesh  # the source mesh (for pyrender / inspection); do not modify
+    spec: MeshSpec
+    base_dir: Optional[Path] = None
 
     @property
     def triangle_count(self) -> int:
         return len(self.positions) // 3
+
+    @cached_property
+    def mesh(self) -> "trimesh.Trimesh":
+        """The source mesh (for pyrender / inspection; built with trimesh on first use); do not modify."""
+        return make_trimesh(self.spec, self.base_dir)
 
 
 NORMAL_MODES = ("smooth", "faceted", "stored")
@@ -99,6 +129,8 @@ def read_ply(path: str | Path) -> PlyData:
     which is what ``normals = "stored"`` needs.  Raises ValueError for a file
     without triangles or with polygons that are not triangles.
     """
+    import trimesh.exchange.ply
+
     with open(path, "rb") as f:
         kw = trimesh.exchange.ply.load_ply(f)
     faces = kw.get("faces")
@@ -112,6 +144,38 @@ def read_ply(path: str | Path) -> PlyData:
                    normals=None if normals is None else np.asarray(normals, dtype=np.float64))
 
 
+_RAW_SCHEMA = {"vertices": ("float64", 3), "faces": ("int64", 3)}
+
+
+def read_mesh_file(path: str | Path, stored_normals: bool) -> PlyData:
+    """A mesh file's vertices and triangles as written (and, with ``stored_normals``, its PLY
+    normals), through the geometry cache: trimesh reads the file only on a miss.
+
+    Raises what trimesh or ``read_ply`` raise for a file they cannot read.
+    """
+    path = Path(path)
+    key = hashlib.sha256("\n".join([geometry_cache.FORMAT, "raw", _builder_stamp(), str(stored_normals),
+                                     path.suffix.lower(), geometry_cache.file_sha256(path)]).encode()).hexdigest()
+    schema = {**_RAW_SCHEMA, **({"normals": ("float64", 3)} if stored_normals else {})}
+    cached = geometry_cache.load(key, schema)
+    if cached is None and stored_normals:  # a PLY without normals is stored without them
+        cached = geometry_cache.load(key, _RAW_SCHEMA)
+    if cached is not None:
+        return PlyData(cached["vertices"], cached["faces"], cached.get("normals"))
+    if stored_normals:
+        data = read_ply(path)
+    else:
+        import trimesh
+
+        mesh = trimesh.load(str(path), force="mesh", process=False)
+        data = PlyData(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int64), None)
+    arrays = {"vertices": data.vertices, "faces": data.faces}
+    if data.normals is not None:
+        arrays["normals"] = data.normals
+    geometry_cache.store(key, arrays)
+    return data
+
+
 def _resolve(spec: MeshSpec, base_dir: Optional[Path]) -> Path:
     path = Path(spec.file)
     if not path.is_absolute() and base_dir is not None:
@@ -119,8 +183,10 @@ def _resolve(spec: MeshSpec, base_dir: Optional[Path]) -> Path:
     return path
 
 
-def make_trimesh(spec: MeshSpec, base_dir: Optional[Path] = None) -> trimesh.Trimesh:
+def make_trimesh(spec: MeshSpec, base_dir: Optional[Path] = None) -> "trimesh.Trimesh":
     """The source mesh of ``spec``: a primitive, or a mesh file's vertices and faces as written."""
+    import trimesh
+
     if spec.file is not None:
         path = _resolve(spec, base_dir)
         if spec.normals == "stored":
@@ -129,13 +195,56 @@ def make_trimesh(spec: MeshSpec, base_dir: Optional[Path] = None) -> trimesh.Tri
         loaded = trimesh.load(str(path), force="mesh", process=False)
         # Only positions and faces count: normals always come from the faces, as for primitives.
         return trimesh.Trimesh(vertices=loaded.vertices, faces=loaded.faces, process=False)
-    if spec.primitive not in PRIMITIVES:
-        raise ValueError(f"unknown primitive {spec.primitive!r}")
-    return PRIMITIVES[spec.primitive](**dict(spec.params))
+    return primitive_function(spec.primitive)(**dict(spec.params))
+
+
+@lru_cache(maxsize=1)
+def _builder_stamp() -> str:
+    """What, besides the spec and the file, decides a soup's arrays: this code, numpy, trimesh."""
+    code = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
+    found = importlib.util.find_spec("trimesh")
+    trimesh_id = "absent"
+    if found is not None and found.submodule_search_locations:
+        package = Path(list(found.submodule_search_locations)[0])
+        dists = sorted(p.name for p in package.parent.glob("trimesh-*.dist-info"))
+        if dists:
+            trimesh_id = ",".join(dists)
+        else:  # trimesh from a source checkout: its package file stands for its version
+            st = (package / "__init__.py").stat()
+            trimesh_id = f"{package}:{st.st_mtime_ns}:{st.st_size}"
+    return f"{code}|numpy {np.__version__}|{trimesh_id}"
+
+
+def soup_key(spec: MeshSpec, base_dir: Optional[Path]) -> str:
+    """The cache key of ``spec``'s arrays: every input hashed, a mesh file by its bytes."""
+    parts = [geometry_cache.FORMAT, _builder_stamp(), repr((spec.primitive, spec.params, spec.normals,
+                                                             float(spec.normal_scale), float(spec.normal_jitter)))]
+    if spec.file is not None:
+        path = _resolve(spec, base_dir)
+        parts.append(f"{path.suffix.lower()}:{geometry_cache.file_sha256(path)}")
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()
+
+
+_SOUP_SCHEMA = {"positions": ("float32", 3), "normals": ("float32", 3)}
 
 
 @lru_cache(maxsize=128)
 def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
+    try:
+        key = soup_key(spec, base_dir)
+    except OSError:  # an unreadable mesh file: building it below says why
+        key = None
+    cached = geometry_cache.load(key, _SOUP_SCHEMA) if key else None
+    if cached is not None and len(cached["positions"]) == len(cached["normals"]) \
+            and len(cached["positions"]) % 3 == 0 and len(cached["positions"]):
+        return TriangleSoup(cached["positions"], cached["normals"], spec, base_dir)
+    soup = _build_soup(spec, base_dir)
+    if key:
+        geometry_cache.store(key, {"positions": soup.positions, "normals": soup.normals})
+    return soup
+
+
+def _build_soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
     mesh = make_trimesh(spec, base_dir)
     faces = np.asarray(mesh.faces)
     positions = np.asarray(mesh.vertices, dtype=np.float64)[faces].reshape(-1, 3)
@@ -166,7 +275,9 @@ def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
     normals = normals.astype(np.float32)
     positions.setflags(write=False)
     normals.setflags(write=False)
-    return TriangleSoup(positions=positions, normals=normals, mesh=mesh)
+    soup = TriangleSoup(positions=positions, normals=normals, spec=spec, base_dir=base_dir)
+    soup.__dict__["mesh"] = mesh  # already built: the cached property need not build it again
+    return soup
 
 
 def build_mesh(obj: SceneObject, base_dir: Optional[Path] = None) -> TriangleSoup:

@@ -21,7 +21,7 @@ from ..model.matrices import view_matrix
 from ..model.scene import (MAX_LIGHTS, Camera, Light, Lighting, Material, MeshSpec, Scene,
                            SceneObject, Transform)
 from .locations import scenes_dir
-from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_ply
+from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_mesh_file
 
 
 class SceneWarning(UserWarning):
@@ -368,15 +368,9 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
 def _check_mesh_data(t: _Table, path: Path, normals: str) -> None:
     """What no renderer can draw in a mesh file (non-finite or out-of-range data) is an error;
     what GLSL leaves undefined (zero-length stored normals: normalize(0)) a warning."""
-    import trimesh
-
     try:
-        if normals == "stored":
-            ply = read_ply(path)
-            vertices, faces, stored = ply.vertices, ply.faces, ply.normals
-        else:
-            mesh = trimesh.load(str(path), force="mesh", process=False)
-            vertices, faces, stored = np.asarray(mesh.vertices), np.asarray(mesh.faces), None
+        data = read_mesh_file(path, stored_normals=normals == "stored")
+        vertices, faces, stored = data.vertices, data.faces, data.normals
     except Exception as exc:  # trimesh raises many kinds for a broken file
         t.fail("file", f"cannot read mesh file {path.name}: {exc}")
     if len(faces) == 0:

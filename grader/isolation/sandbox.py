@@ -71,9 +71,12 @@ class WorkerProcess:
         self.renderer = ""
         self._buf = b""
         self._stderr = None
+        self._ready = False
 
     # -- process management --------------------------------------------------
-    def start(self) -> str:
+    def spawn(self) -> None:
+        """Start the child without waiting for it: its imports and GL context then overlap
+        the caller's own work (``start`` waits for it to be ready)."""
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
         self._stderr = tempfile.TemporaryFile()
@@ -85,6 +88,13 @@ class WorkerProcess:
             preexec_fn=_child_limits(self.memory_mb, os.getpid()), env=env,
         )
         self._buf = b""
+        self._ready = False
+
+    def start(self) -> str:
+        """The renderer's name once the child is ready (spawning it first unless ``spawn`` did)."""
+        if not (self.alive() and not self._ready):  # not spawned and waiting: (re)start it
+            self.kill()
+            self.spawn()
         msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
         if msg is None or msg.get("type") != "ready":
             detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
@@ -93,6 +103,7 @@ class WorkerProcess:
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
+        self._ready = True
         return self.renderer
 
     def alive(self) -> bool:
@@ -154,7 +165,7 @@ class WorkerProcess:
         return json.loads(line)
 
     def run(self, job: dict, timeout: float) -> JobOutcome:
-        if not self.alive():
+        if not self.alive() or not self._ready:
             self.start()
         outcome = JobOutcome()
         start = time.monotonic()
@@ -249,6 +260,14 @@ def grade_in_child(lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEO
                    diagnose: bool = True) -> SubmissionResult:
     """Grade one submission in a fresh child process (what ``glgrade check`` does)."""
     worker = WorkerProcess(memory_mb=memory_mb)
+    return grade_with_worker(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
+                             artifacts=artifacts, diagnose=diagnose)
+
+
+def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
+                      include_hidden: bool = False, seed: Optional[int] = None, artifacts: Optional[Path] = None,
+                      diagnose: bool = True) -> SubmissionResult:
+    """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
     t0 = time.monotonic()
     try:
         worker.start()

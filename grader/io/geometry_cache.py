@@ -1,0 +1,157 @@
+"""A disk cache of scene geometry as plain arrays, so that grading needs no trimesh.
+
+Building a mesh's triangles takes trimesh, whose import (through scipy.spatial)
+costs most of a cold ``glgrade check``.  The arrays it produces depend only on
+the MeshSpec, the mesh file's bytes, the code that builds them (io/meshes.py)
+and trimesh's version, so they are stored under a key hashed from exactly
+those: a changed scene, mesh file, grader or trimesh gives a new key, and a
+stale entry is never read again (it is simply left behind).
+
+The cache is an optimisation, never a source of truth, so nothing it holds is
+trusted blindly:
+
+- It lives in ``$GLGRADE_CACHE_DIR``, else ``$XDG_CACHE_HOME/glgrade``, else
+  ``~/.cache/glgrade`` (folder ``geometry/``), created private (0700).  A
+  folder or file that is not owned by this user, or that others may write, is
+  not used: someone who could write there could change what a shader is
+  graded on.  ``GLGRADE_CACHE_DIR=off`` turns the cache off.
+- Entries are ``.npz`` files read with ``allow_pickle=False``; an entry must
+  hold exactly the expected arrays (names, dtypes, shapes), name its own key
+  and carry the SHA-256 of its arrays.  Anything else (truncated, corrupt,
+  renamed, from another version) counts as a miss and is rebuilt.
+- Writers write a private temporary file in the folder and rename it into
+  place (atomic on POSIX), so concurrent workers never see half an entry; two
+  writers of one key write the same bytes, and the last rename wins.
+- Any error of the cache itself (read-only home, full disk) is a miss: the
+  geometry is built with trimesh as before and grading goes on.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import stat
+import tempfile
+from pathlib import Path
+from typing import Mapping, Optional
+
+import numpy as np
+
+FORMAT = "glgrade-geometry-1"
+MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
+
+# name -> (dtype, number of columns or None for 1-D)
+Schema = Mapping[str, tuple[str, Optional[int]]]
+
+
+def cache_dir() -> Optional[Path]:
+    """The geometry folder, or None when the cache is off."""
+    env = os.environ.get("GLGRADE_CACHE_DIR")
+    if env is not None and env.strip().lower() in ("", "off", "0", "none"):
+        return None
+    if env:
+        base = Path(env)
+    else:
+        xdg = os.environ.get("XDG_CACHE_HOME")
+        base = Path(xdg) / "glgrade" if xdg else Path.home() / ".cache" / "glgrade"
+    return base / "geometry"
+
+
+def _private(st: os.stat_result) -> bool:
+    return st.st_uid == os.geteuid() and not (st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
+
+
+def _usable_dir(create: bool) -> Optional[Path]:
+    folder = cache_dir()
+    if folder is None:
+        return None
+    try:
+        if create:
+            folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+        st = os.lstat(folder)
+    except OSError:
+        return None
+    if not stat.S_ISDIR(st.st_mode) or not _private(st):
+        return None
+    return folder
+
+
+def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
+    """SHA-256 over the key and every array's name, dtype, shape and bytes."""
+    h = hashlib.sha256(key.encode())
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"|{name}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def _matches(arrays: Mapping[str, np.ndarray], schema: Schema) -> bool:
+    if set(arrays) != set(schema):
+        return False
+    for name, (dtype, cols) in schema.items():
+        a = arrays[name]
+        if a.dtype != np.dtype(dtype):
+            return False
+        if cols is None and a.ndim != 1:
+            return False
+        if cols is not None and (a.ndim != 2 or a.shape[1] != cols):
+            return False
+    return True
+
+
+def load(key: str, schema: Schema) -> Optional[dict[str, np.ndarray]]:
+    """The arrays stored under ``key`` if a trustworthy, intact entry exists, else None."""
+    folder = _usable_dir(create=False)
+    if folder is None:
+        return None
+    path = folder / f"{key}.npz"
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+    except OSError:
+        return None
+    try:
+        with os.fdopen(fd, "rb") as f:
+            st = os.fstat(f.fileno())
+            if not stat.S_ISREG(st.st_mode) or not _private(st) or st.st_size > MAX_ENTRY_BYTES:
+                return None
+            with np.load(f, allow_pickle=False) as npz:
+                stored = {name: npz[name] for name in npz.files}
+    except Exception:  # corrupt or foreign: a miss, rebuilt by the caller
+        return None
+    meta = stored.pop("__meta__", None)
+    if meta is None or meta.dtype.kind != "U" or meta.shape != (3,):
+        return None
+    fmt, stored_key, stored_digest = (str(x) for x in meta)
+    if fmt != FORMAT or stored_key != key or not _matches(stored, schema):
+        return None
+    if stored_digest != digest(key, stored):
+        return None
+    for a in stored.values():
+        a.setflags(write=False)
+    return stored
+
+
+def store(key: str, arrays: Mapping[str, np.ndarray]) -> bool:
+    """Write ``arrays`` under ``key`` atomically; False (and no error) when the cache cannot be written."""
+    folder = _usable_dir(create=True)
+    if folder is None:
+        return False
+    meta = np.array([FORMAT, key, digest(key, arrays)])
+    tmp = None
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=".npz", delete=False) as f:
+            tmp = f.name
+            np.savez(f, __meta__=meta, **{name: np.ascontiguousarray(a) for name, a in arrays.items()})
+        os.replace(tmp, folder / f"{key}.npz")
+        return True
+    except OSError:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        return False
+
+
+def file_sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
