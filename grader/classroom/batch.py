@@ -127,6 +127,7 @@ def run_batch(
     seed: Optional[int] = None,
     progress: bool = True,
     images: bool = True,
+    all_images: bool = False,
     console: Optional[Console] = None,
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
@@ -136,7 +137,8 @@ def run_batch(
 
     ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
     grade everyone again (new attempts, old rows kept); ``images``: write the
-    checks' pictures for the HTML feedback (DIR/artifacts/<student>).
+    pictures of failed checks for the HTML feedback (DIR/artifacts/<student>),
+    ``all_images`` those of passed checks too.
     """
     t_start = time.monotonic()
     lab = _lab(lab)
@@ -182,7 +184,7 @@ def run_batch(
                 shutil.rmtree(artifacts)
             if it.ok:
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
-                                       artifacts=artifacts if images else None))
+                                       artifacts=artifacts if images else None, passed_images=all_images))
 
         columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
                    TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn()]

@@ -26,10 +26,12 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--seed", type=int, default=None,
               help="seed of the hidden checks' variations (default: the one this folder used, else a random one)")
 @click.option("--images/--no-images", default=True, show_default=True,
-              help="write the checks' pictures for the HTML feedback")
+              help="write the failed checks' pictures for the HTML feedback")
+@click.option("--all-images", is_flag=True, help="pictures of the passed checks too (slower: most of a passing "
+              "submission's time is encoding them)")
 @click.option("--progress/--no-progress", default=None, help="progress bar (default: when the output is a terminal)")
 def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
-                  progress) -> None:
+                  all_images, progress) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
 
     Results go into OUT/results.sqlite as each submission finishes; running the
@@ -43,7 +45,7 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
 
     console = Console(highlight=False)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
-                        only=only, include_hidden=hidden, seed=seed, images=images,
+                        only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
                         progress=console.is_terminal if progress is None else progress, console=console)
     sys.exit(1 if summary.failed else 0)
 

@@ -3,11 +3,18 @@
 Written by the grading process so that reporters only read files and never
 render.  The error heatmap's scale is fixed (HEATMAP_MAX) so that pictures of
 different checks and students can be compared by eye.
+
+The reference, don't-care and closest-mistake pictures of a check are the same
+for every student, so a worker encodes each once: ``encoded`` (a dict kept by
+the caller per warm scene state) maps what a picture shows to its PNG bytes,
+later students get those bytes copied.  Only the student's own pictures (its
+render and its error) are encoded per submission.
 """
 from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -29,7 +36,7 @@ def _safe(name: str) -> str:
 
 
 def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: Comparison,
-                       masks: CompareMasks, closest=None) -> dict[str, str]:
+                       masks: CompareMasks, closest=None, encoded: Optional[dict] = None) -> dict[str, str]:
     folder.mkdir(parents=True, exist_ok=True)
     stem = _safe(check.id)
     out: dict[str, str] = {}
@@ -39,7 +46,21 @@ def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: 
         write_image(path, image)
         out[name] = str(path)
 
-    save("reference", _on_black(reference.colour, reference.coverage))
+    def save_shared(name: str, make: Callable[[], np.ndarray]) -> None:
+        """A picture that depends on the check's scene and reference only, not on the student."""
+        # The reference render and masks are the warm state's own objects (kept as long as
+        # ``encoded`` is), so their identities name what the picture shows.
+        key = (id(reference), id(masks), name)
+        if encoded is None or key not in encoded:
+            save(name, make())
+            if encoded is not None:
+                encoded[key] = Path(out[name]).read_bytes()
+            return
+        path = folder / f"{stem}.{_safe(name)}.png"
+        path.write_bytes(encoded[key])
+        out[name] = str(path)
+
+    save_shared("reference", lambda: _on_black(reference.colour, reference.coverage))
     save("student", _on_black(student.colour, student.coverage))
     if cmp.error is not None:
         shown = masks.coverage & student.coverage & ~masks.dont_care
@@ -47,10 +68,14 @@ def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: 
     elif cmp.coverage_diff is not None:
         save("error", np.repeat(cmp.coverage_diff[..., None].astype(np.float32), 3, axis=-1))
     if masks.dont_care.any():
-        dc = _on_black(reference.colour, reference.coverage) * 0.35
-        dc[masks.dont_care] = (1.0, 0.0, 1.0)
-        save("dont_care", dc)
+        save_shared("dont_care", lambda: _dont_care(reference, masks))
     if closest is not None:
         mid, image = closest
-        save(f"mutant:{mid}", _on_black(image, reference.coverage))
+        save_shared(f"mutant:{mid}", lambda: _on_black(image, reference.coverage))
     return out
+
+
+def _dont_care(reference, masks: CompareMasks) -> np.ndarray:
+    dc = _on_black(reference.colour, reference.coverage) * 0.35
+    dc[masks.dont_care] = (1.0, 0.0, 1.0)
+    return dc

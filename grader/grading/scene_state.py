@@ -30,6 +30,7 @@ class SceneState:
     references: dict[tuple[str, str], RenderedImage] = field(default_factory=dict)
     masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
     mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
+    pictures: dict[tuple[int, int, str], bytes] = field(default_factory=dict)  # PNGs shared by every student
 
     @classmethod
     def create(cls, ctx, scene: Scene) -> "SceneState":

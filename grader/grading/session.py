@@ -127,8 +127,14 @@ class GradingSession:
         artifacts: Optional[Path] = None,
         diagnose: bool = True,
         on_check: Optional[OnCheck] = None,
+        passed_images: bool = True,
     ) -> SubmissionResult:
-        """Grade ``folder`` against ``lab``; ``on_check`` sees each check as it finishes."""
+        """Grade ``folder`` against ``lab``; ``on_check`` sees each check as it finishes.
+
+        ``artifacts``: the folder for the checks' pictures (None: none);
+        ``passed_images=False`` writes them for failed checks only (a batch: encoding
+        pictures that show a match is most of a passing submission's time).
+        """
         t_start = time.perf_counter()
         folder = Path(folder)
         checks = lab.checks if include_hidden else lab.visible_checks()
@@ -159,7 +165,8 @@ class GradingSession:
                 c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
             else:
                 c = self._grade_check(lab, check, programs[check.program], student_renders,
-                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
+                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result,
+                                      passed_images=passed_images)
             result.checks.append(c)
             if on_check:
                 on_check(c)
@@ -180,7 +187,8 @@ class GradingSession:
                 verdicts.extend(exc.verdicts)
         return programs, verdicts, time.perf_counter() - t0
 
-    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
+    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result,
+                     passed_images: bool = True) -> CheckResult:
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.scene_state(check.scene, check.vary, seed)
@@ -204,7 +212,7 @@ class GradingSession:
         diagnoses, closest = [], None
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
-        elif not cmp.passed:
+        elif not cmp.passed and cmp.verdict != "lighting":  # (lighting without diagnosis: no verdict)
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
@@ -218,8 +226,9 @@ class GradingSession:
             message=check_message(cmp, check, diagnoses), metrics=metrics,
             diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
         )
-        if artifacts is not None:
-            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+        if artifacts is not None and (passed_images or not cmp.passed):
+            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
+                                          encoded=state.pictures)
         c.time_s = time.perf_counter() - t0
         return c
 

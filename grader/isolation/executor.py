@@ -71,12 +71,13 @@ class Job:
     seed: Optional[int] = None
     artifacts: Optional[Path] = None  # where the worker writes the checks' PNGs (None: no pictures)
     diagnose: bool = True
+    passed_images: bool = True  # False: pictures of failed checks only
 
     def message(self) -> dict:
         """The worker protocol's job object (worker.py)."""
         return make_job(self.lab, self.folder, job=self.student, include_hidden=self.include_hidden,
                         seed=self.seed, artifacts=None if self.artifacts is None else Path(self.artifacts).resolve(),
-                        diagnose=self.diagnose)
+                        diagnose=self.diagnose, passed_images=self.passed_images)
 
     def failed(self, verdict: Verdict, renderer: str = "", elapsed: float = 0.0) -> SubmissionResult:
         """The complete result of a job that ended with ``verdict`` and no check."""

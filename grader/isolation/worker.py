@@ -5,7 +5,7 @@ scene renders) warm and grades the jobs it reads from stdin, one JSON
 object per line, answering with JSON lines on its own protocol stream:
 
     -> {"job": "id", "lab": "labs/normals", "folder": "...", "include_hidden": false,
-        "seed": null, "artifacts": null, "diagnose": true}
+        "seed": null, "artifacts": null, "diagnose": true, "passed_images": true}
     <- {"type": "ready", "renderer": "..."}                (once, at start)
     <- {"type": "check", "job": "id", "check": {...}}      (each check as it finishes)
     <- {"type": "result", "job": "id", "result": {...}}
@@ -61,6 +61,7 @@ def main() -> int:
                 seed=job.get("seed"),
                 artifacts=job.get("artifacts"),
                 diagnose=bool(job.get("diagnose", True)),
+                passed_images=bool(job.get("passed_images", True)),
                 on_check=lambda c: send({"type": "check", "job": jid, "check": asdict(c)}),
             )
             send({"type": "result", "job": jid, "result": result.to_dict()})
