@@ -30,8 +30,13 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--all-images", is_flag=True, help="pictures of the passed checks too (slower: most of a passing "
               "submission's time is encoding them)")
 @click.option("--progress/--no-progress", default=None, help="progress bar (default: when the output is a terminal)")
+@click.option("--executor", type=click.Choice(["process", "dask"]), default="process", show_default=True,
+              help="where the workers run: processes on this machine, or a Dask cluster (pip install 'glgrade[cluster]')")
+@click.option("--scheduler", metavar="ADDRESS", default=None,
+              help="with --executor dask: a running cluster's scheduler (tcp://host:8786); "
+                   "without it, a local cluster of --jobs workers")
 def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
-                  all_images, progress) -> None:
+                  all_images, progress, executor, scheduler) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
 
     Results go into OUT/results.sqlite as each submission finishes; running the
@@ -44,9 +49,17 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from ..classroom.batch import run_batch
 
     console = Console(highlight=False)
+    if scheduler and executor != "dask":
+        raise click.UsageError("--scheduler needs --executor dask")
+    pool = None
+    if executor == "dask":
+        from ..isolation.dask_executor import DaskExecutor
+
+        pool = DaskExecutor(jobs=jobs, scheduler=scheduler, timeout=timeout, memory_mb=memory_mb)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
                         only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
-                        progress=console.is_terminal if progress is None else progress, console=console)
+                        progress=console.is_terminal if progress is None else progress, console=console,
+                        executor=pool)
     sys.exit(1 if summary.failed else 0)
 
 
