@@ -13,6 +13,14 @@ Measures, for one lab:
 - cold: ``glgrade check LAB <correct submission>`` in a fresh process, wall
   clock, repeated (visible checks, as a student runs it); plus an in-process cold run broken into
   imports, context, session set-up and the first grade.
+- the floor, measured in the same run, interleaved with the cold runs (so both
+  see the same load): one fresh process doing python + numpy + moderngl + an EGL
+  context + the lab's compiles and draws with float readbacks (2 programs, each
+  drawn once per visible check, a 5120-triangle sphere at the grading
+  resolution), nothing of glgrade.  The cold figure's ratio to it is issue 14's
+  target (<= 2.5x).
+- watch: a warm worker's regrade after a save (``check --watch``), from the
+  rewrite to the report (issue 14: <= 0.15 s for a passing lab).
 - where the time goes: every step is timed by wrapping the grader's own
   functions (compile = build_program, and llvmpipe's JIT at a program's first
   draw; draw = SceneRenderer draws and ctx.finish; readback = framebuffer
@@ -209,10 +217,73 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
     return out
 
 
+FLOOR_SCRIPT = r"""
+import sys
+import numpy as np
+import moderngl
+
+draws, size = int(sys.argv[1]), int(sys.argv[2])
+ctx = moderngl.create_context(standalone=True, backend="egl", require=330)
+# A unit sphere of 5120 triangles (like an icosphere of 4 subdivisions), as a triangle soup.
+lat, lon = 41, 64
+th, ph = np.meshgrid(np.linspace(0, np.pi, lat), np.linspace(0, 2 * np.pi, lon + 1), indexing="ij")
+p = np.stack([np.sin(th) * np.cos(ph), np.cos(th), np.sin(th) * np.sin(ph)], -1).astype("f4")
+a, b, c, d = p[:-1, :-1], p[:-1, 1:], p[1:, 1:], p[1:, :-1]
+tris = np.concatenate([np.stack([a, d, c], -2), np.stack([a, c, b], -2)]).reshape(-1, 3)
+vbo = ctx.buffer(np.hstack([tris, tris]).astype("f4").tobytes())
+VS = (
+    "#version 330 core\n"
+    "in vec3 position; in vec3 normal; uniform mat4 mvp; out vec3 n;\n"
+    "void main() { n = normal; gl_Position = mvp * vec4(position, 1.0); }\n")
+FS = (
+    "#version 330 core\n"
+    "in vec3 n; uniform vec3 light; uniform float shininess; out vec4 colour;\n"
+    "void main() { vec3 N = normalize(n); float d = max(dot(N, light), 0.0);\n"
+    "  vec3 h = normalize(light + vec3(0, 0, 1));\n"
+    "  float s = d > 0.0 ? pow(max(dot(N, h), 0.0), shininess) : 0.0;\n"
+    "  colour = vec4(vec3(0.1) + d * vec3(0.6, 0.3, 0.2) + s * vec3(1.0), 1.0); }\n")
+fbo = ctx.framebuffer([ctx.renderbuffer((size, size), 4, dtype="f4")], ctx.depth_renderbuffer((size, size)))
+mvp = np.diag([0.8, 0.8, -0.8, 1.0]).astype("f4")
+# the reference and the student's program: two compiles (different sources, as theirs are)
+programs = [ctx.program(vertex_shader=VS, fragment_shader=FS.replace("vec3(0.1)", f"vec3(0.{k + 1})"))
+            for k in range(2)]
+vaos = [ctx.vertex_array(prog, [(vbo, "3f 3f", "position", "normal")]) for prog in programs]
+for i in range(draws):
+    for prog, vao in zip(programs, vaos):
+        prog["mvp"].write(mvp.tobytes())
+        prog["light"].value = (0.3, 0.5, 0.8)
+        prog["shininess"].value = 16.0 + i
+        fbo.use()
+        ctx.enable(moderngl.DEPTH_TEST)
+        fbo.clear(0, 0, 0, 0, depth=1.0)
+        vao.render(moderngl.TRIANGLES)
+        ctx.finish()
+        np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4")
+        np.frombuffer(fbo.read(components=1, dtype="f4", attachment=-1), dtype="f4")
+"""
+
+
+def floor_once(draws: int, size: int) -> float:
+    """One fresh process doing only what the lab's checks must: python, numpy, moderngl, EGL, compiles, draws."""
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", FLOOR_SCRIPT, str(draws), str(size)], check=True)
+    return time.perf_counter() - t0
+
+
 def cold_cli(lab_id: str, repeat: int) -> dict:
-    walls = []
+    from grader.grading.session import DEFAULT_RESOLUTION
+    from grader.io.labs import find_lab
+
+    walls, floors = [], []
+    draws = len(find_lab(lab_id).visible_checks())
+    size = DEFAULT_RESOLUTION or 128
     correct = correct_submission(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-perf-")))
+    # A first run of each fills the caches a grading machine has warm (Mesa's shader
+    # cache, the geometry cache); then they alternate, so both see the same load.
+    floor_once(draws, size)
+    subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
     for _ in range(repeat):
+        floors.append(floor_once(draws, size))
         t0 = time.perf_counter()
         proc = subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
         walls.append(time.perf_counter() - t0)
@@ -225,7 +296,67 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
     subprocess.run([sys.executable, "-c", "pass"], check=True)
     t_python = time.perf_counter() - t0
     return {"runs_s": walls, "best_s": min(walls), "median_s": statistics.median(walls),
+            "floor_runs_s": floors, "floor_best_s": min(floors), "floor_median_s": statistics.median(floors),
+            "ratio_median": statistics.median(walls) / statistics.median(floors),
+            "ratio_best": min(walls) / min(floors), "floor_draws": draws * 2, "floor_size": size,
             "python_start_s": t_python, "import_cli_s": t_import_cli}
+
+
+def watch_regrade(lab_id: str, repeat: int) -> dict:
+    """``glgrade check --watch`` on a copy of the correct submission: seconds from a save to its report."""
+    import re
+    import threading
+
+    correct = correct_submission(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-perf-")))
+    folder = Path(tempfile.mkdtemp(prefix="glgrade-watch-"))
+    for f in Path(correct).iterdir():
+        if f.is_file():
+            (folder / f.name).write_bytes(f.read_bytes())
+    frag = next(p for p in sorted(folder.iterdir()) if p.suffix == ".frag")
+    text = frag.read_text()
+    header = re.compile(rf"^{re.escape(lab_id)}\s+\S+ points\s+(PASS|FAIL)")
+    proc = subprocess.Popen([str(GLGRADE), "check", lab_id, str(folder), "--watch", "--watch-runs", str(repeat + 1)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "COLUMNS": "200"})
+    waiting = threading.Semaphore(0)
+    reports = threading.Semaphore(0)
+    seen: list[tuple[float, str]] = []
+
+    def read_err() -> None:
+        for line in proc.stderr:
+            if line.startswith("-- watching"):
+                waiting.release()
+
+    def read_out() -> None:
+        for line in proc.stdout:
+            m = header.match(line)
+            if m:
+                seen.append((time.perf_counter(), m.group(1)))
+                reports.release()
+
+    threading.Thread(target=read_err, daemon=True).start()
+    threading.Thread(target=read_out, daemon=True).start()
+    out = []
+    try:
+        if not reports.acquire(timeout=120):
+            raise RuntimeError("no first report from --watch")
+        for i in range(repeat):
+            if not waiting.acquire(timeout=120):
+                raise RuntimeError("--watch never waited")
+            time.sleep(0.3)  # the watch is polling, as when a student saves
+            t0 = time.perf_counter()
+            frag.write_text(text + f"\n// edit {i}\n")
+            if not reports.acquire(timeout=120):
+                raise RuntimeError("no report after a save")
+            out.append((seen[-1][0] - t0, seen[-1][1]))
+        proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    times = [t for t, _ in out]
+    return {"runs_s": times, "median_s": statistics.median(times), "best_s": min(times),
+            "all_passed": all(s == "PASS" for _, s in out)}
 
 
 def main(argv=None) -> int:
@@ -247,6 +378,7 @@ def main(argv=None) -> int:
         return 0
     report = {"lab": args.lab, "cpus": os.cpu_count()}
     report["cold_cli"] = cold_cli(args.lab, args.repeat)
+    report["watch"] = watch_regrade(args.lab, args.repeat)
     child = subprocess.run([sys.executable, __file__, "--cold-child", "--lab", args.lab, "--resolution",
                             args.resolution]
                            + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True)
@@ -261,6 +393,12 @@ def main(argv=None) -> int:
         f"in-process resolution {args.resolution} (DEFAULT_RESOLUTION = {report['default_resolution']})",
         f"cold `glgrade check`: best {c['best_s']:.2f} s, median {c['median_s']:.2f} s "
         f"(python start {c['python_start_s']:.2f} s, import grader.cli {c['import_cli_s']:.2f} s)",
+        f"floor (python + numpy + moderngl + EGL + 2 compiles + {c['floor_draws']} draws and float readbacks, "
+        f"{c['floor_size']}x{c['floor_size']}), same run: best {c['floor_best_s']:.2f} s, median "
+        f"{c['floor_median_s']:.2f} s",
+        f"cold / floor: {c['ratio_median']:.2f}x (medians), {c['ratio_best']:.2f}x (bests)",
+        f"check --watch, save to report: median {report['watch']['median_s']:.3f} s, best "
+        f"{report['watch']['best_s']:.3f} s ({'all passed' if report['watch']['all_passed'] else 'NOT all passed'})",
     ]
     ci = report["cold_in_process"]
     lines.append(f"cold in-process: imports {ci['imports_s']:.2f} s (numpy+moderngl "

@@ -26,6 +26,12 @@ from ..model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
+# The worker's environment unless the caller sets these.  Every submission is a new
+# shader, so llvmpipe JIT-compiles it at its first draw; LLVM's optimisation passes
+# are most of that (over half of a warm regrade after an edit) and buy nothing at
+# 128x128: without them the renders of every lab's references are bit-identical
+# (tests/speed/test_worker_env.py) and the draws no slower.
+WORKER_ENV = {"GALLIVM_PERF": "no_opt"}
 
 
 def _child_limits(mb: int, parent_pid: int):
@@ -82,6 +88,8 @@ class WorkerProcess:
         self._stderr = tempfile.TemporaryFile()
         env = dict(os.environ if self.env is None else self.env)
         env.setdefault("PYTHONUNBUFFERED", "1")
+        for name, value in WORKER_ENV.items():
+            env.setdefault(name, value)
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "grader.isolation.worker"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,

@@ -1,0 +1,50 @@
+"""The grading worker's environment (sandbox.WORKER_ENV) changes how fast shaders compile, not what they draw."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from grader.isolation.sandbox import WORKER_ENV
+
+pytestmark = pytest.mark.slow
+
+# Every check of every lighting lab: its reference render, and the render of a faulty
+# program (a catalogue mutant), concatenated as float32 bytes.
+RENDER_ALL = """
+import sys
+import numpy as np
+from grader.grading.session import GradingSession
+from grader.io.labs import list_labs
+
+session = GradingSession()
+parts = []
+for lab in list_labs():
+    if lab.kind == "colour":
+        continue
+    for check in lab.checks:
+        state = session.scene_state(check.scene, check.vary, 1)
+        reference = lab.program(check.program).reference
+        parts.append(session.reference_render(state, reference, check.term).colour.ravel())
+        for mutant in lab.mutants[:1]:
+            if session.catalogue[mutant].applies_to(reference):
+                parts.append(session.mutant_render(state, mutant, reference, check.term).colour.ravel())
+sys.stdout.buffer.write(np.concatenate(parts).astype(np.float32).tobytes())
+"""
+
+
+def _renders(env: dict) -> np.ndarray:
+    proc = subprocess.run([sys.executable, "-c", RENDER_ALL], capture_output=True, env=env, timeout=300)
+    assert proc.returncode == 0, proc.stderr.decode()
+    return np.frombuffer(proc.stdout, dtype=np.float32)
+
+
+def test_the_worker_environment_draws_bit_identical_pictures():
+    plain = {k: v for k, v in os.environ.items() if k not in WORKER_ENV}
+    with_env = {**plain, **WORKER_ENV}
+    a, b = _renders(plain), _renders(with_env)
+    assert a.size > 100_000 and a.size == b.size
+    np.testing.assert_array_equal(a.view(np.uint32), b.view(np.uint32))  # bits, NaNs included
