@@ -1,15 +1,24 @@
-"""Batch throughput: submissions graded per second with 1 and 2 jobs over a generated class.
+"""Batch throughput: submissions graded per second over a generated class, per executor and job count.
 
-    .venv/bin/python benchmarks/batch_throughput.py [--students 16] [--lab lighting-terms] [--jobs 1 2]
+    .venv/bin/python benchmarks/batch_throughput.py [--students 32] [--lab lighting-terms]
+        [--jobs 1 2] [--dask 1 2] [--lp-threads 1] [--all-images]
 
 The class is half correct submissions (the references written out as a
 student would) and half known mistakes (catalogue mutants of the lab, each
-failing and diagnosed, which costs the mutant renders).  Every run starts
-from an empty output folder, so it includes starting the workers (one EGL
-context each) and their cold caches, as a teacher's first run does; the
-figures are for the grading only (``grading``) and for the whole command
-with unpacking and exports (``total``).  Hidden checks and pictures are on,
-the batch's defaults.  Not a test: it prints a table.
+failing and diagnosed, which costs the mutant renders).  Every file ends in a
+comment naming its student, as real submissions differ: no submission's
+shaders are in Mesa's shader cache from another's, so every one is compiled
+and JIT-compiled, as in a real class.
+
+Every run starts from an empty output folder, so it includes starting the
+workers (one EGL context each) and their cold caches, as a teacher's first
+run does.  Rows: the process pool with each ``--jobs``; with ``--lp-threads
+N`` the same with ``LP_NUM_THREADS=N`` in the workers (llvmpipe's raster
+threads, which otherwise number the CPUs in every worker); and a Dask
+LocalCluster of each ``--dask`` size (``--executor dask``).  Columns:
+``grading`` is the grading only, ``total`` the whole command (unpacking and
+the exports: feedback pages and the class report).  Hidden checks on, pictures
+of failed checks (the batch's defaults).  Not a test: it prints a table.
 """
 from __future__ import annotations
 
@@ -26,53 +35,87 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
+from grader.classroom.batch import run_batch
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
-from grader.classroom.batch import run_batch
 
 
 def make_class(lab, folder: Path, n: int) -> Path:
     mutants = list(lab.mutants)
     for i in range(n):
         mutant = mutants[(i // 2) % len(mutants)] if i % 2 and mutants else None
-        write_reference_submission(lab, folder / f"s{i:03d}-{mutant or 'correct'}", mutant)
+        student = folder / f"s{i:03d}-{mutant or 'correct'}"
+        write_reference_submission(lab, student, mutant)
+        for f in student.iterdir():  # each student's own file, as no two real ones are the same
+            f.write_text(f.read_text() + f"\n// {student.name}\n")
     return folder
+
+
+def run(lab, subs: Path, out: Path, *, executor=None, jobs: int, env: dict, timeout: float, all_images: bool):
+    saved = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)  # the workers inherit this process's environment
+    try:
+        shutil.rmtree(out, ignore_errors=True)
+        t0 = time.monotonic()
+        summary = run_batch(lab, subs, out, jobs=jobs, timeout=timeout, seed=1, progress=False,
+                            console=Console(file=io.StringIO()), executor=executor, all_images=all_images)
+        return summary, time.monotonic() - t0
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--students", type=int, default=16)
+    ap.add_argument("--students", type=int, default=32)
     ap.add_argument("--lab", default="lighting-terms")
-    ap.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--jobs", type=int, nargs="*", default=[1, 2])
+    ap.add_argument("--dask", type=int, nargs="*", default=[1, 2], help="LocalCluster sizes (none: no Dask rows)")
+    ap.add_argument("--lp-threads", type=int, default=None,
+                    help="also run the largest --jobs with LP_NUM_THREADS set to this")
+    ap.add_argument("--all-images", action="store_true", help="pictures of passed checks too")
     ap.add_argument("--timeout", type=float, default=120.0)
     args = ap.parse_args(argv)
 
     lab = find_lab(args.lab)
-    console = Console(width=max(Console().width, 120))
+    console = Console(width=max(Console().width, 130))
+    configs = [(f"process, {j} job{'s' if j > 1 else ''}", None, j, {}) for j in args.jobs]
+    if args.lp_threads is not None and args.jobs:
+        j = max(args.jobs)
+        configs.append((f"process, {j} jobs, LP_NUM_THREADS={args.lp_threads}", None, j,
+                        {"LP_NUM_THREADS": str(args.lp_threads)}))
+    if args.dask:
+        from grader.isolation.dask_executor import DaskExecutor
+
+        for n in args.dask:
+            configs.append((f"dask LocalCluster, {n} worker{'s' if n > 1 else ''}",
+                            DaskExecutor(jobs=n, timeout=args.timeout), n, {}))
     rows = []
     with tempfile.TemporaryDirectory(prefix="glgrade-bench-") as tmp:
         subs = make_class(lab, Path(tmp) / "subs", args.students)
-        for jobs in args.jobs:
-            out = Path(tmp) / f"out-{jobs}"
-            shutil.rmtree(out, ignore_errors=True)
-            t0 = time.monotonic()
-            summary = run_batch(lab, subs, out, jobs=jobs, timeout=args.timeout, seed=1, progress=False,
-                                console=Console(file=io.StringIO()))
-            total = time.monotonic() - t0
+        for name, executor, jobs, env in configs:
+            summary, total = run(lab, subs, Path(tmp) / "out", executor=executor, jobs=jobs, env=env,
+                                 timeout=args.timeout, all_images=args.all_images)
             verdicts = sum(summary.verdicts.values())
-            rows.append((jobs, summary.graded, summary.grading_s, summary.rate, total, summary.graded / total, verdicts))
+            rows.append((name, summary.graded, summary.grading_s, summary.rate, total, summary.graded / total,
+                         verdicts))
 
     table = Table(title=f"glgrade batch throughput: {lab.id}, {args.students} submissions "
-                        f"({os.cpu_count()} CPUs, {platform.processor() or platform.machine()})")
-    for name in ("jobs", "graded", "grading s", "submissions/s (grading)", "total s", "submissions/s (total)",
-                 "verdicts"):
-        table.add_column(name, justify="right")
-    for jobs, graded, grading_s, rate, total, total_rate, verdicts in rows:
-        table.add_row(str(jobs), str(graded), f"{grading_s:.1f}", f"{rate:.2f}", f"{total:.1f}", f"{total_rate:.2f}",
+                        f"({os.cpu_count()} CPUs, {platform.processor() or platform.machine()}, "
+                        f"load average {os.getloadavg()[0]:.1f} at the end)")
+    for col in ("executor", "graded", "grading s", "submissions/s (grading)", "total s", "submissions/s (total)",
+                "verdicts"):
+        table.add_column(col, justify="left" if col == "executor" else "right")
+    for name, graded, grading_s, rate, total, total_rate, verdicts in rows:
+        table.add_row(name, str(graded), f"{grading_s:.1f}", f"{rate:.2f}", f"{total:.1f}", f"{total_rate:.2f}",
                       str(verdicts))
     console.print(table)
-    if len(rows) > 1:
-        console.print(f"speed-up {rows[-1][0]} jobs vs {rows[0][0]}: {rows[-1][3] / rows[0][3]:.2f}x (grading)")
+    base = rows[0]
+    for row in rows[1:]:
+        console.print(f"{row[0]} vs {base[0]}: {row[3] / base[3]:.2f}x (grading)")
     return 0
 
 

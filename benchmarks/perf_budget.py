@@ -185,14 +185,11 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
 
     t_base = time.perf_counter() - t0
     t0 = time.perf_counter()
-    import trimesh  # noqa: F401
-
-    t_trimesh = time.perf_counter() - t0
-    t0 = time.perf_counter()
     import grader.grading.session  # noqa: F401
     from grader.io.labs import find_lab
 
-    t_imports = t_base + t_trimesh + time.perf_counter() - t0
+    t_grader = time.perf_counter() - t0
+    t_imports = t_base + t_grader
     warnings.simplefilter("ignore")
     timer = StepTimer().install()
     from grader.gl.context import create_context
@@ -210,7 +207,10 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
             text = _profile(lambda: session.grade(lab, correct))
         else:
             session.grade(lab, correct)
-    out = {"imports_s": t_imports, "import_numpy_moderngl_s": t_base, "import_trimesh_s": t_trimesh,
+    # With the geometry cache warm, grading imports neither trimesh nor scipy (io/geometry_cache.py).
+    heavy = sorted({m.split(".")[0] for m in sys.modules} & {"trimesh", "scipy", "matplotlib", "colour", "rich"})
+    out = {"imports_s": t_imports, "import_numpy_moderngl_s": t_base, "import_grader_s": t_grader,
+           "heavy_modules_loaded": heavy,
            "context_s": t_context, "session_init_s": t_session, "first_grade": m}
     if profile:
         out["profile_cold"] = text
@@ -371,6 +371,12 @@ def main(argv=None) -> int:
                          "or 'default' (grading.DEFAULT_RESOLUTION; `glgrade check` always uses that)")
     ap.add_argument("--cold-child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    # Measure what a grading worker does: its environment (Mesa settings) for the in-process
+    # runs, and for the floor too, so that the floor is not handicapped against the worker.
+    from grader.isolation.sandbox import WORKER_ENV
+
+    for name, value in WORKER_ENV.items():
+        os.environ.setdefault(name, value)
     res = {"default": "default", "none": None}.get(args.resolution.lower()) if not args.resolution.isdigit() \
         else int(args.resolution)
     if args.cold_child:
@@ -402,7 +408,9 @@ def main(argv=None) -> int:
     ]
     ci = report["cold_in_process"]
     lines.append(f"cold in-process: imports {ci['imports_s']:.2f} s (numpy+moderngl "
-                 f"{ci['import_numpy_moderngl_s']:.2f}, trimesh {ci['import_trimesh_s']:.2f}), context {ci['context_s']:.2f} s, "
+                 f"{ci['import_numpy_moderngl_s']:.2f}, glgrade {ci['import_grader_s']:.2f}; loaded of trimesh, scipy, "
+                 f"matplotlib, colour, rich: {', '.join(ci['heavy_modules_loaded']) or 'none'}), "
+                 f"context {ci['context_s']:.2f} s, "
                  f"session {ci['session_init_s']:.2f} s, first grade {ci['first_grade']['total']:.2f} s "
                  f"(compile {ci['first_grade']['compile']:.2f}, draw {ci['first_grade']['draw']:.2f}, "
                  f"readback {ci['first_grade']['readback']:.2f}, overhead {ci['first_grade']['overhead']:.2f} "

@@ -14,8 +14,9 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.argument("submissions", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="folder for the database, the exports and the unpacked submissions")
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True,
-              help="submissions graded at the same time (one warm worker process each)")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=None,
+              help="submissions graded at the same time, one warm worker each (default: the usable CPUs, "
+                   "what measured best; with --scheduler: the cluster's workers decide)")
 @click.option("--timeout", type=click.FloatRange(min=0.1), default=DEFAULT_TIMEOUT_S, show_default=True,
               help="wall-clock limit per submission, seconds")
 @click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
@@ -47,11 +48,13 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from rich.console import Console
 
     from ..classroom.batch import run_batch
+    from ..isolation.executor import default_jobs
 
     console = Console(highlight=False)
     if scheduler and executor != "dask":
         raise click.UsageError("--scheduler needs --executor dask")
     pool = None
+    jobs = jobs or default_jobs()
     if executor == "dask":
         from ..isolation.dask_executor import DaskExecutor
 

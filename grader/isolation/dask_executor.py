@@ -28,7 +28,9 @@ next run grades again.
 workers in this process (threads, ``processes=False``: the grading happens in
 the children anyway, and the children then die with the batch, as with the
 process pool); ``DaskExecutor(scheduler="tcp://host:8786")`` uses a running
-cluster.
+cluster.  On a local cluster the children get LP_NUM_THREADS as the process
+pool's do (executor.worker_env); on a remote one, set it in the workers'
+environment (CPUs per worker divided by its threads) if it measures better there.
 """
 from __future__ import annotations
 
@@ -39,7 +41,7 @@ from typing import Optional
 
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.result import SubmissionResult, Verdict
-from .executor import Job, OnDone
+from .executor import Job, OnDone, worker_env
 from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, outcome_to_result
 
 PLUGIN_NAME = "glgrade-grading"
@@ -81,17 +83,20 @@ class GradingPlugin(_PluginBase):
             except Exception:
                 pass
 
-    def child(self, memory_mb: int) -> WorkerProcess:
+    def child(self, memory_mb: int, jobs_here: Optional[int] = None) -> WorkerProcess:
         """This thread's grading child (the thread that starts a child must be the one that uses it:
-        the child is killed when its parent thread ends, PR_SET_PDEATHSIG)."""
+        the child is killed when its parent thread ends, PR_SET_PDEATHSIG).  ``jobs_here``: how many
+        grading children share this machine's CPUs (executor.worker_env), None to leave llvmpipe be."""
         pool = getattr(self._local, "children", None)
         if pool is None:
             pool = self._local.children = {}
-        if memory_mb not in pool:
-            pool[memory_mb] = WorkerProcess(memory_mb=memory_mb)
+        key = (memory_mb, jobs_here)
+        if key not in pool:
+            env = None if jobs_here is None else worker_env(jobs_here)
+            pool[key] = WorkerProcess(memory_mb=memory_mb, env=env)
             with self._lock:
-                self._all.append(pool[memory_mb])
-        return pool[memory_mb]
+                self._all.append(pool[key])
+        return pool[key]
 
     # The plugin is pickled to the workers: its thread-local state is made there.
     def __getstate__(self):
@@ -108,7 +113,7 @@ def _lab(root: str):
     return load_lab(root)
 
 
-def grade_on_worker(message: dict, timeout: float, memory_mb: int) -> dict:
+def grade_on_worker(message: dict, timeout: float, memory_mb: int, jobs_here: Optional[int] = None) -> dict:
     """The Dask task: grade one job in this worker's warm child; a JSON-ready answer, never an exception.
 
     ``{"result": ...}`` a complete result (timeouts and crashes included);
@@ -121,7 +126,7 @@ def grade_on_worker(message: dict, timeout: float, memory_mb: int) -> dict:
     plugin = get_worker().plugins.get(PLUGIN_NAME)
     if plugin is None:
         return {"grader_failed": "the glgrade plugin is not registered on this Dask worker"}
-    child = plugin.child(int(memory_mb))
+    child = plugin.child(int(memory_mb), jobs_here)
     lab = _lab(message["lab"])
     include_hidden, seed = bool(message.get("include_hidden")), message.get("seed")
     try:
@@ -192,6 +197,7 @@ class DaskExecutor:
             futures = {}
             for job in jobs:
                 future = client.submit(grade_on_worker, job.message(), self.timeout, self.memory_mb,
+                                       None if self.scheduler else self.jobs,
                                        pure=False, retries=0, key=f"glgrade-{job.student}-{id(job):x}-{time.time_ns()}")
                 futures[future] = job
                 started[future] = time.monotonic()

@@ -21,9 +21,15 @@ job), with one feeding thread per child taking jobs from a shared queue; the
 heavy work happens in the children.  A child that timed out or crashed is
 killed with its process group and started again for the next job.  The
 children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
-batch killed with SIGKILL leaves no shader spinning behind it.  Each child's
-llvmpipe starts as many raster threads as there are CPUs (``LP_NUM_THREADS``
-overrides it); on 2 CPUs that beat one thread per child (benchmarks/batch_throughput.py).
+batch killed with SIGKILL leaves no shader spinning behind it.
+
+How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
+grade 1.5-1.9x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
+Each child's llvmpipe would start as many raster threads as there are CPUs,
+so N children would run N x CPUs threads for draws of 128x128 pixels, where
+the threads' hand-offs cost more than they share; ``worker_env(jobs)`` gives
+each child ``LP_NUM_THREADS`` = CPUs // jobs (0 = draw in the child's own
+thread) unless the caller's environment sets it.
 
 A cluster backend
 -----------------
@@ -45,6 +51,7 @@ grading tasks, and ``retries=0``: a timeout is a verdict, not a failure.
 """
 from __future__ import annotations
 
+import os
 import queue
 import threading
 import time
@@ -58,6 +65,30 @@ from ..model.result import SubmissionResult, Verdict
 from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job, outcome_to_result
 
 OnDone = Callable[["Job", SubmissionResult], None]
+
+
+def usable_cpus() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def default_jobs() -> int:
+    """Workers for a batch on this machine: one per usable CPU (what measured best, docs/benchmarks.md)."""
+    return usable_cpus()
+
+
+def raster_threads(jobs: int) -> int:
+    """llvmpipe raster threads per worker so that ``jobs`` workers share the CPUs without oversubscribing."""
+    return usable_cpus() // max(1, int(jobs))
+
+
+def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
+    """The workers' environment: ``base`` (default os.environ) with LP_NUM_THREADS for ``jobs`` workers."""
+    env = dict(os.environ if base is None else base)
+    env.setdefault("LP_NUM_THREADS", str(raster_threads(jobs)))
+    return env
 
 
 @dataclass(frozen=True)
@@ -103,7 +134,7 @@ class LocalProcessExecutor:
         self.jobs = int(jobs)
         self.timeout = float(timeout)
         self.memory_mb = int(memory_mb)
-        self.env = None if env is None else dict(env)
+        self.env = worker_env(self.jobs) if env is None else dict(env)
         self.renderer = ""
         self.restarts = 0
 
