@@ -207,7 +207,7 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
             text = _profile(lambda: session.grade(lab, correct))
         else:
             session.grade(lab, correct)
-    # With the geometry cache warm, grading imports neither trimesh nor scipy (io/geometry_cache.py).
+    # With the geometry cache warm, grading imports neither trimesh nor scipy (io/array_cache.py).
     heavy = sorted({m.split(".")[0] for m in sys.modules} & {"trimesh", "scipy", "matplotlib", "colour", "rich"})
     out = {"imports_s": t_imports, "import_numpy_moderngl_s": t_base, "import_grader_s": t_grader,
            "heavy_modules_loaded": heavy,

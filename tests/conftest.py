@@ -6,7 +6,18 @@ would silently become current and break the first).
 """
 from __future__ import annotations
 
+import os
+
 import pytest
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _private_cache(tmp_path_factory):
+    """The suite's own disk cache (io/array_cache.py), shared by its child processes: tests
+    neither read what an earlier checkout left in ~/.cache/glgrade nor fill it."""
+    if "GLGRADE_CACHE_DIR" not in os.environ:
+        os.environ["GLGRADE_CACHE_DIR"] = str(tmp_path_factory.mktemp("glgrade-cache"))
+    yield
 
 
 @pytest.fixture(scope="session")

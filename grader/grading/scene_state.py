@@ -8,6 +8,7 @@ mutant at most once per configuration.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Optional
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from ..gl.render import GeometryProbe, RenderedImage, SceneRenderer
 from ..model import matrices
 from ..model.scene import Scene
 from ..model.terms import isolate_term
+from . import warm_cache
 
 PER_VERTEX = {"gouraud", "flat"}
 
@@ -31,11 +33,18 @@ class SceneState:
     masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
     mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
     pictures: dict[tuple[int, int, str], bytes] = field(default_factory=dict)  # PNGs shared by every student
+    cache_key: Optional[str] = None  # warm_cache.scene_key: this state's entries on disk (None: not cached)
 
     @classmethod
-    def create(cls, ctx, scene: Scene) -> "SceneState":
+    def create(cls, ctx, scene: Scene, cache_key: Optional[str] = None) -> "SceneState":
+        """The scene's GL objects and probe; with ``cache_key``, the probe, masks and renders come from
+        the disk cache where a process before this one computed them (warm_cache.py)."""
         renderer = SceneRenderer(ctx, scene)
-        return cls(scene, renderer, renderer.probe())
+        probe = warm_cache.load_probe(cache_key, scene)
+        if probe is None:
+            probe = renderer.probe()
+            warm_cache.store_probe(cache_key, probe)
+        return cls(scene, renderer, probe, cache_key=cache_key)
 
     def materials(self, term: str):
         return [o.material for o in isolate_term(self.scene, term).objects]
@@ -43,7 +52,11 @@ class SceneState:
     def mask(self, program: str, term: str) -> CompareMasks:
         key = (program, term)
         if key not in self.masks:
-            self.masks[key] = self._build_masks(program, term)
+            masks = warm_cache.load_masks(self.cache_key, self.scene, program, term)
+            if masks is None:
+                masks = self._build_masks(program, term)
+                warm_cache.store_masks(self.cache_key, program, term, masks)
+            self.masks[key] = masks
         return self.masks[key]
 
     def _build_masks(self, program: str, term: str) -> CompareMasks:

@@ -30,6 +30,7 @@ from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
+from . import warm_cache
 from .scene_state import SceneState, likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
@@ -58,9 +59,12 @@ def at_resolution(scene, width: Optional[int]):
 
 
 class GradingSession:
-    def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION):
+    def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION, disk_cache: bool = True):
+        """``disk_cache``: keep the scenes' warm state (probe, reference and mutant renders, masks)
+        in the private disk cache for the next process (warm_cache.py)."""
         self.ctx = ctx or create_context()
         self.resolution = resolution
+        self.disk_cache = disk_cache
         self.renderer = str(renderer_info(self.ctx))
         self._texts = reference_texts()
         self.catalogue = load_catalogue()
@@ -92,20 +96,34 @@ class GradingSession:
                 scene = at_resolution(load_scene_by_name(name), self.resolution)
             if vary:
                 scene = vary_scene(scene, vary, seed or 0)
-            self._scenes[key] = SceneState.create(self.ctx, scene)
+            cache_key = warm_cache.scene_key(scene, self.renderer) if self.disk_cache else None
+            self._scenes[key] = SceneState.create(self.ctx, scene, cache_key)
         return self._scenes[key]
+
+    def _cached_render(self, state: SceneState, what: str, program: str, term: str, sources, build) -> RenderedImage:
+        """A reference-side render from the disk cache (warm_cache.py), else drawn with ``build()``'s program."""
+        rkey = warm_cache.render_key(state.cache_key, what, program, term, sources)
+        image = warm_cache.load_render(rkey, state.scene)
+        if image is None:
+            image = state.renderer.render(build(), materials=state.materials(term))
+            warm_cache.store_render(rkey, image)
+        return image
 
     def reference_render(self, state: SceneState, program: str, term: str) -> RenderedImage:
         key = (program, term)
         if key not in state.references:
-            state.references[key] = state.renderer.render(self.reference_program(program), materials=state.materials(term))
+            state.references[key] = self._cached_render(
+                state, "reference", program, term, reference_sources(program, texts=self._texts),
+                lambda: self.reference_program(program))
         return state.references[key]
 
     def mutant_render(self, state: SceneState, mutant_id: str, program: str, term: str) -> RenderedImage:
         key = (mutant_id, program, term)
         if key not in state.mutants:
-            prog = self.mutant_program(mutant_id, program)
-            state.mutants[key] = state.renderer.render(prog, materials=state.materials(term))
+            state.mutants[key] = self._cached_render(
+                state, f"mutant:{mutant_id}", program, term,
+                self.catalogue[mutant_id].sources(program, texts=self._texts),
+                lambda: self.mutant_program(mutant_id, program))
         return state.mutants[key]
 
     def close(self) -> None:

@@ -1,7 +1,7 @@
 """Scene objects -> triangle soups: per-corner positions and normals, built with trimesh.
 
 trimesh is imported only when a soup is not in the geometry cache
-(io/geometry_cache.py) or when its source mesh is asked for (``soup.mesh``);
+(io/array_cache.py) or when its source mesh is asked for (``soup.mesh``);
 the primitives' parameters a scene may give are data here (``PRIMITIVE_PARAMETERS``,
 checked against trimesh's signatures by the tests), so loading a scene needs
 no trimesh either.
@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Callable, Optional
 import numpy as np
 
 from ..model.scene import MeshSpec, SceneObject
-from . import geometry_cache
+from . import array_cache
 
 if TYPE_CHECKING:  # pragma: no cover
     import trimesh
@@ -61,7 +61,7 @@ _REQUIRED = inspect.Parameter.empty
 # kind "int", "float" or "array" (how the scene loader types the value), default
 # _REQUIRED where the function has none.  This is trimesh.creation's signature
 # written down (the object's own transform replaces trimesh's ``transform``);
-# tests/test_geometry_cache.py compares it with the installed trimesh.
+# tests/test_array_cache.py compares it with the installed trimesh.
 PRIMITIVE_PARAMETERS: dict[str, dict[str, tuple[str, object]]] = {
     "icosphere": {"subdivisions": ("int", 3), "radius": ("float", 1.0)},
     "uv_sphere": {"radius": ("float", 1.0), "count": ("array", None)},
@@ -144,7 +144,7 @@ def read_ply(path: str | Path) -> PlyData:
                    normals=None if normals is None else np.asarray(normals, dtype=np.float64))
 
 
-_RAW_SCHEMA = {"vertices": ("float64", 3), "faces": ("int64", 3)}
+_RAW_SCHEMA = {"vertices": ("float64", (None, 3)), "faces": ("int64", (None, 3))}
 
 
 def read_mesh_file(path: str | Path, stored_normals: bool) -> PlyData:
@@ -154,12 +154,12 @@ def read_mesh_file(path: str | Path, stored_normals: bool) -> PlyData:
     Raises what trimesh or ``read_ply`` raise for a file they cannot read.
     """
     path = Path(path)
-    key = hashlib.sha256("\n".join([geometry_cache.FORMAT, "raw", _builder_stamp(), str(stored_normals),
-                                     path.suffix.lower(), geometry_cache.file_sha256(path)]).encode()).hexdigest()
-    schema = {**_RAW_SCHEMA, **({"normals": ("float64", 3)} if stored_normals else {})}
-    cached = geometry_cache.load(key, schema)
+    key = hashlib.sha256("\n".join([array_cache.FORMAT, "raw", _builder_stamp(), str(stored_normals),
+                                     path.suffix.lower(), array_cache.file_sha256(path)]).encode()).hexdigest()
+    schema = {**_RAW_SCHEMA, **({"normals": ("float64", (None, 3))} if stored_normals else {})}
+    cached = array_cache.load(key, schema)
     if cached is None and stored_normals:  # a PLY without normals is stored without them
-        cached = geometry_cache.load(key, _RAW_SCHEMA)
+        cached = array_cache.load(key, _RAW_SCHEMA)
     if cached is not None:
         return PlyData(cached["vertices"], cached["faces"], cached.get("normals"))
     if stored_normals:
@@ -172,7 +172,7 @@ def read_mesh_file(path: str | Path, stored_normals: bool) -> PlyData:
     arrays = {"vertices": data.vertices, "faces": data.faces}
     if data.normals is not None:
         arrays["normals"] = data.normals
-    geometry_cache.store(key, arrays)
+    array_cache.store(key, arrays)
     return data
 
 
@@ -217,15 +217,15 @@ def _builder_stamp() -> str:
 
 def soup_key(spec: MeshSpec, base_dir: Optional[Path]) -> str:
     """The cache key of ``spec``'s arrays: every input hashed, a mesh file by its bytes."""
-    parts = [geometry_cache.FORMAT, _builder_stamp(), repr((spec.primitive, spec.params, spec.normals,
+    parts = [array_cache.FORMAT, _builder_stamp(), repr((spec.primitive, spec.params, spec.normals,
                                                              float(spec.normal_scale), float(spec.normal_jitter)))]
     if spec.file is not None:
         path = _resolve(spec, base_dir)
-        parts.append(f"{path.suffix.lower()}:{geometry_cache.file_sha256(path)}")
+        parts.append(f"{path.suffix.lower()}:{array_cache.file_sha256(path)}")
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-_SOUP_SCHEMA = {"positions": ("float32", 3), "normals": ("float32", 3)}
+_SOUP_SCHEMA = {"positions": ("float32", (None, 3)), "normals": ("float32", (None, 3))}
 
 
 @lru_cache(maxsize=128)
@@ -234,13 +234,13 @@ def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
         key = soup_key(spec, base_dir)
     except OSError:  # an unreadable mesh file: building it below says why
         key = None
-    cached = geometry_cache.load(key, _SOUP_SCHEMA) if key else None
+    cached = array_cache.load(key, _SOUP_SCHEMA) if key else None
     if cached is not None and len(cached["positions"]) == len(cached["normals"]) \
             and len(cached["positions"]) % 3 == 0 and len(cached["positions"]):
         return TriangleSoup(cached["positions"], cached["normals"], spec, base_dir)
     soup = _build_soup(spec, base_dir)
     if key:
-        geometry_cache.store(key, {"positions": soup.positions, "normals": soup.normals})
+        array_cache.store(key, {"positions": soup.positions, "normals": soup.normals})
     return soup
 
 

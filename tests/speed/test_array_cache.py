@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from grader.io import geometry_cache
+from grader.io import array_cache
 from grader.io.locations import scenes_dir
 from grader.io.meshes import (PRIMITIVE_PARAMETERS, _SOUP_SCHEMA, _build_soup, _soup, primitive_function,
                               read_mesh_file, soup_key)
@@ -72,7 +72,7 @@ def _entry(cache) -> Path:
 
 def _rewrite(entry: Path, key: str, positions: np.ndarray, normals: np.ndarray, digest: str | None = None):
     arrays = {"positions": positions, "normals": normals}
-    meta = np.array([geometry_cache.FORMAT, key, digest or geometry_cache.digest(key, arrays)])
+    meta = np.array([array_cache.FORMAT, key, digest or array_cache.digest(key, arrays)])
     with open(entry, "wb") as f:
         np.savez(f, __meta__=meta, **arrays)
 
@@ -83,7 +83,7 @@ def test_a_tampered_entry_is_a_miss_and_is_rebuilt(cache):
     good = _build_soup(SPHERE, None)
     moved = good.positions + np.float32(0.5)
     _rewrite(entry, key, moved, good.normals, digest="0" * 64)  # arrays changed, digest not updated
-    assert geometry_cache.load(key, _SOUP_SCHEMA) is None
+    assert array_cache.load(key, _SOUP_SCHEMA) is None
     np.testing.assert_array_equal(_soup(SPHERE, None).positions, good.positions)
 
 
@@ -92,11 +92,11 @@ def test_an_entry_naming_another_key_or_shape_is_a_miss(cache):
     key = entry.stem
     good = _build_soup(SPHERE, None)
     _rewrite(entry, "another-key", good.positions, good.normals)  # self-consistent, but not this key's
-    assert geometry_cache.load(key, _SOUP_SCHEMA) is None
+    assert array_cache.load(key, _SOUP_SCHEMA) is None
     _rewrite(entry, key, good.positions.astype(np.float64), good.normals)  # wrong dtype
-    assert geometry_cache.load(key, _SOUP_SCHEMA) is None
+    assert array_cache.load(key, _SOUP_SCHEMA) is None
     entry.write_bytes(entry.read_bytes()[:100])  # truncated
-    assert geometry_cache.load(key, _SOUP_SCHEMA) is None
+    assert array_cache.load(key, _SOUP_SCHEMA) is None
     np.testing.assert_array_equal(_soup(SPHERE, None).positions, good.positions)
 
 
@@ -104,11 +104,11 @@ def test_a_folder_others_may_write_is_not_used(cache):
     entry = _entry(cache)
     os.chmod(cache, 0o777)
     try:
-        assert geometry_cache.load(entry.stem, _SOUP_SCHEMA) is None
-        assert geometry_cache.store("x", {"positions": np.zeros((3, 3), np.float32)}) is False
+        assert array_cache.load(entry.stem, _SOUP_SCHEMA) is None
+        assert array_cache.store("x", {"positions": np.zeros((3, 3), np.float32)}) is False
     finally:
         os.chmod(cache, 0o700)
-    assert geometry_cache.load(entry.stem, _SOUP_SCHEMA) is not None
+    assert array_cache.load(entry.stem, _SOUP_SCHEMA) is not None
 
 
 def test_a_symlinked_entry_is_not_followed(cache, tmp_path):
@@ -116,14 +116,14 @@ def test_a_symlinked_entry_is_not_followed(cache, tmp_path):
     target = tmp_path / "elsewhere.npz"
     entry.rename(target)
     entry.symlink_to(target)
-    assert geometry_cache.load(entry.stem, _SOUP_SCHEMA) is None
+    assert array_cache.load(entry.stem, _SOUP_SCHEMA) is None
 
 
 def test_cache_off_writes_nothing(tmp_path, monkeypatch):
     monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
     _soup.cache_clear()
     try:
-        assert geometry_cache.cache_dir() is None
+        assert array_cache.cache_dir() is None and array_cache.cache_root() is None
         assert _soup(SPHERE, None).triangle_count == 320
     finally:
         _soup.cache_clear()
@@ -145,12 +145,12 @@ def test_a_changed_mesh_file_gets_a_new_key(cache, tmp_path):
 
 def test_concurrent_writers_leave_one_whole_entry(cache):
     arrays = {"positions": np.arange(9, dtype=np.float32).reshape(3, 3), "normals": np.ones((3, 3), np.float32)}
-    code = ("import sys, numpy as np; from grader.io import geometry_cache as g\n"
+    code = ("import sys, numpy as np; from grader.io import array_cache as g\n"
             "a = {'positions': np.arange(9, dtype=np.float32).reshape(3, 3), 'normals': np.ones((3, 3), np.float32)}\n"
             "for _ in range(50): assert g.store('k', a)\n")
     procs = [subprocess.Popen([sys.executable, "-c", code], env=os.environ.copy()) for _ in range(3)]
     assert all(p.wait(timeout=120) == 0 for p in procs)
-    got = geometry_cache.load("k", _SOUP_SCHEMA)
+    got = array_cache.load("k", _SOUP_SCHEMA)
     assert got is not None and all(np.array_equal(got[k], arrays[k]) for k in arrays)
     assert [p.name for p in cache.iterdir()] == ["k.npz"]  # no temporary file left behind
 

@@ -1,17 +1,25 @@
-"""A disk cache of scene geometry as plain arrays, so that grading needs no trimesh.
+"""A disk cache of arrays that are slow to make and the same every time: what a cold start skips.
 
-Building a mesh's triangles takes trimesh, whose import (through scipy.spatial)
-costs most of a cold ``glgrade check``.  The arrays it produces depend only on
-the MeshSpec, the mesh file's bytes, the code that builds them (io/meshes.py)
-and trimesh's version, so they are stored under a key hashed from exactly
-those: a changed scene, mesh file, grader or trimesh gives a new key, and a
+Two kinds of entries (one folder each):
+
+- ``geometry``: a mesh's triangles (io/meshes.py).  Building them takes trimesh,
+  whose import (through scipy.spatial) was most of a cold ``glgrade check``.
+  The arrays depend only on the MeshSpec, the mesh file's bytes, the code that
+  builds them and trimesh's version.
+- ``scenes``: a grading scene's warm state (grading/warm_cache.py): the
+  geometry probe, the reference renders and the comparison masks, which
+  depend on the scene, the reference shaders, the renderer (driver and
+  version) and glgrade's own code.
+
+Each entry is stored under a key hashed from exactly what decides its arrays:
+a changed scene, mesh file, shader, driver or grader gives a new key, and a
 stale entry is never read again (it is simply left behind).
 
 The cache is an optimisation, never a source of truth, so nothing it holds is
 trusted blindly:
 
 - It lives in ``$GLGRADE_CACHE_DIR``, else ``$XDG_CACHE_HOME/glgrade``, else
-  ``~/.cache/glgrade`` (folder ``geometry/``), created private (0700).  A
+  ``~/.cache/glgrade`` (folders ``geometry/``, ``scenes/``), created private (0700).  A
   folder or file that is not owned by this user, or that others may write, is
   not used: someone who could write there could change what a shader is
   graded on.  ``GLGRADE_CACHE_DIR=off`` turns the cache off.
@@ -39,12 +47,13 @@ import numpy as np
 FORMAT = "glgrade-geometry-1"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 
-# name -> (dtype, number of columns or None for 1-D)
-Schema = Mapping[str, tuple[str, Optional[int]]]
+# name -> (dtype, shape), a shape's None standing for any length
+Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
+KINDS = ("geometry", "scenes")
 
 
-def cache_dir() -> Optional[Path]:
-    """The geometry folder, or None when the cache is off."""
+def cache_root() -> Optional[Path]:
+    """The cache's folder, or None when the cache is off."""
     env = os.environ.get("GLGRADE_CACHE_DIR")
     if env is not None and env.strip().lower() in ("", "off", "0", "none"):
         return None
@@ -53,15 +62,23 @@ def cache_dir() -> Optional[Path]:
     else:
         xdg = os.environ.get("XDG_CACHE_HOME")
         base = Path(xdg) / "glgrade" if xdg else Path.home() / ".cache" / "glgrade"
-    return base / "geometry"
+    return base
+
+
+def cache_dir(kind: str = "geometry") -> Optional[Path]:
+    """The folder of one kind of entry, or None when the cache is off."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown cache kind {kind!r}")
+    root = cache_root()
+    return None if root is None else root / kind
 
 
 def _private(st: os.stat_result) -> bool:
     return st.st_uid == os.geteuid() and not (st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
 
 
-def _usable_dir(create: bool) -> Optional[Path]:
-    folder = cache_dir()
+def _usable_dir(kind: str, create: bool) -> Optional[Path]:
+    folder = cache_dir(kind)
     if folder is None:
         return None
     try:
@@ -88,20 +105,18 @@ def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
 def _matches(arrays: Mapping[str, np.ndarray], schema: Schema) -> bool:
     if set(arrays) != set(schema):
         return False
-    for name, (dtype, cols) in schema.items():
+    for name, (dtype, shape) in schema.items():
         a = arrays[name]
-        if a.dtype != np.dtype(dtype):
+        if a.dtype != np.dtype(dtype) or a.ndim != len(shape):
             return False
-        if cols is None and a.ndim != 1:
-            return False
-        if cols is not None and (a.ndim != 2 or a.shape[1] != cols):
+        if any(want is not None and got != want for got, want in zip(a.shape, shape)):
             return False
     return True
 
 
-def load(key: str, schema: Schema) -> Optional[dict[str, np.ndarray]]:
+def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str, np.ndarray]]:
     """The arrays stored under ``key`` if a trustworthy, intact entry exists, else None."""
-    folder = _usable_dir(create=False)
+    folder = _usable_dir(kind, create=False)
     if folder is None:
         return None
     path = folder / f"{key}.npz"
@@ -131,9 +146,9 @@ def load(key: str, schema: Schema) -> Optional[dict[str, np.ndarray]]:
     return stored
 
 
-def store(key: str, arrays: Mapping[str, np.ndarray]) -> bool:
+def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") -> bool:
     """Write ``arrays`` under ``key`` atomically; False (and no error) when the cache cannot be written."""
-    folder = _usable_dir(create=True)
+    folder = _usable_dir(kind, create=True)
     if folder is None:
         return False
     meta = np.array([FORMAT, key, digest(key, arrays)])

@@ -1,0 +1,92 @@
+"""The scenes' warm state on disk: a session that starts from it grades exactly as one that computes it."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from grader.diagnose.submission import write_reference_submission
+from grader.grading import warm_cache
+from grader.grading.session import GradingSession
+from grader.io import array_cache
+from grader.io.labs import find_lab
+from grader.io.scenes import load_scene_by_name
+
+ROOT = Path(__file__).resolve().parents[2]
+CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
+LAB = "lighting-terms"
+MUTANT = "half-vector-not-normalized"
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("GLGRADE_CACHE_DIR", str(tmp_path / "cache"))
+    return tmp_path / "cache" / "scenes"
+
+
+def _timeless(x):
+    """A result dict without what differs between two runs of the same grade (times, cache marks)."""
+    if isinstance(x, dict):
+        return {k: _timeless(v) for k, v in x.items() if "time" not in k and k not in ("timings", "render_s", "cached")}
+    if isinstance(x, list):
+        return [_timeless(v) for v in x]
+    return x
+
+
+def _grade_all(session, faulty):
+    lab = find_lab(LAB)
+    return [_timeless(session.grade(lab, folder, include_hidden=True, seed=5).to_dict())
+            for folder in (CORRECT, faulty)]
+
+
+# The sessions are not closed: on the suite's one shared context a session made after
+# another's close() starts with a GL error pending (GL_INVALID_OPERATION, also without
+# the disk cache), which the suite's GL-error check would blame on these tests.
+
+
+def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, tmp_path):
+    faulty = write_reference_submission(find_lab(LAB), tmp_path / "faulty", MUTANT)
+    fresh = GradingSession(ctx, disk_cache=False)
+    expected = _grade_all(fresh, faulty)
+    assert not cache.exists()
+
+    filling = GradingSession(ctx)
+    assert _grade_all(filling, faulty) == expected
+    entries = len(list(cache.glob("*.npz")))
+    assert entries > 10  # probes, masks, reference and mutant renders
+
+    warm = GradingSession(ctx)
+    assert _grade_all(warm, faulty) == expected
+    states = list(warm._scenes.values())
+    assert states and all(s.references for s in states)
+    assert all(img.timings.get("cached") for s in states for img in (*s.references.values(), *s.mutants.values()))
+    assert not any(key[0] == "reference" for key in warm._programs)  # no reference program was even compiled
+    assert len(list(cache.glob("*.npz"))) == entries  # nothing new written
+
+
+def test_a_tampered_entry_is_recomputed(ctx, cache, tmp_path):
+    faulty = write_reference_submission(find_lab(LAB), tmp_path / "faulty", MUTANT)
+    expected = _grade_all(GradingSession(ctx, disk_cache=False), faulty)
+    _grade_all(GradingSession(ctx), faulty)
+    for entry in sorted(cache.glob("*.npz")):  # every entry truncated: none may be used
+        entry.write_bytes(entry.read_bytes()[: entry.stat().st_size // 2])
+    again = GradingSession(ctx)
+    assert _grade_all(again, faulty) == expected
+    assert not any(img.timings.get("cached") for s in again._scenes.values() for img in s.references.values())
+
+
+def test_the_key_names_the_renderer_the_mesa_settings_and_the_scene(monkeypatch):
+    scene = load_scene_by_name("sphere-directional")
+    key = warm_cache.scene_key(scene, "llvmpipe A")
+    assert key == warm_cache.scene_key(scene, "llvmpipe A")
+    assert key != warm_cache.scene_key(scene, "llvmpipe B")
+    assert key != warm_cache.scene_key(scene.with_size(64, 64), "llvmpipe A")
+    monkeypatch.setenv("GALLIVM_PERF", "something-else")
+    assert key != warm_cache.scene_key(scene, "llvmpipe A")
+
+
+def test_off_means_nothing_on_disk(ctx, tmp_path, monkeypatch):
+    monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
+    session = GradingSession(ctx)
+    session.grade(find_lab(LAB), CORRECT)
+    assert array_cache.cache_root() is None and not any(tmp_path.iterdir())
