@@ -32,6 +32,9 @@ trusted blindly:
   writers of one key write the same bytes, and the last rename wins.
 - Any error of the cache itself (read-only home, full disk) is a miss: the
   geometry is built with trimesh as before and grading goes on.
+- It stays small: each folder is kept under ``$GLGRADE_CACHE_MB`` (default 256)
+  megabytes by removing the entries used least recently (a hit touches its
+  entry) whenever a write takes it over.  Deleting the folder is always safe.
 """
 from __future__ import annotations
 
@@ -46,6 +49,7 @@ import numpy as np
 
 FORMAT = "glgrade-geometry-1"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
+DEFAULT_LIMIT_MB = 256
 
 # name -> (dtype, shape), a shape's None standing for any length
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
@@ -143,6 +147,10 @@ def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str,
         return None
     for a in stored.values():
         a.setflags(write=False)
+    try:
+        os.utime(path)  # used now: the last to be pruned
+    except OSError:
+        pass
     return stored
 
 
@@ -158,6 +166,7 @@ def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") ->
             tmp = f.name
             np.savez(f, __meta__=meta, **{name: np.ascontiguousarray(a) for name, a in arrays.items()})
         os.replace(tmp, folder / f"{key}.npz")
+        prune(folder)
         return True
     except OSError:
         if tmp is not None:
@@ -166,6 +175,42 @@ def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") ->
             except OSError:
                 pass
         return False
+
+
+def _limit_bytes() -> int:
+    try:
+        return max(1, int(float(os.environ.get("GLGRADE_CACHE_MB", DEFAULT_LIMIT_MB)) * 1024 * 1024))
+    except ValueError:
+        return DEFAULT_LIMIT_MB * 1024 * 1024
+
+
+def prune(folder: Path, limit: Optional[int] = None) -> int:
+    """Remove the least recently used entries while ``folder`` holds more than ``limit`` bytes
+    (down to three quarters of it); the number removed."""
+    limit = _limit_bytes() if limit is None else limit
+    entries = []
+    try:
+        with os.scandir(folder) as it:
+            for e in it:
+                if e.name.endswith(".npz") and not e.name.startswith(".") and e.is_file(follow_symlinks=False):
+                    st = e.stat(follow_symlinks=False)
+                    entries.append((st.st_mtime_ns, st.st_size, e.path))
+    except OSError:
+        return 0
+    total = sum(size for _, size, _ in entries)
+    if total <= limit:
+        return 0
+    removed = 0
+    for _, size, path in sorted(entries):
+        if total <= limit * 3 // 4:
+            break
+        try:
+            os.unlink(path)
+        except OSError:
+            continue
+        total -= size
+        removed += 1
+    return removed
 
 
 def file_sha256(path: Path) -> str:

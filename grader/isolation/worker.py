@@ -71,8 +71,16 @@ def main() -> int:
             send({"type": "error", "job": jid, "kind": "grader",
                   "message": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()})
     session.close()
+    # Release the GL context here (Mesa then finishes writing its shader cache), then
+    # leave without the interpreter's teardown of every module: that was most of the
+    # 0.1-0.2 s the parent waited for a finished worker to exit.
+    session.ctx.release()
+    out.flush()
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

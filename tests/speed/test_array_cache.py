@@ -169,3 +169,17 @@ def test_a_warm_cache_grades_without_importing_trimesh(cache, tmp_path):
     assert cold.stdout.split() == ["True", "True"], cold.stderr
     assert warm.stdout.split() == ["False", "False"], warm.stderr
     assert (scenes_dir() / "obj-blob.toml").is_file()
+
+
+def test_the_cache_is_kept_under_its_limit_least_recently_used_first(cache, monkeypatch):
+    arrays = {"positions": np.zeros((3000, 3), np.float32), "normals": np.zeros((3000, 3), np.float32)}
+    for i in range(6):
+        assert array_cache.store(f"k{i}", arrays)
+        os.utime(cache / f"k{i}.npz", ns=(10**18 + i, 10**18 + i))  # k0 oldest, k5 newest
+    assert array_cache.load("k0", _SOUP_SCHEMA) is not None  # k0 used now: newest
+    size = (cache / "k1.npz").stat().st_size
+    monkeypatch.setenv("GLGRADE_CACHE_MB", str(4.5 * size / 2**20))  # room for four and a half
+    assert array_cache.store("k6", arrays)
+    left = sorted(p.stem for p in cache.glob("*.npz"))
+    assert "k0" in left and "k6" in left and "k1" not in left and "k2" not in left
+    assert sum(p.stat().st_size for p in cache.glob("*.npz")) <= 4.5 * size * 3 / 4 + 1
