@@ -287,7 +287,8 @@ def run_bench(scenes: Iterable[str], shadings: Iterable[str] = SHADINGS, sizes: 
         folders = submissions(Path(tmp), mutant)
         mutants = {s: diagnosis_mutants(s) for s in shadings}
         for size in sizes:
-            session = GradingSession(ctx, resolution=size)  # compiles each program once per size
+            # compiles each program once per size; no disk cache: the bench times the computations
+            session = GradingSession(ctx, resolution=size, disk_cache=False)
             try:
                 for name in scenes:
                     # one scene's state at a time: at 1024 its renders and mutant renders are ~0.5 GB
@@ -390,7 +391,7 @@ def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, prog
             got: dict[str, list] = {}
             for lab_id in dict.fromkeys(lab.id for lab, _, _ in subs):
                 # a session per lab, so that one lab's scene and mutant renders are freed before the next
-                session = GradingSession(ctx, resolution=size)
+                session = GradingSession(ctx, resolution=size, disk_cache=False)
                 try:
                     for lab, label, folder in (x for x in subs if x[0].id == lab_id):
                         result = session.grade(lab, folder, include_hidden=True, seed=seed)

@@ -16,7 +16,9 @@ the masks.  They are stored here, in io/array_cache.py's private cache
   ``MESA_*``, ``GALLIUM_*``, ``LIBGL_*``);
 - glgrade's own code (every module of the package, hashed) and numpy's version.
 
-So an entry can only be found by the computation that made it.  The student's
+So an entry can only be found by the computation that made it (glgrade's code as
+it is on disk: a process that patches grading functions at run time must make its
+sessions with ``disk_cache=False``, as ``glgrade bench`` does to time the work itself).  The student's
 shaders are never cached: they are compiled and drawn every time.  Entries are
 checked as io/array_cache.py says (private folder, exact arrays, digest); a
 bad or missing one is computed again, exactly as without the cache.
