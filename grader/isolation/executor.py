@@ -33,21 +33,13 @@ thread) unless the caller's environment sets it.
 
 A cluster backend
 -----------------
-A Dask distributed backend implements the same ``map`` without touching the
-grading code (nothing of grading.py, worker.py, the store or the reports
-changes): a ``WorkerPlugin`` starts one ``WorkerProcess`` per Dask worker
-(``setup``) and closes it (``teardown``), so every Dask worker keeps its own
-warm EGL context; ``map`` submits, for every job, a small function that runs
-``plugin.worker.run(job.message(), timeout)`` on the worker and returns
-``outcome_to_result(...).to_dict()`` (JSON-ready, never a pickled object from
-the untrusted side); ``distributed.as_completed`` then yields the futures and
-``map`` calls ``on_done(job, SubmissionResult.from_dict(d))`` in the client's
-thread, so the SQLite store is still written by one process.  Submission
-folders must be on a file system the Dask workers share (or each job carries
-its files' bytes in its message), and the labs, scenes and reference shaders
-must be the same glgrade checkout everywhere (``GLGRADE_ROOT``).  Use
-``resources={"GL": 1}`` on the workers so that only machines with Mesa take
-grading tasks, and ``retries=0``: a timeout is a verdict, not a failure.
+dask_executor.py's ``DaskExecutor`` implements the same ``map`` on Dask
+distributed without touching the grading code: a ``WorkerPlugin`` keeps one
+warm ``WorkerProcess`` per Dask worker thread, each task runs a job's
+``message()`` in it with the same limits and returns ``to_dict()`` (JSON-ready,
+never a pickled object from the untrusted side), and ``map`` calls ``on_done``
+in the client's thread, so the SQLite store is still written by one process
+(docs/batch.md, "Beyond one machine").
 """
 from __future__ import annotations
 
