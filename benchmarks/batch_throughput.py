@@ -10,11 +10,16 @@ comment naming its student, as real submissions differ: no submission's
 shaders are in Mesa's shader cache from another's, so every one is compiled
 and JIT-compiled, as in a real class.
 
-Every run starts from an empty output folder, so it includes starting the
-workers (one EGL context each) and their cold caches, as a teacher's first
-run does.  Rows: the process pool with each ``--jobs``; with ``--lp-threads
-N`` the same with ``LP_NUM_THREADS=N`` in the workers (llvmpipe's raster
-threads, which otherwise number the CPUs in every worker); and a Dask
+Every row grades its own class (the same submissions, each file with a
+comment of that row's), from an empty output folder, with an empty glgrade
+disk cache and an empty Mesa shader cache of its own: a teacher's first batch
+on a fresh machine, starting the workers (one EGL context each) and computing
+every scene's warm state.  ``--warm`` first grades another copy of the class
+untimed with the same caches: a machine that has graded this lab before
+(references, mistakes and scenes cached; the students' shaders still new).  Rows: the process pool with each ``--jobs``; with ``--lp-threads
+N ...`` the same with ``LP_NUM_THREADS=N`` in the workers (llvmpipe's raster
+threads; the workers' default is CPUs // jobs, llvmpipe's own one per CPU in every
+worker); and a Dask
 LocalCluster of each ``--dask`` size (``--executor dask``).  Columns:
 ``grading`` is the grading only, ``total`` the whole command (unpacking and
 the exports: feedback pages and the class report).  Hidden checks on, pictures
@@ -26,7 +31,6 @@ import argparse
 import io
 import os
 import platform
-import shutil
 import sys
 import tempfile
 import time
@@ -40,25 +44,33 @@ from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
 
 
-def make_class(lab, folder: Path, n: int) -> Path:
+def make_class(lab, folder: Path, n: int, salt: str = "") -> Path:
     mutants = list(lab.mutants)
     for i in range(n):
         mutant = mutants[(i // 2) % len(mutants)] if i % 2 and mutants else None
         student = folder / f"s{i:03d}-{mutant or 'correct'}"
         write_reference_submission(lab, student, mutant)
         for f in student.iterdir():  # each student's own file, as no two real ones are the same
-            f.write_text(f.read_text() + f"\n// {student.name}\n")
+            f.write_text(f.read_text() + f"\n// {student.name} {salt}\n")
     return folder
 
 
-def run(lab, subs: Path, out: Path, *, executor=None, jobs: int, env: dict, timeout: float, all_images: bool):
+def run(lab, folder: Path, n: int, *, executor=None, jobs: int, env: dict, timeout: float, all_images: bool,
+        warm: bool):
+    caches = {"GLGRADE_CACHE_DIR": str(folder / "glgrade-cache"), "MESA_SHADER_CACHE_DIR": str(folder / "mesa-cache")}
+    env = {**caches, **env}
     saved = {k: os.environ.get(k) for k in env}
     os.environ.update(env)  # the workers inherit this process's environment
     try:
-        shutil.rmtree(out, ignore_errors=True)
+        def once(name: str):
+            subs = make_class(lab, folder / f"subs-{name}", n, salt=f"{folder.name}-{name}")
+            return run_batch(lab, subs, folder / f"out-{name}", jobs=jobs, timeout=timeout, seed=1, progress=False,
+                             console=Console(file=io.StringIO()), executor=executor, all_images=all_images)
+
+        if warm:
+            once("warm-up")
         t0 = time.monotonic()
-        summary = run_batch(lab, subs, out, jobs=jobs, timeout=timeout, seed=1, progress=False,
-                            console=Console(file=io.StringIO()), executor=executor, all_images=all_images)
+        summary = once("measured")
         return summary, time.monotonic() - t0
     finally:
         for k, v in saved.items():
@@ -74,19 +86,20 @@ def main(argv=None) -> int:
     ap.add_argument("--lab", default="lighting-terms")
     ap.add_argument("--jobs", type=int, nargs="*", default=[1, 2])
     ap.add_argument("--dask", type=int, nargs="*", default=[1, 2], help="LocalCluster sizes (none: no Dask rows)")
-    ap.add_argument("--lp-threads", type=int, default=None,
-                    help="also run the largest --jobs with LP_NUM_THREADS set to this")
+    ap.add_argument("--lp-threads", type=int, nargs="*", default=[],
+                    help="also run the largest --jobs with LP_NUM_THREADS set to each of these "
+                         "(the workers' default is CPUs // jobs, executor.worker_env)")
     ap.add_argument("--all-images", action="store_true", help="pictures of passed checks too")
     ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--warm", action="store_true", help="caches warm from an untimed batch first (see above)")
     args = ap.parse_args(argv)
 
     lab = find_lab(args.lab)
     console = Console(width=max(Console().width, 130))
     configs = [(f"process, {j} job{'s' if j > 1 else ''}", None, j, {}) for j in args.jobs]
-    if args.lp_threads is not None and args.jobs:
+    for lp in args.lp_threads if args.jobs else ():
         j = max(args.jobs)
-        configs.append((f"process, {j} jobs, LP_NUM_THREADS={args.lp_threads}", None, j,
-                        {"LP_NUM_THREADS": str(args.lp_threads)}))
+        configs.append((f"process, {j} jobs, LP_NUM_THREADS={lp}", None, j, {"LP_NUM_THREADS": str(lp)}))
     if args.dask:
         from grader.isolation.dask_executor import DaskExecutor
 
@@ -95,15 +108,17 @@ def main(argv=None) -> int:
                             DaskExecutor(jobs=n, timeout=args.timeout), n, {}))
     rows = []
     with tempfile.TemporaryDirectory(prefix="glgrade-bench-") as tmp:
-        subs = make_class(lab, Path(tmp) / "subs", args.students)
-        for name, executor, jobs, env in configs:
-            summary, total = run(lab, subs, Path(tmp) / "out", executor=executor, jobs=jobs, env=env,
-                                 timeout=args.timeout, all_images=args.all_images)
+        for i, (name, executor, jobs, env) in enumerate(configs):
+            folder = Path(tmp) / f"row{i}"
+            folder.mkdir()
+            summary, total = run(lab, folder, args.students, executor=executor, jobs=jobs, env=env,
+                                 timeout=args.timeout, all_images=args.all_images, warm=args.warm)
             verdicts = sum(summary.verdicts.values())
             rows.append((name, summary.graded, summary.grading_s, summary.rate, total, summary.graded / total,
                          verdicts))
 
-    table = Table(title=f"glgrade batch throughput: {lab.id}, {args.students} submissions "
+    table = Table(title=f"glgrade batch throughput: {lab.id}, {args.students} submissions, "
+                        f"{'caches warm' if args.warm else 'cold caches'} "
                         f"({os.cpu_count()} CPUs, {platform.processor() or platform.machine()}, "
                         f"load average {os.getloadavg()[0]:.1f} at the end)")
     for col in ("executor", "graded", "grading s", "submissions/s (grading)", "total s", "submissions/s (total)",
