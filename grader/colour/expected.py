@@ -14,14 +14,21 @@ are the lab's conventions where they differ from the library's, each named:
 
 ``graded(function, inputs)`` says which channels of which points are graded
 (hue is not graded on and near the grey axis, see grid.HUE_MIN_CHROMA).
+
+``expected`` keeps its answers in the private disk cache (io/array_cache.py,
+folder ``colour/``), keyed by the function, the exact input values, glgrade's
+code and colour-science's installed version: importing colour-science was
+most of a cold colour check, and the lab's sample points are the same every time.
 """
 from __future__ import annotations
 
 import colorsys
+import hashlib
 import warnings
 
 import numpy as np
 
+from ..io import array_cache
 from .grid import HUE_MIN_CHROMA
 
 # Output channels of each function and which of them is a hue in degrees.
@@ -132,10 +139,25 @@ EXPECTED = {
 }
 
 
+def _cache_key(function: str, inputs: np.ndarray) -> str:
+    h = hashlib.sha256("\n".join([array_cache.FORMAT, "colour-expected", function, array_cache.package_stamp(),
+                                   array_cache.distribution_stamp("colour", "colour-science"),
+                                   inputs.dtype.str, repr(inputs.shape)]).encode())
+    h.update(inputs.tobytes())
+    return h.hexdigest()
+
+
 def expected(function: str, inputs) -> np.ndarray:
     """(N, C) float64 expected outputs of ``function`` on ``inputs`` ((N, 3) or (..., 3))."""
-    out = np.asarray(EXPECTED[function](inputs), dtype=np.float64)
-    return out.reshape(-1, len(CHANNELS[function]))
+    x = np.ascontiguousarray(inputs)
+    channels = len(CHANNELS[function])
+    key = _cache_key(function, x)
+    hit = array_cache.load(key, {"out": ("float64", (None, channels))}, "colour")
+    if hit is not None and len(hit["out"]) == x.size // 3:
+        return np.array(hit["out"])
+    out = np.asarray(EXPECTED[function](x), dtype=np.float64).reshape(-1, channels)
+    array_cache.store(key, {"out": out}, "colour")
+    return out
 
 
 def graded(function: str, inputs) -> np.ndarray:

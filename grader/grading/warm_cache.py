@@ -45,15 +45,7 @@ KIND = "scenes"
 MESA_PREFIXES = ("LP_", "GALLIVM_", "MESA_", "GALLIUM_", "LIBGL_")
 
 
-@lru_cache(maxsize=1)
-def code_stamp() -> str:
-    """A hash of glgrade's source (every module of the package) and numpy's version."""
-    package = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256(f"numpy {np.__version__}".encode())
-    for path in sorted(package.rglob("*.py")):
-        h.update(str(path.relative_to(package)).encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()
+code_stamp = array_cache.package_stamp
 
 
 def _mesa_settings() -> str:

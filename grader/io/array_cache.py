@@ -10,6 +10,9 @@ Two kinds of entries (one folder each):
   geometry probe, the reference renders and the comparison masks, which
   depend on the scene, the reference shaders, the renderer (driver and
   version) and glgrade's own code.
+- ``colour``: the colour lab's expected values (colour/expected.py), which
+  depend on the sample points, glgrade's code and colour-science's version
+  (whose import was most of a cold colour check).
 
 Each entry is stored under a key hashed from exactly what decides its arrays:
 a changed scene, mesh file, shader, driver or grader gives a new key, and a
@@ -42,6 +45,7 @@ import hashlib
 import os
 import stat
 import tempfile
+from functools import lru_cache
 from pathlib import Path
 from typing import Mapping, Optional
 
@@ -53,7 +57,7 @@ DEFAULT_LIMIT_MB = 256
 
 # name -> (dtype, shape), a shape's None standing for any length
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
-KINDS = ("geometry", "scenes")
+KINDS = ("geometry", "scenes", "colour")
 
 
 def cache_root() -> Optional[Path]:
@@ -211,6 +215,41 @@ def prune(folder: Path, limit: Optional[int] = None) -> int:
         total -= size
         removed += 1
     return removed
+
+
+@lru_cache(maxsize=1)
+def package_stamp() -> str:
+    """A hash of glgrade's source (every module of the package) and numpy's version."""
+    package = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256(f"numpy {np.__version__}".encode())
+    for path in sorted(package.rglob("*.py")):
+        h.update(str(path.relative_to(package)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _normal(name: str) -> str:
+    return name.lower().replace("_", "-").replace(".", "-")
+
+
+@lru_cache(maxsize=8)
+def distribution_stamp(module: str, distribution: Optional[str] = None) -> str:
+    """Which installed version of ``module`` (from ``distribution``, default the same name) would
+    be imported, found without importing it: the ``*.dist-info`` folder's name beside it, else
+    its package file's path, time and size."""
+    import importlib.util
+
+    found = importlib.util.find_spec(module)
+    if found is None or not found.submodule_search_locations:
+        return f"{module}: absent"
+    package = Path(list(found.submodule_search_locations)[0])
+    want = _normal(distribution or module)
+    dists = sorted(p.name for p in package.parent.glob("*.dist-info") if _normal(p.name.split("-")[0]) == want)
+    if dists:
+        return ",".join(dists)
+    init = package / "__init__.py"
+    st = init.stat()
+    return f"{init}:{st.st_mtime_ns}:{st.st_size}"
 
 
 def file_sha256(path: Path) -> str:

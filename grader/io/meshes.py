@@ -19,7 +19,6 @@ built from its faces has.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import inspect
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -202,17 +201,7 @@ def make_trimesh(spec: MeshSpec, base_dir: Optional[Path] = None) -> "trimesh.Tr
 def _builder_stamp() -> str:
     """What, besides the spec and the file, decides a soup's arrays: this code, numpy, trimesh."""
     code = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-    found = importlib.util.find_spec("trimesh")
-    trimesh_id = "absent"
-    if found is not None and found.submodule_search_locations:
-        package = Path(list(found.submodule_search_locations)[0])
-        dists = sorted(p.name for p in package.parent.glob("trimesh-*.dist-info"))
-        if dists:
-            trimesh_id = ",".join(dists)
-        else:  # trimesh from a source checkout: its package file stands for its version
-            st = (package / "__init__.py").stat()
-            trimesh_id = f"{package}:{st.st_mtime_ns}:{st.st_size}"
-    return f"{code}|numpy {np.__version__}|{trimesh_id}"
+    return f"{code}|numpy {np.__version__}|{array_cache.distribution_stamp('trimesh')}"
 
 
 def soup_key(spec: MeshSpec, base_dir: Optional[Path]) -> str:
