@@ -28,6 +28,7 @@ give the same id, the later ones (in name order) get ``-2``, ``-3``.
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import os
 import re
@@ -35,6 +36,7 @@ import shutil
 import stat
 import unicodedata
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Optional, Sequence
@@ -42,6 +44,7 @@ from typing import Iterable, Optional, Sequence
 from ..model.result import Verdict
 
 BAD_ARCHIVE = "bad-archive"
+GRADER_FAILED = "grader-failed"
 _ALLOWED = re.compile(r"[^A-Za-z0-9._+@-]+")
 _DRIVE = re.compile(r"^[A-Za-z]:")
 _JUNK_DIRS = {"__MACOSX", ".git", ".svn", ".idea", ".vscode", "__pycache__"}
@@ -207,8 +210,8 @@ def _mkdirs(root: Path, parts: Sequence[str]) -> Path:
 def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], label: str) -> None:
     try:
         zf = zipfile.ZipFile(archive)
-    except (zipfile.BadZipFile, OSError, ValueError, EOFError) as exc:
-        raise _Reject(f"{label} is not a readable zip file ({exc})") from None
+    except Exception as exc:  # noqa: BLE001 - BadZipFile, NotImplementedError ("zip file version 9.9"), ...
+        raise _Reject(f"{label} is not a readable zip file ({_reason(exc)})") from None
     with zf:
         infos = zf.infolist()
         if len(infos) > budget.limits.max_entries:
@@ -245,8 +248,12 @@ def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], l
                     budget.copy(name, src, fd)
             except _Reject:
                 raise
-            except (zipfile.BadZipFile, OSError, EOFError, RuntimeError, NotImplementedError, ValueError) as exc:
-                raise _Reject(f"{label}: entry {name!r} could not be extracted ({exc})") from None
+            except OSError as exc:
+                if exc.errno in _SERVER_ERRNOS:
+                    raise  # the grading machine's disk, not the student's zip
+                raise _Reject(f"{label}: entry {name!r} could not be extracted ({_reason(exc)})") from None
+            except Exception as exc:  # noqa: BLE001 - zlib.error, NotImplementedError, ...: a damaged or odd zip
+                raise _Reject(f"{label}: entry {name!r} could not be extracted ({_reason(exc)})") from None
             finally:
                 os.close(fd)
 
@@ -358,18 +365,18 @@ def _source_hash(source: Path) -> str:
 
 
 def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], limits: Limits = Limits()) -> Intake:
-    """Copy or extract ``source`` into ``dest`` (emptied first) and find the lab's files in it."""
+    """Copy or extract ``source`` into ``dest`` (emptied first) and find the lab's files in it.
+
+    Never raises: whatever goes wrong with this one submission becomes its
+    verdict, so that one student's broken zip cannot stop a class.
+    """
     source = Path(source)
     dest = Path(dest)
-    if dest.is_symlink() or dest.is_file():
-        dest.unlink()
-    elif dest.exists():
-        shutil.rmtree(dest)
-    dest.mkdir(parents=True)
     notes: list[str] = []
-    budget = _Budget(limits)
     label = decode_name(source.name)
     try:
+        _empty(dest)
+        budget = _Budget(limits)
         if source.is_symlink():
             raise _Reject(f"{label} is a symlink (not followed)")
         if source.is_dir():
@@ -387,12 +394,62 @@ def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], lim
                 _extract_zip(inner, unpacked, budget, notes, decode_name(inner.name))
                 notes.append(f"unpacked the zip {inner.relative_to(dest).as_posix()!r} inside the submission")
                 root, found = _find_root(unpacked, lab_files, notes)
-    except _Reject as exc:
-        shutil.rmtree(dest, ignore_errors=True)
-        dest.mkdir(parents=True, exist_ok=True)
+        return Intake(student, source, root, lab_files_hash(root, lab_files), [], notes)
+    except Exception as exc:  # noqa: BLE001 - every failure of one submission is that submission's verdict
+        verdict = _intake_verdict(exc, label, (source.parent, dest))
+    _empty(dest, missing_ok=True)
+    return Intake(student, source, None, _source_hash(source), [verdict], notes)
+
+
+def _empty(dest: Path, missing_ok: bool = False) -> None:
+    """``dest`` as an empty folder (whatever was there before is removed, never followed)."""
+    try:
+        if dest.is_symlink() or dest.is_file():
+            dest.unlink()
+        elif dest.exists():
+            shutil.rmtree(dest)
+        dest.mkdir(parents=True)
+    except OSError:
+        if not missing_ok:
+            raise
+
+
+# Errors of this machine, not of the submission: the batch grades the student again next run.
+_SERVER_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EMFILE, errno.ENFILE, errno.ENOMEM}
+
+
+def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path]) -> Verdict:
+    """The verdict of a submission whose intake raised ``exc``; no server path in its message."""
+    if isinstance(exc, _Reject):
         message = str(exc) if str(exc).startswith(label) else f"{label}: {exc}"
-        return Intake(student, source, None, _source_hash(source), [Verdict(BAD_ARCHIVE, message)], notes)
-    return Intake(student, source, root, lab_files_hash(root, lab_files), [], notes)
+        return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
+    if isinstance(exc, MemoryError) or (isinstance(exc, OSError) and exc.errno in _SERVER_ERRNOS):
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else type(exc).__name__
+        return Verdict(GRADER_FAILED, f"{label} could not be unpacked on the grading machine ({reason}); "
+                                      "it is not the submission's fault and it is graded again on the next run")
+    message = f"{label} could not be unpacked ({_reason(exc)}). Make the zip again (or submit the folder) and resubmit."
+    return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
+
+
+def _reason(exc: BaseException) -> str:
+    """Why reading a submission failed, in words and without the exception's paths."""
+    if isinstance(exc, OSError) and not isinstance(exc, zipfile.BadZipFile):
+        return exc.strerror or type(exc).__name__
+    if isinstance(exc, NotImplementedError):
+        return f"it uses a zip feature this grader cannot read: {exc or 'unsupported'}"
+    if isinstance(exc, zlib.error):
+        return f"its compressed data is damaged: {exc}"
+    if isinstance(exc, zipfile.BadZipFile):
+        return str(exc) or "not a zip file"
+    return f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+
+
+def _without_paths(text: str, paths: Sequence[Path]) -> str:
+    """``text`` with the grading machine's folders left out (students see only their own names)."""
+    for p in sorted({str(Path(p)) for p in paths} | {str(Path(p).resolve()) for p in paths}, key=len, reverse=True):
+        if p not in ("", ".", "/"):
+            text = text.replace(p + os.sep, "").replace(p, "<submission>")
+    return text
 
 
 def discover(submissions_dir: Path, skip: Sequence[Path] = ()) -> list[tuple[str, Path]]:
@@ -430,5 +487,14 @@ def unpack_all(submissions_dir: Path, work_dir: Path, lab_files: Sequence[str], 
     """Intake of every submission in ``submissions_dir`` (or of student ``only``) into ``work_dir/<student>``."""
     work_dir = Path(work_dir)
     work_dir.mkdir(parents=True, exist_ok=True)
-    return [intake(sid, src, work_dir / sid, lab_files, limits)
+    return [_intake_or_verdict(sid, src, work_dir / sid, lab_files, limits)
             for sid, src in discover(submissions_dir, skip) if only is None or sid == only]
+
+
+def _intake_or_verdict(student: str, source: Path, dest: Path, lab_files: Sequence[str], limits: Limits) -> Intake:
+    """``intake``, and should it ever raise, a grader-failed verdict for this student alone (retried next run)."""
+    try:
+        return intake(student, source, dest, lab_files, limits)
+    except Exception as exc:  # noqa: BLE001 - a bug here must not cost the rest of the class its grades
+        message = f"{decode_name(source.name)} could not be taken in ({type(exc).__name__}); graded again next run"
+        return Intake(student, source, None, _source_hash(source), [Verdict(GRADER_FAILED, message)], [])

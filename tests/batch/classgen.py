@@ -151,3 +151,36 @@ def make_class(root: Path, *, hostile: bool = True) -> Path:
     zoe = write_folder(root / "zoe", ref)
     (zoe / os.fsdecode(b"caf\xe9 notes.txt")).write_bytes(b"written on a Latin-1 system\n")
     return root
+
+
+# -- damaged zips (a careless hand or a flaky upload) ----------------------------------
+
+
+def _entry_data_offset(data: bytes, info: zipfile.ZipInfo) -> int:
+    """Where the compressed bytes of ``info`` start (after its local header)."""
+    name_len, extra_len = int.from_bytes(data[info.header_offset + 26:info.header_offset + 28], "little"), \
+        int.from_bytes(data[info.header_offset + 28:info.header_offset + 30], "little")
+    return info.header_offset + 30 + name_len + extra_len
+
+
+def flipped_deflate_zip(path: Path, files: dict[str, str], entry: str = "phong.frag", count: int = 12) -> Path:
+    """A zip of ``files`` whose ``entry`` has ``count`` bytes of its deflate stream inverted (zlib.error on read)."""
+    write_zip(path, list(files.items()))
+    data = bytearray(path.read_bytes())
+    with zipfile.ZipFile(path) as zf:
+        info = zf.getinfo(entry)
+    start = _entry_data_offset(bytes(data), info) + 2
+    for i in range(start, start + count):
+        data[i] ^= 0xFF
+    path.write_bytes(bytes(data))
+    return path
+
+
+def version_needed_zip(path: Path, files: dict[str, str], version: int = 99) -> Path:
+    """A zip whose first central-directory entry needs zip version ``version / 10`` (NotImplementedError)."""
+    write_zip(path, list(files.items()))
+    data = bytearray(path.read_bytes())
+    central = data.index(b"PK\x01\x02")
+    data[central + 6:central + 8] = version.to_bytes(2, "little")
+    path.write_bytes(bytes(data))
+    return path

@@ -241,3 +241,29 @@ def test_faulty_class_member_diagnosed_in_process_api(tmp_path):
     assert any(d.id == "diffuse-not-clamped" for c in row.result.checks for d in c.diagnoses)
     assert summary.exports["grades"].is_file() and summary.rate > 0
     assert "carol" in console.export_text()
+
+
+def test_damaged_zips_are_their_students_verdicts_and_the_class_is_graded(tmp_path):
+    """Flipped deflate bytes (zlib.error) and an unknown zip version (NotImplementedError) once killed the batch."""
+    from .classgen import flipped_deflate_zip, version_needed_zip
+
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    flipped_deflate_zip(subs / "flip.zip", reference_files())
+    version_needed_zip(subs / "ver.zip", reference_files())
+    write_folder(subs / "zed", faulty_files())
+    out = tmp_path / "out"
+    first = run_glgrade(*batch_args(subs, out, "--no-images"), check=False)
+    assert first.returncode == 0, first.stdout + first.stderr
+    assert "Traceback" not in first.stderr
+    latest = _latest(out)
+    assert sorted(latest) == ["alice", "flip", "ver", "zed"]
+    assert latest["alice"]["score"] == FULL and 0 < latest["zed"]["score"] < FULL
+    for student in ("flip", "ver"):
+        assert _verdicts(latest[student]) == {"bad-archive"} and latest[student]["score"] == 0
+        assert latest[student]["status"] == "done"  # the student's fault: not graded again and again
+    assert "damaged" in latest["flip"]["result"]["errors"][0]["message"]
+    assert "9.9" in latest["ver"]["result"]["errors"][0]["message"]
+    rows = _rows(out)
+    again = run_glgrade(*batch_args(subs, out, "--no-images"), check=False)
+    assert again.returncode == 0 and _rows(out) == rows, again.stdout + again.stderr

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import struct
 import time
 import zipfile
 from pathlib import Path
@@ -11,7 +12,8 @@ import pytest
 from grader.classroom.unpack import (BAD_ARCHIVE, Limits, discover, intake, lab_files_hash, safe_component,
                                     student_id, unpack_all)
 
-from .classgen import huge_zip, reference_files, symlink_entry, write_folder, write_zip
+from .classgen import (flipped_deflate_zip, huge_zip, reference_files, symlink_entry, version_needed_zip, write_folder,
+                       write_zip)
 
 FILES = ("phong.vert", "phong.frag")
 
@@ -243,3 +245,60 @@ def test_the_output_folder_inside_submissions_is_not_a_student(tmp_path):
     write_folder(subs / "alice", reference_files())
     (subs / "graded").mkdir()
     assert [sid for sid, _ in discover(subs, skip=[subs / "graded"])] == ["alice"]
+
+
+# -- damaged zips: each is the student's own verdict, never an exception ----------------
+
+
+def test_flipped_deflate_bytes_are_a_verdict(tmp_path):
+    archive = flipped_deflate_zip(tmp_path / "subs" / "flip.zip", reference_files())
+    with zipfile.ZipFile(archive) as zf, pytest.raises(Exception) as raw:
+        zf.read("phong.frag")  # what the old intake let through
+    assert type(raw.value).__module__ in ("zlib", "zipfile")
+    it = intake("flip", archive, tmp_path / "work" / "flip", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and not it.ok and it.folder is None
+    assert verdict.message.startswith("flip.zip") and "phong.frag" in verdict.message
+    assert str(tmp_path) not in verdict.message
+    assert list((tmp_path / "work" / "flip").iterdir()) == []
+
+
+def test_unknown_version_needed_is_a_verdict(tmp_path):
+    archive = version_needed_zip(tmp_path / "ver.zip", reference_files())
+    with pytest.raises(NotImplementedError):
+        zipfile.ZipFile(archive)
+    it = intake("ver", archive, tmp_path / "work", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and "9.9" in verdict.message and "cannot read" in verdict.message
+
+
+def test_bad_crc_is_a_verdict(tmp_path):
+    archive = write_zip(tmp_path / "crc.zip", [(n, t) for n, t in reference_files().items()])
+    data = bytearray(archive.read_bytes())
+    with zipfile.ZipFile(archive) as zf:
+        info = zf.getinfo("phong.frag")
+    struct.pack_into("<I", data, info.header_offset + 14, info.CRC ^ 1)  # local header's CRC
+    central = data.index(b"PK\x01\x02")
+    while data[central + 46:central + 56] != b"phong.frag":
+        central = data.index(b"PK\x01\x02", central + 4)
+    struct.pack_into("<I", data, central + 16, info.CRC ^ 1)
+    archive.write_bytes(bytes(data))
+    it = intake("crc", archive, tmp_path / "work", FILES)
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE] and "CRC" in it.verdicts[0].message
+
+
+def test_a_failure_of_the_grading_machine_is_not_the_students(tmp_path, monkeypatch):
+    """A full disk while unpacking is the grader's fault (graded again next run), not a bad archive."""
+    import errno
+
+    import grader.classroom.unpack as unpack
+
+    archive = write_zip(tmp_path / "ok.zip", list(reference_files().items()))
+
+    def full_disk(fd, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(unpack.os, "write", full_disk)
+    it = intake("ok", archive, tmp_path / "work", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == "grader-failed" and "No space left" in verdict.message and "not the submission" in verdict.message
