@@ -141,6 +141,7 @@ def run_batch(
     t_start = time.monotonic()
     lab = _lab(lab)
     out_dir = Path(out_dir).resolve()
+    refuse_overlap(Path(submissions_dir), out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     console = console or Console(highlight=False)
     with Store(out_dir / DB_NAME) as store:
@@ -202,6 +203,24 @@ def run_batch(
     summary.elapsed_s = time.monotonic() - t_start
     print_summary(summary, console)
     return summary
+
+
+def refuse_overlap(submissions_dir: Path, out_dir: Path) -> None:
+    """Refuse SUBMISSIONS and DIR that are the same folder or one inside the other.
+
+    DIR/work/<student> is emptied before each intake, so SUBMISSIONS inside DIR
+    (``batch lab RES/work --out RES``) would delete the students' files, and
+    DIR inside SUBMISSIONS would make the batch's own folders look like students.
+    """
+    subs, out = Path(submissions_dir).resolve(), Path(out_dir).resolve()
+    if subs == out:
+        raise GraderError(f"--out {out_dir} is the submissions folder itself: choose a folder outside it")
+    if out in subs.parents:
+        raise GraderError(f"the submissions folder {submissions_dir} is inside --out {out_dir}, whose work/ folder "
+                          "the batch empties: copy the submissions elsewhere or choose another --out")
+    if subs in out.parents:
+        raise GraderError(f"--out {out_dir} is inside the submissions folder {submissions_dir}: choose a folder "
+                          "outside it (the batch's own folders would be graded as students)")
 
 
 def _iso_before(seconds: float) -> str:

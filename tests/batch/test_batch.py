@@ -267,3 +267,28 @@ def test_damaged_zips_are_their_students_verdicts_and_the_class_is_graded(tmp_pa
     rows = _rows(out)
     again = run_glgrade(*batch_args(subs, out, "--no-images"), check=False)
     assert again.returncode == 0 and _rows(out) == rows, again.stdout + again.stderr
+
+
+@pytest.mark.parametrize("layout", ["equal", "out-inside", "subs-inside-work", "subs-inside-out", "symlinked"])
+def test_overlapping_folders_are_refused(tmp_path, layout):
+    """``batch lab RES/work --out RES --regrade`` once emptied its own input; every overlap is exit 2, nothing touched."""
+    res = tmp_path / "res"
+    if layout == "equal":
+        subs, out = res, res
+    elif layout == "out-inside":
+        subs, out = res, res / "graded"
+    elif layout == "subs-inside-work":
+        subs, out = res / "work", res
+    elif layout == "subs-inside-out":
+        subs, out = res / "classes" / "lab1", res
+    else:
+        subs, out = res / "subs", tmp_path / "link" / "out"
+        (tmp_path / "link").symlink_to(res, target_is_directory=True)
+        out = tmp_path / "link" / "subs" / "out"
+    write_folder(subs / "alice", reference_files())
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    proc = run_glgrade(*batch_args(subs, out, "--regrade"), check=False)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert "Traceback" not in proc.stderr and "--out" in proc.stderr
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
+    assert (subs / "alice" / "phong.frag").read_text() == reference_files()["phong.frag"]
