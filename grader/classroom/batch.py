@@ -144,7 +144,7 @@ def run_batch(
     refuse_overlap(Path(submissions_dir), out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     console = console or Console(highlight=False)
-    with Store(out_dir / DB_NAME) as store:
+    with Store(out_dir / DB_NAME, lock=True) as store:
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
         store.set_meta("last_lab", lab.id)

@@ -23,12 +23,14 @@ failed (a ``grader-failed`` verdict: the batch grades it again next time) and
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterator, Optional
 
+from ..model.errors import GraderError
 from ..model.result import SubmissionResult
 from ..report.json_report import result_to_json
 
@@ -135,28 +137,123 @@ _COLUMNS = ("id", "student", "lab", "files_sha256", "attempt", "status", "score"
 _SELECT = f"SELECT {', '.join('s.' + c for c in _COLUMNS)} FROM submissions s"
 
 
-class Store:
-    """The database of one batch folder; use from one thread (the batch's main thread)."""
+class StoreError(GraderError):
+    """The database cannot be used as it is; the message says how to recover."""
 
-    def __init__(self, path: str | Path):
+
+def _recovery(path: Path) -> str:
+    return (f"restore {path.name} from a backup, or move it aside (mv {path} {path}.broken) and run the batch "
+            "again to grade everyone afresh (pass the --seed you used, or the hidden scenes change); "
+            f"'sqlite3 {path.name}.broken .recover' may save some of its rows")
+
+
+class BatchLock:
+    """An exclusive OS lock (flock) on DIR/results.sqlite.lock while a batch runs.
+
+    The kernel drops it when the process ends, even after kill -9, so there
+    is never a stale lock to clear; the file holds the holder's pid for the message.
+    """
+
+    def __init__(self, db_path: Path):
+        self.path = Path(db_path).with_name(Path(db_path).name + ".lock")
+        self.fd: Optional[int] = None
+
+    def acquire(self) -> "BatchLock":
+        import fcntl
+
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
+            os.close(fd)
+            who = f" (pid {holder})" if holder.isdigit() else ""
+            raise StoreError(f"{self.path.parent}: another glgrade batch is running on this folder{who}; "
+                             "wait for it to finish (it resumes where it stops, so running it again later is safe)"
+                             ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)
+        self.fd = fd
+        return self
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing drops the flock
+            self.fd = None
+
+
+class Store:
+    """The database of one batch folder; use from one thread (the batch's main thread).
+
+    ``lock=True`` (the batch) holds a BatchLock for as long as the store is
+    open, so that two batches never grade one folder at once.  A database that
+    is empty, damaged, of another schema or not glgrade's is refused with a
+    StoreError saying how to recover, never replaced.
+    """
+
+    def __init__(self, path: str | Path, *, lock: bool = False):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.base = self.path.parent.resolve()
-        self.conn = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
-        self.conn.execute("PRAGMA journal_mode=WAL")
-        self.conn.execute("PRAGMA synchronous=FULL")
-        self.conn.execute("PRAGMA foreign_keys=ON")
-        version = self.conn.execute("PRAGMA user_version").fetchone()[0]
-        if version not in (0, SCHEMA_VERSION):
-            raise sqlite3.DatabaseError(f"{self.path}: schema version {version}, this glgrade knows {SCHEMA_VERSION}")
-        with self.transaction():
+        self.lock = BatchLock(self.path).acquire() if lock else None
+        try:
+            self.conn = self._open()
+        except BaseException:
+            if self.lock is not None:
+                self.lock.release()
+            raise
+
+    def _open(self) -> sqlite3.Connection:
+        existed = self.path.exists()
+        if existed and (not self.path.is_file() or self.path.stat().st_size == 0):
+            what = "is not a file" if not self.path.is_file() else "is empty (0 bytes: truncated or never written)"
+            raise StoreError(f"{self.path} {what}, so its results and the batch's seed are gone; "
+                             f"it is not replaced: {_recovery(self.path)}")
+        conn = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
+        try:
+            if existed:
+                self._verify(conn)
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+            conn.execute("PRAGMA foreign_keys=ON")
+            conn.execute("BEGIN IMMEDIATE")
             for statement in _SCHEMA.split(";"):
                 if statement.strip():
-                    self.conn.execute(statement)
-            self.conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+                    conn.execute(statement)
+            conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+            conn.execute("COMMIT")
+        except sqlite3.DatabaseError as exc:
+            conn.close()
+            if isinstance(exc, sqlite3.OperationalError) and "locked" in str(exc):
+                raise StoreError(f"{self.path}: the database is locked by another process; try again when it is done"
+                                 ) from None
+            raise StoreError(f"{self.path} cannot be read as a database ({exc}); {_recovery(self.path)}") from None
+        except BaseException:
+            conn.close()
+            raise
+        return conn
+
+    def _verify(self, conn: sqlite3.Connection) -> None:
+        """An existing file must be an intact glgrade database of a schema this version knows."""
+        ok = conn.execute("PRAGMA quick_check").fetchone()[0]
+        if ok != "ok":
+            raise sqlite3.DatabaseError(f"damaged: {ok}")
+        version = conn.execute("PRAGMA user_version").fetchone()[0]
+        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if version == 0 and tables:
+            raise StoreError(f"{self.path} is an SQLite database but not glgrade's (tables: "
+                             f"{', '.join(sorted(tables))}); it is not touched: choose another --out")
+        if version not in (0, SCHEMA_VERSION):
+            raise StoreError(f"{self.path}: schema version {version}, but this glgrade knows {SCHEMA_VERSION}; "
+                             "use the glgrade version that wrote it")
+        missing = {"meta", "submissions", "checks", "verdicts"} - tables
+        if version and missing:
+            raise StoreError(f"{self.path} lacks the table(s) {', '.join(sorted(missing))}; {_recovery(self.path)}")
 
     def close(self) -> None:
         self.conn.close()
+        if self.lock is not None:
+            self.lock.release()
 
     def __enter__(self) -> "Store":
         return self

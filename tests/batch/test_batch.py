@@ -292,3 +292,27 @@ def test_overlapping_folders_are_refused(tmp_path, layout):
     assert "Traceback" not in proc.stderr and "--out" in proc.stderr
     assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
     assert (subs / "alice" / "phong.frag").read_text() == reference_files()["phong.frag"]
+
+
+def test_empty_database_and_a_running_batch_are_refused_by_the_command(tmp_path):
+    from grader.classroom.store import BatchLock
+
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.sqlite").write_bytes(b"")
+    proc = run_glgrade(*batch_args(subs, out), check=False)
+    assert proc.returncode == 2 and "empty (0 bytes" in proc.stderr and "Traceback" not in proc.stderr
+    assert (out / "results.sqlite").stat().st_size == 0 and not (out / "work").exists()
+    exported = run_glgrade("export", out, check=False)
+    assert exported.returncode == 2 and "empty (0 bytes" in exported.stderr
+
+    (out / "results.sqlite").unlink()
+    lock = BatchLock(out / "results.sqlite").acquire()  # another batch, as the kernel sees it
+    try:
+        proc = run_glgrade(*batch_args(subs, out), check=False)
+    finally:
+        lock.release()
+    assert proc.returncode == 2 and "another glgrade batch is running" in proc.stderr, proc.stderr
+    assert not (out / "work").exists(), "the second batch touched nothing"

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from grader.model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
-from grader.classroom.store import Store
+from grader.classroom.store import Store, StoreError
 
 
 def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | None = None) -> SubmissionResult:
@@ -120,3 +120,77 @@ def test_sigkill_mid_write_leaves_whole_submissions_only(tmp_path, delay):
         assert counts, "the writer should have finished a few submissions"
         assert {n for _, n in counts} == {40}
         assert store.query("SELECT COUNT(*) FROM checks WHERE submission_id NOT IN (SELECT id FROM submissions)")[0][0] == 0
+
+
+# -- a damaged database is refused with a way out; two batches never share one ------------
+
+
+def _store_with_rows(path, n=40):
+    with Store(path) as store:
+        store.set_meta("seed:lab", "7")
+        for i in range(n):
+            _record(store, student=f"s{i:03}")
+    return path
+
+
+def test_an_empty_database_is_refused_not_replaced(tmp_path):
+    path = tmp_path / "results.sqlite"
+    path.write_bytes(b"")
+    with pytest.raises(StoreError) as err:
+        Store(path)
+    message = str(err.value)
+    assert "empty (0 bytes" in message and "not replaced" in message and "--seed" in message and "mv " in message
+    assert path.stat().st_size == 0, "the file is left as it was"
+
+
+@pytest.mark.parametrize("damage", ["garbage", "header", "page"])
+def test_a_damaged_database_is_refused_with_how_to_recover(tmp_path, damage):
+    path = _store_with_rows(tmp_path / "results.sqlite")
+    data = bytearray(path.read_bytes())
+    if damage == "garbage":
+        data = bytearray(b"this is not a database at all " * 200)
+    elif damage == "header":
+        data[:16] = b"SQLite format 2\x00"
+    else:  # a b-tree page of the submissions table overwritten, the header intact
+        page = int.from_bytes(data[16:18], "big")
+        for at in range(2 * page, min(len(data), 6 * page)):
+            data[at] = 0xA5
+    path.write_bytes(bytes(data))
+    before = path.read_bytes()
+    with pytest.raises(StoreError) as err:
+        Store(path)
+    assert "recover" in str(err.value) and "backup" in str(err.value)
+    assert path.read_bytes() == before
+
+
+def test_another_programs_sqlite_database_is_not_touched(tmp_path):
+    path = tmp_path / "results.sqlite"
+    with sqlite3.connect(path) as conn:
+        conn.execute("CREATE TABLE grades (who TEXT, mark REAL)")
+    with pytest.raises(StoreError, match="not glgrade's"):
+        Store(path)
+    with sqlite3.connect(path) as conn:
+        assert [r[0] for r in conn.execute("SELECT name FROM sqlite_master")] == ["grades"]
+
+
+def test_the_batch_lock_is_exclusive_and_dies_with_its_process(tmp_path):
+    path = tmp_path / "results.sqlite"
+    holder = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
+        import sys, time
+        from grader.classroom.store import Store
+        store = Store({str(path)!r}, lock=True)
+        print("locked", flush=True)
+        time.sleep(120)
+    """)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        with pytest.raises(StoreError) as err:
+            Store(path, lock=True)
+        assert "another glgrade batch is running" in str(err.value) and f"pid {holder.pid}" in str(err.value)
+        with Store(path) as reader:  # reading (glgrade export) needs no lock
+            assert reader.labs() == []
+    finally:
+        holder.send_signal(signal.SIGKILL)
+        holder.wait()
+    with Store(path, lock=True) as store:  # kill -9 left no stale lock
+        assert store.lock is not None
