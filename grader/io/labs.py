@@ -24,13 +24,15 @@ Format (docs/labs.md has the full reference):
 from __future__ import annotations
 
 import difflib
+import math
 import tomllib
 from dataclasses import fields, replace
+from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
-from .locations import labs_dir
+from .locations import labs_dir, reference_dir, scenes_dir
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -64,11 +66,66 @@ def _tolerance(src: str, table: dict, where: str, base: Tolerance) -> Tolerance:
     _unknown(src, where, table, _TOL_KEYS)
     changes = {}
     for key, value in table.items():
-        v = _get(src, table, key, (int, float), where)
-        if v < 0:
-            raise LabError(src, where + key, "must be >= 0")
-        changes[key] = float(v)
+        changes[key] = _finite(src, table, key, where)
     return replace(base, **changes)
+
+
+def _finite(src: str, table: dict, key: str, where: str) -> float:
+    """A number >= 0 that is neither nan nor inf (TOML has both literals)."""
+    v = float(_get(src, table, key, (int, float), where))
+    if not math.isfinite(v):
+        raise LabError(src, where + key, f"must be a finite number, got {v!r}")
+    if v < 0:
+        raise LabError(src, where + key, "must be >= 0")
+    return v
+
+
+def _hint(word: str, known) -> str:
+    close = difflib.get_close_matches(word, sorted(known), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def scene_file(name: str) -> Path | None:
+    """The file a check's ``scene`` names, by io.scenes.scene_path's rule, without loading any mesh code.
+
+    ``<name>.toml`` at the top of scenes/, else the one such file in a subfolder
+    (not lib/); None when there is none or several.
+    """
+    root, given = scenes_dir(), Path(name)
+    rel = given if given.suffix == ".toml" else given.with_name(given.name + ".toml")
+    if rel.parts and rel.parts[0] != "lib" and (root / rel).is_file():
+        return root / rel
+    found = [p for p in root.rglob(rel.name) if p.relative_to(root).parts[0] != "lib"] if root.is_dir() else []
+    return found[0] if len(found) == 1 else None
+
+
+@lru_cache(maxsize=8)
+def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError):
+        return frozenset()  # the catalogue's own loader reports a broken catalogue
+    return frozenset(m.get("id") for m in data.get(table, []) if isinstance(m, dict))
+
+
+def known_mutants(kind: str) -> frozenset[str]:
+    """The mistake ids a lab of ``kind`` may list: the lighting or the colour catalogue's."""
+    path, table = ((reference_dir() / "mutants" / "catalogue.toml", "mutant") if kind == "lighting"
+                   else (reference_dir() / "colour" / "mutants.toml", "mutants"))
+    try:
+        mtime = path.stat().st_mtime
+    except OSError:
+        mtime = 0.0
+    return _catalogue_ids(path, table, mtime)
+
+
+def _check_mutants(src: str, key: str, ids, kind: str, allow_star: bool) -> None:
+    known = known_mutants(kind)
+    for i, m in enumerate(ids):
+        if m == "*" and allow_star:
+            continue
+        if m not in known:
+            raise LabError(src, f"{key}[{i}]", f"{m!r} is not a mistake of the {kind} catalogue{_hint(m, known)}")
 
 
 def _str_list(src, table, key, where) -> tuple[str, ...]:
@@ -110,6 +167,12 @@ def load_lab(path: str | Path) -> LabSpec:
         for k in ("vertex", "fragment"):
             if getattr(spec, k) not in files:
                 raise LabError(src, where + k, f"{getattr(spec, k)!r} is not one of the lab's files {list(files)}")
+        missing = [f"{spec.reference}{ext}" for ext in (".vert", ".frag")
+                   if not (reference_dir() / f"{spec.reference}{ext}").is_file()]
+        if missing:
+            known = {p.stem for p in reference_dir().glob("*.frag")}
+            raise LabError(src, where + "reference", f"no reference shader {' or '.join(missing)} in "
+                                                     f"reference_shaders/{_hint(spec.reference, known)}")
         programs.append(spec)
     if kind == "lighting" and not programs:
         raise LabError(src, "programs", "a lighting lab needs at least one program")
@@ -124,9 +187,7 @@ def load_lab(path: str | Path) -> LabSpec:
         if cid in seen:
             raise LabError(src, where + "id", f"duplicate check id {cid!r}")
         seen.add(cid)
-        points = float(_get(src, c, "points", (int, float), where))
-        if points < 0:
-            raise LabError(src, where + "points", "must be >= 0")
+        points = _finite(src, c, "points", where)
         check = CheckSpec(
             id=cid,
             title=_get(src, c, "title", str, where, default=cid),
@@ -148,6 +209,10 @@ def load_lab(path: str | Path) -> LabSpec:
                 raise LabError(src, where + "scene", "is required for a lighting check")
             if check.term not in TERMS:
                 raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
+            if scene_file(check.scene) is None:
+                known = {p.stem for p in scenes_dir().rglob("*.toml")}
+                raise LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
+                                                     f"(or more than one){_hint(check.scene, known)}")
         elif not check.function:
             raise LabError(src, where + "function", "is required for a colour check")
         for v in check.vary:
@@ -155,7 +220,12 @@ def load_lab(path: str | Path) -> LabSpec:
                 raise LabError(src, where + "vary", f"{v!r} is not one of {sorted(_VARY)}")
         if check.vary and not check.hidden:
             raise LabError(src, where + "vary", "only hidden checks vary their scene")
+        _check_mutants(src, where + "mutants", check.mutants, kind, allow_star=True)
         checks.append(check)
+    if not checks:
+        raise LabError(src, "checks", "a lab needs at least one check (it is empty)")
+    lab_mutants = _str_list(src, data, "mutants", "")
+    _check_mutants(src, "mutants", lab_mutants, kind, allow_star=False)
 
     return LabSpec(
         id=lab_id,
@@ -166,7 +236,7 @@ def load_lab(path: str | Path) -> LabSpec:
         programs=tuple(programs),
         provides_nmatrix=_get(src, data, "provides_nmatrix", bool, default=True),
         checks=tuple(checks),
-        mutants=_str_list(src, data, "mutants", ""),
+        mutants=lab_mutants,
         description=_get(src, data, "description", str, default=""),
     )
 
