@@ -37,7 +37,8 @@ from ..model.result import SubmissionResult
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .store import DB_NAME, Store, StoredSubmission
-from .unpack import Intake, Limits, student_id, unpack_all
+from .unpack import decode_name
+from .unpack import Intake, Limits, discover, find_student, intake_all, legacy_student_id
 
 
 @dataclass
@@ -148,10 +149,20 @@ def run_batch(
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
         store.set_meta("last_lab", lab.id)
-        only_id = None if only is None else student_id(only)
-        intakes = unpack_all(Path(submissions_dir), out_dir / "work", lab.files, limits, only=only_id, skip=[out_dir])
-        if only is not None and not intakes:
-            raise GraderError(f"no submission of a student {only!r} in {submissions_dir}")
+        ignored: list[tuple[str, str]] = []
+        entries = discover(Path(submissions_dir), [out_dir], ignored)
+        _adopt_legacy_ids(store, lab.id, entries, console)
+        if only is not None:
+            entries = find_student(entries, only)
+            if not entries:
+                raise GraderError(f"no submission of a student {only!r} in {submissions_dir} "
+                                  "(give a student id from grades.csv or the submission's name)")
+            if len(entries) > 1:
+                raise GraderError(f"--only {only!r} names several submissions "
+                                  f"({', '.join(sid for sid, _ in entries)}): give one of these ids")
+        for name, why in ignored:
+            console.print(Text(f"not a submission, left out: {name!r} ({why})", style="yellow"))
+        intakes = intake_all(entries, out_dir / "work", lab.files, limits)
         summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes))
         varies = _varies(lab, include_hidden)
         todo = [it for it in intakes
@@ -166,8 +177,8 @@ def run_batch(
             result.skipped.extend(f"unpack: {n}" for n in intake.notes)
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
-                               include_hidden=include_hidden,
-                               started_at=_iso_before(wall), time_s=wall)
+                               include_hidden=include_hidden, started_at=_iso_before(wall), time_s=wall,
+                               name=intake.name)
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
@@ -203,6 +214,19 @@ def run_batch(
     summary.elapsed_s = time.monotonic() - t_start
     print_summary(summary, console)
     return summary
+
+
+def _adopt_legacy_ids(store: Store, lab_id: str, entries, console: Console) -> None:
+    """Move a version-1 database's rows (ids without a hash, which could collide) to today's ids."""
+    claims: dict[str, list[tuple[str, str]]] = {}
+    for sid, path in entries:
+        claims.setdefault(legacy_student_id(path.name), []).append((sid, decode_name(path.name)))
+    moved, aside = store.adopt_legacy(lab_id, claims)
+    if aside:
+        console.print(Text(
+            f"{len(aside)} result(s) of an older glgrade could belong to more than one submission or to none now "
+            f"in the folder ({', '.join(aside)}): kept in the database as legacy:<id>, not exported; those "
+            "students are graded afresh", style="yellow"))
 
 
 def refuse_overlap(submissions_dir: Path, out_dir: Path) -> None:
@@ -262,6 +286,16 @@ def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
     return ids + [c for c in found if c not in ids and not (include_hidden is False and c in hidden)]
 
 
+def _write_feedback_json(student: str, name: str, result: SubmissionResult, path: Path) -> None:
+    """The result's JSON (docs/result-schema.md) with whose it is: ``"submission": {"id", "name"}``."""
+    import json
+
+    from ..report.json_report import result_to_json
+
+    d = {"submission": {"id": student, "name": name}, **result_to_json(result)}
+    path.write_text(json.dumps(d, indent=2, ensure_ascii=False, allow_nan=False) + "\n", encoding="utf-8")
+
+
 def _stored_lab(store: Store, lab_id: str) -> Optional[LabSpec]:
     """The lab a batch was run with (its folder is recorded), or None when it cannot be loaded."""
     from ..io.labs import load_lab
@@ -280,8 +314,6 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
     from ..report.class_report import write_class_report
     from ..report.csv_report import write_grades_csv
     from ..report.html import write_html
-    from ..report.json_report import write_json
-
     out_dir = Path(out_dir).resolve()
     own = store is None
     if own:
@@ -300,14 +332,17 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             lab = _stored_lab(store, lab_id)
         rows = store.latest_all(lab_id)
         results = [(r.student, r.result) for r in rows]
+        names = {r.student: r.name or "" for r in rows}
         columns = check_columns(store, lab_id, lab, include_hidden)
-        paths = {"grades": _atomic(out_dir / "grades.csv", lambda p: write_grades_csv(results, p, columns))}
+        paths = {"grades": _atomic(out_dir / "grades.csv",
+                                   lambda p: write_grades_csv(results, p, columns, names=names))}
         if feedback:
             folder = out_dir / "feedback"
             for student, result in results:
-                _atomic(folder / f"{student}.json", lambda p: write_json(result, p))
+                _atomic(folder / f"{student}.json", lambda p: _write_feedback_json(student, names[student], result, p))
+                title = f"{lab_id}: {names[student] or student}"
                 _atomic(folder / f"{student}.html",
-                        lambda p: write_html(_with_existing_images(result), p, title=f"{lab_id}: {student}"))
+                        lambda p: write_html(_with_existing_images(result), p, title=title))
             paths["feedback"] = folder
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",

@@ -1,12 +1,12 @@
 """The batch's SQLite database: one row per submission and attempt, one per check and verdict.
 
-Schema (``PRAGMA user_version`` = 1; docs/batch.md explains every column)::
+Schema (``PRAGMA user_version`` = 2; docs/batch.md explains every column)::
 
     meta(key TEXT PRIMARY KEY, value TEXT)             -- e.g. "seed:<lab>" -> the batch's seed
     submissions(id INTEGER PRIMARY KEY, student, lab, files_sha256, attempt,
                 status ('done' | 'failed'), score, max_score, passed, renderer,
                 grader_version, seed, include_hidden, started_at, finished_at,
-                time_s, result_json,  UNIQUE(lab, student, attempt))
+                time_s, result_json, name,  UNIQUE(lab, student, attempt))
     checks(submission_id -> submissions.id, position, check_id, passed, score,
            max_score, time_s, message, metrics_json, diagnoses, hidden,
            UNIQUE(submission_id, check_id))
@@ -19,6 +19,12 @@ its attempt number, its row, its checks and verdicts), in WAL mode with
 submission or nothing of it.  ``status`` is ``'failed'`` when the grader itself
 failed (a ``grader-failed`` verdict: the batch grades it again next time) and
 ``'done'`` for every verdict about the submission, a timeout or crash included.
+
+``name`` is the submission's original name (``José García.zip``); ``student``
+is its id (unpack.student_id).  Version 1 had no ``name`` and ids that could
+collide: opening it adds the column, and ``adopt_legacy`` moves each old id to
+its new one only where exactly one submission can have given it; the rest are
+kept under ``legacy:<old id>`` and left out of the exports.
 """
 from __future__ import annotations
 
@@ -34,7 +40,8 @@ from ..model.errors import GraderError
 from ..model.result import SubmissionResult
 from ..report.json_report import result_to_json
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+LEGACY_PREFIX = "legacy:"  # old-id rows that could belong to more than one submission
 DB_NAME = "results.sqlite"
 GRADER_FAILED = "grader-failed"
 
@@ -61,6 +68,7 @@ CREATE TABLE IF NOT EXISTS submissions (
     finished_at    TEXT    NOT NULL,
     time_s         REAL    NOT NULL,
     result_json    TEXT    NOT NULL,
+    name           TEXT,
     UNIQUE (lab, student, attempt)
 );
 CREATE TABLE IF NOT EXISTS checks (
@@ -117,6 +125,7 @@ class StoredSubmission:
     finished_at: str
     time_s: float
     result_json: str
+    name: Optional[str] = None  # the submission's original name (None for rows of a version-1 database)
     base: Optional[Path] = None  # image paths in the JSON are relative to this folder
 
     @property
@@ -133,7 +142,7 @@ class StoredSubmission:
 
 
 _COLUMNS = ("id", "student", "lab", "files_sha256", "attempt", "status", "score", "max_score", "passed", "renderer",
-            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json")
+            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json", "name")
 _SELECT = f"SELECT {', '.join('s.' + c for c in _COLUMNS)} FROM submissions s"
 
 
@@ -217,6 +226,8 @@ class Store:
             conn.execute("PRAGMA synchronous=FULL")
             conn.execute("PRAGMA foreign_keys=ON")
             conn.execute("BEGIN IMMEDIATE")
+            if conn.execute("PRAGMA user_version").fetchone()[0] == 1:  # version 1: no original names
+                conn.execute("ALTER TABLE submissions ADD COLUMN name TEXT")
             for statement in _SCHEMA.split(";"):
                 if statement.strip():
                     conn.execute(statement)
@@ -243,7 +254,7 @@ class Store:
         if version == 0 and tables:
             raise StoreError(f"{self.path} is an SQLite database but not glgrade's (tables: "
                              f"{', '.join(sorted(tables))}); it is not touched: choose another --out")
-        if version not in (0, SCHEMA_VERSION):
+        if version not in (0, 1, SCHEMA_VERSION):
             raise StoreError(f"{self.path}: schema version {version}, but this glgrade knows {SCHEMA_VERSION}; "
                              "use the glgrade version that wrote it")
         missing = {"meta", "submissions", "checks", "verdicts"} - tables
@@ -291,7 +302,7 @@ class Store:
     # -- writing --------------------------------------------------------------------
     def record(self, *, student: str, lab: str, files_sha256: str, result: SubmissionResult,
                include_hidden: bool, started_at: str, finished_at: Optional[str] = None,
-               time_s: Optional[float] = None) -> StoredSubmission:
+               time_s: Optional[float] = None, name: Optional[str] = None) -> StoredSubmission:
         """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically."""
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
@@ -305,11 +316,11 @@ class Store:
                                    (lab, student)).fetchone()[0]
             cur = conn.execute(
                 "INSERT INTO submissions(student, lab, files_sha256, attempt, status, score, max_score, passed, renderer, "
-                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json, name) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (student, lab, files_sha256, attempt, status, float(result.score), float(result.max_score),
                  int(bool(result.passed)), result.renderer or "", result.grader_version or "", result.seed,
-                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json))
+                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json, name))
             sid = cur.lastrowid
             conn.executemany(
                 "INSERT INTO checks(submission_id, position, check_id, passed, score, max_score, time_s, message, "
@@ -348,13 +359,44 @@ class Store:
         """The latest attempt of every student at ``lab``, by student id."""
         return list(self._rows(
             f"{_SELECT} JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
-            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? ORDER BY s.student", (lab, lab)))
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? AND s.student NOT LIKE 'legacy:%' "
+            "ORDER BY s.student", (lab, lab)))
 
     def attempts(self, lab: str, student: Optional[str] = None) -> list[StoredSubmission]:
         """Every attempt (of one student, or of all), oldest first."""
         if student is None:
             return list(self._rows(f"{_SELECT} WHERE s.lab = ? ORDER BY s.student, s.attempt", (lab,)))
         return list(self._rows(f"{_SELECT} WHERE s.lab = ? AND s.student = ? ORDER BY s.attempt", (lab, student)))
+
+    # -- ids of version 1 -------------------------------------------------------------
+    def adopt_legacy(self, lab: str, claims: dict[str, list[tuple[str, str]]]) -> tuple[list[str], list[str]]:
+        """Move rows without a name (version 1) to the submissions that gave them; (moved, set aside).
+
+        ``claims``: old id -> [(new id, original name)] of the submissions now in
+        SUBMISSIONS whose name gave that old id.  An old id claimed by exactly
+        one submission, whose new id has no rows yet, becomes that id (with its
+        name); every other old id (two claimants: the swap this scheme ended; or
+        none) is renamed ``legacy:<old id>``, kept but not exported.
+        """
+        moved, aside = [], []
+        with self.transaction() as conn:
+            old_ids = [r[0] for r in conn.execute(
+                "SELECT DISTINCT student FROM submissions WHERE lab = ? AND name IS NULL AND student NOT LIKE "
+                "'legacy:%' ORDER BY student", (lab,))]
+            for old in old_ids:
+                owners = claims.get(old, [])
+                taken = len(owners) == 1 and owners[0][0] != old and conn.execute(
+                    "SELECT 1 FROM submissions WHERE lab = ? AND student = ?", (lab, owners[0][0])).fetchone()
+                if len(owners) == 1 and not taken:
+                    new, name = owners[0]
+                    conn.execute("UPDATE submissions SET student = ?, name = ? WHERE lab = ? AND student = ? "
+                                 "AND name IS NULL", (new, name, lab, old))
+                    moved.append(old)
+                else:
+                    conn.execute("UPDATE submissions SET student = ? WHERE lab = ? AND student = ? AND name IS NULL",
+                                 (LEGACY_PREFIX + old, lab, old))
+                    aside.append(old)
+        return moved, aside
 
     def labs(self) -> list[str]:
         return [r[0] for r in self.conn.execute("SELECT DISTINCT lab FROM submissions ORDER BY lab")]
@@ -364,7 +406,8 @@ class Store:
         rows = self.conn.execute(
             "SELECT c.check_id, MIN(c.position) FROM checks c JOIN submissions s ON s.id = c.submission_id "
             "JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
-            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? GROUP BY c.check_id "
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? AND s.student NOT LIKE 'legacy:%' "
+            "GROUP BY c.check_id "
             "ORDER BY MIN(c.position), c.check_id", (lab, lab))
         return [r[0] for r in rows]
 
@@ -373,7 +416,8 @@ class Store:
         rows = self.conn.execute(
             "SELECT v.id, COUNT(DISTINCT s.student) FROM verdicts v JOIN submissions s ON s.id = v.submission_id "
             "JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
-            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? GROUP BY v.id ORDER BY 2 DESC, 1",
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? AND s.student NOT LIKE 'legacy:%' "
+            "GROUP BY v.id ORDER BY 2 DESC, 1",
             (lab, lab))
         return {r[0]: r[1] for r in rows}
 

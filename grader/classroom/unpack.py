@@ -22,9 +22,12 @@ A problem is never raised: an archive that breaks a rule gives an ``Intake``
 with a ``bad-archive`` verdict (the student gets 0 and the message); what was
 merely left out (a symlink, a ``__MACOSX`` folder) is listed in ``notes``.
 
-Student id = the folder's name or the zip's stem, sanitised the same way (a
-name with no Latin letter left becomes ``student-<hash>``); when two entries
-give the same id, the later ones (in name order) get ``-2``, ``-3``.
+Student id (``student_id``) = a function of the entry's exact name alone, so
+that ids never move between runs and two students never share one: a plain
+lower-case name is its own id (``alice``), any other is a slug plus ``~`` and a
+short hash of the exact name (``José García.zip`` -> ``Jose_Garcia~<hash>``).
+The original name travels with the intake (``Intake.name``) into the store and
+the exports.
 """
 from __future__ import annotations
 
@@ -78,6 +81,11 @@ class Intake:
     def ok(self) -> bool:
         return self.folder is not None and not self.verdicts
 
+    @property
+    def name(self) -> str:
+        """The submission's original name, as the LMS exported it (kept in the store and the exports)."""
+        return decode_name(self.source.name)
+
 
 class _Reject(Exception):
     """The submission breaks a rule: becomes a bad-archive verdict."""
@@ -109,13 +117,49 @@ def safe_component(name: str, *, max_len: int = 120) -> str:
     return text
 
 
-def student_id(name: str) -> str:
-    """The student id of a submission entry (folder name or zip stem)."""
+_PLAIN_ID = re.compile(r"^[a-z0-9][a-z0-9._+@-]{0,63}$")
+# names Windows keeps for devices: a feedback file "con.html" could not be opened there
+_RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(10)), *(f"lpt{i}" for i in range(10))}
+HASH_MARK = "~"  # never produced by safe_component, so a hashed id never equals a plain one
+
+
+def submission_stem(name: str | bytes) -> str:
+    """The name of a submission entry as text, without a trailing ``.zip``."""
     text = decode_name(name)
-    if text.lower().endswith(".zip"):
-        text = text[:-4]
+    return text[:-4] if text.lower().endswith(".zip") else text
+
+
+def _name_hash(name: str | bytes, digits: int) -> str:
+    raw = name if isinstance(name, bytes) else os.fsencode(name)
+    return hashlib.sha256(raw).hexdigest()[:digits]
+
+
+def student_id(name: str | bytes, digits: int = 8, *, plain: bool = True) -> str:
+    """The student id of a submission entry (a folder's or a zip's exact name).
+
+    It depends on that name alone, so ids never move between runs when other
+    students join or leave, and two names never share one:
+
+    - a name already plain (lower-case ``a-z 0-9 . _ + @ -``, at most 64 characters,
+      ``.zip`` aside) is its own id: ``alice``, ``s12345.zip`` -> ``s12345``;
+    - any other name is a readable slug plus ``~`` and the first ``digits`` hex
+      digits of the SHA-256 of its exact bytes: ``José García.zip`` ->
+      ``Jose_Garcia~<8 hex>``, ``Jose Garcia.zip`` -> ``Jose_Garcia~<8 other hex>``.
+
+    Plain ids are lower case, so ids differ also on a case-insensitive disk.
+    """
+    stem = submission_stem(name)
+    if plain and _PLAIN_ID.match(stem) and not stem.endswith(".") and stem.split(".")[0] not in _RESERVED:
+        return stem
+    slug = safe_component(stem, max_len=48).strip("._")
+    return (slug if any(ch.isalnum() for ch in slug) else "student") + HASH_MARK + _name_hash(name, digits)
+
+
+def legacy_student_id(name: str | bytes) -> str:
+    """The id glgrade gave this name before ids carried a hash (for moving old databases over)."""
+    text = submission_stem(name)
     sid = safe_component(text, max_len=80).strip(".")
-    if not any(ch.isalnum() for ch in sid):  # nothing Latin left (e.g. a name in kanji): keep ids apart
+    if not any(ch.isalnum() for ch in sid):
         sid = "student-" + hashlib.sha256(text.encode("utf-8", "surrogateescape")).hexdigest()[:8]
     return sid
 
@@ -334,7 +378,7 @@ def _inner_zip(dest: Path) -> Optional[Path]:
     entries = [p for p in dest.iterdir()]
     if len(entries) == 1 and entries[0].is_dir():
         entries = list(entries[0].iterdir())
-    zips = [p for p in entries if p.suffix.lower() == ".zip" and p.is_file()]
+    zips = [p for p in entries if p.name.lower().endswith(".zip") and p.is_file()]
     return zips[0] if len(zips) == 1 else None
 
 
@@ -381,8 +425,11 @@ def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], lim
             raise _Reject(f"{label} is a symlink (not followed)")
         if source.is_dir():
             _copy_folder(source, dest, budget, notes)
-        elif source.is_file() and source.suffix.lower() == ".zip":
+        elif source.is_file() and source.name.lower().endswith(".zip"):
             _extract_zip(source, dest, budget, notes, label)
+        elif source.name.lower().endswith(_OTHER_ARCHIVES):
+            raise _Reject(f"{label} is not a zip file; only zip files and folders are accepted: make a .zip and "
+                          "resubmit")
         else:
             raise _Reject(f"{label} is neither a folder nor a zip file")
         root, found = _find_root(dest, lab_files, notes)
@@ -452,43 +499,86 @@ def _without_paths(text: str, paths: Sequence[Path]) -> str:
     return text
 
 
-def discover(submissions_dir: Path, skip: Sequence[Path] = ()) -> list[tuple[str, Path]]:
-    """(student id, source) for every folder and zip file in ``submissions_dir``, by name.
+# other archive formats: a student's submission in the wrong format, not a stray file
+_OTHER_ARCHIVES = (".rar", ".7z", ".tar", ".tgz", ".tar.gz", ".gz", ".bz2", ".xz", ".zst", ".zipx")
 
-    ``skip``: folders that are not submissions even when they sit in
-    ``submissions_dir`` (the batch's own output folder).
+
+def discover(submissions_dir: Path, skip: Sequence[Path] = (),
+             ignored: Optional[list[tuple[str, str]]] = None) -> list[tuple[str, Path]]:
+    """(student id, source) for every submission in ``submissions_dir``, by name.
+
+    A submission is a folder, a zip, or an archive of another format (which
+    intake turns into a bad-archive verdict). Zips are taken whatever their
+    name, ``...zip`` and ``.zip`` included. What is left out (junk, dot
+    folders, other files) is appended to ``ignored`` as (name, why), so that
+    nothing disappears unsaid. ``skip``: folders that are not submissions.
+
+    Two entries can only share an id when a folder ``x`` sits beside ``x.zip``
+    (or in the 1-in-4-billion case of equal short hashes): the folder keeps the
+    id, the zip gets its name's longer hash; either way the id is a function of
+    the names that share it, never of the rest of the class.
     """
     submissions_dir = Path(submissions_dir)
     skipped = {Path(p).resolve() for p in skip}
+    ignored = [] if ignored is None else ignored
     if not submissions_dir.is_dir():
         from ..model.errors import GraderError
 
         raise GraderError(f"{submissions_dir}: not a folder of submissions")
-    out, seen = [], set()
+    found: list[tuple[str, Path]] = []
     for entry in sorted(submissions_dir.iterdir(), key=lambda p: os.fsencode(p.name)):
         name = decode_name(entry.name)
-        if name.startswith(".") or name in _JUNK_DIRS or name in _JUNK_FILES:
-            continue
-        if not (entry.is_dir() or entry.is_symlink() or entry.suffix.lower() == ".zip"):
+        lower = name.lower()
+        is_zip = lower.endswith(".zip") and not entry.is_dir()
+        if name in _JUNK_DIRS or name in _JUNK_FILES or name.startswith("._"):
+            ignored.append((name, "system junk"))
             continue
         if not entry.is_symlink() and entry.resolve() in skipped:
             continue
-        sid, n = student_id(entry.name), 1
-        while (sid if n == 1 else f"{sid}-{n}") in seen:
-            n += 1
-        sid = sid if n == 1 else f"{sid}-{n}"
-        seen.add(sid)
+        if name.startswith(".") and not is_zip:
+            ignored.append((name, "a hidden (dot) entry, not a folder or zip of a student"))
+            continue
+        if not (entry.is_dir() or entry.is_symlink() or is_zip or lower.endswith(_OTHER_ARCHIVES)):
+            ignored.append((name, "neither a folder nor a zip (not a submission)"))
+            continue
+        found.append((student_id(entry.name), entry))
+    by_id: dict[str, list[Path]] = {}
+    for sid, entry in found:
+        by_id.setdefault(sid, []).append(entry)
+    out = []
+    for sid, entry in found:
+        group = sorted(by_id[sid], key=lambda p: (p.is_file(), os.fsencode(p.name)))
+        if group[0] != entry:
+            sid = student_id(entry.name, digits=16 + 8 * group.index(entry), plain=False)
         out.append((sid, entry))
     return out
 
 
+def find_student(entries: Sequence[tuple[str, Path]], wanted: str) -> list[tuple[str, Path]]:
+    """The entries ``--only wanted`` means: by id, by exact name, or by name without ``.zip``."""
+    return [(sid, p) for sid, p in entries
+            if wanted in (sid, decode_name(p.name), submission_stem(p.name))]
+
+
 def unpack_all(submissions_dir: Path, work_dir: Path, lab_files: Sequence[str], limits: Limits = Limits(),
-               only: Optional[str] = None, skip: Sequence[Path] = ()) -> list[Intake]:
-    """Intake of every submission in ``submissions_dir`` (or of student ``only``) into ``work_dir/<student>``."""
+               only: Optional[str] = None, skip: Sequence[Path] = (),
+               ignored: Optional[list[tuple[str, str]]] = None) -> list[Intake]:
+    """Intake of every submission in ``submissions_dir`` (or of student ``only``) into ``work_dir/<student>``.
+
+    ``only``: a student id or a submission's name (see ``find_student``).
+    """
+    entries = discover(submissions_dir, skip, ignored)
+    if only is not None:
+        entries = find_student(entries, only)
+    return intake_all(entries, work_dir, lab_files, limits)
+
+
+def intake_all(entries: Sequence[tuple[str, Path]], work_dir: Path, lab_files: Sequence[str],
+               limits: Limits = Limits()) -> list[Intake]:
+    """Intake of each (student id, source) of ``discover`` into ``work_dir/<student>``."""
     work_dir = Path(work_dir)
     work_dir.mkdir(parents=True, exist_ok=True)
-    return [_intake_or_verdict(sid, src, work_dir / sid, lab_files, limits)
-            for sid, src in discover(submissions_dir, skip) if only is None or sid == only]
+    return [_intake_or_verdict(sid, src, work_dir / sid, lab_files, limits) for sid, src in entries]
 
 
 def _intake_or_verdict(student: str, source: Path, dest: Path, lab_files: Sequence[str], limits: Limits) -> Intake:

@@ -20,22 +20,27 @@ def _safe(text: str) -> str:
     return "'" + text if text.startswith(_FORMULA_START) else text
 
 
-def grade_row(student: str, result: Optional[SubmissionResult], check_ids: Sequence[str]) -> list[str]:
+def grade_row(student: str, result: Optional[SubmissionResult], check_ids: Sequence[str],
+              name: Optional[str] = None) -> list[str]:
+    """One row; ``name`` (the submission's original name) goes second when given."""
+    who = [_safe(student)] + ([] if name is None else [_safe(name)])
     if result is None:
-        return [_safe(student), "", ""] + [""] * len(check_ids)
+        return who + ["", ""] + [""] * len(check_ids)
     by_id = {c.id: c for c in result.checks}
     cells = [number(by_id[cid].score, 4) if cid in by_id else "" for cid in check_ids]
-    return [_safe(student), number(result.score, 4), number(result.max_score, 4)] + cells
+    return who + [number(result.score, 4), number(result.max_score, 4)] + cells
 
 
 def write_grades_csv(
-    rows: Iterable[tuple[str, Optional[SubmissionResult]]], path: str | Path, check_ids: Sequence[str]
+    rows: Iterable[tuple[str, Optional[SubmissionResult]]], path: str | Path, check_ids: Sequence[str],
+    names: Optional[dict[str, str]] = None,
 ) -> Path:
+    """``names``: student id -> the submission's original name, as a ``submission`` column after ``student``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="", encoding="utf-8") as f:
         writer = csv.writer(f)
-        writer.writerow(["student", "score", "max_score", *check_ids])
+        writer.writerow(["student", *(["submission"] if names is not None else []), "score", "max_score", *check_ids])
         for student, result in rows:
-            writer.writerow(grade_row(student, result, check_ids))
+            writer.writerow(grade_row(student, result, check_ids, None if names is None else names.get(student, "")))
     return path

@@ -89,13 +89,14 @@ def test_exports(graded_class):
     with (out / "grades.csv").open(newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    assert header[:3] == ["student", "score", "max_score"]
-    assert header[3:] == ["ambient", "diffuse", "specular", "specular-backlit", "emission", "sum-directional",
+    assert header[:4] == ["student", "submission", "score", "max_score"]
+    assert header[4:] == ["ambient", "diffuse", "specular", "specular-backlit", "emission", "sum-directional",
                           "sum-point", "sum-emission", "hidden-sum"]
     by_student = {r[0]: r for r in rows[1:]}
     assert sorted(by_student) == sorted(EXPECTED)
-    assert by_student["alice"][1:3] == ["15", "15"] and by_student["dave"][1] == "0"
-    assert sum(float(x) for x in by_student["carol"][3:]) == float(by_student["carol"][1])
+    assert by_student["alice"][1:4] == ["alice", "15", "15"] and by_student["dave"][2] == "0"
+    assert by_student["mallory"][1] == "mallory.zip"
+    assert sum(float(x) for x in by_student["carol"][4:]) == float(by_student["carol"][2])
     for student in EXPECTED:
         data = json.loads((out / "feedback" / f"{student}.json").read_text())
         assert data["lab"] == LAB and data["seed"] == 7
@@ -316,3 +317,88 @@ def test_empty_database_and_a_running_batch_are_refused_by_the_command(tmp_path)
         lock.release()
     assert proc.returncode == 2 and "another glgrade batch is running" in proc.stderr, proc.stderr
     assert not (out / "work").exists(), "the second batch touched nothing"
+
+
+# -- student ids: stable, collision-safe, the original name kept ------------------------
+
+
+def _csv(out: Path) -> dict[str, dict]:
+    with (out / "grades.csv").open(newline="", encoding="utf-8") as f:
+        return {r["student"]: r for r in csv.DictReader(f)}
+
+
+def test_look_alike_students_keep_their_ids_files_and_names(tmp_path):
+    """José García.zip then Jose Garcia.zip: once the newcomer took the first id and the other's files."""
+    from .classgen import write_zip
+
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    write_zip(subs / "José García.zip", list(reference_files().items()))
+    run_glgrade(*batch_args(subs, out, "--no-images"))
+    ((jose_id, first),) = _latest(out).items()
+    assert first["score"] == FULL
+    write_zip(subs / "Jose Garcia.zip", list(faulty_files().items()))
+    second = run_glgrade(*batch_args(subs, out, "--no-images"))
+    assert re.search(r"unchanged \(kept\)\s*\S\s*1\b", second.stdout), second.stdout
+    latest = _latest(out)
+    assert len(latest) == 2 and latest[jose_id]["attempt"] == 1 and latest[jose_id]["score"] == FULL
+    (other,) = set(latest) - {jose_id}
+    assert latest[other]["score"] < FULL
+    with _db(out) as conn:
+        names = dict(conn.execute("SELECT student, name FROM submissions"))
+    assert names == {jose_id: "José García.zip", other: "Jose Garcia.zip"}
+    grades = _csv(out)
+    assert grades[jose_id]["submission"] == "José García.zip" and grades[other]["submission"] == "Jose Garcia.zip"
+    feedback = json.loads((out / "feedback" / f"{jose_id}.json").read_text())
+    assert feedback["submission"] == {"id": jose_id, "name": "José García.zip"} and feedback["score"] == FULL
+    assert "José García.zip" in (out / "feedback" / f"{jose_id}.html").read_text()
+    only = run_glgrade(*batch_args(subs, out, "--no-images", "--only", "Jose Garcia"))
+    assert only.returncode == 0 and _latest(out)[other]["attempt"] == 2 and _latest(out)[jose_id]["attempt"] == 1
+
+
+def _version_1_store(path: Path, rows: dict[str, str]) -> None:
+    """A database as glgrade wrote it before ids had a hash: old id -> files_sha256, no name column."""
+    from grader.classroom.store import Store
+    from grader.model.result import SubmissionResult
+
+    with Store(path) as store:
+        for old_id, sha in rows.items():
+            result = SubmissionResult(lab=LAB, passed=True, score=FULL, max_score=FULL, seed=7)
+            store.record(student=old_id, lab=LAB, files_sha256=sha, result=result, include_hidden=True,
+                         started_at="2026-01-01T00:00:00+00:00")
+        store.set_meta(f"seed:{LAB}", "7")
+    with sqlite3.connect(path) as conn:
+        conn.execute("ALTER TABLE submissions DROP COLUMN name")
+        conn.execute("PRAGMA user_version=1")
+
+
+@pytest.mark.parametrize("newcomer", [False, True])
+def test_a_version_1_database_moves_over_only_where_it_is_unambiguous(tmp_path, newcomer):
+    from grader.classroom.unpack import intake
+
+    from .classgen import write_zip
+
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    write_zip(subs / "José García.zip", list(reference_files().items()))
+    write_folder(subs / "alice", reference_files())
+    sha = intake("x", subs / "alice", tmp_path / "scratch", ("phong.vert", "phong.frag")).files_sha256
+    out.mkdir()
+    _version_1_store(out / "results.sqlite", {"Jose_Garcia": sha, "alice": sha, "gone-student": sha})
+    if newcomer:  # the old "Jose_Garcia" rows could now be either student's
+        write_zip(subs / "Jose Garcia.zip", list(faulty_files().items()))
+    proc = run_glgrade(*batch_args(subs, out, "--no-images"))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    with _db(out) as conn:
+        assert conn.execute("PRAGMA user_version").fetchone()[0] == 2
+        rows = conn.execute("SELECT student, name, attempt FROM submissions ORDER BY student, attempt").fetchall()
+    grades = _csv(out)
+    assert ("alice", "alice", 1) in rows and grades["alice"]["submission"] == "alice"
+    assert ("legacy:gone-student", None, 1) in rows and "legacy:gone-student" not in grades
+    jose = [s for s, r in grades.items() if r["submission"] == "José García.zip"]
+    assert len(jose) == 1 and jose[0].startswith("Jose_Garcia~")
+    if newcomer:
+        assert ("legacy:Jose_Garcia", None, 1) in rows and "legacy:" in proc.stdout
+        assert len(grades) == 3 and (jose[0], "José García.zip", 1) in rows  # graded afresh, as attempt 1
+        assert re.search(r"graded now\s*\S\s*2\b", proc.stdout), proc.stdout
+    else:
+        assert (jose[0], "José García.zip", 1) in rows and not any(s == "legacy:Jose_Garcia" for s, _, _ in rows)
+        assert len(grades) == 2 and re.search(r"graded now\s*\S\s*0\b", proc.stdout), proc.stdout

@@ -2,15 +2,17 @@
 from __future__ import annotations
 
 import os
+import re
 import struct
+import unicodedata
 import time
 import zipfile
 from pathlib import Path
 
 import pytest
 
-from grader.classroom.unpack import (BAD_ARCHIVE, Limits, discover, intake, lab_files_hash, safe_component,
-                                    student_id, unpack_all)
+from grader.classroom.unpack import (BAD_ARCHIVE, Limits, discover, find_student, intake, lab_files_hash,
+                                    safe_component, student_id, unpack_all)
 
 from .classgen import (flipped_deflate_zip, huge_zip, reference_files, symlink_entry, version_needed_zip, write_folder,
                        write_zip)
@@ -192,21 +194,78 @@ def test_non_utf8_names_on_disk(tmp_path):
     student = write_folder(subs / os.fsdecode(b"J\xf6rg M\xfcller"), reference_files())
     (student / os.fsdecode(b"caf\xe9 notes.txt")).write_text("latin-1 name")
     (it,) = unpack_all(subs, tmp_path / "work", FILES)
-    assert it.student == "Jorg_Muller" and it.ok
+    assert re.fullmatch(r"Jorg_Muller~[0-9a-f]{8}", it.student) and it.ok
+    assert it.name == "J\xf6rg M\xfcller"  # the original name, read as Latin-1
     assert _files(it.folder) == ["cafe_notes.txt", "phong.frag", "phong.vert"]
 
 
 @pytest.mark.parametrize("raw, expected", [
-    ("alice", "alice"), ("José García.zip", "Jose_Garcia"), ("-rf", "_rf"), ("a/b", "a_b"),
-    ("smith, john (12345)", "smith_john_12345"),
+    ("alice", "alice"), ("s12345.zip", "s12345"), ("j.doe@uni.cz", "j.doe@uni.cz"),
+    ("José García.zip", "Jose_Garcia~"), ("Alice", "Alice~"), ("-rf", "rf~"), ("a/b", "a_b~"),
+    ("smith, john (12345)", "smith_john_12345~"), ("con.zip", "con~"), ("...zip", "student~"), (".zip", "student~"),
 ])
 def test_student_ids(raw, expected):
-    assert student_id(raw) == expected
+    """Plain lower-case names are their own id; every other name is a readable slug, ``~`` and a hash of it."""
+    sid = student_id(raw)
+    if expected.endswith("~"):
+        assert sid.startswith(expected) and re.fullmatch(r"[0-9a-f]{8}", sid[len(expected):]), sid
+    else:
+        assert sid == expected
+    assert safe_component(sid) == sid.replace("~", "_") and len(sid) <= 64
 
 
 def test_student_ids_without_latin_letters_stay_distinct():
     ids = {student_id(name) for name in ("日本語", "中文", "..", "___")}
-    assert len(ids) == 4 and all(i.startswith("student-") for i in ids)
+    assert len(ids) == 4 and all(i.startswith("student~") for i in ids)
+
+
+def test_look_alike_names_never_share_or_swap_an_id(tmp_path):
+    """José García.zip and Jose Garcia.zip: two ids, each fixed by its own name whoever else is in the class."""
+    subs = tmp_path / "subs"
+    write_zip(subs / "José García.zip", list(reference_files().items()))
+    alone = dict((p.name, sid) for sid, p in discover(subs))
+    look_alikes = ["Jose Garcia.zip", "Jose_Garcia.zip", "jose garcia.zip", "José García", "JOSÉ GARCÍA.zip",
+                   unicodedata.normalize("NFD", "José García.zip")]
+    for name in look_alikes:
+        if name.endswith(".zip"):
+            write_zip(subs / name, [("phong.frag", name)])
+        else:
+            write_folder(subs / name, {"phong.frag": name})
+    ids = dict((p.name, sid) for sid, p in discover(subs))
+    assert len(set(ids.values())) == len(ids) == 1 + len(look_alikes)
+    assert ids["José García.zip"] == alone["José García.zip"], "a newcomer does not move anyone's id"
+    assert len({i.lower() for i in ids.values()}) == len(ids), "distinct on a case-insensitive disk too"
+    intakes = unpack_all(subs, tmp_path / "work", FILES)
+    for it in intakes:  # each id holds its own student's files
+        if it.name != "José García.zip":
+            assert (it.folder / "phong.frag").read_text() == it.name
+
+
+def test_a_folder_and_a_zip_of_one_name_get_two_fixed_ids(tmp_path):
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    write_zip(subs / "alice.zip", list(reference_files().items()))
+    (a, folder), (b, archive) = discover(subs)
+    assert (a, folder.name) == ("alice", "alice") and archive.name == "alice.zip"
+    assert re.fullmatch(r"alice~[0-9a-f]{24}", b)
+    assert find_student(discover(subs), "alice.zip") == [(b, archive)]
+
+
+def test_odd_names_are_taken_or_reported_never_dropped_silently(tmp_path):
+    subs = tmp_path / "subs"
+    write_zip(subs / "...zip", list(reference_files().items()))
+    write_zip(subs / ".zip", list(reference_files().items()))
+    (subs / "bob.rar").write_bytes(b"Rar!\x1a\x07\x00")
+    (subs / "notes.txt").write_text("the teacher's")
+    write_folder(subs / ".hidden", {"x": "y"})
+    (subs / "._alice.zip").write_bytes(b"AppleDouble")
+    ignored: list = []
+    entries = discover(subs, ignored=ignored)
+    assert sorted(p.name for _, p in entries) == ["...zip", ".zip", "bob.rar"]
+    assert sorted(name for name, _ in ignored) == ["._alice.zip", ".hidden", "notes.txt"]
+    intakes = {it.name: it for it in unpack_all(subs, tmp_path / "work", FILES)}
+    assert intakes["...zip"].ok and intakes[".zip"].ok
+    assert intakes["bob.rar"].verdicts[0].id == BAD_ARCHIVE and "not a zip" in intakes["bob.rar"].verdicts[0].message
 
 
 @pytest.mark.parametrize("raw", ["..", ".", "", "\u0301.\u0301.", "/"])
@@ -221,7 +280,7 @@ def test_discover_sorts_skips_junk_and_keeps_ids_unique(tmp_path):
     write_folder(subs / "__MACOSX", {"x": "y"})
     (subs / ".DS_Store").write_text("junk")
     (subs / "grades.xlsx").write_text("not a submission")
-    assert [(sid, p.name) for sid, p in discover(subs)] == [("alice", "alice"), ("alice-2", "alice.zip")]
+    assert [(sid[:6], p.name) for sid, p in discover(subs)] == [("alice", "alice"), ("alice~", "alice.zip")]
 
 
 def test_hash_follows_the_lab_files_only(tmp_path):

@@ -25,3 +25,12 @@ def test_names_that_look_like_formulas_are_quoted(all_pass, tmp_path):
     rows = read(write_grades_csv([("=HYPERLINK(1)", all_pass), ("Šárka, Nováková", all_pass)], tmp_path / "g.csv", []))
     assert rows[1][0] == "'=HYPERLINK(1)"
     assert rows[2][0] == "Šárka, Nováková"
+
+
+def test_original_submission_names_in_their_own_column(all_pass, tmp_path):
+    names = {"Jose_Garcia~0a1b2c3d": "José García.zip", "x~00": "=cmd|' /C calc'!A0.zip"}
+    rows = read(write_grades_csv([("Jose_Garcia~0a1b2c3d", all_pass), ("x~00", None)], tmp_path / "g.csv", [],
+                                 names=names))
+    assert rows[0] == ["student", "submission", "score", "max_score"]
+    assert rows[1] == ["Jose_Garcia~0a1b2c3d", "José García.zip", "8", "8"]
+    assert rows[2] == ["x~00", "'=cmd|' /C calc'!A0.zip", "", ""]
