@@ -38,7 +38,8 @@ from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .store import DB_NAME, Store, StoredSubmission
 from .unpack import decode_name
-from .unpack import Intake, Limits, discover, find_student, intake_all, legacy_student_id
+from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
+                     without_server_paths)
 
 
 @dataclass
@@ -175,6 +176,7 @@ def run_batch(
         def store_result(student: str, result: SubmissionResult) -> None:
             intake = by_student[student]
             result.skipped.extend(f"unpack: {n}" for n in intake.notes)
+            result = without_server_paths(result, [p for p in (intake.folder, out_dir / "work" / student) if p])
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
                                include_hidden=include_hidden, started_at=_iso_before(wall), time_s=wall,

@@ -40,11 +40,11 @@ import stat
 import unicodedata
 import zipfile
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
-from ..model.result import Verdict
+from ..model.result import SubmissionResult, Verdict
 
 BAD_ARCHIVE = "bad-archive"
 GRADER_FAILED = "grader-failed"
@@ -256,6 +256,7 @@ def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], l
         zf = zipfile.ZipFile(archive)
     except Exception as exc:  # noqa: BLE001 - BadZipFile, NotImplementedError ("zip file version 9.9"), ...
         raise _Reject(f"{label} is not a readable zip file ({_reason(exc)})") from None
+    written: dict[Path, tuple[str, int, int]] = {}  # target -> (entry name, CRC, size): a second one is ambiguous
     with zf:
         infos = zf.infolist()
         if len(infos) > budget.limits.max_entries:
@@ -284,8 +285,13 @@ def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], l
             parent = _mkdirs(dest, safe[:-1])
             target = parent / safe[-1]
             if target.exists() or target.is_symlink():
-                notes.append(f"skipped {name!r} in {label}: another entry has the same (sanitised) name")
+                first = written.get(target)
+                if first is None or (first[1], first[2]) != (info.CRC, info.file_size):
+                    raise _Reject(_ambiguous(first[0] if first else "/".join(safe), name,
+                                             target.relative_to(dest).as_posix()))
+                notes.append(f"skipped {name!r} in {label}: the same file as {first[0]!r}")
                 continue
+            written[target] = (name, info.CRC, info.file_size)
             fd = _create(target)
             try:
                 with zf.open(info) as src:
@@ -300,6 +306,21 @@ def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], l
                 raise _Reject(f"{label}: entry {name!r} could not be extracted ({_reason(exc)})") from None
             finally:
                 os.close(fd)
+
+
+def _ambiguous(first: Optional[str], second: str, target: str) -> str:
+    """Why two entries that become one file reject the submission (unzip would keep the last, we the first)."""
+    who = f"{first!r} and {second!r} are" if first else f"{second!r} and another file are"
+    return f"{who} both {target!r} with different contents, so which one to grade is ambiguous: keep one and resubmit"
+
+
+def _same_bytes(a: Path, b: Path, limit: int) -> bool:
+    try:
+        if a.stat().st_size != b.stat().st_size or a.stat().st_size > limit:
+            return False
+        return a.read_bytes() == b.read_bytes()
+    except OSError:
+        return False
 
 
 def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: str = "", depth: int = 0) -> None:
@@ -319,12 +340,18 @@ def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: 
             continue
         safe = safe_component(shown)
         target = dest / safe
-        if target.exists():
-            notes.append(f"skipped {where!r}: another file has the same (sanitised) name")
-            continue
         if entry.is_dir(follow_symlinks=False):
-            target.mkdir()
+            if target.exists() and not target.is_dir():
+                raise _Reject(f"{where}: a file and a folder have the same name")
+            target.mkdir(exist_ok=True)  # "My Lab" and "My_Lab" merge; their files must not clash
             _copy_folder(Path(entry.path), target, budget, notes, where, depth + 1)
+            continue
+        if target.exists():
+            if not (entry.is_file(follow_symlinks=False) and target.is_file()
+                    and _same_bytes(Path(entry.path), target, budget.limits.max_file_bytes)):
+                raise _Reject(_ambiguous(None, where, (f"{rel}/" if rel else "") + safe))
+            notes.append(f"skipped {where!r}: the same file as another one named {safe!r} once made safe")
+            continue
         elif entry.is_file(follow_symlinks=False):
             budget.new_file(where, entry.stat(follow_symlinks=False).st_size)
             flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
@@ -349,25 +376,34 @@ def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: 
 # -- finding the lab's files ------------------------------------------------------
 
 
-def _dirs_by_depth(root: Path, max_depth: int) -> Iterable[Path]:
+def _levels(root: Path, max_depth: int) -> Iterable[list[Path]]:
+    """The folders under ``root`` level by level (root first), by name, symlinks not followed."""
     level = [root]
     for _ in range(max_depth + 1):
-        nxt = []
-        for d in level:
-            yield d
-            nxt.extend(sorted(p for p in d.iterdir() if p.is_dir() and not p.is_symlink()))
-        level = nxt
+        yield level
+        level = [p for d in level for p in sorted(d.iterdir()) if p.is_dir() and not p.is_symlink()]
 
 
 def _find_root(dest: Path, lab_files: Sequence[str], notes: list[str]) -> tuple[Path, int]:
-    """The shallowest folder holding the most of the lab's files, and how many it holds."""
+    """The shallowest folder holding the most of the lab's files, and how many it holds.
+
+    Two folders at that depth holding as many of the lab's files, different
+    ones (``v1/phong.frag`` and ``v2/phong.frag``), are ambiguous: rejected.
+    """
     best, best_n = dest, 0
-    for d in _dirs_by_depth(dest, 2):
-        n = sum((d / f).is_file() for f in lab_files)
-        if n > best_n:
-            best, best_n = d, n
-            if n == len(lab_files):
-                break
+    for level in _levels(dest, 2):
+        counts = [(d, sum((d / f).is_file() for f in lab_files)) for d in level]
+        n = max((c for _, c in counts), default=0)
+        if n <= best_n:
+            continue
+        tied = [d for d, c in counts if c == n]
+        if len(tied) > 1 and len({lab_files_hash(d, lab_files) for d in tied}) > 1:
+            names = ", ".join(repr(d.relative_to(dest).as_posix() + "/") for d in tied)
+            raise _Reject(f"the lab's files are in {len(tied)} folders ({names}) with different contents, so which "
+                          "to grade is ambiguous: keep one folder and resubmit")
+        best, best_n = tied[0], n
+        if n == len(lab_files):
+            break
     if best != dest and best_n:
         notes.append(f"the lab's files were found in the folder {best.relative_to(dest).as_posix()!r}")
     return best, best_n
@@ -476,6 +512,37 @@ def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path]
                                       "it is not the submission's fault and it is graded again on the next run")
     message = f"{label} could not be unpacked ({_reason(exc)}). Make the zip again (or submit the folder) and resubmit."
     return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
+
+
+def without_server_paths(result: SubmissionResult, folders: Sequence[Path]) -> SubmissionResult:
+    """``result`` with the grading machine's folders taken out of every sentence a student reads.
+
+    A path inside one of ``folders`` (the submission's copy) is shown relative to it
+    (``phong.frag``), the folder itself as "the submission"; so the feedback never
+    reveals where the server keeps its files, whichever layer wrote the sentence.
+    """
+    roots = sorted({str(Path(f)) for f in folders} | {str(Path(f).resolve()) for f in folders}, key=len, reverse=True)
+    roots = [r for r in roots if r not in ("", ".", "/")]
+
+    def clean(text: str) -> str:
+        for r in roots:
+            text = text.replace(r + os.sep, "").replace(r, "the submission")
+        return text
+
+    if not any(r in text for r in roots for text in _sentences(result)):
+        return result
+    return replace(result,
+                   errors=[replace(v, message=clean(v.message), file=clean(v.file) if v.file else v.file)
+                           for v in result.errors],
+                   checks=[replace(c, message=clean(c.message)) for c in result.checks],
+                   skipped=[clean(t) for t in result.skipped])
+
+
+def _sentences(result: SubmissionResult) -> Iterable[str]:
+    yield from (v.message for v in result.errors)
+    yield from (v.file for v in result.errors if v.file)
+    yield from (c.message for c in result.checks)
+    yield from result.skipped
 
 
 def _reason(exc: BaseException) -> str:

@@ -39,7 +39,7 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                      include_hidden: bool = True, seed: Optional[int] = None,
                      artifacts: Optional[Path] = None) -> SubmissionResult:
     """Safe intake of ``submission`` into ``work``, then grading in a child process."""
-    from ..classroom.unpack import intake
+    from ..classroom.unpack import intake, without_server_paths
 
     submission = Path(submission)
     if not submission.exists():
@@ -51,7 +51,7 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
     result = grade_in_child(lab, it.folder, timeout=timeout, memory_mb=memory_mb, include_hidden=include_hidden,
                             seed=seed, artifacts=artifacts)
     result.skipped.extend(f"unpack: {n}" for n in it.notes)
-    return result
+    return without_server_paths(result, [it.folder, Path(work) / "submission", submission])
 
 
 def _seed(seed: Optional[int]) -> int:

@@ -253,12 +253,20 @@ def test_damaged_zips_are_their_students_verdicts_and_the_class_is_graded(tmp_pa
     flipped_deflate_zip(subs / "flip.zip", reference_files())
     version_needed_zip(subs / "ver.zip", reference_files())
     write_folder(subs / "zed", faulty_files())
+    write_folder(subs / "nofrag", {"phong.vert": reference_files()["phong.vert"]})
+    (subs / "notes.txt").write_text("not a student")
     out = tmp_path / "out"
     first = run_glgrade(*batch_args(subs, out, "--no-images"), check=False)
     assert first.returncode == 0, first.stdout + first.stderr
     assert "Traceback" not in first.stderr
+    assert "left out: 'notes.txt'" in first.stdout
     latest = _latest(out)
-    assert sorted(latest) == ["alice", "flip", "ver", "zed"]
+    assert sorted(latest) == ["alice", "flip", "nofrag", "ver", "zed"]
+    assert _verdicts(latest["nofrag"]) == {"missing-file"} and "phong.frag" in latest["nofrag"]["result"]["errors"][0]["message"]
+    for student, entry in latest.items():  # what students read never shows where the server keeps files
+        text = json.dumps(entry["result"]["errors"]) + json.dumps(entry["result"]["skipped"])
+        text += json.dumps([c["message"] for c in entry["result"]["checks"]])
+        assert str(tmp_path) not in text and "/work/" not in text, (student, text)
     assert latest["alice"]["score"] == FULL and 0 < latest["zed"]["score"] < FULL
     for student in ("flip", "ver"):
         assert _verdicts(latest[student]) == {"bad-archive"} and latest[student]["score"] == 0

@@ -361,3 +361,70 @@ def test_a_failure_of_the_grading_machine_is_not_the_students(tmp_path, monkeypa
     it = intake("ok", archive, tmp_path / "work", FILES)
     (verdict,) = it.verdicts
     assert verdict.id == "grader-failed" and "No space left" in verdict.message and "not the submission" in verdict.message
+
+
+# -- two entries, one file: ambiguous ------------------------------------------------------
+
+
+def _zip_with_duplicates(path: Path, entries) -> Path:
+    """A zip holding the same name twice (zipfile warns, but writes it, as some tools do)."""
+    import warnings
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
+            for name, data in entries:
+                zf.writestr(name, data)
+    return path
+
+
+@pytest.mark.parametrize("second", ["phong.frag", "phong .frag", "phong\u00a0.frag", "phöng.frag"])
+def test_two_entries_for_one_file_are_ambiguous(tmp_path, second):
+    ref = reference_files()
+    archive = _zip_with_duplicates(tmp_path / "twice.zip", [*ref.items(), (second, "void main() {}")])
+    with zipfile.ZipFile(archive) as zf:
+        assert len(zf.infolist()) == 3
+    it = intake("twice", archive, tmp_path / "work", FILES)
+    if safe_component(second) != "phong.frag":
+        assert it.ok  # a different file once made safe: nothing to choose between
+        return
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and "ambiguous" in verdict.message and "phong.frag" in verdict.message
+    assert str(tmp_path) not in verdict.message
+
+
+def test_the_same_file_twice_is_not_ambiguous(tmp_path):
+    ref = reference_files()
+    archive = _zip_with_duplicates(tmp_path / "twice.zip", [*ref.items(), ("phong.frag", ref["phong.frag"])])
+    it = intake("twice", archive, tmp_path / "work", FILES)
+    assert it.ok and any("the same file" in n for n in it.notes)
+
+
+def test_names_that_clash_once_made_safe_in_a_folder_are_ambiguous(tmp_path):
+    student = write_folder(tmp_path / "subs" / "s", reference_files())
+    (student / "phong?frag").write_text("other")  # not a lab file: made safe as phong_frag, no clash
+    (student / "phong.frag ").write_text("void main() {}")  # trailing space: made safe as phong.frag
+    it = intake("s", student, tmp_path / "work", FILES)
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE] and "ambiguous" in it.verdicts[0].message
+
+
+@pytest.mark.parametrize("layout, ambiguous", [
+    ({"v1/": "a", "v2/": "b"}, True),          # two versions side by side
+    ({"v1/": "a", "v2/": "a"}, False),         # the same files twice: nothing to choose
+    ({"": "a", "old/": "b"}, False),           # the top folder wins over a sub-folder
+    ({"x/v1/": "a", "x/v2/": "b"}, True),      # one folder down
+    ({"Lab/": "a", "lab/": "b"}, True),        # differing only by case
+])
+def test_lab_files_in_two_folders(tmp_path, layout, ambiguous):
+    ref = reference_files()
+    entries = []
+    for folder, tag in layout.items():
+        entries += [(folder + n, t + f"// {tag}\n") for n, t in ref.items()]
+    it = intake("v", write_zip(tmp_path / "v.zip", entries), tmp_path / "work", FILES)
+    if ambiguous:
+        (verdict,) = it.verdicts
+        assert verdict.id == BAD_ARCHIVE and "ambiguous" in verdict.message
+        assert "v1/" in verdict.message or "Lab/" in verdict.message
+    else:
+        assert it.ok, it.verdicts
