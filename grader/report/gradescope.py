@@ -1,13 +1,21 @@
 """Gradescope's results.json (https://gradescope-autograders.readthedocs.io/en/latest/specs/).
 
-Every check is a test with its points; hidden checks are graded but only shown
-after the due date (or never, with ``show_hidden_after_due=False``); compile
-errors and other verdicts are failed, always visible tests, so a broken
-submission never looks like an empty result.
+Every check is a test with its points; hidden checks are graded but shown only
+after the due date (or, with ``show_hidden_after_due=False``, once the teacher
+publishes the grades); compile errors and other verdicts are failed, always
+visible tests, so a broken submission never looks like an empty result.
+
+Nothing visible gives a hidden check away before it is released: its id,
+scene, pixels and points appear only in its own test. Gradescope's spec says
+that while tests are ``after_due_date`` or ``after_published`` students do not
+see their total score, but that ``hidden`` tests do *not* hide it (they are
+meant to carry no points), so a point-carrying check is never ``hidden``:
+otherwise the total minus the visible tests would reveal the hidden points.
 """
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -54,23 +62,25 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
     The points no check accounts for (all of them when the shaders did not
     compile) go to the first error test, so the total out of is always the lab's.
     """
-    hidden_visibility = "after_due_date" if show_hidden_after_due else "hidden"
+    hidden_visibility = "after_due_date" if show_hidden_after_due else "after_published"  # never "hidden": see above
     unaccounted = max(wording.finite(result.max_score) - sum(wording.finite(c.max_score) for c in result.checks), 0.0)
+    public = replace(result, errors=wording.public_errors(result))  # what visible tests may say
     tests: list[dict[str, Any]] = []
-    compile_errors = wording.compile_errors(result)
+    compile_errors = wording.compile_errors(public)
     if compile_errors:
         tests.append(_error_test("Shaders compile", compile_errors, unaccounted))
         unaccounted = 0.0
-    for v in wording.other_errors(result):
+    for v in wording.other_errors(public):
         tests.append(_error_test(f"Problem: {v.id}", [v], unaccounted))
         unaccounted = 0.0
     tests.extend(_check_test(c, i, hidden_visibility) for i, c in enumerate(result.checks, start=1))
 
     output = [wording.summary(result, show_hidden=False)]
-    output.extend(wording.error_line(v) for v in result.errors)
-    if result.skipped:
+    output.extend(wording.error_line(v) for v in public.errors)
+    skipped = wording.public_skipped(result)
+    if skipped:
         output.append("Not checked:")
-        output.extend(f"- {s}" for s in result.skipped)
+        output.extend(f"- {s}" for s in skipped)
     return {
         "score": wording.finite(result.score),
         "max_score": wording.finite(result.max_score),

@@ -32,11 +32,9 @@ def _dumps(d: dict[str, Any]) -> str:
 
 
 def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
-    if c.hidden and not show_hidden:
+    if c.hidden and not show_hidden:  # no id, scene, figures or points: only that it passed
         return {
             "name": "hidden check",
-            "points": wording.finite(c.score),
-            "max_points": wording.finite(c.max_score),
             "message": "passed" if c.passed else "failed",
             "output": "The details of hidden checks are not shown.",
         }
@@ -100,7 +98,9 @@ def prairielearn_results(
     ``max_image_bytes`` bounds the images' data URIs together; hidden checks
     count but show only passed/failed unless ``show_hidden``.
     """
-    blocking = [v for v in result.errors if v.id in NOT_GRADABLE]
+    errors = result.errors if show_hidden else wording.public_errors(result)
+    skipped = result.skipped if show_hidden else wording.public_skipped(result)
+    blocking = [v for v in errors if v.id in NOT_GRADABLE]
     tests = [_test(c, show_hidden) for c in result.checks]
     max_score = wording.finite(result.max_score)
     score = wording.finite(result.score) / max_score if max_score > 0 and not blocking else 0.0
@@ -108,9 +108,7 @@ def prairielearn_results(
         "gradable": not blocking,
         "score": min(max(score, 0.0), 1.0),
         "message": wording.summary(result, show_hidden=show_hidden),
-        "output": "\n".join(
-            [wording.error_line(v) for v in result.errors] + [f"Not checked: {s}" for s in result.skipped]
-        ),
+        "output": "\n".join([wording.error_line(v) for v in errors] + [f"Not checked: {s}" for s in skipped]),
         "tests": tests,
         "images": [],
     }

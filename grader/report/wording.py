@@ -7,7 +7,9 @@ A check's *figures* are its error measurements, written in 8-bit levels
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable
+import re
+from dataclasses import replace
+from typing import Any, Iterable, Optional
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
 
@@ -198,6 +200,78 @@ def hidden_summary(checks: Iterable[CheckResult]) -> str:
     return f"{len(hidden)} hidden {noun}: {n_pass} passed, {points(got, out_of)} points."
 
 
+# -- what a student may read before the hidden checks are released ------------------------
+
+WITHHELD = "the details concern a hidden check and are shown when your instructor releases it"
+
+
+def _hidden_words(result: SubmissionResult) -> list[str]:
+    """The hidden checks' ids, and their scenes where no visible check uses the same scene."""
+    visible_scenes = {c.scene for c in result.checks if not c.hidden}
+    words = {c.id for c in result.checks if c.hidden}
+    words |= {c.scene for c in result.checks if c.hidden and c.scene and c.scene not in visible_scenes}
+    return sorted(words, key=len, reverse=True)
+
+
+def _mentions(text: str, words: Iterable[str]) -> bool:
+    return any(re.search(rf"(?<![\w-]){re.escape(w)}(?![\w-])", text) for w in words)
+
+
+def _seen_in(text: str, checks: list[CheckResult]) -> Optional[tuple[str, list[tuple[CheckResult, str]]]]:
+    """A "..., Seen in: a (scene s), b (scene t, ...)" verdict split into its head and (check, entry) parts."""
+    head, mark, seen = text.partition("Seen in: ")
+    if not mark:
+        return None
+    starts = []
+    for c in checks:
+        for m in re.finditer(re.escape(f"{c.id} (scene "), seen):
+            if m.start() == 0 or seen[:m.start()].endswith(", "):
+                starts.append((m.start(), c))
+    starts.sort(key=lambda x: x[0])
+    if not starts or starts[0][0] != 0:
+        return None
+    parts = []
+    for i, (at, c) in enumerate(starts):
+        end = starts[i + 1][0] if i + 1 < len(starts) else len(seen)
+        parts.append((c, seen[at:end].rstrip().removesuffix(",").rstrip(".")))
+    return head, parts
+
+
+def public_verdict(v: Verdict, result: SubmissionResult) -> Optional[Verdict]:
+    """``v`` as a student may read it while hidden checks are unreleased; None when it is only about them.
+
+    A submission-level verdict ("Seen in: diffuse (scene ...), hidden-sum (scene
+    ...)") keeps its visible checks' part only; a sentence naming a hidden check
+    or its scene in any other way says that the details are withheld.
+    """
+    words = _hidden_words(result)
+    if not words or not _mentions(v.message + " " + (v.file or ""), words):
+        return v
+    split = _seen_in(v.message, result.checks)
+    if split is not None:
+        head, parts = split
+        shown = [entry for c, entry in parts if not c.hidden]
+        if not shown:
+            return None
+        message = f"{head}Seen in: {', '.join(shown)}"
+        if not _mentions(message, words):
+            return replace(v, message=message)
+    first = re.split(r";|\. ", v.message, maxsplit=1)[0].strip()
+    message = f"{first}; {WITHHELD}" if first and not _mentions(first, words) else WITHHELD.capitalize()
+    return replace(v, message=message, file=None if v.file and _mentions(v.file, words) else v.file)
+
+
+def public_errors(result: SubmissionResult) -> list[Verdict]:
+    """Every verdict as ``public_verdict`` gives it (those only about hidden checks left out)."""
+    return [pv for v in result.errors if (pv := public_verdict(v, result)) is not None]
+
+
+def public_skipped(result: SubmissionResult) -> list[str]:
+    """The "not checked" sentences that name no hidden check or scene."""
+    words = _hidden_words(result)
+    return [s for s in result.skipped if not _mentions(s, words)]
+
+
 def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     """ "phong: 7.5/10 points, 3 of 4 checks passed." plus what stopped grading.
 
@@ -213,7 +287,8 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     else:
         text = f"{result.lab}: {points(result.score, result.max_score)} points"
         text += f", {n_pass} of {len(checks)} checks passed." if checks else "."
-    problems = sorted({v.id for v in compile_errors(result) + other_errors(result)})
+    shown = result if show_hidden else replace(result, errors=public_errors(result))
+    problems = sorted({v.id for v in compile_errors(shown) + other_errors(shown)})
     if problems:
         text += " Problems: " + ", ".join(problems) + "."
     return text

@@ -94,11 +94,12 @@ def test_prairielearn_faulty_submission(tmp_path):
     d = _prairielearn(tmp_path, faulty_files())
     assert d["gradable"] is True and 0 < d["score"] < 1
     assert isinstance(d["message"], str) and d["message"]
-    assert sum(t["points"] for t in d["tests"]) / sum(t["max_points"] for t in d["tests"]) == pytest.approx(d["score"])
-    for t in d["tests"]:
-        assert isinstance(t["name"], str) and 0 <= t["points"] <= t["max_points"]
     hidden = [t for t in d["tests"] if t["name"] == "hidden check"]
     assert len(hidden) == 1 and "diffuse" not in hidden[0]["output"]
+    assert "points" not in hidden[0] and "max_points" not in hidden[0]  # a hidden check's points are not shown
+    for t in d["tests"]:
+        if t is not hidden[0]:
+            assert isinstance(t["name"], str) and 0 <= t["points"] <= t["max_points"]
     assert d["images"], "failed checks come with their pictures"
     for image in d["images"]:
         assert image["label"] and image["url"].startswith("data:image/png;base64,")
@@ -144,3 +145,40 @@ def test_check_junit_for_a_compile_error(tmp_path):
     assert [c.get("name") for c in errors] == ["compile"]
     assert errors[0].find("error").get("type") == "compile-error"
 
+
+
+def _nan_files() -> dict[str, str]:
+    """NaN wherever the light falls: a nan-output verdict that lists every check, the hidden one included."""
+    from .classgen import MAIN_BODY, _patched
+
+    return _patched(MAIN_BODY, "fragColour = lightColour(eyePosition, normalize(eyeNormal))"
+                               " * sqrt(-1.0 - eyePosition.x * eyePosition.x);")
+
+
+def test_platforms_never_show_a_hidden_check_before_release(tmp_path):
+    """Once "Seen in: ... hidden-sum (scene two-lights-torus, 4 pixels, the first at x=9 y=35)" was visible."""
+    secrets = ("hidden-sum", "two-lights-torus")
+    d = _gradescope(tmp_path / "gs", _nan_files(), extra=("--seed", "5"))
+    _validate_gradescope(d)
+    visible = d["output"] + "".join(t["name"] + t["output"] for t in d["tests"] if t["visibility"] == "visible")
+    assert "nan-output" in d["output"] and "Seen in: ambient (scene sphere-directional" in d["output"]
+    for secret in secrets:
+        assert secret not in visible, secret
+    (hidden,) = [t for t in d["tests"] if "hidden-sum" in t["name"]]
+    assert hidden["visibility"] == "after_due_date" and "two-lights-torus" in hidden["output"]
+    assert all(t["visibility"] != "hidden" for t in d["tests"])  # "hidden" would leave the total visible
+
+    pl = _prairielearn(tmp_path / "pl", _nan_files())
+    text = json.dumps(pl, ensure_ascii=False)
+    for secret in secrets:
+        assert secret not in text, secret
+    assert "nan-output" in pl["output"]
+
+
+def test_platform_messages_show_no_server_paths(tmp_path):
+    files = {"phong.vert": reference_files()["phong.vert"]}  # phong.frag missing
+    d = _gradescope(tmp_path / "gs", files)
+    text = json.dumps(d)
+    assert "phong.frag" in text and str(tmp_path) not in text and "glgrade-" not in text
+    pl = _prairielearn(tmp_path / "pl", files)
+    assert "phong.frag" in json.dumps(pl) and str(tmp_path) not in json.dumps(pl) and "glgrade-" not in json.dumps(pl)

@@ -32,7 +32,7 @@ def test_hidden_checks_visible_after_the_due_date(with_hidden):
     assert vis == {"visible-ok": "visible", "hidden-lights": "after_due_date", "hidden-material": "after_due_date"}
     assert "SECRET" not in d["output"] and "/6" not in d["output"]  # the summary gives nothing hidden away
     d = gradescope_results(with_hidden, show_hidden_after_due=False)
-    assert [t["visibility"] for t in d["tests"]] == ["visible", "hidden", "hidden"]
+    assert [t["visibility"] for t in d["tests"]] == ["visible", "after_published", "after_published"]
 
 
 def test_compile_error_is_a_failed_visible_test_first(compile_error):
