@@ -21,6 +21,12 @@ from typing import Any
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from . import wording
+from .budget import bounded
+
+# Gradescope documents no size limit, but a page of a megabyte of compiler errors helps nobody and
+# uploads slowly: the file is kept under PrairieLearn's limit too, with what was cut said where.
+FILE_LIMIT = 1_000_000
+CUT_WHY = "to keep the result under 1 MB"
 
 
 
@@ -117,7 +123,17 @@ def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
 
 
 def write_gradescope(result_dict: dict[str, Any], path: str | Path = "/autograder/results/results.json") -> Path:
+    """Write the dict, its text bounded to ``FILE_LIMIT`` (cut where it is cut, with a note saying so)."""
+    d = bounded(result_dict, FILE_LIMIT, CUT_WHY, measure=_written_size)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(result_dict, indent=2, ensure_ascii=False, allow_nan=False) + "\n", encoding="utf-8")
+    path.write_text(_written(d), encoding="utf-8")
     return path
+
+
+def _written(d: dict[str, Any]) -> str:
+    return json.dumps(d, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def _written_size(d: dict[str, Any]) -> int:
+    return len(_written(d).encode("utf-8"))

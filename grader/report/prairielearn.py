@@ -2,8 +2,10 @@
 
 ``score`` is a fraction in 0..1; a submission that did not compile is
 ``gradable: false`` with ``format_errors`` (PrairieLearn then neither awards nor
-takes points, nor counts the attempt).  The pictures of failed checks go in
-``images`` as PNG data URIs, as many as fit: PrairieLearn limits the whole file to 1 MB.
+takes points, nor counts the attempt).  PrairieLearn limits the whole file to
+1 MB: the text is bounded first (budget.py: at most ``TEXT_LIMIT``, cut where
+it is cut with a note saying so), then the pictures of failed checks go in
+``images`` as PNG data URIs, as many as fit in what is left.
 """
 from __future__ import annotations
 
@@ -14,8 +16,11 @@ from typing import Any, Iterator
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
 from . import wording
+from .budget import bounded
 
 FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
+TEXT_LIMIT = 400_000  # bytes of the file without its images: the rest is for the pictures
+CUT_WHY = "to keep the result under PrairieLearn's 1 MB limit"
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
@@ -114,6 +119,7 @@ def prairielearn_results(
     }
     if blocking:
         d["format_errors"] = [wording.error_line(v) for v in blocking]
+    d = bounded(d, TEXT_LIMIT, CUT_WHY, measure=_size)
     failed = [c for c in result.checks if not c.passed and (show_hidden or not c.hidden)]
     left_out, shrunk = _add_images(d, failed, max_image_bytes)
     if left_out or shrunk:
@@ -125,6 +131,10 @@ def prairielearn_results(
 
 
 def write_prairielearn(d: dict[str, Any], path: str | Path = "/grade/results/results.json") -> Path:
+    """Write ``d``; its text is bounded once more (a grader failure's message is not built above)."""
+    d = bounded(d, FILE_LIMIT - _MARGIN, CUT_WHY, measure=_size)
+    if _size(d) > FILE_LIMIT:  # only images can be left over the limit here: they go, and the file says so
+        d = {**d, "images": [], "message": d.get("message", "") + " The images were left out (1 MB limit)."}
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(_dumps(d), encoding="utf-8")

@@ -182,3 +182,21 @@ def test_platform_messages_show_no_server_paths(tmp_path):
     assert "phong.frag" in text and str(tmp_path) not in text and "glgrade-" not in text
     pl = _prairielearn(tmp_path / "pl", files)
     assert "phong.frag" in json.dumps(pl) and str(tmp_path) not in json.dumps(pl) and "glgrade-" not in json.dumps(pl)
+
+
+def test_twelve_thousand_compile_errors_still_give_bounded_valid_results(tmp_path):
+    """Once a 1.18 MB results.json that PrairieLearn refuses: now both files fit and say what was cut."""
+    from .classgen import MAIN_BODY, _patched
+
+    files = _patched(MAIN_BODY, "".join(f"q{i};\n" for i in range(12_000)) + MAIN_BODY)
+    pl = _prairielearn(tmp_path / "pl", files)  # asserts the file is under 1 MB
+    assert pl["gradable"] is False and pl["score"] == 0
+    assert pl["format_errors"][0].startswith("phong.frag:") and "q0" in pl["format_errors"][0]
+    assert "more cut to keep the result under PrairieLearn's 1 MB limit" in pl["format_errors"][-1]
+    assert "cut to keep the result under" in pl["output"]
+    gs_file = tmp_path / "gs" / "results" / "results.json"
+    gs = _gradescope(tmp_path / "gs", files)
+    _validate_gradescope(gs)
+    assert gs_file.stat().st_size < 1_000_000
+    (compiles,) = [t for t in gs["tests"] if t["name"] == "Shaders compile"]
+    assert "q0" in compiles["output"] and "cut to keep the result under 1 MB" in gs["output"] + compiles["output"]
