@@ -498,7 +498,8 @@ def _empty(dest: Path, missing_ok: bool = False) -> None:
 
 
 # Errors of this machine, not of the submission: the batch grades the student again next run.
-_SERVER_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EMFILE, errno.ENFILE, errno.ENOMEM}
+_SERVER_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EMFILE, errno.ENFILE, errno.ENOMEM,
+                  errno.EFBIG}  # EFBIG: this process's file-size limit (the submission's own caps are Limits)
 
 
 def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path]) -> Verdict:

@@ -1,6 +1,7 @@
 """Intake of submissions: nothing escapes the student's folder, caps hold, names are made safe."""
 from __future__ import annotations
 
+import json
 import os
 import re
 import struct
@@ -346,21 +347,26 @@ def test_bad_crc_is_a_verdict(tmp_path):
     assert [v.id for v in it.verdicts] == [BAD_ARCHIVE] and "CRC" in it.verdicts[0].message
 
 
-def test_a_failure_of_the_grading_machine_is_not_the_students(tmp_path, monkeypatch):
-    """A full disk while unpacking is the grader's fault (graded again next run), not a bad archive."""
-    import errno
-
-    import grader.classroom.unpack as unpack
+def test_a_failure_of_the_grading_machine_is_not_the_students(tmp_path):
+    """A write the machine refuses (here a real file-size limit, as a full disk would) is grader-failed, retried."""
+    import subprocess
+    import sys
+    import textwrap
 
     archive = write_zip(tmp_path / "ok.zip", list(reference_files().items()))
-
-    def full_disk(fd, data):
-        raise OSError(errno.ENOSPC, "No space left on device")
-
-    monkeypatch.setattr(unpack.os, "write", full_disk)
-    it = intake("ok", archive, tmp_path / "work", FILES)
-    (verdict,) = it.verdicts
-    assert verdict.id == "grader-failed" and "No space left" in verdict.message and "not the submission" in verdict.message
+    code = textwrap.dedent(f"""
+        import json, resource, signal
+        from grader.classroom.unpack import intake
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # EFBIG instead of being killed
+        resource.setrlimit(resource.RLIMIT_FSIZE, (1000, 1000))
+        it = intake("ok", {str(archive)!r}, {str(tmp_path / "work")!r}, ("phong.vert", "phong.frag"))
+        print(json.dumps([[v.id, v.message] for v in it.verdicts]))
+    """)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    ((vid, message),) = json.loads(proc.stdout)
+    assert vid == "grader-failed" and "File too large" in message and "not the submission" in message
+    assert str(tmp_path) not in message
 
 
 # -- two entries, one file: ambiguous ------------------------------------------------------
