@@ -21,7 +21,7 @@ import secrets
 import shutil
 import time
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -162,7 +162,7 @@ def run_batch(
 
         def store_result(student: str, result: SubmissionResult) -> None:
             intake = by_student[student]
-            result.skipped.extend(f"unpack: {n}" for n in intake.notes)
+            result = result.with_skipped(f"unpack: {n}" for n in intake.notes)
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
                                include_hidden=include_hidden,
@@ -227,9 +227,9 @@ def _atomic(path: Path, write: Callable[[Path], object]) -> Path:
 
 
 def _with_existing_images(result: SubmissionResult) -> SubmissionResult:
-    for c in result.checks:
-        c.images = {k: v for k, v in c.images.items() if Path(v).is_file()}
-    return result
+    """``result`` without the images whose files are gone (the page then says so once, not per image)."""
+    return replace(result, checks=[replace(c, images={k: v for k, v in c.images.items() if Path(v).is_file()})
+                                   for c in result.checks])
 
 
 def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,

@@ -10,7 +10,6 @@ from pathlib import Path
 from .. import __version__
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
-from ..report.json_report import result_to_json
 
 MANIFEST = "manifest.json"
 
@@ -29,7 +28,7 @@ def write_bundle(lab: LabSpec, folder: Path, result: SubmissionResult, output: P
             "grader_version": __version__,
             "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "files": files,
-            "result": result_to_json(result),
+            "result": result.to_dict(),
         }
         zf.writestr(MANIFEST, json.dumps(manifest, indent=2))
     return output

@@ -24,13 +24,12 @@ from __future__ import annotations
 
 import json
 import sqlite3
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterator, Optional
 
-from ..model.result import SubmissionResult
-from ..report.json_report import result_to_json
+from ..model.result import SubmissionResult, dumps
 
 SCHEMA_VERSION = 1
 DB_NAME = "results.sqlite"
@@ -199,10 +198,11 @@ class Store:
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
         status = "failed" if any(v.id == GRADER_FAILED for v in result.errors) else "done"
-        d = result_to_json(result)
-        for c_json, c in zip(d["checks"], result.checks):
-            c_json["images"] = {k: self._relative(v) for k, v in c.images.items()}
-        result_json = json.dumps(d, ensure_ascii=False, allow_nan=False)
+        # image paths are kept relative to the batch folder, so the folder can move
+        stored = replace(result, checks=[replace(c, images={k: self._relative(v) for k, v in c.images.items()})
+                                         for c in result.checks])
+        d = stored.to_dict(images=True)
+        result_json = dumps(d)
         with self.transaction() as conn:
             attempt = conn.execute("SELECT COALESCE(MAX(attempt), 0) + 1 FROM submissions WHERE lab = ? AND student = ?",
                                    (lab, student)).fetchone()[0]
@@ -218,7 +218,7 @@ class Store:
                 "INSERT INTO checks(submission_id, position, check_id, passed, score, max_score, time_s, message, "
                 "metrics_json, diagnoses, hidden) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 [(sid, i, c["id"], int(c["passed"]), c["score"], c["max_score"], c["time_s"], c["message"] or "",
-                  json.dumps(c["metrics"], allow_nan=False), ",".join(x["id"] for x in c["diagnoses"]), int(c["hidden"]))
+                  dumps(c["metrics"]), ",".join(x["id"] for x in c["diagnoses"]), int(c["hidden"]))
                  for i, c in enumerate(d["checks"])])
             conn.executemany(
                 "INSERT INTO verdicts(submission_id, position, id, message, file, line, stage, program) "

@@ -332,10 +332,8 @@ def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference,
 
 
 def _failed(check: CheckSpec, message: str, metrics: Optional[dict] = None, time_s: float = 0.0) -> CheckResult:
-    return CheckResult(
-        id=check.id, title=check.title, passed=False, score=0.0, max_score=check.points, message=message,
-        metrics=metrics or {}, time_s=time_s, hidden=check.hidden,
-    )
+    return CheckResult.of(check, passed=False, message=message, metrics=metrics or {}, time_s=time_s,
+                          scene=None, term=None)
 
 
 # -- the pipeline's entry point ------------------------------------------------------
@@ -403,21 +401,13 @@ def _grade_one(evaluator: FunctionEvaluator, lab: LabSpec, check: CheckSpec, tex
     if not cmp.passed and diagnose:
         diagnoses = diagnose_function(evaluator, function, outputs, candidate_mutants(lab, check, catalogue), tol)
     images: dict[str, str] = {}
+    metrics = dict(cmp.metrics)
     if artifacts is not None:
         images = write_check_images(evaluator, program, check, function, tol, artifacts)
-        cmp.metrics["heatmap_max"] = HEATMAP_SCALE * tol.pixel  # where the error picture saturates
-    return CheckResult(
-        id=check.id,
-        title=check.title,
-        passed=cmp.passed,
-        score=check.points if cmp.passed else 0.0,
-        max_score=check.points,
-        message=_message(function, cmp, inputs, outputs, expected, tol),
-        metrics=cmp.metrics,
-        time_s=time.perf_counter() - t0,
-        diagnoses=diagnoses,
-        images=images,
-        hidden=check.hidden,
+        metrics["heatmap_max"] = HEATMAP_SCALE * tol.pixel  # where the error picture saturates
+    return CheckResult.of(
+        check, passed=cmp.passed, message=_message(function, cmp, inputs, outputs, expected, tol), metrics=metrics,
+        time_s=time.perf_counter() - t0, diagnoses=diagnoses, images=images, scene=None, term=None,
     )
 
 

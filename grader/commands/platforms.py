@@ -50,8 +50,7 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                                  renderer="", seed=seed)
     result = grade_in_child(lab, it.folder, timeout=timeout, memory_mb=memory_mb, include_hidden=include_hidden,
                             seed=seed, artifacts=artifacts)
-    result.skipped.extend(f"unpack: {n}" for n in it.notes)
-    return result
+    return result.with_skipped(f"unpack: {n}" for n in it.notes)
 
 
 def _seed(seed: Optional[int]) -> int:

@@ -21,20 +21,32 @@ from ..model.terms import isolate_term
 
 PER_VERTEX = {"gouraud", "flat"}
 
+# likely_nan_cause() looks for a length that is zero in float32 terms.  A unit
+# normal's length is 1, so one under ZERO_LENGTH is a zero (or collapsed) normal;
+# a distance is "zero" when it is under ZERO_LENGTH times the scene's size, the
+# largest coordinate seen (TINY_SCALE only keeps that size from being 0 itself).
+ZERO_LENGTH = 1e-3
+TINY_SCALE = 1e-30
+# A cause is named only when it explains most of the NaN pixels, not a few.
+MOST_PIXELS = 0.5
+
 
 @dataclass
 class SceneState:
     scene: Scene
     renderer: SceneRenderer
     probe: GeometryProbe
+    # What identifies this state among a session's (scene name, varied parts, seed):
+    # a cache key that stays valid, unlike id(), which Python reuses after a release.
+    key: tuple = ()
     references: dict[tuple[str, str], RenderedImage] = field(default_factory=dict)
     masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
     mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
 
     @classmethod
-    def create(cls, ctx, scene: Scene) -> "SceneState":
+    def create(cls, ctx, scene: Scene, key: tuple = ()) -> "SceneState":
         renderer = SceneRenderer(ctx, scene)
-        return cls(scene, renderer, renderer.probe())
+        return cls(scene, renderer, renderer.probe(), key)
 
     def materials(self, term: str):
         return [o.material for o in isolate_term(self.scene, term).objects]
@@ -99,25 +111,24 @@ class SceneState:
         self.renderer.release()
 
 
-
 def likely_nan_cause(state: SceneState, pixels: np.ndarray) -> str:
     """A guess, from the scene's geometry at the NaN ``pixels``, of what divided by zero."""
     probe, lights = state.probe, state.scene.lighting.lights
     P = probe.position[pixels].astype(np.float64)
-    scale = max(float(np.abs(P).max()), 1e-30)
-    if (np.linalg.norm(probe.normal[pixels], axis=-1) < 1e-3).mean() > 0.5:
+    scale = max(float(np.abs(P).max()), TINY_SCALE)
+    if (np.linalg.norm(probe.normal[pixels], axis=-1) < ZERO_LENGTH).mean() > MOST_PIXELS:
         return "the normal is (nearly) zero there, so normalize() of it is undefined: guard it or normalise per vertex"
     for i, light in enumerate(lights):
         pos = np.asarray(light.position, dtype=np.float64)
         if pos[3] == 0.0:
             continue
         d = np.linalg.norm(pos[:3] / pos[3] - P, axis=-1)
-        if d.min() < 1e-3 * scale:
+        if d.min() < ZERO_LENGTH * scale:
             return (f"light {i} sits on the surface (distance 0), so normalize(L - P) and the "
                     "attenuation 1/d divide by zero")
         if light.constant_attenuation == light.linear_attenuation == light.quadratic_attenuation == 0.0:
             return f"light {i} has kc = kl = kq = 0, so its attenuation divides by zero"
-    if state.scene.lighting.local_viewer and float(np.linalg.norm(P, axis=-1).min()) < 1e-3 * scale:
+    if state.scene.lighting.local_viewer and float(np.linalg.norm(P, axis=-1).min()) < ZERO_LENGTH * scale:
         return "the point is at the eye, so normalize(-P) is undefined"
     return ("a division by a zero length, normalize() of a zero vector (is l + v zero?) "
             "or pow() of a negative base")

@@ -11,10 +11,9 @@ from __future__ import annotations
 import hashlib
 import time
 import warnings
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Optional
-
-import numpy as np
 
 from .. import __version__
 from ..compare.metrics import Comparison, compare_images
@@ -92,7 +91,7 @@ class GradingSession:
                 scene = at_resolution(load_scene_by_name(name), self.resolution)
             if vary:
                 scene = vary_scene(scene, vary, seed or 0)
-            self._scenes[key] = SceneState.create(self.ctx, scene)
+            self._scenes[key] = SceneState.create(self.ctx, scene, key)
         return self._scenes[key]
 
     def reference_render(self, state: SceneState, program: str, term: str) -> RenderedImage:
@@ -132,38 +131,42 @@ class GradingSession:
         t_start = time.perf_counter()
         folder = Path(folder)
         checks = lab.checks if include_hidden else lab.visible_checks()
-        result = SubmissionResult(
-            lab=lab.id, passed=False, score=0.0, max_score=sum(c.points for c in checks),
-            renderer=self.renderer, grader_version=__version__, seed=seed,
-            files=file_hashes(folder, lab.files),
-        )
+        notes: list[str] = []
         if not include_hidden and len(checks) < len(lab.checks):
-            result.skipped.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+            notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+        timings: dict[str, float] = {}
         if lab.kind == "colour":
             from ..colour.grade import grade_colour_checks
 
-            check_results, verdicts = grade_colour_checks(self.ctx, lab, folder, checks, artifacts=artifacts, diagnose=diagnose)
-            result.errors.extend(verdicts)
-            for c in check_results:
-                result.checks.append(c)
+            results, errors = grade_colour_checks(self.ctx, lab, folder, checks, artifacts=artifacts, diagnose=diagnose)
+            for c in results:
                 if on_check:
                     on_check(c)
-            return _finish(result, t_start)
-
-        programs, verdicts, t_compile = self._compile_student(lab, folder)
-        result.errors.extend(verdicts)
-        result.timings["compile"] = t_compile
-        student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
-        for check in checks:
-            if check.program not in programs:
-                c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
-            else:
-                c = self._grade_check(lab, check, programs[check.program], student_renders,
-                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
-            result.checks.append(c)
-            if on_check:
-                on_check(c)
-        return _finish(result, t_start)
+        else:
+            programs, verdicts, timings["compile"] = self._compile_student(lab, folder)
+            student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
+            results, incidents = [], []
+            for check in checks:
+                if check.program not in programs:
+                    c = CheckResult.of(check, passed=False,
+                                       message="not graded: the shaders did not compile" if verdicts else "not graded")
+                else:
+                    graded = self._grade_check(lab, check, programs[check.program], student_renders,
+                                               seed=seed, artifacts=artifacts, diagnose=diagnose)
+                    c = graded.result
+                    notes.extend(graded.notes)
+                    incidents.extend(graded.incidents)
+                results.append(c)
+                if on_check:
+                    on_check(c)
+            errors = [*verdicts, *incident_verdicts(incidents)]
+        if results and all(c.passed for c in results):
+            notes.append("diagnosis: not needed, every check passed")
+        return SubmissionResult(
+            lab=lab.id, max_score=sum(c.points for c in checks), checks=results, errors=errors,
+            time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
+            skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=timings,
+        )
 
     def _compile_student(self, lab: LabSpec, folder: Path):
         programs, verdicts = {}, []
@@ -180,19 +183,21 @@ class GradingSession:
                 verdicts.extend(exc.verdicts)
         return programs, verdicts, time.perf_counter() - t0
 
-    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
+    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts,
+                     diagnose) -> "GradedCheck":
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.scene_state(check.scene, check.vary, seed)
         reference = self.reference_render(state, spec.reference, check.term)
         masks = state.mask(spec.reference, check.term)
         materials = state.materials(check.term)
+        notes = []
         # Two checks with the same program, scene and uniforms need one render: the
         # key is what the GPU would see, not the check's name.
-        key = (check.program, id(state), tuple(materials))
+        key = (check.program, state.key, tuple(materials))
         if key in student_renders:
-            result.skipped.append(f"{check.id}: reused the render of {student_renders[key][0]} "
-                                  f"(same program, scene and uniforms)")
+            notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
+                         f"(same program, scene and uniforms)")
         else:
             t_draw = time.perf_counter()
             image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
@@ -201,27 +206,23 @@ class GradingSession:
             image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
-        diagnoses, closest = [], None
+        diagnoses, closest, incidents = [], None, []
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
         elif not cmp.passed:
             if cmp.verdict == "nan-output":
-                cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
-            _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
-                         check, cmp)
-        metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
-        metrics["render_s"] = student.timings.get("student_s", 0.0)
-        metrics["heatmap_max"] = HEATMAP_MAX
-        c = CheckResult(
-            id=check.id, title=check.title, passed=cmp.passed,
-            score=check.points if cmp.passed else 0.0, max_score=check.points,
-            message=check_message(cmp, check, diagnoses), metrics=metrics,
-            diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
-        )
+                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
+            incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
+        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
+        images = {}
         if artifacts is not None:
-            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
-        c.time_s = time.perf_counter() - t0
-        return c
+            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+            metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
+        result = CheckResult.of(
+            check, passed=cmp.passed, message=check_message(cmp, check, diagnoses), metrics=metrics,
+            diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
+        )
+        return GradedCheck(result, tuple(notes), tuple(incidents))
 
     def _diagnose(self, lab, check, program, state, student, reference, masks):
         ids = check.mutants or lab.mutants
@@ -234,37 +235,46 @@ class GradingSession:
         return found, closest
 
 
+@dataclass(frozen=True)
+class Incident:
+    """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
+
+    verdict: str  # "geometry-mismatch" or "nan-output"
+    check: CheckSpec
+    comparison: Comparison
+
+    def where(self) -> str:
+        where = f"{self.check.id} (scene {self.check.scene}"
+        if self.verdict == "nan-output":
+            m = self.comparison.metrics
+            where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
+            where += f"; likely cause: {m['nonfinite_cause']}"
+        return where + ")"
+
+
+@dataclass(frozen=True)
+class GradedCheck:
+    """What grading one check produced: its result, notes on what was skipped, incidents."""
+
+    result: CheckResult
+    notes: tuple[str, ...] = ()
+    incidents: tuple[Incident, ...] = ()
+
+
 _VERDICT_TEXT = {
     "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
     "nan-output": "The shader writes NaN or Inf",
 }
+_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT}
 
 
-def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comparison) -> None:
-    """One verdict per kind for the whole submission, naming every check and scene it hit."""
-    where = f"{check.id} (scene {check.scene}"
-    if vid == "nan-output":
-        m = cmp.metrics
-        where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
-        where += f"; likely cause: {m['nonfinite_cause']}"
-    where += ")"
-    for v in result.errors:
-        if v.id == vid:
-            v.message += f", {where}"
-            return
-    hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
-    result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
-
-
-def _not_run(check: CheckSpec, message: str) -> CheckResult:
-    return CheckResult(id=check.id, title=check.title, passed=False, score=0.0, max_score=check.points,
-                       message=message, hidden=check.hidden, scene=check.scene, term=check.term)
-
-
-def _finish(result: SubmissionResult, t_start: float) -> SubmissionResult:
-    result.score = float(sum(c.score for c in result.checks))
-    result.passed = bool(result.checks) and all(c.passed for c in result.checks) and not result.errors
-    result.time_s = time.perf_counter() - t_start
-    if result.checks and all(c.passed for c in result.checks):
-        result.skipped.append("diagnosis: not needed, every check passed")
-    return result
+def incident_verdicts(incidents) -> list[Verdict]:
+    """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
+    by_kind: dict[str, list[Incident]] = {}
+    for incident in incidents:
+        by_kind.setdefault(incident.verdict, []).append(incident)
+    return [
+        Verdict(vid, f"{_VERDICT_TEXT[vid]}; {_VERDICT_HINT[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
+                program=seen[0].check.program)
+        for vid, seen in by_kind.items()
+    ]

@@ -48,7 +48,7 @@ from __future__ import annotations
 import queue
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable, Optional, Protocol
 
@@ -122,8 +122,7 @@ class LocalProcessExecutor:
             worker.kill()
             result = job.failed(Verdict("grader-failed", f"{type(exc).__name__}: {exc}"),
                                 worker.renderer or self.renderer, time.monotonic() - t0)
-        result.timings["wall"] = time.monotonic() - t0
-        return result
+        return replace(result, timings={**result.timings, "wall": time.monotonic() - t0})
 
     def _feed(self, worker: WorkerProcess, todo: queue.Queue, done: queue.Queue, stop: threading.Event) -> None:
         try:

@@ -21,7 +21,7 @@ from typing import Optional
 
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
-from ..model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
+from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
 
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
@@ -185,7 +185,7 @@ class WorkerProcess:
                 return outcome
             kind = msg.get("type")
             if kind == "check":
-                outcome.checks.append(_check_from_dict(msg["check"]))
+                outcome.checks.append(check_from_dict(msg["check"]))
             elif kind == "result":
                 outcome.result = SubmissionResult.from_dict(msg["result"])
                 return outcome
@@ -207,10 +207,6 @@ def _crash_message(code) -> str:
     return f"the grading process exited unexpectedly (exit code {code})"
 
 
-def _check_from_dict(d: dict) -> CheckResult:
-    return CheckResult(**{**d, "diagnoses": [Diagnosis(**x) for x in d.get("diagnoses", [])]})
-
-
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
     return {"job": str(kw.pop("job", "1")), "lab": str(lab.root), "folder": str(Path(folder).resolve()),
             **{k: (str(v) if isinstance(v, Path) else v) for k, v in kw.items()}}
@@ -228,17 +224,10 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     checks = lab.checks if include_hidden else lab.visible_checks()
     done = {c.id: c for c in outcome.checks}
     verdict = outcome.verdict or Verdict("crash", "no result")
-    results = []
-    for spec in checks:
-        if spec.id in done:
-            results.append(done[spec.id])
-        else:
-            results.append(CheckResult(
-                id=spec.id, title=spec.title, passed=False, score=0.0, max_score=spec.points,
-                message=f"not graded: {verdict.message}", hidden=spec.hidden, scene=spec.scene, term=spec.term))
+    results = [done.get(spec.id) or CheckResult.of(spec, passed=False, message=f"not graded: {verdict.message}")
+               for spec in checks]
     return SubmissionResult(
-        lab=lab.id, passed=False, score=float(sum(c.score for c in results)),
-        max_score=float(sum(c.points for c in checks)), checks=results, errors=[verdict],
+        lab=lab.id, max_score=float(sum(c.points for c in checks)), checks=results, errors=[verdict],
         time_s=elapsed, renderer=renderer, grader_version=__version__, seed=seed,
     )
 

@@ -7,6 +7,7 @@ object per line, answering with JSON lines on its own protocol stream:
     -> {"job": "id", "lab": "labs/normals", "folder": "...", "include_hidden": false,
         "seed": null, "artifacts": null, "diagnose": true}
     <- {"type": "ready", "renderer": "..."}                (once, at start)
+    <- {"type": "fatal", "message": "..."}                 (instead of ready: no GL context; exit 3)
     <- {"type": "check", "job": "id", "check": {...}}      (each check as it finishes)
     <- {"type": "result", "job": "id", "result": {...}}
     <- {"type": "error", "job": "id", "kind": "submission" | "grader", "message": "..."}
@@ -20,7 +21,8 @@ import json
 import os
 import sys
 import traceback
-from dataclasses import asdict
+
+from ..model.result import check_to_dict, dumps  # strict JSON, the results' own codec
 
 
 def _protocol_stream():
@@ -33,7 +35,7 @@ def main() -> int:
     out = _protocol_stream()
 
     def send(obj) -> None:
-        out.write(json.dumps(obj, allow_nan=True) + "\n")
+        out.write(dumps(obj) + "\n")
         out.flush()
 
     from ..io.labs import load_lab
@@ -61,9 +63,9 @@ def main() -> int:
                 seed=job.get("seed"),
                 artifacts=job.get("artifacts"),
                 diagnose=bool(job.get("diagnose", True)),
-                on_check=lambda c: send({"type": "check", "job": jid, "check": asdict(c)}),
+                on_check=lambda c: send({"type": "check", "job": jid, "check": check_to_dict(c, images=True)}),
             )
-            send({"type": "result", "job": jid, "result": result.to_dict()})
+            send({"type": "result", "job": jid, "result": result.to_dict(images=True)})
         except SubmissionError as exc:
             send({"type": "error", "job": jid, "kind": "submission", "message": str(exc)})
         except Exception as exc:  # a grader bug must not cost the batch its worker silently

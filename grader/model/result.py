@@ -1,26 +1,92 @@
-"""Grading results: what a check found, as plain data that travels as JSON.
+"""Grading results: what a check found, as immutable values that travel as JSON.
+
+A result is built once, from its parts, and never patched: a check's score
+follows from whether it passed, a submission's score and pass flag from its
+checks and verdicts (as Otter-Grader's result totals and piglit's derived
+statuses do).  Anything that adds to a result makes a new one
+(``dataclasses.replace``, ``SubmissionResult.with_skipped``).
 
 Results come back from child processes that ran untrusted shaders, so they
-are (de)serialised from JSON only, never pickled.  The JSON schema is
-documented in docs/result-schema.md.
+are (de)serialised from JSON only, never pickled, by the one codec at the end
+of this module.  Its JSON is strict (no ``NaN`` or ``Infinity`` tokens) and
+the round trip is exact: ``SubmissionResult.from_dict(r.to_dict(images=True))
+== r``, infinities and NaN included.  The schema is docs/result-schema.md.
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
-from typing import Any, Optional
+import json
+import math
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+from typing import Any, Iterable, Mapping, Optional
+
+# Every NaN in a result is this one object.  Python compares containers by
+# identity before equality, so two results holding "not measured" compare
+# equal, which a fresh float("nan") never would.
+NOT_MEASURED = math.nan
+
+_INFINITIES = {"inf": math.inf, "-inf": -math.inf}
 
 
-@dataclass
+def plain(value: Any) -> Any:
+    """``value`` as the model keeps it: Python scalars (NumPy's converted), lists
+    for sequences, every NaN (or None) as NOT_MEASURED, ``"inf"``/``"-inf"`` as floats.
+
+    This is the canonical form the JSON codec maps one to one onto strict JSON.
+    """
+    if isinstance(value, Mapping):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if value is None:
+        return NOT_MEASURED
+    if isinstance(value, str):
+        return _INFINITIES.get(value, value)
+    if isinstance(value, bool):
+        return value
+    if hasattr(value, "tolist") and not isinstance(value, (int, float)):  # NumPy scalar or array
+        return plain(value.tolist())
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, float):
+        return NOT_MEASURED if math.isnan(value) else float(value)
+    raise TypeError(f"a result cannot hold {type(value).__name__} {value!r}")
+
+
+def _real(value: Any) -> float:
+    """A measurement: a float, NaN (None, "not measured") as NOT_MEASURED, "inf"/"-inf" as infinities."""
+    if value is None:
+        return NOT_MEASURED
+    if isinstance(value, str) and value not in _INFINITIES:
+        raise ValueError(f"not a measurement: {value!r}")
+    value = float(value)
+    return NOT_MEASURED if math.isnan(value) else value
+
+
+def _frozen_map(d: Optional[Mapping], convert=plain) -> Mapping:
+    return MappingProxyType({str(k): convert(v) for k, v in (d or {}).items()})
+
+
+def _set(obj, **values) -> None:
+    """Assign normalised fields in a frozen dataclass's __post_init__."""
+    for name, value in values.items():
+        object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True)
 class Diagnosis:
     """A known mistake the student's picture looks like."""
 
     id: str
     message: str
-    distance: Optional[float] = None  # mean error student <-> mutant
-    reference_distance: Optional[float] = None  # mean error student <-> reference
+    distance: float = NOT_MEASURED  # mean error student <-> mutant
+    reference_distance: float = NOT_MEASURED  # mean error student <-> reference
+
+    def __post_init__(self) -> None:
+        _set(self, distance=_real(self.distance), reference_distance=_real(self.reference_distance))
 
 
-@dataclass
+@dataclass(frozen=True)
 class Verdict:
     """An infrastructure verdict (compile-error, link-error, timeout, crash, ...)."""
 
@@ -32,53 +98,176 @@ class Verdict:
     program: Optional[str] = None
 
 
-@dataclass
+@dataclass(frozen=True)
 class CheckResult:
+    """The outcome of one check; ``score`` follows from ``passed`` and ``max_score``."""
+
     id: str
     title: str
     passed: bool
-    score: float
     max_score: float
     message: str
-    metrics: dict[str, Any] = field(default_factory=dict)
+    metrics: Mapping[str, Any] = field(default_factory=dict)
     time_s: float = 0.0
-    diagnoses: list[Diagnosis] = field(default_factory=list)
-    images: dict[str, str] = field(default_factory=dict)  # name -> PNG path
+    diagnoses: tuple[Diagnosis, ...] = ()
+    images: Mapping[str, str] = field(default_factory=dict)  # name -> PNG path
     hidden: bool = False
     scene: Optional[str] = None
     term: Optional[str] = None
 
+    def __post_init__(self) -> None:
+        _set(self, passed=bool(self.passed), max_score=float(self.max_score), metrics=_frozen_map(self.metrics),
+             time_s=_real(self.time_s), diagnoses=tuple(self.diagnoses), images=_frozen_map(self.images, str),
+             hidden=bool(self.hidden))
 
-@dataclass
+    @classmethod
+    def of(cls, spec, *, passed: bool, message: str, **kw) -> "CheckResult":
+        """The result of check ``spec`` (a CheckSpec): its id, title, points, hidden flag, scene and term."""
+        fields = dict(id=spec.id, title=spec.title, max_score=spec.points, hidden=spec.hidden, scene=spec.scene,
+                      term=spec.term)
+        return cls(**{**fields, **kw}, passed=passed, message=message)
+
+    @property
+    def score(self) -> float:
+        return self.max_score if self.passed else 0.0
+
+
+@dataclass(frozen=True)
 class SubmissionResult:
+    """One submission's grading: its checks and the verdicts about it.
+
+    ``score`` is the sum of the checks' scores; ``passed`` holds when there are
+    checks, every one passed, and no verdict stopped or limited grading.
+    """
+
     lab: str
-    passed: bool
-    score: float
     max_score: float
-    checks: list[CheckResult] = field(default_factory=list)
-    errors: list[Verdict] = field(default_factory=list)
+    checks: tuple[CheckResult, ...] = ()
+    errors: tuple[Verdict, ...] = ()
     time_s: float = 0.0
     renderer: str = ""
     grader_version: str = ""
-    skipped: list[str] = field(default_factory=list)  # what check left out, and why
+    skipped: tuple[str, ...] = ()  # what check left out, and why
     seed: Optional[int] = None
-    files: dict[str, str] = field(default_factory=dict)  # file name -> sha256
-    timings: dict[str, float] = field(default_factory=dict)  # step -> seconds
+    files: Mapping[str, str] = field(default_factory=dict)  # file name -> sha256
+    timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+    def __post_init__(self) -> None:
+        _set(self, max_score=float(self.max_score), checks=tuple(self.checks), errors=tuple(self.errors),
+             time_s=_real(self.time_s), skipped=tuple(str(s) for s in self.skipped),
+             seed=None if self.seed is None else int(self.seed), files=_frozen_map(self.files, str),
+             timings=_frozen_map(self.timings, _real))
 
-    @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> "SubmissionResult":
-        d = dict(d)
-        d["checks"] = [
-            CheckResult(**{**c, "diagnoses": [Diagnosis(**x) for x in c.get("diagnoses", [])]})
-            for c in d.get("checks", [])
-        ]
-        d["errors"] = [Verdict(**e) for e in d.get("errors", [])]
-        return cls(**d)
+    @property
+    def score(self) -> float:
+        return float(sum(c.score for c in self.checks))
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.checks) and all(c.passed for c in self.checks) and not self.errors
 
     @classmethod
     def failed(cls, lab: str, max_score: float, verdict: Verdict, **kw) -> "SubmissionResult":
         """A result for a submission that could not be graded at all (score 0)."""
-        return cls(lab=lab, passed=False, score=0.0, max_score=max_score, errors=[verdict], **kw)
+        return cls(lab=lab, max_score=max_score, errors=(verdict,), **kw)
+
+    def with_skipped(self, notes: Iterable[str]) -> "SubmissionResult":
+        """This result with more sentences on what was not checked."""
+        return replace(self, skipped=self.skipped + tuple(notes))
+
+    # -- the JSON codec ---------------------------------------------------------
+    def to_dict(self, *, images: bool = False) -> dict[str, Any]:
+        """Strict-JSON-ready data (docs/result-schema.md).  Image paths point at
+        temporary files, so they are left out unless ``images`` (the worker
+        protocol and the class store keep them)."""
+        return {
+            "lab": self.lab,
+            "passed": self.passed,
+            "score": self.score,
+            "max_score": self.max_score,
+            "checks": [check_to_dict(c, images=images) for c in self.checks],
+            "errors": [verdict_to_dict(v) for v in self.errors],
+            "time_s": to_json_value(self.time_s),
+            "renderer": self.renderer,
+            "grader_version": self.grader_version,
+            "skipped": list(self.skipped),
+            "seed": self.seed,
+            "files": dict(self.files),
+            "timings": to_json_value(dict(self.timings)),
+        }
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "SubmissionResult":
+        """The result ``to_dict`` wrote; ``passed`` and ``score`` are derived again, never read."""
+        return cls(
+            lab=d["lab"], max_score=d["max_score"],
+            checks=[check_from_dict(c) for c in d.get("checks", [])],
+            errors=[verdict_from_dict(v) for v in d.get("errors", [])],
+            time_s=d.get("time_s", 0.0), renderer=d.get("renderer", ""), grader_version=d.get("grader_version", ""),
+            skipped=d.get("skipped", []), seed=d.get("seed"), files=d.get("files", {}), timings=d.get("timings", {}),
+        )
+
+    def to_json(self, *, images: bool = False, indent: Optional[int] = None) -> str:
+        return dumps(self.to_dict(images=images), indent=indent)
+
+    @classmethod
+    def from_json(cls, text: str) -> "SubmissionResult":
+        return cls.from_dict(json.loads(text))
+
+
+def to_json_value(value: Any) -> Any:
+    """A measured value in strict JSON: NaN as null, infinities as "inf"/"-inf"."""
+    value = plain(value)
+    if isinstance(value, dict):
+        return {k: to_json_value(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [to_json_value(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return value
+
+
+def dumps(data: Any, indent: Optional[int] = None) -> str:
+    """Strict JSON: a NaN or infinity that escaped the codec is an error here, not a token."""
+    return json.dumps(data, indent=indent, ensure_ascii=False, allow_nan=False)
+
+
+def check_to_dict(c: CheckResult, *, images: bool = False) -> dict[str, Any]:
+    out = {
+        "id": c.id, "title": c.title, "passed": c.passed, "score": c.score, "max_score": c.max_score,
+        "message": c.message, "metrics": to_json_value(dict(c.metrics)), "time_s": to_json_value(c.time_s),
+        "diagnoses": [
+            {"id": d.id, "message": d.message, "distance": to_json_value(d.distance),
+             "reference_distance": to_json_value(d.reference_distance)}
+            for d in c.diagnoses
+        ],
+        "hidden": c.hidden, "scene": c.scene, "term": c.term,
+    }
+    if images:
+        out["images"] = dict(c.images)
+    return out
+
+
+def check_from_dict(d: Mapping[str, Any]) -> CheckResult:
+    # plain() reads null back as NaN and "inf"/"-inf" as infinities: exactly what to_json_value wrote
+    return CheckResult(
+        id=d["id"], title=d.get("title", d["id"]), passed=d["passed"], max_score=d["max_score"],
+        message=d.get("message", ""), metrics=d.get("metrics", {}), time_s=d.get("time_s", 0.0),
+        diagnoses=[Diagnosis(x["id"], x.get("message", ""), x.get("distance"), x.get("reference_distance"))
+                   for x in d.get("diagnoses", [])],
+        images=d.get("images") or {}, hidden=d.get("hidden", False), scene=d.get("scene"), term=d.get("term"),
+    )
+
+
+_VERDICT_OPTIONAL = ("stage", "file", "line", "program")
+
+
+def verdict_to_dict(v: Verdict) -> dict[str, Any]:
+    """Optional keys are left out when unknown (never null)."""
+    out: dict[str, Any] = {"id": v.id, "message": v.message}
+    out.update({k: getattr(v, k) for k in _VERDICT_OPTIONAL if getattr(v, k) is not None})
+    return out
+
+
+def verdict_from_dict(d: Mapping[str, Any]) -> Verdict:
+    return Verdict(d["id"], d["message"], **{k: d.get(k) for k in _VERDICT_OPTIONAL})

@@ -74,12 +74,9 @@ def _data_uri(fig) -> str:
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
 
 
-def _finite(x) -> Optional[float]:
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return None
-    return x if math.isfinite(x) else None
+def _finite(x: Optional[float]) -> Optional[float]:
+    """``x`` when it is a finite number; None for a metric a check did not measure (absent or NaN)."""
+    return x if x is not None and math.isfinite(x) else None
 
 
 # -- what the plots show ----------------------------------------------------------

@@ -16,21 +16,18 @@ COMPILE_ERRORS = ("compile-error", "link-error")
 CHECK_VERDICTS = ("geometry-mismatch", "nan-output")
 
 
-def finite(x: Any) -> float:
+def finite(x: float) -> float:
     """A number for formats that cannot carry NaN or Inf (points, seconds): 0 instead."""
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return 0.0
-    return x if math.isfinite(x) else 0.0
+    return float(x) if math.isfinite(x) else 0.0
 
 
-def number(x: Any, digits: int = 2) -> str:
+# A result's numbers are Python numbers, NaN for "not measured" and infinities
+# included, wherever it came from (the model's codec reads "inf" and null back
+# as floats), so these formatters take numbers and need not guess.
+
+
+def number(x: float, digits: int = 2) -> str:
     """A score or count without trailing zeros: 3, 2.5, 0.25; "n/a" for NaN, "inf" for infinity."""
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return str(x)
     if math.isnan(x):
         return "n/a"
     if math.isinf(x):
@@ -49,41 +46,26 @@ def status(passed: bool) -> str:
     return "PASS" if passed else "FAIL"
 
 
-def _as_float(x: Any):
-    """float(x), or None for what is not a number (a missing or odd metric)."""
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        return None
-
-
-def seconds(t: Any) -> str:
-    t = _as_float(t)
-    if t is None or not math.isfinite(t):
+def seconds(t: float) -> str:
+    if not math.isfinite(t):
         return "n/a"
     return f"{t * 1000:.0f} ms" if t < 1.0 else f"{t:.2f} s"
 
 
-def level(x: Any) -> str:
+def level(x: float) -> str:
     """An error in display units (0..1) as 8-bit levels."""
-    x = _as_float(x)
-    if x is None:
-        return "n/a"
     if not math.isfinite(x):
         return number(x)
     return f"{x * 255:.1f}/255"
 
 
-def _percent(x: Any) -> str:
-    x = _as_float(x)
-    if x is None:
-        return "n/a"
+def _percent(x: float) -> str:
     if not math.isfinite(x):
         return number(x)
     return f"{x * 100:.2f}%".replace(".00%", "%")
 
 
-def _count(x: Any) -> str:
+def _count(x: float) -> str:
     return number(x, 0)
 
 
@@ -117,17 +99,10 @@ def figures(check: CheckResult) -> str:
     for key in FIGURES:
         if key not in check.metrics:
             continue
-        if key == "coverage_mismatch" and _is_zero(check.metrics[key]):
+        if key == "coverage_mismatch" and check.metrics[key] == 0.0:
             continue
         parts.append(f"{METRICS[key][0]} {metric(check.metrics, key)}")
     return ", ".join(parts)
-
-
-def _is_zero(x: Any) -> bool:
-    try:
-        return float(x) == 0.0
-    except (TypeError, ValueError):
-        return False
 
 
 def diagnosis_line(d) -> str:

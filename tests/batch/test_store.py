@@ -7,6 +7,7 @@ import subprocess
 import sys
 import textwrap
 import time
+from dataclasses import replace
 
 import pytest
 
@@ -19,12 +20,11 @@ def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | No
     for i in range(n_checks):
         passed = i < score
         checks.append(CheckResult(
-            id=f"c{i}", title=f"check {i}", passed=passed, score=1.0 if passed else 0.0, max_score=1.0,
+            id=f"c{i}", title=f"check {i}", passed=passed, max_score=1.0,
             message="ok" if passed else "too dark", metrics={"mean_error": 0.01 * i, "render_s": 0.1, "severity": float("inf")},
             diagnoses=[] if passed else [Diagnosis("diffuse-not-clamped", "dot without max", 0.001, 0.05)],
             hidden=i == n_checks - 1, images={"student": image} if image else {}))
-    return SubmissionResult(lab="lab", passed=not errors and score >= n_checks, score=float(sum(c.score for c in checks)),
-                            max_score=float(n_checks), checks=checks, errors=list(errors), time_s=1.5,
+    return SubmissionResult(lab="lab", max_score=float(n_checks), checks=checks, errors=list(errors), time_s=1.5,
                             renderer="llvmpipe", grader_version="0.1.0", seed=7, files={"a.frag": "00"})
 
 
@@ -44,13 +44,32 @@ def test_schema_pragmas_and_round_trip(tmp_path):
         back = row.result
         assert [c.id for c in back.checks] == ["c0", "c1", "c2"]
         assert back.checks[1].diagnoses[0].id == "diffuse-not-clamped" and back.checks[2].hidden
-        assert back.checks[0].metrics["severity"] == "inf"  # strict JSON, as json_report writes it
-        assert back.errors == [Verdict("compile-error", "syntax", "fragment", "a.frag", 3)]
+        assert back.checks[0].metrics["severity"] == float("inf")  # strict JSON in the database, a float again here
+        assert back.errors == (Verdict("compile-error", "syntax", "fragment", "a.frag", 3),)
         checks = store.query("SELECT check_id, passed, score, diagnoses, hidden FROM checks WHERE submission_id = ? "
                              "ORDER BY position", (row.id,))
         assert checks == [("c0", 1, 1.0, "", 0), ("c1", 0, 0.0, "diffuse-not-clamped", 0),
                           ("c2", 0, 0.0, "diffuse-not-clamped", 1)]
         assert store.query("SELECT id, file, line, stage FROM verdicts") == [("compile-error", "a.frag", 3, "fragment")]
+
+
+def test_results_read_back_equal_the_ones_written(tmp_path):
+    """The store keeps a result exactly: infinities, NaN, NumPy scalars, images and verdicts included."""
+    np = pytest.importorskip("numpy")
+    image = tmp_path / "artifacts" / "alice" / "c1.student.png"
+    odd = CheckResult(id="odd", title="odd numbers", passed=False, max_score=2.0, message="NaN on 17 pixels",
+                      metrics={"max_error": float("nan"), "mean_error": float("inf"), "coverage_mismatch": -float("inf"),
+                               "bad_fraction": np.float64(0.25), "nonfinite_pixels": np.int64(17),
+                               "nonfinite_at": (3, 4), "nonfinite_cause": "the normal is zero there"},
+                      time_s=float("nan"), diagnoses=[Diagnosis("no-specular", "no highlight")],
+                      images={"student": str(image)}, scene="sphere", term="specular")
+    written = replace(_result(1, errors=[Verdict("nan-output", "NaN", program="phong")]),
+                      checks=_result(1).checks + (odd,), timings={"compile": float("nan"), "wall": 1.5})
+    with Store(tmp_path / "results.sqlite") as store:
+        back = _record(store, result=written).result
+    assert back == written
+    assert back.score == written.score == 1.0 and back.passed is written.passed is False
+    assert SubmissionResult.from_json(written.to_json(images=True)) == written
 
 
 def test_attempts_latest_and_status(tmp_path):
@@ -78,8 +97,8 @@ def test_image_paths_are_stored_relative_to_the_folder(tmp_path):
 
 def test_a_failed_write_leaves_nothing(tmp_path):
     with Store(tmp_path / "results.sqlite") as store:
-        bad = _result()
-        bad.checks.append(bad.checks[0])  # duplicate check id: the checks insert fails mid-transaction
+        good = _result()
+        bad = replace(good, checks=good.checks + good.checks[:1])  # duplicate check id: the checks insert fails mid-transaction
         with pytest.raises(sqlite3.IntegrityError):
             _record(store, result=bad)
         assert store.query("SELECT COUNT(*) FROM submissions")[0][0] == 0

@@ -67,12 +67,11 @@ def test_reference_scores_full_marks(ctx, colour_lab, submit):
     assert sum(r.score for r in results) == colour_lab.max_score
     for r in results:
         assert r.passed and r.metrics["severity"] <= 0.02, (r.id, r.metrics)
-        assert r.metrics["max_error"] < 2e-6 and r.diagnoses == []
+        assert r.metrics["max_error"] < 2e-6 and r.diagnoses == ()
         assert set(r.metrics) >= {"max_error", "mean_error", "bad_fraction", "worst_input", "severity"}
         assert len(r.metrics["worst_input"]) == 3 and r.time_s > 0 and r.max_score == r.score
     # results travel as JSON
-    sub = SubmissionResult(lab=colour_lab.id, passed=True, score=colour_lab.max_score,
-                           max_score=colour_lab.max_score, checks=results)
+    sub = SubmissionResult(lab=colour_lab.id, max_score=colour_lab.max_score, checks=results)
     again = SubmissionResult.from_dict(json.loads(json.dumps(sub.to_dict())))
     assert again.checks[0].metrics == results[0].metrics
 
@@ -143,13 +142,13 @@ def test_independently_written_mistakes_are_diagnosed(ctx, colour_lab, submit, c
 def test_no_diagnosis_when_asked_not_to(ctx, colour_lab, submit, checks_for):
     text = mutant_text(CATALOGUE["luminance-rec709"])
     [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["luminance"]), diagnose=False)
-    assert not r.passed and r.diagnoses == []
+    assert not r.passed and r.diagnoses == ()
 
 
 def test_an_unrelated_error_is_not_blamed_on_a_catalogue_mistake(ctx, colour_lab, submit, checks_for):
     text = reference_text().replace("return vec3(h, l, s);", "return vec3(h, l * 0.9, s);")
     [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_hls"]))
-    assert not r.passed and r.diagnoses == []
+    assert not r.passed and r.diagnoses == ()
 
 
 # -- pictures for the report ------------------------------------------------------------------

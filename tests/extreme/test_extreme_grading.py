@@ -36,7 +36,7 @@ def _finite_metrics(check) -> bool:
 @pytest.mark.slow
 def test_a_correct_student_passes_every_extreme_scene(grading):
     result = grading.grade(extreme_lab(), PHONG_CORRECT)
-    assert result.errors == []
+    assert result.errors == ()
     failed = [(c.id, c.message) for c in result.checks if not c.passed]
     assert not failed, failed
     assert all(_finite_metrics(c) for c in result.checks)
@@ -46,7 +46,7 @@ def test_a_correct_student_passes_every_extreme_scene(grading):
 def test_the_inlined_references_pass_in_every_shading_mode(grading, tmp_path):
     lab = extreme_lab(("phong", "gouraud", "flat"))
     result = grading.grade(lab, write_reference_submission(lab, tmp_path))
-    assert result.errors == [] and all(c.passed for c in result.checks)
+    assert result.errors == () and all(c.passed for c in result.checks)
     assert max(c.metrics.get("max_error", 0.0) for c in result.checks) == 0.0
 
 

@@ -27,7 +27,7 @@ def _severities(result):
 @pytest.mark.parametrize("lab", LIGHTING, ids=lambda lab: lab.id)
 def test_reference_scores_full_marks(grading, lab, tmp_path):
     result = grading.grade(lab, write_reference_submission(lab, tmp_path), include_hidden=True, seed=11)
-    assert result.errors == []
+    assert result.errors == ()
     assert result.score == result.max_score == lab.max_score
     assert all(c.passed for c in result.checks)
     assert max(_severities(result).values()) <= CORRECT_MARGIN
@@ -66,7 +66,7 @@ CORRECT_CASES = [
 @pytest.mark.parametrize("name,lab_id,folder", CORRECT_CASES, ids=[f"{n}:{lab}" for n, lab, _ in CORRECT_CASES])
 def test_correct_rewrite_passes_well_inside(grading, name, lab_id, folder):
     result = grading.grade(find_lab(lab_id), folder, include_hidden=True, seed=11)
-    assert result.errors == []
+    assert result.errors == ()
     worst = max(_severities(result).items(), key=lambda kv: kv[1])
     assert all(c.passed for c in result.checks), [(c.id, c.message) for c in result.checks if not c.passed]
     assert worst[1] <= CORRECT_MARGIN, f"{name} on {lab_id}: {worst[0]} severity {worst[1]:.3g}"

@@ -4,6 +4,7 @@ Nothing here renders: the "renders" are shaded spheres computed with NumPy.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -68,7 +69,6 @@ def check(cid: str, passed: bool, points: float = 2.0, **kw) -> CheckResult:
         id=cid,
         title=cid.replace("-", " ").capitalize(),
         passed=passed,
-        score=points if passed else 0.0,
         max_score=points,
         message="Matches the reference." if passed else "The picture differs from the reference.",
         metrics=metrics,
@@ -80,11 +80,15 @@ def check(cid: str, passed: bool, points: float = 2.0, **kw) -> CheckResult:
     return CheckResult(**defaults)
 
 
+def with_first_error(result: SubmissionResult, **changes) -> SubmissionResult:
+    """``result`` whose first verdict has ``changes`` (results are immutable: a new one)."""
+    first = replace(result.errors[0], **changes)
+    return replace(result, errors=(first, *result.errors[1:]))
+
+
 def result(checks, **kw) -> SubmissionResult:
     defaults = dict(
         lab="phong",
-        passed=all(c.passed for c in checks) and bool(checks),
-        score=sum(c.score for c in checks),
         max_score=sum(c.max_score for c in checks),
         checks=list(checks),
         time_s=1.84,

@@ -4,7 +4,7 @@ from __future__ import annotations
 import io
 
 from grader.report.github import annotations, emit_github, markdown_summary
-from report_samples import MISSING_SPECULAR
+from report_samples import MISSING_SPECULAR, with_first_error
 
 
 def test_compile_error_annotations(compile_error):
@@ -27,9 +27,8 @@ def test_failed_check_warnings(some_fail):
 
 
 def test_messages_and_properties_are_escaped(compile_error):
-    v = compile_error.errors[0]
-    v.message, v.file = "line one\nline two 100%", "shaders/a,b:c.frag"
-    line = annotations(compile_error)[0]
+    changed = with_first_error(compile_error, message="line one\nline two 100%", file="shaders/a,b:c.frag")
+    line = annotations(changed)[0]
     assert line == "::error file=shaders/a%2Cb%3Ac.frag,line=12,title=compile error (fragment)::line one%0Aline two 100%25"
 
 

@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import base64
+from dataclasses import replace
 import re
 from html.parser import HTMLParser
 
 from grader.report.html import render_html, write_html
-from report_samples import MISSING_SPECULAR
+from report_samples import MISSING_SPECULAR, with_first_error
 
 
 class Links(HTMLParser):
@@ -82,8 +83,7 @@ def test_compile_errors_at_the_top_in_monospace(compile_error):
 
 
 def test_student_text_is_escaped(compile_error):
-    compile_error.errors[0].message = "<img src=x onerror=alert(1)>"
-    page = render_html(compile_error)
+    page = render_html(with_first_error(compile_error, message="<img src=x onerror=alert(1)>"))
     assert "<img src=x" not in page and "&lt;img src=x" in page
 
 
@@ -95,8 +95,8 @@ def test_hidden_checks_shown_by_default_and_withheld_on_request(with_hidden, tmp
 
 
 def test_missing_image_file_does_not_break_the_page(some_fail):
-    some_fail.checks[1].images["student"] = "/nonexistent/student.png"
-    page = render_html(some_fail)
+    broken = replace(some_fail.checks[1], images={**some_fail.checks[1].images, "student": "/nonexistent/student.png"})
+    page = render_html(replace(some_fail, checks=(some_fail.checks[0], broken, *some_fail.checks[2:])))
     assert "image not available" in page
     parse(page)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 from grader.report.junit import write_junit
-from report_samples import MISSING_SPECULAR
+from report_samples import MISSING_SPECULAR, with_first_error
 
 
 def parse(result, tmp_path, **kw) -> ET.Element:
@@ -71,6 +71,5 @@ def test_hidden_checks_left_out_unless_asked(with_hidden, tmp_path):
 
 
 def test_control_characters_in_driver_logs_stay_parseable(compile_error, tmp_path):
-    compile_error.errors[0].message = "bad\x00byte\x1b[0m"
-    error = parse(compile_error, tmp_path).find(".//error")
+    error = parse(with_first_error(compile_error, message="bad\x00byte\x1b[0m"), tmp_path).find(".//error")
     assert "bad\ufffdbyte" in error.text
