@@ -332,8 +332,7 @@ def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference,
 
 
 def _failed(check: CheckSpec, message: str, metrics: Optional[dict] = None, time_s: float = 0.0) -> CheckResult:
-    return CheckResult.of(check, passed=False, message=message, metrics=metrics or {}, time_s=time_s,
-                          scene=None, term=None)
+    return CheckResult.of(check, passed=False, message=message, metrics=metrics or {}, time_s=time_s)
 
 
 # -- the pipeline's entry point ------------------------------------------------------
@@ -407,7 +406,7 @@ def _grade_one(evaluator: FunctionEvaluator, lab: LabSpec, check: CheckSpec, tex
         metrics["heatmap_max"] = HEATMAP_SCALE * tol.pixel  # where the error picture saturates
     return CheckResult.of(
         check, passed=cmp.passed, message=_message(function, cmp, inputs, outputs, expected, tol), metrics=metrics,
-        time_s=time.perf_counter() - t0, diagnoses=diagnoses, images=images, scene=None, term=None,
+        time_s=time.perf_counter() - t0, diagnoses=diagnoses, images=images,
     )
 
 

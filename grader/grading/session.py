@@ -11,28 +11,23 @@ from __future__ import annotations
 import hashlib
 import time
 import warnings
-from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Optional
 
 from .. import __version__
-from ..compare.metrics import Comparison, compare_images
 from ..diagnose.catalogue import load_catalogue
-from ..diagnose.match import rank_mutants
 from ..gl.context import create_context, renderer_info
-from ..gl.program import ProgramBuildError, build_program
+from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
-from ..io.shaders import reference_sources, reference_texts, student_sources
-from ..model.errors import SubmissionError
-from ..model.lab import CheckSpec, LabSpec
-from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..io.shaders import reference_sources, reference_texts
+from ..model.lab import LabSpec
+from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
-from .artifacts import HEATMAP_MAX, write_check_images
-from .scene_state import SceneState, likely_nan_cause
-from .wording import GEOMETRY_HINT, NAN_HINT, check_message
-
-OnCheck = Callable[[CheckResult], None]
+from .colour_lab import ColourGrader
+from .lab_grader import LabGrader, OnCheck
+from .lighting import LightingGrader
+from .scene_state import SceneState
 
 # Grading renders every scene at this width (height follows the scene's
 # aspect ratio); None keeps each scene's own size.  Chosen with `glgrade
@@ -65,6 +60,7 @@ class GradingSession:
         self.catalogue = load_catalogue()
         self._programs: dict[tuple, object] = {}
         self._scenes: dict[tuple, SceneState] = {}
+        self._graders: dict[str, LabGrader] = {}
 
     # -- warm state ----------------------------------------------------------
     def reference_program(self, name: str):
@@ -116,6 +112,12 @@ class GradingSession:
         self._programs.clear()
 
     # -- grading -------------------------------------------------------------
+    def grader(self, kind: str):
+        """The grader of ``kind`` labs (one per session, made when first needed)."""
+        if kind not in self._graders:
+            self._graders[kind] = GRADERS[kind](self)
+        return self._graders[kind]
+
     def grade(
         self,
         lab: LabSpec,
@@ -134,147 +136,17 @@ class GradingSession:
         notes: list[str] = []
         if not include_hidden and len(checks) < len(lab.checks):
             notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
-        timings: dict[str, float] = {}
-        if lab.kind == "colour":
-            from ..colour.grade import grade_colour_checks
-
-            results, errors = grade_colour_checks(self.ctx, lab, folder, checks, artifacts=artifacts, diagnose=diagnose)
-            for c in results:
-                if on_check:
-                    on_check(c)
-        else:
-            programs, verdicts, timings["compile"] = self._compile_student(lab, folder)
-            student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
-            results, incidents = [], []
-            for check in checks:
-                if check.program not in programs:
-                    c = CheckResult.of(check, passed=False,
-                                       message="not graded: the shaders did not compile" if verdicts else "not graded")
-                else:
-                    graded = self._grade_check(lab, check, programs[check.program], student_renders,
-                                               seed=seed, artifacts=artifacts, diagnose=diagnose)
-                    c = graded.result
-                    notes.extend(graded.notes)
-                    incidents.extend(graded.incidents)
-                results.append(c)
-                if on_check:
-                    on_check(c)
-            errors = [*verdicts, *incident_verdicts(incidents)]
-        if results and all(c.passed for c in results):
+        outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
+                                              diagnose=diagnose, on_check=on_check)
+        notes.extend(outcome.notes)
+        if outcome.checks and all(c.passed for c in outcome.checks):
             notes.append("diagnosis: not needed, every check passed")
         return SubmissionResult(
-            lab=lab.id, max_score=sum(c.points for c in checks), checks=results, errors=errors,
+            lab=lab.id, max_score=sum(c.points for c in checks), checks=outcome.checks, errors=outcome.errors,
             time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
-            skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=timings,
+            skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
         )
 
-    def _compile_student(self, lab: LabSpec, folder: Path):
-        programs, verdicts = {}, []
-        t0 = time.perf_counter()
-        for spec in lab.programs:
-            try:
-                vs, fs = student_sources(folder, spec.vertex, spec.fragment)
-            except SubmissionError as exc:
-                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
-                continue
-            try:
-                programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
-            except ProgramBuildError as exc:
-                verdicts.extend(exc.verdicts)
-        return programs, verdicts, time.perf_counter() - t0
 
-    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts,
-                     diagnose) -> "GradedCheck":
-        t0 = time.perf_counter()
-        spec = lab.program(check.program)
-        state = self.scene_state(check.scene, check.vary, seed)
-        reference = self.reference_render(state, spec.reference, check.term)
-        masks = state.mask(spec.reference, check.term)
-        materials = state.materials(check.term)
-        notes = []
-        # Two checks with the same program, scene and uniforms need one render: the
-        # key is what the GPU would see, not the check's name.
-        key = (check.program, state.key, tuple(materials))
-        if key in student_renders:
-            notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
-                         f"(same program, scene and uniforms)")
-        else:
-            t_draw = time.perf_counter()
-            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
-            student_renders[key] = (check.id, image)
-            # The student's own draw and readback, without the warm-up (scene, reference, masks).
-            image.timings["student_s"] = time.perf_counter() - t_draw
-        student = student_renders[key][1]
-        cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
-        diagnoses, closest, incidents = [], None, []
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
-        elif not cmp.passed:
-            if cmp.verdict == "nan-output":
-                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
-            incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
-        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
-        images = {}
-        if artifacts is not None:
-            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
-            metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
-        result = CheckResult.of(
-            check, passed=cmp.passed, message=check_message(cmp, check, diagnoses), metrics=metrics,
-            diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
-        )
-        return GradedCheck(result, tuple(notes), tuple(incidents))
-
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
-        ids = check.mutants or lab.mutants
-        ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
-        images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
-        compare_mask = masks.interior & student.coverage
-        messages = {m: self.catalogue[m].message for m in ids}
-        found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
-
-
-@dataclass(frozen=True)
-class Incident:
-    """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
-
-    verdict: str  # "geometry-mismatch" or "nan-output"
-    check: CheckSpec
-    comparison: Comparison
-
-    def where(self) -> str:
-        where = f"{self.check.id} (scene {self.check.scene}"
-        if self.verdict == "nan-output":
-            m = self.comparison.metrics
-            where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
-            where += f"; likely cause: {m['nonfinite_cause']}"
-        return where + ")"
-
-
-@dataclass(frozen=True)
-class GradedCheck:
-    """What grading one check produced: its result, notes on what was skipped, incidents."""
-
-    result: CheckResult
-    notes: tuple[str, ...] = ()
-    incidents: tuple[Incident, ...] = ()
-
-
-_VERDICT_TEXT = {
-    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
-    "nan-output": "The shader writes NaN or Inf",
-}
-_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT}
-
-
-def incident_verdicts(incidents) -> list[Verdict]:
-    """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
-    by_kind: dict[str, list[Incident]] = {}
-    for incident in incidents:
-        by_kind.setdefault(incident.verdict, []).append(incident)
-    return [
-        Verdict(vid, f"{_VERDICT_TEXT[vid]}; {_VERDICT_HINT[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
-                program=seen[0].check.program)
-        for vid, seen in by_kind.items()
-    ]
+# lab.toml's kind -> its grader
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}

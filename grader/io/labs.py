@@ -29,12 +29,14 @@ from dataclasses import fields, replace
 from pathlib import Path
 
 from ..model.errors import LabError
-from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
+from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
 from .locations import labs_dir
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
-_CHECK_KEYS = {"id", "title", "points", "program", "scene", "term", "function", "hidden", "vary", "mutants", "tolerance", "description"}
+_CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
+# each kind of lab has its own kind of check, with these keys besides the common ones
+_KIND_CHECK_KEYS = {"lighting": {"program", "scene", "term", "vary"}, "colour": {"function"}}
 _TOL_KEYS = {f.name for f in fields(Tolerance)}
 _VARY = {"lights", "material"}
 
@@ -119,7 +121,7 @@ def load_lab(path: str | Path) -> LabSpec:
     checks, seen = [], set()
     for i, c in enumerate(_get(src, data, "checks", list)):
         where = f"checks[{i}]."
-        _unknown(src, where, c, _CHECK_KEYS)
+        _unknown(src, where, c, _CHECK_KEYS | _KIND_CHECK_KEYS[kind])
         cid = _get(src, c, "id", str, where)
         if cid in seen:
             raise LabError(src, where + "id", f"duplicate check id {cid!r}")
@@ -127,29 +129,31 @@ def load_lab(path: str | Path) -> LabSpec:
         points = float(_get(src, c, "points", (int, float), where))
         if points < 0:
             raise LabError(src, where + "points", "must be >= 0")
-        check = CheckSpec(
+        common = dict(
             id=cid,
             title=_get(src, c, "title", str, where, default=cid),
             points=points,
-            program=_get(src, c, "program", str, where, default=None),
-            scene=_get(src, c, "scene", str, where, default=None),
-            term=_get(src, c, "term", str, where, default="full"),
-            function=_get(src, c, "function", str, where, default=None),
             hidden=_get(src, c, "hidden", bool, where, default=False),
-            vary=_str_list(src, c, "vary", where),
             mutants=_str_list(src, c, "mutants", where),
             tolerance=_tolerance(src, _get(src, c, "tolerance", dict, where, default={}), where + "tolerance.", lab_tol),
             description=_get(src, c, "description", str, where, default=""),
         )
-        if kind == "lighting":
-            if check.program not in names:
-                raise LabError(src, where + "program", f"must name one of the lab's programs {sorted(names)}")
-            if not check.scene:
-                raise LabError(src, where + "scene", "is required for a lighting check")
-            if check.term not in TERMS:
-                raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
-        elif not check.function:
-            raise LabError(src, where + "function", "is required for a colour check")
+        if kind == "colour":
+            checks.append(ColourCheck(**common, function=_get(src, c, "function", str, where)))
+            continue
+        check = LightingCheck(
+            **common,
+            program=_get(src, c, "program", str, where, default=None),
+            scene=_get(src, c, "scene", str, where, default=None),
+            term=_get(src, c, "term", str, where, default="full"),
+            vary=_str_list(src, c, "vary", where),
+        )
+        if check.program not in names:
+            raise LabError(src, where + "program", f"must name one of the lab's programs {sorted(names)}")
+        if not check.scene:
+            raise LabError(src, where + "scene", "is required for a lighting check")
+        if check.term not in TERMS:
+            raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
         for v in check.vary:
             if v not in _VARY:
                 raise LabError(src, where + "vary", f"{v!r} is not one of {sorted(_VARY)}")

@@ -36,25 +36,39 @@ class ProgramSpec:
 
 @dataclass(frozen=True)
 class CheckSpec:
+    """What every check has, whatever the kind of lab; each kind's grader adds its own fields."""
+
     id: str
     title: str
     points: float
-    program: Optional[str] = None  # lighting labs: which ProgramSpec
-    scene: Optional[str] = None  # lighting labs: scene name in scenes/
-    term: str = "full"  # lighting labs: which term is isolated
-    function: Optional[str] = None  # colour lab: which GLSL function
     hidden: bool = False
-    vary: tuple[str, ...] = ()  # hidden checks: what to vary from the seed ("lights", "material")
     mutants: tuple[str, ...] = ()  # catalogue ids to try when it fails ("*" = all of the lab)
     tolerance: Tolerance = field(default_factory=Tolerance)
     description: str = ""
+
+
+@dataclass(frozen=True, kw_only=True)
+class LightingCheck(CheckSpec):
+    """A lighting lab's check: one program rendered over one scene with one term isolated."""
+
+    program: str  # which ProgramSpec
+    scene: str  # scene name in scenes/
+    term: str = "full"  # which term is isolated
+    vary: tuple[str, ...] = ()  # hidden checks: what to vary from the seed ("lights", "material")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ColourCheck(CheckSpec):
+    """A colour lab's check: one GLSL function evaluated on its grid of inputs."""
+
+    function: str
 
 
 @dataclass(frozen=True)
 class LabSpec:
     id: str
     title: str
-    kind: str  # "lighting" or "colour"
+    kind: str  # "lighting" or "colour": which grader grades it (grading/session.py GRADERS)
     root: Path
     files: tuple[str, ...]
     programs: tuple[ProgramSpec, ...] = ()

@@ -122,9 +122,10 @@ class CheckResult:
 
     @classmethod
     def of(cls, spec, *, passed: bool, message: str, **kw) -> "CheckResult":
-        """The result of check ``spec`` (a CheckSpec): its id, title, points, hidden flag, scene and term."""
-        fields = dict(id=spec.id, title=spec.title, max_score=spec.points, hidden=spec.hidden, scene=spec.scene,
-                      term=spec.term)
+        """The result of check ``spec`` (a CheckSpec): its id, title, points, hidden flag, and the
+        scene and term of a check that has them (a lighting check)."""
+        fields = dict(id=spec.id, title=spec.title, max_score=spec.points, hidden=spec.hidden,
+                      scene=getattr(spec, "scene", None), term=getattr(spec, "term", None))
         return cls(**{**fields, **kw}, passed=passed, message=message)
 
     @property

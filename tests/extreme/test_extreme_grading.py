@@ -10,7 +10,7 @@ import pytest
 
 from grader.diagnose.submission import write_reference_submission
 from grader.io.scenes import list_scenes
-from grader.model.lab import CheckSpec, LabSpec, ProgramSpec
+from grader.model.lab import LabSpec, LightingCheck, ProgramSpec
 
 ROOT = Path(__file__).resolve().parents[2]
 PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -21,8 +21,8 @@ pytestmark = pytest.mark.filterwarnings("ignore::grader.io.scenes.SceneWarning")
 def extreme_lab(programs=("phong",), provides_nmatrix: bool = True) -> LabSpec:
     """A lab with one full-equation check per extreme scene and reference program."""
     specs = tuple(ProgramSpec(p, f"{p}.vert", f"{p}.frag", p) for p in programs)
-    checks = tuple(CheckSpec(id=f"{p}-{name}", title=f"{p} on {name}", points=1.0, program=p,
-                             scene=f"extreme/{name}") for p in programs for name in EXTREME)
+    checks = tuple(LightingCheck(id=f"{p}-{name}", title=f"{p} on {name}", points=1.0, program=p,
+                                 scene=f"extreme/{name}") for p in programs for name in EXTREME)
     return LabSpec(id="extreme", title="extreme scenes", kind="lighting", root=ROOT,
                    files=tuple(f for s in specs for f in (s.vertex, s.fragment)), programs=specs,
                    provides_nmatrix=provides_nmatrix, checks=checks,

@@ -23,6 +23,14 @@ REQUIRED_MUTANTS = {
 }
 
 
+@pytest.mark.parametrize("lab", LABS.values(), ids=lambda lab: lab.id)
+def test_every_lab_has_a_grader_that_owns_its_checks(lab):
+    from grader.grading.session import GRADERS
+
+    assert lab.kind in GRADERS
+    assert lab.checks and all(type(c) is GRADERS[lab.kind].check_type for c in lab.checks)
+
+
 def test_the_four_lighting_labs_exist():
     assert {"lighting-terms", "shading-modes", "light-sources", "normals"} <= set(LABS)
     assert LABS["normals"].provides_nmatrix is False

@@ -1,0 +1,28 @@
+"""Grading a colour lab's checks: the student's GLSL colour functions (grader/colour/)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional, Sequence
+
+from ..colour.grade import grade_colour_checks
+from ..model.lab import ColourCheck, LabSpec
+from .lab_grader import LabOutcome, OnCheck
+
+
+class ColourGrader:
+    """The grader of ``kind = "colour"`` labs: one check per function, on the session's GL context."""
+
+    check_type = ColourCheck
+
+    def __init__(self, session):
+        self.session = session
+
+    def grade(self, lab: LabSpec, folder: Path, checks: Sequence[ColourCheck], *, seed: Optional[int],
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+        # seed: a colour check's grid is fixed, nothing varies
+        results, verdicts = grade_colour_checks(self.session.ctx, lab, folder, checks, artifacts=artifacts,
+                                                diagnose=diagnose)
+        for c in results:
+            if on_check:
+                on_check(c)
+        return LabOutcome(tuple(results), tuple(verdicts))

@@ -1,0 +1,40 @@
+"""The interface of a kind of lab's grader, and what grading a submission's checks gives.
+
+Each kind of lab (lab.toml's ``kind``) has one grader: it owns its kind of
+check (``check_type``: a LightingCheck or a ColourCheck), knows how to grade
+it and says what went wrong in its own terms.  GradingSession picks the grader
+by the lab's kind and builds the SubmissionResult from the outcome once, as
+piglit's test classes each interpret their own results.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Mapping, Optional, Protocol, Sequence
+
+from ..model.lab import CheckSpec, LabSpec
+from ..model.result import CheckResult, Verdict
+
+OnCheck = Callable[[CheckResult], None]
+
+
+@dataclass(frozen=True)
+class LabOutcome:
+    """The checks a grader graded (in the lab's order) and what it has to say about the submission."""
+
+    checks: tuple[CheckResult, ...]
+    errors: tuple[Verdict, ...] = ()  # verdicts about the whole submission (compile errors, NaN output, ...)
+    notes: tuple[str, ...] = ()  # what was left out or reused, and why
+    timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
+
+
+class LabGrader(Protocol):
+    """Grades the checks of one kind of lab (structural: graders need not import this)."""
+
+    check_type: type[CheckSpec]
+
+    def grade(self, lab: LabSpec, folder: Path, checks: Sequence[CheckSpec], *, seed: Optional[int],
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+        """Grade ``checks`` (each a ``check_type``) of ``lab`` on the submission in ``folder``;
+        ``on_check`` sees each check as it finishes."""
+        ...

@@ -1,0 +1,167 @@
+"""Grading a lighting lab's checks: compile, render each check's scene, compare, diagnose.
+
+The warm state (GL programs, scene renders, masks) is the GradingSession's, so
+that a worker grading a class pays for it once; this grader holds only the
+procedure, and what it says about a submission (compile errors, one verdict
+per kind of incident: a wrong shape, NaN output).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Optional, Sequence
+
+from ..compare.metrics import Comparison, compare_images
+from ..diagnose.match import rank_mutants
+from ..gl.program import ProgramBuildError, build_program
+from ..gl.render import RenderedImage
+from ..io.shaders import student_sources
+from ..model.errors import SubmissionError
+from ..model.lab import LabSpec, LightingCheck
+from ..model.result import CheckResult, Verdict
+from .artifacts import HEATMAP_MAX, write_check_images
+from .lab_grader import LabOutcome, OnCheck
+from .scene_state import likely_nan_cause
+from .wording import GEOMETRY_HINT, NAN_HINT, check_message
+
+
+class LightingGrader:
+    """The grader of ``kind = "lighting"`` labs, over a GradingSession's warm state."""
+
+    check_type = LightingCheck
+
+    def __init__(self, session):
+        self.session = session
+
+    def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+        programs, verdicts, t_compile = self._compile_student(lab, folder)
+        student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
+        results, notes, incidents = [], [], []
+        for check in checks:
+            if check.program not in programs:
+                c = CheckResult.of(check, passed=False,
+                                   message="not graded: the shaders did not compile" if verdicts else "not graded")
+            else:
+                graded = self._grade_check(lab, check, programs[check.program], student_renders,
+                                           seed=seed, artifacts=artifacts, diagnose=diagnose)
+                c = graded.result
+                notes.extend(graded.notes)
+                incidents.extend(graded.incidents)
+            results.append(c)
+            if on_check:
+                on_check(c)
+        return LabOutcome(tuple(results), (*verdicts, *incident_verdicts(incidents)), tuple(notes),
+                          {"compile": t_compile})
+
+    def _compile_student(self, lab: LabSpec, folder: Path):
+        programs, verdicts = {}, []
+        t0 = time.perf_counter()
+        for spec in lab.programs:
+            try:
+                vs, fs = student_sources(folder, spec.vertex, spec.fragment)
+            except SubmissionError as exc:
+                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
+                continue
+            try:
+                programs[spec.name] = build_program(self.session.ctx, vs, fs, program=spec.name)
+            except ProgramBuildError as exc:
+                verdicts.extend(exc.verdicts)
+        return programs, verdicts, time.perf_counter() - t0
+
+    def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
+                     diagnose) -> "GradedCheck":
+        t0 = time.perf_counter()
+        spec = lab.program(check.program)
+        state = self.session.scene_state(check.scene, check.vary, seed)
+        reference = self.session.reference_render(state, spec.reference, check.term)
+        masks = state.mask(spec.reference, check.term)
+        materials = state.materials(check.term)
+        notes = []
+        # Two checks with the same program, scene and uniforms need one render: the
+        # key is what the GPU would see, not the check's name.
+        key = (check.program, state.key, tuple(materials))
+        if key in student_renders:
+            notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
+                         f"(same program, scene and uniforms)")
+        else:
+            t_draw = time.perf_counter()
+            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
+            student_renders[key] = (check.id, image)
+            # The student's own draw and readback, without the warm-up (scene, reference, masks).
+            image.timings["student_s"] = time.perf_counter() - t_draw
+        student = student_renders[key][1]
+        cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
+        diagnoses, closest, incidents = [], None, []
+        if not cmp.passed and cmp.verdict == "lighting" and diagnose:
+            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+        elif not cmp.passed:
+            if cmp.verdict == "nan-output":
+                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
+            incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
+        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
+        images = {}
+        if artifacts is not None:
+            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+            metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
+        result = CheckResult.of(
+            check, passed=cmp.passed, message=check_message(cmp, check, diagnoses), metrics=metrics,
+            diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
+        )
+        return GradedCheck(result, tuple(notes), tuple(incidents))
+
+    def _diagnose(self, lab, check, program, state, student, reference, masks):
+        ids = check.mutants or lab.mutants
+        ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
+        images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
+        compare_mask = masks.interior & student.coverage
+        messages = {m: self.session.catalogue[m].message for m in ids}
+        found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
+        closest = (found[0].id, images[found[0].id]) if found else None
+        return found, closest
+
+
+@dataclass(frozen=True)
+class Incident:
+    """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
+
+    verdict: str  # "geometry-mismatch" or "nan-output"
+    check: LightingCheck
+    comparison: Comparison
+
+    def where(self) -> str:
+        where = f"{self.check.id} (scene {self.check.scene}"
+        if self.verdict == "nan-output":
+            m = self.comparison.metrics
+            where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
+            where += f"; likely cause: {m['nonfinite_cause']}"
+        return where + ")"
+
+
+@dataclass(frozen=True)
+class GradedCheck:
+    """What grading one check produced: its result, notes on what was skipped, incidents."""
+
+    result: CheckResult
+    notes: tuple[str, ...] = ()
+    incidents: tuple[Incident, ...] = ()
+
+
+_VERDICT_TEXT = {
+    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
+    "nan-output": "The shader writes NaN or Inf",
+}
+_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT}
+
+
+def incident_verdicts(incidents) -> list[Verdict]:
+    """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
+    by_kind: dict[str, list[Incident]] = {}
+    for incident in incidents:
+        by_kind.setdefault(incident.verdict, []).append(incident)
+    return [
+        Verdict(vid, f"{_VERDICT_TEXT[vid]}; {_VERDICT_HINT[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
+                program=seen[0].check.program)
+        for vid, seen in by_kind.items()
+    ]
