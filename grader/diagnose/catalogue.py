@@ -1,4 +1,12 @@
-"""reference_shaders/mutants/catalogue.toml -> Mutant records -> mutated sources."""
+"""A catalogue of known mistakes (TOML) -> Mutant records -> mutated sources.
+
+One schema serves every kind of lab: each ``[[mutant]]`` has an id, the
+message a student reads, the ``programs`` it applies to and either patches
+of the reference files or ``use`` of another reference program.  For the
+lighting labs (reference_shaders/mutants/catalogue.toml) the programs are
+reference shader pairs; for the colour lab (reference_shaders/colour/mutants.toml)
+they are the functions of colour.glsl, each graded by its own test program.
+"""
 from __future__ import annotations
 
 import tomllib
@@ -9,7 +17,7 @@ from typing import Optional
 
 from ..model.shader import Patch, ShaderSource
 from ..io.locations import reference_dir
-from ..io.shaders import reference_sources, reference_texts
+from ..io.shaders import apply_patches, reference_sources
 from ..model.errors import LabError
 
 _MUTANT_KEYS = {"id", "message", "programs", "patch", "use"}
@@ -20,12 +28,16 @@ _PATCH_KEYS = {"file", "find", "replace", "count"}
 class Mutant:
     id: str
     message: str
-    programs: tuple[str, ...]  # reference programs it applies to
+    programs: tuple[str, ...]  # reference programs (colour lab: functions) it applies to
     patches: tuple[Patch, ...] = ()
     use: Optional[str] = None  # replace the program by another reference program
 
     def applies_to(self, program: str) -> bool:
         return program in self.programs
+
+    def patched(self, texts: dict[str, str]) -> dict[str, str]:
+        """The reference files ``texts`` with this mistake's patches applied."""
+        return apply_patches(texts, self.patches)
 
     def sources(self, program: str, texts: Optional[dict[str, str]] = None) -> tuple[ShaderSource, ShaderSource]:
         """The mutated version of reference ``program``."""
@@ -43,13 +55,23 @@ def catalogue_path() -> Path:
 
 
 def load_catalogue(path: Optional[Path] = None) -> dict[str, Mutant]:
+    """A catalogue of mistakes, by id: the lighting labs' by default; the colour lab's
+    (reference_shaders/colour/mutants.toml) has the same schema."""
     path = Path(path or catalogue_path())
-    return dict(_load(str(path)))
+    try:
+        mtime = path.stat().st_mtime
+    except FileNotFoundError:
+        raise LabError(str(path), "-", "file not found") from None
+    return dict(_load(str(path), mtime))
 
 
-@lru_cache(maxsize=4)
-def _load(src: str) -> tuple[tuple[str, Mutant], ...]:
-    data = tomllib.loads(Path(src).read_text(encoding="utf-8"))
+@lru_cache(maxsize=8)
+def _load(src: str, mtime: float) -> tuple[tuple[str, Mutant], ...]:
+    # mtime is part of the cache key so that an edited catalogue is read again
+    try:
+        data = tomllib.loads(Path(src).read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise LabError(src, "-", f"not valid TOML: {exc}") from None
     out: dict[str, Mutant] = {}
     for i, m in enumerate(data.get("mutant", [])):
         where = f"mutant[{i}]."
@@ -66,13 +88,11 @@ def _load(src: str) -> tuple[tuple[str, Mutant], ...]:
             for key in p:
                 if key not in _PATCH_KEYS:
                     raise LabError(src, f"{where}patch[{j}].{key}", "unknown key")
+            for key in ("file", "find", "replace"):
+                if key not in p:
+                    raise LabError(src, f"{where}patch[{j}].{key}", "is required")
             patches.append(Patch(p["file"], p["find"], p["replace"], int(p.get("count", 1))))
         if bool(patches) == bool(m.get("use")):
             raise LabError(src, where + "patch", "a mutant has either patches or `use`, not both or neither")
         out[m["id"]] = Mutant(m["id"], m["message"], tuple(m["programs"]), tuple(patches), m.get("use"))
     return tuple(out.items())
-
-
-def mutant_texts() -> dict[str, str]:
-    """The reference files that patches apply to (read once per call site)."""
-    return reference_texts()

@@ -7,6 +7,8 @@ picture that is wrong in some new way matches nothing and gets no label.
 """
 from __future__ import annotations
 
+from typing import Mapping, Optional
+
 import numpy as np
 
 from ..compare.metrics import channel_max
@@ -38,10 +40,26 @@ def rank_mutants(
         return float(e.mean())
 
     d_ref = distance(reference)
-    found = []
-    for mid, image in mutants.items():
-        d = distance(image)
-        if d_ref > 0.0 and d < CLOSER_RATIO * d_ref:
-            found.append(Diagnosis(mid, messages[mid], distance=d, reference_distance=d_ref))
-    found.sort(key=lambda x: x.distance)
+    return rank_distances({mid: distance(image) for mid, image in mutants.items()}, d_ref, messages)
+
+
+def rank_distances(distances: Mapping[str, float], reference_distance: float, messages: Mapping[str, str], *,
+                   near_best: Optional[float] = None) -> list[Diagnosis]:
+    """The ranking rule every kind of lab uses, on distances measured its own way.
+
+    ``distances`` maps each candidate mistake to its distance from the student's
+    output and ``reference_distance`` is the reference's; a mistake is named when
+    it is CLOSER_RATIO times closer than the reference, best first, at most
+    MAX_DIAGNOSES.  ``near_best`` also drops those more than that factor farther
+    than the best one (the colour lab: several mistakes of one kind, a hue in turns
+    or in radians, can all beat the reference; only the one that explains the
+    output is named).
+    """
+    if not reference_distance > 0.0:
+        return []
+    found = sorted((Diagnosis(mid, messages[mid], distance=d, reference_distance=reference_distance)
+                    for mid, d in distances.items() if d < CLOSER_RATIO * reference_distance),
+                   key=lambda x: x.distance)
+    if near_best is not None and found:
+        found = [x for x in found if x.distance <= near_best * found[0].distance]
     return found[:MAX_DIAGNOSES]

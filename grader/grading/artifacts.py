@@ -6,14 +6,13 @@ different checks and students can be compared by eye.
 """
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
 
 from ..compare.masks import CompareMasks
 from ..compare.metrics import Comparison
-from ..io.images import heatmap, write_image
+from ..io.images import CheckImages, heatmap
 from ..model.lab import CheckSpec
 
 HEATMAP_MAX = 0.1  # error 0.1 (about 25/255) and above is the brightest colour
@@ -24,20 +23,10 @@ def _on_black(colour: np.ndarray, coverage: np.ndarray) -> np.ndarray:
     return np.where(coverage[..., None], rgb, 0.0)
 
 
-def _safe(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
-
-
 def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: Comparison,
                        masks: CompareMasks, closest=None) -> dict[str, str]:
-    folder.mkdir(parents=True, exist_ok=True)
-    stem = _safe(check.id)
-    out: dict[str, str] = {}
-
-    def save(name: str, image: np.ndarray) -> None:
-        path = folder / f"{stem}.{_safe(name)}.png"
-        write_image(path, image)
-        out[name] = str(path)
+    images = CheckImages(folder, check.id)
+    save = images.save
 
     save("reference", _on_black(reference.colour, reference.coverage))
     save("student", _on_black(student.colour, student.coverage))
@@ -53,4 +42,4 @@ def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: 
     if closest is not None:
         mid, image = closest
         save(f"mutant:{mid}", _on_black(image, reference.coverage))
-    return out
+    return images.paths

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import os
+import re
 import tempfile
 from pathlib import Path
 
@@ -87,3 +88,39 @@ def png_bytes(image: np.ndarray) -> bytes:
 def png_data_uri(image: np.ndarray | None = None, path: str | Path | None = None) -> str:
     data = Path(path).read_bytes() if path is not None else png_bytes(image)
     return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+
+
+class CheckImages:
+    """The pictures of one check, as files ``<folder>/<check id>.<name>.png``.
+
+    The one image writer of every kind of lab: the same names on disk, made safe
+    the same way, and ``paths`` (picture name -> file) for CheckResult.images.
+    """
+
+    def __init__(self, folder: str | Path, check_id: str):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.stem = _safe_name(check_id)
+        self.paths: dict[str, str] = {}
+
+    def path(self, name: str) -> Path:
+        """Where picture ``name`` goes (a caller that draws it itself, with matplotlib, then calls ``added``)."""
+        return self.folder / f"{self.stem}.{_safe_name(name)}.png"
+
+    def save(self, name: str, image: np.ndarray) -> Path:
+        return self.added(name, write_image(self.path(name), image))
+
+    def save_bytes(self, name: str, data: bytes) -> Path:
+        """A picture already encoded (the same one for every student of a warm worker)."""
+        path = self.path(name)
+        path.write_bytes(data)
+        return self.added(name, path)
+
+    def added(self, name: str, path: Path) -> Path:
+        self.paths[name] = str(path)
+        return path
+
+
+def _safe_name(name: str) -> str:
+    """A file-name part from a check id or picture name: letters, digits, ``_ . -`` only."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name)

@@ -6,7 +6,8 @@ import pytest
 
 from grader.colour import grid as G
 from grader.colour.evaluate import GRADER_LINE, SIGNATURES, FunctionEvaluator, fragment_shader
-from grader.colour.grade import grade_colour_checks, reference_text
+from grader.colour.diagnosis import reference_text
+from grader.colour.grade import grade_colour_checks
 from grader.io.locations import labs_dir
 from grader.io.shaders import MAX_SHADER_BYTES
 

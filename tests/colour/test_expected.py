@@ -11,7 +11,7 @@ import pytest
 from grader.colour import expected as E
 from grader.colour import grid as G
 from grader.colour.evaluate import SIGNATURES
-from grader.colour.grade import compare_values, pair_errors
+from grader.colour.compare import compare_values, pair_errors
 from grader.model.lab import Tolerance
 
 with warnings.catch_warnings():

@@ -10,15 +10,9 @@ import numpy as np
 import pytest
 
 from grader.colour.evaluate import SIGNATURES
-from grader.colour.grade import (
-    DEFAULT_TOLERANCES,
-    candidate_mutants,
-    grade_colour_checks,
-    load_catalogue,
-    mutant_text,
-    reference_text,
-    tolerance_for,
-)
+from grader.colour.compare import DEFAULT_TOLERANCES, tolerance_for
+from grader.colour.diagnosis import candidate_mutants, load_catalogue, mutant_text, reference_text
+from grader.colour.grade import grade_colour_checks
 from grader.io.images import read_image
 from grader.model.result import SubmissionResult
 
@@ -55,7 +49,7 @@ def test_catalogue_covers_the_required_mistakes_and_the_lab_lists_them(colour_la
         assert mutant_text(m) != reference_text()
     for c in colour_lab.checks:
         ids = {m.id for m in candidate_mutants(colour_lab, c, CATALOGUE)}
-        assert ids == {m.id for m in CATALOGUE.values() if c.function in m.functions}
+        assert ids == {m.id for m in CATALOGUE.values() if m.applies_to(c.function)}
 
 
 # -- the reference and correct alternatives ------------------------------------------
@@ -93,7 +87,7 @@ def test_mutant_fails_its_checks_and_is_diagnosed(ctx, colour_lab, submit, mutan
     results, verdicts = grade_colour_checks(ctx, colour_lab, submit(mutant_text(mutant)), colour_lab.checks)
     assert verdicts == []
     for fn, r in _by_function(colour_lab, results).items():
-        if fn not in mutant.functions:
+        if not mutant.applies_to(fn):
             assert r.passed, (mutant_id, r.id, r.message)  # the patches stay inside their functions
             continue
         assert not r.passed and r.score == 0
