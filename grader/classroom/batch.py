@@ -21,7 +21,7 @@ import secrets
 import shutil
 import time
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -175,7 +175,7 @@ def run_batch(
 
         def store_result(student: str, result: SubmissionResult) -> None:
             intake = by_student[student]
-            result.skipped.extend(f"unpack: {n}" for n in intake.notes)
+            result = result.with_skipped(f"unpack: {n}" for n in intake.notes)
             result = without_server_paths(result, [p for p in (intake.folder, out_dir / "work" / student) if p])
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
@@ -272,9 +272,9 @@ def _atomic(path: Path, write: Callable[[Path], object]) -> Path:
 
 
 def _with_existing_images(result: SubmissionResult) -> SubmissionResult:
-    for c in result.checks:
-        c.images = {k: v for k, v in c.images.items() if Path(v).is_file()}
-    return result
+    """``result`` without the images whose files are gone (the page then says so once, not per image)."""
+    return replace(result, checks=[replace(c, images={k: v for k, v in c.images.items() if Path(v).is_file()})
+                                   for c in result.checks])
 
 
 def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
@@ -290,12 +290,10 @@ def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
 
 def _write_feedback_json(student: str, name: str, result: SubmissionResult, path: Path) -> None:
     """The result's JSON (docs/result-schema.md) with whose it is: ``"submission": {"id", "name"}``."""
-    import json
+    from ..model.result import dumps
 
-    from ..report.json_report import result_to_json
-
-    d = {"submission": {"id": student, "name": name}, **result_to_json(result)}
-    path.write_text(json.dumps(d, indent=2, ensure_ascii=False, allow_nan=False) + "\n", encoding="utf-8")
+    d = {"submission": {"id": student, "name": name}, **result.to_dict()}
+    path.write_text(dumps(d, indent=2) + "\n", encoding="utf-8")
 
 
 def _stored_lab(store: Store, lab_id: str) -> Optional[LabSpec]:

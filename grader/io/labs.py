@@ -31,12 +31,14 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
-from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
+from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
 from .locations import labs_dir, reference_dir, scenes_dir
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
-_CHECK_KEYS = {"id", "title", "points", "program", "scene", "term", "function", "hidden", "vary", "mutants", "tolerance", "description"}
+_CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
+# each kind of lab has its own kind of check, with these keys besides the common ones
+_KIND_CHECK_KEYS = {"lighting": {"program", "scene", "term", "vary"}, "colour": {"function"}}
 _TOL_KEYS = {f.name for f in fields(Tolerance)}
 _VARY = {"lights", "material"}
 
@@ -110,8 +112,9 @@ def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
 
 def known_mutants(kind: str) -> frozenset[str]:
     """The mistake ids a lab of ``kind`` may list: the lighting or the colour catalogue's."""
-    path, table = ((reference_dir() / "mutants" / "catalogue.toml", "mutant") if kind == "lighting"
-                   else (reference_dir() / "colour" / "mutants.toml", "mutants"))
+    path = reference_dir() / "mutants" / "catalogue.toml" if kind == "lighting" else \
+        reference_dir() / "colour" / "mutants.toml"
+    table = "mutant"
     try:
         mtime = path.stat().st_mtime
     except OSError:
@@ -182,45 +185,47 @@ def load_lab(path: str | Path) -> LabSpec:
     checks, seen = [], set()
     for i, c in enumerate(_get(src, data, "checks", list)):
         where = f"checks[{i}]."
-        _unknown(src, where, c, _CHECK_KEYS)
+        _unknown(src, where, c, _CHECK_KEYS | _KIND_CHECK_KEYS[kind])
         cid = _get(src, c, "id", str, where)
         if cid in seen:
             raise LabError(src, where + "id", f"duplicate check id {cid!r}")
         seen.add(cid)
         points = _finite(src, c, "points", where)
-        check = CheckSpec(
+        common = dict(
             id=cid,
             title=_get(src, c, "title", str, where, default=cid),
             points=points,
-            program=_get(src, c, "program", str, where, default=None),
-            scene=_get(src, c, "scene", str, where, default=None),
-            term=_get(src, c, "term", str, where, default="full"),
-            function=_get(src, c, "function", str, where, default=None),
             hidden=_get(src, c, "hidden", bool, where, default=False),
-            vary=_str_list(src, c, "vary", where),
             mutants=_str_list(src, c, "mutants", where),
             tolerance=_tolerance(src, _get(src, c, "tolerance", dict, where, default={}), where + "tolerance.", lab_tol),
             description=_get(src, c, "description", str, where, default=""),
         )
-        if kind == "lighting":
-            if check.program not in names:
-                raise LabError(src, where + "program", f"must name one of the lab's programs {sorted(names)}")
-            if not check.scene:
-                raise LabError(src, where + "scene", "is required for a lighting check")
-            if check.term not in TERMS:
-                raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
-            if scene_file(check.scene) is None:
-                known = {p.stem for p in scenes_dir().rglob("*.toml")}
-                raise LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
-                                                     f"(or more than one){_hint(check.scene, known)}")
-        elif not check.function:
-            raise LabError(src, where + "function", "is required for a colour check")
+        _check_mutants(src, where + "mutants", common["mutants"], kind, allow_star=True)
+        if kind == "colour":
+            checks.append(ColourCheck(**common, function=_get(src, c, "function", str, where)))
+            continue
+        check = LightingCheck(
+            **common,
+            program=_get(src, c, "program", str, where, default=None),
+            scene=_get(src, c, "scene", str, where, default=None),
+            term=_get(src, c, "term", str, where, default="full"),
+            vary=_str_list(src, c, "vary", where),
+        )
+        if check.program not in names:
+            raise LabError(src, where + "program", f"must name one of the lab's programs {sorted(names)}")
+        if not check.scene:
+            raise LabError(src, where + "scene", "is required for a lighting check")
+        if check.term not in TERMS:
+            raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
+        if scene_file(check.scene) is None:
+            known = {p.stem for p in scenes_dir().rglob("*.toml")}
+            raise LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
+                                                 f"(or more than one){_hint(check.scene, known)}")
         for v in check.vary:
             if v not in _VARY:
                 raise LabError(src, where + "vary", f"{v!r} is not one of {sorted(_VARY)}")
         if check.vary and not check.hidden:
             raise LabError(src, where + "vary", "only hidden checks vary their scene")
-        _check_mutants(src, where + "mutants", check.mutants, kind, allow_star=True)
         checks.append(check)
     if not checks:
         raise LabError(src, "checks", "a lab needs at least one check (it is empty)")

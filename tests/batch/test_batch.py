@@ -366,11 +366,13 @@ def test_look_alike_students_keep_their_ids_files_and_names(tmp_path):
 def _version_1_store(path: Path, rows: dict[str, str]) -> None:
     """A database as glgrade wrote it before ids had a hash: old id -> files_sha256, no name column."""
     from grader.classroom.store import Store
-    from grader.model.result import SubmissionResult
+    from grader.model.result import CheckResult, SubmissionResult
 
     with Store(path) as store:
         for old_id, sha in rows.items():
-            result = SubmissionResult(lab=LAB, passed=True, score=FULL, max_score=FULL, seed=7)
+            result = SubmissionResult(lab=LAB, max_score=FULL, seed=7,
+                                      checks=[CheckResult(id="all", title="all", passed=True, max_score=FULL,
+                                                          message="")])
             store.record(student=old_id, lab=LAB, files_sha256=sha, result=result, include_hidden=True,
                          started_at="2026-01-01T00:00:00+00:00")
         store.set_meta(f"seed:{LAB}", "7")

@@ -79,7 +79,7 @@ def test_the_shipped_labs_load_and_scene_file_agrees_with_the_scene_loader():
     assert len(labs) >= 5
     for lab in labs:
         for check in lab.checks:
-            if check.scene:
+            if getattr(check, "scene", None):
                 assert scene_file(check.scene) == scene_path(check.scene)
     assert scene_file("no-such-scene") is None
     with pytest.raises(SceneError):

@@ -85,4 +85,4 @@ def test_a_hidden_scene_shared_with_a_visible_check_is_not_a_secret():
     r = result([check("diffuse", False, scene="sphere-directional"),
                 check("hidden-x", False, hidden=True, scene="sphere-directional")],
                errors=[Verdict("nan-output", "NaN. Seen in: diffuse (scene sphere-directional, 2 pixels)")])
-    assert wording.public_errors(r) == r.errors
+    assert wording.public_errors(r) == list(r.errors)
