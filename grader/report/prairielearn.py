@@ -24,7 +24,7 @@ CUT_WHY = "to keep the result under PrairieLearn's 1 MB limit"
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
-NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed")
+NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "bad-archive", "grader-failed")  # invalid input: no attempt lost
 
 
 

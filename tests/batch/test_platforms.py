@@ -200,3 +200,21 @@ def test_twelve_thousand_compile_errors_still_give_bounded_valid_results(tmp_pat
     assert gs_file.stat().st_size < 1_000_000
     (compiles,) = [t for t in gs["tests"] if t["name"] == "Shaders compile"]
     assert "q0" in compiles["output"] and "cut to keep the result under 1 MB" in gs["output"] + compiles["output"]
+
+
+def test_a_damaged_upload_is_the_students_zero_on_both_platforms(tmp_path):
+    from .classgen import flipped_deflate_zip
+
+    sub = tmp_path / "submission"
+    sub.mkdir()
+    flipped_deflate_zip(sub / "upload.zip", reference_files())
+    d = _gradescope(tmp_path, submission=sub)
+    _validate_gradescope(d)
+    assert d["score"] == 0 and not any(t["name"] == "grader failed" for t in d["tests"])
+    (problem,) = [t for t in d["tests"] if "bad-archive" in t["name"]]
+    assert "upload.zip" in problem["output"] and "damaged" in problem["output"] and str(tmp_path) not in problem["output"]
+    results = tmp_path / "pl.json"
+    run_glgrade("prairielearn", LAB, "--student", sub, "--results", results)
+    pl = json.loads(results.read_text())
+    assert pl["score"] == 0 and "grader failed" not in pl["message"] and "damaged" in pl["output"]
+    assert pl["gradable"] is False and any("upload.zip" in e for e in pl["format_errors"])  # invalid input: no attempt lost
