@@ -213,3 +213,10 @@ def test_the_batch_lock_is_exclusive_and_dies_with_its_process(tmp_path):
         holder.wait()
     with Store(path, lock=True) as store:  # kill -9 left no stale lock
         assert store.lock is not None
+
+
+def test_a_lock_file_that_cannot_be_made_is_a_clear_error(tmp_path):
+    (tmp_path / "results.sqlite.lock").symlink_to(tmp_path / "elsewhere")  # never followed
+    with pytest.raises(StoreError, match="cannot create the batch's lock file"):
+        Store(tmp_path / "results.sqlite", lock=True)
+    assert not (tmp_path / "elsewhere").exists()
