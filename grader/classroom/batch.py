@@ -104,10 +104,13 @@ def up_to_date(latest: Optional[StoredSubmission], intake: Intake, *, include_hi
             and latest.include_hidden == include_hidden and (not varies or latest.seed == seed))
 
 
-def _line(student: str, result: SubmissionResult) -> Text:
+def _line(student: str, result: SubmissionResult, name: str = "") -> Text:
     line = Text()
     line.append("PASS " if result.passed else "FAIL ", style="green" if result.passed else "red")
     line.append(student, style="bold")
+    if name and name not in (student, student + ".zip"):
+        shown = name if name.isprintable() else repr(name)[1:-1]  # no terminal escapes from a file name
+        line.append(f" ({shown})")
     line.append(f"  {result.score:g}/{result.max_score:g}")
     ids = sorted({v.id for v in result.errors})
     if ids:
@@ -184,7 +187,7 @@ def run_batch(
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
-            bar.console.print(_line(student, result))
+            bar.console.print(_line(student, result, intake.name))
             bar.advance(task)
             if on_result is not None:
                 on_result(row)
