@@ -10,16 +10,17 @@ from __future__ import annotations
 
 import json
 import os
+import random
 import sqlite3
 from pathlib import Path
 
 import pytest
 
-from grader.classroom.unpack import BAD_ARCHIVE, intake
+from grader.classroom.unpack import BAD_ARCHIVE, decode_name, intake
 
 from .classgen import LAB, _zip_bytes, reference_files, write_folder, write_zip
 from .conftest import batch_args, run_glgrade
-from .zipfuzz import mutations, write_mutations
+from .zipfuzz import mutations, random_name, write_mutations
 
 FILES = ("phong.vert", "phong.frag")
 SEEDS = (9, 17, 2026)  # 9 once found five exceptions (zlib.error, NotImplementedError) in its 40
@@ -68,6 +69,11 @@ def test_the_mutations_are_many_kinds_and_reproducible():
 def test_a_class_of_mutated_zips_is_graded_whole_and_reruns_change_nothing(tmp_path):
     subs, out = tmp_path / "subs", tmp_path / "out"
     cases = write_mutations(subs, _good_zip(), SEEDS[0], PER_SEED)
+    rng, taken = random.Random(SEEDS[0]), set()
+    for old in sorted(cases)[::2]:  # half the class with names of random bytes (non-UTF-8, escapes, spaces)
+        new = random_name(rng, taken)
+        os.rename(subs / old, os.path.join(os.fsencode(subs), new))
+        cases[decode_name(new)] = cases.pop(old)
     write_folder(subs / "alice", reference_files())
     write_zip(subs / "bob.zip", list(reference_files().items()))
     first = run_glgrade(*batch_args(subs, out, "--no-images", "--no-hidden"), check=False)
@@ -92,3 +98,5 @@ def test_a_class_of_mutated_zips_is_graded_whole_and_reruns_change_nothing(tmp_p
     assert db.execute("SELECT name, attempt, status, score, result_json FROM submissions ORDER BY name").fetchall() == rows
     db.close()
     assert not any(os.path.islink(p) for p in (out / "work").rglob("*"))
+    ids = [sid for (sid,) in sqlite3.connect(out / "results.sqlite").execute("SELECT student FROM submissions")]
+    assert len({i.lower() for i in ids}) == len(ids) and all(i.isprintable() and "/" not in i for i in ids)

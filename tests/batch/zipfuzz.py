@@ -116,3 +116,14 @@ def write_mutations(folder: Path, good: bytes, seed: int, count: int) -> dict[st
         (folder / name).write_bytes(m.data)
         out[name] = m
     return out
+
+
+def random_name(rng: random.Random, taken: set[bytes]) -> bytes:
+    """A submission file name an LMS or a student could produce: any bytes but / and NUL, ending in .zip."""
+    alphabet = [*b"abcXYZ019 -_.,'()~", 0xE9, 0xC3, 0xA9, 0xFF, 0x1B, 0x7F, *"日".encode()]
+    while True:
+        stem = bytes(rng.choice(alphabet) for _ in range(rng.randint(0, 12)))
+        name = stem + rng.choice([b".zip", b".ZIP", b".Zip"])
+        if name not in taken and name.lower() not in {t.lower() for t in taken}:
+            taken.add(name)
+            return name
