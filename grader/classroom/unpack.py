@@ -522,8 +522,7 @@ def without_server_paths(result: SubmissionResult, folders: Sequence[Path]) -> S
     (``phong.frag``), the folder itself as "the submission"; so the feedback never
     reveals where the server keeps its files, whichever layer wrote the sentence.
     """
-    roots = sorted({str(Path(f)) for f in folders} | {str(Path(f).resolve()) for f in folders}, key=len, reverse=True)
-    roots = [r for r in roots if r not in ("", ".", "/")]
+    roots = _absolute_roots(folders)
 
     def clean(text: str) -> str:
         for r in roots:
@@ -561,10 +560,16 @@ def _reason(exc: BaseException) -> str:
 
 def _without_paths(text: str, paths: Sequence[Path]) -> str:
     """``text`` with the grading machine's folders left out (students see only their own names)."""
-    for p in sorted({str(Path(p)) for p in paths} | {str(Path(p).resolve()) for p in paths}, key=len, reverse=True):
-        if p not in ("", ".", "/"):
-            text = text.replace(p + os.sep, "").replace(p, "<submission>")
+    for p in _absolute_roots(paths):
+        text = text.replace(p + os.sep, "").replace(p, "<submission>")
     return text
+
+
+def _absolute_roots(paths: Sequence[Path]) -> list[str]:
+    """The absolute spellings of ``paths`` (as given and resolved), longest first; never "/" or a bare word,
+    which would also match inside ordinary words."""
+    roots = {str(Path(p)) for p in paths if Path(p).is_absolute()} | {str(Path(p).resolve()) for p in paths}
+    return sorted((r for r in roots if r != os.sep and len(Path(r).parts) > 1), key=len, reverse=True)
 
 
 # other archive formats: a student's submission in the wrong format, not a stray file

@@ -434,3 +434,21 @@ def test_lab_files_in_two_folders(tmp_path, layout, ambiguous):
         assert "v1/" in verdict.message or "Lab/" in verdict.message
     else:
         assert it.ok, it.verdicts
+
+
+def test_server_paths_are_taken_out_of_every_sentence_but_words_stay(tmp_path, monkeypatch):
+    from grader.classroom.unpack import without_server_paths
+    from grader.model.result import CheckResult, SubmissionResult, Verdict
+
+    folder = tmp_path / "work" / "sub"
+    result = SubmissionResult(
+        lab="l", max_score=1,
+        checks=[CheckResult(id="c", title="c", passed=False, max_score=1, message=f"read {folder}/phong.frag; subtract")],
+        errors=[Verdict("missing-file", f"{folder}: missing phong.frag", file=str(folder / "phong.frag"))],
+        skipped=[f"unpack: found in {folder}"])
+    (tmp_path / "work").mkdir()
+    monkeypatch.chdir(tmp_path / "work")  # so that the relative "sub" names the same folder
+    clean = without_server_paths(result, [folder, Path("sub")])  # a relative path never matches inside words
+    assert clean.errors[0].message == "the submission: missing phong.frag" and clean.errors[0].file == "phong.frag"
+    assert clean.checks[0].message == "read phong.frag; subtract" and clean.skipped == ("unpack: found in the submission",)
+    assert without_server_paths(clean, [folder]) is clean  # nothing to take out: the same value
