@@ -5,6 +5,7 @@ usage, missing files, no EGL).
 """
 from __future__ import annotations
 
+import os
 import sys
 import tempfile
 from pathlib import Path
@@ -34,34 +35,46 @@ class _Group(click.Group):
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="glgrade")
-def main() -> None:
+@click.option("--course", type=click.Path(file_okay=False, path_type=Path), envvar="GLGRADE_ROOT",
+              show_envvar=True, default=None,
+              help="a course folder (glgrade init writes one): its labs, scenes and references come "
+                   "before the built-in ones")
+def main(course) -> None:
     """glgrade: headless autograder for GLSL lighting and colour labs."""
+    if course is not None:
+        from .io.locations import COURSE_ENV, check_course_folder
+
+        course = course.expanduser().resolve()
+        try:
+            check_course_folder(course)
+        except GraderError as exc:
+            _fail(str(exc))
+        os.environ[COURSE_ENV] = str(course)  # grading child processes inherit it
 
 
 @main.command("labs")
 def labs_command() -> None:
-    """List the labs."""
-    from .io.labs import list_labs
+    """List the labs (a course's first, then the built-in ones)."""
+    from .io.labs import lab_origins, list_labs
     from .report.console import print_labs
 
-    print_labs(list_labs())
+    labs = list_labs()
+    if not labs:
+        _fail("no labs found (is the course folder right?)")
+    print_labs(labs, origin=lab_origins())
 
 
 @main.command("scenes")
 @click.option("--set", "subdir", default=None, help="a scene set (subfolder of scenes/), e.g. extreme")
 def scenes_command(subdir) -> None:
     """List the scenes and what each exercises."""
-    from rich.console import Console
-    from rich.table import Table
-
     from .io.scenes import list_scenes, load_scene
+    from .report.console import print_scenes
 
-    table = Table("scene", "objects", "lights", "description", show_lines=False)
-    for path in list_scenes(subdir):
-        s = load_scene(path)
-        table.add_row(s.name, str(len(s.objects)), ", ".join(light.kind for light in s.lighting.lights),
-                      " ".join(s.description.split())[:110])
-    Console().print(table)
+    paths = list_scenes(subdir)
+    if not paths:
+        _fail(f"no scenes in the scene set {subdir!r}" if subdir else "no scenes found")
+    print_scenes([load_scene(p) for p in paths])
 
 
 @main.command("info")

@@ -456,8 +456,10 @@ def test_subfolders_are_searched_but_lib_is_not(tmp_path, monkeypatch):
     write_scene(root / "scenes" / "extreme", data, "huge-shininess.toml")
     write_scene(root / "scenes" / "lib", data, "hidden.toml")
     monkeypatch.setenv("GLGRADE_ROOT", str(root))
-    assert [p.name for p in list_scenes()] == ["top.toml"]
-    assert [p.name for p in list_scenes("extreme")] == ["huge-shininess.toml"]
+    # A course's scenes come with the built-in ones, its own first where names are equal.
+    assert "top.toml" in [p.name for p in list_scenes()]
+    assert "sphere-directional.toml" in [p.name for p in list_scenes()]
+    assert root / "scenes" / "extreme" / "huge-shininess.toml" in list_scenes("extreme")
     assert list_scenes("lib") == []
     assert scene_path("huge-shininess") == root / "scenes" / "extreme" / "huge-shininess.toml"
     assert scene_path("extreme/huge-shininess") == root / "scenes" / "extreme" / "huge-shininess.toml"

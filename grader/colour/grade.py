@@ -25,7 +25,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from ..gl.program import ProgramBuildError
-from ..io.locations import reference_dir
+from ..io.locations import reference_dirs
 from ..io.shaders import MAX_SHADER_BYTES, apply_patches
 from ..model.shader import Patch
 from ..model.errors import LabError
@@ -76,7 +76,8 @@ class ColourMutant:
 
 
 def colour_reference_dir() -> Path:
-    return reference_dir() / "colour"
+    """reference_shaders/colour of the course when it has its own colour reference, else the built-in one."""
+    return next(d / "colour" for d in reference_dirs() if (d / "colour" / STUDENT_FILE).is_file())
 
 
 def reference_text() -> str:

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..model.shader import Patch, ShaderSource
-from ..io.locations import reference_dir
+from ..io.locations import reference_dirs
 from ..io.shaders import reference_sources, reference_texts
 from ..model.errors import LabError
 
@@ -38,13 +38,22 @@ class Mutant:
         return reference_sources(program, relevant, texts=texts)
 
 
+def catalogue_paths() -> tuple[Path, ...]:
+    """The built-in catalogue first, then a course's own (its entries add to or replace those)."""
+    return tuple(p for p in (d / "mutants" / "catalogue.toml" for d in reversed(reference_dirs())) if p.is_file())
+
+
 def catalogue_path() -> Path:
-    return reference_dir() / "mutants" / "catalogue.toml"
+    return catalogue_paths()[0]
 
 
 def load_catalogue(path: Optional[Path] = None) -> dict[str, Mutant]:
-    path = Path(path or catalogue_path())
-    return dict(_load(str(path)))
+    if path is not None:
+        return dict(_load(str(path)))
+    merged: dict[str, Mutant] = {}
+    for p in catalogue_paths():
+        merged.update(_load(str(p)))
+    return merged
 
 
 @lru_cache(maxsize=4)

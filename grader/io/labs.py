@@ -30,7 +30,7 @@ from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
-from .locations import labs_dir
+from .locations import course_root, labs_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -171,19 +171,36 @@ def load_lab(path: str | Path) -> LabSpec:
     )
 
 
+def _lab_files() -> dict[str, Path]:
+    """lab id -> lab.toml, the course's labs before (and instead of) built-in ones of the same id."""
+    found: dict[str, Path] = {}
+    for folder in labs_dirs():
+        for p in sorted(folder.glob("*/lab.toml")):
+            found.setdefault(p.parent.name, p)
+    return dict(sorted(found.items()))
+
+
+def lab_origins() -> dict[str, str]:
+    """lab id -> "course" or "built-in", only when a course is in use (else empty)."""
+    course = course_root()
+    if course is None:
+        return {}
+    return {lab_id: "course" if path.is_relative_to(course) else "built-in" for lab_id, path in _lab_files().items()}
+
+
 def list_labs() -> list[LabSpec]:
-    return [load_lab(p) for p in sorted(labs_dir().glob("*/lab.toml"))]
+    return [load_lab(p) for p in _lab_files().values()]
 
 
 def find_lab(lab_id: str) -> LabSpec:
-    """A lab by id (folder under labs/) or by path to its folder."""
+    """A lab by id (folder under a labs/ folder, the course's first) or by path to its folder."""
     candidate = Path(lab_id)
     if (candidate / "lab.toml").is_file():
         return load_lab(candidate)
-    path = labs_dir() / lab_id / "lab.toml"
-    if not path.is_file():
-        known = sorted(p.parent.name for p in labs_dir().glob("*/lab.toml"))
+    labs = _lab_files()
+    if lab_id not in labs:
+        known = sorted(labs)
         close = difflib.get_close_matches(lab_id, known, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise LabError(None, lab_id, f"no such lab (known: {', '.join(known) or 'none'}){hint}")
-    return load_lab(path)
+    return load_lab(labs[lab_id])

@@ -20,7 +20,7 @@ from ..model.errors import SceneError
 from ..model.matrices import view_matrix
 from ..model.scene import (MAX_LIGHTS, Camera, Light, Lighting, Material, MeshSpec, Scene,
                            SceneObject, Transform)
-from .locations import scenes_dir
+from .locations import scenes_dir, scenes_dirs
 from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_ply
 
 
@@ -480,32 +480,39 @@ def load_scene(path: str | Path) -> Scene:
 
 
 def list_scenes(subdir: Optional[str] = None) -> list[Path]:
-    """Scene files, sorted: the top level of scenes/, or one subfolder (never scenes/lib)."""
+    """Scene files sorted by name: the top level of each scenes/ folder (the course's
+    first, shadowing built-in scenes of the same name), or one subfolder (never lib/)."""
     if subdir is not None and Path(subdir).parts[:1] == ("lib",):
         return []
-    folder = scenes_dir() / subdir if subdir else scenes_dir()
-    return sorted(folder.glob("*.toml"))
+    found: dict[str, Path] = {}
+    for root in scenes_dirs():
+        for p in sorted((root / subdir if subdir else root).glob("*.toml")):
+            found.setdefault(p.name, p)
+    return [found[k] for k in sorted(found)]
 
 
-def _all_scenes() -> list[Path]:
-    root = scenes_dir()
+def _all_scenes(root: Path) -> list[Path]:
     return sorted(p for p in root.rglob("*.toml") if p.relative_to(root).parts[0] != "lib")
 
 
 def scene_path(name: str) -> Path:
-    """``<name>.toml`` under scenes/ (top level first, then subfolders); or a path to a .toml."""
-    root, given = scenes_dir(), Path(name)
+    """``<name>.toml`` under a scenes/ folder (the course's, then the built-in one; in each
+    the top level first, then subfolders); or a path to a .toml."""
+    given = Path(name)
     if given.suffix == ".toml" and given.is_file():
         return given
     rel = given if given.suffix == ".toml" else given.with_name(given.name + ".toml")
-    if (root / rel).is_file() and rel.parts[0] != "lib":
-        return root / rel
-    found = [p for p in _all_scenes() if p.name == rel.name]
-    if len(found) == 1:
-        return found[0]
-    if found:
-        raise SceneError(str(root), name, "ambiguous scene name: " + ", ".join(map(str, found)))
-    raise SceneError(str(root), name, "no such scene; " + _closest(given.stem, {p.stem for p in _all_scenes()}))
+    roots = scenes_dirs()
+    for root in roots:
+        if (root / rel).is_file() and rel.parts[0] != "lib":
+            return root / rel
+        found = [p for p in _all_scenes(root) if p.name == rel.name]
+        if len(found) == 1:
+            return found[0]
+        if found:
+            raise SceneError(str(root), name, "ambiguous scene name: " + ", ".join(map(str, found)))
+    known = {p.stem for root in roots for p in _all_scenes(root)}
+    raise SceneError(str(roots[0] if roots else scenes_dir()), name, "no such scene; " + _closest(given.stem, known))
 
 
 def load_scene_by_name(name: str) -> Scene:
@@ -519,5 +526,11 @@ def _materials_in(path: Path) -> dict[str, Material]:
 
 
 def load_materials() -> dict[str, Material]:
-    """The preset library scenes/lib/materials.toml (cached; the dict is a copy)."""
-    return dict(_materials_in(scenes_dir() / "lib" / "materials.toml"))
+    """The preset library lib/materials.toml (cached; the dict is a copy): the built-in
+    presets, then a course's own of the same file name, which add to or replace them."""
+    presets: dict[str, Material] = {}
+    for root in reversed(scenes_dirs()):
+        path = root / "lib" / "materials.toml"
+        if path.is_file():
+            presets.update(_materials_in(path))
+    return presets

@@ -8,7 +8,7 @@ from typing import Iterable, Optional
 
 from ..model.errors import SubmissionError
 from ..model.shader import Patch, ShaderSource
-from .locations import reference_dir
+from .locations import reference_dirs
 
 _INCLUDE = re.compile(r'^[ \t]*#include[ \t]+"(?P<name>[^"]+)"[ \t]*$', re.M)
 # Student files larger than this are refused before they reach the compiler.
@@ -26,8 +26,13 @@ def _expand(name: str, texts: dict[str, str], depth: int = 0) -> str:
 
 
 def reference_texts(base: Optional[Path] = None) -> dict[str, str]:
-    base = base or reference_dir()
-    return {p.name: p.read_text() for p in sorted(base.glob("*")) if p.suffix in (".vert", ".frag", ".glsl")}
+    """Reference file name -> text: from ``base``, or the built-in references overlaid
+    by a course's reference_shaders/ (a course file of the same name replaces the built-in)."""
+    texts: dict[str, str] = {}
+    for folder in ([base] if base else reversed(reference_dirs())):
+        texts.update({p.name: p.read_text(encoding="utf-8") for p in sorted(folder.glob("*"))
+                      if p.suffix in (".vert", ".frag", ".glsl")})
+    return texts
 
 
 def apply_patches(texts: dict[str, str], patches: Iterable[Patch]) -> dict[str, str]:

@@ -2,10 +2,15 @@
 
 Text from the submission (compile logs, file names) goes through ``rich.text.Text``,
 never through markup, so brackets in a driver's log print as they are.
+
+Tables fit the console (80 columns in a pipe): sentences wrap at spaces, lists
+put one item per line, and identifiers too long for their column are broken
+after a hyphen (``_hyphenated``), so nothing is cut off with an ellipsis.
 """
 from __future__ import annotations
 
-from typing import Iterable, Optional
+import re
+from typing import Iterable, Optional, Sequence
 
 from rich.console import Console
 from rich.table import Table
@@ -41,9 +46,35 @@ def _header(result: SubmissionResult) -> Text:
 WIDE_TERMINAL = 110
 
 
-def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagnosis: bool = True) -> Table:
+def _hyphenated(word: str, width: int) -> str:
+    """``word`` broken after its hyphens (or ``/ . _``) into lines of at most ``width``.
+
+    A narrow column then wraps an identifier at its parts instead of cutting it; a
+    part longer than ``width`` stays whole and rich folds it.
+    """
+    if width <= 0 or len(word) <= width:
+        return word
+    lines, line = [], ""
+    for part in filter(None, re.findall(r"[^-_./]*[-_./]?", word)):
+        if line and len(line) + len(part) > width:
+            lines.append(line)
+            line = ""
+        line += part
+    lines.append(line)
+    return "\n".join(lines)
+
+
+def _first_column_budget(console_width: int, other_columns: Sequence[Sequence[str]]) -> int:
+    """Room left for the first column of a boxed table once the others have their natural width
+    (each column is padded by one space a side and separated by one line)."""
+    used = 1 + sum(max(map(len, col)) + 3 for col in other_columns)
+    return console_width - used - 3
+
+
+def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagnosis: bool = True,
+                width: Optional[int] = None) -> Table:
     table = Table(show_lines=False, header_style="bold", expand=False)
-    table.add_column("Check", no_wrap=True)
+    table.add_column("Check", overflow="fold")
     table.add_column("Status", no_wrap=True)
     table.add_column("Points", justify="right", no_wrap=True)
     table.add_column("Max", justify="right", no_wrap=True)
@@ -52,19 +83,25 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
     table.add_column("Time", justify="right", no_wrap=True)
     if with_diagnosis:
         table.add_column("Diagnosis", ratio=1, overflow="fold")
+    rows = []
     for c in wording.shown_checks(result, show_hidden):
-        name = Text(c.id)
-        if c.hidden:
-            name.append(" (hidden)", style="dim")
-        cells = [
-            name,
-            _status(c.passed),
+        rows.append((c, [
+            wording.status(c.passed),
             wording.points(c.score, c.max_score),
             wording.metric(c.metrics, "max_error"),
             wording.metric(c.metrics, "mean_error"),
             wording.metric(c.metrics, "bad_fraction"),
             wording.seconds(c.time_s),
-        ]
+        ]))
+    budget = 0
+    if width and not with_diagnosis and rows:
+        headers = ("Status", "Points", "Max", "Mean", "Bad", "Time")
+        budget = _first_column_budget(width, [[h, *(r[1][i] for r in rows)] for i, h in enumerate(headers)])
+    for c, numbers in rows:
+        name = Text(_hyphenated(c.id, budget))
+        if c.hidden:
+            name.append(" (hidden)", style="dim")
+        cells = [name, _status(c.passed), *numbers[1:]]
         if with_diagnosis:
             cells.append(Text("" if c.passed else wording.diagnosis(c)))
         table.add_row(*cells)
@@ -86,7 +123,7 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
         shown = wording.shown_checks(result, show_hidden)
         if shown:
             wide = console.width >= WIDE_TERMINAL
-            console.print(check_table(result, show_hidden, with_diagnosis=wide))
+            console.print(check_table(result, show_hidden, with_diagnosis=wide, width=console.width))
             if not wide:
                 for c in shown:
                     if not c.passed and wording.diagnosis(c):
@@ -99,25 +136,50 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
             console.print(Text(f"  - {sentence}", style="dim"), soft_wrap=True)
 
 
-def print_labs(labs: Iterable[LabSpec], console: Optional[Console] = None) -> None:
-    """The table of ``glgrade labs``."""
+def print_labs(labs: Iterable[LabSpec], console: Optional[Console] = None,
+               origin: Optional[dict[str, str]] = None) -> None:
+    """The table of ``glgrade labs``: per lab its id, kind (and origin) and title, one file a line.
+
+    ``origin`` maps a lab id to where it comes from ("course", "built-in") when a
+    course is in use.
+    """
     console = console or Console()
+    labs = list(labs)
     table = Table(header_style="bold")
-    table.add_column("Lab", no_wrap=True)
-    table.add_column("Title")
-    table.add_column("Kind", no_wrap=True)
-    table.add_column("Files")
+    table.add_column("Lab", overflow="fold", ratio=1)
+    table.add_column("Files", overflow="fold")
     table.add_column("Checks", justify="right", no_wrap=True)
     table.add_column("Points", justify="right", no_wrap=True)
     for lab in labs:
         n_hidden = sum(c.hidden for c in lab.checks)
-        checks = str(len(lab.checks)) + (f" ({n_hidden} hidden)" if n_hidden else "")
-        table.add_row(
-            Text(lab.id, style="bold"),
-            Text(lab.title),
-            lab.kind,
-            Text(", ".join(lab.files)),
-            checks,
-            wording.number(lab.max_score),
-        )
+        about = ", ".join(x for x in (lab.kind, (origin or {}).get(lab.id)) if x)
+        cell = Text(lab.id, style="bold")
+        cell.append(f" ({about})\n", style="dim")
+        cell.append(lab.title)
+        checks = Text(str(len(lab.checks)))
+        if n_hidden:
+            checks.append(f"\n{n_hidden} hidden", style="dim")
+        table.add_row(cell, Text("\n".join(lab.files)), checks, wording.number(lab.max_score))
+    console.print(table)
+
+
+def first_sentence(text: str) -> str:
+    words = " ".join(text.split())
+    end = words.find(". ")
+    return words if end < 0 else words[:end + 1]
+
+
+def print_scenes(scenes, console: Optional[Console] = None) -> None:
+    """The table of ``glgrade scenes``: name, objects, lights (one a line) and the
+    description's first sentence, wrapped."""
+    console = console or Console()
+    table = Table(header_style="bold")
+    table.add_column("Scene", overflow="fold")
+    table.add_column("Objects", justify="right", no_wrap=True)
+    table.add_column("Lights", no_wrap=True)
+    table.add_column("Description", ratio=1, overflow="fold", min_width=20)
+    for s in scenes:
+        lights = "\n".join(light.kind for light in s.lighting.lights) or "none"
+        name = _hyphenated(s.name, max(12, console.width // 4))
+        table.add_row(Text(name, style="bold"), str(len(s.objects)), lights, Text(first_sentence(s.description)))
     console.print(table)

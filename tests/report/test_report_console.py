@@ -79,4 +79,28 @@ def test_labs_table():
     print_labs([lab], console)
     text = console.export_text()
     assert "phong" in text and "Phong lighting" in text and "lighting" in text
-    assert "phong.vert, phong.frag" in text and "2 (1 hidden)" in text and "3.5" in text
+    assert "phong.vert" in text and "phong.frag" in text and "1 hidden" in text and "3.5" in text
+
+
+def test_tables_fit_80_columns_without_cutting_words(with_hidden):
+    """In a pipe rich has 80 columns: every word of the labs table and the check table is whole."""
+    from grader.io.labs import list_labs
+
+    console = Console(record=True, width=80, color_system=None)
+    print_labs(list_labs(), console)
+    print_result(with_hidden, console, show_hidden=True)
+    text = console.export_text()
+    assert "…" not in text
+    assert max(len(line) for line in text.splitlines()) <= 80
+    words = set(flat(text).split())
+    for lab in list_labs():
+        assert {lab.id, *lab.files, *lab.title.split()} <= words
+    assert {c.id for c in with_hidden.checks} <= words
+
+
+def test_long_identifiers_break_after_hyphens():
+    from grader.report.console import _hyphenated
+
+    assert _hyphenated("directional-attenuation-sum", 14) == "directional-\nattenuation-\nsum"
+    assert _hyphenated("short", 3) == "short"  # one part longer than the column: rich folds it
+    assert _hyphenated("a-b", 0) == "a-b"
