@@ -188,12 +188,14 @@ def submit_command(lab, submission, output, timeout) -> None:
 
 
 from .commands.batch import batch_command, export_command  # noqa: E402
+from .commands.deploy import gradescope_package_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
 
 main.add_command(batch_command)
 main.add_command(export_command)
 main.add_command(gradescope_command)
 main.add_command(prairielearn_command)
+main.add_command(gradescope_package_command)
 
 from .commands.bench import bench_command  # noqa: E402
 
