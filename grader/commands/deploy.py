@@ -50,7 +50,7 @@ fi
 
 # The install step: glgrade, its labs, scenes and reference shaders are in the wheel.
 python3 -m venv "$ROOT/{venv}"
-"$ROOT/{venv}/bin/python" -m pip install --disable-pip-version-check "$SOURCE"/{wheel}
+"$ROOT/{venv}/bin/python" -m pip install --disable-pip-version-check "$SOURCE"/glgrade-*.whl
 
 # Fail the build, not the first student, if headless OpenGL or the lab does not work here.
 "$ROOT/{venv}/bin/glgrade" info
@@ -77,7 +77,7 @@ status=$?
 # A grader that died must never leave an empty result: say so, visibly, with score 0.
 # Plain shell, because the Python side is what failed.
 if [ ! -s "$RESULTS" ]; then
-    printf '%s\\n' '{failed_json}' | sed "s/STATUS/$status/" > "$RESULTS"
+    printf '%s\\n' '{failed_json}' | sed "s/STATUS/$status/g" > "$RESULTS"
 fi
 exit 0
 """
@@ -92,11 +92,11 @@ def _failed_json(max_score: float) -> str:
     return json.dumps(d)
 
 
-def autograder_scripts(lab: LabSpec, *, wheel_name: str, with_course: bool, timeout: float) -> dict[str, str]:
-    """The text of setup.sh and run_autograder for ``lab``."""
+def autograder_scripts(lab: LabSpec, *, with_course: bool, timeout: float) -> dict[str, str]:
+    """The text of setup.sh and run_autograder for ``lab`` (the zip holds one glgrade wheel)."""
     course = ' --course "$ROOT/source/course"' if with_course else ""
     return {
-        "setup.sh": SETUP_SH.format(venv=VENV, wheel=shlex.quote(wheel_name), course_option=course),
+        "setup.sh": SETUP_SH.format(venv=VENV, course_option=course),
         "run_autograder": RUN_AUTOGRADER.format(venv=VENV, lab=shlex.quote(lab.id), course_option=course,
                                                 timeout=timeout, failed_json=_failed_json(lab.max_score)),
     }
@@ -120,7 +120,7 @@ def _executable(name: str) -> zipfile.ZipInfo:
 def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course: Optional[Path],
                              timeout: float) -> list[str]:
     """Write the autograder zip; returns its entry names."""
-    scripts = autograder_scripts(lab, wheel_name=wheel.name, with_course=course is not None, timeout=timeout)
+    scripts = autograder_scripts(lab, with_course=course is not None, timeout=timeout)
     output.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(output, "w", zipfile.ZIP_DEFLATED) as zf:
         for name, text in scripts.items():
