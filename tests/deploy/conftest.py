@@ -41,7 +41,8 @@ def dev_site_packages() -> str:
 def clean_env(**extra: str) -> dict[str, str]:
     """The environment of a user who has only the installed glgrade: no course, no checkout on the path."""
     env = {k: v for k, v in os.environ.items() if k not in ("GLGRADE_ROOT", "PYTHONPATH", "PYTHONHOME")}
-    env.update(PIP_DISABLE_PIP_VERSION_CHECK="1", **extra)
+    env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
+    env.update(extra)
     return env
 
 
