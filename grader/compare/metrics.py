@@ -12,7 +12,7 @@ from .masks import CompareMasks
 @dataclass
 class Comparison:
     passed: bool
-    verdict: str  # "pass", "lighting", "geometry", "nan-output"
+    verdict: str  # "pass", "lighting", "geometry", "nan-output", "too-few-pixels" (the lab's fault)
     metrics: dict[str, float] = field(default_factory=dict)
     error: np.ndarray | None = None  # (H, W) per-pixel error used for the decision (0 outside the mask)
     bad: np.ndarray | None = None  # (H, W) bool, pixels over the per-pixel threshold
@@ -73,15 +73,23 @@ def compare_images(
     transform is reported as geometry and not as bad lighting.
     """
     ref_cov = masks.coverage
+    # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
+    # don't-care, like the set computed from the decision variables.
+    dont_care = masks.dont_care.copy()
+    dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
+    # Judged before the student's picture: a scene whose reference shows too little to compare
+    # (nothing in view, degenerate triangles, all-undefined lighting) cannot grade anyone.
+    reference_pixels = int((ref_cov & ~dont_care).sum())
+    if reference_pixels < tol.min_compared_pixels:
+        return Comparison(False, "too-few-pixels", {"reference_pixels": reference_pixels,
+                                                    "covered_pixels": int(ref_cov.sum()),
+                                                    "min_compared_pixels": tol.min_compared_pixels})
+
     coverage_diff = (ref_cov != student_coverage) & ~masks.silhouette
     n_ref = max(int(ref_cov.sum()), 1)
     coverage_mismatch = float(coverage_diff.sum()) / n_ref
 
     both = ref_cov & student_coverage
-    # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
-    # don't-care, like the set computed from the decision variables.
-    dont_care = masks.dont_care.copy()
-    dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
     finite = np.ones(ref_cov.shape, dtype=bool)
     finite[both] = np.all(np.isfinite(student_colour[both]), axis=-1)
     # NaN where GLSL leaves the answer undefined is never held against a student.

@@ -204,6 +204,8 @@ class GradingSession:
         diagnoses, closest = [], None
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+        elif cmp.verdict == "too-few-pixels":
+            _add_lab_error(result, check, cmp)
         elif not cmp.passed:
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
@@ -254,6 +256,21 @@ def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comp
             return
     hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
     result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
+
+
+def _add_lab_error(result: SubmissionResult, check: CheckSpec, cmp: Comparison) -> None:
+    """The teacher's fault, said once per submission and naming every check it hit."""
+    # A hidden check's id and scene stay hidden from the student (they are in the check's own result).
+    where = "a hidden check" if check.hidden else \
+        f"{check.id} (scene {check.scene}: {cmp.metrics['reference_pixels']} pixels)"
+    for v in result.errors:
+        if v.id == "lab-error":
+            v.message += f", {where}"
+            return
+    result.errors.append(Verdict(
+        "lab-error", f"A check of this lab compares too few pixels to grade anything "
+        f"(at least {cmp.metrics['min_compared_pixels']:.0f} are needed); this is the lab's fault, not yours, "
+        f"and glgrade validate names it for the teacher: {where}", program=check.program))
 
 
 def _not_run(check: CheckSpec, message: str) -> CheckResult:

@@ -28,6 +28,10 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis])
     if cmp.verdict == "geometry":
         return (f"The shape drawn differs from the reference on {m['coverage_mismatch']:.1%} of its pixels, "
                 f"so {what} was not compared; {GEOMETRY_HINT}.")
+    if cmp.verdict == "too-few-pixels":
+        return (f"Not graded: the lab's scene {check.scene} leaves only {m['reference_pixels']} pixels to compare "
+                f"(at least {m['min_compared_pixels']:.0f} are needed), so this check cannot tell right from wrong. "
+                "This is a fault of the lab, not of your shaders; your teacher has to fix the scene.")
     if cmp.verdict == "nan-output":
         cause = m.get("nonfinite_cause") or NAN_HINT
         at = m.get("nonfinite_at")

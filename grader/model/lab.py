@@ -22,6 +22,11 @@ class Tolerance:
     mean: float = 0.5 / 255.0
     max: float = 0.25
     coverage_fraction: float = 0.002  # allowed fraction of pixels whose coverage differs
+    # Fewest pixels a check must compare (reference coverage minus don't-care, at the grading
+    # resolution).  Below 1 / bad_fraction = 500 pixels a single stray pixel already exceeds the
+    # bad fraction, and a scene that shows (almost) nothing passes every shader: that is a lab
+    # error, never a pass (docs/thresholds.md).
+    min_compared_pixels: float = 500.0
 
 
 @dataclass(frozen=True)

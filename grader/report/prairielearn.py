@@ -19,7 +19,7 @@ FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
-NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed")
+NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed", "lab-error")
 
 
 
