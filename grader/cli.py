@@ -188,6 +188,7 @@ def submit_command(lab, submission, output, timeout) -> None:
 
 
 from .commands.batch import batch_command, export_command  # noqa: E402
+from .commands.course import init_command, validate_command  # noqa: E402
 from .commands.deploy import gradescope_package_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
 
@@ -196,6 +197,8 @@ main.add_command(export_command)
 main.add_command(gradescope_command)
 main.add_command(prairielearn_command)
 main.add_command(gradescope_package_command)
+main.add_command(init_command)
+main.add_command(validate_command)
 
 from .commands.bench import bench_command  # noqa: E402
 

@@ -1,0 +1,451 @@
+"""A teacher's own course: ``glgrade init COURSE_DIR`` and ``glgrade validate``.
+
+A course folder holds any of labs/, scenes/ and reference_shaders/ (the layout of the
+built-in data) and is used with ``glgrade --course DIR`` or ``GLGRADE_ROOT``; its
+labs, scenes and reference files come before the built-in ones, which stay
+available (grader/io/locations.py).
+
+``validate`` proves a lab before students meet it, by grading the lab's own
+references and mistakes with the real grader:
+
+1. the lab file loads, its scenes load, its programs' reference shaders exist, and
+   every mistake it lists is in the catalogue and applies to one of its programs;
+2. the references, submitted as a student would, pass every check, and every check
+   compares enough pixels (``Tolerance.min_compared_pixels``);
+3. every listed mistake fails some check and is diagnosed as itself there.
+
+Each problem is one line, ``file: key: why``.
+"""
+from __future__ import annotations
+
+import tempfile
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable, Optional
+
+import click
+
+from ..model.errors import GraderError, SceneError
+from ..model.lab import LabSpec
+
+
+@dataclass(frozen=True)
+class Problem:
+    file: str
+    key: str
+    why: str
+
+    def __str__(self) -> str:
+        return f"{self.file}: {self.key}: {self.why}"
+
+
+@dataclass(frozen=True)
+class LabReport:
+    lab: str
+    checks: int
+    mistakes: int
+    problems: tuple[Problem, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+# -- glgrade init ---------------------------------------------------------------
+
+COURSE_README = """\
+# {title}
+
+A glgrade course folder: labs, scenes and reference shaders of this course's own.
+glgrade uses it with
+
+    glgrade --course {folder} labs            # this course's labs, then the built-in ones
+    glgrade --course {folder} validate        # prove every lab of the course before students see it
+    glgrade --course {folder} check {lab} my-shaders/
+    GLGRADE_ROOT={folder} glgrade batch {lab} exports/ --out results/
+
+What is here:
+
+- `labs/{lab}/`: a lab: `lab.toml` (its checks, points, scenes and the mistakes it
+  diagnoses), the students' `README.md` and their `starter/` files.  Copy the folder to
+  add a lab; the folder name is the lab's id.
+- `scenes/{scene}.toml`: a scene of this course.  A scene named like a built-in one
+  replaces it for this course; `scenes/lib/materials.toml` would add material presets.
+- `reference_shaders/`: reference shader files of this course.  A file named like a
+  built-in one (`phong.vert`, `lighting.glsl`) replaces it; a new pair (`toon.vert`,
+  `toon.frag`) is a new reference program for a lab's `reference = "toon"`.
+  `reference_shaders/mutants/catalogue.toml` adds known mistakes to the built-in catalogue.
+
+The built-in labs, scenes, references and mistakes stay available (`glgrade labs`,
+`glgrade scenes`).  The formats are described in glgrade's docs/labs.md and
+docs/scenes.md; the shader contract in docs/interface.md.
+
+Deploy it with `glgrade --course {folder} gradescope-package {lab} -o autograder.zip`
+(the zip carries the course), or copy the folder into a PrairieLearn course's
+`serverFilesCourse/glgrade-course/` (see glgrade's docs/platforms.md).
+"""
+
+LAB_TOML = """\
+id = "{lab}"
+title = "Diffuse and specular light on a matte sphere"
+kind = "lighting"
+files = ["phong.vert", "phong.frag"]
+provides_nmatrix = true
+description = \"\"\"Per-fragment lighting of this course's own scene: the diffuse and the
+Blinn-Phong specular term, then all terms together.\"\"\"
+# Known mistakes this lab diagnoses (ids of the built-in catalogue or this course's own);
+# glgrade validate proves that each one fails a check and is named there.
+mutants = ["diffuse-not-clamped", "specular-phong-reflect", "light-direction-flipped"]
+
+[[programs]]
+name = "phong"
+vertex = "phong.vert"
+fragment = "phong.frag"
+reference = "phong"      # reference_shaders/phong.vert + .frag (the course's, else built-in)
+
+[[checks]]
+id = "diffuse"
+title = "Diffuse term"
+points = 2
+program = "phong"
+scene = "{scene}"
+term = "diffuse"
+
+[[checks]]
+id = "specular"
+title = "Blinn-Phong specular term"
+points = 2
+program = "phong"
+scene = "{scene}"
+term = "specular"
+
+[[checks]]
+id = "sum"
+title = "All terms, summed and clamped"
+points = 1
+program = "phong"
+scene = "{scene}"
+term = "full"
+"""
+
+LAB_README = """\
+# Lab: diffuse and specular light on a matte sphere
+
+Write `phong.vert` and `phong.frag` (GLSL 330 core) that light every fragment with
+OpenGL's lighting equation: the diffuse term, the Blinn-Phong specular term, and their
+sum with the ambient and emission terms, clamped to [0, 1].  The uniforms and
+attributes you may use are glgrade's shader interface (docs/interface.md).
+
+Start from `starter/`; check your work with
+
+    glgrade --course COURSE check {lab} my-shaders/
+"""
+
+SCENE_TOML = """\
+name = "{scene}"
+description = \"\"\"A clay-coloured icosphere under one warm directional light from the upper right
+and a dim blue point light on the left, infinite viewer: a broad diffuse gradient with its
+terminator, a soft highlight and a coloured fill.\"\"\"
+tags = ["phong", "directional", "point"]
+
+[camera]
+eye = [0.0, 0.4, 3.4]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+fovy = 45.0
+
+[image]
+width = 256
+height = 256
+
+[light_model]
+global_ambient = [0.15, 0.15, 0.15, 1.0]
+local_viewer = false
+
+[[lights]]
+type = "directional"
+direction = [1.0, 1.2, 0.8]      # towards the light, world space
+ambient = [0.05, 0.05, 0.05]
+diffuse = [1.0, 0.9, 0.75]
+specular = [0.9, 0.9, 0.9]
+
+[[lights]]
+type = "point"
+position = [-3.0, 0.5, 1.5]
+diffuse = [0.15, 0.2, 0.5]
+specular = [0.1, 0.1, 0.3]
+constant_attenuation = 1.0
+linear_attenuation = 0.05
+quadratic_attenuation = 0.01
+
+[[objects]]
+name = "sphere"
+
+[objects.material]
+ambient = [0.6, 0.35, 0.25, 1.0]
+diffuse = [0.75, 0.45, 0.3, 1.0]
+specular = [0.35, 0.35, 0.35, 1.0]
+emission = [0.0, 0.0, 0.0, 1.0]
+shininess = 24.0
+
+[objects.mesh]
+primitive = "icosphere"
+subdivisions = 4
+radius = 1.0
+normals = "smooth"
+"""
+
+REFERENCES_README = """\
+Reference shaders of this course.  A file here replaces the built-in file of the same
+name (phong.vert, phong.frag, gouraud.*, flat.*, lighting.glsl); a new .vert/.frag pair
+is a new reference program.  Prove a change with `glgrade --course COURSE validate`:
+the references must pass every check of every lab that uses them.
+"""
+
+CATALOGUE_TOML = """\
+# This course's known mistakes, added to glgrade's built-in catalogue (an entry with a
+# built-in id replaces it).  The format is the built-in catalogue's (docs/labs.md):
+#
+# [[mutant]]
+# id = "diffuse-squared"
+# message = "The diffuse factor is squared; it is max(dot(n, l), 0) itself."
+# programs = ["phong"]
+# [[mutant.patch]]
+# file = "lighting.glsl"
+# find = "..."        # text of the reference that the mistake changes (exactly once)
+# replace = "..."
+"""
+
+
+def init_course(folder: Path, *, lab: str = "first-lab", scene: str = "course-sphere",
+                title: Optional[str] = None) -> list[Path]:
+    """Write a course skeleton into ``folder`` (new or empty); returns the files written."""
+    from ..io.labs import find_lab
+
+    folder = Path(folder)
+    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())):
+        raise GraderError(f"{folder}: exists and is not an empty folder; glgrade init writes a new course")
+    starter = find_lab("lighting-terms").root / "starter"  # the built-in starter is this lab's too
+    files = {
+        "README.md": COURSE_README.format(title=title or f"Course {folder.resolve().name}", folder=folder,
+                                          lab=lab, scene=scene),
+        f"labs/{lab}/lab.toml": LAB_TOML.format(lab=lab, scene=scene),
+        f"labs/{lab}/README.md": LAB_README.format(lab=lab),
+        f"scenes/{scene}.toml": SCENE_TOML.format(scene=scene),
+        "reference_shaders/README.md": REFERENCES_README,
+        "reference_shaders/mutants/catalogue.toml": CATALOGUE_TOML,
+    }
+    for name in ("phong.vert", "phong.frag"):
+        files[f"labs/{lab}/starter/{name}"] = (starter / name).read_text(encoding="utf-8")
+    written = []
+    for rel, text in files.items():
+        path = folder / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        written.append(path)
+    return written
+
+
+# -- glgrade validate -----------------------------------------------------------
+
+
+def _static_problems(lab: LabSpec) -> list[Problem]:
+    """What can be found without rendering: scenes, reference files, mistake ids."""
+    from ..diagnose.catalogue import load_catalogue
+    from ..io.scenes import SceneWarning, load_scene_by_name
+    from ..io.shaders import reference_texts
+
+    src = str(lab.root / "lab.toml")
+    problems: list[Problem] = []
+    if lab.kind == "colour":
+        from ..colour.grade import load_catalogue as colour_catalogue
+
+        known = colour_catalogue()
+        for i, m in enumerate(lab.mutants):
+            if m not in known:
+                problems.append(Problem(src, f"mutants[{i}]", f"{m!r} is not in the colour catalogue"))
+        return problems
+    texts = reference_texts()
+    for i, p in enumerate(lab.programs):
+        for suffix in ("vert", "frag"):
+            if f"{p.reference}.{suffix}" not in texts:
+                problems.append(Problem(src, f"programs[{i}].reference",
+                                        f"no reference shader {p.reference}.{suffix} in any reference_shaders/ folder"))
+    seen: set[str] = set()
+    for i, c in enumerate(lab.checks):
+        if c.scene in seen:
+            continue  # a broken scene is said once, at the first check that uses it
+        seen.add(c.scene)
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", SceneWarning)
+                load_scene_by_name(c.scene)
+        except SceneError as exc:
+            problems.append(Problem(src, f"checks[{i}].scene", str(exc)))
+            continue
+        for w in caught:
+            if issubclass(w.category, SceneWarning):  # worth a look, not an error: OpenGL decides by rounding
+                click.echo(f"warning: {w.message}", err=True)
+    catalogue = load_catalogue()
+    references = {p.reference for p in lab.programs}
+    for where, ids in [("mutants", lab.mutants)] + [(f"checks[{i}].mutants", c.mutants) for i, c in enumerate(lab.checks)]:
+        for j, m in enumerate(ids):
+            if m == "*":
+                continue
+            if m not in catalogue:
+                problems.append(Problem(src, f"{where}[{j}]", f"{m!r} is not in the catalogue of mistakes"))
+            elif not any(catalogue[m].applies_to(r) for r in references):
+                problems.append(Problem(src, f"{where}[{j}]", f"{m!r} applies to {list(catalogue[m].programs)}, "
+                                                              f"none of this lab's reference programs {sorted(references)}"))
+    return problems
+
+
+def _write_colour_submission(lab: LabSpec, folder: Path, mutant: Optional[str] = None) -> Path:
+    from ..colour.grade import load_catalogue as colour_catalogue, mutant_text, reference_text
+
+    folder.mkdir(parents=True, exist_ok=True)
+    text = mutant_text(colour_catalogue()[mutant]) if mutant else reference_text()
+    (folder / lab.files[0]).write_text(text, encoding="utf-8")
+    return folder
+
+
+def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
+    """Every check of ``lab`` proved with its references and mistakes (see the module's note)."""
+    from ..diagnose.submission import write_reference_submission
+
+    src = str(lab.root / "lab.toml")
+    index = {c.id: i for i, c in enumerate(lab.checks)}
+    problems = _static_problems(lab)
+    if problems:  # rendering would only fail on the same problems
+        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+    write = _write_colour_submission if lab.kind == "colour" else write_reference_submission
+    reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
+    for v in reference.errors:
+        if v.id != "lab-error":
+            problems.append(Problem(src, "programs", f"the reference does not grade: {v.id}: {v.message}"))
+    for c in reference.checks:
+        key = f"checks[{index[c.id]}]"
+        if "reference_pixels" in c.metrics and not c.passed:
+            problems.append(Problem(src, f"{key}.scene",
+                                    f"scene {c.scene} leaves {c.metrics['reference_pixels']} pixels to compare "
+                                    f"(at least {c.metrics['min_compared_pixels']:.0f}): is the object in front "
+                                    "of the camera, are its triangles and normals non-degenerate, is the "
+                                    "attenuation non-zero?"))
+        elif not c.passed:
+            problems.append(Problem(src, key, f"the reference fails its own check {c.id!r}: {c.message}"))
+    if problems:
+        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+    for i, mutant in enumerate(lab.mutants):
+        result = session.grade(lab, write(lab, work / f"mutant-{i}", mutant), include_hidden=True, seed=0)
+        failed = [c for c in result.checks if not c.passed]
+        if not failed:
+            problems.append(Problem(src, f"mutants[{i}]", f"the mistake {mutant!r} passes every check: "
+                                                          "add a check (scene, term) where it shows"))
+        elif not any(d.id == mutant for c in failed for d in c.diagnoses):
+            named = sorted({d.id for c in failed for d in c.diagnoses})
+            problems.append(Problem(src, f"mutants[{i}]", f"the mistake {mutant!r} fails "
+                                    f"{', '.join(c.id for c in failed)} but is diagnosed as "
+                                    f"{', '.join(named) or 'nothing known'}"))
+    return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+
+
+def validate_labs(labs: Iterable[LabSpec], on_report: Optional[Callable[[LabReport], None]] = None) -> list[LabReport]:
+    from ..grading.session import GradingSession
+
+    session = GradingSession()
+    reports = []
+    try:
+        with tempfile.TemporaryDirectory(prefix="glgrade-validate-") as tmp:
+            for n, lab in enumerate(labs):
+                report = validate_lab(lab, session, Path(tmp) / str(n))
+                reports.append(report)
+                if on_report:
+                    on_report(report)
+    finally:
+        session.close()
+    return reports
+
+
+def _labs_to_validate(lab_ids: tuple[str, ...], course: Optional[Path]) -> tuple[list[LabSpec], list[Problem]]:
+    """The labs named, or the course's (``--course``), or every lab; a lab that does not load is a problem."""
+    from ..io.labs import find_lab, load_lab
+    from ..io.locations import course_root, labs_dirs
+    from ..model.errors import LabError
+
+    if lab_ids:
+        files = []
+        for lab_id in lab_ids:
+            try:
+                files.append(find_lab(lab_id).root / "lab.toml")
+            except LabError as exc:
+                if exc.source is None:
+                    raise
+                files.append(Path(exc.source))
+    else:
+        root = course or course_root()
+        folders = [root / "labs"] if root is not None else list(labs_dirs())
+        files = [p for folder in folders for p in sorted(folder.glob("*/lab.toml"))]
+        if not files:
+            raise GraderError(f"no labs to validate in {', '.join(map(str, folders)) or 'any labs/ folder'}")
+    labs, problems = [], []
+    for f in files:
+        try:
+            labs.append(load_lab(f))
+        except LabError as exc:
+            problems.append(Problem(exc.source or str(f), exc.key, exc.why))
+    return labs, problems
+
+
+@click.command("validate")
+@click.argument("labs", nargs=-1)
+@click.option("--course", "course", type=click.Path(exists=True, file_okay=False, path_type=Path), default=None,
+              help="validate this course folder's labs (default: the labs named, else --course/GLGRADE_ROOT's, "
+                   "else every lab)")
+def validate_command(labs, course) -> None:
+    """Prove labs before students see them: every lab loads, every scene renders and compares enough
+    pixels, the references pass, every listed mistake fails and is diagnosed as itself.
+
+    Problems are printed as `file: key: why`; exit 0 when there are none, 1 otherwise.
+    """
+    import os
+    import sys
+
+    from ..io.locations import COURSE_ENV, check_course_folder
+
+    if course is not None:
+        course = course.resolve()
+        check_course_folder(course)
+        os.environ[COURSE_ENV] = str(course)
+    specs, problems = _labs_to_validate(tuple(labs), course)
+    for p in problems:
+        click.echo(str(p))
+
+    def show(report: LabReport) -> None:
+        for p in report.problems:
+            click.echo(str(p))
+        if report.ok:
+            click.echo(f"{report.lab}: ok ({report.checks} checks pass with the references, "
+                       f"{report.mistakes} mistakes fail and are named)", err=True)
+        else:
+            click.echo(f"{report.lab}: {len(report.problems)} problem(s)", err=True)
+
+    reports = validate_labs(specs, on_report=show)
+    bad = len(problems) + sum(len(r.problems) for r in reports)
+    click.echo(f"validated {len(reports) + len(problems)} lab(s): "
+               + ("no problems" if not bad else f"{bad} problem(s)"), err=True)
+    sys.exit(0 if not bad else 1)
+
+
+@click.command("init")
+@click.argument("folder", type=click.Path(path_type=Path))
+@click.option("--lab", "lab_id", default="first-lab", show_default=True, help="the id of the example lab")
+@click.option("--title", default=None, help="the course's title, for its README")
+def init_command(folder, lab_id, title) -> None:
+    """Write a new course folder (its own lab, scene, references, a README) at FOLDER."""
+    import re
+
+    if not re.fullmatch(r"[a-z0-9][a-z0-9-]*", lab_id):
+        raise GraderError(f"--lab {lab_id!r}: a lab id is lower-case letters, digits and hyphens")
+    written = init_course(folder, lab=lab_id, title=title)
+    click.echo(f"wrote {len(written)} files in {folder}; next: glgrade --course {folder} validate")

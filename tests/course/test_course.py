@@ -1,0 +1,148 @@
+"""A teacher's own course: glgrade init, --course / GLGRADE_ROOT, glgrade validate, and the
+rule that a check comparing too few pixels is the lab's fault, never a pass."""
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.slow
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "submissions" / "phong-correct"
+LINE = re.compile(r"^(?P<file>[^:]+): (?P<key>[^:]+): (?P<why>.+)$")
+
+
+def glgrade(*args, env=None, cwd=None) -> subprocess.CompletedProcess:
+    full = {k: v for k, v in os.environ.items() if k != "GLGRADE_ROOT"}
+    full.update(env or {})
+    return subprocess.run([sys.executable, "-m", "grader.cli", *map(str, args)], capture_output=True, text=True,
+                          env=full, cwd=cwd or ROOT, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def course(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("c") / "course"
+    proc = glgrade("init", folder, "--lab", "matte-sphere")
+    assert proc.returncode == 0, proc.stderr
+    return folder
+
+
+def test_init_writes_a_course_and_refuses_a_used_folder(course, tmp_path):
+    for rel in ("README.md", "labs/matte-sphere/lab.toml", "labs/matte-sphere/README.md",
+                "labs/matte-sphere/starter/phong.vert", "scenes/course-sphere.toml",
+                "reference_shaders/mutants/catalogue.toml"):
+        assert (course / rel).is_file(), rel
+    assert "--course" in (course / "README.md").read_text()
+    (tmp_path / "used").mkdir()
+    (tmp_path / "used" / "notes.txt").write_text("mine")
+    proc = glgrade("init", tmp_path / "used")
+    assert proc.returncode == 2 and "not an empty folder" in proc.stderr
+    assert (tmp_path / "used" / "notes.txt").read_text() == "mine"
+
+
+@pytest.mark.parametrize("how", ["option", "environment"])
+def test_the_course_comes_first_and_the_built_in_labs_stay(course, how):
+    args, env = (("--course", course), {}) if how == "option" else ((), {"GLGRADE_ROOT": str(course)})
+    proc = glgrade(*args, "labs", env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert "matte-sphere" in proc.stdout and "lighting-terms" in proc.stdout
+    assert "course" in proc.stdout and "built-in" in proc.stdout
+    graded = glgrade(*args, "check", "matte-sphere", EXAMPLE, env=env)
+    assert graded.returncode == 0 and "5/5 points" in graded.stdout, graded.stdout + graded.stderr
+
+
+def test_not_a_course_folder_is_refused(tmp_path):
+    proc = glgrade("--course", tmp_path, "labs")
+    assert proc.returncode == 2 and "not a course folder" in proc.stderr
+
+
+def test_a_fresh_course_validates(course):
+    proc = glgrade("--course", course, "validate")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "matte-sphere: ok" in proc.stderr and proc.stdout == ""
+
+
+def _broken_course(course: Path, tmp_path: Path) -> Path:
+    """A copy of the course with one lab whose checks are broken in the ways a teacher breaks them."""
+    broken = tmp_path / "broken"
+    subprocess.run(["cp", "-r", str(course), str(broken)], check=True)
+    scene = (broken / "scenes" / "course-sphere.toml").read_text()
+    away = scene.replace('name = "course-sphere"', 'name = "looks-away"').replace(
+        "target = [0.0, 0.0, 0.0]", "target = [0.0, 0.4, 9.0]")
+    (broken / "scenes" / "looks-away.toml").write_text(away)
+    dark = scene.replace('name = "course-sphere"', 'name = "no-attenuation"')
+    dark = dark[:dark.index("[[lights]]")] + (
+        '[[lights]]\ntype = "point"\nposition = [0.0, 0.0, 3.0]\ndiffuse = [1.0, 1.0, 1.0]\n'
+        "constant_attenuation = 0.0\nlinear_attenuation = 0.0\nquadratic_attenuation = 0.0\n\n"
+    ) + dark[dark.index("[[objects]]"):]
+    (broken / "scenes" / "no-attenuation.toml").write_text(dark)
+    lab = broken / "labs" / "matte-sphere" / "lab.toml"
+    text = lab.read_text().replace(
+        'mutants = ["diffuse-not-clamped", "specular-phong-reflect", "light-direction-flipped"]',
+        'mutants = ["diffuse-not-clamped", "emission-missing"]')  # no check shows emission
+    text = text.replace('scene = "course-sphere"\nterm = "specular"', 'scene = "looks-away"\nterm = "specular"')
+    text = text.replace('scene = "course-sphere"\nterm = "full"', 'scene = "no-attenuation"\nterm = "full"')
+    lab.write_text(text)
+    return broken
+
+
+def test_validate_names_each_broken_check_as_file_key_why(course, tmp_path):
+    broken = _broken_course(course, tmp_path)
+    proc = glgrade("validate", "--course", broken)
+    assert proc.returncode == 1
+    lines = proc.stdout.strip().splitlines()
+    parsed = [LINE.match(line) for line in lines]
+    assert all(parsed), lines
+    by_key = {m["key"]: m["why"] for m in parsed}
+    assert all(m["file"].endswith("labs/matte-sphere/lab.toml") for m in parsed)
+    assert "checks[1].scene" in by_key and "looks-away leaves 0 pixels" in by_key["checks[1].scene"]
+    assert "checks[2].scene" in by_key and "no-attenuation leaves" in by_key["checks[2].scene"]
+    # the reference problems stop validation before mistakes are tried; with the scenes mended:
+    lab = broken / "labs" / "matte-sphere" / "lab.toml"
+    lab.write_text(lab.read_text().replace('"looks-away"', '"course-sphere"').replace('"no-attenuation"',
+                                                                                       '"course-sphere"'))
+    proc = glgrade("validate", "--course", broken)
+    assert proc.returncode == 1
+    (line,) = proc.stdout.strip().splitlines()
+    assert LINE.match(line)["key"] == "mutants[1]" and "'emission-missing' passes every check" in line
+
+
+def test_validate_catches_unknown_mistakes_and_missing_references(course, tmp_path):
+    broken = tmp_path / "typos"
+    subprocess.run(["cp", "-r", str(course), str(broken)], check=True)
+    lab = broken / "labs" / "matte-sphere" / "lab.toml"
+    lab.write_text(lab.read_text().replace('"diffuse-not-clamped"', '"diffuse-not-clamp"')
+                   .replace('reference = "phong"', 'reference = "toon"'))
+    proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
+    assert proc.returncode == 1
+    out = proc.stdout
+    assert "programs[0].reference: no reference shader toon.vert" in out
+    assert "mutants[0]: 'diffuse-not-clamp' is not in the catalogue" in out
+
+
+def test_a_check_with_nothing_to_compare_is_never_a_pass(course, tmp_path):
+    """At grading time the starter and a correct shader both get a lab-error verdict, not points."""
+    broken = _broken_course(course, tmp_path)
+    for submission in (EXAMPLE, broken / "labs" / "matte-sphere" / "starter"):
+        out = tmp_path / "r.json"
+        proc = glgrade("--course", broken, "check", "matte-sphere", submission, "--json", out)
+        assert proc.returncode == 1, proc.stdout + proc.stderr
+        result = json.loads(out.read_text())
+        checks = {c["id"]: c for c in result["checks"]}
+        assert not checks["specular"]["passed"] and checks["specular"]["score"] == 0
+        assert not checks["sum"]["passed"]
+        assert "fault of the lab" in checks["specular"]["message"]
+        (verdict,) = [v for v in result["errors"] if v["id"] == "lab-error"]
+        assert "specular (scene looks-away" in verdict["message"] and "sum (scene no-attenuation" in verdict["message"]
+
+
+def test_builtin_labs_validate():
+    """The shipped labs pass their own validation (the same proof tests/grading makes check by check)."""
+    proc = glgrade("validate", "lighting-terms")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "lighting-terms: ok" in proc.stderr
