@@ -33,10 +33,40 @@ class ProgramBuildError(Exception):
         return "; ".join(v.message for v in self.verdicts) or self.log
 
 
-def parse_compiler_log(log: str, files: dict[str, str], program: str | None = None) -> list[Verdict]:
+# A source line shown in a report is cut at this length (a minified shader is one long line).
+EXCERPT_COLUMNS = 160
+
+
+def _printable(text: str) -> str:
+    """Control characters (an escape sequence in a student's file) shown as \\xNN, never sent raw."""
+    out = "".join(ch if ch.isprintable() or ch == "\t" else f"\\x{ord(ch):02x}" for ch in text.rstrip())
+    return out if len(out) <= EXCERPT_COLUMNS else out[:EXCERPT_COLUMNS - 1] + "…"
+
+
+def source_excerpt(text: str, line: int) -> list[list]:
+    """[[number, text], ...]: the code line before ``line`` (skipping blank lines) and ``line`` itself.
+
+    Mesa reports some errors at the token after the mistake, which is often the next
+    line (a missing semicolon), so the line before is shown too.
+    """
+    lines = text.splitlines()
+    if not 1 <= line <= len(lines):
+        return []
+    shown = [line]
+    before = line - 1
+    while before >= 1 and not lines[before - 1].strip():
+        before -= 1
+    if before >= 1:
+        shown.insert(0, before)
+    return [[n, _printable(lines[n - 1])] for n in shown]
+
+
+def parse_compiler_log(log: str, files: dict[str, str], program: str | None = None,
+                       sources: dict[str, str] | None = None) -> list[Verdict]:
     """Turn a driver's compile log into one Verdict per error line.
 
-    ``files`` maps stage ("vertex"/"fragment") to the file name shown to the student.
+    ``files`` maps stage ("vertex"/"fragment") to the file name shown to the student;
+    ``sources`` maps stage to the text compiled, for the lines shown with each error.
     """
     verdicts: list[Verdict] = []
     stage = None
@@ -49,6 +79,7 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
             m = pat.match(line)
             if m and m.group("sev").lower() == "error":
                 file = files.get(stage or "", None)
+                text = (sources or {}).get(stage or "")
                 verdicts.append(
                     Verdict(
                         id="compile-error",
@@ -57,6 +88,7 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                         file=file,
                         line=int(m.group("line")),
                         program=program,
+                        source=source_excerpt(text, int(m.group("line"))) if text else [],
                     )
                 )
                 break
@@ -82,7 +114,7 @@ def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: st
                 [Verdict(id="link-error", message=msg, file=f"{vertex.file} + {fragment.file}", program=program)],
                 log,
             ) from None
-        verdicts = parse_compiler_log(log, files, program)
+        verdicts = parse_compiler_log(log, files, program, {"vertex": vertex.text, "fragment": fragment.text})
         if not verdicts:  # a log format we do not know: keep it whole rather than lose it
             verdicts = [Verdict(id="compile-error", message=log.strip(), program=program)]
         raise ProgramBuildError("compile-error", verdicts, log) from None

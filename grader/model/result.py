@@ -30,6 +30,9 @@ class Verdict:
     file: Optional[str] = None
     line: Optional[int] = None
     program: Optional[str] = None
+    # Compile errors: [line number, text] of the source lines shown with the message: the
+    # reported line and the code line before it (Mesa reports a missing ';' on the next line).
+    source: list = field(default_factory=list)
 
 
 @dataclass

@@ -116,7 +116,10 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
     if compile_errors:
         console.print(Text("Compile errors", style="bold red"))
         for v in compile_errors:
-            console.print(Text("  " + wording.error_line(v), style="red"), soft_wrap=True)
+            head, *code = wording.error_block(v).split("\n")
+            console.print(Text("  " + head, style="red"), soft_wrap=True)
+            for line in code:  # the student's code as it is, never re-wrapped
+                console.print(Text("  " + line), soft_wrap=True)
     for v in wording.other_errors(result):
         console.print(Text(wording.error_line(v), style="bold red"), soft_wrap=True)
     if result.checks:

@@ -43,7 +43,7 @@ def _error_test(name: str, verdicts: list[Verdict], max_score: float) -> dict[st
         "score": 0.0,
         "max_score": max_score,
         "status": "failed",
-        "output": "\n".join(wording.error_line(v) for v in verdicts),
+        "output": "\n".join(wording.error_block(v) for v in verdicts),
         "visibility": "visible",
     }
 

@@ -75,7 +75,7 @@ def junit_tree(
     if compile_errors:
         errors += 1
         case = _testcase(suite, result.lab, "compile", 0.0)
-        lines = [wording.error_line(v) for v in compile_errors]
+        lines = [wording.error_block(v) for v in compile_errors]
         ET.SubElement(case, "error", message=_text(lines[0]), type="compile-error").text = _text("\n".join(lines))
     for v in wording.other_errors(result):
         errors += 1

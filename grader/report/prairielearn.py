@@ -115,7 +115,7 @@ def prairielearn_results(
         "images": [],
     }
     if blocking:
-        d["format_errors"] = [wording.error_line(v) for v in blocking]
+        d["format_errors"] = [wording.error_block(v) for v in blocking]
     failed = [c for c in result.checks if not c.passed and (show_hidden or not c.hidden)]
     left_out, shrunk = _add_images(d, failed, max_image_bytes)
     if left_out or shrunk:

@@ -164,6 +164,14 @@ def error_line(v: Verdict) -> str:
     return f"{v.id}: {v.message}"
 
 
+def error_block(v: Verdict, indent: str = "    ") -> str:
+    """``error_line`` and, for a compile error, the source lines it points at, numbered."""
+    lines = [error_line(v)]
+    width = max((len(str(n)) for n, _ in v.source), default=0)
+    lines += [f"{indent}{n:>{width}} | {text}" for n, text in v.source]
+    return "\n".join(lines)
+
+
 def compile_errors(result: SubmissionResult) -> list[Verdict]:
     return [v for v in result.errors if v.id in COMPILE_ERRORS]
 
