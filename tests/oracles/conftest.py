@@ -11,8 +11,9 @@
   drawn in one spawned child process (grader.gl.fixed_function).
 - ``artifacts``: images a test registers are written to a folder if it fails
   (``$GLGRADE_TEST_ARTIFACTS/<test>/`` or the test's tmp_path).
-- ``figures``: measured figures; printed as a table at the end of the run
-  (and written to ``$GLGRADE_TEST_ARTIFACTS/oracle-figures.json``).
+- ``figures``: measured figures, written at the end of the run as a table to
+  ``build/test-figures/oracle-figures.txt`` (and .json; ``$GLGRADE_TEST_ARTIFACTS``
+  instead when set); printed too with ``-v``.
 """
 from __future__ import annotations
 
@@ -227,21 +228,37 @@ def _fmt(v) -> str:
     return str(v)
 
 
-def pytest_terminal_summary(terminalreporter, exitstatus, config):
-    rows = config.stash.get(_FIGURES, [])
-    if not rows:
-        return
-    terminalreporter.write_sep("=", "oracle figures (measured)")
+def _figure_tables(rows) -> list[str]:
+    lines = []
     for oracle in sorted({r["oracle"] for r in rows}):
         mine = [r for r in rows if r["oracle"] == oracle]
         columns = ["scene"] + [k for k in mine[0] if k not in ("oracle", "scene")]
         table = [[_fmt(r.get(c, "")) for c in columns] for r in sorted(mine, key=lambda r: r["scene"])]
         widths = [max(len(c), *(len(row[i]) for row in table)) for i, c in enumerate(columns)]
-        terminalreporter.write_line(f"{oracle}:")
-        terminalreporter.write_line("  " + "  ".join(c.ljust(w) for c, w in zip(columns, widths)))
-        for row in table:
-            terminalreporter.write_line("  " + "  ".join(v.ljust(w) for v, w in zip(row, widths)))
+        lines.append(f"{oracle}:")
+        lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(columns, widths)).rstrip())
+        lines.extend("  " + "  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip() for row in table)
+    return lines
+
+
+def figures_folder(config) -> Path:
+    """Where the measured figures go: ``$GLGRADE_TEST_ARTIFACTS``, else build/test-figures/ (git-ignored)."""
     root = os.environ.get("GLGRADE_TEST_ARTIFACTS")
-    if root:
-        Path(root).mkdir(parents=True, exist_ok=True)
-        (Path(root) / "oracle-figures.json").write_text(json.dumps(rows, indent=1, default=float))
+    return Path(root) if root else Path(config.rootpath) / "build" / "test-figures"
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    """The figures are written to oracle-figures.txt/.json, not printed: a passing suite stays
+    quiet.  With -v the table is printed too."""
+    rows = config.stash.get(_FIGURES, [])
+    if not rows:
+        return
+    lines = _figure_tables(rows)
+    folder = figures_folder(config)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "oracle-figures.txt").write_text("\n".join(lines) + "\n")
+    (folder / "oracle-figures.json").write_text(json.dumps(rows, indent=1, default=float))
+    if config.option.verbose > 0:
+        terminalreporter.write_sep("=", f"oracle figures (measured; also in {folder}/oracle-figures.txt)")
+        for line in lines:
+            terminalreporter.write_line(line)
