@@ -33,6 +33,8 @@ jobs:
           python-version: "3.12"
 
       - name: Install glgrade (the course's copy)
+        # pip builds the wheel from the course's repository (labs, scenes, references included);
+        # a wheel the course publishes works the same: pip install https://.../glgrade-0.1.0-py3-none-any.whl
         run: pip install "glgrade @ git+https://git.example.edu/cg-course/glgrade.git@2025-autumn"
 
       - name: Grade

@@ -12,6 +12,7 @@ glgrade:
     # Mesa: software OpenGL (llvmpipe) through EGL, no display needed; git for pip's git+ URL
     - apt-get update
     - apt-get install -y --no-install-recommends git libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1
+    # pip builds the wheel from the course's repository (labs, scenes, references included)
     - pip install "glgrade @ git+https://gitlab.example.edu/cg-course/glgrade.git@2025-autumn"
   script:
     - glgrade check "$LAB" . --junit report.xml --html glgrade-report.html
