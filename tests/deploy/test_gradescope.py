@@ -121,3 +121,26 @@ def test_examples_folder_holds_what_the_command_writes(built):
     scripts = autograder_scripts(find_lab(LAB), with_course=False, timeout=120)
     for name, text in scripts.items():
         assert (ROOT / "examples" / "gradescope" / name).read_text() == text, name
+
+
+def test_a_course_lab_ships_its_course(autograder, built, tmp_path):
+    """With --course the zip carries the course and run_autograder passes --course to glgrade."""
+    root, env = autograder
+    course = tmp_path / "my-course"
+    package = tmp_path / "course.zip"
+    for args in (("init", course), ("--course", course, "gradescope-package", "first-lab", "-o", package,
+                                    "--wheel", built.wheel)):
+        proc = subprocess.run([sys.executable, "-m", "grader.cli", *map(str, args)], capture_output=True, text=True,
+                              env=clean_env(), cwd=tmp_path)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    other = tmp_path / "autograder"
+    with zipfile.ZipFile(package) as zf:
+        assert "course/labs/first-lab/lab.toml" in zf.namelist() and "course/scenes/course-sphere.toml" in zf.namelist()
+        zf.extractall(other / "source")
+    (other / "glgrade-venv").symlink_to(root / "glgrade-venv")  # the image setup.sh built above
+    script = other / "run_autograder"
+    shutil.copy2(other / "source" / "run_autograder", script)
+    script.chmod(0o755)
+    assert '--course "$ROOT/source/course"' in script.read_text()
+    d = _run((other, {**env, "AUTOGRADER_ROOT": str(other)}), EXAMPLE)
+    assert d["score"] == d["max_score"] == 5 and d["extra_data"]["lab"] == "first-lab"
