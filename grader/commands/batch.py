@@ -40,7 +40,12 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from rich.console import Console
 
     from ..classroom.batch import run_batch
+    from ..classroom.unpack import discover
+    from ..model.errors import GraderError
 
+    if only is None and not discover(submissions, skip=[out_dir.resolve()]):
+        raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "
+                          "nothing was graded")
     console = Console(highlight=False)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
                         only=only, include_hidden=hidden, seed=seed, images=images,
