@@ -25,7 +25,7 @@ from typing import Optional
 
 import click
 
-from ..io.locations import course_root
+from ..io.locations import builtin_root, course_root
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 
@@ -145,7 +145,7 @@ def gradescope_package_command(lab, output, wheel, timeout) -> None:
 
     spec = find_lab(lab)
     course = course_root()
-    if course is not None and not spec.root.resolve().is_relative_to(course):
+    if course is not None and (course == builtin_root() or not spec.root.resolve().is_relative_to(course)):
         course = None  # a built-in lab: the wheel has all it needs
     with tempfile.TemporaryDirectory(prefix="glgrade-wheel-") as tmp:
         if wheel is None:

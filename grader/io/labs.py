@@ -30,7 +30,7 @@ from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
-from .locations import course_root, labs_dirs
+from .locations import builtin_root, course_root, labs_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -183,7 +183,7 @@ def _lab_files() -> dict[str, Path]:
 def lab_origins() -> dict[str, str]:
     """lab id -> "course" or "built-in", only when a course is in use (else empty)."""
     course = course_root()
-    if course is None:
+    if course is None or course == builtin_root():  # GLGRADE_ROOT naming the built-in data itself
         return {}
     return {lab_id: "course" if path.is_relative_to(course) else "built-in" for lab_id, path in _lab_files().items()}
 
