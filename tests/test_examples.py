@@ -23,5 +23,5 @@ def test_every_lab_has_an_example():
 @pytest.mark.parametrize("lab", list_labs(), ids=lambda lab: lab.id)
 def test_the_example_passes_every_check(grading, lab):
     result = grading.grade(lab, _table()[lab.id], include_hidden=True, seed=3)
-    assert result.errors == [] and result.passed and result.score == lab.max_score, \
+    assert not result.errors and result.passed and result.score == lab.max_score, \
         [(c.id, c.message) for c in result.checks if not c.passed]

@@ -259,7 +259,7 @@ def _static_problems(lab: LabSpec) -> list[Problem]:
     src = str(lab.root / "lab.toml")
     problems: list[Problem] = []
     if lab.kind == "colour":
-        from ..colour.grade import load_catalogue as colour_catalogue
+        from ..colour.diagnosis import load_catalogue as colour_catalogue
 
         known = colour_catalogue()
         for i, m in enumerate(lab.mutants):
@@ -302,7 +302,7 @@ def _static_problems(lab: LabSpec) -> list[Problem]:
 
 
 def _write_colour_submission(lab: LabSpec, folder: Path, mutant: Optional[str] = None) -> Path:
-    from ..colour.grade import load_catalogue as colour_catalogue, mutant_text, reference_text
+    from ..colour.diagnosis import load_catalogue as colour_catalogue, mutant_text, reference_text
 
     folder.mkdir(parents=True, exist_ok=True)
     text = mutant_text(colour_catalogue()[mutant]) if mutant else reference_text()

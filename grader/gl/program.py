@@ -43,22 +43,22 @@ def _printable(text: str) -> str:
     return out if len(out) <= EXCERPT_COLUMNS else out[:EXCERPT_COLUMNS - 1] + "…"
 
 
-def source_excerpt(text: str, line: int) -> list[list]:
-    """[[number, text], ...]: the code line before ``line`` (skipping blank lines) and ``line`` itself.
+def source_excerpt(text: str, line: int) -> tuple[tuple[int, str], ...]:
+    """((number, text), ...): the code line before ``line`` (skipping blank lines) and ``line`` itself.
 
     Mesa reports some errors at the token after the mistake, which is often the next
     line (a missing semicolon), so the line before is shown too.
     """
     lines = text.splitlines()
     if not 1 <= line <= len(lines):
-        return []
+        return ()
     shown = [line]
     before = line - 1
     while before >= 1 and not lines[before - 1].strip():
         before -= 1
     if before >= 1:
         shown.insert(0, before)
-    return [[n, _printable(lines[n - 1])] for n in shown]
+    return tuple((n, _printable(lines[n - 1])) for n in shown)
 
 
 def parse_compiler_log(log: str, files: dict[str, str], program: str | None = None,
@@ -88,7 +88,7 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                         file=file,
                         line=int(m.group("line")),
                         program=program,
-                        source=source_excerpt(text, int(m.group("line"))) if text else [],
+                        source=source_excerpt(text, int(m.group("line"))) if text else (),
                     )
                 )
                 break

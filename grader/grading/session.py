@@ -14,26 +14,20 @@ import warnings
 from pathlib import Path
 from typing import Callable, Optional
 
-import numpy as np
-
 from .. import __version__
-from ..compare.metrics import Comparison, compare_images
 from ..diagnose.catalogue import load_catalogue
-from ..diagnose.match import rank_mutants
 from ..gl.context import create_context, renderer_info
-from ..gl.program import ProgramBuildError, build_program
+from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
-from ..io.shaders import reference_sources, reference_texts, student_sources
-from ..model.errors import SubmissionError
-from ..model.lab import CheckSpec, LabSpec
-from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..io.shaders import reference_sources, reference_texts
+from ..model.lab import LabSpec
+from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
-from .artifacts import HEATMAP_MAX, write_check_images
-from .scene_state import SceneState, likely_nan_cause
-from .wording import GEOMETRY_HINT, NAN_HINT, check_message
-
-OnCheck = Callable[[CheckResult], None]
+from .colour_lab import ColourGrader
+from .lab_grader import LabGrader, OnCheck
+from .lighting import LightingGrader
+from .scene_state import SceneState
 
 # Grading renders every scene at this width (height follows the scene's
 # aspect ratio); None keeps each scene's own size.  Chosen with `glgrade
@@ -66,6 +60,7 @@ class GradingSession:
         self.catalogue = load_catalogue()
         self._programs: dict[tuple, object] = {}
         self._scenes: dict[tuple, SceneState] = {}
+        self._graders: dict[str, LabGrader] = {}
 
     # -- warm state ----------------------------------------------------------
     def reference_program(self, name: str):
@@ -92,7 +87,7 @@ class GradingSession:
                 scene = at_resolution(load_scene_by_name(name), self.resolution)
             if vary:
                 scene = vary_scene(scene, vary, seed or 0)
-            self._scenes[key] = SceneState.create(self.ctx, scene)
+            self._scenes[key] = SceneState.create(self.ctx, scene, key)
         return self._scenes[key]
 
     def reference_render(self, state: SceneState, program: str, term: str) -> RenderedImage:
@@ -117,6 +112,12 @@ class GradingSession:
         self._programs.clear()
 
     # -- grading -------------------------------------------------------------
+    def grader(self, kind: str):
+        """The grader of ``kind`` labs (one per session, made when first needed)."""
+        if kind not in self._graders:
+            self._graders[kind] = GRADERS[kind](self)
+        return self._graders[kind]
+
     def grade(
         self,
         lab: LabSpec,
@@ -132,156 +133,20 @@ class GradingSession:
         t_start = time.perf_counter()
         folder = Path(folder)
         checks = lab.checks if include_hidden else lab.visible_checks()
-        result = SubmissionResult(
-            lab=lab.id, passed=False, score=0.0, max_score=sum(c.points for c in checks),
-            renderer=self.renderer, grader_version=__version__, seed=seed,
-            files=file_hashes(folder, lab.files),
-        )
+        notes: list[str] = []
         if not include_hidden and len(checks) < len(lab.checks):
-            result.skipped.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
-        if lab.kind == "colour":
-            from ..colour.grade import grade_colour_checks
-
-            check_results, verdicts = grade_colour_checks(self.ctx, lab, folder, checks, artifacts=artifacts, diagnose=diagnose)
-            result.errors.extend(verdicts)
-            for c in check_results:
-                result.checks.append(c)
-                if on_check:
-                    on_check(c)
-            return _finish(result, t_start)
-
-        programs, verdicts, t_compile = self._compile_student(lab, folder)
-        result.errors.extend(verdicts)
-        result.timings["compile"] = t_compile
-        student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
-        for check in checks:
-            if check.program not in programs:
-                c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
-            else:
-                c = self._grade_check(lab, check, programs[check.program], student_renders,
-                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
-            result.checks.append(c)
-            if on_check:
-                on_check(c)
-        return _finish(result, t_start)
-
-    def _compile_student(self, lab: LabSpec, folder: Path):
-        programs, verdicts = {}, []
-        t0 = time.perf_counter()
-        for spec in lab.programs:
-            try:
-                vs, fs = student_sources(folder, spec.vertex, spec.fragment)
-            except SubmissionError as exc:
-                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
-                continue
-            try:
-                programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
-            except ProgramBuildError as exc:
-                verdicts.extend(exc.verdicts)
-        return programs, verdicts, time.perf_counter() - t0
-
-    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
-        t0 = time.perf_counter()
-        spec = lab.program(check.program)
-        state = self.scene_state(check.scene, check.vary, seed)
-        reference = self.reference_render(state, spec.reference, check.term)
-        masks = state.mask(spec.reference, check.term)
-        materials = state.materials(check.term)
-        # Two checks with the same program, scene and uniforms need one render: the
-        # key is what the GPU would see, not the check's name.
-        key = (check.program, id(state), tuple(materials))
-        if key in student_renders:
-            result.skipped.append(f"{check.id}: reused the render of {student_renders[key][0]} "
-                                  f"(same program, scene and uniforms)")
-        else:
-            t_draw = time.perf_counter()
-            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
-            student_renders[key] = (check.id, image)
-            # The student's own draw and readback, without the warm-up (scene, reference, masks).
-            image.timings["student_s"] = time.perf_counter() - t_draw
-        student = student_renders[key][1]
-        cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
-        diagnoses, closest = [], None
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
-        elif cmp.verdict == "too-few-pixels":
-            _add_lab_error(result, check, cmp)
-        elif not cmp.passed:
-            if cmp.verdict == "nan-output":
-                cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
-            _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
-                         check, cmp)
-        metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
-        metrics["render_s"] = student.timings.get("student_s", 0.0)
-        metrics["heatmap_max"] = HEATMAP_MAX
-        c = CheckResult(
-            id=check.id, title=check.title, passed=cmp.passed,
-            score=check.points if cmp.passed else 0.0, max_score=check.points,
-            message=check_message(cmp, check, diagnoses), metrics=metrics,
-            diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
+            notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+        outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
+                                              diagnose=diagnose, on_check=on_check)
+        notes.extend(outcome.notes)
+        if outcome.checks and all(c.passed for c in outcome.checks):
+            notes.append("diagnosis: not needed, every check passed")
+        return SubmissionResult(
+            lab=lab.id, max_score=sum(c.points for c in checks), checks=outcome.checks, errors=outcome.errors,
+            time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
+            skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
         )
-        if artifacts is not None:
-            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
-        c.time_s = time.perf_counter() - t0
-        return c
-
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
-        ids = check.mutants or lab.mutants
-        ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
-        images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
-        compare_mask = masks.interior & student.coverage
-        messages = {m: self.catalogue[m].message for m in ids}
-        found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
 
 
-_VERDICT_TEXT = {
-    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
-    "nan-output": "The shader writes NaN or Inf",
-}
-
-
-def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comparison) -> None:
-    """One verdict per kind for the whole submission, naming every check and scene it hit."""
-    where = f"{check.id} (scene {check.scene}"
-    if vid == "nan-output":
-        m = cmp.metrics
-        where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
-        where += f"; likely cause: {m['nonfinite_cause']}"
-    where += ")"
-    for v in result.errors:
-        if v.id == vid:
-            v.message += f", {where}"
-            return
-    hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
-    result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
-
-
-def _add_lab_error(result: SubmissionResult, check: CheckSpec, cmp: Comparison) -> None:
-    """The teacher's fault, said once per submission and naming every check it hit."""
-    # A hidden check's id and scene stay hidden from the student (they are in the check's own result).
-    where = "a hidden check" if check.hidden else \
-        f"{check.id} (scene {check.scene}: {cmp.metrics['reference_pixels']} pixels)"
-    for v in result.errors:
-        if v.id == "lab-error":
-            v.message += f", {where}"
-            return
-    result.errors.append(Verdict(
-        "lab-error", f"A check of this lab compares too few pixels to grade anything "
-        f"(at least {cmp.metrics['min_compared_pixels']:.0f} are needed); this is the lab's fault, not yours, "
-        f"and glgrade validate names it for the teacher: {where}", program=check.program))
-
-
-def _not_run(check: CheckSpec, message: str) -> CheckResult:
-    return CheckResult(id=check.id, title=check.title, passed=False, score=0.0, max_score=check.points,
-                       message=message, hidden=check.hidden, scene=check.scene, term=check.term)
-
-
-def _finish(result: SubmissionResult, t_start: float) -> SubmissionResult:
-    result.score = float(sum(c.score for c in result.checks))
-    result.passed = bool(result.checks) and all(c.passed for c in result.checks) and not result.errors
-    result.time_s = time.perf_counter() - t_start
-    if result.checks and all(c.passed for c in result.checks):
-        result.skipped.append("diagnosis: not needed, every check passed")
-    return result
+# lab.toml's kind -> its grader
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}

@@ -31,9 +31,9 @@ def test_a_missing_semicolon_shows_its_line_and_the_reported_one(ctx):
         build_program(ctx, ShaderSource("vertex", VERTEX, "phong.vert"), ShaderSource("fragment", FRAGMENT, "phong.frag"))
     (v,) = info.value.verdicts
     assert v.file == "phong.frag" and v.line == 8  # Mesa points at the token after the mistake
-    assert v.source == [[6, "    vec3 tint = vec3(0.5)"], [8, "    colour = vec4(tint, 1.0);"]]
+    assert v.source == ((6, "    vec3 tint = vec3(0.5)"), (8, "    colour = vec4(tint, 1.0);"))
     console = Console(record=True, width=80, color_system=None)
-    print_result(SubmissionResult(lab="phong", passed=False, score=0, max_score=1, errors=[v]), console)
+    print_result(SubmissionResult(lab="phong", max_score=1, errors=[v]), console)
     text = console.export_text()
     assert "phong.frag:8 (fragment)" in text
     assert "6 |     vec3 tint = vec3(0.5)" in text and "8 |     colour = vec4(tint, 1.0);" in text
@@ -41,6 +41,6 @@ def test_a_missing_semicolon_shows_its_line_and_the_reported_one(ctx):
 
 def test_excerpts_are_escaped_and_bounded():
     (line,) = source_excerpt("\x1b[2Jevil();", 1)
-    assert line == [1, "\\x1b[2Jevil();"]
+    assert line == (1, "\\x1b[2Jevil();")
     assert len(source_excerpt("x" * 5000, 1)[0][1]) == 160
-    assert source_excerpt("a\nb", 7) == []
+    assert source_excerpt("a\nb", 7) == ()
