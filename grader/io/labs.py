@@ -32,7 +32,7 @@ from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
-from .locations import labs_dir, reference_dir, scenes_dir
+from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -90,15 +90,19 @@ def _hint(word: str, known) -> str:
 def scene_file(name: str) -> Path | None:
     """The file a check's ``scene`` names, by io.scenes.scene_path's rule, without loading any mesh code.
 
-    ``<name>.toml`` at the top of scenes/, else the one such file in a subfolder
-    (not lib/); None when there is none or several.
+    In each scenes/ folder (the course's, then the built-in one): ``<name>.toml`` at
+    the top, else the one such file in a subfolder (not lib/); None when there is none
+    or several.
     """
-    root, given = scenes_dir(), Path(name)
+    given = Path(name)
     rel = given if given.suffix == ".toml" else given.with_name(given.name + ".toml")
-    if rel.parts and rel.parts[0] != "lib" and (root / rel).is_file():
-        return root / rel
-    found = [p for p in root.rglob(rel.name) if p.relative_to(root).parts[0] != "lib"] if root.is_dir() else []
-    return found[0] if len(found) == 1 else None
+    for root in scenes_dirs():
+        if rel.parts and rel.parts[0] != "lib" and (root / rel).is_file():
+            return root / rel
+        found = [p for p in root.rglob(rel.name) if p.relative_to(root).parts[0] != "lib"]
+        if found:
+            return found[0] if len(found) == 1 else None
+    return None
 
 
 @lru_cache(maxsize=8)
@@ -112,14 +116,16 @@ def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
 
 def known_mutants(kind: str) -> frozenset[str]:
     """The mistake ids a lab of ``kind`` may list: the lighting or the colour catalogue's."""
-    path = reference_dir() / "mutants" / "catalogue.toml" if kind == "lighting" else \
-        reference_dir() / "colour" / "mutants.toml"
-    table = "mutant"
-    try:
-        mtime = path.stat().st_mtime
-    except OSError:
-        mtime = 0.0
-    return _catalogue_ids(path, table, mtime)
+    rel = Path("mutants", "catalogue.toml") if kind == "lighting" else Path("colour", "mutants.toml")
+    ids: frozenset[str] = frozenset()
+    for folder in reference_dirs():  # a course's catalogue adds to the built-in one
+        path = folder / rel
+        try:
+            mtime = path.stat().st_mtime
+        except OSError:
+            continue
+        ids |= _catalogue_ids(path, "mutant", mtime)
+    return ids
 
 
 def _check_mutants(src: str, key: str, ids, kind: str, allow_star: bool) -> None:
@@ -171,9 +177,9 @@ def load_lab(path: str | Path) -> LabSpec:
             if getattr(spec, k) not in files:
                 raise LabError(src, where + k, f"{getattr(spec, k)!r} is not one of the lab's files {list(files)}")
         missing = [f"{spec.reference}{ext}" for ext in (".vert", ".frag")
-                   if not (reference_dir() / f"{spec.reference}{ext}").is_file()]
+                   if not any((d / f"{spec.reference}{ext}").is_file() for d in reference_dirs())]
         if missing:
-            known = {p.stem for p in reference_dir().glob("*.frag")}
+            known = {p.stem for d in reference_dirs() for p in d.glob("*.frag")}
             raise LabError(src, where + "reference", f"no reference shader {' or '.join(missing)} in "
                                                      f"reference_shaders/{_hint(spec.reference, known)}")
         programs.append(spec)
@@ -218,7 +224,7 @@ def load_lab(path: str | Path) -> LabSpec:
         if check.term not in TERMS:
             raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
         if scene_file(check.scene) is None:
-            known = {p.stem for p in scenes_dir().rglob("*.toml")}
+            known = {p.stem for d in scenes_dirs() for p in d.rglob("*.toml")}
             raise LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
                                                  f"(or more than one){_hint(check.scene, known)}")
         for v in check.vary:
@@ -246,19 +252,36 @@ def load_lab(path: str | Path) -> LabSpec:
     )
 
 
+def _lab_files() -> dict[str, Path]:
+    """lab id -> lab.toml, the course's labs before (and instead of) built-in ones of the same id."""
+    found: dict[str, Path] = {}
+    for folder in labs_dirs():
+        for p in sorted(folder.glob("*/lab.toml")):
+            found.setdefault(p.parent.name, p)
+    return dict(sorted(found.items()))
+
+
+def lab_origins() -> dict[str, str]:
+    """lab id -> "course" or "built-in", only when a course is in use (else empty)."""
+    course = course_root()
+    if course is None or course == builtin_root():  # GLGRADE_ROOT naming the built-in data itself
+        return {}
+    return {lab_id: "course" if path.is_relative_to(course) else "built-in" for lab_id, path in _lab_files().items()}
+
+
 def list_labs() -> list[LabSpec]:
-    return [load_lab(p) for p in sorted(labs_dir().glob("*/lab.toml"))]
+    return [load_lab(p) for p in _lab_files().values()]
 
 
 def find_lab(lab_id: str) -> LabSpec:
-    """A lab by id (folder under labs/) or by path to its folder."""
+    """A lab by id (folder under a labs/ folder, the course's first) or by path to its folder."""
     candidate = Path(lab_id)
     if (candidate / "lab.toml").is_file():
         return load_lab(candidate)
-    path = labs_dir() / lab_id / "lab.toml"
-    if not path.is_file():
-        known = sorted(p.parent.name for p in labs_dir().glob("*/lab.toml"))
+    labs = _lab_files()
+    if lab_id not in labs:
+        known = sorted(labs)
         close = difflib.get_close_matches(lab_id, known, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise LabError(None, lab_id, f"no such lab (known: {', '.join(known) or 'none'}){hint}")
-    return load_lab(path)
+    return load_lab(labs[lab_id])

@@ -96,6 +96,9 @@ class Verdict:
     file: Optional[str] = None
     line: Optional[int] = None
     program: Optional[str] = None
+    # Compile errors: (line number, text) of the source lines shown with the message: the
+    # reported line and the code line before it (Mesa reports a missing ';' on the next line).
+    source: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -267,8 +270,11 @@ def verdict_to_dict(v: Verdict) -> dict[str, Any]:
     """Optional keys are left out when unknown (never null)."""
     out: dict[str, Any] = {"id": v.id, "message": v.message}
     out.update({k: getattr(v, k) for k in _VERDICT_OPTIONAL if getattr(v, k) is not None})
+    if v.source:
+        out["source"] = [[n, text] for n, text in v.source]
     return out
 
 
 def verdict_from_dict(d: Mapping[str, Any]) -> Verdict:
-    return Verdict(d["id"], d["message"], **{k: d.get(k) for k in _VERDICT_OPTIONAL})
+    return Verdict(d["id"], d["message"], **{k: d.get(k) for k in _VERDICT_OPTIONAL},
+                   source=tuple((int(n), str(text)) for n, text in d.get("source", ())))
