@@ -48,8 +48,13 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from rich.console import Console
 
     from ..classroom.batch import run_batch
+    from ..classroom.unpack import discover
+    from ..model.errors import GraderError
     from ..isolation.executor import default_jobs
 
+    if only is None and not discover(submissions, skip=[out_dir.resolve()]):
+        raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "
+                          "nothing was graded")
     console = Console(highlight=False)
     if scheduler and executor != "dask":
         raise click.UsageError("--scheduler needs --executor dask")

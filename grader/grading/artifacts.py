@@ -12,7 +12,6 @@ render and its error) are encoded per submission.
 """
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -20,7 +19,7 @@ import numpy as np
 
 from ..compare.masks import CompareMasks
 from ..compare.metrics import Comparison
-from ..io.images import heatmap, write_image
+from ..io.images import CheckImages, heatmap
 from ..model.lab import CheckSpec
 
 HEATMAP_MAX = 0.1  # error 0.1 (about 25/255) and above is the brightest colour
@@ -31,34 +30,22 @@ def _on_black(colour: np.ndarray, coverage: np.ndarray) -> np.ndarray:
     return np.where(coverage[..., None], rgb, 0.0)
 
 
-def _safe(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
-
-
 def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: Comparison,
                        masks: CompareMasks, closest=None, encoded: Optional[dict] = None) -> dict[str, str]:
-    folder.mkdir(parents=True, exist_ok=True)
-    stem = _safe(check.id)
-    out: dict[str, str] = {}
-
-    def save(name: str, image: np.ndarray) -> None:
-        path = folder / f"{stem}.{_safe(name)}.png"
-        write_image(path, image)
-        out[name] = str(path)
+    images = CheckImages(folder, check.id)
+    save = images.save
 
     def save_shared(name: str, make: Callable[[], np.ndarray]) -> None:
         """A picture that depends on the check's scene and reference only, not on the student."""
-        # The reference render and masks are the warm state's own objects (kept as long as
-        # ``encoded`` is), so their identities name what the picture shows.
+        # The reference render and masks are the warm state's own objects, held by it as
+        # long as ``encoded`` is, so their identities name what the picture shows.
         key = (id(reference), id(masks), name)
         if encoded is None or key not in encoded:
-            save(name, make())
+            path = save(name, make())
             if encoded is not None:
-                encoded[key] = Path(out[name]).read_bytes()
-            return
-        path = folder / f"{stem}.{_safe(name)}.png"
-        path.write_bytes(encoded[key])
-        out[name] = str(path)
+                encoded[key] = Path(path).read_bytes()
+        else:
+            images.save_bytes(name, encoded[key])
 
     save_shared("reference", lambda: _on_black(reference.colour, reference.coverage))
     save("student", _on_black(student.colour, student.coverage))
@@ -72,7 +59,7 @@ def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: 
     if closest is not None:
         mid, image = closest
         save_shared(f"mutant:{mid}", lambda: _on_black(image, reference.coverage))
-    return out
+    return images.paths
 
 
 def _dont_care(reference, masks: CompareMasks) -> np.ndarray:

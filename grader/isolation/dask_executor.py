@@ -10,7 +10,7 @@ child.  What travels:
 - to the worker: the job's message (executor.py ``Job.message()``: plain
   JSON-ready data naming the lab folder, the submission folder and where the
   pictures go), the time limit and the memory limit;
-- back: ``SubmissionResult.to_dict()``, built on the Dask worker from the
+- back: ``SubmissionResult.to_dict(images=True)``, built on the Dask worker from the
   child's JSON lines (never a pickled object from the untrusted side), turned
   back into a ``SubmissionResult`` in the client, whose ``on_done`` (the batch)
   writes the SQLite store: one writer, resumable as with the process pool.
@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import threading
 import time
+from dataclasses import replace
 from functools import lru_cache
 from typing import Optional
 
@@ -142,8 +143,8 @@ def grade_on_worker(message: dict, timeout: float, memory_mb: int, jobs_here: Op
     except Exception as exc:  # a grader bug or a child that would not start: this job only
         child.kill()
         return {"grader_failed": f"{type(exc).__name__}: {exc}", "renderer": child.renderer}
-    result.timings["wall"] = time.monotonic() - t0
-    return {"result": result.to_dict()}
+    result = replace(result, timings={**result.timings, "wall": time.monotonic() - t0})
+    return {"result": result.to_dict(images=True)}  # the pictures' paths: the store keeps them
 
 
 class DaskExecutor:
@@ -182,7 +183,8 @@ class DaskExecutor:
             result = job.failed(Verdict("bad-submission", answer["submission_error"]), renderer, elapsed)
         else:
             result = job.failed(Verdict("grader-failed", answer.get("grader_failed", "no answer")), renderer, elapsed)
-        result.timings.setdefault("wall", elapsed)
+        if "wall" not in result.timings:
+            result = replace(result, timings={**result.timings, "wall": elapsed})
         return result
 
     def map(self, jobs, on_done: OnDone) -> None:

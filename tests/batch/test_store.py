@@ -7,11 +7,12 @@ import subprocess
 import sys
 import textwrap
 import time
+from dataclasses import replace
 
 import pytest
 
 from grader.model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
-from grader.classroom.store import Store
+from grader.classroom.store import Store, StoreError
 
 
 def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | None = None) -> SubmissionResult:
@@ -19,12 +20,11 @@ def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | No
     for i in range(n_checks):
         passed = i < score
         checks.append(CheckResult(
-            id=f"c{i}", title=f"check {i}", passed=passed, score=1.0 if passed else 0.0, max_score=1.0,
+            id=f"c{i}", title=f"check {i}", passed=passed, max_score=1.0,
             message="ok" if passed else "too dark", metrics={"mean_error": 0.01 * i, "render_s": 0.1, "severity": float("inf")},
             diagnoses=[] if passed else [Diagnosis("diffuse-not-clamped", "dot without max", 0.001, 0.05)],
             hidden=i == n_checks - 1, images={"student": image} if image else {}))
-    return SubmissionResult(lab="lab", passed=not errors and score >= n_checks, score=float(sum(c.score for c in checks)),
-                            max_score=float(n_checks), checks=checks, errors=list(errors), time_s=1.5,
+    return SubmissionResult(lab="lab", max_score=float(n_checks), checks=checks, errors=list(errors), time_s=1.5,
                             renderer="llvmpipe", grader_version="0.1.0", seed=7, files={"a.frag": "00"})
 
 
@@ -44,13 +44,32 @@ def test_schema_pragmas_and_round_trip(tmp_path):
         back = row.result
         assert [c.id for c in back.checks] == ["c0", "c1", "c2"]
         assert back.checks[1].diagnoses[0].id == "diffuse-not-clamped" and back.checks[2].hidden
-        assert back.checks[0].metrics["severity"] == "inf"  # strict JSON, as json_report writes it
-        assert back.errors == [Verdict("compile-error", "syntax", "fragment", "a.frag", 3)]
+        assert back.checks[0].metrics["severity"] == float("inf")  # strict JSON in the database, a float again here
+        assert back.errors == (Verdict("compile-error", "syntax", "fragment", "a.frag", 3),)
         checks = store.query("SELECT check_id, passed, score, diagnoses, hidden FROM checks WHERE submission_id = ? "
                              "ORDER BY position", (row.id,))
         assert checks == [("c0", 1, 1.0, "", 0), ("c1", 0, 0.0, "diffuse-not-clamped", 0),
                           ("c2", 0, 0.0, "diffuse-not-clamped", 1)]
         assert store.query("SELECT id, file, line, stage FROM verdicts") == [("compile-error", "a.frag", 3, "fragment")]
+
+
+def test_results_read_back_equal_the_ones_written(tmp_path):
+    """The store keeps a result exactly: infinities, NaN, NumPy scalars, images and verdicts included."""
+    np = pytest.importorskip("numpy")
+    image = tmp_path / "artifacts" / "alice" / "c1.student.png"
+    odd = CheckResult(id="odd", title="odd numbers", passed=False, max_score=2.0, message="NaN on 17 pixels",
+                      metrics={"max_error": float("nan"), "mean_error": float("inf"), "coverage_mismatch": -float("inf"),
+                               "bad_fraction": np.float64(0.25), "nonfinite_pixels": np.int64(17),
+                               "nonfinite_at": (3, 4), "nonfinite_cause": "the normal is zero there"},
+                      time_s=float("nan"), diagnoses=[Diagnosis("no-specular", "no highlight")],
+                      images={"student": str(image)}, scene="sphere", term="specular")
+    written = replace(_result(1, errors=[Verdict("nan-output", "NaN", program="phong")]),
+                      checks=_result(1).checks + (odd,), timings={"compile": float("nan"), "wall": 1.5})
+    with Store(tmp_path / "results.sqlite") as store:
+        back = _record(store, result=written).result
+    assert back == written
+    assert back.score == written.score == 1.0 and back.passed is written.passed is False
+    assert SubmissionResult.from_json(written.to_json(images=True)) == written
 
 
 def test_attempts_latest_and_status(tmp_path):
@@ -78,8 +97,8 @@ def test_image_paths_are_stored_relative_to_the_folder(tmp_path):
 
 def test_a_failed_write_leaves_nothing(tmp_path):
     with Store(tmp_path / "results.sqlite") as store:
-        bad = _result()
-        bad.checks.append(bad.checks[0])  # duplicate check id: the checks insert fails mid-transaction
+        good = _result()
+        bad = replace(good, checks=good.checks + good.checks[:1])  # duplicate check id: the checks insert fails mid-transaction
         with pytest.raises(sqlite3.IntegrityError):
             _record(store, result=bad)
         assert store.query("SELECT COUNT(*) FROM submissions")[0][0] == 0
@@ -120,3 +139,84 @@ def test_sigkill_mid_write_leaves_whole_submissions_only(tmp_path, delay):
         assert counts, "the writer should have finished a few submissions"
         assert {n for _, n in counts} == {40}
         assert store.query("SELECT COUNT(*) FROM checks WHERE submission_id NOT IN (SELECT id FROM submissions)")[0][0] == 0
+
+
+# -- a damaged database is refused with a way out; two batches never share one ------------
+
+
+def _store_with_rows(path, n=40):
+    with Store(path) as store:
+        store.set_meta("seed:lab", "7")
+        for i in range(n):
+            _record(store, student=f"s{i:03}")
+    return path
+
+
+def test_an_empty_database_is_refused_not_replaced(tmp_path):
+    path = tmp_path / "results.sqlite"
+    path.write_bytes(b"")
+    with pytest.raises(StoreError) as err:
+        Store(path)
+    message = str(err.value)
+    assert "empty (0 bytes" in message and "not replaced" in message and "--seed" in message and "mv " in message
+    assert path.stat().st_size == 0, "the file is left as it was"
+
+
+@pytest.mark.parametrize("damage", ["garbage", "header", "page"])
+def test_a_damaged_database_is_refused_with_how_to_recover(tmp_path, damage):
+    path = _store_with_rows(tmp_path / "results.sqlite")
+    data = bytearray(path.read_bytes())
+    if damage == "garbage":
+        data = bytearray(b"this is not a database at all " * 200)
+    elif damage == "header":
+        data[:16] = b"SQLite format 2\x00"
+    else:  # a b-tree page of the submissions table overwritten, the header intact
+        page = int.from_bytes(data[16:18], "big")
+        for at in range(2 * page, min(len(data), 6 * page)):
+            data[at] = 0xA5
+    path.write_bytes(bytes(data))
+    before = path.read_bytes()
+    with pytest.raises(StoreError) as err:
+        Store(path)
+    assert "recover" in str(err.value) and "backup" in str(err.value)
+    assert path.read_bytes() == before
+
+
+def test_another_programs_sqlite_database_is_not_touched(tmp_path):
+    path = tmp_path / "results.sqlite"
+    with sqlite3.connect(path) as conn:
+        conn.execute("CREATE TABLE grades (who TEXT, mark REAL)")
+    with pytest.raises(StoreError, match="not glgrade's"):
+        Store(path)
+    with sqlite3.connect(path) as conn:
+        assert [r[0] for r in conn.execute("SELECT name FROM sqlite_master")] == ["grades"]
+
+
+def test_the_batch_lock_is_exclusive_and_dies_with_its_process(tmp_path):
+    path = tmp_path / "results.sqlite"
+    holder = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
+        import sys, time
+        from grader.classroom.store import Store
+        store = Store({str(path)!r}, lock=True)
+        print("locked", flush=True)
+        time.sleep(120)
+    """)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        with pytest.raises(StoreError) as err:
+            Store(path, lock=True)
+        assert "another glgrade batch is running" in str(err.value) and f"pid {holder.pid}" in str(err.value)
+        with Store(path) as reader:  # reading (glgrade export) needs no lock
+            assert reader.labs() == []
+    finally:
+        holder.send_signal(signal.SIGKILL)
+        holder.wait()
+    with Store(path, lock=True) as store:  # kill -9 left no stale lock
+        assert store.lock is not None
+
+
+def test_a_lock_file_that_cannot_be_made_is_a_clear_error(tmp_path):
+    (tmp_path / "results.sqlite.lock").symlink_to(tmp_path / "elsewhere")  # never followed
+    with pytest.raises(StoreError, match="cannot create the batch's lock file"):
+        Store(tmp_path / "results.sqlite", lock=True)
+    assert not (tmp_path / "elsewhere").exists()
