@@ -1,14 +1,41 @@
 """``glgrade bench``: the reference's accuracy, grading verdicts and step times against the image size.
 
-Wiring only; the measurements are grader.bench.run_bench and catalogue_sweep,
-and docs/benchmarks.md explains the figures and how the default grading
-resolution was chosen from them.
+Wiring only; the measurements are benchmarks/bench.py's run_bench and
+catalogue_sweep, and docs/benchmarks.md explains the figures and how the
+default grading resolution was chosen from them.  The bench is a developer
+tool: it lives in the source checkout (benchmarks/), not in the package that
+students install, and is loaded only when this command runs.
 """
 from __future__ import annotations
 
+import importlib.util
+import sys
 from pathlib import Path
 
 import click
+
+BENCH_MODULE = "glgrade_benchmarks_bench"
+
+
+def load_bench():
+    """benchmarks/bench.py as a module, from the source checkout this package runs from."""
+    if BENCH_MODULE in sys.modules:
+        return sys.modules[BENCH_MODULE]
+    from ..model.errors import GraderError
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench.py"
+    if not path.is_file():
+        raise GraderError("glgrade bench is a developer tool: run it from a source checkout of glgrade "
+                          "(it needs benchmarks/bench.py, which an installed package does not carry)")
+    spec = importlib.util.spec_from_file_location(BENCH_MODULE, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[BENCH_MODULE] = module  # before running it: its dataclasses look their module up
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[BENCH_MODULE]
+        raise
+    return module
 
 
 def _sizes(text: str) -> tuple[int, ...]:
@@ -39,11 +66,12 @@ def bench_command(sizes, scenes, shadings, mutant, catalogue, out, quiet) -> Non
     """Reference error against the float64 oracle, verdicts and step times, per scene, shading and size."""
     from rich.console import Console
 
-    from ..bench import SHADINGS, catalogue_sweep, run_bench, scene_names, summary_table, sweep_table, write_outputs
     from ..diagnose.catalogue import load_catalogue
     from ..io.scenes import scene_path
     from ..model.errors import GraderError
 
+    bench = load_bench()
+    SHADINGS, scene_names = bench.SHADINGS, bench.scene_names
     size_list = _sizes(sizes)
     shading_list = tuple(s.strip() for s in shadings.split(",") if s.strip())
     unknown = [s for s in shading_list if s not in SHADINGS]
@@ -58,11 +86,11 @@ def bench_command(sizes, scenes, shadings, mutant, catalogue, out, quiet) -> Non
 
     console = Console() if sys.stdout.isatty() else Console(width=170)  # a log file gets whole tables
     progress = None if quiet else click.echo
-    report = run_bench(names, shading_list, size_list, mutant=mutant, progress=progress)
-    sweep = catalogue_sweep(size_list, progress=progress) if catalogue else None
-    paths = write_outputs(report, out, sweep)
-    console.print(summary_table(report))
+    report = bench.run_bench(names, shading_list, size_list, mutant=mutant, progress=progress)
+    sweep = bench.catalogue_sweep(size_list, progress=progress) if catalogue else None
+    paths = bench.write_outputs(report, out, sweep)
+    console.print(bench.summary_table(report))
     if sweep is not None:
-        console.print(sweep_table(sweep))
+        console.print(bench.sweep_table(sweep))
         console.print(f"smallest size with the verdicts of {max(size_list)}: {sweep.choose()}")
     console.print(f"{len(report.rows)} rows in {report.wall_s:.1f} s; wrote " + ", ".join(map(str, paths)))

@@ -96,13 +96,16 @@ def degenerate_triangles(corners: np.ndarray) -> np.ndarray:
     return height <= DEGENERATE_EPS * size
 
 
-def triangle_pixels(object_id: np.ndarray, primitive_id: np.ndarray, per_object: list[np.ndarray]) -> np.ndarray:
-    """The pixels of the triangles flagged in ``per_object`` ((n_i,) bool per object), by the probe's ids."""
-    out = np.zeros(object_id.shape, dtype=bool)
-    for i, flags in enumerate(per_object):
+def triangle_values(object_id: np.ndarray, primitive_id: np.ndarray, per_object: list[np.ndarray],
+                    fill=False) -> np.ndarray:
+    """Per-triangle values (``per_object``: (n_i,) per object) spread over the triangles' pixels
+    by the probe's ids; ``fill`` elsewhere.  With booleans: the pixels of the flagged triangles."""
+    dtype = np.result_type(*per_object) if per_object else bool
+    out = np.full(object_id.shape, fill, dtype=dtype)
+    for i, values in enumerate(per_object):
         px = object_id == i
-        if px.any() and flags.any():
-            out[px] = flags[primitive_id[px]]
+        if px.any() and np.size(values) and (values.dtype != bool or values.any()):
+            out[px] = values[primitive_id[px]]
     return out
 
 

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..compare.masks import (CompareMasks, degenerate_triangles, dont_care_from_decisions, edge_band,
-                             triangle_pixels)
+from ..compare.masks import CompareMasks, edge_band, triangle_values
 from ..compare.oracle import as_uploaded, shade
+from ..compare.probe_oracle import degenerate_by_object, eye_corners, probe_dont_care, shade_probe
 from ..gl.render import GeometryProbe, RenderedImage, SceneRenderer
 from ..model import matrices
 from ..model.scene import Scene
@@ -61,51 +61,37 @@ class SceneState:
         probe = self.probe
         # The oracle sees the uniforms as the shader does, rounded to float32.
         scene = as_uploaded(isolate_term(self.scene, term))
-        h, w = probe.object_id.shape
-        terminator = np.full((h, w), np.inf)
-        cone = np.full((h, w), np.inf)
-        near = np.full((h, w), np.inf)
-        undefined = np.zeros((h, w), dtype=bool)
-        degenerate = []
-        for i, obj in enumerate(scene.objects):
-            degenerate.append(degenerate_triangles(self._eye_corners(i)))
-            sel = probe.object_id == i
-            if not sel.any():
-                continue
-            if program in PER_VERTEX:
-                # The decisions are taken at the vertices: a triangle with any corner
-                # near a boundary is don't-care as a whole.
-                t, c, u, nu = self._per_vertex_decisions(i, obj.material, scene)
-                prim = probe.primitive_id[sel]
-                terminator[sel], cone[sel], undefined[sel], near[sel] = t[prim], c[prim], u[prim], nu[prim]
-            else:
-                # What phong.frag receives: normals normalised per vertex, then interpolated.
-                s = shade(probe.position[sel], probe.normal[sel], scene.lighting, obj.material,
-                          interpolated_normals=True)
-                terminator[sel], cone[sel], undefined[sel] = s.terminator, s.cone_edge, s.undefined
-                near[sel] = s.near_undefined
-        dont_care, reasons = dont_care_from_decisions(terminator, cone, undefined, near_undefined=near)
-        flat_triangles = triangle_pixels(probe.object_id, probe.primitive_id, degenerate)
-        reasons["degenerate"] = int(flat_triangles.sum())
-        coverage = probe.coverage
-        dont_care = (dont_care | flat_triangles) & coverage
+        degenerate = degenerate_by_object(self.renderer.meshes, self.renderer.view_model)
+        if program in PER_VERTEX:
+            dont_care, reasons = self._per_vertex_dont_care(scene, degenerate)
+        else:
+            # What phong.frag receives: normals normalised per vertex, then interpolated.
+            shading = shade_probe(probe, scene, degenerate)
+            dont_care, reasons = shading.dont_care, shading.reasons
         faceted = [i for i, o in enumerate(scene.objects) if program == "flat" or o.mesh.normals == "faceted"]
         band = edge_band(probe.object_id, probe.primitive_id, faceted)
-        return CompareMasks(coverage, band, dont_care, reasons)
+        return CompareMasks(probe.coverage, band, dont_care, reasons)
 
-    def _eye_corners(self, index: int) -> np.ndarray:
-        vm = self.renderer.view_model[index]
-        return (vm[:3, :3] @ self.renderer.meshes[index].positions.T.astype(np.float64)).T + vm[:3, 3]
-
-    def _per_vertex_decisions(self, index: int, material, scene: Scene):
-        mesh = self.renderer.meshes[index]
-        vm = self.renderer.view_model[index]
-        P = self._eye_corners(index)
-        N = (matrices.normal_matrix(vm) @ mesh.normals.T.astype(np.float64)).T
-        s = shade(P, N, scene.lighting, material)
-        tri = lambda a, op: op(a.reshape(-1, 3), axis=1)  # noqa: E731 - per-triangle reduction
-        return (tri(s.terminator, np.min), tri(s.cone_edge, np.min), tri(s.undefined, np.any),
-                tri(s.near_undefined, np.min))
+    def _per_vertex_dont_care(self, scene: Scene, degenerate) -> tuple[np.ndarray, dict[str, int]]:
+        """The decisions are taken at the vertices: a triangle with any corner near a
+        boundary is don't-care as a whole (then dilated like the per-pixel decisions)."""
+        probe = self.probe
+        per_object: list[list[np.ndarray]] = [[], [], [], []]  # terminator, cone edge, undefined, near-undefined
+        for i, (obj, mesh, vm) in enumerate(zip(scene.objects, self.renderer.meshes, self.renderer.view_model)):
+            if not (probe.object_id == i).any():
+                for values in per_object:
+                    values.append(np.zeros(0))
+                continue
+            P = eye_corners(mesh.positions, vm)
+            N = mesh.normals.astype(np.float64) @ matrices.normal_matrix(vm).T
+            s = shade(P, N, scene.lighting, obj.material)
+            for values, corners, reduce in zip(per_object, (s.terminator, s.cone_edge, s.undefined, s.near_undefined),
+                                               (np.min, np.min, np.any, np.min)):
+                values.append(reduce(np.asarray(corners).reshape(-1, 3), axis=1))
+        ids = probe.object_id, probe.primitive_id
+        terminator, cone, near = (triangle_values(*ids, per_object[k], fill=np.inf) for k in (0, 1, 3))
+        undefined = triangle_values(*ids, per_object[2], fill=False).astype(bool)
+        return probe_dont_care(probe, terminator, cone, undefined, near, degenerate)
 
     def release(self) -> None:
         self.renderer.release()

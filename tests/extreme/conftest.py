@@ -16,21 +16,13 @@ import numpy as np
 import pytest
 from render_cache import ReferenceRenders
 
-from grader.compare.masks import (CONE_EPS, TERMINATOR_EPS, degenerate_triangles, dont_care_from_decisions,
-                                  triangle_pixels)
+from grader.compare.masks import CONE_EPS, TERMINATOR_EPS, degenerate_triangles
 from grader.compare.oracle import as_uploaded, shade
+from grader.compare.probe_oracle import ProbeShading, corner_dont_care, degenerate_by_object, shade_probe
 from grader.io.scenes import list_scenes, load_scene
 from grader.model import matrices
 
 EXTREME = list_scenes("extreme")
-
-
-@dataclass
-class PixelOracle:
-    colour: np.ndarray  # (H, W, 4) float64
-    dont_care: np.ndarray  # (H, W) bool, dilated by 1 pixel, covered pixels only
-    reasons: dict[str, int]
-    near_undefined: np.ndarray  # (H, W)
 
 
 @dataclass
@@ -45,7 +37,7 @@ class ExtremeCache(ReferenceRenders):
         super().__init__(ctx)
         self._scenes: dict[Path, Any] = {}
         self._warnings: dict[Path, list[str]] = {}
-        self._pixel: dict[Path, PixelOracle] = {}
+        self._pixel: dict[Path, ProbeShading] = {}
         self._vertex: dict[Path, VertexOracle] = {}
 
     as_uploaded = staticmethod(as_uploaded)
@@ -62,31 +54,16 @@ class ExtremeCache(ReferenceRenders):
         self.scene(path)
         return self._warnings[path]
 
-    def pixel_oracle(self, path: Path) -> PixelOracle:
+    def pixel_oracle(self, path: Path) -> ProbeShading:
         """The equation at every covered pixel, from what phong.frag receives (the probe)."""
         if path not in self._pixel:
-            scene, probe = as_uploaded(self.scene(path)), self.probe(path)
-            shape = probe.object_id.shape
-            colour = np.zeros(shape + (4,))
-            terminator, cone = np.full(shape, np.inf), np.full(shape, np.inf)
-            undefined, near = np.zeros(shape, dtype=bool), np.full(shape, np.inf)
-            for i, obj in enumerate(scene.objects):
-                px = probe.object_id == i
-                s = shade(probe.position[px], probe.normal[px], scene.lighting, obj.material,
-                          interpolated_normals=True)
-                colour[px], terminator[px], cone[px] = s.colour, s.terminator, s.cone_edge
-                undefined[px], near[px] = s.undefined, s.near_undefined
-            dont_care, reasons = dont_care_from_decisions(terminator, cone, undefined, near_undefined=near)
-            degenerate = triangle_pixels(probe.object_id, probe.primitive_id, self.degenerate(path))
-            reasons["degenerate"] = int(degenerate.sum())
-            self._pixel[path] = PixelOracle(colour, (dont_care | degenerate) & probe.coverage, reasons, near)
+            self._pixel[path] = shade_probe(self.probe(path), as_uploaded(self.scene(path)), self.degenerate(path))
         return self._pixel[path]
 
     def degenerate(self, path: Path) -> list[np.ndarray]:
         """Per object, which triangles are (indistinguishable from) zero-area in eye space."""
         r = self.renderer(path)
-        return [degenerate_triangles(m.positions.astype(np.float64) @ vm[:3, :3].T + vm[:3, 3])
-                for m, vm in zip(r.meshes, r.view_model)]
+        return degenerate_by_object(r.meshes, r.view_model)
 
     def vertex_oracle(self, path: Path) -> VertexOracle:
         """The equation at every triangle corner: P = VM @ position, N = Nmatrix @ normal (float64)."""
@@ -110,22 +87,7 @@ class ExtremeCache(ReferenceRenders):
 
     def triangle_dont_care(self, path: Path, flat: bool) -> tuple[np.ndarray, dict[str, int]]:
         """Pixels of triangles whose corners that matter (all three; flat: the last) are don't-care."""
-        probe = self.probe(path)
-        vo = self.vertex_oracle(path)
-        shape = probe.object_id.shape
-        total = np.zeros(shape, dtype=bool)
-        counts: dict[str, int] = {}
-        for i, why in enumerate(vo.corner_reasons):
-            px = probe.object_id == i
-            prim = probe.primitive_id[px]
-            for reason, corners in why.items():
-                per = corners.reshape(-1, 3)
-                tri = per[:, 2] if flat else per.any(axis=1)
-                m = np.zeros(shape, dtype=bool)
-                m[px] = tri[prim]
-                counts[reason] = counts.get(reason, 0) + int(m.sum())
-                total |= m
-        return total, counts
+        return corner_dont_care(self.probe(path), self.vertex_oracle(path).corner_reasons, flat)
 
 
 @pytest.fixture(scope="session")

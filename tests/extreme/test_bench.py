@@ -8,8 +8,12 @@ import sys
 import pytest
 from click.testing import CliRunner
 
-from grader.bench import BenchReport, SweepResult, run_bench, scene_names, write_outputs
 from grader.cli import main
+from grader.commands.bench import load_bench
+
+bench = load_bench()  # benchmarks/bench.py: a developer tool, not in the package
+BenchReport, SweepResult, run_bench, scene_names, write_outputs = (
+    bench.BenchReport, bench.SweepResult, bench.run_bench, bench.scene_names, bench.write_outputs)
 
 
 def test_scene_sets():

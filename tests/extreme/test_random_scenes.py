@@ -11,8 +11,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from grader.compare.masks import CONE_EPS, TERMINATOR_EPS, degenerate_triangles, dont_care_from_decisions
+from grader.compare.masks import CONE_EPS, TERMINATOR_EPS, degenerate_triangles
 from grader.compare.oracle import shade
+from grader.compare.probe_oracle import corner_dont_care, degenerate_by_object, eye_corners, shade_probe
 from grader.gl.render import SceneRenderer
 from grader.model import matrices
 from grader.model.scene import Camera, Light, Lighting, Material, MeshSpec, Scene, SceneObject, Transform
@@ -102,33 +103,21 @@ def test_random_scenes_reference_matches_oracle(extreme, scene):
         tol = tolerance(scene)
 
         # Phong, per pixel
-        s = shade(probe.position[covered], probe.normal[covered], up.lighting, obj.material,
-                  interpolated_normals=True)
-        shape = covered.shape
-        full = lambda v, fill: np.full(shape, fill, dtype=np.asarray(v).dtype)  # noqa: E731
-        t, c, u, n = full(s.terminator, np.inf), full(s.cone_edge, np.inf), full(s.undefined, False), \
-            full(s.near_undefined, np.inf)
-        t[covered], c[covered], u[covered], n[covered] = s.terminator, s.cone_edge, s.undefined, s.near_undefined
-        dont_care, _ = dont_care_from_decisions(t, c, u, near_undefined=n)
-        soup = renderer.meshes[0]
-        vm = matrices.view_matrix(up.camera) @ matrices.model_matrix(obj.transform)
-        P = soup.positions.astype(np.float64) @ vm[:3, :3].T + vm[:3, 3]
-        degenerate = degenerate_triangles(P)
-        dont_care[covered] |= degenerate[probe.primitive_id[covered]]
-        compared = covered & ~dont_care
-        expected = np.zeros(shape + (4,))
-        expected[covered] = s.colour
+        oracle = shade_probe(probe, up, degenerate_by_object(renderer.meshes, renderer.view_model))
+        compared = covered & ~oracle.dont_care
+        expected = oracle.colour
         err = np.abs(phong.colour.astype(np.float64) - expected).max(axis=-1)[compared]
         assert err.size == 0 or err.max() <= tol, f"phong off the oracle by {err.max():.3g} > {tol:.3g}"
 
         # Gouraud, per vertex, rasterised by the grader's vertex_colour program
+        soup, vm = renderer.meshes[0], renderer.view_model[0]
+        P = eye_corners(soup.positions, vm)
         N = soup.normals.astype(np.float64) @ matrices.normal_matrix(vm).T
         v = shade(P, N, up.lighting, obj.material)
         corner = (v.terminator < TERMINATOR_EPS) | (v.cone_edge < CONE_EPS) | v.undefined
-        per_tri = corner.reshape(-1, 3).any(axis=1) | degenerate
         image = renderer.render_vertex_colours([np.nan_to_num(v.colour)], flat=False)
-        tri_dc = np.zeros(shape, dtype=bool)
-        tri_dc[covered] = per_tri[probe.primitive_id[covered]]
+        tri_dc, _ = corner_dont_care(probe, [{"decision": corner, "degenerate": np.repeat(degenerate_triangles(P), 3)}],
+                                     flat=False)
         compared = covered & ~tri_dc
         err = np.abs(gouraud.colour.astype(np.float64) - image.colour).max(axis=-1)[compared]
         assert err.size == 0 or err.max() <= tol, f"gouraud off the oracle by {err.max():.3g} > {tol:.3g}"

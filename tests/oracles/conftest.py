@@ -29,6 +29,7 @@ from render_cache import ReferenceRenders
 
 from grader.compare.masks import CONE_EPS, TERMINATOR_EPS
 from grader.compare.oracle import shade
+from grader.compare.probe_oracle import corner_dont_care
 from grader.io.scenes import list_scenes, load_scene
 from grader.model import matrices
 
@@ -102,28 +103,11 @@ class SceneCache(ReferenceRenders):
         return self._vertex[path]
 
     def triangle_dont_care(self, path: Path, flat: bool) -> tuple[np.ndarray, dict[str, int]]:
-        """Pixels of triangles whose lighting decided something near a boundary at a corner.
-
-        Smooth (Gouraud) interpolation uses all three corners; flat shading
-        only the provoking (last) one, so only that corner counts.  Pixels are
-        found through the probe's object and primitive ids, which are exact
-        because the probe rasterises like the references (checked by the tests).
-        Returns the mask and, per reason, how many pixels it marks.
-        """
-        probe = self.probe(path)
-        shape = probe.object_id.shape
-        masks: dict[str, np.ndarray] = {}
-        for i, vs in enumerate(self.vertex_shading(path)):
-            pixels = probe.object_id == i
-            prim = probe.primitive_id[pixels]
-            for reason, corners in vs.reasons.items():
-                per_corner = corners.reshape(-1, 3)
-                per_triangle = per_corner[:, 2] if flat else per_corner.any(axis=1)
-                masks.setdefault(reason, np.zeros(shape, dtype=bool))[pixels] |= per_triangle[prim]
-        total = np.zeros(shape, dtype=bool)
-        for m in masks.values():
-            total |= m
-        return total, {k: int(v.sum()) for k, v in masks.items()}
+        """Pixels of triangles whose lighting decided something near a boundary at a corner
+        that counts (smooth: any of the three; flat: the provoking, last one), found through
+        the probe's ids, which are exact because the probe rasterises like the references
+        (checked by the tests).  Returns the mask and, per reason, how many pixels it marks."""
+        return corner_dont_care(self.probe(path), [vs.reasons for vs in self.vertex_shading(path)], flat)
 
 
 @pytest.fixture(scope="session")

@@ -1,4 +1,4 @@
-"""``glgrade bench``: accuracy, verdicts and run time against the grading resolution.
+"""``glgrade bench`` (a developer tool, in the source checkout only): accuracy, verdicts and run time against the grading resolution.
 
 Two measurements (docs/benchmarks.md shows their results):
 
@@ -25,18 +25,18 @@ from typing import Callable, Iterable, Optional
 
 import numpy as np
 
-from .compare.masks import (CONE_EPS, TERMINATOR_EPS, degenerate_triangles, dont_care_from_decisions,
-                            triangle_pixels)
-from .compare.metrics import compare_images
-from .compare.oracle import as_uploaded, shade
-from .diagnose.match import rank_mutants
-from .diagnose.submission import write_reference_submission
-from .gl.program import build_program
-from .io.locations import project_root
-from .io.scenes import list_scenes
-from .io.shaders import student_sources
-from .model import matrices
-from .model.lab import LabSpec, ProgramSpec, Tolerance
+from grader.compare.masks import CONE_EPS, TERMINATOR_EPS, degenerate_triangles
+from grader.compare.metrics import compare_images
+from grader.compare.oracle import as_uploaded, shade
+from grader.compare.probe_oracle import corner_dont_care, degenerate_by_object, eye_corners, shade_probe
+from grader.diagnose.match import rank_mutants
+from grader.diagnose.submission import write_reference_submission
+from grader.gl.program import build_program
+from grader.io.locations import project_root
+from grader.io.scenes import list_scenes
+from grader.io.shaders import student_sources
+from grader.model import matrices
+from grader.model.lab import LabSpec, ProgramSpec, Tolerance
 
 SIZES = (64, 128, 256, 512, 1024)
 SHADINGS = ("phong", "gouraud", "flat")
@@ -76,57 +76,32 @@ class ReferenceError:
 
 
 def _degenerate(state) -> list[np.ndarray]:
-    r = state.renderer
-    return [degenerate_triangles(m.positions.astype(np.float64) @ vm[:3, :3].T + vm[:3, 3])
-            for m, vm in zip(r.meshes, r.view_model)]
+    return degenerate_by_object(state.renderer.meshes, state.renderer.view_model)
 
 
 def phong_reference_error(state, reference) -> ReferenceError:
     """phong.frag against the oracle evaluated at what it received (the probe), per pixel."""
-    probe, scene = state.probe, as_uploaded(state.scene)
-    shape = probe.object_id.shape
-    expected = np.zeros(shape + (4,))
-    term, cone = np.full(shape, np.inf), np.full(shape, np.inf)
-    undef, near = np.zeros(shape, dtype=bool), np.full(shape, np.inf)
-    for i, obj in enumerate(scene.objects):
-        px = probe.object_id == i
-        s = shade(probe.position[px], probe.normal[px], scene.lighting, obj.material, interpolated_normals=True)
-        expected[px], term[px], cone[px], undef[px], near[px] = (s.colour, s.terminator, s.cone_edge,
-                                                                 s.undefined, s.near_undefined)
-    dont_care, reasons = dont_care_from_decisions(term, cone, undef, near_undefined=near)
-    degenerate = triangle_pixels(probe.object_id, probe.primitive_id, _degenerate(state))
-    reasons["degenerate"] = int((degenerate & probe.coverage).sum())
-    dont_care |= degenerate
+    oracle = shade_probe(state.probe, as_uploaded(state.scene), _degenerate(state))
     covered = reference.coverage
-    compared = covered & ~dont_care
-    err = np.abs(reference.colour.astype(np.float64) - expected).max(axis=-1)[compared]
-    return ReferenceError(float(err.max()) if err.size else 0.0, int(covered.sum()), int(compared.sum()), reasons)
+    compared = covered & ~oracle.dont_care
+    err = np.abs(reference.colour.astype(np.float64) - oracle.colour).max(axis=-1)[compared]
+    return ReferenceError(float(err.max()) if err.size else 0.0, int(covered.sum()), int(compared.sum()),
+                          oracle.reasons)
 
 
 def vertex_reference_error(state, reference, flat: bool) -> ReferenceError:
     """gouraud/flat against the oracle lit at every corner, rasterised by the grader's vertex_colour program."""
-    scene, renderer, probe = as_uploaded(state.scene), state.renderer, state.probe
-    colours, per_triangle = [], []
-    counts: dict[str, int] = {"terminator": 0, "cone-edge": 0, "undefined": 0, "degenerate": 0}
+    scene, renderer = as_uploaded(state.scene), state.renderer
+    colours, corner_reasons = [], []
     for obj, soup, vm in zip(scene.objects, renderer.meshes, renderer.view_model):
-        P = soup.positions.astype(np.float64) @ vm[:3, :3].T + vm[:3, 3]
+        P = eye_corners(soup.positions, vm)
         N = soup.normals.astype(np.float64) @ matrices.normal_matrix(vm).T
         s = shade(P, N, scene.lighting, obj.material)
         colours.append(np.nan_to_num(s.colour, nan=0.0, posinf=1.0, neginf=0.0))
-        why = {"terminator": s.terminator < TERMINATOR_EPS, "cone-edge": s.cone_edge < CONE_EPS,
-               "undefined": s.undefined, "degenerate": np.repeat(degenerate_triangles(P), 3)}
-        pick = (lambda c: c.reshape(-1, 3)[:, 2]) if flat else (lambda c: c.reshape(-1, 3).any(axis=1))
-        per_triangle.append({k: pick(v) for k, v in why.items()})
+        corner_reasons.append({"terminator": s.terminator < TERMINATOR_EPS, "cone-edge": s.cone_edge < CONE_EPS,
+                               "undefined": s.undefined, "degenerate": np.repeat(degenerate_triangles(P), 3)})
     image = renderer.render_vertex_colours(colours, flat)
-    dont_care = np.zeros(probe.object_id.shape, dtype=bool)
-    for i, why in enumerate(per_triangle):
-        px = probe.object_id == i
-        prim = probe.primitive_id[px]
-        for k, tri in why.items():
-            counts[k] += int(tri[prim].sum())
-            sub = np.zeros_like(dont_care)
-            sub[px] = tri[prim]
-            dont_care |= sub
+    dont_care, counts = corner_dont_care(state.probe, corner_reasons, flat)
     covered = reference.coverage
     compared = covered & ~dont_care
     err = np.abs(reference.colour.astype(np.float64) - image.colour.astype(np.float64)).max(axis=-1)[compared]
@@ -205,8 +180,8 @@ def _compile(ctx, folder: Path, shading: str):
 def diagnosis_mutants(shading: str) -> list[str]:
     """What a lab diagnoses with for this shading: the mutant list of the first lab grading it
     (lighting-terms for phong, shading-modes for gouraud and flat), else the whole catalogue."""
-    from .diagnose.catalogue import load_catalogue
-    from .io.labs import list_labs
+    from grader.diagnose.catalogue import load_catalogue
+    from grader.io.labs import list_labs
 
     catalogue = load_catalogue()
     for lab in list_labs():
@@ -269,10 +244,10 @@ def run_bench(scenes: Iterable[str], shadings: Iterable[str] = SHADINGS, sizes: 
               mutant: str = DEFAULT_MUTANT, ctx=None, progress: Progress = None) -> BenchReport:
     import warnings
 
-    from .gl.context import create_context, renderer_info
-    from .io.scenes import SceneWarning, load_scene_by_name
-    from .grading.session import GradingSession, at_resolution
-    from .grading.scene_state import SceneState
+    from grader.gl.context import create_context, renderer_info
+    from grader.io.scenes import SceneWarning, load_scene_by_name
+    from grader.grading.session import GradingSession, at_resolution
+    from grader.grading.scene_state import SceneState
 
     t_start = time.perf_counter()
     context_s = 0.0
@@ -359,7 +334,7 @@ class SweepResult:
 def catalogue_submissions(folder: Path, labs: Optional[Iterable[str]] = None) -> list[tuple[LabSpec, str, Path]]:
     """(lab, label, folder) for every lighting lab (or those named): its correct submissions and every
     catalogue mutant it lists."""
-    from .io.labs import list_labs
+    from grader.io.labs import list_labs
 
     out = []
     wanted = set(labs) if labs else None
@@ -376,8 +351,8 @@ def catalogue_submissions(folder: Path, labs: Optional[Iterable[str]] = None) ->
 
 def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, progress: Progress = None,
                     labs: Optional[Iterable[str]] = None) -> SweepResult:
-    from .gl.context import create_context
-    from .grading.session import GradingSession
+    from grader.gl.context import create_context
+    from grader.grading.session import GradingSession
 
     ctx = ctx or create_context()
     sizes = tuple(sizes)
