@@ -50,7 +50,7 @@ def test_check_json_has_the_documented_keys(correct_run):
         for key in ("id", "passed", "score", "max_score", "message", "metrics", "time_s", "diagnoses"):
             assert key in c
         assert c["time_s"] > 0 and "max_error" in c["metrics"]
-    assert "llvmpipe" in data["renderer"] or data["renderer"]
+    assert "llvmpipe" in data["renderer"]  # the renderer that drew the pictures (tests run on Mesa's)
 
 
 def test_check_html_is_self_contained(correct_run):

@@ -104,13 +104,10 @@ class LocalProcessExecutor:
         self.memory_mb = int(memory_mb)
         self.env = None if env is None else dict(env)
         self.renderer = ""
-        self.restarts = 0
 
     def _run_one(self, worker: WorkerProcess, job: Job) -> SubmissionResult:
         t0 = time.monotonic()
         try:
-            if not worker.alive():
-                self.restarts += 1
             outcome = worker.run(job.message(), self.timeout)
             result = outcome_to_result(job.lab, outcome, include_hidden=job.include_hidden,
                                        renderer=worker.renderer or self.renderer, seed=job.seed,
@@ -164,14 +161,13 @@ class LocalProcessExecutor:
                                     daemon=True) for i, w in enumerate(workers)]
         for t in threads:
             t.start()
-        remaining, ready = len(jobs), 0
+        remaining = len(jobs)
         try:
             while remaining:
                 kind, job, payload = done.get()
                 if kind == "fatal":
                     raise payload
-                if kind == "ready":
-                    ready += 1
+                if kind == "ready":  # a worker is up; only a fatal start ends the batch early
                     continue
                 remaining -= 1
                 on_done(job, payload)
