@@ -14,7 +14,6 @@ the batch's defaults.  Not a test: it prints a table.
 from __future__ import annotations
 
 import argparse
-import io
 import os
 import platform
 import shutil
@@ -56,8 +55,7 @@ def main(argv=None) -> int:
             out = Path(tmp) / f"out-{jobs}"
             shutil.rmtree(out, ignore_errors=True)
             t0 = time.monotonic()
-            summary = run_batch(lab, subs, out, jobs=jobs, timeout=args.timeout, seed=1, progress=False,
-                                console=Console(file=io.StringIO()))
+            summary = run_batch(lab, subs, out, jobs=jobs, timeout=args.timeout, seed=1)  # no progress reporter
             total = time.monotonic() - t0
             verdicts = sum(summary.verdicts.values())
             rows.append((jobs, summary.graded, summary.grading_s, summary.rate, total, summary.graded / total, verdicts))

@@ -108,3 +108,15 @@ def test_the_rule_sees_relative_and_lazy_imports():
     assert upward_imports("grader.model.result", [(1, "grader.__version__")]) == ["line 1: grader.__version__"]
     assert upward_imports("grader.gl.render", [(1, "grader.compare.masks")]) == ["line 1: grader.compare.masks"]
     assert upward_imports("grader.cli", [(1, "grader.commands.batch"), (2, "grader")]) == []
+
+
+QUIET = ("grading", "isolation", "classroom")  # they report through callbacks; reporters render
+
+
+@pytest.mark.parametrize("path", [p for p in SOURCES if _subpackage(_module_name(p)) in QUIET],
+                         ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_terminal_output_in_grading_isolation_classroom(path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module and not n.level]
+    assert not [n for n in names if n.split(".")[0] in ("rich", "click")], "progress goes through a callback"

@@ -23,13 +23,7 @@ import time
 from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable, Optional
-
-from rich.console import Console
-from rich.progress import (BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn, TimeElapsedColumn,
-                           TimeRemainingColumn)
-from rich.table import Table
-from rich.text import Text
+from typing import Callable, Optional, Protocol
 
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
@@ -64,10 +58,18 @@ class BatchSummary:
         return self.graded / self.grading_s if self.grading_s > 0 else 0.0
 
 
-class _RateColumn(ProgressColumn):
-    def render(self, task) -> Text:
-        speed = task.finished_speed or task.speed
-        return Text("" if speed is None else f"{speed:.2f}/s", style="progress.data.speed")
+class BatchProgress(Protocol):
+    """What a running batch tells whoever watches it; a reporter renders it
+    (grader/report/batch_console.py draws a progress bar and a line per student)."""
+
+    def start(self, lab: str, total: int) -> None:
+        """Grading ``total`` submissions of ``lab`` begins."""
+
+    def graded(self, student: str, result: SubmissionResult) -> None:
+        """``student``'s result is stored."""
+
+    def stop(self) -> None:
+        """Grading ended (finished or not)."""
 
 
 def _lab(lab) -> LabSpec:
@@ -102,17 +104,6 @@ def up_to_date(latest: Optional[StoredSubmission], intake: Intake, *, include_hi
             and latest.include_hidden == include_hidden and (not varies or latest.seed == seed))
 
 
-def _line(student: str, result: SubmissionResult) -> Text:
-    line = Text()
-    line.append("PASS " if result.passed else "FAIL ", style="green" if result.passed else "red")
-    line.append(student, style="bold")
-    line.append(f"  {result.score:g}/{result.max_score:g}")
-    ids = sorted({v.id for v in result.errors})
-    if ids:
-        line.append("  " + ", ".join(ids), style="yellow")
-    return line
-
-
 def run_batch(
     lab,
     submissions_dir: str | Path,
@@ -125,9 +116,8 @@ def run_batch(
     only: Optional[str] = None,
     include_hidden: bool = True,
     seed: Optional[int] = None,
-    progress: bool = True,
+    progress: Optional[BatchProgress] = None,
     images: bool = True,
-    console: Optional[Console] = None,
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
@@ -136,13 +126,13 @@ def run_batch(
 
     ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
     grade everyone again (new attempts, old rows kept); ``images``: write the
-    checks' pictures for the HTML feedback (DIR/artifacts/<student>).
+    checks' pictures for the HTML feedback (DIR/artifacts/<student>);
+    ``progress`` hears of each stored result (nothing is printed here).
     """
     t_start = time.monotonic()
     lab = _lab(lab)
     out_dir = Path(out_dir).resolve()
     out_dir.mkdir(parents=True, exist_ok=True)
-    console = console or Console(highlight=False)
     with Store(out_dir / DB_NAME) as store:
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
@@ -170,8 +160,8 @@ def run_batch(
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
-            bar.console.print(_line(student, result))
-            bar.advance(task)
+            if progress is not None:
+                progress.graded(student, result)
             if on_result is not None:
                 on_result(row)
 
@@ -184,11 +174,10 @@ def run_batch(
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
                                        artifacts=artifacts if images else None))
 
-        columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
-                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn()]
         t_grade = time.monotonic()
-        with Progress(*columns, console=console, disable=not progress) as bar:
-            task = bar.add_task(f"grading {lab.id}", total=len(todo))
+        if progress is not None:
+            progress.start(lab.id, len(todo))
+        try:
             for it in todo:
                 if not it.ok:  # rejected at intake: a verdict, no worker needed
                     job = Job(it.student, lab, Path("."), include_hidden=include_hidden, seed=seed)
@@ -196,11 +185,13 @@ def run_batch(
             if jobs_to_run:
                 executor = executor or LocalProcessExecutor(jobs=jobs, timeout=timeout, memory_mb=memory_mb)
                 executor.map(jobs_to_run, lambda job, result: store_result(job.student, result))
+        finally:
+            if progress is not None:
+                progress.stop()
         summary.grading_s = time.monotonic() - t_grade
         summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=include_hidden)
         summary.latest = store.latest_all(lab.id)
     summary.elapsed_s = time.monotonic() - t_start
-    print_summary(summary, console)
     return summary
 
 
@@ -299,34 +290,3 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
     finally:
         if own:
             store.close()
-
-
-# -- the summary ------------------------------------------------------------------
-
-
-def print_summary(summary: BatchSummary, console: Optional[Console] = None) -> None:
-    console = console or Console(highlight=False)
-    rows = summary.latest
-    table = Table(title=f"glgrade batch: {summary.lab}", show_header=False, title_justify="left")
-    table.add_column("what", style="bold")
-    table.add_column("value", justify="right")
-    table.add_row("submissions", str(summary.students))
-    table.add_row("graded now", str(summary.graded))
-    table.add_row("unchanged (kept)", str(summary.unchanged))
-    if rows:
-        scores = [r.score for r in rows]
-        max_score = max(r.max_score for r in rows)
-        table.add_row("students in the database", str(len(rows)))
-        table.add_row("passed every check", str(sum(r.passed for r in rows)))
-        table.add_row("mean score", f"{sum(scores) / len(scores):.2f} / {max_score:g}")
-        verdicts = Counter(v for r in rows for v in set(r.verdict_ids))
-        for vid, n in verdicts.most_common():
-            table.add_row(f"  {vid}", str(n))
-    if summary.failed:
-        table.add_row(Text("grader failed (graded again next run)", style="red"), str(summary.failed))
-    if summary.graded:
-        table.add_row("grading time", f"{summary.grading_s:.1f} s ({summary.rate:.2f} submissions/s)")
-    table.add_row("seed", str(summary.seed))
-    console.print(table)
-    for name, path in summary.exports.items():
-        console.print(Text(f"{name}: {path}", style="dim"))

@@ -40,11 +40,13 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from rich.console import Console
 
     from ..classroom.batch import run_batch
+    from ..report.batch_console import BatchConsole, print_summary
 
     console = Console(highlight=False)
+    reporter = BatchConsole(console, bar=console.is_terminal if progress is None else progress)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
-                        only=only, include_hidden=hidden, seed=seed, images=images,
-                        progress=console.is_terminal if progress is None else progress, console=console)
+                        only=only, include_hidden=hidden, seed=seed, images=images, progress=reporter)
+    print_summary(summary, console)
     sys.exit(1 if summary.failed else 0)
 
 

@@ -229,12 +229,13 @@ def test_faulty_class_member_diagnosed_in_process_api(tmp_path):
     from rich.console import Console
 
     from grader.classroom.batch import run_batch
+    from grader.report.batch_console import BatchConsole
 
     subs = tmp_path / "subs"
     write_folder(subs / "carol", faulty_files())
     console = Console(record=True, width=120)
-    summary = run_batch(LAB, subs, tmp_path / "out", jobs=1, timeout=30, seed=3, progress=False, console=console,
-                        images=False)
+    summary = run_batch(LAB, subs, tmp_path / "out", jobs=1, timeout=30, seed=3,
+                        progress=BatchConsole(console, bar=False), images=False)
     assert (summary.students, summary.graded, summary.unchanged, summary.failed) == (1, 1, 0, 0)
     (row,) = summary.latest
     assert row.student == "carol" and row.seed == 3 and row.renderer.startswith("llvmpipe")
