@@ -8,7 +8,7 @@
 - ``scene_cache``: scenes, renderers, reference renders, geometry probes and
   per-vertex float64 lighting, each made once per session.
 - ``fixed_function_images``: Mesa's fixed-function renders of every scene,
-  drawn in one spawned child process (grader.gl.fixed_function).
+  drawn in one spawned child process (fixed_function.py, beside these tests).
 - ``artifacts``: images a test registers are written to a folder if it fails
   (``$GLGRADE_TEST_ARTIFACTS/<test>/`` or the test's tmp_path).
 - ``figures``: measured figures; printed as a table at the end of the run
@@ -125,7 +125,7 @@ def fixed_function_images(scene_cache):
     (their tests fail or skip on their own).  If the child fails, the error is
     returned in place of the dict so that every fixed-function test reports it.
     """
-    from grader.gl.fixed_function import SHADINGS, render_many, unsupported_reason
+    from fixed_function import SHADINGS, render_many, unsupported_reason
 
     jobs, keys = [], []
     for path in SCENE_PATHS:

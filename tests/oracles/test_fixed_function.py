@@ -1,7 +1,7 @@
 """Reference Gouraud and flat shading vs Mesa's own fixed-function lighting (docs/oracles.md).
 
 Mesa's compatibility profile still implements OpenGL 2.1's glLight /
-glMaterial pipeline; grader.gl.fixed_function draws every scene with it in a
+glMaterial pipeline; fixed_function.py (beside this file) draws every scene with it in a
 spawned child process.  The references must agree within 1/255 everywhere
 except on documented don't-care pixels, all found from the float64
 per-vertex decision variables (as in test_per_vertex):
@@ -32,7 +32,7 @@ import numpy as np
 import pytest
 
 from grader.compare.masks import edge_band, neighbourhood
-from grader.gl.fixed_function import SHADINGS, mesa_zero_shininess_bug, render_many, unsupported_reason
+from fixed_function import SHADINGS, mesa_zero_shininess_bug, render_many, unsupported_reason
 from grader.io.locations import scenes_dir
 from grader.io.scenes import load_materials
 from grader.model import matrices
@@ -212,6 +212,6 @@ def test_mesa_zero_shininess_workaround_is_needed(scene_cache, variant_images, f
             pixels_over_1_255=int((error[compared] > TOLERANCE).sum()), renderer=mesa.renderer)
     if worst <= TOLERANCE:
         pytest.skip(f"{mesa.renderer} no longer shows the shininess-0 bug (max diff {worst:.3g}); "
-                    "the workaround in grader/gl/fixed_function.py can go")
+                    "the workaround in tests/oracles/fixed_function.py can go")
     assert float((mesa.colour - reference.colour)[compared][:, :3].max()) <= TOLERANCE, \
         "the bug only ever darkens: (n.l)^(n.l) <= 1"

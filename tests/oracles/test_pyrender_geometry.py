@@ -33,7 +33,7 @@ import numpy as np
 import pytest
 
 from grader.compare.masks import neighbourhood
-from grader.gl.fixed_function import run_in_child
+from fixed_function import run_in_child
 from grader.io.scenes import list_scenes
 
 RELATIVE_DEPTH_TOLERANCE = 5e-5  # 24-bit depth buffers on both sides; measured maxima ~1.3e-5

@@ -53,8 +53,8 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from ..model import matrices
-from ..model.scene import Lighting, Material, Scene
+from grader.model import matrices
+from grader.model.scene import Lighting, Material, Scene
 
 FIXED_FUNCTION_MAX = 128.0  # glMaterial(GL_SHININESS) and glLight(GL_SPOT_EXPONENT) limit
 SHADINGS = ("gouraud", "flat")
@@ -319,7 +319,7 @@ class FixedFunctionContext:
     # -- drawing --------------------------------------------------------------
     def render(self, scene: Scene, shading: str,
                zero_shininess_workaround: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        from ..io.meshes import build_mesh
+        from grader.io.meshes import build_mesh
         from pathlib import Path
 
         GL = self.GL
