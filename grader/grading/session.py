@@ -1,8 +1,10 @@
-"""Grading one submission of a lab: compile, render per check, compare, diagnose.
+"""Grading one submission of a lab, in this process.
 
 ``GradingSession`` holds one GL context and everything that stays the same
 between submissions (reference and mutant programs, scene renders, masks),
-so a worker grading a class pays for them once.  It runs untrusted shaders:
+so a worker grading a class pays for them once.  ``grade`` hands the checks
+to the grader of the lab's kind (GRADERS: lighting.py, colour_lab.py) and
+builds the SubmissionResult once from what it found.  It runs untrusted shaders:
 call it inside a time-limited child process (see sandbox.py), never in a
 process that must survive a driver crash.
 """
