@@ -73,40 +73,6 @@ def info_command() -> None:
     click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
 
 
-@main.command("render")
-@click.argument("scene")
-@click.option("--shading", type=click.Choice(["phong", "gouraud", "flat"]), default="phong", show_default=True)
-@click.option("--term", type=click.Choice(["full", "ambient", "diffuse", "specular", "emission"]), default="full", show_default=True)
-@click.option("--size", type=int, default=None, help="square image size (default: the scene's)")
-@click.option("--shaders", type=click.Path(exists=True, file_okay=False, path_type=Path), default=None,
-              help="a folder with <shading>.vert/.frag to render instead of the reference")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
-def render_command(scene, shading, term, size, shaders, output) -> None:
-    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders."""
-    from .gl.context import create_context
-    from .gl.program import build_program
-    from .gl.render import SceneRenderer
-    from .io.images import write_image
-    from .io.scenes import load_scene_by_name
-    from .io.shaders import reference_sources, student_sources
-    from .model.terms import isolate_term
-
-    s = load_scene_by_name(scene)
-    if size:
-        s = s.with_size(size, size)
-    ctx = create_context()
-    vs, fs = student_sources(shaders, f"{shading}.vert", f"{shading}.frag") if shaders else reference_sources(shading)
-    program = build_program(ctx, vs, fs, program=shading)
-    renderer = SceneRenderer(ctx, s)
-    image = renderer.render(program, materials=[o.material for o in isolate_term(s, term).objects])
-    colour = image.colour.copy()
-    colour[..., 3] = image.coverage.astype("f4") if output.suffix.lower() == ".png" else colour[..., 3]
-    write_image(output, colour)
-    click.echo(f"{output}: {s.name}, {shading}, {term}, {s.width}x{s.height}, "
-               f"{image.timings['draw'] * 1000:.1f} ms draw")
-
-
 def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
     from .io.labs import find_lab
     from .isolation.sandbox import grade_in_child
@@ -175,8 +141,10 @@ def submit_command(lab, submission, output, timeout) -> None:
 
 
 from .commands.batch import batch_command, export_command  # noqa: E402
+from .commands.render import render_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
 
+main.add_command(render_command)
 main.add_command(batch_command)
 main.add_command(export_command)
 main.add_command(gradescope_command)

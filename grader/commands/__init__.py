@@ -2,6 +2,7 @@
 
 - ``batch``      ``batch``, ``export``: a class graded into a folder with a database
 - ``platforms``  ``gradescope``, ``prairielearn``: one submission inside a platform's container
+- ``render``     ``render``: one scene drawn with the reference shaders to an image file
 
 Each command calls a keyword-only library function (``grader.classroom.batch.run_batch``,
 ``gradescope_main``, ``prairielearn_main``); grader/cli.py registers the commands.

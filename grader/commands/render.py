@@ -1,0 +1,54 @@
+"""``glgrade render``: one scene drawn with the reference shaders (or a folder's) to an image file."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import click
+
+
+def render_main(*, scene: str, shading: str = "phong", term: str = "full", size: Optional[int] = None,
+                shaders: Optional[Path] = None, output: Path):
+    """Draw ``scene`` with ``shading`` (the reference's, or ``shaders``/<shading>.vert/.frag), ``term``
+    isolated, and write ``output``; returns the scene and the render.
+
+    A PNG's alpha is the coverage (the background transparent, whatever the shader
+    wrote in alpha); an EXR keeps every channel as drawn, out-of-range values too.
+    """
+    from ..gl.context import create_context
+    from ..gl.program import build_program
+    from ..gl.render import SceneRenderer
+    from ..io.images import write_image
+    from ..io.scenes import load_scene_by_name
+    from ..io.shaders import reference_sources, student_sources
+    from ..model.terms import isolate_term
+
+    s = load_scene_by_name(scene)
+    if size:
+        s = s.with_size(size, size)
+    ctx = create_context()
+    vs, fs = student_sources(shaders, f"{shading}.vert", f"{shading}.frag") if shaders else reference_sources(shading)
+    program = build_program(ctx, vs, fs, program=shading)
+    image = SceneRenderer(ctx, s).render(program, materials=[o.material for o in isolate_term(s, term).objects])
+    colour = image.colour.copy()
+    if Path(output).suffix.lower() == ".png":
+        colour[..., 3] = image.coverage.astype("f4")
+    write_image(output, colour)
+    return s, image
+
+
+@click.command("render")
+@click.argument("scene")
+@click.option("--shading", type=click.Choice(["phong", "gouraud", "flat"]), default="phong", show_default=True)
+@click.option("--term", type=click.Choice(["full", "ambient", "diffuse", "specular", "emission"]), default="full",
+              show_default=True)
+@click.option("--size", type=int, default=None, help="square image size (default: the scene's)")
+@click.option("--shaders", type=click.Path(exists=True, file_okay=False, path_type=Path), default=None,
+              help="a folder with <shading>.vert/.frag to render instead of the reference")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
+def render_command(scene, shading, term, size, shaders, output) -> None:
+    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders."""
+    s, image = render_main(scene=scene, shading=shading, term=term, size=size, shaders=shaders, output=output)
+    click.echo(f"{output}: {s.name}, {shading}, {term}, {s.width}x{s.height}, "
+               f"{image.timings['draw'] * 1000:.1f} ms draw")
