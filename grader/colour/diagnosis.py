@@ -19,7 +19,7 @@ from ..diagnose.catalogue import Mutant
 from ..diagnose.catalogue import load_catalogue as load_mistakes
 from ..diagnose.match import rank_distances
 from ..gl.program import ProgramBuildError
-from ..io.locations import reference_dir
+from ..io.locations import reference_dirs
 from ..model.errors import LabError
 from ..model.lab import ColourCheck, LabSpec
 from ..model.result import Diagnosis
@@ -33,7 +33,9 @@ NEAR_BEST = 3.0
 
 
 def colour_reference_dir() -> Path:
-    return reference_dir() / "colour"
+    """reference_shaders/colour of the course when it has its own colour reference, else the built-in one."""
+    dirs = reference_dirs()
+    return next((d / "colour" for d in dirs if (d / "colour" / STUDENT_FILE).is_file()), dirs[-1] / "colour")
 
 
 def reference_text() -> str:

@@ -24,13 +24,15 @@ Format (docs/labs.md has the full reference):
 from __future__ import annotations
 
 import difflib
+import math
 import tomllib
 from dataclasses import fields, replace
+from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
-from .locations import labs_dir
+from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -66,11 +68,73 @@ def _tolerance(src: str, table: dict, where: str, base: Tolerance) -> Tolerance:
     _unknown(src, where, table, _TOL_KEYS)
     changes = {}
     for key, value in table.items():
-        v = _get(src, table, key, (int, float), where)
-        if v < 0:
-            raise LabError(src, where + key, "must be >= 0")
-        changes[key] = float(v)
+        changes[key] = _finite(src, table, key, where)
     return replace(base, **changes)
+
+
+def _finite(src: str, table: dict, key: str, where: str) -> float:
+    """A number >= 0 that is neither nan nor inf (TOML has both literals)."""
+    v = float(_get(src, table, key, (int, float), where))
+    if not math.isfinite(v):
+        raise LabError(src, where + key, f"must be a finite number, got {v!r}")
+    if v < 0:
+        raise LabError(src, where + key, "must be >= 0")
+    return v
+
+
+def _hint(word: str, known) -> str:
+    close = difflib.get_close_matches(word, sorted(known), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def scene_file(name: str) -> Path | None:
+    """The file a check's ``scene`` names, by io.scenes.scene_path's rule, without loading any mesh code.
+
+    In each scenes/ folder (the course's, then the built-in one): ``<name>.toml`` at
+    the top, else the one such file in a subfolder (not lib/); None when there is none
+    or several.
+    """
+    given = Path(name)
+    rel = given if given.suffix == ".toml" else given.with_name(given.name + ".toml")
+    for root in scenes_dirs():
+        if rel.parts and rel.parts[0] != "lib" and (root / rel).is_file():
+            return root / rel
+        found = [p for p in root.rglob(rel.name) if p.relative_to(root).parts[0] != "lib"]
+        if found:
+            return found[0] if len(found) == 1 else None
+    return None
+
+
+@lru_cache(maxsize=8)
+def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError):
+        return frozenset()  # the catalogue's own loader reports a broken catalogue
+    return frozenset(m.get("id") for m in data.get(table, []) if isinstance(m, dict))
+
+
+def known_mutants(kind: str) -> frozenset[str]:
+    """The mistake ids a lab of ``kind`` may list: the lighting or the colour catalogue's."""
+    rel = Path("mutants", "catalogue.toml") if kind == "lighting" else Path("colour", "mutants.toml")
+    ids: frozenset[str] = frozenset()
+    for folder in reference_dirs():  # a course's catalogue adds to the built-in one
+        path = folder / rel
+        try:
+            mtime = path.stat().st_mtime
+        except OSError:
+            continue
+        ids |= _catalogue_ids(path, "mutant", mtime)
+    return ids
+
+
+def _check_mutants(src: str, key: str, ids, kind: str, allow_star: bool) -> None:
+    known = known_mutants(kind)
+    for i, m in enumerate(ids):
+        if m == "*" and allow_star:
+            continue
+        if m not in known:
+            raise LabError(src, f"{key}[{i}]", f"{m!r} is not a mistake of the {kind} catalogue{_hint(m, known)}")
 
 
 def _str_list(src, table, key, where) -> tuple[str, ...]:
@@ -112,6 +176,12 @@ def load_lab(path: str | Path) -> LabSpec:
         for k in ("vertex", "fragment"):
             if getattr(spec, k) not in files:
                 raise LabError(src, where + k, f"{getattr(spec, k)!r} is not one of the lab's files {list(files)}")
+        missing = [f"{spec.reference}{ext}" for ext in (".vert", ".frag")
+                   if not any((d / f"{spec.reference}{ext}").is_file() for d in reference_dirs())]
+        if missing:
+            known = {p.stem for d in reference_dirs() for p in d.glob("*.frag")}
+            raise LabError(src, where + "reference", f"no reference shader {' or '.join(missing)} in "
+                                                     f"reference_shaders/{_hint(spec.reference, known)}")
         programs.append(spec)
     if kind == "lighting" and not programs:
         raise LabError(src, "programs", "a lighting lab needs at least one program")
@@ -126,9 +196,7 @@ def load_lab(path: str | Path) -> LabSpec:
         if cid in seen:
             raise LabError(src, where + "id", f"duplicate check id {cid!r}")
         seen.add(cid)
-        points = float(_get(src, c, "points", (int, float), where))
-        if points < 0:
-            raise LabError(src, where + "points", "must be >= 0")
+        points = _finite(src, c, "points", where)
         common = dict(
             id=cid,
             title=_get(src, c, "title", str, where, default=cid),
@@ -138,6 +206,7 @@ def load_lab(path: str | Path) -> LabSpec:
             tolerance=_tolerance(src, _get(src, c, "tolerance", dict, where, default={}), where + "tolerance.", lab_tol),
             description=_get(src, c, "description", str, where, default=""),
         )
+        _check_mutants(src, where + "mutants", common["mutants"], kind, allow_star=True)
         if kind == "colour":
             checks.append(ColourCheck(**common, function=_get(src, c, "function", str, where)))
             continue
@@ -154,12 +223,20 @@ def load_lab(path: str | Path) -> LabSpec:
             raise LabError(src, where + "scene", "is required for a lighting check")
         if check.term not in TERMS:
             raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
+        if scene_file(check.scene) is None:
+            known = {p.stem for d in scenes_dirs() for p in d.rglob("*.toml")}
+            raise LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
+                                                 f"(or more than one){_hint(check.scene, known)}")
         for v in check.vary:
             if v not in _VARY:
                 raise LabError(src, where + "vary", f"{v!r} is not one of {sorted(_VARY)}")
         if check.vary and not check.hidden:
             raise LabError(src, where + "vary", "only hidden checks vary their scene")
         checks.append(check)
+    if not checks:
+        raise LabError(src, "checks", "a lab needs at least one check (it is empty)")
+    lab_mutants = _str_list(src, data, "mutants", "")
+    _check_mutants(src, "mutants", lab_mutants, kind, allow_star=False)
 
     return LabSpec(
         id=lab_id,
@@ -170,24 +247,41 @@ def load_lab(path: str | Path) -> LabSpec:
         programs=tuple(programs),
         provides_nmatrix=_get(src, data, "provides_nmatrix", bool, default=True),
         checks=tuple(checks),
-        mutants=_str_list(src, data, "mutants", ""),
+        mutants=lab_mutants,
         description=_get(src, data, "description", str, default=""),
     )
 
 
+def _lab_files() -> dict[str, Path]:
+    """lab id -> lab.toml, the course's labs before (and instead of) built-in ones of the same id."""
+    found: dict[str, Path] = {}
+    for folder in labs_dirs():
+        for p in sorted(folder.glob("*/lab.toml")):
+            found.setdefault(p.parent.name, p)
+    return dict(sorted(found.items()))
+
+
+def lab_origins() -> dict[str, str]:
+    """lab id -> "course" or "built-in", only when a course is in use (else empty)."""
+    course = course_root()
+    if course is None or course == builtin_root():  # GLGRADE_ROOT naming the built-in data itself
+        return {}
+    return {lab_id: "course" if path.is_relative_to(course) else "built-in" for lab_id, path in _lab_files().items()}
+
+
 def list_labs() -> list[LabSpec]:
-    return [load_lab(p) for p in sorted(labs_dir().glob("*/lab.toml"))]
+    return [load_lab(p) for p in _lab_files().values()]
 
 
 def find_lab(lab_id: str) -> LabSpec:
-    """A lab by id (folder under labs/) or by path to its folder."""
+    """A lab by id (folder under a labs/ folder, the course's first) or by path to its folder."""
     candidate = Path(lab_id)
     if (candidate / "lab.toml").is_file():
         return load_lab(candidate)
-    path = labs_dir() / lab_id / "lab.toml"
-    if not path.is_file():
-        known = sorted(p.parent.name for p in labs_dir().glob("*/lab.toml"))
+    labs = _lab_files()
+    if lab_id not in labs:
+        known = sorted(labs)
         close = difflib.get_close_matches(lab_id, known, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise LabError(None, lab_id, f"no such lab (known: {', '.join(known) or 'none'}){hint}")
-    return load_lab(path)
+    return load_lab(labs[lab_id])

@@ -23,11 +23,15 @@ class _RateColumn(ProgressColumn):
         return Text("" if speed is None else f"{speed:.2f}/s", style="progress.data.speed")
 
 
-def result_line(student: str, result: SubmissionResult) -> Text:
-    """ "PASS alice  5/5" or "FAIL bob  2/5  compile-error"."""
+def result_line(student: str, result: SubmissionResult, name: str = "") -> Text:
+    """ "PASS alice  5/5" or "FAIL bob (Bob Smith.zip)  2/5  compile-error": the submission's
+    own name when it differs from the student id."""
     line = Text()
     line.append("PASS " if result.passed else "FAIL ", style="green" if result.passed else "red")
     line.append(student, style="bold")
+    if name and name not in (student, student + ".zip"):
+        shown = name if name.isprintable() else repr(name)[1:-1]  # no terminal escapes from a file name
+        line.append(f" ({shown})")
     line.append(f"  {result.score:g}/{result.max_score:g}")
     ids = sorted({v.id for v in result.errors})
     if ids:
@@ -51,9 +55,13 @@ class BatchConsole:
         self._progress.start()
         self._task = self._progress.add_task(f"grading {lab}", total=total)
 
-    def graded(self, student: str, result: SubmissionResult) -> None:
-        self._progress.console.print(result_line(student, result))
+    def graded(self, student: str, result: SubmissionResult, name: str = "") -> None:
+        self._progress.console.print(result_line(student, result, name))
         self._progress.advance(self._task)
+
+    def note(self, text: str) -> None:
+        console = self._progress.console if self._progress is not None else self.console
+        console.print(Text(text, style="yellow"))
 
     def stop(self) -> None:
         if self._progress is not None:
