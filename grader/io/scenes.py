@@ -1,189 +1,36 @@
 """Scene files (TOML, format in docs/scenes.md) -> the frozen model of grader.model.scene.
 
 Every value is checked as it is read; a mistake raises SceneError(file, dotted key, why),
-e.g. ``lights[1].spot_cutoff``.  Lights are moved into eye space here.
+e.g. ``lights[1].spot_cutoff``.  This module reads the camera, the objects (materials,
+meshes, transforms) and the file as a whole, and finds scene files by name; the typed
+table readers are scene_table.py's, the lights (moved into eye space) scene_lights.py's.
 """
 from __future__ import annotations
 
-import difflib
 import inspect
-import math
-import tomllib
-import warnings
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Iterable, Optional
+from typing import Any, Optional
 
 import numpy as np
 
 from ..model.errors import SceneError
 from ..model.matrices import view_matrix
-from ..model.scene import (MAX_LIGHTS, Camera, Light, Lighting, Material, MeshSpec, Scene,
-                           SceneObject, Transform)
+from ..model.scene import MAX_LIGHTS, Camera, Lighting, Material, MeshSpec, Scene, SceneObject, Transform
 from .locations import scenes_dir, scenes_dirs
 from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_ply
+from .scene_lights import FIXED_FUNCTION_MAX, read_light, warn_cone_through_vertices, warn_half_vector
+from .scene_table import (FLOAT32_MAX, FLOAT32_TINY, SceneTable, SceneWarning, closest, kind_name,  # noqa: F401
+                          read_toml)  # SceneWarning: importers of scenes.py catch it from here
 
-
-class SceneWarning(UserWarning):
-    """A legal value whose OpenGL result is undefined or outside fixed-function limits."""
-
-
-_MISSING: Any = object()
 TOP_KEYS = ("name", "description", "tags", "camera", "image", "light_model", "lights", "objects")
 CAMERA_KEYS = ("eye", "target", "up", "fovy", "near", "far")
 COLOURS = ("ambient", "diffuse", "specular", "emission")
 MATERIAL_KEYS = (*COLOURS, "shininess")
-ATTENUATION = ("constant_attenuation", "linear_attenuation", "quadratic_attenuation")
-_LIGHT_BASE = ("type", "space", "ambient", "diffuse", "specular")
-LIGHT_KEYS = {
-    "directional": (*_LIGHT_BASE, "direction", *ATTENUATION),  # stored, but OpenGL ignores it
-    "point": (*_LIGHT_BASE, "position", *ATTENUATION),
-    "spot": (*_LIGHT_BASE, "position", *ATTENUATION, "spot_direction", "spot_exponent", "spot_cutoff"),
-}
-FIXED_FUNCTION_MAX = 128.0  # OpenGL rejects shininess and spot_exponent above this
-FLOAT32_MAX = float(np.finfo(np.float32).max)  # uniforms are float32: larger numbers become inf
-FLOAT32_TINY = float(np.finfo(np.float32).tiny)  # smallest normal float32
-BLACK = (0.0, 0.0, 0.0, 1.0)
-WHITE = (1.0, 1.0, 1.0, 1.0)
-
-
-def _closest(word: str, options: Iterable[str]) -> str:
-    close = difflib.get_close_matches(word, sorted(options), n=1)
-    return f"did you mean {close[0]!r}?" if close else "expected one of: " + ", ".join(sorted(options))
-
-
-def _kind(v: Any) -> str:
-    names = {bool: "a boolean", str: "a string", dict: "a table", list: "an array"}
-    return names.get(type(v), "a number" if isinstance(v, (int, float)) else type(v).__name__)
-
-
-class _Table:
-    """One TOML table being read: knows its file and dotted prefix; typed readers fail with both."""
-
-    def __init__(self, source: str, prefix: str, data: Any):
-        self.source, self.prefix, self.data = source, prefix, data
-
-    def key(self, k: str) -> str:
-        return f"{self.prefix}.{k}" if self.prefix else k
-
-    def fail(self, k: str, why: str):
-        raise SceneError(self.source, self.key(k), why)
-
-    def warn(self, k: str, why: str) -> None:
-        warnings.warn(f"{self.source}: {self.key(k)}: {why}", SceneWarning, stacklevel=4)
-
-    def only(self, allowed: Iterable[str], other: Optional[dict[str, str]] = None) -> None:
-        """Reject keys outside ``allowed``; ``other`` maps keys valid elsewhere to a reason."""
-        allowed = tuple(allowed)
-        for k in self.data:
-            if k not in allowed:
-                self.fail(k, (other or {}).get(k) or "unknown key; " + _closest(k, allowed))
-
-    def has(self, k: str) -> bool:
-        return k in self.data
-    def raw(self, k: str, default: Any = _MISSING) -> Any:
-        if k in self.data:
-            return self.data[k]
-        if default is _MISSING:
-            self.fail(k, "required key is missing")
-        return default
-
-    # -- typed readers ---------------------------------------------------
-    def _num(self, k: str, v: Any, what: str = "") -> float:
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            self.fail(k, f"expected a number{what}, got {_kind(v)}")
-        if not math.isfinite(v):
-            self.fail(k, f"{v}{what} is not a finite number")
-        if abs(v) > FLOAT32_MAX:
-            self.fail(k, f"{v:g}{what} is outside float32's range (|x| <= {FLOAT32_MAX:.4g}): "
-                         "the shaders would see infinity")
-        return float(v)
-
-    def number(self, k: str, default: Any = _MISSING, lo: Optional[float] = None) -> float:
-        v = self.raw(k, default)
-        if k not in self.data:
-            return v
-        x = self._num(k, v)
-        if lo is not None and x < lo:
-            self.fail(k, f"must be >= {lo:g}, got {x:g}")
-        return x
-
-    def integer(self, k: str, default: Any = _MISSING, lo: int = 1) -> int:
-        v = self.raw(k, default)
-        if isinstance(v, bool) or not isinstance(v, int):
-            self.fail(k, f"expected an integer, got {v!r}" if isinstance(v, float) else
-                      f"expected an integer, got {_kind(v)}")
-        if v < lo:
-            self.fail(k, f"must be >= {lo}, got {v}")
-        return v
-
-    def vec(self, k: str, n: int | tuple[int, ...], default: Any = _MISSING,
-            nonzero: bool = False) -> tuple[float, ...]:
-        v = self.raw(k, default)
-        if k not in self.data:
-            return v
-        sizes = (n,) if isinstance(n, int) else n
-        if not isinstance(v, list) or len(v) not in sizes:
-            got = f"{len(v)} numbers" if isinstance(v, list) else _kind(v)
-            self.fail(k, f"expected an array of {' or '.join(map(str, sizes))} numbers, got {got}")
-        v = tuple(self._num(k, x, f" (element {i})") for i, x in enumerate(v))
-        if nonzero and not any(v[:3]):
-            self.fail(k, "must not be the zero vector (it has no direction)")
-        return v
-
-    def colour(self, k: str, default: Any = _MISSING, hi: Optional[float] = None) -> tuple:
-        c = self.vec(k, (3, 4), default)
-        if k in self.data:
-            if min(c) < 0.0:
-                self.fail(k, f"colour components must be >= 0, got {list(c)}")
-            if hi is not None and max(c) > hi:
-                self.fail(k, f"colour components must be <= {hi:g}, got {list(c)}")
-        return c if len(c) == 4 else (*c, 1.0)
-
-    def string(self, k: str, default: Any = _MISSING, choices: Optional[Iterable[str]] = None) -> str:
-        v = self.raw(k, default)
-        if k in self.data and not isinstance(v, str):
-            self.fail(k, f"expected a string, got {_kind(v)}")
-        if k in self.data and choices is not None and v not in choices:
-            self.fail(k, f"unknown value {v!r}; " + _closest(v, choices))
-        return v
-
-    def boolean(self, k: str, default: bool) -> bool:
-        v = self.raw(k, default)
-        return v if isinstance(v, bool) else self.fail(k, f"expected true or false, got {_kind(v)}")
-
-    def table(self, k: str, allowed: Optional[Iterable[str]] = None) -> "_Table":
-        v = self.raw(k, {})
-        if not isinstance(v, dict):
-            self.fail(k, f"expected a table [{self.key(k)}], got {_kind(v)}")
-        t = _Table(self.source, self.key(k), v)
-        if allowed is not None:
-            t.only(allowed)
-        return t
-
-    def tables(self, k: str) -> list["_Table"]:
-        v = self.raw(k, [])
-        if not isinstance(v, list) or not all(isinstance(x, dict) for x in v):
-            self.fail(k, f"expected an array of tables [[{self.key(k)}]], got {_kind(v)}")
-        return [_Table(self.source, f"{self.key(k)}[{i}]", x) for i, x in enumerate(v)]
-
-
-def _read_toml(path: Path) -> dict:
-    try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
-    except FileNotFoundError:
-        raise SceneError(str(path), "<file>", "file not found") from None
-    except tomllib.TOMLDecodeError as e:
-        raise SceneError(str(path), "<toml>", f"not valid TOML: {e}") from None
-
-
-def _tuple(a) -> tuple[float, ...]:
-    return tuple(float(x) for x in a)
 
 
 # -- sections --------------------------------------------------------------
-def _camera(t: _Table) -> Camera:
+def _camera(t: SceneTable) -> Camera:
     d = Camera()
     eye, target = t.vec("eye", 3, d.eye), t.vec("target", 3, d.target)
     up = t.vec("up", 3, d.up, nonzero=True)
@@ -202,89 +49,7 @@ def _camera(t: _Table) -> Camera:
         t.fail("up", "is parallel to the view direction (target - eye): the camera is singular")
     return Camera(eye=eye, target=target, up=up, fovy=fovy, near=near, far=far)
 
-
-def _light(t: _Table, index: int, view: np.ndarray) -> Light:
-    every = {k for keys in LIGHT_KEYS.values() for k in keys}
-    t.only(every)
-    kind = t.string("type", choices=LIGHT_KEYS)
-    t.only(LIGHT_KEYS[kind], {k: f"not used by a {kind} light (only by "
-                              + " and ".join(n for n, ks in LIGHT_KEYS.items() if k in ks)
-                              + " lights)" for k in every})
-    m = np.eye(4) if t.string("space", "world", choices=("world", "eye")) == "eye" else view
-    on = WHITE if index == 0 else BLACK  # Table 2.10: only light 0 is white by default
-    kw: dict[str, Any] = dict(ambient=t.colour("ambient", BLACK), diffuse=t.colour("diffuse", on),
-                              specular=t.colour("specular", on))
-    for k, default in zip(ATTENUATION, (1.0, 0.0, 0.0)):
-        kw[k] = t.number(k, default, lo=0.0)
-    if kind == "directional":
-        if t.has("direction"):
-            kw["position"] = _tuple(m @ (*t.vec("direction", 3, nonzero=True), 0.0))
-        return Light(**kw)
-    p = t.vec("position", (3, 4))
-    if len(p) == 4:
-        if p[3] == 0.0:
-            t.fail("position", 'w = 0 makes a directional light; use type = "directional" and direction')
-        p = tuple(x / p[3] for x in p[:3])
-    kw["position"] = _tuple(m @ (*p, 1.0))
-    if not any(kw[k] for k in ATTENUATION):
-        t.warn("constant_attenuation", "all attenuation coefficients are 0: OpenGL divides by zero")
-    if kind == "spot":
-        if t.has("spot_direction"):
-            kw["spot_direction"] = _tuple(m[:3, :3] @ t.vec("spot_direction", 3, nonzero=True))
-        kw["spot_exponent"] = t.number("spot_exponent", 0.0, lo=0.0)
-        if kw["spot_exponent"] > FIXED_FUNCTION_MAX:
-            t.warn("spot_exponent", "> 128: OpenGL's fixed function rejects it (GL_INVALID_VALUE)")
-        cutoff = t.number("spot_cutoff")
-        if 90.0 < cutoff < 180.0:
-            t.fail("spot_cutoff", f"{cutoff:g}: cutoff in (90,180) is not allowed by OpenGL")
-        if not (0.0 <= cutoff <= 90.0 or cutoff == 180.0):
-            t.fail("spot_cutoff", f"must be in [0, 90] (or 180 for no cone), got {cutoff:g}")
-        kw["spot_cutoff"] = cutoff
-    return Light(**kw)
-
-
-def _warn_half_vector(t: _Table, light: Light, local_viewer: bool) -> None:
-    """A directional light straight behind the scene, seen by an infinite viewer: l + v = 0."""
-    if light.position[3] != 0.0 or local_viewer:
-        return
-    l = np.asarray(light.position[:3]) / np.linalg.norm(light.position[:3])
-    if np.linalg.norm(l + (0.0, 0.0, 1.0)) < 1e-9:
-        t.warn("direction", "points exactly away from the infinite viewer (eye-space (0, 0, -1)): "
-                            "l + v = 0, so the half vector normalize(l + v) is undefined wherever "
-                            "a surface faces this light")
-
-
-CONE_VERTEX_EPS = 1e-6  # |s - cos(cutoff)| within float32 rounding (a few ulps of 1)
-
-
-def _warn_cone_through_vertices(tables: list[_Table], lighting: Lighting, objects: list[SceneObject],
-                                view: np.ndarray) -> None:
-    """A spot cone whose edge passes exactly through mesh vertices: rounding decides if they are lit."""
-    from ..model.matrices import model_matrix
-    from .meshes import build_mesh
-
-    for t, light in zip(tables, lighting.lights):
-        if light.kind != "spot":
-            continue
-        axis = np.asarray(light.spot_direction) / np.linalg.norm(light.spot_direction)
-        cos_cut = math.cos(math.radians(light.spot_cutoff))
-        for k, obj in enumerate(objects):
-            vm = view @ model_matrix(obj.transform)
-            corners = np.asarray(build_mesh(obj).positions, dtype=np.float64)
-            P = corners @ vm[:3, :3].T + vm[:3, 3]
-            to_light = np.asarray(light.position[:3]) - P
-            d = np.linalg.norm(to_light, axis=1)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                s = -(to_light @ axis) / d
-            on_edge = np.abs(s - cos_cut) < CONE_VERTEX_EPS
-            if on_edge.any():
-                n = len(np.unique(corners[on_edge], axis=0))
-                t.warn("spot_cutoff", f"the cone edge passes through {n} vert{'ex' if n == 1 else 'ices'} of objects[{k}] "
-                                      f"({obj.name!r}): float rounding decides whether they are lit, so "
-                                      "per-vertex shading lights or darkens whole triangles there")
-
-
-def _material(t: _Table, base: Material) -> Material:
+def _material(t: SceneTable, base: Material) -> Material:
     kw: dict[str, Any] = {k: t.colour(k, getattr(base, k)) for k in COLOURS}
     kw["shininess"] = t.number("shininess", base.shininess, lo=0.0)
     if t.has("shininess") and kw["shininess"] > FIXED_FUNCTION_MAX:
@@ -292,16 +57,16 @@ def _material(t: _Table, base: Material) -> Material:
     return Material(**kw)
 
 
-def _preset(t: _Table, k: str) -> Material:
+def _preset(t: SceneTable, k: str) -> Material:
     presets, name = load_materials(), t.raw(k)
     if not isinstance(name, str):
-        t.fail(k, f"expected a preset name or a table, got {_kind(name)}")
+        t.fail(k, f"expected a preset name or a table, got {kind_name(name)}")
     if name not in presets:
-        t.fail(k, f"unknown material preset {name!r}; " + _closest(name, presets))
+        t.fail(k, f"unknown material preset {name!r}; " + closest(name, presets))
     return presets[name]
 
 
-def _object_material(obj: _Table) -> Material:
+def _object_material(obj: SceneTable) -> Material:
     """``material = "brass"``, or a table of overrides on an optional preset (else OpenGL's)."""
     if not isinstance(obj.raw("material", None), dict):
         return _preset(obj, "material") if obj.has("material") else Material()
@@ -309,7 +74,7 @@ def _object_material(obj: _Table) -> Material:
     return _material(t, _preset(t, "preset") if t.has("preset") else Material())
 
 
-def _param(t: _Table, prim: str, k: str, p: inspect.Parameter) -> Any:
+def _param(t: SceneTable, prim: str, k: str, p: inspect.Parameter) -> Any:
     """One primitive keyword, typed by the annotation of the trimesh (or plane) function."""
     v, note = t.raw(k), str(p.annotation)
     if "int" in note and "float" not in note:  # subdivisions, sections: icospheres start at 0
@@ -327,7 +92,7 @@ def _param(t: _Table, prim: str, k: str, p: inspect.Parameter) -> Any:
     return frozen(v) if isinstance(v, list) else t.number(k)
 
 
-def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
+def _mesh(t: SceneTable, base_dir: Path) -> MeshSpec:
     if t.has("file") == t.has("primitive"):
         t.fail("primitive", "give exactly one of primitive = \"...\" or file = \"...\"")
     if t.has("file"):
@@ -365,7 +130,7 @@ def _mesh(t: _Table, base_dir: Path) -> MeshSpec:
                     normal_jitter=jitter)
 
 
-def _check_mesh_data(t: _Table, path: Path, normals: str) -> None:
+def _check_mesh_data(t: SceneTable, path: Path, normals: str) -> None:
     """What no renderer can draw in a mesh file (non-finite or out-of-range data) is an error;
     what GLSL leaves undefined (zero-length stored normals: normalize(0)) a warning."""
     import trimesh
@@ -407,15 +172,15 @@ def _check_mesh_data(t: _Table, path: Path, normals: str) -> None:
                           "GLSL's normalize(0) is undefined there")
 
 
-def _transform(t: _Table) -> Transform:
+def _transform(t: SceneTable) -> Transform:
     rot = t.raw("rotate", [])
     if isinstance(rot, list) and rot and not isinstance(rot[0], list):
         rot = [rot]  # a single [ax, ay, az, deg]
     if not isinstance(rot, list):
-        t.fail("rotate", f"expected [[ax, ay, az, degrees], ...], got {_kind(rot)}")
+        t.fail("rotate", f"expected [[ax, ay, az, degrees], ...], got {kind_name(rot)}")
     rotations = []
     for i, r in enumerate(rot):
-        item = _Table(t.source, t.prefix, {f"rotate[{i}]": r})
+        item = SceneTable(t.source, t.prefix, {f"rotate[{i}]": r})
         ax, ay, az, deg = item.vec(f"rotate[{i}]", 4)
         if not (ax or ay or az):
             item.fail(f"rotate[{i}]", "the rotation axis must not be the zero vector")
@@ -438,7 +203,7 @@ def _transform(t: _Table) -> Transform:
 def load_scene(path: str | Path) -> Scene:
     """Parse, validate and resolve one scene file (lights end up in eye space)."""
     path = Path(path)
-    top = _Table(str(path), "", _read_toml(path))
+    top = SceneTable(str(path), "", read_toml(path))
     top.only(TOP_KEYS)
     camera = _camera(top.table("camera", CAMERA_KEYS))
     image = top.table("image", ("width", "height", "background"))
@@ -448,12 +213,12 @@ def load_scene(path: str | Path) -> Scene:
         top.fail("lights", f"{len(lights)} lights; at most MAX_LIGHTS = {MAX_LIGHTS}")
     view = view_matrix(camera)
     lighting = Lighting(
-        lights=tuple(_light(t, i, view) for i, t in enumerate(lights)),
+        lights=tuple(read_light(t, i, view) for i, t in enumerate(lights)),
         global_ambient=model.colour("global_ambient", (0.2, 0.2, 0.2, 1.0)),
         local_viewer=model.boolean("local_viewer", False),
     )
     for t, light in zip(lights, lighting.lights):
-        _warn_half_vector(t, light, lighting.local_viewer)
+        warn_half_vector(t, light, lighting.local_viewer)
     objects: list[SceneObject] = []
     for t in top.tables("objects"):
         t.only(("name", "material", "mesh", "transform"))
@@ -465,7 +230,7 @@ def load_scene(path: str | Path) -> Scene:
                                    transform=_transform(t.table("transform", ("translate", "rotate", "scale")))))
     if not objects:
         top.fail("objects", "a scene needs at least one [[objects]] table")
-    _warn_cone_through_vertices(lights, lighting, objects, view)
+    warn_cone_through_vertices(lights, lighting, objects, view)
     tags = top.raw("tags", [])
     if not isinstance(tags, list) or not all(isinstance(x, str) for x in tags):
         top.fail("tags", "expected an array of strings")
@@ -512,7 +277,7 @@ def scene_path(name: str) -> Path:
         if found:
             raise SceneError(str(root), name, "ambiguous scene name: " + ", ".join(map(str, found)))
     known = {p.stem for root in roots for p in _all_scenes(root)}
-    raise SceneError(str(roots[0] if roots else scenes_dir()), name, "no such scene; " + _closest(given.stem, known))
+    raise SceneError(str(roots[0] if roots else scenes_dir()), name, "no such scene; " + closest(given.stem, known))
 
 
 def load_scene_by_name(name: str) -> Scene:
@@ -521,7 +286,7 @@ def load_scene_by_name(name: str) -> Scene:
 
 @lru_cache(maxsize=8)
 def _materials_in(path: Path) -> dict[str, Material]:
-    top = _Table(str(path), "", _read_toml(path))
+    top = SceneTable(str(path), "", read_toml(path))
     return {name: _material(top.table(name, MATERIAL_KEYS), Material()) for name in top.data}
 
 
