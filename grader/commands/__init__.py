@@ -5,5 +5,6 @@
 - ``render``     ``render``: one scene drawn with the reference shaders to an image file
 
 Each command calls a keyword-only library function (``grader.classroom.batch.run_batch``,
-``gradescope_main``, ``prairielearn_main``); grader/cli.py registers the commands.
+``grader.classroom.platforms.gradescope_main`` and ``prairielearn_main``); grader/cli.py
+registers the commands.
 """

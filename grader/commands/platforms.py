@@ -1,99 +1,18 @@
-"""Course platforms: ``glgrade gradescope`` and ``glgrade prairielearn``, one submission per container.
+"""``glgrade gradescope`` and ``glgrade prairielearn``: the options, wired to classroom/platforms.py.
 
-Both read the student's files the way the batch does (unpack.py: a safe copy,
-the lab's files found even one folder down, a zip unpacked), grade them in a
-time-limited child process with the hidden checks included, and always write
-a results file: whatever goes wrong inside glgrade becomes a visible
-"grader failed" result (Gradescope) or an ungradable one (PrairieLearn), never
-an empty file.  They exit 0 whenever the file was written, the student's
-checks failing or not: the platform reads the file, not the exit code.
-
-The seed of the hidden variations is ``--seed``, else ``$GLGRADE_SEED``, else
-a random one; it is recorded in the result (Gradescope: ``extra_data.seed``).
+Both always write a results file and exit 0 whenever it was written (the
+platform reads the file, not the exit code); the grading itself, the safe
+intake and the "grader failed" results are grader.classroom.platforms'.
 """
 from __future__ import annotations
 
-import secrets
-import sys
-import tempfile
-import time
-import traceback
 from pathlib import Path
-from typing import Any, Optional
 
 import click
 
-from ..model.errors import GraderError
-from ..model.lab import LabSpec
-from ..model.result import SubmissionResult
-from ..isolation.sandbox import DEFAULT_MEMORY_MB, JobOutcome, grade_in_child, outcome_to_result
-
-GRADESCOPE_SUBMISSION = Path("/autograder/submission")
-GRADESCOPE_RESULTS = Path("/autograder/results/results.json")
-PRAIRIELEARN_STUDENT = Path("/grade/student")
-PRAIRIELEARN_RESULTS = Path("/grade/results/results.json")
-PLATFORM_TIMEOUT_S = 120.0
-
-
-def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: float, memory_mb: int = DEFAULT_MEMORY_MB,
-                     include_hidden: bool = True, seed: Optional[int] = None,
-                     artifacts: Optional[Path] = None) -> SubmissionResult:
-    """Safe intake of ``submission`` into ``work``, then grading in a child process."""
-    from ..classroom.unpack import intake, without_server_paths
-
-    submission = Path(submission)
-    if not submission.exists():
-        raise GraderError(f"{submission}: no submission there (is the path right?)")
-    it = intake("submission", submission, Path(work) / "submission", lab.files)
-    if not it.ok:
-        return outcome_to_result(lab, JobOutcome(verdict=it.verdicts[0]), include_hidden=include_hidden,
-                                 renderer="", seed=seed)
-    result = grade_in_child(lab, it.folder, timeout=timeout, memory_mb=memory_mb, include_hidden=include_hidden,
-                            seed=seed, artifacts=artifacts)
-    result = result.with_skipped(f"unpack: {n}" for n in it.notes)
-    return without_server_paths(result, [it.folder, Path(work) / "submission", submission])
-
-
-def _seed(seed: Optional[int]) -> int:
-    return int(seed) if seed is not None else secrets.randbelow(2**31)
-
-
-def _grader_failed(exc: BaseException) -> str:
-    traceback.print_exc(file=sys.stderr)
-    return f"{type(exc).__name__}: {exc}"
-
-
-# -- Gradescope -------------------------------------------------------------------
-
-
-def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, results: Path = GRADESCOPE_RESULTS,
-                    timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                    seed: Optional[int] = None, hidden: bool = True) -> dict[str, Any]:
-    """Grade ``submission`` and write Gradescope's results.json; returns what was written.
-
-    Hidden checks are graded with visibility ``after_due_date``.  Any
-    exception becomes a failed, visible "grader failed" test (score 0 out of
-    the lab's points when the lab could be loaded).
-    """
-    from ..report.gradescope import grader_failed_results, gradescope_results, write_gradescope
-
-    t0 = time.monotonic()
-    max_score = 0.0
-    try:
-        from ..io.labs import find_lab
-
-        spec = find_lab(lab)
-        max_score = spec.max_score if hidden else sum(c.points for c in spec.visible_checks())
-        with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
-            result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,
-                                      include_hidden=hidden, seed=_seed(seed))
-        d = gradescope_results(result, show_hidden_after_due=True)
-    except Exception as exc:  # never an empty result: the student sees that the grader failed
-        d = grader_failed_results(_grader_failed(exc), max_score)
-        d["execution_time"] = round(time.monotonic() - t0, 3)
-        d.setdefault("extra_data", {})["grader_failed"] = True
-    write_gradescope(d, results)
-    return d
+from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PLATFORM_TIMEOUT_S,
+                                   PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, gradescope_main, prairielearn_main)
+from ..isolation.sandbox import DEFAULT_MEMORY_MB
 
 
 def _grading_options(*, seed_note: str, hidden_note: str):
@@ -128,43 +47,6 @@ def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidde
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
                         seed=seed, hidden=hidden)
     click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}")
-
-
-# -- PrairieLearn -----------------------------------------------------------------
-
-
-def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results: Path = PRAIRIELEARN_RESULTS,
-                      timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                      seed: Optional[int] = None, hidden: bool = True) -> dict[str, Any]:
-    """Grade ``student`` and write PrairieLearn's results.json; returns what was written.
-
-    A compile error is ``gradable: false`` with ``format_errors`` (the sink's
-    rule); a grader failure is ``gradable: false`` too, so that it costs the
-    student no attempt, with a message saying the grader failed.
-    """
-    from ..report.prairielearn import prairielearn_results, write_prairielearn
-
-    try:
-        from ..io.labs import find_lab
-
-        spec = find_lab(lab)
-        with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
-            result = grade_submission(spec, student, Path(work), timeout=timeout, memory_mb=memory_mb,
-                                      include_hidden=hidden, seed=_seed(seed), artifacts=Path(work) / "images")
-            d = prairielearn_results(result)  # reads the pictures before the folder goes
-    except Exception as exc:
-        message = _grader_failed(exc)
-        d = {
-            "gradable": False,
-            "score": 0.0,
-            "message": "The grader failed, not your submission; this attempt does not count. Please tell your instructor.",
-            "output": message,
-            "format_errors": [f"grader failed: {message}"],
-            "tests": [],
-            "images": [],
-        }
-    write_prairielearn(d, results)
-    return d
 
 
 @click.command("prairielearn")
