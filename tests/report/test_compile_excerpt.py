@@ -44,3 +44,21 @@ def test_excerpts_are_escaped_and_bounded():
     assert line == (1, "\\x1b[2Jevil();")
     assert len(source_excerpt("x" * 5000, 1)[0][1]) == 160
     assert source_excerpt("a\nb", 7) == ()
+
+
+def test_the_source_lines_travel_through_the_json_codec_and_schema():
+    import json
+    import re
+    from pathlib import Path
+
+    import jsonschema
+
+    from grader.model.result import Verdict, verdict_from_dict, verdict_to_dict
+
+    v = Verdict("compile-error", "syntax error", stage="fragment", file="phong.frag", line=8,
+                source=((6, "    vec3 tint = vec3(0.5)"), (8, "    colour = vec4(tint, 1.0);")))
+    d = json.loads(json.dumps(verdict_to_dict(v)))
+    assert verdict_from_dict(d) == v
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "result-schema.md").read_text()
+    schema = json.loads(re.search(r"<!-- schema:start -->\s*```json\n(.*?)```", doc, re.S).group(1))
+    jsonschema.validate(d, {"$schema": schema["$schema"], "$defs": schema["$defs"], "$ref": "#/$defs/error"})
