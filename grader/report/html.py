@@ -140,6 +140,7 @@ def _errors(result: SubmissionResult) -> str:
             line = wording.error_line(v)
             where, sep, rest = line.partition(": ")
             lines.append(f'<span class="where">{e(where)}</span>{e(sep)}{e(rest)}' if sep else e(line))
+            lines.extend(e(code) for code in wording.error_block(v).split("\n")[1:])  # the lines it points at
         parts.append("\n".join(lines) + "</pre>")
     if others:
         parts.append(f"<h2>{'Other problems' if compile_errors else 'Problems'}</h2><ul>")
