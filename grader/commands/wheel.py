@@ -4,7 +4,8 @@ The wheel is built the way a release would be: an sdist from the source tree,
 then the wheel from the sdist, so that what a deployment installs is known to
 carry the grading data (setup.py copies labs/, scenes/, reference_shaders/
 into the package).  Nothing is downloaded: the build runs without build
-isolation, with this interpreter's setuptools (>= 77, the `test` extra).
+isolation, with this interpreter's setuptools (>= 77, in the `test` extra); without
+one, pip builds the wheel in an isolated environment and fetches setuptools itself.
 """
 from __future__ import annotations
 
@@ -31,20 +32,25 @@ def _run(args: list[str], cwd: Path) -> str:
     return proc.stdout
 
 
-def build_sdist_and_wheel(out_dir: Path, source: Path | None = None) -> tuple[Path, Path]:
-    """(sdist, wheel) of the checkout ``source`` (default: the one glgrade runs from), in ``out_dir``."""
+def _offline_build_possible() -> bool:
+    """This interpreter's setuptools can build glgrade (>= 77: the SPDX licence string)."""
+    try:
+        import setuptools
+    except ImportError:
+        return False
+    return int(setuptools.__version__.split(".")[0]) >= 77
+
+
+def build_sdist_and_wheel(out_dir: Path, source: Path | None = None) -> tuple[Path | None, Path]:
+    """(sdist, wheel) of the checkout ``source`` (default: the one glgrade runs from), in ``out_dir``.
+
+    Offline with setuptools >= 77 here (the sdist, then the wheel from it); otherwise
+    pip builds the wheel in an isolated environment, fetching setuptools, and there is
+    no sdist (None)."""
     source = source or checkout_root()
     if source is None:
         raise GraderError("glgrade is not running from a source checkout, so it cannot build its wheel; "
                           "pass --wheel with the glgrade wheel you installed")
-    try:
-        import setuptools
-
-        if int(setuptools.__version__.split(".")[0]) < 77:
-            raise ImportError(setuptools.__version__)
-    except ImportError as exc:
-        raise GraderError(f"building the wheel needs setuptools >= 77 in {sys.executable} "
-                          f"(found {exc or 'none'}; pip install 'setuptools>=77'), or pass --wheel") from None
     out_dir = Path(out_dir).resolve()
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="glgrade-build-") as tmp:
@@ -56,10 +62,15 @@ def build_sdist_and_wheel(out_dir: Path, source: Path | None = None) -> tuple[Pa
                 shutil.copytree(item, tree / name, ignore=_IGNORE)
             elif item.is_file():
                 shutil.copy2(item, tree / name)
-        code = "import sys, setuptools.build_meta as b; print(b.build_sdist(sys.argv[1]))"
-        sdist = out_dir / _run([sys.executable, "-c", code, str(out_dir)], tree).strip().splitlines()[-1]
-        _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--no-index", "-q",
-              "--disable-pip-version-check", "-w", str(out_dir), str(sdist)], Path(tmp))
+        if _offline_build_possible():
+            code = "import sys, setuptools.build_meta as b; print(b.build_sdist(sys.argv[1]))"
+            sdist = out_dir / _run([sys.executable, "-c", code, str(out_dir)], tree).strip().splitlines()[-1]
+            _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--no-index", "-q",
+                  "--disable-pip-version-check", "-w", str(out_dir), str(sdist)], Path(tmp))
+        else:  # pip fetches setuptools into an isolated build environment (needs the package index)
+            _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "--disable-pip-version-check",
+                  "-w", str(out_dir), str(tree)], Path(tmp))
+            sdist = None
     wheels = sorted(out_dir.glob("glgrade-*.whl"), key=lambda p: p.stat().st_mtime)
     if not wheels:
         raise GraderError(f"building the wheel left no glgrade-*.whl in {out_dir}")

@@ -91,6 +91,7 @@ def built(tmp_path_factory) -> Built:
     from grader.commands.wheel import build_sdist_and_wheel
 
     sdist, wheel = build_sdist_and_wheel(tmp_path_factory.mktemp("dist"), ROOT)
+    assert sdist is not None, "the offline build needs setuptools >= 77 in the test venv (the test extra)"
     return Built(sdist, wheel)
 
 
