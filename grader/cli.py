@@ -32,6 +32,14 @@ class _Group(click.Group):
         except GraderError as exc:
             _fail(str(exc))
 
+    def format_commands(self, ctx, formatter):
+        """Each command's first sentence whole, wrapped to the terminal, not cut at 45 characters."""
+        rows = [(name, cmd.get_short_help_str(limit=1000)) for name in self.list_commands(ctx)
+                if (cmd := self.get_command(ctx, name)) is not None and not cmd.hidden]
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="glgrade")

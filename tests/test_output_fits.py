@@ -36,3 +36,11 @@ def test_an_empty_batch_folder_exits_2_and_writes_nothing(tmp_path):
     proc = glgrade("batch", "lighting-terms", tmp_path / "class", "--out", tmp_path / "out")
     assert proc.returncode == 2 and "no submissions in it" in proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_help_lists_every_command_with_its_whole_first_sentence():
+    proc = glgrade("--help")
+    assert proc.returncode == 0 and "..." not in proc.stdout
+    assert max(len(line) for line in proc.stdout.splitlines()) <= 80
+    for command in ("init", "validate", "gradescope-package", "check", "batch"):
+        assert f"  {command} " in proc.stdout
