@@ -40,7 +40,8 @@ def test_an_empty_batch_folder_exits_2_and_writes_nothing(tmp_path):
 
 def test_help_lists_every_command_with_its_whole_first_sentence():
     proc = glgrade("--help")
-    assert proc.returncode == 0 and "..." not in proc.stdout
+    commands = proc.stdout[proc.stdout.index("Commands:"):]
+    assert proc.returncode == 0 and "..." not in commands
     assert max(len(line) for line in proc.stdout.splitlines()) <= 80
     for command in ("init", "validate", "gradescope-package", "check", "batch"):
         assert f"  {command} " in proc.stdout
