@@ -7,8 +7,9 @@ set -euo pipefail
 ROOT="${AUTOGRADER_ROOT:-/autograder}"
 SOURCE="$ROOT/source"
 
-# Mesa: software OpenGL (llvmpipe) through EGL; no GPU and no display needed.
-if ! ldconfig -p 2>/dev/null | grep -q libEGL_mesa.so.0 || ! ls /usr/lib/*/dri/swrast_dri.so >/dev/null 2>&1; then
+# Python's venv and Mesa's software OpenGL (llvmpipe) through EGL; no GPU and no display needed.
+if ! python3 -c "import ensurepip, venv" 2>/dev/null \
+        || ! ldconfig -p 2>/dev/null | grep -q libEGL_mesa.so.0 || ! ls /usr/lib/*/dri/swrast_dri.so >/dev/null 2>&1; then
     apt-get update
     DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
         python3 python3-venv libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1
