@@ -22,12 +22,16 @@ A problem is never raised: an archive that breaks a rule gives an ``Intake``
 with a ``bad-archive`` verdict (the student gets 0 and the message); what was
 merely left out (a symlink, a ``__MACOSX`` folder) is listed in ``notes``.
 
-Student id = the folder's name or the zip's stem, sanitised the same way (a
-name with no Latin letter left becomes ``student-<hash>``); when two entries
-give the same id, the later ones (in name order) get ``-2``, ``-3``.
+Student id (``student_id``) = a function of the entry's exact name alone, so
+that ids never move between runs and two students never share one: a plain
+lower-case name is its own id (``alice``), any other is a slug plus ``~`` and a
+short hash of the exact name (``José García.zip`` -> ``Jose_Garcia~<hash>``).
+The original name travels with the intake (``Intake.name``) into the store and
+the exports.
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import os
 import re
@@ -35,13 +39,15 @@ import shutil
 import stat
 import unicodedata
 import zipfile
-from dataclasses import dataclass, field
+import zlib
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
-from ..model.result import Verdict
+from ..model.result import SubmissionResult, Verdict
 
 BAD_ARCHIVE = "bad-archive"
+GRADER_FAILED = "grader-failed"
 _ALLOWED = re.compile(r"[^A-Za-z0-9._+@-]+")
 _DRIVE = re.compile(r"^[A-Za-z]:")
 _JUNK_DIRS = {"__MACOSX", ".git", ".svn", ".idea", ".vscode", "__pycache__"}
@@ -75,6 +81,11 @@ class Intake:
     def ok(self) -> bool:
         return self.folder is not None and not self.verdicts
 
+    @property
+    def name(self) -> str:
+        """The submission's original name, as the LMS exported it (kept in the store and the exports)."""
+        return decode_name(self.source.name)
+
 
 class _Reject(Exception):
     """The submission breaks a rule: becomes a bad-archive verdict."""
@@ -106,13 +117,49 @@ def safe_component(name: str, *, max_len: int = 120) -> str:
     return text
 
 
-def student_id(name: str) -> str:
-    """The student id of a submission entry (folder name or zip stem)."""
+_PLAIN_ID = re.compile(r"^[a-z0-9][a-z0-9._+@-]{0,63}$")
+# names Windows keeps for devices: a feedback file "con.html" could not be opened there
+_RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(10)), *(f"lpt{i}" for i in range(10))}
+HASH_MARK = "~"  # never produced by safe_component, so a hashed id never equals a plain one
+
+
+def submission_stem(name: str | bytes) -> str:
+    """The name of a submission entry as text, without a trailing ``.zip``."""
     text = decode_name(name)
-    if text.lower().endswith(".zip"):
-        text = text[:-4]
+    return text[:-4] if text.lower().endswith(".zip") else text
+
+
+def _name_hash(name: str | bytes, digits: int) -> str:
+    raw = name if isinstance(name, bytes) else os.fsencode(name)
+    return hashlib.sha256(raw).hexdigest()[:digits]
+
+
+def student_id(name: str | bytes, digits: int = 8, *, plain: bool = True) -> str:
+    """The student id of a submission entry (a folder's or a zip's exact name).
+
+    It depends on that name alone, so ids never move between runs when other
+    students join or leave, and two names never share one:
+
+    - a name already plain (lower-case ``a-z 0-9 . _ + @ -``, at most 64 characters,
+      ``.zip`` aside) is its own id: ``alice``, ``s12345.zip`` -> ``s12345``;
+    - any other name is a readable slug plus ``~`` and the first ``digits`` hex
+      digits of the SHA-256 of its exact bytes: ``José García.zip`` ->
+      ``Jose_Garcia~<8 hex>``, ``Jose Garcia.zip`` -> ``Jose_Garcia~<8 other hex>``.
+
+    Plain ids are lower case, so ids differ also on a case-insensitive disk.
+    """
+    stem = submission_stem(name)
+    if plain and _PLAIN_ID.match(stem) and not stem.endswith(".") and stem.split(".")[0] not in _RESERVED:
+        return stem
+    slug = safe_component(stem, max_len=48).strip("._")
+    return (slug if any(ch.isalnum() for ch in slug) else "student") + HASH_MARK + _name_hash(name, digits)
+
+
+def legacy_student_id(name: str | bytes) -> str:
+    """The id glgrade gave this name before ids carried a hash (for moving old databases over)."""
+    text = submission_stem(name)
     sid = safe_component(text, max_len=80).strip(".")
-    if not any(ch.isalnum() for ch in sid):  # nothing Latin left (e.g. a name in kanji): keep ids apart
+    if not any(ch.isalnum() for ch in sid):
         sid = "student-" + hashlib.sha256(text.encode("utf-8", "surrogateescape")).hexdigest()[:8]
     return sid
 
@@ -207,8 +254,9 @@ def _mkdirs(root: Path, parts: Sequence[str]) -> Path:
 def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], label: str) -> None:
     try:
         zf = zipfile.ZipFile(archive)
-    except (zipfile.BadZipFile, OSError, ValueError, EOFError) as exc:
-        raise _Reject(f"{label} is not a readable zip file ({exc})") from None
+    except Exception as exc:  # noqa: BLE001 - BadZipFile, NotImplementedError ("zip file version 9.9"), ...
+        raise _Reject(f"{label} is not a readable zip file ({_reason(exc)})") from None
+    written: dict[Path, tuple[str, int, int]] = {}  # target -> (entry name, CRC, size): a second one is ambiguous
     with zf:
         infos = zf.infolist()
         if len(infos) > budget.limits.max_entries:
@@ -237,18 +285,42 @@ def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], l
             parent = _mkdirs(dest, safe[:-1])
             target = parent / safe[-1]
             if target.exists() or target.is_symlink():
-                notes.append(f"skipped {name!r} in {label}: another entry has the same (sanitised) name")
+                first = written.get(target)
+                if first is None or (first[1], first[2]) != (info.CRC, info.file_size):
+                    raise _Reject(_ambiguous(first[0] if first else "/".join(safe), name,
+                                             target.relative_to(dest).as_posix()))
+                notes.append(f"skipped {name!r} in {label}: the same file as {first[0]!r}")
                 continue
+            written[target] = (name, info.CRC, info.file_size)
             fd = _create(target)
             try:
                 with zf.open(info) as src:
                     budget.copy(name, src, fd)
             except _Reject:
                 raise
-            except (zipfile.BadZipFile, OSError, EOFError, RuntimeError, NotImplementedError, ValueError) as exc:
-                raise _Reject(f"{label}: entry {name!r} could not be extracted ({exc})") from None
+            except OSError as exc:
+                if exc.errno in _SERVER_ERRNOS:
+                    raise  # the grading machine's disk, not the student's zip
+                raise _Reject(f"{label}: entry {name!r} could not be extracted ({_reason(exc)})") from None
+            except Exception as exc:  # noqa: BLE001 - zlib.error, NotImplementedError, ...: a damaged or odd zip
+                raise _Reject(f"{label}: entry {name!r} could not be extracted ({_reason(exc)})") from None
             finally:
                 os.close(fd)
+
+
+def _ambiguous(first: Optional[str], second: str, target: str) -> str:
+    """Why two entries that become one file reject the submission (unzip would keep the last, we the first)."""
+    who = f"{first!r} and {second!r} are" if first else f"{second!r} and another file are"
+    return f"{who} both {target!r} with different contents, so which one to grade is ambiguous: keep one and resubmit"
+
+
+def _same_bytes(a: Path, b: Path, limit: int) -> bool:
+    try:
+        if a.stat().st_size != b.stat().st_size or a.stat().st_size > limit:
+            return False
+        return a.read_bytes() == b.read_bytes()
+    except OSError:
+        return False
 
 
 def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: str = "", depth: int = 0) -> None:
@@ -268,12 +340,18 @@ def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: 
             continue
         safe = safe_component(shown)
         target = dest / safe
-        if target.exists():
-            notes.append(f"skipped {where!r}: another file has the same (sanitised) name")
-            continue
         if entry.is_dir(follow_symlinks=False):
-            target.mkdir()
+            if target.exists() and not target.is_dir():
+                raise _Reject(f"{where}: a file and a folder have the same name")
+            target.mkdir(exist_ok=True)  # "My Lab" and "My_Lab" merge; their files must not clash
             _copy_folder(Path(entry.path), target, budget, notes, where, depth + 1)
+            continue
+        if target.exists():
+            if not (entry.is_file(follow_symlinks=False) and target.is_file()
+                    and _same_bytes(Path(entry.path), target, budget.limits.max_file_bytes)):
+                raise _Reject(_ambiguous(None, where, (f"{rel}/" if rel else "") + safe))
+            notes.append(f"skipped {where!r}: the same file as another one named {safe!r} once made safe")
+            continue
         elif entry.is_file(follow_symlinks=False):
             budget.new_file(where, entry.stat(follow_symlinks=False).st_size)
             flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
@@ -298,25 +376,34 @@ def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: 
 # -- finding the lab's files ------------------------------------------------------
 
 
-def _dirs_by_depth(root: Path, max_depth: int) -> Iterable[Path]:
+def _levels(root: Path, max_depth: int) -> Iterable[list[Path]]:
+    """The folders under ``root`` level by level (root first), by name, symlinks not followed."""
     level = [root]
     for _ in range(max_depth + 1):
-        nxt = []
-        for d in level:
-            yield d
-            nxt.extend(sorted(p for p in d.iterdir() if p.is_dir() and not p.is_symlink()))
-        level = nxt
+        yield level
+        level = [p for d in level for p in sorted(d.iterdir()) if p.is_dir() and not p.is_symlink()]
 
 
 def _find_root(dest: Path, lab_files: Sequence[str], notes: list[str]) -> tuple[Path, int]:
-    """The shallowest folder holding the most of the lab's files, and how many it holds."""
+    """The shallowest folder holding the most of the lab's files, and how many it holds.
+
+    Two folders at that depth holding as many of the lab's files, different
+    ones (``v1/phong.frag`` and ``v2/phong.frag``), are ambiguous: rejected.
+    """
     best, best_n = dest, 0
-    for d in _dirs_by_depth(dest, 2):
-        n = sum((d / f).is_file() for f in lab_files)
-        if n > best_n:
-            best, best_n = d, n
-            if n == len(lab_files):
-                break
+    for level in _levels(dest, 2):
+        counts = [(d, sum((d / f).is_file() for f in lab_files)) for d in level]
+        n = max((c for _, c in counts), default=0)
+        if n <= best_n:
+            continue
+        tied = [d for d, c in counts if c == n]
+        if len(tied) > 1 and len({lab_files_hash(d, lab_files) for d in tied}) > 1:
+            names = ", ".join(repr(d.relative_to(dest).as_posix() + "/") for d in tied)
+            raise _Reject(f"the lab's files are in {len(tied)} folders ({names}) with different contents, so which "
+                          "to grade is ambiguous: keep one folder and resubmit")
+        best, best_n = tied[0], n
+        if n == len(lab_files):
+            break
     if best != dest and best_n:
         notes.append(f"the lab's files were found in the folder {best.relative_to(dest).as_posix()!r}")
     return best, best_n
@@ -327,7 +414,7 @@ def _inner_zip(dest: Path) -> Optional[Path]:
     entries = [p for p in dest.iterdir()]
     if len(entries) == 1 and entries[0].is_dir():
         entries = list(entries[0].iterdir())
-    zips = [p for p in entries if p.suffix.lower() == ".zip" and p.is_file()]
+    zips = [p for p in entries if p.name.lower().endswith(".zip") and p.is_file()]
     return zips[0] if len(zips) == 1 else None
 
 
@@ -358,24 +445,27 @@ def _source_hash(source: Path) -> str:
 
 
 def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], limits: Limits = Limits()) -> Intake:
-    """Copy or extract ``source`` into ``dest`` (emptied first) and find the lab's files in it."""
+    """Copy or extract ``source`` into ``dest`` (emptied first) and find the lab's files in it.
+
+    Never raises: whatever goes wrong with this one submission becomes its
+    verdict, so that one student's broken zip cannot stop a class.
+    """
     source = Path(source)
     dest = Path(dest)
-    if dest.is_symlink() or dest.is_file():
-        dest.unlink()
-    elif dest.exists():
-        shutil.rmtree(dest)
-    dest.mkdir(parents=True)
     notes: list[str] = []
-    budget = _Budget(limits)
     label = decode_name(source.name)
     try:
+        _empty(dest)
+        budget = _Budget(limits)
         if source.is_symlink():
             raise _Reject(f"{label} is a symlink (not followed)")
         if source.is_dir():
             _copy_folder(source, dest, budget, notes)
-        elif source.is_file() and source.suffix.lower() == ".zip":
+        elif source.is_file() and source.name.lower().endswith(".zip"):
             _extract_zip(source, dest, budget, notes, label)
+        elif source.name.lower().endswith(_OTHER_ARCHIVES):
+            raise _Reject(f"{label} is not a zip file; only zip files and folders are accepted: make a .zip and "
+                          "resubmit")
         else:
             raise _Reject(f"{label} is neither a folder nor a zip file")
         root, found = _find_root(dest, lab_files, notes)
@@ -387,48 +477,187 @@ def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], lim
                 _extract_zip(inner, unpacked, budget, notes, decode_name(inner.name))
                 notes.append(f"unpacked the zip {inner.relative_to(dest).as_posix()!r} inside the submission")
                 root, found = _find_root(unpacked, lab_files, notes)
-    except _Reject as exc:
-        shutil.rmtree(dest, ignore_errors=True)
-        dest.mkdir(parents=True, exist_ok=True)
+        return Intake(student, source, root, lab_files_hash(root, lab_files), [], notes)
+    except Exception as exc:  # noqa: BLE001 - every failure of one submission is that submission's verdict
+        verdict = _intake_verdict(exc, label, (source.parent, dest))
+    _empty(dest, missing_ok=True)
+    return Intake(student, source, None, _source_hash(source), [verdict], notes)
+
+
+def _empty(dest: Path, missing_ok: bool = False) -> None:
+    """``dest`` as an empty folder (whatever was there before is removed, never followed)."""
+    try:
+        if dest.is_symlink() or dest.is_file():
+            dest.unlink()
+        elif dest.exists():
+            shutil.rmtree(dest)
+        dest.mkdir(parents=True)
+    except OSError:
+        if not missing_ok:
+            raise
+
+
+# Errors of this machine, not of the submission: the batch grades the student again next run.
+_SERVER_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EMFILE, errno.ENFILE, errno.ENOMEM,
+                  errno.EFBIG}  # EFBIG: this process's file-size limit (the submission's own caps are Limits)
+
+
+def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path]) -> Verdict:
+    """The verdict of a submission whose intake raised ``exc``; no server path in its message."""
+    if isinstance(exc, _Reject):
         message = str(exc) if str(exc).startswith(label) else f"{label}: {exc}"
-        return Intake(student, source, None, _source_hash(source), [Verdict(BAD_ARCHIVE, message)], notes)
-    return Intake(student, source, root, lab_files_hash(root, lab_files), [], notes)
+        return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
+    if isinstance(exc, MemoryError) or (isinstance(exc, OSError) and exc.errno in _SERVER_ERRNOS):
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else type(exc).__name__
+        return Verdict(GRADER_FAILED, f"{label} could not be unpacked on the grading machine ({reason}); "
+                                      "it is not the submission's fault and it is graded again on the next run")
+    message = f"{label} could not be unpacked ({_reason(exc)}). Make the zip again (or submit the folder) and resubmit."
+    return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
 
 
-def discover(submissions_dir: Path, skip: Sequence[Path] = ()) -> list[tuple[str, Path]]:
-    """(student id, source) for every folder and zip file in ``submissions_dir``, by name.
+def without_server_paths(result: SubmissionResult, folders: Sequence[Path]) -> SubmissionResult:
+    """``result`` with the grading machine's folders taken out of every sentence a student reads.
 
-    ``skip``: folders that are not submissions even when they sit in
-    ``submissions_dir`` (the batch's own output folder).
+    A path inside one of ``folders`` (the submission's copy) is shown relative to it
+    (``phong.frag``), the folder itself as "the submission"; so the feedback never
+    reveals where the server keeps its files, whichever layer wrote the sentence.
+    """
+    roots = _absolute_roots(folders)
+
+    def clean(text: str) -> str:
+        for r in roots:
+            text = text.replace(r + os.sep, "").replace(r, "the submission")
+        return text
+
+    if not any(r in text for r in roots for text in _sentences(result)):
+        return result
+    return replace(result,
+                   errors=[replace(v, message=clean(v.message), file=clean(v.file) if v.file else v.file)
+                           for v in result.errors],
+                   checks=[replace(c, message=clean(c.message)) for c in result.checks],
+                   skipped=[clean(t) for t in result.skipped])
+
+
+def _sentences(result: SubmissionResult) -> Iterable[str]:
+    yield from (v.message for v in result.errors)
+    yield from (v.file for v in result.errors if v.file)
+    yield from (c.message for c in result.checks)
+    yield from result.skipped
+
+
+def _reason(exc: BaseException) -> str:
+    """Why reading a submission failed, in words and without the exception's paths."""
+    if isinstance(exc, OSError) and not isinstance(exc, zipfile.BadZipFile):
+        return exc.strerror or type(exc).__name__
+    if isinstance(exc, NotImplementedError):
+        return f"it uses a zip feature this grader cannot read: {exc or 'unsupported'}"
+    if isinstance(exc, zlib.error):
+        return f"its compressed data is damaged: {exc}"
+    if isinstance(exc, zipfile.BadZipFile):
+        return str(exc) or "not a zip file"
+    return f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+
+
+def _without_paths(text: str, paths: Sequence[Path]) -> str:
+    """``text`` with the grading machine's folders left out (students see only their own names)."""
+    for p in _absolute_roots(paths):
+        text = text.replace(p + os.sep, "").replace(p, "<submission>")
+    return text
+
+
+def _absolute_roots(paths: Sequence[Path]) -> list[str]:
+    """The absolute spellings of ``paths`` (as given and resolved), longest first; never "/" or a bare word,
+    which would also match inside ordinary words."""
+    roots = {str(Path(p)) for p in paths if Path(p).is_absolute()} | {str(Path(p).resolve()) for p in paths}
+    return sorted((r for r in roots if r != os.sep and len(Path(r).parts) > 1), key=len, reverse=True)
+
+
+# other archive formats: a student's submission in the wrong format, not a stray file
+_OTHER_ARCHIVES = (".rar", ".7z", ".tar", ".tgz", ".tar.gz", ".gz", ".bz2", ".xz", ".zst", ".zipx")
+
+
+def discover(submissions_dir: Path, skip: Sequence[Path] = (),
+             ignored: Optional[list[tuple[str, str]]] = None) -> list[tuple[str, Path]]:
+    """(student id, source) for every submission in ``submissions_dir``, by name.
+
+    A submission is a folder, a zip, or an archive of another format (which
+    intake turns into a bad-archive verdict). Zips are taken whatever their
+    name, ``...zip`` and ``.zip`` included. What is left out (junk, dot
+    folders, other files) is appended to ``ignored`` as (name, why), so that
+    nothing disappears unsaid. ``skip``: folders that are not submissions.
+
+    Two entries can only share an id when a folder ``x`` sits beside ``x.zip``
+    (or in the 1-in-4-billion case of equal short hashes): the folder keeps the
+    id, the zip gets its name's longer hash; either way the id is a function of
+    the names that share it, never of the rest of the class.
     """
     submissions_dir = Path(submissions_dir)
     skipped = {Path(p).resolve() for p in skip}
+    ignored = [] if ignored is None else ignored
     if not submissions_dir.is_dir():
         from ..model.errors import GraderError
 
         raise GraderError(f"{submissions_dir}: not a folder of submissions")
-    out, seen = [], set()
+    found: list[tuple[str, Path]] = []
     for entry in sorted(submissions_dir.iterdir(), key=lambda p: os.fsencode(p.name)):
         name = decode_name(entry.name)
-        if name.startswith(".") or name in _JUNK_DIRS or name in _JUNK_FILES:
-            continue
-        if not (entry.is_dir() or entry.is_symlink() or entry.suffix.lower() == ".zip"):
+        lower = name.lower()
+        is_zip = lower.endswith(".zip") and not entry.is_dir()
+        if name in _JUNK_DIRS or name in _JUNK_FILES or name.startswith("._"):
+            ignored.append((name, "system junk"))
             continue
         if not entry.is_symlink() and entry.resolve() in skipped:
             continue
-        sid, n = student_id(entry.name), 1
-        while (sid if n == 1 else f"{sid}-{n}") in seen:
-            n += 1
-        sid = sid if n == 1 else f"{sid}-{n}"
-        seen.add(sid)
+        if name.startswith(".") and not is_zip:
+            ignored.append((name, "a hidden (dot) entry, not a folder or zip of a student"))
+            continue
+        if not (entry.is_dir() or entry.is_symlink() or is_zip or lower.endswith(_OTHER_ARCHIVES)):
+            ignored.append((name, "neither a folder nor a zip (not a submission)"))
+            continue
+        found.append((student_id(entry.name), entry))
+    by_id: dict[str, list[Path]] = {}
+    for sid, entry in found:
+        by_id.setdefault(sid, []).append(entry)
+    out = []
+    for sid, entry in found:
+        group = sorted(by_id[sid], key=lambda p: (p.is_file(), os.fsencode(p.name)))
+        if group[0] != entry:
+            sid = student_id(entry.name, digits=16 + 8 * group.index(entry), plain=False)
         out.append((sid, entry))
     return out
 
 
+def find_student(entries: Sequence[tuple[str, Path]], wanted: str) -> list[tuple[str, Path]]:
+    """The entries ``--only wanted`` means: by id, by exact name, or by name without ``.zip``."""
+    return [(sid, p) for sid, p in entries
+            if wanted in (sid, decode_name(p.name), submission_stem(p.name))]
+
+
 def unpack_all(submissions_dir: Path, work_dir: Path, lab_files: Sequence[str], limits: Limits = Limits(),
-               only: Optional[str] = None, skip: Sequence[Path] = ()) -> list[Intake]:
-    """Intake of every submission in ``submissions_dir`` (or of student ``only``) into ``work_dir/<student>``."""
+               only: Optional[str] = None, skip: Sequence[Path] = (),
+               ignored: Optional[list[tuple[str, str]]] = None) -> list[Intake]:
+    """Intake of every submission in ``submissions_dir`` (or of student ``only``) into ``work_dir/<student>``.
+
+    ``only``: a student id or a submission's name (see ``find_student``).
+    """
+    entries = discover(submissions_dir, skip, ignored)
+    if only is not None:
+        entries = find_student(entries, only)
+    return intake_all(entries, work_dir, lab_files, limits)
+
+
+def intake_all(entries: Sequence[tuple[str, Path]], work_dir: Path, lab_files: Sequence[str],
+               limits: Limits = Limits()) -> list[Intake]:
+    """Intake of each (student id, source) of ``discover`` into ``work_dir/<student>``."""
     work_dir = Path(work_dir)
     work_dir.mkdir(parents=True, exist_ok=True)
-    return [intake(sid, src, work_dir / sid, lab_files, limits)
-            for sid, src in discover(submissions_dir, skip) if only is None or sid == only]
+    return [_intake_or_verdict(sid, src, work_dir / sid, lab_files, limits) for sid, src in entries]
+
+
+def _intake_or_verdict(student: str, source: Path, dest: Path, lab_files: Sequence[str], limits: Limits) -> Intake:
+    """``intake``, and should it ever raise, a grader-failed verdict for this student alone (retried next run)."""
+    try:
+        return intake(student, source, dest, lab_files, limits)
+    except Exception as exc:  # noqa: BLE001 - a bug here must not cost the rest of the class its grades
+        message = f"{decode_name(source.name)} could not be taken in ({type(exc).__name__}); graded again next run"
+        return Intake(student, source, None, _source_hash(source), [Verdict(GRADER_FAILED, message)], [])
