@@ -118,11 +118,16 @@ def test_validate_catches_unknown_mistakes_and_missing_references(course, tmp_pa
     lab = broken / "labs" / "matte-sphere" / "lab.toml"
     lab.write_text(lab.read_text().replace('"diffuse-not-clamped"', '"diffuse-not-clamp"')
                    .replace('reference = "phong"', 'reference = "toon"'))
+    # A lab file that does not load is reported as its loader's first complaint, file: key: why.
     proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
     assert proc.returncode == 1
-    out = proc.stdout
-    assert "programs[0].reference: no reference shader toon.vert" in out
-    assert "mutants[0]: 'diffuse-not-clamp' is not in the catalogue" in out
+    (line,) = proc.stdout.strip().splitlines()
+    assert LINE.match(line) and "programs[0].reference: no reference shader toon.vert" in line
+    lab.write_text(lab.read_text().replace('reference = "toon"', 'reference = "phong"'))
+    proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
+    assert proc.returncode == 1
+    (line,) = proc.stdout.strip().splitlines()
+    assert LINE.match(line) and "mutants[0]" in line and "'diffuse-not-clamp'" in line
 
 
 def test_a_check_with_nothing_to_compare_is_never_a_pass(course, tmp_path):
