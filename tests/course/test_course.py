@@ -148,6 +148,6 @@ def test_a_check_with_nothing_to_compare_is_never_a_pass(course, tmp_path):
 
 def test_builtin_labs_validate():
     """The shipped labs pass their own validation (the same proof tests/grading makes check by check)."""
-    proc = glgrade("validate", "lighting-terms")
+    proc = glgrade("validate", "lighting-terms", "colour-models")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "lighting-terms: ok" in proc.stderr
+    assert "lighting-terms: ok" in proc.stderr and "colour-models: ok" in proc.stderr
