@@ -30,6 +30,8 @@ class SceneState:
     references: dict[tuple[str, str], RenderedImage] = field(default_factory=dict)
     masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
     mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
+    # (reference program, term, probe id) -> the reference's colour under that probe (grading/behaviour.py)
+    probes: dict[tuple[str, str, str], np.ndarray] = field(default_factory=dict)
 
     @classmethod
     def create(cls, ctx, scene: Scene) -> "SceneState":

@@ -1,0 +1,244 @@
+"""Mistake families, recognised from behaviour (probing, fitting) and the catalogue.
+
+The catalogue names a mistake when the student's picture looks like one
+literal mutant.  A *family* is the mistake whatever its code shape: "the
+exponent is not the material's shininess" covers ``pow(n.h, 32.0)``, a
+forgotten pow and an exponent times four; "a directional light is
+attenuated" covers the distance to ``position.xyz`` and a distance of 1.
+A family is named only when the evidence explains it:
+
+- probing says what the picture responds to (diagnose/probing.py);
+- fitting says which model reproduces the picture (diagnose/fitting.py), and
+  a fit counts only when it *explains* the picture (``Fit.explains``);
+- the catalogue's ranked mutants are kept unless behaviour contradicts them
+  (``CATALOGUE_SIGNATURES``: a mutant that ignores an input cannot be the
+  picture of a shader that responds to it like the reference does).
+
+Plain observations ("your highlight does not change with the lights'
+specular colour") are findings too, without a mistake name: they are true
+and say where to look when no family explains the picture.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+from .fitting import Fit
+from .probing import RESPONDS, Observation
+
+TERM_WORDS = {"specular": "Your highlight", "diffuse": "Your diffuse term", "ambient": "Your ambient term",
+              "emission": "Your emission term", "full": "Your picture"}
+# The inputs a term's own picture must respond to.
+OWN_INPUTS = {
+    "ambient": ("material.ambient", "lights.ambient", "globalAmbient"),
+    "diffuse": ("material.diffuse", "lights.diffuse"),
+    "specular": ("material.specular", "lights.specular"),
+    "emission": ("material.emission",),
+}
+# In any check: an input the reference responds to and the student's picture ignores names
+# the term it belongs to as missing (unless a family above explains the picture better).
+IGNORED_INPUT_FAMILIES = {
+    "material.emission": "emission-missing",
+    "globalAmbient": "ambient-missing-global",
+    "lights.ambient": "ambient-missing-light",
+}
+# How a catalogue mutant behaves under a probe: "ignores" (its picture cannot respond to the
+# input) or "responds" (to a must-not-respond probe, which the reference ignores).  A ranked
+# mutant whose signature the student's behaviour contradicts is not named.
+CATALOGUE_SIGNATURES = {
+    "shininess-ignored": (("material.shininess", "ignores"),),
+    "spot-exponent-ignored": (("lights.spotExponent", "ignores"),),
+    "attenuation-missing": (("lights.attenuation", "ignores"),),
+    "attenuation-on-directional": (("directional.attenuation", "responds"),),
+    "normal-matrix-uniform-missing": (("Nmatrix", "responds"),),
+    "emission-missing": (("material.emission", "ignores"),),
+    "ambient-missing-global": (("globalAmbient", "ignores"),),
+    "ambient-missing-light": (("lights.ambient", "ignores"),),
+}
+_MISSING_WORDS = {
+    "emission-missing": "the material's emission is missing (it is added once, unaffected by any light).",
+    "ambient-missing-global": "the global ambient term globalAmbient * material.ambient is missing.",
+    "ambient-missing-light": "each light's ambient term lights[i].ambient * material.ambient is missing.",
+}
+# An exponent or a coefficient "equals" the scene's within this relative margin.
+SAME_VALUE = 0.1
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One thing found about a failing check, with the kinds of evidence behind it."""
+
+    id: str  # a mistake (family) id, or "observed" for a plain observation
+    message: str
+    evidence: tuple[str, ...]  # "probing", "fitting", "catalogue"
+    names_mistake: bool = True
+
+
+def _g(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def _same(a: float, b: float) -> bool:
+    return abs(a - b) <= SAME_VALUE * max(abs(b), 1e-9)
+
+
+def _best(fits, part: str, model: Optional[str] = None, light: Optional[int] = None):
+    cands = [f for f in fits if f.part == part and (model is None or f.model == model)
+             and (light is None or f.light == light) and f.explains]
+    return min(cands, key=lambda f: f.error) if cands else None
+
+
+def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...]) -> list[Finding]:
+    blinn, phong = _best(fits, "highlight", "blinn"), _best(fits, "highlight", "phong")
+    shin = obs.get("material.shininess")
+    out = []
+    # Phong's (r.v)^k and Blinn's (n.h)^(about 4k) look alike near a highlight: Phong is named
+    # only when it reproduces the picture at most half as far off as the best Blinn fit.
+    if phong is not None and (blinn is None or phong.error <= 0.5 * blinn.error):
+        k, s = phong.value("k"), phong.value("shininess")
+        exponent = "" if _same(k, s) else f" (its exponent is {_g(k)}; the material's shininess is {_g(s)})"
+        out.append(Finding("specular-phong-reflect",
+                           f"Your highlight falls off like Phong's (r . v)^{_g(k)}, not Blinn-Phong's "
+                           f"(n . h)^shininess{exponent}: use h = normalize(l + v) and pow(max(dot(n, h), 0), "
+                           "material.shininess).", ("fitting",)))
+        return out
+    if shin is not None and shin.ignores:
+        if blinn is not None and _same(blinn.value("k"), 1.0):
+            out.append(Finding("shininess-ignored", "Your highlight does not change with material.shininess and "
+                               "falls off like (n . h)^1: raise it to the shininess, "
+                               "pow(max(dot(n, h), 0), material.shininess).", ("probing", "fitting")))
+        elif blinn is not None:
+            out.append(Finding("shininess-fixed", f"Your highlight does not change with material.shininess and "
+                               f"falls off like (n . h)^{_g(blinn.value('k'))}; the material's shininess is "
+                               f"{_g(blinn.value('shininess'))}: use material.shininess as the exponent.",
+                               ("probing", "fitting")))
+        else:
+            out.append(Finding("shininess-fixed", "Your highlight does not change with material.shininess: "
+                               "the exponent must be material.shininess.", ("probing",)))
+        return out
+    if blinn is not None and not _same(blinn.value("k"), blinn.value("shininess")):
+        out.append(Finding("shininess-scaled", f"Your highlight falls off like (n . h)^{_g(blinn.value('k'))}; "
+                           f"the material's shininess is {_g(blinn.value('shininess'))}: the exponent is "
+                           "material.shininess itself.", ("fitting",) + (("probing",) if shin else ())))
+    return out
+
+
+def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], lights) -> list[Finding]:
+    out = []
+    d = obs.get("directional.attenuation")
+    if d is not None and d.responds_where_reference_cannot:
+        how, evidence = "", ("probing",)
+        for i, li in enumerate(lights):
+            if li.kind != "directional":
+                continue
+            const = _best(fits, "attenuation", "constant", light=i)
+            kc, kl, kq = li.constant_attenuation, li.linear_attenuation, li.quadratic_attenuation
+            if const is not None and _same(const.value("a"), 1.0 / (kc + kl + kq)):
+                how = (f" (light {i} is scaled by {_g(const.value('a'))} = 1 / (kc + kl + kq) everywhere, "
+                       "as if it were at distance 1)")
+                evidence = ("probing", "fitting")
+                break
+        out.append(Finding("attenuation-on-directional",
+                           f"Your picture changes with the attenuation coefficients of a directional light{how}; "
+                           "OpenGL attenuates only positional lights (position.w != 0): a directional light's "
+                           "attenuation is 1.", evidence))
+    a = obs.get("lights.attenuation")
+    if a is not None and a.ignores:
+        out.append(Finding("attenuation-missing", "Your picture does not change with the attenuation coefficients "
+                           "of the positional lights: multiply each one's contribution by "
+                           "1 / (kc + kl*d + kq*d*d).", ("probing",)))
+    elif a is not None and not a.alike:
+        for i, li in enumerate(lights):
+            if li.kind == "directional":
+                continue
+            q = _best(fits, "attenuation", "inverse-quadratic", light=i)
+            want = (li.constant_attenuation, li.linear_attenuation, li.quadratic_attenuation)
+            if q is None:
+                continue
+            got = (q.value("c"), q.value("l"), q.value("q"))
+            if all(abs(g - w) <= SAME_VALUE * max(max(want), 1e-9) for g, w in zip(got, want)):
+                continue
+            out.append(Finding("attenuation-wrong-form",
+                               f"Light {i} falls off like 1 / ({_g(got[0])} + {_g(got[1])} d + {_g(got[2])} d^2) "
+                               f"in your picture; its attenuation is 1 / ({_g(want[0])} + {_g(want[1])} d + "
+                               f"{_g(want[2])} d^2) (kc + kl*d + kq*d*d, d the distance to the light).",
+                               ("probing", "fitting")))
+            break
+    return out
+
+
+def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit, ...], lights,
+              catalogue_ids: tuple[str, ...] = ()) -> tuple[tuple[Finding, ...], tuple[str, ...]]:
+    """Families and plain observations for one failing check, and the catalogue ids behaviour contradicts."""
+    obs = {o.probe: o for o in observations}
+    words = TERM_WORDS.get(term, "Your picture")
+    families: list[Finding] = []
+    own = [obs[p] for p in OWN_INPUTS.get(term, ()) if p in obs]
+    crossed = [o for o in observations if o.probe.startswith("cross.") and o.responds_where_reference_cannot]
+    own_field = obs.get(f"material.{term}")
+    if own_field is not None and own_field.ignores and crossed:
+        for o in crossed:
+            field = o.probe.removeprefix("cross.material.")
+            families.append(Finding(f"{term}-uses-material-{field}",
+                                    f"{words} changes with material.{field}, not material.{term}: the {term} "
+                                    f"term is material.{term} times the lights' {term} colour.", ("probing",)))
+    elif own and all(o.ignores for o in own):
+        inputs = ", ".join(o.input for o in own)
+        families.append(Finding(f"{term}-missing", f"{words} does not change with {inputs}: the {term} term is "
+                                "missing (or multiplied by zero).", ("probing",)))
+    if term in ("specular", "full"):
+        families += _highlight_family(obs, fits)
+    families += _attenuation_family(obs, fits, lights)
+    spot = obs.get("lights.spotExponent")
+    if spot is not None and spot.ignores:
+        families.append(Finding("spot-exponent-ignored", "The spot exponent has no effect on your picture: inside "
+                                "the cone the spot factor is pow(max(dot(-l, spotDirection), 0), spotExponent).",
+                                ("probing",)))
+    emission_att = obs.get("lights.attenuation")
+    if term == "emission" and emission_att is not None and emission_att.responds_where_reference_cannot:
+        families.append(Finding("emission-attenuated", "Your emission changes with the lights' attenuation: "
+                                "emission is added once, outside the light loop, and never attenuated.",
+                                ("probing",)))
+    for probe, fid in IGNORED_INPUT_FAMILIES.items():
+        o = obs.get(probe)
+        if o is not None and o.ignores and not any(f.id == f"{term}-missing" for f in families):
+            families.append(Finding(fid, f"{words} does not change with {o.input}; the reference's does: "
+                                    f"{_MISSING_WORDS[fid]}", ("probing",)))
+    nm = obs.get("Nmatrix")
+    if nm is not None and nm.responds_where_reference_cannot:
+        families.append(Finding("normal-matrix-uniform-missing", "Your shader reads Nmatrix, which this lab does "
+                                "not provide (it stays zero); your picture changes when it is given: derive the "
+                                "normal matrix in the shader, transpose(inverse(mat3(VMmatrix))).", ("probing",)))
+    # Several families from one probe would contradict each other; keep the first per id.
+    seen, named = set(), []
+    for f in families:
+        if f.id not in seen:
+            seen.add(f.id)
+            named.append(f)
+    plain = []
+    explained = {"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
+                 "Nmatrix"} if named else set()
+    for o in observations:
+        if o.probe in explained or o.probe.startswith("cross.") or (named and o.probe in OWN_INPUTS.get(term, ())):
+            continue
+        if o.ignores:
+            plain.append(Finding("observed", f"{words} does not change with {o.input}; the reference's does.",
+                                 ("probing",), names_mistake=False))
+        elif o.responds_where_reference_cannot:
+            plain.append(Finding("observed", f"{words} changes with {o.input}, which cannot change the "
+                                 "reference's.", ("probing",), names_mistake=False))
+    return tuple(named + plain), contradicted(obs, catalogue_ids)
+
+
+def contradicted(obs: dict[str, Observation], catalogue_ids) -> tuple[str, ...]:
+    out = []
+    for mid in catalogue_ids:
+        for probe, expect in CATALOGUE_SIGNATURES.get(mid, ()):
+            o = obs.get(probe)
+            if o is None:
+                continue
+            if expect == "ignores" and o.reference_responds and o.student >= 0.5 * o.reference:
+                out.append(mid)
+            elif expect == "responds" and o.student < RESPONDS:
+                out.append(mid)
+    return tuple(dict.fromkeys(out))

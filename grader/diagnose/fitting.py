@@ -1,0 +1,309 @@
+"""Fitting the student's picture to shading models on the reference's geometry.
+
+The grader knows, for every pixel, what the reference pipeline rasterised
+(eye-space position and normal, from the geometry probe), the scene's lights
+and the materials.  From those it computes each light's per-pixel vectors
+(l, v, h, r, the distance d) and asks which *model* of a term reproduces the
+student's picture:
+
+- the highlight: ``A * (n . h)^k`` (Blinn-Phong) or ``A * (r . v)^k`` (Phong),
+  with k and the amplitude A fitted, one k for every light;
+- a light's attenuation: ``1 / (c + l d + q d^2)`` with c, l, q fitted, or a
+  constant factor (what a directional light gets when it is attenuated "at
+  distance 1").
+
+Every fit keeps the rest of the equation as the reference computes it and
+fits only the one part, so a fit *explains* the picture only where the rest is
+right.  A fit is reported only when its prediction is within ``EXPLAINS_MEAN``
+of the student's picture on average (and ``EXPLAINS_P95`` on 95 % of the
+pixels) and at most ``CLOSER_RATIO`` of the reference's own distance to it:
+a model that does not reproduce the picture is no evidence of anything.
+
+Pure NumPy, float64.  Pixels where the student's or the reference's colour is
+clamped (a channel at or above ``CLAMPED``) are left out: there the clamp,
+not the model, decides the value.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from ..model.scene import Lighting, Material
+
+CLAMPED = 0.995
+# A fitted model explains the picture when its mean error over the fitted pixels is at
+# most 1.5/255 and 95 % of them are within 6/255 (the grading pixel tolerance is 4/255:
+# the fit is a least-squares model, so a little more spread than a correct shader's is
+# allowed), and it is at most a quarter of the reference's mean error on the same pixels
+# (the catalogue's CLOSER_RATIO).  Calibrated on tests/submissions/corpus (docs/diagnosis.md).
+EXPLAINS_MEAN = 1.5 / 255.0
+EXPLAINS_P95 = 6.0 / 255.0
+CLOSER_RATIO = 0.25
+# At least this many unclamped pixels where the fitted part is visible.
+MIN_PIXELS = 50
+# Exponents searched (log-spaced), then refined by golden section, on at most
+# SEARCH_PIXELS pixels spread evenly over the fitted ones (the final error uses all).
+K_RANGE = (0.05, 20000.0)
+SEARCH_PIXELS = 1500
+
+
+@dataclass(frozen=True)
+class PixelGeometry:
+    """What the equation needs at the compared pixels, gathered once (all float64)."""
+
+    P: np.ndarray  # (n, 3) eye-space positions
+    n: np.ndarray  # (n, 3) unit normals
+    v: np.ndarray  # (n, 3) unit vectors towards the eye
+    ambient: np.ndarray  # (n, 3) material colours per pixel
+    diffuse: np.ndarray
+    specular: np.ndarray
+    emission: np.ndarray
+    shininess: np.ndarray  # (n,)
+
+
+@dataclass(frozen=True)
+class LightAtPixels:
+    """One light's per-pixel quantities, as the reference computes them."""
+
+    kind: str  # "directional", "point", "spot"
+    l: np.ndarray  # (n, 3)
+    distance: np.ndarray  # (n,) |L - P| for positional lights, |position.xyz - P| for directional ones
+    attenuation: np.ndarray  # (n,) the reference's factor (1 for directional lights)
+    spot: np.ndarray  # (n,)
+    n_dot_l: np.ndarray
+    n_dot_h: np.ndarray  # max(n . h, 0)
+    r_dot_v: np.ndarray  # max(reflect(-l, n) . v, 0)
+    ambient: np.ndarray  # (n, 3) material x light colours
+    diffuse: np.ndarray  # (n, 3) max(n.l, 0) * material diffuse * light diffuse
+    specular_colour: np.ndarray  # (n, 3) material specular * light specular, before the highlight
+    coefficients: tuple[float, float, float]  # the light's kc, kl, kq
+
+
+def gather_geometry(position, normal, object_id, pixels, lighting: Lighting, materials) -> PixelGeometry:
+    """The probe's geometry and each pixel's material at the pixels selected by ``pixels`` (bool (H, W))."""
+    P = position[pixels].astype(np.float64)
+    N = normal[pixels].astype(np.float64)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n = N / np.linalg.norm(N, axis=-1, keepdims=True)
+    if lighting.local_viewer:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            v = -P / np.linalg.norm(P, axis=-1, keepdims=True)
+    else:
+        v = np.broadcast_to(np.array([0.0, 0.0, 1.0]), P.shape).copy()
+    ids = object_id[pixels]
+    table = lambda f: np.array([np.asarray(getattr(m, f), dtype=np.float64)[:3] for m in materials])[ids]  # noqa: E731
+    shin = np.array([float(m.shininess) for m in materials])[ids]
+    return PixelGeometry(P, n, v, table("ambient"), table("diffuse"), table("specular"), table("emission"), shin)
+
+
+def lights_at(g: PixelGeometry, lighting: Lighting) -> list[LightAtPixels]:
+    out = []
+    for light in lighting.lights:
+        pos = np.asarray(light.position, dtype=np.float64)
+        coeffs = (float(light.constant_attenuation), float(light.linear_attenuation),
+                  float(light.quadratic_attenuation))
+        if pos[3] != 0.0:
+            to_light = pos[:3] / pos[3] - g.P
+            d = np.linalg.norm(to_light, axis=-1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                l = to_light / d[:, None]
+                att = 1.0 / (coeffs[0] + coeffs[1] * d + coeffs[2] * d * d)
+        else:
+            l = np.broadcast_to(pos[:3] / np.linalg.norm(pos[:3]), g.P.shape)
+            d = np.linalg.norm(pos[:3] - g.P, axis=-1)
+            att = np.ones(len(g.P))
+        spot = np.ones(len(g.P))
+        if light.spot_cutoff != 180.0:
+            sd = np.asarray(light.spot_direction, dtype=np.float64)
+            s = -l @ (sd / np.linalg.norm(sd))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                spot = np.where(s < np.cos(np.radians(light.spot_cutoff)), 0.0,
+                                np.power(np.maximum(s, 0.0), light.spot_exponent))
+        n_dot_l = np.einsum("ij,ij->i", g.n, l)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            h = (l + g.v) / np.linalg.norm(l + g.v, axis=-1, keepdims=True)
+        r = 2.0 * n_dot_l[:, None] * g.n - l
+        lc = lambda c: np.asarray(c, dtype=np.float64)[:3]  # noqa: E731
+        out.append(LightAtPixels(
+            kind=light.kind, l=l, distance=d, attenuation=att, spot=spot, n_dot_l=n_dot_l,
+            n_dot_h=np.maximum(np.einsum("ij,ij->i", g.n, h), 0.0),
+            r_dot_v=np.maximum(np.einsum("ij,ij->i", r, g.v), 0.0),
+            ambient=g.ambient * lc(light.ambient),
+            diffuse=np.maximum(n_dot_l, 0.0)[:, None] * g.diffuse * lc(light.diffuse),
+            specular_colour=g.specular * lc(light.specular), coefficients=coeffs))
+    return out
+
+
+def _global(g: PixelGeometry, lighting: Lighting) -> np.ndarray:
+    return g.emission + g.ambient * np.asarray(lighting.global_ambient, dtype=np.float64)[:3]
+
+
+def _highlight(light: LightAtPixels, g: PixelGeometry, base: np.ndarray) -> np.ndarray:
+    facing = light.n_dot_l > 0.0
+    with np.errstate(invalid="ignore", over="ignore"):
+        return np.where(facing, np.power(base, g.shininess), 0.0)
+
+
+def _contribution(light: LightAtPixels, highlight: np.ndarray, att: np.ndarray) -> np.ndarray:
+    term = light.ambient + light.diffuse + highlight[:, None] * light.specular_colour
+    return (att * light.spot)[:, None] * term
+
+
+def reference_colour(g: PixelGeometry, lights: list[LightAtPixels], lighting: Lighting) -> np.ndarray:
+    """The reference's unclamped colour at the pixels (what the shader computes, in float64)."""
+    colour = _global(g, lighting)
+    for light in lights:
+        colour = colour + _contribution(light, _highlight(light, g, light.n_dot_h), light.attenuation)
+    return colour
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A fitted model of one part of the equation and how well it reproduces the picture."""
+
+    part: str  # "highlight" or "attenuation"
+    model: str  # "blinn" / "phong" for the highlight; "inverse-quadratic" / "constant" for attenuation
+    parameters: tuple[tuple[str, float], ...]  # e.g. (("k", 32.0), ("scale", 1.0))
+    error: float  # mean channel-max error of the prediction on the fitted pixels
+    p95: float  # its 95th percentile
+    reference_error: float  # the reference's mean error on the same pixels
+    pixels: int
+    light: Optional[int] = None  # which light, for attenuation
+
+    def value(self, name: str) -> float:
+        return dict(self.parameters)[name]
+
+    @property
+    def explains(self) -> bool:
+        return (self.pixels >= MIN_PIXELS and self.error <= EXPLAINS_MEAN and self.p95 <= EXPLAINS_P95
+                and self.error <= CLOSER_RATIO * max(self.reference_error, 1e-12))
+
+
+def _errors(pred: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    e = np.abs(np.clip(pred, 0.0, 1.0) - y).max(axis=-1)
+    return float(e.mean()), float(np.percentile(e, 95))
+
+
+def _golden(f, lo: float, hi: float, steps: int = 30) -> float:
+    """Minimum of a unimodal f on [lo, hi] (here over log k)."""
+    r = (np.sqrt(5.0) - 1.0) / 2.0
+    a, b = lo, hi
+    c, d = b - r * (b - a), a + r * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(steps):
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - r * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + r * (b - a)
+            fd = f(d)
+    return (a + b) / 2.0
+
+
+def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPixels],
+                  lighting: Lighting) -> list[Fit]:
+    """Fit the student's highlight as A (n.h)^k and as A (r.v)^k (one k for every light).
+
+    ``student`` is the student's colour (n, 3) at the pixels of ``g``.  The
+    rest of the equation (global and light ambient, diffuse, attenuation,
+    spot) is the reference's; only pixels of the object with the most
+    highlight-carrying pixels are fitted, so one exponent applies.
+    """
+    spec_lights = [li for li in lights if np.any(li.specular_colour > 0.0)]
+    if not spec_lights:
+        return []
+    rest = _global(g, lighting)
+    for li in lights:
+        rest = rest + _contribution(li, np.zeros(len(g.P)), li.attenuation)
+    ref = reference_colour(g, lights, lighting)
+    keep = (np.all(student < CLAMPED, axis=-1) & np.all(ref < CLAMPED, axis=-1)
+            & np.all(np.isfinite(student), axis=-1) & np.all(np.isfinite(ref), axis=-1))
+    # One material (one shininess) for the fit: the most common among highlight pixels.
+    shin = g.shininess[keep]
+    if len(shin) < MIN_PIXELS:
+        return []
+    values, counts = np.unique(shin, return_counts=True)
+    keep &= g.shininess == values[np.argmax(counts)]
+    if keep.sum() < MIN_PIXELS:
+        return []
+    y, rest_k = student[keep], rest[keep]
+    target = y - rest_k  # what the highlight must supply
+    weights = [(li.attenuation * li.spot)[keep][:, None] * li.specular_colour[keep] for li in spec_lights]
+    facing = [(li.n_dot_l > 0.0)[keep] for li in spec_lights]
+    ref_err, _ = _errors(ref[keep], y)
+    search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))
+    fits = []
+    for model, bases in (("blinn", [li.n_dot_h[keep] for li in spec_lights]),
+                         ("phong", [li.r_dot_v[keep] for li in spec_lights])):
+        logs = [np.log(np.maximum(b, 1e-300)) for b in bases]
+
+        def design(logk, sub=slice(None)):
+            k = np.exp(logk)
+            return sum(np.where(f[sub], np.exp(k * lb[sub]), 0.0)[:, None] * w[sub]
+                       for f, lb, w in zip(facing, logs, weights))
+
+        def sse(logk):
+            x = design(logk, search)
+            denom = float((x * x).sum())
+            scale = float((x * target[search]).sum()) / denom if denom > 0 else 0.0
+            return float(((scale * x - target[search]) ** 2).sum())
+
+        grid = np.linspace(np.log(K_RANGE[0]), np.log(K_RANGE[1]), 28)
+        costs = [sse(t) for t in grid]
+        i = int(np.argmin(costs))
+        logk = _golden(sse, grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)], steps=24)
+        x = design(logk)
+        denom = float((x * x).sum())
+        scale = float((x * target).sum()) / denom if denom > 0 else 0.0
+        err, p95 = _errors(rest_k + scale * x, y)
+        fits.append(Fit("highlight", model, (("k", float(np.exp(logk))), ("scale", scale),
+                                             ("shininess", float(values[np.argmax(counts)]))),
+                        err, p95, ref_err, int(keep.sum())))
+    return fits
+
+
+def fit_attenuation(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPixels],
+                    lighting: Lighting) -> list[Fit]:
+    """For each light, fit its attenuation factor with every other part as the reference has it.
+
+    Per pixel the factor is a = (student - rest) . B / (B . B), B the light's
+    unattenuated contribution; then 1/a = c + l d + q d^2 by least squares
+    (weighted by a^2, so that the errors are in the picture's units) and
+    a = constant.  Directional lights use d = |position.xyz - P|, which is
+    what a shader that treats their position as a point computes.
+    """
+    ref = reference_colour(g, lights, lighting)
+    base_keep = (np.all(student < CLAMPED, axis=-1) & np.all(ref < CLAMPED, axis=-1)
+                 & np.all(np.isfinite(student), axis=-1) & np.all(np.isfinite(ref), axis=-1))
+    fits = []
+    for i, li in enumerate(lights):
+        B = _contribution(li, _highlight(li, g, li.n_dot_h), np.ones(len(g.P)))
+        others = ref - li.attenuation[:, None] * B
+        strength = np.linalg.norm(B, axis=-1)
+        keep = base_keep & (strength > 0.05) & np.isfinite(li.distance)
+        if keep.sum() < MIN_PIXELS:
+            continue
+        y, Bk, Ok, d = student[keep], B[keep], others[keep], li.distance[keep]
+        a = np.einsum("ij,ij->i", y - Ok, Bk) / np.einsum("ij,ij->i", Bk, Bk)
+        ref_err, _ = _errors(ref[keep], y)
+        # a = constant (least squares in the picture's units).
+        const = float(np.einsum("ij,ij->", y - Ok, Bk) / np.einsum("ij,ij->", Bk, Bk))
+        err, p95 = _errors(Ok + const * Bk, y)
+        fits.append(Fit("attenuation", "constant", (("a", const),), err, p95, ref_err, int(keep.sum()), light=i))
+        good = a > 1e-3
+        if good.sum() >= MIN_PIXELS and np.ptp(d[good]) > 1e-3:
+            w = a[good] ** 2
+            X = np.stack([np.ones(good.sum()), d[good], d[good] ** 2], axis=-1)
+            coef, *_ = np.linalg.lstsq(X * w[:, None], (1.0 / a[good]) * w, rcond=None)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                pred_a = 1.0 / (coef[0] + coef[1] * d + coef[2] * d * d)
+            if np.all(np.isfinite(pred_a)):
+                err, p95 = _errors(Ok + pred_a[:, None] * Bk, y)
+                fits.append(Fit("attenuation", "inverse-quadratic",
+                                (("c", float(coef[0])), ("l", float(coef[1])), ("q", float(coef[2]))),
+                                err, p95, ref_err, int(keep.sum()), light=i))
+    return fits

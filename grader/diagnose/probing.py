@@ -1,0 +1,237 @@
+"""Sensitivity probing: which inputs does the student's picture respond to?
+
+On a failing lighting check the grader re-renders the student's program and
+the reference with one input changed at a time (a *probe*) and measures how
+much each picture changes.  A term that does not change when the material's
+shininess doubles ignores the shininess, whatever its code looks like; a
+picture that changes with a directional light's attenuation coefficients
+attenuates a light that OpenGL never attenuates.  This is evidence about
+behaviour, independent of the code's shape and of the mistake catalogue.
+
+This module is pure: it plans the probes (new uniform values as scene data)
+and judges the pictures it is given.  The renders are made by the caller
+(grading/behaviour.py) through the ordinary renderer.
+
+Perturbations (chosen so that a term that uses the input changes by a third
+or more of its value, far above the response threshold):
+
+- colours (material ambient/diffuse/specular/emission, the lights' ambient,
+  diffuse and specular, globalAmbient): rgb halved where non-zero;
+- material.shininess: doubled (8 added when it is below 1);
+- the lights' positions: a positional light moves by a fifth of its distance
+  from the eye, a directional light's direction turns by 15 degrees;
+- positional attenuation: kc, kl and kq times 1.5 (the factor becomes 2/3);
+- directional attenuation: kc doubled, kl and kq + 0.5 (the reference must not change);
+- spot exponent doubled (8 added below 1), spot cutoff times 0.75;
+- localViewer toggled;
+- Nmatrix, in labs that do not provide it: provided (a student's picture that
+  changes reads the uniform the lab leaves zero);
+- *cross* probes on a term check: another material colour is set to a grey
+  while that colour's partner light colours are zero, so the reference's
+  picture cannot change at all; measured against a base render with the same
+  partners zeroed.  A diffuse term that responds uses ``material.specular``.
+
+Response of a picture to a probe: the mean, over the check's compared pixels,
+of the largest rgb change of a pixel.  Thresholds (docs/diagnosis.md):
+the reference responds when that is at least ``RESPONDS`` (1/255); the
+student *ignores* the input when its response is at most ``IGNORES_RATIO``
+(5 %) of the reference's; the student responds *where the reference cannot*
+when the reference's response is at most ``EXACT_ZERO`` and the student's at
+least ``RESPONDS``; the two respond *alike* when the difference of the two
+changes is at most ``ALIKE_RATIO`` (25 %) of the reference's response.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Optional
+
+import numpy as np
+
+from ..model.scene import Lighting, Material
+
+RESPONDS = 1.0 / 255.0
+IGNORES_RATIO = 0.05
+ALIKE_RATIO = 0.25
+EXACT_ZERO = 1e-6
+CROSS_GREY = (0.6, 0.6, 0.6)
+
+# What each material colour pairs with in the equation (the partners a cross probe zeroes).
+PARTNERS = {"ambient": ("lights.ambient", "globalAmbient"), "diffuse": ("lights.diffuse",),
+            "specular": ("lights.specular",)}
+TERM_FIELDS = ("ambient", "diffuse", "specular")
+
+
+@dataclass(frozen=True)
+class Probe:
+    """One changed input: the uniforms to draw with, and what it is called for the student."""
+
+    id: str  # stable id, e.g. "material.shininess", "cross.material.specular"
+    input: str  # the input in the student's words, e.g. "material.shininess"
+    uniforms: tuple[str, ...]  # uniform names it changes (a program without any active ignores it)
+    lighting: Lighting
+    materials: tuple[Material, ...]
+    kind: str = "change"  # "change": compared with the reference; "must-not-respond": the reference cannot change
+    base: Optional["Probe"] = None  # measure against this state instead of the check's own (cross probes)
+    provide_nmatrix: Optional[bool] = None  # None: as the lab does
+
+
+@dataclass(frozen=True)
+class Observation:
+    """How the student's and the reference's pictures responded to one probe."""
+
+    probe: str
+    input: str
+    kind: str
+    student: float  # mean largest rgb change over the compared pixels
+    reference: float
+    difference: float  # mean largest rgb difference between the two changes
+
+    @property
+    def reference_responds(self) -> bool:
+        return self.reference >= RESPONDS
+
+    @property
+    def ignores(self) -> bool:
+        """The reference responds and the student's picture does not."""
+        return self.reference_responds and self.student <= IGNORES_RATIO * self.reference
+
+    @property
+    def responds_where_reference_cannot(self) -> bool:
+        return self.reference <= EXACT_ZERO and self.student >= RESPONDS
+
+    @property
+    def alike(self) -> bool:
+        return self.reference_responds and self.difference <= ALIKE_RATIO * self.reference
+
+
+def _scaled(colour, factor: float):
+    return tuple(float(c) * factor for c in colour[:3]) + tuple(colour[3:])
+
+
+def _nonzero(colour) -> bool:
+    return any(float(c) != 0.0 for c in colour[:3])
+
+
+def _set_materials(materials, **fields) -> tuple[Material, ...]:
+    return tuple(replace(m, **{f: fn(m) for f, fn in fields.items()}) for m in materials)
+
+
+def _set_lights(lighting: Lighting, which, **fields) -> Lighting:
+    lights = tuple(replace(li, **{f: fn(li) for f, fn in fields.items()}) if which(li) else li
+                   for li in lighting.lights)
+    return replace(lighting, lights=lights)
+
+
+def _moved(light):
+    x, y, z, w = (float(c) for c in light.position)
+    if w != 0.0:
+        p = np.array([x, y, z]) / w
+        step = 0.2 * max(float(np.linalg.norm(p)), 1.0)
+        p = p + step * np.array([2.0, 1.0, 0.0]) / math.sqrt(5.0)
+        return (float(p[0]), float(p[1]), float(p[2]), 1.0)
+    a = math.radians(15.0)
+    return (x * math.cos(a) + z * math.sin(a), y, -x * math.sin(a) + z * math.cos(a), 0.0)
+
+
+def _light_uniforms(*fields) -> tuple[str, ...]:
+    return tuple(f"lights[0].{f}" for f in fields)  # an array's members are active together or not at all
+
+
+def plan_probes(lighting: Lighting, materials, *, lab_provides_nmatrix: bool = True) -> tuple[Probe, ...]:
+    """The probes that can change something in this scene (inputs that are zero everywhere are left out)."""
+    materials = tuple(materials)
+    out: list[Probe] = []
+
+    def add(pid, words, uniforms, lit=None, mats=None, kind="change", provide=None):
+        out.append(Probe(pid, words, tuple(uniforms), lit or lighting, mats or materials, kind, None, provide))
+
+    for f in ("ambient", "diffuse", "specular", "emission"):
+        if any(_nonzero(getattr(m, f)) for m in materials):
+            add(f"material.{f}", f"material.{f}", [f"material.{f}"],
+                mats=_set_materials(materials, **{f: lambda m, f=f: _scaled(getattr(m, f), 0.5)}))
+    if any(_nonzero(m.specular) for m in materials):
+        add("material.shininess", "material.shininess", ["material.shininess"],
+            mats=_set_materials(materials, shininess=lambda m: m.shininess * 2.0 if m.shininess >= 1.0
+                                else m.shininess + 8.0))
+    lights = lighting.lights
+    for f, glsl in (("ambient", "ambient"), ("diffuse", "diffuse"), ("specular", "specular")):
+        if any(_nonzero(getattr(li, f)) for li in lights):
+            add(f"lights.{f}", f"the lights' {f} colour (lights[i].{glsl})", _light_uniforms(glsl),
+                lit=_set_lights(lighting, lambda li: True, **{f: lambda li, f=f: _scaled(getattr(li, f), 0.5)}))
+    if lights:
+        add("lights.position", "the lights' position (lights[i].position)", _light_uniforms("position"),
+            lit=_set_lights(lighting, lambda li: True, position=_moved))
+    positional = lambda li: li.position[3] != 0.0  # noqa: E731
+    directional = lambda li: li.position[3] == 0.0  # noqa: E731
+    spot = lambda li: li.spot_cutoff != 180.0  # noqa: E731
+    att = ("constantAttenuation", "linearAttenuation", "quadraticAttenuation")
+    if any(positional(li) for li in lights):
+        add("lights.attenuation", "the attenuation coefficients of positional lights", _light_uniforms(*att),
+            lit=_set_lights(lighting, positional, constant_attenuation=lambda li: li.constant_attenuation * 1.5,
+                            linear_attenuation=lambda li: li.linear_attenuation * 1.5,
+                            quadratic_attenuation=lambda li: li.quadratic_attenuation * 1.5))
+    if any(directional(li) for li in lights):
+        add("directional.attenuation", "the attenuation coefficients of a directional light",
+            _light_uniforms(*att), kind="must-not-respond",
+            lit=_set_lights(lighting, directional, constant_attenuation=lambda li: li.constant_attenuation * 2.0,
+                            linear_attenuation=lambda li: li.linear_attenuation + 0.5,
+                            quadratic_attenuation=lambda li: li.quadratic_attenuation + 0.5))
+    if any(spot(li) for li in lights):
+        add("lights.spotExponent", "the spot exponent (lights[i].spotExponent)", _light_uniforms("spotExponent"),
+            lit=_set_lights(lighting, spot, spot_exponent=lambda li: li.spot_exponent * 2.0
+                            if li.spot_exponent >= 1.0 else li.spot_exponent + 8.0))
+        add("lights.spotCutoff", "the spot cutoff (lights[i].spotCutoff)", _light_uniforms("spotCutoff"),
+            lit=_set_lights(lighting, spot, spot_cutoff=lambda li: li.spot_cutoff * 0.75))
+    if lights:
+        add("localViewer", "localViewer", ["localViewer"],
+            lit=replace(lighting, local_viewer=not lighting.local_viewer))
+    if _nonzero(lighting.global_ambient):
+        add("globalAmbient", "globalAmbient", ["globalAmbient"],
+            lit=replace(lighting, global_ambient=_scaled(lighting.global_ambient, 0.5)))
+    if not lab_provides_nmatrix:
+        add("Nmatrix", "Nmatrix (which this lab does not provide)", ["Nmatrix"], kind="must-not-respond",
+            provide=True)
+    return tuple(out)
+
+
+def cross_probes(lighting: Lighting, materials, term: str) -> tuple[Probe, ...]:
+    """For a term check: does the term respond to another term's material colour?
+
+    The other colour is set to a grey while its partner light colours are
+    zero (so the reference cannot change), and the change is measured against
+    a base with the same partners zeroed.
+    """
+    if term not in TERM_FIELDS:
+        return ()
+    materials = tuple(materials)
+    out = []
+    for f in TERM_FIELDS:
+        if f == term:
+            continue
+        lit = _set_lights(lighting, lambda li: True, **{f: lambda li, f=f: (0.0, 0.0, 0.0, float(getattr(li, f)[3]))})
+        if f == "ambient":
+            lit = replace(lit, global_ambient=(0.0, 0.0, 0.0, float(lighting.global_ambient[3])))
+        base = Probe(f"cross.base.{f}", f"material.{f}", (), lit, materials)
+        mats = _set_materials(materials, **{f: lambda m, f=f: CROSS_GREY + (float(getattr(m, f)[3]),)})
+        out.append(Probe(f"cross.material.{f}", f"material.{f}", (f"material.{f}",), lit, mats,
+                         "must-not-respond", base))
+    return tuple(out)
+
+
+def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change: np.ndarray) -> Observation:
+    """``*_change``: signed (n, 3) rgb changes at the compared pixels; None: the student cannot respond."""
+    ref = np.abs(reference_change).max(axis=-1)
+    if student_change is None:
+        student_change = np.zeros_like(reference_change)
+    stu = np.abs(student_change).max(axis=-1)
+    diff = np.abs(student_change - reference_change).max(axis=-1)
+    clean = lambda x: float(np.where(np.isfinite(x), x, 1.0).mean()) if len(x) else 0.0  # noqa: E731
+    return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff))
+
+
+def change(changed: np.ndarray, base: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Signed rgb change (n, 3) at the compared pixels ``index`` (flat indices)."""
+    a = np.take(changed.reshape(-1, changed.shape[-1])[:, :3], index, axis=0).astype(np.float64)
+    b = np.take(base.reshape(-1, base.shape[-1])[:, :3], index, axis=0).astype(np.float64)
+    return a - b
