@@ -216,8 +216,8 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
             seen.add(f.id)
             named.append(f)
     plain = []
-    explained = {"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
-                 "Nmatrix"} if named else set()
+    explained = ({"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
+                  "Nmatrix"} | set(IGNORED_INPUT_FAMILIES)) if named else set()
     for o in observations:
         if o.probe in explained or o.probe.startswith("cross.") or (named and o.probe in OWN_INPUTS.get(term, ())):
             continue
