@@ -82,16 +82,24 @@ def _same(a: float, b: float) -> bool:
     return abs(a - b) <= SAME_VALUE * max(abs(b), 1e-9)
 
 
-def _best(fits, part: str, model: Optional[str] = None, light: Optional[int] = None):
+def _best(fits, part: str, model: Optional[str] = None, light: Optional[int] = None, viewer: Optional[str] = None):
     cands = [f for f in fits if f.part == part and (model is None or f.model == model)
-             and (light is None or f.light == light) and f.explains]
+             and (light is None or f.light == light) and (viewer is None or f.viewer == viewer) and f.explains]
     return min(cands, key=lambda f: f.error) if cands else None
 
 
-def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...]) -> list[Finding]:
-    blinn, phong = _best(fits, "highlight", "blinn"), _best(fits, "highlight", "phong")
-    shin = obs.get("material.shininess")
+def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...], local_viewer: bool) -> list[Finding]:
+    scene_viewer = "local" if local_viewer else "infinite"
+    best = _best(fits, "highlight")
     out = []
+    if best is not None and best.viewer != scene_viewer:
+        # The picture is explained only from the other viewer: no claim about the exponent.
+        want = "normalize(-P), the direction to the eye" if local_viewer else "(0, 0, 1)"
+        return [Finding("viewer-mode-wrong", f"Your highlight is the one seen by a {best.viewer} viewer; this scene "
+                        f"has localViewer = {str(local_viewer).lower()}, so v is {want}.", ("fitting",))]
+    blinn = _best(fits, "highlight", "blinn", viewer=scene_viewer)
+    phong = _best(fits, "highlight", "phong", viewer=scene_viewer)
+    shin = obs.get("material.shininess")
     # Phong's (r.v)^k and Blinn's (n.h)^(about 4k) look alike near a highlight: Phong is named
     # only when it reproduces the picture at most half as far off as the best Blinn fit.
     if phong is not None and (blinn is None or phong.error <= 0.5 * blinn.error):
@@ -168,7 +176,7 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
 
 
 def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit, ...], lights,
-              catalogue_ids: tuple[str, ...] = ()) -> tuple[tuple[Finding, ...], tuple[str, ...]]:
+              catalogue_ids: tuple[str, ...] = (), local_viewer: bool = False) -> tuple[tuple[Finding, ...], tuple[str, ...]]:
     """Families and plain observations for one failing check, and the catalogue ids behaviour contradicts."""
     obs = {o.probe: o for o in observations}
     words = TERM_WORDS.get(term, "Your picture")
@@ -187,7 +195,7 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         families.append(Finding(f"{term}-missing", f"{words} does not change with {inputs}: the {term} term is "
                                 "missing (or multiplied by zero).", ("probing",)))
     if term in ("specular", "full"):
-        families += _highlight_family(obs, fits)
+        families += _highlight_family(obs, fits, local_viewer)
     families += _attenuation_family(obs, fits, lights)
     spot = obs.get("lights.spotExponent")
     if spot is not None and spot.ignores:

@@ -41,12 +41,17 @@ CLAMPED = 0.995
 EXPLAINS_MEAN = 1.5 / 255.0
 EXPLAINS_P95 = 6.0 / 255.0
 CLOSER_RATIO = 0.25
+# A highlight fit is judged on the pixels where a highlight (the student's or the
+# reference's) is brighter than this.
+HIGHLIGHT_VISIBLE = 2.0 / 255.0
+# At most this many pixels are fitted (spread evenly over the compared ones).
+FIT_PIXELS = 3000
 # At least this many unclamped pixels where the fitted part is visible.
 MIN_PIXELS = 50
-# Exponents searched (log-spaced), then refined by golden section, on at most
-# SEARCH_PIXELS pixels spread evenly over the fitted ones (the final error uses all).
+# Exponents searched on log-spaced grids, each finer around the last minimum, on at
+# most SEARCH_PIXELS pixels spread evenly over the fitted ones (the final error uses all).
 K_RANGE = (0.05, 20000.0)
-SEARCH_PIXELS = 1500
+SEARCH_PIXELS = 600
 
 
 @dataclass(frozen=True)
@@ -81,10 +86,18 @@ class LightAtPixels:
     coefficients: tuple[float, float, float]  # the light's kc, kl, kq
 
 
-def gather_geometry(position, normal, object_id, pixels, lighting: Lighting, materials) -> PixelGeometry:
-    """The probe's geometry and each pixel's material at the pixels selected by ``pixels`` (bool (H, W))."""
-    P = position[pixels].astype(np.float64)
-    N = normal[pixels].astype(np.float64)
+def fit_pixels(pixels: np.ndarray, limit: int = FIT_PIXELS) -> np.ndarray:
+    """Flat indices of at most ``limit`` of the selected pixels, spread evenly (deterministic)."""
+    index = np.flatnonzero(pixels)
+    if len(index) > limit:
+        index = index[np.unique(np.linspace(0, len(index) - 1, limit).astype(int))]
+    return index
+
+
+def gather_geometry(position, normal, object_id, index, lighting: Lighting, materials) -> PixelGeometry:
+    """The probe's geometry and each pixel's material at the flat pixel indices ``index``."""
+    P = position.reshape(-1, 3)[index].astype(np.float64)
+    N = normal.reshape(-1, 3)[index].astype(np.float64)
     with np.errstate(invalid="ignore", divide="ignore"):
         n = N / np.linalg.norm(N, axis=-1, keepdims=True)
     if lighting.local_viewer:
@@ -92,7 +105,7 @@ def gather_geometry(position, normal, object_id, pixels, lighting: Lighting, mat
             v = -P / np.linalg.norm(P, axis=-1, keepdims=True)
     else:
         v = np.broadcast_to(np.array([0.0, 0.0, 1.0]), P.shape).copy()
-    ids = object_id[pixels]
+    ids = object_id.reshape(-1)[index]
     table = lambda f: np.array([np.asarray(getattr(m, f), dtype=np.float64)[:3] for m in materials])[ids]  # noqa: E731
     shin = np.array([float(m.shininess) for m in materials])[ids]
     return PixelGeometry(P, n, v, table("ambient"), table("diffuse"), table("specular"), table("emission"), shin)
@@ -171,6 +184,7 @@ class Fit:
     reference_error: float  # the reference's mean error on the same pixels
     pixels: int
     light: Optional[int] = None  # which light, for attenuation
+    viewer: Optional[str] = None  # "local" or "infinite": the viewer a highlight was fitted with
 
     def value(self, name: str) -> float:
         return dict(self.parameters)[name]
@@ -181,27 +195,21 @@ class Fit:
                 and self.error <= CLOSER_RATIO * max(self.reference_error, 1e-12))
 
 
-def _errors(pred: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+def _errors(pred: np.ndarray, y: np.ndarray, where: Optional[np.ndarray] = None) -> tuple[float, float]:
     e = np.abs(np.clip(pred, 0.0, 1.0) - y).max(axis=-1)
+    if where is not None:
+        e = e[where]
+    if not len(e):
+        return 0.0, 0.0
     return float(e.mean()), float(np.percentile(e, 95))
 
 
-def _golden(f, lo: float, hi: float, steps: int = 30) -> float:
-    """Minimum of a unimodal f on [lo, hi] (here over log k)."""
-    r = (np.sqrt(5.0) - 1.0) / 2.0
-    a, b = lo, hi
-    c, d = b - r * (b - a), a + r * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(steps):
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - r * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + r * (b - a)
-            fd = f(d)
-    return (a + b) / 2.0
+def _bases(g: PixelGeometry, light: LightAtPixels, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """max(n . h, 0) and max(r . v, 0) for the viewer direction ``v``."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        h = (light.l + v) / np.linalg.norm(light.l + v, axis=-1, keepdims=True)
+    r = 2.0 * light.n_dot_l[:, None] * g.n - light.l
+    return (np.maximum(np.einsum("ij,ij->i", g.n, h), 0.0), np.maximum(np.einsum("ij,ij->i", r, v), 0.0))
 
 
 def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPixels],
@@ -211,7 +219,10 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
     ``student`` is the student's colour (n, 3) at the pixels of ``g``.  The
     rest of the equation (global and light ambient, diffuse, attenuation,
     spot) is the reference's; only pixels of the object with the most
-    highlight-carrying pixels are fitted, so one exponent applies.
+    highlight-carrying pixels are fitted, so one exponent applies.  Each
+    model is fitted with the scene's viewer and with the other one (local
+    and infinite swapped): a highlight seen from the wrong viewer must not
+    pass for a wrong exponent.
     """
     spec_lights = [li for li in lights if np.any(li.specular_colour > 0.0)]
     if not spec_lights:
@@ -222,48 +233,69 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
     ref = reference_colour(g, lights, lighting)
     keep = (np.all(student < CLAMPED, axis=-1) & np.all(ref < CLAMPED, axis=-1)
             & np.all(np.isfinite(student), axis=-1) & np.all(np.isfinite(ref), axis=-1))
-    # One material (one shininess) for the fit: the most common among highlight pixels.
+    # One material (one shininess) for the fit: the most common among the kept pixels.
     shin = g.shininess[keep]
     if len(shin) < MIN_PIXELS:
         return []
     values, counts = np.unique(shin, return_counts=True)
-    keep &= g.shininess == values[np.argmax(counts)]
+    shininess = float(values[np.argmax(counts)])
+    keep &= g.shininess == shininess
     if keep.sum() < MIN_PIXELS:
         return []
     y, rest_k = student[keep], rest[keep]
     target = y - rest_k  # what the highlight must supply
-    weights = [(li.attenuation * li.spot)[keep][:, None] * li.specular_colour[keep] for li in spec_lights]
-    facing = [(li.n_dot_l > 0.0)[keep] for li in spec_lights]
-    ref_err, _ = _errors(ref[keep], y)
+    # Judged where a highlight is visible in the student's picture or the reference's: a
+    # highlight is a small part of the picture, and an error there must not be averaged away.
+    visible = (np.abs(target).max(axis=-1) > HIGHLIGHT_VISIBLE) | ((ref[keep] - rest_k).max(axis=-1) > HIGHLIGHT_VISIBLE)
+    if visible.sum() < MIN_PIXELS:
+        return []
+    ref_err, _ = _errors(ref[keep], y, visible)
     search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))
+    weights = np.stack([(li.attenuation * li.spot)[keep][:, None] * li.specular_colour[keep] for li in spec_lights])
+    facing = np.stack([(li.n_dot_l > 0.0)[keep] for li in spec_lights])
+    scene_viewer = "local" if lighting.local_viewer else "infinite"
+    with np.errstate(invalid="ignore", divide="ignore"):
+        other_v = (np.broadcast_to(np.array([0.0, 0.0, 1.0]), g.P.shape) if lighting.local_viewer
+                   else -g.P / np.linalg.norm(g.P, axis=-1, keepdims=True))
     fits = []
-    for model, bases in (("blinn", [li.n_dot_h[keep] for li in spec_lights]),
-                         ("phong", [li.r_dot_v[keep] for li in spec_lights])):
-        logs = [np.log(np.maximum(b, 1e-300)) for b in bases]
-
-        def design(logk, sub=slice(None)):
-            k = np.exp(logk)
-            return sum(np.where(f[sub], np.exp(k * lb[sub]), 0.0)[:, None] * w[sub]
-                       for f, lb, w in zip(facing, logs, weights))
-
-        def sse(logk):
-            x = design(logk, search)
-            denom = float((x * x).sum())
-            scale = float((x * target[search]).sum()) / denom if denom > 0 else 0.0
-            return float(((scale * x - target[search]) ** 2).sum())
-
-        grid = np.linspace(np.log(K_RANGE[0]), np.log(K_RANGE[1]), 28)
-        costs = [sse(t) for t in grid]
-        i = int(np.argmin(costs))
-        logk = _golden(sse, grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)], steps=24)
-        x = design(logk)
-        denom = float((x * x).sum())
-        scale = float((x * target).sum()) / denom if denom > 0 else 0.0
-        err, p95 = _errors(rest_k + scale * x, y)
-        fits.append(Fit("highlight", model, (("k", float(np.exp(logk))), ("scale", scale),
-                                             ("shininess", float(values[np.argmax(counts)]))),
-                        err, p95, ref_err, int(keep.sum())))
+    for viewer, v in ((scene_viewer, g.v), ("infinite" if lighting.local_viewer else "local", other_v)):
+        per_light = [_bases(g, li, v) for li in spec_lights]
+        for m, model in enumerate(("blinn", "phong")):
+            # log of the base, -inf where the light is behind the surface (its highlight is 0).
+            with np.errstate(divide="ignore"):
+                logs = np.where(facing, np.log(np.stack([b[m][keep] for b in per_light])), -np.inf)
+            fits.append(_fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search,
+                                   shininess, ref_err))
     return fits
+
+
+def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search, shininess, ref_err) -> Fit:
+    """k (and the amplitude, in closed form) minimising the squared error of rest + A * sum_i w_i base_i^k."""
+    t = target[search]
+    lg, w = logs[:, search], weights[:, search]
+
+    def costs(logks: np.ndarray) -> np.ndarray:
+        with np.errstate(invalid="ignore", over="ignore"):
+            x = np.einsum("kmn,mnc->knc", np.exp(np.exp(logks)[:, None, None] * lg[None]), w)
+        xx = (x * x).sum(axis=(1, 2))
+        xt = (x * t[None]).sum(axis=(1, 2))
+        scale = np.where(xx > 0, xt / np.where(xx > 0, xx, 1.0), 0.0)
+        return ((scale[:, None, None] * x - t[None]) ** 2).sum(axis=(1, 2))
+
+    # Three vectorised passes over log k, each a finer grid around the last minimum.
+    lo, hi = np.log(K_RANGE[0]), np.log(K_RANGE[1])
+    for _ in range(3):
+        grid = np.linspace(lo, hi, 24)
+        i = int(np.nanargmin(costs(grid)))
+        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    logk = (lo + hi) / 2.0
+    with np.errstate(invalid="ignore", over="ignore"):
+        x = np.einsum("mn,mnc->nc", np.exp(np.exp(logk) * logs), weights)
+    denom = float((x * x).sum())
+    scale = float((x * target).sum()) / denom if denom > 0 else 0.0
+    err, p95 = _errors(rest_k + scale * x, y, visible)
+    return Fit("highlight", model, (("k", float(np.exp(logk))), ("scale", scale), ("shininess", shininess)),
+               err, p95, ref_err, int(visible.sum()), viewer=viewer)
 
 
 def fit_attenuation(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPixels],

@@ -55,6 +55,10 @@ IGNORES_RATIO = 0.05
 ALIKE_RATIO = 0.25
 EXACT_ZERO = 1e-6
 CROSS_GREY = (0.6, 0.6, 0.6)
+# A pixel with a channel at or above this is saturated by the final clamp; probes are judged
+# where the student's picture is unsaturated in both renders, if that is MIN_VALID of the pixels.
+SATURATED = 0.995
+MIN_VALID = 0.2
 
 # What each material colour pairs with in the equation (the partners a cross probe zeroes).
 PARTNERS = {"ambient": ("lights.ambient", "globalAmbient"), "diffuse": ("lights.diffuse",),
@@ -219,8 +223,20 @@ def cross_probes(lighting: Lighting, materials, term: str) -> tuple[Probe, ...]:
     return tuple(out)
 
 
-def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change: np.ndarray) -> Observation:
-    """``*_change``: signed (n, 3) rgb changes at the compared pixels; None: the student cannot respond."""
+def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change: np.ndarray,
+            valid: Optional[np.ndarray] = None) -> Optional[Observation]:
+    """``*_change``: signed (n, 3) rgb changes at the compared pixels; None: the student cannot respond.
+
+    ``valid`` (bool (n,)) keeps the pixels where the student's picture is not
+    saturated in either render: the final clamp hides any change there, so a
+    saturated picture would seem to ignore everything.  With fewer than
+    ``MIN_VALID`` of the pixels (and 50 at least) left there is no observation.
+    """
+    if valid is not None:
+        if valid.sum() < max(50, MIN_VALID * len(valid)):
+            return None
+        reference_change = reference_change[valid]
+        student_change = None if student_change is None else student_change[valid]
     ref = np.abs(reference_change).max(axis=-1)
     if student_change is None:
         student_change = np.zeros_like(reference_change)
@@ -228,6 +244,15 @@ def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change
     diff = np.abs(student_change - reference_change).max(axis=-1)
     clean = lambda x: float(np.where(np.isfinite(x), x, 1.0).mean()) if len(x) else 0.0  # noqa: E731
     return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff))
+
+
+def unsaturated(*colours: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Pixels (of ``index``) where every given picture is below ``SATURATED`` in all rgb channels."""
+    ok = np.ones(len(index), dtype=bool)
+    for c in colours:
+        rgb = np.take(c.reshape(-1, c.shape[-1])[:, :3], index, axis=0)
+        ok &= np.all(rgb < SATURATED, axis=-1)
+    return ok
 
 
 def change(changed: np.ndarray, base: np.ndarray, index: np.ndarray) -> np.ndarray:

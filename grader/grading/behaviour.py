@@ -16,9 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..compare.metrics import compare_images
 from ..compare.oracle import as_uploaded
 from ..diagnose import fitting, probing
 from ..diagnose.families import OWN_INPUTS, Finding, recognise
+from ..model.result import Diagnosis
 from ..model.terms import isolate_term
 
 PER_FRAGMENT = {"phong"}
@@ -78,44 +80,105 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             # student's picture that responds there is evidence.)
             return None
         if probe.uniforms and not any(u in student_program for u in probe.uniforms):
-            return probing.observe(probe, None, ref_change)
+            return probing.observe(probe, None, ref_change,
+                                   probing.unsaturated(student.colour, index=index))
         stu_base = student_colour(probe.base) if probe.base else student.colour
-        return probing.observe(probe, probing.change(student_colour(probe), stu_base, index), ref_change)
+        stu_probe = student_colour(probe)
+        return probing.observe(probe, probing.change(stu_probe, stu_base, index), ref_change,
+                               probing.unsaturated(stu_base, stu_probe, index=index))
 
     # Stage 1: the probes that decide a family (and the term's own inputs); stage 2, the
     # rest, only where stage 1, the fits and the catalogue found nothing to name: they
     # give plain observations, and cost one student render each.
     planned = probing.plan_probes(lighting, materials, lab_provides_nmatrix=lab.provides_nmatrix)
-    first = FAMILY_PROBES | set(OWN_INPUTS.get(check.term, ()))
+    # The term's own material colour first; its other inputs (light colours, globalAmbient)
+    # and the cross probes only when the term ignores it (missing term, or a wrong field).
+    own_id = f"material.{check.term}"
+    first = {p.id for p in planned if p.id in FAMILY_PROBES or p.id == own_id}
+    if not any(li.kind == "directional" and (li.constant_attenuation, li.linear_attenuation,
+                                             li.quadratic_attenuation) != (1.0, 0.0, 0.0)
+               for li in lighting.lights):
+        # With the default coefficients an attenuated directional light looks right: the
+        # probe cannot explain this check's failure.
+        first.discard("directional.attenuation")
     observations = [o for o in map(observe, [p for p in planned if p.id in first]) if o is not None]
-    own = next((o for o in observations if o.probe == f"material.{check.term}"), None)
+    own = next((o for o in observations if o.probe == own_id), None)
     if own is not None and own.ignores:
+        more = [p for p in planned if p.id in OWN_INPUTS.get(check.term, ()) and p.id not in first]
+        first |= {p.id for p in more}
+        observations += [o for o in map(observe, more) if o is not None]
         observations += [o for o in map(observe, probing.cross_probes(lighting, materials, check.term))
                          if o is not None]
+    # Fits only where probing shows the part behaving unlike the reference's.
+    obs = {o.probe: o for o in observations}
+    unlike = lambda pid: pid in obs and not obs[pid].alike  # noqa: E731
+    highlight = check.term in ("specular", "full") and unlike("material.shininess")
+    attenuation = unlike("lights.attenuation") or (
+        "directional.attenuation" in obs and obs["directional.attenuation"].responds_where_reference_cannot)
     fits = ()
-    if reference_program in PER_FRAGMENT:
-        fits = _fits(state, check.term, pixels, student.colour)
+    if reference_program in PER_FRAGMENT and (highlight or attenuation):
+        fits = _fits(state, check.term, pixels, student.colour, highlight, attenuation)
     lights = as_uploaded(isolate_term(state.scene, check.term)).lighting.lights
-    findings, contradicted = recognise(check.term, tuple(observations), fits, lights, tuple(catalogue_ids))
+
+    def judge():
+        return recognise(check.term, tuple(observations), fits, lights, tuple(catalogue_ids),
+                         local_viewer=lighting.local_viewer)
+
+    findings, contradicted = judge()
     if not any(f.names_mistake for f in findings) and not catalogue_ids:
         observations += [o for o in map(observe, [p for p in planned if p.id not in first]) if o is not None]
-        findings, contradicted = recognise(check.term, tuple(observations), fits, lights, tuple(catalogue_ids))
+        findings, contradicted = judge()
     return Behaviour(tuple(observations), fits, findings, contradicted, renders)
 
 
-def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray) -> tuple[fitting.Fit, ...]:
+def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, highlight: bool,
+          attenuation: bool) -> tuple[fitting.Fit, ...]:
     scene = as_uploaded(isolate_term(state.scene, term))
     lighting = scene.lighting
     probe = state.probe
-    g = fitting.gather_geometry(probe.position, probe.normal, probe.object_id, pixels, lighting,
+    index = fitting.fit_pixels(pixels)
+    g = fitting.gather_geometry(probe.position, probe.normal, probe.object_id, index, lighting,
                                 [o.material for o in scene.objects])
     lights = fitting.lights_at(g, lighting)
-    y = colour[pixels][:, :3].astype(np.float64)
+    y = colour.reshape(-1, colour.shape[-1])[index, :3].astype(np.float64)
     out = []
-    if term in ("specular", "full"):
+    if highlight:
         out += fitting.fit_highlight(y, g, lights, lighting)
-    if term != "emission" and any(li.position[3] != 0.0 or (li.constant_attenuation, li.linear_attenuation,
-                                                            li.quadratic_attenuation) != (1.0, 0.0, 0.0)
-                                  for li in lighting.lights):
+    if attenuation:
         out += fitting.fit_attenuation(y, g, lights, lighting)
     return tuple(out)
+
+
+def _looks_exactly_like(session, state, check, program, student, masks, mutant_id) -> bool:
+    mutant = session.mutant_render(state, mutant_id, program, check.term)
+    return compare_images(student.colour, student.coverage, mutant.colour, masks, check.tolerance).passed
+
+
+def with_behaviour(session, lab, check, reference_program, state, student_program, student, masks, ranked):
+    """The check's diagnoses with behaviour's families first and contradicted catalogue names removed.
+
+    Returns (diagnoses, metrics): the metrics carry the plain observations and
+    each finding's evidence, for reports and for docs/diagnosis.md's table.
+    """
+    if ranked and _looks_exactly_like(session, state, check, reference_program, student, masks, ranked[0].id):
+        # The student's picture is within the check's tolerance of a catalogue mutant's: the
+        # mutant explains it, and behaviour could only agree (nothing is probed or fitted).
+        return list(ranked), {"diagnosis_evidence": {d.id: ["catalogue"] for d in ranked}, "probe_renders": 0}
+    b = examine(session, lab, check, reference_program, state, student_program, student, masks,
+                [d.id for d in ranked])
+    catalogue = {d.id: d for d in ranked if d.id not in b.contradicted}
+    named = [f for f in b.findings if f.names_mistake]
+    out, evidence = [], {}
+    for f in named:
+        # A family the catalogue also matched keeps the mutant's distances (and its picture).
+        d = catalogue.pop(f.id, None)
+        out.append(Diagnosis(f.id, f.message, d.distance if d else None, d.reference_distance if d else None))
+        evidence[f.id] = list(f.evidence) + (["catalogue"] if d else [])
+    for d in catalogue.values():
+        out.append(d)
+        evidence[d.id] = ["catalogue"]
+    notes = {"behaviour_observations": [f.message for f in b.findings if not f.names_mistake],
+             "diagnosis_evidence": evidence, "probe_renders": b.student_renders}
+    if b.contradicted:
+        notes["diagnosis_ruled_out"] = list(b.contradicted)
+    return out, notes

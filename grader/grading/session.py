@@ -30,6 +30,7 @@ from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
+from .behaviour import with_behaviour
 from .scene_state import SceneState, likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
@@ -203,7 +204,9 @@ class GradingSession:
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
         diagnoses, closest = [], None
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+            diagnoses, closest, behaviour = self._diagnose(lab, check, spec.reference, state, student, reference,
+                                                           masks, student_prog)
+            cmp.metrics.update(behaviour)
         elif not cmp.passed:
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
@@ -223,15 +226,17 @@ class GradingSession:
         c.time_s = time.perf_counter() - t0
         return c
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog):
         ids = check.mutants or lab.mutants
         ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
         images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
         compare_mask = masks.interior & student.coverage
         messages = {m: self.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
+        # Behaviour (probing, fitting) names mistake families and rules out catalogue names.
+        found, notes = with_behaviour(self, lab, check, program, state, student_prog, student, masks, found)
+        closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
+        return found, closest, notes
 
 
 _VERDICT_TEXT = {
