@@ -42,19 +42,9 @@ IGNORED_INPUT_FAMILIES = {
     "globalAmbient": "ambient-missing-global",
     "lights.ambient": "ambient-missing-light",
 }
-# How a catalogue mutant behaves under a probe: "ignores" (its picture cannot respond to the
-# input) or "responds" (to a must-not-respond probe, which the reference ignores).  A ranked
-# mutant whose signature the student's behaviour contradicts is not named.
-CATALOGUE_SIGNATURES = {
-    "shininess-ignored": (("material.shininess", "ignores"),),
-    "spot-exponent-ignored": (("lights.spotExponent", "ignores"),),
-    "attenuation-missing": (("lights.attenuation", "ignores"),),
-    "attenuation-on-directional": (("directional.attenuation", "responds"),),
-    "normal-matrix-uniform-missing": (("Nmatrix", "responds"),),
-    "emission-missing": (("material.emission", "ignores"),),
-    "ambient-missing-global": (("globalAmbient", "ignores"),),
-    "ambient-missing-light": (("lights.ambient", "ignores"),),
-}
+# A mutant whose picture never reads Nmatrix explains nothing about a shader that does not
+# read it either (probing Nmatrix means providing it, which changes no mutant).
+NMATRIX_MUTANTS = ("normal-matrix-uniform-missing",)
 _MISSING_WORDS = {
     "emission-missing": "the material's emission is missing (it is added once, unaffected by any light).",
     "ambient-missing-global": "the global ambient term globalAmbient * material.ambient is missing.",
@@ -120,18 +110,18 @@ def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...], local_
                                f"falls off like (n . h)^{_g(blinn.value('k'))}; the material's shininess is "
                                f"{_g(blinn.value('shininess'))}: use material.shininess as the exponent.",
                                ("probing", "fitting")))
-        else:
-            out.append(Finding("shininess-fixed", "Your highlight does not change with material.shininess: "
-                               "the exponent must be material.shininess.", ("probing",)))
+        # Without a fit the highlight may be missing altogether: no family (the plain
+        # observation says what is seen).
         return out
-    if blinn is not None and not _same(blinn.value("k"), blinn.value("shininess")):
+    responds = shin is not None and not shin.ignores and shin.student >= RESPONDS
+    if responds and blinn is not None and not _same(blinn.value("k"), blinn.value("shininess")):
         out.append(Finding("shininess-scaled", f"Your highlight falls off like (n . h)^{_g(blinn.value('k'))}; "
                            f"the material's shininess is {_g(blinn.value('shininess'))}: the exponent is "
-                           "material.shininess itself.", ("fitting",) + (("probing",) if shin else ())))
+                           "material.shininess itself.", ("fitting", "probing")))
     return out
 
 
-def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], lights) -> list[Finding]:
+def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], lights, catalogue_ids) -> list[Finding]:
     out = []
     d = obs.get("directional.attenuation")
     if d is not None and d.responds_where_reference_cannot:
@@ -152,10 +142,25 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
                            "attenuation is 1.", evidence))
     a = obs.get("lights.attenuation")
     if a is not None and a.ignores:
-        out.append(Finding("attenuation-missing", "Your picture does not change with the attenuation coefficients "
-                           "of the positional lights: multiply each one's contribution by "
-                           "1 / (kc + kl*d + kq*d*d).", ("probing",)))
-    elif a is not None and not a.alike:
+        unattenuated = [f for f in fits if f.part == "attenuation" and f.model == "constant" and f.explains
+                        and _same(f.value("a"), 1.0)]
+        shaped = [f for f in fits if f.part == "attenuation" and f.model == "inverse-quadratic" and f.explains]
+        if unattenuated or ("attenuation-missing" in catalogue_ids and not shaped):
+            out.append(Finding("attenuation-missing", "Your picture does not change with the attenuation "
+                               "coefficients of the positional lights, and they are not attenuated at all: multiply "
+                               "each one's contribution by 1 / (kc + kl*d + kq*d*d).",
+                               ("probing", "fitting") if unattenuated else ("probing",)))
+        else:
+            how = ""
+            if shaped:
+                q = min(shaped, key=lambda f: f.error)
+                how = (f" (light {q.light} falls off like 1 / ({_g(q.value('c'))} + {_g(q.value('l'))} d + "
+                       f"{_g(q.value('q'))} d^2))")
+            out.append(Finding("attenuation-coefficients-ignored", "Your picture does not change with the "
+                               f"attenuation coefficients of the positional lights{how}: the attenuation is "
+                               "1 / (kc + kl*d + kq*d*d) with the light's own kc, kl and kq.",
+                               ("probing", "fitting") if shaped else ("probing",)))
+    elif a is not None:
         for i, li in enumerate(lights):
             if li.kind == "directional":
                 continue
@@ -175,9 +180,31 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
     return out
 
 
+# In a term check only that term's material colour is non-zero, so a picture that responds
+# to another term's light colours (or globalAmbient, or the shininess) has that other term
+# computed with this term's material colour.
+_LEAK_PROBES = {"lights.ambient": "ambient", "globalAmbient": "ambient", "lights.diffuse": "diffuse",
+                "lights.specular": "specular", "material.shininess": "specular"}
+
+
+def _leaks(term: str, obs: dict[str, Observation]) -> list[Finding]:
+    if term not in ("ambient", "diffuse", "specular"):
+        return []
+    out = {}
+    for probe, other in _LEAK_PROBES.items():
+        o = obs.get(probe)
+        if other != term and o is not None and o.responds_where_reference_cannot:
+            out.setdefault(other, []).append(o.input)
+    return [Finding(f"{other}-uses-material-{term}",
+                    f"With only material.{term} non-zero, your picture changes with {' and '.join(inputs)}: "
+                    f"your {other} term uses material.{term}; it is material.{other} times the lights' "
+                    f"{other} colour" + (" and globalAmbient." if other == "ambient" else "."), ("probing",))
+            for other, inputs in out.items()]
+
+
 def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit, ...], lights,
-              catalogue_ids: tuple[str, ...] = (), local_viewer: bool = False) -> tuple[tuple[Finding, ...], tuple[str, ...]]:
-    """Families and plain observations for one failing check, and the catalogue ids behaviour contradicts."""
+              catalogue_ids: tuple[str, ...] = (), local_viewer: bool = False) -> tuple[Finding, ...]:
+    """Families and plain observations for one failing check (``catalogue_ids``: what the catalogue ranked)."""
     obs = {o.probe: o for o in observations}
     words = TERM_WORDS.get(term, "Your picture")
     families: list[Finding] = []
@@ -196,7 +223,8 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
                                 "missing (or multiplied by zero).", ("probing",)))
     if term in ("specular", "full"):
         families += _highlight_family(obs, fits, local_viewer)
-    families += _attenuation_family(obs, fits, lights)
+    families += _attenuation_family(obs, fits, lights, catalogue_ids)
+    families += _leaks(term, obs)
     spot = obs.get("lights.spotExponent")
     if spot is not None and spot.ignores:
         families.append(Finding("spot-exponent-ignored", "The spot exponent has no effect on your picture: inside "
@@ -207,6 +235,12 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         families.append(Finding("emission-attenuated", "Your emission changes with the lights' attenuation: "
                                 "emission is added once, outside the light loop, and never attenuated.",
                                 ("probing",)))
+    for field in ("diffuse", "specular"):
+        m, li = obs.get(f"material.{field}"), obs.get(f"lights.{field}")
+        if term == "full" and m is not None and li is not None and m.ignores and li.ignores:
+            families.append(Finding(f"{field}-missing", f"{words} does not change with material.{field} or the "
+                                    f"lights' {field} colour: the {field} term is missing (or multiplied by zero).",
+                                    ("probing",)))
     for probe, fid in IGNORED_INPUT_FAMILIES.items():
         o = obs.get(probe)
         if o is not None and o.ignores and not any(f.id == f"{term}-missing" for f in families):
@@ -235,18 +269,37 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         elif o.responds_where_reference_cannot:
             plain.append(Finding("observed", f"{words} changes with {o.input}, which cannot change the "
                                  "reference's.", ("probing",), names_mistake=False))
-    return tuple(named + plain), contradicted(obs, catalogue_ids)
+    return tuple(named + plain)
 
 
-def contradicted(obs: dict[str, Observation], catalogue_ids) -> tuple[str, ...]:
+def signature_contradictions(obs: dict[str, Observation], catalogue_ids) -> tuple[str, ...]:
+    """Catalogue ids ruled out without probing their pictures (see NMATRIX_MUTANTS)."""
+    nm = obs.get("Nmatrix")
+    if nm is None or nm.responds_where_reference_cannot:
+        return ()
+    return tuple(m for m in catalogue_ids if m in NMATRIX_MUTANTS)
+
+
+# Catalogue mutants that are one model of the highlight; a fit that reproduces the picture
+# clearly better with another model rules them out.
+HIGHLIGHT_MUTANTS = ("specular-phong-reflect", "shininess-ignored")
+
+
+def fit_contradictions(fits: tuple[Fit, ...], catalogue_ids, local_viewer: bool) -> tuple[str, ...]:
+    scene_viewer = "local" if local_viewer else "infinite"
+    blinn = _best(fits, "highlight", "blinn", viewer=scene_viewer)
+    phong = _best(fits, "highlight", "phong", viewer=scene_viewer)
     out = []
-    for mid in catalogue_ids:
-        for probe, expect in CATALOGUE_SIGNATURES.get(mid, ()):
-            o = obs.get(probe)
-            if o is None:
-                continue
-            if expect == "ignores" and o.reference_responds and o.student >= 0.5 * o.reference:
-                out.append(mid)
-            elif expect == "responds" and o.student < RESPONDS:
-                out.append(mid)
-    return tuple(dict.fromkeys(out))
+    if "specular-phong-reflect" in catalogue_ids and blinn is not None and (
+            phong is None or blinn.error <= 0.5 * phong.error):
+        out.append("specular-phong-reflect")
+    if "shininess-ignored" in catalogue_ids and blinn is not None and not _same(blinn.value("k"), 1.0):
+        out.append("shininess-ignored")
+    return tuple(out)
+
+
+def contradicts(student: Observation, mutant: Observation) -> bool:
+    """Whether the two pictures' responses to one probe rule out that they are the same mistake."""
+    if student.ignores != mutant.ignores and (student.alike or mutant.alike):
+        return True
+    return student.responds_where_reference_cannot != mutant.responds_where_reference_cannot

@@ -44,6 +44,8 @@ CLOSER_RATIO = 0.25
 # A highlight fit is judged on the pixels where a highlight (the student's or the
 # reference's) is brighter than this.
 HIGHLIGHT_VISIBLE = 2.0 / 255.0
+# A highlight is fitted only when the student's picture has one at least this bright.
+HIGHLIGHT_PRESENT = 16.0 / 255.0
 # At most this many pixels are fitted (spread evenly over the compared ones).
 FIT_PIXELS = 3000
 # At least this many unclamped pixels where the fitted part is visible.
@@ -247,7 +249,9 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
     # Judged where a highlight is visible in the student's picture or the reference's: a
     # highlight is a small part of the picture, and an error there must not be averaged away.
     visible = (np.abs(target).max(axis=-1) > HIGHLIGHT_VISIBLE) | ((ref[keep] - rest_k).max(axis=-1) > HIGHLIGHT_VISIBLE)
-    if visible.sum() < MIN_PIXELS:
+    if visible.sum() < MIN_PIXELS or np.abs(target).max() < HIGHLIGHT_PRESENT:
+        # No highlight in the student's picture: a vanishing one (k huge, or A = 0) would
+        # "explain" it, and that is no evidence about the exponent.
         return []
     ref_err, _ = _errors(ref[keep], y, visible)
     search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))

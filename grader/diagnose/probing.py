@@ -90,6 +90,7 @@ class Observation:
     student: float  # mean largest rgb change over the compared pixels
     reference: float
     difference: float  # mean largest rgb difference between the two changes
+    reads: bool = True  # False: the student's program has none of the probe's uniforms (it cannot respond)
 
     @property
     def reference_responds(self) -> bool:
@@ -98,7 +99,7 @@ class Observation:
     @property
     def ignores(self) -> bool:
         """The reference responds and the student's picture does not."""
-        return self.reference_responds and self.student <= IGNORES_RATIO * self.reference
+        return self.reference_responds and (not self.reads or self.student <= IGNORES_RATIO * self.reference)
 
     @property
     def responds_where_reference_cannot(self) -> bool:
@@ -224,7 +225,7 @@ def cross_probes(lighting: Lighting, materials, term: str) -> tuple[Probe, ...]:
 
 
 def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change: np.ndarray,
-            valid: Optional[np.ndarray] = None) -> Optional[Observation]:
+            valid: Optional[np.ndarray] = None, reads: bool = True) -> Optional[Observation]:
     """``*_change``: signed (n, 3) rgb changes at the compared pixels; None: the student cannot respond.
 
     ``valid`` (bool (n,)) keeps the pixels where the student's picture is not
@@ -243,7 +244,7 @@ def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change
     stu = np.abs(student_change).max(axis=-1)
     diff = np.abs(student_change - reference_change).max(axis=-1)
     clean = lambda x: float(np.where(np.isfinite(x), x, 1.0).mean()) if len(x) else 0.0  # noqa: E731
-    return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff))
+    return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff), reads)
 
 
 def unsaturated(*colours: np.ndarray, index: np.ndarray) -> np.ndarray:

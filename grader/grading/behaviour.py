@@ -18,7 +18,7 @@ import numpy as np
 
 from ..compare.metrics import compare_images
 from ..compare.oracle import as_uploaded
-from ..diagnose import fitting, probing
+from ..diagnose import families, fitting, probing
 from ..diagnose.families import OWN_INPUTS, Finding, recognise
 from ..model.result import Diagnosis
 from ..model.terms import isolate_term
@@ -48,16 +48,23 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         return Behaviour((), (), (), (), 0)
     lighting = state.scene.lighting
     materials = tuple(state.materials(check.term))
-    reference_base = session.reference_render(state, reference_program, check.term).colour
     renders = 0
 
-    def reference_colour(probe) -> np.ndarray:
-        key = (reference_program, check.term, probe.id)
+    def cached(owner: str, program, probe) -> np.ndarray:
+        """A reference's or a mutant's colour under ``probe``, kept warm in the scene state."""
+        key = (owner, check.term, probe.id)
         if key not in state.probes:
-            state.probes[key] = state.renderer.render(
-                session.reference_program(reference_program), lighting=probe.lighting,
-                materials=list(probe.materials)).colour
+            state.probes[key] = state.renderer.render(program, lighting=probe.lighting,
+                                                      materials=list(probe.materials)).colour
         return state.probes[key]
+
+    def reference_change(probe) -> np.ndarray:
+        if probe.id == "Nmatrix":
+            return np.zeros((index.size, 3))  # the reference always has its normal matrix
+        prog = session.reference_program(reference_program)
+        base = (cached(reference_program, prog, probe.base) if probe.base
+                else session.reference_render(state, reference_program, check.term).colour)
+        return probing.change(cached(reference_program, prog, probe), base, index)
 
     def student_colour(probe) -> np.ndarray:
         nonlocal renders
@@ -66,33 +73,28 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         return state.renderer.render(student_program, lighting=probe.lighting, materials=list(probe.materials),
                                      provide_nmatrix=provide).colour
 
-    def observe(probe) -> probing.Observation:
-        if probe.id == "Nmatrix":
-            ref_change = np.zeros((index.size, 3))  # the reference always has its normal matrix
-        else:
-            ref_base = reference_colour(probe.base) if probe.base else reference_base
-            ref_change = probing.change(reference_colour(probe), ref_base, index)
-        ref_response = float(np.abs(ref_change).max(axis=-1).mean())
+    def observe(probe, zero_reference_too: bool):
+        ref = reference_change(probe)
+        ref_response = float(np.abs(ref).max(axis=-1).mean())
         if probe.kind == "change" and ref_response < probing.RESPONDS and not (
-                probe.id in FAMILY_PROBES and ref_response <= probing.EXACT_ZERO):
-            # The reference barely responds: nothing to compare.  (A family probe the reference
-            # cannot respond to at all, such as attenuation in an emission check, is kept: a
-            # student's picture that responds there is evidence.)
+                zero_reference_too and ref_response <= probing.EXACT_ZERO):
+            # The reference barely responds: nothing to compare.  Where it cannot respond at all
+            # (attenuation in an emission check, globalAmbient in a diffuse check) a student's
+            # picture that responds is evidence, so those are kept when asked for.
             return None
         if probe.uniforms and not any(u in student_program for u in probe.uniforms):
-            return probing.observe(probe, None, ref_change,
-                                   probing.unsaturated(student.colour, index=index))
+            # The compiler removed every uniform the probe changes: the picture cannot respond.
+            return probing.observe(probe, None, ref, reads=False)
         stu_base = student_colour(probe.base) if probe.base else student.colour
         stu_probe = student_colour(probe)
-        return probing.observe(probe, probing.change(stu_probe, stu_base, index), ref_change,
+        return probing.observe(probe, probing.change(stu_probe, stu_base, index), ref,
                                probing.unsaturated(stu_base, stu_probe, index=index))
 
-    # Stage 1: the probes that decide a family (and the term's own inputs); stage 2, the
-    # rest, only where stage 1, the fits and the catalogue found nothing to name: they
-    # give plain observations, and cost one student render each.
+    def run(probes, zero_reference_too=False) -> list:
+        return [o for o in (observe(p, zero_reference_too) for p in probes) if o is not None]
+
+    # Stage 1: the probes that decide a family, and the term's own material colour.
     planned = probing.plan_probes(lighting, materials, lab_provides_nmatrix=lab.provides_nmatrix)
-    # The term's own material colour first; its other inputs (light colours, globalAmbient)
-    # and the cross probes only when the term ignores it (missing term, or a wrong field).
     own_id = f"material.{check.term}"
     first = {p.id for p in planned if p.id in FAMILY_PROBES or p.id == own_id}
     if not any(li.kind == "directional" and (li.constant_attenuation, li.linear_attenuation,
@@ -101,19 +103,19 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         # With the default coefficients an attenuated directional light looks right: the
         # probe cannot explain this check's failure.
         first.discard("directional.attenuation")
-    observations = [o for o in map(observe, [p for p in planned if p.id in first]) if o is not None]
+    observations = run([p for p in planned if p.id in first], zero_reference_too=True)
+    cross = ()
     own = next((o for o in observations if o.probe == own_id), None)
     if own is not None and own.ignores:
+        # The term ignores its own colour: its other inputs, and the cross probes, say whether
+        # it is missing or uses another field.
         more = [p for p in planned if p.id in OWN_INPUTS.get(check.term, ()) and p.id not in first]
         first |= {p.id for p in more}
-        observations += [o for o in map(observe, more) if o is not None]
-        observations += [o for o in map(observe, probing.cross_probes(lighting, materials, check.term))
-                         if o is not None]
-    # Fits only where probing shows the part behaving unlike the reference's.
+        cross = probing.cross_probes(lighting, materials, check.term)
+        observations += run(more) + run(cross)
     obs = {o.probe: o for o in observations}
-    unlike = lambda pid: pid in obs and not obs[pid].alike  # noqa: E731
-    highlight = check.term in ("specular", "full") and unlike("material.shininess")
-    attenuation = unlike("lights.attenuation") or (
+    highlight = check.term in ("specular", "full") and "material.shininess" in obs
+    attenuation = "lights.attenuation" in obs or (
         "directional.attenuation" in obs and obs["directional.attenuation"].responds_where_reference_cannot)
     fits = ()
     if reference_program in PER_FRAGMENT and (highlight or attenuation):
@@ -124,11 +126,34 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         return recognise(check.term, tuple(observations), fits, lights, tuple(catalogue_ids),
                          local_viewer=lighting.local_viewer)
 
-    findings, contradicted = judge()
-    if not any(f.names_mistake for f in findings) and not catalogue_ids:
-        observations += [o for o in map(observe, [p for p in planned if p.id not in first]) if o is not None]
-        findings, contradicted = judge()
-    return Behaviour(tuple(observations), fits, findings, contradicted, renders)
+    findings = judge()
+    if not any(f.names_mistake for f in findings):
+        # Stage 2, only where behaviour named nothing yet: every other input, including those the
+        # reference cannot respond to (a term that responds there uses another term's colour).
+        observations += run([p for p in planned if p.id not in first], zero_reference_too=True)
+        findings = judge()
+
+    # A ranked mutant is ruled out when the student's picture and the mutant's, probed the
+    # same way, behave differently in a way that tells: one ignores an input the other
+    # responds to like the reference, or responds where the reference cannot.
+    by_id = {p.id: p for p in tuple(planned) + tuple(cross)}
+    telling = [o for o in observations if (o.ignores or o.responds_where_reference_cannot or o.alike)
+               and o.probe in by_id and o.probe != "Nmatrix"]
+    contradicted = list(families.signature_contradictions({o.probe: o for o in observations}, catalogue_ids))
+    contradicted += families.fit_contradictions(fits, catalogue_ids, lighting.local_viewer)
+    for mid in catalogue_ids:
+        if mid in contradicted or mid not in session.catalogue:
+            continue
+        prog = session.mutant_program(mid, reference_program)
+        base_full = session.mutant_render(state, mid, reference_program, check.term).colour
+        for o in telling:
+            p = by_id[o.probe]
+            base = cached(mid, prog, p.base) if p.base else base_full
+            m = probing.observe(p, probing.change(cached(mid, prog, p), base, index), reference_change(p))
+            if families.contradicts(o, m):
+                contradicted.append(mid)
+                break
+    return Behaviour(tuple(observations), fits, findings, tuple(contradicted), renders)
 
 
 def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, highlight: bool,
@@ -162,8 +187,18 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
     """
     if ranked and _looks_exactly_like(session, state, check, reference_program, student, masks, ranked[0].id):
         # The student's picture is within the check's tolerance of a catalogue mutant's: the
-        # mutant explains it, and behaviour could only agree (nothing is probed or fitted).
-        return list(ranked), {"diagnosis_evidence": {d.id: ["catalogue"] for d in ranked}, "probe_renders": 0}
+        # mutant explains it, and probing could only agree.  Where two models of the highlight
+        # look alike (Phong's (r.v)^s and Blinn's (n.h)^4s), the fit still tells them apart.
+        ruled_out = ()
+        if (reference_program in PER_FRAGMENT and check.term in ("specular", "full")
+                and any(d.id in families.HIGHLIGHT_MUTANTS for d in ranked)):
+            fits = _fits(state, check.term, masks.interior & student.coverage, student.colour, True, False)
+            ruled_out = families.fit_contradictions(fits, [d.id for d in ranked], state.scene.lighting.local_viewer)
+        kept = [d for d in ranked if d.id not in ruled_out]
+        notes = {"diagnosis_evidence": {d.id: ["catalogue"] for d in kept}, "probe_renders": 0}
+        if ruled_out:
+            notes["diagnosis_ruled_out"] = list(ruled_out)
+        return kept, notes
     b = examine(session, lab, check, reference_program, state, student_program, student, masks,
                 [d.id for d in ranked])
     catalogue = {d.id: d for d in ranked if d.id not in b.contradicted}
