@@ -183,7 +183,7 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
 # In a term check only that term's material colour is non-zero, so a picture that responds
 # to another term's light colours (or globalAmbient, or the shininess) has that other term
 # computed with this term's material colour.
-_LEAK_PROBES = {"lights.ambient": "ambient", "globalAmbient": "ambient", "lights.diffuse": "diffuse",
+LEAK_PROBES = {"lights.ambient": "ambient", "globalAmbient": "ambient", "lights.diffuse": "diffuse",
                 "lights.specular": "specular", "material.shininess": "specular"}
 
 
@@ -191,7 +191,7 @@ def _leaks(term: str, obs: dict[str, Observation]) -> list[Finding]:
     if term not in ("ambient", "diffuse", "specular"):
         return []
     out = {}
-    for probe, other in _LEAK_PROBES.items():
+    for probe, other in LEAK_PROBES.items():
         o = obs.get(probe)
         if other != term and o is not None and o.responds_where_reference_cannot:
             out.setdefault(other, []).append(o.input)
@@ -261,7 +261,7 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
     explained = ({"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
                   "Nmatrix"} | set(IGNORED_INPUT_FAMILIES)) if named else set()
     for o in observations:
-        if o.probe in explained or o.probe.startswith("cross.") or (named and o.probe in OWN_INPUTS.get(term, ())):
+        if o.probe in explained or o.probe.startswith("cross.") or o.probe == "leak" or (named and o.probe in OWN_INPUTS.get(term, ())):
             continue
         if o.ignores:
             plain.append(Finding("observed", f"{words} does not change with {o.input}; the reference's does.",

@@ -47,13 +47,13 @@ HIGHLIGHT_VISIBLE = 2.0 / 255.0
 # A highlight is fitted only when the student's picture has one at least this bright.
 HIGHLIGHT_PRESENT = 16.0 / 255.0
 # At most this many pixels are fitted (spread evenly over the compared ones).
-FIT_PIXELS = 3000
+FIT_PIXELS = 1000
 # At least this many unclamped pixels where the fitted part is visible.
 MIN_PIXELS = 50
 # Exponents searched on log-spaced grids, each finer around the last minimum, on at
 # most SEARCH_PIXELS pixels spread evenly over the fitted ones (the final error uses all).
 K_RANGE = (0.05, 20000.0)
-SEARCH_PIXELS = 600
+SEARCH_PIXELS = 300
 
 
 @dataclass(frozen=True)
@@ -263,6 +263,9 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
                    else -g.P / np.linalg.norm(g.P, axis=-1, keepdims=True))
     fits = []
     for viewer, v in ((scene_viewer, g.v), ("infinite" if lighting.local_viewer else "local", other_v)):
+        if viewer != scene_viewer and any(f.explains and abs(f.value("k") / shininess - 1.0) <= 0.1
+                                          for f in fits if shininess > 0):
+            break  # the scene's viewer explains it with the material's own exponent
         per_light = [_bases(g, li, v) for li in spec_lights]
         for m, model in enumerate(("blinn", "phong")):
             # log of the base, -inf where the light is behind the surface (its highlight is 0).
@@ -289,7 +292,7 @@ def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search,
     # Three vectorised passes over log k, each a finer grid around the last minimum.
     lo, hi = np.log(K_RANGE[0]), np.log(K_RANGE[1])
     for _ in range(3):
-        grid = np.linspace(lo, hi, 24)
+        grid = np.linspace(lo, hi, 16)
         i = int(np.nanargmin(costs(grid)))
         lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     logk = (lo + hi) / 2.0

@@ -200,28 +200,52 @@ def plan_probes(lighting: Lighting, materials, *, lab_provides_nmatrix: bool = T
     return tuple(out)
 
 
+def _zero_partners(lighting: Lighting, fields) -> Lighting:
+    lit = lighting
+    for f in fields:
+        lit = _set_lights(lit, lambda li: True, **{f: lambda li, f=f: (0.0, 0.0, 0.0, float(getattr(li, f)[3]))})
+        if f == "ambient":
+            lit = replace(lit, global_ambient=(0.0, 0.0, 0.0, float(lighting.global_ambient[3])))
+    return lit
+
+
 def cross_probes(lighting: Lighting, materials, term: str) -> tuple[Probe, ...]:
     """For a term check: does the term respond to another term's material colour?
 
-    The other colour is set to a grey while its partner light colours are
-    zero (so the reference cannot change), and the change is measured against
-    a base with the same partners zeroed.
+    One base zeroes the partner light colours of every other term (so the
+    reference cannot respond to their material colours); each probe sets one
+    other material colour to a grey on that base.
     """
     if term not in TERM_FIELDS:
         return ()
     materials = tuple(materials)
-    out = []
-    for f in TERM_FIELDS:
-        if f == term:
-            continue
-        lit = _set_lights(lighting, lambda li: True, **{f: lambda li, f=f: (0.0, 0.0, 0.0, float(getattr(li, f)[3]))})
+    others = [f for f in TERM_FIELDS if f != term]
+    lit = _zero_partners(lighting, others)
+    base = Probe("cross.base", "the other terms' light colours", (), lit, materials)
+    return tuple(Probe(f"cross.material.{f}", f"material.{f}", (f"material.{f}",), lit,
+                       _set_materials(materials, **{f: lambda m, f=f: CROSS_GREY + (float(getattr(m, f)[3]),)}),
+                       "must-not-respond", base)
+                 for f in others)
+
+
+def leak_probe(lighting: Lighting, materials, term: str) -> Optional[Probe]:
+    """For a term check: every other term's light colours halved (and the shininess doubled) at once.
+
+    Their material colours are zero in the check, so the reference cannot
+    respond; a picture that does has another term computed with this term's
+    colour, and the single probes (lights.ambient, globalAmbient, ...) say which.
+    """
+    if term not in TERM_FIELDS:
+        return None
+    lit = lighting
+    for f in (f for f in TERM_FIELDS if f != term):
+        lit = _set_lights(lit, lambda li: True, **{f: lambda li, f=f: _scaled(getattr(li, f), 0.5)})
         if f == "ambient":
-            lit = replace(lit, global_ambient=(0.0, 0.0, 0.0, float(lighting.global_ambient[3])))
-        base = Probe(f"cross.base.{f}", f"material.{f}", (), lit, materials)
-        mats = _set_materials(materials, **{f: lambda m, f=f: CROSS_GREY + (float(getattr(m, f)[3]),)})
-        out.append(Probe(f"cross.material.{f}", f"material.{f}", (f"material.{f}",), lit, mats,
-                         "must-not-respond", base))
-    return tuple(out)
+            lit = replace(lit, global_ambient=_scaled(lighting.global_ambient, 0.5))
+    mats = tuple(materials)
+    if term != "specular":
+        mats = _set_materials(mats, shininess=lambda m: m.shininess * 2.0 if m.shininess >= 1.0 else m.shininess + 8.0)
+    return Probe("leak", "the other terms' inputs", (), lit, mats, "must-not-respond")
 
 
 def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change: np.ndarray,

@@ -24,6 +24,7 @@ from ..model.result import Diagnosis
 from ..model.terms import isolate_term
 
 PER_FRAGMENT = {"phong"}
+TERM_CHECKS = {"ambient", "diffuse", "specular", "emission"}
 FAMILY_PROBES = {"material.shininess", "lights.attenuation", "directional.attenuation", "lights.spotExponent",
                  "Nmatrix"}
 
@@ -93,7 +94,22 @@ def examine(session, lab, check, reference_program: str, state, student_program,
     def run(probes, zero_reference_too=False) -> list:
         return [o for o in (observe(p, zero_reference_too) for p in probes) if o is not None]
 
-    # Stage 1: the probes that decide a family, and the term's own material colour.
+    # Fits first: they cost no render, and a fit that explains the picture (with the rest of
+    # the equation the reference's) leaves nothing else wrong in this check to probe for.
+    scene_lights = as_uploaded(isolate_term(state.scene, check.term)).lighting.lights
+    has_highlight = check.term in ("specular", "full") and any(
+        any(float(c) > 0.0 for c in m.specular[:3]) for m in materials) and any(
+        any(float(c) > 0.0 for c in li.specular[:3]) for li in lighting.lights)
+    attenuated = any(li.kind != "directional" or (li.constant_attenuation, li.linear_attenuation,
+                                                   li.quadratic_attenuation) != (1.0, 0.0, 0.0)
+                     for li in lighting.lights)
+    fits = ()
+    if reference_program in PER_FRAGMENT and (has_highlight or attenuated):
+        fits = _fits(state, check.term, pixels, student.colour, has_highlight, attenuated)
+    explaining = [f for f in fits if f.explains]
+
+    # Stage 1: the probes that decide a family, and the term's own material colour; where a
+    # fit explains the picture, only the probes its family's wording needs.
     planned = probing.plan_probes(lighting, materials, lab_provides_nmatrix=lab.provides_nmatrix)
     own_id = f"material.{check.term}"
     first = {p.id for p in planned if p.id in FAMILY_PROBES or p.id == own_id}
@@ -103,35 +119,50 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         # With the default coefficients an attenuated directional light looks right: the
         # probe cannot explain this check's failure.
         first.discard("directional.attenuation")
+    if explaining:
+        need = set()
+        if any(f.part == "highlight" for f in explaining):
+            need.add("material.shininess")
+        if any(f.part == "attenuation" for f in explaining):
+            need |= {"lights.attenuation", "directional.attenuation"}
+        first &= need
     observations = run([p for p in planned if p.id in first], zero_reference_too=True)
     cross = ()
     own = next((o for o in observations if o.probe == own_id), None)
     if own is not None and own.ignores:
         # The term ignores its own colour: its other inputs, and the cross probes, say whether
         # it is missing or uses another field.
-        more = [p for p in planned if p.id in OWN_INPUTS.get(check.term, ()) and p.id not in first]
-        first |= {p.id for p in more}
         cross = probing.cross_probes(lighting, materials, check.term)
-        observations += run(more) + run(cross)
-    obs = {o.probe: o for o in observations}
-    highlight = check.term in ("specular", "full") and "material.shininess" in obs
-    attenuation = "lights.attenuation" in obs or (
-        "directional.attenuation" in obs and obs["directional.attenuation"].responds_where_reference_cannot)
-    fits = ()
-    if reference_program in PER_FRAGMENT and (highlight or attenuation):
-        fits = _fits(state, check.term, pixels, student.colour, highlight, attenuation)
-    lights = as_uploaded(isolate_term(state.scene, check.term)).lighting.lights
-
+        observations += run(cross)
+        if not any(o.responds_where_reference_cannot for o in observations if o.probe.startswith("cross.")):
+            more = [p for p in planned if p.id in OWN_INPUTS.get(check.term, ()) and p.id not in first]
+            first |= {p.id for p in more}
+            observations += run(more)
     def judge():
-        return recognise(check.term, tuple(observations), fits, lights, tuple(catalogue_ids),
+        return recognise(check.term, tuple(observations), fits, scene_lights, tuple(catalogue_ids),
                          local_viewer=lighting.local_viewer)
 
     findings = judge()
-    if not any(f.names_mistake for f in findings):
-        # Stage 2, only where behaviour named nothing yet: every other input, including those the
-        # reference cannot respond to (a term that responds there uses another term's colour).
-        observations += run([p for p in planned if p.id not in first], zero_reference_too=True)
-        findings = judge()
+    if check.term in TERM_CHECKS and not any(f.names_mistake for f in findings):
+        # Stage 2, on a term check where behaviour named nothing yet: one probe of every other
+        # term's inputs at once (the reference cannot respond to them here; if the picture does,
+        # the single probes say which term uses this term's colour); stage 3, everything else.
+        # Full-lighting checks stop at stage 1: a term check shows the same mistake cleaner,
+        # and every probe costs a student render.
+        leak = probing.leak_probe(lighting, materials, check.term)
+        leaks = run([leak]) if leak is not None else []
+        observations += leaks
+        if leaks and leaks[0].responds_where_reference_cannot:
+            # One single probe at a time, until one names the term that leaks.
+            for p in [p for p in planned if p.id in families.LEAK_PROBES and p.id not in first]:
+                first.add(p.id)
+                observations += run([p], zero_reference_too=True)
+                findings = judge()
+                if any(f.names_mistake for f in findings):
+                    break
+        if not any(f.names_mistake for f in findings):
+            observations += run([p for p in planned if p.id not in first], zero_reference_too=True)
+            findings = judge()
 
     # A ranked mutant is ruled out when the student's picture and the mutant's, probed the
     # same way, behave differently in a way that tells: one ignores an input the other
