@@ -296,10 +296,3 @@ def fit_contradictions(fits: tuple[Fit, ...], catalogue_ids, local_viewer: bool)
     if "shininess-ignored" in catalogue_ids and blinn is not None and not _same(blinn.value("k"), 1.0):
         out.append("shininess-ignored")
     return tuple(out)
-
-
-def contradicts(student: Observation, mutant: Observation) -> bool:
-    """Whether the two pictures' responses to one probe rule out that they are the same mistake."""
-    if student.ignores != mutant.ignores and (student.alike or mutant.alike):
-        return True
-    return student.responds_where_reference_cannot != mutant.responds_where_reference_cannot

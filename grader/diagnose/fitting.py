@@ -44,7 +44,10 @@ CLOSER_RATIO = 0.25
 # A highlight fit is judged on the pixels where a highlight (the student's or the
 # reference's) is brighter than this.
 HIGHLIGHT_VISIBLE = 2.0 / 255.0
-# A highlight is fitted only when the student's picture has one at least this bright.
+# A highlight fit is judged on at least MIN_VISIBLE pixels where a highlight shows unclamped
+# (a clamped highlight leaves only its fringe), and only when the student's picture has a
+# highlight at least HIGHLIGHT_PRESENT bright (clamped pixels included).
+MIN_VISIBLE = 20
 HIGHLIGHT_PRESENT = 16.0 / 255.0
 # At most this many pixels are fitted (spread evenly over the compared ones).
 FIT_PIXELS = 1000
@@ -88,12 +91,22 @@ class LightAtPixels:
     coefficients: tuple[float, float, float]  # the light's kc, kl, kq
 
 
-def fit_pixels(pixels: np.ndarray, limit: int = FIT_PIXELS) -> np.ndarray:
-    """Flat indices of at most ``limit`` of the selected pixels, spread evenly (deterministic)."""
+def fit_pixels(pixels: np.ndarray, student: np.ndarray, reference: np.ndarray, limit: int = FIT_PIXELS) -> np.ndarray:
+    """Flat indices of at most ``limit`` of the selected pixels (deterministic).
+
+    Half of them are where the student's picture differs from the reference's
+    (a small highlight must not be thinned away), half spread over the rest.
+    """
     index = np.flatnonzero(pixels)
-    if len(index) > limit:
-        index = index[np.unique(np.linspace(0, len(index) - 1, limit).astype(int))]
-    return index
+    if len(index) <= limit:
+        return index
+    s = student.reshape(-1, student.shape[-1])[index, :3]
+    r = reference.reshape(-1, reference.shape[-1])[index, :3]
+    differs = np.abs(s - r).max(axis=-1) > 1.0 / 255.0
+    spread = lambda idx, n: idx[np.unique(np.linspace(0, len(idx) - 1, n).astype(int))] if len(idx) > n else idx  # noqa: E731
+    a = spread(index[differs], limit // 2)
+    b = spread(index[~differs], limit - len(a))
+    return np.sort(np.concatenate([a, b]))
 
 
 def gather_geometry(position, normal, object_id, index, lighting: Lighting, materials) -> PixelGeometry:
@@ -193,7 +206,8 @@ class Fit:
 
     @property
     def explains(self) -> bool:
-        return (self.pixels >= MIN_PIXELS and self.error <= EXPLAINS_MEAN and self.p95 <= EXPLAINS_P95
+        enough = MIN_VISIBLE if self.part == "highlight" else MIN_PIXELS
+        return (self.pixels >= enough and self.error <= EXPLAINS_MEAN and self.p95 <= EXPLAINS_P95
                 and self.error <= CLOSER_RATIO * max(self.reference_error, 1e-12))
 
 
@@ -249,7 +263,9 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
     # Judged where a highlight is visible in the student's picture or the reference's: a
     # highlight is a small part of the picture, and an error there must not be averaged away.
     visible = (np.abs(target).max(axis=-1) > HIGHLIGHT_VISIBLE) | ((ref[keep] - rest_k).max(axis=-1) > HIGHLIGHT_VISIBLE)
-    if visible.sum() < MIN_PIXELS or np.abs(target).max() < HIGHLIGHT_PRESENT:
+    finite = np.all(np.isfinite(student), axis=-1)
+    present = float(np.abs(student[finite] - rest[finite]).max()) if finite.any() else 0.0
+    if visible.sum() < MIN_VISIBLE or present < HIGHLIGHT_PRESENT:
         # No highlight in the student's picture: a vanishing one (k huge, or A = 0) would
         # "explain" it, and that is no evidence about the exponent.
         return []

@@ -59,6 +59,9 @@ CROSS_GREY = (0.6, 0.6, 0.6)
 # where the student's picture is unsaturated in both renders, if that is MIN_VALID of the pixels.
 SATURATED = 0.995
 MIN_VALID = 0.2
+# Two pictures respond differently to a probe when their changes differ by more than half
+# the larger change (see responses_differ).
+DIFFER_RATIO = 0.5
 
 # What each material colour pairs with in the equation (the partners a cross probe zeroes).
 PARTNERS = {"ambient": ("lights.ambient", "globalAmbient"), "diffuse": ("lights.diffuse",),
@@ -269,6 +272,21 @@ def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change
     diff = np.abs(student_change - reference_change).max(axis=-1)
     clean = lambda x: float(np.where(np.isfinite(x), x, 1.0).mean()) if len(x) else 0.0  # noqa: E731
     return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff), reads)
+
+
+def responses_differ(a: np.ndarray, b: np.ndarray, valid: Optional[np.ndarray] = None) -> bool:
+    """Whether two pictures' changes under one probe clearly differ: the mean largest rgb
+    difference of the changes exceeds ``DIFFER_RATIO`` of the larger mean response (and that
+    response is at least ``RESPONDS``).  Used to rule out a catalogue mutant: if it were the
+    student's mistake, its picture would respond to every input as the student's does."""
+    if valid is not None:
+        if valid.sum() < max(50, MIN_VALID * len(valid)):
+            return False
+        a, b = a[valid], b[valid]
+    clean = lambda x: np.where(np.isfinite(x), x, 1.0)  # noqa: E731
+    size = max(float(clean(np.abs(a).max(axis=-1)).mean()), float(clean(np.abs(b).max(axis=-1)).mean()))
+    diff = float(clean(np.abs(a - b).max(axis=-1)).mean())
+    return size >= RESPONDS and diff > DIFFER_RATIO * size
 
 
 def unsaturated(*colours: np.ndarray, index: np.ndarray) -> np.ndarray:

@@ -85,11 +85,15 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             return None
         if probe.uniforms and not any(u in student_program for u in probe.uniforms):
             # The compiler removed every uniform the probe changes: the picture cannot respond.
+            changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(student.colour, index=index))
             return probing.observe(probe, None, ref, reads=False)
         stu_base = student_colour(probe.base) if probe.base else student.colour
         stu_probe = student_colour(probe)
-        return probing.observe(probe, probing.change(stu_probe, stu_base, index), ref,
-                               probing.unsaturated(stu_base, stu_probe, index=index))
+        changes[probe.id] = (probing.change(stu_probe, stu_base, index),
+                             probing.unsaturated(stu_base, stu_probe, index=index))
+        return probing.observe(probe, changes[probe.id][0], ref, changes[probe.id][1])
+
+    changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> the student's change, valid pixels
 
     def run(probes, zero_reference_too=False) -> list:
         return [o for o in (observe(p, zero_reference_too) for p in probes) if o is not None]
@@ -105,7 +109,8 @@ def examine(session, lab, check, reference_program: str, state, student_program,
                      for li in lighting.lights)
     fits = ()
     if reference_program in PER_FRAGMENT and (has_highlight or attenuated):
-        fits = _fits(state, check.term, pixels, student.colour, has_highlight, attenuated)
+        fits = _fits(state, check.term, pixels, student.colour,
+                     session.reference_render(state, reference_program, check.term).colour, has_highlight, attenuated)
     explaining = [f for f in fits if f.explains]
 
     # Stage 1: the probes that decide a family, and the term's own material colour; where a
@@ -164,12 +169,9 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             observations += run([p for p in planned if p.id not in first], zero_reference_too=True)
             findings = judge()
 
-    # A ranked mutant is ruled out when the student's picture and the mutant's, probed the
-    # same way, behave differently in a way that tells: one ignores an input the other
-    # responds to like the reference, or responds where the reference cannot.
+    # A ranked mutant is ruled out when its picture, probed the same way, changes clearly
+    # unlike the student's (probing.responses_differ): the mutant is not what the student wrote.
     by_id = {p.id: p for p in tuple(planned) + tuple(cross)}
-    telling = [o for o in observations if (o.ignores or o.responds_where_reference_cannot or o.alike)
-               and o.probe in by_id and o.probe != "Nmatrix"]
     contradicted = list(families.signature_contradictions({o.probe: o for o in observations}, catalogue_ids))
     contradicted += families.fit_contradictions(fits, catalogue_ids, lighting.local_viewer)
     for mid in catalogue_ids:
@@ -177,22 +179,23 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             continue
         prog = session.mutant_program(mid, reference_program)
         base_full = session.mutant_render(state, mid, reference_program, check.term).colour
-        for o in telling:
-            p = by_id[o.probe]
+        for pid, (stu_change, valid) in changes.items():
+            if pid not in by_id or pid == "Nmatrix":
+                continue
+            p = by_id[pid]
             base = cached(mid, prog, p.base) if p.base else base_full
-            m = probing.observe(p, probing.change(cached(mid, prog, p), base, index), reference_change(p))
-            if families.contradicts(o, m):
+            if probing.responses_differ(stu_change, probing.change(cached(mid, prog, p), base, index), valid):
                 contradicted.append(mid)
                 break
     return Behaviour(tuple(observations), fits, findings, tuple(contradicted), renders)
 
 
-def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, highlight: bool,
+def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, reference: np.ndarray, highlight: bool,
           attenuation: bool) -> tuple[fitting.Fit, ...]:
     scene = as_uploaded(isolate_term(state.scene, term))
     lighting = scene.lighting
     probe = state.probe
-    index = fitting.fit_pixels(pixels)
+    index = fitting.fit_pixels(pixels, colour, reference)
     g = fitting.gather_geometry(probe.position, probe.normal, probe.object_id, index, lighting,
                                 [o.material for o in scene.objects])
     lights = fitting.lights_at(g, lighting)
@@ -223,7 +226,8 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
         ruled_out = ()
         if (reference_program in PER_FRAGMENT and check.term in ("specular", "full")
                 and any(d.id in families.HIGHLIGHT_MUTANTS for d in ranked)):
-            fits = _fits(state, check.term, masks.interior & student.coverage, student.colour, True, False)
+            fits = _fits(state, check.term, masks.interior & student.coverage, student.colour,
+                         session.reference_render(state, reference_program, check.term).colour, True, False)
             ruled_out = families.fit_contradictions(fits, [d.id for d in ranked], state.scene.lighting.local_viewer)
         kept = [d for d in ranked if d.id not in ruled_out]
         notes = {"diagnosis_evidence": {d.id: ["catalogue"] for d in kept}, "probe_renders": 0}
