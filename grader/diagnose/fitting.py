@@ -305,9 +305,10 @@ def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search,
         scale = np.where(xx > 0, xt / np.where(xx > 0, xx, 1.0), 0.0)
         return ((scale[:, None, None] * x - t[None]) ** 2).sum(axis=(1, 2))
 
-    # Three vectorised passes over log k, each a finer grid around the last minimum.
+    # Five vectorised passes over log k, each a finer grid around the last minimum (the last
+    # step is about 0.01 % of k).
     lo, hi = np.log(K_RANGE[0]), np.log(K_RANGE[1])
-    for _ in range(3):
+    for _ in range(5):
         grid = np.linspace(lo, hi, 16)
         i = int(np.nanargmin(costs(grid)))
         lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]

@@ -229,7 +229,10 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
             fits = _fits(state, check.term, masks.interior & student.coverage, student.colour,
                          session.reference_render(state, reference_program, check.term).colour, True, False)
             ruled_out = families.fit_contradictions(fits, [d.id for d in ranked], state.scene.lighting.local_viewer)
-        kept = [d for d in ranked if d.id not in ruled_out]
+        # Only the mutants that look exactly like the picture too: a merely closer one is a
+        # worse explanation than the one that reproduces it.
+        kept = [d for i, d in enumerate(ranked) if d.id not in ruled_out and (
+            i == 0 or _looks_exactly_like(session, state, check, reference_program, student, masks, d.id))]
         notes = {"diagnosis_evidence": {d.id: ["catalogue"] for d in kept}, "probe_renders": 0}
         if ruled_out:
             notes["diagnosis_ruled_out"] = list(ruled_out)

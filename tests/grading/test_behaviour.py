@@ -1,0 +1,142 @@
+"""Diagnosis by behaviour: probing, fitting and mistake families (docs/diagnosis.md).
+
+The corpus under tests/submissions/corpus holds student-style shaders written
+for it (three code styles, none patched from the references); each case
+folder's expected.toml says which mistake ids explain it.  Every case must
+get one of them, and no failing check may name anything else first.
+"""
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from grader.diagnose import fitting, probing
+from grader.io.labs import find_lab
+from grader.model.scene import Light, Lighting, Material
+
+ROOT = Path(__file__).resolve().parents[2]
+CORPUS = ROOT / "tests" / "submissions" / "corpus"
+
+
+def _cases():
+    return sorted(p.name for p in CORPUS.iterdir() if (p / "expected.toml").is_file())
+
+
+@pytest.mark.parametrize("name", _cases())
+def test_corpus_case_gets_the_right_finding_and_no_wrong_name(grading, name):
+    spec = tomllib.loads((CORPUS / name / "expected.toml").read_text())
+    result = grading.grade(find_lab(spec["lab"]), CORPUS / name, include_hidden=True, seed=3)
+    assert not result.errors, result.errors
+    if spec.get("passes"):
+        assert result.passed, [c.message for c in result.checks if not c.passed]
+        return
+    failed = [c for c in result.checks if not c.passed]
+    assert failed
+    good = set(spec["findings"]) | set(spec.get("allowed", ()))
+    # The first name is what the student reads (later ones are alternatives, e.g. two mutants
+    # whose pictures are both within tolerance of the student's).
+    first = {c.diagnoses[0].id for c in failed if c.diagnoses}
+    assert first <= good, f"wrong names: {sorted(first - good)}"
+    assert first & set(spec["findings"]), "the expected finding was never named"
+    for text in spec.get("message_contains", ()):
+        assert any(text in c.message for c in failed), text
+
+
+def test_probing_draws_nothing_for_a_passing_or_a_literal_catalogue_mistake(grading):
+    correct = grading.grade(find_lab("lighting-terms"), CORPUS / "correct-style-b-lighting-terms")
+    assert correct.passed and not any("probe_renders" in c.metrics for c in correct.checks)
+    literal = grading.grade(find_lab("lighting-terms"), ROOT / "tests" / "submissions" / "independent"
+                            / "half-vector-not-normalized")
+    failed = [c for c in literal.checks if not c.passed]
+    # Where the catalogue's mutant looks exactly like the picture nothing is probed.
+    exact = [c for c in failed if c.metrics.get("probe_renders") == 0]
+    assert exact and all(c.diagnoses[0].id == "half-vector-not-normalized" for c in exact)
+
+
+def test_a_reference_cannot_respond_to_a_must_not_respond_probe(grading):
+    """The cross probes and a directional light's attenuation leave the reference's picture exactly unchanged."""
+    state = grading.scene_state("directional-attenuation")
+    program = grading.reference_program("phong")
+    for term in ("diffuse", "specular", "full"):
+        materials = state.materials(term)
+        planned = [p for p in probing.plan_probes(state.scene.lighting, materials) if p.kind == "must-not-respond"]
+        probes = planned + list(probing.cross_probes(state.scene.lighting, materials, term))
+        assert probes
+        for p in probes:
+            base = (state.renderer.render(program, lighting=p.base.lighting, materials=list(p.base.materials))
+                    if p.base else state.renderer.render(program, materials=materials))
+            changed = state.renderer.render(program, lighting=p.lighting, materials=list(p.materials))
+            np.testing.assert_array_equal(changed.colour, base.colour, err_msg=f"{term} {p.id}")
+
+
+# -- fitting, on synthetic geometry (pure NumPy) ------------------------------------------
+
+def _sphere_points(n: int = 4000):
+    """Eye-space points on the front half of a unit sphere at z = -3, with their normals."""
+    rng = np.random.default_rng(0)
+    v = rng.normal(size=(n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    v[:, 2] = np.abs(v[:, 2])
+    return v + np.array([0.0, 0.0, -3.0]), v
+
+
+def _geometry(lighting, material):
+    P, N = _sphere_points()
+    shape = (len(P), 1)
+    position, normal = P.reshape(-1, 1, 3), N.reshape(-1, 1, 3)
+    g = fitting.gather_geometry(position, normal, np.zeros(shape, dtype=np.int32), np.arange(len(P)),
+                                lighting, [material])
+    return g, fitting.lights_at(g, lighting)
+
+
+MATERIAL = Material(ambient=(0.1, 0.1, 0.1, 1.0), diffuse=(0.4, 0.3, 0.2, 1.0), specular=(0.6, 0.6, 0.6, 1.0),
+                    shininess=8.0)
+
+
+def _student(g, lights, lighting, highlight):
+    colour = fitting._global(g, lighting)
+    for li in lights:
+        colour = colour + fitting._contribution(li, np.where(li.n_dot_l > 0, highlight(li), 0.0), li.attenuation)
+    return np.clip(colour, 0.0, 1.0)
+
+
+def test_fit_names_a_fixed_exponent_and_tells_phong_from_blinn():
+    lighting = Lighting(lights=(Light(diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 1), position=(-1.0, 1.0, 1.2, 0.0)),),
+                        global_ambient=(0.2, 0.2, 0.2, 1.0))
+    g, lights = _geometry(lighting, MATERIAL)
+    fixed = _student(g, lights, lighting, lambda li: li.n_dot_h ** 32.0)
+    fits = {(f.model, f.viewer): f for f in fitting.fit_highlight(fixed, g, lights, lighting)}
+    blinn = fits[("blinn", "infinite")]
+    assert blinn.explains and abs(blinn.value("k") - 32.0) < 0.5 and blinn.value("shininess") == 8.0
+    phong_picture = _student(g, lights, lighting, lambda li: li.r_dot_v ** 8.0)
+    fits = {(f.model, f.viewer): f for f in fitting.fit_highlight(phong_picture, g, lights, lighting)}
+    assert fits[("phong", "infinite")].explains and abs(fits[("phong", "infinite")].value("k") - 8.0) < 0.1
+    assert fits[("phong", "infinite")].error <= 0.5 * fits[("blinn", "infinite")].error
+
+
+def test_fit_recovers_attenuation_coefficients_and_a_missing_attenuation():
+    light = Light(diffuse=(1.2, 1.2, 1.2, 1), position=(1.5, 1.0, 0.0, 1.0), constant_attenuation=1.0,
+                  linear_attenuation=0.2, quadratic_attenuation=0.1)
+    lighting = Lighting(lights=(light,), global_ambient=(0.1, 0.1, 0.1, 1.0))
+    g, lights = _geometry(lighting, MATERIAL)
+    li = lights[0]
+    rest = fitting._global(g, lighting)
+    B = fitting._contribution(li, np.where(li.n_dot_l > 0, li.n_dot_h ** 8.0, 0.0), np.ones(len(g.P)))
+    linear_only = np.clip(rest + B / (1.0 + 0.2 * li.distance)[:, None], 0.0, 1.0)
+    fit = next(f for f in fitting.fit_attenuation(linear_only, g, lights, lighting) if f.model == "inverse-quadratic")
+    assert fit.explains
+    assert abs(fit.value("c") - 1.0) < 0.02 and abs(fit.value("l") - 0.2) < 0.02 and abs(fit.value("q")) < 0.01
+    unattenuated = np.clip(rest + B, 0.0, 1.0)
+    const = next(f for f in fitting.fit_attenuation(unattenuated, g, lights, lighting) if f.model == "constant")
+    assert const.explains and abs(const.value("a") - 1.0) < 1e-6
+
+
+def test_a_fit_that_does_not_reproduce_the_picture_explains_nothing():
+    lighting = Lighting(lights=(Light(diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 1), position=(-1.0, 1.0, 1.2, 0.0)),))
+    g, lights = _geometry(lighting, MATERIAL)
+    # A highlight that no power of n.h or r.v makes: a hard-edged disc.
+    disc = _student(g, lights, lighting, lambda li: (li.n_dot_h > 0.97).astype(float))
+    assert not any(f.explains for f in fitting.fit_highlight(disc, g, lights, lighting))
