@@ -20,6 +20,10 @@ Measures, for one lab:
   ranking, result building) as a fraction of the total.  ``--profile`` adds
   the top cProfile entries of a warm and a cold grade.
 
+- probing (issue 10): the warm failing lab check with behaviour diagnosis (probing and
+  fitting) against the same grade without it, for the catalogue mutant and for the
+  corpus's non-literal mistakes of the lab; budget 3x.
+
 Targets (issue 5): warm < 1 s, cold < 3 s, overhead < 50 %.  Nothing in the
 grader is changed here; hot spots are reported for the owners to cut.
 """
@@ -167,6 +171,57 @@ def warm(lab_id: str, repeat: int, mutant: str, profile: bool, resolution="defau
     return out
 
 
+# Non-literal mistakes for the probing figure: the catalogue has no mutant that looks
+# exactly like them, so they pay for probing and fitting (docs/diagnosis.md).
+PROBING_VARIANTS = {"lighting-terms": ("fixed-exponent-32", "diffuse-uses-specular-colour"),
+                    "light-sources": ("attenuation-no-quadratic", "directional-attenuated-distance-1")}
+
+
+def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
+    """A failing lab check (warm, hidden checks included) with behaviour diagnosis and without.
+
+    Without = grading.with_behaviour replaced by the catalogue's ranking alone, i.e. the
+    failing lab check as it was before probing; both in the same session and run, best of
+    ``repeat``.  Measured for the catalogue mutant of the faulty figure and for the corpus's
+    non-literal variants of the lab.
+    """
+    import warnings
+
+    import grader.grading.session as grading
+    from grader.io.labs import find_lab
+
+    warnings.simplefilter("ignore")
+    lab = find_lab(lab_id)
+    corpus = ROOT / "tests" / "submissions" / "corpus"
+    with_behaviour = grading.with_behaviour
+    without = lambda *a: (a[-1], {})  # noqa: E731 - the ranked catalogue names, unchanged
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        folders = {f"mutant {mutant}": _faulty(lab, Path(tmp) / "faulty", mutant)}
+        folders.update({f"corpus {c}": corpus / c for c in PROBING_VARIANTS.get(lab_id, ())})
+        session = _session()
+        try:
+            for name, folder in folders.items():
+                times = {"without": [], "with": []}
+                renders = 0
+                for _ in range(repeat + 1):  # the first round warms the caches
+                    for mode in ("without", "with"):
+                        grading.with_behaviour = with_behaviour if mode == "with" else without
+                        t0 = time.perf_counter()
+                        r = session.grade(lab, folder, include_hidden=True, seed=11)
+                        times[mode].append(time.perf_counter() - t0)
+                        if mode == "with":
+                            renders = sum(c.metrics.get("probe_renders", 0) for c in r.checks)
+                best = {m: min(t[1:]) for m, t in times.items()}
+                out[name] = {"without_s": best["without"], "with_s": best["with"],
+                             "ratio": best["with"] / best["without"], "probe_renders": renders,
+                             "failed_checks": sum(not c.passed for c in r.checks)}
+        finally:
+            grading.with_behaviour = with_behaviour
+            session.close()
+    return out
+
+
 def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
     """Run in a fresh interpreter (see main): imports, context, session, first grade, each timed."""
     t0 = time.perf_counter()
@@ -252,6 +307,7 @@ def main(argv=None) -> int:
                            + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True)
     report["cold_in_process"] = json.loads(child.stdout)
     report["warm"] = warm(args.lab, args.repeat, args.mutant, args.profile, res)
+    report["probing"] = probing_cost(args.lab, args.repeat, args.mutant)
     from grader.grading.session import DEFAULT_RESOLUTION
 
     report["default_resolution"] = DEFAULT_RESOLUTION
@@ -275,6 +331,10 @@ def main(argv=None) -> int:
                      f"(compile {b['compile']:.3f}, draw {b['draw']:.3f}, readback {b['readback']:.3f}, "
                      f"overhead {b['overhead']:.3f} = {b['overhead_fraction']:.0%}; failed checks "
                      f"{b['failed_checks']})")
+    for name, p in report["probing"].items():
+        lines.append(f"failing lab check, {name}: {p['without_s']:.3f} s without probing, {p['with_s']:.3f} s with "
+                     f"= {p['ratio']:.2f}x (budget 3x; {p['probe_renders']} probe renders over "
+                     f"{p['failed_checks']} failing checks)")
     print("\n".join(lines))
     if args.profile:
         for key in ("profile_warm_correct", "profile_warm_faulty"):

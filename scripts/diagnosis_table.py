@@ -42,6 +42,7 @@ def named_mistakes(result) -> list[tuple[str, list[str], dict]]:
 def score(cases, grade, verbose: bool = False) -> dict:
     tally = Counter()
     evidence = Counter()
+    combos = Counter()
     per_case = []
     for name, spec, folder in cases:
         result = grade(spec["lab"], folder)
@@ -59,7 +60,9 @@ def score(cases, grade, verbose: bool = False) -> dict:
                     print(f"  not named: {name} {_check}", file=sys.stderr)
             elif ids[0] in good:
                 tally["right"] += 1
-                evidence.update(ev.get(ids[0], ["catalogue"]))
+                kinds = sorted(set(ev.get(ids[0], ["catalogue"])))
+                evidence.update(kinds)
+                combos[" + ".join(kinds)] += 1
             else:
                 tally["wrong"] += 1
                 if verbose:
@@ -69,7 +72,7 @@ def score(cases, grade, verbose: bool = False) -> dict:
         tally["recalled"] += recalled
         names = sorted({i for _c, ids, _e in named_mistakes(result) for i in ids[:1]})
         per_case.append((name, "recalled" if recalled else "missed", ", ".join(names)))
-    return {"tally": tally, "evidence": evidence, "cases": per_case}
+    return {"tally": tally, "evidence": evidence, "combos": combos, "cases": per_case}
 
 
 def main(argv=None) -> int:
@@ -106,10 +109,14 @@ def main(argv=None) -> int:
         precision = f"{t['right'] / named:.0%}" if named else "-"
         print(f"| {label} | {checks} | {t['right']} | {t['wrong']} | {t['not_named']} | {precision} | "
               f"{t['recalled']}/{t['cases']} | {t['correct_passed']}/{t['correct_passed'] + t['correct_failed']} |")
-    ev = runs["behaviour"]["evidence"]
-    print("\n| evidence behind the right names (with behaviour) | names |\n|---|---|")
+    ev, combos = runs["behaviour"]["evidence"], runs["behaviour"]["combos"]
+    print("\n| evidence behind a right name (with behaviour) | right names it stands behind | "
+          "of them, with exactly this evidence |\n|---|---|---|")
     for kind in ("catalogue", "probing", "fitting"):
-        print(f"| {kind} | {ev.get(kind, 0)} |")
+        print(f"| {kind} | {ev.get(kind, 0)} | {combos.get(kind, 0)} |")
+    for combo, n in sorted(combos.items()):
+        if " + " in combo:
+            print(f"| {combo} | | {n} |")
     print("\n| case | with behaviour | first names | catalogue only | first names |\n|---|---|---|---|---|")
     for (name, a, na), (_n, b, nb) in zip(runs["behaviour"]["cases"], runs["catalogue only"]["cases"]):
         print(f"| {name} | {a} | {na} | {b} | {nb} |")

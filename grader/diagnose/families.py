@@ -169,7 +169,8 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
             if q is None:
                 continue
             got = (q.value("c"), q.value("l"), q.value("q"))
-            if all(abs(g - w) <= SAME_VALUE * max(max(want), 1e-9) for g, w in zip(got, want)):
+            scale = max(max(abs(w) for w in want), 1e-9)
+            if all(abs(g - w) <= SAME_VALUE * abs(w) + 0.01 * scale for g, w in zip(got, want)):
                 continue
             out.append(Finding("attenuation-wrong-form",
                                f"Light {i} falls off like 1 / ({_g(got[0])} + {_g(got[1])} d + {_g(got[2])} d^2) "
@@ -183,8 +184,8 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
 # In a term check only that term's material colour is non-zero, so a picture that responds
 # to another term's light colours (or globalAmbient, or the shininess) has that other term
 # computed with this term's material colour.
-LEAK_PROBES = {"lights.ambient": "ambient", "globalAmbient": "ambient", "lights.diffuse": "diffuse",
-                "lights.specular": "specular", "material.shininess": "specular"}
+LEAK_PROBES = {"lights.diffuse": "diffuse", "lights.specular": "specular", "lights.ambient": "ambient",
+               "globalAmbient": "ambient", "material.shininess": "specular"}
 
 
 def _leaks(term: str, obs: dict[str, Observation]) -> list[Finding]:

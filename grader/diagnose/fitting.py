@@ -217,7 +217,8 @@ def _errors(pred: np.ndarray, y: np.ndarray, where: Optional[np.ndarray] = None)
         e = e[where]
     if not len(e):
         return 0.0, 0.0
-    return float(e.mean()), float(np.percentile(e, 95))
+    k = int(0.95 * (len(e) - 1))  # the 95th percentile (lower), without np.percentile's overhead
+    return float(e.mean()), float(np.partition(e, k)[k])
 
 
 def _bases(g: PixelGeometry, light: LightAtPixels, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -305,11 +306,11 @@ def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search,
         scale = np.where(xx > 0, xt / np.where(xx > 0, xx, 1.0), 0.0)
         return ((scale[:, None, None] * x - t[None]) ** 2).sum(axis=(1, 2))
 
-    # Five vectorised passes over log k, each a finer grid around the last minimum (the last
-    # step is about 0.01 % of k).
+    # Four vectorised passes over log k, each a finer grid around the last minimum (the last
+    # step is about 0.7 % of k).
     lo, hi = np.log(K_RANGE[0]), np.log(K_RANGE[1])
-    for _ in range(5):
-        grid = np.linspace(lo, hi, 16)
+    for _ in range(4):
+        grid = np.linspace(lo, hi, 12)
         i = int(np.nanargmin(costs(grid)))
         lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     logk = (lo + hi) / 2.0

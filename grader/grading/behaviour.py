@@ -159,7 +159,8 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         observations += leaks
         if leaks and leaks[0].responds_where_reference_cannot:
             # One single probe at a time, until one names the term that leaks.
-            for p in [p for p in planned if p.id in families.LEAK_PROBES and p.id not in first]:
+            by_leak = {p.id: p for p in planned}
+            for p in [by_leak[i] for i in families.LEAK_PROBES if i in by_leak and i not in first]:
                 first.add(p.id)
                 observations += run([p], zero_reference_too=True)
                 findings = judge()
