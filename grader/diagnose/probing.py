@@ -26,10 +26,10 @@ or more of its value, far above the response threshold):
 - localViewer toggled;
 - Nmatrix, in labs that do not provide it: provided (a student's picture that
   changes reads the uniform the lab leaves zero);
-- *cross* probes on a term check: another material colour is set to a grey
-  while that colour's partner light colours are zero, so the reference's
-  picture cannot change at all; measured against a base render with the same
-  partners zeroed.  A diffuse term that responds uses ``material.specular``.
+- *cross* probes on a term check that ignores its own colour: another
+  material colour is set to a grey while that colour's partner light colours
+  are zero, so the reference's picture cannot change at all.  A diffuse term
+  that responds uses ``material.specular``.
 
 Response of a picture to a probe: the mean, over the check's compared pixels,
 of the largest rgb change of a pixel.  Thresholds (docs/diagnosis.md):
@@ -79,7 +79,6 @@ class Probe:
     lighting: Lighting
     materials: tuple[Material, ...]
     kind: str = "change"  # "change": compared with the reference; "must-not-respond": the reference cannot change
-    base: Optional["Probe"] = None  # measure against this state instead of the check's own (cross probes)
     provide_nmatrix: Optional[bool] = None  # None: as the lab does
 
 
@@ -152,7 +151,7 @@ def plan_probes(lighting: Lighting, materials, *, lab_provides_nmatrix: bool = T
     out: list[Probe] = []
 
     def add(pid, words, uniforms, lit=None, mats=None, kind="change", provide=None):
-        out.append(Probe(pid, words, tuple(uniforms), lit or lighting, mats or materials, kind, None, provide))
+        out.append(Probe(pid, words, tuple(uniforms), lit or lighting, mats or materials, kind, provide))
 
     for f in ("ambient", "diffuse", "specular", "emission"):
         if any(_nonzero(getattr(m, f)) for m in materials):
@@ -215,20 +214,19 @@ def _zero_partners(lighting: Lighting, fields) -> Lighting:
 def cross_probes(lighting: Lighting, materials, term: str) -> tuple[Probe, ...]:
     """For a term check: does the term respond to another term's material colour?
 
-    One base zeroes the partner light colours of every other term (so the
-    reference cannot respond to their material colours); each probe sets one
-    other material colour to a grey on that base.
+    Each probe sets one other material colour F to a grey and zeroes F's
+    partner light colours (and globalAmbient for the ambient), so the
+    reference's F term stays exactly zero.  It is drawn only when the term
+    ignores its own colour; then the term does not use material.T at all, and
+    a picture that changes uses material.F with T's own light colours.
     """
     if term not in TERM_FIELDS:
         return ()
     materials = tuple(materials)
-    others = [f for f in TERM_FIELDS if f != term]
-    lit = _zero_partners(lighting, others)
-    base = Probe("cross.base", "the other terms' light colours", (), lit, materials)
-    return tuple(Probe(f"cross.material.{f}", f"material.{f}", (f"material.{f}",), lit,
+    return tuple(Probe(f"cross.material.{f}", f"material.{f}", (f"material.{f}",), _zero_partners(lighting, [f]),
                        _set_materials(materials, **{f: lambda m, f=f: CROSS_GREY + (float(getattr(m, f)[3]),)}),
-                       "must-not-respond", base)
-                 for f in others)
+                       "must-not-respond")
+                 for f in TERM_FIELDS if f != term)
 
 
 def leak_probe(lighting: Lighting, materials, term: str) -> Optional[Probe]:

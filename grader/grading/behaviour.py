@@ -63,8 +63,7 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         if probe.id == "Nmatrix":
             return np.zeros((index.size, 3))  # the reference always has its normal matrix
         prog = session.reference_program(reference_program)
-        base = (cached(reference_program, prog, probe.base) if probe.base
-                else session.reference_render(state, reference_program, check.term).colour)
+        base = session.reference_render(state, reference_program, check.term).colour
         return probing.change(cached(reference_program, prog, probe), base, index)
 
     def student_colour(probe) -> np.ndarray:
@@ -87,10 +86,9 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             # The compiler removed every uniform the probe changes: the picture cannot respond.
             changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(student.colour, index=index))
             return probing.observe(probe, None, ref, reads=False)
-        stu_base = student_colour(probe.base) if probe.base else student.colour
         stu_probe = student_colour(probe)
-        changes[probe.id] = (probing.change(stu_probe, stu_base, index),
-                             probing.unsaturated(stu_base, stu_probe, index=index))
+        changes[probe.id] = (probing.change(stu_probe, student.colour, index),
+                             probing.unsaturated(student.colour, stu_probe, index=index))
         return probing.observe(probe, changes[probe.id][0], ref, changes[probe.id][1])
 
     changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> the student's change, valid pixels
@@ -183,9 +181,8 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         for pid, (stu_change, valid) in changes.items():
             if pid not in by_id or pid == "Nmatrix":
                 continue
-            p = by_id[pid]
-            base = cached(mid, prog, p.base) if p.base else base_full
-            if probing.responses_differ(stu_change, probing.change(cached(mid, prog, p), base, index), valid):
+            mutant_change = probing.change(cached(mid, prog, by_id[pid]), base_full, index)
+            if probing.responses_differ(stu_change, mutant_change, valid):
                 contradicted.append(mid)
                 break
     return Behaviour(tuple(observations), fits, findings, tuple(contradicted), renders)

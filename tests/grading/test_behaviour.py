@@ -65,9 +65,8 @@ def test_a_reference_cannot_respond_to_a_must_not_respond_probe(grading):
         planned = [p for p in probing.plan_probes(state.scene.lighting, materials) if p.kind == "must-not-respond"]
         probes = planned + list(probing.cross_probes(state.scene.lighting, materials, term))
         assert probes
+        base = state.renderer.render(program, materials=materials)
         for p in probes:
-            base = (state.renderer.render(program, lighting=p.base.lighting, materials=list(p.base.materials))
-                    if p.base else state.renderer.render(program, materials=materials))
             changed = state.renderer.render(program, lighting=p.lighting, materials=list(p.materials))
             np.testing.assert_array_equal(changed.colour, base.colour, err_msg=f"{term} {p.id}")
 
