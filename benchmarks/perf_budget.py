@@ -187,7 +187,7 @@ def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
     """
     import warnings
 
-    import grader.grading.session as grading
+    import grader.grading.lighting as grading
     from grader.io.labs import find_lab
 
     warnings.simplefilter("ignore")

@@ -83,10 +83,11 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", help="case names to run")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
-    import grader.grading.session as grading
+    import grader.grading.lighting as grading
+    from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
 
-    session = grading.GradingSession()
+    session = GradingSession()
     with_behaviour = grading.with_behaviour
     cases = [c for c in load_cases(args.corpus) if not args.only or c[0] in args.only]
 

@@ -1,17 +1,22 @@
 """Intake of submissions: nothing escapes the student's folder, caps hold, names are made safe."""
 from __future__ import annotations
 
+import json
 import os
+import re
+import struct
+import unicodedata
 import time
 import zipfile
 from pathlib import Path
 
 import pytest
 
-from grader.classroom.unpack import (BAD_ARCHIVE, Limits, discover, intake, lab_files_hash, safe_component,
-                                    student_id, unpack_all)
+from grader.classroom.unpack import (BAD_ARCHIVE, Limits, discover, find_student, intake, lab_files_hash,
+                                    safe_component, student_id, unpack_all)
 
-from .classgen import huge_zip, reference_files, symlink_entry, write_folder, write_zip
+from .classgen import (flipped_deflate_zip, huge_zip, reference_files, symlink_entry, version_needed_zip, write_folder,
+                       write_zip)
 
 FILES = ("phong.vert", "phong.frag")
 
@@ -190,21 +195,78 @@ def test_non_utf8_names_on_disk(tmp_path):
     student = write_folder(subs / os.fsdecode(b"J\xf6rg M\xfcller"), reference_files())
     (student / os.fsdecode(b"caf\xe9 notes.txt")).write_text("latin-1 name")
     (it,) = unpack_all(subs, tmp_path / "work", FILES)
-    assert it.student == "Jorg_Muller" and it.ok
+    assert re.fullmatch(r"Jorg_Muller~[0-9a-f]{8}", it.student) and it.ok
+    assert it.name == "J\xf6rg M\xfcller"  # the original name, read as Latin-1
     assert _files(it.folder) == ["cafe_notes.txt", "phong.frag", "phong.vert"]
 
 
 @pytest.mark.parametrize("raw, expected", [
-    ("alice", "alice"), ("José García.zip", "Jose_Garcia"), ("-rf", "_rf"), ("a/b", "a_b"),
-    ("smith, john (12345)", "smith_john_12345"),
+    ("alice", "alice"), ("s12345.zip", "s12345"), ("j.doe@uni.cz", "j.doe@uni.cz"),
+    ("José García.zip", "Jose_Garcia~"), ("Alice", "Alice~"), ("-rf", "rf~"), ("a/b", "a_b~"),
+    ("smith, john (12345)", "smith_john_12345~"), ("con.zip", "con~"), ("...zip", "student~"), (".zip", "student~"),
 ])
 def test_student_ids(raw, expected):
-    assert student_id(raw) == expected
+    """Plain lower-case names are their own id; every other name is a readable slug, ``~`` and a hash of it."""
+    sid = student_id(raw)
+    if expected.endswith("~"):
+        assert sid.startswith(expected) and re.fullmatch(r"[0-9a-f]{8}", sid[len(expected):]), sid
+    else:
+        assert sid == expected
+    assert safe_component(sid) == sid.replace("~", "_") and len(sid) <= 64
 
 
 def test_student_ids_without_latin_letters_stay_distinct():
     ids = {student_id(name) for name in ("日本語", "中文", "..", "___")}
-    assert len(ids) == 4 and all(i.startswith("student-") for i in ids)
+    assert len(ids) == 4 and all(i.startswith("student~") for i in ids)
+
+
+def test_look_alike_names_never_share_or_swap_an_id(tmp_path):
+    """José García.zip and Jose Garcia.zip: two ids, each fixed by its own name whoever else is in the class."""
+    subs = tmp_path / "subs"
+    write_zip(subs / "José García.zip", list(reference_files().items()))
+    alone = dict((p.name, sid) for sid, p in discover(subs))
+    look_alikes = ["Jose Garcia.zip", "Jose_Garcia.zip", "jose garcia.zip", "José García", "JOSÉ GARCÍA.zip",
+                   unicodedata.normalize("NFD", "José García.zip")]
+    for name in look_alikes:
+        if name.endswith(".zip"):
+            write_zip(subs / name, [("phong.frag", name)])
+        else:
+            write_folder(subs / name, {"phong.frag": name})
+    ids = dict((p.name, sid) for sid, p in discover(subs))
+    assert len(set(ids.values())) == len(ids) == 1 + len(look_alikes)
+    assert ids["José García.zip"] == alone["José García.zip"], "a newcomer does not move anyone's id"
+    assert len({i.lower() for i in ids.values()}) == len(ids), "distinct on a case-insensitive disk too"
+    intakes = unpack_all(subs, tmp_path / "work", FILES)
+    for it in intakes:  # each id holds its own student's files
+        if it.name != "José García.zip":
+            assert (it.folder / "phong.frag").read_text() == it.name
+
+
+def test_a_folder_and_a_zip_of_one_name_get_two_fixed_ids(tmp_path):
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    write_zip(subs / "alice.zip", list(reference_files().items()))
+    (a, folder), (b, archive) = discover(subs)
+    assert (a, folder.name) == ("alice", "alice") and archive.name == "alice.zip"
+    assert re.fullmatch(r"alice~[0-9a-f]{24}", b)
+    assert find_student(discover(subs), "alice.zip") == [(b, archive)]
+
+
+def test_odd_names_are_taken_or_reported_never_dropped_silently(tmp_path):
+    subs = tmp_path / "subs"
+    write_zip(subs / "...zip", list(reference_files().items()))
+    write_zip(subs / ".zip", list(reference_files().items()))
+    (subs / "bob.rar").write_bytes(b"Rar!\x1a\x07\x00")
+    (subs / "notes.txt").write_text("the teacher's")
+    write_folder(subs / ".hidden", {"x": "y"})
+    (subs / "._alice.zip").write_bytes(b"AppleDouble")
+    ignored: list = []
+    entries = discover(subs, ignored=ignored)
+    assert sorted(p.name for _, p in entries) == ["...zip", ".zip", "bob.rar"]
+    assert sorted(name for name, _ in ignored) == ["._alice.zip", ".hidden", "notes.txt"]
+    intakes = {it.name: it for it in unpack_all(subs, tmp_path / "work", FILES)}
+    assert intakes["...zip"].ok and intakes[".zip"].ok
+    assert intakes["bob.rar"].verdicts[0].id == BAD_ARCHIVE and "not a zip" in intakes["bob.rar"].verdicts[0].message
 
 
 @pytest.mark.parametrize("raw", ["..", ".", "", "\u0301.\u0301.", "/"])
@@ -219,7 +281,7 @@ def test_discover_sorts_skips_junk_and_keeps_ids_unique(tmp_path):
     write_folder(subs / "__MACOSX", {"x": "y"})
     (subs / ".DS_Store").write_text("junk")
     (subs / "grades.xlsx").write_text("not a submission")
-    assert [(sid, p.name) for sid, p in discover(subs)] == [("alice", "alice"), ("alice-2", "alice.zip")]
+    assert [(sid[:6], p.name) for sid, p in discover(subs)] == [("alice", "alice"), ("alice~", "alice.zip")]
 
 
 def test_hash_follows_the_lab_files_only(tmp_path):
@@ -243,3 +305,150 @@ def test_the_output_folder_inside_submissions_is_not_a_student(tmp_path):
     write_folder(subs / "alice", reference_files())
     (subs / "graded").mkdir()
     assert [sid for sid, _ in discover(subs, skip=[subs / "graded"])] == ["alice"]
+
+
+# -- damaged zips: each is the student's own verdict, never an exception ----------------
+
+
+def test_flipped_deflate_bytes_are_a_verdict(tmp_path):
+    archive = flipped_deflate_zip(tmp_path / "subs" / "flip.zip", reference_files())
+    with zipfile.ZipFile(archive) as zf, pytest.raises(Exception) as raw:
+        zf.read("phong.frag")  # what the old intake let through
+    assert type(raw.value).__module__ in ("zlib", "zipfile")
+    it = intake("flip", archive, tmp_path / "work" / "flip", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and not it.ok and it.folder is None
+    assert verdict.message.startswith("flip.zip") and "phong.frag" in verdict.message
+    assert str(tmp_path) not in verdict.message
+    assert list((tmp_path / "work" / "flip").iterdir()) == []
+
+
+def test_unknown_version_needed_is_a_verdict(tmp_path):
+    archive = version_needed_zip(tmp_path / "ver.zip", reference_files())
+    with pytest.raises(NotImplementedError):
+        zipfile.ZipFile(archive)
+    it = intake("ver", archive, tmp_path / "work", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and "9.9" in verdict.message and "cannot read" in verdict.message
+
+
+def test_bad_crc_is_a_verdict(tmp_path):
+    archive = write_zip(tmp_path / "crc.zip", [(n, t) for n, t in reference_files().items()])
+    data = bytearray(archive.read_bytes())
+    with zipfile.ZipFile(archive) as zf:
+        info = zf.getinfo("phong.frag")
+    struct.pack_into("<I", data, info.header_offset + 14, info.CRC ^ 1)  # local header's CRC
+    central = data.index(b"PK\x01\x02")
+    while data[central + 46:central + 56] != b"phong.frag":
+        central = data.index(b"PK\x01\x02", central + 4)
+    struct.pack_into("<I", data, central + 16, info.CRC ^ 1)
+    archive.write_bytes(bytes(data))
+    it = intake("crc", archive, tmp_path / "work", FILES)
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE] and "CRC" in it.verdicts[0].message
+
+
+def test_a_failure_of_the_grading_machine_is_not_the_students(tmp_path):
+    """A write the machine refuses (here a real file-size limit, as a full disk would) is grader-failed, retried."""
+    import subprocess
+    import sys
+    import textwrap
+
+    archive = write_zip(tmp_path / "ok.zip", list(reference_files().items()))
+    code = textwrap.dedent(f"""
+        import json, resource, signal
+        from grader.classroom.unpack import intake
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # EFBIG instead of being killed
+        resource.setrlimit(resource.RLIMIT_FSIZE, (1000, 1000))
+        it = intake("ok", {str(archive)!r}, {str(tmp_path / "work")!r}, ("phong.vert", "phong.frag"))
+        print(json.dumps([[v.id, v.message] for v in it.verdicts]))
+    """)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    ((vid, message),) = json.loads(proc.stdout)
+    assert vid == "grader-failed" and "File too large" in message and "not the submission" in message
+    assert str(tmp_path) not in message
+
+
+# -- two entries, one file: ambiguous ------------------------------------------------------
+
+
+def _zip_with_duplicates(path: Path, entries) -> Path:
+    """A zip holding the same name twice (zipfile warns, but writes it, as some tools do)."""
+    import warnings
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
+            for name, data in entries:
+                zf.writestr(name, data)
+    return path
+
+
+@pytest.mark.parametrize("second", ["phong.frag", "phong .frag", "phong\u00a0.frag", "phöng.frag"])
+def test_two_entries_for_one_file_are_ambiguous(tmp_path, second):
+    ref = reference_files()
+    archive = _zip_with_duplicates(tmp_path / "twice.zip", [*ref.items(), (second, "void main() {}")])
+    with zipfile.ZipFile(archive) as zf:
+        assert len(zf.infolist()) == 3
+    it = intake("twice", archive, tmp_path / "work", FILES)
+    if safe_component(second) != "phong.frag":
+        assert it.ok  # a different file once made safe: nothing to choose between
+        return
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and "ambiguous" in verdict.message and "phong.frag" in verdict.message
+    assert str(tmp_path) not in verdict.message
+
+
+def test_the_same_file_twice_is_not_ambiguous(tmp_path):
+    ref = reference_files()
+    archive = _zip_with_duplicates(tmp_path / "twice.zip", [*ref.items(), ("phong.frag", ref["phong.frag"])])
+    it = intake("twice", archive, tmp_path / "work", FILES)
+    assert it.ok and any("the same file" in n for n in it.notes)
+
+
+def test_names_that_clash_once_made_safe_in_a_folder_are_ambiguous(tmp_path):
+    student = write_folder(tmp_path / "subs" / "s", reference_files())
+    (student / "phong?frag").write_text("other")  # not a lab file: made safe as phong_frag, no clash
+    (student / "phong.frag ").write_text("void main() {}")  # trailing space: made safe as phong.frag
+    it = intake("s", student, tmp_path / "work", FILES)
+    assert [v.id for v in it.verdicts] == [BAD_ARCHIVE] and "ambiguous" in it.verdicts[0].message
+
+
+@pytest.mark.parametrize("layout, ambiguous", [
+    ({"v1/": "a", "v2/": "b"}, True),          # two versions side by side
+    ({"v1/": "a", "v2/": "a"}, False),         # the same files twice: nothing to choose
+    ({"": "a", "old/": "b"}, False),           # the top folder wins over a sub-folder
+    ({"x/v1/": "a", "x/v2/": "b"}, True),      # one folder down
+    ({"Lab/": "a", "lab/": "b"}, True),        # differing only by case
+])
+def test_lab_files_in_two_folders(tmp_path, layout, ambiguous):
+    ref = reference_files()
+    entries = []
+    for folder, tag in layout.items():
+        entries += [(folder + n, t + f"// {tag}\n") for n, t in ref.items()]
+    it = intake("v", write_zip(tmp_path / "v.zip", entries), tmp_path / "work", FILES)
+    if ambiguous:
+        (verdict,) = it.verdicts
+        assert verdict.id == BAD_ARCHIVE and "ambiguous" in verdict.message
+        assert "v1/" in verdict.message or "Lab/" in verdict.message
+    else:
+        assert it.ok, it.verdicts
+
+
+def test_server_paths_are_taken_out_of_every_sentence_but_words_stay(tmp_path, monkeypatch):
+    from grader.classroom.unpack import without_server_paths
+    from grader.model.result import CheckResult, SubmissionResult, Verdict
+
+    folder = tmp_path / "work" / "sub"
+    result = SubmissionResult(
+        lab="l", max_score=1,
+        checks=[CheckResult(id="c", title="c", passed=False, max_score=1, message=f"read {folder}/phong.frag; subtract")],
+        errors=[Verdict("missing-file", f"{folder}: missing phong.frag", file=str(folder / "phong.frag"))],
+        skipped=[f"unpack: found in {folder}"])
+    (tmp_path / "work").mkdir()
+    monkeypatch.chdir(tmp_path / "work")  # so that the relative "sub" names the same folder
+    clean = without_server_paths(result, [folder, Path("sub")])  # a relative path never matches inside words
+    assert clean.errors[0].message == "the submission: missing phong.frag" and clean.errors[0].file == "phong.frag"
+    assert clean.checks[0].message == "read phong.frag; subtract" and clean.skipped == ("unpack: found in the submission",)
+    assert without_server_paths(clean, [folder]) is clean  # nothing to take out: the same value
