@@ -139,3 +139,40 @@ def test_a_fit_that_does_not_reproduce_the_picture_explains_nothing():
     # A highlight that no power of n.h or r.v makes: a hard-edged disc.
     disc = _student(g, lights, lighting, lambda li: (li.n_dot_h > 0.97).astype(float))
     assert not any(f.explains for f in fitting.fit_highlight(disc, g, lights, lighting))
+
+
+# -- probing, pure parts --------------------------------------------------------------------
+
+def test_probes_are_planned_only_for_inputs_that_can_change_something():
+    lighting = Lighting(lights=(Light(diffuse=(1, 1, 1, 1), position=(0.0, 0.0, 1.0, 0.0)),),
+                        global_ambient=(0.0, 0.0, 0.0, 1.0))
+    diffuse_only = Material(ambient=(0, 0, 0, 1), diffuse=(0.5, 0.5, 0.5, 1), specular=(0, 0, 0, 1))
+    ids = {p.id for p in probing.plan_probes(lighting, [diffuse_only])}
+    assert {"material.diffuse", "lights.diffuse", "lights.position", "directional.attenuation"} <= ids
+    # Nothing the scene has at zero, no spot or point-light probes without such lights, and
+    # Nmatrix only where the lab leaves it to the student.
+    assert not ids & {"material.specular", "material.shininess", "globalAmbient", "lights.attenuation",
+                      "lights.spotExponent", "Nmatrix"}
+    assert "Nmatrix" in {p.id for p in probing.plan_probes(lighting, [diffuse_only], lab_provides_nmatrix=False)}
+
+
+def test_an_observation_says_ignores_only_against_a_reference_that_responds():
+    probe = probing.Probe("material.shininess", "material.shininess", ("material.shininess",), Lighting(), ())
+    ref = np.full((100, 3), 10 / 255)
+    assert probing.observe(probe, np.zeros((100, 3)), ref).ignores
+    assert probing.observe(probe, None, ref, reads=False).ignores
+    assert probing.observe(probe, ref * 1.1, ref).alike
+    assert not probing.observe(probe, ref * 0.5, ref).ignores
+    weak = np.full((100, 3), 0.5 / 255)  # under RESPONDS: no verdict either way
+    assert not probing.observe(probe, np.zeros((100, 3)), weak).ignores
+    extra = probing.observe(probe, ref, np.zeros((100, 3)))
+    assert extra.responds_where_reference_cannot
+    # A saturated picture tells nothing: too few unclamped pixels, no observation.
+    assert probing.observe(probe, np.zeros((100, 3)), ref, valid=np.zeros(100, dtype=bool)) is None
+
+
+def test_responses_differ_only_when_the_changes_clearly_differ():
+    a = np.full((200, 3), 8 / 255)
+    assert not probing.responses_differ(a, a * 0.9)
+    assert probing.responses_differ(a, np.zeros_like(a))
+    assert not probing.responses_differ(a * 0.01, np.zeros_like(a))  # neither responds
