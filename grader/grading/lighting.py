@@ -21,6 +21,7 @@ from ..model.errors import SubmissionError
 from ..model.lab import LabSpec, LightingCheck
 from ..model.result import CheckResult, Verdict
 from .artifacts import HEATMAP_MAX, write_check_images
+from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
 from .scene_state import likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
@@ -93,16 +94,17 @@ class LightingGrader:
             image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
-        diagnoses, closest, incidents = [], None, []
+        diagnoses, closest, incidents, behaviour = [], None, [], {}
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+            diagnoses, closest, behaviour = self._diagnose(lab, check, spec.reference, state, student, reference,
+                                                           masks, student_prog)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
             incidents.append(Incident("lab-error", check, cmp))
         elif not cmp.passed:
             if cmp.verdict == "nan-output":
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
             incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
-        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
+        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         images = {}
         if artifacts is not None:
             images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
@@ -113,15 +115,17 @@ class LightingGrader:
         )
         return GradedCheck(result, tuple(notes), tuple(incidents))
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog):
         ids = check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
         compare_mask = masks.interior & student.coverage
         messages = {m: self.session.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
+        # Behaviour (probing, fitting) names mistake families and rules out catalogue names.
+        found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks, found)
+        closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
+        return found, closest, notes
 
 
 @dataclass(frozen=True)
