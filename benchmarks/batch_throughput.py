@@ -28,7 +28,6 @@ of failed checks (the batch's defaults).  Not a test: it prints a table.
 from __future__ import annotations
 
 import argparse
-import io
 import os
 import platform
 import sys
@@ -64,8 +63,8 @@ def run(lab, folder: Path, n: int, *, executor=None, jobs: int, env: dict, timeo
     try:
         def once(name: str):
             subs = make_class(lab, folder / f"subs-{name}", n, salt=f"{folder.name}-{name}")
-            return run_batch(lab, subs, folder / f"out-{name}", jobs=jobs, timeout=timeout, seed=1, progress=False,
-                             console=Console(file=io.StringIO()), executor=executor, all_images=all_images)
+            return run_batch(lab, subs, folder / f"out-{name}", jobs=jobs, timeout=timeout, seed=1,
+                             executor=executor, all_images=all_images)  # no progress reporter
 
         if warm:
             once("warm-up")

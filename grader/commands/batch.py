@@ -50,6 +50,7 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from ..classroom.batch import run_batch
     from ..classroom.unpack import discover
     from ..model.errors import GraderError
+    from ..report.batch_console import BatchConsole, print_summary
     from ..isolation.executor import default_jobs
 
     if only is None and not discover(submissions, skip=[out_dir.resolve()]):
@@ -64,10 +65,11 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
         from ..isolation.dask_executor import DaskExecutor
 
         pool = DaskExecutor(jobs=jobs, scheduler=scheduler, timeout=timeout, memory_mb=memory_mb)
+    reporter = BatchConsole(console, bar=console.is_terminal if progress is None else progress)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
                         only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
-                        progress=console.is_terminal if progress is None else progress, console=console,
-                        executor=pool)
+                        progress=reporter, executor=pool)
+    print_summary(summary, console)
     sys.exit(1 if summary.failed else 0)
 
 

@@ -68,14 +68,11 @@ def test_a_hang_takes_out_its_child_only_and_the_dask_worker_grades_on(tmp_path)
 
 
 def test_run_batch_with_a_dask_executor_in_process(tmp_path):
-    from rich.console import Console
-
     from grader.classroom.batch import run_batch
 
     subs = tmp_path / "subs"
     write_folder(subs / "alice", reference_files())
     write_folder(subs / "carol", faulty_files())
-    summary = run_batch(LAB, subs, tmp_path / "out", seed=3, progress=False, console=Console(record=True),
-                        images=False, executor=DaskExecutor(jobs=2, timeout=60))
+    summary = run_batch(LAB, subs, tmp_path / "out", seed=3, images=False, executor=DaskExecutor(jobs=2, timeout=60))
     assert (summary.students, summary.graded, summary.failed) == (2, 2, 0)
     assert {r.student: r.passed for r in summary.latest} == {"alice": True, "carol": False}
