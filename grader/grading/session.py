@@ -26,7 +26,6 @@ from ..io.shaders import reference_sources, reference_texts
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
-from .colour_lab import ColourGrader
 from .lab_grader import LabGrader, OnCheck
 from .lighting import LightingGrader
 from . import warm_cache
@@ -175,4 +174,12 @@ class GradingSession:
 
 
 # lab.toml's kind -> its grader
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}
+def _colour_grader(session: GradingSession) -> LabGrader:
+    # Imported when a colour lab is graded: a lighting lab's worker (every cold
+    # `glgrade check` of one) has no use for the colour modules' import time.
+    from .colour_lab import ColourGrader
+
+    return ColourGrader(session)
+
+
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": _colour_grader}
