@@ -37,7 +37,8 @@ trusted blindly:
   geometry is built with trimesh as before and grading goes on.
 - It stays small: each folder is kept under ``$GLGRADE_CACHE_MB`` (default 256)
   megabytes by removing the entries used least recently (a hit touches its
-  entry) whenever a write takes it over.  Deleting the folder is always safe.
+  entry), checked at a process's first write to it.  Deleting the folder is
+  always safe.
 """
 from __future__ import annotations
 
@@ -54,6 +55,7 @@ import numpy as np
 FORMAT = "glgrade-geometry-1"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 DEFAULT_LIMIT_MB = 256
+_pruned: set = set()  # the folders this process has pruned
 
 # name -> (dtype, shape), a shape's None standing for any length
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
@@ -170,7 +172,9 @@ def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") ->
             tmp = f.name
             np.savez(f, __meta__=meta, **{name: np.ascontiguousarray(a) for name, a in arrays.items()})
         os.replace(tmp, folder / f"{key}.npz")
-        prune(folder)
+        if folder not in _pruned:  # once per process and folder: listing a full folder costs
+            _pruned.add(folder)    # milliseconds, and one process adds a few megabytes at most
+            prune(folder)
         return True
     except OSError:
         if tmp is not None:

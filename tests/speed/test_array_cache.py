@@ -179,6 +179,7 @@ def test_the_cache_is_kept_under_its_limit_least_recently_used_first(cache, monk
     assert array_cache.load("k0", _SOUP_SCHEMA) is not None  # k0 used now: newest
     size = (cache / "k1.npz").stat().st_size
     monkeypatch.setenv("GLGRADE_CACHE_MB", str(4.5 * size / 2**20))  # room for four and a half
+    monkeypatch.setattr(array_cache, "_pruned", set())  # as in a new process
     assert array_cache.store("k6", arrays)
     left = sorted(p.stem for p in cache.glob("*.npz"))
     assert "k0" in left and "k6" in left and "k1" not in left and "k2" not in left
