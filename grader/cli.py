@@ -96,15 +96,13 @@ def info_command() -> None:
 
 def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
     from .io.labs import find_lab
+    from .io.submission import require_submission_folder
     from .isolation.sandbox import grade_in_child
+    from .model.variation import local_seed
 
     lab = find_lab(lab_id)
-    if not Path(submission).is_dir():
-        raise GraderError(f"{submission}: not a folder (a submission is a folder holding {', '.join(lab.files)})")
-    missing = [f for f in lab.files if not (Path(submission) / f).is_file()]
-    if missing:
-        raise GraderError(f"{submission}: missing {', '.join(missing)} (lab {lab.id} needs {', '.join(lab.files)})")
-    return lab, grade_in_child(lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
+    folder = require_submission_folder(lab, submission)
+    return lab, grade_in_child(lab, folder, timeout=timeout, include_hidden=hidden, seed=local_seed(seed, hidden),
                                artifacts=artifacts, diagnose=diagnose)
 
 
@@ -125,8 +123,7 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
 
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
         artifacts = Path(tmp) if html_path else None
-        spec, result = _grade(lab, submission, timeout, hidden, seed if seed is not None else (0 if hidden else None),
-                              artifacts, not no_diagnose)
+        spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose)
         print_result(result, show_hidden=hidden)
         if json_path:
             from .report.json_report import write_json
