@@ -291,6 +291,13 @@ def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
     return ids + [c for c in found if c not in ids and not (include_hidden is False and c in hidden)]
 
 
+def _remove_stale_feedback(folder: Path, students: set[str]) -> None:
+    """Feedback of ids no longer exported (an old id scheme's, set aside as legacy): never handed out by mistake."""
+    for path in folder.glob("*"):
+        if path.suffix in (".json", ".html") and path.is_file() and path.stem not in students:
+            path.unlink()
+
+
 def _write_feedback_json(student: str, name: str, result: SubmissionResult, path: Path) -> None:
     """The result's JSON (docs/result-schema.md) with whose it is: ``"submission": {"id", "name"}``."""
     from ..model.result import dumps
@@ -346,6 +353,8 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
                 title = f"{lab_id}: {names[student] or student}"
                 _atomic(folder / f"{student}.html",
                         lambda p: write_html(_with_existing_images(result), p, title=title))
+            if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
+                _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",

@@ -393,6 +393,7 @@ def test_a_version_1_database_moves_over_only_where_it_is_unambiguous(tmp_path, 
     sha = intake("x", subs / "alice", tmp_path / "scratch", ("phong.vert", "phong.frag")).files_sha256
     out.mkdir()
     _version_1_store(out / "results.sqlite", {"Jose_Garcia": sha, "alice": sha, "gone-student": sha})
+    write_folder(out / "feedback", {"Jose_Garcia.html": "an old export", "Jose_Garcia.json": "{}"})
     if newcomer:  # the old "Jose_Garcia" rows could now be either student's
         write_zip(subs / "Jose Garcia.zip", list(faulty_files().items()))
     proc = run_glgrade(*batch_args(subs, out, "--no-images"))
@@ -405,6 +406,7 @@ def test_a_version_1_database_moves_over_only_where_it_is_unambiguous(tmp_path, 
     assert ("legacy:gone-student", None, 1) in rows and "legacy:gone-student" not in grades
     jose = [s for s, r in grades.items() if r["submission"] == "José García.zip"]
     assert len(jose) == 1 and jose[0].startswith("Jose_Garcia~")
+    assert sorted(p.stem for p in (out / "feedback").glob("*.html")) == sorted(grades), "no stale feedback left"
     if newcomer:
         assert ("legacy:Jose_Garcia", None, 1) in rows and "legacy:" in proc.stdout
         assert len(grades) == 3 and (jose[0], "José García.zip", 1) in rows  # graded afresh, as attempt 1
