@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..model.shader import Patch, ShaderSource
-from ..io.locations import reference_dir
+from ..io.locations import reference_dirs
 from ..io.shaders import apply_patches, reference_sources
 from ..model.errors import LabError
 
@@ -50,19 +50,34 @@ class Mutant:
         return reference_sources(program, relevant, texts=texts)
 
 
+def catalogue_paths() -> tuple[Path, ...]:
+    """The built-in catalogue first, then a course's own (its entries add to or replace those)."""
+    return tuple(p for p in (d / "mutants" / "catalogue.toml" for d in reversed(reference_dirs())) if p.is_file())
+
+
 def catalogue_path() -> Path:
-    return reference_dir() / "mutants" / "catalogue.toml"
+    paths = catalogue_paths()
+    return paths[0] if paths else reference_dirs()[-1] / "mutants" / "catalogue.toml"
 
 
-def load_catalogue(path: Optional[Path] = None) -> dict[str, Mutant]:
-    """A catalogue of mistakes, by id: the lighting labs' by default; the colour lab's
-    (reference_shaders/colour/mutants.toml) has the same schema."""
-    path = Path(path or catalogue_path())
+def _load_file(path: Path) -> dict[str, Mutant]:
     try:
         mtime = path.stat().st_mtime
     except FileNotFoundError:
         raise LabError(str(path), "-", "file not found") from None
     return dict(_load(str(path), mtime))
+
+
+def load_catalogue(path: Optional[Path] = None) -> dict[str, Mutant]:
+    """A catalogue of mistakes, by id: the lighting labs' by default (the built-in one,
+    with a course's own entries added or replacing built-in ones of the same id); the
+    colour lab's (reference_shaders/colour/mutants.toml) has the same schema."""
+    if path is not None:
+        return _load_file(Path(path))
+    merged: dict[str, Mutant] = {}
+    for p in catalogue_paths() or (catalogue_path(),):
+        merged.update(_load_file(p))
+    return merged
 
 
 @lru_cache(maxsize=8)

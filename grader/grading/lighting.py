@@ -96,6 +96,8 @@ class LightingGrader:
         diagnoses, closest, incidents = [], None, []
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+        elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
+            incidents.append(Incident("lab-error", check, cmp))
         elif not cmp.passed:
             if cmp.verdict == "nan-output":
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
@@ -126,11 +128,16 @@ class LightingGrader:
 class Incident:
     """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
 
-    verdict: str  # "geometry-mismatch" or "nan-output"
+    verdict: str  # "geometry-mismatch", "nan-output" or "lab-error"
     check: LightingCheck
     comparison: Comparison
 
     def where(self) -> str:
+        if self.verdict == "lab-error":
+            # A hidden check's id and scene stay hidden from the student (they are in its own result).
+            if self.check.hidden:
+                return "a hidden check"
+            return f"{self.check.id} (scene {self.check.scene}: {self.comparison.metrics['reference_pixels']} pixels)"
         where = f"{self.check.id} (scene {self.check.scene}"
         if self.verdict == "nan-output":
             m = self.comparison.metrics
@@ -151,8 +158,11 @@ class GradedCheck:
 _VERDICT_TEXT = {
     "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
     "nan-output": "The shader writes NaN or Inf",
+    "lab-error": "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
+                 "not yours",
 }
-_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT}
+_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT,
+                 "lab-error": "your teacher has to fix its scene (glgrade validate names it)"}
 
 
 def incident_verdicts(incidents) -> list[Verdict]:

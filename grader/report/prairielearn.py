@@ -24,7 +24,8 @@ CUT_WHY = "to keep the result under PrairieLearn's 1 MB limit"
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
-NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "bad-archive", "grader-failed")  # invalid input: no attempt lost
+# invalid input or no grade at all: the student loses no attempt
+NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "bad-archive", "grader-failed", "lab-error")
 
 
 
@@ -118,7 +119,7 @@ def prairielearn_results(
         "images": [],
     }
     if blocking:
-        d["format_errors"] = [wording.error_line(v) for v in blocking]
+        d["format_errors"] = [wording.error_block(v) for v in blocking]
     d = bounded(d, TEXT_LIMIT, CUT_WHY, measure=_size)
     failed = [c for c in result.checks if not c.passed and (show_hidden or not c.hidden)]
     left_out, shrunk = _add_images(d, failed, max_image_bytes)
