@@ -392,8 +392,8 @@ def _labs_to_validate(lab_ids: tuple[str, ...], course: Optional[Path]) -> tuple
     for f in files:
         try:
             labs.append(load_lab(f))
-        except LabError as exc:
-            problems.append(Problem(exc.source or str(f), exc.key, exc.why))
+        except LabError as exc:  # LabProblems: every name of the lab that does not resolve, each one a problem
+            problems.extend(Problem(e.source or str(f), e.key, e.why) for e in getattr(exc, "problems", (exc,)))
     return labs, problems
 
 

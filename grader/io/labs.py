@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import tomllib
 from dataclasses import fields, replace
 from functools import lru_cache
@@ -128,13 +129,40 @@ def known_mutants(kind: str) -> frozenset[str]:
     return ids
 
 
-def _check_mutants(src: str, key: str, ids, kind: str, allow_star: bool) -> None:
+class LabProblems(LabError):
+    """Every missing scene, reference shader and unknown mistake id of one lab file, said together.
+
+    A lab's shape (types, keys) stops at its first error, but what it names can
+    be looked up all at once, so a teacher (and ``glgrade validate``) sees every
+    broken name in one go. ``problems`` holds one LabError each; the message is
+    their lines.
+    """
+
+    def __init__(self, problems: list[LabError]):
+        first = problems[0]
+        super().__init__(first.source, first.key, first.why)
+        self.problems = tuple(problems)
+        self.args = ("\n".join(str(p) for p in problems),)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+def _check_mutants(src: str, key: str, ids, kind: str, allow_star: bool, problems: list[LabError]) -> None:
     known = known_mutants(kind)
     for i, m in enumerate(ids):
         if m == "*" and allow_star:
             continue
         if m not in known:
-            raise LabError(src, f"{key}[{i}]", f"{m!r} is not a mistake of the {kind} catalogue{_hint(m, known)}")
+            problems.append(LabError(src, f"{key}[{i}]",
+                                     f"{m!r} is not in the catalogue of {kind} mistakes{_hint(m, known)}"))
+
+
+def _key_order(key: str) -> tuple:
+    """Problems in the file's order: the lab's mutants and programs first, then check by check."""
+    m = re.match(r"(\w+)(?:\[(\d+)\])?", key)
+    section = {"mutants": 0, "programs": 1, "checks": 2}.get(m.group(1), 3) if m else 3
+    return (section, int(m.group(2)) if m and m.group(2) else -1, key)
 
 
 def _str_list(src, table, key, where) -> tuple[str, ...]:
@@ -168,6 +196,7 @@ def load_lab(path: str | Path) -> LabSpec:
     if not files:
         raise LabError(src, "files", "a lab names at least one file the student submits")
 
+    problems: list[LabError] = []  # names that do not resolve: collected, raised together at the end
     programs = []
     for i, p in enumerate(_get(src, data, "programs", list, default=[])):
         where = f"programs[{i}]."
@@ -180,8 +209,8 @@ def load_lab(path: str | Path) -> LabSpec:
                    if not any((d / f"{spec.reference}{ext}").is_file() for d in reference_dirs())]
         if missing:
             known = {p.stem for d in reference_dirs() for p in d.glob("*.frag")}
-            raise LabError(src, where + "reference", f"no reference shader {' or '.join(missing)} in "
-                                                     f"reference_shaders/{_hint(spec.reference, known)}")
+            problems.append(LabError(src, where + "reference", f"no reference shader {' or '.join(missing)} in "
+                                                               f"reference_shaders/{_hint(spec.reference, known)}"))
         programs.append(spec)
     if kind == "lighting" and not programs:
         raise LabError(src, "programs", "a lighting lab needs at least one program")
@@ -206,7 +235,7 @@ def load_lab(path: str | Path) -> LabSpec:
             tolerance=_tolerance(src, _get(src, c, "tolerance", dict, where, default={}), where + "tolerance.", lab_tol),
             description=_get(src, c, "description", str, where, default=""),
         )
-        _check_mutants(src, where + "mutants", common["mutants"], kind, allow_star=True)
+        _check_mutants(src, where + "mutants", common["mutants"], kind, allow_star=True, problems=problems)
         if kind == "colour":
             checks.append(ColourCheck(**common, function=_get(src, c, "function", str, where)))
             continue
@@ -225,8 +254,8 @@ def load_lab(path: str | Path) -> LabSpec:
             raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
         if scene_file(check.scene) is None:
             known = {p.stem for d in scenes_dirs() for p in d.rglob("*.toml")}
-            raise LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
-                                                 f"(or more than one){_hint(check.scene, known)}")
+            problems.append(LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
+                                                           f"(or more than one){_hint(check.scene, known)}"))
         for v in check.vary:
             if v not in _VARY:
                 raise LabError(src, where + "vary", f"{v!r} is not one of {sorted(_VARY)}")
@@ -236,7 +265,9 @@ def load_lab(path: str | Path) -> LabSpec:
     if not checks:
         raise LabError(src, "checks", "a lab needs at least one check (it is empty)")
     lab_mutants = _str_list(src, data, "mutants", "")
-    _check_mutants(src, "mutants", lab_mutants, kind, allow_star=False)
+    _check_mutants(src, "mutants", lab_mutants, kind, allow_star=False, problems=problems)
+    if problems:
+        raise LabProblems(sorted(problems, key=lambda e: _key_order(e.key)))
 
     return LabSpec(
         id=lab_id,

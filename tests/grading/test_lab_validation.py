@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from grader.io.labs import list_labs, load_lab, scene_file
+from grader.io.labs import LabProblems, list_labs, load_lab, scene_file
 from grader.io.locations import labs_dir
 from grader.io.scenes import scene_path
 from grader.model.errors import LabError, SceneError
@@ -55,10 +55,10 @@ CASES = [
     ("lab-mutant-unknown", LAB, _first('"diffuse-not-clamped"', '"diffuse-not-clampd"'),
      "mutants[2]", "diffuse-not-clamped"),
     ("check-mutant-unknown", LAB, _first('term = "ambient"', 'term = "ambient"\nmutants = ["*", "no-such-mistake"]'),
-     "checks[0].mutants[1]", "not a mistake"),
+     "checks[0].mutants[1]", "is not in the catalogue"),
     ("colour-mutant-unknown", COLOUR, _first('"hue-radians"', '"hue-radian"'), "mutants[1]", "hue-radians"),
     ("lighting-mutant-in-colour-lab", COLOUR, _first('"hue-radians"', '"diffuse-not-clamped"'), "mutants[1]",
-     "colour catalogue"),
+     "catalogue of colour mistakes"),
     ("no-checks", LAB, lambda t: t[:t.index("[[checks]]")].replace("[[programs]]", "checks = []\n\n[[programs]]"),
      "checks", "at least one check"),
 ]
@@ -100,3 +100,21 @@ def test_a_bad_lab_is_the_teachers_error_at_the_command_line(tmp_path):
         assert re.search(r"lab\.toml: checks\[0\]\.scene: no scene file missing-scene\.toml", proc.stderr), proc.stderr
         assert "Traceback" not in proc.stderr
     assert not (tmp_path / "out" / "results.sqlite").exists()
+
+
+def test_every_name_that_does_not_resolve_is_said_at_once(tmp_path):
+    """A misspelt reference, scene and two mistake ids: four lines, in the file's order, not one at a time."""
+    def edit(text):
+        text = text.replace('reference = "phong"', 'reference = "toon"', 1)
+        text = text.replace('scene = "backlit-rim"', 'scene = "backlit-rm"', 1)
+        text = text.replace('"diffuse-not-clamped"', '"diffuse-not-clamp"', 1)
+        return text.replace('term = "ambient"', 'term = "ambient"\nmutants = ["no-such-mistake"]', 1)
+
+    folder = _lab_copy(tmp_path, LAB, edit)
+    with pytest.raises(LabProblems) as err:
+        load_lab(folder)
+    keys = [p.key for p in err.value.problems]
+    assert keys == ["mutants[2]", "programs[0].reference", "checks[0].mutants[0]", "checks[3].scene"]
+    lines = str(err.value).splitlines()
+    assert len(lines) == 4 and all(line.startswith(str(folder / "lab.toml") + ": ") for line in lines)
+    assert isinstance(err.value, LabError) and err.value.key == "mutants[2]"
