@@ -118,11 +118,12 @@ def test_validate_catches_unknown_mistakes_and_missing_references(course, tmp_pa
     lab = broken / "labs" / "matte-sphere" / "lab.toml"
     lab.write_text(lab.read_text().replace('"diffuse-not-clamped"', '"diffuse-not-clamp"')
                    .replace('reference = "phong"', 'reference = "toon"'))
-    # A lab file that does not load is reported as its loader's first complaint, file: key: why.
+    # Every name of the lab file that does not resolve is reported at once, file: key: why each.
     proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
     assert proc.returncode == 1
-    (line,) = proc.stdout.strip().splitlines()
-    assert LINE.match(line) and "programs[0].reference: no reference shader toon.vert" in line
+    mutant, reference = proc.stdout.strip().splitlines()
+    assert LINE.match(reference) and "programs[0].reference: no reference shader toon.vert" in reference
+    assert LINE.match(mutant) and "mutants[0]" in mutant and "'diffuse-not-clamp'" in mutant
     lab.write_text(lab.read_text().replace('reference = "toon"', 'reference = "phong"'))
     proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
     assert proc.returncode == 1
