@@ -16,6 +16,7 @@ a random one; it is recorded in the result (Gradescope: ``extra_data.seed``).
 """
 from __future__ import annotations
 
+import re
 import secrets
 import sys
 import tempfile
@@ -59,9 +60,14 @@ def _seed(seed: Optional[int]) -> int:
     return int(seed) if seed is not None else secrets.randbelow(2**31)
 
 
+_ABSOLUTE_PATH = re.compile(r"(?<![\w.~:/-])(?:/[^/\s'\"():,;]+){2,}")
+
+
 def _grader_failed(exc: BaseException) -> str:
+    """The failure as the student sees it: the error without the container's paths (each shown by its
+    last part); the whole traceback goes to stderr, which only the instructor sees."""
     traceback.print_exc(file=sys.stderr)
-    return f"{type(exc).__name__}: {exc}"
+    return _ABSOLUTE_PATH.sub(lambda m: m.group(0).rsplit("/", 1)[-1], f"{type(exc).__name__}: {exc}")
 
 
 # -- Gradescope -------------------------------------------------------------------

@@ -218,3 +218,18 @@ def test_a_damaged_upload_is_the_students_zero_on_both_platforms(tmp_path):
     pl = json.loads(results.read_text())
     assert pl["score"] == 0 and "grader failed" not in pl["message"] and "damaged" in pl["output"]
     assert pl["gradable"] is False and any("upload.zip" in e for e in pl["format_errors"])  # invalid input: no attempt lost
+
+
+def test_a_grader_failure_shows_the_error_but_not_the_containers_paths(tmp_path):
+    import shutil
+
+    from grader.io.locations import labs_dir
+
+    lab = tmp_path / "labs" / LAB
+    shutil.copytree(labs_dir() / LAB, lab)
+    toml = lab / "lab.toml"
+    toml.write_text(toml.read_text().replace('scene = "sphere-directional"', 'scene = "missing-scene"', 1))
+    d = _gradescope(tmp_path, reference_files(), lab=lab)
+    (test,) = d["tests"]
+    assert test["name"] == "grader failed" and "lab.toml: checks[0].scene: no scene file missing-scene" in test["output"]
+    assert str(tmp_path) not in json.dumps(d)
