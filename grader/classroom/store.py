@@ -278,20 +278,42 @@ class Store:
 
     # -- transactions -------------------------------------------------------------
     class _Tx:
-        def __init__(self, conn):
-            self.conn = conn
+        """BEGIN IMMEDIATE ... COMMIT, or ROLLBACK on any error; SQLite's own errors become a StoreError
+        that names the file (what was committed before stays: each submission is its own transaction)."""
+
+        def __init__(self, store: "Store"):
+            self.store = store
+            self.conn = store.conn
 
         def __enter__(self):
-            self.conn.execute("BEGIN IMMEDIATE")
+            try:
+                self.conn.execute("BEGIN IMMEDIATE")
+            except sqlite3.DatabaseError as exc:
+                raise self.store._failed(exc) from None
             return self.conn
 
         def __exit__(self, exc_type, exc, tb):
-            self.conn.execute("COMMIT" if exc_type is None else "ROLLBACK")
+            try:
+                self.conn.execute("COMMIT" if exc_type is None else "ROLLBACK")
+            except sqlite3.DatabaseError as commit_exc:
+                raise self.store._failed(commit_exc) from None
+            if exc_type in (sqlite3.DatabaseError, sqlite3.OperationalError):  # the file or the disk, not a bug
+                raise self.store._failed(exc) from None
             return False
 
     def transaction(self) -> "_Tx":
         """``with store.transaction():`` everything inside is written together or not at all."""
-        return Store._Tx(self.conn)
+        return Store._Tx(self)
+
+    def _failed(self, exc: sqlite3.DatabaseError) -> StoreError:
+        """SQLite failing mid-batch: locked, the disk (full, read-only, I/O), or the file itself damaged."""
+        if isinstance(exc, sqlite3.OperationalError) and "locked" in str(exc):
+            return StoreError(f"{self.path}: the database stayed locked by another process; try again when it is done")
+        kept = "the submissions recorded before are kept, the one being written is not"
+        if isinstance(exc, sqlite3.OperationalError):
+            return StoreError(f"{self.path}: writing failed ({exc}); {kept}; mend that (disk space, permissions) and "
+                              "run the same command again: it resumes")
+        return StoreError(f"{self.path}: the database is damaged ({exc}); {kept}; {_recovery(self.path)}")
 
     # -- meta -----------------------------------------------------------------------
     def get_meta(self, key: str) -> Optional[str]:

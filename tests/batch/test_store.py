@@ -220,3 +220,15 @@ def test_a_lock_file_that_cannot_be_made_is_a_clear_error(tmp_path):
     with pytest.raises(StoreError, match="cannot create the batch's lock file"):
         Store(tmp_path / "results.sqlite", lock=True)
     assert not (tmp_path / "elsewhere").exists()
+
+
+def test_a_read_only_database_mid_batch_is_a_clear_error_and_keeps_what_was_written(tmp_path):
+    path = tmp_path / "results.sqlite"
+    store = Store(path)
+    _record(store, student="alice")
+    store.conn.execute("PRAGMA query_only=ON")  # as a disk turned read-only would: SQLite refuses the write
+    with pytest.raises(StoreError, match="writing failed .* it resumes"):
+        _record(store, student="bob")
+    store.close()
+    with Store(path) as again:
+        assert [r.student for r in again.latest_all("lab")] == ["alice"]
