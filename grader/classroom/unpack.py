@@ -252,6 +252,16 @@ def _mkdirs(root: Path, parts: Sequence[str]) -> Path:
 
 
 def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], label: str) -> None:
+    """Extract ``archive`` (named ``label`` in messages) into ``dest``; every refusal names the zip."""
+    try:
+        _extract_entries(archive, dest, budget, notes, label)
+    except _Reject as exc:
+        if not str(exc).startswith(label):
+            raise _Reject(f"{label}: {exc}") from None
+        raise
+
+
+def _extract_entries(archive: Path, dest: Path, budget: _Budget, notes: list[str], label: str) -> None:
     try:
         zf = zipfile.ZipFile(archive)
     except Exception as exc:  # noqa: BLE001 - BadZipFile, NotImplementedError ("zip file version 9.9"), ...

@@ -36,14 +36,21 @@ def _tree(root: Path) -> set[str]:
     return {str(p.relative_to(root)) for p in root.rglob("*")}
 
 
-@pytest.mark.parametrize("seed", SEEDS)
-def test_every_mutation_is_the_students_verdict_never_an_exception(tmp_path, seed):
+@pytest.mark.parametrize("seed, nested", [(seed, False) for seed in SEEDS] + [(SEEDS[0], True)])
+def test_every_mutation_is_the_students_verdict_never_an_exception(tmp_path, seed, nested):
+    """``nested``: each mutated zip is the one zip inside the student's folder (unpacked as a second step)."""
     subs, work = tmp_path / "subs", tmp_path / "work"
     cases = write_mutations(subs, _good_zip(), seed, PER_SEED)
+    if nested:
+        for name in cases:
+            folder = subs / f"{name}.folder"
+            folder.mkdir()
+            (subs / name).rename(folder / "submission.zip")
     outside = _tree(tmp_path)
     for name, mutation in cases.items():
         dest = work / name
-        it = intake(name, subs / name, dest, FILES)  # raises nothing, whatever the bytes
+        source = subs / f"{name}.folder" if nested else subs / name
+        it = intake(name, source, dest, FILES)  # raises nothing, whatever the bytes
         why = f"{name} ({mutation.name})"
         if it.ok:
             for p in dest.rglob("*"):
@@ -51,7 +58,9 @@ def test_every_mutation_is_the_students_verdict_never_an_exception(tmp_path, see
         else:
             (verdict,) = it.verdicts
             assert verdict.id == BAD_ARCHIVE, (why, verdict)  # the student's fault, not the grader's
-            assert verdict.message.startswith(name) and str(tmp_path) not in verdict.message, (why, verdict)
+            assert verdict.message.startswith(source.name) and str(tmp_path) not in verdict.message, (why, verdict)
+            if nested:
+                assert "submission.zip" in verdict.message, (why, verdict)
             assert list(dest.iterdir()) == [], why
     assert _tree(tmp_path) - outside <= {str(p.relative_to(tmp_path)) for p in work.rglob("*")} | {"work"}
 
