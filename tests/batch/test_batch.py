@@ -415,3 +415,27 @@ def test_a_version_1_database_moves_over_only_where_it_is_unambiguous(tmp_path, 
     else:
         assert (jose[0], "José García.zip", 1) in rows and not any(s == "legacy:Jose_Garcia" for s, _, _ in rows)
         assert len(grades) == 2 and re.search(r"graded now\s*\S\s*0\b", proc.stdout), proc.stdout
+
+
+def test_a_hostile_submission_name_is_escaped_in_every_export(tmp_path):
+    """The original name travels into HTML, CSV and JSON: markup and formulas stay text."""
+    from grader.classroom.batch import export_batch
+    from grader.classroom.store import Store
+    from grader.classroom.unpack import student_id
+    from grader.model.result import CheckResult, SubmissionResult
+
+    name = "<script>alert(1)</script>=HYPERLINK(\"x\").zip"
+    sid = student_id(name)
+    with Store(tmp_path / "results.sqlite") as store:
+        result = SubmissionResult(lab=LAB, max_score=1.0, checks=[
+            CheckResult(id="all", title="all", passed=True, max_score=1.0, message="")])
+        store.record(student=sid, lab=LAB, files_sha256="x", result=result, include_hidden=True,
+                     started_at="2026-01-01T00:00:00+00:00", name=name)
+    export_batch(tmp_path, LAB)
+    html = (tmp_path / "feedback" / f"{sid}.html").read_text()
+    assert "<script>alert" not in html and "&lt;script&gt;alert(1)&lt;/script&gt;" in html
+    assert "<script>alert" not in (tmp_path / "class-report.html").read_text()
+    assert json.loads((tmp_path / "feedback" / f"{sid}.json").read_text())["submission"]["name"] == name
+    (row,) = csv.DictReader((tmp_path / "grades.csv").open(encoding="utf-8"))
+    assert row["student"] == sid and row["submission"] == name  # starts with "<", not a formula
+    assert re.fullmatch(r"script_alert_1_script_HYPERLINK_x~[0-9a-f]{8}", sid), sid
