@@ -18,7 +18,7 @@ import pytest
 
 from grader.classroom.unpack import BAD_ARCHIVE, decode_name, intake
 
-from .classgen import LAB, _zip_bytes, reference_files, write_folder, write_zip
+from .classgen import _zip_bytes, reference_files, write_folder, write_zip
 from .conftest import batch_args, run_glgrade
 from .zipfuzz import mutations, random_name, write_mutations
 
