@@ -15,6 +15,9 @@ from grader.model.lab import LabSpec, LightingCheck, ProgramSpec
 ROOT = Path(__file__).resolve().parents[2]
 PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
 EXTREME = [p.stem for p in list_scenes("extreme")]
+# Scenes whose reference leaves nothing to compare (every lit pixel undefined): a check on
+# them is the lab's fault, a lab-error verdict and never a pass (docs/thresholds.md).
+NOTHING_TO_COMPARE = {"attenuation-zero"}
 pytestmark = pytest.mark.filterwarnings("ignore::grader.io.scenes.SceneWarning")
 
 
@@ -33,11 +36,24 @@ def _finite_metrics(check) -> bool:
     return all(math.isfinite(v) for k, v in check.metrics.items() if isinstance(v, float))
 
 
+def _split_lab_errors(result):
+    """(the other verdicts, the checks on scenes with nothing to compare, the rest), asserting
+    that exactly those checks failed as the lab's fault."""
+    lab_errors = [v for v in result.errors if v.id == "lab-error"]
+    assert len(lab_errors) == 1
+    empty = [c for c in result.checks if c.scene.removeprefix("extreme/") in NOTHING_TO_COMPARE]
+    assert empty and all(not c.passed and c.metrics["reference_pixels"] == 0 for c in empty)
+    assert all(c.id in lab_errors[0].message for c in empty)
+    return ([v for v in result.errors if v.id != "lab-error"], empty,
+            [c for c in result.checks if c not in empty])
+
+
 @pytest.mark.slow
 def test_a_correct_student_passes_every_extreme_scene(grading):
     result = grading.grade(extreme_lab(), PHONG_CORRECT)
-    assert result.errors == ()
-    failed = [(c.id, c.message) for c in result.checks if not c.passed]
+    errors, _, checks = _split_lab_errors(result)
+    assert errors == []
+    failed = [(c.id, c.message) for c in checks if not c.passed]
     assert not failed, failed
     assert all(_finite_metrics(c) for c in result.checks)
 
@@ -46,8 +62,9 @@ def test_a_correct_student_passes_every_extreme_scene(grading):
 def test_the_inlined_references_pass_in_every_shading_mode(grading, tmp_path):
     lab = extreme_lab(("phong", "gouraud", "flat"))
     result = grading.grade(lab, write_reference_submission(lab, tmp_path))
-    assert result.errors == () and all(c.passed for c in result.checks)
-    assert max(c.metrics.get("max_error", 0.0) for c in result.checks) == 0.0
+    errors, _, checks = _split_lab_errors(result)
+    assert errors == [] and all(c.passed for c in checks)
+    assert max(c.metrics.get("max_error", 0.0) for c in checks) == 0.0
 
 
 NAN_FRAGMENT = """#version 330 core
@@ -72,11 +89,11 @@ def test_a_nan_producing_student_gets_nan_output_not_a_crash(grading, tmp_path):
     result = grading.grade(lab, folder)
     assert not result.passed
     assert any(v.id == "nan-output" for v in result.errors)
-    for c in result.checks:
-        if c.scene == "extreme/attenuation-zero":
-            # every pixel is don't-care (1/0 attenuation): NaN there is never held against anyone
-            assert c.passed and c.metrics["nonfinite_pixels"] == 0, c.metrics
-            continue
+    _, empty, checks = _split_lab_errors(result)
+    for c in empty:
+        # every pixel is don't-care (1/0 attenuation): the check is the lab's error, not a NaN verdict
+        assert "nonfinite_pixels" not in c.metrics and "fault of the lab" in c.message
+    for c in checks:
         assert not c.passed and c.metrics["nonfinite_pixels"] > 0, c.id
         assert c.message
 
