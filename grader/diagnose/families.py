@@ -58,10 +58,11 @@ SAME_VALUE = 0.1
 class Finding:
     """One thing found about a failing check, with the kinds of evidence behind it."""
 
-    id: str  # a mistake (family) id, or "observed" for a plain observation
+    id: str  # a mistake (family) id, or "input-sensitivity" / "fitted-model" for a plain observation
     message: str
     evidence: tuple[str, ...]  # "probing", "fitting", "catalogue"
     names_mistake: bool = True
+    figures: tuple[tuple[str, object], ...] = ()  # what was measured, for reports (JSON-able)
 
 
 def _g(x: float) -> str:
@@ -262,15 +263,37 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
     explained = ({"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
                   "Nmatrix"} | set(IGNORED_INPUT_FAMILIES)) if named else set()
     for o in observations:
-        if o.probe in explained or o.probe.startswith("cross.") or o.probe == "leak" or (named and o.probe in OWN_INPUTS.get(term, ())):
+        if o.probe in explained or o.probe.startswith("cross.") or o.probe == "leak" or (
+                named and o.probe in OWN_INPUTS.get(term, ())):
             continue
+        figures = (("probe", o.probe), ("student_response", o.student), ("reference_response", o.reference))
         if o.ignores:
-            plain.append(Finding("observed", f"{words} does not change with {o.input}; the reference's does.",
-                                 ("probing",), names_mistake=False))
+            plain.append(Finding("input-sensitivity", f"{words} does not change with {o.input}; the reference's does.",
+                                 ("probing",), False, figures))
         elif o.responds_where_reference_cannot:
-            plain.append(Finding("observed", f"{words} changes with {o.input}, which cannot change the "
-                                 "reference's.", ("probing",), names_mistake=False))
+            plain.append(Finding("input-sensitivity", f"{words} changes with {o.input}, which cannot change the "
+                                 "reference's.", ("probing",), False, figures))
+    if not named:
+        plain += _fitted_models(fits, local_viewer)
     return tuple(named + plain)
+
+
+def _fitted_models(fits: tuple[Fit, ...], local_viewer: bool) -> list[Finding]:
+    """The models that reproduce the picture, said plainly where no family is named from them."""
+    out = []
+    scene_viewer = "local" if local_viewer else "infinite"
+    best = _best(fits, "highlight")
+    if best is not None and best.viewer == scene_viewer:
+        base = "n . h" if best.model == "blinn" else "r . v"
+        out.append(Finding("fitted-model", f"Your highlight falls off like ({base})^{_g(best.value('k'))}; "
+                           f"the material's shininess is {_g(best.value('shininess'))}.", ("fitting",), False,
+                           tuple(best.parameters) + (("model", best.model), ("error", best.error))))
+    for f in fits:
+        if f.part == "attenuation" and f.model == "inverse-quadratic" and f.explains:
+            out.append(Finding("fitted-model", f"Light {f.light} falls off like 1 / ({_g(f.value('c'))} + "
+                               f"{_g(f.value('l'))} d + {_g(f.value('q'))} d^2) in your picture.", ("fitting",),
+                               False, tuple(f.parameters) + (("light", f.light), ("error", f.error))))
+    return out
 
 
 def signature_contradictions(obs: dict[str, Observation], catalogue_ids) -> tuple[str, ...]:
