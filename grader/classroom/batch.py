@@ -23,13 +23,7 @@ import time
 from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable, Optional
-
-from rich.console import Console
-from rich.progress import (BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn, TimeElapsedColumn,
-                           TimeRemainingColumn)
-from rich.table import Table
-from rich.text import Text
+from typing import Callable, Optional, Protocol
 
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
@@ -59,6 +53,7 @@ class BatchSummary:
     elapsed_s: float = 0.0  # the whole run (unpacking and exports included)
     exports: dict[str, Path] = field(default_factory=dict)
     latest: list[StoredSubmission] = field(default_factory=list)  # every student's latest attempt after the run
+    notes: list[str] = field(default_factory=list)  # what the teacher should know (left-out files, old ids)
 
     @property
     def rate(self) -> float:
@@ -66,10 +61,21 @@ class BatchSummary:
         return self.graded / self.grading_s if self.grading_s > 0 else 0.0
 
 
-class _RateColumn(ProgressColumn):
-    def render(self, task) -> Text:
-        speed = task.finished_speed or task.speed
-        return Text("" if speed is None else f"{speed:.2f}/s", style="progress.data.speed")
+class BatchProgress(Protocol):
+    """What a running batch tells whoever watches it; a reporter renders it
+    (grader/report/batch_console.py draws a progress bar and a line per student)."""
+
+    def start(self, lab: str, total: int) -> None:
+        """Grading ``total`` submissions of ``lab`` begins."""
+
+    def graded(self, student: str, result: SubmissionResult, name: str = "") -> None:
+        """``student``'s result is stored (``name``: the submission's own file or folder name)."""
+
+    def note(self, text: str) -> None:
+        """Something the teacher should know (a file left out, old results kept aside)."""
+
+    def stop(self) -> None:
+        """Grading ended (finished or not)."""
 
 
 def _lab(lab) -> LabSpec:
@@ -104,20 +110,6 @@ def up_to_date(latest: Optional[StoredSubmission], intake: Intake, *, include_hi
             and latest.include_hidden == include_hidden and (not varies or latest.seed == seed))
 
 
-def _line(student: str, result: SubmissionResult, name: str = "") -> Text:
-    line = Text()
-    line.append("PASS " if result.passed else "FAIL ", style="green" if result.passed else "red")
-    line.append(student, style="bold")
-    if name and name not in (student, student + ".zip"):
-        shown = name if name.isprintable() else repr(name)[1:-1]  # no terminal escapes from a file name
-        line.append(f" ({shown})")
-    line.append(f"  {result.score:g}/{result.max_score:g}")
-    ids = sorted({v.id for v in result.errors})
-    if ids:
-        line.append("  " + ", ".join(ids), style="yellow")
-    return line
-
-
 def run_batch(
     lab,
     submissions_dir: str | Path,
@@ -130,9 +122,8 @@ def run_batch(
     only: Optional[str] = None,
     include_hidden: bool = True,
     seed: Optional[int] = None,
-    progress: bool = True,
+    progress: Optional[BatchProgress] = None,
     images: bool = True,
-    console: Optional[Console] = None,
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
@@ -141,21 +132,28 @@ def run_batch(
 
     ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
     grade everyone again (new attempts, old rows kept); ``images``: write the
-    checks' pictures for the HTML feedback (DIR/artifacts/<student>).
+    checks' pictures for the HTML feedback (DIR/artifacts/<student>);
+    ``progress`` hears of each stored result (nothing is printed here).
     """
     t_start = time.monotonic()
     lab = _lab(lab)
     out_dir = Path(out_dir).resolve()
     refuse_overlap(Path(submissions_dir), out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    console = console or Console(highlight=False)
     with Store(out_dir / DB_NAME, lock=True) as store:
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
         store.set_meta("last_lab", lab.id)
         ignored: list[tuple[str, str]] = []
         entries = discover(Path(submissions_dir), [out_dir], ignored)
-        _adopt_legacy_ids(store, lab.id, entries, console)
+        notes: list[str] = []
+
+        def note(text: str) -> None:
+            notes.append(text)
+            if progress is not None:
+                progress.note(text)
+
+        _adopt_legacy_ids(store, lab.id, entries, note)
         if only is not None:
             entries = find_student(entries, only)
             if not entries:
@@ -165,9 +163,10 @@ def run_batch(
                 raise GraderError(f"--only {only!r} names several submissions "
                                   f"({', '.join(sid for sid, _ in entries)}): give one of these ids")
         for name, why in ignored:
-            console.print(Text(f"not a submission, left out: {name!r} ({why})", style="yellow"))
+            note(f"not a submission, left out: {name!r} ({why})")
         intakes = intake_all(entries, out_dir / "work", lab.files, limits)
-        summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes))
+        summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes),
+                               notes=notes)
         varies = _varies(lab, include_hidden)
         todo = [it for it in intakes
                 if regrade or only is not None
@@ -187,8 +186,8 @@ def run_batch(
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
-            bar.console.print(_line(student, result, intake.name))
-            bar.advance(task)
+            if progress is not None:
+                progress.graded(student, result, intake.name)
             if on_result is not None:
                 on_result(row)
 
@@ -201,11 +200,10 @@ def run_batch(
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
                                        artifacts=artifacts if images else None))
 
-        columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), _RateColumn(),
-                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn()]
         t_grade = time.monotonic()
-        with Progress(*columns, console=console, disable=not progress) as bar:
-            task = bar.add_task(f"grading {lab.id}", total=len(todo))
+        if progress is not None:
+            progress.start(lab.id, len(todo))
+        try:
             for it in todo:
                 if not it.ok:  # rejected at intake: a verdict, no worker needed
                     job = Job(it.student, lab, Path("."), include_hidden=include_hidden, seed=seed)
@@ -213,25 +211,26 @@ def run_batch(
             if jobs_to_run:
                 executor = executor or LocalProcessExecutor(jobs=jobs, timeout=timeout, memory_mb=memory_mb)
                 executor.map(jobs_to_run, lambda job, result: store_result(job.student, result))
+        finally:
+            if progress is not None:
+                progress.stop()
         summary.grading_s = time.monotonic() - t_grade
         summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=include_hidden)
         summary.latest = store.latest_all(lab.id)
     summary.elapsed_s = time.monotonic() - t_start
-    print_summary(summary, console)
     return summary
 
 
-def _adopt_legacy_ids(store: Store, lab_id: str, entries, console: Console) -> None:
+def _adopt_legacy_ids(store: Store, lab_id: str, entries, note: Callable[[str], None]) -> None:
     """Move a version-1 database's rows (ids without a hash, which could collide) to today's ids."""
     claims: dict[str, list[tuple[str, str]]] = {}
     for sid, path in entries:
         claims.setdefault(legacy_student_id(path.name), []).append((sid, decode_name(path.name)))
     moved, aside = store.adopt_legacy(lab_id, claims)
     if aside:
-        console.print(Text(
-            f"{len(aside)} result(s) of an older glgrade could belong to more than one submission or to none now "
-            f"in the folder ({', '.join(aside)}): kept in the database as legacy:<id>, not exported; those "
-            "students are graded afresh", style="yellow"))
+        note(f"{len(aside)} result(s) of an older glgrade could belong to more than one submission or to none now "
+             f"in the folder ({', '.join(aside)}): kept in the database as legacy:<id>, not exported; those "
+             "students are graded afresh")
 
 
 def refuse_overlap(submissions_dir: Path, out_dir: Path) -> None:
@@ -356,34 +355,3 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
     finally:
         if own:
             store.close()
-
-
-# -- the summary ------------------------------------------------------------------
-
-
-def print_summary(summary: BatchSummary, console: Optional[Console] = None) -> None:
-    console = console or Console(highlight=False)
-    rows = summary.latest
-    table = Table(title=f"glgrade batch: {summary.lab}", show_header=False, title_justify="left")
-    table.add_column("what", style="bold")
-    table.add_column("value", justify="right")
-    table.add_row("submissions", str(summary.students))
-    table.add_row("graded now", str(summary.graded))
-    table.add_row("unchanged (kept)", str(summary.unchanged))
-    if rows:
-        scores = [r.score for r in rows]
-        max_score = max(r.max_score for r in rows)
-        table.add_row("students in the database", str(len(rows)))
-        table.add_row("passed every check", str(sum(r.passed for r in rows)))
-        table.add_row("mean score", f"{sum(scores) / len(scores):.2f} / {max_score:g}")
-        verdicts = Counter(v for r in rows for v in set(r.verdict_ids))
-        for vid, n in verdicts.most_common():
-            table.add_row(f"  {vid}", str(n))
-    if summary.failed:
-        table.add_row(Text("grader failed (graded again next run)", style="red"), str(summary.failed))
-    if summary.graded:
-        table.add_row("grading time", f"{summary.grading_s:.1f} s ({summary.rate:.2f} submissions/s)")
-    table.add_row("seed", str(summary.seed))
-    console.print(table)
-    for name, path in summary.exports.items():
-        console.print(Text(f"{name}: {path}", style="dim"))
