@@ -150,8 +150,8 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         # Stage 2, on a term check where behaviour named nothing yet: one probe of every other
         # term's inputs at once (the reference cannot respond to them here; if the picture does,
         # the single probes say which term uses this term's colour); stage 3, everything else.
-        # Full-lighting checks stop at stage 1: a term check shows the same mistake cleaner,
-        # and every probe costs a student render.
+        # Full-lighting checks stop at stage 1 (and the missing-term probes below): a term
+        # check shows the other mistakes cleaner, and every probe costs a student render.
         leak = probing.leak_probe(lighting, materials, check.term)
         leaks = run([leak]) if leak is not None else []
         observations += leaks
@@ -167,6 +167,20 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         if not any(f.names_mistake for f in findings):
             observations += run([p for p in planned if p.id not in first], zero_reference_too=True)
             findings = judge()
+
+    if check.term == "full" and not explaining and not any(f.names_mistake for f in findings):
+        # A full-lighting check nothing explains: is a whole term missing?  The diffuse and
+        # specular material colours, and the lights' colour of one the picture ignores.
+        by_pid = {p.id: p for p in planned}
+        for field in ("diffuse", "specular"):
+            mat = [by_pid[i] for i in (f"material.{field}",) if i in by_pid and i not in first]
+            first |= {p.id for p in mat}
+            seen = run(mat)
+            observations += seen
+            if seen and seen[0].ignores and f"lights.{field}" in by_pid and f"lights.{field}" not in first:
+                first.add(f"lights.{field}")
+                observations += run([by_pid[f"lights.{field}"]])
+        findings = judge()
 
     # A ranked mutant is ruled out when its picture, probed the same way, changes clearly
     # unlike the student's (probing.responses_differ): the mutant is not what the student wrote.
