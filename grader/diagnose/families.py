@@ -111,8 +111,13 @@ def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...], local_
                                f"falls off like (n . h)^{_g(blinn.value('k'))}; the material's shininess is "
                                f"{_g(blinn.value('shininess'))}: use material.shininess as the exponent.",
                                ("probing", "fitting")))
-        # Without a fit the highlight may be missing altogether: no family (the plain
-        # observation says what is seen).
+        else:
+            # Without a fit the highlight may be missing altogether: the family needs the
+            # highlight itself to respond to material.specular about as the reference's does.
+            spec = obs.get("material.specular")
+            if spec is not None and spec.reference_responds and spec.student >= 0.5 * spec.reference:
+                out.append(Finding("shininess-fixed", "Your highlight does not change with material.shininess: "
+                                   "the exponent must be material.shininess.", ("probing",)))
         return out
     responds = shin is not None and not shin.ignores and shin.student >= RESPONDS
     if responds and blinn is not None and not _same(blinn.value("k"), blinn.value("shininess")):

@@ -1,0 +1,8 @@
+#version 330 core
+flat in vec4 vColour;
+out vec4 colour;
+
+void main()
+{
+    colour = vColour;
+}
