@@ -124,6 +124,7 @@ def run_batch(
     seed: Optional[int] = None,
     progress: Optional[BatchProgress] = None,
     images: bool = True,
+    all_images: bool = False,
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
@@ -132,8 +133,9 @@ def run_batch(
 
     ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
     grade everyone again (new attempts, old rows kept); ``images``: write the
-    checks' pictures for the HTML feedback (DIR/artifacts/<student>);
-    ``progress`` hears of each stored result (nothing is printed here).
+    pictures of failed checks for the HTML feedback (DIR/artifacts/<student>),
+    ``all_images`` those of passed checks too; ``progress`` hears of each stored
+    result (nothing is printed here).
     """
     t_start = time.monotonic()
     lab = _lab(lab)
@@ -198,7 +200,7 @@ def run_batch(
                 shutil.rmtree(artifacts)
             if it.ok:
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
-                                       artifacts=artifacts if images else None))
+                                       artifacts=artifacts if images else None, passed_images=all_images))
 
         t_grade = time.monotonic()
         if progress is not None:

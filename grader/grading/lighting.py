@@ -36,7 +36,8 @@ class LightingGrader:
         self.session = session
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
         programs, verdicts, t_compile = self._compile_student(lab, folder)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         results, notes, incidents = [], [], []
@@ -46,7 +47,8 @@ class LightingGrader:
                                    message="not graded: the shaders did not compile" if verdicts else "not graded")
             else:
                 graded = self._grade_check(lab, check, programs[check.program], student_renders,
-                                           seed=seed, artifacts=artifacts, diagnose=diagnose)
+                                           seed=seed, artifacts=artifacts, diagnose=diagnose,
+                                           passed_images=passed_images)
                 c = graded.result
                 notes.extend(graded.notes)
                 incidents.extend(graded.incidents)
@@ -72,7 +74,7 @@ class LightingGrader:
         return programs, verdicts, time.perf_counter() - t0
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
-                     diagnose) -> "GradedCheck":
+                     diagnose, passed_images: bool = True) -> "GradedCheck":
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.session.scene_state(check.scene, check.vary, seed)
@@ -100,14 +102,15 @@ class LightingGrader:
                                                            masks, student_prog)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
             incidents.append(Incident("lab-error", check, cmp))
-        elif not cmp.passed:
+        elif not cmp.passed and cmp.verdict != "lighting":  # (wrong lighting, not diagnosed: no incident)
             if cmp.verdict == "nan-output":
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
             incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
         metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         images = {}
-        if artifacts is not None:
-            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+        if artifacts is not None and (passed_images or not cmp.passed):
+            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
+                                        encoded=state.pictures)
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
         result = CheckResult.of(
             check, passed=cmp.passed, message=check_message(cmp, check, diagnoses), metrics=metrics,
