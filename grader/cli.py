@@ -105,13 +105,10 @@ def _spawn_worker():
 
 def _lab_and_folder(lab_id, submission):
     from .io.labs import find_lab
+    from .io.submission import require_submission_folder
 
     lab = find_lab(lab_id)
-    if not Path(submission).is_dir():
-        raise GraderError(f"{submission}: not a folder (a submission is a folder holding {', '.join(lab.files)})")
-    missing = [f for f in lab.files if not (Path(submission) / f).is_file()]
-    if missing:
-        raise GraderError(f"{submission}: missing {', '.join(missing)} (lab {lab.id} needs {', '.join(lab.files)})")
+    require_submission_folder(lab, submission)
     return lab
 
 
@@ -166,7 +163,9 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
-    seed = seed if seed is not None else (0 if hidden else None)
+    from .model.variation import local_seed
+
+    seed = local_seed(seed, hidden)
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
         artifacts = Path(tmp) if html_path else None
         if watch:
