@@ -34,6 +34,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Optional
 
 from rich.console import Console
 from rich.table import Table
@@ -43,26 +44,28 @@ from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
 
 
-def make_class(lab, folder: Path, n: int, salt: str = "") -> Path:
+def make_class(lab, folder: Path, n: int, salt: Optional[str] = "") -> Path:
+    """``salt`` None: the files as written (every correct student the same shader, as in the
+    benchmark before issue 14); else each file ends in a comment of its own."""
     mutants = list(lab.mutants)
     for i in range(n):
         mutant = mutants[(i // 2) % len(mutants)] if i % 2 and mutants else None
         student = folder / f"s{i:03d}-{mutant or 'correct'}"
         write_reference_submission(lab, student, mutant)
-        for f in student.iterdir():  # each student's own file, as no two real ones are the same
+        for f in student.iterdir() if salt is not None else ():  # each student's own file, as in a real class
             f.write_text(f.read_text() + f"\n// {student.name} {salt}\n")
     return folder
 
 
 def run(lab, folder: Path, n: int, *, executor=None, jobs: int, env: dict, timeout: float, all_images: bool,
-        warm: bool):
+        warm: bool, same_sources: bool):
     caches = {"GLGRADE_CACHE_DIR": str(folder / "glgrade-cache"), "MESA_SHADER_CACHE_DIR": str(folder / "mesa-cache")}
     env = {**caches, **env}
     saved = {k: os.environ.get(k) for k in env}
     os.environ.update(env)  # the workers inherit this process's environment
     try:
         def once(name: str):
-            subs = make_class(lab, folder / f"subs-{name}", n, salt=f"{folder.name}-{name}")
+            subs = make_class(lab, folder / f"subs-{name}", n, salt=None if same_sources else f"{folder.name}-{name}")
             return run_batch(lab, subs, folder / f"out-{name}", jobs=jobs, timeout=timeout, seed=1,
                              executor=executor, all_images=all_images)  # no progress reporter
 
@@ -91,6 +94,11 @@ def main(argv=None) -> int:
     ap.add_argument("--all-images", action="store_true", help="pictures of passed checks too")
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--warm", action="store_true", help="caches warm from an untimed batch first (see above)")
+    ap.add_argument("--same-sources", action="store_true",
+                    help="correct students' files identical (the benchmark before issue 14: shader-cache hits)")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="run every row this many times, rows interleaved, and keep each row's best "
+                         "(a shared machine's load moves between rows)")
     args = ap.parse_args(argv)
 
     lab = find_lab(args.lab)
@@ -105,19 +113,25 @@ def main(argv=None) -> int:
         for n in args.dask:
             configs.append((f"dask LocalCluster, {n} worker{'s' if n > 1 else ''}",
                             DaskExecutor(jobs=n, timeout=args.timeout), n, {}))
-    rows = []
+    best: dict[int, tuple] = {}
     with tempfile.TemporaryDirectory(prefix="glgrade-bench-") as tmp:
-        for i, (name, executor, jobs, env) in enumerate(configs):
-            folder = Path(tmp) / f"row{i}"
-            folder.mkdir()
-            summary, total = run(lab, folder, args.students, executor=executor, jobs=jobs, env=env,
-                                 timeout=args.timeout, all_images=args.all_images, warm=args.warm)
-            verdicts = sum(summary.verdicts.values())
-            rows.append((name, summary.graded, summary.grading_s, summary.rate, total, summary.graded / total,
-                         verdicts))
+        for r in range(max(1, args.rounds)):
+            for i, (name, executor, jobs, env) in enumerate(configs):
+                folder = Path(tmp) / f"round{r}-row{i}"
+                folder.mkdir()
+                summary, total = run(lab, folder, args.students, executor=executor, jobs=jobs, env=env,
+                                     timeout=args.timeout, all_images=args.all_images, warm=args.warm,
+                                     same_sources=args.same_sources)
+                verdicts = sum(summary.verdicts.values())
+                row = (name, summary.graded, summary.grading_s, summary.rate, total, summary.graded / total, verdicts)
+                if i not in best or row[3] > best[i][3]:
+                    best[i] = row
+    rows = [best[i] for i in sorted(best)]
 
     table = Table(title=f"glgrade batch throughput: {lab.id}, {args.students} submissions, "
-                        f"{'caches warm' if args.warm else 'cold caches'} "
+                        f"{'caches warm' if args.warm else 'cold caches'}, "
+                        f"{'correct students identical' if args.same_sources else 'every file its own'}, "
+                        f"best of {max(1, args.rounds)} "
                         f"({os.cpu_count()} CPUs, {platform.processor() or platform.machine()}, "
                         f"load average {os.getloadavg()[0]:.1f} at the end)")
     for col in ("executor", "graded", "grading s", "submissions/s (grading)", "total s", "submissions/s (total)",

@@ -26,10 +26,10 @@ batch killed with SIGKILL leaves no shader spinning behind it.
 How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
 grade 1.5-1.9x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
 Each child's llvmpipe would start as many raster threads as there are CPUs,
-so N children would run N x CPUs threads for draws of 128x128 pixels, where
-the threads' hand-offs cost more than they share; ``worker_env(jobs)`` gives
-each child ``LP_NUM_THREADS`` = CPUs // jobs (0 = draw in the child's own
-thread) unless the caller's environment sets it.
+so N children would run N x CPUs threads for draws of 128x128 pixels;
+``worker_env(jobs)`` gives each child ``LP_NUM_THREADS`` = CPUs // jobs, or 0
+(draw in the child's own thread) where that is 1, unless the caller's
+environment sets it (``raster_threads``).
 
 A cluster backend
 -----------------
@@ -72,8 +72,11 @@ def default_jobs() -> int:
 
 
 def raster_threads(jobs: int) -> int:
-    """llvmpipe raster threads per worker so that ``jobs`` workers share the CPUs without oversubscribing."""
-    return usable_cpus() // max(1, int(jobs))
+    """llvmpipe raster threads per worker so that ``jobs`` workers share the CPUs without oversubscribing:
+    CPUs // jobs, and 0 (draw in the worker's own thread) where that would be 1, since one raster
+    thread only adds a hand-off (benchmarks/batch_throughput.py: LP_NUM_THREADS=1 was the slowest)."""
+    threads = usable_cpus() // max(1, int(jobs))
+    return threads if threads >= 2 else 0
 
 
 def worker_env(jobs: int, base: Optional[dict] = None) -> dict:

@@ -10,7 +10,7 @@ import pytest
 
 from grader.isolation.sandbox import WORKER_ENV
 
-pytestmark = pytest.mark.slow
+
 
 # Every check of every lighting lab: its reference render, and the render of a faulty
 # program (a catalogue mutant), concatenated as float32 bytes.
@@ -42,9 +42,22 @@ def _renders(env: dict) -> np.ndarray:
     return np.frombuffer(proc.stdout, dtype=np.float32)
 
 
+@pytest.mark.slow
 def test_the_worker_environment_draws_bit_identical_pictures():
     plain = {k: v for k, v in os.environ.items() if k not in WORKER_ENV}
     with_env = {**plain, **WORKER_ENV}
     a, b = _renders(plain), _renders(with_env)
     assert a.size > 100_000 and a.size == b.size
     np.testing.assert_array_equal(a.view(np.uint32), b.view(np.uint32))  # bits, NaNs included
+
+
+@pytest.mark.parametrize("cpus, jobs, threads", [(2, 1, 2), (2, 2, 0), (2, 3, 0), (8, 2, 4), (8, 4, 2), (8, 5, 0)])
+def test_workers_share_the_cpus_without_a_lone_raster_thread(monkeypatch, cpus, jobs, threads):
+    from grader.isolation import executor
+
+    monkeypatch.setattr(executor, "usable_cpus", lambda: cpus)
+    monkeypatch.delenv("LP_NUM_THREADS", raising=False)
+    assert executor.raster_threads(jobs) == threads
+    assert executor.worker_env(jobs)["LP_NUM_THREADS"] == str(threads)
+    monkeypatch.setenv("LP_NUM_THREADS", "3")  # the caller's own setting wins
+    assert executor.worker_env(jobs)["LP_NUM_THREADS"] == "3"
