@@ -318,18 +318,31 @@ for i in range(draws):
 """
 
 
-def floor_once(draws: int, size: int) -> float:
+def _children_cpu() -> float:
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _timed(cmd, **kw) -> tuple[float, float, subprocess.CompletedProcess]:
+    """Wall seconds, CPU seconds (user + system of the process and its children) and the run."""
+    c0, t0 = _children_cpu(), time.perf_counter()
+    proc = subprocess.run(cmd, **kw)
+    return time.perf_counter() - t0, _children_cpu() - c0, proc
+
+
+def floor_once(draws: int, size: int) -> tuple[float, float]:
     """One fresh process doing only what the lab's checks must: python, numpy, moderngl, EGL, compiles, draws."""
-    t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-c", FLOOR_SCRIPT, str(draws), str(size)], check=True)
-    return time.perf_counter() - t0
+    wall, cpu, _ = _timed([sys.executable, "-c", FLOOR_SCRIPT, str(draws), str(size)], check=True)
+    return wall, cpu
 
 
 def cold_cli(lab_id: str, repeat: int) -> dict:
     from grader.grading.session import DEFAULT_RESOLUTION
     from grader.io.labs import find_lab
 
-    walls, floors = [], []
+    walls, floors, cpus, floor_cpus = [], [], [], []
     draws = len(find_lab(lab_id).visible_checks())
     size = DEFAULT_RESOLUTION or 128
     correct = correct_submission(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-perf-")))
@@ -338,10 +351,12 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
     floor_once(draws, size)
     subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
     for _ in range(repeat):
-        floors.append(floor_once(draws, size))
-        t0 = time.perf_counter()
-        proc = subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
-        walls.append(time.perf_counter() - t0)
+        wall, cpu = floor_once(draws, size)
+        floors.append(wall)
+        floor_cpus.append(cpu)
+        wall, cpu, proc = _timed([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
+        walls.append(wall)
+        cpus.append(cpu)
         if proc.returncode not in (0, 1):
             raise RuntimeError(proc.stderr)
     t0 = time.perf_counter()
@@ -354,6 +369,9 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
             "floor_runs_s": floors, "floor_best_s": min(floors), "floor_median_s": statistics.median(floors),
             "ratio_median": statistics.median(walls) / statistics.median(floors),
             "ratio_best": min(walls) / min(floors), "floor_draws": draws * 2, "floor_size": size,
+            # CPU seconds move less with the machine's load than wall seconds do
+            "cpu_median_s": statistics.median(cpus), "floor_cpu_median_s": statistics.median(floor_cpus),
+            "cpu_ratio_median": statistics.median(cpus) / statistics.median(floor_cpus),
             "python_start_s": t_python, "import_cli_s": t_import_cli}
 
 
@@ -458,7 +476,8 @@ def main(argv=None) -> int:
         f"floor (python + numpy + moderngl + EGL + 2 compiles + {c['floor_draws']} draws and float readbacks, "
         f"{c['floor_size']}x{c['floor_size']}), same run: best {c['floor_best_s']:.2f} s, median "
         f"{c['floor_median_s']:.2f} s",
-        f"cold / floor: {c['ratio_median']:.2f}x (medians), {c['ratio_best']:.2f}x (bests)",
+        f"cold / floor: {c['ratio_median']:.2f}x (medians), {c['ratio_best']:.2f}x (bests); CPU seconds "
+        f"{c['cpu_median_s']:.2f} / {c['floor_cpu_median_s']:.2f} = {c['cpu_ratio_median']:.2f}x (medians)",
         f"check --watch, save to report: median {report['watch']['median_s']:.3f} s, best "
         f"{report['watch']['best_s']:.3f} s ({'all passed' if report['watch']['all_passed'] else 'NOT all passed'})",
     ]
