@@ -18,8 +18,7 @@ every scene's warm state.  ``--warm`` first grades another copy of the class
 untimed with the same caches: a machine that has graded this lab before
 (references, mistakes and scenes cached; the students' shaders still new).  Rows: the process pool with each ``--jobs``; with ``--lp-threads
 N ...`` the same with ``LP_NUM_THREADS=N`` in the workers (llvmpipe's raster
-threads; the workers' default is CPUs // jobs, llvmpipe's own one per CPU in every
-worker); and a Dask
+threads, by default one per CPU in every worker); and a Dask
 LocalCluster of each ``--dask`` size (``--executor dask``).  Columns:
 ``grading`` is the grading only, ``total`` the whole command (unpacking and
 the exports: feedback pages and the class report).  Hidden checks on, pictures
@@ -90,7 +89,7 @@ def main(argv=None) -> int:
     ap.add_argument("--dask", type=int, nargs="*", default=[1, 2], help="LocalCluster sizes (none: no Dask rows)")
     ap.add_argument("--lp-threads", type=int, nargs="*", default=[],
                     help="also run the largest --jobs with LP_NUM_THREADS set to each of these "
-                         "(the workers' default is CPUs // jobs, executor.worker_env)")
+                         "(by default llvmpipe starts one per CPU in every worker)")
     ap.add_argument("--all-images", action="store_true", help="pictures of passed checks too")
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--warm", action="store_true", help="caches warm from an untimed batch first (see above)")

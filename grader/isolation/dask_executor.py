@@ -28,9 +28,8 @@ next run grades again.
 workers in this process (threads, ``processes=False``: the grading happens in
 the children anyway, and the children then die with the batch, as with the
 process pool); ``DaskExecutor(scheduler="tcp://host:8786")`` uses a running
-cluster.  On a local cluster the children get LP_NUM_THREADS as the process
-pool's do (executor.worker_env); on a remote one, set it in the workers'
-environment (CPUs per worker divided by its threads) if it measures better there.
+cluster.  The children's environment is the process pool's (executor.worker_env:
+the Dask worker's own, llvmpipe's raster threads left at its default).
 """
 from __future__ import annotations
 

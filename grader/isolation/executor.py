@@ -24,12 +24,12 @@ children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
 batch killed with SIGKILL leaves no shader spinning behind it.
 
 How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
-grade 1.5-1.9x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
-Each child's llvmpipe would start as many raster threads as there are CPUs,
-so N children would run N x CPUs threads for draws of 128x128 pixels;
-``worker_env(jobs)`` gives each child ``LP_NUM_THREADS`` = CPUs // jobs, or 0
-(draw in the child's own thread) where that is 1, unless the caller's
-environment sets it (``raster_threads``).
+graded 1.5x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
+Each child's llvmpipe starts as many raster threads as there are CPUs, so N
+children run N x CPUs of them; measured on 2 CPUs with 2 jobs, that default
+beat both ``LP_NUM_THREADS=1`` (slowest: a lone raster thread only adds a
+hand-off) and ``LP_NUM_THREADS=0`` (each child draws in its own thread), so
+``worker_env`` leaves it to llvmpipe unless the caller's environment sets it.
 
 A cluster backend
 -----------------
@@ -71,19 +71,11 @@ def default_jobs() -> int:
     return usable_cpus()
 
 
-def raster_threads(jobs: int) -> int:
-    """llvmpipe raster threads per worker so that ``jobs`` workers share the CPUs without oversubscribing:
-    CPUs // jobs, and 0 (draw in the worker's own thread) where that would be 1, since one raster
-    thread only adds a hand-off (benchmarks/batch_throughput.py: LP_NUM_THREADS=1 was the slowest)."""
-    threads = usable_cpus() // max(1, int(jobs))
-    return threads if threads >= 2 else 0
-
-
 def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
-    """The workers' environment: ``base`` (default os.environ) with LP_NUM_THREADS for ``jobs`` workers."""
-    env = dict(os.environ if base is None else base)
-    env.setdefault("LP_NUM_THREADS", str(raster_threads(jobs)))
-    return env
+    """The environment of ``jobs`` workers: ``base`` (default os.environ) as it is.  llvmpipe's
+    own raster threads (one per CPU in every worker) measured best with 1 and 2 jobs on 2 CPUs
+    (see the module docstring); set LP_NUM_THREADS in the environment to choose otherwise."""
+    return dict(os.environ if base is None else base)
 
 
 @dataclass(frozen=True)

@@ -51,13 +51,11 @@ def test_the_worker_environment_draws_bit_identical_pictures():
     np.testing.assert_array_equal(a.view(np.uint32), b.view(np.uint32))  # bits, NaNs included
 
 
-@pytest.mark.parametrize("cpus, jobs, threads", [(2, 1, 2), (2, 2, 0), (2, 3, 0), (8, 2, 4), (8, 4, 2), (8, 5, 0)])
-def test_workers_share_the_cpus_without_a_lone_raster_thread(monkeypatch, cpus, jobs, threads):
+
+def test_the_workers_environment_leaves_llvmpipe_threads_to_the_caller(monkeypatch):
     from grader.isolation import executor
 
-    monkeypatch.setattr(executor, "usable_cpus", lambda: cpus)
     monkeypatch.delenv("LP_NUM_THREADS", raising=False)
-    assert executor.raster_threads(jobs) == threads
-    assert executor.worker_env(jobs)["LP_NUM_THREADS"] == str(threads)
-    monkeypatch.setenv("LP_NUM_THREADS", "3")  # the caller's own setting wins
-    assert executor.worker_env(jobs)["LP_NUM_THREADS"] == "3"
+    assert "LP_NUM_THREADS" not in executor.worker_env(2)  # llvmpipe's default measured best
+    monkeypatch.setenv("LP_NUM_THREADS", "3")  # the caller's own setting reaches the workers
+    assert executor.worker_env(2)["LP_NUM_THREADS"] == "3"
