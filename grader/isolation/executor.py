@@ -24,7 +24,7 @@ children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
 batch killed with SIGKILL leaves no shader spinning behind it.
 
 How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
-graded 1.5x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
+graded 1.2-1.7x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
 Each child's llvmpipe starts as many raster threads as there are CPUs, so N
 children run N x CPUs of them; measured on 2 CPUs with 2 jobs, that default
 beat both ``LP_NUM_THREADS=1`` (slowest: a lone raster thread only adds a
