@@ -23,7 +23,7 @@ from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts
-from ..model.lab import LabSpec
+from ..model.lab import ColourCheck, LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
 from .lab_grader import LabGrader, OnCheck
@@ -174,12 +174,17 @@ class GradingSession:
 
 
 # lab.toml's kind -> its grader
-def _colour_grader(session: GradingSession) -> LabGrader:
-    # Imported when a colour lab is graded: a lighting lab's worker (every cold
-    # `glgrade check` of one) has no use for the colour modules' import time.
-    from .colour_lab import ColourGrader
+class _ColourGraderWhenNeeded:
+    """colour_lab.ColourGrader, imported when a colour lab is first graded: a lighting lab's
+    worker (every cold `glgrade check` of one) has no use for the colour modules' import time."""
 
-    return ColourGrader(session)
+    check_type = ColourCheck
+
+    def __call__(self, session: GradingSession) -> LabGrader:
+        from .colour_lab import ColourGrader
+
+        return ColourGrader(session)
 
 
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": _colour_grader}
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader,
+                                                            "colour": _ColourGraderWhenNeeded()}
