@@ -56,6 +56,18 @@ def test_matches_the_documented_schema(any_result):
     jsonschema.validate(result_to_json(any_result), schema)
 
 
+def test_the_schema_admits_every_kind_of_metric_grading_writes():
+    """Lists (a pixel, a worst input) and sentences (a likely cause) are metrics too, as grading writes them."""
+    jsonschema = pytest.importorskip("jsonschema")
+    from report_samples import check, result
+
+    nan = check("phong-nan", False, metrics={"nonfinite_pixels": 4, "nonfinite_at": [9, 35], "severity": float("inf"),
+                                             "nonfinite_cause": "the normal is (nearly) zero there"})
+    colour = check("rgb-to-hls", False, metrics={"worst_input": [0.0, 0.5, 1.0], "worst_output": [float("nan"), 0, 1],
+                                                 "max_hue_error_deg": 12.5, "points": 4096})
+    jsonschema.validate(result_to_json(result([nan, colour])), doc_schema())
+
+
 def test_schema_rejects_a_missing_key(all_pass):
     jsonschema = pytest.importorskip("jsonschema")
     data = result_to_json(all_pass)
