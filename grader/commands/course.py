@@ -12,7 +12,9 @@ references and mistakes with the real grader:
    every mistake it lists is in the catalogue and applies to one of its programs;
 2. the references, submitted as a student would, pass every check, and every check
    compares enough pixels (``Tolerance.min_compared_pixels``);
-3. every listed mistake fails some check and is diagnosed as itself there.
+3. every listed mistake fails some check and is diagnosed as itself there;
+4. for a whole course, every scene file of it, used by a lab or not, loads and leaves
+   enough pixels to compare.
 
 Each problem is one line, ``file: key: why``.
 """
@@ -350,7 +352,33 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
 
 
-def validate_labs(labs: Iterable[LabSpec], on_report: Optional[Callable[[LabReport], None]] = None) -> list[LabReport]:
+def validate_scenes(scenes_dir: Path, session) -> list[Problem]:
+    """Every scene file of a course, used by a lab or not: it loads, and the Phong reference's
+    full render of it leaves enough pixels to compare (the rule a check on it would meet)."""
+    from ..compare.metrics import compare_images
+    from ..model.lab import Tolerance
+
+    problems = []
+    tol = Tolerance()
+    for path in sorted(p for p in scenes_dir.rglob("*.toml") if p.relative_to(scenes_dir).parts[0] != "lib"):
+        try:
+            state = session.scene_state(str(path))
+        except SceneError as exc:
+            problems.append(Problem(exc.source or str(path), exc.key, exc.why))
+            continue
+        reference = session.reference_render(state, "phong", "full")
+        cmp = compare_images(reference.colour, reference.coverage, reference.colour, state.mask("phong", "full"), tol)
+        if cmp.verdict == "too-few-pixels":
+            problems.append(Problem(str(path), "-", f"leaves {cmp.metrics['reference_pixels']} pixels to compare "
+                                    f"(at least {tol.min_compared_pixels:.0f}) in the Phong reference's full render: "
+                                    "is the object in front of the camera, are its triangles and normals "
+                                    "non-degenerate, is the attenuation non-zero?"))
+    return problems
+
+
+def validate_labs(labs: Iterable[LabSpec], on_report: Optional[Callable[[LabReport], None]] = None,
+                  scenes_dir: Optional[Path] = None) -> tuple[list[LabReport], list[Problem]]:
+    """Each lab's report, and with ``scenes_dir`` (a course's scenes/) the problems of its scene files."""
     from ..grading.session import GradingSession
 
     session = GradingSession()
@@ -362,9 +390,10 @@ def validate_labs(labs: Iterable[LabSpec], on_report: Optional[Callable[[LabRepo
                 reports.append(report)
                 if on_report:
                     on_report(report)
+        scene_problems = validate_scenes(scenes_dir, session) if scenes_dir is not None else []
     finally:
         session.close()
-    return reports
+    return reports, scene_problems
 
 
 def _labs_to_validate(lab_ids: tuple[str, ...], course: Optional[Path]) -> tuple[list[LabSpec], list[Problem]]:
@@ -411,13 +440,16 @@ def validate_command(labs, course) -> None:
     import os
     import sys
 
-    from ..io.locations import COURSE_ENV, check_course_folder
+    from ..io.locations import COURSE_ENV, check_course_folder, course_root
 
     if course is not None:
         course = course.resolve()
         check_course_folder(course)
         os.environ[COURSE_ENV] = str(course)
     specs, problems = _labs_to_validate(tuple(labs), course)
+    root = course or course_root()
+    # A course's scene files are all proved, used by a lab or not; the built-in ones by the tests.
+    scenes_dir = root / "scenes" if not labs and root is not None and (root / "scenes").is_dir() else None
     for p in problems:
         click.echo(str(p))
 
@@ -430,9 +462,13 @@ def validate_command(labs, course) -> None:
         else:
             click.echo(f"{report.lab}: {len(report.problems)} problem(s)", err=True)
 
-    reports = validate_labs(specs, on_report=show)
+    reports, scene_problems = validate_labs(specs, on_report=show, scenes_dir=scenes_dir)
+    for p in scene_problems:
+        click.echo(str(p))
+    problems += scene_problems
     bad = len(problems) + sum(len(r.problems) for r in reports)
-    click.echo(f"validated {len(reports) + len(problems)} lab(s): "
+    n_scenes = "" if scenes_dir is None else f" and the scenes in {scenes_dir}"
+    click.echo(f"validated {len(reports)} lab(s){n_scenes}: "
                + ("no problems" if not bad else f"{bad} problem(s)"), err=True)
     sys.exit(0 if not bad else 1)
 

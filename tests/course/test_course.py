@@ -98,14 +98,18 @@ def test_validate_names_each_broken_check_as_file_key_why(course, tmp_path):
     lines = proc.stdout.strip().splitlines()
     parsed = [LINE.match(line) for line in lines]
     assert all(parsed), lines
-    by_key = {m["key"]: m["why"] for m in parsed}
-    assert all(m["file"].endswith("labs/matte-sphere/lab.toml") for m in parsed)
+    by_key = {m["key"]: m["why"] for m in parsed if m["file"].endswith("labs/matte-sphere/lab.toml")}
     assert "checks[1].scene" in by_key and "looks-away leaves 0 pixels" in by_key["checks[1].scene"]
     assert "checks[2].scene" in by_key and "no-attenuation leaves" in by_key["checks[2].scene"]
+    # every scene file of the course is proved too, used by a lab or not
+    scene_files = {Path(m["file"]).name for m in parsed if not m["file"].endswith("lab.toml")}
+    assert scene_files == {"looks-away.toml", "no-attenuation.toml"}
     # the reference problems stop validation before mistakes are tried; with the scenes mended:
     lab = broken / "labs" / "matte-sphere" / "lab.toml"
     lab.write_text(lab.read_text().replace('"looks-away"', '"course-sphere"').replace('"no-attenuation"',
                                                                                        '"course-sphere"'))
+    for name in ("looks-away", "no-attenuation"):
+        (broken / "scenes" / f"{name}.toml").unlink()
     proc = glgrade("validate", "--course", broken)
     assert proc.returncode == 1
     (line,) = proc.stdout.strip().splitlines()
