@@ -34,7 +34,9 @@ class LabGrader(Protocol):
     check_type: type[CheckSpec]
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[CheckSpec], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
         """Grade ``checks`` (each a ``check_type``) of ``lab`` on the submission in ``folder``;
-        ``on_check`` sees each check as it finishes."""
+        ``on_check`` sees each check as it finishes; pictures go to ``artifacts`` (None: none),
+        for passed checks too unless ``passed_images`` is False."""
         ...

@@ -21,30 +21,29 @@ job), with one feeding thread per child taking jobs from a shared queue; the
 heavy work happens in the children.  A child that timed out or crashed is
 killed with its process group and started again for the next job.  The
 children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
-batch killed with SIGKILL leaves no shader spinning behind it.  Each child's
-llvmpipe starts as many raster threads as there are CPUs (``LP_NUM_THREADS``
-overrides it); on 2 CPUs that beat one thread per child (benchmarks/batch_throughput.py).
+batch killed with SIGKILL leaves no shader spinning behind it.
+
+How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
+grade 1.5-1.9x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
+Each child's llvmpipe would start as many raster threads as there are CPUs,
+so N children would run N x CPUs threads for draws of 128x128 pixels, where
+the threads' hand-offs cost more than they share; ``worker_env(jobs)`` gives
+each child ``LP_NUM_THREADS`` = CPUs // jobs (0 = draw in the child's own
+thread) unless the caller's environment sets it.
 
 A cluster backend
 -----------------
-A Dask distributed backend implements the same ``map`` without touching the
-grading code (nothing of grading.py, worker.py, the store or the reports
-changes): a ``WorkerPlugin`` starts one ``WorkerProcess`` per Dask worker
-(``setup``) and closes it (``teardown``), so every Dask worker keeps its own
-warm EGL context; ``map`` submits, for every job, a small function that runs
-``plugin.worker.run(job.message(), timeout)`` on the worker and returns
-``outcome_to_result(...).to_dict()`` (JSON-ready, never a pickled object from
-the untrusted side); ``distributed.as_completed`` then yields the futures and
-``map`` calls ``on_done(job, SubmissionResult.from_dict(d))`` in the client's
-thread, so the SQLite store is still written by one process.  Submission
-folders must be on a file system the Dask workers share (or each job carries
-its files' bytes in its message), and the labs, scenes and reference shaders
-must be the same glgrade checkout everywhere (``GLGRADE_ROOT``).  Use
-``resources={"GL": 1}`` on the workers so that only machines with Mesa take
-grading tasks, and ``retries=0``: a timeout is a verdict, not a failure.
+dask_executor.py's ``DaskExecutor`` implements the same ``map`` on Dask
+distributed without touching the grading code: a ``WorkerPlugin`` keeps one
+warm ``WorkerProcess`` per Dask worker thread, each task runs a job's
+``message()`` in it with the same limits and returns ``to_dict()`` (JSON-ready,
+never a pickled object from the untrusted side), and ``map`` calls ``on_done``
+in the client's thread, so the SQLite store is still written by one process
+(docs/batch.md, "Beyond one machine").
 """
 from __future__ import annotations
 
+import os
 import queue
 import threading
 import time
@@ -60,6 +59,30 @@ from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerPro
 OnDone = Callable[["Job", SubmissionResult], None]
 
 
+def usable_cpus() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def default_jobs() -> int:
+    """Workers for a batch on this machine: one per usable CPU (what measured best, docs/benchmarks.md)."""
+    return usable_cpus()
+
+
+def raster_threads(jobs: int) -> int:
+    """llvmpipe raster threads per worker so that ``jobs`` workers share the CPUs without oversubscribing."""
+    return usable_cpus() // max(1, int(jobs))
+
+
+def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
+    """The workers' environment: ``base`` (default os.environ) with LP_NUM_THREADS for ``jobs`` workers."""
+    env = dict(os.environ if base is None else base)
+    env.setdefault("LP_NUM_THREADS", str(raster_threads(jobs)))
+    return env
+
+
 @dataclass(frozen=True)
 class Job:
     """One submission to grade: plain data, sent to the worker as JSON."""
@@ -71,12 +94,13 @@ class Job:
     seed: Optional[int] = None
     artifacts: Optional[Path] = None  # where the worker writes the checks' PNGs (None: no pictures)
     diagnose: bool = True
+    passed_images: bool = True  # False: pictures of failed checks only
 
     def message(self) -> dict:
         """The worker protocol's job object (worker.py)."""
         return make_job(self.lab, self.folder, job=self.student, include_hidden=self.include_hidden,
                         seed=self.seed, artifacts=None if self.artifacts is None else Path(self.artifacts).resolve(),
-                        diagnose=self.diagnose)
+                        diagnose=self.diagnose, passed_images=self.passed_images)
 
     def failed(self, verdict: Verdict, renderer: str = "", elapsed: float = 0.0) -> SubmissionResult:
         """The complete result of a job that ended with ``verdict`` and no check."""
@@ -102,7 +126,7 @@ class LocalProcessExecutor:
         self.jobs = int(jobs)
         self.timeout = float(timeout)
         self.memory_mb = int(memory_mb)
-        self.env = None if env is None else dict(env)
+        self.env = worker_env(self.jobs) if env is None else dict(env)
         self.renderer = ""
 
     def _run_one(self, worker: WorkerProcess, job: Job) -> SubmissionResult:

@@ -26,6 +26,12 @@ from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_di
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
+# The worker's environment unless the caller sets these.  Every submission is a new
+# shader, so llvmpipe JIT-compiles it at its first draw; LLVM's optimisation passes
+# are most of that (over half of a warm regrade after an edit) and buy nothing at
+# 128x128: without them the renders of every lab's references are bit-identical
+# (tests/speed/test_worker_env.py) and the draws no slower.
+WORKER_ENV = {"GALLIVM_PERF": "no_opt"}
 
 
 def _child_limits(mb: int, parent_pid: int):
@@ -71,20 +77,32 @@ class WorkerProcess:
         self.renderer = ""
         self._buf = b""
         self._stderr = None
+        self._ready = False
 
     # -- process management --------------------------------------------------
-    def start(self) -> str:
+    def spawn(self) -> None:
+        """Start the child without waiting for it: its imports and GL context then overlap
+        the caller's own work (``start`` waits for it to be ready)."""
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
         self._stderr = tempfile.TemporaryFile()
         env = dict(os.environ if self.env is None else self.env)
         env.setdefault("PYTHONUNBUFFERED", "1")
+        for name, value in WORKER_ENV.items():
+            env.setdefault(name, value)
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "grader.isolation.worker"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
             preexec_fn=_child_limits(self.memory_mb, os.getpid()), env=env,
         )
         self._buf = b""
+        self._ready = False
+
+    def start(self) -> str:
+        """The renderer's name once the child is ready (spawning it first unless ``spawn`` did)."""
+        if not (self.alive() and not self._ready):  # not spawned and waiting: (re)start it
+            self.kill()
+            self.spawn()
         msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
         if msg is None or msg.get("type") != "ready":
             detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
@@ -93,6 +111,7 @@ class WorkerProcess:
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
+        self._ready = True
         return self.renderer
 
     def alive(self) -> bool:
@@ -154,7 +173,7 @@ class WorkerProcess:
         return json.loads(line)
 
     def run(self, job: dict, timeout: float) -> JobOutcome:
-        if not self.alive():
+        if not self.alive() or not self._ready:
             self.start()
         outcome = JobOutcome()
         start = time.monotonic()
@@ -238,6 +257,14 @@ def grade_in_child(lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEO
                    diagnose: bool = True) -> SubmissionResult:
     """Grade one submission in a fresh child process (what ``glgrade check`` does)."""
     worker = WorkerProcess(memory_mb=memory_mb)
+    return grade_with_worker(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
+                             artifacts=artifacts, diagnose=diagnose)
+
+
+def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
+                      include_hidden: bool = False, seed: Optional[int] = None, artifacts: Optional[Path] = None,
+                      diagnose: bool = True) -> SubmissionResult:
+    """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
     t0 = time.monotonic()
     try:
         worker.start()

@@ -5,7 +5,7 @@ scene renders) warm and grades the jobs it reads from stdin, one JSON
 object per line, answering with JSON lines on its own protocol stream:
 
     -> {"job": "id", "lab": "labs/normals", "folder": "...", "include_hidden": false,
-        "seed": null, "artifacts": null, "diagnose": true}
+        "seed": null, "artifacts": null, "diagnose": true, "passed_images": true}
     <- {"type": "ready", "renderer": "..."}                (once, at start)
     <- {"type": "fatal", "message": "..."}                 (instead of ready: no GL context; exit 3)
     <- {"type": "check", "job": "id", "check": {...}}      (each check as it finishes)
@@ -63,6 +63,7 @@ def main() -> int:
                 seed=job.get("seed"),
                 artifacts=job.get("artifacts"),
                 diagnose=bool(job.get("diagnose", True)),
+                passed_images=bool(job.get("passed_images", True)),
                 on_check=lambda c: send({"type": "check", "job": jid, "check": check_to_dict(c, images=True)}),
             )
             send({"type": "result", "job": jid, "result": result.to_dict(images=True)})
@@ -72,8 +73,16 @@ def main() -> int:
             send({"type": "error", "job": jid, "kind": "grader",
                   "message": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()})
     session.close()
+    # Release the GL context here (Mesa then finishes writing its shader cache), then
+    # leave without the interpreter's teardown of every module: that was most of the
+    # 0.1-0.2 s the parent waited for a finished worker to exit.
+    session.ctx.release()
+    out.flush()
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
