@@ -64,3 +64,13 @@ def test_installed_glgrade_grades_correct_faulty_and_broken(installed, tmp_path)
     assert "emission-missing" in bad.stdout
     broken = installed.run("check", "lighting-terms", COMPILE_ERROR)
     assert broken.returncode == 1 and "phong.frag" in broken.stdout
+
+
+def test_installed_glgrade_writes_and_grades_a_course(installed, tmp_path):
+    """init reads its starter from the wheel's data; the course's lab grades next to the built-in ones."""
+    course = tmp_path / "course"
+    installed.run("init", course, check=True)
+    listed = installed.run("--course", course, "labs", check=True).stdout
+    assert "first-lab" in listed and "lighting-terms" in listed
+    graded = installed.run("--course", course, "check", "first-lab", EXAMPLE)
+    assert graded.returncode == 0 and "5/5 points" in graded.stdout, graded.stdout + graded.stderr
