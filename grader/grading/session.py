@@ -204,7 +204,7 @@ class GradingSession:
         diagnoses, closest = [], None
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
-        elif not cmp.passed:
+        elif not cmp.passed and cmp.verdict in ("geometry", "nan-output"):  # not a lighting failure left undiagnosed
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",

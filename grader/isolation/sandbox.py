@@ -4,12 +4,24 @@ A student shader can hang the compiler (a macro bomb), loop forever on the
 GPU or crash the driver.  The child (worker.py) streams each check as it
 finishes, so when it has to be killed the checks it finished are kept and
 the rest are marked with the verdict (``timeout`` or ``crash``).
+
+Nothing a submission controls may reach the worker's interpreter: the
+folder glgrade runs from may be the student's (``cd student && glgrade
+check lab .``), and ``python -m`` would put it first on the import path, so
+that a ``grader/`` package or a ``json.py`` there would run inside the
+grader and could forge its marks.  The worker therefore starts isolated
+(``python -I``: no current folder, no user site, no ``PYTHON*`` variables),
+with this very ``grader`` package's parent folder put on the path by hand
+(derived from the running package, so a checkout grades with its own code),
+in a private, empty working folder, with an environment scrubbed of
+``PYTHON*`` variables and its own Mesa shader cache setting.
 """
 from __future__ import annotations
 
 import json
 import os
 import selectors
+import shutil
 import signal
 import subprocess
 import sys
@@ -26,6 +38,32 @@ from ..model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
+
+# The folder that holds this ``grader`` package (a checkout's root, or site-packages).
+PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+# Runs the worker's main() with nothing but the stdlib, site-packages and PACKAGE_PARENT
+# on the path; argv[1] is PACKAGE_PARENT.
+_BOOTSTRAP = ("import sys; sys.path.insert(0, sys.argv.pop(1)); "
+              "from grader.isolation.worker import main; sys.exit(main())")
+
+
+def worker_command() -> list[str]:
+    """The worker's command line: isolated mode, unbuffered, the package by absolute path."""
+    return [sys.executable, "-I", "-u", "-c", _BOOTSTRAP, str(PACKAGE_PARENT)]
+
+
+def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
+    """``base`` (default: ours) without ``PYTHON*`` variables, paths made absolute, Mesa's
+    shader cache off: a student's shaders are not written under ~/.cache, and one
+    submission's cached binaries cannot serve another's."""
+    env = {k: v for k, v in (os.environ if base is None else base).items() if not k.upper().startswith("PYTHON")}
+    if env.get("GLGRADE_ROOT"):  # the worker runs elsewhere: a relative root would move
+        env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).resolve())
+    env["MESA_SHADER_CACHE_DISABLE"] = "true"
+    env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
+    env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
+    env["TMPDIR"] = str(private_dir / "tmp")
+    return env
 
 
 def _child_limits(mb: int, parent_pid: int):
@@ -71,18 +109,22 @@ class WorkerProcess:
         self.renderer = ""
         self._buf = b""
         self._stderr = None
+        self._private: Optional[Path] = None  # the worker's working folder, cache and TMPDIR
 
     # -- process management --------------------------------------------------
     def start(self) -> str:
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
         self._stderr = tempfile.TemporaryFile()
-        env = dict(os.environ if self.env is None else self.env)
-        env.setdefault("PYTHONUNBUFFERED", "1")
+        self._remove_private()
+        self._private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
+        for sub in ("cwd", "cache", "tmp"):
+            (self._private / sub).mkdir()
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "grader.isolation.worker"],
+            worker_command(), cwd=self._private / "cwd",
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
-            preexec_fn=_child_limits(self.memory_mb, os.getpid()), env=env,
+            preexec_fn=_child_limits(self.memory_mb, os.getpid()),
+            env=worker_environment(self.env, self._private),
         )
         self._buf = b""
         msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
@@ -124,6 +166,12 @@ class WorkerProcess:
         if self._stderr is not None:
             self._stderr.close()
             self._stderr = None
+        self._remove_private()
+
+    def _remove_private(self) -> None:
+        if self._private is not None:
+            shutil.rmtree(self._private, ignore_errors=True)
+            self._private = None
 
     def _stderr_tail(self, n: int = 2000) -> str:
         if self._stderr is None:
@@ -212,8 +260,9 @@ def _check_from_dict(d: dict) -> CheckResult:
 
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
-    return {"job": str(kw.pop("job", "1")), "lab": str(lab.root), "folder": str(Path(folder).resolve()),
-            **{k: (str(v) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    """The worker's job message; every path absolute, since the worker runs in its own folder."""
+    return {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
+            **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
 
 
 def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool, renderer: str,
