@@ -30,11 +30,12 @@ from pathlib import Path
 from typing import Any, Iterator, Optional
 
 from ..model.result import SubmissionResult
+from ..model.verdicts import VerdictKind
 from ..report.json_report import result_to_json
 
 SCHEMA_VERSION = 1
 DB_NAME = "results.sqlite"
-GRADER_FAILED = "grader-failed"
+GRADER_FAILED = VerdictKind.GRADER_FAILED
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (

@@ -40,8 +40,9 @@ from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
 from ..model.result import Verdict
+from ..model.verdicts import VerdictKind
 
-BAD_ARCHIVE = "bad-archive"
+BAD_ARCHIVE = VerdictKind.BAD_ARCHIVE
 _ALLOWED = re.compile(r"[^A-Za-z0-9._+@-]+")
 _DRIVE = re.compile(r"^[A-Za-z]:")
 _JUNK_DIRS = {"__MACOSX", ".git", ".svn", ".idea", ".vscode", "__pycache__"}

@@ -36,6 +36,7 @@ import numpy as np
 from ..gl.program import ProgramBuildError, build_program
 from ..model.shader import ShaderSource
 from ..model.result import Verdict
+from ..model.verdicts import VerdictKind
 
 STUDENT_FILE = "colour.glsl"
 STUDENT_SOURCE = 1
@@ -156,18 +157,18 @@ class BuildFailure:
 
 
 def _file_verdict(message: str, line: Optional[int]) -> Verdict:
-    return Verdict(id="compile-error", message=message, stage="fragment", file=STUDENT_FILE, line=line)
+    return Verdict(id=VerdictKind.COMPILE_ERROR, message=message, stage="fragment", file=STUDENT_FILE, line=line)
 
 
 def classify_file_error(exc: ProgramBuildError, student_text: str) -> BuildFailure:
     """colour.glsl did not build on its own (the file program): verdicts with its line numbers."""
     n_lines = max(1, student_body(student_text).count("\n"))
     verdicts: list[Verdict] = []
-    if exc.kind == "link-error":
+    if exc.kind == VerdictKind.LINK_ERROR:
         m = re.search(r"unresolved reference to function [`'\"]?(\w+)", exc.log)
         body = " ".join(v.message for v in exc.verdicts).strip()
         msg = f"colour.glsl declares `{m.group(1)}` but does not define it" if m else f"colour.glsl does not link: {body}"
-        verdicts.append(Verdict(id="link-error", message=msg, stage="fragment", file=STUDENT_FILE))
+        verdicts.append(Verdict(id=VerdictKind.LINK_ERROR, message=msg, stage="fragment", file=STUDENT_FILE))
     grader_errors = []
     for e in parse_errors(exc.log):
         if e.line is not None and e.line >= GRADER_LINE:

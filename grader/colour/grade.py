@@ -31,6 +31,7 @@ from ..model.shader import Patch
 from ..model.errors import LabError
 from ..model.lab import CheckSpec, LabSpec, Tolerance
 from ..model.result import CheckResult, Diagnosis, Verdict
+from ..model.verdicts import VerdictKind
 from . import expected as exp_mod
 from . import grid as grid_mod
 from .evaluate import (
@@ -358,11 +359,11 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[CheckS
                            f"{c.function!r} is not a colour-lab function ({', '.join(SIGNATURES)})")
     path = folder / STUDENT_FILE
     if not path.is_file():
-        v = Verdict(id="missing-file", message=f"the submission has no {STUDENT_FILE}", file=STUDENT_FILE)
+        v = Verdict(id=VerdictKind.MISSING_FILE, message=f"the submission has no {STUDENT_FILE}", file=STUDENT_FILE)
         return [_failed(c, f"{STUDENT_FILE} is missing, so {c.function} was not tested.") for c in checks], [v]
     size = path.stat().st_size
     if size > MAX_SHADER_BYTES:
-        v = Verdict(id="file-too-large", file=STUDENT_FILE,
+        v = Verdict(id=VerdictKind.FILE_TOO_LARGE, file=STUDENT_FILE,
                     message=f"{STUDENT_FILE} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
         return [_failed(c, f"{STUDENT_FILE} is too large, so {c.function} was not tested.") for c in checks], [v]
     text = path.read_text(encoding="utf-8-sig", errors="replace")  # a BOM is not GLSL

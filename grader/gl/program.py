@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 from ..model.result import Verdict
 from ..model.shader import ShaderSource
+from ..model.verdicts import VerdictKind
 
 _STAGE_HEADINGS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geometry_shader": "geometry"}
 _LINE_PATTERNS = (
@@ -25,7 +26,7 @@ _LINE_PATTERNS = (
 class ProgramBuildError(Exception):
     """Compiling or linking failed; ``verdicts`` are ready for the result."""
 
-    kind: str  # "compile-error" or "link-error"
+    kind: VerdictKind  # COMPILE_ERROR or LINK_ERROR
     verdicts: list[Verdict] = field(default_factory=list)
     log: str = ""
 
@@ -51,7 +52,7 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                 file = files.get(stage or "", None)
                 verdicts.append(
                     Verdict(
-                        id="compile-error",
+                        id=VerdictKind.COMPILE_ERROR,
                         message=m.group("msg").strip(),
                         stage=stage,
                         file=file,
@@ -78,11 +79,11 @@ def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: st
             lines = [ln for ln in lines if ln and ln.strip("=") and ln.lower() != "program"]
             msg = " ".join(ln.removeprefix("error: ") for ln in lines) or "the vertex and fragment shaders do not link"
             raise ProgramBuildError(
-                "link-error",
-                [Verdict(id="link-error", message=msg, file=f"{vertex.file} + {fragment.file}", program=program)],
+                VerdictKind.LINK_ERROR,
+                [Verdict(id=VerdictKind.LINK_ERROR, message=msg, file=f"{vertex.file} + {fragment.file}", program=program)],
                 log,
             ) from None
         verdicts = parse_compiler_log(log, files, program)
         if not verdicts:  # a log format we do not know: keep it whole rather than lose it
-            verdicts = [Verdict(id="compile-error", message=log.strip(), program=program)]
-        raise ProgramBuildError("compile-error", verdicts, log) from None
+            verdicts = [Verdict(id=VerdictKind.COMPILE_ERROR, message=log.strip(), program=program)]
+        raise ProgramBuildError(VerdictKind.COMPILE_ERROR, verdicts, log) from None

@@ -28,6 +28,7 @@ from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.verdicts import VerdictKind
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
 from .scene_state import SceneState, likely_nan_cause
@@ -172,7 +173,7 @@ class GradingSession:
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
             except SubmissionError as exc:
-                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
+                verdicts.append(Verdict(VerdictKind.MISSING_FILE, str(exc), program=spec.name))
                 continue
             try:
                 programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
@@ -207,7 +208,7 @@ class GradingSession:
         elif not cmp.passed and cmp.verdict in ("geometry", "nan-output"):  # not a lighting failure left undiagnosed
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
-            _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
+            _add_verdict(result, VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry" else VerdictKind.NAN_OUTPUT,
                          check, cmp)
         metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
         metrics["render_s"] = student.timings.get("student_s", 0.0)
@@ -235,15 +236,15 @@ class GradingSession:
 
 
 _VERDICT_TEXT = {
-    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
-    "nan-output": "The shader writes NaN or Inf",
+    VerdictKind.GEOMETRY_MISMATCH: "The drawn shape differs from the reference (coverage), so lighting was not compared",
+    VerdictKind.NAN_OUTPUT: "The shader writes NaN or Inf",
 }
 
 
-def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comparison) -> None:
+def _add_verdict(result: SubmissionResult, vid: VerdictKind, check: CheckSpec, cmp: Comparison) -> None:
     """One verdict per kind for the whole submission, naming every check and scene it hit."""
     where = f"{check.id} (scene {check.scene}"
-    if vid == "nan-output":
+    if vid is VerdictKind.NAN_OUTPUT:
         m = cmp.metrics
         where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
         where += f"; likely cause: {m['nonfinite_cause']}"
@@ -252,7 +253,7 @@ def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comp
         if v.id == vid:
             v.message += f", {where}"
             return
-    hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
+    hint = GEOMETRY_HINT if vid is VerdictKind.GEOMETRY_MISMATCH else NAN_HINT
     result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
 
 

@@ -55,6 +55,7 @@ from typing import Callable, Iterable, Optional, Protocol
 from ..model.errors import GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult, Verdict
+from ..model.verdicts import VerdictKind
 from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job, outcome_to_result
 
 OnDone = Callable[["Job", SubmissionResult], None]
@@ -116,11 +117,11 @@ class LocalProcessExecutor:
                                        renderer=worker.renderer or self.renderer, seed=job.seed,
                                        elapsed=time.monotonic() - t0)
         except SubmissionError as exc:
-            result = job.failed(Verdict("bad-submission", str(exc)), worker.renderer or self.renderer,
+            result = job.failed(Verdict(VerdictKind.BAD_SUBMISSION, str(exc)), worker.renderer or self.renderer,
                                 time.monotonic() - t0)
         except Exception as exc:  # a grader bug or a worker that would not restart: this job only
             worker.kill()
-            result = job.failed(Verdict("grader-failed", f"{type(exc).__name__}: {exc}"),
+            result = job.failed(Verdict(VerdictKind.GRADER_FAILED, f"{type(exc).__name__}: {exc}"),
                                 worker.renderer or self.renderer, time.monotonic() - t0)
         result.timings["wall"] = time.monotonic() - t0
         return result

@@ -34,6 +34,7 @@ from typing import Optional
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
+from ..model.verdicts import VerdictKind
 
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
@@ -95,7 +96,7 @@ def _child_limits(mb: int, parent_pid: int):
 class JobOutcome:
     result: Optional[SubmissionResult] = None
     checks: list[CheckResult] = field(default_factory=list)
-    verdict: Optional[Verdict] = None  # timeout / crash / grader-failed
+    verdict: Optional[Verdict] = None  # what ended the job early (a RUN-phase kind)
     submission_error: Optional[str] = None
 
 
@@ -211,7 +212,7 @@ class WorkerProcess:
             self.proc.stdin.flush()
         except (BrokenPipeError, OSError):
             self.kill()
-            outcome.verdict = Verdict("crash", "the grading process died before the job started")
+            outcome.verdict = Verdict(VerdictKind.CRASH, "the grading process died before the job started")
             return outcome
         deadline = start + timeout
         while True:
@@ -226,10 +227,10 @@ class WorkerProcess:
                         pass
                 self.kill()
                 if timed_out:
-                    outcome.verdict = Verdict("timeout", f"grading took longer than {timeout:g} s "
+                    outcome.verdict = Verdict(VerdictKind.TIMEOUT, f"grading took longer than {timeout:g} s "
                                               "(an endless loop or a compiler hang in the shader?)")
                 else:
-                    outcome.verdict = Verdict("crash", _crash_message(exit_code))
+                    outcome.verdict = Verdict(VerdictKind.CRASH, _crash_message(exit_code))
                 return outcome
             kind = msg.get("type")
             if kind == "check":
@@ -241,7 +242,7 @@ class WorkerProcess:
                 if msg.get("kind") == "submission":
                     outcome.submission_error = msg["message"]
                 else:
-                    outcome.verdict = Verdict("grader-failed", msg["message"])
+                    outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, msg["message"])
                 return outcome
 
 
@@ -276,7 +277,7 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
 
     checks = lab.checks if include_hidden else lab.visible_checks()
     done = {c.id: c for c in outcome.checks}
-    verdict = outcome.verdict or Verdict("crash", "no result")
+    verdict = outcome.verdict or Verdict(VerdictKind.CRASH, "no result")
     results = []
     for spec in checks:
         if spec.id in done:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..model.result import CheckResult, SubmissionResult
+from ..model.verdicts import VerdictKind
 from . import wording
 
 # characters XML 1.0 forbids (driver logs sometimes carry them)
@@ -76,7 +77,7 @@ def junit_tree(
         errors += 1
         case = _testcase(suite, result.lab, "compile", 0.0)
         lines = [wording.error_line(v) for v in compile_errors]
-        ET.SubElement(case, "error", message=_text(lines[0]), type="compile-error").text = _text("\n".join(lines))
+        ET.SubElement(case, "error", message=_text(lines[0]), type=VerdictKind.COMPILE_ERROR).text = _text("\n".join(lines))
     for v in wording.other_errors(result):
         errors += 1
         case = _testcase(suite, result.lab, v.id, 0.0)

@@ -13,13 +13,15 @@ from typing import Any, Iterator
 
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
+from ..model.verdicts import NOT_BUILT, Fault, VerdictKind
 from . import wording
 
 FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
-NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed")
+# Not gradable (the attempt does not count): files that could not be built, and faults not the student's.
+NOT_GRADABLE = NOT_BUILT | {k for k in VerdictKind if k.fault is not Fault.STUDENT}
 
 
 

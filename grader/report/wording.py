@@ -10,10 +10,11 @@ import math
 from typing import Any, Iterable
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.verdicts import Phase, VerdictKind
 
-COMPILE_ERRORS = ("compile-error", "link-error")
+COMPILE_ERRORS = (VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR)
 # verdicts the pipeline adds for a failed check: reported with that check, not on their own
-CHECK_VERDICTS = ("geometry-mismatch", "nan-output")
+CHECK_VERDICTS = tuple(k for k in VerdictKind if k.phase is Phase.CHECK)
 
 
 def finite(x: Any) -> float:
