@@ -36,6 +36,7 @@ import numpy as np
 from ..gl.program import ProgramBuildError, build_program
 from ..model.shader import ShaderSource
 from ..model.result import Verdict
+from ..model.text import printable
 from ..model.verdicts import VerdictKind
 
 STUDENT_FILE = "colour.glsl"
@@ -136,7 +137,7 @@ def parse_errors(log: str) -> list[LogError]:
         for pat in _ERROR_LINES:
             m = pat.match(raw)
             if m:
-                out.append(LogError(int(m.group("line")), m.group("msg").strip()))
+                out.append(LogError(int(m.group("line")), printable(m.group("msg").strip())))  # #error may carry escapes
                 break
     return out
 

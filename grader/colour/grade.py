@@ -26,9 +26,9 @@ import numpy as np
 
 from ..gl.program import ProgramBuildError
 from ..io.locations import reference_dir
-from ..io.shaders import MAX_SHADER_BYTES, apply_patches
+from ..io.shaders import MAX_SHADER_BYTES, apply_patches, decode_shader
 from ..model.shader import Patch
-from ..model.errors import LabError
+from ..model.errors import LabError, SubmissionFileError
 from ..model.lab import CheckSpec, LabSpec, Tolerance
 from ..model.result import CheckResult, Diagnosis, Verdict
 from ..model.verdicts import VerdictKind
@@ -366,7 +366,11 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[CheckS
         v = Verdict(id=VerdictKind.FILE_TOO_LARGE, file=STUDENT_FILE,
                     message=f"{STUDENT_FILE} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
         return [_failed(c, f"{STUDENT_FILE} is too large, so {c.function} was not tested.") for c in checks], [v]
-    text = path.read_text(encoding="utf-8-sig", errors="replace")  # a BOM is not GLSL
+    try:
+        text = decode_shader(path.read_bytes(), STUDENT_FILE)  # a UTF-8 BOM dropped, other encodings refused
+    except SubmissionFileError as exc:
+        v = Verdict(id=exc.kind, message=str(exc), file=STUDENT_FILE, line=exc.line)
+        return [_failed(c, f"{STUDENT_FILE} is not UTF-8 text, so {c.function} was not tested.") for c in checks], [v]
     catalogue = load_catalogue() if diagnose else {}
     if artifacts is not None:
         artifacts = Path(artifacts)

@@ -3,20 +3,37 @@
 Mesa reports ``0:LINE(COL): error: MESSAGE`` under a ``vertex_shader`` /
 ``fragment_shader`` heading; other drivers write ``ERROR: 0:LINE: MESSAGE``
 or ``0(LINE) : error``.  Both are parsed so that a student sees the line of
-their own file, not a raw driver log.
+their own file, not a raw driver log.  Every message passes through
+``printable``: a ``#error`` line may carry terminal escape codes.
+
+``#include``: moderngl resolves ``#include "name"`` itself, from a table on
+the context, anywhere in a line (comments and ``#if 0`` blocks included),
+and raises KeyError for a name it does not know.  A submission is graded as
+the files the lab names, each compiled on its own, so the text is handed to
+the driver unresolved (``# include``, which moderngl leaves alone and Mesa
+reads as the same directive): a live ``#include`` becomes the driver's
+compile error with its line, a commented-out one costs nothing, and no
+include table is shared between submissions.
 """
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass, field
 
 from ..model.result import Verdict
 from ..model.shader import ShaderSource
+from ..model.text import printable
 from ..model.verdicts import VerdictKind
 
 _STAGE_HEADINGS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geometry_shader": "geometry"}
+# moderngl's include trigger; "# include" is the same directive to the GLSL preprocessor.
+_MODERNGL_INCLUDE = re.compile(r"#(?=include)")
+_INCLUDE_NOT_FOUND = re.compile(r'include\s*["<](?P<name>[^">]*)[">]\s*not found', re.I)
 _LINE_PATTERNS = (
-    re.compile(r"^\s*\d+:(?P<line>\d+)\((?P<col>\d+)\):\s*(?P<sev>error|warning):\s*(?P<msg>.*)$", re.I),
+    # Mesa; its preprocessor says "preprocessor error:" (a BOM, #error, a bad directive).
+    re.compile(r"^\s*\d+:(?P<line>\d+)\((?P<col>\d+)\):\s*(?:preprocessor\s+)?(?P<sev>error|warning):\s*(?P<msg>.*)$",
+               re.I),
     re.compile(r"^\s*(?P<sev>ERROR|WARNING):\s*\d+:(?P<line>\d+):\s*(?P<msg>.*)$", re.I),
     re.compile(r"^\s*\d+\((?P<line>\d+)\)\s*:\s*(?P<sev>error|warning)\s*\w*:\s*(?P<msg>.*)$", re.I),
 )
@@ -34,10 +51,12 @@ class ProgramBuildError(Exception):
         return "; ".join(v.message for v in self.verdicts) or self.log
 
 
-def parse_compiler_log(log: str, files: dict[str, str], program: str | None = None) -> list[Verdict]:
+def parse_compiler_log(log: str, files: dict[str, str], program: str | None = None,
+                       sources: dict[str, str] | None = None) -> list[Verdict]:
     """Turn a driver's compile log into one Verdict per error line.
 
-    ``files`` maps stage ("vertex"/"fragment") to the file name shown to the student.
+    ``files`` maps stage ("vertex"/"fragment") to the file name shown to the student,
+    ``sources`` to the text compiled (for hints about the line an error names).
     """
     verdicts: list[Verdict] = []
     stage = None
@@ -50,13 +69,15 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
             m = pat.match(line)
             if m and m.group("sev").lower() == "error":
                 file = files.get(stage or "", None)
+                line_no = int(m.group("line"))
+                message = _explain(m.group("msg").strip(), (sources or {}).get(stage or ""), line_no)
                 verdicts.append(
                     Verdict(
                         id=VerdictKind.COMPILE_ERROR,
-                        message=m.group("msg").strip(),
+                        message=printable(message),
                         stage=stage,
                         file=file,
-                        line=int(m.group("line")),
+                        line=line_no,
                         program=program,
                     )
                 )
@@ -64,26 +85,66 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
     return verdicts
 
 
+def _explain(message: str, source: str | None, line_no: int) -> str:
+    """The driver's message, plus what it cannot say: an unsupported #include, or a
+    character GLSL does not allow outside comments on the line it complains about."""
+    inc = _INCLUDE_NOT_FOUND.search(message)
+    if inc:
+        return (f'#include "{inc.group("name")}" is not supported: each shader file the lab names is '
+                f"compiled on its own, so put that code into this file")
+    if source is None or message.startswith("#error"):  # the student's own words, reported as they are
+        return message
+    lines = source.split("\n")
+    if not 1 <= line_no <= len(lines):
+        return message
+    odd = next((ch for ch in _code_part(lines[line_no - 1]) if not (" " <= ch <= "~" or ch in "\t\r\f\v")), None)
+    if odd is None:
+        return message
+    name = unicodedata.name(odd, "a control character")
+    return (f"{message} (line {line_no} contains {_show(odd)}, U+{ord(odd):04X} {name}; GLSL allows only "
+            f"ASCII characters outside comments)")
+
+
+def _show(ch: str) -> str:
+    return repr(ch) if ch.isprintable() else "an invisible character"
+
+
+def _code_part(line: str) -> str:
+    """The line without a ``//`` comment (block comments spanning lines are rare in the cases this serves)."""
+    return re.sub(r"/\*.*?\*/", " ", line.split("//", 1)[0])
+
+
+def driver_text(text: str) -> str:
+    """Shader text as the driver gets it: moderngl's own #include handling disarmed."""
+    return _MODERNGL_INCLUDE.sub("# ", text)
+
+
 def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: str | None = None):
     """Compile and link; raise ProgramBuildError with structured verdicts on failure."""
     import moderngl
 
     files = {"vertex": vertex.file, "fragment": fragment.file}
+    sources = {"vertex": vertex.text, "fragment": fragment.text}
     try:
-        return ctx.program(vertex_shader=vertex.text, fragment_shader=fragment.text)
+        return ctx.program(vertex_shader=driver_text(vertex.text), fragment_shader=driver_text(fragment.text))
+    except KeyError as exc:  # moderngl's include table, should a form slip past driver_text
+        raise ProgramBuildError(VerdictKind.COMPILE_ERROR, [Verdict(
+            VerdictKind.COMPILE_ERROR, printable(f"#include is not supported ({exc.args[0] if exc.args else exc}): "
+                                                 "each shader file the lab names is compiled on its own"),
+            program=program)]) from None
     except moderngl.Error as exc:
         log = str(exc)
         if "Linker failed" in log or "link" in log.lower().split("\n", 1)[0]:
             lines = [ln.strip() for ln in log.splitlines()[1:]]
             # Drop the driver's headings ("Program", "=======") and empty lines.
             lines = [ln for ln in lines if ln and ln.strip("=") and ln.lower() != "program"]
-            msg = " ".join(ln.removeprefix("error: ") for ln in lines) or "the vertex and fragment shaders do not link"
+            msg = printable(" ".join(ln.removeprefix("error: ") for ln in lines) or "the vertex and fragment shaders do not link")
             raise ProgramBuildError(
                 VerdictKind.LINK_ERROR,
                 [Verdict(id=VerdictKind.LINK_ERROR, message=msg, file=f"{vertex.file} + {fragment.file}", program=program)],
                 log,
             ) from None
-        verdicts = parse_compiler_log(log, files, program)
+        verdicts = parse_compiler_log(log, files, program, sources)
         if not verdicts:  # a log format we do not know: keep it whole rather than lose it
-            verdicts = [Verdict(id=VerdictKind.COMPILE_ERROR, message=log.strip(), program=program)]
+            verdicts = [Verdict(id=VerdictKind.COMPILE_ERROR, message=printable(log.strip()), program=program)]
         raise ProgramBuildError(VerdictKind.COMPILE_ERROR, verdicts, log) from None

@@ -21,13 +21,15 @@ from ..compare.metrics import Comparison, compare_images
 from ..diagnose.catalogue import load_catalogue
 from ..diagnose.match import rank_mutants
 from ..gl.context import create_context, renderer_info
+from ..gl.contract import Contract, interface_mismatches
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
-from ..model.errors import SubmissionError
+from ..model.errors import SubmissionFileError
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.text import printable
 from ..model.verdicts import VerdictKind
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
@@ -67,6 +69,7 @@ class GradingSession:
         self.catalogue = load_catalogue()
         self._programs: dict[tuple, object] = {}
         self._scenes: dict[tuple, SceneState] = {}
+        self._contracts: dict[tuple, Contract] = {}
 
     # -- warm state ----------------------------------------------------------
     def reference_program(self, name: str):
@@ -157,7 +160,7 @@ class GradingSession:
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         for check in checks:
             if check.program not in programs:
-                c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
+                c = _not_run(check, _not_built_message(verdicts))
             else:
                 c = self._grade_check(lab, check, programs[check.program], student_renders,
                                       seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
@@ -172,14 +175,30 @@ class GradingSession:
         for spec in lab.programs:
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
-            except SubmissionError as exc:
-                verdicts.append(Verdict(VerdictKind.MISSING_FILE, str(exc), program=spec.name))
+            except SubmissionFileError as exc:
+                verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
             try:
-                programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
+                program = build_program(self.ctx, vs, fs, program=spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
+                continue
+            mismatches = interface_mismatches(program, self.contract(lab, spec.reference), (vs, fs), spec.name)
+            if mismatches:  # it could not receive what glgrade uploads: nothing to draw
+                program.release()
+                verdicts.extend(mismatches)
+            else:
+                programs[spec.name] = program
         return programs, verdicts, time.perf_counter() - t0
+
+    def contract(self, lab: LabSpec, reference: str) -> Contract:
+        """The interface a student program of ``lab`` must match: what the reference declares,
+        less the normal matrix where the lab does not provide it."""
+        key = (reference, lab.provides_nmatrix)
+        if key not in self._contracts:
+            self._contracts[key] = Contract.from_programs(
+                [self.reference_program(reference)], leave_out=() if lab.provides_nmatrix else ("Nmatrix",))
+        return self._contracts[key]
 
     def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
         t0 = time.perf_counter()
@@ -255,6 +274,13 @@ def _add_verdict(result: SubmissionResult, vid: VerdictKind, check: CheckSpec, c
             return
     hint = GEOMETRY_HINT if vid is VerdictKind.GEOMETRY_MISMATCH else NAN_HINT
     result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
+
+
+def _not_built_message(verdicts) -> str:
+    kinds = {v.id for v in verdicts}
+    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}:
+        return "not graded: the shaders do not match the lab's interface"
+    return "not graded: the shaders did not compile" if verdicts else "not graded"
 
 
 def _not_run(check: CheckSpec, message: str) -> CheckResult:

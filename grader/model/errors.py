@@ -25,3 +25,12 @@ class GLUnavailableError(GraderError):
 
 class SubmissionError(GraderError):
     """The submission cannot be graded at all (missing folder or files)."""
+
+
+class SubmissionFileError(SubmissionError):
+    """One of the submission's files cannot be read as a shader; ``kind`` is its
+    verdict kind (missing-file, file-too-large, bad-encoding), ``file`` its name."""
+
+    def __init__(self, kind, file: str, message: str, line: int | None = None):
+        self.kind, self.file, self.line = kind, file, line
+        super().__init__(message)

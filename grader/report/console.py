@@ -13,6 +13,7 @@ from rich.text import Text
 
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
+from ..model.text import printable_tree
 from . import wording
 
 
@@ -72,8 +73,12 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
 
 
 def print_result(result: SubmissionResult, console: Optional[Console] = None, show_hidden: bool = False) -> None:
-    """Print ``result``; hidden checks only as a count unless ``show_hidden``."""
+    """Print ``result``; hidden checks only as a count unless ``show_hidden``.
+
+    Rich passes ESC sequences through, and a result's text may come from a
+    submission (a shader's ``#error``, a file name): all of it is escaped first."""
     console = console or Console()
+    result = SubmissionResult.from_dict(printable_tree(result.to_dict()))
     console.print(_header(result))
     compile_errors = wording.compile_errors(result)
     if compile_errors:

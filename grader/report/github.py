@@ -10,6 +10,7 @@ import sys
 from typing import Mapping, Optional, TextIO
 
 from ..model.result import SubmissionResult
+from ..model.text import printable_tree
 from . import wording
 
 
@@ -100,7 +101,8 @@ def emit_github(
     env = os.environ if env is None else env
     stream = sys.stdout if stream is None else stream
     if env.get("GITHUB_ACTIONS") == "true":
-        for line in annotations(result, show_hidden=show_hidden):
+        shown = SubmissionResult.from_dict(printable_tree(result.to_dict()))  # the log is a terminal
+        for line in annotations(shown, show_hidden=show_hidden):
             print(line, file=stream)
     summary_path = env.get("GITHUB_STEP_SUMMARY")
     if summary_path:
