@@ -151,7 +151,8 @@ class SceneRenderer:
         return vao
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
-              per_object=None, extras=None, clear=None):
+              per_object=None, extras=None, clear=None, spans=None):
+        """``spans``: per object (first vertex, vertex count), None for all of it."""
         import moderngl
 
         fbo.use()
@@ -169,7 +170,9 @@ class SceneRenderer:
             if per_object is not None:
                 per_object(program, i)
             extra = extras[i] if extras is not None else None
-            self._vao(program, i, extra).render(moderngl.TRIANGLES, vertices=len(mesh.positions))
+            first, count = (0, len(mesh.positions)) if spans is None else spans[i]
+            if count:
+                self._vao(program, i, extra).render(moderngl.TRIANGLES, vertices=count, first=first)
 
     def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
         w, h = self.scene.width, self.scene.height
@@ -195,6 +198,24 @@ class SceneRenderer:
         depth = self._read(self._fbo, -1, 1)[..., 0]
         t2 = time.perf_counter()
         return RenderedImage(colour, depth, {"draw": t1 - t0, "readback": t2 - t1})
+
+    def time_sample(self, program, spans, box, materials: Optional[list[Material]] = None,
+                    provide_nmatrix: bool = True) -> float:
+        """CPU seconds this process spent drawing a bounded sample of the scene: per object,
+        the vertex span of ``spans``, only inside the scissor ``box`` (x, y, w, h, GL window
+        coordinates).  What it draws is thrown away; it measures a program's pace at a
+        bounded cost.  CPU time (llvmpipe's threads included), not wall time: what other
+        processes do to the machine does not count."""
+
+        materials = materials or [o.material for o in self.scene.objects]
+        self._fbo.scissor = box  # applied by fbo.use() in _draw, clear included
+        try:
+            t0 = time.process_time()
+            self._draw(self._fbo, program, self.scene.lighting, materials, provide_nmatrix, spans=spans)
+            self.ctx.finish()
+            return time.process_time() - t0
+        finally:
+            self._fbo.scissor = None
 
     def render_vertex_colours(self, colours: list[np.ndarray], flat: bool) -> RenderedImage:
         """Rasterise per-corner colours ((3n, 4) per object) with smooth or flat interpolation."""

@@ -33,6 +33,7 @@ from ..model.text import printable
 from ..model.verdicts import VerdictKind
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
+from .pace import TooSlow, measure_pace
 from .scene_state import SceneState, likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
@@ -158,12 +159,23 @@ class GradingSession:
         result.errors.extend(verdicts)
         result.timings["compile"] = t_compile
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
+        stopped: Optional[str] = None  # why the remaining checks are not graded
         for check in checks:
-            if check.program not in programs:
+            if stopped is not None:
+                c = _not_run(check, stopped)
+            elif check.program not in programs:
                 c = _not_run(check, _not_built_message(verdicts))
             else:
-                c = self._grade_check(lab, check, programs[check.program], student_renders,
-                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
+                try:
+                    c = self._grade_check(lab, check, programs[check.program], student_renders,
+                                          seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
+                except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
+                    stage = slow.pace.stage
+                    result.errors.append(Verdict(VerdictKind.TOO_SLOW, slow.message, stage=stage,
+                                                 file=_stage_file(lab.program(check.program), stage),
+                                                 program=check.program))
+                    stopped = f"not graded: the shaders are far slower than the reference (stopped at {check.id})"
+                    c = _not_run(check, stopped)
             result.checks.append(c)
             if on_check:
                 on_check(c)
@@ -214,6 +226,10 @@ class GradingSession:
             result.skipped.append(f"{check.id}: reused the render of {student_renders[key][0]} "
                                   f"(same program, scene and uniforms)")
         else:
+            pace = measure_pace(state, student_prog, self.reference_program(spec.reference), materials,
+                                lab.provides_nmatrix)
+            if pace is not None and pace.too_slow:
+                raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()
             image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
             student_renders[key] = (check.id, image)
@@ -274,6 +290,10 @@ def _add_verdict(result: SubmissionResult, vid: VerdictKind, check: CheckSpec, c
             return
     hint = GEOMETRY_HINT if vid is VerdictKind.GEOMETRY_MISMATCH else NAN_HINT
     result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
+
+
+def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
+    return {"vertex": program_spec.vertex, "fragment": program_spec.fragment}.get(stage or "")
 
 
 def _not_built_message(verdicts) -> str:

@@ -118,7 +118,7 @@ EXPECTED = {
     "bob": {"score": "full"},                       # the reference, inlined
     "carol": {"diagnosis": "diffuse-not-clamped"},
     "dave": {"verdicts": {"compile-error"}},
-    "erin": {"verdicts": {"timeout"}},
+    "erin": {"verdicts": {"too-slow"}},           # the endless loop: far slower than the reference
     "frank": {"verdicts": {"timeout", "crash"}},    # the macro bomb: hangs or dies
     "mallory": {"verdicts": {"bad-archive"}},       # ../evil and /abs paths
     "nested": {"score": "full"},                    # a zip whose only entry is a folder

@@ -47,11 +47,32 @@ def test_wrong_vertex_transform_is_geometry_not_lighting():
 
 
 @pytest.mark.slow
-def test_endless_loop_times_out_and_the_verdict_says_so():
-    result = _grade("infinite-loop", timeout=6.0)
-    assert [e.id for e in result.errors] == ["timeout"]
+def test_endless_loop_is_too_slow_in_seconds_and_names_the_check_and_stage():
+    """One draw of it takes minutes; the sample comparison says so long before any time limit."""
+    import time
+
+    t0 = time.monotonic()
+    result = _grade("infinite-loop", timeout=120.0)
+    assert time.monotonic() - t0 < 60, "the verdict must not wait for the time limit"
+    (err,) = result.errors
+    assert (err.id, err.stage, err.file) == ("too-slow", "fragment", "phong.frag")
+    first = LAB.visible_checks()[0]
+    assert f"check {first.id} (scene {first.scene})" in err.message and "times slower than the reference" in err.message
     assert len(result.checks) == len(LAB.visible_checks())
     assert all(not c.passed and c.message.startswith("not graded") for c in result.checks)
+
+
+@pytest.mark.slow
+def test_a_shader_stuck_in_its_first_draw_still_times_out(tmp_path):
+    """What no sample catches (a loop only outside the sampled pixels) ends at the time limit."""
+    vert = (FAULTY / "infinite-loop" / "phong.vert").read_text()
+    frag = (FAULTY / "infinite-loop" / "phong.frag").read_text()
+    assert "for (;;) {" in frag
+    (tmp_path / "phong.vert").write_text(vert)
+    (tmp_path / "phong.frag").write_text(frag.replace("for (;;) {", "for (int k = 0; gl_FragCoord.x < 12.0; ++k) {"))
+    result = grade_in_child(LAB, tmp_path, timeout=6.0)
+    assert [e.id for e in result.errors] == ["timeout"]
+    assert all(not c.passed for c in result.checks)
 
 
 @pytest.mark.slow

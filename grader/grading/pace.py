@@ -1,0 +1,124 @@
+"""Is a student's program far slower than the reference?  Measured at a bounded cost.
+
+llvmpipe ends every loop after 65535 iterations, so an endless loop in a
+shader finishes, with plausible colours, after seconds to many minutes:
+whether it then passes or times out depends on the machine's load.  Before
+the student's full draw of a scene, both programs draw the same small
+sample of it (a few triangles of the most visible object, inside an 8x8
+pixel scissor box), back to back in the same worker, and the times are
+compared as a ratio: load slows both alike, so the verdict does not depend
+on it, and a runaway shader costs one sample draw (about 1/250 of the
+fragments of a 128-pixel render and a dozen vertices), not the full draw.
+
+Times are the CPU time of the worker (llvmpipe's threads included), not
+wall time, so other processes on the machine do not enter the ratio.  The
+first draw of a program includes compiling its machine code (up to ~700x
+the reference's warm sample for a correct shader), so a first sample over
+the limit is drawn once more and only the warm one decides.  Measured on
+llvmpipe (docs/threat-model.md): correct shaders written the long way round
+(a hand-made matrix inverse, every light slot lit, lighting computed four
+times, 64 sines per fragment) drew the warm sample at 0.4x to 2.3x the
+reference's time; runaway loops at 5.8x (a two-billion-iteration loop with
+a light body) to over 10,000x (the endless loop of the test corpus).
+``RATIO_LIMIT`` is 10, four times the slowest correct shader; a loop it
+lets through is light enough for its full draw to take well under the
+grading time limit.  Reference times under ``FLOOR_S`` count as that much
+(timer granularity).  When a sample is too slow it is drawn with an empty
+scissor box as well, which runs the vertex stage alone, to name the stage.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from .scene_state import SceneState
+
+SAMPLE_BOX_PX = 8
+SAMPLE_TRIANGLES = 4
+RATIO_LIMIT = 10.0
+FLOOR_S = 0.0002
+
+
+@dataclass(frozen=True)
+class Sample:
+    spans: tuple[tuple[int, int], ...]  # per object (first vertex, vertex count)
+    box: tuple[int, int, int, int]  # x, y, w, h in GL window coordinates (origin bottom left)
+
+
+@dataclass(frozen=True)
+class Pace:
+    student_s: float
+    reference_s: float
+    stage: Optional[str] = None  # "vertex" or "fragment" when too slow
+
+    @property
+    def ratio(self) -> float:
+        return self.student_s / max(self.reference_s, FLOOR_S)
+
+    @property
+    def too_slow(self) -> bool:
+        return self.ratio > RATIO_LIMIT
+
+
+def choose_sample(state: SceneState) -> Optional[Sample]:
+    """A few triangles and pixels that the reference covers: around the centre of the most
+    covered triangle of the most covered object.  None when nothing is drawn."""
+    probe = state.probe
+    covered = probe.coverage
+    if not covered.any():
+        return None
+    ids, counts = np.unique(probe.object_id[covered], return_counts=True)
+    obj = int(ids[np.argmax(counts)])
+    on_obj = probe.object_id == obj
+    prims, pixels = np.unique(probe.primitive_id[on_obj], return_counts=True)
+    prim = int(prims[np.argmax(pixels)])
+    rows, cols = np.nonzero(on_obj & (probe.primitive_id == prim))
+    h, w = covered.shape
+    size = min(SAMPLE_BOX_PX, w, h)
+    x = int(np.clip(int(np.median(cols)) - size // 2, 0, w - size))
+    y = int(np.clip(h - 1 - int(np.median(rows)) - size // 2, 0, h - size))  # rows run top down, GL bottom up
+    n_triangles = len(state.renderer.meshes[obj].positions) // 3
+    first = int(np.clip(prim - SAMPLE_TRIANGLES // 2, 0, max(n_triangles - SAMPLE_TRIANGLES, 0)))
+    count = min(SAMPLE_TRIANGLES, n_triangles)
+    spans = tuple((3 * first, 3 * count) if i == obj else (0, 0) for i in range(len(state.renderer.meshes)))
+    return Sample(spans, (x, y, size, size))
+
+
+def measure_pace(state: SceneState, student, reference, materials, provide_nmatrix: bool) -> Optional[Pace]:
+    """The student's and the reference's time for the same sample, measured now."""
+    sample = choose_sample(state)
+    if sample is None:
+        return None
+    renderer = state.renderer
+
+    def timed(program, box=sample.box, nmatrix=True) -> float:
+        return renderer.time_sample(program, sample.spans, box, materials, provide_nmatrix=nmatrix)
+
+    ref = min(timed(reference), timed(reference))
+    pace = Pace(timed(student, nmatrix=provide_nmatrix), ref)
+    if not pace.too_slow:
+        return pace
+    pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix)), ref)
+    if not pace.too_slow:
+        return pace
+    x, y, _, _ = sample.box
+    vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix)
+    stage = "vertex" if vertex_only / max(ref, FLOOR_S) > RATIO_LIMIT else "fragment"
+    return Pace(pace.student_s, ref, stage)
+
+
+class TooSlow(Exception):
+    """A student draw far slower than the reference's: grading stops at once."""
+
+    def __init__(self, check_id: str, scene: str, program: str, pace: Pace):
+        self.check_id, self.scene, self.program, self.pace = check_id, scene, program, pace
+        super().__init__(self.message)
+
+    @property
+    def message(self) -> str:
+        stage = f"the {self.pace.stage} shader of " if self.pace.stage else ""
+        return (f"{stage}{self.program} drew a sample of check {self.check_id} (scene {self.scene}) "
+                f"{self.pace.ratio:.0f} times slower than the reference (the limit is {RATIO_LIMIT:g}x): "
+                f"an endless or very long loop? Grading stopped there")
