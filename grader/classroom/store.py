@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any, Iterator, Optional
 
 from ..model.result import SubmissionResult
-from ..model.verdicts import VerdictKind
+from ..model.verdicts import Fault, VerdictKind, kind_of
 from ..report.json_report import result_to_json
 
 SCHEMA_VERSION = 1
@@ -199,7 +199,8 @@ class Store:
         """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically."""
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
-        status = "failed" if any(v.id == GRADER_FAILED for v in result.errors) else "done"
+        # Not the student's doing (the grader failed, the lab is wrong): regraded on the next run.
+        status = "failed" if any(kind_of(v.id).fault is not Fault.STUDENT for v in result.errors) else "done"
         d = result_to_json(result)
         for c_json, c in zip(d["checks"], result.checks):
             c_json["images"] = {k: self._relative(v) for k, v in c.images.items()}

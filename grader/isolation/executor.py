@@ -9,7 +9,9 @@ The batch (batch.py) only sees this interface::
 the caller's thread, as each finishes (in any order).  ``result`` is always a
 complete ``SubmissionResult``, also when the shader hung (verdict
 ``timeout``), killed its process (``crash``) or the grader failed
-(``grader-failed``); an executor raises only when it cannot grade at all (no
+(``grader-failed``); a dead worker or a grader exception is retried once
+in a fresh worker first (``run_with_retry``: only a repeated death is the
+student's crash); an executor raises only when it cannot grade at all (no
 OpenGL on this machine), before any job ran.  A ``Job`` is plain data; its
 ``message()`` is the JSON object the worker protocol (worker.py) reads, and
 results travel back as JSON, never pickled.
@@ -56,7 +58,8 @@ from ..model.errors import GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job, outcome_to_result
+from .sandbox import (DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job,
+                      outcome_to_result, run_with_retry)
 
 OnDone = Callable[["Job", SubmissionResult], None]
 
@@ -112,7 +115,7 @@ class LocalProcessExecutor:
         try:
             if not worker.alive():
                 self.restarts += 1
-            outcome = worker.run(job.message(), self.timeout)
+            outcome = run_with_retry(worker, job.message(), self.timeout)
             result = outcome_to_result(job.lab, outcome, include_hidden=job.include_hidden,
                                        renderer=worker.renderer or self.renderer, seed=job.seed,
                                        elapsed=time.monotonic() - t0)

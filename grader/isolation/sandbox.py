@@ -27,7 +27,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Optional
 
@@ -98,6 +98,37 @@ class JobOutcome:
     checks: list[CheckResult] = field(default_factory=list)
     verdict: Optional[Verdict] = None  # what ended the job early (a RUN-phase kind)
     submission_error: Optional[str] = None
+    attempts: int = 1
+    first_failure: Optional[str] = None  # what ended the first attempt, when a second was made
+
+    @property
+    def retryable(self) -> bool:
+        """The worker died or the grader's own code failed: maybe not this submission's doing."""
+        return self.verdict is not None and self.verdict.id in (VerdictKind.CRASH, VerdictKind.GRADER_FAILED)
+
+
+def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float) -> JobOutcome:
+    """``worker.run(job)``, once more in a fresh worker when the first attempt crashed or
+    the grader failed.  The rule (docs/threat-model.md):
+
+    * a worker that died (a signal, an exit) may have been killed from outside (the OOM
+      killer, a person) or by the shader; only a death that repeats on a fresh worker is
+      the student's ``crash``;
+    * the grader's own exception (a bug, a MemoryError) is the grader's fault: retried,
+      and ``grader-failed`` when it fails again;
+    * whatever the second attempt gives is the outcome (a result, too-slow, a timeout);
+      a timeout is not retried (it would double the cost and the limit is the verdict).
+    """
+    first = worker.run(job, timeout)
+    if not first.retryable:
+        return first
+    worker.kill()  # a fresh process, memory and driver state for the second attempt
+    second = worker.run(job, timeout)
+    second.attempts, second.first_failure = 2, first.verdict.message
+    if second.verdict is not None and second.verdict.id == VerdictKind.CRASH == first.verdict.id:
+        second.verdict = Verdict(VerdictKind.CRASH, f"{second.verdict.message}, on both attempts in fresh "
+                                 f"grading processes, so it is this submission's doing")
+    return second
 
 
 class WorkerProcess:
@@ -114,6 +145,8 @@ class WorkerProcess:
 
     # -- process management --------------------------------------------------
     def start(self) -> str:
+        if self.proc is not None:  # never two workers behind one handle
+            self.kill()
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
         self._stderr = tempfile.TemporaryFile()
@@ -241,6 +274,8 @@ class WorkerProcess:
             elif kind == "error":
                 if msg.get("kind") == "submission":
                     outcome.submission_error = msg["message"]
+                elif msg.get("kind") == "lab":
+                    outcome.verdict = Verdict(VerdictKind.LAB_ERROR, msg["message"])
                 else:
                     outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, msg["message"])
                 return outcome
@@ -252,7 +287,9 @@ def _crash_message(code) -> str:
             name = signal.Signals(-code).name
         except ValueError:
             name = f"signal {-code}"
-        return f"the shader crashed the driver or ran out of memory ({name})"
+        if -code == signal.SIGKILL:  # glgrade sends it only on a timeout, which is not this path
+            return "the grading process was killed (SIGKILL: out of memory, or from outside)"
+        return f"the grading process died ({name}: the shader crashed the driver or exhausted memory?)"
     return f"the grading process exited unexpectedly (exit code {code})"
 
 
@@ -271,7 +308,11 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     """A complete result even when the worker died: finished checks kept, the rest failed."""
     if outcome.submission_error is not None:
         raise SubmissionError(outcome.submission_error)
+    retried = ([f"graded on a second attempt: the first ended with {outcome.first_failure}"]
+               if outcome.attempts > 1 else [])
     if outcome.result is not None:
+        if retried:
+            return replace(outcome.result, skipped=[*outcome.result.skipped, *retried])
         return outcome.result
     from .. import __version__
 
@@ -289,7 +330,7 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     return SubmissionResult(
         lab=lab.id, passed=False, score=float(sum(c.score for c in results)),
         max_score=float(sum(c.points for c in checks)), checks=results, errors=[verdict],
-        time_s=elapsed, renderer=renderer, grader_version=__version__, seed=seed,
+        time_s=elapsed, renderer=renderer, grader_version=__version__, seed=seed, skipped=retried,
     )
 
 
@@ -303,7 +344,7 @@ def grade_in_child(lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEO
     try:
         worker.start()
         job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose)
-        outcome = worker.run(job, timeout)
+        outcome = run_with_retry(worker, job, timeout)
         return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
                                  seed=seed, elapsed=time.monotonic() - t0)
     finally:

@@ -9,7 +9,11 @@ object per line, answering with JSON lines on its own protocol stream:
     <- {"type": "ready", "renderer": "..."}                (once, at start)
     <- {"type": "check", "job": "id", "check": {...}}      (each check as it finishes)
     <- {"type": "result", "job": "id", "result": {...}}
-    <- {"type": "error", "job": "id", "kind": "submission" | "grader", "message": "..."}
+    <- {"type": "error", "job": "id", "kind": "submission" | "lab" | "grader", "message": "..."}
+
+"lab": the lab's own files are wrong (the teacher's fault); "grader": an
+exception of glgrade's own code, MemoryError included (the grader's fault,
+retried by the parent in a fresh worker, see sandbox.run_with_retry).
 
 The protocol stream is a private copy of the original stdout; fd 1 itself is
 pointed at stderr so that nothing a driver prints can corrupt it.
@@ -37,7 +41,7 @@ def main() -> int:
         out.flush()
 
     from ..io.labs import load_lab
-    from ..model.errors import GraderError, SubmissionError
+    from ..model.errors import GraderError, SceneError, SubmissionError
     from ..grading.session import GradingSession
 
     try:
@@ -66,6 +70,8 @@ def main() -> int:
             send({"type": "result", "job": jid, "result": result.to_dict()})
         except SubmissionError as exc:
             send({"type": "error", "job": jid, "kind": "submission", "message": str(exc)})
+        except SceneError as exc:  # a lab, scene or catalogue file: the teacher's to fix
+            send({"type": "error", "job": jid, "kind": "lab", "message": str(exc)})
         except Exception as exc:  # a grader bug must not cost the batch its worker silently
             send({"type": "error", "job": jid, "kind": "grader",
                   "message": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()})

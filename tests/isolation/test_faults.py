@@ -1,0 +1,132 @@
+"""Student faults told from grader faults, with real worker processes.
+
+The rule (sandbox.run_with_retry): a worker that dies, or the grader's own
+exception, is retried once in a fresh worker; only a death that repeats on
+the same submission is the student's ``crash``; a grader exception that
+repeats is ``grader-failed``; a lab that cannot be loaded is the teacher's.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from grader.io.labs import find_lab
+from grader.io.shaders import reference_sources
+from grader.isolation.sandbox import WorkerProcess, make_job, outcome_to_result, run_with_retry
+from grader.model.verdicts import Fault, VerdictKind, fault_of
+
+LAB = find_lab("lighting-terms")
+
+
+@pytest.fixture()
+def correct(tmp_path):
+    folder = tmp_path / "correct"
+    folder.mkdir()
+    for src in reference_sources("phong"):
+        (folder / src.file).write_text(src.text)
+    return folder
+
+
+@pytest.fixture()
+def worker():
+    w = WorkerProcess(memory_mb=1536)
+    yield w
+    w.close()
+
+
+def _graded_in_full(outcome):
+    result = outcome_to_result(LAB, outcome, include_hidden=True, renderer="")
+    assert result.errors == [] and result.score == result.max_score
+    return result
+
+
+@pytest.mark.slow
+def test_a_worker_killed_from_outside_between_jobs_is_not_the_students_crash(worker, correct):
+    """Dead and reaped: a fresh worker takes the job; dying as the job is sent: the retry does."""
+    for reap in (True, False):
+        worker.start()
+        os.kill(worker.proc.pid, signal.SIGKILL)
+        if reap:
+            worker.proc.wait()
+        outcome = run_with_retry(worker, make_job(LAB, correct, include_hidden=True, diagnose=False), 120)
+        result = _graded_in_full(outcome)
+        assert (outcome.attempts == 2) == any(s.startswith("graded on a second attempt") for s in result.skipped)
+
+
+@pytest.mark.slow
+def test_a_worker_killed_from_outside_mid_job_is_regraded(worker, correct):
+    worker.start()
+    pid = worker.proc.pid
+    # Killed while it grades: a cold worker spends well over 0.3 s on its first scenes and references.
+    timer = threading.Timer(0.3, os.kill, (pid, signal.SIGKILL))
+    timer.start()
+    try:
+        outcome = run_with_retry(worker, make_job(LAB, correct, include_hidden=True, diagnose=True), 120)
+    finally:
+        timer.cancel()
+    assert outcome.attempts == 2 and "SIGKILL" in outcome.first_failure
+    assert worker.proc.pid != pid
+    _graded_in_full(outcome)
+
+
+@pytest.mark.slow
+def test_a_crash_that_repeats_on_the_same_submission_is_the_students(worker, tmp_path):
+    """A fragment shader with a 200 MB local array: Mesa dies compiling or drawing it."""
+    folder = tmp_path / "crasher"
+    folder.mkdir()
+    (folder / "phong.vert").write_bytes((LAB.root / "starter" / "phong.vert").read_bytes())
+    (folder / "phong.frag").write_text(
+        "#version 330 core\nout vec4 fragColour;\nuniform vec4 globalAmbient;\nvoid main()\n{\n"
+        "    float big[50000000];\n"
+        "    for (int i = 0; i < 50000000; ++i) big[i] = float(i) * globalAmbient.x;\n"
+        "    fragColour = vec4(big[int(gl_FragCoord.x)]);\n}\n")
+    outcome = run_with_retry(worker, make_job(LAB, folder, diagnose=False), 120)
+    assert outcome.attempts == 2 and outcome.result is None
+    assert outcome.verdict.id == VerdictKind.CRASH and fault_of(outcome.verdict.id) is Fault.STUDENT
+    assert "on both attempts" in outcome.verdict.message
+
+
+@pytest.mark.slow
+def test_a_grader_exception_that_repeats_is_grader_failed_not_the_students(worker, correct, tmp_path):
+    """The grader cannot write its own pictures (artifacts under a regular file): its fault."""
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("")
+    outcome = run_with_retry(worker, make_job(LAB, correct, diagnose=False, artifacts=blocker / "images"), 120)
+    assert outcome.attempts == 2
+    assert outcome.verdict.id == VerdictKind.GRADER_FAILED and fault_of(outcome.verdict.id) is Fault.GRADER
+    result = outcome_to_result(LAB, outcome, include_hidden=False, renderer="")
+    assert [e.id for e in result.errors] == ["grader-failed"]
+
+
+@pytest.mark.slow
+def test_a_lab_that_cannot_be_loaded_is_the_teachers_fault_and_not_retried(worker, correct, tmp_path):
+    lab_dir = tmp_path / "lab"
+    lab_dir.mkdir()
+    (lab_dir / "lab.toml").write_text('id = "broken"\nkind = "lighting"\nchecks = 3\n')
+    job = {**make_job(LAB, correct, diagnose=False), "lab": str(lab_dir)}
+    t0 = time.monotonic()
+    outcome = run_with_retry(worker, job, 120)
+    assert outcome.attempts == 1 and outcome.verdict.id == VerdictKind.LAB_ERROR
+    assert fault_of(outcome.verdict.id) is Fault.TEACHER and "lab.toml" in outcome.verdict.message
+    assert time.monotonic() - t0 < 60
+
+
+@pytest.mark.parametrize("kind, status", [("lab-error", "failed"), ("grader-failed", "failed"),
+                                          ("crash", "done"), ("too-slow", "done")])
+def test_the_store_regrades_what_is_not_the_students_fault(tmp_path, kind, status):
+    from grader.classroom.store import Store
+    from grader.model.result import SubmissionResult, Verdict
+
+    store = Store(tmp_path / "results.sqlite")
+    try:
+        result = SubmissionResult.failed(LAB.id, LAB.max_score, Verdict(kind, "x"))
+        stored = store.record(student="s", lab=LAB.id, files_sha256="0" * 64, result=result, include_hidden=True,
+                              started_at="2026-01-01T00:00:00Z")
+        assert stored.status == status
+    finally:
+        store.close()
