@@ -83,10 +83,15 @@ def info_command() -> None:
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
               help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
 def render_command(scene, shading, term, size, shaders, output) -> None:
-    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders."""
+    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders.
+
+    With --shaders, a compile, link, interface or file error is printed as the
+    student's error (exit 1), not a traceback."""
     from .gl.context import create_context
-    from .gl.program import build_program
+    from .gl.contract import Contract, build_checked_program
+    from .gl.program import ProgramBuildError, build_program
     from .gl.render import SceneRenderer
+    from .report.wording import error_line
     from .io.images import write_image
     from .io.scenes import load_scene_by_name
     from .io.shaders import reference_sources, student_sources
@@ -96,8 +101,17 @@ def render_command(scene, shading, term, size, shaders, output) -> None:
     if size:
         s = s.with_size(size, size)
     ctx = create_context()
-    vs, fs = student_sources(shaders, f"{shading}.vert", f"{shading}.frag") if shaders else reference_sources(shading)
-    program = build_program(ctx, vs, fs, program=shading)
+    reference = build_program(ctx, *reference_sources(shading), program=shading)
+    if shaders:
+        try:  # the student's errors as the student sees them in check, not a traceback
+            program = build_checked_program(ctx, *student_sources(shaders, f"{shading}.vert", f"{shading}.frag"),
+                                            Contract.from_programs([reference]), program=shading)
+        except ProgramBuildError as exc:
+            for v in exc.verdicts:
+                click.echo(f"glgrade: {error_line(v)}", err=True)
+            sys.exit(EXIT_FAIL)
+    else:
+        program = reference
     renderer = SceneRenderer(ctx, s)
     image = renderer.render(program, materials=[o.material for o in isolate_term(s, term).objects])
     colour = image.colour.copy()

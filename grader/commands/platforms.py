@@ -5,8 +5,10 @@ the lab's files found even one folder down, a zip unpacked), grade them in a
 time-limited child process with the hidden checks included, and always write
 a results file: whatever goes wrong inside glgrade becomes a visible
 "grader failed" result (Gradescope) or an ungradable one (PrairieLearn), never
-an empty file.  They exit 0 whenever the file was written, the student's
-checks failing or not: the platform reads the file, not the exit code.
+an empty file.  They exit 0 when the submission was graded, the student's
+checks failing or not (the platform reads the file, not the exit code), and
+2 when the grader failed (the file is written all the same): a missing lab
+or folder is one line on stderr, a bug a traceback.
 
 The seed of the hidden variations is ``--seed``, else ``$GLGRADE_SEED``, else
 a random one; it is recorded in the result (Gradescope: ``extra_data.seed``).
@@ -59,6 +61,11 @@ def _seed(seed: Optional[int]) -> int:
 
 
 def _grader_failed(exc: BaseException) -> str:
+    """The failure in one line for the results file; on stderr the same line for what glgrade
+    knows (a missing lab or folder: no traceback), the traceback for what it does not (a bug)."""
+    if isinstance(exc, GraderError):
+        click.echo(f"glgrade: {exc}", err=True)
+        return str(exc)
     traceback.print_exc(file=sys.stderr)
     return f"{type(exc).__name__}: {exc}"
 
@@ -128,6 +135,8 @@ def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidde
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
                         seed=seed, hidden=hidden)
     click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}")
+    if d.get("extra_data", {}).get("grader_failed"):
+        sys.exit(2)  # written, but the grader failed: the course's own test run must see it
 
 
 # -- PrairieLearn -----------------------------------------------------------------
@@ -179,3 +188,5 @@ def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden
     d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
                           seed=seed, hidden=hidden)
     click.echo(f"{results}: gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}")
+    if any(str(e).startswith("grader failed") for e in d.get("format_errors", [])):
+        sys.exit(2)  # written, but the grader failed: the course's own test run must see it

@@ -149,3 +149,17 @@ def _declaration(sources: list[ShaderSource], d: Declared):
             if pattern.search(text.split("//", 1)[0]):
                 return src, i
     return (stages[0], None) if len(stages) == 1 else (None, None)
+
+
+def build_checked_program(ctx, vertex: ShaderSource, fragment: ShaderSource, contract: Contract,
+                          program: str | None = None):
+    """Compile and link, then check the interface; ProgramBuildError (compile, link or
+    interface-mismatch verdicts) when the program cannot be drawn as the lab's."""
+    from .program import ProgramBuildError, build_program
+
+    built = build_program(ctx, vertex, fragment, program=program)
+    mismatches = interface_mismatches(built, contract, (vertex, fragment), program)
+    if mismatches:
+        built.release()
+        raise ProgramBuildError(VerdictKind.INTERFACE_MISMATCH, mismatches)
+    return built

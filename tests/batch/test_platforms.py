@@ -30,13 +30,14 @@ def _validate_gradescope(d: dict) -> None:
     assert d["score"] == pytest.approx(sum(t["score"] for t in d["tests"]))
 
 
-def _gradescope(tmp_path, files=None, *, lab=LAB, submission=None, extra=()):
+def _gradescope(tmp_path, files=None, *, lab=LAB, submission=None, extra=(), rc=0):
     if submission is None:
         submission = write_folder(tmp_path / "submission", files)
     results = tmp_path / "results" / "results.json"
     proc = run_glgrade("gradescope", lab, "--submission", submission, "--results", results, "--timeout", "60",
                        *extra, check=False)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert proc.returncode == rc, proc.stdout + proc.stderr
+    assert "Traceback" not in proc.stderr
     return json.loads(results.read_text())
 
 
@@ -60,7 +61,7 @@ def test_gradescope_faulty_submission_says_why(tmp_path):
 
 
 def test_gradescope_grader_crash_is_a_visible_failed_test(tmp_path):
-    d = _gradescope(tmp_path, reference_files(), lab="no-such-lab")
+    d = _gradescope(tmp_path, reference_files(), lab="no-such-lab", rc=2)
     assert d["score"] == 0 and d["tests"]
     (test,) = d["tests"]
     assert test["name"] == "grader failed" and test["status"] == "failed" and test["visibility"] == "visible"
@@ -68,7 +69,7 @@ def test_gradescope_grader_crash_is_a_visible_failed_test(tmp_path):
 
 
 def test_gradescope_missing_submission_folder_is_a_grader_failure(tmp_path):
-    d = _gradescope(tmp_path, lab=LAB, submission=tmp_path / "nowhere")
+    d = _gradescope(tmp_path, lab=LAB, submission=tmp_path / "nowhere", rc=2)
     assert d["tests"][0]["name"] == "grader failed" and d["max_score"] == FULL
 
 
