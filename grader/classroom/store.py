@@ -1,12 +1,12 @@
 """The batch's SQLite database: one row per submission and attempt, one per check and verdict.
 
-Schema (``PRAGMA user_version`` = 1; docs/batch.md explains every column)::
+Schema (``PRAGMA user_version`` = 2; docs/batch.md explains every column)::
 
     meta(key TEXT PRIMARY KEY, value TEXT)             -- e.g. "seed:<lab>" -> the batch's seed
     submissions(id INTEGER PRIMARY KEY, student, lab, files_sha256, attempt,
                 status ('done' | 'failed'), score, max_score, passed, renderer,
                 grader_version, seed, include_hidden, started_at, finished_at,
-                time_s, result_json,  UNIQUE(lab, student, attempt))
+                time_s, result_json, name,  UNIQUE(lab, student, attempt))
     checks(submission_id -> submissions.id, position, check_id, passed, score,
            max_score, time_s, message, metrics_json, diagnoses, hidden,
            UNIQUE(submission_id, check_id))
@@ -19,21 +19,29 @@ its attempt number, its row, its checks and verdicts), in WAL mode with
 submission or nothing of it.  ``status`` is ``'failed'`` when the grader itself
 failed (a ``grader-failed`` verdict: the batch grades it again next time) and
 ``'done'`` for every verdict about the submission, a timeout or crash included.
+
+``name`` is the submission's original name (``José García.zip``); ``student``
+is its id (unpack.student_id).  Version 1 had no ``name`` and ids that could
+collide: opening it adds the column, and ``adopt_legacy`` moves each old id to
+its new one only where exactly one submission can have given it; the rest are
+kept under ``legacy:<old id>`` and left out of the exports.
 """
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterator, Optional
 
-from ..model.result import SubmissionResult
+from ..model.errors import GraderError
+from ..model.result import SubmissionResult, dumps
 from ..model.verdicts import Fault, VerdictKind, kind_of
-from ..report.json_report import result_to_json
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+LEGACY_PREFIX = "legacy:"  # old-id rows that could belong to more than one submission
 DB_NAME = "results.sqlite"
 GRADER_FAILED = VerdictKind.GRADER_FAILED
 
@@ -60,6 +68,7 @@ CREATE TABLE IF NOT EXISTS submissions (
     finished_at    TEXT    NOT NULL,
     time_s         REAL    NOT NULL,
     result_json    TEXT    NOT NULL,
+    name           TEXT,
     UNIQUE (lab, student, attempt)
 );
 CREATE TABLE IF NOT EXISTS checks (
@@ -116,6 +125,7 @@ class StoredSubmission:
     finished_at: str
     time_s: float
     result_json: str
+    name: Optional[str] = None  # the submission's original name (None for rows of a version-1 database)
     base: Optional[Path] = None  # image paths in the JSON are relative to this folder
 
     @property
@@ -132,32 +142,134 @@ class StoredSubmission:
 
 
 _COLUMNS = ("id", "student", "lab", "files_sha256", "attempt", "status", "score", "max_score", "passed", "renderer",
-            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json")
+            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json", "name")
 _SELECT = f"SELECT {', '.join('s.' + c for c in _COLUMNS)} FROM submissions s"
 
 
-class Store:
-    """The database of one batch folder; use from one thread (the batch's main thread)."""
+class StoreError(GraderError):
+    """The database cannot be used as it is; the message says how to recover."""
 
-    def __init__(self, path: str | Path):
+
+def _recovery(path: Path) -> str:
+    return (f"restore {path.name} from a backup, or move it aside (mv {path} {path}.broken) and run the batch "
+            "again to grade everyone afresh (pass the --seed you used, or the hidden scenes change); "
+            f"'sqlite3 {path.name}.broken .recover' may save some of its rows")
+
+
+class BatchLock:
+    """An exclusive OS lock (flock) on DIR/results.sqlite.lock while a batch runs.
+
+    The kernel drops it when the process ends, even after kill -9, so there
+    is never a stale lock to clear; the file holds the holder's pid for the message.
+    """
+
+    def __init__(self, db_path: Path):
+        self.path = Path(db_path).with_name(Path(db_path).name + ".lock")
+        self.fd: Optional[int] = None
+
+    def acquire(self) -> "BatchLock":
+        import fcntl
+
+        try:
+            fd = os.open(self.path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOFOLLOW", 0),
+                         0o644)
+        except OSError as exc:
+            raise StoreError(f"{self.path}: cannot create the batch's lock file ({exc.strerror}); "
+                             "is the --out folder writable?") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
+            os.close(fd)
+            who = f" (pid {holder})" if holder.isdigit() else ""
+            raise StoreError(f"{self.path.parent}: another glgrade batch is running on this folder{who}; "
+                             "wait for it to finish (it resumes where it stops, so running it again later is safe)"
+                             ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)
+        self.fd = fd
+        return self
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing drops the flock
+            self.fd = None
+
+
+class Store:
+    """The database of one batch folder; use from one thread (the batch's main thread).
+
+    ``lock=True`` (the batch) holds a BatchLock for as long as the store is
+    open, so that two batches never grade one folder at once.  A database that
+    is empty, damaged, of another schema or not glgrade's is refused with a
+    StoreError saying how to recover, never replaced.
+    """
+
+    def __init__(self, path: str | Path, *, lock: bool = False):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.base = self.path.parent.resolve()
-        self.conn = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
-        self.conn.execute("PRAGMA journal_mode=WAL")
-        self.conn.execute("PRAGMA synchronous=FULL")
-        self.conn.execute("PRAGMA foreign_keys=ON")
-        version = self.conn.execute("PRAGMA user_version").fetchone()[0]
-        if version not in (0, SCHEMA_VERSION):
-            raise sqlite3.DatabaseError(f"{self.path}: schema version {version}, this glgrade knows {SCHEMA_VERSION}")
-        with self.transaction():
+        self.lock = BatchLock(self.path).acquire() if lock else None
+        try:
+            self.conn = self._open()
+        except BaseException:
+            if self.lock is not None:
+                self.lock.release()
+            raise
+
+    def _open(self) -> sqlite3.Connection:
+        existed = self.path.exists()
+        if existed and (not self.path.is_file() or self.path.stat().st_size == 0):
+            what = "is not a file" if not self.path.is_file() else "is empty (0 bytes: truncated or never written)"
+            raise StoreError(f"{self.path} {what}, so its results and the batch's seed are gone; "
+                             f"it is not replaced: {_recovery(self.path)}")
+        conn = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
+        try:
+            if existed:
+                self._verify(conn)
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+            conn.execute("PRAGMA foreign_keys=ON")
+            conn.execute("BEGIN IMMEDIATE")
+            if conn.execute("PRAGMA user_version").fetchone()[0] == 1:  # version 1: no original names
+                conn.execute("ALTER TABLE submissions ADD COLUMN name TEXT")
             for statement in _SCHEMA.split(";"):
                 if statement.strip():
-                    self.conn.execute(statement)
-            self.conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+                    conn.execute(statement)
+            conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+            conn.execute("COMMIT")
+        except sqlite3.DatabaseError as exc:
+            conn.close()
+            if isinstance(exc, sqlite3.OperationalError) and "locked" in str(exc):
+                raise StoreError(f"{self.path}: the database is locked by another process; try again when it is done"
+                                 ) from None
+            raise StoreError(f"{self.path} cannot be read as a database ({exc}); {_recovery(self.path)}") from None
+        except BaseException:
+            conn.close()
+            raise
+        return conn
+
+    def _verify(self, conn: sqlite3.Connection) -> None:
+        """An existing file must be an intact glgrade database of a schema this version knows."""
+        ok = conn.execute("PRAGMA quick_check").fetchone()[0]
+        if ok != "ok":
+            raise sqlite3.DatabaseError(f"damaged: {ok}")
+        version = conn.execute("PRAGMA user_version").fetchone()[0]
+        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if version == 0 and tables:
+            raise StoreError(f"{self.path} is an SQLite database but not glgrade's (tables: "
+                             f"{', '.join(sorted(tables))}); it is not touched: choose another --out")
+        if version not in (0, 1, SCHEMA_VERSION):
+            raise StoreError(f"{self.path}: schema version {version}, but this glgrade knows {SCHEMA_VERSION}; "
+                             "use the glgrade version that wrote it")
+        missing = {"meta", "submissions", "checks", "verdicts"} - tables
+        if version and missing:
+            raise StoreError(f"{self.path} lacks the table(s) {', '.join(sorted(missing))}; {_recovery(self.path)}")
 
     def close(self) -> None:
         self.conn.close()
+        if self.lock is not None:
+            self.lock.release()
 
     def __enter__(self) -> "Store":
         return self
@@ -195,32 +307,33 @@ class Store:
     # -- writing --------------------------------------------------------------------
     def record(self, *, student: str, lab: str, files_sha256: str, result: SubmissionResult,
                include_hidden: bool, started_at: str, finished_at: Optional[str] = None,
-               time_s: Optional[float] = None) -> StoredSubmission:
+               time_s: Optional[float] = None, name: Optional[str] = None) -> StoredSubmission:
         """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically."""
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
         # Not the student's doing (the grader failed, the lab is wrong): regraded on the next run.
         status = "failed" if any(kind_of(v.id).fault is not Fault.STUDENT for v in result.errors) else "done"
-        d = result_to_json(result)
-        for c_json, c in zip(d["checks"], result.checks):
-            c_json["images"] = {k: self._relative(v) for k, v in c.images.items()}
-        result_json = json.dumps(d, ensure_ascii=False, allow_nan=False)
+        # image paths are kept relative to the batch folder, so the folder can move
+        stored = replace(result, checks=[replace(c, images={k: self._relative(v) for k, v in c.images.items()})
+                                         for c in result.checks])
+        d = stored.to_dict(images=True)
+        result_json = dumps(d)
         with self.transaction() as conn:
             attempt = conn.execute("SELECT COALESCE(MAX(attempt), 0) + 1 FROM submissions WHERE lab = ? AND student = ?",
                                    (lab, student)).fetchone()[0]
             cur = conn.execute(
                 "INSERT INTO submissions(student, lab, files_sha256, attempt, status, score, max_score, passed, renderer, "
-                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json, name) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (student, lab, files_sha256, attempt, status, float(result.score), float(result.max_score),
                  int(bool(result.passed)), result.renderer or "", result.grader_version or "", result.seed,
-                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json))
+                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json, name))
             sid = cur.lastrowid
             conn.executemany(
                 "INSERT INTO checks(submission_id, position, check_id, passed, score, max_score, time_s, message, "
                 "metrics_json, diagnoses, hidden) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 [(sid, i, c["id"], int(c["passed"]), c["score"], c["max_score"], c["time_s"], c["message"] or "",
-                  json.dumps(c["metrics"], allow_nan=False), ",".join(x["id"] for x in c["diagnoses"]), int(c["hidden"]))
+                  dumps(c["metrics"]), ",".join(x["id"] for x in c["diagnoses"]), int(c["hidden"]))
                  for i, c in enumerate(d["checks"])])
             conn.executemany(
                 "INSERT INTO verdicts(submission_id, position, id, message, file, line, stage, program) "
@@ -253,13 +366,44 @@ class Store:
         """The latest attempt of every student at ``lab``, by student id."""
         return list(self._rows(
             f"{_SELECT} JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
-            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? ORDER BY s.student", (lab, lab)))
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? AND s.student NOT LIKE 'legacy:%' "
+            "ORDER BY s.student", (lab, lab)))
 
     def attempts(self, lab: str, student: Optional[str] = None) -> list[StoredSubmission]:
         """Every attempt (of one student, or of all), oldest first."""
         if student is None:
             return list(self._rows(f"{_SELECT} WHERE s.lab = ? ORDER BY s.student, s.attempt", (lab,)))
         return list(self._rows(f"{_SELECT} WHERE s.lab = ? AND s.student = ? ORDER BY s.attempt", (lab, student)))
+
+    # -- ids of version 1 -------------------------------------------------------------
+    def adopt_legacy(self, lab: str, claims: dict[str, list[tuple[str, str]]]) -> tuple[list[str], list[str]]:
+        """Move rows without a name (version 1) to the submissions that gave them; (moved, set aside).
+
+        ``claims``: old id -> [(new id, original name)] of the submissions now in
+        SUBMISSIONS whose name gave that old id.  An old id claimed by exactly
+        one submission, whose new id has no rows yet, becomes that id (with its
+        name); every other old id (two claimants: the swap this scheme ended; or
+        none) is renamed ``legacy:<old id>``, kept but not exported.
+        """
+        moved, aside = [], []
+        with self.transaction() as conn:
+            old_ids = [r[0] for r in conn.execute(
+                "SELECT DISTINCT student FROM submissions WHERE lab = ? AND name IS NULL AND student NOT LIKE "
+                "'legacy:%' ORDER BY student", (lab,))]
+            for old in old_ids:
+                owners = claims.get(old, [])
+                taken = len(owners) == 1 and owners[0][0] != old and conn.execute(
+                    "SELECT 1 FROM submissions WHERE lab = ? AND student = ?", (lab, owners[0][0])).fetchone()
+                if len(owners) == 1 and not taken:
+                    new, name = owners[0]
+                    conn.execute("UPDATE submissions SET student = ?, name = ? WHERE lab = ? AND student = ? "
+                                 "AND name IS NULL", (new, name, lab, old))
+                    moved.append(old)
+                else:
+                    conn.execute("UPDATE submissions SET student = ? WHERE lab = ? AND student = ? AND name IS NULL",
+                                 (LEGACY_PREFIX + old, lab, old))
+                    aside.append(old)
+        return moved, aside
 
     def labs(self) -> list[str]:
         return [r[0] for r in self.conn.execute("SELECT DISTINCT lab FROM submissions ORDER BY lab")]
@@ -269,7 +413,8 @@ class Store:
         rows = self.conn.execute(
             "SELECT c.check_id, MIN(c.position) FROM checks c JOIN submissions s ON s.id = c.submission_id "
             "JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
-            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? GROUP BY c.check_id "
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? AND s.student NOT LIKE 'legacy:%' "
+            "GROUP BY c.check_id "
             "ORDER BY MIN(c.position), c.check_id", (lab, lab))
         return [r[0] for r in rows]
 
@@ -278,7 +423,8 @@ class Store:
         rows = self.conn.execute(
             "SELECT v.id, COUNT(DISTINCT s.student) FROM verdicts v JOIN submissions s ON s.id = v.submission_id "
             "JOIN (SELECT student, MAX(attempt) AS attempt FROM submissions WHERE lab = ? GROUP BY student) l "
-            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? GROUP BY v.id ORDER BY 2 DESC, 1",
+            "ON s.student = l.student AND s.attempt = l.attempt WHERE s.lab = ? AND s.student NOT LIKE 'legacy:%' "
+            "GROUP BY v.id ORDER BY 2 DESC, 1",
             (lab, lab))
         return {r[0]: r[1] for r in rows}
 

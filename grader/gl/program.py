@@ -51,12 +51,41 @@ class ProgramBuildError(Exception):
         return "; ".join(v.message for v in self.verdicts) or self.log
 
 
+# A source line shown in a report is cut at this length (a minified shader is one long line).
+EXCERPT_COLUMNS = 160
+
+
+def _printable(text: str) -> str:
+    """Control characters (an escape sequence in a student's file) shown as \\xNN, never sent raw."""
+    out = "".join(ch if ch.isprintable() or ch == "\t" else f"\\x{ord(ch):02x}" for ch in text.rstrip())
+    return out if len(out) <= EXCERPT_COLUMNS else out[:EXCERPT_COLUMNS - 1] + "…"
+
+
+def source_excerpt(text: str, line: int) -> tuple[tuple[int, str], ...]:
+    """((number, text), ...): the code line before ``line`` (skipping blank lines) and ``line`` itself.
+
+    Mesa reports some errors at the token after the mistake, which is often the next
+    line (a missing semicolon), so the line before is shown too.
+    """
+    lines = text.splitlines()
+    if not 1 <= line <= len(lines):
+        return ()
+    shown = [line]
+    before = line - 1
+    while before >= 1 and not lines[before - 1].strip():
+        before -= 1
+    if before >= 1:
+        shown.insert(0, before)
+    return tuple((n, _printable(lines[n - 1])) for n in shown)
+
+
 def parse_compiler_log(log: str, files: dict[str, str], program: str | None = None,
                        sources: dict[str, str] | None = None) -> list[Verdict]:
     """Turn a driver's compile log into one Verdict per error line.
 
-    ``files`` maps stage ("vertex"/"fragment") to the file name shown to the student,
-    ``sources`` to the text compiled (for hints about the line an error names).
+    ``files`` maps stage ("vertex"/"fragment") to the file name shown to the student;
+    ``sources`` maps stage to the text compiled, for the lines shown with each error
+    and for hints about the line an error names.
     """
     verdicts: list[Verdict] = []
     stage = None
@@ -70,7 +99,8 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
             if m and m.group("sev").lower() == "error":
                 file = files.get(stage or "", None)
                 line_no = int(m.group("line"))
-                message = _explain(m.group("msg").strip(), (sources or {}).get(stage or ""), line_no)
+                text = (sources or {}).get(stage or "")
+                message = _explain(m.group("msg").strip(), text, line_no)
                 verdicts.append(
                     Verdict(
                         id=VerdictKind.COMPILE_ERROR,
@@ -79,6 +109,7 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                         file=file,
                         line=line_no,
                         program=program,
+                        source=source_excerpt(text, line_no) if text else (),
                     )
                 )
                 break

@@ -89,13 +89,14 @@ def test_exports(graded_class):
     with (out / "grades.csv").open(newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    assert header[:3] == ["student", "score", "max_score"]
-    assert header[3:] == ["ambient", "diffuse", "specular", "specular-backlit", "emission", "sum-directional",
+    assert header[:4] == ["student", "submission", "score", "max_score"]
+    assert header[4:] == ["ambient", "diffuse", "specular", "specular-backlit", "emission", "sum-directional",
                           "sum-point", "sum-emission", "hidden-sum"]
     by_student = {r[0]: r for r in rows[1:]}
     assert sorted(by_student) == sorted(EXPECTED)
-    assert by_student["alice"][1:3] == ["15", "15"] and by_student["dave"][1] == "0"
-    assert sum(float(x) for x in by_student["carol"][3:]) == float(by_student["carol"][1])
+    assert by_student["alice"][1:4] == ["alice", "15", "15"] and by_student["dave"][2] == "0"
+    assert by_student["mallory"][1] == "mallory.zip"
+    assert sum(float(x) for x in by_student["carol"][4:]) == float(by_student["carol"][2])
     for student in EXPECTED:
         data = json.loads((out / "feedback" / f"{student}.json").read_text())
         assert data["lab"] == LAB and data["seed"] == 7
@@ -241,3 +242,173 @@ def test_faulty_class_member_diagnosed_in_process_api(tmp_path):
     assert any(d.id == "diffuse-not-clamped" for c in row.result.checks for d in c.diagnoses)
     assert summary.exports["grades"].is_file() and summary.rate > 0
     assert "carol" in console.export_text()
+
+
+def test_damaged_zips_are_their_students_verdicts_and_the_class_is_graded(tmp_path):
+    """Flipped deflate bytes (zlib.error) and an unknown zip version (NotImplementedError) once killed the batch."""
+    from .classgen import flipped_deflate_zip, version_needed_zip
+
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    flipped_deflate_zip(subs / "flip.zip", reference_files())
+    version_needed_zip(subs / "ver.zip", reference_files())
+    write_folder(subs / "zed", faulty_files())
+    write_folder(subs / "nofrag", {"phong.vert": reference_files()["phong.vert"]})
+    (subs / "notes.txt").write_text("not a student")
+    out = tmp_path / "out"
+    first = run_glgrade(*batch_args(subs, out, "--no-images"), check=False)
+    assert first.returncode == 0, first.stdout + first.stderr
+    assert "Traceback" not in first.stderr
+    assert "left out: 'notes.txt'" in first.stdout
+    latest = _latest(out)
+    assert sorted(latest) == ["alice", "flip", "nofrag", "ver", "zed"]
+    assert _verdicts(latest["nofrag"]) == {"missing-file"} and "phong.frag" in latest["nofrag"]["result"]["errors"][0]["message"]
+    for student, entry in latest.items():  # what students read never shows where the server keeps files
+        text = json.dumps(entry["result"]["errors"]) + json.dumps(entry["result"]["skipped"])
+        text += json.dumps([c["message"] for c in entry["result"]["checks"]])
+        assert str(tmp_path) not in text and "/work/" not in text, (student, text)
+    assert latest["alice"]["score"] == FULL and 0 < latest["zed"]["score"] < FULL
+    for student in ("flip", "ver"):
+        assert _verdicts(latest[student]) == {"bad-archive"} and latest[student]["score"] == 0
+        assert latest[student]["status"] == "done"  # the student's fault: not graded again and again
+    assert "damaged" in latest["flip"]["result"]["errors"][0]["message"]
+    assert "9.9" in latest["ver"]["result"]["errors"][0]["message"]
+    rows = _rows(out)
+    again = run_glgrade(*batch_args(subs, out, "--no-images"), check=False)
+    assert again.returncode == 0 and _rows(out) == rows, again.stdout + again.stderr
+
+
+@pytest.mark.parametrize("layout", ["equal", "out-inside", "subs-inside-work", "subs-inside-out", "symlinked"])
+def test_overlapping_folders_are_refused(tmp_path, layout):
+    """``batch lab RES/work --out RES --regrade`` once emptied its own input; every overlap is exit 2, nothing touched."""
+    res = tmp_path / "res"
+    if layout == "equal":
+        subs, out = res, res
+    elif layout == "out-inside":
+        subs, out = res, res / "graded"
+    elif layout == "subs-inside-work":
+        subs, out = res / "work", res
+    elif layout == "subs-inside-out":
+        subs, out = res / "classes" / "lab1", res
+    else:
+        subs, out = res / "subs", tmp_path / "link" / "out"
+        (tmp_path / "link").symlink_to(res, target_is_directory=True)
+        out = tmp_path / "link" / "subs" / "out"
+    write_folder(subs / "alice", reference_files())
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    proc = run_glgrade(*batch_args(subs, out, "--regrade"), check=False)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert "Traceback" not in proc.stderr and "--out" in proc.stderr
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
+    assert (subs / "alice" / "phong.frag").read_text() == reference_files()["phong.frag"]
+
+
+def test_empty_database_and_a_running_batch_are_refused_by_the_command(tmp_path):
+    from grader.classroom.store import BatchLock
+
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice", reference_files())
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.sqlite").write_bytes(b"")
+    proc = run_glgrade(*batch_args(subs, out), check=False)
+    assert proc.returncode == 2 and "empty (0 bytes" in proc.stderr and "Traceback" not in proc.stderr
+    assert (out / "results.sqlite").stat().st_size == 0 and not (out / "work").exists()
+    exported = run_glgrade("export", out, check=False)
+    assert exported.returncode == 2 and "empty (0 bytes" in exported.stderr
+
+    (out / "results.sqlite").unlink()
+    lock = BatchLock(out / "results.sqlite").acquire()  # another batch, as the kernel sees it
+    try:
+        proc = run_glgrade(*batch_args(subs, out), check=False)
+    finally:
+        lock.release()
+    assert proc.returncode == 2 and "another glgrade batch is running" in proc.stderr, proc.stderr
+    assert not (out / "work").exists(), "the second batch touched nothing"
+
+
+# -- student ids: stable, collision-safe, the original name kept ------------------------
+
+
+def _csv(out: Path) -> dict[str, dict]:
+    with (out / "grades.csv").open(newline="", encoding="utf-8") as f:
+        return {r["student"]: r for r in csv.DictReader(f)}
+
+
+def test_look_alike_students_keep_their_ids_files_and_names(tmp_path):
+    """José García.zip then Jose Garcia.zip: once the newcomer took the first id and the other's files."""
+    from .classgen import write_zip
+
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    write_zip(subs / "José García.zip", list(reference_files().items()))
+    run_glgrade(*batch_args(subs, out, "--no-images"))
+    ((jose_id, first),) = _latest(out).items()
+    assert first["score"] == FULL
+    write_zip(subs / "Jose Garcia.zip", list(faulty_files().items()))
+    second = run_glgrade(*batch_args(subs, out, "--no-images"))
+    assert re.search(r"unchanged \(kept\)\s*\S\s*1\b", second.stdout), second.stdout
+    latest = _latest(out)
+    assert len(latest) == 2 and latest[jose_id]["attempt"] == 1 and latest[jose_id]["score"] == FULL
+    (other,) = set(latest) - {jose_id}
+    assert latest[other]["score"] < FULL
+    with _db(out) as conn:
+        names = dict(conn.execute("SELECT student, name FROM submissions"))
+    assert names == {jose_id: "José García.zip", other: "Jose Garcia.zip"}
+    grades = _csv(out)
+    assert grades[jose_id]["submission"] == "José García.zip" and grades[other]["submission"] == "Jose Garcia.zip"
+    feedback = json.loads((out / "feedback" / f"{jose_id}.json").read_text())
+    assert feedback["submission"] == {"id": jose_id, "name": "José García.zip"} and feedback["score"] == FULL
+    assert "José García.zip" in (out / "feedback" / f"{jose_id}.html").read_text()
+    only = run_glgrade(*batch_args(subs, out, "--no-images", "--only", "Jose Garcia"))
+    assert only.returncode == 0 and _latest(out)[other]["attempt"] == 2 and _latest(out)[jose_id]["attempt"] == 1
+
+
+def _version_1_store(path: Path, rows: dict[str, str]) -> None:
+    """A database as glgrade wrote it before ids had a hash: old id -> files_sha256, no name column."""
+    from grader.classroom.store import Store
+    from grader.model.result import CheckResult, SubmissionResult
+
+    with Store(path) as store:
+        for old_id, sha in rows.items():
+            result = SubmissionResult(lab=LAB, max_score=FULL, seed=7,
+                                      checks=[CheckResult(id="all", title="all", passed=True, max_score=FULL,
+                                                          message="")])
+            store.record(student=old_id, lab=LAB, files_sha256=sha, result=result, include_hidden=True,
+                         started_at="2026-01-01T00:00:00+00:00")
+        store.set_meta(f"seed:{LAB}", "7")
+    with sqlite3.connect(path) as conn:
+        conn.execute("ALTER TABLE submissions DROP COLUMN name")
+        conn.execute("PRAGMA user_version=1")
+
+
+@pytest.mark.parametrize("newcomer", [False, True])
+def test_a_version_1_database_moves_over_only_where_it_is_unambiguous(tmp_path, newcomer):
+    from grader.classroom.unpack import intake
+
+    from .classgen import write_zip
+
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    write_zip(subs / "José García.zip", list(reference_files().items()))
+    write_folder(subs / "alice", reference_files())
+    sha = intake("x", subs / "alice", tmp_path / "scratch", ("phong.vert", "phong.frag")).files_sha256
+    out.mkdir()
+    _version_1_store(out / "results.sqlite", {"Jose_Garcia": sha, "alice": sha, "gone-student": sha})
+    if newcomer:  # the old "Jose_Garcia" rows could now be either student's
+        write_zip(subs / "Jose Garcia.zip", list(faulty_files().items()))
+    proc = run_glgrade(*batch_args(subs, out, "--no-images"))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    with _db(out) as conn:
+        assert conn.execute("PRAGMA user_version").fetchone()[0] == 2
+        rows = conn.execute("SELECT student, name, attempt FROM submissions ORDER BY student, attempt").fetchall()
+    grades = _csv(out)
+    assert ("alice", "alice", 1) in rows and grades["alice"]["submission"] == "alice"
+    assert ("legacy:gone-student", None, 1) in rows and "legacy:gone-student" not in grades
+    jose = [s for s, r in grades.items() if r["submission"] == "José García.zip"]
+    assert len(jose) == 1 and jose[0].startswith("Jose_Garcia~")
+    if newcomer:
+        assert ("legacy:Jose_Garcia", None, 1) in rows and "legacy:" in proc.stdout
+        assert len(grades) == 3 and (jose[0], "José García.zip", 1) in rows  # graded afresh, as attempt 1
+        assert re.search(r"graded now\s*\S\s*2\b", proc.stdout), proc.stdout
+    else:
+        assert (jose[0], "José García.zip", 1) in rows and not any(s == "legacy:Jose_Garcia" for s, _, _ in rows)
+        assert len(grades) == 2 and re.search(r"graded now\s*\S\s*0\b", proc.stdout), proc.stdout

@@ -10,15 +10,9 @@ import numpy as np
 import pytest
 
 from grader.colour.evaluate import SIGNATURES
-from grader.colour.grade import (
-    DEFAULT_TOLERANCES,
-    candidate_mutants,
-    grade_colour_checks,
-    load_catalogue,
-    mutant_text,
-    reference_text,
-    tolerance_for,
-)
+from grader.colour.compare import DEFAULT_TOLERANCES, tolerance_for
+from grader.colour.diagnosis import candidate_mutants, load_catalogue, mutant_text, reference_text
+from grader.colour.grade import grade_colour_checks
 from grader.io.images import read_image
 from grader.model.result import SubmissionResult
 
@@ -55,7 +49,7 @@ def test_catalogue_covers_the_required_mistakes_and_the_lab_lists_them(colour_la
         assert mutant_text(m) != reference_text()
     for c in colour_lab.checks:
         ids = {m.id for m in candidate_mutants(colour_lab, c, CATALOGUE)}
-        assert ids == {m.id for m in CATALOGUE.values() if c.function in m.functions}
+        assert ids == {m.id for m in CATALOGUE.values() if m.applies_to(c.function)}
 
 
 # -- the reference and correct alternatives ------------------------------------------
@@ -67,12 +61,11 @@ def test_reference_scores_full_marks(ctx, colour_lab, submit):
     assert sum(r.score for r in results) == colour_lab.max_score
     for r in results:
         assert r.passed and r.metrics["severity"] <= 0.02, (r.id, r.metrics)
-        assert r.metrics["max_error"] < 2e-6 and r.diagnoses == []
+        assert r.metrics["max_error"] < 2e-6 and r.diagnoses == ()
         assert set(r.metrics) >= {"max_error", "mean_error", "bad_fraction", "worst_input", "severity"}
         assert len(r.metrics["worst_input"]) == 3 and r.time_s > 0 and r.max_score == r.score
     # results travel as JSON
-    sub = SubmissionResult(lab=colour_lab.id, passed=True, score=colour_lab.max_score,
-                           max_score=colour_lab.max_score, checks=results)
+    sub = SubmissionResult(lab=colour_lab.id, max_score=colour_lab.max_score, checks=results)
     again = SubmissionResult.from_dict(json.loads(json.dumps(sub.to_dict())))
     assert again.checks[0].metrics == results[0].metrics
 
@@ -94,7 +87,7 @@ def test_mutant_fails_its_checks_and_is_diagnosed(ctx, colour_lab, submit, mutan
     results, verdicts = grade_colour_checks(ctx, colour_lab, submit(mutant_text(mutant)), colour_lab.checks)
     assert verdicts == []
     for fn, r in _by_function(colour_lab, results).items():
-        if fn not in mutant.functions:
+        if not mutant.applies_to(fn):
             assert r.passed, (mutant_id, r.id, r.message)  # the patches stay inside their functions
             continue
         assert not r.passed and r.score == 0
@@ -143,13 +136,13 @@ def test_independently_written_mistakes_are_diagnosed(ctx, colour_lab, submit, c
 def test_no_diagnosis_when_asked_not_to(ctx, colour_lab, submit, checks_for):
     text = mutant_text(CATALOGUE["luminance-rec709"])
     [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["luminance"]), diagnose=False)
-    assert not r.passed and r.diagnoses == []
+    assert not r.passed and r.diagnoses == ()
 
 
 def test_an_unrelated_error_is_not_blamed_on_a_catalogue_mistake(ctx, colour_lab, submit, checks_for):
     text = reference_text().replace("return vec3(h, l, s);", "return vec3(h, l * 0.9, s);")
     [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_hls"]))
-    assert not r.passed and r.diagnoses == []
+    assert not r.passed and r.diagnoses == ()
 
 
 # -- pictures for the report ------------------------------------------------------------------

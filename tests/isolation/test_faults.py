@@ -41,7 +41,7 @@ def worker():
 
 def _graded_in_full(outcome):
     result = outcome_to_result(LAB, outcome, include_hidden=True, renderer="")
-    assert result.errors == [] and result.score == result.max_score
+    assert not result.errors and result.score == result.max_score
     return result
 
 

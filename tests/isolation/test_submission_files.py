@@ -94,7 +94,7 @@ def _only(result, kind):
 
 
 def _passes(result):
-    assert result.errors == [] and result.score == result.max_score, [(e.id, e.message) for e in result.errors]
+    assert not result.errors and result.score == result.max_score, [(e.id, e.message) for e in result.errors]
 
 
 def test_the_reference_itself_passes(graded):
