@@ -15,9 +15,10 @@ Names are compared per struct member with the array index taken out
 (``lights[3].position`` is ``lights[].position``).  Only names the contract
 has are checked: a name the student adds is never bound and stays zero, and
 a name the student leaves out is fine.  A uniform array is checked for its
-element type and for being at least as long as the interface's (shorter
-could not hold what glgrade uploads); an array of structs (``lights``) is
-checked per member, since a compiler reports only the elements used.  A
+element type and its length (``uniform vec4 globalAmbient[2]`` cannot take
+the one vec4 glgrade uploads); an array of structs (``lights``) is checked
+per member, since a compiler reports each element's members on their own
+and only the elements used.  A
 vertex input may be a wider float vector than the interface's (``in vec4
 position`` is filled with w = 1).
 """
@@ -110,7 +111,7 @@ def interface_mismatches(program, contract: Contract, sources: Iterable[ShaderSo
         if want is None or (d.kind, d.key) in seen:
             continue
         want_type, want_len = want
-        if _accepts(d, want_type) and d.array_length >= want_len:
+        if _accepts(d, want_type) and d.array_length == want_len:
             continue
         seen.add((d.kind, d.key))
         got = d.type + (f"[{d.array_length}]" if d.array_length > 1 else "")

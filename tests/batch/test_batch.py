@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from .classgen import EXPECTED, LAB, faulty_files, make_class, reference_files, write_folder
-from .conftest import TIMEOUT_S, batch_args, glgrade_command, run_glgrade
+from .conftest import batch_args, glgrade_command, run_glgrade
 
 pytestmark = pytest.mark.slow
 FULL = 15.0  # lighting-terms with its hidden check
@@ -63,11 +63,11 @@ def test_every_student_gets_the_expected_verdict(graded_class):
     assert {n for (n,) in per_submission} == {9}
 
 
-def test_timeout_and_hostile_archives_are_explained(graded_class):
+def test_runaway_shader_and_hostile_archives_are_explained(graded_class):
     _, out, _ = graded_class
     latest = _latest(out)
-    (timeout,) = latest["erin"]["result"]["errors"]
-    assert f"longer than {TIMEOUT_S} s" in timeout["message"]
+    (too_slow,) = latest["erin"]["result"]["errors"]  # long before the TIMEOUT_S limit
+    assert too_slow["stage"] == "fragment" and "times slower than the reference" in too_slow["message"]
     assert "points outside the submission" in latest["mallory"]["result"]["errors"][0]["message"] or \
         "absolute path" in latest["mallory"]["result"]["errors"][0]["message"]
     assert "zeros.bin" in latest["hugo"]["result"]["errors"][0]["message"]
@@ -107,7 +107,7 @@ def test_exports(graded_class):
     assert report.count("data:image/png;base64,") == 4  # scores, pass rates, diagnoses, error vs time
     assert "diffuse-not-clamped" in report and 'href="feedback/carol.html"' in report
     assert "http://" not in report and "https://" not in report  # self-contained
-    assert "submissions" in proc.stdout and "timeout" in proc.stdout  # the summary table
+    assert "submissions" in proc.stdout and "too-slow" in proc.stdout  # the summary table
 
 
 def _children(pid: int) -> list[int]:

@@ -52,6 +52,9 @@ CASES = {
                                            ("normalize(lights[i].position.xyz)", "normalize(lights[i].position)")]),
     "mat4-localViewer": _sub(frag_subs=[("uniform bool localViewer;", "uniform mat4 localViewer;"),
                                         ("localViewer ?", "localViewer[0][0] > 0.5 ?")]),
+    "array-globalAmbient": _sub(frag_subs=[("globalAmbient.rgb", "(globalAmbient[0].rgb + globalAmbient[1].rgb)"),
+                                           ("uniform vec4 globalAmbient;", "uniform vec4 globalAmbient[2];")]),
+    "two-lights-array": _sub(frag_subs=[("uniform Light lights[MAX_LIGHTS];", "uniform Light lights[MAX_LIGHTS + 2];")]),
     "ivec3-position-input": _sub(vert_subs=[("in vec3 position;", "in ivec3 position;"),
                                             ("vec4(position, 1.0)", "vec4(vec3(position), 1.0)")]),
     "vec4-position-input": _sub(vert_subs=[("in vec3 position;", "in vec4 position;"),
@@ -117,6 +120,7 @@ def test_a_commented_out_include_costs_nothing(graded):
     ("vec3-globalAmbient", "globalAmbient", "vec3", "vec4", "phong.frag"),
     ("vec3-light-position", "lights[i].position", "vec3", "vec4", "phong.frag"),
     ("mat4-localViewer", "localViewer", "mat4", "bool", "phong.frag"),
+    ("array-globalAmbient", "globalAmbient", "vec4[2]", "vec4", "phong.frag"),
     ("ivec3-position-input", "position", "ivec3", "vec3", "phong.vert"),
 ])
 def test_a_uniform_of_another_type_is_one_clear_student_error(graded, case, name, declared, contract, file):
@@ -128,6 +132,10 @@ def test_a_uniform_of_another_type_is_one_clear_student_error(graded, case, name
 
 def test_a_wider_float_input_is_within_the_interface(graded):
     _passes(graded["vec4-position-input"])
+
+
+def test_a_longer_array_of_lights_is_within_the_interface(graded):
+    _passes(graded["two-lights-array"])
 
 
 def test_escape_codes_from_error_are_escaped(graded):
