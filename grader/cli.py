@@ -32,6 +32,14 @@ class _Group(click.Group):
         except GraderError as exc:
             _fail(str(exc))
 
+    def format_commands(self, ctx, formatter):
+        """Each command's first sentence whole, wrapped to the terminal, not cut at 45 characters."""
+        rows = [(name, cmd.get_short_help_str(limit=1000)) for name in self.list_commands(ctx)
+                if (cmd := self.get_command(ctx, name)) is not None and not cmd.hidden]
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="glgrade")
@@ -86,66 +94,55 @@ def info_command() -> None:
     click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
 
 
-@main.command("render")
-@click.argument("scene")
-@click.option("--shading", type=click.Choice(["phong", "gouraud", "flat"]), default="phong", show_default=True)
-@click.option("--term", type=click.Choice(["full", "ambient", "diffuse", "specular", "emission"]), default="full", show_default=True)
-@click.option("--size", type=int, default=None, help="square image size (default: the scene's)")
-@click.option("--shaders", type=click.Path(exists=True, file_okay=False, path_type=Path), default=None,
-              help="a folder with <shading>.vert/.frag to render instead of the reference")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
-def render_command(scene, shading, term, size, shaders, output) -> None:
-    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders.
+def _spawn_worker():
+    """A grading worker started now, so that its imports and GL context overlap the CLI's own work."""
+    from .isolation.sandbox import WorkerProcess
 
-    With --shaders, a compile, link, interface or file error is printed as the
-    student's error (exit 1), not a traceback."""
-    from .gl.context import create_context
-    from .gl.contract import Contract, build_checked_program
-    from .gl.program import ProgramBuildError, build_program
-    from .gl.render import SceneRenderer
-    from .report.wording import error_line
-    from .io.images import write_image
-    from .io.scenes import load_scene_by_name
-    from .io.shaders import reference_sources, student_sources
-    from .model.terms import isolate_term
-
-    s = load_scene_by_name(scene)
-    if size:
-        s = s.with_size(size, size)
-    ctx = create_context()
-    reference = build_program(ctx, *reference_sources(shading), program=shading)
-    if shaders:
-        try:  # the student's errors as the student sees them in check, not a traceback
-            program = build_checked_program(ctx, *student_sources(shaders, f"{shading}.vert", f"{shading}.frag"),
-                                            Contract.from_programs([reference]), program=shading)
-        except ProgramBuildError as exc:
-            for v in exc.verdicts:
-                click.echo(f"glgrade: {error_line(v)}", err=True)
-            sys.exit(EXIT_FAIL)
-    else:
-        program = reference
-    renderer = SceneRenderer(ctx, s)
-    image = renderer.render(program, materials=[o.material for o in isolate_term(s, term).objects])
-    colour = image.colour.copy()
-    colour[..., 3] = image.coverage.astype("f4") if output.suffix.lower() == ".png" else colour[..., 3]
-    write_image(output, colour)
-    click.echo(f"{output}: {s.name}, {shading}, {term}, {s.width}x{s.height}, "
-               f"{image.timings['draw'] * 1000:.1f} ms draw")
+    worker = WorkerProcess()
+    worker.spawn()
+    return worker
 
 
-def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
+def _lab_and_folder(lab_id, submission):
     from .io.labs import find_lab
-    from .isolation.sandbox import grade_in_child
+    from .io.submission import require_submission_folder
 
     lab = find_lab(lab_id)
-    if not Path(submission).is_dir():
-        raise GraderError(f"{submission}: not a folder (a submission is a folder holding {', '.join(lab.files)})")
-    missing = [f for f in lab.files if not (Path(submission) / f).is_file()]
-    if missing:
-        raise GraderError(f"{submission}: missing {', '.join(missing)} (lab {lab.id} needs {', '.join(lab.files)})")
-    return lab, grade_in_child(lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
-                               artifacts=artifacts, diagnose=diagnose)
+    require_submission_folder(lab, submission)
+    return lab
+
+
+def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None):
+    from .isolation.sandbox import grade_with_worker
+
+    worker = worker or _spawn_worker()
+    try:
+        lab = _lab_and_folder(lab_id, submission)
+    except BaseException:
+        worker.close()
+        raise
+    return lab, grade_with_worker(worker, lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
+                                  artifacts=artifacts, diagnose=diagnose)
+
+
+def _report(result, json_path, html_path, junit_path, hidden) -> None:
+    from .report.console import print_result
+    from .report.github import emit_github
+
+    print_result(result, show_hidden=hidden)
+    if json_path:
+        from .report.json_report import write_json
+
+        write_json(result, json_path)
+    if html_path:
+        from .report.html import write_html
+
+        write_html(result, html_path)
+    if junit_path:
+        from .report.junit import write_junit
+
+        write_junit(result, junit_path, show_hidden=hidden)
+    emit_github(result, show_hidden=hidden)
 
 
 @main.command("check")
@@ -158,30 +155,53 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
 @click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
 @click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
 @click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
-def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose) -> None:
+@click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
+@click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
+              help="with --watch: stop after this many gradings (scripts and tests)")
+def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
+                  watch_runs) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
-    from .report.console import print_result
-    from .report.github import emit_github
+    worker = _spawn_worker()
+    from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
+    from .model.variation import local_seed
 
+    seed = local_seed(seed, hidden)
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
         artifacts = Path(tmp) if html_path else None
-        spec, result = _grade(lab, submission, timeout, hidden, seed if seed is not None else (0 if hidden else None),
-                              artifacts, not no_diagnose)
-        print_result(result, show_hidden=hidden)
-        if json_path:
-            from .report.json_report import write_json
+        if watch:
+            result = _watch(worker, lab, submission, json_path, html_path, junit_path, timeout, hidden, seed,
+                            artifacts, not no_diagnose, watch_runs)
+        else:
+            spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker)
+            _report(result, json_path, html_path, junit_path, hidden)
+    sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
-            write_json(result, json_path)
-        if html_path:
-            from .report.html import write_html
 
-            write_html(result, html_path)
-        if junit_path:
-            from .report.junit import write_junit
+def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout, hidden, seed, artifacts,
+           diagnose, max_runs):
+    import time
 
-            write_junit(result, junit_path, show_hidden=hidden)
-        emit_github(result, show_hidden=hidden)
-    sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
+    from .isolation.watch import watch
+
+    try:
+        lab = _lab_and_folder(lab_id, submission)
+    except BaseException:
+        worker.close()
+        raise
+
+    runs = [0]
+
+    def show(result, files) -> None:
+        runs[0] += 1
+        if files:
+            click.echo(f"\n-- {time.strftime('%H:%M:%S')} {', '.join(files[:5])}{' ...' if len(files) > 5 else ''} "
+                       "changed: graded again")
+        _report(result, json_path, html_path, junit_path, hidden)
+        if max_runs is None or runs[0] < max_runs:
+            click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
+
+    return watch(lab, Path(submission), show, timeout=timeout, include_hidden=hidden, seed=seed,
+                 artifacts=artifacts, diagnose=diagnose, max_runs=max_runs, worker=worker)
 
 
 @main.command("submit")
@@ -204,8 +224,10 @@ def submit_command(lab, submission, output, timeout) -> None:
 from .commands.batch import batch_command, export_command  # noqa: E402
 from .commands.course import init_command, validate_command  # noqa: E402
 from .commands.deploy import gradescope_package_command  # noqa: E402
+from .commands.render import render_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
 
+main.add_command(render_command)
 main.add_command(batch_command)
 main.add_command(export_command)
 main.add_command(gradescope_command)

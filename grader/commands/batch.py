@@ -14,8 +14,9 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.argument("submissions", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="folder for the database, the exports and the unpacked submissions")
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True,
-              help="submissions graded at the same time (one warm worker process each)")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=None,
+              help="submissions graded at the same time, one warm worker each (default: the usable CPUs, "
+                   "what measured best; with --scheduler: the cluster's workers decide)")
 @click.option("--timeout", type=click.FloatRange(min=0.1), default=DEFAULT_TIMEOUT_S, show_default=True,
               help="wall-clock limit per submission, seconds")
 @click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
@@ -26,10 +27,17 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--seed", type=int, default=None,
               help="seed of the hidden checks' variations (default: the one this folder used, else a random one)")
 @click.option("--images/--no-images", default=True, show_default=True,
-              help="write the checks' pictures for the HTML feedback")
+              help="write the failed checks' pictures for the HTML feedback")
+@click.option("--all-images", is_flag=True, help="pictures of the passed checks too (slower: most of a passing "
+              "submission's time is encoding them)")
 @click.option("--progress/--no-progress", default=None, help="progress bar (default: when the output is a terminal)")
+@click.option("--executor", type=click.Choice(["process", "dask"]), default="process", show_default=True,
+              help="where the workers run: processes on this machine, or a Dask cluster (pip install 'glgrade[cluster]')")
+@click.option("--scheduler", metavar="ADDRESS", default=None,
+              help="with --executor dask: a running cluster's scheduler (tcp://host:8786); "
+                   "without it, a local cluster of --jobs workers")
 def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
-                  progress) -> None:
+                  all_images, progress, executor, scheduler) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
 
     Results go into OUT/results.sqlite as each submission finishes; running the
@@ -42,14 +50,26 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from ..classroom.batch import run_batch
     from ..classroom.unpack import discover
     from ..model.errors import GraderError
+    from ..report.batch_console import BatchConsole, print_summary
+    from ..isolation.executor import default_jobs
 
     if only is None and not discover(submissions, skip=[out_dir.resolve()]):
         raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "
                           "nothing was graded")
     console = Console(highlight=False)
+    if scheduler and executor != "dask":
+        raise click.UsageError("--scheduler needs --executor dask")
+    pool = None
+    jobs = jobs or default_jobs()
+    if executor == "dask":
+        from ..isolation.dask_executor import DaskExecutor
+
+        pool = DaskExecutor(jobs=jobs, scheduler=scheduler, timeout=timeout, memory_mb=memory_mb)
+    reporter = BatchConsole(console, bar=console.is_terminal if progress is None else progress)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
-                        only=only, include_hidden=hidden, seed=seed, images=images,
-                        progress=console.is_terminal if progress is None else progress, console=console)
+                        only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
+                        progress=reporter, executor=pool)
+    print_summary(summary, console)
     sys.exit(1 if summary.failed else 0)
 
 

@@ -24,6 +24,7 @@ from ..model.result import CheckResult, Verdict
 from ..model.text import printable
 from ..model.verdicts import VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
+from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
 from .pace import TooSlow, measure_pace
 from .scene_state import likely_nan_cause
@@ -40,7 +41,8 @@ class LightingGrader:
         self._contracts: dict[tuple, Contract] = {}
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
         programs, verdicts, t_compile = self._compile_student(lab, folder)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         results, notes, incidents = [], [], []
@@ -53,7 +55,8 @@ class LightingGrader:
             else:
                 try:
                     graded = self._grade_check(lab, check, programs[check.program], student_renders,
-                                               seed=seed, artifacts=artifacts, diagnose=diagnose)
+                                               seed=seed, artifacts=artifacts, diagnose=diagnose,
+                                               passed_images=passed_images)
                 except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
                     stage = slow.pace.stage
                     verdicts.append(Verdict(VerdictKind.TOO_SLOW, slow.message, stage=stage,
@@ -103,7 +106,7 @@ class LightingGrader:
         return self._contracts[key]
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
-                     diagnose) -> "GradedCheck":
+                     diagnose, passed_images: bool = True) -> "GradedCheck":
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.session.scene_state(check.scene, check.vary, seed)
@@ -129,20 +132,22 @@ class LightingGrader:
             image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
-        diagnoses, closest, incidents = [], None, []
+        diagnoses, closest, incidents, behaviour = [], None, [], {}
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+            diagnoses, closest, behaviour = self._diagnose(lab, check, spec.reference, state, student, reference,
+                                                           masks, student_prog)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
             incidents.append(Incident(VerdictKind.LAB_ERROR, check, cmp))
-        elif not cmp.passed and cmp.verdict in ("geometry", "nan-output"):  # not a lighting failure left undiagnosed
+        elif not cmp.passed and cmp.verdict != "lighting":  # (wrong lighting, not diagnosed: no incident)
             if cmp.verdict == "nan-output":
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
             incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
                                       else VerdictKind.NAN_OUTPUT, check, cmp))
-        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
+        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         images = {}
-        if artifacts is not None:
-            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+        if artifacts is not None and (passed_images or not cmp.passed):
+            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
+                                        encoded=state.pictures)
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
         result = CheckResult.of(
             check, passed=cmp.passed, message=check_message(cmp, check, diagnoses), metrics=metrics,
@@ -150,15 +155,17 @@ class LightingGrader:
         )
         return GradedCheck(result, tuple(notes), tuple(incidents))
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog):
         ids = check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
         compare_mask = masks.interior & student.coverage
         messages = {m: self.session.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
+        # Behaviour (probing, fitting) names mistake families and rules out catalogue names.
+        found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks, found)
+        closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
+        return found, closest, notes
 
 
 @dataclass(frozen=True)

@@ -39,6 +39,12 @@ from ..model.verdicts import VerdictKind
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
+# The worker's environment unless the caller sets these.  Every submission is a new
+# shader, so llvmpipe JIT-compiles it at its first draw; LLVM's optimisation passes
+# are most of that (over half of a warm regrade after an edit) and buy nothing at
+# 128x128: without them the renders of every lab's references are bit-identical
+# (tests/speed/test_worker_env.py) and the draws no slower.
+WORKER_ENV = {"GALLIVM_PERF": "no_opt"}
 
 # The folder that holds this ``grader`` package (a checkout's root, or site-packages).
 PACKAGE_PARENT = Path(__file__).resolve().parents[2]
@@ -60,6 +66,8 @@ def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
     env = {k: v for k, v in (os.environ if base is None else base).items() if not k.upper().startswith("PYTHON")}
     if env.get("GLGRADE_ROOT"):  # the worker runs elsewhere: a relative root would move
         env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).resolve())
+    for name, value in WORKER_ENV.items():
+        env.setdefault(name, value)
     env["MESA_SHADER_CACHE_DISABLE"] = "true"
     env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
     env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
@@ -142,9 +150,12 @@ class WorkerProcess:
         self._buf = b""
         self._stderr = None
         self._private: Optional[Path] = None  # the worker's working folder, cache and TMPDIR
+        self._ready = False
 
     # -- process management --------------------------------------------------
-    def start(self) -> str:
+    def spawn(self) -> None:
+        """Start the child without waiting for it: its imports and GL context then overlap
+        the caller's own work (``start`` waits for it to be ready)."""
         if self.proc is not None:  # never two workers behind one handle
             self.kill()
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
@@ -161,6 +172,13 @@ class WorkerProcess:
             env=worker_environment(self.env, self._private),
         )
         self._buf = b""
+        self._ready = False
+
+    def start(self) -> str:
+        """The renderer's name once the child is ready (spawning it first unless ``spawn`` did)."""
+        if not (self.alive() and not self._ready):  # not spawned and waiting: (re)start it
+            self.kill()
+            self.spawn()
         msg = self._read_message(time.monotonic() + STARTUP_TIMEOUT_S)
         if msg is None or msg.get("type") != "ready":
             detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
@@ -169,6 +187,7 @@ class WorkerProcess:
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
+        self._ready = True
         return self.renderer
 
     def alive(self) -> bool:
@@ -236,7 +255,7 @@ class WorkerProcess:
         return json.loads(line)
 
     def run(self, job: dict, timeout: float) -> JobOutcome:
-        if not self.alive():
+        if not self.alive() or not self._ready:
             self.start()
         outcome = JobOutcome()
         start = time.monotonic()
@@ -329,6 +348,14 @@ def grade_in_child(lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEO
                    diagnose: bool = True) -> SubmissionResult:
     """Grade one submission in a fresh child process (what ``glgrade check`` does)."""
     worker = WorkerProcess(memory_mb=memory_mb)
+    return grade_with_worker(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
+                             artifacts=artifacts, diagnose=diagnose)
+
+
+def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
+                      include_hidden: bool = False, seed: Optional[int] = None, artifacts: Optional[Path] = None,
+                      diagnose: bool = True) -> SubmissionResult:
+    """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
     t0 = time.monotonic()
     try:
         worker.start()
