@@ -12,13 +12,15 @@ fragments of a 128-pixel render and a dozen vertices), not the full draw.
 
 Times are the CPU time of the worker (llvmpipe's threads included), not
 wall time, so other processes on the machine do not enter the ratio.  The
-first draw of a program includes compiling its machine code (up to ~700x
-the reference's warm sample for a correct shader), so a first sample over
-the limit is drawn once more and only the warm one decides.  Measured on
-llvmpipe (docs/threat-model.md): correct shaders written the long way round
-(a hand-made matrix inverse, every light slot lit, lighting computed four
-times, 64 sines per fragment) drew the warm sample at 0.4x to 2.3x the
-reference's time; runaway loops at 5.8x (a two-billion-iteration loop with
+first draw of a program includes compiling its machine code (up to 26x the
+reference's warm sample for a correct shader with the worker's
+``GALLIVM_PERF=no_opt``, up to ~700x with LLVM's optimisations), so a first
+sample over the limit is drawn once more and only the warm one decides.
+Measured on llvmpipe (docs/threat-model.md), both with and without LLVM's
+optimisations: correct shaders, also written the long way round (a
+hand-made matrix inverse, every light slot lit, lighting computed four
+times, 64 sines per fragment), drew the warm sample at 0.3x to 2.4x the
+reference's time; runaway loops at 5.6x (a two-billion-iteration loop with
 a light body) to over 10,000x (the endless loop of the test corpus).
 ``RATIO_LIMIT`` is 10, four times the slowest correct shader; a loop it
 lets through is light enough for its full draw to take well under the
