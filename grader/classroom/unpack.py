@@ -45,9 +45,10 @@ from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
 from ..model.result import SubmissionResult, Verdict
+from ..model.verdicts import VerdictKind
 
-BAD_ARCHIVE = "bad-archive"
-GRADER_FAILED = "grader-failed"
+BAD_ARCHIVE = VerdictKind.BAD_ARCHIVE
+GRADER_FAILED = VerdictKind.GRADER_FAILED
 _ALLOWED = re.compile(r"[^A-Za-z0-9._+@-]+")
 _DRIVE = re.compile(r"^[A-Za-z]:")
 _JUNK_DIRS = {"__MACOSX", ".git", ".svn", ".idea", ".vscode", "__pycache__"}

@@ -30,6 +30,7 @@ import click
 
 from ..model.errors import GraderError, SceneError
 from ..model.lab import LabSpec
+from ..model.verdicts import VerdictKind
 
 
 @dataclass(frozen=True)
@@ -324,7 +325,7 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     write = _write_colour_submission if lab.kind == "colour" else write_reference_submission
     reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
     for v in reference.errors:
-        if v.id != "lab-error":
+        if v.id != VerdictKind.LAB_ERROR:
             problems.append(Problem(src, "programs", f"the reference does not grade: {v.id}: {v.message}"))
     for c in reference.checks:
         key = f"checks[{index[c.id]}]"

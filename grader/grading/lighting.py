@@ -14,15 +14,19 @@ from typing import Optional, Sequence
 
 from ..compare.metrics import Comparison, compare_images
 from ..diagnose.match import rank_mutants
+from ..gl.contract import Contract, interface_mismatches
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.render import RenderedImage
 from ..io.shaders import student_sources
-from ..model.errors import SubmissionError
+from ..model.errors import SubmissionFileError
 from ..model.lab import LabSpec, LightingCheck
 from ..model.result import CheckResult, Verdict
+from ..model.text import printable
+from ..model.verdicts import VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
+from .pace import TooSlow, measure_pace
 from .scene_state import likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
@@ -34,6 +38,7 @@ class LightingGrader:
 
     def __init__(self, session):
         self.session = session
+        self._contracts: dict[tuple, Contract] = {}
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
@@ -41,17 +46,28 @@ class LightingGrader:
         programs, verdicts, t_compile = self._compile_student(lab, folder)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         results, notes, incidents = [], [], []
+        stopped: Optional[str] = None  # why the remaining checks are not graded
         for check in checks:
-            if check.program not in programs:
-                c = CheckResult.of(check, passed=False,
-                                   message="not graded: the shaders did not compile" if verdicts else "not graded")
+            if stopped is not None:
+                c = CheckResult.of(check, passed=False, message=stopped)
+            elif check.program not in programs:
+                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts))
             else:
-                graded = self._grade_check(lab, check, programs[check.program], student_renders,
-                                           seed=seed, artifacts=artifacts, diagnose=diagnose,
-                                           passed_images=passed_images)
-                c = graded.result
-                notes.extend(graded.notes)
-                incidents.extend(graded.incidents)
+                try:
+                    graded = self._grade_check(lab, check, programs[check.program], student_renders,
+                                               seed=seed, artifacts=artifacts, diagnose=diagnose,
+                                               passed_images=passed_images)
+                except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
+                    stage = slow.pace.stage
+                    verdicts.append(Verdict(VerdictKind.TOO_SLOW, slow.message, stage=stage,
+                                            file=_stage_file(lab.program(check.program), stage),
+                                            program=check.program))
+                    stopped = f"not graded: the shaders are far slower than the reference (stopped at {check.id})"
+                    c = CheckResult.of(check, passed=False, message=stopped)
+                else:
+                    c = graded.result
+                    notes.extend(graded.notes)
+                    incidents.extend(graded.incidents)
             results.append(c)
             if on_check:
                 on_check(c)
@@ -64,14 +80,30 @@ class LightingGrader:
         for spec in lab.programs:
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
-            except SubmissionError as exc:
-                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
+            except SubmissionFileError as exc:
+                verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
             try:
-                programs[spec.name] = build_program(self.session.ctx, vs, fs, program=spec.name)
+                program = build_program(self.session.ctx, vs, fs, program=spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
+                continue
+            mismatches = interface_mismatches(program, self.contract(lab, spec.reference), (vs, fs), spec.name)
+            if mismatches:  # it could not receive what glgrade uploads: nothing to draw
+                program.release()
+                verdicts.extend(mismatches)
+            else:
+                programs[spec.name] = program
         return programs, verdicts, time.perf_counter() - t0
+
+    def contract(self, lab: LabSpec, reference: str) -> Contract:
+        """The interface a student program of ``lab`` must match: what the reference declares,
+        less the normal matrix where the lab does not provide it."""
+        key = (reference, lab.provides_nmatrix)
+        if key not in self._contracts:
+            self._contracts[key] = Contract.from_programs(
+                [self.session.reference_program(reference)], leave_out=() if lab.provides_nmatrix else ("Nmatrix",))
+        return self._contracts[key]
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
                      diagnose, passed_images: bool = True) -> "GradedCheck":
@@ -89,6 +121,10 @@ class LightingGrader:
             notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
                          f"(same program, scene and uniforms)")
         else:
+            pace = measure_pace(state, student_prog, self.session.reference_program(spec.reference), materials,
+                                lab.provides_nmatrix)
+            if pace is not None and pace.too_slow:
+                raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()
             image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
             student_renders[key] = (check.id, image)
@@ -101,11 +137,12 @@ class LightingGrader:
             diagnoses, closest, behaviour = self._diagnose(lab, check, spec.reference, state, student, reference,
                                                            masks, student_prog)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
-            incidents.append(Incident("lab-error", check, cmp))
+            incidents.append(Incident(VerdictKind.LAB_ERROR, check, cmp))
         elif not cmp.passed and cmp.verdict != "lighting":  # (wrong lighting, not diagnosed: no incident)
             if cmp.verdict == "nan-output":
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
-            incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
+            incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
+                                      else VerdictKind.NAN_OUTPUT, check, cmp))
         metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         images = {}
         if artifacts is not None and (passed_images or not cmp.passed):
@@ -135,18 +172,18 @@ class LightingGrader:
 class Incident:
     """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
 
-    verdict: str  # "geometry-mismatch", "nan-output" or "lab-error"
+    verdict: VerdictKind  # GEOMETRY_MISMATCH, NAN_OUTPUT or LAB_ERROR
     check: LightingCheck
     comparison: Comparison
 
     def where(self) -> str:
-        if self.verdict == "lab-error":
+        if self.verdict is VerdictKind.LAB_ERROR:
             # A hidden check's id and scene stay hidden from the student (they are in its own result).
             if self.check.hidden:
                 return "a hidden check"
             return f"{self.check.id} (scene {self.check.scene}: {self.comparison.metrics['reference_pixels']} pixels)"
         where = f"{self.check.id} (scene {self.check.scene}"
-        if self.verdict == "nan-output":
+        if self.verdict is VerdictKind.NAN_OUTPUT:
             m = self.comparison.metrics
             where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
             where += f"; likely cause: {m['nonfinite_cause']}"
@@ -163,18 +200,18 @@ class GradedCheck:
 
 
 _VERDICT_TEXT = {
-    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
-    "nan-output": "The shader writes NaN or Inf",
-    "lab-error": "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
+    VerdictKind.GEOMETRY_MISMATCH: "The drawn shape differs from the reference (coverage), so lighting was not compared",
+    VerdictKind.NAN_OUTPUT: "The shader writes NaN or Inf",
+    VerdictKind.LAB_ERROR: "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
                  "not yours",
 }
-_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT,
-                 "lab-error": "your teacher has to fix its scene (glgrade validate names it)"}
+_VERDICT_HINT = {VerdictKind.GEOMETRY_MISMATCH: GEOMETRY_HINT, VerdictKind.NAN_OUTPUT: NAN_HINT,
+                 VerdictKind.LAB_ERROR: "your teacher has to fix its scene (glgrade validate names it)"}
 
 
 def incident_verdicts(incidents) -> list[Verdict]:
     """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
-    by_kind: dict[str, list[Incident]] = {}
+    by_kind: dict[VerdictKind, list[Incident]] = {}
     for incident in incidents:
         by_kind.setdefault(incident.verdict, []).append(incident)
     return [
@@ -182,3 +219,14 @@ def incident_verdicts(incidents) -> list[Verdict]:
                 program=seen[0].check.program)
         for vid, seen in by_kind.items()
     ]
+
+
+def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
+    return {"vertex": program_spec.vertex, "fragment": program_spec.fragment}.get(stage or "")
+
+
+def _not_built_message(verdicts) -> str:
+    kinds = {v.id for v in verdicts}
+    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}:
+        return "not graded: the shaders do not match the lab's interface"
+    return "not graded: the shaders did not compile" if verdicts else "not graded"
