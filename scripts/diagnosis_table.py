@@ -4,7 +4,8 @@
 
 Every case folder holds a submission and an ``expected.toml``: ``lab``, and
 either ``passes = true`` or ``findings`` (the mistake ids that explain it;
-``allowed``: other ids that are also true of it).  Each case is graded with
+``allowed``: other ids that are also true of it; an empty list: a case no evidence
+of the lab can tell, where nothing may be named).  Each case is graded with
 hidden checks (seed 3) twice in one session: with behaviour (probing and
 fitting) and with the catalogue alone, as grading was before.  Per failing
 check the first named mistake is *right* (in findings or allowed), *wrong*
@@ -53,7 +54,7 @@ def score(cases, grade, verbose: bool = False) -> dict:
             continue
         good = set(spec.get("findings", ())) | set(spec.get("allowed", ()))
         recalled = False
-        for _check, ids, ev in named_mistakes(result):
+        for _check, ids, ev in named_mistakes(result) if spec.get("findings") else ():
             if not ids:
                 tally["not_named"] += 1
                 if verbose:
@@ -68,6 +69,12 @@ def score(cases, grade, verbose: bool = False) -> dict:
                 if verbose:
                     print(f"  wrong: {name} {_check}: {ids} {ev}", file=sys.stderr)
             recalled |= any(i in spec.get("findings", ()) for i in ids)
+        if not spec.get("findings"):
+            # A case no evidence can tell: right when nothing is named.
+            silent = not any(ids for _c, ids, _e in named_mistakes(result))
+            tally["silent_kept" if silent else "silent_broken"] += 1
+            per_case.append((name, "nothing named (expected)" if silent else "NAMED", ""))
+            continue
         tally["cases"] += 1
         tally["recalled"] += recalled
         names = sorted({i for _c, ids, _e in named_mistakes(result) for i in ids[:1]})
@@ -101,15 +108,16 @@ def main(argv=None) -> int:
     finally:
         grading.with_behaviour = with_behaviour
     print("| evidence used | failing checks | named right | named wrong | not named | precision | "
-          "cases recalled | correct cases passing |")
-    print("|---|---|---|---|---|---|---|---|")
+          "cases recalled | correct cases passing | cases nothing may name |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for label, run in runs.items():
         t = run["tally"]
         checks = t["right"] + t["wrong"] + t["not_named"]
         named = t["right"] + t["wrong"]
         precision = f"{t['right'] / named:.0%}" if named else "-"
         print(f"| {label} | {checks} | {t['right']} | {t['wrong']} | {t['not_named']} | {precision} | "
-              f"{t['recalled']}/{t['cases']} | {t['correct_passed']}/{t['correct_passed'] + t['correct_failed']} |")
+              f"{t['recalled']}/{t['cases']} | {t['correct_passed']}/{t['correct_passed'] + t['correct_failed']} | "
+              f"{t['silent_kept']}/{t['silent_kept'] + t['silent_broken']} kept silent |")
     ev, combos = runs["behaviour"]["evidence"], runs["behaviour"]["combos"]
     print("\n| evidence behind a right name (with behaviour) | right names it stands behind | "
           "of them, with exactly this evidence |\n|---|---|---|")

@@ -175,8 +175,12 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
             if q is None:
                 continue
             got = (q.value("c"), q.value("l"), q.value("q"))
-            scale = max(max(abs(w) for w in want), 1e-9)
-            if all(abs(g - w) <= SAME_VALUE * abs(w) + 0.01 * scale for g, w in zip(got, want)):
+            size = max(max(abs(w) for w in want), 1e-9)
+            # The light's own coefficients times one factor is the right fall-off with a light
+            # of another strength (a wrong colour, say): not an attenuation of the wrong form.
+            factor = sum(g * w for g, w in zip(got, want)) / max(sum(w * w for w in want), 1e-18)
+            if all(abs(g - factor * w) <= SAME_VALUE * abs(factor * w) + 0.01 * abs(factor) * size
+                   for g, w in zip(got, want)):
                 continue
             out.append(Finding("attenuation-wrong-form",
                                f"Light {i} falls off like 1 / ({_g(got[0])} + {_g(got[1])} d + {_g(got[2])} d^2) "
@@ -195,18 +199,35 @@ LEAK_PROBES = {"lights.diffuse": "diffuse", "lights.specular": "specular", "ligh
 
 
 def _leaks(term: str, obs: dict[str, Observation]) -> list[Finding]:
+    """A term check's picture that responds to another term's inputs, which the reference cannot.
+
+    Either that other term uses this term's material colour, or this term uses the other
+    term's light colour: the term's own light colour tells them apart (alike: this term is
+    right, so the other one leaks; ignored: this term uses the wrong light colour).  With
+    neither, nothing is named.
+    """
     if term not in ("ambient", "diffuse", "specular"):
         return []
-    out = {}
+    own_light = obs.get(f"lights.{term}")
+    out, wrong_light = {}, []
     for probe, other in LEAK_PROBES.items():
         o = obs.get(probe)
-        if other != term and o is not None and o.responds_where_reference_cannot:
+        if other == term or o is None or not o.responds_where_reference_cannot:
+            continue
+        if own_light is not None and own_light.alike:
             out.setdefault(other, []).append(o.input)
-    return [Finding(f"{other}-uses-material-{term}",
-                    f"With only material.{term} non-zero, your picture changes with {' and '.join(inputs)}: "
-                    f"your {other} term uses material.{term}; it is material.{other} times the lights' "
-                    f"{other} colour" + (" and globalAmbient." if other == "ambient" else "."), ("probing",))
-            for other, inputs in out.items()]
+        elif own_light is not None and own_light.ignores and probe == f"lights.{other}":
+            wrong_light.append(other)
+    found = [Finding(f"{other}-uses-material-{term}",
+                     f"With only material.{term} non-zero, your picture changes with {' and '.join(inputs)}: "
+                     f"your {other} term uses material.{term}; it is material.{other} times the lights' "
+                     f"{other} colour" + (" and globalAmbient." if other == "ambient" else "."), ("probing",))
+             for other, inputs in out.items()]
+    found += [Finding(f"{term}-uses-light-{other}",
+                      f"{TERM_WORDS[term]} changes with the lights' {other} colour, not their {term} colour: "
+                      f"it is material.{term} times lights[i].{term}.", ("probing",))
+              for other in wrong_light]
+    return found
 
 
 def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit, ...], lights,

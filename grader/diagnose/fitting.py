@@ -51,6 +51,9 @@ MIN_VISIBLE = 20
 HIGHLIGHT_PRESENT = 16.0 / 255.0
 # At most this many pixels are fitted (spread evenly over the compared ones).
 FIT_PIXELS = 1000
+# An attenuation fit with a coefficient below -NEGATIVE_COEFFICIENT times the largest is
+# no attenuation a shader writes, and is not reported.
+NEGATIVE_COEFFICIENT = 0.02
 # At least this many unclamped pixels where the fitted part is visible.
 MIN_PIXELS = 50
 # Exponents searched on log-spaced grids, each finer around the last minimum, on at
@@ -358,7 +361,10 @@ def fit_attenuation(student: np.ndarray, g: PixelGeometry, lights: list[LightAtP
             coef, *_ = np.linalg.lstsq(X * w[:, None], (1.0 / a[good]) * w, rcond=None)
             with np.errstate(divide="ignore", invalid="ignore"):
                 pred_a = 1.0 / (coef[0] + coef[1] * d + coef[2] * d * d)
-            if np.all(np.isfinite(pred_a)):
+            # A quadratic in d over the narrow range of distances a scene spans bends to fit
+            # almost anything; only the models a shader writes (no negative coefficient) count.
+            plausible = bool(np.all(coef >= -NEGATIVE_COEFFICIENT * np.abs(coef).max()))
+            if plausible and np.all(np.isfinite(pred_a)):
                 err, p95 = _errors(Ok + pred_a[:, None] * Bk, y)
                 fits.append(Fit("attenuation", "inverse-quadratic",
                                 (("c", float(coef[0])), ("l", float(coef[1])), ("q", float(coef[2]))),

@@ -156,9 +156,11 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         leaks = run([leak]) if leak is not None else []
         observations += leaks
         if leaks and leaks[0].responds_where_reference_cannot:
-            # One single probe at a time, until one names the term that leaks.
+            # The term's own light colour (is this term right?), then one single probe at a
+            # time, until one names which term pairs with which colour.
             by_leak = {p.id: p for p in planned}
-            for p in [by_leak[i] for i in families.LEAK_PROBES if i in by_leak and i not in first]:
+            order = [f"lights.{check.term}"] + list(families.LEAK_PROBES)
+            for p in [by_leak[i] for i in dict.fromkeys(order) if i in by_leak and i not in first]:
                 first.add(p.id)
                 observations += run([p], zero_reference_too=True)
                 findings = judge()

@@ -40,7 +40,8 @@ def test_corpus_case_gets_the_right_finding_and_no_wrong_name(grading, name):
     # whose pictures are both within tolerance of the student's).
     first = {c.diagnoses[0].id for c in failed if c.diagnoses}
     assert first <= good, f"wrong names: {sorted(first - good)}"
-    assert first & set(spec["findings"]), "the expected finding was never named"
+    if spec["findings"]:
+        assert first & set(spec["findings"]), "the expected finding was never named"
     for text in spec.get("message_contains", ()):
         assert any(text in c.message for c in failed), text
 
