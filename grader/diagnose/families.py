@@ -322,6 +322,27 @@ def _fitted_models(fits: tuple[Fit, ...], local_viewer: bool) -> list[Finding]:
     return out
 
 
+# The uniforms a catalogue patch mentions, as the probes that change them.
+_PATCH_INPUTS = (
+    ("material.ambient", "material.ambient"), ("material.diffuse", "material.diffuse"),
+    ("material.specular", "material.specular"), ("material.emission", "material.emission"),
+    ("material.shininess", "material.shininess"), ("].ambient", "lights.ambient"),
+    ("].diffuse", "lights.diffuse"), ("].specular", "lights.specular"), ("globalAmbient", "globalAmbient"),
+    ("spotExponent", "lights.spotExponent"), ("spotCutoff", "lights.spotCutoff"),
+    ("Attenuation", "lights.attenuation"), ("localViewer", "localViewer"), ("].position", "lights.position"),
+)
+
+
+def mutant_inputs(mutant) -> tuple[str, ...]:
+    """The probes of the inputs a catalogue mutant's patches touch (none for a ``use`` mutant).
+
+    A ranked mutant that does not look exactly like the picture is checked on these: if it
+    were the student's mistake, the student's picture would respond to them as the mutant's does.
+    """
+    text = " ".join(p.find + " " + p.replace for p in getattr(mutant, "patches", ()))
+    return tuple(dict.fromkeys(probe for key, probe in _PATCH_INPUTS if key in text))
+
+
 def signature_contradictions(obs: dict[str, Observation], catalogue_ids) -> tuple[str, ...]:
     """Catalogue ids ruled out without probing their pictures (see NMATRIX_MUTANTS)."""
     nm = obs.get("Nmatrix")

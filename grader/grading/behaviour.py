@@ -184,6 +184,14 @@ def examine(session, lab, check, reference_program: str, state, student_program,
                 observations += run([by_pid[f"lights.{field}"]])
         findings = judge()
 
+    # Each ranked mutant is also probed on the inputs its patches touch (the student's
+    # renders of them first), so that the comparison below can tell it from the student's.
+    by_pid = {p.id: p for p in planned}
+    touched = [i for mid in catalogue_ids if mid in session.catalogue
+               for i in families.mutant_inputs(session.catalogue[mid])]
+    extra = [by_pid[i] for i in dict.fromkeys(touched) if i in by_pid and i not in changes]
+    observations += run(extra, zero_reference_too=True)
+
     # A ranked mutant is ruled out when its picture, probed the same way, changes clearly
     # unlike the student's (probing.responses_differ): the mutant is not what the student wrote.
     by_id = {p.id: p for p in tuple(planned) + tuple(cross)}
