@@ -18,7 +18,9 @@ class ColourGrader:
         self.session = session
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[ColourCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
+        # passed_images: a colour check's pictures are few and cheap (grid plots); all are written
         # seed: a colour check's grid is fixed, nothing varies
         results, verdicts = grade_colour_checks(self.session.ctx, lab, folder, checks, artifacts=artifacts,
                                                 diagnose=diagnose)
