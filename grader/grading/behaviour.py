@@ -42,39 +42,59 @@ class Behaviour:
 
 def examine(session, lab, check, reference_program: str, state, student_program, student, masks,
             catalogue_ids=()) -> Behaviour:
-    """Probe and fit the student's failing render of ``check``."""
-    pixels = masks.interior & student.coverage
-    index = np.flatnonzero(pixels)
-    if index.size == 0:
+    """Probe and fit the student's failing render of ``check`` (docs/diagnosis.md has the order)."""
+    if not (masks.interior & student.coverage).any():
         return Behaviour((), (), (), (), 0)
-    lighting = state.scene.lighting
-    materials = tuple(state.materials(check.term))
-    renders = 0
+    return _Examination(session, lab, check, reference_program, state, student_program, student, masks,
+                        tuple(catalogue_ids)).run()
 
-    def cached(owner: str, program, probe) -> np.ndarray:
+
+class _Examination:
+    """One failing check's probes and fits, stage by stage; ``run`` returns the Behaviour."""
+
+    def __init__(self, session, lab, check, reference_program, state, student_program, student, masks,
+                 catalogue_ids):
+        self.session, self.lab, self.check, self.program = session, lab, check, reference_program
+        self.state, self.student_program, self.student = state, student_program, student
+        self.catalogue_ids = catalogue_ids
+        self.pixels = masks.interior & student.coverage
+        self.index = np.flatnonzero(self.pixels)
+        self.lighting = state.scene.lighting
+        self.materials = tuple(state.materials(check.term))
+        self.planned = {p.id: p for p in probing.plan_probes(self.lighting, self.materials,
+                                                             lab_provides_nmatrix=lab.provides_nmatrix)}
+        self.cross = {p.id: p for p in probing.cross_probes(self.lighting, self.materials, check.term)}
+        self.scene_lights = as_uploaded(isolate_term(state.scene, check.term)).lighting.lights
+        self.observations: list[probing.Observation] = []
+        self.changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> student's change, valid pixels
+        self.drawn: set[str] = set()  # probe ids already tried
+        self.fits: tuple[fitting.Fit, ...] = ()
+        self.renders = 0
+
+    # -- renders and observations ---------------------------------------------------------
+    def cached(self, owner: str, program, probe) -> np.ndarray:
         """A reference's or a mutant's colour under ``probe``, kept warm in the scene state."""
-        key = (owner, check.term, probe.id)
-        if key not in state.probes:
-            state.probes[key] = state.renderer.render(program, lighting=probe.lighting,
-                                                      materials=list(probe.materials)).colour
-        return state.probes[key]
+        key = (owner, self.check.term, probe.id)
+        if key not in self.state.probes:
+            self.state.probes[key] = self.state.renderer.render(program, lighting=probe.lighting,
+                                                                materials=list(probe.materials)).colour
+        return self.state.probes[key]
 
-    def reference_change(probe) -> np.ndarray:
+    def reference_change(self, probe) -> np.ndarray:
         if probe.id == "Nmatrix":
-            return np.zeros((index.size, 3))  # the reference always has its normal matrix
-        prog = session.reference_program(reference_program)
-        base = session.reference_render(state, reference_program, check.term).colour
-        return probing.change(cached(reference_program, prog, probe), base, index)
+            return np.zeros((self.index.size, 3))  # the reference always has its normal matrix
+        base = self.session.reference_render(self.state, self.program, self.check.term).colour
+        return probing.change(self.cached(self.program, self.session.reference_program(self.program), probe),
+                              base, self.index)
 
-    def student_colour(probe) -> np.ndarray:
-        nonlocal renders
-        renders += 1
-        provide = lab.provides_nmatrix if probe.provide_nmatrix is None else probe.provide_nmatrix
-        return state.renderer.render(student_program, lighting=probe.lighting, materials=list(probe.materials),
-                                     provide_nmatrix=provide).colour
+    def student_colour(self, probe) -> np.ndarray:
+        self.renders += 1
+        provide = self.lab.provides_nmatrix if probe.provide_nmatrix is None else probe.provide_nmatrix
+        return self.state.renderer.render(self.student_program, lighting=probe.lighting,
+                                          materials=list(probe.materials), provide_nmatrix=provide).colour
 
-    def observe(probe, zero_reference_too: bool):
-        ref = reference_change(probe)
+    def observe(self, probe, zero_reference_too: bool):
+        ref = self.reference_change(probe)
         ref_response = float(np.abs(ref).max(axis=-1).mean())
         if probe.kind == "change" and ref_response < probing.RESPONDS and not (
                 zero_reference_too and ref_response <= probing.EXACT_ZERO):
@@ -82,134 +102,149 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             # (attenuation in an emission check, globalAmbient in a diffuse check) a student's
             # picture that responds is evidence, so those are kept when asked for.
             return None
-        if probe.uniforms and not any(u in student_program for u in probe.uniforms):
+        if probe.uniforms and not any(u in self.student_program for u in probe.uniforms):
             # The compiler removed every uniform the probe changes: the picture cannot respond.
-            changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(student.colour, index=index))
+            self.changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(self.student.colour, index=self.index))
             return probing.observe(probe, None, ref, reads=False)
-        stu_probe = student_colour(probe)
-        changes[probe.id] = (probing.change(stu_probe, student.colour, index),
-                             probing.unsaturated(student.colour, stu_probe, index=index))
-        return probing.observe(probe, changes[probe.id][0], ref, changes[probe.id][1])
+        changed = self.student_colour(probe)
+        change = probing.change(changed, self.student.colour, self.index)
+        valid = probing.unsaturated(self.student.colour, changed, index=self.index)
+        self.changes[probe.id] = (change, valid)
+        return probing.observe(probe, change, ref, valid)
 
-    changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> the student's change, valid pixels
+    def probe(self, ids, zero_reference_too: bool = False) -> list:
+        """Draw the planned (or cross) probes among ``ids`` not drawn yet; their observations."""
+        todo = [(self.planned.get(i) or self.cross.get(i)) for i in dict.fromkeys(ids)]
+        todo = [p for p in todo if p is not None and p.id not in self.drawn]
+        self.drawn |= {p.id for p in todo}
+        seen = [o for o in (self.observe(p, zero_reference_too) for p in todo) if o is not None]
+        self.observations += seen
+        return seen
 
-    def run(probes, zero_reference_too=False) -> list:
-        return [o for o in (observe(p, zero_reference_too) for p in probes) if o is not None]
+    def obs(self, pid: str):
+        return next((o for o in self.observations if o.probe == pid), None)
 
-    # Fits first: they cost no render, and a fit that explains the picture (with the rest of
-    # the equation the reference's) leaves nothing else wrong in this check to probe for.
-    scene_lights = as_uploaded(isolate_term(state.scene, check.term)).lighting.lights
-    has_highlight = check.term in ("specular", "full") and any(
-        any(float(c) > 0.0 for c in m.specular[:3]) for m in materials) and any(
-        any(float(c) > 0.0 for c in li.specular[:3]) for li in lighting.lights)
-    attenuated = any(li.kind != "directional" or (li.constant_attenuation, li.linear_attenuation,
-                                                   li.quadratic_attenuation) != (1.0, 0.0, 0.0)
-                     for li in lighting.lights)
-    fits = ()
-    if reference_program in PER_FRAGMENT and (has_highlight or attenuated):
-        fits = _fits(state, check.term, pixels, student.colour,
-                     session.reference_render(state, reference_program, check.term).colour, has_highlight, attenuated)
-    explaining = [f for f in fits if f.explains]
+    def judge(self):
+        return recognise(self.check.term, tuple(self.observations), self.fits, self.scene_lights,
+                         self.catalogue_ids, local_viewer=self.lighting.local_viewer)
 
-    # Stage 1: the probes that decide a family, and the term's own material colour; where a
-    # fit explains the picture, only the probes its family's wording needs.
-    planned = probing.plan_probes(lighting, materials, lab_provides_nmatrix=lab.provides_nmatrix)
-    own_id = f"material.{check.term}"
-    first = {p.id for p in planned if p.id in FAMILY_PROBES or p.id == own_id}
-    if not any(li.kind == "directional" and (li.constant_attenuation, li.linear_attenuation,
-                                             li.quadratic_attenuation) != (1.0, 0.0, 0.0)
-               for li in lighting.lights):
-        # With the default coefficients an attenuated directional light looks right: the
-        # probe cannot explain this check's failure.
-        first.discard("directional.attenuation")
-    if explaining:
-        need = set()
-        if any(f.part == "highlight" for f in explaining):
-            need.add("material.shininess")
-        if any(f.part == "attenuation" for f in explaining):
-            need |= {"lights.attenuation", "directional.attenuation"}
-        first &= need
-    observations = run([p for p in planned if p.id in first], zero_reference_too=True)
-    cross = ()
-    own = next((o for o in observations if o.probe == own_id), None)
-    if own is not None and own.ignores:
-        # The term ignores its own colour: its other inputs, and the cross probes, say whether
-        # it is missing or uses another field.
-        cross = probing.cross_probes(lighting, materials, check.term)
-        observations += run(cross)
-        if not any(o.responds_where_reference_cannot for o in observations if o.probe.startswith("cross.")):
-            more = [p for p in planned if p.id in OWN_INPUTS.get(check.term, ()) and p.id not in first]
-            first |= {p.id for p in more}
-            observations += run(more)
-    def judge():
-        return recognise(check.term, tuple(observations), fits, scene_lights, tuple(catalogue_ids),
-                         local_viewer=lighting.local_viewer)
+    # -- the stages -------------------------------------------------------------------------
+    def run(self) -> Behaviour:
+        term = self.check.term
+        explaining = self.fit_first()
+        self.stage_one(explaining)
+        findings = self.judge()
+        if term in TERM_CHECKS and not _names(findings):
+            findings = self.stage_two()
+        if term == "full" and not explaining and not _names(findings):
+            findings = self.missing_terms()
+        return Behaviour(tuple(self.observations), self.fits, findings, self.ruled_out(), self.renders)
 
-    findings = judge()
-    if check.term in TERM_CHECKS and not any(f.names_mistake for f in findings):
-        # Stage 2, on a term check where behaviour named nothing yet: one probe of every other
-        # term's inputs at once (the reference cannot respond to them here; if the picture does,
-        # the single probes say which term uses this term's colour); stage 3, everything else.
-        # Full-lighting checks stop at stage 1 (and the missing-term probes below): a term
-        # check shows the other mistakes cleaner, and every probe costs a student render.
-        leak = probing.leak_probe(lighting, materials, check.term)
-        leaks = run([leak]) if leak is not None else []
-        observations += leaks
-        if leaks and leaks[0].responds_where_reference_cannot:
-            # The term's own light colour (is this term right?), then one single probe at a
-            # time, until one names which term pairs with which colour.
-            by_leak = {p.id: p for p in planned}
-            order = [f"lights.{check.term}"] + list(families.LEAK_PROBES)
-            for p in [by_leak[i] for i in dict.fromkeys(order) if i in by_leak and i not in first]:
-                first.add(p.id)
-                observations += run([p], zero_reference_too=True)
-                findings = judge()
-                if any(f.names_mistake for f in findings):
-                    break
-        if not any(f.names_mistake for f in findings):
-            observations += run([p for p in planned if p.id not in first], zero_reference_too=True)
-            findings = judge()
+    def fit_first(self) -> list:
+        """Fits cost no render, and one that explains the picture (with the rest of the
+        equation the reference's) leaves nothing else wrong in this check to probe for."""
+        has_highlight = self.check.term in ("specular", "full") and any(
+            any(float(c) > 0.0 for c in m.specular[:3]) for m in self.materials) and any(
+            any(float(c) > 0.0 for c in li.specular[:3]) for li in self.lighting.lights)
+        attenuated = any(li.kind != "directional" or _coefficients(li) != (1.0, 0.0, 0.0)
+                         for li in self.lighting.lights)
+        if self.program in PER_FRAGMENT and (has_highlight or attenuated):
+            reference = self.session.reference_render(self.state, self.program, self.check.term).colour
+            self.fits = _fits(self.state, self.check.term, self.pixels, self.student.colour, reference,
+                              has_highlight, attenuated)
+        return [f for f in self.fits if f.explains]
 
-    if check.term == "full" and not explaining and not any(f.names_mistake for f in findings):
-        # A full-lighting check nothing explains: is a whole term missing?  The diffuse and
-        # specular material colours, and the lights' colour of one the picture ignores.
-        by_pid = {p.id: p for p in planned}
+    def stage_one(self, explaining) -> None:
+        """The probes that decide a family, and a term check's own material colour; where a
+        fit explains the picture, only the probes its family's wording needs."""
+        own = f"material.{self.check.term}"
+        first = {i for i in self.planned if i in FAMILY_PROBES or i == own}
+        if not any(li.kind == "directional" and _coefficients(li) != (1.0, 0.0, 0.0) for li in self.lighting.lights):
+            # With the default coefficients an attenuated directional light looks right: the
+            # probe cannot explain this check's failure.
+            first.discard("directional.attenuation")
+        if explaining:
+            need = set()
+            if any(f.part == "highlight" for f in explaining):
+                need.add("material.shininess")
+            if any(f.part == "attenuation" for f in explaining):
+                need |= {"lights.attenuation", "directional.attenuation"}
+            first &= need
+        self.probe(sorted(first, key=list(self.planned).index), zero_reference_too=True)
+        own_obs = self.obs(own)
+        if own_obs is not None and own_obs.ignores:
+            # The term ignores its own colour: the cross probes (another field instead?), then
+            # its other inputs (missing altogether?).
+            cross = self.probe(self.cross)
+            if not any(o.responds_where_reference_cannot for o in cross):
+                self.probe(OWN_INPUTS.get(self.check.term, ()))
+        shininess = self.obs("material.shininess")
+        if shininess is not None and shininess.ignores and not explaining:
+            self.probe(["material.specular"])  # no fit: is there a highlight at all?
+
+    def stage_two(self):
+        """A term check behaviour named nothing on: one probe of every other term's inputs at
+        once (the reference cannot respond to them here); if the picture responds, the term's
+        own light colour and the single probes, one at a time, until one names which term
+        pairs with which colour; then everything else."""
+        findings = self.judge()
+        leak = probing.leak_probe(self.lighting, self.materials, self.check.term)
+        if leak is not None and leak.id not in self.drawn:
+            self.drawn.add(leak.id)
+            seen = self.observe(leak, False)
+            if seen is not None:
+                self.observations.append(seen)
+            if seen is not None and seen.responds_where_reference_cannot:
+                for pid in [f"lights.{self.check.term}", *families.LEAK_PROBES]:
+                    self.probe([pid], zero_reference_too=True)
+                    findings = self.judge()
+                    if _names(findings):
+                        return findings
+        self.probe(self.planned, zero_reference_too=True)
+        return self.judge()
+
+    def missing_terms(self):
+        """A full-lighting check nothing explains: is a whole term missing?  The diffuse and
+        specular material colours, and the lights' colour of one the picture ignores.  (Full
+        checks stop here: a term check shows the other mistakes cleaner, and every probe is a
+        student render.)"""
         for field in ("diffuse", "specular"):
-            mat = [by_pid[i] for i in (f"material.{field}",) if i in by_pid and i not in first]
-            first |= {p.id for p in mat}
-            seen = run(mat)
-            observations += seen
-            if seen and seen[0].ignores and f"lights.{field}" in by_pid and f"lights.{field}" not in first:
-                first.add(f"lights.{field}")
-                observations += run([by_pid[f"lights.{field}"]])
-        findings = judge()
+            seen = self.probe([f"material.{field}"])
+            if seen and seen[0].ignores:
+                self.probe([f"lights.{field}"])
+        return self.judge()
 
-    # Each ranked mutant is also probed on the inputs its patches touch (the student's
-    # renders of them first), so that the comparison below can tell it from the student's.
-    by_pid = {p.id: p for p in planned}
-    touched = [i for mid in catalogue_ids if mid in session.catalogue
-               for i in families.mutant_inputs(session.catalogue[mid])]
-    extra = [by_pid[i] for i in dict.fromkeys(touched) if i in by_pid and i not in changes]
-    observations += run(extra, zero_reference_too=True)
-
-    # A ranked mutant is ruled out when its picture, probed the same way, changes clearly
-    # unlike the student's (probing.responses_differ): the mutant is not what the student wrote.
-    by_id = {p.id: p for p in tuple(planned) + tuple(cross)}
-    contradicted = list(families.signature_contradictions({o.probe: o for o in observations}, catalogue_ids))
-    contradicted += families.fit_contradictions(fits, catalogue_ids, lighting.local_viewer)
-    for mid in catalogue_ids:
-        if mid in contradicted or mid not in session.catalogue:
-            continue
-        prog = session.mutant_program(mid, reference_program)
-        base_full = session.mutant_render(state, mid, reference_program, check.term).colour
-        for pid, (stu_change, valid) in changes.items():
-            if pid not in by_id or pid == "Nmatrix":
+    def ruled_out(self) -> tuple[str, ...]:
+        """Ranked mutants that behaviour contradicts.  Each is probed on the inputs its patches
+        touch too (the student's renders first); one whose picture changes clearly unlike the
+        student's under any probe drawn (probing.responses_differ) is not what the student wrote."""
+        catalogue = self.session.catalogue
+        touched = [i for mid in self.catalogue_ids if mid in catalogue for i in families.mutant_inputs(catalogue[mid])]
+        self.probe(touched, zero_reference_too=True)
+        out = list(families.signature_contradictions({o.probe: o for o in self.observations}, self.catalogue_ids))
+        out += families.fit_contradictions(self.fits, self.catalogue_ids, self.lighting.local_viewer)
+        for mid in self.catalogue_ids:
+            if mid in out or mid not in catalogue:
                 continue
-            mutant_change = probing.change(cached(mid, prog, by_id[pid]), base_full, index)
-            if probing.responses_differ(stu_change, mutant_change, valid):
-                contradicted.append(mid)
-                break
-    return Behaviour(tuple(observations), fits, findings, tuple(contradicted), renders)
+            prog = self.session.mutant_program(mid, self.program)
+            base = self.session.mutant_render(self.state, mid, self.program, self.check.term).colour
+            for pid, (student_change, valid) in self.changes.items():
+                probe = self.planned.get(pid) or self.cross.get(pid)
+                if probe is None or pid == "Nmatrix":
+                    continue
+                mutant_change = probing.change(self.cached(mid, prog, probe), base, self.index)
+                if probing.responses_differ(student_change, mutant_change, valid):
+                    out.append(mid)
+                    break
+        return tuple(out)
+
+
+def _names(findings) -> bool:
+    return any(f.names_mistake for f in findings)
+
+
+def _coefficients(light) -> tuple[float, float, float]:
+    return (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
 
 
 def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, reference: np.ndarray, highlight: bool,
