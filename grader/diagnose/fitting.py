@@ -41,9 +41,13 @@ CLAMPED = 0.995
 EXPLAINS_MEAN = 1.5 / 255.0
 EXPLAINS_P95 = 6.0 / 255.0
 CLOSER_RATIO = 0.25
+# A fit this close (mean error) leaves no room for another viewer to explain the picture better.
+NEAR_PERFECT = 0.2 / 255.0
 # A highlight fit is judged on the pixels where a highlight (the student's or the
 # reference's) is brighter than this.
 HIGHLIGHT_VISIBLE = 2.0 / 255.0
+# A fit this close (mean error) leaves no room for another viewer to explain the picture better.
+NEAR_PERFECT = 0.2 / 255.0
 # A highlight fit is judged on at least MIN_VISIBLE pixels where a highlight shows unclamped
 # (a clamped highlight leaves only its fringe), and only when the student's picture has a
 # highlight at least HIGHLIGHT_PRESENT bright (clamped pixels included).
@@ -283,9 +287,9 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
                    else -g.P / np.linalg.norm(g.P, axis=-1, keepdims=True))
     fits = []
     for viewer, v in ((scene_viewer, g.v), ("infinite" if lighting.local_viewer else "local", other_v)):
-        if viewer != scene_viewer and any(f.explains and abs(f.value("k") / shininess - 1.0) <= 0.1
-                                          for f in fits if shininess > 0):
-            break  # the scene's viewer explains it with the material's own exponent
+        if viewer != scene_viewer and any(f.explains and (f.error <= NEAR_PERFECT or (
+                shininess > 0 and abs(f.value("k") / shininess - 1.0) <= 0.1)) for f in fits):
+            break  # the scene's viewer explains it (almost exactly, or with the material's own exponent)
         per_light = [_bases(g, li, v) for li in spec_lights]
         for m, model in enumerate(("blinn", "phong")):
             # log of the base, -inf where the light is behind the surface (its highlight is 0).

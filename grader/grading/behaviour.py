@@ -64,7 +64,8 @@ class _Examination:
         self.planned = {p.id: p for p in probing.plan_probes(self.lighting, self.materials,
                                                              lab_provides_nmatrix=lab.provides_nmatrix)}
         self.cross = {p.id: p for p in probing.cross_probes(self.lighting, self.materials, check.term)}
-        self.scene_lights = as_uploaded(isolate_term(state.scene, check.term)).lighting.lights
+        self.uploaded = _uploaded(state, check.term)
+        self.scene_lights = self.uploaded.lighting.lights
         self.observations: list[probing.Observation] = []
         self.changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> student's change, valid pixels
         self.drawn: set[str] = set()  # probe ids already tried
@@ -247,9 +248,17 @@ def _coefficients(light) -> tuple[float, float, float]:
     return (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
 
 
+def _uploaded(state, term: str):
+    """The check's scene as the shaders receive it (term isolated, float32), kept in the state."""
+    key = ("uploaded", term, "")
+    if key not in state.probes:
+        state.probes[key] = as_uploaded(isolate_term(state.scene, term))
+    return state.probes[key]
+
+
 def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, reference: np.ndarray, highlight: bool,
           attenuation: bool) -> tuple[fitting.Fit, ...]:
-    scene = as_uploaded(isolate_term(state.scene, term))
+    scene = _uploaded(state, term)
     lighting = scene.lighting
     probe = state.probe
     index = fitting.fit_pixels(pixels, colour, reference)

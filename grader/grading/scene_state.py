@@ -44,8 +44,9 @@ class SceneState:
     references: dict[tuple[str, str], RenderedImage] = field(default_factory=dict)
     masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
     mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
-    # (reference program, term, probe id) -> the reference's colour under that probe (grading/behaviour.py)
-    probes: dict[tuple[str, str, str], np.ndarray] = field(default_factory=dict)
+    # (program or mutant, term, probe id) -> its colour under that probe; and the check's
+    # uploaded scene per term (grading/behaviour.py)
+    probes: dict[tuple[str, str, str], object] = field(default_factory=dict)
     pictures: dict[tuple[int, int, str], bytes] = field(default_factory=dict)  # PNGs shared by every student
     cache_key: Optional[str] = None  # warm_cache.scene_key: this state's entries on disk (None: not cached)
 
