@@ -264,8 +264,9 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
                                 "emission is added once, outside the light loop, and never attenuated.",
                                 ("probing",)))
     for field in ("diffuse", "specular"):
-        m, li = obs.get(f"material.{field}"), obs.get(f"lights.{field}")
-        if term == "full" and m is not None and li is not None and m.ignores and li.ignores:
+        m, li, whole = obs.get(f"material.{field}"), obs.get(f"lights.{field}"), obs.get(f"term.{field}")
+        if term == "full" and ((whole is not None and whole.ignores)
+                               or (m is not None and li is not None and m.ignores and li.ignores)):
             families.append(Finding(f"{field}-missing", f"{words} does not change with material.{field} or the "
                                     f"lights' {field} colour: the {field} term is missing (or multiplied by zero).",
                                     ("probing",)))

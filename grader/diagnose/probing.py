@@ -166,6 +166,13 @@ def plan_probes(lighting: Lighting, materials, *, lab_provides_nmatrix: bool = T
         if any(_nonzero(getattr(li, f)) for li in lights):
             add(f"lights.{f}", f"the lights' {f} colour (lights[i].{glsl})", _light_uniforms(glsl),
                 lit=_set_lights(lighting, lambda li: True, **{f: lambda li, f=f: _scaled(getattr(li, f), 0.5)}))
+    for f in ("diffuse", "specular"):
+        # A whole term at once, its material and its lights' colour halved (one render tells
+        # a missing term on a full-lighting check).
+        if any(_nonzero(getattr(m, f)) for m in materials) and any(_nonzero(getattr(li, f)) for li in lights):
+            add(f"term.{f}", f"material.{f} or the lights' {f} colour", [f"material.{f}"] + list(_light_uniforms(f)),
+                lit=_set_lights(lighting, lambda li: True, **{f: lambda li, f=f: _scaled(getattr(li, f), 0.5)}),
+                mats=_set_materials(materials, **{f: lambda m, f=f: _scaled(getattr(m, f), 0.5)}))
     if lights:
         add("lights.position", "the lights' position (lights[i].position)", _light_uniforms("position"),
             lit=_set_lights(lighting, lambda li: True, position=_moved))

@@ -205,14 +205,11 @@ class _Examination:
         return self.judge()
 
     def missing_terms(self):
-        """A full-lighting check nothing explains: is a whole term missing?  The diffuse and
-        specular material colours, and the lights' colour of one the picture ignores.  (Full
+        """A full-lighting check nothing explains: is a whole term missing?  One probe per term,
+        its material and light colours halved together.  (Full
         checks stop here: a term check shows the other mistakes cleaner, and every probe is a
         student render.)"""
-        for field in ("diffuse", "specular"):
-            seen = self.probe([f"material.{field}"])
-            if seen and seen[0].ignores:
-                self.probe([f"lights.{field}"])
+        self.probe(["term.diffuse", "term.specular"])
         return self.judge()
 
     def ruled_out(self) -> tuple[str, ...]:
