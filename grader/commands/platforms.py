@@ -1,11 +1,14 @@
 """``glgrade gradescope`` and ``glgrade prairielearn``: the options, wired to classroom/platforms.py.
 
-Both always write a results file and exit 0 whenever it was written (the
-platform reads the file, not the exit code); the grading itself, the safe
+Both always write a results file; they exit 0 when the submission was
+graded (the platform reads the file, not the exit code) and 2 when the
+grader failed, the file written all the same (a missing lab or folder: one
+line on stderr; a bug: a traceback); the grading itself, the safe
 intake and the "grader failed" results are grader.classroom.platforms'.
 """
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import click
@@ -43,10 +46,12 @@ def _grading_options(*, seed_note: str, hidden_note: str):
               show_default=True, help="where Gradescope reads the result")
 @_grading_options(seed_note=", recorded in extra_data", hidden_note="shown after the due date")
 def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden) -> None:
-    """Grade a Gradescope submission and write its results.json (exit 0 whenever it is written)."""
+    """Grade a Gradescope submission and write its results.json (exit 2 if the grader failed)."""
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
                         seed=seed, hidden=hidden)
     click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}")
+    if d.get("extra_data", {}).get("grader_failed"):
+        sys.exit(2)  # written, but the grader failed: the course's own test run must see it
 
 
 @click.command("prairielearn")
@@ -57,7 +62,9 @@ def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidde
               show_default=True, help="where PrairieLearn reads the result")
 @_grading_options(seed_note="", hidden_note="they count; students see only passed/failed")
 def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden) -> None:
-    """Grade a PrairieLearn external-grader job and write its results.json (exit 0 whenever it is written)."""
+    """Grade a PrairieLearn external-grader job and write its results.json (exit 2 if the grader failed)."""
     d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
                           seed=seed, hidden=hidden)
     click.echo(f"{results}: gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}")
+    if any(str(e).startswith("grader failed") for e in d.get("format_errors", [])):
+        sys.exit(2)  # written, but the grader failed: the course's own test run must see it

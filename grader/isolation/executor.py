@@ -9,7 +9,9 @@ The batch (batch.py) only sees this interface::
 the caller's thread, as each finishes (in any order).  ``result`` is always a
 complete ``SubmissionResult``, also when the shader hung (verdict
 ``timeout``), killed its process (``crash``) or the grader failed
-(``grader-failed``); an executor raises only when it cannot grade at all (no
+(``grader-failed``); a dead worker or a grader exception is retried once
+in a fresh worker first (``run_with_retry``: only a repeated death is the
+student's crash); an executor raises only when it cannot grade at all (no
 OpenGL on this machine), before any job ran.  A ``Job`` is plain data; its
 ``message()`` is the JSON object the worker protocol (worker.py) reads, and
 results travel back as JSON, never pickled.
@@ -24,12 +26,12 @@ children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
 batch killed with SIGKILL leaves no shader spinning behind it.
 
 How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
-grade 1.5-1.9x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
-Each child's llvmpipe would start as many raster threads as there are CPUs,
-so N children would run N x CPUs threads for draws of 128x128 pixels, where
-the threads' hand-offs cost more than they share; ``worker_env(jobs)`` gives
-each child ``LP_NUM_THREADS`` = CPUs // jobs (0 = draw in the child's own
-thread) unless the caller's environment sets it.
+graded 1.5x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
+Each child's llvmpipe starts as many raster threads as there are CPUs, so N
+children run N x CPUs of them; measured on 2 CPUs with 2 jobs, that default
+beat both ``LP_NUM_THREADS=1`` (slowest: a lone raster thread only adds a
+hand-off) and ``LP_NUM_THREADS=0`` (each child draws in its own thread), so
+``worker_env`` leaves it to llvmpipe unless the caller's environment sets it.
 
 A cluster backend
 -----------------
@@ -54,7 +56,9 @@ from typing import Callable, Iterable, Optional, Protocol
 from ..model.errors import GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult, Verdict
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job, outcome_to_result
+from ..model.verdicts import VerdictKind
+from .sandbox import (DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job,
+                      outcome_to_result, run_with_retry)
 
 OnDone = Callable[["Job", SubmissionResult], None]
 
@@ -71,16 +75,11 @@ def default_jobs() -> int:
     return usable_cpus()
 
 
-def raster_threads(jobs: int) -> int:
-    """llvmpipe raster threads per worker so that ``jobs`` workers share the CPUs without oversubscribing."""
-    return usable_cpus() // max(1, int(jobs))
-
-
 def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
-    """The workers' environment: ``base`` (default os.environ) with LP_NUM_THREADS for ``jobs`` workers."""
-    env = dict(os.environ if base is None else base)
-    env.setdefault("LP_NUM_THREADS", str(raster_threads(jobs)))
-    return env
+    """The environment of ``jobs`` workers: ``base`` (default os.environ) as it is.  llvmpipe's
+    own raster threads (one per CPU in every worker) measured best with 1 and 2 jobs on 2 CPUs
+    (see the module docstring); set LP_NUM_THREADS in the environment to choose otherwise."""
+    return dict(os.environ if base is None else base)
 
 
 @dataclass(frozen=True)
@@ -132,16 +131,16 @@ class LocalProcessExecutor:
     def _run_one(self, worker: WorkerProcess, job: Job) -> SubmissionResult:
         t0 = time.monotonic()
         try:
-            outcome = worker.run(job.message(), self.timeout)
+            outcome = run_with_retry(worker, job.message(), self.timeout)
             result = outcome_to_result(job.lab, outcome, include_hidden=job.include_hidden,
                                        renderer=worker.renderer or self.renderer, seed=job.seed,
                                        elapsed=time.monotonic() - t0)
         except SubmissionError as exc:
-            result = job.failed(Verdict("bad-submission", str(exc)), worker.renderer or self.renderer,
+            result = job.failed(Verdict(VerdictKind.BAD_SUBMISSION, str(exc)), worker.renderer or self.renderer,
                                 time.monotonic() - t0)
         except Exception as exc:  # a grader bug or a worker that would not restart: this job only
             worker.kill()
-            result = job.failed(Verdict("grader-failed", f"{type(exc).__name__}: {exc}"),
+            result = job.failed(Verdict(VerdictKind.GRADER_FAILED, f"{type(exc).__name__}: {exc}"),
                                 worker.renderer or self.renderer, time.monotonic() - t0)
         return replace(result, timings={**result.timings, "wall": time.monotonic() - t0})
 

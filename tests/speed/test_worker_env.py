@@ -10,7 +10,7 @@ import pytest
 
 from grader.isolation.sandbox import WORKER_ENV
 
-pytestmark = pytest.mark.slow
+
 
 # Every check of every lighting lab: its reference render, and the render of a faulty
 # program (a catalogue mutant), concatenated as float32 bytes.
@@ -42,9 +42,20 @@ def _renders(env: dict) -> np.ndarray:
     return np.frombuffer(proc.stdout, dtype=np.float32)
 
 
+@pytest.mark.slow
 def test_the_worker_environment_draws_bit_identical_pictures():
     plain = {k: v for k, v in os.environ.items() if k not in WORKER_ENV}
     with_env = {**plain, **WORKER_ENV}
     a, b = _renders(plain), _renders(with_env)
     assert a.size > 100_000 and a.size == b.size
     np.testing.assert_array_equal(a.view(np.uint32), b.view(np.uint32))  # bits, NaNs included
+
+
+
+def test_the_workers_environment_leaves_llvmpipe_threads_to_the_caller(monkeypatch):
+    from grader.isolation import executor
+
+    monkeypatch.delenv("LP_NUM_THREADS", raising=False)
+    assert "LP_NUM_THREADS" not in executor.worker_env(2)  # llvmpipe's default measured best
+    monkeypatch.setenv("LP_NUM_THREADS", "3")  # the caller's own setting reaches the workers
+    assert executor.worker_env(2)["LP_NUM_THREADS"] == "3"
