@@ -21,7 +21,7 @@ from . import test_batch as pool_tests  # noqa: E402
 from .classgen import LAB, endless_loop_files, faulty_files, reference_files, write_folder  # noqa: E402
 from .test_batch import (small_class, test_every_student_gets_the_expected_verdict, test_exports,  # noqa: E402,F401
                          test_nothing_escapes_the_work_folder, test_resume_changes_regrade_and_only,
-                         test_sigkill_mid_batch_then_resume, test_timeout_and_hostile_archives_are_explained)
+                         test_runaway_shader_and_hostile_archives_are_explained, test_sigkill_mid_batch_then_resume)
 
 pytestmark = pytest.mark.slow
 DASK = ("--executor", "dask")
