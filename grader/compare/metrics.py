@@ -24,6 +24,10 @@ class Comparison:
         return float(self.metrics.get("severity", 0.0))
 
 
+RGB = slice(0, 3)
+ALPHA = slice(3, 4)
+
+
 def channel_max(a: np.ndarray) -> np.ndarray:
     """max over the last (channel) axis, column by column: numpy's reduction over a
     length-4 axis is several times slower.  NaN propagates, as with np.max."""
@@ -39,9 +43,9 @@ def pixel_error(student: np.ndarray, reference: np.ndarray) -> np.ndarray:
 
 
 def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray, where: np.ndarray) -> np.ndarray:
-    """For the pixels in ``where``, the smallest error against any valid reference
-    pixel of their 3x3 neighbourhood: the 1-pixel position-deviation test of the
-    edge band.  Returns a (len(where.nonzero()),) array.
+    """For the pixels in ``where``, the smallest error of ``student``'s pixel against any
+    valid pixel of ``reference``'s 3x3 neighbourhood: one direction of the 1-pixel
+    position-deviation test of the edge band.  Returns a (len(where.nonzero()),) array.
 
     Only the band's pixels are visited (a few percent of the image), which is
     what keeps the comparison cheap next to the render.
@@ -60,18 +64,37 @@ def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray
     return best
 
 
+def two_way_band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray,
+                       student_valid: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """The edge band's error in both directions, as dEQP's position-deviation test:
+    each student pixel must be found in the reference's neighbourhood *and* each
+    reference pixel in the student's.  One direction alone lets a one-pixel
+    feature of the reference (a thin highlight, a lit sliver) vanish unnoticed,
+    since the student's pixel there matches the reference's neighbour beside it.
+    """
+    forward = band_error(student, reference, ref_valid, where)
+    backward = band_error(reference, student, student_valid, where)
+    return np.maximum(forward, backward)
+
+
 def compare_images(
     student_colour: np.ndarray,
     student_coverage: np.ndarray,
     reference_colour: np.ndarray,
     masks: CompareMasks,
     tol: Tolerance,
+    channels: slice = RGB,
 ) -> Comparison:
     """Decide whether a student's render matches the reference within ``tol``.
 
     Geometry (coverage) is judged first and separately, so a wrong vertex
-    transform is reported as geometry and not as bad lighting.
+    transform is reported as geometry and not as bad lighting.  Only
+    ``channels`` are compared: R, G, B by default, since the output alpha is
+    judged once per submission on its own (``compare_alpha``) rather than
+    failing every term check it appears in.
     """
+    student_colour = student_colour[..., channels]
+    reference_colour = reference_colour[..., channels]
     ref_cov = masks.coverage
     coverage_diff = (ref_cov != student_coverage) & ~masks.silhouette
     n_ref = max(int(ref_cov.sum()), 1)
@@ -83,7 +106,9 @@ def compare_images(
     dont_care = masks.dont_care.copy()
     dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
     finite = np.ones(ref_cov.shape, dtype=bool)
-    finite[both] = np.all(np.isfinite(student_colour[both]), axis=-1)
+    # Over everything the student drew: the band's backward test reads student pixels
+    # beyond the reference's coverage too.
+    finite[student_coverage] = np.all(np.isfinite(student_colour[student_coverage]), axis=-1)
     # NaN where GLSL leaves the answer undefined is never held against a student.
     nonfinite = both & ~finite & ~dont_care
     metrics: dict[str, float] = {
@@ -106,7 +131,8 @@ def compare_images(
     in_band = compare & masks.band
     if in_band.any():
         valid_ref = ref_cov & ~dont_care
-        err[in_band] = band_error(student_colour, reference_colour, valid_ref, in_band)
+        valid_student = student_coverage & finite & ~dont_care
+        err[in_band] = two_way_band_error(student_colour, reference_colour, valid_ref, valid_student, in_band)
     err[nonfinite] = np.inf
     n = max(int(compare.sum()), 1)
     if nonfinite.any():
@@ -121,6 +147,7 @@ def compare_images(
         max_error=float(vals.max()) if vals.size else 0.0,
         mean_error=float(vals.mean()) if vals.size else 0.0,
         bad_fraction=float(bad.sum()) / n,
+        bad_pixels=int(bad.sum()),
     )
     severity = max(
         metrics["bad_fraction"] / tol.bad_fraction,

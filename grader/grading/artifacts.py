@@ -1,4 +1,5 @@
-"""The pictures of a check (reference, student, error, don't-care, closest mistake) as PNG files.
+"""The pictures of a check (reference, student, error, don't-care, closest mistake,
+marked pixels, alpha) as PNG files.
 
 Written by the grading process so that reporters only read files and never
 render.  The error heatmap's scale is fixed (HEATMAP_MAX) so that pictures of
@@ -17,6 +18,34 @@ from ..io.images import heatmap, write_image
 from ..model.lab import CheckSpec
 
 HEATMAP_MAX = 0.1  # error 0.1 (about 25/255) and above is the brightest colour
+MARK_COLOUR = (0.0, 1.0, 1.0)  # cyan: no lighting colour of the labs' scenes is this saturated
+MARK_RADIUS = 3  # a hollow square of 7 x 7 pixels around each marked pixel
+
+
+def mark_pixels(image: np.ndarray, places: list[dict]) -> np.ndarray:
+    """``image`` dimmed, with a cyan square around each of ``places`` (x, y) and the pixel itself kept.
+
+    A 128-pixel render is shown about 300 pixels wide: one pixel is two screen
+    pixels, too small to find without a ring around it.
+    """
+    out = image.copy() * 0.6
+    h, w = out.shape[:2]
+    r = MARK_RADIUS
+    for p in places:
+        x, y = int(p["x"]), int(p["y"])
+        y0, y1, x0, x1 = max(y - r, 0), min(y + r, h - 1), max(x - r, 0), min(x + r, w - 1)
+        out[y0, x0:x1 + 1] = MARK_COLOUR
+        out[y1, x0:x1 + 1] = MARK_COLOUR
+        out[y0:y1 + 1, x0] = MARK_COLOUR
+        out[y0:y1 + 1, x1] = MARK_COLOUR
+        out[y, x] = image[y, x]
+    return out
+
+
+def _alpha(image, coverage: np.ndarray) -> np.ndarray:
+    """The alpha channel as grey (clamped to 0..1 for display; 1 is white), black where nothing was drawn."""
+    a = np.clip(np.nan_to_num(image.colour[..., 3], nan=1.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
+    return np.repeat(np.where(coverage, a, 0.0)[..., None], 3, axis=-1)
 
 
 def _on_black(colour: np.ndarray, coverage: np.ndarray) -> np.ndarray:
@@ -29,7 +58,7 @@ def _safe(name: str) -> str:
 
 
 def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: Comparison,
-                       masks: CompareMasks, closest=None) -> dict[str, str]:
+                       masks: CompareMasks, closest=None, *, marked=None, show_alpha: bool = False) -> dict[str, str]:
     folder.mkdir(parents=True, exist_ok=True)
     stem = _safe(check.id)
     out: dict[str, str] = {}
@@ -50,6 +79,11 @@ def write_check_images(folder: Path, check: CheckSpec, student, reference, cmp: 
         dc = _on_black(reference.colour, reference.coverage) * 0.35
         dc[masks.dont_care] = (1.0, 0.0, 1.0)
         save("dont_care", dc)
+    if marked:
+        save("marked", mark_pixels(_on_black(student.colour, student.coverage), marked))
+    if show_alpha:
+        save("alpha:reference", _alpha(reference, reference.coverage))
+        save("alpha:student", _alpha(student, student.coverage))
     if closest is not None:
         mid, image = closest
         save(f"mutant:{mid}", _on_black(image, reference.coverage))

@@ -121,3 +121,37 @@ def likely_nan_cause(state: SceneState, pixels: np.ndarray) -> str:
         return "the point is at the eye, so normalize(-P) is undefined"
     return ("a division by a zero length, normalize() of a zero vector (is l + v zero?) "
             "or pow() of a negative base")
+
+
+# A failing pixel is said to lie on a decision boundary of the reference when its
+# distance to it is below these (the don't-care set ends at 2e-3; see masks.py).
+NEAR_TERMINATOR = 0.05  # |n.l|, about 3 degrees from grazing
+NEAR_CONE_EDGE = 0.02  # |s - cos(cutoff)|
+
+
+def describe_places(state: SceneState, program: str, term: str, pixels: np.ndarray, band: np.ndarray) -> list[dict]:
+    """Where each of a few failing pixels lies: its x, y (from the top left) and a place,
+    "the shadow terminator", "the spot cone's edge", "an edge or silhouette", or None.
+
+    Evaluates the float64 oracle at those pixels only, so it is cheap for a handful.
+    """
+    ys, xs = np.nonzero(pixels)
+    out = [{"x": int(x), "y": int(y), "place": None} for y, x in zip(ys, xs)]
+    if not out:
+        return out
+    probe = state.probe
+    scene = isolate_term(state.scene, term)
+    for k, (y, x) in enumerate(zip(ys, xs)):
+        i = int(probe.object_id[y, x])
+        if i >= 0 and program not in PER_VERTEX:
+            s = shade(probe.position[y, x][None], probe.normal[y, x][None], scene.lighting,
+                      scene.objects[i].material, interpolated_normals=True)
+            if float(s.terminator[0]) < NEAR_TERMINATOR:
+                out[k]["place"] = "the shadow terminator"
+                continue
+            if float(s.cone_edge[0]) < NEAR_CONE_EDGE:
+                out[k]["place"] = "the spot cone's edge"
+                continue
+        if band[y, x]:
+            out[k]["place"] = "an edge or silhouette"
+    return out

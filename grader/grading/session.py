@@ -11,27 +11,32 @@ from __future__ import annotations
 import hashlib
 import time
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Optional
 
 import numpy as np
 
 from .. import __version__
-from ..compare.metrics import Comparison, compare_images
+from ..compare.metrics import ALPHA, Comparison, compare_images
+from ..diagnose.alpha import AlphaSample, alpha_finding
 from ..diagnose.catalogue import load_catalogue
+from ..diagnose.interface import fragment_outputs, unread_outputs_like, unwritten_inputs, unwritten_outputs
 from ..diagnose.match import rank_mutants
+from ..diagnose.picture import picture_findings
 from ..gl.context import create_context, renderer_info
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
+from ..model.findings import Finding, explains_picture, in_report_order
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
-from .scene_state import SceneState, likely_nan_cause
-from .wording import GEOMETRY_HINT, NAN_HINT, check_message
+from .scene_state import SceneState, describe_places, likely_nan_cause
+from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
 
 OnCheck = Callable[[CheckResult], None]
 
@@ -132,8 +137,9 @@ class GradingSession:
         t_start = time.perf_counter()
         folder = Path(folder)
         checks = lab.checks if include_hidden else lab.visible_checks()
+        alpha_points = lab.alpha_points if lab.kind == "lighting" else 0.0
         result = SubmissionResult(
-            lab=lab.id, passed=False, score=0.0, max_score=sum(c.points for c in checks),
+            lab=lab.id, passed=False, score=0.0, max_score=sum(c.points for c in checks) + alpha_points,
             renderer=self.renderer, grader_version=__version__, seed=seed,
             files=file_hashes(folder, lab.files),
         )
@@ -150,23 +156,38 @@ class GradingSession:
                     on_check(c)
             return _finish(result, t_start)
 
-        programs, verdicts, t_compile = self._compile_student(lab, folder)
+        programs, verdicts, t_compile, interfaces = self._compile_student(lab, folder)
         result.errors.extend(verdicts)
         result.timings["compile"] = t_compile
+        # Inputs the vertex shader never writes: said once for the submission, and first
+        # on every failing check of that program.
+        for interface in interfaces.values():
+            result.findings.extend(interface.findings)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
+        alpha_samples: list[AlphaSample] = []
         for check in checks:
             if check.program not in programs:
                 c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
             else:
-                c = self._grade_check(lab, check, programs[check.program], student_renders,
-                                      seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
+                c, sample = self._grade_check(lab, check, programs[check.program], student_renders,
+                                              seed=seed, artifacts=artifacts, diagnose=diagnose, result=result,
+                                              inputs=interfaces[check.program].findings)
+                if sample is not None:
+                    alpha_samples.append(sample)
             result.checks.append(c)
             if on_check:
                 on_check(c)
+        alpha = _judge_alpha(lab, alpha_samples, {n: i.output for n, i in interfaces.items()})
+        if isinstance(alpha, CheckResult):
+            result.checks.append(alpha)
+            if on_check:
+                on_check(alpha)
+        elif alpha is not None:
+            result.findings.append(alpha)
         return _finish(result, t_start)
 
     def _compile_student(self, lab: LabSpec, folder: Path):
-        programs, verdicts = {}, []
+        programs, verdicts, interfaces = {}, [], {}
         t0 = time.perf_counter()
         for spec in lab.programs:
             try:
@@ -178,9 +199,12 @@ class GradingSession:
                 programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
-        return programs, verdicts, time.perf_counter() - t0
+                continue
+            interfaces[spec.name] = StageInterfaces.read(vs, fs)
+        return programs, verdicts, time.perf_counter() - t0, interfaces
 
-    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
+    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose,
+                     result, inputs=()) -> tuple[CheckResult, Optional[AlphaSample]]:
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.scene_state(check.scene, check.vary, seed)
@@ -200,38 +224,143 @@ class GradingSession:
             # The student's own draw and readback, without the warm-up (scene, reference, masks).
             image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
+        # R, G, B decide the check; the alpha is measured here and judged once per submission.
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
+        compared = masks.coverage & student.coverage & ~masks.dont_care
+        alpha = None
+        if cmp.verdict in ("pass", "lighting"):
+            a = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance, ALPHA)
+            alpha = AlphaSample.measure(check.id, check.program, check.scene, a, student.colour[..., 3],
+                                        reference.colour[..., 3], compared)
+        findings, places = [], None
+        if not cmp.passed:
+            findings, places = self._findings(check, spec.reference, state, student, reference, masks, cmp, compared)
+            findings = list(in_report_order(list(inputs) + findings))
         diagnoses, closest = [], None
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose:
+        if not cmp.passed and cmp.verdict == "lighting" and diagnose and not explains_picture(findings):
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
-        elif not cmp.passed:
+        elif not cmp.passed and cmp.verdict != "lighting":
             if cmp.verdict == "nan-output":
-                cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
+                unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
+                cmp.metrics["nonfinite_cause"] = (
+                    _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad))
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
                          check, cmp)
         metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
         metrics["render_s"] = student.timings.get("student_s", 0.0)
         metrics["heatmap_max"] = HEATMAP_MAX
+        alpha_differs = alpha is not None and not alpha.passed
+        if alpha_differs:
+            metrics["alpha_max_error"] = alpha.max_error
         c = CheckResult(
             id=check.id, title=check.title, passed=cmp.passed,
             score=check.points if cmp.passed else 0.0, max_score=check.points,
-            message=check_message(cmp, check, diagnoses), metrics=metrics,
-            diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
+            message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs),
+            metrics=metrics, diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
+            findings=findings,
         )
         if artifacts is not None:
-            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+            c.images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
+                                          marked=places, show_alpha=alpha_differs)
         c.time_s = time.perf_counter() - t0
-        return c
+        return c, alpha
+
+    def _findings(self, check, program, state, student, reference, masks, cmp, compared):
+        """The image-level findings of a failing check, and the places of a few failing pixels."""
+        what = TERM_NAMES.get(check.term, check.term)
+        m = cmp.metrics
+        if cmp.verdict == "geometry":
+            found = [Finding("geometry", f"The shape drawn differs from the reference on "
+                                         f"{percent(m['coverage_mismatch'])} of its pixels; {GEOMETRY_HINT}.",
+                             {"coverage_mismatch": m["coverage_mismatch"]})]
+            if not student.coverage.any():
+                found.insert(0, Finding("empty", "Nothing was drawn: every pixel is background.",
+                                        {"reference_pixels": int(masks.coverage.sum())}))
+            return found, None
+        if cmp.verdict == "nan-output":
+            return [Finding("nan-output", f"Your shader writes NaN or Inf on {m['nonfinite_pixels']} pixels of "
+                                          f"scene {check.scene}.",
+                            {"pixels": m["nonfinite_pixels"], "first": m.get("nonfinite_at")})], None
+        found = picture_findings(student.colour[..., :3], reference.colour[..., :3], compared, check.tolerance, what)
+        n_bad = int(m.get("bad_pixels", 0))
+        if not 0 < n_bad <= FEW_PIXELS:
+            return found, None  # many pixels (the picture says where), or failed on the mean alone
+        places = describe_places(state, program, check.term, cmp.bad, masks.band)
+        found.append(Finding("few-pixels", difference_sentence(cmp, what, check.tolerance, places),
+                             {"pixels": places, "max_error": m["max_error"]}))
+        return found, places
 
     def _diagnose(self, lab, check, program, state, student, reference, masks):
         ids = check.mutants or lab.mutants
         ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
         images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
-        compare_mask = masks.interior & student.coverage
         messages = {m: self.catalogue[m].message for m in ids}
-        found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
+        found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
+                             check.tolerance)
         closest = (found[0].id, images[found[0].id]) if found else None
         return found, closest
+
+
+@dataclass(frozen=True)
+class StageInterfaces:
+    """What a student's two stages declare: the inputs never written, the fragment output."""
+
+    findings: tuple[Finding, ...]
+    output: Optional[tuple[str, str]]  # (name, type) of the one fragment output, if there is one
+
+    @classmethod
+    def read(cls, vs, fs) -> "StageInterfaces":
+        found = []
+        for var in unwritten_outputs(fs.text):
+            found.append(Finding(
+                "unwritten-output",
+                f"{fs.file} never writes its output `{var['name']}` (it is declared, never assigned; a line "
+                f"commented out?), so every pixel's colour is undefined (black, garbage or NaN): assign `{var['name']}` at the end of main().",
+                {"output": var["name"], "fragment": fs.file}))
+        for var in unwritten_inputs(vs.text, fs.text):
+            name = var["name"]
+            if var["declared_in_vertex"]:
+                how = f"{vs.file} declares `out {var['type']} {name}` but never assigns it"
+            else:
+                how = f"{fs.file} reads it, but {vs.file} has no output of that name"
+                alike = unread_outputs_like(vs.text, fs.text, name)
+                if alike:
+                    how += f" (it writes {', '.join(f'`{a}`' for a in alike)}: renamed?)"
+            found.append(Finding(
+                "unwritten-input",
+                f"`{name}` is never written by the vertex shader: {how}. The driver links the two stages "
+                f"anyway and the input's value is undefined (it reads as zero or garbage), so everything "
+                f"computed from it is wrong; write `{name}` in {vs.file} under the same name.",
+                {"input": name, "type": var["type"], "fragment": fs.file, "vertex": vs.file,
+                 "declared_in_vertex": var["declared_in_vertex"]}))
+        outputs = fragment_outputs(fs.text)
+        output = (outputs[0].name, outputs[0].type) if len(outputs) == 1 else None
+        return cls(tuple(found), output)
+
+
+def _short_cause(finding: Finding) -> str:
+    """An unwritten output or input as the cause of undefined (NaN) pixels."""
+    ev = finding.evidence
+    if finding.kind == "unwritten-output":
+        return f"{ev['fragment']} never writes its output `{ev['output']}`, so its value is undefined"
+    return f"the input `{ev['input']}` is never written by {ev['vertex']}, so its value is undefined"
+
+
+ALPHA_CHECK_ID = "alpha"
+
+
+def _judge_alpha(lab: LabSpec, samples: list[AlphaSample], outputs: dict):
+    """The alpha, once per submission: a check of its own when the lab gives it points,
+    else a finding (None when it is right or nothing measured it)."""
+    finding = alpha_finding(samples, outputs)
+    if lab.alpha_points <= 0.0 or not samples:
+        return finding
+    passed = finding is None
+    message = "The output alpha is the material's diffuse alpha on every check." if passed else finding.message
+    return CheckResult(id=ALPHA_CHECK_ID, title="Output alpha is material.diffuse.a", passed=passed,
+                       score=lab.alpha_points if passed else 0.0, max_score=lab.alpha_points, message=message,
+                       metrics={"checks_with_alpha_wrong": 0 if passed else len(finding.evidence["checks"])},
+                       term="alpha", findings=[] if passed else [finding])
 
 
 _VERDICT_TEXT = {

@@ -8,6 +8,8 @@ Format (docs/labs.md has the full reference):
     files = ["phong.vert", "phong.frag"]
     provides_nmatrix = true          # lighting labs: is Nmatrix bound for the student?
     mutants = ["diffuse-not-clamped", ...]   # catalogue ids diagnosed in this lab
+    alpha_points = 0                 # lighting labs: points for writing material.diffuse.a
+                                     # (0: the alpha is judged as a finding, worth nothing)
 
     [[programs]]                     # lighting labs
     name = "phong"; vertex = "phong.vert"; fragment = "phong.frag"; reference = "phong"
@@ -32,7 +34,7 @@ from ..model.errors import LabError
 from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
 from .locations import labs_dir
 
-_LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
+_LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks", "description"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "program", "scene", "term", "function", "hidden", "vary", "mutants", "tolerance", "description"}
 _TOL_KEYS = {f.name for f in fields(Tolerance)}
@@ -167,8 +169,16 @@ def load_lab(path: str | Path) -> LabSpec:
         provides_nmatrix=_get(src, data, "provides_nmatrix", bool, default=True),
         checks=tuple(checks),
         mutants=_str_list(src, data, "mutants", ""),
+        alpha_points=_alpha_points(src, data),
         description=_get(src, data, "description", str, default=""),
     )
+
+
+def _alpha_points(src: str, data: dict) -> float:
+    points = float(_get(src, data, "alpha_points", (int, float), default=0))
+    if not points >= 0.0 or points == float("inf"):
+        raise LabError(src, "alpha_points", f"must be a finite number >= 0, got {points!r}")
+    return points
 
 
 def list_labs() -> list[LabSpec]:

@@ -21,7 +21,7 @@ from typing import Optional
 
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
-from ..model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
+from ..model.result import CheckResult, SubmissionResult, Verdict
 
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
@@ -208,7 +208,7 @@ def _crash_message(code) -> str:
 
 
 def _check_from_dict(d: dict) -> CheckResult:
-    return CheckResult(**{**d, "diagnoses": [Diagnosis(**x) for x in d.get("diagnoses", [])]})
+    return CheckResult.from_dict(d)
 
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:

@@ -62,10 +62,13 @@ class LabSpec:
     checks: tuple[CheckSpec, ...] = ()
     mutants: tuple[str, ...] = ()  # catalogue ids relevant to this lab
     description: str = ""
+    # Lighting labs: the output alpha (material.diffuse.a) is judged once per submission;
+    # with points it is a check of its own ("alpha"), with 0 a finding worth nothing.
+    alpha_points: float = 0.0
 
     @property
     def max_score(self) -> float:
-        return sum(c.points for c in self.checks)
+        return sum(c.points for c in self.checks) + self.alpha_points
 
     def program(self, name: str) -> ProgramSpec:
         for p in self.programs:

@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any, Optional
 
+from .findings import Finding
+
 
 @dataclass
 class Diagnosis:
@@ -18,6 +20,11 @@ class Diagnosis:
     message: str
     distance: Optional[float] = None  # mean error student <-> mutant
     reference_distance: Optional[float] = None  # mean error student <-> reference
+    # How well the mutant's render explains the student's (grader/diagnose/match.py):
+    # "exact" when the student would pass were the mutant the reference, "resembles"
+    # within RESEMBLES_FACTOR of that; ``severity`` is that comparison's severity.
+    confidence: Optional[str] = None
+    severity: Optional[float] = None
 
 
 @dataclass
@@ -47,6 +54,17 @@ class CheckResult:
     hidden: bool = False
     scene: Optional[str] = None
     term: Optional[str] = None
+    findings: list[Finding] = field(default_factory=list)  # image-level, shown before any diagnosis
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["findings"] = [f.to_dict() for f in self.findings]
+        return d
+
+    @classmethod
+    def from_dict(cls, c: dict[str, Any]) -> "CheckResult":
+        return cls(**{**c, "diagnoses": [Diagnosis(**x) for x in c.get("diagnoses", [])],
+                      "findings": [Finding.from_dict(f) for f in c.get("findings", [])]})
 
 
 @dataclass
@@ -64,18 +82,21 @@ class SubmissionResult:
     seed: Optional[int] = None
     files: dict[str, str] = field(default_factory=dict)  # file name -> sha256
     timings: dict[str, float] = field(default_factory=dict)  # step -> seconds
+    # Submission-wide findings (alpha judged once, fragment inputs never written), shown first.
+    findings: list[Finding] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        d = asdict(self)
+        d["checks"] = [c.to_dict() for c in self.checks]
+        d["findings"] = [f.to_dict() for f in self.findings]
+        return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> "SubmissionResult":
         d = dict(d)
-        d["checks"] = [
-            CheckResult(**{**c, "diagnoses": [Diagnosis(**x) for x in c.get("diagnoses", [])]})
-            for c in d.get("checks", [])
-        ]
+        d["checks"] = [CheckResult.from_dict(c) for c in d.get("checks", [])]
         d["errors"] = [Verdict(**e) for e in d.get("errors", [])]
+        d["findings"] = [Finding.from_dict(f) for f in d.get("findings", [])]
         return cls(**d)
 
     @classmethod

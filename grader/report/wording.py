@@ -130,19 +130,39 @@ def _is_zero(x: Any) -> bool:
         return False
 
 
+CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles"}
+
+
 def diagnosis_line(d) -> str:
-    """One diagnosis as a sentence: "<message> (matches: <id>)"."""
+    """One diagnosis as a sentence: "<message> (looks exactly like: <id>)", worded by its confidence."""
     msg = d.message.strip()
     if msg and msg[-1] not in ".!?":
         msg += "."
-    return f"{msg} (matches: {d.id})" if msg else f"Matches: {d.id}"
+    how = CONFIDENCE.get(getattr(d, "confidence", None), "matches")
+    return f"{msg} ({how}: {d.id})" if msg else f"{how.capitalize()}: {d.id}"
+
+
+# Findings that, on a failing check, are said before any mistake: they explain the picture.
+LEADING_FINDINGS = ("unwritten-output", "unwritten-input", "empty", "black", "constant", "geometry", "nan-output")
+
+
+def leading_finding(check: CheckResult):
+    """The image-level finding a failing check leads with, or None."""
+    if check.passed:
+        return None
+    return next((f for f in getattr(check, "findings", ()) if f.kind in LEADING_FINDINGS), None)
 
 
 def diagnosis(check: CheckResult) -> str:
     """The one plain sentence a report shows for a check.
 
-    The first (closest) diagnosis when there is one, else the check's own message.
+    An image-level finding that explains the picture first (black, one flat
+    colour, an input never written), else the first (closest) diagnosis, else
+    the check's own message.
     """
+    lead = leading_finding(check)
+    if lead is not None:
+        return lead.message.strip()
     if check.diagnoses:
         return diagnosis_line(check.diagnoses[0])
     return check.message.strip()
@@ -226,6 +246,9 @@ def image_caption(name: str) -> str:
         "student": "Your shader",
         "error": "Error",
         "dont_care": "Don't-care pixels",
+        "marked": "Your shader, failing pixels marked",
+        "alpha:reference": "Reference alpha",
+        "alpha:student": "Your alpha",
     }
     if name in fixed:
         return fixed[name]
@@ -239,6 +262,7 @@ def image_caption(name: str) -> str:
 
 def image_order(names: Iterable[str]) -> list[str]:
     """Reference, student (or their ramps), error, don't-care, mutants, then the rest."""
-    rank = {"reference": 0, "ramp:reference": 0, "student": 1, "ramp:student": 1, "error": 2, "dont_care": 3}
+    rank = {"reference": 0, "ramp:reference": 0, "student": 1, "ramp:student": 1, "marked": 2, "error": 2,
+            "alpha:reference": 3, "alpha:student": 3, "dont_care": 3}
     names = list(names)
     return sorted(names, key=lambda n: (rank.get(n, 4 if n.startswith("mutant:") else 5), names.index(n)))

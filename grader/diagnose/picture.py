@@ -1,0 +1,56 @@
+"""Image-level findings of a failing lighting check: black, one flat colour.
+
+These are said before any catalogue mistake, and when one holds no mistake
+is named at all: a black image is "closer" to every mutant that darkens the
+picture than to the reference, and explained by none of them.  Pure NumPy on
+the compared pixels (both renders cover them, not don't-care); RGB only.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.findings import Finding
+from ..model.lab import Tolerance
+
+# The reference counts as lit where a pixel's brightest channel exceeds the check's
+# per-pixel threshold; the student's image is black when none of its pixels does.
+# A flat colour: every channel's range over the compared pixels is within the
+# per-pixel threshold while the reference's shading spans at least FLAT_SPAN times it.
+FLAT_SPAN = 4.0
+
+
+def _level(x: float) -> str:
+    return f"{x * 255:.0f}/255"
+
+
+def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare: np.ndarray,
+                     tol: Tolerance, what: str) -> list[Finding]:
+    """``what`` names the picture for the student ("the specular term", "the full lighting")."""
+    if not compare.any():
+        return []
+    s = student_rgb[compare].astype(np.float64)
+    r = reference_rgb[compare].astype(np.float64)
+    if not (np.isfinite(s).all() and np.isfinite(r).all()):
+        return []
+    s_bright, r_bright = s.max(axis=1), r.max(axis=1)
+    lit = int((r_bright > tol.pixel).sum())
+    n = len(s)
+    if lit and float(s_bright.max()) <= tol.pixel:
+        return [Finding(
+            "black",
+            f"Your image of {what} is black on all {n:,} compared pixels, where the reference's is lit on "
+            f"{lit:,} of them (up to {_level(float(r_bright.max()))}): your shader adds no light to {what} "
+            f"in this scene.",
+            {"compared_pixels": n, "reference_lit_pixels": lit, "student_max": float(s_bright.max()),
+             "reference_max": float(r_bright.max())})]
+    s_span = float((s.max(axis=0) - s.min(axis=0)).max())
+    r_span = float((r.max(axis=0) - r.min(axis=0)).max())
+    if s_span <= tol.pixel and r_span >= FLAT_SPAN * tol.pixel:
+        colour = tuple(round(float(c) * 255) for c in s.mean(axis=0))
+        return [Finding(
+            "constant",
+            f"Your image of {what} is one flat colour, RGB {colour[0]}/{colour[1]}/{colour[2]} of 255, on every "
+            f"compared pixel, while the reference's shading varies by up to {_level(r_span)}: your colour does "
+            f"not change across the surface, so it depends on neither the normal nor the position.",
+            {"compared_pixels": n, "student_rgb": [c / 255 for c in colour], "reference_span": r_span})]
+    return []
