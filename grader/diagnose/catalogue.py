@@ -12,6 +12,11 @@ from ..io.locations import reference_dir
 from ..io.shaders import reference_sources, reference_texts
 from ..model.errors import LabError
 
+# A uniform that a lab may leave out, and the catalogue mistake of reading it anyway.  The
+# mutant renders what the student sees (the uniform at zero); a student's program that
+# really reads it (its active uniforms say so) is this mistake, whatever its picture.
+UNPROVIDED_UNIFORM_MUTANTS = {"Nmatrix": "normal-matrix-uniform-missing"}
+
 _MUTANT_KEYS = {"id", "message", "programs", "patch", "use"}
 _PATCH_KEYS = {"file", "find", "replace", "count"}
 

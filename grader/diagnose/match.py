@@ -72,4 +72,9 @@ def rank_mutants(
             found.append(Diagnosis(mid, messages[mid], distance=d, reference_distance=d_ref,
                                    confidence=confidence, severity=cmp.severity))
     found.sort(key=lambda x: x.severity)
+    # Only as sure as the best: beside a mutant that looks exactly like the picture, one
+    # that merely resembles it is not an explanation.  Several exact ones are kept: in
+    # this scene they render the same (no light ambient, say), and each is true.
+    if found:
+        found = [d for d in found if d.confidence == found[0].confidence]
     return found[:MAX_DIAGNOSES]

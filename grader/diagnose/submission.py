@@ -13,7 +13,7 @@ from typing import Optional
 
 from ..io.shaders import reference_sources
 from ..model.lab import LabSpec
-from .catalogue import load_catalogue
+from .catalogue import UNPROVIDED_UNIFORM_MUTANTS, load_catalogue
 
 DERIVED_NMATRIX = "#define Nmatrix transpose(inverse(mat3(VMmatrix)))"
 
@@ -23,7 +23,15 @@ def write_reference_submission(lab: LabSpec, folder: Path, mutant: Optional[str]
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     m = load_catalogue()[mutant] if mutant else None
+    # Reading a uniform the lab leaves out is written as the student makes it: the
+    # reference as it is, reading Nmatrix, in a lab that does not provide it.
+    reads_unprovided = mutant in UNPROVIDED_UNIFORM_MUTANTS.values() and not lab.provides_nmatrix
     for spec in lab.programs:
+        if reads_unprovided:
+            vs, fs = reference_sources(spec.reference)
+            for name, text in ((spec.vertex, vs.text), (spec.fragment, fs.text)):
+                (folder / name).write_text(text)
+            continue
         if m is not None and m.applies_to(spec.reference):
             vs, fs = m.sources(spec.reference)
         else:

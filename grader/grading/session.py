@@ -20,7 +20,7 @@ import numpy as np
 from .. import __version__
 from ..compare.metrics import ALPHA, Comparison, compare_images
 from ..diagnose.alpha import AlphaSample, alpha_finding
-from ..diagnose.catalogue import load_catalogue
+from ..diagnose.catalogue import UNPROVIDED_UNIFORM_MUTANTS, load_catalogue
 from ..diagnose.interface import fragment_outputs, unread_outputs_like, unwritten_inputs, unwritten_outputs
 from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
@@ -200,7 +200,7 @@ class GradingSession:
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
                 continue
-            interfaces[spec.name] = StageInterfaces.read(vs, fs)
+            interfaces[spec.name] = StageInterfaces.read(vs, fs, programs[spec.name], lab)
         return programs, verdicts, time.perf_counter() - t0, interfaces
 
     def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose,
@@ -237,7 +237,11 @@ class GradingSession:
             findings, places = self._findings(check, spec.reference, state, student, reference, masks, cmp, compared)
             findings = list(in_report_order(list(inputs) + findings))
         diagnoses, closest = [], None
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose and not explains_picture(findings):
+        evidenced = tuple(f.evidence["mutant"] for f in findings if f.kind == "unprovided-uniform")
+        if not cmp.passed and cmp.verdict == "lighting" and diagnose and evidenced:
+            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
+                                                only=evidenced)
+        elif not cmp.passed and cmp.verdict == "lighting" and diagnose and not explains_picture(findings):
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
         elif not cmp.passed and cmp.verdict != "lighting":
             if cmp.verdict == "nan-output":
@@ -290,8 +294,8 @@ class GradingSession:
                              {"pixels": places, "max_error": m["max_error"]}))
         return found, places
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
-        ids = check.mutants or lab.mutants
+    def _diagnose(self, lab, check, program, state, student, reference, masks, only=()):
+        ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
         images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
         messages = {m: self.catalogue[m].message for m in ids}
@@ -309,8 +313,16 @@ class StageInterfaces:
     output: Optional[tuple[str, str]]  # (name, type) of the one fragment output, if there is one
 
     @classmethod
-    def read(cls, vs, fs) -> "StageInterfaces":
+    def read(cls, vs, fs, program=None, lab: Optional[LabSpec] = None) -> "StageInterfaces":
         found = []
+        if program is not None and lab is not None and not lab.provides_nmatrix and program.get("Nmatrix", None) is not None:
+            # The linked program's active uniforms: it really reads Nmatrix (not just declares it).
+            found.append(Finding(
+                "unprovided-uniform",
+                f"Your shader reads the uniform `Nmatrix`, which the {lab.id} lab does not provide: it stays zero, "
+                f"so every normal multiplied by it is zero. Derive the normal matrix in the shader, "
+                f"transpose(inverse(mat3(VMmatrix))).",
+                {"uniform": "Nmatrix", "mutant": UNPROVIDED_UNIFORM_MUTANTS["Nmatrix"]}))
         for var in unwritten_outputs(fs.text):
             found.append(Finding(
                 "unwritten-output",

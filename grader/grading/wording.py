@@ -108,7 +108,7 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
         lead = f"{empty[0]} " if empty else ""
         return (f"{lead}The shape drawn differs from the reference on {percent(m['coverage_mismatch'])} of its "
                 f"pixels, so {what} was not compared; {GEOMETRY_HINT}.")
-    unwritten = [f.message for f in findings if f.kind in ("unwritten-output", "unwritten-input")]
+    unwritten = [f.message for f in findings if f.kind in ("unwritten-output", "unwritten-input", "unprovided-uniform")]
     if cmp.verdict == "nan-output":
         cause = m.get("nonfinite_cause") or NAN_HINT
         at = m.get("nonfinite_at")
@@ -124,7 +124,8 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
     sentences = unwritten + [f.message for f in findings if f.kind in ("black", "constant")]
     if len(sentences) == len(unwritten):  # a black or flat picture already says how it differs
         sentences.append(difference_sentence(cmp, what, tol, places))
-    if diagnoses and not explains_picture(findings):
+    evidenced = {f.evidence.get("mutant") for f in findings if f.kind == "unprovided-uniform"}
+    if diagnoses and (not explains_picture(findings) or diagnoses[0].id in evidenced):
         d = diagnoses[0]
         sentences.append(f"{CONFIDENCE_WORDS.get(d.confidence, CONFIDENCE_WORDS['resembles'])}: {d.message}")
     return " ".join(sentences)

@@ -17,6 +17,7 @@ from typing import Any, Mapping
 # kind -> what it means, in the order reports show them (the likeliest true cause first).
 FINDING_KINDS: dict[str, str] = {
     "unwritten-output": "the fragment shader never writes its colour output",
+    "unprovided-uniform": "the shader reads a uniform that this lab does not provide (it stays zero)",
     "unwritten-input": "a fragment shader input that the vertex shader never writes (it reads as zero)",
     "geometry": "the drawn shape differs from the reference",
     "nan-output": "the shader writes NaN or Inf",
@@ -32,7 +33,8 @@ FINDING_KINDS: dict[str, str] = {
 
 # Findings that explain the whole picture: with one of them no catalogue mistake is
 # named, since a mistake's render that happens to be dark too would be a wrong name.
-EXPLAINS_PICTURE = frozenset({"unwritten-output", "unwritten-input", "empty", "black", "constant"})
+EXPLAINS_PICTURE = frozenset({"unwritten-output", "unwritten-input", "unprovided-uniform", "empty", "black",
+                              "constant"})
 
 
 @dataclass(frozen=True)

@@ -143,7 +143,7 @@ def diagnosis_line(d) -> str:
 
 
 # Findings that, on a failing check, are said before any mistake: they explain the picture.
-LEADING_FINDINGS = ("unwritten-output", "unwritten-input", "empty", "black", "constant", "geometry", "nan-output")
+LEADING_FINDINGS = ("unwritten-output", "unwritten-input", "unprovided-uniform", "empty", "black", "constant", "geometry", "nan-output")
 
 
 def leading_finding(check: CheckResult):

@@ -1,0 +1,162 @@
+"""Image-level findings come first and are true; a mistake is named only when its
+render explains the picture; alpha is judged once, on its own."""
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from grader.compare.masks import CompareMasks
+from grader.compare.metrics import band_error, compare_images
+from grader.diagnose.interface import unwritten_inputs, unwritten_outputs
+from grader.diagnose.match import RESEMBLES_FACTOR, rank_mutants
+from grader.io.labs import find_lab, list_labs
+from grader.model.findings import FINDING_KINDS, Finding
+from grader.model.lab import Tolerance
+from grader.model.result import SubmissionResult
+from grader.report import wording
+
+CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "corpus"
+LIGHTING = [lab for lab in list_labs() if lab.kind == "lighting"]
+
+
+def test_finding_kinds_are_a_closed_set_and_findings_are_values():
+    with pytest.raises(ValueError):
+        Finding("looks-odd", "?")
+    f = Finding("black", "Your image is black.", {"compared_pixels": 3})
+    with pytest.raises(AttributeError):
+        f.kind = "constant"
+    assert Finding.from_dict(f.to_dict()) == f
+    assert set(FINDING_KINDS) >= {"black", "constant", "alpha", "nan-output", "geometry", "unwritten-input"}
+
+
+@pytest.mark.parametrize("lab", LIGHTING, ids=lambda lab: lab.id)
+def test_untouched_starter_gets_findings_and_no_mistake_name(grading, lab):
+    """The starters paint the diffuse colour unlit: black in the isolated ambient, specular
+    and emission terms, one flat colour elsewhere; no catalogue mistake is that picture."""
+    result = grading.grade(lab, lab.root / "starter", include_hidden=True, seed=3)
+    failed = [c for c in result.checks if not c.passed]
+    assert failed
+    assert not [d.id for c in failed for d in c.diagnoses]
+    kinds = {f.kind for c in failed for f in c.findings}
+    assert kinds & {"black", "constant"}, [(c.id, c.message) for c in failed]
+
+
+def test_black_image_is_never_named_even_when_a_mutant_renders_black(grading, tmp_path):
+    """A specular line commented out: the isolated specular term is black, and so is the
+    specular-missing mutant's; the black finding is said and no name given there."""
+    result = grading.grade(find_lab("lighting-terms"), CORPUS / "specular-line-commented")
+    spec = next(c for c in result.checks if c.id == "specular")
+    assert [f.kind for f in spec.findings] == ["black"]
+    assert spec.diagnoses == []
+    assert wording.diagnosis(spec) == spec.findings[0].message
+    assert spec.message.startswith("Your image of the specular term is black")
+
+
+def test_alpha_errors_are_one_finding_and_shown_in_the_html(grading, tmp_path):
+    lab = find_lab("lighting-terms")
+    result = grading.grade(lab, CORPUS / "alpha-zero", artifacts=tmp_path)
+    assert all(c.passed for c in result.checks)
+    alpha = [f for f in result.findings if f.kind == "alpha"]
+    assert len(alpha) == 1 and not any(f.kind == "alpha" for c in result.checks for f in c.findings)
+    assert "0.00" in alpha[0].message and "material.diffuse.a" in alpha[0].message
+    assert all("alpha:student" in c.images for c in result.checks)
+    # Survives the JSON round trip of the worker.
+    again = SubmissionResult.from_dict(result.to_dict())
+    assert again.findings == result.findings
+
+
+def test_alpha_with_points_is_a_check_of_its_own(grading):
+    lab = replace(find_lab("lighting-terms"), alpha_points=1.0)
+    wrong = grading.grade(lab, CORPUS / "alpha-vec4-sum", include_hidden=True, seed=3)
+    right = grading.grade(lab, CORPUS / "correct-webgl-style", include_hidden=True, seed=3)
+    a_wrong = next(c for c in wrong.checks if c.id == "alpha")
+    a_right = next(c for c in right.checks if c.id == "alpha")
+    assert not a_wrong.passed and a_wrong.score == 0 and a_wrong.max_score == 1.0
+    assert a_right.passed and right.score == right.max_score == lab.max_score
+    assert wrong.score == wrong.max_score - 1.0
+    assert not wrong.findings  # the check carries it
+
+
+def test_correct_reference_has_no_findings(grading, tmp_path):
+    from grader.diagnose.submission import write_reference_submission
+
+    lab = find_lab("light-sources")
+    result = grading.grade(lab, write_reference_submission(lab, tmp_path), include_hidden=True, seed=3)
+    assert result.findings == [] and all(c.findings == [] for c in result.checks)
+
+
+def test_interface_reading_is_conservative():
+    vs = "#version 330 core\nout vec3 vNorm; // vNormal\nout vec3 vPos;\nvoid main(){ vNorm = vec3(1.0); vPos = vec3(0.0); }"
+    fs = "#version 330 core\nin vec3 vNormal;\nin vec3 vPos;\nout vec4 c;\nvoid main(){ c = vec4(vNormal + vPos, 1.0); }"
+    assert [v["name"] for v in unwritten_inputs(vs, fs)] == ["vNormal"]  # a comment is not a write
+    # declared but never assigned
+    vs2 = "out vec3 vNormal;\nout vec3 vPos;\nvoid main(){ vPos = vec3(0.0); }"
+    assert unwritten_inputs(vs2, fs) == [{"name": "vNormal", "type": "vec3", "declared_in_vertex": True}]
+    # a macro or a helper that mentions the name counts as a write
+    vs3 = "out vec3 vNormal, vPos;\n#define SET(x) vNormal = x\nvoid main(){ SET(vec3(1.0)); vPos = vec3(0.0); }"
+    assert unwritten_inputs(vs3, fs) == []
+    # an input declared but never used is not a finding
+    fs2 = "in vec3 vNormal;\nin vec3 vPos;\nout vec4 c;\nvoid main(){ c = vec4(vPos, 1.0); }"
+    assert unwritten_inputs(vs, fs2) == []
+    assert unwritten_outputs("out vec4 c;\nvoid main(){\n// c = vec4(1.0);\n}") == [{"name": "c", "type": "vec4"}]
+    assert unwritten_outputs(fs) == []
+
+
+def _masks(h=9, w=9, band_cols=(4,)):
+    cov = np.ones((h, w), bool)
+    band = np.zeros((h, w), bool)
+    band[:, list(band_cols)] = True
+    return CompareMasks(cov, band, np.zeros((h, w), bool), {})
+
+
+def test_edge_band_catches_a_missing_one_pixel_feature():
+    """A one-pixel bright line of the reference inside the band, absent in the student's
+    image: one-way matching lets it pass (the student's dark pixel matches the reference's
+    dark neighbour), the two-way test does not."""
+    tol = Tolerance()
+    masks = _masks()
+    ref = np.zeros((9, 9, 4), np.float32)
+    ref[..., 3] = 1.0
+    ref[:, 4, :3] = 0.9  # the one-pixel feature, in the band
+    student = ref.copy()
+    student[:, 4, :3] = 0.0
+    forward = band_error(student[..., :3], ref[..., :3], masks.coverage, masks.band)
+    assert forward.max() == 0.0  # what the one-way test saw
+    cmp = compare_images(student, masks.coverage, ref, masks, tol)
+    assert not cmp.passed and cmp.metrics["bad_pixels"] == 9
+    assert cmp.metrics["max_error"] == pytest.approx(0.9)
+
+
+def test_edge_band_still_forgives_an_edge_moved_by_one_pixel():
+    tol = Tolerance()
+    masks = _masks(band_cols=(3, 4, 5))
+    ref = np.zeros((9, 9, 4), np.float32)
+    ref[..., 3] = 1.0
+    ref[:, 4:, :3] = 0.8  # a colour step at column 4
+    student = ref.copy()
+    student[:, 4, :3] = 0.0  # the step one pixel to the right
+    assert compare_images(student, masks.coverage, ref, masks, tol).passed
+
+
+def test_ranking_names_only_mutants_whose_render_explains_the_picture():
+    tol = Tolerance()
+    masks = _masks(band_cols=())
+    ref = np.full((9, 9, 4), 0.5, np.float32)
+    near = ref.copy()
+    near[..., :3] = 0.45  # what the student drew, within tolerance of this mutant
+    far = ref.copy()
+    far[..., :3] = 0.3  # closer to the student than the reference, but explains nothing
+    student = near.copy()
+    student[0, 0, :3] += 1.0 / 255  # rounding-level difference
+    found = rank_mutants(student, masks.coverage, ref, {"near": near, "far": far},
+                         {"near": "n", "far": "f"}, masks, tol)
+    assert [(d.id, d.confidence) for d in found] == [("near", "exact")]
+    # A picture between the two, within RESEMBLES_FACTOR of neither: no name at all.
+    between = ref.copy()
+    between[..., :3] = 0.4
+    assert rank_mutants(between, masks.coverage, ref, {"near": near, "far": far},
+                        {"near": "n", "far": "f"}, masks, tol) == []
+    assert RESEMBLES_FACTOR > 1.0
