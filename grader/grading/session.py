@@ -9,6 +9,7 @@ process that must survive a driver crash.
 from __future__ import annotations
 
 import hashlib
+import re
 import time
 import warnings
 from dataclasses import dataclass
@@ -26,7 +27,7 @@ from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
 from ..gl.context import create_context, renderer_info
 from ..gl.program import ProgramBuildError, build_program
-from ..gl.render import RenderedImage
+from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
@@ -237,7 +238,8 @@ class GradingSession:
             findings, places = self._findings(check, spec.reference, state, student, reference, masks, cmp, compared)
             findings = list(in_report_order(list(inputs) + findings))
         diagnoses, closest = [], None
-        evidenced = tuple(f.evidence["mutant"] for f in findings if f.kind == "unprovided-uniform")
+        evidenced = tuple(f.evidence["mutant"] for f in findings
+                          if f.kind == "unprovided-uniform" and f.evidence.get("mutant"))
         if not cmp.passed and cmp.verdict == "lighting" and diagnose and evidenced:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
                                                 only=evidenced)
@@ -315,6 +317,17 @@ class StageInterfaces:
     @classmethod
     def read(cls, vs, fs, program=None, lab: Optional[LabSpec] = None) -> "StageInterfaces":
         found = []
+        unbound = _unbound_uniforms(program, lab) if program is not None and lab is not None else []
+        if unbound:
+            listed = _names(unbound)
+            one = len(unbound) == 1
+            found.append(Finding(
+                "unprovided-uniform",
+                f"Your shader reads the uniform{'' if one else 's'} {listed}, which {'is' if one else 'are'} not part "
+                f"of the shader interface: the grader never sets {'it' if one else 'them'}, so {'it stays' if one else 'they stay'} "
+                f"zero (black for a colour). Use the interface's names (lights[i].diffuse, material.diffuse, "
+                f"globalAmbient, ...; see the lab's README).",
+                {"uniforms": unbound}))
         if program is not None and lab is not None and not lab.provides_nmatrix and program.get("Nmatrix", None) is not None:
             # The linked program's active uniforms: it really reads Nmatrix (not just declares it).
             found.append(Finding(
@@ -348,6 +361,32 @@ class StageInterfaces:
         outputs = fragment_outputs(fs.text)
         output = (outputs[0].name, outputs[0].type) if len(outputs) == 1 else None
         return cls(tuple(found), output)
+
+
+_INTERFACE_UNIFORM = re.compile(
+    r"^(?:lights\[\d+\]\.(?:" + "|".join(g for g, _ in LIGHT_FIELDS) + r")|material\.(?:" + "|".join(MATERIAL_FIELDS)
+    + r")|numLights|globalAmbient|localViewer|VMmatrix|Pmatrix|Nmatrix)$")
+
+
+def _unbound_uniforms(program, lab: LabSpec) -> list[str]:
+    """Active uniforms of the student's program that the grader never binds (they stay zero).
+
+    Nmatrix in a lab that leaves it out has its own finding and mistake; samplers and
+    the like are not the interface's either and are reported too.
+    """
+    import moderngl
+
+    names = []
+    for name in program:
+        member = program[name]
+        if isinstance(member, moderngl.Uniform) and not _INTERFACE_UNIFORM.match(name):
+            names.append(name)
+    return names
+
+
+def _names(names: list[str]) -> str:
+    quoted = [f"`{n}`" for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
 def _short_cause(finding: Finding) -> str:

@@ -75,6 +75,9 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
     """Print ``result``; hidden checks only as a count unless ``show_hidden``."""
     console = console or Console()
     console.print(_header(result))
+    # The one cause that explains the checks below, before them.
+    for f in wording.submission_findings(result):
+        console.print(Text(f.message, style="bold yellow"), soft_wrap=True)
     compile_errors = wording.compile_errors(result)
     if compile_errors:
         console.print(Text("Compile errors", style="bold red"))

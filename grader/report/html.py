@@ -46,6 +46,11 @@ section, .card, .summary { background: var(--paper); border: 1px solid var(--lin
 .badge.pass { color: var(--pass); background: var(--pass-bg); border: 1px solid #b5e2c4; }
 .badge.fail { color: var(--fail); background: var(--fail-bg); border: 1px solid #f5c2bd; }
 .badge.hidden { color: var(--muted); background: #eef1f5; border: 1px solid var(--line); }
+.findings { border-color: #f3d9a4; background: #fffbf2; }
+.findings h2 { color: #8a5a00; }
+.findings ul { margin: 0; padding-left: 20px; }
+.findings li { margin: 4px 0; }
+.findings .kind { color: var(--muted); font-size: 12px; margin-left: 6px; }
 .errors { border-color: #f5c2bd; background: #fffafa; }
 .errors h2 { color: var(--fail); }
 .errors pre { background: #1f2430; color: #f4f6fa; border-radius: 8px; padding: 14px 16px; margin: 0 0 10px;
@@ -149,6 +154,15 @@ def _errors(result: SubmissionResult) -> str:
     return "".join(parts)
 
 
+def _findings(result: SubmissionResult) -> str:
+    """What is wrong with the submission as a whole, first: it explains what the checks show."""
+    found = wording.submission_findings(result)
+    if not found:
+        return ""
+    items = "".join(f'<li>{e(f.message)}<span class="kind">({e(f.kind)})</span></li>' for f in found)
+    return f'<section class="findings"><h2>{e(wording.findings_heading(result))}</h2><ul>{items}</ul></section>'
+
+
 def _overview(checks: list[CheckResult], with_card: set[str]) -> str:
     rows = []
     for c in checks:
@@ -190,6 +204,10 @@ def _caption(name: str, check: CheckResult) -> str:
         text += f"heatmap, black: no error, {e(top)}; grey: not compared"
     elif name == "dont_care":
         text += "magenta: left out of the comparison"
+    elif name == "marked":
+        text += "cyan squares: the pixels over the threshold"
+    elif name.startswith("alpha:"):
+        text += "white: alpha 1, black: alpha 0 (or nothing drawn)"
     return text
 
 
@@ -239,6 +257,7 @@ def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_h
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         f"<title>{e(title)}</title><style>{CSS}</style></head><body><main>",
         _summary(result, title),
+        _findings(result),
         _errors(result),
     ]
     # checks that measured nothing (not graded: the shaders did not compile, ...) only get their table row

@@ -45,9 +45,11 @@ def _check(c: CheckResult) -> dict[str, Any]:
         "metrics": c.metrics,
         "time_s": c.time_s,
         "diagnoses": [
-            {"id": d.id, "message": d.message, "distance": d.distance, "reference_distance": d.reference_distance}
+            {"id": d.id, "message": d.message, "distance": d.distance, "reference_distance": d.reference_distance,
+             "confidence": d.confidence, "severity": d.severity}
             for d in c.diagnoses
         ],
+        "findings": [f.to_dict() for f in c.findings],
         "hidden": bool(c.hidden),
         "scene": c.scene,
         "term": c.term,
@@ -79,6 +81,7 @@ def result_to_json(result: SubmissionResult) -> dict[str, Any]:
             "seed": result.seed,
             "files": dict(result.files),
             "timings": dict(result.timings),
+            "findings": [f.to_dict() for f in result.findings],
         }
     )
 

@@ -153,6 +153,26 @@ def leading_finding(check: CheckResult):
     return next((f for f in getattr(check, "findings", ()) if f.kind in LEADING_FINDINGS), None)
 
 
+def submission_findings(result: SubmissionResult) -> list:
+    """The submission-wide findings (an input never written, the alpha), and else the first
+    check's leading finding when every failing check leads with the same kind: the one
+    cause a student should read before the checks."""
+    found = list(getattr(result, "findings", ()))
+    if found:
+        return found
+    leads = [leading_finding(c) for c in result.checks if not c.passed]
+    if leads and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1 and leads[0].kind in (
+            "black", "constant", "empty"):
+        return [leads[0]]
+    return []
+
+
+def findings_heading(result: SubmissionResult) -> str:
+    if all(c.passed for c in result.checks) and not result.errors:
+        return "Every check passes; one thing is still wrong"
+    return "What is wrong, first"
+
+
 def diagnosis(check: CheckResult) -> str:
     """The one plain sentence a report shows for a check.
 

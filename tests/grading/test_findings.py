@@ -160,3 +160,12 @@ def test_ranking_names_only_mutants_whose_render_explains_the_picture():
     assert rank_mutants(between, masks.coverage, ref, {"near": near, "far": far},
                         {"near": "n", "far": "f"}, masks, tol) == []
     assert RESEMBLES_FACTOR > 1.0
+
+
+def test_result_schema_lists_the_finding_kinds():
+    import json
+    import re
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "result-schema.md").read_text()
+    schema = json.loads(re.search(r"<!-- schema:start -->\s*```json\n(.*?)```", doc, re.S).group(1))
+    assert schema["$defs"]["finding"]["properties"]["kind"]["enum"] == list(FINDING_KINDS)
