@@ -42,10 +42,15 @@ def mark_pixels(image: np.ndarray, places: list[dict]) -> np.ndarray:
     return out
 
 
+NOTHING_DRAWN = (0.15, 0.25, 0.45)  # dark blue, no alpha value is shown in colour
+
+
 def _alpha(image, coverage: np.ndarray) -> np.ndarray:
-    """The alpha channel as grey (clamped to 0..1 for display; 1 is white), black where nothing was drawn."""
+    """The alpha channel as grey (clamped to 0..1 for display; 1 is white), dark blue where nothing was drawn."""
     a = np.clip(np.nan_to_num(image.colour[..., 3], nan=1.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
-    return np.repeat(np.where(coverage, a, 0.0)[..., None], 3, axis=-1)
+    out = np.repeat(a[..., None], 3, axis=-1)
+    out[~coverage] = NOTHING_DRAWN
+    return out
 
 
 def _on_black(colour: np.ndarray, coverage: np.ndarray) -> np.ndarray:

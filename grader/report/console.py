@@ -66,7 +66,7 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
             wording.seconds(c.time_s),
         ]
         if with_diagnosis:
-            cells.append(Text("" if c.passed else wording.diagnosis(c)))
+            cells.append(Text("" if c.passed else wording.diagnosis(c, result)))
         table.add_row(*cells)
     return table
 
@@ -92,8 +92,8 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
             console.print(check_table(result, show_hidden, with_diagnosis=wide))
             if not wide:
                 for c in shown:
-                    if not c.passed and wording.diagnosis(c):
-                        console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c)), soft_wrap=False)
+                    if not c.passed and wording.diagnosis(c, result):
+                        console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c, result)), soft_wrap=False)
         if not show_hidden and len(shown) < len(result.checks):
             console.print(Text(wording.hidden_summary(result.checks) + " Their details are not shown.", style="dim"))
     if result.skipped:

@@ -163,11 +163,11 @@ def _findings(result: SubmissionResult) -> str:
     return f'<section class="findings"><h2>{e(wording.findings_heading(result))}</h2><ul>{items}</ul></section>'
 
 
-def _overview(checks: list[CheckResult], with_card: set[str]) -> str:
+def _overview(checks: list[CheckResult], with_card: set[str], result: SubmissionResult) -> str:
     rows = []
     for c in checks:
         hidden = ' <span class="badge hidden">hidden</span>' if c.hidden else ""
-        diag = "" if c.passed else wording.diagnosis(c)
+        diag = "" if c.passed else wording.diagnosis(c, result)
         name = f'<a href="#{_anchor(c)}">{e(c.id)}</a>' if c.id in with_card else e(c.id)
         rows.append(
             f"<tr><td>{name}{hidden}</td><td>{_badge(c.passed)}</td>"
@@ -207,7 +207,7 @@ def _caption(name: str, check: CheckResult) -> str:
     elif name == "marked":
         text += "cyan squares: the pixels over the threshold"
     elif name.startswith("alpha:"):
-        text += "white: alpha 1, black: alpha 0 (or nothing drawn)"
+        text += "white: alpha 1 or more, black: alpha 0; blue: nothing drawn"
     return text
 
 
@@ -263,7 +263,7 @@ def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_h
     # checks that measured nothing (not graded: the shaders did not compile, ...) only get their table row
     graded = [c for c in checks if not wording.not_graded(c, result)]
     if checks:
-        parts.append(_overview(checks, {c.id for c in graded}))
+        parts.append(_overview(checks, {c.id for c in graded}, result))
         parts.extend(_card(c) for c in graded)
     if len(checks) < len(result.checks):
         parts.append(f'<p class="note">{e(wording.hidden_summary(result.checks))} Their details are not shown.</p>')

@@ -173,14 +173,19 @@ def findings_heading(result: SubmissionResult) -> str:
     return "What is wrong, first"
 
 
-def diagnosis(check: CheckResult) -> str:
+def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str:
     """The one plain sentence a report shows for a check.
 
     An image-level finding that explains the picture first (black, one flat
     colour, an input never written), else the first (closest) diagnosis, else
-    the check's own message.
+    the check's own message.  Given ``result``, a finding the report already
+    shows for the whole submission is referred to, not repeated on every row.
     """
     lead = leading_finding(check)
+    if lead is not None and result is not None and lead in submission_findings(result):
+        shown = submission_findings(result)
+        rest = next((f for f in check.findings if f not in shown and f.kind in LEADING_FINDINGS), None)
+        return "Caused by the problem above." + (f" {rest.message.strip()}" if rest else "")
     if lead is not None:
         return lead.message.strip()
     if check.diagnoses:
