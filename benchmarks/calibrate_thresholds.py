@@ -15,9 +15,11 @@ from grader.grading.session import GradingSession
 ROOT = Path(__file__).resolve().parents[1]
 CORRECT = {
     "lighting-terms": ["examples/submissions/phong-correct", "tests/submissions/correct/phong-split-nmatrix",
-                       "tests/submissions/correct/phong-cofactor-loop"],
+                       "tests/submissions/correct/phong-cofactor-loop", "tests/submissions/corpus/correct-webgl-style",
+                       "tests/submissions/corpus/correct-learnopengl-style"],
     "light-sources": ["examples/submissions/phong-correct", "tests/submissions/correct/phong-split-nmatrix",
-                      "tests/submissions/correct/phong-cofactor-loop"],
+                      "tests/submissions/correct/phong-cofactor-loop", "tests/submissions/corpus/correct-webgl-style",
+                      "tests/submissions/corpus/correct-learnopengl-style"],
     "normals": ["examples/submissions/phong-correct", "tests/submissions/correct/phong-cofactor-loop"],
     "shading-modes": ["tests/submissions/correct/shading-modes-rewrite"],
 }

@@ -20,10 +20,15 @@ from ..model.lab import Tolerance
 from ..model.result import Diagnosis
 
 # A mutant "resembles" the student's image when the comparison against it is at most
-# this many times past the check's thresholds (severity <= RESEMBLES_FACTOR).  Student
-# rewrites of catalogue mistakes measure up to 2.2; the closest wrong mutant of any
-# measured case 17 (docs/thresholds.md).
+# this many times past the check's thresholds (severity <= RESEMBLES_FACTOR), and it
+# explains the picture EXPLAINS_BETTER times better than the reference does (a picture
+# that is nearly right is "close" to every mutant that changes little).  Calibration on
+# the measured corpus: docs/thresholds.md, "Diagnosis".
 RESEMBLES_FACTOR = 5.0
+EXPLAINS_BETTER = 5.0
+# Beside the best, a mutant is named too only when the two cannot be told apart on this
+# picture (their severities within TIE of each other: in this scene they render alike).
+TIE = 0.1
 MAX_DIAGNOSES = 3
 
 
@@ -43,8 +48,12 @@ def rank_mutants(
     messages: dict[str, str],
     masks: CompareMasks,
     tol: Tolerance,
+    reference_severity: float,
 ) -> list[Diagnosis]:
-    """Diagnoses for the mutants whose render explains ``student``, best first (RGB compared)."""
+    """Diagnoses for the mutants whose render explains ``student``, best first (RGB compared).
+
+    ``reference_severity`` is the check's own comparison (student against reference).
+    """
     compare_mask = masks.interior & student_coverage
     if not compare_mask.any():
         return []
@@ -68,13 +77,14 @@ def rank_mutants(
         if cmp.verdict not in ("pass", "lighting"):
             continue
         confidence = confidence_of(cmp.severity)
-        if confidence:
+        if confidence and cmp.severity * EXPLAINS_BETTER <= reference_severity:
             found.append(Diagnosis(mid, messages[mid], distance=d, reference_distance=d_ref,
                                    confidence=confidence, severity=cmp.severity))
     found.sort(key=lambda x: x.severity)
-    # Only as sure as the best: beside a mutant that looks exactly like the picture, one
-    # that merely resembles it is not an explanation.  Several exact ones are kept: in
-    # this scene they render the same (no light ambient, say), and each is true.
+    # Only the best, and those as good: beside a mutant that looks exactly like the picture,
+    # one that merely resembles it (or matches it less well) is not an explanation.  Ties
+    # are kept: in this scene they render the same (no light ambient, say), and each is true.
     if found:
-        found = [d for d in found if d.confidence == found[0].confidence]
+        best = found[0]
+        found = [d for d in found if d.confidence == best.confidence and d.severity <= best.severity + TIE]
     return found[:MAX_DIAGNOSES]

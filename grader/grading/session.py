@@ -242,9 +242,10 @@ class GradingSession:
                           if f.kind == "unprovided-uniform" and f.evidence.get("mutant"))
         if not cmp.passed and cmp.verdict == "lighting" and diagnose and evidenced:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
-                                                only=evidenced)
+                                                cmp.severity, only=evidenced)
         elif not cmp.passed and cmp.verdict == "lighting" and diagnose and not explains_picture(findings):
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
+                                                cmp.severity)
         elif not cmp.passed and cmp.verdict != "lighting":
             if cmp.verdict == "nan-output":
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
@@ -296,13 +297,13 @@ class GradingSession:
                              {"pixels": places, "max_error": m["max_error"]}))
         return found, places
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks, only=()):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, reference_severity, only=()):
         ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
         images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
         messages = {m: self.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
-                             check.tolerance)
+                             check.tolerance, reference_severity)
         closest = (found[0].id, images[found[0].id]) if found else None
         return found, closest
 

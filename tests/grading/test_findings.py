@@ -151,14 +151,28 @@ def test_ranking_names_only_mutants_whose_render_explains_the_picture():
     far[..., :3] = 0.3  # closer to the student than the reference, but explains nothing
     student = near.copy()
     student[0, 0, :3] += 1.0 / 255  # rounding-level difference
+    sev_ref = compare_images(student, masks.coverage, ref, masks, tol).severity
     found = rank_mutants(student, masks.coverage, ref, {"near": near, "far": far},
-                         {"near": "n", "far": "f"}, masks, tol)
+                         {"near": "n", "far": "f"}, masks, tol, sev_ref)
     assert [(d.id, d.confidence) for d in found] == [("near", "exact")]
     # A picture between the two, within RESEMBLES_FACTOR of neither: no name at all.
     between = ref.copy()
     between[..., :3] = 0.4
+    sev_ref = compare_images(between, masks.coverage, ref, masks, tol).severity
     assert rank_mutants(between, masks.coverage, ref, {"near": near, "far": far},
-                        {"near": "n", "far": "f"}, masks, tol) == []
+                        {"near": "n", "far": "f"}, masks, tol, sev_ref) == []
+    # A nearly right picture is close to a mutant that changes little, and explained by it no
+    # better than by the reference: no name.
+    masks = _masks(64, 64, band_cols=())
+    ref = np.full((64, 64, 4), 0.5, np.float32)
+    slight = ref.copy()
+    slight[0, 0, :3] += 0.3  # one pixel over the largest error: just failing
+    small_change = ref.copy()
+    small_change[9, 9, :3] += 0.3  # a mutant that changes another pixel only
+    sev_ref = compare_images(slight, masks.coverage, ref, masks, tol).severity
+    sev_mut = compare_images(slight, masks.coverage, small_change, masks, tol).severity
+    assert 1.0 < sev_mut <= RESEMBLES_FACTOR and sev_mut > sev_ref / 5
+    assert rank_mutants(slight, masks.coverage, ref, {"small": small_change}, {"small": "s"}, masks, tol, sev_ref) == []
     assert RESEMBLES_FACTOR > 1.0
 
 
