@@ -245,7 +245,8 @@ def bench_row(session, state, shading: str, folders: dict[str, Path], mutant: st
                 t2 = time.perf_counter()
                 images = {m: session.mutant_render(state, m, shading, "full").colour for m in ids}
                 t3 = time.perf_counter()
-                found = rank_mutants(image.colour, reference.colour, images, messages, masks.interior & image.coverage)
+                found = rank_mutants(image.colour, image.coverage, reference.colour, images, messages, masks, tol,
+                                     cmp.severity)
                 t4 = time.perf_counter()
                 # cold: the mutants rendered for this scene first; warm: they are cached (a warm worker)
                 times["diagnose"], times["diagnose_warm"] = t4 - t2, t4 - t3

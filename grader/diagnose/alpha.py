@@ -26,6 +26,7 @@ class AlphaSample:
     check: str
     program: str
     scene: str
+    hidden: bool
     passed: bool
     student_min: float
     student_max: float
@@ -35,7 +36,7 @@ class AlphaSample:
     bad_fraction: float
 
     @classmethod
-    def measure(cls, check: str, program: str, scene: str, cmp: Comparison, student_alpha: np.ndarray,
+    def measure(cls, check: str, program: str, scene: str, hidden: bool, cmp: Comparison, student_alpha: np.ndarray,
                 reference_alpha: np.ndarray, compare: np.ndarray) -> Optional["AlphaSample"]:
         if not compare.any():
             return None
@@ -43,7 +44,7 @@ class AlphaSample:
         finite = np.isfinite(s)
         s = s[finite] if finite.any() else np.zeros(1)
         m = cmp.metrics
-        return cls(check, program, scene, cmp.passed, float(s.min()), float(s.max()), float(r.min()), float(r.max()),
+        return cls(check, program, scene, hidden, cmp.passed, float(s.min()), float(s.max()), float(r.min()), float(r.max()),
                    float(m.get("max_error", np.inf)), float(m.get("bad_fraction", 1.0)))
 
 
@@ -59,7 +60,11 @@ def alpha_finding(samples: list[AlphaSample], outputs: dict[str, Optional[tuple[
     """One finding for the whole submission when its alpha differs anywhere, else None.
 
     ``outputs`` maps a program to its fragment shader's declared output (name, type), when known.
+    Hidden checks are used only where no visible check measured the alpha, and are never
+    named: the finding is shown to students.
     """
+    visible = [s for s in samples if not s.hidden]
+    samples = visible or samples
     wrong = [s for s in samples if not s.passed]
     if not wrong:
         return None
@@ -68,7 +73,6 @@ def alpha_finding(samples: list[AlphaSample], outputs: dict[str, Optional[tuple[
     lo = min(s.student_min for s in wrong)
     hi = max(s.student_max for s in wrong)
     asked = _range(min(s.reference_min for s in wrong), max(s.reference_max for s in wrong))
-    checks = ", ".join(s.check for s in wrong)
     if output is not None and output[1] in ("vec3", "vec2", "float"):
         written = (f"Your fragment output `{output[0]}` is a {output[1]}, so the alpha channel is never written "
                    f"(the driver leaves {_range(lo, hi)})")
@@ -78,14 +82,15 @@ def alpha_finding(samples: list[AlphaSample], outputs: dict[str, Optional[tuple[
         advice = "write vec4(colour, material.diffuse.a)"
     else:
         written = (f"Your shader writes an alpha that changes across the surface, from {_value(lo)} to "
-                   f"{_value(hi)} (in scene {first.scene})")
+                   f"{_value(hi)}")
         advice = ("set it on its own, vec4(colour, material.diffuse.a): a vec4 sum of the lighting terms "
                   "adds up their alphas too")
+    where = "every check" if len(wrong) == len(samples) else f"{len(wrong)} of {len(samples)} checks"
     message = (f"{written}; the contract asks for the material's diffuse alpha, material.diffuse.a "
                f"({asked} in these scenes): {advice}. The colours are graded on R, G, B alone; "
-               f"alpha differs on {len(wrong)} of {len(samples)} checks ({checks}).")
+               f"the alpha differs on {where}.")
     evidence = {
-        "checks": [s.check for s in wrong], "student_min": lo, "student_max": hi,
+        "checks": [s.check for s in wrong if not s.hidden], "student_min": lo, "student_max": hi,
         "largest_error": max(s.max_error for s in wrong),
         "output": list(output) if output else None,
     }

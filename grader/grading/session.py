@@ -231,7 +231,7 @@ class GradingSession:
         alpha = None
         if cmp.verdict in ("pass", "lighting"):
             a = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance, ALPHA)
-            alpha = AlphaSample.measure(check.id, check.program, check.scene, a, student.colour[..., 3],
+            alpha = AlphaSample.measure(check.id, check.program, check.scene, check.hidden, a, student.colour[..., 3],
                                         reference.colour[..., 3], compared)
         findings, places = [], None
         if not cmp.passed:
@@ -411,7 +411,7 @@ def _judge_alpha(lab: LabSpec, samples: list[AlphaSample], outputs: dict):
     message = "The output alpha is the material's diffuse alpha on every check." if passed else finding.message
     return CheckResult(id=ALPHA_CHECK_ID, title="Output alpha is material.diffuse.a", passed=passed,
                        score=lab.alpha_points if passed else 0.0, max_score=lab.alpha_points, message=message,
-                       metrics={"checks_with_alpha_wrong": 0 if passed else len(finding.evidence["checks"])},
+                       metrics={},
                        term="alpha", findings=[] if passed else [finding])
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable
 
+from ..model.findings import Finding
 from ..model.result import CheckResult, SubmissionResult, Verdict
 
 COMPILE_ERRORS = ("compile-error", "link-error")
@@ -143,7 +144,9 @@ def diagnosis_line(d) -> str:
 
 
 # Findings that, on a failing check, are said before any mistake: they explain the picture.
-LEADING_FINDINGS = ("unwritten-output", "unwritten-input", "unprovided-uniform", "empty", "black", "constant", "geometry", "nan-output")
+# (Geometry, NaN and nothing drawn are not among them: the check's own message says those
+# with their hint and likely cause.)
+LEADING_FINDINGS = ("unwritten-output", "unwritten-input", "unprovided-uniform", "black", "constant")
 
 
 def leading_finding(check: CheckResult):
@@ -161,8 +164,13 @@ def submission_findings(result: SubmissionResult) -> list:
     if found:
         return found
     leads = [leading_finding(c) for c in result.checks if not c.passed]
-    if leads and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1 and leads[0].kind in (
-            "black", "constant", "empty"):
+    if len(leads) > 1 and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1:
+        kind = leads[0].kind
+        what = "black where the reference is lit" if kind == "black" else "one flat colour where the reference's shading varies"
+        return [Finding(kind, f"Every failing check's image ({len(leads)} checks) is {what}: whatever the "
+                              f"scene and the term, your shader's output does not follow the lighting.",
+                        {"checks": len(leads)})]
+    if len(leads) == 1 and leads[0] is not None:
         return [leads[0]]
     return []
 
