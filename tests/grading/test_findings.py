@@ -183,3 +183,22 @@ def test_result_schema_lists_the_finding_kinds():
     doc = (Path(__file__).resolve().parents[2] / "docs" / "result-schema.md").read_text()
     schema = json.loads(re.search(r"<!-- schema:start -->\s*```json\n(.*?)```", doc, re.S).group(1))
     assert schema["$defs"]["finding"]["properties"]["kind"]["enum"] == list(FINDING_KINDS)
+
+
+def test_a_few_bad_pixels_are_counted_placed_and_marked(grading, tmp_path):
+    from grader.io.images import read_image
+    from grader.report.html import render_html
+
+    result = grading.grade(find_lab("lighting-terms"), CORPUS / "terminator-epsilon", artifacts=tmp_path,
+                           include_hidden=True, seed=3)
+    check = next(c for c in result.checks if c.id == "specular-backlit")
+    few = next(f for f in check.findings if f.kind == "few-pixels")
+    places = few.evidence["pixels"]
+    assert 0 < len(places) == check.metrics["bad_pixels"] <= 20
+    assert all(p["place"] == "the shadow terminator" for p in places)
+    assert f"{len(places)} pixels on the shadow terminator differ" in check.message
+    assert "0.0%" not in check.message
+    marked = read_image(check.images["marked"])
+    x, y = places[0]["x"], places[0]["y"]
+    assert tuple(marked[y - 3, x, :3].round(3)) == (0.0, 1.0, 1.0)  # the square's edge
+    assert "failing pixels marked" in render_html(result)
