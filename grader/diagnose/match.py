@@ -49,37 +49,46 @@ def rank_mutants(
     masks: CompareMasks,
     tol: Tolerance,
     reference_severity: float,
+    reference_distance: float | None = None,
 ) -> list[Diagnosis]:
     """Diagnoses for the mutants whose render explains ``student``, best first (RGB compared).
 
-    ``reference_severity`` is the check's own comparison (student against reference).
+    ``reference_severity`` (and mean error, ``reference_distance``) are the check's own
+    comparison, the student's image against the reference's.
     """
     compare_mask = masks.interior & student_coverage
     if not compare_mask.any():
         return []
-    # A cheap screen first: the mean distance over the compared pixels, student's pixels
-    # gathered once.  Only mutants nearer than the reference get the full comparison.
-    index = np.flatnonzero(compare_mask)
-    s = np.take(student[..., RGB].reshape(-1, 3), index, axis=0)
+    limit = min(RESEMBLES_FACTOR, reference_severity / EXPLAINS_BETTER)
+    # A cheap screen first, exact in what it skips: off the edge band the comparison is one
+    # to one, so the errors there, over all compared pixels, bound the severity from below.
+    # Only mutants whose bound is within the limit get the full comparison.
+    direct = compare_mask & ~masks.band
+    n = int(compare_mask.sum())
+    index = np.flatnonzero(direct)
+    # Gather from the (H*W, C) view and then drop alpha: reshaping the RGB slice would copy
+    # the whole image for every mutant.
+    channels = student.shape[-1]
+    s = np.take(student.reshape(-1, channels), index, axis=0)[:, RGB]
 
-    def distance(image: np.ndarray) -> float:
-        e = channel_max(np.abs(s - np.take(image[..., RGB].reshape(-1, 3), index, axis=0)))
-        e[~np.isfinite(e)] = 1.0
-        return float(e.mean())
+    def severity_bound(image: np.ndarray) -> float:
+        if not len(index):
+            return 0.0
+        e = channel_max(np.abs(s - np.take(image.reshape(-1, channels), index, axis=0)[:, RGB]))
+        e[~np.isfinite(e)] = 0.0  # where the mutant is undefined the comparison does not look
+        return max(float(e.sum()) / n / tol.mean, float((e > tol.pixel).sum()) / n / tol.bad_fraction,
+                   float(e.max()) / tol.max)
 
-    d_ref = distance(reference)
     found = []
     for mid, image in mutants.items():
-        d = distance(image)
-        if not d < d_ref:
+        if severity_bound(image) > limit:
             continue
         cmp = compare_images(student, student_coverage, image, masks, tol)
-        if cmp.verdict not in ("pass", "lighting"):
+        if cmp.verdict not in ("pass", "lighting") or cmp.severity > limit:
             continue
-        confidence = confidence_of(cmp.severity)
-        if confidence and cmp.severity * EXPLAINS_BETTER <= reference_severity:
-            found.append(Diagnosis(mid, messages[mid], distance=d, reference_distance=d_ref,
-                                   confidence=confidence, severity=cmp.severity))
+        found.append(Diagnosis(mid, messages[mid], distance=float(cmp.metrics["mean_error"]),
+                               reference_distance=reference_distance, confidence=confidence_of(cmp.severity),
+                               severity=cmp.severity))
     found.sort(key=lambda x: x.severity)
     # Only the best, and those as good: beside a mutant that looks exactly like the picture,
     # one that merely resembles it (or matches it less well) is not an explanation.  Ties

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..model.findings import Finding
 from ..model.lab import Tolerance
 
@@ -28,11 +29,11 @@ def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare
     """``what`` names the picture for the student ("the specular term", "the full lighting")."""
     if not compare.any():
         return []
-    s = student_rgb[compare].astype(np.float64)
-    r = reference_rgb[compare].astype(np.float64)
+    s = student_rgb[compare]
+    r = reference_rgb[compare]
     if not (np.isfinite(s).all() and np.isfinite(r).all()):
         return []
-    s_bright, r_bright = s.max(axis=1), r.max(axis=1)
+    s_bright, r_bright = channel_max(s), channel_max(r)
     lit = int((r_bright > tol.pixel).sum())
     n = len(s)
     if lit and float(s_bright.max()) <= tol.pixel:

@@ -230,7 +230,7 @@ class GradingSession:
         compared = masks.coverage & student.coverage & ~masks.dont_care
         alpha = None
         if cmp.verdict in ("pass", "lighting"):
-            a = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance, ALPHA)
+            a = _compare_alpha(student, reference, masks, compared, check.tolerance)
             alpha = AlphaSample.measure(check.id, check.program, check.scene, check.hidden, a, student.colour[..., 3],
                                         reference.colour[..., 3], compared)
         findings, places = [], None
@@ -242,10 +242,10 @@ class GradingSession:
                           if f.kind == "unprovided-uniform" and f.evidence.get("mutant"))
         if not cmp.passed and cmp.verdict == "lighting" and diagnose and evidenced:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
-                                                cmp.severity, only=evidenced)
+                                                cmp.severity, cmp.metrics.get("mean_error"), only=evidenced)
         elif not cmp.passed and cmp.verdict == "lighting" and diagnose and not explains_picture(findings):
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
-                                                cmp.severity)
+                                                cmp.severity, cmp.metrics.get("mean_error"))
         elif not cmp.passed and cmp.verdict != "lighting":
             if cmp.verdict == "nan-output":
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
@@ -297,13 +297,14 @@ class GradingSession:
                              {"pixels": places, "max_error": m["max_error"]}))
         return found, places
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks, reference_severity, only=()):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, reference_severity,
+                  reference_distance=None, only=()):
         ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
         images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
         messages = {m: self.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
-                             check.tolerance, reference_severity)
+                             check.tolerance, reference_severity, reference_distance)
         closest = (found[0].id, images[found[0].id]) if found else None
         return found, closest
 
@@ -383,6 +384,16 @@ def _unbound_uniforms(program, lab: LabSpec) -> list[str]:
         if isinstance(member, moderngl.Uniform) and not _INTERFACE_UNIFORM.match(name):
             names.append(name)
     return names
+
+
+def _compare_alpha(student, reference, masks, compared, tol) -> Comparison:
+    """The alpha channel compared like a term, with a fast path for the common case: an
+    alpha within the per-pixel threshold on every compared pixel passes without the band's
+    neighbourhood search."""
+    d = np.abs(student.colour[..., 3][compared] - reference.colour[..., 3][compared])
+    if d.size and np.isfinite(d).all() and float(d.max()) <= tol.pixel:
+        return Comparison(True, "pass", {"max_error": float(d.max()), "bad_fraction": 0.0})
+    return compare_images(student.colour, student.coverage, reference.colour, masks, tol, ALPHA)
 
 
 def _names(names: list[str]) -> str:
