@@ -93,8 +93,13 @@ def compare_images(
     judged once per submission on its own (``compare_alpha``) rather than
     failing every term check it appears in.
     """
-    student_colour = student_colour[..., channels]
-    reference_colour = reference_colour[..., channels]
+    # A student's undefined output (an unwritten `out`) holds arbitrary bits, signalling NaNs
+    # among them: they are judged below as non-finite, not warned about while converted.
+    with np.errstate(invalid="ignore", over="ignore"):
+        return _compare(student_colour[..., channels], student_coverage, reference_colour[..., channels], masks, tol)
+
+
+def _compare(student_colour, student_coverage, reference_colour, masks: CompareMasks, tol: Tolerance) -> Comparison:
     ref_cov = masks.coverage
     coverage_diff = (ref_cov != student_coverage) & ~masks.silhouette
     n_ref = max(int(ref_cov.sum()), 1)
