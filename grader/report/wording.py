@@ -269,6 +269,10 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     problems = sorted({v.id for v in compile_errors(result) + other_errors(result)})
     if problems:
         text += " Problems: " + ", ".join(problems) + "."
+    # What is judged once for the whole submission (alpha, inputs never written) is said
+    # here, where every platform's output begins, since no single check carries it.
+    for f in getattr(result, "findings", ()):
+        text += " " + f.message.strip()
     return text
 
 
