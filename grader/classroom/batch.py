@@ -21,7 +21,7 @@ import secrets
 import shutil
 import time
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -37,7 +37,9 @@ from ..model.result import SubmissionResult
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .store import DB_NAME, Store, StoredSubmission
-from .unpack import Intake, Limits, student_id, unpack_all
+from .unpack import decode_name
+from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
+                     without_server_paths)
 
 
 @dataclass
@@ -102,10 +104,13 @@ def up_to_date(latest: Optional[StoredSubmission], intake: Intake, *, include_hi
             and latest.include_hidden == include_hidden and (not varies or latest.seed == seed))
 
 
-def _line(student: str, result: SubmissionResult) -> Text:
+def _line(student: str, result: SubmissionResult, name: str = "") -> Text:
     line = Text()
     line.append("PASS " if result.passed else "FAIL ", style="green" if result.passed else "red")
     line.append(student, style="bold")
+    if name and name not in (student, student + ".zip"):
+        shown = name if name.isprintable() else repr(name)[1:-1]  # no terminal escapes from a file name
+        line.append(f" ({shown})")
     line.append(f"  {result.score:g}/{result.max_score:g}")
     ids = sorted({v.id for v in result.errors})
     if ids:
@@ -141,16 +146,27 @@ def run_batch(
     t_start = time.monotonic()
     lab = _lab(lab)
     out_dir = Path(out_dir).resolve()
+    refuse_overlap(Path(submissions_dir), out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     console = console or Console(highlight=False)
-    with Store(out_dir / DB_NAME) as store:
+    with Store(out_dir / DB_NAME, lock=True) as store:
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
         store.set_meta("last_lab", lab.id)
-        only_id = None if only is None else student_id(only)
-        intakes = unpack_all(Path(submissions_dir), out_dir / "work", lab.files, limits, only=only_id, skip=[out_dir])
-        if only is not None and not intakes:
-            raise GraderError(f"no submission of a student {only!r} in {submissions_dir}")
+        ignored: list[tuple[str, str]] = []
+        entries = discover(Path(submissions_dir), [out_dir], ignored)
+        _adopt_legacy_ids(store, lab.id, entries, console)
+        if only is not None:
+            entries = find_student(entries, only)
+            if not entries:
+                raise GraderError(f"no submission of a student {only!r} in {submissions_dir} "
+                                  "(give a student id from grades.csv or the submission's name)")
+            if len(entries) > 1:
+                raise GraderError(f"--only {only!r} names several submissions "
+                                  f"({', '.join(sid for sid, _ in entries)}): give one of these ids")
+        for name, why in ignored:
+            console.print(Text(f"not a submission, left out: {name!r} ({why})", style="yellow"))
+        intakes = intake_all(entries, out_dir / "work", lab.files, limits)
         summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes))
         varies = _varies(lab, include_hidden)
         todo = [it for it in intakes
@@ -162,15 +178,16 @@ def run_batch(
 
         def store_result(student: str, result: SubmissionResult) -> None:
             intake = by_student[student]
-            result.skipped.extend(f"unpack: {n}" for n in intake.notes)
+            result = result.with_skipped(f"unpack: {n}" for n in intake.notes)
+            result = without_server_paths(result, [p for p in (intake.folder, out_dir / "work" / student) if p])
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
-                               include_hidden=include_hidden,
-                               started_at=_iso_before(wall), time_s=wall)
+                               include_hidden=include_hidden, started_at=_iso_before(wall), time_s=wall,
+                               name=intake.name)
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
-            bar.console.print(_line(student, result))
+            bar.console.print(_line(student, result, intake.name))
             bar.advance(task)
             if on_result is not None:
                 on_result(row)
@@ -204,6 +221,37 @@ def run_batch(
     return summary
 
 
+def _adopt_legacy_ids(store: Store, lab_id: str, entries, console: Console) -> None:
+    """Move a version-1 database's rows (ids without a hash, which could collide) to today's ids."""
+    claims: dict[str, list[tuple[str, str]]] = {}
+    for sid, path in entries:
+        claims.setdefault(legacy_student_id(path.name), []).append((sid, decode_name(path.name)))
+    moved, aside = store.adopt_legacy(lab_id, claims)
+    if aside:
+        console.print(Text(
+            f"{len(aside)} result(s) of an older glgrade could belong to more than one submission or to none now "
+            f"in the folder ({', '.join(aside)}): kept in the database as legacy:<id>, not exported; those "
+            "students are graded afresh", style="yellow"))
+
+
+def refuse_overlap(submissions_dir: Path, out_dir: Path) -> None:
+    """Refuse SUBMISSIONS and DIR that are the same folder or one inside the other.
+
+    DIR/work/<student> is emptied before each intake, so SUBMISSIONS inside DIR
+    (``batch lab RES/work --out RES``) would delete the students' files, and
+    DIR inside SUBMISSIONS would make the batch's own folders look like students.
+    """
+    subs, out = Path(submissions_dir).resolve(), Path(out_dir).resolve()
+    if subs == out:
+        raise GraderError(f"--out {out_dir} is the submissions folder itself: choose a folder outside it")
+    if out in subs.parents:
+        raise GraderError(f"the submissions folder {submissions_dir} is inside --out {out_dir}, whose work/ folder "
+                          "the batch empties: copy the submissions elsewhere or choose another --out")
+    if subs in out.parents:
+        raise GraderError(f"--out {out_dir} is inside the submissions folder {submissions_dir}: choose a folder "
+                          "outside it (the batch's own folders would be graded as students)")
+
+
 def _iso_before(seconds: float) -> str:
     from datetime import datetime, timedelta, timezone
 
@@ -227,9 +275,9 @@ def _atomic(path: Path, write: Callable[[Path], object]) -> Path:
 
 
 def _with_existing_images(result: SubmissionResult) -> SubmissionResult:
-    for c in result.checks:
-        c.images = {k: v for k, v in c.images.items() if Path(v).is_file()}
-    return result
+    """``result`` without the images whose files are gone (the page then says so once, not per image)."""
+    return replace(result, checks=[replace(c, images={k: v for k, v in c.images.items() if Path(v).is_file()})
+                                   for c in result.checks])
 
 
 def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
@@ -241,6 +289,14 @@ def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
     ids = [c.id for c in lab.checks if include_hidden is not False or not c.hidden]
     hidden = {c.id for c in lab.checks if c.hidden}
     return ids + [c for c in found if c not in ids and not (include_hidden is False and c in hidden)]
+
+
+def _write_feedback_json(student: str, name: str, result: SubmissionResult, path: Path) -> None:
+    """The result's JSON (docs/result-schema.md) with whose it is: ``"submission": {"id", "name"}``."""
+    from ..model.result import dumps
+
+    d = {"submission": {"id": student, "name": name}, **result.to_dict()}
+    path.write_text(dumps(d, indent=2) + "\n", encoding="utf-8")
 
 
 def _stored_lab(store: Store, lab_id: str) -> Optional[LabSpec]:
@@ -261,8 +317,6 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
     from ..report.class_report import write_class_report
     from ..report.csv_report import write_grades_csv
     from ..report.html import write_html
-    from ..report.json_report import write_json
-
     out_dir = Path(out_dir).resolve()
     own = store is None
     if own:
@@ -281,14 +335,17 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             lab = _stored_lab(store, lab_id)
         rows = store.latest_all(lab_id)
         results = [(r.student, r.result) for r in rows]
+        names = {r.student: r.name or "" for r in rows}
         columns = check_columns(store, lab_id, lab, include_hidden)
-        paths = {"grades": _atomic(out_dir / "grades.csv", lambda p: write_grades_csv(results, p, columns))}
+        paths = {"grades": _atomic(out_dir / "grades.csv",
+                                   lambda p: write_grades_csv(results, p, columns, names=names))}
         if feedback:
             folder = out_dir / "feedback"
             for student, result in results:
-                _atomic(folder / f"{student}.json", lambda p: write_json(result, p))
+                _atomic(folder / f"{student}.json", lambda p: _write_feedback_json(student, names[student], result, p))
+                title = f"{lab_id}: {names[student] or student}"
                 _atomic(folder / f"{student}.html",
-                        lambda p: write_html(_with_existing_images(result), p, title=f"{lab_id}: {student}"))
+                        lambda p: write_html(_with_existing_images(result), p, title=title))
             paths["feedback"] = folder
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",

@@ -12,7 +12,7 @@ from .masks import CompareMasks
 @dataclass
 class Comparison:
     passed: bool
-    verdict: str  # "pass", "lighting", "geometry", "nan-output"
+    verdict: str  # "pass", "lighting", "geometry", "nan-output", "too-few-pixels" (the lab's fault)
     metrics: dict[str, float] = field(default_factory=dict)
     error: np.ndarray | None = None  # (H, W) per-pixel error used for the decision (0 outside the mask)
     bad: np.ndarray | None = None  # (H, W) bool, pixels over the per-pixel threshold
@@ -101,15 +101,23 @@ def compare_images(
 
 def _compare(student_colour, student_coverage, reference_colour, masks: CompareMasks, tol: Tolerance) -> Comparison:
     ref_cov = masks.coverage
+    # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
+    # don't-care, like the set computed from the decision variables.
+    dont_care = masks.dont_care.copy()
+    dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
+    # Judged before the student's picture: a scene whose reference shows too little to compare
+    # (nothing in view, degenerate triangles, all-undefined lighting) cannot grade anyone.
+    reference_pixels = int((ref_cov & ~dont_care).sum())
+    if reference_pixels < tol.min_compared_pixels:
+        return Comparison(False, "too-few-pixels", {"reference_pixels": reference_pixels,
+                                                    "covered_pixels": int(ref_cov.sum()),
+                                                    "min_compared_pixels": tol.min_compared_pixels})
+
     coverage_diff = (ref_cov != student_coverage) & ~masks.silhouette
     n_ref = max(int(ref_cov.sum()), 1)
     coverage_mismatch = float(coverage_diff.sum()) / n_ref
 
     both = ref_cov & student_coverage
-    # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
-    # don't-care, like the set computed from the decision variables.
-    dont_care = masks.dont_care.copy()
-    dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
     finite = np.ones(ref_cov.shape, dtype=bool)
     # Over everything the student drew: the band's backward test reads student pixels
     # beyond the reference's coverage too.

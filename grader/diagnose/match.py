@@ -12,6 +12,8 @@ what is wrong and where.  Calibration: docs/thresholds.md, "Diagnosis".
 """
 from __future__ import annotations
 
+from typing import Mapping, Optional
+
 import numpy as np
 
 from ..compare.masks import CompareMasks
@@ -96,4 +98,31 @@ def rank_mutants(
     if found:
         best = found[0]
         found = [d for d in found if d.confidence == best.confidence and d.severity <= best.severity + TIE]
+    return found[:MAX_DIAGNOSES]
+
+
+# The colour lab's outputs are numbers, not pictures with a tolerance per pixel: there a
+# mistake is named when its outputs are CLOSER_RATIO times closer than the reference's.
+CLOSER_RATIO = 0.25
+
+
+def rank_distances(distances: Mapping[str, float], reference_distance: float, messages: Mapping[str, str], *,
+                   near_best: Optional[float] = None) -> list[Diagnosis]:
+    """The colour lab's ranking rule, on distances measured its own way.
+
+    ``distances`` maps each candidate mistake to its distance from the student's
+    output and ``reference_distance`` is the reference's; a mistake is named when
+    it is CLOSER_RATIO times closer than the reference, best first, at most
+    MAX_DIAGNOSES.  ``near_best`` also drops those more than that factor farther
+    than the best one (the colour lab: several mistakes of one kind, a hue in turns
+    or in radians, can all beat the reference; only the one that explains the
+    output is named).
+    """
+    if not reference_distance > 0.0:
+        return []
+    found = sorted((Diagnosis(mid, messages[mid], distance=d, reference_distance=reference_distance)
+                    for mid, d in distances.items() if d < CLOSER_RATIO * reference_distance),
+                   key=lambda x: x.distance)
+    if near_best is not None and found:
+        found = [x for x in found if x.distance <= near_best * found[0].distance]
     return found[:MAX_DIAGNOSES]

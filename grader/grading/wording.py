@@ -69,11 +69,11 @@ def limits_exceeded(m: dict, tol: Tolerance) -> list[str]:
 
 def places_phrase(places: list[dict]) -> str:
     """ "on the shadow terminator" / "on an edge or silhouette and at x=3, y=4" for a few pixels."""
-    groups: dict[Optional[str], list[dict]] = {}
+    groups: dict[str, list[dict]] = {}
     for p in places:
-        groups.setdefault(p.get("place"), []).append(p)
+        groups.setdefault(p.get("place") or "", []).append(p)
     parts = [f"{len(v)} on {k}" for k, v in groups.items() if k]
-    loose = groups.get(None, [])
+    loose = groups.get("", [])
     if loose:
         at = ", ".join(f"x={p['x']} y={p['y']}" for p in loose[:3]) + (", ..." if len(loose) > 3 else "")
         parts.append(f"{len(loose)} at {at}")
@@ -108,6 +108,10 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
         lead = f"{empty[0]} " if empty else ""
         return (f"{lead}The shape drawn differs from the reference on {percent(m['coverage_mismatch'])} of its "
                 f"pixels, so {what} was not compared; {GEOMETRY_HINT}.")
+    if cmp.verdict == "too-few-pixels":
+        return (f"Not graded: the lab's scene {check.scene} leaves only {m['reference_pixels']} pixels to compare "
+                f"(at least {m['min_compared_pixels']:.0f} are needed), so this check cannot tell right from wrong. "
+                "This is a fault of the lab, not of your shaders; your teacher has to fix the scene.")
     unwritten = [f.message for f in findings if f.kind in ("unwritten-output", "unwritten-input", "unprovided-uniform")]
     if cmp.verdict == "nan-output":
         cause = m.get("nonfinite_cause") or NAN_HINT

@@ -48,17 +48,15 @@ class Finding:
     def __post_init__(self):
         if self.kind not in FINDING_KINDS:
             raise ValueError(f"unknown finding kind {self.kind!r}; expected one of {', '.join(FINDING_KINDS)}")
+        # The results' canonical, frozen form (result.py's codec round-trips it exactly).
+        from .result import _frozen_map  # result.py imports this module at its top
+
+        object.__setattr__(self, "evidence", _frozen_map(self.evidence))
 
     @property
     def rank(self) -> int:
         return list(FINDING_KINDS).index(self.kind)
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"kind": self.kind, "message": self.message, "evidence": dict(self.evidence)}
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "Finding":
-        return cls(str(d["kind"]), str(d["message"]), dict(d.get("evidence") or {}))
 
 
 def in_report_order(findings) -> tuple[Finding, ...]:

@@ -15,7 +15,7 @@ from grader.diagnose.match import RESEMBLES_FACTOR, rank_mutants
 from grader.io.labs import find_lab, list_labs
 from grader.model.findings import FINDING_KINDS, Finding
 from grader.model.lab import Tolerance
-from grader.model.result import SubmissionResult
+from grader.model.result import SubmissionResult, finding_from_dict, finding_to_dict
 from grader.report import wording
 
 CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "corpus"
@@ -25,10 +25,12 @@ LIGHTING = [lab for lab in list_labs() if lab.kind == "lighting"]
 def test_finding_kinds_are_a_closed_set_and_findings_are_values():
     with pytest.raises(ValueError):
         Finding("looks-odd", "?")
-    f = Finding("black", "Your image is black.", {"compared_pixels": 3})
+    f = Finding("black", "Your image is black.", {"compared_pixels": 3, "place": None})
     with pytest.raises(AttributeError):
         f.kind = "constant"
-    assert Finding.from_dict(f.to_dict()) == f
+    with pytest.raises(TypeError):
+        f.evidence["compared_pixels"] = 4
+    assert finding_from_dict(finding_to_dict(f)) == f
     assert set(FINDING_KINDS) >= {"black", "constant", "alpha", "nan-output", "geometry", "unwritten-input"}
 
 
@@ -50,7 +52,7 @@ def test_black_image_is_never_named_even_when_a_mutant_renders_black(grading, tm
     result = grading.grade(find_lab("lighting-terms"), CORPUS / "specular-line-commented")
     spec = next(c for c in result.checks if c.id == "specular")
     assert [f.kind for f in spec.findings] == ["black"]
-    assert spec.diagnoses == []
+    assert not spec.diagnoses
     assert wording.diagnosis(spec) == spec.findings[0].message
     assert spec.message.startswith("Your image of the specular term is black")
 
@@ -64,8 +66,8 @@ def test_alpha_errors_are_one_finding_and_shown_in_the_html(grading, tmp_path):
     assert "0.00" in alpha[0].message and "material.diffuse.a" in alpha[0].message
     assert all("alpha:student" in c.images for c in result.checks)
     # Survives the JSON round trip of the worker.
-    again = SubmissionResult.from_dict(result.to_dict())
-    assert again.findings == result.findings
+    again = SubmissionResult.from_json(result.to_json(images=True))
+    assert again == result
 
 
 def test_alpha_with_points_is_a_check_of_its_own(grading):
@@ -85,7 +87,7 @@ def test_correct_reference_has_no_findings(grading, tmp_path):
 
     lab = find_lab("light-sources")
     result = grading.grade(lab, write_reference_submission(lab, tmp_path), include_hidden=True, seed=3)
-    assert result.findings == [] and all(c.findings == [] for c in result.checks)
+    assert not result.findings and not any(c.findings for c in result.checks)
 
 
 def test_interface_reading_is_conservative():
@@ -116,7 +118,7 @@ def test_edge_band_catches_a_missing_one_pixel_feature():
     """A one-pixel bright line of the reference inside the band, absent in the student's
     image: one-way matching lets it pass (the student's dark pixel matches the reference's
     dark neighbour), the two-way test does not."""
-    tol = Tolerance()
+    tol = Tolerance(min_compared_pixels=0)  # synthetic images far smaller than a scene
     masks = _masks()
     ref = np.zeros((9, 9, 4), np.float32)
     ref[..., 3] = 1.0
@@ -131,7 +133,7 @@ def test_edge_band_catches_a_missing_one_pixel_feature():
 
 
 def test_edge_band_still_forgives_an_edge_moved_by_one_pixel():
-    tol = Tolerance()
+    tol = Tolerance(min_compared_pixels=0)  # synthetic images far smaller than a scene
     masks = _masks(band_cols=(3, 4, 5))
     ref = np.zeros((9, 9, 4), np.float32)
     ref[..., 3] = 1.0
@@ -142,7 +144,7 @@ def test_edge_band_still_forgives_an_edge_moved_by_one_pixel():
 
 
 def test_ranking_names_only_mutants_whose_render_explains_the_picture():
-    tol = Tolerance()
+    tol = Tolerance(min_compared_pixels=0)  # synthetic images far smaller than a scene
     masks = _masks(band_cols=())
     ref = np.full((9, 9, 4), 0.5, np.float32)
     near = ref.copy()
