@@ -24,9 +24,15 @@ def _level(x: float) -> str:
     return f"{x * 255:.0f}/255"
 
 
+def _span(a: np.ndarray) -> float:
+    return float((a.max(axis=0) - a.min(axis=0)).max())
+
+
 def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare: np.ndarray,
-                     tol: Tolerance, what: str) -> list[Finding]:
-    """``what`` names the picture for the student ("the specular term", "the full lighting")."""
+                     tol: Tolerance, what: str, objects: np.ndarray | None = None) -> list[Finding]:
+    """``what`` names the picture for the student ("the specular term", "the full lighting");
+    ``objects`` (the probe's object id per pixel) lets "one flat colour" hold per object, as
+    an unlit shader paints each object its own material colour."""
     if not compare.any():
         return []
     s = student_rgb[compare]
@@ -44,14 +50,19 @@ def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare
             f"in this scene.",
             {"compared_pixels": n, "reference_lit_pixels": lit, "student_max": float(s_bright.max()),
              "reference_max": float(r_bright.max())})]
-    s_span = float((s.max(axis=0) - s.min(axis=0)).max())
-    r_span = float((r.max(axis=0) - r.min(axis=0)).max())
+    ids = objects[compare] if objects is not None else np.zeros(len(s), dtype=int)
+    groups = [ids == i for i in np.unique(ids)]
+    s_span = max(_span(s[g]) for g in groups)
+    r_span = max(_span(r[g]) for g in groups)
     if s_span <= tol.pixel and r_span >= FLAT_SPAN * tol.pixel:
-        colour = tuple(round(float(c) * 255) for c in s.mean(axis=0))
+        if len(groups) == 1:
+            colour = tuple(round(float(c) * 255) for c in s.mean(axis=0))
+            flat = f"one flat colour, RGB {colour[0]}/{colour[1]}/{colour[2]} of 255, on every compared pixel"
+        else:
+            flat = f"one flat colour on each of its {len(groups)} objects"
         return [Finding(
             "constant",
-            f"Your image of {what} is one flat colour, RGB {colour[0]}/{colour[1]}/{colour[2]} of 255, on every "
-            f"compared pixel, while the reference's shading varies by up to {_level(r_span)}: your colour does "
-            f"not change across the surface, so it depends on neither the normal nor the position.",
-            {"compared_pixels": n, "student_rgb": [c / 255 for c in colour], "reference_span": r_span})]
+            f"Your image of {what} is {flat}, while the reference's shading varies by up to {_level(r_span)}: "
+            f"your colour does not change across a surface, so it depends on neither the normal nor the position.",
+            {"compared_pixels": n, "objects": len(groups), "reference_span": r_span})]
     return []

@@ -34,6 +34,7 @@ from ..model.findings import Finding, explains_picture, in_report_order
 from ..model.lab import LabSpec, LightingCheck
 from ..model.result import CheckResult, Verdict
 from .artifacts import HEATMAP_MAX, write_check_images
+from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
 from .scene_state import describe_places, likely_nan_cause
 from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
@@ -48,7 +49,8 @@ class LightingGrader:
         self.session = session
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
         programs, verdicts, t_compile, interfaces = self._compile_student(lab, folder)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         results, notes, incidents, samples = [], [], [], []
@@ -59,7 +61,8 @@ class LightingGrader:
             else:
                 graded = self._grade_check(lab, check, programs[check.program], student_renders,
                                            seed=seed, artifacts=artifacts, diagnose=diagnose,
-                                           inputs=interfaces[check.program].findings)
+                                           inputs=interfaces[check.program].findings,
+                                           passed_images=passed_images)
                 c = graded.result
                 notes.extend(graded.notes)
                 incidents.extend(graded.incidents)
@@ -99,7 +102,7 @@ class LightingGrader:
         return programs, verdicts, time.perf_counter() - t0, interfaces
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
-                     diagnose, inputs=()) -> "GradedCheck":
+                     diagnose, inputs=(), passed_images: bool = True) -> "GradedCheck":
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.session.scene_state(check.scene, check.vary, seed)
@@ -133,30 +136,34 @@ class LightingGrader:
             findings, places = self._findings(check, spec.reference, state, student, reference, masks, cmp,
                                               compared)
             findings = list(in_report_order(list(inputs) + findings))
-        diagnoses, closest, incidents = [], None, []
+        diagnoses, closest, incidents, behaviour = [], None, [], {}
         evidenced = tuple(f.evidence["mutant"] for f in findings
                           if f.kind == "unprovided-uniform" and "mutant" in f.evidence)
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose and (evidenced or not explains_picture(findings)):
-            # A uniform the lab leaves out, read anyway, is evidence from the program itself:
-            # only its mistake is tried, whatever the picture.
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks,
-                                                cmp, only=evidenced)
+        # What the shaders' text shows (an output or input never written, a uniform outside the
+        # interface) is the cause, and so is a black or flat picture (the term adds no light,
+        # nothing is lit): no name is tried, neither by picture nor by behaviour, except the
+        # mistake a read-but-unprovided uniform is.
+        from_source = explains_picture(findings)
+        if not cmp.passed and cmp.verdict == "lighting" and diagnose and (evidenced or not from_source):
+            diagnoses, closest, behaviour = self._diagnose(
+                lab, check, spec.reference, state, student, reference, masks, student_prog, cmp,
+                only=evidenced, by_behaviour=not evidenced)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
             incidents.append(Incident("lab-error", check, cmp))
-        elif not cmp.passed and cmp.verdict != "lighting":
+        elif not cmp.passed and cmp.verdict != "lighting":  # (wrong lighting, not diagnosed: no incident)
             if cmp.verdict == "nan-output":
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
                 cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
             incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
-        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
+        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         alpha_differs = alpha is not None and not alpha.passed
         if alpha_differs:
             metrics["alpha_max_error"] = alpha.max_error
         images = {}
-        if artifacts is not None:
+        if artifacts is not None and (passed_images or not cmp.passed or alpha_differs):
             images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
-                                        marked=places, show_alpha=alpha_differs)
+                                        encoded=state.pictures, marked=places, show_alpha=alpha_differs)
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
         result = CheckResult.of(
             check, passed=cmp.passed,
@@ -184,7 +191,8 @@ class LightingGrader:
                             {"pixels": m["nonfinite_pixels"], "first": m.get("nonfinite_at")})], None
         if cmp.verdict != "lighting":
             return [], None
-        found = picture_findings(student.colour[..., :3], reference.colour[..., :3], compared, check.tolerance, what)
+        found = picture_findings(student.colour[..., :3], reference.colour[..., :3], compared, check.tolerance, what,
+                                 objects=state.probe.object_id)
         n_bad = int(m.get("bad_pixels", 0))
         if not 0 < n_bad <= FEW_PIXELS:
             return found, None  # many pixels (the picture says where), or failed on the mean alone
@@ -193,15 +201,23 @@ class LightingGrader:
                              {"pixels": places, "max_error": m["max_error"]}))
         return found, places
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks, cmp, only=()):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog, cmp, *, only=(),
+                  by_behaviour: bool = True):
+        """Catalogue mistakes whose render explains the picture (only those in ``only`` when
+        given), then behaviour's families and contradictions (``by_behaviour``)."""
         ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
         messages = {m: self.session.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
                              check.tolerance, cmp.severity, cmp.metrics.get("mean_error"))
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
+        notes = {}
+        if by_behaviour:
+            # Behaviour (probing, fitting) names mistake families and rules out catalogue names.
+            found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks,
+                                          found)
+        closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
+        return found, closest, notes
 
 
 @dataclass(frozen=True)

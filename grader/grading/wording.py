@@ -129,7 +129,11 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
     if len(sentences) == len(unwritten):  # a black or flat picture already says how it differs
         sentences.append(difference_sentence(cmp, what, tol, places))
     evidenced = {f.evidence.get("mutant") for f in findings if f.kind == "unprovided-uniform"}
-    if diagnoses and (not explains_picture(findings) or diagnoses[0].id in evidenced):
+    if diagnoses:
         d = diagnoses[0]
-        sentences.append(f"{CONFIDENCE_WORDS.get(d.confidence, CONFIDENCE_WORDS['resembles'])}: {d.message}")
+        if d.confidence is None:
+            # Recognised by behaviour (probing, fitting): its message says what was measured.
+            sentences.append(d.message)
+        elif not explains_picture(findings) or d.id in evidenced:
+            sentences.append(f"{CONFIDENCE_WORDS[d.confidence]}: {d.message}")
     return " ".join(sentences)

@@ -108,7 +108,9 @@ def figures(check: CheckResult) -> str:
     return ", ".join(parts)
 
 
-CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles"}
+# How a diagnosis was reached: a mutant's picture ("exact", "resembles"), or behaviour (None:
+# probing and fitting, grader/grading/behaviour.py).
+CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles", None: "recognised"}
 
 
 def diagnosis_line(d) -> str:
@@ -116,7 +118,7 @@ def diagnosis_line(d) -> str:
     msg = d.message.strip()
     if msg and msg[-1] not in ".!?":
         msg += "."
-    how = CONFIDENCE.get(d.confidence, "matches")
+    how = CONFIDENCE[d.confidence]
     return f"{msg} ({how}: {d.id})" if msg else f"{how.capitalize()}: {d.id}"
 
 

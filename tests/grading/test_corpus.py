@@ -1,5 +1,10 @@
 """The student-style corpus (tests/submissions/corpus/*/expected.toml): each submission
-gets its true findings and no wrong mistake name; correct rewrites pass."""
+gets its true findings and no wrong mistake name; correct rewrites pass.
+
+One runner for every case folder (the keys are in tests/submissions/corpus/README.md):
+image-level finding kinds and naming rules (issue 10's findings half), and the mistake
+ids behaviour must name first (its diagnosis half, docs/diagnosis.md).
+"""
 from __future__ import annotations
 
 import tomllib
@@ -11,9 +16,9 @@ from grader.io.labs import find_lab
 from grader.report import wording
 
 CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "corpus"
-KEYS = {"lab", "passes", "findings", "no_findings", "named", "never_named", "message_contains", "leads_with",
-        "checks", "description"}
-CHECK_KEYS = {"passed", "findings", "named"}
+KEYS = {"lab", "passes", "verdicts", "findings", "allowed", "finding_kinds", "no_findings", "named", "never_named",
+        "message_contains", "leads_with", "checks", "description"}
+CHECK_KEYS = {"passed", "finding_kinds", "named"}
 
 
 def _cases():
@@ -40,9 +45,18 @@ def test_corpus_case(grading, folder):
     named = {d.id for c in result.checks for d in c.diagnoses}
     summary = [(c.id, c.passed, [f.kind for f in c.findings], [d.id for d in c.diagnoses]) for c in result.checks]
 
+    assert sorted({v.id for v in result.errors}) == sorted(exp.get("verdicts", [])), result.errors
     if "passes" in exp:
         assert result.passed == exp["passes"], (result.errors, summary)
-    for kind in exp.get("findings", []):
+    if "findings" in exp:
+        # The mistake ids that explain it: one of them is named first on some failing check, and
+        # no failing check names anything else first (later names are alternatives, e.g. two
+        # mutants whose pictures are both within tolerance of the student's).
+        good = set(exp["findings"]) | set(exp.get("allowed", ()))
+        first = {c.diagnoses[0].id for c in failed if c.diagnoses}
+        assert first <= good, f"wrong names first: {sorted(first - good)}; {summary}"
+        assert first & set(exp["findings"]), f"the expected mistake was never named first; {summary}"
+    for kind in exp.get("finding_kinds", []):
         assert kind in kinds, f"no {kind!r} finding; got {summary} and {[f.kind for f in result.findings]}"
     if exp.get("no_findings"):
         assert not all_findings, [f.message for f in all_findings]
@@ -64,7 +78,7 @@ def test_corpus_case(grading, folder):
         c = checks[cid]
         if "passed" in spec:
             assert c.passed == spec["passed"], (cid, c.message)
-        for kind in spec.get("findings", []):
+        for kind in spec.get("finding_kinds", []):
             assert kind in {f.kind for f in c.findings}, (cid, [f.kind for f in c.findings], c.message)
         if "named" in spec:
             ids = [d.id for d in c.diagnoses]

@@ -1,0 +1,256 @@
+"""A disk cache of arrays that are slow to make and the same every time: what a cold start skips.
+
+Two kinds of entries (one folder each):
+
+- ``geometry``: a mesh's triangles (io/meshes.py).  Building them takes trimesh,
+  whose import (through scipy.spatial) was most of a cold ``glgrade check``.
+  The arrays depend only on the MeshSpec, the mesh file's bytes, the code that
+  builds them and trimesh's version.
+- ``scenes``: a grading scene's warm state (grading/warm_cache.py): the
+  geometry probe, the reference renders and the comparison masks, which
+  depend on the scene, the reference shaders, the renderer (driver and
+  version) and glgrade's own code.
+- ``colour``: the colour lab's expected values (colour/expected.py), which
+  depend on the sample points, glgrade's code and colour-science's version
+  (whose import was most of a cold colour check).
+
+Each entry is stored under a key hashed from exactly what decides its arrays:
+a changed scene, mesh file, shader, driver or grader gives a new key, and a
+stale entry is never read again (it is simply left behind).
+
+The cache is an optimisation, never a source of truth, so nothing it holds is
+trusted blindly:
+
+- It lives in ``$GLGRADE_CACHE_DIR``, else ``$XDG_CACHE_HOME/glgrade``, else
+  ``~/.cache/glgrade`` (folders ``geometry/``, ``scenes/``), created private (0700).  A
+  folder or file that is not owned by this user, or that others may write, is
+  not used: someone who could write there could change what a shader is
+  graded on.  ``GLGRADE_CACHE_DIR=off`` turns the cache off.
+- Entries are ``.npz`` files read with ``allow_pickle=False``; an entry must
+  hold exactly the expected arrays (names, dtypes, shapes), name its own key
+  and carry the SHA-256 of its arrays.  Anything else (truncated, corrupt,
+  renamed, from another version) counts as a miss and is rebuilt.
+- Writers write a private temporary file in the folder and rename it into
+  place (atomic on POSIX), so concurrent workers never see half an entry; two
+  writers of one key write the same bytes, and the last rename wins.
+- Any error of the cache itself (read-only home, full disk) is a miss: the
+  geometry is built with trimesh as before and grading goes on.
+- It stays small: each folder is kept under ``$GLGRADE_CACHE_MB`` (default 256)
+  megabytes by removing the entries used least recently (a hit touches its
+  entry) whenever a write takes it over.  Deleting the folder is always safe.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import stat
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+from typing import Mapping, Optional
+
+import numpy as np
+
+FORMAT = "glgrade-geometry-1"
+MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
+DEFAULT_LIMIT_MB = 256
+
+# name -> (dtype, shape), a shape's None standing for any length
+Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
+KINDS = ("geometry", "scenes", "colour")
+
+
+def cache_root() -> Optional[Path]:
+    """The cache's folder, or None when the cache is off."""
+    env = os.environ.get("GLGRADE_CACHE_DIR")
+    if env is not None and env.strip().lower() in ("", "off", "0", "none"):
+        return None
+    if env:
+        base = Path(env)
+    else:
+        xdg = os.environ.get("XDG_CACHE_HOME")
+        base = Path(xdg) / "glgrade" if xdg else Path.home() / ".cache" / "glgrade"
+    return base
+
+
+def cache_dir(kind: str = "geometry") -> Optional[Path]:
+    """The folder of one kind of entry, or None when the cache is off."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown cache kind {kind!r}")
+    root = cache_root()
+    return None if root is None else root / kind
+
+
+def _private(st: os.stat_result) -> bool:
+    return st.st_uid == os.geteuid() and not (st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
+
+
+def _usable_dir(kind: str, create: bool) -> Optional[Path]:
+    folder = cache_dir(kind)
+    if folder is None:
+        return None
+    try:
+        if create:
+            folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+        st = os.lstat(folder)
+    except OSError:
+        return None
+    if not stat.S_ISDIR(st.st_mode) or not _private(st):
+        return None
+    return folder
+
+
+def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
+    """SHA-256 over the key and every array's name, dtype, shape and bytes."""
+    h = hashlib.sha256(key.encode())
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"|{name}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def _matches(arrays: Mapping[str, np.ndarray], schema: Schema) -> bool:
+    if set(arrays) != set(schema):
+        return False
+    for name, (dtype, shape) in schema.items():
+        a = arrays[name]
+        if a.dtype != np.dtype(dtype) or a.ndim != len(shape):
+            return False
+        if any(want is not None and got != want for got, want in zip(a.shape, shape)):
+            return False
+    return True
+
+
+def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str, np.ndarray]]:
+    """The arrays stored under ``key`` if a trustworthy, intact entry exists, else None."""
+    folder = _usable_dir(kind, create=False)
+    if folder is None:
+        return None
+    path = folder / f"{key}.npz"
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+    except OSError:
+        return None
+    try:
+        with os.fdopen(fd, "rb") as f:
+            st = os.fstat(f.fileno())
+            if not stat.S_ISREG(st.st_mode) or not _private(st) or st.st_size > MAX_ENTRY_BYTES:
+                return None
+            with np.load(f, allow_pickle=False) as npz:
+                stored = {name: npz[name] for name in npz.files}
+    except Exception:  # corrupt or foreign: a miss, rebuilt by the caller
+        return None
+    meta = stored.pop("__meta__", None)
+    if meta is None or meta.dtype.kind != "U" or meta.shape != (3,):
+        return None
+    fmt, stored_key, stored_digest = (str(x) for x in meta)
+    if fmt != FORMAT or stored_key != key or not _matches(stored, schema):
+        return None
+    if stored_digest != digest(key, stored):
+        return None
+    for a in stored.values():
+        a.setflags(write=False)
+    try:
+        os.utime(path)  # used now: the last to be pruned
+    except OSError:
+        pass
+    return stored
+
+
+def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") -> bool:
+    """Write ``arrays`` under ``key`` atomically; False (and no error) when the cache cannot be written."""
+    folder = _usable_dir(kind, create=True)
+    if folder is None:
+        return False
+    meta = np.array([FORMAT, key, digest(key, arrays)])
+    tmp = None
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=".npz", delete=False) as f:
+            tmp = f.name
+            np.savez(f, __meta__=meta, **{name: np.ascontiguousarray(a) for name, a in arrays.items()})
+        os.replace(tmp, folder / f"{key}.npz")
+        prune(folder)
+        return True
+    except OSError:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        return False
+
+
+def _limit_bytes() -> int:
+    try:
+        return max(1, int(float(os.environ.get("GLGRADE_CACHE_MB", DEFAULT_LIMIT_MB)) * 1024 * 1024))
+    except ValueError:
+        return DEFAULT_LIMIT_MB * 1024 * 1024
+
+
+def prune(folder: Path, limit: Optional[int] = None) -> int:
+    """Remove the least recently used entries while ``folder`` holds more than ``limit`` bytes
+    (down to three quarters of it); the number removed."""
+    limit = _limit_bytes() if limit is None else limit
+    entries = []
+    try:
+        with os.scandir(folder) as it:
+            for e in it:
+                if e.name.endswith(".npz") and not e.name.startswith(".") and e.is_file(follow_symlinks=False):
+                    st = e.stat(follow_symlinks=False)
+                    entries.append((st.st_mtime_ns, st.st_size, e.path))
+    except OSError:
+        return 0
+    total = sum(size for _, size, _ in entries)
+    if total <= limit:
+        return 0
+    removed = 0
+    for _, size, path in sorted(entries):
+        if total <= limit * 3 // 4:
+            break
+        try:
+            os.unlink(path)
+        except OSError:
+            continue
+        total -= size
+        removed += 1
+    return removed
+
+
+@lru_cache(maxsize=1)
+def package_stamp() -> str:
+    """A hash of glgrade's source (every module of the package) and numpy's version."""
+    package = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256(f"numpy {np.__version__}".encode())
+    for path in sorted(package.rglob("*.py")):
+        h.update(str(path.relative_to(package)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _normal(name: str) -> str:
+    return name.lower().replace("_", "-").replace(".", "-")
+
+
+@lru_cache(maxsize=8)
+def distribution_stamp(module: str, distribution: Optional[str] = None) -> str:
+    """Which installed version of ``module`` (from ``distribution``, default the same name) would
+    be imported, found without importing it: the ``*.dist-info`` folder's name beside it, else
+    its package file's path, time and size."""
+    import importlib.util
+
+    found = importlib.util.find_spec(module)
+    if found is None or not found.submodule_search_locations:
+        return f"{module}: absent"
+    package = Path(list(found.submodule_search_locations)[0])
+    want = _normal(distribution or module)
+    dists = sorted(p.name for p in package.parent.glob("*.dist-info") if _normal(p.name.split("-")[0]) == want)
+    if dists:
+        return ",".join(dists)
+    init = package / "__init__.py"
+    st = init.stat()
+    return f"{init}:{st.st_mtime_ns}:{st.st_size}"
+
+
+def file_sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
