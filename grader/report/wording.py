@@ -109,8 +109,8 @@ def figures(check: CheckResult) -> str:
 
 
 # How a diagnosis was reached: a mutant's picture ("exact", "resembles"), or behaviour (None:
-# probing and fitting, grader/grading/behaviour.py).
-CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles", None: "recognised"}
+# probing and fitting, grader/grading/behaviour.py, whose message says what was measured).
+CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles", None: "matches"}
 
 
 def diagnosis_line(d) -> str:
