@@ -1,6 +1,7 @@
 """``glgrade render``: one scene drawn with the reference shaders (or a folder's) to an image file."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Optional
 
@@ -14,8 +15,11 @@ def render_main(*, scene: str, shading: str = "phong", term: str = "full", size:
 
     A PNG's alpha is the coverage (the background transparent, whatever the shader
     wrote in alpha); an EXR keeps every channel as drawn, out-of-range values too.
+    ``shaders`` that do not compile, link or match the interface raise ProgramBuildError
+    with the student's verdicts, as ``check`` reports them.
     """
     from ..gl.context import create_context
+    from ..gl.contract import Contract, build_checked_program
     from ..gl.program import build_program
     from ..gl.render import SceneRenderer
     from ..io.images import write_image
@@ -27,8 +31,10 @@ def render_main(*, scene: str, shading: str = "phong", term: str = "full", size:
     if size:
         s = s.with_size(size, size)
     ctx = create_context()
-    vs, fs = student_sources(shaders, f"{shading}.vert", f"{shading}.frag") if shaders else reference_sources(shading)
-    program = build_program(ctx, vs, fs, program=shading)
+    program = build_program(ctx, *reference_sources(shading), program=shading)
+    if shaders:
+        program = build_checked_program(ctx, *student_sources(shaders, f"{shading}.vert", f"{shading}.frag"),
+                                        Contract.from_programs([program]), program=shading)
     image = SceneRenderer(ctx, s).render(program, materials=[o.material for o in isolate_term(s, term).objects])
     colour = image.colour.copy()
     if Path(output).suffix.lower() == ".png":
@@ -48,7 +54,18 @@ def render_main(*, scene: str, shading: str = "phong", term: str = "full", size:
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
               help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
 def render_command(scene, shading, term, size, shaders, output) -> None:
-    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders."""
-    s, image = render_main(scene=scene, shading=shading, term=term, size=size, shaders=shaders, output=output)
+    """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders.
+
+    With --shaders, a compile, link, interface or file error is printed as the
+    student's error (exit 1), not a traceback."""
+    from ..gl.program import ProgramBuildError
+    from ..report.wording import error_line
+
+    try:
+        s, image = render_main(scene=scene, shading=shading, term=term, size=size, shaders=shaders, output=output)
+    except ProgramBuildError as exc:
+        for v in exc.verdicts:
+            click.echo(f"glgrade: {error_line(v)}", err=True)
+        sys.exit(1)
     click.echo(f"{output}: {s.name}, {shading}, {term}, {s.width}x{s.height}, "
                f"{image.timings['draw'] * 1000:.1f} ms draw")

@@ -28,9 +28,8 @@ next run grades again.
 workers in this process (threads, ``processes=False``: the grading happens in
 the children anyway, and the children then die with the batch, as with the
 process pool); ``DaskExecutor(scheduler="tcp://host:8786")`` uses a running
-cluster.  On a local cluster the children get LP_NUM_THREADS as the process
-pool's do (executor.worker_env); on a remote one, set it in the workers'
-environment (CPUs per worker divided by its threads) if it measures better there.
+cluster.  The children's environment is the process pool's (executor.worker_env:
+the Dask worker's own, llvmpipe's raster threads left at its default).
 """
 from __future__ import annotations
 
@@ -43,7 +42,8 @@ from typing import Optional
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.result import SubmissionResult, Verdict
 from .executor import Job, OnDone, worker_env
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, outcome_to_result
+from ..model.verdicts import VerdictKind
+from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, outcome_to_result, run_with_retry
 
 PLUGIN_NAME = "glgrade-grading"
 
@@ -133,7 +133,7 @@ def grade_on_worker(message: dict, timeout: float, memory_mb: int, jobs_here: Op
     try:
         if not child.alive():
             child.start()
-        outcome = child.run(message, float(timeout))
+        outcome = run_with_retry(child, message, float(timeout))  # a dead worker retried once (sandbox.py)
         result = outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=child.renderer,
                                    seed=seed, elapsed=time.monotonic() - t0)
     except GLUnavailableError as exc:
@@ -180,9 +180,9 @@ class DaskExecutor:
             result = SubmissionResult.from_dict(answer["result"])
             self.renderer = result.renderer or self.renderer
         elif "submission_error" in answer:
-            result = job.failed(Verdict("bad-submission", answer["submission_error"]), renderer, elapsed)
+            result = job.failed(Verdict(VerdictKind.BAD_SUBMISSION, answer["submission_error"]), renderer, elapsed)
         else:
-            result = job.failed(Verdict("grader-failed", answer.get("grader_failed", "no answer")), renderer, elapsed)
+            result = job.failed(Verdict(VerdictKind.GRADER_FAILED, answer.get("grader_failed", "no answer")), renderer, elapsed)
         if "wall" not in result.timings:
             result = replace(result, timings={**result.timings, "wall": elapsed})
         return result

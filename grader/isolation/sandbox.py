@@ -4,12 +4,24 @@ A student shader can hang the compiler (a macro bomb), loop forever on the
 GPU or crash the driver.  The child (worker.py) streams each check as it
 finishes, so when it has to be killed the checks it finished are kept and
 the rest are marked with the verdict (``timeout`` or ``crash``).
+
+Nothing a submission controls may reach the worker's interpreter: the
+folder glgrade runs from may be the student's (``cd student && glgrade
+check lab .``), and ``python -m`` would put it first on the import path, so
+that a ``grader/`` package or a ``json.py`` there would run inside the
+grader and could forge its marks.  The worker therefore starts isolated
+(``python -I``: no current folder, no user site, no ``PYTHON*`` variables),
+with this very ``grader`` package's parent folder put on the path by hand
+(derived from the running package, so a checkout grades with its own code),
+in a private, empty working folder, with an environment scrubbed of
+``PYTHON*`` variables and its own Mesa shader cache setting.
 """
 from __future__ import annotations
 
 import json
 import os
 import selectors
+import shutil
 import signal
 import subprocess
 import sys
@@ -22,6 +34,7 @@ from typing import Optional
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
+from ..model.verdicts import VerdictKind
 
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
@@ -32,6 +45,34 @@ STARTUP_TIMEOUT_S = 60.0
 # 128x128: without them the renders of every lab's references are bit-identical
 # (tests/speed/test_worker_env.py) and the draws no slower.
 WORKER_ENV = {"GALLIVM_PERF": "no_opt"}
+
+# The folder that holds this ``grader`` package (a checkout's root, or site-packages).
+PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+# Runs the worker's main() with nothing but the stdlib, site-packages and PACKAGE_PARENT
+# on the path; argv[1] is PACKAGE_PARENT.
+_BOOTSTRAP = ("import sys; sys.path.insert(0, sys.argv.pop(1)); "
+              "from grader.isolation.worker import main; sys.exit(main())")
+
+
+def worker_command() -> list[str]:
+    """The worker's command line: isolated mode, unbuffered, the package by absolute path."""
+    return [sys.executable, "-I", "-u", "-c", _BOOTSTRAP, str(PACKAGE_PARENT)]
+
+
+def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
+    """``base`` (default: ours) without ``PYTHON*`` variables, paths made absolute, Mesa's
+    shader cache off: a student's shaders are not written under ~/.cache, and one
+    submission's cached binaries cannot serve another's."""
+    env = {k: v for k, v in (os.environ if base is None else base).items() if not k.upper().startswith("PYTHON")}
+    if env.get("GLGRADE_ROOT"):  # the worker runs elsewhere: a relative root would move
+        env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).resolve())
+    for name, value in WORKER_ENV.items():
+        env.setdefault(name, value)
+    env["MESA_SHADER_CACHE_DISABLE"] = "true"
+    env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
+    env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
+    env["TMPDIR"] = str(private_dir / "tmp")
+    return env
 
 
 def _child_limits(mb: int, parent_pid: int):
@@ -63,8 +104,39 @@ def _child_limits(mb: int, parent_pid: int):
 class JobOutcome:
     result: Optional[SubmissionResult] = None
     checks: list[CheckResult] = field(default_factory=list)
-    verdict: Optional[Verdict] = None  # timeout / crash / grader-failed
+    verdict: Optional[Verdict] = None  # what ended the job early (a RUN-phase kind)
     submission_error: Optional[str] = None
+    attempts: int = 1
+    first_failure: Optional[str] = None  # what ended the first attempt, when a second was made
+
+    @property
+    def retryable(self) -> bool:
+        """The worker died or the grader's own code failed: maybe not this submission's doing."""
+        return self.verdict is not None and self.verdict.id in (VerdictKind.CRASH, VerdictKind.GRADER_FAILED)
+
+
+def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float) -> JobOutcome:
+    """``worker.run(job)``, once more in a fresh worker when the first attempt crashed or
+    the grader failed.  The rule (docs/threat-model.md):
+
+    * a worker that died (a signal, an exit) may have been killed from outside (the OOM
+      killer, a person) or by the shader; only a death that repeats on a fresh worker is
+      the student's ``crash``;
+    * the grader's own exception (a bug, a MemoryError) is the grader's fault: retried,
+      and ``grader-failed`` when it fails again;
+    * whatever the second attempt gives is the outcome (a result, too-slow, a timeout);
+      a timeout is not retried (it would double the cost and the limit is the verdict).
+    """
+    first = worker.run(job, timeout)
+    if not first.retryable:
+        return first
+    worker.kill()  # a fresh process, memory and driver state for the second attempt
+    second = worker.run(job, timeout)
+    second.attempts, second.first_failure = 2, first.verdict.message
+    if second.verdict is not None and second.verdict.id == VerdictKind.CRASH == first.verdict.id:
+        second.verdict = Verdict(VerdictKind.CRASH, f"{second.verdict.message}, on both attempts in fresh "
+                                 f"grading processes, so it is this submission's doing")
+    return second
 
 
 class WorkerProcess:
@@ -77,23 +149,27 @@ class WorkerProcess:
         self.renderer = ""
         self._buf = b""
         self._stderr = None
+        self._private: Optional[Path] = None  # the worker's working folder, cache and TMPDIR
         self._ready = False
 
     # -- process management --------------------------------------------------
     def spawn(self) -> None:
         """Start the child without waiting for it: its imports and GL context then overlap
         the caller's own work (``start`` waits for it to be ready)."""
+        if self.proc is not None:  # never two workers behind one handle
+            self.kill()
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
         self._stderr = tempfile.TemporaryFile()
-        env = dict(os.environ if self.env is None else self.env)
-        env.setdefault("PYTHONUNBUFFERED", "1")
-        for name, value in WORKER_ENV.items():
-            env.setdefault(name, value)
+        self._remove_private()
+        self._private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
+        for sub in ("cwd", "cache", "tmp"):
+            (self._private / sub).mkdir()
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "grader.isolation.worker"],
+            worker_command(), cwd=self._private / "cwd",
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
-            preexec_fn=_child_limits(self.memory_mb, os.getpid()), env=env,
+            preexec_fn=_child_limits(self.memory_mb, os.getpid()),
+            env=worker_environment(self.env, self._private),
         )
         self._buf = b""
         self._ready = False
@@ -143,6 +219,12 @@ class WorkerProcess:
         if self._stderr is not None:
             self._stderr.close()
             self._stderr = None
+        self._remove_private()
+
+    def _remove_private(self) -> None:
+        if self._private is not None:
+            shutil.rmtree(self._private, ignore_errors=True)
+            self._private = None
 
     def _stderr_tail(self, n: int = 2000) -> str:
         if self._stderr is None:
@@ -182,7 +264,7 @@ class WorkerProcess:
             self.proc.stdin.flush()
         except (BrokenPipeError, OSError):
             self.kill()
-            outcome.verdict = Verdict("crash", "the grading process died before the job started")
+            outcome.verdict = Verdict(VerdictKind.CRASH, "the grading process died before the job started")
             return outcome
         deadline = start + timeout
         while True:
@@ -197,10 +279,10 @@ class WorkerProcess:
                         pass
                 self.kill()
                 if timed_out:
-                    outcome.verdict = Verdict("timeout", f"grading took longer than {timeout:g} s "
+                    outcome.verdict = Verdict(VerdictKind.TIMEOUT, f"grading took longer than {timeout:g} s "
                                               "(an endless loop or a compiler hang in the shader?)")
                 else:
-                    outcome.verdict = Verdict("crash", _crash_message(exit_code))
+                    outcome.verdict = Verdict(VerdictKind.CRASH, _crash_message(exit_code))
                 return outcome
             kind = msg.get("type")
             if kind == "check":
@@ -211,8 +293,10 @@ class WorkerProcess:
             elif kind == "error":
                 if msg.get("kind") == "submission":
                     outcome.submission_error = msg["message"]
+                elif msg.get("kind") == "lab":
+                    outcome.verdict = Verdict(VerdictKind.LAB_ERROR, msg["message"])
                 else:
-                    outcome.verdict = Verdict("grader-failed", msg["message"])
+                    outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, msg["message"])
                 return outcome
 
 
@@ -222,13 +306,16 @@ def _crash_message(code) -> str:
             name = signal.Signals(-code).name
         except ValueError:
             name = f"signal {-code}"
-        return f"the shader crashed the driver or ran out of memory ({name})"
+        if -code == signal.SIGKILL:  # glgrade sends it only on a timeout, which is not this path
+            return "the grading process was killed (SIGKILL: out of memory, or from outside)"
+        return f"the grading process died ({name}: the shader crashed the driver or exhausted memory?)"
     return f"the grading process exited unexpectedly (exit code {code})"
 
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
-    return {"job": str(kw.pop("job", "1")), "lab": str(lab.root), "folder": str(Path(folder).resolve()),
-            **{k: (str(v) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    """The worker's job message; every path absolute, since the worker runs in its own folder."""
+    return {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
+            **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
 
 
 def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool, renderer: str,
@@ -236,18 +323,22 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     """A complete result even when the worker died: finished checks kept, the rest failed."""
     if outcome.submission_error is not None:
         raise SubmissionError(outcome.submission_error)
+    retried = ([f"graded on a second attempt: the first ended with {outcome.first_failure}"]
+               if outcome.attempts > 1 else [])
     if outcome.result is not None:
+        if retried:
+            return outcome.result.with_skipped(retried)
         return outcome.result
     from .. import __version__
 
     checks = lab.checks if include_hidden else lab.visible_checks()
     done = {c.id: c for c in outcome.checks}
-    verdict = outcome.verdict or Verdict("crash", "no result")
+    verdict = outcome.verdict or Verdict(VerdictKind.CRASH, "no result")
     results = [done.get(spec.id) or CheckResult.of(spec, passed=False, message=f"not graded: {verdict.message}")
                for spec in checks]
     return SubmissionResult(
         lab=lab.id, max_score=float(sum(c.points for c in checks)), checks=results, errors=[verdict],
-        time_s=elapsed, renderer=renderer, grader_version=__version__, seed=seed,
+        time_s=elapsed, renderer=renderer, grader_version=__version__, seed=seed, skipped=retried,
     )
 
 
@@ -269,7 +360,7 @@ def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, time
     try:
         worker.start()
         job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose)
-        outcome = worker.run(job, timeout)
+        outcome = run_with_retry(worker, job, timeout)
         return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
                                  seed=seed, elapsed=time.monotonic() - t0)
     finally:

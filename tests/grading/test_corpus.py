@@ -55,7 +55,8 @@ def test_corpus_case(grading, folder):
         good = set(exp["findings"]) | set(exp.get("allowed", ()))
         first = {c.diagnoses[0].id for c in failed if c.diagnoses}
         assert first <= good, f"wrong names first: {sorted(first - good)}; {summary}"
-        assert first & set(exp["findings"]), f"the expected mistake was never named first; {summary}"
+        if exp["findings"]:  # [] with `allowed`: nothing need be named, only nothing else first
+            assert first & set(exp["findings"]), f"the expected mistake was never named first; {summary}"
     for kind in exp.get("finding_kinds", []):
         assert kind in kinds, f"no {kind!r} finding; got {summary} and {[f.kind for f in result.findings]}"
     if exp.get("no_findings"):
