@@ -20,6 +20,8 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping, Optional
 
+from .findings import Finding
+
 # Every NaN in a result is this one object.  Python compares containers by
 # identity before equality, so two results holding "not measured" compare
 # equal, which a fresh float("nan") never would.
@@ -81,9 +83,15 @@ class Diagnosis:
     message: str
     distance: float = NOT_MEASURED  # mean error student <-> mutant
     reference_distance: float = NOT_MEASURED  # mean error student <-> reference
+    # How well the mutant's render explains the student's (grader/diagnose/match.py):
+    # "exact" when the student would pass were the mutant the reference, "resembles"
+    # within RESEMBLES_FACTOR of that; ``severity`` is that comparison's severity.
+    confidence: Optional[str] = None
+    severity: float = NOT_MEASURED
 
     def __post_init__(self) -> None:
-        _set(self, distance=_real(self.distance), reference_distance=_real(self.reference_distance))
+        _set(self, distance=_real(self.distance), reference_distance=_real(self.reference_distance),
+             severity=_real(self.severity))
 
 
 @dataclass(frozen=True)
@@ -117,11 +125,12 @@ class CheckResult:
     hidden: bool = False
     scene: Optional[str] = None
     term: Optional[str] = None
+    findings: tuple[Finding, ...] = ()  # image-level, said before any diagnosis (model/findings.py)
 
     def __post_init__(self) -> None:
         _set(self, passed=bool(self.passed), max_score=float(self.max_score), metrics=_frozen_map(self.metrics),
              time_s=_real(self.time_s), diagnoses=tuple(self.diagnoses), images=_frozen_map(self.images, str),
-             hidden=bool(self.hidden))
+             hidden=bool(self.hidden), findings=tuple(self.findings))
 
     @classmethod
     def of(cls, spec, *, passed: bool, message: str, **kw) -> "CheckResult":
@@ -155,12 +164,14 @@ class SubmissionResult:
     seed: Optional[int] = None
     files: Mapping[str, str] = field(default_factory=dict)  # file name -> sha256
     timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
+    # Judged once for the whole submission (the alpha, inputs never written), shown first.
+    findings: tuple[Finding, ...] = ()
 
     def __post_init__(self) -> None:
         _set(self, max_score=float(self.max_score), checks=tuple(self.checks), errors=tuple(self.errors),
              time_s=_real(self.time_s), skipped=tuple(str(s) for s in self.skipped),
              seed=None if self.seed is None else int(self.seed), files=_frozen_map(self.files, str),
-             timings=_frozen_map(self.timings, _real))
+             timings=_frozen_map(self.timings, _real), findings=tuple(self.findings))
 
     @property
     def score(self) -> float:
@@ -198,6 +209,7 @@ class SubmissionResult:
             "seed": self.seed,
             "files": dict(self.files),
             "timings": to_json_value(dict(self.timings)),
+            "findings": [finding_to_dict(f) for f in self.findings],
         }
 
     @classmethod
@@ -209,6 +221,7 @@ class SubmissionResult:
             errors=[verdict_from_dict(v) for v in d.get("errors", [])],
             time_s=d.get("time_s", 0.0), renderer=d.get("renderer", ""), grader_version=d.get("grader_version", ""),
             skipped=d.get("skipped", []), seed=d.get("seed"), files=d.get("files", {}), timings=d.get("timings", {}),
+            findings=[finding_from_dict(f) for f in d.get("findings", [])],
         )
 
     def to_json(self, *, images: bool = False, indent: Optional[int] = None) -> str:
@@ -242,9 +255,11 @@ def check_to_dict(c: CheckResult, *, images: bool = False) -> dict[str, Any]:
         "message": c.message, "metrics": to_json_value(dict(c.metrics)), "time_s": to_json_value(c.time_s),
         "diagnoses": [
             {"id": d.id, "message": d.message, "distance": to_json_value(d.distance),
-             "reference_distance": to_json_value(d.reference_distance)}
+             "reference_distance": to_json_value(d.reference_distance), "confidence": d.confidence,
+             "severity": to_json_value(d.severity)}
             for d in c.diagnoses
         ],
+        "findings": [finding_to_dict(f) for f in c.findings],
         "hidden": c.hidden, "scene": c.scene, "term": c.term,
     }
     if images:
@@ -257,10 +272,20 @@ def check_from_dict(d: Mapping[str, Any]) -> CheckResult:
     return CheckResult(
         id=d["id"], title=d.get("title", d["id"]), passed=d["passed"], max_score=d["max_score"],
         message=d.get("message", ""), metrics=d.get("metrics", {}), time_s=d.get("time_s", 0.0),
-        diagnoses=[Diagnosis(x["id"], x.get("message", ""), x.get("distance"), x.get("reference_distance"))
+        diagnoses=[Diagnosis(x["id"], x.get("message", ""), x.get("distance"), x.get("reference_distance"),
+                             x.get("confidence"), x.get("severity"))
                    for x in d.get("diagnoses", [])],
         images=d.get("images") or {}, hidden=d.get("hidden", False), scene=d.get("scene"), term=d.get("term"),
+        findings=[finding_from_dict(f) for f in d.get("findings", [])],
     )
+
+
+def finding_to_dict(f: Finding) -> dict[str, Any]:
+    return {"kind": f.kind, "message": f.message, "evidence": to_json_value(dict(f.evidence))}
+
+
+def finding_from_dict(d: Mapping[str, Any]) -> Finding:
+    return Finding(str(d["kind"]), str(d["message"]), plain(d.get("evidence") or {}))
 
 
 _VERDICT_OPTIONAL = ("stage", "file", "line", "program")

@@ -2,12 +2,12 @@
 
 The corpus under tests/submissions/corpus holds student-style shaders written
 for it (three code styles, none patched from the references); each case
-folder's expected.toml says which mistake ids explain it.  Every case must
-get one of them, and no failing check may name anything else first.
+folder's expected.toml says which mistake ids explain it, and
+tests/grading/test_corpus.py checks that every case gets one of them and no
+failing check names anything else first.
 """
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -21,29 +21,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CORPUS = ROOT / "tests" / "submissions" / "corpus"
 
 
-def _cases():
-    return sorted(p.name for p in CORPUS.iterdir() if (p / "expected.toml").is_file())
-
-
-@pytest.mark.parametrize("name", _cases())
-def test_corpus_case_gets_the_right_finding_and_no_wrong_name(grading, name):
-    spec = tomllib.loads((CORPUS / name / "expected.toml").read_text())
-    result = grading.grade(find_lab(spec["lab"]), CORPUS / name, include_hidden=True, seed=3)
-    assert not result.errors, result.errors
-    if spec.get("passes"):
-        assert result.passed, [c.message for c in result.checks if not c.passed]
-        return
-    failed = [c for c in result.checks if not c.passed]
-    assert failed
-    good = set(spec["findings"]) | set(spec.get("allowed", ()))
-    # The first name is what the student reads (later ones are alternatives, e.g. two mutants
-    # whose pictures are both within tolerance of the student's).
-    first = {c.diagnoses[0].id for c in failed if c.diagnoses}
-    assert first <= good, f"wrong names: {sorted(first - good)}"
-    if spec["findings"]:
-        assert first & set(spec["findings"]), "the expected finding was never named"
-    for text in spec.get("message_contains", ()):
-        assert any(text in c.message for c in failed), text
+# The corpus cases themselves are run by tests/grading/test_corpus.py (one runner, one schema).
 
 
 def test_probing_draws_nothing_for_a_passing_or_a_literal_catalogue_mistake(grading):
