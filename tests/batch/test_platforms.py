@@ -230,7 +230,7 @@ def test_a_grader_failure_shows_the_error_but_not_the_containers_paths(tmp_path)
     shutil.copytree(labs_dir() / LAB, lab)
     toml = lab / "lab.toml"
     toml.write_text(toml.read_text().replace('scene = "sphere-directional"', 'scene = "missing-scene"', 1))
-    d = _gradescope(tmp_path, reference_files(), lab=lab)
+    d = _gradescope(tmp_path, reference_files(), lab=lab, rc=2)
     (test,) = d["tests"]
     assert test["name"] == "grader failed" and "lab.toml: checks[0].scene: no scene file missing-scene" in test["output"]
     assert str(tmp_path) not in json.dumps(d)

@@ -60,7 +60,10 @@ def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, t
     states = list(warm._scenes.values())
     assert states and all(s.references for s in states)
     assert all(img.timings.get("cached") for s in states for img in (*s.references.values(), *s.mutants.values()))
-    assert not any(key[0] == "reference" for key in warm._programs)  # no reference program was even compiled
+    # The reference *programs* are still compiled (about 15 ms each): the student's interface is
+    # checked against them, and the pace sample draws them (grading/pace.py); no reference is drawn
+    # in full, no mutant program compiled.
+    assert not any(key[0] == "mutant" for key in warm._programs)
     assert len(list(cache.glob("*.npz"))) == entries  # nothing new written
 
 
