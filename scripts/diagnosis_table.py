@@ -4,8 +4,9 @@
 
 Every case folder holds a submission and an ``expected.toml``: ``lab``, and
 either ``passes = true`` or ``findings`` (the mistake ids that explain it;
-``allowed``: other ids that are also true of it; an empty list: a case no evidence
-of the lab can tell, where nothing may be named).  Each case is graded with
+``allowed``: other ids that are also true of it), or ``never_named = ["*"]``: a case
+no evidence of the lab can tell, where nothing may be named.  Cases with neither are
+about image-level findings only and are left out of the table.  Each case is graded with
 hidden checks (seed 3) twice in one session: with behaviour (probing and
 fitting) and with the catalogue alone, as grading was before.  Per failing
 check the first named mistake is *right* (in findings or allowed), *wrong*
@@ -52,9 +53,17 @@ def score(cases, grade, verbose: bool = False) -> dict:
             tally["correct_passed" if ok else "correct_failed"] += 1
             per_case.append((name, "passes" if ok else "FAILS", ""))
             continue
-        good = set(spec.get("findings", ())) | set(spec.get("allowed", ()))
+        if spec.get("never_named") == ["*"]:
+            # A case no evidence can tell: right when nothing is named.
+            silent = not any(ids for _c, ids, _e in named_mistakes(result))
+            tally["silent_kept" if silent else "silent_broken"] += 1
+            per_case.append((name, "nothing named (expected)" if silent else "NAMED", ""))
+            continue
+        if "findings" not in spec:
+            continue  # a case about image-level findings only (tests/grading/test_corpus.py)
+        good = set(spec["findings"]) | set(spec.get("allowed", ()))
         recalled = False
-        for _check, ids, ev in named_mistakes(result) if spec.get("findings") else ():
+        for _check, ids, ev in named_mistakes(result):
             if not ids:
                 tally["not_named"] += 1
                 if verbose:
@@ -69,12 +78,6 @@ def score(cases, grade, verbose: bool = False) -> dict:
                 if verbose:
                     print(f"  wrong: {name} {_check}: {ids} {ev}", file=sys.stderr)
             recalled |= any(i in spec.get("findings", ()) for i in ids)
-        if not spec.get("findings"):
-            # A case no evidence can tell: right when nothing is named.
-            silent = not any(ids for _c, ids, _e in named_mistakes(result))
-            tally["silent_kept" if silent else "silent_broken"] += 1
-            per_case.append((name, "nothing named (expected)" if silent else "NAMED", ""))
-            continue
         tally["cases"] += 1
         tally["recalled"] += recalled
         names = sorted({i for _c, ids, _e in named_mistakes(result) for i in ids[:1]})

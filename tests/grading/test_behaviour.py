@@ -35,13 +35,15 @@ def test_corpus_case_gets_the_right_finding_and_no_wrong_name(grading, name):
         return
     failed = [c for c in result.checks if not c.passed]
     assert failed
+    if spec.get("never_named") == ["*"]:  # a case no evidence of the lab can tell
+        assert not any(c.diagnoses for c in failed), [(c.id, [d.id for d in c.diagnoses]) for c in failed]
+        return
     good = set(spec["findings"]) | set(spec.get("allowed", ()))
     # The first name is what the student reads (later ones are alternatives, e.g. two mutants
     # whose pictures are both within tolerance of the student's).
     first = {c.diagnoses[0].id for c in failed if c.diagnoses}
     assert first <= good, f"wrong names: {sorted(first - good)}"
-    if spec["findings"]:
-        assert first & set(spec["findings"]), "the expected finding was never named"
+    assert first & set(spec["findings"]), "the expected finding was never named"
     for text in spec.get("message_contains", ()):
         assert any(text in c.message for c in failed), text
 
