@@ -85,6 +85,33 @@ def score(cases, grade, verbose: bool = False) -> dict:
     return {"tally": tally, "evidence": evidence, "combos": combos, "cases": per_case}
 
 
+def calibration_table(observations) -> str:
+    """How the student's response compares with the reference's, over every probe drawn where
+    the reference responds (the IGNORES_RATIO and ALIKE_RATIO of diagnose/probing.py), and how
+    often a student responds where the reference cannot."""
+    from grader.diagnose.probing import RESPONDS
+
+    edges = [(0.0, 0.0, "exactly 0"), (0.0, 0.05, "(0, 5 %]"), (0.05, 0.25, "(5, 25 %]"), (0.25, 0.5, "(25, 50 %]"),
+             (0.5, 1.5, "(50, 150 %]"), (1.5, float("inf"), "over 150 %")]
+    rows = Counter()
+    alike = Counter()
+    zero_ref = Counter()
+    for o in observations:
+        if o.reference >= RESPONDS:
+            r = o.student / o.reference
+            label = next(lbl for lo, hi, lbl in edges if (r == 0.0 if hi == 0.0 else lo < r <= hi))
+            rows[label] += 1
+            alike[label] += o.alike
+        elif o.reference <= 1e-6:
+            zero_ref["responds" if o.student >= RESPONDS else "does not"] += 1
+    out = ["| student response / reference response | probes | of them alike (changes within 25 %) |",
+           "|---|---|---|"]
+    out += [f"| {lbl} | {rows[lbl]} | {alike[lbl]} |" for _lo, _hi, lbl in edges]
+    out.append(f"| reference cannot respond: student responds / does not | "
+               f"{zero_ref['responds']} / {zero_ref['does not']} | |")
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--corpus", type=Path, default=CORPUS)
@@ -104,7 +131,21 @@ def main(argv=None) -> int:
     def grade(lab, folder):
         return session.grade(find_lab(lab), folder, include_hidden=True, seed=3)
 
-    runs = {"behaviour": score(cases, grade, args.verbose)}
+    import grader.grading.behaviour as behaviour
+
+    seen = []  # every observation made, for the calibration of the probing thresholds
+    examine = behaviour.examine
+
+    def recording(*a, **k):
+        b = examine(*a, **k)
+        seen.extend(b.observations)
+        return b
+
+    behaviour.examine = recording
+    try:
+        runs = {"behaviour": score(cases, grade, args.verbose)}
+    finally:
+        behaviour.examine = examine
     grading.with_behaviour = lambda *a: (a[-1], {"diagnosis_evidence": {d.id: ["catalogue"] for d in a[-1]}})
     try:
         runs["catalogue only"] = score(cases, grade)
@@ -129,6 +170,7 @@ def main(argv=None) -> int:
     for combo, n in sorted(combos.items()):
         if " + " in combo:
             print(f"| {combo} | | {n} |")
+    print("\n" + calibration_table(seen))
     print("\n| case | with behaviour | first names | catalogue only | first names |\n|---|---|---|---|---|")
     for (name, a, na), (_n, b, nb) in zip(runs["behaviour"]["cases"], runs["catalogue only"]["cases"]):
         print(f"| {name} | {a} | {na} | {b} | {nb} |")
