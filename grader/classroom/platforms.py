@@ -65,7 +65,11 @@ _ABSOLUTE_PATH = re.compile(r"(?<![\w.~:/-])(?:/[^/\s'\"():,;]+){2,}")
 
 def _grader_failed(exc: BaseException) -> str:
     """The failure as the student sees it: the error without the container's paths (each shown by its
-    last part); the whole traceback goes to stderr, which only the instructor sees."""
+    last part).  On stderr, which only the instructor sees: one line for what glgrade knows (a
+    missing lab or folder, a GraderError), the whole traceback for what it does not (a bug)."""
+    if isinstance(exc, GraderError):
+        print(f"glgrade: {exc}", file=sys.stderr)
+        return _ABSOLUTE_PATH.sub(lambda m: m.group(0).rsplit("/", 1)[-1], str(exc))
     traceback.print_exc(file=sys.stderr)
     return _ABSOLUTE_PATH.sub(lambda m: m.group(0).rsplit("/", 1)[-1], f"{type(exc).__name__}: {exc}")
 

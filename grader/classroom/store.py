@@ -38,11 +38,12 @@ from typing import Any, Iterator, Optional
 
 from ..model.errors import GraderError
 from ..model.result import SubmissionResult, dumps
+from ..model.verdicts import Fault, VerdictKind, kind_of
 
 SCHEMA_VERSION = 2
 LEGACY_PREFIX = "legacy:"  # old-id rows that could belong to more than one submission
 DB_NAME = "results.sqlite"
-GRADER_FAILED = "grader-failed"
+GRADER_FAILED = VerdictKind.GRADER_FAILED
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (
@@ -332,7 +333,8 @@ class Store:
         """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically."""
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
-        status = "failed" if any(v.id == GRADER_FAILED for v in result.errors) else "done"
+        # Not the student's doing (the grader failed, the lab is wrong): regraded on the next run.
+        status = "failed" if any(kind_of(v.id).fault is not Fault.STUDENT for v in result.errors) else "done"
         # image paths are kept relative to the batch folder, so the folder can move
         stored = replace(result, checks=[replace(c, images={k: self._relative(v) for k, v in c.images.items()})
                                          for c in result.checks])

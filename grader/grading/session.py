@@ -167,7 +167,8 @@ class GradingSession:
         if outcome.checks and all(c.passed for c in outcome.checks):
             notes.append("diagnosis: not needed, every check passed")
         return SubmissionResult(
-            lab=lab.id, max_score=sum(c.points for c in checks), checks=outcome.checks, errors=outcome.errors,
+            lab=lab.id, max_score=sum(c.points for c in checks) + outcome.extra_points, checks=outcome.checks,
+            errors=outcome.errors, findings=outcome.findings,
             time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
             skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
         )

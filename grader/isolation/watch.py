@@ -23,7 +23,8 @@ from typing import Callable, Optional
 from ..model.errors import SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult, Verdict
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, make_job, outcome_to_result
+from ..model.verdicts import VerdictKind
+from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, make_job, outcome_to_result, run_with_retry
 
 POLL_S = 0.02  # how often the folder is looked at: well under the 0.15 s a regrade may take
 SETTLE_S = 0.01  # a save that writes in several steps: wait this long for it to finish
@@ -62,12 +63,12 @@ def grade_once(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: fl
     """One grade on the warm worker, always a complete result (a broken submission included)."""
     t0 = time.monotonic()
     job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose)
-    outcome = worker.run(job, timeout)
+    outcome = run_with_retry(worker, job, timeout)  # a dead worker retried once (sandbox.py)
     try:
         return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
                                  seed=seed, elapsed=time.monotonic() - t0)
     except SubmissionError as exc:  # e.g. a file that cannot be read: the student fixes it and saves again
-        return outcome_to_result(lab, type(outcome)(verdict=Verdict("bad-submission", str(exc))),
+        return outcome_to_result(lab, type(outcome)(verdict=Verdict(VerdictKind.BAD_SUBMISSION, str(exc))),
                                  include_hidden=include_hidden, renderer=worker.renderer, seed=seed,
                                  elapsed=time.monotonic() - t0)
 

@@ -15,6 +15,7 @@ from typing import Any, Iterator
 
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
+from ..model.verdicts import NOT_BUILT, Fault, VerdictKind
 from . import wording
 from .budget import bounded
 
@@ -24,8 +25,9 @@ CUT_WHY = "to keep the result under PrairieLearn's 1 MB limit"
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
-# invalid input or no grade at all: the student loses no attempt
-NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "bad-archive", "grader-failed", "lab-error")
+# Not gradable (the student loses no attempt): files that could not be built (invalid input),
+# and faults not the student's (no grade at all).
+NOT_GRADABLE = NOT_BUILT | {k for k in VerdictKind if k.fault is not Fault.STUDENT}
 
 
 

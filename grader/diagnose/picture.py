@@ -1,0 +1,68 @@
+"""Image-level findings of a failing lighting check: black, one flat colour.
+
+These are said before any catalogue mistake, and when one holds no mistake
+is named at all: a black image is "closer" to every mutant that darkens the
+picture than to the reference, and explained by none of them.  Pure NumPy on
+the compared pixels (both renders cover them, not don't-care); RGB only.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..compare.metrics import channel_max
+from ..model.findings import Finding
+from ..model.lab import Tolerance
+
+# The reference counts as lit where a pixel's brightest channel exceeds the check's
+# per-pixel threshold; the student's image is black when none of its pixels does.
+# A flat colour: every channel's range over the compared pixels is within the
+# per-pixel threshold while the reference's shading spans at least FLAT_SPAN times it.
+FLAT_SPAN = 4.0
+
+
+def _level(x: float) -> str:
+    return f"{x * 255:.0f}/255"
+
+
+def _span(a: np.ndarray) -> float:
+    return float((a.max(axis=0) - a.min(axis=0)).max())
+
+
+def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare: np.ndarray,
+                     tol: Tolerance, what: str, objects: np.ndarray | None = None) -> list[Finding]:
+    """``what`` names the picture for the student ("the specular term", "the full lighting");
+    ``objects`` (the probe's object id per pixel) lets "one flat colour" hold per object, as
+    an unlit shader paints each object its own material colour."""
+    if not compare.any():
+        return []
+    s = student_rgb[compare]
+    r = reference_rgb[compare]
+    if not (np.isfinite(s).all() and np.isfinite(r).all()):
+        return []
+    s_bright, r_bright = channel_max(s), channel_max(r)
+    lit = int((r_bright > tol.pixel).sum())
+    n = len(s)
+    if lit and float(s_bright.max()) <= tol.pixel:
+        return [Finding(
+            "black",
+            f"Your image of {what} is black on all {n:,} compared pixels, where the reference's is lit on "
+            f"{lit:,} of them (up to {_level(float(r_bright.max()))}): your shader adds no light to {what} "
+            f"in this scene.",
+            {"compared_pixels": n, "reference_lit_pixels": lit, "student_max": float(s_bright.max()),
+             "reference_max": float(r_bright.max())})]
+    ids = objects[compare] if objects is not None else np.zeros(len(s), dtype=int)
+    groups = [ids == i for i in np.unique(ids)]
+    s_span = max(_span(s[g]) for g in groups)
+    r_span = max(_span(r[g]) for g in groups)
+    if s_span <= tol.pixel and r_span >= FLAT_SPAN * tol.pixel:
+        if len(groups) == 1:
+            colour = tuple(round(float(c) * 255) for c in s.mean(axis=0))
+            flat = f"one flat colour, RGB {colour[0]}/{colour[1]}/{colour[2]} of 255, on every compared pixel"
+        else:
+            flat = f"one flat colour on each of its {len(groups)} objects"
+        return [Finding(
+            "constant",
+            f"Your image of {what} is {flat}, while the reference's shading varies by up to {_level(r_span)}: "
+            f"your colour does not change across a surface, so it depends on neither the normal nor the position.",
+            {"compared_pixels": n, "objects": len(groups), "reference_span": r_span})]
+    return []
