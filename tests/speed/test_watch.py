@@ -117,33 +117,28 @@ def test_watch_regrades_on_save_and_shows_a_compile_error_at_once(folder):
     assert code == 0  # the last grade passed, and --watch-runs stopped it
 
 
-# A fragment shader that runs far longer than the --timeout below: llvmpipe ends each
-# loop after 65535 iterations, so the loops are nested to multiply them.  It loops only
-# on the left edge of the picture, away from the pace sample (grading/pace.py, which
-# would call it too-slow at once), so that it is the time limit that stops it.
-SLOW_FRAGMENT = """#version 330 core
-out vec4 fragColor;
-uniform float spin;
-void main() {
-    float x = 0.0;
-    for (int i = 0; i < 60000 && gl_FragCoord.x < 12.0; ++i)
-        for (int j = 0; j < 60000; ++j)
-            x += sin(x + float(i * j) + spin);
-    fragColor = vec4(x, x, x, 1.0);
-}
-"""
+# A shader whose compile never ends in time: each macro doubles the one before, so the
+# preprocessor has 2**30 tokens to expand.  It stops the worker itself (the time limit
+# or the memory limit, whichever comes first), not a verdict the worker gives while it
+# lives (an endless loop is caught by the pace sample, grading/pace.py, as too-slow).
+def _compile_hang(text: str, levels: int = 30) -> str:
+    bomb = "#define B0 y y\n" + "".join(f"#define B{i + 1} B{i} B{i}\n" for i in range(levels))
+    head, rest = text.split("\n", 1)  # after the #version line
+    return f"{head}\n{bomb}float hang = B{levels};\n{rest}"
 
 
-def test_a_shader_that_hangs_times_out_and_the_next_save_is_graded_by_a_new_worker(folder):
+def test_a_shader_that_hangs_the_worker_is_stopped_and_the_next_save_is_graded_by_a_new_worker(folder):
     frag = (folder / "phong.frag").read_text()
-    (folder / "phong.frag").write_text(SLOW_FRAGMENT)
+    assert frag.startswith("#version")
+    (folder / "phong.frag").write_text(_compile_hang(frag))
     # 6 s: a fresh worker grades the correct shaders in about 2.5 s on a quiet machine, 3.5 s on
-    # the loaded two-core one; the slow shader needs hours.
+    # the loaded two-core one; the expansion needs far longer (or more memory than allowed).
     w = Watch(folder, 2, "--timeout", "6")
     try:
         status, report = w.next_result()
+        text = "\n".join(report)
         assert status == "FAIL"
-        assert "longer than 6 s" in "\n".join(report)
+        assert any(why in text for why in ("longer than 6 s", "ran out of memory", "exited unexpectedly")), text
         w.saved(folder, "phong.frag", frag)
         status, report = w.next_result()
         assert status == "PASS"
