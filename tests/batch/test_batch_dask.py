@@ -18,7 +18,7 @@ from grader.isolation.executor import Job  # noqa: E402
 
 from . import conftest  # noqa: E402
 from . import test_batch as pool_tests  # noqa: E402
-from .classgen import LAB, endless_loop_files, faulty_files, reference_files, write_folder  # noqa: E402
+from .classgen import LAB, faulty_files, macro_bomb_files, reference_files, write_folder  # noqa: E402
 from .test_batch import (small_class, test_every_student_gets_the_expected_verdict, test_exports,  # noqa: E402,F401
                          test_nothing_escapes_the_work_folder, test_resume_changes_regrade_and_only,
                          test_runaway_shader_and_hostile_archives_are_explained, test_sigkill_mid_batch_then_resume)
@@ -50,18 +50,19 @@ def test_the_batch_said_it_used_dask(graded_class):
 
 
 def test_a_hang_takes_out_its_child_only_and_the_dask_worker_grades_on(tmp_path):
-    """One Dask worker: a hanging submission, then a correct and a faulty one, all graded by it."""
+    """One Dask worker: a submission that hangs its grading child (the macro bomb: the time or
+    the memory limit stops it), then a correct and a faulty one, all graded by that worker."""
     from grader.io.labs import find_lab
 
     lab = find_lab(LAB)
     folders = {name: write_folder(tmp_path / name, files) for name, files in
-               (("hang", endless_loop_files()), ("good", reference_files()), ("bad", faulty_files()))}
+               (("hang", macro_bomb_files()), ("good", reference_files()), ("bad", faulty_files()))}
     jobs = [Job(name, lab, folder, include_hidden=False) for name, folder in folders.items()]
     results = {}
-    DaskExecutor(jobs=1, timeout=4, memory_mb=conftest.MEMORY_MB).map(
+    DaskExecutor(jobs=1, timeout=conftest.TIMEOUT_S, memory_mb=conftest.MEMORY_MB).map(
         jobs, lambda job, result: results.setdefault(job.student, result))
     assert sorted(results) == ["bad", "good", "hang"]
-    assert [v.id for v in results["hang"].errors] == ["timeout"]
+    assert [v.id for v in results["hang"].errors] in (["timeout"], ["crash"])
     assert results["good"].passed and results["good"].renderer.startswith("llvmpipe")
     assert not results["bad"].passed and not results["bad"].errors  # graded, and diagnosed
     assert any(d.id == "diffuse-not-clamped" for c in results["bad"].checks for d in c.diagnoses)
