@@ -21,7 +21,7 @@ from . import test_batch as pool_tests  # noqa: E402
 from .classgen import LAB, endless_loop_files, faulty_files, reference_files, write_folder  # noqa: E402
 from .test_batch import (small_class, test_every_student_gets_the_expected_verdict, test_exports,  # noqa: E402,F401
                          test_nothing_escapes_the_work_folder, test_resume_changes_regrade_and_only,
-                         test_sigkill_mid_batch_then_resume, test_timeout_and_hostile_archives_are_explained)
+                         test_sigkill_mid_batch_then_resume, test_runaway_shader_and_hostile_archives_are_explained)
 
 pytestmark = pytest.mark.slow
 DASK = ("--executor", "dask")
@@ -54,11 +54,15 @@ def test_a_hang_takes_out_its_child_only_and_the_dask_worker_grades_on(tmp_path)
     from grader.io.labs import find_lab
 
     lab = find_lab(LAB)
+    # The loop runs only on the picture's left edge, away from the pace sample that would
+    # call it too-slow at once (grading/pace.py): it is the time limit that must stop it.
+    hang = {n: t.replace("for (;;)", "for (int k = 0; gl_FragCoord.x < 12.0; ++k)") for n, t in endless_loop_files().items()}
+    assert hang != endless_loop_files()
     folders = {name: write_folder(tmp_path / name, files) for name, files in
-               (("hang", endless_loop_files()), ("good", reference_files()), ("bad", faulty_files()))}
+               (("hang", hang), ("good", reference_files()), ("bad", faulty_files()))}
     jobs = [Job(name, lab, folder, include_hidden=False) for name, folder in folders.items()]
     results = {}
-    DaskExecutor(jobs=1, timeout=4, memory_mb=conftest.MEMORY_MB).map(
+    DaskExecutor(jobs=1, timeout=10, memory_mb=conftest.MEMORY_MB).map(  # the faulty one, diagnosed, needs ~4 s loaded
         jobs, lambda job, result: results.setdefault(job.student, result))
     assert sorted(results) == ["bad", "good", "hang"]
     assert [v.id for v in results["hang"].errors] == ["timeout"]
