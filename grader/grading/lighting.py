@@ -26,7 +26,7 @@ from ..model.verdicts import VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
-from .pace import TooSlow, measure_pace
+from .pace import PaceMeter, TooSlow
 from .scene_state import likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
 
@@ -39,6 +39,7 @@ class LightingGrader:
     def __init__(self, session):
         self.session = session
         self._contracts: dict[tuple, Contract] = {}
+        self.pace = PaceMeter()
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
@@ -121,8 +122,8 @@ class LightingGrader:
             notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
                          f"(same program, scene and uniforms)")
         else:
-            pace = measure_pace(state, student_prog, self.session.reference_program(spec.reference), materials,
-                                lab.provides_nmatrix)
+            pace = self.pace.measure(state, student_prog, self.session.reference_program(spec.reference),
+                                     (spec.reference, check.term), materials, lab.provides_nmatrix)
             if pace is not None and pace.too_slow:
                 raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()

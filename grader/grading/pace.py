@@ -3,12 +3,13 @@
 llvmpipe ends every loop after 65535 iterations, so an endless loop in a
 shader finishes, with plausible colours, after seconds to many minutes:
 whether it then passes or times out depends on the machine's load.  Before
-the student's full draw of a scene, both programs draw the same small
+the student's full draw of a scene, the student's program draws a small
 sample of it (a few triangles of the most visible object, inside an 8x8
-pixel scissor box), back to back in the same worker, and the times are
-compared as a ratio: load slows both alike, so the verdict does not depend
-on it, and a runaway shader costs one sample draw (about 1/250 of the
-fragments of a 128-pixel render and a dozen vertices), not the full draw.
+pixel scissor box) that the reference has drawn in the same worker, and the
+two times are compared as a ratio of CPU times, which the machine's load
+does not change (so the reference's is measured once per scene and term);
+a runaway shader costs one sample draw (about 1/250 of the fragments of a
+128-pixel render and a dozen vertices), not the full draw.
 
 Times are the CPU time of the worker (llvmpipe's threads included), not
 wall time, so other processes on the machine do not enter the ratio.  The
@@ -88,27 +89,44 @@ def choose_sample(state: SceneState) -> Optional[Sample]:
     return Sample(spans, (x, y, size, size))
 
 
-def measure_pace(state: SceneState, student, reference, materials, provide_nmatrix: bool) -> Optional[Pace]:
-    """The student's and the reference's time for the same sample, measured now."""
-    sample = choose_sample(state)
-    if sample is None:
-        return None
-    renderer = state.renderer
+class PaceMeter:
+    """Measures the student's sample against the reference's, remembering per scene what
+    does not change between submissions: the sample, and the reference's CPU time for it
+    (CPU time does not depend on the machine's load, so it need not be measured again
+    beside each student's).  One per grader, like the GradingSession's other warm state."""
 
-    def timed(program, box=sample.box, nmatrix=True) -> float:
-        return renderer.time_sample(program, sample.spans, box, materials, provide_nmatrix=nmatrix)
+    def __init__(self) -> None:
+        self._samples: dict[tuple, Optional[Sample]] = {}
+        self._reference_s: dict[tuple, float] = {}
 
-    ref = min(timed(reference), timed(reference))
-    pace = Pace(timed(student, nmatrix=provide_nmatrix), ref)
-    if not pace.too_slow:
-        return pace
-    pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix)), ref)
-    if not pace.too_slow:
-        return pace
-    x, y, _, _ = sample.box
-    vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix)
-    stage = "vertex" if vertex_only / max(ref, FLOOR_S) > RATIO_LIMIT else "fragment"
-    return Pace(pace.student_s, ref, stage)
+    def measure(self, state: SceneState, student, reference, reference_key, materials,
+                provide_nmatrix: bool) -> Optional[Pace]:
+        """The student's and the reference's time for the same sample; ``reference_key`` names
+        the reference program and the materials (the term) it is drawn with."""
+        if state.key not in self._samples:
+            self._samples[state.key] = choose_sample(state)
+        sample = self._samples[state.key]
+        if sample is None:
+            return None
+        renderer = state.renderer
+
+        def timed(program, box=sample.box, nmatrix=True) -> float:
+            return renderer.time_sample(program, sample.spans, box, materials, provide_nmatrix=nmatrix)
+
+        key = (state.key, reference_key)
+        if key not in self._reference_s:  # warm: the reference's full render was drawn before
+            self._reference_s[key] = min(timed(reference), timed(reference))
+        ref = self._reference_s[key]
+        pace = Pace(timed(student, nmatrix=provide_nmatrix), ref)
+        if not pace.too_slow:
+            return pace
+        pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix)), ref)
+        if not pace.too_slow:
+            return pace
+        x, y, _, _ = sample.box
+        vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix)
+        stage = "vertex" if vertex_only / max(ref, FLOOR_S) > RATIO_LIMIT else "fragment"
+        return Pace(pace.student_s, ref, stage)
 
 
 class TooSlow(Exception):
