@@ -1,9 +1,14 @@
-"""Which known mistakes a failing picture looks like.
+"""Which known mistake, if any, explains a failing picture.
 
-A mutant is reported when the student's render is much closer to it than
-to the reference: its mean error against the student is below
-``CLOSER_RATIO`` times the reference's.  That keeps a diagnosis honest: a
-picture that is wrong in some new way matches nothing and gets no label.
+A mutant (the reference with one catalogue mistake) is named only when its
+render explains the student's: compared as if it were the reference, with
+the check's own tolerance and masks, the student's image would pass
+(``confidence="exact"``: "looks exactly like") or come within
+``RESEMBLES_FACTOR`` of passing (``"resembles"``).  Being merely closer than
+the reference is not enough: a black or half-finished picture is closer to
+many mutants than to the reference and is explained by none of them.  A
+picture that no mutant explains gets no name; the check's message then says
+what is wrong and where.  Calibration: docs/thresholds.md, "Diagnosis".
 """
 from __future__ import annotations
 
@@ -11,41 +16,99 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from ..compare.metrics import channel_max
+from ..compare.masks import CompareMasks
+from ..compare.metrics import RGB, channel_max, compare_images
+from ..model.lab import Tolerance
 from ..model.result import Diagnosis
 
-CLOSER_RATIO = 0.25
+# A mutant "resembles" the student's image when the comparison against it is at most
+# this many times past the check's thresholds (severity <= RESEMBLES_FACTOR), and it
+# explains the picture EXPLAINS_BETTER times better than the reference does (a picture
+# that is nearly right is "close" to every mutant that changes little).  Calibration on
+# the measured corpus: docs/thresholds.md, "Diagnosis".
+RESEMBLES_FACTOR = 5.0
+EXPLAINS_BETTER = 5.0
+# Beside the best, a mutant is named too only when the two cannot be told apart on this
+# picture (their severities within TIE of each other: in this scene they render alike).
+TIE = 0.1
 MAX_DIAGNOSES = 3
+
+
+def confidence_of(severity: float) -> str | None:
+    if severity <= 1.0:
+        return "exact"
+    if severity <= RESEMBLES_FACTOR:
+        return "resembles"
+    return None
 
 
 def rank_mutants(
     student: np.ndarray,
+    student_coverage: np.ndarray,
     reference: np.ndarray,
     mutants: dict[str, np.ndarray],
     messages: dict[str, str],
-    mask: np.ndarray,
+    masks: CompareMasks,
+    tol: Tolerance,
+    reference_severity: float,
+    reference_distance: float | None = None,
 ) -> list[Diagnosis]:
-    """Diagnoses for the mutants much closer to ``student`` than ``reference`` is, best first."""
-    if not mask.any():
+    """Diagnoses for the mutants whose render explains ``student``, best first (RGB compared).
+
+    ``reference_severity`` (and mean error, ``reference_distance``) are the check's own
+    comparison, the student's image against the reference's.
+    """
+    compare_mask = masks.interior & student_coverage
+    if not compare_mask.any():
         return []
-    # The student's compared pixels are gathered once; each mutant costs one gather and
-    # one float32 reduction (float32 is ample for distances compared by a ratio of 4).
-    index = np.flatnonzero(mask)
+    limit = min(RESEMBLES_FACTOR, reference_severity / EXPLAINS_BETTER)
+    # A cheap screen first, exact in what it skips: off the edge band the comparison is one
+    # to one, so the errors there, over all compared pixels, bound the severity from below.
+    # Only mutants whose bound is within the limit get the full comparison.
+    direct = compare_mask & ~masks.band
+    n = int(compare_mask.sum())
+    index = np.flatnonzero(direct)
+    # Gather from the (H*W, C) view and then drop alpha: reshaping the RGB slice would copy
+    # the whole image for every mutant.
     channels = student.shape[-1]
-    s = np.take(student.reshape(-1, channels), index, axis=0)
+    s = np.take(student.reshape(-1, channels), index, axis=0)[:, RGB]
 
-    def distance(image: np.ndarray) -> float:
-        e = channel_max(np.abs(s - np.take(image.reshape(-1, channels), index, axis=0)))
-        e[~np.isfinite(e)] = 1.0
-        return float(e.mean())
+    def severity_bound(image: np.ndarray) -> float:
+        if not len(index):
+            return 0.0
+        e = channel_max(np.abs(s - np.take(image.reshape(-1, channels), index, axis=0)[:, RGB]))
+        e[~np.isfinite(e)] = 0.0  # where the mutant is undefined the comparison does not look
+        return max(float(e.sum()) / n / tol.mean, float((e > tol.pixel).sum()) / n / tol.bad_fraction,
+                   float(e.max()) / tol.max)
 
-    d_ref = distance(reference)
-    return rank_distances({mid: distance(image) for mid, image in mutants.items()}, d_ref, messages)
+    found = []
+    for mid, image in mutants.items():
+        if severity_bound(image) > limit:
+            continue
+        cmp = compare_images(student, student_coverage, image, masks, tol)
+        if cmp.verdict not in ("pass", "lighting") or cmp.severity > limit:
+            continue
+        found.append(Diagnosis(mid, messages[mid], distance=float(cmp.metrics["mean_error"]),
+                               reference_distance=reference_distance, confidence=confidence_of(cmp.severity),
+                               severity=cmp.severity))
+    found.sort(key=lambda x: x.severity)
+    # Only the best, and those as good: beside a mutant that looks exactly like the picture,
+    # one that merely resembles it (or matches it less well) is not an explanation.  Ties
+    # are kept: in this scene they render the same (no light ambient, say), and each is true.
+    if found:
+        best = found[0]
+        found = [d for d in found if d.confidence == best.confidence and d.severity <= best.severity + TIE]
+    return found[:MAX_DIAGNOSES]
+
+
+# The colour lab's outputs are numbers, not pictures with a tolerance per pixel: there a
+# mistake is named when its outputs are CLOSER_RATIO times closer than the reference's.
+CLOSER_RATIO = 0.25
 
 
 def rank_distances(distances: Mapping[str, float], reference_distance: float, messages: Mapping[str, str], *,
                    near_best: Optional[float] = None) -> list[Diagnosis]:
-    """The ranking rule every kind of lab uses, on distances measured its own way.
+    """The colour lab's ranking rule, on distances measured its own way.
 
     ``distances`` maps each candidate mistake to its distance from the student's
     output and ``reference_distance`` is the reference's; a mistake is named when

@@ -26,7 +26,6 @@ from ..io.shaders import reference_sources, reference_texts
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
-from .colour_lab import ColourGrader
 from .lab_grader import LabGrader, OnCheck
 from .lighting import LightingGrader
 from . import warm_cache
@@ -168,11 +167,20 @@ class GradingSession:
         if outcome.checks and all(c.passed for c in outcome.checks):
             notes.append("diagnosis: not needed, every check passed")
         return SubmissionResult(
-            lab=lab.id, max_score=sum(c.points for c in checks), checks=outcome.checks, errors=outcome.errors,
+            lab=lab.id, max_score=sum(c.points for c in checks) + outcome.extra_points, checks=outcome.checks,
+            errors=outcome.errors, findings=outcome.findings,
             time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
             skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
         )
 
 
 # lab.toml's kind -> its grader
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}
+def _colour_grader(session: GradingSession) -> LabGrader:
+    # Imported when a colour lab is graded: a lighting lab's worker (every cold
+    # `glgrade check` of one) has no use for the colour modules' import time.
+    from .colour_lab import ColourGrader
+
+    return ColourGrader(session)
+
+
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": _colour_grader}
