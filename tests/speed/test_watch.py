@@ -131,14 +131,15 @@ def test_a_shader_that_hangs_the_worker_is_stopped_and_the_next_save_is_graded_b
     frag = (folder / "phong.frag").read_text()
     assert frag.startswith("#version")
     (folder / "phong.frag").write_text(_compile_hang(frag))
-    # 6 s: a fresh worker grades the correct shaders in about 2.5 s on a quiet machine, 3.5 s on
-    # the loaded two-core one; the expansion needs far longer (or more memory than allowed).
-    w = Watch(folder, 2, "--timeout", "6")
+    # 10 s: a fresh worker grades the correct shaders in about 2.5 s on a quiet machine, 3.5 s on
+    # the loaded two-core one, and more while other tests load it; the expansion needs far
+    # longer (or more memory than allowed).
+    w = Watch(folder, 2, "--timeout", "10")
     try:
         status, report = w.next_result()
         text = "\n".join(report)
         assert status == "FAIL"
-        assert any(why in text for why in ("longer than 6 s", "ran out of memory", "exited unexpectedly")), text
+        assert any(why in text for why in ("longer than 10 s", "ran out of memory", "exited unexpectedly")), text
         w.saved(folder, "phong.frag", frag)
         status, report = w.next_result()
         assert status == "PASS"
