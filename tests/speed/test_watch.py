@@ -139,7 +139,7 @@ def test_a_shader_that_hangs_the_worker_is_stopped_and_the_next_save_is_graded_b
         status, report = w.next_result()
         text = "\n".join(report)
         assert status == "FAIL"
-        assert any(why in text for why in ("longer than 10 s", "ran out of memory", "exited unexpectedly")), text
+        assert any(f"\n{verdict}: " in text for verdict in ("timeout", "crash")), text  # the report's verdict line
         w.saved(folder, "phong.frag", frag)
         status, report = w.next_result()
         assert status == "PASS"
