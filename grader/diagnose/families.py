@@ -263,10 +263,13 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         families.append(Finding("emission-attenuated", "Your emission changes with the lights' attenuation: "
                                 "emission is added once, outside the light loop, and never attenuated.",
                                 ("probing",)))
-    for field in ("diffuse", "specular"):
+    for field, other in (("diffuse", "specular"), ("specular", "diffuse")):
         m, li, whole = obs.get(f"material.{field}"), obs.get(f"lights.{field}"), obs.get(f"term.{field}")
-        if term == "full" and ((whole is not None and whole.ignores)
-                               or (m is not None and li is not None and m.ignores and li.ignores)):
+        # A term lost to wrong normals or light vectors ignores its colours too: "missing" only
+        # where the other term responds like the reference's (the geometry is right).
+        confirmed = obs.get(f"term.{other}") is not None and obs[f"term.{other}"].alike
+        if term == "full" and confirmed and ((whole is not None and whole.ignores)
+                                             or (m is not None and li is not None and m.ignores and li.ignores)):
             families.append(Finding(f"{field}-missing", f"{words} does not change with material.{field} or the "
                                     f"lights' {field} colour: the {field} term is missing (or multiplied by zero).",
                                     ("probing",)))
@@ -288,7 +291,8 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
             named.append(f)
     plain = []
     explained = ({"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
-                  "Nmatrix"} | set(IGNORED_INPUT_FAMILIES)) if named else set()
+                  "Nmatrix", "term.diffuse", "term.specular"} | set(IGNORED_INPUT_FAMILIES) | set(LEAK_PROBES)
+                 ) if named else set()
     for o in observations:
         if o.probe in explained or o.probe.startswith("cross.") or o.probe == "leak" or (
                 named and o.probe in OWN_INPUTS.get(term, ())):

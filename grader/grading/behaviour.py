@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..compare.metrics import compare_images
 from ..compare.oracle import as_uploaded
 from ..diagnose import families, fitting, probing
-from ..diagnose.families import OWN_INPUTS, Finding, recognise
+from ..diagnose.families import OWN_INPUTS, recognise
+from ..model.findings import Finding
 from ..model.result import Diagnosis
 from ..model.terms import isolate_term
 
@@ -35,7 +35,7 @@ class Behaviour:
 
     observations: tuple[probing.Observation, ...]
     fits: tuple[fitting.Fit, ...]
-    findings: tuple[Finding, ...]
+    findings: tuple[families.Finding, ...]  # families and plain observations
     contradicted: tuple[str, ...]  # catalogue ids the behaviour rules out
     student_renders: int
 
@@ -271,18 +271,13 @@ def _fits(state, term: str, pixels: np.ndarray, colour: np.ndarray, reference: n
     return tuple(out)
 
 
-def _looks_exactly_like(session, state, check, program, student, masks, mutant_id) -> bool:
-    mutant = session.mutant_render(state, mutant_id, program, check.term)
-    return compare_images(student.colour, student.coverage, mutant.colour, masks, check.tolerance).passed
-
-
 def with_behaviour(session, lab, check, reference_program, state, student_program, student, masks, ranked):
     """The check's diagnoses with behaviour's families first and contradicted catalogue names removed.
 
     Returns (diagnoses, metrics): the metrics carry the plain observations and
     each finding's evidence, for reports and for docs/diagnosis.md's table.
     """
-    if ranked and _looks_exactly_like(session, state, check, reference_program, student, masks, ranked[0].id):
+    if ranked and ranked[0].confidence == "exact":
         # The student's picture is within the check's tolerance of a catalogue mutant's: the
         # mutant explains it, and probing could only agree.  Where two models of the highlight
         # look alike (Phong's (r.v)^s and Blinn's (n.h)^4s), the fit still tells them apart.
@@ -294,8 +289,7 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
             ruled_out = families.fit_contradictions(fits, [d.id for d in ranked], state.scene.lighting.local_viewer)
         # Only the mutants that look exactly like the picture too: a merely closer one is a
         # worse explanation than the one that reproduces it.
-        kept = [d for i, d in enumerate(ranked) if d.id not in ruled_out and (
-            i == 0 or _looks_exactly_like(session, state, check, reference_program, student, masks, d.id))]
+        kept = [d for i, d in enumerate(ranked) if d.id not in ruled_out and (i == 0 or d.confidence == "exact")]
         notes = {"diagnosis_evidence": {d.id: ["catalogue"] for d in kept}, "probe_renders": 0}
         if ruled_out:
             notes["diagnosis_ruled_out"] = list(ruled_out)
@@ -313,8 +307,8 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
     for d in catalogue.values():
         out.append(d)
         evidence[d.id] = ["catalogue"]
-    notes = {"behaviour_observations": [f.message for f in b.findings if not f.names_mistake],
-             "diagnosis_evidence": evidence, "probe_renders": b.student_renders}
+    plain = tuple(Finding(f.id, f.message, dict(f.figures)) for f in b.findings if not f.names_mistake)
+    notes = {"findings": plain, "diagnosis_evidence": evidence, "probe_renders": b.student_renders}
     if b.contradicted:
         notes["diagnosis_ruled_out"] = list(b.contradicted)
     return out, notes

@@ -192,6 +192,9 @@ class LightingGrader:
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
             incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
                                       else VerdictKind.NAN_OUTPUT, check, cmp))
+        # Behaviour's plain observations (what the picture responds to, the model it fits) are findings.
+        behaviour = dict(behaviour)
+        findings = list(in_report_order(findings + list(behaviour.pop("findings", ()))))
         metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         alpha_differs = alpha is not None and not alpha.passed
         if alpha_differs:

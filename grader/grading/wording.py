@@ -129,6 +129,9 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
     if len(sentences) == len(unwritten):  # a black or flat picture already says how it differs
         sentences.append(difference_sentence(cmp, what, tol, places))
     evidenced = {f.evidence.get("mutant") for f in findings if f.kind == "unprovided-uniform"}
+    if not diagnoses:
+        # No mistake named: what probing and fitting measured says where to look.
+        sentences += [f.message for f in findings if f.kind in ("input-sensitivity", "fitted-model")][:2]
     if diagnoses:
         d = diagnoses[0]
         if d.confidence is None:
