@@ -10,9 +10,11 @@ A family is named only when the evidence explains it:
 - probing says what the picture responds to (diagnose/probing.py);
 - fitting says which model reproduces the picture (diagnose/fitting.py), and
   a fit counts only when it *explains* the picture (``Fit.explains``);
-- the catalogue's ranked mutants are kept unless behaviour contradicts them
-  (``CATALOGUE_SIGNATURES``: a mutant that ignores an input cannot be the
-  picture of a shader that responds to it like the reference does).
+- the catalogue's ranked mutants are kept unless behaviour contradicts them:
+  grading/behaviour.py probes each one on the inputs its patches touch
+  (``mutant_inputs``) and drops one whose picture responds unlike the
+  student's; ``fit_contradictions`` and ``signature_contradictions`` rule out
+  the few a fit or the program itself tells apart.
 
 Plain observations ("your highlight does not change with the lights'
 specular colour") are findings too, without a mistake name: they are true
