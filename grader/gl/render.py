@@ -2,8 +2,11 @@
 
 ``SceneRenderer`` owns the GL objects of one scene (vertex buffers, float
 render targets) and draws it with a program: the student's, a reference, a
-mutant, or the grader's own probe.  Only uniforms that the program actually
-has are bound (a compiler removes unused ones, which must not be an error).
+mutant, or the grader's own probe.  Uniforms go through an interface
+profile (binding.py): the references and glgrade's own interface read the
+default one, a course's students read theirs; only uniforms that the program
+actually has are bound (a compiler removes unused ones, which must not be an
+error).
 Images are returned top row first, as NumPy arrays.
 """
 from __future__ import annotations
@@ -18,24 +21,11 @@ import numpy as np
 from ..io.locations import reference_dir
 from ..io.meshes import build_mesh
 from ..model import matrices
+from ..model.interface import InterfaceProfile
 from ..model.scene import Lighting, Material, Scene
 from ..model.shader import ShaderSource
+from .binding import attribute_names, bind, default_profile, scene_values, set_uniform  # noqa: F401 (set_uniform: API)
 from .program import build_program
-
-LIGHT_FIELDS = (
-    ("ambient", "ambient"),
-    ("diffuse", "diffuse"),
-    ("specular", "specular"),
-    ("position", "position"),
-    ("spotDirection", "spot_direction"),
-    ("spotExponent", "spot_exponent"),
-    ("spotCutoff", "spot_cutoff"),
-    ("constantAttenuation", "constant_attenuation"),
-    ("linearAttenuation", "linear_attenuation"),
-    ("quadraticAttenuation", "quadratic_attenuation"),
-)
-MATERIAL_FIELDS = ("ambient", "diffuse", "specular", "emission", "shininess")
-
 
 @dataclass
 class RenderedImage:
@@ -63,35 +53,6 @@ class GeometryProbe:
         return self.object_id >= 0
 
 
-def set_uniform(program, name: str, value) -> bool:
-    """Write a uniform if the program has it; return whether it did."""
-    if name not in program:
-        return False
-    u = program[name]
-    if isinstance(value, np.ndarray) and value.ndim == 2:
-        # GLSL matrices are column-major: upload the transpose of a row-major array.
-        u.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())
-    elif isinstance(value, bool):
-        u.value = int(value)
-    else:
-        u.value = tuple(value) if isinstance(value, (list, tuple, np.ndarray)) else value
-    return True
-
-
-def bind_lighting(program, lighting: Lighting) -> None:
-    set_uniform(program, "numLights", len(lighting.lights))
-    set_uniform(program, "globalAmbient", lighting.global_ambient)
-    set_uniform(program, "localViewer", bool(lighting.local_viewer))
-    for i, light in enumerate(lighting.lights):
-        for glsl, attr in LIGHT_FIELDS:
-            set_uniform(program, f"lights[{i}].{glsl}", getattr(light, attr))
-
-
-def bind_material(program, material: Material) -> None:
-    for name in MATERIAL_FIELDS:
-        set_uniform(program, f"material.{name}", getattr(material, name))
-
-
 def internal_program(ctx, name: str, defines: tuple[str, ...] = ()):
     """The grader's own helper programs in reference_shaders/internal/."""
     base = reference_dir() / "internal"
@@ -117,9 +78,10 @@ class SceneRenderer:
         self.ctx, self.scene = ctx, scene
         base = base_dir or (Path(scene.source).parent if scene.source else None)
         self.meshes = [build_mesh(obj, base) for obj in scene.objects]
-        view = matrices.view_matrix(scene.camera)
+        self.view = view = matrices.view_matrix(scene.camera)
         self.projection = matrices.projection_matrix(scene.camera, scene.aspect)
-        self.view_model = [view @ matrices.model_matrix(obj.transform) for obj in scene.objects]
+        self.models = [matrices.model_matrix(obj.transform) for obj in scene.objects]
+        self.view_model = [view @ m for m in self.models]
         self.normal_matrices = [matrices.normal_matrix(vm) for vm in self.view_model]
         self._buffers = [
             {
@@ -137,12 +99,14 @@ class SceneRenderer:
         self._probe_program = None
 
     # -- drawing -----------------------------------------------------------
-    def _vao(self, program, index: int, extra: Optional[object] = None):
+    def _vao(self, program, index: int, extra: Optional[object] = None, attributes: Optional[dict] = None):
         key = (program.glo, index, id(extra))
         vao = self._vaos.get(key)
         if vao is None:
+            names = attributes or {}
             content = [
-                (buf, "3f", name) for name, buf in self._buffers[index].items() if name in program
+                (buf, "3f", names.get(name, name)) for name, buf in self._buffers[index].items()
+                if names.get(name, name) in program
             ]
             if extra is not None and "colour" in program:
                 content.append((extra, "4f", "colour"))
@@ -151,25 +115,32 @@ class SceneRenderer:
         return vao
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
-              per_object=None, extras=None, clear=None):
+              per_object=None, extras=None, clear=None, profile: Optional[InterfaceProfile] = None):
         import moderngl
 
+        profile = profile or default_profile()
+        compat = getattr(self.ctx, "compat", None) if profile.builtin_state else None
+        if profile.builtin_state and compat is None:
+            raise RuntimeError(f"interface {profile.name!r} reads OpenGL's built-in state and needs a "
+                               "compatibility-profile context (gl/compat.py)")
+        attributes = attribute_names(profile)
         fbo.use()
         self.ctx.viewport = (0, 0, self.scene.width, self.scene.height)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         fbo.clear(*(clear or self.scene.background), depth=1.0)
-        bind_lighting(program, lighting)
-        set_uniform(program, "Pmatrix", self.projection)
         for i, mesh in enumerate(self.meshes):
-            set_uniform(program, "VMmatrix", self.view_model[i])
-            if provide_nmatrix:
-                set_uniform(program, "Nmatrix", self.normal_matrices[i])
-            bind_material(program, materials[i])
+            values = scene_values(profile, lighting, materials[i], self.models[i], self.view, self.projection,
+                                  self.scene.camera.eye, provide_nmatrix)
+            bind(program, profile, values)
             if per_object is not None:
                 per_object(program, i)
+            if compat is not None:
+                compat.set_state(values, len(lighting.lights))
+                compat.draw(program, self._buffers[i]["position"], self._buffers[i]["normal"], len(mesh.positions))
+                continue
             extra = extras[i] if extras is not None else None
-            self._vao(program, i, extra).render(moderngl.TRIANGLES, vertices=len(mesh.positions))
+            self._vao(program, i, extra, attributes).render(moderngl.TRIANGLES, vertices=len(mesh.positions))
 
     def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
         w, h = self.scene.width, self.scene.height
@@ -183,12 +154,16 @@ class SceneRenderer:
         lighting: Optional[Lighting] = None,
         materials: Optional[list[Material]] = None,
         provide_nmatrix: bool = True,
+        profile: Optional[InterfaceProfile] = None,
     ) -> RenderedImage:
-        """Draw every object with ``program``; lighting and materials default to the scene's."""
+        """Draw every object with ``program``; lighting and materials default to the scene's.
+
+        ``profile`` is the interface the program reads (default: glgrade's own).
+        """
         lighting = lighting or self.scene.lighting
         materials = materials or [o.material for o in self.scene.objects]
         t0 = time.perf_counter()
-        self._draw(self._fbo, program, lighting, materials, provide_nmatrix)
+        self._draw(self._fbo, program, lighting, materials, provide_nmatrix, profile=profile)
         self.ctx.finish()
         t1 = time.perf_counter()
         colour = self._read(self._fbo, 0, 4)

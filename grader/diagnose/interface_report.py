@@ -1,0 +1,111 @@
+"""What a student's program declares against what the lab's interface profile expects.
+
+Pure: it takes the declarations read from the source (io/glsl_declarations)
+and, when the program linked, the names the linker kept (active), and says
+for each quantity of the profile whether the program declares it (missing,
+wrong type, declared but never used) and which of the program's own
+uniforms and attributes the grader will never set ("extra": they stay at
+zero, the usual sign of a misspelt name).  ``glgrade interface`` prints it;
+``check`` turns the facts that explain a failure into its first finding.
+"""
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+from typing import Iterable, Optional
+
+from ..io.glsl_declarations import Declarations
+from ..model.interface import InterfaceProfile
+
+STATUSES = ("ok", "missing", "wrong-type", "unused", "extra", "builtin")
+_COMPATIBLE = {("bool", "int"), ("int", "bool")}
+
+
+@dataclass(frozen=True)
+class InterfaceRow:
+    quantity: Optional[str]  # None for an extra declaration
+    name: str
+    expected: Optional[str]  # the profile's type
+    declared: Optional[str]  # the program's type
+    status: str
+    where: str = ""  # file:line of the declaration
+    hint: str = ""
+    used: bool = False  # the linked program reads it (only known when it linked)
+
+    def sentence(self, profile: str) -> str:
+        where = f" ({self.where})" if self.where else ""
+        if self.status == "missing":
+            return f"{self.name} ({self.quantity}) is not declared: the grader uploads it, the program does not read it"
+        if self.status == "wrong-type":
+            return (f"{self.name}{where} is declared as {self.declared}; interface {profile!r} uploads "
+                    f"{self.quantity} as {self.expected}, so it is not set")
+        if self.status == "unused":
+            return f"{self.name}{where} is declared but never used (the compiler removed it)"
+        if self.status == "extra":
+            hint = f"; did you mean {self.hint}?" if self.hint else ""
+            return (f"{self.name}{where} is a {self.declared} that interface {profile!r} does not provide: "
+                    f"the grader never sets it, so it stays 0{hint}")
+        return f"{self.name}: {self.status}"
+
+
+@dataclass(frozen=True)
+class InterfaceReport:
+    profile: str
+    program: str
+    rows: tuple[InterfaceRow, ...]
+    builtins: tuple[str, ...] = ()
+    unread: tuple[str, ...] = ()
+    linked: bool = True
+
+    def with_status(self, *statuses: str) -> tuple[InterfaceRow, ...]:
+        return tuple(r for r in self.rows if r.status in statuses)
+
+    @property
+    def problems(self) -> tuple[InterfaceRow, ...]:
+        """What can make a correct-looking shader draw wrongly: wrong types, and extras it actually reads."""
+        return tuple(r for r in self.rows if r.status == "wrong-type" or (r.status == "extra" and r.used))
+
+
+def _expected_names(profile: InterfaceProfile, lights: int) -> Iterable[tuple[str, str, str]]:
+    for b in profile.bindings:
+        if b.builtin:
+            continue
+        count = min(lights, profile.max_lights) if b.per_light and "{i}" in b.name else 1
+        for i in range(count):
+            yield b.quantity, b.glsl_name(i), b.type
+
+
+def interface_report(profile: InterfaceProfile, program: str, declarations: Declarations,
+                     active: Optional[set[str]] = None, lights: int = 1) -> InterfaceReport:
+    """Compare; ``active`` is None when the program did not link (then nothing is "unused")."""
+    uniforms = declarations.of("uniform")
+    attributes = declarations.of("attribute")
+    declared = {**uniforms, **attributes}
+    rows = []
+    expected = {}
+    for quantity, name, typ in _expected_names(profile, lights):
+        expected[name] = quantity
+        d = declared.get(name)
+        if d is None:
+            rows.append(InterfaceRow(quantity, name, typ, None, "missing"))
+            continue
+        where = f"{d.file}:{d.line}"
+        position_vec = quantity == "attribute.position" and d.type in ("vec3", "vec4")
+        same = d.type == typ or (d.type, typ) in _COMPATIBLE or position_vec
+        if not same:
+            rows.append(InterfaceRow(quantity, name, typ, d.type, "wrong-type", where))
+        elif active is not None and name not in active and not d.array:
+            rows.append(InterfaceRow(quantity, name, typ, d.type, "unused", where))
+        else:
+            rows.append(InterfaceRow(quantity, name, typ, d.type, "ok", where))
+    all_expected = {b.glsl_name(i) for b in profile.bindings if not b.builtin
+                    for i in range(profile.max_lights if "{i}" in b.name else 1)}
+    for name, d in declared.items():
+        if name in all_expected or name.startswith("gl_"):
+            continue
+        used = active is not None and name in active
+        close = difflib.get_close_matches(name, sorted(all_expected), n=1, cutoff=0.6)
+        rows.append(InterfaceRow(None, name, None, d.type, "extra", f"{d.file}:{d.line}",
+                                 close[0] if close else "", used))
+    return InterfaceReport(profile.name, program, tuple(rows), declarations.builtins, declarations.unread,
+                           active is not None)

@@ -1,0 +1,168 @@
+"""Uploading the lighting equation's quantities to a program, through an interface profile.
+
+The small API everything that draws goes through (the renderer, term
+isolation, sensitivity probing)::
+
+    values = scene_values(lighting, material, model, view, projection, camera_eye)
+    values["light[0].diffuse"] = (0.5, 0.5, 0.5, 1.0)      # perturb one quantity
+    bind(program, profile, values)                           # upload what the program has
+
+Keys are quantity names (``material.diffuse``, ``matrix.view``,
+``light_model.global_ambient``) and, per light, ``light[i].<field>``
+(``light[2].position``).  Values are always the scene's own: eye space,
+OpenGL's encodings, vec4 colours.  ``bind`` converts them to what the
+profile says the program reads (world space, vec3 colours, a vec3 point or
+direction, a cutoff's cosine) and writes only the uniforms the program
+actually has, so a compiler that removed an unused one is never an error.
+Built-in state (gl-compat) is not a uniform: compat.py sets it.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Mapping
+
+import numpy as np
+
+from ..model import matrices
+from ..model.interface import InterfaceProfile, lighting_lights, light_values
+from ..model.scene import Lighting, Material
+
+
+
+def set_uniform(program, name: str, value) -> bool:
+    """Write a uniform if the program has it; return whether it did."""
+    if name not in program:
+        return False
+    u = program[name]
+    if isinstance(value, np.ndarray) and value.ndim == 2:
+        # GLSL matrices are column-major: upload the transpose of a row-major array.
+        u.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())
+    elif isinstance(value, bool):
+        u.value = int(value)
+    else:
+        u.value = tuple(value) if isinstance(value, (list, tuple, np.ndarray)) else value
+    return True
+
+
+@lru_cache(maxsize=None)
+def default_profile() -> InterfaceProfile:
+    """glgrade's own interface (labs/interfaces/glgrade.toml): what the references read."""
+    from ..io.profiles import load_profile
+
+    return load_profile("glgrade")
+
+
+_GL_TYPES = {"float": {0x1406}, "int": {0x1404, 0x8B56}, "bool": {0x8B56, 0x1404}, "vec3": {0x8B51},
+             "vec4": {0x8B52}, "mat3": {0x8B5B}, "mat4": {0x8B5C}}
+
+
+def _upload(program, name: str, typ: str, value) -> bool:
+    """set_uniform, unless the program declares ``name`` with another type (then it stays unset:
+    the interface report names the mismatch; writing it would raise or scramble it)."""
+    if name not in program:
+        return False
+    if getattr(program[name], "gl_type", None) not in _GL_TYPES[typ]:
+        return False
+    return set_uniform(program, name, _as_type(value, typ))
+
+
+def light_key(index: int, field: str) -> str:
+    return f"light[{index}].{field}"
+
+
+def scene_values(profile: InterfaceProfile, lighting: Lighting, material: Material, model: np.ndarray,
+                 view: np.ndarray, projection: np.ndarray, camera_eye, provide_nmatrix: bool = True) -> dict:
+    """Every quantity of one object's draw, in the scene's eye space (see the module docstring)."""
+    model_view = view @ model
+    values: dict[str, object] = {
+        "matrix.model": model, "matrix.view": view, "matrix.projection": projection,
+        "matrix.model_view": model_view, "matrix.view_projection": projection @ view,
+        "matrix.model_view_projection": projection @ model_view,
+        "camera.position": tuple(float(x) for x in camera_eye),
+        "light_model.global_ambient": lighting.global_ambient,
+        "light_model.local_viewer": bool(lighting.local_viewer),
+        "light_model.light_count": len(lighting.lights),
+    }
+    if provide_nmatrix:
+        values["matrix.normal"] = matrices.normal_matrix(model if profile.space == "world" else model_view)
+    for name in ("ambient", "diffuse", "specular", "emission", "shininess"):
+        values[f"material.{name}"] = getattr(material, name)
+    for i, light in enumerate(lighting_lights(profile, lighting)):
+        for quantity, value in light_values(light, material).items():
+            values[light_key(i, quantity.split(".", 1)[1])] = value
+    return values
+
+
+def _as_type(value, typ: str):
+    if typ in ("vec3", "vec4"):
+        v = tuple(float(x) for x in value)
+        return v[:3] if typ == "vec3" else (v + (1.0,) * 4)[:4]
+    if typ == "mat3":
+        return np.asarray(value, dtype=np.float64)[:3, :3]
+    if typ == "mat4":
+        m = np.asarray(value, dtype=np.float64)
+        if m.shape == (3, 3):
+            out = np.eye(4)
+            out[:3, :3] = m
+            return out
+        return m
+    if typ == "bool":
+        return bool(value)
+    if typ == "int":
+        return int(value)
+    return float(value)
+
+
+def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: np.ndarray):
+    """A light quantity from eye space and OpenGL's encoding to the profile's."""
+    world = profile.space == "world"
+    if field == "position":
+        p = np.asarray(value, dtype=np.float64)
+        if world:
+            p = np.linalg.inv(view) @ p
+        if encoding == "homogeneous":
+            return tuple(p)
+        if encoding == "point":
+            return tuple(p[:3] / p[3]) if p[3] != 0.0 else tuple(p[:3])
+        return tuple(p[:3]) if encoding == "towards" else tuple(-p[:3])
+    if field == "spot_direction" and world:
+        return tuple(np.linalg.inv(view)[:3, :3] @ np.asarray(value, dtype=np.float64))
+    if field == "spot_cutoff" and encoding == "cosine":
+        return -1.0 if float(value) == 180.0 else math.cos(math.radians(float(value)))
+    return value
+
+
+def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> list[str]:
+    """Write every value the program has a uniform for; return the GLSL names written."""
+    written = []
+    view = np.asarray(values.get("matrix.view", np.eye(4)))
+    for b in profile.bindings:
+        if b.builtin or b.quantity.startswith("attribute."):
+            continue
+        if b.per_light:
+            field = b.quantity.split(".", 1)[1]
+            i = 0
+            while light_key(i, field) in values and i < profile.max_lights:
+                v = _light_value(profile, field, values[light_key(i, field)], b.encoding, view)
+                if _upload(program, b.glsl_name(i), b.type, v):
+                    written.append(b.glsl_name(i))
+                i += 1
+            continue
+        if b.quantity not in values:
+            continue
+        value = values[b.quantity]
+        if b.quantity == "camera.position" and b.type == "vec4":
+            value = tuple(value) + (1.0,)
+        if _upload(program, b.name, b.type, value):
+            written.append(b.name)
+    return written
+
+
+def attribute_names(profile: InterfaceProfile) -> dict[str, str]:
+    """Buffer ("position"/"normal") -> the attribute name the program reads it by."""
+    out = {}
+    for field in ("position", "normal"):
+        b = profile.binding(f"attribute.{field}")
+        out[field] = b.name if b is not None else field
+    return out

@@ -1,0 +1,135 @@
+"""What a GLSL source declares: uniforms (struct fields and arrays expanded), attributes, outputs.
+
+Read from the text, before any compiler: a compiler removes what a program
+never uses, so only the source says what a student *meant* to read.  The
+reader knows the declaration forms courses write (``uniform Light
+lights[MAX_LIGHTS];`` with a ``#define`` or ``const int`` size,
+``uniform vec4 a, b, c;``, ``layout(location = 0) in vec3 aPos;``, GLSL 1.x
+``attribute``, precision qualifiers) and the built-in state a GLSL 1.x
+shader reads (``gl_LightSource``, ``gl_FrontMaterial``, ...).  It is not a
+GLSL parser: a declaration it cannot read is listed in ``unread`` rather
+than guessed at.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+_COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+_DEFINE = re.compile(r"^[ \t]*#[ \t]*define[ \t]+([A-Za-z_]\w*)[ \t]+(\d+)[ \t]*$", re.M)
+_CONST = re.compile(r"\bconst\s+(?:(?:highp|mediump|lowp)\s+)?int\s+([A-Za-z_]\w*)\s*=\s*(\d+)\s*;")
+_STRUCT = re.compile(r"\bstruct\s+([A-Za-z_]\w*)\s*\{([^{}]*)\}\s*;")
+_PRECISION = r"(?:(?:highp|mediump|lowp)\s+)?"
+_LAYOUT = r"(?:layout\s*\([^)]*\)\s*)?"
+_QUALIFIERS = r"(?:(?:flat|smooth|noperspective|centroid|invariant)\s+)*"
+_DECL = re.compile(
+    _LAYOUT + _QUALIFIERS + r"\b(?P<storage>uniform|in|attribute|out|varying)\s+" + _PRECISION
+    + r"(?P<type>[A-Za-z_]\w*)\s+(?P<names>[^;{}()]+);")
+_BLOCK = re.compile(_LAYOUT + r"\buniform\s+([A-Za-z_]\w*)\s*\{")
+_NAME = re.compile(r"^\s*([A-Za-z_]\w*)\s*(?:\[\s*([A-Za-z_]\w*|\d+)\s*\])?\s*(?:=.*)?$", re.S)
+BUILTIN_STATE = ("gl_LightSource", "gl_FrontMaterial", "gl_BackMaterial", "gl_LightModel", "gl_FrontLightProduct",
+                 "gl_FrontLightModelProduct", "gl_ModelViewMatrix", "gl_ProjectionMatrix",
+                 "gl_ModelViewProjectionMatrix", "gl_NormalMatrix", "gl_Vertex", "gl_Normal", "ftransform",
+                 "gl_FragColor", "gl_FrontColor")
+_BUILTIN = re.compile(r"\b(" + "|".join(BUILTIN_STATE) + r")\b")
+
+
+@dataclass(frozen=True)
+class Declared:
+    name: str  # as glUniform would name it: "lights[0].ambient", "material.diffuse", "aPos"
+    type: str
+    storage: str  # "uniform", "attribute" (vertex in), "output" (fragment out)
+    file: str
+    line: int
+    array: bool = False  # one element of an array (name ends with [k] or holds [k].)
+
+
+@dataclass(frozen=True)
+class Declarations:
+    items: tuple[Declared, ...]
+    builtins: tuple[str, ...] = ()  # built-in state names the source reads
+    unread: tuple[str, ...] = ()  # declarations this reader could not follow (uniform blocks)
+    version: str = ""
+
+    def of(self, storage: str) -> dict[str, Declared]:
+        return {d.name: d for d in self.items if d.storage == storage}
+
+    def merged(self, other: "Declarations") -> "Declarations":
+        return Declarations(self.items + other.items, tuple(dict.fromkeys(self.builtins + other.builtins)),
+                            self.unread + other.unread, self.version or other.version)
+
+
+def _sizes(text: str) -> dict[str, int]:
+    sizes = {m.group(1): int(m.group(2)) for m in _DEFINE.finditer(text)}
+    sizes.update({m.group(1): int(m.group(2)) for m in _CONST.finditer(text)})
+    return sizes
+
+
+def _fields(body: str, sizes: dict[str, int]) -> list[tuple[str, str, int | None]]:
+    out = []
+    for stmt in body.split(";"):
+        stmt = re.sub(r"\b(?:highp|mediump|lowp)\b", "", stmt).strip()
+        if not stmt:
+            continue
+        typ, _, names = stmt.partition(" ")
+        for part in names.split(","):
+            m = _NAME.match(part)
+            if m:
+                size = m.group(2)
+                out.append((m.group(1), typ, None if size is None else int(sizes.get(size, size) if not size.isdigit() else size)))
+    return out
+
+
+def read_declarations(text: str, file: str, stage: str) -> Declarations:
+    """The uniforms, attributes (vertex stage) and outputs (fragment stage) ``text`` declares."""
+    clean = _COMMENTS.sub(lambda m: "\n" * m.group(0).count("\n"), text)
+    sizes = _sizes(clean)
+    structs = {m.group(1): _fields(m.group(2), sizes) for m in _STRUCT.finditer(clean)}
+    body = _STRUCT.sub(lambda m: "\n" * m.group(0).count("\n"), clean)
+    unread = []
+    for m in _BLOCK.finditer(body):
+        unread.append(f"{file}: uniform block {m.group(1)} (blocks are not bound by name)")
+    items: list[Declared] = []
+
+    def add(name, typ, storage, line, array, depth=0):
+        if typ in structs and depth < 4:
+            for fname, ftyp, fsize in structs[typ]:
+                expand(f"{name}.{fname}", ftyp, fsize, storage, line, array, depth + 1)
+        else:
+            items.append(Declared(name, typ, storage, file, line, array))
+
+    def expand(name, typ, size, storage, line, array=False, depth=0):
+        if size is None:
+            add(name, typ, storage, line, array, depth)
+        else:
+            for k in range(min(size, 64)):
+                add(f"{name}[{k}]", typ, storage, line, True, depth)
+
+    version = ""
+    vm = re.search(r"^\s*#\s*version\s+([^\n]+)", clean, re.M)
+    if vm:
+        version = vm.group(1).strip()
+    for m in _DECL.finditer(body):
+        storage = m.group("storage")
+        line = body.count("\n", 0, m.start()) + 1
+        if storage in ("in", "attribute"):
+            if stage != "vertex":
+                continue
+            storage = "attribute"
+        elif storage in ("out", "varying"):
+            if stage != "fragment" or storage == "varying":
+                continue
+            storage = "output"
+        for part in m.group("names").split(","):
+            n = _NAME.match(part)
+            if not n:
+                unread.append(f"{file}:{line}: {part.strip()}")
+                continue
+            size = n.group(2)
+            size = None if size is None else int(size) if size.isdigit() else sizes.get(size)
+            if n.group(2) is not None and size is None:
+                unread.append(f"{file}:{line}: array size {n.group(2)!r} of {n.group(1)}")
+                size = 1
+            expand(n.group(1), m.group("type"), size, storage, line)
+    builtins = tuple(dict.fromkeys(m.group(1) for m in _BUILTIN.finditer(body)))
+    return Declarations(tuple(items), builtins, tuple(unread), version)

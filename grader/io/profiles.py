@@ -1,0 +1,277 @@
+"""Interface profiles from TOML: labs/interfaces/<name>.toml, a lab's [interface] table, or any file.
+
+A profile file (docs/interface.md, "Interface profiles", has the reference)::
+
+    name = "learnopengl"
+    description = "..."
+    space = "world"            # or "eye" (default)
+    lights = 1                 # room for this many lights (1 when no name has {i})
+    fixed_lights = false       # true: the shader always sums `lights` lights
+    state = "uniforms"         # or "builtin": OpenGL built-in state (GLSL 1.10/1.20)
+    glsl_es = false            # accept GLSL ES 1.00 / 3.00 sources (WebGL)
+
+    [assume]                   # values the course's shaders hard-code for what they never read
+    global_ambient = [0, 0, 0]
+    local_viewer = true
+
+    [attributes]   position = "aPos"; normal = "aNormal"
+    [matrices]     model = "model"; view = "view"; projection = "projection"
+    [camera]       position = "viewPos"
+    [light_model]  global_ambient = "globalAmbient"; local_viewer = "localViewer"; light_count = "numLights"
+    [light]        diffuse = { name = "light.diffuse", type = "vec3" }
+                   position = { name = "light.position", type = "vec3", encoding = "point" }
+    [material]     shininess = "material.shininess"
+
+Every failure is a ``ProfileError`` naming the file, the key and why.
+"""
+from __future__ import annotations
+
+import difflib
+import re
+import tomllib
+from pathlib import Path
+from typing import Mapping, Optional
+
+from ..model.errors import SceneError
+from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS, QUANTITIES, SPACES, Binding,
+                               InterfaceProfile)
+from .locations import labs_dir
+
+DEFAULT_PROFILE = "glgrade"
+_TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume"}
+_SECTIONS = {"attributes": "attribute", "matrices": "matrix", "camera": "camera", "light_model": "light_model",
+             "light": "light", "material": "material"}
+# Other spellings a course may reach for; giving both is mapping one quantity twice.
+_ALIASES = {
+    "attribute": {"vertex": "position"},
+    "matrix": {"modelview": "model_view", "mvp": "model_view_projection", "normal_matrix": "normal",
+               "viewprojection": "view_projection"},
+    "light_model": {"ambient": "global_ambient", "num_lights": "light_count"},
+    "light": {"direction": "spot_direction", "cutoff": "spot_cutoff", "exponent": "spot_exponent"},
+    "material": {"shine": "shininess", "emissive": "emission"},
+}
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[(\{i\}|\d+)\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[(\{i\}|\d+)\])?)*$")
+
+
+class ProfileError(SceneError):
+    """An interface profile is invalid, or does not fit the program it is checked against."""
+
+
+def interfaces_dir() -> Path:
+    """Built-in and course profiles: labs/interfaces/ (not a lab: lab discovery skips it)."""
+    return labs_dir() / "interfaces"
+
+
+def builtin_profile_names() -> list[str]:
+    return sorted(p.stem for p in interfaces_dir().glob("*.toml"))
+
+
+def _fail(src, key, why):
+    raise ProfileError(src, key, why)
+
+
+def _unknown(src: str, where: str, table: Mapping, allowed) -> None:
+    for key in table:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, sorted(allowed), n=1)
+            _fail(src, where + key, "unknown key" + (f" (did you mean {close[0]!r}?)" if close else ""))
+
+
+def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Binding:
+    types, _ = QUANTITIES[quantity]
+    if isinstance(value, str):
+        value = {"name": value}
+    if not isinstance(value, dict):
+        _fail(src, where, f"must be a GLSL name or a table {{name, type, encoding}}, got {value!r}")
+    _unknown(src, where + ".", value, {"name", "type", "encoding"})
+    name = value.get("name")
+    if not isinstance(name, str) or not _NAME.match(name):
+        _fail(src, where + ".name", f"must be a GLSL name (struct fields with '.', light index as [{{i}}]), got {name!r}")
+    if name.startswith("gl_"):
+        expected = BUILTIN_NAMES.get(quantity)
+        if not builtin or expected is None or expected[0] != name:
+            why = (f"built-in state is read as {expected[0]!r}" if expected else "has no built-in state")
+            _fail(src, where + ".name", f"{name!r}: names starting gl_ are OpenGL's own ({quantity} {why})")
+    per_light = quantity.startswith("light.")
+    if "{i}" in name and not per_light:
+        _fail(src, where + ".name", f"{name!r}: only light quantities have an index {{i}}")
+    default_type = BUILTIN_NAMES[quantity][1] if name.startswith("gl_") else types[0]
+    typ = value.get("type", default_type)
+    if typ not in types:
+        _fail(src, where + ".type", f"{quantity} is uploaded as {' or '.join(types)}, not {typ!r}")
+    encoding = value.get("encoding")
+    allowed = ENCODINGS.get(quantity)
+    if encoding is not None and allowed is None:
+        _fail(src, where + ".encoding", f"{quantity} has no encodings")
+    if allowed is not None:
+        if quantity == "light.position":
+            encoding = encoding or ("homogeneous" if typ == "vec4" else "point")
+            if (encoding == "homogeneous") != (typ == "vec4"):
+                _fail(src, where + ".encoding", f"{encoding!r} does not fit a {typ} (homogeneous is a vec4, the others vec3)")
+        encoding = encoding or allowed[0]
+        if encoding not in allowed:
+            _fail(src, where + ".encoding", f"must be one of {', '.join(allowed)}, got {encoding!r}")
+    return Binding(quantity, name, typ, encoding)
+
+
+def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = None) -> InterfaceProfile:
+    """A profile from a parsed TOML table (a profile file, or a lab's inline [interface])."""
+    _unknown(src, "", data, _TOP_KEYS | set(_SECTIONS))
+    name = data.get("name", default_name)
+    if not isinstance(name, str) or not name:
+        _fail(src, "name", "a profile needs a name")
+    space = data.get("space", "eye")
+    if space not in SPACES:
+        _fail(src, "space", f"must be one of {', '.join(SPACES)}, got {space!r}")
+    state = data.get("state", "uniforms")
+    if state not in ("uniforms", "builtin"):
+        _fail(src, "state", f"must be 'uniforms' or 'builtin', got {state!r}")
+    builtin = state == "builtin"
+    if builtin and space != "eye":
+        _fail(src, "space", "OpenGL's built-in state is in eye space")
+    for key in ("fixed_lights", "glsl_es"):
+        if not isinstance(data.get(key, False), bool):
+            _fail(src, key, f"must be true or false, got {data[key]!r}")
+
+    bindings: list[Binding] = []
+    given: dict[str, str] = {}
+    for section, prefix in _SECTIONS.items():
+        table = data.get(section, {})
+        if not isinstance(table, dict):
+            _fail(src, section, "must be a table")
+        aliases = _ALIASES.get(prefix, {})
+        allowed = {q.split(".", 1)[1] for q in QUANTITIES if q.startswith(prefix + ".")}
+        _unknown(src, section + ".", table, allowed | set(aliases))
+        for key, value in table.items():
+            quantity = f"{prefix}.{aliases.get(key, key)}"
+            if quantity in given:
+                _fail(src, f"{section}.{key}", f"maps {quantity} a second time (already given as {section}.{given[quantity]})")
+            given[quantity] = key
+            bindings.append(_binding(src, f"{section}.{key}", quantity, value, builtin))
+    if builtin:
+        # The built-in state needs no names: every quantity OpenGL keeps is there.
+        for quantity, (glsl, typ) in BUILTIN_NAMES.items():
+            if quantity not in given:
+                encoding = "homogeneous" if quantity == "light.position" else ("degrees" if quantity == "light.spot_cutoff" else None)
+                bindings.append(Binding(quantity, glsl, typ, encoding))
+
+    owners: dict[str, str] = {}
+    for b in bindings:
+        if b.name in owners:
+            _fail(src, b.quantity, f"GLSL name {b.name!r} is already mapped to {owners[b.name]}: one name carries one quantity")
+        owners[b.name] = b.quantity
+    indexed = [b for b in bindings if b.per_light and "{i}" in b.name]
+    single = [b for b in bindings if b.per_light and "{i}" not in b.name and not b.builtin]
+    if indexed and single:
+        _fail(src, single[0].quantity, f"{single[0].name!r} has no light index while {indexed[0].name!r} has one")
+    lights = data.get("lights", BUILTIN_MAX_LIGHTS if builtin else (None if indexed else 1))
+    if lights is None:
+        _fail(src, "lights", "names with {i} need the number of lights the arrays hold")
+    if not isinstance(lights, int) or isinstance(lights, bool) or not 1 <= lights <= 8:
+        _fail(src, "lights", f"must be an integer from 1 to 8, got {lights!r}")
+    if not indexed and not builtin and lights != 1:
+        _fail(src, "lights", "a single-light interface (no {i} in its names) has room for 1 light")
+    if builtin and lights > BUILTIN_MAX_LIGHTS:
+        _fail(src, "lights", f"OpenGL's built-in state has {BUILTIN_MAX_LIGHTS} lights")
+
+    if space == "world":
+        if not any(b.quantity == "camera.position" for b in bindings) and "light_model.local_viewer" not in given:
+            assumes_viewer = "local_viewer" in (data.get("assume") or {})
+            if not assumes_viewer:
+                _fail(src, "camera.position", "a world-space interface needs the camera's position (or assume.local_viewer)")
+        if any(b.quantity == "matrix.model_view" for b in bindings):
+            _fail(src, "matrices.model_view", "a world-space interface lights in world space: give model and view apart")
+    elif any(b.quantity == "camera.position" for b in bindings):
+        _fail(src, "camera.position", "in eye space the camera sits at the origin; camera.position is for space = \"world\"")
+
+    assume = data.get("assume", {})
+    if not isinstance(assume, dict):
+        _fail(src, "assume", "must be a table")
+    assumable = {q.split(".", 1)[1]: q for q in ASSUMABLE}
+    _unknown(src, "assume.", assume, set(assumable))
+    assumed = []
+    for key, value in assume.items():
+        quantity = assumable[key]
+        if quantity in given:
+            _fail(src, f"assume.{key}", f"{quantity} is mapped to a uniform; it cannot also be assumed")
+        if key == "local_viewer":
+            if not isinstance(value, bool):
+                _fail(src, "assume.local_viewer", f"must be true or false, got {value!r}")
+        elif not (isinstance(value, list) and len(value) in (3, 4) and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)):
+            _fail(src, f"assume.{key}", f"must be a colour [r, g, b] or [r, g, b, a], got {value!r}")
+        else:
+            value = tuple(float(x) for x in value)
+        assumed.append((quantity, value))
+
+    return InterfaceProfile(
+        name=name, description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
+        max_lights=lights, fixed_lights=bool(data.get("fixed_lights", False)), assume=tuple(assumed),
+        builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src,
+    )
+
+
+def load_profile_file(path: Path) -> InterfaceProfile:
+    path = Path(path)
+    src = str(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        _fail(src, "-", "file not found")
+    except (OSError, UnicodeDecodeError) as exc:
+        _fail(src, "-", f"cannot be read: {exc}")
+    except tomllib.TOMLDecodeError as exc:
+        _fail(src, "-", f"not valid TOML: {exc}")
+    return profile_from_table(data, src, default_name=path.stem)
+
+
+def load_profile(ref: Optional[str] = None, base: Optional[Path] = None) -> InterfaceProfile:
+    """A profile by built-in name (labs/interfaces/NAME.toml) or by file path (relative to ``base``)."""
+    ref = ref or DEFAULT_PROFILE
+    as_path = Path(ref)
+    if base is not None and not as_path.is_absolute():
+        as_path = Path(base) / as_path
+    if ref.endswith(".toml") or as_path.is_file():
+        return load_profile_file(as_path)
+    builtin = interfaces_dir() / f"{ref}.toml"
+    if builtin.is_file():
+        return load_profile_file(builtin)
+    known = builtin_profile_names()
+    close = difflib.get_close_matches(ref, known, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    raise ProfileError(None, ref, f"no such interface profile (built-in: {', '.join(known) or 'none'}){hint}")
+
+
+def lab_profile(table, src: str, lab_root: Path) -> InterfaceProfile:
+    """A lab's ``[interface]``: ``profile = NAME|FILE`` or an inline profile table."""
+    if isinstance(table, str):
+        table = {"profile": table}
+    if not isinstance(table, dict):
+        _fail(src, "interface", "must be a table or a profile name")
+    if "profile" in table:
+        extra = sorted(set(table) - {"profile"})
+        if extra:
+            _fail(src, f"interface.{extra[0]}", "give either profile = NAME|FILE or an inline profile, not both")
+        ref = table["profile"]
+        if not isinstance(ref, str):
+            _fail(src, "interface.profile", f"must be a profile name or file, got {ref!r}")
+        return load_profile(ref, base=lab_root)
+    return profile_from_table(table, f"{src} [interface]", default_name=lab_root.name)
+
+
+def check_declared(profile: InterfaceProfile, declared: Mapping[str, str], program: str) -> None:
+    """Reject a profile naming a uniform or attribute that ``declared`` (name -> GLSL type) lacks.
+
+    ``declared`` is what a program that writes the whole interface (the lab's
+    ``declared_in`` shaders) declares, light arrays expanded to ``[0]``.
+    Built-in state is always declared.
+    """
+    src = profile.source or profile.name
+    for b in profile.bindings:
+        if b.builtin:
+            continue
+        name = b.glsl_name(0)
+        if name not in declared:
+            _fail(src, b.quantity, f"names {b.name!r}, which {program} does not declare")
+        if declared[name] != b.type:
+            _fail(src, b.quantity, f"{b.name!r} is declared as {declared[name]} in {program}, the profile says {b.type}")

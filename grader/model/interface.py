@@ -1,0 +1,312 @@
+"""Interface profiles: which names a course's shaders read the lighting equation's quantities under.
+
+The reference shaders, the scenes and the comparison never change with a
+profile.  A profile says only how each *quantity* of the equation (the
+material's diffuse colour, light 2's position, the view matrix, ...) reaches
+the student's program: under which GLSL name, as which type, encoded how
+(a light position as a homogeneous vec4, a vec3 point or a vec3 direction; a
+spot cutoff in degrees or as its cosine), in which space (eye space, as the
+OpenGL equation and glgrade do, or world space with a camera-position
+uniform), or through OpenGL's built-in state (``gl_LightSource[i]``,
+``gl_FrontMaterial``) set with ``glLight*``/``glMaterial*``.
+
+A quantity the profile does not map is one the course leaves out.  A scene
+that needs it (an emissive material where there is no emission uniform, a
+spot light where there are no spot uniforms, three lights where the course
+has one) cannot be drawn for that course: ``fit_scene`` says why, and the
+check is skipped with that note.  A profile may instead state what its
+shaders *assume* for a quantity they never read (world-space shaders compute
+the view direction from the camera, so they assume a local viewer): the
+scene is then drawn with that value for the reference and the student alike,
+and the note says so.
+
+Names with ``{i}`` are per light (``lights[{i}].diffuse``: an array of
+structs; ``lightDiffuse[{i}]``: parallel arrays); a light quantity without
+``{i}`` makes a single-light interface.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, replace
+from typing import Optional
+
+from .scene import Light, Lighting, Material, Scene
+
+SPACES = ("eye", "world")
+
+# quantity -> (allowed GLSL types, first one the default; what it is)
+QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
+    "attribute.position": (("vec3", "vec4"), "vertex position, object space"),
+    "attribute.normal": (("vec3",), "vertex normal, object space"),
+    "matrix.model": (("mat4",), "object -> world"),
+    "matrix.view": (("mat4",), "world -> eye"),
+    "matrix.projection": (("mat4",), "eye -> clip"),
+    "matrix.model_view": (("mat4",), "object -> eye (view * model)"),
+    "matrix.view_projection": (("mat4",), "world -> clip (projection * view)"),
+    "matrix.model_view_projection": (("mat4",), "object -> clip"),
+    "matrix.normal": (("mat3", "mat4"), "normal matrix of the lighting space"),
+    "camera.position": (("vec3", "vec4"), "the eye, world space (world-space profiles)"),
+    "light_model.global_ambient": (("vec4", "vec3"), "the light model's global ambient"),
+    "light_model.local_viewer": (("bool", "int"), "local (true) or infinite viewer"),
+    "light_model.light_count": (("int",), "how many lights are on"),
+    "light.ambient": (("vec4", "vec3"), "light ambient colour"),
+    "light.diffuse": (("vec4", "vec3"), "light diffuse colour"),
+    "light.specular": (("vec4", "vec3"), "light specular colour"),
+    "light.position": (("vec4", "vec3"), "light position or direction"),
+    "light.spot_direction": (("vec3", "vec4"), "spot direction"),
+    "light.spot_exponent": (("float",), "spot exponent"),
+    "light.spot_cutoff": (("float",), "spot cutoff"),
+    "light.constant_attenuation": (("float",), "kc"),
+    "light.linear_attenuation": (("float",), "kl"),
+    "light.quadratic_attenuation": (("float",), "kq"),
+    "light.ambient_product": (("vec4", "vec3"), "material ambient * light ambient, per channel"),
+    "light.diffuse_product": (("vec4", "vec3"), "material diffuse * light diffuse, per channel"),
+    "light.specular_product": (("vec4", "vec3"), "material specular * light specular, per channel"),
+    "material.ambient": (("vec4", "vec3"), "material ambient colour"),
+    "material.diffuse": (("vec4", "vec3"), "material diffuse colour (its alpha is the output alpha)"),
+    "material.specular": (("vec4", "vec3"), "material specular colour"),
+    "material.emission": (("vec4", "vec3"), "material emission"),
+    "material.shininess": (("float",), "shininess exponent"),
+}
+
+# How a light position may be encoded: homogeneous vec4 (OpenGL), a vec3 point
+# (point and spot lights only), a vec3 pointing towards the light or the way
+# the light shines (directional lights only, as LearnOpenGL's DirLight).
+POSITION_ENCODINGS = ("homogeneous", "point", "towards", "from")
+CUTOFF_ENCODINGS = ("degrees", "cosine")
+ENCODINGS = {"light.position": POSITION_ENCODINGS, "light.spot_cutoff": CUTOFF_ENCODINGS}
+
+# What a left-out quantity stands for when it is not read: the value at which
+# the equation is the same with or without it.
+NEUTRAL = {
+    "light_model.global_ambient": (0.0, 0.0, 0.0),
+    "material.emission": (0.0, 0.0, 0.0),
+    "light_model.local_viewer": False,
+}
+ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission")
+
+SPOT = ("light.spot_direction", "light.spot_exponent", "light.spot_cutoff")
+ATTENUATION = ("light.constant_attenuation", "light.linear_attenuation", "light.quadratic_attenuation")
+PRODUCTS = {"light.ambient_product": ("ambient", "ambient"), "light.diffuse_product": ("diffuse", "diffuse"),
+            "light.specular_product": ("specular", "specular")}
+
+# OpenGL's built-in state, the names GLSL 1.10/1.20 shaders read it by.
+BUILTIN_NAMES = {
+    "attribute.position": ("gl_Vertex", "vec4"),
+    "attribute.normal": ("gl_Normal", "vec3"),
+    "matrix.model_view": ("gl_ModelViewMatrix", "mat4"),
+    "matrix.projection": ("gl_ProjectionMatrix", "mat4"),
+    "matrix.model_view_projection": ("gl_ModelViewProjectionMatrix", "mat4"),
+    "matrix.normal": ("gl_NormalMatrix", "mat3"),
+    "light_model.global_ambient": ("gl_LightModel.ambient", "vec4"),
+    "light.ambient": ("gl_LightSource[{i}].ambient", "vec4"),
+    "light.diffuse": ("gl_LightSource[{i}].diffuse", "vec4"),
+    "light.specular": ("gl_LightSource[{i}].specular", "vec4"),
+    "light.position": ("gl_LightSource[{i}].position", "vec4"),
+    "light.spot_direction": ("gl_LightSource[{i}].spotDirection", "vec3"),
+    "light.spot_exponent": ("gl_LightSource[{i}].spotExponent", "float"),
+    "light.spot_cutoff": ("gl_LightSource[{i}].spotCutoff", "float"),
+    "light.constant_attenuation": ("gl_LightSource[{i}].constantAttenuation", "float"),
+    "light.linear_attenuation": ("gl_LightSource[{i}].linearAttenuation", "float"),
+    "light.quadratic_attenuation": ("gl_LightSource[{i}].quadraticAttenuation", "float"),
+    "light.ambient_product": ("gl_FrontLightProduct[{i}].ambient", "vec4"),
+    "light.diffuse_product": ("gl_FrontLightProduct[{i}].diffuse", "vec4"),
+    "light.specular_product": ("gl_FrontLightProduct[{i}].specular", "vec4"),
+    "material.ambient": ("gl_FrontMaterial.ambient", "vec4"),
+    "material.diffuse": ("gl_FrontMaterial.diffuse", "vec4"),
+    "material.specular": ("gl_FrontMaterial.specular", "vec4"),
+    "material.emission": ("gl_FrontMaterial.emission", "vec4"),
+    "material.shininess": ("gl_FrontMaterial.shininess", "float"),
+}
+BUILTIN_MAX_LIGHTS = 8  # GL_MAX_LIGHTS is at least 8, and Mesa's is 8
+
+
+@dataclass(frozen=True)
+class Binding:
+    """One quantity and the GLSL name (``{i}``: the light's index) it is uploaded under."""
+
+    quantity: str
+    name: str
+    type: str
+    encoding: Optional[str] = None  # light.position / light.spot_cutoff only
+
+    @property
+    def per_light(self) -> bool:
+        return self.quantity.startswith("light.")
+
+    def glsl_name(self, index: int = 0) -> str:
+        return self.name.replace("{i}", str(index))
+
+    @property
+    def builtin(self) -> bool:
+        return self.name.startswith("gl_")
+
+
+@dataclass(frozen=True)
+class InterfaceProfile:
+    name: str
+    description: str
+    space: str  # "eye" or "world"
+    bindings: tuple[Binding, ...]
+    max_lights: int  # room for this many lights (1 without {i})
+    fixed_lights: bool = False  # the shader always sums max_lights lights (unused ones are uploaded black)
+    assume: tuple[tuple[str, object], ...] = ()  # (quantity, value) the shaders hard-code
+    builtin_state: bool = False  # OpenGL built-in state (compatibility profile, GLSL 1.10/1.20)
+    glsl_es: bool = False  # GLSL ES 1.00 / 3.00 sources (WebGL) are accepted
+    source: Optional[str] = None  # the file it came from, or "built-in"
+
+    def binding(self, quantity: str) -> Optional[Binding]:
+        for b in self.bindings:
+            if b.quantity == quantity:
+                return b
+        return None
+
+    def has(self, *quantities: str) -> bool:
+        return all(self.binding(q) is not None for q in quantities)
+
+    @property
+    def assumed(self) -> dict:
+        return dict(self.assume)
+
+    @property
+    def left_out(self) -> tuple[str, ...]:
+        """Quantities nobody provides: neither bound nor assumed nor derivable."""
+        derivable = _derivable(self)
+        return tuple(q for q in QUANTITIES if q not in derivable and q not in self.assumed)
+
+    @property
+    def is_default(self) -> bool:
+        return self.name == "glgrade"
+
+
+def _derivable(profile: InterfaceProfile) -> set[str]:
+    """Quantities the student's program receives, directly or through a product/combined matrix."""
+    have = {b.quantity for b in profile.bindings}
+    for product, (m, _) in PRODUCTS.items():
+        if product in have:
+            have |= {f"material.{m}", f"light.{m}"}
+    return have
+
+
+# -- fitting a scene to a profile ----------------------------------------------
+@dataclass(frozen=True)
+class SceneFit:
+    """A scene as a course with this profile can be given it: drawn (with notes) or skipped (why)."""
+
+    scene: Optional[Scene]
+    notes: tuple[str, ...] = ()
+    skip: Optional[str] = None
+
+
+def _rgb_nonzero(c) -> bool:
+    return any(abs(float(x)) > 0.0 for x in tuple(c)[:3])
+
+
+def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> SceneFit:
+    """Whether ``scene`` (already reduced to ``term``) can be drawn through ``profile``.
+
+    A value the course's interface cannot carry skips the check, unless the
+    profile assumes a value for it: then reference and student alike are
+    drawn with that value, and a note says so.
+    """
+    if profile.is_default:
+        return SceneFit(scene)
+    have = _derivable(profile)
+    assumed = profile.assumed
+    lighting, notes = scene.lighting, []
+    lights = lighting.lights
+
+    def lacks(q: str) -> bool:
+        return q not in have
+
+    if term == "emission" and lacks("material.emission") and "material.emission" not in assumed:
+        return SceneFit(None, skip=f"this check grades emission, which interface {profile.name!r} leaves out")
+    if len(lights) > profile.max_lights:
+        return SceneFit(None, skip=f"scene {scene.name!r} has {len(lights)} lights; interface "
+                                   f"{profile.name!r} has room for {profile.max_lights}")
+    position = profile.binding("light.position")
+    for i, light in enumerate(lights):
+        kind = light.kind
+        if position is not None and position.encoding == "point" and kind == "directional":
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is directional; interface "
+                                       f"{profile.name!r} gives lights as points only")
+        if position is not None and position.encoding in ("towards", "from") and kind != "directional":
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a {kind} light; interface "
+                                       f"{profile.name!r} gives lights as directions only")
+        if kind == "spot" and any(lacks(q) for q in SPOT):
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a spot light; interface "
+                                       f"{profile.name!r} has no spot lights")
+        attenuated = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation) != (1.0, 0.0, 0.0)
+        if kind != "directional" and attenuated and any(lacks(q) for q in ATTENUATION):
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is attenuated; interface "
+                                       f"{profile.name!r} has no attenuation")
+        if _rgb_nonzero(light.ambient) and lacks("light.ambient"):
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has an ambient colour; interface "
+                                       f"{profile.name!r} has no light ambient")
+    changes = {}
+    if _rgb_nonzero(lighting.global_ambient) and lacks("light_model.global_ambient"):
+        value = assumed.get("light_model.global_ambient")
+        if value is None:
+            return SceneFit(None, skip=f"scene {scene.name!r} has a global ambient; interface "
+                                       f"{profile.name!r} leaves it out")
+        value = tuple(float(x) for x in value) + (1.0,) * (4 - len(value))
+        if value != tuple(lighting.global_ambient):
+            changes["global_ambient"] = value
+            notes.append(f"drawn with global ambient {list(value[:3])} for reference and student alike "
+                         f"(interface {profile.name!r} has none)")
+    if lacks("light_model.local_viewer"):
+        value = bool(assumed.get("light_model.local_viewer", NEUTRAL["light_model.local_viewer"]))
+        if value != lighting.local_viewer:
+            changes["local_viewer"] = value
+            viewer = "a local" if value else "an infinite"
+            notes.append(f"drawn with {viewer} viewer for reference and student alike "
+                         f"(as interface {profile.name!r} computes the view direction)")
+    objects = scene.objects
+    if lacks("material.emission") and any(_rgb_nonzero(o.material.emission) for o in objects):
+        if "material.emission" not in assumed:
+            return SceneFit(None, skip=f"scene {scene.name!r} has an emissive material; interface "
+                                       f"{profile.name!r} leaves emission out")
+    if changes:
+        scene = replace(scene, lighting=replace(lighting, **changes))
+    return SceneFit(scene, tuple(notes))
+
+
+# -- values of the quantities ---------------------------------------------------
+def light_values(light: Light, material: Material) -> dict[str, object]:
+    """A light's quantities in the scene's eye space, OpenGL's encodings, products included."""
+    out = {
+        "light.ambient": light.ambient, "light.diffuse": light.diffuse, "light.specular": light.specular,
+        "light.position": light.position, "light.spot_direction": light.spot_direction,
+        "light.spot_exponent": light.spot_exponent, "light.spot_cutoff": light.spot_cutoff,
+        "light.constant_attenuation": light.constant_attenuation,
+        "light.linear_attenuation": light.linear_attenuation,
+        "light.quadratic_attenuation": light.quadratic_attenuation,
+    }
+    for product, (m, l) in PRODUCTS.items():
+        mc, lc = getattr(material, m), getattr(light, l)
+        # OpenGL's light products keep the material's alpha (as gl_FrontLightProduct does).
+        out[product] = tuple(float(a) * float(b) for a, b in zip(mc[:3], lc[:3])) + (float(mc[3]),)
+    return out
+
+
+BLACK_LIGHT = Light()  # OpenGL's default for lights 1..7: every colour black
+
+
+def lighting_lights(profile: InterfaceProfile, lighting: Lighting) -> tuple[Light, ...]:
+    """The lights to upload: the scene's, padded with black ones when the shader sums a fixed number."""
+    lights = tuple(lighting.lights)
+    if profile.fixed_lights or profile.builtin_state:
+        lights = lights + (BLACK_LIGHT,) * (profile.max_lights - len(lights))
+    return lights
+
+
+_VERSION = re.compile(r"^\s*#\s*version\s+(\d+)(?:\s+(es))?\s*$", re.M)
+
+
+def glsl_version(text: str) -> tuple[Optional[int], bool]:
+    """(version number, is ES) of a shader's ``#version`` line; (None, False) without one."""
+    m = _VERSION.search(text)
+    if not m:
+        return None, False
+    number = int(m.group(1))
+    return number, bool(m.group(2)) or number == 100
