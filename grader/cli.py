@@ -107,11 +107,12 @@ def render_command(scene, shading, term, size, shaders, output) -> None:
                f"{image.timings['draw'] * 1000:.1f} ms draw")
 
 
-def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
+def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, interface=None):
     from .io.labs import find_lab
+    from .io.profiles import with_interface
     from .isolation.sandbox import grade_in_child
 
-    lab = find_lab(lab_id)
+    lab = with_interface(find_lab(lab_id), interface)
     if not Path(submission).is_dir():
         raise GraderError(f"{submission}: not a folder (a submission is a folder holding {', '.join(lab.files)})")
     missing = [f for f in lab.files if not (Path(submission) / f).is_file()]
@@ -131,7 +132,10 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose):
 @click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
 @click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
 @click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
-def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose) -> None:
+@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
+              help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
+def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose,
+                  interface) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     from .report.console import print_result
     from .report.github import emit_github
@@ -176,8 +180,10 @@ def submit_command(lab, submission, output, timeout) -> None:
 
 from .commands.batch import batch_command, export_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
+from .commands.interface import interface_command  # noqa: E402
 
 main.add_command(batch_command)
+main.add_command(interface_command)
 main.add_command(export_command)
 main.add_command(gradescope_command)
 main.add_command(prairielearn_command)

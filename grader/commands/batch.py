@@ -28,8 +28,10 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--images/--no-images", default=True, show_default=True,
               help="write the checks' pictures for the HTML feedback")
 @click.option("--progress/--no-progress", default=None, help="progress bar (default: when the output is a terminal)")
+@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
+              help="the interface profile the class writes to (default: the lab's)")
 def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
-                  progress) -> None:
+                  progress, interface) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
 
     Results go into OUT/results.sqlite as each submission finishes; running the
@@ -41,6 +43,11 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
 
     from ..classroom.batch import run_batch
 
+    if interface:
+        from ..io.labs import find_lab
+        from ..io.profiles import with_interface
+
+        lab = with_interface(find_lab(lab), interface)
     console = Console(highlight=False)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
                         only=only, include_hidden=hidden, seed=seed, images=images,

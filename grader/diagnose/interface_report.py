@@ -11,8 +11,9 @@ zero, the usual sign of a misspelt name).  ``glgrade interface`` prints it;
 from __future__ import annotations
 
 import difflib
+import re
 from dataclasses import dataclass
-from typing import Iterable, Optional
+from typing import Optional
 
 from ..io.glsl_declarations import Declarations
 from ..model.interface import InterfaceProfile
@@ -66,46 +67,51 @@ class InterfaceReport:
         return tuple(r for r in self.rows if r.status == "wrong-type" or (r.status == "extra" and r.used))
 
 
-def _expected_names(profile: InterfaceProfile, lights: int) -> Iterable[tuple[str, str, str]]:
-    for b in profile.bindings:
-        if b.builtin:
-            continue
-        count = min(lights, profile.max_lights) if b.per_light and "{i}" in b.name else 1
-        for i in range(count):
-            yield b.quantity, b.glsl_name(i), b.type
+def _index_free(name: str) -> str:
+    return re.sub(r"\[\d+\]", "[*]", name)
 
 
 def interface_report(profile: InterfaceProfile, program: str, declarations: Declarations,
-                     active: Optional[set[str]] = None, lights: int = 1) -> InterfaceReport:
-    """Compare; ``active`` is None when the program did not link (then nothing is "unused")."""
+                     active: Optional[set[str]] = None) -> InterfaceReport:
+    """Compare; ``active`` is None when the program did not link (then nothing is "unused").
+
+    One row per quantity (a light quantity's row stands for all its indices,
+    judged by light 0's declaration and by any index being used), then one
+    per extra declaration (arrays folded into ``name[*]``).
+    """
     uniforms = declarations.of("uniform")
     attributes = declarations.of("attribute")
     declared = {**uniforms, **attributes}
+    active_free = {_index_free(a) for a in active} if active is not None else None
     rows = []
-    expected = {}
-    for quantity, name, typ in _expected_names(profile, lights):
-        expected[name] = quantity
-        d = declared.get(name)
+    for b in profile.bindings:
+        if b.builtin:
+            continue
+        name0 = b.glsl_name(0)
+        d = declared.get(name0)
         if d is None:
-            rows.append(InterfaceRow(quantity, name, typ, None, "missing"))
+            rows.append(InterfaceRow(b.quantity, b.name, b.type, None, "missing"))
             continue
         where = f"{d.file}:{d.line}"
-        position_vec = quantity == "attribute.position" and d.type in ("vec3", "vec4")
-        same = d.type == typ or (d.type, typ) in _COMPATIBLE or position_vec
+        position_vec = b.quantity == "attribute.position" and d.type in ("vec3", "vec4")
+        same = d.type == b.type or (d.type, b.type) in _COMPATIBLE or position_vec
+        used = active is not None and (name0 in active or _index_free(name0) in active_free)
         if not same:
-            rows.append(InterfaceRow(quantity, name, typ, d.type, "wrong-type", where))
-        elif active is not None and name not in active and not d.array:
-            rows.append(InterfaceRow(quantity, name, typ, d.type, "unused", where))
+            rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "wrong-type", where, used=used))
+        elif active is not None and not used:
+            rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "unused", where))
         else:
-            rows.append(InterfaceRow(quantity, name, typ, d.type, "ok", where))
-    all_expected = {b.glsl_name(i) for b in profile.bindings if not b.builtin
-                    for i in range(profile.max_lights if "{i}" in b.name else 1)}
+            rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "ok", where, used=used))
+    expected = {_index_free(b.glsl_name(0)) for b in profile.bindings if not b.builtin}
+    seen = set()
     for name, d in declared.items():
-        if name in all_expected or name.startswith("gl_"):
+        free = _index_free(name)
+        if free in expected or free in seen or name.startswith("gl_"):
             continue
-        used = active is not None and name in active
-        close = difflib.get_close_matches(name, sorted(all_expected), n=1, cutoff=0.6)
-        rows.append(InterfaceRow(None, name, None, d.type, "extra", f"{d.file}:{d.line}",
+        seen.add(free)
+        used = active is not None and (name in active or free in active_free)
+        close = difflib.get_close_matches(free, sorted(expected), n=1, cutoff=0.6)
+        rows.append(InterfaceRow(None, free, None, d.type, "extra", f"{d.file}:{d.line}",
                                  close[0] if close else "", used))
     return InterfaceReport(profile.name, program, tuple(rows), declarations.builtins, declarations.unread,
                            active is not None)

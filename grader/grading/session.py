@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -20,14 +21,19 @@ from .. import __version__
 from ..compare.metrics import Comparison, compare_images
 from ..diagnose.catalogue import load_catalogue
 from ..diagnose.match import rank_mutants
+from ..diagnose.interface_report import interface_report
+from ..gl.binding import default_profile
 from ..gl.context import create_context, renderer_info
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.render import RenderedImage
+from ..io.glsl_declarations import read_declarations
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
+from ..model.interface import InterfaceProfile, fit_scene, prepare_source
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.terms import isolate_term
 from ..model.variation import vary_scene
 from .artifacts import HEATMAP_MAX, write_check_images
 from .scene_state import SceneState, likely_nan_cause
@@ -82,18 +88,41 @@ class GradingSession:
             self._programs[key] = build_program(self.ctx, vs, fs, program=f"{mutant_id}/{program}")
         return self._programs[key]
 
-    def scene_state(self, name: str, vary=(), seed: Optional[int] = None) -> SceneState:
-        key = (name, tuple(vary), seed if vary else None)
+    def load_scene(self, name: str, vary=(), seed: Optional[int] = None):
+        with warnings.catch_warnings():
+            # A scene's "OpenGL leaves this undefined" warnings are for the teacher
+            # who writes it (glgrade scenes shows them), not for every student run.
+            warnings.simplefilter("ignore", SceneWarning)
+            scene = at_resolution(load_scene_by_name(name), self.resolution)
+        if vary:
+            scene = vary_scene(scene, vary, seed or 0)
+        return scene
+
+    def scene_state(self, name: str, vary=(), seed: Optional[int] = None, lighting=None) -> SceneState:
+        """The warm state of a scene; ``lighting`` replaces the scene's (a profile's assumptions)."""
+        key = (name, tuple(vary), seed if vary else None, lighting)
         if key not in self._scenes:
-            with warnings.catch_warnings():
-                # A scene's "OpenGL leaves this undefined" warnings are for the teacher
-                # who writes it (glgrade scenes shows them), not for every student run.
-                warnings.simplefilter("ignore", SceneWarning)
-                scene = at_resolution(load_scene_by_name(name), self.resolution)
-            if vary:
-                scene = vary_scene(scene, vary, seed or 0)
+            scene = self.load_scene(name, vary, seed)
+            if lighting is not None:
+                scene = replace(scene, lighting=lighting)
             self._scenes[key] = SceneState.create(self.ctx, scene)
         return self._scenes[key]
+
+    def use_compat_context(self) -> None:
+        """Move to a compatibility-profile context (gl-compat's built-in state) and stay there.
+
+        Everything warm belongs to the old context and is dropped; the
+        references draw the same in either profile.  Only in a process with no
+        other GL context (a worker): see gl/compat.py.
+        """
+        if getattr(self.ctx, "compat", None) is not None:
+            return
+        from ..gl.compat import create_compat_context
+
+        self.close()
+        self.ctx.release()
+        self.ctx = create_compat_context()
+        self.renderer = str(renderer_info(self.ctx))
 
     def reference_render(self, state: SceneState, program: str, term: str) -> RenderedImage:
         key = (program, term)
@@ -139,6 +168,7 @@ class GradingSession:
         )
         if not include_hidden and len(checks) < len(lab.checks):
             result.skipped.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+        profile = lab.interface or default_profile()
         if lab.kind == "colour":
             from ..colour.grade import grade_colour_checks
 
@@ -150,23 +180,46 @@ class GradingSession:
                     on_check(c)
             return _finish(result, t_start)
 
-        programs, verdicts, t_compile = self._compile_student(lab, folder)
+        if profile.builtin_state:
+            self.use_compat_context()
+            result.renderer = self.renderer
+        if not profile.is_default:
+            result.skipped.append(f"interface: {profile.name} ({profile.source or 'built-in'})")
+        programs, verdicts, reports, t_compile = self._compile_student(lab, folder, profile)
         result.errors.extend(verdicts)
         result.timings["compile"] = t_compile
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         for check in checks:
+            fit = self._fit(profile, check, seed)
+            if fit.skip:
+                # Not graded and not counted: the course's interface cannot carry this scene.
+                result.max_score -= check.points
+                result.skipped.append(f"{check.id}: skipped: {fit.skip}")
+                continue
             if check.program not in programs:
                 c = _not_run(check, "not graded: the shaders did not compile" if verdicts else "not graded")
             else:
-                c = self._grade_check(lab, check, programs[check.program], student_renders,
+                c = self._grade_check(lab, check, programs[check.program], student_renders, profile=profile,
+                                      lighting=fit.scene.lighting if fit.notes else None,
                                       seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
+                result.skipped.extend(f"{check.id}: {note}" for note in fit.notes)
             result.checks.append(c)
             if on_check:
                 on_check(c)
+        _add_interface_findings(result, reports)
         return _finish(result, t_start)
 
-    def _compile_student(self, lab: LabSpec, folder: Path):
-        programs, verdicts = {}, []
+    def _fit(self, profile: InterfaceProfile, check: CheckSpec, seed):
+        if profile.is_default:
+            from ..model.interface import SceneFit
+
+            return SceneFit(None)
+        scene = self.load_scene(check.scene, check.vary, seed)
+        return fit_scene(profile, isolate_term(scene, check.term), check.term)
+
+    def _compile_student(self, lab: LabSpec, folder: Path, profile: Optional[InterfaceProfile] = None):
+        profile = profile or default_profile()
+        programs, verdicts, reports = {}, [], {}
         t0 = time.perf_counter()
         for spec in lab.programs:
             try:
@@ -174,16 +227,23 @@ class GradingSession:
             except SubmissionError as exc:
                 verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
                 continue
+            vs, fs = (replace(s, text=prepare_source(s.text, profile)) for s in (vs, fs))
+            program = None
             try:
-                programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
+                program = programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
-        return programs, verdicts, time.perf_counter() - t0
+            declared = read_declarations(vs.text, vs.file, "vertex").merged(
+                read_declarations(fs.text, fs.file, "fragment"))
+            active = set(program) if program is not None else None
+            reports[spec.name] = interface_report(profile, spec.name, declared, active)
+        return programs, verdicts, reports, time.perf_counter() - t0
 
-    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result) -> CheckResult:
+    def _grade_check(self, lab, check: CheckSpec, student_prog, student_renders, *, seed, artifacts, diagnose, result,
+                     profile: Optional[InterfaceProfile] = None, lighting=None) -> CheckResult:
         t0 = time.perf_counter()
         spec = lab.program(check.program)
-        state = self.scene_state(check.scene, check.vary, seed)
+        state = self.scene_state(check.scene, check.vary, seed, lighting)
         reference = self.reference_render(state, spec.reference, check.term)
         masks = state.mask(spec.reference, check.term)
         materials = state.materials(check.term)
@@ -195,7 +255,8 @@ class GradingSession:
                                   f"(same program, scene and uniforms)")
         else:
             t_draw = time.perf_counter()
-            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
+            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix,
+                                          profile=profile)
             student_renders[key] = (check.id, image)
             # The student's own draw and readback, without the warm-up (scene, reference, masks).
             image.timings["student_s"] = time.perf_counter() - t_draw
@@ -254,6 +315,23 @@ def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comp
             return
     hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
     result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
+
+
+def _add_interface_findings(result: SubmissionResult, reports) -> None:
+    """The interface facts that can explain a failure, as the first finding (only when something failed)."""
+    if all(c.passed for c in result.checks) and result.checks:
+        return
+    if any(r.profile == "glgrade" for r in reports.values()):
+        return  # glgrade's own interface reports as it always has (glgrade interface shows the facts)
+    findings = []
+    for program, report in reports.items():
+        problems = report.problems
+        if problems:
+            facts = "; ".join(r.sentence(report.profile) for r in problems)
+            findings.append(Verdict("interface-mismatch",
+                                    f"The program does not match interface {report.profile!r}: {facts}",
+                                    program=program))
+    result.errors[:0] = findings
 
 
 def _not_run(check: CheckSpec, message: str) -> CheckResult:

@@ -12,6 +12,10 @@ Format (docs/labs.md has the full reference):
     [[programs]]                     # lighting labs
     name = "phong"; vertex = "phong.vert"; fragment = "phong.frag"; reference = "phong"
 
+    [interface]                      # optional: what the students write to (docs/interface.md)
+    profile = "learnopengl"          # a built-in name or a profile file; or an inline profile table
+    declared_in = "starter"          # optional: shaders that declare the whole interface (checked)
+
     [tolerance]                      # optional lab-wide override of Tolerance fields
 
     [[checks]]
@@ -32,7 +36,8 @@ from ..model.errors import LabError
 from ..model.lab import TERMS, CheckSpec, LabSpec, ProgramSpec, Tolerance
 from .locations import labs_dir
 
-_LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description"}
+_LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "programs", "tolerance", "checks", "description",
+             "interface"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "program", "scene", "term", "function", "hidden", "vary", "mutants", "tolerance", "description"}
 _TOL_KEYS = {f.name for f in fields(Tolerance)}
@@ -157,6 +162,14 @@ def load_lab(path: str | Path) -> LabSpec:
             raise LabError(src, where + "vary", "only hidden checks vary their scene")
         checks.append(check)
 
+    interface = None
+    if "interface" in data:
+        if kind != "lighting":
+            raise LabError(src, "interface", "only lighting labs have an interface profile")
+        from .profiles import lab_profile
+
+        interface = lab_profile(data["interface"], src, path.parent, [(p.vertex, p.fragment) for p in programs])
+
     return LabSpec(
         id=lab_id,
         title=_get(src, data, "title", str, default=lab_id),
@@ -168,6 +181,7 @@ def load_lab(path: str | Path) -> LabSpec:
         checks=tuple(checks),
         mutants=_str_list(src, data, "mutants", ""),
         description=_get(src, data, "description", str, default=""),
+        interface=interface,
     )
 
 

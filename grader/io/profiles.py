@@ -242,12 +242,21 @@ def load_profile(ref: Optional[str] = None, base: Optional[Path] = None) -> Inte
     raise ProfileError(None, ref, f"no such interface profile (built-in: {', '.join(known) or 'none'}){hint}")
 
 
-def lab_profile(table, src: str, lab_root: Path) -> InterfaceProfile:
-    """A lab's ``[interface]``: ``profile = NAME|FILE`` or an inline profile table."""
+def lab_profile(table, src: str, lab_root: Path, programs=()) -> InterfaceProfile:
+    """A lab's ``[interface]``: ``profile = NAME|FILE`` or an inline profile table.
+
+    ``declared_in = FOLDER`` names shaders of the lab (its starter, a model
+    solution) that declare the whole interface: the profile is checked
+    against them, so a profile naming a uniform the course's shaders lack is
+    rejected when the lab is loaded, not discovered in a student's grades.
+    ``programs`` are the lab's (vertex, fragment) file names.
+    """
     if isinstance(table, str):
         table = {"profile": table}
     if not isinstance(table, dict):
         _fail(src, "interface", "must be a table or a profile name")
+    table = dict(table)
+    declared_in = table.pop("declared_in", None)
     if "profile" in table:
         extra = sorted(set(table) - {"profile"})
         if extra:
@@ -255,8 +264,28 @@ def lab_profile(table, src: str, lab_root: Path) -> InterfaceProfile:
         ref = table["profile"]
         if not isinstance(ref, str):
             _fail(src, "interface.profile", f"must be a profile name or file, got {ref!r}")
-        return load_profile(ref, base=lab_root)
-    return profile_from_table(table, f"{src} [interface]", default_name=lab_root.name)
+        profile = load_profile(ref, base=lab_root)
+    else:
+        profile = profile_from_table(table, f"{src} [interface]", default_name=lab_root.name)
+    if declared_in is not None:
+        if not isinstance(declared_in, str):
+            _fail(src, "interface.declared_in", f"must be a folder of the lab, got {declared_in!r}")
+        from .glsl_declarations import read_declarations
+
+        folder = (lab_root / declared_in).resolve()
+        if not folder.is_dir() or lab_root.resolve() not in folder.parents:
+            _fail(src, "interface.declared_in", f"{declared_in!r} is not a folder inside the lab")
+        for vertex, fragment in programs:
+            texts = []
+            for name, stage in ((vertex, "vertex"), (fragment, "fragment")):
+                if not (folder / name).is_file():
+                    _fail(src, "interface.declared_in", f"{declared_in}/{name} does not exist")
+                texts.append(read_declarations((folder / name).read_text(encoding="utf-8", errors="replace"),
+                                               name, stage))
+            merged = texts[0].merged(texts[1])
+            declared = {d.name: d.type for d in merged.items if d.storage in ("uniform", "attribute")}
+            check_declared(profile, declared, f"{declared_in}/{vertex} + {fragment}")
+    return profile
 
 
 def check_declared(profile: InterfaceProfile, declared: Mapping[str, str], program: str) -> None:
@@ -273,5 +302,16 @@ def check_declared(profile: InterfaceProfile, declared: Mapping[str, str], progr
         name = b.glsl_name(0)
         if name not in declared:
             _fail(src, b.quantity, f"names {b.name!r}, which {program} does not declare")
-        if declared[name] != b.type:
+        if declared[name] != b.type and not (b.quantity == "attribute.position" and declared[name] in ("vec3", "vec4")):
             _fail(src, b.quantity, f"{b.name!r} is declared as {declared[name]} in {program}, the profile says {b.type}")
+
+
+def with_interface(lab, ref: Optional[str]):
+    """``lab`` with ``--interface NAME|FILE`` in place of its own profile (``ref`` None: unchanged)."""
+    if not ref:
+        return lab
+    if lab.kind != "lighting":
+        raise ProfileError(None, "--interface", f"lab {lab.id} is a {lab.kind} lab; only lighting labs have an interface")
+    path = Path(ref)
+    stable = str(path.resolve()) if path.is_file() else ref  # the worker may run elsewhere: a full path
+    return lab.with_interface(load_profile(stable), stable)

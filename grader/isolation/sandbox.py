@@ -212,8 +212,11 @@ def _check_from_dict(d: dict) -> CheckResult:
 
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
-    return {"job": str(kw.pop("job", "1")), "lab": str(lab.root), "folder": str(Path(folder).resolve()),
-            **{k: (str(v) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    job = {"job": str(kw.pop("job", "1")), "lab": str(lab.root), "folder": str(Path(folder).resolve()),
+           **{k: (str(v) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    if lab.interface_ref:  # an --interface override: the worker reloads the lab from its file
+        job["interface"] = lab.interface_ref
+    return job
 
 
 def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool, renderer: str,

@@ -54,6 +54,10 @@ def main() -> int:
         jid = job.get("job")
         try:
             lab = labs.get(job["lab"]) or labs.setdefault(job["lab"], load_lab(job["lab"]))
+            if job.get("interface"):  # --interface overrides the lab's own profile
+                from ..io.profiles import load_profile
+
+                lab = lab.with_interface(load_profile(job["interface"]), job["interface"])
             result = session.grade(
                 lab,
                 job["folder"],

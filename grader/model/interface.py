@@ -310,3 +310,16 @@ def glsl_version(text: str) -> tuple[Optional[int], bool]:
         return None, False
     number = int(m.group(1))
     return number, bool(m.group(2)) or number == 100
+
+
+def prepare_source(text: str, profile: InterfaceProfile) -> str:
+    """A student's source as the compiler gets it: GLSL ES without ``#version`` becomes ES 1.00.
+
+    WebGL 1 shaders carry no ``#version`` line (the browser compiles them as
+    ES 1.00); a desktop compiler would read them as GLSL 1.10 and refuse the
+    precision statements.  ``#line 1`` keeps the compiler's line numbers the
+    student's own.
+    """
+    if profile.glsl_es and glsl_version(text)[0] is None:
+        return "#version 100\n#line 1\n" + text
+    return text

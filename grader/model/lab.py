@@ -1,9 +1,11 @@
 """Labs and their checks, as loaded from labs/<id>/lab.toml."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Optional
+
+from .interface import InterfaceProfile
 
 TERMS = ("full", "ambient", "diffuse", "specular", "emission")
 
@@ -62,6 +64,11 @@ class LabSpec:
     checks: tuple[CheckSpec, ...] = ()
     mutants: tuple[str, ...] = ()  # catalogue ids relevant to this lab
     description: str = ""
+    interface: Optional[InterfaceProfile] = None  # what the students write to; None: glgrade's own
+    interface_ref: Optional[str] = None  # set when --interface overrode the lab's (travels to the worker)
+
+    def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
+        return replace(self, interface=profile, interface_ref=ref)
 
     @property
     def max_score(self) -> float:

@@ -1,0 +1,127 @@
+"""``glgrade interface LAB DIR``: what a student's program declares against what the lab's profile expects.
+
+Shown before any grading: for each quantity of the profile, the name and
+type the grader uploads and what the program declares (ok, missing, wrong
+type, declared but never used), then the program's own uniforms and
+attributes the grader never sets.  The sources are read as text; linking,
+which says what is used, happens in a child process with a time limit (the
+shaders are untrusted: a macro bomb must not hang the teacher's terminal).
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+_STATUS_STYLE = {"ok": "green", "missing": "yellow", "wrong-type": "red", "unused": "yellow", "extra": "magenta"}
+
+
+def _active_names(profile, sources: list[tuple[str, str, str, str]]):
+    """In a spawned child: link each (name, vertex text, fragment text) and return its active names."""
+    from ..model.interface import prepare_source
+
+    if profile.builtin_state:
+        from ..gl.compat import create_compat_context
+
+        ctx = create_compat_context()
+    else:
+        from ..gl.context import create_context
+
+        ctx = create_context()
+    out = {}
+    for name, vs, fs, _ in sources:
+        try:
+            program = ctx.program(vertex_shader=prepare_source(vs, profile), fragment_shader=prepare_source(fs, profile))
+            out[name] = sorted(program)
+            program.release()
+        except Exception as exc:  # moderngl raises a bare Error with the driver's log
+            out[name] = str(exc).strip().splitlines()[-1] if str(exc).strip() else "does not link"
+    return out
+
+
+def _link_in_child(profile, sources, timeout: float):
+    import multiprocessing
+
+    spawn = multiprocessing.get_context("spawn")
+    with spawn.Pool(1) as pool:
+        job = pool.apply_async(_active_names, (profile, sources))
+        try:
+            return job.get(timeout)
+        except multiprocessing.TimeoutError:
+            return {name: f"linking took longer than {timeout:g} s" for name, *_ in sources}
+        except Exception as exc:  # no GL here: the report still has the declarations
+            return {name: f"could not link here ({exc})" for name, *_ in sources}
+
+
+@click.command("interface")
+@click.argument("lab")
+@click.argument("submission", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--interface", "interface", metavar="NAME|FILE", default=None, help="compare with this profile instead")
+@click.option("--timeout", type=float, default=20.0, show_default=True, help="limit for linking, seconds")
+def interface_command(lab, submission, interface, timeout) -> None:
+    """Show what SUBMISSION's shaders declare against what LAB's interface profile expects.
+
+    Exit code 0 when nothing would stop a correct program from receiving its
+    quantities, 1 when a name has the wrong type or the program reads a
+    uniform the grader never sets, 2 on bad usage.
+    """
+    from rich.console import Console
+    from rich.table import Table
+
+    from ..diagnose.interface_report import interface_report
+    from ..gl.binding import default_profile
+    from ..io.glsl_declarations import read_declarations
+    from ..io.labs import find_lab
+    from ..io.profiles import with_interface
+    from ..io.shaders import read_student_file
+    from ..model.errors import GraderError, SubmissionError
+
+    spec = with_interface(find_lab(lab), interface)
+    if spec.kind != "lighting":
+        raise GraderError(f"lab {spec.id} is a {spec.kind} lab; only lighting labs have an interface profile")
+    profile = spec.interface or default_profile()
+    console = Console(highlight=False)
+    console.print(f"[bold]interface {profile.name}[/bold] ({profile.source}): {profile.space} space, "
+                  f"room for {profile.max_lights} light(s)"
+                  + (", OpenGL built-in state (compatibility profile)" if profile.builtin_state else "")
+                  + (", GLSL ES sources accepted" if profile.glsl_es else ""))
+    for quantity, value in profile.assume:
+        console.print(f"  assumes {quantity} = {value}")
+    sources = []
+    for p in spec.programs:
+        try:
+            sources.append((p.name, read_student_file(submission, p.vertex), read_student_file(submission, p.fragment),
+                            f"{p.vertex} + {p.fragment}"))
+        except SubmissionError as exc:
+            console.print(f"[red]{p.name}: {exc}[/red]")
+    linked = _link_in_child(profile, sources, timeout) if sources else {}
+    trouble = False
+    for name, vs, fs, files in sources:
+        vertex, fragment = spec.program(name).vertex, spec.program(name).fragment
+        declared = read_declarations(vs, vertex, "vertex").merged(read_declarations(fs, fragment, "fragment"))
+        active = linked.get(name)
+        report = interface_report(profile, name, declared, set(active) if isinstance(active, list) else None)
+        table = Table(title=f"{name}: {files}", title_justify="left")
+        for column in ("quantity", "name", "uploaded as", "declared", "status"):
+            table.add_column(column, overflow="fold")
+        for r in report.rows:
+            style = _STATUS_STYLE.get(r.status, "")
+            status = r.status + (" (used)" if r.used else "") + (f" - did you mean {r.hint}?" if r.hint else "")
+            table.add_row(r.quantity or "-", r.name, r.expected or "-", r.declared or "-",
+                          f"[{style}]{status}[/{style}]" if style else status)
+        console.print(table)
+        if isinstance(active, str):
+            console.print(f"  not linked: {active}; 'unused' cannot be told")
+        if report.builtins:
+            console.print(f"  built-in state read: {', '.join(report.builtins)}")
+        for line in report.unread:
+            console.print(f"  [yellow]not read: {line}[/yellow]")
+        if report.builtins and not profile.builtin_state:
+            console.print(f"  [red]reads OpenGL built-in state, which interface {profile.name!r} does not set "
+                          "(try --interface gl-compat)[/red]")
+            trouble = True
+        for r in report.problems:
+            console.print(f"  [red]{r.sentence(profile.name)}[/red]")
+            trouble = True
+    sys.exit(1 if trouble else 0)
