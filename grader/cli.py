@@ -143,7 +143,7 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
         artifacts = Path(tmp) if html_path else None
         spec, result = _grade(lab, submission, timeout, hidden, seed if seed is not None else (0 if hidden else None),
-                              artifacts, not no_diagnose)
+                              artifacts, not no_diagnose, interface)
         print_result(result, show_hidden=hidden)
         if json_path:
             from .report.json_report import write_json

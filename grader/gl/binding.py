@@ -19,6 +19,7 @@ Built-in state (gl-compat) is not a uniform: compat.py sets it.
 from __future__ import annotations
 
 import math
+import struct
 from functools import lru_cache
 from typing import Mapping
 
@@ -156,6 +157,14 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
             value = tuple(value) + (1.0,)
         if _upload(program, b.name, b.type, value):
             written.append(b.name)
+    for name, value in profile.constants:
+        if name in program:
+            # The course's own switches (enablelighting = true): written as the program declares them.
+            try:
+                program[name].value = int(value) if isinstance(value, bool) else value
+            except (struct.error, TypeError, ValueError):
+                continue  # declared with another type: glgrade interface shows it
+            written.append(name)
     return written
 
 

@@ -30,7 +30,7 @@ from ..io.glsl_declarations import read_declarations
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
-from ..model.interface import InterfaceProfile, fit_scene, prepare_source
+from ..model.interface import InterfaceProfile, fit_scene, prepare_source, translate_names, transform_hint
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.terms import isolate_term
@@ -189,6 +189,7 @@ class GradingSession:
         result.errors.extend(verdicts)
         result.timings["compile"] = t_compile
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
+        adapted: dict[str, list[str]] = {}
         for check in checks:
             fit = self._fit(profile, check, seed)
             if fit.skip:
@@ -202,10 +203,12 @@ class GradingSession:
                 c = self._grade_check(lab, check, programs[check.program], student_renders, profile=profile,
                                       lighting=fit.scene.lighting if fit.notes else None,
                                       seed=seed, artifacts=artifacts, diagnose=diagnose, result=result)
-                result.skipped.extend(f"{check.id}: {note}" for note in fit.notes)
+                for note in fit.notes:
+                    adapted.setdefault(note, []).append(check.id)
             result.checks.append(c)
             if on_check:
                 on_check(c)
+        result.skipped.extend(f"{note} (in {', '.join(ids)})" for note, ids in adapted.items())
         _add_interface_findings(result, reports)
         return _finish(result, t_start)
 
@@ -263,20 +266,21 @@ class GradingSession:
         student = student_renders[key][1]
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
         diagnoses, closest = [], None
+        hint = GEOMETRY_HINT if profile is None or profile.is_default else transform_hint(profile)
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
         elif not cmp.passed:
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",
-                         check, cmp)
+                         check, cmp, hint)
         metrics = {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in cmp.metrics.items()}
         metrics["render_s"] = student.timings.get("student_s", 0.0)
         metrics["heatmap_max"] = HEATMAP_MAX
         c = CheckResult(
             id=check.id, title=check.title, passed=cmp.passed,
             score=check.points if cmp.passed else 0.0, max_score=check.points,
-            message=check_message(cmp, check, diagnoses), metrics=metrics,
+            message=check_message(cmp, check, diagnoses, hint), metrics=metrics,
             diagnoses=diagnoses, hidden=check.hidden, scene=check.scene, term=check.term,
         )
         if artifacts is not None:
@@ -287,9 +291,13 @@ class GradingSession:
     def _diagnose(self, lab, check, program, state, student, reference, masks):
         ids = check.mutants or lab.mutants
         ids = [m for m in ids if m in self.catalogue and self.catalogue[m].applies_to(program)]
+        profile = lab.interface or default_profile()
+        # A mistake is named in the words of the student's interface; one that speaks of a
+        # quantity this interface lacks is not a mistake this student can make.
+        messages = {m: translate_names(self.catalogue[m].message, default_profile(), profile) for m in ids}
+        ids = [m for m in ids if messages[m] is not None]
         images = {m: self.mutant_render(state, m, program, check.term).colour for m in ids}
         compare_mask = masks.interior & student.coverage
-        messages = {m: self.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
         closest = (found[0].id, images[found[0].id]) if found else None
         return found, closest
@@ -301,7 +309,8 @@ _VERDICT_TEXT = {
 }
 
 
-def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comparison) -> None:
+def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comparison,
+                 geometry_hint: str = GEOMETRY_HINT) -> None:
     """One verdict per kind for the whole submission, naming every check and scene it hit."""
     where = f"{check.id} (scene {check.scene}"
     if vid == "nan-output":
@@ -313,7 +322,7 @@ def _add_verdict(result: SubmissionResult, vid: str, check: CheckSpec, cmp: Comp
         if v.id == vid:
             v.message += f", {where}"
             return
-    hint = GEOMETRY_HINT if vid == "geometry-mismatch" else NAN_HINT
+    hint = geometry_hint if vid == "geometry-mismatch" else NAN_HINT
     result.errors.append(Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hint}. Seen in: {where}", program=check.program))
 
 

@@ -22,12 +22,14 @@ NAN_HINT = (
 )
 
 
-def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis]) -> str:
+def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
+                  geometry_hint: str = GEOMETRY_HINT) -> str:
+    """``geometry_hint``: the vertex transform in the student's interface (glgrade's by default)."""
     m = cmp.metrics
     what = TERM_NAMES.get(check.term, check.term)
     if cmp.verdict == "geometry":
         return (f"The shape drawn differs from the reference on {m['coverage_mismatch']:.1%} of its pixels, "
-                f"so {what} was not compared; {GEOMETRY_HINT}.")
+                f"so {what} was not compared; {geometry_hint}.")
     if cmp.verdict == "nan-output":
         cause = m.get("nonfinite_cause") or NAN_HINT
         at = m.get("nonfinite_at")

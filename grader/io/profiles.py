@@ -38,7 +38,7 @@ from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENC
 from .locations import labs_dir
 
 DEFAULT_PROFILE = "glgrade"
-_TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume"}
+_TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants"}
 _SECTIONS = {"attributes": "attribute", "matrices": "matrix", "camera": "camera", "light_model": "light_model",
              "light": "light", "material": "material"}
 # Other spellings a course may reach for; giving both is mapping one quantity twice.
@@ -204,8 +204,23 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
             value = tuple(float(x) for x in value)
         assumed.append((quantity, value))
 
+    constants = data.get("constants", {})
+    if not isinstance(constants, dict):
+        _fail(src, "constants", "must be a table of uniform = value")
+    fixed = []
+    for key, value in constants.items():
+        if not _NAME.match(key) or "{i}" in key:
+            _fail(src, f"constants.{key}", "must be a GLSL uniform name")
+        if key in owners:
+            _fail(src, f"constants.{key}", f"{key!r} already carries {owners[key]}")
+        ok = isinstance(value, (bool, int, float)) or (isinstance(value, list) and 2 <= len(value) <= 4 and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in value))
+        if not ok:
+            _fail(src, f"constants.{key}", f"must be a bool, a number or a vector of 2-4 numbers, got {value!r}")
+        fixed.append((key, tuple(value) if isinstance(value, list) else value))
+
     return InterfaceProfile(
-        name=name, description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
+        name=name, constants=tuple(fixed), description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
         max_lights=lights, fixed_lights=bool(data.get("fixed_lights", False)), assume=tuple(assumed),
         builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src,
     )

@@ -52,6 +52,7 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "light.ambient": (("vec4", "vec3"), "light ambient colour"),
     "light.diffuse": (("vec4", "vec3"), "light diffuse colour"),
     "light.specular": (("vec4", "vec3"), "light specular colour"),
+    "light.color": (("vec3", "vec4"), "one colour for the light's diffuse and specular"),
     "light.position": (("vec4", "vec3"), "light position or direction"),
     "light.spot_direction": (("vec3", "vec4"), "spot direction"),
     "light.spot_exponent": (("float",), "spot exponent"),
@@ -151,6 +152,7 @@ class InterfaceProfile:
     max_lights: int  # room for this many lights (1 without {i})
     fixed_lights: bool = False  # the shader always sums max_lights lights (unused ones are uploaded black)
     assume: tuple[tuple[str, object], ...] = ()  # (quantity, value) the shaders hard-code
+    constants: tuple[tuple[str, object], ...] = ()  # (uniform, value) set on every draw (a course's switches)
     builtin_state: bool = False  # OpenGL built-in state (compatibility profile, GLSL 1.10/1.20)
     glsl_es: bool = False  # GLSL ES 1.00 / 3.00 sources (WebGL) are accepted
     source: Optional[str] = None  # the file it came from, or "built-in"
@@ -182,6 +184,8 @@ class InterfaceProfile:
 def _derivable(profile: InterfaceProfile) -> set[str]:
     """Quantities the student's program receives, directly or through a product/combined matrix."""
     have = {b.quantity for b in profile.bindings}
+    if "light.color" in have:
+        have |= {"light.diffuse", "light.specular"}
     for product, (m, _) in PRODUCTS.items():
         if product in have:
             have |= {f"material.{m}", f"light.{m}"}
@@ -240,27 +244,39 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         if kind != "directional" and attenuated and any(lacks(q) for q in ATTENUATION):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is attenuated; interface "
                                        f"{profile.name!r} has no attenuation")
+        shared = profile.binding("light.color")
+        if shared is not None and tuple(light.diffuse[:3]) != tuple(light.specular[:3]):
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has different diffuse and specular "
+                                       f"colours; interface {profile.name!r} gives a light one colour")
         if _rgb_nonzero(light.ambient) and lacks("light.ambient"):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has an ambient colour; interface "
                                        f"{profile.name!r} has no light ambient")
+    diffuse = profile.binding("material.diffuse") or profile.binding("light.diffuse_product")
+    if diffuse is not None and diffuse.type == "vec3":
+        for o in scene.objects:
+            if float(o.material.diffuse[3]) != 1.0:
+                return SceneFit(None, skip=f"object {o.name!r} of scene {scene.name!r} has diffuse alpha "
+                                           f"{o.material.diffuse[3]:g}; interface {profile.name!r} has vec3 colours "
+                                           "(alpha 1)")
     changes = {}
-    if _rgb_nonzero(lighting.global_ambient) and lacks("light_model.global_ambient"):
-        value = assumed.get("light_model.global_ambient")
-        if value is None:
-            return SceneFit(None, skip=f"scene {scene.name!r} has a global ambient; interface "
-                                       f"{profile.name!r} leaves it out")
+    if lacks("light_model.global_ambient") and "light_model.global_ambient" in assumed:
+        # The course's shaders behave as if this were the global ambient: draw everyone with it.
+        value = assumed["light_model.global_ambient"]
         value = tuple(float(x) for x in value) + (1.0,) * (4 - len(value))
-        if value != tuple(lighting.global_ambient):
+        if value[:3] != tuple(lighting.global_ambient)[:3]:
             changes["global_ambient"] = value
-            notes.append(f"drawn with global ambient {list(value[:3])} for reference and student alike "
-                         f"(interface {profile.name!r} has none)")
+            notes.append(f"the global ambient: interface {profile.name!r} has none, so reference and "
+                         f"student are drawn with {list(value[:3])}")
+    elif lacks("light_model.global_ambient") and _rgb_nonzero(lighting.global_ambient):
+        return SceneFit(None, skip=f"scene {scene.name!r} has a global ambient; interface "
+                                   f"{profile.name!r} leaves it out")
     if lacks("light_model.local_viewer"):
         value = bool(assumed.get("light_model.local_viewer", NEUTRAL["light_model.local_viewer"]))
         if value != lighting.local_viewer:
             changes["local_viewer"] = value
             viewer = "a local" if value else "an infinite"
-            notes.append(f"drawn with {viewer} viewer for reference and student alike "
-                         f"(as interface {profile.name!r} computes the view direction)")
+            notes.append(f"the viewer model: interface {profile.name!r} has no local-viewer switch, so "
+                         f"reference and student are drawn with {viewer} viewer")
     objects = scene.objects
     if lacks("material.emission") and any(_rgb_nonzero(o.material.emission) for o in objects):
         if "material.emission" not in assumed:
@@ -276,6 +292,7 @@ def light_values(light: Light, material: Material) -> dict[str, object]:
     """A light's quantities in the scene's eye space, OpenGL's encodings, products included."""
     out = {
         "light.ambient": light.ambient, "light.diffuse": light.diffuse, "light.specular": light.specular,
+        "light.color": light.diffuse,
         "light.position": light.position, "light.spot_direction": light.spot_direction,
         "light.spot_exponent": light.spot_exponent, "light.spot_cutoff": light.spot_cutoff,
         "light.constant_attenuation": light.constant_attenuation,
@@ -323,3 +340,57 @@ def prepare_source(text: str, profile: InterfaceProfile) -> str:
     if profile.glsl_es and glsl_version(text)[0] is None:
         return "#version 100\n#line 1\n" + text
     return text
+
+
+# glgrade's own names, as sentences written for its interface use them.
+_GLGRADE_WORDS = re.compile(r"\b(VMmatrix|Pmatrix|Nmatrix|numLights|localViewer|globalAmbient"
+                            r"|lights\[(?:i|\d+)\]\.[A-Za-z]+|material\.[A-Za-z]+)\b")
+
+
+def translate_names(text: str, glgrade: InterfaceProfile, profile: InterfaceProfile) -> Optional[str]:
+    """``text`` (written with glgrade's names) with the names ``profile``'s students know.
+
+    None when the text names a quantity the profile does not have: such a
+    sentence would not be true for this course (a mistake about localViewer
+    means nothing where there is no localViewer).
+    """
+    if profile.is_default:
+        return text
+    by_name = {}
+    for b in glgrade.bindings:
+        by_name[b.name.replace("[{i}]", "[i]")] = b.quantity
+    missing = False
+
+    def swap(m):
+        nonlocal missing
+        word = m.group(1)
+        index = re.search(r"\[(i|\d+)\]", word)
+        quantity = by_name.get(re.sub(r"\[(?:i|\d+)\]", "[i]", word))
+        target = profile.binding(quantity) if quantity else None
+        if target is None:
+            missing = True
+            return word
+        return target.name.replace("{i}", index.group(1) if index else "i")
+
+    out = _GLGRADE_WORDS.sub(swap, text)
+    return None if missing else out
+
+
+def transform_hint(profile: InterfaceProfile) -> str:
+    """The vertex transform a student of ``profile`` writes, for a coverage mismatch."""
+    if profile.builtin_state:
+        return "check the vertex transform: gl_Position = ftransform() (or gl_ModelViewProjectionMatrix * gl_Vertex)"
+    name = lambda q: profile.binding(q).name  # noqa: E731
+    position = profile.binding("attribute.position")
+    vertex = (position.name if position.type == "vec4" else f"vec4({position.name}, 1.0)") if position else "the vertex"
+    if profile.has("matrix.model_view_projection"):
+        chain = name("matrix.model_view_projection")
+    elif profile.has("matrix.projection", "matrix.model_view"):
+        chain = f"{name('matrix.projection')} * {name('matrix.model_view')}"
+    elif profile.has("matrix.projection", "matrix.view", "matrix.model"):
+        chain = f"{name('matrix.projection')} * {name('matrix.view')} * {name('matrix.model')}"
+    elif profile.has("matrix.view_projection", "matrix.model"):
+        chain = f"{name('matrix.view_projection')} * {name('matrix.model')}"
+    else:
+        return "check the vertex transform (object space to clip space)"
+    return f"check the vertex transform: gl_Position = {chain} * {vertex}"
