@@ -269,7 +269,7 @@ class GradingSession:
         hint = GEOMETRY_HINT if profile is None or profile.is_default else transform_hint(profile)
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
             diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
-        elif not cmp.passed:
+        elif not cmp.passed and cmp.verdict != "lighting":  # --no-diagnose: a lighting failure is no verdict
             if cmp.verdict == "nan-output":
                 cmp.metrics["nonfinite_cause"] = likely_nan_cause(state, cmp.bad)
             _add_verdict(result, "geometry-mismatch" if cmp.verdict == "geometry" else "nan-output",

@@ -36,5 +36,5 @@ void main()
                               + lambert * material.diffuse.rgb * lights[k].diffuse.rgb
                               + highlight * material.specular.rgb * lights[k].specular.rgb);
     }
-    colour = vec4(min(sum, vec3(1.0)), material.diffuse.a);
+    colour = vec4(clamp(sum, 0.0, 1.0), material.diffuse.a);
 }
