@@ -38,7 +38,8 @@ from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENC
 from .locations import labs_dir
 
 DEFAULT_PROFILE = "glgrade"
-_TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants"}
+_TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants",
+             "omit"}
 _SECTIONS = {"attributes": "attribute", "matrices": "matrix", "camera": "camera", "light_model": "light_model",
              "light": "light", "material": "material"}
 # Other spellings a course may reach for; giving both is mapping one quantity twice.
@@ -50,7 +51,10 @@ _ALIASES = {
     "light": {"direction": "spot_direction", "cutoff": "spot_cutoff", "exponent": "spot_exponent"},
     "material": {"shine": "shininess", "emissive": "emission"},
 }
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[(\{i\}|\d+)\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[(\{i\}|\d+)\])?)*$")
+# A GLSL name with struct fields and array indices; {i} (the light's index) may stand in an
+# index (lights[{i}].diffuse) or inside an identifier (light{i}_position).
+_IDENT = r"(?:[A-Za-z_]|\{i\})(?:[A-Za-z0-9_]|\{i\})*"
+_NAME = re.compile(rf"^{_IDENT}(\[(\{{i\}}|\d+)\])?(\.{_IDENT}(\[(\{{i\}}|\d+)\])?)*$")
 
 
 class ProfileError(SceneError):
@@ -148,10 +152,22 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
                 _fail(src, f"{section}.{key}", f"maps {quantity} a second time (already given as {section}.{given[quantity]})")
             given[quantity] = key
             bindings.append(_binding(src, f"{section}.{key}", quantity, value, builtin))
+    omit = data.get("omit", [])
+    if not isinstance(omit, list) or not all(isinstance(q, str) for q in omit):
+        _fail(src, "omit", "must be a list of quantity names")
+    for q in omit:
+        if q not in BUILTIN_NAMES:
+            _fail(src, "omit", f"{q!r} is not a quantity of OpenGL's built-in state")
+        if not builtin:
+            _fail(src, "omit", "only an interface with state = \"builtin\" has quantities to omit "
+                               "(elsewhere a quantity left unmapped is left out)")
+    assumed_keys = {f"light_model.{k}" for k in (data.get("assume") or {})} | {
+        f"material.{k}" for k in (data.get("assume") or {})}
     if builtin:
-        # The built-in state needs no names: every quantity OpenGL keeps is there.
+        # The built-in state needs no names: every quantity OpenGL keeps is there, but
+        # those the course's shaders do not read (omit) or hard-code (assume).
         for quantity, (glsl, typ) in BUILTIN_NAMES.items():
-            if quantity not in given:
+            if quantity not in given and quantity not in omit and quantity not in assumed_keys:
                 encoding = "homogeneous" if quantity == "light.position" else ("degrees" if quantity == "light.spot_cutoff" else None)
                 bindings.append(Binding(quantity, glsl, typ, encoding))
 

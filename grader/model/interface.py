@@ -334,12 +334,17 @@ def prepare_source(text: str, profile: InterfaceProfile) -> str:
 
     WebGL 1 shaders carry no ``#version`` line (the browser compiles them as
     ES 1.00); a desktop compiler would read them as GLSL 1.10 and refuse the
-    precision statements.  ``#line 1`` keeps the compiler's line numbers the
+    precision statements.  A source with neither is desktop GLSL 1.10 (the
+    same courses' desktop exercises) and stays as it is.  ``#line 1`` keeps the compiler's line numbers the
     student's own.
     """
-    if profile.glsl_es and glsl_version(text)[0] is None:
+    if profile.glsl_es and glsl_version(text)[0] is None and _PRECISION.search(text):
         return "#version 100\n#line 1\n" + text
     return text
+
+
+# A precision statement marks a source without #version as GLSL ES (desktop GLSL 1.10 has none).
+_PRECISION = re.compile(r"^\s*precision\s+(highp|mediump|lowp)\s+float\s*;", re.M)
 
 
 # glgrade's own names, as sentences written for its interface use them.
