@@ -1,0 +1,55 @@
+"""glgrade interface LAB DIR, and check's first finding when the program misses the interface."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).parent
+LAB = HERE / "labs" / "point-light-terms"
+
+
+def _glgrade(*args):
+    return subprocess.run([sys.executable, "-m", "grader.cli", *map(str, args)], capture_output=True, text=True,
+                          timeout=120, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
+
+
+def test_interface_shows_a_clean_program_and_exits_0():
+    run = _glgrade("interface", LAB, HERE / "shaders" / "learnopengl" / "correct", "--interface", "learnopengl")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "interface learnopengl" in run.stdout and "world space" in run.stdout
+    assert "camera.position" in run.stdout and "viewPos" in run.stdout
+    assert "missing" not in run.stdout and "wrong-type" not in run.stdout
+
+
+def test_interface_names_a_misspelt_uniform_and_exits_1():
+    run = _glgrade("interface", LAB, HERE / "shaders" / "learnopengl" / "misspelt-viewpos", "--interface", "learnopengl")
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert "viewPosition" in run.stdout and "did you mean viewPos?" in run.stdout
+    assert "stays 0" in run.stdout
+
+
+def test_interface_sees_built_in_state_read_under_a_profile_without_it():
+    run = _glgrade("interface", LAB, HERE / "shaders" / "gl-compat" / "correct")
+    assert run.returncode == 1
+    assert "gl_LightSource" in run.stdout and "--interface gl-compat" in run.stdout
+
+
+def test_check_reports_the_mismatch_as_its_first_finding(tmp_path):
+    out = tmp_path / "r.json"
+    run = _glgrade("check", LAB, HERE / "shaders" / "learnopengl" / "misspelt-viewpos", "--interface", "learnopengl",
+                   "--json", out)
+    assert run.returncode == 1, run.stdout + run.stderr
+    result = json.loads(out.read_text())
+    first = result["errors"][0]
+    assert first["id"] == "interface-mismatch" and "viewPosition" in first["message"]
+    verdicts = {c["id"]: c["passed"] for c in result["checks"]}
+    # The view direction points at (0, 0, 0) minus the fragment: only the highlight moves.
+    assert verdicts == {"ambient": True, "diffuse": True, "specular": False, "full": False, "ellipsoid": False}
+
+
+def test_a_correct_program_gets_no_interface_finding(tmp_path):
+    out = tmp_path / "r.json"
+    run = _glgrade("check", LAB, HERE / "shaders" / "learnopengl" / "correct", "--interface", "learnopengl",
+                   "--json", out)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert json.loads(out.read_text())["errors"] == []
