@@ -19,7 +19,7 @@ _STATUS_STYLE = {"ok": "green", "missing": "yellow", "wrong-type": "red", "unuse
 
 def _active_names(profile, sources: list[tuple[str, str, str, str]]):
     """In a spawned child: link each (name, vertex text, fragment text) and return its active names."""
-    from ..model.interface import prepare_source
+    from ..model.interface import prepare_sources
 
     if profile.builtin_state:
         from ..gl.compat import create_compat_context
@@ -32,7 +32,8 @@ def _active_names(profile, sources: list[tuple[str, str, str, str]]):
     out = {}
     for name, vs, fs, _ in sources:
         try:
-            program = ctx.program(vertex_shader=prepare_source(vs, profile), fragment_shader=prepare_source(fs, profile))
+            vs, fs = prepare_sources((vs, fs), profile)
+            program = ctx.program(vertex_shader=vs, fragment_shader=fs)
             out[name] = sorted(program)
             program.release()
         except Exception as exc:  # moderngl raises a bare Error with the driver's log

@@ -95,7 +95,8 @@ def interface_report(profile: InterfaceProfile, program: str, declarations: Decl
         where = f"{d.file}:{d.line}"
         position_vec = b.quantity == "attribute.position" and d.type in ("vec3", "vec4")
         same = d.type == b.type or (d.type, b.type) in _COMPATIBLE or position_vec
-        used = active is not None and (name0 in active or _index_free(name0) in active_free)
+        base = name0[:-3] if name0.endswith("[0]") else name0  # GL names an array of a basic type by its base
+        used = active is not None and (name0 in active or _index_free(name0) in active_free or base in active)
         if not same:
             rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "wrong-type", where, used=used))
         elif active is not None and not used:
@@ -103,13 +104,14 @@ def interface_report(profile: InterfaceProfile, program: str, declarations: Decl
         else:
             rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "ok", where, used=used))
     expected = {_index_free(b.glsl_name(0)) for b in profile.bindings if not b.builtin}
+    expected |= {name for name, _ in profile.constants}
     seen = set()
     for name, d in declared.items():
         free = _index_free(name)
         if free in expected or free in seen or name.startswith("gl_"):
             continue
         seen.add(free)
-        used = active is not None and (name in active or free in active_free)
+        used = active is not None and (name in active or free in active_free or free.removesuffix("[*]") in active)
         close = difflib.get_close_matches(free, sorted(expected), n=1, cutoff=0.6)
         rows.append(InterfaceRow(None, free, None, d.type, "extra", f"{d.file}:{d.line}",
                                  close[0] if close else "", used))

@@ -68,6 +68,20 @@ def _upload(program, name: str, typ: str, value) -> bool:
     return set_uniform(program, name, _as_type(value, typ))
 
 
+def _upload_array(program, base: str, typ: str, values: list) -> bool:
+    if base not in program or getattr(program[base], "gl_type", None) not in _GL_TYPES[typ]:
+        return False
+    u = program[base]
+    length = max(int(getattr(u, "array_length", 1)), 1)
+    zero = _as_type((0.0, 0.0, 0.0, 0.0) if typ in ("vec3", "vec4") else 0.0, typ)
+    items = [_as_type(v, typ) for v in values[:length]] + [zero] * max(0, length - len(values))
+    if length == 1:
+        u.value = items[0]
+    else:
+        u.value = items
+    return True
+
+
 def light_key(index: int, field: str) -> str:
     return f"light[{index}].{field}"
 
@@ -143,12 +157,18 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
             continue
         if b.per_light:
             field = b.quantity.split(".", 1)[1]
-            i = 0
-            while light_key(i, field) in values and i < profile.max_lights:
-                v = _light_value(profile, field, values[light_key(i, field)], b.encoding, view)
+            lights = []
+            while light_key(len(lights), field) in values and len(lights) < profile.max_lights:
+                lights.append(_light_value(profile, field, values[light_key(len(lights), field)], b.encoding, view))
+            if b.name.endswith("[{i}]") and "{i}" not in b.name[:-5]:
+                # An array of a basic type (lightPos[{i}]): GL names it by its base and it is
+                # written whole, the elements past the scene's lights zero.
+                if _upload_array(program, b.name[:-5], b.type, lights):
+                    written.append(b.name[:-5])
+                continue
+            for i, v in enumerate(lights):
                 if _upload(program, b.glsl_name(i), b.type, v):
                     written.append(b.glsl_name(i))
-                i += 1
             continue
         if b.quantity not in values:
             continue

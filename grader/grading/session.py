@@ -30,7 +30,7 @@ from ..io.glsl_declarations import read_declarations
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts, student_sources
 from ..model.errors import SubmissionError
-from ..model.interface import InterfaceProfile, fit_scene, prepare_source, translate_names, transform_hint
+from ..model.interface import InterfaceProfile, fit_scene, prepare_sources, translate_names, transform_hint
 from ..model.lab import CheckSpec, LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.terms import isolate_term
@@ -230,7 +230,8 @@ class GradingSession:
             except SubmissionError as exc:
                 verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
                 continue
-            vs, fs = (replace(s, text=prepare_source(s.text, profile)) for s in (vs, fs))
+            vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
+            vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             program = None
             try:
                 program = programs[spec.name] = build_program(self.ctx, vs, fs, program=spec.name)

@@ -248,6 +248,11 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         if shared is not None and tuple(light.diffuse[:3]) != tuple(light.specular[:3]):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has different diffuse and specular "
                                        f"colours; interface {profile.name!r} gives a light one colour")
+        for field in ("diffuse", "specular"):
+            colour = tuple(float(x) for x in getattr(light, field)[:3])
+            if lacks(f"light.{field}") and colour != (1.0, 1.0, 1.0):
+                return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has {field} colour {list(colour)}; "
+                                           f"interface {profile.name!r} has no light {field} colour (its lights are white)")
         if _rgb_nonzero(light.ambient) and lacks("light.ambient"):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has an ambient colour; interface "
                                        f"{profile.name!r} has no light ambient")
@@ -329,18 +334,22 @@ def glsl_version(text: str) -> tuple[Optional[int], bool]:
     return number, bool(m.group(2)) or number == 100
 
 
-def prepare_source(text: str, profile: InterfaceProfile) -> str:
-    """A student's source as the compiler gets it: GLSL ES without ``#version`` becomes ES 1.00.
+def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[str, ...]:
+    """A program's sources as the compiler gets them: GLSL ES without ``#version`` becomes ES 1.00.
 
     WebGL 1 shaders carry no ``#version`` line (the browser compiles them as
     ES 1.00); a desktop compiler would read them as GLSL 1.10 and refuse the
-    precision statements.  A source with neither is desktop GLSL 1.10 (the
-    same courses' desktop exercises) and stays as it is.  ``#line 1`` keeps the compiler's line numbers the
-    student's own.
+    precision statements.  A program is ES when a stage has a precision
+    statement (only the fragment stage needs one) and none has ``#version``;
+    one with neither is desktop GLSL 1.10 (the same courses' desktop
+    exercises) and stays as it is.  ``#line 1`` keeps the compiler's line
+    numbers the student's own.
     """
-    if profile.glsl_es and glsl_version(text)[0] is None and _PRECISION.search(text):
-        return "#version 100\n#line 1\n" + text
-    return text
+    if not profile.glsl_es or any(glsl_version(t)[0] is not None for t in texts):
+        return tuple(texts)
+    if not any(_PRECISION.search(t) for t in texts):
+        return tuple(texts)
+    return tuple("#version 100\n#line 1\n" + t for t in texts)
 
 
 # A precision statement marks a source without #version as GLSL ES (desktop GLSL 1.10 has none).

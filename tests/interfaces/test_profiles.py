@@ -7,7 +7,7 @@ import pytest
 from grader.io.labs import load_lab
 from grader.io.profiles import ProfileError, builtin_profile_names, load_profile, profile_from_table
 from grader.io.scenes import load_scene_by_name
-from grader.model.interface import fit_scene, prepare_source, transform_hint, translate_names
+from grader.model.interface import fit_scene, prepare_sources, transform_hint, translate_names
 from grader.model.terms import isolate_term
 
 BUILTINS = ("gl-compat", "glgrade", "learnopengl", "webgl-products", "webgl-structs")
@@ -185,8 +185,9 @@ def test_sentences_speak_the_students_names():
 
 def test_webgl_sources_without_version_become_glsl_es_and_desktop_ones_stay():
     es = load_profile("webgl-structs")
+    vertex = "attribute vec3 a;\nvoid main() { gl_Position = vec4(a, 1.0); }\n"
     webgl = "precision mediump float;\nvoid main() { gl_FragColor = vec4(1.0); }\n"
-    assert prepare_source(webgl, es).startswith("#version 100\n#line 1\nprecision")
+    assert all(t.startswith("#version 100\n#line 1\n") for t in prepare_sources((vertex, webgl), es))
     desktop = "varying vec3 n;\nvoid main() { gl_FragColor = vec4(n, 1.0); }\n"
-    assert prepare_source(desktop, es) == desktop
-    assert prepare_source(webgl, load_profile("glgrade")) == webgl
+    assert prepare_sources((vertex, desktop), es) == (vertex, desktop)
+    assert prepare_sources((vertex, webgl), load_profile("glgrade")) == (vertex, webgl)
