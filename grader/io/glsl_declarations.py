@@ -29,8 +29,8 @@ _BLOCK = re.compile(_LAYOUT + r"\buniform\s+([A-Za-z_]\w*)\s*\{")
 _NAME = re.compile(r"^\s*([A-Za-z_]\w*)\s*(?:\[\s*([A-Za-z_]\w*|\d+)\s*\])?\s*(?:=.*)?$", re.S)
 BUILTIN_STATE = ("gl_LightSource", "gl_FrontMaterial", "gl_BackMaterial", "gl_LightModel", "gl_FrontLightProduct",
                  "gl_FrontLightModelProduct", "gl_ModelViewMatrix", "gl_ProjectionMatrix",
-                 "gl_ModelViewProjectionMatrix", "gl_NormalMatrix", "gl_Vertex", "gl_Normal", "ftransform",
-                 "gl_FragColor", "gl_FrontColor")
+                 "gl_ModelViewProjectionMatrix", "gl_NormalMatrix", "gl_Vertex", "gl_Normal", "ftransform")
+# (gl_FragColor and gl_FrontColor are outputs every GLSL 1.x shader may write, not state it reads.)
 _BUILTIN = re.compile(r"\b(" + "|".join(BUILTIN_STATE) + r")\b")
 
 
