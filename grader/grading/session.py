@@ -65,6 +65,7 @@ def at_resolution(scene, width: Optional[int]):
 
 class GradingSession:
     def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION):
+        self._owns_context = ctx is None  # only a context of our own may be swapped (use_compat_context)
         self.ctx = ctx or create_context()
         self.resolution = resolution
         self.renderer = str(renderer_info(self.ctx))
@@ -117,6 +118,12 @@ class GradingSession:
         """
         if getattr(self.ctx, "compat", None) is not None:
             return
+        if not self._owns_context:
+            from ..model.errors import GraderError
+
+            raise GraderError("this interface reads OpenGL's built-in state and needs a compatibility-profile "
+                              "context; the session was given a core one (grade in a worker, or pass "
+                              "gl.compat.create_compat_context())")
         from ..gl.compat import create_compat_context
 
         self.close()
