@@ -338,11 +338,13 @@ def _add_interface_findings(result: SubmissionResult, reports) -> None:
     """The interface facts that can explain a failure, as the first finding (only when something failed)."""
     if all(c.passed for c in result.checks) and result.checks:
         return
-    if any(r.profile == "glgrade" for r in reports.values()):
-        return  # glgrade's own interface reports as it always has (glgrade interface shows the facts)
     findings = []
     for program, report in reports.items():
         problems = report.problems
+        if report.profile == "glgrade":
+            # glgrade's own interface keeps its findings; only a wrong type is new to say (such a
+            # uniform is left unset where writing it used to fail the grader).
+            problems = tuple(r for r in problems if r.status == "wrong-type")
         if problems:
             facts = "; ".join(r.sentence(report.profile) for r in problems)
             findings.append(Verdict("interface-mismatch",

@@ -34,6 +34,8 @@ def _profile(name: str) -> str:
 CASES = [
     # (shaders, profile, scene, verdicts)
     ("learnopengl/phong-reflect", "learnopengl", "sphere-point", SPECULAR_WRONG),
+    # WebGL 2 (GLSL ES 3.00) written the LearnOpenGL way.
+    ("courses/webgl2-learnopengl/correct", "learnopengl", "sphere-point", ALL),
     ("courses/csc4356/correct", "gl-compat", "sphere-point", ALL),
     ("courses/csc4356/no-ambient", "gl-compat", "sphere-point",
      {"ambient": False, "diffuse": True, "specular": True, "full": False}),

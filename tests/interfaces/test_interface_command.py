@@ -53,3 +53,20 @@ def test_a_correct_program_gets_no_interface_finding(tmp_path):
                    "--json", out)
     assert run.returncode == 0, run.stdout + run.stderr
     assert json.loads(out.read_text())["errors"] == []
+
+
+def test_a_wrong_type_under_glgrades_own_interface_is_a_finding_not_a_grader_failure(tmp_path):
+    correct = HERE / "shaders" / "glgrade" / "correct"
+    (tmp_path / "phong.vert").write_text((correct / "phong.vert").read_text())
+    frag = (correct / "phong.frag").read_text()
+    assert "uniform vec4 globalAmbient;" in frag
+    (tmp_path / "phong.frag").write_text(frag.replace("uniform vec4 globalAmbient;", "uniform vec3 globalAmbient;"))
+    out = tmp_path / "r.json"
+    run = _glgrade("check", LAB, tmp_path, "--json", out)
+    assert run.returncode == 1, run.stdout + run.stderr
+    result = json.loads(out.read_text())
+    assert result["errors"][0]["id"] == "interface-mismatch"
+    assert "globalAmbient" in result["errors"][0]["message"] and "as vec4" in result["errors"][0]["message"]
+    # Unset, the global ambient is 0: the ambient term misses it, the others are right.
+    verdicts = {c["id"]: c["passed"] for c in result["checks"]}
+    assert verdicts["ambient"] is False and verdicts["diffuse"] is True and verdicts["specular"] is True
