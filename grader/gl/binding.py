@@ -30,12 +30,13 @@ from ..model.interface import InterfaceProfile, lighting_lights, light_values
 from ..model.scene import Lighting, Material
 
 
+def _member(program, name: str):
+    """The program's uniform or attribute ``name``, or None (a dict lookup: ``in`` walks them all)."""
+    get = getattr(program, "get", None)
+    return get(name, None) if get is not None else (program[name] if name in program else None)
 
-def set_uniform(program, name: str, value) -> bool:
-    """Write a uniform if the program has it; return whether it did."""
-    if name not in program:
-        return False
-    u = program[name]
+
+def _write(u, value) -> None:
     if isinstance(value, np.ndarray) and value.ndim == 2:
         # GLSL matrices are column-major: upload the transpose of a row-major array.
         u.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())
@@ -43,6 +44,14 @@ def set_uniform(program, name: str, value) -> bool:
         u.value = int(value)
     else:
         u.value = tuple(value) if isinstance(value, (list, tuple, np.ndarray)) else value
+
+
+def set_uniform(program, name: str, value) -> bool:
+    """Write a uniform if the program has it; return whether it did."""
+    u = _member(program, name)
+    if u is None:
+        return False
+    _write(u, value)
     return True
 
 
@@ -61,17 +70,17 @@ _GL_TYPES = {"float": {0x1406}, "int": {0x1404, 0x8B56}, "bool": {0x8B56, 0x1404
 def _upload(program, name: str, typ: str, value) -> bool:
     """set_uniform, unless the program declares ``name`` with another type (then it stays unset:
     the interface report names the mismatch; writing it would raise or scramble it)."""
-    if name not in program:
+    u = _member(program, name)
+    if u is None or getattr(u, "gl_type", None) not in _GL_TYPES[typ]:
         return False
-    if getattr(program[name], "gl_type", None) not in _GL_TYPES[typ]:
-        return False
-    return set_uniform(program, name, _as_type(value, typ))
+    _write(u, _as_type(value, typ))
+    return True
 
 
 def _upload_array(program, base: str, typ: str, values: list) -> bool:
-    if base not in program or getattr(program[base], "gl_type", None) not in _GL_TYPES[typ]:
+    u = _member(program, base)
+    if u is None or getattr(u, "gl_type", None) not in _GL_TYPES[typ]:
         return False
-    u = program[base]
     length = max(int(getattr(u, "array_length", 1)), 1)
     zero = _as_type((0.0, 0.0, 0.0, 0.0) if typ in ("vec3", "vec4") else 0.0, typ)
     items = [_as_type(v, typ) for v in values[:length]] + [zero] * max(0, length - len(values))
@@ -178,10 +187,11 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
         if _upload(program, b.name, b.type, value):
             written.append(b.name)
     for name, value in profile.constants:
-        if name in program:
+        u = _member(program, name)
+        if u is not None:
             # The course's own switches (enablelighting = true): written as the program declares them.
             try:
-                program[name].value = int(value) if isinstance(value, bool) else value
+                u.value = int(value) if isinstance(value, bool) else value
             except (struct.error, TypeError, ValueError):
                 continue  # declared with another type: glgrade interface shows it
             written.append(name)
