@@ -42,7 +42,12 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from rich.console import Console
 
     from ..classroom.batch import run_batch
+    from ..classroom.unpack import discover
+    from ..model.errors import GraderError
 
+    if only is None and not discover(submissions, skip=[out_dir.resolve()]):
+        raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "
+                          "nothing was graded")
     if interface:
         from ..io.labs import find_lab
         from ..io.profiles import with_interface

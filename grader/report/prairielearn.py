@@ -2,8 +2,10 @@
 
 ``score`` is a fraction in 0..1; a submission that did not compile is
 ``gradable: false`` with ``format_errors`` (PrairieLearn then neither awards nor
-takes points, nor counts the attempt).  The pictures of failed checks go in
-``images`` as PNG data URIs, as many as fit: PrairieLearn limits the whole file to 1 MB.
+takes points, nor counts the attempt).  PrairieLearn limits the whole file to
+1 MB: the text is bounded first (budget.py: at most ``TEXT_LIMIT``, cut where
+it is cut with a note saying so), then the pictures of failed checks go in
+``images`` as PNG data URIs, as many as fit in what is left.
 """
 from __future__ import annotations
 
@@ -14,12 +16,16 @@ from typing import Any, Iterator
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
 from . import wording
+from .budget import bounded
 
 FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
+TEXT_LIMIT = 400_000  # bytes of the file without its images: the rest is for the pictures
+CUT_WHY = "to keep the result under PrairieLearn's 1 MB limit"
 _MARGIN = 4_096  # room for the note about left-out images and the JSON around each image
 # The lighting checks' pictures, then the colour lab's (ramps, chromaticity diagram).
 IMAGE_KINDS = ("student", "reference", "error", "ramp:student", "ramp:reference", "chromaticity")
-NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "grader-failed")
+# invalid input or no grade at all: the student loses no attempt
+NOT_GRADABLE = ("compile-error", "link-error", "missing-file", "bad-archive", "grader-failed", "lab-error")
 
 
 
@@ -32,11 +38,9 @@ def _dumps(d: dict[str, Any]) -> str:
 
 
 def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
-    if c.hidden and not show_hidden:
+    if c.hidden and not show_hidden:  # no id, scene, figures or points: only that it passed
         return {
             "name": "hidden check",
-            "points": wording.finite(c.score),
-            "max_points": wording.finite(c.max_score),
             "message": "passed" if c.passed else "failed",
             "output": "The details of hidden checks are not shown.",
         }
@@ -100,7 +104,9 @@ def prairielearn_results(
     ``max_image_bytes`` bounds the images' data URIs together; hidden checks
     count but show only passed/failed unless ``show_hidden``.
     """
-    blocking = [v for v in result.errors if v.id in NOT_GRADABLE]
+    errors = result.errors if show_hidden else wording.public_errors(result)
+    skipped = result.skipped if show_hidden else wording.public_skipped(result)
+    blocking = [v for v in errors if v.id in NOT_GRADABLE]
     tests = [_test(c, show_hidden) for c in result.checks]
     max_score = wording.finite(result.max_score)
     score = wording.finite(result.score) / max_score if max_score > 0 and not blocking else 0.0
@@ -108,14 +114,13 @@ def prairielearn_results(
         "gradable": not blocking,
         "score": min(max(score, 0.0), 1.0),
         "message": wording.summary(result, show_hidden=show_hidden),
-        "output": "\n".join(
-            [wording.error_line(v) for v in result.errors] + [f"Not checked: {s}" for s in result.skipped]
-        ),
+        "output": "\n".join([wording.error_line(v) for v in errors] + [f"Not checked: {s}" for s in skipped]),
         "tests": tests,
         "images": [],
     }
     if blocking:
-        d["format_errors"] = [wording.error_line(v) for v in blocking]
+        d["format_errors"] = [wording.error_block(v) for v in blocking]
+    d = bounded(d, TEXT_LIMIT, CUT_WHY, measure=_size)
     failed = [c for c in result.checks if not c.passed and (show_hidden or not c.hidden)]
     left_out, shrunk = _add_images(d, failed, max_image_bytes)
     if left_out or shrunk:
@@ -127,6 +132,10 @@ def prairielearn_results(
 
 
 def write_prairielearn(d: dict[str, Any], path: str | Path = "/grade/results/results.json") -> Path:
+    """Write ``d``; its text is bounded once more (a grader failure's message is not built above)."""
+    d = bounded(d, FILE_LIMIT - _MARGIN, CUT_WHY, measure=_size)
+    if _size(d) > FILE_LIMIT:  # only images can be left over the limit here: they go, and the file says so
+        d = {**d, "images": [], "message": d.get("message", "") + " The images were left out (1 MB limit)."}
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(_dumps(d), encoding="utf-8")
