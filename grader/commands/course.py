@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import tempfile
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable, Optional
 
@@ -315,6 +315,9 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     from ..diagnose.submission import write_reference_submission
 
     src = str(lab.root / "lab.toml")
+    # The references and mistakes are written in glgrade's own interface: they prove the
+    # lab's checks and scenes; the lab's interface profile was checked when the lab loaded.
+    lab = replace(lab, interface=None, interface_ref=None)
     index = {c.id: i for i, c in enumerate(lab.checks)}
     problems = _static_problems(lab)
     if problems:  # rendering would only fail on the same problems

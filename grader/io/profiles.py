@@ -32,10 +32,10 @@ import tomllib
 from pathlib import Path
 from typing import Mapping, Optional
 
-from ..model.errors import SceneError
+from ..model.errors import LabError
 from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS, QUANTITIES, SPACES, Binding,
                                InterfaceProfile)
-from .locations import labs_dir
+from .locations import labs_dirs
 
 DEFAULT_PROFILE = "glgrade"
 _TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants",
@@ -57,17 +57,29 @@ _IDENT = r"(?:[A-Za-z_]|\{i\})(?:[A-Za-z0-9_]|\{i\})*"
 _NAME = re.compile(rf"^{_IDENT}(\[(\{{i\}}|\d+)\])?(\.{_IDENT}(\[(\{{i\}}|\d+)\])?)*$")
 
 
-class ProfileError(SceneError):
+class ProfileError(LabError):
     """An interface profile is invalid, or does not fit the program it is checked against."""
 
 
-def interfaces_dir() -> Path:
-    """Built-in and course profiles: labs/interfaces/ (not a lab: lab discovery skips it)."""
-    return labs_dir() / "interfaces"
+def interfaces_dirs() -> tuple[Path, ...]:
+    """Where named profiles live: labs/interfaces/ of the course (first) and of glgrade.
+
+    The folder holds no lab.toml, so lab discovery passes it by.
+    """
+    return tuple(d / "interfaces" for d in labs_dirs() if (d / "interfaces").is_dir())
+
+
+def _named_profiles() -> dict[str, Path]:
+    found: dict[str, Path] = {}
+    for folder in interfaces_dirs():
+        for p in sorted(folder.glob("*.toml")):
+            found.setdefault(p.stem, p)
+    return found
 
 
 def builtin_profile_names() -> list[str]:
-    return sorted(p.stem for p in interfaces_dir().glob("*.toml"))
+    """The profiles a lab or --interface can name (a course's own and the built-in ones)."""
+    return sorted(_named_profiles())
 
 
 def _fail(src, key, why):
@@ -264,10 +276,10 @@ def load_profile(ref: Optional[str] = None, base: Optional[Path] = None) -> Inte
         as_path = Path(base) / as_path
     if ref.endswith(".toml") or as_path.is_file():
         return load_profile_file(as_path)
-    builtin = interfaces_dir() / f"{ref}.toml"
-    if builtin.is_file():
-        return load_profile_file(builtin)
-    known = builtin_profile_names()
+    named = _named_profiles()
+    if ref in named:
+        return load_profile_file(named[ref])
+    known = sorted(named)
     close = difflib.get_close_matches(ref, known, n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
     raise ProfileError(None, ref, f"no such interface profile (built-in: {', '.join(known) or 'none'}){hint}")
