@@ -26,6 +26,7 @@ from ..model.lab import LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from .artifacts import HEATMAP_MAX, write_check_images
+from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
 from .scene_state import likely_nan_cause
 from .wording import GEOMETRY_HINT, NAN_HINT, check_message
@@ -131,16 +132,17 @@ class LightingGrader:
             image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
-        diagnoses, closest, incidents = [], None, []
+        diagnoses, closest, incidents, behaviour = [], None, [], {}
         if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest = self._diagnose(lab, check, spec.reference, state, student, reference, masks)
+            diagnoses, closest, behaviour = self._diagnose(lab, check, spec.reference, state, student, reference,
+                                                           masks, student_prog)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
             incidents.append(Incident("lab-error", check, cmp))
         elif not cmp.passed and cmp.verdict != "lighting":  # --no-diagnose: a lighting failure is no incident
             if cmp.verdict == "nan-output":
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
             incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
-        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0)}
+        metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         images = {}
         if artifacts is not None:
             images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
@@ -151,7 +153,7 @@ class LightingGrader:
         )
         return GradedCheck(result, tuple(notes), tuple(incidents))
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks):
+    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog):
         ids = check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
         profile = lab.interface or default_profile()
@@ -162,8 +164,15 @@ class LightingGrader:
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
         compare_mask = masks.interior & student.coverage
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        closest = (found[0].id, images[found[0].id]) if found else None
-        return found, closest
+        # Behaviour (probing, fitting) names mistake families and rules out catalogue names.  Its
+        # probes and family sentences speak glgrade's own uniforms, so it runs only there: a
+        # course with another interface gets the catalogue's diagnoses in its own names.
+        notes = {}
+        if profile.is_default:
+            found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks,
+                                          found)
+        closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
+        return found, closest, notes
 
 
 @dataclass(frozen=True)
