@@ -91,7 +91,8 @@ class CompatContext:
             GL.glLightfv(L, GL.GL_SPECULAR, f4(get("specular")))
             GL.glLightfv(L, GL.GL_POSITION, f4(get("position")))
             GL.glLightfv(L, GL.GL_SPOT_DIRECTION, np.asarray(get("spot_direction"), dtype=np.float32))
-            # Fixed function refuses exponents above 128 (GL_INVALID_VALUE); the shader reads what is kept.
+            # Fixed function refuses exponents above 128 (GL_INVALID_VALUE): such scenes are skipped
+            # (model/interface.py, fit_scene); black padding lights keep their own values.
             GL.glLightf(L, GL.GL_SPOT_EXPONENT, min(float(get("spot_exponent")), 128.0))
             GL.glLightf(L, GL.GL_SPOT_CUTOFF, float(get("spot_cutoff")))
             GL.glLightf(L, GL.GL_CONSTANT_ATTENUATION, float(get("constant_attenuation")))

@@ -120,6 +120,7 @@ BUILTIN_NAMES = {
     "material.shininess": ("gl_FrontMaterial.shininess", "float"),
 }
 BUILTIN_MAX_LIGHTS = 8  # GL_MAX_LIGHTS is at least 8, and Mesa's is 8
+BUILTIN_MAX_EXPONENT = 128.0  # GL_MAX_SHININESS / GL_MAX_SPOT_EXPONENT
 
 
 @dataclass(frozen=True)
@@ -263,6 +264,16 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
                 return SceneFit(None, skip=f"object {o.name!r} of scene {scene.name!r} has diffuse alpha "
                                            f"{o.material.diffuse[3]:g}; interface {profile.name!r} has vec3 colours "
                                            "(alpha 1)")
+    if profile.builtin_state:
+        # glMaterial/glLight refuse shininess and spot exponents above 128 (GL_INVALID_VALUE).
+        for o in scene.objects:
+            if float(o.material.shininess) > BUILTIN_MAX_EXPONENT and profile.binding("material.shininess").builtin:
+                return SceneFit(None, skip=f"object {o.name!r} of scene {scene.name!r} has shininess "
+                                           f"{o.material.shininess:g}; OpenGL's built-in state holds at most 128")
+        for i, light in enumerate(lights):
+            if light.kind == "spot" and float(light.spot_exponent) > BUILTIN_MAX_EXPONENT:
+                return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has spot exponent "
+                                           f"{light.spot_exponent:g}; OpenGL's built-in state holds at most 128")
     changes = {}
     if lacks("light_model.global_ambient") and "light_model.global_ambient" in assumed:
         # The course's shaders behave as if this were the global ambient: draw everyone with it.

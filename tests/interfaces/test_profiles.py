@@ -191,3 +191,11 @@ def test_webgl_sources_without_version_become_glsl_es_and_desktop_ones_stay():
     desktop = "varying vec3 n;\nvoid main() { gl_FragColor = vec4(n, 1.0); }\n"
     assert prepare_sources((vertex, desktop), es) == (vertex, desktop)
     assert prepare_sources((vertex, webgl), load_profile("glgrade")) == (vertex, webgl)
+
+
+def test_built_in_state_cannot_hold_a_shininess_above_128():
+    scene = load_scene_by_name("sphere-point")
+    obj = scene.objects[0]
+    sharp = replace(scene, objects=(replace(obj, material=replace(obj.material, shininess=200.0)),))
+    assert "at most 128" in fit_scene(load_profile("gl-compat"), sharp).skip
+    assert fit_scene(load_profile("learnopengl"), sharp).skip is None
