@@ -55,7 +55,9 @@ class LightingGrader:
             fit = self._fit(profile, check, seed)
             if fit.skip:
                 skipped.append(check.id)
-                notes.append(f"{check.id}: skipped: {fit.skip}")
+                # A hidden check's id and scene stay hidden from the student.
+                notes.append("a hidden check: skipped: this interface cannot carry its scene" if check.hidden
+                             else f"{check.id}: skipped: {fit.skip}")
                 continue
             if check.program not in programs:
                 c = CheckResult.of(check, passed=False,
@@ -68,11 +70,11 @@ class LightingGrader:
                 notes.extend(graded.notes)
                 incidents.extend(graded.incidents)
                 for note in fit.notes:
-                    assumed.setdefault(note, []).append(check.id)
+                    assumed.setdefault(note, []).append("a hidden check" if check.hidden else check.id)
             results.append(c)
             if on_check:
                 on_check(c)
-        notes.extend(f"{note} (in {', '.join(ids)})" for note, ids in assumed.items())
+        notes.extend(f"{note} (in {', '.join(dict.fromkeys(ids))})" for note, ids in assumed.items())
         findings = interface_findings(reports) if not all(c.passed for c in results) or not results else []
         hint = None if profile.is_default else transform_hint(profile)
         return LabOutcome(tuple(results), (*findings, *verdicts, *incident_verdicts(incidents, hint)), tuple(notes),

@@ -70,3 +70,19 @@ def test_a_wrong_type_under_glgrades_own_interface_is_a_finding_not_a_grader_fai
     # Unset, the global ambient is 0: the ambient term misses it, the others are right.
     verdicts = {c["id"]: c["passed"] for c in result["checks"]}
     assert verdicts["ambient"] is False and verdicts["diffuse"] is True and verdicts["specular"] is True
+
+
+def test_a_skipped_hidden_check_names_neither_its_id_nor_its_scene(tmp_path):
+    lab = tmp_path / "hidden-skip"
+    lab.mkdir()
+    text = (HERE / "labs" / "profile-skips" / "lab.toml").read_text().replace('id = "profile-skips"', 'id = "hidden-skip"')
+    text = text.replace('id = "directional"\n', 'id = "secret-sun"\nhidden = true\n')
+    (lab / "lab.toml").write_text(text)
+    out = tmp_path / "r.json"
+    run = _glgrade("check", lab, HERE / "shaders" / "learnopengl" / "correct", "--interface", "learnopengl",
+                   "--hidden", "--json", out)
+    result = json.loads(out.read_text())
+    notes = " ".join(result["skipped"])
+    assert "a hidden check: skipped" in notes
+    assert "secret-sun" not in notes and "sphere-directional" not in notes, notes
+    assert run.returncode == 0, run.stdout + run.stderr  # the one check it can carry passes
