@@ -40,6 +40,36 @@ class Behaviour:
     student_renders: int
 
 
+
+def _profile(lab):
+    """The lab's interface profile, or None for glgrade's own (every probe as written)."""
+    return lab.interface if lab.interface is not None and not lab.interface.is_default else None
+
+
+def _in_profile(profile, text: str):
+    """``text`` (in glgrade's names) in the profile's names; None where it names what the profile lacks."""
+    if profile is None:
+        return text
+    from ..gl.binding import default_profile
+    from ..model.interface import translate_names
+
+    return translate_names(text, default_profile(), profile)
+
+
+def _answerable(profile, probes):
+    """The probes a program of ``profile`` can answer: each uniform they change has a name there."""
+    return [p for p in probes if all(_in_profile(profile, u) is not None for u in p.uniforms)]
+
+
+def _reads(program, uniform: str, profile) -> bool:
+    name = _in_profile(profile, uniform)
+    if name is None:
+        return False
+    if name.startswith("gl_"):
+        return True  # built-in state is no uniform the linker lists: only a render can tell
+    base = name.split("[", 1)[0] if name.endswith("[0]") else name  # an array of a basic type: named by its base
+    return name in program or base in program
+
 def examine(session, lab, check, reference_program: str, state, student_program, student, masks,
             catalogue_ids=()) -> Behaviour:
     """Probe and fit the student's failing render of ``check``."""
@@ -50,6 +80,7 @@ def examine(session, lab, check, reference_program: str, state, student_program,
     lighting = state.scene.lighting
     materials = tuple(state.materials(check.term))
     renders = 0
+    profile = _profile(lab)  # a course's own interface: probes go through its names (gl/binding.py)
 
     def cached(owner: str, program, probe) -> np.ndarray:
         """A reference's or a mutant's colour under ``probe``, kept warm in the scene state."""
@@ -71,7 +102,7 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         renders += 1
         provide = lab.provides_nmatrix if probe.provide_nmatrix is None else probe.provide_nmatrix
         return state.renderer.render(student_program, lighting=probe.lighting, materials=list(probe.materials),
-                                     provide_nmatrix=provide).colour
+                                     provide_nmatrix=provide, profile=lab.interface).colour
 
     def observe(probe, zero_reference_too: bool):
         ref = reference_change(probe)
@@ -82,7 +113,7 @@ def examine(session, lab, check, reference_program: str, state, student_program,
             # (attenuation in an emission check, globalAmbient in a diffuse check) a student's
             # picture that responds is evidence, so those are kept when asked for.
             return None
-        if probe.uniforms and not any(u in student_program for u in probe.uniforms):
+        if probe.uniforms and not any(_reads(student_program, u, profile) for u in probe.uniforms):
             # The compiler removed every uniform the probe changes: the picture cannot respond.
             changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(student.colour, index=index))
             return probing.observe(probe, None, ref, reads=False)
@@ -113,7 +144,7 @@ def examine(session, lab, check, reference_program: str, state, student_program,
 
     # Stage 1: the probes that decide a family, and the term's own material colour; where a
     # fit explains the picture, only the probes its family's wording needs.
-    planned = probing.plan_probes(lighting, materials, lab_provides_nmatrix=lab.provides_nmatrix)
+    planned = _answerable(profile, probing.plan_probes(lighting, materials, lab_provides_nmatrix=lab.provides_nmatrix))
     own_id = f"material.{check.term}"
     first = {p.id for p in planned if p.id in FAMILY_PROBES or p.id == own_id}
     if not any(li.kind == "directional" and (li.constant_attenuation, li.linear_attenuation,
@@ -135,7 +166,7 @@ def examine(session, lab, check, reference_program: str, state, student_program,
     if own is not None and own.ignores:
         # The term ignores its own colour: its other inputs, and the cross probes, say whether
         # it is missing or uses another field.
-        cross = probing.cross_probes(lighting, materials, check.term)
+        cross = tuple(_answerable(profile, probing.cross_probes(lighting, materials, check.term)))
         observations += run(cross)
         if not any(o.responds_where_reference_cannot for o in observations if o.probe.startswith("cross.")):
             more = [p for p in planned if p.id in OWN_INPUTS.get(check.term, ()) and p.id not in first]
@@ -153,6 +184,8 @@ def examine(session, lab, check, reference_program: str, state, student_program,
         # Full-lighting checks stop at stage 1: a term check shows the same mistake cleaner,
         # and every probe costs a student render.
         leak = probing.leak_probe(lighting, materials, check.term)
+        if leak is not None and not _answerable(profile, [leak]):
+            leak = None
         leaks = run([leak]) if leak is not None else []
         observations += leaks
         if leaks and leaks[0].responds_where_reference_cannot:
@@ -238,17 +271,21 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
     b = examine(session, lab, check, reference_program, state, student_program, student, masks,
                 [d.id for d in ranked])
     catalogue = {d.id: d for d in ranked if d.id not in b.contradicted}
-    named = [f for f in b.findings if f.names_mistake]
+    profile = _profile(lab)
+    # Sentences in the student's names; one about a quantity their interface lacks is not said.
+    named = [f for f in b.findings if f.names_mistake and _in_profile(profile, f.message) is not None]
     out, evidence = [], {}
     for f in named:
         # A family the catalogue also matched keeps the mutant's distances (and its picture).
         d = catalogue.pop(f.id, None)
-        out.append(Diagnosis(f.id, f.message, d.distance if d else None, d.reference_distance if d else None))
+        out.append(Diagnosis(f.id, _in_profile(profile, f.message), d.distance if d else None,
+                             d.reference_distance if d else None))
         evidence[f.id] = list(f.evidence) + (["catalogue"] if d else [])
     for d in catalogue.values():
         out.append(d)
         evidence[d.id] = ["catalogue"]
-    notes = {"behaviour_observations": [f.message for f in b.findings if not f.names_mistake],
+    notes = {"behaviour_observations": [m for f in b.findings if not f.names_mistake
+                                        if (m := _in_profile(profile, f.message)) is not None],
              "diagnosis_evidence": evidence, "probe_renders": b.student_renders}
     if b.contradicted:
         notes["diagnosis_ruled_out"] = list(b.contradicted)

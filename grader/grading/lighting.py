@@ -166,13 +166,9 @@ class LightingGrader:
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
         compare_mask = masks.interior & student.coverage
         found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        # Behaviour (probing, fitting) names mistake families and rules out catalogue names.  Its
-        # probes and family sentences speak glgrade's own uniforms, so it runs only there: a
-        # course with another interface gets the catalogue's diagnoses in its own names.
-        notes = {}
-        if profile.is_default:
-            found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks,
-                                          found)
+        # Behaviour (probing, fitting) names mistake families and rules out catalogue names; for a
+        # course's own interface its probes go through the profile and speak its names.
+        found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks, found)
         closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
         return found, closest, notes
 

@@ -86,3 +86,20 @@ def test_a_skipped_hidden_check_names_neither_its_id_nor_its_scene(tmp_path):
     assert "a hidden check: skipped" in notes
     assert "secret-sun" not in notes and "sphere-directional" not in notes, notes
     assert run.returncode == 0, run.stdout + run.stderr  # the one check it can carry passes
+
+
+def test_probing_goes_through_the_profile_and_speaks_its_names(tmp_path):
+    # The CSC 4356-style shader without ambient, read through OpenGL's built-in state: the
+    # probes change gl_FrontMaterial / gl_LightSource through glMaterial and glLight.
+    out = tmp_path / "r.json"
+    _glgrade("check", LAB, HERE / "shaders" / "courses" / "csc4356" / "no-ambient", "--interface", "gl-compat",
+             "--json", out)
+    checks = {c["id"]: c for c in json.loads(out.read_text())["checks"]}
+    ambient = checks["ambient"]
+    assert ambient["diagnoses"][0]["id"] == "ambient-missing"
+    assert ambient["metrics"]["diagnosis_evidence"] == {"ambient-missing": ["probing"]}
+    assert "gl_FrontMaterial.ambient" in ambient["message"] and "material.ambient" not in ambient["message"].replace(
+        "gl_FrontMaterial.ambient", "")
+    assert ambient["metrics"]["probe_renders"] > 0
+    # It reads the attenuation: no probe may say it ignores it.
+    assert all("attenuation" not in d["message"] for c in checks.values() for d in c["diagnoses"])
