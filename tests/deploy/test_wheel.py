@@ -64,3 +64,13 @@ def test_installed_glgrade_grades_correct_faulty_and_broken(installed, tmp_path)
     assert "emission-missing" in bad.stdout
     broken = installed.run("check", "lighting-terms", COMPILE_ERROR)
     assert broken.returncode == 1 and "phong.frag" in broken.stdout
+
+
+def test_installed_glgrade_grades_through_built_in_profiles(installed):
+    # The profiles ship with the labs (labs/interfaces/); gl-compat's compatibility context
+    # comes up from the installed package too.
+    lab = ROOT / "tests" / "interfaces" / "labs" / "point-light-terms"
+    for profile in ("learnopengl", "gl-compat"):
+        shaders = ROOT / "tests" / "interfaces" / "shaders" / profile / "correct"
+        proc = installed.run("check", lab, shaders, "--interface", profile)
+        assert proc.returncode == 0 and "5/5 points" in proc.stdout, proc.stdout + proc.stderr
