@@ -124,6 +124,7 @@ def run_batch(
     seed: Optional[int] = None,
     progress: Optional[BatchProgress] = None,
     images: bool = True,
+    all_images: bool = False,
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
@@ -132,8 +133,9 @@ def run_batch(
 
     ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
     grade everyone again (new attempts, old rows kept); ``images``: write the
-    checks' pictures for the HTML feedback (DIR/artifacts/<student>);
-    ``progress`` hears of each stored result (nothing is printed here).
+    pictures of failed checks for the HTML feedback (DIR/artifacts/<student>),
+    ``all_images`` those of passed checks too; ``progress`` hears of each stored
+    result (nothing is printed here).
     """
     t_start = time.monotonic()
     lab = _lab(lab)
@@ -198,7 +200,7 @@ def run_batch(
                 shutil.rmtree(artifacts)
             if it.ok:
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
-                                       artifacts=artifacts if images else None))
+                                       artifacts=artifacts if images else None, passed_images=all_images))
 
         t_grade = time.monotonic()
         if progress is not None:
@@ -290,6 +292,13 @@ def check_columns(store: Store, lab_id: str, lab: Optional[LabSpec] = None,
     return ids + [c for c in found if c not in ids and not (include_hidden is False and c in hidden)]
 
 
+def _remove_stale_feedback(folder: Path, students: set[str]) -> None:
+    """Feedback of ids no longer exported (an old id scheme's, set aside as legacy): never handed out by mistake."""
+    for path in folder.glob("*"):
+        if path.suffix in (".json", ".html") and path.is_file() and path.stem not in students:
+            path.unlink()
+
+
 def _write_feedback_json(student: str, name: str, result: SubmissionResult, path: Path) -> None:
     """The result's JSON (docs/result-schema.md) with whose it is: ``"submission": {"id", "name"}``."""
     from ..model.result import dumps
@@ -345,6 +354,8 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
                 title = f"{lab_id}: {names[student] or student}"
                 _atomic(folder / f"{student}.html",
                         lambda p: write_html(_with_existing_images(result), p, title=title))
+            if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
+                _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",

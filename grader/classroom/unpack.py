@@ -45,9 +45,10 @@ from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
 from ..model.result import SubmissionResult, Verdict
+from ..model.verdicts import VerdictKind
 
-BAD_ARCHIVE = "bad-archive"
-GRADER_FAILED = "grader-failed"
+BAD_ARCHIVE = VerdictKind.BAD_ARCHIVE
+GRADER_FAILED = VerdictKind.GRADER_FAILED
 _ALLOWED = re.compile(r"[^A-Za-z0-9._+@-]+")
 _DRIVE = re.compile(r"^[A-Za-z]:")
 _JUNK_DIRS = {"__MACOSX", ".git", ".svn", ".idea", ".vscode", "__pycache__"}
@@ -252,6 +253,16 @@ def _mkdirs(root: Path, parts: Sequence[str]) -> Path:
 
 
 def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], label: str) -> None:
+    """Extract ``archive`` (named ``label`` in messages) into ``dest``; every refusal names the zip."""
+    try:
+        _extract_entries(archive, dest, budget, notes, label)
+    except _Reject as exc:
+        if not str(exc).startswith(label):
+            raise _Reject(f"{label}: {exc}") from None
+        raise
+
+
+def _extract_entries(archive: Path, dest: Path, budget: _Budget, notes: list[str], label: str) -> None:
     try:
         zf = zipfile.ZipFile(archive)
     except Exception as exc:  # noqa: BLE001 - BadZipFile, NotImplementedError ("zip file version 9.9"), ...

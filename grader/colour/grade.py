@@ -17,10 +17,11 @@ from typing import Optional, Sequence
 import numpy as np
 
 from ..gl.program import ProgramBuildError
-from ..io.shaders import MAX_SHADER_BYTES
-from ..model.errors import LabError
+from ..io.shaders import MAX_SHADER_BYTES, decode_shader
+from ..model.errors import LabError, SubmissionFileError
 from ..model.lab import ColourCheck, LabSpec, Tolerance
 from ..model.result import CheckResult, Diagnosis, Verdict
+from ..model.verdicts import VerdictKind
 from . import grid as grid_mod
 from .compare import FunctionComparison, compare_values, expected_on_grid, tolerance_for
 from .diagnosis import candidate_mutants, diagnose_function, load_catalogue
@@ -74,14 +75,18 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
                            f"{c.function!r} is not a colour-lab function ({', '.join(SIGNATURES)})")
     path = folder / STUDENT_FILE
     if not path.is_file():
-        v = Verdict(id="missing-file", message=f"the submission has no {STUDENT_FILE}", file=STUDENT_FILE)
+        v = Verdict(id=VerdictKind.MISSING_FILE, message=f"the submission has no {STUDENT_FILE}", file=STUDENT_FILE)
         return [_failed(c, f"{STUDENT_FILE} is missing, so {c.function} was not tested.") for c in checks], [v]
     size = path.stat().st_size
     if size > MAX_SHADER_BYTES:
-        v = Verdict(id="file-too-large", file=STUDENT_FILE,
+        v = Verdict(id=VerdictKind.FILE_TOO_LARGE, file=STUDENT_FILE,
                     message=f"{STUDENT_FILE} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
         return [_failed(c, f"{STUDENT_FILE} is too large, so {c.function} was not tested.") for c in checks], [v]
-    text = path.read_text(encoding="utf-8-sig", errors="replace")  # a BOM is not GLSL
+    try:
+        text = decode_shader(path.read_bytes(), STUDENT_FILE)  # a UTF-8 BOM dropped, other encodings refused
+    except SubmissionFileError as exc:
+        v = Verdict(id=exc.kind, message=str(exc), file=STUDENT_FILE, line=exc.line)
+        return [_failed(c, f"{STUDENT_FILE} is not UTF-8 text, so {c.function} was not tested.") for c in checks], [v]
     catalogue = load_catalogue() if diagnose else {}
     if artifacts is not None:
         artifacts = Path(artifacts)

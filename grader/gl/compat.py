@@ -112,7 +112,7 @@ class CompatContext:
         if err != GL.GL_NO_ERROR:
             raise RuntimeError(f"GL error 0x{int(err):x} setting the built-in state")
 
-    def draw(self, program, position_buffer, normal_buffer, vertices: int) -> None:
+    def draw(self, program, position_buffer, normal_buffer, vertices: int, first: int = 0) -> None:
         """Draw with ``program`` reading gl_Vertex/gl_Normal from two moderngl buffers."""
         GL = self.GL
         if self._vao is None:
@@ -125,7 +125,7 @@ class CompatContext:
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, normal_buffer.glo)
         GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
         GL.glNormalPointer(GL.GL_FLOAT, 0, None)
-        GL.glDrawArrays(GL.GL_TRIANGLES, 0, vertices)
+        GL.glDrawArrays(GL.GL_TRIANGLES, first, vertices)
         # Leave nothing bound that moderngl does not expect.
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
         GL.glBindVertexArray(0)

@@ -27,6 +27,21 @@ from ..model.shader import ShaderSource
 from .binding import attribute_names, bind, default_profile, scene_values, set_uniform  # noqa: F401 (set_uniform: API)
 from .program import build_program
 
+LIGHT_FIELDS = (
+    ("ambient", "ambient"),
+    ("diffuse", "diffuse"),
+    ("specular", "specular"),
+    ("position", "position"),
+    ("spotDirection", "spot_direction"),
+    ("spotExponent", "spot_exponent"),
+    ("spotCutoff", "spot_cutoff"),
+    ("constantAttenuation", "constant_attenuation"),
+    ("linearAttenuation", "linear_attenuation"),
+    ("quadraticAttenuation", "quadratic_attenuation"),
+)
+MATERIAL_FIELDS = ("ambient", "diffuse", "specular", "emission", "shininess")
+
+
 @dataclass
 class RenderedImage:
     colour: np.ndarray  # (H, W, 4) float32
@@ -115,7 +130,9 @@ class SceneRenderer:
         return vao
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
-              per_object=None, extras=None, clear=None, profile: Optional[InterfaceProfile] = None):
+              per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None):
+        """``spans``: per object (first vertex, vertex count), None for all of it.  ``profile``:
+        the interface the program reads (binding.py; default: glgrade's own)."""
         import moderngl
 
         profile = profile or default_profile()
@@ -135,12 +152,15 @@ class SceneRenderer:
             bind(program, profile, values)
             if per_object is not None:
                 per_object(program, i)
+            first, count = (0, len(mesh.positions)) if spans is None else spans[i]
+            if not count:
+                continue
             if compat is not None:
                 compat.set_state(values, len(lighting.lights))
-                compat.draw(program, self._buffers[i]["position"], self._buffers[i]["normal"], len(mesh.positions))
+                compat.draw(program, self._buffers[i]["position"], self._buffers[i]["normal"], count, first)
                 continue
             extra = extras[i] if extras is not None else None
-            self._vao(program, i, extra, attributes).render(moderngl.TRIANGLES, vertices=len(mesh.positions))
+            self._vao(program, i, extra, attributes).render(moderngl.TRIANGLES, vertices=count, first=first)
 
     def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
         w, h = self.scene.width, self.scene.height
@@ -170,6 +190,26 @@ class SceneRenderer:
         depth = self._read(self._fbo, -1, 1)[..., 0]
         t2 = time.perf_counter()
         return RenderedImage(colour, depth, {"draw": t1 - t0, "readback": t2 - t1})
+
+    def time_sample(self, program, spans, box, materials: Optional[list[Material]] = None,
+                    provide_nmatrix: bool = True, profile: Optional[InterfaceProfile] = None,
+                    lighting: Optional[Lighting] = None) -> float:
+        """CPU seconds this process spent drawing a bounded sample of the scene: per object,
+        the vertex span of ``spans``, only inside the scissor ``box`` (x, y, w, h, GL window
+        coordinates).  What it draws is thrown away; it measures a program's pace at a
+        bounded cost.  CPU time (llvmpipe's threads included), not wall time: what other
+        processes do to the machine does not count."""
+
+        materials = materials or [o.material for o in self.scene.objects]
+        self._fbo.scissor = box  # applied by fbo.use() in _draw, clear included
+        try:
+            t0 = time.process_time()
+            self._draw(self._fbo, program, lighting or self.scene.lighting, materials, provide_nmatrix, spans=spans,
+                       profile=profile)
+            self.ctx.finish()
+            return time.process_time() - t0
+        finally:
+            self._fbo.scissor = None
 
     def render_vertex_colours(self, colours: list[np.ndarray], flat: bool) -> RenderedImage:
         """Rasterise per-corner colours ((3n, 4) per object) with smooth or flat interpolation."""

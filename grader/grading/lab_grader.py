@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Callable, Mapping, Optional, Protocol, Sequence
 
 from ..model.lab import CheckSpec, LabSpec
+from ..model.findings import Finding
 from ..model.result import CheckResult, Verdict
 
 OnCheck = Callable[[CheckResult], None]
@@ -26,6 +27,8 @@ class LabOutcome:
     errors: tuple[Verdict, ...] = ()  # verdicts about the whole submission (compile errors, NaN output, ...)
     notes: tuple[str, ...] = ()  # what was left out or reused, and why
     timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
+    findings: tuple[Finding, ...] = ()  # about the whole submission (the alpha, inputs never written)
+    extra_points: float = 0.0  # points of checks the grader adds beyond the lab's (the alpha check)
     skipped: tuple[str, ...] = ()  # ids of checks not graded and not counted (a note in ``notes`` says why)
 
 
@@ -35,7 +38,9 @@ class LabGrader(Protocol):
     check_type: type[CheckSpec]
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[CheckSpec], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
         """Grade ``checks`` (each a ``check_type``) of ``lab`` on the submission in ``folder``;
-        ``on_check`` sees each check as it finishes."""
+        ``on_check`` sees each check as it finishes; pictures go to ``artifacts`` (None: none),
+        for passed checks too unless ``passed_images`` is False."""
         ...

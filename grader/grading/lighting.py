@@ -1,35 +1,52 @@
-"""Grading a lighting lab's checks: compile, render each check's scene, compare, diagnose.
+"""Grading a lighting lab's checks: compile, render each check's scene, compare, find, diagnose.
 
 The warm state (GL programs, scene renders, masks) is the GradingSession's, so
 that a worker grading a class pays for it once; this grader holds only the
 procedure, and what it says about a submission (compile errors, one verdict
-per kind of incident: a wrong shape, NaN output).
+per kind of incident: a wrong shape, NaN output; the findings judged once: the
+output alpha, inputs never written, uniforms outside the interface).
+
+A failing check's image-level findings (grader/model/findings.py) come before
+any catalogue mistake, and a mistake is named only when its render explains
+the picture (grader/diagnose/match.py).
 """
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Optional, Sequence
 
-from ..compare.metrics import Comparison, compare_images
+import numpy as np
+
+from ..compare.metrics import ALPHA, Comparison, compare_images
+from ..diagnose.alpha import AlphaSample, alpha_finding
+from ..diagnose.catalogue import UNPROVIDED_UNIFORM_MUTANTS
+from ..diagnose.interface import fragment_outputs, unread_outputs_like, unwritten_inputs, unwritten_outputs
 from ..diagnose.interface_report import interface_report
 from ..diagnose.match import rank_mutants
+from ..diagnose.picture import picture_findings
 from ..gl.binding import default_profile
+from ..gl.contract import Contract, interface_mismatches
 from ..gl.program import ProgramBuildError, build_program
-from ..gl.render import RenderedImage
+from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
 from ..io.glsl_declarations import read_declarations
 from ..io.shaders import student_sources
-from ..model.errors import SubmissionError
+from ..model.errors import SubmissionFileError
+from ..model.findings import Finding, explains_picture, in_report_order
 from ..model.interface import InterfaceProfile, SceneFit, fit_scene, prepare_sources, transform_hint, translate_names
 from ..model.lab import LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
+from ..model.text import printable
+from ..model.verdicts import VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
-from .scene_state import likely_nan_cause
-from .wording import GEOMETRY_HINT, NAN_HINT, check_message
+from .pace import TooSlow, measure_pace
+from .scene_state import describe_places, likely_nan_cause
+from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
 
 
 class LightingGrader:
@@ -39,18 +56,21 @@ class LightingGrader:
 
     def __init__(self, session):
         self.session = session
+        self._contracts: dict[tuple, Contract] = {}
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck]) -> LabOutcome:
+              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
+              passed_images: bool = True) -> LabOutcome:
         profile = lab.interface or default_profile()
         notes, skipped = [], []
         if profile.builtin_state:
             self.session.use_compat_context()
         if not profile.is_default:
             notes.append(f"interface: graded through profile {profile.name} ({profile.source or 'built-in'})")
-        programs, verdicts, reports, t_compile = self._compile_student(lab, folder, profile)
+        programs, verdicts, t_compile, interfaces, reports = self._compile_student(lab, folder, profile)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
-        results, incidents, assumed = [], [], {}
+        results, incidents, samples, assumed = [], [], [], {}
+        stopped: Optional[str] = None  # why the remaining checks are not graded
         for check in checks:
             fit = self._fit(profile, check, seed)
             if fit.skip:
@@ -59,26 +79,51 @@ class LightingGrader:
                 notes.append("a hidden check: skipped: this interface cannot carry its scene" if check.hidden
                              else f"{check.id}: skipped: {fit.skip}")
                 continue
-            if check.program not in programs:
-                c = CheckResult.of(check, passed=False,
-                                   message="not graded: the shaders did not compile" if verdicts else "not graded")
+            if stopped is not None:
+                c = CheckResult.of(check, passed=False, message=stopped)
+            elif check.program not in programs:
+                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts))
             else:
-                graded = self._grade_check(lab, check, programs[check.program], student_renders, seed=seed,
-                                           artifacts=artifacts, diagnose=diagnose, profile=profile,
-                                           lighting=fit.scene.lighting if fit.notes else None)
-                c = graded.result
-                notes.extend(graded.notes)
-                incidents.extend(graded.incidents)
-                for note in fit.notes:
-                    assumed.setdefault(note, []).append("a hidden check" if check.hidden else check.id)
+                try:
+                    graded = self._grade_check(lab, check, programs[check.program], student_renders,
+                                               seed=seed, artifacts=artifacts, diagnose=diagnose,
+                                               inputs=interfaces[check.program].findings,
+                                               passed_images=passed_images, profile=profile,
+                                               lighting=fit.scene.lighting if fit.notes else None)
+                except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
+                    stage = slow.pace.stage
+                    verdicts.append(Verdict(VerdictKind.TOO_SLOW, slow.message, stage=stage,
+                                            file=_stage_file(lab.program(check.program), stage),
+                                            program=check.program))
+                    stopped = f"not graded: the shaders are far slower than the reference (stopped at {check.id})"
+                    c = CheckResult.of(check, passed=False, message=stopped)
+                else:
+                    c = graded.result
+                    notes.extend(graded.notes)
+                    incidents.extend(graded.incidents)
+                    if graded.alpha is not None:
+                        samples.append(graded.alpha)
+                    for note in fit.notes:
+                        assumed.setdefault(note, []).append("a hidden check" if check.hidden else check.id)
             results.append(c)
             if on_check:
                 on_check(c)
+        # Inputs never written, uniforms outside the interface: said once for the submission
+        # (and first on every failing check of that program); the alpha, judged once.
+        findings = [f for i in interfaces.values() for f in i.findings]
+        alpha = _judge_alpha(lab, samples, {n: i.output for n, i in interfaces.items()})
+        if isinstance(alpha, CheckResult):
+            results.append(alpha)
+            if on_check:
+                on_check(alpha)
+        elif alpha is not None:
+            findings.append(alpha)
         notes.extend(f"{note} (in {', '.join(dict.fromkeys(ids))})" for note, ids in assumed.items())
-        findings = interface_findings(reports) if not all(c.passed for c in results) or not results else []
+        mismatch = interface_findings(reports) if not results or not all(c.passed for c in results) else []
         hint = None if profile.is_default else transform_hint(profile)
-        return LabOutcome(tuple(results), (*findings, *verdicts, *incident_verdicts(incidents, hint)), tuple(notes),
-                          {"compile": t_compile}, tuple(skipped))
+        return LabOutcome(tuple(results), (*mismatch, *verdicts, *incident_verdicts(incidents, hint)), tuple(notes),
+                          {"compile": t_compile}, findings=tuple(findings), extra_points=lab.alpha_points,
+                          skipped=tuple(skipped))
 
     def _fit(self, profile: InterfaceProfile, check: LightingCheck, seed) -> SceneFit:
         """Whether the check's scene can be given to a program of ``profile`` (glgrade's own: always)."""
@@ -89,29 +134,51 @@ class LightingGrader:
 
     def _compile_student(self, lab: LabSpec, folder: Path, profile: Optional[InterfaceProfile] = None):
         profile = profile or default_profile()
-        programs, verdicts, reports = {}, [], {}
+        programs, verdicts, interfaces, reports = {}, [], {}, {}
         t0 = time.perf_counter()
         for spec in lab.programs:
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
-            except SubmissionError as exc:
-                verdicts.append(Verdict("missing-file", str(exc), program=spec.name))
+            except SubmissionFileError as exc:
+                verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
-            program = None
             try:
-                program = programs[spec.name] = build_program(self.session.ctx, vs, fs, program=spec.name)
+                program = build_program(self.session.ctx, vs, fs, program=spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
-            declared = read_declarations(vs.text, vs.file, "vertex").merged(
-                read_declarations(fs.text, fs.file, "fragment"))
-            reports[spec.name] = interface_report(profile, spec.name, declared,
-                                                  set(program) if program is not None else None)
-        return programs, verdicts, reports, time.perf_counter() - t0
+                continue
+            if not profile.is_default:
+                # A course's own interface: the profile says the names and types (interface_report);
+                # a wrong-typed one is left unset and named first when a check fails.
+                declared = read_declarations(vs.text, vs.file, "vertex").merged(
+                    read_declarations(fs.text, fs.file, "fragment"))
+                reports[spec.name] = interface_report(profile, spec.name, declared, set(program))
+                programs[spec.name] = program
+                interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab, profile)
+                continue
+            mismatches = interface_mismatches(program, self.contract(lab, spec.reference), (vs, fs), spec.name)
+            if mismatches:  # it could not receive what glgrade uploads: nothing to draw
+                program.release()
+                verdicts.extend(mismatches)
+            else:
+                programs[spec.name] = program
+                interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab)
+        return programs, verdicts, time.perf_counter() - t0, interfaces, reports
+
+    def contract(self, lab: LabSpec, reference: str) -> Contract:
+        """The interface a student program of ``lab`` must match: what the reference declares,
+        less the normal matrix where the lab does not provide it."""
+        key = (reference, lab.provides_nmatrix)
+        if key not in self._contracts:
+            self._contracts[key] = Contract.from_programs(
+                [self.session.reference_program(reference)], leave_out=() if lab.provides_nmatrix else ("Nmatrix",))
+        return self._contracts[key]
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
-                     diagnose, profile: Optional[InterfaceProfile] = None, lighting=None) -> "GradedCheck":
+                     diagnose, inputs=(), passed_images: bool = True, profile: Optional[InterfaceProfile] = None,
+                     lighting=None) -> "GradedCheck":
         t0 = time.perf_counter()
         spec = lab.program(check.program)
         state = self.session.scene_state(check.scene, check.vary, seed, lighting)
@@ -126,6 +193,10 @@ class LightingGrader:
             notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
                          f"(same program, scene and uniforms)")
         else:
+            pace = measure_pace(state, student_prog, self.session.reference_program(spec.reference), materials,
+                                lab.provides_nmatrix, profile)
+            if pace is not None and pace.too_slow:
+                raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()
             image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix,
                                           profile=profile)
@@ -133,30 +204,91 @@ class LightingGrader:
             # The student's own draw and readback, without the warm-up (scene, reference, masks).
             image.timings["student_s"] = time.perf_counter() - t_draw
         student = student_renders[key][1]
+        # R, G, B decide the check; the alpha is measured here and judged once per submission.
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
+        compared = masks.coverage & student.coverage & ~masks.dont_care
+        alpha = None
+        if cmp.verdict in ("pass", "lighting"):
+            a = _compare_alpha(student, reference, masks, compared, check.tolerance)
+            alpha = AlphaSample.measure(check.id, check.program, check.scene, check.hidden, a,
+                                        student.colour[..., 3], reference.colour[..., 3], compared)
+        findings, places = [], None
+        if not cmp.passed:
+            findings, places = self._findings(check, spec.reference, state, student, reference, masks, cmp,
+                                              compared, _hint(profile))
+            findings = list(in_report_order(list(inputs) + findings))
         diagnoses, closest, incidents, behaviour = [], None, [], {}
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose:
-            diagnoses, closest, behaviour = self._diagnose(lab, check, spec.reference, state, student, reference,
-                                                           masks, student_prog)
+        evidenced = tuple(f.evidence["mutant"] for f in findings
+                          if f.kind == "unprovided-uniform" and "mutant" in f.evidence)
+        # What the shaders' text shows (an output or input never written, a uniform outside the
+        # interface) is the cause, and so is a black or flat picture (the term adds no light,
+        # nothing is lit): no name is tried, neither by picture nor by behaviour, except the
+        # mistake a read-but-unprovided uniform is.
+        from_source = explains_picture(findings)
+        if not cmp.passed and cmp.verdict == "lighting" and diagnose and (evidenced or not from_source):
+            diagnoses, closest, behaviour = self._diagnose(
+                lab, check, spec.reference, state, student, reference, masks, student_prog, cmp,
+                only=evidenced, by_behaviour=not evidenced)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
-            incidents.append(Incident("lab-error", check, cmp))
-        elif not cmp.passed and cmp.verdict != "lighting":  # --no-diagnose: a lighting failure is no incident
+            incidents.append(Incident(VerdictKind.LAB_ERROR, check, cmp))
+        elif not cmp.passed and cmp.verdict != "lighting":  # (wrong lighting, not diagnosed: no incident)
             if cmp.verdict == "nan-output":
-                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": likely_nan_cause(state, cmp.bad)})
-            incidents.append(Incident("geometry-mismatch" if cmp.verdict == "geometry" else "nan-output", check, cmp))
+                unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
+                cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)
+                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
+            incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
+                                      else VerdictKind.NAN_OUTPUT, check, cmp))
         metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
+        alpha_differs = alpha is not None and not alpha.passed
+        if alpha_differs:
+            metrics["alpha_max_error"] = alpha.max_error
         images = {}
-        if artifacts is not None:
-            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest)
+        if artifacts is not None and (passed_images or not cmp.passed or alpha_differs):
+            images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
+                                        encoded=state.pictures, marked=places, show_alpha=alpha_differs)
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
         result = CheckResult.of(
-            check, passed=cmp.passed, message=check_message(cmp, check, diagnoses, _hint(profile)), metrics=metrics,
-            diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
+            check, passed=cmp.passed,
+            message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs, _hint(profile)),
+            metrics=metrics, diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
+            findings=findings,
         )
-        return GradedCheck(result, tuple(notes), tuple(incidents))
+        return GradedCheck(result, tuple(notes), tuple(incidents), alpha)
 
-    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog):
-        ids = check.mutants or lab.mutants
+    def _findings(self, check, program, state, student, reference, masks, cmp, compared, hint=GEOMETRY_HINT):
+        """The image-level findings of a failing check, and the places of a few failing pixels
+        (``hint``: the vertex transform in the student's interface)."""
+        what = TERM_NAMES.get(check.term, check.term)
+        m = cmp.metrics
+        if cmp.verdict == "geometry":
+            found = [Finding("geometry", f"The shape drawn differs from the reference on "
+                                         f"{percent(m['coverage_mismatch'])} of its pixels; {hint}.",
+                             {"coverage_mismatch": m["coverage_mismatch"]})]
+            if not student.coverage.any():
+                found.insert(0, Finding("empty", "Nothing was drawn: every pixel is background.",
+                                        {"reference_pixels": int(masks.coverage.sum())}))
+            return found, None
+        if cmp.verdict == "nan-output":
+            return [Finding("nan-output", f"Your shader writes NaN or Inf on {m['nonfinite_pixels']} pixels of "
+                                          f"scene {check.scene}.",
+                            {"pixels": m["nonfinite_pixels"], "first": m.get("nonfinite_at")})], None
+        if cmp.verdict != "lighting":
+            return [], None
+        found = picture_findings(student.colour[..., :3], reference.colour[..., :3], compared, check.tolerance, what,
+                                 objects=state.probe.object_id)
+        n_bad = int(m.get("bad_pixels", 0))
+        if not 0 < n_bad <= FEW_PIXELS:
+            return found, None  # many pixels (the picture says where), or failed on the mean alone
+        places = describe_places(state, program, check.term, cmp.bad, masks.band)
+        found.append(Finding("few-pixels", difference_sentence(cmp, what, check.tolerance, places),
+                             {"pixels": places, "max_error": m["max_error"]}))
+        return found, places
+
+    def _diagnose(self, lab, check, program, state, student, reference, masks, student_prog, cmp, *, only=(),
+                  by_behaviour: bool = True):
+        """Catalogue mistakes whose render explains the picture (only those in ``only`` when
+        given), then behaviour's families and contradictions (``by_behaviour``)."""
+        ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
         profile = lab.interface or default_profile()
         # A mistake is named in the words of the student's interface; one that speaks of a
@@ -164,11 +296,13 @@ class LightingGrader:
         messages = {m: translate_names(self.session.catalogue[m].message, default_profile(), profile) for m in ids}
         ids = [m for m in ids if messages[m] is not None]
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
-        compare_mask = masks.interior & student.coverage
-        found = rank_mutants(student.colour, reference.colour, images, messages, compare_mask)
-        # Behaviour (probing, fitting) names mistake families and rules out catalogue names; for a
-        # course's own interface its probes go through the profile and speak its names.
-        found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks, found)
+        found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
+                             check.tolerance, cmp.severity, cmp.metrics.get("mean_error"))
+        notes = {}
+        if by_behaviour:
+            # Behaviour (probing, fitting) names mistake families and rules out catalogue names.
+            found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks,
+                                          found)
         closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)
         return found, closest, notes
 
@@ -177,18 +311,18 @@ class LightingGrader:
 class Incident:
     """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
 
-    verdict: str  # "geometry-mismatch", "nan-output" or "lab-error"
+    verdict: VerdictKind  # GEOMETRY_MISMATCH, NAN_OUTPUT or LAB_ERROR
     check: LightingCheck
     comparison: Comparison
 
     def where(self) -> str:
-        if self.verdict == "lab-error":
+        if self.verdict is VerdictKind.LAB_ERROR:
             # A hidden check's id and scene stay hidden from the student (they are in its own result).
             if self.check.hidden:
                 return "a hidden check"
             return f"{self.check.id} (scene {self.check.scene}: {self.comparison.metrics['reference_pixels']} pixels)"
         where = f"{self.check.id} (scene {self.check.scene}"
-        if self.verdict == "nan-output":
+        if self.verdict is VerdictKind.NAN_OUTPUT:
             m = self.comparison.metrics
             where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
             where += f"; likely cause: {m['nonfinite_cause']}"
@@ -202,16 +336,141 @@ class GradedCheck:
     result: CheckResult
     notes: tuple[str, ...] = ()
     incidents: tuple[Incident, ...] = ()
+    alpha: Optional[AlphaSample] = None  # what this check's renders showed of the alpha
+
+
+@dataclass(frozen=True)
+class StageInterfaces:
+    """What a student's two stages declare: the inputs never written, the fragment output."""
+
+    findings: tuple[Finding, ...]
+    output: Optional[tuple[str, str]]  # (name, type) of the one fragment output, if there is one
+
+    @classmethod
+    def read(cls, vs, fs, program=None, lab: Optional[LabSpec] = None,
+             profile: Optional[InterfaceProfile] = None) -> "StageInterfaces":
+        found = []
+        own = profile is None or profile.is_default  # another interface's uniforms: interface_findings
+        unbound = _unbound_uniforms(program, lab) if own and program is not None and lab is not None else []
+        if unbound:
+            listed = _names(unbound)
+            one = len(unbound) == 1
+            found.append(Finding(
+                "unprovided-uniform",
+                f"Your shader reads the uniform{'' if one else 's'} {listed}, which {'is' if one else 'are'} not part "
+                f"of the shader interface: the grader never sets {'it' if one else 'them'}, so {'it stays' if one else 'they stay'} "
+                f"zero (black for a colour). Use the interface's names (lights[i].diffuse, material.diffuse, "
+                f"globalAmbient, ...; see the lab's README).",
+                {"uniforms": unbound}))
+        if own and program is not None and lab is not None and not lab.provides_nmatrix \
+                and program.get("Nmatrix", None) is not None:
+            # The linked program's active uniforms: it really reads Nmatrix (not just declares it).
+            found.append(Finding(
+                "unprovided-uniform",
+                f"Your shader reads the uniform `Nmatrix`, which the {lab.id} lab does not provide: it stays zero, "
+                f"so every normal multiplied by it is zero. Derive the normal matrix in the shader, "
+                f"transpose(inverse(mat3(VMmatrix))).",
+                {"uniform": "Nmatrix", "mutant": UNPROVIDED_UNIFORM_MUTANTS["Nmatrix"]}))
+        for var in unwritten_outputs(fs.text):
+            found.append(Finding(
+                "unwritten-output",
+                f"{fs.file} never writes its output `{var['name']}` (it is declared, never assigned; a line "
+                f"commented out?), so every pixel's colour is undefined (black, garbage or NaN): assign `{var['name']}` at the end of main().",
+                {"output": var["name"], "fragment": fs.file}))
+        for var in unwritten_inputs(vs.text, fs.text):
+            name = var["name"]
+            if var["declared_in_vertex"]:
+                how = f"{vs.file} declares `out {var['type']} {name}` but never assigns it"
+            else:
+                how = f"{fs.file} reads it, but {vs.file} has no output of that name"
+                alike = unread_outputs_like(vs.text, fs.text, name)
+                if alike:
+                    how += f" (it writes {', '.join(f'`{a}`' for a in alike)}: renamed?)"
+            found.append(Finding(
+                "unwritten-input",
+                f"`{name}` is never written by the vertex shader: {how}. The driver links the two stages "
+                f"anyway and the input's value is undefined (it reads as zero or garbage), so everything "
+                f"computed from it is wrong; write `{name}` in {vs.file} under the same name.",
+                {"input": name, "type": var["type"], "fragment": fs.file, "vertex": vs.file,
+                 "declared_in_vertex": var["declared_in_vertex"]}))
+        outputs = fragment_outputs(fs.text)
+        output = (outputs[0].name, outputs[0].type) if len(outputs) == 1 else None
+        return cls(tuple(found), output)
+
+
+_INTERFACE_UNIFORM = re.compile(
+    r"^(?:lights\[\d+\]\.(?:" + "|".join(g for g, _ in LIGHT_FIELDS) + r")|material\.(?:" + "|".join(MATERIAL_FIELDS)
+    + r")|numLights|globalAmbient|localViewer|VMmatrix|Pmatrix|Nmatrix)$")
+
+
+def _unbound_uniforms(program, lab: LabSpec) -> list[str]:
+    """Active uniforms of the student's program that the grader never binds (they stay zero).
+
+    Nmatrix in a lab that leaves it out has its own finding and mistake; samplers and
+    the like are not the interface's either and are reported too.
+    """
+    import moderngl
+
+    names = []
+    for name in program:
+        member = program[name]
+        if isinstance(member, moderngl.Uniform) and not _INTERFACE_UNIFORM.match(name):
+            names.append(name)
+    return names
+
+
+def _compare_alpha(student, reference, masks, compared, tol) -> Comparison:
+    """The alpha channel compared like a term, with a fast path for the common case: an
+    alpha within the per-pixel threshold on every compared pixel passes without the band's
+    neighbourhood search."""
+    d = np.abs(student.colour[..., 3][compared] - reference.colour[..., 3][compared])
+    if d.size and np.isfinite(d).all() and float(d.max()) <= tol.pixel:
+        return Comparison(True, "pass", {"max_error": float(d.max()), "bad_fraction": 0.0})
+    return compare_images(student.colour, student.coverage, reference.colour, masks, tol, ALPHA)
+
+
+def _names(names: list[str]) -> str:
+    quoted = [f"`{n}`" for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
+
+
+def _short_cause(finding: Finding) -> str:
+    """An unwritten output or input as the cause of undefined (NaN) pixels."""
+    ev = finding.evidence
+    if finding.kind == "unwritten-output":
+        return f"{ev['fragment']} never writes its output `{ev['output']}`, so its value is undefined"
+    return f"the input `{ev['input']}` is never written by {ev['vertex']}, so its value is undefined"
+
+
+ALPHA_CHECK_ID = "alpha"
+
+
+def _judge_alpha(lab: LabSpec, samples: list[AlphaSample], outputs: dict):
+    """The alpha, once per submission: a check of its own when the lab gives it points
+    (always there, so the lab's points add up), else a finding (None when it is right or
+    nothing measured it)."""
+    finding = alpha_finding(samples, outputs)
+    if lab.alpha_points <= 0.0:
+        return finding
+    if not samples:
+        passed, message = False, "not graded: no check measured the alpha"
+    elif finding is None:
+        passed, message = True, "The output alpha is the material's diffuse alpha on every check."
+    else:
+        passed, message = False, finding.message
+    return CheckResult(id=ALPHA_CHECK_ID, title="Output alpha is material.diffuse.a", passed=passed,
+                       max_score=lab.alpha_points, message=message, term="alpha",
+                       findings=() if finding is None else (finding,))
 
 
 _VERDICT_TEXT = {
-    "geometry-mismatch": "The drawn shape differs from the reference (coverage), so lighting was not compared",
-    "nan-output": "The shader writes NaN or Inf",
-    "lab-error": "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
+    VerdictKind.GEOMETRY_MISMATCH: "The drawn shape differs from the reference (coverage), so lighting was not compared",
+    VerdictKind.NAN_OUTPUT: "The shader writes NaN or Inf",
+    VerdictKind.LAB_ERROR: "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
                  "not yours",
 }
-_VERDICT_HINT = {"geometry-mismatch": GEOMETRY_HINT, "nan-output": NAN_HINT,
-                 "lab-error": "your teacher has to fix its scene (glgrade validate names it)"}
+_VERDICT_HINT = {VerdictKind.GEOMETRY_MISMATCH: GEOMETRY_HINT, VerdictKind.NAN_OUTPUT: NAN_HINT,
+                 VerdictKind.LAB_ERROR: "your teacher has to fix its scene (glgrade validate names it)"}
 
 
 def _hint(profile: Optional[InterfaceProfile]) -> str:
@@ -220,34 +479,38 @@ def _hint(profile: Optional[InterfaceProfile]) -> str:
 
 
 def interface_findings(reports) -> list[Verdict]:
-    """The interface facts that can explain a failure, one verdict per program, put first.
-
-    glgrade's own interface keeps its findings; only a wrong type is new to say
-    there (such a uniform is left unset where writing it used to fail the grader).
-    """
+    """For a course's own interface: the facts that can explain a failure, one verdict per
+    program, put first (glgrade's own interface is checked by gl/contract.py instead)."""
     findings = []
     for program, report in reports.items():
         problems = report.problems
-        if report.profile == "glgrade":
-            problems = tuple(r for r in problems if r.status == "wrong-type")
         if problems:
             facts = "; ".join(r.sentence(report.profile) for r in problems)
-            findings.append(Verdict("interface-mismatch",
-                                    f"The program does not match interface {report.profile!r}: {facts}",
+            findings.append(Verdict(VerdictKind.INTERFACE_MISMATCH,
+                                    printable(f"The program does not match interface {report.profile!r}: {facts}"),
                                     program=program))
     return findings
 
 
 def incident_verdicts(incidents, geometry_hint: Optional[str] = None) -> list[Verdict]:
-    """One verdict per kind for the whole submission, naming every check and scene it hit, in order.
-
-    ``geometry_hint`` names the vertex transform in the student's interface (default: glgrade's)."""
-    by_kind: dict[str, list[Incident]] = {}
+    """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
+    by_kind: dict[VerdictKind, list[Incident]] = {}
     for incident in incidents:
         by_kind.setdefault(incident.verdict, []).append(incident)
-    hints = {**_VERDICT_HINT, **({"geometry-mismatch": geometry_hint} if geometry_hint else {})}
+    hints = {**_VERDICT_HINT, **({VerdictKind.GEOMETRY_MISMATCH: geometry_hint} if geometry_hint else {})}
     return [
         Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hints[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
                 program=seen[0].check.program)
         for vid, seen in by_kind.items()
     ]
+
+
+def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
+    return {"vertex": program_spec.vertex, "fragment": program_spec.fragment}.get(stage or "")
+
+
+def _not_built_message(verdicts) -> str:
+    kinds = {v.id for v in verdicts}
+    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}:
+        return "not graded: the shaders do not match the lab's interface"
+    return "not graded: the shaders did not compile" if verdicts else "not graded"

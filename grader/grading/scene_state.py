@@ -8,6 +8,7 @@ mutant at most once per configuration.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Optional
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from ..gl.render import GeometryProbe, RenderedImage, SceneRenderer
 from ..model import matrices
 from ..model.scene import Scene
 from ..model.terms import isolate_term
+from . import warm_cache
 
 PER_VERTEX = {"gouraud", "flat"}
 
@@ -42,13 +44,22 @@ class SceneState:
     references: dict[tuple[str, str], RenderedImage] = field(default_factory=dict)
     masks: dict[tuple[str, str], CompareMasks] = field(default_factory=dict)
     mutants: dict[tuple[str, str, str], RenderedImage] = field(default_factory=dict)
-    # (reference program, term, probe id) -> the reference's colour under that probe (grading/behaviour.py)
-    probes: dict[tuple[str, str, str], np.ndarray] = field(default_factory=dict)
+    # (program or mutant, term, probe id) -> its colour under that probe; and the check's
+    # uploaded scene per term (grading/behaviour.py)
+    probes: dict[tuple[str, str, str], object] = field(default_factory=dict)
+    pictures: dict[tuple[int, int, str], bytes] = field(default_factory=dict)  # PNGs shared by every student
+    cache_key: Optional[str] = None  # warm_cache.scene_key: this state's entries on disk (None: not cached)
 
     @classmethod
-    def create(cls, ctx, scene: Scene, key: tuple = ()) -> "SceneState":
+    def create(cls, ctx, scene: Scene, key: tuple = (), cache_key: Optional[str] = None) -> "SceneState":
+        """The scene's GL objects and probe; with ``cache_key``, the probe, masks and renders come from
+        the disk cache where a process before this one computed them (warm_cache.py)."""
         renderer = SceneRenderer(ctx, scene)
-        return cls(scene, renderer, renderer.probe(), key)
+        probe = warm_cache.load_probe(cache_key, scene)
+        if probe is None:
+            probe = renderer.probe()
+            warm_cache.store_probe(cache_key, probe)
+        return cls(scene, renderer, probe, key, cache_key=cache_key)
 
     def materials(self, term: str):
         return [o.material for o in isolate_term(self.scene, term).objects]
@@ -56,7 +67,11 @@ class SceneState:
     def mask(self, program: str, term: str) -> CompareMasks:
         key = (program, term)
         if key not in self.masks:
-            self.masks[key] = self._build_masks(program, term)
+            masks = warm_cache.load_masks(self.cache_key, self.scene, program, term)
+            if masks is None:
+                masks = self._build_masks(program, term)
+                warm_cache.store_masks(self.cache_key, program, term, masks)
+            self.masks[key] = masks
         return self.masks[key]
 
     def _build_masks(self, program: str, term: str) -> CompareMasks:
@@ -120,3 +135,37 @@ def likely_nan_cause(state: SceneState, pixels: np.ndarray) -> str:
         return "the point is at the eye, so normalize(-P) is undefined"
     return ("a division by a zero length, normalize() of a zero vector (is l + v zero?) "
             "or pow() of a negative base")
+
+
+# A failing pixel is said to lie on a decision boundary of the reference when its
+# distance to it is below these (the don't-care set ends at 2e-3; see masks.py).
+NEAR_TERMINATOR = 0.05  # |n.l|, about 3 degrees from grazing
+NEAR_CONE_EDGE = 0.02  # |s - cos(cutoff)|
+
+
+def describe_places(state: SceneState, program: str, term: str, pixels: np.ndarray, band: np.ndarray) -> list[dict]:
+    """Where each of a few failing pixels lies: its x, y (from the top left) and a place,
+    "the shadow terminator", "the spot cone's edge", "an edge or silhouette", or "" (none of these).
+
+    Evaluates the float64 oracle at those pixels only, so it is cheap for a handful.
+    """
+    ys, xs = np.nonzero(pixels)
+    out = [{"x": int(x), "y": int(y), "place": ""} for y, x in zip(ys, xs)]
+    if not out:
+        return out
+    probe = state.probe
+    scene = isolate_term(state.scene, term)
+    for k, (y, x) in enumerate(zip(ys, xs)):
+        i = int(probe.object_id[y, x])
+        if i >= 0 and program not in PER_VERTEX:
+            s = shade(probe.position[y, x][None], probe.normal[y, x][None], scene.lighting,
+                      scene.objects[i].material, interpolated_normals=True)
+            if float(s.terminator[0]) < NEAR_TERMINATOR:
+                out[k]["place"] = "the shadow terminator"
+                continue
+            if float(s.cone_edge[0]) < NEAR_CONE_EDGE:
+                out[k]["place"] = "the spot cone's edge"
+                continue
+        if band[y, x]:
+            out[k]["place"] = "an edge or silhouette"
+    return out

@@ -18,7 +18,7 @@ from ..model.errors import SceneError
 from ..model.matrices import view_matrix
 from ..model.scene import MAX_LIGHTS, Camera, Lighting, Material, MeshSpec, Scene, SceneObject, Transform
 from .locations import scenes_dir, scenes_dirs
-from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_ply
+from .meshes import NORMAL_MODES, PRIMITIVES, primitive_parameters, read_mesh_file
 from .scene_lights import FIXED_FUNCTION_MAX, read_light, warn_cone_through_vertices, warn_half_vector
 from .scene_table import (FLOAT32_MAX, FLOAT32_TINY, SceneTable, SceneWarning, closest, kind_name,  # noqa: F401
                           read_toml)  # SceneWarning: importers of scenes.py catch it from here
@@ -133,15 +133,9 @@ def _mesh(t: SceneTable, base_dir: Path) -> MeshSpec:
 def _check_mesh_data(t: SceneTable, path: Path, normals: str) -> None:
     """What no renderer can draw in a mesh file (non-finite or out-of-range data) is an error;
     what GLSL leaves undefined (zero-length stored normals: normalize(0)) a warning."""
-    import trimesh
-
     try:
-        if normals == "stored":
-            ply = read_ply(path)
-            vertices, faces, stored = ply.vertices, ply.faces, ply.normals
-        else:
-            mesh = trimesh.load(str(path), force="mesh", process=False)
-            vertices, faces, stored = np.asarray(mesh.vertices), np.asarray(mesh.faces), None
+        data = read_mesh_file(path, stored_normals=normals == "stored")
+        vertices, faces, stored = data.vertices, data.faces, data.normals
     except Exception as exc:  # trimesh raises many kinds for a broken file
         t.fail("file", f"cannot read mesh file {path.name}: {exc}")
     if len(faces) == 0:

@@ -9,7 +9,9 @@ The batch (batch.py) only sees this interface::
 the caller's thread, as each finishes (in any order).  ``result`` is always a
 complete ``SubmissionResult``, also when the shader hung (verdict
 ``timeout``), killed its process (``crash``) or the grader failed
-(``grader-failed``); an executor raises only when it cannot grade at all (no
+(``grader-failed``); a dead worker or a grader exception is retried once
+in a fresh worker first (``run_with_retry``: only a repeated death is the
+student's crash); an executor raises only when it cannot grade at all (no
 OpenGL on this machine), before any job ran.  A ``Job`` is plain data; its
 ``message()`` is the JSON object the worker protocol (worker.py) reads, and
 results travel back as JSON, never pickled.
@@ -21,30 +23,29 @@ job), with one feeding thread per child taking jobs from a shared queue; the
 heavy work happens in the children.  A child that timed out or crashed is
 killed with its process group and started again for the next job.  The
 children die with the thread that started them (``PR_SET_PDEATHSIG``), so a
-batch killed with SIGKILL leaves no shader spinning behind it.  Each child's
-llvmpipe starts as many raster threads as there are CPUs (``LP_NUM_THREADS``
-overrides it); on 2 CPUs that beat one thread per child (benchmarks/batch_throughput.py).
+batch killed with SIGKILL leaves no shader spinning behind it.
+
+How many: ``default_jobs()``, the CPUs this process may use (on 2 CPUs, 2 jobs
+graded 1.2-1.7x as fast as 1: benchmarks/batch_throughput.py, docs/benchmarks.md).
+Each child's llvmpipe starts as many raster threads as there are CPUs, so N
+children run N x CPUs of them; measured on 2 CPUs with 2 jobs, that default
+beat both ``LP_NUM_THREADS=1`` (slowest: a lone raster thread only adds a
+hand-off) and ``LP_NUM_THREADS=0`` (each child draws in its own thread), so
+``worker_env`` leaves it to llvmpipe unless the caller's environment sets it.
 
 A cluster backend
 -----------------
-A Dask distributed backend implements the same ``map`` without touching the
-grading code (nothing of grading.py, worker.py, the store or the reports
-changes): a ``WorkerPlugin`` starts one ``WorkerProcess`` per Dask worker
-(``setup``) and closes it (``teardown``), so every Dask worker keeps its own
-warm EGL context; ``map`` submits, for every job, a small function that runs
-``plugin.worker.run(job.message(), timeout)`` on the worker and returns
-``outcome_to_result(...).to_dict()`` (JSON-ready, never a pickled object from
-the untrusted side); ``distributed.as_completed`` then yields the futures and
-``map`` calls ``on_done(job, SubmissionResult.from_dict(d))`` in the client's
-thread, so the SQLite store is still written by one process.  Submission
-folders must be on a file system the Dask workers share (or each job carries
-its files' bytes in its message), and the labs, scenes and reference shaders
-must be the same glgrade checkout everywhere (``GLGRADE_ROOT``).  Use
-``resources={"GL": 1}`` on the workers so that only machines with Mesa take
-grading tasks, and ``retries=0``: a timeout is a verdict, not a failure.
+dask_executor.py's ``DaskExecutor`` implements the same ``map`` on Dask
+distributed without touching the grading code: a ``WorkerPlugin`` keeps one
+warm ``WorkerProcess`` per Dask worker thread, each task runs a job's
+``message()`` in it with the same limits and returns ``to_dict()`` (JSON-ready,
+never a pickled object from the untrusted side), and ``map`` calls ``on_done``
+in the client's thread, so the SQLite store is still written by one process
+(docs/batch.md, "Beyond one machine").
 """
 from __future__ import annotations
 
+import os
 import queue
 import threading
 import time
@@ -55,9 +56,30 @@ from typing import Callable, Iterable, Optional, Protocol
 from ..model.errors import GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult, Verdict
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job, outcome_to_result
+from ..model.verdicts import VerdictKind
+from .sandbox import (DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job,
+                      outcome_to_result, run_with_retry)
 
 OnDone = Callable[["Job", SubmissionResult], None]
+
+
+def usable_cpus() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def default_jobs() -> int:
+    """Workers for a batch on this machine: one per usable CPU (what measured best, docs/benchmarks.md)."""
+    return usable_cpus()
+
+
+def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
+    """The environment of ``jobs`` workers: ``base`` (default os.environ) as it is.  llvmpipe's
+    own raster threads (one per CPU in every worker) measured best with 1 and 2 jobs on 2 CPUs
+    (see the module docstring); set LP_NUM_THREADS in the environment to choose otherwise."""
+    return dict(os.environ if base is None else base)
 
 
 @dataclass(frozen=True)
@@ -71,12 +93,13 @@ class Job:
     seed: Optional[int] = None
     artifacts: Optional[Path] = None  # where the worker writes the checks' PNGs (None: no pictures)
     diagnose: bool = True
+    passed_images: bool = True  # False: pictures of failed checks only
 
     def message(self) -> dict:
         """The worker protocol's job object (worker.py)."""
         return make_job(self.lab, self.folder, job=self.student, include_hidden=self.include_hidden,
                         seed=self.seed, artifacts=None if self.artifacts is None else Path(self.artifacts).resolve(),
-                        diagnose=self.diagnose)
+                        diagnose=self.diagnose, passed_images=self.passed_images)
 
     def failed(self, verdict: Verdict, renderer: str = "", elapsed: float = 0.0) -> SubmissionResult:
         """The complete result of a job that ended with ``verdict`` and no check."""
@@ -102,22 +125,22 @@ class LocalProcessExecutor:
         self.jobs = int(jobs)
         self.timeout = float(timeout)
         self.memory_mb = int(memory_mb)
-        self.env = None if env is None else dict(env)
+        self.env = worker_env(self.jobs) if env is None else dict(env)
         self.renderer = ""
 
     def _run_one(self, worker: WorkerProcess, job: Job) -> SubmissionResult:
         t0 = time.monotonic()
         try:
-            outcome = worker.run(job.message(), self.timeout)
+            outcome = run_with_retry(worker, job.message(), self.timeout)
             result = outcome_to_result(job.lab, outcome, include_hidden=job.include_hidden,
                                        renderer=worker.renderer or self.renderer, seed=job.seed,
                                        elapsed=time.monotonic() - t0)
         except SubmissionError as exc:
-            result = job.failed(Verdict("bad-submission", str(exc)), worker.renderer or self.renderer,
+            result = job.failed(Verdict(VerdictKind.BAD_SUBMISSION, str(exc)), worker.renderer or self.renderer,
                                 time.monotonic() - t0)
         except Exception as exc:  # a grader bug or a worker that would not restart: this job only
             worker.kill()
-            result = job.failed(Verdict("grader-failed", f"{type(exc).__name__}: {exc}"),
+            result = job.failed(Verdict(VerdictKind.GRADER_FAILED, f"{type(exc).__name__}: {exc}"),
                                 worker.renderer or self.renderer, time.monotonic() - t0)
         return replace(result, timings={**result.timings, "wall": time.monotonic() - t0})
 

@@ -18,6 +18,7 @@ from rich.text import Text
 
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
+from ..model.text import printable_tree
 from . import wording
 
 
@@ -103,15 +104,22 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
             name.append(" (hidden)", style="dim")
         cells = [name, _status(c.passed), *numbers[1:]]
         if with_diagnosis:
-            cells.append(Text("" if c.passed else wording.diagnosis(c)))
+            cells.append(Text("" if c.passed else wording.diagnosis(c, result)))
         table.add_row(*cells)
     return table
 
 
 def print_result(result: SubmissionResult, console: Optional[Console] = None, show_hidden: bool = False) -> None:
-    """Print ``result``; hidden checks only as a count unless ``show_hidden``."""
+    """Print ``result``; hidden checks only as a count unless ``show_hidden``.
+
+    Rich passes ESC sequences through, and a result's text may come from a
+    submission (a shader's ``#error``, a file name): all of it is escaped first."""
     console = console or Console()
+    result = SubmissionResult.from_dict(printable_tree(result.to_dict()))
     console.print(_header(result))
+    # The one cause that explains the checks below, before them.
+    for f in wording.submission_findings(result):
+        console.print(Text(f.message, style="bold yellow"), soft_wrap=True)
     compile_errors = wording.compile_errors(result)
     if compile_errors:
         console.print(Text("Compile errors", style="bold red"))
@@ -129,8 +137,8 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
             console.print(check_table(result, show_hidden, with_diagnosis=wide, width=console.width))
             if not wide:
                 for c in shown:
-                    if not c.passed and wording.diagnosis(c):
-                        console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c)), soft_wrap=False)
+                    if not c.passed and wording.diagnosis(c, result):
+                        console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c, result)), soft_wrap=False)
         if not show_hidden and len(shown) < len(result.checks):
             console.print(Text(wording.hidden_summary(result.checks) + " Their details are not shown.", style="dim"))
     if result.skipped:

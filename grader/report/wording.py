@@ -11,11 +11,13 @@ import re
 from dataclasses import replace
 from typing import Any, Iterable, Optional
 
+from ..model.findings import Finding
 from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.verdicts import Phase, VerdictKind
 
-COMPILE_ERRORS = ("compile-error", "link-error")
+COMPILE_ERRORS = (VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR)
 # verdicts the pipeline adds for a failed check: reported with that check, not on their own
-CHECK_VERDICTS = ("geometry-mismatch", "nan-output")
+CHECK_VERDICTS = tuple(k for k in VerdictKind if k.phase is Phase.CHECK)
 
 
 def finite(x: float) -> float:
@@ -107,19 +109,73 @@ def figures(check: CheckResult) -> str:
     return ", ".join(parts)
 
 
+# How a diagnosis was reached: a mutant's picture ("exact", "resembles"), or behaviour (None:
+# probing and fitting, grader/grading/behaviour.py, whose message says what was measured).
+CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles", None: "matches"}
+
+
 def diagnosis_line(d) -> str:
-    """One diagnosis as a sentence: "<message> (matches: <id>)"."""
+    """One diagnosis as a sentence: "<message> (looks exactly like: <id>)", worded by its confidence."""
     msg = d.message.strip()
     if msg and msg[-1] not in ".!?":
         msg += "."
-    return f"{msg} (matches: {d.id})" if msg else f"Matches: {d.id}"
+    how = CONFIDENCE[d.confidence]
+    return f"{msg} ({how}: {d.id})" if msg else f"{how.capitalize()}: {d.id}"
 
 
-def diagnosis(check: CheckResult) -> str:
+# Findings that, on a failing check, are said before any mistake: they explain the picture.
+# (Geometry, NaN and nothing drawn are not among them: the check's own message says those
+# with their hint and likely cause.)
+LEADING_FINDINGS = ("unwritten-output", "unwritten-input", "unprovided-uniform", "black", "constant")
+
+
+def leading_finding(check: CheckResult):
+    """The image-level finding a failing check leads with, or None."""
+    if check.passed:
+        return None
+    return next((f for f in check.findings if f.kind in LEADING_FINDINGS), None)
+
+
+def submission_findings(result: SubmissionResult) -> list:
+    """The submission-wide findings (an input never written, the alpha), and else the first
+    check's leading finding when every failing check leads with the same kind: the one
+    cause a student should read before the checks."""
+    found = list(result.findings)
+    if found:
+        return found
+    leads = [leading_finding(c) for c in result.checks if not c.passed]
+    if len(leads) > 1 and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1:
+        kind = leads[0].kind
+        what = "black where the reference is lit" if kind == "black" else "one flat colour where the reference's shading varies"
+        return [Finding(kind, f"Every failing check's image ({len(leads)} checks) is {what}: whatever the "
+                              f"scene and the term, your shader's output does not follow the lighting.",
+                        {"checks": len(leads)})]
+    if len(leads) == 1 and leads[0] is not None:
+        return [leads[0]]
+    return []
+
+
+def findings_heading(result: SubmissionResult) -> str:
+    if all(c.passed for c in result.checks) and not result.errors:
+        return "Every check passes; one thing is still wrong"
+    return "What is wrong, first"
+
+
+def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str:
     """The one plain sentence a report shows for a check.
 
-    The first (closest) diagnosis when there is one, else the check's own message.
+    An image-level finding that explains the picture first (black, one flat
+    colour, an input never written), else the first (closest) diagnosis, else
+    the check's own message.  Given ``result``, a finding the report already
+    shows for the whole submission is referred to, not repeated on every row.
     """
+    lead = leading_finding(check)
+    if lead is not None and result is not None and lead in submission_findings(result):
+        shown = submission_findings(result)
+        rest = next((f for f in check.findings if f not in shown and f.kind in LEADING_FINDINGS), None)
+        return "Caused by the problem above." + (f" {rest.message.strip()}" if rest else "")
+    if lead is not None:
+        return lead.message.strip()
     if check.diagnoses:
         return diagnosis_line(check.diagnoses[0])
     return check.message.strip()
@@ -274,6 +330,10 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     problems = sorted({v.id for v in compile_errors(shown) + other_errors(shown)})
     if problems:
         text += " Problems: " + ", ".join(problems) + "."
+    # What is judged once for the whole submission (alpha, inputs never written) is said
+    # here, where every platform's output begins, since no single check carries it.
+    for f in result.findings:
+        text += " " + f.message.strip()
     return text
 
 
@@ -284,6 +344,9 @@ def image_caption(name: str) -> str:
         "student": "Your shader",
         "error": "Error",
         "dont_care": "Don't-care pixels",
+        "marked": "Your shader, failing pixels marked",
+        "alpha:reference": "Reference alpha",
+        "alpha:student": "Your alpha",
     }
     if name in fixed:
         return fixed[name]
@@ -297,6 +360,7 @@ def image_caption(name: str) -> str:
 
 def image_order(names: Iterable[str]) -> list[str]:
     """Reference, student (or their ramps), error, don't-care, mutants, then the rest."""
-    rank = {"reference": 0, "ramp:reference": 0, "student": 1, "ramp:student": 1, "error": 2, "dont_care": 3}
+    rank = {"reference": 0, "ramp:reference": 0, "student": 1, "ramp:student": 1, "marked": 2, "error": 2,
+            "alpha:reference": 3, "alpha:student": 3, "dont_care": 3}
     names = list(names)
     return sorted(names, key=lambda n: (rank.get(n, 4 if n.startswith("mutant:") else 5), names.index(n)))

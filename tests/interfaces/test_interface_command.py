@@ -65,11 +65,11 @@ def test_a_wrong_type_under_glgrades_own_interface_is_a_finding_not_a_grader_fai
     run = _glgrade("check", LAB, tmp_path, "--json", out)
     assert run.returncode == 1, run.stdout + run.stderr
     result = json.loads(out.read_text())
+    # glgrade's own interface is checked against the references (gl/contract.py): the program
+    # cannot receive the global ambient, so it is not drawn, and the verdict says why.
     assert result["errors"][0]["id"] == "interface-mismatch"
-    assert "globalAmbient" in result["errors"][0]["message"] and "as vec4" in result["errors"][0]["message"]
-    # Unset, the global ambient is 0: the ambient term misses it, the others are right.
-    verdicts = {c["id"]: c["passed"] for c in result["checks"]}
-    assert verdicts["ambient"] is False and verdicts["diffuse"] is True and verdicts["specular"] is True
+    assert "globalAmbient" in result["errors"][0]["message"] and "vec4" in result["errors"][0]["message"]
+    assert not any(c["passed"] for c in result["checks"])
 
 
 def test_a_skipped_hidden_check_names_neither_its_id_nor_its_scene(tmp_path):
@@ -88,18 +88,16 @@ def test_a_skipped_hidden_check_names_neither_its_id_nor_its_scene(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr  # the one check it can carry passes
 
 
-def test_probing_goes_through_the_profile_and_speaks_its_names(tmp_path):
+def test_probing_goes_through_the_profile(tmp_path):
     # The CSC 4356-style shader without ambient, read through OpenGL's built-in state: the
     # probes change gl_FrontMaterial / gl_LightSource through glMaterial and glLight.
     out = tmp_path / "r.json"
     _glgrade("check", LAB, HERE / "shaders" / "courses" / "csc4356" / "no-ambient", "--interface", "gl-compat",
              "--json", out)
     checks = {c["id"]: c for c in json.loads(out.read_text())["checks"]}
-    ambient = checks["ambient"]
-    assert ambient["diagnoses"][0]["id"] == "ambient-missing"
-    assert ambient["metrics"]["diagnosis_evidence"] == {"ambient-missing": ["probing"]}
-    assert "gl_FrontMaterial.ambient" in ambient["message"] and "material.ambient" not in ambient["message"].replace(
-        "gl_FrontMaterial.ambient", "")
-    assert ambient["metrics"]["probe_renders"] > 0
-    # It reads the attenuation: no probe may say it ignores it.
-    assert all("attenuation" not in d["message"] for c in checks.values() for d in c["diagnoses"])
+    assert [f["kind"] for f in checks["ambient"]["findings"]] == ["black"]  # no ambient at all
+    assert checks["diffuse"]["passed"] and checks["specular"]["passed"]
+    # The full check was probed: the student was drawn under changed built-in state...
+    assert checks["full"]["metrics"]["probe_renders"] > 0
+    # ...and since the shader reads the attenuation, no probe may say it ignores it.
+    assert all("attenuat" not in d["message"] for c in checks.values() for d in c["diagnoses"])
