@@ -40,6 +40,36 @@ class Behaviour:
     student_renders: int
 
 
+
+def _profile(lab):
+    """The lab's interface profile, or None for glgrade's own (every probe as written)."""
+    return lab.interface if lab.interface is not None and not lab.interface.is_default else None
+
+
+def _in_profile(profile, text: str):
+    """``text`` (in glgrade's names) in the profile's names; None where it names what the profile lacks."""
+    if profile is None:
+        return text
+    from ..gl.binding import default_profile
+    from ..model.interface import translate_names
+
+    return translate_names(text, default_profile(), profile)
+
+
+def _answerable(profile, probes):
+    """The probes a program of ``profile`` can answer: each uniform they change has a name there."""
+    return [p for p in probes if all(_in_profile(profile, u) is not None for u in p.uniforms)]
+
+
+def _reads(program, uniform: str, profile) -> bool:
+    name = _in_profile(profile, uniform)
+    if name is None:
+        return False
+    if name.startswith("gl_"):
+        return True  # built-in state is no uniform the linker lists: only a render can tell
+    base = name.split("[", 1)[0] if name.endswith("[0]") else name  # an array of a basic type: named by its base
+    return name in program or base in program
+
 def examine(session, lab, check, reference_program: str, state, student_program, student, masks,
             catalogue_ids=()) -> Behaviour:
     """Probe and fit the student's failing render of ``check`` (docs/diagnosis.md has the order)."""
@@ -61,9 +91,13 @@ class _Examination:
         self.index = np.flatnonzero(self.pixels)
         self.lighting = state.scene.lighting
         self.materials = tuple(state.materials(check.term))
-        self.planned = {p.id: p for p in probing.plan_probes(self.lighting, self.materials,
-                                                             lab_provides_nmatrix=lab.provides_nmatrix)}
-        self.cross = {p.id: p for p in probing.cross_probes(self.lighting, self.materials, check.term)}
+        # A course's own interface: probes go through its names (gl/binding.py); a probe of a
+        # quantity it lacks is not made.
+        self.profile = _profile(lab)
+        self.planned = {p.id: p for p in _answerable(self.profile, probing.plan_probes(
+            self.lighting, self.materials, lab_provides_nmatrix=lab.provides_nmatrix))}
+        self.cross = {p.id: p for p in _answerable(self.profile, probing.cross_probes(self.lighting, self.materials,
+                                                                                      check.term))}
         self.uploaded = _uploaded(state, check.term)
         self.scene_lights = self.uploaded.lighting.lights
         self.observations: list[probing.Observation] = []
@@ -92,7 +126,8 @@ class _Examination:
         self.renders += 1
         provide = self.lab.provides_nmatrix if probe.provide_nmatrix is None else probe.provide_nmatrix
         return self.state.renderer.render(self.student_program, lighting=probe.lighting,
-                                          materials=list(probe.materials), provide_nmatrix=provide).colour
+                                          materials=list(probe.materials), provide_nmatrix=provide,
+                                          profile=self.lab.interface).colour
 
     def observe(self, probe, zero_reference_too: bool):
         ref = self.reference_change(probe)
@@ -103,7 +138,7 @@ class _Examination:
             # (attenuation in an emission check, globalAmbient in a diffuse check) a student's
             # picture that responds is evidence, so those are kept when asked for.
             return None
-        if probe.uniforms and not any(u in self.student_program for u in probe.uniforms):
+        if probe.uniforms and not any(_reads(self.student_program, u, self.profile) for u in probe.uniforms):
             # The compiler removed every uniform the probe changes: the picture cannot respond.
             self.changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(self.student.colour, index=self.index))
             return probing.observe(probe, None, ref, reads=False)
@@ -190,6 +225,8 @@ class _Examination:
         pairs with which colour; then everything else."""
         findings = self.judge()
         leak = probing.leak_probe(self.lighting, self.materials, self.check.term)
+        if leak is not None and not _answerable(self.profile, [leak]):
+            leak = None
         if leak is not None and leak.id not in self.drawn:
             self.drawn.add(leak.id)
             seen = self.observe(leak, False)
@@ -297,17 +334,22 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
     b = examine(session, lab, check, reference_program, state, student_program, student, masks,
                 [d.id for d in ranked])
     catalogue = {d.id: d for d in ranked if d.id not in b.contradicted}
-    named = [f for f in b.findings if f.names_mistake]
+    profile = _profile(lab)
+    # Sentences in the student's names; one about a quantity their interface lacks is not said.
+    named = [f for f in b.findings if f.names_mistake and _in_profile(profile, f.message) is not None]
     out, evidence = [], {}
     for f in named:
         # A family the catalogue also matched keeps the mutant's distances (and its picture).
         d = catalogue.pop(f.id, None)
-        out.append(Diagnosis(f.id, f.message, d.distance if d else None, d.reference_distance if d else None))
+        out.append(Diagnosis(f.id, _in_profile(profile, f.message), d.distance if d else None,
+                             d.reference_distance if d else None))
         evidence[f.id] = list(f.evidence) + (["catalogue"] if d else [])
     for d in catalogue.values():
         out.append(d)
         evidence[d.id] = ["catalogue"]
-    plain = tuple(Finding(f.id, f.message, dict(f.figures)) for f in b.findings if not f.names_mistake)
+    # Observations as findings, in the names the student's profile uses (dropped where it has none).
+    plain = tuple(Finding(f.id, m, dict(f.figures)) for f in b.findings if not f.names_mistake
+                  if (m := _in_profile(profile, f.message)) is not None)
     notes = {"findings": plain, "diagnosis_evidence": evidence, "probe_renders": b.student_renders}
     if b.contradicted:
         notes["diagnosis_ruled_out"] = list(b.contradicted)

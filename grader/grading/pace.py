@@ -100,9 +100,14 @@ class PaceMeter:
         self._reference_s: dict[tuple, float] = {}
 
     def measure(self, state: SceneState, student, reference, reference_key, materials,
-                provide_nmatrix: bool) -> Optional[Pace]:
+                provide_nmatrix: bool, profile=None) -> Optional[Pace]:
         """The student's and the reference's time for the same sample; ``reference_key`` names
-        the reference program and the materials (the term) it is drawn with."""
+        the reference program and the materials (the term) it is drawn with; ``profile`` the
+        interface the student's program reads (the reference reads glgrade's own)."""
+        if profile is not None and profile.builtin_state:
+            # Setting OpenGL's built-in state is some hundred Python-side GL calls per object: they
+            # would outweigh a sample's draw, so the pace cannot be told (the time limit still holds).
+            return None
         if state.key not in self._samples:
             self._samples[state.key] = choose_sample(state)
         sample = self._samples[state.key]
@@ -110,21 +115,22 @@ class PaceMeter:
             return None
         renderer = state.renderer
 
-        def timed(program, box=sample.box, nmatrix=True) -> float:
-            return renderer.time_sample(program, sample.spans, box, materials, provide_nmatrix=nmatrix)
+        def timed(program, box=sample.box, nmatrix=True, profile=None) -> float:
+            return renderer.time_sample(program, sample.spans, box, materials, provide_nmatrix=nmatrix,
+                                        profile=profile)
 
         key = (state.key, reference_key)
         if key not in self._reference_s:  # warm: the reference's full render was drawn before
             self._reference_s[key] = min(timed(reference), timed(reference))
         ref = self._reference_s[key]
-        pace = Pace(timed(student, nmatrix=provide_nmatrix), ref)
+        pace = Pace(timed(student, nmatrix=provide_nmatrix, profile=profile), ref)
         if not pace.too_slow:
             return pace
-        pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix)), ref)
+        pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix, profile=profile)), ref)
         if not pace.too_slow:
             return pace
         x, y, _, _ = sample.box
-        vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix)
+        vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix, profile=profile)
         stage = "vertex" if vertex_only / max(ref, FLOOR_S) > RATIO_LIMIT else "fragment"
         return Pace(pace.student_s, ref, stage)
 

@@ -314,8 +314,11 @@ def _crash_message(code) -> str:
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
     """The worker's job message; every path absolute, since the worker runs in its own folder."""
-    return {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
-            **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    job = {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
+           **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    if lab.interface_ref:  # an --interface override: the worker reloads the lab from its file
+        job["interface"] = lab.interface_ref
+    return job
 
 
 def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool, renderer: str,
