@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -23,7 +24,7 @@ from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts
-from ..model.lab import LabSpec
+from ..model.lab import ColourCheck, LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
 from .lab_grader import LabGrader, OnCheck
@@ -57,6 +58,7 @@ class GradingSession:
     def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION, disk_cache: bool = True):
         """``disk_cache``: keep the scenes' warm state (probe, reference and mutant renders, masks)
         in the private disk cache for the next process (warm_cache.py)."""
+        self._owns_context = ctx is None  # only a context of our own may be swapped (use_compat_context)
         self.ctx = ctx or create_context()
         self.resolution = resolution
         self.disk_cache = disk_cache
@@ -82,19 +84,49 @@ class GradingSession:
             self._programs[key] = build_program(self.ctx, vs, fs, program=f"{mutant_id}/{program}")
         return self._programs[key]
 
-    def scene_state(self, name: str, vary=(), seed: Optional[int] = None) -> SceneState:
-        key = (name, tuple(vary), seed if vary else None)
+    def load_scene(self, name: str, vary=(), seed: Optional[int] = None):
+        """A scene as grading draws it: at the session's resolution, varied from the seed."""
+        with warnings.catch_warnings():
+            # A scene's "OpenGL leaves this undefined" warnings are for the teacher
+            # who writes it (glgrade scenes shows them), not for every student run.
+            warnings.simplefilter("ignore", SceneWarning)
+            scene = at_resolution(load_scene_by_name(name), self.resolution)
+        if vary:
+            scene = vary_scene(scene, vary, seed or 0)
+        return scene
+
+    def scene_state(self, name: str, vary=(), seed: Optional[int] = None, lighting=None) -> SceneState:
+        """The warm state of a scene; ``lighting`` replaces the scene's (an interface profile's assumptions)."""
+        key = (name, tuple(vary), seed if vary else None) + ((lighting,) if lighting is not None else ())
         if key not in self._scenes:
-            with warnings.catch_warnings():
-                # A scene's "OpenGL leaves this undefined" warnings are for the teacher
-                # who writes it (glgrade scenes shows them), not for every student run.
-                warnings.simplefilter("ignore", SceneWarning)
-                scene = at_resolution(load_scene_by_name(name), self.resolution)
-            if vary:
-                scene = vary_scene(scene, vary, seed or 0)
+            scene = self.load_scene(name, vary, seed)
+            if lighting is not None:
+                scene = replace(scene, lighting=lighting)
             cache_key = warm_cache.scene_key(scene, self.renderer) if self.disk_cache else None
             self._scenes[key] = SceneState.create(self.ctx, scene, key, cache_key)
         return self._scenes[key]
+
+    def use_compat_context(self) -> None:
+        """Move to a compatibility-profile context (gl-compat's built-in state) and stay there.
+
+        Everything warm belongs to the old context and is dropped; the
+        references draw the same in either profile.  Only in a process with no
+        other GL context (a worker): see gl/compat.py.
+        """
+        if getattr(self.ctx, "compat", None) is not None:
+            return
+        if not self._owns_context:
+            from ..model.errors import GraderError
+
+            raise GraderError("this interface reads OpenGL's built-in state and needs a compatibility-profile "
+                              "context; the session was given a core one (grade in a worker, or pass "
+                              "gl.compat.create_compat_context())")
+        from ..gl.compat import create_compat_context
+
+        self.close()
+        self.ctx.release()
+        self.ctx = create_compat_context()
+        self.renderer = str(renderer_info(self.ctx))
 
     def _cached_render(self, state: SceneState, what: str, program: str, term: str, sources, build) -> RenderedImage:
         """A reference-side render from the disk cache (warm_cache.py), else drawn with ``build()``'s program."""
@@ -167,7 +199,9 @@ class GradingSession:
         if outcome.checks and all(c.passed for c in outcome.checks):
             notes.append("diagnosis: not needed, every check passed")
         return SubmissionResult(
-            lab=lab.id, max_score=sum(c.points for c in checks) + outcome.extra_points, checks=outcome.checks,
+            # A check the lab's interface cannot carry is skipped (a note says why) and not counted.
+            lab=lab.id, max_score=sum(c.points for c in checks if c.id not in outcome.skipped) + outcome.extra_points,
+            checks=outcome.checks,
             errors=outcome.errors, findings=outcome.findings,
             time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
             skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
@@ -175,12 +209,17 @@ class GradingSession:
 
 
 # lab.toml's kind -> its grader
-def _colour_grader(session: GradingSession) -> LabGrader:
-    # Imported when a colour lab is graded: a lighting lab's worker (every cold
-    # `glgrade check` of one) has no use for the colour modules' import time.
-    from .colour_lab import ColourGrader
+class _ColourGraderWhenNeeded:
+    """colour_lab.ColourGrader, imported when a colour lab is first graded: a lighting lab's
+    worker (every cold `glgrade check` of one) has no use for the colour modules' import time."""
 
-    return ColourGrader(session)
+    check_type = ColourCheck
+
+    def __call__(self, session: GradingSession) -> LabGrader:
+        from .colour_lab import ColourGrader
+
+        return ColourGrader(session)
 
 
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": _colour_grader}
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader,
+                                                            "colour": _ColourGraderWhenNeeded()}

@@ -99,7 +99,8 @@ def difference_sentence(cmp: Comparison, what: str, tol: Tolerance, places: Opti
 
 def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
                   findings: tuple[Finding, ...] = (), places: Optional[list[dict]] = None,
-                  alpha_differs: bool = False) -> str:
+                  alpha_differs: bool = False, geometry_hint: str = GEOMETRY_HINT) -> str:
+    """``geometry_hint``: the vertex transform in the student's interface (glgrade's by default)."""
     m = cmp.metrics
     what = TERM_NAMES.get(check.term, check.term)
     tol = check.tolerance
@@ -107,7 +108,7 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
         empty = [f.message for f in findings if f.kind == "empty"]
         lead = f"{empty[0]} " if empty else ""
         return (f"{lead}The shape drawn differs from the reference on {percent(m['coverage_mismatch'])} of its "
-                f"pixels, so {what} was not compared; {GEOMETRY_HINT}.")
+                f"pixels, so {what} was not compared; {geometry_hint}.")
     if cmp.verdict == "too-few-pixels":
         return (f"Not graded: the lab's scene {check.scene} leaves only {m['reference_pixels']} pixels to compare "
                 f"(at least {m['min_compared_pixels']:.0f} are needed), so this check cannot tell right from wrong. "
@@ -129,6 +130,9 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
     if len(sentences) == len(unwritten):  # a black or flat picture already says how it differs
         sentences.append(difference_sentence(cmp, what, tol, places))
     evidenced = {f.evidence.get("mutant") for f in findings if f.kind == "unprovided-uniform"}
+    if not diagnoses:
+        # No mistake named: what probing and fitting measured says where to look.
+        sentences += [f.message for f in findings if f.kind in ("input-sensitivity", "fitted-model")][:2]
     if diagnoses:
         d = diagnoses[0]
         if d.confidence is None:

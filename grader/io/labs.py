@@ -14,6 +14,10 @@ Format (docs/labs.md has the full reference):
     [[programs]]                     # lighting labs
     name = "phong"; vertex = "phong.vert"; fragment = "phong.frag"; reference = "phong"
 
+    [interface]                      # optional: what the students write to (docs/interface.md)
+    profile = "learnopengl"          # a built-in name or a profile file; or an inline profile table
+    declared_in = "starter"          # optional: shaders that declare the whole interface (checked)
+
     [tolerance]                      # optional lab-wide override of Tolerance fields
 
     [[checks]]
@@ -37,7 +41,8 @@ from ..model.errors import LabError
 from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
-_LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks", "description"}
+_LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
+             "description", "interface"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
 # each kind of lab has its own kind of check, with these keys besides the common ones
@@ -271,6 +276,14 @@ def load_lab(path: str | Path) -> LabSpec:
     if problems:
         raise LabProblems(sorted(problems, key=lambda e: _key_order(e.key)))
 
+    interface = None
+    if "interface" in data:
+        if kind != "lighting":
+            raise LabError(src, "interface", "only lighting labs have an interface profile")
+        from .profiles import lab_profile
+
+        interface = lab_profile(data["interface"], src, path.parent, [(p.vertex, p.fragment) for p in programs])
+
     return LabSpec(
         id=lab_id,
         title=_get(src, data, "title", str, default=lab_id),
@@ -283,6 +296,7 @@ def load_lab(path: str | Path) -> LabSpec:
         mutants=lab_mutants,
         alpha_points=_alpha_points(src, data),
         description=_get(src, data, "description", str, default=""),
+        interface=interface,
     )
 
 

@@ -307,15 +307,18 @@ def _crash_message(code) -> str:
         except ValueError:
             name = f"signal {-code}"
         if -code == signal.SIGKILL:  # glgrade sends it only on a timeout, which is not this path
-            return "the grading process was killed (SIGKILL: out of memory, or from outside)"
-        return f"the grading process died ({name}: the shader crashed the driver or exhausted memory?)"
+            return "the grading process was killed (SIGKILL: it ran out of memory, or was killed from outside)"
+        return f"the grading process died ({name}: the shader crashed the driver or ran out of memory?)"
     return f"the grading process exited unexpectedly (exit code {code})"
 
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
     """The worker's job message; every path absolute, since the worker runs in its own folder."""
-    return {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
-            **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    job = {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
+           **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
+    if lab.interface_ref:  # an --interface override: the worker reloads the lab from its file
+        job["interface"] = lab.interface_ref
+    return job
 
 
 def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool, renderer: str,
