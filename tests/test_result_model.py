@@ -78,3 +78,18 @@ def test_a_forged_total_in_the_json_is_not_believed():
 def test_strict_json_refuses_a_raw_non_finite_number():
     with pytest.raises(ValueError):
         dumps({"x": math.inf})
+
+
+def test_verdicts_are_of_the_closed_set():
+    from grader.model.verdicts import Fault, VerdictKind
+
+    v = Verdict("timeout", "slow")
+    assert v.id is VerdictKind.TIMEOUT and v.id == "timeout" and v.fault is Fault.STUDENT
+    assert Verdict("grader-failed", "bug").fault is Fault.GRADER
+    with pytest.raises(ValueError):
+        Verdict("timed-out", "a misspelt id is refused where it is made")
+    d = SubmissionResult.failed("l", 1.0, v).to_dict()
+    assert json.loads(dumps(d))["errors"] == [{"id": "timeout", "message": "slow"}]
+    d["errors"][0]["id"] = "full-marks"  # a forged kind from a worker or a file
+    with pytest.raises(ValueError):
+        SubmissionResult.from_dict(d)

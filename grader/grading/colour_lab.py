@@ -4,7 +4,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Optional, Sequence
 
-from ..colour.grade import grade_colour_checks
 from ..model.lab import ColourCheck, LabSpec
 from .lab_grader import LabOutcome, OnCheck
 
@@ -21,7 +20,11 @@ class ColourGrader:
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
               passed_images: bool = True) -> LabOutcome:
         # passed_images: a colour check's pictures are few and cheap (grid plots); all are written
-        # seed: a colour check's grid is fixed, nothing varies
+        # seed: a colour check's grid is fixed, nothing varies.  Imported here, not at the top:
+        # a lighting lab's worker (every cold `glgrade check` of one) has no use for the
+        # colour modules' import time.
+        from ..colour.grade import grade_colour_checks
+
         results, verdicts = grade_colour_checks(self.session.ctx, lab, folder, checks, artifacts=artifacts,
                                                 diagnose=diagnose)
         for c in results:

@@ -26,6 +26,7 @@ from ..io.shaders import reference_sources, reference_texts
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
+from .colour_lab import ColourGrader
 from .lab_grader import LabGrader, OnCheck
 from .lighting import LightingGrader
 from . import warm_cache
@@ -173,13 +174,5 @@ class GradingSession:
         )
 
 
-# lab.toml's kind -> its grader
-def _colour_grader(session: GradingSession) -> LabGrader:
-    # Imported when a colour lab is graded: a lighting lab's worker (every cold
-    # `glgrade check` of one) has no use for the colour modules' import time.
-    from .colour_lab import ColourGrader
-
-    return ColourGrader(session)
-
-
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": _colour_grader}
+# lab.toml's kind -> its grader (each class owns its kind of check: ``check_type``)
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}

@@ -20,6 +20,8 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping, Optional
 
+from .verdicts import Fault, VerdictKind, kind_of
+
 # Every NaN in a result is this one object.  Python compares containers by
 # identity before equality, so two results holding "not measured" compare
 # equal, which a fresh float("nan") never would.
@@ -88,9 +90,14 @@ class Diagnosis:
 
 @dataclass(frozen=True)
 class Verdict:
-    """An infrastructure verdict (compile-error, link-error, timeout, crash, ...)."""
+    """An infrastructure verdict (compile-error, link-error, timeout, crash, ...).
 
-    id: str
+    ``id`` is one of the closed set of model/verdicts.py (a VerdictKind, equal to its
+    JSON string); an id this version does not know is refused where the verdict is
+    made, or read back from a worker or a file.
+    """
+
+    id: VerdictKind
     message: str
     stage: Optional[str] = None  # "vertex" / "fragment" for compile errors
     file: Optional[str] = None
@@ -99,6 +106,14 @@ class Verdict:
     # Compile errors: (line number, text) of the source lines shown with the message: the
     # reported line and the code line before it (Mesa reports a missing ';' on the next line).
     source: tuple[tuple[int, str], ...] = ()
+
+    def __post_init__(self) -> None:
+        _set(self, id=kind_of(self.id), source=tuple((int(n), str(text)) for n, text in self.source))
+
+    @property
+    def fault(self) -> Fault:
+        """Whose fault it is: the student's, the teacher's or the grader's."""
+        return self.id.fault
 
 
 @dataclass(frozen=True)
