@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Callable, Mapping, Optional, Protocol, Sequence
 
 from ..model.lab import CheckSpec, LabSpec
+from ..model.findings import Finding
 from ..model.result import CheckResult, Verdict
 
 OnCheck = Callable[[CheckResult], None]
@@ -26,6 +27,8 @@ class LabOutcome:
     errors: tuple[Verdict, ...] = ()  # verdicts about the whole submission (compile errors, NaN output, ...)
     notes: tuple[str, ...] = ()  # what was left out or reused, and why
     timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
+    findings: tuple[Finding, ...] = ()  # about the whole submission (the alpha, inputs never written)
+    extra_points: float = 0.0  # points of checks the grader adds beyond the lab's (the alpha check)
 
 
 class LabGrader(Protocol):
