@@ -24,9 +24,10 @@ from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts
-from ..model.lab import ColourCheck, LabSpec
+from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
+from .colour_lab import ColourGrader
 from .lab_grader import LabGrader, OnCheck
 from .lighting import LightingGrader
 from . import warm_cache
@@ -208,18 +209,5 @@ class GradingSession:
         )
 
 
-# lab.toml's kind -> its grader
-class _ColourGraderWhenNeeded:
-    """colour_lab.ColourGrader, imported when a colour lab is first graded: a lighting lab's
-    worker (every cold `glgrade check` of one) has no use for the colour modules' import time."""
-
-    check_type = ColourCheck
-
-    def __call__(self, session: GradingSession) -> LabGrader:
-        from .colour_lab import ColourGrader
-
-        return ColourGrader(session)
-
-
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader,
-                                                            "colour": _ColourGraderWhenNeeded()}
+# lab.toml's kind -> its grader (each class owns its kind of check: ``check_type``)
+GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}
