@@ -53,7 +53,7 @@ class CompatContext:
             from OpenGL import EGL, GL  # noqa: F401  (EGL first: it installs the platform)
         except ImportError as exc:  # pragma: no cover - install problem
             raise GLUnavailableError(f"PyOpenGL is needed for the gl-compat interface ({exc})") from exc
-        self._egl = _EGLContext(EGL, GL)
+        self._egl = CompatEGLContext(EGL, GL)
         self.GL = self._egl.GL
         import moderngl
         from moderngl import mgl
@@ -136,8 +136,11 @@ class CompatContext:
         self._egl.release()
 
 
-class _EGLContext:
-    """A surfaceless compatibility-profile context on the EGL device display, made current."""
+class CompatEGLContext:
+    """A surfaceless compatibility-profile context on the EGL device display, made current.
+
+    Also the context of the tests' fixed-function oracle (tests/oracles/fixed_function.py),
+    which draws into a framebuffer of its own as this module's renderer does."""
 
     def __init__(self, EGL, GL):
         self.EGL, self.GL = EGL, GL

@@ -209,78 +209,19 @@ class FixedFunctionContext:
     """
 
     def __init__(self):
-        import ctypes
+        from grader.gl.compat import CompatEGLContext
+        from grader.model.errors import GLUnavailableError
 
         EGL, GL = _import_gl()
         self.EGL, self.GL = EGL, GL
-        display = self._device_display(EGL)
-        major, minor = EGL.EGLint(), EGL.EGLint()
-        if not EGL.eglInitialize(display, ctypes.pointer(major), ctypes.pointer(minor)):
-            raise FixedFunctionError("eglInitialize failed on the EGL device display")
-        self.display = display
-        config_attributes = (EGL.EGLint * 9)(
-            EGL.EGL_SURFACE_TYPE, EGL.EGL_PBUFFER_BIT,
-            EGL.EGL_RENDERABLE_TYPE, EGL.EGL_OPENGL_BIT,
-            EGL.EGL_CONFORMANT, EGL.EGL_OPENGL_BIT,
-            EGL.EGL_DEPTH_SIZE, 24,
-            EGL.EGL_NONE,
-        )
-        configs = (EGL.EGLConfig * 1)()
-        count = EGL.EGLint()
-        if not EGL.eglChooseConfig(display, config_attributes, configs, 1, ctypes.pointer(count)) or count.value < 1:
-            raise FixedFunctionError("no EGL config with EGL_OPENGL_BIT")
-        if not EGL.eglBindAPI(EGL.EGL_OPENGL_API):
-            raise FixedFunctionError("eglBindAPI(EGL_OPENGL_API) failed")
-        # Version 2.1 and no profile mask: Mesa answers with its highest
-        # compatibility profile ("4.5 (Compatibility Profile)" on llvmpipe).
-        context_attributes = (EGL.EGLint * 5)(
-            EGL.EGL_CONTEXT_MAJOR_VERSION, 2,
-            EGL.EGL_CONTEXT_MINOR_VERSION, 1,
-            EGL.EGL_NONE,
-        )
-        self.context = EGL.eglCreateContext(display, configs[0], EGL.EGL_NO_CONTEXT, context_attributes)
-        if not self.context:
-            raise FixedFunctionError(f"eglCreateContext failed (0x{EGL.eglGetError():x})")
-        if not EGL.eglMakeCurrent(display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, self.context):
-            raise FixedFunctionError("eglMakeCurrent without a surface failed "
-                                     "(EGL_KHR_surfaceless_context missing?)")
+        try:
+            self._egl = CompatEGLContext(EGL, GL)
+        except GLUnavailableError as exc:
+            raise FixedFunctionError(str(exc)) from None
         version = GL.glGetString(GL.GL_VERSION).decode()
         self.renderer = f"{GL.glGetString(GL.GL_RENDERER).decode()} / OpenGL {version}"
-        if "Compatibility" not in version and not version.startswith(("2.", "3.0")):
-            raise FixedFunctionError(f"expected a compatibility-profile context, got {version}")
         self._fbo = None
         self._size = None
-
-    @staticmethod
-    def _device_display(EGL):
-        """The EGL device display, as pyrender.platforms.egl opens it (no window system)."""
-        import ctypes
-
-        from OpenGL._opaque import opaque_pointer_cls
-
-        def proc(name, restype, *argtypes):
-            address = EGL.eglGetProcAddress(name)
-            if not address:
-                return None
-            proto = ctypes.CFUNCTYPE(restype)
-            proto.argtypes = argtypes
-            return proto(address)
-
-        device_type = opaque_pointer_cls("EGLDeviceEXT")
-        query_devices = proc("eglQueryDevicesEXT", EGL.EGLBoolean)
-        get_platform_display = proc("eglGetPlatformDisplayEXT", EGL.EGLDisplay)
-        if query_devices is None or get_platform_display is None:
-            return EGL.eglGetDisplay(EGL.EGL_DEFAULT_DISPLAY)
-        n = EGL.EGLint()
-        if not query_devices(0, None, ctypes.pointer(n)) or n.value < 1:
-            raise FixedFunctionError("eglQueryDevicesEXT found no EGL device")
-        devices = (device_type * n.value)()
-        query_devices(n.value, devices, ctypes.pointer(n))
-        EGL_PLATFORM_DEVICE_EXT = 0x313F
-        display = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[0], None)
-        if not display:
-            raise FixedFunctionError("eglGetPlatformDisplayEXT gave no display for the EGL device")
-        return display
 
     # -- framebuffer ----------------------------------------------------------
     def _framebuffer(self, width: int, height: int):
@@ -412,13 +353,10 @@ class FixedFunctionContext:
         return np.ascontiguousarray(colour), np.ascontiguousarray(depth)
 
     def release(self):
-        EGL = self.EGL
         try:
             self._release_framebuffer()
         finally:
-            EGL.eglMakeCurrent(self.display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
-            EGL.eglDestroyContext(self.display, self.context)
-            EGL.eglTerminate(self.display)
+            self._egl.release()
 
 
 def _f4(v) -> np.ndarray:
