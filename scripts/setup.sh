@@ -22,7 +22,13 @@ if [ ! -x .venv/bin/python ]; then
 fi
 stamp=.venv/.glgrade-installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
-    .venv/bin/python -m pip install -q --upgrade pip
-    .venv/bin/python -m pip install -q -e ".[test]"
+    # pip's notes (index warnings, setuptools' editable-install banner) go to a log that
+    # is shown only when the install fails, so a passing set-up and CI run stay quiet.
+    log=.venv/setup-pip.log
+    if ! { .venv/bin/python -m pip install -q --upgrade pip && .venv/bin/python -m pip install -q -e ".[test]"; } >"$log" 2>&1; then
+        cat "$log" >&2
+        echo "setup: pip install failed (log: $log)" >&2
+        exit 1
+    fi
     touch "$stamp"
 fi
