@@ -103,21 +103,22 @@ def _spawn_worker():
     return worker
 
 
-def _lab_and_folder(lab_id, submission):
+def _lab_and_folder(lab_id, submission, interface=None):
     from .io.labs import find_lab
+    from .io.profiles import with_interface
     from .io.submission import require_submission_folder
 
-    lab = find_lab(lab_id)
+    lab = with_interface(find_lab(lab_id), interface)
     require_submission_folder(lab, submission)
     return lab
 
 
-def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None):
+def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None, interface=None):
     from .isolation.sandbox import grade_with_worker
 
     worker = worker or _spawn_worker()
     try:
-        lab = _lab_and_folder(lab_id, submission)
+        lab = _lab_and_folder(lab_id, submission, interface)
     except BaseException:
         worker.close()
         raise
@@ -158,8 +159,10 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
 @click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
 @click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
               help="with --watch: stop after this many gradings (scripts and tests)")
+@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
+              help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
 def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
-                  watch_runs) -> None:
+                  watch_runs, interface) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
@@ -170,21 +173,22 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
         artifacts = Path(tmp) if html_path else None
         if watch:
             result = _watch(worker, lab, submission, json_path, html_path, junit_path, timeout, hidden, seed,
-                            artifacts, not no_diagnose, watch_runs)
+                            artifacts, not no_diagnose, watch_runs, interface)
         else:
-            spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker)
+            spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker,
+                                  interface)
             _report(result, json_path, html_path, junit_path, hidden)
     sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
 
 def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout, hidden, seed, artifacts,
-           diagnose, max_runs):
+           diagnose, max_runs, interface=None):
     import time
 
     from .isolation.watch import watch
 
     try:
-        lab = _lab_and_folder(lab_id, submission)
+        lab = _lab_and_folder(lab_id, submission, interface)
     except BaseException:
         worker.close()
         raise
@@ -226,9 +230,11 @@ from .commands.course import init_command, validate_command  # noqa: E402
 from .commands.deploy import gradescope_package_command  # noqa: E402
 from .commands.render import render_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
+from .commands.interface import interface_command  # noqa: E402
 
 main.add_command(render_command)
 main.add_command(batch_command)
+main.add_command(interface_command)
 main.add_command(export_command)
 main.add_command(gradescope_command)
 main.add_command(prairielearn_command)

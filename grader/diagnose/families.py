@@ -10,9 +10,11 @@ A family is named only when the evidence explains it:
 - probing says what the picture responds to (diagnose/probing.py);
 - fitting says which model reproduces the picture (diagnose/fitting.py), and
   a fit counts only when it *explains* the picture (``Fit.explains``);
-- the catalogue's ranked mutants are kept unless behaviour contradicts them
-  (``CATALOGUE_SIGNATURES``: a mutant that ignores an input cannot be the
-  picture of a shader that responds to it like the reference does).
+- the catalogue's ranked mutants are kept unless behaviour contradicts them:
+  grading/behaviour.py probes each one on the inputs its patches touch
+  (``mutant_inputs``) and drops one whose picture responds unlike the
+  student's; ``fit_contradictions`` and ``signature_contradictions`` rule out
+  the few a fit or the program itself tells apart.
 
 Plain observations ("your highlight does not change with the lights'
 specular colour") are findings too, without a mistake name: they are true
@@ -263,10 +265,13 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         families.append(Finding("emission-attenuated", "Your emission changes with the lights' attenuation: "
                                 "emission is added once, outside the light loop, and never attenuated.",
                                 ("probing",)))
-    for field in ("diffuse", "specular"):
+    for field, other in (("diffuse", "specular"), ("specular", "diffuse")):
         m, li, whole = obs.get(f"material.{field}"), obs.get(f"lights.{field}"), obs.get(f"term.{field}")
-        if term == "full" and ((whole is not None and whole.ignores)
-                               or (m is not None and li is not None and m.ignores and li.ignores)):
+        # A term lost to wrong normals or light vectors ignores its colours too: "missing" only
+        # where the other term responds like the reference's (the geometry is right).
+        confirmed = obs.get(f"term.{other}") is not None and obs[f"term.{other}"].alike
+        if term == "full" and confirmed and ((whole is not None and whole.ignores)
+                                             or (m is not None and li is not None and m.ignores and li.ignores)):
             families.append(Finding(f"{field}-missing", f"{words} does not change with material.{field} or the "
                                     f"lights' {field} colour: the {field} term is missing (or multiplied by zero).",
                                     ("probing",)))
@@ -288,7 +293,8 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
             named.append(f)
     plain = []
     explained = ({"material.shininess", "lights.attenuation", "lights.spotExponent", "directional.attenuation",
-                  "Nmatrix"} | set(IGNORED_INPUT_FAMILIES)) if named else set()
+                  "Nmatrix", "term.diffuse", "term.specular"} | set(IGNORED_INPUT_FAMILIES) | set(LEAK_PROBES)
+                 ) if named else set()
     for o in observations:
         if o.probe in explained or o.probe.startswith("cross.") or o.probe == "leak" or (
                 named and o.probe in OWN_INPUTS.get(term, ())):

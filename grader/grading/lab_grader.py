@@ -29,6 +29,7 @@ class LabOutcome:
     timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
     findings: tuple[Finding, ...] = ()  # about the whole submission (the alpha, inputs never written)
     extra_points: float = 0.0  # points of checks the grader adds beyond the lab's (the alpha check)
+    skipped: tuple[str, ...] = ()  # ids of checks not graded and not counted (a note in ``notes`` says why)
 
 
 class LabGrader(Protocol):

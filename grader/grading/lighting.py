@@ -24,15 +24,20 @@ from ..compare.metrics import ALPHA, Comparison, compare_images
 from ..diagnose.alpha import AlphaSample, alpha_finding
 from ..diagnose.catalogue import UNPROVIDED_UNIFORM_MUTANTS
 from ..diagnose.interface import fragment_outputs, unread_outputs_like, unwritten_inputs, unwritten_outputs
+from ..diagnose.interface_report import interface_report
 from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
+from ..gl.binding import default_profile
 from ..gl.contract import Contract, interface_mismatches
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
+from ..io.glsl_declarations import read_declarations
 from ..io.shaders import student_sources
 from ..model.errors import SubmissionFileError
 from ..model.findings import Finding, explains_picture, in_report_order
+from ..model.interface import InterfaceProfile, SceneFit, fit_scene, prepare_sources, transform_hint, translate_names
 from ..model.lab import LabSpec, LightingCheck
+from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
 from ..model.verdicts import VerdictKind
@@ -57,11 +62,24 @@ class LightingGrader:
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
               passed_images: bool = True) -> LabOutcome:
-        programs, verdicts, t_compile, interfaces = self._compile_student(lab, folder)
+        profile = lab.interface or default_profile()
+        notes, skipped = [], []
+        if profile.builtin_state:
+            self.session.use_compat_context()
+        if not profile.is_default:
+            notes.append(f"interface: graded through profile {profile.name} ({profile.source or 'built-in'})")
+        programs, verdicts, t_compile, interfaces, reports = self._compile_student(lab, folder, profile)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
-        results, notes, incidents, samples = [], [], [], []
+        results, incidents, samples, assumed = [], [], [], {}
         stopped: Optional[str] = None  # why the remaining checks are not graded
         for check in checks:
+            fit = self._fit(profile, check, seed)
+            if fit.skip:
+                skipped.append(check.id)
+                # A hidden check's id and scene stay hidden from the student.
+                notes.append("a hidden check: skipped: this interface cannot carry its scene" if check.hidden
+                             else f"{check.id}: skipped: {fit.skip}")
+                continue
             if stopped is not None:
                 c = CheckResult.of(check, passed=False, message=stopped)
             elif check.program not in programs:
@@ -71,7 +89,8 @@ class LightingGrader:
                     graded = self._grade_check(lab, check, programs[check.program], student_renders,
                                                seed=seed, artifacts=artifacts, diagnose=diagnose,
                                                inputs=interfaces[check.program].findings,
-                                               passed_images=passed_images)
+                                               passed_images=passed_images, profile=profile,
+                                               lighting=fit.scene.lighting if fit.notes else None)
                 except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
                     stage = slow.pace.stage
                     verdicts.append(Verdict(VerdictKind.TOO_SLOW, slow.message, stage=stage,
@@ -85,6 +104,8 @@ class LightingGrader:
                     incidents.extend(graded.incidents)
                     if graded.alpha is not None:
                         samples.append(graded.alpha)
+                    for note in fit.notes:
+                        assumed.setdefault(note, []).append("a hidden check" if check.hidden else check.id)
             results.append(c)
             if on_check:
                 on_check(c)
@@ -98,11 +119,23 @@ class LightingGrader:
                 on_check(alpha)
         elif alpha is not None:
             findings.append(alpha)
-        return LabOutcome(tuple(results), (*verdicts, *incident_verdicts(incidents)), tuple(notes),
-                          {"compile": t_compile}, findings=tuple(findings), extra_points=lab.alpha_points)
+        notes.extend(f"{note} (in {', '.join(dict.fromkeys(ids))})" for note, ids in assumed.items())
+        mismatch = interface_findings(reports) if not results or not all(c.passed for c in results) else []
+        hint = None if profile.is_default else transform_hint(profile)
+        return LabOutcome(tuple(results), (*mismatch, *verdicts, *incident_verdicts(incidents, hint)), tuple(notes),
+                          {"compile": t_compile}, findings=tuple(findings), extra_points=lab.alpha_points,
+                          skipped=tuple(skipped))
 
-    def _compile_student(self, lab: LabSpec, folder: Path):
-        programs, verdicts, interfaces = {}, [], {}
+    def _fit(self, profile: InterfaceProfile, check: LightingCheck, seed) -> SceneFit:
+        """Whether the check's scene can be given to a program of ``profile`` (glgrade's own: always)."""
+        if profile.is_default:
+            return SceneFit(None)
+        scene = self.session.load_scene(check.scene, check.vary, seed)
+        return fit_scene(profile, isolate_term(scene, check.term), check.term)
+
+    def _compile_student(self, lab: LabSpec, folder: Path, profile: Optional[InterfaceProfile] = None):
+        profile = profile or default_profile()
+        programs, verdicts, interfaces, reports = {}, [], {}, {}
         t0 = time.perf_counter()
         for spec in lab.programs:
             try:
@@ -110,10 +143,21 @@ class LightingGrader:
             except SubmissionFileError as exc:
                 verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
+            vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
+            vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             try:
                 program = build_program(self.session.ctx, vs, fs, program=spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
+                continue
+            if not profile.is_default:
+                # A course's own interface: the profile says the names and types (interface_report);
+                # a wrong-typed one is left unset and named first when a check fails.
+                declared = read_declarations(vs.text, vs.file, "vertex").merged(
+                    read_declarations(fs.text, fs.file, "fragment"))
+                reports[spec.name] = interface_report(profile, spec.name, declared, set(program))
+                programs[spec.name] = program
+                interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab, profile)
                 continue
             mismatches = interface_mismatches(program, self.contract(lab, spec.reference), (vs, fs), spec.name)
             if mismatches:  # it could not receive what glgrade uploads: nothing to draw
@@ -122,7 +166,7 @@ class LightingGrader:
             else:
                 programs[spec.name] = program
                 interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab)
-        return programs, verdicts, time.perf_counter() - t0, interfaces
+        return programs, verdicts, time.perf_counter() - t0, interfaces, reports
 
     def contract(self, lab: LabSpec, reference: str) -> Contract:
         """The interface a student program of ``lab`` must match: what the reference declares,
@@ -134,10 +178,11 @@ class LightingGrader:
         return self._contracts[key]
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
-                     diagnose, inputs=(), passed_images: bool = True) -> "GradedCheck":
+                     diagnose, inputs=(), passed_images: bool = True, profile: Optional[InterfaceProfile] = None,
+                     lighting=None) -> "GradedCheck":
         t0 = time.perf_counter()
         spec = lab.program(check.program)
-        state = self.session.scene_state(check.scene, check.vary, seed)
+        state = self.session.scene_state(check.scene, check.vary, seed, lighting)
         reference = self.session.reference_render(state, spec.reference, check.term)
         masks = state.mask(spec.reference, check.term)
         materials = state.materials(check.term)
@@ -150,11 +195,12 @@ class LightingGrader:
                          f"(same program, scene and uniforms)")
         else:
             pace = self.pace.measure(state, student_prog, self.session.reference_program(spec.reference),
-                                     (spec.reference, check.term), materials, lab.provides_nmatrix)
+                                     (spec.reference, check.term), materials, lab.provides_nmatrix, profile)
             if pace is not None and pace.too_slow:
                 raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()
-            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix)
+            image = state.renderer.render(student_prog, materials=materials, provide_nmatrix=lab.provides_nmatrix,
+                                          profile=profile)
             student_renders[key] = (check.id, image)
             # The student's own draw and readback, without the warm-up (scene, reference, masks).
             image.timings["student_s"] = time.perf_counter() - t_draw
@@ -170,7 +216,7 @@ class LightingGrader:
         findings, places = [], None
         if not cmp.passed:
             findings, places = self._findings(check, spec.reference, state, student, reference, masks, cmp,
-                                              compared)
+                                              compared, _hint(profile))
             findings = list(in_report_order(list(inputs) + findings))
         diagnoses, closest, incidents, behaviour = [], None, [], {}
         evidenced = tuple(f.evidence["mutant"] for f in findings
@@ -193,6 +239,9 @@ class LightingGrader:
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
             incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
                                       else VerdictKind.NAN_OUTPUT, check, cmp))
+        # Behaviour's plain observations (what the picture responds to, the model it fits) are findings.
+        behaviour = dict(behaviour)
+        findings = list(in_report_order(findings + list(behaviour.pop("findings", ()))))
         metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
         alpha_differs = alpha is not None and not alpha.passed
         if alpha_differs:
@@ -204,19 +253,20 @@ class LightingGrader:
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
         result = CheckResult.of(
             check, passed=cmp.passed,
-            message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs),
+            message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs, _hint(profile)),
             metrics=metrics, diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
             findings=findings,
         )
         return GradedCheck(result, tuple(notes), tuple(incidents), alpha)
 
-    def _findings(self, check, program, state, student, reference, masks, cmp, compared):
-        """The image-level findings of a failing check, and the places of a few failing pixels."""
+    def _findings(self, check, program, state, student, reference, masks, cmp, compared, hint=GEOMETRY_HINT):
+        """The image-level findings of a failing check, and the places of a few failing pixels
+        (``hint``: the vertex transform in the student's interface)."""
         what = TERM_NAMES.get(check.term, check.term)
         m = cmp.metrics
         if cmp.verdict == "geometry":
             found = [Finding("geometry", f"The shape drawn differs from the reference on "
-                                         f"{percent(m['coverage_mismatch'])} of its pixels; {GEOMETRY_HINT}.",
+                                         f"{percent(m['coverage_mismatch'])} of its pixels; {hint}.",
                              {"coverage_mismatch": m["coverage_mismatch"]})]
             if not student.coverage.any():
                 found.insert(0, Finding("empty", "Nothing was drawn: every pixel is background.",
@@ -244,8 +294,12 @@ class LightingGrader:
         given), then behaviour's families and contradictions (``by_behaviour``)."""
         ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
+        profile = lab.interface or default_profile()
+        # A mistake is named in the words of the student's interface; one that speaks of a
+        # quantity this interface lacks is not a mistake this student can make.
+        messages = {m: translate_names(self.session.catalogue[m].message, default_profile(), profile) for m in ids}
+        ids = [m for m in ids if messages[m] is not None]
         images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
-        messages = {m: self.session.catalogue[m].message for m in ids}
         found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
                              check.tolerance, cmp.severity, cmp.metrics.get("mean_error"))
         notes = {}
@@ -297,9 +351,11 @@ class StageInterfaces:
     output: Optional[tuple[str, str]]  # (name, type) of the one fragment output, if there is one
 
     @classmethod
-    def read(cls, vs, fs, program=None, lab: Optional[LabSpec] = None) -> "StageInterfaces":
+    def read(cls, vs, fs, program=None, lab: Optional[LabSpec] = None,
+             profile: Optional[InterfaceProfile] = None) -> "StageInterfaces":
         found = []
-        unbound = _unbound_uniforms(program, lab) if program is not None and lab is not None else []
+        own = profile is None or profile.is_default  # another interface's uniforms: interface_findings
+        unbound = _unbound_uniforms(program, lab) if own and program is not None and lab is not None else []
         if unbound:
             listed = _names(unbound)
             one = len(unbound) == 1
@@ -310,7 +366,8 @@ class StageInterfaces:
                 f"zero (black for a colour). Use the interface's names (lights[i].diffuse, material.diffuse, "
                 f"globalAmbient, ...; see the lab's README).",
                 {"uniforms": unbound}))
-        if program is not None and lab is not None and not lab.provides_nmatrix and program.get("Nmatrix", None) is not None:
+        if own and program is not None and lab is not None and not lab.provides_nmatrix \
+                and program.get("Nmatrix", None) is not None:
             # The linked program's active uniforms: it really reads Nmatrix (not just declares it).
             found.append(Finding(
                 "unprovided-uniform",
@@ -420,13 +477,33 @@ _VERDICT_HINT = {VerdictKind.GEOMETRY_MISMATCH: GEOMETRY_HINT, VerdictKind.NAN_O
                  VerdictKind.LAB_ERROR: "your teacher has to fix its scene (glgrade validate names it)"}
 
 
-def incident_verdicts(incidents) -> list[Verdict]:
+def _hint(profile: Optional[InterfaceProfile]) -> str:
+    """The vertex transform to check, in the student's interface."""
+    return GEOMETRY_HINT if profile is None or profile.is_default else transform_hint(profile)
+
+
+def interface_findings(reports) -> list[Verdict]:
+    """For a course's own interface: the facts that can explain a failure, one verdict per
+    program, put first (glgrade's own interface is checked by gl/contract.py instead)."""
+    findings = []
+    for program, report in reports.items():
+        problems = report.problems
+        if problems:
+            facts = "; ".join(r.sentence(report.profile) for r in problems)
+            findings.append(Verdict(VerdictKind.INTERFACE_MISMATCH,
+                                    printable(f"The program does not match interface {report.profile!r}: {facts}"),
+                                    program=program))
+    return findings
+
+
+def incident_verdicts(incidents, geometry_hint: Optional[str] = None) -> list[Verdict]:
     """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
     by_kind: dict[VerdictKind, list[Incident]] = {}
     for incident in incidents:
         by_kind.setdefault(incident.verdict, []).append(incident)
+    hints = {**_VERDICT_HINT, **({VerdictKind.GEOMETRY_MISMATCH: geometry_hint} if geometry_hint else {})}
     return [
-        Verdict(vid, f"{_VERDICT_TEXT[vid]}; {_VERDICT_HINT[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
+        Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hints[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
                 program=seen[0].check.program)
         for vid, seen in by_kind.items()
     ]

@@ -1,8 +1,10 @@
 """Labs and their checks, as loaded from labs/<id>/lab.toml."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+
+from .interface import InterfaceProfile
 
 TERMS = ("full", "ambient", "diffuse", "specular", "emission")
 
@@ -83,6 +85,11 @@ class LabSpec:
     # Lighting labs: the output alpha (material.diffuse.a) is judged once per submission;
     # with points it is a check of its own ("alpha"), with 0 a finding worth nothing.
     alpha_points: float = 0.0
+    interface: Optional[InterfaceProfile] = None  # what the students write to; None: glgrade's own
+    interface_ref: Optional[str] = None  # set when --interface overrode the lab's (travels to the worker)
+
+    def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
+        return replace(self, interface=profile, interface_ref=ref)
 
     @property
     def max_score(self) -> float:

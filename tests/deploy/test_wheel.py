@@ -74,3 +74,13 @@ def test_installed_glgrade_writes_and_grades_a_course(installed, tmp_path):
     assert "first-lab" in listed and "lighting-terms" in listed
     graded = installed.run("--course", course, "check", "first-lab", EXAMPLE)
     assert graded.returncode == 0 and "5/5 points" in graded.stdout, graded.stdout + graded.stderr
+
+
+def test_installed_glgrade_grades_through_built_in_profiles(installed):
+    # The profiles ship with the labs (labs/interfaces/); gl-compat's compatibility context
+    # comes up from the installed package too.
+    lab = ROOT / "tests" / "interfaces" / "labs" / "point-light-terms"
+    for profile in ("learnopengl", "gl-compat"):
+        shaders = ROOT / "tests" / "interfaces" / "shaders" / profile / "correct"
+        proc = installed.run("check", lab, shaders, "--interface", profile)
+        assert proc.returncode == 0 and "5/5 points" in proc.stdout, proc.stdout + proc.stderr
