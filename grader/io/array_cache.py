@@ -52,6 +52,8 @@ from typing import Mapping, Optional
 
 import numpy as np
 
+from .cache_location import cache_root
+
 FORMAT = "glgrade-geometry-1"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 DEFAULT_LIMIT_MB = 256
@@ -60,19 +62,6 @@ _pruned: set = set()  # the folders this process has pruned
 # name -> (dtype, shape), a shape's None standing for any length
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
 KINDS = ("geometry", "scenes", "colour")
-
-
-def cache_root() -> Optional[Path]:
-    """The cache's folder, or None when the cache is off."""
-    env = os.environ.get("GLGRADE_CACHE_DIR")
-    if env is not None and env.strip().lower() in ("", "off", "0", "none"):
-        return None
-    if env:
-        base = Path(env)
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME")
-        base = Path(xdg) / "glgrade" if xdg else Path.home() / ".cache" / "glgrade"
-    return base
 
 
 def cache_dir(kind: str = "geometry") -> Optional[Path]:

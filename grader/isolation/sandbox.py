@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
+from ..io.cache_location import cache_root
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
@@ -68,6 +69,11 @@ def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
         env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).resolve())
     for name, value in WORKER_ENV.items():
         env.setdefault(name, value)
+    # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state, no
+    # student data) stays the caller's: pinned here, before XDG_CACHE_HOME is made private,
+    # or every worker would start cold.
+    root = cache_root(env)
+    env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
     env["MESA_SHADER_CACHE_DISABLE"] = "true"
     env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
     env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private

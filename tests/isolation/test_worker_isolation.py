@@ -139,6 +139,16 @@ def test_worker_environment_drops_python_variables_and_disables_the_shader_cache
 
 
 @pytest.mark.slow
+def test_the_worker_keeps_the_callers_glgrade_cache_though_its_xdg_cache_is_private(tmp_path):
+    # The worker's XDG_CACHE_HOME is a fresh private folder; glgrade's own cache of scene
+    # geometry and warm scene state must still be the caller's, or every worker starts cold.
+    env = worker_environment({"HOME": "/h", "XDG_CACHE_HOME": str(tmp_path / "xdg")}, tmp_path / "private")
+    assert env["GLGRADE_CACHE_DIR"] == str((tmp_path / "xdg" / "glgrade").resolve())
+    assert env["XDG_CACHE_HOME"] == str(tmp_path / "private" / "cache")
+    assert worker_environment({"HOME": "/h"}, tmp_path)["GLGRADE_CACHE_DIR"] == "/h/.cache/glgrade"
+    assert worker_environment({"GLGRADE_CACHE_DIR": "off"}, tmp_path)["GLGRADE_CACHE_DIR"] == "off"
+
+
 def test_grading_writes_no_shader_cache_where_the_grader_would(tmp_path):
     """Mesa caches every linked program under $XDG_CACHE_HOME/mesa_shader_cache (else
     the passwd home's ~/.cache): with a cache folder of our own in the grader's
