@@ -44,6 +44,7 @@ from ..model.verdicts import VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
+from . import warm_cache
 from .pace import PaceMeter, TooSlow
 from .scene_state import describe_places, likely_nan_cause
 from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
@@ -173,8 +174,18 @@ class LightingGrader:
         less the normal matrix where the lab does not provide it."""
         key = (reference, lab.provides_nmatrix)
         if key not in self._contracts:
-            self._contracts[key] = Contract.from_programs(
-                [self.session.reference_program(reference)], leave_out=() if lab.provides_nmatrix else ("Nmatrix",))
+            leave_out = () if lab.provides_nmatrix else ("Nmatrix",)
+            # Read from the compiled reference once per machine, then from the disk cache:
+            # a cold worker need not compile the reference for it (warm_cache.py).
+            ckey = (warm_cache.contract_key(self.session.renderer, [self.session.reference_sources(reference)],
+                                            leave_out) if self.session.disk_cache else None)
+            entries = warm_cache.load_contract(ckey)
+            if entries is None:
+                contract = Contract.from_programs([self.session.reference_program(reference)], leave_out=leave_out)
+                warm_cache.store_contract(ckey, contract.entries)
+            else:
+                contract = Contract(entries)
+            self._contracts[key] = contract
         return self._contracts[key]
 
     def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
@@ -194,8 +205,10 @@ class LightingGrader:
             notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
                          f"(same program, scene and uniforms)")
         else:
-            pace = self.pace.measure(state, student_prog, self.session.reference_program(spec.reference),
-                                     (spec.reference, check.term), materials, lab.provides_nmatrix, profile)
+            pace = self.pace.measure(state, student_prog, lambda: self.session.reference_program(spec.reference),
+                                     (spec.reference, check.term), materials, lab.provides_nmatrix, profile,
+                                     disk_key=warm_cache.pace_key(state.cache_key, spec.reference, check.term,
+                                                                  self.session.reference_sources(spec.reference)))
             if pace is not None and pace.too_slow:
                 raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()

@@ -7,7 +7,8 @@ the student's full draw of a scene, the student's program draws a small
 sample of it (a few triangles of the most visible object, inside an 8x8
 pixel scissor box) that the reference has drawn in the same worker, and the
 two times are compared as a ratio of CPU times, which the machine's load
-does not change (so the reference's is measured once per scene and term);
+does not change (so the reference's is measured once per scene and term, and
+kept in the disk cache for the next worker: warm_cache.pace_key);
 a runaway shader costs one sample draw (about 1/250 of the fragments of a
 128-pixel render and a dozen vertices), not the full draw.
 
@@ -32,10 +33,11 @@ scissor box as well, which runs the vertex stage alone, to name the stage.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 
+from . import warm_cache
 from .scene_state import SceneState
 
 SAMPLE_BOX_PX = 8
@@ -99,11 +101,14 @@ class PaceMeter:
         self._samples: dict[tuple, Optional[Sample]] = {}
         self._reference_s: dict[tuple, float] = {}
 
-    def measure(self, state: SceneState, student, reference, reference_key, materials,
-                provide_nmatrix: bool, profile=None) -> Optional[Pace]:
-        """The student's and the reference's time for the same sample; ``reference_key`` names
-        the reference program and the materials (the term) it is drawn with; ``profile`` the
-        interface the student's program reads (the reference reads glgrade's own)."""
+    def measure(self, state: SceneState, student, reference: Callable[[], object], reference_key, materials,
+                provide_nmatrix: bool, profile=None, disk_key: Optional[str] = None) -> Optional[Pace]:
+        """The student's and the reference's time for the same sample; ``reference`` makes (or
+        returns the session's) reference program, called only when its time is not known yet;
+        ``reference_key`` names the reference program and the materials (the term) it is drawn
+        with; ``profile`` the interface the student's program reads (the reference reads
+        glgrade's own); ``disk_key`` (warm_cache.pace_key) keeps the reference's time for the
+        next process, which then need not compile the reference at all."""
         if profile is not None and profile.builtin_state:
             # Setting OpenGL's built-in state is some hundred Python-side GL calls per object: they
             # would outweigh a sample's draw, so the pace cannot be told (the time limit still holds).
@@ -120,8 +125,14 @@ class PaceMeter:
                                         profile=profile)
 
         key = (state.key, reference_key)
-        if key not in self._reference_s:  # warm: the reference's full render was drawn before
-            self._reference_s[key] = min(timed(reference), timed(reference))
+        if key not in self._reference_s:
+            stored = warm_cache.load_pace(disk_key)
+            if stored is None:
+                # The first draw of a fresh program includes llvmpipe's JIT: the warmer of two decides.
+                program = reference()
+                stored = min(timed(program), timed(program))
+                warm_cache.store_pace(disk_key, stored)
+            self._reference_s[key] = stored
         ref = self._reference_s[key]
         pace = Pace(timed(student, nmatrix=provide_nmatrix, profile=profile), ref)
         if not pace.too_slow:

@@ -78,6 +78,10 @@ class GradingSession:
             self._programs[key] = build_program(self.ctx, vs, fs, program=name)
         return self._programs[key]
 
+    def reference_sources(self, name: str):
+        """The reference program's (vertex, fragment) ShaderSources, as reference_program compiles them."""
+        return reference_sources(name, texts=self._texts)
+
     def mutant_program(self, mutant_id: str, program: str):
         key = ("mutant", mutant_id, program)
         if key not in self._programs:

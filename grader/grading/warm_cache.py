@@ -16,6 +16,11 @@ the masks.  They are stored here, in io/array_cache.py's private cache
   ``MESA_*``, ``GALLIUM_*``, ``LIBGL_*``);
 - glgrade's own code (every module of the package, hashed) and numpy's version.
 
+Two small facts about the reference programs are kept as well (contract_key,
+pace_key): the interface each declares and the CPU time of its pace sample
+(grading/pace.py), so that a worker whose scenes are cached compiles none of
+glgrade's own programs.
+
 So an entry can only be found by the computation that made it (glgrade's code as
 it is on disk: a process that patches grading functions at run time must make its
 sessions with ``disk_cache=False``, as ``glgrade bench`` does to time the work itself).  The student's
@@ -156,3 +161,63 @@ def store_masks(key: Optional[str], program: str, term: str, masks: CompareMasks
     array_cache.store(_sha(key, "masks", program, term), {
         "coverage": masks.coverage, "band": masks.band, "dont_care": masks.dont_care,
         "reasons": np.frombuffer(reasons.encode("utf-8"), dtype=np.uint8)}, KIND)
+
+
+# -- what the reference programs are, without compiling them ------------------------------
+#
+# A cold worker whose scenes are all cached would still compile and JIT-compile every
+# reference program (about 0.15 s each on llvmpipe, a third of a cold check) for two
+# small facts: the interface the program declares (the contract a student's program is
+# checked against) and the CPU time its pace sample takes.  Both are the same in every
+# process on this machine, so they are kept here too.
+
+
+def contract_key(renderer: str, sources, leave_out) -> str:
+    """The key of a contract read from the programs of ``sources`` (one tuple of ShaderSources each)."""
+    return _sha(array_cache.FORMAT, "contract", code_stamp(), renderer, _mesa_settings(),
+                repr(sorted(leave_out)), *(s.text for program in sources for s in program))
+
+
+def load_contract(ckey: Optional[str]):
+    """The stored contract's entries ({(kind, key): (type, array length)}), or None."""
+    if ckey is None:
+        return None
+    got = array_cache.load(ckey, {"entries": ("uint8", (None,))}, KIND)
+    if got is None:
+        return None
+    try:
+        rows = json.loads(got["entries"].tobytes().decode("utf-8"))
+        entries = {(str(kind), str(key)): (str(gl_type), int(length)) for kind, key, gl_type, length in rows}
+    except (UnicodeDecodeError, ValueError, TypeError):
+        return None
+    return entries
+
+
+def store_contract(ckey: Optional[str], entries) -> None:
+    if ckey is None:
+        return
+    rows = sorted([kind, key, gl_type, int(length)] for (kind, key), (gl_type, length) in entries.items())
+    array_cache.store(ckey, {"entries": np.frombuffer(json.dumps(rows).encode("utf-8"), dtype=np.uint8)}, KIND)
+
+
+def pace_key(key: Optional[str], program: str, term: str, sources) -> Optional[str]:
+    """The key of the reference's pace-sample time for one scene state, program and term."""
+    if key is None:
+        return None
+    return _sha(key, "pace", program, term, *(s.text for s in sources))
+
+
+def load_pace(pkey: Optional[str]) -> Optional[float]:
+    """The reference's sample CPU seconds stored by an earlier process, or None."""
+    if pkey is None:
+        return None
+    got = array_cache.load(pkey, {"cpu_s": ("float64", (1,))}, KIND)
+    if got is None:
+        return None
+    value = float(got["cpu_s"][0])
+    return value if np.isfinite(value) and value >= 0 else None
+
+
+def store_pace(pkey: Optional[str], cpu_s: float) -> None:
+    if pkey is not None:
+        array_cache.store(pkey, {"cpu_s": np.array([cpu_s], dtype=np.float64)}, KIND)

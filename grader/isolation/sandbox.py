@@ -41,11 +41,14 @@ DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
 # The worker's environment unless the caller sets these.  Every submission is a new
-# shader, so llvmpipe JIT-compiles it at its first draw; LLVM's optimisation passes
-# are most of that (over half of a warm regrade after an edit) and buy nothing at
-# 128x128: without them the renders of every lab's references are bit-identical
-# (tests/speed/test_worker_env.py) and the draws no slower.
-WORKER_ENV = {"GALLIVM_PERF": "no_opt"}
+# shader, so llvmpipe JIT-compiles it at its first draw: that is most of a warm regrade
+# after an edit and about half of a submission's time in a batch.  LLVM's optimisation
+# passes buy nothing at 128x128, and 4-wide vectors instead of the CPU's 8-wide AVX ones
+# make smaller code that compiles about a fifth faster (a Phong program's first draw
+# 80-110 ms -> 60-90 ms) and draws as fast at this size.  With both, the renders of every
+# check of every lab, each catalogue mistake's included, are bit-identical
+# (tests/speed/test_worker_env.py).
+WORKER_ENV = {"GALLIVM_PERF": "no_opt", "LP_NATIVE_VECTOR_WIDTH": "128"}
 
 # The folder that holds this ``grader`` package (a checkout's root, or site-packages).
 PACKAGE_PARENT = Path(__file__).resolve().parents[2]

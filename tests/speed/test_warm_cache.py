@@ -60,10 +60,10 @@ def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, t
     states = list(warm._scenes.values())
     assert states and all(s.references for s in states)
     assert all(img.timings.get("cached") for s in states for img in (*s.references.values(), *s.mutants.values()))
-    # The reference *programs* are still compiled (about 15 ms each): the student's interface is
-    # checked against them, and the pace sample draws them (grading/pace.py); no reference is drawn
-    # in full, no mutant program compiled.
-    assert not any(key[0] == "mutant" for key in warm._programs)
+    # No program of glgrade's own is compiled: the contract a student's interface is checked
+    # against and the reference's pace-sample time are on disk too (compiling and JIT-compiling
+    # a reference was about 0.15 s, a third of a cold check); no mutant program either.
+    assert list(warm._programs) == []
     assert len(list(cache.glob("*.npz"))) == entries  # nothing new written
 
 
@@ -93,3 +93,27 @@ def test_off_means_nothing_on_disk(ctx, tmp_path, monkeypatch):
     session = GradingSession(ctx)
     session.grade(find_lab(LAB), CORRECT)
     assert array_cache.cache_root() is None and not any(tmp_path.iterdir())
+
+
+def test_the_stored_contract_and_pace_are_the_computed_ones(ctx, cache):
+    """What a cold worker reads instead of compiling a reference is what the reference says."""
+    from grader.gl.contract import Contract
+    from grader.grading.lighting import LightingGrader
+
+    lab = find_lab(LAB)
+    reference = lab.programs[0].reference
+    computed = Contract.from_programs([GradingSession(ctx, disk_cache=False).reference_program(reference)]).entries
+    assert ("uniform", "lights[].position") in computed
+    assert LightingGrader(GradingSession(ctx)).contract(lab, reference).entries == computed  # computed, stored
+    again = GradingSession(ctx)
+    assert LightingGrader(again).contract(lab, reference).entries == computed  # read back
+    assert list(again._programs) == []
+
+    key = warm_cache.pace_key("scene", reference, "full", again.reference_sources(reference))
+    assert warm_cache.load_pace(key) is None
+    warm_cache.store_pace(key, 0.00042)
+    assert warm_cache.load_pace(key) == 0.00042
+    assert warm_cache.load_pace(warm_cache.pace_key("scene", reference, "diffuse",
+                                                     again.reference_sources(reference))) is None
+    warm_cache.store_pace(key, float("nan"))  # a value no measurement gives is a miss
+    assert warm_cache.load_pace(key) is None

@@ -44,7 +44,8 @@ def _renders(env: dict) -> np.ndarray:
 
 @pytest.mark.slow
 def test_the_worker_environment_draws_bit_identical_pictures():
-    plain = {k: v for k, v in os.environ.items() if k not in WORKER_ENV}
+    # Both drawn here and now: nothing from glgrade's disk cache, which a run before may have filled.
+    plain = {**{k: v for k, v in os.environ.items() if k not in WORKER_ENV}, "GLGRADE_CACHE_DIR": "off"}
     with_env = {**plain, **WORKER_ENV}
     a, b = _renders(plain), _renders(with_env)
     assert a.size > 100_000 and a.size == b.size
