@@ -160,6 +160,7 @@ class WorkerProcess:
         self._stderr = None
         self._private: Optional[Path] = None  # the worker's working folder, cache and TMPDIR
         self._ready = False
+        self._idle = False  # ready, and every job sent has been answered
 
     # -- process management --------------------------------------------------
     def spawn(self) -> None:
@@ -181,7 +182,7 @@ class WorkerProcess:
             env=worker_environment(self.env, self._private),
         )
         self._buf = b""
-        self._ready = False
+        self._ready = self._idle = False
 
     def start(self) -> str:
         """The renderer's name once the child is ready (spawning it first unless ``spawn`` did)."""
@@ -196,7 +197,7 @@ class WorkerProcess:
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
-        self._ready = True
+        self._ready = self._idle = True
         return self.renderer
 
     def alive(self) -> bool:
@@ -218,7 +219,12 @@ class WorkerProcess:
         self.proc = None
 
     def close(self) -> None:
-        if self.alive():
+        """Stop the worker.  One waiting for its next job holds nothing that is not already
+        written (its results are sent; the disk cache is written by atomic renames; Mesa's
+        shader cache is off), so it is killed, not waited for: its interpreter and GL
+        teardown were 30-70 ms of every ``glgrade check``.  One still starting is asked to
+        leave first (closing its stdin), so that it is never killed inside a write."""
+        if self.alive() and not self._idle:
             try:
                 self.proc.stdin.close()
                 self.proc.wait(timeout=5)
@@ -268,6 +274,7 @@ class WorkerProcess:
             self.start()
         outcome = JobOutcome()
         start = time.monotonic()
+        self._idle = False
         try:
             self.proc.stdin.write((json.dumps(job) + "\n").encode())
             self.proc.stdin.flush()
@@ -298,8 +305,10 @@ class WorkerProcess:
                 outcome.checks.append(check_from_dict(msg["check"]))
             elif kind == "result":
                 outcome.result = SubmissionResult.from_dict(msg["result"])
+                self._idle = True
                 return outcome
             elif kind == "error":
+                self._idle = True
                 if msg.get("kind") == "submission":
                     outcome.submission_error = msg["message"]
                 elif msg.get("kind") == "lab":

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import signal
-import threading
 import time
 from pathlib import Path
 
@@ -62,13 +61,18 @@ def test_a_worker_killed_from_outside_between_jobs_is_not_the_students_crash(wor
 def test_a_worker_killed_from_outside_mid_job_is_regraded(worker, correct):
     worker.start()
     pid = worker.proc.pid
-    # Killed while it grades: a cold worker spends well over 0.3 s on its first scenes and references.
-    timer = threading.Timer(0.3, os.kill, (pid, signal.SIGKILL))
-    timer.start()
-    try:
-        outcome = run_with_retry(worker, make_job(LAB, correct, include_hidden=True, diagnose=True), 120)
-    finally:
-        timer.cancel()
+    # Killed while it grades: as soon as its first finished check arrives (a timer would race
+    # a worker whose caches are warm), from outside, as the OOM killer or a person would.
+    read = worker._read_message
+
+    def read_then_kill(deadline):
+        msg = read(deadline)
+        if msg and msg.get("type") == "check" and worker.proc.pid == pid:
+            os.kill(pid, signal.SIGKILL)
+        return msg
+
+    worker._read_message = read_then_kill
+    outcome = run_with_retry(worker, make_job(LAB, correct, include_hidden=True, diagnose=True), 120)
     assert outcome.attempts == 2 and "SIGKILL" in outcome.first_failure
     assert worker.proc.pid != pid
     _graded_in_full(outcome)
