@@ -26,7 +26,8 @@ trusted blindly:
   folder or file that is not owned by this user, or that others may write, is
   not used: someone who could write there could change what a shader is
   graded on.  ``GLGRADE_CACHE_DIR=off`` turns the cache off.
-- Entries are ``.npz`` files read with ``allow_pickle=False``; an entry must
+- Entries are files of ``.npy`` records (FORMAT below) read into memory whole
+  (at most MAX_ENTRY_BYTES) and parsed with ``allow_pickle=False``; an entry must
   hold exactly the expected arrays (names, dtypes, shapes), name its own key
   and carry the SHA-256 of its arrays.  Anything else (truncated, corrupt,
   renamed, from another version) counts as a miss and is rebuilt.
@@ -43,6 +44,7 @@ trusted blindly:
 from __future__ import annotations
 
 import hashlib
+import io
 import os
 import stat
 import tempfile
@@ -54,7 +56,12 @@ import numpy as np
 
 from .cache_location import cache_root
 
-FORMAT = "glgrade-geometry-1"
+# An entry is one file of .npy records (NumPy's own format, read with allow_pickle=False):
+# first a string array [FORMAT, key, digest, name...], then each named array in that
+# order.  Format 1 was an .npz (a zip), whose reading was 1.3 ms of every entry's 1.5 ms:
+# a cold check reads about 40 entries.
+FORMAT = "glgrade-arrays-2"
+SUFFIX = ".arrays"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 DEFAULT_LIMIT_MB = 256
 _pruned: set = set()  # the folders this process has pruned
@@ -113,12 +120,29 @@ def _matches(arrays: Mapping[str, np.ndarray], schema: Schema) -> bool:
     return True
 
 
+def _read_entry(f, size: int) -> Optional[tuple[np.ndarray, dict[str, np.ndarray]]]:
+    """An entry's meta array and its named arrays, or None when it is not one of ours.
+
+    Read whole into memory first (its size was checked): a header cannot make NumPy
+    read or allocate more than the file holds."""
+    buf = io.BytesIO(f.read(size + 1))
+    if buf.getbuffer().nbytes != size:  # it grew or shrank while being read
+        return None
+    meta = np.lib.format.read_array(buf, allow_pickle=False)
+    if meta.dtype.kind != "U" or meta.ndim != 1 or meta.shape[0] < 3:
+        return None
+    arrays = {str(name): np.lib.format.read_array(buf, allow_pickle=False) for name in meta[3:]}
+    if buf.tell() != size or len(arrays) != meta.shape[0] - 3:  # trailing bytes, a name twice
+        return None
+    return meta, arrays
+
+
 def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str, np.ndarray]]:
     """The arrays stored under ``key`` if a trustworthy, intact entry exists, else None."""
     folder = _usable_dir(kind, create=False)
     if folder is None:
         return None
-    path = folder / f"{key}.npz"
+    path = folder / f"{key}{SUFFIX}"
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
     except OSError:
@@ -128,14 +152,13 @@ def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str,
             st = os.fstat(f.fileno())
             if not stat.S_ISREG(st.st_mode) or not _private(st) or st.st_size > MAX_ENTRY_BYTES:
                 return None
-            with np.load(f, allow_pickle=False) as npz:
-                stored = {name: npz[name] for name in npz.files}
+            entry = _read_entry(f, st.st_size)
     except Exception:  # corrupt or foreign: a miss, rebuilt by the caller
         return None
-    meta = stored.pop("__meta__", None)
-    if meta is None or meta.dtype.kind != "U" or meta.shape != (3,):
+    if entry is None:
         return None
-    fmt, stored_key, stored_digest = (str(x) for x in meta)
+    meta, stored = entry
+    fmt, stored_key, stored_digest = (str(x) for x in meta[:3])
     if fmt != FORMAT or stored_key != key or not _matches(stored, schema):
         return None
     if stored_digest != digest(key, stored):
@@ -154,13 +177,15 @@ def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") ->
     folder = _usable_dir(kind, create=True)
     if folder is None:
         return False
-    meta = np.array([FORMAT, key, digest(key, arrays)])
+    names = sorted(arrays)
+    meta = np.array([FORMAT, key, digest(key, arrays), *names])
     tmp = None
     try:
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=".npz", delete=False) as f:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=SUFFIX, delete=False) as f:
             tmp = f.name
-            np.savez(f, __meta__=meta, **{name: np.ascontiguousarray(a) for name, a in arrays.items()})
-        os.replace(tmp, folder / f"{key}.npz")
+            for a in (meta, *(arrays[name] for name in names)):
+                np.lib.format.write_array(f, np.ascontiguousarray(a), allow_pickle=False)
+        os.replace(tmp, folder / f"{key}{SUFFIX}")
         if folder not in _pruned:  # once per process and folder: listing a full folder costs
             _pruned.add(folder)    # milliseconds, and one process adds a few megabytes at most
             prune(folder)
@@ -189,7 +214,8 @@ def prune(folder: Path, limit: Optional[int] = None) -> int:
     try:
         with os.scandir(folder) as it:
             for e in it:
-                if e.name.endswith(".npz") and not e.name.startswith(".") and e.is_file(follow_symlinks=False):
+                if (e.name.endswith((SUFFIX, ".npz")) and not e.name.startswith(".")  # .npz: format 1's
+                        and e.is_file(follow_symlinks=False)):
                     st = e.stat(follow_symlinks=False)
                     entries.append((st.st_mtime_ns, st.st_size, e.path))
     except OSError:

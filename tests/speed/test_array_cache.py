@@ -45,7 +45,7 @@ def test_primitive_table_is_the_installed_trimesh_signature(name):
 def test_a_cached_soup_is_the_soup_trimesh_builds(cache):
     built = _build_soup(SPHERE, None)
     first = _soup(SPHERE, None)  # a miss: built and stored
-    assert len(list(cache.glob("*.npz"))) == 1
+    assert len(list(cache.glob(f"*{array_cache.SUFFIX}"))) == 1
     _soup.cache_clear()
     again = _soup(SPHERE, None)  # a hit
     assert "mesh" not in again.__dict__  # came from the cache, not from trimesh
@@ -59,22 +59,24 @@ def test_a_cached_soup_is_the_soup_trimesh_builds(cache):
 def test_the_cache_is_private(cache):
     _soup(SPHERE, None)
     assert cache.stat().st_mode & 0o777 == 0o700
-    (entry,) = cache.glob("*.npz")
+    (entry,) = cache.glob(f"*{array_cache.SUFFIX}")
     assert entry.stat().st_mode & 0o077 == 0
 
 
 def _entry(cache) -> Path:
     _soup(SPHERE, None)
     _soup.cache_clear()
-    (entry,) = cache.glob("*.npz")
+    (entry,) = cache.glob(f"*{array_cache.SUFFIX}")
     return entry
 
 
 def _rewrite(entry: Path, key: str, positions: np.ndarray, normals: np.ndarray, digest: str | None = None):
+    """An entry written by hand in the cache's format: the meta record, then the arrays by name."""
     arrays = {"positions": positions, "normals": normals}
-    meta = np.array([array_cache.FORMAT, key, digest or array_cache.digest(key, arrays)])
+    meta = np.array([array_cache.FORMAT, key, digest or array_cache.digest(key, arrays), *sorted(arrays)])
     with open(entry, "wb") as f:
-        np.savez(f, __meta__=meta, **arrays)
+        for a in (meta, *(arrays[n] for n in sorted(arrays))):
+            np.lib.format.write_array(f, a, allow_pickle=False)
 
 
 def test_a_tampered_entry_is_a_miss_and_is_rebuilt(cache):
@@ -100,6 +102,33 @@ def test_an_entry_naming_another_key_or_shape_is_a_miss(cache):
     np.testing.assert_array_equal(_soup(SPHERE, None).positions, good.positions)
 
 
+def test_a_forged_entry_cannot_make_numpy_read_allocate_or_unpickle(cache):
+    """Headers are the file's own word: a shape larger than the file, a pickled object array,
+    bytes after the last array or a name given twice are all misses."""
+    entry = _entry(cache)
+    key = entry.stem
+    good = _build_soup(SPHERE, None)
+    meta = np.array([array_cache.FORMAT, key, array_cache.digest(key, {"positions": good.positions,
+                                                                         "normals": good.normals}),
+                     "normals", "positions"])
+
+    def forge(*records, tail=b""):
+        with open(entry, "wb") as f:
+            for a in records:
+                np.lib.format.write_array(f, a, allow_pickle=True)
+            f.write(tail)
+        return array_cache.load(key, _SOUP_SCHEMA)
+
+    assert forge(meta, good.normals, good.positions) is not None  # the well-formed entry, for contrast
+    assert forge(meta, good.normals, good.positions, tail=b"\0") is None
+    assert forge(meta, good.normals, np.array([object()], dtype=object)) is None
+    assert forge(np.array([*meta[:3], "normals", "normals"]), good.normals, good.normals) is None
+    with open(entry, "wb") as f:  # a header that claims 10^12 floats, with none behind it
+        f.write(np.lib.format.magic(1, 0))
+        np.lib.format.write_array_header_1_0(f, {"descr": "<f4", "fortran_order": False, "shape": (10**12,)})
+    assert array_cache.load(key, _SOUP_SCHEMA) is None
+
+
 def test_a_folder_others_may_write_is_not_used(cache):
     entry = _entry(cache)
     os.chmod(cache, 0o777)
@@ -113,7 +142,7 @@ def test_a_folder_others_may_write_is_not_used(cache):
 
 def test_a_symlinked_entry_is_not_followed(cache, tmp_path):
     entry = _entry(cache)
-    target = tmp_path / "elsewhere.npz"
+    target = tmp_path / f"elsewhere{array_cache.SUFFIX}"
     entry.rename(target)
     entry.symlink_to(target)
     assert array_cache.load(entry.stem, _SOUP_SCHEMA) is None
@@ -152,7 +181,7 @@ def test_concurrent_writers_leave_one_whole_entry(cache):
     assert all(p.wait(timeout=120) == 0 for p in procs)
     got = array_cache.load("k", _SOUP_SCHEMA)
     assert got is not None and all(np.array_equal(got[k], arrays[k]) for k in arrays)
-    assert [p.name for p in cache.iterdir()] == ["k.npz"]  # no temporary file left behind
+    assert [p.name for p in cache.iterdir()] == [f"k{array_cache.SUFFIX}"]  # no temporary file left behind
 
 
 def test_a_warm_cache_grades_without_importing_trimesh(cache, tmp_path):
@@ -175,12 +204,12 @@ def test_the_cache_is_kept_under_its_limit_least_recently_used_first(cache, monk
     arrays = {"positions": np.zeros((3000, 3), np.float32), "normals": np.zeros((3000, 3), np.float32)}
     for i in range(6):
         assert array_cache.store(f"k{i}", arrays)
-        os.utime(cache / f"k{i}.npz", ns=(10**18 + i, 10**18 + i))  # k0 oldest, k5 newest
+        os.utime(cache / f"k{i}{array_cache.SUFFIX}", ns=(10**18 + i, 10**18 + i))  # k0 oldest, k5 newest
     assert array_cache.load("k0", _SOUP_SCHEMA) is not None  # k0 used now: newest
-    size = (cache / "k1.npz").stat().st_size
+    size = (cache / f"k1{array_cache.SUFFIX}").stat().st_size
     monkeypatch.setenv("GLGRADE_CACHE_MB", str(4.5 * size / 2**20))  # room for four and a half
     monkeypatch.setattr(array_cache, "_pruned", set())  # as in a new process
     assert array_cache.store("k6", arrays)
-    left = sorted(p.stem for p in cache.glob("*.npz"))
+    left = sorted(p.stem for p in cache.glob(f"*{array_cache.SUFFIX}"))
     assert "k0" in left and "k6" in left and "k1" not in left and "k2" not in left
-    assert sum(p.stat().st_size for p in cache.glob("*.npz")) <= 4.5 * size * 3 / 4 + 1
+    assert sum(p.stat().st_size for p in cache.glob(f"*{array_cache.SUFFIX}")) <= 4.5 * size * 3 / 4 + 1

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from grader.colour import expected as exp_mod
+from grader.io import array_cache
 
 
 @pytest.fixture
@@ -24,7 +25,7 @@ def test_cached_expected_values_are_the_computed_ones(cache, function):
     first, again = exp_mod.expected(function, x), exp_mod.expected(function, x)  # a miss, then a hit
     np.testing.assert_array_equal(first, computed)
     np.testing.assert_array_equal(again, computed)
-    assert len(list(cache.glob("*.npz"))) == 1
+    assert len(list(cache.glob(f"*{array_cache.SUFFIX}"))) == 1
     other = exp_mod.expected(function, x[::-1].copy())  # other inputs: another entry, their own values
     np.testing.assert_array_equal(other, computed[::-1])
 

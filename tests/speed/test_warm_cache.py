@@ -52,7 +52,7 @@ def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, t
 
     filling = GradingSession(ctx)
     assert _grade_all(filling, faulty) == expected
-    entries = len(list(cache.glob("*.npz")))
+    entries = len(list(cache.glob(f"*{array_cache.SUFFIX}")))
     assert entries > 10  # probes, masks, reference and mutant renders
 
     warm = GradingSession(ctx)
@@ -64,14 +64,14 @@ def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, t
     # against and the reference's pace-sample time are on disk too (compiling and JIT-compiling
     # a reference was about 0.15 s, a third of a cold check); no mutant program either.
     assert list(warm._programs) == []
-    assert len(list(cache.glob("*.npz"))) == entries  # nothing new written
+    assert len(list(cache.glob(f"*{array_cache.SUFFIX}"))) == entries  # nothing new written
 
 
 def test_a_tampered_entry_is_recomputed(ctx, cache, tmp_path):
     faulty = write_reference_submission(find_lab(LAB), tmp_path / "faulty", MUTANT)
     expected = _grade_all(GradingSession(ctx, disk_cache=False), faulty)
     _grade_all(GradingSession(ctx), faulty)
-    for entry in sorted(cache.glob("*.npz")):  # every entry truncated: none may be used
+    for entry in sorted(cache.glob(f"*{array_cache.SUFFIX}")):  # every entry truncated: none may be used
         entry.write_bytes(entry.read_bytes()[: entry.stat().st_size // 2])
     again = GradingSession(ctx)
     assert _grade_all(again, faulty) == expected
