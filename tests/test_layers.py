@@ -25,6 +25,7 @@ FLOORS = (
     ("classroom",),  # a class: unpacking, the store, batch, bundles
     ("commands",),  # click commands with more to them than wiring
     ("cli",),  # wiring only
+    ("launcher",),  # the console script: starts a worker, then the CLI
 )
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
 # Narrower still: the GL layer needs the data and the files, never the comparison.

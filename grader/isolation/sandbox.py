@@ -24,89 +24,21 @@ import selectors
 import shutil
 import signal
 import subprocess
-import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
-from ..io.cache_location import cache_root
+# WORKER_ENV, worker_command and worker_environment are spawn.py's, named here as before.
+from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, start_worker, take_early, worker_command,  # noqa: F401
+                    worker_environment)
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
 from ..model.verdicts import VerdictKind
 
 DEFAULT_TIMEOUT_S = 60.0
-DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
-# The worker's environment unless the caller sets these.  Every submission is a new
-# shader, so llvmpipe JIT-compiles it at its first draw: that is most of a warm regrade
-# after an edit and about half of a submission's time in a batch.  LLVM's optimisation
-# passes buy nothing at 128x128, and 4-wide vectors instead of the CPU's 8-wide AVX ones
-# make smaller code that compiles about a fifth faster (a Phong program's first draw
-# 80-110 ms -> 60-90 ms) and draws as fast at this size.  With both, the renders of every
-# check of every lab, each catalogue mistake's included, are bit-identical
-# (tests/speed/test_worker_env.py).
-WORKER_ENV = {"GALLIVM_PERF": "no_opt", "LP_NATIVE_VECTOR_WIDTH": "128"}
-
-# The folder that holds this ``grader`` package (a checkout's root, or site-packages).
-PACKAGE_PARENT = Path(__file__).resolve().parents[2]
-# Runs the worker's main() with nothing but the stdlib, site-packages and PACKAGE_PARENT
-# on the path; argv[1] is PACKAGE_PARENT.
-_BOOTSTRAP = ("import sys; sys.path.insert(0, sys.argv.pop(1)); "
-              "from grader.isolation.worker import main; sys.exit(main())")
-
-
-def worker_command() -> list[str]:
-    """The worker's command line: isolated mode, unbuffered, the package by absolute path."""
-    return [sys.executable, "-I", "-u", "-c", _BOOTSTRAP, str(PACKAGE_PARENT)]
-
-
-def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
-    """``base`` (default: ours) without ``PYTHON*`` variables, paths made absolute, Mesa's
-    shader cache off: a student's shaders are not written under ~/.cache, and one
-    submission's cached binaries cannot serve another's."""
-    env = {k: v for k, v in (os.environ if base is None else base).items() if not k.upper().startswith("PYTHON")}
-    if env.get("GLGRADE_ROOT"):  # the worker runs elsewhere: a relative root would move
-        env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).resolve())
-    for name, value in WORKER_ENV.items():
-        env.setdefault(name, value)
-    # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state, no
-    # student data) stays the caller's: pinned here, before XDG_CACHE_HOME is made private,
-    # or every worker would start cold.
-    root = cache_root(env)
-    env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
-    env["MESA_SHADER_CACHE_DISABLE"] = "true"
-    env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
-    env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
-    env["TMPDIR"] = str(private_dir / "tmp")
-    return env
-
-
-def _child_limits(mb: int, parent_pid: int):
-    """preexec for the worker: its own process group, a memory limit, no core
-    dumps, and (Linux) SIGKILL when the parent dies, so that a killed batch
-    leaves no worker spinning in a student's shader."""
-
-    def apply() -> None:
-        import ctypes
-        import resource
-
-        os.setsid()  # its own process group, so a kill takes any grandchildren too
-        if mb:
-            limit = mb * 1024 * 1024
-            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-        if sys.platform.startswith("linux"):
-            try:
-                ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
-            except (OSError, AttributeError):
-                pass
-            if os.getppid() != parent_pid:  # the parent died before prctl took effect
-                os._exit(1)
-
-    return apply
 
 
 @dataclass
@@ -170,17 +102,9 @@ class WorkerProcess:
             self.kill()
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
-        self._stderr = tempfile.TemporaryFile()
         self._remove_private()
-        self._private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
-        for sub in ("cwd", "cache", "tmp"):
-            (self._private / sub).mkdir()
-        self.proc = subprocess.Popen(
-            worker_command(), cwd=self._private / "cwd",
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
-            preexec_fn=_child_limits(self.memory_mb, os.getpid()),
-            env=worker_environment(self.env, self._private),
-        )
+        started = take_early(self.memory_mb, self.env) or start_worker(self.memory_mb, self.env)
+        self.proc, self._private, self._stderr = started.proc, started.private, started.stderr
         self._buf = b""
         self._ready = self._idle = False
 

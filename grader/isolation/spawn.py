@@ -1,0 +1,165 @@
+"""Starting a grading worker's process: its command line, environment and limits.
+
+Apart from sandbox.py (the protocol and the verdicts) so that it needs nothing but the
+standard library: the console script starts a worker with it before importing the CLI
+(grader/launcher.py), and the worker's imports and GL context then overlap the CLI's.
+Why the worker runs isolated (``python -I``, a private folder, a scrubbed
+environment) is sandbox.py's docstring.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Optional
+
+from ..io.cache_location import cache_root
+
+DEFAULT_MEMORY_MB = 4096
+# The worker's environment unless the caller sets these.  Every submission is a new
+# shader, so llvmpipe JIT-compiles it at its first draw: that is most of a warm regrade
+# after an edit and about half of a submission's time in a batch.  LLVM's optimisation
+# passes buy nothing at 128x128, and 4-wide vectors instead of the CPU's 8-wide AVX ones
+# make smaller code that compiles about a fifth faster (a Phong program's first draw
+# 80-110 ms -> 60-90 ms) and draws as fast at this size.  With both, the renders of every
+# check of every lab, each catalogue mistake's included, are bit-identical
+# (tests/speed/test_worker_env.py).
+WORKER_ENV = {"GALLIVM_PERF": "no_opt", "LP_NATIVE_VECTOR_WIDTH": "128"}
+
+# The folder that holds this ``grader`` package (a checkout's root, or site-packages).
+PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+# Runs the worker's main() with nothing but the stdlib, site-packages and PACKAGE_PARENT
+# on the path; argv[1] is PACKAGE_PARENT.
+_BOOTSTRAP = ("import sys; sys.path.insert(0, sys.argv.pop(1)); "
+              "from grader.isolation.worker import main; sys.exit(main())")
+
+
+def worker_command() -> list[str]:
+    """The worker's command line: isolated mode, unbuffered, the package by absolute path."""
+    return [sys.executable, "-I", "-u", "-c", _BOOTSTRAP, str(PACKAGE_PARENT)]
+
+
+def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
+    """``base`` (default: ours) without ``PYTHON*`` variables, paths made absolute, Mesa's
+    shader cache off: a student's shaders are not written under ~/.cache, and one
+    submission's cached binaries cannot serve another's."""
+    env = {k: v for k, v in (os.environ if base is None else base).items() if not k.upper().startswith("PYTHON")}
+    if env.get("GLGRADE_ROOT"):  # the worker runs elsewhere: a relative root would move
+        env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).expanduser().resolve())  # as cli.main() does
+    for name, value in WORKER_ENV.items():
+        env.setdefault(name, value)
+    # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state, no
+    # student data) stays the caller's: pinned here, before XDG_CACHE_HOME is made private,
+    # or every worker would start cold.
+    root = cache_root(env)
+    env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
+    env["MESA_SHADER_CACHE_DISABLE"] = "true"
+    env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
+    env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
+    env["TMPDIR"] = str(private_dir / "tmp")
+    return env
+
+
+def child_limits(mb: int, parent_pid: int):
+    """preexec for the worker: its own process group, a memory limit, no core
+    dumps, and (Linux) SIGKILL when the parent dies, so that a killed batch
+    leaves no worker spinning in a student's shader."""
+
+    def apply() -> None:
+        import ctypes
+        import resource
+
+        os.setsid()  # its own process group, so a kill takes any grandchildren too
+        if mb:
+            limit = mb * 1024 * 1024
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        if sys.platform.startswith("linux"):
+            try:
+                ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+            except (OSError, AttributeError):
+                pass
+            if os.getppid() != parent_pid:  # the parent died before prctl took effect
+                os._exit(1)
+
+    return apply
+
+
+@dataclass
+class StartedWorker:
+    """A worker process just started: not yet known to be ready."""
+
+    proc: subprocess.Popen
+    private: Path  # its working folder, cache and TMPDIR (cwd/, cache/, tmp/)
+    stderr: IO[bytes]
+    memory_mb: int
+    env: Optional[dict]
+
+
+def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: Optional[dict] = None) -> StartedWorker:
+    """Start a worker without waiting for it (``env``: the base environment, default ours)."""
+    stderr = tempfile.TemporaryFile()
+    private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
+    for sub in ("cwd", "cache", "tmp"):
+        (private / sub).mkdir()
+    proc = subprocess.Popen(
+        worker_command(), cwd=private / "cwd",
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=stderr,
+        preexec_fn=child_limits(memory_mb, os.getpid()),
+        env=worker_environment(env, private),
+    )
+    return StartedWorker(proc, private, stderr, memory_mb, env)
+
+
+_early: Optional[StartedWorker] = None
+
+
+def start_early() -> None:
+    """Start this process's first worker now, with the defaults, for ``take_early``; one
+    nobody takes (a usage error ends the command first) is removed at exit."""
+    global _early
+    if _early is None:
+        import atexit
+
+        _early = start_worker()
+        atexit.register(_discard_untaken)
+
+
+def _discard_untaken() -> None:
+    global _early
+    early, _early = _early, None
+    if early is not None:
+        discard(early)
+
+
+def take_early(memory_mb: int, env: Optional[dict]) -> Optional[StartedWorker]:
+    """The worker ``start_early`` started, when it was started as asked now (the same limit
+    and environment); None otherwise (it is then left to the parent-death signal)."""
+    global _early
+    early, _early = _early, None
+    if early is not None and (early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None:
+        return early
+    if early is not None:
+        discard(early)
+    return None
+
+
+def discard(started: StartedWorker) -> None:
+    """Kill a started worker that will not be used and remove its private folder."""
+    import shutil
+
+    try:
+        os.killpg(started.proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        started.proc.kill()
+    started.proc.wait()
+    for stream in (started.proc.stdin, started.proc.stdout, started.stderr):
+        try:
+            stream.close()
+        except OSError:
+            pass
+    shutil.rmtree(started.private, ignore_errors=True)
