@@ -26,8 +26,11 @@ from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
 from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, make_job, outcome_to_result, run_with_retry
 
-POLL_S = 0.02  # how often the folder is looked at: well under the 0.15 s a regrade may take
-SETTLE_S = 0.01  # a save that writes in several steps: wait this long for it to finish
+# How often the folder is looked at: a snapshot of a submission's few files is some tens of
+# microseconds, so looking every 5 ms costs about 1 % of a core and adds 2.5 ms on average
+# to the 0.15 s a regrade may take (20 ms added 10).
+POLL_S = 0.005
+SETTLE_S = 0.005  # a save that writes in several steps: wait this long for it to finish
 MAX_FILES = 2000  # a folder with more files than this is not a submission: only the first are watched
 
 Snapshot = dict[str, tuple[int, int, int]]
