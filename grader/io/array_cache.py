@@ -26,8 +26,9 @@ trusted blindly:
   folder or file that is not owned by this user, or that others may write, is
   not used: someone who could write there could change what a shader is
   graded on.  ``GLGRADE_CACHE_DIR=off`` turns the cache off.
-- Entries are files of ``.npy`` records (FORMAT below) read into memory whole
-  (at most MAX_ENTRY_BYTES) and parsed with ``allow_pickle=False``; an entry must
+- Entries are read into memory whole (at most MAX_ENTRY_BYTES) and parsed as
+  FORMAT below says: a JSON header places raw arrays whose dtypes are the
+  reader's, so nothing in a file can run code or allocate; an entry must
   hold exactly the expected arrays (names, dtypes, shapes), name its own key
   and carry the SHA-256 of its arrays.  Anything else (truncated, corrupt,
   renamed, from another version) counts as a miss and is rebuilt.
@@ -44,7 +45,8 @@ trusted blindly:
 from __future__ import annotations
 
 import hashlib
-import io
+import json
+import math
 import os
 import stat
 import tempfile
@@ -56,10 +58,11 @@ import numpy as np
 
 from .cache_location import cache_root
 
-# An entry is one file of .npy records (NumPy's own format, read with allow_pickle=False):
-# first a string array [FORMAT, key, digest, name...], then each named array in that
-# order.  Format 1 was an .npz (a zip), whose reading was 1.3 ms of every entry's 1.5 ms:
-# a cold check reads about 40 entries.
+# An entry is one file: a line of JSON ({"format", "key", "digest", "arrays": [[name,
+# shape], ...]}), then each array's bytes in that order, its dtype the reader's schema's.
+# Format 1 was an .npz (a zip), whose reading was 1.3 ms of an entry's 1.5 ms, and .npy
+# records cost 0.3 ms an array in NumPy's header parser: a cold check reads about 40
+# entries of 1 to 5 arrays.
 FORMAT = "glgrade-arrays-2"
 SUFFIX = ".arrays"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
@@ -108,33 +111,43 @@ def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
     return h.hexdigest()
 
 
-def _matches(arrays: Mapping[str, np.ndarray], schema: Schema) -> bool:
-    if set(arrays) != set(schema):
-        return False
-    for name, (dtype, shape) in schema.items():
-        a = arrays[name]
-        if a.dtype != np.dtype(dtype) or a.ndim != len(shape):
-            return False
-        if any(want is not None and got != want for got, want in zip(a.shape, shape)):
-            return False
-    return True
+MAX_HEADER_BYTES = 64 * 1024
 
 
-def _read_entry(f, size: int) -> Optional[tuple[np.ndarray, dict[str, np.ndarray]]]:
-    """An entry's meta array and its named arrays, or None when it is not one of ours.
+def _read_entry(data: bytes, schema: Schema) -> Optional[tuple[dict, dict[str, np.ndarray]]]:
+    """An entry's header and its arrays (read-only views of ``data``), or None when it is
+    not one of ours or does not hold exactly ``schema``'s arrays.
 
-    Read whole into memory first (its size was checked): a header cannot make NumPy
-    read or allocate more than the file holds."""
-    buf = io.BytesIO(f.read(size + 1))
-    if buf.getbuffer().nbytes != size:  # it grew or shrank while being read
+    The header only places the arrays: their dtypes are the schema's, never the file's,
+    and every size is checked against the bytes there are, so no header can make NumPy
+    read past the data or allocate anything."""
+    end = data.find(b"\n", 0, MAX_HEADER_BYTES)
+    if end < 0:
         return None
-    meta = np.lib.format.read_array(buf, allow_pickle=False)
-    if meta.dtype.kind != "U" or meta.ndim != 1 or meta.shape[0] < 3:
+    header = json.loads(data[:end].decode("utf-8"))
+    listed = header.get("arrays") if isinstance(header, dict) else None
+    if not isinstance(listed, list) or len(listed) != len(schema):
         return None
-    arrays = {str(name): np.lib.format.read_array(buf, allow_pickle=False) for name in meta[3:]}
-    if buf.tell() != size or len(arrays) != meta.shape[0] - 3:  # trailing bytes, a name twice
+    arrays, offset = {}, end + 1
+    for item in listed:
+        if not (isinstance(item, list) and len(item) == 2 and isinstance(item[0], str) and isinstance(item[1], list)):
+            return None
+        name, shape = item
+        if name not in schema or name in arrays or len(shape) != len(schema[name][1]):
+            return None
+        if not all(type(n) is int and n >= 0 for n in shape):
+            return None
+        if any(want is not None and got != want for got, want in zip(shape, schema[name][1])):
+            return None
+        dtype = np.dtype(schema[name][0])
+        count = math.prod(shape)
+        if offset + count * dtype.itemsize > len(data):
+            return None
+        arrays[name] = np.frombuffer(data, dtype=dtype, count=count, offset=offset).reshape(shape)
+        offset += count * dtype.itemsize
+    if offset != len(data):  # bytes after the last array
         return None
-    return meta, arrays
+    return header, arrays
 
 
 def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str, np.ndarray]]:
@@ -152,19 +165,17 @@ def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str,
             st = os.fstat(f.fileno())
             if not stat.S_ISREG(st.st_mode) or not _private(st) or st.st_size > MAX_ENTRY_BYTES:
                 return None
-            entry = _read_entry(f, st.st_size)
+            data = f.read(st.st_size + 1)
+        entry = _read_entry(data, schema) if len(data) == st.st_size else None  # not changed while read
     except Exception:  # corrupt or foreign: a miss, rebuilt by the caller
         return None
     if entry is None:
         return None
-    meta, stored = entry
-    fmt, stored_key, stored_digest = (str(x) for x in meta[:3])
-    if fmt != FORMAT or stored_key != key or not _matches(stored, schema):
+    header, stored = entry
+    if header.get("format") != FORMAT or header.get("key") != key:
         return None
-    if stored_digest != digest(key, stored):
+    if header.get("digest") != digest(key, stored):
         return None
-    for a in stored.values():
-        a.setflags(write=False)
     try:
         os.utime(path)  # used now: the last to be pruned
     except OSError:
@@ -172,19 +183,26 @@ def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str,
     return stored
 
 
+def encode(key: str, arrays: Mapping[str, np.ndarray], digest_: Optional[str] = None) -> bytes:
+    """An entry's bytes (FORMAT); ``digest_`` replaces the true digest (tests forge entries with it)."""
+    names = sorted(arrays)
+    contiguous = {name: np.ascontiguousarray(arrays[name]) for name in names}
+    header = {"format": FORMAT, "key": key, "digest": digest_ or digest(key, contiguous),
+              "arrays": [[name, list(contiguous[name].shape)] for name in names]}
+    return b"".join([json.dumps(header).encode("utf-8"), b"\n", *(contiguous[n].tobytes() for n in names)])
+
+
 def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") -> bool:
     """Write ``arrays`` under ``key`` atomically; False (and no error) when the cache cannot be written."""
     folder = _usable_dir(kind, create=True)
     if folder is None:
         return False
-    names = sorted(arrays)
-    meta = np.array([FORMAT, key, digest(key, arrays), *names])
+    data = encode(key, arrays)
     tmp = None
     try:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=SUFFIX, delete=False) as f:
             tmp = f.name
-            for a in (meta, *(arrays[name] for name in names)):
-                np.lib.format.write_array(f, np.ascontiguousarray(a), allow_pickle=False)
+            f.write(data)
         os.replace(tmp, folder / f"{key}{SUFFIX}")
         if folder not in _pruned:  # once per process and folder: listing a full folder costs
             _pruned.add(folder)    # milliseconds, and one process adds a few megabytes at most

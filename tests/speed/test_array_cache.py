@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import inspect
+import json
 import os
 import subprocess
 import sys
@@ -71,12 +72,7 @@ def _entry(cache) -> Path:
 
 
 def _rewrite(entry: Path, key: str, positions: np.ndarray, normals: np.ndarray, digest: str | None = None):
-    """An entry written by hand in the cache's format: the meta record, then the arrays by name."""
-    arrays = {"positions": positions, "normals": normals}
-    meta = np.array([array_cache.FORMAT, key, digest or array_cache.digest(key, arrays), *sorted(arrays)])
-    with open(entry, "wb") as f:
-        for a in (meta, *(arrays[n] for n in sorted(arrays))):
-            np.lib.format.write_array(f, a, allow_pickle=False)
+    entry.write_bytes(array_cache.encode(key, {"positions": positions, "normals": normals}, digest))
 
 
 def test_a_tampered_entry_is_a_miss_and_is_rebuilt(cache):
@@ -102,30 +98,31 @@ def test_an_entry_naming_another_key_or_shape_is_a_miss(cache):
     np.testing.assert_array_equal(_soup(SPHERE, None).positions, good.positions)
 
 
-def test_a_forged_entry_cannot_make_numpy_read_allocate_or_unpickle(cache):
-    """Headers are the file's own word: a shape larger than the file, a pickled object array,
-    bytes after the last array or a name given twice are all misses."""
+def test_a_forged_header_cannot_place_arrays_outside_the_file(cache):
+    """The header only places the arrays; a shape larger than the bytes there are, a dtype
+    other than the schema's, a name given twice, an array too few or bytes after the last
+    are all misses, and nothing is allocated for what a header claims."""
     entry = _entry(cache)
     key = entry.stem
     good = _build_soup(SPHERE, None)
-    meta = np.array([array_cache.FORMAT, key, array_cache.digest(key, {"positions": good.positions,
-                                                                         "normals": good.normals}),
-                     "normals", "positions"])
+    arrays = {"normals": good.normals, "positions": good.positions}
+    body = good.normals.tobytes() + good.positions.tobytes()
+    true = array_cache.digest(key, arrays)
 
-    def forge(*records, tail=b""):
-        with open(entry, "wb") as f:
-            for a in records:
-                np.lib.format.write_array(f, a, allow_pickle=True)
-            f.write(tail)
+    def forge(listed, tail=b""):
+        header = {"format": array_cache.FORMAT, "key": key, "digest": true, "arrays": listed}
+        entry.write_bytes(json.dumps(header).encode() + b"\n" + body + tail)
         return array_cache.load(key, _SOUP_SCHEMA)
 
-    assert forge(meta, good.normals, good.positions) is not None  # the well-formed entry, for contrast
-    assert forge(meta, good.normals, good.positions, tail=b"\0") is None
-    assert forge(meta, good.normals, np.array([object()], dtype=object)) is None
-    assert forge(np.array([*meta[:3], "normals", "normals"]), good.normals, good.normals) is None
-    with open(entry, "wb") as f:  # a header that claims 10^12 floats, with none behind it
-        f.write(np.lib.format.magic(1, 0))
-        np.lib.format.write_array_header_1_0(f, {"descr": "<f4", "fortran_order": False, "shape": (10**12,)})
+    n = list(good.positions.shape)
+    assert forge([["normals", n], ["positions", n]]) is not None  # the well-formed entry, for contrast
+    assert forge([["normals", n], ["positions", n]], tail=b"\0") is None
+    assert forge([["normals", n], ["positions", [10**12, 3]]]) is None  # claims a terabyte
+    assert forge([["normals", n], ["normals", n]]) is None
+    assert forge([["normals", n]]) is None
+    assert forge([["normals", n], ["positions", [n[0], 3, 1]]]) is None
+    assert forge([["normals", n], ["positions", [-n[0], 3]]]) is None
+    entry.write_bytes(b"x" * (array_cache.MAX_HEADER_BYTES + 10))  # no header line at all
     assert array_cache.load(key, _SOUP_SCHEMA) is None
 
 
