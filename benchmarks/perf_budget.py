@@ -18,7 +18,8 @@ Measures, for one lab:
   context + the lab's compiles and draws with float readbacks (2 programs, each
   drawn once per visible check, a 5120-triangle sphere at the grading
   resolution), nothing of glgrade.  The cold figure's ratio to it is issue 14's
-  target (<= 2.5x).
+  target (<= 2.5x).  It is measured a second time with Mesa's shader cache off,
+  which compiles the two programs for real, as a grading worker always does.
 - watch: a warm worker's regrade after a save (``check --watch``), from the
   rewrite to the report (issue 14: <= 0.15 s for a passing lab).
 - where the time goes: every step is timed by wrapping the grader's own
@@ -50,6 +51,7 @@ import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Optional
 
 ROOT = Path(__file__).resolve().parents[1]
 PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -332,9 +334,17 @@ def _timed(cmd, **kw) -> tuple[float, float, subprocess.CompletedProcess]:
     return time.perf_counter() - t0, _children_cpu() - c0, proc
 
 
-def floor_once(draws: int, size: int) -> tuple[float, float]:
+# The worker may not use Mesa's shader cache (docs/threat-model.md: nothing of a submission
+# outlives its grading), and a student's shaders are new to it anyway; the issue's floor
+# compiles the same two programs every run, so from the second run on Mesa reads them from
+# its cache.  The floor is also measured with the cache off: what compiling costs for real.
+NO_SHADER_CACHE = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABLE": "true"}
+
+
+def floor_once(draws: int, size: int, env: Optional[dict] = None) -> tuple[float, float]:
     """One fresh process doing only what the lab's checks must: python, numpy, moderngl, EGL, compiles, draws."""
-    wall, cpu, _ = _timed([sys.executable, "-c", FLOOR_SCRIPT, str(draws), str(size)], check=True)
+    wall, cpu, _ = _timed([sys.executable, "-c", FLOOR_SCRIPT, str(draws), str(size)], check=True,
+                          env=None if env is None else {**os.environ, **env})
     return wall, cpu
 
 
@@ -350,10 +360,12 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
     # cache, the geometry cache); then they alternate, so both see the same load.
     floor_once(draws, size)
     subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
+    compiled = []
     for _ in range(repeat):
         wall, cpu = floor_once(draws, size)
         floors.append(wall)
         floor_cpus.append(cpu)
+        compiled.append(floor_once(draws, size, NO_SHADER_CACHE)[0])
         wall, cpu, proc = _timed([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
         walls.append(wall)
         cpus.append(cpu)
@@ -369,6 +381,8 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
             "floor_runs_s": floors, "floor_best_s": min(floors), "floor_median_s": statistics.median(floors),
             "ratio_median": statistics.median(walls) / statistics.median(floors),
             "ratio_best": min(walls) / min(floors), "floor_draws": draws * 2, "floor_size": size,
+            "floor_compiling_median_s": statistics.median(compiled),
+            "ratio_compiling_median": statistics.median(walls) / statistics.median(compiled),
             # CPU seconds move less with the machine's load than wall seconds do
             "cpu_median_s": statistics.median(cpus), "floor_cpu_median_s": statistics.median(floor_cpus),
             "cpu_ratio_median": statistics.median(cpus) / statistics.median(floor_cpus),
@@ -478,6 +492,8 @@ def main(argv=None) -> int:
         f"{c['floor_median_s']:.2f} s",
         f"cold / floor: {c['ratio_median']:.2f}x (medians), {c['ratio_best']:.2f}x (bests); CPU seconds "
         f"{c['cpu_median_s']:.2f} / {c['floor_cpu_median_s']:.2f} = {c['cpu_ratio_median']:.2f}x (medians)",
+        f"floor with Mesa's shader cache off (compiles for real, as the worker must): median "
+        f"{c['floor_compiling_median_s']:.2f} s; cold / it: {c['ratio_compiling_median']:.2f}x (medians)",
         f"check --watch, save to report: median {report['watch']['median_s']:.3f} s, best "
         f"{report['watch']['best_s']:.3f} s ({'all passed' if report['watch']['all_passed'] else 'NOT all passed'})",
     ]
