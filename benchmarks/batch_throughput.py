@@ -22,7 +22,12 @@ threads, by default one per CPU in every worker); and a Dask
 LocalCluster of each ``--dask`` size (``--executor dask``).  Columns:
 ``grading`` is the grading only, ``total`` the whole command (unpacking and
 the exports: feedback pages and the class report).  Hidden checks on, pictures
-of failed checks (the batch's defaults).  Not a test: it prints a table.
+of failed checks (the batch's defaults).  ``--floor`` adds the floor of the
+grading rate, measured on the same kind of class: each submission's programs
+compiled and drawn once per check with their readbacks, split over as many
+processes as each ``--jobs`` (started and given their scenes before the clock
+starts), in the workers' environment, and nothing else; the grading rate is
+printed as a fraction of it.  Not a test: it prints a table.
 """
 from __future__ import annotations
 
@@ -54,6 +59,73 @@ def make_class(lab, folder: Path, n: int, salt: Optional[str] = "") -> Path:
         for f in student.iterdir() if salt is not None else ():  # each student's own file, as in a real class
             f.write_text(f.read_text() + f"\n// {student.name} {salt}\n")
     return folder
+
+
+FLOOR_SCRIPT = r"""
+import sys, time
+from pathlib import Path
+from grader.gl.context import create_context
+from grader.gl.program import build_program
+from grader.gl.render import SceneRenderer
+from grader.grading.session import DEFAULT_RESOLUTION, at_resolution
+from grader.io.labs import load_lab
+from grader.io.scenes import load_scene_by_name
+from grader.io.shaders import student_sources
+from grader.model.variation import vary_scene
+
+lab = load_lab(sys.argv[1])
+ctx = create_context()
+renderers = {}
+for check in lab.checks:  # the scenes, drawn once before timing starts (a warm worker has them)
+    if (check.scene, check.vary) not in renderers:
+        scene = at_resolution(load_scene_by_name(check.scene), DEFAULT_RESOLUTION)
+        renderers[check.scene, check.vary] = SceneRenderer(ctx, vary_scene(scene, check.vary, 1) if check.vary else scene)
+sys.stdout.write("ready\n"); sys.stdout.flush(); sys.stdin.readline()
+t0 = time.perf_counter()
+for folder in sys.argv[2:]:
+    programs = {}
+    for spec in lab.programs:
+        vs, fs = student_sources(Path(folder), spec.vertex, spec.fragment)
+        try:
+            programs[spec.name] = build_program(ctx, vs, fs, program=spec.name)
+        except Exception:
+            pass
+    for check in lab.checks:
+        if check.program in programs:
+            renderers[check.scene, check.vary].render(programs[check.program])
+    for p in programs.values():
+        p.release()
+print(time.perf_counter() - t0)
+"""
+
+
+def render_floor(lab, classroom: Path, jobs: int, env: dict) -> float:
+    """Seconds the class's renders take, split over ``jobs`` processes started beforehand: each
+    submission's programs compiled and drawn once per check (hidden ones too) with their
+    readbacks, at the grading resolution, in the workers' environment (shader cache off,
+    llvmpipe as they set it), and nothing else: what a batch cannot do without."""
+    import subprocess
+
+    from grader.isolation.spawn import worker_environment
+
+    folders = sorted(str(p) for p in classroom.iterdir() if p.is_dir())
+    private = Path(tempfile.mkdtemp(prefix="glgrade-floor-"))
+    (private / "cache").mkdir()
+    (private / "tmp").mkdir()
+    environment = worker_environment({**os.environ, **env}, private)
+    procs = [subprocess.Popen([sys.executable, "-c", FLOOR_SCRIPT, str(lab.root), *folders[k::jobs]],
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=environment)
+             for k in range(jobs)]
+    for p in procs:
+        assert p.stdout.readline().strip() == "ready"
+    t0 = time.monotonic()
+    for p in procs:
+        p.stdin.write("go\n")
+        p.stdin.flush()
+    for p in procs:
+        p.stdout.read()
+        p.wait()
+    return time.monotonic() - t0
 
 
 def run(lab, folder: Path, n: int, *, executor=None, jobs: int, env: dict, timeout: float, all_images: bool,
@@ -95,6 +167,9 @@ def main(argv=None) -> int:
     ap.add_argument("--warm", action="store_true", help="caches warm from an untimed batch first (see above)")
     ap.add_argument("--same-sources", action="store_true",
                     help="correct students' files identical (the benchmark before issue 14: shader-cache hits)")
+    ap.add_argument("--floor", action="store_true",
+                    help="also time the renders alone (compile and one draw per check of every submission, "
+                         "in as many processes as each --jobs): the floor of the grading rate")
     ap.add_argument("--rounds", type=int, default=1,
                     help="run every row this many times, rows interleaved, and keep each row's best "
                          "(a shared machine's load moves between rows)")
@@ -126,6 +201,15 @@ def main(argv=None) -> int:
                 if i not in best or row[3] > best[i][3]:
                     best[i] = row
     rows = [best[i] for i in sorted(best)]
+    floors: dict[int, float] = {}  # jobs -> best renders-only rate
+    if args.floor:
+        with tempfile.TemporaryDirectory(prefix="glgrade-floor-") as tmp:
+            for r in range(max(1, args.rounds)):
+                for j in args.jobs:
+                    classroom = make_class(lab, Path(tmp) / f"round{r}-jobs{j}", args.students,
+                                           salt=None if args.same_sources else f"floor-{r}-{j}")
+                    rate = args.students / render_floor(lab, classroom, j, {})
+                    floors[j] = max(rate, floors.get(j, 0.0))
 
     table = Table(title=f"glgrade batch throughput: {lab.id}, {args.students} submissions, "
                         f"{'caches warm' if args.warm else 'cold caches'}, "
@@ -143,6 +227,12 @@ def main(argv=None) -> int:
     base = rows[0]
     for row in rows[1:]:
         console.print(f"{row[0]} vs {base[0]}: {row[3] / base[3]:.2f}x (grading)")
+    for j, rate in sorted(floors.items()):
+        graded = next((row for row, (_, executor, jobs, env) in zip(rows, configs)
+                       if executor is None and jobs == j and not env), None)
+        versus = f"; process, {j} job{'s' if j > 1 else ''}: {graded[3] / rate:.2f} of it" if graded else ""
+        console.print(f"floor, {j} process{'es' if j > 1 else ''} (each submission's programs compiled and drawn "
+                      f"once per check with readbacks, nothing else): {rate:.2f}/s{versus}")
     return 0
 
 
