@@ -200,11 +200,27 @@ def store_contract(ckey: Optional[str], entries) -> None:
     array_cache.store(ckey, {"entries": np.frombuffer(json.dumps(rows).encode("utf-8"), dtype=np.uint8)}, KIND)
 
 
+@lru_cache(maxsize=1)
+def _processor() -> str:
+    """This machine's processor model and count: a time depends on them, a render does not
+    (a cache folder may be shared by machines over a network file system)."""
+    model = ""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as f:
+            model = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "")
+    except OSError:
+        pass
+    import platform
+
+    return f"{model or platform.processor() or platform.machine()} x{os.cpu_count()}"
+
+
 def pace_key(key: Optional[str], program: str, term: str, sources) -> Optional[str]:
-    """The key of the reference's pace-sample time for one scene state, program and term."""
+    """The key of the reference's pace-sample time for one scene state, program and term, on
+    this kind of processor."""
     if key is None:
         return None
-    return _sha(key, "pace", program, term, *(s.text for s in sources))
+    return _sha(key, "pace", _processor(), program, term, *(s.text for s in sources))
 
 
 def load_pace(pkey: Optional[str]) -> Optional[float]:
