@@ -37,43 +37,98 @@ def channel_max(a: np.ndarray) -> np.ndarray:
     return out
 
 
+def all_finite(image: np.ndarray, channels: slice = slice(None)) -> np.ndarray:
+    """(..., C) -> (...) bool: every one of ``channels`` finite.
+
+    numpy's ``all`` over a 3- or 4-long axis and logical ops on strided channel views
+    are slow; for 1, 2, 4 or 8 channels a pixel's C flags are read instead as one
+    unsigned integer and tested against the pattern of ``channels`` at once.
+    """
+    finite = np.isfinite(image)
+    c = image.shape[-1]
+    if c in (1, 2, 4, 8) and finite.flags.c_contiguous:
+        pattern = np.zeros(c, dtype=bool)
+        pattern[channels] = True
+        as_int = np.dtype(f"u{c}")
+        want = pattern.view(as_int)[0]
+        return (finite.view(as_int)[..., 0] & want) == want
+    finite = finite[..., channels]
+    out = finite[..., 0].copy()
+    for k in range(1, finite.shape[-1]):
+        out &= finite[..., k]
+    return out
+
+
 def pixel_error(student: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """Largest absolute channel difference per pixel, (H, W); NaN where either is non-finite."""
     return channel_max(np.abs(student.astype(np.float64) - reference.astype(np.float64)))
 
 
-def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray, where: np.ndarray) -> np.ndarray:
-    """For the pixels in ``where``, the smallest error of ``student``'s pixel against any
-    valid pixel of ``reference``'s 3x3 neighbourhood: one direction of the 1-pixel
-    position-deviation test of the edge band.  Returns a (len(where.nonzero()),) array.
+def _pixels(image: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """The whole pixels at flat indices ``index`` (any shape) of an (H, W, C) image, as float64.
+
+    Gathered as rows of C floats: a boolean gather of a channel slice is several times slower.
+    """
+    return np.take(image.reshape(-1, image.shape[-1]), index, axis=0).astype(np.float64)
+
+
+def rows_error(student: np.ndarray, reference: np.ndarray, rows: np.ndarray, channels: slice = RGB) -> np.ndarray:
+    """pixel_error of ``channels`` at the flat pixel indices ``rows`` of two (H, W, C) images."""
+    return channel_max(np.abs(_pixels(student, rows) - _pixels(reference, rows))[..., channels])
+
+
+# The 3x3 neighbourhood, as (dy, dx) rows.
+_DY = np.repeat(np.arange(-1, 2), 3)[:, None]
+_DX = np.tile(np.arange(-1, 2), 3)[:, None]
+
+
+@dataclass(frozen=True)
+class Neighbourhoods:
+    """The 3x3 neighbourhoods of the pixels of a mask, as flat pixel indices: computed once
+    and read by both directions of the band's test.  Neighbours run along the first axis,
+    so the search's minimum is taken over whole rows."""
+
+    pixels: np.ndarray  # (n,) flat index of each pixel of the mask, row by row
+    index: np.ndarray  # (9, n) flat index of each neighbour, clamped into the image
+    inside: np.ndarray  # (9, n) bool, the neighbour lies inside the image
+
+    @classmethod
+    def of(cls, where: np.ndarray) -> "Neighbourhoods":
+        h, w = where.shape
+        ys, xs = np.nonzero(where)
+        yy, xx = ys + _DY, xs + _DX
+        inside = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
+        index = np.clip(yy, 0, h - 1) * w + np.clip(xx, 0, w - 1)
+        return cls(ys * w + xs, index, inside)
+
+
+def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray, where: np.ndarray,
+               neighbourhoods: Neighbourhoods | None = None, channels: slice = slice(None)) -> np.ndarray:
+    """For the pixels in ``where``, the smallest error (over ``channels``) of ``student``'s
+    pixel against any valid pixel of ``reference``'s 3x3 neighbourhood: one direction of
+    the 1-pixel position-deviation test of the edge band.  Returns a
+    (len(where.nonzero()),) array.
 
     Only the band's pixels are visited (a few percent of the image), which is
-    what keeps the comparison cheap next to the render.
+    what keeps the comparison cheap next to the render; their nine neighbours are
+    gathered in one step (``neighbourhoods``: those of ``where``, when already known).
     """
-    h, w = ref_valid.shape
-    ys, xs = np.nonzero(where)
-    s = student[ys, xs].astype(np.float64)
-    best = np.full(len(ys), np.inf)
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            yy, xx = ys + dy, xs + dx
-            inside = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
-            yy, xx = np.clip(yy, 0, h - 1), np.clip(xx, 0, w - 1)
-            e = channel_max(np.abs(s - reference[yy, xx].astype(np.float64)))
-            best = np.minimum(best, np.where(inside & ref_valid[yy, xx], e, np.inf))
-    return best
+    nb = neighbourhoods if neighbourhoods is not None else Neighbourhoods.of(where)
+    e = channel_max(np.abs(_pixels(student, nb.pixels) - _pixels(reference, nb.index))[..., channels])  # (9, n)
+    return np.where(nb.inside & ref_valid.reshape(-1)[nb.index], e, np.inf).min(axis=0)
 
 
 def two_way_band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray,
-                       student_valid: np.ndarray, where: np.ndarray) -> np.ndarray:
+                       student_valid: np.ndarray, where: np.ndarray, channels: slice = slice(None)) -> np.ndarray:
     """The edge band's error in both directions, as dEQP's position-deviation test:
     each student pixel must be found in the reference's neighbourhood *and* each
     reference pixel in the student's.  One direction alone lets a one-pixel
     feature of the reference (a thin highlight, a lit sliver) vanish unnoticed,
     since the student's pixel there matches the reference's neighbour beside it.
     """
-    forward = band_error(student, reference, ref_valid, where)
-    backward = band_error(reference, student, student_valid, where)
+    nb = Neighbourhoods.of(where)
+    forward = band_error(student, reference, ref_valid, where, nb, channels)
+    backward = band_error(reference, student, student_valid, where, nb, channels)
     return np.maximum(forward, backward)
 
 
@@ -96,41 +151,53 @@ def compare_images(
     # A student's undefined output (an unwritten `out`) holds arbitrary bits, signalling NaNs
     # among them: they are judged below as non-finite, not warned about while converted.
     with np.errstate(invalid="ignore", over="ignore"):
-        return _compare(student_colour[..., channels], student_coverage, reference_colour[..., channels], masks, tol)
+        return _compare(student_colour, student_coverage, reference_colour, masks, tol, channels)
 
 
-def _compare(student_colour, student_coverage, reference_colour, masks: CompareMasks, tol: Tolerance) -> Comparison:
+def rows_error(student: np.ndarray, reference: np.ndarray, rows: np.ndarray, channels: slice = RGB) -> np.ndarray:
+    """pixel_error of ``channels`` at the flat pixel indices ``rows`` of two (H, W, C) images.
+
+    The pixels are gathered whole (a contiguous row of C floats each) and the channels
+    picked after: a boolean gather of a channel slice is several times slower.
+    """
+    c = student.shape[-1]
+    s = np.take(student.reshape(-1, c), rows, axis=0).astype(np.float64)
+    r = np.take(reference.reshape(-1, c), rows, axis=0).astype(np.float64)
+    return channel_max(np.abs(s - r)[:, channels])
+
+
+def _compare(student_full, student_coverage, reference_full, masks: CompareMasks, tol: Tolerance,
+             channels: slice) -> Comparison:
     ref_cov = masks.coverage
     # Where the reference itself is not finite the equation is undefined (e.g. kc = kl = kq = 0):
     # don't-care, like the set computed from the decision variables.
-    dont_care = masks.dont_care.copy()
-    dont_care[ref_cov] |= ~np.all(np.isfinite(reference_colour[ref_cov]), axis=-1)
+    dont_care = masks.dont_care | (ref_cov & ~all_finite(reference_full, channels))
     # Judged before the student's picture: a scene whose reference shows too little to compare
     # (nothing in view, degenerate triangles, all-undefined lighting) cannot grade anyone.
-    reference_pixels = int((ref_cov & ~dont_care).sum())
+    covered = int(np.count_nonzero(ref_cov))
+    reference_pixels = int(np.count_nonzero(ref_cov & ~dont_care))
     if reference_pixels < tol.min_compared_pixels:
         return Comparison(False, "too-few-pixels", {"reference_pixels": reference_pixels,
-                                                    "covered_pixels": int(ref_cov.sum()),
+                                                    "covered_pixels": covered,
                                                     "min_compared_pixels": tol.min_compared_pixels})
 
     coverage_diff = (ref_cov != student_coverage) & ~masks.silhouette
-    n_ref = max(int(ref_cov.sum()), 1)
-    coverage_mismatch = float(coverage_diff.sum()) / n_ref
+    coverage_mismatch = int(np.count_nonzero(coverage_diff)) / max(covered, 1)
 
     both = ref_cov & student_coverage
-    finite = np.ones(ref_cov.shape, dtype=bool)
     # Over everything the student drew: the band's backward test reads student pixels
     # beyond the reference's coverage too.
-    finite[student_coverage] = np.all(np.isfinite(student_colour[student_coverage]), axis=-1)
+    finite = all_finite(student_full, channels) | ~student_coverage
     # NaN where GLSL leaves the answer undefined is never held against a student.
     nonfinite = both & ~finite & ~dont_care
+    n_nonfinite = int(np.count_nonzero(nonfinite))
     metrics: dict[str, float] = {
-        "covered_pixels": int(ref_cov.sum()),
+        "covered_pixels": covered,
         "coverage_mismatch": coverage_mismatch,
-        "nonfinite_pixels": int(nonfinite.sum()),
-        "nonfinite_dont_care_pixels": int((both & ~finite & dont_care).sum()),
+        "nonfinite_pixels": n_nonfinite,
+        "nonfinite_dont_care_pixels": int(np.count_nonzero(both & ~finite & dont_care)),
     }
-    if nonfinite.any():
+    if n_nonfinite:
         y, x = np.argwhere(nonfinite)[0]
         metrics["nonfinite_at"] = [int(x), int(y)]  # first such pixel, x right, y down from the top
     if coverage_mismatch > tol.coverage_fraction:
@@ -139,28 +206,30 @@ def _compare(student_colour, student_coverage, reference_colour, masks: CompareM
 
     compare = both & ~dont_care
     err = np.zeros(ref_cov.shape)
-    direct = compare & ~masks.band
-    err[direct] = pixel_error(student_colour[direct], reference_colour[direct])
+    direct = np.flatnonzero(compare & ~masks.band)
+    err.reshape(-1)[direct] = rows_error(student_full, reference_full, direct, channels)
     in_band = compare & masks.band
     if in_band.any():
         valid_ref = ref_cov & ~dont_care
         valid_student = student_coverage & finite & ~dont_care
-        err[in_band] = two_way_band_error(student_colour, reference_colour, valid_ref, valid_student, in_band)
-    err[nonfinite] = np.inf
-    n = max(int(compare.sum()), 1)
-    if nonfinite.any():
-        metrics.update(nonfinite_fraction=float(nonfinite.sum()) / n, severity=np.inf)
+        err[in_band] = two_way_band_error(student_full, reference_full, valid_ref, valid_student, in_band,
+                                          channels)
+    n = max(int(np.count_nonzero(compare)), 1)
+    if n_nonfinite:
+        err[nonfinite] = np.inf
+        metrics.update(nonfinite_fraction=float(n_nonfinite) / n, severity=np.inf)
         return Comparison(False, "nan-output", metrics, error=err, bad=nonfinite, coverage_diff=coverage_diff)
 
     vals = err[compare]
     bad = compare & (err > tol.pixel)
+    n_bad = int(np.count_nonzero(bad))
     metrics.update(
-        compared_pixels=int(compare.sum()),
-        dont_care_pixels=int((both & dont_care).sum()),
+        compared_pixels=int(np.count_nonzero(compare)),
+        dont_care_pixels=int(np.count_nonzero(both & dont_care)),
         max_error=float(vals.max()) if vals.size else 0.0,
         mean_error=float(vals.mean()) if vals.size else 0.0,
-        bad_fraction=float(bad.sum()) / n,
-        bad_pixels=int(bad.sum()),
+        bad_fraction=float(n_bad) / n,
+        bad_pixels=n_bad,
     )
     severity = max(
         metrics["bad_fraction"] / tol.bad_fraction,
