@@ -32,6 +32,8 @@ EXPLAINS_BETTER = 5.0
 # picture (their severities within TIE of each other: in this scene they render alike).
 TIE = 0.1
 MAX_DIAGNOSES = 3
+# rank_mutants screens every mutant on one in SCREEN_STRIDE of the compared pixels first.
+SCREEN_STRIDE = 16
 
 
 def confidence_of(severity: float) -> str | None:
@@ -73,17 +75,34 @@ def rank_mutants(
     channels = student.shape[-1]
     s = np.take(student.reshape(-1, channels), index, axis=0)[:, RGB]
 
+    def errors(image: np.ndarray, at: np.ndarray, s: np.ndarray) -> np.ndarray:
+        e = channel_max(np.abs(s - np.take(image.reshape(-1, channels), at, axis=0)[:, RGB]))
+        e[~np.isfinite(e)] = 0.0  # where the mutant is undefined the comparison does not look
+        return e
+
     def severity_bound(image: np.ndarray) -> float:
         if not len(index):
             return 0.0
-        e = channel_max(np.abs(s - np.take(image.reshape(-1, channels), index, axis=0)[:, RGB]))
-        e[~np.isfinite(e)] = 0.0  # where the mutant is undefined the comparison does not look
+        e = errors(image, index, s)
         return max(float(e.sum()) / n / tol.mean, float((e > tol.pixel).sum()) / n / tol.bad_fraction,
                    float(e.max()) / tol.max)
 
+    # Most mutants are far from the picture (bounds of tens to hundreds): a sample of the
+    # pixels shows it.  Its count of bad pixels and its largest error are, exactly, at most
+    # the full screen's (the same float32 errors, fewer of them), so skipping on them skips
+    # nothing the full screen would keep; the mean is left out, as a float sum of fewer
+    # terms is not exactly smaller.
+    sample, s_sample = index[::SCREEN_STRIDE], s[::SCREEN_STRIDE]
+
+    def sample_bound(image: np.ndarray) -> float:
+        if not len(sample):
+            return 0.0
+        e = errors(image, sample, s_sample)
+        return max(float((e > tol.pixel).sum()) / n / tol.bad_fraction, float(e.max()) / tol.max)
+
     found = []
     for mid, image in mutants.items():
-        if severity_bound(image) > limit:
+        if sample_bound(image) > limit or severity_bound(image) > limit:
             continue
         cmp = compare_images(student, student_coverage, image, masks, tol)
         if cmp.verdict not in ("pass", "lighting") or cmp.severity > limit:
