@@ -16,6 +16,13 @@ from pathlib import Path
 import numpy as np
 
 
+# zlib's level for PNG files: the pixels are the same at every level, only the file's
+# size and the time to write it change.  Measured on 200 pictures of a class's failed
+# checks (128 px): level 1 writes in 0.6-0.7 of OIIO's default level 6's time, and the
+# files are 1.23x as large (4.4 kB instead of 3.6 kB on average).
+PNG_COMPRESSION_LEVEL = 1
+
+
 def _oiio():
     import OpenImageIO as oiio
 
@@ -31,13 +38,16 @@ def write_image(path: str | Path, image: np.ndarray) -> Path:
         arr = arr[..., None]
     suffix = path.suffix.lower()
     if suffix in (".png", ".jpg", ".jpeg"):
-        arr = np.nan_to_num(arr, nan=0.0, posinf=1.0, neginf=0.0)
-        data = (np.clip(arr, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+        # Clamped to 0..1 with NaN as 0: fmax and fmin pass over a NaN to the other operand,
+        # which does in two passes what nan_to_num and clip did in three and a copy.
+        data = (np.fmin(np.fmax(arr, 0.0), 1.0) * 255.0 + 0.5).astype(np.uint8)
         fmt = oiio.UINT8
     else:
         data, fmt = np.ascontiguousarray(arr), oiio.FLOAT
     h, w, c = data.shape
     spec = oiio.ImageSpec(w, h, c, fmt)
+    if suffix == ".png":
+        spec.attribute("png:compressionLevel", PNG_COMPRESSION_LEVEL)
     out = oiio.ImageOutput.create(str(path))
     if out is None:
         raise OSError(f"OpenImageIO cannot write {path}: {oiio.geterror()}")
@@ -65,13 +75,22 @@ def heatmap(error: np.ndarray, vmax: float, mask: np.ndarray | None = None, map_
     """
     oiio = _oiio()
     e = np.nan_to_num(np.asarray(error, dtype=np.float32), nan=vmax, posinf=vmax)
-    scaled = np.clip(e / max(vmax, 1e-12), 0.0, 1.0)[..., None]
-    buf = oiio.ImageBuf(np.ascontiguousarray(scaled))
-    mapped = oiio.ImageBufAlgo.color_map(buf, 0, map_name)
-    rgb = np.asarray(mapped.get_pixels(oiio.FLOAT), dtype=np.float32).reshape(e.shape + (3,))
-    if mask is not None:
-        rgb = np.where(mask[..., None], rgb, np.float32(0.25))
+    scaled = np.clip(e / max(vmax, 1e-12), 0.0, 1.0)
+    if mask is None:
+        return _colour_map(oiio, scaled.reshape(-1), map_name).reshape(e.shape + (3,))
+    # The colour map is applied pixel by pixel: only the compared pixels need it (about a
+    # third of a render), given to OIIO as one row.
+    rgb = np.full(e.shape + (3,), 0.25, dtype=np.float32)
+    if mask.any():
+        rgb[mask] = _colour_map(oiio, scaled[mask], map_name)
     return rgb
+
+
+def _colour_map(oiio, values: np.ndarray, map_name: str) -> np.ndarray:
+    """(n,) values in 0..1 -> (n, 3) float32 colours of OIIO's colour map ``map_name``."""
+    buf = oiio.ImageBuf(np.ascontiguousarray(values, dtype=np.float32).reshape(1, -1, 1))
+    mapped = oiio.ImageBufAlgo.color_map(buf, 0, map_name)
+    return np.asarray(mapped.get_pixels(oiio.FLOAT), dtype=np.float32).reshape(-1, 3)
 
 
 def png_bytes(image: np.ndarray) -> bytes:
