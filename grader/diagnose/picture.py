@@ -25,7 +25,16 @@ def _level(x: float) -> str:
 
 
 def _span(a: np.ndarray) -> float:
-    return float((a.max(axis=0) - a.min(axis=0)).max())
+    """The largest range of a channel of (n, C) pixels (per channel over contiguous rows:
+    numpy's reduction over the long axis of an (n, 3) array is slow)."""
+    channels = np.ascontiguousarray(a.T)
+    return float((channels.max(axis=1) - channels.min(axis=1)).max())
+
+
+def _at(image: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """The pixels of an (H, W[, C]) image at flat indices ``index``, in order: a gather by
+    index of whole pixels, several times faster than a boolean one of a channel slice."""
+    return np.take(image.reshape((-1,) + image.shape[2:]), index, axis=0)
 
 
 def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare: np.ndarray,
@@ -33,10 +42,10 @@ def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare
     """``what`` names the picture for the student ("the specular term", "the full lighting");
     ``objects`` (the probe's object id per pixel) lets "one flat colour" hold per object, as
     an unlit shader paints each object its own material colour."""
-    if not compare.any():
+    index = np.flatnonzero(compare)
+    if not len(index):
         return []
-    s = student_rgb[compare]
-    r = reference_rgb[compare]
+    s, r = _at(student_rgb, index), _at(reference_rgb, index)
     if not (np.isfinite(s).all() and np.isfinite(r).all()):
         return []
     s_bright, r_bright = channel_max(s), channel_max(r)
@@ -50,10 +59,13 @@ def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare
             f"in this scene.",
             {"compared_pixels": n, "reference_lit_pixels": lit, "student_max": float(s_bright.max()),
              "reference_max": float(r_bright.max())})]
-    ids = objects[compare] if objects is not None else np.zeros(len(s), dtype=int)
+    ids = _at(objects, index) if objects is not None else np.zeros(len(s), dtype=int)
     groups = [ids == i for i in np.unique(ids)]
-    s_span = max(_span(s[g]) for g in groups)
-    r_span = max(_span(r[g]) for g in groups)
+    if len(groups) == 1:  # one object: every compared pixel, without a copy
+        s_span, r_span = _span(s), _span(r)
+    else:
+        s_span = max(_span(s[g]) for g in groups)
+        r_span = max(_span(r[g]) for g in groups)
     if s_span <= tol.pixel and r_span >= FLAT_SPAN * tol.pixel:
         if len(groups) == 1:
             colour = tuple(round(float(c) * 255) for c in s.mean(axis=0))
