@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import math
 import struct
+from dataclasses import dataclass
 from functools import lru_cache
-from typing import Mapping
+from typing import Mapping, Optional
 
 import numpy as np
 
@@ -98,18 +99,34 @@ def light_key(index: int, field: str) -> str:
 def scene_values(profile: InterfaceProfile, lighting: Lighting, material: Material, model: np.ndarray,
                  view: np.ndarray, projection: np.ndarray, camera_eye, provide_nmatrix: bool = True) -> dict:
     """Every quantity of one object's draw, in the scene's eye space (see the module docstring)."""
+    values = matrix_values(profile, model, view, projection, camera_eye, provide_nmatrix)
+    values.update(lighting_values(profile, lighting, material))
+    return values
+
+
+def matrix_values(profile: InterfaceProfile, model: np.ndarray, view: np.ndarray, projection: np.ndarray,
+                  camera_eye, provide_nmatrix: bool = True) -> dict:
+    """The quantities of a draw that the object's place and the camera decide (the matrices,
+    the camera): the same for every draw of that object, whatever its lighting."""
     model_view = view @ model
     values: dict[str, object] = {
         "matrix.model": model, "matrix.view": view, "matrix.projection": projection,
         "matrix.model_view": model_view, "matrix.view_projection": projection @ view,
         "matrix.model_view_projection": projection @ model_view,
         "camera.position": tuple(float(x) for x in camera_eye),
+    }
+    if provide_nmatrix:
+        values["matrix.normal"] = matrices.normal_matrix(model if profile.space == "world" else model_view)
+    return values
+
+
+def lighting_values(profile: InterfaceProfile, lighting: Lighting, material: Material) -> dict:
+    """The quantities of a draw that its lighting and material decide."""
+    values: dict[str, object] = {
         "light_model.global_ambient": lighting.global_ambient,
         "light_model.local_viewer": bool(lighting.local_viewer),
         "light_model.light_count": len(lighting.lights),
     }
-    if provide_nmatrix:
-        values["matrix.normal"] = matrices.normal_matrix(model if profile.space == "world" else model_view)
     for name in ("ambient", "diffuse", "specular", "emission", "shininess"):
         values[f"material.{name}"] = getattr(material, name)
     for i, light in enumerate(lighting_lights(profile, lighting)):
@@ -157,35 +174,84 @@ def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: n
     return value
 
 
-def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> list[str]:
-    """Write every value the program has a uniform for; return the GLSL names written."""
-    written = []
-    view = np.asarray(values.get("matrix.view", np.eye(4)))
+@dataclass(frozen=True)
+class _LightBinding:
+    field: str
+    type: str
+    encoding: Optional[str]
+    keys: tuple[str, ...]  # light_key(i, field) for each light the profile has room for
+    names: tuple[str, ...]  # the GLSL name of each
+    array: Optional[str]  # the base name of an array of a basic type (lightPos[{i}]), written whole
+
+
+@dataclass(frozen=True)
+class _PlainBinding:
+    quantity: str
+    name: str
+    type: str
+    as_point: bool  # the camera's position as a vec4 point
+
+
+def _plan_of(profile: InterfaceProfile) -> tuple:
+    """A profile's bindings with their names worked out, in the profile's order: what bind()
+    walks on every draw."""
+    steps = []
     for b in profile.bindings:
         if b.builtin or b.quantity.startswith("attribute."):
             continue
         if b.per_light:
             field = b.quantity.split(".", 1)[1]
-            lights = []
-            while light_key(len(lights), field) in values and len(lights) < profile.max_lights:
-                lights.append(_light_value(profile, field, values[light_key(len(lights), field)], b.encoding, view))
-            if b.name.endswith("[{i}]") and "{i}" not in b.name[:-5]:
-                # An array of a basic type (lightPos[{i}]): GL names it by its base and it is
-                # written whole, the elements past the scene's lights zero.
-                if _upload_array(program, b.name[:-5], b.type, lights):
-                    written.append(b.name[:-5])
+            array = b.name[:-5] if b.name.endswith("[{i}]") and "{i}" not in b.name[:-5] else None
+            steps.append(_LightBinding(field, b.type, b.encoding,
+                                       tuple(light_key(i, field) for i in range(profile.max_lights)),
+                                       tuple(b.glsl_name(i) for i in range(profile.max_lights)), array))
+        else:
+            steps.append(_PlainBinding(b.quantity, b.name, b.type,
+                                       b.quantity == "camera.position" and b.type == "vec4"))
+    return tuple(steps)
+
+
+_PLANS: dict[int, tuple[InterfaceProfile, tuple]] = {}
+
+
+def _plan(profile: InterfaceProfile) -> tuple:
+    """The profile's plan, made on its first draw (by identity: hashing a profile costs more)."""
+    got = _PLANS.get(id(profile))
+    if got is None or got[0] is not profile:
+        if len(_PLANS) > 64:
+            _PLANS.clear()
+        got = _PLANS[id(profile)] = (profile, _plan_of(profile))
+    return got[1]
+
+
+def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> list[str]:
+    """Write every value the program has a uniform for; return the GLSL names written."""
+    written = []
+    view = np.asarray(values.get("matrix.view", np.eye(4)))
+    for b in _plan(profile):
+        if isinstance(b, _PlainBinding):
+            if b.quantity not in values:
                 continue
-            for i, v in enumerate(lights):
-                if _upload(program, b.glsl_name(i), b.type, v):
-                    written.append(b.glsl_name(i))
+            value = values[b.quantity]
+            if b.as_point:
+                value = tuple(value) + (1.0,)
+            if _upload(program, b.name, b.type, value):
+                written.append(b.name)
             continue
-        if b.quantity not in values:
+        lights = []
+        for key in b.keys:
+            if key not in values:
+                break
+            lights.append(_light_value(profile, b.field, values[key], b.encoding, view))
+        if b.array is not None:
+            # An array of a basic type (lightPos[{i}]): GL names it by its base and it is
+            # written whole, the elements past the scene's lights zero.
+            if _upload_array(program, b.array, b.type, lights):
+                written.append(b.array)
             continue
-        value = values[b.quantity]
-        if b.quantity == "camera.position" and b.type == "vec4":
-            value = tuple(value) + (1.0,)
-        if _upload(program, b.name, b.type, value):
-            written.append(b.name)
+        for name, v in zip(b.names, lights):
+            if _upload(program, name, b.type, v):
+                written.append(name)
     for name, value in profile.constants:
         u = _member(program, name)
         if u is not None:

@@ -24,7 +24,8 @@ from ..model import matrices
 from ..model.interface import InterfaceProfile
 from ..model.scene import Lighting, Material, Scene
 from ..model.shader import ShaderSource
-from .binding import attribute_names, bind, default_profile, scene_values, set_uniform  # noqa: F401 (set_uniform: API)
+from .binding import (attribute_names, bind, default_profile, lighting_values, matrix_values,  # noqa: F401
+                      scene_values, set_uniform)  # (scene_values, set_uniform: API)
 from .program import build_program
 
 LIGHT_FIELDS = (
@@ -111,9 +112,23 @@ class SceneRenderer:
         self._fbo = ctx.framebuffer(color_attachments=[self._targets[0]], depth_attachment=self._depth)
         self._probe_fbo = ctx.framebuffer(color_attachments=self._targets, depth_attachment=self._depth)
         self._vaos: dict[tuple, object] = {}
+        self._matrix_values: dict[tuple, dict] = {}
         self._probe_program = None
 
     # -- drawing -----------------------------------------------------------
+    def _values(self, index: int, profile: InterfaceProfile, lighting: Lighting, material: Material,
+                provide_nmatrix: bool) -> dict:
+        """binding.scene_values of object ``index``; its matrices, the same on every draw, made once."""
+        key = (index, profile.space, provide_nmatrix)
+        fixed = self._matrix_values.get(key)
+        if fixed is None:
+            fixed = self._matrix_values[key] = matrix_values(profile, self.models[index], self.view, self.projection,
+                                                             self.scene.camera.eye, provide_nmatrix)
+            for value in fixed.values():  # shared by every draw from now on: nobody may change them
+                if isinstance(value, np.ndarray):
+                    value.flags.writeable = False
+        return {**fixed, **lighting_values(profile, lighting, material)}
+
     def _vao(self, program, index: int, extra: Optional[object] = None, attributes: Optional[dict] = None):
         key = (program.glo, index, id(extra))
         vao = self._vaos.get(key)
@@ -147,8 +162,7 @@ class SceneRenderer:
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         fbo.clear(*(clear or self.scene.background), depth=1.0)
         for i, mesh in enumerate(self.meshes):
-            values = scene_values(profile, lighting, materials[i], self.models[i], self.view, self.projection,
-                                  self.scene.camera.eye, provide_nmatrix)
+            values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
             bind(program, profile, values)
             if per_object is not None:
                 per_object(program, i)
