@@ -86,20 +86,21 @@ _DX = np.tile(np.arange(-1, 2), 3)[:, None]
 class Neighbourhoods:
     """The 3x3 neighbourhoods of the pixels of a mask, as flat pixel indices: computed once
     and read by both directions of the band's test.  Neighbours run along the first axis,
-    so the search's minimum is taken over whole rows."""
+    so the search's minimum is taken over whole rows.
+
+    At the image's border a neighbour outside is clamped onto the border pixel beside it,
+    which is in the neighbourhood already: a minimum over the nine is unchanged by the
+    repeat, so no separate "inside" mask is needed."""
 
     pixels: np.ndarray  # (n,) flat index of each pixel of the mask, row by row
     index: np.ndarray  # (9, n) flat index of each neighbour, clamped into the image
-    inside: np.ndarray  # (9, n) bool, the neighbour lies inside the image
 
     @classmethod
     def of(cls, where: np.ndarray) -> "Neighbourhoods":
         h, w = where.shape
         ys, xs = np.nonzero(where)
-        yy, xx = ys + _DY, xs + _DX
-        inside = (yy >= 0) & (yy < h) & (xx >= 0) & (xx < w)
-        index = np.clip(yy, 0, h - 1) * w + np.clip(xx, 0, w - 1)
-        return cls(ys * w + xs, index, inside)
+        index = np.clip(ys + _DY, 0, h - 1) * w + np.clip(xs + _DX, 0, w - 1)
+        return cls(ys * w + xs, index)
 
 
 def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray, where: np.ndarray,
@@ -115,7 +116,7 @@ def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray
     """
     nb = neighbourhoods if neighbourhoods is not None else Neighbourhoods.of(where)
     e = channel_max(np.abs(_pixels(student, nb.pixels) - _pixels(reference, nb.index))[..., channels])  # (9, n)
-    return np.where(nb.inside & ref_valid.reshape(-1)[nb.index], e, np.inf).min(axis=0)
+    return np.where(ref_valid.reshape(-1)[nb.index], e, np.inf).min(axis=0)
 
 
 def two_way_band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray,
