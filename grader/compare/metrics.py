@@ -74,7 +74,7 @@ def _pixels(image: np.ndarray, index: np.ndarray) -> np.ndarray:
 
 def rows_error(student: np.ndarray, reference: np.ndarray, rows: np.ndarray, channels: slice = RGB) -> np.ndarray:
     """pixel_error of ``channels`` at the flat pixel indices ``rows`` of two (H, W, C) images."""
-    return channel_max(np.abs(_pixels(student, rows) - _pixels(reference, rows))[..., channels])
+    return channel_max(np.abs(_pixels(student, rows)[..., channels] - _pixels(reference, rows)[..., channels]))
 
 
 # The 3x3 neighbourhood, as (dy, dx) rows.
@@ -115,7 +115,8 @@ def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray
     gathered in one step (``neighbourhoods``: those of ``where``, when already known).
     """
     nb = neighbourhoods if neighbourhoods is not None else Neighbourhoods.of(where)
-    e = channel_max(np.abs(_pixels(student, nb.pixels) - _pixels(reference, nb.index))[..., channels])  # (9, n)
+    s, r = _pixels(student, nb.pixels)[..., channels], _pixels(reference, nb.index)[..., channels]
+    e = channel_max(np.abs(s - r))  # (9, n)
     return np.where(ref_valid.reshape(-1)[nb.index], e, np.inf).min(axis=0)
 
 

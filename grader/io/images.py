@@ -80,6 +80,7 @@ def heatmap(error: np.ndarray, vmax: float, mask: np.ndarray | None = None, map_
         return _colour_map(oiio, scaled.reshape(-1), map_name).reshape(e.shape + (3,))
     # The colour map is applied pixel by pixel: only the compared pixels need it (about a
     # third of a render), given to OIIO as one row.
+    mask = np.asarray(mask, dtype=bool)
     rgb = np.full(e.shape + (3,), 0.25, dtype=np.float32)
     if mask.any():
         rgb[mask] = _colour_map(oiio, scaled[mask], map_name)

@@ -95,6 +95,9 @@ def test_compare_images_error_map_is_the_per_pixel_definition():
     backward = _band_error_by_definition(ref[..., :3], student[..., :3], coverage, band)
     assert np.array_equal(cmp.error[band], np.maximum(forward, backward))
     assert cmp.metrics["bad_pixels"] == int((cmp.error > tol.pixel).sum())
+    # an RGB-only reference compares the same as its RGBA render
+    rgb_only = compare_images(student, coverage, np.ascontiguousarray(ref[..., :3]), masks, tol)
+    assert rgb_only.metrics == cmp.metrics and np.array_equal(rgb_only.error, cmp.error)
     student[3, 7, 1] = np.nan
     nan = compare_images(student, coverage, ref, masks, tol)
     assert nan.verdict == "nan-output" and nan.metrics["nonfinite_at"] == [7, 3]
