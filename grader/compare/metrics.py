@@ -156,18 +156,6 @@ def compare_images(
         return _compare(student_colour, student_coverage, reference_colour, masks, tol, channels)
 
 
-def rows_error(student: np.ndarray, reference: np.ndarray, rows: np.ndarray, channels: slice = RGB) -> np.ndarray:
-    """pixel_error of ``channels`` at the flat pixel indices ``rows`` of two (H, W, C) images.
-
-    The pixels are gathered whole (a contiguous row of C floats each) and the channels
-    picked after: a boolean gather of a channel slice is several times slower.
-    """
-    c = student.shape[-1]
-    s = np.take(student.reshape(-1, c), rows, axis=0).astype(np.float64)
-    r = np.take(reference.reshape(-1, c), rows, axis=0).astype(np.float64)
-    return channel_max(np.abs(s - r)[:, channels])
-
-
 def _compare(student_full, student_coverage, reference_full, masks: CompareMasks, tol: Tolerance,
              channels: slice) -> Comparison:
     ref_cov = masks.coverage
