@@ -234,8 +234,7 @@ class SceneRenderer:
             colour = self._read(self._fbo, 0, 4)
             depth = self._read(self._fbo, -1, 1)[..., 0]
         finally:
-            for key in [k for k in self._vaos if k[0] == program.glo]:
-                self._vaos.pop(key).release()
+            self.forget(program)
             for b in extras:
                 b.release()
             program.release()
@@ -260,6 +259,13 @@ class SceneRenderer:
         object_id_img = np.where(covered, pos[..., 3], -1).astype(np.int32)
         prim = np.where(covered, nrm[..., 3], -1).astype(np.int32)
         return GeometryProbe(pos[..., :3].copy(), nrm[..., :3].copy(), object_id_img, prim, depth)
+
+    def forget(self, program) -> None:
+        """Release the vertex arrays built for ``program``, which is being released: each holds
+        GL objects, and GL may give a released program's name to a later one, which must not
+        be handed the old program's arrays (their attribute locations)."""
+        for key in [k for k in self._vaos if k[0] == program.glo]:
+            self._vaos.pop(key).release()
 
     def release(self) -> None:
         for vao in self._vaos.values():

@@ -29,7 +29,7 @@ from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
 from ..gl.binding import default_profile
 from ..gl.contract import Contract, interface_mismatches
-from ..gl.program import ProgramBuildError, build_program
+from ..gl.program import ProgramBuildError
 from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
 from ..io.glsl_declarations import read_declarations
 from ..io.shaders import student_sources
@@ -146,7 +146,7 @@ class LightingGrader:
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             try:
-                program = build_program(self.session.ctx, vs, fs, program=spec.name)
+                program = self.session.student_program(vs, fs, spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
                 continue

@@ -67,6 +67,7 @@ class GradingSession:
         self._texts = reference_texts()
         self.catalogue = load_catalogue()
         self._programs: dict[tuple, object] = {}
+        self._student_programs: list = []  # the submission being graded's, released after it
         self._scenes: dict[tuple, SceneState] = {}
         self._graders: dict[str, LabGrader] = {}
 
@@ -84,6 +85,21 @@ class GradingSession:
             vs, fs = self.catalogue[mutant_id].sources(program, texts=self._texts)
             self._programs[key] = build_program(self.ctx, vs, fs, program=f"{mutant_id}/{program}")
         return self._programs[key]
+
+    def student_program(self, vs, fs, name: str):
+        """A program of the submission being graded: released, with the vertex arrays its draws
+        built, when grade() returns (a worker grading a class kept every student's, about
+        1.6 MiB each, until its address-space limit)."""
+        program = build_program(self.ctx, vs, fs, program=name)
+        self._student_programs.append(program)
+        return program
+
+    def _release_student_programs(self) -> None:
+        for program in self._student_programs:
+            for state in self._scenes.values():
+                state.renderer.forget(program)
+            program.release()
+        self._student_programs.clear()
 
     def load_scene(self, name: str, vary=(), seed: Optional[int] = None):
         """A scene as grading draws it: at the session's resolution, varied from the seed."""
@@ -156,6 +172,7 @@ class GradingSession:
         return state.mutants[key]
 
     def close(self) -> None:
+        self._release_student_programs()
         for state in self._scenes.values():
             state.release()
         for prog in self._programs.values():
@@ -194,8 +211,11 @@ class GradingSession:
         notes: list[str] = []
         if not include_hidden and len(checks) < len(lab.checks):
             notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
-        outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
-                                              diagnose=diagnose, on_check=on_check, passed_images=passed_images)
+        try:
+            outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
+                                                  diagnose=diagnose, on_check=on_check, passed_images=passed_images)
+        finally:
+            self._release_student_programs()
         notes.extend(outcome.notes)
         if outcome.checks and all(c.passed for c in outcome.checks):
             notes.append("diagnosis: not needed, every check passed")
