@@ -65,16 +65,29 @@ def pixel_error(student: np.ndarray, reference: np.ndarray) -> np.ndarray:
 
 
 def _pixels(image: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """The whole pixels at flat indices ``index`` (any shape) of an (H, W, C) image, as float64.
+    """The whole pixels at flat indices ``index`` (any shape) of an (H, W, C) image.
 
-    Gathered as rows of C floats: a boolean gather of a channel slice is several times slower.
+    Gathered as rows of C values: a boolean gather of a channel slice is several times slower.
     """
-    return np.take(image.reshape(-1, image.shape[-1]), index, axis=0).astype(np.float64)
+    return np.take(image.reshape(-1, image.shape[-1]), index, axis=0)
+
+
+def _difference(a: np.ndarray, b: np.ndarray, channels: slice) -> np.ndarray:
+    """pixel_error's arithmetic on gathered whole pixels: |a - b| in float64, the maximum
+    over ``channels`` (``a`` may broadcast against ``b``: one pixel against its nine
+    neighbours).  The subtraction and the absolute value work in place: each large
+    temporary is memory that glibc may give back to the system and fault in again on the
+    next call, which costs more than the arithmetic."""
+    if a.shape[-1] != b.shape[-1]:  # an RGB image beside an RGBA one
+        a, b, channels = a[..., channels], b[..., channels], slice(None)
+    d = b.astype(np.float64)
+    np.subtract(a, d, out=d)  # |a - b| == |b - a| exactly: negation is exact
+    return channel_max(np.abs(d, out=d)[..., channels])
 
 
 def rows_error(student: np.ndarray, reference: np.ndarray, rows: np.ndarray, channels: slice = RGB) -> np.ndarray:
     """pixel_error of ``channels`` at the flat pixel indices ``rows`` of two (H, W, C) images."""
-    return channel_max(np.abs(_pixels(student, rows)[..., channels] - _pixels(reference, rows)[..., channels]))
+    return _difference(_pixels(student, rows), _pixels(reference, rows), channels)
 
 
 # The 3x3 neighbourhood, as (dy, dx) rows.
@@ -115,8 +128,7 @@ def band_error(student: np.ndarray, reference: np.ndarray, ref_valid: np.ndarray
     gathered in one step (``neighbourhoods``: those of ``where``, when already known).
     """
     nb = neighbourhoods if neighbourhoods is not None else Neighbourhoods.of(where)
-    s, r = _pixels(student, nb.pixels)[..., channels], _pixels(reference, nb.index)[..., channels]
-    e = channel_max(np.abs(s - r))  # (9, n)
+    e = _difference(_pixels(student, nb.pixels), _pixels(reference, nb.index), channels)  # (9, n)
     return np.where(ref_valid.reshape(-1)[nb.index], e, np.inf).min(axis=0)
 
 
