@@ -77,7 +77,7 @@ def heatmap(error: np.ndarray, vmax: float, mask: np.ndarray | None = None, map_
     e = np.nan_to_num(np.asarray(error, dtype=np.float32), nan=vmax, posinf=vmax)
     scaled = np.clip(e / max(vmax, 1e-12), 0.0, 1.0)
     if mask is None:
-        return _colour_map(oiio, scaled.reshape(-1), map_name).reshape(e.shape + (3,))
+        return _colour_map(oiio, scaled, map_name).reshape(e.shape + (3,))
     # The colour map is applied pixel by pixel: only the compared pixels need it (about a
     # third of a render), given to OIIO as one row.
     mask = np.asarray(mask, dtype=bool)
@@ -88,8 +88,10 @@ def heatmap(error: np.ndarray, vmax: float, mask: np.ndarray | None = None, map_
 
 
 def _colour_map(oiio, values: np.ndarray, map_name: str) -> np.ndarray:
-    """(n,) values in 0..1 -> (n, 3) float32 colours of OIIO's colour map ``map_name``."""
-    buf = oiio.ImageBuf(np.ascontiguousarray(values, dtype=np.float32).reshape(1, -1, 1))
+    """(H, W) or (n,) values in 0..1 -> (H * W or n, 3) float32 colours of OIIO's colour map
+    ``map_name`` (n values are given to OIIO as one row)."""
+    values = np.ascontiguousarray(values, dtype=np.float32)
+    buf = oiio.ImageBuf(values.reshape(values.shape if values.ndim == 2 else (1, -1))[..., None])
     mapped = oiio.ImageBufAlgo.color_map(buf, 0, map_name)
     return np.asarray(mapped.get_pixels(oiio.FLOAT), dtype=np.float32).reshape(-1, 3)
 
