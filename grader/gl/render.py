@@ -24,7 +24,8 @@ from ..model import matrices
 from ..model.interface import InterfaceProfile
 from ..model.scene import Lighting, Material, Scene
 from ..model.shader import ShaderSource
-from .binding import attribute_names, bind, default_profile, scene_values, set_uniform  # noqa: F401 (set_uniform: API)
+from .binding import (attribute_names, bind, default_profile, lighting_values, matrix_values,  # noqa: F401
+                      scene_values, set_uniform)  # (scene_values, set_uniform: API)
 from .program import build_program
 
 LIGHT_FIELDS = (
@@ -111,9 +112,23 @@ class SceneRenderer:
         self._fbo = ctx.framebuffer(color_attachments=[self._targets[0]], depth_attachment=self._depth)
         self._probe_fbo = ctx.framebuffer(color_attachments=self._targets, depth_attachment=self._depth)
         self._vaos: dict[tuple, object] = {}
+        self._matrix_values: dict[tuple, dict] = {}
         self._probe_program = None
 
     # -- drawing -----------------------------------------------------------
+    def _values(self, index: int, profile: InterfaceProfile, lighting: Lighting, material: Material,
+                provide_nmatrix: bool) -> dict:
+        """binding.scene_values of object ``index``; its matrices, the same on every draw, made once."""
+        key = (index, profile.space, provide_nmatrix)
+        fixed = self._matrix_values.get(key)
+        if fixed is None:
+            fixed = self._matrix_values[key] = matrix_values(profile, self.models[index], self.view, self.projection,
+                                                             self.scene.camera.eye, provide_nmatrix)
+            for value in fixed.values():  # shared by every draw from now on: nobody may change them
+                if isinstance(value, np.ndarray):
+                    value.flags.writeable = False
+        return {**fixed, **lighting_values(profile, lighting, material)}
+
     def _vao(self, program, index: int, extra: Optional[object] = None, attributes: Optional[dict] = None):
         key = (program.glo, index, id(extra))
         vao = self._vaos.get(key)
@@ -147,8 +162,7 @@ class SceneRenderer:
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         fbo.clear(*(clear or self.scene.background), depth=1.0)
         for i, mesh in enumerate(self.meshes):
-            values = scene_values(profile, lighting, materials[i], self.models[i], self.view, self.projection,
-                                  self.scene.camera.eye, provide_nmatrix)
+            values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
             bind(program, profile, values)
             if per_object is not None:
                 per_object(program, i)
@@ -220,8 +234,7 @@ class SceneRenderer:
             colour = self._read(self._fbo, 0, 4)
             depth = self._read(self._fbo, -1, 1)[..., 0]
         finally:
-            for key in [k for k in self._vaos if k[0] == program.glo]:
-                self._vaos.pop(key).release()
+            self.forget(program)
             for b in extras:
                 b.release()
             program.release()
@@ -246,6 +259,13 @@ class SceneRenderer:
         object_id_img = np.where(covered, pos[..., 3], -1).astype(np.int32)
         prim = np.where(covered, nrm[..., 3], -1).astype(np.int32)
         return GeometryProbe(pos[..., :3].copy(), nrm[..., :3].copy(), object_id_img, prim, depth)
+
+    def forget(self, program) -> None:
+        """Release the vertex arrays built for ``program``, which is being released: each holds
+        GL objects, and GL may give a released program's name to a later one, which must not
+        be handed the old program's arrays (their attribute locations)."""
+        for key in [k for k in self._vaos if k[0] == program.glo]:
+            self._vaos.pop(key).release()
 
     def release(self) -> None:
         for vao in self._vaos.values():
