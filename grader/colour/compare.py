@@ -127,12 +127,6 @@ def compare_values(function: str, inputs: np.ndarray, outputs: np.ndarray, refer
     return FunctionComparison(passed, "pass" if passed else "values", metrics, err, idx)
 
 
-def output_distance(function: str, a: np.ndarray, b: np.ndarray, graded: np.ndarray) -> float:
-    """Mean per-point error of two outputs, a non-finite mismatch counting 1 (ranks diagnoses)."""
-    e = pair_errors(function, a, b, graded)
-    return float(np.where(np.isfinite(e), e, 1.0).mean()) if e.size else 0.0
-
-
 @lru_cache(maxsize=None)
 def expected_on_grid(function: str) -> tuple[np.ndarray, np.ndarray]:
     """The expected values and graded channels of ``function`` on its grid (computed once per process)."""

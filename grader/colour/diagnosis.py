@@ -3,9 +3,17 @@
 The catalogue (reference_shaders/colour/mutants.toml) has the lighting
 catalogue's schema and loader (grader/diagnose/catalogue.py): each mistake is
 patches of the reference colour.glsl, and its ``programs`` are the functions
-it concerns.  The outputs of each mistake are compared with the student's on
-the function's grid, and the ranking rule is the one every lab uses
-(grader/diagnose/match.py).
+it concerns.
+
+A mistake is named by the rule every lab uses (grader/diagnose/match.py's
+``named``), on this lab's evidence, the sample values: the student's outputs
+are compared with the mistake's on the function's grid as if the mistake
+were the reference, with the check's own tolerance and graded channels.  It
+is named when they would pass ("looks exactly like") or come within
+RESEMBLES_FACTOR of passing ("resembles"), and only when that explains the
+outputs EXPLAINS_BETTER times better than the reference does.  A function
+that returns one value for every input is explained by that (the starter's
+placeholder, a forgotten return) and gets no name.
 """
 from __future__ import annotations
 
@@ -17,20 +25,15 @@ import numpy as np
 
 from ..diagnose.catalogue import Mutant
 from ..diagnose.catalogue import load_catalogue as load_mistakes
-from ..diagnose.match import rank_distances
+from ..diagnose.match import explanation, named
 from ..gl.program import ProgramBuildError
 from ..io.locations import reference_dirs
 from ..model.errors import LabError
-from ..model.lab import ColourCheck, LabSpec
+from ..model.lab import ColourCheck, LabSpec, Tolerance
 from ..model.result import Diagnosis
 from . import grid as grid_mod
-from .compare import expected_on_grid, output_distance
+from .compare import compare_values, expected_on_grid
 from .evaluate import SIGNATURES, STUDENT_FILE, FunctionEvaluator
-
-# Of the named mistakes only those within this factor of the closest one are kept:
-# several mistakes of one kind (a hue in turns or in radians) all beat the reference.
-NEAR_BEST = 3.0
-
 
 def colour_reference_dir() -> Path:
     """reference_shaders/colour of the course when it has its own colour reference, else the built-in one."""
@@ -100,15 +103,29 @@ def mutant_outputs(evaluator: FunctionEvaluator, mutant: Mutant, function: str) 
     return out
 
 
-def diagnose_function(evaluator: FunctionEvaluator, function: str, student: np.ndarray,
-                      mutants: Sequence[Mutant]) -> list[Diagnosis]:
-    """The mutants the student's outputs look like, closest first."""
-    expected, graded = expected_on_grid(function)
-    distances = {}
+def is_constant(outputs: np.ndarray) -> bool:
+    """Every sample gives the same (finite) value: no mistake's formula explains that."""
+    out = np.asarray(outputs)
+    return bool(len(out)) and bool(np.all(np.isfinite(out))) and bool(np.all(out == out[0]))
+
+
+def diagnose_function(evaluator: FunctionEvaluator, function: str, student: np.ndarray, mutants: Sequence[Mutant],
+                      tol: Tolerance, reference_severity: float,
+                      reference_distance: Optional[float] = None) -> list[Diagnosis]:
+    """The mutants whose outputs explain the student's, best first (none for a constant output).
+
+    ``reference_severity`` (and mean error, ``reference_distance``) are the check's own
+    comparison, the student's outputs against the expected values.
+    """
+    if is_constant(student):
+        return []
+    inputs = grid_mod.grid_for(function)
+    _, graded = expected_on_grid(function)
+    candidates = []
     for m in mutants:
         try:
-            distances[m.id] = output_distance(function, student, mutant_outputs(evaluator, m, function), graded)
+            cmp = compare_values(function, inputs, student, mutant_outputs(evaluator, m, function), graded, tol)
         except ProgramBuildError:  # a broken catalogue entry must not sink the student's grade
             continue
-    return rank_distances(distances, output_distance(function, student, expected, graded),
-                          {m.id: m.message for m in mutants}, near_best=NEAR_BEST)
+        candidates.append(explanation(m.id, m.message, cmp.severity, cmp.metrics["mean_error"], reference_distance))
+    return named(candidates, reference_severity)

@@ -20,15 +20,21 @@ from ..gl.program import ProgramBuildError
 from ..io.shaders import MAX_SHADER_BYTES, decode_shader
 from ..model.errors import LabError, SubmissionFileError
 from ..model.lab import ColourCheck, LabSpec, Tolerance
+from ..model.findings import Finding
 from ..model.result import CheckResult, Diagnosis, Verdict
 from ..model.verdicts import VerdictKind
 from . import grid as grid_mod
+from . import regions
 from .compare import FunctionComparison, compare_values, expected_on_grid, tolerance_for
-from .diagnosis import candidate_mutants, diagnose_function, load_catalogue
+from .diagnosis import candidate_mutants, diagnose_function, is_constant, load_catalogue
 from .evaluate import STUDENT_FILE, SIGNATURES, FunctionEvaluator, classify_file_error, classify_function_error
 from .pictures import HEATMAP_SCALE, write_check_images
 
 # -- messages ----------------------------------------------------------------------
+
+
+def _vec(v) -> list:
+    return [float(x) for x in np.asarray(v, dtype=np.float64).ravel()]
 
 
 def _fmt(v) -> str:
@@ -37,7 +43,8 @@ def _fmt(v) -> str:
     return parts[0] if len(parts) == 1 else "(" + ", ".join(parts) + ")"
 
 
-def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference, tol: Tolerance) -> str:
+def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference, graded,
+             tol: Tolerance) -> str:
     m = cmp.metrics
     n = m["points"]
     if cmp.verdict == "nan-output":
@@ -45,10 +52,26 @@ def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference,
     if cmp.passed:
         return f"{function} matches the reference on all {n} grid points (largest error {m['max_error']:.2g})."
     i = cmp.worst
-    return (
-        f"{function}{_fmt(inputs[i])} gives {_fmt(outputs[i])} instead of {_fmt(reference[i])}, "
-        f"and {100.0 * m['bad_fraction']:.3g}% of the {n} grid points are off by more than {tol.pixel:g}."
-    )
+    head = f"{function}{_fmt(inputs[i])} gives {_fmt(outputs[i])} instead of {_fmt(reference[i])}"
+    bad = cmp.error > tol.pixel
+    k = int(bad.sum())
+    if not k:
+        return (f"{head}: no grid point is off by more than {tol.pixel:g}, but the mean error, "
+                f"{m['mean_error']:.2g}, is above the limit {tol.mean:g}.")
+    # Which samples, by how much: the output channels that are off, and where the wrong samples lie.
+    clauses = [f"{k} of the {n} grid points ({100.0 * k / n:.3g}%) are off by more than {tol.pixel:g}"]
+    clauses += [c for c in (regions.channels_clause(function, regions.channel_errors(function, outputs, reference,
+                                                                                     graded), tol.pixel),
+                            regions.where_wrong(function, inputs, bad)) if c]
+    return head + "; " + "; ".join(clauses) + "."
+
+
+def _constant_finding(function: str, outputs: np.ndarray) -> Optional[Finding]:
+    """A function that returns one value for every input: said first, and no mistake is named."""
+    if not is_constant(outputs):
+        return None
+    return Finding("constant", f"{function} returns {_fmt(outputs[0])} for every one of the {len(outputs)} grid "
+                               f"points, while the expected values vary.", {"value": _vec(outputs[0])})
 
 
 def _failed(check: ColourCheck, message: str, metrics: Optional[dict] = None, time_s: float = 0.0) -> CheckResult:
@@ -121,14 +144,17 @@ def _grade_one(evaluator: FunctionEvaluator, lab: LabSpec, check: ColourCheck, t
     expected, graded = expected_on_grid(function)
     cmp = compare_values(function, inputs, outputs, expected, graded, tol)
     diagnoses: list[Diagnosis] = []
-    if not cmp.passed and diagnose:
-        diagnoses = diagnose_function(evaluator, function, outputs, candidate_mutants(lab, check, catalogue))
+    finding = None if cmp.passed else _constant_finding(function, outputs)
+    if not cmp.passed and diagnose and finding is None:
+        diagnoses = diagnose_function(evaluator, function, outputs, candidate_mutants(lab, check, catalogue), tol,
+                                      cmp.severity, cmp.metrics["mean_error"])
     images: dict[str, str] = {}
     metrics = dict(cmp.metrics)
     if artifacts is not None:
         images = write_check_images(evaluator, program, check, tol, artifacts)
         metrics["heatmap_max"] = HEATMAP_SCALE * tol.pixel  # where the error picture saturates
     return CheckResult.of(
-        check, passed=cmp.passed, message=_message(function, cmp, inputs, outputs, expected, tol), metrics=metrics,
-        time_s=time.perf_counter() - t0, diagnoses=diagnoses, images=images,
+        check, passed=cmp.passed, message=_message(function, cmp, inputs, outputs, expected, graded, tol),
+        metrics=metrics, time_s=time.perf_counter() - t0, diagnoses=diagnoses, images=images,
+        findings=(finding,) if finding else (),
     )

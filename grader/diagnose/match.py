@@ -9,10 +9,15 @@ the reference is not enough: a black or half-finished picture is closer to
 many mutants than to the reference and is explained by none of them.  A
 picture that no mutant explains gets no name; the check's message then says
 what is wrong and where.  Calibration: docs/thresholds.md, "Diagnosis".
+
+The rule itself (``naming_limit``, ``named``) knows nothing of pictures: it
+takes each candidate's severity, the student's output compared against the
+candidate as if it were the reference, and the colour lab applies it to the
+colour functions' sample values (grader/colour/diagnosis.py).
 """
 from __future__ import annotations
 
-from typing import Mapping, Optional
+from typing import Iterable
 
 import numpy as np
 
@@ -42,6 +47,36 @@ def confidence_of(severity: float) -> str | None:
     return None
 
 
+def naming_limit(reference_severity: float) -> float:
+    """The largest severity (the student's output against a mutant's) at which the mutant
+    explains it: within RESEMBLES_FACTOR of passing, and EXPLAINS_BETTER times better than
+    the reference does (``reference_severity``, the check's own comparison)."""
+    return min(RESEMBLES_FACTOR, reference_severity / EXPLAINS_BETTER)
+
+
+def explanation(mutant_id: str, message: str, severity: float, distance: float | None = None,
+                reference_distance: float | None = None) -> Diagnosis:
+    """A candidate diagnosis, worded by how well the mutant reproduces the output (``severity``)."""
+    return Diagnosis(mutant_id, message, distance=distance, reference_distance=reference_distance,
+                     confidence=confidence_of(severity), severity=severity)
+
+
+def named(candidates: Iterable[Diagnosis], reference_severity: float) -> list[Diagnosis]:
+    """The candidates (each with its ``severity``) that explain the output, best first.
+
+    Only those within ``naming_limit``; of those only the best, and those as good: beside a
+    mutant that looks exactly like the output, one that merely resembles it (or matches it
+    less well) is not an explanation.  Ties are kept: in this scene they render the same (no
+    light ambient, say), and each is true.
+    """
+    limit = naming_limit(reference_severity)
+    found = sorted((d for d in candidates if d.severity <= limit), key=lambda d: d.severity)
+    if found:
+        best = found[0]
+        found = [d for d in found if d.confidence == best.confidence and d.severity <= best.severity + TIE]
+    return found[:MAX_DIAGNOSES]
+
+
 def rank_mutants(
     student: np.ndarray,
     student_coverage: np.ndarray,
@@ -61,7 +96,7 @@ def rank_mutants(
     compare_mask = masks.interior & student_coverage
     if not compare_mask.any():
         return []
-    limit = min(RESEMBLES_FACTOR, reference_severity / EXPLAINS_BETTER)
+    limit = naming_limit(reference_severity)
     # A cheap screen first, exact in what it skips: off the edge band the comparison is one
     # to one, so the errors there, over all compared pixels, bound the severity from below.
     # Only mutants whose bound is within the limit get the full comparison.
@@ -88,41 +123,6 @@ def rank_mutants(
         cmp = compare_images(student, student_coverage, image, masks, tol)
         if cmp.verdict not in ("pass", "lighting") or cmp.severity > limit:
             continue
-        found.append(Diagnosis(mid, messages[mid], distance=float(cmp.metrics["mean_error"]),
-                               reference_distance=reference_distance, confidence=confidence_of(cmp.severity),
-                               severity=cmp.severity))
-    found.sort(key=lambda x: x.severity)
-    # Only the best, and those as good: beside a mutant that looks exactly like the picture,
-    # one that merely resembles it (or matches it less well) is not an explanation.  Ties
-    # are kept: in this scene they render the same (no light ambient, say), and each is true.
-    if found:
-        best = found[0]
-        found = [d for d in found if d.confidence == best.confidence and d.severity <= best.severity + TIE]
-    return found[:MAX_DIAGNOSES]
-
-
-# The colour lab's outputs are numbers, not pictures with a tolerance per pixel: there a
-# mistake is named when its outputs are CLOSER_RATIO times closer than the reference's.
-CLOSER_RATIO = 0.25
-
-
-def rank_distances(distances: Mapping[str, float], reference_distance: float, messages: Mapping[str, str], *,
-                   near_best: Optional[float] = None) -> list[Diagnosis]:
-    """The colour lab's ranking rule, on distances measured its own way.
-
-    ``distances`` maps each candidate mistake to its distance from the student's
-    output and ``reference_distance`` is the reference's; a mistake is named when
-    it is CLOSER_RATIO times closer than the reference, best first, at most
-    MAX_DIAGNOSES.  ``near_best`` also drops those more than that factor farther
-    than the best one (the colour lab: several mistakes of one kind, a hue in turns
-    or in radians, can all beat the reference; only the one that explains the
-    output is named).
-    """
-    if not reference_distance > 0.0:
-        return []
-    found = sorted((Diagnosis(mid, messages[mid], distance=d, reference_distance=reference_distance)
-                    for mid, d in distances.items() if d < CLOSER_RATIO * reference_distance),
-                   key=lambda x: x.distance)
-    if near_best is not None and found:
-        found = [x for x in found if x.distance <= near_best * found[0].distance]
-    return found[:MAX_DIAGNOSES]
+        found.append(explanation(mid, messages[mid], cmp.severity, float(cmp.metrics["mean_error"]),
+                                 reference_distance))
+    return named(found, reference_severity)

@@ -23,7 +23,7 @@ FINDING_KINDS: dict[str, str] = {
     "nan-output": "the shader writes NaN or Inf",
     "empty": "nothing was drawn where the reference draws",
     "black": "the render is black where the reference is lit",
-    "constant": "the render is one flat colour where the reference's shading varies",
+    "constant": "the render is one flat colour (a colour function returns one value) where the reference's varies",
     "alpha": "the output alpha is not the one the contract asks for (graded on its own)",
     "few-pixels": "only a few pixels differ; where they are",
     # Behavioural evidence (grader/diagnose/probing.py, fitting.py):

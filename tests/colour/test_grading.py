@@ -94,7 +94,9 @@ def test_mutant_fails_its_checks_and_is_diagnosed(ctx, colour_lab, submit, mutan
         assert r.metrics["severity"] >= SEPARATION, (mutant_id, r.id, r.metrics)
         assert r.diagnoses and r.diagnoses[0].id == mutant_id, (mutant_id, r.id, [d.id for d in r.diagnoses])
         d = r.diagnoses[0]
-        assert d.message == mutant.message and d.distance < 0.2 * d.reference_distance
+        # The naming rule: the student's values would pass were the mutant the reference.
+        assert d.message == mutant.message and d.confidence == "exact" and d.severity <= 1.0
+        assert d.distance < d.reference_distance
 
 
 def test_nan_output_names_the_input(ctx, colour_lab, submit, checks_for):
@@ -105,20 +107,30 @@ def test_nan_output_names_the_input(ctx, colour_lab, submit, checks_for):
 
 
 # Mistakes written independently of the reference (on top of a correct variant):
-# the diagnosis must not depend on matching the reference's code exactly.
+# the diagnosis must not depend on matching the reference's code exactly.  Each
+# reproduces its mutant's values within the check's tolerance ("looks exactly like"),
+# but the precise Rec. 709 weights, which only resemble the catalogue's 4-digit ones.
+# (The hue in turns in hls_to_rgb is not here: on the grid's hues of up to 1080
+# degrees, read as turns, the student's own float32 rounding puts 0.8% of the points
+# past the tolerance of the mutant's, and the rule names nothing: test_naming.py.)
+PRECISE_REC709 = "dot(vec3(0.212656, 0.715158, 0.072186), rgb)"
 STUDENT_MISTAKES = [
     ("colorsys_style", "return vec3(h * 360.0, l, s);", "return vec3(h, l, s);", "rgb_to_hls", "hue-wrong-unit"),
-    ("colorsys_style", "float h = hls.x / 360.0;", "float h = hls.x;", "hls_to_rgb", "hue-wrong-unit"),
+    ("colorsys_style", "float h = hls.x / 360.0;", "float h = hls.x / 255.0;", "hls_to_rgb", "hue-byte"),
     ("colorsys_style", "h = fract(h / 6.0);", "h = h / 6.0;", "rgb_to_hls", "hue-not-wrapped"),
     ("chroma_style", "C / (2.0 - 2.0 * L)", "C / (2.0 * L)", "rgb_to_hls", "hls-saturation-high-lightness"),
     ("chroma_style", "if (k == 1.0) {", "if (false) {", "rgb_to_cmyk", "cmyk-black-division"),
     ("chroma_style", "if (c[i] > 0.04045) o[i] = pow((c[i] + 0.055) / 1.055, 2.4);\n        else o[i] = c[i] / 12.92;",
      "o[i] = pow(c[i], 2.2);", "srgb_to_linear", "srgb-gamma-2.2"),
-    ("colorsys_style", "return 1.055 * exp2(log2(v) / 2.4) - 0.055;", "return pow(v, 1.0 / 2.2);", "linear_to_srgb", "srgb-gamma-2.2"),
+    ("colorsys_style", "if (v <= 0.0031308) return 12.92 * v;\n    return 1.055 * exp2(log2(v) / 2.4) - 0.055;",
+     "return exp2(log2(v) / 2.2);", "linear_to_srgb", "srgb-gamma-2.2"),
     ("chroma_style", "dot(vec3(0.114, 0.587, 0.299), rgb.bgr)", "0.2126 * rgb.r + 0.7152 * rgb.g + 0.0722 * rgb.b",
      "luminance", "luminance-rec709"),
     ("colorsys_style", "return rgb * m;", "return m * rgb;", "linear_rgb_to_xyz", "xyz-matrix-transposed"),
     ("chroma_style", "if (s <= 0.0) {", "if (false) {", "xyz_to_xyY", "xyY-black-division"),
+    ("colorsys_style", "return 0.299 * rgb.r + 0.587 * rgb.g + 0.114 * rgb.b;", "return (rgb.r + rgb.g + rgb.b) / 3.0;",
+     "luminance", "luminance-average"),
+    ("chroma_style", "dot(vec3(0.114, 0.587, 0.299), rgb.bgr)", PRECISE_REC709, "luminance", "luminance-rec709"),
 ]
 
 
@@ -130,7 +142,8 @@ def test_independently_written_mistakes_are_diagnosed(ctx, colour_lab, submit, c
     assert text.count(find) == 1
     [r], verdicts = grade_colour_checks(ctx, colour_lab, submit(text.replace(find, replace)), checks_for([function]))
     assert verdicts == [] and not r.passed
-    assert [d.id for d in r.diagnoses][:1] == [mutant_id], (r.message, r.diagnoses)
+    assert [d.id for d in r.diagnoses] == [mutant_id], (r.message, r.diagnoses)
+    assert r.diagnoses[0].confidence == ("resembles" if replace == PRECISE_REC709 else "exact"), r.diagnoses
 
 
 def test_no_diagnosis_when_asked_not_to(ctx, colour_lab, submit, checks_for):
