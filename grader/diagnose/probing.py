@@ -48,6 +48,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..model.scene import Lighting, Material
 
 RESPONDS = 1.0 / 255.0
@@ -266,15 +267,16 @@ def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change
     ``MIN_VALID`` of the pixels (and 50 at least) left there is no observation.
     """
     if valid is not None:
-        if valid.sum() < max(50, MIN_VALID * len(valid)):
+        if not observable(valid):
             return None
-        reference_change = reference_change[valid]
-        student_change = None if student_change is None else student_change[valid]
-    ref = np.abs(reference_change).max(axis=-1)
+        keep = np.flatnonzero(valid)
+        reference_change = np.take(reference_change, keep, axis=0)
+        student_change = None if student_change is None else np.take(student_change, keep, axis=0)
+    ref = channel_max(np.abs(reference_change))
     if student_change is None:
         student_change = np.zeros_like(reference_change)
-    stu = np.abs(student_change).max(axis=-1)
-    diff = np.abs(student_change - reference_change).max(axis=-1)
+    stu = channel_max(np.abs(student_change))
+    diff = channel_max(np.abs(student_change - reference_change))
     clean = lambda x: float(np.where(np.isfinite(x), x, 1.0).mean()) if len(x) else 0.0  # noqa: E731
     return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff), reads)
 
@@ -285,26 +287,35 @@ def responses_differ(a: np.ndarray, b: np.ndarray, valid: Optional[np.ndarray] =
     response is at least ``RESPONDS``).  Used to rule out a catalogue mutant: if it were the
     student's mistake, its picture would respond to every input as the student's does."""
     if valid is not None:
-        if valid.sum() < max(50, MIN_VALID * len(valid)):
+        if not observable(valid):
             return False
-        a, b = a[valid], b[valid]
+        keep = np.flatnonzero(valid)
+        a, b = np.take(a, keep, axis=0), np.take(b, keep, axis=0)
     clean = lambda x: np.where(np.isfinite(x), x, 1.0)  # noqa: E731
-    size = max(float(clean(np.abs(a).max(axis=-1)).mean()), float(clean(np.abs(b).max(axis=-1)).mean()))
-    diff = float(clean(np.abs(a - b).max(axis=-1)).mean())
+    size = max(float(clean(channel_max(np.abs(a))).mean()), float(clean(channel_max(np.abs(b))).mean()))
+    diff = float(clean(channel_max(np.abs(a - b))).mean())
     return size >= RESPONDS and diff > DIFFER_RATIO * size
+
+
+def observable(valid: np.ndarray) -> bool:
+    """Whether enough pixels are left unsaturated (``valid``) to observe a response at all."""
+    return bool(valid.sum() >= max(50, MIN_VALID * len(valid)))
 
 
 def unsaturated(*colours: np.ndarray, index: np.ndarray) -> np.ndarray:
     """Pixels (of ``index``) where every given picture is below ``SATURATED`` in all rgb channels."""
     ok = np.ones(len(index), dtype=bool)
     for c in colours:
-        rgb = np.take(c.reshape(-1, c.shape[-1])[:, :3], index, axis=0)
-        ok &= np.all(rgb < SATURATED, axis=-1)
+        # channel_max < SATURATED is "every channel below it" (a NaN channel fails both).
+        ok &= channel_max(np.take(c.reshape(-1, c.shape[-1])[:, :3], index, axis=0)) < SATURATED
     return ok
+
+
+def rgb_at(colour: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """The rgb (n, 3) of a picture at the compared pixels ``index`` (flat indices), in float64."""
+    return np.take(colour.reshape(-1, colour.shape[-1])[:, :3], index, axis=0).astype(np.float64)
 
 
 def change(changed: np.ndarray, base: np.ndarray, index: np.ndarray) -> np.ndarray:
     """Signed rgb change (n, 3) at the compared pixels ``index`` (flat indices)."""
-    a = np.take(changed.reshape(-1, changed.shape[-1])[:, :3], index, axis=0).astype(np.float64)
-    b = np.take(base.reshape(-1, base.shape[-1])[:, :3], index, axis=0).astype(np.float64)
-    return a - b
+    return rgb_at(changed, index) - rgb_at(base, index)

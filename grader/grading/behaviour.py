@@ -100,6 +100,11 @@ class _Examination:
                                                                                       check.term))}
         self.uploaded = _uploaded(state, check.term)
         self.scene_lights = self.uploaded.lighting.lights
+        # The student's picture at the compared pixels, and where it is unsaturated: every probe
+        # compares against them.
+        self.base_rgb = probing.rgb_at(student.colour, self.index)
+        self.base_valid = probing.unsaturated(student.colour, index=self.index)
+        self._reference_rgb = None
         self.observations: list[probing.Observation] = []
         self.changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> student's change, valid pixels
         self.drawn: set[str] = set()  # probe ids already tried
@@ -118,9 +123,11 @@ class _Examination:
     def reference_change(self, probe) -> np.ndarray:
         if probe.id == "Nmatrix":
             return np.zeros((self.index.size, 3))  # the reference always has its normal matrix
-        base = self.session.reference_render(self.state, self.program, self.check.term).colour
-        return probing.change(self.cached(self.program, self.session.reference_program(self.program), probe),
-                              base, self.index)
+        if self._reference_rgb is None:
+            base = self.session.reference_render(self.state, self.program, self.check.term).colour
+            self._reference_rgb = probing.rgb_at(base, self.index)
+        changed = self.cached(self.program, self.session.reference_program(self.program), probe)
+        return probing.rgb_at(changed, self.index) - self._reference_rgb
 
     def student_colour(self, probe) -> np.ndarray:
         self.renders += 1
@@ -140,11 +147,15 @@ class _Examination:
             return None
         if probe.uniforms and not any(_reads(self.student_program, u, self.profile) for u in probe.uniforms):
             # The compiler removed every uniform the probe changes: the picture cannot respond.
-            self.changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(self.student.colour, index=self.index))
+            self.changes[probe.id] = (np.zeros_like(ref), self.base_valid)
             return probing.observe(probe, None, ref, reads=False)
+        if not probing.observable(self.base_valid):
+            # The student's picture is saturated nearly everywhere: whatever the probe's render,
+            # too few pixels would be left to observe (and to compare a mutant's response with).
+            return None
         changed = self.student_colour(probe)
-        change = probing.change(changed, self.student.colour, self.index)
-        valid = probing.unsaturated(self.student.colour, changed, index=self.index)
+        change = probing.rgb_at(changed, self.index) - self.base_rgb
+        valid = self.base_valid & probing.unsaturated(changed, index=self.index)
         self.changes[probe.id] = (change, valid)
         return probing.observe(probe, change, ref, valid)
 
@@ -262,12 +273,15 @@ class _Examination:
             if mid in out or mid not in catalogue:
                 continue
             prog = self.session.mutant_program(mid, self.program)
-            base = self.session.mutant_render(self.state, mid, self.program, self.check.term).colour
+            base = None
             for pid, (student_change, valid) in self.changes.items():
                 probe = self.planned.get(pid) or self.cross.get(pid)
-                if probe is None or pid == "Nmatrix":
-                    continue
-                mutant_change = probing.change(self.cached(mid, prog, probe), base, self.index)
+                if probe is None or pid == "Nmatrix" or not probing.observable(valid):
+                    continue  # (too few unsaturated pixels: no response to compare, no render needed)
+                if base is None:
+                    base = probing.rgb_at(self.session.mutant_render(self.state, mid, self.program,
+                                                                     self.check.term).colour, self.index)
+                mutant_change = probing.rgb_at(self.cached(mid, prog, probe), self.index) - base
                 if probing.responses_differ(student_change, mutant_change, valid):
                     out.append(mid)
                     break
