@@ -30,6 +30,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..model.scene import Lighting, Material
 
 CLAMPED = 0.995
@@ -107,9 +108,9 @@ def fit_pixels(pixels: np.ndarray, student: np.ndarray, reference: np.ndarray, l
     index = np.flatnonzero(pixels)
     if len(index) <= limit:
         return index
-    s = student.reshape(-1, student.shape[-1])[index, :3]
-    r = reference.reshape(-1, reference.shape[-1])[index, :3]
-    differs = np.abs(s - r).max(axis=-1) > 1.0 / 255.0
+    s = np.take(student.reshape(-1, student.shape[-1]), index, axis=0)[:, :3]
+    r = np.take(reference.reshape(-1, reference.shape[-1]), index, axis=0)[:, :3]
+    differs = channel_max(np.abs(s - r)) > 1.0 / 255.0
     spread = lambda idx, n: idx[np.unique(np.linspace(0, len(idx) - 1, n).astype(int))] if len(idx) > n else idx  # noqa: E731
     a = spread(index[differs], limit // 2)
     b = spread(index[~differs], limit - len(a))
@@ -219,7 +220,7 @@ class Fit:
 
 
 def _errors(pred: np.ndarray, y: np.ndarray, where: Optional[np.ndarray] = None) -> tuple[float, float]:
-    e = np.abs(np.clip(pred, 0.0, 1.0) - y).max(axis=-1)
+    e = channel_max(np.abs(np.clip(pred, 0.0, 1.0) - y))
     if where is not None:
         e = e[where]
     if not len(e):
@@ -270,7 +271,7 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
     target = y - rest_k  # what the highlight must supply
     # Judged where a highlight is visible in the student's picture or the reference's: a
     # highlight is a small part of the picture, and an error there must not be averaged away.
-    visible = (np.abs(target).max(axis=-1) > HIGHLIGHT_VISIBLE) | ((ref[keep] - rest_k).max(axis=-1) > HIGHLIGHT_VISIBLE)
+    visible = (channel_max(np.abs(target)) > HIGHLIGHT_VISIBLE) | (channel_max(ref[keep] - rest_k) > HIGHLIGHT_VISIBLE)
     finite = np.all(np.isfinite(student), axis=-1)
     present = float(np.abs(student[finite] - rest[finite]).max()) if finite.any() else 0.0
     if visible.sum() < MIN_VISIBLE or present < HIGHLIGHT_PRESENT:

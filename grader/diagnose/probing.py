@@ -307,13 +307,19 @@ def unsaturated(*colours: np.ndarray, index: np.ndarray) -> np.ndarray:
     ok = np.ones(len(index), dtype=bool)
     for c in colours:
         # channel_max < SATURATED is "every channel below it" (a NaN channel fails both).
-        ok &= channel_max(np.take(c.reshape(-1, c.shape[-1])[:, :3], index, axis=0)) < SATURATED
+        ok &= channel_max(_rows(c, index)[:, :3]) < SATURATED
     return ok
 
 
 def rgb_at(colour: np.ndarray, index: np.ndarray) -> np.ndarray:
     """The rgb (n, 3) of a picture at the compared pixels ``index`` (flat indices), in float64."""
-    return np.take(colour.reshape(-1, colour.shape[-1])[:, :3], index, axis=0).astype(np.float64)
+    return _rows(colour, index)[:, :3].astype(np.float64)
+
+
+def _rows(colour: np.ndarray, index: np.ndarray) -> np.ndarray:
+    # Whole pixels gathered from the contiguous (H*W, C) view, the channels dropped after:
+    # gathering from the rgb slice's strided view takes twice as long.
+    return np.take(colour.reshape(-1, colour.shape[-1]), index, axis=0)
 
 
 def change(changed: np.ndarray, base: np.ndarray, index: np.ndarray) -> np.ndarray:

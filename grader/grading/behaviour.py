@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..compare.oracle import as_uploaded
 from ..diagnose import families, fitting, probing
 from ..diagnose.families import OWN_INPUTS, recognise
@@ -138,7 +139,7 @@ class _Examination:
 
     def observe(self, probe, zero_reference_too: bool):
         ref = self.reference_change(probe)
-        ref_response = float(np.abs(ref).max(axis=-1).mean())
+        ref_response = float(channel_max(np.abs(ref)).mean())
         if probe.kind == "change" and ref_response < probing.RESPONDS and not (
                 zero_reference_too and ref_response <= probing.EXACT_ZERO):
             # The reference barely responds: nothing to compare.  Where it cannot respond at all
