@@ -95,10 +95,8 @@ class _Examination:
         # A course's own interface: probes go through its names (gl/binding.py); a probe of a
         # quantity it lacks is not made.
         self.profile = _profile(lab)
-        self.planned = {p.id: p for p in _answerable(self.profile, probing.plan_probes(
-            self.lighting, self.materials, lab_provides_nmatrix=lab.provides_nmatrix))}
-        self.cross = {p.id: p for p in _answerable(self.profile, probing.cross_probes(self.lighting, self.materials,
-                                                                                      check.term))}
+        self.planned, self.cross = _plans(state, check.term, lab.provides_nmatrix, self.profile, self.lighting,
+                                          self.materials)
         self.uploaded = _uploaded(state, check.term)
         self.scene_lights = self.uploaded.lighting.lights
         # The student's picture at the compared pixels, and where it is unsaturated: every probe
@@ -295,6 +293,18 @@ def _names(findings) -> bool:
 
 def _coefficients(light) -> tuple[float, float, float]:
     return (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
+
+
+def _plans(state, term: str, provides_nmatrix: bool, profile, lighting, materials):
+    """The check's planned and cross probes by id, kept in the scene state: they depend on the
+    scene, the term, the lab's Nmatrix and the interface, not on the student."""
+    key = ("plans", term, repr((provides_nmatrix, profile)))
+    if key not in state.probes:
+        planned = {p.id: p for p in _answerable(profile, probing.plan_probes(
+            lighting, materials, lab_provides_nmatrix=provides_nmatrix))}
+        cross = {p.id: p for p in _answerable(profile, probing.cross_probes(lighting, materials, term))}
+        state.probes[key] = (planned, cross)
+    return state.probes[key]
 
 
 def _uploaded(state, term: str):
