@@ -24,86 +24,21 @@ import selectors
 import shutil
 import signal
 import subprocess
-import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
-from ..io.cache_location import cache_root
+# WORKER_ENV, worker_command and worker_environment are spawn.py's, named here as before.
+from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, start_worker, take_early, worker_command,  # noqa: F401
+                    worker_environment)
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
 from ..model.verdicts import VerdictKind
 
 DEFAULT_TIMEOUT_S = 60.0
-DEFAULT_MEMORY_MB = 4096
 STARTUP_TIMEOUT_S = 60.0
-# The worker's environment unless the caller sets these.  Every submission is a new
-# shader, so llvmpipe JIT-compiles it at its first draw; LLVM's optimisation passes
-# are most of that (over half of a warm regrade after an edit) and buy nothing at
-# 128x128: without them the renders of every lab's references are bit-identical
-# (tests/speed/test_worker_env.py) and the draws no slower.
-WORKER_ENV = {"GALLIVM_PERF": "no_opt"}
-
-# The folder that holds this ``grader`` package (a checkout's root, or site-packages).
-PACKAGE_PARENT = Path(__file__).resolve().parents[2]
-# Runs the worker's main() with nothing but the stdlib, site-packages and PACKAGE_PARENT
-# on the path; argv[1] is PACKAGE_PARENT.
-_BOOTSTRAP = ("import sys; sys.path.insert(0, sys.argv.pop(1)); "
-              "from grader.isolation.worker import main; sys.exit(main())")
-
-
-def worker_command() -> list[str]:
-    """The worker's command line: isolated mode, unbuffered, the package by absolute path."""
-    return [sys.executable, "-I", "-u", "-c", _BOOTSTRAP, str(PACKAGE_PARENT)]
-
-
-def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
-    """``base`` (default: ours) without ``PYTHON*`` variables, paths made absolute, Mesa's
-    shader cache off: a student's shaders are not written under ~/.cache, and one
-    submission's cached binaries cannot serve another's."""
-    env = {k: v for k, v in (os.environ if base is None else base).items() if not k.upper().startswith("PYTHON")}
-    if env.get("GLGRADE_ROOT"):  # the worker runs elsewhere: a relative root would move
-        env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).resolve())
-    for name, value in WORKER_ENV.items():
-        env.setdefault(name, value)
-    # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state, no
-    # student data) stays the caller's: pinned here, before XDG_CACHE_HOME is made private,
-    # or every worker would start cold.
-    root = cache_root(env)
-    env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
-    env["MESA_SHADER_CACHE_DISABLE"] = "true"
-    env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
-    env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
-    env["TMPDIR"] = str(private_dir / "tmp")
-    return env
-
-
-def _child_limits(mb: int, parent_pid: int):
-    """preexec for the worker: its own process group, a memory limit, no core
-    dumps, and (Linux) SIGKILL when the parent dies, so that a killed batch
-    leaves no worker spinning in a student's shader."""
-
-    def apply() -> None:
-        import ctypes
-        import resource
-
-        os.setsid()  # its own process group, so a kill takes any grandchildren too
-        if mb:
-            limit = mb * 1024 * 1024
-            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-        if sys.platform.startswith("linux"):
-            try:
-                ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
-            except (OSError, AttributeError):
-                pass
-            if os.getppid() != parent_pid:  # the parent died before prctl took effect
-                os._exit(1)
-
-    return apply
 
 
 @dataclass
@@ -157,6 +92,7 @@ class WorkerProcess:
         self._stderr = None
         self._private: Optional[Path] = None  # the worker's working folder, cache and TMPDIR
         self._ready = False
+        self._idle = False  # ready, and every job sent has been answered
 
     # -- process management --------------------------------------------------
     def spawn(self) -> None:
@@ -166,19 +102,11 @@ class WorkerProcess:
             self.kill()
         if self._stderr is not None:  # a restart: the last worker's log is no longer needed
             self._stderr.close()
-        self._stderr = tempfile.TemporaryFile()
         self._remove_private()
-        self._private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
-        for sub in ("cwd", "cache", "tmp"):
-            (self._private / sub).mkdir()
-        self.proc = subprocess.Popen(
-            worker_command(), cwd=self._private / "cwd",
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr,
-            preexec_fn=_child_limits(self.memory_mb, os.getpid()),
-            env=worker_environment(self.env, self._private),
-        )
+        started = take_early(self.memory_mb, self.env) or start_worker(self.memory_mb, self.env)
+        self.proc, self._private, self._stderr = started.proc, started.private, started.stderr
         self._buf = b""
-        self._ready = False
+        self._ready = self._idle = False
 
     def start(self) -> str:
         """The renderer's name once the child is ready (spawning it first unless ``spawn`` did)."""
@@ -193,7 +121,7 @@ class WorkerProcess:
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
-        self._ready = True
+        self._ready = self._idle = True
         return self.renderer
 
     def alive(self) -> bool:
@@ -215,7 +143,12 @@ class WorkerProcess:
         self.proc = None
 
     def close(self) -> None:
-        if self.alive():
+        """Stop the worker.  One waiting for its next job holds nothing that is not already
+        written (its results are sent; the disk cache is written by atomic renames; Mesa's
+        shader cache is off), so it is killed, not waited for: its interpreter and GL
+        teardown were 30-70 ms of every ``glgrade check``.  One still starting is asked to
+        leave first (closing its stdin), so that it is never killed inside a write."""
+        if self.alive() and not self._idle:
             try:
                 self.proc.stdin.close()
                 self.proc.wait(timeout=5)
@@ -265,6 +198,7 @@ class WorkerProcess:
             self.start()
         outcome = JobOutcome()
         start = time.monotonic()
+        self._idle = False
         try:
             self.proc.stdin.write((json.dumps(job) + "\n").encode())
             self.proc.stdin.flush()
@@ -295,8 +229,10 @@ class WorkerProcess:
                 outcome.checks.append(check_from_dict(msg["check"]))
             elif kind == "result":
                 outcome.result = SubmissionResult.from_dict(msg["result"])
+                self._idle = True
                 return outcome
             elif kind == "error":
+                self._idle = True
                 if msg.get("kind") == "submission":
                     outcome.submission_error = msg["message"]
                 elif msg.get("kind") == "lab":
