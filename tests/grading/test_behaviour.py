@@ -35,6 +35,22 @@ def test_probing_draws_nothing_for_a_passing_or_a_literal_catalogue_mistake(grad
     assert exact and all(c.diagnoses[0].id == "half-vector-not-normalized" for c in exact)
 
 
+def test_a_probe_whose_answer_is_decided_is_not_drawn(grading):
+    """A picture saturated on all but a few pixels: no probe's render could leave enough of them
+    to observe a response, so none is drawn, and nothing is said of what it responds to."""
+    result = grading.grade(find_lab("light-sources"), CORPUS / "exponent-quarter")
+    [bright] = [c for c in result.checks if c.id == "robust-bright-lights"]
+    assert not bright.passed and bright.metrics.get("probe_renders") == 0
+    assert not any(f.kind == "input-sensitivity" for f in bright.findings)
+    others = [c for c in result.checks if not c.passed and c.id != "robust-bright-lights"]
+    assert any(c.metrics.get("probe_renders", 0) > 0 for c in others)  # the rest is probed as ever
+    valid = np.zeros(1000, dtype=bool)
+    valid[:199] = True
+    assert not probing.observable(valid)
+    valid[199] = True
+    assert probing.observable(valid)  # 20 % of the compared pixels (and at least 50)
+
+
 def test_a_reference_cannot_respond_to_a_must_not_respond_probe(grading):
     """The cross probes and a directional light's attenuation leave the reference's picture exactly unchanged."""
     state = grading.scene_state("directional-attenuation")
