@@ -48,7 +48,9 @@ def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference,
     m = cmp.metrics
     n = m["points"]
     if cmp.verdict == "nan-output":
-        return f"{function} produces NaN/Inf at {_fmt(inputs[cmp.worst])} ({m['nonfinite_points']} of the {n} grid points)."
+        where = regions.where_wrong(function, inputs, np.isinf(cmp.error))
+        return (f"{function} produces NaN/Inf at {_fmt(inputs[cmp.worst])} ({m['nonfinite_points']} of the {n} grid "
+                f"points{'; ' + where if where else ''}).")
     if cmp.passed:
         return f"{function} matches the reference on all {n} grid points (largest error {m['max_error']:.2g})."
     i = cmp.worst
