@@ -103,6 +103,7 @@ def test_nan_output_names_the_input(ctx, colour_lab, submit, checks_for):
     text = mutant_text(CATALOGUE["cmyk-black-division"])
     [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_cmyk"]))
     assert r.message.startswith("rgb_to_cmyk produces NaN/Inf at (0, 0, 0)")
+    assert "all the wrong values are at black: every one of them" in r.message
     assert math.isinf(r.metrics["severity"]) and r.metrics["worst_input"] == [0.0, 0.0, 0.0]
 
 
