@@ -223,6 +223,11 @@ def _errors(pred: np.ndarray, y: np.ndarray, where: Optional[np.ndarray] = None)
     e = channel_max(np.abs(np.clip(pred, 0.0, 1.0) - y))
     if where is not None:
         e = e[where]
+    return _order_stats(e)
+
+
+def _order_stats(e: np.ndarray) -> tuple[float, float]:
+    """The mean and the 95th percentile (lower) of per-pixel errors ``e``."""
     if not len(e):
         return 0.0, 0.0
     k = int(0.95 * (len(e) - 1))  # the 95th percentile (lower), without np.percentile's overhead
@@ -279,8 +284,10 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
         # "explain" it, and that is no evidence about the exponent.
         return []
     ref_err, _ = _errors(ref[keep], y, visible)
-    search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))
     weights = np.stack([(li.attenuation * li.spot)[keep][:, None] * li.specular_colour[keep] for li in spec_lights])
+    if _no_highlight_explains(rest_k, y, visible, weights, ref_err):
+        return []
+    search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))
     facing = np.stack([(li.n_dot_l > 0.0)[keep] for li in spec_lights])
     scene_viewer = "local" if lighting.local_viewer else "infinite"
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -299,6 +306,29 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
             fits.append(_fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search,
                                    shininess, ref_err))
     return fits
+
+
+def _no_highlight_explains(rest: np.ndarray, y: np.ndarray, visible: np.ndarray, weights: np.ndarray,
+                           ref_err: float) -> bool:
+    """Whether no highlight model, whatever its exponent, amplitude and viewer, can explain ``y``.
+
+    Every model predicts rest + A * x with x >= 0 (non-negative weights times powers of
+    bases in [0, 1]) and one amplitude A per fit.  With A >= 0 the prediction, clipped, is
+    never below clip(rest), so a pixel where the student's picture is darker than that in
+    some channel keeps at least that error; with A <= 0 likewise where it is brighter.  If
+    those errors alone, over the judged pixels, are past what ``Fit.explains`` allows (mean
+    or 95th percentile), no fit can explain the picture and none need be searched (fits that
+    explain nothing are never reported).  Exact: a bound, not an estimate.
+    """
+    if not np.all(weights >= 0.0):
+        return False  # a negative colour: x may be negative, and the bound does not hold
+    floor = np.clip(rest, 0.0, 1.0)
+    limit = min(EXPLAINS_MEAN, CLOSER_RATIO * max(ref_err, 1e-12))
+    for below in (channel_max(np.maximum(floor - y, 0.0)), channel_max(np.maximum(y - floor, 0.0))):
+        mean, p95 = _order_stats(below[visible])
+        if mean <= limit and p95 <= EXPLAINS_P95:
+            return False  # a fit with this sign of A might explain it: search
+    return True
 
 
 def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search, shininess, ref_err) -> Fit:

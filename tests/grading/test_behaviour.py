@@ -136,6 +136,39 @@ def test_a_fit_that_does_not_reproduce_the_picture_explains_nothing():
     assert not any(f.explains for f in fitting.fit_highlight(disc, g, lights, lighting))
 
 
+def test_a_highlight_search_is_skipped_only_where_no_fit_could_explain(monkeypatch):
+    """The bound that skips the exponent search (fitting._no_highlight_explains) is exact: on
+    pictures that a highlight model reproduces it never fires, and wherever it fires the full
+    search, run anyway, explains nothing."""
+    lighting = Lighting(lights=(Light(diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 1), position=(-1.0, 1.0, 1.2, 0.0)),),
+                        global_ambient=(0.2, 0.2, 0.2, 1.0))
+    g, lights = _geometry(lighting, MATERIAL)
+    explained = [_student(g, lights, lighting, lambda li, k=k: li.n_dot_h ** k) for k in (2.0, 32.0, 200.0)]
+    explained.append(_student(g, lights, lighting, lambda li: 0.5 * li.r_dot_v ** 8.0))
+    rng = np.random.default_rng(7)
+    base = _student(g, lights, lighting, lambda li: li.n_dot_h ** 8.0)
+    # Wrong in other ways: a diffuse term of another colour, darker or brighter everywhere, noise.
+    others = [np.clip(base * np.array([1.0, 0.7, 0.7]), 0, 1), np.clip(base - 0.05, 0, 1), np.clip(base + 0.05, 0, 1),
+              np.clip(base + rng.normal(0, 0.02, base.shape), 0, 1), np.clip(base * 1.01, 0, 1)]
+    searched = fitting._no_highlight_explains
+    fired = []
+    for i, picture in enumerate(explained + others):
+        # Whether the search was skipped: fit_highlight's result with the bound, then without it.
+        calls = []
+        monkeypatch.setattr(fitting, "_no_highlight_explains", lambda *a: calls.append(searched(*a)) or calls[-1])
+        with_bound = fitting.fit_highlight(picture, g, lights, lighting)
+        monkeypatch.setattr(fitting, "_no_highlight_explains", lambda *a: False)
+        full = fitting.fit_highlight(picture, g, lights, lighting)
+        fired.append(bool(calls and calls[0]))
+        if i < len(explained):
+            assert any(f.explains for f in full)  # a model reproduces it: the search must run
+        if fired[-1]:
+            assert with_bound == [] and not any(f.explains for f in full)
+        else:
+            assert with_bound == full
+    assert not any(fired[:len(explained)]) and any(fired[len(explained):]), fired
+
+
 # -- probing, pure parts --------------------------------------------------------------------
 
 def test_probes_are_planned_only_for_inputs_that_can_change_something():
