@@ -269,14 +269,16 @@ def observe(probe: Probe, student_change: Optional[np.ndarray], reference_change
     if valid is not None:
         if not observable(valid):
             return None
-        keep = np.flatnonzero(valid)
-        reference_change = np.take(reference_change, keep, axis=0)
-        student_change = None if student_change is None else np.take(student_change, keep, axis=0)
+        if not valid.all():
+            keep = np.flatnonzero(valid)
+            reference_change = np.take(reference_change, keep, axis=0)
+            student_change = None if student_change is None else np.take(student_change, keep, axis=0)
     ref = channel_max(np.abs(reference_change))
-    if student_change is None:
-        student_change = np.zeros_like(reference_change)
-    stu = channel_max(np.abs(student_change))
-    diff = channel_max(np.abs(student_change - reference_change))
+    if student_change is None:  # no change: the difference of the changes is the reference's
+        stu, diff = np.zeros_like(ref), ref
+    else:
+        stu = channel_max(np.abs(student_change))
+        diff = channel_max(np.abs(student_change - reference_change))
     clean = lambda x: float(np.where(np.isfinite(x), x, 1.0).mean()) if len(x) else 0.0  # noqa: E731
     return Observation(probe.id, probe.input, probe.kind, clean(stu), clean(ref), clean(diff), reads)
 
