@@ -322,8 +322,3 @@ def _rows(colour: np.ndarray, index: np.ndarray) -> np.ndarray:
     # Whole pixels gathered from the contiguous (H*W, C) view, the channels dropped after:
     # gathering from the rgb slice's strided view takes twice as long.
     return np.take(colour.reshape(-1, colour.shape[-1]), index, axis=0)
-
-
-def change(changed: np.ndarray, base: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """Signed rgb change (n, 3) at the compared pixels ``index`` (flat indices)."""
-    return rgb_at(changed, index) - rgb_at(base, index)
