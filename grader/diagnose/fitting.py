@@ -38,7 +38,7 @@ CLAMPED = 0.995
 # most 1.5/255 and 95 % of them are within 6/255 (the grading pixel tolerance is 4/255:
 # the fit is a least-squares model, so a little more spread than a correct shader's is
 # allowed), and it is at most a quarter of the reference's mean error on the same pixels
-# (the catalogue's CLOSER_RATIO).  Calibrated on tests/submissions/corpus (docs/diagnosis.md).
+# (a model four times closer than the reference).  Calibrated on tests/submissions/corpus (docs/diagnosis.md).
 EXPLAINS_MEAN = 1.5 / 255.0
 EXPLAINS_P95 = 6.0 / 255.0
 CLOSER_RATIO = 0.25
