@@ -62,6 +62,8 @@ def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference,
                 f"{m['mean_error']:.2g}, is above the limit {tol.mean:g}.")
     # Which samples, by how much: the output channels that are off, and where the wrong samples lie.
     clauses = [f"{k} of the {n} grid points ({100.0 * k / n:.3g}%) are off by more than {tol.pixel:g}"]
+    if np.shape(outputs) == np.shape(inputs) and np.array_equal(outputs, inputs):
+        clauses.insert(0, f"{function} returns its input unchanged")  # the starter's placeholder, say
     clauses += [c for c in (regions.channels_clause(function, regions.channel_errors(function, outputs, reference,
                                                                                      graded), tol.pixel),
                             regions.where_wrong(function, inputs, bad)) if c]

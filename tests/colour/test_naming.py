@@ -109,6 +109,7 @@ def test_a_constant_output_is_said_and_names_nothing(ctx, colour_lab, submit):
     # The sRGB placeholders return their input: not constant, and no catalogue mistake is the identity.
     assert by_function["srgb_to_linear"].findings == ()
     assert "the values at 0 and 1 are right" in by_function["srgb_to_linear"].message
+    assert "; srgb_to_linear returns its input unchanged; " in by_function["srgb_to_linear"].message
 
 
 def test_what_the_student_reads_for_a_named_and_an_unnamed_mistake(ctx, colour_lab, submit, checks_for):
