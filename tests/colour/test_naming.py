@@ -124,3 +124,37 @@ def test_what_the_student_reads_for_a_named_and_an_unnamed_mistake(ctx, colour_l
         "rgb_to_hls(1, 1, 0) gives (180, 0.5, 1) instead of (60, 0.5, 1); 12781 of the 40199 grid points (31.8%) "
         "are off by more than 0.0001; off: H by up to 120 degrees; L and S are right; all the wrong values are at "
         "the colours whose hue lies between yellow and cyan (60-180 degrees): 12781 of its 13848 grid points.")
+
+
+
+def test_the_reports_say_the_name_only_where_it_explains(ctx, colour_lab, submit, checks_for):
+    """Console and HTML, as the student reads them: the named mistake with its confidence, the
+    unnamed one with where it is wrong, the placeholder as what it is, and no other mistake id."""
+    import html
+    import re
+
+    from rich.console import Console
+
+    from grader.colour.diagnosis import load_catalogue
+    from grader.model.result import SubmissionResult
+    from grader.report.console import print_result
+    from grader.report.html import render_html
+
+    text = (VARIANTS / "chroma_style.glsl").read_text()
+    text = text.replace("dot(vec3(0.114, 0.587, 0.299), rgb.bgr)", "dot(vec3(0.2126, 0.7152, 0.0722), rgb)")
+    text = text.replace("H = (b - r) / C + 2.0;", "H = (r - b) / C + 2.0;")
+    text = text.replace("return 1.0 - rgb;", "return vec3(0.0);")
+    checks = checks_for(["luminance", "rgb_to_hls", "rgb_to_cmy"])
+    results, _ = grade_colour_checks(ctx, colour_lab, submit(text), checks)
+    result = SubmissionResult(lab=colour_lab.id, max_score=sum(c.points for c in checks), checks=results)
+    console = Console(record=True, width=200, color_system=None)
+    print_result(result, console)
+    page = html.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<style.*?</style>", "", render_html(result), flags=re.S)))
+    table = re.sub(r"[\u2500-\u257f]", " ", console.export_text())  # the table's box drawing
+    for shown in (table, page):
+        shown = " ".join(shown.split())
+        assert "(looks exactly like: luminance-rec709)" in shown
+        assert "all the wrong values are at the colours whose hue lies between yellow and cyan" in shown
+        assert "rgb_to_cmy returns (0, 0, 0) for every one of the 40199 grid points" in shown
+        named = [m for m in load_catalogue() if m in shown]
+        assert named == ["luminance-rec709"], named
