@@ -30,6 +30,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..model.scene import Lighting, Material
 
 CLAMPED = 0.995
@@ -37,7 +38,7 @@ CLAMPED = 0.995
 # most 1.5/255 and 95 % of them are within 6/255 (the grading pixel tolerance is 4/255:
 # the fit is a least-squares model, so a little more spread than a correct shader's is
 # allowed), and it is at most a quarter of the reference's mean error on the same pixels
-# (the catalogue's CLOSER_RATIO).  Calibrated on tests/submissions/corpus (docs/diagnosis.md).
+# (a model four times closer than the reference).  Calibrated on tests/submissions/corpus (docs/diagnosis.md).
 EXPLAINS_MEAN = 1.5 / 255.0
 EXPLAINS_P95 = 6.0 / 255.0
 CLOSER_RATIO = 0.25
@@ -107,9 +108,9 @@ def fit_pixels(pixels: np.ndarray, student: np.ndarray, reference: np.ndarray, l
     index = np.flatnonzero(pixels)
     if len(index) <= limit:
         return index
-    s = student.reshape(-1, student.shape[-1])[index, :3]
-    r = reference.reshape(-1, reference.shape[-1])[index, :3]
-    differs = np.abs(s - r).max(axis=-1) > 1.0 / 255.0
+    s = np.take(student.reshape(-1, student.shape[-1]), index, axis=0)[:, :3]
+    r = np.take(reference.reshape(-1, reference.shape[-1]), index, axis=0)[:, :3]
+    differs = channel_max(np.abs(s - r)) > 1.0 / 255.0
     spread = lambda idx, n: idx[np.unique(np.linspace(0, len(idx) - 1, n).astype(int))] if len(idx) > n else idx  # noqa: E731
     a = spread(index[differs], limit // 2)
     b = spread(index[~differs], limit - len(a))
@@ -219,9 +220,14 @@ class Fit:
 
 
 def _errors(pred: np.ndarray, y: np.ndarray, where: Optional[np.ndarray] = None) -> tuple[float, float]:
-    e = np.abs(np.clip(pred, 0.0, 1.0) - y).max(axis=-1)
+    e = channel_max(np.abs(np.clip(pred, 0.0, 1.0) - y))
     if where is not None:
         e = e[where]
+    return _order_stats(e)
+
+
+def _order_stats(e: np.ndarray) -> tuple[float, float]:
+    """The mean and the 95th percentile (lower) of per-pixel errors ``e``."""
     if not len(e):
         return 0.0, 0.0
     k = int(0.95 * (len(e) - 1))  # the 95th percentile (lower), without np.percentile's overhead
@@ -270,7 +276,7 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
     target = y - rest_k  # what the highlight must supply
     # Judged where a highlight is visible in the student's picture or the reference's: a
     # highlight is a small part of the picture, and an error there must not be averaged away.
-    visible = (np.abs(target).max(axis=-1) > HIGHLIGHT_VISIBLE) | ((ref[keep] - rest_k).max(axis=-1) > HIGHLIGHT_VISIBLE)
+    visible = (channel_max(np.abs(target)) > HIGHLIGHT_VISIBLE) | (channel_max(ref[keep] - rest_k) > HIGHLIGHT_VISIBLE)
     finite = np.all(np.isfinite(student), axis=-1)
     present = float(np.abs(student[finite] - rest[finite]).max()) if finite.any() else 0.0
     if visible.sum() < MIN_VISIBLE or present < HIGHLIGHT_PRESENT:
@@ -278,8 +284,10 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
         # "explain" it, and that is no evidence about the exponent.
         return []
     ref_err, _ = _errors(ref[keep], y, visible)
-    search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))
     weights = np.stack([(li.attenuation * li.spot)[keep][:, None] * li.specular_colour[keep] for li in spec_lights])
+    if _no_highlight_explains(rest_k, y, visible, weights, ref_err):
+        return []
+    search = np.unique(np.linspace(0, len(y) - 1, min(len(y), SEARCH_PIXELS)).astype(int))
     facing = np.stack([(li.n_dot_l > 0.0)[keep] for li in spec_lights])
     scene_viewer = "local" if lighting.local_viewer else "infinite"
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -298,6 +306,29 @@ def fit_highlight(student: np.ndarray, g: PixelGeometry, lights: list[LightAtPix
             fits.append(_fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search,
                                    shininess, ref_err))
     return fits
+
+
+def _no_highlight_explains(rest: np.ndarray, y: np.ndarray, visible: np.ndarray, weights: np.ndarray,
+                           ref_err: float) -> bool:
+    """Whether no highlight model, whatever its exponent, amplitude and viewer, can explain ``y``.
+
+    Every model predicts rest + A * x with x >= 0 (non-negative weights times powers of
+    bases in [0, 1]) and one amplitude A per fit.  With A >= 0 the prediction, clipped, is
+    never below clip(rest), so a pixel where the student's picture is darker than that in
+    some channel keeps at least that error; with A <= 0 likewise where it is brighter.  If
+    those errors alone, over the judged pixels, are past what ``Fit.explains`` allows (mean
+    or 95th percentile), no fit can explain the picture and none need be searched (fits that
+    explain nothing are never reported).  Exact: a bound, not an estimate.
+    """
+    if not np.all(weights >= 0.0):
+        return False  # a negative colour: x may be negative, and the bound does not hold
+    floor = np.clip(rest, 0.0, 1.0)
+    limit = min(EXPLAINS_MEAN, CLOSER_RATIO * max(ref_err, 1e-12))
+    for below in (channel_max(np.maximum(floor - y, 0.0)), channel_max(np.maximum(y - floor, 0.0))):
+        mean, p95 = _order_stats(below[visible])
+        if mean <= limit and p95 <= EXPLAINS_P95:
+            return False  # a fit with this sign of A might explain it: search
+    return True
 
 
 def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search, shininess, ref_err) -> Fit:

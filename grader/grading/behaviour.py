@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..compare.metrics import channel_max
 from ..compare.oracle import as_uploaded
 from ..diagnose import families, fitting, probing
 from ..diagnose.families import OWN_INPUTS, recognise
@@ -94,12 +95,15 @@ class _Examination:
         # A course's own interface: probes go through its names (gl/binding.py); a probe of a
         # quantity it lacks is not made.
         self.profile = _profile(lab)
-        self.planned = {p.id: p for p in _answerable(self.profile, probing.plan_probes(
-            self.lighting, self.materials, lab_provides_nmatrix=lab.provides_nmatrix))}
-        self.cross = {p.id: p for p in _answerable(self.profile, probing.cross_probes(self.lighting, self.materials,
-                                                                                      check.term))}
+        self.planned, self.cross = _plans(state, check.term, lab.provides_nmatrix, self.profile, self.lighting,
+                                          self.materials)
         self.uploaded = _uploaded(state, check.term)
         self.scene_lights = self.uploaded.lighting.lights
+        # The student's picture at the compared pixels, and where it is unsaturated: every probe
+        # compares against them.
+        self.base_rgb = probing.rgb_at(student.colour, self.index)
+        self.base_valid = probing.unsaturated(student.colour, index=self.index)
+        self._reference_rgb = None
         self.observations: list[probing.Observation] = []
         self.changes: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # probe id -> student's change, valid pixels
         self.drawn: set[str] = set()  # probe ids already tried
@@ -118,9 +122,11 @@ class _Examination:
     def reference_change(self, probe) -> np.ndarray:
         if probe.id == "Nmatrix":
             return np.zeros((self.index.size, 3))  # the reference always has its normal matrix
-        base = self.session.reference_render(self.state, self.program, self.check.term).colour
-        return probing.change(self.cached(self.program, self.session.reference_program(self.program), probe),
-                              base, self.index)
+        if self._reference_rgb is None:
+            base = self.session.reference_render(self.state, self.program, self.check.term).colour
+            self._reference_rgb = probing.rgb_at(base, self.index)
+        changed = self.cached(self.program, self.session.reference_program(self.program), probe)
+        return probing.rgb_at(changed, self.index) - self._reference_rgb
 
     def student_colour(self, probe) -> np.ndarray:
         self.renders += 1
@@ -131,7 +137,7 @@ class _Examination:
 
     def observe(self, probe, zero_reference_too: bool):
         ref = self.reference_change(probe)
-        ref_response = float(np.abs(ref).max(axis=-1).mean())
+        ref_response = float(channel_max(np.abs(ref)).mean())
         if probe.kind == "change" and ref_response < probing.RESPONDS and not (
                 zero_reference_too and ref_response <= probing.EXACT_ZERO):
             # The reference barely responds: nothing to compare.  Where it cannot respond at all
@@ -140,11 +146,15 @@ class _Examination:
             return None
         if probe.uniforms and not any(_reads(self.student_program, u, self.profile) for u in probe.uniforms):
             # The compiler removed every uniform the probe changes: the picture cannot respond.
-            self.changes[probe.id] = (np.zeros_like(ref), probing.unsaturated(self.student.colour, index=self.index))
+            self.changes[probe.id] = (np.zeros_like(ref), self.base_valid)
             return probing.observe(probe, None, ref, reads=False)
+        if not probing.observable(self.base_valid):
+            # The student's picture is saturated nearly everywhere: whatever the probe's render,
+            # too few pixels would be left to observe (and to compare a mutant's response with).
+            return None
         changed = self.student_colour(probe)
-        change = probing.change(changed, self.student.colour, self.index)
-        valid = probing.unsaturated(self.student.colour, changed, index=self.index)
+        change = probing.rgb_at(changed, self.index) - self.base_rgb
+        valid = self.base_valid & probing.unsaturated(changed, index=self.index)
         self.changes[probe.id] = (change, valid)
         return probing.observe(probe, change, ref, valid)
 
@@ -262,12 +272,15 @@ class _Examination:
             if mid in out or mid not in catalogue:
                 continue
             prog = self.session.mutant_program(mid, self.program)
-            base = self.session.mutant_render(self.state, mid, self.program, self.check.term).colour
+            base = None
             for pid, (student_change, valid) in self.changes.items():
                 probe = self.planned.get(pid) or self.cross.get(pid)
-                if probe is None or pid == "Nmatrix":
-                    continue
-                mutant_change = probing.change(self.cached(mid, prog, probe), base, self.index)
+                if probe is None or pid == "Nmatrix" or not probing.observable(valid):
+                    continue  # (too few unsaturated pixels: no response to compare, no render needed)
+                if base is None:
+                    base = probing.rgb_at(self.session.mutant_render(self.state, mid, self.program,
+                                                                     self.check.term).colour, self.index)
+                mutant_change = probing.rgb_at(self.cached(mid, prog, probe), self.index) - base
                 if probing.responses_differ(student_change, mutant_change, valid):
                     out.append(mid)
                     break
@@ -280,6 +293,18 @@ def _names(findings) -> bool:
 
 def _coefficients(light) -> tuple[float, float, float]:
     return (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
+
+
+def _plans(state, term: str, provides_nmatrix: bool, profile, lighting, materials):
+    """The check's planned and cross probes by id, kept in the scene state: they depend on the
+    scene, the term, the lab's Nmatrix and the interface, not on the student."""
+    key = ("plans", term, repr((provides_nmatrix, profile)))
+    if key not in state.probes:
+        planned = {p.id: p for p in _answerable(profile, probing.plan_probes(
+            lighting, materials, lab_provides_nmatrix=provides_nmatrix))}
+        cross = {p.id: p for p in _answerable(profile, probing.cross_probes(lighting, materials, term))}
+        state.probes[key] = (planned, cross)
+    return state.probes[key]
 
 
 def _uploaded(state, term: str):
