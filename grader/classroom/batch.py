@@ -8,11 +8,18 @@
         -> DIR/results.sqlite             one transaction per finished submission (store.py)
         -> DIR/grades.csv, DIR/feedback/<student>.json|.html, DIR/class-report.html
 
-A submission whose latest attempt is done and whose lab files, seed and
-hidden setting are unchanged is not graded again, so running the same command
-after a crash or a kill resumes where it stopped.  Every verdict about a
-submission (compile-error, timeout, crash, bad-archive, ...) is a result with
-the points it earned, usually 0, and the batch goes on.
+A submission whose latest attempt is done and whose files, seed, hidden
+setting and interface profile are unchanged is not graded again, so running
+the same command after a crash or a kill resumes where it stopped.  Every
+verdict about a submission (compile-error, timeout, crash, bad-archive, ...)
+is a result with the points it earned, usually 0, and the batch goes on.
+
+What is not the student's doing is not final: a ``grader-failed`` result is
+graded again by the next run, and a ``lab-error`` (the teacher's) once the lab
+has changed since it was graded (provenance.lab_fingerprint); a student's own
+verdict is never graded again for the lab's sake.  One folder holds results of
+one interface profile: a run asking for another is refused unless it
+regrades everyone (``--regrade``).
 """
 from __future__ import annotations
 
@@ -30,6 +37,7 @@ from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from .provenance import interface_identity, interface_name, lab_fingerprint
 from .store import DB_NAME, Store, StoredSubmission
 from .unpack import decode_name
 from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
@@ -48,6 +56,7 @@ class BatchSummary:
     graded: int = 0  # graded in this run
     unchanged: int = 0  # skipped: already graded, files unchanged
     failed: int = 0  # graded in this run with a grader-failed verdict (graded again next run)
+    lab_errors: int = 0  # latest results that are the lab's fault (graded again once the lab changes)
     verdicts: Counter = field(default_factory=Counter)  # verdict id -> students, over this run's grades
     grading_s: float = 0.0  # wall time of the grading itself
     elapsed_s: float = 0.0  # the whole run (unpacking and exports included)
@@ -103,11 +112,72 @@ def _varies(lab: LabSpec, include_hidden: bool) -> bool:
     return include_hidden and any(c.vary for c in lab.checks)
 
 
-def up_to_date(latest: Optional[StoredSubmission], intake: Intake, *, include_hidden: bool, seed: Optional[int],
-               varies: bool) -> bool:
-    """Whether the latest attempt still stands: done, same lab files, same hidden setting and seed."""
-    return (latest is not None and latest.status == "done" and latest.files_sha256 == intake.files_sha256
-            and latest.include_hidden == include_hidden and (not varies or latest.seed == seed))
+def regrade_reason(latest: Optional[StoredSubmission], intake: Intake, *, include_hidden: bool,
+                   seed: Optional[int], varies: bool, lab_sha256: Optional[str] = None,
+                   interface: Optional[str] = None) -> Optional[str]:
+    """Why the latest attempt no longer stands, or None when it does.
+
+    ``"new"``, ``"grader-failed"``, ``"files"`` (the student's files changed),
+    ``"hidden"``, ``"seed"``, ``"interface"`` (graded through another profile:
+    a resumed ``--regrade`` that switched profiles) or ``"lab-changed"`` (a
+    lab error, and the lab is no longer what it was).  A result without a lab
+    error stands whatever the lab is now: the student's own verdicts are
+    final.  ``lab_sha256`` / ``interface`` None: not compared.
+    """
+    if latest is None:
+        return "new"
+    if latest.status != "done":
+        return "grader-failed"
+    if latest.files_sha256 != intake.files_sha256:
+        return "files"
+    if latest.include_hidden != include_hidden:
+        return "hidden"
+    if varies and latest.seed != seed:
+        return "seed"
+    if interface is not None and latest.interface is not None and latest.interface != interface:
+        return "interface"
+    if lab_sha256 is not None and latest.lab_at_fault and latest.lab_sha256 != lab_sha256:
+        return "lab-changed"  # a version-2 row (lab_sha256 NULL) counts as changed: its lab is unknown
+    return None
+
+
+def up_to_date(latest: Optional[StoredSubmission], intake: Intake, **kw) -> bool:
+    """Whether the latest attempt still stands (``regrade_reason`` is None)."""
+    return regrade_reason(latest, intake, **kw) is None
+
+
+def _interface_key(lab: LabSpec) -> str:
+    return f"interface:{lab.id}"
+
+
+def check_interface(store: Store, lab: LabSpec, identity: str, *, regrade: bool, out_dir: Path,
+                    note: Callable[[str], None]) -> None:
+    """Refuse a run whose interface profile differs from the one DIR's results were graded through.
+
+    Refused rather than regraded: a forgotten ``--interface`` on a resume
+    would otherwise grade the whole class again through the wrong profile.
+    ``--regrade`` switches the folder to the new profile (everyone is graded
+    again; a resume of that regrade grades whoever still has the old one).
+    """
+    recorded = store.get_meta(_interface_key(lab))
+    recorded_ref = store.get_meta(_interface_key(lab) + ":ref") or ""
+    if recorded is not None and recorded != identity and not regrade:
+        old, new = interface_name(recorded), interface_name(identity)
+        edited = " (the same name: its profile file was edited since)" if old == new else ""
+        again = f"--interface {recorded_ref}" if recorded_ref else "no --interface (the lab's own profile)"
+        raise GraderError(
+            f"{out_dir}: its results of {lab.id} were graded through the interface profile {old!r}, and this run "
+            f"asks for {new!r}{edited}; one folder never mixes results of two profiles. To resume, run with {again}; "
+            "to grade everyone again through the new profile, add --regrade (old attempts are kept); or choose "
+            "another --out")
+    if recorded is None:
+        unknown = [r for r in store.latest_all(lab.id) if r.interface is None]
+        if unknown:
+            note(f"{len(unknown)} result(s) were graded by an older glgrade that did not record the interface "
+                 f"profile; they are kept as graded through {interface_name(identity)!r} (run with --regrade if "
+                 "they were not)")
+    store.set_meta(_interface_key(lab), identity)
+    store.set_meta(_interface_key(lab) + ":ref", lab.interface_ref or "")
 
 
 def run_batch(
@@ -143,17 +213,21 @@ def run_batch(
     refuse_overlap(Path(submissions_dir), out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with Store(out_dir / DB_NAME, lock=True) as store:
-        seed = batch_seed(store, lab, seed)
-        store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
-        store.set_meta("last_lab", lab.id)
-        ignored: list[tuple[str, str]] = []
-        entries = discover(Path(submissions_dir), [out_dir], ignored)
         notes: list[str] = []
 
         def note(text: str) -> None:
             notes.append(text)
             if progress is not None:
                 progress.note(text)
+
+        interface = interface_identity(lab)
+        check_interface(store, lab, interface, regrade=regrade, out_dir=out_dir, note=note)
+        lab_sha256 = lab_fingerprint(lab)
+        seed = batch_seed(store, lab, seed)
+        store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
+        store.set_meta("last_lab", lab.id)
+        ignored: list[tuple[str, str]] = []
+        entries = discover(Path(submissions_dir), [out_dir], ignored)
 
         _adopt_legacy_ids(store, lab.id, entries, note)
         if only is not None:
@@ -170,11 +244,13 @@ def run_batch(
         summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes),
                                notes=notes)
         varies = _varies(lab, include_hidden)
-        todo = [it for it in intakes
-                if regrade or only is not None
-                or not up_to_date(store.latest(lab.id, it.student), it, include_hidden=include_hidden, seed=seed,
-                                  varies=varies)]
+        reasons = {it.student: regrade_reason(store.latest(lab.id, it.student), it, include_hidden=include_hidden,
+                                              seed=seed, varies=varies, lab_sha256=lab_sha256, interface=interface)
+                   for it in intakes}
+        todo = [it for it in intakes if regrade or only is not None or reasons[it.student] is not None]
         summary.unchanged = len(intakes) - len(todo)
+        if not regrade and only is None:
+            _note_lab_state(store, lab, intakes, reasons, lab_sha256, note)
         by_student = {it.student: it for it in todo}
 
         def store_result(student: str, result: SubmissionResult) -> None:
@@ -184,7 +260,7 @@ def run_batch(
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
                                include_hidden=include_hidden, started_at=_iso_before(wall), time_s=wall,
-                               name=intake.name)
+                               name=intake.name, lab_sha256=lab_sha256, interface=interface)
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
@@ -219,8 +295,35 @@ def run_batch(
         summary.grading_s = time.monotonic() - t_grade
         summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=include_hidden)
         summary.latest = store.latest_all(lab.id)
+        summary.lab_errors = sum(r.lab_at_fault for r in summary.latest)
     summary.elapsed_s = time.monotonic() - t_start
     return summary
+
+
+def _listed(ids: list[str], limit: int = 8) -> str:
+    shown = ", ".join(ids[:limit])
+    return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
+
+
+def _note_lab_state(store: Store, lab: LabSpec, intakes, reasons: dict[str, Optional[str]], lab_sha256: str,
+                    note: Callable[[str], None]) -> None:
+    """Tell the teacher which results depend on the lab: lab errors graded again or kept, grades of an older lab."""
+    what = f"the lab {lab.id} (its files, scenes or reference shaders)"
+    changed = sorted(s for s, why in reasons.items() if why == "lab-changed")
+    if changed:
+        note(f"{what} changed since {len(changed)} lab-error result(s) were graded, which were the lab's fault, not "
+             f"the students': grading them again ({_listed(changed)})")
+    latest = {it.student: store.latest(lab.id, it.student) for it in intakes if reasons[it.student] is None}
+    still = sorted(s for s, row in latest.items() if row.lab_at_fault)
+    if still:
+        note(f"{len(still)} result(s) are lab errors and {what} has not changed since they were graded "
+             f"({_listed(still)}): fix the lab (glgrade validate {lab.id} names what is wrong) and run again; "
+             "they are graded again then")
+    older = sorted(s for s, row in latest.items()
+                   if not row.lab_at_fault and row.lab_sha256 is not None and row.lab_sha256 != lab_sha256)
+    if older:
+        note(f"{what} changed since {len(older)} result(s) were graded; they keep their grades, which are the "
+             "students' own (--regrade grades everyone against the lab as it is now)")
 
 
 def _adopt_legacy_ids(store: Store, lab_id: str, entries, note: Callable[[str], None]) -> None:

@@ -1,12 +1,13 @@
 """The batch's SQLite database: one row per submission and attempt, one per check and verdict.
 
-Schema (``PRAGMA user_version`` = 2; docs/batch.md explains every column)::
+Schema (``PRAGMA user_version`` = 3; docs/batch.md explains every column)::
 
     meta(key TEXT PRIMARY KEY, value TEXT)             -- e.g. "seed:<lab>" -> the batch's seed
     submissions(id INTEGER PRIMARY KEY, student, lab, files_sha256, attempt,
                 status ('done' | 'failed'), score, max_score, passed, renderer,
                 grader_version, seed, include_hidden, started_at, finished_at,
-                time_s, result_json, name,  UNIQUE(lab, student, attempt))
+                time_s, result_json, name, lab_sha256, interface,
+                UNIQUE(lab, student, attempt))
     checks(submission_id -> submissions.id, position, check_id, passed, score,
            max_score, time_s, message, metrics_json, diagnoses, hidden,
            UNIQUE(submission_id, check_id))
@@ -18,13 +19,19 @@ its attempt number, its row, its checks and verdicts), in WAL mode with
 ``synchronous=FULL``, so a process killed at any moment leaves all of a
 submission or nothing of it.  ``status`` is ``'failed'`` when the grader itself
 failed (a ``grader-failed`` verdict: the batch grades it again next time) and
-``'done'`` for every verdict about the submission, a timeout or crash included.
+``'done'`` for every other result, a timeout or crash included.  A ``'done'``
+result with a verdict of the teacher's (``lab-error``) stands only for the lab
+it was graded with: ``lab_sha256`` records that lab (provenance.lab_fingerprint)
+and the batch grades it again once the lab has changed.  ``interface`` is the
+interface profile the result was graded through (provenance.interface_identity).
 
 ``name`` is the submission's original name (``José García.zip``); ``student``
 is its id (unpack.student_id).  Version 1 had no ``name`` and ids that could
 collide: opening it adds the column, and ``adopt_legacy`` moves each old id to
 its new one only where exactly one submission can have given it; the rest are
-kept under ``legacy:<old id>`` and left out of the exports.
+kept under ``legacy:<old id>`` and left out of the exports.  Version 2 did not
+record the lab or the interface: opening it adds both columns, NULL in its rows
+(a NULL lab is one that differs from every lab; a NULL interface is unknown).
 """
 from __future__ import annotations
 
@@ -40,7 +47,7 @@ from ..model.errors import GraderError
 from ..model.result import SubmissionResult, dumps
 from ..model.verdicts import Fault, VerdictKind, kind_of
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 LEGACY_PREFIX = "legacy:"  # old-id rows that could belong to more than one submission
 DB_NAME = "results.sqlite"
 GRADER_FAILED = VerdictKind.GRADER_FAILED
@@ -69,6 +76,8 @@ CREATE TABLE IF NOT EXISTS submissions (
     time_s         REAL    NOT NULL,
     result_json    TEXT    NOT NULL,
     name           TEXT,
+    lab_sha256     TEXT,
+    interface      TEXT,
     UNIQUE (lab, student, attempt)
 );
 CREATE TABLE IF NOT EXISTS checks (
@@ -126,6 +135,8 @@ class StoredSubmission:
     time_s: float
     result_json: str
     name: Optional[str] = None  # the submission's original name (None for rows of a version-1 database)
+    lab_sha256: Optional[str] = None  # the lab it was graded with (None before version 3)
+    interface: Optional[str] = None  # the interface profile it was graded through ("" none; None before version 3)
     base: Optional[Path] = None  # image paths in the JSON are relative to this folder
 
     @property
@@ -140,10 +151,19 @@ class StoredSubmission:
     def verdict_ids(self) -> list[str]:
         return [e["id"] for e in json.loads(self.result_json).get("errors", [])]
 
+    @property
+    def lab_at_fault(self) -> bool:
+        """A verdict of the teacher's (``lab-error``): the result stands for the lab as it was, not for the student."""
+        return any(kind_of(v).fault is Fault.TEACHER for v in self.verdict_ids)
+
 
 _COLUMNS = ("id", "student", "lab", "files_sha256", "attempt", "status", "score", "max_score", "passed", "renderer",
-            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json", "name")
+            "grader_version", "seed", "include_hidden", "started_at", "finished_at", "time_s", "result_json", "name",
+            "lab_sha256", "interface")
 _SELECT = f"SELECT {', '.join('s.' + c for c in _COLUMNS)} FROM submissions s"
+
+
+_ADDED_COLUMNS = ("name", "lab_sha256", "interface")  # added to the first version's submissions, in this order
 
 
 class StoreError(GraderError):
@@ -231,8 +251,11 @@ class Store:
             conn.execute("PRAGMA synchronous=FULL")
             conn.execute("PRAGMA foreign_keys=ON")
             conn.execute("BEGIN IMMEDIATE")
-            if conn.execute("PRAGMA user_version").fetchone()[0] == 1:  # version 1: no original names
-                conn.execute("ALTER TABLE submissions ADD COLUMN name TEXT")
+            if conn.execute("PRAGMA user_version").fetchone()[0] in (1, 2):
+                have = {r[1] for r in conn.execute("PRAGMA table_info(submissions)")}
+                for column in _ADDED_COLUMNS:  # version 1 lacks all three, version 2 the last two
+                    if column not in have:
+                        conn.execute(f"ALTER TABLE submissions ADD COLUMN {column} TEXT")
             for statement in _SCHEMA.split(";"):
                 if statement.strip():
                     conn.execute(statement)
@@ -259,7 +282,7 @@ class Store:
         if version == 0 and tables:
             raise StoreError(f"{self.path} is an SQLite database but not glgrade's (tables: "
                              f"{', '.join(sorted(tables))}); it is not touched: choose another --out")
-        if version not in (0, 1, SCHEMA_VERSION):
+        if version not in (0, 1, 2, SCHEMA_VERSION):
             raise StoreError(f"{self.path}: schema version {version}, but this glgrade knows {SCHEMA_VERSION}; "
                              "use the glgrade version that wrote it")
         missing = {"meta", "submissions", "checks", "verdicts"} - tables
@@ -329,12 +352,17 @@ class Store:
     # -- writing --------------------------------------------------------------------
     def record(self, *, student: str, lab: str, files_sha256: str, result: SubmissionResult,
                include_hidden: bool, started_at: str, finished_at: Optional[str] = None,
-               time_s: Optional[float] = None, name: Optional[str] = None) -> StoredSubmission:
-        """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically."""
+               time_s: Optional[float] = None, name: Optional[str] = None, lab_sha256: Optional[str] = None,
+               interface: Optional[str] = None) -> StoredSubmission:
+        """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically.
+
+        ``lab_sha256`` and ``interface``: what it was graded with (provenance.py).
+        """
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
-        # Not the student's doing (the grader failed, the lab is wrong): regraded on the next run.
-        status = "failed" if any(kind_of(v.id).fault is not Fault.STUDENT for v in result.errors) else "done"
+        # The grader failed: regraded on the next run whatever changed.  A lab error is 'done' for the
+        # lab it was graded with (lab_sha256), and the batch grades it again once the lab changes.
+        status = "failed" if any(kind_of(v.id).fault is Fault.GRADER for v in result.errors) else "done"
         # image paths are kept relative to the batch folder, so the folder can move
         stored = replace(result, checks=[replace(c, images={k: self._relative(v) for k, v in c.images.items()})
                                          for c in result.checks])
@@ -345,11 +373,12 @@ class Store:
                                    (lab, student)).fetchone()[0]
             cur = conn.execute(
                 "INSERT INTO submissions(student, lab, files_sha256, attempt, status, score, max_score, passed, renderer, "
-                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json, name) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "grader_version, seed, include_hidden, started_at, finished_at, time_s, result_json, name, "
+                "lab_sha256, interface) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (student, lab, files_sha256, attempt, status, float(result.score), float(result.max_score),
                  int(bool(result.passed)), result.renderer or "", result.grader_version or "", result.seed,
-                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json, name))
+                 int(bool(include_hidden)), started_at, finished_at, time_s, result_json, name, lab_sha256,
+                 interface))
             sid = cur.lastrowid
             conn.executemany(
                 "INSERT INTO checks(submission_id, position, check_id, passed, score, max_score, time_s, message, "

@@ -45,7 +45,8 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     Results go into OUT/results.sqlite as each submission finishes; running the
     same command again resumes (finished, unchanged submissions are kept).
     Exit code 0 when every submission has a result, 1 when the grader itself
-    failed on some (they are graded again on the next run), 2 on bad usage.
+    failed on some or the lab did (grader-failed, lab-error: graded again by
+    the next run, a lab error once the lab has changed), 2 on bad usage.
     """
     from rich.console import Console
 
@@ -77,7 +78,7 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
                         only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
                         progress=reporter, executor=pool)
     print_summary(summary, console)
-    sys.exit(1 if summary.failed else 0)
+    sys.exit(1 if summary.failed or summary.lab_errors else 0)
 
 
 @click.command("export")

@@ -90,6 +90,9 @@ def print_summary(summary, console: Optional[Console] = None) -> None:
             table.add_row(f"  {vid}", str(n))
     if summary.failed:
         table.add_row(Text("grader failed (graded again next run)", style="red"), str(summary.failed))
+    if summary.lab_errors:
+        table.add_row(Text("lab errors (the lab's fault: graded again once it is fixed)", style="red"),
+                      str(summary.lab_errors))
     if summary.graded:
         table.add_row("grading time", f"{summary.grading_s:.1f} s ({summary.rate:.2f} submissions/s)")
     table.add_row("seed", str(summary.seed))

@@ -378,7 +378,8 @@ def _version_1_store(path: Path, rows: dict[str, str]) -> None:
                          started_at="2026-01-01T00:00:00+00:00")
         store.set_meta(f"seed:{LAB}", "7")
     with sqlite3.connect(path) as conn:
-        conn.execute("ALTER TABLE submissions DROP COLUMN name")
+        for column in ("name", "lab_sha256", "interface"):  # what versions 2 and 3 added
+            conn.execute(f"ALTER TABLE submissions DROP COLUMN {column}")
         conn.execute("PRAGMA user_version=1")
 
 
@@ -400,7 +401,7 @@ def test_a_version_1_database_moves_over_only_where_it_is_unambiguous(tmp_path, 
     proc = run_glgrade(*batch_args(subs, out, "--no-images"))
     assert proc.returncode == 0, proc.stdout + proc.stderr
     with _db(out) as conn:
-        assert conn.execute("PRAGMA user_version").fetchone()[0] == 2
+        assert conn.execute("PRAGMA user_version").fetchone()[0] == 3
         rows = conn.execute("SELECT student, name, attempt FROM submissions ORDER BY student, attempt").fetchall()
     grades = _csv(out)
     assert ("alice", "alice", 1) in rows and grades["alice"]["submission"] == "alice"

@@ -8,6 +8,7 @@ import sys
 import textwrap
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -85,6 +86,40 @@ def test_attempts_latest_and_status(tmp_path):
         assert store.verdict_counts("lab") == {"grader-failed": 1}
         assert store.labs() == ["lab"]
         assert store.latest("lab", "carol") is None
+
+
+def test_a_version_2_database_gains_the_lab_and_interface_columns_and_its_lab_errors_count_as_changed(tmp_path):
+    """Version 2 stored a lab error as 'failed' and recorded neither the lab nor the profile: after opening it,
+    its rows have NULL for both; the lab error is graded again (its lab is unknown), the student's own kept."""
+    from grader.classroom.batch import regrade_reason
+    from grader.classroom.unpack import Intake
+
+    path = tmp_path / "results.sqlite"
+    with Store(path) as store:
+        _record(store, "alice", _result(2, errors=[Verdict("lab-error", "checks[1].scene: leaves 0 pixels")]))
+        _record(store, "bob", _result(0, errors=[Verdict("compile-error", "syntax", "fragment", "a.frag", 3)]))
+    with sqlite3.connect(path) as conn:
+        conn.execute("UPDATE submissions SET status = 'failed' WHERE student = 'alice'")  # version 2's rule
+        for column in ("lab_sha256", "interface"):
+            conn.execute(f"ALTER TABLE submissions DROP COLUMN {column}")
+        conn.execute("PRAGMA user_version=2")
+    with Store(path) as store:
+        assert store.query("PRAGMA user_version")[0][0] == 3
+        columns = [r[1] for r in store.query("PRAGMA table_info(submissions)")]
+        assert columns[-3:] == ["name", "lab_sha256", "interface"]
+        alice, bob = store.latest("lab", "alice"), store.latest("lab", "bob")
+        assert (alice.lab_sha256, alice.interface, alice.lab_at_fault) == (None, None, True)
+        assert (bob.lab_sha256, bob.interface, bob.lab_at_fault) == (None, None, False)
+        now = dict(include_hidden=True, seed=7, varies=False, lab_sha256="f" * 64, interface="glgrade#0")
+        assert regrade_reason(alice, Intake("alice", Path("alice"), None, "h1"), **now) == "grader-failed"
+        store.conn.execute("UPDATE submissions SET status = 'done' WHERE student = 'alice'")  # as version 3 writes it
+        alice = store.latest("lab", "alice")
+        assert regrade_reason(alice, Intake("alice", Path("alice"), None, "h1"), **now) == "lab-changed"
+        assert regrade_reason(bob, Intake("bob", Path("bob"), None, "h1"), **now) is None
+        mine = replace(alice, lab_sha256="f" * 64, interface="glgrade#0")
+        assert regrade_reason(mine, Intake("alice", Path("alice"), None, "h1"), **now) is None
+        assert regrade_reason(replace(mine, interface="learnopengl#1"), Intake("alice", Path("alice"), None, "h1"),
+                              **now) == "interface"
 
 
 def test_image_paths_are_stored_relative_to_the_folder(tmp_path):

@@ -116,9 +116,11 @@ def test_a_lab_that_cannot_be_loaded_is_the_teachers_fault_and_not_retried(worke
     assert time.monotonic() - t0 < 60
 
 
-@pytest.mark.parametrize("kind, status", [("lab-error", "failed"), ("grader-failed", "failed"),
-                                          ("crash", "done"), ("too-slow", "done")])
-def test_the_store_regrades_what_is_not_the_students_fault(tmp_path, kind, status):
+@pytest.mark.parametrize("kind, status, lab_at_fault", [("lab-error", "done", True), ("grader-failed", "failed", False),
+                                                        ("crash", "done", False), ("too-slow", "done", False)])
+def test_the_store_marks_what_is_not_the_students_fault(tmp_path, kind, status, lab_at_fault):
+    """A grader failure is regraded by any next run; a lab error is kept for the lab it was graded with
+    (tests/batch/test_lab_changes.py: graded again once that lab changes); the student's own are final."""
     from grader.classroom.store import Store
     from grader.model.result import SubmissionResult, Verdict
 
@@ -126,7 +128,7 @@ def test_the_store_regrades_what_is_not_the_students_fault(tmp_path, kind, statu
     try:
         result = SubmissionResult.failed(LAB.id, LAB.max_score, Verdict(kind, "x"))
         stored = store.record(student="s", lab=LAB.id, files_sha256="0" * 64, result=result, include_hidden=True,
-                              started_at="2026-01-01T00:00:00Z")
-        assert stored.status == status
+                              started_at="2026-01-01T00:00:00Z", lab_sha256="a" * 64)
+        assert (stored.status, stored.lab_at_fault, stored.lab_sha256) == (status, lab_at_fault, "a" * 64)
     finally:
         store.close()
