@@ -9,7 +9,13 @@ time-limited child process with the hidden checks included, and always write
 a results file: whatever goes wrong inside glgrade becomes a visible
 "grader failed" result (Gradescope) or an ungradable one (PrairieLearn), never
 an empty file.  They exit 0 whenever the file was written, the student's
-checks failing or not: the platform reads the file, not the exit code.
+checks failing or the grader failing: PrairieLearn reads results.json only
+when the entrypoint exits 0 (any other status shows the student a generic
+grading failure instead of the file), and Gradescope documents the file alone
+(docs/platforms.md, "Exit codes").
+
+``--interface NAME|FILE`` replaces the lab's interface profile, as it does for
+``check`` and ``batch``.
 
 The seed of the hidden variations is ``--seed``, else ``$GLGRADE_SEED``, else
 a random one; it is recorded in the result (Gradescope: ``extra_data.seed``).
@@ -74,12 +80,27 @@ def _grader_failed(exc: BaseException) -> str:
     return _ABSOLUTE_PATH.sub(lambda m: m.group(0).rsplit("/", 1)[-1], f"{type(exc).__name__}: {exc}")
 
 
+def _write(writer, d: dict[str, Any], results: Path) -> None:
+    """The results file, or a GraderError saying why it cannot be written (the platform scripts then write theirs)."""
+    try:
+        writer(d, results)
+    except OSError as exc:
+        raise GraderError(f"{results}: the results file cannot be written ({exc.strerror or exc})") from None
+
+
 # -- Gradescope -------------------------------------------------------------------
+
+
+def _find_lab(lab: str, interface: Optional[str]) -> LabSpec:
+    from ..io.labs import find_lab
+    from ..io.profiles import with_interface
+
+    return with_interface(find_lab(lab), interface)
 
 
 def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, results: Path = GRADESCOPE_RESULTS,
                     timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                    seed: Optional[int] = None, hidden: bool = True) -> dict[str, Any]:
+                    seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None) -> dict[str, Any]:
     """Grade ``submission`` and write Gradescope's results.json; returns what was written.
 
     Hidden checks are graded with visibility ``after_due_date``.  Any
@@ -91,9 +112,7 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
     t0 = time.monotonic()
     max_score = 0.0
     try:
-        from ..io.labs import find_lab
-
-        spec = find_lab(lab)
+        spec = _find_lab(lab, interface)
         max_score = spec.max_score if hidden else sum(c.points for c in spec.visible_checks())
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
             result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,
@@ -103,7 +122,7 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
         d = grader_failed_results(_grader_failed(exc), max_score)
         d["execution_time"] = round(time.monotonic() - t0, 3)
         d.setdefault("extra_data", {})["grader_failed"] = True
-    write_gradescope(d, results)
+    _write(write_gradescope, d, results)
     return d
 
 
@@ -112,7 +131,8 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
 
 def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results: Path = PRAIRIELEARN_RESULTS,
                       timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                      seed: Optional[int] = None, hidden: bool = True) -> dict[str, Any]:
+                      seed: Optional[int] = None, hidden: bool = True,
+                      interface: Optional[str] = None) -> dict[str, Any]:
     """Grade ``student`` and write PrairieLearn's results.json; returns what was written.
 
     A compile error is ``gradable: false`` with ``format_errors`` (the sink's
@@ -122,9 +142,7 @@ def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results
     from ..report.prairielearn import prairielearn_results, write_prairielearn
 
     try:
-        from ..io.labs import find_lab
-
-        spec = find_lab(lab)
+        spec = _find_lab(lab, interface)
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
             result = grade_submission(spec, student, Path(work), timeout=timeout, memory_mb=memory_mb,
                                       include_hidden=hidden, seed=_seed(seed), artifacts=Path(work) / "images")
@@ -140,5 +158,5 @@ def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results
             "tests": [],
             "images": [],
         }
-    write_prairielearn(d, results)
+    _write(write_prairielearn, d, results)
     return d

@@ -1,14 +1,18 @@
 """``glgrade gradescope`` and ``glgrade prairielearn``: the options, wired to classroom/platforms.py.
 
-Both always write a results file; they exit 0 when the submission was
-graded (the platform reads the file, not the exit code) and 2 when the
-grader failed, the file written all the same (a missing lab or folder: one
-line on stderr; a bug: a traceback); the grading itself, the safe
-intake and the "grader failed" results are grader.classroom.platforms'.
+Both always write a results file and exit 0 once it is written, the
+grader's own failure included (the file then says so to the student, and
+stderr, which only the instructor sees, has one line for a missing lab or
+folder, a traceback for a bug): PrairieLearn discards results.json when the
+entrypoint exits non-zero, so any other status would hide the written result
+from the student (docs/platforms.md, "Exit codes").  A results file that
+cannot be written at all is exit 2, with the error on stderr (the platform
+scripts then write a "grader failed" result of their own).  The grading
+itself, the safe intake and the "grader failed" results are
+grader.classroom.platforms'.
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import click
@@ -31,6 +35,9 @@ def _grading_options(*, seed_note: str, hidden_note: str):
                          help=f"seed of the hidden checks' variations (default: random{seed_note})"),
             click.option("--hidden/--no-hidden", default=True, show_default=True,
                          help=f"grade the hidden checks ({hidden_note})"),
+            click.option("--interface", "interface", metavar="NAME|FILE", default=None,
+                         help="the interface profile the shaders are written to (default: the lab's; "
+                              "see glgrade interface)"),
         )):
             command = option(command)
         return command
@@ -45,13 +52,12 @@ def _grading_options(*, seed_note: str, hidden_note: str):
 @click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=GRADESCOPE_RESULTS,
               show_default=True, help="where Gradescope reads the result")
 @_grading_options(seed_note=", recorded in extra_data", hidden_note="shown after the due date")
-def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden) -> None:
-    """Grade a Gradescope submission and write its results.json (exit 2 if the grader failed)."""
+def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
+    """Grade a Gradescope submission and write its results.json (exit 0 once written, the grader's failure included)."""
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
-                        seed=seed, hidden=hidden)
-    click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}")
-    if d.get("extra_data", {}).get("grader_failed"):
-        sys.exit(2)  # written, but the grader failed: the course's own test run must see it
+                        seed=seed, hidden=hidden, interface=interface)
+    failed = " (the grader failed: the result says so)" if d.get("extra_data", {}).get("grader_failed") else ""
+    click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}{failed}")
 
 
 @click.command("prairielearn")
@@ -61,10 +67,11 @@ def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidde
 @click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=PRAIRIELEARN_RESULTS,
               show_default=True, help="where PrairieLearn reads the result")
 @_grading_options(seed_note="", hidden_note="they count; students see only passed/failed")
-def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden) -> None:
-    """Grade a PrairieLearn external-grader job and write its results.json (exit 2 if the grader failed)."""
+def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden, interface) -> None:
+    """Grade a PrairieLearn external-grader job and write its results.json (exit 0 once written, the grader's
+    failure included: PrairieLearn reads the file only after exit 0)."""
     d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
-                          seed=seed, hidden=hidden)
-    click.echo(f"{results}: gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}")
-    if any(str(e).startswith("grader failed") for e in d.get("format_errors", [])):
-        sys.exit(2)  # written, but the grader failed: the course's own test run must see it
+                          seed=seed, hidden=hidden, interface=interface)
+    failed = any(str(e).startswith("grader failed") for e in d.get("format_errors", []))
+    click.echo(f"{results}: gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}"
+               + (" (the grader failed: the result says so)" if failed else ""))

@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from .classgen import LAB, faulty_files, huge_zip, reference_files, syntax_error_files, write_folder, write_zip
+from .classgen import LAB, ROOT, faulty_files, huge_zip, reference_files, syntax_error_files, write_folder, write_zip
 from .conftest import run_glgrade
 
 pytestmark = pytest.mark.slow
@@ -61,7 +61,7 @@ def test_gradescope_faulty_submission_says_why(tmp_path):
 
 
 def test_gradescope_grader_crash_is_a_visible_failed_test(tmp_path):
-    d = _gradescope(tmp_path, reference_files(), lab="no-such-lab", rc=2)
+    d = _gradescope(tmp_path, reference_files(), lab="no-such-lab")  # exit 0: the written result is what counts
     assert d["score"] == 0 and d["tests"]
     (test,) = d["tests"]
     assert test["name"] == "grader failed" and test["status"] == "failed" and test["visibility"] == "visible"
@@ -69,8 +69,50 @@ def test_gradescope_grader_crash_is_a_visible_failed_test(tmp_path):
 
 
 def test_gradescope_missing_submission_folder_is_a_grader_failure(tmp_path):
-    d = _gradescope(tmp_path, lab=LAB, submission=tmp_path / "nowhere", rc=2)
+    d = _gradescope(tmp_path, lab=LAB, submission=tmp_path / "nowhere")
     assert d["tests"][0]["name"] == "grader failed" and d["max_score"] == FULL
+
+
+def test_prairielearn_grader_failure_exits_0_so_that_its_ungradable_result_is_read(tmp_path):
+    """PrairieLearn's grader host reads results.json only after the entrypoint exits 0 (docs/platforms.md)."""
+    student = write_folder(tmp_path / "student", reference_files())
+    results = tmp_path / "results" / "results.json"
+    proc = run_glgrade("prairielearn", "no-such-lab", "--student", student, "--results", results, check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "grader failed" in proc.stdout and "no-such-lab" in proc.stderr and "Traceback" not in proc.stderr
+    d = json.loads(results.read_text())
+    assert d["gradable"] is False and d["format_errors"][0].startswith("grader failed") and "no-such-lab" in d["output"]
+
+
+@pytest.mark.parametrize("platform", ["gradescope", "prairielearn"])
+def test_a_results_file_that_cannot_be_written_is_exit_2_without_a_traceback(tmp_path, platform):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    student = write_folder(tmp_path / "student", reference_files())
+    where = "--submission" if platform == "gradescope" else "--student"
+    proc = run_glgrade(platform, LAB, where, student, "--results", blocker / "results.json", check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert "the results file cannot be written" in proc.stderr
+
+
+@pytest.mark.parametrize("platform", ["gradescope", "prairielearn"])
+def test_interface_on_the_platform_commands_replaces_the_labs_profile(tmp_path, platform):
+    """A course's own uniform names (LearnOpenGL's) graded in full through --interface, as check and batch do;
+    without it the same files do not match glgrade's interface."""
+    lab = ROOT / "tests" / "interfaces" / "labs" / "point-light-terms"
+    student = ROOT / "tests" / "interfaces" / "shaders" / "learnopengl" / "correct"
+    where = "--submission" if platform == "gradescope" else "--student"
+    scores = {}
+    for extra in ((), ("--interface", "learnopengl")):
+        results = tmp_path / f"{platform}{len(extra)}.json"
+        proc = run_glgrade(platform, lab, where, student, "--results", results, "--timeout", "60", *extra, check=False)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+        d = json.loads(results.read_text())
+        scores[extra] = d["score"] / (d["max_score"] if platform == "gradescope" else 1.0)
+    assert scores == {(): 0.0, ("--interface", "learnopengl"): 1.0}
+    bad = run_glgrade(platform, lab, where, student, "--results", tmp_path / "bad.json", "--interface", "learnopengI",
+                      check=False)
+    assert bad.returncode == 0 and "learnopengl" in bad.stderr  # no such profile: a grader failure, near name given
 
 
 def test_gradescope_bad_archive_is_the_students_zero(tmp_path):
@@ -230,7 +272,7 @@ def test_a_grader_failure_shows_the_error_but_not_the_containers_paths(tmp_path)
     shutil.copytree(labs_dir() / LAB, lab)
     toml = lab / "lab.toml"
     toml.write_text(toml.read_text().replace('scene = "sphere-directional"', 'scene = "missing-scene"', 1))
-    d = _gradescope(tmp_path, reference_files(), lab=lab, rc=2)  # the teacher's error: exit 2, results written
+    d = _gradescope(tmp_path, reference_files(), lab=lab)  # the teacher's error, told in the written result
     (test,) = d["tests"]
     assert test["name"] == "grader failed" and "lab.toml: checks[0].scene: no scene file missing-scene" in test["output"]
     assert str(tmp_path) not in json.dumps(d)

@@ -52,14 +52,16 @@ def test_render_with_a_missing_file_says_which(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("command, folder_option", [("gradescope", "--submission"), ("prairielearn", "--student")])
 @pytest.mark.parametrize("problem", ["lab", "folder"])
-def test_platforms_with_a_missing_lab_or_folder_write_the_file_and_exit_2(tmp_path, command, folder_option, problem):
+def test_platforms_with_a_missing_lab_or_folder_write_the_file_and_exit_0(tmp_path, command, folder_option, problem):
+    """Exit 0: the platform reads the written "grader failed" result (PrairieLearn only after exit 0)."""
     lab = "no-such-lab" if problem == "lab" else "lighting-terms"
     folder = tmp_path / ("nowhere" if problem == "folder" else "empty")
     if problem == "lab":
         folder.mkdir()
     results = tmp_path / "results.json"
     proc = glgrade(command, lab, folder_option, folder, "--results", results, "--no-hidden")
-    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+    assert "the grader failed" in proc.stdout
     assert ("no-such-lab" if problem == "lab" else "nowhere") in proc.stderr
     d = json.loads(results.read_text())
     if command == "gradescope":
