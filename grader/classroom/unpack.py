@@ -89,7 +89,37 @@ class Intake:
 
 
 class _Reject(Exception):
-    """The submission breaks a rule: becomes a bad-archive verdict."""
+    """The submission breaks a rule: becomes a bad-archive verdict.
+
+    ``todo`` is what the student should do about it (one of ``_TODO``), said
+    after what is wrong: a message a student cannot act on is half a message.
+    """
+
+    def __init__(self, message: str, todo: str = "unreadable"):
+        super().__init__(message)
+        self.todo = todo
+
+
+# What a student does about a rejected upload; {files} is the lab's files, {zip_tool} how to make a zip.
+_ZIP_TOOL = "a standard zip tool (Compress in the macOS Finder, Send to > Compressed folder in Windows, or zip -r)"
+_TODO = {
+    "unreadable": "The upload could not be read, so nothing in it was graded: make the zip again with {zip_tool} "
+                  "and upload it again.",
+    "too-large": "Nothing in it was graded: upload a zip of only the lab's files ({files}), made with {zip_tool}.",
+    "ambiguous": "Nothing in it was graded: keep one copy of each of the lab's files ({files}) and upload the zip "
+                 "again.",
+    "encrypted": "The upload could not be read, so nothing in it was graded: make the zip again without a password "
+                 "with {zip_tool} and upload it again.",
+    "not-a-zip": "Nothing in it was graded: put the lab's files ({files}) in a zip with {zip_tool} and upload that.",
+}
+# A submission that is a folder (an LMS export unpacked it) was not zipped by the student in a form we saw.
+_FOLDER_TODO = "Nothing in it was graded: upload the lab's files ({files}) again."
+
+
+def _todo(exc: "_Reject", lab_files: Sequence[str], is_folder: bool) -> str:
+    files = ", ".join(lab_files) or "the lab's files"
+    text = _FOLDER_TODO if is_folder and exc.todo != "ambiguous" else _TODO[exc.todo]
+    return text.format(files=files, zip_tool=_ZIP_TOOL)
 
 
 # -- names ---------------------------------------------------------------------
@@ -208,11 +238,12 @@ class _Budget:
     def new_file(self, name: str, declared: int = 0) -> None:
         self.files += 1
         if self.files > self.limits.max_files:
-            raise _Reject(f"more than {self.limits.max_files} files")
+            raise _Reject(f"more than {self.limits.max_files} files", "too-large")
         if declared > self.limits.max_file_bytes:
-            raise _Reject(f"{name}: {declared} bytes is over the {_mb(self.limits.max_file_bytes)} limit for one file")
+            raise _Reject(f"{name}: {declared} bytes is over the {_mb(self.limits.max_file_bytes)} limit for one file",
+                          "too-large")
         if self.bytes + declared > self.limits.max_total_bytes:
-            raise _Reject(f"more than {_mb(self.limits.max_total_bytes)} uncompressed")
+            raise _Reject(f"more than {_mb(self.limits.max_total_bytes)} uncompressed", "too-large")
 
     def copy(self, name: str, src, dst_fd: int) -> None:
         written = 0
@@ -223,9 +254,9 @@ class _Budget:
             written += len(chunk)
             self.bytes += len(chunk)
             if written > self.limits.max_file_bytes:
-                raise _Reject(f"{name}: over the {_mb(self.limits.max_file_bytes)} limit for one file")
+                raise _Reject(f"{name}: over the {_mb(self.limits.max_file_bytes)} limit for one file", "too-large")
             if self.bytes > self.limits.max_total_bytes:
-                raise _Reject(f"more than {_mb(self.limits.max_total_bytes)} uncompressed")
+                raise _Reject(f"more than {_mb(self.limits.max_total_bytes)} uncompressed", "too-large")
             view = memoryview(chunk)
             while view:
                 n = os.write(dst_fd, view)
@@ -258,7 +289,7 @@ def _extract_zip(archive: Path, dest: Path, budget: _Budget, notes: list[str], l
         _extract_entries(archive, dest, budget, notes, label)
     except _Reject as exc:
         if not str(exc).startswith(label):
-            raise _Reject(f"{label}: {exc}") from None
+            raise _Reject(f"{label}: {exc}", exc.todo) from None
         raise
 
 
@@ -271,7 +302,7 @@ def _extract_entries(archive: Path, dest: Path, budget: _Budget, notes: list[str
     with zf:
         infos = zf.infolist()
         if len(infos) > budget.limits.max_entries:
-            raise _Reject(f"{label} has {len(infos)} entries (at most {budget.limits.max_entries})")
+            raise _Reject(f"{label} has {len(infos)} entries (at most {budget.limits.max_entries})", "too-large")
         for info in infos:
             name = _zip_entry_name(info)
             parts = _entry_parts(name)
@@ -291,7 +322,7 @@ def _extract_entries(archive: Path, dest: Path, budget: _Budget, notes: list[str
                 notes.append(f"skipped {name!r} in {label}: not a regular file")
                 continue
             if info.flag_bits & 0x1:
-                raise _Reject(f"{label} is encrypted")
+                raise _Reject(f"{label} is encrypted", "encrypted")
             budget.new_file(name, info.file_size)
             parent = _mkdirs(dest, safe[:-1])
             target = parent / safe[-1]
@@ -299,7 +330,7 @@ def _extract_entries(archive: Path, dest: Path, budget: _Budget, notes: list[str
                 first = written.get(target)
                 if first is None or (first[1], first[2]) != (info.CRC, info.file_size):
                     raise _Reject(_ambiguous(first[0] if first else "/".join(safe), name,
-                                             target.relative_to(dest).as_posix()))
+                                             target.relative_to(dest).as_posix()), "ambiguous")
                 notes.append(f"skipped {name!r} in {label}: the same file as {first[0]!r}")
                 continue
             written[target] = (name, info.CRC, info.file_size)
@@ -322,7 +353,7 @@ def _extract_entries(archive: Path, dest: Path, budget: _Budget, notes: list[str
 def _ambiguous(first: Optional[str], second: str, target: str) -> str:
     """Why two entries that become one file reject the submission (unzip would keep the last, we the first)."""
     who = f"{first!r} and {second!r} are" if first else f"{second!r} and another file are"
-    return f"{who} both {target!r} with different contents, so which one to grade is ambiguous: keep one and resubmit"
+    return f"{who} both {target!r} with different contents, so which one to grade is ambiguous"
 
 
 def _same_bytes(a: Path, b: Path, limit: int) -> bool:
@@ -360,7 +391,7 @@ def _copy_folder(src: Path, dest: Path, budget: _Budget, notes: list[str], rel: 
         if target.exists():
             if not (entry.is_file(follow_symlinks=False) and target.is_file()
                     and _same_bytes(Path(entry.path), target, budget.limits.max_file_bytes)):
-                raise _Reject(_ambiguous(None, where, (f"{rel}/" if rel else "") + safe))
+                raise _Reject(_ambiguous(None, where, (f"{rel}/" if rel else "") + safe), "ambiguous")
             notes.append(f"skipped {where!r}: the same file as another one named {safe!r} once made safe")
             continue
         elif entry.is_file(follow_symlinks=False):
@@ -411,7 +442,7 @@ def _find_root(dest: Path, lab_files: Sequence[str], notes: list[str]) -> tuple[
         if len(tied) > 1 and len({lab_files_hash(d, lab_files) for d in tied}) > 1:
             names = ", ".join(repr(d.relative_to(dest).as_posix() + "/") for d in tied)
             raise _Reject(f"the lab's files are in {len(tied)} folders ({names}) with different contents, so which "
-                          "to grade is ambiguous: keep one folder and resubmit")
+                          "to grade is ambiguous", "ambiguous")
         best, best_n = tied[0], n
         if n == len(lab_files):
             break
@@ -475,10 +506,9 @@ def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], lim
         elif source.is_file() and source.name.lower().endswith(".zip"):
             _extract_zip(source, dest, budget, notes, label)
         elif source.name.lower().endswith(_OTHER_ARCHIVES):
-            raise _Reject(f"{label} is not a zip file; only zip files and folders are accepted: make a .zip and "
-                          "resubmit")
+            raise _Reject(f"{label} is not a zip file; only zip files and folders are accepted", "not-a-zip")
         else:
-            raise _Reject(f"{label} is neither a folder nor a zip file")
+            raise _Reject(f"{label} is neither a folder nor a zip file", "not-a-zip")
         root, found = _find_root(dest, lab_files, notes)
         if not found:
             inner = _inner_zip(dest)
@@ -490,7 +520,8 @@ def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], lim
                 root, found = _find_root(unpacked, lab_files, notes)
         return Intake(student, source, root, lab_files_hash(root, lab_files), [], notes)
     except Exception as exc:  # noqa: BLE001 - every failure of one submission is that submission's verdict
-        verdict = _intake_verdict(exc, label, (source.parent, dest))
+        verdict = _intake_verdict(exc, label, (source.parent, dest), lab_files,
+                                  source.is_dir() and not source.is_symlink())
     _empty(dest, missing_ok=True)
     return Intake(student, source, None, _source_hash(source), [verdict], notes)
 
@@ -513,16 +544,18 @@ _SERVER_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EMFILE, errno.E
                   errno.EFBIG}  # EFBIG: this process's file-size limit (the submission's own caps are Limits)
 
 
-def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path]) -> Verdict:
-    """The verdict of a submission whose intake raised ``exc``; no server path in its message."""
+def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path], lab_files: Sequence[str] = (),
+                    is_folder: bool = False) -> Verdict:
+    """The verdict of a submission whose intake raised ``exc``: what is wrong, then what to do; no server path."""
     if isinstance(exc, _Reject):
         message = str(exc) if str(exc).startswith(label) else f"{label}: {exc}"
+        message = f"{message.rstrip('.')}. {_todo(exc, lab_files, is_folder)}"
         return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
     if isinstance(exc, MemoryError) or (isinstance(exc, OSError) and exc.errno in _SERVER_ERRNOS):
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else type(exc).__name__
         return Verdict(GRADER_FAILED, f"{label} could not be unpacked on the grading machine ({reason}); "
                                       "it is not the submission's fault and it is graded again on the next run")
-    message = f"{label} could not be unpacked ({_reason(exc)}). Make the zip again (or submit the folder) and resubmit."
+    message = f"{label} could not be unpacked ({_reason(exc)}). {_todo(_Reject(''), lab_files, is_folder)}"
     return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
 
 

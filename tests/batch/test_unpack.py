@@ -452,3 +452,58 @@ def test_server_paths_are_taken_out_of_every_sentence_but_words_stay(tmp_path, m
     assert clean.errors[0].message == "the submission: missing phong.frag" and clean.errors[0].file == "phong.frag"
     assert clean.checks[0].message == "read phong.frag; subtract" and clean.skipped == ("unpack: found in the submission",)
     assert without_server_paths(clean, [folder]) is clean  # nothing to take out: the same value
+
+
+def _encrypted_zip(path: Path) -> Path:
+    """A zip whose entries are flagged encrypted (general-purpose bit 0), in the local and central headers."""
+    data = bytearray(write_zip(path, list(reference_files().items())).read_bytes())
+    for signature, flags_at in ((b"PK\x03\x04", 6), (b"PK\x01\x02", 8)):
+        at = data.find(signature)
+        while at >= 0:
+            data[at + flags_at] |= 0x01
+            at = data.find(signature, at + 4)
+    path.write_bytes(bytes(data))
+    return path
+
+
+ZIP_AGAIN = "The upload could not be read, so nothing in it was graded: make the zip again with a standard zip tool"
+REJECTED_UPLOADS = {  # how the upload is made -> what the student is told to do
+    "damaged": (lambda p: flipped_deflate_zip(p / "up.zip", reference_files()), ZIP_AGAIN),
+    "not-a-zip-inside": (lambda p: (p / "up.zip").write_bytes(b"PK\x03\x04 not really") and p / "up.zip", ZIP_AGAIN),
+    "zip-version": (lambda p: version_needed_zip(p / "up.zip", reference_files()), ZIP_AGAIN),
+    "traversal": (lambda p: write_zip(p / "up.zip", [("../evil.txt", "x"), *reference_files().items()]), ZIP_AGAIN),
+    "encrypted": (lambda p: _encrypted_zip(p / "up.zip"), "make the zip again without a password"),
+    "too-large": (lambda p: huge_zip(p / "up.zip", mb=8),
+                  "upload a zip of only the lab's files (phong.vert, phong.frag), made with a standard zip tool"),
+    "ambiguous": (lambda p: _zip_with_duplicates(p / "up.zip", [*reference_files().items(), ("phong.frag", "//")]),
+                  "keep one copy of each of the lab's files (phong.vert, phong.frag) and upload the zip again"),
+    "rar": (lambda p: (p / "up.rar").write_bytes(b"Rar!\x1a\x07\x00") and p / "up.rar",
+            "put the lab's files (phong.vert, phong.frag) in a zip with a standard zip tool"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(REJECTED_UPLOADS))
+def test_a_rejected_upload_says_what_is_wrong_and_what_to_do_without_server_paths(tmp_path, kind):
+    make, todo = REJECTED_UPLOADS[kind]
+    subs = tmp_path / "srv" / "course-uploads"
+    subs.mkdir(parents=True)
+    upload = make(subs)
+    it = intake("s", upload, tmp_path / "srv" / "work" / "s", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE, verdict
+    said = verdict.message
+    assert said.startswith(upload.name + " ") or said.startswith(upload.name + ":"), said
+    assert todo in said, said
+    assert "Compress" in said or kind == "ambiguous", "how to make a standard zip is said"
+    assert str(tmp_path) not in said and "/srv" not in said and "course-uploads" not in said and "work" not in said
+    assert said.count(". ") >= 1 and said.index(todo) > len(upload.name), "what is wrong comes first"
+
+
+def test_a_folder_submission_is_told_to_upload_its_files_again_not_to_zip(tmp_path):
+    subs = tmp_path / "subs"
+    write_folder(subs / "alice" / "v1", reference_files())
+    write_folder(subs / "alice" / "v2", {**reference_files(), "phong.frag": "// another"})
+    it = intake("alice", subs / "alice", tmp_path / "work" / "alice", FILES)
+    (verdict,) = it.verdicts
+    assert verdict.id == BAD_ARCHIVE and "ambiguous" in verdict.message
+    assert "keep one copy of each of the lab's files (phong.vert, phong.frag)" in verdict.message
