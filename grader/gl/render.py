@@ -248,6 +248,11 @@ class SceneRenderer:
         return GeometryProbe(pos[..., :3].copy(), nrm[..., :3].copy(), object_id_img, prim, depth)
 
     def release(self) -> None:
+        if self.ctx.fbo is not None and self.ctx.fbo in (self._fbo, self._probe_fbo):
+            # moderngl keeps the framebuffer last used as the context's bound one and binds it
+            # again after making the next framebuffer: a deleted name there is GL_INVALID_OPERATION,
+            # pending for whoever draws next on this context (another session's first check).
+            self.ctx.detect_framebuffer(0).use()
         for vao in self._vaos.values():
             vao.release()
         self._vaos.clear()

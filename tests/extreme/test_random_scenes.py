@@ -124,6 +124,6 @@ def test_random_scenes_reference_matches_oracle(extreme, scene):
     finally:
         # Unbind the renderer's framebuffer first: moderngl re-binds the "current" one
         # when the next renderer makes its framebuffers, and a deleted name is
-        # GL_INVALID_OPERATION (see docs/extreme.md, "left out").
+        # GL_INVALID_OPERATION (release() does it too now: docs/extreme.md, "left out").
         extreme.ctx.detect_framebuffer(0).use()
         renderer.release()

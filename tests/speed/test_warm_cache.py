@@ -39,9 +39,9 @@ def _grade_all(session, faulty):
             for folder in (CORRECT, faulty)]
 
 
-# The sessions are not closed: on the suite's one shared context a session made after
-# another's close() starts with a GL error pending (GL_INVALID_OPERATION, also without
-# the disk cache), which the suite's GL-error check would blame on these tests.
+# The sessions are left open, as they were when a session made after another's close()
+# started with GL_INVALID_OPERATION pending; SceneRenderer.release() mends that now
+# (tests/grading/test_session_close.py).
 
 
 def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, tmp_path):
