@@ -8,7 +8,9 @@ The zip holds, at its root (Gradescope's layout):
 - ``run_autograder``: run for every submission: ``glgrade gradescope LAB``, and a
   "grader failed" results.json written by the shell if glgrade wrote none;
 - ``glgrade-<version>-py3-none-any.whl``: glgrade with its built-in data;
-- ``course/``: when the lab comes from a course folder (``--course``), that course.
+- ``course/``: when the lab comes from a course folder (``--course``), that course;
+- ``interface/<file>``: with ``--interface FILE`` (or a profile name that is not
+  built in), that profile, which ``run_autograder`` passes on as ``--interface``.
 
 Both scripts honour ``AUTOGRADER_ROOT`` (default ``/autograder``), which is how the
 tests run them in a stand-in folder.  ``examples/gradescope/`` holds the two scripts as
@@ -72,7 +74,7 @@ rm -f "$RESULTS"
 
 # Grades the submission (hidden checks shown after the due date) and writes $RESULTS.
 "$ROOT/{venv}/bin/glgrade"{course_option} gradescope "$LAB" \\
-    --submission "$ROOT/submission" --results "$RESULTS" --timeout {timeout:g}
+    --submission "$ROOT/submission" --results "$RESULTS" --timeout {timeout:g}{interface_option}
 status=$?
 
 # A grader that died must never leave an empty result: say so, visibly, with score 0.
@@ -93,14 +95,44 @@ def _failed_json(max_score: float) -> str:
     return json.dumps(d)
 
 
-def autograder_scripts(lab: LabSpec, *, with_course: bool, timeout: float) -> dict[str, str]:
-    """The text of setup.sh and run_autograder for ``lab`` (the zip holds one glgrade wheel)."""
+def autograder_scripts(lab: LabSpec, *, with_course: bool, timeout: float,
+                       interface: Optional[str] = None) -> dict[str, str]:
+    """The text of setup.sh and run_autograder for ``lab`` (the zip holds one glgrade wheel).
+
+    ``interface``: a built-in profile's name, or ``interface/<file>`` for a profile shipped in the zip.
+    """
     course = ' --course "$ROOT/source/course"' if with_course else ""
+    if interface is None:
+        interface_option = ""
+    elif interface.startswith(INTERFACE_FOLDER + "/"):
+        interface_option = f' \\\n    --interface "$ROOT/source/{INTERFACE_FOLDER}/"{shlex.quote(interface.split("/", 1)[1])}'
+    else:
+        interface_option = f" \\\n    --interface {shlex.quote(interface)}"
     return {
         "setup.sh": SETUP_SH.format(venv=VENV, course_option=course),
         "run_autograder": RUN_AUTOGRADER.format(venv=VENV, lab=shlex.quote(lab.id), course_option=course,
-                                                timeout=timeout, failed_json=_failed_json(lab.max_score)),
+                                                timeout=timeout, failed_json=_failed_json(lab.max_score),
+                                                interface_option=interface_option),
     }
+
+
+INTERFACE_FOLDER = "interface"  # in the zip, beside course/
+
+
+def packaged_interface(lab: LabSpec) -> tuple[Optional[str], Optional[Path]]:
+    """(what run_autograder passes as --interface, the profile file to ship) for a lab given --interface.
+
+    A built-in profile is passed by name (the wheel has it); any other, a
+    teacher's file or a course's named profile, is shipped in the zip.
+    """
+    if not lab.interface_ref or lab.interface is None:
+        return None, None
+    source = Path(lab.interface.source or "")
+    if not Path(lab.interface_ref).is_file() and source.is_file() \
+            and source.resolve().is_relative_to(builtin_root().resolve()):
+        return lab.interface_ref, None
+    shipped = Path(lab.interface_ref) if Path(lab.interface_ref).is_file() else source
+    return f"{INTERFACE_FOLDER}/{shipped.name}", shipped
 
 
 def _add_tree(zf: zipfile.ZipFile, folder: Path, prefix: str) -> None:
@@ -121,7 +153,8 @@ def _executable(name: str) -> zipfile.ZipInfo:
 def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course: Optional[Path],
                              timeout: float) -> list[str]:
     """Write the autograder zip; returns its entry names."""
-    scripts = autograder_scripts(lab, with_course=course is not None, timeout=timeout)
+    interface, profile_file = packaged_interface(lab)
+    scripts = autograder_scripts(lab, with_course=course is not None, timeout=timeout, interface=interface)
     output.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(output, "w", zipfile.ZIP_DEFLATED) as zf:
         for name, text in scripts.items():
@@ -129,6 +162,8 @@ def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course:
         zf.write(wheel, wheel.name)
         if course is not None:
             _add_tree(zf, course, "course")
+        if profile_file is not None:
+            zf.write(profile_file, interface)
         return zf.namelist()
 
 
@@ -140,11 +175,14 @@ def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course:
               help="the glgrade wheel to ship (default: build one from this checkout)")
 @click.option("--timeout", type=click.FloatRange(min=1), default=120.0, show_default=True,
               help="grading time limit per submission, seconds")
-def gradescope_package_command(lab, output, wheel, timeout) -> None:
+@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
+              help="the interface profile the class writes to (default: the lab's); a file is shipped in the zip")
+def gradescope_package_command(lab, output, wheel, timeout, interface) -> None:
     """Build Gradescope's autograder zip for LAB (setup.sh, run_autograder, the wheel, the course)."""
     from ..io.labs import find_lab
+    from ..io.profiles import with_interface
 
-    spec = find_lab(lab)
+    spec = with_interface(find_lab(lab), interface)  # a profile that does not load stops here, not on Gradescope
     course = course_root()
     if course is not None and (course == builtin_root() or not spec.root.resolve().is_relative_to(course)):
         course = None  # a built-in lab: the wheel has all it needs

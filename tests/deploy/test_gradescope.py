@@ -144,3 +144,44 @@ def test_a_course_lab_ships_its_course(autograder, built, tmp_path):
     assert '--course "$ROOT/source/course"' in script.read_text()
     d = _run((other, {**env, "AUTOGRADER_ROOT": str(other)}), EXAMPLE)
     assert d["score"] == d["max_score"] == 5 and d["extra_data"]["lab"] == "first-lab"
+
+
+def test_an_interface_file_is_shipped_and_passed_to_glgrade(autograder, built, tmp_path):
+    """--interface FILE: the profile goes into the zip, run_autograder names it, and a class whose shaders call
+    the light count ``lightCount`` gets full marks through it (the same files fail glgrade's own profile)."""
+    from grader.io.locations import labs_dir
+
+    root, env = autograder
+    text = (labs_dir() / "interfaces" / "glgrade.toml").read_text()
+    assert text.count('light_count = "numLights"') == 1 and text.count('name = "glgrade"') == 1
+    profile = tmp_path / "our course.toml"
+    profile.write_text(text.replace('light_count = "numLights"', 'light_count = "lightCount"')
+                           .replace('name = "glgrade"', 'name = "our-course"'))
+    submission = tmp_path / "renamed"
+    shutil.copytree(EXAMPLE, submission)
+    frag = submission / "phong.frag"
+    assert frag.read_text().count("numLights") == 2
+    frag.write_text(frag.read_text().replace("numLights", "lightCount"))
+    package = tmp_path / "interface.zip"
+    proc = subprocess.run([sys.executable, "-m", "grader.cli", "gradescope-package", LAB, "-o", package,
+                           "--wheel", built.wheel, "--interface", profile], capture_output=True, text=True,
+                          env=clean_env(), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    other = tmp_path / "autograder"
+    with zipfile.ZipFile(package) as zf:
+        assert zf.read("interface/our course.toml").decode() == profile.read_text()
+        zf.extractall(other / "source")
+    (other / "glgrade-venv").symlink_to(root / "glgrade-venv")
+    script = other / "run_autograder"
+    shutil.copy2(other / "source" / "run_autograder", script)
+    script.chmod(0o755)
+    assert '--interface "$ROOT/source/interface/"\'our course.toml\'' in script.read_text()
+    profile.unlink()  # the container has only the zip's copy
+    d = _run((other, {**env, "AUTOGRADER_ROOT": str(other)}), submission)
+    assert d["score"] == d["max_score"] == 15, json.dumps(d)[:2000]
+    assert _run(autograder, submission)["score"] < 15  # the lab's own profile: lightCount is never set
+
+    bad = subprocess.run([sys.executable, "-m", "grader.cli", "gradescope-package", LAB, "-o", tmp_path / "bad.zip",
+                          "--wheel", built.wheel, "--interface", "learnopengI"], capture_output=True, text=True,
+                         env=clean_env(), cwd=tmp_path)
+    assert bad.returncode == 2 and "learnopengl" in bad.stderr and not (tmp_path / "bad.zip").exists()
