@@ -76,3 +76,20 @@ def test_the_example_question_and_image_agree():
     for name in lab.files:  # an editor per file, with the lab's own starter
         assert f'file-name="{name}"' in html
         assert (QUESTION / "starter" / name).read_text() == (lab.root / "starter" / name).read_text()
+
+
+def test_a_questions_interface_profile_is_passed_to_glgrade(installed, tmp_path):
+    """tests/interface.toml beside tests/lab: the class's own uniform name gets full marks through it."""
+    from grader.io.locations import labs_dir
+
+    text = (labs_dir() / "interfaces" / "glgrade.toml").read_text()
+    assert text.count('light_count = "numLights"') == 1
+    tests = tmp_path / "tests"
+    shutil.copytree(QUESTION / "tests", tests)
+    (tests / "interface.toml").write_text(text.replace('light_count = "numLights"', 'light_count = "lightCount"'))
+    student = tmp_path / "renamed"
+    shutil.copytree(EXAMPLE, student)
+    frag = student / "phong.frag"
+    frag.write_text(frag.read_text().replace("numLights", "lightCount"))
+    assert _grade(installed, tmp_path / "with", student, tests)["score"] == 1.0
+    assert _grade(installed, tmp_path / "without", student)["score"] < 1.0
