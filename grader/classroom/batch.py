@@ -221,7 +221,8 @@ def run_batch(
                 progress.note(text)
 
         interface = interface_identity(lab)
-        check_interface(store, lab, interface, regrade=regrade, out_dir=out_dir, note=note)
+        # only a regrade of everyone may switch profiles (--only would leave the rest on the old one)
+        check_interface(store, lab, interface, regrade=regrade and only is None, out_dir=out_dir, note=note)
         lab_sha256 = lab_fingerprint(lab)
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
@@ -251,6 +252,10 @@ def run_batch(
         summary.unchanged = len(intakes) - len(todo)
         if not regrade and only is None:
             _note_lab_state(store, lab, intakes, reasons, lab_sha256, note)
+            switched = sorted(s for s, why in reasons.items() if why == "interface")
+            if switched:  # left by a --regrade through this profile that was stopped
+                note(f"{len(switched)} result(s) were graded through another interface profile than "
+                     f"{interface_name(interface)!r}: grading them again ({_listed(switched)})")
         by_student = {it.student: it for it in todo}
 
         def store_result(student: str, result: SubmissionResult) -> None:

@@ -133,6 +133,18 @@ def test_a_resume_through_another_interface_profile_is_refused_unless_everyone_i
     # now the folder is learnopengl's: the lab's own profile is the one refused, naming the flag to resume with
     back = run_glgrade(*base, check=False)
     assert back.returncode == 2 and "--interface learnopengl" in " ".join(back.stderr.split())
+    also_only = run_glgrade(*base, "--regrade", "--only", "bob", check=False)
+    assert also_only.returncode == 2, "--only never switches the folder's profile, --regrade or not"
+
+    # a switching --regrade stopped part way leaves alice graded through the old profile: the resume regrades her
+    old = rows[0][2]
+    with sqlite3.connect(out / "results.sqlite") as conn:
+        conn.execute("UPDATE submissions SET interface = ? WHERE student = 'alice' AND attempt = 2", (old,))
+    resumed = run_glgrade(*base, "--interface", "learnopengl")
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    assert "1 result(s) were graded through another interface profile than 'learnopengl': grading them again " \
+           "(alice)" in " ".join(resumed.stdout.split())
+    assert [(s, a) for s, a, _ in _interfaces(out)][-3:] == [("alice", 3), ("bob", 1), ("bob", 2)]
 
 
 def test_a_profile_file_edited_under_the_same_name_is_another_profile(two_students, tmp_path):
