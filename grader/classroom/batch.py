@@ -316,8 +316,8 @@ def _note_lab_state(store: Store, lab: LabSpec, intakes, reasons: dict[str, Opti
     what = f"the lab {lab.id} (its files, scenes or reference shaders)"
     changed = sorted(s for s, why in reasons.items() if why == "lab-changed")
     if changed:
-        note(f"{what} changed since {len(changed)} lab-error result(s) were graded, which were the lab's fault, not "
-             f"the students': grading them again ({_listed(changed)})")
+        note(f"{what} or glgrade changed since {len(changed)} lab-error result(s) were graded, which were the "
+             f"lab's fault, not the students': grading them again ({_listed(changed)})")
     latest = {it.student: store.latest(lab.id, it.student) for it in intakes if reasons[it.student] is None}
     still = sorted(s for s, row in latest.items() if row.lab_at_fault)
     if still:
@@ -327,8 +327,8 @@ def _note_lab_state(store: Store, lab: LabSpec, intakes, reasons: dict[str, Opti
     older = sorted(s for s, row in latest.items()
                    if not row.lab_at_fault and row.lab_sha256 is not None and row.lab_sha256 != lab_sha256)
     if older:
-        note(f"{what} changed since {len(older)} result(s) were graded; they keep their grades, which are the "
-             "students' own (--regrade grades everyone against the lab as it is now)")
+        note(f"{what} or glgrade changed since {len(older)} result(s) were graded; they keep their grades, which "
+             "are the students' own (--regrade grades everyone against the lab as it is now)")
 
 
 def _adopt_legacy_ids(store: Store, lab_id: str, entries, note: Callable[[str], None]) -> None:
