@@ -109,7 +109,9 @@ def batch_seed(store: Store, lab: LabSpec, seed: Optional[int]) -> int:
 
 
 def _varies(lab: LabSpec, include_hidden: bool) -> bool:
-    return include_hidden and any(c.vary for c in lab.checks)
+    """Whether the seed changes what is graded: hidden lighting checks that vary their scene (a colour
+    lab's checks have no scene to vary)."""
+    return include_hidden and any(getattr(c, "vary", ()) for c in lab.checks)
 
 
 def regrade_reason(latest: Optional[StoredSubmission], intake: Intake, *, include_hidden: bool,

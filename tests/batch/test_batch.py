@@ -440,3 +440,22 @@ def test_a_hostile_submission_name_is_escaped_in_every_export(tmp_path):
     (row,) = csv.DictReader((tmp_path / "grades.csv").open(encoding="utf-8"))
     assert row["student"] == sid and row["submission"] == name  # starts with "<", not a formula
     assert re.fullmatch(r"script_alert_1_script_HYPERLINK_x~[0-9a-f]{8}", sid), sid
+
+
+def test_the_colour_lab_is_graded_and_resumed_as_a_class(tmp_path):
+    """The colour lab's checks have no scene to vary (a batch of it used to stop with an AttributeError)
+    and no interface profile: graded, then resumed with nothing graded again."""
+    example = Path(__file__).resolve().parents[2] / "examples" / "submissions" / "colour-models-correct"
+    subs, out = tmp_path / "subs", tmp_path / "out"
+    shutil.copytree(example, subs / "ann")
+    shutil.copytree(example, subs / "ben")
+    glsl = subs / "ben" / "colour.glsl"
+    glsl.write_text(glsl.read_text() + "\nthis is not GLSL\n")
+    args = ["batch", "colour-models", subs, "--out", out, "--jobs", "1", "--no-progress", "--no-images"]
+    first = run_glgrade(*args)
+    assert first.returncode == 0 and "Traceback" not in first.stderr, first.stdout + first.stderr
+    latest = _latest(out)
+    assert latest["ann"]["result"]["passed"] and _verdicts(latest["ben"]) == {"compile-error"}
+    again = run_glgrade(*args)
+    assert again.returncode == 0 and re.search(r"graded now\s*\S\s*0\b", again.stdout), again.stdout
+    assert [r[:2] for r in _rows(out)] == [("ann", 1), ("ben", 1)]
