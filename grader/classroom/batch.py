@@ -225,7 +225,7 @@ def run_batch(
         interface = interface_identity(lab)
         # only a regrade of everyone may switch profiles (--only would leave the rest on the old one)
         check_interface(store, lab, interface, regrade=regrade and only is None, out_dir=out_dir, note=note)
-        lab_sha256 = lab_fingerprint(lab)
+        lab_sha256 = lab_fingerprint(lab, skip=[out_dir])
         seed = batch_seed(store, lab, seed)
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
         store.set_meta("last_lab", lab.id)

@@ -40,11 +40,12 @@ def _file_digest(path: Path) -> str:
     return h.hexdigest()
 
 
-def _tree(root: Path) -> list[tuple[str, str]]:
-    """(relative path, content hash) of every regular file under ``root``; symlinked folders are not entered."""
+def _tree(root: Path, skip: frozenset[Path] = frozenset()) -> list[tuple[str, str]]:
+    """(relative path, content hash) of every regular file under ``root``; symlinked folders and ``skip``
+    are not entered."""
     found = []
     for folder, dirs, files in os.walk(root, followlinks=False):
-        dirs.sort()
+        dirs[:] = sorted(d for d in dirs if (Path(folder) / d).resolve() not in skip)
         for name in sorted(files):
             path = Path(folder) / name
             if path.is_file():
@@ -52,8 +53,12 @@ def _tree(root: Path) -> list[tuple[str, str]]:
     return found
 
 
-def lab_fingerprint(lab: LabSpec) -> str:
-    """SHA-256 (hex) of the lab as glgrade would grade with it now (see the module docstring)."""
+def lab_fingerprint(lab: LabSpec, skip=()) -> str:
+    """SHA-256 (hex) of the lab as glgrade would grade with it now (see the module docstring).
+
+    ``skip``: folders left out (the batch's own --out, should a teacher put it inside the lab).
+    """
+    skipped = frozenset(Path(p).resolve() for p in skip)
     from .. import __version__
     from ..io.locations import reference_dirs, scenes_dirs
 
@@ -62,7 +67,7 @@ def lab_fingerprint(lab: LabSpec) -> str:
     folders += [(f"scenes/{i}", d) for i, d in enumerate(scenes_dirs())]
     folders += [(f"reference_shaders/{i}", d) for i, d in enumerate(reference_dirs())]
     for label, folder in folders:
-        parts.append([label, _tree(folder) if folder.is_dir() else "missing"])
+        parts.append([label, _tree(folder, skipped) if folder.is_dir() else "missing"])
     return hashlib.sha256(json.dumps(parts, separators=(",", ":")).encode()).hexdigest()
 
 

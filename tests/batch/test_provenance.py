@@ -166,3 +166,53 @@ def test_a_profile_file_edited_under_the_same_name_is_another_profile(two_studen
     edited = run_glgrade(*base, check=False)
     assert edited.returncode == 2 and "edited since" in " ".join(edited.stderr.split()), edited.stderr
     assert len(_interfaces(out)) == 2
+
+
+def test_the_lab_fingerprint_follows_the_labs_scenes_and_references_not_the_batch_folder(tmp_path, monkeypatch):
+    import shutil
+
+    from grader.classroom.provenance import lab_fingerprint
+    from grader.io.labs import find_lab, load_lab
+
+    course = tmp_path / "course"
+    lab_dir = course / "labs" / LAB
+    shutil.copytree(find_lab(LAB).root, lab_dir)
+    (course / "scenes").mkdir()
+    (course / "reference_shaders").mkdir()
+    scene = course / "scenes" / "extra.toml"
+    scene.write_text("# a course scene\n")
+    monkeypatch.setenv("GLGRADE_ROOT", str(course))
+    lab = load_lab(lab_dir)
+    first = lab_fingerprint(lab, skip=[lab_dir / "results"])
+    assert lab_fingerprint(lab, skip=[lab_dir / "results"]) == first and len(first) == 64
+    (lab_dir / "results").mkdir()
+    (lab_dir / "results" / "results.sqlite").write_bytes(b"grown")
+    assert lab_fingerprint(lab, skip=[lab_dir / "results"]) == first, "the batch's own --out is not the lab"
+    for changed in (scene, lab_dir / "lab.toml", course / "reference_shaders" / "phong.frag"):
+        before = changed.read_bytes() if changed.exists() else None
+        changed.write_bytes((before or b"") + b"\n# changed\n")
+        assert lab_fingerprint(lab, skip=[lab_dir / "results"]) != first, changed
+        if before is None:
+            changed.unlink()
+        else:
+            changed.write_bytes(before)
+        assert lab_fingerprint(lab, skip=[lab_dir / "results"]) == first
+
+
+def test_an_interface_identity_is_what_the_profile_maps(tmp_path):
+    from grader.classroom.provenance import interface_identity
+    from grader.io.labs import find_lab
+    from grader.io.locations import labs_dir
+    from grader.io.profiles import with_interface
+
+    lab = find_lab(LAB)
+    own = interface_identity(lab)
+    assert own.startswith("glgrade#") and interface_identity(with_interface(lab, "glgrade")) == own
+    assert interface_identity(with_interface(lab, "learnopengl")).startswith("learnopengl#")
+    text = (labs_dir() / "interfaces" / "glgrade.toml").read_text()
+    copy = tmp_path / "copy.toml"
+    copy.write_text("# our copy\n" + text.replace('description = """', 'description = """Ours. ', 1))
+    assert interface_identity(with_interface(lab, str(copy))) == own, "comments and descriptions are not mappings"
+    copy.write_text(text.replace("\nlights = 8\n", "\nlights = 4\n"))
+    assert interface_identity(with_interface(lab, str(copy))) not in ("", own)
+    assert interface_identity(find_lab("colour-models")) == ""
