@@ -472,9 +472,12 @@ def main(argv=None) -> int:
     report = {"lab": args.lab, "cpus": os.cpu_count()}
     report["cold_cli"] = cold_cli(args.lab, args.repeat)
     report["watch"] = watch_regrade(args.lab, args.repeat)
+    # The in-process cold run in the worker's Mesa settings (shader cache off), so that it reads
+    # the disk cache entries the workers of the cold checks wrote, as a worker does.
     child = subprocess.run([sys.executable, __file__, "--cold-child", "--lab", args.lab, "--resolution",
                             args.resolution]
-                           + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True)
+                           + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True,
+                           env={**os.environ, **NO_SHADER_CACHE})
     report["cold_in_process"] = json.loads(child.stdout)
     report["warm"] = warm(args.lab, args.repeat, args.mutant, args.profile, res)
     report["probing"] = probing_cost(args.lab, args.repeat, args.mutant)
