@@ -120,3 +120,34 @@ def test_png_clamps_nan_and_infinities_as_displayed(tmp_path):
     img = np.array([[[np.nan, np.inf, -np.inf], [-0.5, 1.5, 0.5]]], dtype=np.float32)
     back = read_image(write_image(tmp_path / "x.png", img))
     assert np.array_equal(np.round(back * 255).astype(int), [[[0, 255, 0], [0, 255, 128]]])
+
+
+def test_the_sampled_screen_names_what_the_full_screen_names(monkeypatch):
+    """rank_mutants screens on one pixel in SCREEN_STRIDE first: mutants that differ only off the
+    sample, or only a little, or a lot, get the same diagnoses as with every pixel screened."""
+    from grader.diagnose import match
+
+    rng = np.random.default_rng(4)
+    h, w = 24, 24
+    coverage = np.ones((h, w), bool)
+    band = np.zeros((h, w), bool)
+    band[:, 11:13] = True
+    masks = CompareMasks(coverage, band, np.zeros((h, w), bool), {})
+    tol = Tolerance(min_compared_pixels=0)
+    reference = np.full((h, w, 4), 0.5, np.float32)
+    student = reference.copy()
+    student[..., :3] = 0.3
+    mutants, messages = {}, {}
+    for k in range(12):
+        m = student.copy()
+        m[..., :3] += rng.normal(0.0, 0.004 * k, (h, w, 3)).astype(np.float32)
+        if k % 3 == 0:  # off the sample: every pixel but those the stride visits
+            off = np.ones(h * w, bool)
+            off[np.flatnonzero(~band)[::match.SCREEN_STRIDE]] = False
+            m.reshape(-1, 4)[off.reshape(-1) & ~band.reshape(-1), :3] += 0.2
+        mutants[f"m{k}"], messages[f"m{k}"] = m, f"mistake {k}"
+    severity = compare_images(student, coverage, reference, masks, tol).severity
+    found = match.rank_mutants(student, coverage, reference, mutants, messages, masks, tol, severity)
+    monkeypatch.setattr(match, "SCREEN_STRIDE", 1)
+    assert match.rank_mutants(student, coverage, reference, mutants, messages, masks, tol, severity) == found
+    assert found and found[0].id == "m1"  # the one within tolerance, not m0 (far off the sample)
