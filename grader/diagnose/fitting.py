@@ -315,20 +315,51 @@ def _no_highlight_explains(rest: np.ndarray, y: np.ndarray, visible: np.ndarray,
     Every model predicts rest + A * x with x >= 0 (non-negative weights times powers of
     bases in [0, 1]) and one amplitude A per fit.  With A >= 0 the prediction, clipped, is
     never below clip(rest), so a pixel where the student's picture is darker than that in
-    some channel keeps at least that error; with A <= 0 likewise where it is brighter.  If
-    those errors alone, over the judged pixels, are past what ``Fit.explains`` allows (mean
-    or 95th percentile), no fit can explain the picture and none need be searched (fits that
-    explain nothing are never reported).  Exact: a bound, not an estimate.
+    some channel keeps at least that error; with A <= 0 likewise where it is brighter.  With
+    one light x is, at each pixel, a multiple of that light's weights: a picture whose
+    difference from rest has another colour keeps an error whatever the multiple
+    (``_off_the_line``).  If those errors alone, over the judged pixels, are past what
+    ``Fit.explains`` allows (mean or 95th percentile), no fit can explain the picture and
+    none need be searched (fits that explain nothing are never reported).  Exact: bounds,
+    not estimates.
     """
     if not np.all(weights >= 0.0):
-        return False  # a negative colour: x may be negative, and the bound does not hold
+        return False  # a negative colour: x may be negative, and the bounds do not hold
     floor = np.clip(rest, 0.0, 1.0)
     limit = min(EXPLAINS_MEAN, CLOSER_RATIO * max(ref_err, 1e-12))
+    line = _off_the_line(rest, y, weights[0]) if len(weights) == 1 else 0.0
     for below in (channel_max(np.maximum(floor - y, 0.0)), channel_max(np.maximum(y - floor, 0.0))):
-        mean, p95 = _order_stats(below[visible])
+        mean, p95 = _order_stats(np.maximum(below, line)[visible])
         if mean <= limit and p95 <= EXPLAINS_P95:
             return False  # a fit with this sign of A might explain it: search
     return True
+
+
+# What the floating-point arithmetic of a prediction may add to or take from the exact line
+# rest + t * w (a few roundings of values near 1): the bound below gives this much away.
+_ROUNDING = 1e-12
+
+
+def _off_the_line(rest: np.ndarray, y: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(n,) a lower bound, per pixel, on max_c |clip(rest_c + t w_c) - y_c| over every real t.
+
+    For two channels a, b the best t leaves |w_b (y_a - r_a) - w_a (y_b - r_b)| / (w_a + w_b)
+    in the worse of them, unless clipping cuts a channel's error short; clipping brings a
+    channel no closer to y than y's distance to 0 or 1 (d).  So each pair gives
+    min(that, d_a, d_b), and a channel without weight its fixed error.
+    """
+    d = np.minimum(np.abs(y), np.abs(1.0 - y))
+    r = y - rest
+    out = np.zeros(len(y))
+    for a, b in ((0, 1), (0, 2), (1, 2)):
+        wa, wb = w[:, a], w[:, b]
+        total = wa + wb
+        with np.errstate(invalid="ignore", divide="ignore"):
+            pair = np.where(total > 0.0, np.abs(wb * r[:, a] - wa * r[:, b]) / total,
+                            np.maximum(np.abs(r[:, a]), np.abs(r[:, b])))
+        out = np.maximum(out, np.minimum(np.minimum(pair - _ROUNDING, d[:, a]), d[:, b]))
+    fixed = np.abs(np.clip(rest, 0.0, 1.0) - y)  # a channel the light does not reach
+    return np.maximum(out, channel_max(np.where(w > 0.0, 0.0, fixed)))
 
 
 def _fit_power(model, viewer, logs, weights, target, rest_k, y, visible, search, shininess, ref_err) -> Fit:
