@@ -149,7 +149,9 @@ def test_a_highlight_search_is_skipped_only_where_no_fit_could_explain(monkeypat
     base = _student(g, lights, lighting, lambda li: li.n_dot_h ** 8.0)
     # Wrong in other ways: a diffuse term of another colour, darker or brighter everywhere, noise.
     others = [np.clip(base * np.array([1.0, 0.7, 0.7]), 0, 1), np.clip(base - 0.05, 0, 1), np.clip(base + 0.05, 0, 1),
-              np.clip(base + rng.normal(0, 0.02, base.shape), 0, 1), np.clip(base * 1.01, 0, 1)]
+              np.clip(base + rng.normal(0, 0.02, base.shape), 0, 1), np.clip(base * 1.01, 0, 1),
+              # brighter where lit, in red only: no multiple of the white highlight is that colour
+              np.clip(base + 0.15 * np.maximum(lights[0].n_dot_l, 0.0)[:, None] * np.array([1.0, 0.0, 0.0]), 0, 1)]
     searched = fitting._no_highlight_explains
     fired = []
     for i, picture in enumerate(explained + others):
@@ -166,7 +168,20 @@ def test_a_highlight_search_is_skipped_only_where_no_fit_could_explain(monkeypat
             assert with_bound == [] and not any(f.explains for f in full)
         else:
             assert with_bound == full
-    assert not any(fired[:len(explained)]) and any(fired[len(explained):]), fired
+    assert not any(fired[:len(explained)]) and any(fired[len(explained):]) and fired[-1], fired
+
+
+def test_the_colour_bound_is_below_every_multiple_of_the_light():
+    """fitting._off_the_line never exceeds the clipped error of rest + t * w, whatever t (seeded)."""
+    rng = np.random.default_rng(11)
+    n = 20000
+    rest, y = rng.uniform(-0.3, 1.3, (n, 3)), rng.uniform(-0.1, 0.995, (n, 3))
+    w = rng.uniform(0.0, 1.0, (n, 3)) * (rng.random((n, 3)) > 0.2)  # some channels unlit
+    bound = fitting._off_the_line(rest, y, w)
+    assert bound.mean() > 0.05  # not vacuous on random pictures
+    for t in np.concatenate([rng.normal(0.0, 3.0, 40), [0.0, 1e6, -1e6]]):
+        error = np.abs(np.clip(rest + t * w, 0.0, 1.0) - y).max(axis=1)
+        assert np.all(bound <= error), t
 
 
 # -- probing, pure parts --------------------------------------------------------------------
