@@ -36,14 +36,11 @@ class Region:
 
 
 def _hue_degrees(rgb: np.ndarray) -> np.ndarray:
-    """The hue of each RGB sample in [0, 360) (NaN for greys), in float64."""
-    mx, mn = rgb.max(axis=1), rgb.min(axis=1)
-    chroma = mx - mn
-    r, g, b = rgb[:, 0], rgb[:, 1], rgb[:, 2]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        h = np.where(mx == r, np.mod((g - b) / chroma, 6.0), np.where(mx == g, (b - r) / chroma + 2.0,
-                                                                     (r - g) / chroma + 4.0))
-    return np.where(chroma > 0.0, h * 60.0, np.nan)
+    """The hue of each RGB sample in [0, 360) (NaN for greys): the lab's own expected rgb_to_hls
+    (colorsys, disk-cached for the grid), not a second hue formula."""
+    x = np.asarray(rgb).reshape(-1, 3)
+    chroma = x.max(axis=1).astype(np.float64) - x.min(axis=1)
+    return np.where(chroma > 0.0, exp_mod.expected("rgb_to_hls", x)[:, 0], np.nan)
 
 
 def _sectors(hue: np.ndarray, what: str) -> list[Region]:
@@ -71,7 +68,7 @@ def regions_for(function: str, inputs: np.ndarray) -> list[Region]:
         lightness = (mx + mn) / 2.0
         return [Region("black", mx == 0.0), Region("white", mn == 1.0),
                 Region("the greys (R = G = B)", mx == mn),
-                *_sectors(_hue_degrees(x), "the colours whose hue lies"),
+                *_sectors(_hue_degrees(inputs), "the colours whose hue lies"),
                 Region("the lighter colours (lightness above 0.5)", lightness > 0.5),
                 Region("the darker colours (lightness at most 0.5)", lightness <= 0.5)]
     if domain == "hls":
