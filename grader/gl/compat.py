@@ -114,6 +114,14 @@ class CompatContext:
 
     def draw(self, program, position_buffer, normal_buffer, vertices: int, first: int = 0) -> None:
         """Draw with ``program`` reading gl_Vertex/gl_Normal from two moderngl buffers."""
+        self.bind_arrays(program, position_buffer, normal_buffer)
+        self.draw_arrays(vertices, first)
+        self.unbind_arrays()
+
+    # draw() in three steps, so that the pace sample (SceneRenderer.time_sample) can time the
+    # draw call alone, not the Python-side calls around it.
+    def bind_arrays(self, program, position_buffer, normal_buffer) -> None:
+        """Use ``program`` with gl_Vertex/gl_Normal read from two moderngl buffers."""
         GL = self.GL
         if self._vao is None:
             self._vao = GL.glGenVertexArrays(1)
@@ -125,8 +133,13 @@ class CompatContext:
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, normal_buffer.glo)
         GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
         GL.glNormalPointer(GL.GL_FLOAT, 0, None)
-        GL.glDrawArrays(GL.GL_TRIANGLES, first, vertices)
-        # Leave nothing bound that moderngl does not expect.
+
+    def draw_arrays(self, vertices: int, first: int = 0) -> None:
+        self.GL.glDrawArrays(self.GL.GL_TRIANGLES, first, vertices)
+
+    def unbind_arrays(self) -> None:
+        """Leave nothing bound that moderngl does not expect."""
+        GL = self.GL
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
         GL.glBindVertexArray(0)
         GL.glUseProgram(0)

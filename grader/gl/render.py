@@ -144,6 +144,26 @@ class SceneRenderer:
             self._vaos[key] = vao
         return vao
 
+    def _compat(self, profile: InterfaceProfile):
+        """The compatibility context's built-in state setter when ``profile`` reads it, else None."""
+        if not profile.builtin_state:
+            return None
+        compat = getattr(self.ctx, "compat", None)
+        if compat is None:
+            raise RuntimeError(f"interface {profile.name!r} reads OpenGL's built-in state and needs a "
+                               "compatibility-profile context (gl/compat.py)")
+        return compat
+
+    def _begin(self, fbo, clear=None) -> None:
+        """Make ``fbo`` the target, in the state every draw expects, and clear it."""
+        import moderngl
+
+        fbo.use()
+        self.ctx.viewport = (0, 0, self.scene.width, self.scene.height)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        fbo.clear(*(clear or self.scene.background), depth=1.0)
+
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
               per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None):
         """``spans``: per object (first vertex, vertex count), None for all of it.  ``profile``:
@@ -151,16 +171,9 @@ class SceneRenderer:
         import moderngl
 
         profile = profile or default_profile()
-        compat = getattr(self.ctx, "compat", None) if profile.builtin_state else None
-        if profile.builtin_state and compat is None:
-            raise RuntimeError(f"interface {profile.name!r} reads OpenGL's built-in state and needs a "
-                               "compatibility-profile context (gl/compat.py)")
+        compat = self._compat(profile)
         attributes = attribute_names(profile)
-        fbo.use()
-        self.ctx.viewport = (0, 0, self.scene.width, self.scene.height)
-        self.ctx.enable(moderngl.DEPTH_TEST)
-        self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
-        fbo.clear(*(clear or self.scene.background), depth=1.0)
+        self._begin(fbo, clear)
         for i, mesh in enumerate(self.meshes):
             values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
             bind(program, profile, values)
@@ -212,16 +225,45 @@ class SceneRenderer:
         the vertex span of ``spans``, only inside the scissor ``box`` (x, y, w, h, GL window
         coordinates).  What it draws is thrown away; it measures a program's pace at a
         bounded cost.  CPU time (llvmpipe's threads included), not wall time: what other
-        processes do to the machine does not count."""
+        processes do to the machine does not count.
 
+        Only the draw call and the wait for it (ctx.finish) are timed, per object: the state
+        the draw reads is set before the clock starts, because how it is set differs between
+        programs that should be timed alike (a few uniform writes for a program that reads
+        uniforms, some hundred Python-side GL calls for one that reads OpenGL's built-in
+        state, gl/compat.py), and it is the grader's cost, not the program's."""
+        import moderngl
+
+        profile = profile or default_profile()
+        compat = self._compat(profile)
+        attributes = attribute_names(profile)
+        lighting = lighting or self.scene.lighting
         materials = materials or [o.material for o in self.scene.objects]
-        self._fbo.scissor = box  # applied by fbo.use() in _draw, clear included
+        self._fbo.scissor = box  # applied by fbo.use() in _begin, clear included
         try:
-            t0 = time.process_time()
-            self._draw(self._fbo, program, lighting or self.scene.lighting, materials, provide_nmatrix, spans=spans,
-                       profile=profile)
-            self.ctx.finish()
-            return time.process_time() - t0
+            self._begin(self._fbo)
+            self.ctx.finish()  # the clear, and whatever was queued before, is not the program's
+            spent = 0.0
+            for i, (first, count) in enumerate(spans):
+                if not count:
+                    continue
+                values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
+                bind(program, profile, values)
+                if compat is not None:
+                    compat.set_state(values, len(lighting.lights))
+                    compat.bind_arrays(program, self._buffers[i]["position"], self._buffers[i]["normal"])
+                    t0 = time.process_time()
+                    compat.draw_arrays(count, first)
+                    self.ctx.finish()
+                    spent += time.process_time() - t0
+                    compat.unbind_arrays()
+                    continue
+                vao = self._vao(program, i, None, attributes)
+                t0 = time.process_time()
+                vao.render(moderngl.TRIANGLES, vertices=count, first=first)
+                self.ctx.finish()
+                spent += time.process_time() - t0
+            return spent
         finally:
             self._fbo.scissor = None
 

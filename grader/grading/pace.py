@@ -12,22 +12,30 @@ kept in the disk cache for the next worker: warm_cache.pace_key);
 a runaway shader costs one sample draw (about 1/250 of the fragments of a
 128-pixel render and a dozen vertices), not the full draw.
 
-Times are the CPU time of the worker (llvmpipe's threads included), not
-wall time, so other processes on the machine do not enter the ratio.  The
-first draw of a program includes compiling its machine code (up to 26x the
-reference's warm sample for a correct shader with the worker's
-``GALLIVM_PERF=no_opt``, up to ~700x with LLVM's optimisations), so a first
+Times are CPU time of the worker (llvmpipe's threads included), not wall
+time, so other processes on the machine do not enter the ratio; and only of
+the draw call and the wait for it (ctx.finish), with the state the draw
+reads set before the clock starts (SceneRenderer.time_sample), so every
+interface is timed alike: a uniform-reading program and one that reads
+OpenGL's built-in state under gl-compat (some hundred Python-side GL calls
+per object, gl/compat.py, which alone took 2 to 5 times the reference's
+whole sample) pay for their draws only.  The first draw of a program
+includes compiling its machine code (up to about 700 times the floor for a
+correct shader with the worker's ``GALLIVM_PERF=no_opt``), so a first
 sample over the limit is drawn once more and only the warm one decides.
-Measured on llvmpipe (docs/threat-model.md), both with and without LLVM's
-optimisations: correct shaders, also written the long way round (a
-hand-made matrix inverse, every light slot lit, lighting computed four
-times, 64 sines per fragment), drew the warm sample at 0.3x to 2.4x the
-reference's time; runaway loops at 5.6x (a two-billion-iteration loop with
-a light body) to over 10,000x (the endless loop of the test corpus).
-``RATIO_LIMIT`` is 10, four times the slowest correct shader; a loop it
-lets through is light enough for its full draw to take well under the
-grading time limit.  Reference times under ``FLOOR_S`` count as that much
-(timer granularity).  When a sample is too slow it is drawn with an empty
+Measured on llvmpipe (docs/threat-model.md; benchmarks/calibrate_pace.py),
+in glgrade's interface and under gl-compat: the reference's sample draw
+takes 0.02 to 0.04 ms, a tenth of ``FLOOR_S`` (0.2 ms), which it counts as,
+so that the yardstick is not a draw too short to time steadily (the ratio is
+then a lower bound, and said so); correct shaders, also written the long way
+round (every light slot lit, two ``inverse()`` or three hand-made inverses
+per fragment, lighting computed four times, 64 sines per fragment), drew the
+warm sample at 0.1 to 0.8 times that; runaway loops at 3 (a vertex-stage
+``for (;;)`` with a light body, which llvmpipe stops after 65535
+iterations) to over 6,000 (the endless loop of the test corpus).
+``RATIO_LIMIT`` is 10, more than twelve times the slowest correct shader; a
+loop it lets through is light enough for its full draw to take well under
+the grading time limit.  When a sample is too slow it is drawn with an empty
 scissor box as well, which runs the vertex stage alone, to name the stage.
 """
 from __future__ import annotations
@@ -43,7 +51,7 @@ from .scene_state import SceneState
 SAMPLE_BOX_PX = 8
 SAMPLE_TRIANGLES = 4
 RATIO_LIMIT = 10.0
-FLOOR_S = 0.0002
+FLOOR_S = 0.0002  # seconds; the reference's sample draw takes a tenth of it (see above)
 
 
 @dataclass(frozen=True)
@@ -109,10 +117,6 @@ class PaceMeter:
         with; ``profile`` the interface the student's program reads (the reference reads
         glgrade's own); ``disk_key`` (warm_cache.pace_key) keeps the reference's time for the
         next process, which then need not compile the reference at all."""
-        if profile is not None and profile.builtin_state:
-            # Setting OpenGL's built-in state is some hundred Python-side GL calls per object: they
-            # would outweigh a sample's draw, so the pace cannot be told (the time limit still holds).
-            return None
         if state.key not in self._samples:
             self._samples[state.key] = choose_sample(state)
         sample = self._samples[state.key]
@@ -156,6 +160,8 @@ class TooSlow(Exception):
     @property
     def message(self) -> str:
         stage = f"the {self.pace.stage} shader of " if self.pace.stage else ""
+        # Against the floor the ratio is a lower bound: the reference drew faster still.
+        bound = "at least " if self.pace.reference_s < FLOOR_S else ""
         return (f"{stage}{self.program} drew a sample of check {self.check_id} (scene {self.scene}) "
-                f"{self.pace.ratio:.0f} times slower than the reference (the limit is {RATIO_LIMIT:g}x): "
+                f"{bound}{self.pace.ratio:.0f} times slower than the reference (the limit is {RATIO_LIMIT:g}x): "
                 f"an endless or very long loop? Grading stopped there")
