@@ -13,7 +13,8 @@ measures:
   setting the state included (uniform writes, or under gl-compat some
   hundred Python-side GL calls per object).
 
-One process per interface, in the worker's Mesa settings (isolation/spawn.py)::
+One process per interface, in the worker's Mesa settings (isolation/spawn.py), Mesa's
+shader cache off as in a worker::
 
     .venv/bin/python benchmarks/calibrate_pace.py             # glgrade's interface, lighting-terms
     .venv/bin/python benchmarks/calibrate_pace.py --gl-compat # built-in state, point-light-terms
@@ -36,6 +37,7 @@ from grader.isolation.spawn import WORKER_ENV  # noqa: E402
 
 for _name, _value in WORKER_ENV.items():  # before any GL is loaded
     os.environ.setdefault(_name, _value)
+os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"  # as in a worker: every first draw compiles
 
 from grader.diagnose.submission import write_reference_submission  # noqa: E402
 from grader.gl.binding import default_profile  # noqa: E402

@@ -18,25 +18,27 @@ the draw call and the wait for it (ctx.finish), with the state the draw
 reads set before the clock starts (SceneRenderer.time_sample), so every
 interface is timed alike: a uniform-reading program and one that reads
 OpenGL's built-in state under gl-compat (some hundred Python-side GL calls
-per object, gl/compat.py, which alone took 2 to 5 times the reference's
-whole sample) pay for their draws only.  The first draw of a program
-includes compiling its machine code (up to about 700 times the floor for a
-correct shader with the worker's ``GALLIVM_PERF=no_opt``), so a first
+per object, gl/compat.py: with them a correct shader's sample took 2 to 5
+times the reference's) pay for their draws only.  The first draw of a
+program includes compiling its machine code (up to about 1,100 times the floor for
+a correct shader with the worker's ``GALLIVM_PERF=no_opt``), so a first
 sample over the limit is drawn once more and only the warm one decides.
 Measured on llvmpipe (docs/threat-model.md; benchmarks/calibrate_pace.py),
 in glgrade's interface and under gl-compat: the reference's sample draw
-takes 0.02 to 0.04 ms, a tenth of ``FLOOR_S`` (0.2 ms), which it counts as,
-so that the yardstick is not a draw too short to time steadily (the ratio is
-then a lower bound, and said so); correct shaders, also written the long way
-round (every light slot lit, two ``inverse()`` or three hand-made inverses
-per fragment, lighting computed four times, 64 sines per fragment), drew the
-warm sample at 0.1 to 0.8 times that; runaway loops at 3 (a vertex-stage
-``for (;;)`` with a light body, which llvmpipe stops after 65535
-iterations) to over 6,000 (the endless loop of the test corpus).
-``RATIO_LIMIT`` is 10, more than twelve times the slowest correct shader; a
-loop it lets through is light enough for its full draw to take well under
-the grading time limit.  When a sample is too slow it is drawn with an empty
-scissor box as well, which runs the vertex stage alone, to name the stage.
+takes 0.02 to 0.16 ms, mostly under 0.05, and its slowest of five repeats
+up to 4 times its fastest, so it counts as no less than ``FLOOR_S`` (0.2
+ms), which keeps the yardstick from being a draw too short to time steadily
+(the ratio against the floor is a lower bound, and said so).  Correct
+shaders, also written the long way round (every light slot lit, two
+``inverse()`` or three hand-made inverses per fragment, lighting computed
+four times, 64 sines per fragment), drew the warm sample at 0.1 to 1.3
+times that; runaway loops from 3 (a vertex-stage ``for (;;)`` with a light
+body, which llvmpipe stops after 65535 iterations) to 1,000 and more (the
+endless loops of the tests, up to 9,500).  ``RATIO_LIMIT`` is 10, over seven
+times the slowest correct shader; a loop it lets through is light enough
+for its full draw to take well under the grading time limit.  When a
+sample is too slow it is drawn with an empty scissor box as well, which
+runs the vertex stage alone, to name the stage.
 """
 from __future__ import annotations
 
@@ -51,7 +53,7 @@ from .scene_state import SceneState
 SAMPLE_BOX_PX = 8
 SAMPLE_TRIANGLES = 4
 RATIO_LIMIT = 10.0
-FLOOR_S = 0.0002  # seconds; the reference's sample draw takes a tenth of it (see above)
+FLOOR_S = 0.0002  # seconds; the reference's sample draw mostly takes a quarter of it (see above)
 
 
 @dataclass(frozen=True)
