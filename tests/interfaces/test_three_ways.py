@@ -53,17 +53,19 @@ def test_unclamped_diffuse_reads_the_same_in_eye_space_with_or_without_built_in_
 
 
 @pytest.mark.slow
-def test_an_endless_loop_reading_built_in_state_is_too_slow_in_seconds():
+@pytest.mark.parametrize("variant, stage, file", [("endless-loop", "fragment", "phong.frag"),
+                                                  ("endless-loop-vertex", "vertex", "phong.vert")])
+def test_an_endless_loop_reading_built_in_state_is_too_slow_in_seconds(variant, stage, file):
     """Under gl-compat too, the pace sample tells a runaway shader long before the time limit
     (its sample draw is timed without the Python-side calls that set the built-in state)."""
     import time
 
     lab = with_interface(load_lab(LAB), "gl-compat")
     t0 = time.monotonic()
-    result = grade_in_child(lab, HERE / "shaders" / "gl-compat" / "endless-loop", timeout=120, diagnose=False)
+    result = grade_in_child(lab, HERE / "shaders" / "gl-compat" / variant, timeout=120, diagnose=False)
     assert time.monotonic() - t0 < 60, "the verdict must not wait for the time limit"
     (err,) = result.errors
-    assert (err.id, err.stage, err.file) == ("too-slow", "fragment", "phong.frag")
+    assert (err.id, err.stage, err.file) == ("too-slow", stage, file)
     first = lab.visible_checks()[0]
     assert f"check {first.id} (scene {first.scene})" in err.message and "times slower than the reference" in err.message
     assert [c.id for c in result.checks] == [c.id for c in lab.visible_checks()]
