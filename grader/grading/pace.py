@@ -25,16 +25,17 @@ a correct shader with the worker's ``GALLIVM_PERF=no_opt``), so a first
 sample over the limit is drawn once more and only the warm one decides.
 Measured on llvmpipe (docs/threat-model.md; benchmarks/calibrate_pace.py),
 in glgrade's interface and under gl-compat: the reference's sample draw
-takes 0.02 to 0.16 ms, mostly under 0.05, and its slowest of five repeats
-up to 4 times its fastest, so it counts as no less than ``FLOOR_S`` (0.2
-ms), which keeps the yardstick from being a draw too short to time steadily
-(the ratio against the floor is a lower bound, and said so).  Correct
+takes 0.02 to 0.16 ms (0.02 to 0.05 in five runs of seven), and its
+slowest of five repeats up to 6 times its fastest, so it counts as no less
+than ``FLOOR_S`` (0.2 ms), which keeps the yardstick from being a draw too
+short to time steadily (the ratio against the floor is a lower bound, and
+said so).  Correct
 shaders, also written the long way round (every light slot lit, two
 ``inverse()`` or three hand-made inverses per fragment, lighting computed
 four times, 64 sines per fragment), drew the warm sample at 0.1 to 1.3
-times that; runaway loops from 3 (a vertex-stage ``for (;;)`` with a light
+times that; runaway loops from about 3 (a vertex-stage ``for (;;)`` with a light
 body, which llvmpipe stops after 65535 iterations) to 1,000 and more (the
-endless loops of the tests, up to 9,500).  ``RATIO_LIMIT`` is 10, over seven
+endless loops of the tests, up to 10,000).  ``RATIO_LIMIT`` is 10, over seven
 times the slowest correct shader; a loop it lets through is light enough
 for its full draw to take well under the grading time limit.  When a
 sample is too slow it is drawn with an empty scissor box as well, which
