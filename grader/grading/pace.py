@@ -54,7 +54,7 @@ from .scene_state import SceneState
 SAMPLE_BOX_PX = 8
 SAMPLE_TRIANGLES = 4
 RATIO_LIMIT = 10.0
-FLOOR_S = 0.0002  # seconds; the reference's sample draw mostly takes a quarter of it (see above)
+FLOOR_S = 0.0002  # seconds; the reference's sample draw mostly takes a tenth to a quarter of it (see above)
 
 
 @dataclass(frozen=True)
