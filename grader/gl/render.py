@@ -252,11 +252,13 @@ class SceneRenderer:
                 if compat is not None:
                     compat.set_state(values, len(lighting.lights))
                     compat.bind_arrays(program, self._buffers[i]["position"], self._buffers[i]["normal"])
-                    t0 = time.process_time()
-                    compat.draw_arrays(count, first)
-                    self.ctx.finish()
-                    spent += time.process_time() - t0
-                    compat.unbind_arrays()
+                    try:
+                        t0 = time.process_time()
+                        compat.draw_arrays(count, first)
+                        self.ctx.finish()
+                        spent += time.process_time() - t0
+                    finally:
+                        compat.unbind_arrays()
                     continue
                 vao = self._vao(program, i, None, attributes)
                 t0 = time.process_time()
