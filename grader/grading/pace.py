@@ -4,13 +4,18 @@ llvmpipe ends every loop after 65535 iterations, so an endless loop in a
 shader finishes, with plausible colours, after seconds to many minutes:
 whether it then passes or times out depends on the machine's load.  Before
 the student's full draw of a scene, the student's program draws a small
-sample of it (a few triangles of the most visible object, inside an 8x8
-pixel scissor box) that the reference has drawn in the same worker, and the
+sample of it (64 triangles of the most visible object: their vertices, and
+their fragments inside an 8x8 pixel scissor box) that the reference has drawn
+in the same worker, and the
 two times are compared as a ratio of CPU times, which the machine's load
 does not change (so the reference's is measured once per scene and term, and
 kept in the disk cache for the next worker: warm_cache.pace_key);
-a runaway shader costs one sample draw (about 1/250 of the fragments of a
-128-pixel render and a dozen vertices), not the full draw.
+a runaway shader costs one sample draw (about 1/100 of the fragments of a
+128-pixel render and 1/80 of a 5120-triangle sphere's vertices, so that a
+vertex-stage loop weighs in the sample about as much as in the full draw;
+with 4 triangles it weighed 13 times less, and a vertex ``for (;;)`` drew
+its sample at 3 to 4 times the floor, never flagged, while each of its
+128-pixel draws took a second), not the full draw.
 
 Times are CPU time of the worker (llvmpipe's threads included), not wall
 time, so other processes on the machine do not enter the ratio; and only of
@@ -33,9 +38,10 @@ said so).  Correct
 shaders, also written the long way round (every light slot lit, two
 ``inverse()`` or three hand-made inverses per fragment, lighting computed
 four times, 64 sines per fragment), drew the warm sample at 0.1 to 1.3
-times that; runaway loops from about 3 (a vertex-stage ``for (;;)`` with a light
-body, which llvmpipe stops after 65535 iterations) to 1,000 and more (the
-endless loops of the tests, up to 10,000).  ``RATIO_LIMIT`` is 10, over seven
+times that; runaway loops from about 10 (a vertex-stage ``for (;;)`` with a light
+body, which llvmpipe stops after 65535 iterations; 10.6 to 52 over the
+checks, so one of them stops it) to 1,000 and more (the endless loops of
+the tests, up to 14,000).  ``RATIO_LIMIT`` is 10, over seven
 times the slowest correct shader; a loop it lets through is light enough
 for its full draw to take well under the grading time limit.  When a
 sample is too slow it is drawn with an empty scissor box as well, which
@@ -52,7 +58,7 @@ from . import warm_cache
 from .scene_state import SceneState
 
 SAMPLE_BOX_PX = 8
-SAMPLE_TRIANGLES = 4
+SAMPLE_TRIANGLES = 64  # vertices weigh in the sample as in a full draw (docstring)
 RATIO_LIMIT = 10.0
 FLOOR_S = 0.0002  # seconds; the reference's sample draw mostly takes a tenth to a quarter of it (see above)
 

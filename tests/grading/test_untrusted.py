@@ -87,3 +87,17 @@ def test_missing_file_is_a_verdict(tmp_path):
     result = grade_in_child(LAB, tmp_path, timeout=30)
     assert [e.id for e in result.errors] == ["missing-file"]
     assert "phong.frag" in result.errors[0].message
+
+
+@pytest.mark.slow
+def test_a_vertex_loop_that_llvmpipe_cuts_short_is_too_slow_not_a_slow_pass():
+    """A vertex ``for (;;)`` draws the right picture on llvmpipe (which stops every loop after
+    65535 iterations), a second per 128-pixel draw: the sample's 64 triangles weigh its
+    vertex work as the full draw does (with 4 it passed with full marks in 9 s)."""
+    import time
+
+    t0 = time.monotonic()
+    result = grade_in_child(LAB, FAULTY.parent / "pace" / "glgrade" / "vertex-forever", timeout=120.0)
+    assert time.monotonic() - t0 < 30
+    assert [(e.id, e.stage) for e in result.errors] == [("too-slow", "vertex")]
+    assert result.score < result.max_score
