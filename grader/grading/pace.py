@@ -27,7 +27,12 @@ per object, gl/compat.py: with them a correct shader's sample took 2 to 5
 times the reference's) pay for their draws only.  The first draw of a
 program includes compiling its machine code (up to about 1,100 times the floor for
 a correct shader with the worker's ``GALLIVM_PERF=no_opt``), so a first
-sample over the limit is drawn once more and only the warm one decides.
+sample over the limit is drawn once more and only the warm one decides; and
+before a ``too-slow`` verdict the reference is drawn in this very process, just
+then, when its time came from the disk cache: the slower of its two times is
+the yardstick, and the student's sample is drawn a third time against it (on
+a fully loaded machine a correct shader's two warm samples once came out at
+ten times a reference time stored by another worker).
 Measured on llvmpipe (docs/threat-model.md; benchmarks/calibrate_pace.py),
 in glgrade's interface and under gl-compat: the reference's sample draw
 takes 0.02 to 0.16 ms (0.02 to 0.05 in five runs of seven), and its
@@ -117,6 +122,7 @@ class PaceMeter:
     def __init__(self) -> None:
         self._samples: dict[tuple, Optional[Sample]] = {}
         self._reference_s: dict[tuple, float] = {}
+        self._measured_here: set[tuple] = set()  # reference times drawn in this process, not read from disk
 
     def measure(self, state: SceneState, student, reference: Callable[[], object], reference_key, materials,
                 provide_nmatrix: bool, profile=None, disk_key: Optional[str] = None) -> Optional[Pace]:
@@ -145,6 +151,7 @@ class PaceMeter:
                 program = reference()
                 stored = min(timed(program), timed(program))
                 warm_cache.store_pace(disk_key, stored)
+                self._measured_here.add(key)
             self._reference_s[key] = stored
         ref = self._reference_s[key]
         pace = Pace(timed(student, nmatrix=provide_nmatrix, profile=profile), ref)
@@ -153,6 +160,19 @@ class PaceMeter:
         pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix, profile=profile)), ref)
         if not pace.too_slow:
             return pace
+        if key not in self._measured_here:
+            # Before a verdict the student is to read, the yardstick is measured here and now,
+            # beside the student's draws: the stored time is another process's, at another moment
+            # (a loaded machine once made a correct shader's warm samples ten times the stored
+            # reference's).  The slower of the two counts, and the student draws once more.
+            program = reference()
+            timed(program)  # its first draw in this process may compile it
+            now = min(timed(program) for _ in range(3))
+            self._reference_s[key] = ref = max(ref, now)
+            self._measured_here.add(key)
+            pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix, profile=profile)), ref)
+            if not pace.too_slow:
+                return pace
         x, y, _, _ = sample.box
         vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix, profile=profile)
         stage = "vertex" if vertex_only / max(ref, FLOOR_S) > RATIO_LIMIT else "fragment"
