@@ -112,13 +112,7 @@ class CompatContext:
         if err != GL.GL_NO_ERROR:
             raise RuntimeError(f"GL error 0x{int(err):x} setting the built-in state")
 
-    def draw(self, program, position_buffer, normal_buffer, vertices: int, first: int = 0) -> None:
-        """Draw with ``program`` reading gl_Vertex/gl_Normal from two moderngl buffers."""
-        self.bind_arrays(program, position_buffer, normal_buffer)
-        self.draw_arrays(vertices, first)
-        self.unbind_arrays()
-
-    # draw() in three steps, so that the pace sample (SceneRenderer.time_sample) can time the
+    # A draw in three steps, so that the pace sample (SceneRenderer.time_sample) can time the
     # draw call alone, not the Python-side calls around it.
     def bind_arrays(self, program, position_buffer, normal_buffer) -> None:
         """Use ``program`` with gl_Vertex/gl_Normal read from two moderngl buffers."""

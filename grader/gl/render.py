@@ -165,15 +165,30 @@ class SceneRenderer:
         fbo.clear(*(clear or self.scene.background), depth=1.0)
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
-              per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None):
+              per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None,
+              clock: Optional[list] = None):
         """``spans``: per object (first vertex, vertex count), None for all of it.  ``profile``:
-        the interface the program reads (binding.py; default: glgrade's own)."""
+        the interface the program reads (binding.py; default: glgrade's own).  ``clock``: a
+        list that gets the CPU seconds of each object's draw call and the wait for it
+        (ctx.finish), the state it reads set before the clock starts (time_sample)."""
         import moderngl
 
         profile = profile or default_profile()
         compat = self._compat(profile)
         attributes = attribute_names(profile)
         self._begin(fbo, clear)
+        if clock is not None:
+            self.ctx.finish()  # the clear, and whatever was queued before, is not the program's
+
+        def call(draw) -> None:
+            if clock is None:
+                draw()
+                return
+            t0 = time.process_time()
+            draw()
+            self.ctx.finish()
+            clock.append(time.process_time() - t0)
+
         for i, mesh in enumerate(self.meshes):
             values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
             bind(program, profile, values)
@@ -184,10 +199,15 @@ class SceneRenderer:
                 continue
             if compat is not None:
                 compat.set_state(values, len(lighting.lights))
-                compat.draw(program, self._buffers[i]["position"], self._buffers[i]["normal"], count, first)
+                compat.bind_arrays(program, self._buffers[i]["position"], self._buffers[i]["normal"])
+                try:
+                    call(lambda: compat.draw_arrays(count, first))
+                finally:
+                    compat.unbind_arrays()
                 continue
             extra = extras[i] if extras is not None else None
-            self._vao(program, i, extra, attributes).render(moderngl.TRIANGLES, vertices=count, first=first)
+            vao = self._vao(program, i, extra, attributes)
+            call(lambda: vao.render(moderngl.TRIANGLES, vertices=count, first=first))
 
     def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
         w, h = self.scene.width, self.scene.height
@@ -232,40 +252,13 @@ class SceneRenderer:
         programs that should be timed alike (a few uniform writes for a program that reads
         uniforms, some hundred Python-side GL calls for one that reads OpenGL's built-in
         state, gl/compat.py), and it is the grader's cost, not the program's."""
-        import moderngl
-
-        profile = profile or default_profile()
-        compat = self._compat(profile)
-        attributes = attribute_names(profile)
-        lighting = lighting or self.scene.lighting
         materials = materials or [o.material for o in self.scene.objects]
+        clock: list[float] = []
         self._fbo.scissor = box  # applied by fbo.use() in _begin, clear included
         try:
-            self._begin(self._fbo)
-            self.ctx.finish()  # the clear, and whatever was queued before, is not the program's
-            spent = 0.0
-            for i, (first, count) in enumerate(spans):
-                if not count:
-                    continue
-                values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
-                bind(program, profile, values)
-                if compat is not None:
-                    compat.set_state(values, len(lighting.lights))
-                    compat.bind_arrays(program, self._buffers[i]["position"], self._buffers[i]["normal"])
-                    try:
-                        t0 = time.process_time()
-                        compat.draw_arrays(count, first)
-                        self.ctx.finish()
-                        spent += time.process_time() - t0
-                    finally:
-                        compat.unbind_arrays()
-                    continue
-                vao = self._vao(program, i, None, attributes)
-                t0 = time.process_time()
-                vao.render(moderngl.TRIANGLES, vertices=count, first=first)
-                self.ctx.finish()
-                spent += time.process_time() - t0
-            return spent
+            self._draw(self._fbo, program, lighting or self.scene.lighting, materials, provide_nmatrix, spans=spans,
+                       profile=profile, clock=clock)
+            return sum(clock)
         finally:
             self._fbo.scissor = None
 
