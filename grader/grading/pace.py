@@ -54,7 +54,7 @@ runs the vertex stage alone, to name the stage.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable, Optional
 
 import numpy as np
@@ -154,13 +154,14 @@ class PaceMeter:
                 self._measured_here.add(key)
             self._reference_s[key] = stored
         ref = self._reference_s[key]
-        pace = Pace(timed(student, nmatrix=provide_nmatrix, profile=profile), ref)
-        if not pace.too_slow:
-            return pace
-        pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix, profile=profile)), ref)
-        if not pace.too_slow:
-            return pace
-        if key not in self._measured_here:
+
+        def student_s(box=sample.box) -> float:
+            return timed(student, box, provide_nmatrix, profile)
+
+        pace = Pace(student_s(), ref)
+        if pace.too_slow:  # a first draw may have compiled it: the warmer of two decides
+            pace = Pace(min(pace.student_s, student_s()), ref)
+        if pace.too_slow and key not in self._measured_here:
             # Before a verdict the student is to read, the yardstick is measured here and now,
             # beside the student's draws: the stored time is another process's, at another moment
             # (a loaded machine once made a correct shader's warm samples ten times the stored
@@ -170,13 +171,12 @@ class PaceMeter:
             now = min(timed(program) for _ in range(3))
             self._reference_s[key] = ref = max(ref, now)
             self._measured_here.add(key)
-            pace = Pace(min(pace.student_s, timed(student, nmatrix=provide_nmatrix, profile=profile)), ref)
-            if not pace.too_slow:
-                return pace
+            pace = Pace(min(pace.student_s, student_s()), ref)
+        if not pace.too_slow:
+            return pace
         x, y, _, _ = sample.box
-        vertex_only = timed(student, box=(x, y, 0, 0), nmatrix=provide_nmatrix, profile=profile)
-        stage = "vertex" if vertex_only / max(ref, FLOOR_S) > RATIO_LIMIT else "fragment"
-        return Pace(pace.student_s, ref, stage)
+        vertex_only = Pace(student_s(box=(x, y, 0, 0)), ref)  # an empty box: the vertex stage alone
+        return replace(pace, stage="vertex" if vertex_only.too_slow else "fragment")
 
 
 class TooSlow(Exception):
