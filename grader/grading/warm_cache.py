@@ -86,6 +86,21 @@ def _shape(scene: Scene) -> tuple[int, int]:
     return scene.height, scene.width
 
 
+JSON = ("uint8", (None,))  # the schema of a JSON value stored as an entry's array
+
+
+def _json_array(value) -> np.ndarray:
+    return np.frombuffer(json.dumps(value, sort_keys=True).encode("utf-8"), dtype=np.uint8)
+
+
+def _from_json_array(array: np.ndarray):
+    """The JSON value an entry's array holds, or None when it holds none."""
+    try:
+        return json.loads(array.tobytes().decode("utf-8"))
+    except (UnicodeDecodeError, ValueError):
+        return None
+
+
 # -- the probe ----------------------------------------------------------------------
 
 
@@ -142,13 +157,10 @@ def load_masks(key: Optional[str], scene: Scene, program: str, term: str) -> Opt
     h, w = _shape(scene)
     got = array_cache.load(_sha(key, "masks", program, term), {
         "coverage": ("bool", (h, w)), "band": ("bool", (h, w)), "dont_care": ("bool", (h, w)),
-        "reasons": ("uint8", (None,))}, KIND)
+        "reasons": JSON}, KIND)
     if got is None:
         return None
-    try:
-        reasons = json.loads(got["reasons"].tobytes().decode("utf-8"))
-    except (UnicodeDecodeError, ValueError):
-        return None
+    reasons = _from_json_array(got["reasons"])
     if not isinstance(reasons, dict) or not all(isinstance(k, str) and type(v) is int for k, v in reasons.items()):
         return None
     return CompareMasks(np.array(got["coverage"]), np.array(got["band"]), np.array(got["dont_care"]), reasons)
@@ -157,10 +169,10 @@ def load_masks(key: Optional[str], scene: Scene, program: str, term: str) -> Opt
 def store_masks(key: Optional[str], program: str, term: str, masks: CompareMasks) -> None:
     if key is None:
         return
-    reasons = json.dumps({str(k): int(v) for k, v in masks.dont_care_reasons.items()}, sort_keys=True)
+    reasons = {str(k): int(v) for k, v in masks.dont_care_reasons.items()}
     array_cache.store(_sha(key, "masks", program, term), {
         "coverage": masks.coverage, "band": masks.band, "dont_care": masks.dont_care,
-        "reasons": np.frombuffer(reasons.encode("utf-8"), dtype=np.uint8)}, KIND)
+        "reasons": _json_array(reasons)}, KIND)
 
 
 # -- what the reference programs are, without compiling them ------------------------------
@@ -182,22 +194,19 @@ def load_contract(ckey: Optional[str]):
     """The stored contract's entries ({(kind, key): (type, array length)}), or None."""
     if ckey is None:
         return None
-    got = array_cache.load(ckey, {"entries": ("uint8", (None,))}, KIND)
-    if got is None:
-        return None
+    got = array_cache.load(ckey, {"entries": JSON}, KIND)
+    rows = None if got is None else _from_json_array(got["entries"])
     try:
-        rows = json.loads(got["entries"].tobytes().decode("utf-8"))
-        entries = {(str(kind), str(key)): (str(gl_type), int(length)) for kind, key, gl_type, length in rows}
-    except (UnicodeDecodeError, ValueError, TypeError):
+        return {(str(kind), str(key)): (str(gl_type), int(length)) for kind, key, gl_type, length in rows}
+    except (ValueError, TypeError):  # no rows, or rows of another shape
         return None
-    return entries
 
 
 def store_contract(ckey: Optional[str], entries) -> None:
     if ckey is None:
         return
     rows = sorted([kind, key, gl_type, int(length)] for (kind, key), (gl_type, length) in entries.items())
-    array_cache.store(ckey, {"entries": np.frombuffer(json.dumps(rows).encode("utf-8"), dtype=np.uint8)}, KIND)
+    array_cache.store(ckey, {"entries": _json_array(rows)}, KIND)
 
 
 @lru_cache(maxsize=1)
