@@ -207,8 +207,9 @@ class LightingGrader:
         else:
             pace = self.pace.measure(state, student_prog, lambda: self.session.reference_program(spec.reference),
                                      (spec.reference, check.term), materials, lab.provides_nmatrix, profile,
-                                     disk_key=warm_cache.pace_key(state.cache_key, spec.reference, check.term,
-                                                                  self.session.reference_sources(spec.reference)))
+                                     disk_key=lambda: warm_cache.pace_key(
+                                         state.cache_key, spec.reference, check.term,
+                                         self.session.reference_sources(spec.reference)))
             if pace is not None and pace.too_slow:
                 raise TooSlow(check.id, check.scene, check.program, pace)
             t_draw = time.perf_counter()

@@ -125,13 +125,15 @@ class PaceMeter:
         self._measured_here: set[tuple] = set()  # reference times drawn in this process, not read from disk
 
     def measure(self, state: SceneState, student, reference: Callable[[], object], reference_key, materials,
-                provide_nmatrix: bool, profile=None, disk_key: Optional[str] = None) -> Optional[Pace]:
+                provide_nmatrix: bool, profile=None,
+                disk_key: Callable[[], Optional[str]] = lambda: None) -> Optional[Pace]:
         """The student's and the reference's time for the same sample; ``reference`` makes (or
         returns the session's) reference program, called only when its time is not known yet;
         ``reference_key`` names the reference program and the materials (the term) it is drawn
         with; ``profile`` the interface the student's program reads (the reference reads
-        glgrade's own); ``disk_key`` (warm_cache.pace_key) keeps the reference's time for the
-        next process, which then need not compile the reference at all."""
+        glgrade's own); ``disk_key`` makes the key (warm_cache.pace_key) that keeps the reference's
+        time for the next process, which then need not compile the reference at all (made only
+        when this meter does not know the time yet: every check of a warm worker asks)."""
         if state.key not in self._samples:
             self._samples[state.key] = choose_sample(state)
         sample = self._samples[state.key]
@@ -145,12 +147,13 @@ class PaceMeter:
 
         key = (state.key, reference_key)
         if key not in self._reference_s:
-            stored = warm_cache.load_pace(disk_key)
+            pkey = disk_key()
+            stored = warm_cache.load_pace(pkey)
             if stored is None:
                 # The first draw of a fresh program includes llvmpipe's JIT: the warmer of two decides.
                 program = reference()
                 stored = min(timed(program), timed(program))
-                warm_cache.store_pace(disk_key, stored)
+                warm_cache.store_pace(pkey, stored)
                 self._measured_here.add(key)
             self._reference_s[key] = stored
         ref = self._reference_s[key]
