@@ -30,8 +30,8 @@ from pathlib import Path
 from typing import Optional
 
 # WORKER_ENV, worker_command and worker_environment are spawn.py's, named here as before.
-from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, start_worker, take_early, worker_command,  # noqa: F401
-                    worker_environment)
+from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, kill_process, start_worker, take_early,  # noqa: F401
+                    worker_command, worker_environment)
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
@@ -129,17 +129,7 @@ class WorkerProcess:
 
     def kill(self) -> None:
         if self.proc is not None:
-            if self.proc.poll() is None:
-                try:
-                    os.killpg(self.proc.pid, signal.SIGKILL)
-                except (ProcessLookupError, PermissionError):
-                    self.proc.kill()
-            self.proc.wait()
-            for s in (self.proc.stdin, self.proc.stdout):
-                try:
-                    s.close()
-                except OSError:
-                    pass
+            kill_process(self.proc)
         self.proc = None
 
     def close(self) -> None:

@@ -138,7 +138,7 @@ def _discard_untaken() -> None:
 
 def take_early(memory_mb: int, env: Optional[dict]) -> Optional[StartedWorker]:
     """The worker ``start_early`` started, when it was started as asked now (the same limit
-    and environment); None otherwise (it is then left to the parent-death signal)."""
+    and environment); None otherwise (a worker started otherwise is discarded)."""
     global _early
     early, _early = _early, None
     if early is not None and (early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None:
@@ -148,18 +148,26 @@ def take_early(memory_mb: int, env: Optional[dict]) -> Optional[StartedWorker]:
     return None
 
 
-def discard(started: StartedWorker) -> None:
-    """Kill a started worker that will not be used and remove its private folder."""
-    import shutil
-
-    try:
-        os.killpg(started.proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        started.proc.kill()
-    started.proc.wait()
-    for stream in (started.proc.stdin, started.proc.stdout, started.stderr):
+def kill_process(proc: subprocess.Popen) -> None:
+    """SIGKILL a worker and its process group (a shader's driver threads, anything it
+    started), reap it and close our ends of its pipes."""
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            proc.kill()
+    proc.wait()
+    for stream in (proc.stdin, proc.stdout):
         try:
             stream.close()
         except OSError:
             pass
+
+
+def discard(started: StartedWorker) -> None:
+    """Kill a started worker that will not be used and remove its private folder."""
+    import shutil
+
+    kill_process(started.proc)
+    started.stderr.close()
     shutil.rmtree(started.private, ignore_errors=True)
