@@ -67,19 +67,17 @@ from pathlib import Path
 from grader.gl.context import create_context
 from grader.gl.program import build_program
 from grader.gl.render import SceneRenderer
-from grader.grading.session import DEFAULT_RESOLUTION, at_resolution
+from grader.grading.session import GradingSession
 from grader.io.labs import load_lab
-from grader.io.scenes import load_scene_by_name
 from grader.io.shaders import student_sources
-from grader.model.variation import vary_scene
 
 lab = load_lab(sys.argv[1])
 ctx = create_context()
+session = GradingSession(ctx)  # only for its rule of a check's scene: resolution, variation (seed 1)
 renderers = {}
-for check in lab.checks:  # the scenes, drawn once before timing starts (a warm worker has them)
+for check in lab.checks:  # the scenes' GL objects, made before timing starts (a warm worker has them)
     if (check.scene, check.vary) not in renderers:
-        scene = at_resolution(load_scene_by_name(check.scene), DEFAULT_RESOLUTION)
-        renderers[check.scene, check.vary] = SceneRenderer(ctx, vary_scene(scene, check.vary, 1) if check.vary else scene)
+        renderers[check.scene, check.vary] = SceneRenderer(ctx, session.load_scene(check.scene, check.vary, 1))
 sys.stdout.write("ready\n"); sys.stdout.flush(); sys.stdin.readline()
 t0 = time.perf_counter()
 for folder in sys.argv[2:]:
