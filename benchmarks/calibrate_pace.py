@@ -33,11 +33,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from grader.isolation.spawn import WORKER_ENV  # noqa: E402
+from grader.isolation.spawn import SHADER_CACHE_OFF, WORKER_ENV  # noqa: E402
 
 for _name, _value in WORKER_ENV.items():  # before any GL is loaded
     os.environ.setdefault(_name, _value)
-os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"  # as in a worker: every first draw compiles
+os.environ.update(SHADER_CACHE_OFF)  # as in a worker: every first draw compiles
 
 from grader.diagnose.submission import write_reference_submission  # noqa: E402
 from grader.gl.binding import default_profile  # noqa: E402

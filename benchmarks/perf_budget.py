@@ -53,6 +53,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Optional
 
+from grader.isolation.spawn import SHADER_CACHE_OFF
+
 ROOT = Path(__file__).resolve().parents[1]
 PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
 GLGRADE = ROOT / ".venv" / "bin" / "glgrade"
@@ -337,8 +339,8 @@ def _timed(cmd, **kw) -> tuple[float, float, subprocess.CompletedProcess]:
 # The worker may not use Mesa's shader cache (docs/threat-model.md: nothing of a submission
 # outlives its grading), and a student's shaders are new to it anyway; the floor
 # compiles the same two programs every run, so from the second run on Mesa reads them from
-# its cache.  The floor is also measured with the cache off: what compiling costs for real.
-NO_SHADER_CACHE = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABLE": "true"}
+# its cache.  The floor is also measured with the cache off (SHADER_CACHE_OFF, as in a
+# worker): what compiling costs for real.
 
 
 def floor_once(draws: int, size: int, env: Optional[dict] = None) -> tuple[float, float]:
@@ -365,7 +367,7 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
         wall, cpu = floor_once(draws, size)
         floors.append(wall)
         floor_cpus.append(cpu)
-        compiled.append(floor_once(draws, size, NO_SHADER_CACHE)[0])
+        compiled.append(floor_once(draws, size, SHADER_CACHE_OFF)[0])
         wall, cpu, proc = _timed([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
         walls.append(wall)
         cpus.append(cpu)
@@ -477,7 +479,7 @@ def main(argv=None) -> int:
     child = subprocess.run([sys.executable, __file__, "--cold-child", "--lab", args.lab, "--resolution",
                             args.resolution]
                            + (["--profile"] if args.profile else []), capture_output=True, text=True, check=True,
-                           env={**os.environ, **NO_SHADER_CACHE})
+                           env={**os.environ, **SHADER_CACHE_OFF})
     report["cold_in_process"] = json.loads(child.stdout)
     report["warm"] = warm(args.lab, args.repeat, args.mutant, args.profile, res)
     report["probing"] = probing_cost(args.lab, args.repeat, args.mutant)

@@ -29,6 +29,9 @@ DEFAULT_MEMORY_MB = 4096
 # check of every lab, each catalogue mistake's included, are bit-identical
 # (tests/speed/test_worker_env.py).
 WORKER_ENV = {"GALLIVM_PERF": "no_opt", "LP_NATIVE_VECTOR_WIDTH": "128"}
+# Mesa's shader cache, off in every worker whatever the caller sets (worker_environment);
+# MESA_GLSL_CACHE_DISABLE is the name older Mesa reads.
+SHADER_CACHE_OFF = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABLE": "true"}
 
 # The folder that holds this ``grader`` package (a checkout's root, or site-packages).
 PACKAGE_PARENT = Path(__file__).resolve().parents[2]
@@ -57,8 +60,7 @@ def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
     # or every worker would start cold.
     root = cache_root(env)
     env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
-    env["MESA_SHADER_CACHE_DISABLE"] = "true"
-    env["MESA_GLSL_CACHE_DISABLE"] = "true"  # the name older Mesa reads
+    env.update(SHADER_CACHE_OFF)
     env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
     env["TMPDIR"] = str(private_dir / "tmp")
     return env
