@@ -8,6 +8,7 @@ submissions are graded with real renders, the class through a real batch.
 """
 from __future__ import annotations
 
+import html
 import json
 import re
 import shutil
@@ -56,8 +57,7 @@ def shown(page: Path, width: int) -> dict:
         probe.unlink()
     found = re.search(r'<pre id="glgrade-probe">(.*?)</pre>', proc.stdout, re.S)
     assert found, f"Chromium showed no probe for {page.name}: {proc.stderr[-2000:]}"
-    return json.loads(found.group(1).replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", '"')
-                      .replace("&amp;", "&"))
+    return json.loads(html.unescape(found.group(1)))
 
 
 def _fits(seen: dict) -> None:
