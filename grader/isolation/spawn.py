@@ -21,14 +21,18 @@ from ..io.cache_location import cache_root
 
 DEFAULT_MEMORY_MB = 4096
 # The worker's environment unless the caller sets these.  Every submission is a new
-# shader, so llvmpipe JIT-compiles it at its first draw: that is most of a warm regrade
-# after an edit and about half of a submission's time in a batch.  LLVM's optimisation
-# passes buy nothing at 128x128, and 4-wide vectors instead of the CPU's 8-wide AVX ones
-# make smaller code that compiles about a fifth faster (a Phong program's first draw
-# 80-110 ms -> 60-90 ms) and draws as fast at this size.  With both, the renders of every
-# check of every lab, each catalogue mistake's included, are bit-identical
-# (tests/speed/test_worker_env.py).
-WORKER_ENV = {"GALLIVM_PERF": "no_opt", "LP_NATIVE_VECTOR_WIDTH": "128"}
+# shader, so llvmpipe JIT-compiles it at its first draw: that was most of a warm regrade
+# after an edit and about half of a submission's time in a batch.  Without LLVM's
+# optimisation passes and with its fastest code generator (GALLIVM_PERF=nopt) a Phong
+# program's first draw takes 35-45 ms instead of 85-90; its full 128x128 draws take as long
+# as before.  4-wide vectors instead of the CPU's 8-wide AVX ones make smaller code that
+# compiles faster again and draws as fast at this size.  With both, the renders of every
+# check of every lab are bit-identical (tests/speed/test_worker_env.py; when this changed,
+# every catalogue mistake's too, and every result of the submission corpus but the NaN
+# count of a shader whose output is never written, which is undefined).  Mesa ignores a name
+# it does not know without a word: "no_opt", set here before, did nothing; a test now
+# asks Mesa for its list.
+WORKER_ENV = {"GALLIVM_PERF": "nopt", "LP_NATIVE_VECTOR_WIDTH": "128"}
 # Mesa's shader cache, off in every worker whatever the caller sets (worker_environment);
 # MESA_GLSL_CACHE_DISABLE is the name older Mesa reads.
 SHADER_CACHE_OFF = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABLE": "true"}

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 
@@ -51,6 +52,25 @@ def test_the_worker_environment_draws_bit_identical_pictures():
     assert a.size > 100_000 and a.size == b.size
     np.testing.assert_array_equal(a.view(np.uint32), b.view(np.uint32))  # bits, NaNs included
 
+
+
+PRINT_RENDERER = "from grader.gl.context import create_context, renderer_info; print(renderer_info(create_context()).renderer)"
+
+
+def test_mesa_knows_every_setting_of_the_worker_environment():
+    # Mesa ignores a GALLIVM_PERF name it does not know, and says nothing: the worker set
+    # "no_opt" (Mesa's name is "nopt") for two sessions, and it did nothing while the test above
+    # passed.  Given "help", Mesa lists the names it knows on stderr.
+    env = {**os.environ, **WORKER_ENV, "GALLIVM_PERF": "help", "GLGRADE_CACHE_DIR": "off"}
+    proc = subprocess.run([sys.executable, "-c", PRINT_RENDERER], capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    if "llvmpipe" not in proc.stdout:
+        pytest.skip(f"the settings are llvmpipe's; the renderer is {proc.stdout.strip()}")
+    known = set(re.findall(r"^\|\s*(\w+) \[0x[0-9a-f]+\]", proc.stderr, re.M))
+    assert "nopt" in known, proc.stderr  # Mesa printed its list, and it is the list we read
+    assert set(WORKER_ENV["GALLIVM_PERF"].split(",")) <= known
+    # llvmpipe names its vector width in the renderer string: "llvmpipe (LLVM 15.0.6, 128 bits)".
+    assert f"{WORKER_ENV['LP_NATIVE_VECTOR_WIDTH']} bits" in proc.stdout
 
 
 def test_the_workers_environment_leaves_llvmpipe_threads_to_the_caller(monkeypatch):
