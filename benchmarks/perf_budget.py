@@ -192,20 +192,20 @@ PROBING_VARIANTS = {"lighting-terms": ("fixed-exponent-32", "diffuse-uses-specul
 def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
     """A failing lab check (warm, hidden checks included) with behaviour diagnosis and without.
 
-    Without = grading.with_behaviour replaced by the catalogue's ranking alone, i.e. the
+    Without = behaviour.with_behaviour (which the lighting grader imports when it diagnoses) replaced by the catalogue's ranking alone, i.e. the
     failing lab check as it was before probing; both in the same session and run, best of
     ``repeat``.  Measured for the catalogue mutant of the faulty figure and for the corpus's
     non-literal variants of the lab.
     """
     import warnings
 
-    import grader.grading.lighting as grading
+    import grader.grading.behaviour as behaviour
     from grader.io.labs import find_lab
 
     warnings.simplefilter("ignore")
     lab = find_lab(lab_id)
     corpus = ROOT / "tests" / "submissions" / "corpus"
-    with_behaviour = grading.with_behaviour
+    with_behaviour = behaviour.with_behaviour
     without = lambda *a: (a[-1], {})  # noqa: E731 - the ranked catalogue names, unchanged
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -218,7 +218,7 @@ def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
                 renders = 0
                 for _ in range(repeat + 1):  # the first round warms the caches
                     for mode in ("without", "with"):
-                        grading.with_behaviour = with_behaviour if mode == "with" else without
+                        behaviour.with_behaviour = with_behaviour if mode == "with" else without
                         t0 = time.perf_counter()
                         r = session.grade(lab, folder, include_hidden=True, seed=11)
                         times[mode].append(time.perf_counter() - t0)
@@ -229,7 +229,7 @@ def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
                              "ratio": best["with"] / best["without"], "probe_renders": renders,
                              "failed_checks": sum(not c.passed for c in r.checks)}
         finally:
-            grading.with_behaviour = with_behaviour
+            behaviour.with_behaviour = with_behaviour
             session.close()
     return out
 

@@ -1,6 +1,7 @@
 """The headless EGL context: made here, passed around, never a global."""
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 from ..model.errors import GLUnavailableError
@@ -34,6 +35,15 @@ def create_context(require: int = 330):
         import moderngl
     except ImportError as exc:  # pragma: no cover - install problem
         raise GLUnavailableError(f"moderngl is not importable ({exc}); pip install moderngl") from exc
+    if sys.platform.startswith("linux"):
+        # The libraries by their sonames, which the dynamic loader finds as find_library
+        # would: glcontext otherwise runs ``ldconfig -p`` twice to find them (6 ms of a
+        # worker's start).  A system where they are named otherwise gets the search.
+        try:
+            return moderngl.create_context(standalone=True, backend="egl", require=require,
+                                           libgl="libGL.so.1", libegl="libEGL.so.1")
+        except Exception:
+            pass
     try:
         return moderngl.create_context(standalone=True, backend="egl", require=require)
     except Exception as exc:  # moderngl/glcontext raise bare Exceptions

@@ -24,14 +24,12 @@ from ..compare.metrics import ALPHA, Comparison, compare_images
 from ..diagnose.alpha import AlphaSample, alpha_finding
 from ..diagnose.catalogue import UNPROVIDED_UNIFORM_MUTANTS
 from ..diagnose.interface import fragment_outputs, unread_outputs_like, unwritten_inputs, unwritten_outputs
-from ..diagnose.interface_report import interface_report
 from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
 from ..gl.binding import default_profile
 from ..gl.contract import Contract, interface_mismatches
 from ..gl.program import ProgramBuildError
 from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
-from ..io.glsl_declarations import read_declarations
 from ..io.shaders import student_sources
 from ..model.errors import SubmissionFileError
 from ..model.findings import Finding, explains_picture, in_report_order
@@ -42,7 +40,6 @@ from ..model.result import CheckResult, Verdict
 from ..model.text import printable
 from ..model.verdicts import VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
-from .behaviour import with_behaviour
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
 from .pace import PaceMeter, TooSlow
@@ -153,7 +150,12 @@ class LightingGrader:
                 continue
             if not profile.is_default:
                 # A course's own interface: the profile says the names and types (interface_report);
-                # a wrong-typed one is left unset and named first when a check fails.
+                # a wrong-typed one is left unset and named first when a check fails.  Imported
+                # here, as behaviour is in _diagnose: a cold worker grading glgrade's own
+                # interface, or a passing submission, never loads them (about 12 ms).
+                from ..diagnose.interface_report import interface_report
+                from ..io.glsl_declarations import read_declarations
+
                 declared = read_declarations(vs.text, vs.file, "vertex").merged(
                     read_declarations(fs.text, fs.file, "fragment"))
                 reports[spec.name] = interface_report(profile, spec.name, declared, set(program))
@@ -319,6 +321,8 @@ class LightingGrader:
         notes = {}
         if by_behaviour:
             # Behaviour (probing, fitting) names mistake families and rules out catalogue names.
+            from .behaviour import with_behaviour
+
             found, notes = with_behaviour(self.session, lab, check, program, state, student_prog, student, masks,
                                           found)
         closest = next(((d.id, images[d.id]) for d in found if d.id in images), None)

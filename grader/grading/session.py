@@ -14,6 +14,7 @@ import hashlib
 import time
 import warnings
 from dataclasses import replace
+from functools import cached_property
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -65,13 +66,18 @@ class GradingSession:
         self.disk_cache = disk_cache
         self.renderer = str(renderer_info(self.ctx))
         self._texts = reference_texts()
-        self.catalogue = load_catalogue()
         self._programs: dict[tuple, object] = {}
         self._student_programs: list = []  # the submission being graded's, released after it
         self._scenes: dict[tuple, SceneState] = {}
         self._graders: dict[str, LabGrader] = {}
 
     # -- warm state ----------------------------------------------------------
+    @cached_property
+    def catalogue(self):
+        """The mistake catalogue, read when a diagnosis or a mistake's render first needs it:
+        a passing submission in a fresh worker never does."""
+        return load_catalogue()
+
     def reference_program(self, name: str):
         key = ("reference", name)
         if key not in self._programs:
