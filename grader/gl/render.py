@@ -166,17 +166,24 @@ class SceneRenderer:
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
               per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None,
-              clock: Optional[list] = None):
+              clock: Optional[list] = None, scissor: Optional[tuple] = None):
         """``spans``: per object (first vertex, vertex count), None for all of it.  ``profile``:
         the interface the program reads (binding.py; default: glgrade's own).  ``clock``: a
         list that gets the CPU seconds of each object's draw call and the wait for it
-        (ctx.finish), the state it reads set before the clock starts (time_sample)."""
+        (ctx.finish), the state it reads set before the clock starts (time_sample).
+        ``scissor``: the box (x, y, w, h) the draws are limited to, set after the whole
+        framebuffer is cleared; the caller resets ``fbo.scissor``."""
         import moderngl
 
         profile = profile or default_profile()
         compat = self._compat(profile)
         attributes = attribute_names(profile)
         self._begin(fbo, clear)
+        if scissor is not None:
+            # After the clear: Mesa clears a scissored part of a framebuffer by drawing a quad
+            # with shaders of its own, which llvmpipe JIT-compiles at the first such clear
+            # (19 ms of every fresh worker); a whole clear is a memset.
+            fbo.scissor = scissor  # applied at once to the framebuffer bound by _begin
         if clock is not None:
             self.ctx.finish()  # the clear, and whatever was queued before, is not the program's
 
@@ -254,10 +261,9 @@ class SceneRenderer:
         state, gl/compat.py), and it is the grader's cost, not the program's."""
         materials = materials or [o.material for o in self.scene.objects]
         clock: list[float] = []
-        self._fbo.scissor = box  # applied by fbo.use() in _begin, clear included
         try:
             self._draw(self._fbo, program, lighting or self.scene.lighting, materials, provide_nmatrix, spans=spans,
-                       profile=profile, clock=clock)
+                       profile=profile, clock=clock, scissor=box)
             return sum(clock)
         finally:
             self._fbo.scissor = None
