@@ -166,7 +166,7 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
-    from .model.variation import local_seed
+    from .model.seeds import local_seed
 
     seed = local_seed(seed, hidden)
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:

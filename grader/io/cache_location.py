@@ -7,11 +7,11 @@ before the worker is spawned.
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping, Optional
 
 
-def cache_root(environ: Optional[Mapping[str, str]] = None) -> Optional[Path]:
+def cache_root(environ: Mapping[str, str] | None = None) -> Path | None:
     """The cache's folder under ``environ`` (default: this process's), or None when the cache is off."""
     environ = os.environ if environ is None else environ
     env = environ.get("GLGRADE_CACHE_DIR")

@@ -13,9 +13,7 @@ import signal
 import subprocess
 import sys
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Optional
 
 from ..io.cache_location import cache_root
 
@@ -50,7 +48,7 @@ def worker_command() -> list[str]:
     return [sys.executable, "-I", "-u", "-c", _BOOTSTRAP, str(PACKAGE_PARENT)]
 
 
-def worker_environment(base: Optional[dict], private_dir: Path) -> dict:
+def worker_environment(base: dict | None, private_dir: Path) -> dict:
     """``base`` (default: ours) without ``PYTHON*`` variables, paths made absolute, Mesa's
     shader cache off: a student's shaders are not written under ~/.cache, and one
     submission's cached binaries cannot serve another's."""
@@ -95,18 +93,22 @@ def child_limits(mb: int, parent_pid: int):
     return apply
 
 
-@dataclass
 class StartedWorker:
-    """A worker process just started: not yet known to be ready."""
+    """A worker process just started: not yet known to be ready.  A plain class: this
+    module is imported before the worker starts, and dataclasses and typing were 18 ms
+    of that."""
 
-    proc: subprocess.Popen
-    private: Path  # its working folder, cache and TMPDIR (cwd/, cache/, tmp/)
-    stderr: IO[bytes]
-    memory_mb: int
-    env: Optional[dict]
+    __slots__ = ("proc", "private", "stderr", "memory_mb", "env")
+
+    def __init__(self, proc: subprocess.Popen, private: Path, stderr, memory_mb: int, env: dict | None):
+        self.proc = proc
+        self.private = private  # its working folder, cache and TMPDIR (cwd/, cache/, tmp/)
+        self.stderr = stderr  # a temporary binary file
+        self.memory_mb = memory_mb
+        self.env = env
 
 
-def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: Optional[dict] = None) -> StartedWorker:
+def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: dict | None = None) -> StartedWorker:
     """Start a worker without waiting for it (``env``: the base environment, default ours)."""
     stderr = tempfile.TemporaryFile()
     private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
@@ -121,7 +123,7 @@ def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: Optional[dict] = None)
     return StartedWorker(proc, private, stderr, memory_mb, env)
 
 
-_early: Optional[StartedWorker] = None
+_early: StartedWorker | None = None
 
 
 def start_early() -> None:
@@ -142,7 +144,7 @@ def _discard_untaken() -> None:
         discard(early)
 
 
-def take_early(memory_mb: int, env: Optional[dict]) -> Optional[StartedWorker]:
+def take_early(memory_mb: int, env: dict | None) -> StartedWorker | None:
     """The worker ``start_early`` started, when it was started as asked now (the same limit
     and environment); None otherwise (a worker started otherwise is discarded)."""
     global _early
