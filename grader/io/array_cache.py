@@ -30,8 +30,10 @@ trusted blindly:
   FORMAT below says: a JSON header places raw arrays whose dtypes are the
   reader's, so nothing in a file can run code or allocate; an entry must
   hold exactly the expected arrays (names, dtypes, shapes), name its own key
-  and carry the SHA-256 of its arrays.  Anything else (truncated, corrupt,
-  renamed, from another version) counts as a miss and is rebuilt.
+  and carry the CRC-32 of its arrays.  Anything else (truncated, corrupt,
+  renamed, from another version) counts as a miss and is rebuilt.  The CRC
+  finds a damaged file, not a forged one: whoever could write the folder could
+  write any digest, which is why the folder must be private.
 - Writers write a private temporary file in the folder and rename it into
   place (atomic on POSIX), so concurrent workers never see half an entry; two
   writers of one key write the same bytes, and the last rename wins.
@@ -50,6 +52,7 @@ import math
 import os
 import stat
 import tempfile
+import zlib
 from functools import lru_cache
 from pathlib import Path
 from typing import Mapping, Optional
@@ -62,8 +65,9 @@ from .cache_location import cache_root
 # shape], ...]}), then each array's bytes in that order, its dtype the reader's schema's.
 # Format 1 was an .npz (a zip), whose reading was 1.3 ms of an entry's 1.5 ms, and .npy
 # records cost 0.3 ms an array in NumPy's header parser: a cold check reads about 40
-# entries of 1 to 5 arrays.
-FORMAT = "glgrade-arrays-2"
+# entries of 1 to 5 arrays.  Format 3 carries a CRC-32 instead of a SHA-256: the 7 MB a
+# cold check reads took 6 ms to hash and take 2 ms.
+FORMAT = "glgrade-arrays-3"
 SUFFIX = ".arrays"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 DEFAULT_LIMIT_MB = 256
@@ -102,13 +106,13 @@ def _usable_dir(kind: str, create: bool) -> Optional[Path]:
 
 
 def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
-    """SHA-256 over the key and every array's name, dtype, shape and bytes."""
-    h = hashlib.sha256(key.encode())
+    """CRC-32 over the key and every array's name, dtype, shape and bytes, as 8 hex digits."""
+    crc = zlib.crc32(key.encode())
     for name in sorted(arrays):
         a = np.ascontiguousarray(arrays[name])
-        h.update(f"|{name}|{a.dtype.str}|{a.shape}|".encode())
-        h.update(a.tobytes())
-    return h.hexdigest()
+        crc = zlib.crc32(f"|{name}|{a.dtype.str}|{a.shape}|".encode(), crc)
+        crc = zlib.crc32(a.reshape(-1).view(np.uint8), crc)  # the array's own memory, not a copy
+    return f"{crc:08x}"
 
 
 MAX_HEADER_BYTES = 64 * 1024
@@ -256,12 +260,15 @@ def prune(folder: Path, limit: Optional[int] = None) -> int:
 
 @lru_cache(maxsize=1)
 def package_stamp() -> str:
-    """A hash of glgrade's source (every module of the package) and numpy's version."""
+    """A stamp of glgrade's source (every module of the package: its path, size and
+    modification time) and numpy's version.  The sizes and times are what Python itself
+    trusts to tell whether a module's compiled bytecode is still its source; reading and
+    hashing the 800 KB of source was 6-8 ms of every worker's start."""
     package = Path(__file__).resolve().parents[1]
     h = hashlib.sha256(f"numpy {np.__version__}".encode())
     for path in sorted(package.rglob("*.py")):
-        h.update(str(path.relative_to(package)).encode())
-        h.update(path.read_bytes())
+        st = path.stat()
+        h.update(f"{path.relative_to(package)}|{st.st_size}|{st.st_mtime_ns}\n".encode())
     return h.hexdigest()
 
 
