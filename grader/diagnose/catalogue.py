@@ -9,7 +9,6 @@ they are the functions of colour.glsl, each graded by its own test program.
 """
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -18,6 +17,7 @@ from typing import Optional
 from ..model.shader import Patch, ShaderSource
 from ..io.locations import reference_dirs
 from ..io.shaders import apply_patches, reference_sources
+from ..io import toml_cache
 from ..model.errors import LabError
 
 # A uniform that a lab may leave out, and the catalogue mistake of reading it anyway.  The
@@ -89,8 +89,8 @@ def load_catalogue(path: Optional[Path] = None) -> dict[str, Mutant]:
 def _load(src: str, mtime: float) -> tuple[tuple[str, Mutant], ...]:
     # mtime is part of the cache key so that an edited catalogue is read again
     try:
-        data = tomllib.loads(Path(src).read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
+        data = toml_cache.loads(Path(src).read_text(encoding="utf-8"))
+    except toml_cache.TOMLSyntaxError as exc:
         raise LabError(src, "-", f"not valid TOML: {exc}") from None
     out: dict[str, Mutant] = {}
     for i, m in enumerate(data.get("mutant", [])):

@@ -1,6 +1,6 @@
 """A disk cache of arrays that are slow to make and the same every time: what a cold start skips.
 
-Two kinds of entries (one folder each):
+Three kinds of entries (one folder each):
 
 - ``geometry``: a mesh's triangles (io/meshes.py).  Building them takes trimesh,
   whose import (through scipy.spatial) was most of a cold ``glgrade check``.
@@ -22,7 +22,8 @@ The cache is an optimisation, never a source of truth, so nothing it holds is
 trusted blindly:
 
 - It lives in ``$GLGRADE_CACHE_DIR``, else ``$XDG_CACHE_HOME/glgrade``, else
-  ``~/.cache/glgrade`` (folders ``geometry/``, ``scenes/``), created private (0700).  A
+  ``~/.cache/glgrade`` (folders ``geometry/``, ``scenes/``, ``colour/``; io/cache_files.py
+  has the folders' rules, which toml_cache.py's ``toml/`` shares), created private (0700).  A
   folder or file that is not owned by this user, or that others may write, is
   not used: someone who could write there could change what a shader is
   graded on.  ``GLGRADE_CACHE_DIR=off`` turns the cache off.
@@ -49,9 +50,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import stat
-import tempfile
 import zlib
 from functools import lru_cache
 from pathlib import Path
@@ -59,7 +57,7 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from .cache_location import cache_root
+from . import cache_files
 
 # An entry is one file: a line of JSON ({"format", "key", "digest", "arrays": [[name,
 # shape], ...]}), then each array's bytes in that order, its dtype the reader's schema's.
@@ -70,39 +68,14 @@ from .cache_location import cache_root
 FORMAT = "glgrade-arrays-3"
 SUFFIX = ".arrays"
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
-DEFAULT_LIMIT_MB = 256
-_pruned: set = set()  # the folders this process has pruned
 
 # name -> (dtype, shape), a shape's None standing for any length
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
-KINDS = ("geometry", "scenes", "colour")
 
 
 def cache_dir(kind: str = "geometry") -> Optional[Path]:
-    """The folder of one kind of entry, or None when the cache is off."""
-    if kind not in KINDS:
-        raise ValueError(f"unknown cache kind {kind!r}")
-    root = cache_root()
-    return None if root is None else root / kind
-
-
-def _private(st: os.stat_result) -> bool:
-    return st.st_uid == os.geteuid() and not (st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
-
-
-def _usable_dir(kind: str, create: bool) -> Optional[Path]:
-    folder = cache_dir(kind)
-    if folder is None:
-        return None
-    try:
-        if create:
-            folder.mkdir(parents=True, exist_ok=True, mode=0o700)
-        st = os.lstat(folder)
-    except OSError:
-        return None
-    if not stat.S_ISDIR(st.st_mode) or not _private(st):
-        return None
-    return folder
+    """The folder of one kind of array entry, or None when the cache is off."""
+    return cache_files.cache_dir(kind)
 
 
 def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
@@ -156,21 +129,14 @@ def _read_entry(data: bytes, schema: Schema) -> Optional[tuple[dict, dict[str, n
 
 def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str, np.ndarray]]:
     """The arrays stored under ``key`` if a trustworthy, intact entry exists, else None."""
-    folder = _usable_dir(kind, create=False)
+    folder = cache_files.usable_folder(kind, create=False)
     if folder is None:
         return None
-    path = folder / f"{key}{SUFFIX}"
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
-    except OSError:
+    data = cache_files.read_entry(folder / f"{key}{SUFFIX}", MAX_ENTRY_BYTES)
+    if data is None:
         return None
     try:
-        with os.fdopen(fd, "rb") as f:
-            st = os.fstat(f.fileno())
-            if not stat.S_ISREG(st.st_mode) or not _private(st) or st.st_size > MAX_ENTRY_BYTES:
-                return None
-            data = f.read(st.st_size + 1)
-        entry = _read_entry(data, schema) if len(data) == st.st_size else None  # not changed while read
+        entry = _read_entry(data, schema)
     except Exception:  # corrupt or foreign: a miss, rebuilt by the caller
         return None
     if entry is None:
@@ -180,10 +146,6 @@ def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str,
         return None
     if header.get("digest") != digest(key, stored):
         return None
-    try:
-        os.utime(path)  # used now: the last to be pruned
-    except OSError:
-        pass
     return stored
 
 
@@ -198,64 +160,15 @@ def encode(key: str, arrays: Mapping[str, np.ndarray], digest_: Optional[str] = 
 
 def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") -> bool:
     """Write ``arrays`` under ``key`` atomically; False (and no error) when the cache cannot be written."""
-    folder = _usable_dir(kind, create=True)
+    folder = cache_files.usable_folder(kind, create=True)
     if folder is None:
         return False
-    data = encode(key, arrays)
-    tmp = None
-    try:
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=SUFFIX, delete=False) as f:
-            tmp = f.name
-            f.write(data)
-        os.replace(tmp, folder / f"{key}{SUFFIX}")
-        if folder not in _pruned:  # once per process and folder: listing a full folder costs
-            _pruned.add(folder)    # milliseconds, and one process adds a few megabytes at most
-            prune(folder)
-        return True
-    except OSError:
-        if tmp is not None:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-        return False
-
-
-def _limit_bytes() -> int:
-    try:
-        return max(1, int(float(os.environ.get("GLGRADE_CACHE_MB", DEFAULT_LIMIT_MB)) * 1024 * 1024))
-    except ValueError:
-        return DEFAULT_LIMIT_MB * 1024 * 1024
+    return cache_files.write_entry(folder, f"{key}{SUFFIX}", encode(key, arrays), SUFFIX)
 
 
 def prune(folder: Path, limit: Optional[int] = None) -> int:
-    """Remove the least recently used entries while ``folder`` holds more than ``limit`` bytes
-    (down to three quarters of it); the number removed."""
-    limit = _limit_bytes() if limit is None else limit
-    entries = []
-    try:
-        with os.scandir(folder) as it:
-            for e in it:
-                if (e.name.endswith((SUFFIX, ".npz")) and not e.name.startswith(".")  # .npz: format 1's
-                        and e.is_file(follow_symlinks=False)):
-                    st = e.stat(follow_symlinks=False)
-                    entries.append((st.st_mtime_ns, st.st_size, e.path))
-    except OSError:
-        return 0
-    total = sum(size for _, size, _ in entries)
-    if total <= limit:
-        return 0
-    removed = 0
-    for _, size, path in sorted(entries):
-        if total <= limit * 3 // 4:
-            break
-        try:
-            os.unlink(path)
-        except OSError:
-            continue
-        total -= size
-        removed += 1
-    return removed
+    """cache_files.prune of an array folder (its ``.npz`` entries of format 1 included)."""
+    return cache_files.prune(folder, (SUFFIX, ".npz"), limit)
 
 
 @lru_cache(maxsize=1)

@@ -32,13 +32,13 @@ from __future__ import annotations
 import difflib
 import math
 import re
-import tomllib
 from dataclasses import fields, replace
 from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
+from . import toml_cache
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
@@ -116,8 +116,8 @@ def scene_file(name: str) -> Path | None:
 @lru_cache(maxsize=8)
 def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError):
+        data = toml_cache.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, toml_cache.TOMLSyntaxError):
         return frozenset()  # the catalogue's own loader reports a broken catalogue
     return frozenset(m.get("id") for m in data.get(table, []) if isinstance(m, dict))
 
@@ -187,10 +187,10 @@ def load_lab(path: str | Path) -> LabSpec:
         path = path / "lab.toml"
     src = str(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = toml_cache.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise LabError(src, "-", "file not found") from None
-    except tomllib.TOMLDecodeError as exc:
+    except toml_cache.TOMLSyntaxError as exc:
         raise LabError(src, "-", f"not valid TOML: {exc}") from None
     _unknown(src, "", data, _LAB_KEYS)
     lab_id = _get(src, data, "id", str)

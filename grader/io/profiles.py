@@ -28,13 +28,13 @@ from __future__ import annotations
 
 import difflib
 import re
-import tomllib
 from pathlib import Path
 from typing import Mapping, Optional
 
 from ..model.errors import LabError
 from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS, QUANTITIES, SPACES, Binding,
                                InterfaceProfile)
+from . import toml_cache
 from .locations import labs_dirs
 
 DEFAULT_PROFILE = "glgrade"
@@ -258,12 +258,12 @@ def load_profile_file(path: Path) -> InterfaceProfile:
     path = Path(path)
     src = str(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = toml_cache.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         _fail(src, "-", "file not found")
     except (OSError, UnicodeDecodeError) as exc:
         _fail(src, "-", f"cannot be read: {exc}")
-    except tomllib.TOMLDecodeError as exc:
+    except toml_cache.TOMLSyntaxError as exc:
         _fail(src, "-", f"not valid TOML: {exc}")
     return profile_from_table(data, src, default_name=path.stem)
 

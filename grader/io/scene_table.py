@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 import warnings
 from pathlib import Path
 from typing import Any, Iterable, Optional
@@ -16,6 +15,7 @@ from typing import Any, Iterable, Optional
 import numpy as np
 
 from ..model.errors import SceneError
+from . import toml_cache
 
 
 class SceneWarning(UserWarning):
@@ -150,11 +150,12 @@ class SceneTable:
 
 def read_toml(path: Path) -> dict:
     try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
+        return toml_cache.loads(Path(path).read_bytes().decode("utf-8"))
     except FileNotFoundError:
         raise SceneError(str(path), "<file>", "file not found") from None
-    except tomllib.TOMLDecodeError as e:
+    except UnicodeDecodeError as e:
+        raise SceneError(str(path), "<toml>", f"not valid TOML: not UTF-8 ({e})") from None
+    except toml_cache.TOMLSyntaxError as e:
         raise SceneError(str(path), "<toml>", f"not valid TOML: {e}") from None
 
 

@@ -15,7 +15,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..io.cache_location import cache_root
+from ..io.cache_files import cache_root
 
 DEFAULT_MEMORY_MB = 4096
 # The worker's environment unless the caller sets these.  Every submission is a new

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from grader.io import array_cache
+from grader.io import array_cache, cache_files
 from grader.io.locations import scenes_dir
 from grader.io.meshes import (PRIMITIVE_PARAMETERS, _SOUP_SCHEMA, _build_soup, _soup, primitive_function,
                               read_mesh_file, soup_key)
@@ -149,7 +149,7 @@ def test_cache_off_writes_nothing(tmp_path, monkeypatch):
     monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
     _soup.cache_clear()
     try:
-        assert array_cache.cache_dir() is None and array_cache.cache_root() is None
+        assert array_cache.cache_dir() is None and cache_files.cache_root() is None
         assert _soup(SPHERE, None).triangle_count == 320
     finally:
         _soup.cache_clear()
@@ -205,7 +205,7 @@ def test_the_cache_is_kept_under_its_limit_least_recently_used_first(cache, monk
     assert array_cache.load("k0", _SOUP_SCHEMA) is not None  # k0 used now: newest
     size = (cache / f"k1{array_cache.SUFFIX}").stat().st_size
     monkeypatch.setenv("GLGRADE_CACHE_MB", str(4.5 * size / 2**20))  # room for four and a half
-    monkeypatch.setattr(array_cache, "_pruned", set())  # as in a new process
+    monkeypatch.setattr(cache_files, "_pruned", set())  # as in a new process
     assert array_cache.store("k6", arrays)
     left = sorted(p.stem for p in cache.glob(f"*{array_cache.SUFFIX}"))
     assert "k0" in left and "k6" in left and "k1" not in left and "k2" not in left

@@ -8,7 +8,7 @@ import pytest
 from grader.diagnose.submission import write_reference_submission
 from grader.grading import warm_cache
 from grader.grading.session import GradingSession
-from grader.io import array_cache
+from grader.io import array_cache, cache_files
 from grader.io.labs import find_lab
 from grader.io.scenes import load_scene_by_name
 
@@ -92,7 +92,7 @@ def test_off_means_nothing_on_disk(ctx, tmp_path, monkeypatch):
     monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
     session = GradingSession(ctx)
     session.grade(find_lab(LAB), CORRECT)
-    assert array_cache.cache_root() is None and not any(tmp_path.iterdir())
+    assert cache_files.cache_root() is None and not any(tmp_path.iterdir())
 
 
 def test_the_stored_contract_and_pace_are_the_computed_ones(ctx, cache):
