@@ -25,7 +25,7 @@ interface is timed alike: a uniform-reading program and one that reads
 OpenGL's built-in state under gl-compat (some hundred Python-side GL calls
 per object, gl/compat.py: with them a correct shader's sample took 2 to 5
 times the reference's) pay for their draws only.  The first draw of a
-program includes compiling its machine code (up to about 1,100 times the floor for
+program includes compiling its machine code (up to about 500 times the floor for
 a correct shader with the worker's ``GALLIVM_PERF=nopt``), so a first
 sample over the limit is drawn once more and only the warm one decides; and
 before a ``too-slow`` verdict the reference is drawn in this very process, just
