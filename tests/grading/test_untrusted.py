@@ -90,14 +90,19 @@ def test_missing_file_is_a_verdict(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_vertex_loop_that_llvmpipe_cuts_short_is_too_slow_not_a_slow_pass():
-    """A vertex ``for (;;)`` draws the right picture on llvmpipe (which stops every loop after
-    65535 iterations), a second per 128-pixel draw: the sample's 64 triangles weigh its
-    vertex work as the full draw does (with 4 it passed with full marks in 9 s)."""
+@pytest.mark.parametrize("loop, stage", [("vertex-forever", "vertex"), ("fragment-forever", "fragment"),
+                                         ("loop-two-billion", "fragment")])
+def test_a_light_loop_that_llvmpipe_cuts_short_is_too_slow_not_a_slow_pass(loop, stage):
+    """Loops with a light body draw the right picture on llvmpipe (which stops every loop
+    after 65535 iterations), up to a second per 128-pixel draw.  The sample's 64 triangles
+    weigh a vertex loop's work as the full draw does (with 4, the vertex ``for (;;)`` passed
+    with full marks in 9 s); and with the JIT's optimisation passes off (GALLIVM_PERF=nopt)
+    every such loop measures 18 times the reference or more (docs/threat-model.md), where
+    before the 2e9 loop and the fragment ``for (;;)`` could come out under the limit of 10."""
     import time
 
     t0 = time.monotonic()
-    result = grade_in_child(LAB, FAULTY.parent / "pace" / "glgrade" / "vertex-forever", timeout=120.0)
+    result = grade_in_child(LAB, FAULTY.parent / "pace" / "glgrade" / loop, timeout=120.0)
     assert time.monotonic() - t0 < 30
-    assert [(e.id, e.stage) for e in result.errors] == [("too-slow", "vertex")]
+    assert [(e.id, e.stage) for e in result.errors] == [("too-slow", stage)]
     assert result.score < result.max_score
