@@ -13,6 +13,7 @@ no per-pixel model reproduces exactly).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -111,12 +112,13 @@ class _Examination:
         self.renders = 0
 
     # -- renders and observations ---------------------------------------------------------
-    def cached(self, owner: str, program, probe) -> np.ndarray:
-        """A reference's or a mutant's colour under ``probe``, kept warm in the scene state."""
-        key = (owner, self.check.term, probe.id)
+    def cached(self, probe, mutant_id: Optional[str] = None) -> np.ndarray:
+        """The reference's colour under ``probe`` (a catalogue mutant's, given ``mutant_id``), kept
+        warm in the scene state, and on disk by the session."""
+        key = (mutant_id or self.program, self.check.term, probe.id)
         if key not in self.state.probes:
-            self.state.probes[key] = self.state.renderer.render(program, lighting=probe.lighting,
-                                                                materials=list(probe.materials)).colour
+            self.state.probes[key] = self.session.probe_colour(self.state, self.program, self.check.term,
+                                                               probe.lighting, probe.materials, mutant_id)
         return self.state.probes[key]
 
     def reference_change(self, probe) -> np.ndarray:
@@ -125,7 +127,7 @@ class _Examination:
         if self._reference_rgb is None:
             base = self.session.reference_render(self.state, self.program, self.check.term).colour
             self._reference_rgb = probing.rgb_at(base, self.index)
-        changed = self.cached(self.program, self.session.reference_program(self.program), probe)
+        changed = self.cached(probe)
         return probing.rgb_at(changed, self.index) - self._reference_rgb
 
     def student_colour(self, probe) -> np.ndarray:
@@ -271,7 +273,6 @@ class _Examination:
         for mid in self.catalogue_ids:
             if mid in out or mid not in catalogue:
                 continue
-            prog = self.session.mutant_program(mid, self.program)
             base = None
             for pid, (student_change, valid) in self.changes.items():
                 probe = self.planned.get(pid) or self.cross.get(pid)
@@ -280,7 +281,7 @@ class _Examination:
                 if base is None:
                     base = probing.rgb_at(self.session.mutant_render(self.state, mid, self.program,
                                                                      self.check.term).colour, self.index)
-                mutant_change = probing.rgb_at(self.cached(mid, prog, probe), self.index) - base
+                mutant_change = probing.rgb_at(self.cached(probe, mid), self.index) - base
                 if probing.responses_differ(student_change, mutant_change, valid):
                     out.append(mid)
                     break

@@ -18,6 +18,8 @@ from functools import cached_property
 from pathlib import Path
 from typing import Callable, Optional
 
+import numpy as np
+
 from .. import __version__
 from ..diagnose.catalogue import load_catalogue
 from ..gl.context import create_context, renderer_info
@@ -180,6 +182,28 @@ class GradingSession:
                 self.catalogue[mutant_id].sources(program, texts=self._texts),
                 lambda: self.mutant_program(mutant_id, program))
         return state.mutants[key]
+
+    def probe_colour(self, state: SceneState, program: str, term: str, lighting, materials,
+                     mutant_id: Optional[str] = None) -> np.ndarray:
+        """The reference's colour (a catalogue mutant's, given ``mutant_id``) of ``program`` under a
+        probe's lighting and materials (diagnose/probing.py), from the disk cache when a process
+        drew it before: a cold worker diagnosing one failing submission drew about twenty of
+        them, JIT-compiling the reference and each mutant program it probed on the way."""
+        materials = list(materials)
+        if mutant_id is None:
+            what, sources, build = "reference", reference_sources(program, texts=self._texts), \
+                lambda: self.reference_program(program)
+        else:
+            what, sources, build = f"mutant:{mutant_id}", self.catalogue[mutant_id].sources(program, texts=self._texts), \
+                lambda: self.mutant_program(mutant_id, program)
+        # The probe's inputs are part of the key: frozen dataclasses of floats, whose repr is exact.
+        pkey = warm_cache.render_key(state.cache_key, f"{what}|probe|{lighting!r}|{materials!r}", program, term,
+                                     sources)
+        colour = warm_cache.load_colour(pkey, state.scene)
+        if colour is None:
+            colour = state.renderer.render(build(), lighting=lighting, materials=materials).colour
+            warm_cache.store_colour(pkey, colour)
+        return colour
 
     def close(self) -> None:
         self._release_student_programs()

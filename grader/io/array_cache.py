@@ -40,7 +40,7 @@ trusted blindly:
   writers of one key write the same bytes, and the last rename wins.
 - Any error of the cache itself (read-only home, full disk) is a miss: the
   geometry is built with trimesh as before and grading goes on.
-- It stays small: each folder is kept under ``$GLGRADE_CACHE_MB`` (default 256)
+- It stays small: each folder is kept under ``$GLGRADE_CACHE_MB`` (default 512)
   megabytes by removing the entries used least recently (a hit touches its
   entry), checked at a process's first write to it.  Deleting the folder is
   always safe.

@@ -16,7 +16,10 @@ from collections.abc import Mapping
 from pathlib import Path
 
 KINDS = ("geometry", "scenes", "colour", "toml")  # one folder each
-DEFAULT_LIMIT_MB = 256
+# Per folder.  Grading the submission corpus of all five built-in labs filled ``scenes/`` with
+# about 255 MB (warm state, mistakes' renders, probes' colours), so 256 pruned a course's
+# own working set while it graded.
+DEFAULT_LIMIT_MB = 512
 _pruned: set = set()  # the folders this process has pruned
 
 
