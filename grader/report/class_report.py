@@ -181,6 +181,8 @@ ERROR_FLOOR = 0.01  # 8-bit levels: a perfect match is drawn here on the log axi
 
 def _scatter_plot(points: list[tuple[str, float, float, bool]], label_top: int = 6) -> str:
     """Render time (x) against mean image error in 8-bit levels (y, log: 0 and 10^9 on one plot)."""
+    from matplotlib.ticker import NullLocator
+
     fig = _figure()
     ax = fig.add_subplot()
 
@@ -197,6 +199,9 @@ def _scatter_plot(points: list[tuple[str, float, float, bool]], label_top: int =
     for p in {p[0]: p for p in worst + slowest}.values():
         ax.annotate(p[0], (p[1], y(p)), xytext=(4, 3), textcoords="offset points", fontsize=8)
     ax.set_yscale("log")
+    # The decades alone: a log axis over 10^-2..10^3 has some forty minor ticks, invisible at
+    # this size, and laying them out was a third of the class report's time.
+    ax.yaxis.set_minor_locator(NullLocator())
     ax.set_xlabel("shader render time, all checks (s)")
     ax.set_ylabel("mean image error (8-bit levels)")
     ax.set_xlim(left=0)
