@@ -3,7 +3,8 @@
 ``glgrade check`` spends most of a cold start in its worker (a fresh, isolated
 Python that imports NumPy and moderngl and makes an EGL context).  Started here,
 before click and the commands are imported, the worker's start overlaps the
-CLI's own (about 0.05 s of a 0.5 s check); ``cli._spawn_worker`` takes it over.
+CLI's own (its imports and the lab, about 0.1 s of a 0.4 s check); ``cli._spawn_worker``
+takes it over.
 Only for ``check`` as the first word: options before it (``--course``) change
 the worker's environment, and other commands start their workers themselves.
 """
