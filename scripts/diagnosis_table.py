@@ -120,18 +120,16 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", help="case names to run")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
-    import grader.grading.lighting as grading
+    import grader.grading.behaviour as behaviour
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
 
     session = GradingSession()
-    with_behaviour = grading.with_behaviour
+    with_behaviour = behaviour.with_behaviour  # the lighting grader imports it from here when it diagnoses
     cases = [c for c in load_cases(args.corpus) if not args.only or c[0] in args.only]
 
     def grade(lab, folder):
         return session.grade(find_lab(lab), folder, include_hidden=True, seed=3)
-
-    import grader.grading.behaviour as behaviour
 
     seen = []  # every observation made, for the calibration of the probing thresholds
     examine = behaviour.examine
@@ -146,11 +144,11 @@ def main(argv=None) -> int:
         runs = {"behaviour": score(cases, grade, args.verbose)}
     finally:
         behaviour.examine = examine
-    grading.with_behaviour = lambda *a: (a[-1], {"diagnosis_evidence": {d.id: ["catalogue"] for d in a[-1]}})
+    behaviour.with_behaviour = lambda *a: (a[-1], {"diagnosis_evidence": {d.id: ["catalogue"] for d in a[-1]}})
     try:
         runs["catalogue only"] = score(cases, grade)
     finally:
-        grading.with_behaviour = with_behaviour
+        behaviour.with_behaviour = with_behaviour
     print("| evidence used | failing checks | named right | named wrong | not named | precision | "
           "cases recalled | correct cases passing | cases nothing may name |")
     print("|---|---|---|---|---|---|---|---|---|")
