@@ -265,7 +265,7 @@ class _Examination:
         """Ranked mutants that behaviour contradicts.  Each is probed on the inputs its patches
         touch too (the student's renders first); one whose picture changes clearly unlike the
         student's under any probe drawn (probing.responses_differ) is not what the student wrote."""
-        catalogue = self.session.catalogue
+        catalogue = self.session.catalogue if self.catalogue_ids else {}  # read only when a mistake is ranked
         touched = [i for mid in self.catalogue_ids if mid in catalogue for i in families.mutant_inputs(catalogue[mid])]
         self.probe(touched, zero_reference_too=True)
         out = list(families.signature_contradictions({o.probe: o for o in self.observations}, self.catalogue_ids))

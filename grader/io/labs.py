@@ -115,10 +115,15 @@ def scene_file(name: str) -> Path | None:
 
 @lru_cache(maxsize=8)
 def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
+    # A catalogue that cannot be read is the lab's fault, said here, when the lab is loaded:
+    # a worker reads the catalogue only when a diagnosis needs it, so it would otherwise be
+    # found at the first failing submission, with the passing ones graded before it.
     try:
         data = toml_cache.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, toml_cache.TOMLSyntaxError):
-        return frozenset()  # the catalogue's own loader reports a broken catalogue
+    except (OSError, UnicodeDecodeError) as exc:
+        raise LabError(str(path), "-", f"cannot be read: {exc}") from None
+    except toml_cache.TOMLSyntaxError as exc:
+        raise LabError(str(path), "-", f"not valid TOML: {exc}") from None
     return frozenset(m.get("id") for m in data.get(table, []) if isinstance(m, dict))
 
 

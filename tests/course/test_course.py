@@ -135,6 +135,23 @@ def test_validate_catches_unknown_mistakes_and_missing_references(course, tmp_pa
     assert LINE.match(line) and "mutants[0]" in line and "'diffuse-not-clamp'" in line
 
 
+def test_a_catalogue_that_is_not_toml_is_the_labs_fault_before_anyone_is_graded(course, tmp_path):
+    """The worker reads the catalogue only when a diagnosis needs it; loading the lab says a
+    broken one first, so no passing student is graded before a failing one finds it."""
+    broken = tmp_path / "bad-catalogue"
+    subprocess.run(["cp", "-r", str(course), str(broken)], check=True)
+    catalogue = broken / "reference_shaders" / "mutants" / "catalogue.toml"
+    catalogue.write_text(catalogue.read_text() + "\n[[mutant]\nid = \"x\"\n")
+    proc = glgrade("--course", broken, "check", "matte-sphere", EXAMPLE)
+    assert proc.returncode == 2, proc.stdout + proc.stderr  # the lab's fault: nothing graded
+    assert "catalogue.toml" in proc.stderr and "not valid TOML" in proc.stderr, proc.stderr
+    assert "points" not in proc.stdout
+    proc = glgrade("--course", broken, "validate", "matte-sphere")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    (line,) = proc.stdout.strip().splitlines()
+    assert LINE.match(line) and line.split(":")[0].endswith("catalogue.toml") and "line 13" in line
+
+
 def test_a_check_with_nothing_to_compare_is_never_a_pass(course, tmp_path):
     """At grading time the starter and a correct shader both get a lab-error verdict, not points."""
     broken = _broken_course(course, tmp_path)
