@@ -67,6 +67,7 @@ from . import cache_files
 # cold check reads took 6 ms to hash and take 2 ms.
 FORMAT = "glgrade-arrays-3"
 SUFFIX = ".arrays"
+OLD_SUFFIXES = (".npz",)  # format 1's entries: never read, pruned like the others
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 
 # name -> (dtype, shape), a shape's None standing for any length
@@ -163,25 +164,32 @@ def store(key: str, arrays: Mapping[str, np.ndarray], kind: str = "geometry") ->
     folder = cache_files.usable_folder(kind, create=True)
     if folder is None:
         return False
-    return cache_files.write_entry(folder, f"{key}{SUFFIX}", encode(key, arrays), SUFFIX)
+    return cache_files.write_entry(folder, f"{key}{SUFFIX}", encode(key, arrays), SUFFIX, OLD_SUFFIXES)
 
 
 def prune(folder: Path, limit: Optional[int] = None) -> int:
     """cache_files.prune of an array folder (its ``.npz`` entries of format 1 included)."""
-    return cache_files.prune(folder, (SUFFIX, ".npz"), limit)
+    return cache_files.prune(folder, (SUFFIX, *OLD_SUFFIXES), limit)
 
 
 @lru_cache(maxsize=1)
 def package_stamp() -> str:
-    """A stamp of glgrade's source (every module of the package: its path, size and
-    modification time) and numpy's version.  The sizes and times are what Python itself
-    trusts to tell whether a module's compiled bytecode is still its source; reading and
-    hashing the 800 KB of source was 6-8 ms of every worker's start."""
+    """A stamp of glgrade's source and numpy's version: glgrade's version, the package's
+    folder and every module's path, size and modification time.  The sizes and times are
+    what Python itself trusts to tell whether a module's compiled bytecode is still its
+    source; reading and hashing the 800 KB of source was 6-8 ms of every worker's start.
+    Where the times carry nothing (a package built with every time set alike, as Nix and
+    reproducible builds do), the modules' contents are hashed instead."""
+    from .. import __version__
+
     package = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256(f"numpy {np.__version__}".encode())
-    for path in sorted(package.rglob("*.py")):
-        st = path.stat()
-        h.update(f"{path.relative_to(package)}|{st.st_size}|{st.st_mtime_ns}\n".encode())
+    h = hashlib.sha256(f"numpy {np.__version__}|glgrade {__version__}|{package}".encode())
+    paths = sorted(package.rglob("*.py"))
+    stats = [p.stat() for p in paths]
+    by_content = len({st.st_mtime_ns for st in stats}) <= 1
+    for path, st in zip(paths, stats):
+        h.update(f"{path.relative_to(package)}|{st.st_size}|".encode())
+        h.update(path.read_bytes() if by_content else f"{st.st_mtime_ns}\n".encode())
     return h.hexdigest()
 
 

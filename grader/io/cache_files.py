@@ -93,10 +93,11 @@ def read_entry(path: Path, max_bytes: int) -> bytes | None:
     return data
 
 
-def write_entry(folder: Path, name: str, data: bytes, suffix: str) -> bool:
+def write_entry(folder: Path, name: str, data: bytes, suffix: str, prune_suffixes: tuple[str, ...] = ()) -> bool:
     """Write ``data`` as ``folder/name`` atomically (a temporary file renamed into place: a
     reader sees a whole entry or none); False, and no error, when it cannot be written.
-    The first write of a process to a folder prunes it (``suffix``: its entries' ending)."""
+    The first write of a process to a folder prunes it of entries ending in ``suffix`` (and
+    in ``prune_suffixes``: an older format's)."""
     tmp = None
     try:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=suffix, delete=False) as f:
@@ -112,7 +113,7 @@ def write_entry(folder: Path, name: str, data: bytes, suffix: str) -> bool:
         return False
     if folder not in _pruned:  # once per process and folder: listing a full folder costs
         _pruned.add(folder)    # milliseconds, and one process adds a few megabytes at most
-        prune(folder, (suffix,))
+        prune(folder, (suffix, *prune_suffixes))
     return True
 
 

@@ -3,10 +3,12 @@
 tomllib is pure Python.  Importing it and parsing the files one ``glgrade check`` reads
 (the lab, its scenes, their materials) took 15-20 ms of a cold worker's start, on the way
 to its first picture, and as long again in the command-line process beside it; JSON is
-read in C.  An entry is named by the SHA-256 of the text and holds the text itself, which
-must be the same, character for character, for the entry to be used: an entry can only
-ever give the parse of exactly this text, whatever its name.  The folder (``toml/``) is
-private like every folder of the cache (cache_files.py).
+read in C.  An entry is named by the SHA-256 of the text (and of the Python version, whose
+tomllib parsed it: a later one may accept what an earlier one refuses) and holds the text
+itself, which must be the same, character for character, for the entry to be used: an
+entry made by this module is never used for another text, whatever its name.  The parse it
+holds is not checked again; what keeps a forged one out is the folder's privacy, as for
+every folder of the cache (``toml/``; cache_files.py).
 
 Text that is not valid TOML is parsed, and refused, every time.  A parse JSON cannot
 hold exactly (TOML's dates and times) is not kept; every other value is: JSON keeps
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import sys
 
 from . import cache_files
 
@@ -31,7 +34,8 @@ class TOMLSyntaxError(ValueError):
 
 def loads(text: str) -> dict:
     """``tomllib.loads(text)``, from the cache when this very text was parsed before."""
-    key = hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()
+    key = hashlib.sha256(f"{FORMAT}|python {sys.version_info[0]}.{sys.version_info[1]}|".encode()
+                         + text.encode("utf-8", "surrogatepass")).hexdigest()
     folder = cache_files.usable_folder("toml", create=False)
     if folder is not None:
         got = _load(folder, key, text)

@@ -210,3 +210,36 @@ def test_the_cache_is_kept_under_its_limit_least_recently_used_first(cache, monk
     left = sorted(p.stem for p in cache.glob(f"*{array_cache.SUFFIX}"))
     assert "k0" in left and "k6" in left and "k1" not in left and "k2" not in left
     assert sum(p.stat().st_size for p in cache.glob(f"*{array_cache.SUFFIX}")) <= 4.5 * size * 3 / 4 + 1
+
+
+STAMP = ("import sys; sys.path.insert(0, sys.argv[1]); from grader.io.array_cache import package_stamp; "
+         "print(package_stamp())")
+
+
+def test_the_code_stamp_sees_a_changed_module_even_where_every_time_is_the_same(tmp_path):
+    """Modules' sizes and times stand for their contents, as Python's bytecode check has them,
+    except where a build set every time alike (Nix, reproducible builds): contents then."""
+    import shutil
+
+    copy = tmp_path / "copy"
+    shutil.copytree(ROOT / "grader", copy / "grader", ignore=shutil.ignore_patterns("__pycache__"))
+
+    def stamp() -> str:
+        proc = subprocess.run([sys.executable, "-I", "-B", "-c", STAMP, str(copy)], capture_output=True, text=True,
+                              timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        return proc.stdout.strip()
+
+    modules = sorted(copy.rglob("*.py"))
+    for path in modules:
+        os.utime(path, ns=(10**18, 10**18))
+    first = stamp()
+    target = copy / "grader" / "report" / "wording.py"
+    text = target.read_text()
+    i = text.index("the")
+    target.write_text(text[:i] + "tha" + text[i + 3:])  # one letter: the same size
+    os.utime(target, ns=(10**18, 10**18))
+    assert stamp() != first
+    with_times = stamp()
+    os.utime(target, ns=(10**18 + 1, 10**18 + 1))  # the times differ now: they decide
+    assert stamp() != with_times
