@@ -192,8 +192,9 @@ PROBING_VARIANTS = {"lighting-terms": ("fixed-exponent-32", "diffuse-uses-specul
 def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
     """A failing lab check (warm, hidden checks included) with behaviour diagnosis and without.
 
-    Without = behaviour.with_behaviour (which the lighting grader imports when it diagnoses) replaced by the catalogue's ranking alone, i.e. the
-    failing lab check as it was before probing; both in the same session and run, best of
+    Without = behaviour.with_behaviour (which the lighting grader imports when it
+    diagnoses) replaced by the catalogue's ranking alone, i.e. the failing lab check as it
+    was before probing; both in the same session and run, best of
     ``repeat``.  Measured for the catalogue mutant of the faulty figure and for the corpus's
     non-literal variants of the lab.
     """

@@ -57,9 +57,9 @@ def worker_environment(base: dict | None, private_dir: Path) -> dict:
         env["GLGRADE_ROOT"] = str(Path(env["GLGRADE_ROOT"]).expanduser().resolve())  # as cli.main() does
     for name, value in WORKER_ENV.items():
         env.setdefault(name, value)
-    # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state, no
-    # student data) stays the caller's: pinned here, before XDG_CACHE_HOME is made private,
-    # or every worker would start cold.
+    # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state;
+    # io/toml_cache.py: parsed lab and scene files; no student data) stays the caller's:
+    # pinned here, before XDG_CACHE_HOME is made private, or every worker would start cold.
     root = cache_root(env)
     env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
     env.update(SHADER_CACHE_OFF)

@@ -7,7 +7,6 @@ while the same seed always gives the same scene (results stay reproducible).
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Optional
 
 import numpy as np
 
