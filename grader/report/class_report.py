@@ -59,11 +59,11 @@ footer { color: var(--muted); font-size: 12px; text-align: center; margin-top: 2
 PASS_COLOUR, FAIL_COLOUR, BAR_COLOUR = "#17803d", "#b42318", "#2f5fd0"
 
 
-def _figure(width: float = 6.4, height: float = 3.6):
+def _figure(width: float = 6.4, height: float = 3.6, layout: Optional[str] = "constrained"):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(width, height), dpi=110, layout="constrained")
+    fig = Figure(figsize=(width, height), dpi=110, layout=layout)
     FigureCanvasAgg(fig)
     return fig
 
@@ -180,10 +180,48 @@ ERROR_FLOOR = 0.01  # 8-bit levels: a perfect match is drawn here on the log axi
 
 
 def _scatter_plot(points: list[tuple[str, float, float, bool]], label_top: int = 6) -> str:
-    """Render time (x) against mean image error in 8-bit levels (y, log: 0 and 10^9 on one plot)."""
+    return _data_uri(scatter_figure(points, label_top))
+
+
+LABEL_FONT = 8  # points
+
+
+def _label_offsets(ax, anchors: list[tuple[str, float, float]], dpi: float) -> list[tuple[str, float, float, float, float]]:
+    """Each label's (text, x, y, horizontal and vertical offset in points): right of its point,
+    or left of it where it would run past the axes; moved up or down a line at a time until
+    its box clears every label placed before it; left out when no clear place is within three
+    lines either way (an unreadable pile of names helps nobody).  The boxes are estimated from
+    the text's length at the font size (no renderer needed), in display units from the axes'
+    position and limits as they are set."""
+    px = dpi / 72.0
+    height = LABEL_FONT * 1.25
+    right_edge = ax.get_window_extent().x1  # the axes box: known without a renderer
+    placed: list[tuple[float, float, float, float]] = []
+    out = []
+    for text, x, y in sorted(anchors, key=lambda a: -a[2]):
+        dx, dy = ax.transData.transform((x, y))
+        width = 0.62 * LABEL_FONT * len(text)
+        ox = 4.0 if dx + (4 + width) * px <= right_edge else -4.0 - width
+        for step in (0, -1, 1, -2, 2, -3, 3):
+            off = 3 + step * height
+            box = (dx + ox * px, dy + off * px, dx + (ox + width) * px, dy + (off + height) * px)
+            if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3] for b in placed):
+                placed.append(box)
+                out.append((text, x, y, 4.0 if ox > 0 else -4.0, off))
+                break
+    return out
+
+
+def scatter_figure(points: list[tuple[str, float, float, bool]], label_top: int = 6):
+    """Render time (x) against mean image error in 8-bit levels (y, log: 0 and 10^9 on one
+    plot): the matplotlib Figure, names on the worst and the slowest points."""
     from matplotlib.ticker import NullLocator
 
-    fig = _figure()
+    # Margins of its own, not a layout engine's: the names are placed against the axes'
+    # position before anything is drawn, which a layout engine would move at the draw.  Its
+    # tick labels (decades, seconds) have one width whatever the class.
+    fig = _figure(layout=None)
+    fig.subplots_adjust(left=0.105, right=0.975, bottom=0.135, top=0.97)
     ax = fig.add_subplot()
 
     def y(p) -> float:
@@ -194,10 +232,6 @@ def _scatter_plot(points: list[tuple[str, float, float, bool]], label_top: int =
         if sel:
             ax.scatter([p[1] for p in sel], [y(p) for p in sel], s=26, alpha=0.8, color=colour, label=name,
                        edgecolors="white", linewidths=0.5)
-    worst = [p for p in sorted(points, key=lambda p: (-p[2], -p[1])) if p[2] > 0][:label_top]
-    slowest = sorted(points, key=lambda p: -p[1])[:2]
-    for p in {p[0]: p for p in worst + slowest}.values():
-        ax.annotate(p[0], (p[1], y(p)), xytext=(4, 3), textcoords="offset points", fontsize=8)
     ax.set_yscale("log")
     # The decades alone: a log axis over 10^-2..10^3 has some forty minor ticks, invisible at
     # this size, and laying them out was a third of the class report's time.
@@ -207,12 +241,20 @@ def _scatter_plot(points: list[tuple[str, float, float, bool]], label_top: int =
     ax.set_xlim(left=0)
     top = max([y(p) for p in points], default=1.0)
     ax.set_ylim(ERROR_FLOOR / 2, max(top * 3, 10.0))
+    ax.get_xlim()  # the right limit from the data, now: the labels are placed against it
+    worst = [p for p in sorted(points, key=lambda p: (-p[2], -p[1])) if p[2] > 0][:label_top]
+    slowest = sorted(points, key=lambda p: -p[1])[:2]
+    anchors = [(p[0], p[1], y(p)) for p in {p[0]: p for p in worst + slowest}.values()]
+    for text, x, yv, ox, off in _label_offsets(ax, anchors, fig.dpi):
+        moved = {"arrowprops": {"arrowstyle": "-", "color": "#999", "linewidth": 0.6}} if off != 3 else {}
+        ax.annotate(text, (x, yv), xytext=(ox, off), textcoords="offset points", fontsize=LABEL_FONT,
+                    ha="left" if ox > 0 else "right", **moved)
     ax.axhline(0.5, color="#999", linewidth=0.8, linestyle=":")
     ax.annotate("default tolerance 0.5/255", (1, 0.5), xycoords=("axes fraction", "data"), xytext=(-4, 3),
                 textcoords="offset points", fontsize=7, ha="right", color="#777")
     if points:
         ax.legend(fontsize=8, loc="upper left")
-    return _data_uri(fig)
+    return fig
 
 
 # -- the page ---------------------------------------------------------------------
