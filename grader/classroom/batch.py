@@ -26,6 +26,7 @@ from __future__ import annotations
 import os
 import secrets
 import shutil
+import threading
 import time
 from collections import Counter
 from dataclasses import dataclass, field, replace
@@ -35,6 +36,7 @@ from typing import Callable, Optional, Protocol
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
+from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .provenance import interface_identity, interface_name, lab_fingerprint
@@ -286,6 +288,10 @@ def run_batch(
                                        artifacts=artifacts if images else None, passed_images=all_images))
 
         t_grade = time.monotonic()
+        # The class report's plotting library, imported beside the grading rather than after
+        # it: 0.3-0.5 s of every batch command, most of it hidden in the workers' waits
+        # (a class of 32: the whole command 3.9-5.4 s -> 3.8-4.4 s).
+        threading.Thread(target=class_report.import_plotting, name="import-plotting", daemon=True).start()
         if progress is not None:
             progress.start(lab.id, len(todo))
         try:

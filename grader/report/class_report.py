@@ -59,6 +59,18 @@ footer { color: var(--muted); font-size: 12px; text-align: center; margin-top: 2
 PASS_COLOUR, FAIL_COLOUR, BAR_COLOUR = "#17803d", "#b42318", "#2f5fd0"
 
 
+def import_plotting() -> None:
+    """Import what the plots need (matplotlib's figure and Agg canvas: 0.3-0.5 s, most of it
+    its font manager).  A batch calls it in a thread of its own while its workers grade, when
+    the cores are not quite busy, instead of at the end, before the report; quietly, since
+    a missing matplotlib is reported by the report itself."""
+    try:
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+    except Exception:
+        pass
+
+
 def _figure(width: float = 6.4, height: float = 3.6, layout: Optional[str] = "constrained"):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
