@@ -157,53 +157,46 @@ class GradingSession:
         self.ctx = create_compat_context()
         self.renderer = str(renderer_info(self.ctx))
 
-    def _cached_render(self, state: SceneState, what: str, program: str, term: str, sources, build) -> RenderedImage:
-        """A reference-side render from the disk cache (warm_cache.py), else drawn with ``build()``'s program."""
+    def _cached_render(self, state: SceneState, program: str, term: str, mutant_id: Optional[str] = None,
+                       lighting=None, materials: Optional[list] = None) -> RenderedImage:
+        """The reference's render of ``program`` (a catalogue mutant's, given ``mutant_id``) from the
+        disk cache (warm_cache.py), else drawn.  ``lighting`` and ``materials`` replace the scene's
+        and the term's: a diagnosis probe's (diagnose/probing.py)."""
+        if mutant_id is None:
+            what, sources = "reference", reference_sources(program, texts=self._texts)
+            build = lambda: self.reference_program(program)  # noqa: E731
+        else:
+            what, sources = f"mutant:{mutant_id}", self.catalogue[mutant_id].sources(program, texts=self._texts)
+            build = lambda: self.mutant_program(mutant_id, program)  # noqa: E731
+        if lighting is not None or materials is not None:
+            # A probe's inputs are part of the key: frozen dataclasses of floats, whose repr is exact.
+            what = f"{what}|probe|{lighting!r}|{materials!r}"
         rkey = warm_cache.render_key(state.cache_key, what, program, term, sources)
         image = warm_cache.load_render(rkey, state.scene)
         if image is None:
-            image = state.renderer.render(build(), materials=state.materials(term))
+            image = state.renderer.render(build(), lighting=lighting, materials=materials or state.materials(term))
             warm_cache.store_render(rkey, image)
         return image
 
     def reference_render(self, state: SceneState, program: str, term: str) -> RenderedImage:
         key = (program, term)
         if key not in state.references:
-            state.references[key] = self._cached_render(
-                state, "reference", program, term, reference_sources(program, texts=self._texts),
-                lambda: self.reference_program(program))
+            state.references[key] = self._cached_render(state, program, term)
         return state.references[key]
 
     def mutant_render(self, state: SceneState, mutant_id: str, program: str, term: str) -> RenderedImage:
         key = (mutant_id, program, term)
         if key not in state.mutants:
-            state.mutants[key] = self._cached_render(
-                state, f"mutant:{mutant_id}", program, term,
-                self.catalogue[mutant_id].sources(program, texts=self._texts),
-                lambda: self.mutant_program(mutant_id, program))
+            state.mutants[key] = self._cached_render(state, program, term, mutant_id)
         return state.mutants[key]
 
     def probe_colour(self, state: SceneState, program: str, term: str, lighting, materials,
                      mutant_id: Optional[str] = None) -> np.ndarray:
         """The reference's colour (a catalogue mutant's, given ``mutant_id``) of ``program`` under a
-        probe's lighting and materials (diagnose/probing.py), from the disk cache when a process
-        drew it before: a cold worker diagnosing one failing submission drew about twenty of
-        them, JIT-compiling the reference and each mutant program it probed on the way."""
-        materials = list(materials)
-        if mutant_id is None:
-            what, sources, build = "reference", reference_sources(program, texts=self._texts), \
-                lambda: self.reference_program(program)
-        else:
-            what, sources, build = f"mutant:{mutant_id}", self.catalogue[mutant_id].sources(program, texts=self._texts), \
-                lambda: self.mutant_program(mutant_id, program)
-        # The probe's inputs are part of the key: frozen dataclasses of floats, whose repr is exact.
-        pkey = warm_cache.render_key(state.cache_key, f"{what}|probe|{lighting!r}|{materials!r}", program, term,
-                                     sources)
-        colour = warm_cache.load_colour(pkey, state.scene)
-        if colour is None:
-            colour = state.renderer.render(build(), lighting=lighting, materials=materials).colour
-            warm_cache.store_colour(pkey, colour)
-        return colour
+        probe's lighting and materials, from the disk cache when a process drew it before: a cold
+        worker diagnosing one failing submission drew about twenty of them, JIT-compiling the
+        reference and each mutant program it probed on the way."""
+        return self._cached_render(state, program, term, mutant_id, lighting, list(materials)).colour
 
     def close(self) -> None:
         self._release_student_programs()

@@ -148,20 +148,6 @@ def store_render(rkey: Optional[str], image: RenderedImage) -> None:
         array_cache.store(rkey, {"colour": image.colour, "depth": image.depth}, KIND)
 
 
-def load_colour(rkey: Optional[str], scene: Scene) -> Optional[np.ndarray]:
-    """A render's colour alone (a probe's: behaviour needs no depth)."""
-    if rkey is None:
-        return None
-    h, w = _shape(scene)
-    got = array_cache.load(rkey, {"colour": ("float32", (h, w, 4))}, KIND)
-    return None if got is None else np.array(got["colour"])
-
-
-def store_colour(rkey: Optional[str], colour: np.ndarray) -> None:
-    if rkey is not None:
-        array_cache.store(rkey, {"colour": colour}, KIND)
-
-
 # -- comparison masks -----------------------------------------------------------------
 
 
