@@ -74,11 +74,6 @@ MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is 
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
 
 
-def cache_dir(kind: str = "geometry") -> Optional[Path]:
-    """The folder of one kind of array entry, or None when the cache is off."""
-    return cache_files.cache_dir(kind)
-
-
 def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
     """CRC-32 over the key and every array's name, dtype, shape and bytes, as 8 hex digits."""
     crc = zlib.crc32(key.encode())

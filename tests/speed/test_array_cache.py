@@ -149,7 +149,7 @@ def test_cache_off_writes_nothing(tmp_path, monkeypatch):
     monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
     _soup.cache_clear()
     try:
-        assert array_cache.cache_dir() is None and cache_files.cache_root() is None
+        assert cache_files.cache_dir("geometry") is None and cache_files.cache_root() is None
         assert _soup(SPHERE, None).triangle_count == 320
     finally:
         _soup.cache_clear()
