@@ -127,7 +127,8 @@ def store_probe(key: Optional[str], probe: GeometryProbe) -> None:
 
 
 def render_key(key: Optional[str], what: str, program: str, term: str, sources) -> Optional[str]:
-    """``what``: "reference" or "mutant:<id>"; ``sources``: the ShaderSources drawn."""
+    """``what``: "reference" or "mutant:<id>", followed for a diagnosis probe by its lighting and
+    materials; ``sources``: the ShaderSources drawn."""
     if key is None:
         return None
     return _sha(key, "render", what, program, term, *(s.text for s in sources))
