@@ -113,7 +113,8 @@ def _lab_and_folder(lab_id, submission, interface=None):
     return lab
 
 
-def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None, interface=None):
+def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None, interface=None,
+           repair_budget=None):
     from .isolation.sandbox import grade_with_worker
 
     worker = worker or _spawn_worker()
@@ -123,7 +124,7 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worke
         worker.close()
         raise
     return lab, grade_with_worker(worker, lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
-                                  artifacts=artifacts, diagnose=diagnose)
+                                  artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
 
 
 def _report(result, json_path, html_path, junit_path, hidden) -> None:
@@ -161,8 +162,11 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
               help="with --watch: stop after this many gradings (scripts and tests)")
 @click.option("--interface", "interface", metavar="NAME|FILE", default=None,
               help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
+@click.option("--repair-budget", "repair_budget", type=click.FloatRange(min=0.0, max=600.0), default=None,
+              metavar="S", help="seconds spent looking for the edit of your code that makes a failing check pass "
+              "(default 2; 0: none)")
 def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
-                  watch_runs, interface) -> None:
+                  watch_runs, interface, repair_budget) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
@@ -173,16 +177,16 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
         artifacts = Path(tmp) if html_path else None
         if watch:
             result = _watch(worker, lab, submission, json_path, html_path, junit_path, timeout, hidden, seed,
-                            artifacts, not no_diagnose, watch_runs, interface)
+                            artifacts, not no_diagnose, watch_runs, interface, repair_budget)
         else:
             spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker,
-                                  interface)
+                                  interface, repair_budget)
             _report(result, json_path, html_path, junit_path, hidden)
     sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
 
 def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout, hidden, seed, artifacts,
-           diagnose, max_runs, interface=None):
+           diagnose, max_runs, interface=None, repair_budget=None):
     import time
 
     from .isolation.watch import watch
@@ -205,7 +209,8 @@ def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout
             click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
 
     return watch(lab, Path(submission), show, timeout=timeout, include_hidden=hidden, seed=seed,
-                 artifacts=artifacts, diagnose=diagnose, max_runs=max_runs, worker=worker)
+                 artifacts=artifacts, diagnose=diagnose, max_runs=max_runs, worker=worker,
+                 repair_budget=repair_budget)
 
 
 @main.command("submit")

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Callable, Optional, Protocol
 
 from ..model.errors import GraderError
-from ..model.lab import LabSpec
+from ..model.lab import BATCH_REPAIR_BUDGET_S, LabSpec
 from ..model.result import SubmissionResult
 from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
@@ -284,8 +284,10 @@ def run_batch(
             if artifacts.exists():
                 shutil.rmtree(artifacts)
             if it.ok:
+                # A teacher's batch has time for a longer repair search, and sees the edits.
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
-                                       artifacts=artifacts if images else None, passed_images=all_images))
+                                       artifacts=artifacts if images else None, passed_images=all_images,
+                                       repair_budget=BATCH_REPAIR_BUDGET_S, show_edits=True))
 
         t_grade = time.monotonic()
         # The class report's plotting library, imported beside the grading rather than after

@@ -18,7 +18,8 @@ class ColourGrader:
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[ColourCheck], *, seed: Optional[int],
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
-              passed_images: bool = True) -> LabOutcome:
+              passed_images: bool = True, repair_budget: Optional[float] = None,
+              show_edits: bool = False) -> LabOutcome:
         # passed_images: a colour check's pictures are few and cheap (grid plots); all are written
         # seed: a colour check's grid is fixed, nothing varies.  Imported here, not at the top:
         # a lighting lab's worker (every cold `glgrade check` of one) has no use for the

@@ -39,7 +39,8 @@ class LabGrader(Protocol):
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[CheckSpec], *, seed: Optional[int],
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
-              passed_images: bool = True) -> LabOutcome:
+              passed_images: bool = True, repair_budget: Optional[float] = None,
+              show_edits: bool = False) -> LabOutcome:
         """Grade ``checks`` (each a ``check_type``) of ``lab`` on the submission in ``folder``;
         ``on_check`` sees each check as it finishes; pictures go to ``artifacts`` (None: none),
         for passed checks too unless ``passed_images`` is False."""

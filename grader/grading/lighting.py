@@ -43,6 +43,7 @@ from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
 from .pace import PaceMeter, TooSlow
+from .repair import CHECK_BUDGET_S, Target, verify_causes
 from .scene_state import describe_places, likely_nan_cause
 from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
 
@@ -59,8 +60,16 @@ class LightingGrader:
 
     def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
               artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
-              passed_images: bool = True) -> LabOutcome:
+              passed_images: bool = True, repair_budget: Optional[float] = None,
+              show_edits: bool = False) -> LabOutcome:
+        """``repair_budget``: seconds of repair search for a submission with failing visible checks
+        (None: the check command's default, 0: none); ``show_edits``: repairs carry the edited
+        code whatever the lab's ``[feedback] repairs`` says (a teacher's batch)."""
         profile = lab.interface or default_profile()
+        budget = CHECK_BUDGET_S if repair_budget is None else float(repair_budget)
+        searching = diagnose and budget > 0 and lab.repairs != "off"
+        targets: dict[str, Target] = {}
+        deferred: list[int] = []  # failing checks reported once the search has verified their causes
         notes, skipped = [], []
         if profile.builtin_state:
             self.session.use_compat_context()
@@ -98,6 +107,8 @@ class LightingGrader:
                     c = CheckResult.of(check, passed=False, message=stopped)
                 else:
                     c = graded.result
+                    if graded.target is not None and not check.hidden:
+                        targets[check.id] = graded.target
                     notes.extend(graded.notes)
                     incidents.extend(graded.incidents)
                     if graded.alpha is not None:
@@ -105,8 +116,16 @@ class LightingGrader:
                     for note in fit.notes:
                         assumed.setdefault(note, []).append("a hidden check" if check.hidden else check.id)
             results.append(c)
-            if on_check:
+            if searching and not c.passed and check.id in targets:
+                deferred.append(len(results) - 1)
+            elif on_check:
                 on_check(c)
+        if deferred:
+            results = verify_causes(self.session, lab, profile, results, targets, self._originals, budget,
+                                    show_edits or lab.repairs == "edit", notes)
+        for i in deferred:
+            if on_check:
+                on_check(results[i])
         # Inputs never written, uniforms outside the interface: said once for the submission
         # (and first on every failing check of that program); the alpha, judged once.
         findings = [f for i in interfaces.values() for f in i.findings]
@@ -134,6 +153,7 @@ class LightingGrader:
     def _compile_student(self, lab: LabSpec, folder: Path, profile: Optional[InterfaceProfile] = None):
         profile = profile or default_profile()
         programs, verdicts, interfaces, reports = {}, [], {}, {}
+        self._originals = {}  # program -> {stage: (file, text)} as the student wrote them
         t0 = time.perf_counter()
         for spec in lab.programs:
             try:
@@ -141,6 +161,7 @@ class LightingGrader:
             except SubmissionFileError as exc:
                 verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
+            self._originals[spec.name] = {"vertex": (vs.file, vs.text), "fragment": (fs.file, fs.text)}
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             try:
@@ -273,7 +294,12 @@ class LightingGrader:
             metrics=metrics, diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
             findings=findings,
         )
-        return GradedCheck(result, tuple(notes), tuple(incidents), alpha)
+        target = Target(check, state, reference, masks, materials, cmp.passed,
+                        float(cmp.metrics.get("mean_error", 0.0)), lab.provides_nmatrix, tuple(diagnoses),
+                        cmp.verdict, tuple(findings),
+                        lambda ds: check_message(cmp, check, ds, tuple(findings), places, alpha_differs,
+                                                 _hint(profile)))
+        return GradedCheck(result, tuple(notes), tuple(incidents), alpha, target)
 
     def _findings(self, check, program, state, student, reference, masks, cmp, compared, hint=GEOMETRY_HINT):
         """The image-level findings of a failing check, and the places of a few failing pixels
@@ -359,6 +385,7 @@ class GradedCheck:
     notes: tuple[str, ...] = ()
     incidents: tuple[Incident, ...] = ()
     alpha: Optional[AlphaSample] = None  # what this check's renders showed of the alpha
+    target: Optional[Target] = None  # what the repair search needs to draw this check again
 
 
 @dataclass(frozen=True)

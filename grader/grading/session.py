@@ -225,12 +225,16 @@ class GradingSession:
         diagnose: bool = True,
         on_check: Optional[OnCheck] = None,
         passed_images: bool = True,
+        repair_budget: Optional[float] = None,
+        show_edits: bool = False,
     ) -> SubmissionResult:
         """Grade ``folder`` against ``lab``; ``on_check`` sees each check as it finishes.
 
         ``artifacts``: the folder for the checks' pictures (None: none);
         ``passed_images=False`` writes them for failed checks only (a batch: encoding
         pictures that show a match was most of a passing submission's time).
+        ``repair_budget``: seconds of repair search (None: the check command's default; 0: off);
+        ``show_edits``: verified repairs carry the edited code (a teacher's view).
         """
         t_start = time.perf_counter()
         folder = Path(folder)
@@ -240,7 +244,8 @@ class GradingSession:
             notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
         try:
             outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
-                                                  diagnose=diagnose, on_check=on_check, passed_images=passed_images)
+                                                  diagnose=diagnose, on_check=on_check, passed_images=passed_images,
+                                                  repair_budget=repair_budget, show_edits=show_edits)
         finally:
             self._release_student_programs()
         notes.extend(outcome.notes)

@@ -42,7 +42,7 @@ from . import toml_cache
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
-             "description", "interface"}
+             "description", "interface", "feedback"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
 # each kind of lab has its own kind of check, with these keys besides the common ones
@@ -302,7 +302,21 @@ def load_lab(path: str | Path) -> LabSpec:
         alpha_points=_alpha_points(src, data),
         description=_get(src, data, "description", str, default=""),
         interface=interface,
+        repairs=_feedback(src, data),
     )
+
+
+REPAIR_MODES = ("line", "edit", "off")
+
+
+def _feedback(src: str, data: dict) -> str:
+    """``[feedback] repairs``: how much of a verified repair the students see."""
+    table = _get(src, data, "feedback", dict, default={})
+    _unknown(src, "feedback.", table, {"repairs"})
+    mode = _get(src, table, "repairs", str, "feedback.", default="line")
+    if mode not in REPAIR_MODES:
+        raise LabError(src, "feedback.repairs", f"must be one of {', '.join(map(repr, REPAIR_MODES))}, got {mode!r}")
+    return mode
 
 
 def _alpha_points(src: str, data: dict) -> float:

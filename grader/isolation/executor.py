@@ -94,12 +94,15 @@ class Job:
     artifacts: Optional[Path] = None  # where the worker writes the checks' PNGs (None: no pictures)
     diagnose: bool = True
     passed_images: bool = True  # False: pictures of failed checks only
+    repair_budget: Optional[float] = None  # seconds of repair search (None: the check command's default)
+    show_edits: bool = False  # verified repairs carry the edit (a teacher's batch)
 
     def message(self) -> dict:
         """The worker protocol's job object (worker.py)."""
         return make_job(self.lab, self.folder, job=self.student, include_hidden=self.include_hidden,
                         seed=self.seed, artifacts=None if self.artifacts is None else Path(self.artifacts).resolve(),
-                        diagnose=self.diagnose, passed_images=self.passed_images)
+                        diagnose=self.diagnose, passed_images=self.passed_images,
+                        repair_budget=self.repair_budget, show_edits=self.show_edits)
 
     def failed(self, verdict: Verdict, renderer: str = "", elapsed: float = 0.0) -> SubmissionResult:
         """The complete result of a job that ended with ``verdict`` and no check."""

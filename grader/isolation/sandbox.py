@@ -280,21 +280,22 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
 def grade_in_child(lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
                    memory_mb: int = DEFAULT_MEMORY_MB, include_hidden: bool = False,
                    seed: Optional[int] = None, artifacts: Optional[Path] = None,
-                   diagnose: bool = True) -> SubmissionResult:
+                   diagnose: bool = True, repair_budget: Optional[float] = None) -> SubmissionResult:
     """Grade one submission in a fresh child process (what ``glgrade check`` does)."""
     worker = WorkerProcess(memory_mb=memory_mb)
     return grade_with_worker(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
-                             artifacts=artifacts, diagnose=diagnose)
+                             artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
 
 
 def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
                       include_hidden: bool = False, seed: Optional[int] = None, artifacts: Optional[Path] = None,
-                      diagnose: bool = True) -> SubmissionResult:
+                      diagnose: bool = True, repair_budget: Optional[float] = None) -> SubmissionResult:
     """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
     t0 = time.monotonic()
     try:
         worker.start()
-        job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose)
+        job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose,
+                       repair_budget=repair_budget)
         outcome = run_with_retry(worker, job, timeout)
         return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
                                  seed=seed, elapsed=time.monotonic() - t0)

@@ -62,10 +62,12 @@ def changed(before: Snapshot, after: Snapshot) -> list[str]:
 
 
 def grade_once(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float, include_hidden: bool,
-               seed: Optional[int], artifacts: Optional[Path], diagnose: bool) -> SubmissionResult:
+               seed: Optional[int], artifacts: Optional[Path], diagnose: bool,
+               repair_budget: Optional[float] = None) -> SubmissionResult:
     """One grade on the warm worker, always a complete result (a broken submission included)."""
     t0 = time.monotonic()
-    job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose)
+    job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose,
+                   repair_budget=repair_budget)
     outcome = run_with_retry(worker, job, timeout)  # a dead worker retried once (sandbox.py)
     try:
         return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
@@ -79,7 +81,8 @@ def grade_once(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: fl
 def watch(lab: LabSpec, folder: Path, on_result: OnResult, *, timeout: float = DEFAULT_TIMEOUT_S,
           memory_mb: int = DEFAULT_MEMORY_MB, include_hidden: bool = False, seed: Optional[int] = None,
           artifacts: Optional[Path] = None, diagnose: bool = True, max_runs: Optional[int] = None,
-          worker: Optional[WorkerProcess] = None, poll_s: float = POLL_S) -> Optional[SubmissionResult]:
+          worker: Optional[WorkerProcess] = None, poll_s: float = POLL_S,
+          repair_budget: Optional[float] = None) -> Optional[SubmissionResult]:
     """Grade ``folder`` now and after every save until interrupted (or ``max_runs`` gradings).
 
     ``on_result(result, changed_files)`` sees each result (``changed_files`` is
@@ -95,7 +98,7 @@ def watch(lab: LabSpec, folder: Path, on_result: OnResult, *, timeout: float = D
         files: list[str] = []
         while True:
             last = grade_once(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
-                              artifacts=artifacts, diagnose=diagnose)
+                              artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
             on_result(last, files)
             runs += 1
             if max_runs is not None and runs >= max_runs:

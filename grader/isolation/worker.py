@@ -72,6 +72,8 @@ def main() -> int:
                 artifacts=job.get("artifacts"),
                 diagnose=bool(job.get("diagnose", True)),
                 passed_images=bool(job.get("passed_images", True)),
+                repair_budget=job.get("repair_budget"),
+                show_edits=bool(job.get("show_edits", False)),
                 on_check=lambda c: send({"type": "check", "job": jid, "check": check_to_dict(c, images=True)}),
             )
             send({"type": "result", "job": jid, "result": result.to_dict(images=True)})

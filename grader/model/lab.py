@@ -70,6 +70,12 @@ class ColourCheck(CheckSpec):
     function: str
 
 
+# Seconds of repair search per submission with failing visible checks (grading/repair.py):
+# the check command and --watch wait for it; a teacher's batch has time to spare.
+CHECK_REPAIR_BUDGET_S = 2.0
+BATCH_REPAIR_BUDGET_S = 10.0
+
+
 @dataclass(frozen=True)
 class LabSpec:
     id: str
@@ -87,6 +93,9 @@ class LabSpec:
     alpha_points: float = 0.0
     interface: Optional[InterfaceProfile] = None  # what the students write to; None: glgrade's own
     interface_ref: Optional[str] = None  # set when --interface overrode the lab's (travels to the worker)
+    # [feedback] repairs: how much of a verified repair a student is shown: "line" (where, and
+    # what kind of change), "edit" (the change itself) or "off"; a teacher's batch shows edits.
+    repairs: str = "line"
 
     def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
         return replace(self, interface=profile, interface_ref=ref)

@@ -96,6 +96,28 @@ class Diagnosis:
 
 
 @dataclass(frozen=True)
+class Repair:
+    """A verified edit of the student's own code: applied, it makes the checks ``fixes`` pass
+    and breaks no passing visible check (grader/grading/repair.py).  ``after`` is None where
+    the lab shows only where and what kind of change (``[feedback] repairs = "line"``)."""
+
+    file: str
+    line: int
+    column: int
+    before: str  # the code the edit replaces
+    after: Optional[str]
+    change: str  # the kind of change in words; with the code where the lab shows edits
+    fixes: tuple[str, ...]  # check ids it makes pass (visible checks only)
+    operator: str = ""
+    source_line: str = ""  # the whole line, as the student wrote it
+    verified: bool = True
+
+    def __post_init__(self) -> None:
+        _set(self, line=int(self.line), column=int(self.column), fixes=tuple(str(f) for f in self.fixes),
+             verified=bool(self.verified))
+
+
+@dataclass(frozen=True)
 class Verdict:
     """An infrastructure verdict (compile-error, link-error, timeout, crash, ...).
 
@@ -140,11 +162,12 @@ class CheckResult:
     scene: Optional[str] = None
     term: Optional[str] = None
     findings: tuple[Finding, ...] = ()  # image-level, said before any diagnosis (model/findings.py)
+    repairs: tuple[Repair, ...] = ()  # verified edits that make this check pass, the first the one shown
 
     def __post_init__(self) -> None:
         _set(self, passed=bool(self.passed), max_score=float(self.max_score), metrics=_frozen_map(self.metrics),
              time_s=_real(self.time_s), diagnoses=tuple(self.diagnoses), images=_frozen_map(self.images, str),
-             hidden=bool(self.hidden), findings=tuple(self.findings))
+             hidden=bool(self.hidden), findings=tuple(self.findings), repairs=tuple(self.repairs))
 
     @classmethod
     def of(cls, spec, *, passed: bool, message: str, **kw) -> "CheckResult":
@@ -274,6 +297,7 @@ def check_to_dict(c: CheckResult, *, images: bool = False) -> dict[str, Any]:
             for d in c.diagnoses
         ],
         "findings": [finding_to_dict(f) for f in c.findings],
+        "repairs": [repair_to_dict(r) for r in c.repairs],
         "hidden": c.hidden, "scene": c.scene, "term": c.term,
     }
     if images:
@@ -291,7 +315,19 @@ def check_from_dict(d: Mapping[str, Any]) -> CheckResult:
                    for x in d.get("diagnoses", [])],
         images=d.get("images") or {}, hidden=d.get("hidden", False), scene=d.get("scene"), term=d.get("term"),
         findings=[finding_from_dict(f) for f in d.get("findings", [])],
+        repairs=[repair_from_dict(r) for r in d.get("repairs", [])],
     )
+
+
+def repair_to_dict(r: Repair) -> dict[str, Any]:
+    return {"file": r.file, "line": r.line, "column": r.column, "before": r.before, "after": r.after,
+            "change": r.change, "fixes": list(r.fixes), "operator": r.operator, "source_line": r.source_line,
+            "verified": r.verified}
+
+
+def repair_from_dict(d: Mapping[str, Any]) -> Repair:
+    return Repair(d["file"], d["line"], d["column"], d.get("before", ""), d.get("after"), d.get("change", ""),
+                  d.get("fixes", ()), d.get("operator", ""), d.get("source_line", ""), d.get("verified", True))
 
 
 def finding_to_dict(f: Finding) -> dict[str, Any]:

@@ -1,0 +1,344 @@
+"""The repair search: a cause is named only when fixing it in the student's own code makes
+the check pass.
+
+For one program of a submission with failing visible checks, the student's files are
+parsed (io/glsl_ast.py), the repair operators (diagnose/repairs.py) propose edits, and the
+edits are tried in order of relevance: each edited program is compiled and drawn on every
+failing visible check, and one that makes failing checks pass is drawn on the passing
+visible checks too (it must break none).  Where no single edit passes, pairs of the edits
+that came closest are tried (two slips in one program).  What comes back is what was
+verified, nothing else: the edits, the checks each makes pass, and how far the search got.
+
+Hidden checks are never drawn here: a repair says nothing about them.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from typing import Optional, Sequence
+
+from ..compare.metrics import compare_images
+from ..diagnose.repairs import Edit, Operator, TERM_WORDS, candidates, operators, term_slice
+from ..gl.program import ProgramBuildError, build_program
+from ..io.glsl_ast import GlslTree, parse
+from ..model.interface import prepare_sources
+
+from ..model.lab import BATCH_REPAIR_BUDGET_S as BATCH_BUDGET_S, CHECK_REPAIR_BUDGET_S as CHECK_BUDGET_S  # noqa: F401
+# Pairs are made of the single edits that brought a failing check closest to the reference.
+PAIR_POOL = 8
+
+
+@dataclass
+class Target:
+    """A visible check of the program under repair, as it was graded."""
+
+    check: object  # LightingCheck
+    state: object  # SceneState
+    reference: object  # RenderedImage
+    masks: object
+    materials: list
+    passed: bool
+    mean_error: float
+    provide_nmatrix: bool
+    diagnoses: tuple = ()  # what the catalogue and behaviour named, unverified
+    verdict: str = "pass"  # the comparison's verdict ("lighting", "geometry", ...)
+    findings: tuple = ()
+    reword: object = None  # diagnoses -> the check's message (grading/wording.py check_message)
+
+
+@dataclass
+class Trial:
+    edits: tuple[Edit, ...]
+    passes: frozenset = frozenset()  # failing check ids it makes pass
+    errors: dict = field(default_factory=dict)  # check id -> mean error after the edit
+    breaks: Optional[bool] = None  # whether it fails a passing check (None: not drawn)
+    built: bool = True
+
+
+@dataclass
+class SearchOutcome:
+    program: str
+    parsed: bool
+    solution: tuple[Trial, ...] = ()  # the verified repairs chosen, each with the checks it fixes
+    tried: int = 0
+    candidates: int = 0
+    out_of_budget: bool = False
+    seconds: float = 0.0
+    parse_error: Optional[str] = None
+
+
+class RepairSearch:
+    def __init__(self, ctx, profile, sources: dict[str, tuple[str, str]], budget_s: float):
+        """``sources``: the program's (vertex, fragment) as (file name, text), as the student wrote them."""
+        self.ctx = ctx
+        self.profile = profile
+        self.sources = sources
+        self.deadline = time.perf_counter() + budget_s
+
+    def _left(self) -> float:
+        return self.deadline - time.perf_counter()
+
+    def run(self, program: str, targets: Sequence[Target], hints: set[str]) -> SearchOutcome:
+        t0 = time.perf_counter()
+        failing = [t for t in targets if not t.passed]
+        passing = [t for t in targets if t.passed]
+        trees = {}
+        for stage, (file, text) in self.sources.items():
+            tree = parse(text, file)
+            if not tree.ok:
+                return SearchOutcome(program, False, parse_error=f"{file}:{tree.error_line}",
+                                     seconds=time.perf_counter() - t0)
+            trees[stage] = tree
+        ops = operators()
+        ranked = self._rank(trees, failing, passing, hints, ops)
+        out = SearchOutcome(program, True, candidates=len(ranked))
+        singles: list[Trial] = []
+        for edit in ranked:
+            if self._left() <= 0:
+                out.out_of_budget = True
+                break
+            trial = self._try((edit,), failing)
+            out.tried += 1
+            if trial.built:
+                singles.append(trial)
+            if trial.passes and self._guard(trial, passing) and trial.passes == {t.check.id for t in failing}:
+                break  # one edit makes every failing check pass: the search is done
+        solution = self._choose(singles, failing, passing, out)
+        out.solution = tuple(solution)
+        out.seconds = time.perf_counter() - t0
+        return out
+
+    # -- ranking -------------------------------------------------------------------------
+    def _rank(self, trees: dict[str, GlslTree], failing, passing, hints, ops: dict[str, Operator]) -> list[Edit]:
+        """Edits in the order they are tried: those an earlier diagnosis points to (an operator that
+        undoes a named family), those on statements about the failing terms and not about the
+        passing ones, then by how often the operator's kind is the fix."""
+        fail_terms = sorted({t.check.term for t in failing})
+        pass_terms = sorted({t.check.term for t in passing if t.check.term in TERM_WORDS} - set(fail_terms))
+        scored = []
+        for stage, tree in trees.items():
+            statements = tree.statements()
+            back = {term: term_slice(statements, term, forward=False) for term in fail_terms + pass_terms}
+            for edit in candidates(tree):
+                op = ops[edit.operator]
+                i = edit.statement
+                text = statements[i].node.text.lower() if i >= 0 else ""
+                about = lambda term: term not in TERM_WORDS or any(w in text for w in TERM_WORDS[term])  # noqa: E731
+                fail = sum(about(term) for term in fail_terms) / max(1, len(fail_terms))
+                fail_back = sum(i in back[term] for term in fail_terms) / max(1, len(fail_terms))
+                clear = sum(any(w in text for w in TERM_WORDS[term]) for term in pass_terms) / max(1, len(pass_terms))
+                clear_back = sum(i in back[term] for term in pass_terms) / max(1, len(pass_terms))
+                score = (op.prior + (3.0 if hints & set(op.undoes) else 0.0) + 1.5 * fail + 0.5 * fail_back
+                         - 1.0 * clear - 0.3 * clear_back)
+                if "gl_Position" in tree.line_text(edit.line):
+                    score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
+                scored.append((-score, stage != "fragment", edit.line, edit.column, len(scored), edit))
+        scored.sort(key=lambda x: x[:5])
+        return [e for *_, e in scored]
+
+    # -- trying edits ----------------------------------------------------------------------
+    def _program(self, edits: tuple[Edit, ...]):
+        texts = {}
+        for stage, (file, text) in self.sources.items():
+            data = text.encode("utf-8")
+            for e in sorted((e for e in edits if e.file == file), key=lambda e: e.spans[0].start, reverse=True):
+                data = e.apply(data)
+            texts[stage] = (file, data.decode("utf-8"))
+        (vfile, vtext), (ffile, ftext) = texts["vertex"], texts["fragment"]
+        vtext, ftext = prepare_sources((vtext, ftext), self.profile)
+        from ..model.shader import ShaderSource
+
+        return build_program(self.ctx, ShaderSource("vertex", vtext, vfile), ShaderSource("fragment", ftext, ffile),
+                             program="repair")
+
+    def _draw(self, program, t: Target):
+        image = t.state.renderer.render(program, materials=t.materials, provide_nmatrix=t.provide_nmatrix,
+                                        profile=self.profile)
+        return compare_images(image.colour, image.coverage, t.reference.colour, t.masks, t.check.tolerance)
+
+    def _try(self, edits: tuple[Edit, ...], failing) -> Trial:
+        try:
+            program = self._program(edits)
+        except ProgramBuildError:
+            return Trial(edits, built=False)
+        passes, errors = set(), {}
+        try:
+            for k, t in enumerate(failing):
+                cmp = self._draw(program, t)
+                errors[t.check.id] = float(cmp.metrics.get("mean_error", float("inf")))
+                if cmp.passed:
+                    passes.add(t.check.id)
+                elif k == 0 and errors[t.check.id] >= 0.9 * t.mean_error and len(edits) == 1:
+                    # Screening: an edit that does not bring the first failing check closer is
+                    # not drawn on the others (it fixes no check the first one shares a cause with).
+                    break
+            trial = Trial(edits, frozenset(passes), errors)
+            trial.program = program if passes else None
+            return trial
+        finally:
+            if not passes:
+                self._release(program, failing)
+
+    def _release(self, program, targets) -> None:
+        for t in targets:
+            t.state.renderer.forget(program)
+        program.release()
+
+    def _guard(self, trial: Trial, passing) -> bool:
+        """Whether the trial's edit keeps every passing visible check passing (drawn once)."""
+        if trial.breaks is None:
+            program = getattr(trial, "program", None)
+            if program is None:
+                try:
+                    program = self._program(trial.edits)
+                except ProgramBuildError:
+                    trial.breaks = True
+                    return False
+            trial.breaks = any(not self._draw(program, t).passed for t in passing)
+            self._release(program, passing)
+            trial.program = None
+        return not trial.breaks
+
+    def _choose(self, singles: list[Trial], failing, passing, out: SearchOutcome) -> list[Trial]:
+        """The fewest verified repairs that make the most failing checks pass: a single edit
+        that fixes them all; else pairs of the closest edits; else the single edits that fix
+        some and make no other failing check of the same term worse (no compensation)."""
+        everything = {t.check.id for t in failing}
+        full = [t for t in singles if t.passes == everything and self._guard(t, passing)]
+        if full:
+            return [full[0]]
+        by_id = {t.check.id: t for t in failing}
+        start = {t.check.id: t.mean_error for t in failing}
+
+        def closeness(trial: Trial) -> float:
+            return min((trial.errors.get(c, start[c]) / max(start[c], 1e-9) for c in everything), default=1.0)
+
+        pool = [t for t in sorted(singles, key=closeness) if closeness(t) < 0.9][:PAIR_POOL]
+        partial = [t for t in singles if t.passes]
+        for t in partial:  # edits that fix different checks are pairs too
+            if t not in pool:
+                pool.append(t)
+        pairs = []
+        for i, a in enumerate(pool):
+            for b in pool[i + 1:]:
+                if not a.edits[0].overlaps(b.edits[0]) and a.edits[0] != b.edits[0]:
+                    pairs.append((closeness(a) + closeness(b), a, b))
+        pairs.sort(key=lambda p: p[0])
+        for _, a, b in pairs:
+            if self._left() <= 0:
+                out.out_of_budget = True
+                break
+            trial = self._try(a.edits + b.edits, failing)
+            out.tried += 1
+            if trial.passes == everything and self._guard(trial, passing):
+                if not self._needed(trial, a, b, everything):
+                    continue
+                return [trial]
+        chosen, covered = [], set()
+        for t in sorted(partial, key=lambda t: -len(t.passes)):
+            if t.passes <= covered:
+                continue
+            same_term = {c for c in everything if by_id[c].check.term in {by_id[p].check.term for p in t.passes}}
+            if any(t.errors.get(c, start[c]) >= start[c] for c in same_term - t.passes):
+                continue  # fixes one scene of a term and not another: a compensation, not a fix
+            if self._guard(t, passing):
+                chosen.append(t)
+                covered |= t.passes
+        return chosen
+
+    @staticmethod
+    def _needed(pair: Trial, a: Trial, b: Trial, everything) -> bool:
+        """A pair is reported only if neither of its edits alone already passes everything."""
+        return a.passes != everything and b.passes != everything
+
+
+# -- what the student reads ------------------------------------------------------------------
+
+SEARCHED = ("lighting", "geometry", "nan-output")
+
+
+def verify_causes(session, lab, profile, results: list, targets: dict, originals: dict, budget_s: float,
+                  show_edits: bool, notes: list) -> list:
+    """The failing visible checks' results with their causes verified: a verified repair is
+    shown (and the catalogue or family names it confirms); a name no repair confirms is not
+    said.  Where a file does not parse, the names stand as before and a note says so."""
+    from ..model.result import Diagnosis, Repair
+
+    failing = {cid for cid, t in targets.items() if not t.passed and t.verdict in SEARCHED}
+    if not failing:
+        return results
+    deadline = time.perf_counter() + budget_s
+    ops = operators()
+    solved: dict[str, list] = {}  # check id -> [(Trial, outcome)]
+    searched: dict[str, SearchOutcome] = {}
+    for program in dict.fromkeys(targets[c].check.program for c in failing):
+        group = [t for t in targets.values() if t.check.program == program and (t.passed or t.check.id in failing)]
+        hints = {d.id for t in group for d in t.diagnoses}
+        search = RepairSearch(session.ctx, profile, originals[program], max(0.0, deadline - time.perf_counter()))
+        outcome = search.run(program, group, hints)
+        for t in group:
+            searched[t.check.id] = outcome
+        for trial in outcome.solution:
+            for cid in trial.passes:
+                solved.setdefault(cid, []).append(trial)
+        if not outcome.parsed:
+            notes.append(f"repair search: {outcome.parse_error} could not be parsed, so the causes named for "
+                         f"{program} are the catalogue's and behaviour's, not verified by an edit")
+    out = []
+    for r in results:
+        if r.id not in failing:
+            out.append(r)
+            continue
+        t, outcome = targets[r.id], searched[r.id]
+        metrics = {**r.metrics, "repair_search": {"tried": outcome.tried, "candidates": outcome.candidates,
+                                                  "seconds": round(outcome.seconds, 4),
+                                                  "out_of_budget": outcome.out_of_budget,
+                                                  "parsed": outcome.parsed}}
+        if not outcome.parsed:
+            out.append(replace(r, metrics=metrics))
+            continue
+        trials = solved.get(r.id, [])
+        unverified = [d.id for d in r.diagnoses]
+        if not trials:
+            metrics["unverified_causes"] = unverified
+            out.append(replace(r, diagnoses=(), message=t.reword([]), metrics=metrics))
+            continue
+        repairs, kept, named = [], [], []
+        for trial in trials:
+            undone = set()
+            for e in trial.edits:
+                op = ops[e.operator]
+                undone |= set(op.undoes)
+                file_text = dict(originals[t.check.program].values())[e.file]
+                lines = file_text.splitlines()
+                repairs.append(Repair(e.file, e.line, e.column, e.before, e.after if show_edits else None,
+                                      e.change if show_edits else op.kind, tuple(sorted(trial.passes)), e.operator,
+                                      lines[e.line - 1].strip() if e.line <= len(lines) else ""))
+                if op.names and not any(d.id == op.names[0] for d in named):
+                    named.append(Diagnosis(op.names[0], op.names[1], confidence=None))
+            kept += [d for d in r.diagnoses if d.id in undone and d not in kept]
+        diagnoses = tuple(kept) + tuple(d for d in named if d.id not in {k.id for k in kept})
+        metrics["unverified_causes"] = [d for d in unverified if d not in {k.id for k in diagnoses}]
+        message = repair_message(repairs, diagnoses, {x.id: x.title for x in results})
+        out.append(replace(r, diagnoses=diagnoses, repairs=tuple(repairs), message=message, metrics=metrics))
+    return out
+
+
+def repair_message(repairs, diagnoses, titles: dict) -> str:
+    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing the factor `ndl` makes specular and
+    sum-point pass." and the mistake it is."""
+    fixes = repairs[0].fixes
+    checks = _and([f"{c}" for c in fixes])
+    verb = "makes" if len(repairs) == 1 else "make"
+    parts = [f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs]
+    if len(repairs) == 1:
+        text = f"{parts[0]}: this change {verb} {checks} pass."
+    else:
+        text = "Two changes together make " + checks + " pass: " + "; ".join(parts) + "."
+    if diagnoses:
+        text += f" The mistake: {diagnoses[0].message}"
+    return text
+
+
+def _and(items: list[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
