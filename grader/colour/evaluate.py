@@ -275,6 +275,16 @@ class FunctionEvaluator:
         out = np.frombuffer(raw, dtype=np.float32).reshape(h * w, 4)[:n]
         return np.ascontiguousarray(out[:, : SIGNATURES[function].components])
 
+    def discard(self, program) -> None:
+        """Release one program built here (and its vertex array) before the rest: the repair
+        search builds a program for every edit it tries."""
+        vao = self._vao_cache.pop(program.glo, None)
+        if vao is not None:
+            vao.release()
+        if program in self._programs:
+            self._programs.remove(program)
+        program.release()
+
     def evaluate(self, student_text: str, function: str, inputs: np.ndarray) -> np.ndarray:
         return self.run(self.build(student_text, function), function, inputs)
 

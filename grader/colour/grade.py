@@ -86,8 +86,9 @@ def _failed(check: ColourCheck, message: str, metrics: Optional[dict] = None, ti
 
 
 def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[ColourCheck], *,
-                        artifacts: Path | None = None, diagnose: bool = True
-                        ) -> tuple[list[CheckResult], list[Verdict]]:
+                        artifacts: Path | None = None, diagnose: bool = True,
+                        repair_budget: float = 0.0, show_edits: bool = False,
+                        notes: Optional[list] = None) -> tuple[list[CheckResult], list[Verdict]]:
     """Grade ``checks`` of a colour lab on the submission in ``folder``.
 
     Returns the check results (in the order of ``checks``) and the
@@ -127,6 +128,11 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
             failure = classify_file_error(exc, text)
             return [_failed(c, f"{STUDENT_FILE} did not compile, so {c.function} was not tested.") for c in checks], failure.verdicts
         results = [_grade_one(evaluator, lab, c, text, artifacts, diagnose, catalogue) for c in checks]
+        if diagnose and repair_budget > 0 and lab.repairs != "off" and not all(r.passed for r in results):
+            from .repair import verify_colour_causes  # a passing submission never loads the search
+
+            results = verify_colour_causes(evaluator, checks, results, text, repair_budget,
+                                           show_edits or lab.repairs == "edit", notes if notes is not None else [])
         return results, []
     finally:
         evaluator.release()

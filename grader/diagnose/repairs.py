@@ -46,6 +46,12 @@ class Edit:
     after: str  # what replaces it
     change: str  # the change in words, naming the code ("removing the factor `ndl`")
     statement: int = -1  # the index of the enclosing statement (GlslTree.statements), -1 outside one
+    # Where the edit lies: "pow#1" is inside the second argument (the exponent) of a pow() call,
+    # innermost call first; and the enclosing statement as edited.  What a verified edit
+    # confirms of a named mistake is read from these (the [[confirm]] rules of repairs.toml).
+    sites: tuple[str, ...] = ()
+    statement_after: str = ""
+    undoes: tuple[str, ...] = ()  # what this edit confirms beyond its operator's (a wrap's, a term's own)
 
     def apply(self, data: bytes) -> bytes:
         for s in sorted(self.spans, key=lambda s: s.start, reverse=True):
@@ -80,7 +86,7 @@ def operator(id: str, kind: str, *, undoes=(), names=None, prior: float = 0.0):
 
 # -- the patterns (data) -----------------------------------------------------------------
 
-_PATTERN_KEYS = {"field_groups", "wrap", "operator"}
+_PATTERN_KEYS = {"field_groups", "wrap", "operator", "term", "confirm", "constants"}
 
 
 @dataclass(frozen=True)
@@ -97,6 +103,9 @@ class Patterns:
     field_groups: tuple[tuple[str, ...], ...]
     wraps: tuple[Wrap, ...]
     undoes: dict  # operator id -> catalogue/family ids (the data's additions)
+    terms: tuple = ()  # the lighting equation's terms, for add-term: {absent, code, code4, where}
+    confirms: tuple = ()  # (ids regex, sites, mentions regex, operators): what a verified edit confirms
+    constants: tuple = ()  # (kind, values...): literals that stand for one another
 
 
 def patterns_path():
@@ -104,7 +113,7 @@ def patterns_path():
         p = d / "mutants" / "repairs.toml"
         if p.is_file():
             return p
-    raise LabError("reference_shaders/mutants/repairs.toml is missing")
+    raise LabError("reference_shaders/mutants/repairs.toml", "-", "file not found")
 
 
 @lru_cache(maxsize=1)
@@ -113,18 +122,45 @@ def load_patterns() -> Patterns:
     try:
         data = toml_cache.loads(path.read_text(encoding="utf-8"))
     except toml_cache.TOMLSyntaxError as exc:
-        raise LabError(f"{path}: {exc}") from None
+        raise LabError(str(path), "-", f"not valid TOML: {exc}") from None
     unknown = set(data) - _PATTERN_KEYS
     if unknown:
-        raise LabError(f"{path}: unknown keys {sorted(unknown)}")
+        raise LabError(str(path), "-", f"unknown keys {sorted(unknown)}")
     wraps = tuple(Wrap(w["id"], w["around"], w["template"], w["kind"], tuple(w.get("undoes", ())))
                   for w in data.get("wrap", ()))
     for w in wraps:
         if w.around not in _WRAP_SITES or "{x}" not in w.template:
-            raise LabError(f"{path}: wrap {w.id}: around must be one of {sorted(_WRAP_SITES)} and the "
+            raise LabError(str(path), f"wrap.{w.id}", f"around must be one of {sorted(_WRAP_SITES)} and the "
                            "template must contain {x}")
+    terms = tuple(dict(t) for t in data.get("term", ()))
+    for t in terms:
+        if not {"absent", "code", "where"} <= set(t) or t["where"] not in ("per-light", "outside-loop"):
+            raise LabError(str(path), "term", "a [[term]] needs absent, code and where = 'per-light' or 'outside-loop'")
+    confirms = []
+    for c in data.get("confirm", ()):
+        unknown = set(c) - {"ids", "sites", "mentions", "operators"}
+        if unknown or "ids" not in c:
+            raise LabError(str(path), "confirm", "a [[confirm]] has ids and optional sites, mentions, operators "
+                           f"(unknown: {sorted(unknown)})")
+        confirms.append((re.compile(c["ids"]), tuple(c.get("sites", ())), re.compile(c.get("mentions", "")),
+                         tuple(c.get("operators", ()))))
+    constants = tuple((c.get("kind", "alternatives"), tuple(float(v) for v in c["values"]))
+                      for c in data.get("constants", ()))
     return Patterns(tuple(tuple(g) for g in data.get("field_groups", ())), wraps,
-                    {o["id"]: tuple(o.get("undoes", ())) for o in data.get("operator", ())})
+                    {o["id"]: tuple(o.get("undoes", ())) for o in data.get("operator", ())}, terms,
+                    tuple(confirms), constants)
+
+
+def confirms(edit: Edit, mistake: str, undoes: tuple[str, ...]) -> bool:
+    """Whether a verified ``edit`` confirms the named ``mistake``: its operator undoes it, or a
+    [[confirm]] rule says an edit at such a place (and reading such names once edited) does."""
+    if mistake in undoes or mistake in edit.undoes:
+        return True
+    for ids, sites, mentions, ops in load_patterns().confirms:
+        if ids.fullmatch(mistake) and (not sites or set(sites) & set(edit.sites)) \
+                and (not ops or edit.operator in ops) and mentions.search(edit.statement_after):
+            return True
+    return False
 
 
 # -- helpers -----------------------------------------------------------------------------
@@ -135,8 +171,8 @@ def _edit(tree: GlslTree, op: str, node: Node, after: str, change: str, extra: t
 
 
 def _in_body(node: Node) -> bool:
-    """Inside a function body, and not in a loop header or an array index (edits there change
-    which lights are looped over, or hang a draw: not a lighting fix)."""
+    """Inside a function body or a global constant's value, and not in a loop header or an array
+    index (edits there change which lights are looped over, or hang a draw: not a lighting fix)."""
     body = False
     for a in node.ancestors():
         if a.type == "subscript_expression":
@@ -145,7 +181,38 @@ def _in_body(node: Node) -> bool:
             return False
         if a.type == "compound_statement":
             body = True
+        if a.type == "init_declarator" and a.parent is not None and a.parent.type == "declaration" \
+                and a.parent.parent is not None and a.parent.parent.type == "translation_unit" \
+                and re.match(r"\s*const\b", a.parent.text):
+            body = True  # const vec3 LUMA = vec3(...): a constant of the model
     return body
+
+
+def reach(tree: GlslTree, functions: set[str]) -> list[tuple[int, int]]:
+    """The byte ranges that can change what ``functions`` return: their bodies, the functions
+    they call and the global declarations they read, transitively."""
+    defs = tree.functions()
+    globals_ = {}
+    for n in tree.root.named_children:
+        if n.type == "declaration":
+            for d in n.walk():
+                if d.type == "identifier" and d.parent is not None and d.parent.type in ("init_declarator",
+                                                                                          "declaration"):
+                    globals_[d.text] = n
+    seen, todo, ranges = set(), list(functions), []
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        node = defs.get(name) or globals_.get(name)
+        if node is None:
+            continue
+        ranges.append((node.start, node.end))
+        for n in node.walk():
+            if n.type == "identifier" and n.text not in seen and (n.text in defs or n.text in globals_):
+                todo.append(n.text)
+    return ranges
 
 
 def _calls(tree: GlslTree, names: set[str]) -> Iterator[tuple[Node, str, list[Node]]]:
@@ -225,9 +292,7 @@ def _swap(tree: GlslTree, patterns: Patterns):
                         f"swapping the arguments of `{_short(call.text)}`")
 
 
-@operator("wrap", "a value on this line needs a guard or a normalisation", prior=0.8,
-          undoes=("diffuse-not-clamped", "light-vector-not-normalized", "half-vector-not-normalized",
-                  "normal-not-renormalized-fragment", "normal-not-normalized-vertex", "clamp-missing"))
+@operator("wrap", "a value on this line needs a guard or a normalisation", prior=0.8)
 def _wrap(tree: GlslTree, patterns: Patterns):
     outputs = set(tree.outputs()) | {"gl_FragColor"}
     for w in patterns.wraps:
@@ -241,8 +306,10 @@ def _wrap(tree: GlslTree, patterns: Patterns):
             if site.type == "call_expression" and site.field("function").text == head:
                 continue
             after = w.template.replace("{x}", site.text)
+            if "{shininess}" in after:
+                after = after.replace("{shininess}", shininess_names(tree)[0])
             yield Edit(tree.file, "wrap", (Span(site.start, site.end, after),), site.line, site.column, site.text,
-                       after, w.kind.replace("{x}", f"`{_short(site.text)}`"))
+                       after, w.kind.replace("{x}", f"`{_short(site.text)}`"), undoes=w.undoes)
 
 
 def _dot_calls(tree: GlslTree, outputs) -> Iterator[Node]:
@@ -270,7 +337,42 @@ def _output_values(tree: GlslTree, outputs) -> Iterator[Node]:
                     yield right
 
 
-_WRAP_SITES = {"dot": _dot_calls, "dot-argument": _dot_arguments, "output": _output_values}
+def _cutoffs(tree: GlslTree, outputs) -> Iterator[Node]:
+    for n in tree.root.walk():
+        if n.type in ("field_expression", "identifier") and _in_body(n) and re.search(r"(?i)cut_?off$", n.text) \
+                and not (n.parent is not None and n.parent.type == "field_expression"):
+            yield n
+
+
+def _pow_bases(tree: GlslTree, outputs) -> Iterator[Node]:
+    for call, _, args in _calls(tree, {"pow"}):
+        if len(args) == 2 and args[0].type != "number_literal":
+            yield args[0]
+
+
+def _returns(tree: GlslTree, outputs) -> Iterator[Node]:
+    for n in tree.root.walk():
+        if n.type == "return_statement" and n.named_children:
+            yield n.named_children[0]
+
+
+def _hues(tree: GlslTree, outputs) -> Iterator[Node]:
+    """The value assigned to a hue (a variable named h or hue)."""
+    for n in tree.root.walk():
+        if n.type not in ("init_declarator", "assignment_expression") or not _in_body(n):
+            continue
+        if n.type == "init_declarator":
+            target, value = n.field("declarator"), n.field("value")
+        else:
+            target, value = n.field("left"), n.field("right")
+            if n.field("operator") is None or n.field("operator").text != "=":
+                continue
+        if target is not None and value is not None and re.fullmatch(r"(?i)h(ue)?", target.text):
+            yield value
+
+
+_WRAP_SITES = {"return": _returns, "hue": _hues, "dot": _dot_calls, "dot-argument": _dot_arguments, "output": _output_values, "cutoff": _cutoffs,
+               "pow-base": _pow_bases}
 
 
 @operator("swap-field", "this line uses another colour or field than the term needs", prior=0.7,
@@ -328,12 +430,27 @@ def _loop_index(tree: GlslTree, patterns: Patterns):
 _SHININESS = re.compile(r"[\w.\[\]]*shininess\w*|[\w.\[\]]*\bshine\w*|[\w.\[\]]*\.(?:Ns|ns)\b", re.I)
 
 
+def shininess_names(tree: GlslTree) -> list[str]:
+    """How the file can read the material's shininess: the names it uses (``material.shininess``),
+    else a struct field of that name reached through each uniform (``mat.shininess``)."""
+    used = []
+    for n in tree.root.walk():
+        if n.type in ("field_expression", "identifier") and _in_body(n) and _SHININESS.fullmatch(n.text) \
+                and not (n.parent is not None and n.parent.type == "field_expression"):
+            used.append(n.text)
+    if used:
+        return list(dict.fromkeys(used))
+    text = tree.data.decode("utf-8", "replace")
+    structs = [(m.group(1), m.group(2)) for m in
+               re.finditer(r"\bstruct\s+(\w+)\s*\{[^}]*?\bfloat\s+(?:\w+\s*,\s*)*(\w*shin\w*)", text, re.I)]
+    plain = [m.group(1) for m in re.finditer(r"\buniform\s+(?:\w+\s+)*float\s+(\w*shin\w*)", text, re.I)]
+    return plain + [f"{u}.{f}" for typ, f in structs for u in _uniform_names(tree, {typ})] or ["material.shininess"]
+
+
 @operator("exponent", "the exponent on this line is not the material's shininess", prior=0.8,
           undoes=("shininess-ignored", "shininess-fixed", "shininess-scaled"))
 def _exponent(tree: GlslTree, patterns: Patterns):
-    text = tree.data.decode("utf-8", "replace")
-    found = [m.group(0) for m in _SHININESS.finditer(text) if not m.group(0).startswith("//")]
-    names = [n for n in dict.fromkeys(found) if not re.fullmatch(r"\w+", n) or n.lower() != "shininess"] or found
+    names = shininess_names(tree)
     for call, _, args in _calls(tree, {"pow"}):
         if len(args) != 2:
             continue
@@ -418,6 +535,31 @@ def _position_base(left: Node) -> Optional[str]:
     return None
 
 
+@operator("directional-attenuation", "this line attenuates a directional light (position.w = 0)", prior=0.5,
+          undoes=("attenuation-on-directional",))
+def _directional_attenuation(tree: GlslTree, patterns: Patterns):
+    bases = []
+    for n in tree.root.walk():
+        if n.type == "field_expression" and _in_body(n) and re.search(r"(?i)pos(ition)?$", n.field("field").text) \
+                and not (n.parent is not None and n.parent.type == "field_expression"
+                         and n.parent.field("field").text not in ("w", "xyz")):
+            bases.append(n.text)
+    bases = list(dict.fromkeys(bases))[:2]
+    if not bases:
+        return
+    for n in tree.root.walk():
+        if n.type not in ("init_declarator", "assignment_expression") or not _in_body(n):
+            continue
+        target = n.field("declarator") if n.type == "init_declarator" else n.field("left")
+        value = n.field("value") if n.type == "init_declarator" else n.field("right")
+        if target is None or value is None or value.type == "number_literal" \
+                or not (re.search(r"(?i)att", target.text) or re.search(r"(?i)attenuation", value.text)):
+            continue
+        for b in bases:
+            yield _edit(tree, "directional-attenuation", value, f"({b}.w == 0.0 ? 1.0 : {_paren(value.text)})",
+                        f"leaving a directional light unattenuated (1 where `{b}.w` is 0)")
+
+
 @operator("facing-test", "this line's highlight lacks the test that the light faces the surface", prior=0.5,
           undoes=("specular-no-facing-test",))
 def _facing(tree: GlslTree, patterns: Patterns):
@@ -431,6 +573,302 @@ def _facing(tree: GlslTree, patterns: Patterns):
                 continue
             yield _edit(tree, "facing-test", call, f"({d} > 0.0 ? {call.text} : 0.0)",
                         f"adding the facing test `{_short(d)} > 0.0` to `{_short(call.text)}`")
+
+
+def _uniform_names(tree: GlslTree, types: set[str]) -> list[str]:
+    """Global uniforms of these types, by name."""
+    names = []
+    for n in tree.root.named_children:
+        if n.type == "declaration" and n.text.lstrip().startswith("uniform"):
+            t = n.field("type")
+            if t is not None and (types is None or t.text in types):
+                names += [c.text for c in n.named_children if c.type == "identifier"]
+    return names
+
+
+def _inputs(tree: GlslTree, word: str) -> list[str]:
+    """Global ``in``/``attribute``/``varying`` variables whose name contains ``word``."""
+    names = []
+    for n in tree.root.named_children:
+        if n.type == "declaration" and re.match(r"\s*(?:layout\s*\([^)]*\)\s*)?(?:in|attribute|varying)\b", n.text):
+            names += [c.text for c in n.named_children if c.type == "identifier" and word in c.text.lower()]
+    return names
+
+
+@operator("normal-matrix", "the normals on this line are not transformed by the normal matrix", prior=0.9,
+          undoes=("normal-matrix-not-inverse-transpose", "normal-matrix-missing", "normal-matrix-uniform-missing",
+                  "normal-matrix-cofactor-sign"))
+def _normal_matrix(tree: GlslTree, patterns: Patterns):
+    matrices = [m for m in _uniform_names(tree, {"mat4"})]
+    nmat = _uniform_names(tree, {"mat3"})
+    derived = [f"transpose(inverse(mat3({m})))" for m in matrices]
+    for call, _, args in _calls(tree, {"mat3"}):
+        if len(args) == 1 and args[0].type in ("identifier", "binary_expression"):
+            yield _edit(tree, "normal-matrix", call, f"transpose(inverse({call.text}))",
+                        f"using the inverse transpose of `{_short(call.text)}`")
+    for n in tree.root.walk():
+        if n.type == "identifier" and n.text in nmat and _in_body(n):
+            for d in derived:
+                yield _edit(tree, "normal-matrix", n, d, f"deriving the normal matrix `{_short(d)}` instead of "
+                            f"reading `{n.text}`")
+    normals = set(_inputs(tree, "norm"))
+    for n in tree.root.walk():
+        if n.type == "identifier" and n.text in normals and _in_body(n):
+            p = n.parent
+            if p is not None and p.type == "binary_expression" and p.field("operator").text == "*":
+                continue  # already multiplied by something
+            for m in nmat[:1] + derived:
+                yield _edit(tree, "normal-matrix", n, f"({m} * {n.text})",
+                            f"transforming `{n.text}` by `{_short(m)}`")
+    for call, _, args in _calls(tree, {"vec4"}):
+        if len(args) == 2 and "norm" in args[0].text.lower() and args[1].type == "number_literal" \
+                and float(args[1].text.rstrip("fF") or 0) != 0.0:
+            yield _edit(tree, "normal-matrix", args[1], "0.0",
+                        f"giving the direction `{_short(args[0].text)}` w = 0 (no translation)")
+
+
+@operator("viewer", "this line's view vector ignores localViewer", prior=0.6, undoes=("viewer-mode-wrong",))
+def _viewer(tree: GlslTree, patterns: Patterns):
+    if "localViewer" not in tree.data.decode("utf-8", "replace"):
+        return
+    positions = _inputs(tree, "pos")
+    for call, _, args in _calls(tree, {"normalize"}):
+        if len(args) == 1 and args[0].type == "unary_expression":
+            yield _edit(tree, "viewer", call, f"(localViewer ? {call.text} : vec3(0.0, 0.0, 1.0))",
+                        f"using `{_short(call.text)}` only for a local viewer, (0, 0, 1) otherwise")
+    for call, _, args in _calls(tree, {"vec3"}):
+        if [a.text.rstrip("fF") for a in args] in (["0.0", "0.0", "1.0"], ["0", "0", "1"]):
+            for p in positions:
+                yield _edit(tree, "viewer", call, f"(localViewer ? normalize(-{p}) : {call.text})",
+                            f"using `normalize(-{p})` for a local viewer instead of `{call.text}` always")
+
+
+def _function_of(node: Node) -> Optional[Node]:
+    for a in node.ancestors():
+        if a.type == "function_definition":
+            return a
+    return None
+
+
+def _loop_variable(node: Node) -> Optional[str]:
+    """The variable of the innermost for or while loop around ``node``."""
+    for a in node.ancestors():
+        if a.type == "for_statement":
+            init = a.field("initializer")
+            ids = [d.text for d in init.walk() if d.type == "identifier"] if init is not None else []
+            return ids[0] if ids else None
+        if a.type in ("while_statement", "do_statement"):
+            cond = a.field("condition")
+            ids = [d.text for d in cond.walk() if d.type == "identifier"] if cond is not None else []
+            return ids[0] if ids else None
+    return None
+
+
+_LIGHT_FIELDS = re.compile(r"(?i)position|diffuse|specular|ambient|spot\w*|\w*attenuation")
+
+
+def light_bases(function: Node) -> list[str]:
+    """How ``function`` reads one light: ``lights[i]``, ``lt``, ``light`` (the bases of its
+    ``.position``, ``.diffuse``, ... that are not the material)."""
+    out = []
+    for n in function.walk():
+        if n.type == "field_expression" and _LIGHT_FIELDS.fullmatch(n.field("field").text or ""):
+            base = n.field("argument").text
+            if "material" not in base.lower() and not (n.parent is not None and n.parent.type == "field_expression"
+                                                       and n.parent.field("argument") == n and False):
+                out.append(base)
+    return [b for b in dict.fromkeys(out) if not re.search(r"(?i)mat(erial)?\b", b)]
+
+
+@operator("add-term", "a term of the lighting equation is missing from this line", prior=0.4,
+          undoes=("ambient-missing-global", "ambient-missing-light", "emission-missing", "ambient-missing",
+                  "diffuse-missing", "specular-missing"))
+def _add_term(tree: GlslTree, patterns: Patterns):
+    text = tree.data.decode("utf-8", "replace")
+    if not patterns.terms:
+        return
+    shininess = shininess_names(tree)[0]
+    for n in tree.root.walk():
+        if n.type not in ("init_declarator", "assignment_expression") or not _in_body(n):
+            continue
+        value = n.field("value") if n.type == "init_declarator" else n.field("right")
+        if value is None or "material" not in value.text:
+            continue
+        function = _function_of(n)
+        loop = _loop_variable(n)
+        bases = light_bases(function) if function is not None else []
+        per_light = loop is not None or any(re.fullmatch(r"\w+", b) for b in bases)
+        dots = list(dict.fromkeys(c.text for c, _, _ in _calls(tree, {"dot"}) if function is not None
+                                  and function.start <= c.start < function.end))[:4]
+        for t in patterns.terms:
+            if (t["where"] == "per-light") != per_light:
+                continue
+            for light in (bases[:2] if "{light}" in t["code"] + t["absent"] else [""]):
+                if re.search(t["absent"].replace("{light}", re.escape(light)), text):
+                    continue
+                for dot in (dots if "{dot}" in t["code"] else [""]):
+                    code = (t["code"].replace("{light}", light).replace("{dot}", dot)
+                            .replace("{shininess}", shininess))
+                    for form in dict.fromkeys((code, code.replace(".rgb", ""))):
+                        yield Edit(tree.file, "add-term", (Span(value.start, value.end,
+                                                                f"{_paren(value.text)} + {form}"),),
+                                   value.line, value.column, value.text, f"{_paren(value.text)} + {form}",
+                                   f"adding the term `{form}`", undoes=tuple(t.get("undoes", ())))
+
+
+@operator("unused-value", "a value computed in this function is never added to the result", prior=0.7,
+          undoes=("ambient-missing-light", "ambient-missing", "diffuse-missing", "specular-missing",
+                  "emission-missing"))
+def _unused_value(tree: GlslTree, patterns: Patterns):
+    """A local computed and never read (``vec3 specularProduct = ...;`` and then nothing): added
+    to the sums that follow it, alone or times a float the function computed with pow()."""
+    for name, fn in tree.functions().items():
+        body = fn.field("body")
+        if body is None:
+            continue
+        declared, reads, factors = {}, {}, []
+        for n in body.walk():
+            if n.type == "init_declarator" and n.field("declarator") is not None:
+                d = n.field("declarator").text
+                declared.setdefault(d, n)
+                v = n.field("value")
+                if v is not None and v.type == "call_expression" and v.field("function").text == "pow":
+                    factors.append(d)
+            elif n.type == "identifier":
+                p = n.parent
+                if not (p is not None and p.type == "init_declarator" and p.field("declarator") == n):
+                    reads[n.text] = reads.get(n.text, 0) + 1
+        unused = [d for d, n in declared.items() if not reads.get(d) and n.field("value") is not None]
+        if not unused:
+            continue
+        for site in body.walk():
+            if site.type in ("init_declarator", "assignment_expression"):
+                value = site.field("value") if site.type == "init_declarator" else site.field("right")
+            elif site.type == "return_statement" and site.named_children:
+                value = site.named_children[0]
+            else:
+                continue
+            if value is None or value.type != "binary_expression" or value.field("operator").text not in "+*":
+                continue
+            for d in unused:
+                if declared[d].end > value.start:
+                    continue
+                for form in [d] + [f"{f} * {d}" for f in factors if f != d]:
+                    yield _edit(tree, "unused-value", value, f"{_paren(value.text)} + {form}",
+                                f"adding `{form}` (computed, never used)")
+
+
+@operator("attenuation-formula", "this line's attenuation is not 1 / (kc + kl d + kq d²)", prior=0.4,
+          undoes=("attenuation-coefficients-ignored", "attenuation-wrong-form"))
+def _attenuation_formula(tree: GlslTree, patterns: Patterns):
+    text = tree.data.decode("utf-8", "replace")
+    fields = {}
+    for key, pattern in (("kc", r"const\w*"), ("kl", r"lin\w*"), ("kq", r"quad\w*")):
+        m = re.search(r"\bfloat\s+(?:\w+\s*,\s*)*(" + pattern + r")\s*[;,]", text, re.I)
+        if m:
+            fields[key] = m.group(1)
+    if len(fields) < 3:
+        return
+    for n in tree.root.walk():
+        if n.type not in ("init_declarator", "assignment_expression") or not _in_body(n):
+            continue
+        target = n.field("declarator") if n.type == "init_declarator" else n.field("left")
+        value = n.field("value") if n.type == "init_declarator" else n.field("right")
+        if target is None or value is None or not re.search(r"(?i)att", target.text) or value.type == "number_literal":
+            continue
+        function = _function_of(n)
+        distances = [d.field("declarator").text for d in (function.walk() if function is not None else ())
+                     if d.type == "init_declarator" and d.field("value") is not None
+                     and d.field("value").type == "call_expression"
+                     and d.field("value").field("function").text in ("length", "distance")]
+        for light in (light_bases(function) if function is not None else [])[:2]:
+            for d in distances[:2]:
+                formula = (f"1.0 / ({light}.{fields['kc']} + {light}.{fields['kl']} * {d} + "
+                           f"{light}.{fields['kq']} * {d} * {d})")
+                yield _edit(tree, "attenuation-formula", value, formula,
+                            f"using the attenuation `{_short(formula, 60)}`")
+
+
+def _number(text: str) -> Optional[float]:
+    try:
+        return float(text.rstrip("fF"))
+    except ValueError:
+        return None
+
+
+@operator("constant", "a constant on this line is not the one the model uses", prior=0.7,
+          undoes=("luminance-rec709", "srgb-gamma-2.2", "hue-wrong-unit", "hue-radians", "hue-byte"))
+def _constant(tree: GlslTree, patterns: Patterns):
+    literals = [n for n in tree.root.walk() if n.type == "number_literal" and _in_body(n)]
+    values = [(n, _number(n.text)) for n in literals]
+    for kind, group in patterns.constants:
+        if kind == "set":  # a set of constants written together (luma weights): all replaced at once
+            continue
+        for n, v in values:
+            if v is None or not any(abs(v - g) <= 1e-6 * max(1.0, abs(g)) for g in group):
+                continue
+            for g in group:
+                if abs(v - g) > 1e-6 * max(1.0, abs(g)):
+                    after = f"{g:.9g}" if "." in f"{g:.9g}" or "e" in f"{g:.9g}" else f"{g:.9g}.0"
+                    yield _edit(tree, "constant", n, after, f"using {after} instead of {n.text}")
+    sets = [group for kind, group in patterns.constants if kind == "set"]
+    for i, group in enumerate(sets):
+        found: dict[int, list] = {}  # the set's literals, by the expression that holds them together
+        for n, v in values:
+            if v is not None and any(abs(v - g) <= 1e-4 for g in group):
+                holder = n.parent.start if n.parent is not None else -1
+                found.setdefault(holder, []).append((n, group.index(next(g for g in group if abs(v - g) <= 1e-4))))
+        for members in found.values():
+            if len({k for _, k in members}) < 2:
+                continue
+            for j, other in enumerate(sets):
+                if j == i or len(other) != len(group):
+                    continue
+                spans = tuple(Span(n.start, n.end, f"{other[k]:.9g}") for n, k in members)
+                first = members[0][0]
+                yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
+                           f"using the weights {', '.join(f'{x:g}' for x in other)} instead of "
+                           f"{', '.join(f'{x:g}' for x in group)}")
+
+
+def _matrix_names(tree: GlslTree) -> set[str]:
+    names = set()
+    for n in tree.root.walk():
+        if n.type in ("declaration", "parameter_declaration"):
+            t = n.field("type")
+            if t is not None and re.fullmatch(r"mat[234](x[234])?", t.text):
+                for d in n.walk():
+                    if d.type == "identifier" and d.parent is not None and d.parent.type in (
+                            "declaration", "init_declarator", "parameter_declaration") and d != t:
+                        names.add(d.text)
+    return names
+
+
+@operator("swap-operands", "the product on this line is taken in the wrong order", prior=0.6,
+          undoes=("xyz-matrix-transposed",))
+def _swap_operands(tree: GlslTree, patterns: Patterns):
+    matrices = _matrix_names(tree)
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text == "*":
+            left, right = n.field("left"), n.field("right")
+            is_matrix = lambda x: x.text in matrices or (x.type == "call_expression" and re.fullmatch(  # noqa: E731
+                r"mat[234]|transpose|inverse", x.field("function").text or ""))
+            if is_matrix(left) or is_matrix(right):
+                yield _edit(tree, "swap-operands", n, f"{_paren(right.text)} * {_paren(left.text)}",
+                            f"multiplying `{_short(right.text)} * {_short(left.text)}` instead of "
+                            f"`{_short(n.text)}`")
+
+
+@operator("guard-division", "a division on this line needs a guard against zero", prior=0.5,
+          undoes=("hls-grey-division", "cmyk-black-division", "xyY-black-division"))
+def _guard_division(tree: GlslTree, patterns: Patterns):
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text == "/":
+            a, b = n.field("left"), n.field("right")
+            if b.type == "number_literal":
+                continue
+            yield _edit(tree, "guard-division", n, f"(abs({b.text}) < 1e-6 ? 0.0 * {_paren(a.text)} : {n.text})",
+                        f"giving 0 where `{_short(b.text)}` is 0 instead of dividing by it")
 
 
 def operators() -> dict[str, Operator]:
@@ -456,8 +894,32 @@ def candidates(tree: GlslTree) -> list[Edit]:
             inner = [i for s, t, i in starts if s <= first.start and first.end <= t]
             # the innermost enclosing statement (an if's condition inside a statement wins)
             idx = min(inner, key=lambda i: statements[i].node.end - statements[i].node.start) if inner else -1
-            out.append(Edit(e.file, e.operator, e.spans, e.line, e.column, e.before, e.after, e.change, idx))
+            after = ""
+            if idx >= 0:
+                st = statements[idx].node
+                local = [s for s in e.spans if st.start <= s.start and s.end <= st.end]
+                piece = tree.data[st.start:st.end]
+                for s in sorted(local, key=lambda s: s.start, reverse=True):
+                    piece = piece[:s.start - st.start] + s.text.encode("utf-8") + piece[s.end - st.start:]
+                after = piece.decode("utf-8", "replace")
+            out.append(Edit(e.file, e.operator, e.spans, e.line, e.column, e.before, e.after, e.change, idx,
+                            _sites(tree, first), after, e.undoes))
     return out
+
+
+def _sites(tree: GlslTree, span: Span) -> tuple[str, ...]:
+    """The calls whose arguments hold ``span``, innermost first: ("pow#1", "max#0")."""
+    node = tree.root.raw.descendant_for_byte_range(span.start, max(span.start, span.end - 1))
+    out = []
+    while node is not None:
+        parent = node.parent
+        if parent is not None and parent.type == "argument_list" and parent.parent is not None:
+            fn = parent.parent.child_by_field_name("function")
+            args = [c for c in parent.named_children]
+            if fn is not None and node in args and node.start_byte <= span.start and span.end <= node.end_byte:
+                out.append(f"{tree.data[fn.start_byte:fn.end_byte].decode('utf-8', 'replace')}#{args.index(node)}")
+        node = parent
+    return tuple(out)
 
 
 # -- where to look first: the slices of the terms -------------------------------------------
@@ -507,3 +969,48 @@ def term_slice(statements: list[Statement], term: str, forward: bool = True) -> 
                     forward.add(j)
                     todo.append(j)
     return out | forward
+
+
+# -- what a verified repair says -------------------------------------------------------------
+
+def verified(trials, diagnoses, texts: dict, show_edits: bool):
+    """The Repairs of verified trials (each with ``edits`` and ``passes``, the checks it makes
+    pass) and the diagnoses they confirm: the named ones a verified edit confirms, then the
+    mistakes the operators themselves are.  ``texts``: file name -> the student's text."""
+    from ..model.result import Diagnosis, Repair
+
+    ops = operators()
+    repairs, kept, named = [], [], []
+    for trial in trials:
+        for e in trial.edits:
+            op = ops[e.operator]
+            lines = texts[e.file].splitlines()
+            excerpt = tuple((n + 1, lines[n]) for n in range(max(0, e.line - 3), min(len(lines), e.line + 2)))
+            repairs.append(Repair(e.file, e.line, e.column, e.before, e.after if show_edits else None,
+                                  e.change if show_edits else op.kind, tuple(sorted(trial.passes)), e.operator,
+                                  lines[e.line - 1].strip() if e.line <= len(lines) else "", True, excerpt))
+            if op.names and not any(d.id == op.names[0] for d in named):
+                named.append(Diagnosis(op.names[0], op.names[1], confidence=None))
+        kept += [d for d in diagnoses if d not in kept and any(confirms(e, d.id, ops[e.operator].undoes)
+                                                               for e in trial.edits)]
+    return repairs, tuple(kept) + tuple(d for d in named if d.id not in {k.id for k in kept})
+
+
+def repair_message(repairs, diagnoses, titles: dict = None) -> str:
+    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing the factor `ndl` makes specular and
+    sum-point pass." and the mistake it is."""
+    fixes = repairs[0].fixes
+    checks = _and([f"{c}" for c in fixes])
+    verb = "makes" if len(repairs) == 1 else "make"
+    parts = [f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs]
+    if len(repairs) == 1:
+        text = f"{parts[0]}: this change {verb} {checks} pass."
+    else:
+        text = "Two changes together make " + checks + " pass: " + "; ".join(parts) + "."
+    if diagnoses:
+        text += f" The mistake: {diagnoses[0].message}"
+    return text
+
+
+def _and(items: list[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Optional, Sequence
 
-from ..model.lab import ColourCheck, LabSpec
+from ..model.lab import CHECK_REPAIR_BUDGET_S, ColourCheck, LabSpec
 from .lab_grader import LabOutcome, OnCheck
 
 
@@ -26,9 +26,12 @@ class ColourGrader:
         # colour modules' import time.
         from ..colour.grade import grade_colour_checks
 
+        notes: list[str] = []
         results, verdicts = grade_colour_checks(self.session.ctx, lab, folder, checks, artifacts=artifacts,
-                                                diagnose=diagnose)
+                                                diagnose=diagnose, notes=notes, show_edits=show_edits,
+                                                repair_budget=CHECK_REPAIR_BUDGET_S if repair_budget is None
+                                                else float(repair_budget))
         for c in results:
             if on_check:
                 on_check(c)
-        return LabOutcome(tuple(results), tuple(verdicts))
+        return LabOutcome(tuple(results), tuple(verdicts), tuple(notes))

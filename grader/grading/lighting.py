@@ -107,7 +107,7 @@ class LightingGrader:
                     c = CheckResult.of(check, passed=False, message=stopped)
                 else:
                     c = graded.result
-                    if graded.target is not None and not check.hidden:
+                    if graded.target is not None:
                         targets[check.id] = graded.target
                     notes.extend(graded.notes)
                     incidents.extend(graded.incidents)

@@ -18,14 +18,18 @@ from dataclasses import dataclass, field, replace
 from typing import Optional, Sequence
 
 from ..compare.metrics import compare_images
-from ..diagnose.repairs import Edit, Operator, TERM_WORDS, candidates, operators, term_slice
+from ..diagnose.repairs import (Edit, Operator, TERM_WORDS, candidates, confirms, operators, repair_message,
+                                term_slice, verified)
 from ..gl.program import ProgramBuildError, build_program
 from ..io.glsl_ast import GlslTree, parse
 from ..model.interface import prepare_sources
 
 from ..model.lab import BATCH_REPAIR_BUDGET_S as BATCH_BUDGET_S, CHECK_REPAIR_BUDGET_S as CHECK_BUDGET_S  # noqa: F401
 # Pairs are made of the single edits that brought a failing check closest to the reference.
-PAIR_POOL = 8
+PAIR_POOL = 6
+# However long the budget, the search stops after this many compiled programs: what it finds
+# then depends on the code alone, never on the machine's speed (tests give a long budget).
+MAX_TRIALS = 160
 
 
 @dataclass
@@ -94,6 +98,8 @@ class RepairSearch:
         out = SearchOutcome(program, True, candidates=len(ranked))
         singles: list[Trial] = []
         for edit in ranked:
+            if out.tried >= MAX_TRIALS:
+                break
             if self._left() <= 0:
                 out.out_of_budget = True
                 break
@@ -128,8 +134,12 @@ class RepairSearch:
                 fail_back = sum(i in back[term] for term in fail_terms) / max(1, len(fail_terms))
                 clear = sum(any(w in text for w in TERM_WORDS[term]) for term in pass_terms) / max(1, len(pass_terms))
                 clear_back = sum(i in back[term] for term in pass_terms) / max(1, len(pass_terms))
-                score = (op.prior + (3.0 if hints & set(op.undoes) else 0.0) + 1.5 * fail + 0.5 * fail_back
-                         - 1.0 * clear - 0.3 * clear_back)
+                hinted = any(confirms(edit, h, op.undoes) for h in hints)
+                # An edit that brings in a failing term's own input (material.diffuse for a failing diffuse)
+                towards = any(w in edit.after.lower() and w not in edit.before.lower()
+                              for term in fail_terms for w in TERM_WORDS.get(term, ()))
+                score = (op.prior + (3.0 if hinted else 0.0) + 1.5 * fail + 0.5 * fail_back
+                         - 1.0 * clear - 0.3 * clear_back + (1.0 if towards else 0.0))
                 if "gl_Position" in tree.line_text(edit.line):
                     score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
                 scored.append((-score, stage != "fragment", edit.line, edit.column, len(scored), edit))
@@ -225,6 +235,8 @@ class RepairSearch:
                     pairs.append((closeness(a) + closeness(b), a, b))
         pairs.sort(key=lambda p: p[0])
         for _, a, b in pairs:
+            if out.tried >= MAX_TRIALS + PAIR_POOL * (PAIR_POOL - 1) // 2:
+                break
             if self._left() <= 0:
                 out.out_of_budget = True
                 break
@@ -262,17 +274,20 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
     """The failing visible checks' results with their causes verified: a verified repair is
     shown (and the catalogue or family names it confirms); a name no repair confirms is not
     said.  Where a file does not parse, the names stand as before and a note says so."""
-    from ..model.result import Diagnosis, Repair
-
-    failing = {cid for cid, t in targets.items() if not t.passed and t.verdict in SEARCHED}
-    if not failing:
+    failing = {cid for cid, t in targets.items() if not t.passed and t.verdict in SEARCHED and not t.check.hidden}
+    # A hidden check is never drawn by the search (nothing about it may leak), but its names
+    # follow the same rule: only those a repair verified on the visible checks confirms.
+    hidden = {cid for cid, t in targets.items() if not t.passed and t.verdict in SEARCHED and t.check.hidden}
+    if not failing and not hidden:
         return results
     deadline = time.perf_counter() + budget_s
     ops = operators()
     solved: dict[str, list] = {}  # check id -> [(Trial, outcome)]
     searched: dict[str, SearchOutcome] = {}
+    confirmed: dict[str, list] = {}  # program -> its verified edits
     for program in dict.fromkeys(targets[c].check.program for c in failing):
-        group = [t for t in targets.values() if t.check.program == program and (t.passed or t.check.id in failing)]
+        group = [t for t in targets.values() if t.check.program == program and not t.check.hidden
+                 and (t.passed or t.check.id in failing)]
         hints = {d.id for t in group for d in t.diagnoses}
         search = RepairSearch(session.ctx, profile, originals[program], max(0.0, deadline - time.perf_counter()))
         outcome = search.run(program, group, hints)
@@ -281,64 +296,40 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
         for trial in outcome.solution:
             for cid in trial.passes:
                 solved.setdefault(cid, []).append(trial)
+            confirmed.setdefault(program, []).extend(trial.edits)
         if not outcome.parsed:
             notes.append(f"repair search: {outcome.parse_error} could not be parsed, so the causes named for "
                          f"{program} are the catalogue's and behaviour's, not verified by an edit")
     out = []
     for r in results:
+        if r.id in hidden:
+            t = targets[r.id]
+            keep = tuple(d for d in r.diagnoses
+                         if any(confirms(e, d.id, ops[e.operator].undoes) for e in confirmed.get(t.check.program, ())))
+            if keep != r.diagnoses:
+                r = replace(r, diagnoses=keep, message=t.reword(list(keep)),
+                            metrics={**r.metrics, "unverified_causes": ",".join(d.id for d in r.diagnoses
+                                                                                if d not in keep)})
+            out.append(r)
+            continue
         if r.id not in failing:
             out.append(r)
             continue
         t, outcome = targets[r.id], searched[r.id]
-        metrics = {**r.metrics, "repair_search": {"tried": outcome.tried, "candidates": outcome.candidates,
-                                                  "seconds": round(outcome.seconds, 4),
-                                                  "out_of_budget": outcome.out_of_budget,
-                                                  "parsed": outcome.parsed}}
+        metrics = {**r.metrics, "repair_tried": outcome.tried, "repair_candidates": outcome.candidates,
+                   "repair_s": round(outcome.seconds, 4), "repair_out_of_budget": outcome.out_of_budget,
+                   "repair_parsed": outcome.parsed}
         if not outcome.parsed:
             out.append(replace(r, metrics=metrics))
             continue
         trials = solved.get(r.id, [])
         unverified = [d.id for d in r.diagnoses]
         if not trials:
-            metrics["unverified_causes"] = unverified
+            metrics["unverified_causes"] = ",".join(unverified)
             out.append(replace(r, diagnoses=(), message=t.reword([]), metrics=metrics))
             continue
-        repairs, kept, named = [], [], []
-        for trial in trials:
-            undone = set()
-            for e in trial.edits:
-                op = ops[e.operator]
-                undone |= set(op.undoes)
-                file_text = dict(originals[t.check.program].values())[e.file]
-                lines = file_text.splitlines()
-                repairs.append(Repair(e.file, e.line, e.column, e.before, e.after if show_edits else None,
-                                      e.change if show_edits else op.kind, tuple(sorted(trial.passes)), e.operator,
-                                      lines[e.line - 1].strip() if e.line <= len(lines) else ""))
-                if op.names and not any(d.id == op.names[0] for d in named):
-                    named.append(Diagnosis(op.names[0], op.names[1], confidence=None))
-            kept += [d for d in r.diagnoses if d.id in undone and d not in kept]
-        diagnoses = tuple(kept) + tuple(d for d in named if d.id not in {k.id for k in kept})
-        metrics["unverified_causes"] = [d for d in unverified if d not in {k.id for k in diagnoses}]
+        repairs, diagnoses = verified(trials, r.diagnoses, dict(originals[t.check.program].values()), show_edits)
+        metrics["unverified_causes"] = ",".join(d for d in unverified if d not in {k.id for k in diagnoses})
         message = repair_message(repairs, diagnoses, {x.id: x.title for x in results})
         out.append(replace(r, diagnoses=diagnoses, repairs=tuple(repairs), message=message, metrics=metrics))
     return out
-
-
-def repair_message(repairs, diagnoses, titles: dict) -> str:
-    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing the factor `ndl` makes specular and
-    sum-point pass." and the mistake it is."""
-    fixes = repairs[0].fixes
-    checks = _and([f"{c}" for c in fixes])
-    verb = "makes" if len(repairs) == 1 else "make"
-    parts = [f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs]
-    if len(repairs) == 1:
-        text = f"{parts[0]}: this change {verb} {checks} pass."
-    else:
-        text = "Two changes together make " + checks + " pass: " + "; ".join(parts) + "."
-    if diagnoses:
-        text += f" The mistake: {diagnoses[0].message}"
-    return text
-
-
-def _and(items: list[str]) -> str:
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]

@@ -15,10 +15,16 @@ from typing import Iterator, Optional
 
 @lru_cache(maxsize=1)
 def _parser():
+    import warnings
+
     import tree_sitter
     import tree_sitter_glsl
 
-    return tree_sitter.Parser(tree_sitter.Language(tree_sitter_glsl.language()))
+    with warnings.catch_warnings():
+        # tree-sitter-glsl 0.2 hands its grammar over as an integer pointer, which tree-sitter
+        # 0.25 still takes but calls deprecated; the grammar is the same either way.
+        warnings.simplefilter("ignore", DeprecationWarning)
+        return tree_sitter.Parser(tree_sitter.Language(tree_sitter_glsl.language()))
 
 
 class Node:

@@ -111,10 +111,11 @@ class Repair:
     operator: str = ""
     source_line: str = ""  # the whole line, as the student wrote it
     verified: bool = True
+    excerpt: tuple[tuple[int, str], ...] = ()  # (line number, text) around the line, for the reports
 
     def __post_init__(self) -> None:
         _set(self, line=int(self.line), column=int(self.column), fixes=tuple(str(f) for f in self.fixes),
-             verified=bool(self.verified))
+             verified=bool(self.verified), excerpt=tuple((int(n), str(t)) for n, t in self.excerpt))
 
 
 @dataclass(frozen=True)
@@ -322,12 +323,13 @@ def check_from_dict(d: Mapping[str, Any]) -> CheckResult:
 def repair_to_dict(r: Repair) -> dict[str, Any]:
     return {"file": r.file, "line": r.line, "column": r.column, "before": r.before, "after": r.after,
             "change": r.change, "fixes": list(r.fixes), "operator": r.operator, "source_line": r.source_line,
-            "verified": r.verified}
+            "verified": r.verified, "excerpt": [[n, t] for n, t in r.excerpt]}
 
 
 def repair_from_dict(d: Mapping[str, Any]) -> Repair:
     return Repair(d["file"], d["line"], d["column"], d.get("before", ""), d.get("after"), d.get("change", ""),
-                  d.get("fixes", ()), d.get("operator", ""), d.get("source_line", ""), d.get("verified", True))
+                  d.get("fixes", ()), d.get("operator", ""), d.get("source_line", ""), d.get("verified", True),
+                  [tuple(x) for x in d.get("excerpt", ())])
 
 
 def finding_to_dict(f: Finding) -> dict[str, Any]:

@@ -136,9 +136,13 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
             wide = console.width >= WIDE_TERMINAL
             console.print(check_table(result, show_hidden, with_diagnosis=wide, width=console.width))
             if not wide:
+                # Checks with one cause (the same verified repair, the same sentence) are listed together.
+                said: dict[str, list[str]] = {}
                 for c in shown:
                     if not c.passed and wording.diagnosis(c, result):
-                        console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c, result)), soft_wrap=False)
+                        said.setdefault(wording.diagnosis(c, result), []).append(c.id)
+                for text, ids in said.items():
+                    console.print(Text.assemble((f"{', '.join(ids)}: ", "bold"), text), soft_wrap=False)
         if not show_hidden and len(shown) < len(result.checks):
             console.print(Text(wording.hidden_summary(result.checks) + " Their details are not shown.", style="dim"))
     if result.skipped:

@@ -76,6 +76,10 @@ td.num, th.num { text-align: right; white-space: nowrap; font-variant-numeric: t
 .diagnoses { list-style: none; padding: 0; margin: 10px 0; }
 .diagnoses li { background: #fff7e6; border: 1px solid #f3d9a4; border-radius: 8px; padding: 8px 12px; margin-bottom: 6px; }
 .diagnoses li.first { font-weight: 600; }
+.repair { background: #eef6ff; border: 1px solid #b9d4f3; border-radius: 8px; padding: 8px 12px; margin: 10px 0; }
+.repair pre { margin: 6px 0; overflow-x: auto; }
+.repair pre span { display: block; }
+.repair pre span.at { background: #ffe08a; font-weight: 600; }
 .body { display: grid; grid-template-columns: minmax(220px, 300px) 1fr; gap: 20px; align-items: start; margin-top: 12px; }
 .figures td, .figures th { padding: 5px 8px; font-size: 13px; }
 .figures th { text-transform: none; letter-spacing: 0; font-size: 13px; color: var(--muted); font-weight: 500; }
@@ -234,6 +238,7 @@ def _card(check: CheckResult) -> str:
         for i, d in enumerate(check.diagnoses)
     )
     images = "".join(_image(n, check.images[n], check) for n in wording.image_order(check.images))
+    repairs = "".join(_repair(r) for r in check.repairs)
     return (
         f'<article class="card {kind}" id="{_anchor(check)}">'
         f'<div class="card-head"><h3>{e(check.title or check.id)}</h3>'
@@ -243,9 +248,24 @@ def _card(check: CheckResult) -> str:
         + (f'<p class="context">{" · ".join(context)}</p>' if context else "")
         + (f'<p class="message">{e(check.message)}</p>' if check.message else "")
         + (f'<ul class="diagnoses">{diagnoses}</ul>' if diagnoses else "")
+        + repairs
         + f'<div class="body">{_figures(check)}<div class="images">{images}</div></div>'
         "</article>"
     )
+
+
+def _repair(r) -> str:
+    """The student's code around a verified repair, its line highlighted (and the edit, where shown)."""
+    width = max((len(str(n)) for n, _ in r.excerpt), default=1)
+    rows = []
+    for n, text in r.excerpt:
+        mark = ' class="at"' if n == r.line else ""
+        rows.append(f'<span{mark}>{e(str(n).rjust(width))} | {e(text)}</span>')
+    edit = ""
+    if r.after is not None:
+        edit = (f'<p class="edit">change <code>{e(r.before)}</code> to <code>{e(r.after)}</code></p>')
+    return (f'<div class="repair"><p><b>{e(r.file)}:{r.line}</b> {e(r.change)} (verified: the edit makes '
+            f'{e(", ".join(r.fixes))} pass)</p><pre>{"".join(rows)}</pre>{edit}</div>')
 
 
 def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_hidden: bool = True) -> str:

@@ -169,6 +169,8 @@ def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str
     the check's own message.  Given ``result``, a finding the report already
     shows for the whole submission is referred to, not repeated on every row.
     """
+    if check.repairs:  # a verified edit of the student's code: the proof comes first
+        return check.message.strip()
     lead = leading_finding(check)
     if lead is not None and result is not None and lead in submission_findings(result):
         shown = submission_findings(result)
