@@ -5,9 +5,11 @@ For each case folder with a fault.toml this grades, in this process and in one G
 
 1. the faulty submission on its lab's visible checks (through the case's interface profile):
    it must be graded without a verdict, and exactly the checks in ``failing`` must fail;
-2. a copy with every recorded line replaced by its ``fix`` (the line's indentation kept), on
+2. for a compound case, each slip on its own (every other line fixed) still fails a
+   visible check: both slips are real;
+3. a copy with every recorded line replaced by its ``fix`` (the line's indentation kept), on
    every check, hidden ones included: it must pass, so the recorded lines are the whole fault;
-3. with ``--bases``, the correct submissions the cases were written from (bases/*/base.toml)
+4. with ``--bases``, the correct submissions the cases were written from (bases/*/base.toml)
    must pass too.
 
 The data checks that need no GL (keys, files, line numbers) are the test
@@ -95,6 +97,14 @@ def verify_case(session, folder: Path) -> list[str]:
             problems.append("the faulty submission fails no visible check")
         if failing != sorted(case.get("failing", [])):
             problems.append(f"failing visible checks are {failing}, fault.toml says {sorted(case.get('failing', []))}")
+        if len(case["fault"]) > 1 and case["kind"] == "compound":
+            # Each slip of a compound fault must show on its own: with every other line fixed,
+            # the submission still fails a visible check.
+            for k, fault in enumerate(case["fault"]):
+                part = copy_submission(folder, Path(tmp) / f"part{k}", lab.files)
+                apply_fixes(part, [f for f in case["fault"] if f is not fault])
+                if not grade(session, lab, part, hidden=False)[1]:
+                    problems.append(f"{fault['file']}:{fault['line']} alone fails no visible check: not a slip of its own")
         fixed = copy_submission(folder, Path(tmp) / "fixed", lab.files)
         apply_fixes(fixed, case["fault"])
         result, still, still_hidden, verdicts = grade(session, lab, fixed, hidden=True)

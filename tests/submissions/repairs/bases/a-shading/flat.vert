@@ -1,4 +1,4 @@
-#version 330 core
+#version 450 core
 // Style a, flat shading: the lighting equation per vertex, the colour passed flat (the provoking vertex's).
 in vec3 position;
 in vec3 normal;

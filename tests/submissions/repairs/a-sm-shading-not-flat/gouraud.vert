@@ -1,0 +1,87 @@
+#version 330 core
+// Style a, gouraud shading: the lighting equation per vertex, the colour interpolated.
+in vec3 position;
+in vec3 normal;
+
+uniform mat4 VMmatrix;
+uniform mat4 Pmatrix;
+uniform mat3 Nmatrix;
+struct Light {
+    vec4  ambient;
+    vec4  diffuse;
+    vec4  specular;
+    vec4  position;
+    vec3  spotDirection;
+    float spotExponent;
+    float spotCutoff;
+    float constantAttenuation;
+    float linearAttenuation;
+    float quadraticAttenuation;
+};
+struct Material {
+    vec4  ambient;
+    vec4  diffuse;
+    vec4  specular;
+    vec4  emission;
+    float shininess;
+};
+
+uniform Light lights[8];
+uniform int numLights;
+uniform Material material;
+uniform vec4 globalAmbient;
+uniform bool localViewer;
+
+
+out vec4 vertColour;
+
+float spotFactor(Light light, vec3 toLight)
+{
+    if (light.spotCutoff == 180.0)
+        return 1.0;
+    float cosAngle = dot(-toLight, normalize(light.spotDirection));
+    if (cosAngle < cos(radians(light.spotCutoff)))
+        return 0.0;
+    return pow(max(cosAngle, 0.0), light.spotExponent);
+}
+
+vec3 shadeLight(Light light, vec3 pos, vec3 nrm, vec3 toEye)
+{
+    vec3 toLight;
+    float attenuation = 1.0;
+    if (light.position.w == 0.0) {
+        toLight = normalize(light.position.xyz);
+    } else {
+        vec3 offset = light.position.xyz / light.position.w - pos;
+        float dist = length(offset);
+        toLight = offset / dist;
+        attenuation = 1.0 / (light.constantAttenuation + light.linearAttenuation * dist
+                             + light.quadraticAttenuation * dist * dist);
+    }
+    float spot = spotFactor(light, toLight);
+
+    float lambert = dot(nrm, toLight);
+    vec3 ambientPart = material.ambient.rgb * light.ambient.rgb;
+    vec3 diffusePart = max(lambert, 0.0) * material.diffuse.rgb * light.diffuse.rgb;
+
+    vec3 halfway = normalize(toLight + toEye);
+    float facing = lambert > 0.0 ? 1.0 : 0.0;
+    float highlight = pow(max(dot(nrm, halfway), 0.0), material.shininess);
+    vec3 specularPart = facing * highlight * material.specular.rgb * light.specular.rgb;
+
+    return attenuation * spot * (ambientPart + diffusePart + specularPart);
+}
+
+void main()
+{
+    vec4 p = VMmatrix * vec4(position, 1.0);
+    vec3 nrm = normalize(Nmatrix * normal);
+    vec3 toEye = localViewer ? normalize(-p.xyz) : vec3(0.0, 0.0, 1.0);
+
+    vec3 colour = material.emission.rgb + material.ambient.rgb * globalAmbient.rgb;
+    for (int i = 0; i < numLights; ++i)
+        colour += shadeLight(lights[i], p.xyz, nrm, toEye);
+
+    vertColour = vec4(clamp(colour, 0.0, 1.0), material.diffuse.a);
+    gl_Position = Pmatrix * p;
+}
