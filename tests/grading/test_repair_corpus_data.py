@@ -17,7 +17,7 @@ from grader.io.labs import find_lab
 
 REPAIRS = Path(__file__).resolve().parents[1] / "submissions" / "repairs"
 INTERFACES = Path(__file__).resolve().parents[2] / "labs" / "interfaces"
-KEYS = {"lab", "interface", "style", "kind", "family", "base", "description", "failing", "fault"}
+KEYS = {"lab", "interface", "style", "kind", "family", "base", "description", "context", "failing", "fault"}
 REQUIRED = {"lab", "style", "kind", "family", "description", "failing", "fault"}
 FAULT_KEYS = {"file", "line", "fix"}
 KINDS = {"single", "compound", "outside"}
@@ -66,6 +66,27 @@ def test_case_data(folder):
         fix = fault["fix"]
         assert fix.strip() and fix == fix.strip() and "\n" not in fix, f"fix must be one trimmed line: {fix!r}"
         assert fix != text, f"{fault['file']}:{fault['line']}: the fix is the line as it stands"
+
+    if "base" in case:
+        _assert_only_recorded_lines_differ(folder, case, lab.files)
+
+
+def _assert_only_recorded_lines_differ(folder: Path, case: dict, files) -> None:
+    """With its fixes applied, the case is its base except on the lines listed in `context`:
+    nothing outside the recorded lines is a second, unrecorded slip."""
+    base = REPAIRS / "bases" / case["base"]
+    context = set(case.get("context", []))
+    differ = set()
+    for name in files:
+        lines = (folder / name).read_text(encoding="utf-8").split("\n")
+        for fault in case["fault"]:
+            if fault["file"] == name:
+                old = lines[fault["line"] - 1]
+                lines[fault["line"] - 1] = old[: len(old) - len(old.lstrip())] + fault["fix"]
+        original = (base / name).read_text(encoding="utf-8").split("\n")
+        assert len(lines) == len(original), f"{name}: {len(lines)} lines, its base {len(original)}"
+        differ |= {f"{name}:{i}" for i, (a, b) in enumerate(zip(lines, original), 1) if a != b}
+    assert differ == context, f"fixed, it differs from bases/{case['base']} at {sorted(differ)}; context lists {sorted(context)}"
 
 
 def test_bases_are_described():
