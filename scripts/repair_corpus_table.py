@@ -8,9 +8,9 @@ Each case is graded on its lab's visible checks, in this process, with a repair 
   compound case: every recorded slip is located);
 - **elsewhere**: verified repairs exist but none at a fault line (a true fix, written another way);
 - **not located**: no verified repair;
-- **false causes**: a named cause (a diagnosis) on a failing check with no verified repair at a
-  fault line beside it: the student would be sent to a line the fault is not on, or told a
-  mistake no edit proved.
+- **false causes**: failing checks that name a mistake (a diagnosis) which is not the case's
+  slip (its `family`, or a name in ALIASES that says the same): the student would be told a
+  mistake they did not make.
 
     .venv/bin/python scripts/repair_corpus_table.py [--budget S] [--corpus DIR] [CASE-SUBSTRING ...]
 
@@ -28,6 +28,18 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+# Names glgrade gives that say the same as a corpus family id (the corpus names slips outside
+# the catalogue in its own words).
+ALIASES = {
+    "directional-as-point": {"directional-light-as-point"},
+    "loop-reads-light-0": {"loop-reads-one-light"},
+    "global-ambient-from-light-0": {"loop-reads-one-light"},
+    "ambient-uses-diffuse-colour": {"ambient-uses-material-diffuse"},
+    "diffuse-uses-light-specular": {"diffuse-uses-light-specular"},
+    "normal-matrix-inverse-no-transpose": {"normal-matrix-not-inverse-transpose"},
+    "ambient-missing": {"ambient-missing-global", "ambient-missing-light"},
+}
 
 
 def main(argv=None) -> int:
@@ -58,7 +70,10 @@ def main(argv=None) -> int:
         failing = [c for c in result.checks if not c.passed]
         at = {(r.file, r.line) for c in failing for r in c.repairs}
         located = faults <= at if case["kind"] == "compound" else bool(faults & at)
-        false = sum(1 for c in failing if c.diagnoses and not ({(r.file, r.line) for r in c.repairs} & faults))
+        true_names = set()
+        for part in case["family"].split("+"):
+            true_names |= {part} | ALIASES.get(part, set())
+        false = sum(1 for c in failing if any(d.id not in true_names for d in c.diagnoses))
         search = [c.metrics for c in failing if "repair_s" in c.metrics]
         cost = max((m["repair_s"] for m in search), default=0.0)
         out_of_budget = any(m.get("repair_out_of_budget") for m in search)

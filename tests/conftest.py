@@ -39,8 +39,12 @@ def _no_gl_error_left(request):
 
 @pytest.fixture(scope="session")
 def grading(ctx):
-    """One warm GradingSession (references, mutants and scene renders cached)."""
+    """One warm GradingSession (references, mutants and scene renders cached).
+
+    Its repair search is off unless a test asks for it (``repair_budget=``): the tests of the
+    evidence (catalogue, probing, fitting) see what it names before any edit verifies it, and
+    tests/grading/test_repair*.py give the search a budget of their own."""
     from grader.grading.session import GradingSession
 
-    session = GradingSession(ctx)
+    session = GradingSession(ctx, repair_budget=0)
     yield session

@@ -343,7 +343,10 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     if problems:
         return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
     for i, mutant in enumerate(lab.mutants):
-        result = session.grade(lab, write(lab, work / f"mutant-{i}", mutant), include_hidden=True, seed=0)
+        # The catalogue's own evidence is validated: its pictures name each mistake (the repair
+        # search, which verifies names for students, is not what a lab's mistakes are proved by).
+        result = session.grade(lab, write(lab, work / f"mutant-{i}", mutant), include_hidden=True, seed=0,
+                               repair_budget=0)
         failed = [c for c in result.checks if not c.passed]
         if not failed:
             problems.append(Problem(src, f"mutants[{i}]", f"the mistake {mutant!r} passes every check: "

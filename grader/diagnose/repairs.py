@@ -158,7 +158,7 @@ def confirms(edit: Edit, mistake: str, undoes: tuple[str, ...]) -> bool:
         return True
     for ids, sites, mentions, ops in load_patterns().confirms:
         if ids.fullmatch(mistake) and (not sites or set(sites) & set(edit.sites)) \
-                and (not ops or edit.operator in ops) and mentions.search(edit.statement_after):
+                and (not ops or edit.operator in ops) and (mentions.search(edit.before) or mentions.search(edit.after)):
             return True
     return False
 
@@ -742,13 +742,12 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
         if not unused:
             continue
         for site in body.walk():
-            if site.type in ("init_declarator", "assignment_expression"):
-                value = site.field("value") if site.type == "init_declarator" else site.field("right")
+            # the sums that follow it (the terms of a colour), and what a function returns
+            if site.type == "binary_expression" and site.field("operator").text == "+":
+                value = site
             elif site.type == "return_statement" and site.named_children:
                 value = site.named_children[0]
             else:
-                continue
-            if value is None or value.type != "binary_expression" or value.field("operator").text not in "+*":
                 continue
             for d in unused:
                 if declared[d].end > value.start:

@@ -59,9 +59,12 @@ def at_resolution(scene, width: Optional[int]):
 
 
 class GradingSession:
-    def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION, disk_cache: bool = True):
+    def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION, disk_cache: bool = True,
+                 repair_budget: Optional[float] = None):
         """``disk_cache``: keep the scenes' warm state (probe, reference and mutant renders, masks)
-        in the private disk cache for the next process (warm_cache.py)."""
+        in the private disk cache for the next process (warm_cache.py); ``repair_budget``: the
+        seconds of repair search a ``grade`` that names none gets (None: the check command's)."""
+        self.repair_budget = repair_budget
         self._owns_context = ctx is None  # only a context of our own may be swapped (use_compat_context)
         self.ctx = ctx or create_context()
         self.resolution = resolution
@@ -245,7 +248,8 @@ class GradingSession:
         try:
             outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
                                                   diagnose=diagnose, on_check=on_check, passed_images=passed_images,
-                                                  repair_budget=repair_budget, show_edits=show_edits)
+                                                  repair_budget=self.repair_budget if repair_budget is None
+                                                  else repair_budget, show_edits=show_edits)
         finally:
             self._release_student_programs()
         notes.extend(outcome.notes)

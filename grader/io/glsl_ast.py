@@ -134,12 +134,18 @@ class GlslTree:
 
     @property
     def ok(self) -> bool:
-        return not self.raw.root_node.has_error
+        return self.error_line is None
 
     @property
     def error_line(self) -> Optional[int]:
+        """The first line the grammar could not read; None when the whole file parsed.  The
+        grammar reads ``precision mediump float;`` as a declaration missing its name: not an error."""
+        if not self.raw.root_node.has_error:
+            return None
         for n in self.root.walk():
-            if n.type == "ERROR" or n.raw.is_missing:
+            if n.type == "ERROR":
+                return n.line
+            if n.raw.is_missing and not (n.parent is not None and n.parent.text.lstrip().startswith("precision")):
                 return n.line
         return None
 

@@ -6,9 +6,11 @@ reader knows the declaration forms courses write (``uniform Light
 lights[MAX_LIGHTS];`` with a ``#define`` or ``const int`` size,
 ``uniform vec4 a, b, c;``, ``layout(location = 0) in vec3 aPos;``, GLSL 1.x
 ``attribute``, precision qualifiers) and the built-in state a GLSL 1.x
-shader reads (``gl_LightSource``, ``gl_FrontMaterial``, ...).  It is not a
-GLSL parser: a declaration it cannot read is listed in ``unread`` rather
-than guessed at.
+shader reads (``gl_LightSource``, ``gl_FrontMaterial``, ...).  The source is
+parsed with tree-sitter-glsl (io/glsl_ast.py); a file the grammar cannot read
+is read by the regular expressions below instead (what glgrade did before it
+had a parser), and a declaration neither can follow is listed in ``unread``
+rather than guessed at.
 """
 from __future__ import annotations
 
@@ -82,6 +84,135 @@ def _fields(body: str, sizes: dict[str, int]) -> list[tuple[str, str, int | None
 
 def read_declarations(text: str, file: str, stage: str) -> Declarations:
     """The uniforms, attributes (vertex stage) and outputs (fragment stage) ``text`` declares."""
+    try:
+        from .glsl_ast import parse
+
+        tree = parse(text, file)
+    except ImportError:  # tree-sitter not installed: the regular expressions' reading
+        tree = None
+    if tree is not None and tree.ok:
+        return _from_tree(tree, file, stage)
+    return _read_by_patterns(text, file, stage)
+
+
+_STORAGE = {"uniform", "in", "attribute", "out", "varying"}
+
+
+def _from_tree(tree, file: str, stage: str) -> Declarations:
+    """``read_declarations`` from a parsed file."""
+    top = []  # top-level nodes, through #ifdef/#if blocks
+    todo = list(tree.root.named_children)
+    while todo:
+        n = todo.pop(0)
+        if n.type.startswith("preproc_if") or n.type in ("preproc_else", "preproc_elif"):
+            todo[:0] = n.named_children
+        else:
+            top.append(n)
+    sizes: dict[str, int] = {}
+    version = ""
+    for n in top:
+        if n.type == "preproc_def":
+            name, arg = n.field("name"), n.field("value")
+            if name is not None and arg is not None and arg.text.strip().isdigit():
+                sizes[name.text] = int(arg.text.strip())
+        elif n.type == "preproc_call" and n.field("directive") is not None \
+                and n.field("directive").text.replace(" ", "").replace("\t", "") == "#version" and not version:
+            version = (n.field("argument").text.strip() if n.field("argument") is not None else "")
+        elif n.type == "declaration" and n.text.lstrip().startswith("const"):
+            for d in n.named_children:
+                if d.type == "init_declarator" and d.field("value") is not None \
+                        and d.field("value").text.strip().isdigit():
+                    sizes[d.field("declarator").text] = int(d.field("value").text.strip())
+
+    def size_of(node, unread, line):
+        """An array declarator's size (None: not an array)."""
+        if node.type != "array_declarator":
+            return None
+        size = node.field("size")
+        if size is None:
+            unread.append(f"{file}:{line}: array size of {node.field('declarator').text}")
+            return 1
+        text = size.text.strip()
+        if text.isdigit():
+            return int(text)
+        if text in sizes:
+            return sizes[text]
+        unread.append(f"{file}:{line}: array size {text!r} of {node.field('declarator').text}")
+        return 1
+
+    structs: dict[str, list] = {}
+    unread: list[str] = []
+    for n in top:
+        spec = n if n.type == "struct_specifier" else next((c for c in n.named_children
+                                                             if c.type == "struct_specifier"), None)
+        if spec is None or spec.field("name") is None or spec.field("body") is None:
+            continue
+        fields = []
+        for f in spec.field("body").named_children:
+            if f.type != "field_declaration":
+                continue
+            typ = f.field("type")
+            for d in f.named_children:
+                if d.type == "field_identifier":
+                    fields.append((d.text, typ.text, None))
+                elif d.type == "array_declarator":
+                    fields.append((d.field("declarator").text, typ.text, size_of(d, unread, f.line)))
+        structs[spec.field("name").text] = fields
+
+    items: list[Declared] = []
+
+    def add(name, typ, storage, line, array, depth=0):
+        if typ in structs and depth < 4:
+            for fname, ftyp, fsize in structs[typ]:
+                expand(f"{name}.{fname}", ftyp, fsize, storage, line, array, depth + 1)
+        else:
+            items.append(Declared(name, typ, storage, file, line, array))
+
+    def expand(name, typ, size, storage, line, array=False, depth=0):
+        if size is None:
+            add(name, typ, storage, line, array, depth)
+        else:
+            for k in range(min(size, 64)):
+                add(f"{name}[{k}]", typ, storage, line, True, depth)
+
+    for n in top:
+        if n.type != "declaration":
+            continue
+        words = {c.type for c in n.children} | {c.text for c in n.children if c.type == "type_qualifier"}
+        storage = next((w for w in ("uniform", "in", "attribute", "out", "varying") if w in words), None)
+        if storage is None:
+            continue
+        if any(c.type == "field_declaration_list" for c in n.named_children):
+            if storage == "uniform":
+                block = next((c.text for c in n.named_children if c.type == "identifier"), "?")
+                unread.append(f"{file}: uniform block {block} (blocks are not bound by name)")
+            continue
+        if storage in ("in", "attribute"):
+            if stage != "vertex":
+                continue
+            storage = "attribute"
+        elif storage in ("out", "varying"):
+            if stage != "fragment" or storage == "varying":
+                continue
+            storage = "output"
+        typ = n.field("type")
+        if typ is None:
+            continue
+        for d in n.named_children:
+            target = d.field("declarator") if d.type == "init_declarator" else d
+            if target is None:
+                continue
+            if target.type == "identifier":
+                expand(target.text, typ.text, None, storage, n.line)
+            elif target.type == "array_declarator":
+                expand(target.field("declarator").text, typ.text, size_of(target, unread, n.line), storage, n.line)
+    builtins = tuple(dict.fromkeys(x.text for x in tree.root.walk()
+                                   if x.type == "identifier" and x.text in BUILTIN_STATE))
+    return Declarations(tuple(items), builtins, tuple(unread), version)
+
+
+def _read_by_patterns(text: str, file: str, stage: str) -> Declarations:
+    """The regular expressions' reading, for a file the grammar cannot parse."""
     clean = _COMMENTS.sub(lambda m: "\n" * m.group(0).count("\n"), text)
     sizes = _sizes(clean)
     structs = {m.group(1): _fields(m.group(2), sizes) for m in _STRUCT.finditer(clean)}

@@ -43,8 +43,15 @@ def annotations(result: SubmissionResult, *, show_hidden: bool = False) -> list[
             lines.append(_command("error", wording.error_line(v), title=f"compile error{stage}"))
     for v in wording.other_errors(result):
         lines.append(_command("error", v.message, file=v.file, line=v.line, title=v.id))
+    at_line = set()  # one annotation per verified repair, at its line, naming every check it fixes
     for c in wording.shown_checks(result, show_hidden):
-        if not c.passed and not (lines and wording.not_graded(c, result)):
+        if not c.passed and c.repairs:
+            r = c.repairs[0]
+            if (r.file, r.line, r.change) not in at_line:
+                at_line.add((r.file, r.line, r.change))
+                lines.append(_command("warning", c.message, file=r.file, line=r.line, col=r.column,
+                                      title=f"{', '.join(r.fixes)}: verified fix"))
+        elif not c.passed and not (lines and wording.not_graded(c, result)):
             lines.append(_command("warning", wording.diagnosis_and_figures(c), title=c.id))
     return lines
 

@@ -41,6 +41,8 @@ def _check_details(c: CheckResult) -> str:
     if fig:
         lines.append(f"Figures: {fig}")
     lines.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+    for r in c.repairs:
+        lines.append(f"At {r.file}:{r.line}:{r.column}: {r.source_line}")
     return "\n".join(lines)
 
 
@@ -71,7 +73,11 @@ def junit_tree(
             failures += 1
             kind = c.diagnoses[0].id if c.diagnoses else "mismatch"
             message = wording.diagnosis_and_figures(c)
-            ET.SubElement(case, "failure", message=_text(message), type=kind).text = _text(_check_details(c))
+            failure = ET.SubElement(case, "failure", message=_text(message), type=kind)
+            failure.text = _text(_check_details(c))
+            if c.repairs:  # where a verified edit makes it pass: CI viewers link file and line
+                case.set("file", c.repairs[0].file)
+                case.set("line", str(c.repairs[0].line))
     compile_errors = wording.compile_errors(result)
     if compile_errors:
         errors += 1
