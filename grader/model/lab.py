@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Optional
 
 from .interface import InterfaceProfile
 
@@ -68,6 +69,10 @@ class ColourCheck(CheckSpec):
     """A colour lab's check: one GLSL function evaluated on its grid of inputs."""
 
     function: str
+    # None when the lab writes no [tolerance] for it: the function's calibrated thresholds
+    # (colour/compare.py) apply.  Told apart from a written one by None, not by comparing with
+    # Tolerance(): a lab that writes the lighting defaults means them.
+    tolerance: Optional[Tolerance] = None
 
 
 @dataclass(frozen=True)
