@@ -20,8 +20,8 @@ from . import expected as exp_mod
 from . import grid as grid_mod
 from .evaluate import SIGNATURES
 
-# Thresholds per function when a lab leaves a check's tolerance at the lighting
-# defaults (Tolerance()); labs/colour-models/lab.toml states the same values.
+# Thresholds per function when a lab writes no tolerance for a check (its tolerance is
+# None); labs/colour-models/lab.toml states the same values.
 # Calibration: docs/colour-lab.md.
 _STRICT = Tolerance(pixel=1e-4, bad_fraction=1e-3, mean=1e-5, max=1e-3)
 _XYZ = Tolerance(pixel=5e-4, bad_fraction=1e-3, mean=3e-4, max=1e-3)
@@ -29,7 +29,7 @@ DEFAULT_TOLERANCES = {name: (_XYZ if name == "linear_rgb_to_xyz" else _STRICT) f
 
 
 def tolerance_for(check: ColourCheck) -> Tolerance:
-    if check.tolerance == Tolerance():
+    if check.tolerance is None:
         return DEFAULT_TOLERANCES.get(check.function or "", _STRICT)
     return check.tolerance
 

@@ -249,6 +249,8 @@ def load_lab(path: str | Path) -> LabSpec:
         )
         _check_mutants(src, where + "mutants", common["mutants"], kind, allow_star=True, problems=problems)
         if kind == "colour":
+            if "tolerance" not in data and "tolerance" not in c:
+                common["tolerance"] = None  # none written: the function's own thresholds (colour/compare.py)
             checks.append(ColourCheck(**common, function=_get(src, c, "function", str, where)))
             continue
         check = LightingCheck(

@@ -40,6 +40,26 @@ def test_lab_has_one_check_per_function_with_its_calibrated_thresholds(colour_la
         assert tolerance_for(c) == DEFAULT_TOLERANCES[c.function], c.id  # lab.toml states the same values
 
 
+def test_a_tolerance_the_lab_writes_is_used_even_when_it_equals_the_lighting_defaults(colour_lab, tmp_path):
+    """No [tolerance] written: the function's calibrated thresholds; the lighting defaults written: those."""
+    from grader.io.labs import load_lab
+    from grader.model.lab import Tolerance
+
+    text = re.sub(r"(?m)^\[(?:checks\.)?tolerance\]\n(?:[a-z_]+ *=.*\n)+", "",
+                  (colour_lab.root / "lab.toml").read_text(encoding="utf-8"))
+    assert "tolerance" not in text.replace("tolerances", "")
+    bare = tmp_path / "labs" / "colour-models"
+    bare.mkdir(parents=True)
+    (bare / "lab.toml").write_text(text, encoding="utf-8")
+    for c in load_lab(bare).checks:
+        assert c.tolerance is None and tolerance_for(c) == DEFAULT_TOLERANCES[c.function], c.id
+    lighting = Tolerance()
+    written = "\n".join(f"{f} = {getattr(lighting, f)!r}" for f in ("pixel", "bad_fraction", "mean", "max"))
+    (bare / "lab.toml").write_text(text.replace("\n[[checks]]", f"\n[tolerance]\n{written}\n\n[[checks]]", 1),
+                                   encoding="utf-8")
+    assert all(tolerance_for(c) == lighting for c in load_lab(bare).checks)
+
+
 def test_catalogue_covers_the_required_mistakes_and_the_lab_lists_them(colour_lab):
     assert REQUIRED_MUTANTS <= set(CATALOGUE)
     assert set(colour_lab.mutants) == set(CATALOGUE)
