@@ -145,11 +145,6 @@ def regrade_reason(latest: Optional[StoredSubmission], intake: Intake, *, includ
     return None
 
 
-def up_to_date(latest: Optional[StoredSubmission], intake: Intake, **kw) -> bool:
-    """Whether the latest attempt still stands (``regrade_reason`` is None)."""
-    return regrade_reason(latest, intake, **kw) is None
-
-
 def _interface_key(lab: LabSpec) -> str:
     return f"interface:{lab.id}"
 

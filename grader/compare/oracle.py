@@ -54,10 +54,6 @@ class Shading:
     undefined: np.ndarray  # bool: pow(0, 0), normalize(0) or 1/0 decided the value, or nearly (see above)
     near_undefined: np.ndarray = None  # float: distance to undefined pow/normalize (0 = exactly undefined)
 
-    @property
-    def exactly_undefined(self) -> np.ndarray:
-        return self.near_undefined <= 0.0
-
 
 def _f32(value):
     if isinstance(value, tuple):

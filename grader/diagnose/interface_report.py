@@ -58,9 +58,6 @@ class InterfaceReport:
     unread: tuple[str, ...] = ()
     linked: bool = True
 
-    def with_status(self, *statuses: str) -> tuple[InterfaceRow, ...]:
-        return tuple(r for r in self.rows if r.status in statuses)
-
     @property
     def problems(self) -> tuple[InterfaceRow, ...]:
         """What can make a correct-looking shader draw wrongly: wrong types, and extras it actually reads."""
