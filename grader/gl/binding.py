@@ -37,6 +37,15 @@ def _member(program, name: str):
     return get(name, None) if get is not None else (program[name] if name in program else None)
 
 
+def unbound_uniforms(program, profile: InterfaceProfile) -> list[str]:
+    """The program's active uniforms that ``profile`` never uploads (they stay zero), in the
+    program's order; samplers and the like included, since nothing binds them either."""
+    import moderngl
+
+    return [name for name in program
+            if isinstance(program[name], moderngl.Uniform) and not profile.binds_uniform(name)]
+
+
 def _write(u, value) -> None:
     if isinstance(value, np.ndarray) and value.ndim == 2:
         # GLSL matrices are column-major: upload the transpose of a row-major array.

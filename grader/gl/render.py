@@ -28,20 +28,6 @@ from .binding import (attribute_names, bind, default_profile, lighting_values, m
                       scene_values, set_uniform)  # (scene_values, set_uniform: API)
 from .program import build_program
 
-LIGHT_FIELDS = (
-    ("ambient", "ambient"),
-    ("diffuse", "diffuse"),
-    ("specular", "specular"),
-    ("position", "position"),
-    ("spotDirection", "spot_direction"),
-    ("spotExponent", "spot_exponent"),
-    ("spotCutoff", "spot_cutoff"),
-    ("constantAttenuation", "constant_attenuation"),
-    ("linearAttenuation", "linear_attenuation"),
-    ("quadraticAttenuation", "quadratic_attenuation"),
-)
-MATERIAL_FIELDS = ("ambient", "diffuse", "specular", "emission", "shininess")
-
 
 @dataclass
 class RenderedImage:

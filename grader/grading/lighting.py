@@ -12,7 +12,6 @@ the picture (grader/diagnose/match.py).
 """
 from __future__ import annotations
 
-import re
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -26,10 +25,10 @@ from ..diagnose.catalogue import UNPROVIDED_UNIFORM_MUTANTS
 from ..diagnose.interface import fragment_outputs, unread_outputs_like, unwritten_inputs, unwritten_outputs
 from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
-from ..gl.binding import default_profile
+from ..gl.binding import default_profile, unbound_uniforms
 from ..gl.contract import Contract, interface_mismatches
 from ..gl.program import ProgramBuildError
-from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
+from ..gl.render import RenderedImage
 from ..io.shaders import student_sources
 from ..model.errors import SubmissionFileError
 from ..model.findings import Finding, explains_picture, in_report_order
@@ -373,7 +372,10 @@ class StageInterfaces:
              profile: Optional[InterfaceProfile] = None) -> "StageInterfaces":
         found = []
         own = profile is None or profile.is_default  # another interface's uniforms: interface_findings
-        unbound = _unbound_uniforms(program, lab) if own and program is not None and lab is not None else []
+        # glgrade's own names, as its profile lists them; Nmatrix in a lab that leaves it out is one of
+        # them (it has its own finding below).
+        unbound = unbound_uniforms(program, profile or default_profile()) \
+            if own and program is not None and lab is not None else []
         if unbound:
             listed = _names(unbound)
             one = len(unbound) == 1
@@ -418,27 +420,6 @@ class StageInterfaces:
         outputs = fragment_outputs(fs.text)
         output = (outputs[0].name, outputs[0].type) if len(outputs) == 1 else None
         return cls(tuple(found), output)
-
-
-_INTERFACE_UNIFORM = re.compile(
-    r"^(?:lights\[\d+\]\.(?:" + "|".join(g for g, _ in LIGHT_FIELDS) + r")|material\.(?:" + "|".join(MATERIAL_FIELDS)
-    + r")|numLights|globalAmbient|localViewer|VMmatrix|Pmatrix|Nmatrix)$")
-
-
-def _unbound_uniforms(program, lab: LabSpec) -> list[str]:
-    """Active uniforms of the student's program that the grader never binds (they stay zero).
-
-    Nmatrix in a lab that leaves it out has its own finding and mistake; samplers and
-    the like are not the interface's either and are reported too.
-    """
-    import moderngl
-
-    names = []
-    for name in program:
-        member = program[name]
-        if isinstance(member, moderngl.Uniform) and not _INTERFACE_UNIFORM.match(name):
-            names.append(name)
-    return names
 
 
 def _compare_alpha(student, reference, masks, compared, tol) -> Comparison:

@@ -181,6 +181,19 @@ class InterfaceProfile:
     def is_default(self) -> bool:
         return self.name == "glgrade"
 
+    def binds_uniform(self, name: str) -> bool:
+        """Whether ``name`` (a program's active uniform, ``lights[3].diffuse``) is one this profile
+        uploads: a bound quantity's name (any light index for ``{i}``) or a constant."""
+        return _uniform_names(self).match(name) is not None
+
+
+def _uniform_names(profile: InterfaceProfile) -> "re.Pattern":
+    """The uniforms ``profile`` uploads, as one pattern (attributes and built-in state are not uniforms)."""
+    names = [re.escape(b.name).replace(re.escape("{i}"), r"\d+") for b in profile.bindings
+             if not b.quantity.startswith("attribute.") and not b.builtin]
+    names += [re.escape(str(name)) for name, _ in profile.constants]
+    return re.compile("^(?:" + "|".join(names) + ")$") if names else re.compile(r"(?!)")
+
 
 def _derivable(profile: InterfaceProfile) -> set[str]:
     """Quantities the student's program receives, directly or through a product/combined matrix."""

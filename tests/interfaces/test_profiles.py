@@ -199,3 +199,16 @@ def test_built_in_state_cannot_hold_a_shininess_above_128():
     sharp = replace(scene, objects=(replace(obj, material=replace(obj.material, shininess=200.0)),))
     assert "at most 128" in fit_scene(load_profile("gl-compat"), sharp).skip
     assert fit_scene(load_profile("learnopengl"), sharp).skip is None
+
+
+def test_a_profile_knows_the_uniforms_it_uploads():
+    """The one list of glgrade's uniform names is its profile: what the unprovided-uniform finding
+    calls foreign is what the profile does not bind (any light index; attributes are not uniforms)."""
+    own = load_profile("glgrade")
+    for name in ("VMmatrix", "Pmatrix", "Nmatrix", "numLights", "globalAmbient", "localViewer",
+                 "material.shininess", "lights[0].diffuse", "lights[11].quadraticAttenuation"):
+        assert own.binds_uniform(name), name
+    for name in ("lightPos", "lights[0].colour", "lights[x].diffuse", "position", "material", "Nmatrix2", "view"):
+        assert not own.binds_uniform(name), name
+    assert load_profile("learnopengl").binds_uniform("view") and not load_profile("learnopengl").binds_uniform("VMmatrix")
+    assert not load_profile("gl-compat").binds_uniform("gl_LightSource[0].diffuse")  # built-in state, not a uniform
