@@ -14,6 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+from .values import frozen_map
+
 # kind -> what it means, in the order reports show them (the likeliest true cause first).
 FINDING_KINDS: dict[str, str] = {
     "unwritten-output": "the fragment shader never writes its colour output",
@@ -49,9 +51,7 @@ class Finding:
         if self.kind not in FINDING_KINDS:
             raise ValueError(f"unknown finding kind {self.kind!r}; expected one of {', '.join(FINDING_KINDS)}")
         # The results' canonical, frozen form (result.py's codec round-trips it exactly).
-        from .result import _frozen_map  # result.py imports this module at its top
-
-        object.__setattr__(self, "evidence", _frozen_map(self.evidence))
+        object.__setattr__(self, "evidence", frozen_map(self.evidence))
 
     @property
     def rank(self) -> int:
