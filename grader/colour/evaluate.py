@@ -34,6 +34,7 @@ from typing import Optional
 import numpy as np
 
 from ..gl.program import ProgramBuildError, build_program
+from ..gl.texel_pass import TexelPass
 from ..model.shader import ShaderSource
 from ..model.result import Verdict
 from ..model.text import printable
@@ -42,7 +43,6 @@ from ..model.verdicts import VerdictKind
 STUDENT_FILE = "colour.glsl"
 STUDENT_SOURCE = 1
 GRADER_SOURCE = 0
-TEXTURE_WIDTH = 256
 
 
 @dataclass(frozen=True)
@@ -215,18 +215,13 @@ def classify_function_error(exc: ProgramBuildError, function: str) -> BuildFailu
 
 
 class FunctionEvaluator:
-    """Builds test programs and evaluates them on (N, 3) float32 inputs; owns its GL objects."""
+    """Builds test programs and evaluates them on (N, 3) float32 inputs; owns its GL objects
+    (the programs here, the pass's in gl/texel_pass.py)."""
 
     def __init__(self, ctx):
         self.ctx = ctx
-        self._vao_cache: dict[int, object] = {}
+        self._pass = TexelPass(ctx)
         self._programs: list = []
-        self._default = None
-
-    def _default_framebuffer(self):
-        if self._default is None:
-            self._default = self.ctx.detect_framebuffer(0)
-        return self._default
 
     def build(self, student_text: str, function: str | None, file: str = STUDENT_FILE):
         """Compile and link the test program of ``function`` (``None``: the file program);
@@ -239,49 +234,13 @@ class FunctionEvaluator:
 
     def run(self, program, function: str, inputs: np.ndarray) -> np.ndarray:
         """(N, C) float32 outputs of the function for the (N, 3) inputs (any leading shape)."""
-        import moderngl
-
-        pts = np.asarray(inputs, dtype=np.float32).reshape(-1, 3)
-        n = len(pts)
-        w = min(TEXTURE_WIDTH, max(n, 1))
-        h = max(1, -(-n // w))
-        data = np.zeros((h * w, 4), dtype=np.float32)
-        data[:n, :3] = pts
-        ctx = self.ctx
-        tex = ctx.texture((w, h), 4, data.tobytes(), dtype="f4")
-        tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        target = ctx.texture((w, h), 4, dtype="f4")
-        fbo = ctx.framebuffer(color_attachments=[target])
-        try:
-            fbo.use()
-            ctx.viewport = (0, 0, w, h)
-            ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
-            fbo.clear(0.0, 0.0, 0.0, 0.0)
-            tex.use(location=0)
-            if "glgrade_input" in program:
-                program["glgrade_input"].value = 0
-            vao = self._vao_cache.get(program.glo)
-            if vao is None:
-                vao = self._vao_cache[program.glo] = ctx.vertex_array(program, [])
-            vao.render(moderngl.TRIANGLES, vertices=3)
-            raw = fbo.read(components=4, dtype="f4")
-        finally:
-            # Bind framebuffer 0 before deleting ours: moderngl re-binds "the bound
-            # framebuffer" when it makes the next one, and a deleted name is a GL error.
-            self._default_framebuffer().use()
-            fbo.release()
-            target.release()
-            tex.release()
-        out = np.frombuffer(raw, dtype=np.float32).reshape(h * w, 4)[:n]
-        return np.ascontiguousarray(out[:, : SIGNATURES[function].components])
+        return self._pass.run(program, inputs, SIGNATURES[function].components, "glgrade_input")
 
     def evaluate(self, student_text: str, function: str, inputs: np.ndarray) -> np.ndarray:
         return self.run(self.build(student_text, function), function, inputs)
 
     def release(self) -> None:
-        for vao in self._vao_cache.values():
-            vao.release()
-        self._vao_cache.clear()
+        self._pass.release()
         for p in self._programs:
             p.release()
         self._programs.clear()
