@@ -6,6 +6,8 @@ function counts as much as one at the top of a file.
 from __future__ import annotations
 
 import ast
+import re
+import sys
 from pathlib import Path
 
 import pytest
@@ -121,3 +123,151 @@ def test_no_terminal_output_in_grading_isolation_classroom(path):
     names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
     names += [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module and not n.level]
     assert not [n for n in names if n.split(".")[0] in ("rich", "click")], "progress goes through a callback"
+
+
+# -- the doc's claims, read from docs/architecture.md and checked against the code -----------
+
+DOC = (PACKAGE.parent / "docs" / "architecture.md").read_text(encoding="utf-8")
+PICTURE = DOC.split("```", 2)[1]
+STDLIB = sys.stdlib_module_names
+
+
+def _tree(path: Path) -> ast.AST:
+    return ast.parse(path.read_text(encoding="utf-8"))
+
+
+def _outside_imports(tree: ast.AST) -> set[str]:
+    """The top-level names of every import of something outside the package (lazy ones included)."""
+    names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module and not n.level}
+    return {n.split(".")[0] for n in names} - {"grader"}
+
+
+def _package_sources(package: str) -> list[Path]:
+    return [p for p in SOURCES if _subpackage(_module_name(p)) == package]
+
+
+def _picture_floors() -> dict[int, tuple[str, ...]]:
+    rows = re.findall(r"^ floor (\d+) +([a-z]+(?: \| [a-z]+)*) ", PICTURE, re.M)
+    return {int(level): tuple(names.split(" | ")) for level, names in rows}
+
+
+def test_the_picture_has_the_tests_floors():
+    assert _picture_floors() == dict(enumerate(FLOORS))
+
+
+def _allowed(package: str) -> set[str]:
+    """What the rule lets ``package`` import besides itself: the lower floors, narrowed by ONLY."""
+    lower = {p for p, level in FLOOR.items() if level < FLOOR[package]}
+    return lower & ONLY.get(package, lower)
+
+
+def test_the_tables_may_import_column_is_the_rule():
+    rows = re.findall(r"^\| (\d+) \| `(\w+)` \| ([^|]+) \|", DOC, re.M)
+    assert {p for _, p, _ in rows} == set(FLOOR), "one table row per subpackage"
+    for level, package, allowed in rows:
+        assert int(level) == FLOOR[package], package
+        if package == "launcher":  # its own row: the module it imports first, then cli (see below)
+            continue
+        said = set(re.findall(r"`(\w+)`", allowed))
+        for lo, hi in re.findall(r"floors (\d+)-(\d+)", allowed):
+            said |= {p for p, f in FLOOR.items() if int(lo) <= f <= int(hi)}
+        assert said == _allowed(package), f"{package}: the table says {sorted(said)}"
+
+
+def test_where_the_picture_lists_a_floors_modules_it_lists_them_all():
+    listed_any = False
+    for line in PICTURE.splitlines():
+        m = re.match(r" floor \d+ +(\w+) ", line)
+        named = set(re.findall(r"(\w+)\.py\b", line))
+        if not m or not named:
+            continue
+        listed_any = True
+        package = m.group(1)
+        modules = {p.stem for p in _package_sources(package) if p.name != "__init__.py"}
+        assert named == modules, f"{package}: the picture lists {sorted(named)}, the package has {sorted(modules)}"
+    assert listed_any
+
+
+def test_moderngl_only_in_gl():
+    users = [str(p.relative_to(PACKAGE)) for p in SOURCES
+             if "moderngl" in _outside_imports(_tree(p)) and _subpackage(_module_name(p)) != "gl"]
+    assert not users, f"moderngl outside gl/: {users}"
+
+
+def test_the_model_imports_the_standard_library_and_numpy_and_opens_no_file():
+    for path in _package_sources("model"):
+        tree = _tree(path)
+        assert _outside_imports(tree) <= set(STDLIB) | {"numpy"}, path.name
+        calls = {n.func.attr if isinstance(n.func, ast.Attribute) else getattr(n.func, "id", "")
+                 for n in ast.walk(tree) if isinstance(n, ast.Call)}
+        opened = calls & {"open", "read_text", "write_text", "read_bytes", "write_bytes", "mkdir", "unlink"}
+        assert not opened, f"{path.name} touches files: {sorted(opened)}"
+
+
+def test_compare_is_pure_numpy():
+    for path in _package_sources("compare"):
+        assert _outside_imports(_tree(path)) <= set(STDLIB) | {"numpy"}, path.name
+
+
+def _terminal_output(tree: ast.AST) -> list[str]:
+    """Calls that write to the terminal: print, sys.stdout/sys.stderr's write, traceback.print_*,
+    and any call handed sys.stdout or sys.stderr (``file=sys.stderr``)."""
+
+    def is_std(node) -> bool:
+        return (isinstance(node, ast.Attribute) and node.attr in ("stdout", "stderr", "__stdout__", "__stderr__")
+                and isinstance(node.value, ast.Name) and node.value.id == "sys")
+
+    found = []
+    for n in ast.walk(tree):
+        if not isinstance(n, ast.Call):
+            continue
+        f = n.func
+        if isinstance(f, ast.Name) and f.id == "print":
+            found.append(f"line {n.lineno}: print")
+        elif isinstance(f, ast.Attribute) and f.attr in ("write", "writelines") and is_std(f.value):
+            found.append(f"line {n.lineno}: sys.{f.value.attr}.{f.attr}")
+        elif (isinstance(f, ast.Attribute) and f.attr.startswith("print_") and isinstance(f.value, ast.Name)
+              and f.value.id == "traceback"):
+            found.append(f"line {n.lineno}: traceback.{f.attr}")
+        elif any(is_std(a) for a in [*n.args, *(k.value for k in n.keywords)]):
+            found.append(f"line {n.lineno}: a call given sys.stdout/sys.stderr")
+    return found
+
+
+def test_the_output_rule_sees_prints_and_writes():
+    text = ("import sys, traceback\nprint('x')\nsys.stderr.write('x')\ntraceback.print_exc()\n"
+            "log('x', file=sys.stdout)\nsys.stdout.flush()\nout.write('{}')\n")
+    assert [f.split(":")[0] for f in _terminal_output(ast.parse(text))] == ["line 2", "line 3", "line 4", "line 5"]
+
+
+@pytest.mark.parametrize("path", [p for p in SOURCES if _subpackage(_module_name(p)) in QUIET],
+                         ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_grading_isolation_and_the_classroom_print_nothing(path):
+    assert not _terminal_output(_tree(path)), f"{path.name}: {_terminal_output(_tree(path))}; report through a callback"
+
+
+def _grader_closure(module: str) -> set[str]:
+    """``module`` and every module of the package it imports, directly or not (lazy imports included)."""
+    seen, todo = set(), [module]
+    by_name = {_module_name(p): p for p in SOURCES}
+    while todo:
+        name = todo.pop()
+        if name in seen or name not in by_name:
+            continue
+        seen.add(name)
+        path = by_name[name]
+        todo += [t for _, t in imports_of(path.read_text(encoding="utf-8"), name, path.name == "__init__.py")]
+        parts = name.split(".")
+        todo += [".".join(parts[:i]) for i in range(1, len(parts))]  # the packages' __init__ files run too
+    return seen
+
+
+def test_the_launcher_imports_the_standard_library_before_the_worker_starts():
+    tree = _tree(PACKAGE / "launcher.py")
+    first_to_last = [t for _, t in sorted(imports_of(ast.unparse(tree), "grader.launcher"))]
+    assert first_to_last == ["grader.isolation.spawn", "grader.cli"]
+    assert _outside_imports(tree) <= set(STDLIB)
+    by_name = {_module_name(p): p for p in SOURCES}
+    for name in _grader_closure("grader.isolation.spawn"):
+        assert _outside_imports(_tree(by_name[name])) <= set(STDLIB), f"{name} imports more than the standard library"

@@ -24,12 +24,11 @@ from __future__ import annotations
 
 import re
 import secrets
-import sys
 import tempfile
 import time
 import traceback
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
@@ -69,14 +68,15 @@ def _seed(seed: Optional[int]) -> int:
 _ABSOLUTE_PATH = re.compile(r"(?<![\w.~:/-])(?:/[^/\s'\"():,;]+){2,}")
 
 
-def _grader_failed(exc: BaseException) -> str:
+def _grader_failed(exc: BaseException, tell_instructor: Callable[[str], None]) -> str:
     """The failure as the student sees it: the error without the container's paths (each shown by its
-    last part).  On stderr, which only the instructor sees: one line for what glgrade knows (a
-    missing lab or folder, a GraderError), the whole traceback for what it does not (a bug)."""
+    last part).  To ``tell_instructor`` (the command writes it to stderr, which only the instructor
+    sees): one line for what glgrade knows (a missing lab or folder, a GraderError), the whole
+    traceback for what it does not (a bug)."""
     if isinstance(exc, GraderError):
-        print(f"glgrade: {exc}", file=sys.stderr)
+        tell_instructor(f"glgrade: {exc}")
         return _ABSOLUTE_PATH.sub(lambda m: m.group(0).rsplit("/", 1)[-1], str(exc))
-    traceback.print_exc(file=sys.stderr)
+    tell_instructor("".join(traceback.format_exception(exc)).rstrip("\n"))
     return _ABSOLUTE_PATH.sub(lambda m: m.group(0).rsplit("/", 1)[-1], f"{type(exc).__name__}: {exc}")
 
 
@@ -100,7 +100,8 @@ def _find_lab(lab: str, interface: Optional[str]) -> LabSpec:
 
 def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, results: Path = GRADESCOPE_RESULTS,
                     timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                    seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None) -> dict[str, Any]:
+                    seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None,
+                    tell_instructor: Callable[[str], None]) -> dict[str, Any]:
     """Grade ``submission`` and write Gradescope's results.json; returns what was written.
 
     Hidden checks are graded with visibility ``after_due_date``.  Any
@@ -119,7 +120,7 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
                                       include_hidden=hidden, seed=_seed(seed))
         d = gradescope_results(result, show_hidden_after_due=True)
     except Exception as exc:  # never an empty result: the student sees that the grader failed
-        d = grader_failed_results(_grader_failed(exc), max_score)
+        d = grader_failed_results(_grader_failed(exc, tell_instructor), max_score)
         d["execution_time"] = round(time.monotonic() - t0, 3)
         d.setdefault("extra_data", {})["grader_failed"] = True
     _write(write_gradescope, d, results)
@@ -132,7 +133,7 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
 def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results: Path = PRAIRIELEARN_RESULTS,
                       timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
                       seed: Optional[int] = None, hidden: bool = True,
-                      interface: Optional[str] = None) -> dict[str, Any]:
+                      interface: Optional[str] = None, tell_instructor: Callable[[str], None]) -> dict[str, Any]:
     """Grade ``student`` and write PrairieLearn's results.json; returns what was written.
 
     A compile error is ``gradable: false`` with ``format_errors`` (the sink's
@@ -148,7 +149,7 @@ def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results
                                       include_hidden=hidden, seed=_seed(seed), artifacts=Path(work) / "images")
             d = prairielearn_results(result)  # reads the pictures before the folder goes
     except Exception as exc:
-        message = _grader_failed(exc)
+        message = _grader_failed(exc, tell_instructor)
         d = {
             "gradable": False,
             "score": 0.0,

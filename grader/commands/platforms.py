@@ -22,6 +22,11 @@ from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PL
 from ..isolation.sandbox import DEFAULT_MEMORY_MB
 
 
+def _tell_instructor(text: str) -> None:
+    """stderr: the platform shows it to the instructor only (the student reads the results file)."""
+    click.echo(text, err=True)
+
+
 def _grading_options(*, seed_note: str, hidden_note: str):
     """The limits, seed and hidden-check options both platform commands take."""
 
@@ -55,7 +60,7 @@ def _grading_options(*, seed_note: str, hidden_note: str):
 def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
     """Grade a Gradescope submission and write its results.json (exit 0 once written, the grader's failure included)."""
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
-                        seed=seed, hidden=hidden, interface=interface)
+                        seed=seed, hidden=hidden, interface=interface, tell_instructor=_tell_instructor)
     failed = " (the grader failed: the result says so)" if d.get("extra_data", {}).get("grader_failed") else ""
     click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}{failed}")
 
@@ -71,7 +76,7 @@ def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden
     """Grade a PrairieLearn external-grader job and write its results.json (exit 0 once written, the grader's
     failure included: PrairieLearn reads the file only after exit 0)."""
     d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
-                          seed=seed, hidden=hidden, interface=interface)
+                          seed=seed, hidden=hidden, interface=interface, tell_instructor=_tell_instructor)
     failed = any(str(e).startswith("grader failed") for e in d.get("format_errors", []))
     click.echo(f"{results}: gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}"
                + (" (the grader failed: the result says so)" if failed else ""))
