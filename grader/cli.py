@@ -126,32 +126,44 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worke
                                   artifacts=artifacts, diagnose=diagnose)
 
 
-def _report(result, json_path, html_path, junit_path, hidden) -> None:
-    from .report.console import print_result
-    from .report.github import emit_github
+def _report(result, outputs: dict, hidden) -> None:
+    """Every sink of report/sinks.py that this result goes to: the terminal and the environment's
+    (GitHub's) always, a file sink when its option named a path (``outputs``: sink name -> path)."""
+    from .report.sinks import sinks
 
-    print_result(result, show_hidden=hidden)
-    if json_path:
-        from .report.json_report import write_json
-
-        write_json(result, json_path)
-    if html_path:
-        from .report.html import write_html
-
-        write_html(result, html_path)
-    if junit_path:
-        from .report.junit import write_junit
-
-        write_junit(result, junit_path, show_hidden=hidden)
-    emit_github(result, show_hidden=hidden)
+    for sink in sinks():
+        if sink.kind in ("terminal", "environment"):
+            sink.write_result(result, None, show_hidden=hidden)
+        elif sink.kind == "file" and outputs.get(sink.name):
+            sink.write_result(result, outputs[sink.name], show_hidden=hidden)
 
 
-@main.command("check")
+class _WithFileSinks(click.Command):
+    """A command with one ``--NAME PATH`` option per file sink of the registry (report/sinks.py),
+    read when the command runs, so that a sink registered later has its option too; the paths
+    reach the callback as ``outputs`` (sink name -> path, None when not asked for)."""
+
+    _PREFIX = "sink_output_"
+
+    def get_params(self, ctx):
+        from .report.sinks import sinks
+
+        params = super().get_params(ctx)
+        at = sum(isinstance(p, click.Argument) for p in params)  # after the arguments, as written before
+        sink_options = [click.Option([f"--{s.name}", f"{self._PREFIX}{s.name}"],
+                                     type=click.Path(dir_okay=False, path_type=Path), help=s.help)
+                        for s in sinks("file")]
+        return params[:at] + sink_options + params[at:]
+
+    def invoke(self, ctx):
+        outputs = {k[len(self._PREFIX):]: ctx.params.pop(k) for k in list(ctx.params) if k.startswith(self._PREFIX)}
+        ctx.params["outputs"] = outputs
+        return super().invoke(ctx)
+
+
+@main.command("check", cls=_WithFileSinks)
 @click.argument("lab")
 @click.argument("submission", type=click.Path(path_type=Path))
-@click.option("--json", "json_path", type=click.Path(dir_okay=False, path_type=Path), help="write the result as JSON")
-@click.option("--html", "html_path", type=click.Path(dir_okay=False, path_type=Path), help="write a self-contained HTML report")
-@click.option("--junit", "junit_path", type=click.Path(dir_okay=False, path_type=Path), help="write JUnit XML for CI")
 @click.option("--timeout", type=float, default=60.0, show_default=True, help="wall-clock limit in seconds")
 @click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
 @click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
@@ -161,28 +173,28 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
               help="with --watch: stop after this many gradings (scripts and tests)")
 @click.option("--interface", "interface", metavar="NAME|FILE", default=None,
               help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
-def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
-                  watch_runs, interface) -> None:
+def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, watch, watch_runs, interface) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
     from .model.seeds import local_seed
+    from .report.sinks import sink
 
     seed = local_seed(seed, hidden)
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
-        artifacts = Path(tmp) if html_path else None
+        images = any(path and sink(name).needs_images for name, path in outputs.items())
+        artifacts = Path(tmp) if images else None
         if watch:
-            result = _watch(worker, lab, submission, json_path, html_path, junit_path, timeout, hidden, seed,
-                            artifacts, not no_diagnose, watch_runs, interface)
+            result = _watch(worker, lab, submission, outputs, timeout, hidden, seed, artifacts, not no_diagnose,
+                            watch_runs, interface)
         else:
             spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker,
                                   interface)
-            _report(result, json_path, html_path, junit_path, hidden)
+            _report(result, outputs, hidden)
     sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
 
-def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout, hidden, seed, artifacts,
-           diagnose, max_runs, interface=None):
+def _watch(worker, lab_id, submission, outputs, timeout, hidden, seed, artifacts, diagnose, max_runs, interface=None):
     import time
 
     from .isolation.watch import watch
@@ -200,7 +212,7 @@ def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout
         if files:
             click.echo(f"\n-- {time.strftime('%H:%M:%S')} {', '.join(files[:5])}{' ...' if len(files) > 5 else ''} "
                        "changed: graded again")
-        _report(result, json_path, html_path, junit_path, hidden)
+        _report(result, outputs, hidden)
         if max_runs is None or runs[0] < max_runs:
             click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
 
@@ -216,10 +228,11 @@ def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout
 def submit_command(lab, submission, output, timeout) -> None:
     """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
     from .classroom.bundle import write_bundle
-    from .report.console import print_result
+    from .report.sinks import sinks
 
     spec, result = _grade(lab, submission, timeout, False, None, None, True)
-    print_result(result)
+    for terminal in sinks("terminal"):
+        terminal.write_result(result, None, show_hidden=False)
     write_bundle(spec, submission, result, output)
     click.echo(f"wrote {output} ({result.score:g}/{result.max_score:g})")
     sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)

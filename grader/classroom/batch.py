@@ -434,8 +434,8 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
                  feedback: bool = True) -> dict[str, Path]:
     """Write DIR's exports from its database (no grading): grades.csv, feedback/, class-report.html."""
     from ..report.class_report import write_class_report
-    from ..report.csv_report import write_grades_csv
     from ..report.html import write_html
+    from ..report.sinks import sink
     out_dir = Path(out_dir).resolve()
     own = store is None
     if own:
@@ -456,8 +456,9 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
         results = [(r.student, r.result) for r in rows]
         names = {r.student: r.name or "" for r in rows}
         columns = check_columns(store, lab_id, lab, include_hidden)
+        gradebook = sink("csv").load()  # the class sink of report/sinks.py
         paths = {"grades": _atomic(out_dir / "grades.csv",
-                                   lambda p: write_grades_csv(results, p, columns, names=names))}
+                                   lambda p: gradebook.write_class(results, p, columns, names=names))}
         if feedback:
             folder = out_dir / "feedback"
             for student, result in results:

@@ -1,7 +1,8 @@
 """Course platforms: grading one submission inside a Gradescope or PrairieLearn container.
 
-``gradescope_main`` and ``prairielearn_main`` are what ``glgrade gradescope`` and
-``glgrade prairielearn`` (grader/commands/platforms.py) run.
+``grade_for_platform`` is what ``glgrade gradescope`` and ``glgrade prairielearn``
+(grader/commands/platforms.py) run, each with its platform sink (report/sinks.py):
+a new platform is a sink, not a copy of this.
 
 Both read the student's files the way the batch does (unpack.py: a safe copy,
 the lab's files found even one folder down, a zip unpacked), grade them in a
@@ -88,9 +89,6 @@ def _write(writer, d: dict[str, Any], results: Path) -> None:
         raise GraderError(f"{results}: the results file cannot be written ({exc.strerror or exc})") from None
 
 
-# -- Gradescope -------------------------------------------------------------------
-
-
 def _find_lab(lab: str, interface: Optional[str]) -> LabSpec:
     from ..io.labs import find_lab
     from ..io.profiles import with_interface
@@ -98,18 +96,23 @@ def _find_lab(lab: str, interface: Optional[str]) -> LabSpec:
     return with_interface(find_lab(lab), interface)
 
 
-def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, results: Path = GRADESCOPE_RESULTS,
-                    timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                    seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None,
-                    tell_instructor: Callable[[str], None]) -> dict[str, Any]:
-    """Grade ``submission`` and write Gradescope's results.json; returns what was written.
+def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Path,
+                       timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
+                       seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None,
+                       tell_instructor: Callable[[str], None]) -> dict[str, Any]:
+    """Grade ``submission`` and write ``platform``'s results file (its platform sink, report/sinks.py);
+    returns what was written.
 
-    Hidden checks are graded with visibility ``after_due_date``.  Any
-    exception becomes a failed, visible "grader failed" test (score 0 out of
-    the lab's points when the lab could be loaded).
+    Any exception becomes the sink's "grader failed" result (Gradescope: a failed, visible test,
+    score 0 out of the lab's points when the lab could be loaded; PrairieLearn: not gradable, so
+    that it costs the student no attempt), never an empty file.
     """
-    from ..report.gradescope import grader_failed_results, gradescope_results, write_gradescope
+    from ..report.sinks import sink
 
+    entry = sink(platform)
+    if entry.kind != "platform":
+        raise ValueError(f"sink {platform!r} is not a platform's")
+    writer = entry.load()
     t0 = time.monotonic()
     max_score = 0.0
     try:
@@ -117,47 +120,10 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
         max_score = spec.max_score if hidden else sum(c.points for c in spec.visible_checks())
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
             result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,
-                                      include_hidden=hidden, seed=_seed(seed))
-        d = gradescope_results(result, show_hidden_after_due=True)
+                                      include_hidden=hidden, seed=_seed(seed),
+                                      artifacts=Path(work) / "images" if entry.needs_images else None)
+            d = writer.platform_results(result)  # reads the pictures before the folder goes
     except Exception as exc:  # never an empty result: the student sees that the grader failed
-        d = grader_failed_results(_grader_failed(exc, tell_instructor), max_score)
-        d["execution_time"] = round(time.monotonic() - t0, 3)
-        d.setdefault("extra_data", {})["grader_failed"] = True
-    _write(write_gradescope, d, results)
-    return d
-
-
-# -- PrairieLearn -----------------------------------------------------------------
-
-
-def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results: Path = PRAIRIELEARN_RESULTS,
-                      timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                      seed: Optional[int] = None, hidden: bool = True,
-                      interface: Optional[str] = None, tell_instructor: Callable[[str], None]) -> dict[str, Any]:
-    """Grade ``student`` and write PrairieLearn's results.json; returns what was written.
-
-    A compile error is ``gradable: false`` with ``format_errors`` (the sink's
-    rule); a grader failure is ``gradable: false`` too, so that it costs the
-    student no attempt, with a message saying the grader failed.
-    """
-    from ..report.prairielearn import prairielearn_results, write_prairielearn
-
-    try:
-        spec = _find_lab(lab, interface)
-        with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
-            result = grade_submission(spec, student, Path(work), timeout=timeout, memory_mb=memory_mb,
-                                      include_hidden=hidden, seed=_seed(seed), artifacts=Path(work) / "images")
-            d = prairielearn_results(result)  # reads the pictures before the folder goes
-    except Exception as exc:
-        message = _grader_failed(exc, tell_instructor)
-        d = {
-            "gradable": False,
-            "score": 0.0,
-            "message": "The grader failed, not your submission; this attempt does not count. Please tell your instructor.",
-            "output": message,
-            "format_errors": [f"grader failed: {message}"],
-            "tests": [],
-            "images": [],
-        }
-    _write(write_prairielearn, d, results)
+        d = writer.platform_failed(_grader_failed(exc, tell_instructor), max_score, time.monotonic() - t0)
+    _write(writer.write_results, d, results)
     return d

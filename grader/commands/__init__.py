@@ -5,6 +5,6 @@
 - ``render``     ``render``: one scene drawn with the reference shaders to an image file
 
 Each command calls a keyword-only library function (``grader.classroom.batch.run_batch``,
-``grader.classroom.platforms.gradescope_main`` and ``prairielearn_main``); grader/cli.py
+``grader.classroom.platforms.grade_for_platform``); grader/cli.py
 registers the commands.
 """

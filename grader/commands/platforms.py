@@ -18,7 +18,7 @@ from pathlib import Path
 import click
 
 from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PLATFORM_TIMEOUT_S,
-                                   PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, gradescope_main, prairielearn_main)
+                                   PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, grade_for_platform)
 from ..isolation.sandbox import DEFAULT_MEMORY_MB
 
 
@@ -50,33 +50,46 @@ def _grading_options(*, seed_note: str, hidden_note: str):
     return apply
 
 
-@click.command("gradescope")
-@click.argument("lab")
-@click.option("--submission", type=click.Path(path_type=Path), default=GRADESCOPE_SUBMISSION, show_default=True,
-              help="the student's files")
-@click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=GRADESCOPE_RESULTS,
-              show_default=True, help="where Gradescope reads the result")
-@_grading_options(seed_note=", recorded in extra_data", hidden_note="shown after the due date")
-def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
-    """Grade a Gradescope submission and write its results.json (exit 0 once written, the grader's failure included)."""
-    d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
-                        seed=seed, hidden=hidden, interface=interface, tell_instructor=_tell_instructor)
+def _platform_command(platform: str, title: str, *, files_option: str, files: Path, results: Path, seed_note: str,
+                      hidden_note: str, doc: str, said):
+    """One platform's command: the same arguments and options for every platform, its own defaults,
+    then classroom/platforms.py's grade_for_platform with the platform's sink; ``said`` turns what
+    was written into the line the command prints."""
+
+    @click.command(platform, help=doc)
+    @click.argument("lab")
+    @click.option(f"--{files_option}", "submission", type=click.Path(path_type=Path), default=files,
+                  show_default=True, help="the student's files")
+    @click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=results,
+                  show_default=True, help=f"where {title} reads the result")
+    @_grading_options(seed_note=seed_note, hidden_note=hidden_note)
+    def command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
+        d = grade_for_platform(platform, lab=lab, submission=submission, results=results, timeout=timeout,
+                               memory_mb=memory_mb, seed=seed, hidden=hidden, interface=interface,
+                               tell_instructor=_tell_instructor)
+        click.echo(f"{results}: {said(d)}")
+
+    return command
+
+
+def _gradescope_said(d: dict) -> str:
     failed = " (the grader failed: the result says so)" if d.get("extra_data", {}).get("grader_failed") else ""
-    click.echo(f"{results}: {d.get('score', 0):g}/{d.get('max_score', 0):g}{failed}")
+    return f"{d.get('score', 0):g}/{d.get('max_score', 0):g}{failed}"
 
 
-@click.command("prairielearn")
-@click.argument("lab")
-@click.option("--student", type=click.Path(path_type=Path), default=PRAIRIELEARN_STUDENT, show_default=True,
-              help="the student's files")
-@click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=PRAIRIELEARN_RESULTS,
-              show_default=True, help="where PrairieLearn reads the result")
-@_grading_options(seed_note="", hidden_note="they count; students see only passed/failed")
-def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden, interface) -> None:
-    """Grade a PrairieLearn external-grader job and write its results.json (exit 0 once written, the grader's
-    failure included: PrairieLearn reads the file only after exit 0)."""
-    d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
-                          seed=seed, hidden=hidden, interface=interface, tell_instructor=_tell_instructor)
+def _prairielearn_said(d: dict) -> str:
     failed = any(str(e).startswith("grader failed") for e in d.get("format_errors", []))
-    click.echo(f"{results}: gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}"
-               + (" (the grader failed: the result says so)" if failed else ""))
+    return (f"gradable={str(d.get('gradable', True)).lower()} score={d.get('score', 0):.3f}"
+            + (" (the grader failed: the result says so)" if failed else ""))
+
+
+gradescope_command = _platform_command(
+    "gradescope", "Gradescope", files_option="submission", files=GRADESCOPE_SUBMISSION, results=GRADESCOPE_RESULTS,
+    seed_note=", recorded in extra_data", hidden_note="shown after the due date", said=_gradescope_said,
+    doc="Grade a Gradescope submission and write its results.json (exit 0 once written, the grader's failure "
+        "included).")
+prairielearn_command = _platform_command(
+    "prairielearn", "PrairieLearn", files_option="student", files=PRAIRIELEARN_STUDENT, results=PRAIRIELEARN_RESULTS,
+    seed_note="", hidden_note="they count; students see only passed/failed", said=_prairielearn_said,
+    doc="Grade a PrairieLearn external-grader job and write its results.json (exit 0 once written, the grader's "
+        "failure included: PrairieLearn reads the file only after exit 0).")

@@ -194,3 +194,8 @@ def print_scenes(scenes, console: Optional[Console] = None) -> None:
         name = _hyphenated(s.name, max(12, console.width // 4))
         table.add_row(Text(name, style="bold"), str(len(s.objects)), lights, Text(first_sentence(s.description)))
     console.print(table)
+
+
+def write_result(result: SubmissionResult, path=None, *, show_hidden: bool = False) -> None:
+    """The terminal sink (report/sinks.py): the report on stdout."""
+    print_result(result, show_hidden=show_hidden)

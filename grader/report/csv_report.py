@@ -44,3 +44,9 @@ def write_grades_csv(
         for student, result in rows:
             writer.writerow(grade_row(student, result, check_ids, None if names is None else names.get(student, "")))
     return path
+
+
+def write_class(rows: Iterable[tuple[str, Optional[SubmissionResult]]], path: str | Path, check_ids: Sequence[str],
+                *, names: Optional[dict[str, str]] = None) -> Path:
+    """The class sink (report/sinks.py): the gradebook."""
+    return write_grades_csv(rows, path, check_ids, names=names)

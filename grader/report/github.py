@@ -108,3 +108,8 @@ def emit_github(
     if summary_path:
         with open(summary_path, "a", encoding="utf-8") as f:
             f.write(markdown_summary(result, show_hidden=show_hidden))
+
+
+def write_result(result: SubmissionResult, path=None, *, show_hidden: bool = False) -> None:
+    """The GitHub sink (report/sinks.py): annotations and summary when GitHub Actions' variables ask."""
+    emit_github(result, show_hidden=show_hidden)

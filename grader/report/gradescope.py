@@ -137,3 +137,23 @@ def _written(d: dict[str, Any]) -> str:
 
 def _written_size(d: dict[str, Any]) -> int:
     return len(_written(d).encode("utf-8"))
+
+
+# -- the platform sink (report/sinks.py) ---------------------------------------------
+
+
+def platform_results(result: SubmissionResult) -> dict[str, Any]:
+    """Hidden checks shown after the due date (``after_due_date``)."""
+    return gradescope_results(result, show_hidden_after_due=True)
+
+
+def platform_failed(message: str, max_score: float, elapsed_s: float) -> dict[str, Any]:
+    """The grader's own failure: a visible failed test, flagged in ``extra_data`` for the instructor."""
+    d = grader_failed_results(message, max_score)
+    d["execution_time"] = round(elapsed_s, 3)
+    d.setdefault("extra_data", {})["grader_failed"] = True
+    return d
+
+
+def write_results(d: dict[str, Any], path: str | Path) -> Path:
+    return write_gradescope(d, path)

@@ -282,3 +282,8 @@ def write_html(result: SubmissionResult, path: str | Path, **options) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(render_html(result, **options), encoding="utf-8")
     return path
+
+
+def write_result(result: SubmissionResult, path: str | Path, *, show_hidden: bool = True) -> None:
+    """The HTML sink (report/sinks.py)."""
+    write_html(result, path, show_hidden=show_hidden)

@@ -25,3 +25,9 @@ def write_json(result: SubmissionResult, path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(result.to_json(indent=2) + "\n", encoding="utf-8")
     return path
+
+
+def write_result(result: SubmissionResult, path: str | Path, *, show_hidden: bool = False) -> None:
+    """The JSON sink (report/sinks.py): everything graded, hidden checks included when they were
+    graded (the JSON is the record; ``show_hidden`` is for the reports a student reads)."""
+    write_json(result, path)

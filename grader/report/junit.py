@@ -106,3 +106,8 @@ def write_junit(
     tree = junit_tree(result, suite_name=suite_name, show_hidden=show_hidden)
     tree.write(path, encoding="utf-8", xml_declaration=True)
     return path
+
+
+def write_result(result: SubmissionResult, path: str | Path, *, show_hidden: bool = False) -> None:
+    """The JUnit sink (report/sinks.py)."""
+    write_junit(result, path, show_hidden=show_hidden)

@@ -142,3 +142,29 @@ def write_prairielearn(d: dict[str, Any], path: str | Path = "/grade/results/res
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(_dumps(d), encoding="utf-8")
     return path
+
+
+# -- the platform sink (report/sinks.py) ---------------------------------------------
+
+
+def platform_results(result: SubmissionResult) -> dict[str, Any]:
+    """Hidden checks count and show only passed/failed; the pictures are read here, so this runs
+    before the folder that holds them goes."""
+    return prairielearn_results(result)
+
+
+def platform_failed(message: str, max_score: float, elapsed_s: float) -> dict[str, Any]:
+    """The grader's own failure: not gradable, so that it costs the student no attempt."""
+    return {
+        "gradable": False,
+        "score": 0.0,
+        "message": "The grader failed, not your submission; this attempt does not count. Please tell your instructor.",
+        "output": message,
+        "format_errors": [f"grader failed: {message}"],
+        "tests": [],
+        "images": [],
+    }
+
+
+def write_results(d: dict[str, Any], path: str | Path) -> Path:
+    return write_prairielearn(d, path)
