@@ -86,8 +86,10 @@ def _canonical(profile: InterfaceProfile) -> dict:
 
 
 def interface_identity(lab: LabSpec) -> str:
-    """``name#hash`` of the profile ``lab``'s students are graded through; "" for a lab without one (colour)."""
-    if lab.kind != "lighting":
+    """``name#hash`` of the profile ``lab``'s students are graded through; "" for a lab whose kind has none (colour)."""
+    from ..io.lab_kinds import KINDS
+
+    if not KINDS[lab.kind].interface:
         return ""
     profile = lab.interface
     if profile is None:

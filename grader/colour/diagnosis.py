@@ -45,6 +45,22 @@ def reference_text() -> str:
     return (colour_reference_dir() / STUDENT_FILE).read_text(encoding="utf-8")
 
 
+def write_reference_submission(lab: LabSpec, folder: Path, mutant: Optional[str] = None) -> Path:
+    """The colour kind's reference submission (io/lab_kinds.py): colour.glsl, with ``mutant`` applied."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    text = mutant_text(load_catalogue()[mutant]) if mutant else reference_text()
+    (folder / lab.files[0]).write_text(text, encoding="utf-8")
+    return folder
+
+
+def lab_problems(lab: LabSpec) -> tuple[list[tuple[str, str]], list[str]]:
+    """The colour kind's static problems for validate: mistakes the colour catalogue does not have."""
+    known = load_catalogue()
+    return [(f"mutants[{i}]", f"{m!r} is not in the colour catalogue") for i, m in enumerate(lab.mutants)
+            if m not in known], []
+
+
 def load_catalogue(path: Optional[Path] = None) -> dict[str, Mutant]:
     """reference_shaders/colour/mutants.toml as {id: Mutant}, each naming only functions of the lab."""
     path = Path(path) if path else colour_reference_dir() / "mutants.toml"

@@ -21,7 +21,6 @@ Each problem is one line, ``file: key: why``.
 from __future__ import annotations
 
 import tempfile
-import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable, Optional
@@ -254,68 +253,22 @@ def init_course(folder: Path, *, lab: str = "first-lab", scene: str = "course-sp
 
 
 def _static_problems(lab: LabSpec) -> list[Problem]:
-    """What can be found without rendering: scenes, reference files, mistake ids."""
-    from ..diagnose.catalogue import load_catalogue
-    from ..io.scenes import SceneWarning, load_scene_by_name
-    from ..io.shaders import reference_texts
+    """What can be found without rendering (the lab's kind says what: its ``static_problems``)."""
+    from ..io.lab_kinds import KINDS
 
+    find = KINDS[lab.kind].load("static_problems")
+    if find is None:
+        return []
+    found, warned = find(lab)
+    for w in warned:
+        click.echo(f"warning: {w}", err=True)
     src = str(lab.root / "lab.toml")
-    problems: list[Problem] = []
-    if lab.kind == "colour":
-        from ..colour.diagnosis import load_catalogue as colour_catalogue
-
-        known = colour_catalogue()
-        for i, m in enumerate(lab.mutants):
-            if m not in known:
-                problems.append(Problem(src, f"mutants[{i}]", f"{m!r} is not in the colour catalogue"))
-        return problems
-    texts = reference_texts()
-    for i, p in enumerate(lab.programs):
-        for suffix in ("vert", "frag"):
-            if f"{p.reference}.{suffix}" not in texts:
-                problems.append(Problem(src, f"programs[{i}].reference",
-                                        f"no reference shader {p.reference}.{suffix} in any reference_shaders/ folder"))
-    seen: set[str] = set()
-    for i, c in enumerate(lab.checks):
-        if c.scene in seen:
-            continue  # a broken scene is said once, at the first check that uses it
-        seen.add(c.scene)
-        try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", SceneWarning)
-                load_scene_by_name(c.scene)
-        except SceneError as exc:
-            problems.append(Problem(src, f"checks[{i}].scene", str(exc)))
-            continue
-        for w in caught:
-            if issubclass(w.category, SceneWarning):  # worth a look, not an error: OpenGL decides by rounding
-                click.echo(f"warning: {w.message}", err=True)
-    catalogue = load_catalogue()
-    references = {p.reference for p in lab.programs}
-    for where, ids in [("mutants", lab.mutants)] + [(f"checks[{i}].mutants", c.mutants) for i, c in enumerate(lab.checks)]:
-        for j, m in enumerate(ids):
-            if m == "*":
-                continue
-            if m not in catalogue:
-                problems.append(Problem(src, f"{where}[{j}]", f"{m!r} is not in the catalogue of mistakes"))
-            elif not any(catalogue[m].applies_to(r) for r in references):
-                problems.append(Problem(src, f"{where}[{j}]", f"{m!r} applies to {list(catalogue[m].programs)}, "
-                                                              f"none of this lab's reference programs {sorted(references)}"))
-    return problems
-
-
-def _write_colour_submission(lab: LabSpec, folder: Path, mutant: Optional[str] = None) -> Path:
-    from ..colour.diagnosis import load_catalogue as colour_catalogue, mutant_text, reference_text
-
-    folder.mkdir(parents=True, exist_ok=True)
-    text = mutant_text(colour_catalogue()[mutant]) if mutant else reference_text()
-    (folder / lab.files[0]).write_text(text, encoding="utf-8")
-    return folder
+    return [Problem(src, key, why) for key, why in found]
 
 
 def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     """Every check of ``lab`` proved with its references and mistakes (see the module's note)."""
-    from ..diagnose.submission import write_reference_submission
+    from ..io.lab_kinds import KINDS
 
     src = str(lab.root / "lab.toml")
     # The references and mistakes are written in glgrade's own interface: they prove the
@@ -325,7 +278,7 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     problems = _static_problems(lab)
     if problems:  # rendering would only fail on the same problems
         return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
-    write = _write_colour_submission if lab.kind == "colour" else write_reference_submission
+    write = KINDS[lab.kind].load("reference_submission")  # the kind's reference (and its mistakes), as submitted
     reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
     for v in reference.errors:
         if v.id != VerdictKind.LAB_ERROR:

@@ -3,7 +3,7 @@
 ``GradingSession`` holds one GL context and everything that stays the same
 between submissions (reference and mutant programs, scene renders, masks),
 so a worker grading a class pays for them once.  ``grade`` hands the checks
-to the grader of the lab's kind (GRADERS: lighting.py, colour_lab.py) and
+to the grader of the lab's kind (its LabKind's ``grader``, io/lab_kinds.py) and
 builds the SubmissionResult once from what it found.  It runs untrusted shaders:
 call it inside a time-limited child process (see sandbox.py), never in a
 process that must survive a driver crash.
@@ -30,9 +30,11 @@ from ..io.shaders import reference_sources, reference_texts
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
-from .colour_lab import ColourGrader
+from ..io.lab_kinds import KINDS
 from .lab_grader import LabGrader, OnCheck
-from .lighting import LightingGrader
+# Imported with the session, not at the first lighting submission: a worker pays for it
+# before it says it is ready (the colour grader's modules are imported when first used).
+from . import lighting  # noqa: F401
 from . import warm_cache
 from .scene_state import SceneState
 
@@ -211,7 +213,8 @@ class GradingSession:
     def grader(self, kind: str):
         """The grader of ``kind`` labs (one per session, made when first needed)."""
         if kind not in self._graders:
-            self._graders[kind] = GRADERS[kind](self)
+            make: Callable[[GradingSession], LabGrader] = KINDS[kind].load("grader")
+            self._graders[kind] = make(self)
         return self._graders[kind]
 
     def grade(
@@ -255,6 +258,3 @@ class GradingSession:
             skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
         )
 
-
-# lab.toml's kind -> its grader (each class owns its kind of check: ``check_type``)
-GRADERS: dict[str, Callable[[GradingSession], LabGrader]] = {"lighting": LightingGrader, "colour": ColourGrader}

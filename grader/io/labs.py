@@ -37,18 +37,17 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
-from ..model.lab import TERMS, ColourCheck, LabSpec, LightingCheck, ProgramSpec, Tolerance
+from ..model.lab import LabSpec, ProgramSpec, Tolerance
 from . import toml_cache
+from .lab_kinds import KINDS, interface_kinds, kinds_phrase
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
              "description", "interface"}
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
-# each kind of lab has its own kind of check, with these keys besides the common ones
-_KIND_CHECK_KEYS = {"lighting": {"program", "scene", "term", "vary"}, "colour": {"function"}}
+# each kind of lab has its own kind of check, with its keys besides these (io/lab_kinds.py)
 _TOL_KEYS = {f.name for f in fields(Tolerance)}
-_VARY = {"lights", "material"}
 
 
 def _unknown(src: str, where: str, table: dict, allowed: set[str]) -> None:
@@ -128,9 +127,11 @@ def _catalogue_ids(path: Path, table: str, mtime: float) -> frozenset[str]:
 
 
 def known_mutants(kind: str) -> frozenset[str]:
-    """The mistake ids a lab of ``kind`` may list: the lighting or the colour catalogue's."""
-    rel = Path("mutants", "catalogue.toml") if kind == "lighting" else Path("colour", "mutants.toml")
+    """The mistake ids a lab of ``kind`` may list: its kind's catalogue's (none for a kind without one)."""
+    rel = KINDS[kind].catalogue
     ids: frozenset[str] = frozenset()
+    if rel is None:
+        return ids
     for folder in reference_dirs():  # a course's catalogue adds to the built-in one
         path = folder / rel
         try:
@@ -165,7 +166,9 @@ def _check_mutants(src: str, key: str, ids, kind: str, allow_star: bool, problem
     for i, m in enumerate(ids):
         if m == "*" and allow_star:
             continue
-        if m not in known:
+        if KINDS[kind].catalogue is None:
+            problems.append(LabError(src, f"{key}[{i}]", f"{m!r}: a {kind} lab has no catalogue of mistakes"))
+        elif m not in known:
             problems.append(LabError(src, f"{key}[{i}]",
                                      f"{m!r} is not in the catalogue of {kind} mistakes{_hint(m, known)}"))
 
@@ -202,8 +205,9 @@ def load_lab(path: str | Path) -> LabSpec:
     if lab_id != path.parent.name:
         raise LabError(src, "id", f"{lab_id!r} must equal the lab's folder name {path.parent.name!r}")
     kind = _get(src, data, "kind", str, default="lighting")
-    if kind not in ("lighting", "colour"):
-        raise LabError(src, "kind", f"must be 'lighting' or 'colour', got {kind!r}")
+    if kind not in KINDS:
+        raise LabError(src, "kind", f"must be {kinds_phrase()}, got {kind!r}")
+    lab_kind = KINDS[kind]
     files = _str_list(src, data, "files", "")
     if not files:
         raise LabError(src, "files", "a lab names at least one file the student submits")
@@ -224,15 +228,15 @@ def load_lab(path: str | Path) -> LabSpec:
             problems.append(LabError(src, where + "reference", f"no reference shader {' or '.join(missing)} in "
                                                                f"reference_shaders/{_hint(spec.reference, known)}"))
         programs.append(spec)
-    if kind == "lighting" and not programs:
-        raise LabError(src, "programs", "a lighting lab needs at least one program")
+    if lab_kind.programs and not programs:
+        raise LabError(src, "programs", f"a {kind} lab needs at least one program")
     names = {p.name for p in programs}
 
     lab_tol = _tolerance(src, _get(src, data, "tolerance", dict, default={}), "tolerance.", Tolerance())
     checks, seen = [], set()
     for i, c in enumerate(_get(src, data, "checks", list)):
         where = f"checks[{i}]."
-        _unknown(src, where, c, _CHECK_KEYS | _KIND_CHECK_KEYS[kind])
+        _unknown(src, where, c, _CHECK_KEYS | lab_kind.check_keys)
         cid = _get(src, c, "id", str, where)
         if cid in seen:
             raise LabError(src, where + "id", f"duplicate check id {cid!r}")
@@ -248,34 +252,8 @@ def load_lab(path: str | Path) -> LabSpec:
             description=_get(src, c, "description", str, where, default=""),
         )
         _check_mutants(src, where + "mutants", common["mutants"], kind, allow_star=True, problems=problems)
-        if kind == "colour":
-            if "tolerance" not in data and "tolerance" not in c:
-                common["tolerance"] = None  # none written: the function's own thresholds (colour/compare.py)
-            checks.append(ColourCheck(**common, function=_get(src, c, "function", str, where)))
-            continue
-        check = LightingCheck(
-            **common,
-            program=_get(src, c, "program", str, where, default=None),
-            scene=_get(src, c, "scene", str, where, default=None),
-            term=_get(src, c, "term", str, where, default="full"),
-            vary=_str_list(src, c, "vary", where),
-        )
-        if check.program not in names:
-            raise LabError(src, where + "program", f"must name one of the lab's programs {sorted(names)}")
-        if not check.scene:
-            raise LabError(src, where + "scene", "is required for a lighting check")
-        if check.term not in TERMS:
-            raise LabError(src, where + "term", f"must be one of {', '.join(TERMS)}")
-        if scene_file(check.scene) is None:
-            known = {p.stem for d in scenes_dirs() for p in d.rglob("*.toml")}
-            problems.append(LabError(src, where + "scene", f"no scene file {check.scene}.toml under scenes/ "
-                                                           f"(or more than one){_hint(check.scene, known)}"))
-        for v in check.vary:
-            if v not in _VARY:
-                raise LabError(src, where + "vary", f"{v!r} is not one of {sorted(_VARY)}")
-        if check.vary and not check.hidden:
-            raise LabError(src, where + "vary", "only hidden checks vary their scene")
-        checks.append(check)
+        table = _CheckTable(src, where, c, frozenset(names), "tolerance" in data or "tolerance" in c, problems)
+        checks.append(lab_kind.build_check(table, common))
     if not checks:
         raise LabError(src, "checks", "a lab needs at least one check (it is empty)")
     lab_mutants = _str_list(src, data, "mutants", "")
@@ -285,8 +263,8 @@ def load_lab(path: str | Path) -> LabSpec:
 
     interface = None
     if "interface" in data:
-        if kind != "lighting":
-            raise LabError(src, "interface", "only lighting labs have an interface profile")
+        if not lab_kind.interface:
+            raise LabError(src, "interface", f"only {interface_kinds()} labs have an interface profile")
         from .profiles import lab_profile
 
         interface = lab_profile(data["interface"], src, path.parent, [(p.vertex, p.fragment) for p in programs])
@@ -305,6 +283,33 @@ def load_lab(path: str | Path) -> LabSpec:
         description=_get(src, data, "description", str, default=""),
         interface=interface,
     )
+
+
+class _CheckTable:
+    """One [[checks]] table for its kind's build_check (io/lab_kinds.py CheckTable)."""
+
+    def __init__(self, src: str, where: str, table: dict, program_names: frozenset[str], tolerance_written: bool,
+                 problems: list[LabError]):
+        self.src, self.where, self.table = src, where, table
+        self.program_names, self.tolerance_written, self._problems = program_names, tolerance_written, problems
+
+    def get(self, key, typ, default=...):
+        return _get(self.src, self.table, key, typ, self.where, default=default)
+
+    def str_list(self, key):
+        return _str_list(self.src, self.table, key, self.where)
+
+    def error(self, key, why) -> LabError:
+        return LabError(self.src, self.where + key, why)
+
+    def problem(self, key, why) -> None:
+        self._problems.append(LabError(self.src, self.where + key, why))
+
+    def scene_exists(self, name) -> bool:
+        return scene_file(name) is not None
+
+    def scene_hint(self, name) -> str:
+        return _hint(name, {p.stem for d in scenes_dirs() for p in d.rglob("*.toml")})
 
 
 def _alpha_points(src: str, data: dict) -> float:
@@ -335,8 +340,13 @@ def list_labs() -> list[LabSpec]:
     return [load_lab(p) for p in _lab_files().values()]
 
 
-def find_lab(lab_id: str) -> LabSpec:
-    """A lab by id (folder under a labs/ folder, the course's first) or by path to its folder."""
+def find_lab(lab_id: str, interface: str | None = None) -> LabSpec:
+    """A lab by id (folder under a labs/ folder, the course's first) or by path to its folder;
+    with ``interface`` (``--interface NAME|FILE``), graded through that profile instead of its own."""
+    if interface:
+        from .profiles import with_interface
+
+        return with_interface(find_lab(lab_id), interface)
     candidate = Path(lab_id)
     if (candidate / "lab.toml").is_file():
         return load_lab(candidate)

@@ -353,8 +353,11 @@ def with_interface(lab, ref: Optional[str]):
     """``lab`` with ``--interface NAME|FILE`` in place of its own profile (``ref`` None: unchanged)."""
     if not ref:
         return lab
-    if lab.kind != "lighting":
-        raise ProfileError(None, "--interface", f"lab {lab.id} is a {lab.kind} lab; only lighting labs have an interface")
+    from .lab_kinds import KINDS, interface_kinds
+
+    if not KINDS[lab.kind].interface:
+        raise ProfileError(None, "--interface",
+                           f"lab {lab.id} is a {lab.kind} lab; only {interface_kinds()} labs have an interface")
     path = Path(ref)
     stable = str(path.resolve()) if path.is_file() else ref  # the worker may run elsewhere: a full path
     return lab.with_interface(load_profile(stable), stable)

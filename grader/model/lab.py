@@ -79,7 +79,7 @@ class ColourCheck(CheckSpec):
 class LabSpec:
     id: str
     title: str
-    kind: str  # "lighting" or "colour": which grader grades it (grading/session.py GRADERS)
+    kind: str  # "lighting", "colour", ...: its LabKind (io/lab_kinds.py) says how it is read and graded
     root: Path
     files: tuple[str, ...]
     programs: tuple[ProgramSpec, ...] = ()

@@ -1,6 +1,8 @@
 """Reporters: sinks that take a SubmissionResult and write it somewhere; none of them renders.
 
-One module per destination (import the one you need; they do not import each other):
+One module per destination, each registered once in ``sinks`` (the registry the
+commands read: a new sink is a module plus one registration); they do not import
+each other:
 
 - ``console``      rich terminal report, and the ``glgrade labs`` table
 - ``json_report``  the result as strict JSON (schema in docs/result-schema.md)

@@ -25,10 +25,10 @@ REQUIRED_MUTANTS = {
 
 @pytest.mark.parametrize("lab", LABS.values(), ids=lambda lab: lab.id)
 def test_every_lab_has_a_grader_that_owns_its_checks(lab):
-    from grader.grading.session import GRADERS
+    from grader.io.lab_kinds import KINDS
 
-    assert lab.kind in GRADERS
-    assert lab.checks and all(type(c) is GRADERS[lab.kind].check_type for c in lab.checks)
+    grader = KINDS[lab.kind].load("grader")
+    assert lab.checks and all(type(c) is grader.check_type for c in lab.checks)
 
 
 def test_the_four_lighting_labs_exist():
