@@ -13,6 +13,7 @@ from pathlib import Path
 import click
 
 from . import __version__
+from .commands.options import interface_option
 from .model.errors import GraderError
 
 EXIT_PASS, EXIT_FAIL, EXIT_ERROR = 0, 1, 2
@@ -105,10 +106,9 @@ def _spawn_worker():
 
 def _lab_and_folder(lab_id, submission, interface=None):
     from .io.labs import find_lab
-    from .io.profiles import with_interface
     from .io.submission import require_submission_folder
 
-    lab = with_interface(find_lab(lab_id), interface)
+    lab = find_lab(lab_id, interface)
     require_submission_folder(lab, submission)
     return lab
 
@@ -171,8 +171,7 @@ class _WithFileSinks(click.Command):
 @click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
 @click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
               help="with --watch: stop after this many gradings (scripts and tests)")
-@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
-              help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
+@interface_option()
 def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, watch, watch_runs, interface) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()

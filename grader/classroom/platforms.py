@@ -89,13 +89,6 @@ def _write(writer, d: dict[str, Any], results: Path) -> None:
         raise GraderError(f"{results}: the results file cannot be written ({exc.strerror or exc})") from None
 
 
-def _find_lab(lab: str, interface: Optional[str]) -> LabSpec:
-    from ..io.labs import find_lab
-    from ..io.profiles import with_interface
-
-    return with_interface(find_lab(lab), interface)
-
-
 def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Path,
                        timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
                        seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None,
@@ -107,6 +100,7 @@ def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Pa
     score 0 out of the lab's points when the lab could be loaded; PrairieLearn: not gradable, so
     that it costs the student no attempt), never an empty file.
     """
+    from ..io.labs import find_lab
     from ..report.sinks import sink
 
     entry = sink(platform)
@@ -116,7 +110,7 @@ def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Pa
     t0 = time.monotonic()
     max_score = 0.0
     try:
-        spec = _find_lab(lab, interface)
+        spec = find_lab(lab, interface)
         max_score = spec.max_score if hidden else sum(c.points for c in spec.visible_checks())
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
             result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,

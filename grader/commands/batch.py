@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from .options import interface_option
+
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 
 
@@ -36,8 +38,7 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--scheduler", metavar="ADDRESS", default=None,
               help="with --executor dask: a running cluster's scheduler (tcp://host:8786); "
                    "without it, a local cluster of --jobs workers")
-@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
-              help="the interface profile the class writes to (default: the lab's)")
+@interface_option("the interface profile the class writes to (default: the lab's)")
 def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
                   all_images, progress, executor, scheduler, interface) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
@@ -61,9 +62,8 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
                           "nothing was graded")
     if interface:
         from ..io.labs import find_lab
-        from ..io.profiles import with_interface
 
-        lab = with_interface(find_lab(lab), interface)
+        lab = find_lab(lab, interface)
     console = Console(highlight=False)
     if scheduler and executor != "dask":
         raise click.UsageError("--scheduler needs --executor dask")

@@ -27,6 +27,8 @@ from typing import Optional
 
 import click
 
+from .options import interface_option
+
 from ..io.locations import builtin_root, course_root
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
@@ -175,14 +177,12 @@ def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course:
               help="the glgrade wheel to ship (default: build one from this checkout)")
 @click.option("--timeout", type=click.FloatRange(min=1), default=120.0, show_default=True,
               help="grading time limit per submission, seconds")
-@click.option("--interface", "interface", metavar="NAME|FILE", default=None,
-              help="the interface profile the class writes to (default: the lab's); a file is shipped in the zip")
+@interface_option("the interface profile the class writes to (default: the lab's); a file is shipped in the zip")
 def gradescope_package_command(lab, output, wheel, timeout, interface) -> None:
     """Build Gradescope's autograder zip for LAB (setup.sh, run_autograder, the wheel, the course)."""
     from ..io.labs import find_lab
-    from ..io.profiles import with_interface
 
-    spec = with_interface(find_lab(lab), interface)  # a profile that does not load stops here, not on Gradescope
+    spec = find_lab(lab, interface)  # a profile that does not load stops here, not on Gradescope
     course = course_root()
     if course is not None and (course == builtin_root() or not spec.root.resolve().is_relative_to(course)):
         course = None  # a built-in lab: the wheel has all it needs

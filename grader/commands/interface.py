@@ -14,6 +14,8 @@ from pathlib import Path
 
 import click
 
+from .options import interface_option
+
 _STATUS_STYLE = {"ok": "green", "missing": "yellow", "wrong-type": "red", "unused": "yellow", "extra": "magenta"}
 
 
@@ -58,7 +60,7 @@ def _link_in_child(profile, sources, timeout: float):
 @click.command("interface")
 @click.argument("lab")
 @click.argument("submission", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@click.option("--interface", "interface", metavar="NAME|FILE", default=None, help="compare with this profile instead")
+@interface_option("compare with this profile instead")
 @click.option("--timeout", type=float, default=20.0, show_default=True, help="limit for linking, seconds")
 def interface_command(lab, submission, interface, timeout) -> None:
     """Show what SUBMISSION's shaders declare against what LAB's interface profile expects.
@@ -73,14 +75,14 @@ def interface_command(lab, submission, interface, timeout) -> None:
     from ..diagnose.interface_report import interface_report
     from ..gl.binding import default_profile
     from ..io.glsl_declarations import read_declarations
+    from ..io.lab_kinds import KINDS, interface_kinds
     from ..io.labs import find_lab
-    from ..io.profiles import with_interface
     from ..io.shaders import read_student_file
     from ..model.errors import GraderError, SubmissionError
 
-    spec = with_interface(find_lab(lab), interface)
-    if spec.kind != "lighting":
-        raise GraderError(f"lab {spec.id} is a {spec.kind} lab; only lighting labs have an interface profile")
+    spec = find_lab(lab, interface)
+    if not KINDS[spec.kind].interface:
+        raise GraderError(f"lab {spec.id} is a {spec.kind} lab; only {interface_kinds()} labs have an interface profile")
     profile = spec.interface or default_profile()
     console = Console(highlight=False)
     console.print(f"[bold]interface {profile.name}[/bold] ({profile.source}): {profile.space} space, "

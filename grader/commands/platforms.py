@@ -17,6 +17,8 @@ from pathlib import Path
 
 import click
 
+from .options import interface_option
+
 from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PLATFORM_TIMEOUT_S,
                                    PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, grade_for_platform)
 from ..isolation.sandbox import DEFAULT_MEMORY_MB
@@ -40,9 +42,7 @@ def _grading_options(*, seed_note: str, hidden_note: str):
                          help=f"seed of the hidden checks' variations (default: random{seed_note})"),
             click.option("--hidden/--no-hidden", default=True, show_default=True,
                          help=f"grade the hidden checks ({hidden_note})"),
-            click.option("--interface", "interface", metavar="NAME|FILE", default=None,
-                         help="the interface profile the shaders are written to (default: the lab's; "
-                              "see glgrade interface)"),
+            interface_option(),
         )):
             command = option(command)
         return command
