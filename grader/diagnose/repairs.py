@@ -371,7 +371,40 @@ def _hues(tree: GlslTree, outputs) -> Iterator[Node]:
             yield value
 
 
-_WRAP_SITES = {"return": _returns, "hue": _hues, "dot": _dot_calls, "dot-argument": _dot_arguments, "output": _output_values, "cutoff": _cutoffs,
+def _dot_argument_definitions(tree: GlslTree, outputs) -> Iterator[Node]:
+    """The values assigned, in the same function, to a variable that a dot() or reflect() reads:
+    a light vector normalised where it is made, not where it is used."""
+    for call, _, args in _calls(tree, {"dot", "reflect"}):
+        function = _function_of(call)
+        if function is None:
+            continue
+        for a in args:
+            if a.type != "identifier":
+                continue
+            for n in function.walk():
+                if n.type == "init_declarator" and n.field("declarator") is not None \
+                        and n.field("declarator").text == a.text and n.field("value") is not None:
+                    yield n.field("value")
+                elif n.type == "assignment_expression" and n.field("left").text == a.text \
+                        and n.field("operator").text == "=":
+                    yield n.field("right")
+
+
+def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
+    """``vec3 n = vNormal;``: a stage input copied into a local."""
+    inputs = set()
+    for n in tree.root.named_children:
+        if n.type == "declaration" and re.match(r"\s*(?:layout\s*\([^)]*\)\s*)?(?:(?:flat|smooth)\s+)?"
+                                                r"(?:in|varying)\b", n.text):
+            inputs |= {c.text for c in n.named_children if c.type == "identifier"}
+    for n in tree.root.walk():
+        if n.type == "init_declarator" and n.field("value") is not None and n.field("value").text in inputs \
+                and _in_body(n):
+            yield n.field("value")
+
+
+_WRAP_SITES = {"dot-argument-definition": _dot_argument_definitions, "input-copy": _input_copies,
+               "return": _returns, "hue": _hues, "dot": _dot_calls, "dot-argument": _dot_arguments, "output": _output_values, "cutoff": _cutoffs,
                "pow-base": _pow_bases}
 
 

@@ -121,11 +121,13 @@ class RepairSearch:
         passing ones, then by how often the operator's kind is the fix."""
         fail_terms = sorted({t.check.term for t in failing})
         pass_terms = sorted({t.check.term for t in passing if t.check.term in TERM_WORDS} - set(fail_terms))
-        scored = []
+        scored, candidates_of = [], {}
         for stage, tree in trees.items():
             statements = tree.statements()
             back = {term: term_slice(statements, term, forward=False) for term in fail_terms + pass_terms}
-            for edit in candidates(tree):
+            defined = {d for st in statements for d in st.defs}
+            candidates_of[stage] = candidates(tree)
+            for edit in candidates_of[stage]:
                 op = ops[edit.operator]
                 i = edit.statement
                 text = statements[i].node.text.lower() if i >= 0 else ""
@@ -143,6 +145,20 @@ class RepairSearch:
                 if "gl_Position" in tree.line_text(edit.line):
                     score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
                 scored.append((-score, stage != "fragment", edit.line, edit.column, len(scored), edit))
+            # A variable is better normalised (or clamped) where it is made than where it is read:
+            # the wrap of its definition goes just before the best wrap of a use.
+            best: dict[tuple, float] = {}
+            for neg, _, _, _, _, e in scored[-len(candidates_of[stage]):] if candidates_of.get(stage) else ():
+                if e.operator == "wrap" and e.before in defined:
+                    key = (e.before, e.after.split("(")[0])
+                    best[key] = max(best.get(key, -1e9), -neg)
+            for k in range(len(scored) - len(candidates_of.get(stage, ())), len(scored)):
+                neg, st, line, col, idx, e = scored[k]
+                if e.operator == "wrap" and e.statement >= 0:
+                    for (name, head), value in best.items():
+                        if name in statements[e.statement].defs and e.after.startswith(head + "(") \
+                                and e.before != name and value + 0.1 > -neg:
+                            scored[k] = (-(value + 0.1), st, line, col, idx, e)
         scored.sort(key=lambda x: x[:5])
         return [e for *_, e in scored]
 
