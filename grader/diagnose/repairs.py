@@ -597,8 +597,12 @@ def _directional_attenuation(tree: GlslTree, patterns: Patterns):
           undoes=("specular-no-facing-test",))
 def _facing(tree: GlslTree, patterns: Patterns):
     diffuse_dots = []
+    dot_names = {n.field("declarator").text for n in tree.root.walk() if n.type == "init_declarator"
+                 and n.field("value") is not None and n.field("value").type == "call_expression"
+                 and n.field("value").field("function").text == "dot"}
     for call, _, args in _calls(tree, {"max"}):
-        if args and args[0].type == "call_expression" and args[0].field("function").text == "dot":
+        if args and ((args[0].type == "call_expression" and args[0].field("function").text == "dot")
+                     or args[0].text in dot_names):
             diffuse_dots.append(args[0].text)
     for call, _, args in _calls(tree, {"pow"}):
         for d in dict.fromkeys(diffuse_dots):
@@ -717,7 +721,8 @@ def light_bases(function: Node) -> list[str]:
           undoes=("ambient-missing-global", "ambient-missing-light", "emission-missing", "ambient-missing",
                   "diffuse-missing", "specular-missing"))
 def _add_term(tree: GlslTree, patterns: Patterns):
-    text = tree.data.decode("utf-8", "replace")
+    # what the functions read (a uniform declared and never read is absent all the same)
+    text = "\n".join(fn.text for fn in tree.functions().values())
     if not patterns.terms:
         return
     shininess = shininess_names(tree)[0]
@@ -769,7 +774,10 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
                     factors.append(d)
             elif n.type == "identifier":
                 p = n.parent
-                if not (p is not None and p.type == "init_declarator" and p.field("declarator") == n):
+                written = p is not None and ((p.type == "init_declarator" and p.field("declarator") == n)
+                                             or (p.type == "assignment_expression" and p.field("left") == n
+                                                 and p.field("operator").text == "="))
+                if not written:
                     reads[n.text] = reads.get(n.text, 0) + 1
         unused = [d for d, n in declared.items() if not reads.get(d) and n.field("value") is not None]
         if not unused:
@@ -784,6 +792,12 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
                 continue
             for d in unused:
                 if declared[d].end > value.start:
+                    continue
+                if declared[d].parent is not None and declared[d].parent.field("type") is not None \
+                        and declared[d].parent.field("type").text == "float":
+                    # a factor computed and never applied (an attenuation, a spot factor)
+                    yield _edit(tree, "unused-value", value, f"{d} * {_paren(value.text)}",
+                                f"multiplying by `{d}` (computed, never used)")
                     continue
                 for form in [d] + [f"{f} * {d}" for f in factors if f != d]:
                     yield _edit(tree, "unused-value", value, f"{_paren(value.text)} + {form}",
@@ -901,6 +915,57 @@ def _guard_division(tree: GlslTree, patterns: Patterns):
                 continue
             yield _edit(tree, "guard-division", n, f"(abs({b.text}) < 1e-6 ? 0.0 * {_paren(a.text)} : {n.text})",
                         f"giving 0 where `{_short(b.text)}` is 0 instead of dividing by it")
+
+
+@operator("factor-scope", "a term on this line is inside (or outside) a factor it should not be", prior=0.6,
+          undoes=("emission-attenuated", "ambient-not-attenuated"))
+def _factor_scope(tree: GlslTree, patterns: Patterns):
+    """``a + f * (b + c)`` <-> ``f * (a + b + c)``: a term moved into or out of an attenuation or
+    spot factor."""
+    for n in tree.root.walk():
+        if n.type != "binary_expression" or not _in_body(n):
+            continue
+        op = n.field("operator").text
+        left, right = n.field("left"), n.field("right")
+        if op == "+":
+            for term, product in ((left, right), (right, left)):
+                if product.type == "binary_expression" and product.field("operator").text == "*" \
+                        and product.field("right").type == "parenthesized_expression":
+                    inner = product.field("right").named_children[0]
+                    after = f"{product.field('left').text} * ({term.text} + {inner.text})"
+                    yield _edit(tree, "factor-scope", n, after,
+                                f"moving `{_short(term.text)}` inside the factor `{_short(product.field('left').text)}`")
+        elif op == "*" and right.type == "parenthesized_expression":
+            terms, todo = [], [right.named_children[0]]
+            while todo:
+                t = todo.pop()
+                if t.type == "binary_expression" and t.field("operator").text == "+":
+                    todo += [t.field("right"), t.field("left")]
+                else:
+                    terms.append(t)
+            if len(terms) < 2:
+                continue
+            terms.sort(key=lambda t: t.start)
+            for t in terms:
+                rest = " + ".join(x.text for x in terms if x is not t and x != t)
+                yield _edit(tree, "factor-scope", n, f"{t.text} + {left.text} * ({rest})",
+                            f"moving `{_short(t.text)}` out of the factor `{_short(left.text)}`")
+
+
+_SWIZZLE = re.compile(r"[xyzw]{2,4}|[rgba]{2,4}|[stpq]{2,4}")
+
+
+@operator("swizzle", "a swizzle on this line reorders the components", prior=0.5)
+def _swizzle(tree: GlslTree, patterns: Patterns):
+    for n in tree.root.walk():
+        if n.type == "field_expression" and _in_body(n):
+            f = n.field("field").text
+            if _SWIZZLE.fullmatch(f) and len(set(f)) == len(f):
+                order = "".join(sorted(f, key="xyzwrgbastpq".index))
+                if order != f:
+                    yield Edit(tree.file, "swizzle", (Span(n.field("field").start, n.field("field").end, order),),
+                               n.line, n.column, n.text, n.field("argument").text + "." + order,
+                               f"reading `.{order}` instead of `.{f}`")
 
 
 def operators() -> dict[str, Operator]:

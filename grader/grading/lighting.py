@@ -128,6 +128,17 @@ class LightingGrader:
         # Inputs never written, uniforms outside the interface: said once for the submission
         # (and first on every failing check of that program); the alpha, judged once.
         findings = [f for i in interfaces.values() for f in i.findings]
+        if deferred and all(results[i].repairs for i in deferred if not results[i].hidden):
+            # Every failing check passes once the verified edits are made, with every uniform the
+            # grader never sets left at zero: such a uniform is read, but it is not what is wrong.
+            unset = [f for f in findings if f.kind == "unprovided-uniform" and "mutant" not in f.evidence]
+            for f in unset:
+                names = ", ".join(f"`{u}`" for u in f.evidence.get("uniforms", ()))
+                notes.append(f"your shader also reads {names}, which the grader never sets (it stays zero); "
+                             "with it at zero the verified changes make every failing check pass, so it is not "
+                             "what is wrong")
+            findings = [f for f in findings if f not in unset]
+            results = [replace(c, findings=tuple(f for f in c.findings if f not in unset)) for c in results]
         alpha = _judge_alpha(lab, samples, {n: i.output for n, i in interfaces.items()})
         if isinstance(alpha, CheckResult):
             results.append(alpha)

@@ -104,7 +104,8 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
             name.append(" (hidden)", style="dim")
         cells = [name, _status(c.passed), *numbers[1:]]
         if with_diagnosis:
-            cells.append(Text("" if c.passed else wording.diagnosis(c, result)))
+            cells.append(Text("" if c.passed else wording.repair_line(c) if c.repairs
+                              else wording.diagnosis(c, result)))
         table.add_row(*cells)
     return table
 

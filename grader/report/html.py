@@ -172,7 +172,7 @@ def _overview(checks: list[CheckResult], with_card: set[str], result: Submission
     rows = []
     for c in checks:
         hidden = ' <span class="badge hidden">hidden</span>' if c.hidden else ""
-        diag = "" if c.passed else wording.diagnosis(c, result)
+        diag = "" if c.passed else wording.repair_line(c) if c.repairs else wording.diagnosis(c, result)
         name = f'<a href="#{_anchor(c)}">{e(c.id)}</a>' if c.id in with_card else e(c.id)
         rows.append(
             f"<tr><td>{name}{hidden}</td><td>{_badge(c.passed)}</td>"

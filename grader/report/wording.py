@@ -144,7 +144,8 @@ def submission_findings(result: SubmissionResult) -> list:
     if found:
         return found
     leads = [leading_finding(c) for c in result.checks if not c.passed]
-    if len(leads) > 1 and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1:
+    if len(leads) > 1 and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1 \
+            and leads[0].kind in ("black", "constant"):
         kind = leads[0].kind
         what = "black where the reference is lit" if kind == "black" else "one flat colour where the reference's shading varies"
         return [Finding(kind, f"Every failing check's image ({len(leads)} checks) is {what}: whatever the "
@@ -159,6 +160,13 @@ def findings_heading(result: SubmissionResult) -> str:
     if all(c.passed for c in result.checks) and not result.errors:
         return "Every check passes; one thing is still wrong"
     return "What is wrong, first"
+
+
+def repair_line(check: CheckResult) -> str:
+    """A verified repair in one short line, for a table's cell: where, and what kind of change."""
+    r = check.repairs[0]
+    n = len(r.fixes)
+    return f"{r.file}:{r.line}: {r.change} (a verified fix: {n} check{'s' if n != 1 else ''} pass with it)"
 
 
 def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str:
