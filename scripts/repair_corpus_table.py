@@ -49,6 +49,12 @@ def main(argv=None) -> int:
     ap.add_argument("names", nargs="*")
     args = ap.parse_args(argv)
 
+    # The worker's Mesa settings (isolation/spawn.py), so the search costs what it costs in `check`.
+    import os
+
+    from grader.isolation.spawn import SHADER_CACHE_OFF, WORKER_ENV
+
+    os.environ.update({**WORKER_ENV, **SHADER_CACHE_OFF})
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
     from grader.io.profiles import load_profile

@@ -1094,16 +1094,20 @@ def verified(trials, diagnoses, texts: dict, show_edits: bool):
 
 
 def repair_message(repairs, diagnoses, titles: dict = None) -> str:
-    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing the factor `ndl` makes specular and
-    sum-point pass." and the mistake it is."""
-    fixes = repairs[0].fixes
-    checks = _and([f"{c}" for c in fixes])
-    verb = "makes" if len(repairs) == 1 else "make"
-    parts = [f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs]
+    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: a factor of this line is one too many (or the
+    wrong one); fixing this line makes specular and sum-point pass." (the change itself where
+    the repairs carry it), then the mistake it is."""
+    checks = _and(list(repairs[0].fixes))
+    shown = all(r.after is not None for r in repairs)
     if len(repairs) == 1:
-        text = f"{parts[0]}: this change {verb} {checks} pass."
+        r = repairs[0]
+        head = f"{r.file}:{r.line} `{r.source_line}`: "
+        text = head + (f"{r.change} makes {checks} pass." if shown
+                       else f"{r.change}; fixing this line makes {checks} pass.")
     else:
-        text = "Two changes together make " + checks + " pass: " + "; ".join(parts) + "."
+        parts = "; ".join(f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs)
+        text = (f"Two changes together make {checks} pass: {parts}." if shown
+                else f"Fixing two lines together makes {checks} pass: {parts}.")
     if diagnoses:
         text += f" The mistake: {diagnoses[0].message}"
     return text

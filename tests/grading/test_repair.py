@@ -70,7 +70,7 @@ def test_edit_mode_shows_the_change_and_off_searches_nothing(grading, lighting_t
     shown = grading.grade(dataclasses.replace(lighting_terms, repairs="edit"), folder, repair_budget=BUDGET)
     r = _failing(shown)[0].repairs[0]
     assert r.after is not None and "max(lambert, 0.0)" not in r.after and "max(lambert, 0.0)" in r.before
-    assert "removing the factor `max(lambert, 0.0)`" in _failing(shown)[0].message
+    assert "removing the factor `max(lambert, 0.0)` makes" in _failing(shown)[0].message
     teacher = grading.grade(lighting_terms, folder, repair_budget=BUDGET, show_edits=True)
     assert _failing(teacher)[0].repairs[0].after == r.after
     off = grading.grade(dataclasses.replace(lighting_terms, repairs="off"), folder, repair_budget=BUDGET)
