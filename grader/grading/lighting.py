@@ -38,7 +38,7 @@ from ..model.lab import LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
-from ..model.verdicts import VerdictKind
+from ..model.verdicts import Phase, VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
@@ -66,7 +66,8 @@ class LightingGrader:
             self.session.use_compat_context()
         if not profile.is_default:
             notes.append(f"interface: graded through profile {profile.name} ({profile.source or 'built-in'})")
-        programs, verdicts, t_compile, interfaces, reports = self._compile_student(lab, folder, profile)
+        programs, verdicts, t_compile, interfaces, reports, read_notes = self._compile_student(lab, folder, profile)
+        notes.extend(read_notes)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         results, incidents, samples, assumed = [], [], [], {}
         stopped: Optional[str] = None  # why the remaining checks are not graded
@@ -81,7 +82,7 @@ class LightingGrader:
             if stopped is not None:
                 c = CheckResult.of(check, passed=False, message=stopped)
             elif check.program not in programs:
-                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts))
+                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts, check.program))
             else:
                 try:
                     graded = self._grade_check(lab, check, programs[check.program], student_renders,
@@ -134,6 +135,7 @@ class LightingGrader:
     def _compile_student(self, lab: LabSpec, folder: Path, profile: Optional[InterfaceProfile] = None):
         profile = profile or default_profile()
         programs, verdicts, interfaces, reports = {}, [], {}, {}
+        read_notes: list[str] = []  # how the files were read (a comment that is not UTF-8)
         t0 = time.perf_counter()
         for spec in lab.programs:
             try:
@@ -141,6 +143,9 @@ class LightingGrader:
             except SubmissionFileError as exc:
                 verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
+            for note in vs.notes + fs.notes:  # a file shared by two programs is noted once
+                if printable(note) not in read_notes:
+                    read_notes.append(printable(note))
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             try:
@@ -169,7 +174,7 @@ class LightingGrader:
             else:
                 programs[spec.name] = program
                 interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab)
-        return programs, verdicts, time.perf_counter() - t0, interfaces, reports
+        return programs, verdicts, time.perf_counter() - t0, interfaces, reports, read_notes
 
     def contract(self, lab: LabSpec, reference: str) -> Contract:
         """The interface a student program of ``lab`` must match: what the reference declares,
@@ -531,8 +536,16 @@ def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
     return {"vertex": program_spec.vertex, "fragment": program_spec.fragment}.get(stage or "")
 
 
-def _not_built_message(verdicts) -> str:
-    kinds = {v.id for v in verdicts}
-    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}:
+def _not_built_message(verdicts, program: Optional[str] = None) -> str:
+    """Why a check's program was never drawn, in the words of what happened to it: a file
+    refused before anything was compiled is no compile error."""
+    own = [v for v in verdicts if program is None or v.program in (None, program)] or list(verdicts)
+    kinds = {v.id for v in own}
+    built = {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}
+    files = [v for v in own if v.id.phase is Phase.FILES]
+    if files and not kinds & built:
+        names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or "a file"
+        return f"not graded: {names} was refused before compiling ({files[0].id.title}); nothing was compiled"
+    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & built:
         return "not graded: the shaders do not match the lab's interface"
-    return "not graded: the shaders did not compile" if verdicts else "not graded"
+    return "not graded: the shaders did not compile" if own else "not graded"

@@ -61,6 +61,11 @@ def reference_sources(
 
 def read_student_file(folder: Path, name: str) -> str:
     """The text of one submitted shader file, or SubmissionFileError saying what is wrong with it."""
+    return read_student_file_noted(folder, name)[0]
+
+
+def read_student_file_noted(folder: Path, name: str) -> tuple[str, Optional[str]]:
+    """read_student_file, and the note to give the student when a comment was read leniently."""
     path = Path(folder) / name
     if not path.is_file():
         raise SubmissionFileError(VerdictKind.MISSING_FILE, name, f"the submission has no {name}")
@@ -68,22 +73,38 @@ def read_student_file(folder: Path, name: str) -> str:
     if size > MAX_SHADER_BYTES:
         raise SubmissionFileError(VerdictKind.FILE_TOO_LARGE, name,
                                   f"{name} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
-    return decode_shader(path.read_bytes(), name)
+    return decode_shader_noted(path.read_bytes(), name)
 
 
 # Byte-order marks of encodings a shader cannot be in, longest first (UTF-32 LE starts like UTF-16 LE).
 _FOREIGN_BOMS = ((b"\xff\xfe\x00\x00", "UTF-32 (little-endian)"), (b"\x00\x00\xfe\xff", "UTF-32 (big-endian)"),
                  (b"\xff\xfe", "UTF-16 (little-endian)"), (b"\xfe\xff", "UTF-16 (big-endian)"))
 _SAVE_AS = "save it as UTF-8 (or plain ASCII) text; GLSL is ASCII outside comments"
+# A GLSL comment: // to the end of the line, /* to */ (an unclosed one runs to the end, as the
+# compiler reads it).  GLSL has no string literals, so nothing else can hide a "//".
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)", re.S)
+_ESCAPED = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, as errors="surrogateescape" keeps it
 
 
 def decode_shader(data: bytes, name: str) -> str:
-    """GLSL text from a file's bytes: UTF-8, a UTF-8 byte-order mark dropped (it means
-    nothing to GLSL, and Mesa would report it as an unexplained preprocessor error).
+    """decode_shader_noted's text (for callers that show no notes: the text is the same)."""
+    return decode_shader_noted(data, name)[0]
+
+
+def decode_shader_noted(data: bytes, name: str) -> tuple[str, Optional[str]]:
+    """GLSL text from a file's bytes, and a note for the student (None: nothing to say).
+
+    UTF-8, a UTF-8 byte-order mark dropped (it means nothing to GLSL, and Mesa
+    would report it as an unexplained preprocessor error).  Bytes that are not
+    UTF-8 *inside comments* cost nothing: a comment is never compiled, and
+    students write theirs in their own language, often saved as Windows-1250 or
+    Latin-1 by an editor that was never asked.  They are read as U+FFFD (what
+    the byte meant is not guessed: no one reads it) and the note says so once.
+    The code itself stays strict: a byte that is not UTF-8 outside a comment
+    refuses the file, with its line.
 
     Other encodings are refused with what was found: a UTF-16/32 mark, NUL bytes
-    (UTF-16 without a mark, or a binary file), or the first byte that is not UTF-8,
-    with its line.
+    (UTF-16 without a mark, or a binary file).
     """
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
@@ -98,15 +119,33 @@ def decode_shader(data: bytes, name: str) -> str:
                                   f"{name} contains NUL bytes (the first on line {line}): it looks like {what}; {_SAVE_AS}",
                                   line)
     try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        bad = data[exc.start:exc.start + 1].hex().upper()
-        share = sum(b >= 0x80 or (b < 0x20 and b not in b"\t\n\r\f\v") for b in data) / max(1, len(data))
-        what = ("it looks like a binary file, not text" if share > 0.1
-                else "perhaps Windows-1250/1252 or Latin-1 text")
+        return data.decode("utf-8"), None
+    except UnicodeDecodeError:
+        pass
+    text = data.decode("utf-8", errors="surrogateescape")
+    # Control bytes, or a third of the bytes high, is no text (a comment in Czech has a few
+    # per cent of accented letters, and the code around it none).
+    controls = sum(b < 0x20 and b not in b"\t\n\r\f\v" for b in data) / max(1, len(data))
+    binary = controls > 0.02 or sum(b >= 0x80 for b in data) / max(1, len(data)) > 0.3
+    comments = [m.span() for m in _COMMENT.finditer(text)] if not binary else []
+    outside = next((m for m in _ESCAPED.finditer(text)
+                    if not any(a <= m.start() < b for a, b in comments)), None)
+    if outside is not None or binary:
+        at = (outside or _ESCAPED.search(text)).start()
+        line = text.count("\n", 0, at) + 1
+        bad = f"{ord(text[at]) - 0xDC00:02X}"
+        if binary:
+            what = "it looks like a binary file, not text"
+        else:
+            what = "outside a comment, where GLSL allows only ASCII; perhaps Windows-1250/1252 or Latin-1 text"
         raise SubmissionFileError(VerdictKind.BAD_ENCODING, name,
-                                  f"{name} is not UTF-8: byte 0x{bad} on line {line} ({what}); {_SAVE_AS}", line) from None
+                                  f"{name} is not UTF-8: byte 0x{bad} on line {line} ({what}); {_SAVE_AS}", line)
+    lines = sorted({text.count("\n", 0, m.start()) + 1 for m in _ESCAPED.finditer(text)})
+    first = f"{ord(_ESCAPED.search(text).group(0)) - 0xDC00:02X}"
+    shown = ", ".join(map(str, lines[:5])) + (", ..." if len(lines) > 5 else "")
+    note = (f"{name}: a comment on line{'s' if len(lines) > 1 else ''} {shown} is not UTF-8 (byte 0x{first}: perhaps Windows-1250/1252 or Latin-1); "
+            "comments are not compiled, so this costs nothing (the code itself is UTF-8)")
+    return _ESCAPED.sub("\ufffd", text), note
 
 
 def _looks_utf16(data: bytes) -> bool:
@@ -117,7 +156,9 @@ def _looks_utf16(data: bytes) -> bool:
 
 
 def student_sources(folder: Path, vertex: str, fragment: str) -> tuple[ShaderSource, ShaderSource]:
-    return (
-        ShaderSource("vertex", read_student_file(folder, vertex), vertex),
-        ShaderSource("fragment", read_student_file(folder, fragment), fragment),
-    )
+    """The two stages of a submitted program; a note of a leniently read comment rides on its source."""
+    out = []
+    for stage, name in (("vertex", vertex), ("fragment", fragment)):
+        text, note = read_student_file_noted(folder, name)
+        out.append(ShaderSource(stage, text, name, (note,) if note else ()))
+    return out[0], out[1]

@@ -16,6 +16,8 @@ class ShaderSource:
     stage: str  # "vertex" or "fragment"
     text: str
     file: str
+    # What the student is told about how the file was read (a comment that is not UTF-8).
+    notes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -65,6 +65,12 @@ CASES = {
     "utf16": (VERT.encode("utf-16"), FRAG.encode()),
     "utf16-no-bom": (VERT.encode("utf-16-le"), FRAG.encode()),
     "latin1-comment": (VERT.encode(), FRAG.replace("out vec4 fragColour;", "out vec4 fragColour; // svetlo\xe8").encode("latin-1")),
+    # A Czech student's comments as Windows-1250 saves them: a line comment and a block comment.
+    "cp1250-comments": (("// Osvětlení podle Phonga\n" + VERT).encode("cp1250"),
+                        FRAG.replace("out vec4 fragColour;", "out vec4 fragColour;\n/* výsledná barva,\n"
+                                     "   žádné ořezání */").encode("cp1250")),
+    "latin1-code": (VERT.encode(), FRAG.replace("out vec4 fragColour;", "out vec4 fragColour;\nfloat sv\xe8 = 1.0; // x")
+                    .encode("latin-1")),
     "random-bytes": (VERT.encode(), bytes((i * 197 + 89) % 256 for i in range(3000))),
     "random-bytes-no-nul": (VERT.encode(), bytes(1 + (i * 197 + 89) % 255 for i in range(3000))),
     "non-ascii-identifier": (VERT.encode(), FRAG.replace("out vec4 fragColour;", "out vec4 fragColour;\nfloat sv\u011btlo = 1.0;").encode()),
@@ -152,7 +158,7 @@ def test_a_utf8_byte_order_mark_is_dropped(graded):
 @pytest.mark.parametrize("case, file, says", [
     ("utf16", "phong.vert", "phong.vert is UTF-16 (little-endian) text"),
     ("utf16-no-bom", "phong.vert", "UTF-16 text without a byte-order mark"),
-    ("latin1-comment", "phong.frag", "phong.frag is not UTF-8: byte 0xE8 on line"),
+    ("latin1-code", "phong.frag", "phong.frag is not UTF-8: byte 0xE8 on line"),
     ("random-bytes", "phong.frag", "binary file"),
     ("random-bytes-no-nul", "phong.frag", "not UTF-8: byte 0x"),
 ])
@@ -160,6 +166,25 @@ def test_other_encodings_are_refused_naming_the_file_and_what_was_found(graded, 
     err = _only(graded[case], VerdictKind.BAD_ENCODING)
     assert err.file == file and says in err.message and "UTF-8" in err.message
     assert err.line is not None or "byte-order mark" not in says
+    # Refused before anything reached the compiler: no check may say it did not compile.
+    assert all("refused before compiling" in c.message and "did not compile" not in c.message
+               for c in graded[case].checks), [c.message for c in graded[case].checks]
+
+
+@pytest.mark.parametrize("case, lines", [("latin1-comment", None), ("cp1250-comments", (1,))])
+def test_a_comment_that_is_not_utf8_costs_nothing_and_is_said_once(graded, case, lines):
+    result = graded[case]
+    _passes(result)
+    said = [n for n in result.skipped if "is not UTF-8" in n]
+    assert len(said) == (2 if lines else 1), result.skipped  # one note per file read leniently
+    assert all("costs nothing" in n and "comment" in n for n in said)
+    if lines:
+        assert any(n.startswith("phong.vert: a comment on line 1 is") for n in said), said
+
+
+def test_a_byte_outside_comments_is_refused_with_its_line(graded):
+    err = _only(graded["latin1-code"], VerdictKind.BAD_ENCODING)
+    assert err.line == _line_of(FRAG, "out vec4 fragColour;") + 1 and "outside a comment" in err.message
 
 
 def test_a_non_ascii_identifier_is_explained(graded):
