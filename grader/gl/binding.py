@@ -155,8 +155,9 @@ def _as_type(value, typ: str):
     return float(value)
 
 
-def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: np.ndarray):
-    """A light quantity from eye space and OpenGL's encoding to the profile's."""
+def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: np.ndarray, numbers=()):
+    """A light quantity from eye space and OpenGL's encoding to the profile's (``numbers``:
+    light.type's (kind, number) pairs)."""
     world = profile.space == "world"
     if field == "position":
         p = np.asarray(value, dtype=np.float64)
@@ -164,13 +165,20 @@ def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: n
             p = np.linalg.inv(view) @ p
         if encoding == "homogeneous":
             return tuple(p)
-        if encoding == "point":
+        if encoding in ("point", "typed"):
+            # typed: a directional light's vec3 is the direction towards it, light.type says so
             return tuple(p[:3] / p[3]) if p[3] != 0.0 else tuple(p[:3])
         return tuple(p[:3]) if encoding == "towards" else tuple(-p[:3])
     if field == "spot_direction" and world:
         return tuple(np.linalg.inv(view)[:3, :3] @ np.asarray(value, dtype=np.float64))
     if field == "spot_cutoff" and encoding == "cosine":
         return -1.0 if float(value) == 180.0 else math.cos(math.radians(float(value)))
+    if field == "spot_cutoff" and encoding == "radians":
+        return math.radians(float(value))  # 180 degrees (no spot) is pi: a cone that holds every direction
+    if field == "type":
+        table = dict(numbers)
+        # A padding light (black, fixed_lights) may be of a kind the course does not number: it adds nothing.
+        return table.get(value, numbers[0][1] if numbers else 0)
     return value
 
 
@@ -182,6 +190,7 @@ class _LightBinding:
     keys: tuple[str, ...]  # light_key(i, field) for each light the profile has room for
     names: tuple[str, ...]  # the GLSL name of each
     array: Optional[str]  # the base name of an array of a basic type (lightPos[{i}]), written whole
+    numbers: tuple[tuple[str, int], ...] = ()  # light.type: the course's number of each kind
 
 
 @dataclass(frozen=True)
@@ -204,7 +213,8 @@ def _plan_of(profile: InterfaceProfile) -> tuple:
             array = b.name[:-5] if b.name.endswith("[{i}]") and "{i}" not in b.name[:-5] else None
             steps.append(_LightBinding(field, b.type, b.encoding,
                                        tuple(light_key(i, field) for i in range(profile.max_lights)),
-                                       tuple(b.glsl_name(i) for i in range(profile.max_lights)), array))
+                                       tuple(b.glsl_name(i) for i in range(profile.max_lights)), array,
+                                       b.values))
         else:
             steps.append(_PlainBinding(b.quantity, b.name, b.type,
                                        b.quantity == "camera.position" and b.type == "vec4"))
@@ -242,7 +252,7 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
         for key in b.keys:
             if key not in values:
                 break
-            lights.append(_light_value(profile, b.field, values[key], b.encoding, view))
+            lights.append(_light_value(profile, b.field, values[key], b.encoding, view, b.numbers))
         if b.array is not None:
             # An array of a basic type (lightPos[{i}]): GL names it by its base and it is
             # written whole, the elements past the scene's lights zero.
@@ -265,9 +275,21 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
 
 
 def attribute_names(profile: InterfaceProfile) -> dict[str, str]:
-    """Buffer ("position"/"normal") -> the attribute name the program reads it by."""
+    """Buffer -> the attribute name the program reads it by: "position", "normal" (or
+    "normal4", the normals with w = 0, for a vec4 normal), and "const:<values>" for an
+    input every vertex is fed the same value of (a vertex colour, texture coordinates)."""
+    from ..model.interface import ATTRIBUTE_DEFAULTS
+
     out = {}
     for field in ("position", "normal"):
         b = profile.binding(f"attribute.{field}")
-        out[field] = b.name if b is not None else field
+        key = "normal4" if field == "normal" and b is not None and b.type == "vec4" else field
+        out[key] = b.name if b is not None else field
+    for quantity, default in ATTRIBUTE_DEFAULTS.items():
+        b = profile.binding(quantity)
+        if b is not None:
+            value = tuple(b.value if b.value is not None else default)
+            width = {"vec2": 2, "vec3": 3, "vec4": 4}[b.type]
+            value = (value + (1.0,) * 4)[:width] if len(value) < width else value[:width]
+            out["const:" + ",".join(f"{float(x)!r}" for x in value)] = b.name
     return out

@@ -27,6 +27,7 @@ from ..model.shader import ShaderSource
 from .binding import (attribute_names, bind, default_profile, lighting_values, matrix_values,  # noqa: F401
                       scene_values, set_uniform)  # (scene_values, set_uniform: API)
 from .program import build_program
+from .samplers import bind_samplers, sampler_plan
 
 LIGHT_FIELDS = (
     ("ambient", "ambient"),
@@ -48,6 +49,8 @@ class RenderedImage:
     colour: np.ndarray  # (H, W, 4) float32
     depth: np.ndarray  # (H, W) float32 window depth, 1.0 where nothing was drawn
     timings: dict[str, float] = field(default_factory=dict)
+    # The GL error the draw raised ("GL_INVALID_OPERATION": OpenGL refused it), None when none.
+    gl_error: Optional[str] = None
 
     @property
     def coverage(self) -> np.ndarray:
@@ -113,6 +116,7 @@ class SceneRenderer:
         self._probe_fbo = ctx.framebuffer(color_attachments=self._targets, depth_attachment=self._depth)
         self._vaos: dict[tuple, object] = {}
         self._matrix_values: dict[tuple, dict] = {}
+        self._samplers: dict[int, tuple] = {}  # program.glo -> its sampler plan (samplers.py)
         self._probe_program = None
 
     # -- drawing -----------------------------------------------------------
@@ -133,16 +137,32 @@ class SceneRenderer:
         key = (program.glo, index, id(extra))
         vao = self._vaos.get(key)
         if vao is None:
-            names = attributes or {}
-            content = [
-                (buf, "3f", names.get(name, name)) for name, buf in self._buffers[index].items()
-                if names.get(name, name) in program
-            ]
+            names = attributes or {"position": "position", "normal": "normal"}
+            content = [(self._attribute_buffer(index, key), self._attribute_format(key), name)
+                       for key, name in names.items() if name in program]
             if extra is not None and "colour" in program:
                 content.append((extra, "4f", "colour"))
             vao = self.ctx.vertex_array(program, content) if content else self.ctx.vertex_array(program, [])
             self._vaos[key] = vao
         return vao
+
+    def _attribute_buffer(self, index: int, key: str):
+        """Object ``index``'s buffer for binding.attribute_names' ``key``, made on first use."""
+        buffers = self._buffers[index]
+        if key not in buffers:
+            if key == "normal4":  # a vec4 normal is a direction: w = 0, which GL's fill (w = 1) is not
+                n = np.asarray(self.meshes[index].normals, dtype="f4")
+                data = np.concatenate([n, np.zeros((len(n), 1), dtype="f4")], axis=1)
+            else:  # one value for every vertex: a buffer of one element, read once per instance
+                data = np.array([float(x) for x in key[len("const:"):].split(",")], dtype="f4")
+            buffers[key] = self.ctx.buffer(np.ascontiguousarray(data).tobytes())
+        return buffers[key]
+
+    @staticmethod
+    def _attribute_format(key: str) -> str:
+        if key.startswith("const:"):
+            return f"{key.count(',') + 1}f/i"
+        return "4f" if key == "normal4" else "3f"
 
     def _compat(self, profile: InterfaceProfile):
         """The compatibility context's built-in state setter when ``profile`` reads it, else None."""
@@ -196,6 +216,11 @@ class SceneRenderer:
             self.ctx.finish()
             clock.append(time.process_time() - t0)
 
+        samplers = self._samplers.get(program.glo)
+        if samplers is None:
+            samplers = self._samplers[program.glo] = sampler_plan(program)
+        if samplers:
+            bind_samplers(self.ctx, program, samplers)
         for i, mesh in enumerate(self.meshes):
             values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
             bind(program, profile, values)
@@ -237,13 +262,18 @@ class SceneRenderer:
         lighting = lighting or self.scene.lighting
         materials = materials or [o.material for o in self.scene.objects]
         t0 = time.perf_counter()
+        _ = self.ctx.error  # an error left pending by earlier work is not this draw's
         self._draw(self._fbo, program, lighting, materials, provide_nmatrix, profile=profile)
         self.ctx.finish()
+        # A draw OpenGL refused (GL_INVALID_OPERATION: a program it cannot draw with in this
+        # state) leaves the background: said as what it is, not as a wrong transform.
+        error = self.ctx.error
         t1 = time.perf_counter()
         colour = self._read(self._fbo, 0, 4)
         depth = self._read(self._fbo, -1, 1)[..., 0]
         t2 = time.perf_counter()
-        return RenderedImage(colour, depth, {"draw": t1 - t0, "readback": t2 - t1})
+        return RenderedImage(colour, depth, {"draw": t1 - t0, "readback": t2 - t1},
+                             gl_error=None if error == "GL_NO_ERROR" else error)
 
     def time_sample(self, program, spans, box, materials: Optional[list[Material]] = None,
                     provide_nmatrix: bool = True, profile: Optional[InterfaceProfile] = None,
@@ -309,6 +339,7 @@ class SceneRenderer:
         be handed the old program's arrays (their attribute locations)."""
         for key in [k for k in self._vaos if k[0] == program.glo]:
             self._vaos.pop(key).release()
+        self._samplers.pop(program.glo, None)
 
     def release(self) -> None:
         if self.ctx.fbo is not None and self.ctx.fbo in (self._fbo, self._probe_fbo):

@@ -72,7 +72,7 @@ class LightingGrader:
         results, incidents, samples, assumed = [], [], [], {}
         stopped: Optional[str] = None  # why the remaining checks are not graded
         for check in checks:
-            fit = self._fit(profile, check, seed)
+            fit = self._fit(profile.for_program(check.program), check, seed)
             if fit.skip:
                 skipped.append(check.id)
                 # A hidden check's id and scene stay hidden from the student.
@@ -88,7 +88,8 @@ class LightingGrader:
                     graded = self._grade_check(lab, check, programs[check.program], student_renders,
                                                seed=seed, artifacts=artifacts, diagnose=diagnose,
                                                inputs=interfaces[check.program].findings,
-                                               passed_images=passed_images, profile=profile,
+                                               passed_images=passed_images,
+                                               profile=profile.for_program(check.program),
                                                lighting=fit.scene.lighting if fit.notes else None)
                 except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
                     stage = slow.pace.stage
@@ -137,7 +138,9 @@ class LightingGrader:
         programs, verdicts, interfaces, reports = {}, [], {}, {}
         read_notes: list[str] = []  # how the files were read (a comment that is not UTF-8)
         t0 = time.perf_counter()
+        base = profile
         for spec in lab.programs:
+            profile = base.for_program(spec.name)  # a course whose programs name things apart
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
             except SubmissionFileError as exc:
@@ -258,8 +261,9 @@ class LightingGrader:
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
                 cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
-            incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
-                                      else VerdictKind.NAN_OUTPUT, check, cmp))
+            kind = VerdictKind.NAN_OUTPUT if cmp.verdict != "geometry" else (
+                VerdictKind.DRAW_REFUSED if _refused(student) else VerdictKind.GEOMETRY_MISMATCH)
+            incidents.append(Incident(kind, check, cmp))
         # Behaviour's plain observations (what the picture responds to, the model it fits) are findings.
         behaviour = dict(behaviour)
         findings = list(in_report_order(findings + list(behaviour.pop("findings", ()))))
@@ -285,6 +289,11 @@ class LightingGrader:
         (``hint``: the vertex transform in the student's interface)."""
         what = TERM_NAMES.get(check.term, check.term)
         m = cmp.metrics
+        if cmp.verdict == "geometry" and _refused(student):
+            # Nothing drawn because OpenGL would not draw: the transform was never run.
+            return [Finding("draw-refused", f"OpenGL refused to draw with your program ({student.gl_error}), so "
+                                            "nothing was drawn; this says nothing about your vertex transform. "
+                                            f"{REFUSED_HINT}.", {"gl_error": student.gl_error})], None
         if cmp.verdict == "geometry":
             found = [Finding("geometry", f"The shape drawn differs from the reference on "
                                          f"{percent(m['coverage_mismatch'])} of its pixels; {hint}.",
@@ -338,7 +347,7 @@ class LightingGrader:
 class Incident:
     """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
 
-    verdict: VerdictKind  # GEOMETRY_MISMATCH, NAN_OUTPUT or LAB_ERROR
+    verdict: VerdictKind  # GEOMETRY_MISMATCH, DRAW_REFUSED, NAN_OUTPUT or LAB_ERROR
     check: LightingCheck
     comparison: Comparison
 
@@ -493,10 +502,25 @@ def _judge_alpha(lab: LabSpec, samples: list[AlphaSample], outputs: dict):
 _VERDICT_TEXT = {
     VerdictKind.GEOMETRY_MISMATCH: "The drawn shape differs from the reference (coverage), so lighting was not compared",
     VerdictKind.NAN_OUTPUT: "The shader writes NaN or Inf",
+    VerdictKind.DRAW_REFUSED: "OpenGL refused to draw with the program (a GL error, not a wrong transform), so "
+                              "nothing was compared",
     VerdictKind.LAB_ERROR: "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
                  "not yours",
 }
+# Why GL refuses a draw that compiled and linked; the grader gives every sampler a unit of its
+# own (gl/samplers.py), so what is left is in the program.
+REFUSED_HINT = ("OpenGL refuses a draw when the program cannot run in the state it is given (samplers of "
+                "different types on one texture unit, a sampler set to a unit the program's other samplers "
+                "contradict); compile and run it in your own application to see the same error")
+
+
+def _refused(image) -> bool:
+    """The student's draw raised a GL error and left nothing on the picture."""
+    return getattr(image, "gl_error", None) is not None and not image.coverage.any()
+
+
 _VERDICT_HINT = {VerdictKind.GEOMETRY_MISMATCH: GEOMETRY_HINT, VerdictKind.NAN_OUTPUT: NAN_HINT,
+                 VerdictKind.DRAW_REFUSED: REFUSED_HINT,
                  VerdictKind.LAB_ERROR: "your teacher has to fix its scene (glgrade validate names it)"}
 
 

@@ -32,14 +32,14 @@ from pathlib import Path
 from typing import Mapping, Optional
 
 from ..model.errors import LabError
-from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS, QUANTITIES, SPACES, Binding,
-                               InterfaceProfile)
+from ..model.interface import (ASSUMABLE, ATTRIBUTE_DEFAULTS, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS,
+                               LIGHT_KINDS, QUANTITIES, SPACES, Binding, InterfaceProfile)
 from . import toml_cache
 from .locations import labs_dirs
 
 DEFAULT_PROFILE = "glgrade"
 _TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants",
-             "omit"}
+             "omit", "prelude", "programs"}
 _SECTIONS = {"attributes": "attribute", "matrices": "matrix", "camera": "camera", "light_model": "light_model",
              "light": "light", "material": "material"}
 # Other spellings a course may reach for; giving both is mapping one quantity twice.
@@ -99,7 +99,7 @@ def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Bindi
         value = {"name": value}
     if not isinstance(value, dict):
         _fail(src, where, f"must be a GLSL name or a table {{name, type, encoding}}, got {value!r}")
-    _unknown(src, where + ".", value, {"name", "type", "encoding"})
+    _unknown(src, where + ".", value, {"name", "type", "encoding", "values", "value"})
     name = value.get("name")
     if not isinstance(name, str) or not _NAME.match(name):
         _fail(src, where + ".name", f"must be a GLSL name (struct fields with '.', light index as [{{i}}]), got {name!r}")
@@ -122,12 +122,39 @@ def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Bindi
     if allowed is not None:
         if quantity == "light.position":
             encoding = encoding or ("homogeneous" if typ == "vec4" else "point")
-            if (encoding == "homogeneous") != (typ == "vec4"):
-                _fail(src, where + ".encoding", f"{encoding!r} does not fit a {typ} (homogeneous is a vec4, the others vec3)")
+            # A vec4 is OpenGL's homogeneous position, or a point whose w the course ignores.
+            fits = ("homogeneous", "point") if typ == "vec4" else tuple(e for e in allowed if e != "homogeneous")
+            if encoding in allowed and encoding not in fits:
+                _fail(src, where + ".encoding", f"{encoding!r} does not fit a {typ} (a vec4 is homogeneous or "
+                                                "point, a vec3 point, towards, from or typed)")
         encoding = encoding or allowed[0]
         if encoding not in allowed:
             _fail(src, where + ".encoding", f"must be one of {', '.join(allowed)}, got {encoding!r}")
-    return Binding(quantity, name, typ, encoding)
+    values = value.get("values")
+    if quantity == "light.type":
+        if not isinstance(values, dict) or not values:
+            _fail(src, where + ".values", "light.type needs values = { directional = N, point = N, spot = N }: "
+                                          "the number the course gives each kind of light it has")
+        for kind, number in values.items():
+            if kind not in LIGHT_KINDS:
+                _fail(src, f"{where}.values.{kind}", f"not a kind of light (one of {', '.join(LIGHT_KINDS)})")
+            if not isinstance(number, int) or isinstance(number, bool):
+                _fail(src, f"{where}.values.{kind}", f"must be an integer, got {number!r}")
+        if len(set(values.values())) != len(values):
+            _fail(src, where + ".values", "two kinds of light have one number: the shader could not tell them apart")
+        values = tuple((k, int(v)) for k, v in values.items())
+    elif values is not None:
+        _fail(src, where + ".values", "only light.type has values (a number per kind of light)")
+    const = value.get("value")
+    if const is not None:
+        if quantity not in ATTRIBUTE_DEFAULTS:
+            _fail(src, where + ".value", f"only {' and '.join(ATTRIBUTE_DEFAULTS)} are fed a stated value")
+        width = {"vec2": 2, "vec3": 3, "vec4": 4}[typ]
+        if not (isinstance(const, list) and len(const) == width and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in const)):
+            _fail(src, where + ".value", f"must be {width} numbers (a {typ}), got {const!r}")
+        const = tuple(float(x) for x in const)
+    return Binding(quantity, name, typ, encoding, values or (), const)
 
 
 def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = None) -> InterfaceProfile:
@@ -212,10 +239,16 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
     elif any(b.quantity == "camera.position" for b in bindings):
         _fail(src, "camera.position", "in eye space the camera sits at the origin; camera.position is for space = \"world\"")
 
+    position = next((b for b in bindings if b.quantity == "light.position"), None)
+    if position is not None and position.encoding == "typed" and "light.type" not in given:
+        _fail(src, "light.position.encoding", "'typed' positions need light.type, which says whether a light's "
+                                             "vec3 is a point or a direction")
+
     assume = data.get("assume", {})
     if not isinstance(assume, dict):
         _fail(src, "assume", "must be a table")
-    assumable = {q.split(".", 1)[1]: q for q in ASSUMABLE}
+    # assume.light_ambient is light.ambient (assume.ambient would read as the global one)
+    assumable = {("light_ambient" if q == "light.ambient" else q.split(".", 1)[1]): q for q in ASSUMABLE}
     _unknown(src, "assume.", assume, set(assumable))
     assumed = []
     for key, value in assume.items():
@@ -225,6 +258,11 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         if key == "local_viewer":
             if not isinstance(value, bool):
                 _fail(src, "assume.local_viewer", f"must be true or false, got {value!r}")
+        elif key == "light_ambient":  # light.ambient: a fraction of the light's colour
+            if not isinstance(value, (int, float)) or isinstance(value, bool) or not 0.0 <= value <= 1.0:
+                _fail(src, "assume.light_ambient", f"the light ambient as a fraction of the light's colour, from 0 "
+                                             f"(no ambient term) to 1, got {value!r}")
+            value = float(value)
         elif not (isinstance(value, list) and len(value) in (3, 4) and all(
                 isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)):
             _fail(src, f"assume.{key}", f"must be a colour [r, g, b] or [r, g, b, a], got {value!r}")
@@ -247,10 +285,33 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
             _fail(src, f"constants.{key}", f"must be a bool, a number or a vector of 2-4 numbers, got {value!r}")
         fixed.append((key, tuple(value) if isinstance(value, list) else value))
 
+    prelude = data.get("prelude", "")
+    if not isinstance(prelude, str):
+        _fail(src, "prelude", f"must be the text the course's application puts before every shader, got {prelude!r}")
+    if prelude and not prelude.endswith("\n"):
+        prelude += "\n"
+    if "\x00" in prelude:
+        _fail(src, "prelude", "must be text (it holds a NUL byte)")
+
+    programs = data.get("programs", {})
+    if not isinstance(programs, dict) or not all(isinstance(t, dict) for t in programs.values()):
+        _fail(src, "programs", "must be a table of program name = { the sections whose names differ }")
+    per_program = []
+    for program, table in programs.items():
+        if "programs" in table or "name" in table:
+            _fail(src, f"programs.{program}", "a program's table gives sections and settings of its own, "
+                                              "not another name or nested programs")
+        # A program's table replaces the sections (and settings) it gives; the rest are the profile's.
+        merged = {k: v for k, v in data.items() if k != "programs"}
+        merged.update(table)
+        merged["name"] = name
+        per_program.append((program, profile_from_table(merged, f"{src} [programs.{program}]")))
+
     return InterfaceProfile(
         name=name, constants=tuple(fixed), description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
         max_lights=lights, fixed_lights=bool(data.get("fixed_lights", False)), assume=tuple(assumed),
-        builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src,
+        builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src, prelude=prelude,
+        programs=tuple(per_program),
     )
 
 

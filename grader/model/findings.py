@@ -19,6 +19,7 @@ FINDING_KINDS: dict[str, str] = {
     "unwritten-output": "the fragment shader never writes its colour output",
     "unprovided-uniform": "the shader reads a uniform that this lab does not provide (it stays zero)",
     "unwritten-input": "a fragment shader input that the vertex shader never writes (it reads as zero)",
+    "draw-refused": "OpenGL refused to draw with the program (a GL error), so nothing was drawn",
     "geometry": "the drawn shape differs from the reference",
     "nan-output": "the shader writes NaN or Inf",
     "empty": "nothing was drawn where the reference draws",
@@ -33,7 +34,7 @@ FINDING_KINDS: dict[str, str] = {
 
 # Findings that explain the whole picture: with one of them no catalogue mistake is
 # named, since a mistake's render that happens to be dark too would be a wrong name.
-EXPLAINS_PICTURE = frozenset({"unwritten-output", "unwritten-input", "unprovided-uniform", "empty", "black",
+EXPLAINS_PICTURE = frozenset({"draw-refused", "unwritten-output", "unwritten-input", "unprovided-uniform", "empty", "black",
                               "constant"})
 
 

@@ -37,7 +37,9 @@ SPACES = ("eye", "world")
 # quantity -> (allowed GLSL types, first one the default; what it is)
 QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "attribute.position": (("vec3", "vec4"), "vertex position, object space"),
-    "attribute.normal": (("vec3",), "vertex normal, object space"),
+    "attribute.normal": (("vec3", "vec4"), "vertex normal, object space (a vec4 is fed w = 0)"),
+    "attribute.color": (("vec4", "vec3"), "a per-vertex colour the course multiplies in (fed one stated value)"),
+    "attribute.texcoord": (("vec2",), "texture coordinates (fed one stated value; the textures are white)"),
     "matrix.model": (("mat4",), "object -> world"),
     "matrix.view": (("mat4",), "world -> eye"),
     "matrix.projection": (("mat4",), "eye -> clip"),
@@ -54,6 +56,8 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "light.specular": (("vec4", "vec3"), "light specular colour"),
     "light.color": (("vec3", "vec4"), "one colour for the light's diffuse and specular"),
     "light.position": (("vec4", "vec3"), "light position or direction"),
+    "light.type": (("int",), "the light's kind as the course numbers it (directional, point, spot)"),
+    "light.attenuation": (("vec3",), "(kc, kl, kq) packed in one vec3"),
     "light.spot_direction": (("vec3", "vec4"), "spot direction"),
     "light.spot_exponent": (("float",), "spot exponent"),
     "light.spot_cutoff": (("float",), "spot cutoff"),
@@ -68,13 +72,19 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "material.specular": (("vec4", "vec3"), "material specular colour"),
     "material.emission": (("vec4", "vec3"), "material emission"),
     "material.shininess": (("float",), "shininess exponent"),
+    "material.texture": (("sampler2D",), "a texture multiplied into the material (bound to a 1x1 white texture)"),
 }
 
 # How a light position may be encoded: homogeneous vec4 (OpenGL), a vec3 point
 # (point and spot lights only), a vec3 pointing towards the light or the way
 # the light shines (directional lights only, as LearnOpenGL's DirLight).
-POSITION_ENCODINGS = ("homogeneous", "point", "towards", "from")
-CUTOFF_ENCODINGS = ("degrees", "cosine")
+# "typed" (a vec3 with light.type mapped): a point for point and spot lights, the direction
+# towards the light for directional ones, the light's type saying which.  A vec4 may be a
+# "point" too: a course that always reads xyz as a point (w ignored by design) is given
+# point lights only, w = 1.
+POSITION_ENCODINGS = ("homogeneous", "point", "towards", "from", "typed")
+CUTOFF_ENCODINGS = ("degrees", "cosine", "radians")
+LIGHT_KINDS = ("directional", "point", "spot")
 ENCODINGS = {"light.position": POSITION_ENCODINGS, "light.spot_cutoff": CUTOFF_ENCODINGS}
 
 # What a left-out quantity stands for when it is not read: the value at which
@@ -84,10 +94,12 @@ NEUTRAL = {
     "material.emission": (0.0, 0.0, 0.0),
     "light_model.local_viewer": False,
 }
-ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission")
+ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission", "light.ambient")
 
 SPOT = ("light.spot_direction", "light.spot_exponent", "light.spot_cutoff")
 ATTENUATION = ("light.constant_attenuation", "light.linear_attenuation", "light.quadratic_attenuation")
+# What an attribute the course reads beyond position and normal is fed when the profile states no value.
+ATTRIBUTE_DEFAULTS = {"attribute.color": (1.0, 1.0, 1.0, 1.0), "attribute.texcoord": (0.0, 0.0)}
 PRODUCTS = {"light.ambient_product": ("ambient", "ambient"), "light.diffuse_product": ("diffuse", "diffuse"),
             "light.specular_product": ("specular", "specular")}
 
@@ -131,6 +143,10 @@ class Binding:
     name: str
     type: str
     encoding: Optional[str] = None  # light.position / light.spot_cutoff only
+    # light.type: (kind, the course's number) per light kind the course has
+    values: tuple[tuple[str, int], ...] = ()
+    # attribute.color / attribute.texcoord: the one value every vertex is fed
+    value: Optional[tuple[float, ...]] = None
 
     @property
     def per_light(self) -> bool:
@@ -157,6 +173,19 @@ class InterfaceProfile:
     builtin_state: bool = False  # OpenGL built-in state (compatibility profile, GLSL 1.10/1.20)
     glsl_es: bool = False  # GLSL ES 1.00 / 3.00 sources (WebGL) are accepted
     source: Optional[str] = None  # the file it came from, or "built-in"
+    # What the course's application puts before every source (#version, #defines): the student's
+    # files start without it, and the compiler gets prelude + file.
+    prelude: str = ""
+    # program name -> the profile its shaders read, for a lab whose programs name things apart
+    # (a shading-modes course's flat, Gouraud and Phong shaders); the others read this one.
+    programs: tuple[tuple[str, "InterfaceProfile"], ...] = ()
+
+    def for_program(self, program: Optional[str]) -> "InterfaceProfile":
+        """The profile ``program``'s shaders read."""
+        for name, profile in self.programs:
+            if name == program:
+                return profile
+        return self
 
     def binding(self, quantity: str) -> Optional[Binding]:
         for b in self.bindings:
@@ -187,6 +216,8 @@ def _derivable(profile: InterfaceProfile) -> set[str]:
     have = {b.quantity for b in profile.bindings}
     if "light.color" in have:
         have |= {"light.diffuse", "light.specular"}
+    if "light.attenuation" in have:
+        have |= set(ATTENUATION)
     for product, (m, _) in PRODUCTS.items():
         if product in have:
             have |= {f"material.{m}", f"light.{m}"}
@@ -230,8 +261,16 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         return SceneFit(None, skip=f"scene {scene.name!r} has {len(lights)} lights; interface "
                                    f"{profile.name!r} has room for {profile.max_lights}")
     position = profile.binding("light.position")
+    typed = profile.binding("light.type")
+    # A light ambient, a global ambient only matter where some material reflects ambient light
+    # (term isolation zeroes it in the diffuse and specular checks).
+    ambient_seen = any(_rgb_nonzero(o.material.ambient) for o in scene.objects)
+    light_ambient = assumed.get("light.ambient") if lacks("light.ambient") else None
     for i, light in enumerate(lights):
         kind = light.kind
+        if typed is not None and kind not in dict(typed.values):
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a {kind} light; interface "
+                                       f"{profile.name!r} numbers only {', '.join(k for k, _ in typed.values)} lights")
         if position is not None and position.encoding == "point" and kind == "directional":
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is directional; interface "
                                        f"{profile.name!r} gives lights as points only")
@@ -254,7 +293,7 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             if lacks(f"light.{field}") and colour != (1.0, 1.0, 1.0):
                 return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has {field} colour {list(colour)}; "
                                            f"interface {profile.name!r} has no light {field} colour (its lights are white)")
-        if _rgb_nonzero(light.ambient) and lacks("light.ambient"):
+        if _rgb_nonzero(light.ambient) and lacks("light.ambient") and light_ambient is None and ambient_seen:
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has an ambient colour; interface "
                                        f"{profile.name!r} has no light ambient")
     diffuse = profile.binding("material.diffuse") or profile.binding("light.diffuse_product")
@@ -283,7 +322,7 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             changes["global_ambient"] = value
             notes.append(f"the global ambient: interface {profile.name!r} has none, so reference and "
                          f"student are drawn with {list(value[:3])}")
-    elif lacks("light_model.global_ambient") and _rgb_nonzero(lighting.global_ambient):
+    elif lacks("light_model.global_ambient") and _rgb_nonzero(lighting.global_ambient) and ambient_seen:
         return SceneFit(None, skip=f"scene {scene.name!r} has a global ambient; interface "
                                    f"{profile.name!r} leaves it out")
     if lacks("light_model.local_viewer"):
@@ -293,6 +332,22 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             viewer = "a local" if value else "an infinite"
             notes.append(f"the viewer model: interface {profile.name!r} has no local-viewer switch, so "
                          f"reference and student are drawn with {viewer} viewer")
+    if light_ambient is not None:
+        # The course's light ambient is a fraction of its colour (0.2 * lightColor; 0: none):
+        # reference and student are drawn with that, where a material reflects it.
+        fraction = float(light_ambient)
+        made = tuple(replace(light, ambient=tuple(fraction * float(c) for c in light.diffuse[:3]) + (1.0,))
+                     for light in lights)
+        if ambient_seen and any(tuple(a.ambient[:3]) != tuple(b.ambient[:3]) for a, b in zip(made, lights)):
+            changes["lights"] = made
+            notes.append(f"the light ambient: interface {profile.name!r} has none of its own, its lights' "
+                         f"ambient is {fraction:g} x their colour, so reference and student are drawn with that")
+    if term == "ambient":
+        global_ambient = changes.get("global_ambient", lighting.global_ambient)
+        light_ambients = [l.ambient for l in changes.get("lights", lights)]
+        if not (_rgb_nonzero(global_ambient) or any(map(_rgb_nonzero, light_ambients))):
+            return SceneFit(None, skip=f"this check grades the ambient term, and interface {profile.name!r} "
+                                       f"gives scene {scene.name!r} no ambient light")
     objects = scene.objects
     if lacks("material.emission") and any(_rgb_nonzero(o.material.emission) for o in objects):
         if "material.emission" not in assumed:
@@ -314,6 +369,8 @@ def light_values(light: Light, material: Material) -> dict[str, object]:
         "light.constant_attenuation": light.constant_attenuation,
         "light.linear_attenuation": light.linear_attenuation,
         "light.quadratic_attenuation": light.quadratic_attenuation,
+        "light.type": light.kind,  # numbered by the profile's values when bound
+        "light.attenuation": (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation),
     }
     for product, (m, l) in PRODUCTS.items():
         mc, lc = getattr(material, m), getattr(light, l)
@@ -346,7 +403,8 @@ def glsl_version(text: str) -> tuple[Optional[int], bool]:
 
 
 def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[str, ...]:
-    """A program's sources as the compiler gets them: GLSL ES without ``#version`` becomes ES 1.00.
+    """A program's sources as the compiler gets them: the profile's prelude first, if it has one;
+    GLSL ES without ``#version`` becomes ES 1.00.
 
     WebGL 1 shaders carry no ``#version`` line (the browser compiles them as
     ES 1.00); a desktop compiler would read them as GLSL 1.10 and refuse the
@@ -356,6 +414,10 @@ def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[
     exercises) and stays as it is.  ``#line 1`` keeps the compiler's line
     numbers the student's own.
     """
+    if profile.prelude:
+        # What the course's application prepends (#version, its #defines): the files are written
+        # to follow it, so the compiler gets it first; #line 1 keeps the files' own line numbers.
+        return tuple(profile.prelude + "#line 1\n" + t for t in texts)
     if not profile.glsl_es or any(glsl_version(t)[0] is not None for t in texts):
         return tuple(texts)
     if not any(_PRECISION.search(t) for t in texts):

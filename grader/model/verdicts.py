@@ -62,6 +62,7 @@ class VerdictKind(str, Enum):
     LINK_ERROR = "link-error"
     INTERFACE_MISMATCH = "interface-mismatch"
     GEOMETRY_MISMATCH = "geometry-mismatch"
+    DRAW_REFUSED = "draw-refused"
     NAN_OUTPUT = "nan-output"
     TIMEOUT = "timeout"
     TOO_SLOW = "too-slow"
@@ -102,6 +103,7 @@ KINDS: dict[VerdictKind, KindInfo] = {
     VerdictKind.LINK_ERROR: KindInfo("the shaders do not link", S, Phase.BUILD),
     VerdictKind.INTERFACE_MISMATCH: KindInfo("a uniform or input differs from the lab's interface", S, Phase.BUILD),
     VerdictKind.GEOMETRY_MISMATCH: KindInfo("the drawn shape differs from the reference", S, Phase.CHECK),
+    VerdictKind.DRAW_REFUSED: KindInfo("OpenGL refused to draw with the program", S, Phase.CHECK),
     VerdictKind.NAN_OUTPUT: KindInfo("the shader writes NaN or Inf", S, Phase.CHECK),
     VerdictKind.TIMEOUT: KindInfo("grading ran past its time limit", S, Phase.RUN),
     VerdictKind.TOO_SLOW: KindInfo("a draw was far slower than the reference's", S, Phase.RUN),
