@@ -32,7 +32,7 @@ def _active_names(profile, sources: list[tuple[str, str, str, str]]):
     out = {}
     for name, vs, fs, _ in sources:
         try:
-            vs, fs = prepare_sources((vs, fs), profile)
+            vs, fs = prepare_sources((vs, fs), profile.for_program(name))
             program = ctx.program(vertex_shader=vs, fragment_shader=fs)
             out[name] = sorted(program)
             program.release()
@@ -55,6 +55,54 @@ def _link_in_child(profile, sources, timeout: float):
             return {name: f"could not link here ({exc})" for name, *_ in sources}
 
 
+def uploaded_as(b) -> str:
+    """A binding's type and what the grader makes of it, as the table shows it."""
+    from ..model.interface import ATTRIBUTE_DEFAULTS
+
+    extra = []
+    if b.encoding:
+        extra.append({"point": "a point" + (" (w ignored: w = 1, point lights only)" if b.type == "vec4" else ""),
+                      "typed": "point, or towards a directional light (light.type says)",
+                      "towards": "towards the light", "from": "the way the light shines"}.get(b.encoding, b.encoding))
+    if b.values:
+        extra.append(", ".join(f"{kind} = {n}" for kind, n in b.values))
+    if b.quantity in ATTRIBUTE_DEFAULTS:
+        value = b.value if b.value is not None else ATTRIBUTE_DEFAULTS[b.quantity]
+        extra.append(f"{list(value)} at every vertex")
+    if b.quantity == "attribute.normal" and b.type == "vec4":
+        extra.append("w = 0")
+    if b.quantity == "material.texture":
+        extra.append("a 1x1 white texture")
+    if b.quantity == "light.attenuation":
+        extra.append("(kc, kl, kq)")
+    return b.type + (f" ({'; '.join(extra)})" if extra else "")
+
+
+def profile_lines(profile, lab) -> list[str]:
+    """What the profile states besides its names: assumptions, constants, prelude, what it cannot withhold."""
+    lines = []
+    for quantity, value in profile.assume:
+        if quantity == "light.ambient":
+            lines.append(f"assumes light.ambient = {value:g} x the light's colour" + (" (no ambient term)" if not value else ""))
+        elif quantity in profile.inferred:
+            lines.append(f"assumes {quantity} = {value!r} (inferred: the shaders are given camera.position, so the "
+                         "view direction comes from it; say assume.local_viewer = false if they use (0, 0, 1))")
+        else:
+            lines.append(f"assumes {quantity} = {value}")
+    for name, value in profile.constants:
+        lines.append(f"sets {name} = {value!r} on every draw".replace("True", "true").replace("False", "false"))
+    for stage, text in zip(("vertex", "fragment"), profile.prelude):
+        if text:
+            shown = text.rstrip("\n").replace("\n", " | ")
+            lines.append(f"puts before every {stage} file (as the course's application does): {shown}")
+    for name, _ in profile.programs:
+        lines.append(f"program {name} reads the names of [programs.{name}]")
+    if profile.builtin_state and not getattr(lab, "provides_nmatrix", True):
+        lines.append("note: built-in state always has gl_NormalMatrix; this lab withholds the normal matrix, "
+                     "which a compatibility context cannot do, so a gl_NormalMatrix student is not caught")
+    return lines
+
+
 @click.command("interface")
 @click.argument("lab")
 @click.argument("submission", type=click.Path(exists=True, file_okay=False, path_type=Path))
@@ -72,7 +120,7 @@ def interface_command(lab, submission, interface, timeout) -> None:
 
     from ..diagnose.interface_report import interface_report
     from ..gl.binding import default_profile
-    from ..io.glsl_declarations import read_declarations
+    from ..io.glsl_declarations import read_declarations_after
     from ..io.labs import find_lab
     from ..io.profiles import with_interface
     from ..io.shaders import read_student_file
@@ -87,8 +135,8 @@ def interface_command(lab, submission, interface, timeout) -> None:
                   f"room for {profile.max_lights} light(s)"
                   + (", OpenGL built-in state (compatibility profile)" if profile.builtin_state else "")
                   + (", GLSL ES sources accepted" if profile.glsl_es else ""))
-    for quantity, value in profile.assume:
-        console.print(f"  assumes {quantity} = {value}")
+    for line in profile_lines(profile, spec):
+        console.print(f"  {line}")
     sources = []
     for p in spec.programs:
         try:
@@ -100,16 +148,23 @@ def interface_command(lab, submission, interface, timeout) -> None:
     trouble = False
     for name, vs, fs, files in sources:
         vertex, fragment = spec.program(name).vertex, spec.program(name).fragment
-        declared = read_declarations(vs, vertex, "vertex").merged(read_declarations(fs, fragment, "fragment"))
+        own = profile.for_program(name)
+        if own is not profile:
+            console.print(f"  {name}: the names of [programs.{name}]")
+        # What the course's application declares before the files counts, said to be the prelude's.
+        declared = read_declarations_after(own.prelude[0], vs, vertex, "vertex").merged(
+            read_declarations_after(own.prelude[1], fs, fragment, "fragment"))
         active = linked.get(name)
-        report = interface_report(profile, name, declared, set(active) if isinstance(active, list) else None)
+        report = interface_report(own, name, declared, set(active) if isinstance(active, list) else None)
         table = Table(title=f"{name}: {files}", title_justify="left")
         for column in ("quantity", "name", "uploaded as", "declared", "status"):
             table.add_column(column, overflow="fold")
         for r in report.rows:
             style = _STATUS_STYLE.get(r.status, "")
             status = r.status + (" (used)" if r.used else "") + (f" - did you mean {r.hint}?" if r.hint else "")
-            table.add_row(r.quantity or "-", r.name, r.expected or "-", r.declared or "-",
+            b = own.binding(r.quantity) if r.quantity else None
+            table.add_row(r.quantity or ("constant" if r.status != "extra" else "-"), r.name,
+                          uploaded_as(b) if b is not None else (r.expected or "-"), r.declared or "-",
                           f"[{style}]{status}[/{style}]" if style else status)
         console.print(table)
         if isinstance(active, str):

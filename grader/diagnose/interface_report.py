@@ -36,12 +36,16 @@ class InterfaceRow:
     def sentence(self, profile: str) -> str:
         where = f" ({self.where})" if self.where else ""
         if self.status == "missing":
-            return f"{self.name} ({self.quantity}) is not declared: the grader uploads it, the program does not read it"
+            what = self.quantity or self.expected
+            return f"{self.name} ({what}) is not declared: the grader uploads it, the program does not read it"
         if self.status == "wrong-type":
             return (f"{self.name}{where} is declared as {self.declared}; interface {profile!r} uploads "
                     f"{self.quantity} as {self.expected}, so it is not set")
         if self.status == "unused":
             return f"{self.name}{where} is declared but never used (the compiler removed it)"
+        if self.status == "extra" and (self.declared or "").startswith("sampler"):
+            return (f"{self.name}{where} is a {self.declared} that interface {profile!r} does not name: the "
+                    "grader gives it a texture unit of its own with a 1x1 white texture")
         if self.status == "extra":
             hint = f"; did you mean {self.hint}?" if self.hint else ""
             return (f"{self.name}{where} is a {self.declared} that interface {profile!r} does not provide: "
@@ -64,7 +68,9 @@ class InterfaceReport:
     @property
     def problems(self) -> tuple[InterfaceRow, ...]:
         """What can make a correct-looking shader draw wrongly: wrong types, and extras it actually reads."""
-        return tuple(r for r in self.rows if r.status == "wrong-type" or (r.status == "extra" and r.used))
+        # A sampler the profile does not name is still bound (white, a unit of its own: gl/samplers.py).
+        return tuple(r for r in self.rows if r.status == "wrong-type" or (
+            r.status == "extra" and r.used and not (r.declared or "").startswith("sampler")))
 
 
 def _index_free(name: str) -> str:
@@ -103,8 +109,19 @@ def interface_report(profile: InterfaceProfile, program: str, declarations: Decl
             rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "unused", where))
         else:
             rows.append(InterfaceRow(b.quantity, b.name, b.type, d.type, "ok", where, used=used))
+    for key, value in profile.constants:
+        # A course's switch the profile sets on every draw: it is set, never "stays 0".
+        name = key.replace("{i}", "0")
+        d = declared.get(name)
+        shown = f"constant {value!r}".replace("True", "true").replace("False", "false")
+        if d is None:
+            rows.append(InterfaceRow(None, name, shown, None, "missing"))
+            continue
+        used = active is not None and (name in active or _index_free(name) in active_free)
+        status = "unused" if active is not None and not used else "ok"
+        rows.append(InterfaceRow(None, name, shown, d.type, status, f"{d.file}:{d.line}", used=used))
     expected = {_index_free(b.glsl_name(0)) for b in profile.bindings if not b.builtin}
-    expected |= {name for name, _ in profile.constants}
+    expected |= {_index_free(name.replace("{i}", "0")) for name, _ in profile.constants}
     seen = set()
     for name, d in declared.items():
         free = _index_free(name)

@@ -169,7 +169,7 @@ def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: n
             # typed: a directional light's vec3 is the direction towards it, light.type says so
             return tuple(p[:3] / p[3]) if p[3] != 0.0 else tuple(p[:3])
         return tuple(p[:3]) if encoding == "towards" else tuple(-p[:3])
-    if field == "spot_direction" and world:
+    if field in ("spot_direction", "shine_direction") and world:
         return tuple(np.linalg.inv(view)[:3, :3] @ np.asarray(value, dtype=np.float64))
     if field == "spot_cutoff" and encoding == "cosine":
         return -1.0 if float(value) == 180.0 else math.cos(math.radians(float(value)))
@@ -262,15 +262,18 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
         for name, v in zip(b.names, lights):
             if _upload(program, name, b.type, v):
                 written.append(name)
-    for name, value in profile.constants:
-        u = _member(program, name)
-        if u is not None:
-            # The course's own switches (enablelighting = true): written as the program declares them.
-            try:
-                u.value = int(value) if isinstance(value, bool) else value
-            except (struct.error, TypeError, ValueError):
-                continue  # declared with another type: glgrade interface shows it
-            written.append(name)
+    for key, value in profile.constants:
+        # A name with {i} is a field of every light (lights[{i}].enabled).
+        names = [key.replace("{i}", str(i)) for i in range(profile.max_lights)] if "{i}" in key else [key]
+        for name in names:
+            u = _member(program, name)
+            if u is not None:
+                # The course's own switches (enablelighting = true): written as the program declares them.
+                try:
+                    u.value = int(value) if isinstance(value, bool) else value
+                except (struct.error, TypeError, ValueError):
+                    continue  # declared with another type: glgrade interface shows it
+                written.append(name)
     return written
 
 

@@ -128,12 +128,25 @@ def _explain(message: str, source: str | None, line_no: int) -> str:
     lines = source.split("\n")
     if not 1 <= line_no <= len(lines):
         return message
+    if _INT_TO_FLOAT.search(message) and _INT_LITERAL.search(_code_part(lines[line_no - 1])):
+        return f"{message} ({_INT_TO_FLOAT_HINT})"
     odd = next((ch for ch in _code_part(lines[line_no - 1]) if not (" " <= ch <= "~" or ch in "\t\r\f\v")), None)
     if odd is None:
         return message
     name = unicodedata.name(odd, "a control character")
     return (f"{message} (line {line_no} contains {_show(odd)}, U+{ord(odd):04X} {name}; GLSL allows only "
             f"ASCII characters outside comments)")
+
+
+# Mesa is strict where some drivers (NVIDIA's) are lenient: GLSL 1.10 and GLSL ES convert no
+# int to a float implicitly, so vec4 * 2, float x = 1 and pow(x, 2) are invalid there.  The
+# verdict stands (the program is invalid GLSL); the student is told why it ran at home.
+_INT_TO_FLOAT = re.compile(r"could not implicitly convert operands|initializer of type int cannot be assigned to "
+                           r"variable of type (float|vec)|no matching function for call to `\w+\([^)]*\bint\b")
+_INT_LITERAL = re.compile(r"(?<![\w.])\d+(?![\w.])")
+_INT_TO_FLOAT_HINT = ("GLSL 1.10 and GLSL ES convert no int to a float implicitly: some drivers accept it anyway, "
+                      "but it is invalid GLSL there; write the number as a float, 2.0 for 2, or float(n) for an "
+                      "int variable")
 
 
 def _show(ch: str) -> str:

@@ -149,6 +149,7 @@ class LightingGrader:
             for note in vs.notes + fs.notes:  # a file shared by two programs is noted once
                 if printable(note) not in read_notes:
                     read_notes.append(printable(note))
+            own_texts = (vs.text, fs.text)  # the files as written, before a prelude goes in front
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             try:
@@ -162,10 +163,14 @@ class LightingGrader:
                 # here, as behaviour is in _diagnose: a cold worker grading glgrade's own
                 # interface, or a passing submission, never loads them (about 12 ms).
                 from ..diagnose.interface_report import interface_report
-                from ..io.glsl_declarations import read_declarations
+                from ..io.glsl_declarations import read_declarations, read_declarations_after
 
-                declared = read_declarations(vs.text, vs.file, "vertex").merged(
-                    read_declarations(fs.text, fs.file, "fragment"))
+                if any(profile.prelude):
+                    declared = read_declarations_after(profile.prelude[0], own_texts[0], vs.file, "vertex").merged(
+                        read_declarations_after(profile.prelude[1], own_texts[1], fs.file, "fragment"))
+                else:
+                    declared = read_declarations(vs.text, vs.file, "vertex").merged(
+                        read_declarations(fs.text, fs.file, "fragment"))
                 reports[spec.name] = interface_report(profile, spec.name, declared, set(program))
                 programs[spec.name] = program
                 interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab, profile)

@@ -104,6 +104,10 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
     m = cmp.metrics
     what = TERM_NAMES.get(check.term, check.term)
     tol = check.tolerance
+    refused = [f.message for f in findings if f.kind == "draw-refused"]
+    if cmp.verdict == "geometry" and refused:
+        # Nothing drawn because GL would not draw: no word about the transform, which never ran.
+        return f"{refused[0]} So {what} was not compared."
     if cmp.verdict == "geometry":
         empty = [f.message for f in findings if f.kind == "empty"]
         lead = f"{empty[0]} " if empty else ""

@@ -13,7 +13,7 @@ than guessed at.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 _COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 _DEFINE = re.compile(r"^[ \t]*#[ \t]*define[ \t]+([A-Za-z_]\w*)[ \t]+(\d+)[ \t]*$", re.M)
@@ -133,3 +133,19 @@ def read_declarations(text: str, file: str, stage: str) -> Declarations:
             expand(n.group(1), m.group("type"), size, storage, line)
     builtins = tuple(dict.fromkeys(m.group(1) for m in _BUILTIN.finditer(body)))
     return Declarations(tuple(items), builtins, tuple(unread), version)
+
+
+def read_declarations_after(prelude: str, text: str, file: str, stage: str) -> Declarations:
+    """read_declarations of ``text`` compiled after ``prelude`` (what a course's application puts
+    first, interface profiles' ``prelude``): the prelude's #defines size the file's arrays, and
+    what the prelude declares is said to be the prelude's, on its own lines, not the file's."""
+    if not prelude:
+        return read_declarations(text, file, stage)
+    if not prelude.endswith("\n"):
+        prelude += "\n"
+    offset = prelude.count("\n")
+    both = read_declarations(prelude + text, file, stage)
+    where = f"the {stage} prelude"
+    items = tuple(replace(d, file=where) if d.line <= offset else replace(d, line=d.line - offset)
+                  for d in both.items)
+    return replace(both, items=items)

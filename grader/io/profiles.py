@@ -270,13 +270,22 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
             value = tuple(float(x) for x in value)
         assumed.append((quantity, value))
 
+    inferred = []
+    if space == "world" and any(b.quantity == "camera.position" for b in bindings) and \
+            "light_model.local_viewer" not in given and "light_model.local_viewer" not in dict(assumed):
+        # World-space shaders that are given the camera's position compute the view direction
+        # from it (normalize(viewPos - FragPos)): a local viewer.  Left to the neutral infinite
+        # viewer, a correct shader failed every specular check with no word of why.
+        assumed.append(("light_model.local_viewer", True))
+        inferred.append("light_model.local_viewer")
+
     constants = data.get("constants", {})
     if not isinstance(constants, dict):
         _fail(src, "constants", "must be a table of uniform = value")
     fixed = []
     for key, value in constants.items():
-        if not _NAME.match(key) or "{i}" in key:
-            _fail(src, f"constants.{key}", "must be a GLSL uniform name")
+        if not _NAME.match(key):
+            _fail(src, f"constants.{key}", "must be a GLSL uniform name (a light's field with [{i}]: every light's)")
         if key in owners:
             _fail(src, f"constants.{key}", f"{key!r} already carries {owners[key]}")
         ok = isinstance(value, (bool, int, float)) or (isinstance(value, list) and 2 <= len(value) <= 4 and all(
@@ -286,12 +295,19 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         fixed.append((key, tuple(value) if isinstance(value, list) else value))
 
     prelude = data.get("prelude", "")
-    if not isinstance(prelude, str):
-        _fail(src, "prelude", f"must be the text the course's application puts before every shader, got {prelude!r}")
-    if prelude and not prelude.endswith("\n"):
-        prelude += "\n"
-    if "\x00" in prelude:
-        _fail(src, "prelude", "must be text (it holds a NUL byte)")
+    if isinstance(prelude, str):
+        prelude = {"vertex": prelude, "fragment": prelude}
+    if not isinstance(prelude, dict):
+        _fail(src, "prelude", "must be the text the course's application puts before every shader, or a table "
+                              f"{{ vertex = TEXT, fragment = TEXT }}, got {prelude!r}")
+    _unknown(src, "prelude.", prelude, {"vertex", "fragment"})
+    texts = []
+    for stage in ("vertex", "fragment"):
+        text = prelude.get(stage, "")
+        if not isinstance(text, str) or "\x00" in text:
+            _fail(src, f"prelude.{stage}", f"must be text, got {text!r}")
+        texts.append(text if not text or text.endswith("\n") else text + "\n")
+    prelude = (texts[0], texts[1])
 
     programs = data.get("programs", {})
     if not isinstance(programs, dict) or not all(isinstance(t, dict) for t in programs.values()):
@@ -311,7 +327,7 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         name=name, constants=tuple(fixed), description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
         max_lights=lights, fixed_lights=bool(data.get("fixed_lights", False)), assume=tuple(assumed),
         builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src, prelude=prelude,
-        programs=tuple(per_program),
+        programs=tuple(per_program), inferred=tuple(inferred),
     )
 
 

@@ -143,7 +143,8 @@ def decode_shader_noted(data: bytes, name: str) -> tuple[str, Optional[str]]:
     lines = sorted({text.count("\n", 0, m.start()) + 1 for m in _ESCAPED.finditer(text)})
     first = f"{ord(_ESCAPED.search(text).group(0)) - 0xDC00:02X}"
     shown = ", ".join(map(str, lines[:5])) + (", ..." if len(lines) > 5 else "")
-    note = (f"{name}: a comment on line{'s' if len(lines) > 1 else ''} {shown} is not UTF-8 (byte 0x{first}: perhaps Windows-1250/1252 or Latin-1); "
+    many = len(lines) > 1
+    note = (f"{name}: {'comments on lines' if many else 'a comment on line'} {shown} {'are' if many else 'is'} not UTF-8 (byte 0x{first}: perhaps Windows-1250/1252 or Latin-1); "
             "comments are not compiled, so this costs nothing (the code itself is UTF-8)")
     return _ESCAPED.sub("\ufffd", text), note
 

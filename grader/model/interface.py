@@ -39,7 +39,7 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "attribute.position": (("vec3", "vec4"), "vertex position, object space"),
     "attribute.normal": (("vec3", "vec4"), "vertex normal, object space (a vec4 is fed w = 0)"),
     "attribute.color": (("vec4", "vec3"), "a per-vertex colour the course multiplies in (fed one stated value)"),
-    "attribute.texcoord": (("vec2",), "texture coordinates (fed one stated value; the textures are white)"),
+    "attribute.texcoord": (("vec2", "vec3"), "texture coordinates (fed one stated value; the textures are white)"),
     "matrix.model": (("mat4",), "object -> world"),
     "matrix.view": (("mat4",), "world -> eye"),
     "matrix.projection": (("mat4",), "eye -> clip"),
@@ -59,6 +59,8 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "light.type": (("int",), "the light's kind as the course numbers it (directional, point, spot)"),
     "light.attenuation": (("vec3",), "(kc, kl, kq) packed in one vec3"),
     "light.spot_direction": (("vec3", "vec4"), "spot direction"),
+    "light.shine_direction": (("vec3",), "the way the light shines: a directional light's direction, a spot's axis "
+                                         "(one field for both, beside a point position, as typed lights keep it)"),
     "light.spot_exponent": (("float",), "spot exponent"),
     "light.spot_cutoff": (("float",), "spot cutoff"),
     "light.constant_attenuation": (("float",), "kc"),
@@ -99,7 +101,7 @@ ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material
 SPOT = ("light.spot_direction", "light.spot_exponent", "light.spot_cutoff")
 ATTENUATION = ("light.constant_attenuation", "light.linear_attenuation", "light.quadratic_attenuation")
 # What an attribute the course reads beyond position and normal is fed when the profile states no value.
-ATTRIBUTE_DEFAULTS = {"attribute.color": (1.0, 1.0, 1.0, 1.0), "attribute.texcoord": (0.0, 0.0)}
+ATTRIBUTE_DEFAULTS = {"attribute.color": (1.0, 1.0, 1.0, 1.0), "attribute.texcoord": (0.0, 0.0, 0.0)}
 PRODUCTS = {"light.ambient_product": ("ambient", "ambient"), "light.diffuse_product": ("diffuse", "diffuse"),
             "light.specular_product": ("specular", "specular")}
 
@@ -173,12 +175,14 @@ class InterfaceProfile:
     builtin_state: bool = False  # OpenGL built-in state (compatibility profile, GLSL 1.10/1.20)
     glsl_es: bool = False  # GLSL ES 1.00 / 3.00 sources (WebGL) are accepted
     source: Optional[str] = None  # the file it came from, or "built-in"
-    # What the course's application puts before every source (#version, #defines): the student's
-    # files start without it, and the compiler gets prelude + file.
-    prelude: str = ""
+    # What the course's application puts before each stage's source (#version, #defines, the
+    # uniforms it declares itself), (vertex, fragment): the student's files start without it,
+    # and the compiler gets prelude + file.
+    prelude: tuple[str, str] = ("", "")
     # program name -> the profile its shaders read, for a lab whose programs name things apart
     # (a shading-modes course's flat, Gouraud and Phong shaders); the others read this one.
     programs: tuple[tuple[str, "InterfaceProfile"], ...] = ()
+    inferred: tuple[str, ...] = ()  # quantities of ``assume`` the loader inferred (the profile did not say)
 
     def for_program(self, program: Optional[str]) -> "InterfaceProfile":
         """The profile ``program``'s shaders read."""
@@ -218,6 +222,8 @@ def _derivable(profile: InterfaceProfile) -> set[str]:
         have |= {"light.diffuse", "light.specular"}
     if "light.attenuation" in have:
         have |= set(ATTENUATION)
+    if "light.shine_direction" in have:
+        have.add("light.spot_direction")
     for product, (m, _) in PRODUCTS.items():
         if product in have:
             have |= {f"material.{m}", f"light.{m}"}
@@ -271,7 +277,9 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         if typed is not None and kind not in dict(typed.values):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a {kind} light; interface "
                                        f"{profile.name!r} numbers only {', '.join(k for k, _ in typed.values)} lights")
-        if position is not None and position.encoding == "point" and kind == "directional":
+        # A point position with light.type and a shine direction beside it carries a directional light too.
+        directional_apart = typed is not None and profile.binding("light.shine_direction") is not None
+        if position is not None and position.encoding == "point" and kind == "directional" and not directional_apart:
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is directional; interface "
                                        f"{profile.name!r} gives lights as points only")
         if position is not None and position.encoding in ("towards", "from") and kind != "directional":
@@ -330,8 +338,10 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         if value != lighting.local_viewer:
             changes["local_viewer"] = value
             viewer = "a local" if value else "an infinite"
+            why = (" (its shaders are given the camera's position, so they see from it)"
+                   if "light_model.local_viewer" in profile.inferred else "")
             notes.append(f"the viewer model: interface {profile.name!r} has no local-viewer switch, so "
-                         f"reference and student are drawn with {viewer} viewer")
+                         f"reference and student are drawn with {viewer} viewer{why}")
     if light_ambient is not None:
         # The course's light ambient is a fraction of its colour (0.2 * lightColor; 0: none):
         # reference and student are drawn with that, where a material reflects it.
@@ -340,8 +350,12 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
                      for light in lights)
         if ambient_seen and any(tuple(a.ambient[:3]) != tuple(b.ambient[:3]) for a, b in zip(made, lights)):
             changes["lights"] = made
-            notes.append(f"the light ambient: interface {profile.name!r} has none of its own, its lights' "
-                         f"ambient is {fraction:g} x their colour, so reference and student are drawn with that")
+            if fraction:
+                notes.append(f"the light ambient: interface {profile.name!r} has none of its own, its lights' "
+                             f"ambient is {fraction:g} x their colour, so reference and student are drawn with that")
+            else:
+                notes.append(f"the light ambient: interface {profile.name!r}'s lights add no ambient light, so "
+                             "reference and student are drawn without it")
     if term == "ambient":
         global_ambient = changes.get("global_ambient", lighting.global_ambient)
         light_ambients = [l.ambient for l in changes.get("lights", lights)]
@@ -370,6 +384,8 @@ def light_values(light: Light, material: Material) -> dict[str, object]:
         "light.linear_attenuation": light.linear_attenuation,
         "light.quadratic_attenuation": light.quadratic_attenuation,
         "light.type": light.kind,  # numbered by the profile's values when bound
+        "light.shine_direction": (tuple(-float(x) for x in light.position[:3]) if light.kind == "directional"
+                                  else tuple(light.spot_direction)),
         "light.attenuation": (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation),
     }
     for product, (m, l) in PRODUCTS.items():
@@ -414,10 +430,10 @@ def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[
     exercises) and stays as it is.  ``#line 1`` keeps the compiler's line
     numbers the student's own.
     """
-    if profile.prelude:
+    if any(profile.prelude):
         # What the course's application prepends (#version, its #defines): the files are written
         # to follow it, so the compiler gets it first; #line 1 keeps the files' own line numbers.
-        return tuple(profile.prelude + "#line 1\n" + t for t in texts)
+        return tuple((pre + "#line 1\n" + t) if pre else t for pre, t in zip(profile.prelude, texts))
     if not profile.glsl_es or any(glsl_version(t)[0] is not None for t in texts):
         return tuple(texts)
     if not any(_PRECISION.search(t) for t in texts):
