@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Optional
 
 import click
+import numpy as np
 
 from ..model.errors import GraderError, SceneError
 from ..model.lab import LabSpec
@@ -49,6 +50,9 @@ class LabReport:
     checks: int
     mistakes: int
     problems: tuple[Problem, ...]
+    # What the lab's interface profile cannot carry (its students see those checks skipped):
+    # said before students meet it, not counted as problems.
+    notes: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -250,6 +254,230 @@ def init_course(folder: Path, *, lab: str = "first-lab", scene: str = "course-sp
     return written
 
 
+@dataclass(frozen=True)
+class ProfileCourse:
+    """What ``init_course_for_profile`` wrote, and what the profile still cannot grade."""
+
+    files: tuple[Path, ...]
+    adapted: tuple[tuple[str, str, tuple[str, ...]], ...]  # (scene, its adapted name, what changed)
+    not_fed: tuple[tuple[str, str, int, str], ...]  # (lab, check, points, why) still skipped
+    dropped_mistakes: tuple[tuple[str, str], ...]  # (lab, mistake id) the profile's students cannot make
+    points: dict  # lab -> (points graded through the profile, points in all)
+    unseen_mistakes: tuple[tuple[str, str], ...] = ()  # (lab, mistake id) no check of the adapted scenes shows
+
+
+def _mistakes_passing(course: str, lab_ids: list[str]) -> dict[str, list[str]]:
+    """In a spawned child that sees ``course``: per lab, the listed mistakes that pass every check."""
+    import os
+
+    from ..io.locations import COURSE_ENV
+
+    os.environ[COURSE_ENV] = course
+    from ..gl.context import create_context
+    from ..grading.session import GradingSession
+    from ..io.labs import find_lab
+
+    session = GradingSession(create_context())
+    out: dict[str, list[str]] = {}
+    for lab_id in lab_ids:
+        lab = replace(find_lab(lab_id), interface=None, interface_ref=None)
+        with tempfile.TemporaryDirectory() as work:
+            from ..diagnose.submission import write_reference_submission
+
+            for i, mutant in enumerate(lab.mutants):
+                result = session.grade(lab, write_reference_submission(lab, Path(work) / f"m{i}", mutant),
+                                       include_hidden=True, seed=0, diagnose=False)
+                if all(c.passed for c in result.checks):
+                    out.setdefault(lab_id, []).append(mutant)
+    return out
+
+
+def _unseen_mistakes(folder: Path, lab_ids: list[str]) -> dict[str, list[str]]:
+    import multiprocessing
+
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        return pool.apply(_mistakes_passing, (str(Path(folder).resolve()), lab_ids))
+
+
+def _light_table(light) -> dict:
+    """A scene file's [[lights]] entry for an eye-space Light (space = "eye": written as it is)."""
+    kind = light.kind
+    t: dict = {"type": kind, "space": "eye"}
+    rgb = lambda c: [float(x) for x in c[:3]]  # noqa: E731
+    t.update(ambient=rgb(light.ambient), diffuse=rgb(light.diffuse), specular=rgb(light.specular))
+    if kind == "directional":
+        t["direction"] = rgb(light.position)
+    else:
+        w = float(light.position[3])
+        t["position"] = [float(x) / w for x in light.position[:3]]
+        t.update(constant_attenuation=float(light.constant_attenuation),
+                 linear_attenuation=float(light.linear_attenuation),
+                 quadratic_attenuation=float(light.quadratic_attenuation))
+    if kind == "spot":
+        t.update(spot_direction=[float(x) for x in light.spot_direction], spot_exponent=float(light.spot_exponent),
+                 spot_cutoff=float(light.spot_cutoff))
+    return t
+
+
+def _adapted_scene_toml(raw: dict, scene, adapted, name: str, changes) -> dict:
+    """The scene file ``raw`` with the adapted lighting and materials (everything else as it was)."""
+    out = dict(raw)
+    out["name"] = name
+    out["description"] = (f"Scene {scene.name!r} made to fit an interface profile by glgrade init: "
+                          + "; ".join(changes) + f".\n\nScene {scene.name!r}, before these changes: "
+                          + raw.get("description", "").strip())
+    out["lights"] = [_light_table(light) for light in adapted.lighting.lights]
+    model = dict(raw.get("light_model", {}))
+    model["global_ambient"] = [float(x) for x in adapted.lighting.global_ambient[:3]]
+    model["local_viewer"] = bool(adapted.lighting.local_viewer)
+    out["light_model"] = model
+    objects = []
+    for table, before, after in zip(raw.get("objects", []), scene.objects, adapted.objects):
+        table = dict(table)
+        if after.material != before.material:
+            m = after.material
+            table["material"] = {"ambient": list(map(float, m.ambient)), "diffuse": list(map(float, m.diffuse)),
+                                 "specular": list(map(float, m.specular)), "emission": list(map(float, m.emission)),
+                                 "shininess": float(m.shininess)}
+        objects.append(table)
+    out["objects"] = objects
+    return out
+
+
+def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] = ("lighting-terms",),
+                            title: Optional[str] = None) -> ProfileCourse:
+    """A course whose labs are the built-in ``labs`` made to fit interface ``profile_ref``.
+
+    Each check whose scene the profile cannot carry gets the nearest scene it can
+    (model/interface.py's adapt_scene: a point light for a directional one, no
+    attenuation, one light, ...), written into the course's scenes/ with what changed
+    in its description; the checks, their points and terms stay.  A check no scene of
+    the profile can serve (an emission check for a course without emission) stays and is
+    skipped with its note, and is listed here.  Mistakes whose sentence speaks of a
+    quantity the profile lacks are left out of the lab's list (its students cannot make
+    them).  ``glgrade --course FOLDER validate`` then proves the labs: the references
+    pass on the adapted scenes, every mistake left fails a check and is named.
+    """
+    import shutil
+    import tomllib
+
+    from ..gl.binding import default_profile
+    from ..io.labs import find_lab
+    from ..io.profiles import load_profile
+    from ..io.scenes import load_scene_by_name, scene_path
+    from ..io.toml_write import dumps
+    from ..model import matrices
+    from ..model.interface import adapt_scene, fit_scene, translate_names
+    from ..model.terms import isolate_term
+    from ..diagnose.catalogue import load_catalogue
+
+    folder = Path(folder)
+    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())):
+        raise GraderError(f"{folder}: exists and is not an empty folder; glgrade init writes a new course")
+    profile = load_profile(profile_ref)
+    if profile.is_default:
+        raise GraderError("--profile glgrade: the built-in labs are already written for glgrade's own interface")
+    files: list[Path] = []
+
+    def write(rel: str, text: str) -> None:
+        path = folder / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        files.append(path)
+
+    source = Path(profile.source) if profile.source and Path(profile.source).is_file() else None
+    if source is not None:  # the course carries its profile, named as its labs name it
+        write(f"labs/interfaces/{profile.name}.toml", source.read_text(encoding="utf-8"))
+    catalogue = load_catalogue()
+    glgrade = default_profile()
+    adapted_names: dict[str, str] = {}  # built-in scene -> the course's (itself when it fits)
+    adapted_scenes: dict[str, object] = {}
+    adapted, not_fed, dropped, points, unseen_list = [], [], [], {}, []
+    for lab_id in labs:
+        lab = find_lab(lab_id)
+        if lab.kind != "lighting":
+            raise GraderError(f"lab {lab_id} is a {lab.kind} lab; only lighting labs have an interface profile")
+        raw = tomllib.loads((lab.root / "lab.toml").read_text(encoding="utf-8"))
+        graded = total = 0
+        for check, table in zip(lab.checks, raw.get("checks", [])):
+            total += check.points
+            scene = load_scene_by_name(check.scene)
+            own = profile.for_program(check.program)
+            if check.scene in adapted_scenes:
+                scene = adapted_scenes[check.scene]
+            else:
+                target = (matrices.view_matrix(scene.camera) @ np.append(np.asarray(scene.camera.target, float), 1.0))[:3]
+                made, changes = adapt_scene(own, scene, target)
+                adapted_names[check.scene] = check.scene
+                if changes:
+                    name = f"{scene.name}-{profile.name}"
+                    raw_scene = tomllib.loads(scene_path(check.scene).read_text(encoding="utf-8"))
+                    for obj in raw_scene.get("objects", []):
+                        mesh_file = obj.get("mesh", {}).get("file")
+                        if mesh_file:  # the course's scene finds its mesh where the built-in one did
+                            src = (scene_path(check.scene).parent / mesh_file).resolve()
+                            dst = folder / "scenes" / mesh_file
+                            dst.parent.mkdir(parents=True, exist_ok=True)
+                            shutil.copyfile(src, dst)
+                            files.append(dst)
+                    write(f"scenes/{name}.toml", dumps(_adapted_scene_toml(raw_scene, scene, made, name, changes),
+                                                       f"Scene {scene.name!r} made to fit interface profile "
+                                                       f"{profile.name!r} by glgrade init --profile."))
+                    adapted_names[check.scene] = name
+                    adapted.append((scene.name, name, changes))
+                scene = adapted_scenes[check.scene] = made
+            table["scene"] = adapted_names[check.scene]
+            fit = fit_scene(own, isolate_term(scene, check.term), check.term)
+            if fit.skip:
+                not_fed.append((lab.id, check.id, check.points, fit.skip))
+            else:
+                graded += check.points
+        points[lab.id] = (graded, total)
+
+        def keep(ids):
+            out = []
+            for m in ids:
+                if m == "*" or m not in catalogue or translate_names(catalogue[m].message, glgrade, profile) is not None:
+                    out.append(m)
+                elif (lab.id, m) not in dropped:
+                    dropped.append((lab.id, m))
+            return out
+
+        raw["mutants"] = keep(raw.get("mutants", []))
+        for table in raw.get("checks", []):
+            if "mutants" in table:
+                table["mutants"] = keep(table["mutants"])
+        raw["interface"] = {"profile": profile.name}
+        raw["title"] = f"{raw.get('title', lab.id)} (interface {profile.name})"
+        write(f"labs/{lab.id}/lab.toml", dumps(raw, f"The built-in lab {lab.id!r} made to fit interface profile "
+                                                    f"{profile.name!r} by glgrade init --profile: scenes the profile "
+                                                    "cannot carry are replaced by adapted ones (scenes/), and mistakes "
+                                                    "its students cannot make are left out."))
+        readme = (lab.root / "README.md").read_text(encoding="utf-8") if (lab.root / "README.md").is_file() else ""
+        write(f"labs/{lab.id}/README.md",
+              f"> This course grades `{lab.id}` through the interface profile `{profile.name}`: write your shaders "
+              f"with the names that profile gives (`glgrade --course . interface {lab.id} YOUR_FOLDER` shows them).\n\n"
+              + readme)
+    # A mistake that no check of the adapted scenes can show (attenuation left out where no
+    # light is attenuated) would make validate fail: found by grading the mistakes, as
+    # validate does, in a child process that sees the new course.
+    unseen = _unseen_mistakes(folder, [lab_id for lab_id in labs])
+    for lab_id, ids in unseen.items():
+        path = folder / "labs" / lab_id / "lab.toml"
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+        raw["mutants"] = [m for m in raw.get("mutants", []) if m not in ids]
+        for table in raw.get("checks", []):
+            if "mutants" in table:
+                table["mutants"] = [m for m in table["mutants"] if m not in ids]
+        header = "\n".join(line[2:] for line in path.read_text(encoding="utf-8").splitlines() if line.startswith("# "))
+        path.write_text(dumps(raw, header), encoding="utf-8")
+        unseen_list.extend((lab_id, m) for m in ids)
+    write("README.md", f"# {title or 'Course ' + folder.resolve().name}\n\nThe built-in labs "
+                       f"{', '.join(labs)} made to fit the interface profile `{profile.name}` by "
+                       f"`glgrade init --profile`.  Prove them with `glgrade --course {folder} validate`.\n")
+    return ProfileCourse(tuple(files), tuple(adapted), tuple(not_fed), tuple(dropped), points, tuple(unseen_list))
+
+
 # -- glgrade validate -----------------------------------------------------------
 
 
@@ -318,13 +546,14 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     from ..diagnose.submission import write_reference_submission
 
     src = str(lab.root / "lab.toml")
+    notes = _interface_notes(lab) if lab.kind == "lighting" and lab.interface is not None else ()
     # The references and mistakes are written in glgrade's own interface: they prove the
     # lab's checks and scenes; the lab's interface profile was checked when the lab loaded.
     lab = replace(lab, interface=None, interface_ref=None)
     index = {c.id: i for i, c in enumerate(lab.checks)}
     problems = _static_problems(lab)
     if problems:  # rendering would only fail on the same problems
-        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems), notes)
     write = _write_colour_submission if lab.kind == "colour" else write_reference_submission
     reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
     for v in reference.errors:
@@ -341,7 +570,7 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
         elif not c.passed:
             problems.append(Problem(src, key, f"the reference fails its own check {c.id!r}: {c.message}"))
     if problems:
-        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems), notes)
     for i, mutant in enumerate(lab.mutants):
         result = session.grade(lab, write(lab, work / f"mutant-{i}", mutant), include_hidden=True, seed=0)
         failed = [c for c in result.checks if not c.passed]
@@ -353,7 +582,36 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
             problems.append(Problem(src, f"mutants[{i}]", f"the mistake {mutant!r} fails "
                                     f"{', '.join(c.id for c in failed)} but is diagnosed as "
                                     f"{', '.join(named) or 'nothing known'}"))
-    return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+    return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems), notes)
+
+
+def _interface_notes(lab: LabSpec) -> tuple[str, ...]:
+    """The checks ``lab``'s interface profile cannot carry (skipped for every student, with the
+    reason), and the points left: what a teacher should know before the students do."""
+    from ..io.scenes import load_scene_by_name
+    from ..model.interface import fit_scene
+    from ..model.terms import isolate_term
+
+    profile = lab.interface
+    if profile.is_default:
+        return ()
+    notes, graded, total = [], 0.0, 0.0
+    for i, check in enumerate(lab.checks):
+        total += check.points
+        try:
+            scene = load_scene_by_name(check.scene)
+        except SceneError:
+            continue  # a problem of its own, said by _static_problems
+        fit = fit_scene(profile.for_program(check.program), isolate_term(scene, check.term), check.term)
+        if fit.skip:
+            notes.append(f"checks[{i}] ({check.id}, {check.points:g} point{'s' if check.points != 1 else ''}): "
+                         f"skipped for every student: {fit.skip}")
+        else:
+            graded += check.points
+    if notes:
+        notes.append(f"interface {profile.name!r} grades {graded:g} of the lab's {total:g} points; "
+                     f"glgrade init COURSE --profile {profile.name} --from-lab LAB writes scenes it can carry")
+    return tuple(notes)
 
 
 def validate_scenes(scenes_dir: Path, session) -> list[Problem]:
@@ -460,6 +718,8 @@ def validate_command(labs, course) -> None:
     def show(report: LabReport) -> None:
         for p in report.problems:
             click.echo(str(p))
+        for note in report.notes:
+            click.echo(f"{report.lab}: note: {note}", err=True)
         if report.ok:
             click.echo(f"{report.lab}: ok ({report.checks} checks pass with the references, "
                        f"{report.mistakes} mistakes fail and are named)", err=True)
@@ -481,11 +741,37 @@ def validate_command(labs, course) -> None:
 @click.argument("folder", type=click.Path(path_type=Path))
 @click.option("--lab", "lab_id", default="first-lab", show_default=True, help="the id of the example lab")
 @click.option("--title", default=None, help="the course's title, for its README")
-def init_command(folder, lab_id, title) -> None:
-    """Write a new course folder (its own lab, scene, references, a README) at FOLDER."""
+@click.option("--profile", "profile_ref", metavar="NAME|FILE", default=None,
+              help="write the built-in lighting labs made to fit this interface profile (its scenes adapted)")
+@click.option("--from-lab", "from_labs", multiple=True, metavar="LAB",
+              help="with --profile: the built-in labs to adapt (default: lighting-terms); may be repeated")
+def init_command(folder, lab_id, title, profile_ref, from_labs) -> None:
+    """Write a new course folder (its own lab, scene, references, a README) at FOLDER.
+
+    With --profile, the course's labs are built-in lighting labs whose checks use scenes
+    the profile can carry (a single-light course gets point-light scenes without
+    attenuation); what it still cannot grade is listed.
+    """
     import re
 
-    if not re.fullmatch(r"[a-z0-9][a-z0-9-]*", lab_id):
-        raise GraderError(f"--lab {lab_id!r}: a lab id is lower-case letters, digits and hyphens")
-    written = init_course(folder, lab=lab_id, title=title)
-    click.echo(f"wrote {len(written)} files in {folder}; next: glgrade --course {folder} validate")
+    if profile_ref is None:
+        if from_labs:
+            raise GraderError("--from-lab goes with --profile")
+        if not re.fullmatch(r"[a-z0-9][a-z0-9-]*", lab_id):
+            raise GraderError(f"--lab {lab_id!r}: a lab id is lower-case letters, digits and hyphens")
+        written = init_course(folder, lab=lab_id, title=title)
+        click.echo(f"wrote {len(written)} files in {folder}; next: glgrade --course {folder} validate")
+        return
+    made = init_course_for_profile(folder, profile_ref, from_labs or ("lighting-terms",), title)
+    for scene, name, changes in made.adapted:
+        click.echo(f"scene {scene} -> {name}: " + "; ".join(changes))
+    for lab, check, pts, why in made.not_fed:
+        click.echo(f"{lab}: {check} ({pts:g} point{'s' if pts != 1 else ''}) is still not graded: {why}")
+    for lab, mistake in made.dropped_mistakes:
+        click.echo(f"{lab}: mistake {mistake} left out (it speaks of what the profile does not have)")
+    for lab, mistake in made.unseen_mistakes:
+        click.echo(f"{lab}: mistake {mistake} left out (no check of the adapted scenes shows it)")
+    for lab, (graded, total) in made.points.items():
+        click.echo(f"{lab}: {graded:g} of {total:g} points graded through the profile "
+                   f"({100 * graded / total:.0f} %)" if total else f"{lab}: no checks")
+    click.echo(f"wrote {len(made.files)} files in {folder}; next: glgrade --course {folder} validate")

@@ -43,9 +43,12 @@ class Behaviour:
 
 
 
-def _profile(lab):
-    """The lab's interface profile, or None for glgrade's own (every probe as written)."""
-    return lab.interface if lab.interface is not None and not lab.interface.is_default else None
+def _profile(lab, program=None):
+    """The interface profile ``program``'s shaders read (a profile's [programs.NAME] where it
+    has one), or None for glgrade's own (every probe as written)."""
+    if lab.interface is None or lab.interface.is_default:
+        return None
+    return lab.interface.for_program(program)
 
 
 def _in_profile(profile, text: str):
@@ -95,7 +98,7 @@ class _Examination:
         self.materials = tuple(state.materials(check.term))
         # A course's own interface: probes go through its names (gl/binding.py); a probe of a
         # quantity it lacks is not made.
-        self.profile = _profile(lab)
+        self.profile = _profile(lab, check.program)
         self.planned, self.cross = _plans(state, check.term, lab.provides_nmatrix, self.profile, self.lighting,
                                           self.materials)
         self.uploaded = _uploaded(state, check.term)
@@ -135,7 +138,7 @@ class _Examination:
         provide = self.lab.provides_nmatrix if probe.provide_nmatrix is None else probe.provide_nmatrix
         return self.state.renderer.render(self.student_program, lighting=probe.lighting,
                                           materials=list(probe.materials), provide_nmatrix=provide,
-                                          profile=self.lab.interface).colour
+                                          profile=self.profile).colour
 
     def observe(self, probe, zero_reference_too: bool):
         ref = self.reference_change(probe)
@@ -360,7 +363,7 @@ def with_behaviour(session, lab, check, reference_program, state, student_progra
     b = examine(session, lab, check, reference_program, state, student_program, student, masks,
                 [d.id for d in ranked])
     catalogue = {d.id: d for d in ranked if d.id not in b.contradicted}
-    profile = _profile(lab)
+    profile = _profile(lab, check.program)
     # Sentences in the student's names; one about a quantity their interface lacks is not said.
     named = [f for f in b.findings if f.names_mistake and _in_profile(profile, f.message) is not None]
     out, evidence = [], {}

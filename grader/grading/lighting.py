@@ -329,7 +329,7 @@ class LightingGrader:
         given), then behaviour's families and contradictions (``by_behaviour``)."""
         ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
-        profile = lab.interface or default_profile()
+        profile = (lab.interface or default_profile()).for_program(check.program)
         # A mistake is named in the words of the student's interface; one that speaks of a
         # quantity this interface lacks is not a mistake this student can make.
         messages = {m: translate_names(self.session.catalogue[m].message, default_profile(), profile) for m in ids}

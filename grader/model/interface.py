@@ -30,6 +30,8 @@ import re
 from dataclasses import dataclass, replace
 from typing import Optional
 
+import numpy as np
+
 from .scene import Light, Lighting, Material, Scene
 
 SPACES = ("eye", "world")
@@ -497,3 +499,122 @@ def transform_hint(profile: InterfaceProfile) -> str:
     else:
         return "check the vertex transform (object space to clip space)"
     return f"check the vertex transform: gl_Position = {chain} * {vertex}"
+
+
+# -- adapting a scene to what a profile can carry -------------------------------
+def adapt_scene(profile: InterfaceProfile, scene: Scene, eye_target=None) -> tuple[Scene, tuple[str, ...]]:
+    """The nearest scene a course of ``profile`` can be given, and what was changed (one
+    sentence each; none: ``scene`` fits already).
+
+    For ``glgrade init --profile``: a course with one point light and no attenuation
+    (the usual first lighting exercise) meets scenes with directional lights, two lights,
+    attenuation and emission, which ``fit_scene`` rightly skips.  The adapted scene keeps
+    the camera, the objects and the check's point, and makes each light one the course
+    has: lights past the profile's room dropped; a directional light where positions are
+    points becomes a point light far out in its direction (``eye_target``, the eye-space
+    point the camera looks at, is what "far out" is measured from); a point or spot light
+    where lights are directions becomes a directional light towards it; a spot light
+    without spot quantities a point light; attenuation removed where there is none; light
+    colours white, or the specular the diffuse, where the profile has no colour or one;
+    ambient colours, the global ambient and emission the course leaves out set to what it
+    assumes or to nothing; alpha 1 for vec3 colours.  The reference is drawn on the same
+    adapted scene, so a check stays a fair comparison of the same term.
+    """
+    if profile.is_default:
+        return scene, ()
+    have = _derivable(profile)
+    assumed = profile.assumed
+    changes: list[str] = []
+    target = np.asarray(eye_target if eye_target is not None else (0.0, 0.0, 0.0), dtype=np.float64)
+    lights = list(scene.lighting.lights)
+    if len(lights) > profile.max_lights:
+        dropped = (f"light {profile.max_lights}" if len(lights) == profile.max_lights + 1
+                   else f"lights {profile.max_lights}-{len(lights) - 1}")
+        changes.append(f"{dropped} dropped (the course has room for {profile.max_lights})")
+        lights = lights[:profile.max_lights]
+    position = profile.binding("light.position")
+    typed = profile.binding("light.type")
+    numbered = dict(typed.values) if typed is not None else None
+    apart = typed is not None and profile.binding("light.shine_direction") is not None
+    points_only = position is not None and position.encoding == "point" and not apart
+    directions_only = position is not None and position.encoding in ("towards", "from")
+    out = []
+    for i, light in enumerate(lights):
+        kind = light.kind
+        if kind == "spot" and (any(q not in have for q in SPOT) or (numbered is not None and "spot" not in numbered)):
+            light = replace(light, spot_cutoff=180.0, spot_exponent=0.0)
+            changes.append(f"light {i}: a point light at the spot's place (no spot lights)")
+            kind = "point"
+        if kind == "directional" and (points_only or (numbered is not None and "directional" not in numbered)):
+            d = np.asarray(light.position[:3], dtype=np.float64)
+            d = d / max(float(np.linalg.norm(d)), 1e-12)
+            far = 8.0 * max(float(np.linalg.norm(target)), 1.0)
+            p = target + far * d
+            light = replace(light, position=(float(p[0]), float(p[1]), float(p[2]), 1.0))
+            changes.append(f"light {i}: a point light {far:.3g} units out in the directional light's direction "
+                           "(the course's lights are points)")
+            kind = "point"
+        if kind != "directional" and (directions_only or (numbered is not None and kind not in numbered)):
+            d = np.asarray(light.position[:3], dtype=np.float64) / float(light.position[3]) - target
+            light = replace(light, position=(float(d[0]), float(d[1]), float(d[2]), 0.0), spot_cutoff=180.0)
+            changes.append(f"light {i}: a directional light towards where the {kind} light was (the course's lights "
+                           "are directions)")
+            kind = "directional"
+        attenuation = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
+        if attenuation != (1.0, 0.0, 0.0) and any(q not in have for q in ATTENUATION):
+            light = replace(light, constant_attenuation=1.0, linear_attenuation=0.0, quadratic_attenuation=0.0)
+            if kind != "directional":
+                changes.append(f"light {i}: no attenuation (the course has none)")
+        for field_ in ("diffuse", "specular"):
+            if f"light.{field_}" not in have and tuple(getattr(light, field_)[:3]) != (1.0, 1.0, 1.0):
+                light = replace(light, **{field_: (1.0, 1.0, 1.0, 1.0)})
+                changes.append(f"light {i}: {field_} white (the course's lights are white)")
+        if profile.binding("light.color") is not None and tuple(light.specular[:3]) != tuple(light.diffuse[:3]):
+            light = replace(light, specular=tuple(light.diffuse))
+            changes.append(f"light {i}: specular = diffuse (the course gives a light one colour)")
+        if "light.ambient" not in have and _rgb_nonzero(light.ambient):
+            fraction = assumed.get("light.ambient")
+            made = (0.0, 0.0, 0.0, 1.0) if fraction is None else tuple(
+                float(fraction) * float(c) for c in light.diffuse[:3]) + (1.0,)
+            if tuple(made[:3]) != tuple(light.ambient[:3]):
+                light = replace(light, ambient=made)
+                changes.append(f"light {i}: ambient {list(made[:3])} (the course's lights have "
+                               + ("no ambient colour)" if fraction is None else f"{fraction:g} x their colour)"))
+        if profile.builtin_state and kind == "spot" and float(light.spot_exponent) > BUILTIN_MAX_EXPONENT:
+            light = replace(light, spot_exponent=BUILTIN_MAX_EXPONENT)
+            changes.append(f"light {i}: spot exponent 128 (OpenGL's built-in state holds at most 128)")
+        out.append(light)
+    lighting = replace(scene.lighting, lights=tuple(out))
+    if "light_model.global_ambient" not in have:
+        value = assumed.get("light_model.global_ambient", NEUTRAL["light_model.global_ambient"])
+        value = tuple(float(x) for x in value)[:3]
+        if value != tuple(float(x) for x in lighting.global_ambient[:3]):
+            lighting = replace(lighting, global_ambient=value + (1.0,))
+            changes.append(f"global ambient {list(value)} (" + ("the course has none)" if not any(value)
+                                                                 else "what the course's shaders add)"))
+    if "light_model.local_viewer" not in have:
+        value = bool(assumed.get("light_model.local_viewer", NEUTRAL["light_model.local_viewer"]))
+        if value != lighting.local_viewer:
+            lighting = replace(lighting, local_viewer=value)
+            why = ("the course's shaders see from the camera's position" if "light_model.local_viewer" in profile.inferred
+                   else "as the course's shaders assume")
+            changes.append(f"{'a local' if value else 'an infinite'} viewer ({why})")
+    objects = []
+    vec3_colours = any(b is not None and b.type == "vec3" for b in (
+        profile.binding("material.diffuse"), profile.binding("light.diffuse_product")))
+    for o in scene.objects:
+        m = o.material
+        if "material.emission" not in have and _rgb_nonzero(m.emission):
+            value = assumed.get("material.emission", (0.0, 0.0, 0.0))
+            m = replace(m, emission=tuple(float(x) for x in value)[:3] + (1.0,))
+            changes.append(f"object {o.name!r}: emission {list(m.emission[:3])} (the course has none)")
+        if vec3_colours and float(m.diffuse[3]) != 1.0:
+            m = replace(m, diffuse=tuple(m.diffuse[:3]) + (1.0,))
+            changes.append(f"object {o.name!r}: opaque (the course's colours are vec3)")
+        if profile.builtin_state and float(m.shininess) > BUILTIN_MAX_EXPONENT:
+            m = replace(m, shininess=BUILTIN_MAX_EXPONENT)
+            changes.append(f"object {o.name!r}: shininess 128 (OpenGL's built-in state holds at most 128)")
+        objects.append(replace(o, material=m))
+    if not changes:
+        return scene, ()
+    return replace(scene, lighting=lighting, objects=tuple(objects)), tuple(changes)
