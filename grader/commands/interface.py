@@ -10,6 +10,7 @@ shaders are untrusted: a macro bomb must not hang the teacher's terminal).
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import click
@@ -61,21 +62,31 @@ def uploaded_as(b) -> str:
 
     extra = []
     if b.encoding:
-        extra.append({"point": "a point" + (" (w ignored: w = 1, point lights only)" if b.type == "vec4" else ""),
+        extra.append({"point": "a point" + ("; w is not read, fed 1: point lights only" if b.type == "vec4" else ""),
                       "typed": "point, or towards a directional light (light.type says)",
                       "towards": "towards the light", "from": "the way the light shines"}.get(b.encoding, b.encoding))
     if b.values:
         extra.append(", ".join(f"{kind} = {n}" for kind, n in b.values))
     if b.quantity in ATTRIBUTE_DEFAULTS:
         value = b.value if b.value is not None else ATTRIBUTE_DEFAULTS[b.quantity]
-        extra.append(f"{list(value)} at every vertex")
+        width = {"vec2": 2, "vec3": 3, "vec4": 4}[b.type]
+        extra.append(f"{_shown((tuple(value) + (1.0,) * 4)[:width])} at every vertex")
     if b.quantity == "attribute.normal" and b.type == "vec4":
         extra.append("w = 0")
     if b.quantity == "material.texture":
         extra.append("a 1x1 white texture")
     if b.quantity == "light.attenuation":
-        extra.append("(kc, kl, kq)")
+        extra.append("kc, kl, kq")
     return b.type + (f" ({'; '.join(extra)})" if extra else "")
+
+
+def _shown(value) -> str:
+    """A profile value as the TOML file writes it."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(_shown(v) for v in value) + "]"
+    return repr(value)
 
 
 def profile_lines(profile, lab) -> list[str]:
@@ -85,12 +96,12 @@ def profile_lines(profile, lab) -> list[str]:
         if quantity == "light.ambient":
             lines.append(f"assumes light.ambient = {value:g} x the light's colour" + (" (no ambient term)" if not value else ""))
         elif quantity in profile.inferred:
-            lines.append(f"assumes {quantity} = {value!r} (inferred: the shaders are given camera.position, so the "
+            lines.append(f"assumes {quantity} = {_shown(value)} (inferred: the shaders are given camera.position, so the "
                          "view direction comes from it; say assume.local_viewer = false if they use (0, 0, 1))")
         else:
-            lines.append(f"assumes {quantity} = {value}")
+            lines.append(f"assumes {quantity} = {_shown(value)}")
     for name, value in profile.constants:
-        lines.append(f"sets {name} = {value!r} on every draw".replace("True", "true").replace("False", "false"))
+        lines.append(f"sets {name} = {_shown(value)} on every draw")
     for stage, text in zip(("vertex", "fragment"), profile.prelude):
         if text:
             shown = text.rstrip("\n").replace("\n", " | ")
@@ -157,14 +168,17 @@ def interface_command(lab, submission, interface, timeout) -> None:
         active = linked.get(name)
         report = interface_report(own, name, declared, set(active) if isinstance(active, list) else None)
         table = Table(title=f"{name}: {files}", title_justify="left")
-        for column in ("quantity", "name", "uploaded as", "declared", "status"):
+        for column in ("quantity", "name", "uploaded as", "declared", "where", "status"):
             table.add_column(column, overflow="fold")
         for r in report.rows:
             style = _STATUS_STYLE.get(r.status, "")
             status = r.status + (" (used)" if r.used else "") + (f" - did you mean {r.hint}?" if r.hint else "")
             b = own.binding(r.quantity) if r.quantity else None
+            if r.status == "extra" and (r.declared or "").startswith("sampler"):
+                r = replace(r, expected="a 1x1 white texture, a unit of its own")  # gl/samplers.py binds it
             table.add_row(r.quantity or ("constant" if r.status != "extra" else "-"), r.name,
                           uploaded_as(b) if b is not None else (r.expected or "-"), r.declared or "-",
+                          r.where.rsplit(":", 1)[0] if "prelude" in r.where else (r.where or "-"),
                           f"[{style}]{status}[/{style}]" if style else status)
         console.print(table)
         if isinstance(active, str):

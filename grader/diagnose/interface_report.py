@@ -113,7 +113,8 @@ def interface_report(profile: InterfaceProfile, program: str, declarations: Decl
         # A course's switch the profile sets on every draw: it is set, never "stays 0".
         name = key.replace("{i}", "0")
         d = declared.get(name)
-        shown = f"constant {value!r}".replace("True", "true").replace("False", "false")
+        shown = "constant " + (("true" if value else "false") if isinstance(value, bool) else
+                               "[" + ", ".join(repr(v) for v in value) + "]" if isinstance(value, tuple) else repr(value))
         if d is None:
             rows.append(InterfaceRow(None, name, shown, None, "missing"))
             continue
@@ -129,7 +130,8 @@ def interface_report(profile: InterfaceProfile, program: str, declarations: Decl
             continue
         seen.add(free)
         used = active is not None and (name in active or free in active_free or free.removesuffix("[*]") in active)
-        close = difflib.get_close_matches(free, sorted(expected), n=1, cutoff=0.6)
+        # What a course's prelude declares is not the student's spelling: no "did you mean".
+        close = [] if d.file.endswith(" prelude") else difflib.get_close_matches(free, sorted(expected), n=1, cutoff=0.6)
         rows.append(InterfaceRow(None, free, None, d.type, "extra", f"{d.file}:{d.line}",
                                  close[0] if close else "", used))
     return InterfaceReport(profile.name, program, tuple(rows), declarations.builtins, declarations.unread,

@@ -86,6 +86,9 @@ def read_declarations(text: str, file: str, stage: str) -> Declarations:
     sizes = _sizes(clean)
     structs = {m.group(1): _fields(m.group(2), sizes) for m in _STRUCT.finditer(clean)}
     body = _STRUCT.sub(lambda m: "\n" * m.group(0).count("\n"), clean)
+    # Preprocessor lines declare nothing (#define attribute in: a course's prelude makes GLSL ES
+    # 1.00 words mean 3.00's), and read as declarations they would swallow the next lines.
+    body = re.sub(r"(?m)^[ \t]*#.*$", "", body)
     unread = []
     for m in _BLOCK.finditer(body):
         unread.append(f"{file}: uniform block {m.group(1)} (blocks are not bound by name)")

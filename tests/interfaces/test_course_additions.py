@@ -1,0 +1,132 @@
+"""Real courses' conventions that the profile format could not carry before (issue 20), graded unedited.
+
+Every shader under shaders/courses/ named here is our own, written in the convention
+of the public course code its profile's header names (docs/interface.md, "Real
+courses' shaders read", lists them): a Czech course's comments saved as Windows-1250,
+a per-light int type, a vec4 normal fed w = 0, a vertex colour, an ambient that is a
+fraction of the light colour or none, attenuation as one vec3, two programs of one lab
+with different names, a prelude the course's application puts before every file
+(three.js ShaderMaterial), textures multiplied into the material (a sampler2D and a
+samplerCube side by side), a spot cone in radians, a vec4 light position always read
+as a point.  The expected verdicts are what a reading of each shader says; every job
+is graded by one real worker process, as check and batch grade.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from grader.io.labs import load_lab
+from grader.io.profiles import with_interface
+from grader.isolation.executor import Job, LocalProcessExecutor
+
+HERE = Path(__file__).parent
+SHADERS = HERE / "shaders" / "courses"
+TERMS = ("ambient", "diffuse", "specular", "full")
+
+
+def _scene(name: str) -> str:
+    local = HERE / "scenes" / f"{name}.toml"
+    return str(local) if local.is_file() else name
+
+
+def _lab(root: Path, name: str, scene: str, programs=("phong",)) -> Path:
+    lab = root / name
+    lab.mkdir()
+    files = [f"{p}.{ext}" for p in programs for ext in ("vert", "frag")]
+    text = f'id = "{name}"\nfiles = {files!r}\n'.replace("'", '"')
+    for p in programs:
+        text += f'\n[[programs]]\nname = "{p}"\nvertex = "{p}.vert"\nfragment = "{p}.frag"\nreference = "{p}"\n'
+    for p in programs:
+        for term in TERMS:
+            check = term if len(programs) == 1 else f"{p}-{term}"
+            text += f'\n[[checks]]\nid = "{check}"\npoints = 1\nprogram = "{p}"\nscene = "{_scene(scene)}"\nterm = "{term}"\n'
+    (lab / "lab.toml").write_text(text)
+    return lab
+
+
+ALL = dict.fromkeys(TERMS, True)
+# (case, shaders, profile, scene, programs, verdicts; a check left out is skipped with its note)
+CASES = [
+    ("vsb-pg2", "vsb-pg2/correct", "vsb-pg2", "white-lamp", ("phong",), ALL),
+    ("digipen-typed", "digipen-typed/correct", "digipen-typed", "two-lights-torus", ("phong",), ALL),
+    # The kinds swapped: directional light used as a point, point light as a direction.
+    ("digipen-type-swapped", "digipen-typed/light-type-swapped", "digipen-typed", "two-lights-torus", ("phong",),
+     {"ambient": True, "diffuse": False, "specular": False, "full": False}),
+    ("dtu-vec4-normal", "dtu-vec4-normal/correct", "dtu-vec4-normal", "white-lamp-ball", ("phong",), ALL),
+    ("webgl-guide", "webgl-guide/correct", "webgl-guide", "white-point", ("gouraud",), ALL),
+    ("threejs", "threejs-shadermaterial/correct", "threejs-shadermaterial", "white-lamp", ("phong",),
+     {"diffuse": True, "specular": True, "full": True}),
+    ("engine-spot", "engine-default/correct", "engine-default", "spotlight-plane", ("phong",), ALL),
+    ("engine-point", "engine-default/correct", "engine-default", "sphere-point", ("phong",), ALL),
+    # The engine's own way: the ambient product outside the attenuation and the cone.
+    ("engine-ambient", "engine-default/ambient-not-attenuated", "engine-default", "spotlight-plane", ("phong",),
+     {"ambient": False, "diffuse": True, "specular": True, "full": False}),
+    ("spot-radians", "webgl-spot-radians/correct", "webgl-spot-radians", "white-spot", ("phong",),
+     {"diffuse": True, "specular": True, "full": True}),
+    # cos(radians(cutoff)) of a cutoff already in radians: a far narrower cone.
+    ("spot-degrees", "webgl-spot-radians/cone-in-degrees", "webgl-spot-radians", "white-spot", ("phong",),
+     {"diffuse": False, "specular": False, "full": False}),
+    ("learnopengl-basic", "learnopengl-basic/correct", "learnopengl-basic", "white-lamp", ("phong",), ALL),
+    ("two-chapters", "learnopengl-two-chapters/correct", "learnopengl-two-chapters", "white-lamp",
+     ("phong", "gouraud"), {f"{p}-{t}": True for p in ("phong", "gouraud") for t in TERMS}),
+]
+
+
+def _unfed_colour_profile(root: Path) -> Path:
+    """webgl-guide without its vertex colour: a_Color is then never fed and reads (0, 0, 0, 1)."""
+    text = (HERE / "profiles" / "webgl-guide.toml").read_text()
+    path = root / "webgl-guide-no-colour.toml"
+    path.write_text(re.sub(r"(?m)^color = .*\n", "", text).replace('name = "webgl-guide"', 'name = "no-colour"'))
+    return path
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    root = tmp_path_factory.mktemp("course-additions")
+    jobs = []
+    for case, shaders, profile, scene, programs, _ in CASES:
+        lab = with_interface(load_lab(_lab(root, case, scene, programs)), str(HERE / "profiles" / f"{profile}.toml"))
+        jobs.append(Job(case, lab, SHADERS / shaders, include_hidden=False, diagnose=False))
+    unfed = with_interface(load_lab(_lab(root, "unfed-colour", "white-point", ("gouraud",))),
+                           str(_unfed_colour_profile(root)))
+    jobs.append(Job("unfed-colour", unfed, SHADERS / "webgl-guide" / "correct", include_hidden=False, diagnose=False))
+    results = {}
+    LocalProcessExecutor(jobs=1, timeout=240).map(jobs, lambda job, r: results.__setitem__(job.student, r))
+    return results
+
+
+@pytest.mark.parametrize("case, shaders, profile, scene, programs, expected", CASES, ids=[c[0] for c in CASES])
+def test_a_course_convention_is_graded_unedited(graded, case, shaders, profile, scene, programs, expected):
+    result = graded[case]
+    assert not result.errors, [(e.id, e.message) for e in result.errors]
+    assert {c.id: c.passed for c in result.checks} == expected, [(c.id, c.message) for c in result.checks]
+    skipped = [s for s in result.skipped if ": skipped: " in s]
+    assert len(skipped) == len(TERMS) * len(programs) - len(expected), skipped
+    # A skipped check says why, in the course's terms: here only ambient, which the course has none of.
+    assert all(s.startswith("ambient: skipped: ") and "no ambient light" in s for s in skipped), skipped
+
+
+def test_windows_1250_comments_cost_nothing_and_are_said_once_per_file(graded):
+    notes = [s for s in graded["vsb-pg2"].skipped if "not UTF-8" in s]
+    assert len(notes) == 2 and all("costs nothing" in n for n in notes), notes
+    assert notes[0].startswith("phong.vert: comments on lines 2, ") and "Windows-1250" in notes[0]
+
+
+def test_an_unfed_vertex_colour_makes_every_term_black(graded):
+    result = graded["unfed-colour"]
+    assert not any(c.passed for c in result.checks)
+    assert all("adds no light" in c.message or "black" in c.message for c in result.checks
+               if c.id in ("diffuse", "specular")), [c.message for c in result.checks]
+
+
+def test_an_ambient_fraction_is_drawn_for_reference_and_student_with_a_note(graded):
+    notes = [s for s in graded["learnopengl-basic"].skipped if s.startswith("the light ambient:")]
+    assert notes and "0.1 x their colour" in notes[0] and "(in ambient, full)" in notes[0], notes
+
+
+def test_two_programs_read_their_own_names(graded):
+    reports = graded["two-chapters"]
+    assert reports.score == reports.max_score == 8

@@ -1,0 +1,220 @@
+"""The profile format's additions for real courses (issue 20): keys, their validation, what
+they upload, scene fitting and adapting, and the wording around them."""
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from grader.io.profiles import ProfileError, load_profile, profile_from_table
+from grader.io.scenes import load_scene, load_scene_by_name
+from grader.io.toml_write import dumps
+from grader.model.interface import adapt_scene, fit_scene, light_values, prepare_sources
+from grader.model.scene import Light, Material
+from grader.model.terms import isolate_term
+
+HERE = Path(__file__).parent
+
+
+def _error(table) -> str:
+    with pytest.raises(ProfileError) as info:
+        profile_from_table(table, "course.toml")
+    return str(info.value)
+
+
+TYPED = {"type": {"name": "lights[{i}].type", "values": {"directional": 0, "point": 1}}}
+
+
+@pytest.mark.parametrize("table, key, why", [
+    ({"name": "t", "light": {"type": "kind"}}, "light.type.values", "values = { directional = N"),
+    ({"name": "t", "light": {"type": {"name": "kind", "values": {"area": 3}}}}, "light.type.values.area",
+     "not a kind of light"),
+    ({"name": "t", "light": {"type": {"name": "kind", "values": {"point": 1.5}}}}, "light.type.values.point",
+     "must be an integer"),
+    ({"name": "t", "light": {"type": {"name": "kind", "values": {"point": 1, "spot": 1}}}}, "light.type.values",
+     "could not tell them apart"),
+    ({"name": "t", "light": {"diffuse": {"name": "d", "values": {"point": 1}}}}, "light.diffuse.values",
+     "only light.type has values"),
+    ({"name": "t", "material": {"diffuse": {"name": "kd", "value": [1, 1, 1, 1]}}}, "material.diffuse.value",
+     "fed a stated value"),
+    ({"name": "t", "attributes": {"color": {"name": "c", "type": "vec3", "value": [1, 1, 1, 1]}}},
+     "attributes.color.value", "must be 3 numbers"),
+    ({"name": "t", "light": {"position": {"name": "p", "type": "vec3", "encoding": "typed"}}},
+     "light.position.encoding", "need light.type"),
+    ({"name": "t", "light": {"position": {"name": "p", "type": "vec4", "encoding": "towards"}}},
+     "light.position.encoding", "does not fit a vec4"),
+    ({"name": "t", "light": {"spot_cutoff": {"name": "c", "encoding": "turns"}}}, "light.spot_cutoff.encoding",
+     "degrees, cosine, radians"),
+    ({"name": "t", "light": {"attenuation": {"name": "att", "type": "vec4"}}}, "light.attenuation.type",
+     "uploaded as vec3"),
+    ({"name": "t", "material": {"texture": {"name": "tex", "type": "samplerCube"}}}, "material.texture.type",
+     "uploaded as sampler2D"),
+    ({"name": "t", "assume": {"light_ambient": 1.5}}, "assume.light_ambient", "from 0 (no ambient term) to 1"),
+    ({"name": "t", "light": {"ambient": "la"}, "assume": {"light_ambient": 0.2}}, "assume.light_ambient",
+     "cannot also be assumed"),
+    ({"name": "t", "prelude": 330}, "prelude", "or a table { vertex = TEXT"),
+    ({"name": "t", "prelude": {"geometry": "#version 330"}}, "prelude.geometry", "unknown key"),
+    ({"name": "t", "prelude": {"vertex": "#version 330\x00"}}, "prelude.vertex", "must be text"),
+    ({"name": "t", "programs": {"flat": "other.toml"}}, "programs", "a table of program name"),
+    ({"name": "t", "programs": {"flat": {"name": "x"}}}, "programs.flat", "not another name"),
+    # A program's own sections are checked as a profile is: the key names the program.
+    ({"name": "t", "programs": {"flat": {"material": {"shine": "s", "shininess": "s"}}}},
+     "material.shininess", "a second time"),
+])
+def test_a_broken_addition_is_rejected_with_file_key_why(table, key, why):
+    message = _error(table)
+    assert f": {key}: " in message and why in message, message
+    assert message.startswith("course.toml"), message
+
+
+def test_the_light_type_is_uploaded_in_the_courses_numbering_and_fits_only_its_kinds():
+    from grader.gl.binding import _light_value
+
+    p = load_profile(str(HERE / "profiles" / "digipen-typed.toml"))
+    numbers = p.binding("light.type").values
+    assert _light_value(p, "type", "point", None, np.eye(4), numbers) == 1
+    assert _light_value(p, "type", "directional", None, np.eye(4), numbers) == 0
+    sun = Light(position=(0.0, 1.0, 0.0, 0.0), diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 1))
+    assert light_values(sun, Material())["light.shine_direction"] == (-0.0, -1.0, -0.0)
+    assert fit_scene(p, load_scene_by_name("two-lights-torus")).skip is None  # a directional and a point light
+    spot = fit_scene(p, load_scene_by_name("spotlight-plane")).skip
+    assert "is a spot light" in spot and "numbers only directional, point lights" in spot
+    # Without a shine direction beside it, a point position cannot carry a directional light.
+    alone = profile_from_table({"name": "t", "lights": 2, "light": {
+        **TYPED, "position": {"name": "lights[{i}].position", "type": "vec3", "encoding": "point"}}}, "course.toml")
+    assert "points only" in fit_scene(alone, load_scene_by_name("sphere-directional")).skip
+
+
+def test_a_vec4_position_always_read_as_a_point_gets_w_1_and_point_lights_only():
+    from grader.gl.binding import _as_type, _light_value
+
+    p = profile_from_table({"name": "t", "light": {"position": {"name": "lp", "type": "vec4", "encoding": "point"}}},
+                           "course.toml")
+    value = _light_value(p, "position", (2.0, 4.0, 6.0, 2.0), "point", np.eye(4))
+    assert _as_type(value, "vec4") == (1.0, 2.0, 3.0, 1.0)
+    assert "gives lights as points only" in fit_scene(p, load_scene_by_name("sphere-directional")).skip
+
+
+def test_a_cutoff_in_radians_and_attenuation_as_one_vec3():
+    import math
+
+    from grader.gl.binding import _light_value
+
+    p = profile_from_table({"name": "t", "light": {"attenuation": "att",
+                                                  "spot_cutoff": {"name": "c", "encoding": "radians"}}},
+                           "course.toml")
+    assert _light_value(p, "spot_cutoff", 30.0, "radians", np.eye(4)) == pytest.approx(math.pi / 6)
+    light = Light(constant_attenuation=1.0, linear_attenuation=0.25, quadratic_attenuation=0.5)
+    assert light_values(light, Material())["light.attenuation"] == (1.0, 0.25, 0.5)
+    # The packed vec3 carries what the three floats would: attenuated scenes are drawn.
+    assert "attenuated" not in (fit_scene(p, load_scene_by_name("sphere-point")).skip or "")
+
+
+def test_a_world_space_profile_with_the_camera_infers_a_local_viewer_and_says_so():
+    table = {"name": "t", "space": "world", "camera": {"position": "eye"},
+             "matrices": {"model": "M", "view": "V", "projection": "P"},
+             "light_model": {"global_ambient": "ga"},
+             "light": {"position": "lp", "ambient": "la", "diffuse": "ld", "specular": "ls"},
+             "material": {"ambient": "ka", "diffuse": "kd", "specular": "ks", "shininess": "ns"}}
+    p = profile_from_table(table, "course.toml")
+    assert p.assumed["light_model.local_viewer"] is True and p.inferred == ("light_model.local_viewer",)
+    fit = fit_scene(p, load_scene_by_name("sphere-directional"))  # an infinite viewer in the scene
+    assert fit.scene.lighting.local_viewer is True
+    assert any("given the camera's position" in n for n in fit.notes), fit.notes
+    # Said otherwise, it is not inferred.
+    said = profile_from_table({**table, "assume": {"local_viewer": False}}, "course.toml")
+    assert said.assumed["light_model.local_viewer"] is False and not said.inferred
+
+
+def test_light_and_global_ambient_do_not_skip_checks_whose_materials_reflect_no_ambient():
+    p = profile_from_table({"name": "t", "light": {"position": {"name": "p", "type": "vec3"}, "attenuation": "att",
+                                                  "diffuse": "ld", "specular": "ls"},
+                            "material": {"ambient": "ka", "diffuse": "kd", "specular": "ks", "shininess": "ns"}},
+                           "course.toml")
+    scene = load_scene_by_name("sphere-point")  # a light ambient and a global ambient
+    assert "has an ambient colour" in fit_scene(p, scene).skip  # all terms: they show
+    for term in ("diffuse", "specular"):  # the material's ambient is zeroed: they cannot show
+        assert fit_scene(p, isolate_term(scene, term), term).skip is None
+
+
+def test_an_ambient_fraction_or_none():
+    scene = load_scene_by_name("sphere-point")
+    light = {"position": {"name": "p", "type": "vec3"}, "attenuation": "att", "diffuse": "ld", "specular": "ls"}
+    tenth = profile_from_table({"name": "t", "light": light,
+                                "assume": {"global_ambient": [0, 0, 0], "light_ambient": 0.1}}, "c.toml")
+    fit = fit_scene(tenth, scene)
+    assert fit.scene.lighting.lights[0].ambient[:3] == pytest.approx(
+        tuple(0.1 * c for c in scene.lighting.lights[0].diffuse[:3]))
+    assert any("0.1 x their colour" in n for n in fit.notes)
+    none = profile_from_table({"name": "t", "light": light,
+                               "assume": {"global_ambient": [0, 0, 0], "light_ambient": 0}}, "c.toml")
+    ambient = fit_scene(none, isolate_term(scene, "ambient"), "ambient")
+    assert ambient.skip and "no ambient light" in ambient.skip
+
+
+def test_a_profile_for_several_programs_gives_each_its_own_names():
+    p = load_profile(str(HERE / "profiles" / "learnopengl-two-chapters.toml"))
+    gouraud, phong = p.for_program("gouraud"), p.for_program("phong")
+    assert phong is p and gouraud.binding("light.position").name == "lightPos"
+    assert gouraud.binding("matrix.model").name == "model"  # what the program's table leaves is the profile's
+    assert gouraud.binding("light.constant_attenuation") is None  # its [light] replaces the profile's
+
+
+def test_a_prelude_goes_before_each_stage_with_the_files_own_line_numbers():
+    p = load_profile(str(HERE / "profiles" / "threejs-shadermaterial.toml"))
+    vs, fs = prepare_sources(("void main() {}\n", "void main() {}\n"), p)
+    assert vs.startswith("#version 300 es\n#define attribute in") and "#line 1\nvoid main" in vs
+    assert "in vec3 position;" in vs and "in vec3 position;" not in fs and "pc_fragColor" in fs
+
+
+def test_declarations_after_a_prelude_are_the_preludes_not_the_files():
+    from grader.io.glsl_declarations import read_declarations_after
+
+    d = read_declarations_after("#define N 3\nuniform mat4 M;\n", "uniform vec3 lights[N];\n", "a.vert", "vertex")
+    where = {x.name: (x.file, x.line) for x in d.items}
+    assert where["M"] == ("the vertex prelude", 2) and where["lights[2]"] == ("a.vert", 1)
+
+
+def test_an_adapted_scene_is_one_a_single_light_course_can_be_given():
+    p = load_profile(str(HERE / "profiles" / "learnopengl-materials.toml"))
+    torus = load_scene_by_name("two-lights-torus")
+    made, changes = adapt_scene(p, torus)
+    assert len(made.lighting.lights) == 1 and made.lighting.lights[0].kind == "point"
+    assert fit_scene(p, made).skip is None and any("light 1 dropped" in c for c in changes)
+    glow, changes = adapt_scene(p, load_scene_by_name("glow-point"))
+    light = glow.lighting.lights[0]
+    assert (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation) == (1.0, 0.0, 0.0)
+    assert all(o.material.emission[:3] == (0.0, 0.0, 0.0) for o in glow.objects) and fit_scene(p, glow).skip is None
+    # A scene the course can be given is left as it is, but for what the course assumes.
+    lamp = load_scene(HERE / "scenes" / "white-lamp.toml")
+    made, changes = adapt_scene(p, lamp)
+    assert changes == ("global ambient [0.0, 0.0, 0.0] (the course has none)",)
+    assert made.lighting.lights == lamp.lighting.lights and made.objects == lamp.objects
+    assert adapt_scene(p, made) == (made, ())
+
+
+def test_toml_written_reads_back_as_the_same_data():
+    data = {"name": "x", "description": 'two\nlines with "quotes" and \\ back', "flag": True, "n": 3,
+            "v": [1.0, 2.5e-7, -3.0], "rot": [[1.0, 0.0, 0.0, 30.0]], "t": {"a": 1, "b": {"c": "d"}},
+            "objects": [{"name": "o", "mesh": {"primitive": "torus"}}, {"name": "p", "mesh": {"file": "m.ply"}}],
+            "odd key": "é"}
+    assert tomllib.loads(dumps(data, "a header\nof two lines")) == data
+
+
+def test_interface_report_rows_for_constants_and_samplers():
+    from grader.diagnose.interface_report import interface_report
+    from grader.io.glsl_declarations import read_declarations
+
+    p = profile_from_table({"name": "t", "lights": 2, "constants": {"lights[{i}].on": True, "mode": 1},
+                            "light": {"diffuse": "lights[{i}].diffuse"}}, "course.toml")
+    text = ("struct L { vec4 diffuse; bool on; };\nuniform L lights[2];\nuniform int mode;\n"
+            "uniform samplerCube env;\n")
+    report = interface_report(p, "phong", read_declarations(text, "a.frag", "fragment"),
+                              {"lights[0].diffuse", "lights[0].on", "mode", "env"})
+    rows = {r.name: r for r in report.rows}
+    assert rows["lights[0].on"].status == "ok" and rows["mode"].status == "ok"
+    assert "stays 0" not in " ".join(r.sentence("t") for r in report.rows if r.name != "env")
+    assert rows["env"].status == "extra" and "1x1 white texture" in rows["env"].sentence("t")
+    assert not report.problems  # a sampler it does not name is bound, a constant is set
