@@ -175,7 +175,7 @@ def test_other_encodings_are_refused_naming_the_file_and_what_was_found(graded, 
 def test_a_comment_that_is_not_utf8_costs_nothing_and_is_said_once(graded, case, lines):
     result = graded[case]
     _passes(result)
-    said = [n for n in result.skipped if "is not UTF-8" in n]
+    said = [n for n in result.skipped if "not UTF-8" in n]
     assert len(said) == (2 if lines else 1), result.skipped  # one note per file read leniently
     assert all("costs nothing" in n and "comment" in n for n in said)
     if lines:
