@@ -30,4 +30,19 @@ class ColourGrader:
         for c in results:
             if on_check:
                 on_check(c)
-        return LabOutcome(tuple(results), tuple(verdicts))
+        return LabOutcome(tuple(results), tuple(verdicts), _read_notes(folder))
+
+
+def _read_notes(folder: Path) -> tuple[str, ...]:
+    """The note of a colour.glsl whose comments are not UTF-8 (read leniently, io/shaders.py),
+    said as the lighting labs say it; a file that was refused has its verdict instead."""
+    from ..colour.evaluate import STUDENT_FILE
+    from ..io.shaders import read_student_file_noted
+    from ..model.errors import SubmissionFileError
+    from ..model.text import printable
+
+    try:
+        _, note = read_student_file_noted(Path(folder), STUDENT_FILE)
+    except SubmissionFileError:
+        return ()
+    return (printable(note),) if note else ()

@@ -132,3 +132,11 @@ def test_bom_crlf_and_czech_comments_are_fine(ctx, colour_lab, tmp_path, checks_
     (tmp_path / "colour.glsl").write_bytes(b"\xef\xbb\xbf// a\r\n\r\nfloat luminance(vec3 rgb) {\r\n  return rgb.x + nope;\r\n}\r\n")
     _, verdicts = grade_colour_checks(ctx, colour_lab, tmp_path, checks_for(["luminance"]))
     assert verdicts and {v.line for v in verdicts} == {4}
+
+
+def test_a_windows_1250_comment_costs_nothing_and_is_noted(grading, colour_lab, tmp_path):
+    (tmp_path / "colour.glsl").write_bytes(("// Barevné modely, uloženo ve Windows-1250\n" + REFERENCE).encode("cp1250"))
+    result = grading.grade(colour_lab, tmp_path, diagnose=False)
+    assert not result.errors and all(c.passed for c in result.checks)
+    assert any(n.startswith("colour.glsl: a comment on line 1 is not UTF-8") and "costs nothing" in n
+               for n in result.skipped), result.skipped
