@@ -287,7 +287,7 @@ def load_lab(path: str | Path) -> LabSpec:
             raise LabError(src, "interface", "only lighting labs have an interface profile")
         from .profiles import lab_profile
 
-        interface = lab_profile(data["interface"], src, path.parent, [(p.vertex, p.fragment) for p in programs])
+        interface = lab_profile(data["interface"], src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
 
     return LabSpec(
         id=lab_id,

@@ -369,7 +369,9 @@ def lab_profile(table, src: str, lab_root: Path, programs=()) -> InterfaceProfil
     solution) that declare the whole interface: the profile is checked
     against them, so a profile naming a uniform the course's shaders lack is
     rejected when the lab is loaded, not discovered in a student's grades.
-    ``programs`` are the lab's (vertex, fragment) file names.
+    ``programs`` are the lab's (name, vertex, fragment) (or (vertex, fragment)): each is
+    checked against the profile its shaders read (a profile's ``[programs.NAME]``), its
+    prelude's declarations counted.
     """
     if isinstance(table, str):
         table = {"profile": table}
@@ -390,21 +392,23 @@ def lab_profile(table, src: str, lab_root: Path, programs=()) -> InterfaceProfil
     if declared_in is not None:
         if not isinstance(declared_in, str):
             _fail(src, "interface.declared_in", f"must be a folder of the lab, got {declared_in!r}")
-        from .glsl_declarations import read_declarations
+        from .glsl_declarations import read_declarations_after
 
         folder = (lab_root / declared_in).resolve()
         if not folder.is_dir() or lab_root.resolve() not in folder.parents:
             _fail(src, "interface.declared_in", f"{declared_in!r} is not a folder inside the lab")
-        for vertex, fragment in programs:
+        for item in programs:
+            program, vertex, fragment = item if len(item) == 3 else (None, *item)
+            own = profile.for_program(program)
             texts = []
-            for name, stage in ((vertex, "vertex"), (fragment, "fragment")):
+            for name, stage, prelude in ((vertex, "vertex", own.prelude[0]), (fragment, "fragment", own.prelude[1])):
                 if not (folder / name).is_file():
                     _fail(src, "interface.declared_in", f"{declared_in}/{name} does not exist")
-                texts.append(read_declarations((folder / name).read_text(encoding="utf-8", errors="replace"),
-                                               name, stage))
+                texts.append(read_declarations_after(prelude, (folder / name).read_text(encoding="utf-8", errors="replace"),
+                                                     name, stage))
             merged = texts[0].merged(texts[1])
             declared = {d.name: d.type for d in merged.items if d.storage in ("uniform", "attribute")}
-            check_declared(profile, declared, f"{declared_in}/{vertex} + {fragment}")
+            check_declared(own, declared, f"{declared_in}/{vertex} + {fragment}")
     return profile
 
 

@@ -218,3 +218,30 @@ def test_interface_report_rows_for_constants_and_samplers():
     assert "stays 0" not in " ".join(r.sentence("t") for r in report.rows if r.name != "env")
     assert rows["env"].status == "extra" and "1x1 white texture" in rows["env"].sentence("t")
     assert not report.problems  # a sampler it does not name is bound, a constant is set
+
+
+def test_declared_in_checks_each_program_against_its_own_names(tmp_path):
+    import shutil
+
+    from grader.io.labs import load_lab
+    from grader.model.errors import LabError
+
+    tmp_path = tmp_path / "two"
+    shutil.copytree(HERE / "shaders" / "courses" / "learnopengl-two-chapters" / "correct", tmp_path / "starter")
+    profile = (HERE / "profiles" / "learnopengl-two-chapters.toml").read_text()
+    checks = "".join(f'\n[[checks]]\nid = "{p}"\npoints = 1\nprogram = "{p}"\nscene = "sphere-point"\n'
+                     for p in ("phong", "gouraud"))
+    programs = "".join(f'\n[[programs]]\nname = "{p}"\nvertex = "{p}.vert"\nfragment = "{p}.frag"\nreference = "{p}"\n'
+                       for p in ("phong", "gouraud"))
+
+    def lab(profile_text):
+        (tmp_path / "course.toml").write_text(profile_text)
+        (tmp_path / "lab.toml").write_text(
+            f'id = "two"\nfiles = ["phong.vert", "phong.frag", "gouraud.vert", "gouraud.frag"]\n{programs}{checks}'
+            '\n[interface]\nprofile = "course.toml"\ndeclared_in = "starter"\n')
+        return load_lab(tmp_path)
+
+    assert lab(profile).interface.for_program("gouraud").binding("light.position").name == "lightPos"
+    with pytest.raises(LabError) as info:
+        lab(profile.replace('name = "lightPos"', 'name = "lightPosition"'))
+    assert "[programs.gouraud]" in str(info.value) and "'lightPosition', which starter/gouraud.vert" in str(info.value)
