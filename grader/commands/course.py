@@ -385,9 +385,13 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
         path.write_text(text, encoding="utf-8")
         files.append(path)
 
+    import re
+
+    # The profile's name made a file name (labs find a profile by its file's stem).
+    slug = re.sub(r"[^A-Za-z0-9_-]+", "-", profile.name).strip("-") or "course"
     source = Path(profile.source) if profile.source and Path(profile.source).is_file() else None
     if source is not None:  # the course carries its profile, named as its labs name it
-        write(f"labs/interfaces/{profile.name}.toml", source.read_text(encoding="utf-8"))
+        write(f"labs/interfaces/{slug}.toml", source.read_text(encoding="utf-8"))
     catalogue = load_catalogue()
     glgrade = default_profile()
     adapted_names: dict[str, str] = {}  # built-in scene -> the course's (itself when it fits)
@@ -410,7 +414,7 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
                 made, changes = adapt_scene(own, scene, target)
                 adapted_names[check.scene] = check.scene
                 if changes:
-                    name = f"{scene.name}-{profile.name}"
+                    name = f"{scene.name}-{slug}"
                     raw_scene = tomllib.loads(scene_path(check.scene).read_text(encoding="utf-8"))
                     for obj in raw_scene.get("objects", []):
                         mesh_file = obj.get("mesh", {}).get("file")
@@ -447,7 +451,7 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
         for table in raw.get("checks", []):
             if "mutants" in table:
                 table["mutants"] = keep(table["mutants"])
-        raw["interface"] = {"profile": profile.name}
+        raw["interface"] = {"profile": slug if source is not None else profile.name}
         raw["title"] = f"{raw.get('title', lab.id)} (interface {profile.name})"
         write(f"labs/{lab.id}/lab.toml", dumps(raw, f"The built-in lab {lab.id!r} made to fit interface profile "
                                                     f"{profile.name!r} by glgrade init --profile: scenes the profile "

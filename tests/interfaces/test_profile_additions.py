@@ -245,3 +245,14 @@ def test_declared_in_checks_each_program_against_its_own_names(tmp_path):
     with pytest.raises(LabError) as info:
         lab(profile.replace('name = "lightPos"', 'name = "lightPosition"'))
     assert "[programs.gouraud]" in str(info.value) and "'lightPosition', which starter/gouraud.vert" in str(info.value)
+
+
+def test_a_typed_vec3_is_a_point_or_the_direction_towards_a_directional_light():
+    from grader.gl.binding import _light_value
+
+    p = profile_from_table({"name": "t", "lights": 2, "light": {
+        **TYPED, "position": {"name": "lights[{i}].position", "type": "vec3", "encoding": "typed"}}}, "course.toml")
+    assert _light_value(p, "position", (2.0, 4.0, 6.0, 2.0), "typed", np.eye(4)) == (1.0, 2.0, 3.0)
+    assert _light_value(p, "position", (0.0, 1.0, 0.0, 0.0), "typed", np.eye(4)) == (0.0, 1.0, 0.0)
+    skip = fit_scene(p, load_scene_by_name("sphere-directional")).skip  # (skipped for its light's colour)
+    assert "points only" not in skip and "is directional" not in skip
