@@ -27,7 +27,7 @@ from ..model.shader import ShaderSource
 from .binding import (attribute_names, bind, default_profile, lighting_values, matrix_values,  # noqa: F401
                       scene_values, set_uniform)  # (scene_values, set_uniform: API)
 from .program import build_program
-from .samplers import bind_samplers, sampler_plan
+from .samplers import bind_samplers, sampler_plan, validation_log
 
 LIGHT_FIELDS = (
     ("ambient", "ambient"),
@@ -272,6 +272,9 @@ class SceneRenderer:
         colour = self._read(self._fbo, 0, 4)
         depth = self._read(self._fbo, -1, 1)[..., 0]
         t2 = time.perf_counter()
+        if error != "GL_NO_ERROR":
+            why = validation_log(program)  # what GL says of the program, where it says anything
+            error = f"{error}; program validation: {why}" if why else error
         return RenderedImage(colour, depth, {"draw": t1 - t0, "readback": t2 - t1},
                              gl_error=None if error == "GL_NO_ERROR" else error)
 

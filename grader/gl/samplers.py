@@ -74,3 +74,30 @@ def bind_samplers(ctx, program, plan) -> None:
             tex = _white(ctx, kind)
             for u in range(unit, unit + length):
                 tex.use(location=u)
+
+
+def validation_log(program) -> Optional[str]:
+    """Why GL will not draw with ``program`` in the current state (glValidateProgram's log),
+    or None when it validates or cannot be asked.
+
+    Asked only after a draw was refused, through PyOpenGL on the current EGL context
+    (moderngl has no glValidateProgram): its import costs some 100 ms, which no draw that
+    works pays.
+    """
+    import os
+    import sys
+
+    if "OpenGL" in sys.modules and os.environ.get("PYOPENGL_PLATFORM") != "egl":
+        return None  # PyOpenGL is bound to another platform: it cannot reach this context
+    os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+    try:
+        from OpenGL import GL
+
+        GL.glValidateProgram(program.glo)
+        if GL.glGetProgramiv(program.glo, GL.GL_VALIDATE_STATUS):
+            return None
+        log = GL.glGetProgramInfoLog(program.glo)
+    except Exception:  # no PyOpenGL, no EGL platform: the GL error alone is said
+        return None
+    text = (log.decode("utf-8", "replace") if isinstance(log, bytes) else str(log or "")).strip()
+    return text or None

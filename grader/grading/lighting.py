@@ -514,9 +514,9 @@ _VERDICT_TEXT = {
 }
 # Why GL refuses a draw that compiled and linked; the grader gives every sampler a unit of its
 # own (gl/samplers.py), so what is left is in the program.
-REFUSED_HINT = ("OpenGL refuses a draw when the program cannot run in the state it is given (samplers of "
-                "different types on one texture unit, a sampler set to a unit the program's other samplers "
-                "contradict); compile and run it in your own application to see the same error")
+REFUSED_HINT = ("OpenGL refuses a draw whose program cannot run in the state it is given (the grader gives "
+                "each sampler a texture unit of its own, so that is not it); where GL's program validation "
+                "says why, its words are quoted above")
 
 
 def _refused(image) -> bool:

@@ -55,7 +55,10 @@ def test_a_draw_gl_refuses_is_reported_as_refused(ctx, renderer):
         renderer._samplers[program.glo] = ()  # left where GL puts them: both on unit 0
         program["detail"].value = program["environment"].value = 0
         image = renderer.render(program)
-        assert image.gl_error == "GL_INVALID_OPERATION" and not image.coverage.any()
+        assert image.gl_error.startswith("GL_INVALID_OPERATION") and not image.coverage.any()
+        # Mesa's validation log says why: "active samplers with a different type refer to the
+        # same texture image unit".
+        assert "program validation:" in image.gl_error and "same texture image unit" in image.gl_error
     finally:
         renderer.forget(program)
         program.release()
