@@ -516,7 +516,7 @@ _VERDICT_TEXT = {
 # own (gl/samplers.py), so what is left is in the program.
 REFUSED_HINT = ("OpenGL refuses a draw whose program cannot run in the state it is given (the grader gives "
                 "each sampler a texture unit of its own, so that is not it); where GL's program validation "
-                "says why, its words are quoted above")
+                "says why, each check's message quotes it")
 
 
 def _refused(image) -> bool:
