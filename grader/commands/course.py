@@ -364,7 +364,7 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
     from ..gl.binding import default_profile
     from ..io.labs import find_lab
     from ..io.profiles import load_profile
-    from ..io.scenes import load_scene_by_name, scene_path
+    from ..io.scenes import SceneWarning, load_scene_by_name, scene_path
     from ..io.toml_write import dumps
     from ..model import matrices
     from ..model.interface import adapt_scene, fit_scene, translate_names
@@ -405,7 +405,10 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
         graded = total = 0
         for check, table in zip(lab.checks, raw.get("checks", [])):
             total += check.points
-            scene = load_scene_by_name(check.scene)
+            with warnings.catch_warnings():
+                # A built-in scene's warnings are validate's to say, about the scene the course gets.
+                warnings.simplefilter("ignore", SceneWarning)
+                scene = load_scene_by_name(check.scene)
             own = profile.for_program(check.program)
             if check.scene in adapted_scenes:
                 scene = adapted_scenes[check.scene]
