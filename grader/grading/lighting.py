@@ -37,7 +37,7 @@ from ..model.lab import LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
-from ..model.verdicts import VerdictKind
+from ..model.verdicts import Phase, VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
@@ -74,12 +74,13 @@ class LightingGrader:
             self.session.use_compat_context()
         if not profile.is_default:
             notes.append(f"interface: graded through profile {profile.name} ({profile.source or 'built-in'})")
-        programs, verdicts, t_compile, interfaces, reports = self._compile_student(lab, folder, profile)
+        programs, verdicts, t_compile, interfaces, reports, read_notes = self._compile_student(lab, folder, profile)
+        notes.extend(read_notes)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
         results, incidents, samples, assumed = [], [], [], {}
         stopped: Optional[str] = None  # why the remaining checks are not graded
         for check in checks:
-            fit = self._fit(profile, check, seed)
+            fit = self._fit(profile.for_program(check.program), check, seed)
             if fit.skip:
                 skipped.append(check.id)
                 # A hidden check's id and scene stay hidden from the student.
@@ -89,13 +90,14 @@ class LightingGrader:
             if stopped is not None:
                 c = CheckResult.of(check, passed=False, message=stopped)
             elif check.program not in programs:
-                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts))
+                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts, check.program))
             else:
                 try:
                     graded = self._grade_check(lab, check, programs[check.program], student_renders,
                                                seed=seed, artifacts=artifacts, diagnose=diagnose,
                                                inputs=interfaces[check.program].findings,
-                                               passed_images=passed_images, profile=profile,
+                                               passed_images=passed_images,
+                                               profile=profile.for_program(check.program),
                                                lighting=fit.scene.lighting if fit.notes else None)
                 except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
                     stage = slow.pace.stage
@@ -164,14 +166,21 @@ class LightingGrader:
         profile = profile or default_profile()
         programs, verdicts, interfaces, reports = {}, [], {}, {}
         self._originals = {}  # program -> {stage: (file, text)} as the student wrote them
+        read_notes: list[str] = []  # how the files were read (a comment that is not UTF-8)
         t0 = time.perf_counter()
+        base = profile
         for spec in lab.programs:
+            profile = base.for_program(spec.name)  # a course whose programs name things apart
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
             except SubmissionFileError as exc:
                 verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
                 continue
             self._originals[spec.name] = {"vertex": (vs.file, vs.text), "fragment": (fs.file, fs.text)}
+            for note in vs.notes + fs.notes:  # a file shared by two programs is noted once
+                if printable(note) not in read_notes:
+                    read_notes.append(printable(note))
+            own_texts = (vs.text, fs.text)  # the files as written, before a prelude goes in front
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
             try:
@@ -185,10 +194,14 @@ class LightingGrader:
                 # here, as behaviour is in _diagnose: a cold worker grading glgrade's own
                 # interface, or a passing submission, never loads them (about 12 ms).
                 from ..diagnose.interface_report import interface_report
-                from ..io.glsl_declarations import read_declarations
+                from ..io.glsl_declarations import read_declarations, read_declarations_after
 
-                declared = read_declarations(vs.text, vs.file, "vertex").merged(
-                    read_declarations(fs.text, fs.file, "fragment"))
+                if any(profile.prelude):
+                    declared = read_declarations_after(profile.prelude[0], own_texts[0], vs.file, "vertex").merged(
+                        read_declarations_after(profile.prelude[1], own_texts[1], fs.file, "fragment"))
+                else:
+                    declared = read_declarations(vs.text, vs.file, "vertex").merged(
+                        read_declarations(fs.text, fs.file, "fragment"))
                 reports[spec.name] = interface_report(profile, spec.name, declared, set(program))
                 programs[spec.name] = program
                 interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab, profile)
@@ -200,7 +213,7 @@ class LightingGrader:
             else:
                 programs[spec.name] = program
                 interfaces[spec.name] = StageInterfaces.read(vs, fs, program, lab)
-        return programs, verdicts, time.perf_counter() - t0, interfaces, reports
+        return programs, verdicts, time.perf_counter() - t0, interfaces, reports, read_notes
 
     def contract(self, lab: LabSpec, reference: str) -> Contract:
         """The interface a student program of ``lab`` must match: what the reference declares,
@@ -284,8 +297,9 @@ class LightingGrader:
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
                 cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)
                 cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
-            incidents.append(Incident(VerdictKind.GEOMETRY_MISMATCH if cmp.verdict == "geometry"
-                                      else VerdictKind.NAN_OUTPUT, check, cmp))
+            kind = VerdictKind.NAN_OUTPUT if cmp.verdict != "geometry" else (
+                VerdictKind.DRAW_REFUSED if _refused(student) else VerdictKind.GEOMETRY_MISMATCH)
+            incidents.append(Incident(kind, check, cmp))
         # Behaviour's plain observations (what the picture responds to, the model it fits) are findings.
         behaviour = dict(behaviour)
         findings = list(in_report_order(findings + list(behaviour.pop("findings", ()))))
@@ -316,6 +330,11 @@ class LightingGrader:
         (``hint``: the vertex transform in the student's interface)."""
         what = TERM_NAMES.get(check.term, check.term)
         m = cmp.metrics
+        if cmp.verdict == "geometry" and _refused(student):
+            # Nothing drawn because OpenGL would not draw: the transform was never run.
+            return [Finding("draw-refused", f"OpenGL refused to draw with your program ({student.gl_error}), so "
+                                            "nothing was drawn; this says nothing about your vertex transform. "
+                                            f"{REFUSED_HINT}.", {"gl_error": student.gl_error})], None
         if cmp.verdict == "geometry":
             found = [Finding("geometry", f"The shape drawn differs from the reference on "
                                          f"{percent(m['coverage_mismatch'])} of its pixels; {hint}.",
@@ -346,7 +365,7 @@ class LightingGrader:
         given), then behaviour's families and contradictions (``by_behaviour``)."""
         ids = only or check.mutants or lab.mutants
         ids = [m for m in ids if m in self.session.catalogue and self.session.catalogue[m].applies_to(program)]
-        profile = lab.interface or default_profile()
+        profile = (lab.interface or default_profile()).for_program(check.program)
         # A mistake is named in the words of the student's interface; one that speaks of a
         # quantity this interface lacks is not a mistake this student can make.
         messages = {m: translate_names(self.session.catalogue[m].message, default_profile(), profile) for m in ids}
@@ -369,7 +388,7 @@ class LightingGrader:
 class Incident:
     """A check that failed for a reason the whole submission shares (a wrong shape, NaN output)."""
 
-    verdict: VerdictKind  # GEOMETRY_MISMATCH, NAN_OUTPUT or LAB_ERROR
+    verdict: VerdictKind  # GEOMETRY_MISMATCH, DRAW_REFUSED, NAN_OUTPUT or LAB_ERROR
     check: LightingCheck
     comparison: Comparison
 
@@ -507,10 +526,25 @@ def _judge_alpha(lab: LabSpec, samples: list[AlphaSample], outputs: dict):
 _VERDICT_TEXT = {
     VerdictKind.GEOMETRY_MISMATCH: "The drawn shape differs from the reference (coverage), so lighting was not compared",
     VerdictKind.NAN_OUTPUT: "The shader writes NaN or Inf",
+    VerdictKind.DRAW_REFUSED: "OpenGL refused to draw with the program (a GL error, not a wrong transform), so "
+                              "nothing was compared",
     VerdictKind.LAB_ERROR: "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
                  "not yours",
 }
+# Why GL refuses a draw that compiled and linked; the grader gives every sampler a unit of its
+# own (gl/samplers.py), so what is left is in the program.
+REFUSED_HINT = ("OpenGL refuses a draw whose program cannot run in the state it is given (the grader gives "
+                "each sampler a texture unit of its own, so that is not it); where GL's program validation "
+                "says why, each check's message quotes it")
+
+
+def _refused(image) -> bool:
+    """The student's draw raised a GL error and left nothing on the picture."""
+    return getattr(image, "gl_error", None) is not None and not image.coverage.any()
+
+
 _VERDICT_HINT = {VerdictKind.GEOMETRY_MISMATCH: GEOMETRY_HINT, VerdictKind.NAN_OUTPUT: NAN_HINT,
+                 VerdictKind.DRAW_REFUSED: REFUSED_HINT,
                  VerdictKind.LAB_ERROR: "your teacher has to fix its scene (glgrade validate names it)"}
 
 
@@ -550,8 +584,16 @@ def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
     return {"vertex": program_spec.vertex, "fragment": program_spec.fragment}.get(stage or "")
 
 
-def _not_built_message(verdicts) -> str:
-    kinds = {v.id for v in verdicts}
-    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}:
+def _not_built_message(verdicts, program: Optional[str] = None) -> str:
+    """Why a check's program was never drawn, in the words of what happened to it: a file
+    refused before anything was compiled is no compile error."""
+    own = [v for v in verdicts if program is None or v.program in (None, program)] or list(verdicts)
+    kinds = {v.id for v in own}
+    built = {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}
+    files = [v for v in own if v.id.phase is Phase.FILES]
+    if files and not kinds & built:
+        names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or "a file"
+        return f"not graded: {names} was refused before compiling ({files[0].id.title}); nothing was compiled"
+    if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & built:
         return "not graded: the shaders do not match the lab's interface"
-    return "not graded: the shaders did not compile" if verdicts else "not graded"
+    return "not graded: the shaders did not compile" if own else "not graded"

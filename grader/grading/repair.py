@@ -305,7 +305,8 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
         group = [t for t in targets.values() if t.check.program == program and not t.check.hidden
                  and (t.passed or t.check.id in failing)]
         hints = {d.id for t in group for d in t.diagnoses}
-        search = RepairSearch(session.ctx, profile, originals[program], max(0.0, deadline - time.perf_counter()))
+        own = profile.for_program(program) if hasattr(profile, "for_program") else profile
+        search = RepairSearch(session.ctx, own, originals[program], max(0.0, deadline - time.perf_counter()))
         outcome = search.run(program, group, hints)
         for t in group:
             searched[t.check.id] = outcome

@@ -267,7 +267,7 @@ def load_lab(path: str | Path) -> LabSpec:
             raise LabError(src, "interface", f"only {interface_kinds()} labs have an interface profile")
         from .profiles import lab_profile
 
-        interface = lab_profile(data["interface"], src, path.parent, [(p.vertex, p.fragment) for p in programs])
+        interface = lab_profile(data["interface"], src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
 
     return LabSpec(
         id=lab_id,

@@ -32,14 +32,14 @@ from pathlib import Path
 from typing import Mapping, Optional
 
 from ..model.errors import LabError
-from ..model.interface import (ASSUMABLE, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS, QUANTITIES, SPACES, Binding,
-                               InterfaceProfile)
+from ..model.interface import (ASSUMABLE, ATTRIBUTE_DEFAULTS, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS,
+                               LIGHT_KINDS, QUANTITIES, SPACES, Binding, InterfaceProfile)
 from . import toml_cache
 from .locations import labs_dirs
 
 DEFAULT_PROFILE = "glgrade"
 _TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants",
-             "omit"}
+             "omit", "prelude", "programs"}
 _SECTIONS = {"attributes": "attribute", "matrices": "matrix", "camera": "camera", "light_model": "light_model",
              "light": "light", "material": "material"}
 # Other spellings a course may reach for; giving both is mapping one quantity twice.
@@ -99,7 +99,7 @@ def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Bindi
         value = {"name": value}
     if not isinstance(value, dict):
         _fail(src, where, f"must be a GLSL name or a table {{name, type, encoding}}, got {value!r}")
-    _unknown(src, where + ".", value, {"name", "type", "encoding"})
+    _unknown(src, where + ".", value, {"name", "type", "encoding", "values", "value"})
     name = value.get("name")
     if not isinstance(name, str) or not _NAME.match(name):
         _fail(src, where + ".name", f"must be a GLSL name (struct fields with '.', light index as [{{i}}]), got {name!r}")
@@ -122,12 +122,39 @@ def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Bindi
     if allowed is not None:
         if quantity == "light.position":
             encoding = encoding or ("homogeneous" if typ == "vec4" else "point")
-            if (encoding == "homogeneous") != (typ == "vec4"):
-                _fail(src, where + ".encoding", f"{encoding!r} does not fit a {typ} (homogeneous is a vec4, the others vec3)")
+            # A vec4 is OpenGL's homogeneous position, or a point whose w the course ignores.
+            fits = ("homogeneous", "point") if typ == "vec4" else tuple(e for e in allowed if e != "homogeneous")
+            if encoding in allowed and encoding not in fits:
+                _fail(src, where + ".encoding", f"{encoding!r} does not fit a {typ} (a vec4 is homogeneous or "
+                                                "point, a vec3 point, towards, from or typed)")
         encoding = encoding or allowed[0]
         if encoding not in allowed:
             _fail(src, where + ".encoding", f"must be one of {', '.join(allowed)}, got {encoding!r}")
-    return Binding(quantity, name, typ, encoding)
+    values = value.get("values")
+    if quantity == "light.type":
+        if not isinstance(values, dict) or not values:
+            _fail(src, where + ".values", "light.type needs values = { directional = N, point = N, spot = N }: "
+                                          "the number the course gives each kind of light it has")
+        for kind, number in values.items():
+            if kind not in LIGHT_KINDS:
+                _fail(src, f"{where}.values.{kind}", f"not a kind of light (one of {', '.join(LIGHT_KINDS)})")
+            if not isinstance(number, int) or isinstance(number, bool):
+                _fail(src, f"{where}.values.{kind}", f"must be an integer, got {number!r}")
+        if len(set(values.values())) != len(values):
+            _fail(src, where + ".values", "two kinds of light have one number: the shader could not tell them apart")
+        values = tuple((k, int(v)) for k, v in values.items())
+    elif values is not None:
+        _fail(src, where + ".values", "only light.type has values (a number per kind of light)")
+    const = value.get("value")
+    if const is not None:
+        if quantity not in ATTRIBUTE_DEFAULTS:
+            _fail(src, where + ".value", f"only {' and '.join(ATTRIBUTE_DEFAULTS)} are fed a stated value")
+        width = {"vec2": 2, "vec3": 3, "vec4": 4}[typ]
+        if not (isinstance(const, list) and len(const) == width and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in const)):
+            _fail(src, where + ".value", f"must be {width} numbers (a {typ}), got {const!r}")
+        const = tuple(float(x) for x in const)
+    return Binding(quantity, name, typ, encoding, values or (), const)
 
 
 def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = None) -> InterfaceProfile:
@@ -212,10 +239,16 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
     elif any(b.quantity == "camera.position" for b in bindings):
         _fail(src, "camera.position", "in eye space the camera sits at the origin; camera.position is for space = \"world\"")
 
+    position = next((b for b in bindings if b.quantity == "light.position"), None)
+    if position is not None and position.encoding == "typed" and "light.type" not in given:
+        _fail(src, "light.position.encoding", "'typed' positions need light.type, which says whether a light's "
+                                             "vec3 is a point or a direction")
+
     assume = data.get("assume", {})
     if not isinstance(assume, dict):
         _fail(src, "assume", "must be a table")
-    assumable = {q.split(".", 1)[1]: q for q in ASSUMABLE}
+    # assume.light_ambient is light.ambient (assume.ambient would read as the global one)
+    assumable = {("light_ambient" if q == "light.ambient" else q.split(".", 1)[1]): q for q in ASSUMABLE}
     _unknown(src, "assume.", assume, set(assumable))
     assumed = []
     for key, value in assume.items():
@@ -225,6 +258,11 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         if key == "local_viewer":
             if not isinstance(value, bool):
                 _fail(src, "assume.local_viewer", f"must be true or false, got {value!r}")
+        elif key == "light_ambient":  # light.ambient: a fraction of the light's colour
+            if not isinstance(value, (int, float)) or isinstance(value, bool) or not 0.0 <= value <= 1.0:
+                _fail(src, "assume.light_ambient", f"the light ambient as a fraction of the light's colour, from 0 "
+                                             f"(no ambient term) to 1, got {value!r}")
+            value = float(value)
         elif not (isinstance(value, list) and len(value) in (3, 4) and all(
                 isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)):
             _fail(src, f"assume.{key}", f"must be a colour [r, g, b] or [r, g, b, a], got {value!r}")
@@ -232,13 +270,22 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
             value = tuple(float(x) for x in value)
         assumed.append((quantity, value))
 
+    inferred = []
+    if space == "world" and any(b.quantity == "camera.position" for b in bindings) and \
+            "light_model.local_viewer" not in given and "light_model.local_viewer" not in dict(assumed):
+        # World-space shaders that are given the camera's position compute the view direction
+        # from it (normalize(viewPos - FragPos)): a local viewer.  Left to the neutral infinite
+        # viewer, a correct shader failed every specular check with no word of why.
+        assumed.append(("light_model.local_viewer", True))
+        inferred.append("light_model.local_viewer")
+
     constants = data.get("constants", {})
     if not isinstance(constants, dict):
         _fail(src, "constants", "must be a table of uniform = value")
     fixed = []
     for key, value in constants.items():
-        if not _NAME.match(key) or "{i}" in key:
-            _fail(src, f"constants.{key}", "must be a GLSL uniform name")
+        if not _NAME.match(key):
+            _fail(src, f"constants.{key}", "must be a GLSL uniform name (a light's field with [{i}]: every light's)")
         if key in owners:
             _fail(src, f"constants.{key}", f"{key!r} already carries {owners[key]}")
         ok = isinstance(value, (bool, int, float)) or (isinstance(value, list) and 2 <= len(value) <= 4 and all(
@@ -247,10 +294,40 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
             _fail(src, f"constants.{key}", f"must be a bool, a number or a vector of 2-4 numbers, got {value!r}")
         fixed.append((key, tuple(value) if isinstance(value, list) else value))
 
+    prelude = data.get("prelude", "")
+    if isinstance(prelude, str):
+        prelude = {"vertex": prelude, "fragment": prelude}
+    if not isinstance(prelude, dict):
+        _fail(src, "prelude", "must be the text the course's application puts before every shader, or a table "
+                              f"{{ vertex = TEXT, fragment = TEXT }}, got {prelude!r}")
+    _unknown(src, "prelude.", prelude, {"vertex", "fragment"})
+    texts = []
+    for stage in ("vertex", "fragment"):
+        text = prelude.get(stage, "")
+        if not isinstance(text, str) or "\x00" in text:
+            _fail(src, f"prelude.{stage}", f"must be text, got {text!r}")
+        texts.append(text if not text or text.endswith("\n") else text + "\n")
+    prelude = (texts[0], texts[1])
+
+    programs = data.get("programs", {})
+    if not isinstance(programs, dict) or not all(isinstance(t, dict) for t in programs.values()):
+        _fail(src, "programs", "must be a table of program name = { the sections whose names differ }")
+    per_program = []
+    for program, table in programs.items():
+        if "programs" in table or "name" in table:
+            _fail(src, f"programs.{program}", "a program's table gives sections and settings of its own, "
+                                              "not another name or nested programs")
+        # A program's table replaces the sections (and settings) it gives; the rest are the profile's.
+        merged = {k: v for k, v in data.items() if k != "programs"}
+        merged.update(table)
+        merged["name"] = name
+        per_program.append((program, profile_from_table(merged, f"{src} [programs.{program}]")))
+
     return InterfaceProfile(
         name=name, constants=tuple(fixed), description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
         max_lights=lights, fixed_lights=bool(data.get("fixed_lights", False)), assume=tuple(assumed),
-        builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src,
+        builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src, prelude=prelude,
+        programs=tuple(per_program), inferred=tuple(inferred),
     )
 
 
@@ -292,7 +369,9 @@ def lab_profile(table, src: str, lab_root: Path, programs=()) -> InterfaceProfil
     solution) that declare the whole interface: the profile is checked
     against them, so a profile naming a uniform the course's shaders lack is
     rejected when the lab is loaded, not discovered in a student's grades.
-    ``programs`` are the lab's (vertex, fragment) file names.
+    ``programs`` are the lab's (name, vertex, fragment) (or (vertex, fragment)): each is
+    checked against the profile its shaders read (a profile's ``[programs.NAME]``), its
+    prelude's declarations counted.
     """
     if isinstance(table, str):
         table = {"profile": table}
@@ -313,21 +392,23 @@ def lab_profile(table, src: str, lab_root: Path, programs=()) -> InterfaceProfil
     if declared_in is not None:
         if not isinstance(declared_in, str):
             _fail(src, "interface.declared_in", f"must be a folder of the lab, got {declared_in!r}")
-        from .glsl_declarations import read_declarations
+        from .glsl_declarations import read_declarations_after
 
         folder = (lab_root / declared_in).resolve()
         if not folder.is_dir() or lab_root.resolve() not in folder.parents:
             _fail(src, "interface.declared_in", f"{declared_in!r} is not a folder inside the lab")
-        for vertex, fragment in programs:
+        for item in programs:
+            program, vertex, fragment = item if len(item) == 3 else (None, *item)
+            own = profile.for_program(program)
             texts = []
-            for name, stage in ((vertex, "vertex"), (fragment, "fragment")):
+            for name, stage, prelude in ((vertex, "vertex", own.prelude[0]), (fragment, "fragment", own.prelude[1])):
                 if not (folder / name).is_file():
                     _fail(src, "interface.declared_in", f"{declared_in}/{name} does not exist")
-                texts.append(read_declarations((folder / name).read_text(encoding="utf-8", errors="replace"),
-                                               name, stage))
+                texts.append(read_declarations_after(prelude, (folder / name).read_text(encoding="utf-8", errors="replace"),
+                                                     name, stage))
             merged = texts[0].merged(texts[1])
             declared = {d.name: d.type for d in merged.items if d.storage in ("uniform", "attribute")}
-            check_declared(profile, declared, f"{declared_in}/{vertex} + {fragment}")
+            check_declared(own, declared, f"{declared_in}/{vertex} + {fragment}")
     return profile
 
 

@@ -30,6 +30,8 @@ import re
 from dataclasses import dataclass, replace
 from typing import Optional
 
+import numpy as np
+
 from .scene import Light, Lighting, Material, Scene
 
 SPACES = ("eye", "world")
@@ -37,7 +39,9 @@ SPACES = ("eye", "world")
 # quantity -> (allowed GLSL types, first one the default; what it is)
 QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "attribute.position": (("vec3", "vec4"), "vertex position, object space"),
-    "attribute.normal": (("vec3",), "vertex normal, object space"),
+    "attribute.normal": (("vec3", "vec4"), "vertex normal, object space (a vec4 is fed w = 0)"),
+    "attribute.color": (("vec4", "vec3"), "a per-vertex colour the course multiplies in (fed one stated value)"),
+    "attribute.texcoord": (("vec2", "vec3"), "texture coordinates (fed one stated value; the textures are white)"),
     "matrix.model": (("mat4",), "object -> world"),
     "matrix.view": (("mat4",), "world -> eye"),
     "matrix.projection": (("mat4",), "eye -> clip"),
@@ -54,7 +58,11 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "light.specular": (("vec4", "vec3"), "light specular colour"),
     "light.color": (("vec3", "vec4"), "one colour for the light's diffuse and specular"),
     "light.position": (("vec4", "vec3"), "light position or direction"),
+    "light.type": (("int",), "the light's kind as the course numbers it (directional, point, spot)"),
+    "light.attenuation": (("vec3",), "(kc, kl, kq) packed in one vec3"),
     "light.spot_direction": (("vec3", "vec4"), "spot direction"),
+    "light.shine_direction": (("vec3",), "the way the light shines: a directional light's direction, a spot's axis "
+                                         "(one field for both, beside a point position, as typed lights keep it)"),
     "light.spot_exponent": (("float",), "spot exponent"),
     "light.spot_cutoff": (("float",), "spot cutoff"),
     "light.constant_attenuation": (("float",), "kc"),
@@ -68,13 +76,19 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
     "material.specular": (("vec4", "vec3"), "material specular colour"),
     "material.emission": (("vec4", "vec3"), "material emission"),
     "material.shininess": (("float",), "shininess exponent"),
+    "material.texture": (("sampler2D",), "a texture multiplied into the material (bound to a 1x1 white texture)"),
 }
 
 # How a light position may be encoded: homogeneous vec4 (OpenGL), a vec3 point
 # (point and spot lights only), a vec3 pointing towards the light or the way
 # the light shines (directional lights only, as LearnOpenGL's DirLight).
-POSITION_ENCODINGS = ("homogeneous", "point", "towards", "from")
-CUTOFF_ENCODINGS = ("degrees", "cosine")
+# "typed" (a vec3 with light.type mapped): a point for point and spot lights, the direction
+# towards the light for directional ones, the light's type saying which.  A vec4 may be a
+# "point" too: a course that always reads xyz as a point (w ignored by design) is given
+# point lights only, w = 1.
+POSITION_ENCODINGS = ("homogeneous", "point", "towards", "from", "typed")
+CUTOFF_ENCODINGS = ("degrees", "cosine", "radians")
+LIGHT_KINDS = ("directional", "point", "spot")
 ENCODINGS = {"light.position": POSITION_ENCODINGS, "light.spot_cutoff": CUTOFF_ENCODINGS}
 
 # What a left-out quantity stands for when it is not read: the value at which
@@ -84,10 +98,12 @@ NEUTRAL = {
     "material.emission": (0.0, 0.0, 0.0),
     "light_model.local_viewer": False,
 }
-ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission")
+ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission", "light.ambient")
 
 SPOT = ("light.spot_direction", "light.spot_exponent", "light.spot_cutoff")
 ATTENUATION = ("light.constant_attenuation", "light.linear_attenuation", "light.quadratic_attenuation")
+# What an attribute the course reads beyond position and normal is fed when the profile states no value.
+ATTRIBUTE_DEFAULTS = {"attribute.color": (1.0, 1.0, 1.0, 1.0), "attribute.texcoord": (0.0, 0.0, 0.0)}
 PRODUCTS = {"light.ambient_product": ("ambient", "ambient"), "light.diffuse_product": ("diffuse", "diffuse"),
             "light.specular_product": ("specular", "specular")}
 
@@ -131,6 +147,10 @@ class Binding:
     name: str
     type: str
     encoding: Optional[str] = None  # light.position / light.spot_cutoff only
+    # light.type: (kind, the course's number) per light kind the course has
+    values: tuple[tuple[str, int], ...] = ()
+    # attribute.color / attribute.texcoord: the one value every vertex is fed
+    value: Optional[tuple[float, ...]] = None
 
     @property
     def per_light(self) -> bool:
@@ -157,6 +177,21 @@ class InterfaceProfile:
     builtin_state: bool = False  # OpenGL built-in state (compatibility profile, GLSL 1.10/1.20)
     glsl_es: bool = False  # GLSL ES 1.00 / 3.00 sources (WebGL) are accepted
     source: Optional[str] = None  # the file it came from, or "built-in"
+    # What the course's application puts before each stage's source (#version, #defines, the
+    # uniforms it declares itself), (vertex, fragment): the student's files start without it,
+    # and the compiler gets prelude + file.
+    prelude: tuple[str, str] = ("", "")
+    # program name -> the profile its shaders read, for a lab whose programs name things apart
+    # (a shading-modes course's flat, Gouraud and Phong shaders); the others read this one.
+    programs: tuple[tuple[str, "InterfaceProfile"], ...] = ()
+    inferred: tuple[str, ...] = ()  # quantities of ``assume`` the loader inferred (the profile did not say)
+
+    def for_program(self, program: Optional[str]) -> "InterfaceProfile":
+        """The profile ``program``'s shaders read."""
+        for name, profile in self.programs:
+            if name == program:
+                return profile
+        return self
 
     def binding(self, quantity: str) -> Optional[Binding]:
         for b in self.bindings:
@@ -200,6 +235,10 @@ def _derivable(profile: InterfaceProfile) -> set[str]:
     have = {b.quantity for b in profile.bindings}
     if "light.color" in have:
         have |= {"light.diffuse", "light.specular"}
+    if "light.attenuation" in have:
+        have |= set(ATTENUATION)
+    if "light.shine_direction" in have:
+        have.add("light.spot_direction")
     for product, (m, _) in PRODUCTS.items():
         if product in have:
             have |= {f"material.{m}", f"light.{m}"}
@@ -243,9 +282,19 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         return SceneFit(None, skip=f"scene {scene.name!r} has {len(lights)} lights; interface "
                                    f"{profile.name!r} has room for {profile.max_lights}")
     position = profile.binding("light.position")
+    typed = profile.binding("light.type")
+    # A light ambient, a global ambient only matter where some material reflects ambient light
+    # (term isolation zeroes it in the diffuse and specular checks).
+    ambient_seen = any(_rgb_nonzero(o.material.ambient) for o in scene.objects)
+    light_ambient = assumed.get("light.ambient") if lacks("light.ambient") else None
     for i, light in enumerate(lights):
         kind = light.kind
-        if position is not None and position.encoding == "point" and kind == "directional":
+        if typed is not None and kind not in dict(typed.values):
+            return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a {kind} light; interface "
+                                       f"{profile.name!r} numbers only {', '.join(k for k, _ in typed.values)} lights")
+        # A point position with light.type and a shine direction beside it carries a directional light too.
+        directional_apart = typed is not None and profile.binding("light.shine_direction") is not None
+        if position is not None and position.encoding == "point" and kind == "directional" and not directional_apart:
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is directional; interface "
                                        f"{profile.name!r} gives lights as points only")
         if position is not None and position.encoding in ("towards", "from") and kind != "directional":
@@ -267,7 +316,7 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             if lacks(f"light.{field}") and colour != (1.0, 1.0, 1.0):
                 return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has {field} colour {list(colour)}; "
                                            f"interface {profile.name!r} has no light {field} colour (its lights are white)")
-        if _rgb_nonzero(light.ambient) and lacks("light.ambient"):
+        if _rgb_nonzero(light.ambient) and lacks("light.ambient") and light_ambient is None and ambient_seen:
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has an ambient colour; interface "
                                        f"{profile.name!r} has no light ambient")
     diffuse = profile.binding("material.diffuse") or profile.binding("light.diffuse_product")
@@ -296,7 +345,7 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             changes["global_ambient"] = value
             notes.append(f"the global ambient: interface {profile.name!r} has none, so reference and "
                          f"student are drawn with {list(value[:3])}")
-    elif lacks("light_model.global_ambient") and _rgb_nonzero(lighting.global_ambient):
+    elif lacks("light_model.global_ambient") and _rgb_nonzero(lighting.global_ambient) and ambient_seen:
         return SceneFit(None, skip=f"scene {scene.name!r} has a global ambient; interface "
                                    f"{profile.name!r} leaves it out")
     if lacks("light_model.local_viewer"):
@@ -304,8 +353,30 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         if value != lighting.local_viewer:
             changes["local_viewer"] = value
             viewer = "a local" if value else "an infinite"
+            why = (" (its shaders are given the camera's position, so they see from it)"
+                   if "light_model.local_viewer" in profile.inferred else "")
             notes.append(f"the viewer model: interface {profile.name!r} has no local-viewer switch, so "
-                         f"reference and student are drawn with {viewer} viewer")
+                         f"reference and student are drawn with {viewer} viewer{why}")
+    if light_ambient is not None:
+        # The course's light ambient is a fraction of its colour (0.2 * lightColor; 0: none):
+        # reference and student are drawn with that, where a material reflects it.
+        fraction = float(light_ambient)
+        made = tuple(replace(light, ambient=tuple(fraction * float(c) for c in light.diffuse[:3]) + (1.0,))
+                     for light in lights)
+        if ambient_seen and any(tuple(a.ambient[:3]) != tuple(b.ambient[:3]) for a, b in zip(made, lights)):
+            changes["lights"] = made
+            if fraction:
+                notes.append(f"the light ambient: interface {profile.name!r} has none of its own, its lights' "
+                             f"ambient is {fraction:g} x their colour, so reference and student are drawn with that")
+            else:
+                notes.append(f"the light ambient: interface {profile.name!r}'s lights add no ambient light, so "
+                             "reference and student are drawn without it")
+    if term == "ambient":
+        global_ambient = changes.get("global_ambient", lighting.global_ambient)
+        light_ambients = [l.ambient for l in changes.get("lights", lights)]
+        if not (_rgb_nonzero(global_ambient) or any(map(_rgb_nonzero, light_ambients))):
+            return SceneFit(None, skip=f"this check grades the ambient term, and interface {profile.name!r} "
+                                       f"gives scene {scene.name!r} no ambient light")
     objects = scene.objects
     if lacks("material.emission") and any(_rgb_nonzero(o.material.emission) for o in objects):
         if "material.emission" not in assumed:
@@ -327,6 +398,10 @@ def light_values(light: Light, material: Material) -> dict[str, object]:
         "light.constant_attenuation": light.constant_attenuation,
         "light.linear_attenuation": light.linear_attenuation,
         "light.quadratic_attenuation": light.quadratic_attenuation,
+        "light.type": light.kind,  # numbered by the profile's values when bound
+        "light.shine_direction": (tuple(-float(x) for x in light.position[:3]) if light.kind == "directional"
+                                  else tuple(light.spot_direction)),
+        "light.attenuation": (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation),
     }
     for product, (m, l) in PRODUCTS.items():
         mc, lc = getattr(material, m), getattr(light, l)
@@ -359,7 +434,8 @@ def glsl_version(text: str) -> tuple[Optional[int], bool]:
 
 
 def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[str, ...]:
-    """A program's sources as the compiler gets them: GLSL ES without ``#version`` becomes ES 1.00.
+    """A program's sources as the compiler gets them: the profile's prelude first, if it has one;
+    GLSL ES without ``#version`` becomes ES 1.00.
 
     WebGL 1 shaders carry no ``#version`` line (the browser compiles them as
     ES 1.00); a desktop compiler would read them as GLSL 1.10 and refuse the
@@ -369,6 +445,10 @@ def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[
     exercises) and stays as it is.  ``#line 1`` keeps the compiler's line
     numbers the student's own.
     """
+    if any(profile.prelude):
+        # What the course's application prepends (#version, its #defines): the files are written
+        # to follow it, so the compiler gets it first; #line 1 keeps the files' own line numbers.
+        return tuple((pre + "#line 1\n" + t) if pre else t for pre, t in zip(profile.prelude, texts))
     if not profile.glsl_es or any(glsl_version(t)[0] is not None for t in texts):
         return tuple(texts)
     if not any(_PRECISION.search(t) for t in texts):
@@ -432,3 +512,122 @@ def transform_hint(profile: InterfaceProfile) -> str:
     else:
         return "check the vertex transform (object space to clip space)"
     return f"check the vertex transform: gl_Position = {chain} * {vertex}"
+
+
+# -- adapting a scene to what a profile can carry -------------------------------
+def adapt_scene(profile: InterfaceProfile, scene: Scene, eye_target=None) -> tuple[Scene, tuple[str, ...]]:
+    """The nearest scene a course of ``profile`` can be given, and what was changed (one
+    sentence each; none: ``scene`` fits already).
+
+    For ``glgrade init --profile``: a course with one point light and no attenuation
+    (the usual first lighting exercise) meets scenes with directional lights, two lights,
+    attenuation and emission, which ``fit_scene`` rightly skips.  The adapted scene keeps
+    the camera, the objects and the check's point, and makes each light one the course
+    has: lights past the profile's room dropped; a directional light where positions are
+    points becomes a point light far out in its direction (``eye_target``, the eye-space
+    point the camera looks at, is what "far out" is measured from); a point or spot light
+    where lights are directions becomes a directional light towards it; a spot light
+    without spot quantities a point light; attenuation removed where there is none; light
+    colours white, or the specular the diffuse, where the profile has no colour or one;
+    ambient colours, the global ambient and emission the course leaves out set to what it
+    assumes or to nothing; alpha 1 for vec3 colours.  The reference is drawn on the same
+    adapted scene, so a check stays a fair comparison of the same term.
+    """
+    if profile.is_default:
+        return scene, ()
+    have = _derivable(profile)
+    assumed = profile.assumed
+    changes: list[str] = []
+    target = np.asarray(eye_target if eye_target is not None else (0.0, 0.0, 0.0), dtype=np.float64)
+    lights = list(scene.lighting.lights)
+    if len(lights) > profile.max_lights:
+        dropped = (f"light {profile.max_lights}" if len(lights) == profile.max_lights + 1
+                   else f"lights {profile.max_lights}-{len(lights) - 1}")
+        changes.append(f"{dropped} dropped (the course has room for {profile.max_lights})")
+        lights = lights[:profile.max_lights]
+    position = profile.binding("light.position")
+    typed = profile.binding("light.type")
+    numbered = dict(typed.values) if typed is not None else None
+    apart = typed is not None and profile.binding("light.shine_direction") is not None
+    points_only = position is not None and position.encoding == "point" and not apart
+    directions_only = position is not None and position.encoding in ("towards", "from")
+    out = []
+    for i, light in enumerate(lights):
+        kind = light.kind
+        if kind == "spot" and (any(q not in have for q in SPOT) or (numbered is not None and "spot" not in numbered)):
+            light = replace(light, spot_cutoff=180.0, spot_exponent=0.0)
+            changes.append(f"light {i}: a point light at the spot's place (no spot lights)")
+            kind = "point"
+        if kind == "directional" and (points_only or (numbered is not None and "directional" not in numbered)):
+            d = np.asarray(light.position[:3], dtype=np.float64)
+            d = d / max(float(np.linalg.norm(d)), 1e-12)
+            far = 8.0 * max(float(np.linalg.norm(target)), 1.0)
+            p = target + far * d
+            light = replace(light, position=(float(p[0]), float(p[1]), float(p[2]), 1.0))
+            changes.append(f"light {i}: a point light {far:.3g} units out in the directional light's direction "
+                           "(the course's lights are points)")
+            kind = "point"
+        if kind != "directional" and (directions_only or (numbered is not None and kind not in numbered)):
+            d = np.asarray(light.position[:3], dtype=np.float64) / float(light.position[3]) - target
+            light = replace(light, position=(float(d[0]), float(d[1]), float(d[2]), 0.0), spot_cutoff=180.0)
+            changes.append(f"light {i}: a directional light towards where the {kind} light was (the course's lights "
+                           "are directions)")
+            kind = "directional"
+        attenuation = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
+        if attenuation != (1.0, 0.0, 0.0) and any(q not in have for q in ATTENUATION):
+            light = replace(light, constant_attenuation=1.0, linear_attenuation=0.0, quadratic_attenuation=0.0)
+            if kind != "directional":
+                changes.append(f"light {i}: no attenuation (the course has none)")
+        for field_ in ("diffuse", "specular"):
+            if f"light.{field_}" not in have and tuple(getattr(light, field_)[:3]) != (1.0, 1.0, 1.0):
+                light = replace(light, **{field_: (1.0, 1.0, 1.0, 1.0)})
+                changes.append(f"light {i}: {field_} white (the course's lights are white)")
+        if profile.binding("light.color") is not None and tuple(light.specular[:3]) != tuple(light.diffuse[:3]):
+            light = replace(light, specular=tuple(light.diffuse))
+            changes.append(f"light {i}: specular = diffuse (the course gives a light one colour)")
+        if "light.ambient" not in have and _rgb_nonzero(light.ambient):
+            fraction = assumed.get("light.ambient")
+            made = (0.0, 0.0, 0.0, 1.0) if fraction is None else tuple(
+                float(fraction) * float(c) for c in light.diffuse[:3]) + (1.0,)
+            if tuple(made[:3]) != tuple(light.ambient[:3]):
+                light = replace(light, ambient=made)
+                changes.append(f"light {i}: ambient {list(made[:3])} (the course's lights have "
+                               + ("no ambient colour)" if fraction is None else f"{fraction:g} x their colour)"))
+        if profile.builtin_state and kind == "spot" and float(light.spot_exponent) > BUILTIN_MAX_EXPONENT:
+            light = replace(light, spot_exponent=BUILTIN_MAX_EXPONENT)
+            changes.append(f"light {i}: spot exponent 128 (OpenGL's built-in state holds at most 128)")
+        out.append(light)
+    lighting = replace(scene.lighting, lights=tuple(out))
+    if "light_model.global_ambient" not in have:
+        value = assumed.get("light_model.global_ambient", NEUTRAL["light_model.global_ambient"])
+        value = tuple(float(x) for x in value)[:3]
+        if value != tuple(float(x) for x in lighting.global_ambient[:3]):
+            lighting = replace(lighting, global_ambient=value + (1.0,))
+            changes.append(f"global ambient {list(value)} (" + ("the course has none)" if not any(value)
+                                                                 else "what the course's shaders add)"))
+    if "light_model.local_viewer" not in have:
+        value = bool(assumed.get("light_model.local_viewer", NEUTRAL["light_model.local_viewer"]))
+        if value != lighting.local_viewer:
+            lighting = replace(lighting, local_viewer=value)
+            why = ("the course's shaders see from the camera's position" if "light_model.local_viewer" in profile.inferred
+                   else "as the course's shaders assume")
+            changes.append(f"{'a local' if value else 'an infinite'} viewer ({why})")
+    objects = []
+    vec3_colours = any(b is not None and b.type == "vec3" for b in (
+        profile.binding("material.diffuse"), profile.binding("light.diffuse_product")))
+    for o in scene.objects:
+        m = o.material
+        if "material.emission" not in have and _rgb_nonzero(m.emission):
+            value = assumed.get("material.emission", (0.0, 0.0, 0.0))
+            m = replace(m, emission=tuple(float(x) for x in value)[:3] + (1.0,))
+            changes.append(f"object {o.name!r}: emission {list(m.emission[:3])} (the course has none)")
+        if vec3_colours and float(m.diffuse[3]) != 1.0:
+            m = replace(m, diffuse=tuple(m.diffuse[:3]) + (1.0,))
+            changes.append(f"object {o.name!r}: opaque (the course's colours are vec3)")
+        if profile.builtin_state and float(m.shininess) > BUILTIN_MAX_EXPONENT:
+            m = replace(m, shininess=BUILTIN_MAX_EXPONENT)
+            changes.append(f"object {o.name!r}: shininess 128 (OpenGL's built-in state holds at most 128)")
+        objects.append(replace(o, material=m))
+    if not changes:
+        return scene, ()
+    return replace(scene, lighting=lighting, objects=tuple(objects)), tuple(changes)
