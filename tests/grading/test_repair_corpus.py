@@ -1,0 +1,81 @@
+"""The repair search on the fault-localisation corpus (tests/submissions/repairs/): for each of
+issue 19's false causes (items 1-11) and the directional-light-as-point fault, a case where the
+fault is located at its recorded line and nothing but the slip is named.
+
+The whole corpus is measured by scripts/repair_corpus_table.py (docs/diagnosis.md has the
+table); these are the cases the suite keeps true.  The budget is far above what a quiet
+machine needs: the search stops at its first verified repair, in an order that depends only
+on the code, so the answers do not depend on the machine's speed."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from grader.io.labs import find_lab
+from grader.io.profiles import load_profile
+from grader.report import wording
+
+CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "repairs"
+BUDGET = 120.0
+
+pytestmark = pytest.mark.slow
+
+# case -> the names that are true of it (beside none at all)
+CASES = {
+    "a-ls-spot-direction-sign": set(),  # item 1: not a cutoff-unit mistake
+    "a-nl-normal-matrix-from-pvm": set(),  # item 2: not an attenuation or Nmatrix mistake
+    "a-lt-gamma-on-output": set(),  # item 4: not a shininess mistake
+    "a-lt-specular-times-ndotl": set(),  # item 5
+    "a-lt-half-vector-swizzled": set(),  # item 6: not "the specular term is missing"
+    "a-ls-ambient-not-attenuated": set(),  # item 7
+    "a-ls-lights-zero-in-loop": {"loop-reads-one-light"},  # item 8: not attenuation or spot
+    "a-lt-diffuse-uses-material-specular": {"diffuse-uses-material-specular"},  # item 10
+    "a-lt-fixed-exponent-debug-uniform": {"shininess-fixed"},  # item 11: the unset switch is not the cause
+    "a-ls-directional-as-point": {"directional-light-as-point"},
+    "c-lo-lt-specular-times-ndotl": set(),  # through the learnopengl profile
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_fault_is_located_and_only_the_slip_is_named(grading, name):
+    folder = CORPUS / name
+    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
+    lab = find_lab(case["lab"])
+    if case.get("interface"):
+        lab = lab.with_interface(load_profile(case["interface"]), case["interface"])
+    result = grading.grade(lab, folder, repair_budget=BUDGET)
+    faults = {(f["file"], int(f["line"])) for f in case["fault"]}
+    failing = [c for c in result.checks if not c.passed]
+    assert {c.id for c in failing} == set(case["failing"])
+    for c in failing:
+        assert c.repairs, (c.id, c.message)
+        assert (c.repairs[0].file, c.repairs[0].line) in faults, (c.id, c.repairs[0], faults)
+        named = {d.id for d in c.diagnoses}
+        assert named <= CASES[name], (c.id, named)
+        assert wording.diagnosis(c, result) == c.message
+    # What the report says first about the submission is never the unset uniform (item 11).
+    assert not [f for f in wording.submission_findings(result) if f.kind == "unprovided-uniform"]
+
+
+def test_check_command_points_at_the_line_through_a_compatibility_profile(tmp_path):
+    """glgrade check (its worker, a gl-compat context, the JSON sink): a fixed-function course's
+    directional light treated as a point is located and named, and the JSON carries the repair."""
+    folder = CORPUS / "c-gl-lt-directional-as-point"
+    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
+    out = tmp_path / "result.json"
+    run = subprocess.run([sys.executable, "-m", "grader.cli", "check", case["lab"], str(folder), "--interface",
+                          case["interface"], "--repair-budget", str(BUDGET), "--json", str(out)],
+                         capture_output=True, text=True, timeout=600, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
+    assert run.returncode == 1, run.stdout + run.stderr
+    data = json.loads(out.read_text(encoding="utf-8"))
+    failing = [c for c in data["checks"] if not c["passed"]]
+    line = case["fault"][0]["line"]
+    assert failing and all(c["repairs"] and c["repairs"][0]["line"] == line for c in failing), failing
+    assert all(c["repairs"][0]["after"] is None and c["repairs"][0]["verified"] for c in failing)
+    assert all([d["id"] for d in c["diagnoses"]] == ["directional-light-as-point"] for c in failing)
+    assert f"phong.frag:{line}" in run.stdout
