@@ -114,6 +114,7 @@ class SceneRenderer:
         self._vaos: dict[tuple, object] = {}
         self._matrix_values: dict[tuple, dict] = {}
         self._probe_program = None
+        self._triangle_ids: list[tuple] = []  # the probe's per-object (buffer, "1f", "triangle")
 
     # -- drawing -----------------------------------------------------------
     def _values(self, index: int, profile: InterfaceProfile, lighting: Lighting, material: Material,
@@ -129,8 +130,10 @@ class SceneRenderer:
                     value.flags.writeable = False
         return {**fixed, **lighting_values(profile, lighting, material)}
 
-    def _vao(self, program, index: int, extra: Optional[object] = None, attributes: Optional[dict] = None):
-        key = (program.glo, index, id(extra))
+    def _vao(self, program, index: int, extra: Optional[tuple] = None, attributes: Optional[dict] = None):
+        """``extra``: one more attribute of the grader's own, (buffer, format, name), bound when
+        the program reads it."""
+        key = (program.glo, index, id(extra[0]) if extra is not None else 0)
         vao = self._vaos.get(key)
         if vao is None:
             names = attributes or {}
@@ -138,8 +141,8 @@ class SceneRenderer:
                 (buf, "3f", names.get(name, name)) for name, buf in self._buffers[index].items()
                 if names.get(name, name) in program
             ]
-            if extra is not None and "colour" in program:
-                content.append((extra, "4f", "colour"))
+            if extra is not None and extra[2] in program:
+                content.append(extra)
             vao = self.ctx.vertex_array(program, content) if content else self.ctx.vertex_array(program, [])
             self._vaos[key] = vao
         return vao
@@ -271,14 +274,14 @@ class SceneRenderer:
     def render_vertex_colours(self, colours: list[np.ndarray], flat: bool) -> RenderedImage:
         """Rasterise per-corner colours ((3n, 4) per object) with smooth or flat interpolation."""
         program = internal_program(self.ctx, "vertex_colour", ("FLAT",) if flat else ())
-        extras = [self.ctx.buffer(np.ascontiguousarray(c, dtype="f4").tobytes()) for c in colours]
+        extras = [(self.ctx.buffer(np.ascontiguousarray(c, dtype="f4").tobytes()), "4f", "colour") for c in colours]
         try:
             self._draw(self._fbo, program, self.scene.lighting, [o.material for o in self.scene.objects], False, extras=extras)
             colour = self._read(self._fbo, 0, 4)
             depth = self._read(self._fbo, -1, 1)[..., 0]
         finally:
             self.forget(program)
-            for b in extras:
+            for b, _, _ in extras:
                 b.release()
             program.release()
         return RenderedImage(colour, depth)
@@ -287,6 +290,12 @@ class SceneRenderer:
         """Eye-space positions, normals and triangle ids as the reference pipeline rasterises them."""
         if self._probe_program is None:
             self._probe_program = internal_program(self.ctx, "probe")
+            # Each corner's triangle index (the arrays are unindexed: triangle k is vertices
+            # 3k..3k+2), as an attribute: see probe.vert for why not gl_PrimitiveID.
+            self._triangle_ids = [
+                (self.ctx.buffer(np.repeat(np.arange(len(m.positions) // 3, dtype="f4"), 3).tobytes()), "1f", "triangle")
+                for m in self.meshes
+            ]
         materials = [o.material for o in self.scene.objects]
 
         def object_id(program, i):
@@ -294,7 +303,7 @@ class SceneRenderer:
 
         # Ids are cleared to -1 so that background pixels are told apart from object 0.
         self._draw(self._probe_fbo, self._probe_program, self.scene.lighting, materials, True,
-                   per_object=object_id, clear=(0.0, 0.0, 0.0, -1.0))
+                   per_object=object_id, extras=self._triangle_ids, clear=(0.0, 0.0, 0.0, -1.0))
         pos = self._read(self._probe_fbo, 0, 4)
         nrm = self._read(self._probe_fbo, 1, 4)
         depth = self._read(self._probe_fbo, -1, 1)[..., 0]
@@ -326,4 +335,6 @@ class SceneRenderer:
             obj.release()
         if self._probe_program is not None:
             self._probe_program.release()
+            for buf, _, _ in self._triangle_ids:
+                buf.release()
 
