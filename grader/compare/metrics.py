@@ -12,7 +12,8 @@ from .masks import CompareMasks
 @dataclass
 class Comparison:
     passed: bool
-    verdict: str  # "pass", "lighting", "geometry", "nan-output", "too-few-pixels" (the lab's fault)
+    verdict: str  # "pass", "lighting", "geometry", "nan-output", "too-few-pixels" (the lab's fault),
+    # "undefined" (grading/lighting.py: colours GLSL leaves undefined, never judged)
     metrics: dict[str, float] = field(default_factory=dict)
     error: np.ndarray | None = None  # (H, W) per-pixel error used for the decision (0 outside the mask)
     bad: np.ndarray | None = None  # (H, W) bool, pixels over the per-pixel threshold

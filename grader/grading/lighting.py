@@ -44,7 +44,7 @@ from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
 from .pace import PaceMeter, TooSlow
 from .scene_state import describe_places, likely_nan_cause
-from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
+from .wording import FEW_PIXELS, UNDEFINED_KINDS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
 
 
 class LightingGrader:
@@ -224,6 +224,15 @@ class LightingGrader:
         # R, G, B decide the check; the alpha is measured here and judged once per submission.
         cmp = compare_images(student.colour, student.coverage, reference.colour, masks, check.tolerance)
         compared = masks.coverage & student.coverage & ~masks.dont_care
+        if cmp.verdict in ("pass", "lighting", "nan-output") and any(f.kind in UNDEFINED_KINDS for f in inputs):
+            # An output never written, or an input the vertex shader never writes: GLSL leaves the
+            # colour undefined, and what a driver draws for it is its own (llvmpipe: bits that
+            # read as NaN; softpipe: zeros; a GPU: whatever its registers held).  A verdict on
+            # that picture would be the driver's, so no check of the program passes and none is
+            # judged on its colours: the shaders' text is the cause (its finding says which name).
+            # The coverage is not undefined: a geometry mismatch or a lab's too-small scene stands.
+            cmp = Comparison(False, "undefined", {"covered_pixels": cmp.metrics.get("covered_pixels", 0),
+                                                  "coverage_mismatch": cmp.metrics.get("coverage_mismatch", 0.0)})
         alpha = None
         if cmp.verdict in ("pass", "lighting"):
             a = _compare_alpha(student, reference, masks, compared, check.tolerance)
@@ -248,7 +257,7 @@ class LightingGrader:
                 only=evidenced, by_behaviour=not evidenced)
         elif cmp.verdict == "too-few-pixels":  # the lab's fault: never a pass, said once per submission
             incidents.append(Incident(VerdictKind.LAB_ERROR, check, cmp))
-        elif not cmp.passed and cmp.verdict != "lighting":  # (wrong lighting, not diagnosed: no incident)
+        elif not cmp.passed and cmp.verdict not in ("lighting", "undefined"):  # (not diagnosed: no incident)
             if cmp.verdict == "nan-output":
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
                 cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)

@@ -97,6 +97,11 @@ def difference_sentence(cmp: Comparison, what: str, tol: Tolerance, places: Opti
             f"compared ({percent(m['bad_fraction'])}), by up to {level(m['max_error'])}{why}.")
 
 
+# Findings that leave a program's colours undefined in GLSL (grading/lighting.py: no check
+# of that program is judged on its picture, which would be the driver's).
+UNDEFINED_KINDS = ("unwritten-output", "unwritten-input")
+
+
 def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
                   findings: tuple[Finding, ...] = (), places: Optional[list[dict]] = None,
                   alpha_differs: bool = False, geometry_hint: str = GEOMETRY_HINT) -> str:
@@ -114,6 +119,9 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
                 f"(at least {m['min_compared_pixels']:.0f} are needed), so this check cannot tell right from wrong. "
                 "This is a fault of the lab, not of your shaders; your teacher has to fix the scene.")
     unwritten = [f.message for f in findings if f.kind in ("unwritten-output", "unwritten-input", "unprovided-uniform")]
+    if cmp.verdict == "undefined":
+        return " ".join(unwritten + [f"So the colours this check would compare are undefined: each driver draws "
+                                     f"something else for them, and {what} is not judged until that is fixed."])
     if cmp.verdict == "nan-output":
         cause = m.get("nonfinite_cause") or NAN_HINT
         at = m.get("nonfinite_at")
