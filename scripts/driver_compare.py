@@ -1,0 +1,155 @@
+"""Do two OpenGL drivers grade alike?  The examples and the diagnosis corpus, graded on each.
+
+    .venv/bin/python scripts/driver_compare.py [--drivers llvmpipe softpipe] [--markdown]
+
+Each driver grades in a process of its own (Mesa's GALLIUM_DRIVER picks the software
+rasteriser; ``native`` leaves the environment as it is and grades on EGL's default
+device) every example of examples/submissions and every case of
+tests/submissions/corpus, hidden checks included (seed 3), through the same
+GradingSession a worker uses, with the disk cache off so that every reference is
+rendered on that driver.  It then prints:
+
+- every difference in what a student is told per check: passed or not, the image-level
+  findings' kinds, the named mistakes in order, and the submission's verdicts;
+- per scene, reference program and term, how far the two drivers' references are apart:
+  the largest absolute difference of R, G, B on pixels both cover (in 1/255), and the
+  pixels only one of them covers (docs/oracles.md, "Across drivers").
+
+Exit status 1 when a verdict or a named cause differs.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+CORPUS = ROOT / "tests" / "submissions" / "corpus"
+EXAMPLES = ROOT / "examples" / "submissions"
+
+
+def cases() -> list[tuple[str, str, Path]]:
+    """(name, lab id, folder): the examples (their README's table), then the corpus."""
+    import re
+
+    rows = re.findall(r"^\| `([\w-]+)` \| `([\w-]+)/`", (EXAMPLES / "README.md").read_text(), re.M)
+    out = [(f"example/{folder}", lab, EXAMPLES / folder) for lab, folder in rows]
+    for folder in sorted(p for p in CORPUS.iterdir() if (p / "expected.toml").is_file()):
+        out.append((f"corpus/{folder.name}", tomllib.loads((folder / "expected.toml").read_text())["lab"], folder))
+    return out
+
+
+def signature(result) -> dict:
+    """What a student is told, without the figures: these must not depend on the driver."""
+    return {
+        "verdicts": sorted(str(v.id) for v in result.errors),
+        "checks": {c.id: {"passed": c.passed,
+                          "findings": [f.kind for f in c.findings],
+                          "named": [d.id for d in c.diagnoses]} for c in result.checks},
+    }
+
+
+def dump(out: Path) -> None:
+    """Grade every case on this process's driver; write signatures and references under ``out``."""
+    from grader.grading.session import GradingSession
+    from grader.io.labs import find_lab
+
+    session = GradingSession(disk_cache=False)
+    sigs = {"renderer": session.renderer, "cases": {}}
+    for name, lab, folder in cases():
+        sigs["cases"][name] = signature(session.grade(find_lab(lab), folder, include_hidden=True, seed=3))
+    arrays = {}
+    for state in session._scenes.values():
+        for (program, term), image in state.references.items():
+            label = f"{state.key[0]}|{'+'.join(map(str, state.key[1])) or '-'}|{program}|{term}"
+            arrays[label + "|colour"] = image.colour
+            arrays[label + "|coverage"] = image.coverage
+            masks = state.masks.get((program, term))
+            if masks is not None:  # where a comparison tolerates a step (edges) or ignores the pixel
+                arrays[label + "|skip"] = masks.band | masks.dont_care
+    np.savez_compressed(out / "references.npz", **arrays)
+    (out / "signatures.json").write_text(json.dumps(sigs, indent=1, sort_keys=True))
+
+
+def run_driver(driver: str, out: Path) -> None:
+    env = dict(os.environ)
+    if driver != "native":
+        env["GALLIUM_DRIVER"] = driver
+        env["LIBGL_ALWAYS_SOFTWARE"] = "1"
+    out.mkdir(parents=True, exist_ok=True)
+    subprocess.run([sys.executable, __file__, "--dump", str(out)], env=env, check=True)
+
+
+def compare(a: Path, b: Path, markdown: bool) -> int:
+    sa, sb = (json.loads((p / "signatures.json").read_text()) for p in (a, b))
+    print(f"A: {sa['renderer']}\nB: {sb['renderer']}")
+    differ = 0
+    for name in sa["cases"]:
+        ca, cb = sa["cases"][name], sb["cases"].get(name)
+        if ca != cb:
+            differ += 1
+            print(f"DIFFERS {name}:\n  A {ca}\n  B {cb}")
+    n_checks = sum(len(c["checks"]) for c in sa["cases"].values())
+    print(f"{len(sa['cases'])} submissions, {n_checks} checks: {differ} submission(s) told differently")
+    ra, rb = np.load(a / "references.npz"), np.load(b / "references.npz")
+    rows: dict[tuple[str, str], list[float]] = {}
+    for key in sorted(k for k in ra.files if k.endswith("|colour")):
+        if key not in rb.files:
+            continue
+        scene, vary, program, term, _ = key.split("|")
+        cov_a, cov_b = ra[key.replace("|colour", "|coverage")], rb[key.replace("|colour", "|coverage")]
+        skip_key = key.replace("|colour", "|skip")
+        skip = ra[skip_key] if skip_key in ra.files else np.zeros_like(cov_a)
+        both = cov_a & cov_b
+        diff = np.abs(ra[key][..., :3].astype(np.float64) - rb[key][..., :3]).max(axis=-1)
+        diff[~np.isfinite(diff)] = 0.0  # undefined in the equation: don't-care on both
+        row = rows.setdefault((scene + ("" if vary == "-" else f" ({vary})"), term), [0.0, 0.0, 0, 0])
+        row[0] = max(row[0], float(diff[both].max(initial=0.0)) * 255)
+        row[1] = max(row[1], float(diff[both & ~skip].max(initial=0.0)) * 255)
+        row[2] = max(row[2], int(np.count_nonzero(cov_a != cov_b)))
+        row[3] = max(row[3], int(np.count_nonzero(both)))
+    if markdown:
+        print("\n| scene | term | max abs RGB difference (1/255) | off edges and don't-care | "
+              "pixels covered by one only | pixels compared |")
+        print("|---|---|---|---|---|---|")
+        for (scene, term), (worst, inner, cov, n) in sorted(rows.items()):
+            print(f"| {scene} | {term} | {worst:.3f} | {inner:.3f} | {cov} | {n} |")
+    else:
+        for (scene, term), (worst, inner, cov, n) in sorted(rows.items()):
+            print(f"{scene:40s} {term:12s} max {worst:8.3f}/255 (off edges {inner:6.3f})  "
+                  f"coverage differs on {cov:4d} of {n} px")
+    overall = max((r[0] for r in rows.values()), default=0.0)
+    inner = max((r[1] for r in rows.values()), default=0.0)
+    print(f"largest reference difference: {overall:.3f}/255, {inner:.3f}/255 off edges and don't-care, "
+          f"over {len(rows)} scene/term pairs")
+    return 1 if differ else 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--drivers", nargs=2, default=["llvmpipe", "softpipe"])
+    parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--dump", type=Path, help=argparse.SUPPRESS)
+    parser.add_argument("--keep", type=Path, help="keep both drivers' dumps in this folder")
+    args = parser.parse_args()
+    if args.dump:
+        sys.path.insert(0, str(ROOT))
+        dump(args.dump)
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        base = args.keep or Path(tmp)
+        outs = [base / d for d in args.drivers]
+        for driver, out in zip(args.drivers, outs):
+            run_driver(driver, out)
+        return compare(*outs, args.markdown)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
