@@ -47,8 +47,12 @@ class _Group(click.Group):
               show_envvar=True, default=None,
               help="a course folder (glgrade init writes one): its labs, scenes and references come "
                    "before the built-in ones")
-def main(course) -> None:
+@click.option("--renderer", metavar="software|native", envvar="GLGRADE_RENDERER", show_envvar=True, default=None,
+              help="the driver that renders: Mesa's software renderer (the default, what a course grades "
+                   "on), or native: EGL's default device, a GPU's driver where there is one")
+def main(course, renderer) -> None:
     """glgrade: headless autograder for GLSL lighting and colour labs."""
+    _use_renderer(renderer)
     if course is not None:
         from .io.locations import COURSE_ENV, check_course_folder
 
@@ -58,6 +62,20 @@ def main(course) -> None:
         except GraderError as exc:
             _fail(str(exc))
         os.environ[COURSE_ENV] = str(course)  # grading child processes inherit it
+
+
+def _use_renderer(renderer) -> bool:
+    """Make ``renderer`` the choice of this process and of every child it starts (refused when
+    unknown); False when none was given."""
+    if renderer is None:
+        return False
+    from .gl.context import RENDERER_ENV, renderer_choice
+
+    try:
+        os.environ[RENDERER_ENV] = renderer_choice(renderer)
+    except GraderError as exc:
+        _fail(str(exc))
+    return True
 
 
 @main.command("labs")
@@ -94,11 +112,13 @@ def info_command() -> None:
     click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
 
 
-def _spawn_worker():
-    """A grading worker started now, so that its imports and GL context overlap the CLI's own work."""
+def _spawn_worker(env=None):
+    """A grading worker started now, so that its imports and GL context overlap the CLI's own work
+    (``env``: its base environment, default ours; one other than the launcher's early worker's
+    has that worker discarded)."""
     from .isolation.sandbox import WorkerProcess
 
-    worker = WorkerProcess()
+    worker = WorkerProcess(env=env)
     worker.spawn()
     return worker
 
@@ -161,10 +181,15 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
               help="with --watch: stop after this many gradings (scripts and tests)")
 @click.option("--interface", "interface", metavar="NAME|FILE", default=None,
               help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
+@click.option("--renderer", metavar="software|native", default=None,
+              help="software (default): Mesa's software renderer, as the course grades; native: this "
+                   "machine's own driver (verdicts may differ)")
 def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
-                  watch_runs, interface) -> None:
+                  watch_runs, interface, renderer) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
-    worker = _spawn_worker()
+    # The launcher's early worker was started before this option was read, with our environment
+    # then: a worker for the renderer asked for replaces it.
+    worker = _spawn_worker(dict(os.environ) if _use_renderer(renderer) else None)
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
     from .model.seeds import local_seed
 

@@ -24,6 +24,7 @@ from collections import deque
 import numpy as np
 
 from ..model.errors import GLUnavailableError
+from .context import choose_device
 from ..model.interface import BUILTIN_MAX_LIGHTS
 
 
@@ -63,6 +64,7 @@ class CompatContext:
         ctx._info, ctx._extensions, ctx.extra, ctx._gc_mode, ctx._objects = None, None, None, None, deque()
         ctx._screen, ctx.fbo = None, None
         ctx.compat = self  # the renderer looks here for the built-in state
+        ctx.egl_device = choose_device()  # renderer_info says which device it is
         self.moderngl = ctx
         self._vao = None
 
@@ -198,7 +200,9 @@ class CompatEGLContext:
             raise GLUnavailableError("eglQueryDevicesEXT found no EGL device")
         devices = (opaque_pointer_cls("EGLDeviceEXT") * n.value)()
         query_devices(n.value, devices, ctypes.pointer(n))
-        return platform_display(0x313F, devices[0], None)  # EGL_PLATFORM_DEVICE_EXT
+        # The device the core context would be made on (context.py: Mesa's software one
+        # unless --renderer native), from the same list in the same order.
+        return platform_display(0x313F, devices[choose_device().index], None)  # EGL_PLATFORM_DEVICE_EXT
 
     def release(self) -> None:
         EGL = self.EGL
