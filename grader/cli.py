@@ -253,6 +253,7 @@ def submit_command(lab, submission, output, timeout) -> None:
 from .commands.batch import batch_command, export_command  # noqa: E402
 from .commands.course import init_command, validate_command  # noqa: E402
 from .commands.deploy import gradescope_package_command  # noqa: E402
+from .commands.doctor import doctor_command  # noqa: E402
 from .commands.render import render_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
 from .commands.interface import interface_command  # noqa: E402
@@ -266,6 +267,7 @@ main.add_command(prairielearn_command)
 main.add_command(gradescope_package_command)
 main.add_command(init_command)
 main.add_command(validate_command)
+main.add_command(doctor_command)
 
 from .commands.bench import bench_command  # noqa: E402
 
