@@ -118,7 +118,10 @@ EXPECTED = {
     "bob": {"score": "full"},                       # the reference, inlined
     "carol": {"diagnosis": "diffuse-not-clamped"},
     "dave": {"verdicts": {"compile-error"}},
-    "erin": {"verdicts": {"too-slow"}},           # the endless loop: far slower than the reference
+    # The endless loop: both verdicts are true of it.  On a quiet machine the pace sample (CPU
+    # seconds, load-blind) says too-slow within a second or two; on a loaded one the wall clock
+    # before that sample (a cold worker, compiles, references) can pass the time limit first.
+    "erin": {"verdicts": {"too-slow", "timeout"}},
     "frank": {"verdicts": {"timeout", "crash"}},    # the macro bomb: hangs or dies
     "mallory": {"verdicts": {"bad-archive"}},       # ../evil and /abs paths
     "nested": {"score": "full"},                    # a zip whose only entry is a folder

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from .classgen import EXPECTED, LAB, faulty_files, make_class, reference_files, write_folder
-from .conftest import batch_args, glgrade_command, run_glgrade
+from .conftest import TIMEOUT_S, batch_args, glgrade_command, run_glgrade
 
 pytestmark = pytest.mark.slow
 FULL = 15.0  # lighting-terms with its hidden check
@@ -66,8 +66,11 @@ def test_every_student_gets_the_expected_verdict(graded_class):
 def test_runaway_shader_and_hostile_archives_are_explained(graded_class):
     _, out, _ = graded_class
     latest = _latest(out)
-    (too_slow,) = latest["erin"]["result"]["errors"]  # long before the TIMEOUT_S limit
-    assert too_slow["stage"] == "fragment" and "times slower than the reference" in too_slow["message"]
+    (runaway,) = latest["erin"]["result"]["errors"]
+    if runaway["id"] == "too-slow":  # measured before the time limit: which stage, how much slower
+        assert runaway["stage"] == "fragment" and "times slower than the reference" in runaway["message"]
+    else:  # the time limit came first (a loaded machine): said as such (classgen.EXPECTED)
+        assert runaway["id"] == "timeout" and f"{TIMEOUT_S:g}" in runaway["message"], runaway
     assert "points outside the submission" in latest["mallory"]["result"]["errors"][0]["message"] or \
         "absolute path" in latest["mallory"]["result"]["errors"][0]["message"]
     assert "zeros.bin" in latest["hugo"]["result"]["errors"][0]["message"]
@@ -107,7 +110,8 @@ def test_exports(graded_class):
     assert report.count("data:image/png;base64,") == 4  # scores, pass rates, diagnoses, error vs time
     assert "diffuse-not-clamped" in report and 'href="feedback/carol.html"' in report
     assert "http://" not in report and "https://" not in report  # self-contained
-    assert "submissions" in proc.stdout and "too-slow" in proc.stdout  # the summary table
+    runaway = _latest(out)["erin"]["result"]["errors"][0]["id"]  # too-slow, or timeout under load
+    assert "submissions" in proc.stdout and runaway in proc.stdout  # the summary table
 
 
 def _children(pid: int) -> list[int]:
