@@ -15,20 +15,29 @@ are the lab's conventions where they differ from the library's, each named:
 ``graded(function, inputs)`` says which channels of which points are graded
 (hue is not graded on and near the grey axis, see grid.HUE_MIN_CHROMA).
 
-``expected`` keeps its answers in the private disk cache (io/array_cache.py,
-folder ``colour/``), keyed by the function, the exact input values, glgrade's
-code and colour-science's installed version: importing colour-science was
-most of a cold colour check, and the lab's sample points are the same every time.
+colour-science is not needed to grade (it is an oracle of the ``test`` extra, with scipy
+about 250 MB of a student's install): its answers on every input set the package asks
+for (the grids, the report's pictures, the chromaticity diagram's points; shipped.py
+lists them) are computed once by scripts/colour_values.py and shipped in
+reference_shaders/colour/expected-values.npz, which ``value`` reads first;
+tests/colour/test_shipped_values.py recomputes every one from colour-science.  Inputs
+outside that table are computed with colour-science where it is installed.
+
+``expected`` keeps the rest of its answers (colorsys's, and colour-science's outside the
+table) in the private disk cache (io/array_cache.py, folder ``colour/``), keyed by the
+function, the exact input values, glgrade's code and colour-science's installed version.
 """
 from __future__ import annotations
 
 import colorsys
 import hashlib
 import warnings
+from functools import lru_cache
 
 import numpy as np
 
 from ..io import array_cache
+from ..model.errors import MissingExtraError
 from .grid import HUE_MIN_CHROMA
 
 # Output channels of each function and which of them is a hue in degrees.
@@ -49,8 +58,69 @@ HUE_CHANNEL = {"rgb_to_hls": 0}
 def _colour():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        import colour
+        try:
+            import colour
+        except ImportError as exc:
+            raise MissingExtraError("colour-science", "test", "these colour values (they are not among the ones "
+                                    "shipped with glgrade)") from exc
     return colour
+
+
+# The functions whose values come from colour-science (the HLS ones come from colorsys).
+FROM_COLOUR_SCIENCE = ("luminance", "rgb_to_cmy", "rgb_to_cmyk", "srgb_to_linear", "linear_to_srgb",
+                       "linear_rgb_to_xyz", "xyz_to_xyY")
+
+
+def shipped_path():
+    from ..io.locations import reference_dir
+
+    return reference_dir() / "colour" / "expected-values.npz"
+
+
+def input_key(function: str, inputs) -> str:
+    """The shipped table's name of ``function`` on exactly these input values (any shape of (..., 3))."""
+    x = np.ascontiguousarray(inputs).reshape(-1, 3)
+    h = hashlib.sha256(f"{function}\n{x.dtype.str}\n{len(x)}\n".encode())
+    h.update(x.tobytes())
+    return f"{function}:{h.hexdigest()[:32]}"
+
+
+@lru_cache(maxsize=1)
+def shipped_table():
+    """The shipped values (an open NpzFile), or None where the file is missing."""
+    path = shipped_path()
+    return np.load(path) if path.is_file() else None
+
+
+def _shipped(function: str, inputs) -> np.ndarray | None:
+    table = shipped_table() if function in FROM_COLOUR_SCIENCE else None
+    if table is None:
+        return None
+    key = input_key(function, inputs)
+    return np.array(table[key]) if key in table.files else None
+
+
+def value(function: str, inputs) -> np.ndarray:
+    """(N, C) float64 values of ``function`` on ``inputs``: shipped, else computed."""
+    got = _shipped(function, inputs)
+    if got is not None:
+        return got
+    return np.asarray(EXPECTED[function](inputs), dtype=np.float64).reshape(-1, len(CHANNELS[function]))
+
+
+def diagram_points() -> dict[str, np.ndarray]:
+    """The chromaticity diagram's fixed parts (xy): the CIE 1931 spectral locus, the sRGB primaries, D65."""
+    table = shipped_table()
+    if table is not None and "diagram:locus" in table.files:
+        return {name: np.array(table[f"diagram:{name}"]) for name in ("locus", "primaries", "white")}
+    return computed_diagram_points()
+
+
+def computed_diagram_points() -> dict[str, np.ndarray]:
+    colour = _colour()
+    cmfs = colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"]
+    return {"locus": np.asarray(colour.XYZ_to_xy(cmfs.values), dtype=np.float64),
+            "primaries": np.asarray(srgb_colourspace().primaries, dtype=np.float64), "white": d65_xy()}
 
 
 def srgb_colourspace():
@@ -151,11 +221,14 @@ def expected(function: str, inputs) -> np.ndarray:
     """(N, C) float64 expected outputs of ``function`` on ``inputs`` ((N, 3) or (..., 3))."""
     x = np.ascontiguousarray(inputs)
     channels = len(CHANNELS[function])
+    got = _shipped(function, x)  # colour-science's, computed once (not worth a cache entry)
+    if got is not None:
+        return got
     key = _cache_key(function, x)
     hit = array_cache.load(key, {"out": ("float64", (None, channels))}, "colour")
     if hit is not None and len(hit["out"]) == x.size // 3:
         return np.array(hit["out"])
-    out = np.asarray(EXPECTED[function](x), dtype=np.float64).reshape(-1, channels)
+    out = value(function, x)
     array_cache.store(key, {"out": out}, "colour")
     return out
 

@@ -4,6 +4,7 @@ Written through the one image writer every lab uses (grader.io.images.CheckImage
 """
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +31,7 @@ def picture_inputs(function: str) -> np.ndarray:
         return grid_mod.picture_channel()
     pic = grid_mod.picture_rgb()
     if domain == "xyz":
-        pic = exp_mod.linear_rgb_to_xyz(pic).reshape(pic.shape).astype(np.float32)
+        pic = exp_mod.value("linear_rgb_to_xyz", pic).reshape(pic.shape).astype(np.float32)
     return pic
 
 
@@ -75,13 +76,10 @@ def chromaticity_image(path: Path, student_xy: np.ndarray, reference_xy: np.ndar
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    colour = exp_mod._colour()
-    cmfs = colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"]
-    locus = colour.XYZ_to_xy(cmfs.values)
-    locus = np.vstack([locus, locus[:1]])
-    space = exp_mod.srgb_colourspace()
-    gamut = np.vstack([space.primaries, space.primaries[:1]])
-    white = exp_mod.d65_xy()
+    fixed = exp_mod.diagram_points()  # shipped: no colour-science at run time
+    locus = np.vstack([fixed["locus"], fixed["locus"][:1]])
+    gamut = np.vstack([fixed["primaries"], fixed["primaries"][:1]])
+    white = fixed["white"]
 
     fig = Figure(figsize=(5, 5), dpi=100)
     FigureCanvasAgg(fig)
@@ -134,12 +132,15 @@ def write_check_images(evaluator: FunctionEvaluator, program, check: ColourCheck
             s_xyz = evaluator.run(program, function, cube).astype(np.float64)
             with np.errstate(invalid="ignore", divide="ignore"):
                 s_xy = s_xyz[:, :2] / s_xyz.sum(axis=1, keepdims=True)
-            r_xy = exp_mod.xyz_to_xyY(exp_mod.linear_rgb_to_xyz(cube))[:, :2]
+            r_xy = exp_mod.value("xyz_to_xyY", exp_mod.value("linear_rgb_to_xyz", cube))[:, :2]
             title = "linear_rgb_to_xyz: xy of the RGB cube"
         else:
-            xyz = exp_mod.linear_rgb_to_xyz(cube).astype(np.float32)
+            xyz = exp_mod.value("linear_rgb_to_xyz", cube).astype(np.float32)
             s_xy = evaluator.run(program, function, xyz)[:, :2].astype(np.float64)
-            r_xy = exp_mod.xyz_to_xyY(xyz)[:, :2]
+            r_xy = exp_mod.value("xyz_to_xyY", xyz)[:, :2]
             title = "xyz_to_xyY: xy of the RGB cube"
-        images.added("chromaticity", chromaticity_image(images.path("chromaticity"), s_xy, r_xy, title))
+        if importlib.util.find_spec("matplotlib") is not None:
+            # The diagram is matplotlib's, which a student's plain install leaves out (the teacher
+            # extra): the report then shows the ramps and the error picture without it.
+            images.added("chromaticity", chromaticity_image(images.path("chromaticity"), s_xy, r_xy, title))
     return images.paths

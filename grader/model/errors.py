@@ -34,3 +34,12 @@ class SubmissionFileError(SubmissionError):
     def __init__(self, kind, file: str, message: str, line: int | None = None):
         self.kind, self.file, self.line = kind, file, line
         super().__init__(message)
+
+
+class MissingExtraError(GraderError):
+    """A part of glgrade that a lean install leaves out: which package, which extra brings it."""
+
+    def __init__(self, package: str, extra: str, what: str):
+        self.package, self.extra = package, extra
+        super().__init__(f"{what} needs {package}, which a plain `pip install glgrade` leaves out: "
+                         f"pip install 'glgrade[{extra}]'")
