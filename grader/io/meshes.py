@@ -233,6 +233,17 @@ def _soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
     return soup
 
 
+def smooth_normals(mesh) -> np.ndarray:
+    """trimesh's angle-weighted vertex normals, always by its loop: ``mesh.vertex_normals`` sums
+    with scipy.sparse where scipy is importable and falls back to the loop (logging a traceback)
+    where not, and the two differ in the last bits (3e-16).  A student's plain install has no
+    scipy, a teacher's has: the loop gives both the same normals."""
+    from trimesh import geometry
+
+    return np.asarray(geometry.weighted_vertex_normals(len(mesh.vertices), mesh.faces, mesh.face_normals,
+                                                       mesh.face_angles, use_loop=True), dtype=np.float64)
+
+
 def _build_soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
     mesh = make_trimesh(spec, base_dir)
     faces = np.asarray(mesh.faces)
@@ -240,7 +251,7 @@ def _build_soup(spec: MeshSpec, base_dir: Optional[Path]) -> TriangleSoup:
     if spec.normals == "faceted":
         normals = np.repeat(np.asarray(mesh.face_normals, dtype=np.float64), 3, axis=0)
     elif spec.normals == "smooth":
-        normals = np.asarray(mesh.vertex_normals, dtype=np.float64)[faces].reshape(-1, 3)
+        normals = smooth_normals(mesh)[faces].reshape(-1, 3)
     elif spec.normals == "stored":
         if spec.file is None:
             raise ValueError('normals = "stored" needs a mesh file (PLY with nx, ny, nz)')
