@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One-time (and idempotent) set-up: Mesa's EGL + llvmpipe if missing, a venv
-# in .venv with glgrade installed editable and the test tools.
+# in .venv with glgrade installed editable, every extra (teacher, cluster) and the test tools.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -38,7 +38,7 @@ if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
     # pip's notes (index warnings, setuptools' editable-install banner) go to a log that
     # is shown only when the install fails, so a passing set-up and CI run stay quiet.
     log=.venv/setup-pip.log
-    if ! { .venv/bin/python -m pip install -q --upgrade pip && .venv/bin/python -m pip install -q -e ".[test]"; } >"$log" 2>&1; then
+    if ! { .venv/bin/python -m pip install -q --upgrade pip && .venv/bin/python -m pip install -q -e ".[test,teacher,cluster]"; } >"$log" 2>&1; then
         cat "$log" >&2
         echo "setup: pip install failed (log: $log)" >&2
         exit 1

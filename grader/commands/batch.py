@@ -56,6 +56,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from ..report.batch_console import BatchConsole, print_summary
     from ..isolation.executor import default_jobs
 
+    from ..report.class_report import require_plotting
+
+    require_plotting()  # said before a class is graded, not after
     if only is None and not discover(submissions, skip=[out_dir.resolve()]):
         raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "
                           "nothing was graded")
@@ -88,7 +91,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
 def export_command(out_dir, lab_id, no_feedback) -> None:
     """Write DIR's grades.csv, feedback/ and class-report.html again from its database (no grading)."""
     from ..classroom.batch import export_batch
+    from ..report.class_report import require_plotting
 
+    require_plotting()
     paths = export_batch(out_dir, lab_id, feedback=not no_feedback)
     for name, path in paths.items():
         click.echo(f"{name}: {path}")

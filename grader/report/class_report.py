@@ -23,6 +23,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
+from ..model.errors import MissingExtraError
 from ..model.result import SubmissionResult
 from . import wording
 
@@ -71,7 +72,17 @@ def import_plotting() -> None:
         pass
 
 
+def require_plotting() -> None:
+    """Raise MissingExtraError now, before a class is graded, where matplotlib is not installed
+    (a student's install leaves it out: it is the ``teacher`` extra's)."""
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise MissingExtraError("matplotlib", "teacher", "the class report (its plots)")
+
+
 def _figure(width: float = 6.4, height: float = 3.6, layout: Optional[str] = "constrained"):
+    require_plotting()
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
