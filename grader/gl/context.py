@@ -37,6 +37,29 @@ SOFTWARE_MISSING = (
     "To grade on this machine's own driver instead (verdicts may then differ from the course's): "
     "--renderer native."
 )
+# Where EGL and Mesa do not exist: what a student does instead (README, "Operating systems").
+OTHER_SYSTEMS = {
+    "darwin": ("macOS has no EGL and no Mesa, so glgrade cannot render on it directly. Grade in a Linux "
+               "container, where Mesa's llvmpipe renders exactly as on the course's server:\n"
+               "  docker run --rm -it -v \"$PWD\":/work -w /work python:3.12 sh -c \"apt-get update && "
+               "apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 && pip install glgrade && "
+               "glgrade check LAB my-shaders/\"\n"
+               "(pip install your course's glgrade wheel instead where glgrade is not on your package index; "
+               "or push to the course's CI, which grades on Linux)"),
+    "win32": ("On Windows, run glgrade inside WSL2 (Ubuntu): wsl --install, then in Ubuntu: "
+              "sudo apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 python3-venv, and pip install "
+              "glgrade in a venv. glgrade grades there on Mesa's software renderer, not on WSL's d3d12 GPU driver."),
+}
+
+
+def install_hint(platform: str = sys.platform) -> str:
+    """What to install (or where to run) for a headless EGL context on ``platform``."""
+    for prefix, text in OTHER_SYSTEMS.items():
+        if platform.startswith(prefix) or (prefix == "win32" and platform == "cygwin"):
+            return text
+    return INSTALL_HINT
+
+
 RENDERER_ENV = "GLGRADE_RENDERER"  # a course's or a CI machine's choice; --renderer sets it
 SOFTWARE_EXTENSION = "EGL_MESA_device_software"
 _EGL_EXTENSIONS = 0x3055
@@ -110,13 +133,15 @@ def _software(devices: tuple[EGLDevice, ...]) -> EGLDevice:
     for device in devices:
         if device.software:
             return device
+    if not devices and install_hint() is not INSTALL_HINT:  # no EGL at all: not Linux
+        raise GLUnavailableError(install_hint())
     found = "; ".join(d.describe() for d in devices) or "no EGL device at all"
     raise GLUnavailableError(f"{SOFTWARE_MISSING}\n(found: {found})")
 
 
 def _native(devices: tuple[EGLDevice, ...]) -> EGLDevice:
     if not devices:
-        raise GLUnavailableError(f"EGL lists no device to render on.\n{INSTALL_HINT}")
+        raise GLUnavailableError(f"EGL lists no device to render on.\n{install_hint()}")
     return devices[0]  # what any program gets from EGL by default
 
 
@@ -188,7 +213,7 @@ def create_context(require: int = 330, renderer: Optional[str] = None):
         except Exception as exc:  # moderngl/glcontext raise bare Exceptions
             raise GLUnavailableError(
                 f"could not create a headless OpenGL {require // 100}.{require % 100 // 10} "
-                f"context through EGL ({device.describe()}): {exc}\n{INSTALL_HINT}"
+                f"context through EGL ({device.describe()}): {exc}\n{install_hint()}"
             ) from exc
     ctx.egl_device = device  # which device it is on: renderer_info and the compatibility context read it
     return ctx

@@ -81,3 +81,13 @@ def test_check_renderer_option_reaches_the_worker_and_the_report(tmp_path):
     assert bad.returncode == 2 and "unknown renderer 'gpu'" in bad.stderr and "Traceback" not in bad.stderr
     env_bad = _check("labs", env={RENDERER_ENV: "gpu"})
     assert env_bad.returncode == 2 and "GLGRADE_RENDERER" in env_bad.stderr
+
+
+def test_each_operating_system_is_told_what_to_do():
+    from grader.gl.context import INSTALL_HINT, install_hint
+
+    assert install_hint("linux") == INSTALL_HINT and "apt-get install libegl1" in INSTALL_HINT
+    mac = install_hint("darwin")
+    assert "no EGL" in mac and "docker run" in mac and "libgl1-mesa-dri" in mac and "pip install glgrade" in mac
+    windows = install_hint("win32")
+    assert "WSL2" in windows and "apt-get install" in windows and "d3d12" in windows
