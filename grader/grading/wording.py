@@ -120,8 +120,8 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
                 "This is a fault of the lab, not of your shaders; your teacher has to fix the scene.")
     unwritten = [f.message for f in findings if f.kind in ("unwritten-output", "unwritten-input", "unprovided-uniform")]
     if cmp.verdict == "undefined":
-        return " ".join(unwritten + [f"So the colours this check would compare are undefined: each driver draws "
-                                     f"something else for them, and {what} is not judged until that is fixed."])
+        return " ".join(unwritten + [f"So the colours this check compares are undefined (drivers draw different "
+                                     f"things there), and {what} is not judged until that is fixed."])
     if cmp.verdict == "nan-output":
         cause = m.get("nonfinite_cause") or NAN_HINT
         at = m.get("nonfinite_at")
