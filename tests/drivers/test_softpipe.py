@@ -55,4 +55,5 @@ def test_softpipe_gives_the_verdicts_and_causes_llvmpipe_gives(grading):
     passed, reflect, undefined = here  # what the three stand for, so that the comparison is not vacuous
     assert all(c["passed"] for c in passed["checks"].values())
     assert reflect["checks"]["specular"]["named"][:1] == ["specular-phong-reflect"]
-    assert all(c["findings"] == ["unwritten-input"] for c in undefined["checks"].values() if not c["passed"])
+    # Undefined colours: every check fails on the finding alone, none on the driver's picture.
+    assert all(not c["passed"] and c["findings"] == ["unwritten-input"] for c in undefined["checks"].values())
