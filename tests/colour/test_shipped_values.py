@@ -33,40 +33,43 @@ def test_a_value_outside_the_table_is_computed_where_colour_science_is_installed
 
 # A plain `pip install glgrade` has none of these: the grading below must not import them.
 LEAN_GRADES = """
-import sys, tempfile
+import json, sys, tempfile
 from pathlib import Path
 for name in ("colour", "scipy", "matplotlib", "pyrender"):
     sys.modules[name] = None  # `import colour` raises ImportError, as where it is not installed
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
 from grader.colour import expected
-session = GradingSession(disk_cache=False)
-for folder in sys.argv[1:]:
-    with tempfile.TemporaryDirectory() as pictures:
-        result = session.grade(find_lab("colour-models"), Path(folder), include_hidden=True, seed=3,
-                               artifacts=Path(pictures))
-        print(folder, result.passed, sum(1 for c in result.checks if c.diagnoses), len(result.checks))
-odd = [[0.123, 0.456, 0.789]]
+with tempfile.TemporaryDirectory() as pictures:
+    result = GradingSession(disk_cache=False).grade(find_lab("colour-models"), Path(sys.argv[1]),
+                                                    include_hidden=True, seed=3, artifacts=Path(pictures))
+    drawn = sorted(p.name for p in Path(pictures).rglob("*.png"))
+print(json.dumps({c.id: [c.passed, [d.id for d in c.diagnoses]] for c in result.checks}))
+print(json.dumps(drawn))
 try:
-    expected.value("luminance", odd)
+    expected.value("luminance", [[0.123, 0.456, 0.789]])
 except Exception as exc:
     print("outside:", exc)
 """
 
 
 def test_the_colour_lab_grades_without_colour_science(tmp_path):
+    import json
+
+    # Rec. 709's luma weights where the lab asks for Rec. 601's: the luminance check fails and is
+    # named, every other function passes; with every check's pictures (passed ones too).
     faulty = tmp_path / "faulty"
     faulty.mkdir()
     text = (ROOT / "reference_shaders" / "colour" / "colour.glsl").read_text()
     assert "vec3(0.299, 0.587, 0.114)" in text
     (faulty / "colour.glsl").write_text(text.replace("vec3(0.299, 0.587, 0.114)", "vec3(0.2126, 0.7152, 0.0722)"))
-    correct = ROOT / "examples" / "submissions" / "colour-models-correct"
-    run = subprocess.run([sys.executable, "-c", LEAN_GRADES, str(correct), str(faulty)], capture_output=True,
+    run = subprocess.run([sys.executable, "-c", LEAN_GRADES, str(faulty)], capture_output=True,
                          text=True, cwd=ROOT, timeout=300, env={**os.environ, "GLGRADE_CACHE_DIR": "off"})
     assert run.returncode == 0, run.stderr
-    lines = run.stdout.splitlines()
-    assert lines[0].endswith(" True 0 " + lines[0].split()[-1])  # the example passes every check
-    _, passed, diagnosed, _ = lines[1].split()
-    assert passed == "False" and int(diagnosed) >= 1  # Rec. 709 weights: failed and named
-    assert lines[2].startswith("outside: ") and "pip install 'glgrade[test]'" in lines[2]
+    checks_line, drawn_line, outside = run.stdout.splitlines()
+    checks = json.loads(checks_line)
+    failed = {cid: named for cid, (passed, named) in checks.items() if not passed}
+    assert list(failed) == ["luminance"] and failed["luminance"], checks
+    assert len(checks) >= 9 and any("xyz" in name for name in json.loads(drawn_line))  # the XYZ checks' pictures
+    assert outside.startswith("outside: ") and "pip install 'glgrade[test]'" in outside
     assert "Traceback" not in run.stderr and "falling back" not in run.stderr
