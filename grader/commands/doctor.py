@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Callable, Optional
 
 import click
-import numpy as np
 
 # The reference scene of the render check, at a size of its own (small enough to ship).
 DOCTOR_SCENE, DOCTOR_PROGRAM, DOCTOR_SIZE = "sphere-directional", "phong", 64
@@ -62,6 +61,8 @@ def reference_scene_render(ctx):
 
 
 def compare_with_shipped(colour, coverage, probe_coverage, band, shipped: dict) -> Check:
+    import numpy as np
+
     from ..model.lab import Tolerance
 
     tol = Tolerance()
@@ -149,6 +150,8 @@ def _compat_check() -> Check:
 
 
 def _render_check(ctx) -> Check:
+    import numpy as np
+
     path = shipped_reference_path()
     if not path.is_file():
         return Check("reference render", False, f"{path} is missing", "reinstall glgrade")
@@ -208,6 +211,8 @@ def doctor_command() -> None:
 
 def write_shipped_reference(ctx, path: Optional[Path] = None) -> Path:
     """Draw the doctor's scene on ``ctx`` (llvmpipe) and store it (scripts/doctor_reference.py)."""
+    import numpy as np
+
     colour, coverage, _probe, _band = reference_scene_render(ctx)
     path = path or shipped_reference_path()
     path.parent.mkdir(parents=True, exist_ok=True)
