@@ -49,7 +49,7 @@ class _Group(click.Group):
                    "before the built-in ones")
 @click.option("--renderer", metavar="software|native", envvar="GLGRADE_RENDERER", show_envvar=True, default=None,
               help="the driver that renders: Mesa's software renderer (the default, what a course grades "
-                   "on), or native: EGL's default device, a GPU's driver where there is one")
+                   "on), or native: EGL's first device, a GPU's driver where there is one")
 def main(course, renderer) -> None:
     """glgrade: headless autograder for GLSL lighting and colour labs."""
     _use_renderer(renderer)

@@ -196,7 +196,7 @@ def create_context(require: int = 330, renderer: Optional[str] = None):
         # glcontext lets this variable override the index it is given: the pin would be undone.
         raise GLUnavailableError(f"GLCONTEXT_DEVICE_INDEX={forced} asks for another EGL device than the one "
                                  f"glgrade grades on ({device.describe()}).\nUnset GLCONTEXT_DEVICE_INDEX, or "
-                                 "grade on EGL's default device with --renderer native.")
+                                 "grade on EGL's first device with --renderer native.")
     options = dict(standalone=True, backend="egl", require=require, device_index=device.index)
     ctx = None
     if sys.platform.startswith("linux"):
