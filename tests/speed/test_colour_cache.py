@@ -1,4 +1,4 @@
-"""The colour lab's expected values through the disk cache: the same numbers, and no colour-science when warm."""
+"""The colour lab's expected values through the disk cache: the same numbers, and no colour-science."""
 from __future__ import annotations
 
 import os
@@ -30,7 +30,9 @@ def test_cached_expected_values_are_the_computed_ones(cache, function):
     np.testing.assert_array_equal(other, computed[::-1])
 
 
-def test_a_warm_colour_grade_imports_no_colour_science(cache, tmp_path):
+def test_a_colour_grade_cold_or_warm_imports_no_colour_science(cache, tmp_path):
+    # colour-science's values are shipped (docs/colour-lab.md): even the cold grade, with an
+    # empty cache, never imports it; the warm one reads colorsys's HLS values from the cache.
     code = ("import sys\n"
             "from pathlib import Path\n"
             "from grader.grading.session import GradingSession\n"
@@ -42,4 +44,4 @@ def test_a_warm_colour_grade_imports_no_colour_science(cache, tmp_path):
     (tmp_path / "sub" / "colour.glsl").write_bytes(open(variants, "rb").read())
     runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
                            env=os.environ.copy()) for _ in range(2)]
-    assert [r.stdout.split() for r in runs] == [["True", "True"], ["True", "False"]], runs[1].stderr
+    assert [r.stdout.split() for r in runs] == [["True", "False"], ["True", "False"]], runs[1].stderr
