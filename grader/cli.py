@@ -108,8 +108,10 @@ def info_command() -> None:
     """Show the OpenGL renderer glgrade would use."""
     from .gl.context import create_context, renderer_info
 
-    info = renderer_info(create_context())
-    click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
+    ctx = create_context()
+    info = renderer_info(ctx)
+    click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}\n"
+               f"EGL device:  {ctx.egl_device.describe()} (glgrade doctor says more)")
 
 
 def _spawn_worker(env=None):
