@@ -48,8 +48,12 @@ class _Group(click.Group):
               show_envvar=True, default=None,
               help="a course folder (glgrade init writes one): its labs, scenes and references come "
                    "before the built-in ones")
-def main(course) -> None:
+@click.option("--renderer", metavar="software|native", envvar="GLGRADE_RENDERER", show_envvar=True, default=None,
+              help="the driver that renders: Mesa's software renderer (the default, what a course grades "
+                   "on), or native: EGL's first device, a GPU's driver where there is one")
+def main(course, renderer) -> None:
     """glgrade: headless autograder for GLSL lighting and colour labs."""
+    _use_renderer(renderer)
     if course is not None:
         from .io.locations import COURSE_ENV, check_course_folder
 
@@ -59,6 +63,20 @@ def main(course) -> None:
         except GraderError as exc:
             _fail(str(exc))
         os.environ[COURSE_ENV] = str(course)  # grading child processes inherit it
+
+
+def _use_renderer(renderer) -> bool:
+    """Make ``renderer`` the choice of this process and of every child it starts (refused when
+    unknown); False when none was given."""
+    if renderer is None:
+        return False
+    from .gl.context import RENDERER_ENV, renderer_choice
+
+    try:
+        os.environ[RENDERER_ENV] = renderer_choice(renderer)
+    except GraderError as exc:
+        _fail(str(exc))
+    return True
 
 
 @main.command("labs")
@@ -91,15 +109,19 @@ def info_command() -> None:
     """Show the OpenGL renderer glgrade would use."""
     from .gl.context import create_context, renderer_info
 
-    info = renderer_info(create_context())
-    click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
+    ctx = create_context()
+    info = renderer_info(ctx)
+    click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}\n"
+               f"EGL device:  {ctx.egl_device.describe()} (glgrade doctor says more)")
 
 
-def _spawn_worker():
-    """A grading worker started now, so that its imports and GL context overlap the CLI's own work."""
+def _spawn_worker(env=None):
+    """A grading worker started now, so that its imports and GL context overlap the CLI's own work
+    (``env``: its base environment, default ours; one other than the launcher's early worker's
+    has that worker discarded)."""
     from .isolation.sandbox import WorkerProcess
 
-    worker = WorkerProcess()
+    worker = WorkerProcess(env=env)
     worker.spawn()
     return worker
 
@@ -173,13 +195,18 @@ class _WithFileSinks(click.Command):
 @click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
               help="with --watch: stop after this many gradings (scripts and tests)")
 @interface_option()
+@click.option("--renderer", metavar="software|native", default=None,
+              help="software (default): Mesa's software renderer, as the course grades; native: this "
+                   "machine's own driver (verdicts may differ)")
 @click.option("--repair-budget", "repair_budget", type=click.FloatRange(min=0.0, max=600.0), default=None,
               metavar="S", help="seconds spent looking for the edit of your code that makes a failing check pass "
               "(default 2; 0: none)")
 def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, watch, watch_runs, interface,
-                  repair_budget) -> None:
+                  renderer, repair_budget) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
-    worker = _spawn_worker()
+    # The launcher's early worker was started before this option was read, with our environment
+    # then: a worker for the renderer asked for replaces it.
+    worker = _spawn_worker(dict(os.environ) if _use_renderer(renderer) else None)
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
     from .model.seeds import local_seed
     from .report.sinks import sink
@@ -247,6 +274,7 @@ def submit_command(lab, submission, output, timeout) -> None:
 from .commands.batch import batch_command, export_command  # noqa: E402
 from .commands.course import init_command, validate_command  # noqa: E402
 from .commands.deploy import gradescope_package_command  # noqa: E402
+from .commands.doctor import doctor_command  # noqa: E402
 from .commands.render import render_command  # noqa: E402
 from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
 from .commands.interface import interface_command  # noqa: E402
@@ -260,6 +288,7 @@ main.add_command(prairielearn_command)
 main.add_command(gradescope_package_command)
 main.add_command(init_command)
 main.add_command(validate_command)
+main.add_command(doctor_command)
 
 from .commands.bench import bench_command  # noqa: E402
 
