@@ -61,7 +61,9 @@ def dump(out: Path) -> None:
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
 
-    session = GradingSession(disk_cache=False)
+    # The repair search's budget far above what it needs, so that what it verifies depends on
+    # the code and the driver, not on how fast the driver is (it stops at a trial count).
+    session = GradingSession(disk_cache=False, repair_budget=600)
     sigs = {"renderer": session.renderer, "cases": {}}
     for name, lab, folder in cases():
         sigs["cases"][name] = signature(session.grade(find_lab(lab), folder, include_hidden=True, seed=3))

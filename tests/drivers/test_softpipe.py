@@ -33,7 +33,7 @@ sys.path.insert(0, sys.argv[1])
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
 from driver_compare import signature
-session = GradingSession(disk_cache=False)
+session = GradingSession(disk_cache=False, repair_budget=0)  # the evidence, as the fixture's session names it
 out = {"renderer": session.renderer, "cases": [signature(session.grade(find_lab(lab), Path(folder)))
                                                for lab, folder in json.loads(sys.argv[2])]}
 print(json.dumps(out))
