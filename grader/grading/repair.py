@@ -25,8 +25,11 @@ from ..io.glsl_ast import GlslTree, parse
 from ..model.interface import prepare_sources
 
 from ..model.lab import BATCH_REPAIR_BUDGET_S as BATCH_BUDGET_S, CHECK_REPAIR_BUDGET_S as CHECK_BUDGET_S  # noqa: F401
-# Pairs are made of the single edits that brought a failing check closest to the reference.
+# Pairs are made of the single edits that brought a failing check closest to the reference,
+# tried after these many single edits (and after all of them), at most MAX_PAIRS in all.
 PAIR_POOL = 6
+PAIR_ROUNDS = (40, 100)
+MAX_PAIRS = 40
 # However long the budget, the search stops after this many compiled programs: what it finds
 # then depends on the code alone, never on the machine's speed (tests give a long budget).
 MAX_TRIALS = 160
@@ -96,20 +99,37 @@ class RepairSearch:
         ops = operators()
         ranked = self._rank(trees, failing, passing, hints, ops)
         out = SearchOutcome(program, True, candidates=len(ranked))
+        everything = frozenset(t.check.id for t in failing)
         singles: list[Trial] = []
-        for edit in ranked:
+        covered: set = set()
+        self._paired: set = set()
+        solution: list[Trial] = []
+        for k, edit in enumerate(ranked):
             if out.tried >= MAX_TRIALS:
                 break
             if self._left() <= 0:
                 out.out_of_budget = True
                 break
-            trial = self._try((edit,), failing)
+            # The checks no verified edit fixes yet are drawn first: an edit is screened on one of them.
+            order = sorted(failing, key=lambda t: t.check.id in covered)
+            trial = self._try((edit,), order)
             out.tried += 1
             if trial.built:
                 singles.append(trial)
-            if trial.passes and self._guard(trial, passing) and trial.passes == {t.check.id for t in failing}:
-                break  # one edit makes every failing check pass: the search is done
-        solution = self._choose(singles, failing, passing, out)
+            if trial.passes and self._guard(trial, passing):
+                if trial.passes == everything:
+                    solution = [trial]  # one edit makes every failing check pass: the search is done
+                    break
+                covered |= trial.passes
+                if covered == everything:
+                    break  # edits that together fix every check: their pairs are tried next
+            if k + 1 in PAIR_ROUNDS:  # two slips on one check: the closest edits paired, now and then
+                pair = self._pairs(singles, failing, passing, out)
+                if pair is not None:
+                    solution = [pair]
+                    break
+        if not solution:
+            solution = self._choose(singles, failing, passing, out)
         out.solution = tuple(solution)
         out.seconds = time.perf_counter() - t0
         return out
@@ -225,43 +245,52 @@ class RepairSearch:
             trial.program = None
         return not trial.breaks
 
-    def _choose(self, singles: list[Trial], failing, passing, out: SearchOutcome) -> list[Trial]:
-        """The fewest verified repairs that make the most failing checks pass: a single edit
-        that fixes them all; else pairs of the closest edits; else the single edits that fix
-        some and make no other failing check of the same term worse (no compensation)."""
+    def _closeness(self, trial: Trial, failing) -> float:
+        """How close the edit brought the failing check it came closest on (its error over the
+        student's own, 0 for a pass)."""
+        return min((trial.errors.get(t.check.id, t.mean_error) / max(t.mean_error, 1e-9) for t in failing),
+                   default=1.0)
+
+    def _pairs(self, singles: list[Trial], failing, passing, out: SearchOutcome) -> Optional[Trial]:
+        """Pairs of the edits that came closest (and of those that fix some checks), the closest
+        first: the first pair that makes every failing check pass and breaks no passing one."""
         everything = {t.check.id for t in failing}
-        full = [t for t in singles if t.passes == everything and self._guard(t, passing)]
-        if full:
-            return [full[0]]
-        by_id = {t.check.id: t for t in failing}
-        start = {t.check.id: t.mean_error for t in failing}
-
-        def closeness(trial: Trial) -> float:
-            return min((trial.errors.get(c, start[c]) / max(start[c], 1e-9) for c in everything), default=1.0)
-
-        pool = [t for t in sorted(singles, key=closeness) if closeness(t) < 0.9][:PAIR_POOL]
-        partial = [t for t in singles if t.passes]
-        for t in partial:  # edits that fix different checks are pairs too
-            if t not in pool:
-                pool.append(t)
+        pool = [t for t in sorted(singles, key=lambda t: self._closeness(t, failing))
+                if self._closeness(t, failing) < 0.9][:PAIR_POOL]
+        for t in singles:
+            if t.passes and t not in pool:
+                pool.append(t)  # edits that fix different checks are pairs too
         pairs = []
         for i, a in enumerate(pool):
             for b in pool[i + 1:]:
-                if not a.edits[0].overlaps(b.edits[0]) and a.edits[0] != b.edits[0]:
-                    pairs.append((closeness(a) + closeness(b), a, b))
+                key = frozenset((a.edits, b.edits))
+                if key not in self._paired and not a.edits[0].overlaps(b.edits[0]) and a.edits[0] != b.edits[0]:
+                    pairs.append((self._closeness(a, failing) + self._closeness(b, failing), key, a, b))
         pairs.sort(key=lambda p: p[0])
-        for _, a, b in pairs:
-            if out.tried >= MAX_TRIALS + PAIR_POOL * (PAIR_POOL - 1) // 2:
+        for _, key, a, b in pairs:
+            if out.tried >= MAX_TRIALS + MAX_PAIRS:
                 break
             if self._left() <= 0:
                 out.out_of_budget = True
                 break
+            self._paired.add(key)
             trial = self._try(a.edits + b.edits, failing)
             out.tried += 1
-            if trial.passes == everything and self._guard(trial, passing):
-                if not self._needed(trial, a, b, everything):
-                    continue
-                return [trial]
+            if trial.passes == everything and self._needed(trial, a, b, everything) and self._guard(trial, passing):
+                return trial
+        return None
+
+    def _choose(self, singles: list[Trial], failing, passing, out: SearchOutcome) -> list[Trial]:
+        """The fewest verified repairs that make the most failing checks pass: a pair of edits;
+        else the single edits that fix some and make no other failing check of the same term
+        worse (no compensation)."""
+        everything = {t.check.id for t in failing}
+        pair = self._pairs(singles, failing, passing, out)
+        if pair is not None:
+            return [pair]
+        by_id = {t.check.id: t for t in failing}
+        start = {t.check.id: t.mean_error for t in failing}
+        partial = [t for t in singles if t.passes]
         chosen, covered = [], set()
         for t in sorted(partial, key=lambda t: -len(t.passes)):
             if t.passes <= covered:
