@@ -58,6 +58,9 @@ def main(course) -> None:
         except GraderError as exc:
             _fail(str(exc))
         os.environ[COURSE_ENV] = str(course)  # grading child processes inherit it
+    from .commands.cache import untrusted_cache_note
+
+    untrusted_cache_note()
 
 
 @main.command("labs")
@@ -164,6 +167,9 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
 def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
                   watch_runs, interface) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
+    from .commands.cache import untrusted_cache_note
+
+    untrusted_cache_note(submission)  # before the worker is taken: a cache inside SUBMISSION is never read
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
     from .model.seeds import local_seed
@@ -216,8 +222,10 @@ def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout
 def submit_command(lab, submission, output, timeout) -> None:
     """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
     from .classroom.bundle import write_bundle
+    from .commands.cache import untrusted_cache_note
     from .report.console import print_result
 
+    untrusted_cache_note(submission)
     spec, result = _grade(lab, submission, timeout, False, None, None, True)
     print_result(result)
     write_bundle(spec, submission, result, output)

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Optional, Protocol
 
+from ..io import cache_files
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
@@ -215,6 +216,8 @@ def run_batch(
     lab = _lab(lab)
     out_dir = Path(out_dir).resolve()
     refuse_overlap(Path(submissions_dir), out_dir)
+    for folder in (submissions_dir, out_dir):  # the students' files: a cache among them is not used
+        cache_files.exclude(folder)
     out_dir.mkdir(parents=True, exist_ok=True)
     with Store(out_dir / DB_NAME, lock=True) as store:
         notes: list[str] = []

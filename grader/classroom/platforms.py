@@ -31,6 +31,7 @@ import traceback
 from pathlib import Path
 from typing import Any, Optional
 
+from ..io import cache_files
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
@@ -50,6 +51,8 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
     from .unpack import intake, without_server_paths
 
     submission = Path(submission)
+    cache_files.exclude(submission)  # files a student controls, however they are owned (docs/cache.md)
+    cache_files.exclude(work)
     if not submission.exists():
         raise GraderError(f"{submission}: no submission there (is the path right?)")
     it = intake("submission", submission, Path(work) / "submission", lab.files)

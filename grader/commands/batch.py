@@ -55,6 +55,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from ..model.errors import GraderError
     from ..report.batch_console import BatchConsole, print_summary
     from ..isolation.executor import default_jobs
+    from .cache import untrusted_cache_note
+
+    untrusted_cache_note(submissions, out_dir)  # their files are the students' (run_batch excludes them too)
 
     if only is None and not discover(submissions, skip=[out_dir.resolve()]):
         raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "

@@ -20,6 +20,7 @@ import click
 from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PLATFORM_TIMEOUT_S,
                                    PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, gradescope_main, prairielearn_main)
 from ..isolation.sandbox import DEFAULT_MEMORY_MB
+from .cache import untrusted_cache_note
 
 
 def _grading_options(*, seed_note: str, hidden_note: str):
@@ -54,6 +55,7 @@ def _grading_options(*, seed_note: str, hidden_note: str):
 @_grading_options(seed_note=", recorded in extra_data", hidden_note="shown after the due date")
 def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
     """Grade a Gradescope submission and write its results.json (exit 0 once written, the grader's failure included)."""
+    untrusted_cache_note(submission)
     d = gradescope_main(lab=lab, submission=submission, results=results, timeout=timeout, memory_mb=memory_mb,
                         seed=seed, hidden=hidden, interface=interface)
     failed = " (the grader failed: the result says so)" if d.get("extra_data", {}).get("grader_failed") else ""
@@ -70,6 +72,7 @@ def gradescope_command(lab, submission, results, timeout, memory_mb, seed, hidde
 def prairielearn_command(lab, student, results, timeout, memory_mb, seed, hidden, interface) -> None:
     """Grade a PrairieLearn external-grader job and write its results.json (exit 0 once written, the grader's
     failure included: PrairieLearn reads the file only after exit 0)."""
+    untrusted_cache_note(student)
     d = prairielearn_main(lab=lab, student=student, results=results, timeout=timeout, memory_mb=memory_mb,
                           seed=seed, hidden=hidden, interface=interface)
     failed = any(str(e).startswith("grader failed") for e in d.get("format_errors", []))

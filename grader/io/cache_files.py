@@ -23,26 +23,153 @@ DEFAULT_LIMIT_MB = 512
 _pruned: set = set()  # the folders this process has pruned
 
 
+def _absolute(value: str | None) -> Path | None:
+    """``value`` as a folder when it is an absolute path, else None: the XDG Base Directory
+    specification says a relative ``XDG_CACHE_HOME`` is invalid and must be ignored, and a
+    relative one (or ``HOME=.``) would put the cache wherever the command runs, such as inside
+    the student's folder (``cd student && glgrade check lab .``), whose files would then be read
+    as the grader's own renders."""
+    return Path(value) if value and os.path.isabs(value) else None
+
+
+def _home(environ: Mapping[str, str]) -> Path | None:
+    """``$HOME`` when absolute, else the password database's home (what POSIX shells use when
+    ``HOME`` is unset), else None."""
+    home = _absolute(environ.get("HOME"))
+    if home is not None:
+        return home
+    try:
+        import pwd
+
+        return _absolute(pwd.getpwuid(os.geteuid()).pw_dir)
+    except (ImportError, KeyError):
+        return None
+
+
 def cache_root(environ: Mapping[str, str] | None = None) -> Path | None:
-    """The cache's folder under ``environ`` (default: this process's), or None when the cache is off."""
+    """The cache's folder under ``environ`` (default: this process's), or None when the cache is off
+    (or no absolute folder for it is known).  Whether the folder may be trusted is ``root_problem``'s."""
     environ = os.environ if environ is None else environ
     env = environ.get("GLGRADE_CACHE_DIR")
     if env is not None and env.strip().lower() in ("", "off", "0", "none"):
         return None
-    if env:
-        base = Path(env)
-    else:
-        xdg = environ.get("XDG_CACHE_HOME")
-        home = Path(environ["HOME"]) if environ.get("HOME") else Path.home()
-        base = Path(xdg) / "glgrade" if xdg else home / ".cache" / "glgrade"
-    return base
+    if env:  # chosen by whoever runs glgrade: a relative one is taken from the current folder
+        return Path(os.path.abspath(os.path.expanduser(env)))
+    xdg = _absolute(environ.get("XDG_CACHE_HOME"))
+    if xdg is not None:
+        return xdg / "glgrade"
+    home = _home(environ)
+    return None if home is None else home / ".cache" / "glgrade"
+
+
+# Folders whose files a submission controls (a batch's --out with its unpacked work/, a
+# submission folder): a cache inside one, or holding one, is never used, since files that
+# grading itself unpacked are owned by the grader and would pass every privacy test.
+_excluded: list[str] = []
+_verdicts: dict[tuple, str | None] = {}  # (root, exclusions) -> root_problem's answer, per process
+_MAX_SYMLINKS = 40  # as Linux's path resolution
+
+
+def exclude(folder: str | os.PathLike) -> None:
+    """Never use a cache root inside ``folder`` or holding it (a submission, a batch's output)."""
+    real = os.path.realpath(folder)
+    if real not in _excluded:
+        _excluded.append(real)
+
+
+def _trusted_owner(st: os.stat_result) -> bool:
+    return st.st_uid in (0, os.geteuid())
+
+
+def _walk_problem(root: Path) -> tuple[str | None, str]:
+    """Resolve ``root`` one component at a time, as the kernel would, checking each folder on
+    the way (as OpenSSH's StrictModes checks ``~/.ssh`` and its parents): owned by this user or
+    root, and writable by nobody else unless it is sticky (like /tmp: others may add names there
+    but not replace or remove ours).  A symlink on the way must be owned by this user or root;
+    one another user owns could send the cache anywhere.  Returns (the problem or None, the
+    resolved path, as far as it exists)."""
+    pending = [c for c in str(root).split("/") if c]
+    current = "/"
+    links = 0
+    while True:
+        try:
+            st = os.lstat(current)
+        except FileNotFoundError:
+            return None, os.path.join(current, *pending)  # the rest does not exist yet: made private
+        except OSError as exc:
+            return f"{current} cannot be examined ({exc.strerror or exc})", current
+        if not stat.S_ISDIR(st.st_mode):
+            return f"{current} is not a folder", current
+        if not _trusted_owner(st):
+            return f"{current} belongs to another user (uid {st.st_uid}), who could replace the cache", current
+        if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH) and not st.st_mode & stat.S_ISVTX:
+            who = "others" if st.st_mode & stat.S_IWOTH else "its group"
+            return f"{current} is writable by {who}, who could replace the cache", current
+        if not pending:
+            return None, current
+        name = pending.pop(0)
+        if name == ".":
+            continue
+        if name == "..":
+            current = os.path.dirname(current)
+            continue
+        candidate = os.path.join(current, name)
+        try:
+            lst = os.lstat(candidate)
+        except FileNotFoundError:
+            return None, os.path.join(candidate, *pending)
+        except OSError as exc:
+            return f"{candidate} cannot be examined ({exc.strerror or exc})", candidate
+        if stat.S_ISLNK(lst.st_mode):
+            links += 1
+            if links > _MAX_SYMLINKS or not _trusted_owner(lst):
+                return (f"{candidate} is a symlink that another user (uid {lst.st_uid}) made" if links <= _MAX_SYMLINKS
+                        else f"{candidate}: too many symlinks"), candidate
+            try:
+                target = os.readlink(candidate)
+            except OSError as exc:
+                return f"{candidate} cannot be read ({exc.strerror or exc})", candidate
+            pending[:0] = [c for c in target.split("/") if c]
+            if target.startswith("/"):
+                current = "/"
+            continue
+        current = candidate
+
+
+def root_problem(root: Path | None = None) -> str | None:
+    """Why the cache root (default: this process's) may not be trusted, or None when it may.
+    Computed once per process for a root and a set of exclusions: a folder that passed could
+    only be changed by this user or root."""
+    root = cache_root() if root is None else root
+    if root is None:
+        return None
+    key = (str(root), tuple(_excluded))
+    if key not in _verdicts:
+        problem, real = _walk_problem(Path(os.path.abspath(root)))
+        if problem is None:
+            for folder in _excluded:
+                common = os.path.commonpath([real, folder])
+                if common == folder:
+                    problem = f"it is inside {folder}, whose files a submission controls"
+                    break
+                if common == real:
+                    problem = f"it holds {folder}, whose files a submission controls"
+                    break
+        _verdicts[key] = problem
+    return _verdicts[key]
+
+
+def trusted_root() -> Path | None:
+    """The cache root when the cache is on and its folder may be trusted, else None."""
+    root = cache_root()
+    return None if root is None or root_problem(root) is not None else root
 
 
 def cache_dir(kind: str) -> Path | None:
-    """The folder of one kind of entry, or None when the cache is off."""
+    """The folder of one kind of entry, or None when the cache is off or its root is not trusted."""
     if kind not in KINDS:
         raise ValueError(f"unknown cache kind {kind!r}")
-    root = cache_root()
+    root = trusted_root()
     return None if root is None else root / kind
 
 
@@ -58,14 +185,34 @@ def usable_folder(kind: str, create: bool) -> Path | None:
     if folder is None:
         return None
     try:
-        if create:
-            folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+        if create and _make_private(folder):
+            # Judged while part of it did not exist: judged again now that it does (someone
+            # else may have made a folder on the way first).
+            _verdicts.clear()
+            if cache_dir(kind) is None:
+                return None
         st = os.lstat(folder)
     except OSError:
         return None
     if not stat.S_ISDIR(st.st_mode) or not is_private(st):
         return None
     return folder
+
+
+def _make_private(folder: Path) -> bool:
+    """``folder`` and every missing folder above it, each made 0700, which no umask widens
+    (``mkdir(parents=True)`` gives the parents the umask's mode, and a group-writable parent
+    would be refused next time); whether any was missing."""
+    missing = []
+    while not os.path.lexists(folder) and folder != folder.parent:
+        missing.append(folder)
+        folder = folder.parent
+    for path in reversed(missing):
+        try:
+            os.mkdir(path, 0o700)
+        except FileExistsError:
+            pass
+    return bool(missing)
 
 
 def read_entry(path: Path, max_bytes: int) -> bytes | None:

@@ -32,6 +32,7 @@ from typing import Optional
 # WORKER_ENV, worker_command and worker_environment are spawn.py's, named here as before.
 from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, kill_process, start_worker, take_early,  # noqa: F401
                     worker_command, worker_environment)
+from ..io import cache_files
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
@@ -292,6 +293,7 @@ def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, time
                       diagnose: bool = True) -> SubmissionResult:
     """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
     t0 = time.monotonic()
+    cache_files.exclude(folder)  # the student's files: a cache among them is not used (docs/cache.md)
     try:
         worker.start()
         job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose)

@@ -15,7 +15,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..io.cache_files import cache_root
+from ..io.cache_files import cache_root, root_problem
 
 DEFAULT_MEMORY_MB = 4096
 # The worker's environment unless the caller sets these.  Every submission is a new
@@ -60,12 +60,21 @@ def worker_environment(base: dict | None, private_dir: Path) -> dict:
     # glgrade's own disk cache (io/array_cache.py: scene geometry and warm scene state;
     # io/toml_cache.py: parsed lab and scene files; no student data) stays the caller's:
     # pinned here, before XDG_CACHE_HOME is made private, or every worker would start cold.
-    root = cache_root(env)
-    env["GLGRADE_CACHE_DIR"] = "off" if root is None else str(root.expanduser().resolve())
+    env["GLGRADE_CACHE_DIR"] = pinned_cache(env)
     env.update(SHADER_CACHE_OFF)
     env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
     env["TMPDIR"] = str(private_dir / "tmp")
     return env
+
+
+def pinned_cache(env: dict) -> str:
+    """The GLGRADE_CACHE_DIR a worker started with ``env`` gets: the cache root resolved, or
+    ``off`` when there is none or it may not be trusted (cache_files.root_problem: a folder
+    others could write on the way, or one a submission's files fill)."""
+    root = cache_root(env)
+    if root is None or root_problem(root) is not None:
+        return "off"
+    return str(root.resolve())
 
 
 def child_limits(mb: int, parent_pid: int):
@@ -98,14 +107,16 @@ class StartedWorker:
     module is imported before the worker starts, and dataclasses and typing were 18 ms
     of that."""
 
-    __slots__ = ("proc", "private", "stderr", "memory_mb", "env")
+    __slots__ = ("proc", "private", "stderr", "memory_mb", "env", "cache")
 
-    def __init__(self, proc: subprocess.Popen, private: Path, stderr, memory_mb: int, env: dict | None):
+    def __init__(self, proc: subprocess.Popen, private: Path, stderr, memory_mb: int, env: dict | None,
+                 cache: str):
         self.proc = proc
         self.private = private  # its working folder, cache and TMPDIR (cwd/, cache/, tmp/)
         self.stderr = stderr  # a temporary binary file
         self.memory_mb = memory_mb
         self.env = env
+        self.cache = cache  # the GLGRADE_CACHE_DIR it was given
 
 
 def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: dict | None = None) -> StartedWorker:
@@ -114,13 +125,14 @@ def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: dict | None = None) ->
     private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
     for sub in ("cwd", "cache", "tmp"):
         (private / sub).mkdir()
+    child_env = worker_environment(env, private)
     proc = subprocess.Popen(
         worker_command(), cwd=private / "cwd",
         stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=stderr,
         preexec_fn=child_limits(memory_mb, os.getpid()),
-        env=worker_environment(env, private),
+        env=child_env,
     )
-    return StartedWorker(proc, private, stderr, memory_mb, env)
+    return StartedWorker(proc, private, stderr, memory_mb, env, child_env["GLGRADE_CACHE_DIR"])
 
 
 _early: StartedWorker | None = None
@@ -145,11 +157,13 @@ def _discard_untaken() -> None:
 
 
 def take_early(memory_mb: int, env: dict | None) -> StartedWorker | None:
-    """The worker ``start_early`` started, when it was started as asked now (the same limit
-    and environment); None otherwise (a worker started otherwise is discarded)."""
+    """The worker ``start_early`` started, when it was started as asked now (the same limit,
+    environment and cache: a cache trusted then may since have been found to hold the
+    submission, cache_files.exclude); None otherwise (a worker started otherwise is discarded)."""
     global _early
     early, _early = _early, None
-    if early is not None and (early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None:
+    if (early is not None and (early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None
+            and early.cache == pinned_cache(dict(os.environ if env is None else env))):
         return early
     if early is not None:
         discard(early)

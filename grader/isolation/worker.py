@@ -42,6 +42,7 @@ def main() -> int:
         out.write(dumps(obj) + "\n")
         out.flush()
 
+    from ..io import cache_files
     from ..io.labs import load_lab
     from ..model.errors import GraderError, SceneError, SubmissionError
     from ..grading.session import GradingSession
@@ -59,6 +60,9 @@ def main() -> int:
         job = json.loads(line)
         jid = job.get("job")
         try:
+            # A cache root inside the submission's folder (or holding it) would be filled by
+            # the student's files, which count as the grader's own: not used from here on.
+            cache_files.exclude(job["folder"])
             lab = labs.get(job["lab"]) or labs.setdefault(job["lab"], load_lab(job["lab"]))
             if job.get("interface"):  # --interface overrides the lab's own profile
                 from ..io.profiles import load_profile
