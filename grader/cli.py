@@ -13,6 +13,7 @@ from pathlib import Path
 import click
 
 from . import __version__
+from .commands.options import SECONDS, SEED
 from .model.errors import GraderError
 
 EXIT_PASS, EXIT_FAIL, EXIT_ERROR = 0, 1, 2
@@ -155,9 +156,9 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, path_type=Path), help="write the result as JSON")
 @click.option("--html", "html_path", type=click.Path(dir_okay=False, path_type=Path), help="write a self-contained HTML report")
 @click.option("--junit", "junit_path", type=click.Path(dir_okay=False, path_type=Path), help="write JUnit XML for CI")
-@click.option("--timeout", type=float, default=60.0, show_default=True, help="wall-clock limit in seconds")
+@click.option("--timeout", type=SECONDS, default=60.0, show_default=True, help="wall-clock limit in seconds")
 @click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
-@click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
+@click.option("--seed", type=SEED, default=None, help="seed for hidden checks that vary their scene")
 @click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
 @click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
 @click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
@@ -218,7 +219,7 @@ def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout
 @click.argument("lab")
 @click.argument("submission", type=click.Path(path_type=Path))
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True)
-@click.option("--timeout", type=float, default=60.0, show_default=True)
+@click.option("--timeout", type=SECONDS, default=60.0, show_default=True)
 def submit_command(lab, submission, output, timeout) -> None:
     """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
     from .classroom.bundle import write_bundle

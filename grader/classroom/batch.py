@@ -104,9 +104,13 @@ def _seed_key(lab: LabSpec) -> str:
 
 def batch_seed(store: Store, lab: LabSpec, seed: Optional[int]) -> int:
     """The seed of the batch's hidden variations: the given one, else the one recorded, else a new random one."""
+    from ..model.seeds import seed_problem
+
     if seed is None:
         stored = store.get_meta(_seed_key(lab))
         seed = int(stored) if stored is not None else secrets.randbelow(2**31)
+    if seed_problem(seed):
+        raise GraderError(f"the seed {seed_problem(seed)}")
     store.set_meta(_seed_key(lab), str(int(seed)))
     return int(seed)
 

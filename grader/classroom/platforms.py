@@ -66,7 +66,15 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
 
 
 def _seed(seed: Optional[int]) -> int:
-    return int(seed) if seed is not None else secrets.randbelow(2**31)
+    """The given seed (refused, as the grader's error, when it is not one), else a random one."""
+    from ..model.seeds import seed_problem
+
+    if seed is None:
+        return secrets.randbelow(2**31)
+    problem = seed_problem(seed)
+    if problem:
+        raise GraderError(f"the seed (--seed or GLGRADE_SEED) {problem}: fix the autograder's settings")
+    return seed
 
 
 _ABSOLUTE_PATH = re.compile(r"(?<![\w.~:/-])(?:/[^/\s'\"():,;]+){2,}")

@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from .options import MEMORY, SECONDS, SEED
 
 
 @click.command("batch")
@@ -17,14 +18,14 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--jobs", "-j", type=click.IntRange(min=1), default=None,
               help="submissions graded at the same time, one warm worker each (default: the usable CPUs, "
                    "what measured best; with --scheduler: the cluster's workers decide)")
-@click.option("--timeout", type=click.FloatRange(min=0.1), default=DEFAULT_TIMEOUT_S, show_default=True,
+@click.option("--timeout", type=SECONDS, default=DEFAULT_TIMEOUT_S, show_default=True,
               help="wall-clock limit per submission, seconds")
-@click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
+@click.option("--memory", "memory_mb", type=MEMORY, default=DEFAULT_MEMORY_MB, show_default=True,
               help="address-space limit per worker process, MB (0: none)")
 @click.option("--regrade", is_flag=True, help="grade everyone again (new attempts; old ones are kept)")
 @click.option("--only", "only", metavar="STUDENT", default=None, help="grade this student again, nobody else")
 @click.option("--hidden/--no-hidden", default=True, show_default=True, help="grade the hidden checks too")
-@click.option("--seed", type=int, default=None,
+@click.option("--seed", type=SEED, default=None,
               help="seed of the hidden checks' variations (default: the one this folder used, else a random one)")
 @click.option("--images/--no-images", default=True, show_default=True,
               help="write the failed checks' pictures for the HTML feedback")

@@ -304,18 +304,9 @@ def _static_problems(lab: LabSpec) -> list[Problem]:
     return problems
 
 
-def _write_colour_submission(lab: LabSpec, folder: Path, mutant: Optional[str] = None) -> Path:
-    from ..colour.diagnosis import load_catalogue as colour_catalogue, mutant_text, reference_text
-
-    folder.mkdir(parents=True, exist_ok=True)
-    text = mutant_text(colour_catalogue()[mutant]) if mutant else reference_text()
-    (folder / lab.files[0]).write_text(text, encoding="utf-8")
-    return folder
-
-
 def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     """Every check of ``lab`` proved with its references and mistakes (see the module's note)."""
-    from ..diagnose.submission import write_reference_submission
+    from ..grading.reference_submission import write_submission
 
     src = str(lab.root / "lab.toml")
     # The references and mistakes are written in glgrade's own interface: they prove the
@@ -325,7 +316,7 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     problems = _static_problems(lab)
     if problems:  # rendering would only fail on the same problems
         return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
-    write = _write_colour_submission if lab.kind == "colour" else write_reference_submission
+    write = write_submission
     reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
     for v in reference.errors:
         if v.id != VerdictKind.LAB_ERROR:

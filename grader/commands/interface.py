@@ -14,6 +14,8 @@ from pathlib import Path
 
 import click
 
+from .options import SECONDS
+
 _STATUS_STYLE = {"ok": "green", "missing": "yellow", "wrong-type": "red", "unused": "yellow", "extra": "magenta"}
 
 
@@ -59,7 +61,7 @@ def _link_in_child(profile, sources, timeout: float):
 @click.argument("lab")
 @click.argument("submission", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--interface", "interface", metavar="NAME|FILE", default=None, help="compare with this profile instead")
-@click.option("--timeout", type=float, default=20.0, show_default=True, help="limit for linking, seconds")
+@click.option("--timeout", type=SECONDS, default=20.0, show_default=True, help="limit for linking, seconds")
 def interface_command(lab, submission, interface, timeout) -> None:
     """Show what SUBMISSION's shaders declare against what LAB's interface profile expects.
 

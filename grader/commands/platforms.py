@@ -21,6 +21,7 @@ from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PL
                                    PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, gradescope_main, prairielearn_main)
 from ..isolation.sandbox import DEFAULT_MEMORY_MB
 from .cache import untrusted_cache_note
+from .options import MEMORY, SECONDS
 
 
 def _grading_options(*, seed_note: str, hidden_note: str):
@@ -28,10 +29,12 @@ def _grading_options(*, seed_note: str, hidden_note: str):
 
     def apply(command):
         for option in reversed((
-            click.option("--timeout", type=click.FloatRange(min=0.1), default=PLATFORM_TIMEOUT_S,
+            click.option("--timeout", type=SECONDS, default=PLATFORM_TIMEOUT_S,
                          show_default=True, help="wall-clock limit for grading, seconds"),
-            click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB,
+            click.option("--memory", "memory_mb", type=MEMORY, default=DEFAULT_MEMORY_MB,
                          show_default=True, help="address-space limit of the grading process, MB (0: none)"),
+            # A bad seed is the grader's configuration (often GLGRADE_SEED in the platform's settings):
+            # classroom/platforms.py refuses it in the results file, which the platform shows.
             click.option("--seed", type=int, default=None, envvar="GLGRADE_SEED", show_envvar=True,
                          help=f"seed of the hidden checks' variations (default: random{seed_note})"),
             click.option("--hidden/--no-hidden", default=True, show_default=True,

@@ -43,15 +43,31 @@ def render_main(*, scene: str, shading: str = "phong", term: str = "full", size:
     return s, image
 
 
+# Several float32 targets of SIZE x SIZE are drawn and read back: 4096 takes about 1 GB, and
+# OpenGL implementations guarantee no more than 8192 for a render target (llvmpipe: 16384).
+MAX_SIZE = 4096
+IMAGE_SUFFIXES = (".png", ".exr")
+
+
+def _image_file(path: Path) -> Path:
+    if path.suffix.lower() not in IMAGE_SUFFIXES:
+        found = f"not {path.suffix}" if path.suffix else "its name has no suffix"
+        raise click.BadParameter(f"{path}: the image is written as .png (8-bit) or .exr (float32), {found}",
+                                 param_hint="'-o' / '--output'")
+    return path
+
+
 @click.command("render")
 @click.argument("scene")
 @click.option("--shading", type=click.Choice(["phong", "gouraud", "flat"]), default="phong", show_default=True)
 @click.option("--term", type=click.Choice(["full", "ambient", "diffuse", "specular", "emission"]), default="full",
               show_default=True)
-@click.option("--size", type=int, default=None, help="square image size (default: the scene's)")
+@click.option("--size", type=click.IntRange(min=1, max=MAX_SIZE), default=None,
+              help=f"square image size, 1 to {MAX_SIZE} pixels (default: the scene's)")
 @click.option("--shaders", type=click.Path(exists=True, file_okay=False, path_type=Path), default=None,
               help="a folder with <shading>.vert/.frag to render instead of the reference")
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              callback=lambda ctx, param, value: _image_file(value),
               help=".png (8-bit) or .exr (float32, keeps out-of-range values)")
 def render_command(scene, shading, term, size, shaders, output) -> None:
     """Render SCENE (a name in scenes/ or a .toml path) with the reference shaders.

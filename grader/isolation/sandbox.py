@@ -57,7 +57,7 @@ class JobOutcome:
         return self.verdict is not None and self.verdict.id in (VerdictKind.CRASH, VerdictKind.GRADER_FAILED)
 
 
-def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float) -> JobOutcome:
+def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: bool = True) -> JobOutcome:
     """``worker.run(job)``, once more in a fresh worker when the first attempt crashed or
     the grader failed.  The rule (docs/threat-model.md):
 
@@ -67,18 +67,79 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float) -> JobOut
     * the grader's own exception (a bug, a MemoryError) is the grader's fault: retried,
       and ``grader-failed`` when it fails again;
     * whatever the second attempt gives is the outcome (a result, too-slow, a timeout);
-      a timeout is not retried (it would double the cost and the limit is the verdict).
+      a timeout is not retried (it would double the cost and the limit is the verdict);
+    * a ``crash`` or ``timeout`` is the student's only when the lab's own reference solution
+      grades under the same limits (``control``; ``limits_failure``): a memory limit too low
+      for the grader itself, or a timeout too short for a cold start, fails the reference
+      too, and is then ``grader-failed`` (graded again by the next run).
     """
     first = worker.run(job, timeout)
-    if not first.retryable:
-        return first
-    worker.kill()  # a fresh process, memory and driver state for the second attempt
-    second = worker.run(job, timeout)
-    second.attempts, second.first_failure = 2, first.verdict.message
-    if second.verdict is not None and second.verdict.id == VerdictKind.CRASH == first.verdict.id:
-        second.verdict = Verdict(VerdictKind.CRASH, f"{second.verdict.message}, on both attempts in fresh "
-                                 f"grading processes, so it is this submission's doing")
-    return second
+    outcome = first
+    if first.retryable:
+        worker.kill()  # a fresh process, memory and driver state for the second attempt
+        outcome = worker.run(job, timeout)
+        outcome.attempts, outcome.first_failure = 2, first.verdict.message
+    if control and outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
+        failure = limits_failure(worker, job, timeout)
+        if failure is not None:
+            outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, (
+                f"the lab's own reference solution fails in the same way ({failure}) under these limits "
+                f"({_limits(worker.memory_mb, timeout)}), so they are too tight for the grader itself, not this "
+                f"submission's doing: raise --memory or --timeout (this submission's attempt: "
+                f"{outcome.verdict.id.value}: {outcome.verdict.message})"))
+            return outcome
+    if outcome.attempts == 2 and outcome.verdict is not None and outcome.verdict.id == VerdictKind.CRASH == first.verdict.id:
+        outcome.verdict = Verdict(VerdictKind.CRASH, f"{outcome.verdict.message}, on both attempts in fresh "
+                                  f"grading processes, so it is this submission's doing")
+    return outcome
+
+
+# What a limit too tight for the grader itself looks like: the worker dies, hangs (OpenBLAS
+# spins when it cannot start its threads) or raises MemoryError in glgrade's own code.
+_LIMIT_VERDICTS = (VerdictKind.CRASH, VerdictKind.TIMEOUT, VerdictKind.GRADER_FAILED)
+
+
+def _limits(memory_mb: int, timeout: float) -> str:
+    return f"memory {memory_mb} MB, timeout {timeout:g} s" if memory_mb else f"no memory limit, timeout {timeout:g} s"
+
+
+# (lab, profile, limits, options, cache) -> how the reference failed under them (None: it graded)
+_limits_failures: dict[tuple, Optional[str]] = {}
+
+
+def limits_failure(worker: "WorkerProcess", job: dict, timeout: float) -> Optional[str]:
+    """How the lab's reference solution, written as a student would submit it, fails when
+    graded like ``job`` (same lab and profile, memory limit, timeout, hidden checks, seed,
+    environment) in a fresh worker; None when it grades.  Asked once per process for the
+    same limits: a batch under a limit too low learns it from its first failing student."""
+    key = (job.get("lab"), job.get("interface"), worker.memory_mb, timeout, bool(job.get("include_hidden")),
+           job.get("seed"), tuple(sorted((worker.env or os.environ).items())))
+    if key not in _limits_failures:
+        _limits_failures[key] = _grade_reference(worker, job, timeout)
+    return _limits_failures[key]
+
+
+def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Optional[str]:
+    import tempfile
+
+    from ..grading.reference_submission import write_submission
+    from ..io.labs import load_lab
+
+    try:
+        lab = load_lab(job["lab"])
+        with tempfile.TemporaryDirectory(prefix="glgrade-reference-") as tmp:
+            folder = write_submission(lab, Path(tmp) / "reference")
+            control = WorkerProcess(memory_mb=worker.memory_mb, env=worker.env)
+            try:
+                outcome = control.run({**job, "job": "reference", "folder": str(folder), "artifacts": None,
+                                       "diagnose": False}, timeout)
+            finally:
+                control.close()
+    except GraderError as exc:  # the worker did not even start
+        return str(exc)
+    if outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
+        return outcome.verdict.id.value  # its message would speak of "the shader": the reference's
+    return None
 
 
 class WorkerProcess:

@@ -18,3 +18,16 @@ def local_seed(seed: Optional[int], include_hidden: bool) -> Optional[int]:
     if seed is not None:
         return int(seed)
     return LOCAL_SEED if include_hidden else None
+
+# A seed is stored as an SQLite INTEGER (64-bit signed) and drawn from by NumPy, which
+# refuses negative seeds: so a whole number from 0 to 2**63 - 1.
+MAX_SEED = 2**63 - 1
+
+
+def seed_problem(seed) -> Optional[str]:
+    """Why ``seed`` is not a seed of glgrade's, or None when it is one."""
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        return f"{seed!r} is not a whole number"
+    if not 0 <= seed <= MAX_SEED:
+        return f"{seed} is outside 0 to 2**63 - 1 ({MAX_SEED}), the seeds a result can record"
+    return None

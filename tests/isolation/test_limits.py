@@ -1,0 +1,80 @@
+"""Limits, seeds and sizes the grader cannot honour are refused before grading, and a limit too
+tight for the grader itself is never a verdict about the student (issue 24, items 2, 6 and 7)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from grader.cli import main
+from grader.io.labs import find_lab
+from grader.isolation.sandbox import grade_in_child
+from grader.model.verdicts import Fault, VerdictKind, fault_of
+
+ROOT = Path(__file__).resolve().parents[2]
+CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
+
+
+def _run(*args):
+    return CliRunner().invoke(main, [str(a) for a in args], catch_exceptions=False)
+
+
+@pytest.mark.parametrize("args, says", [
+    (("check", "lighting-terms", CORRECT, "--timeout", "nan"), "nan is not a time limit"),
+    (("check", "lighting-terms", CORRECT, "--timeout", "inf"), "inf is not a time limit"),
+    (("check", "lighting-terms", CORRECT, "--timeout", "0"), "0 is not a time limit"),
+    (("check", "lighting-terms", CORRECT, "--timeout", "-1"), "-1 is not a time limit"),
+    (("check", "lighting-terms", CORRECT, "--hidden", "--seed", "-5"), "-5 is outside 0 to 2**63 - 1"),
+    (("check", "lighting-terms", CORRECT, "--hidden", "--seed", str(2**70)), "is outside 0 to 2**63 - 1"),
+    (("batch", "lighting-terms", CORRECT.parent, "--out", "OUT", "--seed", "-5"), "-5 is outside"),
+    (("batch", "lighting-terms", CORRECT.parent, "--out", "OUT", "--memory", "600"),
+     "600 MB is too little for the grader itself"),
+    (("batch", "lighting-terms", CORRECT.parent, "--out", "OUT", "--memory", "1"), "1 MB is too little"),
+    (("gradescope", "lighting-terms", "--submission", CORRECT, "--results", "OUT/r.json", "--memory", "300"),
+     "300 MB is too little"),
+    (("prairielearn", "lighting-terms", "--student", CORRECT, "--results", "OUT/r.json", "--timeout", "nan"),
+     "nan is not a time limit"),
+    (("interface", "lighting-terms", CORRECT, "--timeout", "inf"), "inf is not a time limit"),
+    (("render", "sphere-point", "-o", "OUT/r.txt"), "written as .png (8-bit) or .exr (float32), not .txt"),
+    (("render", "sphere-point", "-o", "OUT/r.png", "--size", "100000"), "100000 is not in the range 1<=x<=4096"),
+    (("render", "sphere-point", "-o", "OUT/r.png", "--size", "-3"), "-3 is not in the range"),
+])
+def test_an_option_the_grader_cannot_honour_is_a_usage_error_before_anything_runs(tmp_path, args, says):
+    args = [str(a).replace("OUT", str(tmp_path)) for a in args]
+    got = _run(*args)
+    assert got.exit_code == 2, got.output
+    assert says in got.output and "Error: Invalid value" in got.output
+    assert not any(tmp_path.iterdir())  # nothing graded, drawn or written
+
+
+def test_memory_zero_means_no_limit_and_the_floor_itself_is_accepted():
+    from grader.commands.options import MEMORY, MIN_MEMORY_MB
+
+    assert MEMORY.convert("0", None, None) == 0 and MEMORY.convert(str(MIN_MEMORY_MB), None, None) == MIN_MEMORY_MB
+
+
+@pytest.mark.parametrize("seed", [-3, 2**70])
+def test_a_platform_seed_that_is_not_one_is_the_graders_error_in_the_results_file(tmp_path, seed):
+    from grader.classroom.platforms import gradescope_main, prairielearn_main
+
+    d = gradescope_main(lab="lighting-terms", submission=CORRECT, results=tmp_path / "gs.json", seed=seed)
+    assert d["extra_data"]["grader_failed"] and "GLGRADE_SEED" in d["tests"][0]["output"]
+    assert json.loads((tmp_path / "gs.json").read_text()) == d
+    p = prairielearn_main(lab="lighting-terms", student=CORRECT, results=tmp_path / "pl.json", seed=seed)
+    assert p["gradable"] is False and any("GLGRADE_SEED" in e for e in p["format_errors"])
+
+
+def test_a_memory_limit_too_tight_for_the_grader_is_its_failure_not_the_students(tmp_path, monkeypatch):
+    """700 MB (the command line refuses it; the library takes any): the grader itself runs out
+    of memory, dies or hangs before or while drawing.  A correct submission used to get `crash
+    ... on both attempts ... this submission's doing`; the lab's reference fails the same way."""
+    result = grade_in_child(find_lab("lighting-terms"), CORRECT, memory_mb=700, timeout=20, include_hidden=True)
+    if not result.errors:  # this machine grades within 700 MB after all: nothing to attribute
+        assert result.score == result.max_score
+        return
+    (verdict,) = result.errors
+    assert verdict.id == VerdictKind.GRADER_FAILED and fault_of(verdict.id.value) is Fault.GRADER
+    assert "the lab's own reference solution fails in the same way" in verdict.message
+    assert "memory 700 MB" in verdict.message
