@@ -304,16 +304,42 @@ def _static_problems(lab: LabSpec) -> list[Problem]:
     return problems
 
 
+def _profile_problems(lab: LabSpec, session, src: str) -> list[Problem]:
+    """A lab whose interface profile can be given none of its checks' scenes: every check would
+    be skipped and every student graded 0 of 0 (a profile mapping only positions and matrices)."""
+    from ..model.interface import fit_scene
+    from ..model.terms import isolate_term
+
+    profile = lab.interface
+    if profile is None or profile.is_default or lab.kind != "lighting" or not lab.checks:
+        return []
+    skips = []
+    for check in lab.checks:
+        try:
+            scene = session.load_scene(check.scene, check.vary, 0)
+        except Exception:  # a scene that does not load is _static_problems' to report
+            return []
+        skip = fit_scene(profile, isolate_term(scene, check.term), check.term).skip
+        if skip is None:
+            return []
+        skips.append(f"{check.id}: {skip}")
+    return [Problem(src, "interface", f"the interface profile {profile.name!r} can be given none of the lab's "
+                                      f"{len(lab.checks)} checks, so every student would be graded 0 of 0 ("
+                                      + "; ".join(skips[:3]) + ("; ..." if len(skips) > 3 else "") + ")")]
+
+
 def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     """Every check of ``lab`` proved with its references and mistakes (see the module's note)."""
     from ..grading.reference_submission import write_submission
 
     src = str(lab.root / "lab.toml")
+    problems_of_profile = _profile_problems(lab, session, src)
     # The references and mistakes are written in glgrade's own interface: they prove the
-    # lab's checks and scenes; the lab's interface profile was checked when the lab loaded.
+    # lab's checks and scenes; the lab's interface profile was checked when the lab loaded,
+    # and against the checks' scenes just above.
     lab = replace(lab, interface=None, interface_ref=None)
     index = {c.id: i for i, c in enumerate(lab.checks)}
-    problems = _static_problems(lab)
+    problems = problems_of_profile + _static_problems(lab)
     if problems:  # rendering would only fail on the same problems
         return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
     write = write_submission

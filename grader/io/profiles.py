@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import difflib
 import re
+from dataclasses import replace
 from pathlib import Path
 from typing import Mapping, Optional
 
@@ -93,6 +94,23 @@ def _unknown(src: str, where: str, table: Mapping, allowed) -> None:
             _fail(src, where + key, "unknown key" + (f" (did you mean {close[0]!r}?)" if close else ""))
 
 
+def _glsl_words_problem(name: str) -> str | None:
+    """Why no program can declare ``name`` (a variable, then struct fields), or None."""
+    from .glsl_words import reserved
+
+    for n, part in enumerate(name.split(".")):
+        word = re.sub(r"\[[^\]]*\]", "", part).replace("{i}", "0")
+        what = reserved(word, field=n > 0)
+        if what:
+            return f"{word!r} is {what}: no program can declare a {'struct field' if n else 'variable'} of that name"
+    return None
+
+
+# A profile's name is recorded with every result graded through it and shown to students:
+# a word, not a path.
+_PROFILE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]{0,63}$")
+
+
 def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Binding:
     types, _ = QUANTITIES[quantity]
     if isinstance(value, str):
@@ -103,6 +121,8 @@ def _binding(src: str, where: str, quantity: str, value, builtin: bool) -> Bindi
     name = value.get("name")
     if not isinstance(name, str) or not _NAME.match(name):
         _fail(src, where + ".name", f"must be a GLSL name (struct fields with '.', light index as [{{i}}]), got {name!r}")
+    if not name.startswith("gl_") and _glsl_words_problem(name):
+        _fail(src, where + ".name", _glsl_words_problem(name))
     if name.startswith("gl_"):
         expected = BUILTIN_NAMES.get(quantity)
         if not builtin or expected is None or expected[0] != name:
@@ -136,6 +156,9 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
     name = data.get("name", default_name)
     if not isinstance(name, str) or not name:
         _fail(src, "name", "a profile needs a name")
+    if not _PROFILE_NAME.match(name):
+        _fail(src, "name", f"{name!r}: a profile's name is a word of letters, digits, '.', '_', '+' and '-' "
+                           "(up to 64, starting with a letter or digit)")
     space = data.get("space", "eye")
     if space not in SPACES:
         _fail(src, "space", f"must be one of {', '.join(SPACES)}, got {space!r}")
@@ -203,10 +226,12 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         _fail(src, "lights", f"OpenGL's built-in state has {BUILTIN_MAX_LIGHTS} lights")
 
     if space == "world":
-        if not any(b.quantity == "camera.position" for b in bindings) and "light_model.local_viewer" not in given:
-            assumes_viewer = "local_viewer" in (data.get("assume") or {})
-            if not assumes_viewer:
-                _fail(src, "camera.position", "a world-space interface needs the camera's position (or assume.local_viewer)")
+        # The view vector of a world-space shader is camera.position - the fragment's position:
+        # without the uniform every specular term is computed from a camera at the origin
+        # (assume.local_viewer or a light_model.local_viewer uniform does not place it).
+        if not any(b.quantity == "camera.position" for b in bindings):
+            _fail(src, "camera.position", "a world-space interface needs the camera's position ([camera] position = "
+                                          "\"viewPos\", say): the view vector is taken from it")
         if any(b.quantity == "matrix.model_view" for b in bindings):
             _fail(src, "matrices.model_view", "a world-space interface lights in world space: give model and view apart")
     elif any(b.quantity == "camera.position" for b in bindings):
@@ -239,6 +264,8 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
     for key, value in constants.items():
         if not _NAME.match(key) or "{i}" in key:
             _fail(src, f"constants.{key}", "must be a GLSL uniform name")
+        if _glsl_words_problem(key):
+            _fail(src, f"constants.{key}", _glsl_words_problem(key))
         if key in owners:
             _fail(src, f"constants.{key}", f"{key!r} already carries {owners[key]}")
         ok = isinstance(value, (bool, int, float)) or (isinstance(value, list) and 2 <= len(value) <= 4 and all(
@@ -265,7 +292,40 @@ def load_profile_file(path: Path) -> InterfaceProfile:
         _fail(src, "-", f"cannot be read: {exc}")
     except toml_cache.TOMLSyntaxError as exc:
         _fail(src, "-", f"not valid TOML: {exc}")
-    return profile_from_table(data, src, default_name=path.stem)
+    if not isinstance(data.get("name"), str):  # a file's name is its own, not its file name's
+        _fail(src, "name", "a profile file needs a name (name = \"my-course\"): docs/interface.md, "
+                           "\"Writing a profile\"")
+    profile = profile_from_table(data, src)
+    _refuse_shadowing(profile, path)
+    return profile
+
+
+def _builtin_profiles() -> dict[str, Path]:
+    """glgrade's own profiles, by name: labs/interfaces/ of the package, never a course's."""
+    from .locations import builtin_root
+
+    folder = builtin_root() / "labs" / "interfaces"
+    return {p.stem: p.resolve() for p in sorted(folder.glob("*.toml"))} if folder.is_dir() else {}
+
+
+def _refuse_shadowing(profile: InterfaceProfile, path: Path) -> None:
+    """A file other than glgrade's own may not take a built-in profile's name: results record
+    the name, and ``glgrade`` is the default interface itself (InterfaceProfile.is_default:
+    a course file named so would be graded as if it were glgrade's names)."""
+    builtin = _builtin_profiles().get(profile.name)
+    if builtin is None or builtin == path.resolve():
+        return
+    # A copy of the built-in file (its comments or description edited) is that profile, as
+    # a batch folder's provenance counts it (classroom/provenance.py); anything else is not.
+    own = load_profile_file(builtin)
+    if replace(profile, description="", source="") != replace(own, description="", source=""):
+        _fail(str(path), "name", _shadowing(profile.name))
+
+
+def _shadowing(name: str) -> str:
+    what = "glgrade's own interface, the default" if name == DEFAULT_PROFILE else "one of glgrade's built-in profiles"
+    return (f"{name!r} is the name of {what} (labs/interfaces/{name}.toml), and this profile maps other names or "
+            "values: give it a name of its own")
 
 
 def load_profile(ref: Optional[str] = None, base: Optional[Path] = None) -> InterfaceProfile:
@@ -310,6 +370,8 @@ def lab_profile(table, src: str, lab_root: Path, programs=()) -> InterfaceProfil
         profile = load_profile(ref, base=lab_root)
     else:
         profile = profile_from_table(table, f"{src} [interface]", default_name=lab_root.name)
+        if profile.name in _builtin_profiles():
+            _fail(f"{src} [interface]", "name", _shadowing(profile.name))
     if declared_in is not None:
         if not isinstance(declared_in, str):
             _fail(src, "interface.declared_in", f"must be a folder of the lab, got {declared_in!r}")

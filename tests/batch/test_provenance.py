@@ -154,12 +154,12 @@ def test_a_profile_file_edited_under_the_same_name_is_another_profile(two_studen
 
     subs, out = two_students
     profile = tmp_path / "course-names.toml"
-    text = (labs_dir() / "interfaces" / "glgrade.toml").read_text()
+    # A name of its own: a file may take a built-in's name only as a copy of it (test below).
+    text = (labs_dir() / "interfaces" / "glgrade.toml").read_text().replace('name = "glgrade"', 'name = "ours"')
     assert text.count("\nlights = 8\n") == 1 and text.count('description = """') == 1
     profile.write_text(text)
     base = batch_args(subs, out, "--no-images", "--interface", profile)
-    assert run_glgrade(*batch_args(subs, out, "--no-images")).returncode == 0  # the lab's own profile
-    assert run_glgrade(*base).returncode == 0 and len(_interfaces(out)) == 2, "the same profile: nothing regraded"
+    assert run_glgrade(*base).returncode == 0 and len(_interfaces(out)) == 2
     profile.write_text(text.replace('description = """', 'description = """Our course\'s copy. ', 1))
     assert run_glgrade(*base).returncode == 0 and len(_interfaces(out)) == 2
     profile.write_text(text.replace("\nlights = 8\n", "\nlights = 4\n"))
@@ -203,7 +203,7 @@ def test_an_interface_identity_is_what_the_profile_maps(tmp_path):
     from grader.classroom.provenance import interface_identity
     from grader.io.labs import find_lab
     from grader.io.locations import labs_dir
-    from grader.io.profiles import with_interface
+    from grader.io.profiles import ProfileError, with_interface
 
     lab = find_lab(LAB)
     own = interface_identity(lab)
@@ -214,5 +214,8 @@ def test_an_interface_identity_is_what_the_profile_maps(tmp_path):
     copy.write_text("# our copy\n" + text.replace('description = """', 'description = """Ours. ', 1))
     assert interface_identity(with_interface(lab, str(copy))) == own, "comments and descriptions are not mappings"
     copy.write_text(text.replace("\nlights = 8\n", "\nlights = 4\n"))
+    with pytest.raises(ProfileError, match="the name of glgrade's own interface"):
+        with_interface(lab, str(copy))  # glgrade's name on other mappings: graded as the default, it was 0/2
+    copy.write_text(text.replace("\nlights = 8\n", "\nlights = 4\n").replace('name = "glgrade"', 'name = "ours"'))
     assert interface_identity(with_interface(lab, str(copy))) not in ("", own)
     assert interface_identity(find_lab("colour-models")) == ""

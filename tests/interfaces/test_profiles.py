@@ -199,3 +199,59 @@ def test_built_in_state_cannot_hold_a_shininess_above_128():
     sharp = replace(scene, objects=(replace(obj, material=replace(obj.material, shininess=200.0)),))
     assert "at most 128" in fit_scene(load_profile("gl-compat"), sharp).skip
     assert fit_scene(load_profile("learnopengl"), sharp).skip is None
+
+
+# Profiles that used to load and then fail every correct student (issue 24, item 3).
+@pytest.mark.parametrize("table, key, why", [
+    ({"name": "t", "space": "world", "matrices": {"model": "M", "view": "V"}, "assume": {"local_viewer": True}},
+     "camera.position", "needs the camera's position"),
+    ({"name": "t", "space": "world", "matrices": {"model": "M", "view": "V"},
+      "light_model": {"local_viewer": "lv"}}, "camera.position", "needs the camera's position"),
+    ({"name": "t", "attributes": {"position": "main"}}, "attributes.position.name", "'main' is the name of every"),
+    ({"name": "t", "material": {"diffuse": "vec3"}}, "material.diffuse.name", "'vec3' is a GLSL type"),
+    ({"name": "t", "material": {"diffuse": "if"}}, "material.diffuse.name", "'if' is a GLSL keyword"),
+    ({"name": "t", "material": {"diffuse": "texture"}}, "material.diffuse.name", "'texture' is a GLSL built-in function"),
+    ({"name": "t", "material": {"diffuse": "mat.float"}}, "material.diffuse.name", "no program can declare a struct field"),
+    ({"name": "t", "lights": 2, "light": {"diffuse": "normalize[{i}]"}}, "light.diffuse.name", "built-in function"),
+    ({"name": "t", "constants": {"sampler2D": 1}}, "constants.sampler2D", "a GLSL type"),
+    ({"name": "../../etc/passwd"}, "name", "a word of letters"),
+    ({"name": "a b"}, "name", "a word of letters"),
+])
+def test_a_profile_no_program_can_be_graded_through_is_rejected(table, key, why):
+    message = _error(table)
+    assert message.startswith(f"course.toml: {key}: "), message
+    assert why in message
+
+
+def test_a_struct_field_may_share_a_functions_name():
+    assert _profile(material={"diffuse": "mat.texture"}).binding("material.diffuse").name == "mat.texture"
+
+
+@pytest.mark.parametrize("text, why", [
+    ('name = "glgrade"\n[material]\ndiffuse = "Kd"', "'glgrade' is the name of glgrade's own interface, the default"),
+    ('name = "learnopengl"\n[material]\ndiffuse = "Kd"', "one of glgrade's built-in profiles"),
+    ('[material]\ndiffuse = "Kd"', "a profile file needs a name"),
+])
+def test_a_profile_file_needs_a_name_of_its_own(tmp_path, text, why):
+    path = tmp_path / "mine.toml"
+    path.write_text(text)
+    with pytest.raises(ProfileError) as info:
+        load_profile(str(path))
+    assert str(info.value).startswith(f"{path}: name: ") and why in str(info.value)
+
+
+def test_an_inline_profile_may_not_take_a_built_in_name(tmp_path):
+    with pytest.raises(ProfileError, match="the name of glgrade's own interface"):
+        load_lab(_lab(tmp_path, '[interface]\nname = "glgrade"\nlights = 1\n[interface.light]\ndiffuse = "c"'))
+
+
+def test_validate_refuses_a_profile_that_can_feed_no_check(tmp_path, grading):
+    """Positions and matrices only: every check skipped, every student 0 of 0, and validate said ok."""
+    from grader.commands.course import validate_lab
+
+    lab = load_lab(_lab(tmp_path, '[interface]\nname = "geometry-only"\n[interface.attributes]\nposition = "p"\n'
+                                  '[interface.matrices]\nmodel_view = "mv"\nprojection = "pr"'))
+    report = validate_lab(lab, grading, tmp_path / "work")
+    (problem,) = report.problems
+    assert problem.key == "interface" and "can be given none of the lab's 1 checks" in problem.why
+    assert "0 of 0" in problem.why and problem.why.count("c: ") == 1
