@@ -47,6 +47,9 @@ def loads(text: str) -> dict:
         value = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise TOMLSyntaxError(str(exc)) from None
+    except RecursionError:  # tomllib parses nested arrays and tables by recursion
+        raise TOMLSyntaxError("values nested too deeply to be read (arrays or inline tables inside one another "
+                              f"hundreds of times; Python's limit is {sys.getrecursionlimit()} levels in all)") from None
     _store(key, text, value)
     return value
 
@@ -57,7 +60,7 @@ def _load(folder, key: str, text: str) -> dict | None:
         return None
     try:
         entry = json.loads(data)
-    except ValueError:  # damaged: a miss, written again
+    except (ValueError, RecursionError):  # damaged, or nested past the parser's depth: a miss, written again
         return None
     if (not isinstance(entry, dict) or entry.get("format") != FORMAT or entry.get("key") != key
             or entry.get("text") != text or not isinstance(entry.get("value"), dict)):
@@ -68,7 +71,7 @@ def _load(folder, key: str, text: str) -> dict | None:
 def _store(key: str, text: str, value: dict) -> None:
     try:
         data = json.dumps({"format": FORMAT, "key": key, "text": text, "value": value}).encode("utf-8")
-    except (TypeError, ValueError):  # a date or time: not kept
+    except (TypeError, ValueError, RecursionError):  # a date or time (or nesting JSON cannot write): not kept
         return
     folder = cache_files.usable_folder("toml", create=True)
     if folder is not None:
