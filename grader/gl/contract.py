@@ -158,8 +158,14 @@ def build_checked_program(ctx, vertex: ShaderSource, fragment: ShaderSource, con
     interface-mismatch verdicts) when the program cannot be drawn as the lab's."""
     from .program import ProgramBuildError, build_program
 
+    from ..io.glsl_declarations import read_declarations
+    from .outputs import output_mismatches
+
     built = build_program(ctx, vertex, fragment, program=program)
-    mismatches = interface_mismatches(built, contract, (vertex, fragment), program)
+    outputs = [d.name.split("[")[0] for d in read_declarations(fragment.text, fragment.file, "fragment").items
+               if d.storage == "output"]
+    mismatches = interface_mismatches(built, contract, (vertex, fragment), program) + output_mismatches(
+        built, fragment, outputs, program)
     if mismatches:
         built.release()
         raise ProgramBuildError(VerdictKind.INTERFACE_MISMATCH, mismatches)

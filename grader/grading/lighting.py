@@ -28,6 +28,7 @@ from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
 from ..gl.binding import default_profile
 from ..gl.contract import Contract, interface_mismatches
+from ..gl.outputs import output_mismatches
 from ..gl.program import ProgramBuildError
 from ..gl.render import LIGHT_FIELDS, MATERIAL_FIELDS, RenderedImage
 from ..io.shaders import student_sources
@@ -147,6 +148,11 @@ class LightingGrader:
                 program = self.session.student_program(vs, fs, spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
+                continue
+            outputs = [v.name for v in fragment_outputs(fs.text) if v.type != "block"]
+            misplaced = output_mismatches(program, fs, outputs, spec.name)
+            if misplaced:  # its colour never reaches the picture read: nothing to draw (it read as NaN)
+                verdicts.extend(misplaced)
                 continue
             if not profile.is_default:
                 # A course's own interface: the profile says the names and types (interface_report);
