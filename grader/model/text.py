@@ -37,6 +37,15 @@ def printable(text: str) -> str:
     return "".join(out)
 
 
+def one_line(text: str) -> str:
+    """``printable(text)`` with newlines, carriage returns and tabs escaped too: a name shown
+    where a line break would start another row or field (a CSV cell, an HTML title)."""
+    text = printable(text)
+    if "\n" in text or "\t" in text:
+        text = text.replace("\n", "\\x0a").replace("\t", "\\x09")
+    return text
+
+
 def printable_tree(value):
     """``printable`` applied to every string in nested dicts and lists (a result's JSON
     form), for sinks that print to a terminal."""

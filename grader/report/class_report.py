@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
 from ..model.result import SubmissionResult
+from ..model.text import one_line
 from . import wording
 
 e = html.escape
@@ -314,7 +315,7 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
     rows = sorted(rows, key=lambda r: r[0])
     results = [r for _, r in rows]
     lab = lab or (results[0].lab if results else "")
-    title = title or f"Class report: {lab}"
+    title = one_line(title or f"Class report: {lab}")
     if check_ids is None:
         check_ids = list(dict.fromkeys(c.id for r in results for c in r.checks))
     hidden = {c.id for r in results for c in r.checks if c.hidden}

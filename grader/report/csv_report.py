@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
 from ..model.result import SubmissionResult
+from ..model.text import one_line
 from .wording import number
 
 # a cell starting like this is a formula to a spreadsheet
@@ -17,6 +18,9 @@ _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
 def _safe(text: str) -> str:
+    """A cell a spreadsheet shows as the text it is: a name's control characters and direction
+    overrides escaped (model/text.py), a formula's first character quoted."""
+    text = one_line(text)
     return "'" + text if text.startswith(_FORMULA_START) else text
 
 

@@ -23,6 +23,12 @@ from ..model.result import CheckResult, SubmissionResult, Verdict
 from . import wording
 from .budget import bounded
 
+# How Gradescope is told to show every text of the file: as the text it is.  Its other
+# formats (simple_format, md, html) read markup, so a shader's `#error <script>...` or a
+# file name with markup could be shown as markup; every text here is plain (control
+# characters already escaped, model/text.py), so "text" shows exactly what was written.
+OUTPUT_FORMAT = "text"
+
 # Gradescope documents no size limit, but a page of a megabyte of compiler errors helps nobody and
 # uploads slowly: the file is kept under PrairieLearn's limit too, with what was cut said where.
 FILE_LIMIT = 1_000_000
@@ -47,6 +53,7 @@ def _check_test(c: CheckResult, number: int, hidden_visibility: str) -> dict[str
         "max_score": wording.finite(c.max_score),
         "status": "passed" if c.passed else "failed",
         "output": _check_output(c),
+        "output_format": OUTPUT_FORMAT,
         "visibility": hidden_visibility if c.hidden else "visible",
     }
 
@@ -58,6 +65,7 @@ def _error_test(name: str, verdicts: list[Verdict], max_score: float) -> dict[st
         "max_score": max_score,
         "status": "failed",
         "output": "\n".join(wording.error_block(v) for v in verdicts),
+        "output_format": OUTPUT_FORMAT,
         "visibility": "visible",
     }
 
@@ -92,6 +100,8 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
         "max_score": wording.finite(result.max_score),
         "execution_time": round(wording.finite(result.time_s), 3),
         "output": "\n".join(output),
+        "output_format": OUTPUT_FORMAT,
+        "test_output_format": OUTPUT_FORMAT,
         "extra_data": {
             "lab": result.lab,
             "renderer": result.renderer,
@@ -109,6 +119,8 @@ def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
         "score": 0.0,
         "max_score": wording.finite(max_score),
         "output": text,
+        "output_format": OUTPUT_FORMAT,
+        "test_output_format": OUTPUT_FORMAT,
         "tests": [
             {
                 "name": "grader failed",
@@ -116,6 +128,7 @@ def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
                 "max_score": wording.finite(max_score),
                 "status": "failed",
                 "output": text,
+                "output_format": OUTPUT_FORMAT,
                 "visibility": "visible",
             }
         ],

@@ -12,6 +12,7 @@ from typing import Optional
 
 from ..io.images import png_data_uri
 from ..model.result import CheckResult, SubmissionResult
+from ..model.text import one_line
 from . import wording
 
 CSS = """
@@ -250,7 +251,7 @@ def _card(check: CheckResult) -> str:
 
 def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_hidden: bool = True) -> str:
     """The whole page as one string."""
-    title = title or f"glgrade report: {result.lab}"
+    title = one_line(title or f"glgrade report: {result.lab}")  # a title may carry a submission's name
     checks = wording.shown_checks(result, show_hidden)
     parts = [
         "<!DOCTYPE html>",
