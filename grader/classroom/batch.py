@@ -43,7 +43,7 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .provenance import interface_identity, interface_name, lab_fingerprint
 from .store import DB_NAME, Store, StoredSubmission
 from .unpack import decode_name
-from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
+from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
                      without_server_paths)
 
 
@@ -271,7 +271,7 @@ def run_batch(
 
         def store_result(student: str, result: SubmissionResult) -> None:
             intake = by_student[student]
-            result = result.with_skipped(f"unpack: {n}" for n in intake.notes)
+            result = explain_missing(result, intake.notes).with_skipped(f"unpack: {n}" for n in intake.notes)
             result = without_server_paths(result, [p for p in (intake.folder, out_dir / "work" / student) if p])
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,

@@ -48,7 +48,7 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                      include_hidden: bool = True, seed: Optional[int] = None,
                      artifacts: Optional[Path] = None) -> SubmissionResult:
     """Safe intake of ``submission`` into ``work``, then grading in a child process."""
-    from .unpack import intake, without_server_paths
+    from .unpack import explain_missing, intake, without_server_paths
 
     submission = Path(submission)
     cache_files.exclude(submission)  # files a student controls, however they are owned (docs/cache.md)
@@ -61,7 +61,7 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                                  renderer="", seed=seed)
     result = grade_in_child(lab, it.folder, timeout=timeout, memory_mb=memory_mb, include_hidden=include_hidden,
                             seed=seed, artifacts=artifacts)
-    result = result.with_skipped(f"unpack: {n}" for n in it.notes)
+    result = explain_missing(result, it.notes).with_skipped(f"unpack: {n}" for n in it.notes)
     return without_server_paths(result, [it.folder, Path(work) / "submission", submission])
 
 

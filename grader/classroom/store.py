@@ -176,6 +176,17 @@ def _recovery(path: Path) -> str:
             f"'sqlite3 {path.name}.broken .recover' may save some of its rows")
 
 
+def _remove_unwritten(path: Path) -> None:
+    """The file SQLite began for a database it could not create, and its journals: no results were in
+    them, and a later run would otherwise find a 0-byte or half-made file and call it damaged."""
+    for leftover in (path, path.with_name(path.name + "-wal"), path.with_name(path.name + "-shm"),
+                     path.with_name(path.name + "-journal")):
+        try:
+            leftover.unlink()
+        except OSError:
+            pass
+
+
 class BatchLock:
     """An exclusive OS lock (flock) on DIR/results.sqlite.lock while a batch runs.
 
@@ -266,6 +277,13 @@ class Store:
             if isinstance(exc, sqlite3.OperationalError) and "locked" in str(exc):
                 raise StoreError(f"{self.path}: the database is locked by another process; try again when it is done"
                                  ) from None
+            if not existed:  # nothing was in it: what failed is the disk or the folder, not a database
+                _remove_unwritten(self.path)
+                raise StoreError(f"{self.path} could not be created ({exc}), so nothing was graded; mend that "
+                                 "(disk space, permissions) and run the same command again") from None
+            if isinstance(exc, sqlite3.OperationalError):  # full, read-only, I/O: the file itself may be whole
+                raise StoreError(f"{self.path} could not be opened for writing ({exc}); it is left as it was: mend "
+                                 "that (disk space, permissions) and run the same command again: it resumes") from None
             raise StoreError(f"{self.path} cannot be read as a database ({exc}); {_recovery(self.path)}") from None
         except BaseException:
             conn.close()

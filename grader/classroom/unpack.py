@@ -518,6 +518,13 @@ def intake(student: str, source: Path, dest: Path, lab_files: Sequence[str], lim
                 _extract_zip(inner, unpacked, budget, notes, decode_name(inner.name))
                 notes.append(f"unpacked the zip {inner.relative_to(dest).as_posix()!r} inside the submission")
                 root, found = _find_root(unpacked, lab_files, notes)
+                if not found and _why_none(unpacked):
+                    notes.append(_why_none(unpacked))
+            elif _why_none(dest):
+                notes.append(_why_none(dest))
+        for name in lab_files:  # a folder under a lab file's name: copied as a folder, and no file
+            if (root / name).is_dir():
+                notes.append(f"skipped {name!r}: it is a folder, not a file")
         return Intake(student, source, root, lab_files_hash(root, lab_files), [], notes)
     except Exception as exc:  # noqa: BLE001 - every failure of one submission is that submission's verdict
         verdict = _intake_verdict(exc, label, (source.parent, dest), lab_files,
@@ -557,6 +564,45 @@ def _intake_verdict(exc: BaseException, label: str, server_paths: Sequence[Path]
                                       "it is not the submission's fault and it is graded again on the next run")
     message = f"{label} could not be unpacked ({_reason(exc)}). {_todo(_Reject(''), lab_files, is_folder)}"
     return Verdict(BAD_ARCHIVE, _without_paths(message, server_paths))
+
+
+_SKIPPED = re.compile(r"^skipped (?:the symlink )?(?P<q>['\"])(?P<name>.*?)(?P=q)")
+_NO_LAB_FILES = "none of the lab's files is in the submission"  # the start of _why_none's notes
+
+
+def explain_missing(result: SubmissionResult, notes: Sequence[str]) -> SubmissionResult:
+    """``result`` with each ``missing-file`` verdict saying why, where the intake knows: the file
+    was in the upload but left out (a symlink, a FIFO or device, a folder of that name), or
+    the lab's files were in no place the intake looks (zips inside zips).  The notes alone
+    used to carry it, after a bare "the submission has no phong.frag"."""
+    by_file: dict[str, str] = {}
+    for note in notes:
+        m = _SKIPPED.match(note)
+        if m:
+            by_file.setdefault(m.group("name").rsplit("/", 1)[-1], note)
+    general = next((n for n in notes if n.startswith(_NO_LAB_FILES)), None)
+    errors, changed = [], False
+    for v in result.errors:
+        why = by_file.get(v.file or "") or general
+        if v.id == VerdictKind.MISSING_FILE and why:
+            v, changed = replace(v, message=f"{v.message}: {why}"), True
+        errors.append(v)
+    return replace(result, errors=errors) if changed else result
+
+
+def _why_none(dest: Path) -> Optional[str]:
+    """Why no lab file was found when zips were there that the intake does not open (it opens
+    one zip inside the upload, in it or in its only folder, and nothing deeper)."""
+    zips = sorted(p.relative_to(dest).as_posix() for p in dest.rglob("*")
+                  if p.name.lower().endswith(".zip") and p.is_file() and not p.is_symlink())
+    if not zips:
+        return None
+    listed = ", ".join(repr(z) for z in zips[:5]) + (" ..." if len(zips) > 5 else "")
+    if len(zips) > 1:
+        return (f"{_NO_LAB_FILES}, which holds {len(zips)} zip files ({listed}): only one zip inside the upload "
+                "is unpacked, so put the lab's files in the upload itself, or in a single zip")
+    return (f"{_NO_LAB_FILES}: the zip {listed} is inside a zip inside the upload, and only one level of zip "
+            "inside the upload is unpacked; upload the lab's files, or one zip of them")
 
 
 def without_server_paths(result: SubmissionResult, folders: Sequence[Path]) -> SubmissionResult:

@@ -39,7 +39,7 @@ from ..model.lab import LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
-from ..model.verdicts import VerdictKind
+from ..model.verdicts import Phase, VerdictKind
 from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
@@ -82,7 +82,8 @@ class LightingGrader:
             if stopped is not None:
                 c = CheckResult.of(check, passed=False, message=stopped)
             elif check.program not in programs:
-                c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts))
+                own = [v for v in verdicts if v.program == check.program]  # this program's files, else all
+                c = CheckResult.of(check, passed=False, message=_not_built_message(own or verdicts))
             else:
                 try:
                     graded = self._grade_check(lab, check, programs[check.program], student_renders,
@@ -539,6 +540,12 @@ def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
 
 def _not_built_message(verdicts) -> str:
     kinds = {v.id for v in verdicts}
+    files = [v for v in verdicts if v.id.phase is Phase.FILES]
+    if files and len(files) == len(verdicts):  # nothing was compiled: the files themselves are the reason
+        missing = [v.file for v in files if v.id == VerdictKind.MISSING_FILE and v.file]
+        if len(missing) == len(files):
+            return f"not graded: the submission has no {' and no '.join(dict.fromkeys(missing))}"
+        return f"not graded: {' and '.join(dict.fromkeys(v.file or 'a file' for v in files))} cannot be read as a shader"
     if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}:
         return "not graded: the shaders do not match the lab's interface"
     return "not graded: the shaders did not compile" if verdicts else "not graded"

@@ -2,6 +2,7 @@
 mutations applied) and a student's submission."""
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 from typing import Iterable, Optional
@@ -63,12 +64,29 @@ def read_student_file(folder: Path, name: str) -> str:
     """The text of one submitted shader file, or SubmissionFileError saying what is wrong with it."""
     path = Path(folder) / name
     if not path.is_file():
-        raise SubmissionFileError(VerdictKind.MISSING_FILE, name, f"the submission has no {name}")
+        raise SubmissionFileError(VerdictKind.MISSING_FILE, name, f"the submission has no {name}{_not_a_file(path)}")
     size = path.stat().st_size
     if size > MAX_SHADER_BYTES:
         raise SubmissionFileError(VerdictKind.FILE_TOO_LARGE, name,
                                   f"{name} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
     return decode_shader(path.read_bytes(), name)
+
+
+def _not_a_file(path: Path) -> str:
+    """What is at ``path`` instead of a shader file (a folder, a dangling symlink, a pipe), as the
+    end of "the submission has no phong.frag"; "" when nothing is there."""
+    import stat
+
+    try:
+        st = os.lstat(path)
+    except OSError:
+        return ""
+    if stat.S_ISDIR(st.st_mode):
+        return f" file: {path.name} is a folder"
+    if stat.S_ISLNK(st.st_mode):
+        return f" file: {path.name} is a symlink to nothing readable"
+    what = "a named pipe (FIFO)" if stat.S_ISFIFO(st.st_mode) else "a socket" if stat.S_ISSOCK(st.st_mode) else "a device"
+    return f" file: {path.name} is {what}, not a regular file"
 
 
 # Byte-order marks of encodings a shader cannot be in, longest first (UTF-32 LE starts like UTF-16 LE).
