@@ -193,6 +193,12 @@ def gradescope_package_command(lab, output, wheel, timeout, interface) -> None:
             _, wheel = build_sdist_and_wheel(Path(tmp))
         elif not wheel.name.startswith("glgrade-") or wheel.suffix != ".whl":
             raise GraderError(f"{wheel}: not a glgrade wheel (glgrade-<version>-py3-none-any.whl)")
+        else:
+            from .wheel import wheel_problem
+
+            problem = wheel_problem(wheel, None if course is not None else spec.id)
+            if problem:
+                raise GraderError(f"{wheel}: not a glgrade wheel: {problem}; build one with pip wheel --no-deps .")
         names = write_gradescope_package(spec, output, wheel=Path(wheel), course=course, timeout=timeout)
     shipped = "the course folder and " if course else ""
     click.echo(f"wrote {output}: setup.sh, run_autograder, {shipped}{Path(wheel).name} ({len(names)} files) "

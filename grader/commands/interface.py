@@ -67,7 +67,8 @@ def interface_command(lab, submission, interface, timeout) -> None:
 
     Exit code 0 when nothing would stop a correct program from receiving its
     quantities, 1 when a name has the wrong type or the program reads a
-    uniform the grader never sets, 2 on bad usage.
+    uniform the grader never sets, 2 on bad usage or when a program's files
+    cannot be read (missing, not text): then nothing was examined.
     """
     from rich.console import Console
     from rich.table import Table
@@ -91,13 +92,14 @@ def interface_command(lab, submission, interface, timeout) -> None:
                   + (", GLSL ES sources accepted" if profile.glsl_es else ""))
     for quantity, value in profile.assume:
         console.print(f"  assumes {quantity} = {value}")
-    sources = []
+    sources, unread = [], False
     for p in spec.programs:
         try:
             sources.append((p.name, read_student_file(submission, p.vertex), read_student_file(submission, p.fragment),
                             f"{p.vertex} + {p.fragment}"))
         except SubmissionError as exc:
             console.print(f"[red]{p.name}: {exc}[/red]")
+            unread = True  # an empty folder or binary files used to exit 0, as if all were well
     linked = _link_in_child(profile, sources, timeout) if sources else {}
     trouble = False
     for name, vs, fs, files in sources:
@@ -127,4 +129,8 @@ def interface_command(lab, submission, interface, timeout) -> None:
         for r in report.problems:
             console.print(f"  [red]{r.sentence(profile.name)}[/red]")
             trouble = True
+    if unread:
+        console.print(f"[red]{submission}: not every program of lab {spec.id} could be read, so its interface "
+                      "was not examined[/red]")
+        sys.exit(2)
     sys.exit(1 if trouble else 0)

@@ -75,3 +75,28 @@ def build_sdist_and_wheel(out_dir: Path, source: Path | None = None) -> tuple[Pa
     if not wheels:
         raise GraderError(f"building the wheel left no glgrade-*.whl in {out_dir}")
     return sdist, wheels[-1]
+
+
+def wheel_problem(wheel: Path, lab_id: str | None = None) -> str | None:
+    """Why ``wheel`` is not a glgrade wheel that can grade ``lab_id`` (a built-in lab, which the
+    wheel must carry), or None.  Read as a zip, nothing in it run: a name alone (an empty zip
+    renamed) used to be shipped to Gradescope, where every submission then failed to install."""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(wheel) as zf:
+            names = set(zf.namelist())
+            metadata = [n for n in names if n.count("/") == 1 and n.endswith(".dist-info/METADATA")]
+            text = zf.read(metadata[0]).decode("utf-8", "replace") if len(metadata) == 1 else ""
+    except (OSError, zipfile.BadZipFile, KeyError) as exc:
+        return f"not a readable zip file ({exc})"
+    if not text:
+        return "it has no *.dist-info/METADATA: not a wheel"
+    if not any(line.strip().lower() == "name: glgrade" for line in text.splitlines()):
+        return "its METADATA does not name the glgrade distribution"
+    for needed in ("grader/__init__.py", "grader/cli.py"):
+        if needed not in names:
+            return f"it lacks {needed}"
+    if lab_id is not None and f"grader/_data/labs/{lab_id}/lab.toml" not in names:
+        return f"it does not carry the lab {lab_id} (grader/_data/labs/{lab_id}/lab.toml)"
+    return None
