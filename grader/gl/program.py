@@ -100,7 +100,12 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                 file = files.get(stage or "", None)
                 line_no = int(m.group("line"))
                 text = (sources or {}).get(stage or "")
-                message = _explain(m.group("msg").strip(), text, line_no)
+                message = m.group("msg").strip()
+                if text:
+                    text, line_no, renumbered = _file_line(text, line_no)
+                    if renumbered:  # said before the hints: they name the file's own line
+                        message = f"{message} ({renumbered})"
+                message = _explain(message, text, line_no) if line_no is not None else message
                 verdicts.append(
                     Verdict(
                         id=VerdictKind.COMPILE_ERROR,
@@ -109,11 +114,61 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                         file=file,
                         line=line_no,
                         program=program,
-                        source=source_excerpt(text, line_no) if text else (),
+                        source=source_excerpt(text, line_no) if text and line_no is not None else (),
                     )
                 )
                 break
     return verdicts
+
+
+_VERSION = re.compile(r"^\s*#\s*version\s+(\d+)(?:\s+(es|core|compatibility))?\s*$", re.M)
+_LINE_DIRECTIVE = re.compile(r"^\s*#\s*line\b(?P<rest>.*)$")
+_LINE_NUMBER = re.compile(r"^\s+(?P<n>\d+)(?:\s+\d+)?\s*(?://.*|/\*.*\*/\s*)?$")
+
+
+def _file_line(text: str, reported: int) -> tuple[str, int | None, str]:
+    """(the file's own text, the file's line the compiler's ``reported`` line is, what to add to
+    the message) for a compiled ``text``, which may start with prepare_sources' ES_PREFIX.
+
+    A ``#line N`` directive renumbers the lines after it, and the compiler reports the
+    renumbered line (``#line 2147483647`` made an error on the next line "line
+    2147483650"); the file's own line is found by numbering the lines as the compiler does
+    (Mesa: after ``#line N`` the next line is N, or N + 1 for desktop GLSL before 3.30, as
+    those versions' specifications say).  None when it cannot be told (a macro as the
+    number, or no line has that number): then no line of the file is shown."""
+    from ..model.interface import ES_PREFIX
+
+    ours = text.startswith(ES_PREFIX)
+    own = text[len(ES_PREFIX):] if ours else text
+    lines = text.split("\n")
+    skip = ES_PREFIX.count("\n") if ours else 0  # our prefix's lines, not the file's
+    directives = [i for i, ln in enumerate(lines, start=1) if i > skip and _LINE_DIRECTIVE.match(ln)]
+    if not directives:
+        return own, reported, ""  # numbered as the file is (our prefix numbers the file's lines from 1)
+    v = _VERSION.search(text)
+    version, es = (int(v.group(1)), v.group(2) == "es" or v.group(1) == "100") if v else (110, False)
+    after = 0 if es or version >= 330 else 1
+    number, numbered = 1, []
+    for i, ln in enumerate(lines, start=1):
+        if number == reported and i > skip:
+            numbered.append(i)
+        directive = _LINE_DIRECTIVE.match(ln)
+        if directive:
+            n = _LINE_NUMBER.match(directive.group("rest"))
+            if n is None:  # #line MACRO: the numbering after it is the preprocessor's to know
+                break
+            number = int(n.group("n")) + after
+        else:
+            number += 1
+    first = directives[0] - skip
+    # Renumbered lines can share a number (#line 1 twice); an error is on a line with code.
+    code = [i for i in numbered if lines[i - 1].strip() and not lines[i - 1].lstrip().startswith("#")] or numbered
+    if len(code) != 1:
+        which = ("which line of the file that is cannot be told" if not code else
+                 f"lines {', '.join(str(i - skip) for i in code)} of the file all have that number")
+        return own, None, f"line {reported} as numbered by the #line directive on line {first}; {which}"
+    return own, code[0] - skip, (f"the compiler says line {reported}, as the #line directive on line {first} "
+                                 "renumbers the lines")
 
 
 def _explain(message: str, source: str | None, line_no: int) -> str:

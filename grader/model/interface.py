@@ -360,7 +360,11 @@ def prepare_sources(texts: tuple[str, ...], profile: InterfaceProfile) -> tuple[
         return tuple(texts)
     if not any(_PRECISION.search(t) for t in texts):
         return tuple(texts)
-    return tuple("#version 100\n#line 1\n" + t for t in texts)
+    return tuple(ES_PREFIX + t for t in texts)
+
+
+# What prepare_sources puts before a WebGL source: its version, and its own lines numbered from 1.
+ES_PREFIX = "#version 100\n#line 1\n"
 
 
 # A precision statement marks a source without #version as GLSL ES (desktop GLSL 1.10 has none).
