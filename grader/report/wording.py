@@ -276,6 +276,10 @@ def _seen_in(text: str, checks: list[CheckResult]) -> Optional[tuple[str, list[t
     return head, parts
 
 
+# Verdicts that end grading part way: whose checks they stopped says when they happened.
+_STOPPING = (VerdictKind.TIMEOUT, VerdictKind.TOO_SLOW, VerdictKind.CRASH)
+
+
 def public_verdict(v: Verdict, result: SubmissionResult) -> Optional[Verdict]:
     """``v`` as a student may read it while hidden checks are unreleased; None when it is only about them.
 
@@ -284,8 +288,16 @@ def public_verdict(v: Verdict, result: SubmissionResult) -> Optional[Verdict]:
     or its scene in any other way says that the details are withheld.
     """
     words = _hidden_words(result)
+    if words and v.id in _STOPPING and not any(c.message.startswith("not graded") for c in result.checks
+                                               if not c.hidden):
+        # It stopped no visible check, so it happened while hidden ones ran: even its kind ("Problems:
+        # timeout" beside every visible check passed) would say something of them.  Deferred: the
+        # hidden checks' own results carry it when they are released.
+        return None
     if not words or not _mentions(v.message + " " + (v.file or ""), words):
         return v
+    if all(c.passed for c in result.checks if not c.hidden):
+        return None  # only about hidden checks, and nothing visible to explain: deferred likewise
     split = _seen_in(v.message, result.checks)
     if split is not None:
         head, parts = split

@@ -86,3 +86,37 @@ def test_a_hidden_scene_shared_with_a_visible_check_is_not_a_secret():
                 check("hidden-x", False, hidden=True, scene="sphere-directional")],
                errors=[Verdict("nan-output", "NaN. Seen in: diffuse (scene sphere-directional, 2 pixels)")])
     assert wording.public_errors(r) == list(r.errors)
+
+
+def _all_visible_passed(verdict: Verdict, hidden_message: str):
+    return result([check("diffuse", True, 2.0, scene="sphere-directional"),
+                   check("ambient", True, 2.0, scene="sphere-directional"),
+                   check(HIDDEN_ID, False, 3.0, hidden=True, scene=HIDDEN_SCENE, message=hidden_message)],
+                  errors=[verdict])
+
+
+@pytest.mark.parametrize("verdict", [
+    Verdict("timeout", "grading took longer than 60 s (an endless loop or a compiler hang in the shader?)"),
+    Verdict("too-slow", f"the fragment shader of phong drew a sample of check {HIDDEN_ID} (scene {HIDDEN_SCENE}) "
+                        "at least 40 times slower than the reference (the limit is 10x)"),
+    Verdict("crash", "the grading process died (SIGSEGV: the shader crashed the driver or ran out of memory?)"),
+    Verdict("nan-output", f"The shader writes NaN or Inf. Seen in: {HIDDEN_ID} (scene {HIDDEN_SCENE}, 4 pixels)"),
+])
+def test_a_problem_only_hidden_checks_met_is_not_even_named_while_every_visible_check_passed(verdict):
+    """Issue 24, item 11: "Problems: timeout" beside 2 of 2 visible checks passed said that a hidden scene hangs."""
+    r = _all_visible_passed(verdict, f"not graded: {verdict.message}")
+    d = gradescope_results(r)
+    visible = _visible_gradescope_text(d)
+    assert verdict.id not in visible and "Problems" not in visible, visible
+    (hidden,) = [t for t in d["tests"] if HIDDEN_ID in t["name"]]
+    assert hidden["visibility"] == "after_due_date" and verdict.message in hidden["output"]  # there once released
+    pl = prairielearn_results(r, show_hidden=False)
+    assert verdict.id not in json.dumps(pl), pl
+
+
+def test_a_stop_that_cost_a_visible_check_is_still_said():
+    r = result([check("diffuse", True, 2.0, scene="sphere-directional"),
+                check("ambient", False, 2.0, scene="sphere-directional", message="not graded: grading took longer"),
+                check(HIDDEN_ID, False, 3.0, hidden=True, scene=HIDDEN_SCENE, message="not graded: grading took longer")],
+               errors=[Verdict("timeout", "grading took longer than 60 s")])
+    assert "Problems: timeout" in gradescope_results(r)["output"]
