@@ -41,7 +41,7 @@ from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .provenance import interface_identity, interface_name, lab_fingerprint
-from .store import DB_NAME, Store, StoredSubmission
+from .store import DB_NAME, Store, StoredSubmission, lock_note
 from .unpack import decode_name
 from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
                      without_server_paths)
@@ -231,6 +231,9 @@ def run_batch(
             if progress is not None:
                 progress.note(text)
 
+        shared = lock_note(out_dir)
+        if shared:
+            note(shared)
         interface = interface_identity(lab)
         # only a regrade of everyone may switch profiles (--only would leave the rest on the old one)
         check_interface(store, lab, interface, regrade=regrade and only is None, out_dir=out_dir, note=note)

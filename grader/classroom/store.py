@@ -187,6 +187,44 @@ def _remove_unwritten(path: Path) -> None:
             pass
 
 
+MOUNTS = Path("/proc/self/mounts")
+# File systems whose locks are the server's (or a FUSE daemon's) to honour across machines.
+_SHARED_FS = ("nfs", "nfs4", "cifs", "smb3", "smbfs", "ceph", "glusterfs", "lustre", "gpfs", "9p", "afs")
+
+
+def shared_filesystem(folder: Path, mounts: Path = MOUNTS) -> Optional[str]:
+    """The type of the network file system ``folder`` is on (its longest mount point's), or None
+    when it is local or cannot be told (no /proc: not Linux)."""
+    try:
+        lines = mounts.read_text().splitlines()
+    except OSError:
+        return None
+    real = os.path.realpath(folder)
+    best, kind = "", None
+    for line in lines:
+        fields = line.split()
+        if len(fields) < 3:
+            continue
+        point = fields[1].replace("\\040", " ").replace("\\011", "\t").replace("\\134", "\\")
+        if (real == point or real.startswith(point.rstrip("/") + "/")) and len(point) >= len(best):
+            best, kind = point, fields[2]
+    if kind is None:
+        return None
+    return kind if kind.split(".")[0] in _SHARED_FS or kind.startswith("fuse.") else None
+
+
+def lock_note(out_dir: Path, mounts: Path = MOUNTS) -> Optional[str]:
+    """What a teacher must know when DIR is on a network file system: the lock and SQLite's own
+    locking keep out a second batch on another machine only where the mount's locking works."""
+    kind = shared_filesystem(out_dir, mounts)
+    if kind is None:
+        return None
+    return (f"{out_dir} is on a network file system ({kind}): the batch lock (flock) and SQLite's locking keep a "
+            "batch on another machine out only where the mount's locks reach the server (not with -o nolock or "
+            "local_lock, nor on most FUSE mounts); run one batch per DIR at a time, from one machine, or put DIR "
+            "on a local disk")
+
+
 class BatchLock:
     """An exclusive OS lock (flock) on DIR/results.sqlite.lock while a batch runs.
 

@@ -45,6 +45,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
 
     Results go into OUT/results.sqlite as each submission finishes; running the
     same command again resumes (finished, unchanged submissions are kept).
+    A student's id is fixed by the upload's name: a renamed upload is a new
+    submission. One batch per OUT at a time: the lock holds on one machine, and
+    on a network file system only where the mount's locking works.
     Exit code 0 when every submission has a result, 1 when the grader itself
     failed on some or the lab did (grader-failed, lab-error: graded again by
     the next run, a lab error once the lab has changed), 2 on bad usage.
