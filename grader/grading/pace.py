@@ -51,9 +51,26 @@ times the slowest correct shader; a loop it lets through is light enough
 for its full draw to take well under the grading time limit.  When a
 sample is too slow it is drawn with an empty scissor box as well, which
 runs the vertex stage alone, to name the stage.
+
+The sample above is the same for every submission, and glgrade's source says where it is:
+a loop written to run everywhere but there (``gl_FragCoord`` outside the box, or
+``gl_VertexID`` outside the span) drew the sample at full speed and ended at the wall-clock
+limit, its verdict and marks depending on ``--timeout``.  So a sample that passes is
+followed by a scattered one that a student cannot predict: SCATTER_BOXES boxes of
+SCATTER_BOX_PX pixels centred on covered pixels drawn at random over the whole picture
+(every object, in proportion to its area), each drawn with the triangles around the one
+at its pixel (so the vertex span is as unpredictable), as many fragments and vertices in
+all as the fixed sample, their CPU times summed.  The yardstick stays the reference's fixed sample: the reference
+costs about the same per covered fragment and per vertex everywhere, and a slow path
+that a box meets costs hundreds of times more.  The positions come from the operating
+system's randomness (``GLGRADE_PACE_SEED``, the grader's own setting, fixes them for
+tests); a loop confined to a fraction f of the covered pixels escapes one check's boxes
+with probability about (1 - f) ** SCATTER_BOXES, and every check draws new ones.
 """
 from __future__ import annotations
 
+import os
+import random
 from dataclasses import dataclass, replace
 from typing import Callable, Optional
 
@@ -66,6 +83,14 @@ SAMPLE_BOX_PX = 8
 SAMPLE_TRIANGLES = 64  # vertices weigh in the sample as in a full draw (docstring)
 RATIO_LIMIT = 10.0
 FLOOR_S = 0.0002  # seconds; the reference's sample draw mostly takes a tenth to a quarter of it (see above)
+SCATTER_BOXES = 4
+SCATTER_BOX_PX = 4  # 4 boxes of 4x4: the fixed box's 64 fragments (docstring)
+SEED_ENV = "GLGRADE_PACE_SEED"
+
+
+def _rng() -> random.Random:
+    seed = os.environ.get(SEED_ENV)
+    return random.Random(seed) if seed else random.SystemRandom()
 
 
 @dataclass(frozen=True)
@@ -113,6 +138,31 @@ def choose_sample(state: SceneState) -> Optional[Sample]:
     return Sample(spans, (x, y, size, size))
 
 
+def scattered_samples(state: SceneState, rng: random.Random) -> tuple[Sample, ...]:
+    """SCATTER_BOXES small samples at covered pixels drawn at random over the whole picture, each
+    with the triangles around the one drawn at its pixel (SAMPLE_TRIANGLES in all: a box's
+    fragments are those of the triangles drawn with it); () when nothing is drawn."""
+    probe = state.probe
+    rows, cols = np.nonzero(probe.coverage)
+    if not len(rows):
+        return ()
+    h, w = probe.coverage.shape
+    size = min(SCATTER_BOX_PX, w, h)
+    samples = []
+    for _ in range(SCATTER_BOXES):
+        k = rng.randrange(len(rows))
+        r, c = int(rows[k]), int(cols[k])
+        obj, prim = int(probe.object_id[r, c]), int(probe.primitive_id[r, c])
+        n_triangles = len(state.renderer.meshes[obj].positions) // 3
+        count = max(1, min(SAMPLE_TRIANGLES // SCATTER_BOXES, n_triangles))
+        first = int(np.clip(prim - count // 2, 0, max(n_triangles - count, 0)))
+        x = int(np.clip(c - size // 2, 0, w - size))
+        y = int(np.clip(h - 1 - r - size // 2, 0, h - size))  # rows run top down, GL bottom up
+        spans = tuple((3 * first, 3 * count) if i == obj else (0, 0) for i in range(len(state.renderer.meshes)))
+        samples.append(Sample(spans, (x, y, size, size)))
+    return tuple(samples)
+
+
 class PaceMeter:
     """Measures the student's sample against the reference's, remembering per scene what
     does not change between submissions: the sample, and the reference's CPU time for it
@@ -141,8 +191,8 @@ class PaceMeter:
             return None
         renderer = state.renderer
 
-        def timed(program, box=sample.box, nmatrix=True, profile=None) -> float:
-            return renderer.time_sample(program, sample.spans, box, materials, provide_nmatrix=nmatrix,
+        def timed(program, box=sample.box, nmatrix=True, profile=None, spans=sample.spans) -> float:
+            return renderer.time_sample(program, spans, box, materials, provide_nmatrix=nmatrix,
                                         profile=profile)
 
         key = (state.key, reference_key)
@@ -158,12 +208,21 @@ class PaceMeter:
             self._reference_s[key] = stored
         ref = self._reference_s[key]
 
-        def student_s(box=sample.box) -> float:
-            return timed(student, box, provide_nmatrix, profile)
+        def on(parts, empty=False) -> float:  # the student's CPU time over samples (empty boxes: vertices only)
+            return sum(timed(student, (p.box[0], p.box[1], 0, 0) if empty else p.box, provide_nmatrix, profile,
+                             p.spans) for p in parts)
 
-        pace = Pace(student_s(), ref)
+        fixed = (sample,)
+        pace = Pace(on(fixed), ref)
         if pace.too_slow:  # a first draw may have compiled it: the warmer of two decides
-            pace = Pace(min(pace.student_s, student_s()), ref)
+            pace = Pace(min(pace.student_s, on(fixed)), ref)
+        parts = fixed
+        if not pace.too_slow:  # the place every submission is sampled: then where none can know
+            scattered = scattered_samples(state, _rng())
+            if scattered:
+                again = Pace(on(scattered), ref)
+                if again.too_slow:
+                    pace, parts = Pace(min(again.student_s, on(scattered)), ref), scattered
         if pace.too_slow and key not in self._measured_here:
             # Before a verdict the student is to read, the yardstick is measured here and now,
             # beside the student's draws: the stored time is another process's, at another moment
@@ -174,11 +233,10 @@ class PaceMeter:
             now = min(timed(program) for _ in range(3))
             self._reference_s[key] = ref = max(ref, now)
             self._measured_here.add(key)
-            pace = Pace(min(pace.student_s, student_s()), ref)
+            pace = Pace(min(pace.student_s, on(parts)), ref)
         if not pace.too_slow:
             return pace
-        x, y, _, _ = sample.box
-        vertex_only = Pace(student_s(box=(x, y, 0, 0)), ref)  # an empty box: the vertex stage alone
+        vertex_only = Pace(on(parts, empty=True), ref)  # empty boxes: the vertex stage alone
         return replace(pace, stage="vertex" if vertex_only.too_slow else "fragment")
 
 

@@ -63,8 +63,15 @@ def test_endless_loop_is_too_slow_in_seconds_and_names_the_check_and_stage():
 
 
 @pytest.mark.slow
-def test_a_shader_stuck_in_its_first_draw_still_times_out(tmp_path):
-    """What no sample catches (a loop only outside the sampled pixels) ends at the time limit."""
+def test_a_shader_stuck_in_its_first_draw_still_times_out(tmp_path, monkeypatch):
+    """What no sample catches (a loop only outside the sampled pixels) ends at the time limit.
+
+    The scattered sample's boxes are random (grading/pace.py); the strip x < 12 holds about 2%
+    of the covered pixels of two of the lab's scenes, so they catch it now and then: the seed
+    fixes boxes that miss it (seed 1: no box of any visible check's scene reaches x < 12)."""
+    from grader.grading.pace import SEED_ENV
+
+    monkeypatch.setenv(SEED_ENV, "1")
     vert = (FAULTY / "infinite-loop" / "phong.vert").read_text()
     frag = (FAULTY / "infinite-loop" / "phong.frag").read_text()
     assert "for (;;) {" in frag
