@@ -220,9 +220,9 @@ class PaceMeter:
         if not pace.too_slow:  # the place every submission is sampled: then where none can know
             scattered = scattered_samples(state, _rng())
             if scattered:
-                again = Pace(on(scattered), ref)
+                again = Pace(on(scattered), ref)  # warm: the fixed sample's draws compiled the program
                 if again.too_slow:
-                    pace, parts = Pace(min(again.student_s, on(scattered)), ref), scattered
+                    pace, parts = again, scattered
         if pace.too_slow and key not in self._measured_here:
             # Before a verdict the student is to read, the yardstick is measured here and now,
             # beside the student's draws: the stored time is another process's, at another moment

@@ -66,7 +66,7 @@ def cache_root(environ: Mapping[str, str] | None = None) -> Path | None:
 # submission folder): a cache inside one, or holding one, is never used, since files that
 # grading itself unpacked are owned by the grader and would pass every privacy test.
 _excluded: list[str] = []
-_verdicts: dict[tuple, str | None] = {}  # (root, exclusions) -> root_problem's answer, per process
+_verdicts: dict[str, str | None] = {}  # root -> root_problem's answer under today's exclusions, per process
 _MAX_SYMLINKS = 40  # as Linux's path resolution
 
 
@@ -75,6 +75,7 @@ def exclude(folder: str | os.PathLike) -> None:
     real = os.path.realpath(folder)
     if real not in _excluded:
         _excluded.append(real)
+        _verdicts.clear()  # judged again under the new exclusion
 
 
 def _trusted_owner(st: os.stat_result) -> bool:
@@ -138,12 +139,12 @@ def _walk_problem(root: Path) -> tuple[str | None, str]:
 
 def root_problem(root: Path | None = None) -> str | None:
     """Why the cache root (default: this process's) may not be trusted, or None when it may.
-    Computed once per process for a root and a set of exclusions: a folder that passed could
-    only be changed by this user or root."""
+    Computed once per process for a root (and again after each new exclusion): a folder that
+    passed could only be changed by this user or root."""
     root = cache_root() if root is None else root
     if root is None:
         return None
-    key = (str(root), tuple(_excluded))
+    key = str(root)
     if key not in _verdicts:
         problem, real = _walk_problem(Path(os.path.abspath(root)))
         if problem is None:

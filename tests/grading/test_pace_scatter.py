@@ -27,6 +27,8 @@ def test_a_loop_everywhere_but_the_fixed_sample_is_too_slow_not_a_timeout(tmp_pa
     (tmp_path / "phong.vert").write_text((FAULTY / "infinite-loop" / "phong.vert").read_text())
     (tmp_path / "phong.frag").write_text(frag.replace("for (;;) {", f"for (int k = 0; {outside}; ++k) {{"))
     monkeypatch.setenv(SEED_ENV, "24")  # the worker's boxes, fixed for the test (any seed will do)
-    result = grade_in_child(LAB, tmp_path, timeout=20.0)
+    # Far above the few seconds the sample draws take on a busy machine; the full draw they spare
+    # takes longer (it timed out at 20 s before the scattered sample).
+    result = grade_in_child(LAB, tmp_path, timeout=60.0)
     assert [e.id for e in result.errors] == [VerdictKind.TOO_SLOW], result.errors
     assert f"check {first.id}" in result.errors[0].message and "fragment shader" in result.errors[0].message
