@@ -13,8 +13,9 @@ import click
 from ..model.seeds import seed_problem
 
 # The address space the grader itself needs before any shader runs: a worker grading the
-# lighting-terms lab from a cold cache (trimesh, SciPy, llvmpipe's threads, OpenBLAS's) failed
-# at 900 MB and passed at 1000 on 2 CPUs (docs/batch.md, "Memory"); more CPUs, more threads.
+# lighting-terms lab from a cold cache (trimesh, SciPy, llvmpipe's threads) failed at 768 MB
+# and passed at 900 on 2 CPUs with OpenBLAS held to one thread (isolation/spawn.py WORKER_ENV;
+# 900 failed and 1000 passed before); more CPUs, more llvmpipe threads (docs/batch.md, "Memory").
 # Below this no submission can be graded; above it, a limit still too low is found by
 # grading the lab's reference under it (isolation/sandbox.py, limits_failure).
 MIN_MEMORY_MB = 1024

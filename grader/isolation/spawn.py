@@ -30,7 +30,13 @@ DEFAULT_MEMORY_MB = 4096
 # count of a shader whose output is never written, which is undefined).  Mesa ignores a name
 # it does not know without a word: "no_opt", set here before, did nothing; a test now
 # asks Mesa for its list.
-WORKER_ENV = {"GALLIVM_PERF": "nopt", "LP_NATIVE_VECTOR_WIDTH": "128"}
+#
+# OPENBLAS_NUM_THREADS=1: NumPy's OpenBLAS starts a thread per CPU at import, each reserving
+# address space, and when the memory limit refuses one it spins instead of failing: a worker
+# under --memory 768 with a cold cache hung until the timeout (121 s) instead of failing in
+# 2 s, and needed 1000 MB instead of 900.  The worker's matrices are tiny (BLAS never
+# threads them), so one thread computes the same numbers.
+WORKER_ENV = {"GALLIVM_PERF": "nopt", "LP_NATIVE_VECTOR_WIDTH": "128", "OPENBLAS_NUM_THREADS": "1"}
 # Mesa's shader cache, off in every worker whatever the caller sets (worker_environment);
 # MESA_GLSL_CACHE_DISABLE is the name older Mesa reads.
 SHADER_CACHE_OFF = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABLE": "true"}

@@ -78,3 +78,18 @@ def test_a_memory_limit_too_tight_for_the_grader_is_its_failure_not_the_students
     assert verdict.id == VerdictKind.GRADER_FAILED and fault_of(verdict.id.value) is Fault.GRADER
     assert "the lab's own reference solution fails in the same way" in verdict.message
     assert "memory 700 MB" in verdict.message
+
+
+def test_a_worker_short_of_memory_fails_at_once_instead_of_hanging(tmp_path, monkeypatch):
+    """OpenBLAS spun when --memory refused its threads: a cold worker under 768 MB hung until the
+    timeout (twice: the student's attempt, then the reference's); now each attempt fails fast."""
+    import time
+
+    monkeypatch.setenv("GLGRADE_CACHE_DIR", str(tmp_path / "cold-cache"))  # trimesh and SciPy are imported
+    t0 = time.monotonic()
+    result = grade_in_child(find_lab("lighting-terms"), CORRECT, memory_mb=768, timeout=30, include_hidden=True)
+    took = time.monotonic() - t0
+    if not result.errors:  # this machine grades within 768 MB: nothing to wait for
+        return
+    assert [v.id for v in result.errors] == [VerdictKind.GRADER_FAILED]
+    assert took < 30, f"{took:.0f} s: a worker waited for its time limit"
