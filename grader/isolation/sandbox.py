@@ -179,12 +179,28 @@ class WorkerProcess:
         if msg is None or msg.get("type") != "ready":
             detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
             self.kill()
+            if self.memory_mb and self._starts_without_limit():
+                # EGL fails as if it were missing when the address-space limit refuses it memory.
+                raise GraderError(f"the grading worker cannot start under a memory limit of {self.memory_mb} MB "
+                                  f"({detail.splitlines()[0] if detail else 'no answer'}), but starts without one: "
+                                  "the limit is too low for the grader itself; raise --memory")
             if msg and msg.get("type") == "fatal":
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
         self._ready = self._idle = True
         return self.renderer
+
+    def _starts_without_limit(self) -> bool:
+        """Whether a worker like this one, but without the memory limit, gets ready."""
+        probe = WorkerProcess(memory_mb=0, env=self.env)
+        try:
+            probe.start()
+            return True
+        except GraderError:
+            return False
+        finally:
+            probe.close()
 
     def alive(self) -> bool:
         return self.proc is not None and self.proc.poll() is None

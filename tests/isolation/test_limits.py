@@ -93,3 +93,19 @@ def test_a_worker_short_of_memory_fails_at_once_instead_of_hanging(tmp_path, mon
         return
     assert [v.id for v in result.errors] == [VerdictKind.GRADER_FAILED]
     assert took < 30, f"{took:.0f} s: a worker waited for its time limit"
+
+
+def test_a_worker_that_cannot_start_under_its_memory_limit_blames_the_limit_not_egl():
+    """--memory 200 or 300 (refused by the command line; a library caller may pass it) said to install EGL."""
+    from grader.isolation.sandbox import WorkerProcess
+    from grader.model.errors import GLUnavailableError, GraderError
+
+    worker = WorkerProcess(memory_mb=200)
+    try:
+        with pytest.raises(GraderError) as info:
+            worker.start()
+    finally:
+        worker.close()
+    assert not isinstance(info.value, GLUnavailableError)
+    assert "cannot start under a memory limit of 200 MB" in str(info.value) and "raise --memory" in str(info.value)
+    assert "apt-get" not in str(info.value)
