@@ -39,12 +39,17 @@ from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
-from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
 from .store import DB_NAME, Store, StoredSubmission, lock_note
 from .unpack import decode_name
 from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
                      without_server_paths)
+
+
+# docs/batch.md, "Memory": llvmpipe reserves a lot of address space.  Below this a batch first
+# grades the lab's reference under its limits (a few seconds) before grading anyone.
+ADVISED_MEMORY_MB = 2048
 
 
 @dataclass
@@ -297,6 +302,14 @@ def run_batch(
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
                                        artifacts=artifacts if images else None, passed_images=all_images))
 
+        if jobs_to_run and executor is None and 0 < memory_mb < ADVISED_MEMORY_MB:
+            # A limit below what docs/batch.md advises: proved on the lab's own reference before a
+            # class is graded under it (else every student would be stored grader-failed).
+            failure = limits_failure(WorkerProcess(memory_mb=memory_mb), jobs_to_run[0].message(), timeout)
+            if failure is not None:
+                raise GraderError(f"--memory {memory_mb} MB is too little for the grader itself: the lab's own "
+                                  f"reference solution fails under it ({failure}, timeout {timeout:g} s); nothing "
+                                  f"was graded: raise --memory ({ADVISED_MEMORY_MB} or more is advised) or --timeout")
         t_grade = time.monotonic()
         # The class report's plotting library, imported beside the grading rather than after
         # it: 0.3-0.5 s of every batch command, most of it hidden in the workers' waits

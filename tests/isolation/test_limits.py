@@ -109,3 +109,22 @@ def test_a_worker_that_cannot_start_under_its_memory_limit_blames_the_limit_not_
     assert not isinstance(info.value, GLUnavailableError)
     assert "cannot start under a memory limit of 200 MB" in str(info.value) and "raise --memory" in str(info.value)
     assert "apt-get" not in str(info.value)
+
+
+def test_a_batch_under_a_limit_too_low_for_the_grader_grades_nobody(tmp_path):
+    """`batch --memory 400/600/768` stored every student, correct ones included, as crash or timeout."""
+    from grader.classroom.batch import run_batch
+    from grader.model.errors import GraderError
+
+    subs = tmp_path / "subs"
+    (subs / "alice").mkdir(parents=True)
+    for f in ("phong.vert", "phong.frag"):
+        (subs / "alice" / f).write_text((CORRECT / f).read_text())
+    with pytest.raises(GraderError) as info:
+        run_batch("lighting-terms", subs, tmp_path / "out", memory_mb=700, timeout=20, images=False)
+    said = str(info.value)
+    assert said.startswith("--memory 700 MB is too little for the grader itself") and "nothing was graded" in said
+    from grader.classroom.store import Store
+
+    with Store(tmp_path / "out" / "results.sqlite") as store:
+        assert store.latest_all("lighting-terms") == []
