@@ -81,6 +81,9 @@ def interface_command(lab, submission, interface, timeout) -> None:
     from ..io.shaders import read_student_file
     from ..model.errors import GraderError, SubmissionError
 
+    from .cache import untrusted_cache_note
+
+    untrusted_cache_note(submission)  # a student's folder: a cache among its files is not read
     spec = with_interface(find_lab(lab), interface)
     if spec.kind != "lighting":
         raise GraderError(f"lab {spec.id} is a {spec.kind} lab; only lighting labs have an interface profile")

@@ -76,7 +76,10 @@ def render_command(scene, shading, term, size, shaders, output) -> None:
     student's error (exit 1), not a traceback."""
     from ..gl.program import ProgramBuildError
     from ..report.wording import error_line
+    from .cache import untrusted_cache_note
 
+    if shaders is not None:
+        untrusted_cache_note(shaders)  # a student's folder: a cache among its files is not read
     try:
         s, image = render_main(scene=scene, shading=shading, term=term, size=size, shaders=shaders, output=output)
     except ProgramBuildError as exc:
