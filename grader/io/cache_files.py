@@ -95,8 +95,8 @@ def _walk_problem(root: Path) -> tuple[str | None, str]:
     while True:
         try:
             st = os.lstat(current)
-        except FileNotFoundError:
-            return None, os.path.join(current, *pending)  # the rest does not exist yet: made private
+        except FileNotFoundError:  # the rest does not exist yet: made private
+            return None, os.path.normpath(os.path.join(current, *pending))
         except OSError as exc:
             return f"{current} cannot be examined ({exc.strerror or exc})", current
         if not stat.S_ISDIR(st.st_mode):
@@ -118,7 +118,7 @@ def _walk_problem(root: Path) -> tuple[str | None, str]:
         try:
             lst = os.lstat(candidate)
         except FileNotFoundError:
-            return None, os.path.join(candidate, *pending)
+            return None, os.path.normpath(os.path.join(candidate, *pending))
         except OSError as exc:
             return f"{candidate} cannot be examined ({exc.strerror or exc})", candidate
         if stat.S_ISLNK(lst.st_mode):
