@@ -85,8 +85,8 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
             outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, (
                 f"the lab's own reference solution fails in the same way ({failure}) under these limits "
                 f"({_limits(worker.memory_mb, timeout)}), so they are too tight for the grader itself, not this "
-                f"submission's doing: raise --memory or --timeout (this submission's attempt: "
-                f"{outcome.verdict.id.value}: {outcome.verdict.message})"))
+                f"submission's doing: raise --memory or --timeout (this submission's attempt ended with "
+                f"{outcome.verdict.id.value} too)"))
             return outcome
     if outcome.attempts == 2 and outcome.verdict is not None and outcome.verdict.id == VerdictKind.CRASH == first.verdict.id:
         outcome.verdict = Verdict(VerdictKind.CRASH, f"{outcome.verdict.message}, on both attempts in fresh "
@@ -125,18 +125,19 @@ def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Opti
     from ..grading.reference_submission import write_submission
     from ..io.labs import load_lab
 
-    try:
-        lab = load_lab(job["lab"])
-        with tempfile.TemporaryDirectory(prefix="glgrade-reference-") as tmp:
-            folder = write_submission(lab, Path(tmp) / "reference")
-            control = WorkerProcess(memory_mb=worker.memory_mb, env=worker.env)
-            try:
-                outcome = control.run({**job, "job": "reference", "folder": str(folder), "artifacts": None,
-                                       "diagnose": False}, timeout)
-            finally:
-                control.close()
-    except GraderError as exc:  # the worker did not even start
-        return str(exc)
+    with tempfile.TemporaryDirectory(prefix="glgrade-reference-") as tmp:
+        try:
+            folder = write_submission(load_lab(job["lab"]), Path(tmp) / "reference")
+        except Exception:  # noqa: BLE001 - no reference to try (a lab error is said elsewhere): no evidence
+            return None
+        control = WorkerProcess(memory_mb=worker.memory_mb, env=worker.env)
+        try:
+            outcome = control.run({**job, "job": "reference", "folder": str(folder), "artifacts": None,
+                                   "diagnose": False}, timeout)
+        except GraderError as exc:  # the worker did not even start under these limits
+            return str(exc).splitlines()[0]
+        finally:
+            control.close()
     if outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
         return outcome.verdict.id.value  # its message would speak of "the shader": the reference's
     return None
