@@ -13,7 +13,7 @@ from pathlib import Path
 import click
 
 from . import __version__
-from .commands.options import interface_option
+from .commands.options import SECONDS, SEED, interface_option
 from .model.errors import GraderError
 
 EXIT_PASS, EXIT_FAIL, EXIT_ERROR = 0, 1, 2
@@ -63,6 +63,9 @@ def main(course, renderer) -> None:
         except GraderError as exc:
             _fail(str(exc))
         os.environ[COURSE_ENV] = str(course)  # grading child processes inherit it
+    from .commands.cache import untrusted_cache_note
+
+    untrusted_cache_note()
 
 
 def _use_renderer(renderer) -> bool:
@@ -187,9 +190,9 @@ class _WithFileSinks(click.Command):
 @main.command("check", cls=_WithFileSinks)
 @click.argument("lab")
 @click.argument("submission", type=click.Path(path_type=Path))
-@click.option("--timeout", type=float, default=60.0, show_default=True, help="wall-clock limit in seconds")
+@click.option("--timeout", type=SECONDS, default=60.0, show_default=True, help="wall-clock limit in seconds")
 @click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
-@click.option("--seed", type=int, default=None, help="seed for hidden checks that vary their scene")
+@click.option("--seed", type=SEED, default=None, help="seed for hidden checks that vary their scene")
 @click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
 @click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
 @click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
@@ -204,6 +207,9 @@ class _WithFileSinks(click.Command):
 def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, watch, watch_runs, interface,
                   renderer, repair_budget) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
+    from .commands.cache import untrusted_cache_note
+
+    untrusted_cache_note(submission)  # before the worker is taken: a cache inside SUBMISSION is never read
     # The launcher's early worker was started before this option was read, with our environment
     # then: a worker for the renderer asked for replaces it.
     worker = _spawn_worker(dict(os.environ) if _use_renderer(renderer) else None)
@@ -257,12 +263,14 @@ def _watch(worker, lab_id, submission, outputs, timeout, hidden, seed, artifacts
 @click.argument("lab")
 @click.argument("submission", type=click.Path(path_type=Path))
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True)
-@click.option("--timeout", type=float, default=60.0, show_default=True)
+@click.option("--timeout", type=SECONDS, default=60.0, show_default=True)
 def submit_command(lab, submission, output, timeout) -> None:
     """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
     from .classroom.bundle import write_bundle
+    from .commands.cache import untrusted_cache_note
     from .report.sinks import sinks
 
+    untrusted_cache_note(submission)
     spec, result = _grade(lab, submission, timeout, False, None, None, True)
     for terminal in sinks("terminal"):
         terminal.write_result(result, None, show_hidden=False)

@@ -33,17 +33,23 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Optional, Protocol
 
+from ..io import cache_files
 from ..model.errors import GraderError
 from ..model.lab import BATCH_REPAIR_BUDGET_S, LabSpec
 from ..model.result import SubmissionResult
 from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
-from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
-from .store import DB_NAME, Store, StoredSubmission
+from .store import DB_NAME, Store, StoredSubmission, lock_note
 from .unpack import decode_name
-from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
+from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
                      without_server_paths)
+
+
+# docs/batch.md, "Memory": llvmpipe reserves a lot of address space.  Below this a batch first
+# grades the lab's reference under its limits (a few seconds) before grading anyone.
+ADVISED_MEMORY_MB = 2048
 
 
 @dataclass
@@ -103,9 +109,13 @@ def _seed_key(lab: LabSpec) -> str:
 
 def batch_seed(store: Store, lab: LabSpec, seed: Optional[int]) -> int:
     """The seed of the batch's hidden variations: the given one, else the one recorded, else a new random one."""
+    from ..model.seeds import seed_problem
+
     if seed is None:
         stored = store.get_meta(_seed_key(lab))
         seed = int(stored) if stored is not None else secrets.randbelow(2**31)
+    if seed_problem(seed):
+        raise GraderError(f"the seed {seed_problem(seed)}")
     store.set_meta(_seed_key(lab), str(int(seed)))
     return int(seed)
 
@@ -210,6 +220,8 @@ def run_batch(
     lab = _lab(lab)
     out_dir = Path(out_dir).resolve()
     refuse_overlap(Path(submissions_dir), out_dir)
+    for folder in (submissions_dir, out_dir):  # the students' files: a cache among them is not used
+        cache_files.exclude(folder)
     out_dir.mkdir(parents=True, exist_ok=True)
     with Store(out_dir / DB_NAME, lock=True) as store:
         notes: list[str] = []
@@ -219,6 +231,9 @@ def run_batch(
             if progress is not None:
                 progress.note(text)
 
+        shared = lock_note(out_dir)
+        if shared:
+            note(shared)
         interface = interface_identity(lab)
         # only a regrade of everyone may switch profiles (--only would leave the rest on the old one)
         check_interface(store, lab, interface, regrade=regrade and only is None, out_dir=out_dir, note=note)
@@ -259,7 +274,7 @@ def run_batch(
 
         def store_result(student: str, result: SubmissionResult) -> None:
             intake = by_student[student]
-            result = result.with_skipped(f"unpack: {n}" for n in intake.notes)
+            result = explain_missing(result, intake.notes).with_skipped(f"unpack: {n}" for n in intake.notes)
             result = without_server_paths(result, [p for p in (intake.folder, out_dir / "work" / student) if p])
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
@@ -284,6 +299,14 @@ def run_batch(
                                        artifacts=artifacts if images else None, passed_images=all_images,
                                        repair_budget=BATCH_REPAIR_BUDGET_S, show_edits=True))
 
+        if jobs_to_run and executor is None and 0 < memory_mb < ADVISED_MEMORY_MB:
+            # A limit below what docs/batch.md advises: proved on the lab's own reference before a
+            # class is graded under it (else every student would be stored grader-failed).
+            failure = limits_failure(WorkerProcess(memory_mb=memory_mb), jobs_to_run[0].message(), timeout)
+            if failure is not None:
+                raise GraderError(f"--memory {memory_mb} MB is too little for the grader itself: the lab's own "
+                                  f"reference solution fails under it ({failure}, timeout {timeout:g} s); nothing "
+                                  f"was graded: raise --memory ({ADVISED_MEMORY_MB} or more is advised) or --timeout")
         t_grade = time.monotonic()
         # The class report's plotting library, imported beside the grading rather than after
         # it: 0.3-0.5 s of every batch command, most of it hidden in the workers' waits

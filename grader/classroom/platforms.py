@@ -31,6 +31,7 @@ import traceback
 from pathlib import Path
 from typing import Any, Callable, Optional
 
+from ..io import cache_files
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
@@ -47,9 +48,11 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                      include_hidden: bool = True, seed: Optional[int] = None,
                      artifacts: Optional[Path] = None) -> SubmissionResult:
     """Safe intake of ``submission`` into ``work``, then grading in a child process."""
-    from .unpack import intake, without_server_paths
+    from .unpack import explain_missing, intake, without_server_paths
 
     submission = Path(submission)
+    cache_files.exclude(submission)  # files a student controls, however they are owned (docs/cache.md)
+    cache_files.exclude(work)
     if not submission.exists():
         raise GraderError(f"{submission}: no submission there (is the path right?)")
     it = intake("submission", submission, Path(work) / "submission", lab.files)
@@ -58,12 +61,20 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
                                  renderer="", seed=seed)
     result = grade_in_child(lab, it.folder, timeout=timeout, memory_mb=memory_mb, include_hidden=include_hidden,
                             seed=seed, artifacts=artifacts)
-    result = result.with_skipped(f"unpack: {n}" for n in it.notes)
+    result = explain_missing(result, it.notes).with_skipped(f"unpack: {n}" for n in it.notes)
     return without_server_paths(result, [it.folder, Path(work) / "submission", submission])
 
 
 def _seed(seed: Optional[int]) -> int:
-    return int(seed) if seed is not None else secrets.randbelow(2**31)
+    """The given seed (refused, as the grader's error, when it is not one), else a random one."""
+    from ..model.seeds import seed_problem
+
+    if seed is None:
+        return secrets.randbelow(2**31)
+    problem = seed_problem(seed)
+    if problem:
+        raise GraderError(f"the seed (--seed or GLGRADE_SEED) {problem}: fix the autograder's settings")
+    return seed
 
 
 _ABSOLUTE_PATH = re.compile(r"(?<![\w.~:/-])(?:/[^/\s'\"():,;]+){2,}")

@@ -176,6 +176,55 @@ def _recovery(path: Path) -> str:
             f"'sqlite3 {path.name}.broken .recover' may save some of its rows")
 
 
+def _remove_unwritten(path: Path) -> None:
+    """The file SQLite began for a database it could not create, and its journals: no results were in
+    them, and a later run would otherwise find a 0-byte or half-made file and call it damaged."""
+    for leftover in (path, path.with_name(path.name + "-wal"), path.with_name(path.name + "-shm"),
+                     path.with_name(path.name + "-journal")):
+        try:
+            leftover.unlink()
+        except OSError:
+            pass
+
+
+MOUNTS = Path("/proc/self/mounts")
+# File systems whose locks are the server's (or a FUSE daemon's) to honour across machines.
+_SHARED_FS = ("nfs", "nfs4", "cifs", "smb3", "smbfs", "ceph", "glusterfs", "lustre", "gpfs", "9p", "afs")
+
+
+def shared_filesystem(folder: Path, mounts: Path = MOUNTS) -> Optional[str]:
+    """The type of the network file system ``folder`` is on (its longest mount point's), or None
+    when it is local or cannot be told (no /proc: not Linux)."""
+    try:
+        lines = mounts.read_text().splitlines()
+    except OSError:
+        return None
+    real = os.path.realpath(folder)
+    best, kind = "", None
+    for line in lines:
+        fields = line.split()
+        if len(fields) < 3:
+            continue
+        point = fields[1].replace("\\040", " ").replace("\\011", "\t").replace("\\134", "\\")
+        if (real == point or real.startswith(point.rstrip("/") + "/")) and len(point) >= len(best):
+            best, kind = point, fields[2]
+    if kind is None:
+        return None
+    return kind if kind.split(".")[0] in _SHARED_FS or kind.startswith("fuse.") else None
+
+
+def lock_note(out_dir: Path, mounts: Path = MOUNTS) -> Optional[str]:
+    """What a teacher must know when DIR is on a network file system: the lock and SQLite's own
+    locking keep out a second batch on another machine only where the mount's locking works."""
+    kind = shared_filesystem(out_dir, mounts)
+    if kind is None:
+        return None
+    return (f"{out_dir} is on a network file system ({kind}): the batch lock (flock) and SQLite's locking keep a "
+            "batch on another machine out only where the mount's locks reach the server (not with -o nolock or "
+            "local_lock, nor on most FUSE mounts); run one batch per DIR at a time, from one machine, or put DIR "
+            "on a local disk")
+
+
 class BatchLock:
     """An exclusive OS lock (flock) on DIR/results.sqlite.lock while a batch runs.
 
@@ -266,6 +315,13 @@ class Store:
             if isinstance(exc, sqlite3.OperationalError) and "locked" in str(exc):
                 raise StoreError(f"{self.path}: the database is locked by another process; try again when it is done"
                                  ) from None
+            if not existed:  # nothing was in it: what failed is the disk or the folder, not a database
+                _remove_unwritten(self.path)
+                raise StoreError(f"{self.path} could not be created ({exc}), so nothing was graded; mend that "
+                                 "(disk space, permissions) and run the same command again") from None
+            if isinstance(exc, sqlite3.OperationalError):  # full, read-only, I/O: the file itself may be whole
+                raise StoreError(f"{self.path} could not be opened for writing ({exc}); it is left as it was: mend "
+                                 "that (disk space, permissions) and run the same command again: it resumes") from None
             raise StoreError(f"{self.path} cannot be read as a database ({exc}); {_recovery(self.path)}") from None
         except BaseException:
             conn.close()

@@ -9,6 +9,7 @@ import click
 from .options import interface_option
 
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from .options import MEMORY, SECONDS, SEED
 
 
 @click.command("batch")
@@ -19,14 +20,14 @@ from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 @click.option("--jobs", "-j", type=click.IntRange(min=1), default=None,
               help="submissions graded at the same time, one warm worker each (default: the usable CPUs, "
                    "what measured best; with --scheduler: the cluster's workers decide)")
-@click.option("--timeout", type=click.FloatRange(min=0.1), default=DEFAULT_TIMEOUT_S, show_default=True,
+@click.option("--timeout", type=SECONDS, default=DEFAULT_TIMEOUT_S, show_default=True,
               help="wall-clock limit per submission, seconds")
-@click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB, show_default=True,
+@click.option("--memory", "memory_mb", type=MEMORY, default=DEFAULT_MEMORY_MB, show_default=True,
               help="address-space limit per worker process, MB (0: none)")
 @click.option("--regrade", is_flag=True, help="grade everyone again (new attempts; old ones are kept)")
 @click.option("--only", "only", metavar="STUDENT", default=None, help="grade this student again, nobody else")
 @click.option("--hidden/--no-hidden", default=True, show_default=True, help="grade the hidden checks too")
-@click.option("--seed", type=int, default=None,
+@click.option("--seed", type=SEED, default=None,
               help="seed of the hidden checks' variations (default: the one this folder used, else a random one)")
 @click.option("--images/--no-images", default=True, show_default=True,
               help="write the failed checks' pictures for the HTML feedback")
@@ -45,6 +46,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
 
     Results go into OUT/results.sqlite as each submission finishes; running the
     same command again resumes (finished, unchanged submissions are kept).
+    A student's id is fixed by the upload's name: a renamed upload is a new
+    submission. One batch per OUT at a time: the lock holds on one machine, and
+    on a network file system only where the mount's locking works.
     Exit code 0 when every submission has a result, 1 when the grader itself
     failed on some or the lab did (grader-failed, lab-error: graded again by
     the next run, a lab error once the lab has changed), 2 on bad usage.
@@ -56,6 +60,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     from ..model.errors import GraderError
     from ..report.batch_console import BatchConsole, print_summary
     from ..isolation.executor import default_jobs
+    from .cache import untrusted_cache_note
+
+    untrusted_cache_note(submissions, out_dir)  # their files are the students' (run_batch excludes them too)
 
     from ..report.class_report import require_plotting
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import click
 
-from .options import interface_option
+from .options import SECONDS, interface_option
 
 _STATUS_STYLE = {"ok": "green", "missing": "yellow", "wrong-type": "red", "unused": "yellow", "extra": "magenta"}
 
@@ -120,13 +120,14 @@ def profile_lines(profile, lab) -> list[str]:
 @click.argument("lab")
 @click.argument("submission", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @interface_option("compare with this profile instead")
-@click.option("--timeout", type=float, default=20.0, show_default=True, help="limit for linking, seconds")
+@click.option("--timeout", type=SECONDS, default=20.0, show_default=True, help="limit for linking, seconds")
 def interface_command(lab, submission, interface, timeout) -> None:
     """Show what SUBMISSION's shaders declare against what LAB's interface profile expects.
 
     Exit code 0 when nothing would stop a correct program from receiving its
     quantities, 1 when a name has the wrong type or the program reads a
-    uniform the grader never sets, 2 on bad usage.
+    uniform the grader never sets, 2 on bad usage or when a program's files
+    cannot be read (missing, not text): then nothing was examined.
     """
     from rich.console import Console
     from rich.table import Table
@@ -139,6 +140,9 @@ def interface_command(lab, submission, interface, timeout) -> None:
     from ..io.shaders import read_student_file
     from ..model.errors import GraderError, SubmissionError
 
+    from .cache import untrusted_cache_note
+
+    untrusted_cache_note(submission)  # a student's folder: a cache among its files is not read
     spec = find_lab(lab, interface)
     if not KINDS[spec.kind].interface:
         raise GraderError(f"lab {spec.id} is a {spec.kind} lab; only {interface_kinds()} labs have an interface profile")
@@ -150,13 +154,14 @@ def interface_command(lab, submission, interface, timeout) -> None:
                   + (", GLSL ES sources accepted" if profile.glsl_es else ""))
     for line in profile_lines(profile, spec):
         console.print(f"  {line}")
-    sources = []
+    sources, unread = [], False
     for p in spec.programs:
         try:
             sources.append((p.name, read_student_file(submission, p.vertex), read_student_file(submission, p.fragment),
                             f"{p.vertex} + {p.fragment}"))
         except SubmissionError as exc:
             console.print(f"[red]{p.name}: {exc}[/red]")
+            unread = True  # an empty folder or binary files used to exit 0, as if all were well
     linked = _link_in_child(profile, sources, timeout) if sources else {}
     trouble = False
     for name, vs, fs, files in sources:
@@ -196,4 +201,8 @@ def interface_command(lab, submission, interface, timeout) -> None:
         for r in report.problems:
             console.print(f"  [red]{r.sentence(profile.name)}[/red]")
             trouble = True
+    if unread:
+        console.print(f"[red]{submission}: not every program of lab {spec.id} could be read, so its interface "
+                      "was not examined[/red]")
+        sys.exit(2)
     sys.exit(1 if trouble else 0)

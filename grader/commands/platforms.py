@@ -17,11 +17,11 @@ from pathlib import Path
 
 import click
 
-from .options import interface_option
-
 from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PLATFORM_TIMEOUT_S,
                                    PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, grade_for_platform)
 from ..isolation.sandbox import DEFAULT_MEMORY_MB
+from .cache import untrusted_cache_note
+from .options import MEMORY, SECONDS, interface_option
 
 
 def _tell_instructor(text: str) -> None:
@@ -34,10 +34,12 @@ def _grading_options(*, seed_note: str, hidden_note: str):
 
     def apply(command):
         for option in reversed((
-            click.option("--timeout", type=click.FloatRange(min=0.1), default=PLATFORM_TIMEOUT_S,
+            click.option("--timeout", type=SECONDS, default=PLATFORM_TIMEOUT_S,
                          show_default=True, help="wall-clock limit for grading, seconds"),
-            click.option("--memory", "memory_mb", type=click.IntRange(min=0), default=DEFAULT_MEMORY_MB,
+            click.option("--memory", "memory_mb", type=MEMORY, default=DEFAULT_MEMORY_MB,
                          show_default=True, help="address-space limit of the grading process, MB (0: none)"),
+            # A bad seed is the grader's configuration (often GLGRADE_SEED in the platform's settings):
+            # classroom/platforms.py refuses it in the results file, which the platform shows.
             click.option("--seed", type=int, default=None, envvar="GLGRADE_SEED", show_envvar=True,
                          help=f"seed of the hidden checks' variations (default: random{seed_note})"),
             click.option("--hidden/--no-hidden", default=True, show_default=True,
@@ -64,6 +66,7 @@ def _platform_command(platform: str, title: str, *, files_option: str, files: Pa
                   show_default=True, help=f"where {title} reads the result")
     @_grading_options(seed_note=seed_note, hidden_note=hidden_note)
     def command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
+        untrusted_cache_note(submission)  # the student's files: a cache among them is never read
         d = grade_for_platform(platform, lab=lab, submission=submission, results=results, timeout=timeout,
                                memory_mb=memory_mb, seed=seed, hidden=hidden, interface=interface,
                                tell_instructor=_tell_instructor)

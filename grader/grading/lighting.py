@@ -27,6 +27,7 @@ from ..diagnose.match import rank_mutants
 from ..diagnose.picture import picture_findings
 from ..gl.binding import default_profile, unbound_uniforms
 from ..gl.contract import Contract, interface_mismatches
+from ..gl.outputs import output_mismatches
 from ..gl.program import ProgramBuildError
 from ..gl.render import RenderedImage
 from ..io.shaders import student_sources
@@ -187,6 +188,11 @@ class LightingGrader:
                 program = self.session.student_program(vs, fs, spec.name)
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
+                continue
+            outputs = [v.name for v in fragment_outputs(fs.text) if v.type != "block"]
+            misplaced = output_mismatches(program, fs, outputs, spec.name)
+            if misplaced:  # its colour never reaches the picture read: nothing to draw (it read as NaN)
+                verdicts.extend(misplaced)
                 continue
             if not profile.is_default:
                 # A course's own interface: the profile says the names and types (interface_report);
@@ -595,12 +601,15 @@ def _stage_file(program_spec, stage: Optional[str]) -> Optional[str]:
 
 def _not_built_message(verdicts, program: Optional[str] = None) -> str:
     """Why a check's program was never drawn, in the words of what happened to it: a file
-    refused before anything was compiled is no compile error."""
+    refused before anything was compiled is no compile error, and a missing file is missing."""
     own = [v for v in verdicts if program is None or v.program in (None, program)] or list(verdicts)
     kinds = {v.id for v in own}
     built = {VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR}
     files = [v for v in own if v.id.phase is Phase.FILES]
     if files and not kinds & built:
+        missing = [v.file for v in files if v.id == VerdictKind.MISSING_FILE and v.file]
+        if len(missing) == len(files):
+            return f"not graded: the submission has no {' and no '.join(dict.fromkeys(missing))}"
         names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or "a file"
         return f"not graded: {names} was refused before compiling ({files[0].id.title}); nothing was compiled"
     if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & built:

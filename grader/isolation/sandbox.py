@@ -32,6 +32,7 @@ from typing import Optional
 # WORKER_ENV, worker_command and worker_environment are spawn.py's, named here as before.
 from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, kill_process, start_worker, take_early,  # noqa: F401
                     worker_command, worker_environment)
+from ..io import cache_files
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
@@ -56,7 +57,7 @@ class JobOutcome:
         return self.verdict is not None and self.verdict.id in (VerdictKind.CRASH, VerdictKind.GRADER_FAILED)
 
 
-def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float) -> JobOutcome:
+def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: bool = True) -> JobOutcome:
     """``worker.run(job)``, once more in a fresh worker when the first attempt crashed or
     the grader failed.  The rule (docs/threat-model.md):
 
@@ -66,18 +67,80 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float) -> JobOut
     * the grader's own exception (a bug, a MemoryError) is the grader's fault: retried,
       and ``grader-failed`` when it fails again;
     * whatever the second attempt gives is the outcome (a result, too-slow, a timeout);
-      a timeout is not retried (it would double the cost and the limit is the verdict).
+      a timeout is not retried (it would double the cost and the limit is the verdict);
+    * a ``crash`` or ``timeout`` is the student's only when the lab's own reference solution
+      grades under the same limits (``control``; ``limits_failure``): a memory limit too low
+      for the grader itself, or a timeout too short for a cold start, fails the reference
+      too, and is then ``grader-failed`` (graded again by the next run).
     """
     first = worker.run(job, timeout)
-    if not first.retryable:
-        return first
-    worker.kill()  # a fresh process, memory and driver state for the second attempt
-    second = worker.run(job, timeout)
-    second.attempts, second.first_failure = 2, first.verdict.message
-    if second.verdict is not None and second.verdict.id == VerdictKind.CRASH == first.verdict.id:
-        second.verdict = Verdict(VerdictKind.CRASH, f"{second.verdict.message}, on both attempts in fresh "
-                                 f"grading processes, so it is this submission's doing")
-    return second
+    outcome = first
+    if first.retryable:
+        worker.kill()  # a fresh process, memory and driver state for the second attempt
+        outcome = worker.run(job, timeout)
+        outcome.attempts, outcome.first_failure = 2, first.verdict.message
+    if control and outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
+        failure = limits_failure(worker, job, timeout)
+        if failure is not None:
+            outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, (
+                f"the lab's own reference solution fails in the same way ({failure}) under these limits "
+                f"({_limits(worker.memory_mb, timeout)}), so they are too tight for the grader itself, not this "
+                f"submission's doing: raise --memory or --timeout (this submission's attempt ended with "
+                f"{outcome.verdict.id.value} too)"))
+            return outcome
+    if outcome.attempts == 2 and outcome.verdict is not None and outcome.verdict.id == VerdictKind.CRASH == first.verdict.id:
+        outcome.verdict = Verdict(VerdictKind.CRASH, f"{outcome.verdict.message}, on both attempts in fresh "
+                                  f"grading processes, so it is this submission's doing")
+    return outcome
+
+
+# What a limit too tight for the grader itself looks like: the worker dies, hangs (OpenBLAS
+# spins when it cannot start its threads) or raises MemoryError in glgrade's own code.
+_LIMIT_VERDICTS = (VerdictKind.CRASH, VerdictKind.TIMEOUT, VerdictKind.GRADER_FAILED)
+
+
+def _limits(memory_mb: int, timeout: float) -> str:
+    return f"memory {memory_mb} MB, timeout {timeout:g} s" if memory_mb else f"no memory limit, timeout {timeout:g} s"
+
+
+# (lab, profile, limits, options, cache) -> how the reference failed under them (None: it graded)
+_limits_failures: dict[tuple, Optional[str]] = {}
+
+
+def limits_failure(worker: "WorkerProcess", job: dict, timeout: float) -> Optional[str]:
+    """How the lab's reference solution, written as a student would submit it, fails when
+    graded like ``job`` (same lab and profile, memory limit, timeout, hidden checks, seed,
+    environment) in a fresh worker; None when it grades.  Asked once per process for the
+    same limits: a batch under a limit too low learns it from its first failing student."""
+    key = (job.get("lab"), job.get("interface"), worker.memory_mb, timeout, bool(job.get("include_hidden")),
+           job.get("seed"), tuple(sorted((worker.env or os.environ).items())))
+    if key not in _limits_failures:
+        _limits_failures[key] = _grade_reference(worker, job, timeout)
+    return _limits_failures[key]
+
+
+def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Optional[str]:
+    import tempfile
+
+    from ..grading.reference_submission import write_submission
+    from ..io.labs import load_lab
+
+    with tempfile.TemporaryDirectory(prefix="glgrade-reference-") as tmp:
+        try:
+            folder = write_submission(load_lab(job["lab"]), Path(tmp) / "reference")
+        except Exception:  # noqa: BLE001 - no reference to try (a lab error is said elsewhere): no evidence
+            return None
+        control = WorkerProcess(memory_mb=worker.memory_mb, env=worker.env)
+        try:
+            outcome = control.run({**job, "job": "reference", "folder": str(folder), "artifacts": None,
+                                   "diagnose": False}, timeout)
+        except GraderError as exc:  # the worker did not even start under these limits
+            return str(exc).splitlines()[0]
+        finally:
+            control.close()
+    if outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
+        return outcome.verdict.id.value  # its message would speak of "the shader": the reference's
+    return None
 
 
 class WorkerProcess:
@@ -117,12 +180,28 @@ class WorkerProcess:
         if msg is None or msg.get("type") != "ready":
             detail = msg.get("message") if msg else self._stderr_tail() or "no answer"
             self.kill()
+            if self.memory_mb and self._starts_without_limit():
+                # EGL fails as if it were missing when the address-space limit refuses it memory.
+                raise GraderError(f"the grading worker cannot start under a memory limit of {self.memory_mb} MB "
+                                  f"({detail.splitlines()[0] if detail else 'no answer'}), but starts without one: "
+                                  "the limit is too low for the grader itself; raise --memory")
             if msg and msg.get("type") == "fatal":
                 raise GLUnavailableError(detail)
             raise GraderError(f"the grading worker did not start: {detail}")
         self.renderer = msg["renderer"]
         self._ready = self._idle = True
         return self.renderer
+
+    def _starts_without_limit(self) -> bool:
+        """Whether a worker like this one, but without the memory limit, gets ready."""
+        probe = WorkerProcess(memory_mb=0, env=self.env)
+        try:
+            probe.start()
+            return True
+        except GraderError:
+            return False
+        finally:
+            probe.close()
 
     def alive(self) -> bool:
         return self.proc is not None and self.proc.poll() is None
@@ -292,6 +371,7 @@ def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, time
                       diagnose: bool = True, repair_budget: Optional[float] = None) -> SubmissionResult:
     """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
     t0 = time.monotonic()
+    cache_files.exclude(folder)  # the student's files: a cache among them is not used (docs/cache.md)
     try:
         worker.start()
         job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose,
