@@ -14,9 +14,13 @@ references and mistakes with the real grader:
    compares enough pixels (``Tolerance.min_compared_pixels``);
 3. every listed mistake fails some check and is diagnosed as itself there;
 4. for a whole course, every scene file of it, used by a lab or not, loads and leaves
-   enough pixels to compare.
+   enough pixels to compare;
+5. what the students are given is there: the lab's ``README.md`` and a ``starter/``
+   folder holding the lab's files.
 
-Each problem is one line, ``file: key: why``.
+Each problem is one line, ``file: key: why``, on stdout; the progress (a lab is ok, the
+summary) and glgrade's own errors go to stderr, so ``validate > problems.txt`` keeps the
+problems alone.
 """
 from __future__ import annotations
 
@@ -40,7 +44,8 @@ class Problem:
     why: str
 
     def __str__(self) -> str:
-        return f"{self.file}: {self.key}: {self.why}"
+        # The loaders' "-" (no key: the whole file, as when it is not TOML) is said in words.
+        return f"{self.file}: {'(whole file)' if self.key == '-' else self.key}: {self.why}"
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,13 @@ class LabReport:
     @property
     def ok(self) -> bool:
         return not self.problems
+
+
+@dataclass(frozen=True)
+class UnloadedLab:
+    """A lab folder whose lab.toml did not load: its id (the folder's name) and why."""
+    lab: str
+    problems: tuple[Problem, ...]
 
 
 # -- glgrade init ---------------------------------------------------------------
@@ -289,7 +301,7 @@ def _static_problems(lab: LabSpec) -> list[Problem]:
             continue
         for w in caught:
             if issubclass(w.category, SceneWarning):  # worth a look, not an error: OpenGL decides by rounding
-                click.echo(f"warning: {w.message}", err=True)
+                click.echo(f"warning: {w.message}")  # part of the report (stdout), not counted
     catalogue = load_catalogue()
     references = {p.reference for p in lab.programs}
     for where, ids in [("mutants", lab.mutants)] + [(f"checks[{i}].mutants", c.mutants) for i, c in enumerate(lab.checks)]:
@@ -301,6 +313,25 @@ def _static_problems(lab: LabSpec) -> list[Problem]:
             elif not any(catalogue[m].applies_to(r) for r in references):
                 problems.append(Problem(src, f"{where}[{j}]", f"{m!r} applies to {list(catalogue[m].programs)}, "
                                                               f"none of this lab's reference programs {sorted(references)}"))
+    return problems
+
+
+def _student_files_problems(lab: LabSpec) -> list[Problem]:
+    """What the students are given: the assignment (README.md) and the starter/ folder with
+    every file the lab grades.  The grader needs neither, so their absence does not stop
+    the rest of the proof; but a lab without them cannot be handed out."""
+    problems = []
+    folder = str(lab.root)
+    if not (lab.root / "README.md").is_file():
+        problems.append(Problem(folder, "README.md", "missing: the students' assignment for this lab "
+                                                     "(what to write, what is graded)"))
+    starter = lab.root / "starter"
+    if not starter.is_dir():
+        problems.append(Problem(folder, "starter/", f"missing: the folder of starter files the students "
+                                                    f"begin from ({', '.join(lab.files)})"))
+    else:
+        problems += [Problem(folder, f"starter/{f}", "missing: the starter of one of the files this lab grades")
+                     for f in lab.files if not (starter / f).is_file()]
     return problems
 
 
@@ -322,9 +353,11 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     # lab's checks and scenes; the lab's interface profile was checked when the lab loaded.
     lab = replace(lab, interface=None, interface_ref=None)
     index = {c.id: i for i, c in enumerate(lab.checks)}
+    handed_out = _student_files_problems(lab)
     problems = _static_problems(lab)
     if problems:  # rendering would only fail on the same problems
-        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
+        return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(handed_out + problems))
+    problems = handed_out
     write = _write_colour_submission if lab.kind == "colour" else write_reference_submission
     reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
     for v in reference.errors:
@@ -340,7 +373,7 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
                                     "attenuation non-zero?"))
         elif not c.passed:
             problems.append(Problem(src, key, f"the reference fails its own check {c.id!r}: {c.message}"))
-    if problems:
+    if len(problems) > len(handed_out):  # the reference fails: every mistake would too
         return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(problems))
     for i, mutant in enumerate(lab.mutants):
         result = session.grade(lab, write(lab, work / f"mutant-{i}", mutant), include_hidden=True, seed=0)
@@ -373,7 +406,9 @@ def validate_scenes(scenes_dir: Path, session) -> list[Problem]:
         reference = session.reference_render(state, "phong", "full")
         cmp = compare_images(reference.colour, reference.coverage, reference.colour, state.mask("phong", "full"), tol)
         if cmp.verdict == "too-few-pixels":
-            problems.append(Problem(str(path), "-", f"leaves {cmp.metrics['reference_pixels']} pixels to compare "
+            # The scene as a whole (its camera, objects and lights together) is at fault, not one key.
+            problems.append(Problem(str(path), f"scene {state.scene.name}",
+                                    f"leaves {cmp.metrics['reference_pixels']} pixels to compare "
                                     f"(at least {tol.min_compared_pixels:.0f}) in the Phong reference's full render: "
                                     "is the object in front of the camera, are its triangles and normals "
                                     "non-degenerate, is the attenuation non-zero?"))
@@ -400,8 +435,9 @@ def validate_labs(labs: Iterable[LabSpec], on_report: Optional[Callable[[LabRepo
     return reports, scene_problems
 
 
-def _labs_to_validate(lab_ids: tuple[str, ...], course: Optional[Path]) -> tuple[list[LabSpec], list[Problem]]:
-    """The labs named, or the course's (``--course``), or every lab; a lab that does not load is a problem."""
+def _labs_to_validate(lab_ids: tuple[str, ...], course: Optional[Path]) -> tuple[list[LabSpec], list[UnloadedLab]]:
+    """The labs named, or the course's (``--course``), or every lab; and those whose lab.toml
+    does not load, each with its problems (a lab that does not load is counted, not dropped)."""
     from ..io.labs import find_lab, load_lab
     from ..io.locations import course_root, labs_dirs
     from ..model.errors import LabError
@@ -421,13 +457,37 @@ def _labs_to_validate(lab_ids: tuple[str, ...], course: Optional[Path]) -> tuple
         files = [p for folder in folders for p in sorted(folder.glob("*/lab.toml"))]
         if not files:
             raise GraderError(f"no labs to validate in {', '.join(map(str, folders)) or 'any labs/ folder'}")
-    labs, problems = [], []
+    labs, unloaded = [], []
     for f in files:
         try:
             labs.append(load_lab(f))
         except LabError as exc:  # LabProblems: every name of the lab that does not resolve, each one a problem
-            problems.extend(Problem(e.source or str(f), e.key, e.why) for e in getattr(exc, "problems", (exc,)))
-    return labs, problems
+            errors = getattr(exc, "problems", (exc,))
+            # A lab's folder name is its id; the error may be about another file (a catalogue).
+            unloaded.append(UnloadedLab(Path(f).parent.name,
+                                        tuple(Problem(e.source or str(f), e.key, e.why) for e in errors)))
+    return labs, unloaded
+
+
+def _plural(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
+def validation_summary(reports: list[LabReport], unloaded: list[UnloadedLab], scene_problems: list[Problem],
+                       scenes_dir: Optional[Path]) -> str:
+    """The last line: every lab counted, those that did not load and those with problems named."""
+    n_labs = len(reports) + len(unloaded)
+    bad = sum(len(r.problems) for r in reports) + sum(len(u.problems) for u in unloaded) + len(scene_problems)
+    head = f"validated {_plural(n_labs, 'lab')}" + ("" if scenes_dir is None else f" and the scenes in {scenes_dir}")
+    parts = [f"{sum(r.ok for r in reports)} ok"]
+    if unloaded:
+        parts.append(f"{len(unloaded)} did not load ({', '.join(u.lab for u in unloaded)})")
+    with_problems = [r.lab for r in reports if not r.ok]
+    if with_problems:
+        parts.append(f"{len(with_problems)} with problems ({', '.join(with_problems)})")
+    if scene_problems:
+        parts.append(f"{_plural(len(scene_problems), 'scene problem')}")
+    return f"{head}: {', '.join(parts)}; " + ("no problems" if not bad else _plural(bad, "problem"))
 
 
 @click.command("validate")
@@ -439,7 +499,8 @@ def validate_command(labs, course) -> None:
     """Prove labs before students see them: every lab loads, every scene renders and compares enough
     pixels, the references pass, every listed mistake fails and is diagnosed as itself.
 
-    Problems are printed as `file: key: why`; exit 0 when there are none, 1 otherwise.
+    The report goes to stdout: problems as `file: key: why`, a line per lab, a summary; exit 0 when
+    there are none, 1 otherwise.
     """
     import os
     import sys
@@ -450,31 +511,30 @@ def validate_command(labs, course) -> None:
         course = course.resolve()
         check_course_folder(course)
         os.environ[COURSE_ENV] = str(course)
-    specs, problems = _labs_to_validate(tuple(labs), course)
+    specs, unloaded = _labs_to_validate(tuple(labs), course)
     root = course or course_root()
     # A course's scene files are all proved, used by a lab or not; the built-in ones by the tests.
     scenes_dir = root / "scenes" if not labs and root is not None and (root / "scenes").is_dir() else None
-    for p in problems:
-        click.echo(str(p))
+    for u in unloaded:
+        for p in u.problems:
+            click.echo(str(p))
+        click.echo(f"{u.lab}: did not load ({_plural(len(u.problems), 'problem')})")
 
     def show(report: LabReport) -> None:
         for p in report.problems:
             click.echo(str(p))
         if report.ok:
             click.echo(f"{report.lab}: ok ({report.checks} checks pass with the references, "
-                       f"{report.mistakes} mistakes fail and are named)", err=True)
+                       f"{report.mistakes} mistakes fail and are named)")
         else:
-            click.echo(f"{report.lab}: {len(report.problems)} problem(s)", err=True)
+            click.echo(f"{report.lab}: {_plural(len(report.problems), 'problem')}")
 
     reports, scene_problems = validate_labs(specs, on_report=show, scenes_dir=scenes_dir)
     for p in scene_problems:
         click.echo(str(p))
-    problems += scene_problems
-    bad = len(problems) + sum(len(r.problems) for r in reports)
-    n_scenes = "" if scenes_dir is None else f" and the scenes in {scenes_dir}"
-    click.echo(f"validated {len(reports)} lab(s){n_scenes}: "
-               + ("no problems" if not bad else f"{bad} problem(s)"), err=True)
-    sys.exit(0 if not bad else 1)
+    click.echo(validation_summary(reports, unloaded, scene_problems, scenes_dir))
+    ok = all(r.ok for r in reports) and not unloaded and not scene_problems
+    sys.exit(0 if ok else 1)
 
 
 @click.command("init")

@@ -15,6 +15,15 @@ pytestmark = pytest.mark.slow
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "submissions" / "phong-correct"
 LINE = re.compile(r"^(?P<file>[^:]+): (?P<key>[^:]+): (?P<why>.+)$")
+# validate's report (stdout): problem lines, a status line per lab ("id: ok (...)", "id: 2 problems",
+# "id: did not load (...)"), scene warnings ("warning: ...", not counted) and the summary ("validated ...").
+STATUS = re.compile(r"^[a-z0-9-]+: (ok \(|\d+ problems?$|did not load \()|^validated |^warning: ")
+
+
+def problem_lines(stdout: str) -> list[str]:
+    lines = [line for line in stdout.strip().splitlines() if not STATUS.match(line)]
+    assert all(LINE.match(line) for line in lines), lines
+    return lines
 
 
 def glgrade(*args, env=None, cwd=None) -> subprocess.CompletedProcess:
@@ -64,7 +73,11 @@ def test_not_a_course_folder_is_refused(tmp_path):
 def test_a_fresh_course_validates(course):
     proc = glgrade("--course", course, "validate")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "matte-sphere: ok" in proc.stderr and proc.stdout == ""
+    # The report is stdout's (validate > log keeps it); nothing is an error.
+    assert "matte-sphere: ok" in proc.stdout and proc.stderr == "", proc.stderr
+    assert problem_lines(proc.stdout) == []
+    assert proc.stdout.strip().splitlines()[-1].startswith("validated 1 lab and the scenes in ")
+    assert proc.stdout.strip().endswith(": 1 ok; no problems")
 
 
 def _broken_course(course: Path, tmp_path: Path) -> Path:
@@ -95,15 +108,14 @@ def test_validate_names_each_broken_check_as_file_key_why(course, tmp_path):
     broken = _broken_course(course, tmp_path)
     proc = glgrade("validate", "--course", broken)
     assert proc.returncode == 1
-    lines = proc.stdout.strip().splitlines()
-    parsed = [LINE.match(line) for line in lines]
-    assert all(parsed), lines
+    parsed = [LINE.match(line) for line in problem_lines(proc.stdout)]
     by_key = {m["key"]: m["why"] for m in parsed if m["file"].endswith("labs/matte-sphere/lab.toml")}
     assert "checks[1].scene" in by_key and "looks-away leaves 0 pixels" in by_key["checks[1].scene"]
     assert "checks[2].scene" in by_key and "no-attenuation leaves" in by_key["checks[2].scene"]
     # every scene file of the course is proved too, used by a lab or not
-    scene_files = {Path(m["file"]).name for m in parsed if not m["file"].endswith("lab.toml")}
-    assert scene_files == {"looks-away.toml", "no-attenuation.toml"}
+    scene_files = {Path(m["file"]).name: m["key"] for m in parsed if not m["file"].endswith("lab.toml")}
+    # each under its scene's name, not a placeholder key
+    assert scene_files == {"looks-away.toml": "scene looks-away", "no-attenuation.toml": "scene no-attenuation"}
     # the reference problems stop validation before mistakes are tried; with the scenes mended:
     lab = broken / "labs" / "matte-sphere" / "lab.toml"
     lab.write_text(lab.read_text().replace('"looks-away"', '"course-sphere"').replace('"no-attenuation"',
@@ -112,7 +124,7 @@ def test_validate_names_each_broken_check_as_file_key_why(course, tmp_path):
         (broken / "scenes" / f"{name}.toml").unlink()
     proc = glgrade("validate", "--course", broken)
     assert proc.returncode == 1
-    (line,) = proc.stdout.strip().splitlines()
+    (line,) = problem_lines(proc.stdout)
     assert LINE.match(line)["key"] == "mutants[1]" and "'emission-missing' passes every check" in line
 
 
@@ -125,13 +137,13 @@ def test_validate_catches_unknown_mistakes_and_missing_references(course, tmp_pa
     # Every name of the lab file that does not resolve is reported at once, file: key: why each.
     proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
     assert proc.returncode == 1
-    mutant, reference = proc.stdout.strip().splitlines()
+    mutant, reference = problem_lines(proc.stdout)
     assert LINE.match(reference) and "programs[0].reference: no reference shader toon.vert" in reference
     assert LINE.match(mutant) and "mutants[0]" in mutant and "'diffuse-not-clamp'" in mutant
     lab.write_text(lab.read_text().replace('reference = "toon"', 'reference = "phong"'))
     proc = glgrade("validate", "matte-sphere", env={"GLGRADE_ROOT": str(broken)})
     assert proc.returncode == 1
-    (line,) = proc.stdout.strip().splitlines()
+    (line,) = problem_lines(proc.stdout)
     assert LINE.match(line) and "mutants[0]" in line and "'diffuse-not-clamp'" in line
 
 
@@ -148,7 +160,7 @@ def test_a_catalogue_that_is_not_toml_is_the_labs_fault_before_anyone_is_graded(
     assert "points" not in proc.stdout
     proc = glgrade("--course", broken, "validate", "matte-sphere")
     assert proc.returncode == 1, proc.stdout + proc.stderr
-    (line,) = proc.stdout.strip().splitlines()
+    (line,) = problem_lines(proc.stdout)
     assert LINE.match(line) and line.split(":")[0].endswith("catalogue.toml") and "line 13" in line
 
 
@@ -172,4 +184,36 @@ def test_builtin_labs_validate():
     """The shipped labs pass their own validation (the same proof tests/grading makes check by check)."""
     proc = glgrade("validate", "lighting-terms", "colour-models")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "lighting-terms: ok" in proc.stderr and "colour-models: ok" in proc.stderr
+    assert "lighting-terms: ok" in proc.stdout and "colour-models: ok" in proc.stdout
+    assert proc.stdout.strip().splitlines()[-1] == "validated 2 labs: 2 ok; no problems"
+
+
+def test_validate_counts_every_lab_flags_what_students_lack_and_keeps_the_report_on_stdout(course, tmp_path):
+    """A second lab that does not load is counted and named; a lab without its README.md or
+    with a starter/ lacking one of its files is flagged (the grader needs neither, students do)."""
+    broken = tmp_path / "two-labs"
+    subprocess.run(["cp", "-r", str(course), str(broken)], check=True)
+    lab = broken / "labs" / "matte-sphere"
+    (lab / "README.md").unlink()
+    (lab / "starter" / "phong.frag").unlink()
+    other = broken / "labs" / "half-written"
+    other.mkdir()
+    (other / "lab.toml").write_text((lab / "lab.toml").read_text().replace(
+        'id = "matte-sphere"', 'id = "half-written"').replace('scene = "course-sphere"', 'scene = "course-spere"'))
+    log = tmp_path / "log.txt"
+    with log.open("w") as out:  # validate > log: the whole report lands in the file
+        proc = subprocess.run([sys.executable, "-m", "grader.cli", "validate", "--course", str(broken)],
+                              stdout=out, stderr=subprocess.PIPE, text=True, cwd=ROOT, timeout=300,
+                              env={k: v for k, v in os.environ.items() if k != "GLGRADE_ROOT"})
+    assert proc.returncode == 1 and proc.stderr == "", proc.stderr
+    report = log.read_text()
+    by_key = {(Path(m["file"]).name, m["key"]): m["why"] for m in map(LINE.match, problem_lines(report))}
+    assert by_key[("matte-sphere", "README.md")].startswith("missing: the students' assignment")
+    assert by_key[("matte-sphere", "starter/phong.frag")].startswith("missing")
+    assert ("matte-sphere", "starter/phong.vert") not in by_key
+    assert any(f == "lab.toml" and "course-spere" in why and "did you mean" in why for (f, _), why in by_key.items())
+    assert "half-written: did not load (3 problems)" in report.splitlines()
+    assert "matte-sphere: 2 problems" in report.splitlines()
+    assert report.strip().splitlines()[-1] == (
+        f"validated 2 labs and the scenes in {broken.resolve() / 'scenes'}: 0 ok, 1 did not load (half-written), "
+        "1 with problems (matte-sphere); 5 problems")
