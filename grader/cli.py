@@ -88,10 +88,18 @@ def scenes_command(subdir) -> None:
 @main.command("info")
 def info_command() -> None:
     """Show the OpenGL renderer glgrade would use."""
-    from .gl.context import create_context, renderer_info
+    import os
 
+    from .gl.context import create_context, renderer_info
+    from .isolation.spawn import WORKER_ENV
+
+    # Shaders are graded in workers whose environment sets llvmpipe's options (WORKER_ENV: 4-wide
+    # vectors, "128 bits" in its name); the renderer shown is theirs, as every report names it.
+    for name, value in WORKER_ENV.items():
+        os.environ.setdefault(name, value)
     info = renderer_info(create_context())
     click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}")
+    click.echo("as the grading workers run it: " + " ".join(f"{k}={os.environ[k]}" for k in WORKER_ENV))
 
 
 def _spawn_worker():

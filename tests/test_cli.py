@@ -121,3 +121,14 @@ def test_without_egl_the_message_says_what_to_install(args):
     assert out.returncode == 2
     assert "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri" in out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_info_names_the_renderer_the_reports_name(tmp_path):
+    """glgrade info said "256 bits" where every report said "128 bits": the workers set
+    llvmpipe's vector width, and info now shows the renderer as they run it."""
+    info = glgrade("info")
+    assert info.returncode == 0, info.stderr
+    renderer = info.stdout.splitlines()[0].removeprefix("GL_RENDERER: ")
+    out = glgrade("check", "lighting-terms", CORRECT, "--json", tmp_path / "r.json")
+    assert out.returncode == 0, out.stderr
+    assert json.loads((tmp_path / "r.json").read_text())["renderer"].startswith(renderer + " / ")

@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
-from .fitting import Fit
+from .fitting import Fit, attenuation_text
 from .probing import RESPONDS, Observation
 
 TERM_WORDS = {"specular": "Your highlight", "diffuse": "Your diffuse term", "ambient": "Your ambient term",
@@ -162,8 +162,7 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
             how = ""
             if shaped:
                 q = min(shaped, key=lambda f: f.error)
-                how = (f" (light {q.light} falls off like 1 / ({_g(q.value('c'))} + {_g(q.value('l'))} d + "
-                       f"{_g(q.value('q'))} d^2))")
+                how = f" (light {q.light} falls off like {attenuation_text(q.value('c'), q.value('l'), q.value('q'))})"
             out.append(Finding("attenuation-coefficients-ignored", "Your picture does not change with the "
                                f"attenuation coefficients of the positional lights{how}: the attenuation is "
                                "1 / (kc + kl*d + kq*d*d) with the light's own kc, kl and kq.",
@@ -185,9 +184,9 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
                    for g, w in zip(got, want)):
                 continue
             out.append(Finding("attenuation-wrong-form",
-                               f"Light {i} falls off like 1 / ({_g(got[0])} + {_g(got[1])} d + {_g(got[2])} d^2) "
-                               f"in your picture; its attenuation is 1 / ({_g(want[0])} + {_g(want[1])} d + "
-                               f"{_g(want[2])} d^2) (kc + kl*d + kq*d*d, d the distance to the light).",
+                               f"Light {i} falls off like {attenuation_text(*got)} in your picture; its "
+                               f"attenuation is {attenuation_text(*want)} (1 / (kc + kl*d + kq*d*d), d the "
+                               "distance to the light).",
                                ("probing", "fitting")))
             break
     return out
@@ -323,8 +322,9 @@ def _fitted_models(fits: tuple[Fit, ...], local_viewer: bool) -> list[Finding]:
                            tuple(best.parameters) + (("model", best.model), ("error", best.error))))
     for f in fits:
         if f.part == "attenuation" and f.model == "inverse-quadratic" and f.explains:
-            out.append(Finding("fitted-model", f"Light {f.light} falls off like 1 / ({_g(f.value('c'))} + "
-                               f"{_g(f.value('l'))} d + {_g(f.value('q'))} d^2) in your picture.", ("fitting",),
+            out.append(Finding("fitted-model", f"Light {f.light} falls off like "
+                               f"{attenuation_text(f.value('c'), f.value('l'), f.value('q'))} in your picture.",
+                               ("fitting",),
                                False, tuple(f.parameters) + (("light", f.light), ("error", f.error))))
     return out
 

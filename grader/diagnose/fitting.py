@@ -34,6 +34,37 @@ from ..compare.metrics import channel_max
 from ..model.scene import Lighting, Material
 
 CLAMPED = 0.995
+
+
+def _coefficient(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def polynomial(coefficients, variable: str = "d") -> str:
+    """``c0 + c1 d + c2 d² ...`` written as maths: zero terms left out, a negative one
+    subtracted ("1 + 0.21 d - 1.44e-06 d²", never "+ -1.44e-06 d^2"), a unit factor
+    unwritten ("1 + d"); "0" when every coefficient is zero."""
+    powers = {2: "²", 3: "³"}
+    terms = []
+    for k, c in enumerate(coefficients):
+        text = _coefficient(abs(c))
+        if text == "0":
+            continue
+        power = "" if k == 0 else variable if k == 1 else variable + powers.get(k, f"^{k}")
+        body = text if k == 0 else power if text == "1" else f"{text} {power}"
+        if not terms:
+            terms.append(("-" if c < 0 else "") + body)
+        else:
+            terms.append(("- " if c < 0 else "+ ") + body)
+    return " ".join(terms) or "0"
+
+
+def attenuation_text(c: float, l: float, q: float) -> str:
+    """The attenuation factor 1 / (c + l d + q d²) as maths; "1" when it is 1."""
+    denominator = polynomial((c, l, q))
+    if denominator == "1":
+        return "1"
+    return f"1 / {denominator}" if " " not in denominator else f"1 / ({denominator})"
 # A fitted model explains the picture when its mean error over the fitted pixels is at
 # most 1.5/255 and 95 % of them are within 6/255 (the grading pixel tolerance is 4/255:
 # the fit is a least-squares model, so a little more spread than a correct shader's is

@@ -43,7 +43,7 @@ from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
 from .pace import PaceMeter, TooSlow
-from .scene_state import describe_places, likely_nan_cause
+from .scene_state import describe_difference, describe_places, likely_nan_cause
 from .wording import FEW_PIXELS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
 
 
@@ -258,7 +258,17 @@ class LightingGrader:
         # Behaviour's plain observations (what the picture responds to, the model it fits) are findings.
         behaviour = dict(behaviour)
         findings = list(in_report_order(findings + list(behaviour.pop("findings", ()))))
+        how = ""
+        if cmp.verdict == "lighting" and not places and not any(f.kind in ("black", "constant") for f in findings):
+            # Many pixels differ, or the mean alone failed: say how and where, not only how much.
+            how = describe_difference(state, student.colour[..., :3], reference.colour[..., :3], compared,
+                                      cmp.bad, check.tolerance.pixel)
         metrics = {**cmp.metrics, "render_s": student.timings.get("student_s", 0.0), **behaviour}
+        if cmp.verdict == "lighting":
+            # The limits it was held to, so that a report can say which one failed (a check can
+            # fail on its mean error with no pixel over the per-pixel threshold).
+            tol = check.tolerance
+            metrics.update(max_error_limit=tol.max, mean_error_limit=tol.mean, bad_fraction_limit=tol.bad_fraction)
         alpha_differs = alpha is not None and not alpha.passed
         if alpha_differs:
             metrics["alpha_max_error"] = alpha.max_error
@@ -269,7 +279,8 @@ class LightingGrader:
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written
         result = CheckResult.of(
             check, passed=cmp.passed,
-            message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs, _hint(profile)),
+            message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs, _hint(profile),
+                                  how),
             metrics=metrics, diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
             findings=findings,
         )

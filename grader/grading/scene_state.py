@@ -169,3 +169,113 @@ def describe_places(state: SceneState, program: str, term: str, pixels: np.ndarr
         if band[y, x]:
             out[k]["place"] = "an edge or silhouette"
     return out
+
+
+# How a picture that differs on many pixels differs, measured on the reference's geometry
+# (describe_difference).  The regions are the places a lecture names, tried in this order
+# (a pixel belongs to the first that holds it):
+HIGHLIGHT_SHARE = 0.25  # the reference's isolated specular at least this share of its brightest
+TERMINATOR_DOT = 0.1  # |n . l| below this for a light that lights the object: about 6 degrees from grazing
+RIM_DOT = 0.25  # |n . v| below this: the surface turns away from the eye (about 75 degrees)
+LIT_SHARE = 0.02  # the reference's isolated diffuse at least this share of its brightest
+MOSTLY = 0.6  # "mostly on X": at least this share of the differing pixels
+EVERYWHERE = 0.8  # "everywhere": the differing pixels are at least this share of the compared ones
+SAME_SIGN = 0.8  # "brighter": at least this share of the differing pixels are brighter
+CHANNEL_SHARE = 0.35  # a channel is named when its mean difference is this share of the largest one's
+CHANNEL_NAMES = ("red", "green", "blue")
+
+
+def _regions(state: SceneState, pixels: np.ndarray) -> tuple[list[str], np.ndarray]:
+    """The region names and, per pixel of ``pixels`` (a boolean image), the index of its
+    region: from the probe's eye-space positions and normals and the scene's lights."""
+    probe = state.probe
+    ys, xs = np.nonzero(pixels)
+    P = probe.position[ys, xs].astype(np.float64)
+    N = probe.normal[ys, xs].astype(np.float64)
+    n = N / np.maximum(np.linalg.norm(N, axis=-1, keepdims=True), 1e-12)
+    v = -P / np.maximum(np.linalg.norm(P, axis=-1, keepdims=True), 1e-12)
+    objects = probe.object_id[ys, xs]
+    specular, diffuse = np.zeros(len(P)), np.zeros(len(P))
+    for term, out in (("specular", specular), ("diffuse", diffuse)):
+        scene = isolate_term(state.scene, term)
+        for i in np.unique(objects):
+            at = objects == i
+            if i < 0:
+                continue
+            out[at] = shade(P[at], N[at], scene.lighting, scene.objects[int(i)].material).colour[..., :3].max(axis=-1)
+    terminator = np.full(len(P), np.inf)
+    for light in state.scene.lighting.lights:
+        if not np.any(np.asarray(light.diffuse[:3]) > 0.0):
+            continue  # a light that lights nothing has no terminator to speak of
+        pos = np.asarray(light.position, dtype=np.float64)
+        l = pos[:3] / pos[3] - P if pos[3] != 0.0 else np.broadcast_to(pos[:3], P.shape)
+        l = l / np.maximum(np.linalg.norm(l, axis=-1, keepdims=True), 1e-12)
+        terminator = np.minimum(terminator, np.abs(np.einsum("ij,ij->i", n, l)))
+    names = ["the highlight", "the shadow terminator", "the rim",
+             "the lit side", "the unlit side"]
+    conditions = [
+        specular >= HIGHLIGHT_SHARE * specular.max() if specular.max() > 0.0 else np.zeros(len(P), bool),
+        terminator < TERMINATOR_DOT,
+        np.abs(np.einsum("ij,ij->i", n, v)) < RIM_DOT,
+        diffuse >= LIT_SHARE * diffuse.max() if diffuse.max() > 0.0 else np.zeros(len(P), bool),
+    ]
+    region = np.full(len(P), len(names) - 1)
+    for k in reversed(range(len(conditions))):  # the first condition that holds wins
+        region[conditions[k]] = k
+    return names, region
+
+
+def _channels(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def describe_difference(state: SceneState, student_rgb: np.ndarray, reference_rgb: np.ndarray,
+                        compared: np.ndarray, bad: np.ndarray, pixel: float) -> str:
+    """How the student's picture differs from the reference where it does: brighter or darker,
+    in which channels, and where on the reference's geometry ("mostly on the highlight"), as
+    a clause that ends the difference sentence ("" when there is nothing to say).
+
+    ``bad``: the pixels over the per-pixel threshold; when there are none (a check failed on
+    its mean error), the pixels that differ by more than a fifth of ``pixel`` are described.
+    """
+    where = bad & compared
+    if not where.any():
+        delta = np.abs(student_rgb - reference_rgb).max(axis=-1)
+        where = compared & np.isfinite(delta) & (delta > pixel / 5)
+    if not where.any():
+        return ""
+    d = (student_rgb[where] - reference_rgb[where]).astype(np.float64)
+    if not np.isfinite(d).all():
+        return ""
+    # Per pixel, the sign of its largest channel difference; per channel, the mean difference.
+    strongest = d[np.arange(len(d)), np.abs(d).argmax(axis=-1)]
+    brighter = float((strongest > 0).mean())
+    mean = d.mean(axis=0)
+    named = [c for c in range(3) if abs(mean[c]) >= CHANNEL_SHARE * np.abs(mean).max()]
+    up = [CHANNEL_NAMES[c] for c in named if mean[c] > 0]
+    down = [CHANNEL_NAMES[c] for c in named if mean[c] < 0]
+    if up and down:
+        how = f"a different colour: more {_channels(up)}, less {_channels(down)}"
+    else:
+        channels = "in red, green and blue alike" if len(named) == 3 else f"in {_channels(up or down)}"
+        others = [c for c in range(3) if c not in named]
+        if others and np.abs(mean[others]).max() > pixel / 10:  # the other channels differ a little too
+            channels = "mostly " + channels
+        if brighter >= SAME_SIGN:
+            how = f"brighter {channels}"
+        elif brighter <= 1 - SAME_SIGN:
+            how = f"darker {channels}"
+        else:
+            how = f"brighter on {brighter:.0%} of those pixels and darker on the rest"
+    names, region = _regions(state, where)
+    share = np.bincount(region, minlength=len(names)) / len(region)
+    if where.sum() >= EVERYWHERE * compared.sum():
+        place = "nearly everywhere"
+    else:
+        order = [int(k) for k in np.argsort(-share) if share[k] > 0]
+        if share[order[0]] >= MOSTLY:
+            place = f"mostly on {names[order[0]]} ({share[order[0]]:.0%} of them)"
+        else:
+            shown = [k for k in order if share[k] >= 0.1][:3]
+            place = "spread over " + _channels([f"{names[k]} ({share[k]:.0%})" for k in shown])
+    return f"yours is {how}, {place}"

@@ -82,25 +82,32 @@ def places_phrase(places: list[dict]) -> str:
     return "(" + "; ".join(parts) + ")"
 
 
-def difference_sentence(cmp: Comparison, what: str, tol: Tolerance, places: Optional[list[dict]]) -> str:
+def difference_sentence(cmp: Comparison, what: str, tol: Tolerance, places: Optional[list[dict]],
+                        how: str = "") -> str:
+    """``how``: how the picture differs (grading/scene_state.py's describe_difference), said
+    after the figures when many pixels differ or the mean alone failed."""
     m = cmp.metrics
     n_bad = int(m.get("bad_pixels", round(m.get("bad_fraction", 0.0) * m.get("compared_pixels", 0))))
     limits = limits_exceeded(m, tol)
-    # The limits matter when the check fails narrowly: a few pixels, or the mean alone.
-    why = f" ({'; '.join(limits)})" if limits and (n_bad <= FEW_PIXELS) else ""
+    # The limits matter when the check fails narrowly: a few pixels, or the mean or the largest
+    # error alone (too few pixels over the threshold to fail on their share).
+    narrow = n_bad <= FEW_PIXELS or m.get("bad_fraction", 0.0) <= tol.bad_fraction
+    why = f" ({'; '.join(limits)})" if limits and narrow else ""
+    how = f"; {how}" if how else ""
     if places and n_bad <= FEW_PIXELS:
         return (f"In {what}, {_pixels(n_bad)} {places_phrase(places)} differ{'s' if n_bad == 1 else ''} from the "
                 f"reference by up to {level(m['max_error'])}{why}; they are marked in the report's pictures.")
     if n_bad == 0:
-        return f"{what.capitalize()} differs from the reference by {level(m['mean_error'])} on average{why}."
+        return f"{what.capitalize()} differs from the reference by {level(m['mean_error'])} on average{why}{how}."
     return (f"{what.capitalize()} differs from the reference on {_pixels(n_bad)} of {m['compared_pixels']:,} "
-            f"compared ({percent(m['bad_fraction'])}), by up to {level(m['max_error'])}{why}.")
+            f"compared ({percent(m['bad_fraction'])}), by up to {level(m['max_error'])}{why}{how}.")
 
 
 def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
                   findings: tuple[Finding, ...] = (), places: Optional[list[dict]] = None,
-                  alpha_differs: bool = False, geometry_hint: str = GEOMETRY_HINT) -> str:
-    """``geometry_hint``: the vertex transform in the student's interface (glgrade's by default)."""
+                  alpha_differs: bool = False, geometry_hint: str = GEOMETRY_HINT, how: str = "") -> str:
+    """``geometry_hint``: the vertex transform in the student's interface (glgrade's by default);
+    ``how``: how the picture differs, for difference_sentence."""
     m = cmp.metrics
     what = TERM_NAMES.get(check.term, check.term)
     tol = check.tolerance
@@ -128,7 +135,7 @@ def check_message(cmp: Comparison, check: CheckSpec, diagnoses: list[Diagnosis],
         return text
     sentences = unwritten + [f.message for f in findings if f.kind in ("black", "constant")]
     if len(sentences) == len(unwritten):  # a black or flat picture already says how it differs
-        sentences.append(difference_sentence(cmp, what, tol, places))
+        sentences.append(difference_sentence(cmp, what, tol, places, how))
     evidenced = {f.evidence.get("mutant") for f in findings if f.kind == "unprovided-uniform"}
     if not diagnoses:
         # No mistake named: what probing and fitting measured says where to look.

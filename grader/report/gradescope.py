@@ -35,7 +35,7 @@ def _check_output(c: CheckResult) -> str:
     fig = wording.figures(c)
     if fig:
         lines.append(f"Figures: {fig}")
-    lines.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+    lines.extend(wording.diagnosis_lines(c))
     return "\n".join(lines)
 
 

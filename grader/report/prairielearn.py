@@ -50,7 +50,7 @@ def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
     fig = wording.figures(c)
     if fig:
         output.append(f"Figures: {fig}")
-    output.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+    output.extend(wording.diagnosis_lines(c))
     return {
         "name": c.id,
         "description": c.title,

@@ -64,8 +64,12 @@ def level(x: float) -> str:
 
 
 def _percent(x: float) -> str:
+    """A share as a percentage; a share that is not zero never reads "0%" (a failing check's
+    one bad pixel in 20,000 is 0.005%, not nothing)."""
     if not math.isfinite(x):
         return number(x)
+    if 0 < abs(x) * 100 < 0.01:
+        return f"{x * 100:.1g}%"
     return f"{x * 100:.2f}%".replace(".00%", "%")
 
 
@@ -84,6 +88,30 @@ METRICS = {
     "severity": ("severity", "Severity (1 = at the limit)", number),
 }
 FIGURES = ("max_error", "mean_error", "bad_fraction", "coverage_mismatch")
+
+
+# The figures a lighting check is held to, each with the metric of its limit (grading/lighting.py
+# records "<key>_limit" for a check that failed on lighting), in the order a report says them.
+LIMITED = {"bad_fraction": "the share of pixels over the per-pixel threshold", "mean_error": "the mean error",
+           "max_error": "the largest error"}
+
+
+def limits_failed(check: CheckResult) -> list[str]:
+    """The figures of ``check`` over their limits (keys of LIMITED); [] when it records none."""
+    m = check.metrics
+    return [k for k in LIMITED if f"{k}_limit" in m and k in m and m[k] > m[f"{k}_limit"]]
+
+
+def limit_note(check: CheckResult) -> str:
+    """For a failing check whose share of bad pixels is within its limit, so that its "Bad"
+    column reads as if it passed: which limit it failed ("" otherwise)."""
+    failed = limits_failed(check)
+    if check.passed or not failed or "bad_fraction" in failed:
+        return ""
+    m = check.metrics
+    parts = [f"{LIMITED[k]} ({metric(m, k)}, over its limit of {METRICS[k][2](m[f'{k}_limit'])})" for k in failed]
+    return (f"It fails on {' and '.join(parts)}; {LIMITED['bad_fraction']} ({metric(m, 'bad_fraction')}) "
+            "is within its limit.")
 
 
 def metric(metrics: dict[str, Any], key: str) -> str:
@@ -121,6 +149,20 @@ def diagnosis_line(d) -> str:
         msg += "."
     how = CONFIDENCE[d.confidence]
     return f"{msg} ({how}: {d.id})" if msg else f"{how.capitalize()}: {d.id}"
+
+
+def diagnosis_lines(check: CheckResult) -> list[str]:
+    """A line per diagnosis, for the outputs that print the check's message above them: a
+    mistake whose sentence the message already says is named by its id only, so that no
+    student reads the same sentence twice."""
+    lines = []
+    for d in check.diagnoses:
+        said = d.message.strip().rstrip(".")
+        if said and said in check.message:
+            lines.append(f"Mistake named above: {d.id} ({CONFIDENCE[d.confidence]})")
+        else:
+            lines.append(f"Looks like: {diagnosis_line(d)}")
+    return lines
 
 
 # Findings that, on a failing check, are said before any mistake: they explain the picture.
@@ -169,6 +211,14 @@ def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str
     the check's own message.  Given ``result``, a finding the report already
     shows for the whole submission is referred to, not repeated on every row.
     """
+    text = _diagnosis(check, result)
+    # The check's own message says its limits where they decided; a finding or a mistake's
+    # sentence does not, and a "Bad" of 0% beside FAIL would leave the student guessing.
+    note = limit_note(check) if text != check.message.strip() else ""
+    return f"{text} {note}" if text and note else text or note
+
+
+def _diagnosis(check: CheckResult, result: SubmissionResult | None) -> str:
     lead = leading_finding(check)
     if lead is not None and result is not None and lead in submission_findings(result):
         shown = submission_findings(result)
