@@ -41,7 +41,7 @@ from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .provenance import interface_identity, interface_name, lab_fingerprint
 from .store import DB_NAME, Store, StoredSubmission
-from .unpack import decode_name
+from .unpack import decode_name, display_name
 from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
                      without_server_paths)
 
@@ -460,6 +460,9 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
         rows = store.latest_all(lab_id)
         results = [(r.student, r.result) for r in rows]
         names = {r.student: r.name or "" for r in rows}
+        # The name a person reads (José García, not Jose_Garcia~3b20dc8a) in the class report and
+        # the feedback's title; ids stay in file names and the CSV's student column.
+        shown = {student: display_name(name) or student for student, name in names.items()}
         columns = check_columns(store, lab_id, lab, include_hidden)
         paths = {"grades": _atomic(out_dir / "grades.csv",
                                    lambda p: write_grades_csv(results, p, columns, names=names))}
@@ -467,7 +470,7 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             folder = out_dir / "feedback"
             for student, result in results:
                 _atomic(folder / f"{student}.json", lambda p: _write_feedback_json(student, names[student], result, p))
-                title = f"{lab_id}: {names[student] or student}"
+                title = f"{lab_id}: {shown[student]}"
                 _atomic(folder / f"{student}.html",
                         lambda p: write_html(_with_existing_images(result), p, title=title))
             if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
@@ -475,7 +478,7 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             paths["feedback"] = folder
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",
-            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns,
+            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown,
                                          feedback="feedback" if feedback else None))
         paths["database"] = store.path
         return paths

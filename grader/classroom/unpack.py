@@ -160,6 +160,26 @@ def submission_stem(name: str | bytes) -> str:
     return text[:-4] if text.lower().endswith(".zip") else text
 
 
+# What a learning platform's export adds to a student's name, so that it can be taken off for
+# the name a person reads: Moodle's "<name>_<participant id>_assignsubmission_<plugin>_" folders.
+_EXPORT_SUFFIXES = (re.compile(r"_\d+_assignsubmission_[a-z]+_?$"),)
+
+
+def display_name(name: str | bytes) -> str:
+    """The student's name as the class report and the feedback's title show it, from the
+    submission's original name: ``José García.zip`` -> ``José García``; Moodle's
+    ``Ana Nováková_1234_assignsubmission_file_`` -> ``Ana Nováková``; underscores between
+    words read as spaces (``ana_novakova`` -> ``ana novakova``).  Composed (NFC), so a name
+    a Mac decomposed reads and sorts as the same name; characters that do not print (a
+    hostile name's control codes) become spaces.  The id stays what files and the CSV use.
+    """
+    text = unicodedata.normalize("NFC", submission_stem(name))
+    for suffix in _EXPORT_SUFFIXES:
+        text = suffix.sub("", text)
+    text = "".join(ch if ch.isprintable() else " " for ch in text).replace("_", " ")
+    return " ".join(text.split())
+
+
 def _name_hash(name: str | bytes, digits: int) -> str:
     raw = name if isinstance(name, bytes) else os.fsencode(name)
     return hashlib.sha256(raw).hexdigest()[:digits]

@@ -19,10 +19,13 @@ import base64
 import html
 import io
 import math
+import unicodedata
 from collections import Counter
 from pathlib import Path
-from typing import Iterable, Optional, Sequence
+from dataclasses import dataclass
+from typing import Iterable, Mapping, Optional, Sequence
 
+from ..model.findings import FINDING_KINDS
 from ..model.result import SubmissionResult
 from . import wording
 
@@ -54,6 +57,9 @@ td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-sp
   background: #fff1e0; border: 1px solid #f3d9a4; }
 .scroll { overflow-x: auto; }
 footer { color: var(--muted); font-size: 12px; text-align: center; margin-top: 24px; }
+.id { color: var(--muted); font-size: 12px; font-family: ui-monospace, monospace; }
+ol.causes { margin: 0; padding-left: 22px; } ol.causes li { margin: 0 0 12px; } ol.causes p { margin: 0; }
+.who { font-size: 13px; }
 """
 
 PASS_COLOUR, FAIL_COLOUR, BAR_COLOUR = "#17803d", "#b42318", "#2f5fd0"
@@ -130,6 +136,70 @@ def check_pass_rates(results: Sequence[SubmissionResult], check_ids: Sequence[st
                 out[c.id][1] += 1
                 out[c.id][0] += bool(c.passed)
     return {k: (v[0], v[1]) for k, v in out.items()}
+
+
+@dataclass(frozen=True)
+class SharedCause:
+    """One cause that several students' failed checks share: a named mistake (its id) or an
+    image-level finding (its kind), what it is in words, who has it and on which checks."""
+    key: str  # the mistake's id, or "finding:<kind>"
+    words: str
+    students: tuple[str, ...]
+    checks: tuple[tuple[str, int], ...]  # (check id, students failing it with this cause), most first
+
+
+def _causes(result: SubmissionResult) -> dict[str, tuple[str, set[str]]]:
+    """A student's causes: key -> (words, the failed checks it explains).  Per failed check the
+    cause a report leads with: the finding that explains the picture, else the closest mistake."""
+    out: dict[str, tuple[str, set[str]]] = {}
+    for c in result.checks:
+        if c.passed:
+            continue
+        lead = wording.leading_finding(c)
+        if lead is not None:
+            key, words = f"finding:{lead.kind}", FINDING_KINDS[lead.kind]
+        elif c.diagnoses:
+            key, words = c.diagnoses[0].id, c.diagnoses[0].message.strip()
+        else:
+            continue
+        out.setdefault(key, (words, set()))[1].add(c.id)
+    for f in result.findings:  # judged once per submission (the alpha, an input never written)
+        out.setdefault(f"finding:{f.kind}", (FINDING_KINDS[f.kind], set()))
+    return out
+
+
+def shared_causes(rows: Sequence[tuple[str, SubmissionResult]], at_least: int = 2) -> list[SharedCause]:
+    """The causes at least ``at_least`` students share, most students first, so that a teacher
+    explains each once ("14 students: ..."); the words are the ones most students read."""
+    words: dict[str, Counter] = {}
+    students: dict[str, list[str]] = {}
+    checks: dict[str, Counter] = {}
+    for student, r in rows:
+        for key, (text, ids) in _causes(r).items():
+            words.setdefault(key, Counter())[text] += 1
+            students.setdefault(key, []).append(student)
+            checks.setdefault(key, Counter()).update(ids)
+    groups = [SharedCause(key, words[key].most_common(1)[0][0], tuple(who), tuple(checks[key].most_common()))
+              for key, who in students.items() if len(who) >= at_least]
+    return sorted(groups, key=lambda g: (-len(g.students), g.key))
+
+
+def _shared_causes_html(groups: Sequence[SharedCause], n: int, names: Mapping[str, str],
+                        feedback: Optional[str]) -> str:
+    items = []
+    for g in groups:
+        name = g.key.removeprefix("finding:")
+        checks = ", ".join(f"{e(cid)} ({k})" for cid, k in g.checks)
+        who = ", ".join(_who(s, names, feedback, with_id=False) for s in g.students)
+        items.append(f'<li><p><b>{len(g.students)} student{"s" if len(g.students) != 1 else ""}</b>: '
+                     f'{e(g.words)} <code>{e(name)}</code></p>'
+                     + (f'<p class="note">failing {checks}</p>' if checks else "")
+                     + f'<p class="who">{who}</p></li>')
+    return ('<section id="shared-causes"><h2>Shared mistakes</h2>'
+            f'<p class="note">Causes that at least two of the {n} students share, each said once: the mistake '
+            "their pictures look like, or what explains the picture (black, one flat colour, an input never "
+            "written), with the checks it fails and who.</p>"
+            f'<ol class="causes">{"".join(items)}</ol></section>')
 
 
 # -- plots ------------------------------------------------------------------------
@@ -277,12 +347,29 @@ def _verdicts_html(result: SubmissionResult) -> str:
                    for v in result.errors)
 
 
-def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optional[str]) -> str:
+def _sort_key(name: str) -> str:
+    """A name as a class list orders it: by its letters, accents aside (Čeněk beside Cecilia,
+    not after Zoe), case aside; the id breaks ties."""
+    return unicodedata.normalize("NFKD", name).encode("ascii", "ignore").decode("ascii").casefold()
+
+
+def _who(student: str, names: Mapping[str, str], feedback: Optional[str], with_id: bool = True) -> str:
+    """A student as the page names them: their name, linked to their feedback, and their id
+    (what the files and the CSV use) beside it where it differs."""
+    shown = names.get(student) or student
+    text = e(shown)
+    if feedback is not None:
+        text = f'<a href="{e(feedback)}/{e(student)}.html">{text}</a>'
+    if with_id and shown != student:
+        text += f' <span class="id">{e(student)}</span>'
+    return text
+
+
+def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optional[str],
+                   names: Mapping[str, str]) -> str:
     body = []
     for student, r in rows:
-        name = e(student)
-        if feedback is not None:
-            name = f'<a href="{e(feedback)}/{e(student)}.html">{name}</a>'
+        name = _who(student, names, feedback)
         diagnoses = sorted({c.diagnoses[0].id for c in r.checks if not c.passed and c.diagnoses})
         n_pass = sum(c.passed for c in r.checks)
         badge = '<span class="badge pass">PASS</span>' if r.passed else '<span class="badge fail">FAIL</span>'
@@ -303,15 +390,17 @@ def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optio
 
 def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: str = "",
                         check_ids: Optional[Sequence[str]] = None, title: Optional[str] = None,
-                        feedback: Optional[str] = "feedback") -> str:
+                        feedback: Optional[str] = "feedback", names: Optional[Mapping[str, str]] = None) -> str:
     """The page as one string.
 
     ``rows``: (student, result) of every student (the latest attempt each);
     ``check_ids``: the columns of the pass-rate plot, in order (default: as
     the results list them); ``feedback``: the folder, relative to the page,
-    holding ``<student>.html`` to link to (None: no links).
+    holding ``<student>.html`` to link to (None: no links); ``names``: student
+    id -> the name a person reads (the id where there is none).
     """
-    rows = sorted(rows, key=lambda r: r[0])
+    names = dict(names or {})
+    rows = sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
     results = [r for _, r in rows]
     lab = lab or (results[0].lab if results else "")
     title = title or f"Class report: {lab}"
@@ -343,7 +432,7 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
         for student, r in rows:
             err, t = image_error(r), render_time(r)
             if err is not None and t is not None:
-                points.append((student, t, err, r.passed))
+                points.append((names.get(student) or student, t, err, r.passed))
         plots = [
             ("Score distribution", _score_plot(results), ""),
             ("Pass rate per check", _pass_rate_plot(check_pass_rates(results, check_ids), hidden), ""),
@@ -362,7 +451,10 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
             parts.append(f'<section><h2>{e(name)}</h2><img src="{uri}" alt="{e(name)}">'
                          + (f'<p class="note">{e(note)}</p>' if note else "") + "</section>")
         parts.append("</div>")
-        parts.append(_student_table(rows, feedback))
+        groups = shared_causes(rows)
+        if groups:
+            parts.append(_shared_causes_html(groups, n, names, feedback))
+        parts.append(_student_table(rows, feedback, names))
     else:
         parts.append('<section><p class="note">No results yet.</p></section>')
     versions = sorted({r.grader_version for r in results if r.grader_version})

@@ -359,7 +359,10 @@ def test_look_alike_students_keep_their_ids_files_and_names(tmp_path):
     assert grades[jose_id]["submission"] == "José García.zip" and grades[other]["submission"] == "Jose Garcia.zip"
     feedback = json.loads((out / "feedback" / f"{jose_id}.json").read_text())
     assert feedback["submission"] == {"id": jose_id, "name": "José García.zip"} and feedback["score"] == FULL
-    assert "José García.zip" in (out / "feedback" / f"{jose_id}.html").read_text()
+    # The name a person reads in the feedback's title and the class report; the id in file names.
+    assert f"<title>{LAB}: José García</title>" in (out / "feedback" / f"{jose_id}.html").read_text()
+    report = (out / "class-report.html").read_text()
+    assert f'>José García</a> <span class="id">{jose_id}</span>' in report
     only = run_glgrade(*batch_args(subs, out, "--no-images", "--only", "Jose Garcia"))
     assert only.returncode == 0 and _latest(out)[other]["attempt"] == 2 and _latest(out)[jose_id]["attempt"] == 1
 
