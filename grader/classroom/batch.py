@@ -40,6 +40,7 @@ from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from .provenance import interface_identity, interface_name, lab_fingerprint
+from .similarity import class_similarity
 from .store import DB_NAME, Store, StoredSubmission
 from .unpack import decode_name, display_name
 from .unpack import (Intake, Limits, discover, find_student, intake_all, legacy_student_id,
@@ -476,9 +477,12 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
                 _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder
+        # Every pair of the class, on the files as submitted (their safe copies); grades.csv is not
+        # touched by it.  None (no section) without the `teacher` extra's copydetect.
+        similar = class_similarity(out_dir / "work", [s for s, _ in results], lab) if lab is not None else None
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",
-            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown,
+            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
                                          feedback="feedback" if feedback else None))
         paths["database"] = store.path
         return paths

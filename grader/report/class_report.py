@@ -27,6 +27,7 @@ from typing import Iterable, Mapping, Optional, Sequence
 
 from ..model.findings import FINDING_KINDS
 from ..model.result import SubmissionResult
+from ..model.similarity import SimilarPair, SimilarSide
 from . import wording
 
 e = html.escape
@@ -60,6 +61,12 @@ footer { color: var(--muted); font-size: 12px; text-align: center; margin-top: 2
 .id { color: var(--muted); font-size: 12px; font-family: ui-monospace, monospace; }
 ol.causes { margin: 0; padding-left: 22px; } ol.causes li { margin: 0 0 12px; } ol.causes p { margin: 0; }
 .who { font-size: 13px; }
+#similar details { border-top: 1px solid var(--line); padding: 8px 0; } #similar summary { cursor: pointer; }
+.pair { display: grid; grid-template-columns: 1fr 1fr; gap: 14px; margin-top: 8px; }
+.pair .side { min-width: 0; } .pair p { margin: 0 0 4px; } .pair .file { color: var(--muted); font-size: 12px; }
+.pair pre { font: 12px/1.4 ui-monospace, monospace; background: #f7f8fa; border: 1px solid var(--line);
+  border-radius: 6px; padding: 8px; overflow-x: auto; margin: 0 0 8px; max-height: 520px; }
+.pair mark { background: #ffe08a; }
 """
 
 PASS_COLOUR, FAIL_COLOUR, BAR_COLOUR = "#17803d", "#b42318", "#2f5fd0"
@@ -200,6 +207,50 @@ def _shared_causes_html(groups: Sequence[SharedCause], n: int, names: Mapping[st
             "their pictures look like, or what explains the picture (black, one flat colour, an input never "
             "written), with the checks it fails and who.</p>"
             f'<ol class="causes">{"".join(items)}</ol></section>')
+
+
+def _marked(text: str, ranges: Sequence[tuple[int, int]]) -> str:
+    """``text`` escaped, the shared ``ranges`` (character offsets, possibly overlapping) in <mark>."""
+    out, at = [], 0
+    for start, end in sorted(ranges):
+        start = max(start, at)
+        if end <= start:
+            continue
+        out += [e(text[at:start]), "<mark>", e(text[start:end]), "</mark>"]
+        at = end
+    out.append(e(text[at:]))
+    return "".join(out)
+
+
+def _side_html(side: SimilarSide, names: Mapping[str, str], feedback: Optional[str]) -> str:
+    files = []
+    for name, text in side.files:
+        ranges = [(r.start, r.end) for r in side.regions if r.file == name]
+        files.append(f'<p class="file">{e(name)}</p><pre>{_marked(text, ranges)}</pre>')
+    return (f'<div class="side"><p><b>{_who(side.student, names, feedback)}</b>: '
+            f"{side.shared:.0%} of the code shared</p>{''.join(files)}</div>")
+
+
+def _similar_html(pairs: Sequence[SimilarPair], n: int, names: Mapping[str, str], feedback: Optional[str]) -> str:
+    if not pairs:
+        body = f'<p class="note">No pair of the {n} students is similar over the thresholds.</p>'
+    else:
+        items = []
+        for p in pairs:
+            a, b = p.a, p.b
+            items.append(
+                f"<details><summary>{_who(a.student, names, None, with_id=False)} and "
+                f"{_who(b.student, names, None, with_id=False)}: {a.shared:.0%} and {b.shared:.0%} shared"
+                f'</summary><div class="pair">{_side_html(a, names, feedback)}{_side_html(b, names, feedback)}'
+                "</div></details>")
+        body = "".join(items)
+    return ('<section id="similar"><h2>Similar submissions</h2>'
+            '<p class="note">Pairs whose code is alike once comments, layout, the names the students chose and '
+            "the spelling of numbers are set aside, and the lab's starter code and what many of the class share "
+            "are left out: each one's share of its code that the other has too, the shared parts marked. Similar "
+            "is all this says: two students can write the same code from the same lecture; look at both before "
+            "asking them. The grades do not change.</p>"
+            f"{body}</section>")
 
 
 # -- plots ------------------------------------------------------------------------
@@ -390,14 +441,16 @@ def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optio
 
 def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: str = "",
                         check_ids: Optional[Sequence[str]] = None, title: Optional[str] = None,
-                        feedback: Optional[str] = "feedback", names: Optional[Mapping[str, str]] = None) -> str:
+                        feedback: Optional[str] = "feedback", names: Optional[Mapping[str, str]] = None,
+                        similar: Optional[Sequence[SimilarPair]] = None) -> str:
     """The page as one string.
 
     ``rows``: (student, result) of every student (the latest attempt each);
     ``check_ids``: the columns of the pass-rate plot, in order (default: as
     the results list them); ``feedback``: the folder, relative to the page,
     holding ``<student>.html`` to link to (None: no links); ``names``: student
-    id -> the name a person reads (the id where there is none).
+    id -> the name a person reads (the id where there is none); ``similar``: the
+    pairs of similar submissions (None: not compared, no section).
     """
     names = dict(names or {})
     rows = sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
@@ -454,6 +507,8 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
         groups = shared_causes(rows)
         if groups:
             parts.append(_shared_causes_html(groups, n, names, feedback))
+        if similar is not None:
+            parts.append(_similar_html(similar, n, names, feedback))
         parts.append(_student_table(rows, feedback, names))
     else:
         parts.append('<section><p class="note">No results yet.</p></section>')

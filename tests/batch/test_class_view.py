@@ -68,3 +68,102 @@ def test_the_class_report_names_students_by_name_and_keeps_the_id(small_class):
     # a class list: by name, accents and case aside
     assert order == ["Ana Nováková", "bob", "Čeněk Dvořák", "dana", "erik", "José García"]
     assert '<a href="feedback/bob.html">bob</a></td>' in page  # a plain id is its own name: not said twice
+
+
+# -- similar submissions ---------------------------------------------------------------
+
+def _lab_inputs():
+    from grader.classroom.similarity import fixed_names, lab_files_of
+    from grader.io.shaders import reference_texts
+
+    lab = find_lab("lighting-terms")
+    starter = lab_files_of(lab.root / "starter", lab.files)
+    return lab, starter, fixed_names([t for _, t in starter] + list(reference_texts().values()))
+
+
+def test_normalised_glsl_sets_aside_comments_layout_names_and_literal_spelling():
+    from grader.classroom.similarity import normalise
+
+    _, _, fixed = _lab_inputs()
+    one = "float nDotL = max(dot(n, l), 0.0); // Lambert\nfragColour = vec4(nDotL * 2.5f);\n"
+    two = "/* the diffuse factor */ float  lambert=max(dot(N,L),0.);\n\n  outC = vec4( lambert*2.50 );"
+    other = "float nDotL = max(dot(n, l), 1.0);\nfragColour = vec4(nDotL * 2.5);\n"  # another number
+    builtin = "float nDotL = min(dot(n, l), 0.0);\nfragColour = vec4(nDotL * 2.5);\n"  # another built-in
+    alphabet: dict[str, str] = {}
+    text = [normalise([("a.frag", t)], fixed, alphabet).text for t in (one, two, other, builtin)]
+    assert text[0] == text[1]
+    assert text[2] != text[0] and text[3] != text[0]
+    doc = normalise([("a.frag", one)], fixed, alphabet)
+    assert [one[a:b] for _, a, b in doc.spans[:4]] == ["float", "nDotL", "=", "max"]  # back to the source
+
+
+def test_a_class_of_33_lists_the_planted_near_copies_and_no_independent_pair():
+    """30 solutions written independently (similar_class.py) and near-copies of three of them:
+    renamed, helpers reordered, comments rewritten, layout changed."""
+    from grader.classroom.similarity import similar_pairs
+
+    from .similar_class import independent_files, near_copy
+
+    lab, starter, fixed = _lab_inputs()
+    subs = {f"s{i:02d}": independent_files(i) for i in range(30)}
+    planted = {}
+    for j, source in enumerate(["s03", "s11", "s20"]):
+        planted[f"copy{j}"] = source
+        subs[f"copy{j}"] = near_copy(subs[source], 100 + j)
+    pairs = similar_pairs({s: [(n, f[n]) for n in lab.files] for s, f in subs.items()}, starter, fixed)
+    found = {frozenset((p.a.student, p.b.student)) for p in pairs}
+    assert found == {frozenset(pair) for pair in planted.items()}, [(p.a.student, p.b.student, p.a.shared, p.b.shared)
+                                                                     for p in pairs]
+    for p in pairs:
+        assert min(p.a.shared, p.b.shared) >= 0.8
+        for side in (p.a, p.b):  # the shared regions are text of that student's own files
+            texts = dict(side.files)
+            assert side.regions and all(0 <= r.start < r.end <= len(texts[r.file]) for r in side.regions)
+            frag = [r for r in side.regions if r.file == "phong.frag"]
+            # much of main() is marked, not all: what many of the class write too is left out
+            assert len(texts["phong.frag"]) / 4 < sum(r.end - r.start for r in frag) < len(texts["phong.frag"])
+
+
+def test_the_starter_is_nobodys_own_code():
+    from grader.classroom.similarity import similar_pairs
+
+    lab, starter, fixed = _lab_inputs()
+    untouched = dict(starter)
+    lightly = {n: t + "\n// done?\n" for n, t in untouched.items()}
+    assert similar_pairs({"ann": list(untouched.items()), "ben": list(lightly.items())}, starter, fixed) == []
+    # without the starter left out, the same two are one code
+    assert len(similar_pairs({"ann": list(untouched.items()), "ben": list(lightly.items())}, (), fixed)) == 1
+
+
+def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(grading, tmp_path):
+    """Through the export: the store's results, the students' safe copies under work/."""
+    import csv
+
+    from grader.classroom.batch import export_batch
+    from grader.classroom.store import Store
+
+    from .similar_class import independent_files, near_copy
+
+    lab = find_lab("lighting-terms")
+    files = {"ann": independent_files(3), "ben": independent_files(4), "cid": independent_files(5)}
+    files["dan"] = near_copy(files["ann"], 7)
+    with Store(tmp_path / "results.sqlite") as store:
+        for student, texts in files.items():
+            folder = tmp_path / "work" / student
+            folder.mkdir(parents=True)
+            for name, text in texts.items():
+                (folder / name).write_text(text)
+            result = grading.grade(lab, folder, seed=0)
+            store.record(student=student, lab=lab.id, files_sha256=student, result=result, include_hidden=False,
+                         started_at="2026-01-01T00:00:00+00:00", name=f"{student.capitalize()} Novák.zip")
+        export_batch(tmp_path, lab.id, store=store, lab=lab)
+    page = (tmp_path / "class-report.html").read_text()
+    section = page[page.index('<section id="similar">'):]
+    section = section[:section.index("</section>")]
+    assert section.count("<details>") == 1
+    assert re.search(r"<summary>Ann Novák and Dan Novák: \d+% and \d+% shared</summary>", section), section[:600]
+    assert section.count('<div class="side">') == 2 and "<mark>" in section
+    assert "copied" not in page.lower() and "plagiar" not in page.lower()
+    with (tmp_path / "grades.csv").open(encoding="utf-8") as f:
+        header = next(csv.reader(f))
+    assert header == ["student", "submission", "score", "max_score", *[c.id for c in lab.checks]]  # nothing added
