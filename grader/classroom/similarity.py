@@ -38,9 +38,9 @@ from ..model.similarity import SharedRegion, SimilarPair, SimilarSide
 K = 12  # tokens per k-gram: about one statement (`float d = max(dot(n, l), 0.0);` is 16)
 WINDOW = 4  # winnowing window: every run of K + WINDOW - 1 shared tokens is found
 # Listed when both share this much of their fingerprinted tokens with the other, or one of
-# them this much more (all of it copied, with code added).  On the tests' generated class
-# (tests/batch/similar_class.py) independent solutions reach 0.63 both and 0.72 one, near-copies
-# 0.80 both and 0.99 one, or more.
+# them this much more (all of it copied, with code added).  On the tests' generated class of
+# 30 (tests/batch/similar_class.py) independent solutions reach 0.60 both and 0.69 one, the
+# near-copies 0.81 both and 0.96 one or more (docs/batch.md).
 THRESHOLD = 0.7
 THRESHOLD_ONE = 0.9
 COMMON_SHARE = 0.2  # a fingerprint more than this share of the class has is nobody's own

@@ -155,6 +155,10 @@ class SharedCause:
     checks: tuple[tuple[str, int], ...]  # (check id, students failing it with this cause), most first
 
 
+def _sentence(text: str) -> str:
+    return text[:1].upper() + text[1:] + ("" if text.endswith(".") else ".")
+
+
 def _causes(result: SubmissionResult) -> dict[str, tuple[str, set[str]]]:
     """A student's causes: key -> (words, the failed checks it explains).  Per failed check the
     cause a report leads with: the finding that explains the picture, else the closest mistake."""
@@ -164,14 +168,14 @@ def _causes(result: SubmissionResult) -> dict[str, tuple[str, set[str]]]:
             continue
         lead = wording.leading_finding(c)
         if lead is not None:
-            key, words = f"finding:{lead.kind}", FINDING_KINDS[lead.kind]
+            key, words = f"finding:{lead.kind}", _sentence(FINDING_KINDS[lead.kind])
         elif c.diagnoses:
             key, words = c.diagnoses[0].id, c.diagnoses[0].message.strip()
         else:
             continue
         out.setdefault(key, (words, set()))[1].add(c.id)
     for f in result.findings:  # judged once per submission (the alpha, an input never written)
-        out.setdefault(f"finding:{f.kind}", (FINDING_KINDS[f.kind], set()))
+        out.setdefault(f"finding:{f.kind}", (_sentence(FINDING_KINDS[f.kind]), set()))
     return out
 
 
@@ -228,7 +232,7 @@ def _side_html(side: SimilarSide, names: Mapping[str, str], feedback: Optional[s
         ranges = [(r.start, r.end) for r in side.regions if r.file == name]
         files.append(f'<p class="file">{e(name)}</p><pre>{_marked(text, ranges)}</pre>')
     return (f'<div class="side"><p><b>{_who(side.student, names, feedback)}</b>: '
-            f"{side.shared:.0%} of the code shared</p>{''.join(files)}</div>")
+            f"{side.shared:.0%} of its distinctive code is in the other's</p>{''.join(files)}</div>")
 
 
 def _similar_html(pairs: Sequence[SimilarPair], n: int, names: Mapping[str, str], feedback: Optional[str]) -> str:
@@ -240,16 +244,18 @@ def _similar_html(pairs: Sequence[SimilarPair], n: int, names: Mapping[str, str]
             a, b = p.a, p.b
             items.append(
                 f"<details><summary>{_who(a.student, names, None, with_id=False)} and "
-                f"{_who(b.student, names, None, with_id=False)}: {a.shared:.0%} and {b.shared:.0%} shared"
+                f"{_who(b.student, names, None, with_id=False)}: {a.shared:.0%} and {b.shared:.0%} of their "
+                "distinctive code shared"
                 f'</summary><div class="pair">{_side_html(a, names, feedback)}{_side_html(b, names, feedback)}'
                 "</div></details>")
         body = "".join(items)
     return ('<section id="similar"><h2>Similar submissions</h2>'
             '<p class="note">Pairs whose code is alike once comments, layout, the names the students chose and '
-            "the spelling of numbers are set aside, and the lab's starter code and what many of the class share "
-            "are left out: each one's share of its code that the other has too, the shared parts marked. Similar "
-            "is all this says: two students can write the same code from the same lecture; look at both before "
-            "asking them. The grades do not change.</p>"
+            "the spelling of numbers are set aside. A submission's distinctive code is what is left when the "
+            "lab's starter code and what many of the class write alike are taken out; each pair shows the share "
+            "of each one's distinctive code that the other has too, and marks it. Similar is all this says: two "
+            "students can write the same code from the same lecture; look at both before asking them. The "
+            "grades do not change.</p>"
             f"{body}</section>")
 
 

@@ -161,7 +161,7 @@ def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(gradi
     section = page[page.index('<section id="similar">'):]
     section = section[:section.index("</section>")]
     assert section.count("<details>") == 1
-    assert re.search(r"<summary>Ann Novák and Dan Novák: \d+% and \d+% shared</summary>", section), section[:600]
+    assert re.search(r"<summary>Ann Novák and Dan Novák: \d+% and \d+% of their distinctive code shared</summary>", section), section[:600]
     assert section.count('<div class="side">') == 2 and "<mark>" in section
     assert "copied" not in page.lower() and "plagiar" not in page.lower()
     with (tmp_path / "grades.csv").open(encoding="utf-8") as f:
