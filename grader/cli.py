@@ -134,11 +134,11 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worke
                                   artifacts=artifacts, diagnose=diagnose)
 
 
-def _report(result, json_path, html_path, junit_path, hidden) -> None:
+def _report(result, json_path, html_path, junit_path, hidden, lang=None) -> None:
     from .report.console import print_result
     from .report.github import emit_github
 
-    print_result(result, show_hidden=hidden)
+    print_result(result, show_hidden=hidden, lang=lang)
     if json_path:
         from .report.json_report import write_json
 
@@ -169,8 +169,11 @@ def _report(result, json_path, html_path, junit_path, hidden) -> None:
               help="with --watch: stop after this many gradings (scripts and tests)")
 @click.option("--interface", "interface", metavar="NAME|FILE", default=None,
               help="the interface profile the shaders are written to (default: the lab's; see glgrade interface)")
+@click.option("--lang", "lang", metavar="LANG", default=None, callback=lambda ctx, param, value: _language(value),
+              help="the terminal report's language, e.g. cs (default: the lab's [feedback] language, else the "
+                   "locale, else English)")
 def check_command(lab, submission, json_path, html_path, junit_path, timeout, hidden, seed, no_diagnose, watch,
-                  watch_runs, interface) -> None:
+                  watch_runs, interface, lang) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     worker = _spawn_worker()
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
@@ -181,16 +184,34 @@ def check_command(lab, submission, json_path, html_path, junit_path, timeout, hi
         artifacts = Path(tmp) if html_path else None
         if watch:
             result = _watch(worker, lab, submission, json_path, html_path, junit_path, timeout, hidden, seed,
-                            artifacts, not no_diagnose, watch_runs, interface)
+                            artifacts, not no_diagnose, watch_runs, interface, lang)
         else:
             spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker,
                                   interface)
-            _report(result, json_path, html_path, junit_path, hidden)
+            _report(result, json_path, html_path, junit_path, hidden, _spoken(lang, spec))
     sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
 
+def _language(value):
+    """``--lang``: a language glgrade has a catalogue for (report/i18n.py)."""
+    if value is None:
+        return None
+    from .report.i18n import _base, available
+
+    if _base(value) not in available():
+        raise click.BadParameter(f"{value!r}: glgrade speaks {', '.join(available())}")
+    return _base(value)
+
+
+def _spoken(lang, spec) -> str:
+    """The report's language: --lang, else the lab's [feedback] language, else the locale."""
+    from .report.i18n import resolve
+
+    return resolve(lang, getattr(spec, "feedback_language", None))
+
+
 def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout, hidden, seed, artifacts,
-           diagnose, max_runs, interface=None):
+           diagnose, max_runs, interface=None, lang=None):
     import time
 
     from .isolation.watch import watch
@@ -208,7 +229,7 @@ def _watch(worker, lab_id, submission, json_path, html_path, junit_path, timeout
         if files:
             click.echo(f"\n-- {time.strftime('%H:%M:%S')} {', '.join(files[:5])}{' ...' if len(files) > 5 else ''} "
                        "changed: graded again")
-        _report(result, json_path, html_path, junit_path, hidden)
+        _report(result, json_path, html_path, junit_path, hidden, _spoken(lang, lab))
         if max_runs is None or runs[0] < max_runs:
             click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
 

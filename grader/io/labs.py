@@ -42,7 +42,9 @@ from . import toml_cache
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
-             "description", "interface"}
+             "description", "interface", "feedback"}
+_FEEDBACK_KEYS = {"language"}
+_LANGUAGE = re.compile(r"[a-z]{2,3}(?:[_-][A-Za-z]{2})?")
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
 # each kind of lab has its own kind of check, with these keys besides the common ones
@@ -289,6 +291,12 @@ def load_lab(path: str | Path) -> LabSpec:
 
         interface = lab_profile(data["interface"], src, path.parent, [(p.vertex, p.fragment) for p in programs])
 
+    feedback = _get(src, data, "feedback", dict, default={})
+    _unknown(src, "feedback.", feedback, _FEEDBACK_KEYS)
+    language = _get(src, feedback, "language", str, "feedback.", default=None)
+    if language is not None and not _LANGUAGE.fullmatch(language):
+        raise LabError(src, "feedback.language", f"{language!r} is not a language code (e.g. 'cs', 'en', 'pt_BR')")
+
     return LabSpec(
         id=lab_id,
         title=_get(src, data, "title", str, default=lab_id),
@@ -302,6 +310,7 @@ def load_lab(path: str | Path) -> LabSpec:
         alpha_points=_alpha_points(src, data),
         description=_get(src, data, "description", str, default=""),
         interface=interface,
+        feedback_language=language,
     )
 
 

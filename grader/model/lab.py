@@ -87,6 +87,9 @@ class LabSpec:
     alpha_points: float = 0.0
     interface: Optional[InterfaceProfile] = None  # what the students write to; None: glgrade's own
     interface_ref: Optional[str] = None  # set when --interface overrode the lab's (travels to the worker)
+    # [feedback] language: the language the lab's students read their reports in (report/i18n.py);
+    # None: --lang or the locale decides
+    feedback_language: Optional[str] = None
 
     def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
         return replace(self, interface=profile, interface_ref=ref)

@@ -20,6 +20,7 @@ from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.text import printable_tree
 from . import wording
+from .i18n import _, ngettext, speaking
 
 
 def _status(passed: bool) -> Text:
@@ -30,14 +31,15 @@ def _header(result: SubmissionResult) -> Text:
     head = Text()
     head.append(result.lab, style="bold")
     head.append("  ")
-    head.append(f"{wording.points(result.score, result.max_score)} points", style="bold")
+    head.append(_("{points} points").format(points=wording.points(result.score, result.max_score)), style="bold")
     head.append("  ")
     head.append_text(_status(result.passed))
-    details = [f"renderer: {result.renderer or 'unknown'}", f"total {wording.seconds(result.time_s)}"]
+    details = [_("renderer: {renderer}").format(renderer=result.renderer or _("unknown")),
+               _("total {time}").format(time=wording.seconds(result.time_s))]
     if result.grader_version:
         details.append(f"glgrade {result.grader_version}")
     if result.seed is not None:
-        details.append(f"seed {result.seed}")
+        details.append(_("seed {seed}").format(seed=result.seed))
     head.append("\n" + ", ".join(details), style="dim")
     return head
 
@@ -75,15 +77,13 @@ def _first_column_budget(console_width: int, other_columns: Sequence[Sequence[st
 def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagnosis: bool = True,
                 width: Optional[int] = None) -> Table:
     table = Table(show_lines=False, header_style="bold", expand=False)
-    table.add_column("Check", overflow="fold")
-    table.add_column("Status", no_wrap=True)
-    table.add_column("Points", justify="right", no_wrap=True)
-    table.add_column("Max", justify="right", no_wrap=True)
-    table.add_column("Mean", justify="right", no_wrap=True)
-    table.add_column("Bad", justify="right", no_wrap=True)
-    table.add_column("Time", justify="right", no_wrap=True)
+    headers = (_("Status"), _("Points"), _("Max"), _("Mean"), _("Bad"), _("Time"))
+    table.add_column(_("Check"), overflow="fold")
+    table.add_column(headers[0], no_wrap=True)
+    for header in headers[1:]:
+        table.add_column(header, justify="right", no_wrap=True)
     if with_diagnosis:
-        table.add_column("Diagnosis", ratio=1, overflow="fold")
+        table.add_column(_("Diagnosis"), ratio=1, overflow="fold")
     rows = []
     for c in wording.shown_checks(result, show_hidden):
         rows.append((c, [
@@ -96,12 +96,11 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
         ]))
     budget = 0
     if width and not with_diagnosis and rows:
-        headers = ("Status", "Points", "Max", "Mean", "Bad", "Time")
         budget = _first_column_budget(width, [[h, *(r[1][i] for r in rows)] for i, h in enumerate(headers)])
     for c, numbers in rows:
         name = Text(_hyphenated(c.id, budget))
         if c.hidden:
-            name.append(" (hidden)", style="dim")
+            name.append(" " + _("(hidden)"), style="dim")
         cells = [name, _status(c.passed), *numbers[1:]]
         if with_diagnosis:
             cells.append(Text("" if c.passed else wording.diagnosis(c, result)))
@@ -109,11 +108,16 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
     return table
 
 
-def print_result(result: SubmissionResult, console: Optional[Console] = None, show_hidden: bool = False) -> None:
-    """Print ``result``; hidden checks only as a count unless ``show_hidden``.
+def print_result(result: SubmissionResult, console: Optional[Console] = None, show_hidden: bool = False,
+                 lang: Optional[str] = None) -> None:
+    """Print ``result``; hidden checks only as a count unless ``show_hidden``; in ``lang``
+    (i18n.py; None: the language already spoken, English by default).
 
     Rich passes ESC sequences through, and a result's text may come from a
     submission (a shader's ``#error``, a file name): all of it is escaped first."""
+    if lang is not None:
+        with speaking(lang):
+            return print_result(result, console, show_hidden)
     console = console or Console()
     result = SubmissionResult.from_dict(printable_tree(result.to_dict()))
     console.print(_header(result))
@@ -122,7 +126,7 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
         console.print(Text(f.message, style="bold yellow"), soft_wrap=True)
     compile_errors = wording.compile_errors(result)
     if compile_errors:
-        console.print(Text("Compile errors", style="bold red"))
+        console.print(Text(_("Compile errors"), style="bold red"))
         for v in compile_errors:
             head, *code = wording.error_block(v).split("\n")
             console.print(Text("  " + head, style="red"), soft_wrap=True)
@@ -140,9 +144,10 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
                     if not c.passed and wording.diagnosis(c, result):
                         console.print(Text.assemble((f"{c.id}: ", "bold"), wording.diagnosis(c, result)), soft_wrap=False)
         if not show_hidden and len(shown) < len(result.checks):
-            console.print(Text(wording.hidden_summary(result.checks) + " Their details are not shown.", style="dim"))
+            console.print(Text(wording.hidden_summary(result.checks) + " " + _("Their details are not shown."),
+                               style="dim"))
     if result.skipped:
-        console.print(Text("Not checked:", style="dim"))
+        console.print(Text(_("Not checked:"), style="dim"))
         for sentence in result.skipped:
             console.print(Text(f"  - {sentence}", style="dim"), soft_wrap=True)
 

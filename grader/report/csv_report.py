@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
 from ..model.result import SubmissionResult
+from .i18n import DEFAULT, speaking
 from .wording import number
 
 # a cell starting like this is a formula to a spreadsheet
@@ -27,8 +28,9 @@ def grade_row(student: str, result: Optional[SubmissionResult], check_ids: Seque
     if result is None:
         return who + ["", ""] + [""] * len(check_ids)
     by_id = {c.id: c for c in result.checks}
-    cells = [number(by_id[cid].score, 4) if cid in by_id else "" for cid in check_ids]
-    return who + [number(result.score, 4), number(result.max_score, 4)] + cells
+    with speaking(DEFAULT):  # a gradebook's numbers are read by a program: a decimal point, whatever is spoken
+        cells = [number(by_id[cid].score, 4) if cid in by_id else "" for cid in check_ids]
+        return who + [number(result.score, 4), number(result.max_score, 4)] + cells
 
 
 def write_grades_csv(

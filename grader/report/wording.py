@@ -14,6 +14,7 @@ from typing import Any, Iterable, Optional
 from ..model.findings import Finding
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.verdicts import Phase, VerdictKind
+from .i18n import N_, _, current, ngettext
 
 COMPILE_ERRORS = (VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR)
 # verdicts the pipeline adds for a failed check: reported with that check, not on their own
@@ -39,7 +40,7 @@ def number(x: float, digits: int = 2) -> str:
     text = f"{x:.{digits}f}"
     if "." in text:
         text = text.rstrip("0").rstrip(".")
-    return "0" if text == "-0" else text
+    return current().number("0" if text == "-0" else text)
 
 
 def points(score: float, max_score: float) -> str:
@@ -47,20 +48,20 @@ def points(score: float, max_score: float) -> str:
 
 
 def status(passed: bool) -> str:
-    return "PASS" if passed else "FAIL"
+    return _("PASS") if passed else _("FAIL")
 
 
 def seconds(t: float) -> str:
     if not math.isfinite(t):
         return "n/a"
-    return f"{t * 1000:.0f} ms" if t < 1.0 else f"{t:.2f} s"
+    return f"{t * 1000:.0f} ms" if t < 1.0 else current().number(f"{t:.2f} s")
 
 
 def level(x: float) -> str:
     """An error in display units (0..1) as 8-bit levels."""
     if not math.isfinite(x):
         return number(x)
-    return f"{x * 255:.1f}/255"
+    return current().number(f"{x * 255:.1f}/255")
 
 
 def _percent(x: float) -> str:
@@ -69,8 +70,8 @@ def _percent(x: float) -> str:
     if not math.isfinite(x):
         return number(x)
     if 0 < abs(x) * 100 < 0.01:
-        return f"{x * 100:.1g}%"
-    return f"{x * 100:.2f}%".replace(".00%", "%")
+        return current().number(f"{x * 100:.1g}%")
+    return current().number(f"{x * 100:.2f}%".replace(".00%", "%"))
 
 
 def _count(x: float) -> str:
@@ -92,8 +93,8 @@ FIGURES = ("max_error", "mean_error", "bad_fraction", "coverage_mismatch")
 
 # The figures a lighting check is held to, each with the metric of its limit (grading/lighting.py
 # records "<key>_limit" for a check that failed on lighting), in the order a report says them.
-LIMITED = {"bad_fraction": "the share of pixels over the per-pixel threshold", "mean_error": "the mean error",
-           "max_error": "the largest error"}
+LIMITED = {"bad_fraction": N_("the share of pixels over the per-pixel threshold"), "mean_error": N_("the mean error"),
+           "max_error": N_("the largest error")}
 
 
 def limits_failed(check: CheckResult) -> list[str]:
@@ -109,9 +110,10 @@ def limit_note(check: CheckResult) -> str:
     if check.passed or not failed or "bad_fraction" in failed:
         return ""
     m = check.metrics
-    parts = [f"{LIMITED[k]} ({metric(m, k)}, over its limit of {METRICS[k][2](m[f'{k}_limit'])})" for k in failed]
-    return (f"It fails on {' and '.join(parts)}; {LIMITED['bad_fraction']} ({metric(m, 'bad_fraction')}) "
-            "is within its limit.")
+    parts = [_("{what} ({value}, over its limit of {limit})").format(
+        what=_(LIMITED[k]), value=metric(m, k), limit=METRICS[k][2](m[f"{k}_limit"])) for k in failed]
+    return _("It fails on {limits}; {bad_share} ({bad}) is within its limit.").format(
+        limits=_(" and ").join(parts), bad_share=_(LIMITED["bad_fraction"]), bad=metric(m, "bad_fraction"))
 
 
 def metric(metrics: dict[str, Any], key: str) -> str:
@@ -139,7 +141,7 @@ def figures(check: CheckResult) -> str:
 
 # How a diagnosis was reached: a mutant's picture ("exact", "resembles"), or behaviour (None:
 # probing and fitting, grader/grading/behaviour.py, whose message says what was measured).
-CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles", None: "matches"}
+CONFIDENCE = {"exact": N_("looks exactly like"), "resembles": N_("resembles"), None: N_("matches")}
 
 
 def diagnosis_line(d) -> str:
@@ -147,8 +149,8 @@ def diagnosis_line(d) -> str:
     msg = d.message.strip()
     if msg and msg[-1] not in ".!?":
         msg += "."
-    how = CONFIDENCE[d.confidence]
-    return f"{msg} ({how}: {d.id})" if msg else f"{how.capitalize()}: {d.id}"
+    how = _(CONFIDENCE[d.confidence])
+    return f"{msg} ({how}: {d.id})" if msg else f"{how[:1].upper()}{how[1:]}: {d.id}"
 
 
 def diagnosis_lines(check: CheckResult) -> list[str]:
@@ -223,7 +225,7 @@ def _diagnosis(check: CheckResult, result: SubmissionResult | None) -> str:
     if lead is not None and result is not None and lead in submission_findings(result):
         shown = submission_findings(result)
         rest = next((f for f in check.findings if f not in shown and f.kind in LEADING_FINDINGS), None)
-        return "Caused by the problem above." + (f" {rest.message.strip()}" if rest else "")
+        return _("Caused by the problem above.") + (f" {rest.message.strip()}" if rest else "")
     if lead is not None:
         return lead.message.strip()
     if check.diagnoses:
@@ -285,8 +287,9 @@ def hidden_summary(checks: Iterable[CheckResult]) -> str:
     n_pass = sum(c.passed for c in hidden)
     got = sum(c.score for c in hidden)
     out_of = sum(c.max_score for c in hidden)
-    noun = "check" if len(hidden) == 1 else "checks"
-    return f"{len(hidden)} hidden {noun}: {n_pass} passed, {points(got, out_of)} points."
+    return ngettext("{n} hidden check: {passed} passed, {points} points.",
+                    "{n} hidden checks: {passed} passed, {points} points.", len(hidden)).format(
+        n=len(hidden), passed=n_pass, points=points(got, out_of))
 
 
 # -- what a student may read before the hidden checks are released ------------------------

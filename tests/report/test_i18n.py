@@ -1,0 +1,120 @@
+"""The reports' words in the students' language: every marked word translated in every
+catalogue, the language chosen by --lang, the lab, the locale, English the fallback, and
+numbers in the language's digits."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from babel.messages.extract import extract_from_file
+from babel.messages.pofile import read_po
+
+from grader.report import i18n, wording
+from grader.report.csv_report import grade_row
+
+ROOT = Path(__file__).resolve().parents[2]
+MARKED = ("grader/report/console.py", "grader/report/wording.py")  # the terminal report's words
+KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
+
+
+def _marked() -> set:
+    found = set()
+    for module in MARKED:
+        for _, message, _, _ in extract_from_file("python", ROOT / module, keywords=KEYWORDS):
+            found.add(message if isinstance(message, str) else tuple(message))
+    return found
+
+
+def _catalogue(code: str):
+    with i18n.catalogue_path(code).open("rb") as f:
+        return read_po(f, locale=code)
+
+
+@pytest.mark.parametrize("code", [c for c in i18n.available() if c != i18n.DEFAULT])
+def test_every_marked_word_has_a_translation(code):
+    catalogue = _catalogue(code)
+    untranslated = []
+    for message in _marked():
+        entry = catalogue.get(message if isinstance(message, str) else message[0])
+        strings = () if entry is None else (entry.string if isinstance(entry.string, tuple) else (entry.string,))
+        if entry is None or entry.fuzzy or not strings or not all(strings):
+            untranslated.append(message)
+        elif isinstance(message, tuple) and len(strings) != catalogue.num_plurals:
+            untranslated.append(message)
+    assert not untranslated, f"{i18n.catalogue_path(code)}: no {code} translation of {sorted(map(str, untranslated))}"
+    # every brace field of the English is in the translation (a missing one would raise at print time)
+    for entry in catalogue:
+        if entry.id and entry.string:
+            ids = entry.id if isinstance(entry.id, tuple) else (entry.id,)
+            for text in entry.string if isinstance(entry.string, tuple) else (entry.string,):
+                assert set(_fields(ids[-1])) == set(_fields(text)), (entry.id, text)
+
+
+def _fields(text: str) -> list[str]:
+    import string
+
+    return [f for _, f, _, _ in string.Formatter().parse(text) if f]
+
+
+def test_the_template_is_what_babel_extracts():
+    with (ROOT / "grader" / "locale" / "glgrade.pot").open("rb") as f:
+        template = {m.id for m in read_po(f) if m.id}
+    assert template == {m if isinstance(m, str) else m for m in _marked()}, \
+        "grader/locale/glgrade.pot is out of date: run the pybabel extract of babel.cfg"
+
+
+def test_the_language_is_the_options_then_the_labs_then_the_locales():
+    assert i18n.resolve("cs", "en", {"LANG": "en_US.UTF-8"}) == "cs"
+    assert i18n.resolve(None, "cs", {"LANG": "en_US.UTF-8"}) == "cs"
+    assert i18n.resolve(None, None, {"LANG": "cs_CZ.UTF-8"}) == "cs"
+    assert i18n.resolve(None, None, {"LANGUAGE": "de:cs", "LANG": "en_US"}) == "cs"  # gettext's list
+    assert i18n.resolve(None, None, {"LC_ALL": "C", "LANG": "cs_CZ"}) == "en"  # the first set decides
+    assert i18n.resolve(None, None, {}) == "en"
+    assert i18n.resolve(None, "de", {"LANG": "cs_CZ"}) == "en"  # no catalogue: English, the fallback
+
+
+def test_numbers_follow_the_language_and_stored_numbers_never_do():
+    from grader.model.result import CheckResult, SubmissionResult
+
+    assert wording.number(2.5) == "2.5" and wording.level(0.05) == "12.8/255"
+    with i18n.speaking("cs"):
+        assert wording.number(2.5) == "2,5" and wording.level(0.05) == "12,8/255"
+        assert wording.points(2.5, 3) == "2,5/3" and wording.status(False) == "CHYBA"
+        result = SubmissionResult(lab="x", max_score=3.0, checks=[
+            CheckResult(id="a", title="a", passed=True, max_score=2.5, message="")])
+        assert grade_row("ann", result, ["a"]) == ["ann", "2.5", "3", "2.5"]  # a gradebook's decimal point
+    assert wording.status(False) == "FAIL"
+
+
+def test_check_prints_a_czech_report_with_lang_cs_and_english_without(tmp_path):
+    example = ROOT / "examples" / "submissions" / "phong-correct"
+    env = {"LANG": "en_US.UTF-8", "PATH": "/usr/bin:/bin"}
+    run = lambda *extra: subprocess.run([sys.executable, "-m", "grader.cli", "check", "lighting-terms", str(example),
+                                         *extra], capture_output=True, text=True, cwd=ROOT, timeout=300, env=env)
+    czech = run("--lang", "cs")
+    assert czech.returncode == 0, czech.stderr
+    assert "13/13 bodů  OK" in czech.stdout and "Kontrola" in czech.stdout and "Průměr" in czech.stdout
+    assert "0,0/255" in czech.stdout and "0.0/255" not in czech.stdout
+    english = run()
+    assert "13/13 points  PASS" in english.stdout and "Kontrola" not in english.stdout
+    refused = run("--lang", "xx")
+    assert refused.returncode == 2 and "glgrade speaks en, cs" in refused.stderr
+
+
+def test_a_labs_feedback_language_is_read_and_checked(tmp_path):
+    from grader.io.labs import load_lab
+    from grader.model.errors import LabError
+
+    source = (ROOT / "labs" / "lighting-terms" / "lab.toml").read_text()
+    folder = tmp_path / "lighting-terms"
+    folder.mkdir()
+    (folder / "lab.toml").write_text(source + '\n[feedback]\nlanguage = "cs"\n')
+    assert load_lab(folder / "lab.toml").feedback_language == "cs"
+    (folder / "lab.toml").write_text(source + '\n[feedback]\nlanguage = "Czech"\n')
+    with pytest.raises(LabError, match="feedback.language"):
+        load_lab(folder / "lab.toml")
+    (folder / "lab.toml").write_text(source + '\n[feedback]\nlangauge = "cs"\n')
+    with pytest.raises(LabError, match="did you mean"):
+        load_lab(folder / "lab.toml")
