@@ -146,7 +146,7 @@ def _report(result, json_path, html_path, junit_path, hidden, lang=None) -> None
     if html_path:
         from .report.html import write_html
 
-        write_html(result, html_path)
+        write_html(result, html_path, lang=lang)
     if junit_path:
         from .report.junit import write_junit
 

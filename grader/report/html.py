@@ -13,6 +13,7 @@ from typing import Optional
 from ..io.images import png_data_uri
 from ..model.result import CheckResult, SubmissionResult
 from . import wording
+from .i18n import _, current, speaking
 
 CSS = """
 :root {
@@ -110,22 +111,27 @@ def _summary(result: SubmissionResult, title: str) -> str:
     fraction = min(max(fraction if math.isfinite(fraction) else 0.0, 0.0), 1.0)
     bar_kind = "" if fraction >= 0.999 else ("partial" if fraction >= 0.5 else "low")
     n_pass = sum(c.passed for c in result.checks)
-    meta = [("Checks passed", f"{n_pass} of {len(result.checks)}")] if result.checks else []
+    meta = [(_("Checks passed"), _("{passed} of {checks}").format(passed=n_pass, checks=len(result.checks)))
+            ] if result.checks else []
     meta += [
-        ("Renderer", result.renderer or "unknown"),
-        ("Total time", wording.seconds(result.time_s)),
+        (_("Renderer"), result.renderer or _("unknown")),
+        (_("Total time"), wording.seconds(result.time_s)),
     ]
     if result.grader_version:
         meta.append(("glgrade", result.grader_version))
     if result.seed is not None:
-        meta.append(("Seed", str(result.seed)))
+        meta.append((_("Seed"), str(result.seed)))
     meta_html = "".join(f"<span>{e(k)}: <b>{e(v)}</b></span>" for k, v in meta)
+    # (the words outside the f-strings: Babel's extractor does not look inside them)
+    lab_word = e(_("Lab"))
+    out_of = e(_("{points} points").format(points=wording.number(result.max_score)))
+    share = e(_("{share} of the points").format(share=f"{fraction:.0%}"))
     return (
         '<header class="summary">'
-        f'<div><h1>{e(title)} {_badge(result.passed)}</h1><p class="lab">Lab <code>{e(result.lab)}</code></p></div>'
+        f'<div><h1>{e(title)} {_badge(result.passed)}</h1><p class="lab">{lab_word} <code>{e(result.lab)}</code></p></div>'
         f'<div class="score"><span class="num">{e(wording.number(result.score))}</span>'
-        f'<span class="max">/ {e(wording.number(result.max_score))} points</span></div>'
-        f'<div class="bar {bar_kind}" role="img" aria-label="{fraction:.0%} of the points">'
+        f'<span class="max">/ {out_of}</span></div>'
+        f'<div class="bar {bar_kind}" role="img" aria-label="{share}">'
         f'<div style="width: {fraction * 100:.1f}%"></div></div>'
         f'<p class="meta">{meta_html}</p>'
         "</header>"
@@ -139,7 +145,7 @@ def _errors(result: SubmissionResult) -> str:
         return ""
     parts = ['<section class="errors">']
     if compile_errors:
-        parts.append("<h2>Your shaders did not compile</h2><pre>")
+        parts.append("<h2>" + e(_("Your shaders did not compile")) + "</h2><pre>")
         lines = []
         for v in compile_errors:
             line = wording.error_line(v)
@@ -148,7 +154,7 @@ def _errors(result: SubmissionResult) -> str:
             lines.extend(e(code) for code in wording.error_block(v).split("\n")[1:])  # the lines it points at
         parts.append("\n".join(lines) + "</pre>")
     if others:
-        parts.append(f"<h2>{'Other problems' if compile_errors else 'Problems'}</h2><ul>")
+        parts.append("<h2>" + e(_("Other problems") if compile_errors else _("Problems")) + "</h2><ul>")
         parts.extend(f"<li>{e(wording.error_line(v))}</li>" for v in others)
         parts.append("</ul>")
     parts.append("</section>")
@@ -167,7 +173,7 @@ def _findings(result: SubmissionResult) -> str:
 def _overview(checks: list[CheckResult], with_card: set[str], result: SubmissionResult) -> str:
     rows = []
     for c in checks:
-        hidden = ' <span class="badge hidden">hidden</span>' if c.hidden else ""
+        hidden = ' <span class="badge hidden">' + e(_("hidden")) + "</span>" if c.hidden else ""
         diag = "" if c.passed else wording.diagnosis(c, result)
         name = f'<a href="#{_anchor(c)}">{e(c.id)}</a>' if c.id in with_card else e(c.id)
         rows.append(
@@ -179,36 +185,39 @@ def _overview(checks: list[CheckResult], with_card: set[str], result: Submission
             f'<td class="diag">{e(diag)}</td></tr>'
         )
     return (
-        '<section class="overview"><h2>Checks</h2><div class="scroll"><table><thead><tr><th>Check</th><th>Status</th>'
-        '<th class="num">Points</th><th class="num">Max error</th><th class="num">Mean error</th>'
-        '<th class="num">Bad pixels</th><th>Diagnosis</th></tr></thead>'
+        '<section class="overview"><h2>' + e(_("Checks")) + '</h2><div class="scroll"><table><thead><tr>'
+        + "".join(f'<th{cls}>{e(word)}</th>' for cls, word in (
+            ("", _("Check")), ("", _("Status")), (' class="num"', _("Points")), (' class="num"', _("Max error")),
+            (' class="num"', _("Mean error")), (' class="num"', _("Bad pixels")), ("", _("Diagnosis"))))
+        + "</tr></thead>"
         f'<tbody>{"".join(rows)}</tbody></table></div></section>'
     )
 
 
 def _figures(check: CheckResult) -> str:
     rows = []
-    for key, (_, label, _) in wording.METRICS.items():
+    for key, (_short, label, _format) in wording.METRICS.items():
         if key in check.metrics:
-            rows.append(f'<tr><th>{e(label)}</th><td class="num">{e(wording.metric(check.metrics, key))}</td></tr>')
-    rows.append(f'<tr><th>Run time</th><td class="num">{e(wording.seconds(check.time_s))}</td></tr>')
+            rows.append(f'<tr><th>{e(_(label))}</th><td class="num">{e(wording.metric(check.metrics, key))}</td></tr>')
+    run_time = e(_("Run time"))
+    rows.append(f'<tr><th>{run_time}</th><td class="num">{e(wording.seconds(check.time_s))}</td></tr>')
     return '<table class="figures">' + "".join(rows) + "</table>"
 
 
 def _caption(name: str, check: CheckResult) -> str:
     text = f"<b>{e(wording.image_caption(name))}</b>"
     if name == "error" and "max_error" not in check.metrics and "coverage_mismatch" in check.metrics:
-        text += "white: covered in one picture only (the geometry differs)"  # a geometry failure
+        text += e(_("white: covered in one picture only (the geometry differs)"))  # a geometry failure
     elif name == "error":
         scale = check.metrics.get("heatmap_max")
-        top = f"yellow: {wording.level(scale)} or more" if scale else "bright: large error"
-        text += f"heatmap, black: no error, {e(top)}; grey: not compared"
+        top = _("yellow: {level} or more").format(level=wording.level(scale)) if scale else _("bright: large error")
+        text += e(_("heatmap, black: no error, {top}; grey: not compared").format(top=top))
     elif name == "dont_care":
-        text += "magenta: left out of the comparison"
+        text += e(_("magenta: left out of the comparison"))
     elif name == "marked":
-        text += "cyan squares: the pixels over the threshold"
+        text += e(_("cyan squares: the pixels over the threshold"))
     elif name.startswith("alpha:"):
-        text += "white: alpha 1 or more, black: alpha 0; blue: nothing drawn"
+        text += e(_("white: alpha 1 or more, black: alpha 0; blue: nothing drawn"))
     return text
 
 
@@ -217,18 +226,19 @@ def _image(name: str, path: str, check: CheckResult) -> str:
         src = png_data_uri(path=path)
         body = f'<img src="{src}" alt="{e(wording.image_caption(name))}">'
     except OSError:
-        body = '<div class="missing">image not available</div>'
+        body = '<div class="missing">' + e(_("image not available")) + "</div>"
     return f"<figure>{body}<figcaption>{_caption(name, check)}</figcaption></figure>"
 
 
 def _card(check: CheckResult) -> str:
     kind = "pass" if check.passed else "fail"
-    hidden = '<span class="badge hidden">hidden</span>' if check.hidden else ""
+    hidden = '<span class="badge hidden">' + e(_("hidden")) + "</span>" if check.hidden else ""
     context = []
     if check.scene:
-        context.append(f"scene <code>{e(check.scene)}</code>")
+        context.append(e(_("scene")) + f" <code>{e(check.scene)}</code>")
     if check.term:
-        context.append(f"term <code>{e(check.term)}</code>")
+        context.append(e(_("term")) + f" <code>{e(check.term)}</code>")
+    points = e(_("{points} points").format(points=wording.points(check.score, check.max_score)))
     diagnoses = "".join(
         f'<li class="{"first" if i == 0 else ""}">{e(wording.diagnosis_line(d))}</li>'
         for i, d in enumerate(check.diagnoses)
@@ -238,7 +248,7 @@ def _card(check: CheckResult) -> str:
         f'<article class="card {kind}" id="{_anchor(check)}">'
         f'<div class="card-head"><h3>{e(check.title or check.id)}</h3>'
         f"<code>{e(check.id)}</code>{_badge(check.passed)}{hidden}"
-        f'<span class="pts">{e(wording.points(check.score, check.max_score))} points</span>'
+        f'<span class="pts">{points}</span>'
         f'<span class="time">{e(wording.seconds(check.time_s))}</span></div>'
         + (f'<p class="context">{" · ".join(context)}</p>' if context else "")
         + (f'<p class="message">{e(check.message)}</p>' if check.message else "")
@@ -248,13 +258,17 @@ def _card(check: CheckResult) -> str:
     )
 
 
-def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_hidden: bool = True) -> str:
-    """The whole page as one string."""
-    title = title or f"glgrade report: {result.lab}"
+def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_hidden: bool = True,
+                lang: Optional[str] = None) -> str:
+    """The whole page as one string, in ``lang`` (i18n.py; None: the language already spoken)."""
+    if lang is not None:
+        with speaking(lang):
+            return render_html(result, title=title, show_hidden=show_hidden)
+    title = title or _("glgrade report: {lab}").format(lab=result.lab)
     checks = wording.shown_checks(result, show_hidden)
     parts = [
         "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
+        f'<html lang="{e(current().code)}"><head><meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         f"<title>{e(title)}</title><style>{CSS}</style></head><body><main>",
         _summary(result, title),
@@ -267,13 +281,14 @@ def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_h
         parts.append(_overview(checks, {c.id for c in graded}, result))
         parts.extend(_card(c) for c in graded)
     if len(checks) < len(result.checks):
-        parts.append(f'<p class="note">{e(wording.hidden_summary(result.checks))} Their details are not shown.</p>')
+        parts.append('<p class="note">' + e(wording.hidden_summary(result.checks) + " " + _("Their details are not shown."))
+                     + "</p>")
     if result.skipped:
-        parts.append('<section class="skipped"><h2>Not checked</h2><ul>')
+        parts.append('<section class="skipped"><h2>' + e(_("Not checked")) + "</h2><ul>")
         parts.extend(f"<li>{e(s)}</li>" for s in result.skipped)
         parts.append("</ul></section>")
     version = f" {result.grader_version}" if result.grader_version else ""
-    parts.append(f"<footer>Made by glgrade{e(version)}.</footer></main></body></html>")
+    parts.append("<footer>" + e(_("Made by glgrade{version}.").format(version=version)) + "</footer></main></body></html>")
     return "\n".join(p for p in parts if p)
 
 

@@ -80,13 +80,13 @@ def _count(x: float) -> str:
 
 # metric key -> (short label, long label, formatter), in the order reports show them
 METRICS = {
-    "max_error": ("max", "Largest error", level),
-    "mean_error": ("mean", "Mean error", level),
-    "bad_fraction": ("bad", "Pixels over threshold", _percent),
-    "coverage_mismatch": ("coverage off", "Coverage mismatch", _percent),
-    "compared_pixels": ("compared", "Compared pixels", _count),
-    "dont_care_pixels": ("don't-care", "Don't-care pixels", _count),
-    "severity": ("severity", "Severity (1 = at the limit)", number),
+    "max_error": ("max", N_("Largest error"), level),
+    "mean_error": ("mean", N_("Mean error"), level),
+    "bad_fraction": ("bad", N_("Pixels over threshold"), _percent),
+    "coverage_mismatch": ("coverage off", N_("Coverage mismatch"), _percent),
+    "compared_pixels": ("compared", N_("Compared pixels"), _count),
+    "dont_care_pixels": ("don't-care", N_("Don't-care pixels"), _count),
+    "severity": ("severity", N_("Severity (1 = at the limit)"), number),
 }
 FIGURES = ("max_error", "mean_error", "bad_fraction", "coverage_mismatch")
 
@@ -201,8 +201,8 @@ def submission_findings(result: SubmissionResult) -> list:
 
 def findings_heading(result: SubmissionResult) -> str:
     if all(c.passed for c in result.checks) and not result.errors:
-        return "Every check passes; one thing is still wrong"
-    return "What is wrong, first"
+        return _("Every check passes; one thing is still wrong")
+    return _("What is wrong, first")
 
 
 def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str:
@@ -393,19 +393,19 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
 def image_caption(name: str) -> str:
     """The caption of an image of CheckResult.images."""
     fixed = {
-        "reference": "Reference",
-        "student": "Your shader",
-        "error": "Error",
-        "dont_care": "Don't-care pixels",
-        "marked": "Your shader, failing pixels marked",
-        "alpha:reference": "Reference alpha",
-        "alpha:student": "Your alpha",
+        "reference": N_("Reference"),
+        "student": N_("Your shader"),
+        "error": N_("Error"),
+        "dont_care": N_("Don't-care pixels"),
+        "marked": N_("Your shader, failing pixels marked"),
+        "alpha:reference": N_("Reference alpha"),
+        "alpha:student": N_("Your alpha"),
     }
     if name in fixed:
-        return fixed[name]
+        return _(fixed[name])
     if name.startswith("mutant:"):
-        return f"Closest known mistake: {name.split(':', 1)[1]}"
-    words = {"student": "your shader", "reference": "reference"}
+        return _("Closest known mistake: {mistake}").format(mistake=name.split(":", 1)[1])
+    words = {"student": _("your shader"), "reference": _("reference")}
     parts = [words.get(p, p.replace("_", " ").replace("-", " ")) for p in name.split(":")]
     text = " — ".join(parts)
     return text[:1].upper() + text[1:]

@@ -3,6 +3,7 @@ catalogue, the language chosen by --lang, the lab, the locale, English the fallb
 numbers in the language's digits."""
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -15,7 +16,7 @@ from grader.report import i18n, wording
 from grader.report.csv_report import grade_row
 
 ROOT = Path(__file__).resolve().parents[2]
-MARKED = ("grader/report/console.py", "grader/report/wording.py")  # the terminal report's words
+MARKED = ("grader/report/console.py", "grader/report/wording.py", "grader/report/html.py")  # the marked reports
 KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
 
 
@@ -118,3 +119,33 @@ def test_a_labs_feedback_language_is_read_and_checked(tmp_path):
     (folder / "lab.toml").write_text(source + '\n[feedback]\nlangauge = "cs"\n')
     with pytest.raises(LabError, match="did you mean"):
         load_lab(folder / "lab.toml")
+
+
+def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
+    """The HTML report's own words in Czech, numbers with a decimal comma, every picture decoded."""
+    from test_report_browser import CHROMIUM, shown
+
+    from grader.diagnose.submission import write_reference_submission
+    from grader.grading.session import GradingSession
+    from grader.io.labs import find_lab
+    from grader.report.html import write_html
+
+    if CHROMIUM is None:
+        pytest.skip("needs Chromium (scripts/setup.sh installs it)")
+    lab = find_lab("lighting-terms")
+    folder = write_reference_submission(lab, tmp_path / "student", "half-vector-not-normalized")
+    result = GradingSession(ctx).grade(lab, folder, artifacts=tmp_path / "pictures")
+    page = write_html(result, tmp_path / "report.html", lang="cs")
+    assert '<html lang="cs">' in page.read_text(encoding="utf-8")
+    seen = shown(page, 1280)
+    assert seen["undecoded"] == []
+    text = seen["text"]
+    for word in ("Kontroly", "Největší chyba", "Průměrná chyba", "Chybné pixely", "Váš shader", "tepelná mapa",
+                 "vypadá přesně jako", "bodů", "Doba běhu"):
+        assert word.casefold() in text.casefold(), word  # table headers are shown in capitals
+    # the report's figures have a decimal comma ...
+    cells = re.findall(r'<td class="num">([^<]*)</td>', page.read_text(encoding="utf-8"))
+    decimals = [c for c in cells if re.search(r"\d[.,]\d", c)]
+    assert decimals and all("," in c and "." not in c for c in decimals), decimals
+    # ... and what grading wrote stays as it was written (docs/languages.md)
+    assert "normalize(l + v)" in text
