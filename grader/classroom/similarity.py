@@ -269,11 +269,15 @@ def lab_files_of(folder: Path, lab_files: Sequence[str]) -> list[tuple[str, str]
 def class_similarity(work: Path, students: Iterable[str], lab) -> Optional[list[SimilarPair]]:
     """The similar pairs of the students' safe copies under ``work`` for ``lab`` (a LabSpec);
     None when copydetect is not installed (the ``teacher`` extra)."""
-    try:
-        import copydetect  # noqa: F401
-    except ImportError:
+    import importlib.util
+
+    if importlib.util.find_spec("copydetect") is None:  # found, not imported: importing it takes pyplot
         return None
     from ..io.shaders import reference_texts
+
+    students = list(students)
+    if len(students) < 2:
+        return []
 
     starter = lab_files_of(lab.root / "starter", lab.files)
     references = list(reference_texts().values())
