@@ -20,7 +20,7 @@ from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.text import printable_tree
 from . import wording
-from .i18n import _, ngettext, speaking
+from .i18n import _, speaking
 
 
 def _status(passed: bool) -> Text:

@@ -4,10 +4,8 @@ maths, and each sentence once in the platforms' outputs."""
 from __future__ import annotations
 
 import re
-import shutil
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from grader.diagnose.fitting import attenuation_text, polynomial
