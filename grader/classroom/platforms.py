@@ -108,6 +108,7 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
     the lab's points when the lab could be loaded).
     """
     from ..report.gradescope import grader_failed_results, gradescope_results, write_gradescope
+    from ..report.i18n import resolve
 
     t0 = time.monotonic()
     max_score = 0.0
@@ -117,7 +118,8 @@ def gradescope_main(*, lab: str, submission: Path = GRADESCOPE_SUBMISSION, resul
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
             result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,
                                       include_hidden=hidden, seed=_seed(seed))
-        d = gradescope_results(result, show_hidden_after_due=True)
+        # The lab's language ([feedback] language), never the autograder image's locale.
+        d = gradescope_results(result, show_hidden_after_due=True, lang=resolve(None, spec.feedback_language, {}))
     except Exception as exc:  # never an empty result: the student sees that the grader failed
         d = grader_failed_results(_grader_failed(exc), max_score)
         d["execution_time"] = round(time.monotonic() - t0, 3)

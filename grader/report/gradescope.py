@@ -17,11 +17,12 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Optional
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from . import wording
 from .budget import bounded
+from .i18n import _, speaking
 
 # Gradescope documents no size limit, but a page of a megabyte of compiler errors helps nobody and
 # uploads slowly: the file is kept under PrairieLearn's limit too, with what was cut said where.
@@ -34,7 +35,7 @@ def _check_output(c: CheckResult) -> str:
     lines = [c.message] if c.message else []
     fig = wording.figures(c)
     if fig:
-        lines.append(f"Figures: {fig}")
+        lines.append(_("Figures: {figures}").format(figures=fig))
     lines.extend(wording.diagnosis_lines(c))
     return "\n".join(lines)
 
@@ -62,22 +63,26 @@ def _error_test(name: str, verdicts: list[Verdict], max_score: float) -> dict[st
     }
 
 
-def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool = True) -> dict[str, Any]:
-    """The results.json dict.
+def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool = True,
+                       lang: Optional[str] = None) -> dict[str, Any]:
+    """The results.json dict, its words in ``lang`` (i18n.py; None: the language already spoken).
 
     The points no check accounts for (all of them when the shaders did not
     compile) go to the first error test, so the total out of is always the lab's.
     """
+    if lang is not None:
+        with speaking(lang):
+            return gradescope_results(result, show_hidden_after_due=show_hidden_after_due)
     hidden_visibility = "after_due_date" if show_hidden_after_due else "after_published"  # never "hidden": see above
     unaccounted = max(wording.finite(result.max_score) - sum(wording.finite(c.max_score) for c in result.checks), 0.0)
     public = replace(result, errors=wording.public_errors(result))  # what visible tests may say
     tests: list[dict[str, Any]] = []
     compile_errors = wording.compile_errors(public)
     if compile_errors:
-        tests.append(_error_test("Shaders compile", compile_errors, unaccounted))
+        tests.append(_error_test(_("Shaders compile"), compile_errors, unaccounted))
         unaccounted = 0.0
     for v in wording.other_errors(public):
-        tests.append(_error_test(f"Problem: {v.id}", [v], unaccounted))
+        tests.append(_error_test(_("Problem: {id}").format(id=v.id), [v], unaccounted))
         unaccounted = 0.0
     tests.extend(_check_test(c, i, hidden_visibility) for i, c in enumerate(result.checks, start=1))
 
@@ -85,7 +90,7 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
     output.extend(wording.error_line(v) for v in public.errors)
     skipped = wording.public_skipped(result)
     if skipped:
-        output.append("Not checked:")
+        output.append(_("Not checked:"))
         output.extend(f"- {s}" for s in skipped)
     return {
         "score": wording.finite(result.score),

@@ -161,9 +161,9 @@ def diagnosis_lines(check: CheckResult) -> list[str]:
     for d in check.diagnoses:
         said = d.message.strip().rstrip(".")
         if said and said in check.message:
-            lines.append(f"Mistake named above: {d.id} ({CONFIDENCE[d.confidence]})")
+            lines.append(_("Mistake named above: {mistake} ({how})").format(mistake=d.id, how=_(CONFIDENCE[d.confidence])))
         else:
-            lines.append(f"Looks like: {diagnosis_line(d)}")
+            lines.append(_("Looks like: {diagnosis}").format(diagnosis=diagnosis_line(d)))
     return lines
 
 
@@ -374,15 +374,17 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     n_hidden = len(result.checks) - len(checks)
     n_pass = sum(c.passed for c in checks)
     if n_hidden:
-        text = f"{result.lab}: {n_pass} of {len(checks)} visible checks passed"
-        text += f"; {n_hidden} hidden {'check is' if n_hidden == 1 else 'checks are'} graded too."
+        text = _("{lab}: {passed} of {checks} visible checks passed").format(
+            lab=result.lab, passed=n_pass, checks=len(checks))
+        text += ngettext("; {n} hidden check is graded too.", "; {n} hidden checks are graded too.",
+                         n_hidden).format(n=n_hidden)
     else:
-        text = f"{result.lab}: {points(result.score, result.max_score)} points"
-        text += f", {n_pass} of {len(checks)} checks passed." if checks else "."
+        text = _("{lab}: {points} points").format(lab=result.lab, points=points(result.score, result.max_score))
+        text += _(", {passed} of {checks} checks passed.").format(passed=n_pass, checks=len(checks)) if checks else "."
     shown = result if show_hidden else replace(result, errors=public_errors(result))
     problems = sorted({v.id for v in compile_errors(shown) + other_errors(shown)})
     if problems:
-        text += " Problems: " + ", ".join(problems) + "."
+        text += " " + _("Problems: {ids}.").format(ids=", ".join(problems))
     # What is judged once for the whole submission (alpha, inputs never written) is said
     # here, where every platform's output begins, since no single check carries it.
     for f in result.findings:

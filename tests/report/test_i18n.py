@@ -16,7 +16,7 @@ from grader.report import i18n, wording
 from grader.report.csv_report import grade_row
 
 ROOT = Path(__file__).resolve().parents[2]
-MARKED = ("grader/report/console.py", "grader/report/wording.py", "grader/report/html.py")  # the marked reports
+MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope"))  # the marked reports
 KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
 
 
@@ -149,3 +149,15 @@ def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
     assert decimals and all("," in c and "." not in c for c in decimals), decimals
     # ... and what grading wrote stays as it was written (docs/languages.md)
     assert "normalize(l + v)" in text
+
+
+def test_gradescopes_words_in_czech_and_english_by_default(some_fail):
+    from grader.report.gradescope import gradescope_results
+
+    czech = gradescope_results(some_fail, lang="cs")
+    assert czech["output"].startswith("phong: 2/6 bodů, prošlo 1 z 3 kontrol.")
+    assert any(t["output"].startswith("The picture differs") and "\nHodnoty: max 181,0/255" in t["output"]
+               for t in czech["tests"])  # grading's sentence as written, the report's words and digits Czech
+    assert czech["score"] == 2.0  # numbers stored as numbers
+    english = gradescope_results(some_fail)
+    assert english["output"].startswith("phong: 2/6 points, 1 of 3 checks passed.")
