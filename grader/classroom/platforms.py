@@ -141,6 +141,7 @@ def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results
     rule); a grader failure is ``gradable: false`` too, so that it costs the
     student no attempt, with a message saying the grader failed.
     """
+    from ..report.i18n import resolve
     from ..report.prairielearn import prairielearn_results, write_prairielearn
 
     try:
@@ -148,7 +149,8 @@ def prairielearn_main(*, lab: str, student: Path = PRAIRIELEARN_STUDENT, results
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
             result = grade_submission(spec, student, Path(work), timeout=timeout, memory_mb=memory_mb,
                                       include_hidden=hidden, seed=_seed(seed), artifacts=Path(work) / "images")
-            d = prairielearn_results(result)  # reads the pictures before the folder goes
+            # reads the pictures before the folder goes; in the lab's language, not the image's locale
+            d = prairielearn_results(result, lang=resolve(None, spec.feedback_language, {}))
     except Exception as exc:
         message = _grader_failed(exc)
         d = {

@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Optional
 
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
 from ..model.verdicts import NOT_BUILT, Fault, VerdictKind
 from . import wording
+from .i18n import _, speaking
 from .budget import bounded
 
 FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
@@ -42,21 +43,21 @@ def _dumps(d: dict[str, Any]) -> str:
 def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
     if c.hidden and not show_hidden:  # no id, scene, figures or points: only that it passed
         return {
-            "name": "hidden check",
-            "message": "passed" if c.passed else "failed",
-            "output": "The details of hidden checks are not shown.",
+            "name": _("hidden check"),
+            "message": _("passed") if c.passed else _("failed"),
+            "output": _("The details of hidden checks are not shown."),
         }
     output = [c.message] if c.message else []
     fig = wording.figures(c)
     if fig:
-        output.append(f"Figures: {fig}")
+        output.append(_("Figures: {figures}").format(figures=fig))
     output.extend(wording.diagnosis_lines(c))
     return {
         "name": c.id,
         "description": c.title,
         "points": wording.finite(c.score),
         "max_points": wording.finite(c.max_score),
-        "message": "Passed." if c.passed else wording.diagnosis(c),
+        "message": _("Passed.") if c.passed else wording.diagnosis(c),
         "output": "\n".join(output),
     }
 
@@ -99,13 +100,18 @@ def _add_images(d: dict[str, Any], checks: list[CheckResult], max_image_bytes: i
 
 
 def prairielearn_results(
-    result: SubmissionResult, *, max_image_bytes: int = 900_000, show_hidden: bool = False
+    result: SubmissionResult, *, max_image_bytes: int = 900_000, show_hidden: bool = False,
+    lang: Optional[str] = None,
 ) -> dict[str, Any]:
-    """The results.json dict, under 1 MB whatever the images.
+    """The results.json dict, under 1 MB whatever the images, its words in ``lang`` (i18n.py;
+    None: the language already spoken).
 
     ``max_image_bytes`` bounds the images' data URIs together; hidden checks
     count but show only passed/failed unless ``show_hidden``.
     """
+    if lang is not None:
+        with speaking(lang):
+            return prairielearn_results(result, max_image_bytes=max_image_bytes, show_hidden=show_hidden)
     errors = result.errors if show_hidden else wording.public_errors(result)
     skipped = result.skipped if show_hidden else wording.public_skipped(result)
     blocking = [v for v in errors if v.id in NOT_GRADABLE]
@@ -116,7 +122,8 @@ def prairielearn_results(
         "gradable": not blocking,
         "score": min(max(score, 0.0), 1.0),
         "message": wording.summary(result, show_hidden=show_hidden),
-        "output": "\n".join([wording.error_line(v) for v in errors] + [f"Not checked: {s}" for s in skipped]),
+        "output": "\n".join([wording.error_line(v) for v in errors]
+                            + [_("Not checked: {reason}").format(reason=s) for s in skipped]),
         "tests": tests,
         "images": [],
     }
@@ -126,10 +133,8 @@ def prairielearn_results(
     failed = [c for c in result.checks if not c.passed and (show_hidden or not c.hidden)]
     left_out, shrunk = _add_images(d, failed, max_image_bytes)
     if left_out or shrunk:
-        d["message"] += (
-            f" To keep the result under PrairieLearn's 1 MB limit, {shrunk} image(s) are shown at a reduced size"
-            f" and {left_out} left out."
-        )
+        d["message"] += " " + _("To keep the result under PrairieLearn's 1 MB limit, {shrunk} image(s) are shown "
+                                "at a reduced size and {left_out} left out.").format(shrunk=shrunk, left_out=left_out)
     return d
 
 

@@ -16,7 +16,7 @@ from grader.report import i18n, wording
 from grader.report.csv_report import grade_row
 
 ROOT = Path(__file__).resolve().parents[2]
-MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope"))  # the marked reports
+MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope", "prairielearn"))  # the marked reports
 KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
 
 
@@ -161,3 +161,12 @@ def test_gradescopes_words_in_czech_and_english_by_default(some_fail):
     assert czech["score"] == 2.0  # numbers stored as numbers
     english = gradescope_results(some_fail)
     assert english["output"].startswith("phong: 2/6 points, 1 of 3 checks passed.")
+
+
+def test_prairielearns_words_in_czech(some_fail):
+    from grader.report.prairielearn import prairielearn_results
+
+    czech = prairielearn_results(some_fail, lang="cs")
+    assert czech["message"].startswith("phong: 2/6 bodů, prošlo 1 z 3 kontrol.")
+    assert czech["tests"][0]["message"] == "Prošlo." and "Hodnoty: " in czech["tests"][1]["output"]
+    assert prairielearn_results(some_fail)["tests"][0]["message"] == "Passed."
