@@ -468,12 +468,16 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
         paths = {"grades": _atomic(out_dir / "grades.csv",
                                    lambda p: write_grades_csv(results, p, columns, names=names))}
         if feedback:
+            from ..report.i18n import resolve
+
+            # The students' pages speak the lab's [feedback] language (the teacher's locale decides nothing).
+            language = resolve(None, getattr(lab, "feedback_language", None), {})
             folder = out_dir / "feedback"
             for student, result in results:
                 _atomic(folder / f"{student}.json", lambda p: _write_feedback_json(student, names[student], result, p))
                 title = f"{lab_id}: {shown[student]}"
                 _atomic(folder / f"{student}.html",
-                        lambda p: write_html(_with_existing_images(result), p, title=title))
+                        lambda p: write_html(_with_existing_images(result), p, title=title, lang=language))
             if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
                 _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder

@@ -167,3 +167,12 @@ def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(gradi
     with (tmp_path / "grades.csv").open(encoding="utf-8") as f:
         header = next(csv.reader(f))
     assert header == ["student", "submission", "score", "max_score", *[c.id for c in lab.checks]]  # nothing added
+    assert '<html lang="en">' in (tmp_path / "feedback" / "ann.html").read_text()
+    # a lab whose students read Czech: their feedback pages are Czech, the teacher's class report is not
+    from dataclasses import replace
+
+    with Store(tmp_path / "results.sqlite") as store:
+        export_batch(tmp_path, lab.id, store=store, lab=replace(lab, feedback_language="cs"))
+    ann = (tmp_path / "feedback" / "ann.html").read_text()
+    assert '<html lang="cs">' in ann and "Kontroly" in ann and "Ann Novák" in ann
+    assert '<html lang="en">' in (tmp_path / "class-report.html").read_text()
