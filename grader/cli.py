@@ -110,12 +110,20 @@ def scenes_command(subdir) -> None:
 @main.command("info")
 def info_command() -> None:
     """Show the OpenGL renderer glgrade would use."""
-    from .gl.context import create_context, renderer_info
+    import os
 
+    from .gl.context import create_context, renderer_info
+    from .isolation.spawn import WORKER_ENV
+
+    # Shaders are graded in workers whose environment sets llvmpipe's options (WORKER_ENV: 4-wide
+    # vectors, "128 bits" in its name); the renderer shown is theirs, as every report names it.
+    for name, value in WORKER_ENV.items():
+        os.environ.setdefault(name, value)
     ctx = create_context()
     info = renderer_info(ctx)
     click.echo(f"GL_RENDERER: {info.renderer}\nGL_VERSION:  {info.version}\nGL_VENDOR:   {info.vendor}\n"
                f"EGL device:  {ctx.egl_device.describe()} (glgrade doctor says more)")
+    click.echo("as the grading workers run it: " + " ".join(f"{k}={os.environ[k]}" for k in WORKER_ENV))
 
 
 def _spawn_worker(env=None):
@@ -152,16 +160,21 @@ def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worke
                                   artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
 
 
-def _report(result, outputs: dict, hidden) -> None:
+def _report(result, outputs: dict, hidden, lang=None) -> None:
     """Every sink of report/sinks.py that this result goes to: the terminal and the environment's
-    (GitHub's) always, a file sink when its option named a path (``outputs``: sink name -> path)."""
+    (GitHub's) always, a file sink when its option named a path (``outputs``: sink name -> path);
+    in ``lang`` (report/i18n.py; None: the language already spoken) where a sink is translated."""
+    from contextlib import nullcontext
+
+    from .report.i18n import speaking
     from .report.sinks import sinks
 
-    for sink in sinks():
-        if sink.kind in ("terminal", "environment"):
-            sink.write_result(result, None, show_hidden=hidden)
-        elif sink.kind == "file" and outputs.get(sink.name):
-            sink.write_result(result, outputs[sink.name], show_hidden=hidden)
+    with speaking(lang) if lang else nullcontext():
+        for sink in sinks():
+            if sink.kind in ("terminal", "environment"):
+                sink.write_result(result, None, show_hidden=hidden)
+            elif sink.kind == "file" and outputs.get(sink.name):
+                sink.write_result(result, outputs[sink.name], show_hidden=hidden)
 
 
 class _WithFileSinks(click.Command):
@@ -204,8 +217,11 @@ class _WithFileSinks(click.Command):
 @click.option("--repair-budget", "repair_budget", type=click.FloatRange(min=0.0, max=600.0), default=None,
               metavar="S", help="seconds spent looking for the edit of your code that makes a failing check pass "
               "(default 2; 0: none)")
+@click.option("--lang", "lang", metavar="LANG", default=None, callback=lambda ctx, param, value: _language(value),
+              help="the terminal report's language, e.g. cs (default: the lab's [feedback] language, else the "
+                   "locale, else English)")
 def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, watch, watch_runs, interface,
-                  renderer, repair_budget) -> None:
+                  renderer, repair_budget, lang) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     from .commands.cache import untrusted_cache_note
 
@@ -223,16 +239,34 @@ def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, 
         artifacts = Path(tmp) if images else None
         if watch:
             result = _watch(worker, lab, submission, outputs, timeout, hidden, seed, artifacts, not no_diagnose,
-                            watch_runs, interface, repair_budget)
+                            watch_runs, interface, repair_budget, lang)
         else:
             spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker,
                                   interface, repair_budget)
-            _report(result, outputs, hidden)
+            _report(result, outputs, hidden, _spoken(lang, spec))
     sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
 
+def _language(value):
+    """``--lang``: a language glgrade has a catalogue for (report/i18n.py)."""
+    if value is None:
+        return None
+    from .report.i18n import _base, available
+
+    if _base(value) not in available():
+        raise click.BadParameter(f"{value!r}: glgrade speaks {', '.join(available())}")
+    return _base(value)
+
+
+def _spoken(lang, spec) -> str:
+    """The report's language: --lang, else the lab's [feedback] language, else the locale."""
+    from .report.i18n import resolve
+
+    return resolve(lang, getattr(spec, "feedback_language", None))
+
+
 def _watch(worker, lab_id, submission, outputs, timeout, hidden, seed, artifacts, diagnose, max_runs, interface=None,
-           repair_budget=None):
+           repair_budget=None, lang=None):
     import time
 
     from .isolation.watch import watch
@@ -250,7 +284,7 @@ def _watch(worker, lab_id, submission, outputs, timeout, hidden, seed, artifacts
         if files:
             click.echo(f"\n-- {time.strftime('%H:%M:%S')} {', '.join(files[:5])}{' ...' if len(files) > 5 else ''} "
                        "changed: graded again")
-        _report(result, outputs, hidden)
+        _report(result, outputs, hidden, _spoken(lang, lab))
         if max_runs is None or runs[0] < max_runs:
             click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
 

@@ -41,8 +41,9 @@ from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
+from .similarity import class_similarity
 from .store import DB_NAME, Store, StoredSubmission, lock_note
-from .unpack import decode_name
+from .unpack import decode_name, display_name
 from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
                      without_server_paths)
 
@@ -480,23 +481,33 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
         rows = store.latest_all(lab_id)
         results = [(r.student, r.result) for r in rows]
         names = {r.student: r.name or "" for r in rows}
+        # The name a person reads (José García, not Jose_Garcia~3b20dc8a) in the class report and
+        # the feedback's title; ids stay in file names and the CSV's student column.
+        shown = {student: display_name(name) or student for student, name in names.items()}
         columns = check_columns(store, lab_id, lab, include_hidden)
         gradebook = sink("csv").load()  # the class sink of report/sinks.py
         paths = {"grades": _atomic(out_dir / "grades.csv",
                                    lambda p: gradebook.write_class(results, p, columns, names=names))}
         if feedback:
+            from ..report.i18n import resolve
+
+            # The students' pages speak the lab's [feedback] language (the teacher's locale decides nothing).
+            language = resolve(None, getattr(lab, "feedback_language", None), {})
             folder = out_dir / "feedback"
             for student, result in results:
                 _atomic(folder / f"{student}.json", lambda p: _write_feedback_json(student, names[student], result, p))
-                title = f"{lab_id}: {names[student] or student}"
+                title = f"{lab_id}: {shown[student]}"
                 _atomic(folder / f"{student}.html",
-                        lambda p: write_html(_with_existing_images(result), p, title=title))
+                        lambda p: write_html(_with_existing_images(result), p, title=title, lang=language))
             if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
                 _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder
+        # Every pair of the class, on the files as submitted (their safe copies); grades.csv is not
+        # touched by it.  None (no section) without the `teacher` extra's copydetect.
+        similar = class_similarity(out_dir / "work", [s for s, _ in results], lab) if lab is not None else None
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",
-            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns,
+            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
                                          feedback="feedback" if feedback else None))
         paths["database"] = store.path
         return paths

@@ -112,6 +112,7 @@ def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Pa
     that it costs the student no attempt), never an empty file.
     """
     from ..io.labs import find_lab
+    from ..report.i18n import resolve, speaking
     from ..report.sinks import sink
 
     entry = sink(platform)
@@ -127,7 +128,10 @@ def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Pa
             result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,
                                       include_hidden=hidden, seed=_seed(seed),
                                       artifacts=Path(work) / "images" if entry.needs_images else None)
-            d = writer.platform_results(result)  # reads the pictures before the folder goes
+            # The lab's language ([feedback] language), never the autograder image's locale;
+            # reads the pictures before the folder goes.
+            with speaking(resolve(None, spec.feedback_language, {})):
+                d = writer.platform_results(result)
     except Exception as exc:  # never an empty result: the student sees that the grader failed
         d = writer.platform_failed(_grader_failed(exc, tell_instructor), max_score, time.monotonic() - t0)
     _write(writer.write_results, d, results)

@@ -44,6 +44,8 @@ from .locations import builtin_root, course_root, labs_dirs, reference_dirs, sce
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
              "description", "interface", "feedback"}
+_FEEDBACK_KEYS = {"language", "repairs"}
+_LANGUAGE = re.compile(r"[a-z]{2,3}(?:[_-][A-Za-z]{2})?")
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
 _CHECK_KEYS = {"id", "title", "points", "hidden", "mutants", "tolerance", "description"}
 # each kind of lab has its own kind of check, with its keys besides these (io/lab_kinds.py)
@@ -269,6 +271,12 @@ def load_lab(path: str | Path) -> LabSpec:
 
         interface = lab_profile(data["interface"], src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
 
+    feedback = _get(src, data, "feedback", dict, default={})
+    _unknown(src, "feedback.", feedback, _FEEDBACK_KEYS)
+    language = _get(src, feedback, "language", str, "feedback.", default=None)
+    if language is not None and not _LANGUAGE.fullmatch(language):
+        raise LabError(src, "feedback.language", f"{language!r} is not a language code (e.g. 'cs', 'en', 'pt_BR')")
+
     return LabSpec(
         id=lab_id,
         title=_get(src, data, "title", str, default=lab_id),
@@ -283,6 +291,7 @@ def load_lab(path: str | Path) -> LabSpec:
         description=_get(src, data, "description", str, default=""),
         interface=interface,
         repairs=_feedback(src, data),
+        feedback_language=language,
     )
 
 
@@ -292,7 +301,6 @@ REPAIR_MODES = ("line", "edit", "off")
 def _feedback(src: str, data: dict) -> str:
     """``[feedback] repairs``: how much of a verified repair the students see."""
     table = _get(src, data, "feedback", dict, default={})
-    _unknown(src, "feedback.", table, {"repairs"})
     mode = _get(src, table, "repairs", str, "feedback.", default="line")
     if mode not in REPAIR_MODES:
         raise LabError(src, "feedback.repairs", f"must be one of {', '.join(map(repr, REPAIR_MODES))}, got {mode!r}")

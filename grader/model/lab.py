@@ -101,6 +101,9 @@ class LabSpec:
     # [feedback] repairs: how much of a verified repair a student is shown: "line" (where, and
     # what kind of change), "edit" (the change itself) or "off"; a teacher's batch shows edits.
     repairs: str = "line"
+    # [feedback] language: the language the lab's students read their reports in (report/i18n.py);
+    # None: --lang or the locale decides
+    feedback_language: Optional[str] = None
 
     def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
         return replace(self, interface=profile, interface_ref=ref)

@@ -17,11 +17,12 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Optional
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from . import wording
 from .budget import bounded
+from .i18n import _, speaking
 
 # How Gradescope is told to show every text of the file: as the text it is.  Its other
 # formats (simple_format, md, html) read markup, so a shader's `#error <script>...` or a
@@ -40,8 +41,8 @@ def _check_output(c: CheckResult) -> str:
     lines = [c.message] if c.message else []
     fig = wording.figures(c)
     if fig:
-        lines.append(f"Figures: {fig}")
-    lines.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+        lines.append(_("Figures: {figures}").format(figures=fig))
+    lines.extend(wording.diagnosis_lines(c))
     return "\n".join(lines)
 
 
@@ -70,22 +71,26 @@ def _error_test(name: str, verdicts: list[Verdict], max_score: float) -> dict[st
     }
 
 
-def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool = True) -> dict[str, Any]:
-    """The results.json dict.
+def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool = True,
+                       lang: Optional[str] = None) -> dict[str, Any]:
+    """The results.json dict, its words in ``lang`` (i18n.py; None: the language already spoken).
 
     The points no check accounts for (all of them when the shaders did not
     compile) go to the first error test, so the total out of is always the lab's.
     """
+    if lang is not None:
+        with speaking(lang):
+            return gradescope_results(result, show_hidden_after_due=show_hidden_after_due)
     hidden_visibility = "after_due_date" if show_hidden_after_due else "after_published"  # never "hidden": see above
     unaccounted = max(wording.finite(result.max_score) - sum(wording.finite(c.max_score) for c in result.checks), 0.0)
     public = replace(result, errors=wording.public_errors(result))  # what visible tests may say
     tests: list[dict[str, Any]] = []
     compile_errors = wording.compile_errors(public)
     if compile_errors:
-        tests.append(_error_test("Shaders compile", compile_errors, unaccounted))
+        tests.append(_error_test(_("Shaders compile"), compile_errors, unaccounted))
         unaccounted = 0.0
     for v in wording.other_errors(public):
-        tests.append(_error_test(f"Problem: {v.id}", [v], unaccounted))
+        tests.append(_error_test(_("Problem: {id}").format(id=v.id), [v], unaccounted))
         unaccounted = 0.0
     tests.extend(_check_test(c, i, hidden_visibility) for i, c in enumerate(result.checks, start=1))
 
@@ -93,7 +98,7 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
     output.extend(wording.error_line(v) for v in public.errors)
     skipped = wording.public_skipped(result)
     if skipped:
-        output.append("Not checked:")
+        output.append(_("Not checked:"))
         output.extend(f"- {s}" for s in skipped)
     return {
         "score": wording.finite(result.score),

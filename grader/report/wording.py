@@ -14,6 +14,7 @@ from typing import Any, Iterable, Optional
 from ..model.findings import Finding
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.verdicts import Phase, VerdictKind
+from .i18n import N_, _, current, ngettext
 
 COMPILE_ERRORS = (VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR)
 # verdicts the pipeline adds for a failed check: reported with that check, not on their own
@@ -39,7 +40,7 @@ def number(x: float, digits: int = 2) -> str:
     text = f"{x:.{digits}f}"
     if "." in text:
         text = text.rstrip("0").rstrip(".")
-    return "0" if text == "-0" else text
+    return current().number("0" if text == "-0" else text)
 
 
 def points(score: float, max_score: float) -> str:
@@ -47,26 +48,30 @@ def points(score: float, max_score: float) -> str:
 
 
 def status(passed: bool) -> str:
-    return "PASS" if passed else "FAIL"
+    return _("PASS") if passed else _("FAIL")
 
 
 def seconds(t: float) -> str:
     if not math.isfinite(t):
         return "n/a"
-    return f"{t * 1000:.0f} ms" if t < 1.0 else f"{t:.2f} s"
+    return f"{t * 1000:.0f} ms" if t < 1.0 else current().number(f"{t:.2f} s")
 
 
 def level(x: float) -> str:
     """An error in display units (0..1) as 8-bit levels."""
     if not math.isfinite(x):
         return number(x)
-    return f"{x * 255:.1f}/255"
+    return current().number(f"{x * 255:.1f}/255")
 
 
 def _percent(x: float) -> str:
+    """A share as a percentage; a share that is not zero never reads "0%" (a failing check's
+    one bad pixel in 20,000 is 0.005%, not nothing)."""
     if not math.isfinite(x):
         return number(x)
-    return f"{x * 100:.2f}%".replace(".00%", "%")
+    if 0 < abs(x) * 100 < 0.01:
+        return current().number(f"{x * 100:.1g}%")
+    return current().number(f"{x * 100:.2f}%".replace(".00%", "%"))
 
 
 def _count(x: float) -> str:
@@ -75,15 +80,40 @@ def _count(x: float) -> str:
 
 # metric key -> (short label, long label, formatter), in the order reports show them
 METRICS = {
-    "max_error": ("max", "Largest error", level),
-    "mean_error": ("mean", "Mean error", level),
-    "bad_fraction": ("bad", "Pixels over threshold", _percent),
-    "coverage_mismatch": ("coverage off", "Coverage mismatch", _percent),
-    "compared_pixels": ("compared", "Compared pixels", _count),
-    "dont_care_pixels": ("don't-care", "Don't-care pixels", _count),
-    "severity": ("severity", "Severity (1 = at the limit)", number),
+    "max_error": ("max", N_("Largest error"), level),
+    "mean_error": ("mean", N_("Mean error"), level),
+    "bad_fraction": ("bad", N_("Pixels over threshold"), _percent),
+    "coverage_mismatch": ("coverage off", N_("Coverage mismatch"), _percent),
+    "compared_pixels": ("compared", N_("Compared pixels"), _count),
+    "dont_care_pixels": ("don't-care", N_("Don't-care pixels"), _count),
+    "severity": ("severity", N_("Severity (1 = at the limit)"), number),
 }
 FIGURES = ("max_error", "mean_error", "bad_fraction", "coverage_mismatch")
+
+
+# The figures a lighting check is held to, each with the metric of its limit (grading/lighting.py
+# records "<key>_limit" for a check that failed on lighting), in the order a report says them.
+LIMITED = {"bad_fraction": N_("the share of pixels over the per-pixel threshold"), "mean_error": N_("the mean error"),
+           "max_error": N_("the largest error")}
+
+
+def limits_failed(check: CheckResult) -> list[str]:
+    """The figures of ``check`` over their limits (keys of LIMITED); [] when it records none."""
+    m = check.metrics
+    return [k for k in LIMITED if f"{k}_limit" in m and k in m and m[k] > m[f"{k}_limit"]]
+
+
+def limit_note(check: CheckResult) -> str:
+    """For a failing check whose share of bad pixels is within its limit, so that its "Bad"
+    column reads as if it passed: which limit it failed ("" otherwise)."""
+    failed = limits_failed(check)
+    if check.passed or not failed or "bad_fraction" in failed:
+        return ""
+    m = check.metrics
+    parts = [_("{what} ({value}, over its limit of {limit})").format(
+        what=_(LIMITED[k]), value=metric(m, k), limit=METRICS[k][2](m[f"{k}_limit"])) for k in failed]
+    return _("It fails on {limits}; {bad_share} ({bad}) is within its limit.").format(
+        limits=_(" and ").join(parts), bad_share=_(LIMITED["bad_fraction"]), bad=metric(m, "bad_fraction"))
 
 
 def metric(metrics: dict[str, Any], key: str) -> str:
@@ -111,7 +141,7 @@ def figures(check: CheckResult) -> str:
 
 # How a diagnosis was reached: a mutant's picture ("exact", "resembles"), or behaviour (None:
 # probing and fitting, grader/grading/behaviour.py, whose message says what was measured).
-CONFIDENCE = {"exact": "looks exactly like", "resembles": "resembles", None: "matches"}
+CONFIDENCE = {"exact": N_("looks exactly like"), "resembles": N_("resembles"), None: N_("matches")}
 
 
 def diagnosis_line(d) -> str:
@@ -119,8 +149,22 @@ def diagnosis_line(d) -> str:
     msg = d.message.strip()
     if msg and msg[-1] not in ".!?":
         msg += "."
-    how = CONFIDENCE[d.confidence]
-    return f"{msg} ({how}: {d.id})" if msg else f"{how.capitalize()}: {d.id}"
+    how = _(CONFIDENCE[d.confidence])
+    return f"{msg} ({how}: {d.id})" if msg else f"{how[:1].upper()}{how[1:]}: {d.id}"
+
+
+def diagnosis_lines(check: CheckResult) -> list[str]:
+    """A line per diagnosis, for the outputs that print the check's message above them: a
+    mistake whose sentence the message already says is named by its id only, so that no
+    student reads the same sentence twice."""
+    lines = []
+    for d in check.diagnoses:
+        said = d.message.strip().rstrip(".")
+        if said and said in check.message:
+            lines.append(_("Mistake named above: {mistake} ({how})").format(mistake=d.id, how=_(CONFIDENCE[d.confidence])))
+        else:
+            lines.append(_("Looks like: {diagnosis}").format(diagnosis=diagnosis_line(d)))
+    return lines
 
 
 # Findings that, on a failing check, are said before any mistake: they explain the picture.
@@ -158,8 +202,8 @@ def submission_findings(result: SubmissionResult) -> list:
 
 def findings_heading(result: SubmissionResult) -> str:
     if all(c.passed for c in result.checks) and not result.errors:
-        return "Every check passes; one thing is still wrong"
-    return "What is wrong, first"
+        return _("Every check passes; one thing is still wrong")
+    return _("What is wrong, first")
 
 
 def repair_line(check: CheckResult) -> str:
@@ -177,13 +221,21 @@ def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str
     the check's own message.  Given ``result``, a finding the report already
     shows for the whole submission is referred to, not repeated on every row.
     """
+    text = _diagnosis(check, result)
+    # The check's own message says its limits where they decided; a finding or a mistake's
+    # sentence does not, and a "Bad" of 0% beside FAIL would leave the student guessing.
+    note = limit_note(check) if text != check.message.strip() else ""
+    return f"{text} {note}" if text and note else text or note
+
+
+def _diagnosis(check: CheckResult, result: SubmissionResult | None) -> str:
     if check.repairs:  # a verified edit of the student's code: the proof comes first
         return check.message.strip()
     lead = leading_finding(check)
     if lead is not None and result is not None and lead in submission_findings(result):
         shown = submission_findings(result)
         rest = next((f for f in check.findings if f not in shown and f.kind in LEADING_FINDINGS), None)
-        return "Caused by the problem above." + (f" {rest.message.strip()}" if rest else "")
+        return _("Caused by the problem above.") + (f" {rest.message.strip()}" if rest else "")
     if lead is not None:
         return lead.message.strip()
     if check.diagnoses:
@@ -245,8 +297,9 @@ def hidden_summary(checks: Iterable[CheckResult]) -> str:
     n_pass = sum(c.passed for c in hidden)
     got = sum(c.score for c in hidden)
     out_of = sum(c.max_score for c in hidden)
-    noun = "check" if len(hidden) == 1 else "checks"
-    return f"{len(hidden)} hidden {noun}: {n_pass} passed, {points(got, out_of)} points."
+    return ngettext("{n} hidden check: {passed} passed, {points} points.",
+                    "{n} hidden checks: {passed} passed, {points} points.", len(hidden)).format(
+        n=len(hidden), passed=n_pass, points=points(got, out_of))
 
 
 # -- what a student may read before the hidden checks are released ------------------------
@@ -343,15 +396,17 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     n_hidden = len(result.checks) - len(checks)
     n_pass = sum(c.passed for c in checks)
     if n_hidden:
-        text = f"{result.lab}: {n_pass} of {len(checks)} visible checks passed"
-        text += f"; {n_hidden} hidden {'check is' if n_hidden == 1 else 'checks are'} graded too."
+        text = _("{lab}: {passed} of {checks} visible checks passed").format(
+            lab=result.lab, passed=n_pass, checks=len(checks))
+        text += ngettext("; {n} hidden check is graded too.", "; {n} hidden checks are graded too.",
+                         n_hidden).format(n=n_hidden)
     else:
-        text = f"{result.lab}: {points(result.score, result.max_score)} points"
-        text += f", {n_pass} of {len(checks)} checks passed." if checks else "."
+        text = _("{lab}: {points} points").format(lab=result.lab, points=points(result.score, result.max_score))
+        text += _(", {passed} of {checks} checks passed.").format(passed=n_pass, checks=len(checks)) if checks else "."
     shown = result if show_hidden else replace(result, errors=public_errors(result))
     problems = sorted({v.id for v in compile_errors(shown) + other_errors(shown)})
     if problems:
-        text += " Problems: " + ", ".join(problems) + "."
+        text += " " + _("Problems: {ids}.").format(ids=", ".join(problems))
     # What is judged once for the whole submission (alpha, inputs never written) is said
     # here, where every platform's output begins, since no single check carries it.
     for f in result.findings:
@@ -362,19 +417,19 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
 def image_caption(name: str) -> str:
     """The caption of an image of CheckResult.images."""
     fixed = {
-        "reference": "Reference",
-        "student": "Your shader",
-        "error": "Error",
-        "dont_care": "Don't-care pixels",
-        "marked": "Your shader, failing pixels marked",
-        "alpha:reference": "Reference alpha",
-        "alpha:student": "Your alpha",
+        "reference": N_("Reference"),
+        "student": N_("Your shader"),
+        "error": N_("Error"),
+        "dont_care": N_("Don't-care pixels"),
+        "marked": N_("Your shader, failing pixels marked"),
+        "alpha:reference": N_("Reference alpha"),
+        "alpha:student": N_("Your alpha"),
     }
     if name in fixed:
-        return fixed[name]
+        return _(fixed[name])
     if name.startswith("mutant:"):
-        return f"Closest known mistake: {name.split(':', 1)[1]}"
-    words = {"student": "your shader", "reference": "reference"}
+        return _("Closest known mistake: {mistake}").format(mistake=name.split(":", 1)[1])
+    words = {"student": _("your shader"), "reference": _("reference")}
     parts = [words.get(p, p.replace("_", " ").replace("-", " ")) for p in name.split(":")]
     text = " — ".join(parts)
     return text[:1].upper() + text[1:]
