@@ -25,6 +25,7 @@ problems alone.
 from __future__ import annotations
 
 import tempfile
+import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable, Optional
@@ -476,6 +477,13 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
               f"> This course grades `{lab.id}` through the interface profile `{profile.name}`: write your shaders "
               f"with the names that profile gives (`glgrade --course . interface {lab.id} YOUR_FOLDER` shows them).\n\n"
               + readme)
+        # The built-in starter is written to glgrade's own names, not the course's: the course's
+        # teacher puts theirs here; until then each file says what to write to.
+        for name in lab.files:
+            write(f"labs/{lab.id}/starter/{name}",
+                  f"// {name} for {lab.id}, written to the interface profile {profile.name}: the names it "
+                  f"gives are\n// listed by `glgrade --course . interface {lab.id} YOUR_FOLDER`.  (Your "
+                  "teacher may replace\n// this file with the course's own starter.)\n")
     # A mistake that no check of the adapted scenes can show (attenuation left out where no
     # light is attenuated) would make validate fail: found by grading the mistakes, as
     # validate does, in a child process that sees the new course.

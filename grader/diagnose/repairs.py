@@ -735,7 +735,10 @@ def _add_term(tree: GlslTree, patterns: Patterns):
         function = _function_of(n)
         loop = _loop_variable(n)
         bases = light_bases(function) if function is not None else []
-        per_light = loop is not None or any(re.fullmatch(r"\w+", b) for b in bases)
+        # per light: inside the light loop, or in a function of one light (the light is its parameter)
+        params = ({p.text for d in function.walk() if d.type == "parameter_declaration"
+                   for p in d.named_children if p.type == "identifier"} if function is not None else set())
+        per_light = loop is not None or any(b in params for b in bases)
         dots = list(dict.fromkeys(c.text for c, _, _ in _calls(tree, {"dot"}) if function is not None
                                   and function.start <= c.start < function.end))[:4]
         for t in patterns.terms:

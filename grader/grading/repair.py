@@ -33,6 +33,9 @@ MAX_PAIRS = 40
 # However long the budget, the search stops after this many compiled programs: what it finds
 # then depends on the code alone, never on the machine's speed (tests give a long budget).
 MAX_TRIALS = 160
+# However short the budget (a loaded machine), the first edits in the ranking are always tried:
+# where the evidence names a mistake, its undoing edit is among them, on any machine.
+MIN_TRIALS = 12
 
 
 @dataclass
@@ -107,7 +110,7 @@ class RepairSearch:
         for k, edit in enumerate(ranked):
             if out.tried >= MAX_TRIALS:
                 break
-            if self._left() <= 0:
+            if self._left() <= 0 and out.tried >= MIN_TRIALS:
                 out.out_of_budget = True
                 break
             # The checks no verified edit fixes yet are drawn first: an edit is screened on one of them.
@@ -162,6 +165,9 @@ class RepairSearch:
                               for term in fail_terms for w in TERM_WORDS.get(term, ()))
                 score = (op.prior + (3.0 if hinted else 0.0) + 1.5 * fail + 0.5 * fail_back
                          - 1.0 * clear - 0.3 * clear_back + (1.0 if towards else 0.0))
+                if edit.operator in ("add-term", "unused-value") and i >= 0 \
+                        and statements[i].node.type == "declaration":
+                    score += 0.2  # a missing term belongs where the sum is begun, before it is used
                 if "gl_Position" in tree.line_text(edit.line):
                     score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
                 scored.append((-score, stage != "fragment", edit.line, edit.column, len(scored), edit))

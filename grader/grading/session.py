@@ -11,6 +11,7 @@ process that must survive a driver crash.
 from __future__ import annotations
 
 import hashlib
+import inspect
 import time
 import warnings
 from dataclasses import replace
@@ -248,11 +249,16 @@ class GradingSession:
         notes: list[str] = []
         if not include_hidden and len(checks) < len(lab.checks):
             notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+        grader = self.grader(lab.kind)
+        # The repair search's options reach a grader that searches (lighting, colour); a kind of lab
+        # whose grader takes neither needs nothing of the search.
+        searching = {"repair_budget": self.repair_budget if repair_budget is None else repair_budget,
+                     "show_edits": show_edits}
+        accepted = inspect.signature(grader.grade).parameters
         try:
-            outcome = self.grader(lab.kind).grade(lab, folder, checks, seed=seed, artifacts=artifacts,
-                                                  diagnose=diagnose, on_check=on_check, passed_images=passed_images,
-                                                  repair_budget=self.repair_budget if repair_budget is None
-                                                  else repair_budget, show_edits=show_edits)
+            outcome = grader.grade(lab, folder, checks, seed=seed, artifacts=artifacts,
+                                   diagnose=diagnose, on_check=on_check, passed_images=passed_images,
+                                   **{k: v for k, v in searching.items() if k in accepted})
         finally:
             self._release_student_programs()
         notes.extend(outcome.notes)

@@ -86,7 +86,10 @@ def test_a_questions_interface_profile_is_passed_to_glgrade(installed, tmp_path)
     assert text.count('light_count = "numLights"') == 1
     tests = tmp_path / "tests"
     shutil.copytree(QUESTION / "tests", tests)
-    (tests / "interface.toml").write_text(text.replace('light_count = "numLights"', 'light_count = "lightCount"'))
+    # a profile of the class's own (a built-in's name on a changed copy is refused: docs/interface.md)
+    own = text.replace('light_count = "numLights"', 'light_count = "lightCount"').replace(
+        'name = "glgrade"', 'name = "our-class"')
+    (tests / "interface.toml").write_text(own)
     student = tmp_path / "renamed"
     shutil.copytree(EXAMPLE, student)
     frag = student / "phong.frag"

@@ -96,6 +96,10 @@ def toy_lab(toy_kind, tmp_path):
     folder = tmp_path / "labs" / "arithmetic"
     folder.mkdir(parents=True)
     (folder / "lab.toml").write_text(LAB_TOML)
+    # what a lab hands out (validate asks for both)
+    (folder / "README.md").write_text("Write the sum and the product of 2 and 3 in answer.txt.\n")
+    (folder / "starter").mkdir()
+    (folder / "starter" / "answer.txt").write_text("sum ?\nproduct ?\n")
     return load_lab(folder)
 
 

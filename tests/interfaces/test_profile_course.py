@@ -31,7 +31,7 @@ def test_a_single_light_course_gets_the_lab_on_scenes_it_can_be_given(tmp_path):
     scene = (course / "scenes" / "sphere-directional-learnopengl-materials.toml").read_text()
     assert 'type = "point"' in scene and "made to fit an interface profile by glgrade init" in scene
     proved = _glgrade("validate", course=course)
-    assert proved.returncode == 0 and "lighting-terms: ok" in proved.stderr, proved.stdout + proved.stderr
+    assert proved.returncode == 0 and "lighting-terms: ok" in proved.stdout, proved.stdout + proved.stderr
     out = tmp_path / "course.json"
     run = _glgrade("check", "lighting-terms", STUDENT, "--json", out, "--hidden", course=course)
     result = json.loads(out.read_text())

@@ -265,6 +265,7 @@ def test_validate_refuses_a_profile_that_can_feed_no_check(tmp_path, grading):
     lab = load_lab(_lab(tmp_path, '[interface]\nname = "geometry-only"\n[interface.attributes]\nposition = "p"\n'
                                   '[interface.matrices]\nmodel_view = "mv"\nprojection = "pr"'))
     report = validate_lab(lab, grading, tmp_path / "work")
-    (problem,) = report.problems
+    # (the test's lab hands out no README.md or starter/: validate says so too)
+    (problem,) = [p for p in report.problems if p.key not in ("README.md", "starter/")]
     assert problem.key == "interface" and "can be given none of the lab's 1 checks" in problem.why
     assert "0 of 0" in problem.why and problem.why.count("c: ") == 1

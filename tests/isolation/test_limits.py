@@ -57,12 +57,15 @@ def test_memory_zero_means_no_limit_and_the_floor_itself_is_accepted():
 
 @pytest.mark.parametrize("seed", [-3, 2**70])
 def test_a_platform_seed_that_is_not_one_is_the_graders_error_in_the_results_file(tmp_path, seed):
-    from grader.classroom.platforms import gradescope_main, prairielearn_main
+    from grader.classroom.platforms import grade_for_platform
 
-    d = gradescope_main(lab="lighting-terms", submission=CORRECT, results=tmp_path / "gs.json", seed=seed)
+    told = []
+    d = grade_for_platform("gradescope", lab="lighting-terms", submission=CORRECT, results=tmp_path / "gs.json",
+                           seed=seed, tell_instructor=told.append)
     assert d["extra_data"]["grader_failed"] and "GLGRADE_SEED" in d["tests"][0]["output"]
     assert json.loads((tmp_path / "gs.json").read_text()) == d
-    p = prairielearn_main(lab="lighting-terms", student=CORRECT, results=tmp_path / "pl.json", seed=seed)
+    p = grade_for_platform("prairielearn", lab="lighting-terms", submission=CORRECT, results=tmp_path / "pl.json",
+                           seed=seed, tell_instructor=told.append)
     assert p["gradable"] is False and any("GLGRADE_SEED" in e for e in p["format_errors"])
 
 
@@ -121,9 +124,9 @@ def test_a_batch_under_a_limit_too_low_for_the_grader_grades_nobody(tmp_path):
     for f in ("phong.vert", "phong.frag"):
         (subs / "alice" / f).write_text((CORRECT / f).read_text())
     with pytest.raises(GraderError) as info:
-        run_batch("lighting-terms", subs, tmp_path / "out", memory_mb=700, timeout=20, images=False)
+        run_batch("lighting-terms", subs, tmp_path / "out", memory_mb=400, timeout=20, images=False)
     said = str(info.value)
-    assert said.startswith("--memory 700 MB is too little for the grader itself") and "nothing was graded" in said
+    assert said.startswith("--memory 400 MB is too little for the grader itself") and "nothing was graded" in said
     from grader.classroom.store import Store
 
     with Store(tmp_path / "out" / "results.sqlite") as store:

@@ -46,16 +46,16 @@ def _grade_all(session, faulty):
 
 def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, tmp_path):
     faulty = write_reference_submission(find_lab(LAB), tmp_path / "faulty", MUTANT)
-    fresh = GradingSession(ctx, disk_cache=False)
+    fresh = GradingSession(ctx, disk_cache=False, repair_budget=0)
     expected = _grade_all(fresh, faulty)
     assert not cache.exists()
 
-    filling = GradingSession(ctx)
+    filling = GradingSession(ctx, repair_budget=0)
     assert _grade_all(filling, faulty) == expected
     entries = len(list(cache.glob(f"*{array_cache.SUFFIX}")))
     assert entries > 10  # probes, masks, reference and mutant renders
 
-    warm = GradingSession(ctx)
+    warm = GradingSession(ctx, repair_budget=0)
     assert _grade_all(warm, faulty) == expected
     states = list(warm._scenes.values())
     assert states and all(s.references for s in states)
@@ -69,11 +69,11 @@ def test_a_session_from_the_disk_cache_grades_as_one_that_computes(ctx, cache, t
 
 def test_a_tampered_entry_is_recomputed(ctx, cache, tmp_path):
     faulty = write_reference_submission(find_lab(LAB), tmp_path / "faulty", MUTANT)
-    expected = _grade_all(GradingSession(ctx, disk_cache=False), faulty)
+    expected = _grade_all(GradingSession(ctx, disk_cache=False, repair_budget=0), faulty)
     _grade_all(GradingSession(ctx), faulty)
     for entry in sorted(cache.glob(f"*{array_cache.SUFFIX}")):  # every entry truncated: none may be used
         entry.write_bytes(entry.read_bytes()[: entry.stat().st_size // 2])
-    again = GradingSession(ctx)
+    again = GradingSession(ctx, repair_budget=0)
     assert _grade_all(again, faulty) == expected
     assert not any(img.timings.get("cached") for s in again._scenes.values() for img in s.references.values())
 
@@ -90,7 +90,7 @@ def test_the_key_names_the_renderer_the_mesa_settings_and_the_scene(monkeypatch)
 
 def test_off_means_nothing_on_disk(ctx, tmp_path, monkeypatch):
     monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
-    session = GradingSession(ctx)
+    session = GradingSession(ctx, repair_budget=0)
     session.grade(find_lab(LAB), CORRECT)
     assert cache_files.cache_root() is None and not any(tmp_path.iterdir())
 
@@ -102,10 +102,10 @@ def test_the_stored_contract_and_pace_are_the_computed_ones(ctx, cache):
 
     lab = find_lab(LAB)
     reference = lab.programs[0].reference
-    computed = Contract.from_programs([GradingSession(ctx, disk_cache=False).reference_program(reference)]).entries
+    computed = Contract.from_programs([GradingSession(ctx, disk_cache=False, repair_budget=0).reference_program(reference)]).entries
     assert ("uniform", "lights[].position") in computed
     assert LightingGrader(GradingSession(ctx)).contract(lab, reference).entries == computed  # computed, stored
-    again = GradingSession(ctx)
+    again = GradingSession(ctx, repair_budget=0)
     assert LightingGrader(again).contract(lab, reference).entries == computed  # read back
     assert list(again._programs) == []
 
