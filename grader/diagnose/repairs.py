@@ -1112,7 +1112,7 @@ def repair_message(repairs, diagnoses, titles: dict = None) -> str:
         text = (f"Two changes together make {checks} pass: {parts}." if shown
                 else f"Fixing two lines together makes {checks} pass: {parts}.")
     if diagnoses:
-        text += f" The mistake: {diagnoses[0].message}"
+        text += f" The mistake: {diagnoses[0].message.rstrip()} ({diagnoses[0].id})"
     return text
 
 
