@@ -66,7 +66,7 @@ class Edit:
 @dataclass(frozen=True)
 class Operator:
     id: str
-    kind: str  # the kind of change, without the code ("a factor of this line is one too many")
+    kind: str  # the change, without the code ("removing one factor of this line"): what was verified
     generate: Callable[[GlslTree, "Patterns"], Iterator[Edit]] = field(repr=False)
     undoes: tuple[str, ...] = ()  # mistake / family ids a verified edit of this kind confirms
     names: Optional[tuple[str, str]] = None  # (id, message): the mistake it is, when it has no catalogue entry
@@ -235,7 +235,7 @@ def _paren(text: str) -> str:
 
 # -- the operators -----------------------------------------------------------------------
 
-@operator("drop-factor", "a factor of this line is one too many (or the wrong one)", prior=1.0,
+@operator("drop-factor", "removing one factor of this line", prior=1.0,
           undoes=("specular-times-ndotl", "emission-attenuated", "attenuation-on-directional", "leak"))
 def _drop_factor(tree: GlslTree, patterns: Patterns):
     for n in tree.root.walk():
@@ -251,7 +251,7 @@ def _drop_factor(tree: GlslTree, patterns: Patterns):
                 yield _edit(tree, "drop-factor", n, left.text, f"removing the division by `{_short(right.text)}`")
 
 
-@operator("drop-term", "a term of this sum is one too many", prior=0.6)
+@operator("drop-term", "removing one term of this sum", prior=0.6)
 def _drop_term(tree: GlslTree, patterns: Patterns):
     for n in tree.root.walk():
         if n.type == "binary_expression" and _in_body(n):
@@ -263,7 +263,7 @@ def _drop_term(tree: GlslTree, patterns: Patterns):
                 yield _edit(tree, "drop-term", n, right.text, f"removing the term `{_short(left.text)} +`")
 
 
-@operator("negate-vector", "a vector of this line points the wrong way", prior=1.0,
+@operator("negate-vector", "turning a vector of this line the other way", prior=1.0,
           undoes=("light-direction-flipped", "spot-direction-sign"))
 def _negate(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"dot", "reflect", "normalize", "faceforward"}):
@@ -284,7 +284,7 @@ def _negate(tree: GlslTree, patterns: Patterns):
                             f"reversing the subtraction `{_short(n.text)}`")
 
 
-@operator("swap-arguments", "the arguments of a call on this line are the wrong way round", prior=0.5)
+@operator("swap-arguments", "swapping the arguments of a call on this line", prior=0.5)
 def _swap(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"reflect", "cross", "step"}):
         if len(args) == 2:
@@ -292,7 +292,7 @@ def _swap(tree: GlslTree, patterns: Patterns):
                         f"swapping the arguments of `{_short(call.text)}`")
 
 
-@operator("wrap", "a value on this line needs a guard or a normalisation", prior=0.8)
+@operator("wrap", "clamping or normalising a value on this line", prior=0.8)
 def _wrap(tree: GlslTree, patterns: Patterns):
     outputs = set(tree.outputs()) | {"gl_FragColor"}
     for w in patterns.wraps:
@@ -408,7 +408,7 @@ _WRAP_SITES = {"dot-argument-definition": _dot_argument_definitions, "input-copy
                "pow-base": _pow_bases}
 
 
-@operator("swap-field", "this line uses another colour or field than the term needs", prior=0.7,
+@operator("swap-field", "using another colour or field on this line", prior=0.7,
           undoes=("diffuse-uses-material-specular", "diffuse-uses-material-ambient", "specular-uses-material-diffuse",
                   "ambient-uses-material-diffuse", "diffuse-uses-specular"))
 def _swap_field(tree: GlslTree, patterns: Patterns):
@@ -427,7 +427,7 @@ def _swap_field(tree: GlslTree, patterns: Patterns):
                                        f"`{_short(n.text)}`")
 
 
-@operator("loop-index", "this line reads one light where the loop means each", prior=0.9,
+@operator("loop-index", "reading the loop's light on this line instead of a fixed one", prior=0.9,
           names=("loop-reads-one-light", "The light loop reads one fixed light (an index written as a number) "
                  "instead of the loop's light: every light must be read with the loop variable."))
 def _loop_index(tree: GlslTree, patterns: Patterns):
@@ -480,7 +480,7 @@ def shininess_names(tree: GlslTree) -> list[str]:
     return plain + [f"{u}.{f}" for typ, f in structs for u in _uniform_names(tree, {typ})] or ["material.shininess"]
 
 
-@operator("exponent", "the exponent on this line is not the material's shininess", prior=0.8,
+@operator("exponent", "using the material's shininess as this line's exponent", prior=0.8,
           undoes=("shininess-ignored", "shininess-fixed", "shininess-scaled"))
 def _exponent(tree: GlslTree, patterns: Patterns):
     names = shininess_names(tree)
@@ -495,7 +495,7 @@ def _exponent(tree: GlslTree, patterns: Patterns):
                 yield _edit(tree, "exponent", e, name, f"using `{name}` alone as the exponent")
 
 
-@operator("drop-call", "a function applied on this line should not be", prior=0.6,
+@operator("drop-call", "removing a function applied on this line", prior=0.6,
           undoes=("gamma-applied", "spot-pow-unguarded"))
 def _drop_call(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"pow", "abs", "sqrt", "normalize", "exp"}):
@@ -504,7 +504,7 @@ def _drop_call(tree: GlslTree, patterns: Patterns):
                         f"using `{_short(args[0].text)}` without {name}()")
 
 
-@operator("half-vector", "this line's highlight uses reflect(); the model asks for the half vector", prior=0.8,
+@operator("half-vector", "using the half vector instead of reflect() on this line", prior=0.8,
           undoes=("specular-phong-reflect",))
 def _half_vector(tree: GlslTree, patterns: Patterns):
     reflects = {}
@@ -534,7 +534,7 @@ def _half_vector(tree: GlslTree, patterns: Patterns):
 _POSITION = re.compile(r"(?i).*pos(ition)?\w*$")
 
 
-@operator("directional-light", "this line treats a directional light (position.w = 0) as a point", prior=1.2,
+@operator("directional-light", "taking a directional light's position.xyz (w = 0) as its light vector on this line", prior=1.2,
           names=("directional-light-as-point", "A directional light (position w = 0) is treated as a point at "
                  "position.xyz: for w = 0 the light vector is position.xyz itself, for w = 1 it is "
                  "position.xyz - P."))
@@ -568,7 +568,7 @@ def _position_base(left: Node) -> Optional[str]:
     return None
 
 
-@operator("directional-attenuation", "this line attenuates a directional light (position.w = 0)", prior=0.5,
+@operator("directional-attenuation", "leaving directional lights (position.w = 0) unattenuated on this line", prior=0.5,
           undoes=("attenuation-on-directional",))
 def _directional_attenuation(tree: GlslTree, patterns: Patterns):
     bases = []
@@ -593,7 +593,7 @@ def _directional_attenuation(tree: GlslTree, patterns: Patterns):
                         f"leaving a directional light unattenuated (1 where `{b}.w` is 0)")
 
 
-@operator("facing-test", "this line's highlight lacks the test that the light faces the surface", prior=0.5,
+@operator("facing-test", "adding the test that the light faces the surface on this line", prior=0.5,
           undoes=("specular-no-facing-test",))
 def _facing(tree: GlslTree, patterns: Patterns):
     diffuse_dots = []
@@ -632,7 +632,7 @@ def _inputs(tree: GlslTree, word: str) -> list[str]:
     return names
 
 
-@operator("normal-matrix", "the normals on this line are not transformed by the normal matrix", prior=0.9,
+@operator("normal-matrix", "transforming the normal on this line by the normal matrix", prior=0.9,
           undoes=("normal-matrix-not-inverse-transpose", "normal-matrix-missing", "normal-matrix-uniform-missing",
                   "normal-matrix-cofactor-sign"))
 def _normal_matrix(tree: GlslTree, patterns: Patterns):
@@ -664,7 +664,7 @@ def _normal_matrix(tree: GlslTree, patterns: Patterns):
                         f"giving the direction `{_short(args[0].text)}` w = 0 (no translation)")
 
 
-@operator("viewer", "this line's view vector ignores localViewer", prior=0.6, undoes=("viewer-mode-wrong",))
+@operator("viewer", "choosing the view vector by localViewer on this line", prior=0.6, undoes=("viewer-mode-wrong",))
 def _viewer(tree: GlslTree, patterns: Patterns):
     if "localViewer" not in tree.data.decode("utf-8", "replace"):
         return
@@ -717,7 +717,7 @@ def light_bases(function: Node) -> list[str]:
     return [b for b in dict.fromkeys(out) if not re.search(r"(?i)mat(erial)?\b", b)]
 
 
-@operator("add-term", "a term of the lighting equation is missing from this line", prior=0.4,
+@operator("add-term", "adding a term of the lighting equation on this line", prior=0.4,
           undoes=("ambient-missing-global", "ambient-missing-light", "emission-missing", "ambient-missing",
                   "diffuse-missing", "specular-missing"))
 def _add_term(tree: GlslTree, patterns: Patterns):
@@ -757,7 +757,7 @@ def _add_term(tree: GlslTree, patterns: Patterns):
                                    f"adding the term `{form}`", undoes=tuple(t.get("undoes", ())))
 
 
-@operator("unused-value", "a value computed in this function is never added to the result", prior=0.7,
+@operator("unused-value", "using, on this line, a value the function computes and never uses", prior=0.7,
           undoes=("ambient-missing-light", "ambient-missing", "diffuse-missing", "specular-missing",
                   "emission-missing"))
 def _unused_value(tree: GlslTree, patterns: Patterns):
@@ -807,7 +807,7 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
                                 f"adding `{form}` (computed, never used)")
 
 
-@operator("attenuation-formula", "this line's attenuation is not 1 / (kc + kl d + kq d²)", prior=0.4,
+@operator("attenuation-formula", "using the attenuation 1 / (kc + kl d + kq d²) on this line", prior=0.4,
           undoes=("attenuation-coefficients-ignored", "attenuation-wrong-form"))
 def _attenuation_formula(tree: GlslTree, patterns: Patterns):
     text = tree.data.decode("utf-8", "replace")
@@ -845,7 +845,7 @@ def _number(text: str) -> Optional[float]:
         return None
 
 
-@operator("constant", "a constant on this line is not the one the model uses", prior=0.7,
+@operator("constant", "using another of the model's constants on this line", prior=0.7,
           undoes=("luminance-rec709", "srgb-gamma-2.2", "hue-wrong-unit", "hue-radians", "hue-byte"))
 def _constant(tree: GlslTree, patterns: Patterns):
     literals = [n for n in tree.root.walk() if n.type == "number_literal" and _in_body(n)]
@@ -893,7 +893,7 @@ def _matrix_names(tree: GlslTree) -> set[str]:
     return names
 
 
-@operator("swap-operands", "the product on this line is taken in the wrong order", prior=0.6,
+@operator("swap-operands", "swapping the factors of a product on this line", prior=0.6,
           undoes=("xyz-matrix-transposed",))
 def _swap_operands(tree: GlslTree, patterns: Patterns):
     matrices = _matrix_names(tree)
@@ -908,7 +908,7 @@ def _swap_operands(tree: GlslTree, patterns: Patterns):
                             f"`{_short(n.text)}`")
 
 
-@operator("guard-division", "a division on this line needs a guard against zero", prior=0.5,
+@operator("guard-division", "guarding a division on this line against zero", prior=0.5,
           undoes=("hls-grey-division", "cmyk-black-division", "xyY-black-division"))
 def _guard_division(tree: GlslTree, patterns: Patterns):
     for n in tree.root.walk():
@@ -920,7 +920,7 @@ def _guard_division(tree: GlslTree, patterns: Patterns):
                         f"giving 0 where `{_short(b.text)}` is 0 instead of dividing by it")
 
 
-@operator("factor-scope", "a term on this line is inside (or outside) a factor it should not be", prior=0.6,
+@operator("factor-scope", "moving a term into or out of a factor on this line", prior=0.6,
           undoes=("emission-attenuated", "ambient-not-attenuated"))
 def _factor_scope(tree: GlslTree, patterns: Patterns):
     """``a + f * (b + c)`` <-> ``f * (a + b + c)``: a term moved into or out of an attenuation or
@@ -958,7 +958,7 @@ def _factor_scope(tree: GlslTree, patterns: Patterns):
 _SWIZZLE = re.compile(r"[xyzw]{2,4}|[rgba]{2,4}|[stpq]{2,4}")
 
 
-@operator("swizzle", "a swizzle on this line reorders the components", prior=0.5)
+@operator("swizzle", "reading the components on this line in their own order", prior=0.5)
 def _swizzle(tree: GlslTree, patterns: Patterns):
     for n in tree.root.walk():
         if n.type == "field_expression" and _in_body(n):
@@ -1097,20 +1097,16 @@ def verified(trials, diagnoses, texts: dict, show_edits: bool):
 
 
 def repair_message(repairs, diagnoses, titles: dict = None) -> str:
-    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: a factor of this line is one too many (or the
-    wrong one); fixing this line makes specular and sum-point pass." (the change itself where
-    the repairs carry it), then the mistake it is."""
+    """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing one factor of this line makes specular
+    and sum-point pass." (the change itself, "removing the factor `ndl`", where the repairs carry
+    it), then the mistake it confirms."""
     checks = _and(list(repairs[0].fixes))
-    shown = all(r.after is not None for r in repairs)
     if len(repairs) == 1:
         r = repairs[0]
-        head = f"{r.file}:{r.line} `{r.source_line}`: "
-        text = head + (f"{r.change} makes {checks} pass." if shown
-                       else f"{r.change}; fixing this line makes {checks} pass.")
+        text = f"{r.file}:{r.line} `{r.source_line}`: {r.change} makes {checks} pass."
     else:
         parts = "; ".join(f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs)
-        text = (f"Two changes together make {checks} pass: {parts}." if shown
-                else f"Fixing two lines together makes {checks} pass: {parts}.")
+        text = f"Two changes together make {checks} pass: {parts}."
     if diagnoses:
         text += f" The mistake: {diagnoses[0].message.rstrip()} ({diagnoses[0].id})"
     return text
