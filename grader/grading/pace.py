@@ -222,8 +222,15 @@ class PaceMeter:
             if scattered:
                 again = Pace(on(scattered), ref)  # warm: the fixed sample's draws compiled the program
                 if again.too_slow:
-                    pace, parts = again, scattered
-        if pace.too_slow and key not in self._measured_here:
+                    # Several small boxes cost more draws than one (each its vertices, its setup):
+                    # the yardstick is the reference drawn on the very same boxes, the warmer of two.
+                    program = reference()
+                    same = min(sum(timed(program, p.box, True, None, p.spans) for p in scattered)
+                               for _ in range(2))
+                    again = Pace(min(again.student_s, on(scattered)), same)
+                    if again.too_slow:
+                        pace, parts, ref = again, scattered, same
+        if pace.too_slow and parts is fixed and key not in self._measured_here:
             # Before a verdict the student is to read, the yardstick is measured here and now,
             # beside the student's draws: the stored time is another process's, at another moment
             # (a loaded machine once made a correct shader's warm samples ten times the stored
