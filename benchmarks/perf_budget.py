@@ -13,13 +13,12 @@ Measures, for one lab:
 - cold: ``glgrade check LAB <correct submission>`` in a fresh process, wall
   clock, repeated (visible checks, as a student runs it); plus an in-process cold run broken into
   imports, context, session set-up and the first grade.
-- the floor, measured in the same run, interleaved with the cold runs (so both
-  see the same load): one fresh process doing python + numpy + moderngl + an EGL
-  context + the lab's compiles and draws with float readbacks (2 programs, each
-  drawn once per visible check, a 5120-triangle sphere at the grading
-  resolution), nothing of glgrade.  The cold figure's ratio to it is issue 14's
-  target (<= 2.5x).  It is measured a second time with Mesa's shader cache off,
-  which compiles the two programs for real, as a grading worker always does.
+- the floor (benchmarks/floor.py, issue 25's definition), measured in the same run,
+  interleaved with the cold runs (so both see the same load): one fresh process
+  doing numpy + moderngl + the EGL context + the lab's reference programs compiled
+  (shader cache off, as in a worker) + each visible check's scene drawn once at the
+  grading resolution with float readbacks, nothing of glgrade.  The cold figure's
+  ratio to it is the target (<= 2.5x).
 - watch: a warm worker's regrade after a save (``check --watch``), from the
   rewrite to the report (issue 14: <= 0.15 s for a passing lab).
 - where the time goes: every step is timed by wrapping the grader's own
@@ -277,52 +276,6 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
     return out
 
 
-FLOOR_SCRIPT = r"""
-import sys
-import numpy as np
-import moderngl
-
-draws, size = int(sys.argv[1]), int(sys.argv[2])
-ctx = moderngl.create_context(standalone=True, backend="egl", require=330)
-# A unit sphere of 5120 triangles (like an icosphere of 4 subdivisions), as a triangle soup.
-lat, lon = 41, 64
-th, ph = np.meshgrid(np.linspace(0, np.pi, lat), np.linspace(0, 2 * np.pi, lon + 1), indexing="ij")
-p = np.stack([np.sin(th) * np.cos(ph), np.cos(th), np.sin(th) * np.sin(ph)], -1).astype("f4")
-a, b, c, d = p[:-1, :-1], p[:-1, 1:], p[1:, 1:], p[1:, :-1]
-tris = np.concatenate([np.stack([a, d, c], -2), np.stack([a, c, b], -2)]).reshape(-1, 3)
-vbo = ctx.buffer(np.hstack([tris, tris]).astype("f4").tobytes())
-VS = (
-    "#version 330 core\n"
-    "in vec3 position; in vec3 normal; uniform mat4 mvp; out vec3 n;\n"
-    "void main() { n = normal; gl_Position = mvp * vec4(position, 1.0); }\n")
-FS = (
-    "#version 330 core\n"
-    "in vec3 n; uniform vec3 light; uniform float shininess; out vec4 colour;\n"
-    "void main() { vec3 N = normalize(n); float d = max(dot(N, light), 0.0);\n"
-    "  vec3 h = normalize(light + vec3(0, 0, 1));\n"
-    "  float s = d > 0.0 ? pow(max(dot(N, h), 0.0), shininess) : 0.0;\n"
-    "  colour = vec4(vec3(0.1) + d * vec3(0.6, 0.3, 0.2) + s * vec3(1.0), 1.0); }\n")
-fbo = ctx.framebuffer([ctx.renderbuffer((size, size), 4, dtype="f4")], ctx.depth_renderbuffer((size, size)))
-mvp = np.diag([0.8, 0.8, -0.8, 1.0]).astype("f4")
-# the reference and the student's program: two compiles (different sources, as theirs are)
-programs = [ctx.program(vertex_shader=VS, fragment_shader=FS.replace("vec3(0.1)", f"vec3(0.{k + 1})"))
-            for k in range(2)]
-vaos = [ctx.vertex_array(prog, [(vbo, "3f 3f", "position", "normal")]) for prog in programs]
-for i in range(draws):
-    for prog, vao in zip(programs, vaos):
-        prog["mvp"].write(mvp.tobytes())
-        prog["light"].value = (0.3, 0.5, 0.8)
-        prog["shininess"].value = 16.0 + i
-        fbo.use()
-        ctx.enable(moderngl.DEPTH_TEST)
-        fbo.clear(0, 0, 0, 0, depth=1.0)
-        vao.render(moderngl.TRIANGLES)
-        ctx.finish()
-        np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4")
-        np.frombuffer(fbo.read(components=1, dtype="f4", attachment=-1), dtype="f4")
-"""
-
-
 def _children_cpu() -> float:
     import resource
 
@@ -337,38 +290,20 @@ def _timed(cmd, **kw) -> tuple[float, float, subprocess.CompletedProcess]:
     return time.perf_counter() - t0, _children_cpu() - c0, proc
 
 
-# The worker may not use Mesa's shader cache (docs/threat-model.md: nothing of a submission
-# outlives its grading), and a student's shaders are new to it anyway; the issue's floor
-# compiles the same two programs every run, so from the second run on Mesa reads them from
-# its cache.  The floor is also measured with the cache off (SHADER_CACHE_OFF, as in a
-# worker): what compiling costs for real.
-
-
-def floor_once(draws: int, size: int, env: Optional[dict] = None) -> tuple[float, float]:
-    """One fresh process doing only what the lab's checks must: python, numpy, moderngl, EGL, compiles, draws."""
-    wall, cpu, _ = _timed([sys.executable, "-c", FLOOR_SCRIPT, str(draws), str(size)], check=True,
-                          env=None if env is None else {**os.environ, **env})
-    return wall, cpu
-
-
 def cold_cli(lab_id: str, repeat: int) -> dict:
-    from grader.grading.session import DEFAULT_RESOLUTION
-    from grader.io.labs import find_lab
+    from floor import describe, floor_once, prepare
 
     walls, floors, cpus, floor_cpus = [], [], [], []
-    draws = len(find_lab(lab_id).visible_checks())
-    size = DEFAULT_RESOLUTION or 128
+    prepared = prepare(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-floor-")))
     correct = correct_submission(lab_id, Path(tempfile.mkdtemp(prefix="glgrade-perf-")))
-    # A first run of each fills the caches a grading machine has warm (Mesa's shader
-    # cache, the geometry cache); then they alternate, so both see the same load.
-    floor_once(draws, size)
+    # A first run of each fills the caches a grading machine has warm (the page cache,
+    # glgrade's geometry and scene cache); then they alternate, so both see the same load.
+    floor_once(prepared)
     subprocess.run([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
-    compiled = []
     for _ in range(repeat):
-        wall, cpu = floor_once(draws, size)
+        wall, cpu = floor_once(prepared)
         floors.append(wall)
         floor_cpus.append(cpu)
-        compiled.append(floor_once(draws, size, SHADER_CACHE_OFF)[0])
         wall, cpu, proc = _timed([str(GLGRADE), "check", lab_id, str(correct)], capture_output=True, text=True)
         walls.append(wall)
         cpus.append(cpu)
@@ -383,9 +318,7 @@ def cold_cli(lab_id: str, repeat: int) -> dict:
     return {"runs_s": walls, "best_s": min(walls), "median_s": statistics.median(walls),
             "floor_runs_s": floors, "floor_best_s": min(floors), "floor_median_s": statistics.median(floors),
             "ratio_median": statistics.median(walls) / statistics.median(floors),
-            "ratio_best": min(walls) / min(floors), "floor_draws": draws * 2, "floor_size": size,
-            "floor_compiling_median_s": statistics.median(compiled),
-            "ratio_compiling_median": statistics.median(walls) / statistics.median(compiled),
+            "ratio_best": min(walls) / min(floors), "floor": describe(prepared),
             # CPU seconds move less with the machine's load than wall seconds do
             "cpu_median_s": statistics.median(cpus), "floor_cpu_median_s": statistics.median(floor_cpus),
             "cpu_ratio_median": statistics.median(cpus) / statistics.median(floor_cpus),
@@ -493,13 +426,10 @@ def main(argv=None) -> int:
         f"in-process resolution {args.resolution} (DEFAULT_RESOLUTION = {report['default_resolution']})",
         f"cold `glgrade check`: best {c['best_s']:.2f} s, median {c['median_s']:.2f} s "
         f"(python start {c['python_start_s']:.2f} s, import grader.cli {c['import_cli_s']:.2f} s)",
-        f"floor (python + numpy + moderngl + EGL + 2 compiles + {c['floor_draws']} draws and float readbacks, "
-        f"{c['floor_size']}x{c['floor_size']}), same run: best {c['floor_best_s']:.2f} s, median "
+        f"{c['floor']} (benchmarks/floor.py), same run: best {c['floor_best_s']:.2f} s, median "
         f"{c['floor_median_s']:.2f} s",
         f"cold / floor: {c['ratio_median']:.2f}x (medians), {c['ratio_best']:.2f}x (bests); CPU seconds "
         f"{c['cpu_median_s']:.2f} / {c['floor_cpu_median_s']:.2f} = {c['cpu_ratio_median']:.2f}x (medians)",
-        f"floor with Mesa's shader cache off (compiles for real, as the worker must): median "
-        f"{c['floor_compiling_median_s']:.2f} s; cold / it: {c['ratio_compiling_median']:.2f}x (medians)",
         f"check --watch, save to report: median {report['watch']['median_s']:.3f} s, best "
         f"{report['watch']['best_s']:.3f} s ({'all passed' if report['watch']['all_passed'] else 'NOT all passed'})",
     ]

@@ -208,6 +208,7 @@ def run_batch(
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
+    repair_budget: float = BATCH_REPAIR_BUDGET_S,
 ) -> BatchSummary:
     """Grade every submission in ``submissions_dir`` into ``out_dir`` (see the module docstring).
 
@@ -215,7 +216,8 @@ def run_batch(
     grade everyone again (new attempts, old rows kept); ``images``: write the
     pictures of failed checks for the HTML feedback (DIR/artifacts/<student>),
     ``all_images`` those of passed checks too; ``progress`` hears of each stored
-    result (nothing is printed here).
+    result (nothing is printed here); ``repair_budget``: seconds of repair search per
+    submission with failing visible checks (0: none, as a lab's ``repairs = "off"``).
     """
     t_start = time.monotonic()
     lab = _lab(lab)
@@ -298,7 +300,7 @@ def run_batch(
                 # A teacher's batch has time for a longer repair search, and sees the edits.
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
                                        artifacts=artifacts if images else None, passed_images=all_images,
-                                       repair_budget=BATCH_REPAIR_BUDGET_S, show_edits=True))
+                                       repair_budget=repair_budget, show_edits=True))
 
         if jobs_to_run and executor is None and 0 < memory_mb < ADVISED_MEMORY_MB:
             # A limit below what docs/batch.md advises: proved on the lab's own reference before a

@@ -9,6 +9,7 @@ import click
 from .options import interface_option
 
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
+from ..model.lab import BATCH_REPAIR_BUDGET_S
 from .options import MEMORY, SECONDS, SEED
 
 
@@ -39,9 +40,13 @@ from .options import MEMORY, SECONDS, SEED
 @click.option("--scheduler", metavar="ADDRESS", default=None,
               help="with --executor dask: a running cluster's scheduler (tcp://host:8786); "
                    "without it, a local cluster of --jobs workers")
+@click.option("--repair-budget", "repair_budget", type=click.FloatRange(min=0.0, max=600.0),
+              default=BATCH_REPAIR_BUDGET_S, show_default=True, metavar="S",
+              help="seconds per submission spent looking for the edit of the student's code that makes a failing "
+                   "check pass (0: none, as for a lab whose [feedback] repairs is \"off\")")
 @interface_option("the interface profile the class writes to (default: the lab's)")
 def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
-                  all_images, progress, executor, scheduler, interface) -> None:
+                  all_images, progress, executor, scheduler, repair_budget, interface) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
 
     Results go into OUT/results.sqlite as each submission finishes; running the
@@ -86,7 +91,7 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     reporter = BatchConsole(console, bar=console.is_terminal if progress is None else progress)
     summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
                         only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
-                        progress=reporter, executor=pool)
+                        progress=reporter, executor=pool, repair_budget=repair_budget)
     print_summary(summary, console)
     sys.exit(1 if summary.failed or summary.lab_errors else 0)
 
