@@ -49,6 +49,9 @@ class SceneState:
     probes: dict[tuple[str, str, str], object] = field(default_factory=dict)
     pictures: dict[tuple[int, int, str], bytes] = field(default_factory=dict)  # PNGs shared by every student
     cache_key: Optional[str] = None  # warm_cache.scene_key: this state's entries on disk (None: not cached)
+    # Per pixel of the probe, what describe_difference's regions are made of (_region_terms):
+    # the same for every student, so worked out once, not once per failing check.
+    region_terms: Optional[dict[str, np.ndarray]] = None
 
     @classmethod
     def create(cls, ctx, scene: Scene, key: tuple = (), cache_key: Optional[str] = None) -> "SceneState":
@@ -185,16 +188,20 @@ CHANNEL_SHARE = 0.35  # a channel is named when its mean difference is this shar
 CHANNEL_NAMES = ("red", "green", "blue")
 
 
-def _regions(state: SceneState, pixels: np.ndarray) -> tuple[list[str], np.ndarray]:
-    """The region names and, per pixel of ``pixels`` (a boolean image), the index of its
-    region: from the probe's eye-space positions and normals and the scene's lights."""
+def _region_terms(state: SceneState) -> dict[str, np.ndarray]:
+    """Per pixel of the probe (every pixel, background included): the reference's isolated
+    specular and diffuse (their largest channel; 0 off the objects), the smallest |n . l| over
+    the lights that light anything, and |n . v|.  Elementwise, so a pixel's values are those a
+    computation over any subset of the pixels gives."""
+    if state.region_terms is not None:
+        return state.region_terms
     probe = state.probe
-    ys, xs = np.nonzero(pixels)
-    P = probe.position[ys, xs].astype(np.float64)
-    N = probe.normal[ys, xs].astype(np.float64)
+    shape = probe.object_id.shape
+    P = probe.position.reshape(-1, 3).astype(np.float64)
+    N = probe.normal.reshape(-1, 3).astype(np.float64)
     n = N / np.maximum(np.linalg.norm(N, axis=-1, keepdims=True), 1e-12)
     v = -P / np.maximum(np.linalg.norm(P, axis=-1, keepdims=True), 1e-12)
-    objects = probe.object_id[ys, xs]
+    objects = probe.object_id.reshape(-1)
     specular, diffuse = np.zeros(len(P)), np.zeros(len(P))
     for term, out in (("specular", specular), ("diffuse", diffuse)):
         scene = isolate_term(state.scene, term)
@@ -211,15 +218,30 @@ def _regions(state: SceneState, pixels: np.ndarray) -> tuple[list[str], np.ndarr
         l = pos[:3] / pos[3] - P if pos[3] != 0.0 else np.broadcast_to(pos[:3], P.shape)
         l = l / np.maximum(np.linalg.norm(l, axis=-1, keepdims=True), 1e-12)
         terminator = np.minimum(terminator, np.abs(np.einsum("ij,ij->i", n, l)))
+    facing = np.abs(np.einsum("ij,ij->i", n, v))
+    state.region_terms = {name: a.reshape(shape) for name, a in
+                          (("specular", specular), ("diffuse", diffuse), ("terminator", terminator),
+                           ("facing", facing))}
+    return state.region_terms
+
+
+def _regions(state: SceneState, pixels: np.ndarray) -> tuple[list[str], np.ndarray]:
+    """The region names and, per pixel of ``pixels`` (a boolean image), the index of its
+    region: from the probe's eye-space positions and normals and the scene's lights.  The
+    highlight and the lit side are relative to the brightest of ``pixels``."""
+    terms = _region_terms(state)
+    specular, diffuse, terminator, facing = (terms[k][pixels] for k in ("specular", "diffuse", "terminator",
+                                                                         "facing"))
+    count = len(specular)
     names = ["the highlight", "the shadow terminator", "the rim",
              "the lit side", "the unlit side"]
     conditions = [
-        specular >= HIGHLIGHT_SHARE * specular.max() if specular.max() > 0.0 else np.zeros(len(P), bool),
+        specular >= HIGHLIGHT_SHARE * specular.max() if specular.max() > 0.0 else np.zeros(count, bool),
         terminator < TERMINATOR_DOT,
-        np.abs(np.einsum("ij,ij->i", n, v)) < RIM_DOT,
-        diffuse >= LIT_SHARE * diffuse.max() if diffuse.max() > 0.0 else np.zeros(len(P), bool),
+        facing < RIM_DOT,
+        diffuse >= LIT_SHARE * diffuse.max() if diffuse.max() > 0.0 else np.zeros(count, bool),
     ]
-    region = np.full(len(P), len(names) - 1)
+    region = np.full(count, len(names) - 1)
     for k in reversed(range(len(conditions))):  # the first condition that holds wins
         region[conditions[k]] = k
     return names, region

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Optional
 
 import numpy as np
@@ -219,7 +220,15 @@ class InterfaceProfile:
     def binds_uniform(self, name: str) -> bool:
         """Whether ``name`` (a program's active uniform, ``lights[3].diffuse``) is one this profile
         uploads: a bound quantity's name (any light index for ``{i}``) or a constant."""
-        return _uniform_names(self).match(name) is not None
+        return self._uniform_pattern.match(name) is not None
+
+    @cached_property
+    def _uniform_pattern(self) -> "re.Pattern":
+        # Made once per profile, not per question: every draw of every check asks for each of
+        # its program's uniforms (escaping the names took a tenth of a failing grade's Python).
+        # cached_property writes the instance's __dict__, not a field: the profile stays frozen
+        # and compares and hashes as before.
+        return _uniform_names(self)
 
 
 def _uniform_names(profile: InterfaceProfile) -> "re.Pattern":
