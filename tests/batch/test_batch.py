@@ -245,8 +245,21 @@ def test_faulty_class_member_diagnosed_in_process_api(tmp_path):
     (row,) = summary.latest
     assert row.student == "carol" and row.seed == 3 and row.renderer.startswith("llvmpipe")
     assert any(d.id == "diffuse-not-clamped" for c in row.result.checks for d in c.diagnoses)
+    assert any(c.repairs for c in row.result.checks)  # the batch's repair search verified the edit
     assert summary.exports["grades"].is_file() and summary.rate > 0
     assert "carol" in console.export_text()
+
+
+def test_repair_budget_zero_turns_the_search_off(tmp_path):
+    """--repair-budget reaches the workers: 0 searches nothing (the same student as above, whose
+    edit the default budget verifies), and the failing checks are still graded and diagnosed."""
+    subs = tmp_path / "subs"
+    write_folder(subs / "carol", faulty_files())
+    run_glgrade(*batch_args(subs, tmp_path / "out", "--jobs", "1", "--no-images", "--repair-budget", "0"))
+    feedback = json.loads((tmp_path / "out" / "feedback" / "carol.json").read_text())
+    failing = [c for c in feedback["checks"] if not c["passed"]]
+    assert failing and not any(c["repairs"] for c in failing)
+    assert any(d["id"] == "diffuse-not-clamped" for c in failing for d in c["diagnoses"])
 
 
 def test_damaged_zips_are_their_students_verdicts_and_the_class_is_graded(tmp_path):
