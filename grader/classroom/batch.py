@@ -41,7 +41,7 @@ from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
-from .similarity import class_similarity
+from .similarity import class_similarity, import_detector
 from .store import DB_NAME, Store, StoredSubmission, lock_note
 from .unpack import decode_name, display_name
 from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
@@ -314,7 +314,7 @@ def run_batch(
         # The class report's plotting library, imported beside the grading rather than after
         # it: 0.3-0.5 s of every batch command, most of it hidden in the workers' waits
         # (a class of 32: the whole command 3.9-5.4 s -> 3.8-4.4 s).
-        threading.Thread(target=class_report.import_plotting, name="import-plotting", daemon=True).start()
+        threading.Thread(target=_import_for_exports, name="import-plotting", daemon=True).start()
         if progress is not None:
             progress.start(lab.id, len(todo))
         try:
@@ -334,6 +334,11 @@ def run_batch(
         summary.lab_errors = sum(r.lab_at_fault for r in summary.latest)
     summary.elapsed_s = time.monotonic() - t_start
     return summary
+
+
+def _import_for_exports() -> None:
+    class_report.import_plotting()  # first: copydetect's own import needs matplotlib
+    import_detector()
 
 
 def _listed(ids: list[str], limit: int = 8) -> str:

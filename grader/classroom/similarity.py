@@ -55,6 +55,18 @@ _FILE_SEAM = "\U000FFFF1"  # between two files of one submission
 ALPHABET_START = 0xF0000
 
 
+def import_detector() -> None:
+    """Import copydetect and the lexer beforehand (a batch does it in a thread while its workers
+    grade, beside the plotting library): copydetect's package imports matplotlib's pyplot,
+    jinja2 and tqdm, 0.1-0.2 s after matplotlib itself, 1.5 s without it, otherwise paid at
+    the end of the command.  Quietly: a missing copydetect is said by class_similarity."""
+    try:
+        import copydetect.utils  # noqa: F401
+        _lexer()
+    except Exception:
+        pass
+
+
 def _lexer():
     from pygments.lexers import get_lexer_by_name
 
