@@ -50,7 +50,6 @@ import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Optional
 
 from grader.isolation.spawn import SHADER_CACHE_OFF
 
