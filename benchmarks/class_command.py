@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -93,14 +94,16 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def batch(subs: Path, out: Path, jobs: int, extra: list[str], env: dict) -> float:
+def batch(subs: Path, out: Path, jobs: int, extra: list[str], env: dict) -> tuple[float, float]:
+    """The whole command's wall seconds, and the grading part of it the command itself reports."""
     t0 = time.perf_counter()
     proc = subprocess.run([str(GLGRADE), "batch", LAB, str(subs), "--out", str(out), "--jobs", str(jobs),
                            "--no-progress", *extra], capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t0
     if proc.returncode not in (0, 1):
         raise RuntimeError(proc.stdout[-2000:] + proc.stderr[-2000:])
-    return wall
+    grading = re.search(r"grading time\D*([0-9.]+) s", proc.stdout)
+    return wall, float(grading.group(1)) if grading else float("nan")
 
 
 def floors_at_once(prepared: Path, n: int) -> float:
@@ -149,14 +152,16 @@ def main(argv=None) -> int:
     for row in ([] if args.no_batches else rows):
         kind, jobs, extra = ROWS[row]
         n = 32 if kind == "failing" else 24
-        walls, floor_walls = [], []
+        walls, gradings, floor_walls = [], [], []
         for k in range(args.rounds):
             subs = make_class(kind, scratch / f"subs-{row}-{k}", f"{row}-{k}", scratch)
             floor_walls.append(floors_at_once(prepared, jobs))
-            walls.append(batch(subs, scratch / f"out-{row}-{k}", jobs, extra, env))
+            wall, grading = batch(subs, scratch / f"out-{row}-{k}", jobs, extra, env)
+            walls.append(wall)
+            gradings.append(grading)
             shutil.rmtree(subs)
         wall, fwall = statistics.median(walls), statistics.median(floor_walls)
-        line = (f"{row:30} {n} submissions in {wall:6.2f} s = {n / wall:5.2f}/s   floor {jobs / fwall:5.2f}/s "
+        line = (f"{row:28} {n} in {wall:6.2f} s = {n / wall:5.2f}/s (grading {statistics.median(gradings):5.2f} s)  floor {jobs / fwall:5.2f}/s "
                 f"({jobs} at once in {fwall:.2f} s)   rate / floor rate {n / wall / (jobs / fwall):.2f}")
         print(line, flush=True)
         lines.append(line)

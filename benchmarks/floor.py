@@ -1,6 +1,6 @@
 """The floor of a cold `glgrade check`, defined once (issue 25), for every benchmark that states one.
 
-    .venv/bin/python benchmarks/floor.py [--lab lighting-terms] [--repeat 5]
+    .venv/bin/python benchmarks/floor.py [--lab lighting-terms] [--repeat 5] [--verify]
 
 The floor is one fresh Python process that does only what grading a lab's visible checks
 cannot do without, and nothing of glgrade: it imports NumPy and moderngl, makes the EGL
@@ -14,8 +14,9 @@ at the lab's grading resolution into float colour and depth targets, and reads b
 
 What the child draws is prepared here, in this process, by glgrade itself: the scenes'
 triangles and every uniform value the grader's own renderer binds for each object
-(recorded while the reference draws each scene once), written to a folder the child
-reads with NumPy alone.  So the floor draws the same pixels as a check does, and its
+(recorded while the reference draws each check's scene once, with the check's materials),
+written to a folder the child reads with NumPy alone; ``--verify`` compares the child's
+pictures with those renders.  So the floor draws the same pixels as a check does, and its
 process pays none of glgrade's imports, parsing or scene building.
 
 ``floor_once(prepared)`` is what other benchmarks call (perf_budget.py, class_command.py):
@@ -61,8 +62,10 @@ for draw in meta["draws"]:
         content = [(ctx.buffer(arrays[key].tobytes()), "3f", name) for name, key in obj["attributes"].items()]
         ctx.vertex_array(program, content).render(moderngl.TRIANGLES)
     ctx.finish()
-    np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4")
+    colour = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype="f4")
     np.frombuffer(fbo.read(components=1, dtype="f4", attachment=-1), dtype="f4")
+    if len(sys.argv) > 2:  # --verify: keep what was drawn (not timed)
+        np.save(Path(sys.argv[2]) / (draw["check"] + ".npy"), colour.reshape(h, w, 4)[::-1])
 """
 
 
@@ -92,6 +95,7 @@ def prepare(lab_id: str, folder: Path, resolution="default") -> Path:
     arrays: dict[str, np.ndarray] = {}
     draws, programs, built = [], [], {}
     recorded: list[dict] = []
+    expected: dict[str, np.ndarray] = {}
     original_bind = render.bind
 
     def recording_bind(program, profile, values):
@@ -109,10 +113,12 @@ def prepare(lab_id: str, folder: Path, resolution="default") -> Path:
                 programs.append({"name": check.program, "vertex": vs.text, "fragment": fs.text})
                 built[check.program] = build_program(ctx, vs, fs, program=check.program)
             program = built[check.program]
-            scene = session.load_scene(check.scene, check.vary, 1)
-            renderer = render.SceneRenderer(ctx, scene)
+            # The check's own scene state and materials (its term isolated), as _grade_check draws it.
+            state = session.scene_state(check.scene, check.vary, 1)
+            scene, renderer = state.scene, state.renderer
             recorded.clear()
-            renderer.render(program)
+            expected[check.id] = renderer.render(program, materials=state.materials(check.term),
+                                                 provide_nmatrix=lab.provides_nmatrix).colour
             objects = []
             for i, mesh in enumerate(renderer.meshes):
                 attributes = {}
@@ -124,13 +130,13 @@ def prepare(lab_id: str, folder: Path, resolution="default") -> Path:
                 objects.append({"uniforms": recorded[i], "attributes": attributes})
             draws.append({"check": check.id, "program": check.program, "size": [scene.width, scene.height],
                           "background": list(scene.background), "objects": objects})
-            renderer.release()
     finally:
         render.bind = original_bind
     meta = {"lab": lab.id, "device": choose_device().index, "programs": programs, "draws": draws}
     (folder / "floor.json").write_text(json.dumps(meta))
     np.savez(folder / "arrays.npz", **arrays)
-    ctx.release()
+    np.savez(folder / "expected.npz", **expected)  # glgrade's own render of each check, for --verify
+    session.close()
     return folder
 
 
@@ -160,6 +166,15 @@ def floor_once(prepared: Path, env: dict | None = None) -> tuple[float, float]:
     return time.perf_counter() - t0, _children_cpu() - c0
 
 
+def verify(prepared: Path) -> str:
+    """The child's pictures against glgrade's renders of the same checks: the largest difference."""
+    out = Path(tempfile.mkdtemp(prefix="glgrade-floor-verify-"))
+    subprocess.run([sys.executable, "-I", "-c", CHILD, str(prepared), str(out)], check=True, env=floor_environment())
+    expected = np.load(prepared / "expected.npz")
+    worst = max(float(np.nanmax(np.abs(np.load(out / f"{k}.npy") - expected[k]))) for k in expected.files)
+    return f"verify: {len(expected.files)} checks, largest difference from glgrade's own render {worst:.3g}"
+
+
 def describe(prepared: Path) -> str:
     meta = json.loads((prepared / "floor.json").read_text())
     sizes = sorted({f"{d['size'][0]}x{d['size'][1]}" for d in meta["draws"]})
@@ -171,8 +186,12 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--lab", default="lighting-terms")
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--verify", action="store_true",
+                    help="also check that the floor's child draws what glgrade's renderer draws for each check")
     args = ap.parse_args(argv)
     prepared = prepare(args.lab, Path(tempfile.mkdtemp(prefix="glgrade-floor-")))
+    if args.verify:
+        print(verify(prepared))
     floor_once(prepared)  # the first run pays the page cache, as any first process does
     runs = [floor_once(prepared) for _ in range(args.repeat)]
     walls = [w for w, _ in runs]
