@@ -41,7 +41,7 @@ from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
-from .similarity import class_similarity
+from .similarity import class_similarity, import_detector
 from .store import DB_NAME, Store, StoredSubmission, lock_note
 from .unpack import decode_name, display_name
 from .unpack import (Intake, Limits, discover, explain_missing, find_student, intake_all, legacy_student_id,
@@ -208,6 +208,7 @@ def run_batch(
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
+    repair_budget: float = BATCH_REPAIR_BUDGET_S,
 ) -> BatchSummary:
     """Grade every submission in ``submissions_dir`` into ``out_dir`` (see the module docstring).
 
@@ -215,7 +216,8 @@ def run_batch(
     grade everyone again (new attempts, old rows kept); ``images``: write the
     pictures of failed checks for the HTML feedback (DIR/artifacts/<student>),
     ``all_images`` those of passed checks too; ``progress`` hears of each stored
-    result (nothing is printed here).
+    result (nothing is printed here); ``repair_budget``: seconds of repair search per
+    submission with failing visible checks (0: none, as a lab's ``repairs = "off"``).
     """
     t_start = time.monotonic()
     lab = _lab(lab)
@@ -298,7 +300,7 @@ def run_batch(
                 # A teacher's batch has time for a longer repair search, and sees the edits.
                 jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
                                        artifacts=artifacts if images else None, passed_images=all_images,
-                                       repair_budget=BATCH_REPAIR_BUDGET_S, show_edits=True))
+                                       repair_budget=repair_budget, show_edits=True))
 
         if jobs_to_run and executor is None and 0 < memory_mb < ADVISED_MEMORY_MB:
             # A limit below what docs/batch.md advises: proved on the lab's own reference before a
@@ -312,7 +314,7 @@ def run_batch(
         # The class report's plotting library, imported beside the grading rather than after
         # it: 0.3-0.5 s of every batch command, most of it hidden in the workers' waits
         # (a class of 32: the whole command 3.9-5.4 s -> 3.8-4.4 s).
-        threading.Thread(target=class_report.import_plotting, name="import-plotting", daemon=True).start()
+        threading.Thread(target=_import_for_exports, name="import-plotting", daemon=True).start()
         if progress is not None:
             progress.start(lab.id, len(todo))
         try:
@@ -332,6 +334,11 @@ def run_batch(
         summary.lab_errors = sum(r.lab_at_fault for r in summary.latest)
     summary.elapsed_s = time.monotonic() - t_start
     return summary
+
+
+def _import_for_exports() -> None:
+    class_report.import_plotting()  # first: copydetect's own import needs matplotlib
+    import_detector()
 
 
 def _listed(ids: list[str], limit: int = 8) -> str:
