@@ -107,7 +107,13 @@ class RepairSearch:
         covered: set = set()
         self._paired: set = set()
         solution: list[Trial] = []
-        for k, edit in enumerate(ranked):
+        base: Optional[Trial] = None  # a verified edit that fixes some checks: later edits are tried on top of it
+        queue = list(ranked)
+        retried: set = set()
+        k = -1
+        while queue:
+            edit = queue.pop(0)
+            k += 1
             if out.tried >= MAX_TRIALS:
                 break
             if self._left() <= 0 and out.tried >= MIN_TRIALS:
@@ -115,6 +121,15 @@ class RepairSearch:
                 break
             # The checks no verified edit fixes yet are drawn first: an edit is screened on one of them.
             order = sorted(failing, key=lambda t: t.check.id in covered)
+            if base is not None and not any(edit.overlaps(e) or edit == e for e in base.edits):
+                # A second slip: the edit on top of the first one's verified fix, screened against it.
+                trial = self._try(base.edits + (edit,), order, base.errors)
+                out.tried += 1
+                if trial.passes == everything and self._guard(trial, passing):
+                    solution = [trial]
+                    break
+            if edit in retried:
+                continue  # tried alone before the first fix was found
             trial = self._try((edit,), order)
             out.tried += 1
             if trial.built:
@@ -123,6 +138,12 @@ class RepairSearch:
                 if trial.passes == everything:
                     solution = [trial]  # one edit makes every failing check pass: the search is done
                     break
+                if base is None:
+                    base = trial
+                    # the edits tried before it, each again on top of it (the best-ranked first)
+                    earlier = [t.edits[0] for t in singles if t is not trial and t.built]
+                    retried.update(earlier)
+                    queue[:0] = earlier
                 covered |= trial.passes
                 if covered == everything:
                     break  # edits that together fix every check: their pairs are tried next
@@ -208,7 +229,9 @@ class RepairSearch:
                                         profile=self.profile)
         return compare_images(image.colour, image.coverage, t.reference.colour, t.masks, t.check.tolerance)
 
-    def _try(self, edits: tuple[Edit, ...], failing) -> Trial:
+    def _try(self, edits: tuple[Edit, ...], failing, baseline: Optional[dict] = None) -> Trial:
+        """``edits`` compiled and drawn on the failing checks; screened on the first one against
+        its error in ``baseline`` (default: the student's own)."""
         try:
             program = self._program(edits)
         except ProgramBuildError:
@@ -220,7 +243,8 @@ class RepairSearch:
                 errors[t.check.id] = float(cmp.metrics.get("mean_error", float("inf")))
                 if cmp.passed:
                     passes.add(t.check.id)
-                elif k == 0 and errors[t.check.id] >= 0.9 * t.mean_error and len(edits) == 1:
+                elif k == 0 and errors[t.check.id] >= 0.9 * (baseline or {}).get(t.check.id, t.mean_error) \
+                        and (len(edits) == 1 or baseline is not None):
                     # Screening: an edit that does not bring the first failing check closer is
                     # not drawn on the others (it fixes no check the first one shares a cause with).
                     break
