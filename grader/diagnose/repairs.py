@@ -711,8 +711,7 @@ def light_bases(function: Node) -> list[str]:
     for n in function.walk():
         if n.type == "field_expression" and _LIGHT_FIELDS.fullmatch(n.field("field").text or ""):
             base = n.field("argument").text
-            if "material" not in base.lower() and not (n.parent is not None and n.parent.type == "field_expression"
-                                                       and n.parent.field("argument") == n and False):
+            if "material" not in base.lower():
                 out.append(base)
     return [b for b in dict.fromkeys(out) if not re.search(r"(?i)mat(erial)?\b", b)]
 
@@ -1096,7 +1095,7 @@ def verified(trials, diagnoses, texts: dict, show_edits: bool):
     return repairs, tuple(kept) + tuple(d for d in named if d.id not in {k.id for k in kept})
 
 
-def repair_message(repairs, diagnoses, titles: dict = None) -> str:
+def repair_message(repairs, diagnoses) -> str:
     """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing one factor of this line makes specular
     and sum-point pass." (the change itself, "removing the factor `ndl`", where the repairs carry
     it), then the mistake it confirms."""

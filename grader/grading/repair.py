@@ -63,6 +63,7 @@ class Trial:
     errors: dict = field(default_factory=dict)  # check id -> mean error after the edit
     breaks: Optional[bool] = None  # whether it fails a passing check (None: not drawn)
     built: bool = True
+    program: object = None  # kept, compiled, from a trial that fixed a check until its guard is drawn
 
 
 @dataclass
@@ -165,13 +166,13 @@ class RepairSearch:
         passing ones, then by how often the operator's kind is the fix."""
         fail_terms = sorted({t.check.term for t in failing})
         pass_terms = sorted({t.check.term for t in passing if t.check.term in TERM_WORDS} - set(fail_terms))
-        scored, candidates_of = [], {}
+        scored = []
         for stage, tree in trees.items():
             statements = tree.statements()
             back = {term: term_slice(statements, term, forward=False) for term in fail_terms + pass_terms}
             defined = {d for st in statements for d in st.defs}
-            candidates_of[stage] = candidates(tree)
-            for edit in candidates_of[stage]:
+            scores: dict[Edit, float] = {}
+            for edit in candidates(tree):
                 op = ops[edit.operator]
                 i = edit.statement
                 text = statements[i].node.text.lower() if i >= 0 else ""
@@ -191,21 +192,22 @@ class RepairSearch:
                     score += 0.2  # a missing term belongs where the sum is begun, before it is used
                 if "gl_Position" in tree.line_text(edit.line):
                     score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
-                scored.append((-score, stage != "fragment", edit.line, edit.column, len(scored), edit))
+                scores[edit] = score
             # A variable is better normalised (or clamped) where it is made than where it is read:
             # the wrap of its definition goes just before the best wrap of a use.
-            best: dict[tuple, float] = {}
-            for neg, _, _, _, _, e in scored[-len(candidates_of[stage]):] if candidates_of.get(stage) else ():
+            best: dict[tuple, float] = {}  # (variable, wrapper) -> the best score of a wrap of a use
+            for e, score in scores.items():
                 if e.operator == "wrap" and e.before in defined:
                     key = (e.before, e.after.split("(")[0])
-                    best[key] = max(best.get(key, -1e9), -neg)
-            for k in range(len(scored) - len(candidates_of.get(stage, ())), len(scored)):
-                neg, st, line, col, idx, e = scored[k]
+                    best[key] = max(best.get(key, score), score)
+            for e in scores:
                 if e.operator == "wrap" and e.statement >= 0:
                     for (name, head), value in best.items():
                         if name in statements[e.statement].defs and e.after.startswith(head + "(") \
-                                and e.before != name and value + 0.1 > -neg:
-                            scored[k] = (-(value + 0.1), st, line, col, idx, e)
+                                and e.before != name:
+                            scores[e] = max(scores[e], value + 0.1)
+            scored += [(-score, stage != "fragment", e.line, e.column, len(scored) + k, e)
+                       for k, (e, score) in enumerate(scores.items())]
         scored.sort(key=lambda x: x[:5])
         return [e for *_, e in scored]
 
@@ -364,7 +366,7 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
         group = [t for t in targets.values() if t.check.program == program and not t.check.hidden
                  and (t.passed or t.check.id in failing)]
         hints = {d.id for t in group for d in t.diagnoses}
-        own = profile.for_program(program) if hasattr(profile, "for_program") else profile
+        own = profile.for_program(program)
         search = RepairSearch(session.ctx, own, originals[program], max(0.0, deadline - time.perf_counter()))
         outcome = search.run(program, group, hints)
         for t in group:
@@ -406,6 +408,6 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
             continue
         repairs, diagnoses = verified(trials, r.diagnoses, dict(originals[t.check.program].values()), show_edits)
         metrics["unverified_causes"] = ",".join(d for d in unverified if d not in {k.id for k in diagnoses})
-        message = repair_message(repairs, diagnoses, {x.id: x.title for x in results})
+        message = repair_message(repairs, diagnoses)
         out.append(replace(r, diagnoses=diagnoses, repairs=tuple(repairs), message=message, metrics=metrics))
     return out

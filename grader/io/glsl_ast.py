@@ -100,9 +100,6 @@ class Node:
         return f"Node({self.type} {self.source.file}:{self.line}:{self.column} {self.text[:40]!r})"
 
 
-# Statement node types whose effect the slice follows.
-_STATEMENTS = {"declaration", "expression_statement", "return_statement", "if_statement", "for_statement",
-               "while_statement", "do_statement"}
 _ASSIGNMENTS = {"assignment_expression"}
 
 
