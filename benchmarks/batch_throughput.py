@@ -46,6 +46,7 @@ from rich.table import Table
 from grader.classroom.batch import run_batch
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest, WorkerLimits
 
 
 def make_class(lab, folder: Path, n: int, salt: Optional[str] = "") -> Path:
@@ -135,8 +136,8 @@ def run(lab, folder: Path, n: int, *, executor=None, jobs: int, env: dict, timeo
     try:
         def once(name: str):
             subs = make_class(lab, folder / f"subs-{name}", n, salt=None if same_sources else f"{folder.name}-{name}")
-            return run_batch(lab, subs, folder / f"out-{name}", jobs=jobs, timeout=timeout, seed=1,
-                             executor=executor, all_images=all_images)  # no progress reporter
+            return run_batch(GradingRequest.of(lab, seed=1, passed_images=all_images, include_hidden=True, images=True, limits=WorkerLimits(timeout=timeout)),
+                             subs, folder / f"out-{name}", jobs=jobs, executor=executor)  # no progress reporter
 
         if warm:
             once("warm-up")
@@ -184,7 +185,7 @@ def main(argv=None) -> int:
 
         for n in args.dask:
             configs.append((f"dask LocalCluster, {n} worker{'s' if n > 1 else ''}",
-                            DaskExecutor(jobs=n, timeout=args.timeout), n, {}))
+                            DaskExecutor(jobs=n, limits=WorkerLimits(timeout=args.timeout)), n, {}))
     best: dict[int, tuple] = {}
     with tempfile.TemporaryDirectory(prefix="glgrade-bench-") as tmp:
         for r in range(max(1, args.rounds)):

@@ -37,6 +37,7 @@ from grader.io.scenes import list_scenes
 from grader.io.shaders import student_sources
 from grader.model import matrices
 from grader.model.lab import LabSpec, ProgramSpec, Tolerance
+from grader.model.request import GradingRequest
 
 SIZES = (64, 128, 256, 512, 1024)
 SHADINGS = ("phong", "gouraud", "flat")
@@ -370,7 +371,7 @@ def catalogue_sweep(sizes: Iterable[int] = SIZES, ctx=None, seed: int = 11, prog
                 session = GradingSession(ctx, resolution=size, disk_cache=False)
                 try:
                     for lab, label, folder in (x for x in subs if x[0].id == lab_id):
-                        result = session.grade(lab, folder, include_hidden=True, seed=seed)
+                        result = session.grade(GradingRequest.of(lab, include_hidden=True, seed=seed), folder)
                         for c in result.checks:
                             got[f"{lab.id}/{label}/{c.id}"] = [bool(c.passed),
                                                                 c.diagnoses[0].id if c.diagnoses else "",

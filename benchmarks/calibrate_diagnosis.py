@@ -14,6 +14,7 @@ from pathlib import Path
 from grader.compare.metrics import compare_images
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 SEED = 3
@@ -31,7 +32,7 @@ def main() -> None:
     session = GradingSession()
     for name, lab_id, folder, truth in cases():
         lab = find_lab(lab_id)
-        result = session.grade(lab, folder, include_hidden=True, seed=SEED)
+        result = session.grade(GradingRequest.of(lab, include_hidden=True, seed=SEED), folder)
         programs = session._compile_student(lab, folder)[0]
         own, others = [], []
         for c in result.checks:

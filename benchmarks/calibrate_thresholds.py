@@ -11,6 +11,7 @@ from pathlib import Path
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import list_labs
 from grader.grading.session import GradingSession
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 CORRECT = {
@@ -33,7 +34,7 @@ def main() -> None:
             folders = [("reference", write_reference_submission(lab, Path(tmp) / "ref"))]
             folders += [(Path(f).name, ROOT / f) for f in CORRECT.get(lab.id, [])]
             for name, folder in folders:
-                r = session.grade(lab, folder, include_hidden=True, seed=11)
+                r = session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), folder)
                 m = [c.metrics for c in r.checks]
                 print(f"{lab.id:15} {name:28} {max(x['max_error'] for x in m):10.2e} "
                       f"{max(x['mean_error'] for x in m):10.2e} {max(x['bad_fraction'] for x in m):9.2e} "
@@ -41,7 +42,7 @@ def main() -> None:
             print(f"{'':15} {'mutant (best check)':28}")
             for mid in lab.mutants:
                 folder = write_reference_submission(lab, Path(tmp) / mid, mid)
-                r = session.grade(lab, folder, include_hidden=True, seed=11)
+                r = session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), folder)
                 best = max(r.checks, key=lambda c: c.metrics.get("severity", 0))
                 m = best.metrics
                 print(f"{'':15} {mid[:28]:28} {m['max_error']:10.2e} {m['mean_error']:10.2e} "

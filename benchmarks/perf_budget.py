@@ -52,6 +52,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from grader.isolation.spawn import SHADER_CACHE_OFF
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -160,14 +161,14 @@ def warm(lab_id: str, repeat: int, mutant: str, profile: bool, resolution="defau
         correct = correct_submission(lab_id, Path(tmp) / "correct")
         with timer.measuring() as first:
             session = _session(None, resolution)
-            r = session.grade(lab, correct, include_hidden=True, seed=11)
+            r = session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), correct)
         first["passed"] = r.passed
         out["first"] = first  # a fresh session: context, references, masks, the grade
         runs = {"correct": [], "faulty": []}
         for _ in range(repeat):
             for kind, folder in (("correct", correct), ("faulty", faulty)):
                 with timer.measuring() as m:
-                    r = session.grade(lab, folder, include_hidden=True, seed=11)
+                    r = session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), folder)
                 m["passed"] = r.passed
                 m["failed_checks"] = sum(not c.passed for c in r.checks)
                 runs[kind].append(m)
@@ -175,8 +176,8 @@ def warm(lab_id: str, repeat: int, mutant: str, profile: bool, resolution="defau
             best = min(ms, key=lambda m: m["total"])
             out[kind] = {"median_s": statistics.median(m["total"] for m in ms), "best": best, "runs": len(ms)}
         if profile:
-            out["profile_warm_correct"] = _profile(lambda: session.grade(lab, correct, include_hidden=True, seed=11))
-            out["profile_warm_faulty"] = _profile(lambda: session.grade(lab, faulty, include_hidden=True, seed=11))
+            out["profile_warm_correct"] = _profile(lambda: session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), correct))
+            out["profile_warm_faulty"] = _profile(lambda: session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), faulty))
     timer.uninstall()
     return out
 
@@ -219,7 +220,7 @@ def probing_cost(lab_id: str, repeat: int, mutant: str) -> dict:
                     for mode in ("without", "with"):
                         behaviour.with_behaviour = with_behaviour if mode == "with" else without
                         t0 = time.perf_counter()
-                        r = session.grade(lab, folder, include_hidden=True, seed=11)
+                        r = session.grade(GradingRequest.of(lab, include_hidden=True, seed=11), folder)
                         times[mode].append(time.perf_counter() - t0)
                         if mode == "with":
                             renders = sum(c.metrics.get("probe_renders", 0) for c in r.checks)
@@ -262,9 +263,9 @@ def cold_in_process(lab_id: str, profile: bool, resolution="default") -> dict:
         session = _session(ctx, resolution)
         t_session = time.perf_counter() - t2
         if profile:
-            text = _profile(lambda: session.grade(lab, correct))
+            text = _profile(lambda: session.grade(GradingRequest.of(lab), correct))
         else:
-            session.grade(lab, correct)
+            session.grade(GradingRequest.of(lab), correct)
     # With the geometry cache warm, grading imports neither trimesh nor scipy (io/array_cache.py).
     heavy = sorted({m.split(".")[0] for m in sys.modules} & {"trimesh", "scipy", "matplotlib", "colour", "rich"})
     out = {"imports_s": t_imports, "import_numpy_moderngl_s": t_base, "import_grader_s": t_grader,

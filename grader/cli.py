@@ -8,12 +8,14 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 
 import click
 
 from . import __version__
-from .commands.options import SECONDS, SEED, interface_option
+from .commands import options
+from .commands.options import grading_options
 from .model.errors import GraderError
 
 EXIT_PASS, EXIT_FAIL, EXIT_ERROR = 0, 1, 2
@@ -137,39 +139,33 @@ def _spawn_worker(env=None):
     return worker
 
 
-def _lab_and_folder(lab_id, submission, interface=None):
-    from .io.labs import find_lab
+def _resolve(lab_id, submission, options):
+    """The request of ``options`` grading ``lab_id`` (loaded once, with its profile), refused when
+    ``submission`` cannot be graded by it."""
+    from .io.labs import resolve_request
     from .io.submission import require_submission_folder
 
-    lab = find_lab(lab_id, interface)
-    require_submission_folder(lab, submission)
-    return lab
+    request = resolve_request(lab_id, options)
+    require_submission_folder(request.lab, submission)
+    return request
 
 
-def _grade(lab_id, submission, timeout, hidden, seed, artifacts, diagnose, worker=None, interface=None,
-           repair_budget=None):
+def _grade(request, submission, worker=None):
     from .isolation.sandbox import grade_with_worker
 
-    worker = worker or _spawn_worker()
-    try:
-        lab = _lab_and_folder(lab_id, submission, interface)
-    except BaseException:
-        worker.close()
-        raise
-    return lab, grade_with_worker(worker, lab, Path(submission), timeout=timeout, include_hidden=hidden, seed=seed,
-                                  artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
+    return grade_with_worker(worker or _spawn_worker(), request, Path(submission))
 
 
-def _report(result, outputs: dict, hidden, lang=None) -> None:
+def _report(result, outputs: dict, request) -> None:
     """Every sink of report/sinks.py that this result goes to: the terminal and the environment's
     (GitHub's) always, a file sink when its option named a path (``outputs``: sink name -> path);
-    in ``lang`` (report/i18n.py; None: the language already spoken) where a sink is translated."""
-    from contextlib import nullcontext
-
-    from .report.i18n import speaking
+    the hidden checks shown when ``request`` graded them, in its language (report/i18n.py: --lang,
+    else the lab's [feedback] language, else the locale) where a sink is translated."""
+    from .report.i18n import resolve, speaking
     from .report.sinks import sinks
 
-    with speaking(lang) if lang else nullcontext():
+    hidden = request.include_hidden
+    with speaking(resolve(request.language, request.lab.feedback_language)):
         for sink in sinks():
             if sink.kind in ("terminal", "environment"):
                 sink.write_result(result, None, show_hidden=hidden)
@@ -203,79 +199,51 @@ class _WithFileSinks(click.Command):
 @main.command("check", cls=_WithFileSinks)
 @click.argument("lab")
 @click.argument("submission", type=click.Path(path_type=Path))
-@click.option("--timeout", type=SECONDS, default=60.0, show_default=True, help="wall-clock limit in seconds")
-@click.option("--hidden/--no-hidden", default=False, help="also run hidden checks (teachers)")
-@click.option("--seed", type=SEED, default=None, help="seed for hidden checks that vary their scene")
-@click.option("--no-diagnose", is_flag=True, help="skip matching failures against the mistake catalogue")
+@grading_options(
+    options.timeout(60.0, "wall-clock limit in seconds"),
+    options.hidden(False, "also run hidden checks (teachers)", show_default=False),
+    options.seed("seed for hidden checks that vary their scene"),
+    options.no_diagnose(),
+    options.interface(),
+    options.renderer(),
+    options.repair_budget(None, "seconds spent looking for the edit of your code that makes a failing check pass "
+                          "(default 2; 0: none)"),
+    options.language())
 @click.option("--watch", is_flag=True, help="grade again each time a file in SUBMISSION is saved (Ctrl-C stops)")
 @click.option("--watch-runs", type=click.IntRange(min=1), default=None, hidden=True,
               help="with --watch: stop after this many gradings (scripts and tests)")
-@interface_option()
-@click.option("--renderer", metavar="software|native", default=None,
-              help="software (default): Mesa's software renderer, as the course grades; native: this "
-                   "machine's own driver (verdicts may differ)")
-@click.option("--repair-budget", "repair_budget", type=click.FloatRange(min=0.0, max=600.0), default=None,
-              metavar="S", help="seconds spent looking for the edit of your code that makes a failing check pass "
-              "(default 2; 0: none)")
-@click.option("--lang", "lang", metavar="LANG", default=None, callback=lambda ctx, param, value: _language(value),
-              help="the terminal report's language, e.g. cs (default: the lab's [feedback] language, else the "
-                   "locale, else English)")
-def check_command(lab, submission, outputs, timeout, hidden, seed, no_diagnose, watch, watch_runs, interface,
-                  renderer, repair_budget, lang) -> None:
+def check_command(lab, submission, outputs, options, watch, watch_runs) -> None:
     """Grade the shaders in SUBMISSION against LAB, term by term."""
     from .commands.cache import untrusted_cache_note
 
     untrusted_cache_note(submission)  # before the worker is taken: a cache inside SUBMISSION is never read
     # The launcher's early worker was started before this option was read, with our environment
     # then: a worker for the renderer asked for replaces it.
-    worker = _spawn_worker(dict(os.environ) if _use_renderer(renderer) else None)
+    worker = _spawn_worker(dict(os.environ) if _use_renderer(options.renderer) else None)
     from .report import console  # noqa: F401 - imported (rich) while the worker starts, not after it
     from .model.seeds import local_seed
     from .report.sinks import sink
 
-    seed = local_seed(seed, hidden)
     with tempfile.TemporaryDirectory(prefix="glgrade-") as tmp:
         images = any(path and sink(name).needs_images for name, path in outputs.items())
-        artifacts = Path(tmp) if images else None
+        options = replace(options, seed=local_seed(options), images=images, artifacts=Path(tmp) if images else None)
+        try:
+            request = _resolve(lab, submission, options)
+        except BaseException:
+            worker.close()
+            raise
         if watch:
-            result = _watch(worker, lab, submission, outputs, timeout, hidden, seed, artifacts, not no_diagnose,
-                            watch_runs, interface, repair_budget, lang)
+            result = _watch(worker, request, submission, outputs, watch_runs)
         else:
-            spec, result = _grade(lab, submission, timeout, hidden, seed, artifacts, not no_diagnose, worker,
-                                  interface, repair_budget)
-            _report(result, outputs, hidden, _spoken(lang, spec))
+            result = _grade(request, submission, worker)
+            _report(result, outputs, request)
     sys.exit(EXIT_PASS if result is not None and result.passed else EXIT_FAIL)
 
 
-def _language(value):
-    """``--lang``: a language glgrade has a catalogue for (report/i18n.py)."""
-    if value is None:
-        return None
-    from .report.i18n import _base, available
-
-    if _base(value) not in available():
-        raise click.BadParameter(f"{value!r}: glgrade speaks {', '.join(available())}")
-    return _base(value)
-
-
-def _spoken(lang, spec) -> str:
-    """The report's language: --lang, else the lab's [feedback] language, else the locale."""
-    from .report.i18n import resolve
-
-    return resolve(lang, getattr(spec, "feedback_language", None))
-
-
-def _watch(worker, lab_id, submission, outputs, timeout, hidden, seed, artifacts, diagnose, max_runs, interface=None,
-           repair_budget=None, lang=None):
+def _watch(worker, request, submission, outputs, max_runs):
     import time
 
     from .isolation.watch import watch
-
-    try:
-        lab = _lab_and_folder(lab_id, submission, interface)
-    except BaseException:
-        worker.close()
-        raise
 
     runs = [0]
 
@@ -284,31 +252,30 @@ def _watch(worker, lab_id, submission, outputs, timeout, hidden, seed, artifacts
         if files:
             click.echo(f"\n-- {time.strftime('%H:%M:%S')} {', '.join(files[:5])}{' ...' if len(files) > 5 else ''} "
                        "changed: graded again")
-        _report(result, outputs, hidden, _spoken(lang, lab))
+        _report(result, outputs, request)
         if max_runs is None or runs[0] < max_runs:
             click.echo(f"-- watching {submission} for changes (Ctrl-C stops)", err=True)
 
-    return watch(lab, Path(submission), show, timeout=timeout, include_hidden=hidden, seed=seed,
-                 artifacts=artifacts, diagnose=diagnose, max_runs=max_runs, worker=worker,
-                 repair_budget=repair_budget)
+    return watch(request, Path(submission), show, max_runs=max_runs, worker=worker)
 
 
 @main.command("submit")
 @click.argument("lab")
 @click.argument("submission", type=click.Path(path_type=Path))
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True)
-@click.option("--timeout", type=SECONDS, default=60.0, show_default=True)
-def submit_command(lab, submission, output, timeout) -> None:
+@grading_options(options.timeout(60.0, None))
+def submit_command(lab, submission, output, options) -> None:
     """Check SUBMISSION, then pack the lab's files with a manifest (hashes, versions, result)."""
     from .classroom.bundle import write_bundle
     from .commands.cache import untrusted_cache_note
     from .report.sinks import sinks
 
     untrusted_cache_note(submission)
-    spec, result = _grade(lab, submission, timeout, False, None, None, True)
+    request = _resolve(lab, submission, options)
+    result = _grade(request, submission)
     for terminal in sinks("terminal"):
         terminal.write_result(result, None, show_hidden=False)
-    write_bundle(spec, submission, result, output)
+    write_bundle(request.lab, submission, result, output)
     click.echo(f"wrote {output} ({result.score:g}/{result.max_score:g})")
     sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
 

@@ -23,6 +23,7 @@ import tomllib
 import warnings
 from collections import Counter
 from pathlib import Path
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "submissions" / "corpus"
@@ -129,7 +130,7 @@ def main(argv=None) -> int:
     cases = [c for c in load_cases(args.corpus) if not args.only or c[0] in args.only]
 
     def grade(lab, folder):
-        return session.grade(find_lab(lab), folder, include_hidden=True, seed=3)
+        return session.grade(GradingRequest.of(find_lab(lab), include_hidden=True, seed=3), folder)
 
     seen = []  # every observation made, for the calibration of the probing thresholds
     examine = behaviour.examine

@@ -29,6 +29,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "submissions" / "corpus"
@@ -66,7 +67,7 @@ def dump(out: Path) -> None:
     session = GradingSession(disk_cache=False, repair_budget=600)
     sigs = {"renderer": session.renderer, "cases": {}}
     for name, lab, folder in cases():
-        sigs["cases"][name] = signature(session.grade(find_lab(lab), folder, include_hidden=True, seed=3))
+        sigs["cases"][name] = signature(session.grade(GradingRequest.of(find_lab(lab), include_hidden=True, seed=3), folder))
     arrays = {}
     for state in session._scenes.values():
         for (program, term), image in state.references.items():

@@ -25,6 +25,7 @@ import sys
 import time
 import tomllib
 from pathlib import Path
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -70,7 +71,7 @@ def main(argv=None) -> int:
         if case.get("interface"):
             lab = lab.with_interface(load_profile(case["interface"]), case["interface"])
         t0 = time.perf_counter()
-        result = session.grade(lab, folder, repair_budget=args.budget, show_edits=True)
+        result = session.grade(GradingRequest.of(lab, repair_budget=args.budget, show_edits=True), folder)
         wall = time.perf_counter() - t0
         faults = {(f["file"], int(f["line"])) for f in case["fault"]}
         failing = [c for c in result.checks if not c.passed]

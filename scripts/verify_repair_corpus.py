@@ -29,6 +29,7 @@ import tempfile
 import time
 import tomllib
 from pathlib import Path
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "submissions" / "repairs"
@@ -76,7 +77,7 @@ def apply_fixes(folder: Path, faults) -> None:
 
 
 def grade(session, lab, folder: Path, *, hidden: bool):
-    result = session.grade(lab, folder, include_hidden=hidden, seed=SEED, diagnose=False)
+    result = session.grade(GradingRequest.of(lab, include_hidden=hidden, seed=SEED, diagnose=False), folder)
     failing = sorted(c.id for c in result.checks if not c.passed and not c.hidden)
     failing_hidden = sorted(c.id for c in result.checks if not c.passed and c.hidden)
     verdicts = sorted({v.id for v in result.errors})

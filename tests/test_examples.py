@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from grader.io.labs import list_labs
+from grader.model.request import GradingRequest
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "submissions"
 
@@ -22,6 +23,6 @@ def test_every_lab_has_an_example():
 
 @pytest.mark.parametrize("lab", list_labs(), ids=lambda lab: lab.id)
 def test_the_example_passes_every_check(grading, lab):
-    result = grading.grade(lab, _table()[lab.id], include_hidden=True, seed=3)
+    result = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=3), _table()[lab.id])
     assert not result.errors and result.passed and result.score == lab.max_score, \
         [(c.id, c.message) for c in result.checks if not c.passed]

@@ -36,10 +36,11 @@ from typing import Callable, Optional, Protocol
 from ..io import cache_files
 from ..model.errors import GraderError
 from ..model.lab import BATCH_REPAIR_BUDGET_S, LabSpec
+from ..model.request import GradingRequest
 from ..model.result import SubmissionResult
 from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
-from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, limits_failure
+from ..isolation.sandbox import WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
 from .similarity import class_similarity, import_detector
 from .store import DB_NAME, Store, StoredSubmission, lock_note
@@ -96,14 +97,6 @@ class BatchProgress(Protocol):
         """Grading ended (finished or not)."""
 
 
-def _lab(lab) -> LabSpec:
-    if isinstance(lab, LabSpec):
-        return lab
-    from ..io.labs import find_lab
-
-    return find_lab(str(lab))
-
-
 def _seed_key(lab: LabSpec) -> str:
     return f"seed:{lab.id}"
 
@@ -121,23 +114,23 @@ def batch_seed(store: Store, lab: LabSpec, seed: Optional[int]) -> int:
     return int(seed)
 
 
-def _varies(lab: LabSpec, include_hidden: bool) -> bool:
+def _varies(request: GradingRequest) -> bool:
     """Whether the seed changes what is graded: hidden lighting checks that vary their scene (a colour
     lab's checks have no scene to vary)."""
-    return include_hidden and any(getattr(c, "vary", ()) for c in lab.checks)
+    return request.include_hidden and any(getattr(c, "vary", ()) for c in request.lab.checks)
 
 
-def regrade_reason(latest: Optional[StoredSubmission], intake: Intake, *, include_hidden: bool,
-                   seed: Optional[int], varies: bool, lab_sha256: Optional[str] = None,
-                   interface: Optional[str] = None) -> Optional[str]:
-    """Why the latest attempt no longer stands, or None when it does.
+def regrade_reason(latest: Optional[StoredSubmission], intake: Intake, request: GradingRequest, *, varies: bool,
+                   lab_sha256: Optional[str] = None, profile_identity: Optional[str] = None) -> Optional[str]:
+    """Why the latest attempt no longer stands, graded as ``request`` asks (its hidden checks and
+    its seed, the batch's), or None when it does.
 
     ``"new"``, ``"grader-failed"``, ``"files"`` (the student's files changed),
     ``"hidden"``, ``"seed"``, ``"interface"`` (graded through another profile:
     a resumed ``--regrade`` that switched profiles) or ``"lab-changed"`` (a
     lab error, and the lab is no longer what it was).  A result without a lab
     error stands whatever the lab is now: the student's own verdicts are
-    final.  ``lab_sha256`` / ``interface`` None: not compared.
+    final.  ``lab_sha256`` / ``profile_identity`` (provenance.interface_identity) None: not compared.
     """
     if latest is None:
         return "new"
@@ -145,11 +138,11 @@ def regrade_reason(latest: Optional[StoredSubmission], intake: Intake, *, includ
         return "grader-failed"
     if latest.files_sha256 != intake.files_sha256:
         return "files"
-    if latest.include_hidden != include_hidden:
+    if latest.include_hidden != request.include_hidden:
         return "hidden"
-    if varies and latest.seed != seed:
+    if varies and latest.seed != request.seed:
         return "seed"
-    if interface is not None and latest.interface is not None and latest.interface != interface:
+    if profile_identity is not None and latest.interface is not None and latest.interface != profile_identity:
         return "interface"
     if lab_sha256 is not None and latest.lab_at_fault and latest.lab_sha256 != lab_sha256:
         return "lab-changed"  # a version-2 row (lab_sha256 NULL) counts as changed: its lab is unknown
@@ -191,36 +184,35 @@ def check_interface(store: Store, lab: LabSpec, identity: str, *, regrade: bool,
 
 
 def run_batch(
-    lab,
+    request: GradingRequest,
     submissions_dir: str | Path,
     out_dir: str | Path,
     *,
     jobs: int = 1,
-    timeout: float = DEFAULT_TIMEOUT_S,
-    memory_mb: int = DEFAULT_MEMORY_MB,
     regrade: bool = False,
     only: Optional[str] = None,
-    include_hidden: bool = True,
-    seed: Optional[int] = None,
     progress: Optional[BatchProgress] = None,
-    images: bool = True,
-    all_images: bool = False,
     executor: Optional[Executor] = None,
     limits: Limits = Limits(),
     on_result: Optional[Callable[[StoredSubmission], None]] = None,
-    repair_budget: float = BATCH_REPAIR_BUDGET_S,
 ) -> BatchSummary:
-    """Grade every submission in ``submissions_dir`` into ``out_dir`` (see the module docstring).
+    """Grade every submission in ``submissions_dir`` into ``out_dir`` as ``request`` asks (see the
+    module docstring).
 
-    ``only``: grade this student (a new attempt) and nobody else; ``regrade``:
-    grade everyone again (new attempts, old rows kept); ``images``: write the
+    Of the request: its lab (loaded, through its interface profile), hidden checks and limits;
+    its seed (None: the one this folder used, else a random one); ``images`` writes the
     pictures of failed checks for the HTML feedback (DIR/artifacts/<student>),
-    ``all_images`` those of passed checks too; ``progress`` hears of each stored
-    result (nothing is printed here); ``repair_budget``: seconds of repair search per
-    submission with failing visible checks (0: none, as a lab's ``repairs = "off"``).
+    ``passed_images`` those of passed checks too; its ``repair_budget`` (None: batch's
+    default; 0: none, as a lab's ``repairs = "off"``).  A teacher's batch always sees the edits.
+    ``limits``: the unpacking's (unpack.py); ``only``: grade this student (a new attempt) and
+    nobody else; ``regrade``: grade everyone again (new attempts, old rows kept); ``progress``
+    hears of each stored result (nothing is printed here).
     """
     t_start = time.monotonic()
-    lab = _lab(lab)
+    lab = request.lab
+    # A teacher's batch has time for a longer repair search, and sees the edits.
+    request = replace(request, show_edits=True, repair_budget=BATCH_REPAIR_BUDGET_S if request.repair_budget is None
+                      else request.repair_budget)
     out_dir = Path(out_dir).resolve()
     refuse_overlap(Path(submissions_dir), out_dir)
     for folder in (submissions_dir, out_dir):  # the students' files: a cache among them is not used
@@ -241,7 +233,8 @@ def run_batch(
         # only a regrade of everyone may switch profiles (--only would leave the rest on the old one)
         check_interface(store, lab, interface, regrade=regrade and only is None, out_dir=out_dir, note=note)
         lab_sha256 = lab_fingerprint(lab, skip=[out_dir])
-        seed = batch_seed(store, lab, seed)
+        request = replace(request, seed=batch_seed(store, lab, request.seed))
+        seed = request.seed
         store.set_meta(f"lab:{lab.id}", str(Path(lab.root).resolve()))
         store.set_meta("last_lab", lab.id)
         ignored: list[tuple[str, str]] = []
@@ -261,9 +254,9 @@ def run_batch(
         intakes = intake_all(entries, out_dir / "work", lab.files, limits)
         summary = BatchSummary(lab=lab.id, out_dir=out_dir, database=store.path, seed=seed, students=len(intakes),
                                notes=notes)
-        varies = _varies(lab, include_hidden)
-        reasons = {it.student: regrade_reason(store.latest(lab.id, it.student), it, include_hidden=include_hidden,
-                                              seed=seed, varies=varies, lab_sha256=lab_sha256, interface=interface)
+        varies = _varies(request)
+        reasons = {it.student: regrade_reason(store.latest(lab.id, it.student), it, request, varies=varies,
+                                              lab_sha256=lab_sha256, profile_identity=interface)
                    for it in intakes}
         todo = [it for it in intakes if regrade or only is not None or reasons[it.student] is not None]
         summary.unchanged = len(intakes) - len(todo)
@@ -281,8 +274,8 @@ def run_batch(
             result = without_server_paths(result, [p for p in (intake.folder, out_dir / "work" / student) if p])
             wall = float(result.timings.get("wall", result.time_s))
             row = store.record(student=student, lab=lab.id, files_sha256=intake.files_sha256, result=result,
-                               include_hidden=include_hidden, started_at=_iso_before(wall), time_s=wall,
-                               name=intake.name, lab_sha256=lab_sha256, interface=interface)
+                               include_hidden=request.include_hidden, started_at=_iso_before(wall), time_s=wall,
+                               name=intake.name, lab_sha256=lab_sha256, profile_identity=interface)
             summary.graded += 1
             summary.failed += row.status == "failed"
             summary.verdicts.update({v.id for v in result.errors})
@@ -297,11 +290,10 @@ def run_batch(
             if artifacts.exists():
                 shutil.rmtree(artifacts)
             if it.ok:
-                # A teacher's batch has time for a longer repair search, and sees the edits.
-                jobs_to_run.append(Job(it.student, lab, it.folder, include_hidden=include_hidden, seed=seed,
-                                       artifacts=artifacts if images else None, passed_images=all_images,
-                                       repair_budget=repair_budget, show_edits=True))
+                jobs_to_run.append(Job(it.student, it.folder,
+                                       replace(request, artifacts=artifacts if request.images else None)))
 
+        memory_mb, timeout = request.limits.memory_mb, request.limits.timeout
         if jobs_to_run and executor is None and 0 < memory_mb < ADVISED_MEMORY_MB:
             # A limit below what docs/batch.md advises: proved on the lab's own reference before a
             # class is graded under it (else every student would be stored grader-failed).
@@ -320,16 +312,16 @@ def run_batch(
         try:
             for it in todo:
                 if not it.ok:  # rejected at intake: a verdict, no worker needed
-                    job = Job(it.student, lab, Path("."), include_hidden=include_hidden, seed=seed)
+                    job = Job(it.student, Path("."), request)
                     store_result(it.student, job.failed(it.verdicts[0]))
             if jobs_to_run:
-                executor = executor or LocalProcessExecutor(jobs=jobs, timeout=timeout, memory_mb=memory_mb)
+                executor = executor or LocalProcessExecutor(jobs=jobs, limits=request.limits)
                 executor.map(jobs_to_run, lambda job, result: store_result(job.student, result))
         finally:
             if progress is not None:
                 progress.stop()
         summary.grading_s = time.monotonic() - t_grade
-        summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=include_hidden)
+        summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=request.include_hidden)
         summary.latest = store.latest_all(lab.id)
         summary.lab_errors = sum(r.lab_at_fault for r in summary.latest)
     summary.elapsed_s = time.monotonic() - t_start

@@ -28,14 +28,15 @@ import secrets
 import tempfile
 import time
 import traceback
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable, Optional
 
 from ..io import cache_files
 from ..model.errors import GraderError
-from ..model.lab import LabSpec
+from ..model.request import GradingOptions, GradingRequest
 from ..model.result import SubmissionResult
-from ..isolation.sandbox import DEFAULT_MEMORY_MB, JobOutcome, grade_in_child, outcome_to_result
+from ..isolation.sandbox import JobOutcome, grade_in_child, outcome_to_result
 
 GRADESCOPE_SUBMISSION = Path("/autograder/submission")
 GRADESCOPE_RESULTS = Path("/autograder/results/results.json")
@@ -44,10 +45,9 @@ PRAIRIELEARN_RESULTS = Path("/grade/results/results.json")
 PLATFORM_TIMEOUT_S = 120.0
 
 
-def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: float, memory_mb: int = DEFAULT_MEMORY_MB,
-                     include_hidden: bool = True, seed: Optional[int] = None,
-                     artifacts: Optional[Path] = None) -> SubmissionResult:
-    """Safe intake of ``submission`` into ``work``, then grading in a child process."""
+def grade_submission(request: GradingRequest, submission: Path, work: Path) -> SubmissionResult:
+    """Safe intake of ``submission`` into ``work``, then grading in a child process as ``request`` asks."""
+    lab = request.lab
     from .unpack import explain_missing, intake, without_server_paths
 
     submission = Path(submission)
@@ -57,10 +57,8 @@ def grade_submission(lab: LabSpec, submission: Path, work: Path, *, timeout: flo
         raise GraderError(f"{submission}: no submission there (is the path right?)")
     it = intake("submission", submission, Path(work) / "submission", lab.files)
     if not it.ok:
-        return outcome_to_result(lab, JobOutcome(verdict=it.verdicts[0]), include_hidden=include_hidden,
-                                 renderer="", seed=seed)
-    result = grade_in_child(lab, it.folder, timeout=timeout, memory_mb=memory_mb, include_hidden=include_hidden,
-                            seed=seed, artifacts=artifacts)
+        return outcome_to_result(request, JobOutcome(verdict=it.verdicts[0]), renderer="")
+    result = grade_in_child(request, it.folder)
     result = explain_missing(result, it.notes).with_skipped(f"unpack: {n}" for n in it.notes)
     return without_server_paths(result, [it.folder, Path(work) / "submission", submission])
 
@@ -100,18 +98,17 @@ def _write(writer, d: dict[str, Any], results: Path) -> None:
         raise GraderError(f"{results}: the results file cannot be written ({exc.strerror or exc})") from None
 
 
-def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Path,
-                       timeout: float = PLATFORM_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                       seed: Optional[int] = None, hidden: bool = True, interface: Optional[str] = None,
+def grade_for_platform(platform: str, *, lab: str, options: GradingOptions, submission: Path, results: Path,
                        tell_instructor: Callable[[str], None]) -> dict[str, Any]:
     """Grade ``submission`` and write ``platform``'s results file (its platform sink, report/sinks.py);
     returns what was written.
 
     Any exception becomes the sink's "grader failed" result (Gradescope: a failed, visible test,
     score 0 out of the lab's points when the lab could be loaded; PrairieLearn: not gradable, so
-    that it costs the student no attempt), never an empty file.
+    that it costs the student no attempt), never an empty file: the lab and the seed of ``options``
+    are resolved inside, so that a lab that does not load or a bad seed is such a result too.
     """
-    from ..io.labs import find_lab
+    from ..io.labs import resolve_request
     from ..report.i18n import resolve, speaking
     from ..report.sinks import sink
 
@@ -122,12 +119,13 @@ def grade_for_platform(platform: str, *, lab: str, submission: Path, results: Pa
     t0 = time.monotonic()
     max_score = 0.0
     try:
-        spec = find_lab(lab, interface)
-        max_score = spec.max_score if hidden else sum(c.points for c in spec.visible_checks())
+        request = resolve_request(lab, options)
+        spec = request.lab
+        max_score = request.max_score
         with tempfile.TemporaryDirectory(prefix="glgrade-") as work:
-            result = grade_submission(spec, submission, Path(work), timeout=timeout, memory_mb=memory_mb,
-                                      include_hidden=hidden, seed=_seed(seed),
-                                      artifacts=Path(work) / "images" if entry.needs_images else None)
+            images = Path(work) / "images" if entry.needs_images else None
+            request = replace(request, seed=_seed(request.seed), images=images is not None, artifacts=images)
+            result = grade_submission(request, submission, Path(work))
             # The lab's language ([feedback] language), never the autograder image's locale;
             # reads the pictures before the folder goes.
             with speaking(resolve(None, spec.feedback_language, {})):

@@ -409,10 +409,11 @@ class Store:
     def record(self, *, student: str, lab: str, files_sha256: str, result: SubmissionResult,
                include_hidden: bool, started_at: str, finished_at: Optional[str] = None,
                time_s: Optional[float] = None, name: Optional[str] = None, lab_sha256: Optional[str] = None,
-               interface: Optional[str] = None) -> StoredSubmission:
+               profile_identity: Optional[str] = None) -> StoredSubmission:
         """Add one finished attempt (the next attempt number) with its checks and verdicts, atomically.
 
-        ``lab_sha256`` and ``interface``: what it was graded with (provenance.py).
+        ``lab_sha256`` and ``profile_identity`` (the interface column): what it was graded with
+        (provenance.py).
         """
         finished_at = finished_at or now_iso()
         time_s = float(result.timings.get("wall", result.time_s) if time_s is None else time_s)
@@ -434,7 +435,7 @@ class Store:
                 (student, lab, files_sha256, attempt, status, float(result.score), float(result.max_score),
                  int(bool(result.passed)), result.renderer or "", result.grader_version or "", result.seed,
                  int(bool(include_hidden)), started_at, finished_at, time_s, result_json, name, lab_sha256,
-                 interface))
+                 profile_identity))
             sid = cur.lastrowid
             conn.executemany(
                 "INSERT INTO checks(submission_id, position, check_id, passed, score, max_score, time_s, message, "

@@ -20,6 +20,7 @@ from ..gl.program import ProgramBuildError
 from ..io.shaders import MAX_SHADER_BYTES, decode_shader
 from ..model.errors import LabError, SubmissionFileError
 from ..model.lab import ColourCheck, LabSpec, Tolerance
+from ..model.request import GradingRequest
 from ..model.findings import Finding
 from ..model.result import CheckResult, Diagnosis, Verdict
 from ..model.verdicts import VerdictKind
@@ -85,16 +86,18 @@ def _failed(check: ColourCheck, message: str, metrics: Optional[dict] = None, ti
 # -- the pipeline's entry point ------------------------------------------------------
 
 
-def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[ColourCheck], *,
-                        artifacts: Path | None = None, diagnose: bool = True,
-                        repair_budget: float = 0.0, show_edits: bool = False,
+def grade_colour_checks(ctx, request: GradingRequest, folder: Path, checks: Sequence[ColourCheck], *,
                         notes: Optional[list] = None) -> tuple[list[CheckResult], list[Verdict]]:
-    """Grade ``checks`` of a colour lab on the submission in ``folder``.
+    """Grade ``checks`` of a colour lab (``request.lab``) on the submission in ``folder``.
 
+    The request's ``repair_budget`` is the search's seconds as given (None or 0: no search: the
+    colour grader, grading/colour_lab.py, puts the check command's default in its place).
     Returns the check results (in the order of ``checks``) and the
     submission-level verdicts (missing-file, file-too-large, compile-error,
     link-error).
     """
+    lab, diagnose, artifacts = request.lab, request.diagnose, request.artifacts
+    repair_budget = float(request.repair_budget or 0.0)
     folder = Path(folder)
     checks = list(checks)
     for c in checks:
@@ -115,7 +118,7 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
     except SubmissionFileError as exc:
         v = Verdict(id=exc.kind, message=str(exc), file=STUDENT_FILE, line=exc.line)
         return [_failed(c, f"{STUDENT_FILE} is not UTF-8 text, so {c.function} was not tested.") for c in checks], [v]
-    catalogue = load_catalogue() if diagnose else {}
+    catalogue = load_catalogue() if diagnose else None
     if artifacts is not None:
         artifacts = Path(artifacts)
         artifacts.mkdir(parents=True, exist_ok=True)
@@ -127,19 +130,20 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
         except ProgramBuildError as exc:
             failure = classify_file_error(exc, text)
             return [_failed(c, f"{STUDENT_FILE} did not compile, so {c.function} was not tested.") for c in checks], failure.verdicts
-        results = [_grade_one(evaluator, lab, c, text, artifacts, diagnose, catalogue) for c in checks]
+        results = [_grade_one(evaluator, lab, c, text, artifacts, catalogue) for c in checks]
         if diagnose and repair_budget > 0 and lab.repairs != "off" and not all(r.passed for r in results):
             from .repair import verify_colour_causes  # a passing submission never loads the search
 
             results = verify_colour_causes(evaluator, checks, results, text, repair_budget,
-                                           show_edits or lab.repairs == "edit", notes if notes is not None else [])
+                                           request.show_edits or lab.repairs == "edit", notes if notes is not None else [])
         return results, []
     finally:
         evaluator.release()
 
 
 def _grade_one(evaluator: FunctionEvaluator, lab: LabSpec, check: ColourCheck, text: str,
-               artifacts: Optional[Path], diagnose: bool, catalogue: dict) -> CheckResult:
+               artifacts: Optional[Path], catalogue: Optional[dict]) -> CheckResult:
+    """One check; ``catalogue`` None: not diagnosed."""
     t0 = time.perf_counter()
     function = check.function
     tol = tolerance_for(check)
@@ -155,7 +159,7 @@ def _grade_one(evaluator: FunctionEvaluator, lab: LabSpec, check: ColourCheck, t
     cmp = compare_values(function, inputs, outputs, expected, graded, tol)
     diagnoses: list[Diagnosis] = []
     finding = None if cmp.passed else _constant_finding(function, outputs)
-    if not cmp.passed and diagnose and finding is None:
+    if not cmp.passed and catalogue is not None and finding is None:
         diagnoses = diagnose_function(evaluator, function, outputs, candidate_mutants(lab, check, catalogue), tol,
                                       cmp.severity, cmp.metrics["mean_error"])
     images: dict[str, str] = {}

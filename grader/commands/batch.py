@@ -6,11 +6,10 @@ from pathlib import Path
 
 import click
 
-from .options import interface_option
-
-from ..isolation.sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S
 from ..model.lab import BATCH_REPAIR_BUDGET_S
-from .options import MEMORY, SECONDS, SEED
+from ..model.request import DEFAULT_TIMEOUT_S
+from . import options
+from .options import grading_options
 
 
 @click.command("batch")
@@ -21,32 +20,26 @@ from .options import MEMORY, SECONDS, SEED
 @click.option("--jobs", "-j", type=click.IntRange(min=1), default=None,
               help="submissions graded at the same time, one warm worker each (default: the usable CPUs, "
                    "what measured best; with --scheduler: the cluster's workers decide)")
-@click.option("--timeout", type=SECONDS, default=DEFAULT_TIMEOUT_S, show_default=True,
-              help="wall-clock limit per submission, seconds")
-@click.option("--memory", "memory_mb", type=MEMORY, default=DEFAULT_MEMORY_MB, show_default=True,
-              help="address-space limit per worker process, MB (0: none)")
+@grading_options(
+    options.timeout(DEFAULT_TIMEOUT_S, "wall-clock limit per submission, seconds"),
+    options.memory("address-space limit per worker process, MB (0: none)"),
+    options.hidden(True, "grade the hidden checks too"),
+    options.seed("seed of the hidden checks' variations (default: the one this folder used, else a random one)"),
+    options.images(),
+    options.repair_budget(BATCH_REPAIR_BUDGET_S, "seconds per submission spent looking for the edit of the student's "
+                          "code that makes a failing check pass (0: none, as for a lab whose [feedback] repairs is "
+                          "\"off\")"),
+    options.interface("the interface profile the class writes to (default: the lab's)"),
+    show_edits=True)
 @click.option("--regrade", is_flag=True, help="grade everyone again (new attempts; old ones are kept)")
 @click.option("--only", "only", metavar="STUDENT", default=None, help="grade this student again, nobody else")
-@click.option("--hidden/--no-hidden", default=True, show_default=True, help="grade the hidden checks too")
-@click.option("--seed", type=SEED, default=None,
-              help="seed of the hidden checks' variations (default: the one this folder used, else a random one)")
-@click.option("--images/--no-images", default=True, show_default=True,
-              help="write the failed checks' pictures for the HTML feedback")
-@click.option("--all-images", is_flag=True, help="pictures of the passed checks too (slower: most of a passing "
-              "submission's time is encoding them)")
 @click.option("--progress/--no-progress", default=None, help="progress bar (default: when the output is a terminal)")
 @click.option("--executor", type=click.Choice(["process", "dask"]), default="process", show_default=True,
               help="where the workers run: processes on this machine, or a Dask cluster (pip install 'glgrade[cluster]')")
 @click.option("--scheduler", metavar="ADDRESS", default=None,
               help="with --executor dask: a running cluster's scheduler (tcp://host:8786); "
                    "without it, a local cluster of --jobs workers")
-@click.option("--repair-budget", "repair_budget", type=click.FloatRange(min=0.0, max=600.0),
-              default=BATCH_REPAIR_BUDGET_S, show_default=True, metavar="S",
-              help="seconds per submission spent looking for the edit of the student's code that makes a failing "
-                   "check pass (0: none, as for a lab whose [feedback] repairs is \"off\")")
-@interface_option("the interface profile the class writes to (default: the lab's)")
-def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, only, hidden, seed, images,
-                  all_images, progress, executor, scheduler, repair_budget, interface) -> None:
+def batch_command(lab, submissions, out_dir, jobs, regrade, only, progress, executor, scheduler, options) -> None:
     """Grade every submission in SUBMISSIONS (folders or zip files, one per student) against LAB.
 
     Results go into OUT/results.sqlite as each submission finishes; running the
@@ -75,10 +68,9 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     if only is None and not discover(submissions, skip=[out_dir.resolve()]):
         raise GraderError(f"{submissions}: no submissions in it (one folder or .zip file per student); "
                           "nothing was graded")
-    if interface:
-        from ..io.labs import find_lab
+    from ..io.labs import resolve_request
 
-        lab = find_lab(lab, interface)
+    request = resolve_request(lab, options)
     console = Console(highlight=False)
     if scheduler and executor != "dask":
         raise click.UsageError("--scheduler needs --executor dask")
@@ -87,11 +79,10 @@ def batch_command(lab, submissions, out_dir, jobs, timeout, memory_mb, regrade, 
     if executor == "dask":
         from ..isolation.dask_executor import DaskExecutor
 
-        pool = DaskExecutor(jobs=jobs, scheduler=scheduler, timeout=timeout, memory_mb=memory_mb)
+        pool = DaskExecutor(jobs=jobs, scheduler=scheduler, limits=request.limits)
     reporter = BatchConsole(console, bar=console.is_terminal if progress is None else progress)
-    summary = run_batch(lab, submissions, out_dir, jobs=jobs, timeout=timeout, memory_mb=memory_mb, regrade=regrade,
-                        only=only, include_hidden=hidden, seed=seed, images=images, all_images=all_images,
-                        progress=reporter, executor=pool, repair_budget=repair_budget)
+    summary = run_batch(request, submissions, out_dir, jobs=jobs, regrade=regrade, only=only, progress=reporter,
+                        executor=pool)
     print_summary(summary, console)
     sys.exit(1 if summary.failed or summary.lab_errors else 0)
 

@@ -36,6 +36,7 @@ import numpy as np
 from ..model.errors import GraderError, SceneError
 from ..model.lab import LabSpec
 from ..model.verdicts import VerdictKind
+from ..model.request import GradingRequest
 
 
 @dataclass(frozen=True)
@@ -297,8 +298,8 @@ def _mistakes_passing(course: str, lab_ids: list[str]) -> dict[str, list[str]]:
             from ..diagnose.submission import write_reference_submission
 
             for i, mutant in enumerate(lab.mutants):
-                result = session.grade(lab, write_reference_submission(lab, Path(work) / f"m{i}", mutant),
-                                       include_hidden=True, seed=0, diagnose=False)
+                result = session.grade(GradingRequest.of(lab, include_hidden=True, seed=0, diagnose=False),
+                                       write_reference_submission(lab, Path(work) / f"m{i}", mutant))
                 if all(c.passed for c in result.checks):
                     out.setdefault(lab_id, []).append(mutant)
     return out
@@ -582,7 +583,7 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
         return LabReport(lab.id, len(lab.checks), len(lab.mutants), tuple(handed_out + problems), notes)
     problems = handed_out
     write = KINDS[lab.kind].load("reference_submission")  # the kind's reference (and its mistakes), as submitted
-    reference = session.grade(lab, write(lab, work / "reference"), include_hidden=True, seed=0)
+    reference = session.grade(GradingRequest.of(lab, include_hidden=True, seed=0), write(lab, work / "reference"))
     for v in reference.errors:
         if v.id != VerdictKind.LAB_ERROR:
             problems.append(Problem(src, "programs", f"the reference does not grade: {v.id}: {v.message}"))
@@ -601,8 +602,8 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     for i, mutant in enumerate(lab.mutants):
         # The catalogue's own evidence is validated: its pictures name each mistake (the repair
         # search, which verifies names for students, is not what a lab's mistakes are proved by).
-        result = session.grade(lab, write(lab, work / f"mutant-{i}", mutant), include_hidden=True, seed=0,
-                               repair_budget=0)
+        result = session.grade(GradingRequest.of(lab, include_hidden=True, seed=0, repair_budget=0),
+                               write(lab, work / f"mutant-{i}", mutant))
         failed = [c for c in result.checks if not c.passed]
         if not failed:
             problems.append(Problem(src, f"mutants[{i}]", f"the mistake {mutant!r} passes every check: "

@@ -27,11 +27,13 @@ from typing import Optional
 
 import click
 
-from .options import interface_option
+from . import options
+from .options import grading_options
 
 from ..io.locations import builtin_root, course_root
 from ..model.errors import GraderError
 from ..model.lab import LabSpec
+from ..model.request import GradingRequest
 
 VENV = "glgrade-venv"  # under the autograder root
 
@@ -97,12 +99,12 @@ def _failed_json(max_score: float) -> str:
     return json.dumps(d)
 
 
-def autograder_scripts(lab: LabSpec, *, with_course: bool, timeout: float,
-                       interface: Optional[str] = None) -> dict[str, str]:
-    """The text of setup.sh and run_autograder for ``lab`` (the zip holds one glgrade wheel).
-
-    ``interface``: a built-in profile's name, or ``interface/<file>`` for a profile shipped in the zip.
-    """
+def autograder_scripts(request: GradingRequest, *, with_course: bool) -> dict[str, str]:
+    """The text of setup.sh and run_autograder grading as ``request`` asks (its lab, its timeout and
+    its interface profile: a built-in profile by name, any other shipped in the zip,
+    ``packaged_interface``); the zip holds one glgrade wheel."""
+    lab, timeout = request.lab, request.limits.timeout
+    interface, _ = packaged_interface(lab)
     course = ' --course "$ROOT/source/course"' if with_course else ""
     if interface is None:
         interface_option = ""
@@ -152,11 +154,11 @@ def _executable(name: str) -> zipfile.ZipInfo:
     return info
 
 
-def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course: Optional[Path],
-                             timeout: float) -> list[str]:
-    """Write the autograder zip; returns its entry names."""
-    interface, profile_file = packaged_interface(lab)
-    scripts = autograder_scripts(lab, with_course=course is not None, timeout=timeout, interface=interface)
+def write_gradescope_package(request: GradingRequest, output: Path, *, wheel: Path,
+                             course: Optional[Path]) -> list[str]:
+    """Write the autograder zip grading as ``request`` asks; returns its entry names."""
+    interface, profile_file = packaged_interface(request.lab)
+    scripts = autograder_scripts(request, with_course=course is not None)
     output.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(output, "w", zipfile.ZIP_DEFLATED) as zf:
         for name, text in scripts.items():
@@ -175,14 +177,15 @@ def write_gradescope_package(lab: LabSpec, output: Path, *, wheel: Path, course:
               help="the zip to upload to Gradescope")
 @click.option("--wheel", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
               help="the glgrade wheel to ship (default: build one from this checkout)")
-@click.option("--timeout", type=click.FloatRange(min=1), default=120.0, show_default=True,
-              help="grading time limit per submission, seconds")
-@interface_option("the interface profile the class writes to (default: the lab's); a file is shipped in the zip")
-def gradescope_package_command(lab, output, wheel, timeout, interface) -> None:
+@grading_options(
+    options.timeout(120.0, "grading time limit per submission, seconds", type=click.FloatRange(min=1)),
+    options.interface("the interface profile the class writes to (default: the lab's); a file is shipped in the zip"))
+def gradescope_package_command(lab, output, wheel, options) -> None:
     """Build Gradescope's autograder zip for LAB (setup.sh, run_autograder, the wheel, the course)."""
-    from ..io.labs import find_lab
+    from ..io.labs import resolve_request
 
-    spec = find_lab(lab, interface)  # a profile that does not load stops here, not on Gradescope
+    request = resolve_request(lab, options)  # a profile that does not load stops here, not on Gradescope
+    spec = request.lab
     course = course_root()
     if course is not None and (course == builtin_root() or not spec.root.resolve().is_relative_to(course)):
         course = None  # a built-in lab: the wheel has all it needs
@@ -199,7 +202,7 @@ def gradescope_package_command(lab, output, wheel, timeout, interface) -> None:
             problem = wheel_problem(wheel, None if course is not None else spec.id)
             if problem:
                 raise GraderError(f"{wheel}: not a glgrade wheel: {problem}; build one with pip wheel --no-deps .")
-        names = write_gradescope_package(spec, output, wheel=Path(wheel), course=course, timeout=timeout)
+        names = write_gradescope_package(request, output, wheel=Path(wheel), course=course)
     shipped = "the course folder and " if course else ""
     click.echo(f"wrote {output}: setup.sh, run_autograder, {shipped}{Path(wheel).name} ({len(names)} files) "
                f"for lab {spec.id} ({spec.max_score:g} points)")

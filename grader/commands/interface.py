@@ -15,7 +15,8 @@ from pathlib import Path
 
 import click
 
-from .options import SECONDS, interface_option
+from . import options
+from .options import grading_options
 
 _STATUS_STYLE = {"ok": "green", "missing": "yellow", "wrong-type": "red", "unused": "yellow", "extra": "magenta"}
 
@@ -119,9 +120,9 @@ def profile_lines(profile, lab) -> list[str]:
 @click.command("interface")
 @click.argument("lab")
 @click.argument("submission", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@interface_option("compare with this profile instead")
-@click.option("--timeout", type=SECONDS, default=20.0, show_default=True, help="limit for linking, seconds")
-def interface_command(lab, submission, interface, timeout) -> None:
+@grading_options(options.interface("compare with this profile instead"),
+                 options.timeout(20.0, "limit for linking, seconds"))
+def interface_command(lab, submission, options) -> None:
     """Show what SUBMISSION's shaders declare against what LAB's interface profile expects.
 
     Exit code 0 when nothing would stop a correct program from receiving its
@@ -136,14 +137,14 @@ def interface_command(lab, submission, interface, timeout) -> None:
     from ..gl.binding import default_profile
     from ..io.glsl_declarations import read_declarations_after
     from ..io.lab_kinds import KINDS, interface_kinds
-    from ..io.labs import find_lab
+    from ..io.labs import resolve_request
     from ..io.shaders import read_student_file
     from ..model.errors import GraderError, SubmissionError
 
     from .cache import untrusted_cache_note
 
     untrusted_cache_note(submission)  # a student's folder: a cache among its files is not read
-    spec = find_lab(lab, interface)
+    spec = resolve_request(lab, options).lab
     if not KINDS[spec.kind].interface:
         raise GraderError(f"lab {spec.id} is a {spec.kind} lab; only {interface_kinds()} labs have an interface profile")
     profile = spec.interface or default_profile()
@@ -162,7 +163,7 @@ def interface_command(lab, submission, interface, timeout) -> None:
         except SubmissionError as exc:
             console.print(f"[red]{p.name}: {exc}[/red]")
             unread = True  # an empty folder or binary files used to exit 0, as if all were well
-    linked = _link_in_child(profile, sources, timeout) if sources else {}
+    linked = _link_in_child(profile, sources, options.limits.timeout) if sources else {}
     trouble = False
     for name, vs, fs, files in sources:
         vertex, fragment = spec.program(name).vertex, spec.program(name).fragment

@@ -84,3 +84,120 @@ def interface_option(help: str = INTERFACE_HELP):
     """``--interface NAME|FILE``: the profile the students' shaders are graded through
     (``io/labs.find_lab(lab, interface)``)."""
     return click.option("--interface", "interface", metavar="NAME|FILE", default=None, help=help)
+
+
+# -- the grading request's options, one decorator for every command that grades ----------------
+
+_PREFIX = "grading_option_"
+
+
+class Asked:
+    """One command-line option of the grading request: its click declaration and the fields of
+    ``model/request.py``'s ``GradingOptions`` it sets (``fields(value) -> {field: value}``)."""
+
+    def __init__(self, name: str, decls: tuple, fields, **click_kwargs):
+        self.name, self.decls, self.fields, self.click_kwargs = name, decls, fields, click_kwargs
+
+    def option(self):
+        return click.option(*self.decls, f"{_PREFIX}{self.name}", **self.click_kwargs)
+
+
+def _limits(field: str):
+    return lambda value, asked: {"limits": {**asked.get("limits", {}), field: value}}
+
+
+def timeout(default: float = 60.0, help: str = "wall-clock limit in seconds", type=SECONDS) -> Asked:
+    return Asked("timeout", ("--timeout",), _limits("timeout"), type=type, default=default, show_default=True,
+                 help=help)
+
+
+def memory(help: str = "address-space limit per worker process, MB (0: none)") -> Asked:
+    from ..isolation.spawn import DEFAULT_MEMORY_MB
+
+    return Asked("memory", ("--memory",), _limits("memory_mb"), type=MEMORY, default=DEFAULT_MEMORY_MB,
+                 show_default=True, help=help)
+
+
+def hidden(default: bool, help: str, show_default: bool = True) -> Asked:
+    return Asked("hidden", ("--hidden/--no-hidden",), lambda v, a: {"include_hidden": bool(v)}, default=default,
+                 show_default=show_default, help=help)
+
+
+def seed(help: str, type=SEED, envvar=None) -> Asked:
+    return Asked("seed", ("--seed",), lambda v, a: {"seed": v}, type=type, default=None, envvar=envvar,
+                 show_envvar=envvar is not None, help=help)
+
+
+def no_diagnose() -> Asked:
+    return Asked("no_diagnose", ("--no-diagnose",), lambda v, a: {"diagnose": not v}, is_flag=True,
+                 help="skip matching failures against the mistake catalogue")
+
+
+def images() -> list[Asked]:
+    return [Asked("images", ("--images/--no-images",), lambda v, a: {"images": bool(v)}, default=True,
+                  show_default=True, help="write the failed checks' pictures for the HTML feedback"),
+            Asked("all_images", ("--all-images",), lambda v, a: {"passed_images": bool(v)}, is_flag=True,
+                  help="pictures of the passed checks too (slower: most of a passing submission's time is "
+                       "encoding them)")]
+
+
+def interface(help: str = INTERFACE_HELP) -> Asked:
+    return Asked("interface", ("--interface",), lambda v, a: {"interface": v}, metavar="NAME|FILE", default=None,
+                 help=help)
+
+
+def renderer() -> Asked:
+    return Asked("renderer", ("--renderer",), lambda v, a: {"renderer": v}, metavar="software|native",
+                 default=None, help="software (default): Mesa's software renderer, as the course grades; native: "
+                 "this machine's own driver (verdicts may differ)")
+
+
+def repair_budget(default, help: str) -> Asked:
+    return Asked("repair_budget", ("--repair-budget",), lambda v, a: {"repair_budget": v},
+                 type=click.FloatRange(min=0.0, max=600.0), default=default, show_default=default is not None,
+                 metavar="S", help=help)
+
+
+def _language(ctx, param, value):
+    """``--lang``: a language glgrade has a catalogue for (report/i18n.py)."""
+    if value is None:
+        return None
+    from ..report.i18n import _base, available
+
+    if _base(value) not in available():
+        raise click.BadParameter(f"{value!r}: glgrade speaks {', '.join(available())}")
+    return _base(value)
+
+
+def language() -> Asked:
+    return Asked("lang", ("--lang",), lambda v, a: {"language": v}, metavar="LANG", default=None,
+                 callback=_language, help="the terminal report's language, e.g. cs (default: the lab's "
+                 "[feedback] language, else the locale, else English)")
+
+
+def grading_options(*asked, **fixed):
+    """The grading request's options of one command, declared once here: ``asked`` (``timeout()``,
+    ``hidden(...)``, ... in the order ``--help`` lists them, lists flattened) become click options,
+    and the command's callback receives one ``options`` (model/request.py's ``GradingOptions``:
+    ``fixed`` fields, then what was asked) instead of each value."""
+    flat = [a for item in asked for a in (item if isinstance(item, list) else [item])]
+
+    def apply(command):
+        import functools
+
+        @functools.wraps(command)
+        def callback(*args, **kwargs):
+            from ..model.request import GradingOptions, WorkerLimits
+
+            values: dict = dict(fixed)
+            for a in flat:
+                values.update(a.fields(kwargs.pop(f"{_PREFIX}{a.name}"), values))
+            if "limits" in values:
+                values["limits"] = WorkerLimits(**values["limits"])
+            return command(*args, options=GradingOptions(**values), **kwargs)
+
+        for a in reversed(flat):
+            callback = a.option()(callback)
+        return callback
+
+    return apply

@@ -19,9 +19,9 @@ import click
 
 from ..classroom.platforms import (GRADESCOPE_RESULTS, GRADESCOPE_SUBMISSION, PLATFORM_TIMEOUT_S,
                                    PRAIRIELEARN_RESULTS, PRAIRIELEARN_STUDENT, grade_for_platform)
-from ..isolation.sandbox import DEFAULT_MEMORY_MB
+from . import options
 from .cache import untrusted_cache_note
-from .options import MEMORY, SECONDS, interface_option
+from .options import grading_options
 
 
 def _tell_instructor(text: str) -> None:
@@ -30,26 +30,17 @@ def _tell_instructor(text: str) -> None:
 
 
 def _grading_options(*, seed_note: str, hidden_note: str):
-    """The limits, seed and hidden-check options both platform commands take."""
-
-    def apply(command):
-        for option in reversed((
-            click.option("--timeout", type=SECONDS, default=PLATFORM_TIMEOUT_S,
-                         show_default=True, help="wall-clock limit for grading, seconds"),
-            click.option("--memory", "memory_mb", type=MEMORY, default=DEFAULT_MEMORY_MB,
-                         show_default=True, help="address-space limit of the grading process, MB (0: none)"),
-            # A bad seed is the grader's configuration (often GLGRADE_SEED in the platform's settings):
-            # classroom/platforms.py refuses it in the results file, which the platform shows.
-            click.option("--seed", type=int, default=None, envvar="GLGRADE_SEED", show_envvar=True,
-                         help=f"seed of the hidden checks' variations (default: random{seed_note})"),
-            click.option("--hidden/--no-hidden", default=True, show_default=True,
-                         help=f"grade the hidden checks ({hidden_note})"),
-            interface_option(),
-        )):
-            command = option(command)
-        return command
-
-    return apply
+    """The limits, seed and hidden-check options both platform commands take (options.py's one
+    decorator: the callback gets one GradingOptions)."""
+    # A bad seed is the grader's configuration (often GLGRADE_SEED in the platform's settings):
+    # classroom/platforms.py refuses it in the results file, which the platform shows.
+    return grading_options(
+        options.timeout(PLATFORM_TIMEOUT_S, "wall-clock limit for grading, seconds"),
+        options.memory("address-space limit of the grading process, MB (0: none)"),
+        options.seed(f"seed of the hidden checks' variations (default: random{seed_note})", type=int,
+                     envvar="GLGRADE_SEED"),
+        options.hidden(True, f"grade the hidden checks ({hidden_note})"),
+        options.interface())
 
 
 def _platform_command(platform: str, title: str, *, files_option: str, files: Path, results: Path, seed_note: str,
@@ -65,10 +56,9 @@ def _platform_command(platform: str, title: str, *, files_option: str, files: Pa
     @click.option("--results", type=click.Path(dir_okay=False, path_type=Path), default=results,
                   show_default=True, help=f"where {title} reads the result")
     @_grading_options(seed_note=seed_note, hidden_note=hidden_note)
-    def command(lab, submission, results, timeout, memory_mb, seed, hidden, interface) -> None:
+    def command(lab, submission, results, options) -> None:
         untrusted_cache_note(submission)  # the student's files: a cache among them is never read
-        d = grade_for_platform(platform, lab=lab, submission=submission, results=results, timeout=timeout,
-                               memory_mb=memory_mb, seed=seed, hidden=hidden, interface=interface,
+        d = grade_for_platform(platform, lab=lab, options=options, submission=submission, results=results,
                                tell_instructor=_tell_instructor)
         click.echo(f"{results}: {said(d)}")
 

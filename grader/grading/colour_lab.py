@@ -1,10 +1,12 @@
 """Grading a colour lab's checks: the student's GLSL colour functions (grader/colour/)."""
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional, Sequence
 
-from ..model.lab import CHECK_REPAIR_BUDGET_S, ColourCheck, LabSpec
+from ..model.lab import CHECK_REPAIR_BUDGET_S, ColourCheck
+from ..model.request import GradingRequest
 from .lab_grader import LabOutcome, OnCheck
 
 
@@ -16,21 +18,18 @@ class ColourGrader:
     def __init__(self, session):
         self.session = session
 
-    def grade(self, lab: LabSpec, folder: Path, checks: Sequence[ColourCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
-              passed_images: bool = True, repair_budget: Optional[float] = None,
-              show_edits: bool = False) -> LabOutcome:
-        # passed_images: a colour check's pictures are few and cheap (grid plots); all are written
-        # seed: a colour check's grid is fixed, nothing varies.  Imported here, not at the top:
+    def grade(self, request: GradingRequest, folder: Path, checks: Sequence[ColourCheck], *,
+              on_check: Optional[OnCheck]) -> LabOutcome:
+        # The request's passed_images: a colour check's pictures are few and cheap (grid plots);
+        # all are written.  Its seed: a colour check's grid is fixed, nothing varies.  Imported here, not at the top:
         # a lighting lab's worker (every cold `glgrade check` of one) has no use for the
         # colour modules' import time.
         from ..colour.grade import grade_colour_checks
 
         notes: list[str] = []
-        results, verdicts = grade_colour_checks(self.session.ctx, lab, folder, checks, artifacts=artifacts,
-                                                diagnose=diagnose, notes=notes, show_edits=show_edits,
-                                                repair_budget=CHECK_REPAIR_BUDGET_S if repair_budget is None
-                                                else float(repair_budget))
+        if request.repair_budget is None:
+            request = replace(request, repair_budget=CHECK_REPAIR_BUDGET_S)
+        results, verdicts = grade_colour_checks(self.session.ctx, request, folder, checks, notes=notes)
         for c in results:
             if on_check:
                 on_check(c)

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Mapping, Optional, Protocol, Sequence
 
-from ..model.lab import CheckSpec, LabSpec
+from ..model.lab import CheckSpec
+from ..model.request import GradingRequest
 from ..model.findings import Finding
 from ..model.result import CheckResult, Verdict
 
@@ -37,11 +38,11 @@ class LabGrader(Protocol):
 
     check_type: type[CheckSpec]
 
-    def grade(self, lab: LabSpec, folder: Path, checks: Sequence[CheckSpec], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
-              passed_images: bool = True, repair_budget: Optional[float] = None,
-              show_edits: bool = False) -> LabOutcome:
-        """Grade ``checks`` (each a ``check_type``) of ``lab`` on the submission in ``folder``;
-        ``on_check`` sees each check as it finishes; pictures go to ``artifacts`` (None: none),
-        for passed checks too unless ``passed_images`` is False."""
+    def grade(self, request: GradingRequest, folder: Path, checks: Sequence[CheckSpec], *,
+              on_check: Optional[OnCheck]) -> LabOutcome:
+        """Grade ``checks`` (each a ``check_type``) of ``request.lab`` on the submission in ``folder``;
+        ``on_check`` sees each check as it finishes.  The grader reads of ``request``
+        (model/request.py) what its kind uses: its seed, its pictures (``artifacts``, None: none;
+        for passed checks too unless ``passed_images`` is False), whether to diagnose, and the
+        repair search's budget and ``show_edits``; a kind that has no search ignores those."""
         ...

@@ -35,6 +35,7 @@ from ..model.errors import SubmissionFileError
 from ..model.findings import Finding, explains_picture, in_report_order
 from ..model.interface import InterfaceProfile, SceneFit, fit_scene, prepare_sources, transform_hint, translate_names
 from ..model.lab import LabSpec, LightingCheck
+from ..model.request import GradingRequest
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
@@ -58,16 +59,15 @@ class LightingGrader:
         self._contracts: dict[tuple, Contract] = {}
         self.pace = PaceMeter()
 
-    def grade(self, lab: LabSpec, folder: Path, checks: Sequence[LightingCheck], *, seed: Optional[int],
-              artifacts: Optional[Path], diagnose: bool, on_check: Optional[OnCheck],
-              passed_images: bool = True, repair_budget: Optional[float] = None,
-              show_edits: bool = False) -> LabOutcome:
-        """``repair_budget``: seconds of repair search for a submission with failing visible checks
-        (None: the check command's default, 0: none); ``show_edits``: repairs carry the edited
-        code whatever the lab's ``[feedback] repairs`` says (a teacher's batch)."""
+    def grade(self, request: GradingRequest, folder: Path, checks: Sequence[LightingCheck], *,
+              on_check: Optional[OnCheck]) -> LabOutcome:
+        """The request's ``repair_budget``: seconds of repair search for a submission with failing
+        visible checks (None: the check command's default, 0: none); its ``show_edits``: repairs
+        carry the edited code whatever the lab's ``[feedback] repairs`` says (a teacher's batch)."""
+        lab, seed = request.lab, request.seed
         profile = lab.interface or default_profile()
-        budget = CHECK_BUDGET_S if repair_budget is None else float(repair_budget)
-        searching = diagnose and budget > 0 and lab.repairs != "off"
+        budget = CHECK_BUDGET_S if request.repair_budget is None else float(request.repair_budget)
+        searching = request.diagnose and budget > 0 and lab.repairs != "off"
         targets: dict[str, Target] = {}
         deferred: list[int] = []  # failing checks reported once the search has verified their causes
         notes, skipped = [], []
@@ -94,10 +94,8 @@ class LightingGrader:
                 c = CheckResult.of(check, passed=False, message=_not_built_message(verdicts, check.program))
             else:
                 try:
-                    graded = self._grade_check(lab, check, programs[check.program], student_renders,
-                                               seed=seed, artifacts=artifacts, diagnose=diagnose,
+                    graded = self._grade_check(request, check, programs[check.program], student_renders,
                                                inputs=interfaces[check.program].findings,
-                                               passed_images=passed_images,
                                                profile=profile.for_program(check.program),
                                                lighting=fit.scene.lighting if fit.notes else None)
                 except TooSlow as slow:  # the same answer under any load, in seconds, not at the time limit
@@ -124,7 +122,7 @@ class LightingGrader:
                 on_check(c)
         if deferred:
             results = verify_causes(self.session, lab, profile, results, targets, self._originals, budget,
-                                    show_edits or lab.repairs == "edit", notes)
+                                    request.show_edits or lab.repairs == "edit", notes)
         for i in deferred:
             if on_check:
                 on_check(results[i])
@@ -240,10 +238,11 @@ class LightingGrader:
             self._contracts[key] = contract
         return self._contracts[key]
 
-    def _grade_check(self, lab, check: LightingCheck, student_prog, student_renders, *, seed, artifacts,
-                     diagnose, inputs=(), passed_images: bool = True, profile: Optional[InterfaceProfile] = None,
+    def _grade_check(self, request: GradingRequest, check: LightingCheck, student_prog, student_renders, *,
+                     inputs=(), profile: Optional[InterfaceProfile] = None,
                      lighting=None) -> "GradedCheck":
         t0 = time.perf_counter()
+        lab, seed, artifacts = request.lab, request.seed, request.artifacts
         spec = lab.program(check.program)
         state = self.session.scene_state(check.scene, check.vary, seed, lighting)
         reference = self.session.reference_render(state, spec.reference, check.term)
@@ -301,7 +300,7 @@ class LightingGrader:
         # nothing is lit): no name is tried, neither by picture nor by behaviour, except the
         # mistake a read-but-unprovided uniform is.
         from_source = explains_picture(findings)
-        if not cmp.passed and cmp.verdict == "lighting" and diagnose and (evidenced or not from_source):
+        if not cmp.passed and cmp.verdict == "lighting" and request.diagnose and (evidenced or not from_source):
             diagnoses, closest, behaviour = self._diagnose(
                 lab, check, spec.reference, state, student, reference, masks, student_prog, cmp,
                 only=evidenced, by_behaviour=not evidenced)
@@ -333,7 +332,7 @@ class LightingGrader:
         if alpha_differs:
             metrics["alpha_max_error"] = alpha.max_error
         images = {}
-        if artifacts is not None and (passed_images or not cmp.passed or alpha_differs):
+        if artifacts is not None and (request.passed_images or not cmp.passed or alpha_differs):
             images = write_check_images(Path(artifacts), check, student, reference, cmp, masks, closest,
                                         encoded=state.pictures, marked=places, show_alpha=alpha_differs)
             metrics["heatmap_max"] = HEATMAP_MAX  # the scale of the error picture just written

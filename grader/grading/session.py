@@ -11,7 +11,6 @@ process that must survive a driver crash.
 from __future__ import annotations
 
 import hashlib
-import inspect
 import time
 import warnings
 from dataclasses import replace
@@ -28,7 +27,7 @@ from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts
-from ..model.lab import LabSpec
+from ..model.request import GradingRequest
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
 from ..io.lab_kinds import KINDS
@@ -221,44 +220,22 @@ class GradingSession:
             self._graders[kind] = make(self)
         return self._graders[kind]
 
-    def grade(
-        self,
-        lab: LabSpec,
-        folder: Path,
-        *,
-        include_hidden: bool = False,
-        seed: Optional[int] = None,
-        artifacts: Optional[Path] = None,
-        diagnose: bool = True,
-        on_check: Optional[OnCheck] = None,
-        passed_images: bool = True,
-        repair_budget: Optional[float] = None,
-        show_edits: bool = False,
-    ) -> SubmissionResult:
-        """Grade ``folder`` against ``lab``; ``on_check`` sees each check as it finishes.
-
-        ``artifacts``: the folder for the checks' pictures (None: none);
-        ``passed_images=False`` writes them for failed checks only (a batch: encoding
-        pictures that show a match was most of a passing submission's time).
-        ``repair_budget``: seconds of repair search (None: the check command's default; 0: off);
-        ``show_edits``: verified repairs carry the edited code (a teacher's view).
+    def grade(self, request: GradingRequest, folder: Path, *, on_check: Optional[OnCheck] = None) -> SubmissionResult:
+        """Grade ``folder`` as ``request`` asks (model/request.py: the lab, the hidden checks, the
+        seed, the pictures, the diagnosis and the repair search); ``on_check`` sees each check as
+        it finishes.  A request that names no repair budget gets the session's.
         """
         t_start = time.perf_counter()
         folder = Path(folder)
-        checks = lab.checks if include_hidden else lab.visible_checks()
+        lab, checks = request.lab, request.checks
+        if request.repair_budget is None and self.repair_budget is not None:
+            request = replace(request, repair_budget=self.repair_budget)
         notes: list[str] = []
-        if not include_hidden and len(checks) < len(lab.checks):
+        if not request.include_hidden and len(checks) < len(lab.checks):
             notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
         grader = self.grader(lab.kind)
-        # The repair search's options reach a grader that searches (lighting, colour); a kind of lab
-        # whose grader takes neither needs nothing of the search.
-        searching = {"repair_budget": self.repair_budget if repair_budget is None else repair_budget,
-                     "show_edits": show_edits}
-        accepted = inspect.signature(grader.grade).parameters
         try:
-            outcome = grader.grade(lab, folder, checks, seed=seed, artifacts=artifacts,
-                                   diagnose=diagnose, on_check=on_check, passed_images=passed_images,
-                                   **{k: v for k, v in searching.items() if k in accepted})
+            outcome = grader.grade(request, folder, checks, on_check=on_check)
         finally:
             self._release_student_programs()
         notes.extend(outcome.notes)
@@ -270,6 +247,6 @@ class GradingSession:
             checks=outcome.checks,
             errors=outcome.errors, findings=outcome.findings,
             time_s=time.perf_counter() - t_start, renderer=self.renderer, grader_version=__version__,
-            skipped=notes, seed=seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
+            skipped=notes, seed=request.seed, files=file_hashes(folder, lab.files), timings=outcome.timings,
         )
 

@@ -38,6 +38,7 @@ from pathlib import Path
 
 from ..model.errors import LabError
 from ..model.lab import LabSpec, ProgramSpec, Tolerance
+from ..model.request import GradingOptions, GradingRequest
 from . import toml_cache
 from .lab_kinds import KINDS, interface_kinds, kinds_phrase
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
@@ -360,6 +361,12 @@ def lab_origins() -> dict[str, str]:
 
 def list_labs() -> list[LabSpec]:
     return [load_lab(p) for p in _lab_files().values()]
+
+
+def resolve_request(lab_id: str, options: GradingOptions) -> GradingRequest:
+    """The request grading the lab ``lab_id`` (an id or a folder) with ``options``: the lab and the
+    interface profile asked for (``options.interface``) loaded here, once, for every step after."""
+    return GradingRequest.of(find_lab(lab_id, options.interface), options)
 
 
 def find_lab(lab_id: str, interface: str | None = None) -> LabSpec:

@@ -43,7 +43,8 @@ from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.result import SubmissionResult, Verdict
 from .executor import Job, OnDone, worker_env
 from ..model.verdicts import VerdictKind
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, outcome_to_result, run_with_retry
+from ..model.request import WorkerLimits
+from .sandbox import WorkerProcess, outcome_to_result, request_of_job, run_with_retry
 
 PLUGIN_NAME = "glgrade-grading"
 
@@ -114,7 +115,7 @@ def _lab(root: str):
     return load_lab(root)
 
 
-def grade_on_worker(message: dict, timeout: float, memory_mb: int, jobs_here: Optional[int] = None) -> dict:
+def grade_on_worker(message: dict, limits: WorkerLimits, jobs_here: Optional[int] = None) -> dict:
     """The Dask task: grade one job in this worker's warm child; a JSON-ready answer, never an exception.
 
     ``{"result": ...}`` a complete result (timeouts and crashes included);
@@ -127,15 +128,13 @@ def grade_on_worker(message: dict, timeout: float, memory_mb: int, jobs_here: Op
     plugin = get_worker().plugins.get(PLUGIN_NAME)
     if plugin is None:
         return {"grader_failed": "the glgrade plugin is not registered on this Dask worker"}
-    child = plugin.child(int(memory_mb), jobs_here)
-    lab = _lab(message["lab"])
-    include_hidden, seed = bool(message.get("include_hidden")), message.get("seed")
+    child = plugin.child(int(limits.memory_mb), jobs_here)
+    request = request_of_job(message, _lab(message["lab"]))
     try:
         if not child.alive():
             child.start()
-        outcome = run_with_retry(child, message, float(timeout))  # a dead worker retried once (sandbox.py)
-        result = outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=child.renderer,
-                                   seed=seed, elapsed=time.monotonic() - t0)
+        outcome = run_with_retry(child, message, float(limits.timeout))  # a dead worker retried once (sandbox.py)
+        result = outcome_to_result(request, outcome, renderer=child.renderer, elapsed=time.monotonic() - t0)
     except GLUnavailableError as exc:
         return {"fatal": str(exc)}
     except SubmissionError as exc:
@@ -150,14 +149,13 @@ def grade_on_worker(message: dict, timeout: float, memory_mb: int, jobs_here: Op
 class DaskExecutor:
     """Jobs graded on a Dask cluster: a local one (``jobs``) or a running one (``scheduler``)."""
 
-    def __init__(self, jobs: int = 1, scheduler: Optional[str] = None, timeout: float = DEFAULT_TIMEOUT_S,
-                 memory_mb: int = DEFAULT_MEMORY_MB, processes: bool = False):
+    def __init__(self, jobs: int = 1, scheduler: Optional[str] = None, limits: WorkerLimits = WorkerLimits(),
+                 processes: bool = False):
         if jobs < 1:
             raise GraderError(f"--jobs must be at least 1, got {jobs}")
         self.jobs = int(jobs)
         self.scheduler = scheduler
-        self.timeout = float(timeout)
-        self.memory_mb = int(memory_mb)
+        self.limits = limits
         self.processes = bool(processes)
         self.renderer = ""
 
@@ -198,7 +196,7 @@ class DaskExecutor:
             started = {}
             futures = {}
             for job in jobs:
-                future = client.submit(grade_on_worker, job.message(), self.timeout, self.memory_mb,
+                future = client.submit(grade_on_worker, job.message(), self.limits,
                                        None if self.scheduler else self.jobs,
                                        pure=False, retries=0, key=f"glgrade-{job.student}-{id(job):x}-{time.time_ns()}")
                 futures[future] = job

@@ -16,7 +16,7 @@ OpenGL on this machine), before any job ran.  A ``Job`` is plain data; its
 ``message()`` is the JSON object the worker protocol (worker.py) reads, and
 results travel back as JSON, never pickled.
 
-``LocalProcessExecutor(jobs=N, timeout=S, memory_mb=M)`` keeps N warm
+``LocalProcessExecutor(jobs=N, limits=WorkerLimits(timeout=S, memory_mb=M))`` keeps N warm
 ``WorkerProcess`` children (sandbox.py: one EGL context and the compiled
 reference and mutant programs each, a memory limit, a wall-clock limit per
 job), with one feeding thread per child taking jobs from a shared queue; the
@@ -54,11 +54,10 @@ from pathlib import Path
 from typing import Callable, Iterable, Optional, Protocol
 
 from ..model.errors import GraderError, SubmissionError
-from ..model.lab import LabSpec
+from ..model.request import GradingRequest, WorkerLimits
 from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
-from .sandbox import (DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, JobOutcome, WorkerProcess, make_job,
-                      outcome_to_result, run_with_retry)
+from .sandbox import JobOutcome, WorkerProcess, make_job, outcome_to_result, run_with_retry
 
 OnDone = Callable[["Job", SubmissionResult], None]
 
@@ -84,30 +83,20 @@ def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
 
 @dataclass(frozen=True)
 class Job:
-    """One submission to grade: plain data, sent to the worker as JSON."""
+    """One submission to grade: a student's folder and the request it is graded by (the batch's,
+    with this student's pictures folder), sent to the worker as JSON."""
 
     student: str
-    lab: LabSpec
     folder: Path
-    include_hidden: bool = True
-    seed: Optional[int] = None
-    artifacts: Optional[Path] = None  # where the worker writes the checks' PNGs (None: no pictures)
-    diagnose: bool = True
-    passed_images: bool = True  # False: pictures of failed checks only
-    repair_budget: Optional[float] = None  # seconds of repair search (None: the check command's default)
-    show_edits: bool = False  # verified repairs carry the edit (a teacher's batch)
+    request: GradingRequest
 
     def message(self) -> dict:
         """The worker protocol's job object (worker.py)."""
-        return make_job(self.lab, self.folder, job=self.student, include_hidden=self.include_hidden,
-                        seed=self.seed, artifacts=None if self.artifacts is None else Path(self.artifacts).resolve(),
-                        diagnose=self.diagnose, passed_images=self.passed_images,
-                        repair_budget=self.repair_budget, show_edits=self.show_edits)
+        return make_job(self.request, self.folder, job=self.student)
 
     def failed(self, verdict: Verdict, renderer: str = "", elapsed: float = 0.0) -> SubmissionResult:
         """The complete result of a job that ended with ``verdict`` and no check."""
-        return outcome_to_result(self.lab, JobOutcome(verdict=verdict), include_hidden=self.include_hidden,
-                                 renderer=renderer, seed=self.seed, elapsed=elapsed)
+        return outcome_to_result(self.request, JobOutcome(verdict=verdict), renderer=renderer, elapsed=elapsed)
 
 
 class Executor(Protocol):
@@ -121,22 +110,19 @@ class Executor(Protocol):
 class LocalProcessExecutor:
     """N warm worker processes on this machine (see the module docstring)."""
 
-    def __init__(self, jobs: int = 1, timeout: float = DEFAULT_TIMEOUT_S, memory_mb: int = DEFAULT_MEMORY_MB,
-                 env: Optional[dict] = None):
+    def __init__(self, jobs: int = 1, limits: WorkerLimits = WorkerLimits(), env: Optional[dict] = None):
         if jobs < 1:
             raise GraderError(f"--jobs must be at least 1, got {jobs}")
         self.jobs = int(jobs)
-        self.timeout = float(timeout)
-        self.memory_mb = int(memory_mb)
+        self.limits = limits
         self.env = worker_env(self.jobs) if env is None else dict(env)
         self.renderer = ""
 
     def _run_one(self, worker: WorkerProcess, job: Job) -> SubmissionResult:
         t0 = time.monotonic()
         try:
-            outcome = run_with_retry(worker, job.message(), self.timeout)
-            result = outcome_to_result(job.lab, outcome, include_hidden=job.include_hidden,
-                                       renderer=worker.renderer or self.renderer, seed=job.seed,
+            outcome = run_with_retry(worker, job.message(), self.limits.timeout)
+            result = outcome_to_result(job.request, outcome, renderer=worker.renderer or self.renderer,
                                        elapsed=time.monotonic() - t0)
         except SubmissionError as exc:
             result = job.failed(Verdict(VerdictKind.BAD_SUBMISSION, str(exc)), worker.renderer or self.renderer,
@@ -182,7 +168,7 @@ class LocalProcessExecutor:
             todo.put(job)
         done: queue.Queue = queue.Queue()
         stop = threading.Event()
-        workers = [WorkerProcess(memory_mb=self.memory_mb, env=self.env) for _ in range(min(self.jobs, len(jobs)))]
+        workers = [WorkerProcess(memory_mb=self.limits.memory_mb, env=self.env) for _ in range(min(self.jobs, len(jobs)))]
         threads = [threading.Thread(target=self._feed, args=(w, todo, done, stop), name=f"glgrade-worker-{i}",
                                     daemon=True) for i, w in enumerate(workers)]
         for t in threads:

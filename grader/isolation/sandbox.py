@@ -35,10 +35,10 @@ from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, kill_process, start_worker, t
 from ..io import cache_files
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
+from ..model.request import DEFAULT_TIMEOUT_S, GradingRequest, WorkerLimits
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
 from ..model.verdicts import VerdictKind
 
-DEFAULT_TIMEOUT_S = 60.0
 STARTUP_TIMEOUT_S = 60.0
 
 
@@ -84,7 +84,7 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
         if failure is not None:
             outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, (
                 f"the lab's own reference solution fails in the same way ({failure}) under these limits "
-                f"({_limits(worker.memory_mb, timeout)}), so they are too tight for the grader itself, not this "
+                f"({_limits(worker, timeout)}), so they are too tight for the grader itself, not this "
                 f"submission's doing: raise --memory or --timeout (this submission's attempt ended with "
                 f"{outcome.verdict.id.value} too)"))
             return outcome
@@ -99,8 +99,8 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
 _LIMIT_VERDICTS = (VerdictKind.CRASH, VerdictKind.TIMEOUT, VerdictKind.GRADER_FAILED)
 
 
-def _limits(memory_mb: int, timeout: float) -> str:
-    return f"memory {memory_mb} MB, timeout {timeout:g} s" if memory_mb else f"no memory limit, timeout {timeout:g} s"
+def _limits(worker: "WorkerProcess", timeout: float) -> str:
+    return WorkerLimits(timeout=timeout, memory_mb=worker.memory_mb).describe()
 
 
 # (lab, profile, limits, options, cache) -> how the reference failed under them (None: it graded)
@@ -323,18 +323,36 @@ def _crash_message(code) -> str:
     return f"the grading process exited unexpectedly (exit code {code})"
 
 
-def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
-    """The worker's job message; every path absolute, since the worker runs in its own folder."""
-    job = {"job": str(kw.pop("job", "1")), "lab": str(Path(lab.root).resolve()), "folder": str(Path(folder).resolve()),
-           **{k: (str(Path(v).resolve()) if isinstance(v, Path) else v) for k, v in kw.items()}}
-    if lab.interface_ref:  # an --interface override: the worker reloads the lab from its file
-        job["interface"] = lab.interface_ref
-    return job
+def make_job(request: GradingRequest, folder: Path, job: str = "1") -> dict:
+    """The worker's job message for grading ``folder`` as ``request`` asks (``request_of_job`` reads
+    it back); every path absolute, since the worker runs in its own folder."""
+    message = {"job": str(job), "lab": str(Path(request.lab.root).resolve()), "folder": str(Path(folder).resolve()),
+               "include_hidden": request.include_hidden, "seed": request.seed,
+               "artifacts": None if request.artifacts is None else str(Path(request.artifacts).resolve()),
+               "diagnose": request.diagnose, "passed_images": request.passed_images,
+               "repair_budget": request.repair_budget, "show_edits": request.show_edits}
+    if request.lab.interface_ref:  # an --interface override: the worker reloads the lab from its file
+        message["interface"] = request.lab.interface_ref
+    return message
 
 
-def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool, renderer: str,
-                      seed: Optional[int] = None, elapsed: float = 0.0) -> SubmissionResult:
+def request_of_job(message: dict, lab: LabSpec) -> GradingRequest:
+    """The request a job message carries, with ``lab``: the message's lab as the worker loaded it
+    (through the message's interface profile)."""
+    artifacts = message.get("artifacts")
+    return GradingRequest.of(lab, interface=message.get("interface"),
+                             include_hidden=bool(message.get("include_hidden")), seed=message.get("seed"),
+                             artifacts=None if artifacts is None else Path(artifacts),
+                             images=artifacts is not None, diagnose=bool(message.get("diagnose", True)),
+                             passed_images=bool(message.get("passed_images", True)),
+                             repair_budget=message.get("repair_budget"),
+                             show_edits=bool(message.get("show_edits", False)))
+
+
+def outcome_to_result(request: GradingRequest, outcome: JobOutcome, *, renderer: str,
+                      elapsed: float = 0.0) -> SubmissionResult:
     """A complete result even when the worker died: finished checks kept, the rest failed."""
+    lab = request.lab
     if outcome.submission_error is not None:
         raise SubmissionError(outcome.submission_error)
     retried = ([f"graded on a second attempt: the first ended with {outcome.first_failure}"]
@@ -345,39 +363,32 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
         return outcome.result
     from .. import __version__
 
-    checks = lab.checks if include_hidden else lab.visible_checks()
+    checks = request.checks
     done = {c.id: c for c in outcome.checks}
     verdict = outcome.verdict or Verdict(VerdictKind.CRASH, "no result")
     results = [done.get(spec.id) or CheckResult.of(spec, passed=False, message=f"not graded: {verdict.message}")
                for spec in checks]
     return SubmissionResult(
         lab=lab.id, max_score=float(sum(c.points for c in checks)), checks=results, errors=[verdict],
-        time_s=elapsed, renderer=renderer, grader_version=__version__, seed=seed, skipped=retried,
+        time_s=elapsed, renderer=renderer, grader_version=__version__, seed=request.seed, skipped=retried,
     )
 
 
-def grade_in_child(lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
-                   memory_mb: int = DEFAULT_MEMORY_MB, include_hidden: bool = False,
-                   seed: Optional[int] = None, artifacts: Optional[Path] = None,
-                   diagnose: bool = True, repair_budget: Optional[float] = None) -> SubmissionResult:
-    """Grade one submission in a fresh child process (what ``glgrade check`` does)."""
-    worker = WorkerProcess(memory_mb=memory_mb)
-    return grade_with_worker(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
-                             artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
+def grade_in_child(request: GradingRequest, folder: Path) -> SubmissionResult:
+    """Grade one submission in a fresh child process (what ``glgrade check`` does), under the
+    request's limits."""
+    worker = WorkerProcess(memory_mb=request.limits.memory_mb)
+    return grade_with_worker(worker, request, folder)
 
 
-def grade_with_worker(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float = DEFAULT_TIMEOUT_S,
-                      include_hidden: bool = False, seed: Optional[int] = None, artifacts: Optional[Path] = None,
-                      diagnose: bool = True, repair_budget: Optional[float] = None) -> SubmissionResult:
-    """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it."""
+def grade_with_worker(worker: WorkerProcess, request: GradingRequest, folder: Path) -> SubmissionResult:
+    """``grade_in_child`` with a worker the caller made (and may have spawned early); closes it.
+    The request's timeout holds; its memory limit is the worker's."""
     t0 = time.monotonic()
     cache_files.exclude(folder)  # the student's files: a cache among them is not used (docs/cache.md)
     try:
         worker.start()
-        job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose,
-                       repair_budget=repair_budget)
-        outcome = run_with_retry(worker, job, timeout)
-        return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
-                                 seed=seed, elapsed=time.monotonic() - t0)
+        outcome = run_with_retry(worker, make_job(request, folder), request.limits.timeout)
+        return outcome_to_result(request, outcome, renderer=worker.renderer, elapsed=time.monotonic() - t0)
     finally:
         worker.close()

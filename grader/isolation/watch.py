@@ -21,10 +21,10 @@ from pathlib import Path
 from typing import Callable, Optional
 
 from ..model.errors import SubmissionError
-from ..model.lab import LabSpec
+from ..model.request import GradingRequest
 from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
-from .sandbox import DEFAULT_MEMORY_MB, DEFAULT_TIMEOUT_S, WorkerProcess, make_job, outcome_to_result, run_with_retry
+from .sandbox import WorkerProcess, make_job, outcome_to_result, run_with_retry
 
 # How often the folder is looked at: a snapshot of a submission's few files is some tens of
 # microseconds, so looking every 5 ms costs about 1 % of a core and adds 2.5 ms on average
@@ -61,28 +61,19 @@ def changed(before: Snapshot, after: Snapshot) -> list[str]:
     return sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
 
 
-def grade_once(worker: WorkerProcess, lab: LabSpec, folder: Path, *, timeout: float, include_hidden: bool,
-               seed: Optional[int], artifacts: Optional[Path], diagnose: bool,
-               repair_budget: Optional[float] = None) -> SubmissionResult:
+def grade_once(worker: WorkerProcess, request: GradingRequest, folder: Path) -> SubmissionResult:
     """One grade on the warm worker, always a complete result (a broken submission included)."""
     t0 = time.monotonic()
-    job = make_job(lab, folder, include_hidden=include_hidden, seed=seed, artifacts=artifacts, diagnose=diagnose,
-                   repair_budget=repair_budget)
-    outcome = run_with_retry(worker, job, timeout)  # a dead worker retried once (sandbox.py)
+    outcome = run_with_retry(worker, make_job(request, folder), request.limits.timeout)  # a dead worker retried once
     try:
-        return outcome_to_result(lab, outcome, include_hidden=include_hidden, renderer=worker.renderer,
-                                 seed=seed, elapsed=time.monotonic() - t0)
+        return outcome_to_result(request, outcome, renderer=worker.renderer, elapsed=time.monotonic() - t0)
     except SubmissionError as exc:  # e.g. a file that cannot be read: the student fixes it and saves again
-        return outcome_to_result(lab, type(outcome)(verdict=Verdict(VerdictKind.BAD_SUBMISSION, str(exc))),
-                                 include_hidden=include_hidden, renderer=worker.renderer, seed=seed,
-                                 elapsed=time.monotonic() - t0)
+        return outcome_to_result(request, type(outcome)(verdict=Verdict(VerdictKind.BAD_SUBMISSION, str(exc))),
+                                 renderer=worker.renderer, elapsed=time.monotonic() - t0)
 
 
-def watch(lab: LabSpec, folder: Path, on_result: OnResult, *, timeout: float = DEFAULT_TIMEOUT_S,
-          memory_mb: int = DEFAULT_MEMORY_MB, include_hidden: bool = False, seed: Optional[int] = None,
-          artifacts: Optional[Path] = None, diagnose: bool = True, max_runs: Optional[int] = None,
-          worker: Optional[WorkerProcess] = None, poll_s: float = POLL_S,
-          repair_budget: Optional[float] = None) -> Optional[SubmissionResult]:
+def watch(request: GradingRequest, folder: Path, on_result: OnResult, *, max_runs: Optional[int] = None,
+          worker: Optional[WorkerProcess] = None, poll_s: float = POLL_S) -> Optional[SubmissionResult]:
     """Grade ``folder`` now and after every save until interrupted (or ``max_runs`` gradings).
 
     ``on_result(result, changed_files)`` sees each result (``changed_files`` is
@@ -90,15 +81,14 @@ def watch(lab: LabSpec, folder: Path, on_result: OnResult, *, timeout: float = D
     loop quietly.  The worker is closed on the way out.
     """
     folder = Path(folder)
-    worker = worker or WorkerProcess(memory_mb=memory_mb)
+    worker = worker or WorkerProcess(memory_mb=request.limits.memory_mb)
     last: Optional[SubmissionResult] = None
     runs = 0
     try:
         seen = snapshot(folder)
         files: list[str] = []
         while True:
-            last = grade_once(worker, lab, folder, timeout=timeout, include_hidden=include_hidden, seed=seed,
-                              artifacts=artifacts, diagnose=diagnose, repair_budget=repair_budget)
+            last = grade_once(worker, request, folder)
             on_result(last, files)
             runs += 1
             if max_runs is not None and runs >= max_runs:

@@ -5,7 +5,9 @@ scene renders) warm and grades the jobs it reads from stdin, one JSON
 object per line, answering with JSON lines on its own protocol stream:
 
     -> {"job": "id", "lab": "labs/normals", "folder": "...", "include_hidden": false,
-        "seed": null, "artifacts": null, "diagnose": true, "passed_images": true}
+        "seed": null, "artifacts": null, "diagnose": true, "passed_images": true,
+        "repair_budget": null, "show_edits": false, "interface": "..." (only when asked)}
+       (sandbox.py's make_job writes it from a GradingRequest, request_of_job reads it back)
     <- {"type": "ready", "renderer": "..."}                (once, at start)
     <- {"type": "fatal", "message": "..."}                 (instead of ready: no GL context; exit 3)
     <- {"type": "check", "job": "id", "check": {...}}      (each check as it finishes)
@@ -46,6 +48,7 @@ def main() -> int:
     from ..io.labs import load_lab
     from ..model.errors import GraderError, SceneError, SubmissionError
     from ..grading.session import GradingSession
+    from .sandbox import request_of_job
 
     try:
         session = GradingSession()
@@ -63,21 +66,17 @@ def main() -> int:
             # A cache root inside the submission's folder (or holding it) would be filled by
             # the student's files, which count as the grader's own: not used from here on.
             cache_files.exclude(job["folder"])
-            lab = labs.get(job["lab"]) or labs.setdefault(job["lab"], load_lab(job["lab"]))
-            if job.get("interface"):  # --interface overrides the lab's own profile
-                from ..io.profiles import load_profile
+            # One load per lab and profile in this worker's life (a batch sends the same pair each time).
+            key = (job["lab"], job.get("interface"))
+            if key not in labs:
+                lab = labs.get((job["lab"], None)) or load_lab(job["lab"])
+                if job.get("interface"):  # --interface overrides the lab's own profile
+                    from ..io.profiles import load_profile
 
-                lab = lab.with_interface(load_profile(job["interface"]), job["interface"])
+                    lab = lab.with_interface(load_profile(job["interface"]), job["interface"])
+                labs[key] = lab
             result = session.grade(
-                lab,
-                job["folder"],
-                include_hidden=bool(job.get("include_hidden")),
-                seed=job.get("seed"),
-                artifacts=job.get("artifacts"),
-                diagnose=bool(job.get("diagnose", True)),
-                passed_images=bool(job.get("passed_images", True)),
-                repair_budget=job.get("repair_budget"),
-                show_edits=bool(job.get("show_edits", False)),
+                request_of_job(job, labs[key]), job["folder"],
                 on_check=lambda c: send({"type": "check", "job": jid, "check": check_to_dict(c, images=True)}),
             )
             send({"type": "result", "job": jid, "result": result.to_dict(images=True)})

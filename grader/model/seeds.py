@@ -5,19 +5,22 @@ seed without importing NumPy: ``glgrade check``'s own process never draws.
 """
 from __future__ import annotations
 
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
+
+if TYPE_CHECKING:
+    from .request import GradingOptions
 
 # The seed of one local run with the hidden checks when none is given: fixed, so that
 # a teacher's run repeats (a batch or a platform picks a random one and records it).
 LOCAL_SEED = 0
 
 
-def local_seed(seed: Optional[int], include_hidden: bool) -> Optional[int]:
-    """The seed of a local ``glgrade check``: the given one, else LOCAL_SEED when the hidden
+def local_seed(options: "GradingOptions") -> Optional[int]:
+    """The seed of a local ``glgrade check``: the one asked for, else LOCAL_SEED when the hidden
     checks run, else none (the visible checks never vary)."""
-    if seed is not None:
-        return int(seed)
-    return LOCAL_SEED if include_hidden else None
+    if options.seed is not None:
+        return int(options.seed)
+    return LOCAL_SEED if options.include_hidden else None
 
 # A seed is stored as an SQLite INTEGER (64-bit signed) and drawn from by NumPy, which
 # refuses negative seeds: so a whole number from 0 to 2**63 - 1.

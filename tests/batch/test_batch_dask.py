@@ -15,6 +15,7 @@ pytest.importorskip("distributed")
 
 from grader.isolation.dask_executor import DaskExecutor  # noqa: E402
 from grader.isolation.executor import Job  # noqa: E402
+from grader.model.request import GradingRequest, WorkerLimits  # noqa: E402
 
 from . import conftest  # noqa: E402
 from . import test_batch as pool_tests  # noqa: E402
@@ -57,9 +58,9 @@ def test_a_hang_takes_out_its_child_only_and_the_dask_worker_grades_on(tmp_path)
     lab = find_lab(LAB)
     folders = {name: write_folder(tmp_path / name, files) for name, files in
                (("hang", macro_bomb_files()), ("good", reference_files()), ("bad", faulty_files()))}
-    jobs = [Job(name, lab, folder, include_hidden=False) for name, folder in folders.items()]
+    jobs = [Job(name, folder, GradingRequest.of(lab, include_hidden=False)) for name, folder in folders.items()]
     results = {}
-    DaskExecutor(jobs=1, timeout=conftest.TIMEOUT_S, memory_mb=conftest.MEMORY_MB).map(
+    DaskExecutor(jobs=1, limits=WorkerLimits(timeout=conftest.TIMEOUT_S, memory_mb=conftest.MEMORY_MB)).map(
         jobs, lambda job, result: results.setdefault(job.student, result))
     assert sorted(results) == ["bad", "good", "hang"]
     assert [v.id for v in results["hang"].errors] in (["timeout"], ["crash"])
@@ -74,6 +75,9 @@ def test_run_batch_with_a_dask_executor_in_process(tmp_path):
     subs = tmp_path / "subs"
     write_folder(subs / "alice", reference_files())
     write_folder(subs / "carol", faulty_files())
-    summary = run_batch(LAB, subs, tmp_path / "out", seed=3, images=False, executor=DaskExecutor(jobs=2, timeout=60))
+    from grader.io.labs import find_lab
+
+    summary = run_batch(GradingRequest.of(find_lab(LAB), seed=3, include_hidden=True, images=False),
+                        subs, tmp_path / "out", executor=DaskExecutor(jobs=2, limits=WorkerLimits(timeout=60)))
     assert (summary.students, summary.graded, summary.failed) == (2, 2, 0)
     assert {r.student: r.passed for r in summary.latest} == {"alice": True, "carol": False}

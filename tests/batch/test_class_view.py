@@ -10,6 +10,7 @@ from grader.classroom.unpack import display_name, student_id
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
 from grader.report.class_report import render_class_report, shared_causes
+from grader.model.request import GradingRequest
 
 
 @pytest.mark.parametrize("name, shown", [
@@ -37,7 +38,7 @@ def small_class(grading, tmp_path_factory):
     for name, mutant in plan.items():
         sid = student_id(name)
         folder = write_reference_submission(lab, root / sid, mutant)
-        rows.append((sid, grading.grade(lab, folder, seed=0)))
+        rows.append((sid, grading.grade(GradingRequest.of(lab, seed=0), folder)))
         names[sid] = display_name(name)
     return rows, names
 
@@ -153,7 +154,7 @@ def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(gradi
             folder.mkdir(parents=True)
             for name, text in texts.items():
                 (folder / name).write_text(text)
-            result = grading.grade(lab, folder, seed=0)
+            result = grading.grade(GradingRequest.of(lab, seed=0), folder)
             store.record(student=student, lab=lab.id, files_sha256=student, result=result, include_hidden=False,
                          started_at="2026-01-01T00:00:00+00:00", name=f"{student.capitalize()} Novák.zip")
         export_batch(tmp_path, lab.id, store=store, lab=lab)

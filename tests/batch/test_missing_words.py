@@ -15,6 +15,7 @@ from grader.model.result import SubmissionResult, Verdict
 from grader.model.verdicts import VerdictKind
 
 from .classgen import _zip_bytes, reference_files, symlink_entry, write_folder, write_zip
+from grader.model.request import GradingRequest
 
 LAB_FILES = ("phong.vert", "phong.frag")
 
@@ -62,12 +63,12 @@ def test_zips_the_intake_does_not_open_are_the_reason(tmp_path):
 
 def test_every_check_of_a_student_without_the_file_says_it_is_missing_not_that_it_did_not_compile(tmp_path, grading):
     folder = write_folder(tmp_path / "s", {"phong.vert": reference_files()["phong.vert"]})
-    result = grading.grade(find_lab("lighting-terms"), folder)
+    result = grading.grade(GradingRequest.of(find_lab("lighting-terms")), folder)
     assert [v.id for v in result.errors] == [VerdictKind.MISSING_FILE]
     assert {c.message for c in result.checks} == {"not graded: the submission has no phong.frag"}
     (folder / "phong.frag").mkdir()  # `glgrade check` reads the folder itself: what is there is said
     assert result.errors[0].message == "the submission has no phong.frag"
-    again = grading.grade(find_lab("lighting-terms"), folder)
+    again = grading.grade(GradingRequest.of(find_lab("lighting-terms")), folder)
     assert again.errors[0].message == "the submission has no phong.frag file: phong.frag is a folder"
 
 

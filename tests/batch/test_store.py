@@ -14,6 +14,8 @@ import pytest
 
 from grader.model.result import CheckResult, Diagnosis, SubmissionResult, Verdict
 from grader.classroom.store import Store, StoreError
+from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 
 
 def _result(score: float = 3.0, *, errors=(), n_checks: int = 3, image: str | None = None) -> SubmissionResult:
@@ -110,7 +112,8 @@ def test_a_version_2_database_gains_the_lab_and_interface_columns_and_its_lab_er
         alice, bob = store.latest("lab", "alice"), store.latest("lab", "bob")
         assert (alice.lab_sha256, alice.interface, alice.lab_at_fault) == (None, None, True)
         assert (bob.lab_sha256, bob.interface, bob.lab_at_fault) == (None, None, False)
-        now = dict(include_hidden=True, seed=7, varies=False, lab_sha256="f" * 64, interface="glgrade#0")
+        now = dict(request=GradingRequest.of(find_lab("lighting-terms"), include_hidden=True, seed=7), varies=False,
+                   lab_sha256="f" * 64, profile_identity="glgrade#0")
         assert regrade_reason(alice, Intake("alice", Path("alice"), None, "h1"), **now) == "grader-failed"
         store.conn.execute("UPDATE submissions SET status = 'done' WHERE student = 'alice'")  # as version 3 writes it
         alice = store.latest("lab", "alice")

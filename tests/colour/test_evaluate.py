@@ -10,6 +10,7 @@ from grader.colour.diagnosis import reference_text
 from grader.colour.grade import grade_colour_checks
 from grader.io.locations import labs_dir
 from grader.io.shaders import MAX_SHADER_BYTES
+from grader.model.request import GradingRequest
 
 REFERENCE = reference_text()
 
@@ -50,7 +51,8 @@ def test_nan_and_inf_survive_the_float_target(evaluator):
     ("#version 330 core\nfloat luminance(vec3 rgb) {\n  return rgb;\n}\n", 3),  # a #version line is tolerated
 ])
 def test_compile_errors_give_the_students_own_line(ctx, colour_lab, submit, text, line):
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(text), colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text),
+                                            colour_lab.checks)
     assert verdicts and all(v.id == "compile-error" and v.file == "colour.glsl" and v.stage == "fragment" for v in verdicts)
     assert line in {v.line for v in verdicts}
     assert all(v.line is None or v.line <= text.count("\n") for v in verdicts)
@@ -60,13 +62,15 @@ def test_compile_errors_give_the_students_own_line(ctx, colour_lab, submit, text
 
 def test_an_unclosed_brace_points_at_the_end_of_the_file(ctx, colour_lab, submit):
     text = "float luminance(vec3 rgb) {\n  return rgb.x;\n"
-    _, verdicts = grade_colour_checks(ctx, colour_lab, submit(text), colour_lab.checks[:1])
+    _, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text),
+                                      colour_lab.checks[:1])
     assert [v.line for v in verdicts] == [2] and "brace" in verdicts[0].message
 
 
 def test_defining_main_is_explained(ctx, colour_lab, submit):
     text = REFERENCE + "\nvoid main() {}\n"
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(text), colour_lab.checks[:2])
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text),
+                                            colour_lab.checks[:2])
     assert len(verdicts) == 1 and "main" in verdicts[0].message
     assert not any(r.passed for r in results)
 
@@ -74,7 +78,8 @@ def test_defining_main_is_explained(ctx, colour_lab, submit):
 def test_a_missing_function_fails_only_its_own_check(ctx, colour_lab, submit):
     start = REFERENCE.index("vec3 linear_to_srgb(vec3 c)")
     end = REFERENCE.index("// Linear sRGB (D65) to CIE XYZ")
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(REFERENCE[:start] + REFERENCE[end:]), colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0),
+                                            submit(REFERENCE[:start] + REFERENCE[end:]), colour_lab.checks)
     assert verdicts == []
     by_fn = {c.function: r for c, r in zip(colour_lab.checks, results)}
     bad = by_fn.pop("linear_to_srgb")
@@ -86,7 +91,7 @@ def test_a_function_with_another_signature_fails_only_its_check(ctx, colour_lab,
     text = REFERENCE.replace("float luminance(vec3 rgb) {\n    return dot(", "vec3 luminance(vec3 rgb) {\n    return vec3(dot(").replace(
         "vec3(0.299, 0.587, 0.114));", "vec3(0.299, 0.587, 0.114)));")
     checks = checks_for(["luminance", "rgb_to_cmy"])
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(text), checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text), checks)
     assert verdicts == [] and not results[0].passed and "float luminance(vec3 rgb)" in results[0].message
     assert results[1].passed
 
@@ -94,26 +99,29 @@ def test_a_function_with_another_signature_fails_only_its_check(ctx, colour_lab,
 def test_a_declared_but_undefined_function_fails_only_its_check(ctx, colour_lab, submit, checks_for):
     text = "float luminance(vec3 rgb);\n" + REFERENCE.replace("float luminance(vec3 rgb) {\n    return dot(rgb, vec3(0.299, 0.587, 0.114));\n}\n", "")
     checks = checks_for(["luminance", "rgb_to_cmy"])
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(text), checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text), checks)
     assert verdicts == [] and not results[0].passed and "luminance" in results[0].message
     assert results[1].passed
 
 
 def test_a_missing_file_is_a_verdict(ctx, colour_lab, tmp_path):
-    results, verdicts = grade_colour_checks(ctx, colour_lab, tmp_path, colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), tmp_path,
+                                            colour_lab.checks)
     assert [v.id for v in verdicts] == ["missing-file"]
     assert all(not r.passed and r.score == 0 for r in results)
 
 
 def test_a_huge_file_is_refused(ctx, colour_lab, submit):
     folder = submit(REFERENCE + "//" + "x" * MAX_SHADER_BYTES + "\n")
-    results, verdicts = grade_colour_checks(ctx, colour_lab, folder, colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), folder,
+                                            colour_lab.checks)
     assert [v.id for v in verdicts] == ["file-too-large"] and not any(r.passed for r in results)
 
 
 def test_the_starter_compiles_and_scores_nothing(ctx, colour_lab):
     folder = labs_dir() / "colour-models" / "starter"
-    results, verdicts = grade_colour_checks(ctx, colour_lab, folder, colour_lab.checks, diagnose=False)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, diagnose=False, repair_budget=0.0),
+                                            folder, colour_lab.checks)
     assert verdicts == [] and len(results) == len(SIGNATURES)
     assert all(not r.passed and r.score == 0 for r in results)
 
@@ -127,16 +135,18 @@ def test_every_lab_function_is_evaluated_on_its_grid(evaluator):
 def test_bom_crlf_and_czech_comments_are_fine(ctx, colour_lab, tmp_path, checks_for):
     text = "// Převod barev: žluťoučký kůň úpěl ďábelské ódy\n" + REFERENCE
     (tmp_path / "colour.glsl").write_bytes(b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode("utf-8"))
-    results, verdicts = grade_colour_checks(ctx, colour_lab, tmp_path, checks_for(["luminance", "rgb_to_hls"]))
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), tmp_path,
+                                            checks_for(["luminance", "rgb_to_hls"]))
     assert verdicts == [] and all(r.passed for r in results)
     (tmp_path / "colour.glsl").write_bytes(b"\xef\xbb\xbf// a\r\n\r\nfloat luminance(vec3 rgb) {\r\n  return rgb.x + nope;\r\n}\r\n")
-    _, verdicts = grade_colour_checks(ctx, colour_lab, tmp_path, checks_for(["luminance"]))
+    _, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), tmp_path,
+                                      checks_for(["luminance"]))
     assert verdicts and {v.line for v in verdicts} == {4}
 
 
 def test_a_windows_1250_comment_costs_nothing_and_is_noted(grading, colour_lab, tmp_path):
     (tmp_path / "colour.glsl").write_bytes(("// Barevné modely, uloženo ve Windows-1250\n" + REFERENCE).encode("cp1250"))
-    result = grading.grade(colour_lab, tmp_path, diagnose=False)
+    result = grading.grade(GradingRequest.of(colour_lab, diagnose=False), tmp_path)
     assert not result.errors and all(c.passed for c in result.checks)
     assert any(n.startswith("colour.glsl: a comment on line 1 is not UTF-8") and "costs nothing" in n
                for n in result.skipped), result.skipped

@@ -15,6 +15,7 @@ from grader.colour.diagnosis import candidate_mutants, load_catalogue, mutant_te
 from grader.colour.grade import grade_colour_checks
 from grader.io.images import read_image
 from grader.model.result import SubmissionResult
+from grader.model.request import GradingRequest
 
 CATALOGUE = load_catalogue()
 VARIANTS = sorted((Path(__file__).parent / "correct_variants").glob("*.glsl"))
@@ -76,7 +77,8 @@ def test_catalogue_covers_the_required_mistakes_and_the_lab_lists_them(colour_la
 
 
 def test_reference_scores_full_marks(ctx, colour_lab, submit):
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(reference_text()), colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0),
+                                            submit(reference_text()), colour_lab.checks)
     assert verdicts == []
     assert sum(r.score for r in results) == colour_lab.max_score
     for r in results:
@@ -92,7 +94,8 @@ def test_reference_scores_full_marks(ctx, colour_lab, submit):
 
 @pytest.mark.parametrize("variant", VARIANTS, ids=lambda p: p.stem)
 def test_correct_alternatives_pass_well_inside(ctx, colour_lab, submit, variant):
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(variant.read_text()), colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0),
+                                            submit(variant.read_text()), colour_lab.checks)
     assert verdicts == []
     for r in results:
         assert r.passed and r.metrics["severity"] <= INSIDE, (r.id, r.message, r.metrics)
@@ -104,7 +107,8 @@ def test_correct_alternatives_pass_well_inside(ctx, colour_lab, submit, variant)
 @pytest.mark.parametrize("mutant_id", sorted(CATALOGUE))
 def test_mutant_fails_its_checks_and_is_diagnosed(ctx, colour_lab, submit, mutant_id):
     mutant = CATALOGUE[mutant_id]
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(mutant_text(mutant)), colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0),
+                                            submit(mutant_text(mutant)), colour_lab.checks)
     assert verdicts == []
     for fn, r in _by_function(colour_lab, results).items():
         if not mutant.applies_to(fn):
@@ -121,7 +125,8 @@ def test_mutant_fails_its_checks_and_is_diagnosed(ctx, colour_lab, submit, mutan
 
 def test_nan_output_names_the_input(ctx, colour_lab, submit, checks_for):
     text = mutant_text(CATALOGUE["cmyk-black-division"])
-    [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_cmyk"]))
+    [r], _ = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text),
+                                 checks_for(["rgb_to_cmyk"]))
     assert r.message.startswith("rgb_to_cmyk produces NaN/Inf at (0, 0, 0)")
     assert "all the wrong values are at black: every one of them" in r.message
     assert math.isinf(r.metrics["severity"]) and r.metrics["worst_input"] == [0.0, 0.0, 0.0]
@@ -161,7 +166,8 @@ def test_independently_written_mistakes_are_diagnosed(ctx, colour_lab, submit, c
                                                        variant, find, replace, function, mutant_id):
     text = (Path(__file__).parent / "correct_variants" / f"{variant}.glsl").read_text()
     assert text.count(find) == 1
-    [r], verdicts = grade_colour_checks(ctx, colour_lab, submit(text.replace(find, replace)), checks_for([function]))
+    [r], verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0),
+                                        submit(text.replace(find, replace)), checks_for([function]))
     assert verdicts == [] and not r.passed
     assert [d.id for d in r.diagnoses] == [mutant_id], (r.message, r.diagnoses)
     assert r.diagnoses[0].confidence == ("resembles" if replace == PRECISE_REC709 else "exact"), r.diagnoses
@@ -169,13 +175,15 @@ def test_independently_written_mistakes_are_diagnosed(ctx, colour_lab, submit, c
 
 def test_no_diagnosis_when_asked_not_to(ctx, colour_lab, submit, checks_for):
     text = mutant_text(CATALOGUE["luminance-rec709"])
-    [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["luminance"]), diagnose=False)
+    [r], _ = grade_colour_checks(ctx, GradingRequest.of(colour_lab, diagnose=False, repair_budget=0.0), submit(text),
+                                 checks_for(["luminance"]))
     assert not r.passed and r.diagnoses == ()
 
 
 def test_an_unrelated_error_is_not_blamed_on_a_catalogue_mistake(ctx, colour_lab, submit, checks_for):
     text = reference_text().replace("return vec3(h, l, s);", "return vec3(h, l * 0.9, s);")
-    [r], _ = grade_colour_checks(ctx, colour_lab, submit(text), checks_for(["rgb_to_hls"]))
+    [r], _ = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text),
+                                 checks_for(["rgb_to_hls"]))
     assert not r.passed and r.diagnoses == ()
 
 
@@ -185,7 +193,9 @@ def test_an_unrelated_error_is_not_blamed_on_a_catalogue_mistake(ctx, colour_lab
 def test_artifacts_show_student_and_reference(ctx, colour_lab, submit, checks_for, tmp_path):
     text = mutant_text(CATALOGUE["xyz-matrix-transposed"])
     checks = checks_for(["linear_rgb_to_xyz", "xyz_to_xyY", "rgb_to_hls", "rgb_to_cmyk", "luminance"])
-    results, _ = grade_colour_checks(ctx, colour_lab, submit(text), checks, artifacts=tmp_path / "art")
+    results, _ = grade_colour_checks(ctx,
+                                     GradingRequest.of(colour_lab, artifacts=tmp_path / "art", repair_budget=0.0, images=True),
+                                     submit(text), checks)
     by_fn = {c.function: r for c, r in zip(checks, results)}
     for fn, r in by_fn.items():
         want = {"ramp:student", "ramp:reference", "error"} | ({"chromaticity"} if "xyz" in fn.lower() else set())

@@ -16,6 +16,7 @@ import pytest
 
 from grader.colour.grade import grade_colour_checks
 from grader.report.wording import diagnosis_line
+from grader.model.request import GradingRequest
 
 VARIANTS = Path(__file__).parent / "correct_variants"
 
@@ -87,7 +88,8 @@ def test_a_mistake_no_mutant_explains_is_named_as_nothing(ctx, colour_lab, submi
                                                           variant, find, replace, function, says):
     text = (VARIANTS / f"{variant}.glsl").read_text()
     assert text.count(find) == 1
-    [r], verdicts = grade_colour_checks(ctx, colour_lab, submit(text.replace(find, replace)), checks_for([function]))
+    [r], verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0),
+                                        submit(text.replace(find, replace)), checks_for([function]))
     assert verdicts == [] and not r.passed
     assert r.diagnoses == (), (r.message, r.diagnoses)
     assert r.message.startswith(f"{function}(") and " instead of " in r.message
@@ -97,7 +99,8 @@ def test_a_mistake_no_mutant_explains_is_named_as_nothing(ctx, colour_lab, submi
 def test_a_constant_output_is_said_and_names_nothing(ctx, colour_lab, submit):
     """The starter's placeholders return one value for every input: a finding, never a mistake."""
     starter = (Path(colour_lab.root) / "starter" / "colour.glsl").read_text()
-    results, verdicts = grade_colour_checks(ctx, colour_lab, submit(starter), colour_lab.checks)
+    results, verdicts = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(starter),
+                                            colour_lab.checks)
     assert verdicts == []
     by_function = {c.function: r for c, r in zip(colour_lab.checks, results)}
     for function, r in by_function.items():
@@ -115,11 +118,13 @@ def test_a_constant_output_is_said_and_names_nothing(ctx, colour_lab, submit):
 def test_what_the_student_reads_for_a_named_and_an_unnamed_mistake(ctx, colour_lab, submit, checks_for):
     text = (VARIANTS / "chroma_style.glsl").read_text()
     named = text.replace("dot(vec3(0.114, 0.587, 0.299), rgb.bgr)", "dot(vec3(0.2126, 0.7152, 0.0722), rgb)")
-    [r], _ = grade_colour_checks(ctx, colour_lab, submit(named), checks_for(["luminance"]))
+    [r], _ = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(named),
+                                 checks_for(["luminance"]))
     [d] = r.diagnoses
     assert d.confidence == "exact" and "(looks exactly like: luminance-rec709)" in diagnosis_line(d)
     wrong_sector = text.replace("H = (b - r) / C + 2.0;", "H = (r - b) / C + 2.0;")
-    [r], _ = grade_colour_checks(ctx, colour_lab, submit(wrong_sector), checks_for(["rgb_to_hls"]))
+    [r], _ = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(wrong_sector),
+                                 checks_for(["rgb_to_hls"]))
     assert r.diagnoses == () and r.message == (
         "rgb_to_hls(1, 1, 0) gives (180, 0.5, 1) instead of (60, 0.5, 1); 12781 of the 40199 grid points (31.8%) "
         "are off by more than 0.0001; off: H by up to 120 degrees; L and S are right; all the wrong values are at "
@@ -145,7 +150,7 @@ def test_the_reports_say_the_name_only_where_it_explains(ctx, colour_lab, submit
     text = text.replace("H = (b - r) / C + 2.0;", "H = (r - b) / C + 2.0;")
     text = text.replace("return 1.0 - rgb;", "return vec3(0.0);")
     checks = checks_for(["luminance", "rgb_to_hls", "rgb_to_cmy"])
-    results, _ = grade_colour_checks(ctx, colour_lab, submit(text), checks)
+    results, _ = grade_colour_checks(ctx, GradingRequest.of(colour_lab, repair_budget=0.0), submit(text), checks)
     result = SubmissionResult(lab=colour_lab.id, max_score=sum(c.points for c in checks), checks=results)
     console = Console(record=True, width=200, color_system=None)
     print_result(result, console)

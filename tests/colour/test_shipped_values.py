@@ -39,10 +39,12 @@ for name in ("colour", "scipy", "matplotlib", "pyrender"):
     sys.modules[name] = None  # `import colour` raises ImportError, as where it is not installed
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 from grader.colour import expected
 with tempfile.TemporaryDirectory() as pictures:
-    result = GradingSession(disk_cache=False).grade(find_lab("colour-models"), Path(sys.argv[1]),
-                                                    include_hidden=True, seed=3, artifacts=Path(pictures))
+    request = GradingRequest.of(find_lab("colour-models"), include_hidden=True, seed=3, images=True,
+                                artifacts=Path(pictures))
+    result = GradingSession(disk_cache=False).grade(request, Path(sys.argv[1]))
     drawn = sorted(p.name for p in Path(pictures).rglob("*.png"))
 print(json.dumps({c.id: [c.passed, [d.id for d in c.diagnoses]] for c in result.checks}))
 print(json.dumps(drawn))

@@ -23,6 +23,7 @@ import pytest
 
 from .conftest import COMPILE_ERROR, EXAMPLE, ROOT, clean_env, make_venv, write_faulty
 from .schemas import validate_gradescope
+from grader.model.request import GradingRequest, WorkerLimits
 
 pytestmark = pytest.mark.slow
 LAB = "lighting-terms"
@@ -118,7 +119,7 @@ def test_examples_folder_holds_what_the_command_writes(built):
     from grader.commands.deploy import autograder_scripts
     from grader.io.labs import find_lab
 
-    scripts = autograder_scripts(find_lab(LAB), with_course=False, timeout=120)
+    scripts = autograder_scripts(GradingRequest.of(find_lab(LAB), limits=WorkerLimits(timeout=120)), with_course=False)
     for name, text in scripts.items():
         assert (ROOT / "examples" / "gradescope" / name).read_text() == text, name
 

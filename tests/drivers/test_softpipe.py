@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = [("lighting-terms", ROOT / "examples" / "submissions" / "phong-correct"),
@@ -32,9 +33,10 @@ from pathlib import Path
 sys.path.insert(0, sys.argv[1])
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 from driver_compare import signature
 session = GradingSession(disk_cache=False, repair_budget=0)  # the evidence, as the fixture's session names it
-out = {"renderer": session.renderer, "cases": [signature(session.grade(find_lab(lab), Path(folder)))
+out = {"renderer": session.renderer, "cases": [signature(session.grade(GradingRequest.of(find_lab(lab)), Path(folder)))
                                                for lab, folder in json.loads(sys.argv[2])]}
 print(json.dumps(out))
 """
@@ -50,7 +52,7 @@ def test_softpipe_gives_the_verdicts_and_causes_llvmpipe_gives(grading):
     soft = json.loads(run.stdout)
     assert soft["renderer"].startswith("softpipe"), soft["renderer"]
     assert "llvmpipe" in grading.renderer
-    here = [driver_compare.signature(grading.grade(find_lab(lab), folder)) for lab, folder in CASES]
+    here = [driver_compare.signature(grading.grade(GradingRequest.of(find_lab(lab)), folder)) for lab, folder in CASES]
     assert soft["cases"] == here
     passed, reflect, undefined = here  # what the three stand for, so that the comparison is not vacuous
     assert all(c["passed"] for c in passed["checks"].values())

@@ -11,6 +11,7 @@ import pytest
 from grader.diagnose.submission import write_reference_submission
 from grader.io.scenes import list_scenes
 from grader.model.lab import LabSpec, LightingCheck, ProgramSpec
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 PHONG_CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -50,7 +51,7 @@ def _split_lab_errors(result):
 
 @pytest.mark.slow
 def test_a_correct_student_passes_every_extreme_scene(grading):
-    result = grading.grade(extreme_lab(), PHONG_CORRECT)
+    result = grading.grade(GradingRequest.of(extreme_lab()), PHONG_CORRECT)
     errors, _, checks = _split_lab_errors(result)
     assert errors == []
     failed = [(c.id, c.message) for c in checks if not c.passed]
@@ -61,7 +62,7 @@ def test_a_correct_student_passes_every_extreme_scene(grading):
 @pytest.mark.slow
 def test_the_inlined_references_pass_in_every_shading_mode(grading, tmp_path):
     lab = extreme_lab(("phong", "gouraud", "flat"))
-    result = grading.grade(lab, write_reference_submission(lab, tmp_path))
+    result = grading.grade(GradingRequest.of(lab), write_reference_submission(lab, tmp_path))
     errors, _, checks = _split_lab_errors(result)
     assert errors == [] and all(c.passed for c in checks)
     assert max(c.metrics.get("max_error", 0.0) for c in checks) == 0.0
@@ -86,7 +87,7 @@ def test_a_nan_producing_student_gets_nan_output_not_a_crash(grading, tmp_path):
     (folder / "phong.vert").write_text((PHONG_CORRECT / "phong.vert").read_text())
     (folder / "phong.frag").write_text(NAN_FRAGMENT)
     lab = extreme_lab()
-    result = grading.grade(lab, folder)
+    result = grading.grade(GradingRequest.of(lab), folder)
     assert not result.passed
     assert any(v.id == "nan-output" for v in result.errors)
     _, empty, checks = _split_lab_errors(result)

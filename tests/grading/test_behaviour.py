@@ -16,6 +16,7 @@ import pytest
 from grader.diagnose import fitting, probing
 from grader.io.labs import find_lab
 from grader.model.scene import Light, Lighting, Material
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 CORPUS = ROOT / "tests" / "submissions" / "corpus"
@@ -25,9 +26,9 @@ CORPUS = ROOT / "tests" / "submissions" / "corpus"
 
 
 def test_probing_draws_nothing_for_a_passing_or_a_literal_catalogue_mistake(grading):
-    correct = grading.grade(find_lab("lighting-terms"), CORPUS / "correct-style-b-lighting-terms")
+    correct = grading.grade(GradingRequest.of(find_lab("lighting-terms")), CORPUS / "correct-style-b-lighting-terms")
     assert correct.passed and not any("probe_renders" in c.metrics for c in correct.checks)
-    literal = grading.grade(find_lab("lighting-terms"), ROOT / "tests" / "submissions" / "independent"
+    literal = grading.grade(GradingRequest.of(find_lab("lighting-terms")), ROOT / "tests" / "submissions" / "independent"
                             / "half-vector-not-normalized")
     failed = [c for c in literal.checks if not c.passed]
     # Where the catalogue's mutant looks exactly like the picture nothing is probed.
@@ -38,7 +39,7 @@ def test_probing_draws_nothing_for_a_passing_or_a_literal_catalogue_mistake(grad
 def test_a_probe_whose_answer_is_decided_is_not_drawn(grading):
     """A picture saturated on all but a few pixels: no probe's render could leave enough of them
     to observe a response, so none is drawn, and nothing is said of what it responds to."""
-    result = grading.grade(find_lab("light-sources"), CORPUS / "exponent-quarter")
+    result = grading.grade(GradingRequest.of(find_lab("light-sources")), CORPUS / "exponent-quarter")
     [bright] = [c for c in result.checks if c.id == "robust-bright-lights"]
     assert not bright.passed and bright.metrics.get("probe_renders") == 0
     assert not any(f.kind == "input-sensitivity" for f in bright.findings)

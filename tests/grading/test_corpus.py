@@ -14,6 +14,7 @@ import pytest
 
 from grader.io.labs import find_lab
 from grader.report import wording
+from grader.model.request import GradingRequest
 
 CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "corpus"
 KEYS = {"lab", "passes", "verdicts", "findings", "allowed", "finding_kinds", "no_findings", "named", "never_named",
@@ -37,7 +38,7 @@ def _expected(folder: Path) -> dict:
 @pytest.mark.parametrize("folder", _cases(), ids=lambda p: p.name)
 def test_corpus_case(grading, folder):
     exp = _expected(folder)
-    result = grading.grade(find_lab(exp["lab"]), folder, include_hidden=True, seed=3)
+    result = grading.grade(GradingRequest.of(find_lab(exp["lab"]), include_hidden=True, seed=3), folder)
     checks = {c.id: c for c in result.checks}
     failed = [c for c in result.checks if not c.passed]
     all_findings = list(result.findings) + [f for c in result.checks for f in c.findings]

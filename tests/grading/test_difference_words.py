@@ -15,6 +15,7 @@ from grader.model.result import CheckResult, Diagnosis
 from grader.report import wording
 from grader.report.gradescope import gradescope_results
 from grader.report.prairielearn import prairielearn_results
+from grader.model.request import GradingRequest
 
 
 def _graded(grading, tmp_path: Path, lab_id: str, mutant=None, find=None, replace=None):
@@ -25,7 +26,7 @@ def _graded(grading, tmp_path: Path, lab_id: str, mutant=None, find=None, replac
             text = frag.read_text()
             assert find in text
             frag.write_text(text.replace(find, replace))
-    return grading.grade(lab, folder, include_hidden=True, seed=0)
+    return grading.grade(GradingRequest.of(lab, include_hidden=True, seed=0), folder)
 
 
 def test_emission_inside_the_light_loop_is_said_brighter_in_the_emissions_channels(grading, tmp_path):

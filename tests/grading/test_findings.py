@@ -17,6 +17,7 @@ from grader.model.findings import FINDING_KINDS, Finding
 from grader.model.lab import Tolerance
 from grader.model.result import SubmissionResult, finding_from_dict, finding_to_dict
 from grader.report import wording
+from grader.model.request import GradingRequest
 
 CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "corpus"
 LIGHTING = [lab for lab in list_labs() if lab.kind == "lighting"]
@@ -38,7 +39,7 @@ def test_finding_kinds_are_a_closed_set_and_findings_are_values():
 def test_untouched_starter_gets_findings_and_no_mistake_name(grading, lab):
     """The starters paint the diffuse colour unlit: black in the isolated ambient, specular
     and emission terms, one flat colour elsewhere; no catalogue mistake is that picture."""
-    result = grading.grade(lab, lab.root / "starter", include_hidden=True, seed=3)
+    result = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=3), lab.root / "starter")
     failed = [c for c in result.checks if not c.passed]
     assert failed
     assert not [d.id for c in failed for d in c.diagnoses]
@@ -49,7 +50,7 @@ def test_untouched_starter_gets_findings_and_no_mistake_name(grading, lab):
 def test_black_image_is_never_named_even_when_a_mutant_renders_black(grading, tmp_path):
     """A specular line commented out: the isolated specular term is black, and so is the
     specular-missing mutant's; the black finding is said and no name given there."""
-    result = grading.grade(find_lab("lighting-terms"), CORPUS / "specular-line-commented")
+    result = grading.grade(GradingRequest.of(find_lab("lighting-terms")), CORPUS / "specular-line-commented")
     spec = next(c for c in result.checks if c.id == "specular")
     assert [f.kind for f in spec.findings] == ["black"]
     assert not spec.diagnoses
@@ -59,7 +60,7 @@ def test_black_image_is_never_named_even_when_a_mutant_renders_black(grading, tm
 
 def test_alpha_errors_are_one_finding_and_shown_in_the_html(grading, tmp_path):
     lab = find_lab("lighting-terms")
-    result = grading.grade(lab, CORPUS / "alpha-zero", artifacts=tmp_path)
+    result = grading.grade(GradingRequest.of(lab, artifacts=tmp_path, images=True), CORPUS / "alpha-zero")
     assert all(c.passed for c in result.checks)
     alpha = [f for f in result.findings if f.kind == "alpha"]
     assert len(alpha) == 1 and not any(f.kind == "alpha" for c in result.checks for f in c.findings)
@@ -72,8 +73,8 @@ def test_alpha_errors_are_one_finding_and_shown_in_the_html(grading, tmp_path):
 
 def test_alpha_with_points_is_a_check_of_its_own(grading):
     lab = replace(find_lab("lighting-terms"), alpha_points=1.0)
-    wrong = grading.grade(lab, CORPUS / "alpha-vec4-sum", include_hidden=True, seed=3)
-    right = grading.grade(lab, CORPUS / "correct-webgl-style", include_hidden=True, seed=3)
+    wrong = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=3), CORPUS / "alpha-vec4-sum")
+    right = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=3), CORPUS / "correct-webgl-style")
     a_wrong = next(c for c in wrong.checks if c.id == "alpha")
     a_right = next(c for c in right.checks if c.id == "alpha")
     assert not a_wrong.passed and a_wrong.score == 0 and a_wrong.max_score == 1.0
@@ -86,7 +87,8 @@ def test_correct_reference_has_no_findings(grading, tmp_path):
     from grader.diagnose.submission import write_reference_submission
 
     lab = find_lab("light-sources")
-    result = grading.grade(lab, write_reference_submission(lab, tmp_path), include_hidden=True, seed=3)
+    result = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=3),
+                           write_reference_submission(lab, tmp_path))
     assert not result.findings and not any(c.findings for c in result.checks)
 
 
@@ -191,8 +193,8 @@ def test_a_few_bad_pixels_are_counted_placed_and_marked(grading, tmp_path):
     from grader.io.images import read_image
     from grader.report.html import render_html
 
-    result = grading.grade(find_lab("lighting-terms"), CORPUS / "terminator-epsilon", artifacts=tmp_path,
-                           include_hidden=True, seed=3)
+    result = grading.grade(GradingRequest.of(find_lab("lighting-terms"), artifacts=tmp_path, include_hidden=True, seed=3, images=True),
+                           CORPUS / "terminator-epsilon")
     check = next(c for c in result.checks if c.id == "specular-backlit")
     few = next(f for f in check.findings if f.kind == "few-pixels")
     places = few.evidence["pixels"]

@@ -9,6 +9,7 @@ import pytest
 
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab, list_labs
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 CORRECT = ROOT / "tests" / "submissions" / "correct"
@@ -26,7 +27,8 @@ def _severities(result):
 
 @pytest.mark.parametrize("lab", LIGHTING, ids=lambda lab: lab.id)
 def test_reference_scores_full_marks(grading, lab, tmp_path):
-    result = grading.grade(lab, write_reference_submission(lab, tmp_path), include_hidden=True, seed=11)
+    result = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=11),
+                           write_reference_submission(lab, tmp_path))
     assert result.errors == ()
     assert result.score == result.max_score == lab.max_score
     assert all(c.passed for c in result.checks)
@@ -39,7 +41,7 @@ MUTANT_CASES = [(lab, mid) for lab in LIGHTING for mid in lab.mutants]
 @pytest.mark.parametrize("lab,mutant", MUTANT_CASES, ids=[f"{lab.id}:{m}" for lab, m in MUTANT_CASES])
 def test_catalogue_mistake_fails_and_is_diagnosed(grading, lab, mutant, tmp_path):
     folder = write_reference_submission(lab, tmp_path, mutant)
-    result = grading.grade(lab, folder, include_hidden=True, seed=11)
+    result = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=11), folder)
     failed = [c for c in result.checks if not c.passed]
     assert failed, f"{mutant} passes every check of {lab.id}"
     assert max(c.metrics["severity"] for c in failed) >= MUTANT_SEPARATION
@@ -65,7 +67,7 @@ CORRECT_CASES = [
 
 @pytest.mark.parametrize("name,lab_id,folder", CORRECT_CASES, ids=[f"{n}:{lab}" for n, lab, _ in CORRECT_CASES])
 def test_correct_rewrite_passes_well_inside(grading, name, lab_id, folder):
-    result = grading.grade(find_lab(lab_id), folder, include_hidden=True, seed=11)
+    result = grading.grade(GradingRequest.of(find_lab(lab_id), include_hidden=True, seed=11), folder)
     assert result.errors == ()
     worst = max(_severities(result).items(), key=lambda kv: kv[1])
     assert all(c.passed for c in result.checks), [(c.id, c.message) for c in result.checks if not c.passed]
@@ -74,21 +76,21 @@ def test_correct_rewrite_passes_well_inside(grading, name, lab_id, folder):
 
 def test_nmatrix_is_not_provided_in_the_normals_lab(grading):
     folder = CORRECT / "phong-split-nmatrix"  # correct where Nmatrix is given, uses the uniform
-    result = grading.grade(find_lab("normals"), folder)
+    result = grading.grade(GradingRequest.of(find_lab("normals")), folder)
     assert not result.passed
     assert any(d.id == "normal-matrix-uniform-missing" for c in result.checks for d in c.diagnoses)
 
 
 @pytest.mark.parametrize("lab", list_labs(), ids=lambda lab: lab.id)
 def test_starter_compiles_and_fails(grading, lab):
-    result = grading.grade(lab, lab.root / "starter")
+    result = grading.grade(GradingRequest.of(lab), lab.root / "starter")
     assert not [e for e in result.errors if e.id in ("compile-error", "link-error")], result.errors
     assert result.score < result.max_score
 
 
 def test_hidden_checks_are_left_out_for_students_and_said_so(grading):
     lab = find_lab("lighting-terms")
-    result = grading.grade(lab, ROOT / "examples" / "submissions" / "phong-correct")
+    result = grading.grade(GradingRequest.of(lab), ROOT / "examples" / "submissions" / "phong-correct")
     assert all(not c.hidden for c in result.checks)
     assert len(result.checks) == len(lab.visible_checks()) < len(lab.checks)
     assert any("hidden" in s for s in result.skipped)
@@ -97,9 +99,9 @@ def test_hidden_checks_are_left_out_for_students_and_said_so(grading):
 def test_hidden_variation_is_reproducible_from_the_seed(grading, tmp_path):
     lab = find_lab("lighting-terms")
     folder = write_reference_submission(lab, tmp_path, "specular-phong-reflect")
-    a = grading.grade(lab, folder, include_hidden=True, seed=5)
-    b = grading.grade(lab, folder, include_hidden=True, seed=5)
-    c = grading.grade(lab, folder, include_hidden=True, seed=6)
+    a = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=5), folder)
+    b = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=5), folder)
+    c = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=6), folder)
     sev = lambda r: next(x.metrics["mean_error"] for x in r.checks if x.id == "hidden-sum")  # noqa: E731
     assert a.seed == 5 and sev(a) == sev(b) and sev(a) != sev(c)
 
@@ -116,7 +118,7 @@ def _independent_cases():
 
 @pytest.mark.parametrize("name,lab_id,diagnosis", _independent_cases(), ids=lambda x: str(x))
 def test_independently_written_mistake_is_diagnosed(grading, name, lab_id, diagnosis):
-    result = grading.grade(find_lab(lab_id), INDEPENDENT / name, include_hidden=True, seed=3)
+    result = grading.grade(GradingRequest.of(find_lab(lab_id), include_hidden=True, seed=3), INDEPENDENT / name)
     failed = [c for c in result.checks if not c.passed]
     assert failed and not result.errors
     assert any(d.id == diagnosis for c in failed for d in c.diagnoses)
@@ -126,7 +128,8 @@ def test_independently_written_mistake_is_diagnosed(grading, name, lab_id, diagn
 
 def test_robustness_check_names_the_extreme_scene_and_the_mistake(grading):
     """Right on ordinary scenes, wrong outside a 90-degree spot cone (pow of a negative cosine)."""
-    result = grading.grade(find_lab("light-sources"), ROOT / "tests" / "submissions" / "faulty" / "spot-pow-negative")
+    result = grading.grade(GradingRequest.of(find_lab("light-sources")),
+                           ROOT / "tests" / "submissions" / "faulty" / "spot-pow-negative")
     failed = [c for c in result.checks if not c.passed]
     assert [c.id for c in failed] == ["robust-spot-cutoffs"]
     assert failed[0].scene == "extreme/spot-cutoffs"
@@ -146,7 +149,7 @@ def test_nan_on_undefined_pixels_is_not_held_against_the_student(grading, tmp_pa
     vert = (src / "phong.vert").read_text().replace("vNormal = n * inversesqrt(dot(n, n));", "vNormal = n / length(n);")
     (tmp_path / "phong.frag").write_text(frag)
     (tmp_path / "phong.vert").write_text(vert)
-    result = grading.grade(find_lab("normals"), tmp_path)
+    result = grading.grade(GradingRequest.of(find_lab("normals")), tmp_path)
     check = next(c for c in result.checks if c.id == "robust-broken-mesh")
     assert check.metrics["nonfinite_dont_care_pixels"] > 0, "the test shader must produce NaN somewhere"
     assert check.passed, check.message

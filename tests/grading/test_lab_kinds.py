@@ -21,6 +21,7 @@ from grader.io.labs import LabProblems, load_lab
 from grader.model.errors import LabError
 from grader.model.lab import CheckSpec
 from grader.model.result import CheckResult
+from grader.model.request import GradingRequest
 
 # -- the toy kind: everything it owns ----------------------------------------------------
 
@@ -43,7 +44,7 @@ class ToyGrader:
     def __init__(self, session):
         self.session = session
 
-    def grade(self, lab, folder: Path, checks, *, seed, artifacts, diagnose, on_check, passed_images=True):
+    def grade(self, request, folder: Path, checks, *, on_check):
         given = dict(line.split(maxsplit=1) for line in (Path(folder) / "answer.txt").read_text().splitlines()
                      if len(line.split()) == 2)
         results = []
@@ -130,12 +131,12 @@ def test_the_loader_holds_the_toy_lab_to_its_kinds_schema(toy_kind, tmp_path):
 
 def test_the_session_grades_a_toy_lab_with_the_toy_grader(grading, toy_lab, tmp_path):
     right = write_toy_reference(toy_lab, tmp_path / "right")
-    result = grading.grade(toy_lab, right, include_hidden=True)
+    result = grading.grade(GradingRequest.of(toy_lab, include_hidden=True), right)
     assert result.passed and result.score == 3 and result.lab == "arithmetic"
     wrong = tmp_path / "wrong"
     wrong.mkdir()
     (wrong / "answer.txt").write_text("sum 5\nproduct 6\n")
-    result = grading.grade(toy_lab, wrong)  # the hidden check is not graded: 1 point at stake
+    result = grading.grade(GradingRequest.of(toy_lab), wrong)  # the hidden check is not graded: 1 point at stake
     assert not result.passed and result.max_score == 1 and result.checks[0].message == "sum: 5 is not it"
 
 

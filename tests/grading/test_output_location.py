@@ -8,6 +8,7 @@ import pytest
 from grader.io.labs import find_lab
 from grader.io.shaders import reference_sources
 from grader.model.verdicts import VerdictKind
+from grader.model.request import GradingRequest
 
 LAB = find_lab("lighting-terms")
 
@@ -27,7 +28,7 @@ def _submission(tmp_path, declaration: str):
 def test_an_output_not_at_location_0_is_an_interface_mismatch_not_nan(tmp_path, grading, declaration, at):
     folder = _submission(tmp_path, declaration)
     line = (folder / "phong.frag").read_text().split("\n").index(declaration) + 1
-    result = grading.grade(LAB, folder, include_hidden=False)
+    result = grading.grade(GradingRequest.of(LAB, include_hidden=False), folder)
     kinds = [v.id for v in result.errors]
     assert kinds == [VerdictKind.INTERFACE_MISMATCH], result.errors
     (verdict,) = result.errors
@@ -38,5 +39,5 @@ def test_an_output_not_at_location_0_is_an_interface_mismatch_not_nan(tmp_path, 
 
 
 def test_an_output_at_location_0_by_layout_grades_as_before(tmp_path, grading):
-    result = grading.grade(LAB, _submission(tmp_path, "layout(location = 0) out vec4 fragColour;"))
+    result = grading.grade(GradingRequest.of(LAB), _submission(tmp_path, "layout(location = 0) out vec4 fragColour;"))
     assert not result.errors and result.score == result.max_score

@@ -11,6 +11,7 @@ from grader.isolation.sandbox import grade_in_child
 from grader.model.verdicts import VerdictKind
 
 from .test_untrusted import FAULTY
+from grader.model.request import GradingRequest, WorkerLimits
 
 LAB = find_lab("lighting-terms")
 
@@ -29,6 +30,6 @@ def test_a_loop_everywhere_but_the_fixed_sample_is_too_slow_not_a_timeout(tmp_pa
     monkeypatch.setenv(SEED_ENV, "24")  # the worker's boxes, fixed for the test (any seed will do)
     # Far above the few seconds the sample draws take on a busy machine; the full draw they spare
     # takes longer (it timed out at 20 s before the scattered sample).
-    result = grade_in_child(LAB, tmp_path, timeout=60.0)
+    result = grade_in_child(GradingRequest.of(LAB, limits=WorkerLimits(timeout=60.0)), tmp_path)
     assert [e.id for e in result.errors] == [VerdictKind.TOO_SLOW], result.errors
     assert f"check {first.id}" in result.errors[0].message and "fragment shader" in result.errors[0].message

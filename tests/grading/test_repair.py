@@ -16,6 +16,7 @@ import pytest
 from grader.io.labs import find_lab
 from grader.model.result import SubmissionResult
 from grader.report import wording
+from grader.model.request import GradingRequest
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "submissions" / "phong-correct"
 BUDGET = 120.0  # seconds: never reached on a quiet machine (the searches below take under 2 s)
@@ -46,7 +47,7 @@ def lighting_terms():
 def test_specular_times_ndotl_is_located_at_its_line(grading, lighting_terms, tmp_path):
     folder, line = _slip(tmp_path, "lt.specular.rgb * material.specular.rgb;",
                          "lt.specular.rgb * material.specular.rgb * max(lambert, 0.0);")
-    result = grading.grade(lighting_terms, folder, repair_budget=BUDGET)
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET), folder)
     failing = _failing(result)
     assert failing and {c.id for c in failing} >= {"specular"}
     for c in failing:
@@ -67,13 +68,15 @@ def test_specular_times_ndotl_is_located_at_its_line(grading, lighting_terms, tm
 def test_edit_mode_shows_the_change_and_off_searches_nothing(grading, lighting_terms, tmp_path):
     folder, line = _slip(tmp_path, "lt.specular.rgb * material.specular.rgb;",
                          "lt.specular.rgb * material.specular.rgb * max(lambert, 0.0);")
-    shown = grading.grade(dataclasses.replace(lighting_terms, repairs="edit"), folder, repair_budget=BUDGET)
+    shown = grading.grade(GradingRequest.of(dataclasses.replace(lighting_terms, repairs="edit"), repair_budget=BUDGET),
+                          folder)
     r = _failing(shown)[0].repairs[0]
     assert r.after is not None and "max(lambert, 0.0)" not in r.after and "max(lambert, 0.0)" in r.before
     assert "removing the factor `max(lambert, 0.0)` makes" in _failing(shown)[0].message
-    teacher = grading.grade(lighting_terms, folder, repair_budget=BUDGET, show_edits=True)
+    teacher = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET, show_edits=True), folder)
     assert _failing(teacher)[0].repairs[0].after == r.after
-    off = grading.grade(dataclasses.replace(lighting_terms, repairs="off"), folder, repair_budget=BUDGET)
+    off = grading.grade(GradingRequest.of(dataclasses.replace(lighting_terms, repairs="off"), repair_budget=BUDGET),
+                        folder)
     assert all(not c.repairs and "repair_tried" not in c.metrics for c in off.checks)
 
 
@@ -89,7 +92,7 @@ def test_directional_light_treated_as_point_is_named(grading, lighting_terms, tm
         L = d / dist;
         if (lt.position.w != 0.0) {
             attenuation""")
-    result = grading.grade(lighting_terms, folder, repair_budget=BUDGET)
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET), folder)
     failing = _failing(result)
     assert failing
     for c in failing:
@@ -102,7 +105,7 @@ def test_gamma_on_the_output_is_not_called_a_shininess_mistake(grading, lighting
     folder, line = _slip(tmp_path, "    colour = vec4(min(max(sum, vec3(0.0)), vec3(1.0)), material.diffuse.a);\n",
                          "    colour = vec4(min(max(sum, vec3(0.0)), vec3(1.0)), material.diffuse.a);\n"
                          "    colour.rgb = pow(colour.rgb, vec3(1.0 / 2.2));\n")
-    result = grading.grade(lighting_terms, folder, repair_budget=BUDGET)
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET), folder)
     failing = _failing(result)
     assert failing
     for c in failing:
@@ -114,7 +117,7 @@ def test_gamma_on_the_output_is_not_called_a_shininess_mistake(grading, lighting
 def test_spot_direction_sign_is_not_called_a_cutoff_mistake(grading, tmp_path):
     lab = find_lab("light-sources")
     folder, line = _slip(tmp_path, "dot(-L, normalize(lt.spotDirection))", "dot(L, normalize(lt.spotDirection))")
-    result = grading.grade(lab, folder, repair_budget=BUDGET)
+    result = grading.grade(GradingRequest.of(lab, repair_budget=BUDGET), folder)
     failing = _failing(result)
     assert failing
     for c in failing:
@@ -126,7 +129,7 @@ def test_no_repair_means_no_named_cause(grading, lighting_terms, tmp_path):
     """A slip no operator undoes: whatever the catalogue's pictures resemble is not said as a cause."""
     folder, _ = _slip(tmp_path, "float nh = max(dot(N, H), 0.0);", "float nh = max(dot(N, H), 0.0) * 0.8 + 0.1;")
     # Whatever the search gets through in its time, what it does not verify is not said.
-    result = grading.grade(lighting_terms, folder, repair_budget=1.0)
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=1.0), folder)
     for c in _failing(result):
         if not c.repairs:
             assert not c.diagnoses, (c.id, [d.id for d in c.diagnoses])
@@ -134,7 +137,7 @@ def test_no_repair_means_no_named_cause(grading, lighting_terms, tmp_path):
 
 
 def test_a_passing_submission_costs_no_search(grading, lighting_terms):
-    result = grading.grade(lighting_terms, EXAMPLE, repair_budget=BUDGET)
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET), EXAMPLE)
     assert result.passed
     assert all(not c.repairs and "repair_tried" not in c.metrics for c in result.checks)
 

@@ -19,6 +19,7 @@ import pytest
 from grader.io.labs import find_lab
 from grader.io.profiles import load_profile
 from grader.report import wording
+from grader.model.request import GradingRequest
 
 CORPUS = Path(__file__).resolve().parents[1] / "submissions" / "repairs"
 BUDGET = 120.0
@@ -48,7 +49,7 @@ def test_fault_is_located_and_only_the_slip_is_named(grading, name):
     lab = find_lab(case["lab"])
     if case.get("interface"):
         lab = lab.with_interface(load_profile(case["interface"]), case["interface"])
-    result = grading.grade(lab, folder, repair_budget=BUDGET)
+    result = grading.grade(GradingRequest.of(lab, repair_budget=BUDGET), folder)
     faults = {(f["file"], int(f["line"])) for f in case["fault"]}
     failing = [c for c in result.checks if not c.passed]
     assert {c.id for c in failing} == set(case["failing"])

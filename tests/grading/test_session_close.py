@@ -11,6 +11,7 @@ from pathlib import Path
 
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -24,14 +25,14 @@ def test_a_session_after_another_ones_close_starts_without_a_pending_gl_error(ct
     lab = find_lab("lighting-terms")
     assert ctx.error == "GL_NO_ERROR"  # reading the error also clears what an earlier test might have left
     first = GradingSession(ctx, disk_cache=False)
-    graded_first = first.grade(lab, CORRECT)
+    graded_first = first.grade(GradingRequest.of(lab), CORRECT)
     first.close()
     assert ctx.error == "GL_NO_ERROR"
 
     second = GradingSession(ctx, disk_cache=False)
     second.scene_state(lab.checks[0].scene)  # its framebuffers: where moderngl re-bound the deleted one
     assert ctx.error == "GL_NO_ERROR"
-    graded_second = second.grade(lab, CORRECT)
+    graded_second = second.grade(GradingRequest.of(lab), CORRECT)
     assert ctx.error == "GL_NO_ERROR"
     assert _verdicts(graded_second) == _verdicts(graded_first) and graded_second.passed
     second.close()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from grader.diagnose.submission import write_reference_submission
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 
 
 def _held_arrays(session) -> int:
@@ -18,12 +19,12 @@ def _held_arrays(session) -> int:
 def test_students_programs_and_their_vertex_arrays_are_released(grading, tmp_path):
     lab = find_lab("lighting-terms")
     first = write_reference_submission(lab, tmp_path / "first", None)
-    assert grading.grade(lab, first, include_hidden=True, seed=1).passed
+    assert grading.grade(GradingRequest.of(lab, include_hidden=True, seed=1), first).passed
     held = _held_arrays(grading)
     assert not grading._student_programs
     for i in range(3):
         student = write_reference_submission(lab, tmp_path / f"s{i}", None)
-        assert grading.grade(lab, student, include_hidden=True, seed=1).passed
+        assert grading.grade(GradingRequest.of(lab, include_hidden=True, seed=1), student).passed
         assert _held_arrays(grading) == held  # the references' and mistakes' only, not the students'
 
 
@@ -46,5 +47,5 @@ def test_students_with_other_attribute_locations_one_after_another_draw_right(gr
     plain_vert.write_text(plain_vert.read_text().replace("in vec3 position;", "layout(location = 0) in vec3 position;")
                           .replace("in vec3 normal;", "layout(location = 1) in vec3 normal;"))
     for folder in (plain, swapped, plain, swapped):
-        result = grading.grade(lab, folder, include_hidden=True, seed=1)
+        result = grading.grade(GradingRequest.of(lab, include_hidden=True, seed=1), folder)
         assert result.passed, [c.message for c in result.checks if not c.passed]

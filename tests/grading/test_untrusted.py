@@ -7,13 +7,14 @@ import pytest
 
 from grader.io.labs import find_lab
 from grader.isolation.sandbox import grade_in_child
+from grader.model.request import GradingRequest, WorkerLimits
 
 FAULTY = Path(__file__).resolve().parents[1] / "submissions" / "faulty"
 LAB = find_lab("lighting-terms")
 
 
 def _grade(name, timeout=30.0):
-    return grade_in_child(LAB, FAULTY / name, timeout=timeout)
+    return grade_in_child(GradingRequest.of(LAB, limits=WorkerLimits(timeout=timeout)), FAULTY / name)
 
 
 def test_compile_error_has_stage_file_line_and_message():
@@ -77,7 +78,7 @@ def test_a_shader_stuck_in_its_first_draw_still_times_out(tmp_path, monkeypatch)
     assert "for (;;) {" in frag
     (tmp_path / "phong.vert").write_text(vert)
     (tmp_path / "phong.frag").write_text(frag.replace("for (;;) {", "for (int k = 0; gl_FragCoord.x < 12.0; ++k) {"))
-    result = grade_in_child(LAB, tmp_path, timeout=6.0)
+    result = grade_in_child(GradingRequest.of(LAB, limits=WorkerLimits(timeout=6.0)), tmp_path)
     assert [e.id for e in result.errors] == ["timeout"]
     assert all(not c.passed for c in result.checks)
 
@@ -91,7 +92,7 @@ def test_preprocessor_bomb_cannot_hang_or_kill_the_grader():
 
 def test_missing_file_is_a_verdict(tmp_path):
     (tmp_path / "phong.vert").write_text((FAULTY / "compile-error" / "phong.vert").read_text())
-    result = grade_in_child(LAB, tmp_path, timeout=30)
+    result = grade_in_child(GradingRequest.of(LAB, limits=WorkerLimits(timeout=30)), tmp_path)
     assert [e.id for e in result.errors] == ["missing-file"]
     assert "phong.frag" in result.errors[0].message
 
@@ -109,7 +110,8 @@ def test_a_light_loop_that_llvmpipe_cuts_short_is_too_slow_not_a_slow_pass(loop,
     import time
 
     t0 = time.monotonic()
-    result = grade_in_child(LAB, FAULTY.parent / "pace" / "glgrade" / loop, timeout=120.0)
+    result = grade_in_child(GradingRequest.of(LAB, limits=WorkerLimits(timeout=120.0)),
+                            FAULTY.parent / "pace" / "glgrade" / loop)
     assert time.monotonic() - t0 < 30
     assert [(e.id, e.stage) for e in result.errors] == [("too-slow", stage)]
     assert result.score < result.max_score

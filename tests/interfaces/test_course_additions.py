@@ -21,6 +21,7 @@ import pytest
 from grader.io.labs import load_lab
 from grader.io.profiles import with_interface
 from grader.isolation.executor import Job, LocalProcessExecutor
+from grader.model.request import GradingRequest, WorkerLimits
 
 HERE = Path(__file__).parent
 SHADERS = HERE / "shaders" / "courses"
@@ -89,12 +90,13 @@ def graded(tmp_path_factory):
     jobs = []
     for case, shaders, profile, scene, programs, _ in CASES:
         lab = with_interface(load_lab(_lab(root, case, scene, programs)), str(HERE / "profiles" / f"{profile}.toml"))
-        jobs.append(Job(case, lab, SHADERS / shaders, include_hidden=False, diagnose=False))
+        jobs.append(Job(case, SHADERS / shaders, GradingRequest.of(lab, include_hidden=False, diagnose=False)))
     unfed = with_interface(load_lab(_lab(root, "unfed-colour", "white-point", ("gouraud",))),
                            str(_unfed_colour_profile(root)))
-    jobs.append(Job("unfed-colour", unfed, SHADERS / "webgl-guide" / "correct", include_hidden=False, diagnose=False))
+    jobs.append(Job("unfed-colour", SHADERS / "webgl-guide" / "correct", GradingRequest.of(unfed, include_hidden=False, diagnose=False)))
     results = {}
-    LocalProcessExecutor(jobs=1, timeout=240).map(jobs, lambda job, r: results.__setitem__(job.student, r))
+    LocalProcessExecutor(jobs=1, limits=WorkerLimits(timeout=240)).map(jobs, lambda job,
+                         r: results.__setitem__(job.student, r))
     return results
 
 

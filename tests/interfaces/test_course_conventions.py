@@ -13,6 +13,7 @@ import pytest
 from grader.io.labs import load_lab
 from grader.io.profiles import with_interface
 from grader.isolation.sandbox import grade_in_child
+from grader.model.request import GradingRequest, WorkerLimits
 
 HERE = Path(__file__).parent
 SHADERS = HERE / "shaders"
@@ -79,7 +80,7 @@ reference = "phong"
 @pytest.mark.parametrize("shaders, profile, scene, expected", CASES, ids=[c[0] for c in CASES])
 def test_a_course_convention_graded_through_its_profile(tmp_path, shaders, profile, scene, expected):
     lab = with_interface(load_lab(_lab(tmp_path, _scene(scene))), _profile(profile))
-    result = grade_in_child(lab, SHADERS / shaders, timeout=120, diagnose=False)
+    result = grade_in_child(GradingRequest.of(lab, diagnose=False, limits=WorkerLimits(timeout=120)), SHADERS / shaders)
     assert not result.errors, result.errors
     assert not [s for s in result.skipped if "skipped:" in s], result.skipped
     assert {c.id: c.passed for c in result.checks} == expected, [c.message for c in result.checks]

@@ -12,6 +12,7 @@ import pytest
 from grader.io.labs import load_lab
 from grader.io.profiles import with_interface
 from grader.isolation.sandbox import grade_in_child
+from grader.model.request import GradingRequest, WorkerLimits
 
 HERE = Path(__file__).parent
 LAB = HERE / "labs" / "point-light-terms"
@@ -20,7 +21,8 @@ CONVENTIONS = ("glgrade", "learnopengl", "gl-compat")
 
 def _verdicts(convention: str, variant: str) -> dict[str, bool]:
     lab = with_interface(load_lab(LAB), convention)
-    result = grade_in_child(lab, HERE / "shaders" / convention / variant, timeout=120, diagnose=False)
+    result = grade_in_child(GradingRequest.of(lab, diagnose=False, limits=WorkerLimits(timeout=120)),
+                            HERE / "shaders" / convention / variant)
     assert not [e for e in result.errors if e.id not in ("interface-mismatch",)], result.errors
     return {c.id: c.passed for c in result.checks}
 
@@ -62,7 +64,8 @@ def test_an_endless_loop_reading_built_in_state_is_too_slow_in_seconds(variant, 
 
     lab = with_interface(load_lab(LAB), "gl-compat")
     t0 = time.monotonic()
-    result = grade_in_child(lab, HERE / "shaders" / "gl-compat" / variant, timeout=120, diagnose=False)
+    result = grade_in_child(GradingRequest.of(lab, diagnose=False, limits=WorkerLimits(timeout=120)),
+                            HERE / "shaders" / "gl-compat" / variant)
     assert time.monotonic() - t0 < 60, "the verdict must not wait for the time limit"
     (err,) = result.errors
     assert (err.id, err.stage, err.file) == ("too-slow", stage, file)

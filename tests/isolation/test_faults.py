@@ -18,6 +18,7 @@ from grader.io.labs import find_lab
 from grader.io.shaders import reference_sources
 from grader.isolation.sandbox import WorkerProcess, make_job, outcome_to_result, run_with_retry
 from grader.model.verdicts import Fault, VerdictKind, fault_of
+from grader.model.request import GradingRequest
 
 LAB = find_lab("lighting-terms")
 
@@ -39,7 +40,7 @@ def worker():
 
 
 def _graded_in_full(outcome):
-    result = outcome_to_result(LAB, outcome, include_hidden=True, renderer="")
+    result = outcome_to_result(GradingRequest.of(LAB, include_hidden=True), outcome, renderer="")
     assert not result.errors and result.score == result.max_score
     return result
 
@@ -52,7 +53,8 @@ def test_a_worker_killed_from_outside_between_jobs_is_not_the_students_crash(wor
         os.kill(worker.proc.pid, signal.SIGKILL)
         if reap:
             worker.proc.wait()
-        outcome = run_with_retry(worker, make_job(LAB, correct, include_hidden=True, diagnose=False), 120)
+        outcome = run_with_retry(worker,
+                                 make_job(GradingRequest.of(LAB, include_hidden=True, diagnose=False), correct), 120)
         result = _graded_in_full(outcome)
         assert (outcome.attempts == 2) == any(s.startswith("graded on a second attempt") for s in result.skipped)
 
@@ -72,7 +74,7 @@ def test_a_worker_killed_from_outside_mid_job_is_regraded(worker, correct):
         return msg
 
     worker._read_message = read_then_kill
-    outcome = run_with_retry(worker, make_job(LAB, correct, include_hidden=True, diagnose=True), 120)
+    outcome = run_with_retry(worker, make_job(GradingRequest.of(LAB, include_hidden=True, diagnose=True), correct), 120)
     assert outcome.attempts == 2 and "SIGKILL" in outcome.first_failure
     assert worker.proc.pid != pid
     _graded_in_full(outcome)
@@ -89,7 +91,7 @@ def test_a_crash_that_repeats_on_the_same_submission_is_the_students(worker, tmp
         "    float big[50000000];\n"
         "    for (int i = 0; i < 50000000; ++i) big[i] = float(i) * globalAmbient.x;\n"
         "    fragColour = vec4(big[int(gl_FragCoord.x)]);\n}\n")
-    outcome = run_with_retry(worker, make_job(LAB, folder, diagnose=False), 120)
+    outcome = run_with_retry(worker, make_job(GradingRequest.of(LAB, diagnose=False), folder), 120)
     assert outcome.attempts == 2 and outcome.result is None
     assert outcome.verdict.id == VerdictKind.CRASH and fault_of(outcome.verdict.id) is Fault.STUDENT
     assert "on both attempts" in outcome.verdict.message
@@ -100,10 +102,12 @@ def test_a_grader_exception_that_repeats_is_grader_failed_not_the_students(worke
     """The grader cannot write its own pictures (artifacts under a regular file): its fault."""
     blocker = tmp_path / "not-a-folder"
     blocker.write_text("")
-    outcome = run_with_retry(worker, make_job(LAB, correct, diagnose=False, artifacts=blocker / "images"), 120)
+    outcome = run_with_retry(worker,
+                             make_job(GradingRequest.of(LAB, diagnose=False, artifacts=blocker / "images", images=True), correct),
+                             120)
     assert outcome.attempts == 2
     assert outcome.verdict.id == VerdictKind.GRADER_FAILED and fault_of(outcome.verdict.id) is Fault.GRADER
-    result = outcome_to_result(LAB, outcome, include_hidden=False, renderer="")
+    result = outcome_to_result(GradingRequest.of(LAB, include_hidden=False), outcome, renderer="")
     assert [e.id for e in result.errors] == ["grader-failed"]
 
 
@@ -112,7 +116,7 @@ def test_a_lab_that_cannot_be_loaded_is_the_teachers_fault_and_not_retried(worke
     lab_dir = tmp_path / "lab"
     lab_dir.mkdir()
     (lab_dir / "lab.toml").write_text('id = "broken"\nkind = "lighting"\nchecks = 3\n')
-    job = {**make_job(LAB, correct, diagnose=False), "lab": str(lab_dir)}
+    job = {**make_job(GradingRequest.of(LAB, diagnose=False), correct), "lab": str(lab_dir)}
     t0 = time.monotonic()
     outcome = run_with_retry(worker, job, 120)
     assert outcome.attempts == 1 and outcome.verdict.id == VerdictKind.LAB_ERROR

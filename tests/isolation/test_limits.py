@@ -12,6 +12,7 @@ from grader.cli import main
 from grader.io.labs import find_lab
 from grader.isolation.sandbox import grade_in_child
 from grader.model.verdicts import Fault, VerdictKind, fault_of
+from grader.model.request import GradingOptions, GradingRequest, WorkerLimits
 
 ROOT = Path(__file__).resolve().parents[2]
 CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -61,11 +62,13 @@ def test_a_platform_seed_that_is_not_one_is_the_graders_error_in_the_results_fil
 
     told = []
     d = grade_for_platform("gradescope", lab="lighting-terms", submission=CORRECT, results=tmp_path / "gs.json",
-                           seed=seed, tell_instructor=told.append)
+                           tell_instructor=told.append,
+                           options=GradingOptions(seed=seed, include_hidden=True, limits=WorkerLimits(timeout=120.0)))
     assert d["extra_data"]["grader_failed"] and "GLGRADE_SEED" in d["tests"][0]["output"]
     assert json.loads((tmp_path / "gs.json").read_text()) == d
     p = grade_for_platform("prairielearn", lab="lighting-terms", submission=CORRECT, results=tmp_path / "pl.json",
-                           seed=seed, tell_instructor=told.append)
+                           tell_instructor=told.append,
+                           options=GradingOptions(seed=seed, include_hidden=True, limits=WorkerLimits(timeout=120.0)))
     assert p["gradable"] is False and any("GLGRADE_SEED" in e for e in p["format_errors"])
 
 
@@ -73,7 +76,8 @@ def test_a_memory_limit_too_tight_for_the_grader_is_its_failure_not_the_students
     """700 MB (the command line refuses it; the library takes any): the grader itself runs out
     of memory, dies or hangs before or while drawing.  A correct submission used to get `crash
     ... on both attempts ... this submission's doing`; the lab's reference fails the same way."""
-    result = grade_in_child(find_lab("lighting-terms"), CORRECT, memory_mb=700, timeout=20, include_hidden=True)
+    result = grade_in_child(GradingRequest.of(find_lab("lighting-terms"), include_hidden=True, limits=WorkerLimits(memory_mb=700, timeout=20)),
+                            CORRECT)
     if not result.errors:  # this machine grades within 700 MB after all: nothing to attribute
         assert result.score == result.max_score
         return
@@ -90,7 +94,8 @@ def test_a_worker_short_of_memory_fails_at_once_instead_of_hanging(tmp_path, mon
 
     monkeypatch.setenv("GLGRADE_CACHE_DIR", str(tmp_path / "cold-cache"))  # trimesh and SciPy are imported
     t0 = time.monotonic()
-    result = grade_in_child(find_lab("lighting-terms"), CORRECT, memory_mb=768, timeout=30, include_hidden=True)
+    result = grade_in_child(GradingRequest.of(find_lab("lighting-terms"), include_hidden=True, limits=WorkerLimits(memory_mb=768, timeout=30)),
+                            CORRECT)
     took = time.monotonic() - t0
     if not result.errors:  # this machine grades within 768 MB: nothing to wait for
         return
@@ -124,7 +129,8 @@ def test_a_batch_under_a_limit_too_low_for_the_grader_grades_nobody(tmp_path):
     for f in ("phong.vert", "phong.frag"):
         (subs / "alice" / f).write_text((CORRECT / f).read_text())
     with pytest.raises(GraderError) as info:
-        run_batch("lighting-terms", subs, tmp_path / "out", memory_mb=400, timeout=20, images=False)
+        run_batch(GradingRequest.of(find_lab("lighting-terms"), images=False, include_hidden=True, limits=WorkerLimits(memory_mb=400, timeout=20)),
+                  subs, tmp_path / "out")
     said = str(info.value)
     assert said.startswith("--memory 400 MB is too little for the grader itself") and "nothing was graded" in said
     from grader.classroom.store import Store

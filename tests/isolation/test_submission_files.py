@@ -15,6 +15,7 @@ from grader.io.labs import find_lab
 from grader.io.shaders import MAX_SHADER_BYTES, reference_sources
 from grader.isolation.executor import Job, LocalProcessExecutor
 from grader.model.verdicts import Fault, VerdictKind, fault_of
+from grader.model.request import GradingRequest, WorkerLimits
 
 LAB = find_lab("lighting-terms")
 VERT, FRAG = (s.text for s in reference_sources("phong"))
@@ -89,9 +90,10 @@ def graded(tmp_path_factory):
         (folder / "phong.vert").write_bytes(vert)
         if frag is not None:
             (folder / "phong.frag").write_bytes(frag)
-        jobs.append(Job(name, LAB, folder, include_hidden=False, diagnose=False))
+        jobs.append(Job(name, folder, GradingRequest.of(LAB, include_hidden=False, diagnose=False)))
     results = {}
-    LocalProcessExecutor(jobs=1, timeout=120).map(jobs, lambda job, r: results.__setitem__(job.student, r))
+    LocalProcessExecutor(jobs=1, limits=WorkerLimits(timeout=120)).map(jobs, lambda job,
+                         r: results.__setitem__(job.student, r))
     return results
 
 

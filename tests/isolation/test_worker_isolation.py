@@ -18,6 +18,7 @@ import pytest
 
 from grader.io.labs import find_lab
 from grader.isolation.sandbox import WorkerProcess, make_job, worker_environment
+from grader.model.request import GradingRequest
 
 LAB = find_lab("lighting-terms")
 SHADOWED = ("concurrent", "json", "numpy", "selectors", "sitecustomize", "usercustomize", "encodings")
@@ -163,7 +164,7 @@ def test_grading_writes_no_shader_cache_where_the_grader_would(tmp_path):
         (folder / f.name).write_bytes(f.read_bytes())
     worker = WorkerProcess(env=env)
     try:
-        outcome = worker.run(make_job(LAB, folder, diagnose=False), 120)
+        outcome = worker.run(make_job(GradingRequest.of(LAB, diagnose=False), folder), 120)
         assert outcome.result is not None and outcome.result.checks
     finally:
         worker.close()

@@ -14,6 +14,7 @@ from babel.messages.pofile import read_po
 
 from grader.report import i18n, wording
 from grader.report.csv_report import grade_row
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope", "prairielearn"))  # the marked reports
@@ -134,7 +135,7 @@ def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
         pytest.skip("needs Chromium (scripts/setup.sh installs it)")
     lab = find_lab("lighting-terms")
     folder = write_reference_submission(lab, tmp_path / "student", "half-vector-not-normalized")
-    result = GradingSession(ctx).grade(lab, folder, artifacts=tmp_path / "pictures")
+    result = GradingSession(ctx).grade(GradingRequest.of(lab, artifacts=tmp_path / "pictures", images=True), folder)
     page = write_html(result, tmp_path / "report.html", lang="cs")
     assert '<html lang="cs">' in page.read_text(encoding="utf-8")
     seen = shown(page, 1280)

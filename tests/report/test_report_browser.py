@@ -22,6 +22,7 @@ from grader.diagnose.submission import write_reference_submission
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
 from grader.report.html import write_html
+from grader.model.request import GradingRequest, WorkerLimits
 
 CHROMIUM = next((path for path in map(shutil.which, ("chromium", "chromium-browser", "google-chrome")) if path), None)
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="needs Chromium (scripts/setup.sh installs it)")
@@ -68,7 +69,7 @@ def _fits(seen: dict) -> None:
 
 def test_a_failing_submissions_report_decodes_every_picture_and_fits_a_narrow_window(ctx, tmp_path):
     folder = write_reference_submission(LAB, tmp_path / "student", "half-vector-not-normalized")
-    result = GradingSession(ctx).grade(LAB, folder, artifacts=tmp_path / "pictures")
+    result = GradingSession(ctx).grade(GradingRequest.of(LAB, artifacts=tmp_path / "pictures", images=True), folder)
     page = write_html(result, tmp_path / "report.html")
     tags = page.read_text(encoding="utf-8").count("<img")
     assert tags >= 3 * len(result.checks)  # reference, student and error picture of every check at least
@@ -85,7 +86,7 @@ def test_a_compile_error_with_a_long_line_scrolls_in_its_box_not_the_page(ctx, t
     long_line = "    vec3 colourOfTheLightThatIsNeverDeclaredAnywhere = " + " + ".join(
         f"undeclaredTerm{i} * vec3({i}.0)" for i in range(12)) + ";"
     frag.write_text(frag.read_text().replace("void main()\n{", "void main()\n{\n" + long_line, 1))
-    result = GradingSession(ctx).grade(LAB, folder)
+    result = GradingSession(ctx).grade(GradingRequest.of(LAB), folder)
     assert result.errors and {e.id for e in result.errors} == {"compile-error"}
     seen = shown(write_html(result, tmp_path / "report.html"), 500)
     _fits(seen)
@@ -99,7 +100,8 @@ def test_the_class_report_links_every_feedback_page_and_each_page_shows(tmp_path
     (classroom / "linus").mkdir()
     (classroom / "linus" / "phong.vert").write_text("this is not GLSL\n")
     (classroom / "linus" / "phong.frag").write_text("#version 330 core\nvoid main() {}\n")
-    summary = run_batch(LAB, classroom, tmp_path / "out", jobs=1, timeout=120, seed=1)
+    summary = run_batch(GradingRequest.of(LAB, seed=1, include_hidden=True, images=True, limits=WorkerLimits(timeout=120)),
+                        classroom, tmp_path / "out", jobs=1)
     assert summary.graded == 3
     report = tmp_path / "out" / "class-report.html"
     seen = shown(report, 1280)

@@ -11,6 +11,7 @@ from click.testing import CliRunner
 
 from grader.report import sinks as registry
 from grader.report.sinks import Sink, register, sinks
+from grader.model.request import GradingOptions, WorkerLimits
 
 ROOT = Path(__file__).resolve().parents[2]
 ENTRY_POINTS = {"terminal": ("write_result",), "environment": ("write_result",), "file": ("write_result",),
@@ -76,6 +77,7 @@ def test_a_registered_platform_sink_gets_the_grader_failed_result(toy_sinks, tmp
 
     told = []
     d = grade_for_platform("toy-platform", lab="no-such-lab", submission=tmp_path, results=tmp_path / "r.json",
-                           tell_instructor=told.append)
+                           tell_instructor=told.append,
+                           options=GradingOptions(include_hidden=True, limits=WorkerLimits(timeout=120.0)))
     assert d == json.loads((tmp_path / "r.json").read_text())
     assert d["points"] == 0 and "no-such-lab" in d["broken"] and told and told[0].startswith("glgrade: ")

@@ -37,7 +37,8 @@ def test_a_colour_grade_cold_or_warm_imports_no_colour_science(cache, tmp_path):
             "from pathlib import Path\n"
             "from grader.grading.session import GradingSession\n"
             "from grader.io.labs import find_lab\n"
-            f"r = GradingSession().grade(find_lab('colour-models'), Path({str(tmp_path / 'sub')!r}))\n"
+            "from grader.model.request import GradingRequest\n"
+            f"r = GradingSession().grade(GradingRequest.of(find_lab('colour-models')), Path({str(tmp_path / 'sub')!r}))\n"
             "print(r.passed, 'colour' in sys.modules)\n")
     (tmp_path / "sub").mkdir()
     variants = os.path.join(os.path.dirname(__file__), "..", "colour", "correct_variants", "branchless_style.glsl")

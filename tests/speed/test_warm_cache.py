@@ -11,6 +11,7 @@ from grader.grading.session import GradingSession
 from grader.io import array_cache, cache_files
 from grader.io.labs import find_lab
 from grader.io.scenes import load_scene_by_name
+from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -35,7 +36,7 @@ def _timeless(x):
 
 def _grade_all(session, faulty):
     lab = find_lab(LAB)
-    return [_timeless(session.grade(lab, folder, include_hidden=True, seed=5).to_dict())
+    return [_timeless(session.grade(GradingRequest.of(lab, include_hidden=True, seed=5), folder).to_dict())
             for folder in (CORRECT, faulty)]
 
 
@@ -91,7 +92,7 @@ def test_the_key_names_the_renderer_the_mesa_settings_and_the_scene(monkeypatch)
 def test_off_means_nothing_on_disk(ctx, tmp_path, monkeypatch):
     monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
     session = GradingSession(ctx, repair_budget=0)
-    session.grade(find_lab(LAB), CORRECT)
+    session.grade(GradingRequest.of(find_lab(LAB)), CORRECT)
     assert cache_files.cache_root() is None and not any(tmp_path.iterdir())
 
 
