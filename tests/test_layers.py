@@ -274,12 +274,12 @@ def test_the_launcher_imports_the_standard_library_before_the_worker_starts():
 
 
 def test_every_lab_kinds_import_paths_resolve():
-    """A lab kind names its grader, reference writer and static problems by import path
-    (io/lab_kinds.py: the loader's floor imports nothing above it); each must resolve."""
+    """A lab kind names its grader, reference writer, static problems and example lab by import
+    path (io/lab_kinds.py: the loader's floor imports nothing above it); each must resolve."""
     from grader.io.lab_kinds import KINDS
 
     for kind in KINDS.values():
-        for attribute in ("grader", "reference_submission", "static_problems"):
+        for attribute in ("grader", "reference_submission", "static_problems", "example"):
             path = getattr(kind, attribute)
             if path is not None:
                 assert path.startswith("grader.") and callable(kind.load(attribute)), (kind.name, attribute, path)

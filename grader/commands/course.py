@@ -33,6 +33,7 @@ from typing import Callable, Iterable, Optional
 import click
 import numpy as np
 
+from ..io.lab_kinds import KINDS, example_kinds, interface_kinds
 from ..model.errors import GraderError, SceneError
 from ..model.lab import LabSpec
 from ..model.verdicts import VerdictKind
@@ -90,8 +91,9 @@ What is here:
 - `labs/{lab}/`: a lab: `lab.toml` (its checks, points, scenes and the mistakes it
   diagnoses), the students' `README.md` and their `starter/` files.  Copy the folder to
   add a lab; the folder name is the lab's id.
-- `scenes/{scene}.toml`: a scene of this course.  A scene named like a built-in one
-  replaces it for this course; `scenes/lib/materials.toml` would add material presets.
+- `scenes/`: this course's scenes (a lighting lab's checks name them).  A scene named like
+  a built-in one replaces it for this course; `scenes/lib/materials.toml` would add
+  material presets.
 - `reference_shaders/`: reference shader files of this course.  A file named like a
   built-in one (`phong.vert`, `lighting.glsl`) replaces it; a new pair (`toon.vert`,
   `toon.frag`) is a new reference program for a lab's `reference = "toon"`.
@@ -238,26 +240,56 @@ CATALOGUE_TOML = """\
 """
 
 
-def init_course(folder: Path, *, lab: str = "first-lab", scene: str = "course-sphere",
-                title: Optional[str] = None) -> list[Path]:
-    """Write a course skeleton into ``folder`` (new or empty); returns the files written."""
+def lighting_example(lab: str) -> dict[str, str]:
+    """The lighting kind's example lab for ``glgrade init`` (io/lab_kinds.py ``example``): its
+    lab.toml, README and starter, and the course's own scene its checks use."""
     from ..io.labs import find_lab
 
-    folder = Path(folder)
-    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())):
-        raise GraderError(f"{folder}: exists and is not an empty folder; glgrade init writes a new course")
+    scene = "course-sphere"
     starter = find_lab("lighting-terms").root / "starter"  # the built-in starter is this lab's too
-    files = {
-        "README.md": COURSE_README.format(title=title or f"Course {folder.resolve().name}", folder=folder,
-                                          lab=lab, scene=scene),
-        f"labs/{lab}/lab.toml": LAB_TOML.format(lab=lab, scene=scene),
-        f"labs/{lab}/README.md": LAB_README.format(lab=lab),
-        f"scenes/{scene}.toml": SCENE_TOML.format(scene=scene),
-        "reference_shaders/README.md": REFERENCES_README,
-        "reference_shaders/mutants/catalogue.toml": CATALOGUE_TOML,
-    }
+    files = {f"labs/{lab}/lab.toml": LAB_TOML.format(lab=lab, scene=scene),
+             f"labs/{lab}/README.md": LAB_README.format(lab=lab),
+             f"scenes/{scene}.toml": SCENE_TOML.format(scene=scene)}
     for name in ("phong.vert", "phong.frag"):
         files[f"labs/{lab}/starter/{name}"] = (starter / name).read_text(encoding="utf-8")
+    return files
+
+
+def colour_example(lab: str) -> dict[str, str]:
+    """The colour kind's example lab for ``glgrade init``: the built-in colour-models lab under
+    the course's id (its checks, thresholds and mistakes, its README and starter)."""
+    import re
+
+    from ..io.labs import find_lab
+
+    root = find_lab("colour-models").root
+    text = (root / "lab.toml").read_text(encoding="utf-8")
+    text, n = re.subn(r'(?m)^id = "colour-models"$', f'id = "{lab}"', text)
+    if n != 1:  # the built-in lab's file is glgrade's own: its id line is known
+        raise GraderError(f"{root / 'lab.toml'}: no single id line to give the course's lab its id")
+    files = {f"labs/{lab}/lab.toml": text,
+             f"labs/{lab}/README.md": (root / "README.md").read_text(encoding="utf-8")}
+    for path in sorted((root / "starter").iterdir()):
+        if path.is_file():
+            files[f"labs/{lab}/starter/{path.name}"] = path.read_text(encoding="utf-8")
+    return files
+
+
+def init_course(folder: Path, *, lab: str = "first-lab", kind: str = "lighting",
+                title: Optional[str] = None) -> list[Path]:
+    """Write a course skeleton into ``folder`` (new or empty) with one example lab of ``kind``
+    (the kind's own, io/lab_kinds.py ``example``); returns the files written."""
+    folder = Path(folder)
+    if kind not in KINDS or KINDS[kind].example is None:
+        raise GraderError(f"--kind {kind!r}: glgrade init writes an example lab of kind {example_kinds()}")
+    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())):
+        raise GraderError(f"{folder}: exists and is not an empty folder; glgrade init writes a new course")
+    files = {
+        "README.md": COURSE_README.format(title=title or f"Course {folder.resolve().name}", folder=folder, lab=lab),
+        "reference_shaders/README.md": REFERENCES_README,
+        "reference_shaders/mutants/catalogue.toml": CATALOGUE_TOML,
+        **KINDS[kind].load("example")(lab),
+    }
     written = []
     for rel, text in files.items():
         path = folder / rel
@@ -412,8 +444,9 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
     adapted, not_fed, dropped, points, unseen_list = [], [], [], {}, []
     for lab_id in labs:
         lab = find_lab(lab_id)
-        if lab.kind != "lighting":
-            raise GraderError(f"lab {lab_id} is a {lab.kind} lab; only lighting labs have an interface profile")
+        if not KINDS[lab.kind].interface:
+            raise GraderError(f"lab {lab_id} is a {lab.kind} lab; only {interface_kinds()} labs have an interface "
+                              "profile")
         raw = tomllib.loads((lab.root / "lab.toml").read_text(encoding="utf-8"))
         graded = total = 0
         for check, table in zip(lab.checks, raw.get("checks", [])):
@@ -510,8 +543,6 @@ def init_course_for_profile(folder: Path, profile_ref: str, labs: Iterable[str] 
 
 def _static_problems(lab: LabSpec) -> list[Problem]:
     """What can be found without rendering (the lab's kind says what: its ``static_problems``)."""
-    from ..io.lab_kinds import KINDS
-
     find = KINDS[lab.kind].load("static_problems")
     if find is None:
         return []
@@ -529,7 +560,7 @@ def _profile_problems(lab: LabSpec, session, src: str) -> list[Problem]:
     from ..model.terms import isolate_term
 
     profile = lab.interface
-    if profile is None or profile.is_default or lab.kind != "lighting" or not lab.checks:
+    if profile is None or profile.is_default or not KINDS[lab.kind].interface or not lab.checks:
         return []
     skips = []
     for check in lab.checks:
@@ -567,10 +598,8 @@ def _student_files_problems(lab: LabSpec) -> list[Problem]:
 
 def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     """Every check of ``lab`` proved with its references and mistakes (see the module's note)."""
-    from ..io.lab_kinds import KINDS
-
     src = str(lab.root / "lab.toml")
-    notes = _interface_notes(lab) if lab.kind == "lighting" and lab.interface is not None else ()
+    notes = _interface_notes(lab) if KINDS[lab.kind].interface and lab.interface is not None else ()
     problems_of_profile = _profile_problems(lab, session, src)
     # The references and mistakes are written in glgrade's own interface: they prove the
     # lab's checks and scenes; the lab's interface profile was checked when the lab loaded,
@@ -798,12 +827,15 @@ def validate_command(labs, course) -> None:
 @click.command("init")
 @click.argument("folder", type=click.Path(path_type=Path))
 @click.option("--lab", "lab_id", default="first-lab", show_default=True, help="the id of the example lab")
+@click.option("--kind", "kind", default=None, metavar="KIND",
+              help="the kind of the example lab (default: lighting; a registered kind of lab that has an example: "
+                   "lighting, colour, ...)")
 @click.option("--title", default=None, help="the course's title, for its README")
 @click.option("--profile", "profile_ref", metavar="NAME|FILE", default=None,
               help="write the built-in lighting labs made to fit this interface profile (its scenes adapted)")
 @click.option("--from-lab", "from_labs", multiple=True, metavar="LAB",
               help="with --profile: the built-in labs to adapt (default: lighting-terms); may be repeated")
-def init_command(folder, lab_id, title, profile_ref, from_labs) -> None:
+def init_command(folder, lab_id, kind, title, profile_ref, from_labs) -> None:
     """Write a new course folder (its own lab, scene, references, a README) at FOLDER.
 
     With --profile, the course's labs are built-in lighting labs whose checks use scenes
@@ -812,12 +844,14 @@ def init_command(folder, lab_id, title, profile_ref, from_labs) -> None:
     """
     import re
 
+    if profile_ref is not None and kind is not None:
+        raise GraderError("--kind goes without --profile (--profile's labs are built-in lighting labs, --from-lab)")
     if profile_ref is None:
         if from_labs:
             raise GraderError("--from-lab goes with --profile")
         if not re.fullmatch(r"[a-z0-9][a-z0-9-]*", lab_id):
             raise GraderError(f"--lab {lab_id!r}: a lab id is lower-case letters, digits and hyphens")
-        written = init_course(folder, lab=lab_id, title=title)
+        written = init_course(folder, lab=lab_id, kind=kind or "lighting", title=title)
         click.echo(f"wrote {len(written)} files in {folder}; next: glgrade --course {folder} validate")
         return
     made = init_course_for_profile(folder, profile_ref, from_labs or ("lighting-terms",), title)

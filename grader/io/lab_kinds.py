@@ -10,8 +10,8 @@ that differs between kinds asks it instead of testing the kind's name:
 - its **catalogue** of mistakes: the file, in each reference_shaders/ folder, that
   a lab's ``mutants`` are looked up in (None: the kind has none, and a lab of it may
   list no mistake);
-- its **grader**, its **reference submission** writer and its **static problems**
-  for ``glgrade validate``.  These live on higher floors (grading/, diagnose/,
+- its **grader**, its **reference submission** writer, its **static problems**
+  for ``glgrade validate`` and its **example** lab for ``glgrade init --kind``.  These live on higher floors (grading/, diagnose/,
   colour/) than the loader, so the kind names them by import path
   (``"package.module:name"``), as a plugin's entry point is named, and the floor
   that needs one (the session, validate) imports it then: the loader's floor
@@ -63,6 +63,7 @@ class LabKind:
     programs: bool = False  # its labs must name at least one [[programs]]
     interface: bool = False  # its labs are graded through an interface profile
     static_problems: Optional[str] = None  # "module:name": problems(lab) -> ([(key, why)], [warning]), for validate
+    example: Optional[str] = None  # "module:name": files(lab_id) -> {path in a course: text}, for glgrade init
 
     def load(self, attribute: str):
         """The object one of the import paths above names (None for an unset one)."""
@@ -99,6 +100,12 @@ def interface_kinds() -> str:
     """'lighting' (the kinds whose labs have interface profiles, for messages)."""
     names = [k.name for k in KINDS.values() if k.interface]
     return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def example_kinds() -> str:
+    """'lighting' or 'colour' (the kinds ``glgrade init`` can write an example lab of, for messages)."""
+    names = [repr(k.name) for k in KINDS.values() if k.example]
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
 
 
 # -- lighting ------------------------------------------------------------------------
@@ -145,6 +152,7 @@ register(LabKind(
     reference_submission="grader.diagnose.submission:write_reference_submission",
     catalogue=str(Path("mutants", "catalogue.toml")), programs=True, interface=True,
     static_problems="grader.diagnose.lab_problems:lighting_problems",
+    example="grader.commands.course:lighting_example",
 ))
 register(LabKind(
     "colour", frozenset({"function"}), _colour_check,
@@ -152,4 +160,5 @@ register(LabKind(
     reference_submission="grader.colour.diagnosis:write_reference_submission",
     catalogue=str(Path("colour", "mutants.toml")),
     static_problems="grader.colour.diagnosis:lab_problems",
+    example="grader.commands.course:colour_example",
 ))

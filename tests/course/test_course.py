@@ -217,3 +217,14 @@ def test_validate_counts_every_lab_flags_what_students_lack_and_keeps_the_report
     assert report.strip().splitlines()[-1] == (
         f"validated 2 labs and the scenes in {broken.resolve() / 'scenes'}: 0 ok, 1 did not load (half-written), "
         "1 with problems (matte-sphere); 5 problems")
+
+
+def test_init_writes_a_colour_course_its_kind_gives(tmp_path):
+    folder = tmp_path / "colours"
+    proc = glgrade("init", folder, "--lab", "my-colours", "--kind", "colour")
+    assert proc.returncode == 0, proc.stderr
+    assert (folder / "labs" / "my-colours" / "starter" / "colour.glsl").is_file()
+    listed = glgrade("--course", folder, "labs")
+    assert listed.returncode == 0 and "my-colours" in listed.stdout, listed.stderr
+    refused = glgrade("init", tmp_path / "other", "--kind", "toon")
+    assert refused.returncode == 2 and "of kind 'lighting' or 'colour'" in refused.stderr

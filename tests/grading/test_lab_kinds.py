@@ -161,3 +161,25 @@ def test_validate_writes_the_reference_the_kind_names(grading, toy_lab, tmp_path
     monkeypatch.setattr(sys.modules[__name__], "write_toy_reference", off_by_one)
     (problem,) = validate_lab(toy_lab, grading, tmp_path / "work").problems
     assert problem.key == "checks[0]" and "the reference fails its own check 'sum'" in problem.why
+
+
+def test_init_writes_the_example_lab_its_kind_registers(toy_kind, tmp_path, monkeypatch):
+    from dataclasses import replace
+
+    from grader.commands.course import init_course
+    from grader.model.errors import GraderError
+
+    with pytest.raises(GraderError, match="of kind 'lighting' or 'colour'"):  # the toy kind has no example
+        init_course(tmp_path / "none", lab="arithmetic", kind="toy")
+    register_example = replace(TOY, example=f"{__name__}:toy_example")
+    monkeypatch.setitem(lab_kinds.KINDS, "toy", register_example)
+    init_course(tmp_path / "course", lab="arithmetic", kind="toy")
+    lab = load_lab(tmp_path / "course" / "labs" / "arithmetic")
+    assert lab.kind == "toy" and [c.answer for c in lab.checks] == ["4", "6"]
+    assert (tmp_path / "course" / "labs" / "arithmetic" / "starter" / "answer.txt").is_file()
+
+
+def toy_example(lab: str) -> dict:
+    return {f"labs/{lab}/lab.toml": LAB_TOML.replace('"arithmetic"', f'"{lab}"'),
+            f"labs/{lab}/README.md": "Write the sum and the product of 2 and 3 in answer.txt.\n",
+            f"labs/{lab}/starter/answer.txt": "sum ?\nproduct ?\n"}
