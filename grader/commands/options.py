@@ -1,5 +1,6 @@
-"""Options that several commands share, written once (each command may say its own help), and
-the option types: what a limit, a seed or a size may be, refused with click's own usage error
+"""Options that several commands share, written once (each command may say its own help): the
+grading request's options, read by one decorator (``grading_options``) into one
+model/request.py ``GradingOptions``; and the option types: what a limit, a seed or a size may be, refused with click's own usage error
 (exit 2, one line, no traceback) before anything is graded.
 
 A value the grader would accept and then fail on (a NaN timeout, a negative seed, a memory
@@ -78,12 +79,6 @@ class Seed(click.ParamType):
 SECONDS, MEMORY, SEED = Seconds(), MemoryLimit(), Seed()
 
 INTERFACE_HELP = "the interface profile the shaders are written to (default: the lab's; see glgrade interface)"
-
-
-def interface_option(help: str = INTERFACE_HELP):
-    """``--interface NAME|FILE``: the profile the students' shaders are graded through
-    (``io/labs.find_lab(lab, interface)``)."""
-    return click.option("--interface", "interface", metavar="NAME|FILE", default=None, help=help)
 
 
 # -- the grading request's options, one decorator for every command that grades ----------------
