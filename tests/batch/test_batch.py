@@ -16,6 +16,7 @@ import pytest
 
 from .classgen import EXPECTED, LAB, faulty_files, make_class, reference_files, write_folder
 from .conftest import TIMEOUT_S, batch_args, glgrade_command, run_glgrade
+from grader.io.labs import find_lab
 from grader.model.request import GradingRequest, WorkerLimits
 
 pytestmark = pytest.mark.slow
@@ -240,8 +241,9 @@ def test_faulty_class_member_diagnosed_in_process_api(tmp_path):
     subs = tmp_path / "subs"
     write_folder(subs / "carol", faulty_files())
     console = Console(record=True, width=120)
-    summary = run_batch(GradingRequest.of(LAB, seed=3, images=False, include_hidden=True, limits=WorkerLimits(timeout=30)),
-                        subs, tmp_path / "out", jobs=1, progress=BatchConsole(console, bar=False))
+    request = GradingRequest.of(find_lab(LAB), seed=3, images=False, include_hidden=True,
+                                limits=WorkerLimits(timeout=30))
+    summary = run_batch(request, subs, tmp_path / "out", jobs=1, progress=BatchConsole(console, bar=False))
     assert (summary.students, summary.graded, summary.unchanged, summary.failed) == (1, 1, 0, 0)
     (row,) = summary.latest
     assert row.student == "carol" and row.seed == 3 and row.renderer.startswith("llvmpipe")
