@@ -15,7 +15,7 @@ reference_shaders/mutants/repairs.toml, beside the catalogue of the mistakes the
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Callable, Iterator, Optional
 
@@ -86,7 +86,7 @@ def operator(id: str, kind: str, *, undoes=(), names=None, prior: float = 0.0):
 
 # -- the patterns (data) -----------------------------------------------------------------
 
-_PATTERN_KEYS = {"field_groups", "wrap", "operator", "term", "confirm", "constants"}
+_PATTERN_KEYS = {"field_groups", "wrap", "operator", "term", "confirm", "constants", "rewrite"}
 
 
 @dataclass(frozen=True)
@@ -106,6 +106,7 @@ class Patterns:
     terms: tuple = ()  # the lighting equation's terms, for add-term: {absent, code, code4, where}
     confirms: tuple = ()  # (ids regex, sites, mentions regex, operators): what a verified edit confirms
     constants: tuple = ()  # (kind, values...): literals that stand for one another
+    rewrites: tuple = ()  # (id, compiled find, replace, kind, undoes): a model's textbook pieces
 
 
 def patterns_path():
@@ -146,9 +147,19 @@ def load_patterns() -> Patterns:
                          tuple(c.get("operators", ()))))
     constants = tuple((c.get("kind", "alternatives"), tuple(float(v) for v in c["values"]))
                       for c in data.get("constants", ()))
+    rewrites = []
+    for r in data.get("rewrite", ()):
+        keys = {"id", "find", "replace", "kind", "undoes", "within"}
+        if not {"id", "find", "replace", "kind"} <= set(r) or set(r) - keys:
+            raise LabError(str(path), "rewrite", "a [[rewrite]] has id, find, replace, kind and optional undoes, within")
+        try:
+            rewrites.append((r["id"], re.compile(r["find"]), r["replace"], r["kind"], tuple(r.get("undoes", ())),
+                             re.compile(r.get("within", ""))))
+        except re.error as exc:
+            raise LabError(str(path), f"rewrite.{r['id']}", f"find is not a regular expression: {exc}") from None
     return Patterns(tuple(tuple(g) for g in data.get("field_groups", ())), wraps,
                     {o["id"]: tuple(o.get("undoes", ())) for o in data.get("operator", ())}, terms,
-                    tuple(confirms), constants)
+                    tuple(confirms), constants, tuple(rewrites))
 
 
 def confirms(edit: Edit, mistake: str, undoes: tuple[str, ...]) -> bool:
@@ -290,11 +301,22 @@ def _swap(tree: GlslTree, patterns: Patterns):
         if len(args) == 2:
             yield _edit(tree, "swap-arguments", call, f"{name}({args[1].text}, {args[0].text})",
                         f"swapping the arguments of `{_short(call.text)}`")
+    for call, name, args in _calls(tree, {"mix"}):
+        if len(args) == 3:  # the two ends of a mix() (a piecewise curve's branches)
+            yield _edit(tree, "swap-arguments", call, f"mix({args[1].text}, {args[0].text}, {args[2].text})",
+                        f"swapping the first two arguments of `{_short(call.text)}`")
+    for call, name, args in _calls(tree, {"vec3"}):
+        if len(args) == 3 and not all(a.type == "number_literal" for a in args):
+            for i, j in ((0, 2), (0, 1), (1, 2)):  # two channels in each other's place
+                swapped = [a.text for a in args]
+                swapped[i], swapped[j] = swapped[j], swapped[i]
+                yield _edit(tree, "swap-arguments", call, f"vec3({', '.join(swapped)})",
+                            f"swapping channels {i + 1} and {j + 1} of `{_short(call.text)}`")
 
 
 @operator("wrap", "clamping or normalising a value on this line", prior=0.8)
 def _wrap(tree: GlslTree, patterns: Patterns):
-    outputs = set(tree.outputs()) | {"gl_FragColor"}
+    outputs = set(tree.outputs()) | {"gl_FragColor"} | set(_vertex_varyings(tree))
     for w in patterns.wraps:
         head = w.template.split("(")[0]
         for site in _WRAP_SITES[w.around](tree, outputs):
@@ -310,6 +332,17 @@ def _wrap(tree: GlslTree, patterns: Patterns):
                 after = after.replace("{shininess}", shininess_names(tree)[0])
             yield Edit(tree.file, "wrap", (Span(site.start, site.end, after),), site.line, site.column, site.text,
                        after, w.kind.replace("{x}", f"`{_short(site.text)}`"), undoes=w.undoes)
+
+
+def _vertex_varyings(tree: GlslTree) -> list[str]:
+    """A GLSL 1.10/1.20 vertex shader's ``varying``s: its outputs (in a fragment shader they are inputs)."""
+    if "gl_Position" not in tree.data.decode("utf-8", "replace"):
+        return []
+    names = []
+    for n in tree.root.named_children:
+        if n.type == "declaration" and re.match(r"\s*varying\b", n.text):
+            names += [c.text for c in n.named_children if c.type == "identifier"]
+    return names
 
 
 def _dot_calls(tree: GlslTree, outputs) -> Iterator[Node]:
@@ -432,9 +465,9 @@ def _swap_field(tree: GlslTree, patterns: Patterns):
                  "instead of the loop's light: every light must be read with the loop variable."))
 def _loop_index(tree: GlslTree, patterns: Patterns):
     for loop in tree.root.walk():
-        if loop.type != "for_statement":
+        if loop.type not in ("for_statement", "while_statement", "do_statement"):
             continue
-        init = loop.field("initializer")
+        init = loop.field("initializer") if loop.type == "for_statement" else None
         var = None
         if init is not None:
             for d in init.walk():
@@ -443,6 +476,11 @@ def _loop_index(tree: GlslTree, patterns: Patterns):
                     if target is not None and target.type == "identifier":
                         var = target.text
                         break
+        elif loop.type != "for_statement":
+            # `while (i < n)`: the variable its condition compares
+            cond = loop.field("condition")
+            ids = [d.text for d in cond.walk() if d.type == "identifier"] if cond is not None else []
+            var = ids[0] if ids else None
         body = loop.field("body")
         if var is None or body is None:
             continue
@@ -474,6 +512,8 @@ def shininess_names(tree: GlslTree) -> list[str]:
     if used:
         return list(dict.fromkeys(used))
     text = tree.data.decode("utf-8", "replace")
+    if "gl_FrontMaterial" in text:  # OpenGL's built-in state (GLSL 1.10/1.20)
+        return ["gl_FrontMaterial.shininess"]
     structs = [(m.group(1), m.group(2)) for m in
                re.finditer(r"\bstruct\s+(\w+)\s*\{[^}]*?\bfloat\s+(?:\w+\s*,\s*)*(\w*shin\w*)", text, re.I)]
     plain = [m.group(1) for m in re.finditer(r"\buniform\s+(?:\w+\s+)*float\s+(\w*shin\w*)", text, re.I)]
@@ -552,20 +592,36 @@ def _directional(tree: GlslTree, patterns: Patterns):
 
 
 def _position_base(left: Node) -> Optional[str]:
-    """``lights[i].position`` of ``lights[i].position.xyz`` or ``lights[i].position.xyz / lights[i].position.w``."""
+    """``lights[i].position`` of ``lights[i].position.xyz`` or ``lights[i].position.xyz / lights[i].position.w``;
+    also ``lp`` of ``lp.xyz`` where the function copied a position into ``vec4 lp``."""
     if left.type == "binary_expression" and left.field("operator").text == "/":
         left = left.field("left")
     if left.type == "parenthesized_expression" and left.named_children:
         return _position_base(left.named_children[0])
     if left.type == "field_expression" and left.field("field").text == "xyz":
         base = left.field("argument")
-        if base is not None and _POSITION.match(base.text):
+        if base is not None and (_POSITION.match(base.text) or _is_position_copy(base)):
             return base.text
     if left.type == "call_expression" and left.field("function").text == "vec3":
         args = left.field("arguments").named_children
-        if len(args) == 1 and _POSITION.match(args[0].text):
+        if len(args) == 1 and (_POSITION.match(args[0].text) or _is_position_copy(args[0])):
             return args[0].text
     return None
+
+
+def _is_position_copy(node: Node) -> bool:
+    """``lp`` in a function that declares ``vec4 lp = <a light's position>;``."""
+    if node.type != "identifier":
+        return False
+    function = _function_of(node)
+    for d in (function.walk() if function is not None else ()):
+        if d.type == "init_declarator" and d.field("declarator") is not None \
+                and d.field("declarator").text == node.text and d.field("value") is not None:
+            decl = d.parent
+            typ = decl.field("type") if decl is not None else None
+            return (typ is not None and typ.text == "vec4"
+                    and bool(re.fullmatch(r"(?i)[\w.\[\]]*position", d.field("value").text)))
+    return False
 
 
 @operator("directional-attenuation", "leaving directional lights (position.w = 0) unattenuated on this line", prior=0.5,
@@ -591,6 +647,58 @@ def _directional_attenuation(tree: GlslTree, patterns: Patterns):
         for b in bases:
             yield _edit(tree, "directional-attenuation", value, f"({b}.w == 0.0 ? 1.0 : {_paren(value.text)})",
                         f"leaving a directional light unattenuated (1 where `{b}.w` is 0)")
+
+
+_CUTOFF = re.compile(r"(?i)cut_?off|cos_?cut")
+_SPOT_EXPONENT = re.compile(r"(?i)spot_?exp\w*")
+
+
+def _spot_exponent_fields(tree: GlslTree) -> list[str]:
+    """The light's spot exponent field: a struct field named so, or OpenGL's built-in one."""
+    text = tree.data.decode("utf-8", "replace")
+    fields = [m.group(1) for m in re.finditer(r"\bfloat\s+(?:\w+\s*,\s*)*(spot_?exp\w*)", text, re.I)]
+    if "gl_LightSource" in text:
+        fields.append("spotExponent")
+    return list(dict.fromkeys(fields))
+
+
+@operator("spot-exponent", "raising the spot cosine to the light's spot exponent on this line", prior=0.7,
+          undoes=("spot-exponent-ignored",))
+def _spot_exponent(tree: GlslTree, patterns: Patterns):
+    """Inside the cone the spot factor is 1: ``pow(max(s, 0.0), light.spotExponent)`` instead of
+    the 1.0 assigned or returned after the cosine ``s`` is compared with the cutoff."""
+    fields = _spot_exponent_fields(tree)
+    if not fields:
+        return
+    for cmp in tree.root.walk():
+        if cmp.type != "binary_expression" or not _in_body(cmp) or cmp.field("operator").text not in ("<", ">", "<=", ">="):
+            continue
+        left, right = cmp.field("left"), cmp.field("right")
+        if left is None or right is None:
+            continue
+        if _CUTOFF.search(right.text) and left.type == "identifier":
+            cosine = left.text
+        elif _CUTOFF.search(left.text) and right.type == "identifier":
+            cosine = right.text
+        else:
+            continue
+        function = _function_of(cmp)
+        if function is None:
+            continue
+        bases = light_bases(function)[:2]
+        for n in function.walk():
+            if n.start <= cmp.start or n.type != "number_literal" or _number(n.text) != 1.0:
+                continue
+            holder = n.parent
+            if holder is None or holder.type not in ("return_statement", "conditional_expression",
+                                                     "assignment_expression", "init_declarator"):
+                continue
+            for base in bases:
+                for f in fields:
+                    after = f"pow(max({cosine}, 0.0), {base}.{f})"
+                    yield _edit(tree, "spot-exponent", n, after,
+                                f"using `{_short(after)}` inside the cone instead of 1")
+        break
 
 
 @operator("facing-test", "adding the test that the light faces the surface on this line", prior=0.5,
@@ -633,22 +741,47 @@ def _inputs(tree: GlslTree, word: str) -> list[str]:
 
 
 @operator("normal-matrix", "transforming the normal on this line by the normal matrix", prior=0.9,
-          undoes=("normal-matrix-not-inverse-transpose", "normal-matrix-missing", "normal-matrix-uniform-missing",
-                  "normal-matrix-cofactor-sign"))
+          undoes=("normal-matrix-not-inverse-transpose", "normal-matrix-missing", "normal-matrix-cofactor-sign"))
 def _normal_matrix(tree: GlslTree, patterns: Patterns):
-    matrices = [m for m in _uniform_names(tree, {"mat4"})]
-    nmat = _uniform_names(tree, {"mat3"})
+    text = tree.data.decode("utf-8", "replace")
+    builtin = bool(re.search(r"\bgl_(Normal|ModelViewMatrix|Vertex)\b", text))
+    matrices = [m for m in _uniform_names(tree, {"mat4"})] + (["gl_ModelViewMatrix"] if builtin else [])
+    nmat = _uniform_names(tree, {"mat3"}) + (["gl_NormalMatrix"] if builtin else [])
     derived = [f"transpose(inverse(mat3({m})))" for m in matrices]
     for call, _, args in _calls(tree, {"mat3"}):
-        if len(args) == 1 and args[0].type in ("identifier", "binary_expression"):
-            yield _edit(tree, "normal-matrix", call, f"transpose(inverse({call.text}))",
-                        f"using the inverse transpose of `{_short(call.text)}`")
+        if len(args) == 1 and args[0].type in ("identifier", "binary_expression", "call_expression"):
+            if not (call.parent is not None and call.parent.type == "argument_list"
+                    and call.parent.parent.field("function").text == "inverse"):
+                yield _edit(tree, "normal-matrix", call, f"transpose(inverse({call.text}))",
+                            f"using the inverse transpose of `{_short(call.text)}`")
+            for m in nmat[:2] + derived[:2]:
+                if m != call.text and m not in call.text:
+                    yield _edit(tree, "normal-matrix", call, m,
+                                f"using the normal matrix `{_short(m)}` instead of `{_short(call.text)}`")
+    for call, _, args in _calls(tree, {"inverse"}):
+        p = call.parent
+        wrapped = p is not None and p.type == "argument_list" and p.parent.field("function").text == "transpose"
+        if len(args) == 1 and not wrapped:
+            yield _edit(tree, "normal-matrix", call, f"transpose({call.text})",
+                        f"transposing `{_short(call.text)}`")
+    # vec3(M * vec4(n, w)): the normal moved as a point (or as a direction by M itself)
+    for call, _, args in _calls(tree, {"vec3"}):
+        if len(args) == 1 and args[0].type == "binary_expression" and args[0].field("operator").text == "*":
+            right = args[0].field("right")
+            if right is not None and right.type == "call_expression" and right.field("function").text == "vec4":
+                inner = right.field("arguments").named_children
+                if len(inner) == 2 and "norm" in inner[0].text.lower():
+                    m = args[0].field("left").text
+                    for nm in nmat[:1] + [f"transpose(inverse(mat3({m})))"]:
+                        yield _edit(tree, "normal-matrix", call, f"({nm} * {inner[0].text})",
+                                    f"transforming `{inner[0].text}` by `{_short(nm)}`")
     for n in tree.root.walk():
         if n.type == "identifier" and n.text in nmat and _in_body(n):
             for d in derived:
-                yield _edit(tree, "normal-matrix", n, d, f"deriving the normal matrix `{_short(d)}` instead of "
-                            f"reading `{n.text}`")
-    normals = set(_inputs(tree, "norm"))
+                # only this edit says the lab leaves the shader's mat3 uniform unset
+                yield replace(_edit(tree, "normal-matrix", n, d, f"deriving the normal matrix `{_short(d)}` instead "
+                                    f"of reading `{n.text}`"), undoes=("normal-matrix-uniform-missing",))
+    normals = set(_inputs(tree, "norm")) | ({"gl_Normal"} if builtin else set())
     for n in tree.root.walk():
         if n.type == "identifier" and n.text in normals and _in_body(n):
             p = n.parent
@@ -666,9 +799,19 @@ def _normal_matrix(tree: GlslTree, patterns: Patterns):
 
 @operator("viewer", "choosing the view vector by localViewer on this line", prior=0.6, undoes=("viewer-mode-wrong",))
 def _viewer(tree: GlslTree, patterns: Patterns):
+    positions = _inputs(tree, "pos") or _position_inputs(tree)
     if "localViewer" not in tree.data.decode("utf-8", "replace"):
+        # no flag to read: the scene's viewer is one mode, so the edit is the other mode
+        for call, _, args in _calls(tree, {"normalize"}):
+            if len(args) == 1 and args[0].type == "unary_expression" and args[0].text.lstrip("-") in positions:
+                yield _edit(tree, "viewer", call, "vec3(0.0, 0.0, 1.0)",
+                            f"using the infinite viewer (0, 0, 1) instead of `{_short(call.text)}`")
+        for call, _, args in _calls(tree, {"vec3"}):
+            if [a.text.rstrip("fF") for a in args] in (["0.0", "0.0", "1.0"], ["0", "0", "1"]):
+                for p in positions[:2]:
+                    yield _edit(tree, "viewer", call, f"normalize(-{p})",
+                                f"using the local viewer `normalize(-{p})` instead of `{call.text}`")
         return
-    positions = _inputs(tree, "pos")
     for call, _, args in _calls(tree, {"normalize"}):
         if len(args) == 1 and args[0].type == "unary_expression":
             yield _edit(tree, "viewer", call, f"(localViewer ? {call.text} : vec3(0.0, 0.0, 1.0))",
@@ -678,6 +821,23 @@ def _viewer(tree: GlslTree, patterns: Patterns):
             for p in positions:
                 yield _edit(tree, "viewer", call, f"(localViewer ? normalize(-{p}) : {call.text})",
                             f"using `normalize(-{p})` for a local viewer instead of `{call.text}` always")
+
+
+def _position_inputs(tree: GlslTree) -> list[str]:
+    """Stage inputs subtracted from a light's position (``lp.xyz - vP``): the surface point,
+    whatever it is called."""
+    inputs = set()
+    for n in tree.root.named_children:
+        if n.type == "declaration" and re.match(r"\s*(?:layout\s*\([^)]*\)\s*)?(?:(?:flat|smooth)\s+)?"
+                                                r"(?:in|varying)\b", n.text):
+            inputs |= {c.text for c in n.named_children if c.type == "identifier"}
+    out = []
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and n.field("operator").text == "-" and _in_body(n):
+            right = n.field("right")
+            if right is not None and right.text in inputs and _position_base(n.field("left")) is not None:
+                out.append(right.text)
+    return list(dict.fromkeys(out))
 
 
 def _function_of(node: Node) -> Optional[Node]:
@@ -729,7 +889,7 @@ def _add_term(tree: GlslTree, patterns: Patterns):
         if n.type not in ("init_declarator", "assignment_expression") or not _in_body(n):
             continue
         value = n.field("value") if n.type == "init_declarator" else n.field("right")
-        if value is None or "material" not in value.text:
+        if value is None or "material" not in value.text.lower():
             continue
         function = _function_of(n)
         loop = _loop_variable(n)
@@ -743,6 +903,8 @@ def _add_term(tree: GlslTree, patterns: Patterns):
         for t in patterns.terms:
             if (t["where"] == "per-light") != per_light:
                 continue
+            if t.get("requires") and not re.search(t["requires"], text):
+                continue  # written in another interface's names
             for light in (bases[:2] if "{light}" in t["code"] + t["absent"] else [""]):
                 if re.search(t["absent"].replace("{light}", re.escape(light)), text):
                     continue
@@ -864,11 +1026,19 @@ def _constant(tree: GlslTree, patterns: Patterns):
         found: dict[int, list] = {}  # the set's literals, by the expression that holds them together
         for n, v in values:
             if v is not None and any(abs(v - g) <= 1e-4 for g in group):
-                holder = n.parent.start if n.parent is not None else -1
-                found.setdefault(holder, []).append((n, group.index(next(g for g in group if abs(v - g) <= 1e-4))))
+                holder = _statement_of(n)
+                found.setdefault(holder.start if holder is not None else -1, []).append(
+                    (n, group.index(next(g for g in group if abs(v - g) <= 1e-4))))
         for members in found.values():
             if len({k for _, k in members}) < 2:
                 continue
+            order = [k for _, k in members]
+            if len(members) == len(group) and sorted(order) == list(range(len(group))) and order != sorted(order):
+                # the set's values in another order (weights written B, G, R)
+                spans = tuple(Span(n.start, n.end, f"{group[j]:.9g}") for j, (n, _) in enumerate(members))
+                first = members[0][0]
+                yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
+                           f"writing the weights {', '.join(f'{x:g}' for x in group)} in this order")
             for j, other in enumerate(sets):
                 if j == i or len(other) != len(group):
                     continue
@@ -877,6 +1047,112 @@ def _constant(tree: GlslTree, patterns: Patterns):
                 yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
                            f"using the weights {', '.join(f'{x:g}' for x in other)} instead of "
                            f"{', '.join(f'{x:g}' for x in group)}")
+
+
+def _statement_of(node: Node) -> Optional[Node]:
+    for a in node.ancestors():
+        if a.type in ("declaration", "expression_statement", "return_statement"):
+            return a
+    return None
+
+
+@operator("relational", "a comparison on this line strict where it should not be, or not where it should",
+          prior=0.5, undoes=("cmyk-black-division", "xyY-black-division"))
+def _relational(tree: GlslTree, patterns: Patterns):
+    other = {"<": "<=", "<=": "<", ">": ">=", ">=": ">"}
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in other:
+            op = n.field("operator")
+            yield Edit(tree.file, "relational", (Span(op.start, op.end, other[op.text]),), n.line, n.column,
+                       n.text, n.text[:op.start - n.start] + other[op.text] + n.text[op.end - n.start:],
+                       f"comparing with `{other[op.text]}` instead of `{op.text}` in `{_short(n.text)}`")
+    # `x == 0.0` where another value of the function is meant (`hi == lo`)
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in ("==", "!="):
+            right = n.field("right")
+            function = _function_of(n)
+            if right is None or right.type != "number_literal" or function is None:
+                continue
+            floats = [d.field("declarator").text for d in function.walk() if d.type == "init_declarator"
+                      and d.end <= n.start and d.parent is not None and d.parent.field("type") is not None
+                      and d.parent.field("type").text == "float" and d.field("declarator").text != n.field("left").text]
+            for f in floats[-4:]:
+                yield _edit(tree, "relational", right, f, f"comparing with `{f}` instead of {right.text}")
+
+
+@operator("sign", "a term of this line added where it is subtracted, or the other way", prior=0.3,
+          undoes=("hls-saturation-sign",))
+def _sign(tree: GlslTree, patterns: Patterns):
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in ("+", "-"):
+            left = n.field("left")
+            # only inside a sum that already subtracts: `2.0 - a + b`
+            if left is None or left.type != "binary_expression" or left.field("operator").text not in ("+", "-"):
+                continue
+            op = n.field("operator")
+            flip = "-" if op.text == "+" else "+"
+            yield Edit(tree.file, "sign", (Span(op.start, op.end, flip),), n.line, n.column, n.text,
+                       n.text[:op.start - n.start] + flip + n.text[op.end - n.start:],
+                       f"using `{flip}` instead of `{op.text}` in `{_short(n.text)}`")
+
+
+_HUE = re.compile(r"(?i)h(ue)?")
+
+
+@operator("hue-degrees", "the hue on this line scaled to degrees (60 per sector)", prior=0.6,
+          undoes=("hue-wrong-unit", "hue-radians", "hue-byte"))
+def _hue_degrees(tree: GlslTree, patterns: Patterns):
+    for n in tree.root.walk():
+        if n.type != "assignment_expression" or not _in_body(n):
+            continue
+        left, op, right = n.field("left"), n.field("operator"), n.field("right")
+        if left is None or op is None or right is None or not _HUE.fullmatch(left.text):
+            continue
+        if op.text in ("*=", "/=") and right.text != "60.0":
+            yield _edit(tree, "hue-degrees", n, f"{left.text} *= 60.0",
+                        f"scaling `{left.text}` by 60 (degrees per sector) instead of `{op.text} {_short(right.text)}`")
+        elif op.text == "=" and right.type == "binary_expression" and right.field("operator").text == "*":
+            for side in (right.field("left"), right.field("right")):
+                if side is not None and side.type == "number_literal" and _number(side.text) != 60.0:
+                    yield _edit(tree, "hue-degrees", side, "60.0",
+                                f"scaling `{left.text}` by 60 (degrees per sector) instead of {side.text}")
+
+
+@operator("rewrite", "this line's formula written as the model defines it", prior=0.6)
+def _rewrite(tree: GlslTree, patterns: Patterns):
+    """The [[rewrite]] patterns of repairs.toml, over each statement's text.  ``{lightness}`` in a
+    replacement is each float of the function named like a lightness (``L``, ``light``, ``l``)."""
+    functions = tree.functions()
+    for st in tree.statements():
+        text = st.node.text
+        fn = functions.get(st.function)
+        lightness = [d for d in _float_names(fn) if re.fullmatch(r"(?i)l|light(ness)?|lum\w*", d)] if fn else []
+        for rid, find, template, kind, undoes, within in patterns.rewrites:
+            if within.pattern and not within.search(st.function):
+                continue
+            for m in find.finditer(text):
+                for light in (lightness if "{lightness}" in template else [""]):
+                    try:
+                        after = template.format(lightness=light, **m.groupdict())
+                    except (KeyError, IndexError):
+                        continue
+                    start = st.node.start + len(text[:m.start()].encode("utf-8"))
+                    end = st.node.start + len(text[:m.end()].encode("utf-8"))
+                    yield Edit(tree.file, "rewrite", (Span(start, end, after),),
+                               st.node.line + text[:m.start()].count("\n"), st.node.column, m.group(0), after,
+                               kind.format(lightness=light, **m.groupdict()), undoes=undoes)
+
+
+def _float_names(function: Node) -> list[str]:
+    """The float parameters and locals of ``function``."""
+    out = []
+    for d in function.walk():
+        if d.type == "parameter_declaration" and d.field("type") is not None and d.field("type").text == "float":
+            out += [c.text for c in d.named_children if c.type == "identifier"]
+        elif d.type == "init_declarator" and d.parent is not None and d.parent.field("type") is not None \
+                and d.parent.field("type").text == "float" and d.field("declarator") is not None:
+            out.append(d.field("declarator").text)
+    return list(dict.fromkeys(out))
 
 
 def _matrix_names(tree: GlslTree) -> set[str]:
