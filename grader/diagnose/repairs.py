@@ -423,6 +423,35 @@ def _dot_argument_definitions(tree: GlslTree, outputs) -> Iterator[Node]:
                     yield n.field("right")
 
 
+_COSINE_NAME = re.compile(r"(?i)n_?dot_?[lhvr]|[nlhrv]_?d_?[lhvr]|[lnhrv]dot[lnhrv]|lambert\w*|cos\w*|dot\w*")
+
+
+def _dot_values(tree: GlslTree, outputs) -> Iterator[Node]:
+    """The uses of a local that holds a dot product and is named as one (``lambert``, ``ndl``,
+    ``nDotH``), where a term reads it: such a value is the cosine its name says, so a clamp or an
+    exponent belongs to the term that reads it.  A local named as the term (``highlight``) is
+    wrapped where it is made (the "dot" sites)."""
+    for name, fn in tree.functions().items():
+        dots = set()
+        for n in fn.walk():
+            if n.type == "init_declarator" and n.field("declarator") is not None and n.field("value") is not None:
+                v = n.field("value")
+                while v.type == "call_expression" and v.field("function").text == "max" and v.field("arguments").named_children:
+                    v = v.field("arguments").named_children[0]  # max(dot(n, h), 0.0) holds one too
+                if v.type == "call_expression" and v.field("function").text == "dot" \
+                        and _COSINE_NAME.fullmatch(n.field("declarator").text):
+                    dots.add(n.field("declarator").text)
+        for n in fn.walk():
+            if n.type == "identifier" and n.text in dots and _in_body(n):
+                p = n.parent
+                if p is not None and p.type in ("init_declarator", "assignment_expression") \
+                        and (p.field("declarator") == n or p.field("left") == n):
+                    continue  # where it is written
+                if p is not None and p.type == "binary_expression" and p.field("operator").text in ("<", ">", "<=", ">="):
+                    continue  # a test of its sign reads it unclamped
+                yield n
+
+
 def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
     """``vec3 n = vNormal;``: a stage input copied into a local."""
     inputs = set()
@@ -437,6 +466,7 @@ def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
 
 
 _WRAP_SITES = {"dot-argument-definition": _dot_argument_definitions, "input-copy": _input_copies,
+               "dot-value": _dot_values,
                "return": _returns, "hue": _hues, "dot": _dot_calls, "dot-argument": _dot_arguments, "output": _output_values, "cutoff": _cutoffs,
                "pow-base": _pow_bases}
 
@@ -947,11 +977,15 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
         if not unused:
             continue
         for site in body.walk():
-            # the sums that follow it (the terms of a colour), and what a function returns
+            # the sums that follow it (the terms of a colour), what a function returns, and what
+            # is assigned (a sign or factor computed for a vector and never applied to it)
             if site.type == "binary_expression" and site.field("operator").text == "+":
                 value = site
             elif site.type == "return_statement" and site.named_children:
                 value = site.named_children[0]
+            elif site.type == "assignment_expression" and site.field("operator").text == "=" \
+                    and site.field("right") is not None:
+                value = site.field("right")
             else:
                 continue
             for d in unused:
@@ -1054,6 +1088,20 @@ def _statement_of(node: Node) -> Optional[Node]:
         if a.type in ("declaration", "expression_statement", "return_statement"):
             return a
     return None
+
+
+@operator("interpolation", "the flat qualifier on this line's interpolated input", prior=0.5,
+          undoes=("shading-not-flat",))
+def _interpolation(tree: GlslTree, patterns: Patterns):
+    """``in vec4 colour;`` in a fragment shader where flat shading needs ``flat in``."""
+    if "gl_Position" in tree.data.decode("utf-8", "replace"):
+        return  # a vertex shader: the fragment stage's qualifier decides (GLSL 4.30 on)
+    for n in tree.root.named_children:
+        m = re.match(r"(\s*(?:layout\s*\([^)]*\)\s*)?)(in|varying)\b", n.text) if n.type == "declaration" else None
+        if m and not re.search(r"\b(flat|smooth|noperspective)\b", n.text):
+            start = n.start + len(n.text[:m.start(2)].encode("utf-8"))
+            yield Edit(tree.file, "interpolation", (Span(start, start, "flat "),), n.line, n.column, n.text,
+                       "flat " + n.text[m.start(2):], f"declaring `{_short(n.text)}` flat")
 
 
 @operator("relational", "a comparison on this line strict where it should not be, or not where it should",

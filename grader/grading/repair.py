@@ -190,14 +190,18 @@ class RepairSearch:
                 if edit.operator in ("add-term", "unused-value") and i >= 0 \
                         and statements[i].node.type == "declaration":
                     score += 0.2  # a missing term belongs where the sum is begun, before it is used
+                if edit.operator == "wrap" and edit.after.startswith("max(") and edit.before in defined:
+                    score += 0.1  # a cosine clamped where its term reads it, before where it is made
                 if "gl_Position" in tree.line_text(edit.line):
                     score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
                 scores[edit] = score
-            # A variable is better normalised (or clamped) where it is made than where it is read:
-            # the wrap of its definition goes just before the best wrap of a use.
+            # A vector is better normalised where it is made than where it is read (every use
+            # needs it unit length): the normalize() of its definition goes just before the best
+            # one of a use.  A clamp is not moved so: it belongs to the term that reads the value
+            # (a facing test reads the same dot product unclamped).
             best: dict[tuple, float] = {}  # (variable, wrapper) -> the best score of a wrap of a use
             for e, score in scores.items():
-                if e.operator == "wrap" and e.before in defined:
+                if e.operator == "wrap" and e.before in defined and e.after.startswith("normalize("):
                     key = (e.before, e.after.split("(")[0])
                     best[key] = max(best.get(key, score), score)
             for e in scores:
