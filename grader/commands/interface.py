@@ -93,15 +93,25 @@ def _shown(value) -> str:
 
 def profile_lines(profile, lab) -> list[str]:
     """What the profile states besides its names: assumptions, constants, prelude, what it cannot withhold."""
+    from ..model import course_words as words
+    from ..model.interface import falloff_fields
+
     lines = []
     for quantity, value in profile.assume:
         if quantity == "light.ambient":
             lines.append(f"assumes light.ambient = {value:g} x the light's colour" + (" (no ambient term)" if not value else ""))
+        elif quantity == "material.ambient":
+            lines.append(words.SAYS_ONE_COLOUR)
         elif quantity in profile.inferred:
             lines.append(f"assumes {quantity} = {_shown(value)} (inferred: the shaders are given camera.position, so the "
                          "view direction comes from it; say assume.local_viewer = false if they use (0, 0, 1))")
         else:
             lines.append(f"assumes {quantity} = {_shown(value)}")
+    if not profile.falloff.reference:
+        where = (words.FALLOFF_WHERE_FIELDS.format(fields=falloff_fields(profile.falloff, " = "))
+                 if profile.falloff.agrees_when else words.FALLOFF_NOWHERE)
+        lines.append(words.SAYS_FALLOFF.format(falloff=profile.falloff.name, formula=profile.falloff.formula,
+                                               where=where))
     for name, value in profile.constants:
         lines.append(f"sets {name} = {_shown(value)} on every draw")
     for stage, text in zip(("vertex", "fragment"), profile.prelude):

@@ -27,7 +27,7 @@ from typing import Mapping, Optional
 import numpy as np
 
 from ..model import matrices
-from ..model.interface import InterfaceProfile, lighting_lights, light_values
+from ..model.interface import InterfaceProfile, lighting_lights, light_values, material_colours
 from ..model.scene import Lighting, Material
 
 
@@ -131,6 +131,7 @@ def matrix_values(profile: InterfaceProfile, model: np.ndarray, view: np.ndarray
 
 def lighting_values(profile: InterfaceProfile, lighting: Lighting, material: Material) -> dict:
     """The quantities of a draw that its lighting and material decide."""
+    material = material_colours(profile, material)
     values: dict[str, object] = {
         "light_model.global_ambient": lighting.global_ambient,
         "light_model.local_viewer": bool(lighting.local_viewer),
@@ -180,9 +181,9 @@ def _light_value(profile: InterfaceProfile, field: str, value, encoding, view: n
         return tuple(p[:3]) if encoding == "towards" else tuple(-p[:3])
     if field in ("spot_direction", "shine_direction") and world:
         return tuple(np.linalg.inv(view)[:3, :3] @ np.asarray(value, dtype=np.float64))
-    if field == "spot_cutoff" and encoding == "cosine":
+    if field in ("spot_cutoff", "spot_inner_cutoff") and encoding == "cosine":
         return -1.0 if float(value) == 180.0 else math.cos(math.radians(float(value)))
-    if field == "spot_cutoff" and encoding == "radians":
+    if field in ("spot_cutoff", "spot_inner_cutoff") and encoding == "radians":
         return math.radians(float(value))  # 180 degrees (no spot) is pi: a cone that holds every direction
     if field == "type":
         table = dict(numbers)

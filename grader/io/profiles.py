@@ -34,13 +34,14 @@ from typing import Mapping, Optional
 
 from ..model.errors import LabError
 from ..model.interface import (ASSUMABLE, ATTRIBUTE_DEFAULTS, BUILTIN_MAX_LIGHTS, BUILTIN_NAMES, ENCODINGS,
-                               LIGHT_KINDS, QUANTITIES, SPACES, Binding, InterfaceProfile)
+                               LIGHT_KINDS, QUANTITIES, REFERENCE_FALLOFF, SHARED_AMBIENT, SPACES, SPOT_FALLOFFS,
+                               Binding, InterfaceProfile)
 from . import toml_cache
 from .locations import labs_dirs
 
 DEFAULT_PROFILE = "glgrade"
 _TOP_KEYS = {"name", "description", "space", "lights", "fixed_lights", "state", "glsl_es", "assume", "constants",
-             "omit", "prelude", "programs"}
+             "omit", "prelude", "programs", "spot_falloff"}
 _SECTIONS = {"attributes": "attribute", "matrices": "matrix", "camera": "camera", "light_model": "light_model",
              "light": "light", "material": "material"}
 # Other spellings a course may reach for; giving both is mapping one quantity twice.
@@ -224,7 +225,8 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
             _fail(src, "omit", "only an interface with state = \"builtin\" has quantities to omit "
                                "(elsewhere a quantity left unmapped is left out)")
     assumed_keys = {f"light_model.{k}" for k in (data.get("assume") or {})} | {
-        f"material.{k}" for k in (data.get("assume") or {})}
+        f"material.{k}" for k in (data.get("assume") or {})} | {
+        k.replace("_", ".", 1) for k in (data.get("assume") or {}) if k in ("light_ambient", "material_ambient")}
     if builtin:
         # The built-in state needs no names: every quantity OpenGL keeps is there, but
         # those the course's shaders do not read (omit) or hard-code (assume).
@@ -272,8 +274,10 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
     assume = data.get("assume", {})
     if not isinstance(assume, dict):
         _fail(src, "assume", "must be a table")
-    # assume.light_ambient is light.ambient (assume.ambient would read as the global one)
-    assumable = {("light_ambient" if q == "light.ambient" else q.split(".", 1)[1]): q for q in ASSUMABLE}
+    # assume.light_ambient is light.ambient, assume.material_ambient material.ambient
+    # (assume.ambient would read as the global one)
+    assumable = {(q.replace(".", "_") if q in ("light.ambient", "material.ambient") else q.split(".", 1)[1]): q
+                 for q in ASSUMABLE}
     _unknown(src, "assume.", assume, set(assumable))
     assumed = []
     for key, value in assume.items():
@@ -288,6 +292,10 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
                 _fail(src, "assume.light_ambient", f"the light ambient as a fraction of the light's colour, from 0 "
                                              f"(no ambient term) to 1, got {value!r}")
             value = float(value)
+        elif key == "material_ambient":
+            if value != SHARED_AMBIENT:
+                _fail(src, "assume.material_ambient", f"must be {SHARED_AMBIENT!r} (the material's ambient colour is its "
+                                                      f"diffuse colour), got {value!r}")
         elif not (isinstance(value, list) and len(value) in (3, 4) and all(
                 isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)):
             _fail(src, f"assume.{key}", f"must be a colour [r, g, b] or [r, g, b, a], got {value!r}")
@@ -303,6 +311,14 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         # viewer, a correct shader failed every specular check with no word of why.
         assumed.append(("light_model.local_viewer", True))
         inferred.append("light_model.local_viewer")
+
+    falloff = data.get("spot_falloff", REFERENCE_FALLOFF)
+    if falloff not in SPOT_FALLOFFS:
+        _fail(src, "spot_falloff", f"must be one of {', '.join(SPOT_FALLOFFS)}, got {falloff!r}")
+    inner = next((b for b in bindings if b.quantity == "light.spot_inner_cutoff"), None)
+    if inner is not None and not SPOT_FALLOFFS[falloff].inner_cone:
+        _fail(src, "light.spot_inner_cutoff", f"spot_falloff {falloff!r} has no inner cone; give spot_falloff = one of "
+                                              + ", ".join(f.name for f in SPOT_FALLOFFS.values() if f.inner_cone))
 
     constants = data.get("constants", {})
     if not isinstance(constants, dict):
@@ -354,7 +370,7 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
         name=name, constants=tuple(fixed), description=str(data.get("description", "")), space=space, bindings=tuple(bindings),
         max_lights=lights, fixed_lights=bool(data.get("fixed_lights", False)), assume=tuple(assumed),
         builtin_state=builtin, glsl_es=bool(data.get("glsl_es", False)), source=src, prelude=prelude,
-        programs=tuple(per_program), inferred=tuple(inferred),
+        programs=tuple(per_program), inferred=tuple(inferred), spot_falloff=falloff,
     )
 
 

@@ -33,6 +33,7 @@ from typing import Optional
 
 import numpy as np
 
+from . import course_words as words
 from .scene import Light, Lighting, Material, Scene
 
 SPACES = ("eye", "world")
@@ -66,6 +67,8 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
                                          "(one field for both, beside a point position, as typed lights keep it)"),
     "light.spot_exponent": (("float",), "spot exponent"),
     "light.spot_cutoff": (("float",), "spot cutoff"),
+    "light.spot_inner_cutoff": (("float",), "the inner cone of a spot whose fall-off fades between two cones "
+                                            "(spot_falloff); fed the cutoff where a light is no spot"),
     "light.constant_attenuation": (("float",), "kc"),
     "light.linear_attenuation": (("float",), "kl"),
     "light.quadratic_attenuation": (("float",), "kq"),
@@ -90,7 +93,8 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
 POSITION_ENCODINGS = ("homogeneous", "point", "towards", "from", "typed")
 CUTOFF_ENCODINGS = ("degrees", "cosine", "radians")
 LIGHT_KINDS = ("directional", "point", "spot")
-ENCODINGS = {"light.position": POSITION_ENCODINGS, "light.spot_cutoff": CUTOFF_ENCODINGS}
+ENCODINGS = {"light.position": POSITION_ENCODINGS, "light.spot_cutoff": CUTOFF_ENCODINGS,
+             "light.spot_inner_cutoff": CUTOFF_ENCODINGS}
 
 # What a left-out quantity stands for when it is not read: the value at which
 # the equation is the same with or without it.
@@ -99,9 +103,54 @@ NEUTRAL = {
     "material.emission": (0.0, 0.0, 0.0),
     "light_model.local_viewer": False,
 }
-ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission", "light.ambient")
+ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material.emission", "light.ambient",
+             "material.ambient")
+# assume.material_ambient: the course's material has one colour for its ambient and diffuse
+# terms (LearnOpenGL's light.ambient * material.diffuse, or * texture(material.diffuse, uv)).
+SHARED_AMBIENT = "diffuse"
 
-SPOT = ("light.spot_direction", "light.spot_exponent", "light.spot_cutoff")
+
+@dataclass(frozen=True)
+class SpotFalloff:
+    """How a course's spot light fades towards its cone's edge, and which spot quantities it reads.
+
+    glgrade's reference fades as OpenGL's fixed function does (``reference``).
+    Another model draws the same as the reference only on a spot whose fields
+    are ``agrees_when`` (a hard edge is OpenGL's with exponent 0); ``None``:
+    on no spot light, since its fade is no hard edge at all.
+    """
+
+    name: str
+    formula: str  # as the course writes it: s = dot(-L, spotDirection), the cones' cosines
+    reads: tuple[str, ...]  # the spot quantities a course of this model is given
+    reference: bool = False
+    agrees_when: Optional[tuple[tuple[str, float], ...]] = ()
+
+    @property
+    def inner_cone(self) -> bool:
+        return "light.spot_inner_cutoff" in self.reads
+
+
+_CONE = ("light.spot_direction", "light.spot_cutoff")
+_SOFT = _CONE + ("light.spot_inner_cutoff",)
+SPOT_FALLOFFS = {f.name: f for f in (
+    SpotFalloff("fixed-function", "pow(s, exponent) inside the cutoff, 0 outside (OpenGL's)",
+                _CONE + ("light.spot_exponent",), reference=True),
+    SpotFalloff("hard-edge", "1 inside the cutoff, 0 outside", _CONE, agrees_when=(("spot_exponent", 0.0),)),
+    SpotFalloff("smoothstep", "smoothstep(cos(cutoff), cos(inner), s)", _SOFT, agrees_when=None),
+    SpotFalloff("linear-cosine", "clamp((s - cos(cutoff)) / (cos(inner) - cos(cutoff)), 0, 1)", _SOFT,
+                agrees_when=None),
+    SpotFalloff("linear-angle", "clamp((cutoff - acos(s)) / (cutoff - inner), 0, 1)", _SOFT, agrees_when=None),
+)}
+REFERENCE_FALLOFF = next(f.name for f in SPOT_FALLOFFS.values() if f.reference)
+
+
+def falloff_agrees(falloff: SpotFalloff, light: Light) -> bool:
+    """Whether ``falloff`` draws ``light`` (a spot) as glgrade's reference does."""
+    if falloff.agrees_when is None:
+        return False
+    return all(float(getattr(light, field)) == value for field, value in falloff.agrees_when)
+
 ATTENUATION = ("light.constant_attenuation", "light.linear_attenuation", "light.quadratic_attenuation")
 # What an attribute the course reads beyond position and normal is fed when the profile states no value.
 ATTRIBUTE_DEFAULTS = {"attribute.color": (1.0, 1.0, 1.0, 1.0), "attribute.texcoord": (0.0, 0.0, 0.0)}
@@ -186,6 +235,17 @@ class InterfaceProfile:
     # (a shading-modes course's flat, Gouraud and Phong shaders); the others read this one.
     programs: tuple[tuple[str, "InterfaceProfile"], ...] = ()
     inferred: tuple[str, ...] = ()  # quantities of ``assume`` the loader inferred (the profile did not say)
+    spot_falloff: str = REFERENCE_FALLOFF  # a name of SPOT_FALLOFFS: how the course's spot fades
+
+    @property
+    def falloff(self) -> SpotFalloff:
+        return SPOT_FALLOFFS[self.spot_falloff]
+
+    @property
+    def shares_ambient(self) -> bool:
+        """The course's material has one colour for ambient and diffuse (assume.material_ambient)."""
+        return (bool(self.assume) and self.assumed.get("material.ambient") == SHARED_AMBIENT
+                and self.binding("material.ambient") is None)
 
     def for_program(self, program: Optional[str]) -> "InterfaceProfile":
         """The profile ``program``'s shaders read."""
@@ -309,9 +369,14 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         if position is not None and position.encoding in ("towards", "from") and kind != "directional":
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a {kind} light; interface "
                                        f"{profile.name!r} gives lights as directions only")
-        if kind == "spot" and any(lacks(q) for q in SPOT):
+        if kind == "spot" and any(lacks(q) for q in profile.falloff.reads):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a spot light; interface "
                                        f"{profile.name!r} has no spot lights")
+        if kind == "spot" and not falloff_agrees(profile.falloff, light):
+            return SceneFit(None, skip=_falloff_skip(profile, scene, i, light))
+        if kind != "spot" and _every_light_a_soft_spot(profile):
+            return SceneFit(None, skip=words.EVERY_LIGHT_A_SOFT_SPOT.format(i=i, scene=scene.name, kind=kind,
+                                                                            profile=profile.name))
         attenuated = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation) != (1.0, 0.0, 0.0)
         if kind != "directional" and attenuated and any(lacks(q) for q in ATTENUATION):
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is attenuated; interface "
@@ -380,6 +445,36 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             else:
                 notes.append(f"the light ambient: interface {profile.name!r}'s lights add no ambient light, so "
                              "reference and student are drawn without it")
+    if profile.shares_ambient:
+        # One material colour for the ambient and diffuse terms: the student's material colour is
+        # the isolated material's ambient in an ambient check (its diffuse is zeroed there) and its
+        # diffuse elsewhere (material_colours).  Each check's other light is turned off, for
+        # reference and student alike, so that the one colour lights only the graded term.
+        made = changes.get("lights", lights)
+        if term == "full" and any(tuple(o.material.ambient[:3]) != tuple(o.material.diffuse[:3])
+                                  for o in scene.objects):
+            odd = next(o for o in scene.objects if tuple(o.material.ambient[:3]) != tuple(o.material.diffuse[:3]))
+            return SceneFit(None, skip=words.TWO_MATERIAL_COLOURS.format(object=odd.name, scene=scene.name,
+                                                                         profile=profile.name))
+        if term == "ambient":
+            if light_ambient or lacks("light.diffuse") or lacks("light.specular"):
+                why = words.AMBIENT_IS_A_FRACTION if light_ambient else words.LIGHTS_HAVE_NO_COLOUR
+                return SceneFit(None, skip=words.AMBIENT_NOT_ALONE.format(profile=profile.name, why=why))
+            dark = tuple(replace(l, diffuse=(0.0, 0.0, 0.0, 1.0), specular=(0.0, 0.0, 0.0, 1.0)) for l in made)
+            if dark != tuple(made):
+                changes["lights"] = dark
+                notes.append(words.ONE_COLOUR_AMBIENT.format(profile=profile.name))
+        elif term == "diffuse":  # (a specular check's material has no diffuse colour to light)
+            unlit = tuple(replace(l, ambient=(0.0, 0.0, 0.0, 1.0)) for l in made)
+            global_ambient = changes.get("global_ambient", lighting.global_ambient)
+            fixed = [what for what, on in (("light ambient", light_ambient), (
+                "global ambient", lacks("light_model.global_ambient") and _rgb_nonzero(global_ambient))) if on]
+            if fixed:
+                return SceneFit(None, skip=words.DIFFUSE_NOT_ALONE.format(profile=profile.name, what=fixed[0]))
+            if unlit != tuple(made) or _rgb_nonzero(global_ambient):
+                changes["lights"] = unlit
+                changes["global_ambient"] = (0.0, 0.0, 0.0, 1.0)
+                notes.append(words.ONE_COLOUR_DIFFUSE.format(profile=profile.name))
     if term == "ambient":
         global_ambient = changes.get("global_ambient", lighting.global_ambient)
         light_ambients = [l.ambient for l in changes.get("lights", lights)]
@@ -396,6 +491,36 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
     return SceneFit(scene, tuple(notes))
 
 
+def _every_light_a_soft_spot(profile: InterfaceProfile) -> bool:
+    """The course fades every light between two cones (no light.type to tell a spot apart)."""
+    return profile.falloff.inner_cone and profile.binding("light.type") is None and profile.has(
+        *profile.falloff.reads)
+
+
+def _falloff_skip(profile: InterfaceProfile, scene: Scene, i: int, light: Light) -> str:
+    falloff = profile.falloff
+    why = (words.SPOT_FADE_AGREES_ONLY.format(fields=falloff_fields(falloff, " ")) if falloff.agrees_when
+           else words.SPOT_FADE_NEVER)
+    return words.SPOT_FADE_SKIP.format(i=i, scene=scene.name, profile=profile.name, formula=falloff.formula,
+                                       falloff=falloff.name, why=why,
+                                       reference=SPOT_FALLOFFS[REFERENCE_FALLOFF].formula)
+
+
+def falloff_fields(falloff: SpotFalloff, between: str) -> str:
+    """The spot fields on which ``falloff`` draws as the reference: "spot_exponent 0"."""
+    return " and ".join(f"{k}{between}{v:g}" for k, v in falloff.agrees_when or ())
+
+
+def material_colours(profile: InterfaceProfile, material: Material) -> Material:
+    """The material as the course's uniforms carry it: where its materials have one colour for
+    ambient and diffuse, an ambient check's material (diffuse zeroed by term isolation) gives
+    that colour its ambient; fit_scene turns the lights' other colours off so it lights only
+    that term."""
+    if not profile.shares_ambient or _rgb_nonzero(material.diffuse):
+        return material
+    return replace(material, diffuse=tuple(material.ambient[:3]) + (float(material.diffuse[3]),))
+
+
 # -- values of the quantities ---------------------------------------------------
 def light_values(light: Light, material: Material) -> dict[str, object]:
     """A light's quantities in the scene's eye space, OpenGL's encodings, products included."""
@@ -404,6 +529,9 @@ def light_values(light: Light, material: Material) -> dict[str, object]:
         "light.color": light.diffuse,
         "light.position": light.position, "light.spot_direction": light.spot_direction,
         "light.spot_exponent": light.spot_exponent, "light.spot_cutoff": light.spot_cutoff,
+        # Only a light that is no spot (180: every direction inside) is drawn where a course's
+        # spot has an inner cone: fit_scene skips its spots, whose fade the reference cannot draw.
+        "light.spot_inner_cutoff": light.spot_cutoff,
         "light.constant_attenuation": light.constant_attenuation,
         "light.linear_attenuation": light.linear_attenuation,
         "light.quadratic_attenuation": light.quadratic_attenuation,
@@ -567,10 +695,19 @@ def adapt_scene(profile: InterfaceProfile, scene: Scene, eye_target=None) -> tup
     out = []
     for i, light in enumerate(lights):
         kind = light.kind
-        if kind == "spot" and (any(q not in have for q in SPOT) or (numbered is not None and "spot" not in numbered)):
+        if kind == "spot" and (any(q not in have for q in profile.falloff.reads) or (numbered is not None and "spot" not in numbered)):
             light = replace(light, spot_cutoff=180.0, spot_exponent=0.0)
             changes.append(f"light {i}: a point light at the spot's place (no spot lights)")
             kind = "point"
+        if kind == "spot" and not falloff_agrees(profile.falloff, light):
+            if profile.falloff.agrees_when:  # a spot whose fields make the course's fade the reference's
+                light = replace(light, **dict(profile.falloff.agrees_when))
+                changes.append(words.SPOT_AS_ITS_FIELDS.format(
+                    i=i, fields=falloff_fields(profile.falloff, " ").replace("_", " "), formula=profile.falloff.formula))
+            elif not _every_light_a_soft_spot(profile):  # (where every light is a spot, none can be given)
+                light = replace(light, spot_cutoff=180.0, spot_exponent=0.0)
+                changes.append(words.SPOT_AS_A_POINT.format(i=i, formula=profile.falloff.formula))
+                kind = "point"
         if kind == "directional" and (points_only or (numbered is not None and "directional" not in numbered)):
             d = np.asarray(light.position[:3], dtype=np.float64)
             d = d / max(float(np.linalg.norm(d)), 1e-12)
@@ -634,6 +771,9 @@ def adapt_scene(profile: InterfaceProfile, scene: Scene, eye_target=None) -> tup
             value = assumed.get("material.emission", (0.0, 0.0, 0.0))
             m = replace(m, emission=tuple(float(x) for x in value)[:3] + (1.0,))
             changes.append(f"object {o.name!r}: emission {list(m.emission[:3])} (the course has none)")
+        if profile.shares_ambient and tuple(m.ambient[:3]) != tuple(m.diffuse[:3]):
+            m = replace(m, ambient=tuple(m.diffuse[:3]) + (float(m.ambient[3]),))
+            changes.append(words.AMBIENT_AS_DIFFUSE.format(object=o.name))
         if vec3_colours and float(m.diffuse[3]) != 1.0:
             m = replace(m, diffuse=tuple(m.diffuse[:3]) + (1.0,))
             changes.append(f"object {o.name!r}: opaque (the course's colours are vec3)")

@@ -69,7 +69,24 @@ CASES = [
     # cos(radians(cutoff)) of a cutoff already in radians: a far narrower cone.
     ("spot-degrees", "webgl-spot-radians/cone-in-degrees", "webgl-spot-radians", "white-spot", ("phong",),
      {"diffuse": False, "specular": False, "full": False}),
+    # A hard-edged spot (no fade) is the reference's spot with exponent 0: graded there, and
+    # skipped, saying why, under a spot with an exponent; a soft fade is never the reference's.
+    ("hard-spot", "webglfundamentals-spot/correct", "webglfundamentals-spot", "white-hard-spot", ("phong",),
+     {"diffuse": True, "specular": True, "full": True}),
+    ("hard-spot-cosine-twice", "webglfundamentals-spot/cone-as-angle", "webglfundamentals-spot", "white-hard-spot",
+     ("phong",), {"diffuse": False, "specular": False, "full": False}),
+    ("hard-spot-exponent", "webglfundamentals-spot/correct", "webglfundamentals-spot", "white-spot", ("phong",), {}),
+    ("soft-spot", "learnopengl-spot-soft/correct", "learnopengl-spot-soft", "spotlight-plane", ("phong",), {}),
     ("learnopengl-basic", "learnopengl-basic/correct", "learnopengl-basic", "white-lamp", ("phong",), ALL),
+    # One object colour for ambient and diffuse: every term on a scene whose material is so; on jade
+    # (ambient not its diffuse) the full check is skipped, the isolated terms graded.  The slip
+    # (light.ambient * light.diffuse) is black where the lights' diffuse is off and adds white
+    # ambient where the specular check's material has no colour to multiply it.
+    ("one-colour", "learnopengl-one-colour/correct", "learnopengl-one-colour", "one-colour-lamp", ("phong",), ALL),
+    ("one-colour-jade", "learnopengl-one-colour/correct", "learnopengl-one-colour", "white-lamp", ("phong",),
+     {"ambient": True, "diffuse": True, "specular": True}),
+    ("one-colour-slip", "learnopengl-one-colour/ambient-from-light-colour", "learnopengl-one-colour",
+     "one-colour-lamp", ("phong",), {"ambient": False, "diffuse": True, "specular": False, "full": False}),
     ("two-chapters", "learnopengl-two-chapters/correct", "learnopengl-two-chapters", "white-lamp",
      ("phong", "gouraud"), {f"{p}-{t}": True for p in ("phong", "gouraud") for t in TERMS}),
 ]
@@ -105,8 +122,11 @@ def test_a_course_convention_is_graded_unedited(graded, case, shaders, profile, 
     assert {c.id: c.passed for c in result.checks} == expected, [(c.id, c.message) for c in result.checks]
     skipped = [s for s in result.skipped if ": skipped: " in s]
     assert len(skipped) == len(TERMS) * len(programs) - len(expected), skipped
-    # A skipped check says why, in the course's terms: here only ambient, which the course has none of.
-    assert all(s.startswith("ambient: skipped: ") and "no ambient light" in s for s in skipped), skipped
+    # A skipped check says why, in the course's terms: ambient, which the course has none of, or
+    # a full check whose material has two colours where the course's has one.
+    assert all((s.startswith("ambient: skipped: ") and "no ambient light" in s)
+               or (s.startswith("full: skipped: ") and "one colour for both" in s)
+               or "is a spot light; interface" in s and "spot_falloff = " in s for s in skipped), skipped
 
 
 def test_windows_1250_comments_cost_nothing_and_are_said_once_per_file(graded):
@@ -125,6 +145,13 @@ def test_an_unfed_vertex_colour_makes_every_term_black(graded):
 def test_an_ambient_fraction_is_drawn_for_reference_and_student_with_a_note(graded):
     notes = [s for s in graded["learnopengl-basic"].skipped if s.startswith("the light ambient:")]
     assert notes and "0.1 x their colour" in notes[0] and "(in ambient, full)" in notes[0], notes
+
+
+def test_one_material_colour_is_fed_per_term_with_the_other_lights_off_and_said(graded):
+    notes = [s for s in graded["one-colour"].skipped if s.startswith("the material colour:")]
+    assert any("ambient check is drawn with the lights' diffuse and specular colours black" in n
+               and "(in ambient)" in n for n in notes), notes
+    assert any("diffuse check is drawn without ambient light" in n for n in notes), notes
 
 
 def test_two_programs_read_their_own_names(graded):

@@ -54,6 +54,11 @@ TYPED = {"type": {"name": "lights[{i}].type", "values": {"directional": 0, "poin
     ({"name": "t", "assume": {"light_ambient": 1.5}}, "assume.light_ambient", "from 0 (no ambient term) to 1"),
     ({"name": "t", "light": {"ambient": "la"}, "assume": {"light_ambient": 0.2}}, "assume.light_ambient",
      "cannot also be assumed"),
+    ({"name": "t", "assume": {"material_ambient": "specular"}}, "assume.material_ambient", "must be 'diffuse'"),
+    ({"name": "t", "material": {"ambient": "ka"}, "assume": {"material_ambient": "diffuse"}},
+     "assume.material_ambient", "cannot also be assumed"),
+    ({"name": "t", "spot_falloff": "cubic"}, "spot_falloff", "fixed-function, hard-edge, smoothstep"),
+    ({"name": "t", "light": {"spot_inner_cutoff": "inner"}}, "light.spot_inner_cutoff", "has no inner cone"),
     ({"name": "t", "prelude": 330}, "prelude", "or a table { vertex = TEXT"),
     ({"name": "t", "prelude": {"geometry": "#version 330"}}, "prelude.geometry", "unknown key"),
     ({"name": "t", "prelude": {"vertex": "#version 330\x00"}}, "prelude.vertex", "must be text"),
@@ -256,3 +261,95 @@ def test_a_typed_vec3_is_a_point_or_the_direction_towards_a_directional_light():
     assert _light_value(p, "position", (0.0, 1.0, 0.0, 0.0), "typed", np.eye(4)) == (0.0, 1.0, 0.0)
     skip = fit_scene(p, load_scene_by_name("sphere-directional")).skip  # (skipped for its light's colour)
     assert "points only" not in skip and "is directional" not in skip
+
+
+SPOT_LIGHT = {"position": {"name": "p", "type": "vec3", "encoding": "point"}, "spot_direction": "sd",
+              "spot_cutoff": {"name": "outer", "encoding": "cosine"}, "spot_exponent": "se", "diffuse": "ld",
+              "specular": "ls", "ambient": "la", "attenuation": "att"}
+MATERIAL = {"ambient": "ka", "diffuse": "kd", "specular": "ks", "shininess": "ns"}
+
+
+def _spot_course(falloff: str, **light):
+    return profile_from_table({"name": "spot", "spot_falloff": falloff, "light": {**SPOT_LIGHT, **light},
+                               "material": MATERIAL}, "c.toml")
+
+
+def test_a_spot_whose_fall_off_the_reference_does_not_draw_is_skipped_saying_both_formulas():
+    scene = load_scene_by_name("spotlight-plane")
+    diffuse = isolate_term(scene, "diffuse")
+    assert fit_scene(_spot_course("fixed-function"), diffuse, "diffuse").skip is None  # OpenGL's: the reference's
+    for falloff in ("smoothstep", "linear-cosine", "linear-angle"):
+        course = _spot_course(falloff, spot_inner_cutoff={"name": "inner", "encoding": "cosine"})
+        skip = fit_scene(course, diffuse, "diffuse").skip
+        assert skip and f"spot_falloff = '{falloff}'" in skip and "pow(s, exponent) inside the cutoff" in skip, skip
+        assert course.falloff.formula in skip
+        # A point light is a cone of 180 degrees: the inner cone the course reads is fed that too.
+        point = load_scene_by_name("sphere-point").lighting.lights[0]
+        assert light_values(point, Material())["light.spot_inner_cutoff"] == 180.0
+
+
+def test_a_hard_edged_spot_is_graded_where_its_exponent_is_0_and_adapted_to_that():
+    scene = load_scene_by_name("spotlight-plane")
+    course = _spot_course("hard-edge")
+    exponent = scene.lighting.lights[0].spot_exponent
+    assert exponent != 0.0
+    skip = fit_scene(course, scene).skip
+    assert skip and "only with spot_exponent 0" in skip, skip
+    adapted, changes = adapt_scene(course, scene)
+    assert adapted.lighting.lights[0].kind == "spot" and adapted.lighting.lights[0].spot_exponent == 0.0
+    assert any("spot exponent 0" in c for c in changes), changes
+    assert fit_scene(course, adapted).skip is None
+    # A soft fade has no such spot: glgrade init makes it a point light where the spot was, where
+    # the course tells a point light from a spot (light.type) ...
+    typed = _spot_course("smoothstep", spot_inner_cutoff="inner",
+                         type={"name": "kind", "values": {"point": 1, "spot": 2}})
+    adapted, changes = adapt_scene(typed, scene)
+    assert adapted.lighting.lights[0].kind == "point" and any("which the reference does not draw" in c for c in changes)
+    assert fit_scene(typed, adapted).skip is None
+    # ... and where it fades every light as a spot, a point light (both cones 180) would divide by zero.
+    soft = _spot_course("smoothstep", spot_inner_cutoff="inner")
+    assert adapt_scene(soft, scene)[0].lighting.lights[0].kind == "spot"
+    point = fit_scene(soft, isolate_term(load_scene_by_name("sphere-point"), "diffuse"), "diffuse").skip
+    assert point and "draws every light as a spot fading between two cones" in point and "divides by zero" in point
+
+
+def _one_colour(**assume):
+    light = {"position": {"name": "p", "type": "vec3", "encoding": "point"}, "diffuse": "ld", "specular": "ls",
+             "attenuation": "att"}
+    if "light_ambient" not in assume:
+        light["ambient"] = "la"
+    return profile_from_table({"name": "one", "light": light,
+                               "material": {"diffuse": "kd", "specular": "ks", "shininess": "ns"},
+                               "assume": {"material_ambient": "diffuse", "global_ambient": [0, 0, 0], **assume}},
+                              "c.toml")
+
+
+def test_one_material_colour_feeds_each_isolated_term_consistently():
+    from grader.gl.binding import lighting_values
+
+    course = _one_colour()
+    scene = load_scene_by_name("sphere-point")
+    ambient = fit_scene(course, isolate_term(scene, "ambient"), "ambient")
+    assert ambient.skip is None
+    assert all(l.diffuse[:3] == (0, 0, 0) and l.specular[:3] == (0, 0, 0) for l in ambient.scene.lighting.lights)
+    material = isolate_term(scene, "ambient").objects[0].material
+    fed = lighting_values(course, ambient.scene.lighting, material)
+    assert fed["material.diffuse"][:3] == tuple(material.ambient[:3])  # the course's one colour: the ambient
+    diffuse = fit_scene(course, isolate_term(scene, "diffuse"), "diffuse")
+    assert all(l.ambient[:3] == (0, 0, 0) for l in diffuse.scene.lighting.lights)
+    material = isolate_term(scene, "diffuse").objects[0].material
+    assert lighting_values(course, diffuse.scene.lighting, material)["material.diffuse"] == material.diffuse
+    full = fit_scene(course, scene).skip  # sphere-point's material has two colours
+    assert full and "one colour for both" in full
+    adapted, changes = adapt_scene(course, scene)
+    assert adapted.objects[0].material.ambient[:3] == adapted.objects[0].material.diffuse[:3]
+    assert fit_scene(course, adapted).skip is None
+
+
+def test_one_material_colour_beside_an_ambient_written_in_says_which_term_cannot_be_alone():
+    course = _one_colour(light_ambient=0.2)
+    scene = load_scene_by_name("sphere-point")
+    for term in ("ambient", "diffuse"):
+        skip = fit_scene(course, isolate_term(scene, term), term).skip
+        assert skip and f"grades the {term} term alone" in skip and "one colour for ambient and diffuse" in skip
+    assert fit_scene(course, isolate_term(scene, "specular"), "specular").skip is None

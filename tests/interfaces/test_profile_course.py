@@ -85,6 +85,13 @@ def test_what_the_interface_command_says_of_each_addition():
     assert uploaded_as(guide.binding("attribute.normal")) == "vec4 (w = 0)"
     two = load_profile(str(HERE / "profiles" / "learnopengl-two-chapters.toml"))
     assert "program gouraud reads the names of [programs.gouraud]" in profile_lines(two, None)
+    one = load_profile(str(HERE / "profiles" / "learnopengl-one-colour.toml"))
+    assert any(line.startswith("assumes material.ambient = material.diffuse") for line in profile_lines(one, None))
+    soft = load_profile(str(HERE / "profiles" / "learnopengl-spot-soft.toml"))
+    assert uploaded_as(soft.binding("light.spot_inner_cutoff")) == "float (cosine)"
+    assert any(line.startswith("spot fall-off linear-cosine: clamp((s - cos(cutoff))") and "on no spot light" in line
+               for line in profile_lines(soft, None))
+    assert not any("fall-off" in line for line in profile_lines(typed, None))  # OpenGL's, the reference's
     # A compatibility context always has gl_NormalMatrix: the normals lab cannot withhold it.
     said = profile_lines(load_profile("gl-compat"), find_lab("normals"))
     assert any("gl_NormalMatrix" in line and "cannot do" in line for line in said)
