@@ -21,6 +21,8 @@ import re
 import unicodedata
 from dataclasses import dataclass, field
 
+from ..io.glsl_portability import float_suffix_hint
+from ..model.interface import glsl_version
 from ..model.result import Verdict
 from ..model.shader import ShaderSource
 from ..model.text import printable
@@ -185,6 +187,9 @@ def _explain(message: str, source: str | None, line_no: int) -> str:
         return message
     if _INT_TO_FLOAT.search(message) and _INT_LITERAL.search(_code_part(lines[line_no - 1])):
         return f"{message} ({_INT_TO_FLOAT_HINT})"
+    suffix = float_suffix_hint(_code_part(lines[line_no - 1]), *glsl_version(source))
+    if suffix is not None:  # a strict driver's refusal of 0.0f in GLSL 1.10 (Mesa takes it)
+        return f"{message} ({suffix})"
     odd = next((ch for ch in _code_part(lines[line_no - 1]) if not (" " <= ch <= "~" or ch in "\t\r\f\v")), None)
     if odd is None:
         return message

@@ -30,10 +30,12 @@ from ..gl.contract import Contract, interface_mismatches
 from ..gl.outputs import output_mismatches
 from ..gl.program import ProgramBuildError
 from ..gl.render import RenderedImage
+from ..io.glsl_portability import float_suffix_note
 from ..io.shaders import student_sources
 from ..model.errors import SubmissionFileError
 from ..model.findings import Finding, explains_picture, in_report_order
-from ..model.interface import InterfaceProfile, SceneFit, fit_scene, prepare_sources, transform_hint, translate_names
+from ..model.interface import (InterfaceProfile, SceneFit, fit_scene, glsl_version, prepare_sources, transform_hint,
+                               translate_names)
 from ..model.lab import LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
@@ -189,6 +191,12 @@ class LightingGrader:
             except ProgramBuildError as exc:
                 verdicts.extend(exc.verdicts)
                 continue
+            for own, compiled, file in zip(own_texts, (vs_text, fs_text), (vs.file, fs.file)):
+                # What this driver took although the file's GLSL version has no such thing (0.0f
+                # in GLSL 1.10): a note that costs nothing, since a strict driver would refuse it.
+                note = float_suffix_note(own, file, *glsl_version(compiled))
+                if note is not None and printable(note) not in read_notes:
+                    read_notes.append(printable(note))
             outputs = [v.name for v in fragment_outputs(fs.text) if v.type != "block"]
             misplaced = output_mismatches(program, fs, outputs, spec.name)
             if misplaced:  # its colour never reaches the picture read: nothing to draw (it read as NaN)

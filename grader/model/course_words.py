@@ -43,3 +43,11 @@ SAYS_FALLOFF = ("spot fall-off {falloff}: {formula}; the reference draws it {whe
                 "skipped")
 FALLOFF_WHERE_FIELDS = "only where {fields}"
 FALLOFF_NOWHERE = "on no spot light"
+
+# A portability note (io/glsl_portability.py): what this driver compiled and a strict one refuses
+FLOAT_SUFFIX_NOTE = ("{file}: {example}{more} on {where}: the f suffix is not valid {version} (it came in {since}), "
+                     "so some drivers refuse the file as a compile error; this one accepted it and it costs nothing "
+                     "here; write {portable} to be portable")
+FLOAT_SUFFIX_HINT = ("this line writes {example}: the f suffix is not valid {version} (it came in {since}), which "
+                     "some drivers accept anyway; write {portable}")
+FLOAT_SUFFIX_MORE = " and {n} more numbers like it"

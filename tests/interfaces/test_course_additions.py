@@ -57,6 +57,8 @@ CASES = [
      {"ambient": True, "diffuse": False, "specular": False, "full": False}),
     ("dtu-vec4-normal", "dtu-vec4-normal/correct", "dtu-vec4-normal", "white-lamp-ball", ("phong",), ALL),
     ("webgl-guide", "webgl-guide/correct", "webgl-guide", "white-point", ("gouraud",), ALL),
+    # 0.0f, which GLSL ES 1.00 has not and Mesa compiles: graded as written, and a note.
+    ("float-suffix", "webgl-guide/float-suffix", "webgl-guide", "white-point", ("gouraud",), ALL),
     ("threejs", "threejs-shadermaterial/correct", "threejs-shadermaterial", "white-lamp", ("phong",),
      {"diffuse": True, "specular": True, "full": True}),
     ("engine-spot", "engine-default/correct", "engine-default", "spotlight-plane", ("phong",), ALL),
@@ -133,6 +135,14 @@ def test_windows_1250_comments_cost_nothing_and_are_said_once_per_file(graded):
     notes = [s for s in graded["vsb-pg2"].skipped if "not UTF-8" in s]
     assert len(notes) == 2 and all("costs nothing" in n for n in notes), notes
     assert notes[0].startswith("phong.vert: comments on lines 2, ") and "Windows-1250" in notes[0]
+
+
+def test_a_float_suffix_that_glsl_es_1_has_not_costs_nothing_and_is_said_once(graded):
+    notes = [s for s in graded["float-suffix"].skipped if "f suffix" in s]
+    assert notes == ["gouraud.vert: 0.0f and 2 more numbers like it on lines 29, 31: the f suffix is not valid "
+                     "GLSL ES 1.00 (it came in GLSL ES 3.00), so some drivers refuse the file as a compile error; "
+                     "this one accepted it and it costs nothing here; write 0.0 to be portable"], notes
+    assert not any("f suffix" in s for s in graded["webgl-guide"].skipped)
 
 
 def test_an_unfed_vertex_colour_makes_every_term_black(graded):

@@ -92,3 +92,25 @@ def test_an_int_where_glsl_es_wants_a_float_says_how_to_write_it(ctx, line):
     first = info.value.verdicts[0]
     assert first.line == 5 and "convert no int to a float implicitly" in first.message
     assert "some drivers accept it anyway" in first.message and "2.0 for 2" in first.message
+
+
+def test_glsl_1_10_refusals_and_a_strict_drivers_f_suffix_say_how_to_write_it_portably(ctx):
+    vert = "#version 110\nvoid main() { gl_Position = ftransform(); }\n"
+
+    def first_error(line):
+        frag = f"#version 110\nvoid main() {{\n  {line}\n}}\n"
+        with pytest.raises(ProgramBuildError) as info:
+            build_program(ctx, ShaderSource("vertex", vert, "a.vert"), ShaderSource("fragment", frag, "a.frag"))
+        return info.value.verdicts[0]
+
+    refused = first_error("gl_FragColor = vec4(1.0) * 2;")  # vec4 * int: Mesa refuses it in GLSL 1.10
+    assert refused.line == 3 and "GLSL 1.10 and GLSL ES convert no int" in refused.message
+    # Mesa compiles 0.0f in GLSL 1.10; on a line a driver refuses, the message says what a strict one would.
+    other = first_error("gl_FragColor = vec4(undeclared + 0.5f);")
+    assert other.line == 3 and other.message.endswith(
+        "(this line writes 0.5f: the f suffix is not valid GLSL 1.10 (it came in GLSL 1.20), which some drivers "
+        "accept anyway; write 0.5)"), other.message
+    frag = "#version 120\nvoid main() {\n  gl_FragColor = vec4(undeclared + 0.5f);\n}\n"
+    with pytest.raises(ProgramBuildError) as info:  # GLSL 1.20 has the suffix: nothing to say of it
+        build_program(ctx, ShaderSource("vertex", vert, "a.vert"), ShaderSource("fragment", frag, "a.frag"))
+    assert "f suffix" not in info.value.verdicts[0].message
