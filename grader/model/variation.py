@@ -42,7 +42,7 @@ def _jitter(c, rng):
 
 
 def _vary_material(m: Material, rng) -> Material:
-    return replace(
+    varied = replace(
         m,
         ambient=_jitter(m.ambient, rng),
         diffuse=_jitter(m.diffuse, rng),
@@ -50,6 +50,12 @@ def _vary_material(m: Material, rng) -> Material:
         emission=_jitter(m.emission, rng),
         shininess=float(m.shininess * rng.uniform(0.7, 1.4)) if m.shininess > 0 else 0.0,
     )
+    if tuple(m.ambient[:3]) == tuple(m.diffuse[:3]):
+        # One colour for both terms (a scene for a course whose materials have one: glgrade init
+        # --profile writes them so) stays one; the draws above are the same either way, so every
+        # other scene varies as before from its seed.
+        varied = replace(varied, ambient=tuple(varied.diffuse[:3]) + (varied.ambient[3],))
+    return varied
 
 
 def vary_scene(scene: Scene, vary, seed: int) -> Scene:

@@ -353,3 +353,14 @@ def test_one_material_colour_beside_an_ambient_written_in_says_which_term_cannot
         skip = fit_scene(course, isolate_term(scene, term), term).skip
         assert skip and f"grades the {term} term alone" in skip and "one colour for ambient and diffuse" in skip
     assert fit_scene(course, isolate_term(scene, "specular"), "specular").skip is None
+
+
+def test_a_hidden_checks_varied_material_keeps_one_colour_where_the_scene_has_one():
+    from grader.model.variation import vary_scene
+
+    scene = load_scene(HERE / "scenes" / "one-colour-lamp.toml")
+    varied = vary_scene(scene, ("material",), 7).objects[0].material
+    assert varied.ambient[:3] == varied.diffuse[:3] != scene.objects[0].material.diffuse[:3]
+    assert fit_scene(_one_colour(), vary_scene(scene, ("material",), 7)).skip is None
+    jade = vary_scene(load_scene_by_name("sphere-point"), ("material",), 7).objects[0].material
+    assert jade.ambient[:3] != jade.diffuse[:3]  # two colours stay two
