@@ -5,49 +5,58 @@ ids and translated as one set once grading's sentences are (report/i18n.py: they
 English for now, as every sentence grading writes)."""
 from __future__ import annotations
 
+
+def N_(message: str) -> str:
+    """Marks a template for Babel's extraction (babel.cfg), as report/i18n.py's N_ does; the
+    model may not import the reports, so the marker is this module's own."""
+    return message
+
+
 # fit_scene: a check skipped
-SPOT_FADE_SKIP = ("light {i} of scene {scene!r} is a spot light; interface {profile!r} says its spot fades as "
-                  "{formula} (spot_falloff = {falloff!r}), {why}, and glgrade's reference fades as {reference}")
-SPOT_FADE_AGREES_ONLY = "which draws as the reference's only with {fields}"
-SPOT_FADE_NEVER = "a fade that OpenGL's hard-edged cone never draws"
-EVERY_LIGHT_A_SOFT_SPOT = ("light {i} of scene {scene!r} is a {kind} light; interface {profile!r} draws every light "
-                           "as a spot fading between two cones, and a light that is no spot has both at 180 degrees, "
-                           "where that fade divides by zero")
-TWO_MATERIAL_COLOURS = ("object {object!r} of scene {scene!r} has an ambient colour that is not its diffuse colour; "
-                        "interface {profile!r} gives its materials one colour for both")
-AMBIENT_NOT_ALONE = ("this check grades the ambient term alone; interface {profile!r} gives its materials one colour "
-                     "for ambient and diffuse and {why}, so its diffuse term cannot be turned off beside the ambient")
-AMBIENT_IS_A_FRACTION = "its ambient is a fraction of the light's colour"
-LIGHTS_HAVE_NO_COLOUR = "its lights have no colour of their own"
-DIFFUSE_NOT_ALONE = ("this check grades the diffuse term alone; interface {profile!r} gives its materials one colour "
-                     "for ambient and diffuse and its shaders write their {what} in, so its ambient term cannot be "
-                     "turned off beside the diffuse")
+SPOT_FADE_SKIP = N_("light {i} of scene {scene!r} is a spot light; interface {profile!r} says its spot fades as "
+                     "{formula} (spot_falloff = {falloff!r}), {why}, and glgrade's reference fades as {reference}")
+SPOT_FADE_AGREES_ONLY = N_("which draws as the reference's only with {fields}")
+SPOT_FADE_NEVER = N_("a fade that OpenGL's hard-edged cone never draws")
+EVERY_LIGHT_A_SOFT_SPOT = N_("light {i} of scene {scene!r} is a {kind} light; interface {profile!r} draws every "
+                              "light as a spot fading between two cones, and a light that is no spot has both at 180 "
+                              "degrees, where that fade divides by zero")
+TWO_MATERIAL_COLOURS = N_("object {object!r} of scene {scene!r} has an ambient colour that is not its diffuse colour; "
+                           "interface {profile!r} gives its materials one colour for both")
+AMBIENT_NOT_ALONE = N_("this check grades the ambient term alone; interface {profile!r} gives its materials one colour "
+                        "for ambient and diffuse and {why}, so its diffuse term cannot be turned off beside the "
+                        "ambient")
+AMBIENT_IS_A_FRACTION = N_("its ambient is a fraction of the light's colour")
+LIGHTS_HAVE_NO_COLOUR = N_("its lights have no colour of their own")
+DIFFUSE_NOT_ALONE = N_("this check grades the diffuse term alone; interface {profile!r} gives its materials one colour "
+                        "for ambient and diffuse and its shaders write their {what} in, so its ambient term cannot be "
+                        "turned off beside the diffuse")
 
 # fit_scene: a check drawn, and how
-ONE_COLOUR_AMBIENT = ("the material colour: interface {profile!r} gives its materials one colour for ambient and "
-                      "diffuse, so the ambient check is drawn with the lights' diffuse and specular colours black, "
-                      "for reference and student alike")
-ONE_COLOUR_DIFFUSE = ("the material colour: interface {profile!r} gives its materials one colour for ambient and "
-                      "diffuse, so the diffuse check is drawn without ambient light, for reference and student alike")
+ONE_COLOUR_AMBIENT = N_("the material colour: interface {profile!r} gives its materials one colour for ambient and "
+                         "diffuse, so the ambient check is drawn with the lights' diffuse and specular colours black, "
+                         "for reference and student alike")
+ONE_COLOUR_DIFFUSE = N_("the material colour: interface {profile!r} gives its materials one colour for ambient and "
+                         "diffuse, so the diffuse check is drawn without ambient light, for reference and student "
+                         "alike")
 
 # adapt_scene (glgrade init --profile): what changed in a scene
-SPOT_AS_ITS_FIELDS = "light {i}: {fields} (the course's spot fades as {formula})"
-SPOT_AS_A_POINT = ("light {i}: a point light at the spot's place (the course's spot fades as {formula}, which the "
-                   "reference does not draw)")
-AMBIENT_AS_DIFFUSE = "object {object!r}: ambient = diffuse (the course's materials have one colour for both)"
+SPOT_AS_ITS_FIELDS = N_("light {i}: {fields} (the course's spot fades as {formula})")
+SPOT_AS_A_POINT = N_("light {i}: a point light at the spot's place (the course's spot fades as {formula}, which the "
+                      "reference does not draw)")
+AMBIENT_AS_DIFFUSE = N_("object {object!r}: ambient = diffuse (the course's materials have one colour for both)")
 
 # glgrade interface
-SAYS_ONE_COLOUR = ("assumes material.ambient = material.diffuse (one colour for both terms: an ambient check is "
-                   "drawn with the lights' diffuse and specular off, a diffuse check without ambient light)")
-SAYS_FALLOFF = ("spot fall-off {falloff}: {formula}; the reference draws it {where}, so other spot checks are "
-                "skipped")
-FALLOFF_WHERE_FIELDS = "only where {fields}"
-FALLOFF_NOWHERE = "on no spot light"
+SAYS_ONE_COLOUR = N_("assumes material.ambient = material.diffuse (one colour for both terms: an ambient check is "
+                      "drawn with the lights' diffuse and specular off, a diffuse check without ambient light)")
+SAYS_FALLOFF = N_("spot fall-off {falloff}: {formula}; the reference draws it {where}, so other spot checks are "
+                   "skipped")
+FALLOFF_WHERE_FIELDS = N_("only where {fields}")
+FALLOFF_NOWHERE = N_("on no spot light")
 
 # A portability note (io/glsl_portability.py): what this driver compiled and a strict one refuses
-FLOAT_SUFFIX_NOTE = ("{file}: {example}{more} on {where}: the f suffix is not valid {version} (it came in {since}), "
-                     "so some drivers refuse the file as a compile error; this one accepted it and it costs nothing "
-                     "here; write {portable} to be portable")
-FLOAT_SUFFIX_HINT = ("this line writes {example}: the f suffix is not valid {version} (it came in {since}), which "
-                     "some drivers accept anyway; write {portable}")
-FLOAT_SUFFIX_MORE = " and {n} more numbers like it"
+FLOAT_SUFFIX_NOTE = N_("{file}: {example}{more} on {where}: the f suffix is not valid {version} (it came in {since}), "
+                        "so some drivers refuse the file as a compile error; this one accepted it and it costs nothing "
+                        "here; write {portable} to be portable")
+FLOAT_SUFFIX_HINT = N_("this line writes {example}: the f suffix is not valid {version} (it came in {since}), which "
+                        "some drivers accept anyway; write {portable}")
+FLOAT_SUFFIX_MORE = N_(" and {n} more numbers like it")

@@ -16,7 +16,8 @@ from grader.report import i18n, wording
 from grader.report.csv_report import grade_row
 
 ROOT = Path(__file__).resolve().parents[2]
-MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope", "prairielearn"))  # the marked reports
+MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope", "prairielearn")) + (
+    "grader/model/course_words.py",)  # the marked reports, and the sentences of a course's conventions
 KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
 
 
