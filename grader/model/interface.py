@@ -451,9 +451,14 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
         # diffuse elsewhere (material_colours).  Each check's other light is turned off, for
         # reference and student alike, so that the one colour lights only the graded term.
         made = changes.get("lights", lights)
-        if term == "full" and any(tuple(o.material.ambient[:3]) != tuple(o.material.diffuse[:3])
-                                  for o in scene.objects):
-            odd = next(o for o in scene.objects if tuple(o.material.ambient[:3]) != tuple(o.material.diffuse[:3]))
+        # Where no light is ambient, a material's ambient colour adds nothing in the reference and
+        # its diffuse one is all the course's colour needs to be (unless it has none: then the
+        # course would be fed the ambient colour, material_colours' rule for an ambient check).
+        unlit = not (_rgb_nonzero(changes.get("global_ambient", lighting.global_ambient))
+                     or any(_rgb_nonzero(l.ambient) for l in made))
+        odd = next((o for o in scene.objects if tuple(o.material.ambient[:3]) != tuple(o.material.diffuse[:3])
+                    and not (unlit and _rgb_nonzero(o.material.diffuse))), None)
+        if term == "full" and odd is not None:
             return SceneFit(None, skip=words.TWO_MATERIAL_COLOURS.format(object=odd.name, scene=scene.name,
                                                                          profile=profile.name))
         if term == "ambient":

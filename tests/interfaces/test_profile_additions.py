@@ -3,6 +3,7 @@ they upload, scene fitting and adapting, and the wording around them."""
 from __future__ import annotations
 
 import tomllib
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -364,3 +365,11 @@ def test_a_hidden_checks_varied_material_keeps_one_colour_where_the_scene_has_on
     assert fit_scene(_one_colour(), vary_scene(scene, ("material",), 7)).skip is None
     jade = vary_scene(load_scene_by_name("sphere-point"), ("material",), 7).objects[0].material
     assert jade.ambient[:3] != jade.diffuse[:3]  # two colours stay two
+
+
+def test_one_material_colour_grades_a_full_check_whose_scene_has_no_ambient_light():
+    scene = load_scene_by_name("sphere-point")  # jade: two colours
+    lights = tuple(replace(l, ambient=(0.0, 0.0, 0.0, 1.0)) for l in scene.lighting.lights)
+    dark = replace(scene, lighting=replace(scene.lighting, global_ambient=(0.0, 0.0, 0.0, 1.0), lights=lights))
+    assert fit_scene(_one_colour(), dark).skip is None  # its ambient colour cannot show
+    assert "one colour for both" in fit_scene(_one_colour(), scene).skip
