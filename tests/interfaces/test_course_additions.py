@@ -7,8 +7,10 @@ a per-light int type, a vec4 normal fed w = 0, a vertex colour, an ambient that 
 fraction of the light colour or none, attenuation as one vec3, two programs of one lab
 with different names, a prelude the course's application puts before every file
 (three.js ShaderMaterial), textures multiplied into the material (a sampler2D and a
-samplerCube side by side), a spot cone in radians, a vec4 light position always read
-as a point.  The expected verdicts are what a reading of each shader says; every job
+samplerCube side by side), a spot cone in radians, a spot's own fall-off (a hard edge
+graded, a soft fade skipped saying why), a material whose ambient colour is its diffuse
+one, a vec4 light position always read as a point, and a float's f suffix that GLSL ES
+1.00 lacks.  The expected verdicts are what a reading of each shader says; every job
 is graded by one real worker process, as check and batch grade.
 """
 from __future__ import annotations
