@@ -21,8 +21,6 @@ import re
 import unicodedata
 from dataclasses import dataclass, field
 
-from ..io.glsl_portability import float_suffix_hint
-from ..model.interface import glsl_version
 from ..model.result import Verdict
 from ..model.shader import ShaderSource
 from ..model.text import printable
@@ -187,6 +185,11 @@ def _explain(message: str, source: str | None, line_no: int) -> str:
         return message
     if _INT_TO_FLOAT.search(message) and _INT_LITERAL.search(_code_part(lines[line_no - 1])):
         return f"{message} ({_INT_TO_FLOAT_HINT})"
+    # Imported on a compile error only: whoever imports this module for its exceptions (the
+    # CLI process does) must not pay for the model's NumPy.
+    from ..io.glsl_portability import float_suffix_hint
+    from ..model.interface import glsl_version
+
     suffix = float_suffix_hint(_code_part(lines[line_no - 1]), *glsl_version(source))
     if suffix is not None:  # a strict driver's refusal of 0.0f in GLSL 1.10 (Mesa takes it)
         return f"{message} ({suffix})"
