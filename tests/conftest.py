@@ -17,6 +17,8 @@ def _private_cache(tmp_path_factory):
     neither read what an earlier checkout left in ~/.cache/glgrade nor fill it."""
     if "GLGRADE_CACHE_DIR" not in os.environ:
         os.environ["GLGRADE_CACHE_DIR"] = str(tmp_path_factory.mktemp("glgrade-cache"))
+    if "GLGRADE_STATE_DIR" not in os.environ:  # the install's secret, which signs the cache's entries
+        os.environ["GLGRADE_STATE_DIR"] = str(tmp_path_factory.mktemp("glgrade-state"))
     yield
 
 

@@ -25,7 +25,7 @@ So an entry can only be found by the computation that made it (glgrade's code as
 it is on disk: a process that patches grading functions at run time must make its
 sessions with ``disk_cache=False``, as ``glgrade bench`` does to time the work itself).  The student's
 shaders are never cached: they are compiled and drawn every time.  Entries are
-checked as io/array_cache.py says (private folder, exact arrays, digest); a
+checked as io/array_cache.py says (private folder, the install's MAC, exact arrays); a
 bad or missing one is computed again, exactly as without the cache.
 """
 from __future__ import annotations

@@ -30,11 +30,11 @@ trusted blindly:
 - Entries are read into memory whole (at most MAX_ENTRY_BYTES) and parsed as
   FORMAT below says: a JSON header places raw arrays whose dtypes are the
   reader's, so nothing in a file can run code or allocate; an entry must
-  hold exactly the expected arrays (names, dtypes, shapes), name its own key
-  and carry the CRC-32 of its arrays.  Anything else (truncated, corrupt,
-  renamed, from another version) counts as a miss and is rebuilt.  The CRC
-  finds a damaged file, not a forged one: whoever could write the folder could
-  write any digest, which is why the folder must be private.
+  carry this install's HMAC over its key and content (cache_files.py: the
+  secret is a private file outside the cache, which a forger who can write
+  entries cannot read), hold exactly the expected arrays (names, dtypes,
+  shapes) and name its own key.  Anything else (truncated, corrupt, forged,
+  renamed, from another version or install) counts as a miss and is rebuilt.
 - Writers write a private temporary file in the folder and rename it into
   place (atomic on POSIX), so concurrent workers never see half an entry; two
   writers of one key write the same bytes, and the last rename wins.
@@ -50,7 +50,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import zlib
 from functools import lru_cache
 from pathlib import Path
 from typing import Mapping, Optional
@@ -59,29 +58,20 @@ import numpy as np
 
 from . import cache_files
 
-# An entry is one file: a line of JSON ({"format", "key", "digest", "arrays": [[name,
-# shape], ...]}), then each array's bytes in that order, its dtype the reader's schema's.
-# Format 1 was an .npz (a zip), whose reading was 1.3 ms of an entry's 1.5 ms, and .npy
-# records cost 0.3 ms an array in NumPy's header parser: a cold check reads about 40
-# entries of 1 to 5 arrays.  Format 3 carries a CRC-32 instead of a SHA-256: the 7 MB a
-# cold check reads took 6 ms to hash and take 2 ms.
-FORMAT = "glgrade-arrays-3"
+# An entry's content (after cache_files' MAC line) is a line of JSON ({"format", "key",
+# "arrays": [[name, shape], ...]}), then each array's bytes in that order, its dtype the
+# reader's schema's.  Format 1 was an .npz (a zip), whose reading was 1.3 ms of an entry's
+# 1.5 ms, and .npy records cost 0.3 ms an array in NumPy's header parser: a cold check reads
+# about 40 entries of 1 to 5 arrays.  Format 3 carried a CRC-32, which found damage but not
+# forgery; format 4 carries none, as the MAC over the whole entry finds both (HMAC-SHA256
+# of the 7 MB a cold check reads: 5 ms of CPU time under load, the CRC 3 ms).
+FORMAT = "glgrade-arrays-4"
 SUFFIX = ".arrays"
 OLD_SUFFIXES = (".npz",)  # format 1's entries: never read, pruned like the others
 MAX_ENTRY_BYTES = 256 * 1024 * 1024  # far above any lab mesh; a bigger file is not ours
 
 # name -> (dtype, shape), a shape's None standing for any length
 Schema = Mapping[str, tuple[str, tuple[Optional[int], ...]]]
-
-
-def digest(key: str, arrays: Mapping[str, np.ndarray]) -> str:
-    """CRC-32 over the key and every array's name, dtype, shape and bytes, as 8 hex digits."""
-    crc = zlib.crc32(key.encode())
-    for name in sorted(arrays):
-        a = np.ascontiguousarray(arrays[name])
-        crc = zlib.crc32(f"|{name}|{a.dtype.str}|{a.shape}|".encode(), crc)
-        crc = zlib.crc32(a.reshape(-1).view(np.uint8), crc)  # the array's own memory, not a copy
-    return f"{crc:08x}"
 
 
 MAX_HEADER_BYTES = 64 * 1024
@@ -140,17 +130,14 @@ def load(key: str, schema: Schema, kind: str = "geometry") -> Optional[dict[str,
     header, stored = entry
     if header.get("format") != FORMAT or header.get("key") != key:
         return None
-    if header.get("digest") != digest(key, stored):
-        return None
     return stored
 
 
-def encode(key: str, arrays: Mapping[str, np.ndarray], digest_: Optional[str] = None) -> bytes:
-    """An entry's bytes (FORMAT); ``digest_`` replaces the true digest (tests forge entries with it)."""
+def encode(key: str, arrays: Mapping[str, np.ndarray]) -> bytes:
+    """An entry's content (FORMAT), which cache_files.write_entry seals with the install's MAC."""
     names = sorted(arrays)
     contiguous = {name: np.ascontiguousarray(arrays[name]) for name in names}
-    header = {"format": FORMAT, "key": key, "digest": digest_ or digest(key, contiguous),
-              "arrays": [[name, list(contiguous[name].shape)] for name in names]}
+    header = {"format": FORMAT, "key": key, "arrays": [[name, list(contiguous[name].shape)] for name in names]}
     return b"".join([json.dumps(header).encode("utf-8"), b"\n", *(contiguous[n].tobytes() for n in names)])
 
 

@@ -9,7 +9,9 @@ importing NumPy.
 """
 from __future__ import annotations
 
+import hmac
 import os
+import secrets
 import stat
 import tempfile
 from collections.abc import Mapping
@@ -76,6 +78,7 @@ def exclude(folder: str | os.PathLike) -> None:
     if real not in _excluded:
         _excluded.append(real)
         _verdicts.clear()  # judged again under the new exclusion
+        _secret.clear()
 
 
 def _trusted_owner(st: os.stat_result) -> bool:
@@ -137,27 +140,159 @@ def _walk_problem(root: Path) -> tuple[str | None, str]:
         current = candidate
 
 
+def _folder_problem(folder: Path) -> tuple[str | None, str]:
+    """``_walk_problem`` of ``folder``, then whether it lies inside or above a folder whose files
+    a submission controls; (the problem or None, the resolved path)."""
+    problem, real = _walk_problem(Path(os.path.abspath(folder)))
+    if problem is None:
+        for excluded in _excluded:
+            common = os.path.commonpath([real, excluded])
+            if common == excluded:
+                return f"it is inside {excluded}, whose files a submission controls", real
+            if common == real:
+                return f"it holds {excluded}, whose files a submission controls", real
+    return problem, real
+
+
 def root_problem(root: Path | None = None) -> str | None:
-    """Why the cache root (default: this process's) may not be trusted, or None when it may.
-    Computed once per process for a root (and again after each new exclusion): a folder that
-    passed could only be changed by this user or root."""
+    """Why the cache root (default: this process's) may not be trusted, or None when it may:
+    its folders (``_walk_problem``), its place among submissions' files, and the install's
+    secret (``secret_problem``), without which no entry can be trusted.  Computed once per
+    process for a root (and again after each new exclusion): a folder that passed could only be
+    changed by this user or root."""
     root = cache_root() if root is None else root
     if root is None:
         return None
     key = str(root)
     if key not in _verdicts:
-        problem, real = _walk_problem(Path(os.path.abspath(root)))
-        if problem is None:
-            for folder in _excluded:
-                common = os.path.commonpath([real, folder])
-                if common == folder:
-                    problem = f"it is inside {folder}, whose files a submission controls"
-                    break
-                if common == real:
-                    problem = f"it holds {folder}, whose files a submission controls"
-                    break
-        _verdicts[key] = problem
+        problem, real = _folder_problem(root)
+        _verdicts[key] = problem or secret_problem(real)
     return _verdicts[key]
+
+
+# The install's secret: the key of every entry's HMAC.  The privacy rules above judge the
+# folders glgrade is told of; a cache whose folders pass them can still hold files nobody
+# meant as the grader's (a class unpacked by hand under the cache root, whose files are this
+# user's).  A forger who can write entries cannot read this file, so cannot sign them.  It is
+# kept apart from the cache (a secret inside the cache could be planted with the entries),
+# in the state folder the XDG Base Directory specification names for such data.
+SECRET_NAME = "cache-key"
+SECRET_BYTES = 32
+MAC_TAG = b"glgrade-mac-1 "  # an entry's first line: this tag, the HMAC-SHA256 in hex, a newline
+_MAC_LINE = len(MAC_TAG) + 64 + 1
+_secret: dict[str, bytes] = {}  # the secret's file -> its bytes, once read in this process
+
+
+def state_dir(environ: Mapping[str, str] | None = None) -> Path | None:
+    """Where the install's secret lives: ``$GLGRADE_STATE_DIR`` (a relative one taken from the
+    current folder), else ``$XDG_STATE_HOME/glgrade``, else ``~/.local/state/glgrade``
+    (relative XDG and HOME values ignored, as for the cache root)."""
+    environ = os.environ if environ is None else environ
+    env = environ.get("GLGRADE_STATE_DIR")
+    if env:
+        return Path(os.path.abspath(os.path.expanduser(env)))
+    xdg = _absolute(environ.get("XDG_STATE_HOME"))
+    if xdg is not None:
+        return xdg / "glgrade"
+    home = _home(environ)
+    return None if home is None else home / ".local" / "state" / "glgrade"
+
+
+def secret_problem(cache_real: str | None = None) -> str | None:
+    """Why the install's secret may not be used (its folder fails the cache's own rules, it is
+    inside the cache, or its file is not a private 0600 file of this user's), or None."""
+    folder = state_dir()
+    if folder is None:
+        return "no folder for the install's secret is known (HOME is unset or relative)"
+    problem, real = _folder_problem(folder)
+    if problem is not None:
+        return f"the folder of its secret, {folder}: {problem}"
+    if cache_real is not None and os.path.commonpath([real, cache_real]) == cache_real:
+        return f"the folder of its secret, {folder}, is inside the cache, where it could be planted with the entries"
+    path = os.path.join(real, SECRET_NAME)
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return None  # made on first write
+    except OSError as exc:
+        return f"its secret {path} cannot be examined ({exc.strerror or exc})"
+    if not stat.S_ISREG(st.st_mode):
+        return f"its secret {path} is not a regular file"
+    if st.st_uid != os.geteuid() or st.st_mode & 0o077:
+        return (f"its secret {path} is not a private file of this user's (mode {stat.S_IMODE(st.st_mode):04o}, "
+                f"uid {st.st_uid}): whoever can read it could sign forged entries; chmod 600 it, or delete it")
+    return None
+
+
+def install_secret(create: bool) -> bytes | None:
+    """The install's secret (made, 0600 in a 0700 folder, when ``create`` and it does not exist),
+    or None when there is none or it may not be trusted."""
+    folder = state_dir()
+    if folder is None:
+        return None
+    path = folder / SECRET_NAME
+    if str(path) in _secret:  # judged and read once per process (and again after a new exclusion)
+        return _secret[str(path)]
+    if secret_problem() is not None:
+        return None
+    value = _read_secret(path)
+    if value is None and create and not os.path.lexists(path):
+        try:
+            _make_private(folder)
+            if secret_problem() is None:
+                _write_secret(folder, path)
+        except OSError:
+            return None
+        value = _read_secret(path)
+    if value is not None:
+        _secret[str(path)] = value
+    return value
+
+
+def _read_secret(path: Path) -> bytes | None:
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+    except OSError:
+        return None
+    with os.fdopen(fd, "rb") as f:
+        st = os.fstat(f.fileno())
+        if not stat.S_ISREG(st.st_mode) or st.st_uid != os.geteuid() or st.st_mode & 0o077:
+            return None
+        data = f.read(SECRET_BYTES + 1)
+    return data if len(data) == SECRET_BYTES else None
+
+
+def _write_secret(folder: Path, path: Path) -> None:
+    """A new secret, whole or not at all: written to a temporary 0600 file and linked to its name,
+    which fails when another process made it first (then theirs is used)."""
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-")  # mkstemp's files are 0600
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(secrets.token_bytes(SECRET_BYTES))
+        try:
+            os.link(tmp, path)
+        except FileExistsError:
+            pass
+    finally:
+        os.unlink(tmp)
+
+
+def _mac(secret: bytes, name: str, payload: bytes) -> bytes:
+    """HMAC-SHA256 over the entry's name (its key: an entry moved under another key fails) and content."""
+    return hmac.new(secret, name.encode("utf-8", "surrogatepass") + b"\0" + payload, "sha256").hexdigest().encode()
+
+
+def seal(name: str, payload: bytes, secret: bytes) -> bytes:
+    """An entry's bytes: the MAC line, then ``payload``."""
+    return MAC_TAG + _mac(secret, name, payload) + b"\n" + payload
+
+
+def unseal(name: str, data: bytes, secret: bytes) -> bytes | None:
+    """The payload of a sealed entry whose MAC is this install's for ``name``, else None."""
+    if len(data) < _MAC_LINE or not data.startswith(MAC_TAG) or data[_MAC_LINE - 1:_MAC_LINE] != b"\n":
+        return None
+    payload = data[_MAC_LINE:]
+    return payload if hmac.compare_digest(data[len(MAC_TAG):_MAC_LINE - 1], _mac(secret, name, payload)) else None
 
 
 def trusted_root() -> Path | None:
@@ -217,9 +352,13 @@ def _make_private(folder: Path) -> bool:
 
 
 def read_entry(path: Path, max_bytes: int) -> bytes | None:
-    """The whole of the entry at ``path`` when it is a private regular file (no symlink
-    followed) of at most ``max_bytes`` that did not change while read, else None.  A hit
-    touches it: the entries used least recently are the first pruned."""
+    """The content of the entry at ``path`` when it is a private regular file (no symlink
+    followed) of at most ``max_bytes`` that did not change while read and carries this
+    install's MAC for its name and content, else None.  A hit touches it: the entries used
+    least recently are the first pruned."""
+    secret = install_secret(create=False)
+    if secret is None:
+        return None
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
     except OSError:
@@ -234,23 +373,30 @@ def read_entry(path: Path, max_bytes: int) -> bytes | None:
         return None
     if len(data) != st.st_size:
         return None
+    payload = unseal(path.name, data, secret)
+    if payload is None:  # forged, damaged, or another install's: a miss, computed again
+        return None
     try:
         os.utime(path)
     except OSError:
         pass
-    return data
+    return payload
 
 
 def write_entry(folder: Path, name: str, data: bytes, suffix: str, prune_suffixes: tuple[str, ...] = ()) -> bool:
     """Write ``data`` as ``folder/name`` atomically (a temporary file renamed into place: a
     reader sees a whole entry or none); False, and no error, when it cannot be written.
     The first write of a process to a folder prunes it of entries ending in ``suffix`` (and
-    in ``prune_suffixes``: an older format's)."""
+    in ``prune_suffixes``: an older format's).  The file is ``data`` sealed with this
+    install's MAC (``seal``); without a secret nothing is written."""
+    secret = install_secret(create=True)
+    if secret is None:
+        return False
     tmp = None
     try:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".tmp-", suffix=suffix, delete=False) as f:
             tmp = f.name
-            f.write(data)
+            f.write(seal(name, data, secret))
         os.replace(tmp, folder / name)
     except OSError:
         if tmp is not None:

@@ -7,8 +7,8 @@ read in C.  An entry is named by the SHA-256 of the text (and of the Python vers
 tomllib parsed it: a later one may accept what an earlier one refuses) and holds the text
 itself, which must be the same, character for character, for the entry to be used: an
 entry made by this module is never used for another text, whatever its name.  The parse it
-holds is not checked again; what keeps a forged one out is the folder's privacy, as for
-every folder of the cache (``toml/``; cache_files.py).
+holds is not checked again; what keeps a forged one out is the folder's privacy and the
+install's MAC on every entry, as for every folder of the cache (``toml/``; cache_files.py).
 
 Text that is not valid TOML is parsed, and refused, every time.  A parse JSON cannot
 hold exactly (TOML's dates and times) is not kept; every other value is: JSON keeps

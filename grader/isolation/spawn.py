@@ -15,7 +15,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..io.cache_files import cache_root, root_problem
+from ..io.cache_files import cache_root, root_problem, state_dir
 
 DEFAULT_MEMORY_MB = 4096
 # The worker's environment unless the caller sets these.  Every submission is a new
@@ -67,6 +67,9 @@ def worker_environment(base: dict | None, private_dir: Path) -> dict:
     # io/toml_cache.py: parsed lab and scene files; no student data) stays the caller's:
     # pinned here, before XDG_CACHE_HOME is made private, or every worker would start cold.
     env["GLGRADE_CACHE_DIR"] = pinned_cache(env)
+    state = state_dir(env)  # the install's secret, which signs the cache's entries, likewise
+    if state is not None:
+        env["GLGRADE_STATE_DIR"] = str(state)
     env.update(SHADER_CACHE_OFF)
     env["XDG_CACHE_HOME"] = str(private_dir / "cache")  # whatever else caches, it stays private
     env["TMPDIR"] = str(private_dir / "tmp")

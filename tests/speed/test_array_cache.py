@@ -17,6 +17,8 @@ from grader.io.meshes import (PRIMITIVE_PARAMETERS, _SOUP_SCHEMA, _build_soup, _
                               read_mesh_file, soup_key)
 from grader.model.scene import MeshSpec
 
+from .entries import forge, plant
+
 ROOT = Path(__file__).resolve().parents[2]
 SPHERE = MeshSpec("icosphere", (("subdivisions", 2),))
 
@@ -71,17 +73,21 @@ def _entry(cache) -> Path:
     return entry
 
 
-def _rewrite(entry: Path, key: str, positions: np.ndarray, normals: np.ndarray, digest: str | None = None):
-    entry.write_bytes(array_cache.encode(key, {"positions": positions, "normals": normals}, digest))
+def _rewrite(entry: Path, key: str, positions: np.ndarray, normals: np.ndarray):
+    plant(entry, array_cache.encode(key, {"positions": positions, "normals": normals}))
 
 
 def test_a_tampered_entry_is_a_miss_and_is_rebuilt(cache):
     entry = _entry(cache)
     key = entry.stem
     good = _build_soup(SPHERE, None)
+    sealed = entry.read_bytes()
+    mac_line = sealed[:sealed.index(b"\n") + 1]
     moved = good.positions + np.float32(0.5)
-    _rewrite(entry, key, moved, good.normals, digest="0" * 64)  # arrays changed, digest not updated
-    assert array_cache.load(key, _SOUP_SCHEMA) is None
+    entry.write_bytes(mac_line + array_cache.encode(key, {"positions": moved, "normals": good.normals}))
+    assert array_cache.load(key, _SOUP_SCHEMA) is None  # arrays changed, MAC not: a miss
+    forge(entry, array_cache.encode(key, {"positions": moved, "normals": good.normals}))
+    assert array_cache.load(key, _SOUP_SCHEMA) is None  # a MAC, but not with this install's secret
     np.testing.assert_array_equal(_soup(SPHERE, None).positions, good.positions)
 
 
@@ -107,11 +113,11 @@ def test_a_forged_header_cannot_place_arrays_outside_the_file(cache):
     good = _build_soup(SPHERE, None)
     arrays = {"normals": good.normals, "positions": good.positions}
     body = good.normals.tobytes() + good.positions.tobytes()
-    true = array_cache.digest(key, arrays)
+    assert sorted(arrays) == ["normals", "positions"]
 
-    def forge(listed, tail=b""):
-        header = {"format": array_cache.FORMAT, "key": key, "digest": true, "arrays": listed}
-        entry.write_bytes(json.dumps(header).encode() + b"\n" + body + tail)
+    def forge(listed, tail=b""):  # planted with this install's MAC: the parser behind it is what is tried
+        header = {"format": array_cache.FORMAT, "key": key, "arrays": listed}
+        plant(entry, json.dumps(header).encode() + b"\n" + body + tail)
         return array_cache.load(key, _SOUP_SCHEMA)
 
     n = list(good.positions.shape)
@@ -122,7 +128,7 @@ def test_a_forged_header_cannot_place_arrays_outside_the_file(cache):
     assert forge([["normals", n]]) is None
     assert forge([["normals", n], ["positions", [n[0], 3, 1]]]) is None
     assert forge([["normals", n], ["positions", [-n[0], 3]]]) is None
-    entry.write_bytes(b"x" * (array_cache.MAX_HEADER_BYTES + 10))  # no header line at all
+    plant(entry, b"x" * (array_cache.MAX_HEADER_BYTES + 10))  # no header line at all
     assert array_cache.load(key, _SOUP_SCHEMA) is None
 
 

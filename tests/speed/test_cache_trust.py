@@ -2,14 +2,18 @@
 may write, no symlink another user made, never among a submission's files, never relative."""
 from __future__ import annotations
 
+import json
 import os
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from grader.io import array_cache, cache_files
 from grader.isolation.spawn import pinned_cache, worker_environment
+
+from .entries import content, forge, plant
 
 SCHEMA = {"values": ("<f4", (None,))}
 VALUES = {"values": np.arange(4, dtype="<f4")}
@@ -20,6 +24,7 @@ def fresh(monkeypatch):
     """cache_files' per-process verdicts and exclusions, empty for the test and restored after it."""
     monkeypatch.setattr(cache_files, "_verdicts", {})
     monkeypatch.setattr(cache_files, "_excluded", [])
+    monkeypatch.setattr(cache_files, "_secret", {})
 
 
 def _use(monkeypatch, root):
@@ -132,3 +137,120 @@ def test_the_command_line_says_once_why_the_cache_is_not_used(tmp_path):
     assert out.stderr.count("not using the disk cache") == 1
     assert f"{shared} is writable by its group" in out.stderr
     assert not (shared / "cache").exists()  # nothing written there either
+
+
+# -- the install's secret and the entries' MAC ------------------------------------------------
+
+BLACK = """#version 330 core
+in vec3 vPos;
+in vec3 vNormal;
+out vec4 colour;
+void main() { colour = vec4(0.0, 0.0, 0.0, 1.0); }
+"""
+
+
+def test_the_secret_is_made_private_and_refused_when_others_could_read_or_replace_it(tmp_path, monkeypatch, fresh):
+    state = tmp_path / "home" / "state"
+    monkeypatch.setenv("GLGRADE_STATE_DIR", str(state))
+    _use(monkeypatch, tmp_path / "home" / "cache")
+    assert array_cache.store("k", VALUES, kind="scenes")
+    secret = state / cache_files.SECRET_NAME
+    assert secret.stat().st_mode & 0o777 == 0o600 and state.stat().st_mode & 0o777 == 0o700
+    assert len(secret.read_bytes()) == cache_files.SECRET_BYTES
+    assert array_cache.load("k", SCHEMA, kind="scenes") is not None
+
+    def refused(why):
+        cache_files._verdicts.clear()
+        cache_files._secret.clear()
+        assert array_cache.load("k", SCHEMA, kind="scenes") is None
+        assert why in cache_files.root_problem()
+
+    secret.chmod(0o640)  # the group could read it, so sign forged entries
+    refused("is not a private file of this user's (mode 0640")
+    secret.chmod(0o600)
+    state.chmod(0o770)  # the group could put its own secret there
+    refused(f"the folder of its secret, {state}: {state} is writable by its group")
+    state.chmod(0o700)
+    secret.rename(state / "elsewhere")
+    secret.symlink_to(state / "elsewhere")
+    refused("is not a regular file")
+    # A secret inside the cache could be planted with the entries it signs.
+    monkeypatch.setenv("GLGRADE_STATE_DIR", str(tmp_path / "home" / "cache" / "key"))
+    refused("is inside the cache")
+    # Among a submission's files: as the cache itself.
+    monkeypatch.setenv("GLGRADE_STATE_DIR", str(tmp_path / "home" / "student" / "state"))
+    cache_files.exclude(tmp_path / "home" / "student")
+    refused("whose files a submission controls")
+
+
+def _reference_renders(cache):
+    """The scene entries that hold a reference or mutant render (a colour and a depth array)."""
+    from grader.grading import warm_cache
+
+    found = []
+    for entry in sorted(cache.glob(f"*{array_cache.SUFFIX}")):
+        header = json.loads(content(entry).split(b"\n", 1)[0])
+        if [name for name, _ in header["arrays"]] == ["colour", "depth"]:
+            found.append((entry, header))
+    assert found and warm_cache.KIND == cache.name
+    return found
+
+
+def _black_everywhere(entry, header):
+    """The entry's content with every render black, opaque: what a forger who wants a black shader to pass writes."""
+    shapes = dict((name, tuple(shape)) for name, shape in header["arrays"])
+    colour = np.zeros(shapes["colour"], dtype="float32")
+    colour[..., 3] = 1.0
+    depth = np.frombuffer(content(entry), dtype="float32", offset=len(content(entry)) - 4 * int(np.prod(shapes["depth"])))
+    return array_cache.encode(header["key"], {"colour": colour, "depth": depth.reshape(shapes["depth"])})
+
+
+def _old_format(payload: bytes) -> bytes:
+    """``payload`` written as format 3 did, which every entry was before the MAC: no MAC line and
+    a CRC-32 over the key and arrays in the header, valid, as the forger can compute it."""
+    import zlib
+
+    head, body = payload.split(b"\n", 1)
+    header = json.loads(head)
+    crc, offset = zlib.crc32(header["key"].encode()), 0
+    for name, shape in header["arrays"]:
+        dtype = np.dtype("float32")
+        size = int(np.prod(shape)) * dtype.itemsize
+        crc = zlib.crc32(f"|{name}|{dtype.str}|{tuple(shape)}|".encode(), crc)
+        crc = zlib.crc32(body[offset:offset + size], crc)
+        offset += size
+    old = {"format": "glgrade-arrays-3", "key": header["key"], "digest": f"{crc:08x}", "arrays": header["arrays"]}
+    return json.dumps(old).encode() + b"\n" + body
+
+
+def test_forged_reference_renders_without_this_installs_mac_give_a_black_shader_no_marks(ctx, tmp_path, monkeypatch,
+                                                                                          fresh):
+    """The attack of issue 24 item 1 behind every folder check: entries with black references,
+    well formed, of the right key, with a valid CRC (as format 3 wanted) or a MAC under the
+    forger's own secret, are misses; only the same entries signed with this install's secret
+    (which the forger cannot read) would have given the black shader marks."""
+    from grader.grading.session import GradingSession
+    from grader.io.labs import find_lab
+
+    monkeypatch.setenv("GLGRADE_STATE_DIR", str(tmp_path / "state"))
+    _use(monkeypatch, tmp_path / "cache")
+    lab = find_lab("lighting-terms")
+    correct = Path(__file__).resolve().parents[2] / "examples" / "submissions" / "phong-correct"
+    black = tmp_path / "black"
+    black.mkdir()
+    (black / "phong.vert").write_text((correct / "phong.vert").read_text())
+    (black / "phong.frag").write_text(BLACK)
+
+    honest = GradingSession(ctx, disk_cache=False, repair_budget=0).grade(lab, black).score
+    assert honest == 0
+    GradingSession(ctx, repair_budget=0).grade(lab, correct)  # fills the cache
+    renders = _reference_renders(tmp_path / "cache" / "scenes")
+    forged = [(entry, _black_everywhere(entry, header)) for entry, header in renders]
+
+    for write in (lambda entry, payload: entry.write_bytes(_old_format(payload)), forge):
+        for entry, payload in forged:
+            write(entry, payload)
+        assert GradingSession(ctx, repair_budget=0).grade(lab, black).score == honest
+    for entry, payload in forged:  # the contrast: the same forgery, signed as only the grader could
+        plant(entry, payload)
+    assert GradingSession(ctx, repair_budget=0).grade(lab, black).score > 0

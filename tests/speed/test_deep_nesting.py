@@ -12,6 +12,8 @@ import pytest
 from grader.io import toml_cache
 from grader.model.errors import LabError, SceneError
 
+from .entries import content, plant
+
 DEEP = "[" * 5000 + "]" * 5000
 
 
@@ -27,10 +29,10 @@ def test_a_cache_entry_nested_past_the_parsers_depth_is_a_miss(cache):
     (entry,) = cache.glob("*.json")
     key = entry.stem
     # A whole entry, of the right format, key and text, whose value JSON cannot read back:
-    entry.write_text('{"format": "%s", "key": "%s", "text": %s, "value": {"a": %s}}'
-                     % (toml_cache.FORMAT, key, json.dumps(text), DEEP))
+    plant(entry, ('{"format": "%s", "key": "%s", "text": %s, "value": {"a": %s}}'
+                  % (toml_cache.FORMAT, key, json.dumps(text), DEEP)).encode())
     assert toml_cache.loads(text) == {"name": "x"}  # parsed again: `labs`, `check`, `batch` used to die here
-    assert json.loads(entry.read_text())["value"] == {"name": "x"}  # and written again
+    assert json.loads(content(entry))["value"] == {"name": "x"}  # and written again
 
 
 def test_toml_nested_too_deeply_is_a_syntax_error_of_the_file(cache):

@@ -13,6 +13,8 @@ import pytest
 
 from grader.io import toml_cache
 
+from .entries import content, forge, plant
+
 ROOT = Path(__file__).resolve().parents[2]
 
 # Values a lab, scene or catalogue file holds, and the corners of what JSON must keep.
@@ -70,23 +72,27 @@ def test_a_cached_parse_is_tomllibs_exactly(cache):
 def test_an_entry_is_used_only_for_its_own_text(cache):
     toml_cache.loads(TEXT)
     entry = next(cache.glob("*.json"))
-    data = json.loads(entry.read_text())
-    # Another file's parse under this text's name: the text it holds is not this one.
+    data = json.loads(content(entry))
+    # Another file's parse under this text's name (with this install's MAC, as only the grader
+    # could write it): the text it holds is not this one.
     forged = {**data, "text": "id = 'other'\n", "value": {"id": "other"}}
-    entry.write_text(json.dumps(forged))
+    plant(entry, json.dumps(forged).encode())
+    assert toml_cache.loads(TEXT)["id"] == "lab-été"
+    # The same text with a planted value, signed by anyone but this install: a miss.
+    forge(entry, json.dumps({**data, "value": {"id": "planted"}}).encode())
     assert toml_cache.loads(TEXT)["id"] == "lab-été"
     # Damaged, or of another format: a miss, parsed again and written again.
     for damaged in (b"{\"format\": ", json.dumps({**data, "format": "glgrade-toml-0"}).encode(), b"\xff\xfe"):
-        entry.write_bytes(damaged)
+        plant(entry, damaged)
         assert toml_cache.loads(TEXT)["id"] == "lab-été"
-        assert json.loads(entry.read_text())["format"] == toml_cache.FORMAT
+        assert json.loads(content(entry))["format"] == toml_cache.FORMAT
 
 
 def test_a_folder_others_may_write_is_not_read(cache):
     toml_cache.loads(TEXT)
     entry = next(cache.glob("*.json"))
-    data = json.loads(entry.read_text())
-    entry.write_text(json.dumps({**data, "value": {"id": "planted"}}))  # as a second user could
+    data = json.loads(content(entry))
+    plant(entry, json.dumps({**data, "value": {"id": "planted"}}).encode())  # signed, even: the folder decides
     os.chmod(cache, 0o777)
     try:
         assert toml_cache.loads(TEXT)["id"] == "lab-été"
