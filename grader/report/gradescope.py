@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any, Optional
 
 from ..model.result import CheckResult, SubmissionResult, Verdict
+from ..model.text import printable_tree
 from . import wording
 from .budget import bounded
 from .i18n import _, speaking
@@ -27,7 +28,9 @@ from .i18n import _, speaking
 # How Gradescope is told to show every text of the file: as the text it is.  Its other
 # formats (simple_format, md, html) read markup, so a shader's `#error <script>...` or a
 # file name with markup could be shown as markup; every text here is plain (control
-# characters already escaped, model/text.py), so "text" shows exactly what was written.
+# characters escaped, model/text.py, once more as the file is written), so "text" shows
+# exactly what was written.  Test names are told "text" too (``test_name_format``,
+# ``name_format``): a verdict's name carries the submission's words no more than its output.
 OUTPUT_FORMAT = "text"
 
 # Gradescope documents no size limit, but a page of a megabyte of compiler errors helps nobody and
@@ -53,6 +56,7 @@ def _check_test(c: CheckResult, number: int, hidden_visibility: str) -> dict[str
         "score": wording.finite(c.score),
         "max_score": wording.finite(c.max_score),
         "status": "passed" if c.passed else "failed",
+        "name_format": OUTPUT_FORMAT,
         "output": _check_output(c),
         "output_format": OUTPUT_FORMAT,
         "visibility": hidden_visibility if c.hidden else "visible",
@@ -62,6 +66,7 @@ def _check_test(c: CheckResult, number: int, hidden_visibility: str) -> dict[str
 def _error_test(name: str, verdicts: list[Verdict], max_score: float) -> dict[str, Any]:
     return {
         "name": name,
+        "name_format": OUTPUT_FORMAT,
         "score": 0.0,
         "max_score": max_score,
         "status": "failed",
@@ -107,6 +112,7 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
         "output": "\n".join(output),
         "output_format": OUTPUT_FORMAT,
         "test_output_format": OUTPUT_FORMAT,
+        "test_name_format": OUTPUT_FORMAT,
         "extra_data": {
             "lab": result.lab,
             "renderer": result.renderer,
@@ -126,9 +132,11 @@ def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
         "output": text,
         "output_format": OUTPUT_FORMAT,
         "test_output_format": OUTPUT_FORMAT,
+        "test_name_format": OUTPUT_FORMAT,
         "tests": [
             {
                 "name": "grader failed",
+                "name_format": OUTPUT_FORMAT,
                 "score": 0.0,
                 "max_score": wording.finite(max_score),
                 "status": "failed",
@@ -141,8 +149,10 @@ def grader_failed_results(message: str, max_score: float) -> dict[str, Any]:
 
 
 def write_gradescope(result_dict: dict[str, Any], path: str | Path = "/autograder/results/results.json") -> Path:
-    """Write the dict, its text bounded to ``FILE_LIMIT`` (cut where it is cut, with a note saying so)."""
-    d = bounded(result_dict, FILE_LIMIT, CUT_WHY, measure=_written_size)
+    """Write the dict, its text bounded to ``FILE_LIMIT`` (cut where it is cut, with a note saying so)
+    and every string of it printable (model/text.py): whatever a message was built from (a
+    grader failure's exception, a name), no control character or direction override is shown raw."""
+    d = bounded(printable_tree(result_dict), FILE_LIMIT, CUT_WHY, measure=_written_size)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(_written(d), encoding="utf-8")

@@ -6,6 +6,14 @@ takes points, nor counts the attempt).  PrairieLearn limits the whole file to
 1 MB: the text is bounded first (budget.py: at most ``TEXT_LIMIT``, cut where
 it is cut with a note saying so), then the pictures of failed checks go in
 ``images`` as PNG data URIs, as many as fit in what is left.
+
+PrairieLearn's results.json has no format field.  Its ``<pl-external-grader-results>``
+element shows ``message`` and ``output`` (the file's and each test's) through an
+ANSI-to-HTML converter, which escapes markup but turns ESC sequences into colours and
+styles, and puts ``name`` and ``description`` through its template's HTML escaping.  So a
+shader's ``#error <script>`` is shown as the text it is, and what must not reach the file
+raw is a control character: every string is made printable (model/text.py) as the file is
+written, whatever a message was built from.
 """
 from __future__ import annotations
 
@@ -15,6 +23,7 @@ from typing import Any, Iterator, Optional
 
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
+from ..model.text import printable_tree
 from ..model.verdicts import NOT_BUILT, Fault, VerdictKind
 from . import wording
 from .i18n import _, speaking
@@ -139,8 +148,9 @@ def prairielearn_results(
 
 
 def write_prairielearn(d: dict[str, Any], path: str | Path = "/grade/results/results.json") -> Path:
-    """Write ``d``; its text is bounded once more (a grader failure's message is not built above)."""
-    d = bounded(d, FILE_LIMIT - _MARGIN, CUT_WHY, measure=_size)
+    """Write ``d``, every string of it printable (model/text.py); its text is bounded once more
+    (a grader failure's message is not built above)."""
+    d = bounded(printable_tree(d), FILE_LIMIT - _MARGIN, CUT_WHY, measure=_size)
     if _size(d) > FILE_LIMIT:  # only images can be left over the limit here: they go, and the file says so
         d = {**d, "images": [], "message": d.get("message", "") + " The images were left out (1 MB limit)."}
     path = Path(path)
