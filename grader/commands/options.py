@@ -10,16 +10,16 @@ from __future__ import annotations
 import math
 
 import click
+from click.core import ParameterSource
 
 from ..model.seeds import seed_problem
 
-# The address space the grader itself needs before any shader runs: a worker grading the
-# lighting-terms lab from a cold cache (trimesh, SciPy, llvmpipe's threads) failed at 768 MB
-# and passed at 900 on 2 CPUs with OpenBLAS held to one thread (isolation/spawn.py WORKER_ENV;
-# 900 failed and 1000 passed before); more CPUs, more llvmpipe threads (docs/batch.md, "Memory").
-# Below this no submission can be graded; above it, a limit still too low is found by
-# grading the lab's reference under it (isolation/sandbox.py, limits_failure).
-MIN_MEMORY_MB = 1024
+# A limit below what the grader itself needs before any shader runs fails every student,
+# correct ones included.  That need is measured once per machine and install
+# (isolation/need.py: the built-in reference graded from a cold cache with no limit, its peak
+# address space plus a margin), so a limit given on the command line below it is refused here,
+# as the teacher's setting; the default limit is not measured, and a failure under it is
+# still the grader's when the lab's reference fails the same way (isolation/sandbox.py).
 MIN_TIMEOUT_S = 0.1
 
 
@@ -43,7 +43,8 @@ class Seconds(click.ParamType):
 
 
 class MemoryLimit(click.ParamType):
-    """An address-space limit in MB: 0 for none, else at least MIN_MEMORY_MB."""
+    """An address-space limit in MB: 0 for none, else at least what the grader itself needs on
+    this machine (measured: isolation/need.py) when the limit is given on the command line."""
 
     name = "mb"
 
@@ -52,10 +53,19 @@ class MemoryLimit(click.ParamType):
             mb = value if isinstance(value, int) else int(str(value).strip())
         except ValueError:
             self.fail(f"{value!r} is not a whole number of megabytes", param, ctx)
-        if mb != 0 and not MIN_MEMORY_MB <= mb:
-            self.fail(f"{mb} MB is too little for the grader itself, before any shader runs (it needs about "
-                      f"{MIN_MEMORY_MB} MB of address space, more on machines with many CPUs): give at least "
-                      f"{MIN_MEMORY_MB}, or 0 for no limit", param, ctx)
+        if mb < 0:
+            self.fail(f"{mb} is not a memory limit: give a number of megabytes, or 0 for no limit", param, ctx)
+        if mb == 0 or (ctx is not None and param is not None
+                       and ctx.get_parameter_source(param.name) is ParameterSource.DEFAULT):
+            return mb
+        from ..isolation.need import grader_need
+
+        need = grader_need()
+        if mb < need.mb:
+            peak = f"its peak is {need.peak_mb:.0f} MB of address space, " if need.peak_mb else ""
+            self.fail(f"{mb} MB is too little for the grader itself, before any shader runs: grading the built-in "
+                      f"reference needs {need.mb} MB here ({peak}{need.how}): give at least {need.mb}, or 0 for "
+                      "no limit", param, ctx)
         return mb
 
 

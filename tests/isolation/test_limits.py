@@ -49,10 +49,64 @@ def test_an_option_the_grader_cannot_honour_is_a_usage_error_before_anything_run
     assert not any(tmp_path.iterdir())  # nothing graded, drawn or written
 
 
-def test_memory_zero_means_no_limit_and_the_floor_itself_is_accepted():
-    from grader.commands.options import MEMORY, MIN_MEMORY_MB
+def test_the_limit_the_command_line_accepts_is_the_need_measured_on_this_machine(tmp_path, monkeypatch):
+    """No fixed floor: a worker with no limit grades the built-in reference from a cold cache,
+    its peak address space (VmPeak) plus the margin is the least --memory accepted, and the
+    figure is kept, signed with the install's secret, so it is measured once per machine."""
+    import click
 
-    assert MEMORY.convert("0", None, None) == 0 and MEMORY.convert(str(MIN_MEMORY_MB), None, None) == MIN_MEMORY_MB
+    from grader.commands.options import MEMORY
+    from grader.io import cache_files
+    from grader.isolation import need
+
+    monkeypatch.setenv("GLGRADE_STATE_DIR", str(tmp_path / "state"))
+    monkeypatch.setattr(cache_files, "_secret", {})
+    monkeypatch.setattr(cache_files, "_verdicts", {})
+    measured = []
+
+    def measure(environ=None):
+        measured.append(need.measure_peak_mb(environ))
+        return measured[-1]
+
+    first = need.grader_need(measure=measure)
+    assert len(measured) == 1 and first.peak_mb == measured[0]
+    assert first.peak_mb is not None and 300 < first.peak_mb < 64 * 1024  # a real process's address space
+    assert first.mb == need.need_from_peak(first.peak_mb) >= first.peak_mb * (1 + need.MARGIN)
+    again = need.grader_need(measure=measure)
+    assert again.mb == first.mb and len(measured) == 1 and "kept in" in again.how  # read back, not measured
+    (kept,) = (tmp_path / "state").glob(f"*{need.SUFFIX}")
+    assert kept.stat().st_mode & 0o077 == 0
+    # A figure someone else wrote (without the install's secret) is not believed.
+    honest = kept.read_bytes()
+    kept.write_bytes(cache_files.seal(kept.name, b'{"format": "%s", "key": "%s", "peak_mb": 1}'
+                                      % (need.FORMAT.encode(), kept.stem.encode()), b"x" * 32))
+    assert need._stored(tmp_path / "state", kept.name, kept.stem) is None
+    kept.write_bytes(honest)
+
+    assert MEMORY.convert(str(first.mb), None, None) == first.mb and MEMORY.convert("0", None, None) == 0
+    with pytest.raises(click.BadParameter) as info:
+        MEMORY.convert(str(first.mb - 1), None, None)
+    assert f"needs {first.mb} MB here" in str(info.value) and "too little for the grader itself" in str(info.value)
+
+
+@pytest.mark.parametrize("memory, timeout, cache", [("need", 0.1, "warm"), (0, 2.0, "off"), ("twice", 60.0, "warm"),
+                                                    ("need", 60.0, "off")])
+def test_a_correct_submission_is_never_the_students_fault_under_any_limit_the_grader_accepts(memory, timeout, cache,
+                                                                                             tmp_path, monkeypatch):
+    """The correct example under limits the command line accepts (the measured need, twice it, none;
+    the shortest timeout, a tight one, a generous one) and with the cache warm or off: full marks,
+    or a verdict that is the grader's (a timeout the reference meets too), never the student's."""
+    from grader.isolation.need import grader_need
+
+    if cache == "off":
+        monkeypatch.setenv("GLGRADE_CACHE_DIR", "off")
+    mb = {"need": grader_need().mb, "twice": 2 * grader_need().mb, 0: 0}[memory]
+    result = grade_in_child(find_lab("lighting-terms"), CORRECT, memory_mb=mb, timeout=timeout, include_hidden=True)
+    if not result.errors:
+        assert result.score == result.max_score
+    assert all(fault_of(v.id.value) is not Fault.STUDENT for v in result.errors), [(v.id, v.message) for v in result.errors]
+    if timeout >= 60:  # room enough: nothing stops a correct submission
+        assert result.score == result.max_score and not result.errors
 
 
 @pytest.mark.parametrize("seed", [-3, 2**70])
