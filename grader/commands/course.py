@@ -545,6 +545,37 @@ def _profile_problems(lab: LabSpec, session, src: str) -> list[Problem]:
                                       + "; ".join(skips[:3]) + ("; ..." if len(skips) > 3 else "") + ")")]
 
 
+def _solution_problems(lab: LabSpec, session, src: str) -> tuple[list[Problem], tuple[str, ...]]:
+    """The lab's model solution (``[interface] solution``), written to its profile's names, graded
+    through the profile: it must be graded at all and pass every check, or the profile (or the
+    solution) is wrong before any student is.  Without one, a note says the profile's mapping is
+    not proved by a graded reference."""
+    profile = lab.interface
+    if profile is None or profile.is_default:
+        return [], ()
+    if lab.interface_solution is None:
+        return [], (f"the interface profile {profile.name!r} is not proved by a graded reference (glgrade's "
+                    "references are written to its own names): add [interface] solution = FOLDER, a model "
+                    "solution in the course's names, and validate grades it through the profile",)
+    folder = lab.root / lab.interface_solution
+    key = "interface.solution"
+    result = session.grade(lab, folder, include_hidden=True, seed=0, repair_budget=0)
+    problems = [Problem(src, key, f"{lab.interface_solution}/, graded through the interface profile "
+                                  f"{profile.name!r}, does not grade: {v.id.value}: {v.message}")
+                for v in result.errors]
+    graded = list(result.checks)  # a check the profile cannot carry is left out, with a note
+    if not problems and not graded:
+        problems.append(Problem(src, key, f"{lab.interface_solution}/, graded through the interface profile "
+                                          f"{profile.name!r}, is graded 0 of 0: every check is skipped"))
+    index = {c.id: i for i, c in enumerate(lab.checks)}
+    for c in graded:
+        if not c.passed:
+            problems.append(Problem(src, f"checks[{index[c.id]}]",
+                                    f"the model solution {lab.interface_solution}/, graded through the interface "
+                                    f"profile {profile.name!r}, fails check {c.id!r}: {c.message}"))
+    return problems, ()
+
+
 def _student_files_problems(lab: LabSpec) -> list[Problem]:
     """What the students are given: the assignment (README.md) and the starter/ folder with
     every file the lab grades.  The grader needs neither, so their absence does not stop
@@ -571,9 +602,12 @@ def validate_lab(lab: LabSpec, session, work: Path) -> LabReport:
     src = str(lab.root / "lab.toml")
     notes = _interface_notes(lab) if lab.kind == "lighting" and lab.interface is not None else ()
     problems_of_profile = _profile_problems(lab, session, src)
+    if not problems_of_profile:
+        solved, said = _solution_problems(lab, session, src)
+        problems_of_profile, notes = solved, notes + said
     # The references and mistakes are written in glgrade's own interface: they prove the
     # lab's checks and scenes; the lab's interface profile was checked when the lab loaded,
-    # and against the checks' scenes just above.
+    # against the checks' scenes just above, and by the lab's model solution graded through it.
     lab = replace(lab, interface=None, interface_ref=None)
     index = {c.id: i for i, c in enumerate(lab.checks)}
     handed_out = _student_files_problems(lab)

@@ -263,13 +263,17 @@ def load_lab(path: str | Path) -> LabSpec:
     if problems:
         raise LabProblems(sorted(problems, key=lambda e: _key_order(e.key)))
 
-    interface = None
+    interface = solution = None
     if "interface" in data:
         if not lab_kind.interface:
             raise LabError(src, "interface", f"only {interface_kinds()} labs have an interface profile")
         from .profiles import lab_profile
 
-        interface = lab_profile(data["interface"], src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
+        table = data["interface"]
+        if isinstance(table, dict) and "solution" in table:
+            table = dict(table)
+            solution = _solution_folder(src, path.parent, table.pop("solution"), files)
+        interface = lab_profile(table, src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
 
     feedback = _get(src, data, "feedback", dict, default={})
     _unknown(src, "feedback.", feedback, _FEEDBACK_KEYS)
@@ -290,9 +294,23 @@ def load_lab(path: str | Path) -> LabSpec:
         alpha_points=_alpha_points(src, data),
         description=_get(src, data, "description", str, default=""),
         interface=interface,
+        interface_solution=solution,
         repairs=_feedback(src, data),
         feedback_language=language,
     )
+
+
+def _solution_folder(src: str, root: Path, value, files) -> str:
+    """``[interface] solution``: a folder inside the lab that holds every file the lab grades."""
+    if not isinstance(value, str) or not value:
+        raise LabError(src, "interface.solution", f"must be a folder of the lab, got {value!r}")
+    folder = (root / value).resolve()
+    if not folder.is_dir() or root.resolve() not in folder.parents:
+        raise LabError(src, "interface.solution", f"{value!r} is not a folder inside the lab")
+    missing = [f for f in files if not (folder / f).is_file()]
+    if missing:
+        raise LabError(src, "interface.solution", f"{value}/ lacks {', '.join(missing)}, which the lab grades")
+    return value
 
 
 REPAIR_MODES = ("line", "edit", "off")

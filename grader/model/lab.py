@@ -98,6 +98,10 @@ class LabSpec:
     alpha_points: float = 0.0
     interface: Optional[InterfaceProfile] = None  # what the students write to; None: glgrade's own
     interface_ref: Optional[str] = None  # set when --interface overrode the lab's (travels to the worker)
+    # [interface] solution: a folder of the lab holding a model solution written to the lab's
+    # profile; glgrade validate grades it through the profile (its own references are written to
+    # glgrade's names, so they cannot prove a profile's mapping).
+    interface_solution: Optional[str] = None
     # [feedback] repairs: how much of a verified repair a student is shown: "line" (where, and
     # what kind of change), "edit" (the change itself) or "off"; a teacher's batch shows edits.
     repairs: str = "line"

@@ -10,6 +10,8 @@ from grader.io.scenes import load_scene_by_name
 from grader.model.interface import fit_scene, prepare_sources, transform_hint, translate_names
 from grader.model.terms import isolate_term
 
+ROOT = Path(__file__).resolve().parents[2]
+
 BUILTINS = ("gl-compat", "glgrade", "learnopengl", "webgl-products", "webgl-structs")
 
 
@@ -269,3 +271,58 @@ def test_validate_refuses_a_profile_that_can_feed_no_check(tmp_path, grading):
     (problem,) = [p for p in report.problems if p.key not in ("README.md", "starter/")]
     assert problem.key == "interface" and "can be given none of the lab's 1 checks" in problem.why
     assert "0 of 0" in problem.why and problem.why.count("c: ") == 1
+
+
+def _solution_lab(tmp_path, profile_toml: str) -> Path:
+    """point-light-terms through a profile file, with the correct LearnOpenGL shaders as its model solution."""
+    lab = tmp_path / "solved-lab"
+    (lab / "solution").mkdir(parents=True)
+    text = (ROOT / "tests" / "interfaces" / "labs" / "point-light-terms" / "lab.toml").read_text()
+    (lab / "lab.toml").write_text(text.replace('id = "point-light-terms"', 'id = "solved-lab"')
+                                  + '\n[interface]\nprofile = "profile.toml"\nsolution = "solution"\n')
+    (lab / "profile.toml").write_text(profile_toml)
+    correct = ROOT / "tests" / "interfaces" / "shaders" / "learnopengl" / "correct"
+    for name in ("phong.vert", "phong.frag"):
+        (lab / "solution" / name).write_text((correct / name).read_text())
+    return lab
+
+
+def test_validate_grades_the_labs_model_solution_through_its_profile(tmp_path, grading):
+    """A profile that loads, fits every scene and names what the shaders declare can still feed a
+    quantity under the wrong name (the light's diffuse colour where the course reads specular):
+    validate grades the lab's model solution through the profile, so that profile fails there,
+    check by check, before any student does; the true profile passes."""
+    from grader.commands.course import validate_lab
+
+    true = (ROOT / "labs" / "interfaces" / "learnopengl.toml").read_text().replace('name = "learnopengl"',
+                                                                                 'name = "course-lo"')
+    lab = load_lab(_solution_lab(tmp_path / "ok", true))
+    assert lab.interface_solution == "solution"
+    report = validate_lab(lab, grading, tmp_path / "work-ok")
+    assert not [p for p in report.problems if p.key not in ("README.md", "starter/")], report.problems
+    assert not any("not proved by a graded reference" in n for n in report.notes)
+
+    swapped = (true.replace('diffuse = { name = "light.diffuse"', 'diffuse = { name = "light.SWAP"')
+                   .replace('specular = { name = "light.specular"', 'specular = { name = "light.diffuse"')
+                   .replace('name = "light.SWAP"', 'name = "light.specular"'))
+    assert swapped != true
+    report = validate_lab(load_lab(_solution_lab(tmp_path / "bad", swapped)), grading, tmp_path / "work-bad")
+    failing = [p for p in report.problems if p.key.startswith("checks[")]
+    assert failing and all("graded through the interface profile 'course-lo', fails check" in p.why for p in failing)
+    assert any("'diffuse'" in p.why or "'specular'" in p.why for p in failing)
+
+
+def test_a_profile_without_a_model_solution_is_said_to_be_unproved_and_a_bad_solution_folder_is_refused(tmp_path):
+    from grader.commands.course import _solution_problems
+    from grader.model.errors import LabError
+
+    lab = load_lab(_lab(tmp_path / "a", '[interface]\nprofile = "learnopengl"'))
+    assert lab.interface_solution is None
+    problems, (note,) = _solution_problems(lab, None, "lab.toml")
+    assert problems == [] and "'learnopengl' is not proved by a graded reference" in note
+    folder = _lab(tmp_path / "b", '[interface]\nprofile = "learnopengl"\nsolution = "sol"')
+    (folder / "sol").mkdir()
+    with pytest.raises(LabError, match=r"sol/ lacks a.vert, a.frag, which the lab grades"):
+        load_lab(folder)
+    with pytest.raises(LabError, match=r"'\.\./elsewhere' is not a folder inside the lab"):
+        load_lab(_lab(tmp_path / "c", '[interface]\nprofile = "learnopengl"\nsolution = "../elsewhere"'))
