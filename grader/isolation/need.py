@@ -93,9 +93,12 @@ def measure_peak_mb(environ: Optional[dict] = None) -> Optional[float]:
     from .sandbox import GraderError, WorkerProcess, make_job
 
     env = {**(os.environ if environ is None else environ), "GLGRADE_CACHE_DIR": "off"}
-    lab = find_lab(MEASURE_LAB)
     with tempfile.TemporaryDirectory(prefix="glgrade-need-") as tmp:
-        folder = write_submission(lab, Path(tmp) / "reference")
+        try:
+            lab = find_lab(MEASURE_LAB)
+            folder = write_submission(lab, Path(tmp) / "reference")
+        except Exception:  # noqa: BLE001 - no built-in lab to measure with (a broken install): not measurable
+            return None
         worker = WorkerProcess(memory_mb=0, env=env)
         try:
             outcome = worker.run(make_job(lab, folder, include_hidden=True, seed=0, diagnose=False),
