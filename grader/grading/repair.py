@@ -36,6 +36,9 @@ MAX_TRIALS = 160
 # However short the budget (a loaded machine), the first edits in the ranking are always tried:
 # where the evidence names a mistake, its undoing edit is among them, on any machine.
 MIN_TRIALS = 12
+# An edit the evidence points to that leaves at most this share of a failing check's error (any
+# edit: half of it) is kept as the first of two slips (see RepairSearch.run).
+NEAR_CLOSENESS = 0.8
 
 
 @dataclass
@@ -109,6 +112,10 @@ class RepairSearch:
         self._paired: set = set()
         solution: list[Trial] = []
         base: Optional[Trial] = None  # a verified edit that fixes some checks: later edits are tried on top of it
+        # Before any edit fixes a check: an edit that undoes what the evidence named and brings the
+        # failing checks much closer (two slips on one check: the named one, and another), with
+        # later edits tried on top of it.  Nothing is named from it unless a pair then passes.
+        near: Optional[Trial] = None
         queue = list(ranked)
         retried: set = set()
         k = -1
@@ -129,12 +136,23 @@ class RepairSearch:
                 if trial.passes == everything and self._guard(trial, passing):
                     solution = [trial]
                     break
+            if base is None and near is not None and not any(edit.overlaps(e) or edit == e for e in near.edits):
+                trial = self._try(near.edits + (edit,), order, near.errors)
+                out.tried += 1
+                if trial.passes == everything and self._guard(trial, passing):
+                    solution = [trial]
+                    break
             if edit in retried:
                 continue  # tried alone before the first fix was found
             trial = self._try((edit,), order)
             out.tried += 1
             if trial.built:
                 singles.append(trial)
+            if near is None and base is None and trial.built and not trial.passes:
+                closeness = self._closeness(trial, failing)
+                if closeness <= NEAR_CLOSENESS / 2 or (closeness <= NEAR_CLOSENESS and any(
+                        confirms(edit, h, ops[edit.operator].undoes) for h in hints)):
+                    near = trial
             if trial.passes and self._guard(trial, passing):
                 if trial.passes == everything:
                     solution = [trial]  # one edit makes every failing check pass: the search is done
