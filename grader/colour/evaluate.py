@@ -35,6 +35,7 @@ import numpy as np
 
 from ..gl.program import ProgramBuildError, build_program
 from ..gl.texel_pass import TexelPass
+from ..model.message import say
 from ..model.shader import ShaderSource
 from ..model.result import Verdict
 from ..model.text import printable
@@ -152,7 +153,7 @@ class BuildFailure:
     """
 
     kind: str
-    message: str
+    message: object  # a message (model/message.py) or the compiler's own text
     verdicts: list[Verdict] = field(default_factory=list)
     log: str = ""
 
@@ -168,7 +169,8 @@ def classify_file_error(exc: ProgramBuildError, student_text: str) -> BuildFailu
     if exc.kind == VerdictKind.LINK_ERROR:
         m = re.search(r"unresolved reference to function [`'\"]?(\w+)", exc.log)
         body = " ".join(v.message for v in exc.verdicts).strip()
-        msg = f"colour.glsl declares `{m.group(1)}` but does not define it" if m else f"colour.glsl does not link: {body}"
+        msg = say("colour.glsl declares `{name}` but does not define it", name=m.group(1)) if m else \
+            say("colour.glsl does not link: {log}", log=body)
         verdicts.append(Verdict(id=VerdictKind.LINK_ERROR, message=msg, stage="fragment", file=STUDENT_FILE))
     grader_errors = []
     for e in parse_errors(exc.log):
@@ -181,17 +183,19 @@ def classify_file_error(exc: ProgramBuildError, student_text: str) -> BuildFailu
     if grader_errors:
         text = " ".join(grader_errors)
         if "main" in text and ("redefin" in text or "redeclar" in text):
-            verdicts.append(_file_verdict("colour.glsl must not define main(): the grader's own test shaders provide it", None))
+            verdicts.append(_file_verdict(say("colour.glsl must not define main(): the grader's own test shaders "
+                                              "provide it"), None))
         elif "glgrade_" in text:
-            verdicts.append(_file_verdict("colour.glsl must not use names starting with glgrade_ (the grader's own)", None))
+            verdicts.append(_file_verdict(say("colour.glsl must not use names starting with glgrade_ (the grader's "
+                                              "own)"), None))
         elif any("syntax error" in m for m in grader_errors) and not verdicts:
-            msg = f"colour.glsl ends inside a definition (is a closing brace missing?): {grader_errors[0]}"
+            msg = say("colour.glsl ends inside a definition (is a closing brace missing?): {log}", log=grader_errors[0])
             verdicts.append(_file_verdict(msg, n_lines))
         elif not verdicts:
             verdicts.append(_file_verdict(grader_errors[0], None))
     if not verdicts:  # a log format we do not know: keep it whole rather than lose it
         verdicts.append(_file_verdict(exc.log.strip(), None))
-    return BuildFailure("student", "colour.glsl did not compile", verdicts, exc.log)
+    return BuildFailure("student", say("colour.glsl did not compile"), verdicts, exc.log)
 
 
 def classify_function_error(exc: ProgramBuildError, function: str) -> BuildFailure:
@@ -200,16 +204,18 @@ def classify_function_error(exc: ProgramBuildError, function: str) -> BuildFailu
     m = re.search(r"unresolved reference to function [`'\"]?(\w+)", exc.log)
     if m:
         missing = m.group(1)
-        what = f"`{sig.declaration}`" if missing == function else f"`{missing}` (which {function} calls)"
-        return BuildFailure("missing", f"colour.glsl declares but does not define {what}.", log=exc.log)
+        what = f"`{sig.declaration}`" if missing == function else say("`{missing}` (which {function} calls)",
+                                                                       missing=missing, function=function)
+        return BuildFailure("missing", say("colour.glsl declares but does not define {what}.", what=what),
+                            log=exc.log)
     errors = [e.message for e in parse_errors(exc.log)]
     first = errors[0] if errors else " ".join(v.message for v in exc.verdicts).strip()
     if first.endswith(":") and len(errors) > 1:  # "no matching function ...; candidates are:" + the candidate
         first = f"{first} {errors[1]}"
     return BuildFailure(
         "missing",
-        f"colour.glsl has no `{sig.declaration}`: it is missing or has another signature "
-        f"(the compiler says: {first}).",
+        say("colour.glsl has no `{declaration}`: it is missing or has another signature (the compiler says: {log}).",
+            declaration=sig.declaration, log=first),
         log=exc.log,
     )
 

@@ -21,6 +21,7 @@ from ..io.shaders import MAX_SHADER_BYTES, decode_shader
 from ..model.errors import LabError, SubmissionFileError
 from ..model.lab import ColourCheck, LabSpec, Tolerance
 from ..model.findings import Finding
+from ..model.message import NOTHING, Message, joined, say
 from ..model.result import CheckResult, Diagnosis, Verdict
 from ..model.verdicts import VerdictKind
 from . import grid as grid_mod
@@ -44,38 +45,43 @@ def _fmt(v) -> str:
 
 
 def _message(function: str, cmp: FunctionComparison, inputs, outputs, reference, graded,
-             tol: Tolerance) -> str:
+             tol: Tolerance) -> Message:
     m = cmp.metrics
     n = m["points"]
     if cmp.verdict == "nan-output":
         where = regions.where_wrong(function, inputs, np.isinf(cmp.error))
-        return (f"{function} produces NaN/Inf at {_fmt(inputs[cmp.worst])} ({m['nonfinite_points']} of the {n} grid "
-                f"points{'; ' + where if where else ''}).")
+        where = say("; {where}", where=where) if where else NOTHING
+        return say("{function} produces NaN/Inf at {at} ({k} of the {n} grid points{where}).", function=function,
+                   at=_fmt(inputs[cmp.worst]), k=m["nonfinite_points"], n=n, where=where)
     if cmp.passed:
-        return f"{function} matches the reference on all {n} grid points (largest error {m['max_error']:.2g})."
+        return say("{function} matches the reference on all {n} grid points (largest error {err:.2g}).",
+                   function=function, n=n, err=m["max_error"])
     i = cmp.worst
-    head = f"{function}{_fmt(inputs[i])} gives {_fmt(outputs[i])} instead of {_fmt(reference[i])}"
+    head = say("{function}{args} gives {got} instead of {want}", function=function, args=_fmt(inputs[i]),
+               got=_fmt(outputs[i]), want=_fmt(reference[i]))
     bad = cmp.error > tol.pixel
     k = int(bad.sum())
     if not k:
-        return (f"{head}: no grid point is off by more than {tol.pixel:g}, but the mean error, "
-                f"{m['mean_error']:.2g}, is above the limit {tol.mean:g}.")
+        return say("{head}: no grid point is off by more than {pixel:g}, but the mean error, {mean:.2g}, is above the "
+                   "limit {limit:g}.", head=head, pixel=tol.pixel, mean=m["mean_error"], limit=tol.mean)
     # Which samples, by how much: the output channels that are off, and where the wrong samples lie.
-    clauses = [f"{k} of the {n} grid points ({100.0 * k / n:.3g}%) are off by more than {tol.pixel:g}"]
+    clauses = [say("{k} of the {n} grid points ({share:.3g}%) are off by more than {pixel:g}", k=k, n=n,
+                   share=100.0 * k / n, pixel=tol.pixel)]
     if np.shape(outputs) == np.shape(inputs) and np.array_equal(outputs, inputs):
-        clauses.insert(0, f"{function} returns its input unchanged")  # the starter's placeholder, say
+        clauses.insert(0, say("{function} returns its input unchanged", function=function))  # the starter's placeholder, say
     clauses += [c for c in (regions.channels_clause(function, regions.channel_errors(function, outputs, reference,
                                                                                      graded), tol.pixel),
                             regions.where_wrong(function, inputs, bad)) if c]
-    return head + "; " + "; ".join(clauses) + "."
+    return say("{head}; {clauses}.", head=head, clauses=joined(clauses, "; "))
 
 
 def _constant_finding(function: str, outputs: np.ndarray) -> Optional[Finding]:
     """A function that returns one value for every input: said first, and no mistake is named."""
     if not is_constant(outputs):
         return None
-    return Finding("constant", f"{function} returns {_fmt(outputs[0])} for every one of the {len(outputs)} grid "
-                               f"points, while the expected values vary.", {"value": _vec(outputs[0])})
+    return Finding("constant", say("{function} returns {value} for every one of the {n} grid points, while the "
+                                   "expected values vary.", function=function, value=_fmt(outputs[0]), n=len(outputs)),
+                   {"value": _vec(outputs[0])})
 
 
 def _failed(check: ColourCheck, message: str, metrics: Optional[dict] = None, time_s: float = 0.0) -> CheckResult:
@@ -103,18 +109,23 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
                            f"{c.function!r} is not a colour-lab function ({', '.join(SIGNATURES)})")
     path = folder / STUDENT_FILE
     if not path.is_file():
-        v = Verdict(id=VerdictKind.MISSING_FILE, message=f"the submission has no {STUDENT_FILE}", file=STUDENT_FILE)
-        return [_failed(c, f"{STUDENT_FILE} is missing, so {c.function} was not tested.") for c in checks], [v]
+        v = Verdict(id=VerdictKind.MISSING_FILE, message=say("the submission has no {file}", file=STUDENT_FILE),
+                    file=STUDENT_FILE)
+        return [_failed(c, say("{file} is missing, so {function} was not tested.", file=STUDENT_FILE,
+                               function=c.function)) for c in checks], [v]
     size = path.stat().st_size
     if size > MAX_SHADER_BYTES:
         v = Verdict(id=VerdictKind.FILE_TOO_LARGE, file=STUDENT_FILE,
-                    message=f"{STUDENT_FILE} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
-        return [_failed(c, f"{STUDENT_FILE} is too large, so {c.function} was not tested.") for c in checks], [v]
+                    message=say("{file} has {size} bytes, more than the {limit} a shader may have", file=STUDENT_FILE,
+                                size=size, limit=MAX_SHADER_BYTES))
+        return [_failed(c, say("{file} is too large, so {function} was not tested.", file=STUDENT_FILE,
+                               function=c.function)) for c in checks], [v]
     try:
         text = decode_shader(path.read_bytes(), STUDENT_FILE)  # a UTF-8 BOM dropped, other encodings refused
     except SubmissionFileError as exc:
         v = Verdict(id=exc.kind, message=str(exc), file=STUDENT_FILE, line=exc.line)
-        return [_failed(c, f"{STUDENT_FILE} is not UTF-8 text, so {c.function} was not tested.") for c in checks], [v]
+        return [_failed(c, say("{file} is not UTF-8 text, so {function} was not tested.", file=STUDENT_FILE,
+                               function=c.function)) for c in checks], [v]
     catalogue = load_catalogue() if diagnose else {}
     if artifacts is not None:
         artifacts = Path(artifacts)
@@ -126,7 +137,8 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
             evaluator.build(text, None)
         except ProgramBuildError as exc:
             failure = classify_file_error(exc, text)
-            return [_failed(c, f"{STUDENT_FILE} did not compile, so {c.function} was not tested.") for c in checks], failure.verdicts
+            return [_failed(c, say("{file} did not compile, so {function} was not tested.", file=STUDENT_FILE,
+                                   function=c.function)) for c in checks], failure.verdicts
         results = [_grade_one(evaluator, lab, c, text, artifacts, diagnose, catalogue) for c in checks]
         if diagnose and repair_budget > 0 and lab.repairs != "off" and not all(r.passed for r in results):
             from .repair import verify_colour_causes  # a passing submission never loads the search

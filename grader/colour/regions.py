@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model.message import N_, Message, joined, say
 from . import expected as exp_mod
 from .compare import pair_errors
 from .grid import FUNCTION_DOMAIN
@@ -24,14 +25,14 @@ KNEE = {"srgb_to_linear": 0.04045, "linear_to_srgb": 0.0031308}
 # A region said to be right must hold at least this many grid points: "right at black" is a
 # single sample and tells the student nothing.
 MIN_RIGHT = 16
-_HUES = ("red", "yellow", "green", "cyan", "blue", "magenta")
+_HUES = tuple(say(h) for h in (N_("red"), N_("yellow"), N_("green"), N_("cyan"), N_("blue"), N_("magenta")))
 
 
 @dataclass(frozen=True)
 class Region:
     """A named set of a grid's samples."""
 
-    words: str  # "inputs whose hue lies between green and cyan (120-180 degrees)"
+    words: Message  # "inputs whose hue lies between green and cyan (120-180 degrees)"
     members: np.ndarray  # (N,) bool
 
 
@@ -43,7 +44,7 @@ def _hue_degrees(rgb: np.ndarray) -> np.ndarray:
     return np.where(chroma > 0.0, exp_mod.expected("rgb_to_hls", x)[:, 0], np.nan)
 
 
-def _sectors(hue: np.ndarray, what: str) -> list[Region]:
+def _sectors(hue: np.ndarray, what) -> list[Region]:
     """The six 60-degree hue sectors and the arcs of two and three of them (a wrong branch of a
     sextant formula covers one or two sectors; a wrong formula for one channel, three)."""
     # Closed arcs: a hue on a boundary (magenta, 300) is in the sectors on both sides of it,
@@ -54,8 +55,8 @@ def _sectors(hue: np.ndarray, what: str) -> list[Region]:
         for k in range(6):
             end = (k + span) % 6
             members = known & (np.mod(np.nan_to_num(hue) - 60.0 * k, 360.0) <= 60.0 * span)
-            out.append(Region(f"{what} between {_HUES[k]} and {_HUES[end]} ({60 * k}-{60 * (k + span)} degrees)",
-                              members))
+            out.append(Region(say("{what} between {a} and {b} ({lo}-{hi} degrees)", what=what, a=_HUES[k],
+                                  b=_HUES[end], lo=60 * k, hi=60 * (k + span)), members))
     return out
 
 
@@ -66,29 +67,30 @@ def regions_for(function: str, inputs: np.ndarray) -> list[Region]:
     if domain == "rgb":
         mx, mn = x.max(axis=1), x.min(axis=1)
         lightness = (mx + mn) / 2.0
-        return [Region("black", mx == 0.0), Region("white", mn == 1.0),
-                Region("the greys (R = G = B)", mx == mn),
-                *_sectors(_hue_degrees(inputs), "the colours whose hue lies"),
-                Region("the lighter colours (lightness above 0.5)", lightness > 0.5),
-                Region("the darker colours (lightness at most 0.5)", lightness <= 0.5)]
+        return [Region(say("black"), mx == 0.0), Region(say("white"), mn == 1.0),
+                Region(say("the greys (R = G = B)"), mx == mn),
+                *_sectors(_hue_degrees(inputs), say("the colours whose hue lies")),
+                Region(say("the lighter colours (lightness above 0.5)"), lightness > 0.5),
+                Region(say("the darker colours (lightness at most 0.5)"), lightness <= 0.5)]
     if domain == "hls":
         h, lightness, s = x[:, 0], x[:, 1], x[:, 2]
-        return [Region("the inputs with a hue outside [0, 360)", (h < 0.0) | (h >= 360.0)),
-                Region("the inputs with a hue within [0, 360)", (h >= 0.0) & (h < 360.0)),
-                *_sectors(np.mod(h, 360.0), "the inputs whose hue lies"),
-                Region("the inputs with S = 0 (greys)", s == 0.0),
-                Region("the inputs with L above 0.5", lightness > 0.5),
-                Region("the inputs with L at most 0.5", lightness <= 0.5)]
+        return [Region(say("the inputs with a hue outside [0, 360)"), (h < 0.0) | (h >= 360.0)),
+                Region(say("the inputs with a hue within [0, 360)"), (h >= 0.0) & (h < 360.0)),
+                *_sectors(np.mod(h, 360.0), say("the inputs whose hue lies")),
+                Region(say("the inputs with S = 0 (greys)"), s == 0.0),
+                Region(say("the inputs with L above 0.5"), lightness > 0.5),
+                Region(say("the inputs with L at most 0.5"), lightness <= 0.5)]
     if domain == "channel":
         knee = KNEE[function]
-        return [Region(f"the inputs with every channel at most {knee:g} (the linear segment)",
+        return [Region(say("the inputs with every channel at most {knee:g} (the linear segment)", knee=knee),
                        np.all(x <= knee, axis=1)),
-                Region(f"the inputs with a channel above {knee:g} (the power segment)", np.any(x > knee, axis=1)),
-                Region("0 and 1", np.all((x == 0.0) | (x == 1.0), axis=1))]
-    return [Region("black (X = Y = Z = 0)", x.sum(axis=1) == 0.0)]  # xyz
+                Region(say("the inputs with a channel above {knee:g} (the power segment)", knee=knee),
+                       np.any(x > knee, axis=1)),
+                Region(say("0 and 1"), np.all((x == 0.0) | (x == 1.0), axis=1))]
+    return [Region(say("black (X = Y = Z = 0)"), x.sum(axis=1) == 0.0)]  # xyz
 
 
-def where_wrong(function: str, inputs: np.ndarray, bad: np.ndarray) -> str | None:
+def where_wrong(function: str, inputs: np.ndarray, bad: np.ndarray) -> Message | None:
     """A clause on where the wrong samples (``bad``, (N,) bool) are, or None when no region says it.
 
     The smallest region holding every wrong sample, if it is not the whole grid; else the
@@ -102,12 +104,12 @@ def where_wrong(function: str, inputs: np.ndarray, bad: np.ndarray) -> str | Non
     if holding:
         r = min(holding, key=lambda r: int(r.members.sum()))
         k, m = int(bad.sum()), int(r.members.sum())
-        share = "every one of them" if k == m else f"{k} of its {m} grid points"
-        return f"all the wrong values are at {r.words}: {share}"
+        share = say("every one of them") if k == m else say("{k} of its {m} grid points", k=k, m=m)
+        return say("all the wrong values are at {region}: {share}", region=r.words, share=share)
     right = [r for r in regions if not (bad & r.members).any() and int(r.members.sum()) >= MIN_RIGHT]
     if right:
         r = max(right, key=lambda r: int(r.members.sum()))
-        return f"the values at {r.words} are right ({int(r.members.sum())} grid points)"
+        return say("the values at {region} are right ({n} grid points)", region=r.words, n=int(r.members.sum()))
     return None
 
 
@@ -125,7 +127,7 @@ def channel_errors(function: str, outputs: np.ndarray, reference: np.ndarray, gr
     return out
 
 
-def channels_clause(function: str, errors: dict[str, float], pixel: float) -> str | None:
+def channels_clause(function: str, errors: dict[str, float], pixel: float) -> Message | None:
     """"only M is off (by up to 0.5); C and Y are right", or None for a one-channel output."""
     if len(errors) < 2:
         return None
@@ -139,14 +141,17 @@ def channels_clause(function: str, errors: dict[str, float], pixel: float) -> st
     wrong = [n for n in names if off(n)]
     if not wrong:
         return None
-    parts = [f"{n} by up to {errors[n]:.3g}{' degrees' if hue is not None and names.index(n) == hue else ''}"
+    parts = [say("{channel} by up to {error:.3g} degrees", channel=n, error=errors[n])
+             if hue is not None and names.index(n) == hue else say("{channel} by up to {error:.3g}", channel=n,
+                                                                   error=errors[n])
              for n in wrong]
     right = [n for n in names if not off(n)]
-    text = "off: " + ", ".join(parts)
+    text = say("off: {parts}", parts=joined(parts, ", "))
     if right:
-        text += "; " + _and(right) + (" is" if len(right) == 1 else " are") + " right"
+        text = say("{text}; {channels} is right", text=text, channels=right[0]) if len(right) == 1 else \
+            say("{text}; {channels} are right", text=text, channels=_and(right))
     return text
 
 
-def _and(words: list[str]) -> str:
-    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
+def _and(words: list[str]) -> Message:
+    return say("{some} and {last}", some=", ".join(words[:-1]), last=words[-1])

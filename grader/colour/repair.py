@@ -17,6 +17,7 @@ from ..io.glsl_ast import parse
 from . import grid as grid_mod
 from .compare import compare_values, expected_on_grid, tolerance_for
 from .evaluate import STUDENT_FILE
+from ..model.message import say
 
 MAX_TRIALS = 200
 
@@ -38,8 +39,8 @@ def verify_colour_causes(evaluator, checks, results: list, text: str, budget_s: 
     passing = [r for r in results if r.passed and not r.hidden]
     tree = parse(text, STUDENT_FILE)
     if not tree.ok:
-        notes.append(f"repair search: {STUDENT_FILE}:{tree.error_line} could not be parsed, so the causes named "
-                     "are the catalogue's, not verified by an edit")
+        notes.append(say("repair search: {where} could not be parsed, so the causes named are the catalogue's, not "
+                         "verified by an edit", where=STUDENT_FILE + ":" + str(tree.error_line)))
         return results
     wanted = {by_id[r.id].function for r in failing}
     ops = operators()

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..compare.metrics import Comparison
 from ..model.findings import Finding
+from ..model.message import say
 
 
 @dataclass(frozen=True)
@@ -48,12 +49,12 @@ class AlphaSample:
                    float(m.get("max_error", np.inf)), float(m.get("bad_fraction", 1.0)))
 
 
-def _value(x: float) -> str:
-    return f"{x:.2f}"
+def _value(x: float):
+    return say("{x:.2f}", x=x)
 
 
-def _range(lo: float, hi: float) -> str:
-    return _value(lo) if abs(hi - lo) < 0.5 / 255 else f"{_value(lo)} to {_value(hi)}"
+def _range(lo: float, hi: float):
+    return _value(lo) if abs(hi - lo) < 0.5 / 255 else say("{lo:.2f} to {hi:.2f}", lo=lo, hi=hi)
 
 
 def alpha_finding(samples: list[AlphaSample], outputs: dict[str, Optional[tuple[str, str]]]) -> Optional[Finding]:
@@ -74,21 +75,22 @@ def alpha_finding(samples: list[AlphaSample], outputs: dict[str, Optional[tuple[
     hi = max(s.student_max for s in wrong)
     asked = _range(min(s.reference_min for s in wrong), max(s.reference_max for s in wrong))
     if output is not None and output[1] in ("vec3", "vec2", "float"):
-        written = (f"Your fragment output `{output[0]}` is a {output[1]}, so the alpha channel is never written "
-                   f"(the driver leaves {_range(lo, hi)})")
-        advice = f"declare `out vec4 {output[0]};` and write vec4(colour, material.diffuse.a)"
+        written = say("Your fragment output `{name}` is a {type}, so the alpha channel is never written (the driver "
+                      "leaves {range})", name=output[0], type=output[1], range=_range(lo, hi))
+        advice = say("declare `out vec4 {name};` and write vec4(colour, material.diffuse.a)", name=output[0])
     elif abs(hi - lo) < 0.5 / 255:
-        written = f"Your shader writes alpha {_value(lo)} on every pixel"
-        advice = "write vec4(colour, material.diffuse.a)"
+        written = say("Your shader writes alpha {alpha} on every pixel", alpha=_value(lo))
+        advice = say("write vec4(colour, material.diffuse.a)")
     else:
-        written = (f"Your shader writes an alpha that changes across the surface, from {_value(lo)} to "
-                   f"{_value(hi)}")
-        advice = ("set it on its own, vec4(colour, material.diffuse.a): a vec4 sum of the lighting terms "
-                  "adds up their alphas too")
-    where = "every check" if len(wrong) == len(samples) else f"{len(wrong)} of {len(samples)} checks"
-    message = (f"{written}; the contract asks for the material's diffuse alpha, material.diffuse.a "
-               f"({asked} in these scenes): {advice}. The colours are graded on R, G, B alone; "
-               f"the alpha differs on {where}.")
+        written = say("Your shader writes an alpha that changes across the surface, from {lo:.2f} to {hi:.2f}",
+                      lo=lo, hi=hi)
+        advice = say("set it on its own, vec4(colour, material.diffuse.a): a vec4 sum of the lighting terms adds up "
+                     "their alphas too")
+    where = say("every check") if len(wrong) == len(samples) else say("{n} of {total} checks", n=len(wrong),
+                                                                      total=len(samples))
+    message = say("{written}; the contract asks for the material's diffuse alpha, material.diffuse.a ({asked} in "
+                  "these scenes): {advice}. The colours are graded on R, G, B alone; the alpha differs on {where}.",
+                  written=written, asked=asked, advice=advice, where=where)
     evidence = {
         "checks": [s.check for s in wrong if not s.hidden], "student_min": lo, "student_max": hi,
         "largest_error": max(s.max_error for s in wrong),

@@ -25,11 +25,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
+from ..model.message import NOTHING, Message, joined, say
 from .fitting import Fit, attenuation_text
 from .probing import RESPONDS, Observation
 
-TERM_WORDS = {"specular": "Your highlight", "diffuse": "Your diffuse term", "ambient": "Your ambient term",
-              "emission": "Your emission term", "full": "Your picture"}
+TERM_WORDS = {"specular": say("Your highlight"), "diffuse": say("Your diffuse term"),
+              "ambient": say("Your ambient term"), "emission": say("Your emission term"), "full": say("Your picture")}
 # The inputs a term's own picture must respond to.
 OWN_INPUTS = {
     "ambient": ("material.ambient", "lights.ambient", "globalAmbient"),
@@ -48,9 +49,9 @@ IGNORED_INPUT_FAMILIES = {
 # read it either (probing Nmatrix means providing it, which changes no mutant).
 NMATRIX_MUTANTS = ("normal-matrix-uniform-missing",)
 _MISSING_WORDS = {
-    "emission-missing": "the material's emission is missing (it is added once, unaffected by any light).",
-    "ambient-missing-global": "the global ambient term globalAmbient * material.ambient is missing.",
-    "ambient-missing-light": "each light's ambient term lights[i].ambient * material.ambient is missing.",
+    "emission-missing": say("the material's emission is missing (it is added once, unaffected by any light)."),
+    "ambient-missing-global": say("the global ambient term globalAmbient * material.ambient is missing."),
+    "ambient-missing-light": say("each light's ambient term lights[i].ambient * material.ambient is missing."),
 }
 # An exponent or a coefficient "equals" the scene's within this relative margin.
 SAME_VALUE = 0.1
@@ -61,14 +62,10 @@ class Finding:
     """One thing found about a failing check, with the kinds of evidence behind it."""
 
     id: str  # a mistake (family) id, or "input-sensitivity" / "fitted-model" for a plain observation
-    message: str
+    message: Message  # the sentence a student reads (model/message.py)
     evidence: tuple[str, ...]  # "probing", "fitting", "catalogue"
     names_mistake: bool = True
     figures: tuple[tuple[str, object], ...] = ()  # what was measured, for reports (JSON-able)
-
-
-def _g(x: float) -> str:
-    return f"{x:.3g}"
 
 
 def _same(a: float, b: float) -> bool:
@@ -87,9 +84,11 @@ def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...], local_
     out = []
     if best is not None and best.viewer != scene_viewer:
         # The picture is explained only from the other viewer: no claim about the exponent.
-        want = "normalize(-P), the direction to the eye" if local_viewer else "(0, 0, 1)"
-        return [Finding("viewer-mode-wrong", f"Your highlight is the one seen by a {best.viewer} viewer; this scene "
-                        f"has localViewer = {str(local_viewer).lower()}, so v is {want}.", ("fitting",))]
+        want = say("normalize(-P), the direction to the eye") if local_viewer else say("(0, 0, 1)")
+        viewer = say("local") if best.viewer == "local" else say("infinite")
+        return [Finding("viewer-mode-wrong", say("Your highlight is the one seen by a {viewer} viewer; this scene has "
+                                                 "localViewer = {flag}, so v is {want}.", viewer=viewer,
+                                                 flag=str(local_viewer).lower(), want=want), ("fitting",))]
     blinn = _best(fits, "highlight", "blinn", viewer=scene_viewer)
     phong = _best(fits, "highlight", "phong", viewer=scene_viewer)
     shin = obs.get("material.shininess")
@@ -97,35 +96,39 @@ def _highlight_family(obs: dict[str, Observation], fits: tuple[Fit, ...], local_
     # only when it reproduces the picture at most half as far off as the best Blinn fit.
     if phong is not None and (blinn is None or phong.error <= 0.5 * blinn.error):
         k, s = phong.value("k"), phong.value("shininess")
-        exponent = "" if _same(k, s) else f" (its exponent is {_g(k)}; the material's shininess is {_g(s)})"
+        exponent = NOTHING if _same(k, s) else say(" (its exponent is {k:.3g}; the material's shininess is {s:.3g})",
+                                                    k=k, s=s)
         out.append(Finding("specular-phong-reflect",
-                           f"Your highlight falls off like Phong's (r . v)^{_g(k)}, not Blinn-Phong's "
-                           f"(n . h)^shininess{exponent}: use h = normalize(l + v) and pow(max(dot(n, h), 0), "
-                           "material.shininess).", ("fitting",)))
+                           say("Your highlight falls off like Phong's (r . v)^{k:.3g}, not Blinn-Phong's "
+                               "(n . h)^shininess{exponent}: use h = normalize(l + v) and pow(max(dot(n, h), 0), "
+                               "material.shininess).", k=k, exponent=exponent), ("fitting",)))
         return out
     if shin is not None and shin.ignores:
         if blinn is not None and _same(blinn.value("k"), 1.0):
-            out.append(Finding("shininess-ignored", "Your highlight does not change with material.shininess and "
-                               "falls off like (n . h)^1: raise it to the shininess, "
-                               "pow(max(dot(n, h), 0), material.shininess).", ("probing", "fitting")))
+            out.append(Finding("shininess-ignored", say("Your highlight does not change with material.shininess and "
+                                                        "falls off like (n . h)^1: raise it to the shininess, "
+                                                        "pow(max(dot(n, h), 0), material.shininess)."),
+                               ("probing", "fitting")))
         elif blinn is not None:
-            out.append(Finding("shininess-fixed", f"Your highlight does not change with material.shininess and "
-                               f"falls off like (n . h)^{_g(blinn.value('k'))}; the material's shininess is "
-                               f"{_g(blinn.value('shininess'))}: use material.shininess as the exponent.",
+            out.append(Finding("shininess-fixed", say("Your highlight does not change with material.shininess and "
+                                                      "falls off like (n . h)^{k:.3g}; the material's shininess is "
+                                                      "{s:.3g}: use material.shininess as the exponent.",
+                                                      k=blinn.value("k"), s=blinn.value("shininess")),
                                ("probing", "fitting")))
         else:
             # Without a fit the highlight may be missing altogether: the family needs the
             # highlight itself to respond to material.specular about as the reference's does.
             spec = obs.get("material.specular")
             if spec is not None and spec.reference_responds and spec.student >= 0.5 * spec.reference:
-                out.append(Finding("shininess-fixed", "Your highlight does not change with material.shininess: "
-                                   "the exponent must be material.shininess.", ("probing",)))
+                out.append(Finding("shininess-fixed", say("Your highlight does not change with material.shininess: "
+                                                          "the exponent must be material.shininess."), ("probing",)))
         return out
     responds = shin is not None and not shin.ignores and shin.student >= RESPONDS
     if responds and blinn is not None and not _same(blinn.value("k"), blinn.value("shininess")):
-        out.append(Finding("shininess-scaled", f"Your highlight falls off like (n . h)^{_g(blinn.value('k'))}; "
-                           f"the material's shininess is {_g(blinn.value('shininess'))}: the exponent is "
-                           "material.shininess itself.", ("fitting", "probing")))
+        out.append(Finding("shininess-scaled", say("Your highlight falls off like (n . h)^{k:.3g}; the material's "
+                                                   "shininess is {s:.3g}: the exponent is material.shininess itself.",
+                                                   k=blinn.value("k"), s=blinn.value("shininess")),
+                           ("fitting", "probing")))
     return out
 
 
@@ -133,39 +136,42 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
     out = []
     d = obs.get("directional.attenuation")
     if d is not None and d.responds_where_reference_cannot:
-        how, evidence = "", ("probing",)
+        how, evidence = NOTHING, ("probing",)
         for i, li in enumerate(lights):
             if li.kind != "directional":
                 continue
             const = _best(fits, "attenuation", "constant", light=i)
             kc, kl, kq = li.constant_attenuation, li.linear_attenuation, li.quadratic_attenuation
             if const is not None and _same(const.value("a"), 1.0 / (kc + kl + kq)):
-                how = (f" (light {i} is scaled by {_g(const.value('a'))} = 1 / (kc + kl + kq) everywhere, "
-                       "as if it were at distance 1)")
+                how = say(" (light {i} is scaled by {a:.3g} = 1 / (kc + kl + kq) everywhere, as if it were at "
+                          "distance 1)", i=i, a=const.value("a"))
                 evidence = ("probing", "fitting")
                 break
         out.append(Finding("attenuation-on-directional",
-                           f"Your picture changes with the attenuation coefficients of a directional light{how}; "
-                           "OpenGL attenuates only positional lights (position.w != 0): a directional light's "
-                           "attenuation is 1.", evidence))
+                           say("Your picture changes with the attenuation coefficients of a directional light{how}; "
+                               "OpenGL attenuates only positional lights (position.w != 0): a directional light's "
+                               "attenuation is 1.", how=how), evidence))
     a = obs.get("lights.attenuation")
     if a is not None and a.ignores:
         unattenuated = [f for f in fits if f.part == "attenuation" and f.model == "constant" and f.explains
                         and _same(f.value("a"), 1.0)]
         shaped = [f for f in fits if f.part == "attenuation" and f.model == "inverse-quadratic" and f.explains]
         if unattenuated or ("attenuation-missing" in catalogue_ids and not shaped):
-            out.append(Finding("attenuation-missing", "Your picture does not change with the attenuation "
-                               "coefficients of the positional lights, and they are not attenuated at all: multiply "
-                               "each one's contribution by 1 / (kc + kl*d + kq*d*d).",
+            out.append(Finding("attenuation-missing", say("Your picture does not change with the attenuation "
+                                                          "coefficients of the positional lights, and they are not "
+                                                          "attenuated at all: multiply each one's contribution by "
+                                                          "1 / (kc + kl*d + kq*d*d)."),
                                ("probing", "fitting") if unattenuated else ("probing",)))
         else:
-            how = ""
+            how = NOTHING
             if shaped:
                 q = min(shaped, key=lambda f: f.error)
-                how = f" (light {q.light} falls off like {attenuation_text(q.value('c'), q.value('l'), q.value('q'))})"
-            out.append(Finding("attenuation-coefficients-ignored", "Your picture does not change with the "
-                               f"attenuation coefficients of the positional lights{how}: the attenuation is "
-                               "1 / (kc + kl*d + kq*d*d) with the light's own kc, kl and kq.",
+                how = say(" (light {i} falls off like {formula})", i=q.light,
+                          formula=attenuation_text(q.value("c"), q.value("l"), q.value("q")))
+            out.append(Finding("attenuation-coefficients-ignored",
+                               say("Your picture does not change with the attenuation coefficients of the positional "
+                                   "lights{how}: the attenuation is 1 / (kc + kl*d + kq*d*d) with the light's own kc, "
+                                   "kl and kq.", how=how),
                                ("probing", "fitting") if shaped else ("probing",)))
     elif a is not None:
         for i, li in enumerate(lights):
@@ -184,9 +190,9 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
                    for g, w in zip(got, want)):
                 continue
             out.append(Finding("attenuation-wrong-form",
-                               f"Light {i} falls off like {attenuation_text(*got)} in your picture; its "
-                               f"attenuation is {attenuation_text(*want)} (1 / (kc + kl*d + kq*d*d), d the "
-                               "distance to the light).",
+                               say("Light {i} falls off like {got} in your picture; its attenuation is {want} "
+                                   "(1 / (kc + kl*d + kq*d*d), d the distance to the light).", i=i,
+                                   got=attenuation_text(*got), want=attenuation_text(*want)),
                                ("probing", "fitting")))
             break
     return out
@@ -220,13 +226,18 @@ def _leaks(term: str, obs: dict[str, Observation]) -> list[Finding]:
         elif own_light is not None and own_light.ignores and probe == f"lights.{other}":
             wrong_light.append(other)
     found = [Finding(f"{other}-uses-material-{term}",
-                     f"With only material.{term} non-zero, your picture changes with {' and '.join(inputs)}: "
-                     f"your {other} term uses material.{term}; it is material.{other} times the lights' "
-                     f"{other} colour" + (" and globalAmbient." if other == "ambient" else "."), ("probing",))
+                     (say("With only material.{term} non-zero, your picture changes with {inputs}: your {other} term "
+                          "uses material.{term}; it is material.{other} times the lights' {other} colour and "
+                          "globalAmbient.", term=term, other=other, inputs=joined(inputs, " and "))
+                      if other == "ambient" else
+                      say("With only material.{term} non-zero, your picture changes with {inputs}: your {other} term "
+                          "uses material.{term}; it is material.{other} times the lights' {other} colour.",
+                          term=term, other=other, inputs=joined(inputs, " and "))), ("probing",))
              for other, inputs in out.items()]
     found += [Finding(f"{term}-uses-light-{other}",
-                      f"{TERM_WORDS[term]} changes with the lights' {other} colour, not their {term} colour: "
-                      f"it is material.{term} times lights[i].{term}.", ("probing",))
+                      say("{words} changes with the lights' {other} colour, not their {term} colour: it is "
+                          "material.{term} times lights[i].{term}.", words=TERM_WORDS[term], other=other, term=term),
+                      ("probing",))
               for other in wrong_light]
     return found
 
@@ -235,7 +246,7 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
               catalogue_ids: tuple[str, ...] = (), local_viewer: bool = False) -> tuple[Finding, ...]:
     """Families and plain observations for one failing check (``catalogue_ids``: what the catalogue ranked)."""
     obs = {o.probe: o for o in observations}
-    words = TERM_WORDS.get(term, "Your picture")
+    words = TERM_WORDS.get(term, TERM_WORDS["full"])
     families: list[Finding] = []
     own = [obs[p] for p in OWN_INPUTS.get(term, ()) if p in obs]
     crossed = [o for o in observations if o.probe.startswith("cross.") and o.responds_where_reference_cannot]
@@ -244,25 +255,29 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         for o in crossed:
             field = o.probe.removeprefix("cross.material.")
             families.append(Finding(f"{term}-uses-material-{field}",
-                                    f"{words} changes with material.{field}, not material.{term}: the {term} "
-                                    f"term is material.{term} times the lights' {term} colour.", ("probing",)))
+                                    say("{words} changes with material.{field}, not material.{term}: the {term} "
+                                        "term is material.{term} times the lights' {term} colour.", words=words,
+                                        field=field, term=term), ("probing",)))
     elif own and all(o.ignores for o in own):
-        inputs = ", ".join(o.input for o in own)
-        families.append(Finding(f"{term}-missing", f"{words} does not change with {inputs}: the {term} term is "
-                                "missing (or multiplied by zero).", ("probing",)))
+        inputs = joined([o.input for o in own], ", ")
+        families.append(Finding(f"{term}-missing", say("{words} does not change with {inputs}: the {term} term is "
+                                                       "missing (or multiplied by zero).", words=words, inputs=inputs,
+                                                       term=term), ("probing",)))
     if term in ("specular", "full"):
         families += _highlight_family(obs, fits, local_viewer)
     families += _attenuation_family(obs, fits, lights, catalogue_ids)
     families += _leaks(term, obs)
     spot = obs.get("lights.spotExponent")
     if spot is not None and spot.ignores:
-        families.append(Finding("spot-exponent-ignored", "The spot exponent has no effect on your picture: inside "
-                                "the cone the spot factor is pow(max(dot(-l, spotDirection), 0), spotExponent).",
+        families.append(Finding("spot-exponent-ignored", say("The spot exponent has no effect on your picture: inside "
+                                                             "the cone the spot factor is "
+                                                             "pow(max(dot(-l, spotDirection), 0), spotExponent)."),
                                 ("probing",)))
     emission_att = obs.get("lights.attenuation")
     if term == "emission" and emission_att is not None and emission_att.responds_where_reference_cannot:
-        families.append(Finding("emission-attenuated", "Your emission changes with the lights' attenuation: "
-                                "emission is added once, outside the light loop, and never attenuated.",
+        families.append(Finding("emission-attenuated", say("Your emission changes with the lights' attenuation: "
+                                                           "emission is added once, outside the light loop, and "
+                                                           "never attenuated."),
                                 ("probing",)))
     for field, other in (("diffuse", "specular"), ("specular", "diffuse")):
         m, li, whole = obs.get(f"material.{field}"), obs.get(f"lights.{field}"), obs.get(f"term.{field}")
@@ -271,19 +286,20 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
         confirmed = obs.get(f"term.{other}") is not None and obs[f"term.{other}"].alike
         if term == "full" and confirmed and ((whole is not None and whole.ignores)
                                              or (m is not None and li is not None and m.ignores and li.ignores)):
-            families.append(Finding(f"{field}-missing", f"{words} does not change with material.{field} or the "
-                                    f"lights' {field} colour: the {field} term is missing (or multiplied by zero).",
+            families.append(Finding(f"{field}-missing", say("{words} does not change with material.{field} or the "
+                                                            "lights' {field} colour: the {field} term is missing (or "
+                                                            "multiplied by zero).", words=words, field=field),
                                     ("probing",)))
     for probe, fid in IGNORED_INPUT_FAMILIES.items():
         o = obs.get(probe)
         if o is not None and o.ignores and not any(f.id == f"{term}-missing" for f in families):
-            families.append(Finding(fid, f"{words} does not change with {o.input}; the reference's does: "
-                                    f"{_MISSING_WORDS[fid]}", ("probing",)))
+            families.append(Finding(fid, say("{words} does not change with {input}; the reference's does: {missing}",
+                                             words=words, input=o.input, missing=_MISSING_WORDS[fid]), ("probing",)))
     nm = obs.get("Nmatrix")
     if nm is not None and nm.responds_where_reference_cannot:
-        families.append(Finding("normal-matrix-uniform-missing", "Your shader reads Nmatrix, which this lab does "
-                                "not provide (it stays zero); your picture changes when it is given: derive the "
-                                "normal matrix in the shader, transpose(inverse(mat3(VMmatrix))).", ("probing",)))
+        families.append(Finding("normal-matrix-uniform-missing", say(
+            "Your shader reads Nmatrix, which this lab does not provide (it stays zero); your picture changes when it "
+            "is given: derive the normal matrix in the shader, transpose(inverse(mat3(VMmatrix)))."), ("probing",)))
     # Several families from one probe would contradict each other; keep the first per id.
     seen, named = set(), []
     for f in families:
@@ -300,11 +316,13 @@ def recognise(term: str, observations: tuple[Observation, ...], fits: tuple[Fit,
             continue
         figures = (("probe", o.probe), ("student_response", o.student), ("reference_response", o.reference))
         if o.ignores:
-            plain.append(Finding("input-sensitivity", f"{words} does not change with {o.input}; the reference's does.",
+            plain.append(Finding("input-sensitivity", say("{words} does not change with {input}; the reference's does.",
+                                                          words=words, input=o.input),
                                  ("probing",), False, figures))
         elif o.responds_where_reference_cannot:
-            plain.append(Finding("input-sensitivity", f"{words} changes with {o.input}, which cannot change the "
-                                 "reference's.", ("probing",), False, figures))
+            plain.append(Finding("input-sensitivity", say("{words} changes with {input}, which cannot change the "
+                                                          "reference's.", words=words, input=o.input),
+                                 ("probing",), False, figures))
     if not named:
         plain += _fitted_models(fits, local_viewer)
     return tuple(named + plain)
@@ -317,13 +335,14 @@ def _fitted_models(fits: tuple[Fit, ...], local_viewer: bool) -> list[Finding]:
     best = _best(fits, "highlight")
     if best is not None and best.viewer == scene_viewer:
         base = "n . h" if best.model == "blinn" else "r . v"
-        out.append(Finding("fitted-model", f"Your highlight falls off like ({base})^{_g(best.value('k'))}; "
-                           f"the material's shininess is {_g(best.value('shininess'))}.", ("fitting",), False,
+        out.append(Finding("fitted-model", say("Your highlight falls off like ({base})^{k:.3g}; the material's "
+                                               "shininess is {s:.3g}.", base=base, k=best.value("k"),
+                                               s=best.value("shininess")), ("fitting",), False,
                            tuple(best.parameters) + (("model", best.model), ("error", best.error))))
     for f in fits:
         if f.part == "attenuation" and f.model == "inverse-quadratic" and f.explains:
-            out.append(Finding("fitted-model", f"Light {f.light} falls off like "
-                               f"{attenuation_text(f.value('c'), f.value('l'), f.value('q'))} in your picture.",
+            out.append(Finding("fitted-model", say("Light {i} falls off like {formula} in your picture.", i=f.light,
+                                                   formula=attenuation_text(f.value("c"), f.value("l"), f.value("q"))),
                                ("fitting",),
                                False, tuple(f.parameters) + (("light", f.light), ("error", f.error))))
     return out

@@ -24,6 +24,7 @@ import numpy as np
 from ..compare.masks import CompareMasks
 from ..compare.metrics import RGB, channel_max, compare_images
 from ..model.lab import Tolerance
+from ..model.message import literal
 from ..model.result import Diagnosis
 
 # A mutant "resembles" the student's image when the comparison against it is at most
@@ -59,7 +60,7 @@ def naming_limit(reference_severity: float) -> float:
 def explanation(mutant_id: str, message: str, severity: float, distance: float | None = None,
                 reference_distance: float | None = None) -> Diagnosis:
     """A candidate diagnosis, worded by how well the mutant reproduces the output (``severity``)."""
-    return Diagnosis(mutant_id, message, distance=distance, reference_distance=reference_distance,
+    return Diagnosis(mutant_id, literal(message), distance=distance, reference_distance=reference_distance,
                      confidence=confidence_of(severity), severity=severity)
 
 

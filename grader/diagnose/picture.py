@@ -12,6 +12,7 @@ import numpy as np
 from ..compare.metrics import channel_max
 from ..model.findings import Finding
 from ..model.lab import Tolerance
+from ..model.message import say
 
 # The reference counts as lit where a pixel's brightest channel exceeds the check's
 # per-pixel threshold; the student's image is black when none of its pixels does.
@@ -20,8 +21,8 @@ from ..model.lab import Tolerance
 FLAT_SPAN = 4.0
 
 
-def _level(x: float) -> str:
-    return f"{x * 255:.0f}/255"
+def _level(x: float):
+    return say("{v:.0f}/255", v=x * 255)
 
 
 def _span(a: np.ndarray) -> float:
@@ -38,7 +39,7 @@ def _at(image: np.ndarray, index: np.ndarray) -> np.ndarray:
 
 
 def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare: np.ndarray,
-                     tol: Tolerance, what: str, objects: np.ndarray | None = None) -> list[Finding]:
+                     tol: Tolerance, what, objects: np.ndarray | None = None) -> list[Finding]:
     """``what`` names the picture for the student ("the specular term", "the full lighting");
     ``objects`` (the probe's object id per pixel) lets "one flat colour" hold per object, as
     an unlit shader paints each object its own material colour."""
@@ -54,9 +55,9 @@ def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare
     if lit and float(s_bright.max()) <= tol.pixel:
         return [Finding(
             "black",
-            f"Your image of {what} is black on all {n:,} compared pixels, where the reference's is lit on "
-            f"{lit:,} of them (up to {_level(float(r_bright.max()))}): your shader adds no light to {what} "
-            f"in this scene.",
+            say("Your image of {what} is black on all {n:,} compared pixels, where the reference's is lit on "
+                "{lit:,} of them (up to {level}): your shader adds no light to {what} in this scene.", what=what,
+                n=n, lit=lit, level=_level(float(r_bright.max()))),
             {"compared_pixels": n, "reference_lit_pixels": lit, "student_max": float(s_bright.max()),
              "reference_max": float(r_bright.max())})]
     ids = _at(objects, index) if objects is not None else np.zeros(len(s), dtype=int)
@@ -69,12 +70,14 @@ def picture_findings(student_rgb: np.ndarray, reference_rgb: np.ndarray, compare
     if s_span <= tol.pixel and r_span >= FLAT_SPAN * tol.pixel:
         if len(groups) == 1:
             colour = tuple(round(float(c) * 255) for c in s.mean(axis=0))
-            flat = f"one flat colour, RGB {colour[0]}/{colour[1]}/{colour[2]} of 255, on every compared pixel"
+            flat = say("one flat colour, RGB {r}/{g}/{b} of 255, on every compared pixel", r=colour[0], g=colour[1],
+                       b=colour[2])
         else:
-            flat = f"one flat colour on each of its {len(groups)} objects"
+            flat = say("one flat colour on each of its {n} objects", n=len(groups))
         return [Finding(
             "constant",
-            f"Your image of {what} is {flat}, while the reference's shading varies by up to {_level(r_span)}: "
-            f"your colour does not change across a surface, so it depends on neither the normal nor the position.",
+            say("Your image of {what} is {flat}, while the reference's shading varies by up to {level}: your colour "
+                "does not change across a surface, so it depends on neither the normal nor the position.", what=what,
+                flat=flat, level=_level(r_span)),
             {"compared_pixels": n, "objects": len(groups), "reference_span": r_span})]
     return []

@@ -49,7 +49,11 @@ from typing import Optional
 import numpy as np
 
 from ..compare.metrics import channel_max
+from ..model.message import N_, say
 from ..model.scene import Lighting, Material
+
+# The colours a probe names in words ("the lights' diffuse colour"), for the catalogue.
+COLOUR_WORDS = (N_("ambient"), N_("diffuse"), N_("specular"))
 
 RESPONDS = 1.0 / 255.0
 IGNORES_RATIO = 0.05
@@ -75,7 +79,7 @@ class Probe:
     """One changed input: the uniforms to draw with, and what it is called for the student."""
 
     id: str  # stable id, e.g. "material.shininess", "cross.material.specular"
-    input: str  # the input in the student's words, e.g. "material.shininess"
+    input: object  # the input in the student's words (a GLSL name, or a message: model/message.py)
     uniforms: tuple[str, ...]  # uniform names it changes (a program without any active ignores it)
     lighting: Lighting
     materials: tuple[Material, ...]
@@ -165,38 +169,38 @@ def plan_probes(lighting: Lighting, materials, *, lab_provides_nmatrix: bool = T
     lights = lighting.lights
     for f, glsl in (("ambient", "ambient"), ("diffuse", "diffuse"), ("specular", "specular")):
         if any(_nonzero(getattr(li, f)) for li in lights):
-            add(f"lights.{f}", f"the lights' {f} colour (lights[i].{glsl})", _light_uniforms(glsl),
+            add(f"lights.{f}", say("the lights' {f} colour (lights[i].{glsl})", f=say(f), glsl=glsl), _light_uniforms(glsl),
                 lit=_set_lights(lighting, lambda li: True, **{f: lambda li, f=f: _scaled(getattr(li, f), 0.5)}))
     for f in ("diffuse", "specular"):
         # A whole term at once, its material and its lights' colour halved (one render tells
         # a missing term on a full-lighting check).
         if any(_nonzero(getattr(m, f)) for m in materials) and any(_nonzero(getattr(li, f)) for li in lights):
-            add(f"term.{f}", f"material.{f} or the lights' {f} colour", [f"material.{f}"] + list(_light_uniforms(f)),
+            add(f"term.{f}", say("material.{f} or the lights' {word} colour", f=f, word=say(f)), [f"material.{f}"] + list(_light_uniforms(f)),
                 lit=_set_lights(lighting, lambda li: True, **{f: lambda li, f=f: _scaled(getattr(li, f), 0.5)}),
                 mats=_set_materials(materials, **{f: lambda m, f=f: _scaled(getattr(m, f), 0.5)}))
     if lights:
-        add("lights.position", "the lights' position (lights[i].position)", _light_uniforms("position"),
+        add("lights.position", say("the lights' position (lights[i].position)"), _light_uniforms("position"),
             lit=_set_lights(lighting, lambda li: True, position=_moved))
     positional = lambda li: li.position[3] != 0.0  # noqa: E731
     directional = lambda li: li.position[3] == 0.0  # noqa: E731
     spot = lambda li: li.spot_cutoff != 180.0  # noqa: E731
     att = ("constantAttenuation", "linearAttenuation", "quadraticAttenuation")
     if any(positional(li) for li in lights):
-        add("lights.attenuation", "the attenuation coefficients of positional lights", _light_uniforms(*att),
+        add("lights.attenuation", say("the attenuation coefficients of positional lights"), _light_uniforms(*att),
             lit=_set_lights(lighting, positional, constant_attenuation=lambda li: li.constant_attenuation * 1.5,
                             linear_attenuation=lambda li: li.linear_attenuation * 1.5,
                             quadratic_attenuation=lambda li: li.quadratic_attenuation * 1.5))
     if any(directional(li) for li in lights):
-        add("directional.attenuation", "the attenuation coefficients of a directional light",
+        add("directional.attenuation", say("the attenuation coefficients of a directional light"),
             _light_uniforms(*att), kind="must-not-respond",
             lit=_set_lights(lighting, directional, constant_attenuation=lambda li: li.constant_attenuation * 2.0,
                             linear_attenuation=lambda li: li.linear_attenuation + 0.5,
                             quadratic_attenuation=lambda li: li.quadratic_attenuation + 0.5))
     if any(spot(li) for li in lights):
-        add("lights.spotExponent", "the spot exponent (lights[i].spotExponent)", _light_uniforms("spotExponent"),
+        add("lights.spotExponent", say("the spot exponent (lights[i].spotExponent)"), _light_uniforms("spotExponent"),
             lit=_set_lights(lighting, spot, spot_exponent=lambda li: li.spot_exponent * 2.0
                             if li.spot_exponent >= 1.0 else li.spot_exponent + 8.0))
-        add("lights.spotCutoff", "the spot cutoff (lights[i].spotCutoff)", _light_uniforms("spotCutoff"),
+        add("lights.spotCutoff", say("the spot cutoff (lights[i].spotCutoff)"), _light_uniforms("spotCutoff"),
             lit=_set_lights(lighting, spot, spot_cutoff=lambda li: li.spot_cutoff * 0.75))
     if lights:
         add("localViewer", "localViewer", ["localViewer"],
@@ -205,7 +209,7 @@ def plan_probes(lighting: Lighting, materials, *, lab_provides_nmatrix: bool = T
         add("globalAmbient", "globalAmbient", ["globalAmbient"],
             lit=replace(lighting, global_ambient=_scaled(lighting.global_ambient, 0.5)))
     if not lab_provides_nmatrix:
-        add("Nmatrix", "Nmatrix (which this lab does not provide)", ["Nmatrix"], kind="must-not-respond",
+        add("Nmatrix", say("Nmatrix (which this lab does not provide)"), ["Nmatrix"], kind="must-not-respond",
             provide=True)
     return tuple(out)
 

@@ -23,6 +23,7 @@ from ..io import toml_cache
 from ..io.glsl_ast import GlslTree, Node, Statement
 from ..io.locations import reference_dirs
 from ..model.errors import LabError
+from ..model.message import N_, Message, joined, literal, say
 
 
 @dataclass(frozen=True)
@@ -427,9 +428,12 @@ def _swap_field(tree: GlslTree, patterns: Patterns):
                                        f"`{_short(n.text)}`")
 
 
+_LOOP_INDEX_MISTAKE = N_("The light loop reads one fixed light (an index written as a number) instead of the "
+                         "loop's light: every light must be read with the loop variable.")
+
+
 @operator("loop-index", "reading the loop's light on this line instead of a fixed one", prior=0.9,
-          names=("loop-reads-one-light", "The light loop reads one fixed light (an index written as a number) "
-                 "instead of the loop's light: every light must be read with the loop variable."))
+          names=("loop-reads-one-light", _LOOP_INDEX_MISTAKE))
 def _loop_index(tree: GlslTree, patterns: Patterns):
     for loop in tree.root.walk():
         if loop.type != "for_statement":
@@ -534,10 +538,12 @@ def _half_vector(tree: GlslTree, patterns: Patterns):
 _POSITION = re.compile(r"(?i).*pos(ition)?\w*$")
 
 
+_DIRECTIONAL_MISTAKE = N_("A directional light (position w = 0) is treated as a point at position.xyz: for w = 0 "
+                           "the light vector is position.xyz itself, for w = 1 it is position.xyz - P.")
+
+
 @operator("directional-light", "taking a directional light's position.xyz (w = 0) as its light vector on this line", prior=1.2,
-          names=("directional-light-as-point", "A directional light (position w = 0) is treated as a point at "
-                 "position.xyz: for w = 0 the light vector is position.xyz itself, for w = 1 it is "
-                 "position.xyz - P."))
+          names=("directional-light-as-point", _DIRECTIONAL_MISTAKE))
 def _directional(tree: GlslTree, patterns: Patterns):
     for n in tree.root.walk():
         if n.type != "binary_expression" or not _in_body(n) or n.field("operator").text != "-":
@@ -1086,28 +1092,35 @@ def verified(trials, diagnoses, texts: dict, show_edits: bool):
             lines = texts[e.file].splitlines()
             excerpt = tuple((n + 1, lines[n]) for n in range(max(0, e.line - 3), min(len(lines), e.line + 2)))
             repairs.append(Repair(e.file, e.line, e.column, e.before, e.after if show_edits else None,
-                                  e.change if show_edits else op.kind, tuple(sorted(trial.passes)), e.operator,
+                                  e.change if show_edits else say(op.kind), tuple(sorted(trial.passes)), e.operator,
                                   lines[e.line - 1].strip() if e.line <= len(lines) else "", True, excerpt))
             if op.names and not any(d.id == op.names[0] for d in named):
-                named.append(Diagnosis(op.names[0], op.names[1], confidence=None))
+                named.append(Diagnosis(op.names[0], literal(op.names[1]), confidence=None))
         kept += [d for d in diagnoses if d not in kept and any(confirms(e, d.id, ops[e.operator].undoes)
                                                                for e in trial.edits)]
     return repairs, tuple(kept) + tuple(d for d in named if d.id not in {k.id for k in kept})
 
 
-def repair_message(repairs, diagnoses) -> str:
+def repair_message(repairs, diagnoses) -> Message:
     """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing one factor of this line makes specular
     and sum-point pass." (the change itself, "removing the factor `ndl`", where the repairs carry
-    it), then the mistake it confirms."""
-    checks = _and(list(repairs[0].fixes))
+    it), then the mistake it confirms; a message (model/message.py), said in the report's language."""
+    fixes = list(repairs[0].fixes)
+    checks = fixes[0] if len(fixes) == 1 else say("{some} and {last}", some=", ".join(fixes[:-1]), last=fixes[-1])
+    change = [r.change_text or say("{text}", text=r.change) for r in repairs]
     if len(repairs) == 1:
         r = repairs[0]
-        text = f"{r.file}:{r.line} `{r.source_line}`: {r.change} makes {checks} pass."
+        text = say("{where} `{line}`: {change} makes {checks} pass.", where=r.file + ":" + str(r.line),
+                   line=r.source_line, change=change[0], checks=checks)
     else:
-        parts = "; ".join(f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs)
-        text = f"Two changes together make {checks} pass: {parts}."
+        parts = joined([say("{where} `{line}`: {change}", where=r.file + ":" + str(r.line), line=r.source_line, change=c)
+                        for r, c in zip(repairs, change)], "; ")
+        text = say("Two changes together make {checks} pass: {parts}.", checks=checks, parts=parts)
     if diagnoses:
-        text += f" The mistake: {diagnoses[0].message.rstrip()} ({diagnoses[0].id})"
+        d = diagnoses[0]
+        said = d.message.rstrip()
+        mistake = d.text if d.text is not None and d.text.english == said else say("{text}", text=said)
+        text = joined([text, say("The mistake: {mistake} ({id})", mistake=mistake, id=d.id)])
     return text
 
 

@@ -21,6 +21,7 @@ import re
 import unicodedata
 from dataclasses import dataclass, field
 
+from ..model.message import Message, say, verbatim
 from ..model.result import Verdict
 from ..model.shader import ShaderSource
 from ..model.text import printable
@@ -100,16 +101,17 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                 file = files.get(stage or "", None)
                 line_no = int(m.group("line"))
                 text = (sources or {}).get(stage or "")
-                message = m.group("msg").strip()
+                # The compiler's own words, as the driver prints them (escaped), in what glgrade adds.
+                message = verbatim(printable(m.group("msg").strip()))
                 if text:
                     text, line_no, renumbered = _file_line(text, line_no)
                     if renumbered:  # said before the hints: they name the file's own line
-                        message = f"{message} ({renumbered})"
+                        message = say("{message} ({renumbered})", message=message, renumbered=renumbered)
                 message = _explain(message, text, line_no) if line_no is not None else message
                 verdicts.append(
                     Verdict(
                         id=VerdictKind.COMPILE_ERROR,
-                        message=printable(message),
+                        message=message,
                         stage=stage,
                         file=file,
                         line=line_no,
@@ -126,7 +128,7 @@ _LINE_DIRECTIVE = re.compile(r"^\s*#\s*line\b(?P<rest>.*)$")
 _LINE_NUMBER = re.compile(r"^\s+(?P<n>\d+)(?:\s+\d+)?\s*(?://.*|/\*.*\*/\s*)?$")
 
 
-def _file_line(text: str, reported: int) -> tuple[str, int | None, str]:
+def _file_line(text: str, reported: int) -> tuple[str, int | None, object]:
     """(the file's own text, the file's line the compiler's ``reported`` line is, what to add to
     the message) for a compiled ``text``, which may start with prepare_sources' ES_PREFIX.
 
@@ -144,7 +146,7 @@ def _file_line(text: str, reported: int) -> tuple[str, int | None, str]:
     skip = ES_PREFIX.count("\n") if ours else 0  # our prefix's lines, not the file's
     directives = [i for i, ln in enumerate(lines, start=1) if i > skip and _LINE_DIRECTIVE.match(ln)]
     if not directives:
-        return own, reported, ""  # numbered as the file is (our prefix numbers the file's lines from 1)
+        return own, reported, None  # numbered as the file is (our prefix numbers the file's lines from 1)
     v = _VERSION.search(text)
     version, es = (int(v.group(1)), v.group(2) == "es" or v.group(1) == "100") if v else (110, False)
     after = 0 if es or version >= 330 else 1
@@ -164,33 +166,35 @@ def _file_line(text: str, reported: int) -> tuple[str, int | None, str]:
     # Renumbered lines can share a number (#line 1 twice); an error is on a line with code.
     code = [i for i in numbered if lines[i - 1].strip() and not lines[i - 1].lstrip().startswith("#")] or numbered
     if len(code) != 1:
-        which = ("which line of the file that is cannot be told" if not code else
-                 f"lines {', '.join(str(i - skip) for i in code)} of the file all have that number")
-        return own, None, f"line {reported} as numbered by the #line directive on line {first}; {which}"
-    return own, code[0] - skip, (f"the compiler says line {reported}, as the #line directive on line {first} "
-                                 "renumbers the lines")
+        which = (say("which line of the file that is cannot be told") if not code else
+                 say("lines {lines} of the file all have that number", lines=", ".join(str(i - skip) for i in code)))
+        return own, None, say("line {reported} as numbered by the #line directive on line {first}; {which}",
+                              reported=reported, first=first, which=which)
+    return own, code[0] - skip, say("the compiler says line {reported}, as the #line directive on line {first} "
+                                    "renumbers the lines", reported=reported, first=first)
 
 
-def _explain(message: str, source: str | None, line_no: int) -> str:
+def _explain(message: Message, source: str | None, line_no: int) -> Message:
     """The driver's message, plus what it cannot say: an unsupported #include, or a
     character GLSL does not allow outside comments on the line it complains about."""
-    inc = _INCLUDE_NOT_FOUND.search(message)
+    said = message.english
+    inc = _INCLUDE_NOT_FOUND.search(said)
     if inc:
-        return (f'#include "{inc.group("name")}" is not supported: each shader file the lab names is '
-                f"compiled on its own, so put that code into this file")
-    if source is None or message.startswith("#error"):  # the student's own words, reported as they are
+        return say('#include "{name}" is not supported: each shader file the lab names is compiled on its own, so '
+                   'put that code into this file', name=inc.group("name"))
+    if source is None or said.startswith("#error"):  # the student's own words, reported as they are
         return message
     lines = source.split("\n")
     if not 1 <= line_no <= len(lines):
         return message
-    if _INT_TO_FLOAT.search(message) and _INT_LITERAL.search(_code_part(lines[line_no - 1])):
-        return f"{message} ({_INT_TO_FLOAT_HINT})"
+    if _INT_TO_FLOAT.search(said) and _INT_LITERAL.search(_code_part(lines[line_no - 1])):
+        return say("{message} ({hint})", message=message, hint=_INT_TO_FLOAT_HINT)
     odd = next((ch for ch in _code_part(lines[line_no - 1]) if not (" " <= ch <= "~" or ch in "\t\r\f\v")), None)
     if odd is None:
         return message
-    name = unicodedata.name(odd, "a control character")
-    return (f"{message} (line {line_no} contains {_show(odd)}, U+{ord(odd):04X} {name}; GLSL allows only "
-            f"ASCII characters outside comments)")
+    name = unicodedata.name(odd, None) or say("a control character")
+    return say("{message} (line {line} contains {char}, U+{code} {name}; GLSL allows only ASCII characters outside "
+               "comments)", message=message, line=line_no, char=_show(odd), code=format(ord(odd), "04X"), name=name)
 
 
 # Mesa is strict where some drivers (NVIDIA's) are lenient: GLSL 1.10 and GLSL ES convert no
@@ -199,13 +203,13 @@ def _explain(message: str, source: str | None, line_no: int) -> str:
 _INT_TO_FLOAT = re.compile(r"could not implicitly convert operands|initializer of type int cannot be assigned to "
                            r"variable of type (float|vec)|no matching function for call to `\w+\([^)]*\bint\b")
 _INT_LITERAL = re.compile(r"(?<![\w.])\d+(?![\w.])")
-_INT_TO_FLOAT_HINT = ("GLSL 1.10 and GLSL ES convert no int to a float implicitly: some drivers accept it anyway, "
-                      "but it is invalid GLSL there; write the number as a float, 2.0 for 2, or float(n) for an "
-                      "int variable")
+_INT_TO_FLOAT_HINT = say("GLSL 1.10 and GLSL ES convert no int to a float implicitly: some drivers accept it "
+                         "anyway, but it is invalid GLSL there; write the number as a float, 2.0 for 2, or float(n) "
+                         "for an int variable")
 
 
-def _show(ch: str) -> str:
-    return repr(ch) if ch.isprintable() else "an invisible character"
+def _show(ch: str):
+    return printable(repr(ch)) if ch.isprintable() else say("an invisible character")
 
 
 def _code_part(line: str) -> str:
@@ -228,8 +232,8 @@ def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: st
         return ctx.program(vertex_shader=driver_text(vertex.text), fragment_shader=driver_text(fragment.text))
     except KeyError as exc:  # moderngl's include table, should a form slip past driver_text
         raise ProgramBuildError(VerdictKind.COMPILE_ERROR, [Verdict(
-            VerdictKind.COMPILE_ERROR, printable(f"#include is not supported ({exc.args[0] if exc.args else exc}): "
-                                                 "each shader file the lab names is compiled on its own"),
+            VerdictKind.COMPILE_ERROR, say("#include is not supported ({name}): each shader file the lab names is "
+                                           "compiled on its own", name=printable(str(exc.args[0] if exc.args else exc))),
             program=program)]) from None
     except moderngl.Error as exc:
         log = str(exc)
@@ -237,7 +241,8 @@ def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: st
             lines = [ln.strip() for ln in log.splitlines()[1:]]
             # Drop the driver's headings ("Program", "=======") and empty lines.
             lines = [ln for ln in lines if ln and ln.strip("=") and ln.lower() != "program"]
-            msg = printable(" ".join(ln.removeprefix("error: ") for ln in lines) or "the vertex and fragment shaders do not link")
+            driver = printable(" ".join(ln.removeprefix("error: ") for ln in lines))
+            msg = verbatim(driver) if driver else say("the vertex and fragment shaders do not link")
             raise ProgramBuildError(
                 VerdictKind.LINK_ERROR,
                 [Verdict(id=VerdictKind.LINK_ERROR, message=msg, file=f"{vertex.file} + {fragment.file}", program=program)],

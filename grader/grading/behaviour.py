@@ -21,6 +21,7 @@ from ..compare.metrics import channel_max
 from ..compare.oracle import as_uploaded
 from ..diagnose import families, fitting, probing
 from ..diagnose.families import OWN_INPUTS, recognise
+from ..model.message import english
 from ..model.findings import Finding
 from ..model.result import Diagnosis
 from ..model.terms import isolate_term
@@ -51,14 +52,16 @@ def _profile(lab, program=None):
     return lab.interface.for_program(program)
 
 
-def _in_profile(profile, text: str):
-    """``text`` (in glgrade's names) in the profile's names; None where it names what the profile lacks."""
+def _in_profile(profile, text):
+    """``text`` (in glgrade's names; a string or a message) in the profile's names; None where it
+    names what the profile lacks.  A message renamed into another profile's names is said in
+    English: its templates are written in glgrade's."""
     if profile is None:
         return text
     from ..gl.binding import default_profile
     from ..model.interface import translate_names
 
-    return translate_names(text, default_profile(), profile)
+    return translate_names(english(text), default_profile(), profile)
 
 
 def _answerable(profile, probes):

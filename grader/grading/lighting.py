@@ -45,7 +45,8 @@ from . import warm_cache
 from .pace import PaceMeter, TooSlow
 from .repair import CHECK_BUDGET_S, Target, verify_causes
 from .scene_state import describe_difference, describe_places, likely_nan_cause
-from .wording import FEW_PIXELS, UNDEFINED_KINDS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
+from ..model.message import Message, joined, say, sayn
+from .wording import FEW_PIXELS, UNDEFINED_KINDS, GEOMETRY_HINT, NAN_HINT, check_message, difference_sentence, percent, term_name
 
 
 class LightingGrader:
@@ -74,7 +75,8 @@ class LightingGrader:
         if profile.builtin_state:
             self.session.use_compat_context()
         if not profile.is_default:
-            notes.append(f"interface: graded through profile {profile.name} ({profile.source or 'built-in'})")
+            notes.append(say("interface: graded through profile {name} ({source})", name=profile.name,
+                             source=profile.source or say("built-in")))
         programs, verdicts, t_compile, interfaces, reports, read_notes = self._compile_student(lab, folder, profile)
         notes.extend(read_notes)
         student_renders: dict[tuple, tuple[str, RenderedImage]] = {}
@@ -85,8 +87,8 @@ class LightingGrader:
             if fit.skip:
                 skipped.append(check.id)
                 # A hidden check's id and scene stay hidden from the student.
-                notes.append("a hidden check: skipped: this interface cannot carry its scene" if check.hidden
-                             else f"{check.id}: skipped: {fit.skip}")
+                notes.append(say("a hidden check: skipped: this interface cannot carry its scene") if check.hidden
+                             else say("{check}: skipped: {why}", check=check.id, why=fit.skip))
                 continue
             if stopped is not None:
                 c = CheckResult.of(check, passed=False, message=stopped)
@@ -105,7 +107,8 @@ class LightingGrader:
                     verdicts.append(Verdict(VerdictKind.TOO_SLOW, slow.message, stage=stage,
                                             file=_stage_file(lab.program(check.program), stage),
                                             program=check.program))
-                    stopped = f"not graded: the shaders are far slower than the reference (stopped at {check.id})"
+                    stopped = say("not graded: the shaders are far slower than the reference (stopped at {check})",
+                                  check=check.id)
                     c = CheckResult.of(check, passed=False, message=stopped)
                 else:
                     c = graded.result
@@ -116,7 +119,7 @@ class LightingGrader:
                     if graded.alpha is not None:
                         samples.append(graded.alpha)
                     for note in fit.notes:
-                        assumed.setdefault(note, []).append("a hidden check" if check.hidden else check.id)
+                        assumed.setdefault(note, []).append(say("a hidden check") if check.hidden else check.id)
             results.append(c)
             if searching and not c.passed and check.id in targets:
                 deferred.append(len(results) - 1)
@@ -137,9 +140,9 @@ class LightingGrader:
             unset = [f for f in findings if f.kind == "unprovided-uniform" and "mutant" not in f.evidence]
             for f in unset:
                 names = ", ".join(f"`{u}`" for u in f.evidence.get("uniforms", ()))
-                notes.append(f"your shader also reads {names}, which the grader never sets (it stays zero); "
-                             "with it at zero the verified changes make every failing check pass, so it is not "
-                             "what is wrong")
+                notes.append(say("your shader also reads {names}, which the grader never sets (it stays zero); "
+                                 "with it at zero the verified changes make every failing check pass, so it is not "
+                                 "what is wrong", names=names))
             findings = [f for f in findings if f not in unset]
             results = [replace(c, findings=tuple(f for f in c.findings if f not in unset)) for c in results]
         alpha = _judge_alpha(lab, samples, {n: i.output for n, i in interfaces.items()})
@@ -149,7 +152,8 @@ class LightingGrader:
                 on_check(alpha)
         elif alpha is not None:
             findings.append(alpha)
-        notes.extend(f"{note} (in {', '.join(dict.fromkeys(ids))})" for note, ids in assumed.items())
+        notes.extend(say("{note} (in {checks})", note=note, checks=joined(list(dict.fromkeys(ids)), ", "))
+                     for note, ids in assumed.items())
         mismatch = interface_findings(reports) if not results or not all(c.passed for c in results) else []
         hint = None if profile.is_default else transform_hint(profile)
         return LabOutcome(tuple(results), (*mismatch, *verdicts, *incident_verdicts(incidents, hint)), tuple(notes),
@@ -179,8 +183,9 @@ class LightingGrader:
                 continue
             self._originals[spec.name] = {"vertex": (vs.file, vs.text), "fragment": (fs.file, fs.text)}
             for note in vs.notes + fs.notes:  # a file shared by two programs is noted once
-                if printable(note) not in read_notes:
-                    read_notes.append(printable(note))
+                said = note if isinstance(note, Message) else printable(note)
+                if said not in read_notes:
+                    read_notes.append(said)
             own_texts = (vs.text, fs.text)  # the files as written, before a prelude goes in front
             vs_text, fs_text = prepare_sources((vs.text, fs.text), profile)
             vs, fs = replace(vs, text=vs_text), replace(fs, text=fs_text)
@@ -254,8 +259,8 @@ class LightingGrader:
         # key is what the GPU would see, not the check's name.
         key = (check.program, state.key, tuple(materials))
         if key in student_renders:
-            notes.append(f"{check.id}: reused the render of {student_renders[key][0]} "
-                         f"(same program, scene and uniforms)")
+            notes.append(say("{check}: reused the render of {other} (same program, scene and uniforms)",
+                             check=check.id, other=student_renders[key][0]))
         else:
             pace = self.pace.measure(state, student_prog, lambda: self.session.reference_program(spec.reference),
                                      (spec.reference, check.term), materials, lab.provides_nmatrix, profile,
@@ -294,6 +299,7 @@ class LightingGrader:
                                               compared, _hint(profile))
             findings = list(in_report_order(list(inputs) + findings))
         diagnoses, closest, incidents, behaviour = [], None, [], {}
+        nan_cause: Optional[Message] = None  # what likely divided by zero (its English is in the metrics)
         evidenced = tuple(f.evidence["mutant"] for f in findings
                           if f.kind == "unprovided-uniform" and "mutant" in f.evidence)
         # What the shaders' text shows (an output or input never written, a uniform outside the
@@ -310,15 +316,15 @@ class LightingGrader:
         elif not cmp.passed and cmp.verdict not in ("lighting", "undefined"):  # (not diagnosed: no incident)
             if cmp.verdict == "nan-output":
                 unwritten = [f for f in inputs if f.kind in ("unwritten-output", "unwritten-input")]
-                cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)
-                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": cause})
+                nan_cause = _short_cause(unwritten[0]) if unwritten else likely_nan_cause(state, cmp.bad)
+                cmp = replace(cmp, metrics={**cmp.metrics, "nonfinite_cause": nan_cause.english})
             kind = VerdictKind.NAN_OUTPUT if cmp.verdict != "geometry" else (
                 VerdictKind.DRAW_REFUSED if _refused(student) else VerdictKind.GEOMETRY_MISMATCH)
-            incidents.append(Incident(kind, check, cmp))
+            incidents.append(Incident(kind, check, cmp, nan_cause))
         # Behaviour's plain observations (what the picture responds to, the model it fits) are findings.
         behaviour = dict(behaviour)
         findings = list(in_report_order(findings + list(behaviour.pop("findings", ()))))
-        how = ""
+        how: Optional[Message] = None
         if cmp.verdict == "lighting" and not places and not any(f.kind in ("black", "constant") for f in findings):
             # Many pixels differ, or the mean alone failed: say how and where, not only how much.
             how = describe_difference(state, student.colour[..., :3], reference.colour[..., :3], compared,
@@ -340,7 +346,7 @@ class LightingGrader:
         result = CheckResult.of(
             check, passed=cmp.passed,
             message=check_message(cmp, check, diagnoses, tuple(findings), places, alpha_differs, _hint(profile),
-                                  how),
+                                  how, nan_cause),
             metrics=metrics, diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
             findings=findings,
         )
@@ -348,30 +354,31 @@ class LightingGrader:
                         float(cmp.metrics.get("mean_error", 0.0)), lab.provides_nmatrix, tuple(diagnoses),
                         cmp.verdict, tuple(findings),
                         lambda ds: check_message(cmp, check, ds, tuple(findings), places, alpha_differs,
-                                                 _hint(profile)))
+                                                 _hint(profile), nan_cause=nan_cause))
         return GradedCheck(result, tuple(notes), tuple(incidents), alpha, target)
 
     def _findings(self, check, program, state, student, reference, masks, cmp, compared, hint=GEOMETRY_HINT):
         """The image-level findings of a failing check, and the places of a few failing pixels
         (``hint``: the vertex transform in the student's interface)."""
-        what = TERM_NAMES.get(check.term, check.term)
+        what = term_name(check.term)
         m = cmp.metrics
         if cmp.verdict == "geometry" and _refused(student):
             # Nothing drawn because OpenGL would not draw: the transform was never run.
-            return [Finding("draw-refused", f"OpenGL refused to draw with your program ({student.gl_error}), so "
-                                            "nothing was drawn; this says nothing about your vertex transform. "
-                                            f"{REFUSED_HINT}.", {"gl_error": student.gl_error})], None
+            return [Finding("draw-refused", say("OpenGL refused to draw with your program ({error}), so nothing was "
+                                                "drawn; this says nothing about your vertex transform. {hint}.",
+                                                error=student.gl_error, hint=REFUSED_HINT),
+                            {"gl_error": student.gl_error})], None
         if cmp.verdict == "geometry":
-            found = [Finding("geometry", f"The shape drawn differs from the reference on "
-                                         f"{percent(m['coverage_mismatch'])} of its pixels; {hint}.",
+            found = [Finding("geometry", say("The shape drawn differs from the reference on {share} of its pixels; "
+                                             "{hint}.", share=percent(m["coverage_mismatch"]), hint=hint),
                              {"coverage_mismatch": m["coverage_mismatch"]})]
             if not student.coverage.any():
-                found.insert(0, Finding("empty", "Nothing was drawn: every pixel is background.",
+                found.insert(0, Finding("empty", say("Nothing was drawn: every pixel is background."),
                                         {"reference_pixels": int(masks.coverage.sum())}))
             return found, None
         if cmp.verdict == "nan-output":
-            return [Finding("nan-output", f"Your shader writes NaN or Inf on {m['nonfinite_pixels']} pixels of "
-                                          f"scene {check.scene}.",
+            return [Finding("nan-output", say("Your shader writes NaN or Inf on {pixels} pixels of scene {scene}.",
+                                              pixels=m["nonfinite_pixels"], scene=check.scene),
                             {"pixels": m["nonfinite_pixels"], "first": m.get("nonfinite_at")})], None
         if cmp.verdict != "lighting":
             return [], None
@@ -417,19 +424,21 @@ class Incident:
     verdict: VerdictKind  # GEOMETRY_MISMATCH, DRAW_REFUSED, NAN_OUTPUT or LAB_ERROR
     check: LightingCheck
     comparison: Comparison
+    cause: Optional[Message] = None  # NaN output: what likely divided by zero
 
-    def where(self) -> str:
+    def where(self) -> Message:
         if self.verdict is VerdictKind.LAB_ERROR:
             # A hidden check's id and scene stay hidden from the student (they are in its own result).
             if self.check.hidden:
-                return "a hidden check"
-            return f"{self.check.id} (scene {self.check.scene}: {self.comparison.metrics['reference_pixels']} pixels)"
-        where = f"{self.check.id} (scene {self.check.scene}"
+                return say("a hidden check")
+            return say("{check} (scene {scene}: {pixels} pixels)", check=self.check.id, scene=self.check.scene,
+                       pixels=self.comparison.metrics["reference_pixels"])
         if self.verdict is VerdictKind.NAN_OUTPUT:
             m = self.comparison.metrics
-            where += f", {m['nonfinite_pixels']} pixels, the first at x={m['nonfinite_at'][0]} y={m['nonfinite_at'][1]}"
-            where += f"; likely cause: {m['nonfinite_cause']}"
-        return where + ")"
+            return say("{check} (scene {scene}, {pixels} pixels, the first at x={x} y={y}; likely cause: {cause})",
+                       check=self.check.id, scene=self.check.scene, pixels=m["nonfinite_pixels"],
+                       x=m["nonfinite_at"][0], y=m["nonfinite_at"][1], cause=self.cause or m["nonfinite_cause"])
+        return say("{check} (scene {scene})", check=self.check.id, scene=self.check.scene)
 
 
 @dataclass(frozen=True)
@@ -464,40 +473,48 @@ class StageInterfaces:
             one = len(unbound) == 1
             found.append(Finding(
                 "unprovided-uniform",
-                f"Your shader reads the uniform{'' if one else 's'} {listed}, which {'is' if one else 'are'} not part "
-                f"of the shader interface: the grader never sets {'it' if one else 'them'}, so {'it stays' if one else 'they stay'} "
-                f"zero (black for a colour). Use the interface's names (lights[i].diffuse, material.diffuse, "
-                f"globalAmbient, ...; see the lab's README).",
+                sayn("Your shader reads the uniform {listed}, which is not part of the shader interface: the grader "
+                     "never sets it, so it stays zero (black for a colour). Use the interface's names "
+                     "(lights[i].diffuse, material.diffuse, globalAmbient, ...; see the lab's README).",
+                     "Your shader reads the uniforms {listed}, which are not part of the shader interface: the grader "
+                     "never sets them, so they stay zero (black for a colour). Use the interface's names "
+                     "(lights[i].diffuse, material.diffuse, globalAmbient, ...; see the lab's README).",
+                     len(unbound), listed=listed),
                 {"uniforms": unbound}))
         if own and program is not None and lab is not None and not lab.provides_nmatrix \
                 and program.get("Nmatrix", None) is not None:
             # The linked program's active uniforms: it really reads Nmatrix (not just declares it).
             found.append(Finding(
                 "unprovided-uniform",
-                f"Your shader reads the uniform `Nmatrix`, which the {lab.id} lab does not provide: it stays zero, "
-                f"so every normal multiplied by it is zero. Derive the normal matrix in the shader, "
-                f"transpose(inverse(mat3(VMmatrix))).",
+                say("Your shader reads the uniform `Nmatrix`, which the {lab} lab does not provide: it stays zero, "
+                    "so every normal multiplied by it is zero. Derive the normal matrix in the shader, "
+                    "transpose(inverse(mat3(VMmatrix))).", lab=lab.id),
                 {"uniform": "Nmatrix", "mutant": UNPROVIDED_UNIFORM_MUTANTS["Nmatrix"]}))
         for var in unwritten_outputs(fs.text):
             found.append(Finding(
                 "unwritten-output",
-                f"{fs.file} never writes its output `{var['name']}` (it is declared, never assigned; a line "
-                f"commented out?), so every pixel's colour is undefined (black, garbage or NaN): assign `{var['name']}` at the end of main().",
+                say("{file} never writes its output `{name}` (it is declared, never assigned; a line commented "
+                    "out?), so every pixel's colour is undefined (black, garbage or NaN): assign `{name}` at the end "
+                    "of main().", file=fs.file, name=var["name"]),
                 {"output": var["name"], "fragment": fs.file}))
         for var in unwritten_inputs(vs.text, fs.text):
             name = var["name"]
             if var["declared_in_vertex"]:
-                how = f"{vs.file} declares `out {var['type']} {name}` but never assigns it"
+                how = say("{vertex} declares `out {type} {name}` but never assigns it", vertex=vs.file,
+                          type=var["type"], name=name)
             else:
-                how = f"{fs.file} reads it, but {vs.file} has no output of that name"
+                how = say("{fragment} reads it, but {vertex} has no output of that name", fragment=fs.file,
+                          vertex=vs.file)
                 alike = unread_outputs_like(vs.text, fs.text, name)
                 if alike:
-                    how += f" (it writes {', '.join(f'`{a}`' for a in alike)}: renamed?)"
+                    how = joined([how, say("(it writes {names}: renamed?)",
+                                           names=", ".join(f"`{a}`" for a in alike))])
             found.append(Finding(
                 "unwritten-input",
-                f"`{name}` is never written by the vertex shader: {how}. The driver links the two stages "
-                f"anyway and the input's value is undefined (it reads as zero or garbage), so everything "
-                f"computed from it is wrong; write `{name}` in {vs.file} under the same name.",
+                say("`{name}` is never written by the vertex shader: {how}. The driver links the two stages anyway "
+                    "and the input's value is undefined (it reads as zero or garbage), so everything computed from "
+                    "it is wrong; write `{name}` in {vertex} under the same name.", name=name, how=how,
+                    vertex=vs.file),
                 {"input": name, "type": var["type"], "fragment": fs.file, "vertex": vs.file,
                  "declared_in_vertex": var["declared_in_vertex"]}))
         outputs = fragment_outputs(fs.text)
@@ -520,12 +537,14 @@ def _names(names: list[str]) -> str:
     return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
-def _short_cause(finding: Finding) -> str:
+def _short_cause(finding: Finding) -> Message:
     """An unwritten output or input as the cause of undefined (NaN) pixels."""
     ev = finding.evidence
     if finding.kind == "unwritten-output":
-        return f"{ev['fragment']} never writes its output `{ev['output']}`, so its value is undefined"
-    return f"the input `{ev['input']}` is never written by {ev['vertex']}, so its value is undefined"
+        return say("{fragment} never writes its output `{output}`, so its value is undefined",
+                   fragment=ev["fragment"], output=ev["output"])
+    return say("the input `{input}` is never written by {vertex}, so its value is undefined", input=ev["input"],
+               vertex=ev["vertex"])
 
 
 ALPHA_CHECK_ID = "alpha"
@@ -539,29 +558,30 @@ def _judge_alpha(lab: LabSpec, samples: list[AlphaSample], outputs: dict):
     if lab.alpha_points <= 0.0:
         return finding
     if not samples:
-        passed, message = False, "not graded: no check measured the alpha"
+        passed, message = False, say("not graded: no check measured the alpha")
     elif finding is None:
-        passed, message = True, "The output alpha is the material's diffuse alpha on every check."
+        passed, message = True, say("The output alpha is the material's diffuse alpha on every check.")
     else:
-        passed, message = False, finding.message
+        passed, message = False, finding.text or finding.message
     return CheckResult(id=ALPHA_CHECK_ID, title="Output alpha is material.diffuse.a", passed=passed,
                        max_score=lab.alpha_points, message=message, term="alpha",
                        findings=() if finding is None else (finding,))
 
 
 _VERDICT_TEXT = {
-    VerdictKind.GEOMETRY_MISMATCH: "The drawn shape differs from the reference (coverage), so lighting was not compared",
-    VerdictKind.NAN_OUTPUT: "The shader writes NaN or Inf",
-    VerdictKind.DRAW_REFUSED: "OpenGL refused to draw with the program (a GL error, not a wrong transform), so "
-                              "nothing was compared",
-    VerdictKind.LAB_ERROR: "A check of this lab compares too few pixels to grade anything; this is the lab's fault, "
-                 "not yours",
+    VerdictKind.GEOMETRY_MISMATCH: say("The drawn shape differs from the reference (coverage), so lighting was not "
+                                       "compared"),
+    VerdictKind.NAN_OUTPUT: say("The shader writes NaN or Inf"),
+    VerdictKind.DRAW_REFUSED: say("OpenGL refused to draw with the program (a GL error, not a wrong transform), so "
+                                  "nothing was compared"),
+    VerdictKind.LAB_ERROR: say("A check of this lab compares too few pixels to grade anything; this is the lab's "
+                               "fault, not yours"),
 }
 # Why GL refuses a draw that compiled and linked; the grader gives every sampler a unit of its
 # own (gl/samplers.py), so what is left is in the program.
-REFUSED_HINT = ("OpenGL refuses a draw whose program cannot run in the state it is given (the grader gives "
-                "each sampler a texture unit of its own, so that is not it); where GL's program validation "
-                "says why, each check's message quotes it")
+REFUSED_HINT = say("OpenGL refuses a draw whose program cannot run in the state it is given (the grader gives "
+                   "each sampler a texture unit of its own, so that is not it); where GL's program validation "
+                   "says why, each check's message quotes it")
 
 
 def _refused(image) -> bool:
@@ -571,12 +591,21 @@ def _refused(image) -> bool:
 
 _VERDICT_HINT = {VerdictKind.GEOMETRY_MISMATCH: GEOMETRY_HINT, VerdictKind.NAN_OUTPUT: NAN_HINT,
                  VerdictKind.DRAW_REFUSED: REFUSED_HINT,
-                 VerdictKind.LAB_ERROR: "your teacher has to fix its scene (glgrade validate names it)"}
+                 VerdictKind.LAB_ERROR: say("your teacher has to fix its scene (glgrade validate names it)")}
+
+_TRANSFORM = "check the vertex transform: "
 
 
-def _hint(profile: Optional[InterfaceProfile]) -> str:
+def _hint(profile: Optional[InterfaceProfile]) -> Message:
     """The vertex transform to check, in the student's interface."""
-    return GEOMETRY_HINT if profile is None or profile.is_default else transform_hint(profile)
+    return GEOMETRY_HINT if profile is None or profile.is_default else _hint_message(transform_hint(profile))
+
+
+def _hint_message(text: str) -> Message:
+    """model/interface.py's transform hint as a message: its code said as it is."""
+    if text.startswith(_TRANSFORM):
+        return say("check the vertex transform: {code}", code=text[len(_TRANSFORM):])
+    return say("{text}", text=text)
 
 
 def interface_findings(reports) -> list[Verdict]:
@@ -594,13 +623,15 @@ def interface_findings(reports) -> list[Verdict]:
 
 
 def incident_verdicts(incidents, geometry_hint: Optional[str] = None) -> list[Verdict]:
+    """``geometry_hint``: model/interface.py's transform hint for a course's own interface."""
     """One verdict per kind for the whole submission, naming every check and scene it hit, in order."""
     by_kind: dict[VerdictKind, list[Incident]] = {}
     for incident in incidents:
         by_kind.setdefault(incident.verdict, []).append(incident)
-    hints = {**_VERDICT_HINT, **({VerdictKind.GEOMETRY_MISMATCH: geometry_hint} if geometry_hint else {})}
+    hints = {**_VERDICT_HINT, **({VerdictKind.GEOMETRY_MISMATCH: _hint_message(geometry_hint)} if geometry_hint else {})}
     return [
-        Verdict(vid, f"{_VERDICT_TEXT[vid]}; {hints[vid]}. Seen in: {', '.join(i.where() for i in seen)}",
+        Verdict(vid, say("{what}; {hint}. Seen in: {checks}", what=_VERDICT_TEXT[vid], hint=hints[vid],
+                         checks=joined([i.where() for i in seen], ", ")),
                 program=seen[0].check.program)
         for vid, seen in by_kind.items()
     ]
@@ -620,9 +651,11 @@ def _not_built_message(verdicts, program: Optional[str] = None) -> str:
     if files and not kinds & built:
         missing = [v.file for v in files if v.id == VerdictKind.MISSING_FILE and v.file]
         if len(missing) == len(files):
-            return f"not graded: the submission has no {' and no '.join(dict.fromkeys(missing))}"
-        names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or "a file"
-        return f"not graded: {names} was refused before compiling ({files[0].id.title}); nothing was compiled"
+            return say("not graded: the submission has no {files}",
+                       files=joined(list(dict.fromkeys(missing)), " and no "))
+        names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or say("a file")
+        return say("not graded: {names} was refused before compiling ({kind}); nothing was compiled", names=names,
+                   kind=files[0].id.title)
     if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & built:
-        return "not graded: the shaders do not match the lab's interface"
-    return "not graded: the shaders did not compile" if own else "not graded"
+        return say("not graded: the shaders do not match the lab's interface")
+    return say("not graded: the shaders did not compile") if own else say("not graded")

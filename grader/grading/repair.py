@@ -23,6 +23,7 @@ from ..diagnose.repairs import (Edit, Operator, TERM_WORDS, candidates, confirms
 from ..gl.program import ProgramBuildError, build_program
 from ..io.glsl_ast import GlslTree, parse
 from ..model.interface import prepare_sources
+from ..model.message import say
 
 from ..model.lab import BATCH_REPAIR_BUDGET_S as BATCH_BUDGET_S, CHECK_REPAIR_BUDGET_S as CHECK_BUDGET_S  # noqa: F401
 # Pairs are made of the single edits that brought a failing check closest to the reference,
@@ -376,8 +377,9 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
                 solved.setdefault(cid, []).append(trial)
             confirmed.setdefault(program, []).extend(trial.edits)
         if not outcome.parsed:
-            notes.append(f"repair search: {outcome.parse_error} could not be parsed, so the causes named for "
-                         f"{program} are the catalogue's and behaviour's, not verified by an edit")
+            notes.append(say("repair search: {file} could not be parsed, so the causes named for {program} are the "
+                             "catalogue's and behaviour's, not verified by an edit", file=outcome.parse_error,
+                             program=program))
     out = []
     for r in results:
         if r.id in hidden:

@@ -18,6 +18,7 @@ from ..compare.probe_oracle import degenerate_by_object, eye_corners, probe_dont
 from ..gl.render import GeometryProbe, RenderedImage, SceneRenderer
 from ..model import matrices
 from ..model.scene import Scene
+from ..model.message import N_, Message, joined, say
 from ..model.terms import isolate_term
 from . import warm_cache
 
@@ -117,27 +118,27 @@ class SceneState:
         self.renderer.release()
 
 
-def likely_nan_cause(state: SceneState, pixels: np.ndarray) -> str:
+def likely_nan_cause(state: SceneState, pixels: np.ndarray) -> Message:
     """A guess, from the scene's geometry at the NaN ``pixels``, of what divided by zero."""
     probe, lights = state.probe, state.scene.lighting.lights
     P = probe.position[pixels].astype(np.float64)
     scale = max(float(np.abs(P).max()), TINY_SCALE)
     if (np.linalg.norm(probe.normal[pixels], axis=-1) < ZERO_LENGTH).mean() > MOST_PIXELS:
-        return "the normal is (nearly) zero there, so normalize() of it is undefined: guard it or normalise per vertex"
+        return say("the normal is (nearly) zero there, so normalize() of it is undefined: guard it or normalise "
+                   "per vertex")
     for i, light in enumerate(lights):
         pos = np.asarray(light.position, dtype=np.float64)
         if pos[3] == 0.0:
             continue
         d = np.linalg.norm(pos[:3] / pos[3] - P, axis=-1)
         if d.min() < ZERO_LENGTH * scale:
-            return (f"light {i} sits on the surface (distance 0), so normalize(L - P) and the "
-                    "attenuation 1/d divide by zero")
+            return say("light {i} sits on the surface (distance 0), so normalize(L - P) and the attenuation 1/d "
+                       "divide by zero", i=i)
         if light.constant_attenuation == light.linear_attenuation == light.quadratic_attenuation == 0.0:
-            return f"light {i} has kc = kl = kq = 0, so its attenuation divides by zero"
+            return say("light {i} has kc = kl = kq = 0, so its attenuation divides by zero", i=i)
     if state.scene.lighting.local_viewer and float(np.linalg.norm(P, axis=-1).min()) < ZERO_LENGTH * scale:
-        return "the point is at the eye, so normalize(-P) is undefined"
-    return ("a division by a zero length, normalize() of a zero vector (is l + v zero?) "
-            "or pow() of a negative base")
+        return say("the point is at the eye, so normalize(-P) is undefined")
+    return say("a division by a zero length, normalize() of a zero vector (is l + v zero?) or pow() of a negative base")
 
 
 # A failing pixel is said to lie on a decision boundary of the reference when its
@@ -164,13 +165,13 @@ def describe_places(state: SceneState, program: str, term: str, pixels: np.ndarr
             s = shade(probe.position[y, x][None], probe.normal[y, x][None], scene.lighting,
                       scene.objects[i].material, interpolated_normals=True)
             if float(s.terminator[0]) < NEAR_TERMINATOR:
-                out[k]["place"] = "the shadow terminator"
+                out[k]["place"] = N_("the shadow terminator")
                 continue
             if float(s.cone_edge[0]) < NEAR_CONE_EDGE:
-                out[k]["place"] = "the spot cone's edge"
+                out[k]["place"] = N_("the spot cone's edge")
                 continue
         if band[y, x]:
-            out[k]["place"] = "an edge or silhouette"
+            out[k]["place"] = N_("an edge or silhouette")
     return out
 
 
@@ -185,7 +186,7 @@ MOSTLY = 0.6  # "mostly on X": at least this share of the differing pixels
 EVERYWHERE = 0.8  # "everywhere": the differing pixels are at least this share of the compared ones
 SAME_SIGN = 0.8  # "brighter": at least this share of the differing pixels are brighter
 CHANNEL_SHARE = 0.35  # a channel is named when its mean difference is this share of the largest one's
-CHANNEL_NAMES = ("red", "green", "blue")
+CHANNEL_NAMES = (N_("red"), N_("green"), N_("blue"))
 
 
 def _region_terms(state: SceneState) -> dict[str, np.ndarray]:
@@ -233,8 +234,8 @@ def _regions(state: SceneState, pixels: np.ndarray) -> tuple[list[str], np.ndarr
     specular, diffuse, terminator, facing = (terms[k][pixels] for k in ("specular", "diffuse", "terminator",
                                                                          "facing"))
     count = len(specular)
-    names = ["the highlight", "the shadow terminator", "the rim",
-             "the lit side", "the unlit side"]
+    names = [N_("the highlight"), N_("the shadow terminator"), N_("the rim"),
+             N_("the lit side"), N_("the unlit side")]
     conditions = [
         specular >= HIGHLIGHT_SHARE * specular.max() if specular.max() > 0.0 else np.zeros(count, bool),
         terminator < TERMINATOR_DOT,
@@ -247,15 +248,19 @@ def _regions(state: SceneState, pixels: np.ndarray) -> tuple[list[str], np.ndarr
     return names, region
 
 
-def _channels(names: list[str]) -> str:
-    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+def _channels(names: list) -> Message:
+    """ "red, green and blue": each name a template (N_) or a message."""
+    said = [n if isinstance(n, Message) else say(n) for n in names]
+    if len(said) == 1:
+        return said[0]
+    return say("{some} and {last}", some=joined(said[:-1], ", "), last=said[-1])
 
 
 def describe_difference(state: SceneState, student_rgb: np.ndarray, reference_rgb: np.ndarray,
-                        compared: np.ndarray, bad: np.ndarray, pixel: float) -> str:
+                        compared: np.ndarray, bad: np.ndarray, pixel: float) -> Optional[Message]:
     """How the student's picture differs from the reference where it does: brighter or darker,
     in which channels, and where on the reference's geometry ("mostly on the highlight"), as
-    a clause that ends the difference sentence ("" when there is nothing to say).
+    a clause that ends the difference sentence (None when there is nothing to say).
 
     ``bad``: the pixels over the per-pixel threshold; when there are none (a check failed on
     its mean error), the pixels that differ by more than a fifth of ``pixel`` are described.
@@ -265,10 +270,10 @@ def describe_difference(state: SceneState, student_rgb: np.ndarray, reference_rg
         delta = np.abs(student_rgb - reference_rgb).max(axis=-1)
         where = compared & np.isfinite(delta) & (delta > pixel / 5)
     if not where.any():
-        return ""
+        return None
     d = (student_rgb[where] - reference_rgb[where]).astype(np.float64)
     if not np.isfinite(d).all():
-        return ""
+        return None
     # Per pixel, the sign of its largest channel difference; per channel, the mean difference.
     strongest = d[np.arange(len(d)), np.abs(d).argmax(axis=-1)]
     brighter = float((strongest > 0).mean())
@@ -277,27 +282,30 @@ def describe_difference(state: SceneState, student_rgb: np.ndarray, reference_rg
     up = [CHANNEL_NAMES[c] for c in named if mean[c] > 0]
     down = [CHANNEL_NAMES[c] for c in named if mean[c] < 0]
     if up and down:
-        how = f"a different colour: more {_channels(up)}, less {_channels(down)}"
+        how = say("a different colour: more {up}, less {down}", up=_channels(up), down=_channels(down))
     else:
-        channels = "in red, green and blue alike" if len(named) == 3 else f"in {_channels(up or down)}"
+        channels = say("in red, green and blue alike") if len(named) == 3 else say("in {channels}",
+                                                                                   channels=_channels(up or down))
         others = [c for c in range(3) if c not in named]
         if others and np.abs(mean[others]).max() > pixel / 10:  # the other channels differ a little too
-            channels = "mostly " + channels
+            channels = say("mostly {channels}", channels=channels)
         if brighter >= SAME_SIGN:
-            how = f"brighter {channels}"
+            how = say("brighter {channels}", channels=channels)
         elif brighter <= 1 - SAME_SIGN:
-            how = f"darker {channels}"
+            how = say("darker {channels}", channels=channels)
         else:
-            how = f"brighter on {brighter:.0%} of those pixels and darker on the rest"
+            how = say("brighter on {share:.0%} of those pixels and darker on the rest", share=brighter)
     names, region = _regions(state, where)
     share = np.bincount(region, minlength=len(names)) / len(region)
     if where.sum() >= EVERYWHERE * compared.sum():
-        place = "nearly everywhere"
+        place = say("nearly everywhere")
     else:
         order = [int(k) for k in np.argsort(-share) if share[k] > 0]
         if share[order[0]] >= MOSTLY:
-            place = f"mostly on {names[order[0]]} ({share[order[0]]:.0%} of them)"
+            place = say("mostly on {region} ({share:.0%} of them)", region=say(names[order[0]]),
+                        share=float(share[order[0]]))
         else:
             shown = [k for k in order if share[k] >= 0.1][:3]
-            place = "spread over " + _channels([f"{names[k]} ({share[k]:.0%})" for k in shown])
-    return f"yours is {how}, {place}"
+            place = say("spread over {regions}", regions=_channels(
+                [say("{region} ({share:.0%})", region=say(names[k]), share=float(share[k])) for k in shown]))
+    return say("yours is {how}, {place}", how=how, place=place)

@@ -28,6 +28,7 @@ from ..gl.program import build_program
 from ..gl.render import RenderedImage
 from ..io.scenes import SceneWarning, load_scene_by_name
 from ..io.shaders import reference_sources, reference_texts
+from ..model.message import say
 from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.variation import vary_scene
@@ -248,7 +249,7 @@ class GradingSession:
         checks = lab.checks if include_hidden else lab.visible_checks()
         notes: list[str] = []
         if not include_hidden and len(checks) < len(lab.checks):
-            notes.append(f"{len(lab.checks) - len(checks)} hidden check(s) are graded by the teacher only")
+            notes.append(say("{n} hidden check(s) are graded by the teacher only", n=len(lab.checks) - len(checks)))
         grader = self.grader(lab.kind)
         # The repair search's options reach a grader that searches (lighting, colour); a kind of lab
         # whose grader takes neither needs nothing of the search.
@@ -263,7 +264,7 @@ class GradingSession:
             self._release_student_programs()
         notes.extend(outcome.notes)
         if outcome.checks and all(c.passed for c in outcome.checks):
-            notes.append("diagnosis: not needed, every check passed")
+            notes.append(say("diagnosis: not needed, every check passed"))
         return SubmissionResult(
             # A check the lab's interface cannot carry is skipped (a note says why) and not counted.
             lab=lab.id, max_score=sum(c.points for c in checks if c.id not in outcome.skipped) + outcome.extra_points,

@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 from typing import Iterable, Optional
 
+from ..model.message import sayn
 from ..model.errors import SubmissionFileError
 from ..model.shader import Patch, ShaderSource
 from ..model.verdicts import VerdictKind
@@ -162,8 +163,11 @@ def decode_shader_noted(data: bytes, name: str) -> tuple[str, Optional[str]]:
     first = f"{ord(_ESCAPED.search(text).group(0)) - 0xDC00:02X}"
     shown = ", ".join(map(str, lines[:5])) + (", ..." if len(lines) > 5 else "")
     many = len(lines) > 1
-    note = (f"{name}: {'comments on lines' if many else 'a comment on line'} {shown} {'are' if many else 'is'} not UTF-8 (byte 0x{first}: perhaps Windows-1250/1252 or Latin-1); "
-            "comments are not compiled, so this costs nothing (the code itself is UTF-8)")
+    note = sayn("{name}: a comment on line {lines} is not UTF-8 (byte 0x{byte}: perhaps Windows-1250/1252 or "
+                "Latin-1); comments are not compiled, so this costs nothing (the code itself is UTF-8)",
+                "{name}: comments on lines {lines} are not UTF-8 (byte 0x{byte}: perhaps Windows-1250/1252 or "
+                "Latin-1); comments are not compiled, so this costs nothing (the code itself is UTF-8)",
+                len(lines), name=name, lines=shown, byte=first)
     return _ESCAPED.sub("\ufffd", text), note
 
 

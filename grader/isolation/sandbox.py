@@ -33,6 +33,7 @@ from typing import Optional
 from .spawn import (DEFAULT_MEMORY_MB, WORKER_ENV, kill_process, start_worker, take_early,  # noqa: F401
                     worker_command, worker_environment)
 from ..io import cache_files
+from ..model.message import say
 from ..model.errors import GLUnavailableError, GraderError, SubmissionError
 from ..model.lab import LabSpec
 from ..model.result import CheckResult, SubmissionResult, Verdict, check_from_dict
@@ -337,7 +338,7 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     """A complete result even when the worker died: finished checks kept, the rest failed."""
     if outcome.submission_error is not None:
         raise SubmissionError(outcome.submission_error)
-    retried = ([f"graded on a second attempt: the first ended with {outcome.first_failure}"]
+    retried = ([say("graded on a second attempt: the first ended with {failure}", failure=outcome.first_failure)]
                if outcome.attempts > 1 else [])
     if outcome.result is not None:
         if retried:

@@ -12,8 +12,9 @@ and a new kind is added here, with the order in which reports show it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any, Mapping, Optional
 
+from .message import Message, split
 from .values import frozen_map
 
 # kind -> what it means, in the order reports show them (the likeliest true cause first).
@@ -47,8 +48,12 @@ class Finding:
     kind: str
     message: str
     evidence: Mapping[str, Any] = field(default_factory=dict)  # JSON-able figures (never mutated)
+    text: Optional[Message] = None  # ``message`` as its id and parameters, for reports in other languages
 
     def __post_init__(self):
+        english, text = split(self.message, self.text)
+        object.__setattr__(self, "message", english)
+        object.__setattr__(self, "text", text)
         if self.kind not in FINDING_KINDS:
             raise ValueError(f"unknown finding kind {self.kind!r}; expected one of {', '.join(FINDING_KINDS)}")
         # The results' canonical, frozen form (result.py's codec round-trips it exactly).

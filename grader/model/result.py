@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Iterable, Mapping, Optional
 
 from .findings import Finding
+from .message import Message, split, text_from_json, text_to_json
 from .values import NOT_MEASURED, frozen_map as _frozen_map, plain, real as _real
 from .verdicts import Fault, VerdictKind, kind_of
 
@@ -42,8 +43,10 @@ class Diagnosis:
     # within RESEMBLES_FACTOR of that; ``severity`` is that comparison's severity.
     confidence: Optional[str] = None
     severity: float = NOT_MEASURED
+    text: Optional[Message] = None  # ``message`` as its id and parameters (model/message.py)
 
     def __post_init__(self) -> None:
+        _set(self, **dict(zip(("message", "text"), split(self.message, self.text))))
         _set(self, distance=_real(self.distance), reference_distance=_real(self.reference_distance),
              severity=_real(self.severity))
 
@@ -65,8 +68,10 @@ class Repair:
     source_line: str = ""  # the whole line, as the student wrote it
     verified: bool = True
     excerpt: tuple[tuple[int, str], ...] = ()  # (line number, text) around the line, for the reports
+    change_text: Optional[Message] = None  # ``change`` as its id and parameters
 
     def __post_init__(self) -> None:
+        _set(self, **dict(zip(("change", "change_text"), split(self.change, self.change_text))))
         _set(self, line=int(self.line), column=int(self.column), fixes=tuple(str(f) for f in self.fixes),
              verified=bool(self.verified), excerpt=tuple((int(n), str(t)) for n, t in self.excerpt))
 
@@ -89,8 +94,10 @@ class Verdict:
     # Compile errors: (line number, text) of the source lines shown with the message: the
     # reported line and the code line before it (Mesa reports a missing ';' on the next line).
     source: tuple[tuple[int, str], ...] = ()
+    text: Optional[Message] = None  # ``message`` as its id and parameters
 
     def __post_init__(self) -> None:
+        _set(self, **dict(zip(("message", "text"), split(self.message, self.text))))
         _set(self, id=kind_of(self.id), source=tuple((int(n), str(text)) for n, text in self.source))
 
     @property
@@ -117,8 +124,10 @@ class CheckResult:
     term: Optional[str] = None
     findings: tuple[Finding, ...] = ()  # image-level, said before any diagnosis (model/findings.py)
     repairs: tuple[Repair, ...] = ()  # verified edits that make this check pass, the first the one shown
+    text: Optional[Message] = None  # ``message`` as its id and parameters
 
     def __post_init__(self) -> None:
+        _set(self, **dict(zip(("message", "text"), split(self.message, self.text))))
         _set(self, passed=bool(self.passed), max_score=float(self.max_score), metrics=_frozen_map(self.metrics),
              time_s=_real(self.time_s), diagnoses=tuple(self.diagnoses), images=_frozen_map(self.images, str),
              hidden=bool(self.hidden), findings=tuple(self.findings), repairs=tuple(self.repairs))
@@ -157,8 +166,13 @@ class SubmissionResult:
     timings: Mapping[str, float] = field(default_factory=dict)  # step -> seconds
     # Judged once for the whole submission (the alpha, inputs never written), shown first.
     findings: tuple[Finding, ...] = ()
+    # The notes of ``skipped`` that were given as messages, by their English text.
+    skipped_text: Mapping[str, Message] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        texts = dict(self.skipped_text)
+        texts.update((s.english, s) for s in self.skipped if isinstance(s, Message))
+        _set(self, skipped_text=_frozen_map(texts, lambda m: m))
         _set(self, max_score=float(self.max_score), checks=tuple(self.checks), errors=tuple(self.errors),
              time_s=_real(self.time_s), skipped=tuple(str(s) for s in self.skipped),
              seed=None if self.seed is None else int(self.seed), files=_frozen_map(self.files, str),
@@ -201,6 +215,8 @@ class SubmissionResult:
             "files": dict(self.files),
             "timings": to_json_value(dict(self.timings)),
             "findings": [finding_to_dict(f) for f in self.findings],
+            **({"skipped_text": [text_to_json(self.skipped_text.get(s)) for s in self.skipped]}
+               if self.skipped_text else {}),
         }
 
     @classmethod
@@ -213,6 +229,8 @@ class SubmissionResult:
             time_s=d.get("time_s", 0.0), renderer=d.get("renderer", ""), grader_version=d.get("grader_version", ""),
             skipped=d.get("skipped", []), seed=d.get("seed"), files=d.get("files", {}), timings=d.get("timings", {}),
             findings=[finding_from_dict(f) for f in d.get("findings", [])],
+            skipped_text={s: text_from_json(t) for s, t in zip(d.get("skipped", []), d.get("skipped_text", []))
+                          if t},
         )
 
     def to_json(self, *, images: bool = False, indent: Optional[int] = None) -> str:
@@ -247,12 +265,12 @@ def check_to_dict(c: CheckResult, *, images: bool = False) -> dict[str, Any]:
         "diagnoses": [
             {"id": d.id, "message": d.message, "distance": to_json_value(d.distance),
              "reference_distance": to_json_value(d.reference_distance), "confidence": d.confidence,
-             "severity": to_json_value(d.severity)}
+             "severity": to_json_value(d.severity), **_text(d.text)}
             for d in c.diagnoses
         ],
         "findings": [finding_to_dict(f) for f in c.findings],
         "repairs": [repair_to_dict(r) for r in c.repairs],
-        "hidden": c.hidden, "scene": c.scene, "term": c.term,
+        "hidden": c.hidden, "scene": c.scene, "term": c.term, **_text(c.text),
     }
     if images:
         out["images"] = dict(c.images)
@@ -265,32 +283,38 @@ def check_from_dict(d: Mapping[str, Any]) -> CheckResult:
         id=d["id"], title=d.get("title", d["id"]), passed=d["passed"], max_score=d["max_score"],
         message=d.get("message", ""), metrics=d.get("metrics", {}), time_s=d.get("time_s", 0.0),
         diagnoses=[Diagnosis(x["id"], x.get("message", ""), x.get("distance"), x.get("reference_distance"),
-                             x.get("confidence"), x.get("severity"))
+                             x.get("confidence"), x.get("severity"), text_from_json(x.get("text")))
                    for x in d.get("diagnoses", [])],
         images=d.get("images") or {}, hidden=d.get("hidden", False), scene=d.get("scene"), term=d.get("term"),
         findings=[finding_from_dict(f) for f in d.get("findings", [])],
         repairs=[repair_from_dict(r) for r in d.get("repairs", [])],
+        text=text_from_json(d.get("text")),
     )
+
+
+def _text(m: Optional[Message], key: str = "text") -> dict[str, Any]:
+    """The message form of a sentence, beside its English (left out when there is none)."""
+    return {} if m is None else {key: m.to_dict()}
 
 
 def repair_to_dict(r: Repair) -> dict[str, Any]:
     return {"file": r.file, "line": r.line, "column": r.column, "before": r.before, "after": r.after,
             "change": r.change, "fixes": list(r.fixes), "operator": r.operator, "source_line": r.source_line,
-            "verified": r.verified, "excerpt": [[n, t] for n, t in r.excerpt]}
+            "verified": r.verified, "excerpt": [[n, t] for n, t in r.excerpt], **_text(r.change_text, "change_text")}
 
 
 def repair_from_dict(d: Mapping[str, Any]) -> Repair:
     return Repair(d["file"], d["line"], d["column"], d.get("before", ""), d.get("after"), d.get("change", ""),
                   d.get("fixes", ()), d.get("operator", ""), d.get("source_line", ""), d.get("verified", True),
-                  [tuple(x) for x in d.get("excerpt", ())])
+                  [tuple(x) for x in d.get("excerpt", ())], text_from_json(d.get("change_text")))
 
 
 def finding_to_dict(f: Finding) -> dict[str, Any]:
-    return {"kind": f.kind, "message": f.message, "evidence": to_json_value(dict(f.evidence))}
+    return {"kind": f.kind, "message": f.message, "evidence": to_json_value(dict(f.evidence)), **_text(f.text)}
 
 
 def finding_from_dict(d: Mapping[str, Any]) -> Finding:
-    return Finding(str(d["kind"]), str(d["message"]), plain(d.get("evidence") or {}))
+    return Finding(str(d["kind"]), str(d["message"]), plain(d.get("evidence") or {}), text_from_json(d.get("text")))
 
 
 _VERDICT_OPTIONAL = ("stage", "file", "line", "program")
@@ -302,9 +326,11 @@ def verdict_to_dict(v: Verdict) -> dict[str, Any]:
     out.update({k: getattr(v, k) for k in _VERDICT_OPTIONAL if getattr(v, k) is not None})
     if v.source:
         out["source"] = [[n, text] for n, text in v.source]
+    out.update(_text(v.text))
     return out
 
 
 def verdict_from_dict(d: Mapping[str, Any]) -> Verdict:
     return Verdict(d["id"], d["message"], **{k: d.get(k) for k in _VERDICT_OPTIONAL},
-                   source=tuple((int(n), str(text)) for n, text in d.get("source", ())))
+                   source=tuple((int(n), str(text)) for n, text in d.get("source", ())),
+                   text=text_from_json(d.get("text")))

@@ -31,6 +31,7 @@ from ..model.result import SubmissionResult
 from ..model.similarity import SimilarPair, SimilarSide
 from ..model.text import one_line
 from . import wording
+from .i18n import said_of
 
 e = html.escape
 
@@ -182,7 +183,7 @@ def _causes(result: SubmissionResult) -> dict[str, tuple[str, set[str]]]:
         if lead is not None:
             key, words = f"finding:{lead.kind}", _sentence(FINDING_KINDS[lead.kind])
         elif c.diagnoses:
-            key, words = c.diagnoses[0].id, c.diagnoses[0].message.strip()
+            key, words = c.diagnoses[0].id, said_of(c.diagnoses[0]).strip()
         else:
             continue
         out.setdefault(key, (words, set()))[1].add(c.id)
@@ -412,7 +413,7 @@ def scatter_figure(points: list[tuple[str, float, float, bool]], label_top: int 
 
 
 def _verdicts_html(result: SubmissionResult) -> str:
-    return "".join(f'<span class="verdict" title="{e(v.message)}">{e(v.id)}</span>'
+    return "".join(f'<span class="verdict" title="{e(said_of(v))}">{e(v.id)}</span>'
                    for v in result.errors)
 
 

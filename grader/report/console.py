@@ -20,7 +20,7 @@ from ..model.lab import LabSpec
 from ..model.result import SubmissionResult
 from ..model.text import printable_tree
 from . import wording
-from .i18n import _, speaking
+from .i18n import _, said_of, speaking
 
 
 def _status(passed: bool) -> Text:
@@ -124,7 +124,7 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
     console.print(_header(result))
     # The one cause that explains the checks below, before them.
     for f in wording.submission_findings(result):
-        console.print(Text(f.message, style="bold yellow"), soft_wrap=True)
+        console.print(Text(said_of(f), style="bold yellow"), soft_wrap=True)
     compile_errors = wording.compile_errors(result)
     if compile_errors:
         console.print(Text(_("Compile errors"), style="bold red"))
@@ -153,7 +153,7 @@ def print_result(result: SubmissionResult, console: Optional[Console] = None, sh
                                style="dim"))
     if result.skipped:
         console.print(Text(_("Not checked:"), style="dim"))
-        for sentence in result.skipped:
+        for sentence in wording.public_notes(result, show_hidden=True):
             console.print(Text(f"  - {sentence}", style="dim"), soft_wrap=True)
 
 

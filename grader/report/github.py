@@ -12,6 +12,7 @@ from typing import Mapping, Optional, TextIO
 from ..model.result import SubmissionResult
 from ..model.text import printable_tree
 from . import wording
+from .i18n import _, said_of
 
 
 def _data(s: str) -> str:
@@ -38,19 +39,19 @@ def annotations(result: SubmissionResult, *, show_hidden: bool = False) -> list[
     for v in wording.compile_errors(result):
         stage = f" ({v.stage})" if v.stage else ""
         if v.file:
-            lines.append(_command("error", v.message, file=v.file, line=v.line, title=f"compile error{stage}"))
+            lines.append(_command("error", said_of(v), file=v.file, line=v.line, title=_("compile error") + stage))
         else:
-            lines.append(_command("error", wording.error_line(v), title=f"compile error{stage}"))
+            lines.append(_command("error", wording.error_line(v), title=_("compile error") + stage))
     for v in wording.other_errors(result):
-        lines.append(_command("error", v.message, file=v.file, line=v.line, title=v.id))
+        lines.append(_command("error", said_of(v), file=v.file, line=v.line, title=v.id))
     at_line = set()  # one annotation per verified repair, at its line, naming every check it fixes
     for c in wording.shown_checks(result, show_hidden):
         if not c.passed and c.repairs:
             r = c.repairs[0]
             if (r.file, r.line, r.change) not in at_line:
                 at_line.add((r.file, r.line, r.change))
-                lines.append(_command("warning", c.message, file=r.file, line=r.line, col=r.column,
-                                      title=f"{', '.join(r.fixes)}: verified fix"))
+                lines.append(_command("warning", said_of(c), file=r.file, line=r.line, col=r.column,
+                                      title=_("{checks}: verified fix").format(checks=", ".join(r.fixes))))
         elif not c.passed and not (lines and wording.not_graded(c, result)):
             lines.append(_command("warning", wording.diagnosis_and_figures(c), title=c.id))
     return lines
@@ -63,21 +64,23 @@ def _cell(s: str) -> str:
 def markdown_summary(result: SubmissionResult, *, show_hidden: bool = False) -> str:
     """A heading with the score, compile errors in a code block, a table of the checks."""
     mark = "✅" if result.passed else "❌"
-    out = [f"## {mark} glgrade `{result.lab}`: {wording.points(result.score, result.max_score)} points", ""]
+    points = _("{points} points").format(points=wording.points(result.score, result.max_score))
+    out = [f"## {mark} glgrade `{result.lab}`: {points}", ""]
     compile_errors = wording.compile_errors(result)
     if compile_errors:
-        out += ["**The shaders did not compile:**", "", "```text"]
+        out += ["**" + _("The shaders did not compile:") + "**", "", "```text"]
         out += [wording.error_line(v).replace("```", "'''") for v in compile_errors]
         out += ["```", ""]
     for v in wording.other_errors(result):
-        out.append(f"- **{v.id}**: {_cell(v.message)}")
+        out.append(f"- **{v.id}**: {_cell(said_of(v))}")
     if wording.other_errors(result):
         out.append("")
     checks = wording.shown_checks(result, show_hidden)
     if checks:
-        out += ["| Check | Status | Points | Max | Mean | Bad | Diagnosis |", "|---|---|---:|---:|---:|---:|---|"]
+        heads = (_("Check"), _("Status"), _("Points"), _("Max"), _("Mean"), _("Bad"), _("Diagnosis"))
+        out += ["| " + " | ".join(heads) + " |", "|---|---|---:|---:|---:|---:|---|"]
         for c in checks:
-            status = "✅ PASS" if c.passed else "❌ FAIL"
+            status = "✅ " + _("PASS") if c.passed else "❌ " + _("FAIL")
             out.append(
                 f"| `{_cell(c.id)}` | {status} | {wording.points(c.score, c.max_score)} "
                 f"| {wording.metric(c.metrics, 'max_error')} | {wording.metric(c.metrics, 'mean_error')} "
@@ -85,12 +88,14 @@ def markdown_summary(result: SubmissionResult, *, show_hidden: bool = False) -> 
             )
         out.append("")
     if len(checks) < len(result.checks):
-        out += [f"_{wording.hidden_summary(result.checks)} Their details are not shown._", ""]
+        out += [f"_{wording.hidden_summary(result.checks)} " + _("Their details are not shown.") + "_", ""]
     if result.skipped:
-        out += ["<details><summary>Not checked</summary>", ""]
-        out += [f"- {_cell(s)}" for s in result.skipped]
+        out += ["<details><summary>" + _("Not checked") + "</summary>", ""]
+        out += [f"- {_cell(s)}" for s in wording.public_notes(result, show_hidden=True)]
         out += ["", "</details>", ""]
-    out.append(f"<sub>renderer: {_cell(result.renderer or 'unknown')}, total {wording.seconds(result.time_s)}</sub>")
+    details = [_("renderer: {renderer}").format(renderer=_cell(result.renderer or _("unknown"))),
+               _("total {time}").format(time=wording.seconds(result.time_s))]
+    out.append(f"<sub>{', '.join(details)}</sub>")
     return "\n".join(out) + "\n"
 
 

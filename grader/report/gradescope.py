@@ -22,7 +22,7 @@ from typing import Any, Optional
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from . import wording
 from .budget import bounded
-from .i18n import _, speaking
+from .i18n import _, said_note, said_of, speaking
 
 # How Gradescope is told to show every text of the file: as the text it is.  Its other
 # formats (simple_format, md, html) read markup, so a shader's `#error <script>...` or a
@@ -38,7 +38,7 @@ CUT_WHY = "to keep the result under 1 MB"
 
 
 def _check_output(c: CheckResult) -> str:
-    lines = [c.message] if c.message else []
+    lines = [said_of(c)] if c.message else []
     fig = wording.figures(c)
     if fig:
         lines.append(_("Figures: {figures}").format(figures=fig))
@@ -99,7 +99,7 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
     skipped = wording.public_skipped(result)
     if skipped:
         output.append(_("Not checked:"))
-        output.extend(f"- {s}" for s in skipped)
+        output.extend(f"- {said_note(result, s)}" for s in skipped)
     return {
         "score": wording.finite(result.score),
         "max_score": wording.finite(result.max_score),

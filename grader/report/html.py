@@ -14,7 +14,7 @@ from ..io.images import png_data_uri
 from ..model.result import CheckResult, SubmissionResult
 from ..model.text import one_line
 from . import wording
-from .i18n import _, current, speaking
+from .i18n import _, current, said_change, said_of, speaking
 
 CSS = """
 :root {
@@ -171,7 +171,7 @@ def _findings(result: SubmissionResult) -> str:
     found = wording.submission_findings(result)
     if not found:
         return ""
-    items = "".join(f'<li>{e(f.message)}<span class="kind">({e(f.kind)})</span></li>' for f in found)
+    items = "".join(f'<li>{e(said_of(f))}<span class="kind">({e(f.kind)})</span></li>' for f in found)
     return f'<section class="findings"><h2>{e(wording.findings_heading(result))}</h2><ul>{items}</ul></section>'
 
 
@@ -257,7 +257,7 @@ def _card(check: CheckResult) -> str:
         f'<span class="pts">{points}</span>'
         f'<span class="time">{e(wording.seconds(check.time_s))}</span></div>'
         + (f'<p class="context">{" · ".join(context)}</p>' if context else "")
-        + (f'<p class="message">{e(check.message)}</p>' if check.message else "")
+        + (f'<p class="message">{e(said_of(check))}</p>' if check.message else "")
         + (f'<ul class="diagnoses">{diagnoses}</ul>' if diagnoses else "")
         + repairs
         + f'<div class="body">{_figures(check)}<div class="images">{images}</div></div>'
@@ -274,9 +274,11 @@ def _repair(r) -> str:
         rows.append(f'<span{mark}>{e(str(n).rjust(width))} | {e(text)}</span>')
     edit = ""
     if r.after is not None:
-        edit = (f'<p class="edit">change <code>{e(r.before)}</code> to <code>{e(r.after)}</code></p>')
-    return (f'<div class="repair"><p><b>{e(r.file)}:{r.line}</b> {e(r.change)} (verified: the edit makes '
-            f'{e(", ".join(r.fixes))} pass)</p><pre>{"".join(rows)}</pre>{edit}</div>')
+        edit = '<p class="edit">' + _("change {before} to {after}").format(
+            before=f"<code>{e(r.before)}</code>", after=f"<code>{e(r.after)}</code>") + "</p>"
+    verified = e(_("(verified: the edit makes {checks} pass)").format(checks=", ".join(r.fixes)))
+    return (f'<div class="repair"><p><b>{e(r.file)}:{r.line}</b> {e(said_change(r))} {verified}'
+            f'</p><pre>{"".join(rows)}</pre>{edit}</div>')
 
 
 def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_hidden: bool = True,
@@ -307,7 +309,7 @@ def render_html(result: SubmissionResult, *, title: Optional[str] = None, show_h
                      + "</p>")
     if result.skipped:
         parts.append('<section class="skipped"><h2>' + e(_("Not checked")) + "</h2><ul>")
-        parts.extend(f"<li>{e(s)}</li>" for s in result.skipped)
+        parts.extend(f"<li>{e(s)}</li>" for s in wording.public_notes(result, show_hidden=True))
         parts.append("</ul></section>")
     version = f" {result.grader_version}" if result.grader_version else ""
     parts.append("<footer>" + e(_("Made by glgrade{version}.").format(version=version)) + "</footer></main></body></html>")

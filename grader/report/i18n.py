@@ -14,8 +14,11 @@ Which language (``resolve``): ``--lang``, else the lab's ``[feedback] language``
 locale (``LANGUAGE``, ``LC_ALL``, ``LC_MESSAGES``, ``LANG``), else English; a language
 without a catalogue is English.
 
-The sentences a check's grading wrote (its message, a mistake's description) are the
-grader's and stay English for now: only the reports' own words are translated.
+The sentences grading wrote (a check's message, a finding, a mistake's description, a
+verdict, a repair's change, a note) are stored as messages (grader/model/message.py: the
+English template as the id, with its parameters); ``said`` says one in the report's
+language, through the same catalogue (Babel's keywords ``say`` and ``sayn:1,2``).  In
+English it returns the stored English text itself, so English reports are what they were.
 """
 from __future__ import annotations
 
@@ -27,7 +30,9 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Iterator, Mapping, Optional
+from typing import Any, Iterator, Mapping, Optional
+
+from ..model.message import Message, Speech, render
 
 LOCALE_DIR = Path(__file__).resolve().parents[1] / "locale"
 DOMAIN = "glgrade"
@@ -40,6 +45,11 @@ class Language:
     code: str
     translations: gettext.NullTranslations
     decimal: str  # the decimal separator
+    group: str = ","  # the thousands separator
+
+    @property
+    def speech(self) -> Speech:
+        return Speech(self.translations.gettext, self.translations.ngettext, self.decimal, self.group)
 
     def number(self, text: str) -> str:
         """A number as formatted in English (``2.5``, ``12.0/255``) in this language's digits."""
@@ -70,14 +80,14 @@ def language(code: str) -> Language:
         return _ENGLISH
     from babel.messages.mofile import write_mo
     from babel.messages.pofile import read_po
-    from babel.numbers import get_decimal_symbol
+    from babel.numbers import get_decimal_symbol, get_group_symbol
 
     with path.open("rb") as f:
         catalog = read_po(f, locale=code)
     buf = io.BytesIO()
     write_mo(buf, catalog, use_fuzzy=False)  # a fuzzy translation is a guess: English instead
     buf.seek(0)
-    return Language(code, gettext.GNUTranslations(buf), get_decimal_symbol(code))
+    return Language(code, gettext.GNUTranslations(buf), get_decimal_symbol(code), get_group_symbol(code))
 
 
 def _base(code: str) -> str:
@@ -137,3 +147,28 @@ def N_(message: str) -> str:
 
 def ngettext(singular: str, plural: str, n: int) -> str:
     return _current.get().translations.ngettext(singular, plural, n)
+
+
+def said(english: Any, text: Optional[Message] = None) -> str:
+    """A sentence grading wrote, in the report's language: ``text`` (its message) translated,
+    or ``english`` as stored where the report speaks English or the sentence has no message."""
+    lang = _current.get()
+    if isinstance(english, Message):
+        english, text = english.english, english
+    if text is None or lang.code == DEFAULT:
+        return str(english)
+    return render(text, lang.speech)
+
+
+def said_of(item: Any) -> str:
+    """``said`` for a finding, diagnosis, verdict or check result (its ``message`` and ``text``)."""
+    return said(item.message, getattr(item, "text", None))
+
+
+def said_change(repair: Any) -> str:
+    return said(repair.change, repair.change_text)
+
+
+def said_note(result: Any, note: str) -> str:
+    """One of a result's ``skipped`` notes, in the report's language."""
+    return said(note, result.skipped_text.get(note))

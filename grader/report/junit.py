@@ -16,6 +16,7 @@ from typing import Optional
 from ..model.result import CheckResult, SubmissionResult
 from ..model.verdicts import VerdictKind
 from . import wording
+from .i18n import _, said_of
 
 # characters XML 1.0 forbids (driver logs sometimes carry them)
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
@@ -34,15 +35,15 @@ def _time(t: float) -> str:
 
 
 def _check_details(c: CheckResult) -> str:
-    lines = [f"{c.title or c.id}: {wording.points(c.score, c.max_score)} points"]
+    lines = [f"{c.title or c.id}: " + _("{points} points").format(points=wording.points(c.score, c.max_score))]
     if c.message:
-        lines.append(c.message)
+        lines.append(said_of(c))
     fig = wording.figures(c)
     if fig:
-        lines.append(f"Figures: {fig}")
-    lines.extend(f"Looks like: {wording.diagnosis_line(d)}" for d in c.diagnoses)
+        lines.append(_("Figures: {figures}").format(figures=fig))
+    lines.extend(_("Looks like: {diagnosis}").format(diagnosis=wording.diagnosis_line(d)) for d in c.diagnoses)
     for r in c.repairs:
-        lines.append(f"At {r.file}:{r.line}:{r.column}: {r.source_line}")
+        lines.append(_("At {where}: {line}").format(where=f"{r.file}:{r.line}:{r.column}", line=r.source_line))
     return "\n".join(lines)
 
 
@@ -87,9 +88,10 @@ def junit_tree(
     for v in wording.other_errors(result):
         errors += 1
         case = _testcase(suite, result.lab, v.id, 0.0)
-        ET.SubElement(case, "error", message=_text(v.message), type=v.id).text = _text(wording.error_line(v))
+        ET.SubElement(case, "error", message=_text(said_of(v)), type=v.id).text = _text(wording.error_line(v))
     if result.skipped:
-        ET.SubElement(suite, "system-out").text = _text("Not checked:\n" + "\n".join(f"- {s}" for s in result.skipped))
+        ET.SubElement(suite, "system-out").text = _text(
+            _("Not checked:") + "\n" + "\n".join(f"- {s}" for s in wording.public_notes(result, show_hidden=True)))
 
     tests = len(checks) + errors
     for element in (root, suite):

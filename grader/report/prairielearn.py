@@ -17,7 +17,7 @@ from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
 from ..model.verdicts import NOT_BUILT, Fault, VerdictKind
 from . import wording
-from .i18n import _, speaking
+from .i18n import _, said_note, said_of, speaking
 from .budget import bounded
 
 FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
@@ -47,7 +47,7 @@ def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
             "message": _("passed") if c.passed else _("failed"),
             "output": _("The details of hidden checks are not shown."),
         }
-    output = [c.message] if c.message else []
+    output = [said_of(c)] if c.message else []
     fig = wording.figures(c)
     if fig:
         output.append(_("Figures: {figures}").format(figures=fig))
@@ -123,7 +123,7 @@ def prairielearn_results(
         "score": min(max(score, 0.0), 1.0),
         "message": wording.summary(result, show_hidden=show_hidden),
         "output": "\n".join([wording.error_line(v) for v in errors]
-                            + [_("Not checked: {reason}").format(reason=s) for s in skipped]),
+                            + [_("Not checked: {reason}").format(reason=said_note(result, s)) for s in skipped]),
         "tests": tests,
         "images": [],
     }

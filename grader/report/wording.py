@@ -12,9 +12,10 @@ from dataclasses import replace
 from typing import Any, Iterable, Optional
 
 from ..model.findings import Finding
+from ..model.message import say, sayn
 from ..model.result import CheckResult, SubmissionResult, Verdict
 from ..model.verdicts import Phase, VerdictKind
-from .i18n import N_, _, current, ngettext
+from .i18n import N_, _, current, ngettext, said_change, said_note, said_of
 
 COMPILE_ERRORS = (VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR)
 # verdicts the pipeline adds for a failed check: reported with that check, not on their own
@@ -146,7 +147,7 @@ CONFIDENCE = {"exact": N_("looks exactly like"), "resembles": N_("resembles"), N
 
 def diagnosis_line(d) -> str:
     """One diagnosis as a sentence: "<message> (looks exactly like: <id>)", worded by its confidence."""
-    msg = d.message.strip()
+    msg = said_of(d).strip()
     if msg and msg[-1] not in ".!?":
         msg += "."
     how = _(CONFIDENCE[d.confidence])
@@ -159,8 +160,8 @@ def diagnosis_lines(check: CheckResult) -> list[str]:
     student reads the same sentence twice."""
     lines = []
     for d in check.diagnoses:
-        said = d.message.strip().rstrip(".")
-        if said and said in check.message:
+        said = said_of(d).strip().rstrip(".")
+        if said and said in said_of(check):
             lines.append(_("Mistake named above: {mistake} ({how})").format(mistake=d.id, how=_(CONFIDENCE[d.confidence])))
         else:
             lines.append(_("Looks like: {diagnosis}").format(diagnosis=diagnosis_line(d)))
@@ -191,9 +192,10 @@ def submission_findings(result: SubmissionResult) -> list:
     if len(leads) > 1 and all(f is not None for f in leads) and len({f.kind for f in leads}) == 1 \
             and leads[0].kind in ("black", "constant"):
         kind = leads[0].kind
-        what = "black where the reference is lit" if kind == "black" else "one flat colour where the reference's shading varies"
-        return [Finding(kind, f"Every failing check's image ({len(leads)} checks) is {what}: whatever the "
-                              f"scene and the term, your shader's output does not follow the lighting.",
+        what = (say("black where the reference is lit") if kind == "black"
+                else say("one flat colour where the reference's shading varies"))
+        return [Finding(kind, say("Every failing check's image ({n} checks) is {what}: whatever the scene and the "
+                                  "term, your shader's output does not follow the lighting.", n=len(leads), what=what),
                         {"checks": len(leads)})]
     if len(leads) == 1 and leads[0] is not None:
         return [leads[0]]
@@ -210,7 +212,9 @@ def repair_line(check: CheckResult) -> str:
     """A verified repair in one short line, for a table's cell: where, and what kind of change."""
     r = check.repairs[0]
     n = len(r.fixes)
-    return f"{r.file}:{r.line}: {r.change} (a verified fix: {n} check{'s' if n != 1 else ''} pass with it)"
+    return ngettext("{where}: {change} (a verified fix: {n} check pass with it)",
+                    "{where}: {change} (a verified fix: {n} checks pass with it)", n).format(
+        where=f"{r.file}:{r.line}", change=said_change(r), n=n)
 
 
 def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str:
@@ -224,23 +228,23 @@ def diagnosis(check: CheckResult, result: SubmissionResult | None = None) -> str
     text = _diagnosis(check, result)
     # The check's own message says its limits where they decided; a finding or a mistake's
     # sentence does not, and a "Bad" of 0% beside FAIL would leave the student guessing.
-    note = limit_note(check) if text != check.message.strip() else ""
+    note = limit_note(check) if text != said_of(check).strip() else ""
     return f"{text} {note}" if text and note else text or note
 
 
 def _diagnosis(check: CheckResult, result: SubmissionResult | None) -> str:
     if check.repairs:  # a verified edit of the student's code: the proof comes first
-        return check.message.strip()
+        return said_of(check).strip()
     lead = leading_finding(check)
     if lead is not None and result is not None and lead in submission_findings(result):
         shown = submission_findings(result)
         rest = next((f for f in check.findings if f not in shown and f.kind in LEADING_FINDINGS), None)
-        return _("Caused by the problem above.") + (f" {rest.message.strip()}" if rest else "")
+        return _("Caused by the problem above.") + (f" {said_of(rest).strip()}" if rest else "")
     if lead is not None:
-        return lead.message.strip()
+        return said_of(lead).strip()
     if check.diagnoses:
         return diagnosis_line(check.diagnoses[0])
-    return check.message.strip()
+    return said_of(check).strip()
 
 
 def diagnosis_and_figures(check: CheckResult) -> str:
@@ -253,10 +257,10 @@ def error_line(v: Verdict) -> str:
     if v.file:
         where = v.file + (f":{v.line}" if v.line is not None else "")
         stage = f" ({v.stage})" if v.stage else ""
-        return f"{where}{stage}: {v.message}"
+        return f"{where}{stage}: {said_of(v)}"
     if v.stage:
-        return f"{v.id} ({v.stage}): {v.message}"
-    return f"{v.id}: {v.message}"
+        return f"{v.id} ({v.stage}): {said_of(v)}"
+    return f"{v.id}: {said_of(v)}"
 
 
 def error_block(v: Verdict, indent: str = "    ") -> str:
@@ -369,10 +373,10 @@ def public_verdict(v: Verdict, result: SubmissionResult) -> Optional[Verdict]:
             return None
         message = f"{head}Seen in: {', '.join(shown)}"
         if not _mentions(message, words):
-            return replace(v, message=message)
+            return replace(v, message=message, text=None)
     first = re.split(r";|\. ", v.message, maxsplit=1)[0].strip()
     message = f"{first}; {WITHHELD}" if first and not _mentions(first, words) else WITHHELD.capitalize()
-    return replace(v, message=message, file=None if v.file and _mentions(v.file, words) else v.file)
+    return replace(v, message=message, text=None, file=None if v.file and _mentions(v.file, words) else v.file)
 
 
 def public_errors(result: SubmissionResult) -> list[Verdict]:
@@ -384,6 +388,12 @@ def public_skipped(result: SubmissionResult) -> list[str]:
     """The "not checked" sentences that name no hidden check or scene."""
     words = _hidden_words(result)
     return [s for s in result.skipped if not _mentions(s, words)]
+
+
+def public_notes(result: SubmissionResult, show_hidden: bool = False) -> list[str]:
+    """The "not checked" sentences a report shows (``public_skipped`` unless ``show_hidden``), in
+    the report's language."""
+    return [said_note(result, s) for s in (result.skipped if show_hidden else public_skipped(result))]
 
 
 def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
@@ -410,7 +420,7 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
     # What is judged once for the whole submission (alpha, inputs never written) is said
     # here, where every platform's output begins, since no single check carries it.
     for f in result.findings:
-        text += " " + f.message.strip()
+        text += " " + said_of(f).strip()
     return text
 
 

@@ -1,6 +1,6 @@
-"""The reports' words in the students' language: every marked word translated in every
-catalogue, the language chosen by --lang, the lab, the locale, English the fallback, and
-numbers in the language's digits."""
+"""The reports' words and grading's sentences in the students' language: every marked word and
+every message grading writes translated in every catalogue, the language chosen by --lang, the
+lab, the locale, English the fallback, and numbers in the language's digits."""
 from __future__ import annotations
 
 import re
@@ -9,23 +9,40 @@ import sys
 from pathlib import Path
 
 import pytest
-from babel.messages.extract import extract_from_file
+from babel.messages.extract import extract_from_dir
+from babel.messages.frontend import parse_mapping_cfg
 from babel.messages.pofile import read_po
 
 from grader.report import i18n, wording
 from grader.report.csv_report import grade_row
 
 ROOT = Path(__file__).resolve().parents[2]
-MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope", "prairielearn"))  # the marked reports
-KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
+# What babel.cfg and scripts/extract_messages.sh extract: the reports' words (``_``, ``N_``,
+# ``ngettext``), grading's messages (model/message.py's ``say``, ``sayn``, ``joined``'s separator,
+# a repair operator's kind of change) and the mistake catalogues' sentences.
+KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2), "say": None, "sayn": (1, 2), "joined": (2,),
+            "operator": (2,)}
 
 
 def _marked() -> set:
+    with (ROOT / "babel.cfg").open() as f:
+        method_map, options_map = parse_mapping_cfg(f)
     found = set()
-    for module in MARKED:
-        for _, message, _, _ in extract_from_file("python", ROOT / module, keywords=KEYWORDS):
-            found.add(message if isinstance(message, str) else tuple(message))
+    for _, _, message, _, _ in extract_from_dir(ROOT, method_map, options_map, keywords=KEYWORDS):
+        found.add(message if isinstance(message, str) else tuple(message))
+    found.discard("")
     return found
+
+
+def test_grading_and_the_catalogues_are_extracted():
+    """The completeness test below sees grading's sentences and the catalogue's, not only the reports'."""
+    marked = _marked()
+    assert "{what!u} matches the reference (largest error {err:.1f}/255)." in marked  # grading/wording.py
+    assert "Nothing was drawn: every pixel is background." in marked  # grading/lighting.py
+    assert "Light {i} falls off like {formula} in your picture." in marked  # diagnose/families.py
+    assert "removing one factor of this line" in marked  # a repair operator's kind of change
+    assert any(isinstance(m, str) and m.startswith("The half vector l + v is not normalised") for m in marked)  # the catalogue
+    assert any(isinstance(m, str) and m.startswith("CMY is 1 - RGB") for m in marked)  # the colour lab's catalogue
 
 
 def _catalogue(code: str):
