@@ -98,3 +98,17 @@ def _spec():
     from grader.model.lab import LightingCheck
 
     return LightingCheck(id="d", title="d", points=1.0, program="phong", scene="s", term="diffuse")
+
+
+def test_a_result_with_messages_matches_the_documented_schema():
+    import jsonschema
+
+    from report.test_report_json import doc_schema
+
+    finding = Finding("few-pixels", say("{n} on {place}", n=3, place=say("the rim")), {"pixels": []})
+    check = CheckResult("a", "a", False, 1.0, joined([say("{x:.2f}", x=math.inf), "verbatim"]), findings=(finding,),
+                        diagnoses=(Diagnosis("m", literal("A c")),),
+                        repairs=(Repair("f.frag", 3, 1, "x", None, say("removing one factor of this line"), ("a",)),))
+    result = SubmissionResult("lab", 1.0, checks=(check,), errors=(Verdict("timeout", say("took {s:g} s", s=2.5)),),
+                              skipped=(say("{n} hidden check(s) are graded by the teacher only", n=2), "as it is"))
+    jsonschema.validate(result.to_dict(), doc_schema())

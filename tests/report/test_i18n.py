@@ -139,7 +139,8 @@ def test_a_labs_feedback_language_is_read_and_checked(tmp_path):
 
 
 def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
-    """The HTML report's own words in Czech, numbers with a decimal comma, every picture decoded."""
+    """The HTML report's own words and grading's sentences in Czech, numbers with a decimal comma,
+    every picture decoded."""
     from test_report_browser import CHROMIUM, shown
 
     from grader.diagnose.submission import write_reference_submission
@@ -164,8 +165,9 @@ def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
     cells = re.findall(r'<td class="num">([^<]*)</td>', page.read_text(encoding="utf-8"))
     decimals = [c for c in cells if re.search(r"\d[.,]\d", c)]
     assert decimals and all("," in c and "." not in c for c in decimals), decimals
-    # ... and what grading wrote stays as it was written (docs/languages.md)
-    assert "normalize(l + v)" in text
+    # ... what grading wrote is Czech too (its messages, the catalogue's mistake), its code as written
+    assert "Poloviční vektor l + v není normalizovaný" in text and "normalize(l + v)" in text
+    assert "The half vector" not in text and "differs from the reference" not in text
 
 
 def test_gradescopes_words_in_czech_and_english_by_default(some_fail):
@@ -187,3 +189,25 @@ def test_prairielearns_words_in_czech(some_fail):
     assert czech["message"].startswith("phong: 2/6 bodů, prošlo 1 z 3 kontrol.")
     assert czech["tests"][0]["message"] == "Prošlo." and "Hodnoty: " in czech["tests"][1]["output"]
     assert prairielearn_results(some_fail)["tests"][0]["message"] == "Passed."
+
+
+def test_junit_and_githubs_words_in_czech(some_fail):
+    """The CI sinks speak the report's language like the others; what is stored stays English."""
+    import xml.etree.ElementTree as ET
+
+    from grader.model.message import say
+    from grader.report.github import annotations, markdown_summary
+    from grader.report.junit import junit_tree
+
+    result = some_fail.with_skipped([say("{n} hidden check(s) are graded by the teacher only", n=1)])
+    with i18n.speaking("cs"):
+        xml = ET.tostring(junit_tree(result).getroot(), encoding="unicode")
+        summary = markdown_summary(result)
+        notes = "\n".join(annotations(result))
+    assert "bodů" in xml and "Hodnoty: max 181,0/255" in xml and "Nezkontrolováno:" in xml
+    assert "skryté testy (počet: 1) hodnotí jen vyučující" in xml
+    assert "| Kontrola | Stav |" in summary and "❌ CHYBA" in summary and "bodů" in summary
+    assert "skryté testy (počet: 1)" in summary and "points" not in summary
+    assert notes and "points" not in notes
+    english = ET.tostring(junit_tree(result).getroot(), encoding="unicode")
+    assert "Figures: max 181.0/255" in english and "1 hidden check(s) are graded by the teacher only" in english
