@@ -211,3 +211,33 @@ def test_junit_and_githubs_words_in_czech(some_fail):
     assert notes and "points" not in notes
     english = ET.tostring(junit_tree(result).getroot(), encoding="unicode")
     assert "Figures: max 181.0/255" in english and "1 hidden check(s) are graded by the teacher only" in english
+
+
+@pytest.mark.parametrize("readme", sorted((ROOT / "labs").glob("*/README.md")) + [ROOT / "examples" / "submissions" / "README.md"],
+                         ids=lambda p: p.parent.name)
+def test_every_students_readme_has_a_czech_version_with_the_same_code(readme):
+    """README.cs.md beside each README.md a student reads: the same GLSL blocks, check ids and
+    backquoted names (a translation changes the words, never the code)."""
+    czech = readme.with_name("README.cs.md")
+    assert czech.is_file(), f"{czech} is missing"
+    english_text, czech_text = readme.read_text(encoding="utf-8"), czech.read_text(encoding="utf-8")
+    fenced = lambda t: re.findall(r"```\w*\n(.*?)```", t, re.S)  # noqa: E731
+    assert [b for b in fenced(english_text) if "//" not in b] == [b for b in fenced(czech_text) if "//" not in b]
+    quoted = lambda t: sorted(set(re.findall(r"`([^`\n]+)`", t)))  # noqa: E731
+    # (a command line is the exception: the Czech one adds --lang cs and its own path placeholders)
+    missing = [q for q in quoted(english_text) if f"`{q}`" not in czech_text and not q.startswith("glgrade ")]
+    assert not missing, f"{czech}: {missing}"
+
+
+def test_a_czech_sentence_that_names_the_readme_names_the_czech_one():
+    from grader.model.message import sayn
+
+    listed = sayn("Your shader reads the uniform {listed}, which is not part of the shader interface: the grader "
+                  "never sets it, so it stays zero (black for a colour). Use the interface's names "
+                  "(lights[i].diffuse, material.diffuse, globalAmbient, ...; see the lab's README).",
+                  "Your shader reads the uniforms {listed}, which are not part of the shader interface: the grader "
+                  "never sets them, so they stay zero (black for a colour). Use the interface's names "
+                  "(lights[i].diffuse, material.diffuse, globalAmbient, ...; see the lab's README).", 2,
+                  listed="`a` and `b`")
+    with i18n.speaking("cs"):
+        assert "README.cs.md" in i18n.said(listed) and "`a` and `b`" in i18n.said(listed)
