@@ -112,3 +112,14 @@ def test_a_result_with_messages_matches_the_documented_schema():
     result = SubmissionResult("lab", 1.0, checks=(check,), errors=(Verdict("timeout", say("took {s:g} s", s=2.5)),),
                               skipped=(say("{n} hidden check(s) are graded by the teacher only", n=2), "as it is"))
     jsonschema.validate(result.to_dict(), doc_schema())
+
+
+def test_a_fitted_fall_off_is_the_same_maths_in_english_and_has_czech_digits():
+    import itertools
+
+    from grader.diagnose.fitting import attenuation_formula, attenuation_text
+
+    values = (0.0, 1.0, 0.15, -1.03e-07, 2.5, -1.0, 12345.6)
+    assert all(attenuation_formula(*v).english == attenuation_text(*v) for v in itertools.product(values, repeat=3))
+    with i18n.speaking("cs"):
+        assert i18n.said(attenuation_formula(1.0, 0.15, -1.03e-07)) == "1 / (1 + 0,15 d - 1,03e-07 d²)"

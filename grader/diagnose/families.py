@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from ..model.message import NOTHING, Message, joined, say
-from .fitting import Fit, attenuation_text
+from .fitting import Fit, attenuation_formula
 from .probing import RESPONDS, Observation
 
 TERM_WORDS = {"specular": say("Your highlight"), "diffuse": say("Your diffuse term"),
@@ -167,7 +167,7 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
             if shaped:
                 q = min(shaped, key=lambda f: f.error)
                 how = say(" (light {i} falls off like {formula})", i=q.light,
-                          formula=attenuation_text(q.value("c"), q.value("l"), q.value("q")))
+                          formula=attenuation_formula(q.value("c"), q.value("l"), q.value("q")))
             out.append(Finding("attenuation-coefficients-ignored",
                                say("Your picture does not change with the attenuation coefficients of the positional "
                                    "lights{how}: the attenuation is 1 / (kc + kl*d + kq*d*d) with the light's own kc, "
@@ -192,7 +192,7 @@ def _attenuation_family(obs: dict[str, Observation], fits: tuple[Fit, ...], ligh
             out.append(Finding("attenuation-wrong-form",
                                say("Light {i} falls off like {got} in your picture; its attenuation is {want} "
                                    "(1 / (kc + kl*d + kq*d*d), d the distance to the light).", i=i,
-                                   got=attenuation_text(*got), want=attenuation_text(*want)),
+                                   got=attenuation_formula(*got), want=attenuation_formula(*want)),
                                ("probing", "fitting")))
             break
     return out
@@ -342,7 +342,7 @@ def _fitted_models(fits: tuple[Fit, ...], local_viewer: bool) -> list[Finding]:
     for f in fits:
         if f.part == "attenuation" and f.model == "inverse-quadratic" and f.explains:
             out.append(Finding("fitted-model", say("Light {i} falls off like {formula} in your picture.", i=f.light,
-                                                   formula=attenuation_text(f.value("c"), f.value("l"), f.value("q"))),
+                                                   formula=attenuation_formula(f.value("c"), f.value("l"), f.value("q"))),
                                ("fitting",),
                                False, tuple(f.parameters) + (("light", f.light), ("error", f.error))))
     return out

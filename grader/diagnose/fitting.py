@@ -31,6 +31,7 @@ from typing import Optional
 import numpy as np
 
 from ..compare.metrics import channel_max
+from ..model.message import Message
 from ..model.scene import Lighting, Material
 
 CLAMPED = 0.995
@@ -57,6 +58,27 @@ def polynomial(coefficients, variable: str = "d") -> str:
         else:
             terms.append(("- " if c < 0 else "+ ") + body)
     return " ".join(terms) or "0"
+
+
+def attenuation_formula(c: float, l: float, q: float) -> Message:
+    """``attenuation_text`` as a message whose coefficients are numbers, so that a report writes
+    them in its language's digits (``1 / (1 + 0,15 d)`` in Czech).  The formula has no words: its
+    template is the maths itself, said as it is in every language."""
+    params, terms = {}, []
+    for k, value in enumerate((c, l, q)):
+        text = _coefficient(abs(value))
+        if text == "0":
+            continue
+        power = "" if k == 0 else "d" if k == 1 else "d²"
+        name = f"c{k}"
+        params[name] = abs(value)
+        body = ("{" + name + ":.3g}") if k == 0 else power if text == "1" else ("{" + name + ":.3g} " + power)
+        terms.append((("-" if value < 0 else "") if not terms else ("- " if value < 0 else "+ ")) + body)
+    denominator = " ".join(terms) or "0"
+    if attenuation_text(c, l, q) == "1":
+        return Message("1")
+    template = f"1 / {denominator}" if " " not in denominator else f"1 / ({denominator})"
+    return Message(template, params)
 
 
 def attenuation_text(c: float, l: float, q: float) -> str:
