@@ -655,7 +655,7 @@ def _not_built_message(verdicts, program: Optional[str] = None) -> str:
                        files=joined(list(dict.fromkeys(missing)), " and no "))
         names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or say("a file")
         return say("not graded: {names} was refused before compiling ({kind}); nothing was compiled", names=names,
-                   kind=files[0].id.title)
+                   kind=say(files[0].id.title))
     if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & built:
         return say("not graded: the shaders do not match the lab's interface")
     return say("not graded: the shaders did not compile") if own else say("not graded")

@@ -23,6 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
+from .message import N_
+
 
 class Fault(str, Enum):
     STUDENT = "student"
@@ -47,7 +49,7 @@ class Phase(str, Enum):
 
 @dataclass(frozen=True)
 class KindInfo:
-    title: str  # a short noun phrase for tables and headings
+    title: str  # a short noun phrase for tables and headings (a message template: N_)
     fault: Fault
     phase: Phase
 
@@ -94,22 +96,22 @@ class VerdictKind(str, Enum):
 
 S, T, G = Fault.STUDENT, Fault.TEACHER, Fault.GRADER
 KINDS: dict[VerdictKind, KindInfo] = {
-    VerdictKind.MISSING_FILE: KindInfo("a file the lab needs is missing", S, Phase.FILES),
-    VerdictKind.FILE_TOO_LARGE: KindInfo("a file is too large to be a shader", S, Phase.FILES),
-    VerdictKind.BAD_ENCODING: KindInfo("a file is not UTF-8 text", S, Phase.FILES),
-    VerdictKind.BAD_ARCHIVE: KindInfo("the submitted archive cannot be unpacked safely", S, Phase.FILES),
-    VerdictKind.BAD_SUBMISSION: KindInfo("the submission cannot be graded", S, Phase.FILES),
-    VerdictKind.COMPILE_ERROR: KindInfo("a shader does not compile", S, Phase.BUILD),
-    VerdictKind.LINK_ERROR: KindInfo("the shaders do not link", S, Phase.BUILD),
-    VerdictKind.INTERFACE_MISMATCH: KindInfo("a uniform or input differs from the lab's interface", S, Phase.BUILD),
-    VerdictKind.GEOMETRY_MISMATCH: KindInfo("the drawn shape differs from the reference", S, Phase.CHECK),
-    VerdictKind.DRAW_REFUSED: KindInfo("OpenGL refused to draw with the program", S, Phase.CHECK),
-    VerdictKind.NAN_OUTPUT: KindInfo("the shader writes NaN or Inf", S, Phase.CHECK),
-    VerdictKind.TIMEOUT: KindInfo("grading ran past its time limit", S, Phase.RUN),
-    VerdictKind.TOO_SLOW: KindInfo("a draw was far slower than the reference's", S, Phase.RUN),
-    VerdictKind.CRASH: KindInfo("the shader crashed the grading process", S, Phase.RUN),
-    VerdictKind.LAB_ERROR: KindInfo("the lab's own files are invalid", T, Phase.FILES),
-    VerdictKind.GRADER_FAILED: KindInfo("the grader failed", G, Phase.RUN),
+    VerdictKind.MISSING_FILE: KindInfo(N_("a file the lab needs is missing"), S, Phase.FILES),
+    VerdictKind.FILE_TOO_LARGE: KindInfo(N_("a file is too large to be a shader"), S, Phase.FILES),
+    VerdictKind.BAD_ENCODING: KindInfo(N_("a file is not UTF-8 text"), S, Phase.FILES),
+    VerdictKind.BAD_ARCHIVE: KindInfo(N_("the submitted archive cannot be unpacked safely"), S, Phase.FILES),
+    VerdictKind.BAD_SUBMISSION: KindInfo(N_("the submission cannot be graded"), S, Phase.FILES),
+    VerdictKind.COMPILE_ERROR: KindInfo(N_("a shader does not compile"), S, Phase.BUILD),
+    VerdictKind.LINK_ERROR: KindInfo(N_("the shaders do not link"), S, Phase.BUILD),
+    VerdictKind.INTERFACE_MISMATCH: KindInfo(N_("a uniform or input differs from the lab's interface"), S, Phase.BUILD),
+    VerdictKind.GEOMETRY_MISMATCH: KindInfo(N_("the drawn shape differs from the reference"), S, Phase.CHECK),
+    VerdictKind.DRAW_REFUSED: KindInfo(N_("OpenGL refused to draw with the program"), S, Phase.CHECK),
+    VerdictKind.NAN_OUTPUT: KindInfo(N_("the shader writes NaN or Inf"), S, Phase.CHECK),
+    VerdictKind.TIMEOUT: KindInfo(N_("grading ran past its time limit"), S, Phase.RUN),
+    VerdictKind.TOO_SLOW: KindInfo(N_("a draw was far slower than the reference's"), S, Phase.RUN),
+    VerdictKind.CRASH: KindInfo(N_("the shader crashed the grading process"), S, Phase.RUN),
+    VerdictKind.LAB_ERROR: KindInfo(N_("the lab's own files are invalid"), T, Phase.FILES),
+    VerdictKind.GRADER_FAILED: KindInfo(N_("the grader failed"), G, Phase.RUN),
 }
 del S, T, G
 assert set(KINDS) == set(VerdictKind), "every verdict kind needs its KindInfo"
