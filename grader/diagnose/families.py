@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
-from ..model.message import NOTHING, Message, joined, say
+from ..model.message import N_, NOTHING, Message, joined, say
 from .fitting import Fit, attenuation_formula
 from .probing import RESPONDS, Observation
 
@@ -228,11 +228,11 @@ def _leaks(term: str, obs: dict[str, Observation]) -> list[Finding]:
     found = [Finding(f"{other}-uses-material-{term}",
                      (say("With only material.{term} non-zero, your picture changes with {inputs}: your {other} term "
                           "uses material.{term}; it is material.{other} times the lights' {other} colour and "
-                          "globalAmbient.", term=term, other=other, inputs=joined(inputs, " and "))
+                          "globalAmbient.", term=term, other=other, inputs=joined(inputs, N_(" and ")))
                       if other == "ambient" else
                       say("With only material.{term} non-zero, your picture changes with {inputs}: your {other} term "
                           "uses material.{term}; it is material.{other} times the lights' {other} colour.",
-                          term=term, other=other, inputs=joined(inputs, " and "))), ("probing",))
+                          term=term, other=other, inputs=joined(inputs, N_(" and ")))), ("probing",))
              for other, inputs in out.items()]
     found += [Finding(f"{term}-uses-light-{other}",
                       say("{words} changes with the lights' {other} colour, not their {term} colour: it is "

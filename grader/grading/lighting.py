@@ -45,7 +45,7 @@ from . import warm_cache
 from .pace import PaceMeter, TooSlow
 from .repair import CHECK_BUDGET_S, Target, verify_causes
 from .scene_state import describe_difference, describe_places, likely_nan_cause
-from ..model.message import Message, joined, say, sayn
+from ..model.message import N_, Message, joined, say, sayn
 from .wording import FEW_PIXELS, UNDEFINED_KINDS, GEOMETRY_HINT, NAN_HINT, check_message, difference_sentence, percent, term_name
 
 
@@ -651,8 +651,8 @@ def _not_built_message(verdicts, program: Optional[str] = None) -> str:
     if files and not kinds & built:
         missing = [v.file for v in files if v.id == VerdictKind.MISSING_FILE and v.file]
         if len(missing) == len(files):
-            return say("not graded: the submission has no {files}",
-                       files=joined(list(dict.fromkeys(missing)), " and no "))
+            nor = N_(" and no ")  # (outside the call: Babel finds no template two calls deep)
+            return say("not graded: the submission has no {files}", files=joined(list(dict.fromkeys(missing)), nor))
         names = ", ".join(dict.fromkeys(v.file for v in files if v.file)) or say("a file")
         return say("not graded: {names} was refused before compiling ({kind}); nothing was compiled", names=names,
                    kind=say(files[0].id.title))

@@ -306,6 +306,6 @@ def describe_difference(state: SceneState, student_rgb: np.ndarray, reference_rg
                         share=float(share[order[0]]))
         else:
             shown = [k for k in order if share[k] >= 0.1][:3]
-            place = say("spread over {regions}", regions=_channels(
-                [say("{region} ({share:.0%})", region=say(names[k]), share=float(share[k])) for k in shown]))
+            shares = [say("{region} ({share:.0%})", region=say(names[k]), share=float(share[k])) for k in shown]
+            place = say("spread over {regions}", regions=_channels(shares))
     return say("yours is {how}, {place}", how=how, place=place)

@@ -15,9 +15,9 @@ said one after another, joined by ``sep`` (sentences, a list of phrases; itself 
 a ``plural`` template picks singular or plural (in a language with more forms, its own)
 by the parameter ``n``.  ``{what!u}`` says a parameter capitalised, where it begins a sentence.
 
-Babel finds the templates where they are written: ``say("...")`` and
-``sayn("...", "...", n)`` are its keywords, with ``N_`` and a separator of ``joined``
-(babel.cfg).  The model stays pure: no
+Babel finds the templates where they are written: ``say(template, ...)`` and
+``sayn(singular, plural, n, ...)`` are its keywords, with ``N_`` for a template defined apart from
+its use (a separator with a word in it, ``joined(names, N_(" and no "))``) (babel.cfg).  The model stays pure: no
 gettext here, only the English rendering and the JSON form.
 """
 from __future__ import annotations

@@ -3,6 +3,7 @@ every message grading writes translated in every catalogue, the language chosen 
 lab, the locale, English the fallback, and numbers in the language's digits."""
 from __future__ import annotations
 
+import ast
 import re
 import subprocess
 import sys
@@ -18,10 +19,9 @@ from grader.report.csv_report import grade_row
 
 ROOT = Path(__file__).resolve().parents[2]
 # What babel.cfg and scripts/extract_messages.sh extract: the reports' words (``_``, ``N_``,
-# ``ngettext``), grading's messages (model/message.py's ``say``, ``sayn``, ``joined``'s separator,
-# a repair operator's kind of change) and the mistake catalogues' sentences.
-KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2), "say": None, "sayn": (1, 2), "joined": (2,),
-            "operator": (2,)}
+# ``ngettext``), grading's messages (model/message.py's ``say``, ``sayn``, a separator with a word
+# marked ``N_``, a repair operator's kind of change) and the mistake catalogues' sentences.
+KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2), "say": None, "sayn": (1, 2), "operator": (2,)}
 
 
 def _marked() -> set:
@@ -41,6 +41,10 @@ def test_grading_and_the_catalogues_are_extracted():
     assert "Nothing was drawn: every pixel is background." in marked  # grading/lighting.py
     assert "Light {i} falls off like {formula} in your picture." in marked  # diagnose/families.py
     assert "removing one factor of this line" in marked  # a repair operator's kind of change
+    # a message inside a list of parts (joined) is found as well as one on its own
+    assert "So the colours this check compares are undefined (drivers draw different things there), and {what} " \
+           "is not judged until that is fixed." in marked
+    assert "The mistake: {mistake} ({id})" in marked and " and no " in marked
     assert any(isinstance(m, str) and m.startswith("The half vector l + v is not normalised") for m in marked)  # the catalogue
     assert any(isinstance(m, str) and m.startswith("CMY is 1 - RGB") for m in marked)  # the colour lab's catalogue
 
@@ -241,3 +245,18 @@ def test_a_czech_sentence_that_names_the_readme_names_the_czech_one():
                   listed="`a` and `b`")
     with i18n.speaking("cs"):
         assert "README.cs.md" in i18n.said(listed) and "`a` and `b`" in i18n.said(listed)
+
+
+def test_every_template_written_in_the_code_is_in_the_catalogue_template():
+    """Babel misses a template two calls deep (``say(..., x=f(say("...")))``): every literal
+    ``say``/``sayn``/``N_`` template in grader/ must still be one the extraction found, so that
+    the completeness test above holds it to a translation."""
+    marked = {m if isinstance(m, str) else m[0] for m in _marked()}
+    missed = []
+    for path in sorted((ROOT / "grader").rglob("*.py")):
+        source = path.read_text(encoding="utf-8")
+        for m in re.finditer(r'(?<![\w.])(say|sayn|N_)\(\s*((?:"(?:[^"\\\n]|\\.)*"\s*)+)[,)]', source):
+            template = ast.literal_eval("(" + m.group(2) + ")")  # the literal, its parts joined
+            if template and template not in marked:
+                missed.append(f"{path.relative_to(ROOT)}:{source.count(chr(10), 0, m.start()) + 1}: {template[:60]}")
+    assert not missed, missed
