@@ -43,10 +43,14 @@ def _read_notes(folder: Path) -> tuple[str, ...]:
     from ..colour.evaluate import STUDENT_FILE
     from ..io.shaders import read_student_file_noted
     from ..model.errors import SubmissionFileError
+    from ..model.message import Message
     from ..model.text import printable
 
     try:
         _, note = read_student_file_noted(Path(folder), STUDENT_FILE)
     except SubmissionFileError:
         return ()
-    return (printable(note),) if note else ()
+    if not note:
+        return ()
+    # a message's parameters are escaped where a report prints them (model/text.py's printable_tree)
+    return (note if isinstance(note, Message) else printable(note),)
