@@ -1123,6 +1123,3 @@ def repair_message(repairs, diagnoses) -> Message:
         text = joined([text, say("The mistake: {mistake} ({id})", mistake=mistake, id=d.id)])
     return text
 
-
-def _and(items: list[str]) -> str:
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
