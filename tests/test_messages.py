@@ -123,3 +123,17 @@ def test_a_fitted_fall_off_is_the_same_maths_in_english_and_has_czech_digits():
     assert all(attenuation_formula(*v).english == attenuation_text(*v) for v in itertools.product(values, repeat=3))
     with i18n.speaking("cs"):
         assert i18n.said(attenuation_formula(1.0, 0.15, -1.03e-07)) == "1 / (1 + 0,15 d - 1,03e-07 d²)"
+
+
+def test_a_file_that_is_not_utf8_is_refused_and_noted_in_the_students_language():
+    from grader.io.shaders import decode_shader_noted
+    from grader.model.errors import SubmissionFileError
+
+    with pytest.raises(SubmissionFileError) as refused:
+        decode_shader_noted("float svetlo = 1.0; float \u017elut\u00e1 = 0.5;\n".encode("cp1250"), "phong.frag")
+    assert str(refused.value).startswith("phong.frag is not UTF-8: byte 0x9E on line 1 (outside a comment")
+    assert refused.value.text.english == str(refused.value)
+    _, note = decode_shader_noted("// sv\u011btlo a st\u00edn\nvoid main() {}\n".encode("cp1250"), "phong.frag")
+    with i18n.speaking("cs"):
+        assert i18n.said(refused.value.text).startswith("phong.frag není v UTF-8: bajt 0x9E na řádku 1 (mimo komentář")
+        assert i18n.said(note).startswith("phong.frag: komentář na řádku 1 není v UTF-8")

@@ -123,7 +123,7 @@ def grade_colour_checks(ctx, lab: LabSpec, folder: Path, checks: Sequence[Colour
     try:
         text = decode_shader(path.read_bytes(), STUDENT_FILE)  # a UTF-8 BOM dropped, other encodings refused
     except SubmissionFileError as exc:
-        v = Verdict(id=exc.kind, message=str(exc), file=STUDENT_FILE, line=exc.line)
+        v = Verdict(id=exc.kind, message=exc.text or str(exc), file=STUDENT_FILE, line=exc.line)
         return [_failed(c, say("{file} is not UTF-8 text, so {function} was not tested.", file=STUDENT_FILE,
                                function=c.function)) for c in checks], [v]
     catalogue = load_catalogue() if diagnose else {}

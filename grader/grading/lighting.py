@@ -179,7 +179,9 @@ class LightingGrader:
             try:
                 vs, fs = student_sources(folder, spec.vertex, spec.fragment)
             except SubmissionFileError as exc:
-                verdicts.append(Verdict(exc.kind, printable(str(exc)), file=exc.file, line=exc.line, program=spec.name))
+                # a message's parameters are the lab's file names; a plain text is escaped here
+                verdicts.append(Verdict(exc.kind, exc.text or printable(str(exc)), file=exc.file, line=exc.line,
+                                        program=spec.name))
                 continue
             self._originals[spec.name] = {"vertex": (vs.file, vs.text), "fragment": (fs.file, fs.text)}
             for note in vs.notes + fs.notes:  # a file shared by two programs is noted once

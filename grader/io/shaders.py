@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 from typing import Iterable, Optional
 
-from ..model.message import sayn
+from ..model.message import NOTHING, Message, say, sayn
 from ..model.errors import SubmissionFileError
 from ..model.shader import Patch, ShaderSource
 from ..model.verdicts import VerdictKind
@@ -70,35 +70,38 @@ def read_student_file_noted(folder: Path, name: str) -> tuple[str, Optional[str]
     """read_student_file, and the note to give the student when a comment was read leniently."""
     path = Path(folder) / name
     if not path.is_file():
-        raise SubmissionFileError(VerdictKind.MISSING_FILE, name, f"the submission has no {name}{_not_a_file(path)}")
+        raise SubmissionFileError(VerdictKind.MISSING_FILE, name,
+                                  say("the submission has no {file}{what}", file=name, what=_not_a_file(path)))
     size = path.stat().st_size
     if size > MAX_SHADER_BYTES:
         raise SubmissionFileError(VerdictKind.FILE_TOO_LARGE, name,
-                                  f"{name} has {size} bytes, more than the {MAX_SHADER_BYTES} a shader may have")
+                                  say("{file} has {size} bytes, more than the {limit} a shader may have", file=name,
+                                      size=size, limit=MAX_SHADER_BYTES))
     return decode_shader_noted(path.read_bytes(), name)
 
 
-def _not_a_file(path: Path) -> str:
+def _not_a_file(path: Path) -> Message:
     """What is at ``path`` instead of a shader file (a folder, a dangling symlink, a pipe), as the
-    end of "the submission has no phong.frag"; "" when nothing is there."""
+    end of "the submission has no phong.frag"; nothing when nothing is there."""
     import stat
 
     try:
         st = os.lstat(path)
     except OSError:
-        return ""
+        return NOTHING
     if stat.S_ISDIR(st.st_mode):
-        return f" file: {path.name} is a folder"
+        return say(" file: {name} is a folder", name=path.name)
     if stat.S_ISLNK(st.st_mode):
-        return f" file: {path.name} is a symlink to nothing readable"
-    what = "a named pipe (FIFO)" if stat.S_ISFIFO(st.st_mode) else "a socket" if stat.S_ISSOCK(st.st_mode) else "a device"
-    return f" file: {path.name} is {what}, not a regular file"
+        return say(" file: {name} is a symlink to nothing readable", name=path.name)
+    what = say("a named pipe (FIFO)") if stat.S_ISFIFO(st.st_mode) else \
+        say("a socket") if stat.S_ISSOCK(st.st_mode) else say("a device")
+    return say(" file: {name} is {what}, not a regular file", name=path.name, what=what)
 
 
 # Byte-order marks of encodings a shader cannot be in, longest first (UTF-32 LE starts like UTF-16 LE).
 _FOREIGN_BOMS = ((b"\xff\xfe\x00\x00", "UTF-32 (little-endian)"), (b"\x00\x00\xfe\xff", "UTF-32 (big-endian)"),
                  (b"\xff\xfe", "UTF-16 (little-endian)"), (b"\xfe\xff", "UTF-16 (big-endian)"))
-_SAVE_AS = "save it as UTF-8 (or plain ASCII) text; GLSL is ASCII outside comments"
+_SAVE_AS = say("save it as UTF-8 (or plain ASCII) text; GLSL is ASCII outside comments")
 # A GLSL comment: // to the end of the line, /* to */ (an unclosed one runs to the end, as the
 # compiler reads it).  GLSL has no string literals, so nothing else can hide a "//".
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)", re.S)
@@ -129,14 +132,15 @@ def decode_shader_noted(data: bytes, name: str) -> tuple[str, Optional[str]]:
         data = data[3:]
     for bom, encoding in _FOREIGN_BOMS:
         if data.startswith(bom):
-            raise SubmissionFileError(VerdictKind.BAD_ENCODING, name, f"{name} is {encoding} text; {_SAVE_AS}")
+            raise SubmissionFileError(VerdictKind.BAD_ENCODING, name, say("{file} is {encoding} text; {save}",
+                                                                          file=name, encoding=encoding, save=_SAVE_AS))
     if b"\x00" in data:
         nul = data.index(b"\x00")
         line = data.count(b"\n", 0, nul) + 1
-        what = "UTF-16 text without a byte-order mark" if _looks_utf16(data) else "a binary file, not text"
+        what = say("UTF-16 text without a byte-order mark") if _looks_utf16(data) else say("a binary file, not text")
         raise SubmissionFileError(VerdictKind.BAD_ENCODING, name,
-                                  f"{name} contains NUL bytes (the first on line {line}): it looks like {what}; {_SAVE_AS}",
-                                  line)
+                                  say("{file} contains NUL bytes (the first on line {line}): it looks like {what}; "
+                                      "{save}", file=name, line=line, what=what, save=_SAVE_AS), line)
     try:
         return data.decode("utf-8"), None
     except UnicodeDecodeError:
@@ -154,11 +158,12 @@ def decode_shader_noted(data: bytes, name: str) -> tuple[str, Optional[str]]:
         line = text.count("\n", 0, at) + 1
         bad = f"{ord(text[at]) - 0xDC00:02X}"
         if binary:
-            what = "it looks like a binary file, not text"
+            what = say("it looks like a binary file, not text")
         else:
-            what = "outside a comment, where GLSL allows only ASCII; perhaps Windows-1250/1252 or Latin-1 text"
+            what = say("outside a comment, where GLSL allows only ASCII; perhaps Windows-1250/1252 or Latin-1 text")
         raise SubmissionFileError(VerdictKind.BAD_ENCODING, name,
-                                  f"{name} is not UTF-8: byte 0x{bad} on line {line} ({what}); {_SAVE_AS}", line)
+                                  say("{file} is not UTF-8: byte 0x{byte} on line {line} ({what}); {save}", file=name,
+                                      byte=bad, line=line, what=what, save=_SAVE_AS), line)
     lines = sorted({text.count("\n", 0, m.start()) + 1 for m in _ESCAPED.finditer(text)})
     first = f"{ord(_ESCAPED.search(text).group(0)) - 0xDC00:02X}"
     shown = ", ".join(map(str, lines[:5])) + (", ..." if len(lines) > 5 else "")

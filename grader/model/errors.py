@@ -1,6 +1,8 @@
 """The grader's own error types (a student's mistakes are results, not exceptions)."""
 from __future__ import annotations
 
+from .message import Message
+
 
 class GraderError(Exception):
     """Something the grader itself cannot do; the CLI turns it into exit code 2."""
@@ -31,9 +33,12 @@ class SubmissionFileError(SubmissionError):
     """One of the submission's files cannot be read as a shader; ``kind`` is its
     verdict kind (missing-file, file-too-large, bad-encoding), ``file`` its name."""
 
-    def __init__(self, kind, file: str, message: str, line: int | None = None):
+    def __init__(self, kind, file: str, message, line: int | None = None):
+        # ``message``: a sentence (model/message.py) or plain text; ``text`` keeps the sentence for
+        # the verdict, str() its English
         self.kind, self.file, self.line = kind, file, line
-        super().__init__(message)
+        self.text = message if isinstance(message, Message) else None
+        super().__init__(str(message))
 
 
 class MissingExtraError(GraderError):
