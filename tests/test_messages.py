@@ -137,3 +137,14 @@ def test_a_file_that_is_not_utf8_is_refused_and_noted_in_the_students_language()
     with i18n.speaking("cs"):
         assert i18n.said(refused.value.text).startswith("phong.frag není v UTF-8: bajt 0x9E na řádku 1 (mimo komentář")
         assert i18n.said(note).startswith("phong.frag: komentář na řádku 1 není v UTF-8")
+
+
+def test_a_crashed_grading_process_is_said_in_the_students_language():
+    import signal
+
+    from grader.isolation.sandbox import _crash_message
+
+    said = _crash_message(-signal.SIGSEGV)
+    assert said.english == "the grading process died (SIGSEGV: the shader crashed the driver or ran out of memory?)"
+    with i18n.speaking("cs"):
+        assert i18n.said(said) == "hodnoticí proces spadl (SIGSEGV: shader shodil ovladač, nebo došla paměť?)"

@@ -50,7 +50,7 @@ class JobOutcome:
     verdict: Optional[Verdict] = None  # what ended the job early (a RUN-phase kind)
     submission_error: Optional[str] = None
     attempts: int = 1
-    first_failure: Optional[str] = None  # what ended the first attempt, when a second was made
+    first_failure: object = None  # what ended the first attempt (a message, or text), when a second was made
 
     @property
     def retryable(self) -> bool:
@@ -79,19 +79,20 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
     if first.retryable:
         worker.kill()  # a fresh process, memory and driver state for the second attempt
         outcome = worker.run(job, timeout)
-        outcome.attempts, outcome.first_failure = 2, first.verdict.message
+        outcome.attempts, outcome.first_failure = 2, first.verdict.text or first.verdict.message
     if control and outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
         failure = limits_failure(worker, job, timeout)
         if failure is not None:
-            outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, (
-                f"the lab's own reference solution fails in the same way ({failure}) under these limits "
-                f"({_limits(worker.memory_mb, timeout)}), so they are too tight for the grader itself, not this "
-                f"submission's doing: raise --memory or --timeout (this submission's attempt ended with "
-                f"{outcome.verdict.id.value} too)"))
+            outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, say(
+                "the lab's own reference solution fails in the same way ({failure}) under these limits ({limits}), "
+                "so they are too tight for the grader itself, not this submission's doing: raise --memory or "
+                "--timeout (this submission's attempt ended with {verdict} too)", failure=failure,
+                limits=_limits(worker.memory_mb, timeout), verdict=outcome.verdict.id.value))
             return outcome
     if outcome.attempts == 2 and outcome.verdict is not None and outcome.verdict.id == VerdictKind.CRASH == first.verdict.id:
-        outcome.verdict = Verdict(VerdictKind.CRASH, f"{outcome.verdict.message}, on both attempts in fresh "
-                                  f"grading processes, so it is this submission's doing")
+        outcome.verdict = Verdict(VerdictKind.CRASH, say(
+            "{crash}, on both attempts in fresh grading processes, so it is this submission's doing",
+            crash=outcome.verdict.text or outcome.verdict.message))
     return outcome
 
 
@@ -274,7 +275,7 @@ class WorkerProcess:
             self.proc.stdin.flush()
         except (BrokenPipeError, OSError):
             self.kill()
-            outcome.verdict = Verdict(VerdictKind.CRASH, "the grading process died before the job started")
+            outcome.verdict = Verdict(VerdictKind.CRASH, say("the grading process died before the job started"))
             return outcome
         deadline = start + timeout
         while True:
@@ -289,8 +290,9 @@ class WorkerProcess:
                         pass
                 self.kill()
                 if timed_out:
-                    outcome.verdict = Verdict(VerdictKind.TIMEOUT, f"grading took longer than {timeout:g} s "
-                                              "(an endless loop or a compiler hang in the shader?)")
+                    outcome.verdict = Verdict(VerdictKind.TIMEOUT, say(
+                        "grading took longer than {timeout:g} s (an endless loop or a compiler hang in the shader?)",
+                        timeout=timeout))
                 else:
                     outcome.verdict = Verdict(VerdictKind.CRASH, _crash_message(exit_code))
                 return outcome
@@ -312,16 +314,17 @@ class WorkerProcess:
                 return outcome
 
 
-def _crash_message(code) -> str:
+def _crash_message(code):
     if code is not None and code < 0:
         try:
             name = signal.Signals(-code).name
         except ValueError:
             name = f"signal {-code}"
         if -code == signal.SIGKILL:  # glgrade sends it only on a timeout, which is not this path
-            return "the grading process was killed (SIGKILL: it ran out of memory, or was killed from outside)"
-        return f"the grading process died ({name}: the shader crashed the driver or ran out of memory?)"
-    return f"the grading process exited unexpectedly (exit code {code})"
+            return say("the grading process was killed (SIGKILL: it ran out of memory, or was killed from outside)")
+        return say("the grading process died ({signal}: the shader crashed the driver or ran out of memory?)",
+                   signal=name)
+    return say("the grading process exited unexpectedly (exit code {code})", code=code)
 
 
 def make_job(lab: LabSpec, folder: Path, **kw) -> dict:
@@ -349,7 +352,7 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     checks = lab.checks if include_hidden else lab.visible_checks()
     done = {c.id: c for c in outcome.checks}
     verdict = outcome.verdict or Verdict(VerdictKind.CRASH, "no result")
-    results = [done.get(spec.id) or CheckResult.of(spec, passed=False, message=f"not graded: {verdict.message}")
+    results = [done.get(spec.id) or CheckResult.of(spec, passed=False, message=say("not graded: {why}", why=verdict.text or verdict.message))
                for spec in checks]
     return SubmissionResult(
         lab=lab.id, max_score=float(sum(c.points for c in checks)), checks=results, errors=[verdict],
