@@ -50,7 +50,8 @@ class JobOutcome:
     verdict: Optional[Verdict] = None  # what ended the job early (a RUN-phase kind)
     submission_error: Optional[str] = None
     attempts: int = 1
-    first_failure: object = None  # what ended the first attempt (a message, or text), when a second was made
+    first_failure: Optional[str] = None  # what ended the first attempt, when a second was made
+    first_failure_text: object = None  # the same as a message (model/message.py), where it is one
 
     @property
     def retryable(self) -> bool:
@@ -79,7 +80,8 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
     if first.retryable:
         worker.kill()  # a fresh process, memory and driver state for the second attempt
         outcome = worker.run(job, timeout)
-        outcome.attempts, outcome.first_failure = 2, first.verdict.text or first.verdict.message
+        outcome.attempts, outcome.first_failure = 2, first.verdict.message
+        outcome.first_failure_text = first.verdict.text
     if control and outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
         failure = limits_failure(worker, job, timeout)
         if failure is not None:
@@ -341,7 +343,7 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     """A complete result even when the worker died: finished checks kept, the rest failed."""
     if outcome.submission_error is not None:
         raise SubmissionError(outcome.submission_error)
-    retried = ([say("graded on a second attempt: the first ended with {failure}", failure=outcome.first_failure)]
+    retried = ([say("graded on a second attempt: the first ended with {failure}", failure=outcome.first_failure_text or outcome.first_failure)]
                if outcome.attempts > 1 else [])
     if outcome.result is not None:
         if retried:
