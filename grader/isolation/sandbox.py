@@ -343,7 +343,8 @@ def outcome_to_result(lab: LabSpec, outcome: JobOutcome, *, include_hidden: bool
     """A complete result even when the worker died: finished checks kept, the rest failed."""
     if outcome.submission_error is not None:
         raise SubmissionError(outcome.submission_error)
-    retried = ([say("graded on a second attempt: the first ended with {failure}", failure=outcome.first_failure_text or outcome.first_failure)]
+    retried = ([say("graded on a second attempt: the first ended with {failure}",
+                    failure=outcome.first_failure_text or outcome.first_failure)]
                if outcome.attempts > 1 else [])
     if outcome.result is not None:
         if retried:
