@@ -13,6 +13,7 @@ import re
 from typing import Optional
 
 from ..model import course_words as words
+from ..model.message import Message, say, sayn
 
 # A float literal with an f suffix: a fraction (1.0f, 1.f, .5f) or an exponent (1e3f).  An
 # integer's 2f is no float in any version, and 0x1f is hexadecimal.
@@ -53,7 +54,7 @@ def suffixed_literals(text: str, file: str) -> list[tuple[int, str]]:
     return found
 
 
-def float_suffix_note(text: str, file: str, version: Optional[int], es: bool) -> Optional[str]:
+def float_suffix_note(text: str, file: str, version: Optional[int], es: bool) -> Optional[Message]:
     """The note for a file that compiled although it writes ``0.0f`` in a version without it."""
     versions = _without_f_versions(version, es)
     if versions is None:
@@ -62,19 +63,19 @@ def float_suffix_note(text: str, file: str, version: Optional[int], es: bool) ->
     if not found:
         return None
     lines = sorted({line for line, _ in found})
-    where = (f"line {lines[0]}" if len(lines) == 1 else
-             "lines " + ", ".join(map(str, lines[:6])) + (", ..." if len(lines) > 6 else ""))
+    where = sayn("line {lines}", "lines {lines}", len(lines),
+                 lines=", ".join(map(str, lines[:6])) + (", ..." if len(lines) > 6 else ""))
     example = found[0][1]
-    more = words.FLOAT_SUFFIX_MORE.format(n=len(found) - 1) if len(found) > 1 else ""
-    return words.FLOAT_SUFFIX_NOTE.format(file=file, where=where, more=more, example=example,
-                                          version=versions[0], since=versions[1], portable=portable(example))
+    more = sayn(" and {n} more number like it", " and {n} more numbers like it", len(found) - 1) if len(found) > 1 else ""
+    return say(words.FLOAT_SUFFIX_NOTE, file=file, where=where, more=more, example=example,
+               version=versions[0], since=versions[1], portable=portable(example))
 
 
-def float_suffix_hint(code_line: str, version: Optional[int], es: bool) -> Optional[str]:
+def float_suffix_hint(code_line: str, version: Optional[int], es: bool) -> Optional[Message]:
     """For a compile error on ``code_line`` (its code part) of a version without the suffix."""
     versions = _without_f_versions(version, es)
     m = _SCREEN.search(code_line) if versions else None
     if m is None:
         return None
-    return words.FLOAT_SUFFIX_HINT.format(example=m.group(0), version=versions[0], since=versions[1],
-                                          portable=portable(m.group(0)))
+    return say(words.FLOAT_SUFFIX_HINT, example=m.group(0), version=versions[0], since=versions[1],
+               portable=portable(m.group(0)))

@@ -59,4 +59,4 @@ FLOAT_SUFFIX_NOTE = N_("{file}: {example}{more} on {where}: the f suffix is not 
                         "here; write {portable} to be portable")
 FLOAT_SUFFIX_HINT = N_("this line writes {example}: the f suffix is not valid {version} (it came in {since}), which "
                         "some drivers accept anyway; write {portable}")
-FLOAT_SUFFIX_MORE = N_(" and {n} more numbers like it")
+
