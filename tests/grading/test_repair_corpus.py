@@ -79,3 +79,56 @@ def test_check_command_points_at_the_line_through_a_compatibility_profile(tmp_pa
     assert all(c["repairs"][0]["after"] is None and c["repairs"][0]["verified"] for c in failing)
     assert all([d["id"] for d in c["diagnoses"]] == ["directional-light-as-point"] for c in failing)
     assert f"phong.frag:{line}" in run.stdout
+
+
+# Slips whose fix is written in names the search must find in the code or the interface
+# (OpenGL's built-in state, a light copied into a local, a while loop), new code the
+# operators write (the spot exponent, the flat qualifier), the colour lab's formulas, and
+# two slips at once: case -> the names true of it.
+FOUND_IN_THE_CODE = {
+    "b-ls-directional-as-point": {"directional-light-as-point"},  # vec4 lp = lights[i].position
+    "b-ls-spot-exponent-ignored": {"spot-exponent-ignored"},
+    "a-sm-shading-not-flat": {"shading-not-flat"},
+    "a-cm-srgb-gamma-2.2": {"srgb-gamma-2.2"},
+    "b-cm-luminance-weights-reversed": set(),
+    "a-cm-hls-channel-order": set(),
+    "b-ls-compound-viewer-spot-degrees": {"viewer-mode-wrong", "spot-cutoff-degrees-as-cosine"},
+}
+
+
+@pytest.mark.parametrize("name", sorted(FOUND_IN_THE_CODE))
+def test_fault_written_in_the_codes_own_names_is_located(grading, name):
+    folder = CORPUS / name
+    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
+    lab = find_lab(case["lab"])
+    if case.get("interface"):
+        lab = lab.with_interface(load_profile(case["interface"]), case["interface"])
+    result = grading.grade(lab, folder, repair_budget=BUDGET)
+    faults = {(f["file"], int(f["line"])) for f in case["fault"]}
+    failing = [c for c in result.checks if not c.passed]
+    assert {c.id for c in failing} == set(case["failing"])
+    located = {(r.file, r.line) for c in failing for r in c.repairs}
+    assert faults <= located, (faults, located)  # every slip, compound ones too
+    for c in failing:
+        assert c.repairs, (c.id, c.message)
+        assert {d.id for d in c.diagnoses} <= FOUND_IN_THE_CODE[name], (c.id, [d.id for d in c.diagnoses])
+
+
+@pytest.mark.parametrize("name, true_names", [
+    ("c-gl-lt-shininess-fixed", {"shininess-fixed"}),  # gl_FrontMaterial.shininess
+    ("c-gl-nl-normal-with-w-one", set()),  # gl_NormalMatrix; the lab provides it: not "Nmatrix is unset"
+])
+def test_fault_in_opengls_built_in_names_is_located(tmp_path, name, true_names):
+    """Through `glgrade check` (a gl-compat context needs a process of its own)."""
+    folder = CORPUS / name
+    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
+    out = tmp_path / "result.json"
+    run = subprocess.run([sys.executable, "-m", "grader.cli", "check", case["lab"], str(folder), "--interface",
+                          case["interface"], "--repair-budget", str(BUDGET), "--json", str(out)],
+                         capture_output=True, text=True, timeout=600, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
+    assert run.returncode == 1, run.stdout + run.stderr
+    failing = [c for c in json.loads(out.read_text(encoding="utf-8"))["checks"] if not c["passed"]]
+    assert {c["id"] for c in failing} == set(case["failing"])
+    line = case["fault"][0]["line"]
+    assert all(c["repairs"] and c["repairs"][0]["line"] == line for c in failing), failing
+    assert all({d["id"] for d in c["diagnoses"]} <= true_names for c in failing), failing

@@ -28,6 +28,7 @@ def test_the_note_names_the_version_without_the_suffix_and_only_there(version, e
     if said is None:
         assert note is None
     else:
+        note = note.english  # a message: its English words
         assert note.startswith("a.frag: 2.5f and 4 more numbers like it on lines 2, 4: the f suffix is not valid "
                                + said), note
         assert note.endswith("write 2.5 to be portable")

@@ -77,7 +77,7 @@ def test_the_refused_draw_is_worded_as_refused_not_as_a_transform():
     check = find_lab("lighting-terms").checks[0]
     cmp = Comparison(False, "geometry", {"coverage_mismatch": 1.0})
     found = Finding("draw-refused", f"OpenGL refused to draw with your program (GL_INVALID_OPERATION). {REFUSED_HINT}.")
-    message = check_message(cmp, check, [], (found,))
+    message = check_message(cmp, check, [], (found,)).english  # a message: its English words
     assert message.startswith("OpenGL refused to draw") and message.endswith("was not compared.")
     assert "check the vertex transform" not in message
 
