@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Optional, Sequence
+from typing import TYPE_CHECKING, Callable, Optional, Sequence
 
 import numpy as np
 
@@ -34,7 +34,7 @@ from ..io.shaders import student_sources
 from ..model.errors import SubmissionFileError
 from ..model.findings import Finding, explains_picture, in_report_order
 from ..model.interface import InterfaceProfile, SceneFit, fit_scene, prepare_sources, transform_hint, translate_names
-from ..model.lab import LabSpec, LightingCheck
+from ..model.lab import CHECK_REPAIR_BUDGET_S as CHECK_BUDGET_S, LabSpec, LightingCheck
 from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
@@ -43,7 +43,9 @@ from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
 from .pace import PaceMeter, TooSlow
-from .repair import CHECK_BUDGET_S, Target, verify_causes
+if TYPE_CHECKING:
+    from .repair import Target
+
 from .scene_state import describe_difference, describe_places, likely_nan_cause
 from .wording import FEW_PIXELS, UNDEFINED_KINDS, GEOMETRY_HINT, NAN_HINT, TERM_NAMES, check_message, difference_sentence, percent
 
@@ -68,7 +70,7 @@ class LightingGrader:
         profile = lab.interface or default_profile()
         budget = CHECK_BUDGET_S if repair_budget is None else float(repair_budget)
         searching = diagnose and budget > 0 and lab.repairs != "off"
-        targets: dict[str, Target] = {}
+        targets: dict[str, Callable[[], Target]] = {}  # made into Targets only if a search runs
         deferred: list[int] = []  # failing checks reported once the search has verified their causes
         notes, skipped = [], []
         if profile.builtin_state:
@@ -123,7 +125,12 @@ class LightingGrader:
             elif on_check:
                 on_check(c)
         if deferred:
-            results = verify_causes(self.session, lab, profile, results, targets, self._originals, budget,
+            # The search's module (its operators, the GLSL parser) is imported only when a
+            # submission is searched: a passing one, or a batch with the search off, never is.
+            from .repair import verify_causes
+
+            results = verify_causes(self.session, lab, profile, results, {k: make() for k, make in targets.items()},
+                                    self._originals, budget,
                                     show_edits or lab.repairs == "edit", notes)
         for i in deferred:
             if on_check:
@@ -344,11 +351,14 @@ class LightingGrader:
             metrics=metrics, diagnoses=diagnoses, images=images, time_s=time.perf_counter() - t0,
             findings=findings,
         )
-        target = Target(check, state, reference, masks, materials, cmp.passed,
-                        float(cmp.metrics.get("mean_error", 0.0)), lab.provides_nmatrix, tuple(diagnoses),
-                        cmp.verdict, tuple(findings),
-                        lambda ds: check_message(cmp, check, ds, tuple(findings), places, alpha_differs,
-                                                 _hint(profile)))
+        def target() -> "Target":
+            from .repair import Target
+
+            return Target(check, state, reference, masks, materials, cmp.passed,
+                          float(cmp.metrics.get("mean_error", 0.0)), lab.provides_nmatrix, tuple(diagnoses),
+                          cmp.verdict, tuple(findings),
+                          lambda ds: check_message(cmp, check, ds, tuple(findings), places, alpha_differs,
+                                                   _hint(profile)))
         return GradedCheck(result, tuple(notes), tuple(incidents), alpha, target)
 
     def _findings(self, check, program, state, student, reference, masks, cmp, compared, hint=GEOMETRY_HINT):
@@ -440,7 +450,8 @@ class GradedCheck:
     notes: tuple[str, ...] = ()
     incidents: tuple[Incident, ...] = ()
     alpha: Optional[AlphaSample] = None  # what this check's renders showed of the alpha
-    target: Optional[Target] = None  # what the repair search needs to draw this check again
+    # What the repair search needs to draw this check again, made only when a search runs.
+    target: Optional[Callable[[], "Target"]] = None
 
 
 @dataclass(frozen=True)
