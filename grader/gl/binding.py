@@ -286,10 +286,24 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
     return written
 
 
+_ATTRIBUTES: dict[int, tuple[InterfaceProfile, dict]] = {}
+
+
 def attribute_names(profile: InterfaceProfile) -> dict[str, str]:
     """Buffer -> the attribute name the program reads it by: "position", "normal" (or
     "normal4", the normals with w = 0, for a vec4 normal), and "const:<values>" for an
-    input every vertex is fed the same value of (a vertex colour, texture coordinates)."""
+    input every vertex is fed the same value of (a vertex colour, texture coordinates).
+    Worked out once per profile (by identity, as _plan): every draw asks.  The dict is
+    shared: callers read it only."""
+    got = _ATTRIBUTES.get(id(profile))
+    if got is None or got[0] is not profile:
+        if len(_ATTRIBUTES) > 64:
+            _ATTRIBUTES.clear()
+        got = _ATTRIBUTES[id(profile)] = (profile, _attribute_names(profile))
+    return got[1]
+
+
+def _attribute_names(profile: InterfaceProfile) -> dict[str, str]:
     from ..model.interface import ATTRIBUTE_DEFAULTS
 
     out = {}

@@ -105,6 +105,9 @@ class SceneRenderer:
         self._samplers: dict[int, tuple] = {}  # program.glo -> its sampler plan (samplers.py)
         self._probe_program = None
         self._triangle_ids: list[tuple] = []  # the probe's per-object (buffer, "1f", "triangle")
+        # Names this renderer in what a program last had bound (_bind_once): an object, so
+        # that no later renderer can be mistaken for this one while a program remembers it.
+        self._token = object()
 
     # -- drawing -----------------------------------------------------------
     def _values(self, index: int, profile: InterfaceProfile, lighting: Lighting, material: Material,
@@ -212,7 +215,8 @@ class SceneRenderer:
             bind_samplers(self.ctx, program, samplers)
         for i, mesh in enumerate(self.meshes):
             values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
-            bind(program, profile, values)
+            self._bind_once(program, profile, values, (i, lighting, materials[i], provide_nmatrix),
+                            reusable=not samplers and per_object is None)
             if per_object is not None:
                 per_object(program, i)
             first, count = (0, len(mesh.positions)) if spans is None else spans[i]
@@ -229,6 +233,25 @@ class SceneRenderer:
             extra = extras[i] if extras is not None else None
             vao = self._vao(program, i, extra, attributes)
             call(lambda: vao.render(moderngl.TRIANGLES, vertices=count, first=first))
+
+    def _bind_once(self, program, profile: InterfaceProfile, values: dict, what: tuple, reusable: bool) -> None:
+        """bind(), unless ``program`` already holds exactly these values: its last bind was of
+        this renderer's object and the very same profile, lighting and material objects (frozen,
+        so the same values), and nothing else has written its uniforms since.  A uniform keeps
+        its value in the program until written again, so the draw reads what bind would write.
+        A pace sample draws the same program, object and material five times in a row and the
+        check's full render once more: most of its binds were the same writes again.
+        ``reusable`` is False where something writes the program's uniforms besides bind (a
+        per-object uniform, the sampler units): then it is bound, and nothing is remembered."""
+        index, lighting, material, nmatrix = what
+        last = getattr(program, "_glgrade_bound", None)
+        if (reusable and last is not None and last[0] is self._token and last[1] == index and last[2] is profile
+                and last[3] is lighting and last[4] is material and last[5] == nmatrix):
+            return
+        program._glgrade_bound = None  # a bind that raises part way leaves nothing remembered
+        bind(program, profile, values)
+        if reusable:
+            program._glgrade_bound = (self._token, index, profile, lighting, material, nmatrix)
 
     def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
         w, h = self.scene.width, self.scene.height
