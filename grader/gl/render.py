@@ -213,16 +213,21 @@ class SceneRenderer:
             samplers = self._samplers[program.glo] = sampler_plan(program)
         if samplers:
             bind_samplers(self.ctx, program, samplers)
+        reusable = not samplers and per_object is None
         for i, mesh in enumerate(self.meshes):
-            values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
-            self._bind_once(program, profile, values, (i, lighting, materials[i], provide_nmatrix),
-                            reusable=not samplers and per_object is None)
+            what = (i, lighting, materials[i], provide_nmatrix)
+            values = None  # made only where they are written: a program that holds them needs none
+            if not (reusable and self._holds(program, profile, what)):
+                values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
+                self._bind(program, profile, values, what, reusable)
             if per_object is not None:
                 per_object(program, i)
             first, count = (0, len(mesh.positions)) if spans is None else spans[i]
             if not count:
                 continue
             if compat is not None:
+                if values is None:
+                    values = self._values(i, profile, lighting, materials[i], provide_nmatrix)
                 compat.set_state(values, len(lighting.lights))
                 compat.bind_arrays(program, self._buffers[i]["position"], self._buffers[i]["normal"])
                 try:
@@ -234,23 +239,26 @@ class SceneRenderer:
             vao = self._vao(program, i, extra, attributes)
             call(lambda: vao.render(moderngl.TRIANGLES, vertices=count, first=first))
 
-    def _bind_once(self, program, profile: InterfaceProfile, values: dict, what: tuple, reusable: bool) -> None:
-        """bind(), unless ``program`` already holds exactly these values: its last bind was of
+    def _holds(self, program, profile: InterfaceProfile, what: tuple) -> bool:
+        """Whether ``program`` already holds the uniform values of the draw ``what`` (object index,
+        lighting, material, whether the normal matrix is given): its last bind (_bind) was of
         this renderer's object and the very same profile, lighting and material objects (frozen,
         so the same values), and nothing else has written its uniforms since.  A uniform keeps
         its value in the program until written again, so the draw reads what bind would write.
         A pace sample draws the same program, object and material five times in a row and the
-        check's full render once more: most of its binds were the same writes again.
-        ``reusable`` is False where something writes the program's uniforms besides bind (a
-        per-object uniform, the sampler units): then it is bound, and nothing is remembered."""
+        check's full render once more: most of their binds were the same writes again."""
         index, lighting, material, nmatrix = what
         last = getattr(program, "_glgrade_bound", None)
-        if (reusable and last is not None and last[0] is self._token and last[1] == index and last[2] is profile
-                and last[3] is lighting and last[4] is material and last[5] == nmatrix):
-            return
+        return (last is not None and last[0] is self._token and last[1] == index and last[2] is profile
+                and last[3] is lighting and last[4] is material and last[5] == nmatrix)
+
+    def _bind(self, program, profile: InterfaceProfile, values: dict, what: tuple, reusable: bool) -> None:
+        """bind(), remembered for _holds where ``reusable``; it is not where something writes the
+        program's uniforms besides bind (a per-object uniform, the sampler units)."""
         program._glgrade_bound = None  # a bind that raises part way leaves nothing remembered
         bind(program, profile, values)
         if reusable:
+            index, lighting, material, nmatrix = what
             program._glgrade_bound = (self._token, index, profile, lighting, material, nmatrix)
 
     def _read(self, fbo, attachment: int, components: int) -> np.ndarray:
