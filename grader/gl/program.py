@@ -17,6 +17,7 @@ include table is shared between submissions.
 """
 from __future__ import annotations
 
+import functools
 import re
 import unicodedata
 from dataclasses import dataclass, field
@@ -67,7 +68,7 @@ def source_excerpt(text: str, line: int) -> tuple[tuple[int, str], ...]:
     Mesa reports some errors at the token after the mistake, which is often the next
     line (a missing semicolon), so the line before is shown too.
     """
-    lines = text.splitlines()
+    lines = _split_lines(text, True)
     if not 1 <= line <= len(lines):
         return ()
     shown = [line]
@@ -136,31 +137,10 @@ def _file_line(text: str, reported: int) -> tuple[str, int | None, str]:
     (Mesa: after ``#line N`` the next line is N, or N + 1 for desktop GLSL before 3.30, as
     those versions' specifications say).  None when it cannot be told (a macro as the
     number, or no line has that number): then no line of the file is shown."""
-    from ..model.interface import ES_PREFIX
-
-    ours = text.startswith(ES_PREFIX)
-    own = text[len(ES_PREFIX):] if ours else text
-    lines = text.split("\n")
-    skip = ES_PREFIX.count("\n") if ours else 0  # our prefix's lines, not the file's
-    directives = [i for i, ln in enumerate(lines, start=1) if i > skip and _LINE_DIRECTIVE.match(ln)]
-    if not directives:
+    own, lines, skip, first, numbers = _numbering(text)
+    if numbers is None:
         return own, reported, ""  # numbered as the file is (our prefix numbers the file's lines from 1)
-    v = _VERSION.search(text)
-    version, es = (int(v.group(1)), v.group(2) == "es" or v.group(1) == "100") if v else (110, False)
-    after = 0 if es or version >= 330 else 1
-    number, numbered = 1, []
-    for i, ln in enumerate(lines, start=1):
-        if number == reported and i > skip:
-            numbered.append(i)
-        directive = _LINE_DIRECTIVE.match(ln)
-        if directive:
-            n = _LINE_NUMBER.match(directive.group("rest"))
-            if n is None:  # #line MACRO: the numbering after it is the preprocessor's to know
-                break
-            number = int(n.group("n")) + after
-        else:
-            number += 1
-    first = directives[0] - skip
+    numbered = numbers.get(reported, ())
     # Renumbered lines can share a number (#line 1 twice); an error is on a line with code.
     code = [i for i in numbered if lines[i - 1].strip() and not lines[i - 1].lstrip().startswith("#")] or numbered
     if len(code) != 1:
@@ -169,6 +149,47 @@ def _file_line(text: str, reported: int) -> tuple[str, int | None, str]:
         return own, None, f"line {reported} as numbered by the #line directive on line {first}; {which}"
     return own, code[0] - skip, (f"the compiler says line {reported}, as the #line directive on line {first} "
                                  "renumbers the lines")
+
+
+# A log names many lines of the same text (12,000 errors in one file): the text is numbered
+# once, not once per error, which made a long log quadratic in the file's length.
+@functools.lru_cache(maxsize=8)
+def _numbering(text: str) -> tuple[str, tuple[str, ...], int, int, dict[int, list[int]] | None]:
+    """(the file's own text, the compiled text's lines, how many of them are our prefix, the
+    file's line of its first ``#line`` directive, {number the compiler gives: [lines of the
+    compiled text]}); the last is None when no directive renumbers the lines."""
+    from ..model.interface import ES_PREFIX
+
+    ours = text.startswith(ES_PREFIX)
+    own = text[len(ES_PREFIX):] if ours else text
+    lines = tuple(text.split("\n"))
+    skip = ES_PREFIX.count("\n") if ours else 0  # our prefix's lines, not the file's
+    directives = [i for i, ln in enumerate(lines, start=1) if i > skip and _LINE_DIRECTIVE.match(ln)]
+    if not directives:
+        return own, lines, skip, 0, None
+    v = _VERSION.search(text)
+    version, es = (int(v.group(1)), v.group(2) == "es" or v.group(1) == "100") if v else (110, False)
+    after = 0 if es or version >= 330 else 1
+    number, numbers = 1, {}
+    for i, ln in enumerate(lines, start=1):
+        if i > skip:
+            numbers.setdefault(number, []).append(i)
+        directive = _LINE_DIRECTIVE.match(ln)
+        if directive:
+            n = _LINE_NUMBER.match(directive.group("rest"))
+            if n is None:  # #line MACRO: the numbering after it is the preprocessor's to know
+                break
+            number = int(n.group("n")) + after
+        else:
+            number += 1
+    return own, lines, skip, directives[0] - skip, numbers
+
+
+@functools.lru_cache(maxsize=8)
+def _split_lines(text: str, universal: bool) -> tuple[str, ...]:
+    """``text``'s lines, split once per text however many errors name them (``universal``:
+    str.splitlines' line ends, else only newlines, as the compiler counts)."""
+    return tuple(text.splitlines() if universal else text.split("\n"))
 
 
 def _explain(message: str, source: str | None, line_no: int) -> str:
@@ -180,7 +201,7 @@ def _explain(message: str, source: str | None, line_no: int) -> str:
                 f"compiled on its own, so put that code into this file")
     if source is None or message.startswith("#error"):  # the student's own words, reported as they are
         return message
-    lines = source.split("\n")
+    lines = _split_lines(source, False)
     if not 1 <= line_no <= len(lines):
         return message
     if _INT_TO_FLOAT.search(message) and _INT_LITERAL.search(_code_part(lines[line_no - 1])):
