@@ -150,6 +150,14 @@ RENDERERS: dict[str, Callable[[tuple[EGLDevice, ...]], EGLDevice]] = {"software"
 DEFAULT_RENDERER = "software"
 
 
+def lab_renderer_choice(lab_renderer: Optional[str], explicit: Optional[str] = None) -> str:
+    """The renderer a lab is graded on.  Precedence: ``--renderer`` (which sets
+    GLGRADE_RENDERER for the process and its children), then GLGRADE_RENDERER, then the lab's
+    ``renderer`` key, then software.  ``explicit``: GLGRADE_RENDERER as the process started with
+    it (a worker changes its own environment when it moves to a lab's renderer)."""
+    return renderer_choice(explicit or lab_renderer)
+
+
 def renderer_choice(renderer: Optional[str] = None) -> str:
     """``renderer``, else GLGRADE_RENDERER, else software; refused unless it is one of RENDERERS."""
     name = (renderer or os.environ.get(RENDERER_ENV) or DEFAULT_RENDERER).strip().lower()

@@ -37,13 +37,13 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
-from ..model.lab import LabSpec, ProgramSpec, Tolerance
+from ..model.lab import RENDERER_NAMES, LabSpec, ProgramSpec, Tolerance
 from . import toml_cache
 from .lab_kinds import KINDS, interface_kinds, kinds_phrase
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
-             "description", "interface", "feedback"}
+             "description", "interface", "feedback", "renderer"}
 _FEEDBACK_KEYS = {"language", "repairs"}
 _LANGUAGE = re.compile(r"[a-z]{2,3}(?:[_-][A-Za-z]{2})?")
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -292,7 +292,16 @@ def load_lab(path: str | Path) -> LabSpec:
         interface=interface,
         repairs=_feedback(src, data),
         feedback_language=language,
+        renderer=_renderer(src, data),
     )
+
+
+def _renderer(src: str, data: dict) -> str | None:
+    """``renderer``: the lab's own choice of renderer (below --renderer and GLGRADE_RENDERER)."""
+    name = _get(src, data, "renderer", str, default=None)
+    if name is not None and name not in RENDERER_NAMES:
+        raise LabError(src, "renderer", f"must be one of {', '.join(map(repr, RENDERER_NAMES))}, got {name!r}")
+    return name
 
 
 REPAIR_MODES = ("line", "edit", "off")

@@ -53,6 +53,12 @@ def main() -> int:
         send({"type": "fatal", "message": str(exc)})
         return 3
     send({"type": "ready", "renderer": session.renderer})
+    from ..gl.context import RENDERER_ENV, lab_renderer_choice, renderer_choice
+
+    # --renderer or GLGRADE_RENDERER, as this worker was started with them: they come before a
+    # lab's own renderer key, so only without them does a lab move the worker to its renderer.
+    explicit = os.environ.get(RENDERER_ENV) or None
+    current = renderer_choice(explicit)
     labs = {}
     for line in sys.stdin:
         if not line.strip():
@@ -68,6 +74,12 @@ def main() -> int:
                 from ..io.profiles import load_profile
 
                 lab = lab.with_interface(load_profile(job["interface"]), job["interface"])
+            wanted = lab_renderer_choice(lab.renderer, explicit)
+            if wanted != current:  # one GL context per process: the old one goes first
+                session.close()
+                session.ctx.release()
+                os.environ[RENDERER_ENV] = current = wanted  # a compatibility context then follows it too
+                session = GradingSession()
             result = session.grade(
                 lab,
                 job["folder"],

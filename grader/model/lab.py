@@ -77,6 +77,12 @@ class ColourCheck(CheckSpec):
 
 # Seconds of repair search per submission with failing visible checks (grading/repair.py):
 # the check command and --watch wait for it; a teacher's batch has time to spare.
+# The renderers a lab may ask to be graded on (lab.toml's ``renderer``): the names of
+# gl/context.py's RENDERERS, each of which picks an EGL device.  Here, below io/, so that a
+# lab's file is checked when it is read.
+RENDERER_NAMES = ("software", "native")
+
+
 CHECK_REPAIR_BUDGET_S = 2.0
 BATCH_REPAIR_BUDGET_S = 10.0
 
@@ -104,6 +110,9 @@ class LabSpec:
     # [feedback] language: the language the lab's students read their reports in (report/i18n.py);
     # None: --lang or the locale decides
     feedback_language: Optional[str] = None
+    # ``renderer``: the renderer this lab grades on when neither --renderer nor GLGRADE_RENDERER
+    # names one (one of RENDERER_NAMES); None: Mesa's software renderer, glgrade's default
+    renderer: Optional[str] = None
 
     def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
         return replace(self, interface=profile, interface_ref=ref)

@@ -91,3 +91,55 @@ def test_each_operating_system_is_told_what_to_do():
     assert "no EGL" in mac and "docker run" in mac and "libgl1-mesa-dri" in mac and "pip install glgrade" in mac
     windows = install_hint("win32")
     assert "WSL2" in windows and "apt-get install" in windows and "d3d12" in windows
+
+
+# -- a lab's own renderer key ---------------------------------------------------------------
+
+def _lab_copy(root: Path, renderer: str | None) -> Path:
+    """A course folder holding lighting-terms with ``renderer = ...`` written into its lab.toml."""
+    import shutil
+
+    lab = root / "labs" / "lighting-terms"
+    shutil.copytree(ROOT / "labs" / "lighting-terms", lab)
+    if renderer is not None:
+        toml = lab / "lab.toml"
+        toml.write_text(f'renderer = "{renderer}"\n' + toml.read_text())
+    return lab
+
+
+def test_a_lab_names_its_renderer_and_a_wrong_name_is_the_teachers_error(tmp_path):
+    from grader.io.labs import load_lab
+    from grader.model.errors import LabError
+    from grader.model.lab import RENDERER_NAMES
+
+    assert tuple(RENDERERS) == RENDERER_NAMES  # every name a lab may give picks a device
+    assert load_lab(_lab_copy(tmp_path / "a", None)).renderer is None
+    assert load_lab(_lab_copy(tmp_path / "b", "native")).renderer == "native"
+    with pytest.raises(LabError, match=r"renderer.*'software', 'native', got 'gpu'"):
+        load_lab(_lab_copy(tmp_path / "c", "gpu"))
+
+
+def test_the_option_and_the_environment_come_before_the_labs_renderer(monkeypatch):
+    from grader.gl.context import lab_renderer_choice
+
+    assert lab_renderer_choice(None) == "software"  # nothing said: Mesa's software renderer
+    assert lab_renderer_choice("native") == "native"  # the lab's key, with no option or variable
+    assert lab_renderer_choice("native", "software") == "software"  # --renderer / GLGRADE_RENDERER win
+    assert lab_renderer_choice("software", "Native") == "native"
+    with pytest.raises(GLUnavailableError, match="unknown renderer 'gpu'"):
+        lab_renderer_choice(None, "gpu")
+
+
+def test_a_worker_moves_to_the_labs_renderer_and_grades_there(tmp_path):
+    """check on a lab that says renderer = "native": the worker, started on the software device,
+    releases its context and grades on EGL's first device (here Mesa's software one again, the
+    only device this machine lists, so the verdicts and the report are the software ones)."""
+    _lab_copy(tmp_path / "course", "native")
+    env = {k: v for k, v in os.environ.items() if k != RENDERER_ENV}
+    out = subprocess.run([sys.executable, "-m", "grader.cli", "--course", str(tmp_path / "course"), "check",
+                          "lighting-terms", str(CORRECT), "--json", str(tmp_path / "r.json")],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300, env=env)
+    assert out.returncode == 0, out.stdout + out.stderr
+    result = json.loads((tmp_path / "r.json").read_text())
+    assert result["checks"] and all(c["passed"] for c in result["checks"]) and not result["errors"]
+    assert "pipe" in result["renderer"] and "not Mesa's software renderer" not in result["renderer"]
