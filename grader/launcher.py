@@ -10,12 +10,14 @@ the worker's environment, and other commands start their workers themselves.
 """
 from __future__ import annotations
 
+import os
 import sys
 
 
 def main() -> None:
     args = sys.argv[1:]
-    if args[:1] == ["check"] and not {"-h", "--help"} & set(args):
+    # Only where a worker can start (start_worker): elsewhere the command says why, as an error.
+    if args[:1] == ["check"] and not {"-h", "--help"} & set(args) and os.name == "posix":
         from .isolation.spawn import start_early
 
         start_early()

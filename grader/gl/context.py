@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Callable, Optional
 
 from ..model.errors import GLUnavailableError
+from ..model.systems import other_system_hint
 
 INSTALL_HINT = (
     "glgrade renders headless through EGL and needs Mesa's EGL and llvmpipe "
@@ -37,27 +38,9 @@ SOFTWARE_MISSING = (
     "To grade on this machine's own driver instead (verdicts may then differ from the course's): "
     "--renderer native."
 )
-# Where EGL and Mesa do not exist: what a student does instead (README, "Operating systems").
-OTHER_SYSTEMS = {
-    "darwin": ("macOS has no EGL and no Mesa, so glgrade cannot render on it directly. Grade in a Linux "
-               "container, where Mesa's llvmpipe renders exactly as on the course's server:\n"
-               "  docker run --rm -it -v \"$PWD\":/work -w /work python:3.12 sh -c \"apt-get update && "
-               "apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 && pip install glgrade && "
-               "glgrade check LAB my-shaders/\"\n"
-               "(pip install your course's glgrade wheel instead where glgrade is not on your package index; "
-               "or push to the course's CI, which grades on Linux)"),
-    "win32": ("On Windows, run glgrade inside WSL2 (Ubuntu): wsl --install, then in Ubuntu: "
-              "sudo apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 python3-venv, and pip install "
-              "glgrade in a venv. glgrade grades there on Mesa's software renderer, not on WSL's d3d12 GPU driver."),
-}
-
-
 def install_hint(platform: str = sys.platform) -> str:
     """What to install (or where to run) for a headless EGL context on ``platform``."""
-    for prefix, text in OTHER_SYSTEMS.items():
-        if platform.startswith(prefix) or (prefix == "win32" and platform == "cygwin"):
-            return text
-    return INSTALL_HINT
+    return other_system_hint(platform) or INSTALL_HINT
 
 
 RENDERER_ENV = "GLGRADE_RENDERER"  # a course's or a CI machine's choice; --renderer sets it

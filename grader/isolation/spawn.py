@@ -125,8 +125,20 @@ class StartedWorker:
         self.cache = cache  # the GLGRADE_CACHE_DIR it was given
 
 
+# Where a worker's sandbox can be made (child_limits: setsid, rlimits); not on native Windows.
+POSIX = os.name == "posix"
+
+
 def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: dict | None = None) -> StartedWorker:
     """Start a worker without waiting for it (``env``: the base environment, default ours)."""
+    if not POSIX:
+        # Native Windows: no process groups or limits for the sandbox (child_limits), and no EGL
+        # to draw with; the student is told where glgrade runs (WSL2), not shown a traceback.
+        from ..model.errors import GLUnavailableError
+        from ..model.systems import other_system_hint
+
+        raise GLUnavailableError(other_system_hint(sys.platform) or "glgrade's grading worker needs a POSIX "
+                                 "system (Linux, or WSL2 on Windows)")
     stderr = tempfile.TemporaryFile()
     private = Path(tempfile.mkdtemp(prefix="glgrade-worker-"))
     for sub in ("cwd", "cache", "tmp"):

@@ -143,3 +143,15 @@ def test_a_worker_moves_to_the_labs_renderer_and_grades_there(tmp_path):
     result = json.loads((tmp_path / "r.json").read_text())
     assert result["checks"] and all(c["passed"] for c in result["checks"]) and not result["errors"]
     assert "pipe" in result["renderer"] and "not Mesa's software renderer" not in result["renderer"]
+
+
+def test_where_no_worker_can_start_the_student_is_told_where_glgrade_runs(monkeypatch):
+    """Native Windows has neither the worker's sandbox (setsid, rlimits) nor EGL: the worker is
+    refused with what to do (WSL2), a GraderError the commands print without a traceback.  Not
+    run on Windows: this machine stands in for it by the two facts the code reads."""
+    from grader.isolation import spawn
+
+    monkeypatch.setattr(spawn, "POSIX", False)
+    monkeypatch.setattr(sys, "platform", "win32")
+    with pytest.raises(GLUnavailableError, match="WSL2"):
+        spawn.start_worker()
