@@ -1,16 +1,24 @@
-"""Do two OpenGL drivers grade alike?  The examples and the diagnosis corpus, graded on each.
+"""Do two OpenGL drivers grade alike?  The examples and both diagnosis corpora, graded on each.
 
-    .venv/bin/python scripts/driver_compare.py [--drivers llvmpipe softpipe] [--markdown]
+    .venv/bin/python scripts/driver_compare.py [--drivers llvmpipe softpipe] [--sets examples corpus repairs]
+                                               [--markdown] [--keep DIR]
 
-Each driver grades in a process of its own (Mesa's GALLIUM_DRIVER picks the software
-rasteriser; ``native`` leaves the environment as it is and grades on EGL's default
-device) every example of examples/submissions and every case of
-tests/submissions/corpus, hidden checks included (seed 3), through the same
-GradingSession a worker uses, with the disk cache off so that every reference is
-rendered on that driver.  It then prints:
+Each driver grades in a process of its own, the two at once (Mesa's GALLIUM_DRIVER picks
+the software rasteriser; ``native`` leaves the environment as it is and grades on EGL's
+default device), through the same GradingSession a worker uses, with the disk cache off so
+that every reference is rendered on that driver:
+
+- ``examples``: every example of examples/submissions, hidden checks included (seed 3);
+- ``corpus``: every case of tests/submissions/corpus, the same way;
+- ``repairs``: every case of tests/submissions/repairs (the repair search's corpus) through
+  its own course profile, its visible checks (seed 3), as scripts/repair_corpus_table.py
+  grades them, with the repair search on.
+
+It then prints:
 
 - every difference in what a student is told per check: passed or not, the image-level
-  findings' kinds, the named mistakes in order, and the submission's verdicts;
+  findings' kinds, the named mistakes in order, the verified repairs (file, line, column,
+  operator, the change, the checks each fixes), and the submission's verdicts;
 - per scene, reference program and term, how far the two drivers' references are apart:
   the largest absolute difference of R, G, B on pixels both cover (in 1/255), and the
   pixels only one of them covers (docs/oracles.md, "Across drivers").
@@ -32,17 +40,27 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "submissions" / "corpus"
+REPAIRS = ROOT / "tests" / "submissions" / "repairs"
 EXAMPLES = ROOT / "examples" / "submissions"
+SETS = ("examples", "corpus", "repairs")
 
 
-def cases() -> list[tuple[str, str, Path]]:
-    """(name, lab id, folder): the examples (their README's table), then the corpus."""
+def cases(sets=SETS) -> list[tuple[str, str, str | None, Path, bool]]:
+    """(name, lab id, interface profile, folder, hidden checks too) of each set asked for."""
     import re
 
-    rows = re.findall(r"^\| `([\w-]+)` \| `([\w-]+)/`", (EXAMPLES / "README.md").read_text(), re.M)
-    out = [(f"example/{folder}", lab, EXAMPLES / folder) for lab, folder in rows]
-    for folder in sorted(p for p in CORPUS.iterdir() if (p / "expected.toml").is_file()):
-        out.append((f"corpus/{folder.name}", tomllib.loads((folder / "expected.toml").read_text())["lab"], folder))
+    out = []
+    if "examples" in sets:
+        rows = re.findall(r"^\| `([\w-]+)` \| `([\w-]+)/`", (EXAMPLES / "README.md").read_text(), re.M)
+        out += [(f"example/{folder}", lab, None, EXAMPLES / folder, True) for lab, folder in rows]
+    if "corpus" in sets:
+        for folder in sorted(p for p in CORPUS.iterdir() if (p / "expected.toml").is_file()):
+            lab = tomllib.loads((folder / "expected.toml").read_text())["lab"]
+            out.append((f"corpus/{folder.name}", lab, None, folder, True))
+    if "repairs" in sets:
+        for folder in sorted(p.parent for p in REPAIRS.glob("*/fault.toml")):
+            case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
+            out.append((f"repairs/{folder.name}", case["lab"], case.get("interface"), folder, False))
     return out
 
 
@@ -52,21 +70,30 @@ def signature(result) -> dict:
         "verdicts": sorted(str(v.id) for v in result.errors),
         "checks": {c.id: {"passed": c.passed,
                           "findings": [f.kind for f in c.findings],
-                          "named": [d.id for d in c.diagnoses]} for c in result.checks},
+                          "named": [d.id for d in c.diagnoses],
+                          "repairs": [[r.file, r.line, r.column, r.operator, r.change, list(r.fixes)]
+                                      for r in c.repairs]} for c in result.checks},
     }
 
 
-def dump(out: Path) -> None:
+def dump(out: Path, sets) -> None:
     """Grade every case on this process's driver; write signatures and references under ``out``."""
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
+    from grader.io.profiles import load_profile
 
     # The repair search's budget far above what it needs, so that what it verifies depends on
     # the code and the driver, not on how fast the driver is (it stops at a trial count).
     session = GradingSession(disk_cache=False, repair_budget=600)
     sigs = {"renderer": session.renderer, "cases": {}}
-    for name, lab, folder in cases():
-        sigs["cases"][name] = signature(session.grade(find_lab(lab), folder, include_hidden=True, seed=3))
+    for name, lab_id, interface, folder, hidden in cases(sets):
+        lab = find_lab(lab_id)
+        if interface:
+            lab = lab.with_interface(load_profile(interface), interface)
+        sigs["cases"][name] = signature(session.grade(lab, folder, include_hidden=hidden, seed=3))
+        # Written after every case, so that a run cut short still compares what both drivers graded.
+        (out / "signatures.part").write_text(json.dumps(sigs, indent=1, sort_keys=True))
+        (out / "signatures.part").replace(out / "signatures.json")
     arrays = {}
     for state in session._scenes.values():
         for (program, term), image in state.references.items():
@@ -80,26 +107,33 @@ def dump(out: Path) -> None:
     (out / "signatures.json").write_text(json.dumps(sigs, indent=1, sort_keys=True))
 
 
-def run_driver(driver: str, out: Path) -> None:
+def start_driver(driver: str, out: Path, sets) -> subprocess.Popen:
     env = dict(os.environ)
     if driver != "native":
         env["GALLIUM_DRIVER"] = driver
         env["LIBGL_ALWAYS_SOFTWARE"] = "1"
     out.mkdir(parents=True, exist_ok=True)
-    subprocess.run([sys.executable, __file__, "--dump", str(out)], env=env, check=True)
+    return subprocess.Popen([sys.executable, __file__, "--dump", str(out), "--sets", *sets], env=env)
 
 
 def compare(a: Path, b: Path, markdown: bool) -> int:
     sa, sb = (json.loads((p / "signatures.json").read_text()) for p in (a, b))
     print(f"A: {sa['renderer']}\nB: {sb['renderer']}")
     differ = 0
-    for name in sa["cases"]:
-        ca, cb = sa["cases"][name], sb["cases"].get(name)
+    both = [name for name in sa["cases"] if name in sb["cases"]]
+    for name in both:
+        ca, cb = sa["cases"][name], sb["cases"][name]
         if ca != cb:
             differ += 1
             print(f"DIFFERS {name}:\n  A {ca}\n  B {cb}")
-    n_checks = sum(len(c["checks"]) for c in sa["cases"].values())
-    print(f"{len(sa['cases'])} submissions, {n_checks} checks: {differ} submission(s) told differently")
+    n_checks = sum(len(sa["cases"][name]["checks"]) for name in both)
+    n_repairs = sum(len(c["repairs"]) for name in both for c in sa["cases"][name]["checks"].values())
+    n_named = sum(len(c["named"]) for name in both for c in sa["cases"][name]["checks"].values())
+    print(f"{len(both)} submissions graded on both ({len(sa['cases'])} on A, {len(sb['cases'])} on B), {n_checks} "
+          f"checks, {n_named} named causes, {n_repairs} verified repairs: {differ} submission(s) told differently")
+    if not all((p / "references.npz").is_file() for p in (a, b)):
+        print("references: not compared (a run was cut short before it wrote them)")
+        return 1 if differ else 0
     ra, rb = np.load(a / "references.npz"), np.load(b / "references.npz")
     rows: dict[tuple[str, str], list[float]] = {}
     for key in sorted(k for k in ra.files if k.endswith("|colour")):
@@ -137,19 +171,25 @@ def compare(a: Path, b: Path, markdown: bool) -> int:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--drivers", nargs=2, default=["llvmpipe", "softpipe"])
+    parser.add_argument("--sets", nargs="+", choices=SETS, default=list(SETS))
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--dump", type=Path, help=argparse.SUPPRESS)
     parser.add_argument("--keep", type=Path, help="keep both drivers' dumps in this folder")
+    parser.add_argument("--compare", nargs=2, type=Path, metavar="DUMP",
+                        help="compare two dumps kept earlier (--keep), finished or cut short")
     args = parser.parse_args()
     if args.dump:
         sys.path.insert(0, str(ROOT))
-        dump(args.dump)
+        dump(args.dump, args.sets)
         return 0
+    if args.compare:
+        return compare(*args.compare, args.markdown)
     with tempfile.TemporaryDirectory() as tmp:
         base = args.keep or Path(tmp)
         outs = [base / d for d in args.drivers]
-        for driver, out in zip(args.drivers, outs):
-            run_driver(driver, out)
+        procs = [start_driver(driver, out, args.sets) for driver, out in zip(args.drivers, outs)]
+        if any([p.wait() != 0 for p in procs]):  # both waited for, whichever fails
+            raise SystemExit("a driver's grading process failed (its error is above)")
         return compare(*outs, args.markdown)
 
 
