@@ -76,7 +76,7 @@ def signature(result) -> dict:
     }
 
 
-def dump(out: Path, sets) -> None:
+def dump(out: Path, sets, reverse: bool = False) -> None:
     """Grade every case on this process's driver; write signatures and references under ``out``."""
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
@@ -86,7 +86,7 @@ def dump(out: Path, sets) -> None:
     # the code and the driver, not on how fast the driver is (it stops at a trial count).
     session = GradingSession(disk_cache=False, repair_budget=600)
     sigs = {"renderer": session.renderer, "cases": {}}
-    for name, lab_id, interface, folder, hidden in cases(sets):
+    for name, lab_id, interface, folder, hidden in (cases(sets)[::-1] if reverse else cases(sets)):
         lab = find_lab(lab_id)
         if interface:
             lab = lab.with_interface(load_profile(interface), interface)
@@ -116,8 +116,10 @@ def start_driver(driver: str, out: Path, sets) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, __file__, "--dump", str(out), "--sets", *sets], env=env)
 
 
-def compare(a: Path, b: Path, markdown: bool) -> int:
+def compare(a: Path, b: Path, markdown: bool, *more_b: Path) -> int:
     sa, sb = (json.loads((p / "signatures.json").read_text()) for p in (a, b))
+    for extra in more_b:  # the same driver's other dumps (a second process from the end): their cases too
+        sb["cases"].update(json.loads((extra / "signatures.json").read_text())["cases"])
     print(f"A: {sa['renderer']}\nB: {sb['renderer']}")
     differ = 0
     both = [name for name in sa["cases"] if name in sb["cases"]]
@@ -175,15 +177,18 @@ def main() -> int:
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--dump", type=Path, help=argparse.SUPPRESS)
     parser.add_argument("--keep", type=Path, help="keep both drivers' dumps in this folder")
-    parser.add_argument("--compare", nargs=2, type=Path, metavar="DUMP",
-                        help="compare two dumps kept earlier (--keep), finished or cut short")
+    parser.add_argument("--compare", nargs="+", type=Path, metavar="DUMP",
+                        help="compare dumps kept earlier (--keep), finished or cut short: A, B, and more "
+                             "dumps of B's driver whose cases join B's")
+    parser.add_argument("--reverse", action="store_true", help=argparse.SUPPRESS)  # --dump from the last case
     args = parser.parse_args()
     if args.dump:
         sys.path.insert(0, str(ROOT))
-        dump(args.dump, args.sets)
+        dump(args.dump, args.sets, args.reverse)
         return 0
     if args.compare:
-        return compare(*args.compare, args.markdown)
+        a, b, *more = args.compare
+        return compare(a, b, args.markdown, *more)
     with tempfile.TemporaryDirectory() as tmp:
         base = args.keep or Path(tmp)
         outs = [base / d for d in args.drivers]
