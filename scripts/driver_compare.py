@@ -76,7 +76,7 @@ def signature(result) -> dict:
     }
 
 
-def dump(out: Path, sets, reverse: bool = False) -> None:
+def dump(out: Path, sets, reverse: bool = False, skip: int = 0) -> None:
     """Grade every case on this process's driver; write signatures and references under ``out``."""
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
@@ -86,7 +86,7 @@ def dump(out: Path, sets, reverse: bool = False) -> None:
     # the code and the driver, not on how fast the driver is (it stops at a trial count).
     session = GradingSession(disk_cache=False, repair_budget=600)
     sigs = {"renderer": session.renderer, "cases": {}}
-    for name, lab_id, interface, folder, hidden in (cases(sets)[::-1] if reverse else cases(sets)):
+    for name, lab_id, interface, folder, hidden in (cases(sets)[::-1] if reverse else cases(sets))[skip:]:
         lab = find_lab(lab_id)
         if interface:
             lab = lab.with_interface(load_profile(interface), interface)
@@ -181,10 +181,11 @@ def main() -> int:
                         help="compare dumps kept earlier (--keep), finished or cut short: A, B, and more "
                              "dumps of B's driver whose cases join B's")
     parser.add_argument("--reverse", action="store_true", help=argparse.SUPPRESS)  # --dump from the last case
+    parser.add_argument("--skip", type=int, default=0, help=argparse.SUPPRESS)  # --dump: leave out the first N
     args = parser.parse_args()
     if args.dump:
         sys.path.insert(0, str(ROOT))
-        dump(args.dump, args.sets, args.reverse)
+        dump(args.dump, args.sets, args.reverse, args.skip)
         return 0
     if args.compare:
         a, b, *more = args.compare
