@@ -109,9 +109,17 @@ def parse_compiler_log(log: str, files: dict[str, str], program: str | None = No
                     if renumbered:  # said before the hints: they name the file's own line
                         message = say("{message} ({renumbered})", message=message, renumbered=renumbered)
                 message = _explain(message, text, line_no) if line_no is not None else message
+                kind = VerdictKind.COMPILE_ERROR
+                unsupported = _UNSUPPORTED_VERSION.search(m.group("msg"))
+                if unsupported and unsupported.group("asked") in GLSL_VERSIONS:
+                    # valid GLSL this renderer does not compile: the grading machine's limit, not the student's
+                    kind = VerdictKind.GRADER_FAILED
+                    message = say("{message} (GLSL {asked} is a version of GLSL that the OpenGL renderer grading "
+                                  "here does not compile: the grading machine's limit, not a mistake in your shader)",
+                                  message=message, asked=unsupported.group("asked"))
                 verdicts.append(
                     Verdict(
-                        id=VerdictKind.COMPILE_ERROR,
+                        id=kind,
                         message=message,
                         stage=stage,
                         file=file,
@@ -225,6 +233,12 @@ def _explain(message: Message, source: str | None, line_no: int) -> Message:
     return say("{message} (line {line} contains {char}, U+{code} {name}; GLSL allows only ASCII characters outside "
                "comments)", message=message, line=line_no, char=_show(odd), code=format(ord(odd), "04X"), name=name)
 
+
+# Mesa: "GLSL 4.50 is not supported. Supported versions are: 1.10, ..., 3.30, 1.00 ES, and 3.00 ES"
+# (softpipe's OpenGL 3.3; a 4.60 shader on llvmpipe's 4.5).
+_UNSUPPORTED_VERSION = re.compile(r"GLSL (?P<asked>\d\.\d\d(?: ES)?) is not supported\. Supported versions are")
+GLSL_VERSIONS = frozenset({"1.10", "1.20", "1.30", "1.40", "1.50", "3.30", "4.00", "4.10", "4.20", "4.30", "4.40",
+                           "4.50", "4.60", "1.00 ES", "3.00 ES", "3.10 ES", "3.20 ES"})
 
 # Mesa is strict where some drivers (NVIDIA's) are lenient: GLSL 1.10 and GLSL ES convert no
 # int to a float implicitly, so vec4 * 2, float x = 1 and pow(x, 2) are invalid there.  The
