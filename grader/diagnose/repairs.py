@@ -257,10 +257,10 @@ def _drop_factor(tree: GlslTree, patterns: Patterns):
             if op is None or left is None or right is None:
                 continue
             if op.text == "*":
-                yield _edit(tree, "drop-factor", n, right.text, f"removing the factor `{_short(left.text)}`")
-                yield _edit(tree, "drop-factor", n, left.text, f"removing the factor `{_short(right.text)}`")
+                yield _edit(tree, "drop-factor", n, right.text, say("removing the factor `{left}`", left=_short(left.text)))
+                yield _edit(tree, "drop-factor", n, left.text, say("removing the factor `{right}`", right=_short(right.text)))
             elif op.text == "/":
-                yield _edit(tree, "drop-factor", n, left.text, f"removing the division by `{_short(right.text)}`")
+                yield _edit(tree, "drop-factor", n, left.text, say("removing the division by `{right}`", right=_short(right.text)))
 
 
 @operator("drop-term", "removing one term of this sum", prior=0.6)
@@ -270,9 +270,9 @@ def _drop_term(tree: GlslTree, patterns: Patterns):
             op, left, right = n.field("operator"), n.field("left"), n.field("right")
             if op is None or left is None or right is None or op.text not in "+-":
                 continue
-            yield _edit(tree, "drop-term", n, left.text, f"removing the term `{op.text} {_short(right.text)}`")
+            yield _edit(tree, "drop-term", n, left.text, say("removing the term `{op} {right}`", op=op.text, right=_short(right.text)))
             if op.text == "+":
-                yield _edit(tree, "drop-term", n, right.text, f"removing the term `{_short(left.text)} +`")
+                yield _edit(tree, "drop-term", n, right.text, say("removing the term `{left} +`", left=_short(left.text)))
 
 
 @operator("negate-vector", "turning a vector of this line the other way", prior=1.0,
@@ -284,16 +284,15 @@ def _negate(tree: GlslTree, patterns: Patterns):
                 continue
             if a.type == "unary_expression" and a.field("operator") is not None and a.field("operator").text == "-":
                 inner = a.field("argument")
-                yield _edit(tree, "negate-vector", a, inner.text, f"using `{_short(inner.text)}` instead of "
-                            f"`{_short(a.text)}` in {name}()")
+                yield _edit(tree, "negate-vector", a, inner.text, say("using `{inner}` instead of `{a}` in {name}()", inner=_short(inner.text), a=_short(a.text), name=name))
             else:
-                yield _edit(tree, "negate-vector", a, f"-{_paren(a.text)}", f"negating `{_short(a.text)}` in {name}()")
+                yield _edit(tree, "negate-vector", a, f"-{_paren(a.text)}", say("negating `{a}` in {name}()", a=_short(a.text), name=name))
     for n in tree.root.walk():
         if n.type == "binary_expression" and _in_body(n) and n.field("operator").text == "-":
             left, right = n.field("left"), n.field("right")
             if left.type != "number_literal" and right.type != "number_literal":
                 yield _edit(tree, "negate-vector", n, f"{_paren(right.text)} - {_paren(left.text)}",
-                            f"reversing the subtraction `{_short(n.text)}`")
+                            say("reversing the subtraction `{n}`", n=_short(n.text)))
 
 
 @operator("swap-arguments", "swapping the arguments of a call on this line", prior=0.5)
@@ -301,18 +300,18 @@ def _swap(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"reflect", "cross", "step"}):
         if len(args) == 2:
             yield _edit(tree, "swap-arguments", call, f"{name}({args[1].text}, {args[0].text})",
-                        f"swapping the arguments of `{_short(call.text)}`")
+                        say("swapping the arguments of `{call}`", call=_short(call.text)))
     for call, name, args in _calls(tree, {"mix"}):
         if len(args) == 3:  # the two ends of a mix() (a piecewise curve's branches)
             yield _edit(tree, "swap-arguments", call, f"mix({args[1].text}, {args[0].text}, {args[2].text})",
-                        f"swapping the first two arguments of `{_short(call.text)}`")
+                        say("swapping the first two arguments of `{call}`", call=_short(call.text)))
     for call, name, args in _calls(tree, {"vec3"}):
         if len(args) == 3 and not all(a.type == "number_literal" for a in args):
             for i, j in ((0, 2), (0, 1), (1, 2)):  # two channels in each other's place
                 swapped = [a.text for a in args]
                 swapped[i], swapped[j] = swapped[j], swapped[i]
                 yield _edit(tree, "swap-arguments", call, f"vec3({', '.join(swapped)})",
-                            f"swapping channels {i + 1} and {j + 1} of `{_short(call.text)}`")
+                            say("swapping channels {i} and {j} of `{call}`", i=i + 1, j=j + 1, call=_short(call.text)))
 
 
 @operator("wrap", "clamping or normalising a value on this line", prior=0.8)
@@ -331,8 +330,9 @@ def _wrap(tree: GlslTree, patterns: Patterns):
             after = w.template.replace("{x}", site.text)
             if "{shininess}" in after:
                 after = after.replace("{shininess}", shininess_names(tree)[0])
+            code = "`" + _short(site.text) + "`"
             yield Edit(tree.file, "wrap", (Span(site.start, site.end, after),), site.line, site.column, site.text,
-                       after, w.kind.replace("{x}", f"`{_short(site.text)}`"), undoes=w.undoes)
+                       after, say(w.kind, x=code), undoes=w.undoes)
 
 
 def _vertex_varyings(tree: GlslTree) -> list[str]:
@@ -487,8 +487,7 @@ def _swap_field(tree: GlslTree, patterns: Patterns):
                         if other != f.text:
                             yield Edit(tree.file, "swap-field", (Span(f.start, f.end, other),), n.line, n.column,
                                        n.text, n.text[:f.start - n.start] + other,
-                                       f"using `{_short(n.text[:f.start - n.start] + other)}` instead of "
-                                       f"`{_short(n.text)}`")
+                                       say("using `{n}` instead of `{n2}`", n=_short(n.text[:f.start - n.start] + other), n2=_short(n.text)))
 
 
 _LOOP_INDEX_MISTAKE = N_("The light loop reads one fixed light (an index written as a number) instead of the "
@@ -529,7 +528,7 @@ def _loop_index(tree: GlslTree, patterns: Patterns):
             first = nodes[0]
             spans = tuple(Span(i.start, i.end, var) for i in nodes)
             yield Edit(tree.file, "loop-index", spans, first.line, first.column, f"{arr}[{value}]", f"{arr}[{var}]",
-                       f"reading `{arr}[{var}]` instead of `{arr}[{value}]` in the loop over `{var}`")
+                       say("reading `{arr}[{var}]` instead of `{arr}[{value}]` in the loop over `{var}`", arr=arr, var=var, value=value))
 
 
 _SHININESS = re.compile(r"[\w.\[\]]*shininess\w*|[\w.\[\]]*\bshine\w*|[\w.\[\]]*\.(?:Ns|ns)\b", re.I)
@@ -564,9 +563,9 @@ def _exponent(tree: GlslTree, patterns: Patterns):
         e = args[1]
         for name in names[:2]:
             if e.text != name and name not in e.text:
-                yield _edit(tree, "exponent", e, name, f"using `{name}` as the exponent instead of `{_short(e.text)}`")
+                yield _edit(tree, "exponent", e, name, say("using `{name}` as the exponent instead of `{e}`", name=name, e=_short(e.text)))
             elif e.text != name:
-                yield _edit(tree, "exponent", e, name, f"using `{name}` alone as the exponent")
+                yield _edit(tree, "exponent", e, name, say("using `{name}` alone as the exponent", name=name))
 
 
 @operator("drop-call", "removing a function applied on this line", prior=0.6,
@@ -575,7 +574,7 @@ def _drop_call(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"pow", "abs", "sqrt", "normalize", "exp"}):
         if args:
             yield _edit(tree, "drop-call", call, _paren(args[0].text),
-                        f"using `{_short(args[0].text)}` without {name}()")
+                        say("using `{args}` without {name}()", args=_short(args[0].text), name=name))
 
 
 @operator("half-vector", "using the half vector instead of reflect() on this line", prior=0.8,
@@ -601,8 +600,7 @@ def _half_vector(tree: GlslTree, patterns: Patterns):
             i, nrm = ra
             after = f"dot({nrm.text}, normalize({_paren(v.text)} - {_paren(i.text)}))"
             yield _edit(tree, "half-vector", call, after,
-                        f"using the half vector `normalize({_short(v.text)} - {_short(i.text)})` with the normal "
-                        f"instead of `{_short(call.text)}`")
+                        say("using the half vector `normalize({v} - {i})` with the normal instead of `{call}`", v=_short(v.text), i=_short(i.text), call=_short(call.text)))
 
 
 _POSITION = re.compile(r"(?i).*pos(ition)?\w*$")
@@ -624,7 +622,7 @@ def _directional(tree: GlslTree, patterns: Patterns):
             continue
         after = f"({base}.w == 0.0 ? {base}.xyz : {n.text})"
         yield _edit(tree, "directional-light", n, after,
-                    f"using `{base}.xyz` when `{base}.w` is 0 instead of `{_short(n.text)}`")
+                    say("using `{base}.xyz` when `{base}.w` is 0 instead of `{n}`", base=base, n=_short(n.text)))
 
 
 def _position_base(left: Node) -> Optional[str]:
@@ -682,7 +680,7 @@ def _directional_attenuation(tree: GlslTree, patterns: Patterns):
             continue
         for b in bases:
             yield _edit(tree, "directional-attenuation", value, f"({b}.w == 0.0 ? 1.0 : {_paren(value.text)})",
-                        f"leaving a directional light unattenuated (1 where `{b}.w` is 0)")
+                        say("leaving a directional light unattenuated (1 where `{b}.w` is 0)", b=b))
 
 
 _CUTOFF = re.compile(r"(?i)cut_?off|cos_?cut")
@@ -733,7 +731,7 @@ def _spot_exponent(tree: GlslTree, patterns: Patterns):
                 for f in fields:
                     after = f"pow(max({cosine}, 0.0), {base}.{f})"
                     yield _edit(tree, "spot-exponent", n, after,
-                                f"using `{_short(after)}` inside the cone instead of 1")
+                                say("using `{after}` inside the cone instead of 1", after=_short(after)))
         break
 
 
@@ -753,7 +751,7 @@ def _facing(tree: GlslTree, patterns: Patterns):
             if d in call.text:
                 continue
             yield _edit(tree, "facing-test", call, f"({d} > 0.0 ? {call.text} : 0.0)",
-                        f"adding the facing test `{_short(d)} > 0.0` to `{_short(call.text)}`")
+                        say("adding the facing test `{d} > 0.0` to `{call}`", d=_short(d), call=_short(call.text)))
 
 
 def _uniform_names(tree: GlslTree, types: set[str]) -> list[str]:
@@ -789,17 +787,17 @@ def _normal_matrix(tree: GlslTree, patterns: Patterns):
             if not (call.parent is not None and call.parent.type == "argument_list"
                     and call.parent.parent.field("function").text == "inverse"):
                 yield _edit(tree, "normal-matrix", call, f"transpose(inverse({call.text}))",
-                            f"using the inverse transpose of `{_short(call.text)}`")
+                            say("using the inverse transpose of `{call}`", call=_short(call.text)))
             for m in nmat[:2] + derived[:2]:
                 if m != call.text and m not in call.text:
                     yield _edit(tree, "normal-matrix", call, m,
-                                f"using the normal matrix `{_short(m)}` instead of `{_short(call.text)}`")
+                                say("using the normal matrix `{m}` instead of `{call}`", m=_short(m), call=_short(call.text)))
     for call, _, args in _calls(tree, {"inverse"}):
         p = call.parent
         wrapped = p is not None and p.type == "argument_list" and p.parent.field("function").text == "transpose"
         if len(args) == 1 and not wrapped:
             yield _edit(tree, "normal-matrix", call, f"transpose({call.text})",
-                        f"transposing `{_short(call.text)}`")
+                        say("transposing `{call}`", call=_short(call.text)))
     # vec3(M * vec4(n, w)): the normal moved as a point (or as a direction by M itself)
     for call, _, args in _calls(tree, {"vec3"}):
         if len(args) == 1 and args[0].type == "binary_expression" and args[0].field("operator").text == "*":
@@ -810,13 +808,12 @@ def _normal_matrix(tree: GlslTree, patterns: Patterns):
                     m = args[0].field("left").text
                     for nm in nmat[:1] + [f"transpose(inverse(mat3({m})))"]:
                         yield _edit(tree, "normal-matrix", call, f"({nm} * {inner[0].text})",
-                                    f"transforming `{inner[0].text}` by `{_short(nm)}`")
+                                    say("transforming `{inner}` by `{nm}`", inner=inner[0].text, nm=_short(nm)))
     for n in tree.root.walk():
         if n.type == "identifier" and n.text in nmat and _in_body(n):
             for d in derived:
                 # only this edit says the lab leaves the shader's mat3 uniform unset
-                yield replace(_edit(tree, "normal-matrix", n, d, f"deriving the normal matrix `{_short(d)}` instead "
-                                    f"of reading `{n.text}`"), undoes=("normal-matrix-uniform-missing",))
+                yield replace(_edit(tree, "normal-matrix", n, d, say("deriving the normal matrix `{d}` instead of reading `{n}`", d=_short(d), n=n.text)), undoes=("normal-matrix-uniform-missing",))
     normals = set(_inputs(tree, "norm")) | ({"gl_Normal"} if builtin else set())
     for n in tree.root.walk():
         if n.type == "identifier" and n.text in normals and _in_body(n):
@@ -825,12 +822,12 @@ def _normal_matrix(tree: GlslTree, patterns: Patterns):
                 continue  # already multiplied by something
             for m in nmat[:1] + derived:
                 yield _edit(tree, "normal-matrix", n, f"({m} * {n.text})",
-                            f"transforming `{n.text}` by `{_short(m)}`")
+                            say("transforming `{n}` by `{m}`", n=n.text, m=_short(m)))
     for call, _, args in _calls(tree, {"vec4"}):
         if len(args) == 2 and "norm" in args[0].text.lower() and args[1].type == "number_literal" \
                 and float(args[1].text.rstrip("fF") or 0) != 0.0:
             yield _edit(tree, "normal-matrix", args[1], "0.0",
-                        f"giving the direction `{_short(args[0].text)}` w = 0 (no translation)")
+                        say("giving the direction `{args}` w = 0 (no translation)", args=_short(args[0].text)))
 
 
 @operator("viewer", "choosing the view vector by localViewer on this line", prior=0.6, undoes=("viewer-mode-wrong",))
@@ -841,22 +838,22 @@ def _viewer(tree: GlslTree, patterns: Patterns):
         for call, _, args in _calls(tree, {"normalize"}):
             if len(args) == 1 and args[0].type == "unary_expression" and args[0].text.lstrip("-") in positions:
                 yield _edit(tree, "viewer", call, "vec3(0.0, 0.0, 1.0)",
-                            f"using the infinite viewer (0, 0, 1) instead of `{_short(call.text)}`")
+                            say("using the infinite viewer (0, 0, 1) instead of `{call}`", call=_short(call.text)))
         for call, _, args in _calls(tree, {"vec3"}):
             if [a.text.rstrip("fF") for a in args] in (["0.0", "0.0", "1.0"], ["0", "0", "1"]):
                 for p in positions[:2]:
                     yield _edit(tree, "viewer", call, f"normalize(-{p})",
-                                f"using the local viewer `normalize(-{p})` instead of `{call.text}`")
+                                say("using the local viewer `normalize(-{p})` instead of `{call}`", p=p, call=call.text))
         return
     for call, _, args in _calls(tree, {"normalize"}):
         if len(args) == 1 and args[0].type == "unary_expression":
             yield _edit(tree, "viewer", call, f"(localViewer ? {call.text} : vec3(0.0, 0.0, 1.0))",
-                        f"using `{_short(call.text)}` only for a local viewer, (0, 0, 1) otherwise")
+                        say("using `{call}` only for a local viewer, (0, 0, 1) otherwise", call=_short(call.text)))
     for call, _, args in _calls(tree, {"vec3"}):
         if [a.text.rstrip("fF") for a in args] in (["0.0", "0.0", "1.0"], ["0", "0", "1"]):
             for p in positions:
                 yield _edit(tree, "viewer", call, f"(localViewer ? normalize(-{p}) : {call.text})",
-                            f"using `normalize(-{p})` for a local viewer instead of `{call.text}` always")
+                            say("using `normalize(-{p})` for a local viewer instead of `{call}` always", p=p, call=call.text))
 
 
 def _position_inputs(tree: GlslTree) -> list[str]:
@@ -951,7 +948,7 @@ def _add_term(tree: GlslTree, patterns: Patterns):
                         yield Edit(tree.file, "add-term", (Span(value.start, value.end,
                                                                 f"{_paren(value.text)} + {form}"),),
                                    value.line, value.column, value.text, f"{_paren(value.text)} + {form}",
-                                   f"adding the term `{form}`", undoes=tuple(t.get("undoes", ())))
+                                   say("adding the term `{form}`", form=form), undoes=tuple(t.get("undoes", ())))
 
 
 @operator("unused-value", "using, on this line, a value the function computes and never uses", prior=0.7,
@@ -1001,11 +998,11 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
                         and declared[d].parent.field("type").text == "float":
                     # a factor computed and never applied (an attenuation, a spot factor)
                     yield _edit(tree, "unused-value", value, f"{d} * {_paren(value.text)}",
-                                f"multiplying by `{d}` (computed, never used)")
+                                say("multiplying by `{d}` (computed, never used)", d=d))
                     continue
                 for form in [d] + [f"{f} * {d}" for f in factors if f != d]:
                     yield _edit(tree, "unused-value", value, f"{_paren(value.text)} + {form}",
-                                f"adding `{form}` (computed, never used)")
+                                say("adding `{form}` (computed, never used)", form=form))
 
 
 @operator("attenuation-formula", "using the attenuation 1 / (kc + kl d + kq d²) on this line", prior=0.4,
@@ -1036,7 +1033,7 @@ def _attenuation_formula(tree: GlslTree, patterns: Patterns):
                 formula = (f"1.0 / ({light}.{fields['kc']} + {light}.{fields['kl']} * {d} + "
                            f"{light}.{fields['kq']} * {d} * {d})")
                 yield _edit(tree, "attenuation-formula", value, formula,
-                            f"using the attenuation `{_short(formula, 60)}`")
+                            say("using the attenuation `{formula}`", formula=_short(formula, 60)))
 
 
 def _number(text: str) -> Optional[float]:
@@ -1060,7 +1057,7 @@ def _constant(tree: GlslTree, patterns: Patterns):
             for g in group:
                 if abs(v - g) > 1e-6 * max(1.0, abs(g)):
                     after = f"{g:.9g}" if "." in f"{g:.9g}" or "e" in f"{g:.9g}" else f"{g:.9g}.0"
-                    yield _edit(tree, "constant", n, after, f"using {after} instead of {n.text}")
+                    yield _edit(tree, "constant", n, after, say("using {after} instead of {n}", after=after, n=n.text))
     sets = [group for kind, group in patterns.constants if kind == "set"]
     for i, group in enumerate(sets):
         found: dict[int, list] = {}  # the set's literals, by the expression that holds them together
@@ -1078,15 +1075,14 @@ def _constant(tree: GlslTree, patterns: Patterns):
                 spans = tuple(Span(n.start, n.end, f"{group[j]:.9g}") for j, (n, _) in enumerate(members))
                 first = members[0][0]
                 yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
-                           f"writing the weights {', '.join(f'{x:g}' for x in group)} in this order")
+                           say("writing the weights {weights} in this order", weights=', '.join(f'{x:g}' for x in group)))
             for j, other in enumerate(sets):
                 if j == i or len(other) != len(group):
                     continue
                 spans = tuple(Span(n.start, n.end, f"{other[k]:.9g}") for n, k in members)
                 first = members[0][0]
                 yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
-                           f"using the weights {', '.join(f'{x:g}' for x in other)} instead of "
-                           f"{', '.join(f'{x:g}' for x in group)}")
+                           say("using the weights {weights} instead of {old}", weights=', '.join(f'{x:g}' for x in other), old=', '.join(f'{x:g}' for x in group)))
 
 
 def _statement_of(node: Node) -> Optional[Node]:
@@ -1107,7 +1103,7 @@ def _interpolation(tree: GlslTree, patterns: Patterns):
         if m and not re.search(r"\b(flat|smooth|noperspective)\b", n.text):
             start = n.start + len(n.text[:m.start(2)].encode("utf-8"))
             yield Edit(tree.file, "interpolation", (Span(start, start, "flat "),), n.line, n.column, n.text,
-                       "flat " + n.text[m.start(2):], f"declaring `{_short(n.text)}` flat")
+                       "flat " + n.text[m.start(2):], say("declaring `{n}` flat", n=_short(n.text)))
 
 
 @operator("relational", "a comparison on this line strict where it should not be, or not where it should",
@@ -1119,7 +1115,7 @@ def _relational(tree: GlslTree, patterns: Patterns):
             op = n.field("operator")
             yield Edit(tree.file, "relational", (Span(op.start, op.end, other[op.text]),), n.line, n.column,
                        n.text, n.text[:op.start - n.start] + other[op.text] + n.text[op.end - n.start:],
-                       f"comparing with `{other[op.text]}` instead of `{op.text}` in `{_short(n.text)}`")
+                       say("comparing with `{other}` instead of `{op}` in `{n}`", other=other[op.text], op=op.text, n=_short(n.text)))
     # `x == 0.0` where another value of the function is meant (`hi == lo`)
     for n in tree.root.walk():
         if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in ("==", "!="):
@@ -1131,7 +1127,7 @@ def _relational(tree: GlslTree, patterns: Patterns):
                       and d.end <= n.start and d.parent is not None and d.parent.field("type") is not None
                       and d.parent.field("type").text == "float" and d.field("declarator").text != n.field("left").text]
             for f in floats[-4:]:
-                yield _edit(tree, "relational", right, f, f"comparing with `{f}` instead of {right.text}")
+                yield _edit(tree, "relational", right, f, say("comparing with `{value}` instead of {right}", value=f, right=right.text))
 
 
 @operator("sign", "a term of this line added where it is subtracted, or the other way", prior=0.3,
@@ -1147,7 +1143,7 @@ def _sign(tree: GlslTree, patterns: Patterns):
             flip = "-" if op.text == "+" else "+"
             yield Edit(tree.file, "sign", (Span(op.start, op.end, flip),), n.line, n.column, n.text,
                        n.text[:op.start - n.start] + flip + n.text[op.end - n.start:],
-                       f"using `{flip}` instead of `{op.text}` in `{_short(n.text)}`")
+                       say("using `{flip}` instead of `{op}` in `{n}`", flip=flip, op=op.text, n=_short(n.text)))
 
 
 _HUE = re.compile(r"(?i)h(ue)?")
@@ -1164,12 +1160,12 @@ def _hue_degrees(tree: GlslTree, patterns: Patterns):
             continue
         if op.text in ("*=", "/=") and right.text != "60.0":
             yield _edit(tree, "hue-degrees", n, f"{left.text} *= 60.0",
-                        f"scaling `{left.text}` by 60 (degrees per sector) instead of `{op.text} {_short(right.text)}`")
+                        say("scaling `{left}` by 60 (degrees per sector) instead of `{op} {right}`", left=left.text, op=op.text, right=_short(right.text)))
         elif op.text == "=" and right.type == "binary_expression" and right.field("operator").text == "*":
             for side in (right.field("left"), right.field("right")):
                 if side is not None and side.type == "number_literal" and _number(side.text) != 60.0:
                     yield _edit(tree, "hue-degrees", side, "60.0",
-                                f"scaling `{left.text}` by 60 (degrees per sector) instead of {side.text}")
+                                say("scaling `{left}` by 60 (degrees per sector) instead of {side}", left=left.text, side=side.text))
 
 
 @operator("rewrite", "this line's formula written as the model defines it", prior=0.6)
@@ -1194,7 +1190,8 @@ def _rewrite(tree: GlslTree, patterns: Patterns):
                     end = st.node.start + len(text[:m.end()].encode("utf-8"))
                     yield Edit(tree.file, "rewrite", (Span(start, end, after),),
                                st.node.line + text[:m.start()].count("\n"), st.node.column, m.group(0), after,
-                               kind.format(lightness=light, **m.groupdict()), undoes=undoes)
+                               say(kind, lightness=light, **{k: v or "" for k, v in m.groupdict().items()}),
+                               undoes=undoes)
 
 
 def _float_names(function: Node) -> list[str]:
@@ -1233,8 +1230,7 @@ def _swap_operands(tree: GlslTree, patterns: Patterns):
                 r"mat[234]|transpose|inverse", x.field("function").text or ""))
             if is_matrix(left) or is_matrix(right):
                 yield _edit(tree, "swap-operands", n, f"{_paren(right.text)} * {_paren(left.text)}",
-                            f"multiplying `{_short(right.text)} * {_short(left.text)}` instead of "
-                            f"`{_short(n.text)}`")
+                            say("multiplying `{right} * {left}` instead of `{n}`", right=_short(right.text), left=_short(left.text), n=_short(n.text)))
 
 
 @operator("guard-division", "guarding a division on this line against zero", prior=0.5,
@@ -1246,7 +1242,7 @@ def _guard_division(tree: GlslTree, patterns: Patterns):
             if b.type == "number_literal":
                 continue
             yield _edit(tree, "guard-division", n, f"(abs({b.text}) < 1e-6 ? 0.0 * {_paren(a.text)} : {n.text})",
-                        f"giving 0 where `{_short(b.text)}` is 0 instead of dividing by it")
+                        say("giving 0 where `{b}` is 0 instead of dividing by it", b=_short(b.text)))
 
 
 @operator("factor-scope", "moving a term into or out of a factor on this line", prior=0.6,
@@ -1266,7 +1262,7 @@ def _factor_scope(tree: GlslTree, patterns: Patterns):
                     inner = product.field("right").named_children[0]
                     after = f"{product.field('left').text} * ({term.text} + {inner.text})"
                     yield _edit(tree, "factor-scope", n, after,
-                                f"moving `{_short(term.text)}` inside the factor `{_short(product.field('left').text)}`")
+                                say("moving `{term}` inside the factor `{product}`", term=_short(term.text), product=_short(product.field('left').text)))
         elif op == "*" and right.type == "parenthesized_expression":
             terms, todo = [], [right.named_children[0]]
             while todo:
@@ -1281,7 +1277,7 @@ def _factor_scope(tree: GlslTree, patterns: Patterns):
             for t in terms:
                 rest = " + ".join(x.text for x in terms if x is not t and x != t)
                 yield _edit(tree, "factor-scope", n, f"{t.text} + {left.text} * ({rest})",
-                            f"moving `{_short(t.text)}` out of the factor `{_short(left.text)}`")
+                            say("moving `{t}` out of the factor `{left}`", t=_short(t.text), left=_short(left.text)))
 
 
 _SWIZZLE = re.compile(r"[xyzw]{2,4}|[rgba]{2,4}|[stpq]{2,4}")
@@ -1297,7 +1293,7 @@ def _swizzle(tree: GlslTree, patterns: Patterns):
                 if order != f:
                     yield Edit(tree.file, "swizzle", (Span(n.field("field").start, n.field("field").end, order),),
                                n.line, n.column, n.text, n.field("argument").text + "." + order,
-                               f"reading `.{order}` instead of `.{f}`")
+                               say("reading `.{order}` instead of `.{value}`", order=order, value=f))
 
 
 def operators() -> dict[str, Operator]:

@@ -19,6 +19,12 @@ def extract(fileobj, keywords, comment_tags, options) -> Iterator[tuple[int, str
     for entry in _entries(data):
         message = entry.get("message")
         if not isinstance(message, str):
+            # a repair pattern's kind of change (repairs.toml's [[wrap]] and [[rewrite]]): a
+            # template whose fields the search fills in (diagnose/repairs.py), so not doubled
+            kind = entry.get("kind")
+            if isinstance(kind, str) and "id" in entry:
+                line = next((i for i, ln in enumerate(lines, start=1) if str(entry["id"]) in ln), 0)
+                yield line, "", kind, [f"repair {entry['id']}"]
             continue
         # the line that names the mistake, for the catalogue's comments
         line = next((i for i, ln in enumerate(lines, start=1) if str(entry.get("id")) in ln and "id" in ln), 0)
@@ -27,7 +33,7 @@ def extract(fileobj, keywords, comment_tags, options) -> Iterator[tuple[int, str
 
 def _entries(data: Any) -> Iterator[dict]:
     if isinstance(data, dict):
-        if "message" in data and "id" in data:
+        if ("message" in data or "kind" in data) and "id" in data:
             yield data
         for value in data.values():
             yield from _entries(value)
