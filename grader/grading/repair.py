@@ -137,6 +137,15 @@ class RepairSearch:
                 if trial.passes == everything and self._guard(trial, passing):
                     solution = [trial]
                     break
+                if trial.built and trial.passes > base.passes and self._guard(trial, passing):
+                    base = trial  # a third slip: the two fixes so far are the base now
+                    covered |= trial.passes
+                    continue
+                if trial.built and not any(confirms(edit, h, ops[edit.operator].undoes) for h in hints):
+                    # Once one slip is fixed, an edit is tried on top of that fix only: alone it
+                    # could fix no check that it does not fix on top (unless it undoes what the
+                    # evidence named: then it may be another fix of the same slip).
+                    continue
             if base is None and near is not None and not any(edit.overlaps(e) or edit == e for e in near.edits):
                 trial = self._try(near.edits + (edit,), order, near.errors)
                 out.tried += 1
