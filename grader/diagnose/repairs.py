@@ -15,7 +15,7 @@ reference_shaders/mutants/repairs.toml, beside the catalogue of the mistakes the
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Callable, Iterator, Optional
 
@@ -23,6 +23,7 @@ from ..io import toml_cache
 from ..io.glsl_ast import GlslTree, Node, Statement
 from ..io.locations import reference_dirs
 from ..model.errors import LabError
+from ..model.message import N_, Message, joined, literal, say
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ def operator(id: str, kind: str, *, undoes=(), names=None, prior: float = 0.0):
 
 # -- the patterns (data) -----------------------------------------------------------------
 
-_PATTERN_KEYS = {"field_groups", "wrap", "operator", "term", "confirm", "constants"}
+_PATTERN_KEYS = {"field_groups", "wrap", "operator", "term", "confirm", "constants", "rewrite"}
 
 
 @dataclass(frozen=True)
@@ -106,6 +107,7 @@ class Patterns:
     terms: tuple = ()  # the lighting equation's terms, for add-term: {absent, code, code4, where}
     confirms: tuple = ()  # (ids regex, sites, mentions regex, operators): what a verified edit confirms
     constants: tuple = ()  # (kind, values...): literals that stand for one another
+    rewrites: tuple = ()  # (id, compiled find, replace, kind, undoes): a model's textbook pieces
 
 
 def patterns_path():
@@ -146,9 +148,19 @@ def load_patterns() -> Patterns:
                          tuple(c.get("operators", ()))))
     constants = tuple((c.get("kind", "alternatives"), tuple(float(v) for v in c["values"]))
                       for c in data.get("constants", ()))
+    rewrites = []
+    for r in data.get("rewrite", ()):
+        keys = {"id", "find", "replace", "kind", "undoes", "within"}
+        if not {"id", "find", "replace", "kind"} <= set(r) or set(r) - keys:
+            raise LabError(str(path), "rewrite", "a [[rewrite]] has id, find, replace, kind and optional undoes, within")
+        try:
+            rewrites.append((r["id"], re.compile(r["find"]), r["replace"], r["kind"], tuple(r.get("undoes", ())),
+                             re.compile(r.get("within", ""))))
+        except re.error as exc:
+            raise LabError(str(path), f"rewrite.{r['id']}", f"find is not a regular expression: {exc}") from None
     return Patterns(tuple(tuple(g) for g in data.get("field_groups", ())), wraps,
                     {o["id"]: tuple(o.get("undoes", ())) for o in data.get("operator", ())}, terms,
-                    tuple(confirms), constants)
+                    tuple(confirms), constants, tuple(rewrites))
 
 
 def confirms(edit: Edit, mistake: str, undoes: tuple[str, ...]) -> bool:
@@ -245,10 +257,10 @@ def _drop_factor(tree: GlslTree, patterns: Patterns):
             if op is None or left is None or right is None:
                 continue
             if op.text == "*":
-                yield _edit(tree, "drop-factor", n, right.text, f"removing the factor `{_short(left.text)}`")
-                yield _edit(tree, "drop-factor", n, left.text, f"removing the factor `{_short(right.text)}`")
+                yield _edit(tree, "drop-factor", n, right.text, say("removing the factor `{left}`", left=_short(left.text)))
+                yield _edit(tree, "drop-factor", n, left.text, say("removing the factor `{right}`", right=_short(right.text)))
             elif op.text == "/":
-                yield _edit(tree, "drop-factor", n, left.text, f"removing the division by `{_short(right.text)}`")
+                yield _edit(tree, "drop-factor", n, left.text, say("removing the division by `{right}`", right=_short(right.text)))
 
 
 @operator("drop-term", "removing one term of this sum", prior=0.6)
@@ -258,9 +270,9 @@ def _drop_term(tree: GlslTree, patterns: Patterns):
             op, left, right = n.field("operator"), n.field("left"), n.field("right")
             if op is None or left is None or right is None or op.text not in "+-":
                 continue
-            yield _edit(tree, "drop-term", n, left.text, f"removing the term `{op.text} {_short(right.text)}`")
+            yield _edit(tree, "drop-term", n, left.text, say("removing the term `{op} {right}`", op=op.text, right=_short(right.text)))
             if op.text == "+":
-                yield _edit(tree, "drop-term", n, right.text, f"removing the term `{_short(left.text)} +`")
+                yield _edit(tree, "drop-term", n, right.text, say("removing the term `{left} +`", left=_short(left.text)))
 
 
 @operator("negate-vector", "turning a vector of this line the other way", prior=1.0,
@@ -272,16 +284,15 @@ def _negate(tree: GlslTree, patterns: Patterns):
                 continue
             if a.type == "unary_expression" and a.field("operator") is not None and a.field("operator").text == "-":
                 inner = a.field("argument")
-                yield _edit(tree, "negate-vector", a, inner.text, f"using `{_short(inner.text)}` instead of "
-                            f"`{_short(a.text)}` in {name}()")
+                yield _edit(tree, "negate-vector", a, inner.text, say("using `{inner}` instead of `{a}` in {name}()", inner=_short(inner.text), a=_short(a.text), name=name))
             else:
-                yield _edit(tree, "negate-vector", a, f"-{_paren(a.text)}", f"negating `{_short(a.text)}` in {name}()")
+                yield _edit(tree, "negate-vector", a, f"-{_paren(a.text)}", say("negating `{a}` in {name}()", a=_short(a.text), name=name))
     for n in tree.root.walk():
         if n.type == "binary_expression" and _in_body(n) and n.field("operator").text == "-":
             left, right = n.field("left"), n.field("right")
             if left.type != "number_literal" and right.type != "number_literal":
                 yield _edit(tree, "negate-vector", n, f"{_paren(right.text)} - {_paren(left.text)}",
-                            f"reversing the subtraction `{_short(n.text)}`")
+                            say("reversing the subtraction `{n}`", n=_short(n.text)))
 
 
 @operator("swap-arguments", "swapping the arguments of a call on this line", prior=0.5)
@@ -289,12 +300,23 @@ def _swap(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"reflect", "cross", "step"}):
         if len(args) == 2:
             yield _edit(tree, "swap-arguments", call, f"{name}({args[1].text}, {args[0].text})",
-                        f"swapping the arguments of `{_short(call.text)}`")
+                        say("swapping the arguments of `{call}`", call=_short(call.text)))
+    for call, name, args in _calls(tree, {"mix"}):
+        if len(args) == 3:  # the two ends of a mix() (a piecewise curve's branches)
+            yield _edit(tree, "swap-arguments", call, f"mix({args[1].text}, {args[0].text}, {args[2].text})",
+                        say("swapping the first two arguments of `{call}`", call=_short(call.text)))
+    for call, name, args in _calls(tree, {"vec3"}):
+        if len(args) == 3 and not all(a.type == "number_literal" for a in args):
+            for i, j in ((0, 2), (0, 1), (1, 2)):  # two channels in each other's place
+                swapped = [a.text for a in args]
+                swapped[i], swapped[j] = swapped[j], swapped[i]
+                yield _edit(tree, "swap-arguments", call, f"vec3({', '.join(swapped)})",
+                            say("swapping channels {i} and {j} of `{call}`", i=i + 1, j=j + 1, call=_short(call.text)))
 
 
 @operator("wrap", "clamping or normalising a value on this line", prior=0.8)
 def _wrap(tree: GlslTree, patterns: Patterns):
-    outputs = set(tree.outputs()) | {"gl_FragColor"}
+    outputs = set(tree.outputs()) | {"gl_FragColor"} | set(_vertex_varyings(tree))
     for w in patterns.wraps:
         head = w.template.split("(")[0]
         for site in _WRAP_SITES[w.around](tree, outputs):
@@ -308,8 +330,20 @@ def _wrap(tree: GlslTree, patterns: Patterns):
             after = w.template.replace("{x}", site.text)
             if "{shininess}" in after:
                 after = after.replace("{shininess}", shininess_names(tree)[0])
+            code = "`" + _short(site.text) + "`"
             yield Edit(tree.file, "wrap", (Span(site.start, site.end, after),), site.line, site.column, site.text,
-                       after, w.kind.replace("{x}", f"`{_short(site.text)}`"), undoes=w.undoes)
+                       after, say(w.kind, x=code), undoes=w.undoes)
+
+
+def _vertex_varyings(tree: GlslTree) -> list[str]:
+    """A GLSL 1.10/1.20 vertex shader's ``varying``s: its outputs (in a fragment shader they are inputs)."""
+    if "gl_Position" not in tree.data.decode("utf-8", "replace"):
+        return []
+    names = []
+    for n in tree.root.named_children:
+        if n.type == "declaration" and re.match(r"\s*varying\b", n.text):
+            names += [c.text for c in n.named_children if c.type == "identifier"]
+    return names
 
 
 def _dot_calls(tree: GlslTree, outputs) -> Iterator[Node]:
@@ -390,6 +424,35 @@ def _dot_argument_definitions(tree: GlslTree, outputs) -> Iterator[Node]:
                     yield n.field("right")
 
 
+_COSINE_NAME = re.compile(r"(?i)n_?dot_?[lhvr]|[nlhrv]_?d_?[lhvr]|[lnhrv]dot[lnhrv]|lambert\w*|cos\w*|dot\w*")
+
+
+def _dot_values(tree: GlslTree, outputs) -> Iterator[Node]:
+    """The uses of a local that holds a dot product and is named as one (``lambert``, ``ndl``,
+    ``nDotH``), where a term reads it: such a value is the cosine its name says, so a clamp or an
+    exponent belongs to the term that reads it.  A local named as the term (``highlight``) is
+    wrapped where it is made (the "dot" sites)."""
+    for name, fn in tree.functions().items():
+        dots = set()
+        for n in fn.walk():
+            if n.type == "init_declarator" and n.field("declarator") is not None and n.field("value") is not None:
+                v = n.field("value")
+                while v.type == "call_expression" and v.field("function").text == "max" and v.field("arguments").named_children:
+                    v = v.field("arguments").named_children[0]  # max(dot(n, h), 0.0) holds one too
+                if v.type == "call_expression" and v.field("function").text == "dot" \
+                        and _COSINE_NAME.fullmatch(n.field("declarator").text):
+                    dots.add(n.field("declarator").text)
+        for n in fn.walk():
+            if n.type == "identifier" and n.text in dots and _in_body(n):
+                p = n.parent
+                if p is not None and p.type in ("init_declarator", "assignment_expression") \
+                        and (p.field("declarator") == n or p.field("left") == n):
+                    continue  # where it is written
+                if p is not None and p.type == "binary_expression" and p.field("operator").text in ("<", ">", "<=", ">="):
+                    continue  # a test of its sign reads it unclamped
+                yield n
+
+
 def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
     """``vec3 n = vNormal;``: a stage input copied into a local."""
     inputs = set()
@@ -404,6 +467,7 @@ def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
 
 
 _WRAP_SITES = {"dot-argument-definition": _dot_argument_definitions, "input-copy": _input_copies,
+               "dot-value": _dot_values,
                "return": _returns, "hue": _hues, "dot": _dot_calls, "dot-argument": _dot_arguments, "output": _output_values, "cutoff": _cutoffs,
                "pow-base": _pow_bases}
 
@@ -423,18 +487,20 @@ def _swap_field(tree: GlslTree, patterns: Patterns):
                         if other != f.text:
                             yield Edit(tree.file, "swap-field", (Span(f.start, f.end, other),), n.line, n.column,
                                        n.text, n.text[:f.start - n.start] + other,
-                                       f"using `{_short(n.text[:f.start - n.start] + other)}` instead of "
-                                       f"`{_short(n.text)}`")
+                                       say("using `{n}` instead of `{n2}`", n=_short(n.text[:f.start - n.start] + other), n2=_short(n.text)))
+
+
+_LOOP_INDEX_MISTAKE = N_("The light loop reads one fixed light (an index written as a number) instead of the "
+                         "loop's light: every light must be read with the loop variable.")
 
 
 @operator("loop-index", "reading the loop's light on this line instead of a fixed one", prior=0.9,
-          names=("loop-reads-one-light", "The light loop reads one fixed light (an index written as a number) "
-                 "instead of the loop's light: every light must be read with the loop variable."))
+          names=("loop-reads-one-light", _LOOP_INDEX_MISTAKE))
 def _loop_index(tree: GlslTree, patterns: Patterns):
     for loop in tree.root.walk():
-        if loop.type != "for_statement":
+        if loop.type not in ("for_statement", "while_statement", "do_statement"):
             continue
-        init = loop.field("initializer")
+        init = loop.field("initializer") if loop.type == "for_statement" else None
         var = None
         if init is not None:
             for d in init.walk():
@@ -443,6 +509,11 @@ def _loop_index(tree: GlslTree, patterns: Patterns):
                     if target is not None and target.type == "identifier":
                         var = target.text
                         break
+        elif loop.type != "for_statement":
+            # `while (i < n)`: the variable its condition compares
+            cond = loop.field("condition")
+            ids = [d.text for d in cond.walk() if d.type == "identifier"] if cond is not None else []
+            var = ids[0] if ids else None
         body = loop.field("body")
         if var is None or body is None:
             continue
@@ -457,7 +528,7 @@ def _loop_index(tree: GlslTree, patterns: Patterns):
             first = nodes[0]
             spans = tuple(Span(i.start, i.end, var) for i in nodes)
             yield Edit(tree.file, "loop-index", spans, first.line, first.column, f"{arr}[{value}]", f"{arr}[{var}]",
-                       f"reading `{arr}[{var}]` instead of `{arr}[{value}]` in the loop over `{var}`")
+                       say("reading `{arr}[{var}]` instead of `{arr}[{value}]` in the loop over `{var}`", arr=arr, var=var, value=value))
 
 
 _SHININESS = re.compile(r"[\w.\[\]]*shininess\w*|[\w.\[\]]*\bshine\w*|[\w.\[\]]*\.(?:Ns|ns)\b", re.I)
@@ -474,6 +545,8 @@ def shininess_names(tree: GlslTree) -> list[str]:
     if used:
         return list(dict.fromkeys(used))
     text = tree.data.decode("utf-8", "replace")
+    if "gl_FrontMaterial" in text:  # OpenGL's built-in state (GLSL 1.10/1.20)
+        return ["gl_FrontMaterial.shininess"]
     structs = [(m.group(1), m.group(2)) for m in
                re.finditer(r"\bstruct\s+(\w+)\s*\{[^}]*?\bfloat\s+(?:\w+\s*,\s*)*(\w*shin\w*)", text, re.I)]
     plain = [m.group(1) for m in re.finditer(r"\buniform\s+(?:\w+\s+)*float\s+(\w*shin\w*)", text, re.I)]
@@ -490,9 +563,9 @@ def _exponent(tree: GlslTree, patterns: Patterns):
         e = args[1]
         for name in names[:2]:
             if e.text != name and name not in e.text:
-                yield _edit(tree, "exponent", e, name, f"using `{name}` as the exponent instead of `{_short(e.text)}`")
+                yield _edit(tree, "exponent", e, name, say("using `{name}` as the exponent instead of `{e}`", name=name, e=_short(e.text)))
             elif e.text != name:
-                yield _edit(tree, "exponent", e, name, f"using `{name}` alone as the exponent")
+                yield _edit(tree, "exponent", e, name, say("using `{name}` alone as the exponent", name=name))
 
 
 @operator("drop-call", "removing a function applied on this line", prior=0.6,
@@ -501,7 +574,7 @@ def _drop_call(tree: GlslTree, patterns: Patterns):
     for call, name, args in _calls(tree, {"pow", "abs", "sqrt", "normalize", "exp"}):
         if args:
             yield _edit(tree, "drop-call", call, _paren(args[0].text),
-                        f"using `{_short(args[0].text)}` without {name}()")
+                        say("using `{args}` without {name}()", args=_short(args[0].text), name=name))
 
 
 @operator("half-vector", "using the half vector instead of reflect() on this line", prior=0.8,
@@ -527,17 +600,18 @@ def _half_vector(tree: GlslTree, patterns: Patterns):
             i, nrm = ra
             after = f"dot({nrm.text}, normalize({_paren(v.text)} - {_paren(i.text)}))"
             yield _edit(tree, "half-vector", call, after,
-                        f"using the half vector `normalize({_short(v.text)} - {_short(i.text)})` with the normal "
-                        f"instead of `{_short(call.text)}`")
+                        say("using the half vector `normalize({v} - {i})` with the normal instead of `{call}`", v=_short(v.text), i=_short(i.text), call=_short(call.text)))
 
 
 _POSITION = re.compile(r"(?i).*pos(ition)?\w*$")
 
 
+_DIRECTIONAL_MISTAKE = N_("A directional light (position w = 0) is treated as a point at position.xyz: for w = 0 "
+                           "the light vector is position.xyz itself, for w = 1 it is position.xyz - P.")
+
+
 @operator("directional-light", "taking a directional light's position.xyz (w = 0) as its light vector on this line", prior=1.2,
-          names=("directional-light-as-point", "A directional light (position w = 0) is treated as a point at "
-                 "position.xyz: for w = 0 the light vector is position.xyz itself, for w = 1 it is "
-                 "position.xyz - P."))
+          names=("directional-light-as-point", _DIRECTIONAL_MISTAKE))
 def _directional(tree: GlslTree, patterns: Patterns):
     for n in tree.root.walk():
         if n.type != "binary_expression" or not _in_body(n) or n.field("operator").text != "-":
@@ -548,24 +622,40 @@ def _directional(tree: GlslTree, patterns: Patterns):
             continue
         after = f"({base}.w == 0.0 ? {base}.xyz : {n.text})"
         yield _edit(tree, "directional-light", n, after,
-                    f"using `{base}.xyz` when `{base}.w` is 0 instead of `{_short(n.text)}`")
+                    say("using `{base}.xyz` when `{base}.w` is 0 instead of `{n}`", base=base, n=_short(n.text)))
 
 
 def _position_base(left: Node) -> Optional[str]:
-    """``lights[i].position`` of ``lights[i].position.xyz`` or ``lights[i].position.xyz / lights[i].position.w``."""
+    """``lights[i].position`` of ``lights[i].position.xyz`` or ``lights[i].position.xyz / lights[i].position.w``;
+    also ``lp`` of ``lp.xyz`` where the function copied a position into ``vec4 lp``."""
     if left.type == "binary_expression" and left.field("operator").text == "/":
         left = left.field("left")
     if left.type == "parenthesized_expression" and left.named_children:
         return _position_base(left.named_children[0])
     if left.type == "field_expression" and left.field("field").text == "xyz":
         base = left.field("argument")
-        if base is not None and _POSITION.match(base.text):
+        if base is not None and (_POSITION.match(base.text) or _is_position_copy(base)):
             return base.text
     if left.type == "call_expression" and left.field("function").text == "vec3":
         args = left.field("arguments").named_children
-        if len(args) == 1 and _POSITION.match(args[0].text):
+        if len(args) == 1 and (_POSITION.match(args[0].text) or _is_position_copy(args[0])):
             return args[0].text
     return None
+
+
+def _is_position_copy(node: Node) -> bool:
+    """``lp`` in a function that declares ``vec4 lp = <a light's position>;``."""
+    if node.type != "identifier":
+        return False
+    function = _function_of(node)
+    for d in (function.walk() if function is not None else ()):
+        if d.type == "init_declarator" and d.field("declarator") is not None \
+                and d.field("declarator").text == node.text and d.field("value") is not None:
+            decl = d.parent
+            typ = decl.field("type") if decl is not None else None
+            return (typ is not None and typ.text == "vec4"
+                    and bool(re.fullmatch(r"(?i)[\w.\[\]]*position", d.field("value").text)))
+    return False
 
 
 @operator("directional-attenuation", "leaving directional lights (position.w = 0) unattenuated on this line", prior=0.5,
@@ -590,7 +680,59 @@ def _directional_attenuation(tree: GlslTree, patterns: Patterns):
             continue
         for b in bases:
             yield _edit(tree, "directional-attenuation", value, f"({b}.w == 0.0 ? 1.0 : {_paren(value.text)})",
-                        f"leaving a directional light unattenuated (1 where `{b}.w` is 0)")
+                        say("leaving a directional light unattenuated (1 where `{b}.w` is 0)", b=b))
+
+
+_CUTOFF = re.compile(r"(?i)cut_?off|cos_?cut")
+_SPOT_EXPONENT = re.compile(r"(?i)spot_?exp\w*")
+
+
+def _spot_exponent_fields(tree: GlslTree) -> list[str]:
+    """The light's spot exponent field: a struct field named so, or OpenGL's built-in one."""
+    text = tree.data.decode("utf-8", "replace")
+    fields = [m.group(1) for m in re.finditer(r"\bfloat\s+(?:\w+\s*,\s*)*(spot_?exp\w*)", text, re.I)]
+    if "gl_LightSource" in text:
+        fields.append("spotExponent")
+    return list(dict.fromkeys(fields))
+
+
+@operator("spot-exponent", "raising the spot cosine to the light's spot exponent on this line", prior=0.7,
+          undoes=("spot-exponent-ignored",))
+def _spot_exponent(tree: GlslTree, patterns: Patterns):
+    """Inside the cone the spot factor is 1: ``pow(max(s, 0.0), light.spotExponent)`` instead of
+    the 1.0 assigned or returned after the cosine ``s`` is compared with the cutoff."""
+    fields = _spot_exponent_fields(tree)
+    if not fields:
+        return
+    for cmp in tree.root.walk():
+        if cmp.type != "binary_expression" or not _in_body(cmp) or cmp.field("operator").text not in ("<", ">", "<=", ">="):
+            continue
+        left, right = cmp.field("left"), cmp.field("right")
+        if left is None or right is None:
+            continue
+        if _CUTOFF.search(right.text) and left.type == "identifier":
+            cosine = left.text
+        elif _CUTOFF.search(left.text) and right.type == "identifier":
+            cosine = right.text
+        else:
+            continue
+        function = _function_of(cmp)
+        if function is None:
+            continue
+        bases = light_bases(function)[:2]
+        for n in function.walk():
+            if n.start <= cmp.start or n.type != "number_literal" or _number(n.text) != 1.0:
+                continue
+            holder = n.parent
+            if holder is None or holder.type not in ("return_statement", "conditional_expression",
+                                                     "assignment_expression", "init_declarator"):
+                continue
+            for base in bases:
+                for f in fields:
+                    after = f"pow(max({cosine}, 0.0), {base}.{f})"
+                    yield _edit(tree, "spot-exponent", n, after,
+                                say("using `{after}` inside the cone instead of 1", after=_short(after)))
+        break
 
 
 @operator("facing-test", "adding the test that the light faces the surface on this line", prior=0.5,
@@ -609,7 +751,7 @@ def _facing(tree: GlslTree, patterns: Patterns):
             if d in call.text:
                 continue
             yield _edit(tree, "facing-test", call, f"({d} > 0.0 ? {call.text} : 0.0)",
-                        f"adding the facing test `{_short(d)} > 0.0` to `{_short(call.text)}`")
+                        say("adding the facing test `{d} > 0.0` to `{call}`", d=_short(d), call=_short(call.text)))
 
 
 def _uniform_names(tree: GlslTree, types: set[str]) -> list[str]:
@@ -633,22 +775,46 @@ def _inputs(tree: GlslTree, word: str) -> list[str]:
 
 
 @operator("normal-matrix", "transforming the normal on this line by the normal matrix", prior=0.9,
-          undoes=("normal-matrix-not-inverse-transpose", "normal-matrix-missing", "normal-matrix-uniform-missing",
-                  "normal-matrix-cofactor-sign"))
+          undoes=("normal-matrix-not-inverse-transpose", "normal-matrix-missing", "normal-matrix-cofactor-sign"))
 def _normal_matrix(tree: GlslTree, patterns: Patterns):
-    matrices = [m for m in _uniform_names(tree, {"mat4"})]
-    nmat = _uniform_names(tree, {"mat3"})
+    text = tree.data.decode("utf-8", "replace")
+    builtin = bool(re.search(r"\bgl_(Normal|ModelViewMatrix|Vertex)\b", text))
+    matrices = [m for m in _uniform_names(tree, {"mat4"})] + (["gl_ModelViewMatrix"] if builtin else [])
+    nmat = _uniform_names(tree, {"mat3"}) + (["gl_NormalMatrix"] if builtin else [])
     derived = [f"transpose(inverse(mat3({m})))" for m in matrices]
     for call, _, args in _calls(tree, {"mat3"}):
-        if len(args) == 1 and args[0].type in ("identifier", "binary_expression"):
-            yield _edit(tree, "normal-matrix", call, f"transpose(inverse({call.text}))",
-                        f"using the inverse transpose of `{_short(call.text)}`")
+        if len(args) == 1 and args[0].type in ("identifier", "binary_expression", "call_expression"):
+            if not (call.parent is not None and call.parent.type == "argument_list"
+                    and call.parent.parent.field("function").text == "inverse"):
+                yield _edit(tree, "normal-matrix", call, f"transpose(inverse({call.text}))",
+                            say("using the inverse transpose of `{call}`", call=_short(call.text)))
+            for m in nmat[:2] + derived[:2]:
+                if m != call.text and m not in call.text:
+                    yield _edit(tree, "normal-matrix", call, m,
+                                say("using the normal matrix `{m}` instead of `{call}`", m=_short(m), call=_short(call.text)))
+    for call, _, args in _calls(tree, {"inverse"}):
+        p = call.parent
+        wrapped = p is not None and p.type == "argument_list" and p.parent.field("function").text == "transpose"
+        if len(args) == 1 and not wrapped:
+            yield _edit(tree, "normal-matrix", call, f"transpose({call.text})",
+                        say("transposing `{call}`", call=_short(call.text)))
+    # vec3(M * vec4(n, w)): the normal moved as a point (or as a direction by M itself)
+    for call, _, args in _calls(tree, {"vec3"}):
+        if len(args) == 1 and args[0].type == "binary_expression" and args[0].field("operator").text == "*":
+            right = args[0].field("right")
+            if right is not None and right.type == "call_expression" and right.field("function").text == "vec4":
+                inner = right.field("arguments").named_children
+                if len(inner) == 2 and "norm" in inner[0].text.lower():
+                    m = args[0].field("left").text
+                    for nm in nmat[:1] + [f"transpose(inverse(mat3({m})))"]:
+                        yield _edit(tree, "normal-matrix", call, f"({nm} * {inner[0].text})",
+                                    say("transforming `{inner}` by `{nm}`", inner=inner[0].text, nm=_short(nm)))
     for n in tree.root.walk():
         if n.type == "identifier" and n.text in nmat and _in_body(n):
             for d in derived:
-                yield _edit(tree, "normal-matrix", n, d, f"deriving the normal matrix `{_short(d)}` instead of "
-                            f"reading `{n.text}`")
-    normals = set(_inputs(tree, "norm"))
+                # only this edit says the lab leaves the shader's mat3 uniform unset
+                yield replace(_edit(tree, "normal-matrix", n, d, say("deriving the normal matrix `{d}` instead of reading `{n}`", d=_short(d), n=n.text)), undoes=("normal-matrix-uniform-missing",))
+    normals = set(_inputs(tree, "norm")) | ({"gl_Normal"} if builtin else set())
     for n in tree.root.walk():
         if n.type == "identifier" and n.text in normals and _in_body(n):
             p = n.parent
@@ -656,28 +822,55 @@ def _normal_matrix(tree: GlslTree, patterns: Patterns):
                 continue  # already multiplied by something
             for m in nmat[:1] + derived:
                 yield _edit(tree, "normal-matrix", n, f"({m} * {n.text})",
-                            f"transforming `{n.text}` by `{_short(m)}`")
+                            say("transforming `{n}` by `{m}`", n=n.text, m=_short(m)))
     for call, _, args in _calls(tree, {"vec4"}):
         if len(args) == 2 and "norm" in args[0].text.lower() and args[1].type == "number_literal" \
                 and float(args[1].text.rstrip("fF") or 0) != 0.0:
             yield _edit(tree, "normal-matrix", args[1], "0.0",
-                        f"giving the direction `{_short(args[0].text)}` w = 0 (no translation)")
+                        say("giving the direction `{args}` w = 0 (no translation)", args=_short(args[0].text)))
 
 
 @operator("viewer", "choosing the view vector by localViewer on this line", prior=0.6, undoes=("viewer-mode-wrong",))
 def _viewer(tree: GlslTree, patterns: Patterns):
+    positions = _inputs(tree, "pos") or _position_inputs(tree)
     if "localViewer" not in tree.data.decode("utf-8", "replace"):
+        # no flag to read: the scene's viewer is one mode, so the edit is the other mode
+        for call, _, args in _calls(tree, {"normalize"}):
+            if len(args) == 1 and args[0].type == "unary_expression" and args[0].text.lstrip("-") in positions:
+                yield _edit(tree, "viewer", call, "vec3(0.0, 0.0, 1.0)",
+                            say("using the infinite viewer (0, 0, 1) instead of `{call}`", call=_short(call.text)))
+        for call, _, args in _calls(tree, {"vec3"}):
+            if [a.text.rstrip("fF") for a in args] in (["0.0", "0.0", "1.0"], ["0", "0", "1"]):
+                for p in positions[:2]:
+                    yield _edit(tree, "viewer", call, f"normalize(-{p})",
+                                say("using the local viewer `normalize(-{p})` instead of `{call}`", p=p, call=call.text))
         return
-    positions = _inputs(tree, "pos")
     for call, _, args in _calls(tree, {"normalize"}):
         if len(args) == 1 and args[0].type == "unary_expression":
             yield _edit(tree, "viewer", call, f"(localViewer ? {call.text} : vec3(0.0, 0.0, 1.0))",
-                        f"using `{_short(call.text)}` only for a local viewer, (0, 0, 1) otherwise")
+                        say("using `{call}` only for a local viewer, (0, 0, 1) otherwise", call=_short(call.text)))
     for call, _, args in _calls(tree, {"vec3"}):
         if [a.text.rstrip("fF") for a in args] in (["0.0", "0.0", "1.0"], ["0", "0", "1"]):
             for p in positions:
                 yield _edit(tree, "viewer", call, f"(localViewer ? normalize(-{p}) : {call.text})",
-                            f"using `normalize(-{p})` for a local viewer instead of `{call.text}` always")
+                            say("using `normalize(-{p})` for a local viewer instead of `{call}` always", p=p, call=call.text))
+
+
+def _position_inputs(tree: GlslTree) -> list[str]:
+    """Stage inputs subtracted from a light's position (``lp.xyz - vP``): the surface point,
+    whatever it is called."""
+    inputs = set()
+    for n in tree.root.named_children:
+        if n.type == "declaration" and re.match(r"\s*(?:layout\s*\([^)]*\)\s*)?(?:(?:flat|smooth)\s+)?"
+                                                r"(?:in|varying)\b", n.text):
+            inputs |= {c.text for c in n.named_children if c.type == "identifier"}
+    out = []
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and n.field("operator").text == "-" and _in_body(n):
+            right = n.field("right")
+            if right is not None and right.text in inputs and _position_base(n.field("left")) is not None:
+                out.append(right.text)
+    return list(dict.fromkeys(out))
 
 
 def _function_of(node: Node) -> Optional[Node]:
@@ -729,7 +922,7 @@ def _add_term(tree: GlslTree, patterns: Patterns):
         if n.type not in ("init_declarator", "assignment_expression") or not _in_body(n):
             continue
         value = n.field("value") if n.type == "init_declarator" else n.field("right")
-        if value is None or "material" not in value.text:
+        if value is None or "material" not in value.text.lower():
             continue
         function = _function_of(n)
         loop = _loop_variable(n)
@@ -743,6 +936,8 @@ def _add_term(tree: GlslTree, patterns: Patterns):
         for t in patterns.terms:
             if (t["where"] == "per-light") != per_light:
                 continue
+            if t.get("requires") and not re.search(t["requires"], text):
+                continue  # written in another interface's names
             for light in (bases[:2] if "{light}" in t["code"] + t["absent"] else [""]):
                 if re.search(t["absent"].replace("{light}", re.escape(light)), text):
                     continue
@@ -753,7 +948,7 @@ def _add_term(tree: GlslTree, patterns: Patterns):
                         yield Edit(tree.file, "add-term", (Span(value.start, value.end,
                                                                 f"{_paren(value.text)} + {form}"),),
                                    value.line, value.column, value.text, f"{_paren(value.text)} + {form}",
-                                   f"adding the term `{form}`", undoes=tuple(t.get("undoes", ())))
+                                   say("adding the term `{form}`", form=form), undoes=tuple(t.get("undoes", ())))
 
 
 @operator("unused-value", "using, on this line, a value the function computes and never uses", prior=0.7,
@@ -785,11 +980,15 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
         if not unused:
             continue
         for site in body.walk():
-            # the sums that follow it (the terms of a colour), and what a function returns
+            # the sums that follow it (the terms of a colour), what a function returns, and what
+            # is assigned (a sign or factor computed for a vector and never applied to it)
             if site.type == "binary_expression" and site.field("operator").text == "+":
                 value = site
             elif site.type == "return_statement" and site.named_children:
                 value = site.named_children[0]
+            elif site.type == "assignment_expression" and site.field("operator").text == "=" \
+                    and site.field("right") is not None:
+                value = site.field("right")
             else:
                 continue
             for d in unused:
@@ -799,11 +998,11 @@ def _unused_value(tree: GlslTree, patterns: Patterns):
                         and declared[d].parent.field("type").text == "float":
                     # a factor computed and never applied (an attenuation, a spot factor)
                     yield _edit(tree, "unused-value", value, f"{d} * {_paren(value.text)}",
-                                f"multiplying by `{d}` (computed, never used)")
+                                say("multiplying by `{d}` (computed, never used)", d=d))
                     continue
                 for form in [d] + [f"{f} * {d}" for f in factors if f != d]:
                     yield _edit(tree, "unused-value", value, f"{_paren(value.text)} + {form}",
-                                f"adding `{form}` (computed, never used)")
+                                say("adding `{form}` (computed, never used)", form=form))
 
 
 @operator("attenuation-formula", "using the attenuation 1 / (kc + kl d + kq d²) on this line", prior=0.4,
@@ -834,7 +1033,7 @@ def _attenuation_formula(tree: GlslTree, patterns: Patterns):
                 formula = (f"1.0 / ({light}.{fields['kc']} + {light}.{fields['kl']} * {d} + "
                            f"{light}.{fields['kq']} * {d} * {d})")
                 yield _edit(tree, "attenuation-formula", value, formula,
-                            f"using the attenuation `{_short(formula, 60)}`")
+                            say("using the attenuation `{formula}`", formula=_short(formula, 60)))
 
 
 def _number(text: str) -> Optional[float]:
@@ -858,25 +1057,153 @@ def _constant(tree: GlslTree, patterns: Patterns):
             for g in group:
                 if abs(v - g) > 1e-6 * max(1.0, abs(g)):
                     after = f"{g:.9g}" if "." in f"{g:.9g}" or "e" in f"{g:.9g}" else f"{g:.9g}.0"
-                    yield _edit(tree, "constant", n, after, f"using {after} instead of {n.text}")
+                    yield _edit(tree, "constant", n, after, say("using {after} instead of {n}", after=after, n=n.text))
     sets = [group for kind, group in patterns.constants if kind == "set"]
     for i, group in enumerate(sets):
         found: dict[int, list] = {}  # the set's literals, by the expression that holds them together
         for n, v in values:
             if v is not None and any(abs(v - g) <= 1e-4 for g in group):
-                holder = n.parent.start if n.parent is not None else -1
-                found.setdefault(holder, []).append((n, group.index(next(g for g in group if abs(v - g) <= 1e-4))))
+                holder = _statement_of(n)
+                found.setdefault(holder.start if holder is not None else -1, []).append(
+                    (n, group.index(next(g for g in group if abs(v - g) <= 1e-4))))
         for members in found.values():
             if len({k for _, k in members}) < 2:
                 continue
+            order = [k for _, k in members]
+            if len(members) == len(group) and sorted(order) == list(range(len(group))) and order != sorted(order):
+                # the set's values in another order (weights written B, G, R)
+                spans = tuple(Span(n.start, n.end, f"{group[j]:.9g}") for j, (n, _) in enumerate(members))
+                first = members[0][0]
+                yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
+                           say("writing the weights {weights} in this order", weights=', '.join(f'{x:g}' for x in group)))
             for j, other in enumerate(sets):
                 if j == i or len(other) != len(group):
                     continue
                 spans = tuple(Span(n.start, n.end, f"{other[k]:.9g}") for n, k in members)
                 first = members[0][0]
                 yield Edit(tree.file, "constant", spans, first.line, first.column, first.text, spans[0].text,
-                           f"using the weights {', '.join(f'{x:g}' for x in other)} instead of "
-                           f"{', '.join(f'{x:g}' for x in group)}")
+                           say("using the weights {weights} instead of {old}", weights=', '.join(f'{x:g}' for x in other), old=', '.join(f'{x:g}' for x in group)))
+
+
+def _statement_of(node: Node) -> Optional[Node]:
+    for a in node.ancestors():
+        if a.type in ("declaration", "expression_statement", "return_statement"):
+            return a
+    return None
+
+
+@operator("interpolation", "the flat qualifier on this line's interpolated input", prior=0.5,
+          undoes=("shading-not-flat",))
+def _interpolation(tree: GlslTree, patterns: Patterns):
+    """``in vec4 colour;`` in a fragment shader where flat shading needs ``flat in``."""
+    if "gl_Position" in tree.data.decode("utf-8", "replace"):
+        return  # a vertex shader: the fragment stage's qualifier decides (GLSL 4.30 on)
+    for n in tree.root.named_children:
+        m = re.match(r"(\s*(?:layout\s*\([^)]*\)\s*)?)(in|varying)\b", n.text) if n.type == "declaration" else None
+        if m and not re.search(r"\b(flat|smooth|noperspective)\b", n.text):
+            start = n.start + len(n.text[:m.start(2)].encode("utf-8"))
+            yield Edit(tree.file, "interpolation", (Span(start, start, "flat "),), n.line, n.column, n.text,
+                       "flat " + n.text[m.start(2):], say("declaring `{n}` flat", n=_short(n.text)))
+
+
+@operator("relational", "a comparison on this line strict where it should not be, or not where it should",
+          prior=0.5, undoes=("cmyk-black-division", "xyY-black-division"))
+def _relational(tree: GlslTree, patterns: Patterns):
+    other = {"<": "<=", "<=": "<", ">": ">=", ">=": ">"}
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in other:
+            op = n.field("operator")
+            yield Edit(tree.file, "relational", (Span(op.start, op.end, other[op.text]),), n.line, n.column,
+                       n.text, n.text[:op.start - n.start] + other[op.text] + n.text[op.end - n.start:],
+                       say("comparing with `{other}` instead of `{op}` in `{n}`", other=other[op.text], op=op.text, n=_short(n.text)))
+    # `x == 0.0` where another value of the function is meant (`hi == lo`)
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in ("==", "!="):
+            right = n.field("right")
+            function = _function_of(n)
+            if right is None or right.type != "number_literal" or function is None:
+                continue
+            floats = [d.field("declarator").text for d in function.walk() if d.type == "init_declarator"
+                      and d.end <= n.start and d.parent is not None and d.parent.field("type") is not None
+                      and d.parent.field("type").text == "float" and d.field("declarator").text != n.field("left").text]
+            for f in floats[-4:]:
+                yield _edit(tree, "relational", right, f, say("comparing with `{value}` instead of {right}", value=f, right=right.text))
+
+
+@operator("sign", "a term of this line added where it is subtracted, or the other way", prior=0.3,
+          undoes=("hls-saturation-sign",))
+def _sign(tree: GlslTree, patterns: Patterns):
+    for n in tree.root.walk():
+        if n.type == "binary_expression" and _in_body(n) and n.field("operator").text in ("+", "-"):
+            left = n.field("left")
+            # only inside a sum that already subtracts: `2.0 - a + b`
+            if left is None or left.type != "binary_expression" or left.field("operator").text not in ("+", "-"):
+                continue
+            op = n.field("operator")
+            flip = "-" if op.text == "+" else "+"
+            yield Edit(tree.file, "sign", (Span(op.start, op.end, flip),), n.line, n.column, n.text,
+                       n.text[:op.start - n.start] + flip + n.text[op.end - n.start:],
+                       say("using `{flip}` instead of `{op}` in `{n}`", flip=flip, op=op.text, n=_short(n.text)))
+
+
+_HUE = re.compile(r"(?i)h(ue)?")
+
+
+@operator("hue-degrees", "the hue on this line scaled to degrees (60 per sector)", prior=0.6,
+          undoes=("hue-wrong-unit", "hue-radians", "hue-byte"))
+def _hue_degrees(tree: GlslTree, patterns: Patterns):
+    for n in tree.root.walk():
+        if n.type != "assignment_expression" or not _in_body(n):
+            continue
+        left, op, right = n.field("left"), n.field("operator"), n.field("right")
+        if left is None or op is None or right is None or not _HUE.fullmatch(left.text):
+            continue
+        if op.text in ("*=", "/=") and right.text != "60.0":
+            yield _edit(tree, "hue-degrees", n, f"{left.text} *= 60.0",
+                        say("scaling `{left}` by 60 (degrees per sector) instead of `{op} {right}`", left=left.text, op=op.text, right=_short(right.text)))
+        elif op.text == "=" and right.type == "binary_expression" and right.field("operator").text == "*":
+            for side in (right.field("left"), right.field("right")):
+                if side is not None and side.type == "number_literal" and _number(side.text) != 60.0:
+                    yield _edit(tree, "hue-degrees", side, "60.0",
+                                say("scaling `{left}` by 60 (degrees per sector) instead of {side}", left=left.text, side=side.text))
+
+
+@operator("rewrite", "this line's formula written as the model defines it", prior=0.6)
+def _rewrite(tree: GlslTree, patterns: Patterns):
+    """The [[rewrite]] patterns of repairs.toml, over each statement's text.  ``{lightness}`` in a
+    replacement is each float of the function named like a lightness (``L``, ``light``, ``l``)."""
+    functions = tree.functions()
+    for st in tree.statements():
+        text = st.node.text
+        fn = functions.get(st.function)
+        lightness = [d for d in _float_names(fn) if re.fullmatch(r"(?i)l|light(ness)?|lum\w*", d)] if fn else []
+        for rid, find, template, kind, undoes, within in patterns.rewrites:
+            if within.pattern and not within.search(st.function):
+                continue
+            for m in find.finditer(text):
+                for light in (lightness if "{lightness}" in template else [""]):
+                    try:
+                        after = template.format(lightness=light, **m.groupdict())
+                    except (KeyError, IndexError):
+                        continue
+                    start = st.node.start + len(text[:m.start()].encode("utf-8"))
+                    end = st.node.start + len(text[:m.end()].encode("utf-8"))
+                    yield Edit(tree.file, "rewrite", (Span(start, end, after),),
+                               st.node.line + text[:m.start()].count("\n"), st.node.column, m.group(0), after,
+                               say(kind, lightness=light, **{k: v or "" for k, v in m.groupdict().items()}),
+                               undoes=undoes)
+
+
+def _float_names(function: Node) -> list[str]:
+    """The float parameters and locals of ``function``."""
+    out = []
+    for d in function.walk():
+        if d.type == "parameter_declaration" and d.field("type") is not None and d.field("type").text == "float":
+            out += [c.text for c in d.named_children if c.type == "identifier"]
+        elif d.type == "init_declarator" and d.parent is not None and d.parent.field("type") is not None \
+                and d.parent.field("type").text == "float" and d.field("declarator") is not None:
+            out.append(d.field("declarator").text)
+    return list(dict.fromkeys(out))
 
 
 def _matrix_names(tree: GlslTree) -> set[str]:
@@ -903,8 +1230,7 @@ def _swap_operands(tree: GlslTree, patterns: Patterns):
                 r"mat[234]|transpose|inverse", x.field("function").text or ""))
             if is_matrix(left) or is_matrix(right):
                 yield _edit(tree, "swap-operands", n, f"{_paren(right.text)} * {_paren(left.text)}",
-                            f"multiplying `{_short(right.text)} * {_short(left.text)}` instead of "
-                            f"`{_short(n.text)}`")
+                            say("multiplying `{right} * {left}` instead of `{n}`", right=_short(right.text), left=_short(left.text), n=_short(n.text)))
 
 
 @operator("guard-division", "guarding a division on this line against zero", prior=0.5,
@@ -916,7 +1242,7 @@ def _guard_division(tree: GlslTree, patterns: Patterns):
             if b.type == "number_literal":
                 continue
             yield _edit(tree, "guard-division", n, f"(abs({b.text}) < 1e-6 ? 0.0 * {_paren(a.text)} : {n.text})",
-                        f"giving 0 where `{_short(b.text)}` is 0 instead of dividing by it")
+                        say("giving 0 where `{b}` is 0 instead of dividing by it", b=_short(b.text)))
 
 
 @operator("factor-scope", "moving a term into or out of a factor on this line", prior=0.6,
@@ -936,7 +1262,7 @@ def _factor_scope(tree: GlslTree, patterns: Patterns):
                     inner = product.field("right").named_children[0]
                     after = f"{product.field('left').text} * ({term.text} + {inner.text})"
                     yield _edit(tree, "factor-scope", n, after,
-                                f"moving `{_short(term.text)}` inside the factor `{_short(product.field('left').text)}`")
+                                say("moving `{term}` inside the factor `{product}`", term=_short(term.text), product=_short(product.field('left').text)))
         elif op == "*" and right.type == "parenthesized_expression":
             terms, todo = [], [right.named_children[0]]
             while todo:
@@ -951,7 +1277,7 @@ def _factor_scope(tree: GlslTree, patterns: Patterns):
             for t in terms:
                 rest = " + ".join(x.text for x in terms if x is not t and x != t)
                 yield _edit(tree, "factor-scope", n, f"{t.text} + {left.text} * ({rest})",
-                            f"moving `{_short(t.text)}` out of the factor `{_short(left.text)}`")
+                            say("moving `{t}` out of the factor `{left}`", t=_short(t.text), left=_short(left.text)))
 
 
 _SWIZZLE = re.compile(r"[xyzw]{2,4}|[rgba]{2,4}|[stpq]{2,4}")
@@ -967,7 +1293,7 @@ def _swizzle(tree: GlslTree, patterns: Patterns):
                 if order != f:
                     yield Edit(tree.file, "swizzle", (Span(n.field("field").start, n.field("field").end, order),),
                                n.line, n.column, n.text, n.field("argument").text + "." + order,
-                               f"reading `.{order}` instead of `.{f}`")
+                               say("reading `.{order}` instead of `.{value}`", order=order, value=f))
 
 
 def operators() -> dict[str, Operator]:
@@ -1086,30 +1412,34 @@ def verified(trials, diagnoses, texts: dict, show_edits: bool):
             lines = texts[e.file].splitlines()
             excerpt = tuple((n + 1, lines[n]) for n in range(max(0, e.line - 3), min(len(lines), e.line + 2)))
             repairs.append(Repair(e.file, e.line, e.column, e.before, e.after if show_edits else None,
-                                  e.change if show_edits else op.kind, tuple(sorted(trial.passes)), e.operator,
+                                  e.change if show_edits else say(op.kind), tuple(sorted(trial.passes)), e.operator,
                                   lines[e.line - 1].strip() if e.line <= len(lines) else "", True, excerpt))
             if op.names and not any(d.id == op.names[0] for d in named):
-                named.append(Diagnosis(op.names[0], op.names[1], confidence=None))
+                named.append(Diagnosis(op.names[0], literal(op.names[1]), confidence=None))
         kept += [d for d in diagnoses if d not in kept and any(confirms(e, d.id, ops[e.operator].undoes)
                                                                for e in trial.edits)]
     return repairs, tuple(kept) + tuple(d for d in named if d.id not in {k.id for k in kept})
 
 
-def repair_message(repairs, diagnoses) -> str:
+def repair_message(repairs, diagnoses) -> Message:
     """ "phong.frag:42 `spec = pow(nh, s) * ndl;`: removing one factor of this line makes specular
     and sum-point pass." (the change itself, "removing the factor `ndl`", where the repairs carry
-    it), then the mistake it confirms."""
-    checks = _and(list(repairs[0].fixes))
+    it), then the mistake it confirms; a message (model/message.py), said in the report's language."""
+    fixes = list(repairs[0].fixes)
+    checks = fixes[0] if len(fixes) == 1 else say("{some} and {last}", some=", ".join(fixes[:-1]), last=fixes[-1])
+    change = [r.change_text or say("{text}", text=r.change) for r in repairs]
     if len(repairs) == 1:
         r = repairs[0]
-        text = f"{r.file}:{r.line} `{r.source_line}`: {r.change} makes {checks} pass."
+        text = say("{where} `{line}`: {change} makes {checks} pass.", where=r.file + ":" + str(r.line),
+                   line=r.source_line, change=change[0], checks=checks)
     else:
-        parts = "; ".join(f"{r.file}:{r.line} `{r.source_line}`: {r.change}" for r in repairs)
-        text = f"Two changes together make {checks} pass: {parts}."
+        parts = joined([say("{where} `{line}`: {change}", where=r.file + ":" + str(r.line), line=r.source_line, change=c)
+                        for r, c in zip(repairs, change)], "; ")
+        text = say("Two changes together make {checks} pass: {parts}.", checks=checks, parts=parts)
     if diagnoses:
-        text += f" The mistake: {diagnoses[0].message.rstrip()} ({diagnoses[0].id})"
+        d = diagnoses[0]
+        said = d.message.rstrip()
+        mistake = d.text if d.text is not None and d.text.english == said else say("{text}", text=said)
+        text = joined([text, say("The mistake: {mistake} ({id})", mistake=mistake, id=d.id)])
     return text
 
-
-def _and(items: list[str]) -> str:
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]

@@ -23,6 +23,7 @@ from ..diagnose.repairs import (Edit, Operator, TERM_WORDS, candidates, confirms
 from ..gl.program import ProgramBuildError, build_program
 from ..io.glsl_ast import GlslTree, parse
 from ..model.interface import prepare_sources
+from ..model.message import say
 
 from ..model.lab import BATCH_REPAIR_BUDGET_S as BATCH_BUDGET_S, CHECK_REPAIR_BUDGET_S as CHECK_BUDGET_S  # noqa: F401
 # Pairs are made of the single edits that brought a failing check closest to the reference,
@@ -36,6 +37,9 @@ MAX_TRIALS = 160
 # However short the budget (a loaded machine), the first edits in the ranking are always tried:
 # where the evidence names a mistake, its undoing edit is among them, on any machine.
 MIN_TRIALS = 12
+# An edit the evidence points to that leaves at most this share of a failing check's error (any
+# edit: half of it) is kept as the first of two slips (see RepairSearch.run).
+NEAR_CLOSENESS = 0.8
 
 
 @dataclass
@@ -109,6 +113,10 @@ class RepairSearch:
         self._paired: set = set()
         solution: list[Trial] = []
         base: Optional[Trial] = None  # a verified edit that fixes some checks: later edits are tried on top of it
+        # Before any edit fixes a check: an edit that undoes what the evidence named and brings the
+        # failing checks much closer (two slips on one check: the named one, and another), with
+        # later edits tried on top of it.  Nothing is named from it unless a pair then passes.
+        near: Optional[Trial] = None
         queue = list(ranked)
         retried: set = set()
         k = -1
@@ -129,12 +137,32 @@ class RepairSearch:
                 if trial.passes == everything and self._guard(trial, passing):
                     solution = [trial]
                     break
+                if trial.built and trial.passes > base.passes and self._guard(trial, passing):
+                    base = trial  # a third slip: the two fixes so far are the base now
+                    covered |= trial.passes
+                    continue
+                if trial.built and not any(confirms(edit, h, ops[edit.operator].undoes) for h in hints):
+                    # Once one slip is fixed, an edit is tried on top of that fix only: alone it
+                    # could fix no check that it does not fix on top (unless it undoes what the
+                    # evidence named: then it may be another fix of the same slip).
+                    continue
+            if base is None and near is not None and not any(edit.overlaps(e) or edit == e for e in near.edits):
+                trial = self._try(near.edits + (edit,), order, near.errors)
+                out.tried += 1
+                if trial.passes == everything and self._guard(trial, passing):
+                    solution = [trial]
+                    break
             if edit in retried:
                 continue  # tried alone before the first fix was found
             trial = self._try((edit,), order)
             out.tried += 1
             if trial.built:
                 singles.append(trial)
+            if near is None and base is None and trial.built and not trial.passes:
+                closeness = self._closeness(trial, failing)
+                if closeness <= NEAR_CLOSENESS / 2 or (closeness <= NEAR_CLOSENESS and any(
+                        confirms(edit, h, ops[edit.operator].undoes) for h in hints)):
+                    near = trial
             if trial.passes and self._guard(trial, passing):
                 if trial.passes == everything:
                     solution = [trial]  # one edit makes every failing check pass: the search is done
@@ -190,14 +218,18 @@ class RepairSearch:
                 if edit.operator in ("add-term", "unused-value") and i >= 0 \
                         and statements[i].node.type == "declaration":
                     score += 0.2  # a missing term belongs where the sum is begun, before it is used
+                if edit.operator == "wrap" and edit.after.startswith("max(") and edit.before in defined:
+                    score += 0.1  # a cosine clamped where its term reads it, before where it is made
                 if "gl_Position" in tree.line_text(edit.line):
                     score -= 2.0  # the transform: a geometry fault would fail as geometry, not lighting
                 scores[edit] = score
-            # A variable is better normalised (or clamped) where it is made than where it is read:
-            # the wrap of its definition goes just before the best wrap of a use.
+            # A vector is better normalised where it is made than where it is read (every use
+            # needs it unit length): the normalize() of its definition goes just before the best
+            # one of a use.  A clamp is not moved so: it belongs to the term that reads the value
+            # (a facing test reads the same dot product unclamped).
             best: dict[tuple, float] = {}  # (variable, wrapper) -> the best score of a wrap of a use
             for e, score in scores.items():
-                if e.operator == "wrap" and e.before in defined:
+                if e.operator == "wrap" and e.before in defined and e.after.startswith("normalize("):
                     key = (e.before, e.after.split("(")[0])
                     best[key] = max(best.get(key, score), score)
             for e in scores:
@@ -376,8 +408,9 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
                 solved.setdefault(cid, []).append(trial)
             confirmed.setdefault(program, []).extend(trial.edits)
         if not outcome.parsed:
-            notes.append(f"repair search: {outcome.parse_error} could not be parsed, so the causes named for "
-                         f"{program} are the catalogue's and behaviour's, not verified by an edit")
+            notes.append(say("repair search: {file} could not be parsed, so the causes named for {program} are the "
+                             "catalogue's and behaviour's, not verified by an edit", file=outcome.parse_error,
+                             program=program))
     out = []
     for r in results:
         if r.id in hidden:

@@ -37,14 +37,14 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..model.errors import LabError
-from ..model.lab import LabSpec, ProgramSpec, Tolerance
+from ..model.lab import RENDERER_NAMES, LabSpec, ProgramSpec, Tolerance
 from ..model.request import GradingOptions, GradingRequest
 from . import toml_cache
 from .lab_kinds import KINDS, interface_kinds, kinds_phrase
 from .locations import builtin_root, course_root, labs_dirs, reference_dirs, scenes_dirs
 
 _LAB_KEYS = {"id", "title", "kind", "files", "provides_nmatrix", "mutants", "alpha_points", "programs", "tolerance", "checks",
-             "description", "interface", "feedback"}
+             "description", "interface", "feedback", "renderer"}
 _FEEDBACK_KEYS = {"language", "repairs"}
 _LANGUAGE = re.compile(r"[a-z]{2,3}(?:[_-][A-Za-z]{2})?")
 _PROGRAM_KEYS = {"name", "vertex", "fragment", "reference"}
@@ -264,13 +264,17 @@ def load_lab(path: str | Path) -> LabSpec:
     if problems:
         raise LabProblems(sorted(problems, key=lambda e: _key_order(e.key)))
 
-    interface = None
+    interface = solution = None
     if "interface" in data:
         if not lab_kind.interface:
             raise LabError(src, "interface", f"only {interface_kinds()} labs have an interface profile")
         from .profiles import lab_profile
 
-        interface = lab_profile(data["interface"], src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
+        table = data["interface"]
+        if isinstance(table, dict) and "solution" in table:
+            table = dict(table)
+            solution = _solution_folder(src, path.parent, table.pop("solution"), files)
+        interface = lab_profile(table, src, path.parent, [(p.name, p.vertex, p.fragment) for p in programs])
 
     feedback = _get(src, data, "feedback", dict, default={})
     _unknown(src, "feedback.", feedback, _FEEDBACK_KEYS)
@@ -291,9 +295,32 @@ def load_lab(path: str | Path) -> LabSpec:
         alpha_points=_alpha_points(src, data),
         description=_get(src, data, "description", str, default=""),
         interface=interface,
+        interface_solution=solution,
         repairs=_feedback(src, data),
         feedback_language=language,
+        renderer=_renderer(src, data),
     )
+
+
+def _solution_folder(src: str, root: Path, value, files) -> str:
+    """``[interface] solution``: a folder inside the lab that holds every file the lab grades."""
+    if not isinstance(value, str) or not value:
+        raise LabError(src, "interface.solution", f"must be a folder of the lab, got {value!r}")
+    folder = (root / value).resolve()
+    if not folder.is_dir() or root.resolve() not in folder.parents:
+        raise LabError(src, "interface.solution", f"{value!r} is not a folder inside the lab")
+    missing = [f for f in files if not (folder / f).is_file()]
+    if missing:
+        raise LabError(src, "interface.solution", f"{value}/ lacks {', '.join(missing)}, which the lab grades")
+    return value
+
+
+def _renderer(src: str, data: dict) -> str | None:
+    """``renderer``: the lab's own choice of renderer (below --renderer and GLGRADE_RENDERER)."""
+    name = _get(src, data, "renderer", str, default=None)
+    if name is not None and name not in RENDERER_NAMES:
+        raise LabError(src, "renderer", f"must be one of {', '.join(map(repr, RENDERER_NAMES))}, got {name!r}")
+    return name
 
 
 REPAIR_MODES = ("line", "edit", "off")

@@ -77,6 +77,12 @@ class ColourCheck(CheckSpec):
 
 # Seconds of repair search per submission with failing visible checks (grading/repair.py):
 # the check command and --watch wait for it; a teacher's batch has time to spare.
+# The renderers a lab may ask to be graded on (lab.toml's ``renderer``): the names of
+# gl/context.py's RENDERERS, each of which picks an EGL device.  Here, below io/, so that a
+# lab's file is checked when it is read.
+RENDERER_NAMES = ("software", "native")
+
+
 CHECK_REPAIR_BUDGET_S = 2.0
 BATCH_REPAIR_BUDGET_S = 10.0
 
@@ -98,12 +104,19 @@ class LabSpec:
     alpha_points: float = 0.0
     interface: Optional[InterfaceProfile] = None  # what the students write to; None: glgrade's own
     interface_ref: Optional[str] = None  # set when --interface overrode the lab's (travels to the worker)
+    # [interface] solution: a folder of the lab holding a model solution written to the lab's
+    # profile; glgrade validate grades it through the profile (its own references are written to
+    # glgrade's names, so they cannot prove a profile's mapping).
+    interface_solution: Optional[str] = None
     # [feedback] repairs: how much of a verified repair a student is shown: "line" (where, and
     # what kind of change), "edit" (the change itself) or "off"; a teacher's batch shows edits.
     repairs: str = "line"
     # [feedback] language: the language the lab's students read their reports in (report/i18n.py);
     # None: --lang or the locale decides
     feedback_language: Optional[str] = None
+    # ``renderer``: the renderer this lab grades on when neither --renderer nor GLGRADE_RENDERER
+    # names one (one of RENDERER_NAMES); None: Mesa's software renderer, glgrade's default
+    renderer: Optional[str] = None
 
     def with_interface(self, profile: InterfaceProfile, ref: str) -> "LabSpec":
         return replace(self, interface=profile, interface_ref=ref)

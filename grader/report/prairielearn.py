@@ -6,6 +6,14 @@ takes points, nor counts the attempt).  PrairieLearn limits the whole file to
 1 MB: the text is bounded first (budget.py: at most ``TEXT_LIMIT``, cut where
 it is cut with a note saying so), then the pictures of failed checks go in
 ``images`` as PNG data URIs, as many as fit in what is left.
+
+PrairieLearn's results.json has no format field.  Its ``<pl-external-grader-results>``
+element shows ``message`` and ``output`` (the file's and each test's) through an
+ANSI-to-HTML converter, which escapes markup but turns ESC sequences into colours and
+styles, and puts ``name`` and ``description`` through its template's HTML escaping.  So a
+shader's ``#error <script>`` is shown as the text it is, and what must not reach the file
+raw is a control character: every string is made printable (model/text.py) as the file is
+written, whatever a message was built from.
 """
 from __future__ import annotations
 
@@ -15,9 +23,10 @@ from typing import Any, Iterator, Optional
 
 from ..io.images import png_data_uri, read_image
 from ..model.result import CheckResult, SubmissionResult
+from ..model.text import printable_tree
 from ..model.verdicts import NOT_BUILT, Fault, VerdictKind
 from . import wording
-from .i18n import _, speaking
+from .i18n import _, said_note, said_of, speaking
 from .budget import bounded
 
 FILE_LIMIT = 1_000_000  # bytes, PrairieLearn's limit for results.json
@@ -47,7 +56,7 @@ def _test(c: CheckResult, show_hidden: bool) -> dict[str, Any]:
             "message": _("passed") if c.passed else _("failed"),
             "output": _("The details of hidden checks are not shown."),
         }
-    output = [c.message] if c.message else []
+    output = [said_of(c)] if c.message else []
     fig = wording.figures(c)
     if fig:
         output.append(_("Figures: {figures}").format(figures=fig))
@@ -123,7 +132,7 @@ def prairielearn_results(
         "score": min(max(score, 0.0), 1.0),
         "message": wording.summary(result, show_hidden=show_hidden),
         "output": "\n".join([wording.error_line(v) for v in errors]
-                            + [_("Not checked: {reason}").format(reason=s) for s in skipped]),
+                            + [_("Not checked: {reason}").format(reason=said_note(result, s)) for s in skipped]),
         "tests": tests,
         "images": [],
     }
@@ -139,8 +148,9 @@ def prairielearn_results(
 
 
 def write_prairielearn(d: dict[str, Any], path: str | Path = "/grade/results/results.json") -> Path:
-    """Write ``d``; its text is bounded once more (a grader failure's message is not built above)."""
-    d = bounded(d, FILE_LIMIT - _MARGIN, CUT_WHY, measure=_size)
+    """Write ``d``, every string of it printable (model/text.py); its text is bounded once more
+    (a grader failure's message is not built above)."""
+    d = bounded(printable_tree(d), FILE_LIMIT - _MARGIN, CUT_WHY, measure=_size)
     if _size(d) > FILE_LIMIT:  # only images can be left over the limit here: they go, and the file says so
         d = {**d, "images": [], "message": d.get("message", "") + " The images were left out (1 MB limit)."}
     path = Path(path)

@@ -1,15 +1,17 @@
-"""The reports' words in the students' language: every marked word translated in every
-catalogue, the language chosen by --lang, the lab, the locale, English the fallback, and
-numbers in the language's digits."""
+"""The reports' words and grading's sentences in the students' language: every marked word and
+every message grading writes translated in every catalogue, the language chosen by --lang, the
+lab, the locale, English the fallback, and numbers in the language's digits."""
 from __future__ import annotations
 
+import ast
 import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-from babel.messages.extract import extract_from_file
+from babel.messages.extract import extract_from_dir
+from babel.messages.frontend import parse_mapping_cfg
 from babel.messages.pofile import read_po
 
 from grader.report import i18n, wording
@@ -17,16 +19,35 @@ from grader.report.csv_report import grade_row
 from grader.model.request import GradingRequest
 
 ROOT = Path(__file__).resolve().parents[2]
-MARKED = tuple(f"grader/report/{m}.py" for m in ("console", "wording", "html", "gradescope", "prairielearn"))  # the marked reports
-KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2)}
+# What babel.cfg and scripts/extract_messages.sh extract: the reports' words (``_``, ``N_``,
+# ``ngettext``), grading's messages (model/message.py's ``say``, ``sayn``, a separator with a word
+# marked ``N_``, a repair operator's kind of change) and the mistake catalogues' sentences.
+KEYWORDS = {"_": None, "N_": None, "ngettext": (1, 2), "say": None, "sayn": (1, 2), "operator": (2,)}
 
 
 def _marked() -> set:
+    with (ROOT / "babel.cfg").open() as f:
+        method_map, options_map = parse_mapping_cfg(f)
     found = set()
-    for module in MARKED:
-        for _, message, _, _ in extract_from_file("python", ROOT / module, keywords=KEYWORDS):
-            found.add(message if isinstance(message, str) else tuple(message))
+    for _, _, message, _, _ in extract_from_dir(ROOT, method_map, options_map, keywords=KEYWORDS):
+        found.add(message if isinstance(message, str) else tuple(message))
+    found.discard("")
     return found
+
+
+def test_grading_and_the_catalogues_are_extracted():
+    """The completeness test below sees grading's sentences and the catalogue's, not only the reports'."""
+    marked = _marked()
+    assert "{what!u} matches the reference (largest error {err:.1f}/255)." in marked  # grading/wording.py
+    assert "Nothing was drawn: every pixel is background." in marked  # grading/lighting.py
+    assert "Light {i} falls off like {formula} in your picture." in marked  # diagnose/families.py
+    assert "removing one factor of this line" in marked  # a repair operator's kind of change
+    # a message inside a list of parts (joined) is found as well as one on its own
+    assert "So the colours this check compares are undefined (drivers draw different things there), and {what} " \
+           "is not judged until that is fixed." in marked
+    assert "The mistake: {mistake} ({id})" in marked and " and no " in marked
+    assert any(isinstance(m, str) and m.startswith("The half vector l + v is not normalised") for m in marked)  # the catalogue
+    assert any(isinstance(m, str) and m.startswith("CMY is 1 - RGB") for m in marked)  # the colour lab's catalogue
 
 
 def _catalogue(code: str):
@@ -123,7 +144,8 @@ def test_a_labs_feedback_language_is_read_and_checked(tmp_path):
 
 
 def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
-    """The HTML report's own words in Czech, numbers with a decimal comma, every picture decoded."""
+    """The HTML report's own words and grading's sentences in Czech, numbers with a decimal comma,
+    every picture decoded."""
     from test_report_browser import CHROMIUM, shown
 
     from grader.diagnose.submission import write_reference_submission
@@ -148,8 +170,9 @@ def test_a_czech_html_report_in_the_browser(ctx, tmp_path):
     cells = re.findall(r'<td class="num">([^<]*)</td>', page.read_text(encoding="utf-8"))
     decimals = [c for c in cells if re.search(r"\d[.,]\d", c)]
     assert decimals and all("," in c and "." not in c for c in decimals), decimals
-    # ... and what grading wrote stays as it was written (docs/languages.md)
-    assert "normalize(l + v)" in text
+    # ... what grading wrote is Czech too (its messages, the catalogue's mistake), its code as written
+    assert "Poloviční vektor l + v není normalizovaný" in text and "normalize(l + v)" in text
+    assert "The half vector" not in text and "differs from the reference" not in text
 
 
 def test_gradescopes_words_in_czech_and_english_by_default(some_fail):
@@ -171,3 +194,70 @@ def test_prairielearns_words_in_czech(some_fail):
     assert czech["message"].startswith("phong: 2/6 bodů, prošlo 1 z 3 kontrol.")
     assert czech["tests"][0]["message"] == "Prošlo." and "Hodnoty: " in czech["tests"][1]["output"]
     assert prairielearn_results(some_fail)["tests"][0]["message"] == "Passed."
+
+
+def test_junit_and_githubs_words_in_czech(some_fail):
+    """The CI sinks speak the report's language like the others; what is stored stays English."""
+    import xml.etree.ElementTree as ET
+
+    from grader.model.message import say
+    from grader.report.github import annotations, markdown_summary
+    from grader.report.junit import junit_tree
+
+    result = some_fail.with_skipped([say("{n} hidden check(s) are graded by the teacher only", n=1)])
+    with i18n.speaking("cs"):
+        xml = ET.tostring(junit_tree(result).getroot(), encoding="unicode")
+        summary = markdown_summary(result)
+        notes = "\n".join(annotations(result))
+    assert "bodů" in xml and "Hodnoty: max 181,0/255" in xml and "Nezkontrolováno:" in xml
+    assert "skryté testy (počet: 1) hodnotí jen vyučující" in xml
+    assert "| Kontrola | Stav |" in summary and "❌ CHYBA" in summary and "bodů" in summary
+    assert "skryté testy (počet: 1)" in summary and "points" not in summary
+    assert notes and "points" not in notes
+    english = ET.tostring(junit_tree(result).getroot(), encoding="unicode")
+    assert "Figures: max 181.0/255" in english and "1 hidden check(s) are graded by the teacher only" in english
+
+
+@pytest.mark.parametrize("readme", sorted((ROOT / "labs").glob("*/README.md")) + [ROOT / "examples" / "submissions" / "README.md"],
+                         ids=lambda p: p.parent.name)
+def test_every_students_readme_has_a_czech_version_with_the_same_code(readme):
+    """README.cs.md beside each README.md a student reads: the same GLSL blocks, check ids and
+    backquoted names (a translation changes the words, never the code)."""
+    czech = readme.with_name("README.cs.md")
+    assert czech.is_file(), f"{czech} is missing"
+    english_text, czech_text = readme.read_text(encoding="utf-8"), czech.read_text(encoding="utf-8")
+    fenced = lambda t: re.findall(r"```\w*\n(.*?)```", t, re.S)  # noqa: E731
+    assert [b for b in fenced(english_text) if "//" not in b] == [b for b in fenced(czech_text) if "//" not in b]
+    quoted = lambda t: sorted(set(re.findall(r"`([^`\n]+)`", t)))  # noqa: E731
+    # (a command line is the exception: the Czech one adds --lang cs and its own path placeholders)
+    missing = [q for q in quoted(english_text) if f"`{q}`" not in czech_text and not q.startswith("glgrade ")]
+    assert not missing, f"{czech}: {missing}"
+
+
+def test_a_czech_sentence_that_names_the_readme_names_the_czech_one():
+    from grader.model.message import sayn
+
+    listed = sayn("Your shader reads the uniform {listed}, which is not part of the shader interface: the grader "
+                  "never sets it, so it stays zero (black for a colour). Use the interface's names "
+                  "(lights[i].diffuse, material.diffuse, globalAmbient, ...; see the lab's README).",
+                  "Your shader reads the uniforms {listed}, which are not part of the shader interface: the grader "
+                  "never sets them, so they stay zero (black for a colour). Use the interface's names "
+                  "(lights[i].diffuse, material.diffuse, globalAmbient, ...; see the lab's README).", 2,
+                  listed="`a` and `b`")
+    with i18n.speaking("cs"):
+        assert "README.cs.md" in i18n.said(listed) and "`a` and `b`" in i18n.said(listed)
+
+
+def test_every_template_written_in_the_code_is_in_the_catalogue_template():
+    """Babel misses a template two calls deep (``say(..., x=f(say("...")))``): every literal
+    ``say``/``sayn``/``N_`` template in grader/ must still be one the extraction found, so that
+    the completeness test above holds it to a translation."""
+    marked = {m if isinstance(m, str) else m[0] for m in _marked()}
+    missed = []
+    for path in sorted((ROOT / "grader").rglob("*.py")):
+        source = path.read_text(encoding="utf-8")
+        for m in re.finditer(r'(?<![\w.])(say|sayn|N_)\(\s*((?:"(?:[^"\\\n]|\\.)*"\s*)+)[,)]', source):
+            template = ast.literal_eval("(" + m.group(2) + ")")  # the literal, its parts joined
+            if template and template not in marked:
+                missed.append(f"{path.relative_to(ROOT)}:{source.count(chr(10), 0, m.start()) + 1}: {template[:60]}")
+    assert not missed, missed
