@@ -15,10 +15,11 @@ import sys
 sys.path.insert(0, sys.argv[1])
 from grader.grading.session import GradingSession
 from grader.io.labs import find_lab
+from grader.model.request import GradingRequest
 session = GradingSession(disk_cache=False)
 lab = find_lab("lighting-terms")
-passing = session.grade(lab, sys.argv[2])
-failing = session.grade(lab, sys.argv[3], repair_budget=0)
+passing = session.grade(GradingRequest.of(lab), sys.argv[2])
+failing = session.grade(GradingRequest.of(lab, repair_budget=0), sys.argv[3])
 print(all(c.passed for c in passing.checks), any(not c.passed for c in failing.checks),
       "grader.grading.repair" in sys.modules, "grader.diagnose.repairs" in sys.modules)
 """
