@@ -453,13 +453,19 @@ def _dot_values(tree: GlslTree, outputs) -> Iterator[Node]:
                 yield n
 
 
-def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
-    """``vec3 n = vNormal;``: a stage input copied into a local."""
+def _stage_inputs(tree: GlslTree) -> set[str]:
+    """The names the file declares ``in`` or ``varying`` at global scope."""
     inputs = set()
     for n in tree.root.named_children:
         if n.type == "declaration" and re.match(r"\s*(?:layout\s*\([^)]*\)\s*)?(?:(?:flat|smooth)\s+)?"
                                                 r"(?:in|varying)\b", n.text):
             inputs |= {c.text for c in n.named_children if c.type == "identifier"}
+    return inputs
+
+
+def _input_copies(tree: GlslTree, outputs) -> Iterator[Node]:
+    """``vec3 n = vNormal;``: a stage input copied into a local."""
+    inputs = _stage_inputs(tree)
     for n in tree.root.walk():
         if n.type == "init_declarator" and n.field("value") is not None and n.field("value").text in inputs \
                 and _in_body(n):
@@ -500,20 +506,7 @@ def _loop_index(tree: GlslTree, patterns: Patterns):
     for loop in tree.root.walk():
         if loop.type not in ("for_statement", "while_statement", "do_statement"):
             continue
-        init = loop.field("initializer") if loop.type == "for_statement" else None
-        var = None
-        if init is not None:
-            for d in init.walk():
-                if d.type == "init_declarator" or d.type == "assignment_expression":
-                    target = d.field("declarator") or d.field("left")
-                    if target is not None and target.type == "identifier":
-                        var = target.text
-                        break
-        elif loop.type != "for_statement":
-            # `while (i < n)`: the variable its condition compares
-            cond = loop.field("condition")
-            ids = [d.text for d in cond.walk() if d.type == "identifier"] if cond is not None else []
-            var = ids[0] if ids else None
+        var = _variable_of_loop(loop)
         body = loop.field("body")
         if var is None or body is None:
             continue
@@ -859,11 +852,7 @@ def _viewer(tree: GlslTree, patterns: Patterns):
 def _position_inputs(tree: GlslTree) -> list[str]:
     """Stage inputs subtracted from a light's position (``lp.xyz - vP``): the surface point,
     whatever it is called."""
-    inputs = set()
-    for n in tree.root.named_children:
-        if n.type == "declaration" and re.match(r"\s*(?:layout\s*\([^)]*\)\s*)?(?:(?:flat|smooth)\s+)?"
-                                                r"(?:in|varying)\b", n.text):
-            inputs |= {c.text for c in n.named_children if c.type == "identifier"}
+    inputs = _stage_inputs(tree)
     out = []
     for n in tree.root.walk():
         if n.type == "binary_expression" and n.field("operator").text == "-" and _in_body(n):
@@ -883,15 +872,24 @@ def _function_of(node: Node) -> Optional[Node]:
 def _loop_variable(node: Node) -> Optional[str]:
     """The variable of the innermost for or while loop around ``node``."""
     for a in node.ancestors():
-        if a.type == "for_statement":
-            init = a.field("initializer")
-            ids = [d.text for d in init.walk() if d.type == "identifier"] if init is not None else []
-            return ids[0] if ids else None
-        if a.type in ("while_statement", "do_statement"):
-            cond = a.field("condition")
-            ids = [d.text for d in cond.walk() if d.type == "identifier"] if cond is not None else []
-            return ids[0] if ids else None
+        if a.type in ("for_statement", "while_statement", "do_statement"):
+            return _variable_of_loop(a)
     return None
+
+
+def _variable_of_loop(loop: Node) -> Optional[str]:
+    """``i`` of ``for (int i = 0; ...)`` (what its initializer sets) or of ``while (i < n)`` (the
+    first name its condition reads)."""
+    part = loop.field("initializer") if loop.type == "for_statement" else loop.field("condition")
+    if part is None:
+        return None
+    for d in part.walk():
+        if loop.type == "for_statement" and d.type in ("init_declarator", "assignment_expression"):
+            target = d.field("declarator") or d.field("left")
+            if target is not None and target.type == "identifier":
+                return target.text
+    ids = [d.text for d in part.walk() if d.type == "identifier"]
+    return ids[0] if ids else None
 
 
 _LIGHT_FIELDS = re.compile(r"(?i)position|diffuse|specular|ambient|spot\w*|\w*attenuation")

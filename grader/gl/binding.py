@@ -236,11 +236,17 @@ _PLANS: dict[int, tuple[InterfaceProfile, tuple]] = {}
 
 def _plan(profile: InterfaceProfile) -> tuple:
     """The profile's plan, made on its first draw (by identity: hashing a profile costs more)."""
-    got = _PLANS.get(id(profile))
+    return _per_profile(_PLANS, profile, _plan_of)
+
+
+def _per_profile(cache: dict, profile: InterfaceProfile, make):
+    """``make(profile)``, kept in ``cache`` by the profile's identity (the profile is kept with it,
+    so a reused id is not mistaken for it); at most 64 profiles are kept."""
+    got = cache.get(id(profile))
     if got is None or got[0] is not profile:
-        if len(_PLANS) > 64:
-            _PLANS.clear()
-        got = _PLANS[id(profile)] = (profile, _plan_of(profile))
+        if len(cache) > 64:
+            cache.clear()
+        got = cache[id(profile)] = (profile, make(profile))
     return got[1]
 
 
@@ -296,12 +302,7 @@ def attribute_names(profile: InterfaceProfile) -> dict[str, str]:
     input every vertex is fed the same value of (a vertex colour, texture coordinates).
     Worked out once per profile (by identity, as _plan): every draw asks.  The dict is
     shared: callers read it only."""
-    got = _ATTRIBUTES.get(id(profile))
-    if got is None or got[0] is not profile:
-        if len(_ATTRIBUTES) > 64:
-            _ATTRIBUTES.clear()
-        got = _ATTRIBUTES[id(profile)] = (profile, _attribute_names(profile))
-    return got[1]
+    return _per_profile(_ATTRIBUTES, profile, _attribute_names)
 
 
 def _attribute_names(profile: InterfaceProfile) -> dict[str, str]:

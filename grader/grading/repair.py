@@ -106,6 +106,11 @@ class RepairSearch:
             trees[stage] = tree
         ops = operators()
         ranked = self._rank(trees, failing, passing, hints, ops)
+
+        def named(edit: Edit) -> bool:
+            """Whether the edit undoes a mistake the catalogue or behaviour named."""
+            return any(confirms(edit, h, ops[edit.operator].undoes) for h in hints)
+
         out = SearchOutcome(program, True, candidates=len(ranked))
         everything = frozenset(t.check.id for t in failing)
         singles: list[Trial] = []
@@ -130,28 +135,24 @@ class RepairSearch:
                 break
             # The checks no verified edit fixes yet are drawn first: an edit is screened on one of them.
             order = sorted(failing, key=lambda t: t.check.id in covered)
-            if base is not None and not any(edit.overlaps(e) or edit == e for e in base.edits):
-                # A second slip: the edit on top of the first one's verified fix, screened against it.
-                trial = self._try(base.edits + (edit,), order, base.errors)
+            first = base if base is not None else near  # the first slip's fix (or its likeliest edit)
+            if first is not None and not any(edit.overlaps(e) or edit == e for e in first.edits):
+                # A second slip: the edit on top of the first one's, screened against it.
+                trial = self._try(first.edits + (edit,), order, first.errors)
                 out.tried += 1
                 if trial.passes == everything and self._guard(trial, passing):
                     solution = [trial]
                     break
-                if trial.built and trial.passes > base.passes and self._guard(trial, passing):
-                    base = trial  # a third slip: the two fixes so far are the base now
-                    covered |= trial.passes
-                    continue
-                if trial.built and not any(confirms(edit, h, ops[edit.operator].undoes) for h in hints):
-                    # Once one slip is fixed, an edit is tried on top of that fix only: alone it
-                    # could fix no check that it does not fix on top (unless it undoes what the
-                    # evidence named: then it may be another fix of the same slip).
-                    continue
-            if base is None and near is not None and not any(edit.overlaps(e) or edit == e for e in near.edits):
-                trial = self._try(near.edits + (edit,), order, near.errors)
-                out.tried += 1
-                if trial.passes == everything and self._guard(trial, passing):
-                    solution = [trial]
-                    break
+                if first is base and trial.built:
+                    if trial.passes > base.passes and self._guard(trial, passing):
+                        base = trial  # a third slip: the two fixes so far are the base now
+                        covered |= trial.passes
+                        continue
+                    if not named(edit):
+                        # Once one slip is fixed, an edit is tried on top of that fix only: alone
+                        # it could fix no check that it does not fix on top (unless it undoes what
+                        # the evidence named: then it may be another fix of the same slip).
+                        continue
             if edit in retried:
                 continue  # tried alone before the first fix was found
             trial = self._try((edit,), order)
@@ -160,8 +161,7 @@ class RepairSearch:
                 singles.append(trial)
             if near is None and base is None and trial.built and not trial.passes:
                 closeness = self._closeness(trial, failing)
-                if closeness <= NEAR_CLOSENESS / 2 or (closeness <= NEAR_CLOSENESS and any(
-                        confirms(edit, h, ops[edit.operator].undoes) for h in hints)):
+                if closeness <= NEAR_CLOSENESS / 2 or (closeness <= NEAR_CLOSENESS and named(edit)):
                     near = trial
             if trial.passes and self._guard(trial, passing):
                 if trial.passes == everything:

@@ -42,14 +42,32 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_fault_is_located_and_only_the_slip_is_named(grading, name):
+def _graded(grading, name: str):
+    """A corpus case's fault.toml and its result, graded in this process with the search on."""
     folder = CORPUS / name
     case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
     lab = find_lab(case["lab"])
     if case.get("interface"):
         lab = lab.with_interface(load_profile(case["interface"]), case["interface"])
-    result = grading.grade(GradingRequest.of(lab, repair_budget=BUDGET), folder)
+    return case, grading.grade(GradingRequest.of(lab, repair_budget=BUDGET), folder)
+
+
+def _checked(tmp_path, name: str):
+    """A corpus case's fault.toml, the `glgrade check` run on it (a worker of its own: a gl-compat
+    context) and the JSON it wrote; the run must have failed the submission, nothing else."""
+    folder = CORPUS / name
+    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
+    out = tmp_path / "result.json"
+    run = subprocess.run([sys.executable, "-m", "grader.cli", "check", case["lab"], str(folder), "--interface",
+                          case["interface"], "--repair-budget", str(BUDGET), "--json", str(out)],
+                         capture_output=True, text=True, timeout=600, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
+    assert run.returncode == 1, run.stdout + run.stderr
+    return case, run, json.loads(out.read_text(encoding="utf-8"))
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_fault_is_located_and_only_the_slip_is_named(grading, name):
+    case, result = _graded(grading, name)
     faults = {(f["file"], int(f["line"])) for f in case["fault"]}
     failing = [c for c in result.checks if not c.passed]
     assert {c.id for c in failing} == set(case["failing"])
@@ -66,14 +84,7 @@ def test_fault_is_located_and_only_the_slip_is_named(grading, name):
 def test_check_command_points_at_the_line_through_a_compatibility_profile(tmp_path):
     """glgrade check (its worker, a gl-compat context, the JSON sink): a fixed-function course's
     directional light treated as a point is located and named, and the JSON carries the repair."""
-    folder = CORPUS / "c-gl-lt-directional-as-point"
-    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
-    out = tmp_path / "result.json"
-    run = subprocess.run([sys.executable, "-m", "grader.cli", "check", case["lab"], str(folder), "--interface",
-                          case["interface"], "--repair-budget", str(BUDGET), "--json", str(out)],
-                         capture_output=True, text=True, timeout=600, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
-    assert run.returncode == 1, run.stdout + run.stderr
-    data = json.loads(out.read_text(encoding="utf-8"))
+    case, run, data = _checked(tmp_path, "c-gl-lt-directional-as-point")
     failing = [c for c in data["checks"] if not c["passed"]]
     line = case["fault"][0]["line"]
     assert failing and all(c["repairs"] and c["repairs"][0]["line"] == line for c in failing), failing
@@ -99,12 +110,7 @@ FOUND_IN_THE_CODE = {
 
 @pytest.mark.parametrize("name", sorted(FOUND_IN_THE_CODE))
 def test_fault_written_in_the_codes_own_names_is_located(grading, name):
-    folder = CORPUS / name
-    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
-    lab = find_lab(case["lab"])
-    if case.get("interface"):
-        lab = lab.with_interface(load_profile(case["interface"]), case["interface"])
-    result = grading.grade(GradingRequest.of(lab, repair_budget=BUDGET), folder)
+    case, result = _graded(grading, name)
     faults = {(f["file"], int(f["line"])) for f in case["fault"]}
     failing = [c for c in result.checks if not c.passed]
     assert {c.id for c in failing} == set(case["failing"])
@@ -121,14 +127,8 @@ def test_fault_written_in_the_codes_own_names_is_located(grading, name):
 ])
 def test_fault_in_opengls_built_in_names_is_located(tmp_path, name, true_names):
     """Through `glgrade check` (a gl-compat context needs a process of its own)."""
-    folder = CORPUS / name
-    case = tomllib.loads((folder / "fault.toml").read_text(encoding="utf-8"))
-    out = tmp_path / "result.json"
-    run = subprocess.run([sys.executable, "-m", "grader.cli", "check", case["lab"], str(folder), "--interface",
-                          case["interface"], "--repair-budget", str(BUDGET), "--json", str(out)],
-                         capture_output=True, text=True, timeout=600, env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
-    assert run.returncode == 1, run.stdout + run.stderr
-    failing = [c for c in json.loads(out.read_text(encoding="utf-8"))["checks"] if not c["passed"]]
+    case, _, data = _checked(tmp_path, name)
+    failing = [c for c in data["checks"] if not c["passed"]]
     assert {c["id"] for c in failing} == set(case["failing"])
     line = case["fault"][0]["line"]
     assert all(c["repairs"] and c["repairs"][0]["line"] == line for c in failing), failing
