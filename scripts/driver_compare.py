@@ -77,7 +77,7 @@ def signature(result) -> dict:
     }
 
 
-def dump(out: Path, sets, reverse: bool = False, skip: int = 0) -> None:
+def dump(out: Path, sets, reverse: bool = False, skip: int = 0, only=()) -> None:
     """Grade every case on this process's driver; write signatures and references under ``out``."""
     from grader.grading.session import GradingSession
     from grader.io.labs import find_lab
@@ -87,7 +87,8 @@ def dump(out: Path, sets, reverse: bool = False, skip: int = 0) -> None:
     # the code and the driver, not on how fast the driver is (it stops at a trial count).
     session = GradingSession(disk_cache=False, repair_budget=600)
     sigs = {"renderer": session.renderer, "cases": {}}
-    for name, lab_id, interface, folder, hidden in (cases(sets)[::-1] if reverse else cases(sets))[skip:]:
+    todo = [c for c in cases(sets) if not only or c[0].split("/", 1)[1] in only]
+    for name, lab_id, interface, folder, hidden in (todo[::-1] if reverse else todo)[skip:]:
         lab = find_lab(lab_id)
         if interface:
             lab = lab.with_interface(load_profile(interface), interface)
@@ -108,13 +109,20 @@ def dump(out: Path, sets, reverse: bool = False, skip: int = 0) -> None:
     (out / "signatures.json").write_text(json.dumps(sigs, indent=1, sort_keys=True))
 
 
-def start_driver(driver: str, out: Path, sets) -> subprocess.Popen:
+# A driver as Mesa is told to be it; "softpipe-4.5" is softpipe made to offer OpenGL 4.5 and
+# GLSL 4.50 (Mesa's own override), so that a #version 450 shader compiles on it at all.
+DRIVER_ENV = {"llvmpipe": {"GALLIUM_DRIVER": "llvmpipe"}, "softpipe": {"GALLIUM_DRIVER": "softpipe"},
+              "softpipe-4.5": {"GALLIUM_DRIVER": "softpipe", "MESA_GL_VERSION_OVERRIDE": "4.5",
+                               "MESA_GLSL_VERSION_OVERRIDE": "450"}}
+
+
+def start_driver(driver: str, out: Path, sets, only=()) -> subprocess.Popen:
     env = dict(os.environ)
     if driver != "native":
-        env["GALLIUM_DRIVER"] = driver
-        env["LIBGL_ALWAYS_SOFTWARE"] = "1"
+        env.update(DRIVER_ENV[driver], LIBGL_ALWAYS_SOFTWARE="1")
     out.mkdir(parents=True, exist_ok=True)
-    return subprocess.Popen([sys.executable, __file__, "--dump", str(out), "--sets", *sets], env=env)
+    return subprocess.Popen([sys.executable, __file__, "--dump", str(out), "--sets", *sets,
+                             *(["--only", *only] if only else [])], env=env)
 
 
 def compare(a: Path, b: Path, markdown: bool, *more_b: Path) -> int:
@@ -173,7 +181,8 @@ def compare(a: Path, b: Path, markdown: bool, *more_b: Path) -> int:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--drivers", nargs=2, default=["llvmpipe", "softpipe"])
+    parser.add_argument("--drivers", nargs=2, default=["llvmpipe", "softpipe"], choices=[*DRIVER_ENV, "native"])
+    parser.add_argument("--only", nargs="+", default=(), metavar="CASE", help="these cases only (folder names)")
     parser.add_argument("--sets", nargs="+", choices=SETS, default=list(SETS))
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--dump", type=Path, help=argparse.SUPPRESS)
@@ -186,7 +195,7 @@ def main() -> int:
     args = parser.parse_args()
     if args.dump:
         sys.path.insert(0, str(ROOT))
-        dump(args.dump, args.sets, args.reverse, args.skip)
+        dump(args.dump, args.sets, args.reverse, args.skip, args.only)
         return 0
     if args.compare:
         a, b, *more = args.compare
@@ -194,7 +203,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         base = args.keep or Path(tmp)
         outs = [base / d for d in args.drivers]
-        procs = [start_driver(driver, out, args.sets) for driver, out in zip(args.drivers, outs)]
+        procs = [start_driver(driver, out, args.sets, args.only) for driver, out in zip(args.drivers, outs)]
         if any([p.wait() != 0 for p in procs]):  # both waited for, whichever fails
             raise SystemExit("a driver's grading process failed (its error is above)")
         return compare(*outs, args.markdown)

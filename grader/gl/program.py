@@ -27,6 +27,7 @@ from ..model.result import Verdict
 from ..model.shader import ShaderSource
 from ..model.text import printable
 from ..model.verdicts import VerdictKind
+from .defined import defined_text, plain_names
 
 _STAGE_HEADINGS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geometry_shader": "geometry"}
 # moderngl's include trigger; "# include" is the same directive to the GLSL preprocessor.
@@ -261,8 +262,9 @@ def _code_part(line: str) -> str:
 
 
 def driver_text(text: str) -> str:
-    """Shader text as the driver gets it: moderngl's own #include handling disarmed."""
-    return _MODERNGL_INCLUDE.sub("# ", text)
+    """Shader text as the driver gets it: moderngl's own #include handling disarmed, and
+    GLSL's undefined ``pow`` given one value on every driver (gl/defined.py)."""
+    return defined_text(_MODERNGL_INCLUDE.sub("# ", text))
 
 
 def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: str | None = None):
@@ -279,7 +281,7 @@ def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: st
                                            "compiled on its own", name=printable(str(exc.args[0] if exc.args else exc))),
             program=program)]) from None
     except moderngl.Error as exc:
-        log = str(exc)
+        log = plain_names(str(exc))
         if "Linker failed" in log or "link" in log.lower().split("\n", 1)[0]:
             lines = [ln.strip() for ln in log.splitlines()[1:]]
             # Drop the driver's headings ("Program", "=======") and empty lines.
