@@ -132,3 +132,17 @@ def test_info_names_the_renderer_the_reports_name(tmp_path):
     out = glgrade("check", "lighting-terms", CORRECT, "--json", tmp_path / "r.json")
     assert out.returncode == 0, out.stderr
     assert json.loads((tmp_path / "r.json").read_text())["renderer"].startswith(renderer + " / ")
+
+
+def test_a_version_the_renderer_lacks_is_not_graded_rather_than_zero_points(tmp_path):
+    # GLSL 4.60 is real GLSL that llvmpipe's OpenGL 4.5 does not compile: 0 points would read as
+    # a mark the student earned, so the header and every row say "not graded" and whose limit it is.
+    for src in CORRECT.iterdir():
+        (tmp_path / src.name).write_text(src.read_text().replace("#version 330 core", "#version 460 core"))
+    out = glgrade("check", "lighting-terms", tmp_path, "--json", tmp_path / "r.json")
+    head = out.stdout.splitlines()[0]
+    assert "not graded: the grader failed, not a mistake of yours" in head, out.stdout
+    assert "points" not in head and "FAIL" not in out.stdout
+    assert "cannot compile this version of GLSL (its limit, not your shader's)" in " ".join(out.stdout.split())
+    verdicts = json.loads((tmp_path / "r.json").read_text())["errors"]
+    assert {v["id"] for v in verdicts} == {"grader-failed"}

@@ -678,7 +678,10 @@ def _not_built_message(verdicts, program: Optional[str] = None) -> str:
                    kind=say(files[0].id.title))
     if VerdictKind.INTERFACE_MISMATCH in kinds and not kinds & built:
         return say("not graded: the shaders do not match the lab's interface")
-    if VerdictKind.GRADER_FAILED in kinds and not kinds & built:
-        return say("not graded: the renderer grading here cannot compile this version of GLSL (its limit, not "
-                   "your shader's)")
+    grader = [v for v in own if v.id == VerdictKind.GRADER_FAILED]
+    if grader and not kinds & built:
+        if all(v.stage for v in grader):  # a compiler's refusal of a valid GLSL version (gl/program.py)
+            return say("not graded: the renderer grading here cannot compile this version of GLSL (its limit, not "
+                       "your shader's)")
+        return say("not graded: the grader failed (not a mistake of yours)")
     return say("not graded: the shaders did not compile") if own else say("not graded")

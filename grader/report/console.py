@@ -31,9 +31,13 @@ def _header(result: SubmissionResult) -> Text:
     head = Text()
     head.append(result.lab, style="bold")
     head.append("  ")
-    head.append(_("{points} points").format(points=wording.points(result.score, result.max_score)), style="bold")
-    head.append("  ")
-    head.append_text(_status(result.passed))
+    blocked = wording.not_graded_by(result)
+    if blocked is not None:  # 0 points would read as a mark the student earned
+        head.append(wording.not_graded_words(blocked), style="bold yellow")
+    else:
+        head.append(_("{points} points").format(points=wording.points(result.score, result.max_score)), style="bold")
+        head.append("  ")
+        head.append_text(_status(result.passed))
     details = [_("renderer: {renderer}").format(renderer=result.renderer or _("unknown")),
                _("total {time}").format(time=wording.seconds(result.time_s))]
     if result.grader_version:
@@ -85,10 +89,12 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
     if with_diagnosis:
         table.add_column(_("Diagnosis"), ratio=1, overflow="fold")
     rows = []
+    blocked = wording.not_graded_by(result) is not None
     for c in wording.shown_checks(result, show_hidden):
-        rows.append((c, [
-            wording.status(c.passed),
-            wording.points(c.score, c.max_score),
+        ungraded = blocked and wording.not_graded(c, result)  # the grader's or the lab's fault: no mark
+        rows.append((c, ungraded, [
+            _("not graded") if ungraded else wording.status(c.passed),
+            "-" if ungraded else wording.points(c.score, c.max_score),
             wording.metric(c.metrics, "max_error"),
             wording.metric(c.metrics, "mean_error"),
             wording.metric(c.metrics, "bad_fraction"),
@@ -96,12 +102,13 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
         ]))
     budget = 0
     if width and not with_diagnosis and rows:
-        budget = _first_column_budget(width, [[h, *(r[1][i] for r in rows)] for i, h in enumerate(headers)])
-    for c, numbers in rows:
+        budget = _first_column_budget(width, [[h, *(r[2][i] for r in rows)] for i, h in enumerate(headers)])
+    for c, ungraded, numbers in rows:
         name = Text(_hyphenated(c.id, budget))
         if c.hidden:
             name.append(" " + _("(hidden)"), style="dim")
-        cells = [name, _status(c.passed), *numbers[1:]]
+        status = Text(numbers[0], style="bold yellow") if ungraded else _status(c.passed)
+        cells = [name, status, *numbers[1:]]
         if with_diagnosis:
             cells.append(Text("" if c.passed else wording.repair_line(c) if c.repairs
                               else wording.diagnosis(c, result)))

@@ -14,7 +14,7 @@ from typing import Any, Iterable, Optional
 from ..model.findings import Finding
 from ..model.message import say, sayn
 from ..model.result import CheckResult, SubmissionResult, Verdict
-from ..model.verdicts import Phase, VerdictKind
+from ..model.verdicts import Fault, Phase, VerdictKind
 from .i18n import N_, _, current, ngettext, said_change, said_note, said_of
 
 COMPILE_ERRORS = (VerdictKind.COMPILE_ERROR, VerdictKind.LINK_ERROR)
@@ -284,6 +284,19 @@ def other_errors(result: SubmissionResult) -> list[Verdict]:
     ]
 
 
+def not_graded_by(result: SubmissionResult) -> Optional[Verdict]:
+    """The verdict that is not the student's fault (the grader's, the lab's) and so leaves the
+    submission ungraded: its points are not a mark. None when every verdict is the student's."""
+    return next((v for v in result.errors if v.id in VerdictKind._value2member_map_
+                 and VerdictKind(v.id).fault is not Fault.STUDENT), None)
+
+
+def not_graded_words(verdict: Verdict) -> str:
+    """ "not graded: the grader failed, not a mistake of yours" for the header and the summary."""
+    kind = VerdictKind(verdict.id)
+    return _("not graded: {why}, not a mistake of yours").format(why=_(kind.title))
+
+
 def not_graded(check: CheckResult, result: SubmissionResult) -> bool:
     """A check that failed only because something stopped grading (it measured nothing)."""
     return not check.passed and not check.metrics and bool(result.errors)
@@ -410,6 +423,8 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
             lab=result.lab, passed=n_pass, checks=len(checks))
         text += ngettext("; {n} hidden check is graded too.", "; {n} hidden checks are graded too.",
                          n_hidden).format(n=n_hidden)
+    elif not_graded_by(result) is not None:
+        text = f"{result.lab}: {not_graded_words(not_graded_by(result))}."
     else:
         text = _("{lab}: {points} points").format(lab=result.lab, points=points(result.score, result.max_score))
         text += _(", {passed} of {checks} checks passed.").format(passed=n_pass, checks=len(checks)) if checks else "."
