@@ -2,6 +2,8 @@
 // included by phong.frag, gouraud.vert and flat.vert.  It follows
 // shared/spec/shader-interface.md term by term; every branch is a decision
 // the grader's don't-care mask knows about (terminator, cone edge, pow(0,0)).
+// SPOT_FADE is defined where the references are drawn (io/shaders.py): a copy of
+// this file compiles without it, as OpenGL's equation.
 #define MAX_LIGHTS 8
 
 struct Light {
@@ -55,6 +57,10 @@ vec4 lightColour(vec3 P, vec3 n)
             float s = dot(-l, normalize(lights[i].spotDirection));
             spot = s < cos(radians(lights[i].spotCutoff)) ? 0.0
                                                           : pow(max(s, 0.0), lights[i].spotExponent);
+#ifdef SPOT_FADE
+            // A course's own fade where grading draws one (grader/model/spots.py), else spot.
+            spot = SPOT_FADE(i, s, spot);
+#endif
         }
         float nDotL = dot(n, l);
         vec3 h = normalize(l + v);

@@ -361,6 +361,8 @@ def _light_table(light) -> dict:
     if kind == "spot":
         t.update(spot_direction=[float(x) for x in light.spot_direction], spot_exponent=float(light.spot_exponent),
                  spot_cutoff=float(light.spot_cutoff))
+        if light.spot_inner_cutoff is not None:
+            t["spot_inner_cutoff"] = float(light.spot_inner_cutoff)
     return t
 
 

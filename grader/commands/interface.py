@@ -95,7 +95,7 @@ def _shown(value) -> str:
 def profile_lines(profile, lab) -> list[str]:
     """What the profile states besides its names: assumptions, constants, prelude, what it cannot withhold."""
     from ..model import course_words as words
-    from ..model.interface import falloff_fields
+    from ..model.spots import INNER_CONE_SHARE
 
     lines = []
     for quantity, value in profile.assume:
@@ -109,10 +109,9 @@ def profile_lines(profile, lab) -> list[str]:
         else:
             lines.append(f"assumes {quantity} = {_shown(value)}")
     if not profile.falloff.reference:
-        where = (words.FALLOFF_WHERE_FIELDS.format(fields=falloff_fields(profile.falloff, " = "))
-                 if profile.falloff.agrees_when else words.FALLOFF_NOWHERE)
+        cones = words.FALLOFF_CONES.format(share=INNER_CONE_SHARE) if profile.falloff.inner_cone else ""
         lines.append(words.SAYS_FALLOFF.format(falloff=profile.falloff.name, formula=profile.falloff.formula,
-                                               where=where))
+                                               cones=cones))
     for name, value in profile.constants:
         lines.append(f"sets {name} = {_shown(value)} on every draw")
     for stage, text in zip(("vertex", "fragment"), profile.prelude):

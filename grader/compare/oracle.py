@@ -3,7 +3,7 @@
 This is the independent oracle the reference shaders are tested against,
 and the source of the grader's don't-care set: wherever the equation makes a
 decision (light in front of or behind the surface, inside or outside a spot
-cone) or is undefined (pow(0, 0), normalize of a zero vector, 1 / 0), a tiny
+cone with a hard edge; a spot's fade is its light's model, model/spots.py) or is undefined (pow(0, 0), normalize of a zero vector, 1 / 0), a tiny
 difference in the inputs may change the answer, so those pixels cannot be
 held against anyone.  The decision variables are returned next to the colour.
 
@@ -34,6 +34,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..model.scene import Lighting, Material, Scene
+from ..model.spots import SPOT_FALLOFFS, spot_factor
 from .masks import NEAR_UNDEFINED_EPS
 
 # Lengths below which float32's normalize() returns garbage or NaN (|x|^2 ~ 1e-24
@@ -147,11 +148,11 @@ def shade(P: np.ndarray, N: np.ndarray, lighting: Lighting, material: Material,
             sd = np.asarray(light.spot_direction, dtype=np.float64)
             s = np.einsum("...i,i->...", -l, sd / np.linalg.norm(sd))
             cos_cut = np.cos(np.radians(light.spot_cutoff))
-            with np.errstate(invalid="ignore", divide="ignore"):
-                powed = np.power(np.maximum(s, 0.0), light.spot_exponent)
-            spot = np.where(s < cos_cut, 0.0, powed)
-            cone_edge = np.minimum(cone_edge, np.abs(s - cos_cut))
-            if light.spot_exponent == 0.0 and contributes:
+            falloff = SPOT_FALLOFFS[light.spot_falloff]
+            spot = spot_factor(light, s)
+            if falloff.hard_edge:  # a fade between two cones is continuous at both
+                cone_edge = np.minimum(cone_edge, np.abs(s - cos_cut))
+            if falloff.reference and light.spot_exponent == 0.0 and contributes:
                 inside = s >= cos_cut
                 exact |= inside & (s <= 0.0)
                 near = np.minimum(near, np.where(inside, np.abs(s), np.inf))

@@ -33,6 +33,7 @@ import numpy as np
 from ..compare.metrics import channel_max
 from ..model.message import Message
 from ..model.scene import Lighting, Material
+from ..model.spots import spot_factor
 
 CLAMPED = 0.995
 
@@ -207,9 +208,7 @@ def lights_at(g: PixelGeometry, lighting: Lighting) -> list[LightAtPixels]:
         if light.spot_cutoff != 180.0:
             sd = np.asarray(light.spot_direction, dtype=np.float64)
             s = -l @ (sd / np.linalg.norm(sd))
-            with np.errstate(invalid="ignore", divide="ignore"):
-                spot = np.where(s < np.cos(np.radians(light.spot_cutoff)), 0.0,
-                                np.power(np.maximum(s, 0.0), light.spot_exponent))
+            spot = spot_factor(light, s)  # the fade the reference draws the light with
         n_dot_l = np.einsum("ij,ij->i", g.n, l)
         with np.errstate(invalid="ignore", divide="ignore"):
             h = (l + g.v) / np.linalg.norm(l + g.v, axis=-1, keepdims=True)

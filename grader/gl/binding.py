@@ -29,6 +29,7 @@ import numpy as np
 from ..model import matrices
 from ..model.interface import InterfaceProfile, lighting_lights, light_values, material_colours
 from ..model.scene import Lighting, Material
+from ..model.spots import FADE_UNIFORMS
 
 
 def _member(program, name: str):
@@ -278,6 +279,8 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
         for name, v in zip(b.names, lights):
             if _upload(program, name, b.type, v):
                 written.append(name)
+    if profile.is_default:
+        written += _bind_fades(program, values)
     for key, value in profile.constants:
         # A name with {i} is a field of every light (lights[{i}].enabled).
         names = [key.replace("{i}", str(i)) for i in range(profile.max_lights)] if "{i}" in key else [key]
@@ -290,6 +293,19 @@ def bind(program, profile: InterfaceProfile, values: Mapping[str, object]) -> li
                 except (struct.error, TypeError, ValueError):
                     continue  # declared with another type: glgrade interface shows it
                 written.append(name)
+    return written
+
+
+def _bind_fades(program, values: Mapping[str, object]) -> list[str]:
+    """The reference's own uniforms of each light's fade (model/spots.py): which model, and the
+    inner cone in degrees.  glgrade's interface only: no course's student is given them."""
+    written = []
+    for field, name, typ in FADE_UNIFORMS:
+        lights = []
+        while light_key(len(lights), field) in values:
+            lights.append(values[light_key(len(lights), field)])
+        if _upload_array(program, name, typ, lights):
+            written.append(name)
     return written
 
 

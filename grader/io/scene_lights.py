@@ -18,7 +18,8 @@ _LIGHT_BASE = ("type", "space", "ambient", "diffuse", "specular")
 LIGHT_KEYS = {
     "directional": (*_LIGHT_BASE, "direction", *ATTENUATION),  # stored, but OpenGL ignores it
     "point": (*_LIGHT_BASE, "position", *ATTENUATION),
-    "spot": (*_LIGHT_BASE, "position", *ATTENUATION, "spot_direction", "spot_exponent", "spot_cutoff"),
+    "spot": (*_LIGHT_BASE, "position", *ATTENUATION, "spot_direction", "spot_exponent", "spot_cutoff",
+             "spot_inner_cutoff"),
 }
 FIXED_FUNCTION_MAX = 128.0  # OpenGL rejects shininess and spot_exponent above this
 BLACK = (0.0, 0.0, 0.0, 1.0)
@@ -62,6 +63,15 @@ def read_light(t: SceneTable, index: int, view: np.ndarray) -> Light:
         if not (0.0 <= cutoff <= 90.0 or cutoff == 180.0):
             t.fail("spot_cutoff", f"must be in [0, 90] (or 180 for no cone), got {cutoff:g}")
         kw["spot_cutoff"] = cutoff
+        if t.has("spot_inner_cutoff"):
+            # The inner cone of a course whose spot fades between two cones (model/spots.py):
+            # OpenGL's spot never reads it.  Inside the cutoff, or the fade would divide by zero.
+            inner = t.number("spot_inner_cutoff", lo=0.0)
+            if cutoff == 180.0:
+                t.fail("spot_inner_cutoff", "spot_cutoff 180 is no cone, so there is no inner cone inside it")
+            if not inner < cutoff:
+                t.fail("spot_inner_cutoff", f"must be below spot_cutoff ({cutoff:g}), got {inner:g}")
+            kw["spot_inner_cutoff"] = inner
     return Light(**kw)
 
 

@@ -9,7 +9,9 @@ from typing import Iterable, Optional
 
 from ..model.message import NOTHING, Message, say, sayn
 from ..model.errors import SubmissionFileError
+from ..model.scene import MAX_LIGHTS
 from ..model.shader import Patch, ShaderSource
+from ..model.spots import spot_fades_glsl
 from ..model.verdicts import VerdictKind
 from .locations import reference_dirs
 
@@ -56,9 +58,23 @@ def reference_sources(
     """The reference program ``name`` (phong, gouraud, flat), includes expanded."""
     texts = apply_patches(texts if texts is not None else reference_texts(), patches)
     return (
-        ShaderSource("vertex", _expand(f"{name}.vert", texts), f"{name}.vert"),
-        ShaderSource("fragment", _expand(f"{name}.frag", texts), f"{name}.frag"),
+        ShaderSource("vertex", _with_fades(_expand(f"{name}.vert", texts)), f"{name}.vert"),
+        ShaderSource("fragment", _with_fades(_expand(f"{name}.frag", texts)), f"{name}.frag"),
     )
+
+
+_SPOT_FADE_USE = re.compile(r"\bSPOT_FADE\(")
+
+
+def _with_fades(text: str) -> str:
+    """A reference stage that draws spots, given every registered fall-off (model/spots.py)
+    after its #version line; #line keeps its own line numbers.  Written here, not in
+    lighting.glsl, so that the registry is the one place a model is added, and a copy of
+    lighting.glsl (a correct submission) stays OpenGL's equation."""
+    if not _SPOT_FADE_USE.search(text):
+        return text
+    first, _, rest = text.partition("\n")
+    return f"{first}\n{spot_fades_glsl(MAX_LIGHTS)}#line 2\n{rest}"
 
 
 def read_student_file(folder: Path, name: str) -> str:

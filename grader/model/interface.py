@@ -34,7 +34,9 @@ from typing import Optional
 import numpy as np
 
 from . import course_words as words
+from .message import say
 from .scene import Light, Lighting, Material, Scene
+from .spots import INNER_CONE_SHARE, REFERENCE_FALLOFF, SPOT_FALLOFFS, SpotFalloff, inner_cutoff  # noqa: F401 (API)
 
 SPACES = ("eye", "world")
 
@@ -110,46 +112,26 @@ ASSUMABLE = ("light_model.global_ambient", "light_model.local_viewer", "material
 SHARED_AMBIENT = "diffuse"
 
 
-@dataclass(frozen=True)
-class SpotFalloff:
-    """How a course's spot light fades towards its cone's edge, and which spot quantities it reads.
-
-    glgrade's reference fades as OpenGL's fixed function does (``reference``).
-    Another model draws the same as the reference only on a spot whose fields
-    are ``agrees_when`` (a hard edge is OpenGL's with exponent 0); ``None``:
-    on no spot light, since its fade is no hard edge at all.
-    """
-
-    name: str
-    formula: str  # as the course writes it: s = dot(-L, spotDirection), the cones' cosines
-    reads: tuple[str, ...]  # the spot quantities a course of this model is given
-    reference: bool = False
-    agrees_when: Optional[tuple[tuple[str, float], ...]] = ()
-
-    @property
-    def inner_cone(self) -> bool:
-        return "light.spot_inner_cutoff" in self.reads
-
-
-_CONE = ("light.spot_direction", "light.spot_cutoff")
-_SOFT = _CONE + ("light.spot_inner_cutoff",)
-SPOT_FALLOFFS = {f.name: f for f in (
-    SpotFalloff("fixed-function", "pow(s, exponent) inside the cutoff, 0 outside (OpenGL's)",
-                _CONE + ("light.spot_exponent",), reference=True),
-    SpotFalloff("hard-edge", "1 inside the cutoff, 0 outside", _CONE, agrees_when=(("spot_exponent", 0.0),)),
-    SpotFalloff("smoothstep", "smoothstep(cos(cutoff), cos(inner), s)", _SOFT, agrees_when=None),
-    SpotFalloff("linear-cosine", "clamp((s - cos(cutoff)) / (cos(inner) - cos(cutoff)), 0, 1)", _SOFT,
-                agrees_when=None),
-    SpotFalloff("linear-angle", "clamp((cutoff - acos(s)) / (cutoff - inner), 0, 1)", _SOFT, agrees_when=None),
-)}
-REFERENCE_FALLOFF = next(f.name for f in SPOT_FALLOFFS.values() if f.reference)
-
-
 def falloff_agrees(falloff: SpotFalloff, light: Light) -> bool:
-    """Whether ``falloff`` draws ``light`` (a spot) as glgrade's reference does."""
-    if falloff.agrees_when is None:
+    """Whether ``light`` (a spot) is drawn fading as ``falloff`` does: it is given that fade, or
+    it is OpenGL's spot on fields where the two draw the same."""
+    if light.spot_falloff == falloff.name:
+        return True
+    if falloff.agrees_when is None or light.spot_falloff != REFERENCE_FALLOFF:
         return False
     return all(float(getattr(light, field)) == value for field, value in falloff.agrees_when)
+
+
+def course_spot(falloff: SpotFalloff, light: Light) -> Light:
+    """``light`` (a spot) drawn fading as ``falloff`` does, for reference and student alike: a
+    fade between two cones gets the scene's inner cone, else INNER_CONE_SHARE of the cutoff."""
+    inner = None
+    if falloff.inner_cone:
+        inner = light.spot_inner_cutoff
+        if inner is None:
+            inner = INNER_CONE_SHARE * float(light.spot_cutoff)
+    return replace(light, spot_falloff=falloff.name, spot_inner_cutoff=inner)
+
 
 ATTENUATION = ("light.constant_attenuation", "light.linear_attenuation", "light.quadratic_attenuation")
 # What an attribute the course reads beyond position and normal is fed when the profile states no value.
@@ -356,6 +338,7 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
     # (term isolation zeroes it in the diffuse and specular checks).
     ambient_seen = any(_rgb_nonzero(o.material.ambient) for o in scene.objects)
     light_ambient = assumed.get("light.ambient") if lacks("light.ambient") else None
+    faded = list(lights)  # the lights with each spot fading as the course's does
     for i, light in enumerate(lights):
         kind = light.kind
         if typed is not None and kind not in dict(typed.values):
@@ -373,7 +356,10 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
             return SceneFit(None, skip=f"light {i} of scene {scene.name!r} is a spot light; interface "
                                        f"{profile.name!r} has no spot lights")
         if kind == "spot" and not falloff_agrees(profile.falloff, light):
-            return SceneFit(None, skip=_falloff_skip(profile, scene, i, light))
+            # The reference draws the course's own fade (model/spots.py), so the spot is graded as
+            # the course lights it; the note says with which cones.
+            faded[i] = course_spot(profile.falloff, light)
+            notes.append(_fade_note(profile, i, light, faded[i]))
         if kind != "spot" and _every_light_a_soft_spot(profile):
             return SceneFit(None, skip=words.EVERY_LIGHT_A_SOFT_SPOT.format(i=i, scene=scene.name, kind=kind,
                                                                             profile=profile.name))
@@ -411,6 +397,8 @@ def fit_scene(profile: InterfaceProfile, scene: Scene, term: str = "full") -> Sc
                 return SceneFit(None, skip=f"light {i} of scene {scene.name!r} has spot exponent "
                                            f"{light.spot_exponent:g}; OpenGL's built-in state holds at most 128")
     changes = {}
+    if tuple(faded) != tuple(lights):
+        lights = changes["lights"] = tuple(faded)
     if lacks("light_model.global_ambient") and "light_model.global_ambient" in assumed:
         # The course's shaders behave as if this were the global ambient: draw everyone with it.
         value = assumed["light_model.global_ambient"]
@@ -502,13 +490,16 @@ def _every_light_a_soft_spot(profile: InterfaceProfile) -> bool:
         *profile.falloff.reads)
 
 
-def _falloff_skip(profile: InterfaceProfile, scene: Scene, i: int, light: Light) -> str:
+def _fade_note(profile: InterfaceProfile, i: int, light: Light, faded: Light):
+    """What fit_scene changed of spot ``i``: the fade it is drawn with, and its inner cone."""
     falloff = profile.falloff
-    why = (words.SPOT_FADE_AGREES_ONLY.format(fields=falloff_fields(falloff, " ")) if falloff.agrees_when
-           else words.SPOT_FADE_NEVER)
-    return words.SPOT_FADE_SKIP.format(i=i, scene=scene.name, profile=profile.name, formula=falloff.formula,
-                                       falloff=falloff.name, why=why,
-                                       reference=SPOT_FALLOFFS[REFERENCE_FALLOFF].formula)
+    said = dict(i=i, profile=profile.name, formula=falloff.formula, falloff=falloff.name)
+    if not falloff.inner_cone:
+        return say(words.SPOT_FADE_DRAWN, **said)
+    whose = (say(words.INNER_CONE_OF_SCENE) if light.spot_inner_cutoff is not None
+             else say(words.INNER_CONE_FROM_SHARE, share=INNER_CONE_SHARE))
+    return say(words.SPOT_FADE_DRAWN_INNER, **said, cutoff=float(faded.spot_cutoff),
+               inner=float(faded.spot_inner_cutoff), whose=whose)
 
 
 def falloff_fields(falloff: SpotFalloff, between: str) -> str:
@@ -534,9 +525,11 @@ def light_values(light: Light, material: Material) -> dict[str, object]:
         "light.color": light.diffuse,
         "light.position": light.position, "light.spot_direction": light.spot_direction,
         "light.spot_exponent": light.spot_exponent, "light.spot_cutoff": light.spot_cutoff,
-        # Only a light that is no spot (180: every direction inside) is drawn where a course's
-        # spot has an inner cone: fit_scene skips its spots, whose fade the reference cannot draw.
-        "light.spot_inner_cutoff": light.spot_cutoff,
+        # A spot's inner cone (fit_scene gives a course's soft spot one); a light that is no spot
+        # has none, and its cutoff (180: every direction inside) stands for it.
+        "light.spot_inner_cutoff": inner_cutoff(light),
+        # Not a quantity of any course: the reference's number of the fade it draws (spots.py).
+        "light.spot_falloff": SPOT_FALLOFFS[light.spot_falloff].number,
         "light.constant_attenuation": light.constant_attenuation,
         "light.linear_attenuation": light.linear_attenuation,
         "light.quadratic_attenuation": light.quadratic_attenuation,
@@ -709,10 +702,12 @@ def adapt_scene(profile: InterfaceProfile, scene: Scene, eye_target=None) -> tup
                 light = replace(light, **dict(profile.falloff.agrees_when))
                 changes.append(words.SPOT_AS_ITS_FIELDS.format(
                     i=i, fields=falloff_fields(profile.falloff, " ").replace("_", " "), formula=profile.falloff.formula))
-            elif not _every_light_a_soft_spot(profile):  # (where every light is a spot, none can be given)
-                light = replace(light, spot_cutoff=180.0, spot_exponent=0.0)
-                changes.append(words.SPOT_AS_A_POINT.format(i=i, formula=profile.falloff.formula))
-                kind = "point"
+            elif profile.falloff.inner_cone and light.spot_inner_cutoff is None:
+                # Written into the course's scene, where its teacher sees (and may change) the cone
+                # that grading fades it from (fit_scene).
+                light = replace(light, spot_inner_cutoff=INNER_CONE_SHARE * float(light.spot_cutoff))
+                changes.append(words.SPOT_INNER_CONE.format(i=i, inner=light.spot_inner_cutoff,
+                                                            share=INNER_CONE_SHARE, formula=profile.falloff.formula))
         if kind == "directional" and (points_only or (numbered is not None and "directional" not in numbered)):
             d = np.asarray(light.position[:3], dtype=np.float64)
             d = d / max(float(np.linalg.norm(d)), 1e-12)

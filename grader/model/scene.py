@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Optional
 
+from .spots import REFERENCE_FALLOFF
+
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
@@ -42,7 +44,10 @@ class Light:
     """One OpenGL light (glLight), already in eye space.
 
     ``position.w == 0`` makes a directional light whose xyz points towards the
-    light; ``spot_cutoff == 180`` means "not a spotlight".
+    light; ``spot_cutoff == 180`` means "not a spotlight".  ``spot_falloff`` names
+    how a spot fades (model/spots.py: OpenGL's pow(s, exponent) inside a hard cone,
+    unless a course's fade is drawn), ``spot_inner_cutoff`` the inner cone in degrees
+    of a fade between two cones (None: the scene gives none).
     """
 
     ambient: Vec4 = (0.0, 0.0, 0.0, 1.0)
@@ -55,6 +60,8 @@ class Light:
     constant_attenuation: float = 1.0
     linear_attenuation: float = 0.0
     quadratic_attenuation: float = 0.0
+    spot_inner_cutoff: Optional[float] = None
+    spot_falloff: str = REFERENCE_FALLOFF
 
     @property
     def kind(self) -> str:
