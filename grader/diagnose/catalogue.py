@@ -44,15 +44,16 @@ class Mutant:
         """The reference files ``texts`` with this mistake's patches applied."""
         return apply_patches(texts, self.patches)
 
-    def sources(self, program: str, texts: Optional[dict[str, str]] = None) -> tuple[ShaderSource, ShaderSource]:
-        """The mutated version of reference ``program``."""
+    def sources(self, program: str, texts: Optional[dict[str, str]] = None,
+                fades: bool = True) -> tuple[ShaderSource, ShaderSource]:
+        """The mutated version of reference ``program`` (``fades``: as io/shaders.py's reference_sources)."""
         if not self.applies_to(program):
             raise ValueError(f"mutant {self.id} does not apply to program {program!r}")
         if self.use:
-            return reference_sources(self.use, texts=texts)
+            return reference_sources(self.use, texts=texts, fades=fades)
         stage_files = {f"{program}.vert", f"{program}.frag", "lighting.glsl"}
         relevant = tuple(p for p in self.patches if p.file in stage_files)
-        return reference_sources(program, relevant, texts=texts)
+        return reference_sources(program, relevant, texts=texts, fades=fades)
 
 
 def catalogue_paths() -> tuple[Path, ...]:

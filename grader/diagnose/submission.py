@@ -19,7 +19,8 @@ DERIVED_NMATRIX = "#define Nmatrix transpose(inverse(mat3(VMmatrix)))"
 
 
 def write_reference_submission(lab: LabSpec, folder: Path, mutant: Optional[str] = None) -> Path:
-    """Write the lab's files into ``folder``: the references, with ``mutant`` applied where it applies."""
+    """Write the lab's files into ``folder``: the references, with ``mutant`` applied where it applies,
+    as a student writes them (without the courses' spot fades grading draws the reference with)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     m = load_catalogue()[mutant] if mutant else None
@@ -28,14 +29,14 @@ def write_reference_submission(lab: LabSpec, folder: Path, mutant: Optional[str]
     reads_unprovided = mutant in UNPROVIDED_UNIFORM_MUTANTS.values() and not lab.provides_nmatrix
     for spec in lab.programs:
         if reads_unprovided:
-            vs, fs = reference_sources(spec.reference)
+            vs, fs = reference_sources(spec.reference, fades=False)
             for name, text in ((spec.vertex, vs.text), (spec.fragment, fs.text)):
                 (folder / name).write_text(text)
             continue
         if m is not None and m.applies_to(spec.reference):
-            vs, fs = m.sources(spec.reference)
+            vs, fs = m.sources(spec.reference, fades=False)
         else:
-            vs, fs = reference_sources(spec.reference)
+            vs, fs = reference_sources(spec.reference, fades=False)
         for name, text in ((spec.vertex, vs.text), (spec.fragment, fs.text)):
             if not lab.provides_nmatrix:
                 text = text.replace("uniform mat3 Nmatrix;", DERIVED_NMATRIX)

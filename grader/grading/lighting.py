@@ -42,6 +42,7 @@ from ..model.terms import isolate_term
 from ..model.result import CheckResult, Verdict
 from ..model.text import printable
 from ..model.verdicts import Phase, VerdictKind
+from ..model.spots import FADE_UNIFORMS
 from .artifacts import HEATMAP_MAX, write_check_images
 from .lab_grader import LabOutcome, OnCheck
 from . import warm_cache
@@ -246,7 +247,9 @@ class LightingGrader:
         less the normal matrix where the lab does not provide it."""
         key = (reference, lab.provides_nmatrix)
         if key not in self._contracts:
-            leave_out = () if lab.provides_nmatrix else ("Nmatrix",)
+            # glgrade's own uniforms of a course's spot fade are the reference's, not the lab's
+            # interface: a student declaring one is told nothing about its type.
+            leave_out = tuple(name for _, name, _ in FADE_UNIFORMS) + (() if lab.provides_nmatrix else ("Nmatrix",))
             # Read from the compiled reference once per machine, then from the disk cache:
             # a cold worker need not compile the reference for it (warm_cache.py).
             ckey = (warm_cache.contract_key(self.session.renderer, [self.session.reference_sources(reference)],

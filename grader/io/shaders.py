@@ -53,13 +53,16 @@ def apply_patches(texts: dict[str, str], patches: Iterable[Patch]) -> dict[str, 
 
 
 def reference_sources(
-    name: str, patches: Iterable[Patch] = (), texts: Optional[dict[str, str]] = None
+    name: str, patches: Iterable[Patch] = (), texts: Optional[dict[str, str]] = None, fades: bool = True
 ) -> tuple[ShaderSource, ShaderSource]:
-    """The reference program ``name`` (phong, gouraud, flat), includes expanded."""
+    """The reference program ``name`` (phong, gouraud, flat), includes expanded.  ``fades``: as
+    grading draws it, with the courses' spot fades; without, as a submission copies it (a
+    student's program given glgrade's own fade uniforms would read what no interface sets)."""
     texts = apply_patches(texts if texts is not None else reference_texts(), patches)
+    stage = _with_fades if fades else (lambda text: text)
     return (
-        ShaderSource("vertex", _with_fades(_expand(f"{name}.vert", texts)), f"{name}.vert"),
-        ShaderSource("fragment", _with_fades(_expand(f"{name}.frag", texts)), f"{name}.frag"),
+        ShaderSource("vertex", stage(_expand(f"{name}.vert", texts)), f"{name}.vert"),
+        ShaderSource("fragment", stage(_expand(f"{name}.frag", texts)), f"{name}.frag"),
     )
 
 

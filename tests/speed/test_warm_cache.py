@@ -12,6 +12,7 @@ from grader.io import array_cache, cache_files
 from grader.io.labs import find_lab
 from grader.io.scenes import load_scene_by_name
 from grader.model.request import GradingRequest
+from grader.model.spots import FADE_UNIFORMS
 
 ROOT = Path(__file__).resolve().parents[2]
 CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
@@ -103,8 +104,11 @@ def test_the_stored_contract_and_pace_are_the_computed_ones(ctx, cache):
 
     lab = find_lab(LAB)
     reference = lab.programs[0].reference
-    computed = Contract.from_programs([GradingSession(ctx, disk_cache=False, repair_budget=0).reference_program(reference)]).entries
-    assert ("uniform", "lights[].position") in computed
+    # The reference's own uniforms of a course's spot fade are no part of the lab's interface.
+    fades = [name for _, name, _ in FADE_UNIFORMS]
+    computed = Contract.from_programs([GradingSession(ctx, disk_cache=False, repair_budget=0).reference_program(reference)],
+                                      leave_out=fades).entries
+    assert ("uniform", "lights[].position") in computed and not {("uniform", f) for f in fades} & set(computed)
     assert LightingGrader(GradingSession(ctx)).contract(lab, reference).entries == computed  # computed, stored
     again = GradingSession(ctx, repair_budget=0)
     assert LightingGrader(again).contract(lab, reference).entries == computed  # read back
@@ -118,3 +122,4 @@ def test_the_stored_contract_and_pace_are_the_computed_ones(ctx, cache):
                                                      again.reference_sources(reference))) is None
     warm_cache.store_pace(key, float("nan"))  # a value no measurement gives is a miss
     assert warm_cache.load_pace(key) is None
+
