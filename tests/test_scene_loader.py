@@ -66,12 +66,17 @@ def expected_light(raw: dict, index: int, view: np.ndarray) -> Light:
             kw["spot_direction"] = tuple(m[:3, :3] @ raw["spot_direction"])
         kw["spot_exponent"] = raw.get("spot_exponent", 0.0)
         kw["spot_cutoff"] = raw["spot_cutoff"]
+        kw["spot_inner_cutoff"] = raw.get("spot_inner_cutoff")
     return Light(**kw)
 
 
 def assert_light_equal(got: Light, want: Light):
     for field in Light.__dataclass_fields__:
-        np.testing.assert_allclose(getattr(got, field), getattr(want, field), atol=1e-12, err_msg=field)
+        a, b = getattr(got, field), getattr(want, field)
+        if isinstance(b, str) or b is None:  # a fall-off's name; no inner cone
+            assert a == b, field
+        else:
+            np.testing.assert_allclose(a, b, atol=1e-12, err_msg=field)
 
 
 def toml_value(v) -> str:
@@ -314,6 +319,13 @@ CASES = [
     ("negative cutoff", {"lights.2.spot_cutoff": -5.0}, "lights[2].spot_cutoff", r"\[0, 90\]"),
     ("cutoff above 180", {"lights.2.spot_cutoff": 200.0}, "lights[2].spot_cutoff", r"\[0, 90\]"),
     ("spot without cutoff", {"lights.2.spot_cutoff": None}, "lights[2].spot_cutoff", "required"),
+    ("inner cone as wide as the cutoff", {"lights.2.spot_inner_cutoff": 30.0}, "lights[2].spot_inner_cutoff",
+     r"must be below spot_cutoff \(30\), got 30"),
+    ("negative inner cone", {"lights.2.spot_inner_cutoff": -1.0}, "lights[2].spot_inner_cutoff", "must be >= 0"),
+    ("inner cone of no cone", {"lights.2.spot_cutoff": 180.0, "lights.2.spot_inner_cutoff": 10.0},
+     "lights[2].spot_inner_cutoff", "180 is no cone"),
+    ("inner cone on a point light", {"lights.1.spot_inner_cutoff": 10.0}, "lights[1].spot_inner_cutoff",
+     "not used by a point light"),
     ("negative attenuation", {"lights.1.quadratic_attenuation": -0.1}, "lights[1].quadratic_attenuation",
      "must be >= 0"),
     ("negative shininess", {"objects.0.material": {"shininess": -1.0}}, "objects[0].material.shininess",

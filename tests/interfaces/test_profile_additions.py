@@ -12,8 +12,10 @@ import pytest
 from grader.io.profiles import ProfileError, load_profile, profile_from_table
 from grader.io.scenes import load_scene, load_scene_by_name
 from grader.io.toml_write import dumps
-from grader.model.interface import adapt_scene, fit_scene, light_values, prepare_sources
+from grader.model.interface import INNER_CONE_SHARE, adapt_scene, fit_scene, light_values, prepare_sources
+from grader.model.message import english, render
 from grader.model.scene import Light, Material
+from grader.report.i18n import language
 from grader.model.terms import isolate_term
 
 HERE = Path(__file__).parent
@@ -275,38 +277,58 @@ def _spot_course(falloff: str, **light):
                                "material": MATERIAL}, "c.toml")
 
 
-def test_a_spot_whose_fall_off_the_reference_does_not_draw_is_skipped_saying_both_formulas():
+def test_a_spot_is_drawn_with_the_course_s_own_fall_off_and_a_stated_inner_cone():
     scene = load_scene_by_name("spotlight-plane")
     diffuse = isolate_term(scene, "diffuse")
-    assert fit_scene(_spot_course("fixed-function"), diffuse, "diffuse").skip is None  # OpenGL's: the reference's
+    opengl = fit_scene(_spot_course("fixed-function"), diffuse, "diffuse")  # OpenGL's: the reference's as it is
+    assert opengl.skip is None and opengl.scene.lighting.lights == diffuse.lighting.lights
+    assert not any("spot fades" in english(n) for n in opengl.notes), opengl.notes
     for falloff in ("smoothstep", "linear-cosine", "linear-angle"):
         course = _spot_course(falloff, spot_inner_cutoff={"name": "inner", "encoding": "cosine"})
-        skip = fit_scene(course, diffuse, "diffuse").skip
-        assert skip and f"spot_falloff = '{falloff}'" in skip and "pow(s, exponent) inside the cutoff" in skip, skip
-        assert course.falloff.formula in skip
+        fit = fit_scene(course, diffuse, "diffuse")
+        light = fit.scene.lighting.lights[0]
+        assert fit.skip is None and light.spot_falloff == falloff and light.spot_cutoff == 25.0
+        assert light.spot_inner_cutoff == INNER_CONE_SHARE * 25.0
+        note = english(fit.notes[0])
+        assert course.falloff.formula in note and f"spot_falloff = '{falloff}'" in note, note
+        assert "an inner cone of 18.75 degrees (0.75 x the cutoff: the scene gives no inner cone)" in note, note
+        # The scene's own inner cone, where it gives one; every other field as the scene's.
+        own = replace(diffuse, lighting=replace(diffuse.lighting, lights=(replace(
+            diffuse.lighting.lights[0], spot_inner_cutoff=10.0),)))
+        fit = fit_scene(course, own, "diffuse")
+        assert fit.scene.lighting.lights[0] == replace(own.lighting.lights[0], spot_falloff=falloff)
+        assert "an inner cone of 10 degrees (the scene's)" in english(fit.notes[0])
         # A point light is a cone of 180 degrees: the inner cone the course reads is fed that too.
         point = load_scene_by_name("sphere-point").lighting.lights[0]
         assert light_values(point, Material())["light.spot_inner_cutoff"] == 180.0
+    # The note is a message, said in Czech too.
+    cs = render(fit.notes[0], language("cs").speech)
+    assert "k vnitřnímu kuželi 10 stupňů (ze scény)" in cs and "pro referenci i studenta stejně" in cs, cs
 
 
-def test_a_hard_edged_spot_is_graded_where_its_exponent_is_0_and_adapted_to_that():
+def test_a_hard_edged_spot_is_drawn_with_its_edge_and_adapted_to_exponent_0():
     scene = load_scene_by_name("spotlight-plane")
     course = _spot_course("hard-edge")
     exponent = scene.lighting.lights[0].spot_exponent
     assert exponent != 0.0
-    skip = fit_scene(course, scene).skip
-    assert skip and "only with spot_exponent 0" in skip, skip
+    fit = fit_scene(course, isolate_term(scene, "diffuse"), "diffuse")
+    assert fit.skip is None and fit.scene.lighting.lights[0].spot_falloff == "hard-edge"
+    assert fit.scene.lighting.lights[0].spot_inner_cutoff is None
+    assert "1 inside the cutoff, 0 outside (spot_falloff = 'hard-edge')" in english(fit.notes[0])
     adapted, changes = adapt_scene(course, scene)
     assert adapted.lighting.lights[0].kind == "spot" and adapted.lighting.lights[0].spot_exponent == 0.0
     assert any("spot exponent 0" in c for c in changes), changes
-    assert fit_scene(course, adapted).skip is None
-    # A soft fade has no such spot: glgrade init makes it a point light where the spot was, where
-    # the course tells a point light from a spot (light.type) ...
+    fit = fit_scene(course, isolate_term(adapted, "diffuse"), "diffuse")  # OpenGL's spot with exponent 0 is the course's as it is
+    assert fit.skip is None and not any("spot fades" in english(n) for n in fit.notes)
+    # A soft fade keeps its spot, and glgrade init writes the inner cone it is graded with into
+    # the course's scene, where the course tells a point light from a spot (light.type) ...
     typed = _spot_course("smoothstep", spot_inner_cutoff="inner",
                          type={"name": "kind", "values": {"point": 1, "spot": 2}})
     adapted, changes = adapt_scene(typed, scene)
-    assert adapted.lighting.lights[0].kind == "point" and any("which the reference does not draw" in c for c in changes)
-    assert fit_scene(typed, adapted).skip is None
+    assert adapted.lighting.lights[0].kind == "spot" and adapted.lighting.lights[0].spot_inner_cutoff == 18.75
+    assert any("an inner cone of 18.75 degrees (0.75 x the cutoff" in c for c in changes), changes
+    fit = fit_scene(typed, isolate_term(adapted, "diffuse"), "diffuse")
+    assert fit.skip is None and "(the scene's)" in english(fit.notes[0])
     # ... and where it fades every light as a spot, a point light (both cones 180) would divide by zero.
     soft = _spot_course("smoothstep", spot_inner_cutoff="inner")
     assert adapt_scene(soft, scene)[0].lighting.lights[0].kind == "spot"
