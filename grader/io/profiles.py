@@ -319,6 +319,11 @@ def profile_from_table(data: Mapping, src: str, default_name: Optional[str] = No
     if inner is not None and not SPOT_FALLOFFS[falloff].inner_cone:
         _fail(src, "light.spot_inner_cutoff", f"spot_falloff {falloff!r} has no inner cone; give spot_falloff = one of "
                                               + ", ".join(f.name for f in SPOT_FALLOFFS.values() if f.inner_cone))
+    if inner is None and SPOT_FALLOFFS[falloff].inner_cone:
+        # Else the reference fades from an inner cone the student's shader is never given, and
+        # every spot check was skipped as if the course had no spot lights.
+        _fail(src, "spot_falloff", f"{falloff!r} fades between two cones; give light.spot_inner_cutoff, the name "
+                                   "the course's shaders read the inner cone by")
 
     constants = data.get("constants", {})
     if not isinstance(constants, dict):
