@@ -7,10 +7,11 @@ a per-light int type, a vec4 normal fed w = 0, a vertex colour, an ambient that 
 fraction of the light colour or none, attenuation as one vec3, two programs of one lab
 with different names, a prelude the course's application puts before every file
 (three.js ShaderMaterial), textures multiplied into the material (a sampler2D and a
-samplerCube side by side), a spot cone in radians, a spot's own fall-off (a hard edge
-graded, a soft fade skipped saying why), a material whose ambient colour is its diffuse
-one, a vec4 light position always read as a point, and a float's f suffix that GLSL ES
-1.00 lacks.  The expected verdicts are what a reading of each shader says; every job
+samplerCube side by side), a spot cone in radians, a spot's own fall-off (a hard edge, a
+linear ramp and a smoothstep between two cones, each drawn so by the reference and
+graded, and a wrong fade failing: the cones swapped, a hard edge at either cone), a
+material whose ambient colour is its diffuse one, a vec4 light position always read as a
+point, and a float's f suffix that GLSL ES 1.00 lacks.  The expected verdicts are what a reading of each shader says; every job
 is graded by one real worker process, as check and batch grade.
 """
 from __future__ import annotations
@@ -74,14 +75,29 @@ CASES = [
     # cos(radians(cutoff)) of a cutoff already in radians: a far narrower cone.
     ("spot-degrees", "webgl-spot-radians/cone-in-degrees", "webgl-spot-radians", "white-spot", ("phong",),
      {"diffuse": False, "specular": False, "full": False}),
-    # A hard-edged spot (no fade) is the reference's spot with exponent 0: graded there, and
-    # skipped, saying why, under a spot with an exponent; a soft fade is never the reference's.
+    # A hard-edged spot (no fade) is the reference's spot with exponent 0 as it is, and the
+    # reference draws a hard edge where the scene's spot has an exponent.
     ("hard-spot", "webglfundamentals-spot/correct", "webglfundamentals-spot", "white-hard-spot", ("phong",),
      {"diffuse": True, "specular": True, "full": True}),
     ("hard-spot-cosine-twice", "webglfundamentals-spot/cone-as-angle", "webglfundamentals-spot", "white-hard-spot",
      ("phong",), {"diffuse": False, "specular": False, "full": False}),
-    ("hard-spot-exponent", "webglfundamentals-spot/correct", "webglfundamentals-spot", "white-spot", ("phong",), {}),
-    ("soft-spot", "learnopengl-spot-soft/correct", "learnopengl-spot-soft", "spotlight-plane", ("phong",), {}),
+    ("hard-spot-exponent", "webglfundamentals-spot/correct", "webglfundamentals-spot", "white-spot", ("phong",),
+     {"diffuse": True, "specular": True, "full": True}),
+    # A soft fade, drawn by the reference between the scene's cutoff and an inner cone: 3/4 of
+    # the cutoff on spotlight-plane (which has none), white-soft-spot's own 15 degrees.  The
+    # cones swapped light the floor outside the cone and darken it inside (ambient included:
+    # LearnOpenGL fades every term); a hard edge at the inner cone is too dark in the band, by
+    # up to 2.5/255 of this light's faint ambient (within the tolerance), and a hard edge at the
+    # outer cone (webglfundamentals) too bright there.
+    ("soft-spot", "learnopengl-spot-soft/correct", "learnopengl-spot-soft", "spotlight-plane", ("phong",), ALL),
+    ("soft-spot-swapped", "learnopengl-spot-soft/cones-swapped", "learnopengl-spot-soft", "spotlight-plane",
+     ("phong",), dict.fromkeys(TERMS, False)),
+    ("soft-spot-hard-edge", "learnopengl-spot-soft/hard-edge", "learnopengl-spot-soft", "spotlight-plane",
+     ("phong",), {"ambient": True, "diffuse": False, "specular": False, "full": False}),
+    ("smoothstep-spot", "webglfundamentals-spot-soft/correct", "webglfundamentals-spot-soft", "white-soft-spot",
+     ("phong",), {"diffuse": True, "specular": True, "full": True}),
+    ("smoothstep-spot-no-fade", "webglfundamentals-spot-soft/fade-missing", "webglfundamentals-spot-soft",
+     "white-soft-spot", ("phong",), {"diffuse": False, "specular": False, "full": False}),
     ("learnopengl-basic", "learnopengl-basic/correct", "learnopengl-basic", "white-lamp", ("phong",), ALL),
     # One object colour for ambient and diffuse: every term on a scene whose material is so; on jade
     # (ambient not its diffuse) the full check is skipped, the isolated terms graded.  The slip
@@ -115,6 +131,11 @@ def graded(tmp_path_factory):
     unfed = with_interface(load_lab(_lab(root, "unfed-colour", "white-point", ("gouraud",))),
                            str(_unfed_colour_profile(root)))
     jobs.append(Job("unfed-colour", SHADERS / "webgl-guide" / "correct", GradingRequest.of(unfed, include_hidden=False, diagnose=False)))
+    # One slip graded with its diagnosis too: what it says of the fade must be true of the shader.
+    hard = with_interface(load_lab(_lab(root, "hard-edge-diagnosed", "spotlight-plane")),
+                          str(HERE / "profiles" / "learnopengl-spot-soft.toml"))
+    jobs.append(Job("hard-edge-diagnosed", SHADERS / "learnopengl-spot-soft" / "hard-edge",
+                    GradingRequest.of(hard, include_hidden=False, diagnose=True)))
     results = {}
     LocalProcessExecutor(jobs=1, limits=WorkerLimits(timeout=240)).map(jobs, lambda job,
                          r: results.__setitem__(job.student, r))
@@ -131,8 +152,43 @@ def test_a_course_convention_is_graded_unedited(graded, case, shaders, profile, 
     # A skipped check says why, in the course's terms: ambient, which the course has none of, or
     # a full check whose material has two colours where the course's has one.
     assert all((s.startswith("ambient: skipped: ") and "no ambient light" in s)
-               or (s.startswith("full: skipped: ") and "one colour for both" in s)
-               or "is a spot light; interface" in s and "spot_falloff = " in s for s in skipped), skipped
+               or (s.startswith("full: skipped: ") and "one colour for both" in s) for s in skipped), skipped
+
+
+def test_a_spot_fade_the_reference_draws_for_a_course_says_its_cones(graded):
+    """Each graded spot check notes the fade it was drawn with, and from which inner cone."""
+    said = {case: [s for s in graded[case].skipped if "the spot fades as interface" in s]
+            for case in ("soft-spot", "smoothstep-spot", "hard-spot-exponent", "hard-spot")}
+    assert said["soft-spot"] == [
+        "light 0: the spot fades as interface 'learnopengl-spot-soft' says, clamp((s - cos(cutoff)) / (cos(inner) - "
+        "cos(cutoff)), 0, 1) (spot_falloff = 'linear-cosine'), from its cutoff of 25 degrees to an inner cone of "
+        "18.75 degrees (0.75 x the cutoff: the scene gives no inner cone), for reference and student alike "
+        "(in ambient, diffuse, specular, full)"], said
+    assert len(said["smoothstep-spot"]) == 1 and "an inner cone of 15 degrees (the scene's)" in said["smoothstep-spot"][0]
+    assert len(said["hard-spot-exponent"]) == 1 and "1 inside the cutoff, 0 outside (spot_falloff = 'hard-edge')" \
+        in said["hard-spot-exponent"][0]
+    assert said["hard-spot"] == []  # exponent 0: OpenGL's spot is the course's as it is
+
+def test_a_wrong_fade_fails_saying_where_and_what(graded):
+    """Each wrong fade fails with the difference it makes; the diagnosis of a hard edge at the
+    inner cone names the outer cone, which that shader never reads."""
+    # (case, which way the slip is off: a fade missing at the outer cone leaves the band lit, one
+    # at the inner cone leaves it dark, the cones swapped light the floor outside the cone)
+    for case, way in (("soft-spot-swapped", "brighter"), ("soft-spot-hard-edge", "darker"),
+                      ("smoothstep-spot-no-fade", "brighter")):
+        failed = [c for c in graded[case].checks if not c.passed and c.id != "ambient"]
+        assert failed and all("differs from the reference on " in c.message and c.metrics["max_error"] > 0.1
+                              and f"; yours is {way} " in c.message for c in failed), (case, [c.message for c in failed])
+    ambient = graded["soft-spot-swapped"].checks[0]  # LearnOpenGL's fade multiplies the ambient too
+    assert ambient.id == "ambient" and "yours is brighter" in ambient.message, ambient.message
+    # The band is a ring between the cones: a hard edge at either cone is wrong there only, the
+    # cones swapped wrong nearly everywhere the floor is lit or should be.
+    band = graded["soft-spot-hard-edge"].checks[1].metrics["bad_fraction"]
+    swapped = graded["soft-spot-swapped"].checks[1].metrics["bad_fraction"]
+    assert 0.02 < band < 0.3 and swapped > 0.9, (band, swapped)
+    diffuse = {c.id: c for c in graded["hard-edge-diagnosed"].checks}["diffuse"]
+    assert not diffuse.passed and "does not change with the spot cutoff (light.outerCutOff)" in diffuse.message, \
+        diffuse.message
 
 
 def test_windows_1250_comments_cost_nothing_and_are_said_once_per_file(graded):

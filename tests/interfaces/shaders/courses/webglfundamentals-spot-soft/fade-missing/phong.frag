@@ -1,0 +1,32 @@
+precision highp float;
+// (highp: a fade a few degrees wide is steep in the cosine, and mediump's rounding of it,
+// which Mesa's llvmpipe honours, shows at 7/255 in the band)
+
+// The slip: the spot cut off at the outer limit with no fade, as the article's first
+// version does; the inner limit is declared and never read.
+varying vec3 v_normal;
+varying vec3 v_surfaceToLight;
+varying vec3 v_surfaceToView;
+
+uniform vec3 u_lightColor;
+uniform vec3 u_lightDirection;
+uniform float u_innerLimit;
+uniform float u_outerLimit;
+uniform vec3 u_color;
+uniform vec3 u_specularColor;
+uniform float u_shininess;
+
+void main() {
+  vec3 normal = normalize(v_normal);
+  vec3 surfaceToLightDirection = normalize(v_surfaceToLight);
+  vec3 surfaceToViewDirection = normalize(v_surfaceToView);
+  vec3 halfVector = normalize(surfaceToLightDirection + surfaceToViewDirection);
+
+  float dotFromDirection = dot(surfaceToLightDirection, -normalize(u_lightDirection));
+  float inLight = dotFromDirection >= u_outerLimit ? 1.0 : 0.0;
+  float nDotL = dot(normal, surfaceToLightDirection);
+  float light = inLight * max(nDotL, 0.0);
+  float specular = nDotL > 0.0 ? inLight * pow(max(dot(normal, halfVector), 0.0), u_shininess) : 0.0;
+
+  gl_FragColor = vec4(clamp(u_color * u_lightColor * light + u_specularColor * u_lightColor * specular, 0.0, 1.0), 1.0);
+}
