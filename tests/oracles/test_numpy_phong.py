@@ -11,10 +11,16 @@ checks (same coverage, bit-identical depth).
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
+import pytest
 
 from grader.compare.masks import dont_care_from_decisions
 from grader.compare.oracle import shade
+from grader.io.scenes import list_scenes
+from grader.model.interface import course_spot
+from grader.model.spots import SPOT_FALLOFFS, inner_cutoff
 
 TOLERANCE = 1e-4  # float32 shader arithmetic vs float64; measured maxima are ~1e-5
 
@@ -39,6 +45,13 @@ def per_pixel_oracle(scene, probe):
 
 
 def test_phong_matches_numpy_oracle(scene_path, scene_cache, artifacts, figures):
+    compare_with_oracle(scene_path, scene_cache, artifacts, figures)
+
+
+def compare_with_oracle(scene_path, scene_cache, artifacts, figures, oracle="numpy-phong", allowance=0.0):
+    """The reference's Phong render of the scene (a file's, or one registered in the cache)
+    against the oracle, each compared pixel within TOLERANCE plus its ``allowance`` (a number,
+    or one per pixel); returns the render and the compared pixels."""
     scene = scene_cache.scene(scene_path)
     reference = scene_cache.reference(scene_path, "phong")
     probe = scene_cache.probe(scene_path)
@@ -63,10 +76,11 @@ def test_phong_matches_numpy_oracle(scene_path, scene_cache, artifacts, figures)
     compared = covered & ~dont_care
     error = np.abs(reference.colour.astype(np.float64) - expected).max(axis=-1)
     error[~covered] = 0.0
+    limit = TOLERANCE + np.broadcast_to(np.asarray(allowance, dtype=np.float64), error.shape)
     worst = float(error[compared].max()) if compared.any() else 0.0
     worst_all = float(error[covered].max()) if covered.any() else 0.0
-    over = int((error[compared] > TOLERANCE).sum())
-    figures("numpy-phong", scene.name, max_diff=worst, max_diff_incl_dont_care=worst_all,
+    over = int((error[compared] > limit[compared]).sum())
+    figures(oracle, scene.name, max_diff=worst, max_diff_incl_dont_care=worst_all,
             compared=int(compared.sum()), dont_care=int(dont_care.sum()),
             **{f"dc_{k}": v for k, v in reasons.items()})
 
@@ -74,10 +88,61 @@ def test_phong_matches_numpy_oracle(scene_path, scene_cache, artifacts, figures)
     artifacts.add("oracle", expected)
     artifacts.error_image("error", error, TOLERANCE, compared)
     artifacts.add("dont_care", dont_care.astype(np.float32))
-    y, x = np.unravel_index(np.argmax(np.where(compared, error, -1.0)), error.shape)
-    assert worst <= TOLERANCE, (
-        f"{scene.name}: reference Phong differs from the float64 oracle by up to {worst:.3g} "
-        f"(> {TOLERANCE:g}) on {over} of {int(compared.sum())} compared pixels; worst at (x={x}, y={y}): "
-        f"reference {reference.colour[y, x].tolist()} oracle {expected[y, x].tolist()}; "
-        f"images in {artifacts.folder}")
+    y, x = np.unravel_index(np.argmax(np.where(compared, error - limit, -np.inf)), error.shape)
+    assert over == 0, (
+        f"{scene.name}: reference Phong differs from the float64 oracle by more than its limit on {over} of "
+        f"{int(compared.sum())} compared pixels (up to {worst:.3g}; {TOLERANCE:g} where no allowance); worst at "
+        f"(x={x}, y={y}), limit {limit[y, x]:.3g}: reference {reference.colour[y, x].tolist()} oracle "
+        f"{expected[y, x].tolist()}; images in {artifacts.folder}")
     assert compared.sum() > 0.5 * covered.sum(), f"{scene.name}: don't-care covers most of the object"
+    return reference, compared
+
+
+# The scenes whose spots a course's fade is tried on: one spot alone on a floor, and one
+# beside a directional and a point light (the fade of light 2 of three: the uniform arrays
+# are indexed by the light).
+SPOT_SCENES = ("spotlight-plane", "multi-light")
+COURSE_FADES = [name for name, f in SPOT_FALLOFFS.items() if not f.reference]
+# GLSL leaves acos's precision to the driver, and llvmpipe's is a polynomial: measured up to
+# 3.4e-5 rad off on [cos(25 degrees), 1] (a full-screen pass of acos(x) against float64).
+# A fade linear in the angle divides that by the band's width, so there (and that near its
+# edges) the reference may be off by it, times 2: the diffuse and specular it fades, each <= 1.
+ACOS_ERROR = 3.5e-5
+
+
+def _spot_angles(probe, light) -> np.ndarray:
+    """The angle in radians between ``light``'s spot direction and each pixel (eye space)."""
+    to_light = np.asarray(light.position[:3], dtype=np.float64) - probe.position.astype(np.float64)
+    to_light /= np.maximum(np.linalg.norm(to_light, axis=-1, keepdims=True), 1e-30)
+    direction = np.asarray(light.spot_direction, dtype=np.float64)
+    return np.arccos(np.clip(to_light @ -(direction / np.linalg.norm(direction)), -1.0, 1.0))
+
+
+@pytest.mark.parametrize("falloff", COURSE_FADES)
+@pytest.mark.parametrize("name", SPOT_SCENES)
+def test_phong_fades_a_course_s_spot_as_the_numpy_model(name, falloff, scene_cache, artifacts, figures):
+    """The reference given a course's fall-off (model/spots.py's GLSL, written into it by
+    io/shaders.py) draws the fade that the model's NumPy gives, pixel by pixel; and the fade
+    is really there: pixels between the cones, and pixels where the render differs from
+    OpenGL's spot by far more than the tolerance."""
+    path = next(p for p in list_scenes() if p.stem == name)
+    scene = scene_cache.scene(path)
+    model = SPOT_FALLOFFS[falloff]
+    lights = tuple(course_spot(model, light) if light.kind == "spot" else light for light in scene.lighting.lights)
+    spot = next(light for light in lights if light.kind == "spot")
+    key = scene_cache.register(f"{name}+{falloff}", replace(scene, name=f"{name}+{falloff}",
+                                                            lighting=replace(scene.lighting, lights=lights)))
+    angle = _spot_angles(scene_cache.probe(path), spot)
+    outer, inner = np.radians(spot.spot_cutoff), np.radians(inner_cutoff(spot))
+    allowance = 0.0
+    if "acos(" in model.glsl:
+        near_band = (angle > inner - 2 * ACOS_ERROR) & (angle < outer + 2 * ACOS_ERROR)
+        allowance = np.where(near_band, 2 * ACOS_ERROR / (outer - inner), 0.0)
+    reference, compared = compare_with_oracle(key, scene_cache, artifacts, figures, "numpy-phong-fades", allowance)
+
+    opengl = scene_cache.reference(path, "phong")
+    differs = np.abs(reference.colour.astype(np.float64) - opengl.colour).max(axis=-1) > 100 * TOLERANCE
+    assert (differs & compared).sum() > 100, f"{name}+{falloff}: drawn as OpenGL's spot"
+    if model.inner_cone:
+        between = int((compared & (angle > inner + 0.01) & (angle < outer - 0.01)).sum())
+        assert between > 100, f"{name}+{falloff}: only {between} compared pixels between the cones"
