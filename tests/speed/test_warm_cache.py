@@ -1,8 +1,10 @@
 """The scenes' warm state on disk: a session that starts from it grades exactly as one that computes it."""
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from grader.diagnose.submission import write_reference_submission
@@ -123,3 +125,25 @@ def test_the_stored_contract_and_pace_are_the_computed_ones(ctx, cache):
     warm_cache.store_pace(key, float("nan"))  # a value no measurement gives is a miss
     assert warm_cache.load_pace(key) is None
 
+
+def test_a_spot_s_fall_off_and_inner_cone_are_in_the_key(ctx, cache):
+    """A hard and a soft spot, or two inner cones, never share a cached reference image."""
+    session = GradingSession(ctx, repair_budget=0)
+    lighting = session.load_scene("spotlight-plane").lighting
+    spot = lighting.lights[0]
+    variants = [lighting] + [replace(lighting, lights=(replace(spot, **fade),)) for fade in (
+        {"spot_falloff": "hard-edge"},
+        {"spot_falloff": "smoothstep", "spot_inner_cutoff": 18.75},
+        {"spot_falloff": "smoothstep", "spot_inner_cutoff": 10.0},
+        {"spot_falloff": "linear-cosine", "spot_inner_cutoff": 18.75})]
+    states = [session.scene_state("spotlight-plane", lighting=v) for v in variants]
+    assert len({s.cache_key for s in states}) == len(variants)
+    drawn = [session.reference_render(s, "phong", "full") for s in states]
+    assert not any(image.timings.get("cached") for image in drawn)  # each drawn, none read from another's
+    for i, a in enumerate(drawn):
+        for b in drawn[i + 1:]:
+            assert np.abs(a.colour - b.colour).max() > 0.01
+    again = GradingSession(ctx, repair_budget=0)  # and each is read back as itself
+    for v, image in zip(variants, drawn):
+        read = again.reference_render(again.scene_state("spotlight-plane", lighting=v), "phong", "full")
+        assert read.timings.get("cached") and np.array_equal(read.colour, image.colour)
