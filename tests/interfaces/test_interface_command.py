@@ -101,3 +101,20 @@ def test_probing_goes_through_the_profile(tmp_path):
     assert checks["full"]["metrics"]["probe_renders"] > 0
     # ...and since the shader reads the attenuation, no probe may say it ignores it.
     assert all("attenuat" not in d["message"] for c in checks.values() for d in c["diagnoses"])
+
+
+def test_interface_shows_a_course_s_spot_fall_off_and_its_inner_cone():
+    """The model's name and formula, that its spot checks are graded and from which inner cone,
+    and the inner cone's own uniform in the table with its encoding."""
+    shaders = HERE / "shaders" / "courses" / "webglfundamentals-spot-soft" / "correct"
+    run = _glgrade("interface", LAB, shaders, "--interface", HERE / "profiles" / "webglfundamentals-spot-soft.toml")
+    assert run.returncode == 0, run.stdout + run.stderr
+    out = " ".join(run.stdout.split())  # rich wraps the long line
+    assert ("spot fall-off smoothstep: smoothstep(cos(cutoff), cos(inner), s); the reference draws the course's spots "
+            "fading so, and their checks are graded (between a scene's cutoff and its inner cone, 0.75 x the cutoff "
+            "where the scene gives none)") in out, run.stdout
+    row = next(line for line in run.stdout.splitlines() if "light.spot_inner_cutoff" in line)
+    assert "u_innerLimit" in row and "float (cosine)" in row and "ok (used)" in row, row
+    # OpenGL's own fall-off is the reference's: nothing to say about it.
+    plain = _glgrade("interface", LAB, HERE / "shaders" / "learnopengl" / "correct", "--interface", "learnopengl")
+    assert "spot fall-off" not in plain.stdout
