@@ -89,7 +89,8 @@ def test_what_the_interface_command_says_of_each_addition():
     assert any(line.startswith("assumes material.ambient = material.diffuse") for line in profile_lines(one, None))
     soft = load_profile(str(HERE / "profiles" / "learnopengl-spot-soft.toml"))
     assert uploaded_as(soft.binding("light.spot_inner_cutoff")) == "float (cosine)"
-    assert any(line.startswith("spot fall-off linear-cosine: clamp((s - cos(cutoff))") and "on no spot light" in line
+    assert any(line.startswith("spot fall-off linear-cosine: clamp((s - cos(cutoff))")
+               and "their checks are graded (between a scene's cutoff and its inner cone, 0.75 x" in line
                for line in profile_lines(soft, None))
     assert not any("fall-off" in line for line in profile_lines(typed, None))  # OpenGL's, the reference's
     # A compatibility context always has gl_NormalMatrix: the normals lab cannot withhold it.
