@@ -11,8 +11,9 @@ samplerCube side by side), a spot cone in radians, a spot's own fall-off (a hard
 linear ramp and a smoothstep between two cones, each drawn so by the reference and
 graded, and a wrong fade failing: the cones swapped, a hard edge at either cone), a
 material whose ambient colour is its diffuse one, a vec4 light position always read as a
-point, and a float's f suffix that GLSL ES 1.00 lacks.  The expected verdicts are what a reading of each shader says; every job
-is graded by one real worker process, as check and batch grade.
+point, and a float's f suffix that GLSL ES 1.00 lacks.  The expected verdicts are what a
+reading of each shader says; every job is graded by one real worker process, as check and
+batch grade.
 """
 from __future__ import annotations
 
@@ -169,6 +170,7 @@ def test_a_spot_fade_the_reference_draws_for_a_course_says_its_cones(graded):
         in said["hard-spot-exponent"][0]
     assert said["hard-spot"] == []  # exponent 0: OpenGL's spot is the course's as it is
 
+
 def test_a_wrong_fade_fails_saying_where_and_what(graded):
     """Each wrong fade fails with the difference it makes; the diagnosis of a hard edge at the
     inner cone names the outer cone, which that shader never reads."""
@@ -179,14 +181,16 @@ def test_a_wrong_fade_fails_saying_where_and_what(graded):
         failed = [c for c in graded[case].checks if not c.passed and c.id != "ambient"]
         assert failed and all("differs from the reference on " in c.message and c.metrics["max_error"] > 0.1
                               and f"; yours is {way} " in c.message for c in failed), (case, [c.message for c in failed])
-    ambient = graded["soft-spot-swapped"].checks[0]  # LearnOpenGL's fade multiplies the ambient too
-    assert ambient.id == "ambient" and "yours is brighter" in ambient.message, ambient.message
+    checks = {case: {c.id: c for c in graded[case].checks}
+              for case in ("soft-spot-swapped", "soft-spot-hard-edge", "hard-edge-diagnosed")}
+    ambient = checks["soft-spot-swapped"]["ambient"]  # LearnOpenGL's fade multiplies the ambient too
+    assert not ambient.passed and "yours is brighter" in ambient.message, ambient.message
     # The band is a ring between the cones: a hard edge at either cone is wrong there only, the
     # cones swapped wrong nearly everywhere the floor is lit or should be.
-    band = graded["soft-spot-hard-edge"].checks[1].metrics["bad_fraction"]
-    swapped = graded["soft-spot-swapped"].checks[1].metrics["bad_fraction"]
+    band = checks["soft-spot-hard-edge"]["diffuse"].metrics["bad_fraction"]
+    swapped = checks["soft-spot-swapped"]["diffuse"].metrics["bad_fraction"]
     assert 0.02 < band < 0.3 and swapped > 0.9, (band, swapped)
-    diffuse = {c.id: c for c in graded["hard-edge-diagnosed"].checks}["diffuse"]
+    diffuse = checks["hard-edge-diagnosed"]["diffuse"]
     assert not diffuse.passed and "does not change with the spot cutoff (light.outerCutOff)" in diffuse.message, \
         diffuse.message
 
