@@ -1,64 +1,122 @@
-"""GLSL's undefined ``pow`` given one value on every driver, before the text reaches it.
+"""GLSL's undefined built-in values given one value on every driver, before the text reaches it.
 
-GLSL leaves ``pow(x, y)`` undefined for x < 0, and for x = 0 with y <= 0, and drivers
-really differ there. llvmpipe, like GPUs, computes exp2(y * log2(x)): NaN for x < 0, and
-0 for x = 0 whatever y. softpipe calls C's ``powf``: (-0.5)^3 = -0.125, 0^0 = 1,
-0^-2 = inf. A spot factor taken before its cone test is then a failing check on one
-machine and a passing one on the other. So each call is made ``glgrade_pow``, which gives
-the grading renderer's values: NaN for x < 0, 0 for x = 0, ``pow`` for x > 0. On llvmpipe
-that is what ``pow`` already gives at run time, so the grade there is unchanged; only a
-literal exponent 0 with x < 0, which llvmpipe's compiler folds to 1, is NaN now
-(docs/oracles.md, "Across drivers").
+GLSL leaves some built-ins undefined for some arguments, and drivers really differ there:
+``pow(x, y)`` for x < 0 (llvmpipe, like GPUs, NaN; softpipe C's powf, (-0.5)^3 = -0.125)
+and for x = 0 (0, or 1 for 0^0), ``smoothstep(e0, e1, x)`` for e0 = e1 (0, or 1 where x >
+e0). A spot factor taken before its cone test is then a failing check on one machine and a
+passing one on the other. So each such call inside a function is made ``glgrade_<name>``
+(``BUILTINS``: one entry per built-in), which gives the grading renderer's values where GLSL
+gives none and the built-in's own everywhere else. On llvmpipe that is what the built-in
+already gives at run time, so the grade there is unchanged; only a literal pow exponent 0
+with x < 0, which llvmpipe's compiler folds to 1, is NaN now (docs/oracles.md, "Across
+drivers").
 
 Left as they are, because every driver already agrees on them:
 
-- a call whose exponent is 1, 2 or 4 as a literal or a ``const float`` of the file:
+- a pow whose exponent is 1, 2 or 4 as a literal or a ``const float`` of the file:
   compilers turn it into products (``pow(d, 2.0)`` is d * d on llvmpipe and softpipe
   alike, negative d included);
 - a call outside any function (a global constant's initialiser), which the compiler's
   front end folds the same way on every Mesa driver.
 
-The helper is written on the line where the first function using it begins, so every
-line keeps its number; a compile error naming ``glgrade_pow`` is read back as ``pow``
-(``plain_names``). A text the scan cannot place the helper in safely (the first such
-function inside an ``#if`` block) is handed over unchanged: the driver's own ``pow`` then.
+The helpers are written on the line where the first function using one begins, so every
+line keeps its number; a compile error naming a helper is read back with the built-in's
+name (``plain_names``). A text the scan cannot place the helpers in safely (the first such
+function inside an ``#if`` block) is handed over unchanged: the driver's own built-ins then.
 """
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
+from typing import Callable
 
-HELPER = "glgrade_pow"
-_CALL = re.compile(r"\bpow\s*\(")
 _NUMBER = re.compile(r"^[+]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:f|F|lf|LF)?$")
 _LOWERED_EXPONENTS = {1.0, 2.0, 4.0}
 _CONST = re.compile(r"\bconst\s+(?:(?:highp|mediump|lowp)\s+)?float\s+(\w+)\s*=\s*([^;,]+?)\s*;")
-_HELPER_TEXT = (
+_DOUBLES = re.compile(r"\b(?:double|dvec[234])\b")
+
+
+def _vector_forms(name: str, params: str, scalar_call: str) -> str:
+    """The vec2-vec4 overloads of a float helper, component by component."""
+    out = []
+    for n in (2, 3, 4):
+        args = params.format(t=f"vec{n}")
+        parts = ", ".join(scalar_call.format(c=c) for c in "xyzw"[:n])
+        out.append(f"vec{n} {name}({args}) {{ return vec{n}({parts}); }}")
+    return " ".join(out)
+
+
+@dataclass(frozen=True)
+class UndefinedBuiltin:
+    """A built-in whose value GLSL leaves undefined for some arguments, where drivers differ.
+
+    ``helper`` is GLSL on one line defining ``glgrade_<name>`` for every overload the
+    built-in has in float types, with the grading renderer's (llvmpipe's) values where GLSL
+    gives none; ``wraps(args, code, lowered)`` says whether a call needs it at all."""
+
+    name: str
+    arity: int
+    helper: str
+    wraps: Callable[[list[str], str, set[str]], bool]
+
+    @property
+    def defined_name(self) -> str:
+        return "glgrade_" + self.name
+
+
+# pow(x, y): undefined for x < 0, and for x = 0 with y <= 0. llvmpipe, like GPUs, computes
+# exp2(y * log2(x)): NaN for x < 0, 0 for x = 0 whatever y; softpipe calls C's powf:
+# (-0.5)^3 = -0.125, 0^0 = 1, 0^-2 = inf. Exponents 1, 2 and 4 (a literal or a const float)
+# every compiler turns into products, negative bases included: those calls stay.
+POW = UndefinedBuiltin(
+    "pow", 2,
     "float glgrade_pow(float glgrade_b, float glgrade_e) { if (glgrade_b < 0.0) { float glgrade_z = glgrade_b - glgrade_b; "
     "return glgrade_z / glgrade_z; } return glgrade_b == 0.0 ? 0.0 : pow(glgrade_b, glgrade_e); } "
-    + " ".join(f"vec{n} glgrade_pow(vec{n} glgrade_b, vec{n} glgrade_e) {{ return vec{n}("
-               + ", ".join(f"glgrade_pow(glgrade_b.{c}, glgrade_e.{c})" for c in "xyzw"[:n]) + "); }"
-               for n in (2, 3, 4))
-    + " ")
+    + _vector_forms("glgrade_pow", "{t} glgrade_b, {t} glgrade_e", "glgrade_pow(glgrade_b.{c}, glgrade_e.{c})"),
+    lambda args, code, lowered: not _is_lowered(args[1].strip(), lowered))
+
+# smoothstep(e0, e1, x): undefined for e0 >= e1. Both drivers follow the formula for e0 > e1
+# (a mirrored ramp, which courses use on purpose: smoothstep(outer, inner, cos)); at
+# e0 == e1, a division by zero, llvmpipe gives 0 and softpipe 1 where x > e0. Calls in a
+# text that uses doubles stay, so that no dvec overload goes missing.
+SMOOTHSTEP = UndefinedBuiltin(
+    "smoothstep", 3,
+    "float glgrade_smoothstep(float glgrade_e0, float glgrade_e1, float glgrade_x) { return glgrade_e0 == glgrade_e1 ? 0.0 "
+    ": smoothstep(glgrade_e0, glgrade_e1, glgrade_x); } "
+    + _vector_forms("glgrade_smoothstep", "{t} glgrade_e0, {t} glgrade_e1, {t} glgrade_x",
+                    "glgrade_smoothstep(glgrade_e0.{c}, glgrade_e1.{c}, glgrade_x.{c})") + " "
+    + " ".join(f"vec{n} glgrade_smoothstep(float glgrade_e0, float glgrade_e1, vec{n} glgrade_x) {{ return "
+               f"glgrade_e0 == glgrade_e1 ? vec{n}(0.0) : smoothstep(glgrade_e0, glgrade_e1, glgrade_x); }}"
+               for n in (2, 3, 4)),
+    lambda args, code, lowered: not _DOUBLES.search(code))
+
+BUILTINS = (POW, SMOOTHSTEP)
+_CALLS = {b.name: re.compile(rf"\b{b.name}\s*\(") for b in BUILTINS}
 
 
 def defined_text(text: str) -> str:
-    """``text`` with each ``pow`` that a driver may compute its own way made ``glgrade_pow``."""
-    if "pow" not in text:
+    """``text`` with each call a driver may compute its own way made its ``glgrade_`` helper."""
+    if not any(b.name in text for b in BUILTINS):
         return text
     code = _without_comments(text)
     layout = _Layout(code)
     lowered = {m.group(1) for m in _CONST.finditer(code) if _is_lowered(m.group(2), ())}
-    wrapped = [m.start() for m in _CALL.finditer(code) if _needs_definition(code, m, layout, lowered)]
+    wrapped: dict[int, UndefinedBuiltin] = {}
+    for builtin in BUILTINS:
+        for m in _CALLS[builtin.name].finditer(code):
+            if _needs_definition(code, m, layout, lowered, builtin):
+                wrapped[m.start()] = builtin
     if not wrapped:
         return text
     at = layout.helper_position(min(wrapped))
     if at is None:
         return text
+    helpers = "".join(b.helper + " " for b in BUILTINS if b in wrapped.values())
     out, last = [], 0
-    for pos in sorted(set(wrapped + [at])):
+    for pos in sorted(set(wrapped) | {at}):
         out.append(text[last:pos])
         if pos == at:
-            out.append(_HELPER_TEXT)
+            out.append(helpers)
         if pos in wrapped:
             out.append("glgrade_")
         last = pos
@@ -67,18 +125,20 @@ def defined_text(text: str) -> str:
 
 
 def plain_names(log: str) -> str:
-    """A driver's log with the helper's name read back as the student's ``pow``."""
-    return log.replace(HELPER, "pow")
+    """A driver's log with the helpers' names read back as the student's built-ins."""
+    for builtin in BUILTINS:
+        log = log.replace(builtin.defined_name, builtin.name)
+    return log
 
 
-def _needs_definition(code: str, match: re.Match, layout: "_Layout", lowered: set[str]) -> bool:
+def _needs_definition(code: str, match: re.Match, layout: "_Layout", lowered: set[str],
+                      builtin: UndefinedBuiltin) -> bool:
     args = _arguments(code, match.end())
-    if args is None or len(args) != 2:
+    if args is None or len(args) != builtin.arity:
         return False  # not a call glgrade can read: the compiler says what it is
     if layout.depth_at(match.start()) == 0 and not layout.in_directive(match.start()):
-        return False  # a global initialiser
-    exponent = args[1].strip()
-    return not _is_lowered(exponent, lowered)
+        return False  # a global initialiser: Mesa's front end folds it alike on every driver
+    return builtin.wraps(args, code, lowered)
 
 
 def _is_lowered(exponent: str, lowered) -> bool:

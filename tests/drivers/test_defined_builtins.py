@@ -1,4 +1,5 @@
-"""GLSL's undefined pow given the grading renderer's values on every driver (grader/gl/defined.py).
+"""GLSL's undefined pow and smoothstep given the grading renderer's values on every driver
+(grader/gl/defined.py).
 
 The values are drawn, not assumed: the same little program is drawn on llvmpipe here and on
 softpipe in a child process, once as the driver gets it from glgrade and once as written.
@@ -21,10 +22,27 @@ from grader.model.shader import ShaderSource
 ROOT = Path(__file__).resolve().parents[2]
 
 # Each expression with a = -0.5, z = 0 and e = 3 from uniforms, so no compiler folds them.
-EXPRESSIONS = ["pow(a, e)", "pow(a, 2.5)", "pow(a, -1.0)", "pow(z, z)", "pow(z, -e)", "pow(z, e)",
+POWS = ["pow(a, e)", "pow(a, 2.5)", "pow(a, -1.0)", "pow(z, z)", "pow(z, -e)", "pow(z, e)",
                "pow(-a, e)", "pow(a, 2.0)", "pow(a, TWO)", "pow(a, 1.0)", "pow(a, 4.0)",
                "pow(vec3(a, z, -a), vec3(e)).x", "pow(vec3(a, z, -a), vec3(e)).y", "pow(vec3(a, z, -a), vec3(e)).z"]
-FRAGMENT = ("#version 330 core\nuniform float a; uniform float z; uniform float e; uniform int k;\n"
+# smoothstep's edges equal (undefined: llvmpipe 0, softpipe 1 above the edge), reversed (the
+# formula on both: a mirrored ramp, as courses write smoothstep(outer, inner, cos)) and in order.
+SMOOTHSTEPS = ["smoothstep(z, z, a)", "smoothstep(z, z, e)", "smoothstep(e, e, e)", "smoothstep(z, e, -a)",
+               "smoothstep(e, z, -a)", "smoothstep(vec2(z, a), vec2(z, e), vec2(e)).x",
+               "smoothstep(vec2(z, a), vec2(z, e), vec2(e)).y", "smoothstep(z, z, vec3(e)).z", "smoothstep(a, e, vec3(e)).z"]
+# Other built-ins at undefined or extreme arguments (b = 2): the drivers already agree on
+# these, and the suite shows that they still do.
+OTHERS = ["a / z", "z / z", "-a / z", "normalize(vec3(z)).x", "inversesqrt(z)", "inversesqrt(a)", "log(a)",
+          "log(z)", "log2(a)", "sqrt(a)", "asin(b)", "acos(b)", "atan(z, z)", "atan(z, a)", "mod(e, z)",
+          "clamp(e, b, a)", "exp(1000.0 * e)", "min(z / z, e)", "max(z / z, e)", "min(e, z / z)", "max(e, z / z)",
+          "clamp(z / z, 0.0, 1.0)", "step(z / z, e)", "float(int(z / z))", "float(int(1e20 * e))",
+          "mix(a, e, z / z)", "float(z / z == z / z)", "float(isnan(z / z))", "length(vec3(z))",
+          "normalize(vec3(a, z, z)).x", "fract(1e20 * e)", "float(uint(a))", "sign(z / z)", "abs(z / z)",
+          "float((z / z) > 0.0)", "float((z / z) < 0.0)", "z * (a / z)",
+          "refract(vec3(1, 0, 0), vec3(0, 1, 0), b).x", "float(min(0, int(a / z)))", "tan(1.5707964)",
+          "cosh(1000.0)", "atanh(b)", "acosh(a)", "degrees(a / z)", "floor(z / z)"]
+EXPRESSIONS = POWS + SMOOTHSTEPS + OTHERS
+FRAGMENT = ("#version 330 core\nuniform float a; uniform float z; uniform float e; uniform float b; uniform int k;\n"
             "const float TWO = 2.0;\nout vec4 colour;\nvoid main() {\n    float r = -7.0;\n"
             + "".join(f"    if (k == {i}) r = {x};\n" for i, x in enumerate(EXPRESSIONS))
             + "    colour = vec4(r);\n}\n")
@@ -34,7 +52,7 @@ DRAW = """
 import json, sys
 import numpy as np, moderngl
 sys.path.insert(0, sys.argv[1])
-from tests.drivers.test_defined_pow import values
+from tests.drivers.test_defined_builtins import values
 ctx = moderngl.create_context(standalone=True, backend="egl")
 print(json.dumps({"renderer": ctx.info["GL_RENDERER"], "defined": values(ctx, True), "as_written": values(ctx, False)}))
 """
@@ -46,7 +64,7 @@ def values(ctx, defined: bool) -> list[float | None]:
         program = build_program(ctx, ShaderSource("vertex", VERTEX, "t.vert"), ShaderSource("fragment", FRAGMENT, "t.frag"))
     else:
         program = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT)
-    program["a"].value, program["z"].value, program["e"].value = -0.5, 0.0, 3.0
+    program["a"].value, program["z"].value, program["e"].value, program["b"].value = -0.5, 0.0, 3.0, 2.0
     vbo = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], "f4").tobytes())
     vao = ctx.vertex_array(program, [(vbo, "2f", "p")])
     fbo = ctx.framebuffer([ctx.renderbuffer((1, 1), 4, dtype="f4")])
@@ -71,9 +89,28 @@ def test_the_undefined_cases_get_the_grading_renderers_values(ctx):
     # Exponents compilers turn into products keep their products, negative bases included.
     assert got["pow(a, 2.0)"] == got["pow(a, TWO)"] == pytest.approx(0.25)
     assert got["pow(a, 1.0)"] == -0.5 and got["pow(a, 4.0)"] == pytest.approx(0.0625)
-    assert [got[x] for x in EXPRESSIONS[-3:]] == [None, 0.0, pytest.approx(0.125)]
+    assert [got[x] for x in POWS[-3:]] == [None, 0.0, pytest.approx(0.125)]
     # On llvmpipe that is what pow gives anyway: the grade there does not move.
-    assert values(ctx, False) == values(ctx, True)
+    assert values(ctx, False)[:len(POWS)] == values(ctx, True)[:len(POWS)]
+
+
+def test_smoothstep_with_equal_edges_is_0_and_every_other_call_its_formula(ctx):
+    got = dict(zip(EXPRESSIONS, values(ctx, True)))
+    assert [got[x] for x in SMOOTHSTEPS[:3]] == [0.0, 0.0, 0.0]
+    assert got["smoothstep(z, e, -a)"] == pytest.approx(0.0740741, abs=1e-6)  # t = 1/6: t^2 (3 - 2t)
+    assert got["smoothstep(e, z, -a)"] == pytest.approx(1 - 0.0740741, abs=1e-6)  # reversed edges: mirrored
+    assert [got[x] for x in SMOOTHSTEPS[5:]] == [0.0, 1.0, 0.0, 1.0]
+
+
+def test_smoothstep_calls_become_the_helper_on_their_own_lines_and_doubles_stay_the_drivers():
+    text = ("#version 400 core\nout vec4 c;\nuniform float e;\nfloat f(float s) {\n"
+            "    return smoothstep(0.2, e, s) * pow(s, e);\n}\nvoid main() { c = vec4(f(e)); }\n")
+    out = defined_text(text)
+    assert out.count("\n") == text.count("\n")
+    assert out.splitlines()[3].startswith("float glgrade_pow(") and "glgrade_smoothstep(vec3" in out.splitlines()[3]
+    assert out.splitlines()[4] == "    return glgrade_smoothstep(0.2, e, s) * glgrade_pow(s, e);"
+    with_doubles = text.replace("uniform float e;", "uniform double e;")
+    assert "    return smoothstep(0.2, e, s) * glgrade_pow(s, e);" in defined_text(with_doubles)
 
 
 @pytest.mark.slow
@@ -88,6 +125,8 @@ def test_softpipe_draws_the_same_values_through_glgrade_and_its_own_without(ctx)
     # Without it softpipe computes C's powf: (-0.5)^3 = -0.125, 0^0 = 1, 0^-3 = inf.
     as_written = dict(zip(EXPRESSIONS, soft["as_written"]))
     assert as_written["pow(a, e)"] == -0.125 and as_written["pow(z, z)"] == 1.0 and as_written["pow(z, -e)"] == float("inf")
+    # and a ramp that jumps to 1 at equal edges, where llvmpipe gives 0 or nothing at all.
+    assert as_written["smoothstep(z, z, e)"] == 1.0
 
 
 def test_every_line_keeps_its_number_and_only_calls_inside_functions_change():
