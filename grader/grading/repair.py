@@ -109,7 +109,7 @@ class RepairSearch:
 
         def named(edit: Edit) -> bool:
             """Whether the edit undoes a mistake the catalogue or behaviour named."""
-            return any(confirms(edit, h, ops[edit.operator].undoes) for h in hints)
+            return any(_points_to(edit, h, ops[edit.operator]) for h in hints)
 
         out = SearchOutcome(program, True, candidates=len(ranked))
         everything = frozenset(t.check.id for t in failing)
@@ -209,7 +209,7 @@ class RepairSearch:
                 fail_back = sum(i in back[term] for term in fail_terms) / max(1, len(fail_terms))
                 clear = sum(any(w in text for w in TERM_WORDS[term]) for term in pass_terms) / max(1, len(pass_terms))
                 clear_back = sum(i in back[term] for term in pass_terms) / max(1, len(pass_terms))
-                hinted = any(confirms(edit, h, op.undoes) for h in hints)
+                hinted = any(_points_to(edit, h, op) for h in hints)
                 # An edit that brings in a failing term's own input (material.diffuse for a failing diffuse)
                 towards = any(w in edit.after.lower() and w not in edit.before.lower()
                               for term in fail_terms for w in TERM_WORDS.get(term, ()))
@@ -373,6 +373,26 @@ class RepairSearch:
         return a.passes != everything and b.passes != everything
 
 
+def _points_to(edit: Edit, hint: str, op) -> bool:
+    """Whether an edit undoes a mistake the evidence points to (its family, or the mistake an
+    operator with no catalogue entry names)."""
+    return confirms(edit, hint, op.undoes) or (op.names is not None and op.names[0] == hint)
+
+
+def scene_hints(group: Sequence[Target]) -> set[str]:
+    """Mistakes the scenes alone point to, used to order the search and nothing else (a name is
+    said only when its edit is verified): every failing check lit by a directional light while a
+    check lit by positional lights only passes reads as a directional light taken for a point."""
+    def directional(t: Target) -> set[bool]:
+        return {light.position[3] == 0.0 for light in t.state.scene.lighting.lights}
+
+    failing = [t for t in group if not t.passed]
+    if failing and all(True in directional(t) for t in failing) \
+            and any(directional(t) == {False} for t in group if t.passed):
+        return {"directional-light-as-point"}
+    return set()
+
+
 # -- what the student reads ------------------------------------------------------------------
 
 SEARCHED = ("lighting", "geometry", "nan-output")
@@ -397,7 +417,7 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
     for program in dict.fromkeys(targets[c].check.program for c in failing):
         group = [t for t in targets.values() if t.check.program == program and not t.check.hidden
                  and (t.passed or t.check.id in failing)]
-        hints = {d.id for t in group for d in t.diagnoses}
+        hints = {d.id for t in group for d in t.diagnoses} | scene_hints(group)
         own = profile.for_program(program)
         search = RepairSearch(session.ctx, own, originals[program], max(0.0, deadline - time.perf_counter()))
         outcome = search.run(program, group, hints)
@@ -411,6 +431,14 @@ def verify_causes(session, lab, profile, results: list, targets: dict, originals
             notes.append(say("repair search: {file} could not be parsed, so the causes named for {program} are the "
                              "catalogue's and behaviour's, not verified by an edit", file=outcome.parse_error,
                              program=program))
+        unsolved = [t.check.id for t in group if t.check.id in failing
+                    and not any(t.check.id in trial.passes for trial in outcome.solution)]
+        if outcome.parsed and outcome.out_of_budget and unsolved:
+            # Silence about the cause is then the clock's, not a finding: say so, and how to look further.
+            notes.append(say("repair search: its {budget:g} s ran out after {tried} of {candidates} edits of {program}, "
+                             "before one made {checks} pass, so no cause is named there; a longer --repair-budget "
+                             "looks further", budget=budget_s, tried=outcome.tried,
+                             candidates=outcome.candidates, program=program, checks=", ".join(unsolved)))
     out = []
     for r in results:
         if r.id in hidden:

@@ -101,6 +101,42 @@ def test_directional_light_treated_as_point_is_named(grading, lighting_terms, tm
         assert "directional light" in c.message
 
 
+def test_the_scenes_put_a_directional_light_taken_for_a_point_among_the_first_edits(grading, lighting_terms, tmp_path):
+    # Every failing check is lit by a directional light and the point-lit one passes: the edit
+    # that makes the light vector w-aware is among the edits tried whatever the clock says
+    # (repair.MIN_TRIALS), so a loaded machine still finds it.
+    folder, line = _slip(tmp_path, """        if (lt.position.w == 0.0) {
+            L = normalize(lt.position.xyz);
+        } else {
+            vec3 d = lt.position.xyz / lt.position.w - vPos;
+            float dist = length(d);
+            L = d / dist;
+            attenuation""", """        vec3 d = lt.position.xyz - vPos;
+        float dist = length(d);
+        L = d / dist;
+        if (lt.position.w != 0.0) {
+            attenuation""")
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=1e-9), folder)
+    failing = _failing(result)
+    assert failing and {c.id for c in failing} >= {"diffuse", "sum-directional"}
+    assert "sum-point" not in {c.id for c in failing}
+    for c in failing:
+        assert c.repairs and c.repairs[0].line == line and c.repairs[0].operator == "directional-light", c.message
+        assert c.metrics["repair_tried"] <= 13
+
+
+def test_a_search_out_of_time_says_so_rather_than_leaving_the_cause_unexplained(grading, lighting_terms, tmp_path):
+    folder, _ = _slip(tmp_path, "float nh = max(dot(N, H), 0.0);", "float nh = max(dot(N, H), 0.0) * 0.8 + 0.1;")
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=1e-9), folder)
+    unsolved = [c.id for c in _failing(result) if not c.repairs]
+    assert unsolved
+    said = [n for n in result.skipped if "ran out" in n]
+    assert len(said) == 1 and "--repair-budget" in said[0] and all(c in said[0] for c in unsolved), result.skipped
+    # With the time to try every edit, the same search ends on its trial count, and says nothing of time.
+    result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET), folder)
+    assert not [n for n in result.skipped if "ran out" in n]
+
+
 def test_gamma_on_the_output_is_not_called_a_shininess_mistake(grading, lighting_terms, tmp_path):
     folder, line = _slip(tmp_path, "    colour = vec4(min(max(sum, vec3(0.0)), vec3(1.0)), material.diffuse.a);\n",
                          "    colour = vec4(min(max(sum, vec3(0.0)), vec3(1.0)), material.diffuse.a);\n"
