@@ -28,6 +28,7 @@ from ..model.shader import ShaderSource
 from ..model.text import printable
 from ..model.verdicts import VerdictKind
 from .defined import defined_text, plain_names
+from .precision import full_precision_text
 
 _STAGE_HEADINGS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geometry_shader": "geometry"}
 # moderngl's include trigger; "# include" is the same directive to the GLSL preprocessor.
@@ -262,9 +263,10 @@ def _code_part(line: str) -> str:
 
 
 def driver_text(text: str) -> str:
-    """Shader text as the driver gets it: moderngl's own #include handling disarmed, and
-    GLSL's undefined ``pow`` given one value on every driver (gl/defined.py)."""
-    return defined_text(_MODERNGL_INCLUDE.sub("# ", text))
+    """Shader text as the driver gets it: moderngl's own #include handling disarmed, GLSL's
+    undefined built-in values given one value on every driver (gl/defined.py), and GLSL ES's
+    lower precisions computed at full precision (gl/precision.py)."""
+    return full_precision_text(defined_text(_MODERNGL_INCLUDE.sub("# ", text)))
 
 
 def build_program(ctx, vertex: ShaderSource, fragment: ShaderSource, program: str | None = None):

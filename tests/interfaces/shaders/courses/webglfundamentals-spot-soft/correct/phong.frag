@@ -1,6 +1,4 @@
-precision highp float;
-// (highp: a fade a few degrees wide is steep in the cosine, and mediump's rounding of it,
-// which Mesa's llvmpipe honours, shows at 7/255 in the band)
+precision mediump float;
 
 // A spot that fades between two limits, both cosines of half angles ("dot space"): fully
 // lit inside the inner limit, dark outside the outer one, a smoothstep between them.

@@ -1,6 +1,4 @@
-precision highp float;
-// (highp: a fade a few degrees wide is steep in the cosine, and mediump's rounding of it,
-// which Mesa's llvmpipe honours, shows at 7/255 in the band)
+precision mediump float;
 
 // The slip: the spot cut off at the outer limit with no fade, as the article's first
 // version does; the inner limit is declared and never read.
