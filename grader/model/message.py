@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import string
 from dataclasses import dataclass, field
+from functools import cached_property
 from types import MappingProxyType
 from typing import Any, Callable, Mapping, Optional
 
@@ -58,8 +59,11 @@ class Message:
     def __hash__(self) -> int:
         return hash((self.id, tuple(sorted(self.params.items())), self.plural, self.parts, self.sep))
 
-    @property
+    @cached_property
     def english(self) -> str:
+        # Kept once said: a message is frozen, parameters and parts included, so its English
+        # never changes, and every result made of it (a replace, a decoded copy) asks for it
+        # again to check its text (split); a batch of 32 rendered about 1 400 of them twice.
         return render(self, ENGLISH)
 
     def __str__(self) -> str:

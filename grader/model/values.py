@@ -7,8 +7,9 @@ such values, so that neither has to import the other for them.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Any, Mapping, Optional
+from typing import Any, Optional
 
 # Every NaN in a result is this one object.  Python compares containers by
 # identity before equality, so two results holding "not measured" compare
@@ -24,6 +25,16 @@ def plain(value: Any) -> Any:
 
     This is the canonical form the JSON codec maps one to one onto strict JSON.
     """
+    # The exact built-in types first: most values of a result are, and the chain below would
+    # give each of them the same answer after up to seven tests (a batch of 32 made 60 000
+    # calls, 0.36 s of CPU).  A subclass (bool of int, a str enum) still takes the chain.
+    kind = type(value)
+    if kind is float:
+        return NOT_MEASURED if value != value else value
+    if kind is int:
+        return value
+    if kind is str:
+        return _INFINITIES.get(value, value)
     if isinstance(value, Mapping):
         return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
