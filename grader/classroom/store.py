@@ -38,7 +38,7 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Iterator, Optional
@@ -420,10 +420,12 @@ class Store:
         # The grader failed: regraded on the next run whatever changed.  A lab error is 'done' for the
         # lab it was graded with (lab_sha256), and the batch grades it again once the lab changes.
         status = "failed" if any(kind_of(v.id).fault is Fault.GRADER for v in result.errors) else "done"
-        # image paths are kept relative to the batch folder, so the folder can move
-        stored = replace(result, checks=[replace(c, images={k: self._relative(v) for k, v in c.images.items()})
-                                         for c in result.checks])
-        d = stored.to_dict(images=True)
+        # image paths are kept relative to the batch folder, so the folder can move; changed in the
+        # result's JSON form, not by remaking every CheckResult (which canonicalised each check and
+        # said its messages again: a third of the coordinator's storing time, for the same JSON)
+        d = result.to_dict(images=True)
+        for c in d["checks"]:
+            c["images"] = {k: self._relative(v) for k, v in c["images"].items()}
         result_json = dumps(d)
         with self.transaction() as conn:
             attempt = conn.execute("SELECT COALESCE(MAX(attempt), 0) + 1 FROM submissions WHERE lab = ? AND student = ?",
