@@ -47,11 +47,19 @@ STARTUP_TIMEOUT_S = 60.0
 class JobOutcome:
     result: Optional[SubmissionResult] = None
     checks: list[CheckResult] = field(default_factory=list)
+    # The checks as the worker streamed them, still JSON: read only when the job ends without
+    # its result (finished_checks), since a result carries every check again (decoding each
+    # streamed one as it came was 288 decodes a class of 32 never used).
+    streamed: list[dict] = field(default_factory=list)
     verdict: Optional[Verdict] = None  # what ended the job early (a RUN-phase kind)
     submission_error: Optional[str] = None
     attempts: int = 1
     first_failure: Optional[str] = None  # what ended the first attempt, when a second was made
     first_failure_text: object = None  # the same as a message (model/message.py), where it is one
+
+    def finished_checks(self) -> list[CheckResult]:
+        """The checks that finished before the job ended."""
+        return self.checks + [check_from_dict(d) for d in self.streamed]
 
     @property
     def retryable(self) -> bool:
@@ -300,7 +308,7 @@ class WorkerProcess:
                 return outcome
             kind = msg.get("type")
             if kind == "check":
-                outcome.checks.append(check_from_dict(msg["check"]))
+                outcome.streamed.append(msg["check"])
             elif kind == "result":
                 outcome.result = SubmissionResult.from_dict(msg["result"])
                 self._idle = True
@@ -371,7 +379,7 @@ def outcome_to_result(request: GradingRequest, outcome: JobOutcome, *, renderer:
     from .. import __version__
 
     checks = request.checks
-    done = {c.id: c for c in outcome.checks}
+    done = {c.id: c for c in outcome.finished_checks()}
     verdict = outcome.verdict or Verdict(VerdictKind.CRASH, "no result")
     results = [done.get(spec.id) or CheckResult.of(spec, passed=False, message=say("not graded: {why}", why=verdict.text or verdict.message))
                for spec in checks]
