@@ -305,8 +305,15 @@ def run_batch(
         t_grade = time.monotonic()
         # The class report's plotting library, imported beside the grading rather than after
         # it: 0.3-0.5 s of every batch command, most of it hidden in the workers' waits
-        # (a class of 32: the whole command 3.9-5.4 s -> 3.8-4.4 s).
-        threading.Thread(target=_import_for_exports, name="import-plotting", daemon=True).start()
+        # (a class of 32: the whole command 3.9-5.4 s -> 3.8-4.4 s).  Then the class's similar
+        # pairs, which read only the safe copies (written above, read-only from here on): found
+        # while the workers grade instead of after them (0.4-0.6 s of CPU on the failing class
+        # of 32), for the students the export will list, which it checks before using them.
+        class_students = sorted({r.student for r in store.latest_all(lab.id)} | {it.student for it in todo})
+        early: dict = {}
+        prepare = threading.Thread(target=_prepare_exports, args=(early, out_dir / "work", class_students, lab),
+                                   name="prepare-exports", daemon=True)
+        prepare.start()
         if progress is not None:
             progress.start(lab.id, len(todo))
         try:
@@ -321,16 +328,22 @@ def run_batch(
             if progress is not None:
                 progress.stop()
         summary.grading_s = time.monotonic() - t_grade
-        summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=request.include_hidden)
+        prepare.join()
+        summary.exports = export_batch(out_dir, lab.id, store=store, lab=lab, include_hidden=request.include_hidden,
+                                       similar=early.get("similar"))
         summary.latest = store.latest_all(lab.id)
         summary.lab_errors = sum(r.lab_at_fault for r in summary.latest)
     summary.elapsed_s = time.monotonic() - t_start
     return summary
 
 
-def _import_for_exports() -> None:
+def _prepare_exports(into: dict, work: Path, students: list[str], lab: LabSpec) -> None:
     class_report.import_plotting()  # first: copydetect's own import needs matplotlib
     import_detector()
+    try:
+        into["similar"] = (tuple(students), class_similarity(work, students, lab))
+    except Exception:  # noqa: BLE001 - the export finds them again, and says what went wrong there
+        pass
 
 
 def _listed(ids: list[str], limit: int = 8) -> str:
@@ -456,8 +469,11 @@ def _stored_lab(store: Store, lab_id: str) -> Optional[LabSpec]:
 
 def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Optional[Store] = None,
                  lab: Optional[LabSpec] = None, include_hidden: Optional[bool] = None,
-                 feedback: bool = True) -> dict[str, Path]:
-    """Write DIR's exports from its database (no grading): grades.csv, feedback/, class-report.html."""
+                 feedback: bool = True, similar: Optional[tuple] = None) -> dict[str, Path]:
+    """Write DIR's exports from its database (no grading): grades.csv, feedback/, class-report.html.
+
+    ``similar``: (students, class_similarity's pairs of them) found before, used when those are
+    the students exported, in their order (by id), else found again."""
     from ..report.class_report import write_class_report
     from ..report.html import write_html
     from ..report.sinks import sink
@@ -503,7 +519,12 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             paths["feedback"] = folder
         # Every pair of the class, on the files as submitted (their safe copies); grades.csv is not
         # touched by it.  None (no section) without the `teacher` extra's copydetect.
-        similar = class_similarity(out_dir / "work", [s for s, _ in results], lab) if lab is not None else None
+        students = [s for s, _ in results]
+        # The very students in the very order (the order gives the normalised names their letters)
+        if similar is not None and similar[0] == tuple(students) and lab is not None:
+            similar = similar[1]
+        else:
+            similar = class_similarity(out_dir / "work", students, lab) if lab is not None else None
         paths["class_report"] = _atomic(
             out_dir / "class-report.html",
             lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
