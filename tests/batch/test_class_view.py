@@ -177,3 +177,42 @@ def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(gradi
     ann = (tmp_path / "feedback" / "ann.html").read_text()
     assert '<html lang="cs">' in ann and "Kontroly" in ann and "Ann Novák" in ann
     assert '<html lang="en">' in (tmp_path / "class-report.html").read_text()
+
+
+def test_similar_pairs_found_before_the_export_are_used_only_for_the_students_it_lists(grading, tmp_path):
+    """A batch finds the pairs while its workers grade (classroom/batch.py) and hands them to the
+    export with the students they were found for; any other students, or another order, and the
+    export finds them again from the safe copies."""
+    from grader.classroom.batch import export_batch
+    from grader.classroom.similarity import class_similarity
+    from grader.classroom.store import Store
+
+    from .similar_class import independent_files, near_copy
+
+    lab = find_lab("lighting-terms")
+    files = {"ann": independent_files(3), "ben": independent_files(4), "dan": near_copy(independent_files(3), 7)}
+    with Store(tmp_path / "results.sqlite") as store:
+        for student, texts in files.items():
+            folder = tmp_path / "work" / student
+            folder.mkdir(parents=True)
+            for name, text in texts.items():
+                (folder / name).write_text(text)
+            store.record(student=student, lab=lab.id, files_sha256=student, include_hidden=False,
+                         result=grading.grade(GradingRequest.of(lab, seed=0), folder),
+                         started_at="2026-01-01T00:00:00+00:00")
+
+        def similar_section(**kw) -> str:
+            export_batch(tmp_path, lab.id, store=store, lab=lab, feedback=False, **kw)
+            page = (tmp_path / "class-report.html").read_text()
+            return page[page.index('<section id="similar">'):].split("</section>")[0]
+
+        found_after = similar_section()
+        assert found_after.count("<details>") == 1  # ann and dan
+        students = ("ann", "ben", "dan")
+        early = class_similarity(tmp_path / "work", list(students), lab)
+        assert similar_section(similar=(students, early)) == found_after
+        # pairs given for these very students are what the report shows (here: none) ...
+        assert "<details>" not in similar_section(similar=(students, []))
+        # ... and for other students, or in another order, they are found again
+        assert similar_section(similar=(("ann", "ben"), [])) == found_after
+        assert similar_section(similar=(("dan", "ben", "ann"), [])) == found_after
