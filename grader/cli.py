@@ -27,7 +27,25 @@ def _fail(message: str) -> None:
 
 
 class _Group(click.Group):
-    """Turns the grader's own errors into exit code 2 with a one-line message."""
+    """Turns the grader's own errors into exit code 2 with a one-line message; a command of
+    ``lazy`` (name -> its module under grader/commands/ and its name there) is imported when
+    first asked for."""
+
+    lazy: dict[str, tuple[str, str]] = {}
+
+    def list_commands(self, ctx):
+        return sorted({*self.commands, *self.lazy})
+
+    def get_command(self, ctx, name):
+        if name not in self.commands and name in self.lazy:
+            import importlib
+
+            module, attr = self.lazy[name]
+            command = getattr(importlib.import_module(f"{__package__}.commands.{module}"), attr)
+            if command.name != name:  # a renamed command would be listed under a name that fails
+                raise click.UsageError(f"glgrade's own command table is wrong: {name!r} is {command.name!r}")
+            self.add_command(command)
+        return super().get_command(ctx, name)
 
     def invoke(self, ctx):
         try:
@@ -280,28 +298,22 @@ def submit_command(lab, submission, output, options) -> None:
     sys.exit(EXIT_PASS if result.passed else EXIT_FAIL)
 
 
-from .commands.batch import batch_command, export_command  # noqa: E402
-from .commands.course import init_command, validate_command  # noqa: E402
-from .commands.deploy import gradescope_package_command  # noqa: E402
-from .commands.doctor import doctor_command  # noqa: E402
-from .commands.render import render_command  # noqa: E402
-from .commands.platforms import gradescope_command, prairielearn_command  # noqa: E402
-from .commands.interface import interface_command  # noqa: E402
-
-main.add_command(render_command)
-main.add_command(batch_command)
-main.add_command(interface_command)
-main.add_command(export_command)
-main.add_command(gradescope_command)
-main.add_command(prairielearn_command)
-main.add_command(gradescope_package_command)
-main.add_command(init_command)
-main.add_command(validate_command)
-main.add_command(doctor_command)
-
-from .commands.bench import bench_command  # noqa: E402
-
-main.add_command(bench_command)
+# The commands of grader/commands/, each imported when it is asked for (its name, or the list
+# that --help shows): `glgrade check`, whose parent runs beside its worker's start, imported all
+# eight modules before (classroom/platforms.py and the course templates among them) for nothing.
+_Group.lazy.update({
+    "render": ("render", "render_command"),
+    "batch": ("batch", "batch_command"),
+    "interface": ("interface", "interface_command"),
+    "export": ("batch", "export_command"),
+    "gradescope": ("platforms", "gradescope_command"),
+    "prairielearn": ("platforms", "prairielearn_command"),
+    "gradescope-package": ("deploy", "gradescope_package_command"),
+    "init": ("course", "init_command"),
+    "validate": ("course", "validate_command"),
+    "doctor": ("doctor", "doctor_command"),
+    "bench": ("bench", "bench_command"),
+})
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -31,3 +31,22 @@ def test_no_search_no_search_module():
     run = subprocess.run([sys.executable, "-c", CODE, str(ROOT), str(passing), str(failing)],
                          capture_output=True, text=True, timeout=300, env=os.environ.copy())
     assert run.stdout.split() == ["True", "True", "False", "False"], run.stderr[-2000:]
+
+
+CLI_CODE = """
+import sys
+sys.path.insert(0, sys.argv[1])
+from grader.cli import main
+before = sorted(m for m in sys.modules if m.startswith("grader.commands."))
+names = main.list_commands(None)
+loaded = {n: main.get_command(None, n).name for n in names}
+print(before, names == sorted(loaded) and all(n == loaded[n] for n in names), len(names))
+"""
+
+
+def test_the_command_line_imports_a_command_module_only_when_its_command_is_asked_for():
+    """`glgrade check`'s parent, beside its worker's start, imports none of grader/commands' command
+    modules; every command is still listed and loads under the name it is listed by."""
+    run = subprocess.run([sys.executable, "-c", CLI_CODE, str(ROOT)], capture_output=True, text=True, timeout=120,
+                         env=os.environ.copy())
+    assert run.stdout.split(" True ") == ["['grader.commands.options']", "16\n"], run.stdout + run.stderr[-2000:]
