@@ -50,3 +50,25 @@ def grading(ctx):
 
     session = GradingSession(ctx, repair_budget=0)
     yield session
+
+
+# -- the oracle tests' figures under xdist (tests/oracle_figures.py) ---------------------------
+def _xdist_controller(config) -> bool:
+    return not hasattr(config, "workerinput") and bool(getattr(config.option, "numprocesses", None))
+
+
+def pytest_sessionstart(session):
+    if _xdist_controller(session.config):
+        import oracle_figures
+
+        oracle_figures.clear_shares(oracle_figures.figures_folder(session.config))
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if _xdist_controller(config):
+        import oracle_figures
+
+        folder = oracle_figures.figures_folder(config)
+        rows = oracle_figures.merge_shares(folder)
+        if rows and config.option.verbose > 0:
+            oracle_figures.print_tables(terminalreporter, rows, folder)

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import oracle_figures
 from render_cache import ReferenceRenders
 
 from grader.compare.masks import CONE_EPS, TERMINATOR_EPS
@@ -206,43 +207,19 @@ def figures(request):
     return record
 
 
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return f"{v:.2e}"
-    return str(v)
-
-
-def _figure_tables(rows) -> list[str]:
-    lines = []
-    for oracle in sorted({r["oracle"] for r in rows}):
-        mine = [r for r in rows if r["oracle"] == oracle]
-        columns = ["scene"] + [k for k in mine[0] if k not in ("oracle", "scene")]
-        table = [[_fmt(r.get(c, "")) for c in columns] for r in sorted(mine, key=lambda r: r["scene"])]
-        widths = [max(len(c), *(len(row[i]) for row in table)) for i, c in enumerate(columns)]
-        lines.append(f"{oracle}:")
-        lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(columns, widths)).rstrip())
-        lines.extend("  " + "  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip() for row in table)
-    return lines
-
-
-def figures_folder(config) -> Path:
-    """Where the measured figures go: ``$GLGRADE_TEST_ARTIFACTS``, else build/test-figures/ (git-ignored)."""
-    root = os.environ.get("GLGRADE_TEST_ARTIFACTS")
-    return Path(root) if root else Path(config.rootpath) / "build" / "test-figures"
+def pytest_sessionfinish(session):
+    """Each process's measured rows: an xdist worker leaves its share for the controller to
+    merge (tests/conftest.py); a run without workers writes the tables itself."""
+    rows = session.config.stash.get(_FIGURES, [])
+    worker = getattr(session.config, "workerinput", {}).get("workerid")
+    if rows and worker:
+        oracle_figures.write_share(rows, oracle_figures.figures_folder(session.config), worker)
+    elif rows:
+        oracle_figures.write_tables(rows, oracle_figures.figures_folder(session.config))
 
 
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
-    """The figures are written to oracle-figures.txt/.json, not printed: a passing suite stays
-    quiet.  With -v the table is printed too."""
+    """With -v the table is printed too (a passing suite stays quiet)."""
     rows = config.stash.get(_FIGURES, [])
-    if not rows:
-        return
-    lines = _figure_tables(rows)
-    folder = figures_folder(config)
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "oracle-figures.txt").write_text("\n".join(lines) + "\n")
-    (folder / "oracle-figures.json").write_text(json.dumps(rows, indent=1, default=float))
-    if config.option.verbose > 0:
-        terminalreporter.write_sep("=", f"oracle figures (measured; also in {folder}/oracle-figures.txt)")
-        for line in lines:
-            terminalreporter.write_line(line)
+    if rows and config.option.verbose > 0:
+        oracle_figures.print_tables(terminalreporter, rows, oracle_figures.figures_folder(config))
