@@ -139,10 +139,14 @@ def test_a_version_the_renderer_lacks_is_not_graded_rather_than_zero_points(tmp_
     # a mark the student earned, so the header and every row say "not graded" and whose limit it is.
     for src in CORRECT.iterdir():
         (tmp_path / src.name).write_text(src.read_text().replace("#version 330 core", "#version 460 core"))
-    out = glgrade("check", "lighting-terms", tmp_path, "--json", tmp_path / "r.json")
+    out = glgrade("check", "lighting-terms", tmp_path, "--json", tmp_path / "r.json", "--html", tmp_path / "r.html")
     head = out.stdout.splitlines()[0]
     assert "not graded: the grader failed, not a mistake of yours" in head, out.stdout
     assert "points" not in head and "FAIL" not in out.stdout
     assert "cannot compile this version of GLSL (its limit, not your shader's)" in " ".join(out.stdout.split())
     verdicts = json.loads((tmp_path / "r.json").read_text())["errors"]
     assert {v["id"] for v in verdicts} == {"grader-failed"}
+    page = (tmp_path / "r.html").read_text()  # the page says the same: no score, no FAIL badge
+    assert "not graded: the grader failed, not a mistake of yours" in page
+    assert 'class="badge fail"' not in page and 'class="num">0</span>' not in page
+    assert page.count('class="badge ungraded"') == 1 + 8  # the header's and each visible check's

@@ -48,6 +48,8 @@ section, .card, .summary { background: var(--paper); border: 1px solid var(--lin
 .badge.pass { color: var(--pass); background: var(--pass-bg); border: 1px solid #b5e2c4; }
 .badge.fail { color: var(--fail); background: var(--fail-bg); border: 1px solid #f5c2bd; }
 .badge.hidden { color: var(--muted); background: #eef1f5; border: 1px solid var(--line); }
+.badge.ungraded { color: #7a5b00; background: #fff6d6; border: 1px solid #ecd98a; white-space: nowrap; }
+.score .ungraded { font-size: 16px; font-weight: 700; color: #7a5b00; max-width: 22em; text-align: right; }
 .findings { border-color: #f3d9a4; background: #fffbf2; }
 .findings h2 { color: #8a5a00; }
 .findings ul { margin: 0; padding-left: 20px; }
@@ -107,6 +109,11 @@ def _badge(passed: bool) -> str:
     return f'<span class="badge {kind}">{wording.status(passed)}</span>'
 
 
+def _ungraded_badge() -> str:
+    """For what the grader or the lab left ungraded: 0 points there would read as a mark."""
+    return '<span class="badge ungraded">' + e(_("not graded")) + "</span>"
+
+
 def _anchor(check: CheckResult) -> str:
     return "check-" + "".join(ch if ch.isalnum() or ch in "-_" else "-" for ch in check.id)
 
@@ -131,13 +138,20 @@ def _summary(result: SubmissionResult, title: str) -> str:
     lab_word = e(_("Lab"))
     out_of = e(_("{points} points").format(points=wording.number(result.max_score)))
     share = e(_("{share} of the points").format(share=f"{fraction:.0%}"))
+    blocked = wording.not_graded_by(result)
+    if blocked is not None:  # no mark: say whose limit stopped it instead of 0 points
+        badge, score, bar = _ungraded_badge(), f'<span class="ungraded">{e(wording.not_graded_words(blocked))}</span>', ""
+    else:
+        badge = _badge(result.passed)
+        score = (f'<span class="num">{e(wording.number(result.score))}</span>'
+                 f'<span class="max">/ {out_of}</span>')
+        bar = (f'<div class="bar {bar_kind}" role="img" aria-label="{share}">'
+               f'<div style="width: {fraction * 100:.1f}%"></div></div>')
     return (
         '<header class="summary">'
-        f'<div><h1>{e(title)} {_badge(result.passed)}</h1><p class="lab">{lab_word} <code>{e(result.lab)}</code></p></div>'
-        f'<div class="score"><span class="num">{e(wording.number(result.score))}</span>'
-        f'<span class="max">/ {out_of}</span></div>'
-        f'<div class="bar {bar_kind}" role="img" aria-label="{share}">'
-        f'<div style="width: {fraction * 100:.1f}%"></div></div>'
+        f'<div><h1>{e(title)} {badge}</h1><p class="lab">{lab_word} <code>{e(result.lab)}</code></p></div>'
+        f'<div class="score">{score}</div>'
+        f'{bar}'
         f'<p class="meta">{meta_html}</p>'
         "</header>"
     )
@@ -177,13 +191,15 @@ def _findings(result: SubmissionResult) -> str:
 
 def _overview(checks: list[CheckResult], with_card: set[str], result: SubmissionResult) -> str:
     rows = []
+    blocked = wording.not_graded_by(result) is not None
     for c in checks:
         hidden = ' <span class="badge hidden">' + e(_("hidden")) + "</span>" if c.hidden else ""
         diag = "" if c.passed else wording.repair_line(c) if c.repairs else wording.diagnosis(c, result)
         name = f'<a href="#{_anchor(c)}">{e(c.id)}</a>' if c.id in with_card else e(c.id)
+        ungraded = blocked and wording.not_graded(c, result)  # the grader's or the lab's fault: no mark
         rows.append(
-            f"<tr><td>{name}{hidden}</td><td>{_badge(c.passed)}</td>"
-            f'<td class="num">{e(wording.points(c.score, c.max_score))}</td>'
+            f"<tr><td>{name}{hidden}</td><td>{_ungraded_badge() if ungraded else _badge(c.passed)}</td>"
+            f'<td class="num">{"-" if ungraded else e(wording.points(c.score, c.max_score))}</td>'
             f'<td class="num">{e(wording.metric(c.metrics, "max_error"))}</td>'
             f'<td class="num">{e(wording.metric(c.metrics, "mean_error"))}</td>'
             f'<td class="num">{e(wording.metric(c.metrics, "bad_fraction"))}</td>'
