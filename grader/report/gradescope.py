@@ -118,6 +118,8 @@ def gradescope_results(result: SubmissionResult, *, show_hidden_after_due: bool 
             "renderer": result.renderer,
             "grader_version": result.grader_version,
             "seed": result.seed,
+            # Gradescope has no "not graded": its 0 is flagged for the instructor, as a crash's is
+            **({"grader_failed": True} if wording.not_graded_by(result) is not None else {}),
         },
         "tests": tests,
     }

@@ -70,3 +70,14 @@ def test_grader_failure_is_never_an_empty_result():
     (test,) = d["tests"]
     assert test["visibility"] == "visible" and test["status"] == "failed" and test["max_score"] == 10
     assert "boom" in test["output"] and "grader failed" in test["name"]
+
+
+def test_a_submission_the_grader_could_not_grade_is_flagged_and_said_so(compile_error):
+    from grader.model.verdicts import VerdictKind
+    from report_samples import with_first_error
+
+    limit = with_first_error(compile_error, id=VerdictKind.GRADER_FAILED, message="GLSL 4.60 is not supported")
+    d = gradescope_results(limit)
+    assert d["extra_data"]["grader_failed"] is True  # Gradescope's 0 is no mark: the instructor can find it
+    assert d["output"].startswith("phong: not graded: the grader failed, not a mistake of yours.")
+    assert "grader_failed" not in gradescope_results(compile_error)["extra_data"]  # the student's own compile error
