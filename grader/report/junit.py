@@ -3,7 +3,9 @@
 One ``<testsuite>`` per lab, one ``<testcase>`` per check (classname = lab id,
 name = check id); a failed check carries ``<failure>`` with its diagnosis and
 figures; compile errors become one extra testcase "compile" with ``<error>``,
-and every other verdict (timeout, crash, ...) a testcase of its own name.
+and every other verdict (timeout, crash, ...) a testcase of its own name.  A check that a
+verdict not the student's (the grading machine's limit, the lab's error) left unmeasured is
+``<skipped>``, saying so: no failure is counted against the student for it.
 """
 from __future__ import annotations
 
@@ -67,10 +69,16 @@ def junit_tree(
     ):
         ET.SubElement(props, "property", name=key, value=_text(value))
 
-    failures = errors = 0
+    failures = errors = skipped = 0
+    blocked = wording.not_graded_by(result) is not None
     for c in checks:
         case = _testcase(suite, result.lab, c.id, c.time_s)
-        if not c.passed:
+        if blocked and wording.not_graded(c, result):
+            # Measured nothing, by the grading machine's or the lab's fault: no failure of the
+            # student's (the verdict that stopped it is its own <error> below).
+            skipped += 1
+            ET.SubElement(case, "skipped", message=_text(wording.diagnosis(c, result)))
+        elif not c.passed:
             failures += 1
             kind = c.diagnoses[0].id if c.diagnoses else "mismatch"
             message = wording.diagnosis_and_figures(c)
@@ -98,7 +106,7 @@ def junit_tree(
         element.set("tests", str(tests))
         element.set("failures", str(failures))
         element.set("errors", str(errors))
-        element.set("skipped", "0")
+        element.set("skipped", str(skipped))
         element.set("time", _time(result.time_s))
     tree = ET.ElementTree(root)
     ET.indent(tree)

@@ -73,3 +73,15 @@ def test_hidden_checks_left_out_unless_asked(with_hidden, tmp_path):
 def test_control_characters_in_driver_logs_stay_parseable(compile_error, tmp_path):
     error = parse(with_first_error(compile_error, message="bad\x00byte\x1b[0m"), tmp_path).find(".//error")
     assert "bad\ufffdbyte" in error.text
+
+
+def test_checks_the_grading_machine_left_unmeasured_are_skipped_not_failed(compile_error, tmp_path):
+    from grader.model.verdicts import VerdictKind
+
+    limit = with_first_error(compile_error, id=VerdictKind.GRADER_FAILED, message="GLSL 4.60 is not supported")
+    root = parse(limit, tmp_path)
+    assert (root.get("failures"), root.get("skipped")) == ("0", "3")  # its three checks measured nothing
+    skipped = root.findall("testsuite/testcase/skipped")
+    assert len(skipped) == 3 and all(s.get("message").startswith("not graded") for s in skipped)
+    assert root.find("testsuite/testcase[@name='grader-failed']/error") is not None  # what stopped it, as an error
+    assert parse(compile_error, tmp_path).get("skipped") == "0"  # the student's own compile error: failures
