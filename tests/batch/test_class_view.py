@@ -136,6 +136,19 @@ def test_the_starter_is_nobodys_own_code():
     assert len(similar_pairs({"ann": list(untouched.items()), "ben": list(lightly.items())}, (), fixed)) == 1
 
 
+def _graded_into(store, grading, lab, work, files: dict, named: bool = False) -> None:
+    """Each student's files written to ``work/<student>`` (the batch's safe copies), graded and stored."""
+    for student, texts in files.items():
+        folder = work / student
+        folder.mkdir(parents=True)
+        for name, text in texts.items():
+            (folder / name).write_text(text)
+        store.record(student=student, lab=lab.id, files_sha256=student, include_hidden=False,
+                     result=grading.grade(GradingRequest.of(lab, seed=0), folder),
+                     started_at="2026-01-01T00:00:00+00:00",
+                     **({"name": f"{student.capitalize()} Novák.zip"} if named else {}))
+
+
 def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(grading, tmp_path):
     """Through the export: the store's results, the students' safe copies under work/."""
     import csv
@@ -149,14 +162,7 @@ def test_the_class_report_shows_similar_pairs_side_by_side_and_grades_stay(gradi
     files = {"ann": independent_files(3), "ben": independent_files(4), "cid": independent_files(5)}
     files["dan"] = near_copy(files["ann"], 7)
     with Store(tmp_path / "results.sqlite") as store:
-        for student, texts in files.items():
-            folder = tmp_path / "work" / student
-            folder.mkdir(parents=True)
-            for name, text in texts.items():
-                (folder / name).write_text(text)
-            result = grading.grade(GradingRequest.of(lab, seed=0), folder)
-            store.record(student=student, lab=lab.id, files_sha256=student, result=result, include_hidden=False,
-                         started_at="2026-01-01T00:00:00+00:00", name=f"{student.capitalize()} Novák.zip")
+        _graded_into(store, grading, lab, tmp_path / "work", files, named=True)
         export_batch(tmp_path, lab.id, store=store, lab=lab)
     page = (tmp_path / "class-report.html").read_text()
     section = page[page.index('<section id="similar">'):]
@@ -192,14 +198,7 @@ def test_similar_pairs_found_before_the_export_are_used_only_for_the_students_it
     lab = find_lab("lighting-terms")
     files = {"ann": independent_files(3), "ben": independent_files(4), "dan": near_copy(independent_files(3), 7)}
     with Store(tmp_path / "results.sqlite") as store:
-        for student, texts in files.items():
-            folder = tmp_path / "work" / student
-            folder.mkdir(parents=True)
-            for name, text in texts.items():
-                (folder / name).write_text(text)
-            store.record(student=student, lab=lab.id, files_sha256=student, include_hidden=False,
-                         result=grading.grade(GradingRequest.of(lab, seed=0), folder),
-                         started_at="2026-01-01T00:00:00+00:00")
+        _graded_into(store, grading, lab, tmp_path / "work", files)
 
         def similar_section(**kw) -> str:
             export_batch(tmp_path, lab.id, store=store, lab=lab, feedback=False, **kw)

@@ -80,8 +80,8 @@ def test_edit_mode_shows_the_change_and_off_searches_nothing(grading, lighting_t
     assert all(not c.repairs and "repair_tried" not in c.metrics for c in off.checks)
 
 
-def test_directional_light_treated_as_point_is_named(grading, lighting_terms, tmp_path):
-    folder, line = _slip(tmp_path, """        if (lt.position.w == 0.0) {
+# The light vector taken as position.xyz - P for every light, a directional one (w = 0) included.
+DIRECTIONAL_AS_POINT = ("""        if (lt.position.w == 0.0) {
             L = normalize(lt.position.xyz);
         } else {
             vec3 d = lt.position.xyz / lt.position.w - vPos;
@@ -92,6 +92,10 @@ def test_directional_light_treated_as_point_is_named(grading, lighting_terms, tm
         L = d / dist;
         if (lt.position.w != 0.0) {
             attenuation""")
+
+
+def test_directional_light_treated_as_point_is_named(grading, lighting_terms, tmp_path):
+    folder, line = _slip(tmp_path, *DIRECTIONAL_AS_POINT)
     result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=BUDGET), folder)
     failing = _failing(result)
     assert failing
@@ -105,17 +109,7 @@ def test_the_scenes_put_a_directional_light_taken_for_a_point_among_the_first_ed
     # Every failing check is lit by a directional light and the point-lit one passes: the edit
     # that makes the light vector w-aware is among the edits tried whatever the clock says
     # (repair.MIN_TRIALS), so a loaded machine still finds it.
-    folder, line = _slip(tmp_path, """        if (lt.position.w == 0.0) {
-            L = normalize(lt.position.xyz);
-        } else {
-            vec3 d = lt.position.xyz / lt.position.w - vPos;
-            float dist = length(d);
-            L = d / dist;
-            attenuation""", """        vec3 d = lt.position.xyz - vPos;
-        float dist = length(d);
-        L = d / dist;
-        if (lt.position.w != 0.0) {
-            attenuation""")
+    folder, line = _slip(tmp_path, *DIRECTIONAL_AS_POINT)
     result = grading.grade(GradingRequest.of(lighting_terms, repair_budget=1e-9), folder)
     failing = _failing(result)
     assert failing and {c.id for c in failing} >= {"diffuse", "sum-directional"}
