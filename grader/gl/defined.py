@@ -33,6 +33,7 @@ from typing import Callable
 _NUMBER = re.compile(r"^[+]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:f|F|lf|LF)?$")
 _LOWERED_EXPONENTS = {1.0, 2.0, 4.0}
 _CONST = re.compile(r"\bconst\s+(?:(?:highp|mediump|lowp)\s+)?float\s+(\w+)\s*=\s*([^;,]+?)\s*;")
+PREFIX = "glgrade_"  # of each helper's name: glgrade_pow for pow
 _DOUBLES = re.compile(r"\b(?:double|dvec[234])\b")
 
 
@@ -61,7 +62,7 @@ class UndefinedBuiltin:
 
     @property
     def defined_name(self) -> str:
-        return "glgrade_" + self.name
+        return PREFIX + self.name
 
 
 # pow(x, y): undefined for x < 0, and for x = 0 with y <= 0. llvmpipe, like GPUs, computes
@@ -98,7 +99,7 @@ def defined_text(text: str) -> str:
     """``text`` with each call a driver may compute its own way made its ``glgrade_`` helper."""
     if not any(b.name in text for b in BUILTINS):
         return text
-    code = _without_comments(text)
+    code = without_comments(text)
     layout = _Layout(code)
     lowered = {m.group(1) for m in _CONST.finditer(code) if _is_lowered(m.group(2), ())}
     wrapped: dict[int, UndefinedBuiltin] = {}
@@ -118,7 +119,7 @@ def defined_text(text: str) -> str:
         if pos == at:
             out.append(helpers)
         if pos in wrapped:
-            out.append("glgrade_")
+            out.append(PREFIX)
         last = pos
     out.append(text[last:])
     return "".join(out)
@@ -181,7 +182,7 @@ def _close(code: str, start: int) -> int | None:
     return None
 
 
-def _without_comments(text: str) -> str:
+def without_comments(text: str) -> str:
     """``text`` with every comment's characters blanked, newlines kept, so positions hold."""
     out = list(text)
     i, n = 0, len(text)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import re
 
-from .defined import _without_comments
+from .defined import without_comments
 
 _LOWER = re.compile(r"\b(?:mediump|lowp)\b")
 
@@ -24,7 +24,7 @@ def full_precision_text(text: str) -> str:
     """``text`` with every precision qualifier below highp made highp (lines keep their numbers)."""
     if "mediump" not in text and "lowp" not in text:
         return text
-    code = _without_comments(text)
+    code = without_comments(text)
     out, last = [], 0
     for m in _LOWER.finditer(code):
         out.append(text[last:m.start()])

@@ -89,9 +89,8 @@ def check_table(result: SubmissionResult, show_hidden: bool = False, with_diagno
     if with_diagnosis:
         table.add_column(_("Diagnosis"), ratio=1, overflow="fold")
     rows = []
-    blocked = wording.not_graded_by(result) is not None
     for c in wording.shown_checks(result, show_hidden):
-        ungraded = blocked and wording.not_graded(c, result)  # the grader's or the lab's fault: no mark
+        ungraded = wording.unmarked(c, result)
         rows.append((c, ungraded, [
             _("not graded") if ungraded else wording.status(c.passed),
             "-" if ungraded else wording.points(c.score, c.max_score),

@@ -191,12 +191,11 @@ def _findings(result: SubmissionResult) -> str:
 
 def _overview(checks: list[CheckResult], with_card: set[str], result: SubmissionResult) -> str:
     rows = []
-    blocked = wording.not_graded_by(result) is not None
     for c in checks:
         hidden = ' <span class="badge hidden">' + e(_("hidden")) + "</span>" if c.hidden else ""
         diag = "" if c.passed else wording.repair_line(c) if c.repairs else wording.diagnosis(c, result)
         name = f'<a href="#{_anchor(c)}">{e(c.id)}</a>' if c.id in with_card else e(c.id)
-        ungraded = blocked and wording.not_graded(c, result)  # the grader's or the lab's fault: no mark
+        ungraded = wording.unmarked(c, result)
         rows.append(
             f"<tr><td>{name}{hidden}</td><td>{_ungraded_badge() if ungraded else _badge(c.passed)}</td>"
             f'<td class="num">{"-" if ungraded else e(wording.points(c.score, c.max_score))}</td>'

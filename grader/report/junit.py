@@ -70,10 +70,9 @@ def junit_tree(
         ET.SubElement(props, "property", name=key, value=_text(value))
 
     failures = errors = skipped = 0
-    blocked = wording.not_graded_by(result) is not None
     for c in checks:
         case = _testcase(suite, result.lab, c.id, c.time_s)
-        if blocked and wording.not_graded(c, result):
+        if wording.unmarked(c, result):
             # Measured nothing, by the grading machine's or the lab's fault: no failure of the
             # student's (the verdict that stopped it is its own <error> below).
             skipped += 1

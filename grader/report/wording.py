@@ -287,19 +287,23 @@ def other_errors(result: SubmissionResult) -> list[Verdict]:
 def not_graded_by(result: SubmissionResult) -> Optional[Verdict]:
     """The verdict that is not the student's fault (the grader's, the lab's) and so leaves the
     submission ungraded: its points are not a mark. None when every verdict is the student's."""
-    return next((v for v in result.errors if v.id in VerdictKind._value2member_map_
-                 and VerdictKind(v.id).fault is not Fault.STUDENT), None)
+    return next((v for v in result.errors if v.fault is not Fault.STUDENT), None)
 
 
 def not_graded_words(verdict: Verdict) -> str:
     """ "not graded: the grader failed, not a mistake of yours" for the header and the summary."""
-    kind = VerdictKind(verdict.id)
-    return _("not graded: {why}, not a mistake of yours").format(why=_(kind.title))
+    return _("not graded: {why}, not a mistake of yours").format(why=_(verdict.id.title))
 
 
 def not_graded(check: CheckResult, result: SubmissionResult) -> bool:
     """A check that failed only because something stopped grading (it measured nothing)."""
     return not check.passed and not check.metrics and bool(result.errors)
+
+
+def unmarked(check: CheckResult, result: SubmissionResult) -> bool:
+    """A check left unmeasured by a verdict not the student's: its 0 points are no mark, and the
+    sinks say "not graded" instead of a failure."""
+    return not_graded(check, result) and not_graded_by(result) is not None
 
 
 def shown_checks(result: SubmissionResult, show_hidden: bool) -> list[CheckResult]:
@@ -423,8 +427,8 @@ def summary(result: SubmissionResult, *, show_hidden: bool = True) -> str:
             lab=result.lab, passed=n_pass, checks=len(checks))
         text += ngettext("; {n} hidden check is graded too.", "; {n} hidden checks are graded too.",
                          n_hidden).format(n=n_hidden)
-    elif not_graded_by(result) is not None:
-        text = f"{result.lab}: {not_graded_words(not_graded_by(result))}."
+    elif (blocked := not_graded_by(result)) is not None:
+        text = f"{result.lab}: {not_graded_words(blocked)}."
     else:
         text = _("{lab}: {points} points").format(lab=result.lab, points=points(result.score, result.max_score))
         text += _(", {passed} of {checks} checks passed.").format(passed=n_pass, checks=len(checks)) if checks else "."
