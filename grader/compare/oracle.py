@@ -3,7 +3,8 @@
 This is the independent oracle the reference shaders are tested against,
 and the source of the grader's don't-care set: wherever the equation makes a
 decision (light in front of or behind the surface, inside or outside a spot
-cone with a hard edge; a spot's fade is its light's model, model/spots.py) or is undefined (pow(0, 0), normalize of a zero vector, 1 / 0), a tiny
+cone with a hard edge; a spot's fade is its light's model, model/spots.py) or
+is undefined (pow(0, 0), normalize of a zero vector, 1 / 0), a tiny
 difference in the inputs may change the answer, so those pixels cannot be
 held against anyone.  The decision variables are returned next to the colour.
 
