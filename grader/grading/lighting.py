@@ -425,7 +425,7 @@ class LightingGrader:
         # quantity this interface lacks is not a mistake this student can make.
         messages = {m: translate_names(self.session.catalogue[m].message, default_profile(), profile) for m in ids}
         ids = [m for m in ids if messages[m] is not None]
-        images = {m: self.session.mutant_render(state, m, program, check.term).colour for m in ids}
+        images = {m: r.colour for m, r in self.session.mutant_renders(state, ids, program, check.term).items()}
         found = rank_mutants(student.colour, student.coverage, reference.colour, images, messages, masks,
                              check.tolerance, cmp.severity, cmp.metrics.get("mean_error"))
         notes = {}

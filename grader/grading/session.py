@@ -61,9 +61,18 @@ def at_resolution(scene, width: Optional[int]):
     return scene.with_size(int(width), max(1, round(width * scene.height / scene.width)))
 
 
+def drawing_order(items: list, slot: int, count: int) -> list:
+    """``items`` as worker ``slot`` of ``count`` draws them: its own share first (every count-th,
+    from its slot on), then the others' from the last back, so that a worker that is early meets
+    the late ones half way instead of drawing what they are about to."""
+    own = items[slot::count]
+    rest = [x for i, x in enumerate(items) if i % count != slot]
+    return own + rest[::-1]
+
+
 class GradingSession:
     def __init__(self, ctx=None, resolution: Optional[int] = DEFAULT_RESOLUTION, disk_cache: bool = True,
-                 repair_budget: Optional[float] = None):
+                 repair_budget: Optional[float] = None, worker_slot: tuple[int, int] = (0, 1)):
         """``disk_cache``: keep the scenes' warm state (probe, reference and mutant renders, masks)
         in the private disk cache for the next process (warm_cache.py); ``repair_budget``: the
         seconds of repair search a ``grade`` that names none gets (None: the check command's)."""
@@ -78,6 +87,7 @@ class GradingSession:
         self._student_programs: list = []  # the submission being graded's, released after it
         self._scenes: dict[tuple, SceneState] = {}
         self._graders: dict[str, LabGrader] = {}
+        self.worker_slot = worker_slot  # (k, n): the k-th of n workers grading at once (mutant_renders)
 
     # -- warm state ----------------------------------------------------------
     @cached_property
@@ -195,6 +205,19 @@ class GradingSession:
         if key not in state.mutants:
             state.mutants[key] = self._cached_render(state, program, term, mutant_id)
         return state.mutants[key]
+
+    def mutant_renders(self, state: SceneState, mutant_ids, program: str, term: str) -> dict[str, RenderedImage]:
+        """mutant_render of each of ``mutant_ids``, keyed in their order, drawn in this worker's
+        order (drawing_order).  The workers of a batch each need the same mistakes' renders of a
+        scene none of them has drawn (a hidden check's scene, varied by the batch's new seed), at
+        about the same moment, and each first looks in the disk cache, which the others fill: so
+        they share that drawing, and each mistake program's JIT compiling (about 40 ms at its
+        first draw), instead of every worker doing all of it.  A render is the same whoever draws
+        it (the cache holds the very floats), so the order changes no result."""
+        ids = list(dict.fromkeys(mutant_ids))
+        for mutant_id in drawing_order(ids, *self.worker_slot):
+            self.mutant_render(state, mutant_id, program, term)
+        return {m: self.mutant_render(state, m, program, term) for m in ids}
 
     def probe_colour(self, state: SceneState, program: str, term: str, lighting, materials,
                      mutant_id: Optional[str] = None) -> np.ndarray:

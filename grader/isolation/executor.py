@@ -58,6 +58,7 @@ from ..model.request import GradingRequest, WorkerLimits
 from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
 from .sandbox import JobOutcome, WorkerProcess, make_job, outcome_to_result, run_with_retry
+from .spawn import SLOT_ENV
 
 OnDone = Callable[["Job", SubmissionResult], None]
 
@@ -79,6 +80,14 @@ def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
     own raster threads (one per CPU in every worker) measured best with 1 and 2 jobs on 2 CPUs
     (see the module docstring); set LP_NUM_THREADS in the environment to choose otherwise."""
     return dict(os.environ if base is None else base)
+
+
+def slotted(env: Optional[dict], n: int) -> list[dict]:
+    """The environments of ``n`` workers started together: ``env`` (default os.environ), each
+    told its place among them (spawn.SLOT_ENV), so that they share the drawing they all need
+    (GradingSession.mutant_renders)."""
+    base = dict(os.environ if env is None else env)
+    return [{**base, SLOT_ENV: f"{i}/{n}"} for i in range(n)]
 
 
 @dataclass(frozen=True)
@@ -168,7 +177,8 @@ class LocalProcessExecutor:
             todo.put(job)
         done: queue.Queue = queue.Queue()
         stop = threading.Event()
-        workers = [WorkerProcess(memory_mb=self.limits.memory_mb, env=self.env) for _ in range(min(self.jobs, len(jobs)))]
+        workers = [WorkerProcess(memory_mb=self.limits.memory_mb, env=env)
+                   for env in slotted(self.env, min(self.jobs, len(jobs)))]
         threads = [threading.Thread(target=self._feed, args=(w, todo, done, stop), name=f"glgrade-worker-{i}",
                                     daemon=True) for i, w in enumerate(workers)]
         for t in threads:

@@ -41,6 +41,19 @@ WORKER_ENV = {"GALLIVM_PERF": "nopt", "LP_NATIVE_VECTOR_WIDTH": "128", "OPENBLAS
 # MESA_GLSL_CACHE_DISABLE is the name older Mesa reads.
 SHADER_CACHE_OFF = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABLE": "true"}
 
+# "k/n": the worker is the k-th (from 0) of n that the batch's executor runs at once, which
+# lets them share drawing that each would otherwise repeat (GradingSession.mutant_renders).
+SLOT_ENV = "GLGRADE_WORKER_SLOT"
+
+
+def worker_slot(env: dict) -> tuple[int, int]:
+    """(k, n) of SLOT_ENV in ``env``; (0, 1) where it is unset or not k/n with 0 <= k < n."""
+    k, _, n = env.get(SLOT_ENV, "").partition("/")
+    if k.isdigit() and n.isdigit() and int(k) < int(n):
+        return int(k), int(n)
+    return 0, 1
+
+
 # The folder that holds this ``grader`` package (a checkout's root, or site-packages).
 PACKAGE_PARENT = Path(__file__).resolve().parents[2]
 # Runs the worker's main() with nothing but the stdlib, site-packages and PACKAGE_PARENT

@@ -49,9 +49,10 @@ def main() -> int:
     from ..model.errors import GraderError, SceneError, SubmissionError
     from ..grading.session import GradingSession
     from .sandbox import request_of_job
+    from .spawn import worker_slot
 
     try:
-        session = GradingSession()
+        session = GradingSession(worker_slot=worker_slot(os.environ))
     except GraderError as exc:
         send({"type": "fatal", "message": str(exc)})
         return 3
