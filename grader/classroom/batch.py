@@ -40,6 +40,7 @@ from ..model.request import GradingRequest
 from ..model.result import SubmissionResult
 from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
+from ..isolation.forked import Beside
 from ..isolation.sandbox import WorkerProcess, limits_failure
 from .provenance import interface_identity, interface_name, lab_fingerprint
 from .similarity import class_similarity, import_detector
@@ -500,6 +501,20 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
         # the feedback's title; ids stay in file names and the CSV's student column.
         shown = {student: display_name(name) or student for student, name in names.items()}
         columns = check_columns(store, lab_id, lab, include_hidden)
+        # Every pair of the class, on the files as submitted (their safe copies); grades.csv is not
+        # touched by it.  None (no section) without the `teacher` extra's copydetect.
+        students = [s for s, _ in results]
+        # The very students in the very order (the order gives the normalised names their letters)
+        if similar is not None and similar[0] == tuple(students) and lab is not None:
+            similar = similar[1]
+        else:
+            similar = class_similarity(out_dir / "work", students, lab) if lab is not None else None
+        report_path = out_dir / "class-report.html"
+        # The class report (its plots: about a second) is drawn beside the gradebook and the
+        # feedback pages, in a forked copy of this process where one can be made (forked.py).
+        report = Beside(lambda: _atomic(report_path, lambda p: write_class_report(
+            results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
+            feedback="feedback" if feedback else None)))
         gradebook = sink("csv").load()  # the class sink of report/sinks.py
         paths = {"grades": _atomic(out_dir / "grades.csv",
                                    lambda p: gradebook.write_class(results, p, columns, names=names))}
@@ -517,18 +532,8 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
                 _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder
-        # Every pair of the class, on the files as submitted (their safe copies); grades.csv is not
-        # touched by it.  None (no section) without the `teacher` extra's copydetect.
-        students = [s for s, _ in results]
-        # The very students in the very order (the order gives the normalised names their letters)
-        if similar is not None and similar[0] == tuple(students) and lab is not None:
-            similar = similar[1]
-        else:
-            similar = class_similarity(out_dir / "work", students, lab) if lab is not None else None
-        paths["class_report"] = _atomic(
-            out_dir / "class-report.html",
-            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
-                                         feedback="feedback" if feedback else None))
+        report.wait()
+        paths["class_report"] = report_path
         paths["database"] = store.path
         return paths
     finally:
