@@ -21,6 +21,12 @@ import numpy as np
 # checks (128 px): level 1 writes in 0.6-0.7 of OIIO's default level 6's time, and the
 # files are 1.23x as large (4.4 kB instead of 3.6 kB on average).
 PNG_COMPRESSION_LEVEL = 1
+# libpng's row filter, fixed to "sub" (each byte less the one to its left): libpng's default
+# tries every filter on every row and keeps the best, which was half of the writing.  On 647
+# pictures of a class's failed checks, "sub" wrote in 0.35 ms instead of 0.67 and the files
+# were the same size (4.43 kB against 4.36 on average); no filter at all wrote in 0.32 ms
+# and made them 1.28x as large.
+PNG_FILTER_SUB = 16
 
 
 def _oiio():
@@ -48,6 +54,7 @@ def write_image(path: str | Path, image: np.ndarray) -> Path:
     spec = oiio.ImageSpec(w, h, c, fmt)
     if suffix == ".png":
         spec.attribute("png:compressionLevel", PNG_COMPRESSION_LEVEL)
+        spec.attribute("png:filter", PNG_FILTER_SUB)
     out = oiio.ImageOutput.create(str(path))
     if out is None:
         raise OSError(f"OpenImageIO cannot write {path}: {oiio.geterror()}")
