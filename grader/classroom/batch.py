@@ -509,12 +509,11 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             similar = similar[1]
         else:
             similar = class_similarity(out_dir / "work", students, lab) if lab is not None else None
-        report_path = out_dir / "class-report.html"
-        # The class report (its plots: about a second) is drawn beside the gradebook and the
-        # feedback pages, in a forked copy of this process where one can be made (forked.py).
-        report = Beside(lambda: _atomic(report_path, lambda p: write_class_report(
-            results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
-            feedback="feedback" if feedback else None)))
+        # The class report's plots (about 0.7 s for a class of 32) are drawn beside the gradebook
+        # and the feedback pages, each in a forked copy of this process where one can be made
+        # (forked.py): after grading, nothing else keeps the other cores busy.
+        drawing = [(title, Beside(draw)) for title, draw, _ in
+                   class_report.class_plots(results, check_ids=columns, names=shown)]
         gradebook = sink("csv").load()  # the class sink of report/sinks.py
         paths = {"grades": _atomic(out_dir / "grades.csv",
                                    lambda p: gradebook.write_class(results, p, columns, names=names))}
@@ -532,8 +531,11 @@ def export_batch(out_dir: str | Path, lab_id: Optional[str] = None, *, store: Op
             if store.labs() == [lab_id]:  # a folder of several labs shares feedback/: leave the others' files
                 _remove_stale_feedback(folder, {student for student, _ in results})
             paths["feedback"] = folder
-        report.wait()
-        paths["class_report"] = report_path
+        drawn = {title: plot.wait() for title, plot in drawing}
+        paths["class_report"] = _atomic(
+            out_dir / "class-report.html",
+            lambda p: write_class_report(results, p, lab=lab_id, check_ids=columns, names=shown, similar=similar,
+                                         feedback="feedback" if feedback else None, drawn=drawn))
         paths["database"] = store.path
         return paths
     finally:

@@ -13,6 +13,7 @@ and when the copy fails, the work runs in the caller, so its errors are raised t
 from __future__ import annotations
 
 import os
+import pickle
 import sys
 import threading
 import warnings
@@ -26,15 +27,18 @@ def can_fork() -> bool:
 
 class Beside:
     """``work()`` started in a forked copy of this process (in the caller, by ``wait``, where it
-    cannot be). Its result is what it writes; ``wait`` returns once it is written."""
+    cannot be).  ``wait`` returns its value, which must pickle (the copy sends it back through
+    a pipe): what the grader itself made, never anything a student's files decide the type of."""
 
     def __init__(self, work: Callable[[], object]):
         self._work = work
         self._pid = None
+        self._pipe = None
         if not can_fork():
             return
         for stream in (sys.stdout, sys.stderr):  # nothing buffered is written twice
             stream.flush()
+        read, write = os.pipe()
         with warnings.catch_warnings():
             # Python 3.12 warns of a fork from a process with native threads (NumPy's OpenBLAS
             # pool); the copy calls neither NumPy's BLAS nor anything that waits on them.
@@ -43,18 +47,24 @@ class Beside:
         if pid == 0:
             code = 1
             try:
-                work()
+                os.close(read)
+                data = pickle.dumps(work(), protocol=pickle.HIGHEST_PROTOCOL)
+                with os.fdopen(write, "wb") as out:
+                    out.write(data)
                 code = 0
             except BaseException:  # noqa: BLE001 - the caller does it again, and sees why
                 pass
             finally:
                 os._exit(code)  # no atexit handler, buffer or open database of the caller's is touched
-        self._pid = pid
+        os.close(write)
+        self._pid, self._pipe = pid, read
 
-    def wait(self) -> None:
+    def wait(self):
         if self._pid is not None:
-            pid, self._pid = self._pid, None
+            pid, pipe, self._pid, self._pipe = self._pid, self._pipe, None, None
+            with os.fdopen(pipe, "rb") as got:
+                data = got.read()  # before the wait: a copy blocked on a full pipe would never end
             _, status = os.waitpid(pid, 0)
             if os.waitstatus_to_exitcode(status) == 0:
-                return
-        self._work()
+                return pickle.loads(data)
+        return self._work()

@@ -23,7 +23,7 @@ import unicodedata
 from collections import Counter
 from pathlib import Path
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Optional, Sequence
+from typing import Callable, Iterable, Mapping, Optional, Sequence
 
 from ..model.errors import MissingExtraError
 from ..model.findings import FINDING_KINDS
@@ -461,7 +461,8 @@ def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optio
 def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: str = "",
                         check_ids: Optional[Sequence[str]] = None, title: Optional[str] = None,
                         feedback: Optional[str] = "feedback", names: Optional[Mapping[str, str]] = None,
-                        similar: Optional[Sequence[SimilarPair]] = None) -> str:
+                        similar: Optional[Sequence[SimilarPair]] = None,
+                        drawn: Optional[Mapping[str, str]] = None) -> str:
     """The page as one string.
 
     ``rows``: (student, result) of every student (the latest attempt each);
@@ -469,21 +470,18 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
     the results list them); ``feedback``: the folder, relative to the page,
     holding ``<student>.html`` to link to (None: no links); ``names``: student
     id -> the name a person reads (the id where there is none); ``similar``: the
-    pairs of similar submissions (None: not compared, no section).
+    pairs of similar submissions (None: not compared, no section); ``drawn``: plot title ->
+    its picture's data URI, for plots of class_plots already drawn (elsewhere, at once).
     """
     names = dict(names or {})
     rows = sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
     results = [r for _, r in rows]
     lab = lab or (results[0].lab if results else "")
     title = one_line(title or f"Class report: {lab}")
-    if check_ids is None:
-        check_ids = list(dict.fromkeys(c.id for r in results for c in r.checks))
-    hidden = {c.id for r in results for c in r.checks if c.hidden}
     n = len(results)
     scores = [_finite(r.score) or 0.0 for r in results]
     max_score = max((r.max_score for r in results), default=0.0)
     verdicts = verdict_counts(results)
-    diagnoses = diagnosis_counts(results)
 
     stats = [("students", str(n)), ("passed every check", str(sum(r.passed for r in results)))]
     if scores:
@@ -500,26 +498,10 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
         + "".join(f"<span><b>{e(v)}</b>{e(k)}</span>" for k, v in stats) + "</div></header>",
     ]
     if results:
-        points = []
-        for student, r in rows:
-            err, t = image_error(r), render_time(r)
-            if err is not None and t is not None:
-                points.append((names.get(student) or student, t, err, r.passed))
-        plots = [
-            ("Score distribution", _score_plot(results), ""),
-            ("Pass rate per check", _pass_rate_plot(check_pass_rates(results, check_ids), hidden), ""),
-        ]
-        if diagnoses:
-            plots.append(("Most frequent diagnoses", _diagnosis_plot(diagnoses, n),
-                          "Students whose failed checks look like each known mistake (the closest match per check)."))
-        left_out = n - len(points)
-        plots.append(("Image error against render time", _scatter_plot(points),
-                      "Per student: mean over the checks of the mean error (log scale; a perfect match is drawn "
-                      f"at {ERROR_FLOOR}), against the time the shader took to render every check."
-                      + (f" {left_out} student(s) without pictures (not compiled, rejected, timed out) are not shown."
-                         if left_out else "")))
+        drawn = dict(drawn or {})
         parts.append('<div class="plots">')
-        for name, uri, note in plots:
+        for name, draw, note in class_plots(rows, check_ids=check_ids, names=names):
+            uri = drawn[name] if name in drawn else draw()
             parts.append(f'<section><h2>{e(name)}</h2><img src="{uri}" alt="{e(name)}">'
                          + (f'<p class="note">{e(note)}</p>' if note else "") + "</section>")
         parts.append("</div>")
@@ -538,6 +520,41 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
         foot += f"; renderer: {'; '.join(renderers)}"
     parts.append(f"<footer>{e(foot)}.</footer></main></body></html>")
     return "\n".join(parts)
+
+
+def class_plots(rows: Iterable[tuple[str, SubmissionResult]], *, check_ids: Optional[Sequence[str]] = None,
+                names: Optional[Mapping[str, str]] = None) -> list[tuple[str, Callable[[], str], str]]:
+    """The report's plots of ``rows`` (as render_class_report takes them): (title, a function that
+    draws it and returns its data URI, the note under it), in the page's order.  Each can be
+    drawn on its own, in any process that has the rows."""
+    names = dict(names or {})
+    rows = sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
+    results = [r for _, r in rows]
+    if check_ids is None:
+        check_ids = list(dict.fromkeys(c.id for r in results for c in r.checks))
+    hidden = {c.id for r in results for c in r.checks if c.hidden}
+    n = len(results)
+    diagnoses = diagnosis_counts(results)
+    points = []
+    for student, r in rows:
+        err, t = image_error(r), render_time(r)
+        if err is not None and t is not None:
+            points.append((names.get(student) or student, t, err, r.passed))
+    rates = check_pass_rates(results, check_ids)
+    plots = [
+        ("Score distribution", lambda: _score_plot(results), ""),
+        ("Pass rate per check", lambda: _pass_rate_plot(rates, hidden), ""),
+    ]
+    if diagnoses:
+        plots.append(("Most frequent diagnoses", lambda: _diagnosis_plot(diagnoses, n),
+                      "Students whose failed checks look like each known mistake (the closest match per check)."))
+    left_out = n - len(points)
+    plots.append(("Image error against render time", lambda: _scatter_plot(points),
+                  "Per student: mean over the checks of the mean error (log scale; a perfect match is drawn "
+                  f"at {ERROR_FLOOR}), against the time the shader took to render every check."
+                  + (f" {left_out} student(s) without pictures (not compiled, rejected, timed out) are not shown."
+                     if left_out else "")))
+    return plots
 
 
 def write_class_report(rows: Iterable[tuple[str, SubmissionResult]], path: str | Path, **options) -> Path:

@@ -59,6 +59,19 @@ def test_shared_mistakes_are_grouped_by_cause_with_who_and_where(small_class):
     assert "erik" not in section  # who passed shares no mistake
 
 
+def test_plots_drawn_in_forked_copies_make_the_same_page(small_class):
+    """The batch draws each plot in a forked copy of its own (isolation/forked.py) and gives the
+    page their pictures: the page is the one drawn here, byte for byte."""
+    from grader.isolation.forked import Beside
+    from grader.report.class_report import class_plots
+
+    rows, names = small_class
+    drawing = [(title, Beside(draw)) for title, draw, _ in class_plots(rows, names=names)]
+    drawn = {title: plot.wait() for title, plot in drawing}
+    assert len(drawn) == 4 and all(uri.startswith("data:image/png;base64,") for uri in drawn.values())
+    assert render_class_report(rows, names=names, drawn=drawn) == render_class_report(rows, names=names)
+
+
 def test_the_class_report_names_students_by_name_and_keeps_the_id(small_class):
     rows, names = small_class
     page = render_class_report(rows, names=names)
