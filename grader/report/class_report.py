@@ -172,10 +172,12 @@ def _sentence(text: str) -> str:
     return text[:1].upper() + text[1:] + ("" if text.endswith(".") else ".")
 
 
-def _causes(result: SubmissionResult) -> dict[str, tuple[str, set[str]]]:
-    """A student's causes: key -> (words, the failed checks it explains).  Per failed check the
-    cause a report leads with: the finding that explains the picture, else the closest mistake."""
-    out: dict[str, tuple[str, set[str]]] = {}
+def _causes(result: SubmissionResult) -> dict[str, tuple[str, dict[str, None]]]:
+    """A student's causes: key -> (words, the failed checks it explains, in the result's order:
+    a set's order changed from one run to the next, and with it the report's ties).  Per failed
+    check the cause a report leads with: the finding that explains the picture, else the
+    closest mistake."""
+    out: dict[str, tuple[str, dict[str, None]]] = {}
     for c in result.checks:
         if c.passed:
             continue
@@ -186,9 +188,9 @@ def _causes(result: SubmissionResult) -> dict[str, tuple[str, set[str]]]:
             key, words = c.diagnoses[0].id, said_of(c.diagnoses[0]).strip()
         else:
             continue
-        out.setdefault(key, (words, set()))[1].add(c.id)
+        out.setdefault(key, (words, {}))[1][c.id] = None
     for f in result.findings:  # judged once per submission (the alpha, an input never written)
-        out.setdefault(f"finding:{f.kind}", (_sentence(FINDING_KINDS[f.kind]), set()))
+        out.setdefault(f"finding:{f.kind}", (_sentence(FINDING_KINDS[f.kind]), {}))
     return out
 
 
@@ -202,7 +204,7 @@ def shared_causes(rows: Sequence[tuple[str, SubmissionResult]], at_least: int = 
         for key, (text, ids) in _causes(r).items():
             words.setdefault(key, Counter())[text] += 1
             students.setdefault(key, []).append(student)
-            checks.setdefault(key, Counter()).update(ids)
+            checks.setdefault(key, Counter()).update(list(ids))
     groups = [SharedCause(key, words[key].most_common(1)[0][0], tuple(who), tuple(checks[key].most_common()))
               for key, who in students.items() if len(who) >= at_least]
     return sorted(groups, key=lambda g: (-len(g.students), g.key))

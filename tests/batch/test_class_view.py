@@ -59,6 +59,18 @@ def test_shared_mistakes_are_grouped_by_cause_with_who_and_where(small_class):
     assert "erik" not in section  # who passed shares no mistake
 
 
+def test_ties_between_a_causes_checks_are_in_the_labs_order_in_every_run(small_class):
+    """Checks failed by as many students with one cause are listed in the results' order (a set's
+    order had changed from one process to the next, and the report with it)."""
+    rows, _ = small_class
+    for group in shared_causes(rows):
+        order = [c.id for c in rows[0][1].checks]
+        counts = [n for _, n in group.checks]
+        assert counts == sorted(counts, reverse=True)
+        for (a, n), (b, m) in zip(group.checks, group.checks[1:]):
+            assert n > m or order.index(a) < order.index(b)
+
+
 def test_plots_drawn_in_forked_copies_make_the_same_page(small_class):
     """The batch draws each plot in a forked copy of its own (isolation/forked.py) and gives the
     page their pictures: the page is the one drawn here, byte for byte."""
