@@ -58,16 +58,9 @@ from ..model.request import GradingRequest, WorkerLimits
 from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
 from .sandbox import JobOutcome, WorkerProcess, make_job, outcome_to_result, run_with_retry
-from .spawn import SLOT_ENV
+from .spawn import SLOT_ENV, usable_cpus  # noqa: F401 (usable_cpus: this module's API too)
 
 OnDone = Callable[["Job", SubmissionResult], None]
-
-
-def usable_cpus() -> int:
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except (AttributeError, OSError):  # not Linux
-        return max(1, os.cpu_count() or 1)
 
 
 def default_jobs() -> int:

@@ -169,39 +169,48 @@ def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: dict | None = None) ->
     return StartedWorker(proc, private, stderr, memory_mb, env, child_env["GLGRADE_CACHE_DIR"])
 
 
-_early: StartedWorker | None = None
+_early: list[StartedWorker] = []
 
 
-def start_early() -> None:
-    """Start this process's first worker now, with the defaults, for ``take_early``; one
-    nobody takes (a usage error ends the command first) is removed at exit."""
-    global _early
-    if _early is None:
-        import atexit
+def start_early(count: int = 0) -> None:
+    """Start this process's first workers now, with the defaults, for ``take_early``: one as
+    ``check`` starts it (``count`` 0), or ``count`` as a batch's executor starts them, each
+    told its slot (``executor.slotted``).  Those nobody takes (a usage error ends the command
+    first, the batch has fewer submissions than workers) are removed at exit."""
+    if _early:
+        return
+    import atexit
 
-        _early = start_worker()
-        atexit.register(_discard_untaken)
+    envs = [None] if count == 0 else [{**os.environ, SLOT_ENV: f"{k}/{count}"} for k in range(count)]
+    _early.extend(start_worker(env=env) for env in envs)
+    atexit.register(_discard_untaken)
 
 
 def _discard_untaken() -> None:
-    global _early
-    early, _early = _early, None
-    if early is not None:
-        discard(early)
+    while _early:
+        discard(_early.pop())
 
 
 def take_early(memory_mb: int, env: dict | None) -> StartedWorker | None:
-    """The worker ``start_early`` started, when it was started as asked now (the same limit,
+    """A worker ``start_early`` started, when one was started as asked now (the same limit,
     environment and cache: a cache trusted then may since have been found to hold the
-    submission, cache_files.exclude); None otherwise (a worker started otherwise is discarded)."""
-    global _early
-    early, _early = _early, None
-    if (early is not None and (early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None
-            and early.cache == pinned_cache(dict(os.environ if env is None else env))):
-        return early
-    if early is not None:
-        discard(early)
+    submission, cache_files.exclude); None otherwise, and then every early worker is discarded:
+    the command was started otherwise than with the defaults they were started with."""
+    for early in _early:
+        if ((early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None
+                and early.cache == pinned_cache(dict(os.environ if env is None else env))):
+            _early.remove(early)
+            return early
+    _discard_untaken()
     return None
+
+
+def usable_cpus() -> int:
+    """The CPUs this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not Linux
+        return max(1, os.cpu_count() or 1)
 
 
 def kill_process(proc: subprocess.Popen) -> None:

@@ -1,4 +1,4 @@
-"""The console script starts ``glgrade check``'s worker before the CLI is imported, and loses none."""
+"""The console script starts ``glgrade check``'s worker, and ``batch``'s, before the CLI is imported, and loses none."""
 from __future__ import annotations
 
 import os
@@ -6,8 +6,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from grader.isolation import spawn
+from grader.isolation.executor import slotted
 from grader.isolation.sandbox import WorkerProcess
+from grader.launcher import _jobs
 
 ROOT = Path(__file__).resolve().parents[2]
 GLGRADE = Path(sys.executable).with_name("glgrade")
@@ -16,11 +20,11 @@ CORRECT = ROOT / "examples" / "submissions" / "phong-correct"
 
 def test_the_early_worker_is_the_one_the_check_uses():
     spawn.start_early()
-    early = spawn._early
+    (early,) = spawn._early
     worker = WorkerProcess()
     try:
         worker.spawn()
-        assert worker.proc is early.proc and spawn._early is None
+        assert worker.proc is early.proc and spawn._early == []
         assert worker.start()  # it answers as any worker does
     finally:
         worker.close()
@@ -29,7 +33,7 @@ def test_the_early_worker_is_the_one_the_check_uses():
 
 def test_an_early_worker_started_otherwise_than_asked_is_discarded():
     spawn.start_early()
-    early = spawn._early
+    (early,) = spawn._early
     worker = WorkerProcess(memory_mb=1024)  # another limit: not the early worker's
     try:
         worker.spawn()
@@ -37,6 +41,40 @@ def test_an_early_worker_started_otherwise_than_asked_is_discarded():
         assert not early.private.exists()
     finally:
         worker.close()
+
+
+def test_a_batchs_early_workers_are_the_ones_its_executor_starts_each_in_its_slot():
+    spawn.start_early(2)
+    early = list(spawn._early)
+    workers = [WorkerProcess(env=env) for env in slotted(None, 2)][::-1]  # asked in any order
+    try:
+        for w in workers:
+            w.spawn()
+        assert [w.proc for w in workers] == [e.proc for e in early][::-1] and spawn._early == []
+        assert all(w.start() for w in workers)
+    finally:
+        for w in workers:
+            w.close()
+
+
+def test_a_batch_of_fewer_workers_discards_the_early_ones():
+    spawn.start_early(2)
+    early = list(spawn._early)
+    (env,) = slotted(None, 1)  # one submission: one worker, slot 0 of 1
+    worker = WorkerProcess(env=env)
+    try:
+        worker.spawn()
+        assert worker.proc not in [e.proc for e in early] and spawn._early == []
+        assert all(e.proc.poll() is not None and not e.private.exists() for e in early)
+    finally:
+        worker.close()
+
+
+@pytest.mark.parametrize("args, jobs", [(["x", "--jobs", "3"], 3), (["--jobs=4", "x"], 4), (["-j", "2"], 2),
+                                        (["-j5"], 5), (["x"], 0), (["--jobs", "many"], 0), (["--jobs", "0"], 0),
+                                        (["--jobs"], 0), (["--jobs", "9999"], 0)])
+def test_the_launcher_reads_a_batchs_jobs_as_click_will_or_leaves_them(args, jobs):
+    assert _jobs(args) == jobs
 
 
 def _run(tmp_path, *args):
@@ -50,3 +88,17 @@ def test_a_check_and_a_usage_error_leave_no_worker_folder_behind(tmp_path):
     assert bad.returncode == 2 and "No such option" in bad.stderr
     assert _run(tmp_path, "check", "no-such-lab", str(CORRECT)).returncode == 2
     assert list(tmp_path.glob("glgrade-worker-*")) == []
+
+
+def test_a_batch_and_its_usage_error_leave_no_worker_folder_behind(tmp_path):
+    subs = tmp_path / "subs"
+    (subs / "alice").mkdir(parents=True)
+    for f in CORRECT.iterdir():
+        (subs / "alice" / f.name).write_bytes(f.read_bytes())
+    work = tmp_path / "work"
+    work.mkdir()
+    done = _run(work, "batch", "lighting-terms", str(subs), "--out", str(tmp_path / "out"), "--jobs", "2",
+                "--no-progress", "--no-hidden")
+    assert done.returncode == 0, done.stdout + done.stderr  # one submission: the two early workers discarded
+    assert _run(work, "batch", "--no-such-option").returncode == 2
+    assert list(work.glob("glgrade-worker-*")) == []

@@ -117,7 +117,7 @@ def test_the_early_worker_is_not_taken_once_its_cache_is_found_among_the_submiss
     started = spawn.start_worker(memory_mb=0, env=None)
     try:
         assert started.cache == str((student / ".cache").resolve())
-        monkeypatch.setattr(spawn, "_early", started)
+        monkeypatch.setattr(spawn, "_early", [started])
         cache_files.exclude(student)  # `glgrade check lab student/` learns the folder after the worker started
         assert spawn.take_early(0, None) is None  # discarded: a worker started now gets the cache "off"
         assert started.proc.poll() is not None
