@@ -182,25 +182,14 @@ def _close(code: str, start: int) -> int | None:
     return None
 
 
+# A comment, leftmost first: a line comment up to its newline, a block comment through its
+# "*/" (or to the end of an unclosed one).  GLSL has no string literals to skip.
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)", re.S)
+
+
 def without_comments(text: str) -> str:
     """``text`` with every comment's characters blanked, newlines kept, so positions hold."""
-    out = list(text)
-    i, n = 0, len(text)
-    while i < n:
-        if text.startswith("//", i):
-            j = text.find("\n", i)
-            j = n if j < 0 else j
-        elif text.startswith("/*", i):
-            j = text.find("*/", i + 2)
-            j = n if j < 0 else j + 2
-        else:
-            i += 1
-            continue
-        for k in range(i, j):
-            if out[k] != "\n":
-                out[k] = " "
-        i = j
-    return "".join(out)
+    return _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)
 
 
 class _Layout:

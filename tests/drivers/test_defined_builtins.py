@@ -159,3 +159,34 @@ def test_a_compile_error_names_the_students_pow(ctx):
     assert all(v.line == 4 and "glgrade" not in v.message for v in verdicts)
     assert plain_names("no matching function for call to `glgrade_pow(vec3, float)'") == \
         "no matching function for call to `pow(vec3, float)'"
+
+
+def _blank_comments_char_by_char(text: str) -> str:
+    """The plain reading of GLSL's comments, one character at a time: the oracle of without_comments."""
+    out, i, n = list(text), 0, len(text)
+    while i < n:
+        if text.startswith("//", i):
+            j = text.find("\n", i)
+            j = n if j < 0 else j
+        elif text.startswith("/*", i):
+            j = text.find("*/", i + 2)
+            j = n if j < 0 else j + 2
+        else:
+            i += 1
+            continue
+        out[i:j] = [c if c == "\n" else " " for c in text[i:j]]
+        i = j
+    return "".join(out)
+
+
+def test_comments_are_blanked_as_read_one_character_at_a_time():
+    import random
+
+    from grader.gl.defined import without_comments
+
+    rng = random.Random(7)
+    pieces = ["/", "*", "\n", "a", " ", "/*", "*/", "//", "\\", "x = 1;"]
+    texts = ["".join(rng.choice(pieces) for _ in range(rng.randint(0, 40))) for _ in range(5000)]
+    texts += [p.read_text(errors="replace") for p in sorted(Path(__file__).resolve().parents[2].glob("reference_shaders/**/*.frag"))]
+    for text in texts:
+        assert without_comments(text) == _blank_comments_char_by_char(text), repr(text)
