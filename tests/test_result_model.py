@@ -93,3 +93,20 @@ def test_verdicts_are_of_the_closed_set():
     d["errors"][0]["id"] = "full-marks"  # a forged kind from a worker or a file
     with pytest.raises(ValueError):
         SubmissionResult.from_dict(d)
+
+
+def test_feedback_json_by_line_is_the_same_json_one_key_and_one_check_to_a_line():
+    from grader.model.result import dumps_by_line
+
+    data = {"submission": {"id": "s1", "name": "Jiří"}, "passed": False, "score": 1.5,
+            "checks": [{"id": "ambient", "metrics": {"max": 0.25}}, {"id": "diffuse", "findings": []}],
+            "notes": [], "errors": ["x"]}
+    text = dumps_by_line(data)
+    assert json.loads(text) == data
+    lines = text.splitlines()
+    assert lines[0] == "{" and lines[-1] == "}"
+    assert lines[1] == '  "submission": {"id": "s1", "name": "Jiří"},'
+    assert '    {"id": "ambient", "metrics": {"max": 0.25}},' in lines
+    assert dumps_by_line({}) == "{}"
+    with pytest.raises(ValueError):
+        dumps_by_line({"score": float("nan")})  # strict, as dumps

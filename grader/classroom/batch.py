@@ -451,10 +451,10 @@ def _remove_stale_feedback(folder: Path, students: set[str]) -> None:
 
 def _write_feedback_json(student: str, name: str, result: SubmissionResult, path: Path) -> None:
     """The result's JSON (docs/result-schema.md) with whose it is: ``"submission": {"id", "name"}``."""
-    from ..model.result import dumps
+    from ..model.result import dumps_by_line
 
     d = {"submission": {"id": student, "name": name}, **result.to_dict()}
-    path.write_text(dumps(d, indent=2) + "\n", encoding="utf-8")
+    path.write_text(dumps_by_line(d) + "\n", encoding="utf-8")
 
 
 def _stored_lab(store: Store, lab_id: str) -> Optional[LabSpec]:

@@ -258,6 +258,20 @@ def dumps(data: Any, indent: Optional[int] = None) -> str:
     return json.dumps(data, indent=indent, ensure_ascii=False, allow_nan=False)
 
 
+def dumps_by_line(data: Mapping[str, Any]) -> str:
+    """``dumps`` of a dict, one key to a line and each element of a list of objects (the checks)
+    on a line of its own: readable and diffable line by line, and written by json's C encoder,
+    which ``indent`` turns off (32 results of a class: 0.43 s indented, a tenth of it so)."""
+    lines = []
+    for key, value in data.items():
+        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            items = ",\n".join("    " + dumps(v) for v in value)
+            lines.append(f"  {dumps(key)}: [\n{items}\n  ]")
+        else:
+            lines.append(f"  {dumps(key)}: {dumps(value)}")
+    return "{\n" + ",\n".join(lines) + "\n}" if lines else "{}"
+
+
 def check_to_dict(c: CheckResult, *, images: bool = False) -> dict[str, Any]:
     out = {
         "id": c.id, "title": c.title, "passed": c.passed, "score": c.score, "max_score": c.max_score,
