@@ -1,6 +1,6 @@
 """Speed as a teacher and a student meet it (issue 25): whole commands, timed end to end, beside the floor.
 
-    .venv/bin/python benchmarks/class_command.py [--rounds 1] [--repeat 5] [--skip-repair] [--only ROW,...]
+    .venv/bin/python benchmarks/class_command.py [--rounds 1] [--repeat 5] [--skip-repair] [--only ROW,...] [--each]
 
 Rows (every one a ``glgrade batch`` subprocess, from its start to its exit: unpacking,
 grading, storing, the feedback pages and the class report included):
@@ -137,6 +137,7 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-repair", action="store_true", help="leave out the rows with the repair search")
     ap.add_argument("--no-checks", action="store_true", help="leave out the cold checks")
     ap.add_argument("--no-batches", action="store_true", help="leave out the batch rows")
+    ap.add_argument("--each", action="store_true", help="print every round of a batch row, not only the median")
     args = ap.parse_args(argv)
     scratch = Path(tempfile.mkdtemp(prefix="glgrade-class-"))
     env = {**os.environ, "GLGRADE_CACHE_DIR": str(scratch / "glgrade-cache")}
@@ -158,6 +159,8 @@ def main(argv=None) -> int:
             floor_walls.append(floors_at_once(prepared, jobs))
             wall, grading = batch(subs, scratch / f"out-{row}-{k}", jobs, extra, env)
             walls.append(wall)
+            if args.each:
+                print(f"  {row} round {k}: {wall:.2f} s (grading {grading:.2f} s)", flush=True)
             gradings.append(grading)
             shutil.rmtree(subs)
         wall, fwall = statistics.median(walls), statistics.median(floor_walls)
