@@ -29,7 +29,39 @@ def main() -> None:
             start_early(_jobs(args[1:]) or usable_cpus())
     from .cli import main as cli
 
-    cli()
+    try:
+        cli()
+    except SystemExit as stop:
+        _exit_now(stop.code)
+    _exit_now(0)
+
+
+def _exit_now(code) -> None:
+    """Leave as ``sys.exit(code)`` would, less the interpreter's teardown: with NumPy, matplotlib
+    and a class's results loaded, freeing every module and object took 0.15-0.23 s after the
+    command had done and said everything (a tenth of a class's batch, a third of a cold
+    check).  What the teardown would still do first is done: the other threads are waited
+    for, the exit handlers run (worker folders removed, logs closed), the streams flushed."""
+    import atexit
+    import threading
+
+    if code is None:
+        status = 0
+    elif isinstance(code, int):
+        status = code
+    else:
+        sys.stderr.write(f"{code}\n")
+        status = 1
+    for thread in threading.enumerate():
+        if thread is not threading.current_thread() and not thread.daemon:
+            thread.join()
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: nothing more can reach it
+            pass
+    os._exit(status)
 
 
 def _jobs(args: list[str]) -> int:

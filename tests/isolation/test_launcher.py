@@ -102,3 +102,15 @@ def test_a_batch_and_its_usage_error_leave_no_worker_folder_behind(tmp_path):
     assert done.returncode == 0, done.stdout + done.stderr  # one submission: the two early workers discarded
     assert _run(work, "batch", "--no-such-option").returncode == 2
     assert list(work.glob("glgrade-worker-*")) == []
+
+
+def test_the_console_script_exits_with_every_word_said_and_its_status(tmp_path):
+    """It leaves without the interpreter's teardown (launcher._exit_now): what it printed is all
+    there, through a pipe, and the status is click's."""
+    done = _run(tmp_path, "labs")
+    assert done.returncode == 0 and "lighting-terms" in done.stdout and done.stdout.endswith("\n")
+    failing = ROOT / "tests" / "submissions" / "repairs" / "a-lt-specular-phong-reflect"
+    failed = _run(tmp_path, "check", "lighting-terms", str(failing), "--repair-budget", "0")
+    assert failed.returncode == 1 and "FAIL" in failed.stdout
+    assert _run(tmp_path, "no-such-command").returncode == 2
+    assert list(tmp_path.glob("glgrade-worker-*")) == []  # the exit handlers ran
