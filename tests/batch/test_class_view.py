@@ -71,16 +71,38 @@ def test_ties_between_a_causes_checks_are_in_the_labs_order_in_every_run(small_c
             assert n > m or order.index(a) < order.index(b)
 
 
-def test_plots_drawn_in_forked_copies_make_the_same_page(small_class):
+def test_plots_drawn_in_forked_copies_make_the_same_page(small_class, tmp_path):
     """The batch draws each plot in a forked copy of its own (isolation/forked.py) and gives the
-    page their pictures: the page is the one drawn here, byte for byte."""
-    from grader.isolation.forked import Beside
-    from grader.report.class_report import class_plots
+    page their pictures: the page is the one drawn here, byte for byte.  The copies are forked
+    from a fresh interpreter, as a batch's coordinator is by then: one Python thread."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from grader.model.result import SubmissionResult
 
     rows, names = small_class
-    drawing = [(title, Beside(draw)) for title, draw, _ in class_plots(rows, names=names)]
-    drawn = {title: plot.wait() for title, plot in drawing}
-    assert len(drawn) == 4 and all(uri.startswith("data:image/png;base64,") for uri in drawn.values())
+    given = tmp_path / "rows.json"  # through the results' own codec, as the store keeps them
+    given.write_text(json.dumps({"rows": [(s, r.to_json(images=True)) for s, r in rows], "names": names}))
+    rows = [(s, SubmissionResult.from_dict(json.loads(text))) for s, text in json.loads(given.read_text())["rows"]]
+    root = Path(__file__).resolve().parents[2]
+    script = (f"import json, os, sys; sys.path.insert(0, {str(root)!r})\n"
+              "from grader.isolation.forked import Beside, can_fork\n"
+              "from grader.model.result import SubmissionResult\n"
+              "from grader.report.class_report import class_plots\n"
+              f"given = json.loads(open({str(given)!r}).read())\n"
+              "rows = [(s, SubmissionResult.from_dict(json.loads(t))) for s, t in given['rows']]\n"
+              "names = given['names']\n"
+              "assert can_fork()\n"
+              "drawing = [(t, Beside(lambda d=d: (os.getpid(), d()))) for t, d, _ in class_plots(rows, names=names)]\n"
+              "print(json.dumps({'parent': os.getpid(), 'drawn': {t: b.wait() for t, b in drawing}}))\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout.splitlines()[-1])
+    pids = {pid for pid, _ in out["drawn"].values()}
+    assert len(pids) == 4 and out["parent"] not in pids  # four copies, one plot each
+    drawn = {title: uri for title, (_, uri) in out["drawn"].items()}
     assert render_class_report(rows, names=names, drawn=drawn) == render_class_report(rows, names=names)
 
 
