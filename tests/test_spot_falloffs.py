@@ -81,3 +81,18 @@ def test_the_reference_draws_with_the_fades_and_a_copy_of_it_is_written_without(
     for path in folder.iterdir():
         text = path.read_text()
         assert not any(name in text for name in names) and "#define SPOT_FADE(" not in text, path.name
+
+
+def test_a_soft_spot_without_its_inner_cone_is_refused_not_drawn_with_one_edge():
+    import numpy as np
+    from dataclasses import replace
+
+    from grader.model.scene import Light
+    from grader.model.spots import spot_factor
+
+    soft = replace(Light(), position=(0.0, 0.0, 0.0, 1.0), spot_cutoff=30.0, spot_falloff="smoothstep",
+                   spot_inner_cutoff=None)
+    with pytest.raises(ValueError, match="inner cone"):
+        spot_factor(soft, np.array([0.9, 1.0]))
+    got = spot_factor(replace(soft, spot_inner_cutoff=20.0), np.array([1.0, 0.0]))
+    assert got.tolist() == [1.0, 0.0]

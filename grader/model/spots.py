@@ -115,8 +115,15 @@ def inner_cutoff(light) -> float:
 
 
 def spot_factor(light, s: np.ndarray) -> np.ndarray:
-    """The spot factor of ``light`` (a spot) at spot cosines ``s``, as the reference draws it."""
-    return SPOT_FALLOFFS[light.spot_falloff].fade(
+    """The spot factor of ``light`` (a spot) at spot cosines ``s``, as the reference draws it.
+
+    A fade between two cones needs the inner one: without it the two edges would be one,
+    where GLSL's smoothstep is undefined (glgrade draws 0, the formula here would give 1), so
+    such a light is refused, not drawn (the scene loader and fit_scene always give one)."""
+    model = SPOT_FALLOFFS[light.spot_falloff]
+    if model.inner_cone and light.spot_inner_cutoff is None:
+        raise ValueError(f"a spot that fades by {model.name} needs its inner cone (spot_inner_cutoff)")
+    return model.fade(
         s, np.radians(float(light.spot_cutoff)), np.radians(inner_cutoff(light)), float(light.spot_exponent))
 
 
