@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 from ..io.cache_files import cache_root, root_problem, state_dir
@@ -170,6 +171,7 @@ def start_worker(memory_mb: int = DEFAULT_MEMORY_MB, env: dict | None = None) ->
 
 
 _early: list[StartedWorker] = []
+_early_lock = threading.Lock()  # the executor's feeding threads take theirs at once
 
 
 def start_early(count: int = 0) -> None:
@@ -196,13 +198,14 @@ def take_early(memory_mb: int, env: dict | None) -> StartedWorker | None:
     environment and cache: a cache trusted then may since have been found to hold the
     submission, cache_files.exclude); None otherwise, and then every early worker is discarded:
     the command was started otherwise than with the defaults they were started with."""
-    for early in _early:
-        if ((early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None
-                and early.cache == pinned_cache(dict(os.environ if env is None else env))):
-            _early.remove(early)
-            return early
-    _discard_untaken()
-    return None
+    with _early_lock:
+        for early in list(_early):
+            if ((early.memory_mb, early.env) == (memory_mb, env) and early.proc.poll() is None
+                    and early.cache == pinned_cache(dict(os.environ if env is None else env))):
+                _early.remove(early)
+                return early
+        _discard_untaken()
+        return None
 
 
 def usable_cpus() -> int:

@@ -57,6 +57,30 @@ def test_a_batchs_early_workers_are_the_ones_its_executor_starts_each_in_its_slo
             w.close()
 
 
+def test_the_executors_threads_taking_their_early_workers_at_once_each_get_their_own():
+    import threading
+
+    spawn.start_early(2)
+    early = {e.env[spawn.SLOT_ENV]: e.proc for e in spawn._early}
+    workers = [WorkerProcess(env=env) for env in slotted(None, 2)]
+    ready = threading.Barrier(2)
+
+    def take(w):
+        ready.wait()
+        w.spawn()
+
+    threads = [threading.Thread(target=take, args=(w,)) for w in workers]
+    try:
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert [w.proc for w in workers] == [early["0/2"], early["1/2"]] and spawn._early == []
+    finally:
+        for w in workers:
+            w.close()
+
+
 def test_a_batch_of_fewer_workers_discards_the_early_ones():
     spawn.start_early(2)
     early = list(spawn._early)
