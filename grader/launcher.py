@@ -38,10 +38,10 @@ def main() -> None:
 
 def _exit_now(code) -> None:
     """Leave as ``sys.exit(code)`` would, less the interpreter's teardown: with NumPy, matplotlib
-    and a class's results loaded, freeing every module and object took 0.15-0.23 s after the
-    command had done and said everything (a tenth of a class's batch, a third of a cold
-    check).  What the teardown would still do first is done: the other threads are waited
-    for, the exit handlers run (worker folders removed, logs closed), the streams flushed."""
+    and a class's results loaded, freeing every module and object took 0.15-0.23 s after a
+    batch had done and said everything (0.01 s now).  What the teardown would still do first
+    is done: the other threads are waited for, the exit handlers run (worker folders removed,
+    logs closed), the streams flushed."""
     import atexit
     import threading
 
