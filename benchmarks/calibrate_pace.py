@@ -122,7 +122,7 @@ def main() -> None:
         folders += [(group, f) for group, fs in groups for f in fs]
         print(f"{'group':8} {'submission':28} {'warm draw':>15} {'warm all':>15} {'first draw':>10}")
         for group, folder in folders:
-            programs, verdicts, _, _, _ = grader._compile_student(lab, folder, profile)
+            programs, verdicts = grader._compile_student(lab, folder, profile)[:2]
             if verdicts:
                 print(f"{group:8} {folder.name:28} not built: {[v.message[:80] for v in verdicts]}")
                 continue

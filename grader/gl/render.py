@@ -203,15 +203,25 @@ class SceneRenderer:
                                "compatibility-profile context (gl/compat.py)")
         return compat
 
-    def _begin(self, fbo, clear=None) -> None:
-        """Make ``fbo`` the target, in the state every draw expects, and clear it."""
+    def _begin(self, fbo, clear=None, colour: bool = True) -> None:
+        """Make ``fbo`` the target, in the state every draw expects, and clear it (its depth
+        only where ``colour`` is False: a timed sample's colours are thrown away, and clearing
+        the float colour target was 0.12 of a sample's 0.22 ms of clearing)."""
         import moderngl
 
         fbo.use()
         self.ctx.viewport = (0, 0, self.scene.width, self.scene.height)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
-        fbo.clear(*(clear or self.scene.background), depth=1.0)
+        if colour:
+            fbo.clear(*(clear or self.scene.background), depth=1.0)
+            return
+        mask = fbo.color_mask
+        fbo.color_mask = (False, False, False, False)  # a clear writes what the mask lets through
+        try:
+            fbo.clear(depth=1.0)
+        finally:
+            fbo.color_mask = mask  # the sample's draw writes its colours, as every draw does
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
               per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None,
@@ -227,7 +237,7 @@ class SceneRenderer:
         profile = profile or default_profile()
         compat = self._compat(profile)
         attributes = attribute_names(profile)
-        self._begin(fbo, clear)
+        self._begin(fbo, clear, colour=clock is None)
         if scissor is not None:
             # After the clear: Mesa clears a scissored part of a framebuffer by drawing a quad
             # with shaders of its own, which llvmpipe JIT-compiles at the first such clear

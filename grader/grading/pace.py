@@ -42,11 +42,11 @@ short to time steadily (the ratio against the floor is a lower bound, and
 said so).  Correct
 shaders, also written the long way round (every light slot lit, two
 ``inverse()`` or three hand-made inverses per fragment, lighting computed
-four times, 64 sines per fragment), drew the warm sample at 0.1 to 1.3
-times that; runaway loops from about 10 (a vertex-stage ``for (;;)`` with a light
-body, which llvmpipe stops after 65535 iterations; 10.6 to 52 over the
-checks, so one of them stops it) to 1,000 and more (the endless loops of
-the tests, up to 14,000).  ``RATIO_LIMIT`` is 10, over seven
+four times, 64 sines per fragment), drew the warm sample at 0.1 to 2.0
+times that; runaway loops from about 17 (a vertex-stage ``for (;;)`` with a
+light body, which llvmpipe stops after 65535 iterations; 17 to 91 over the
+checks) to 1,000 and more (the endless loops of the tests, up to 16,000;
+docs/threat-model.md has each calibration).  ``RATIO_LIMIT`` is 10, five
 times the slowest correct shader; a loop it lets through is light enough
 for its full draw to take well under the grading time limit.  When a
 sample is too slow it is drawn with an empty scissor box as well, which
