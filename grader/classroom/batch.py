@@ -299,7 +299,7 @@ def run_batch(
             # A limit below what docs/batch.md advises: proved on the lab's own reference before a
             # class is graded under it (else every student would be stored grader-failed).
             failure = limits_failure(WorkerProcess(memory_mb=memory_mb), jobs_to_run[0].message(), timeout)
-            if failure is not None:
+            if failure is not None and not isinstance(failure, float):  # (a float: it graded, if slowly)
                 raise GraderError(f"--memory {memory_mb} MB is too little for the grader itself: the lab's own "
                                   f"reference solution fails under it ({failure}, timeout {timeout:g} s); nothing "
                                   f"was graded: raise --memory ({ADVISED_MEMORY_MB} or more is advised) or --timeout")

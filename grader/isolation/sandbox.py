@@ -79,9 +79,10 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
     * whatever the second attempt gives is the outcome (a result, too-slow, a timeout);
       a timeout is not retried (it would double the cost and the limit is the verdict);
     * a ``crash`` or ``timeout`` is the student's only when the lab's own reference solution
-      grades under the same limits (``control``; ``limits_failure``): a memory limit too low
-      for the grader itself, or a timeout too short for a cold start, fails the reference
-      too, and is then ``grader-failed`` (graded again by the next run).
+      grades under the same limits (``control``; ``limits_failure``), and in no more than
+      CLOSE_TO_LIMIT of the timeout: a memory limit too low for the grader itself, or a
+      timeout too short for a cold start, fails the reference too or leaves it too close to
+      tell, and is then ``grader-failed`` (graded again by the next run).
     """
     first = worker.run(job, timeout)
     outcome = first
@@ -92,6 +93,14 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
         outcome.first_failure_text = first.verdict.text
     if control and outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
         failure = limits_failure(worker, job, timeout)
+        if isinstance(failure, float):
+            outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, say(
+                "the lab's own reference solution needed {took:.1f} s of the {allowed:g} s allowed under these "
+                "limits ({limits}): too close to the limit to tell a slow shader from a busy machine, so this is not "
+                "counted as this submission's doing: raise --timeout (this submission's attempt ended with "
+                "{verdict})", took=float(failure), allowed=float(timeout), limits=_limits(worker, timeout),
+                verdict=outcome.verdict.id.value))
+            return outcome
         if failure is not None:
             outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, say(
                 "the lab's own reference solution fails in the same way ({failure}) under these limits ({limits}), "
@@ -116,14 +125,20 @@ def _limits(worker: "WorkerProcess", timeout: float) -> str:
 
 
 # (lab, profile, limits, options, cache) -> how the reference failed under them (None: it graded)
-_limits_failures: dict[tuple, Optional[str]] = {}
+_limits_failures: dict[tuple, object] = {}
+# A reference that grades but needs more than this share of the timeout leaves the limit too
+# close to tell: under a load of 5 on two cores a correct submission took over 2 s where the
+# reference, graded just after, took just under, and the timeout was blamed on the student.
+CLOSE_TO_LIMIT = 0.5
 
 
-def limits_failure(worker: "WorkerProcess", job: dict, timeout: float) -> Optional[str]:
+def limits_failure(worker: "WorkerProcess", job: dict, timeout: float):
     """How the lab's reference solution, written as a student would submit it, fails when
     graded like ``job`` (same lab and profile, memory limit, timeout, hidden checks, seed,
-    environment) in a fresh worker; None when it grades.  Asked once per process for the
-    same limits: a batch under a limit too low learns it from its first failing student."""
+    environment) in a fresh worker: the verdict's id; the seconds it took, a float, where it
+    graded but in more than CLOSE_TO_LIMIT of the timeout; None when it graded well within.
+    Asked once per process for the same limits: a batch under a limit too low learns it from
+    its first failing student."""
     key = (job.get("lab"), job.get("interface"), worker.memory_mb, timeout, bool(job.get("include_hidden")),
            job.get("seed"), tuple(sorted((worker.env or os.environ).items())))
     if key not in _limits_failures:
@@ -144,15 +159,25 @@ def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Opti
             return None
         control = WorkerProcess(memory_mb=worker.memory_mb, env=worker.env)
         try:
+            control.start()  # the timeout counts from the job sent, not from the worker's start
+            t0 = time.monotonic()
             outcome = control.run({**job, "job": "reference", "folder": str(folder), "artifacts": None,
                                    "diagnose": False}, timeout)
+            took = time.monotonic() - t0
         except GraderError as exc:  # the worker did not even start under these limits
             return str(exc).splitlines()[0]
         finally:
             control.close()
-    if outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
-        return outcome.verdict.id.value  # its message would speak of "the shader": the reference's
-    return None
+    return reference_failure(outcome.verdict, took, timeout)
+
+
+def reference_failure(verdict: Optional[Verdict], took: float, timeout: float):
+    """limits_failure's answer for a reference graded in ``took`` seconds that ended with
+    ``verdict`` (None: it graded): the verdict's id where the limits stopped it, the seconds
+    where it graded in more than CLOSE_TO_LIMIT of ``timeout``, else None."""
+    if verdict is not None and verdict.id in _LIMIT_VERDICTS:
+        return verdict.id.value  # its message would speak of "the shader": the reference's
+    return float(took) if took > CLOSE_TO_LIMIT * timeout else None
 
 
 class WorkerProcess:

@@ -192,3 +192,15 @@ def test_a_batch_under_a_limit_too_low_for_the_grader_grades_nobody(tmp_path):
 
     with Store(tmp_path / "out" / "results.sqlite") as store:
         assert store.latest_all("lighting-terms") == []
+
+
+def test_a_reference_that_grades_close_to_the_timeout_leaves_the_limit_too_close_to_blame_anyone():
+    from grader.isolation.sandbox import CLOSE_TO_LIMIT, reference_failure
+    from grader.model.result import Verdict
+    from grader.model.verdicts import VerdictKind
+
+    assert reference_failure(None, 0.4, 2.0) is None  # well within: a timeout is the submission's
+    assert reference_failure(None, 1.3, 2.0) == 1.3  # graded, but in over half the limit
+    assert reference_failure(None, CLOSE_TO_LIMIT * 2.0, 2.0) is None
+    assert reference_failure(Verdict(VerdictKind.TIMEOUT, "slow"), 2.1, 2.0) == "timeout"
+    assert reference_failure(Verdict(VerdictKind.CRASH, "died"), 0.1, 2.0) == "crash"
