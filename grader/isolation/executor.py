@@ -58,7 +58,7 @@ from ..model.request import GradingRequest, WorkerLimits
 from ..model.result import SubmissionResult, Verdict
 from ..model.verdicts import VerdictKind
 from .sandbox import JobOutcome, WorkerProcess, make_job, outcome_to_result, run_with_retry
-from .spawn import SLOT_ENV, usable_cpus  # noqa: F401 (usable_cpus: this module's API too)
+from .spawn import slotted, usable_cpus
 
 OnDone = Callable[["Job", SubmissionResult], None]
 
@@ -73,14 +73,6 @@ def worker_env(jobs: int, base: Optional[dict] = None) -> dict:
     own raster threads (one per CPU in every worker) measured best with 1 and 2 jobs on 2 CPUs
     (see the module docstring); set LP_NUM_THREADS in the environment to choose otherwise."""
     return dict(os.environ if base is None else base)
-
-
-def slotted(env: Optional[dict], n: int) -> list[dict]:
-    """The environments of ``n`` workers started together: ``env`` (default os.environ), each
-    told its place among them (spawn.SLOT_ENV), so that they share the drawing they all need
-    (GradingSession.mutant_renders)."""
-    base = dict(os.environ if env is None else env)
-    return [{**base, SLOT_ENV: f"{i}/{n}"} for i in range(n)]
 
 
 @dataclass(frozen=True)

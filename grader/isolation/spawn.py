@@ -47,6 +47,14 @@ SHADER_CACHE_OFF = {"MESA_SHADER_CACHE_DISABLE": "true", "MESA_GLSL_CACHE_DISABL
 SLOT_ENV = "GLGRADE_WORKER_SLOT"
 
 
+def slotted(env: dict | None, n: int) -> list[dict]:
+    """The environments of ``n`` workers started together: ``env`` (default os.environ), each
+    told its place among them, so that they share the drawing they all need
+    (GradingSession.mutant_renders)."""
+    base = dict(os.environ if env is None else env)
+    return [{**base, SLOT_ENV: f"{i}/{n}"} for i in range(n)]
+
+
 def worker_slot(env: dict) -> tuple[int, int]:
     """(k, n) of SLOT_ENV in ``env``; (0, 1) where it is unset or not k/n with 0 <= k < n."""
     k, _, n = env.get(SLOT_ENV, "").partition("/")
@@ -177,13 +185,13 @@ _early_lock = threading.Lock()  # the executor's feeding threads take theirs at 
 def start_early(count: int = 0) -> None:
     """Start this process's first workers now, with the defaults, for ``take_early``: one as
     ``check`` starts it (``count`` 0), or ``count`` as a batch's executor starts them, each
-    told its slot (``executor.slotted``).  Those nobody takes (a usage error ends the command
+    told its slot (``slotted``).  Those nobody takes (a usage error ends the command
     first, the batch has fewer submissions than workers) are removed at exit."""
     if _early:
         return
     import atexit
 
-    envs = [None] if count == 0 else [{**os.environ, SLOT_ENV: f"{k}/{count}"} for k in range(count)]
+    envs = [None] if count == 0 else slotted(None, count)
     _early.extend(start_worker(env=env) for env in envs)
     atexit.register(_discard_untaken)
 

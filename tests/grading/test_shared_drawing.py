@@ -7,8 +7,7 @@ import pytest
 
 from grader.grading.session import GradingSession, drawing_order
 from grader.io.labs import find_lab
-from grader.isolation.executor import slotted
-from grader.isolation.spawn import SLOT_ENV, worker_slot
+from grader.isolation.spawn import SLOT_ENV, slotted, worker_slot
 
 
 @pytest.mark.parametrize("count", [1, 2, 3, 5])

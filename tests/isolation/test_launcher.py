@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from grader.isolation import spawn
-from grader.isolation.executor import slotted
 from grader.isolation.sandbox import WorkerProcess
+from grader.isolation.spawn import slotted
 from grader.launcher import _jobs
 
 ROOT = Path(__file__).resolve().parents[2]
