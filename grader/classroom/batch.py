@@ -41,7 +41,7 @@ from ..model.result import SubmissionResult
 from ..report import class_report
 from ..isolation.executor import Executor, Job, LocalProcessExecutor
 from ..isolation.forked import Beside
-from ..isolation.sandbox import WorkerProcess, limits_failure
+from ..isolation.sandbox import WorkerProcess, control_run
 from .provenance import interface_identity, interface_name, lab_fingerprint
 from .similarity import class_similarity, import_detector
 from .store import DB_NAME, Store, StoredSubmission, lock_note
@@ -298,8 +298,8 @@ def run_batch(
         if jobs_to_run and executor is None and 0 < memory_mb < ADVISED_MEMORY_MB:
             # A limit below what docs/batch.md advises: proved on the lab's own reference before a
             # class is graded under it (else every student would be stored grader-failed).
-            failure = limits_failure(WorkerProcess(memory_mb=memory_mb), jobs_to_run[0].message(), timeout)
-            if failure is not None and not isinstance(failure, float):  # (a float: it graded, if slowly)
+            failure = control_run(WorkerProcess(memory_mb=memory_mb), jobs_to_run[0].message(), timeout).failure
+            if failure is not None:
                 raise GraderError(f"--memory {memory_mb} MB is too little for the grader itself: the lab's own "
                                   f"reference solution fails under it ({failure}, timeout {timeout:g} s); nothing "
                                   f"was graded: raise --memory ({ADVISED_MEMORY_MB} or more is advised) or --timeout")

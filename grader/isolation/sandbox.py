@@ -79,7 +79,7 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
     * whatever the second attempt gives is the outcome (a result, too-slow, a timeout);
       a timeout is not retried (it would double the cost and the limit is the verdict);
     * a ``crash`` or ``timeout`` is the student's only when the lab's own reference solution
-      grades under the same limits (``control``; ``limits_failure``), and in no more than
+      grades under the same limits (``control``; ``control_run``), and in no more than
       CLOSE_TO_LIMIT of the timeout: a memory limit too low for the grader itself, or a
       timeout too short for a cold start, fails the reference too or leaves it too close to
       tell, and is then ``grader-failed`` (graded again by the next run).
@@ -92,20 +92,20 @@ def run_with_retry(worker: "WorkerProcess", job: dict, timeout: float, control: 
         outcome.attempts, outcome.first_failure = 2, first.verdict.message
         outcome.first_failure_text = first.verdict.text
     if control and outcome.verdict is not None and outcome.verdict.id in _LIMIT_VERDICTS:
-        failure = limits_failure(worker, job, timeout)
-        if isinstance(failure, float):
+        reference = control_run(worker, job, timeout)
+        if reference.too_close(timeout):
             outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, say(
                 "the lab's own reference solution needed {took:.1f} s of the {allowed:g} s allowed under these "
                 "limits ({limits}): too close to the limit to tell a slow shader from a busy machine, so this is not "
                 "counted as this submission's doing: raise --timeout (this submission's attempt ended with "
-                "{verdict})", took=float(failure), allowed=float(timeout), limits=_limits(worker, timeout),
+                "{verdict})", took=reference.took, allowed=float(timeout), limits=_limits(worker, timeout),
                 verdict=outcome.verdict.id.value))
             return outcome
-        if failure is not None:
+        if reference.failure is not None:
             outcome.verdict = Verdict(VerdictKind.GRADER_FAILED, say(
                 "the lab's own reference solution fails in the same way ({failure}) under these limits ({limits}), "
                 "so they are too tight for the grader itself, not this submission's doing: raise --memory or "
-                "--timeout (this submission's attempt ended with {verdict} too)", failure=failure,
+                "--timeout (this submission's attempt ended with {verdict} too)", failure=reference.failure,
                 limits=_limits(worker, timeout), verdict=outcome.verdict.id.value))
             return outcome
     if outcome.attempts == 2 and outcome.verdict is not None and outcome.verdict.id == VerdictKind.CRASH == first.verdict.id:
@@ -124,29 +124,50 @@ def _limits(worker: "WorkerProcess", timeout: float) -> str:
     return WorkerLimits(timeout=timeout, memory_mb=worker.memory_mb).describe()
 
 
-# (lab, profile, limits, options, cache) -> how the reference failed under them (None: it graded)
-_limits_failures: dict[tuple, object] = {}
 # A reference that grades but needs more than this share of the timeout leaves the limit too
 # close to tell: under a load of 5 on two cores a correct submission took over 2 s where the
 # reference, graded just after, took just under, and the timeout was blamed on the student.
 CLOSE_TO_LIMIT = 0.5
 
 
-def limits_failure(worker: "WorkerProcess", job: dict, timeout: float):
-    """How the lab's reference solution, written as a student would submit it, fails when
-    graded like ``job`` (same lab and profile, memory limit, timeout, hidden checks, seed,
-    environment) in a fresh worker: the verdict's id; the seconds it took, a float, where it
-    graded but in more than CLOSE_TO_LIMIT of the timeout; None when it graded well within.
-    Asked once per process for the same limits: a batch under a limit too low learns it from
-    its first failing student."""
+@dataclass(frozen=True)
+class ReferenceRun:
+    """How the lab's reference solution fared, graded as a job was: ``failure``, what stopped it
+    (the verdict's id under the limits, or why its worker did not start; None: it graded);
+    ``took``, the seconds from the job sent to its end (None: it was not run)."""
+
+    failure: Optional[str] = None
+    took: Optional[float] = None
+
+    @classmethod
+    def of(cls, verdict: Optional[Verdict], took: float) -> "ReferenceRun":
+        """The run that ended with ``verdict`` (None: it graded) after ``took`` seconds."""
+        if verdict is not None and verdict.id in _LIMIT_VERDICTS:
+            return cls(verdict.id.value, took)  # its message would speak of "the shader": the reference's
+        return cls(None, took)
+
+    def too_close(self, timeout: float) -> bool:
+        """It graded, but in more than CLOSE_TO_LIMIT of ``timeout``."""
+        return self.failure is None and self.took is not None and self.took > CLOSE_TO_LIMIT * timeout
+
+
+# (lab, profile, limits, options, cache) -> how the reference fared under them
+_control_runs: dict[tuple, ReferenceRun] = {}
+
+
+def control_run(worker: "WorkerProcess", job: dict, timeout: float) -> ReferenceRun:
+    """The lab's reference solution, written as a student would submit it, graded like ``job``
+    (same lab and profile, memory limit, timeout, hidden checks, seed, environment) in a fresh
+    worker.  Asked once per process for the same limits: a batch under a limit too low learns
+    it from its first failing student."""
     key = (job.get("lab"), job.get("interface"), worker.memory_mb, timeout, bool(job.get("include_hidden")),
            job.get("seed"), tuple(sorted((worker.env or os.environ).items())))
-    if key not in _limits_failures:
-        _limits_failures[key] = _grade_reference(worker, job, timeout)
-    return _limits_failures[key]
+    if key not in _control_runs:
+        _control_runs[key] = _grade_reference(worker, job, timeout)
+    return _control_runs[key]
 
 
-def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Optional[str]:
+def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> ReferenceRun:
     import tempfile
 
     from ..grading.reference_submission import write_submission
@@ -156,7 +177,7 @@ def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Opti
         try:
             folder = write_submission(load_lab(job["lab"]), Path(tmp) / "reference")
         except Exception:  # noqa: BLE001 - no reference to try (a lab error is said elsewhere): no evidence
-            return None
+            return ReferenceRun()
         control = WorkerProcess(memory_mb=worker.memory_mb, env=worker.env)
         try:
             control.start()  # the timeout counts from the job sent, not from the worker's start
@@ -165,19 +186,10 @@ def _grade_reference(worker: "WorkerProcess", job: dict, timeout: float) -> Opti
                                    "diagnose": False}, timeout)
             took = time.monotonic() - t0
         except GraderError as exc:  # the worker did not even start under these limits
-            return str(exc).splitlines()[0]
+            return ReferenceRun(str(exc).splitlines()[0])
         finally:
             control.close()
-    return reference_failure(outcome.verdict, took, timeout)
-
-
-def reference_failure(verdict: Optional[Verdict], took: float, timeout: float):
-    """limits_failure's answer for a reference graded in ``took`` seconds that ended with
-    ``verdict`` (None: it graded): the verdict's id where the limits stopped it, the seconds
-    where it graded in more than CLOSE_TO_LIMIT of ``timeout``, else None."""
-    if verdict is not None and verdict.id in _LIMIT_VERDICTS:
-        return verdict.id.value  # its message would speak of "the shader": the reference's
-    return float(took) if took > CLOSE_TO_LIMIT * timeout else None
+    return ReferenceRun.of(outcome.verdict, took)
 
 
 class WorkerProcess:

@@ -195,12 +195,17 @@ def test_a_batch_under_a_limit_too_low_for_the_grader_grades_nobody(tmp_path):
 
 
 def test_a_reference_that_grades_close_to_the_timeout_leaves_the_limit_too_close_to_blame_anyone():
-    from grader.isolation.sandbox import CLOSE_TO_LIMIT, reference_failure
+    from grader.isolation.sandbox import CLOSE_TO_LIMIT, ReferenceRun
     from grader.model.result import Verdict
     from grader.model.verdicts import VerdictKind
 
-    assert reference_failure(None, 0.4, 2.0) is None  # well within: a timeout is the submission's
-    assert reference_failure(None, 1.3, 2.0) == 1.3  # graded, but in over half the limit
-    assert reference_failure(None, CLOSE_TO_LIMIT * 2.0, 2.0) is None
-    assert reference_failure(Verdict(VerdictKind.TIMEOUT, "slow"), 2.1, 2.0) == "timeout"
-    assert reference_failure(Verdict(VerdictKind.CRASH, "died"), 0.1, 2.0) == "crash"
+    well_within = ReferenceRun.of(None, 0.4)  # a timeout is the submission's
+    assert well_within.failure is None and not well_within.too_close(2.0)
+    slow = ReferenceRun.of(None, 1.3)  # graded, but in over half the limit
+    assert slow.failure is None and slow.too_close(2.0) and slow.took == 1.3
+    assert not ReferenceRun.of(None, CLOSE_TO_LIMIT * 2.0).too_close(2.0)
+    timed_out = ReferenceRun.of(Verdict(VerdictKind.TIMEOUT, "slow"), 2.1)
+    assert timed_out.failure == "timeout" and not timed_out.too_close(2.0)
+    crashed = ReferenceRun.of(Verdict(VerdictKind.CRASH, "died"), 0.1)
+    assert crashed.failure == "crash" and not crashed.too_close(2.0)
+    assert ReferenceRun("cannot start").failure == "cannot start" and not ReferenceRun().too_close(2.0)
