@@ -460,6 +460,11 @@ def _student_table(rows: Sequence[tuple[str, SubmissionResult]], feedback: Optio
             f'<tbody>{"".join(body)}</tbody></table></div></section>')
 
 
+def _in_order(rows: Iterable[tuple[str, SubmissionResult]], names: Mapping[str, str]) -> list:
+    """The rows as the page lists them: by the name a person reads, then by id."""
+    return sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
+
+
 def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: str = "",
                         check_ids: Optional[Sequence[str]] = None, title: Optional[str] = None,
                         feedback: Optional[str] = "feedback", names: Optional[Mapping[str, str]] = None,
@@ -476,7 +481,7 @@ def render_class_report(rows: Iterable[tuple[str, SubmissionResult]], *, lab: st
     its picture's data URI, for plots of class_plots already drawn (elsewhere, at once).
     """
     names = dict(names or {})
-    rows = sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
+    rows = _in_order(rows, names)
     results = [r for _, r in rows]
     lab = lab or (results[0].lab if results else "")
     title = one_line(title or f"Class report: {lab}")
@@ -530,7 +535,7 @@ def class_plots(rows: Iterable[tuple[str, SubmissionResult]], *, check_ids: Opti
     draws it and returns its data URI, the note under it), in the page's order.  Each can be
     drawn on its own, in any process that has the rows."""
     names = dict(names or {})
-    rows = sorted(rows, key=lambda r: (_sort_key(names.get(r[0]) or r[0]), r[0]))
+    rows = _in_order(rows, names)
     results = [r for _, r in rows]
     if check_ids is None:
         check_ids = list(dict.fromkeys(c.id for r in results for c in r.checks))
