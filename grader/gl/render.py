@@ -221,7 +221,13 @@ class SceneRenderer:
         try:
             fbo.clear(depth=1.0)
         finally:
-            fbo.color_mask = mask  # the sample's draw writes its colours, as every draw does
+            # The sample's draw writes its colours, as every draw does.  moderngl stores a
+            # framebuffer's mask and applies it to GL when the framebuffer is used (or
+            # cleared): without use() the sample drew with colour writes off, a state of its
+            # own, for which llvmpipe JIT-compiled every program a second time (10-20 ms each;
+            # tests/speed/test_draw_order.py).
+            fbo.color_mask = mask
+            fbo.use()
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
               per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None,
