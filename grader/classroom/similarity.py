@@ -30,6 +30,7 @@ import hashlib
 import re
 from collections import Counter
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Iterable, Mapping, Optional, Sequence
 
@@ -91,17 +92,33 @@ class Normalised:
     files: tuple[tuple[str, str], ...]  # (file name, text) as submitted
 
 
-def _tokens(text: str):
-    """(start, end, token type, value) of the code's tokens, a literal split by the lexer made whole."""
+@lru_cache(maxsize=None)
+def _category(kind) -> str:
+    """What normalising makes of a token type: "preproc", "layout" (comments and white space),
+    "name", "number" or "other".  Pygments' ``kind in token.Name`` walks the type's parents
+    in Python each time: kept per type (a few dozen), it was a third of the tokenising."""
     from pygments import token
 
+    if kind in token.Comment.Preproc:
+        return "preproc"
+    if kind in token.Comment or kind in token.Text:
+        return "layout"
+    if kind in token.Name:
+        return "name"
+    if kind in token.Number:
+        return "number"
+    return "other"
+
+
+def _tokens(text: str):
+    """(start, end, token type, value) of the code's tokens, a literal split by the lexer made whole."""
     out = []
     skip_to = 0
     for start, kind, value in _lexer().get_tokens_unprocessed(text):
         end = start + len(value)
         if end <= skip_to:
             continue
-        if kind in token.Number:
+        if _category(kind) == "number":
             m = _NUMBER.match(text, start)
             if m:
                 out.append((start, m.end(), kind, m.group()))
@@ -140,21 +157,20 @@ def fixed_names(texts: Iterable[str]) -> frozenset[str]:
 def normalise(files: Sequence[tuple[str, str]], fixed: frozenset[str], alphabet: dict[str, str]) -> Normalised:
     """``files`` as one string of token symbols; ``alphabet`` (shared by the class, grown here)
     gives each distinct normalised token its character."""
-    from pygments import token
-
     chars, spans = [], []
     for i, (_, text) in enumerate(files):
         if i:
             chars.append(_FILE_SEAM)
             spans.append((i, 0, 0))
         for start, end, kind, value in _tokens(text[:MAX_FILE_CHARS]):
-            if kind in token.Comment.Preproc:
+            category = _category(kind)
+            if category == "preproc":
                 word = "#" + " ".join(value.split())  # `#version 330 core`, whatever its spacing
-            elif kind in token.Comment or kind in token.Text:
+            elif category == "layout":
                 continue  # comments and layout
-            elif kind in token.Name:
+            elif category == "name":
                 word = value if value in fixed else _STUDENT_NAME
-            elif kind in token.Number:
+            elif category == "number":
                 word = _value(value)
             else:
                 word = value
