@@ -81,10 +81,30 @@ def import_plotting() -> None:
     the cores are not quite busy, instead of at the end, before the report; quietly, since
     a missing matplotlib is reported by the report itself."""
     try:
-        import matplotlib.backends.backend_agg  # noqa: F401
-        import matplotlib.figure  # noqa: F401
+        _import_matplotlib()
     except Exception:
         pass
+
+
+def _import_matplotlib() -> None:
+    """matplotlib's figure and Agg canvas, imported with the property tables of its artists'
+    ``set()`` docstrings left out.  matplotlib writes each Artist class's table as the class
+    is defined (``matplotlib.artist.kwdoc``, which reads every setter's docstring): a quarter
+    of the import's CPU time (0.1 of 0.4 s, paid while the workers grade), for text nothing
+    here reads.  kwdoc is put back at once; a matplotlib imported before is left as it is."""
+    import sys
+
+    if "matplotlib.figure" in sys.modules:
+        return
+    import matplotlib.artist as artist
+
+    kwdoc = artist.kwdoc
+    artist.kwdoc = lambda _artist: ""
+    try:
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+    finally:
+        artist.kwdoc = kwdoc
 
 
 def require_plotting() -> None:
@@ -98,6 +118,7 @@ def require_plotting() -> None:
 
 def _figure(width: float = 6.4, height: float = 3.6, layout: Optional[str] = "constrained"):
     require_plotting()
+    _import_matplotlib()
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
