@@ -95,8 +95,9 @@ class Normalised:
 @lru_cache(maxsize=None)
 def _category(kind) -> str:
     """What normalising makes of a token type: "preproc", "layout" (comments and white space),
-    "name", "number" or "other".  Pygments' ``kind in token.Name`` walks the type's parents
-    in Python each time: kept per type (a few dozen), it was a third of the tokenising."""
+    "name", "number" or "other".  Pygments' ``kind in token.Name`` walks up the type's
+    parents in Python; worked out once per type (a lexer has a few dozen), not for every
+    token, it costs a sixth of the tokenising less."""
     from pygments import token
 
     if kind in token.Comment.Preproc:

@@ -223,9 +223,9 @@ class SceneRenderer:
         finally:
             # The sample's draw writes its colours, as every draw does.  moderngl stores a
             # framebuffer's mask and applies it to GL when the framebuffer is used (or
-            # cleared): without use() the sample drew with colour writes off, a state of its
-            # own, for which llvmpipe JIT-compiled every program a second time (10-20 ms each;
-            # tests/speed/test_draw_order.py).
+            # cleared): without use() the sample would draw with colour writes off, a
+            # pipeline state of its own, for which llvmpipe JIT-compiles every program a
+            # second time at its full render (27-30 ms a program; tests/speed/test_sample_state.py).
             fbo.color_mask = mask
             fbo.use()
 
