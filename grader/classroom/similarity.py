@@ -96,8 +96,8 @@ class Normalised:
 def _category(kind) -> str:
     """What normalising makes of a token type: "preproc", "layout" (comments and white space),
     "name", "number" or "other".  Pygments' ``kind in token.Name`` walks up the type's
-    parents in Python; worked out once per type (a lexer has a few dozen), not for every
-    token, it costs a sixth of the tokenising less."""
+    parents in Python: worked out once per type (a lexer has a few dozen) rather than for
+    every token, which takes a sixth off a class's similarity time."""
     from pygments import token
 
     if kind in token.Comment.Preproc:
