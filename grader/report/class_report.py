@@ -98,13 +98,15 @@ def _import_matplotlib() -> None:
         return
     import matplotlib.artist as artist
 
-    kwdoc = artist.kwdoc
-    artist.kwdoc = lambda _artist: ""
+    kwdoc = getattr(artist, "kwdoc", None)  # a matplotlib without it is imported as it is
+    if kwdoc is not None:
+        artist.kwdoc = lambda _artist: ""
     try:
         import matplotlib.backends.backend_agg  # noqa: F401
         import matplotlib.figure  # noqa: F401
     finally:
-        artist.kwdoc = kwdoc
+        if kwdoc is not None:
+            artist.kwdoc = kwdoc
 
 
 def require_plotting() -> None:

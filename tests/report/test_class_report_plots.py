@@ -43,3 +43,18 @@ def test_a_spread_class_names_its_worst_and_slowest_right_beside_them():
     names, _ = _name_boxes(scatter_figure(worst + rest + slow))
     assert {t.get_text() for t in names} == {f"w{k}" for k in range(6)} | {"slowest", "next"}
     assert all(abs(t.xyann[0]) == 4 and t.xyann[1] == 3 for t in names)  # nothing crowded: none moved off its line
+
+
+def test_matplotlib_imported_for_the_plots_keeps_its_own_kwdoc():
+    # class_report imports matplotlib with its artists' property tables left out of their
+    # docstrings; matplotlib's own kwdoc must be back afterwards.  In a fresh interpreter:
+    # here matplotlib is imported already, and the import would be left as it is.
+    import subprocess
+    import sys
+
+    code = ("import sys; from grader.report.class_report import _import_matplotlib; _import_matplotlib(); "
+            "import matplotlib.artist as a, matplotlib.lines as l; "
+            "assert 'matplotlib.figure' in sys.modules; "
+            "assert a.kwdoc.__module__ == 'matplotlib.artist' and 'linewidth' in a.kwdoc(l.Line2D); print('ok')")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr
