@@ -50,7 +50,10 @@ docs/threat-model.md has each calibration).  ``RATIO_LIMIT`` is 10, five
 times the slowest correct shader; a loop it lets through is light enough
 for its full draw to take well under the grading time limit.  When a
 sample is too slow it is drawn with an empty scissor box as well, which
-runs the vertex stage alone, to name the stage.
+runs the vertex stage alone, to name the stage: twice, the quicker deciding, as for every
+verdict here, since one draw of a fraction of a millisecond can take in the machine's own
+work (the kernel reclaiming memory for the process, under load), and a fragment shader's
+loop would then be named the vertex shader's.
 
 The sample above is the same for every submission, and glgrade's source says where it is:
 a loop written to run everywhere but there (``gl_FragCoord`` outside the box, or
@@ -243,7 +246,8 @@ class PaceMeter:
             pace = Pace(min(pace.student_s, on(parts)), ref)
         if not pace.too_slow:
             return pace
-        vertex_only = Pace(on(parts, empty=True), ref)  # empty boxes: the vertex stage alone
+        # Empty boxes: the vertex stage alone; the quicker of two decides, as for every verdict here.
+        vertex_only = Pace(min(on(parts, empty=True), on(parts, empty=True)), ref)
         return replace(pace, stage="vertex" if vertex_only.too_slow else "fragment")
 
 
