@@ -41,3 +41,8 @@ def test_a_timed_sample_writes_its_colours_as_the_full_render_does(grading):
     covered = drawn[..., 3] > 0
     assert covered.any()
     np.testing.assert_array_equal(drawn[covered], expected[covered])
+    # ... and nothing outside the box: the scissor bounds what a sample costs.
+    whole = np.frombuffer(renderer._fbo.read(components=4, dtype="f4", attachment=0), np.float32)
+    whole = whole.reshape(renderer.scene.height, renderer.scene.width, 4).copy()
+    whole[y:y + h, x:x + w] = 0.0
+    assert not whole.any()
