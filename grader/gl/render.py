@@ -204,30 +204,31 @@ class SceneRenderer:
         return compat
 
     def _begin(self, fbo, clear=None, colour: bool = True) -> None:
-        """Make ``fbo`` the target, in the state every draw expects, and clear it (its depth
-        only where ``colour`` is False: a timed sample's colours are thrown away, and clearing
-        the float colour target was 0.12 of a sample's 0.22 ms of clearing)."""
+        """Make ``fbo`` the target, clear it (its depth only where ``colour`` is False: a timed
+        sample's colours are thrown away, and clearing the float colour target was 0.12 of a
+        sample's 0.22 ms of clearing), and set the state every draw expects."""
         import moderngl
 
         fbo.use()
+        if colour:
+            fbo.clear(*(clear or self.scene.background), depth=1.0)
+        else:
+            mask = fbo.color_mask
+            fbo.color_mask = (False, False, False, False)  # a clear writes what the mask lets through
+            try:
+                fbo.clear(depth=1.0)
+            finally:
+                # The sample's draw writes its colours, as every draw does.  moderngl stores a
+                # framebuffer's mask and applies it to GL when the framebuffer is used (or
+                # cleared): without use() the sample would draw with colour writes off, a
+                # pipeline state of its own, for which llvmpipe JIT-compiles every program a
+                # second time at its full render (27-30 ms a program; tests/speed/test_sample_state.py).
+                fbo.color_mask = mask
+                fbo.use()
+        # After the last use(), which sets the framebuffer's own viewport.
         self.ctx.viewport = (0, 0, self.scene.width, self.scene.height)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
-        if colour:
-            fbo.clear(*(clear or self.scene.background), depth=1.0)
-            return
-        mask = fbo.color_mask
-        fbo.color_mask = (False, False, False, False)  # a clear writes what the mask lets through
-        try:
-            fbo.clear(depth=1.0)
-        finally:
-            # The sample's draw writes its colours, as every draw does.  moderngl stores a
-            # framebuffer's mask and applies it to GL when the framebuffer is used (or
-            # cleared): without use() the sample would draw with colour writes off, a
-            # pipeline state of its own, for which llvmpipe JIT-compiles every program a
-            # second time at its full render (27-30 ms a program; tests/speed/test_sample_state.py).
-            fbo.color_mask = mask
-            fbo.use()
 
     def _draw(self, fbo, program, lighting: Lighting, materials, provide_nmatrix: bool,
               per_object=None, extras=None, clear=None, spans=None, profile: Optional[InterfaceProfile] = None,
